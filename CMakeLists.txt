@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.18)
+project(flexmb VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+option(FLEXMB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLEXMB_BUILD_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra -Werror)
+add_compile_definitions(_XOPEN_SOURCE=700)
+if(FLEXMB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
+find_package(LAPACK REQUIRED)
+
+# Core engine: topology, hinges, bodies, Jourdain assembly, solvers, integrators, files.
+file(GLOB FLEXMB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+add_library(flexmb ${FLEXMB_CORE_SOURCES})
+target_include_directories(flexmb PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(flexmb PRIVATE PkgConfig::FYAML ${LAPACK_LIBRARIES} PUBLIC m)
+set_target_properties(flexmb PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# FE modal analysis (kept apart from the dynamics engine).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/fe/CMakeLists.txt)
+  add_subdirectory(src/fe)
+endif()
+
+# Command-line driver.
+file(GLOB FLEXMB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
+add_executable(flexmb_cli ${FLEXMB_CLI_SOURCES})
+set_target_properties(flexmb_cli PROPERTIES OUTPUT_NAME flexmb)
+target_link_libraries(flexmb_cli PRIVATE flexmb)
+target_compile_definitions(flexmb_cli PRIVATE FLEXMB_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+if(TARGET flexmb_fe)
+  target_link_libraries(flexmb_cli PRIVATE flexmb_fe)
+  target_compile_definitions(flexmb_cli PRIVATE FLEXMB_HAVE_FE=1)
+endif()
+
+# Install: library, headers, CLI, pkg-config and CMake package config.
+install(TARGETS flexmb flexmb_cli EXPORT flexmbTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/flexmb DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT flexmbTargets NAMESPACE flexmb:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/flexmbConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexmbConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
+configure_file(cmake/flexmb.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flexmb.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmb.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(FLEXMB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,149 @@
+/* flexmb bench [SCENARIO...] [--json]: median microseconds per forward-dynamics evaluation
+ * and per Gill step, and the wall time of the whole run, per scenario. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+#include "flexmb/run.h"
+
+#ifndef FLEXMB_MODELS_DIR
+#define FLEXMB_MODELS_DIR "models"
+#endif
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+typedef struct {
+  const fmb_model *m;
+  fmb_data *d;
+} ctx_t;
+
+/* median over `batches` batch means of `reps` calls each (µs per call) */
+static double median_us(double *samples, int n) {
+  qsort(samples, (size_t)n, sizeof(double), cmp_d);
+  return n % 2 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
+}
+
+static void scenario_label(const char *path, char *out, size_t sz) {
+  const char *b = strrchr(path, '/');
+  b = b ? b + 1 : path;
+  snprintf(out, sz, "%s", b);
+  char *dot = strrchr(out, '.');
+  if (dot)
+    *dot = '\0';
+}
+
+int fmb_cli_bench(int argc, char **argv) {
+  int json = 0, reps = 2000, batches = 31;
+  const char *paths[64];
+  int np = 0;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--json"))
+      json = 1;
+    else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
+      reps = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N]\n\n"
+             "For each scenario (default: V1 and V2 of models/scenarios), times one\n"
+             "forward-dynamics evaluation (kinematics, body terms, assembly, solve) and one\n"
+             "Gill step at the scenario's initial state: median over %d batches of N calls\n"
+             "(default 2000), in microseconds; and the wall time of the whole run without\n"
+             "CSV output, in seconds. --json prints\n"
+             "{\"scenarios\": {\"V2\": {\"forward_us\": .., \"gill_step_us\": .., \"run_s\": "
+             "..}, ..}}\n",
+             batches);
+      return 0;
+    } else if (argv[i][0] == '-') {
+      fprintf(stderr, "flexmb bench: unknown option '%s'\n", argv[i]);
+      return 2;
+    } else if (np < 64)
+      paths[np++] = argv[i];
+  }
+  if (reps < 1)
+    reps = 1;
+  static char defv[2][FMB_PATH_MAX];
+  if (np == 0) {
+    snprintf(defv[0], sizeof defv[0], "%s/scenarios/V1.yaml", FLEXMB_MODELS_DIR);
+    snprintf(defv[1], sizeof defv[1], "%s/scenarios/V2.yaml", FLEXMB_MODELS_DIR);
+    paths[0] = defv[0];
+    paths[1] = defv[1];
+    np = 2;
+  }
+  if (json)
+    printf("{\"reps_per_batch\": %d, \"batches\": %d, \"scenarios\": {", reps, batches);
+  else
+    printf("%-12s %6s %12s %14s %10s\n", "scenario", "ny", "forward_us", "gill_step_us",
+           "run_s");
+  for (int p = 0; p < np; p++) {
+    fmb_error err;
+    fmb_scenario *sc = fmb_scenario_load(paths[p], &err);
+    if (!sc) {
+      if (json)
+        printf("}}\n");
+      return fmb_cli_report(&err);
+    }
+    const fmb_model *m = sc->model;
+    fmb_data *d = fmb_data_create(m, &sc->options, &err);
+    fmb_stepper *stp = fmb_stepper_create(FMB_METHOD_GILL, fmb_model_nstate(m));
+    int ns = fmb_model_nstate(m);
+    double *ds = calloc((size_t)ns, sizeof(double));
+    double *samples = calloc((size_t)batches, sizeof(double));
+    if (!d || !stp || !ds || !samples) {
+      fprintf(stderr, "flexmb bench: out of memory\n");
+      return 5;
+    }
+    fmb_data_set_input(d, fmb_scenario_inputs, sc);
+    memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)ns);
+    for (int b = 0; b < batches; b++) {
+      double t0 = now_s();
+      for (int r = 0; r < reps; r++)
+        fmb_forward(m, d, 0.0, sc->state0, ds, &err);
+      samples[b] = (now_s() - t0) / reps * 1e6;
+    }
+    double fwd = median_us(samples, batches);
+    for (int b = 0; b < batches; b++) {
+      memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)ns);
+      fmb_data_set_time(d, 0);
+      int sreps = reps / 4 > 0 ? reps / 4 : 1;
+      double t0 = now_s();
+      for (int r = 0; r < sreps; r++)
+        fmb_step(m, d, stp, sc->dt, &err);
+      samples[b] = (now_s() - t0) / sreps * 1e6;
+    }
+    double gill = median_us(samples, batches);
+    fmb_run_options ro;
+    fmb_run_options_default(&ro);
+    ro.method_set = 1;
+    ro.method = FMB_METHOD_GILL;
+    fmb_run_report rep;
+    fmb_status st = fmb_run_scenario(sc, &ro, NULL, &rep, &err);
+    char label[128];
+    scenario_label(paths[p], label, sizeof label);
+    if (json)
+      printf("%s\"%s\": {\"ny\": %d, \"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": "
+             "%.6f}",
+             p ? ", " : "", label, fmb_model_ny(m), fwd, gill, st == FMB_OK ? rep.wall_s : -1);
+    else
+      printf("%-12s %6d %12.3f %14.3f %10.4f\n", label, fmb_model_ny(m), fwd, gill,
+             st == FMB_OK ? rep.wall_s : -1);
+    free(ds);
+    free(samples);
+    fmb_stepper_free(stp);
+    fmb_data_free(d);
+    fmb_scenario_free(sc);
+  }
+  if (json)
+    printf("}}\n");
+  return 0;
+}

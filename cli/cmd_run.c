@@ -1,0 +1,146 @@
+/* flexmb run SCENARIO -o OUT.csv */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "flexmb/run.h"
+
+static void run_usage(FILE *fp) {
+  fprintf(fp,
+          "usage: flexmb run SCENARIO.yaml -o OUT.csv [options]\n"
+          "\n"
+          "Integrates the scenario (model, initial state, inputs, t_final, dt, integrator,\n"
+          "solver, output columns) and writes a CSV with a header row. While running, the\n"
+          "rows go to OUT.csv.partial; the file is renamed to OUT.csv when the run completes.\n"
+          "A run that fails keeps OUT.csv.partial with every row computed and says so.\n"
+          "\n"
+          "options:\n"
+          "  -o, --output FILE     CSV output (required unless --no-output)\n"
+          "  --no-output           integrate without writing a CSV\n"
+          "  --dt SECONDS          override the scenario's step\n"
+          "  --t-final SECONDS     override the scenario's final time\n"
+          "  --integrator NAME     gill (eq. 110-111) | rk4\n"
+          "  --solver NAME         gauss (complete pivot + refinement, §4.1.2) | cholesky\n"
+          "  --every K             write every K-th step (default: scenario's output_every)\n"
+          "  -q, --quiet           no summary on stderr\n"
+          "\n"
+          "columns (all by default; a scenario's `columns:` selects):\n"
+          "  t; every generalized coordinate (x1 y1 z1 alpha1 beta1 gamma1, q2 q3,\n"
+          "  theta1..theta7, q11 q12, modal a2_1.. a3_.. a11_.. a12_..); the same with a\n"
+          "  leading d for rates (dx1, dtheta1, da2_1, ...); momentum_x/y/z (kg m/s),\n"
+          "  angmom_x/y/z (about the inertial origin, kg m^2/s), energy_kinetic,\n"
+          "  energy_elastic, energy_total (J), work_input (work of hinge torques and external\n"
+          "  wrenches), work_damping (energy dissipated by modal damping); ee_x ee_y ee_z\n"
+          "  (end-effector point, inertial, m) and ee_alpha ee_beta ee_gamma (x-y-z Euler\n"
+          "  angles of its body); tipN_y (tip deflection of flexible body BN, m); tau_<coord>\n"
+          "  (applied hinge torque, N m). Angles in radians.\n"
+          "\n"
+          "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
+}
+
+static int parse_double(const char *s, double *v) {
+  char *end;
+  *v = strtod(s, &end);
+  return end != s && *end == '\0';
+}
+
+int fmb_cli_run(int argc, char **argv) {
+  const char *scen = NULL, *out = NULL;
+  int no_output = 0, quiet = 0;
+  fmb_run_options ro;
+  fmb_run_options_default(&ro);
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      run_usage(stdout);
+      return 0;
+    } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+      if (!val)
+        goto missing;
+      out = val, i++;
+    } else if (!strcmp(a, "--no-output")) {
+      no_output = 1;
+    } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+      quiet = 1;
+    } else if (!strcmp(a, "--dt")) {
+      if (!val || !parse_double(val, &ro.dt) || !(ro.dt > 0)) {
+        fprintf(stderr, "flexmb run: --dt needs a positive number\n");
+        return 2;
+      }
+      ro.dt_set = 1, i++;
+    } else if (!strcmp(a, "--t-final")) {
+      if (!val || !parse_double(val, &ro.t_final) || !(ro.t_final > 0)) {
+        fprintf(stderr, "flexmb run: --t-final needs a positive number\n");
+        return 2;
+      }
+      ro.t_final_set = 1, i++;
+    } else if (!strcmp(a, "--every")) {
+      if (!val || atoi(val) < 1) {
+        fprintf(stderr, "flexmb run: --every needs a positive integer\n");
+        return 2;
+      }
+      ro.output_every = atoi(val), ro.output_every_set = 1, i++;
+    } else if (!strcmp(a, "--integrator")) {
+      if (!val)
+        goto missing;
+      if (!strcmp(val, "gill"))
+        ro.method = FMB_METHOD_GILL;
+      else if (!strcmp(val, "rk4"))
+        ro.method = FMB_METHOD_RK4;
+      else {
+        fprintf(stderr, "flexmb run: unknown integrator '%s' (gill, rk4)\n", val);
+        return 2;
+      }
+      ro.method_set = 1, i++;
+    } else if (!strcmp(a, "--solver")) {
+      if (!val)
+        goto missing;
+      if (!strcmp(val, "gauss"))
+        ro.solver = FMB_SOLVER_GAUSS;
+      else if (!strcmp(val, "cholesky"))
+        ro.solver = FMB_SOLVER_CHOLESKY;
+      else {
+        fprintf(stderr, "flexmb run: unknown solver '%s' (gauss, cholesky)\n", val);
+        return 2;
+      }
+      ro.solver_set = 1, i++;
+    } else if (a[0] == '-') {
+      fprintf(stderr, "flexmb run: unknown option '%s' (see flexmb run --help)\n", a);
+      return 2;
+    } else if (!scen) {
+      scen = a;
+    } else {
+      fprintf(stderr, "flexmb run: unexpected argument '%s'\n", a);
+      return 2;
+    }
+    continue;
+  missing:
+    fprintf(stderr, "flexmb run: option '%s' needs a value\n", a);
+    return 2;
+  }
+  if (!scen || (!out && !no_output)) {
+    run_usage(stderr);
+    return 2;
+  }
+  fmb_error err;
+  fmb_scenario *sc = fmb_scenario_load(scen, &err);
+  if (!sc)
+    return fmb_cli_report(&err);
+  fmb_run_report rep;
+  fmb_status st = fmb_run_scenario(sc, &ro, no_output ? NULL : out, &rep, &err);
+  if (st != FMB_OK) {
+    int code = fmb_cli_report(&err);
+    fmb_scenario_free(sc);
+    return code;
+  }
+  if (!quiet)
+    fprintf(stderr,
+            "flexmb: %s: %ld steps of %g s to t = %g s in %.3f s; %ld rows -> %s\n"
+            "flexmb: momentum drift %.2e, angular momentum drift %.2e (relative)\n",
+            scen, rep.steps, rep.dt, rep.t_end, rep.wall_s, rep.rows,
+            no_output ? "(none)" : rep.out_path, rep.momentum_drift, rep.angmom_drift);
+  fmb_scenario_free(sc);
+  return 0;
+}

@@ -1,0 +1,61 @@
+/* flexmb: command-line driver. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+static void usage(FILE *fp) {
+  fprintf(fp,
+          "flexmb %s - rigid-flexible multibody dynamics of a flexible-base space robot\n"
+          "\n"
+          "usage: flexmb <command> [options]\n"
+          "\n"
+          "commands:\n"
+          "  run SCENARIO -o OUT.csv   integrate a scenario, write a CSV trajectory\n"
+          "  eval MODEL STATES.csv     print generalized accelerations for given states\n"
+          "  bench [SCENARIO...]       time forward dynamics and Gill steps (--json)\n"
+#ifdef FLEXMB_HAVE_FE
+          "  modal [options] -o FILE   FE modal analysis of a rectangular plate (solar wing)\n"
+#endif
+          "\n"
+          "`flexmb <command> --help` documents each command.\n"
+          "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error, 5 out of "
+          "memory\n"
+          "file formats: docs/file_formats.md (model, scenario), docs/modal_format.md\n",
+          FMB_VERSION_STRING);
+}
+
+int fmb_cli_report(const fmb_error *err) {
+  char buf[2048];
+  fprintf(stderr, "flexmb: %s\n", fmb_error_format(err, buf, sizeof buf));
+  return err->status == FMB_OK ? 0 : (int)err->status;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    usage(stdout);
+    return 0;
+  }
+  if (!strcmp(cmd, "--version")) {
+    printf("flexmb %s\n", FMB_VERSION_STRING);
+    return 0;
+  }
+  if (!strcmp(cmd, "run"))
+    return fmb_cli_run(argc - 1, argv + 1);
+  if (!strcmp(cmd, "bench"))
+    return fmb_cli_bench(argc - 1, argv + 1);
+  if (!strcmp(cmd, "eval"))
+    return fmb_cli_eval(argc - 1, argv + 1);
+#ifdef FLEXMB_HAVE_FE
+  if (!strcmp(cmd, "modal"))
+    return fmb_cli_modal(argc - 1, argv + 1);
+#endif
+  fprintf(stderr, "flexmb: unknown command '%s'\n\n", cmd);
+  usage(stderr);
+  return 2;
+}

@@ -1,0 +1,142 @@
+/*
+ * flexmb FE modal analysis of a rectangular plate (library flexmb_fe, docs/fe_modal.md).
+ *
+ * Kept apart from the dynamics engine: it produces the modal data files (docs/modal_format.md)
+ * that the engine reads. The plate lies in its floating frame with mid-surface y = 0,
+ * x in [-w/2, w/2], z in [0, L]; the root edge is z = 0. It is meshed with nx x nz equal
+ * rectangles; each node carries five DOFs [u_x, u_y, u_z, theta_x, theta_z] (no drilling
+ * rotation). Bending: MITC4 Mindlin-Reissner element (Bathe-Dvorkin assumed transverse shear,
+ * no shear locking). Membrane: QM6 (bilinear + incompatible modes, exact in-plane bending on
+ * rectangles). Mass: lumped translational masses only (rho·c·area/4 per element corner, no
+ * rotary inertia), the same masses the engine uses (spec PAPER_MODEL.md §5), so the
+ * eigenvectors come out mass-normalized against exactly those masses.
+ * Eigen-solver: block Lanczos with full reorthogonalization on the shift-inverted pencil
+ * (K - sigma M)^-1 M, factorized once with CHOLMOD, then a Rayleigh-Ritz refinement with K.
+ *
+ * Usage:
+ *   fmb_fe_plate p;  fmb_fe_plate_default(&p);   set length, width, ... , bc
+ *   fmb_fe_options o; fmb_fe_options_default(&o); o.n_modes = 5;
+ *   fmb_fe_modes *r; if (fmb_fe_solve(&p, &o, &r, &err) != FMB_OK) ...
+ *   fmb_modal *md;   fmb_fe_to_modal(r, hinge, zeta, 0, &md, &err); fmb_modal_write(...)
+ *   fmb_modal_free(md); fmb_fe_modes_free(r);
+ * Functions return an fmb_status and fill the caller's fmb_error; nothing prints or exits.
+ */
+#ifndef FLEXMB_FE_H
+#define FLEXMB_FE_H
+
+#include "flexmb/flexmb.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Boundary conditions. "Clamped" fixes all five DOFs of a node. */
+typedef enum fmb_fe_bc {
+  FMB_FE_BC_ROOT_CLAMPED = 0, /* every node of the root edge z = 0 clamped */
+  FMB_FE_BC_ROOT_SEGMENT = 1, /* root nodes with |x| <= segment_width/2 clamped (a yoke) */
+  FMB_FE_BC_POINT = 2,        /* root-edge centre (0,0,0) clamped; its two root neighbours
+                                 keep u_z = 0 so the in-plane (drilling) rotation is held */
+  FMB_FE_BC_FREE = 3          /* free-free: six rigid-body modes at zero frequency */
+} fmb_fe_bc;
+
+/* The plate and its mesh. */
+typedef struct fmb_fe_plate {
+  double length;        /* L, along z (m) */
+  double width;         /* w, along x (m) */
+  double thickness;     /* c, along y (m) */
+  double density;       /* rho (kg/m^3) */
+  double youngs;        /* E (Pa) */
+  double poisson;       /* nu, in [0, 0.5) */
+  double shear_factor;  /* Mindlin shear correction factor kappa (5/6) */
+  int nx;               /* elements across the width (x); even puts nodes on x = 0 */
+  int nz;               /* elements along the length (z) */
+  fmb_fe_bc bc;
+  double segment_width; /* FMB_FE_BC_ROOT_SEGMENT only: clamped root width (m) */
+} fmb_fe_plate;
+
+/* Defaults: all dimensions and material 0 (must be set), nu 0.3, kappa 5/6, nx = nz = 0
+ * (fmb_fe_plate_auto_mesh chooses), root clamped. */
+void fmb_fe_plate_default(fmb_fe_plate *p);
+/* If nx or nz is 0, choose a modest mesh: nx = 12 and nz so that elements are near square
+ * (nz >= 12); nx is kept even so the tip point (0, 0, L) is a node. */
+void fmb_fe_plate_auto_mesh(fmb_fe_plate *p);
+/* Validate dimensions, material, mesh and BC; FMB_ERR_INPUT names the offending field. */
+fmb_status fmb_fe_plate_check(const fmb_fe_plate *p, fmb_error *err);
+
+/* Eigen-solver settings. */
+typedef struct fmb_fe_options {
+  int n_modes;        /* lowest modes wanted (5); rigid-body modes count */
+  double tol;         /* Lanczos Ritz residual tolerance relative to the Ritz value (1e-10) */
+  int block_size;     /* block Lanczos block size; 0: 6 for a free plate, 4 otherwise */
+  int max_basis;      /* cap on the Lanczos basis; 0: max(12·n_modes, n_modes + 80) */
+  double shift;       /* sigma (rad^2/s^2); NaN: 0 when constrained, negative when free */
+  unsigned long seed; /* start block seed (fixed, so results are reproducible bit for bit) */
+} fmb_fe_options;
+
+void fmb_fe_options_default(fmb_fe_options *opt);
+
+typedef enum fmb_fe_mode_type {
+  FMB_FE_MODE_RIGID = 0,   /* zero frequency (free plate) */
+  FMB_FE_MODE_BENDING = 1, /* out of plane, w symmetric in x */
+  FMB_FE_MODE_TORSION = 2, /* out of plane, w antisymmetric in x */
+  FMB_FE_MODE_INPLANE = 3  /* in-plane (membrane) kinetic energy dominates */
+} fmb_fe_mode_type;
+
+/* Result of a modal analysis. Node (ix, iz), 0 <= ix <= nx, 0 <= iz <= nz, has index
+ * iz·(nx+1) + ix and sits at (x, 0, z). All nodes are listed, constrained ones included. */
+typedef struct fmb_fe_modes {
+  int nx, nz;
+  int n_nodes;
+  int n_modes;
+  int n_dof;                 /* unconstrained DOFs of the FE model */
+  double *node_pos;          /* [n_nodes][3] (m) */
+  double *node_mass;         /* [n_nodes] lumped masses (kg), sum = rho·L·w·c */
+  unsigned char *node_fixed; /* [n_nodes] bit k set: DOF k constrained */
+  double *shape;   /* [n_modes][n_nodes][5]: u_x, u_y, u_z, theta_x, theta_z, with
+                      sum_k m_k u_k·u_k' = delta (translations mass-normalized) */
+  double *omega2;  /* [n_modes] eigenvalues omega^2 (rad^2/s^2), ascending */
+  double *freq_hz; /* [n_modes] sqrt(max(omega2, 0))/(2 pi) */
+  double *residual; /* [n_modes] ||K phi - omega^2 M phi|| / max(||K phi||, |sigma| ||M phi||) */
+  fmb_fe_mode_type *type;  /* [n_modes] */
+  double *inplane_share;   /* [n_modes] in-plane part of sum_k m_k |u_k|^2 (0..1) */
+  double *antisym_share;   /* [n_modes] part of the out-of-plane share that is odd in x */
+  double shift;            /* sigma used (rad^2/s^2) */
+  int basis_size;          /* Lanczos basis size at convergence */
+  int n_solves;            /* right-hand sides solved with the factorization */
+  double factor_nnz;       /* nonzeros in the Cholesky factor */
+} fmb_fe_modes;
+
+/* Mesh, assemble, factorize and solve for the lowest opt->n_modes modes.
+ * FMB_ERR_INPUT: bad plate or options; FMB_ERR_NUMERIC: K - sigma M not positive definite
+ * (e.g. a constraint set that leaves a rigid motion) or no convergence; FMB_ERR_NOMEM. */
+fmb_status fmb_fe_solve(const fmb_fe_plate *p, const fmb_fe_options *opt, fmb_fe_modes **out,
+                        fmb_error *err);
+void fmb_fe_modes_free(fmb_fe_modes *r);
+
+const char *fmb_fe_mode_type_name(fmb_fe_mode_type t); /* "rigid", "bending", ... */
+const char *fmb_fe_bc_name(fmb_fe_bc bc);               /* "root-clamped", ... */
+
+/* Index of the node at point p (within tol, m), or -1. */
+int fmb_fe_find_node(const fmb_fe_modes *r, const double p[3], double tol);
+/* Worst deviation of sum_k m_k Phi_k^T Phi_k (translations) from the identity. */
+double fmb_fe_normalization_error(const fmb_fe_modes *r);
+
+/* Hinge-point modal matrices (eq. 56, 62) at point q on the mid-surface: phi_t, phi_r
+ * [3][n_modes] row-major. Translation and theta_x, theta_z are interpolated in the element
+ * holding q, the in-plane rotation is (du_x/dz - du_z/dx)/2; both are zero when q is a node
+ * whose five DOFs are all constrained (the hinge fitting is clamped). */
+fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *phi_t,
+                              double *phi_r, fmb_error *err);
+
+/* Build the modal data of the engine (spec §5): all nodes with their lumped masses,
+ * translational shapes, frequencies, damping ratios zeta[n_modes] (NULL: 0) and the hinge
+ * matrices at hinge[3]. mirror_z applies the z -> -z mirror of docs/modal_format.md
+ * (wings B3, B12); the hinge point is given before mirroring. *out is freed with
+ * fmb_modal_free. */
+fmb_status fmb_fe_to_modal(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
+                           int mirror_z, fmb_modal **out, fmb_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FLEXMB_FE_H */

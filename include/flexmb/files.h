@@ -1,0 +1,94 @@
+/*
+ * flexmb file formats: model files, scenario files, modal data files, input signals.
+ * Formats are documented in docs/file_formats.md (model, scenario) and
+ * docs/modal_format.md (modal data). Every loader reports errors with file, line and field
+ * through fmb_error and never prints or exits.
+ */
+#ifndef FLEXMB_FILES_H
+#define FLEXMB_FILES_H
+
+#include "flexmb/flexmb.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------------------
+ * Input signals: constants, sinusoids, sums, tabulated time series
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_signal fmb_signal;
+
+fmb_signal *fmb_signal_const(double value);
+/* offset + amplitude * sin(omega t + phase) */
+fmb_signal *fmb_signal_sine(double amplitude, double omega, double phase, double offset);
+/* Sum of terms; takes ownership of the terms. */
+fmb_signal *fmb_signal_sum(fmb_signal **terms, int n_terms);
+/* Piecewise-linear interpolation of (t[i], v[i]), t strictly increasing, held constant
+ * outside [t[0], t[n-1]]. Copies the arrays. */
+fmb_signal *fmb_signal_table(const double *t, const double *v, int n);
+double fmb_signal_eval(const fmb_signal *s, double t);
+void fmb_signal_free(fmb_signal *s);
+
+/* ------------------------------------------------------------------------------------------
+ * Modal data files (docs/modal_format.md)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_modal_load_options {
+  int normalize;      /* 1: rescale modes to unit modal mass instead of rejecting them */
+  double norm_tol;    /* max |sum m Phi^T Phi - I| accepted (default 1e-8) */
+  int n_modes;        /* keep the first n modes (-1: all) */
+  int mirror_z;       /* 1: mirror the data through the plane z = 0 (B3, B12 of spec §4) */
+} fmb_modal_load_options;
+
+void fmb_modal_load_options_default(fmb_modal_load_options *opt);
+/* Read, validate and transform a modal data file. NULL on error (file, line, field named). */
+fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt,
+                          fmb_error *err);
+/* Write a modal data file; comment is stored in the header (e.g. the generating command). */
+fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, const char *comment,
+                           fmb_error *err);
+/* Worst deviation of sum_k m_k Phi_k^T Phi_k from the identity. */
+double fmb_modal_normalization_error(const fmb_modal *modal);
+fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
+void fmb_modal_free(fmb_modal *modal);
+
+/* ------------------------------------------------------------------------------------------
+ * Model files (YAML, docs/file_formats.md)
+ * ---------------------------------------------------------------------------------------- */
+
+/* Parse a model file into a spec (modal files it names are loaded and owned by the spec). */
+fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err);
+void fmb_model_spec_free(fmb_model_spec *spec);
+/* Parse and compile. */
+fmb_model *fmb_model_load(const char *path, fmb_error *err);
+
+/* ------------------------------------------------------------------------------------------
+ * Scenario files (YAML, docs/file_formats.md)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_scenario {
+  char file[FMB_PATH_MAX];
+  char model_file[FMB_PATH_MAX]; /* resolved relative to the scenario file */
+  fmb_model *model;              /* owned */
+  double t_final;
+  double dt;
+  int output_every;    /* write a row every k steps (1 = every step) */
+  fmb_method method;
+  fmb_options options;
+  double *state0;      /* [nstate] initial ȳ (work accumulators 0) */
+  fmb_signal **hinge_input; /* [ny] generalized force per coordinate, NULL = 0 */
+  fmb_signal **wrench_input; /* [6 n] per body: force xyz, torque xyz (inertial), NULL = 0 */
+  int n_columns;             /* 0: default column set */
+  char (*columns)[FMB_NAME_MAX];
+} fmb_scenario;
+
+fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err);
+void fmb_scenario_free(fmb_scenario *sc);
+/* fmb_input_fn that evaluates the scenario's signals; user = the scenario. */
+int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FLEXMB_FILES_H */

@@ -1,0 +1,302 @@
+/*
+ * flexmb — recursive rigid-flexible multibody dynamics of a flexible-base space robot.
+ *
+ * Implements W. Xu, D. Meng, Y. Chen, H. Qian, Y. Xu, "Dynamics modeling and analysis of a
+ * flexible-base space robot for capturing large flexible spacecraft" (Multibody System
+ * Dynamics). Equation numbers in this header are the paper's.
+ *
+ * The pipeline, in the paper's own stages:
+ *   kinematics (eq. 24-73) -> body terms M_i, w_i, f_i (eq. 86-92)
+ *   -> assembly of Z, z (eq. 79-102) -> solve Z·ÿ = z + f_ey (§4.1.2)
+ *   -> integrate (eq. 110-111).
+ *
+ * Objects and lifetimes (MuJoCo's model/data split):
+ *   fmb_model_spec  plain description of bodies and hinges (what a model file says);
+ *   fmb_model       immutable compiled model (topology, composite bodies, modal invariants);
+ *   fmb_data        everything that changes in time: state, inputs, all scratch memory.
+ *                   Allocated once by fmb_data_create; stepping never allocates.
+ * Every *_create / *_load has its *_free. Functions return an fmb_status; messages go to a
+ * caller-supplied fmb_error record. Nothing in the library prints or exits.
+ *
+ * Units: SI; angles in radians.
+ */
+#ifndef FLEXMB_FLEXMB_H
+#define FLEXMB_FLEXMB_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FMB_VERSION_STRING "0.1.0"
+
+/* ------------------------------------------------------------------------------------------
+ * Status and error record
+ * ---------------------------------------------------------------------------------------- */
+
+typedef enum fmb_status {
+  FMB_OK = 0,
+  FMB_ERR_INPUT = 2,   /* bad model, scenario, modal file or argument */
+  FMB_ERR_NUMERIC = 3, /* non-finite state, singular Z, Euler singularity, no convergence */
+  FMB_ERR_IO = 4,      /* cannot open, read or write a file */
+  FMB_ERR_NOMEM = 5    /* allocation failed */
+} fmb_status;
+
+#define FMB_NAME_MAX 48
+#define FMB_PATH_MAX 512
+
+typedef struct fmb_error {
+  fmb_status status;
+  char file[FMB_PATH_MAX]; /* file the problem is in, "" if none */
+  int line;                /* 1-based line in that file, 0 if none */
+  char where[FMB_NAME_MAX * 2]; /* body, hinge, coordinate or field name, "" if none */
+  double time;                  /* simulation time of a numerical failure, NaN otherwise */
+  char msg[1024];               /* what went wrong and what was expected */
+} fmb_error;
+
+/* Clear an error record (status FMB_OK, time NaN). */
+void fmb_error_clear(fmb_error *err);
+/* One-line human-readable form: "file:line: where: msg" (parts omitted when empty). */
+const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz);
+/* Name of a status code. */
+const char *fmb_status_name(fmb_status s);
+
+/* ------------------------------------------------------------------------------------------
+ * Model description (input to the compiler)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef enum fmb_hinge_type {
+  FMB_HINGE_FREE = 0,     /* 6 DOF, q = [r; alpha, beta, gamma] x-y-z Euler (eq. 15-18, 21) */
+  FMB_HINGE_REVOLUTE = 1, /* 1 DOF about the child frame's z axis (eq. 22-25, 30, 38) */
+  FMB_HINGE_FIXED = 2     /* weld: child merged into parent as one composite rigid body */
+} fmb_hinge_type;
+
+/* Finite-element modal data of one flexible body, in its floating frame (spec §5).
+ * Node k sits at  r_j + A_0j (s_k0 + Phi_k a)  with lumped translational mass m_k. */
+typedef struct fmb_modal {
+  int n_nodes;
+  int n_modes;           /* s >= 0 */
+  double *node_pos;      /* [n_nodes][3]  undeformed positions s_k0 (m) */
+  double *node_mass;     /* [n_nodes]     lumped masses m_k (kg), all > 0 */
+  double *phi;           /* [n_nodes][3][n_modes] translational mode shapes Phi_k */
+  double *freq_hz;       /* [n_modes] natural frequencies (Hz), K = diag(omega^2) */
+  double *zeta;          /* [n_modes] modal damping ratios, C = diag(2 zeta omega) */
+  double *phi_t;         /* [3][n_modes] hinge-point translation modes (eq. 62) */
+  double *phi_r;         /* [3][n_modes] hinge-point rotation modes (eq. 56) */
+  double hinge_point[3]; /* hinge point Q in the FE frame (m) */
+} fmb_modal;
+
+typedef struct fmb_body_spec {
+  char name[FMB_NAME_MAX];
+  double mass;       /* rigid: total mass (kg); flexible: ignored (sum of node masses) */
+  double com[3];     /* centroid in the body frame (rigid; 0 for the paper's centroid frames) */
+  double inertia[9]; /* inertia about the centroid, body frame, row-major (kg m^2) */
+  const fmb_modal *modal; /* NULL for a rigid body; borrowed, only read during compile */
+  int has_tip;            /* flexible: 1 if tip_point names a node for tip outputs */
+  double tip_point[3];    /* flexible: undeformed point whose deflection is reported */
+  int line;               /* line in the model file, for messages (0 if none) */
+} fmb_body_spec;
+
+typedef struct fmb_hinge_spec {
+  char name[FMB_NAME_MAX];
+  fmb_hinge_type type;
+  char parent[FMB_NAME_MAX]; /* "B0" is the inertial frame */
+  char child[FMB_NAME_MAX];
+  double D0[9]; /* D_j0, zero-configuration rotation parent->child, row-major (eq. 25) */
+  double p[3];  /* hinge point on the parent, from the parent origin, parent frame */
+  double a[3];  /* child origin from the hinge point, child frame */
+  char coord[6][FMB_NAME_MAX]; /* coordinate names: 6 for free, 1 for revolute */
+  int line;
+} fmb_hinge_spec;
+
+typedef struct fmb_model_spec {
+  char name[FMB_NAME_MAX * 2];
+  char file[FMB_PATH_MAX]; /* source file, for messages */
+  int n_bodies;
+  fmb_body_spec *bodies;
+  int n_hinges;
+  fmb_hinge_spec *hinges;
+  int has_end_effector;
+  char ee_body[FMB_NAME_MAX]; /* end-effector point E = origin + A·ee_offset */
+  double ee_offset[3];
+} fmb_model_spec;
+
+/* ------------------------------------------------------------------------------------------
+ * Compiled model (immutable)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_model fmb_model;
+
+/* Compile a description: validates it (masses, inertia, topology, modal data), merges welded
+ * bodies, orders the tree, precomputes the modal inertia invariants. NULL on error. */
+fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err);
+void fmb_model_free(fmb_model *m);
+
+int fmb_model_nbody(const fmb_model *m);  /* n: bodies after welding, B0 excluded */
+int fmb_model_nhinge(const fmb_model *m); /* = n */
+int fmb_model_ny(const fmb_model *m);     /* generalized coordinates y (eq. 23) */
+int fmb_model_nstate(const fmb_model *m); /* integrated state: [y; ẏ; work_in; work_damp] */
+const char *fmb_model_name(const fmb_model *m);
+const char *fmb_model_body_name(const fmb_model *m, int body);   /* body in 0..n-1 */
+const char *fmb_model_hinge_name(const fmb_model *m, int hinge); /* hinge j has child body j */
+const char *fmb_model_coord_name(const fmb_model *m, int iy);    /* e.g. "theta1", "a2_1" */
+int fmb_model_find_coord(const fmb_model *m, const char *name);  /* -1 if none */
+int fmb_model_find_hinge(const fmb_model *m, const char *name);  /* by hinge name or coord */
+int fmb_model_find_body(const fmb_model *m, const char *name);
+int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
+int fmb_model_body_has_tip(const fmb_model *m, int body);
+int fmb_model_hinge_type(const fmb_model *m, int hinge);
+int fmb_model_hinge_parent(const fmb_model *m, int hinge); /* -1 = B0 */
+int fmb_model_hinge_yoff(const fmb_model *m, int hinge);   /* first coordinate of y_j */
+int fmb_model_hinge_ny(const fmb_model *m, int hinge);     /* size of y_j (q_j and a_j) */
+double fmb_model_total_mass(const fmb_model *m);
+/* Body mass after welding, and modal frequencies in use (rad/s) */
+double fmb_model_body_mass(const fmb_model *m, int body);
+double fmb_model_mode_omega(const fmb_model *m, int body, int mode);
+
+/* Topology (§3.2). S: (n+1) x n incidence matrix, row-major, rows B0..Bn, columns H1..Hn
+ * (eq. 2). T: n x n channel matrix, rows hinges, columns bodies (eq. 6). */
+void fmb_model_incidence(const fmb_model *m, double *S);
+void fmb_model_channel(const fmb_model *m, double *T);
+/* Ancestor relation of eq. 79-80: 1 if B_k < B_j (k on the path from B0 to j, k != j). */
+int fmb_model_is_ancestor(const fmb_model *m, int k, int j);
+
+/* ------------------------------------------------------------------------------------------
+ * Options
+ * ---------------------------------------------------------------------------------------- */
+
+typedef enum fmb_solver_kind {
+  FMB_SOLVER_GAUSS = 0,   /* complete-pivot Gaussian elimination + iterative refinement */
+  FMB_SOLVER_CHOLESKY = 1 /* LAPACK dpotrf/dpotrs (Z is symmetric positive definite) */
+} fmb_solver_kind;
+
+typedef enum fmb_method {
+  FMB_METHOD_GILL = 0, /* Runge-Kutta-Gill, eq. 110-111 */
+  FMB_METHOD_RK4 = 1   /* classical fourth-order Runge-Kutta */
+} fmb_method;
+
+typedef struct fmb_options {
+  fmb_solver_kind solver;
+  double refine_eps;      /* §4.1.2 step (5) threshold epsilon */
+  int refine_max_iter;    /* iteration cap; not converging is FMB_ERR_NUMERIC */
+  double euler_cos_min;   /* guard: |cos beta| below this stops the run */
+  double max_omega_dt;    /* guard: refuse dt when omega_max·dt exceeds this (RK4 ~2.8) */
+} fmb_options;
+
+/* Defaults: Gauss, eps 1e-12, 20 iterations, |cos beta| >= 1e-6, omega·dt <= 2.5. */
+void fmb_options_default(fmb_options *opt);
+
+/* ------------------------------------------------------------------------------------------
+ * Data (state, inputs, workspace)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_data fmb_data;
+
+fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error *err);
+void fmb_data_free(fmb_data *d);
+void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
+
+/* State vector ȳ = [y; ẏ] (eq. 103) followed by two work accumulators:
+ * [ny + ny + 0] cumulative work of hinge torques and external wrenches (J),
+ * [ny + ny + 1] cumulative energy dissipated by modal damping (J). */
+double *fmb_data_state(fmb_data *d);
+const double *fmb_data_state_const(const fmb_data *d);
+double fmb_data_time(const fmb_data *d);
+void fmb_data_set_time(fmb_data *d, double t);
+
+/* Inputs. An input callback, when set, is called at every right-hand-side evaluation and
+ * fills the generalized hinge forces tau[ny] (only hinge coordinates are read: revolute
+ * torques; free-hinge entries are ignored) and the external wrenches wrench[6*n] on each
+ * body (inertial frame: force at the body origin, then torque). Both arrive zeroed. */
+typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench,
+                            void *user);
+void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
+
+/* ------------------------------------------------------------------------------------------
+ * Forward dynamics
+ * ---------------------------------------------------------------------------------------- */
+
+/* Right-hand side of eq. 108: given t and ȳ, fill dȳ = [ẏ; ÿ; P_in; P_damp].
+ * Runs kinematics, body terms, assembly and the solve of eq. 113. */
+fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
+                       double *dstate, fmb_error *err);
+
+/* After fmb_forward: the assembled Z (ny x ny, row-major) and z̄ = z + f_ey (ny). */
+const double *fmb_data_Z(const fmb_data *d);
+const double *fmb_data_zbar(const fmb_data *d);
+/* Refinement iterations used by the last Gauss solve. */
+int fmb_data_solver_iterations(const fmb_data *d);
+
+/* ------------------------------------------------------------------------------------------
+ * Linear solvers (§4.1.2), usable on their own
+ * ---------------------------------------------------------------------------------------- */
+
+/* Solve A x = b (n x n, row-major) by complete-pivot Gaussian elimination with iterative
+ * refinement: repeat x += solve(A, b - A x) until max|dx|/(1+|x|) < eps.
+ * work must hold n*n + 4*n doubles and iwork 2*n ints. Returns FMB_ERR_NUMERIC on a
+ * singular matrix or when max_iter refinements do not converge; *iters gets the count. */
+fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, double eps,
+                           int max_iter, double *work, int *iwork, int *iters);
+/* Solve A x = b for symmetric positive definite A via LAPACK Cholesky. work: n*n doubles. */
+fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x,
+                              double *work);
+
+/* ------------------------------------------------------------------------------------------
+ * Integrators on a generic right-hand side (SUNDIALS' callback shape)
+ * ---------------------------------------------------------------------------------------- */
+
+/* Return 0 on success, < 0 unrecoverable, > 0 recoverable. */
+typedef int (*fmb_rhs_fn)(double t, const double *y, double *ydot, void *user);
+
+typedef struct fmb_stepper fmb_stepper;
+fmb_stepper *fmb_stepper_create(fmb_method method, int n);
+void fmb_stepper_free(fmb_stepper *s);
+const char *fmb_method_name(fmb_method method);
+/* Advance y (in place) from t to t + h with one step; returns the rhs status (0 = ok). */
+int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y);
+
+/* One step of the multibody state held in d (Gill or RK4 per method). */
+fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err);
+
+/* ------------------------------------------------------------------------------------------
+ * Derived outputs
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_outputs {
+  double momentum[3];        /* total linear momentum (kg m/s), inertial frame */
+  double angmom[3];          /* total angular momentum about the inertial origin */
+  double momentum_scale;     /* sum over bodies of |p_j|: scale for relative momentum drift */
+  double angmom_scale;       /* sum over bodies of |L_j| about the origin: same for L */
+  double energy_kinetic;     /* exact kinetic energy, flexible parts included (J) */
+  double energy_elastic;     /* 1/2 a^T K a summed over flexible bodies (J) */
+  double work_input;         /* cumulative work of hinge torques and wrenches (J) */
+  double work_damping;       /* cumulative energy dissipated by modal damping (J) */
+  double ee_pos[3];          /* end-effector point, inertial (m); 0 if none */
+  double ee_euler[3];        /* end-effector body x-y-z Euler angles (rad) */
+  double base_pos[3];        /* body 0 origin */
+  double base_euler[3];
+} fmb_outputs;
+
+/* Evaluate outputs at the state held in d (runs position and velocity kinematics). */
+fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, fmb_error *err);
+/* Pose of a body at the state in d (after fmb_outputs_eval or fmb_forward):
+ * origin position and rotation A_0i (row-major). */
+void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
+/* Tip deflection of flexible body: y-component, in the floating frame, of the elastic
+ * displacement of its tip point (spec §4). 0 for rigid bodies. */
+double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int body);
+
+/* ------------------------------------------------------------------------------------------
+ * Small helpers
+ * ---------------------------------------------------------------------------------------- */
+
+/* A_01 = Rx(alpha) Ry(beta) Rz(gamma) (eq. 29 with the corrected Ry). */
+void fmb_euler_xyz_to_matrix(const double euler[3], double A[9]);
+/* Inverse of the above; beta in [-pi/2, pi/2]. */
+void fmb_matrix_to_euler_xyz(const double A[9], double euler[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FLEXMB_FLEXMB_H */

@@ -1,0 +1,59 @@
+/*
+ * flexmb batch runs: a scenario integrated from t = 0 to t_final with a fixed step,
+ * writing a CSV trajectory. Used by `flexmb run`; usable from C programs too.
+ */
+#ifndef FLEXMB_RUN_H
+#define FLEXMB_RUN_H
+
+#include <stdio.h>
+
+#include "flexmb/files.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Overrides of the scenario's settings (a field applies when its *_set flag is 1). */
+typedef struct fmb_run_options {
+  int dt_set;
+  double dt;
+  int t_final_set;
+  double t_final;
+  int method_set;
+  fmb_method method;
+  int solver_set;
+  fmb_solver_kind solver;
+  int output_every_set;
+  int output_every;
+} fmb_run_options;
+
+typedef struct fmb_run_report {
+  long steps;           /* steps taken */
+  double t_end;         /* time reached */
+  long rows;            /* CSV rows written (header excluded) */
+  double wall_s;        /* wall time of the run */
+  double dt;            /* step used */
+  double momentum_drift; /* max |p(t) - p(0)| / (|p|_ref), reference max(|p0|, m v_scale) */
+  double angmom_drift;   /* same for angular momentum */
+  int completed;         /* 1 if t_final was reached */
+  char out_path[FMB_PATH_MAX]; /* file actually written (".partial" when not completed) */
+} fmb_run_report;
+
+void fmb_run_options_default(fmb_run_options *o);
+
+/* CSV column set of a model: writes the names (NULL-terminated array into names, at most
+ * max) and returns the count. Columns: t, coordinates, rates ('d' + name), momentum_xyz,
+ * angmom_xyz, energy_kinetic, energy_elastic, energy_total, work_input, work_damping,
+ * ee_x..ee_gamma (with an end effector), tipN_y (flexible bodies with a tip), tau_<coord>. */
+int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max);
+
+/* Integrate the scenario and write the CSV to csv_path (NULL: no CSV). The file is written
+ * as csv_path + ".partial" and renamed when the run completes; a run that fails keeps the
+ * ".partial" file with every row computed so far, and says so in err. */
+fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *opt,
+                            const char *csv_path, fmb_run_report *rep, fmb_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,155 @@
+# Post-impact ("compounded") system of Xu et al. (PAPER_MODEL.md §2-§4), rigid-wing variant:
+# the pre-impact robot B1..B10, the target base B10p (B'10) welded to B10 by the fixed hinge
+# W10, and the target solar wings B11, B12 as rigid plates on H11, H12.
+# Wing numbers: m = rho L w c = 30 * 8.88 * 2.33 * 0.025 (B2, B3) and 30 * 16.262 * 2.29 * 0.025
+# (B11, B12), centroid (0, 0, +-L/2) in the wing frame, Ixx = m (L^2 + c^2)/12,
+# Iyy = m (L^2 + w^2)/12, Izz = m (w^2 + c^2)/12 (exact values rounded once to double).
+format: flexmb-model
+version: 1
+name: "post-impact space robot and target, rigid wings"
+bodies:
+  - name: B1                  # robot base, centroid frame O1
+    mass: 1500
+    inertia: [150, 150, 150]
+  - name: B2                  # robot solar wing, +z, rigid plate; frame at hinge H2
+    mass: 15.5178
+    inertia: [101.97137557875, 108.990949395, 7.02119025375]
+    com: [0, 0, 4.44]
+  - name: B3                  # robot solar wing, -z, rigid plate; frame at hinge H3
+    mass: 15.5178
+    inertia: [101.97137557875, 108.990949395, 7.02119025375]
+    com: [0, 0, -4.44]
+  - name: B4                  # link 1
+    mass: 15
+    inertia: [1, 1, 1]
+  - name: B5                  # link 2
+    mass: 15
+    inertia: [1, 1, 1]
+  - name: B6                  # link 3
+    mass: 30
+    inertia: [2, 2, 2]
+  - name: B7                  # link 4
+    mass: 30
+    inertia: [2, 2, 2]
+  - name: B8                  # link 5
+    mass: 15
+    inertia: [1, 1, 1]
+  - name: B9                  # link 6
+    mass: 15
+    inertia: [1, 1, 1]
+  - name: B10                 # link 7 (end-effector link)
+    mass: 30
+    inertia: [2, 2, 2]
+  - name: B10p                # target base B'10, centroid frame C'10 (welded to B10)
+    mass: 5000
+    inertia: [300, 300, 300]
+  - name: B11                 # target solar wing, +z of its frame (target +y), rigid plate
+    mass: 27.929985
+    inertia: [615.5146530309138, 627.71883453907, 12.20709088159375]
+    com: [0, 0, 8.131]
+  - name: B12                 # target solar wing, -z of its frame (target -y), rigid plate
+    mass: 27.929985
+    inertia: [615.5146530309138, 627.71883453907, 12.20709088159375]
+    com: [0, 0, -8.131]
+hinges:                       # PAPER_MODEL.md §3 hinge table
+  - name: H1
+    type: free
+    parent: B0
+    child: B1
+    coords: [x1, y1, z1, alpha1, beta1, gamma1]
+  - name: H2
+    type: revolute
+    parent: B1
+    child: B2
+    D0: E
+    p: [0, 0, 0.75]
+    a: [0, 0, 0]
+    coord: q2
+  - name: H3
+    type: revolute
+    parent: B1
+    child: B3
+    D0: E
+    p: [0, 0, -0.75]
+    a: [0, 0, 0]
+    coord: q3
+  - name: H4                  # joint 1
+    type: revolute
+    parent: B1
+    child: B4
+    D0: P1
+    p: [0.9, 1.1, 0]
+    a: [0, 0, 0.15]
+    coord: theta1
+  - name: H5                  # joint 2
+    type: revolute
+    parent: B4
+    child: B5
+    D0: P2
+    p: [0.15, 0, 0]
+    a: [0, 0, 0.15]
+    coord: theta2
+  - name: H6                  # joint 3
+    type: revolute
+    parent: B5
+    child: B6
+    D0: P1
+    p: [0, -0.15, 0]
+    a: [0, 1.15, -0.15]
+    coord: theta3
+  - name: H7                  # joint 4
+    type: revolute
+    parent: B6
+    child: B7
+    D0: E
+    p: [0, 1.15, -0.15]
+    a: [0, 1.15, -0.15]
+    coord: theta4
+  - name: H8                  # joint 5
+    type: revolute
+    parent: B7
+    child: B8
+    D0: E
+    p: [0, 1.15, -0.15]
+    a: [0, 0, -0.15]
+    coord: theta5
+  - name: H9                  # joint 6
+    type: revolute
+    parent: B8
+    child: B9
+    D0: P2
+    p: [0.15, 0, 0]
+    a: [0, 0, 0.15]
+    coord: theta6
+  - name: H10                 # joint 7
+    type: revolute
+    parent: B9
+    child: B10
+    D0: P2
+    p: [0.15, 0, 0]
+    a: [0, 0, 0.25]
+    coord: theta7
+  - name: W10                 # capture: target base welded to the end-effector link
+    type: fixed
+    parent: B10
+    child: B10p
+    D0: P1
+    p: [0, 0, 0.44]           # end-effector point E = b10
+    a: [1.8, 0, 0]            # C'10 from E, target frame
+  - name: H11                 # target wing hinges, placed in the target frame
+    type: revolute
+    parent: B10p
+    child: B11
+    D0: P1
+    p: [0, 1.05, 0]
+    a: [0, 0, 0]
+    coord: q11
+  - name: H12
+    type: revolute
+    parent: B10p
+    child: B12
+    D0: P1
+    p: [0, -1.05, 0]
+    a: [0, 0, 0]
+    coord: q12
+end_effector: {body: B10, offset: [0, 0, 0.44]}

@@ -1,0 +1,254 @@
+/* Mesh, boundary conditions, lumped masses, assembly of A = K - sigma M and its CHOLMOD
+ * factorization (docs/fe_modal.md §1-3). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe_internal.h"
+
+fmb_status fe_fail(fmb_error *err, fmb_status st, const char *where, const char *fmt, ...) {
+  if (err) {
+    err->status = st;
+    err->file[0] = '\0';
+    err->line = 0;
+    snprintf(err->where, sizeof err->where, "%s", where ? where : "");
+    err->time = NAN;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
+  }
+  return st;
+}
+
+/* Node coordinates: exactly symmetric in x (x = 0 is a node line when nx is even) and
+ * exactly 0 and L at the root and the tip. */
+static double node_x(const fmb_fe_plate *p, int ix) {
+  if (2 * ix == p->nx)
+    return 0.0;
+  if (ix == 0)
+    return -0.5 * p->width;
+  if (ix == p->nx)
+    return 0.5 * p->width;
+  return (double)(2 * ix - p->nx) * p->width / (2.0 * p->nx);
+}
+
+static double node_z(const fmb_fe_plate *p, int iz) {
+  return iz == p->nz ? p->length : (double)iz * p->length / p->nz;
+}
+
+/* Constrained-DOF masks of the boundary conditions (fmb_fe_bc). */
+static fmb_status apply_bc(const fmb_fe_plate *p, unsigned char *fixed, fmb_error *err) {
+  const unsigned char all = (1u << FE_NDOF) - 1u;
+  int nx = p->nx;
+  memset(fixed, 0, (size_t)(nx + 1) * (size_t)(p->nz + 1));
+  switch (p->bc) {
+  case FMB_FE_BC_ROOT_CLAMPED:
+    for (int ix = 0; ix <= nx; ix++)
+      fixed[ix] = all;
+    break;
+  case FMB_FE_BC_ROOT_SEGMENT: {
+    double tol = 1e-9 * p->width, half = 0.5 * p->segment_width;
+    int count = 0;
+    for (int ix = 0; ix <= nx; ix++)
+      if (fabs(node_x(p, ix)) <= half + tol) {
+        fixed[ix] = all;
+        count++;
+      }
+    if (count < 2)
+      return fe_fail(err, FMB_ERR_INPUT, "bc",
+                     "root segment of width %g m holds %d root node(s) of a mesh with %d "
+                     "elements across %g m: it must hold at least 2 (widen it, refine the "
+                     "mesh, or use the point BC)",
+                     p->segment_width, count, nx, p->width);
+    break;
+  }
+  case FMB_FE_BC_POINT:
+    if (nx % 2 != 0)
+      return fe_fail(err, FMB_ERR_INPUT, "mesh",
+                     "the point BC clamps the node (0, 0, 0): nx must be even, got %d", nx);
+    fixed[nx / 2] = all;
+    /* hold the drilling rotation about y at the point: u_z = 0 at both root neighbours */
+    fixed[nx / 2 - 1] |= 1u << FE_UZ;
+    fixed[nx / 2 + 1] |= 1u << FE_UZ;
+    break;
+  case FMB_FE_BC_FREE:
+    break;
+  default:
+    return fe_fail(err, FMB_ERR_INPUT, "bc", "unknown boundary condition %d", (int)p->bc);
+  }
+  return FMB_OK;
+}
+
+void fe_model_free(fe_model *fm) {
+  if (!fm)
+    return;
+  if (fm->cc_started) {
+    cholmod_free_factor(&fm->L, &fm->cc);
+    cholmod_free_sparse(&fm->A, &fm->cc);
+    cholmod_finish(&fm->cc);
+  }
+  free(fm->dof);
+  free(fm->node_pos);
+  free(fm->node_mass);
+  free(fm->fixed);
+  free(fm->mdiag);
+  memset(fm, 0, sizeof *fm);
+}
+
+fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err) {
+  memset(fm, 0, sizeof *fm);
+  fm->plate = *p;
+  fm->sigma = sigma;
+  int nx = p->nx, nz = p->nz, nnx = nx + 1;
+  int nn = nnx * (nz + 1);
+  fm->n_nodes = nn;
+  fm->dof = malloc(sizeof(int) * (size_t)nn * FE_NDOF);
+  fm->node_pos = malloc(sizeof(double) * 3 * (size_t)nn);
+  fm->node_mass = calloc((size_t)nn, sizeof(double));
+  fm->fixed = malloc((size_t)nn);
+  if (!fm->dof || !fm->node_pos || !fm->node_mass || !fm->fixed) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory meshing %d nodes", nn);
+  }
+  fmb_status st = apply_bc(p, fm->fixed, err);
+  if (st != FMB_OK) {
+    fe_model_free(fm);
+    return st;
+  }
+  double a = p->width / nx, b = p->length / nz;
+  double me = p->density * p->thickness * a * b; /* element mass, a quarter per corner */
+  for (int iz = 0; iz <= nz; iz++)
+    for (int ix = 0; ix <= nx; ix++) {
+      int n = iz * nnx + ix;
+      fm->node_pos[3 * n + 0] = node_x(p, ix);
+      fm->node_pos[3 * n + 1] = 0.0;
+      fm->node_pos[3 * n + 2] = node_z(p, iz);
+      int cx = (ix == 0 || ix == nx) ? 1 : 2, cz = (iz == 0 || iz == nz) ? 1 : 2;
+      fm->node_mass[n] = 0.25 * me * cx * cz;
+    }
+  int nd = 0;
+  for (int n = 0; n < nn; n++)
+    for (int k = 0; k < FE_NDOF; k++)
+      fm->dof[n * FE_NDOF + k] = (fm->fixed[n] >> k) & 1u ? -1 : nd++;
+  fm->n_dof = nd;
+  if (nd == 0) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_INPUT, "bc", "every DOF is constrained");
+  }
+  fm->mdiag = calloc((size_t)nd, sizeof(double));
+  if (!fm->mdiag) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+  }
+  for (int n = 0; n < nn; n++)
+    for (int k = FE_UX; k <= FE_UZ; k++)
+      if (fm->dof[n * FE_NDOF + k] >= 0)
+        fm->mdiag[fm->dof[n * FE_NDOF + k]] = fm->node_mass[n];
+
+  /* one element matrix serves every element of the uniform mesh */
+  double Km[8][8], Kb[12][12];
+  fe_membrane_stiffness(a, b, p->youngs, p->poisson, p->thickness, Km);
+  fe_plate_stiffness(a, b, p->youngs, p->poisson, p->thickness, p->shear_factor, Kb);
+
+  cholmod_start(&fm->cc);
+  fm->cc_started = 1;
+  fm->cc.print = 0;
+  fm->cc.error_handler = NULL;
+  /* AMD only: deterministic and fast enough for plate meshes */
+  fm->cc.nmethods = 1;
+  fm->cc.method[0].ordering = CHOLMOD_AMD;
+  fm->cc.postorder = 1;
+
+  size_t nel = (size_t)nx * (size_t)nz;
+  size_t nzmax = nel * (36 + 78) + (size_t)nd;
+  cholmod_triplet *T = cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL,
+                                                &fm->cc);
+  if (!T) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
+  }
+  int *Ti = T->i, *Tj = T->j;
+  double *Tx = T->x;
+  size_t nt = 0;
+  for (int ez = 0; ez < nz; ez++)
+    for (int ex = 0; ex < nx; ex++) {
+      int en[4] = {ez * nnx + ex, ez * nnx + ex + 1, (ez + 1) * nnx + ex + 1,
+                   (ez + 1) * nnx + ex};
+      int gm[8], gb[12];
+      for (int i = 0; i < 4; i++) {
+        gm[2 * i] = fm->dof[en[i] * FE_NDOF + FE_UX];
+        gm[2 * i + 1] = fm->dof[en[i] * FE_NDOF + FE_UZ];
+        gb[3 * i] = fm->dof[en[i] * FE_NDOF + FE_UY];
+        gb[3 * i + 1] = fm->dof[en[i] * FE_NDOF + FE_RX];
+        gb[3 * i + 2] = fm->dof[en[i] * FE_NDOF + FE_RZ];
+      }
+      for (int i = 0; i < 8; i++)
+        for (int j = 0; j < 8; j++)
+          if (gm[i] >= 0 && gm[j] >= 0 && gm[i] <= gm[j]) {
+            Ti[nt] = gm[i], Tj[nt] = gm[j], Tx[nt] = Km[i][j];
+            nt++;
+          }
+      for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 12; j++)
+          if (gb[i] >= 0 && gb[j] >= 0 && gb[i] <= gb[j]) {
+            Ti[nt] = gb[i], Tj[nt] = gb[j], Tx[nt] = Kb[i][j];
+            nt++;
+          }
+    }
+  if (sigma != 0.0)
+    for (int d = 0; d < nd; d++)
+      if (fm->mdiag[d] != 0.0) {
+        Ti[nt] = d, Tj[nt] = d, Tx[nt] = -sigma * fm->mdiag[d];
+        nt++;
+      }
+  T->nnz = nt;
+  fm->A = cholmod_triplet_to_sparse(T, nt, &fm->cc);
+  cholmod_free_triplet(&T, &fm->cc);
+  if (!fm->A) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
+  }
+  fm->L = cholmod_analyze(fm->A, &fm->cc);
+  if (!fm->L) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_NOMEM, "", "CHOLMOD analysis failed (%d DOFs)", nd);
+  }
+  cholmod_factorize(fm->A, fm->L, &fm->cc);
+  if (fm->cc.status == CHOLMOD_NOT_POSDEF || fm->L->minor < fm->L->n) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_NUMERIC, "bc",
+                   "K - sigma M (sigma = %g) is not positive definite: the boundary "
+                   "conditions leave a rigid-body motion or the shift is too high",
+                   sigma);
+  }
+  if (fm->cc.status < CHOLMOD_OK) {
+    fe_model_free(fm);
+    return fe_fail(err, FMB_ERR_NOMEM, "", "CHOLMOD factorization failed (status %d)",
+                   fm->cc.status);
+  }
+  return FMB_OK;
+}
+
+fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fmb_error *err) {
+  /* K x = A x + sigma M x */
+  cholmod_dense X, Y;
+  memset(&X, 0, sizeof X);
+  X.nrow = X.d = (size_t)fm->n_dof;
+  X.ncol = (size_t)ncol;
+  X.nzmax = X.nrow * X.ncol;
+  X.x = (void *)x;
+  X.xtype = CHOLMOD_REAL;
+  X.dtype = CHOLMOD_DOUBLE;
+  Y = X;
+  Y.x = y;
+  double one[2] = {1.0, 0.0}, zero[2] = {0.0, 0.0};
+  if (!cholmod_sdmult(fm->A, 0, one, zero, &X, &Y, &fm->cc))
+    return fe_fail(err, FMB_ERR_NUMERIC, "", "sparse product failed");
+  if (fm->sigma != 0.0)
+    for (int c = 0; c < ncol; c++)
+      for (int d = 0; d < fm->n_dof; d++)
+        y[(size_t)c * fm->n_dof + d] += fm->sigma * fm->mdiag[d] * x[(size_t)c * fm->n_dof + d];
+  return FMB_OK;
+}

@@ -1,0 +1,67 @@
+/* Internals of the FE modal tool (docs/fe_modal.md): element matrices, assembly, the
+ * shift-invert block Lanczos solver. Not part of the public API. */
+#ifndef FLEXMB_FE_INTERNAL_H
+#define FLEXMB_FE_INTERNAL_H
+
+#include <stdarg.h>
+
+#include <cholmod.h>
+
+#include "flexmb/fe.h"
+
+/* Node DOF layout: u_x, u_y (= w, out of plane), u_z, theta_x, theta_z. */
+enum { FE_UX = 0, FE_UY = 1, FE_UZ = 2, FE_RX = 3, FE_RZ = 4, FE_NDOF = 5 };
+
+/* Record an error (the fe library does not depend on the core's error helpers). */
+fmb_status fe_fail(fmb_error *err, fmb_status st, const char *where, const char *fmt, ...);
+
+/* Element stiffness of an a x b rectangle (a along x, b along z), element nodes
+ * 1 (-,-), 2 (+,-), 3 (+,+), 4 (-,+) in (x, z).
+ * Membrane QM6, DOFs [u_x1, u_z1, ..., u_x4, u_z4], thickness c (plane stress). */
+void fe_membrane_stiffness(double a, double b, double E, double nu, double c, double K[8][8]);
+/* Plate MITC4, DOFs [w1, theta_x1, theta_z1, ..., w4, theta_x4, theta_z4]. */
+void fe_plate_stiffness(double a, double b, double E, double nu, double c, double kappa,
+                        double K[12][12]);
+
+/* Assembled FE model of the plate: reduced DOF numbering and A = K - sigma M (upper). */
+typedef struct fe_model {
+  fmb_fe_plate plate;
+  int n_nodes;
+  int n_dof;            /* unconstrained DOFs */
+  int *dof;             /* [n_nodes][5] reduced index, -1 if constrained */
+  double *node_pos;     /* [n_nodes][3] */
+  double *node_mass;    /* [n_nodes] */
+  unsigned char *fixed; /* [n_nodes] constrained-DOF bit masks */
+  double *mdiag;        /* [n_dof] lumped mass of each reduced DOF (0 for rotations) */
+  double sigma;
+  cholmod_common cc;
+  int cc_started;
+  cholmod_sparse *A; /* K - sigma M, stype 1 */
+  cholmod_factor *L;
+} fe_model;
+
+/* Mesh the plate, apply the BC, assemble A = K - sigma M and factorize it. */
+fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err);
+void fe_model_free(fe_model *fm);
+/* y = K x for a block of ncol vectors of n_dof (column-major). */
+fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fmb_error *err);
+
+/* Lowest n_modes eigenpairs of K x = lambda M x by block Lanczos on (K - sigma M)^-1 M.
+ * lambda[n_modes] ascending, X[n_modes][n_dof] with X^T M X = I. */
+typedef struct fe_lanczos_info {
+  int basis_size;
+  int n_solves;
+} fe_lanczos_info;
+
+fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
+                      unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
+                      fmb_error *err);
+
+/* LAPACK (Fortran interface). */
+void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
+            double *w, double *work, const int *lwork, int *info);
+void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
+            const int *lda, double *b, const int *ldb, double *w, double *work,
+            const int *lwork, int *info);
+
+#endif /* FLEXMB_FE_INTERNAL_H */

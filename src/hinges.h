@@ -1,0 +1,22 @@
+/* Hinge kinematics (internal): one hinge at a time, parents first. */
+#ifndef FLEXMB_HINGES_H
+#define FLEXMB_HINGES_H
+
+#include "model_internal.h"
+
+typedef struct fmb_hinge_kin {
+  double *A;    /* [9]  A_0j */
+  double *r;    /* [3]  origin of the child frame */
+  double *rij;  /* [3]  r_ij of Gamma_ij (eq. 45, 68) */
+  double *V;    /* [dim] V_j */
+  double *U;    /* [dim x ny] U_ij, row-major */
+  double *beta; /* [dim] beta_ij */
+} fmb_hinge_kin;
+
+/* Kinematics of hinge h (child dimension dim) given the parent's A, r, V (unused for a free
+ * hinge). Returns 0, or -1 at the Euler-angle singularity |cos beta| < cos_min. */
+int fmb_hinge_kinematics(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
+                         const double *Vi, const double *y, const double *yd, double cos_min,
+                         fmb_hinge_kin *k);
+
+#endif

@@ -1,0 +1,457 @@
+/* Modal data files (docs/modal_format.md): reading with validation and the load-time
+ * transforms (truncation, explicit mass-normalization, mirror through z = 0), and writing. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "yaml_read.h"
+
+void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
+  opt->normalize = 0;
+  opt->norm_tol = 1e-8;
+  opt->n_modes = -1;
+  opt->mirror_z = 0;
+}
+
+/* calloc that never returns NULL for a zero count (n_modes may be 0). */
+static double *zalloc(size_t count) { return calloc(count ? count : 1, sizeof(double)); }
+
+fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
+  if (n_nodes < 0 || n_modes < 0) return NULL;
+  fmb_modal *m = calloc(1, sizeof *m);
+  if (!m) return NULL;
+  size_t nn = (size_t)n_nodes, s = (size_t)n_modes;
+  m->n_nodes = n_nodes;
+  m->n_modes = n_modes;
+  m->node_pos = zalloc(3 * nn);
+  m->node_mass = zalloc(nn);
+  m->phi = zalloc(3 * nn * s);
+  m->freq_hz = zalloc(s);
+  m->zeta = zalloc(s);
+  m->phi_t = zalloc(3 * s);
+  m->phi_r = zalloc(3 * s);
+  if (!m->node_pos || !m->node_mass || !m->phi || !m->freq_hz || !m->zeta || !m->phi_t ||
+      !m->phi_r) {
+    fmb_modal_free(m);
+    return NULL;
+  }
+  return m;
+}
+
+void fmb_modal_free(fmb_modal *m) {
+  if (!m) return;
+  free(m->node_pos);
+  free(m->node_mass);
+  free(m->phi);
+  free(m->freq_hz);
+  free(m->zeta);
+  free(m->phi_t);
+  free(m->phi_r);
+  free(m);
+}
+
+/* G_ij = sum_k m_k (Phi_k^T Phi_k)_ij; worst |G - I| and where it occurs. */
+static double normalization_error(const fmb_modal *m, int *wi, int *wj) {
+  int s = m->n_modes;
+  double worst = 0.0;
+  if (wi) *wi = 0;
+  if (wj) *wj = 0;
+  for (int i = 0; i < s; i++)
+    for (int j = i; j < s; j++) {
+      double g = 0.0;
+      for (int k = 0; k < m->n_nodes; k++) {
+        const double *P = m->phi + (size_t)k * 3 * (size_t)s;
+        g += m->node_mass[k] * (P[i] * P[j] + P[s + i] * P[s + j] + P[2 * s + i] * P[2 * s + j]);
+      }
+      double dev = fabs(g - (i == j ? 1.0 : 0.0));
+      if (!(dev <= worst)) { /* also catches NaN */
+        worst = dev;
+        if (wi) *wi = i;
+        if (wj) *wj = j;
+      }
+    }
+  return worst;
+}
+
+double fmb_modal_normalization_error(const fmb_modal *modal) {
+  return modal ? normalization_error(modal, NULL, NULL) : NAN;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Reading
+ * ------------------------------------------------------------------------------------- */
+
+/* nrows rows of ncols numbers each into out (row-major). */
+static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, const char *field,
+                            int nrows, int ncols, const char *what, double *out) {
+  int count = 0;
+  fmb_status st = fmb_yaml_seq(y, n, line, "", field, &count);
+  if (st) return st;
+  line = fmb_yaml_line(n, line);
+  if (count != nrows)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, field, "expected %d rows (%s), found %d",
+                         nrows, what, count);
+  void *it = NULL;
+  struct fy_node *row;
+  int r = 0;
+  while ((row = fy_node_sequence_iterate(n, &it))) {
+    char where[64];
+    int len = 0, rline = fmb_yaml_line(row, line);
+    snprintf(where, sizeof where, "%s[%d]", field, r);
+    if (!fy_node_is_sequence(row))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected a sequence of %d values",
+                           ncols);
+    len = fy_node_sequence_item_count(row);
+    if (len != ncols)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected %d values, found %d",
+                           ncols, len);
+    void *it2 = NULL;
+    struct fy_node *v;
+    int c = 0;
+    while ((v = fy_node_sequence_iterate(row, &it2))) {
+      char f[32];
+      snprintf(f, sizeof f, "value %d", c);
+      if ((st = fmb_yaml_number(y, v, rline, where, f, &out[(size_t)r * (size_t)ncols + (size_t)c])))
+        return st;
+      c++;
+    }
+    r++;
+  }
+  return FMB_OK;
+}
+
+/* A sequence of count numbers, each >= 0. */
+static fmb_status read_nonneg(const fmb_yaml *y, struct fy_node *map, const char *key,
+                              int count, double *out) {
+  struct fy_node *n;
+  int line;
+  fmb_status st = fmb_yaml_require(y, map, 1, "", key, &n, &line);
+  if (!st) st = fmb_yaml_vec(y, n, line, "", key, count, out);
+  if (st) return st;
+  for (int i = 0; i < count; i++)
+    if (out[i] < 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key, "value %d must be >= 0, got %.17g", i,
+                           out[i]);
+  return FMB_OK;
+}
+
+static fmb_status read_units(const fmb_yaml *y, struct fy_node *root) {
+  static const char *const keys[] = {"length", "mass", "frequency", NULL};
+  static const char *const want[] = {"m", "kg", "Hz"};
+  struct fy_node *u, *v;
+  int line, vline;
+  fmb_status st = fmb_yaml_require(y, root, 1, "", "units", &u, &line);
+  if (!st) st = fmb_yaml_map(y, u, line, "", "units");
+  if (!st) st = fmb_yaml_check_keys(y, u, line, "units", keys);
+  for (int i = 0; !st && i < 3; i++) {
+    char buf[16];
+    st = fmb_yaml_require(y, u, line, "units", keys[i], &v, &vline);
+    if (!st) st = fmb_yaml_string(y, v, vline, "units", keys[i], buf, sizeof buf);
+    if (!st && strcmp(buf, want[i]))
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'",
+                         keys[i], want[i], buf);
+  }
+  return st;
+}
+
+static fmb_status read_count(const fmb_yaml *y, struct fy_node *root, const char *key,
+                             long min, long max, int *out, int *line) {
+  struct fy_node *n;
+  long v;
+  fmb_status st = fmb_yaml_require(y, root, 1, "", key, &n, line);
+  if (!st) st = fmb_yaml_int(y, n, *line, "", key, &v);
+  if (st) return st;
+  if (v < min || v > max)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld",
+                         key, min, max, v);
+  *out = (int)v;
+  return FMB_OK;
+}
+
+static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
+                             int *modes_line) {
+  static const char *const keys[] = {"format",   "version",        "units",
+                                     "description", "generator",   "n_nodes",
+                                     "n_modes",  "frequencies_hz", "damping_ratios",
+                                     "hinge",    "nodes",          "modes",
+                                     NULL};
+  static const char *const hinge_keys[] = {"point", "phi_t", "phi_r", NULL};
+  fmb_status st;
+  struct fy_node *n, *h;
+  int line, hline, nn, s;
+  char text[FMB_PATH_MAX * 2];
+  *out = NULL;
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", keys))) return st;
+  if ((st = fmb_yaml_header(y, root, "flexmb-modal"))) return st;
+  if ((st = read_units(y, root))) return st;
+  if ((n = fmb_yaml_get(root, "description", &line)) &&
+      (st = fmb_yaml_string(y, n, line, "", "description", text, sizeof text)))
+    return st;
+  if ((n = fmb_yaml_get(root, "generator", &line)) &&
+      (st = fmb_yaml_string(y, n, line, "", "generator", text, sizeof text)))
+    return st;
+  if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line))) return st;
+  if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line))) return st;
+
+  fmb_modal *m = fmb_modal_alloc(nn, s);
+  if (!m) return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory for %d nodes", nn);
+  st = read_nonneg(y, root, "frequencies_hz", s, m->freq_hz);
+  if (!st) st = read_nonneg(y, root, "damping_ratios", s, m->zeta);
+  if (!st) st = fmb_yaml_require(y, root, 1, "", "hinge", &h, &hline);
+  if (!st) st = fmb_yaml_map(y, h, hline, "", "hinge");
+  if (!st) st = fmb_yaml_check_keys(y, h, hline, "hinge", hinge_keys);
+  if (!st) st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &line);
+  if (!st) st = fmb_yaml_vec(y, n, line, "hinge", "point", 3, m->hinge_point);
+  if (!st) st = fmb_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
+  if (!st) st = read_rows(y, n, line, "hinge.phi_t", 3, s, "x, y, z", m->phi_t);
+  if (!st) st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
+  if (!st) st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
+
+  if (!st) st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &line);
+  if (!st) {
+    double *rows = malloc((size_t)nn * 4 * sizeof *rows);
+    if (!rows) st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "nodes", "out of memory");
+    if (!st) st = read_rows(y, n, line, "nodes", nn, 4, "n_nodes", rows);
+    for (int k = 0; !st && k < nn; k++) {
+      for (int r = 0; r < 3; r++) m->node_pos[3 * k + r] = rows[4 * k + r];
+      m->node_mass[k] = rows[4 * k + 3];
+      if (!(m->node_mass[k] > 0)) {
+        char where[32];
+        snprintf(where, sizeof where, "nodes[%d]", k);
+        st = fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(fmb_yaml_item(n, k), line), where,
+                           "node mass must be > 0, got %.17g", m->node_mass[k]);
+      }
+    }
+    free(rows);
+  }
+  if (!st) st = fmb_yaml_require(y, root, 1, "", "modes", &n, modes_line);
+  if (!st) st = read_rows(y, n, *modes_line, "modes", nn, 3 * s, "n_nodes", m->phi);
+  if (st) {
+    fmb_modal_free(m);
+    return st;
+  }
+  *out = m;
+  return FMB_OK;
+}
+
+/* Keep the first k modes. */
+static fmb_modal *truncate_modes(fmb_modal *m, int k) {
+  fmb_modal *t = fmb_modal_alloc(m->n_nodes, k);
+  if (!t) return NULL;
+  int s = m->n_modes;
+  memcpy(t->node_pos, m->node_pos, 3 * (size_t)m->n_nodes * sizeof(double));
+  memcpy(t->node_mass, m->node_mass, (size_t)m->n_nodes * sizeof(double));
+  memcpy(t->hinge_point, m->hinge_point, sizeof t->hinge_point);
+  for (int i = 0; i < k; i++) {
+    t->freq_hz[i] = m->freq_hz[i];
+    t->zeta[i] = m->zeta[i];
+    for (int r = 0; r < 3; r++) {
+      t->phi_t[r * k + i] = m->phi_t[r * s + i];
+      t->phi_r[r * k + i] = m->phi_r[r * s + i];
+    }
+    for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
+      t->phi[row * (size_t)k + (size_t)i] = m->phi[row * (size_t)s + (size_t)i];
+  }
+  return t;
+}
+
+/* Scale mode i of the shapes and of the hinge-point matrices by c. */
+static void scale_mode(fmb_modal *m, int i, double c) {
+  int s = m->n_modes;
+  for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++) m->phi[row * (size_t)s + (size_t)i] *= c;
+  for (int r = 0; r < 3; r++) {
+    m->phi_t[r * s + i] *= c;
+    m->phi_r[r * s + i] *= c;
+  }
+}
+
+/* Mirror through the plane z = 0: positions and translations flip their z component;
+ * rotations are axial vectors, so phi_r flips its x and y components instead. */
+static void mirror_z(fmb_modal *m) {
+  int s = m->n_modes;
+  m->hinge_point[2] = -m->hinge_point[2];
+  for (int k = 0; k < m->n_nodes; k++) {
+    m->node_pos[3 * k + 2] = -m->node_pos[3 * k + 2];
+    double *Pz = m->phi + ((size_t)k * 3 + 2) * (size_t)s;
+    for (int i = 0; i < s; i++) Pz[i] = -Pz[i];
+  }
+  for (int i = 0; i < s; i++) {
+    m->phi_t[2 * s + i] = -m->phi_t[2 * s + i];
+    m->phi_r[0 * s + i] = -m->phi_r[0 * s + i];
+    m->phi_r[1 * s + i] = -m->phi_r[1 * s + i];
+  }
+}
+
+/* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option. */
+static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
+                                      const fmb_modal_load_options *opt, int line) {
+  int wi, wj;
+  if (opt->normalize) {
+    for (int i = 0; i < m->n_modes; i++) {
+      double g = 0.0;
+      for (int k = 0; k < m->n_nodes; k++) {
+        const double *P = m->phi + (size_t)k * 3 * (size_t)m->n_modes;
+        int s = m->n_modes;
+        g += m->node_mass[k] * (P[i] * P[i] + P[s + i] * P[s + i] + P[2 * s + i] * P[2 * s + i]);
+      }
+      if (!(g > 0) || !isfinite(g))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                             "mode %d has zero modal mass (all its shape values are 0) and "
+                             "cannot be normalized",
+                             i + 1);
+      scale_mode(m, i, 1.0 / sqrt(g));
+    }
+  }
+  double dev = normalization_error(m, &wi, &wj);
+  if (!(dev <= opt->norm_tol)) {
+    if (opt->normalize)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                           "modes are not orthogonal with respect to the node masses: after "
+                           "rescaling, max |sum m Phi^T Phi - I| = %.3g between mode %d and "
+                           "mode %d (tolerance %.3g); normalize only rescales modes",
+                           dev, wi + 1, wj + 1, opt->norm_tol);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                         "modes are not mass-normalized against the node masses: max |sum m "
+                         "Phi^T Phi - I| = %.3g at mode pair (%d, %d) (tolerance %.3g); fix "
+                         "the file or request normalization (model file: normalize: true)",
+                         dev, wi + 1, wj + 1, opt->norm_tol);
+  }
+  return FMB_OK;
+}
+
+fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in,
+                          fmb_error *err) {
+  fmb_modal_load_options opt;
+  fmb_yaml y;
+  struct fy_node *root;
+  fmb_modal *m = NULL;
+  int modes_line = 0;
+  if (opt_in)
+    opt = *opt_in;
+  else
+    fmb_modal_load_options_default(&opt);
+  if (fmb_yaml_open(&y, path, err, &root)) return NULL;
+  fmb_status st = read_modal(&y, root, &m, &modes_line);
+  if (!st && opt.n_modes >= 0 && opt.n_modes != m->n_modes) {
+    if (opt.n_modes > m->n_modes) {
+      int line = 0;
+      fmb_yaml_get(root, "n_modes", &line);
+      st = fmb_yaml_fail(&y, FMB_ERR_INPUT, line, "n_modes",
+                         "%d modes requested but the file has only %d", opt.n_modes,
+                         m->n_modes);
+    } else {
+      fmb_modal *t = truncate_modes(m, opt.n_modes);
+      if (!t) st = fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
+      fmb_modal_free(m);
+      m = t;
+    }
+  }
+  if (!st) st = check_normalization(&y, m, &opt, modes_line);
+  if (!st && opt.mirror_z) mirror_z(m);
+  fmb_yaml_close(&y);
+  if (st) {
+    fmb_modal_free(m);
+    return NULL;
+  }
+  return m;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Writing (%.17g: every double reads back bit for bit)
+ * ------------------------------------------------------------------------------------- */
+
+static void write_list(FILE *fp, const double *v, size_t n, size_t stride) {
+  fputc('[', fp);
+  for (size_t i = 0; i < n; i++) fprintf(fp, "%s%.17g", i ? ", " : "", v[i * stride]);
+  fputc(']', fp);
+}
+
+/* A YAML double-quoted string. */
+static void write_quoted(FILE *fp, const char *s) {
+  fputc('"', fp);
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\')
+      fprintf(fp, "\\%c", c);
+    else if (c == '\n')
+      fputs("\\n", fp);
+    else if (c == '\t')
+      fputs("\\t", fp);
+    else if (c < 0x20 || c == 0x7f)
+      fprintf(fp, "\\x%02x", c);
+    else
+      fputc(c, fp);
+  }
+  fputc('"', fp);
+}
+
+static int all_finite(const double *v, size_t n) {
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(v[i])) return 0;
+  return 1;
+}
+
+fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *comment,
+                           fmb_error *err) {
+  fmb_yaml y = {path, err, NULL};
+  if (!m || m->n_nodes < 1 || m->n_modes < 0)
+    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
+  size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
+  if (!all_finite(m->node_pos, 3 * nn) || !all_finite(m->node_mass, nn) ||
+      !all_finite(m->phi, 3 * nn * s) || !all_finite(m->freq_hz, s) ||
+      !all_finite(m->zeta, s) || !all_finite(m->phi_t, 3 * s) ||
+      !all_finite(m->phi_r, 3 * s) || !all_finite(m->hinge_point, 3))
+    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
+                         "modal data holds non-finite values; refusing to write them");
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "cannot open file for writing: %s",
+                         strerror(errno));
+  fprintf(fp, "# flexmb modal data file (docs/modal_format.md)\n");
+  fprintf(fp, "format: flexmb-modal\nversion: 1\n");
+  fprintf(fp, "units: {length: m, mass: kg, frequency: Hz}\n");
+  if (comment && comment[0]) {
+    fprintf(fp, "generator: ");
+    write_quoted(fp, comment);
+    fputc('\n', fp);
+  }
+  fprintf(fp, "n_nodes: %d\nn_modes: %d\nfrequencies_hz: ", m->n_nodes, m->n_modes);
+  write_list(fp, m->freq_hz, s, 1);
+  fprintf(fp, "\ndamping_ratios: ");
+  write_list(fp, m->zeta, s, 1);
+  fprintf(fp, "\nhinge:\n  point: ");
+  write_list(fp, m->hinge_point, 3, 1);
+  const char *names[2] = {"phi_t", "phi_r"};
+  const double *mats[2] = {m->phi_t, m->phi_r};
+  for (int a = 0; a < 2; a++) {
+    fprintf(fp, "\n  %s: [", names[a]);
+    for (int r = 0; r < 3; r++) {
+      if (r) fputs(", ", fp);
+      write_list(fp, mats[a] + (size_t)r * s, s, 1);
+    }
+    fputc(']', fp);
+  }
+  fprintf(fp, "\nnodes:  # [x, y, z, mass]\n");
+  for (size_t k = 0; k < nn; k++) {
+    double row[4] = {m->node_pos[3 * k], m->node_pos[3 * k + 1], m->node_pos[3 * k + 2],
+                     m->node_mass[k]};
+    fputs("  - ", fp);
+    write_list(fp, row, 4, 1);
+    fputc('\n', fp);
+  }
+  fprintf(fp, "modes:  # [Phi_x modes 1..s, Phi_y modes 1..s, Phi_z modes 1..s]\n");
+  for (size_t k = 0; k < nn; k++) {
+    fputs("  - ", fp);
+    write_list(fp, m->phi + k * 3 * s, 3 * s, 1);
+    fputc('\n', fp);
+  }
+  int bad = ferror(fp);
+  if (fclose(fp) != 0) bad = 1;
+  if (bad)
+    return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "error while writing the file: %s",
+                         strerror(errno));
+  return FMB_OK;
+}

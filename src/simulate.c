@@ -1,0 +1,311 @@
+/* Batch run of a scenario (§4.1.1 steps (1)-(10)): fixed-step integration from t = 0 to
+ * t_final with CSV output. The CSV is written under a ".partial" name and renamed only when
+ * the run completes, so a failed run never leaves a file that looks like a finished result. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "flexmb/run.h"
+#include "model_internal.h"
+
+enum { COL_T, COL_Y, COL_YD, COL_P, COL_L, COL_EK, COL_EE, COL_ET, COL_WI, COL_WD, COL_EEP,
+       COL_TIP, COL_TAU };
+
+typedef struct {
+  int kind;
+  int idx;
+} colspec;
+
+void fmb_run_options_default(fmb_run_options *o) { memset(o, 0, sizeof *o); }
+
+/* Enumerate columns (names may be NULL to count). kinds/idx filled when spec != NULL. */
+static int enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], colspec *spec, int max) {
+  int c = 0;
+#define ADD(kind_, idx_, ...)                                                                \
+  do {                                                                                       \
+    if (c < max) {                                                                           \
+      if (names)                                                                             \
+        snprintf(names[c], FMB_NAME_MAX, __VA_ARGS__);                                       \
+      if (spec)                                                                              \
+        spec[c].kind = kind_, spec[c].idx = idx_;                                            \
+    }                                                                                        \
+    c++;                                                                                     \
+  } while (0)
+  static const char *xyz[3] = {"x", "y", "z"};
+  static const char *eul[3] = {"alpha", "beta", "gamma"};
+  ADD(COL_T, 0, "t");
+  for (int i = 0; i < m->ny; i++)
+    ADD(COL_Y, i, "%s", m->coord_name[i]);
+  for (int i = 0; i < m->ny; i++)
+    ADD(COL_YD, i, "d%.*s", FMB_NAME_MAX - 2, m->coord_name[i]);
+  for (int k = 0; k < 3; k++)
+    ADD(COL_P, k, "momentum_%s", xyz[k]);
+  for (int k = 0; k < 3; k++)
+    ADD(COL_L, k, "angmom_%s", xyz[k]);
+  ADD(COL_EK, 0, "energy_kinetic");
+  ADD(COL_EE, 0, "energy_elastic");
+  ADD(COL_ET, 0, "energy_total");
+  ADD(COL_WI, 0, "work_input");
+  ADD(COL_WD, 0, "work_damping");
+  if (m->has_ee) {
+    for (int k = 0; k < 3; k++)
+      ADD(COL_EEP, k, "ee_%s", xyz[k]);
+    for (int k = 0; k < 3; k++)
+      ADD(COL_EEP, 3 + k, "ee_%s", eul[k]);
+  }
+  for (int b = 0; b < m->n; b++)
+    if (m->body[b].has_tip) {
+      const char *nm = m->body[b].name;
+      const char *dg = (nm[0] == 'B' && nm[1] >= '0' && nm[1] <= '9') ? nm + 1 : nm;
+      ADD(COL_TIP, b, "tip%.*s_y", FMB_NAME_MAX - 8, dg);
+    }
+  for (int j = 0; j < m->n; j++)
+    if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
+      ADD(COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
+          m->coord_name[m->hinge[j].yoff]);
+#undef ADD
+  return c;
+}
+
+int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max) {
+  return enumerate(m, names, NULL, max);
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* bounded copy that truncates long messages without a format-truncation warning */
+static void copy_str(char *dst, size_t n, const char *src) {
+  size_t k = strlen(src ? src : "");
+  if (k >= n)
+    k = n - 1;
+  memcpy(dst, src ? src : "", k);
+  dst[k] = '\0';
+}
+
+static fmb_status set_err(fmb_error *err, fmb_status st, const char *file, const char *where,
+                          const char *msg) {
+  fmb_error_clear(err);
+  err->status = st;
+  copy_str(err->file, sizeof err->file, file);
+  copy_str(err->where, sizeof err->where, where);
+  copy_str(err->msg, sizeof err->msg, msg);
+  return st;
+}
+
+/* One CSV row at the state in d. */
+static fmb_status write_row(FILE *fp, const fmb_model *m, fmb_data *d, const colspec *cols,
+                            int ncols, fmb_outputs *o, fmb_error *err) {
+  fmb_status st = fmb_outputs_eval(m, d, o, err);
+  if (st != FMB_OK)
+    return st;
+  int need_tau = 0;
+  for (int c = 0; c < ncols; c++)
+    need_tau |= cols[c].kind == COL_TAU;
+  if (need_tau) {
+    memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
+    memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
+    if (d->input)
+      d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
+  }
+  for (int c = 0; c < ncols; c++) {
+    double v = 0;
+    int i = cols[c].idx;
+    switch (cols[c].kind) {
+    case COL_T: v = d->t; break;
+    case COL_Y: v = d->state[i]; break;
+    case COL_YD: v = d->state[m->ny + i]; break;
+    case COL_P: v = o->momentum[i]; break;
+    case COL_L: v = o->angmom[i]; break;
+    case COL_EK: v = o->energy_kinetic; break;
+    case COL_EE: v = o->energy_elastic; break;
+    case COL_ET: v = o->energy_kinetic + o->energy_elastic; break;
+    case COL_WI: v = o->work_input; break;
+    case COL_WD: v = o->work_damping; break;
+    case COL_EEP: v = i < 3 ? o->ee_pos[i] : o->ee_euler[i - 3]; break;
+    case COL_TIP: v = fmb_data_tip_deflection(m, d, i); break;
+    case COL_TAU: v = d->tau[i]; break;
+    }
+    fprintf(fp, c ? ",%.17g" : "%.17g", v);
+  }
+  fputc('\n', fp);
+  return ferror(fp) ? FMB_ERR_IO : FMB_OK;
+}
+
+static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro,
+                            const char *csv_path, fmb_run_report *rep, fmb_error *err) {
+  const fmb_model *m = sc->model;
+  fmb_run_report dummy;
+  if (!rep)
+    rep = &dummy;
+  memset(rep, 0, sizeof *rep);
+  fmb_error_clear(err);
+  double dt = ro && ro->dt_set ? ro->dt : sc->dt;
+  double tf = ro && ro->t_final_set ? ro->t_final : sc->t_final;
+  int every = ro && ro->output_every_set ? ro->output_every : sc->output_every;
+  fmb_options opt = sc->options;
+  if (ro && ro->solver_set)
+    opt.solver = ro->solver;
+  fmb_method method = ro && ro->method_set ? ro->method : sc->method;
+  char msg[1400];
+  if (!(dt > 0) || !isfinite(dt) || !(tf > 0) || !isfinite(tf) || every < 1)
+    return set_err(err, FMB_ERR_INPUT, sc->file, "dt",
+                   "dt and t_final must be finite and > 0, output_every >= 1");
+  /* Stability guard for the stiffest mode: explicit RK4/Gill is stable for
+   * |lambda| dt below about 2.8 on the imaginary axis. */
+  for (int b = 0; b < m->n; b++)
+    for (int k = 0; k < m->body[b].nmodes; k++) {
+      double w = m->body[b].omega[k];
+      if (w * dt > opt.max_omega_dt) {
+        snprintf(msg, sizeof msg,
+                 "dt = %g s is too large for mode %d of %s (%.4g Hz): omega*dt = %.3g exceeds "
+                 "%.3g, where the explicit integrator goes unstable; use dt <= %.3g s or fewer "
+                 "modes",
+                 dt, k + 1, m->body[b].name, w / (2 * M_PI), w * dt, opt.max_omega_dt,
+                 opt.max_omega_dt / w);
+        return set_err(err, FMB_ERR_INPUT, sc->file, m->body[b].name, msg);
+      }
+    }
+  int nall = enumerate(m, NULL, NULL, 0);
+  colspec allc[1024];
+  char (*alln)[FMB_NAME_MAX] = NULL;
+  if (nall > 1024)
+    return set_err(err, FMB_ERR_INPUT, sc->file, "columns", "too many columns");
+  char names[1024][FMB_NAME_MAX];
+  alln = names;
+  enumerate(m, alln, allc, nall);
+  colspec cols[1024];
+  int ncols = 0;
+  if (sc->n_columns > 0) {
+    for (int c = 0; c < sc->n_columns && c < 1024; c++) {
+      int found = -1;
+      for (int k = 0; k < nall; k++)
+        if (strcmp(alln[k], sc->columns[c]) == 0)
+          found = k;
+      if (found < 0) {
+        snprintf(msg, sizeof msg, "unknown output column '%s' (see flexmb run --help)",
+                 sc->columns[c]);
+        return set_err(err, FMB_ERR_INPUT, sc->file, "columns", msg);
+      }
+      cols[ncols++] = allc[found];
+    }
+  } else {
+    memcpy(cols, allc, sizeof(colspec) * (size_t)nall);
+    ncols = nall;
+  }
+  fmb_data *d = fmb_data_create(m, &opt, err);
+  if (!d)
+    return err->status;
+  fmb_stepper *stp = fmb_stepper_create(method, m->nstate);
+  if (!stp) {
+    fmb_data_free(d);
+    return set_err(err, FMB_ERR_NOMEM, "", "", "cannot create the integrator");
+  }
+  memcpy(d->state, sc->state0, sizeof(double) * (size_t)m->nstate);
+  d->t = 0;
+  fmb_data_set_input(d, fmb_scenario_inputs, (void *)sc);
+  FILE *fp = NULL;
+  if (csv_path) {
+    snprintf(rep->out_path, sizeof rep->out_path, "%s.partial", csv_path);
+    fp = fopen(rep->out_path, "w");
+    if (!fp) {
+      fmb_stepper_free(stp);
+      fmb_data_free(d);
+      snprintf(msg, sizeof msg, "cannot open '%s' for writing", rep->out_path);
+      return set_err(err, FMB_ERR_IO, rep->out_path, "", msg);
+    }
+    for (int c = 0; c < ncols; c++) {
+      int k = 0;
+      for (; k < nall; k++)
+        if (allc[k].kind == cols[c].kind && allc[k].idx == cols[c].idx)
+          break;
+      fprintf(fp, c ? ",%s" : "%s", alln[k]);
+    }
+    fputc('\n', fp);
+  }
+  long nsteps = (long)ceil(tf / dt - 1e-9);
+  rep->dt = dt;
+  double t0 = now_s();
+  fmb_outputs o0, o;
+  fmb_status st = fmb_outputs_eval(m, d, &o0, err);
+  double pref = 0, lref = 0;
+  if (st == FMB_OK) {
+    /* reference magnitudes: the initial momenta, or the scale the inputs generate */
+    pref = norm3(o0.momentum);
+    lref = norm3(o0.angmom);
+    if (fp)
+      st = write_row(fp, m, d, cols, ncols, &o, err);
+    if (fp && st == FMB_OK)
+      rep->rows++;
+  }
+  double pmax = 0, lmax = 0, dp = 0, dl = 0;
+  for (long k = 0; k < nsteps && st == FMB_OK; k++) {
+    double t_next = (k + 1 == nsteps) ? tf : (double)(k + 1) * dt;
+    double h = t_next - d->t;
+    st = fmb_step(m, d, stp, h, err);
+    if (st != FMB_OK)
+      break;
+    d->t = t_next;
+    rep->steps++;
+    int out_now = ((k + 1) % every == 0) || (k + 1 == nsteps);
+    st = fmb_outputs_eval(m, d, &o, err);
+    if (st != FMB_OK)
+      break;
+    for (int r = 0; r < 3; r++) {
+      double a = fabs(o.momentum[r] - o0.momentum[r]), b = fabs(o.angmom[r] - o0.angmom[r]);
+      if (a > dp)
+        dp = a;
+      if (b > dl)
+        dl = b;
+    }
+    if (o.momentum_scale > pmax)
+      pmax = o.momentum_scale;
+    if (o.angmom_scale > lmax)
+      lmax = o.angmom_scale;
+    if (fp && out_now) {
+      st = write_row(fp, m, d, cols, ncols, &o, err);
+      if (st != FMB_OK)
+        break;
+      rep->rows++;
+    }
+  }
+  rep->wall_s = now_s() - t0;
+  rep->t_end = d->t;
+  {
+    /* momentum of a free-floating system driven by internal torques stays at its initial
+     * value; the drift is relative to the largest sum over bodies of |p_j| (|L_j|) seen,
+     * the natural scale when the total is zero. */
+    double ps = fmax(fmax(pref, pmax), 1e-300), ls = fmax(fmax(lref, lmax), 1e-300);
+    rep->momentum_drift = dp / ps;
+    rep->angmom_drift = dl / ls;
+  }
+  if (fp) {
+    if (fclose(fp) != 0 && st == FMB_OK)
+      st = set_err(err, FMB_ERR_IO, rep->out_path, "", "error writing the CSV file");
+  }
+  if (st == FMB_OK) {
+    rep->completed = 1;
+    if (csv_path) {
+      if (rename(rep->out_path, csv_path) != 0) {
+        snprintf(msg, sizeof msg, "cannot rename '%s' to '%s'", rep->out_path, csv_path);
+        st = set_err(err, FMB_ERR_IO, csv_path, "", msg);
+      } else {
+        snprintf(rep->out_path, sizeof rep->out_path, "%s", csv_path);
+      }
+    }
+  } else if (csv_path) {
+    size_t len = strlen(err->msg);
+    snprintf(err->msg + len, sizeof err->msg - len,
+             "; run stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",
+             d->t, tf, rep->rows, rep->out_path);
+  }
+  fmb_stepper_free(stp);
+  fmb_data_free(d);
+  return st;
+}

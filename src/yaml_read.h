@@ -1,0 +1,80 @@
+/*
+ * Internal helpers shared by the YAML loaders (modal, model and scenario files): opening a
+ * document without printing anything, line numbers of nodes, typed reads of scalars and
+ * vectors, unknown-key checks. Every failure fills the caller's fmb_error with the file, the
+ * line, a "where" context and a message, and returns a non-OK status.
+ */
+#ifndef FLEXMB_YAML_READ_H
+#define FLEXMB_YAML_READ_H
+
+#include <libfyaml.h>
+
+#include "flexmb/flexmb.h"
+
+typedef struct fmb_yaml {
+  const char *file; /* path for messages */
+  fmb_error *err;
+  struct fy_document *doc;
+} fmb_yaml;
+
+/* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. */
+fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err,
+                         struct fy_node **root);
+void fmb_yaml_close(fmb_yaml *y);
+
+/* Record an error (status, line, where, printf-style message); returns status. */
+fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const char *where,
+                         const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+/* 1-based line of a node: its own token for scalars, its first descendant scalar for
+ * collections, fallback when it has none (empty collection or null value). */
+int fmb_yaml_line(struct fy_node *n, int fallback);
+
+/* Kind of a node for messages: "a number", "a mapping", "a sequence", "a string", "null". */
+const char *fmb_yaml_kind(struct fy_node *n);
+/* 1 if the node is absent or a YAML null (empty plain scalar, ~, null). */
+int fmb_yaml_is_null(struct fy_node *n);
+
+/* Every key of map must be a scalar found in allowed (NULL-terminated). */
+fmb_status fmb_yaml_check_keys(const fmb_yaml *y, struct fy_node *map, int map_line,
+                               const char *where, const char *const *allowed);
+/* Value of key in map (NULL if absent); *line gets the value's line (key line if none). */
+struct fy_node *fmb_yaml_get(struct fy_node *map, const char *key, int *line);
+/* Like fmb_yaml_get, but a missing key is an error "missing required field 'key'". */
+fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line,
+                            const char *where, const char *key, struct fy_node **val,
+                            int *line);
+
+/* Typed reads of a node; field names the value in messages (e.g. "mass", "p[2]"). */
+fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                           const char *field, double *out);
+fmb_status fmb_yaml_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                        const char *field, long *out);
+fmb_status fmb_yaml_bool(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                         const char *field, int *out);
+/* A scalar copied into buf (bufsz including the terminator; longer is an error). */
+fmb_status fmb_yaml_string(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                           const char *field, char *buf, size_t bufsz);
+/* A sequence of exactly n numbers. */
+fmb_status fmb_yaml_vec(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                        const char *field, int count, double *out);
+/* A sequence node; *count gets its length. */
+fmb_status fmb_yaml_seq(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                        const char *field, int *count);
+/* A mapping node. */
+fmb_status fmb_yaml_map(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                        const char *field);
+/* Item i of a sequence (NULL if out of range). */
+struct fy_node *fmb_yaml_item(struct fy_node *seq, int i);
+
+/* Check "format: <format>" and "version: 1" at the top of a document. */
+fmb_status fmb_yaml_header(const fmb_yaml *y, struct fy_node *root, const char *format);
+
+/* Directory part of path joined with rel (rel unchanged if absolute or path has no '/'). */
+int fmb_path_join_dir(const char *path, const char *rel, char *out, size_t outsz);
+
+#endif /* FLEXMB_YAML_READ_H */

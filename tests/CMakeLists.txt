@@ -1,0 +1,22 @@
+# Each tests/test_*.c is one test program mirroring a source file; helpers in tests/testutil.h.
+file(GLOB FLEXMB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${FLEXMB_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE flexmb m)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    FLEXMB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FLEXMB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FLEXMB_CLI="$<TARGET_FILE:flexmb_cli>")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+if(TARGET flexmb_fe)
+  file(GLOB FLEXMB_FE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fe/test_*.c)
+  foreach(src ${FLEXMB_FE_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE flexmb_fe flexmb m)
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+    add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endforeach()
+endif()
