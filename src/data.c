@@ -10,7 +10,7 @@ void fmb_options_default(fmb_options *opt) {
   opt->solver = FMB_SOLVER_GAUSS;
   opt->refine_eps = 1e-12;
   opt->refine_max_iter = 20;
-  opt->euler_cos_min = 1e-6;
+  opt->euler_cos_min = 1e-3;
   opt->max_omega_dt = 2.5;
 }
 

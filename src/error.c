@@ -6,7 +6,8 @@
 #include "flexmb/flexmb.h"
 
 void fmb_error_clear(fmb_error *err) {
-  if (!err) return;
+  if (!err)
+    return;
   memset(err, 0, sizeof *err);
   err->status = FMB_OK;
   err->time = NAN;
@@ -14,16 +15,19 @@ void fmb_error_clear(fmb_error *err) {
 
 /* "file:line: where: msg (t = ... s)", leaving out the parts that are empty. */
 const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz) {
-  if (!buf || bufsz == 0) return buf;
+  if (!buf || bufsz == 0)
+    return buf;
   buf[0] = '\0';
-  if (!err) return buf;
+  if (!err)
+    return buf;
   size_t used = 0;
-#define FMB_APPEND(...)                                                                \
-  do {                                                                                 \
-    if (used < bufsz) {                                                                \
-      int n_ = snprintf(buf + used, bufsz - used, __VA_ARGS__);                        \
-      if (n_ > 0) used += (size_t)n_;                                                  \
-    }                                                                                  \
+#define FMB_APPEND(...)                                                                            \
+  do {                                                                                             \
+    if (used < bufsz) {                                                                            \
+      int n_ = snprintf(buf + used, bufsz - used, __VA_ARGS__);                                    \
+      if (n_ > 0)                                                                                  \
+        used += (size_t)n_;                                                                        \
+    }                                                                                              \
   } while (0)
   if (err->file[0]) {
     if (err->line > 0)
@@ -31,20 +35,27 @@ const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz) {
     else
       FMB_APPEND("%s: ", err->file);
   }
-  if (err->where[0]) FMB_APPEND("%s: ", err->where);
+  if (err->where[0])
+    FMB_APPEND("%s: ", err->where);
   FMB_APPEND("%s", err->msg[0] ? err->msg : fmb_status_name(err->status));
-  if (isfinite(err->time)) FMB_APPEND(" (at t = %.6g s)", err->time);
+  if (isfinite(err->time))
+    FMB_APPEND(" (at t = %.6g s)", err->time);
 #undef FMB_APPEND
   return buf;
 }
 
 const char *fmb_status_name(fmb_status s) {
   switch (s) {
-  case FMB_OK: return "ok";
-  case FMB_ERR_INPUT: return "input error";
-  case FMB_ERR_NUMERIC: return "numerical error";
-  case FMB_ERR_IO: return "I/O error";
-  case FMB_ERR_NOMEM: return "out of memory";
+  case FMB_OK:
+    return "ok";
+  case FMB_ERR_INPUT:
+    return "input error";
+  case FMB_ERR_NUMERIC:
+    return "numerical error";
+  case FMB_ERR_IO:
+    return "I/O error";
+  case FMB_ERR_NOMEM:
+    return "out of memory";
   }
   return "unknown status";
 }

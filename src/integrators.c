@@ -2,6 +2,7 @@
  * shape): Runge-Kutta-Gill exactly as eq. 110-111, and classical RK4. Workspace is
  * allocated by fmb_stepper_create; a step allocates nothing. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "flexmb/flexmb.h"
@@ -127,6 +128,27 @@ fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h,
     y[i] = d->state[i];
   if (fmb_stepper_step(s, mb_rhs, &c, d->t, h, y) != 0)
     return err ? err->status : FMB_ERR_NUMERIC;
+  /* a step may jump over the Euler-angle singularity band: cos(beta) changing sign means
+   * the attitude passed through beta = +-pi/2 (eq. 18 singular), which is not tolerated */
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *hj = &m->hinge[j];
+    if (hj->type != FMB_HINGE_FREE)
+      continue;
+    double b0 = d->state[hj->yoff + 4], b1 = y[hj->yoff + 4];
+    if (cos(b0) * cos(b1) <= 0.0) {
+      if (err) {
+        fmb_error_clear(err);
+        err->status = FMB_ERR_NUMERIC;
+        err->time = d->t + h;
+        snprintf(err->where, sizeof err->where, "%s", hj->name);
+        snprintf(err->msg, sizeof err->msg,
+                 "Euler-angle singularity: beta went from %.6f to %.6f rad, through +-pi/2, "
+                 "where the x-y-z angles cannot represent the attitude",
+                 b0, b1);
+      }
+      return FMB_ERR_NUMERIC;
+    }
+  }
   for (int i = 0; i < m->nstate; i++)
     d->state[i] = y[i];
   d->t += h;

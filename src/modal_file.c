@@ -17,12 +17,16 @@ void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
 }
 
 /* calloc that never returns NULL for a zero count (n_modes may be 0). */
-static double *zalloc(size_t count) { return calloc(count ? count : 1, sizeof(double)); }
+static double *zalloc(size_t count) {
+  return calloc(count ? count : 1, sizeof(double));
+}
 
 fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
-  if (n_nodes < 0 || n_modes < 0) return NULL;
+  if (n_nodes < 0 || n_modes < 0)
+    return NULL;
   fmb_modal *m = calloc(1, sizeof *m);
-  if (!m) return NULL;
+  if (!m)
+    return NULL;
   size_t nn = (size_t)n_nodes, s = (size_t)n_modes;
   m->n_nodes = n_nodes;
   m->n_modes = n_modes;
@@ -42,7 +46,8 @@ fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
 }
 
 void fmb_modal_free(fmb_modal *m) {
-  if (!m) return;
+  if (!m)
+    return;
   free(m->node_pos);
   free(m->node_mass);
   free(m->phi);
@@ -57,8 +62,10 @@ void fmb_modal_free(fmb_modal *m) {
 static double normalization_error(const fmb_modal *m, int *wi, int *wj) {
   int s = m->n_modes;
   double worst = 0.0;
-  if (wi) *wi = 0;
-  if (wj) *wj = 0;
+  if (wi)
+    *wi = 0;
+  if (wj)
+    *wj = 0;
   for (int i = 0; i < s; i++)
     for (int j = i; j < s; j++) {
       double g = 0.0;
@@ -69,8 +76,10 @@ static double normalization_error(const fmb_modal *m, int *wi, int *wj) {
       double dev = fabs(g - (i == j ? 1.0 : 0.0));
       if (!(dev <= worst)) { /* also catches NaN */
         worst = dev;
-        if (wi) *wi = i;
-        if (wj) *wj = j;
+        if (wi)
+          *wi = i;
+        if (wj)
+          *wj = j;
       }
     }
   return worst;
@@ -89,11 +98,11 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
                             int nrows, int ncols, const char *what, double *out) {
   int count = 0;
   fmb_status st = fmb_yaml_seq(y, n, line, "", field, &count);
-  if (st) return st;
-  line = fmb_yaml_line(n, line);
+  if (st)
+    return st;
   if (count != nrows)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, field, "expected %d rows (%s), found %d",
-                         nrows, what, count);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, field, "expected %d rows (%s), found %d", nrows,
+                         what, count);
   void *it = NULL;
   struct fy_node *row;
   int r = 0;
@@ -106,15 +115,16 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
                            ncols);
     len = fy_node_sequence_item_count(row);
     if (len != ncols)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected %d values, found %d",
-                           ncols, len);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected %d values, found %d", ncols,
+                           len);
     void *it2 = NULL;
     struct fy_node *v;
     int c = 0;
     while ((v = fy_node_sequence_iterate(row, &it2))) {
       char f[32];
       snprintf(f, sizeof f, "value %d", c);
-      if ((st = fmb_yaml_number(y, v, rline, where, f, &out[(size_t)r * (size_t)ncols + (size_t)c])))
+      if ((st =
+               fmb_yaml_number(y, v, rline, where, f, &out[(size_t)r * (size_t)ncols + (size_t)c])))
         return st;
       c++;
     }
@@ -124,13 +134,15 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
 }
 
 /* A sequence of count numbers, each >= 0. */
-static fmb_status read_nonneg(const fmb_yaml *y, struct fy_node *map, const char *key,
-                              int count, double *out) {
+static fmb_status read_nonneg(const fmb_yaml *y, struct fy_node *map, const char *key, int count,
+                              double *out) {
   struct fy_node *n;
   int line;
   fmb_status st = fmb_yaml_require(y, map, 1, "", key, &n, &line);
-  if (!st) st = fmb_yaml_vec(y, n, line, "", key, count, out);
-  if (st) return st;
+  if (!st)
+    st = fmb_yaml_vec(y, n, line, "", key, count, out);
+  if (st)
+    return st;
   for (int i = 0; i < count; i++)
     if (out[i] < 0)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key, "value %d must be >= 0, got %.17g", i,
@@ -144,79 +156,102 @@ static fmb_status read_units(const fmb_yaml *y, struct fy_node *root) {
   struct fy_node *u, *v;
   int line, vline;
   fmb_status st = fmb_yaml_require(y, root, 1, "", "units", &u, &line);
-  if (!st) st = fmb_yaml_map(y, u, line, "", "units");
-  if (!st) st = fmb_yaml_check_keys(y, u, line, "units", keys);
+  if (!st)
+    st = fmb_yaml_map(y, u, line, "", "units");
+  if (!st)
+    st = fmb_yaml_check_keys(y, u, line, "units", keys);
   for (int i = 0; !st && i < 3; i++) {
     char buf[16];
     st = fmb_yaml_require(y, u, line, "units", keys[i], &v, &vline);
-    if (!st) st = fmb_yaml_string(y, v, vline, "units", keys[i], buf, sizeof buf);
+    if (!st)
+      st = fmb_yaml_string(y, v, vline, "units", keys[i], buf, sizeof buf);
     if (!st && strcmp(buf, want[i]))
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'",
-                         keys[i], want[i], buf);
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'", keys[i],
+                         want[i], buf);
   }
   return st;
 }
 
-static fmb_status read_count(const fmb_yaml *y, struct fy_node *root, const char *key,
-                             long min, long max, int *out, int *line) {
+static fmb_status read_count(const fmb_yaml *y, struct fy_node *root, const char *key, long min,
+                             long max, int *out, int *line) {
   struct fy_node *n;
   long v;
   fmb_status st = fmb_yaml_require(y, root, 1, "", key, &n, line);
-  if (!st) st = fmb_yaml_int(y, n, *line, "", key, &v);
-  if (st) return st;
+  if (!st)
+    st = fmb_yaml_int(y, n, *line, "", key, &v);
+  if (st)
+    return st;
   if (v < min || v > max)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld",
-                         key, min, max, v);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld", key, min,
+                         max, v);
   *out = (int)v;
   return FMB_OK;
 }
 
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
                              int *modes_line) {
-  static const char *const keys[] = {"format",   "version",        "units",
-                                     "description", "generator",   "n_nodes",
-                                     "n_modes",  "frequencies_hz", "damping_ratios",
-                                     "hinge",    "nodes",          "modes",
-                                     NULL};
+  static const char *const keys[] = {
+      "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
+      "frequencies_hz", "damping_ratios", "hinge", "nodes",       "modes",     NULL};
   static const char *const hinge_keys[] = {"point", "phi_t", "phi_r", NULL};
   fmb_status st;
   struct fy_node *n, *h;
   int line, hline, nn, s;
   char text[FMB_PATH_MAX * 2];
   *out = NULL;
-  if ((st = fmb_yaml_check_keys(y, root, 1, "", keys))) return st;
-  if ((st = fmb_yaml_header(y, root, "flexmb-modal"))) return st;
-  if ((st = read_units(y, root))) return st;
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", keys)))
+    return st;
+  if ((st = fmb_yaml_header(y, root, "flexmb-modal")))
+    return st;
+  if ((st = read_units(y, root)))
+    return st;
   if ((n = fmb_yaml_get(root, "description", &line)) &&
       (st = fmb_yaml_string(y, n, line, "", "description", text, sizeof text)))
     return st;
   if ((n = fmb_yaml_get(root, "generator", &line)) &&
       (st = fmb_yaml_string(y, n, line, "", "generator", text, sizeof text)))
     return st;
-  if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line))) return st;
-  if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line))) return st;
+  if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line)))
+    return st;
+  if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line)))
+    return st;
 
   fmb_modal *m = fmb_modal_alloc(nn, s);
-  if (!m) return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory for %d nodes", nn);
+  if (!m)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory for %d nodes", nn);
   st = read_nonneg(y, root, "frequencies_hz", s, m->freq_hz);
-  if (!st) st = read_nonneg(y, root, "damping_ratios", s, m->zeta);
-  if (!st) st = fmb_yaml_require(y, root, 1, "", "hinge", &h, &hline);
-  if (!st) st = fmb_yaml_map(y, h, hline, "", "hinge");
-  if (!st) st = fmb_yaml_check_keys(y, h, hline, "hinge", hinge_keys);
-  if (!st) st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &line);
-  if (!st) st = fmb_yaml_vec(y, n, line, "hinge", "point", 3, m->hinge_point);
-  if (!st) st = fmb_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
-  if (!st) st = read_rows(y, n, line, "hinge.phi_t", 3, s, "x, y, z", m->phi_t);
-  if (!st) st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
-  if (!st) st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
+  if (!st)
+    st = read_nonneg(y, root, "damping_ratios", s, m->zeta);
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "hinge", &h, &hline);
+  if (!st)
+    st = fmb_yaml_map(y, h, hline, "", "hinge");
+  if (!st)
+    st = fmb_yaml_check_keys(y, h, hline, "hinge", hinge_keys);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &line);
+  if (!st)
+    st = fmb_yaml_vec(y, n, line, "hinge", "point", 3, m->hinge_point);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
+  if (!st)
+    st = read_rows(y, n, line, "hinge.phi_t", 3, s, "x, y, z", m->phi_t);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
+  if (!st)
+    st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
 
-  if (!st) st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &line);
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &line);
   if (!st) {
     double *rows = malloc((size_t)nn * 4 * sizeof *rows);
-    if (!rows) st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "nodes", "out of memory");
-    if (!st) st = read_rows(y, n, line, "nodes", nn, 4, "n_nodes", rows);
+    if (!rows)
+      st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "nodes", "out of memory");
+    if (!st)
+      st = read_rows(y, n, line, "nodes", nn, 4, "n_nodes", rows);
     for (int k = 0; !st && k < nn; k++) {
-      for (int r = 0; r < 3; r++) m->node_pos[3 * k + r] = rows[4 * k + r];
+      for (int r = 0; r < 3; r++)
+        m->node_pos[3 * k + r] = rows[4 * k + r];
       m->node_mass[k] = rows[4 * k + 3];
       if (!(m->node_mass[k] > 0)) {
         char where[32];
@@ -227,8 +262,10 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     }
     free(rows);
   }
-  if (!st) st = fmb_yaml_require(y, root, 1, "", "modes", &n, modes_line);
-  if (!st) st = read_rows(y, n, *modes_line, "modes", nn, 3 * s, "n_nodes", m->phi);
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "modes", &n, modes_line);
+  if (!st)
+    st = read_rows(y, n, *modes_line, "modes", nn, 3 * s, "n_nodes", m->phi);
   if (st) {
     fmb_modal_free(m);
     return st;
@@ -240,7 +277,8 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
 /* Keep the first k modes. */
 static fmb_modal *truncate_modes(fmb_modal *m, int k) {
   fmb_modal *t = fmb_modal_alloc(m->n_nodes, k);
-  if (!t) return NULL;
+  if (!t)
+    return NULL;
   int s = m->n_modes;
   memcpy(t->node_pos, m->node_pos, 3 * (size_t)m->n_nodes * sizeof(double));
   memcpy(t->node_mass, m->node_mass, (size_t)m->n_nodes * sizeof(double));
@@ -261,7 +299,8 @@ static fmb_modal *truncate_modes(fmb_modal *m, int k) {
 /* Scale mode i of the shapes and of the hinge-point matrices by c. */
 static void scale_mode(fmb_modal *m, int i, double c) {
   int s = m->n_modes;
-  for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++) m->phi[row * (size_t)s + (size_t)i] *= c;
+  for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
+    m->phi[row * (size_t)s + (size_t)i] *= c;
   for (int r = 0; r < 3; r++) {
     m->phi_t[r * s + i] *= c;
     m->phi_r[r * s + i] *= c;
@@ -276,7 +315,8 @@ static void mirror_z(fmb_modal *m) {
   for (int k = 0; k < m->n_nodes; k++) {
     m->node_pos[3 * k + 2] = -m->node_pos[3 * k + 2];
     double *Pz = m->phi + ((size_t)k * 3 + 2) * (size_t)s;
-    for (int i = 0; i < s; i++) Pz[i] = -Pz[i];
+    for (int i = 0; i < s; i++)
+      Pz[i] = -Pz[i];
   }
   for (int i = 0; i < s; i++) {
     m->phi_t[2 * s + i] = -m->phi_t[2 * s + i];
@@ -322,8 +362,7 @@ static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
   return FMB_OK;
 }
 
-fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in,
-                          fmb_error *err) {
+fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in, fmb_error *err) {
   fmb_modal_load_options opt;
   fmb_yaml y;
   struct fy_node *root;
@@ -333,24 +372,27 @@ fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in
     opt = *opt_in;
   else
     fmb_modal_load_options_default(&opt);
-  if (fmb_yaml_open(&y, path, err, &root)) return NULL;
+  if (fmb_yaml_open(&y, path, err, &root))
+    return NULL;
   fmb_status st = read_modal(&y, root, &m, &modes_line);
   if (!st && opt.n_modes >= 0 && opt.n_modes != m->n_modes) {
     if (opt.n_modes > m->n_modes) {
       int line = 0;
       fmb_yaml_get(root, "n_modes", &line);
       st = fmb_yaml_fail(&y, FMB_ERR_INPUT, line, "n_modes",
-                         "%d modes requested but the file has only %d", opt.n_modes,
-                         m->n_modes);
+                         "%d modes requested but the file has only %d", opt.n_modes, m->n_modes);
     } else {
       fmb_modal *t = truncate_modes(m, opt.n_modes);
-      if (!t) st = fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
+      if (!t)
+        st = fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
       fmb_modal_free(m);
       m = t;
     }
   }
-  if (!st) st = check_normalization(&y, m, &opt, modes_line);
-  if (!st && opt.mirror_z) mirror_z(m);
+  if (!st)
+    st = check_normalization(&y, m, &opt, modes_line);
+  if (!st && opt.mirror_z)
+    mirror_z(m);
   fmb_yaml_close(&y);
   if (st) {
     fmb_modal_free(m);
@@ -365,7 +407,8 @@ fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in
 
 static void write_list(FILE *fp, const double *v, size_t n, size_t stride) {
   fputc('[', fp);
-  for (size_t i = 0; i < n; i++) fprintf(fp, "%s%.17g", i ? ", " : "", v[i * stride]);
+  for (size_t i = 0; i < n; i++)
+    fprintf(fp, "%s%.17g", i ? ", " : "", v[i * stride]);
   fputc(']', fp);
 }
 
@@ -390,7 +433,8 @@ static void write_quoted(FILE *fp, const char *s) {
 
 static int all_finite(const double *v, size_t n) {
   for (size_t i = 0; i < n; i++)
-    if (!isfinite(v[i])) return 0;
+    if (!isfinite(v[i]))
+      return 0;
   return 1;
 }
 
@@ -401,9 +445,9 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
   size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
   if (!all_finite(m->node_pos, 3 * nn) || !all_finite(m->node_mass, nn) ||
-      !all_finite(m->phi, 3 * nn * s) || !all_finite(m->freq_hz, s) ||
-      !all_finite(m->zeta, s) || !all_finite(m->phi_t, 3 * s) ||
-      !all_finite(m->phi_r, 3 * s) || !all_finite(m->hinge_point, 3))
+      !all_finite(m->phi, 3 * nn * s) || !all_finite(m->freq_hz, s) || !all_finite(m->zeta, s) ||
+      !all_finite(m->phi_t, 3 * s) || !all_finite(m->phi_r, 3 * s) ||
+      !all_finite(m->hinge_point, 3))
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
                          "modal data holds non-finite values; refusing to write them");
   FILE *fp = fopen(path, "w");
@@ -429,7 +473,8 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
   for (int a = 0; a < 2; a++) {
     fprintf(fp, "\n  %s: [", names[a]);
     for (int r = 0; r < 3; r++) {
-      if (r) fputs(", ", fp);
+      if (r)
+        fputs(", ", fp);
       write_list(fp, mats[a] + (size_t)r * s, s, 1);
     }
     fputc(']', fp);
@@ -449,7 +494,8 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
     fputc('\n', fp);
   }
   int bad = ferror(fp);
-  if (fclose(fp) != 0) bad = 1;
+  if (fclose(fp) != 0)
+    bad = 1;
   if (bad)
     return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "error while writing the file: %s",
                          strerror(errno));

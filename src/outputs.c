@@ -41,7 +41,7 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out,
       out->angmom[r] += Lj[r];
     }
     out->momentum_scale += sqrt(v3_dot(pv, pv));
-    out->angmom_scale += sqrt(v3_dot(Lj, Lj));
+    out->angmom_scale += sqrt(v3_dot(rxp, rxp)) + sqrt(v3_dot(pv + 3, pv + 3));
     out->energy_kinetic += fmb_body_kinetic_energy(b, M, V);
     for (int i = 0; i < b->nmodes; i++)
       out->energy_elastic += 0.5 * b->omega[i] * b->omega[i] * a[i] * a[i];

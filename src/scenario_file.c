@@ -24,19 +24,22 @@ static const char *const top_keys[] = {"format",
                                        "initial",
                                        "inputs",
                                        NULL};
-static const char *const sine_keys[] = {"amplitude", "period", "frequency_hz", "omega",
-                                        "phase",     "phase_deg", "offset",    NULL};
+static const char *const sine_keys[] = {"amplitude", "period",    "frequency_hz", "omega",
+                                        "phase",     "phase_deg", "offset",       NULL};
 static const char *const table_keys[] = {"file", "column", NULL};
 static const char *const wrench_keys[] = {"force", "torque", NULL};
 
 static const double fmb_pi = 3.14159265358979323846;
 
 void fmb_scenario_free(fmb_scenario *sc) {
-  if (!sc) return;
+  if (!sc)
+    return;
   if (sc->model) {
     int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
-    for (int i = 0; sc->hinge_input && i < ny; i++) fmb_signal_free(sc->hinge_input[i]);
-    for (int i = 0; sc->wrench_input && i < 6 * n; i++) fmb_signal_free(sc->wrench_input[i]);
+    for (int i = 0; sc->hinge_input && i < ny; i++)
+      fmb_signal_free(sc->hinge_input[i]);
+    for (int i = 0; sc->wrench_input && i < 6 * n; i++)
+      fmb_signal_free(sc->wrench_input[i]);
     fmb_model_free(sc->model);
   }
   free(sc->hinge_input);
@@ -46,15 +49,16 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc);
 }
 
-int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench,
-                        void *user) {
+int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
   const fmb_scenario *sc = user;
   (void)state;
   int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
   for (int i = 0; i < ny; i++)
-    if (sc->hinge_input[i]) tau[i] += fmb_signal_eval(sc->hinge_input[i], t);
+    if (sc->hinge_input[i])
+      tau[i] += fmb_signal_eval(sc->hinge_input[i], t);
   for (int i = 0; i < 6 * n; i++)
-    if (sc->wrench_input[i]) wrench[i] += fmb_signal_eval(sc->wrench_input[i], t);
+    if (sc->wrench_input[i])
+      wrench[i] += fmb_signal_eval(sc->wrench_input[i], t);
   return 0;
 }
 
@@ -68,17 +72,22 @@ static int csv_split(char *line, char **fields, int maxf) {
   char *s = line;
   for (;;) {
     char *end = strchr(s, ',');
-    if (end) *end = '\0';
-    while (isspace((unsigned char)*s)) s++;
+    if (end)
+      *end = '\0';
+    while (isspace((unsigned char)*s))
+      s++;
     size_t len = strlen(s);
-    while (len && isspace((unsigned char)s[len - 1])) s[--len] = '\0';
+    while (len && isspace((unsigned char)s[len - 1]))
+      s[--len] = '\0';
     if (len >= 2 && s[0] == '"' && s[len - 1] == '"') {
       s[len - 1] = '\0';
       s++;
     }
-    if (n < maxf) fields[n] = s;
+    if (n < maxf)
+      fields[n] = s;
     n++;
-    if (!end) break;
+    if (!end)
+      break;
     s = end + 1;
   }
   return n;
@@ -87,8 +96,8 @@ static int csv_split(char *line, char **fields, int maxf) {
 #define CSV_MAX_COLS 256
 #define CSV_MAX_LINE 8192
 
-static fmb_status read_table(const fmb_yaml *y, const char *path, const char *column,
-                             int yline, const char *where, fmb_signal **out) {
+static fmb_status read_table(const fmb_yaml *y, const char *path, const char *column, int yline,
+                             const char *where, fmb_signal **out) {
   fmb_yaml c = {path, y->err, NULL}; /* errors inside the CSV name the CSV */
   FILE *fp = fopen(path, "r");
   if (!fp)
@@ -99,7 +108,8 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
   double *t = NULL, *v = NULL;
   int n = 0, cap = 0, ncol = 0, col = -1, lineno = 0;
   fmb_status st = FMB_OK;
-  if (!buf || !fields) st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, 0, "", "out of memory");
+  if (!buf || !fields)
+    st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, 0, "", "out of memory");
   while (!st && fgets(buf, CSV_MAX_LINE, fp)) {
     lineno++;
     size_t len = strlen(buf);
@@ -109,8 +119,10 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
     }
     buf[strcspn(buf, "\r\n")] = '\0';
     char *p = buf;
-    while (isspace((unsigned char)*p)) p++;
-    if (!*p || *p == '#') continue;
+    while (isspace((unsigned char)*p))
+      p++;
+    if (!*p || *p == '#')
+      continue;
     int nf = csv_split(p, fields, CSV_MAX_COLS);
     if (nf > CSV_MAX_COLS) {
       st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "more than %d columns", CSV_MAX_COLS);
@@ -128,7 +140,8 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
         col = 1;
       else
         for (int i = 1; i < ncol; i++)
-          if (!strcmp(fields[i], column)) col = i;
+          if (!strcmp(fields[i], column))
+            col = i;
       if (col < 0) {
         st = fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where,
                            "table file '%s' has no column '%s' (after the time column)", path,
@@ -138,8 +151,7 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
       continue;
     }
     if (nf != ncol) {
-      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "expected %d values, found %d", ncol,
-                         nf);
+      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "expected %d values, found %d", ncol, nf);
       break;
     }
     double val[2];
@@ -149,10 +161,10 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
       val[k] = strtod(txt[k], &end);
       if (end == txt[k] || *end || !isfinite(val[k]))
         st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
-                           "column %d must be a finite number, got '%s'", k ? col + 1 : 1,
-                           txt[k]);
+                           "column %d must be a finite number, got '%s'", k ? col + 1 : 1, txt[k]);
     }
-    if (st) break;
+    if (st)
+      break;
     if (n > 0 && !(val[0] > t[n - 1])) {
       st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
                          "time must increase strictly: %.17g follows %.17g", val[0], t[n - 1]);
@@ -161,9 +173,11 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
     if (n == cap) {
       cap = cap ? 2 * cap : 64;
       double *nt = realloc(t, (size_t)cap * sizeof *t), *nv;
-      if (nt) t = nt;
+      if (nt)
+        t = nt;
       nv = nt ? realloc(v, (size_t)cap * sizeof *v) : NULL;
-      if (nv) v = nv;
+      if (nv)
+        v = nv;
       if (!nt || !nv) {
         st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, lineno, "", "out of memory");
         break;
@@ -205,11 +219,15 @@ static fmb_status read_sine(const fmb_yaml *y, struct fy_node *n, int line, cons
   double amp, period = 0, fhz = 0, omega = 0, phase = 0, phase_deg = 0, offset = 0;
   int has_p, has_f, has_w, has_ph, has_phd, has_off, vline;
   struct fy_node *a;
-  if ((st = fmb_yaml_map(y, n, line, where, "sine"))) return st;
+  if ((st = fmb_yaml_map(y, n, line, where, "sine")))
+    return st;
   line = fmb_yaml_line(n, line);
-  if ((st = fmb_yaml_check_keys(y, n, line, where, sine_keys))) return st;
-  if ((st = fmb_yaml_require(y, n, line, where, "amplitude", &a, &vline))) return st;
-  if ((st = fmb_yaml_number(y, a, vline, where, "amplitude", &amp))) return st;
+  if ((st = fmb_yaml_check_keys(y, n, line, where, sine_keys)))
+    return st;
+  if ((st = fmb_yaml_require(y, n, line, where, "amplitude", &a, &vline)))
+    return st;
+  if ((st = fmb_yaml_number(y, a, vline, where, "amplitude", &amp)))
+    return st;
   if ((st = opt_number(y, n, where, "period", &period, &has_p)) ||
       (st = opt_number(y, n, where, "frequency_hz", &fhz, &has_f)) ||
       (st = opt_number(y, n, where, "omega", &omega, &has_w)) ||
@@ -221,43 +239,47 @@ static fmb_status read_sine(const fmb_yaml *y, struct fy_node *n, int line, cons
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                          "sine needs exactly one of period (s), frequency_hz or omega (rad/s)");
   if (has_ph && has_phd)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "give phase (rad) or phase_deg, not both");
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "give phase (rad) or phase_deg, not both");
   if (has_p) {
     if (!(period > 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "period must be > 0, got %.17g",
-                           period);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "period must be > 0, got %.17g", period);
     omega = 2.0 * fmb_pi / period;
   } else if (has_f) {
     omega = 2.0 * fmb_pi * fhz;
   }
-  if (has_phd) phase = phase_deg * fmb_pi / 180.0;
+  if (has_phd)
+    phase = phase_deg * fmb_pi / 180.0;
   *out = fmb_signal_sine(amp, omega, phase, offset);
   return *out ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
 }
 
-static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line,
-                              const char *where, fmb_signal **out);
+static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                              fmb_signal **out);
 
 static fmb_status read_sum(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                            fmb_signal **out) {
   int count;
   fmb_status st = fmb_yaml_seq(y, n, line, where, "sum", &count);
-  if (st) return st;
+  if (st)
+    return st;
   line = fmb_yaml_line(n, line);
   if (count < 1)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "sum needs at least one term");
   fmb_signal **terms = calloc((size_t)count, sizeof *terms);
-  if (!terms) return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  if (!terms)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
   void *it = NULL;
   struct fy_node *item;
   int i = 0;
-  while (!st && (item = fy_node_sequence_iterate(n, &it))) st = read_signal(y, item, line, where, &terms[i++]);
+  while (!st && (item = fy_node_sequence_iterate(n, &it)))
+    st = read_signal(y, item, line, where, &terms[i++]);
   if (!st) {
     *out = fmb_signal_sum(terms, count); /* takes the terms, even on failure */
-    if (!*out) st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+    if (!*out)
+      st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
   } else {
-    for (int k = 0; k < count; k++) fmb_signal_free(terms[k]);
+    for (int k = 0; k < count; k++)
+      fmb_signal_free(terms[k]);
   }
   free(terms);
   return st;
@@ -269,11 +291,15 @@ static fmb_status read_table_signal(const fmb_yaml *y, struct fy_node *n, int li
   struct fy_node *f, *c;
   int fline, cline;
   fmb_status st;
-  if ((st = fmb_yaml_map(y, n, line, where, "table"))) return st;
+  if ((st = fmb_yaml_map(y, n, line, where, "table")))
+    return st;
   line = fmb_yaml_line(n, line);
-  if ((st = fmb_yaml_check_keys(y, n, line, where, table_keys))) return st;
-  if ((st = fmb_yaml_require(y, n, line, where, "file", &f, &fline))) return st;
-  if ((st = fmb_yaml_string(y, f, fline, where, "file", rel, sizeof rel))) return st;
+  if ((st = fmb_yaml_check_keys(y, n, line, where, table_keys)))
+    return st;
+  if ((st = fmb_yaml_require(y, n, line, where, "file", &f, &fline)))
+    return st;
+  if ((st = fmb_yaml_string(y, f, fline, where, "file", rel, sizeof rel)))
+    return st;
   if (fmb_path_join_dir(y->file, rel, path, sizeof path))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, fline, where, "table file path is too long");
   c = fmb_yaml_get(n, "column", &cline);
@@ -282,14 +308,15 @@ static fmb_status read_table_signal(const fmb_yaml *y, struct fy_node *n, int li
   return read_table(y, path, c ? column : NULL, fline, where, out);
 }
 
-static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line,
-                              const char *where, fmb_signal **out) {
+static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                              fmb_signal **out) {
   *out = NULL;
   line = fmb_yaml_line(n, line);
   if (n && fy_node_is_scalar(n)) {
     double v;
     fmb_status st = fmb_yaml_number(y, n, line, where, "signal", &v);
-    if (st) return st;
+    if (st)
+      return st;
     *out = fmb_signal_const(v);
     return *out ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
   }
@@ -303,9 +330,12 @@ static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line,
   int vline = fmb_yaml_line(v, line);
   size_t len = 0;
   const char *key = k && fy_node_is_scalar(k) ? fy_node_get_scalar(k, &len) : "";
-  if (len == 4 && !memcmp(key, "sine", 4)) return read_sine(y, v, vline, where, out);
-  if (len == 3 && !memcmp(key, "sum", 3)) return read_sum(y, v, vline, where, out);
-  if (len == 5 && !memcmp(key, "table", 5)) return read_table_signal(y, v, vline, where, out);
+  if (len == 4 && !memcmp(key, "sine", 4))
+    return read_sine(y, v, vline, where, out);
+  if (len == 3 && !memcmp(key, "sum", 3))
+    return read_sum(y, v, vline, where, out);
+  if (len == 5 && !memcmp(key, "table", 5))
+    return read_table_signal(y, v, vline, where, out);
   return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                        "unknown signal kind '%.*s' (expected sine, sum or table, or a number)",
                        (int)(len > 40 ? 40 : len), key);
@@ -322,31 +352,35 @@ static void coord_list(const fmb_model *m, char *buf, size_t bufsz) {
   for (int i = 0; i < fmb_model_ny(m) && used + 1 < bufsz; i++) {
     const char *name = fmb_model_coord_name(m, i);
     int k = snprintf(buf + used, bufsz - used, "%s%s", i ? ", " : "", name ? name : "?");
-    if (k > 0) used += (size_t)k;
+    if (k > 0)
+      used += (size_t)k;
   }
 }
 
-static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
-                               fmb_scenario *sc) {
+static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
   const fmb_model *m = sc->model;
   int ny = fmb_model_ny(m);
   fmb_status st = fmb_yaml_map(y, map, line, "", "initial");
-  if (st) return st;
+  if (st)
+    return st;
   char *set = calloc((size_t)(2 * ny + 1), 1);
-  if (!set) return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "initial", "out of memory");
+  if (!set)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "initial", "out of memory");
   void *it = NULL;
   struct fy_node_pair *p;
   while (!st && (p = fy_node_mapping_iterate(map, &it))) {
     struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
     int kline = fmb_yaml_line(k, line);
     char key[FMB_NAME_MAX + 8], name[FMB_NAME_MAX + 8], where[FMB_NAME_MAX + 16];
-    if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key))) break;
+    if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
+      break;
     snprintf(where, sizeof where, "initial.%s", key);
     size_t len = strlen(key);
     int deg = len > 4 && !strcmp(key + len - 4, "_deg");
     snprintf(name, sizeof name, "%.*s", (int)(deg ? len - 4 : len), key);
     int iy = fmb_model_find_coord(m, name), rate = 0;
-    if (iy < 0 && name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0) rate = 1;
+    if (iy < 0 && name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
+      rate = 1;
     if (iy < 0 || iy >= ny) {
       char list[600];
       coord_list(m, list, sizeof list);
@@ -357,11 +391,12 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
       break;
     }
     double val;
-    if ((st = fmb_yaml_number(y, v, kline, where, "value", &val))) break;
+    if ((st = fmb_yaml_number(y, v, kline, where, "value", &val)))
+      break;
     int slot = rate * ny + iy;
     if (set[slot]) {
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial", "%s%s is given twice",
-                         rate ? "d" : "", fmb_model_coord_name(m, iy));
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial", "%s%s is given twice", rate ? "d" : "",
+                         fmb_model_coord_name(m, iy));
       break;
     }
     set[slot] = 1;
@@ -371,31 +406,35 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
   return st;
 }
 
-static fmb_status read_wrench(const fmb_yaml *y, struct fy_node *v, int line,
-                              const char *where, fmb_scenario *sc, int body) {
+static fmb_status read_wrench(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                              fmb_scenario *sc, int body) {
   fmb_status st;
-  if ((st = fmb_yaml_map(y, v, line, where, "a body input"))) return st;
+  if ((st = fmb_yaml_map(y, v, line, where, "a body input")))
+    return st;
   line = fmb_yaml_line(v, line);
-  if ((st = fmb_yaml_check_keys(y, v, line, where, wrench_keys))) return st;
+  if ((st = fmb_yaml_check_keys(y, v, line, where, wrench_keys)))
+    return st;
   for (int part = 0; part < 2; part++) {
     int vline, count;
     struct fy_node *seq = fmb_yaml_get(v, wrench_keys[part], &vline);
-    if (!seq) continue;
-    if ((st = fmb_yaml_seq(y, seq, vline, where, wrench_keys[part], &count))) return st;
+    if (!seq)
+      continue;
+    if ((st = fmb_yaml_seq(y, seq, vline, where, wrench_keys[part], &count)))
+      return st;
     if (count != 3)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
                            "%s must have 3 signals (x, y, z, inertial frame), found %d",
                            wrench_keys[part], count);
     for (int i = 0; i < 3; i++) {
       fmb_signal **slot = &sc->wrench_input[6 * body + 3 * part + i];
-      if ((st = read_signal(y, fmb_yaml_item(seq, i), vline, where, slot))) return st;
+      if ((st = read_signal(y, fmb_yaml_item(seq, i), vline, where, slot)))
+        return st;
     }
   }
   return FMB_OK;
 }
 
-static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line,
-                              fmb_scenario *sc) {
+static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
   const fmb_model *m = sc->model;
   fmb_status st = fmb_yaml_map(y, map, line, "", "inputs");
   void *it = NULL;
@@ -404,7 +443,8 @@ static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line,
     struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
     int kline = fmb_yaml_line(k, line), vline = fmb_yaml_line(v, kline);
     char key[FMB_NAME_MAX], where[FMB_NAME_MAX + 16];
-    if ((st = fmb_yaml_string(y, k, kline, "inputs", "key", key, sizeof key))) break;
+    if ((st = fmb_yaml_string(y, k, kline, "inputs", "key", key, sizeof key)))
+      break;
     snprintf(where, sizeof where, "inputs.%s", key);
     int b = fmb_model_find_body(m, key);
     if (b >= 0) {
@@ -450,7 +490,8 @@ static fmb_status read_choice(const fmb_yaml *y, struct fy_node *root, const cha
   int line;
   char buf[32];
   struct fy_node *n = fmb_yaml_get(root, key, &line);
-  if (!n) return FMB_OK;
+  if (!n)
+    return FMB_OK;
   if (fmb_yaml_string(y, n, line, "", key, buf, sizeof buf) || (strcmp(buf, a) && strcmp(buf, b)))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must be %s or %s", key, a, b);
   *out = !strcmp(buf, b);
@@ -462,21 +503,22 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
   int line;
   char rel[FMB_PATH_MAX];
   fmb_status st = fmb_yaml_require(y, root, 1, "", "model", &n, &line);
-  if (!st) st = fmb_yaml_string(y, n, line, "", "model", rel, sizeof rel);
-  if (st) return st;
+  if (!st)
+    st = fmb_yaml_string(y, n, line, "", "model", rel, sizeof rel);
+  if (st)
+    return st;
   if (fmb_path_join_dir(y->file, rel, sc->model_file, sizeof sc->model_file))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "model path is too long");
   FILE *fp = fopen(sc->model_file, "rb");
   if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_IO, line, "", "cannot open model file '%s': %s",
-                         sc->model_file, strerror(errno));
+    return fmb_yaml_fail(y, FMB_ERR_IO, line, "", "cannot open model file '%s': %s", sc->model_file,
+                         strerror(errno));
   fclose(fp);
   sc->model = fmb_model_load(sc->model_file, y->err);
   if (!sc->model) {
     fmb_error *e = y->err;
     size_t used = strlen(e->msg);
-    snprintf(e->msg + used, sizeof e->msg - used, " (model of scenario %s:%d)", y->file,
-             line);
+    snprintf(e->msg + used, sizeof e->msg - used, " (model of scenario %s:%d)", y->file, line);
     return e->status;
   }
   return FMB_OK;
@@ -486,9 +528,12 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
   fmb_status st;
   struct fy_node *n;
   int line, present, choice;
-  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys))) return st;
-  if ((st = fmb_yaml_header(y, root, "flexmb-scenario"))) return st;
-  if ((st = read_model_ref(y, root, sc))) return st;
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
+    return st;
+  if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
+    return st;
+  if ((st = read_model_ref(y, root, sc)))
+    return st;
   const fmb_model *m = sc->model;
   int ny = fmb_model_ny(m), nb = fmb_model_nbody(m), nstate = fmb_model_nstate(m);
 
@@ -496,8 +541,7 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
       (st = fmb_yaml_number(y, n, line, "", "t_final", &sc->t_final)))
     return st;
   if (!(sc->t_final > 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "t_final must be > 0, got %.17g",
-                         sc->t_final);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "t_final must be > 0, got %.17g", sc->t_final);
   if ((st = fmb_yaml_require(y, root, 1, "", "dt", &n, &line)) ||
       (st = fmb_yaml_number(y, n, line, "", "dt", &sc->dt)))
     return st;
@@ -509,20 +553,24 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
   sc->output_every = 1;
   if ((n = fmb_yaml_get(root, "output_every", &line))) {
     long k;
-    if ((st = fmb_yaml_int(y, n, line, "", "output_every", &k))) return st;
+    if ((st = fmb_yaml_int(y, n, line, "", "output_every", &k)))
+      return st;
     if (k < 1)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "output_every must be >= 1, got %ld", k);
     sc->output_every = (int)k;
   }
   choice = 0;
-  if ((st = read_choice(y, root, "integrator", "gill", "rk4", &choice))) return st;
+  if ((st = read_choice(y, root, "integrator", "gill", "rk4", &choice)))
+    return st;
   sc->method = choice ? FMB_METHOD_RK4 : FMB_METHOD_GILL;
   fmb_options_default(&sc->options);
   choice = sc->options.solver == FMB_SOLVER_CHOLESKY;
-  if ((st = read_choice(y, root, "solver", "gauss", "cholesky", &choice))) return st;
+  if ((st = read_choice(y, root, "solver", "gauss", "cholesky", &choice)))
+    return st;
   sc->options.solver = choice ? FMB_SOLVER_CHOLESKY : FMB_SOLVER_GAUSS;
   double eps;
-  if ((st = opt_number(y, root, "", "refine_epsilon", &eps, &present))) return st;
+  if ((st = opt_number(y, root, "", "refine_epsilon", &eps, &present)))
+    return st;
   if (present) {
     fmb_yaml_get(root, "refine_epsilon", &line);
     if (!(eps > 0))
@@ -532,7 +580,8 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
   }
   if ((n = fmb_yaml_get(root, "refine_max_iterations", &line))) {
     long k;
-    if ((st = fmb_yaml_int(y, n, line, "", "refine_max_iterations", &k))) return st;
+    if ((st = fmb_yaml_int(y, n, line, "", "refine_max_iterations", &k)))
+      return st;
     if (k < 1)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
                            "refine_max_iterations must be >= 1, got %ld", k);
@@ -541,13 +590,15 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
 
   if ((n = fmb_yaml_get(root, "columns", &line))) {
     int count;
-    if ((st = fmb_yaml_seq(y, n, line, "", "columns", &count))) return st;
+    if ((st = fmb_yaml_seq(y, n, line, "", "columns", &count)))
+      return st;
     line = fmb_yaml_line(n, line);
     if (count < 1)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
                            "columns must name at least one column (leave it out for all)");
     sc->columns = calloc((size_t)count, sizeof *sc->columns);
-    if (!sc->columns) return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
+    if (!sc->columns)
+      return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
     for (int i = 0; i < count; i++) {
       char f[24];
       snprintf(f, sizeof f, "columns[%d]", i);
@@ -577,7 +628,8 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
 
 fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err) {
   fmb_error local;
-  if (!err) err = &local;
+  if (!err)
+    err = &local;
   fmb_error_clear(err);
   fmb_yaml y = {path, err, NULL};
   if (!path || strlen(path) >= FMB_PATH_MAX) {
@@ -585,7 +637,8 @@ fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err) {
     return NULL;
   }
   struct fy_node *root;
-  if (fmb_yaml_open(&y, path, err, &root)) return NULL;
+  if (fmb_yaml_open(&y, path, err, &root))
+    return NULL;
   fmb_scenario *sc = calloc(1, sizeof *sc);
   fmb_status st = sc ? FMB_OK : fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
   if (!st) {

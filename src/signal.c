@@ -10,28 +10,31 @@ typedef enum { SIG_CONST, SIG_SINE, SIG_SUM, SIG_TABLE } sig_kind;
 
 struct fmb_signal {
   sig_kind kind;
-  double value;                            /* const */
-  double amplitude, omega, phase, offset;  /* sine */
-  int n;                                   /* sum: terms; table: samples */
-  fmb_signal **terms;                      /* sum */
-  double *t, *v;                           /* table */
+  double value;                           /* const */
+  double amplitude, omega, phase, offset; /* sine */
+  int n;                                  /* sum: terms; table: samples */
+  fmb_signal **terms;                     /* sum */
+  double *t, *v;                          /* table */
 };
 
 static fmb_signal *sig_new(sig_kind kind) {
   fmb_signal *s = calloc(1, sizeof *s);
-  if (s) s->kind = kind;
+  if (s)
+    s->kind = kind;
   return s;
 }
 
 fmb_signal *fmb_signal_const(double value) {
   fmb_signal *s = sig_new(SIG_CONST);
-  if (s) s->value = value;
+  if (s)
+    s->value = value;
   return s;
 }
 
 fmb_signal *fmb_signal_sine(double amplitude, double omega, double phase, double offset) {
   fmb_signal *s = sig_new(SIG_SINE);
-  if (!s) return NULL;
+  if (!s)
+    return NULL;
   s->amplitude = amplitude;
   s->omega = omega;
   s->phase = phase;
@@ -49,20 +52,25 @@ fmb_signal *fmb_signal_sum(fmb_signal **terms, int n_terms) {
     }
   }
   if (!s) { /* ownership was transferred: release the terms on failure too */
-    for (int i = 0; i < n_terms; i++) fmb_signal_free(terms[i]);
+    for (int i = 0; i < n_terms; i++)
+      fmb_signal_free(terms[i]);
     return NULL;
   }
   s->n = n_terms;
-  for (int i = 0; i < n_terms; i++) s->terms[i] = terms[i];
+  for (int i = 0; i < n_terms; i++)
+    s->terms[i] = terms[i];
   return s;
 }
 
 fmb_signal *fmb_signal_table(const double *t, const double *v, int n) {
-  if (n < 1 || !t || !v) return NULL;
+  if (n < 1 || !t || !v)
+    return NULL;
   for (int i = 0; i < n; i++)
-    if (!isfinite(t[i]) || !isfinite(v[i]) || (i > 0 && !(t[i] > t[i - 1]))) return NULL;
+    if (!isfinite(t[i]) || !isfinite(v[i]) || (i > 0 && !(t[i] > t[i - 1])))
+      return NULL;
   fmb_signal *s = sig_new(SIG_TABLE);
-  if (!s) return NULL;
+  if (!s)
+    return NULL;
   s->t = malloc((size_t)n * sizeof *s->t);
   s->v = malloc((size_t)n * sizeof *s->v);
   if (!s->t || !s->v) {
@@ -77,8 +85,10 @@ fmb_signal *fmb_signal_table(const double *t, const double *v, int n) {
 
 /* Linear interpolation in a strictly increasing table, constant outside it. */
 static double table_eval(const fmb_signal *s, double t) {
-  if (t <= s->t[0]) return s->v[0];
-  if (t >= s->t[s->n - 1]) return s->v[s->n - 1];
+  if (t <= s->t[0])
+    return s->v[0];
+  if (t >= s->t[s->n - 1])
+    return s->v[s->n - 1];
   int lo = 0, hi = s->n - 1; /* invariant: t[lo] < t < t[hi] */
   while (hi - lo > 1) {
     int mid = lo + (hi - lo) / 2;
@@ -92,23 +102,30 @@ static double table_eval(const fmb_signal *s, double t) {
 }
 
 double fmb_signal_eval(const fmb_signal *s, double t) {
-  if (!s) return 0.0;
+  if (!s)
+    return 0.0;
   switch (s->kind) {
-  case SIG_CONST: return s->value;
-  case SIG_SINE: return s->offset + s->amplitude * sin(s->omega * t + s->phase);
+  case SIG_CONST:
+    return s->value;
+  case SIG_SINE:
+    return s->offset + s->amplitude * sin(s->omega * t + s->phase);
   case SIG_SUM: {
     double sum = 0.0;
-    for (int i = 0; i < s->n; i++) sum += fmb_signal_eval(s->terms[i], t);
+    for (int i = 0; i < s->n; i++)
+      sum += fmb_signal_eval(s->terms[i], t);
     return sum;
   }
-  case SIG_TABLE: return table_eval(s, t);
+  case SIG_TABLE:
+    return table_eval(s, t);
   }
   return 0.0;
 }
 
 void fmb_signal_free(fmb_signal *s) {
-  if (!s) return;
-  for (int i = 0; i < s->n && s->terms; i++) fmb_signal_free(s->terms[i]);
+  if (!s)
+    return;
+  for (int i = 0; i < s->n && s->terms; i++)
+    fmb_signal_free(s->terms[i]);
   free(s->terms);
   free(s->t);
   free(s->v);

@@ -12,7 +12,8 @@
 fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const char *where,
                          const char *fmt, ...) {
   fmb_error *err = y->err;
-  if (!err) return status;
+  if (!err)
+    return status;
   va_list ap;
   err->status = status;
   snprintf(err->file, sizeof err->file, "%s", y->file ? y->file : "");
@@ -25,8 +26,7 @@ fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const c
   return status;
 }
 
-fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err,
-                         struct fy_node **root) {
+fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root) {
   y->file = path;
   y->err = err;
   y->doc = NULL;
@@ -42,7 +42,8 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err,
   dcfg.fp = NULL;
   dcfg.colorize = false;
   struct fy_diag *diag = fy_diag_create(&dcfg);
-  if (!diag) return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory creating parser");
+  if (!diag)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory creating parser");
   fy_diag_set_collect_errors(diag, true);
   struct fy_parse_cfg pcfg;
   memset(&pcfg, 0, sizeof pcfg);
@@ -57,17 +58,16 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err,
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, e->line, "", "YAML syntax error: %s",
                          e->msg ? e->msg : "unknown");
     else
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "",
-                         "file is empty or holds no YAML document");
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "file is empty or holds no YAML document");
     fy_diag_destroy(diag);
     return st;
   }
   fy_diag_destroy(diag);
   struct fy_node *r = fy_document_root(y->doc);
   if (!r || !fy_node_is_mapping(r)) {
-    fmb_status st = fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(r, 1), "",
-                                  "the document must be a mapping of fields (got %s)",
-                                  fmb_yaml_kind(r));
+    fmb_status st =
+        fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(r, 1), "",
+                      "the document must be a mapping of fields (got %s)", fmb_yaml_kind(r));
     fmb_yaml_close(y);
     return st;
   }
@@ -76,12 +76,14 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err,
 }
 
 void fmb_yaml_close(fmb_yaml *y) {
-  if (y->doc) fy_document_destroy(y->doc);
+  if (y->doc)
+    fy_document_destroy(y->doc);
   y->doc = NULL;
 }
 
 int fmb_yaml_line(struct fy_node *n, int fallback) {
-  if (!n) return fallback;
+  if (!n)
+    return fallback;
   switch (fy_node_get_type(n)) {
   case FYNT_SCALAR: {
     struct fy_token *t = fy_node_get_scalar_token(n);
@@ -103,21 +105,28 @@ int fmb_yaml_line(struct fy_node *n, int fallback) {
 }
 
 int fmb_yaml_is_null(struct fy_node *n) {
-  if (!n) return 1;
-  if (!fy_node_is_scalar(n) || fy_node_get_style(n) != FYNS_PLAIN) return 0;
+  if (!n)
+    return 1;
+  if (!fy_node_is_scalar(n) || fy_node_get_style(n) != FYNS_PLAIN)
+    return 0;
   size_t len = 0;
   const char *s = fy_node_get_scalar(n, &len);
-  if (!s || len == 0) return 1;
+  if (!s || len == 0)
+    return 1;
   return (len == 1 && s[0] == '~') ||
          (len == 4 && (!memcmp(s, "null", 4) || !memcmp(s, "Null", 4) || !memcmp(s, "NULL", 4)));
 }
 
 const char *fmb_yaml_kind(struct fy_node *n) {
-  if (fmb_yaml_is_null(n)) return "nothing (null)";
+  if (fmb_yaml_is_null(n))
+    return "nothing (null)";
   switch (fy_node_get_type(n)) {
-  case FYNT_MAPPING: return "a mapping";
-  case FYNT_SEQUENCE: return "a sequence";
-  default: break;
+  case FYNT_MAPPING:
+    return "a mapping";
+  case FYNT_SEQUENCE:
+    return "a sequence";
+  default:
+    break;
   }
   return fy_node_get_style(n) == FYNS_PLAIN ? "a plain scalar" : "a quoted string";
 }
@@ -126,8 +135,10 @@ const char *fmb_yaml_kind(struct fy_node *n) {
 static const char *scalar_text(struct fy_node *n, char *buf, size_t bufsz) {
   size_t len = 0;
   const char *s = n && fy_node_is_scalar(n) ? fy_node_get_scalar(n, &len) : NULL;
-  if (!s) s = "";
-  if (len >= bufsz) len = bufsz - 1;
+  if (!s)
+    s = "";
+  if (len >= bufsz)
+    len = bufsz - 1;
   memcpy(buf, s, len);
   buf[len] = '\0';
   return buf;
@@ -161,13 +172,14 @@ fmb_status fmb_yaml_check_keys(const fmb_yaml *y, struct fy_node *map, int map_l
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "field names must be scalars");
     int ok = 0;
     for (int i = 0; allowed[i]; i++)
-      if (key_is(k, allowed[i])) ok = 1;
+      if (key_is(k, allowed[i]))
+        ok = 1;
     if (!ok) {
       char list[512] = "", name[64];
       size_t used = 0;
       for (int i = 0; allowed[i] && used < sizeof list; i++)
-        used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "",
-                                 allowed[i]);
+        used +=
+            (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                            "unknown field '%s' (expected one of: %s)",
                            scalar_text(k, name, sizeof name), list);
@@ -183,21 +195,20 @@ struct fy_node *fmb_yaml_get(struct fy_node *map, const char *key, int *line) {
     struct fy_node *k = fy_node_pair_key(p);
     if (key_is(k, key)) {
       struct fy_node *v = fy_node_pair_value(p);
-      if (line) *line = fmb_yaml_line(v, fmb_yaml_line(k, 0));
-      return v ? v : k; /* a null value still counts as present */
+      if (line)
+        *line = fmb_yaml_line(k, 0); /* the key's line: where the field starts */
+      return v ? v : k;              /* a null value still counts as present */
     }
   }
   return NULL;
 }
 
-fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line,
-                            const char *where, const char *key, struct fy_node **val,
-                            int *line) {
+fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line, const char *where,
+                            const char *key, struct fy_node **val, int *line) {
   *val = fmb_yaml_get(map, key, line);
   if (!*val) {
     *line = map_line;
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, map_line, where, "missing required field '%s'",
-                         key);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, map_line, where, "missing required field '%s'", key);
   }
   return FMB_OK;
 }
@@ -206,8 +217,7 @@ fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const
                            const char *field, double *out) {
   char buf[80], g[96];
   line = fmb_yaml_line(n, line);
-  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) ||
-      fy_node_get_style(n) != FYNS_PLAIN)
+  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_get_style(n) != FYNS_PLAIN)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got %s", field,
                          got(n, g, sizeof g));
   size_t len = 0;
@@ -216,19 +226,20 @@ fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: number too long", field);
   scalar_text(n, buf, sizeof buf);
   const char *s = buf + (buf[0] == '+' || buf[0] == '-');
-  if (s[0] == '.') s++; /* YAML's .nan, .inf */
+  if (s[0] == '.')
+    s++; /* YAML's .nan, .inf */
   if (!strcasecmp(s, "nan") || !strcasecmp(s, "inf") || !strcasecmp(s, "infinity"))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "%s must be a finite number, got '%s'", field, buf);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'",
+                         field, buf);
   char *end = NULL;
   errno = 0;
   double v = strtod(buf, &end);
   if (end == buf || *end != '\0')
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got '%s'",
-                         field, buf);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got '%s'", field,
+                         buf);
   if (!isfinite(v))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "%s must be a finite number, got '%s'", field, buf);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'",
+                         field, buf);
   *out = v;
   return FMB_OK;
 }
@@ -237,17 +248,16 @@ fmb_status fmb_yaml_int(const fmb_yaml *y, struct fy_node *n, int line, const ch
                         const char *field, long *out) {
   char buf[80], g[96];
   line = fmb_yaml_line(n, line);
-  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) ||
-      fy_node_get_style(n) != FYNS_PLAIN)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got %s",
-                         field, got(n, g, sizeof g));
+  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_get_style(n) != FYNS_PLAIN)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got %s", field,
+                         got(n, g, sizeof g));
   scalar_text(n, buf, sizeof buf);
   char *end = NULL;
   errno = 0;
   long v = strtol(buf, &end, 10);
   if (end == buf || *end != '\0' || errno == ERANGE || v > 1000000000L || v < -1000000000L)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got '%s'",
-                         field, buf);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got '%s'", field,
+                         buf);
   *out = v;
   return FMB_OK;
 }
@@ -267,8 +277,8 @@ fmb_status fmb_yaml_bool(const fmb_yaml *y, struct fy_node *n, int line, const c
       return FMB_OK;
     }
   }
-  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be true or false, got %s",
-                       field, got(n, g, sizeof g));
+  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be true or false, got %s", field,
+                       got(n, g, sizeof g));
 }
 
 fmb_status fmb_yaml_string(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
@@ -281,8 +291,8 @@ fmb_status fmb_yaml_string(const fmb_yaml *y, struct fy_node *n, int line, const
   size_t len = 0;
   const char *s = fy_node_get_scalar(n, &len);
   if (!s || len >= bufsz || memchr(s, '\0', len))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "%s is too long (at most %zu characters)", field, bufsz - 1);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s is too long (at most %zu characters)",
+                         field, bufsz - 1);
   memcpy(buf, s, len);
   buf[len] = '\0';
   return FMB_OK;
@@ -311,18 +321,19 @@ fmb_status fmb_yaml_vec(const fmb_yaml *y, struct fy_node *n, int line, const ch
                         const char *field, int count, double *out) {
   int len = 0;
   fmb_status st = fmb_yaml_seq(y, n, line, where, field, &len);
-  if (st) return st;
-  line = fmb_yaml_line(n, line);
+  if (st)
+    return st;
   if (len != count)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must have %d values, found %d",
-                         field, count, len);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must have %d values, found %d", field,
+                         count, len);
   void *it = NULL;
   struct fy_node *item;
   int i = 0;
   while ((item = fy_node_sequence_iterate(n, &it))) {
     char f[FMB_NAME_MAX + 16];
     snprintf(f, sizeof f, "%s[%d]", field, i);
-    if ((st = fmb_yaml_number(y, item, line, where, f, &out[i]))) return st;
+    if ((st = fmb_yaml_number(y, item, line, where, f, &out[i])))
+      return st;
     i++;
   }
   return FMB_OK;
@@ -338,13 +349,15 @@ fmb_status fmb_yaml_header(const fmb_yaml *y, struct fy_node *root, const char *
   char fmt[64];
   long version;
   fmb_status st;
-  if ((st = fmb_yaml_require(y, root, 1, "", "format", &n, &line))) return st;
-  if ((st = fmb_yaml_string(y, n, line, "", "format", fmt, sizeof fmt)) ||
-      strcmp(fmt, format))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                         "format must be '%s' (this is not a %s file)", format, format);
-  if ((st = fmb_yaml_require(y, root, 1, "", "version", &n, &line))) return st;
-  if ((st = fmb_yaml_int(y, n, line, "", "version", &version))) return st;
+  if ((st = fmb_yaml_require(y, root, 1, "", "format", &n, &line)))
+    return st;
+  if ((st = fmb_yaml_string(y, n, line, "", "format", fmt, sizeof fmt)) || strcmp(fmt, format))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "format must be '%s' (this is not a %s file)",
+                         format, format);
+  if ((st = fmb_yaml_require(y, root, 1, "", "version", &n, &line)))
+    return st;
+  if ((st = fmb_yaml_int(y, n, line, "", "version", &version)))
+    return st;
   if (version != 1)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
                          "unsupported %s version %ld (this reader knows version 1)", format,

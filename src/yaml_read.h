@@ -18,8 +18,7 @@ typedef struct fmb_yaml {
 } fmb_yaml;
 
 /* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. */
-fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err,
-                         struct fy_node **root);
+fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root);
 void fmb_yaml_close(fmb_yaml *y);
 
 /* Record an error (status, line, where, printf-style message); returns status. */
@@ -42,12 +41,11 @@ int fmb_yaml_is_null(struct fy_node *n);
 /* Every key of map must be a scalar found in allowed (NULL-terminated). */
 fmb_status fmb_yaml_check_keys(const fmb_yaml *y, struct fy_node *map, int map_line,
                                const char *where, const char *const *allowed);
-/* Value of key in map (NULL if absent); *line gets the value's line (key line if none). */
+/* Value of key in map (NULL if absent); *line gets the key's line. */
 struct fy_node *fmb_yaml_get(struct fy_node *map, const char *key, int *line);
 /* Like fmb_yaml_get, but a missing key is an error "missing required field 'key'". */
-fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line,
-                            const char *where, const char *key, struct fy_node **val,
-                            int *line);
+fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line, const char *where,
+                            const char *key, struct fy_node **val, int *line);
 
 /* Typed reads of a node; field names the value in messages (e.g. "mass", "p[2]"). */
 fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,

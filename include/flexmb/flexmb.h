@@ -184,7 +184,7 @@ typedef struct fmb_options {
   double max_omega_dt;    /* guard: refuse dt when omega_max·dt exceeds this (RK4 ~2.8) */
 } fmb_options;
 
-/* Defaults: Gauss, eps 1e-12, 20 iterations, |cos beta| >= 1e-6, omega·dt <= 2.5. */
+/* Defaults: Gauss, eps 1e-12, 20 iterations, |cos beta| >= 1e-3, omega·dt <= 2.5. */
 void fmb_options_default(fmb_options *opt);
 
 /* ------------------------------------------------------------------------------------------
@@ -267,7 +267,7 @@ typedef struct fmb_outputs {
   double momentum[3];        /* total linear momentum (kg m/s), inertial frame */
   double angmom[3];          /* total angular momentum about the inertial origin */
   double momentum_scale;     /* sum over bodies of |p_j|: scale for relative momentum drift */
-  double angmom_scale;       /* sum over bodies of |L_j| about the origin: same for L */
+  double angmom_scale;       /* sum over bodies of |r_j x p_j| + |h_j|: same for L */
   double energy_kinetic;     /* exact kinetic energy, flexible parts included (J) */
   double energy_elastic;     /* 1/2 a^T K a summed over flexible bodies (J) */
   double work_input;         /* cumulative work of hinge torques and wrenches (J) */

@@ -8,7 +8,7 @@ n_modes: 2
 frequencies_hz: [0.85, 5.31]
 damping_ratios: [0.01, 0.02]
 hinge:
-  point: [0.1, 0.2, 0.3]
+  point: [0, 0, 0]
   phi_t: [[1, 2], [3, 4], [5, 6]]
   phi_r: [[7, 8], [9, 10], [11, 12]]
 nodes:

@@ -1,0 +1,494 @@
+/* flexmb modal: FE modal analysis of a rectangular plate (solar wing) and the modal data file
+ * for the engine (docs/fe_modal.md, docs/modal_format.md). */
+#ifdef FLEXMB_HAVE_FE
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+#include "flexmb/fe.h"
+#include "flexmb/files.h"
+
+static void modal_usage(FILE *fp) {
+  fprintf(fp,
+          "usage: flexmb modal --length L --width W --thickness C --density RHO --youngs E\n"
+          "                    [options] [-o FILE] [--summary-json FILE]\n"
+          "       flexmb modal --table3 [--nx N]\n"
+          "\n"
+          "FE modal analysis of a flat rectangular plate: mid-surface y = 0, x in [-W/2, W/2],\n"
+          "z in [0, L], root edge z = 0 (spec PAPER_MODEL.md §4). MITC4 Mindlin plate + QM6\n"
+          "membrane elements, lumped translational masses, block Lanczos shift-invert on a\n"
+          "CHOLMOD factorization. Prints every mode's frequency, type (bending, torsion,\n"
+          "in-plane, rigid) and residual ||K phi - w^2 M phi|| / ||K phi||.\n"
+          "\n"
+          "plate (SI units):\n"
+          "  --length L          length along z (m), required\n"
+          "  --width W           width along x (m), required\n"
+          "  --thickness C       thickness along y (m), required\n"
+          "  --density RHO       density (kg/m^3), required\n"
+          "  --youngs E          Young's modulus (Pa), required\n"
+          "  --poisson NU        Poisson's ratio (default 0.3)\n"
+          "  --shear-factor K    Mindlin shear correction factor (default 5/6)\n"
+          "mesh and boundary conditions:\n"
+          "  --mesh NXxNZ        NX elements across the width, NZ along the length; NX even\n"
+          "                      puts a node on x = 0, so the tip (0, 0, L) is a node\n"
+          "                      (default: --nx elements across, near-square elements)\n"
+          "  --nx N              elements across the width when --mesh is not given (12)\n"
+          "  --bc BC             root-clamped (default)  whole root edge z = 0 clamped\n"
+          "                      root-segment:WIDTH      root clamped for |x| <= WIDTH/2 (yoke)\n"
+          "                      point                   root centre (0,0,0) clamped\n"
+          "                      free                    free-free (six rigid-body modes)\n"
+          "eigen-solver:\n"
+          "  --modes M           number of lowest modes (default 5; rigid modes count)\n"
+          "  --tol T             Lanczos Ritz tolerance (default 1e-10)\n"
+          "  --block B           block size (default 6 free, 4 otherwise)\n"
+          "output:\n"
+          "  -o, --output FILE   write the modal data file (docs/modal_format.md)\n"
+          "  --damping Z[,Z...]  modal damping ratios: one for all modes or M values (0)\n"
+          "  --hinge X,Y,Z       hinge point Q for phi_t, phi_r (default 0,0,0 = root centre)\n"
+          "  --mirror z|none     mirror the written data through z = 0 (wings B3, B12)\n"
+          "  --summary-json FILE frequencies_hz, mode_types, residuals and run details\n"
+          "  --compare robot|target|none|auto  print the paper's Table 3 beside the result\n"
+          "                      (auto, the default: when the plate is a Table 2 wing)\n"
+          "  --table3            run both Table 2 wings under every BC (root-segment width\n"
+          "                      W/2) and print them beside Table 3 and the spec's values\n"
+          "  --quiet             no table on stdout\n"
+          "  -h, --help          this text\n"
+          "\n"
+          "The command line is recorded in the file's generator field. Exit codes: 0 ok,\n"
+          "2 bad input, 3 numerical failure, 4 I/O error, 5 out of memory.\n");
+}
+
+/* Paper Table 3 (ANSYS) and the spec's converged root-clamped values, PAPER_MODEL.md §4. */
+typedef struct wing_ref {
+  const char *name;
+  double length, width;
+  double table3[5];
+  double spec[5];
+} wing_ref;
+
+static const wing_ref wing_refs[2] = {
+    {"robot wing B2/B3", 8.88, 2.33, {0.5661, 3.2373, 3.9854, 7.9756, 10.646},
+     {0.850, 5.315, 6.560, 14.92, 20.30}},
+    {"target wing B11/B12", 16.262, 2.29, {0.1841, 1.1154, 2.4119, 3.0026, 5.4288},
+     {0.2517, 1.577, 3.524, 4.421, 8.684}}};
+
+static const wing_ref *match_wing(const fmb_fe_plate *p) {
+  for (int i = 0; i < 2; i++) {
+    const wing_ref *w = &wing_refs[i];
+    if (fabs(p->length - w->length) < 1e-9 && fabs(p->width - w->width) < 1e-9 &&
+        fabs(p->thickness - 0.025) < 1e-12 && fabs(p->density - 30.0) < 1e-9 &&
+        fabs(p->youngs - 8e9) < 1e-3 && fabs(p->poisson - 0.3) < 1e-12)
+      return w;
+  }
+  return NULL;
+}
+
+static int bad_arg(const char *opt, const char *val, const char *expected) {
+  fprintf(stderr, "flexmb modal: %s: expected %s, got '%s' (see --help)\n", opt, expected,
+          val ? val : "");
+  return 2;
+}
+
+static int parse_double(const char *s, double *v) {
+  char *end;
+  if (!s || !*s)
+    return 0;
+  *v = strtod(s, &end);
+  return *end == '\0' && isfinite(*v);
+}
+
+static int parse_int(const char *s, int *v) {
+  char *end;
+  if (!s || !*s)
+    return 0;
+  long l = strtol(s, &end, 10);
+  if (*end != '\0' || l < -1000000000L || l > 1000000000L)
+    return 0;
+  *v = (int)l;
+  return 1;
+}
+
+/* Comma-separated list of up to max finite numbers; returns the count or -1. */
+static int parse_list(const char *s, double *v, int max) {
+  int n = 0;
+  char buf[4096];
+  if (!s || strlen(s) >= sizeof buf)
+    return -1;
+  strcpy(buf, s);
+  for (char *tok = buf, *next; tok; tok = next) {
+    next = strchr(tok, ',');
+    if (next)
+      *next++ = '\0';
+    if (n >= max || !parse_double(tok, &v[n]))
+      return -1;
+    n++;
+  }
+  return n;
+}
+
+static int parse_bc(const char *s, fmb_fe_plate *p) {
+  if (!strcmp(s, "root-clamped"))
+    p->bc = FMB_FE_BC_ROOT_CLAMPED;
+  else if (!strcmp(s, "point"))
+    p->bc = FMB_FE_BC_POINT;
+  else if (!strcmp(s, "free"))
+    p->bc = FMB_FE_BC_FREE;
+  else if (!strncmp(s, "root-segment:", 13) && parse_double(s + 13, &p->segment_width) &&
+           p->segment_width > 0.0)
+    p->bc = FMB_FE_BC_ROOT_SEGMENT;
+  else
+    return 0;
+  return 1;
+}
+
+static double now_seconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void json_list(FILE *fp, const char *key, const double *v, int n, int last) {
+  fprintf(fp, "  \"%s\": [", key);
+  for (int i = 0; i < n; i++)
+    fprintf(fp, "%s%.17g", i ? ", " : "", v[i]);
+  fprintf(fp, "]%s\n", last ? "" : ",");
+}
+
+static void json_string(FILE *fp, const char *s) {
+  fputc('"', fp);
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\')
+      fprintf(fp, "\\%c", c);
+    else if (c < 0x20)
+      fprintf(fp, "\\u%04x", c);
+    else
+      fputc(c, fp);
+  }
+  fputc('"', fp);
+}
+
+static int write_summary(const char *path, const char *generator, const fmb_fe_plate *p,
+                         const fmb_fe_modes *r, double seconds, const wing_ref *ref) {
+  FILE *fp = fopen(path, "w");
+  if (!fp) {
+    fprintf(stderr, "flexmb modal: %s: cannot open for writing\n", path);
+    return 4;
+  }
+  double total = 0.0;
+  for (int n = 0; n < r->n_nodes; n++)
+    total += r->node_mass[n];
+  fprintf(fp, "{\n  \"generator\": ");
+  json_string(fp, generator);
+  fprintf(fp,
+          ",\n  \"plate\": {\"length\": %.17g, \"width\": %.17g, \"thickness\": %.17g, "
+          "\"density\": %.17g, \"youngs\": %.17g, \"poisson\": %.17g, \"shear_factor\": "
+          "%.17g},\n",
+          p->length, p->width, p->thickness, p->density, p->youngs, p->poisson,
+          p->shear_factor);
+  fprintf(fp, "  \"bc\": \"%s\",\n  \"segment_width\": %.17g,\n", fmb_fe_bc_name(p->bc),
+          p->bc == FMB_FE_BC_ROOT_SEGMENT ? p->segment_width : 0.0);
+  fprintf(fp, "  \"mesh\": [%d, %d],\n  \"n_nodes\": %d,\n  \"n_dof\": %d,\n", p->nx, p->nz,
+          r->n_nodes, r->n_dof);
+  fprintf(fp, "  \"total_mass\": %.17g,\n  \"normalization_error\": %.17g,\n", total,
+          fmb_fe_normalization_error(r));
+  fprintf(fp, "  \"shift\": %.17g,\n  \"basis_size\": %d,\n  \"n_solves\": %d,\n", r->shift,
+          r->basis_size, r->n_solves);
+  fprintf(fp, "  \"seconds\": %.6f,\n", seconds);
+  json_list(fp, "frequencies_hz", r->freq_hz, r->n_modes, 0);
+  json_list(fp, "omega2", r->omega2, r->n_modes, 0);
+  fprintf(fp, "  \"mode_types\": [");
+  for (int i = 0; i < r->n_modes; i++)
+    fprintf(fp, "%s\"%s\"", i ? ", " : "", fmb_fe_mode_type_name(r->type[i]));
+  fprintf(fp, "],\n");
+  json_list(fp, "inplane_share", r->inplane_share, r->n_modes, 0);
+  json_list(fp, "residuals", r->residual, r->n_modes, ref == NULL);
+  if (ref) {
+    fprintf(fp, "  \"reference\": {\"name\": \"%s\",\n", ref->name);
+    fprintf(fp, "  ");
+    json_list(fp, "table3_hz", ref->table3, 5, 0);
+    fprintf(fp, "  ");
+    json_list(fp, "spec_root_clamped_hz", ref->spec, 5, 1);
+    fprintf(fp, "  }\n");
+  }
+  fprintf(fp, "}\n");
+  int bad = ferror(fp);
+  if (fclose(fp) != 0 || bad) {
+    fprintf(stderr, "flexmb modal: %s: write error\n", path);
+    return 4;
+  }
+  return 0;
+}
+
+static void print_table(const fmb_fe_plate *p, const fmb_fe_modes *r, double seconds,
+                        const wing_ref *ref) {
+  printf("plate L = %g m, w = %g m, c = %g m, rho = %g, E = %g, nu = %g; BC %s",
+         p->length, p->width, p->thickness, p->density, p->youngs, p->poisson,
+         fmb_fe_bc_name(p->bc));
+  if (p->bc == FMB_FE_BC_ROOT_SEGMENT)
+    printf(" (width %g m)", p->segment_width);
+  printf("\nmesh %d x %d: %d nodes, %d DOFs; Lanczos basis %d, %d solves, %.2f s\n", p->nx,
+         p->nz, r->n_nodes, r->n_dof, r->basis_size, r->n_solves, seconds);
+  printf("mass-normalization error %.2e\n", fmb_fe_normalization_error(r));
+  if (ref)
+    printf("%s: Table 3 = paper (ANSYS); spec = converged root-clamped FE (PAPER_MODEL §4)\n",
+           ref->name);
+  printf("mode  freq (Hz)      type       residual");
+  if (ref)
+    printf("   Table 3 (Hz)  spec (Hz)");
+  printf("\n");
+  int elastic = 0;
+  for (int i = 0; i < r->n_modes; i++) {
+    printf("%4d  %-13.6g  %-9s  %8.2e", i + 1, r->freq_hz[i], fmb_fe_mode_type_name(r->type[i]),
+           r->residual[i]);
+    if (ref && r->type[i] != FMB_FE_MODE_RIGID && elastic < 5) {
+      printf("   %-12.5g  %-9.4g", ref->table3[elastic], ref->spec[elastic]);
+      elastic++;
+    }
+    printf("\n");
+  }
+}
+
+/* --table3: both wings, every BC, beside Table 3 and the spec's converged values. */
+static int run_table3(int nx) {
+  for (int w = 0; w < 2; w++) {
+    const wing_ref *ref = &wing_refs[w];
+    double f[4][5];
+    char type[4][5];
+    fmb_fe_plate p;
+    fmb_fe_plate_default(&p);
+    p.length = ref->length;
+    p.width = ref->width;
+    p.thickness = 0.025;
+    p.density = 30.0;
+    p.youngs = 8e9;
+    p.nx = nx;
+    fmb_fe_plate_auto_mesh(&p);
+    for (int b = 0; b < 4; b++) {
+      p.bc = (fmb_fe_bc)b;
+      p.segment_width = 0.5 * p.width;
+      fmb_fe_options o;
+      fmb_fe_options_default(&o);
+      o.n_modes = p.bc == FMB_FE_BC_FREE ? 11 : 5;
+      fmb_fe_modes *r;
+      fmb_error err;
+      memset(&err, 0, sizeof err);
+      if (fmb_fe_solve(&p, &o, &r, &err) != FMB_OK)
+        return fmb_cli_report(&err);
+      for (int i = 0, k = 0; i < r->n_modes && k < 5; i++)
+        if (r->type[i] != FMB_FE_MODE_RIGID) {
+          f[b][k] = r->freq_hz[i];
+          type[b][k++] = fmb_fe_mode_type_name(r->type[i])[0];
+        }
+      fmb_fe_modes_free(r);
+    }
+    printf("%s (L = %g m, w = %g m), mesh %d x %d; elastic modes in Hz\n", ref->name,
+           ref->length, ref->width, p.nx, p.nz);
+    printf("order  Table 3    spec clamp | root-clamped  root-segment:%.4g  point      "
+           "   free\n",
+           0.5 * p.width);
+    for (int k = 0; k < 5; k++) {
+      printf("%5d  %-9.5g  %-10.4g |", k + 1, ref->table3[k], ref->spec[k]);
+      for (int b = 0; b < 4; b++)
+        printf(" %9.4f %c  ", f[b][k], type[b][k]);
+      printf("\n");
+    }
+    printf("(b bending, t torsion, i in-plane; root-clamped / spec: %+.2f%% %+.2f%% %+.2f%% "
+           "%+.2f%% %+.2f%%)\n\n",
+           100 * (f[0][0] / ref->spec[0] - 1), 100 * (f[0][1] / ref->spec[1] - 1),
+           100 * (f[0][2] / ref->spec[2] - 1), 100 * (f[0][3] / ref->spec[3] - 1),
+           100 * (f[0][4] / ref->spec[4] - 1));
+  }
+  return 0;
+}
+
+/* The command line as recorded in the file: "flexmb modal" and the arguments, quoted when
+ * they hold spaces. */
+static void command_line(int argc, char **argv, char *buf, size_t n) {
+  size_t len = (size_t)snprintf(buf, n, "flexmb modal");
+  for (int i = 1; i < argc && len < n; i++) {
+    int quote = strpbrk(argv[i], " \t\"'") != NULL || argv[i][0] == '\0';
+    len += (size_t)snprintf(buf + len, n - len, quote ? " '%s'" : " %s", argv[i]);
+  }
+}
+
+int fmb_cli_modal(int argc, char **argv) {
+  fmb_fe_plate p;
+  fmb_fe_plate_default(&p);
+  fmb_fe_options o;
+  fmb_fe_options_default(&o);
+  const char *out = NULL, *summary = NULL, *compare = "auto", *damping = NULL;
+  double hinge[3] = {0.0, 0.0, 0.0};
+  int mirror = 0, quiet = 0, table3 = 0, nx_opt = 12, have_mesh = 0;
+  int have[5] = {0, 0, 0, 0, 0};
+  static const char *required[5] = {"--length", "--width", "--thickness", "--density",
+                                    "--youngs"};
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *v = NULL;
+    char name[64];
+    const char *eq = strchr(a, '=');
+    if (!strncmp(a, "--", 2) && eq && (size_t)(eq - a) < sizeof name) {
+      memcpy(name, a, (size_t)(eq - a));
+      name[eq - a] = '\0';
+      v = eq + 1;
+    } else {
+      snprintf(name, sizeof name, "%s", a);
+    }
+    if (!strcmp(name, "-h") || !strcmp(name, "--help")) {
+      modal_usage(stdout);
+      return 0;
+    }
+    if (!strcmp(name, "--quiet")) {
+      quiet = 1;
+      continue;
+    }
+    if (!strcmp(name, "--table3")) {
+      table3 = 1;
+      continue;
+    }
+    if (!v) {
+      if (i + 1 >= argc)
+        return bad_arg(name, NULL, "a value");
+      v = argv[++i];
+    }
+    double *dst = NULL;
+    int req = -1;
+    if (!strcmp(name, "--length"))
+      dst = &p.length, req = 0;
+    else if (!strcmp(name, "--width"))
+      dst = &p.width, req = 1;
+    else if (!strcmp(name, "--thickness"))
+      dst = &p.thickness, req = 2;
+    else if (!strcmp(name, "--density"))
+      dst = &p.density, req = 3;
+    else if (!strcmp(name, "--youngs"))
+      dst = &p.youngs, req = 4;
+    else if (!strcmp(name, "--poisson"))
+      dst = &p.poisson;
+    else if (!strcmp(name, "--shear-factor"))
+      dst = &p.shear_factor;
+    else if (!strcmp(name, "--tol"))
+      dst = &o.tol;
+    if (dst) {
+      if (!parse_double(v, dst))
+        return bad_arg(name, v, "a finite number");
+      if (req >= 0)
+        have[req] = 1;
+    } else if (!strcmp(name, "--modes")) {
+      if (!parse_int(v, &o.n_modes) || o.n_modes < 1)
+        return bad_arg(name, v, "an integer >= 1");
+    } else if (!strcmp(name, "--block")) {
+      if (!parse_int(v, &o.block_size) || o.block_size < 1)
+        return bad_arg(name, v, "an integer >= 1");
+    } else if (!strcmp(name, "--nx")) {
+      if (!parse_int(v, &nx_opt) || nx_opt < 1)
+        return bad_arg(name, v, "an integer >= 1");
+    } else if (!strcmp(name, "--mesh")) {
+      char tail;
+      if (sscanf(v, "%dx%d%c", &p.nx, &p.nz, &tail) != 2 || p.nx < 1 || p.nz < 1)
+        return bad_arg(name, v, "NXxNZ with positive integers, e.g. 16x64");
+      have_mesh = 1;
+    } else if (!strcmp(name, "--bc")) {
+      if (!parse_bc(v, &p))
+        return bad_arg(name, v, "root-clamped, root-segment:WIDTH, point or free");
+    } else if (!strcmp(name, "--hinge")) {
+      if (parse_list(v, hinge, 3) != 3)
+        return bad_arg(name, v, "X,Y,Z");
+    } else if (!strcmp(name, "--mirror")) {
+      if (!strcmp(v, "z"))
+        mirror = 1;
+      else if (!strcmp(v, "none"))
+        mirror = 0;
+      else
+        return bad_arg(name, v, "z or none");
+    } else if (!strcmp(name, "--damping")) {
+      damping = v;
+    } else if (!strcmp(name, "-o") || !strcmp(name, "--output")) {
+      out = v;
+    } else if (!strcmp(name, "--summary-json")) {
+      summary = v;
+    } else if (!strcmp(name, "--compare")) {
+      if (strcmp(v, "robot") && strcmp(v, "target") && strcmp(v, "none") && strcmp(v, "auto"))
+        return bad_arg(name, v, "robot, target, none or auto");
+      compare = v;
+    } else {
+      fprintf(stderr, "flexmb modal: unknown option '%s' (see --help)\n", a);
+      return 2;
+    }
+  }
+  if (table3)
+    return run_table3(nx_opt);
+  for (int k = 0; k < 5; k++)
+    if (!have[k]) {
+      fprintf(stderr, "flexmb modal: %s is required (see --help)\n", required[k]);
+      return 2;
+    }
+  if (!have_mesh) {
+    p.nx = nx_opt;
+    p.nz = 0;
+    fmb_fe_plate_auto_mesh(&p);
+  }
+  fmb_error err;
+  memset(&err, 0, sizeof err);
+  if (fmb_fe_plate_check(&p, &err) != FMB_OK)
+    return fmb_cli_report(&err);
+  double *zeta = calloc((size_t)o.n_modes, sizeof(double));
+  if (!zeta)
+    return 5;
+  if (damping) {
+    int nz = parse_list(damping, zeta, o.n_modes);
+    if (nz == 1)
+      for (int i = 1; i < o.n_modes; i++)
+        zeta[i] = zeta[0];
+    else if (nz != o.n_modes) {
+      free(zeta);
+      return bad_arg("--damping", damping, "one ratio or one per mode (--modes values)");
+    }
+    for (int i = 0; i < o.n_modes; i++)
+      if (zeta[i] < 0.0) {
+        free(zeta);
+        return bad_arg("--damping", damping, "ratios >= 0");
+      }
+  }
+  const wing_ref *ref = NULL;
+  if (!strcmp(compare, "auto"))
+    ref = match_wing(&p);
+  else if (!strcmp(compare, "robot"))
+    ref = &wing_refs[0];
+  else if (!strcmp(compare, "target"))
+    ref = &wing_refs[1];
+
+  char generator[4096];
+  command_line(argc, argv, generator, sizeof generator);
+  double t0 = now_seconds();
+  fmb_fe_modes *r = NULL;
+  if (fmb_fe_solve(&p, &o, &r, &err) != FMB_OK) {
+    free(zeta);
+    return fmb_cli_report(&err);
+  }
+  double seconds = now_seconds() - t0;
+  int rc = 0;
+  if (!quiet)
+    print_table(&p, r, seconds, ref);
+  if (out) {
+    fmb_modal *md = NULL;
+    if (fmb_fe_to_modal(r, hinge, zeta, mirror, &md, &err) != FMB_OK ||
+        fmb_modal_write(out, md, generator, &err) != FMB_OK)
+      rc = fmb_cli_report(&err);
+    else if (!quiet)
+      printf("wrote %s\n", out);
+    fmb_modal_free(md);
+  }
+  if (rc == 0 && summary)
+    rc = write_summary(summary, generator, &p, r, seconds, ref);
+  fmb_fe_modes_free(r);
+  free(zeta);
+  return rc;
+}
+#else
+/* Built without the FE library (flexmb_fe): nothing to provide. */
+typedef int fmb_cli_modal_unavailable;
+#endif

@@ -1,0 +1,15 @@
+# flexmb_fe: FE modal analysis of rectangular plates (docs/fe_modal.md), kept apart from the
+# dynamics engine. Needs CHOLMOD (Debian: libsuitesparse-dev) and LAPACK.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+
+add_library(flexmb_fe
+  fe_element.c
+  fe_assemble.c
+  fe_lanczos.c
+  fe_modes.c)
+target_include_directories(flexmb_fe
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(flexmb_fe PUBLIC flexmb PRIVATE ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARIES} m)
+set_target_properties(flexmb_fe PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

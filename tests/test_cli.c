@@ -1,0 +1,127 @@
+/* The flexmb CLI end to end (cli/, src/simulate.c): a paper scenario writes the required
+ * columns and rows; bad input gives its message and exit code 2; a numerical failure gives
+ * exit code 3 and keeps the rows computed in a ".partial" file, never a finished-looking CSV. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "testutil.h"
+
+static char out[8192];
+
+/* run a shell command, capture stderr+stdout into out, return the exit code */
+static int sh(const char *fmt, const char *a, const char *b) {
+  char cmd[4096], full[4400];
+  snprintf(cmd, sizeof cmd, fmt, a, b);
+  snprintf(full, sizeof full, "%s > cli_out.txt 2>&1", cmd);
+  int rc = system(full);
+  FILE *fp = fopen("cli_out.txt", "r");
+  size_t n = fp ? fread(out, 1, sizeof out - 1, fp) : 0;
+  out[n] = '\0';
+  if (fp)
+    fclose(fp);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static int count_lines(const char *path) {
+  FILE *fp = fopen(path, "r");
+  if (!fp)
+    return -1;
+  int n = 0, c;
+  while ((c = fgetc(fp)) != EOF)
+    n += c == '\n';
+  fclose(fp);
+  return n;
+}
+
+static void write_file(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  fputs(text, fp);
+  fclose(fp);
+}
+
+static void test_v1(void) {
+  remove("v1.csv");
+  int rc = sh("%s run %s/models/scenarios/V1.yaml -o v1.csv", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0);
+  CHECK(count_lines("v1.csv") == 2002); /* header + 2001 rows */
+  FILE *fp = fopen("v1.csv", "r");
+  char hdr[8192] = "";
+  if (fp) {
+    if (!fgets(hdr, sizeof hdr, fp))
+      hdr[0] = '\0';
+    fclose(fp);
+  }
+  const char *req[] = {"t",          "x1",         "y1",         "z1",        "alpha1",
+                       "beta1",      "gamma1",     "theta1",     "theta7",    "q2",
+                       "q3",         "dx1",        "dtheta1",    "dq3",       "momentum_x",
+                       "momentum_y", "momentum_z", "angmom_x",   "angmom_y",  "angmom_z",
+                       "energy_kinetic"};
+  for (size_t k = 0; k < sizeof req / sizeof *req; k++) {
+    char pat[64];
+    snprintf(pat, sizeof pat, ",%s,", req[k]);
+    char line[8300];
+    snprintf(line, sizeof line, ",%s", hdr);
+    char *nl = strchr(line, '\n');
+    if (nl)
+      strcpy(nl, ",");
+    CHECK(strstr(line, pat) != NULL);
+  }
+  remove("v2.csv");
+  rc = sh("%s run %s/models/scenarios/V2.yaml -o v2.csv --dt 0.005 -q", FLEXMB_CLI,
+          FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0);
+  CHECK(count_lines("v2.csv") == 4002);
+}
+
+static void test_bad_input(void) {
+  int rc = sh("%s run %s/no/such/scenario.yaml -o x.csv", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 2);
+  CHECK(strstr(out, "scenario.yaml") != NULL);
+  rc = sh("%s run --bogus %s", FLEXMB_CLI, "x");
+  CHECK(rc == 2);
+  rc = sh("%s frobnicate %s", FLEXMB_CLI, "");
+  CHECK(rc == 2);
+  /* a model with a negative mass: message names the file, the line and the body */
+  write_file("neg.yaml", "format: flexmb-model\nversion: 1\nname: neg\nbodies:\n"
+                         "  - name: B1\n    mass: -3\n    inertia: [1, 1, 1]\n"
+                         "hinges:\n  - name: H1\n    type: free\n    parent: B0\n"
+                         "    child: B1\n    coords: [x1, y1, z1, alpha1, beta1, gamma1]\n");
+  write_file("neg_s.yaml", "format: flexmb-scenario\nversion: 1\nmodel: neg.yaml\n"
+                           "t_final: 1\ndt: 0.01\n");
+  rc = sh("%s run neg_s.yaml -o %s", FLEXMB_CLI, "neg.csv");
+  CHECK(rc == 2);
+  CHECK(strstr(out, "neg.yaml") != NULL);
+  CHECK(strstr(out, "B1") != NULL);
+  CHECK(strstr(out, "mass") != NULL);
+  CHECK(access("neg.csv", F_OK) != 0);
+}
+
+static void test_numerical_failure(void) {
+  /* a base tumbling into the Euler-angle singularity beta1 = pi/2 */
+  write_file("sing.yaml", "format: flexmb-model\nversion: 1\nname: one body\nbodies:\n"
+                          "  - name: B1\n    mass: 10\n    inertia: [1, 2, 3]\n"
+                          "hinges:\n  - name: H1\n    type: free\n    parent: B0\n"
+                          "    child: B1\n    coords: [x1, y1, z1, alpha1, beta1, gamma1]\n");
+  write_file("sing_s.yaml", "format: flexmb-scenario\nversion: 1\nmodel: sing.yaml\n"
+                            "t_final: 5\ndt: 0.01\ninitial: {dbeta1: 1.0}\n");
+  remove("sing.csv");
+  remove("sing.csv.partial");
+  int rc = sh("%s run sing_s.yaml -o %s", FLEXMB_CLI, "sing.csv");
+  CHECK(rc == 3);
+  CHECK(strstr(out, "singularity") != NULL);
+  CHECK(strstr(out, "t = ") != NULL);
+  CHECK(strstr(out, "sing.csv.partial") != NULL);
+  CHECK(access("sing.csv", F_OK) != 0);
+  int n = count_lines("sing.csv.partial");
+  CHECK(n > 100 && n < 200); /* beta reaches pi/2 near t = 1.57 s */
+}
+
+int main(void) {
+  test_v1();
+  test_bad_input();
+  test_numerical_failure();
+  TEST_MAIN_END();
+}

@@ -1,0 +1,251 @@
+/* Tests of src/modal_file.c: reading, validation, truncation, normalization, mirroring and
+ * the bit-exact write -> read round trip. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "testutil.h"
+
+#define DATA(name) FLEXMB_TEST_DATA "/" name
+
+/* A failed load: status, the file named, the line, and words of the message. */
+static void check_error(const fmb_error *e, fmb_status st, const char *file, int line,
+                        const char *words) {
+  char buf[2048];
+  CHECK(e->status == st);
+  CHECK(strstr(e->file, file) != NULL);
+  CHECK(e->line == line);
+  CHECK(strstr(e->msg, words) != NULL || strstr(e->where, words) != NULL);
+  if (e->status != st || !strstr(e->file, file) || e->line != line ||
+      (!strstr(e->msg, words) && !strstr(e->where, words)))
+    fprintf(stderr, "  got: %s\n", fmb_error_format(e, buf, sizeof buf));
+}
+
+static void test_load_ok(void) {
+  fmb_error e;
+  fmb_modal *m = fmb_modal_load(DATA("modal_ok.fmbmodal.yaml"), NULL, &e);
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  CHECK(m->n_nodes == 2 && m->n_modes == 2);
+  CHECK(m->freq_hz[0] == 0.85 && m->freq_hz[1] == 5.31);
+  CHECK(m->zeta[0] == 0.01 && m->zeta[1] == 0.02);
+  CHECK(m->node_pos[0] == 0.5 && m->node_pos[1] == 0.25 && m->node_pos[2] == 1.0);
+  CHECK(m->node_pos[3] == -0.5 && m->node_mass[1] == 4.0);
+  /* phi[k][r][i]: node 1, y row, mode 2 */
+  CHECK(m->phi[(1 * 3 + 1) * 2 + 1] == -0.3);
+  CHECK(m->phi[(0 * 3 + 1) * 2 + 0] == 0.3);
+  CHECK(m->phi_t[0 * 2 + 1] == 2 && m->phi_t[2 * 2 + 0] == 5);
+  CHECK(m->phi_r[1 * 2 + 1] == 10 && m->phi_r[2 * 2 + 1] == 12);
+  CHECK(fmb_modal_normalization_error(m) < 1e-15);
+  fmb_modal_free(m);
+
+  fmb_modal_load_options opt;
+  fmb_modal_load_options_default(&opt);
+  CHECK(opt.normalize == 0 && opt.norm_tol == 1e-8 && opt.n_modes == -1 && opt.mirror_z == 0);
+  opt.n_modes = 1;
+  m = fmb_modal_load(DATA("modal_ok.fmbmodal.yaml"), &opt, &e);
+  CHECK(m != NULL && m->n_modes == 1);
+  if (m) {
+    CHECK(m->freq_hz[0] == 0.85 && m->zeta[0] == 0.01);
+    CHECK(m->phi_t[0] == 1 && m->phi_t[1] == 3 && m->phi_t[2] == 5);
+    CHECK(m->phi_r[0] == 7 && m->phi_r[1] == 9 && m->phi_r[2] == 11);
+    CHECK(m->phi[1] == 0.3 && m->phi[3 + 1] == 0.4); /* node 0 y, node 1 y, mode 1 */
+  }
+  fmb_modal_free(m);
+  opt.n_modes = 3;
+  m = fmb_modal_load(DATA("modal_ok.fmbmodal.yaml"), &opt, &e);
+  CHECK(m == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_ok.fmbmodal.yaml", 7, "only 2");
+}
+
+static void test_errors(void) {
+  fmb_error e;
+  fmb_modal_load_options opt;
+  fmb_modal_load_options_default(&opt);
+  CHECK(fmb_modal_load(DATA("no_such_file.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_IO, "no_such_file.fmbmodal.yaml", 0, "cannot open");
+
+  CHECK(fmb_modal_load(DATA("modal_nan.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_nan.fmbmodal.yaml", 16, "finite");
+  CHECK(strstr(e.where, "nodes[1]") != NULL && strstr(e.msg, ".nan") != NULL);
+
+  CHECK(fmb_modal_load(DATA("modal_wrong_dims.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_wrong_dims.fmbmodal.yaml", 19,
+              "expected 6 values, found 4");
+  CHECK(strcmp(e.where, "modes[1]") == 0);
+
+  CHECK(fmb_modal_load(DATA("modal_missing_field.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_missing_field.fmbmodal.yaml", 1,
+              "missing required field 'damping_ratios'");
+
+  CHECK(fmb_modal_load(DATA("modal_zero_mass.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_zero_mass.fmbmodal.yaml", 15, "mass must be > 0");
+  CHECK(strcmp(e.where, "nodes[0]") == 0);
+
+  /* a model file is not a modal file */
+  CHECK(fmb_modal_load(DATA("model_ok.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_ok.yaml", 4, "unknown field 'name'");
+}
+
+static void test_normalization(void) {
+  fmb_error e;
+  fmb_modal_load_options opt;
+  fmb_modal_load_options_default(&opt);
+  CHECK(fmb_modal_load(DATA("modal_unnormalized.fmbmodal.yaml"), &opt, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_unnormalized.fmbmodal.yaml", 17, "mass-normalized");
+  CHECK(strstr(e.msg, "= 3 at mode pair (1, 1)") != NULL);
+
+  opt.normalize = 1;
+  fmb_modal *m = fmb_modal_load(DATA("modal_unnormalized.fmbmodal.yaml"), &opt, &e);
+  CHECK(m != NULL);
+  if (m) {
+    CHECK(fmb_modal_normalization_error(m) < 1e-14);
+    CHECK_NEAR(m->phi[(0 * 3 + 1) * 2 + 0], 0.3, 1e-15); /* mode 1 halved */
+    CHECK_NEAR(m->phi[(1 * 3 + 1) * 2 + 0], 0.4, 1e-15);
+    CHECK_NEAR(m->phi_t[0], 0.5, 1e-15); /* hinge-point modes scale with the shape */
+    CHECK_NEAR(m->phi_r[2 * 2], 5.5, 1e-15);
+    CHECK_NEAR(m->phi[(1 * 3 + 1) * 2 + 1], -0.3, 1e-15); /* mode 2 untouched */
+    CHECK_NEAR(m->phi_t[1], 2.0, 1e-15);
+  }
+  fmb_modal_free(m);
+
+  CHECK(fmb_modal_load(DATA("modal_nonorthogonal.fmbmodal.yaml"), &opt, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_nonorthogonal.fmbmodal.yaml", 17, "not orthogonal");
+  CHECK(strstr(e.msg, "mode 1 and mode 2") != NULL);
+  opt.normalize = 0;
+  CHECK(fmb_modal_load(DATA("modal_nonorthogonal.fmbmodal.yaml"), &opt, &e) == NULL);
+  CHECK(strstr(e.msg, "mode pair (1, 2)") != NULL);
+  opt.norm_tol = 2.0; /* a looser tolerance accepts it */
+  m = fmb_modal_load(DATA("modal_nonorthogonal.fmbmodal.yaml"), &opt, &e);
+  CHECK(m != NULL);
+  fmb_modal_free(m);
+}
+
+/* Modal data with awkward doubles, mass-normalized by Gram-Schmidt in the mass inner product. */
+static fmb_modal *make_modal(void) {
+  int nn = 5, s = 3;
+  fmb_modal *m = fmb_modal_alloc(nn, s);
+  for (int k = 0; k < nn; k++) {
+    m->node_pos[3 * k + 0] = sin(1.7 * k) * 1e-3;
+    m->node_pos[3 * k + 1] = k == 2 ? -0.0 : 1.0 / 3.0 + k;
+    m->node_pos[3 * k + 2] = k == 4 ? 1e-310 : exp(0.3 * k);
+    m->node_mass[k] = 1.0 / 7.0 + 0.1 * k;
+    for (int r = 0; r < 3; r++)
+      for (int i = 0; i < s; i++)
+        m->phi[(3 * k + r) * s + i] = cos((1.3 + 0.4 * i) * k + (2.1 - 0.5 * i) * r + 0.7 * i);
+  }
+  for (int i = 0; i < s; i++) {
+    for (int j = 0; j <= i; j++) {
+      double g = 0.0;
+      for (int q = 0; q < 3 * nn; q++)
+        g += m->node_mass[q / 3] * m->phi[q * s + i] * m->phi[q * s + j];
+      if (j < i)
+        for (int q = 0; q < 3 * nn; q++)
+          m->phi[q * s + i] -= g * m->phi[q * s + j];
+      else
+        for (int q = 0; q < 3 * nn; q++)
+          m->phi[q * s + i] /= sqrt(g);
+    }
+    m->freq_hz[i] = M_PI * (i + 1) / 3.0;
+    m->zeta[i] = i == 0 ? 0.0 : 1e-3 / (i + 1);
+  }
+  for (int q = 0; q < 3 * s; q++) {
+    m->phi_t[q] = 0.1 / (q + 1);
+    m->phi_r[q] = -0.2 / (q + 3);
+  }
+  m->hinge_point[0] = 0.125;
+  m->hinge_point[1] = -1.0 / 9.0;
+  m->hinge_point[2] = 2.0 / 3.0;
+  return m;
+}
+
+static int same_bits(const double *a, const double *b, size_t n) {
+  return memcmp(a, b, n * sizeof *a) == 0;
+}
+
+static void test_round_trip_and_mirror(void) {
+  fmb_error e;
+  fmb_modal *m = make_modal();
+  const char *path = "test_modal_roundtrip.fmbmodal.yaml";
+  CHECK(fmb_modal_normalization_error(m) < 1e-13);
+  CHECK(fmb_modal_write(path, m, "flexmb modal --test \"quoted\" \\ back\\slash", &e) == FMB_OK);
+  fmb_modal *r = fmb_modal_load(path, NULL, &e);
+  CHECK(r != NULL);
+  if (r) {
+    size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
+    CHECK(r->n_nodes == m->n_nodes && r->n_modes == m->n_modes);
+    CHECK(same_bits(r->node_pos, m->node_pos, 3 * nn));
+    CHECK(same_bits(r->node_mass, m->node_mass, nn));
+    CHECK(same_bits(r->phi, m->phi, 3 * nn * s));
+    CHECK(same_bits(r->freq_hz, m->freq_hz, s));
+    CHECK(same_bits(r->zeta, m->zeta, s));
+    CHECK(same_bits(r->phi_t, m->phi_t, 3 * s));
+    CHECK(same_bits(r->phi_r, m->phi_r, 3 * s));
+    CHECK(same_bits(r->hinge_point, m->hinge_point, 3));
+    CHECK(signbit(r->node_pos[3 * 2 + 1])); /* -0 survives */
+  }
+  fmb_modal_free(r);
+
+  /* mirror through z = 0: positions and translations flip z; rotations flip x and y */
+  fmb_modal_load_options opt;
+  fmb_modal_load_options_default(&opt);
+  opt.mirror_z = 1;
+  r = fmb_modal_load(path, &opt, &e);
+  CHECK(r != NULL);
+  if (r) {
+    int s = m->n_modes, ok = 1;
+    for (int k = 0; k < m->n_nodes; k++) {
+      ok &= r->node_pos[3 * k] == m->node_pos[3 * k];
+      ok &= r->node_pos[3 * k + 1] == m->node_pos[3 * k + 1];
+      ok &= r->node_pos[3 * k + 2] == -m->node_pos[3 * k + 2];
+      ok &= r->node_mass[k] == m->node_mass[k];
+      for (int i = 0; i < s; i++) {
+        ok &= r->phi[(3 * k + 0) * s + i] == m->phi[(3 * k + 0) * s + i];
+        ok &= r->phi[(3 * k + 1) * s + i] == m->phi[(3 * k + 1) * s + i];
+        ok &= r->phi[(3 * k + 2) * s + i] == -m->phi[(3 * k + 2) * s + i];
+      }
+    }
+    for (int i = 0; i < s; i++) {
+      ok &= r->phi_t[i] == m->phi_t[i] && r->phi_t[s + i] == m->phi_t[s + i];
+      ok &= r->phi_t[2 * s + i] == -m->phi_t[2 * s + i];
+      ok &= r->phi_r[i] == -m->phi_r[i] && r->phi_r[s + i] == -m->phi_r[s + i];
+      ok &= r->phi_r[2 * s + i] == m->phi_r[2 * s + i];
+      ok &= r->freq_hz[i] == m->freq_hz[i];
+    }
+    ok &= r->hinge_point[0] == m->hinge_point[0] && r->hinge_point[2] == -m->hinge_point[2];
+    CHECK(ok);
+    CHECK(fmb_modal_normalization_error(r) < 1e-13); /* a reflection keeps the masses */
+  }
+  fmb_modal_free(r);
+
+  /* writing non-finite data or to an impossible path fails cleanly */
+  m->phi[4] = NAN;
+  CHECK(fmb_modal_write(path, m, NULL, &e) == FMB_ERR_INPUT);
+  m->phi[4] = 0.0;
+  CHECK(fmb_modal_write("/nonexistent-dir/x.fmbmodal.yaml", m, NULL, &e) == FMB_ERR_IO);
+  CHECK(strstr(e.file, "/nonexistent-dir/x.fmbmodal.yaml") != NULL);
+  fmb_modal_free(m);
+  remove(path);
+
+  fmb_modal *z = fmb_modal_alloc(3, 0); /* zero modes is legal */
+  CHECK(z != NULL && z->n_modes == 0);
+  z->node_mass[0] = z->node_mass[1] = z->node_mass[2] = 1.0;
+  CHECK(fmb_modal_normalization_error(z) == 0.0);
+  CHECK(fmb_modal_write(path, z, "", &e) == FMB_OK);
+  fmb_modal *zr = fmb_modal_load(path, NULL, &e);
+  CHECK(zr != NULL && zr->n_modes == 0 && zr->n_nodes == 3);
+  fmb_modal_free(zr);
+  fmb_modal_free(z);
+  remove(path);
+}
+
+int main(void) {
+  test_load_ok();
+  test_errors();
+  test_normalization();
+  test_round_trip_and_mirror();
+  TEST_MAIN_END();
+}
