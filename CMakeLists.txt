@@ -65,6 +65,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexmbConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
+# relocatable pkg-config file: prefix relative to the .pc file's own directory
+file(RELATIVE_PATH FLEXMB_PC_REL "/r/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/r")
+set(FLEXMB_PC_PREFIX "\${pcfiledir}/${FLEXMB_PC_REL}")
 configure_file(cmake/flexmb.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flexmb.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmb.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -402,13 +402,30 @@ fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in
 }
 
 /* ---------------------------------------------------------------------------------------
- * Writing (%.17g: every double reads back bit for bit)
+ * Writing (every double reads back bit for bit)
  * ------------------------------------------------------------------------------------- */
+
+/* The shortest of %.15g, %.16g, %.17g that reads back to the same double (%.17g always does),
+ * so files stay readable and write -> read is bit-exact. */
+static void write_number(FILE *fp, double v) {
+  char buf[40];
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (prec == 17 || strtod(buf, NULL) == v)
+      break;
+  }
+  if (v == 0.0 && signbit(v))
+    snprintf(buf, sizeof buf, "-0"); /* keep the sign of zero */
+  fputs(buf, fp);
+}
 
 static void write_list(FILE *fp, const double *v, size_t n, size_t stride) {
   fputc('[', fp);
-  for (size_t i = 0; i < n; i++)
-    fprintf(fp, "%s%.17g", i ? ", " : "", v[i * stride]);
+  for (size_t i = 0; i < n; i++) {
+    if (i)
+      fputs(", ", fp);
+    write_number(fp, v[i * stride]);
+  }
   fputc(']', fp);
 }
 

@@ -86,6 +86,14 @@ static double lagrange_residual(const fmb_model *m, int trials) {
       double Tm = kinetic(m, d, y2, yd);
       double dTdy = (Tp - Tm) / (2 * e);
       double Q = tau[i];
+      for (int j = 0; j < m->n; j++) { /* elastic and damping forces of eq. 92 */
+        const fmb_body *b = &m->body[j];
+        int a0 = m->hinge[j].yoff + m->hinge[j].nq;
+        if (i >= a0 && i < a0 + b->nmodes) {
+          int k = i - a0;
+          Q -= b->omega[k] * b->omega[k] * y[i] + 2 * b->zeta[k] * b->omega[k] * yd[i];
+        }
+      }
       res[i] = dpdt - dTdy - Q;
       scale = fmax(scale, fmax(fabs(dpdt), fmax(fabs(dTdy), fabs(Q))));
     }
@@ -163,7 +171,76 @@ static void test_Z_spd(void) {
   fmb_scenario_free(sc);
 }
 
+/* A synthetic rigid-flexible tree: free base B1, flexible B2 (random lumped masses and
+ * modes, not normalized, damped) on a revolute hinge, rigid B3 on B1, and a flexible B4 with a
+ * free hinge of its own. Checks the flexible body terms (eq. 89-92) through Lagrange. */
+static fmb_modal *synthetic_modal(int N, int s) {
+  fmb_modal *md = fmb_modal_alloc(N, s);
+  for (int k = 0; k < N; k++) {
+    md->node_mass[k] = 0.5 + 0.4 * tm_rand();
+    md->node_pos[3 * k] = 0.3 * tm_rand();
+    md->node_pos[3 * k + 1] = 0.02 * tm_rand();
+    md->node_pos[3 * k + 2] = 2.0 * (k + 1.0) / N;
+    for (int q = 0; q < 3 * s; q++)
+      md->phi[(size_t)k * 3 * s + q] = 0.3 * tm_rand();
+  }
+  for (int i = 0; i < s; i++) {
+    md->freq_hz[i] = 0.5 + i;
+    md->zeta[i] = 0.02 * i;
+  }
+  return md;
+}
+
+static void test_lagrange_flexible(void) {
+  fmb_body_spec b[4];
+  fmb_hinge_spec h[4];
+  memset(b, 0, sizeof b);
+  memset(h, 0, sizeof h);
+  fmb_modal *md2 = synthetic_modal(40, 3), *md4 = synthetic_modal(25, 2);
+  const char *bn[4] = {"B1", "B2", "B3", "B4"}, *par[4] = {"B0", "B1", "B1", "B0"};
+  for (int i = 0; i < 4; i++) {
+    strcpy(b[i].name, bn[i]);
+    b[i].mass = 50.0 / (i + 1);
+    b[i].inertia[0] = 3, b[i].inertia[4] = 4, b[i].inertia[8] = 5;
+    b[i].com[0] = 0.1 * i;
+    snprintf(h[i].name, sizeof h[i].name, "H%d", i + 1);
+    h[i].type = (i == 0 || i == 3) ? FMB_HINGE_FREE : FMB_HINGE_REVOLUTE;
+    strcpy(h[i].parent, par[i]);
+    strcpy(h[i].child, bn[i]);
+    h[i].D0[0] = h[i].D0[4] = h[i].D0[8] = 1;
+    if (h[i].type == FMB_HINGE_FREE) {
+      for (int k = 0; k < 6; k++)
+        snprintf(h[i].coord[k], sizeof h[i].coord[k], "c%d_%d", i + 1, k);
+    } else {
+      snprintf(h[i].coord[0], sizeof h[i].coord[0], "q%d", i + 1);
+    }
+  }
+  b[1].modal = md2;
+  b[3].modal = md4;
+  const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0};
+  memcpy(h[2].D0, P1, sizeof P1);
+  h[1].p[0] = 0.4, h[1].p[2] = 0.7, h[1].a[1] = 0.1;
+  h[2].p[1] = -0.5, h[2].a[2] = 0.3;
+  fmb_model_spec sp;
+  memset(&sp, 0, sizeof sp);
+  strcpy(sp.file, "synthetic");
+  sp.n_bodies = 4, sp.n_hinges = 4, sp.bodies = b, sp.hinges = h;
+  fmb_error err;
+  fmb_model *m = fmb_model_compile(&sp, &err);
+  CHECK(m != NULL);
+  if (m) {
+    CHECK(fmb_model_ny(m) == 6 + 4 + 1 + 8);
+    double r = lagrange_residual(m, 6);
+    fprintf(stderr, "synthetic rigid-flexible tree: Lagrange residual (relative) %.2e\n", r);
+    CHECK(r < 1e-6);
+    fmb_model_free(m);
+  }
+  fmb_modal_free(md2);
+  fmb_modal_free(md4);
+}
+
 int main(void) {
+  test_lagrange_flexible();
   test_lagrange("models/pre_impact_rigid.yaml");
   test_lagrange("models/post_impact_rigid.yaml");
   test_Z_spd();

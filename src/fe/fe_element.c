@@ -11,7 +11,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "fe_internal.h"
+#include "fe_element.h"
 
 static const double node_xi[4] = {-1.0, 1.0, 1.0, -1.0};
 static const double node_eta[4] = {-1.0, -1.0, 1.0, 1.0};

@@ -239,6 +239,10 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt,
   double sigma = isnan(o.shift) ? auto_shift(plate) : o.shift;
   if (!isfinite(sigma))
     return fe_fail(err, FMB_ERR_INPUT, "shift", "must be finite");
+  if (plate->bc == FMB_FE_BC_FREE && !(sigma < 0.0))
+    return fe_fail(err, FMB_ERR_INPUT, "shift",
+                   "a free plate has rigid-body modes at zero: the shift must be < 0, got %g",
+                   sigma);
 
   fe_model fm;
   st = fe_model_build(&fm, plate, sigma, err);
