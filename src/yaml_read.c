@@ -148,7 +148,8 @@ static const char *scalar_text(struct fy_node *n, char *buf, size_t bufsz) {
 static const char *got(struct fy_node *n, char *buf, size_t bufsz) {
   if (n && fy_node_is_scalar(n) && !fmb_yaml_is_null(n)) {
     char tmp[64];
-    snprintf(buf, bufsz, "'%s'", scalar_text(n, tmp, sizeof tmp));
+    snprintf(buf, bufsz, "%s'%s'", fy_node_get_style(n) == FYNS_PLAIN ? "" : "the quoted string ",
+             scalar_text(n, tmp, sizeof tmp));
     return buf;
   }
   snprintf(buf, bufsz, "%s", fmb_yaml_kind(n));

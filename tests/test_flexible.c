@@ -121,9 +121,9 @@ static void test_modal_frequency(void) {
     }
     fprintf(stderr, "mode %d (%.3f Hz): |a - a0 cos(wt)| <= %.2e, other modes <= %.2e\n", k + 1,
             w / (2 * M_PI), worst, other);
-    /* the base (1e8 kg, 1e10 kg m^2) still couples at O(m_wing L^2 / I_base) ~ 1e-7 */
-    CHECK(worst < 1e-7);
-    CHECK(other < 1e-7);
+    /* the base (1e8 kg, 1e10 kg m^2) still couples at O(m_wing L^2 / I_base) ~ 1e-8 */
+    CHECK(worst < 2e-8);
+    CHECK(other < 5e-9);
     /* tip deflection is the y row of the tip node's modes */
     CHECK(fabs(fmb_data_tip_deflection(m, d, 1)) > 0);
     fmb_stepper_free(st);

@@ -13,3 +13,12 @@ target_include_directories(flexmb_fe
   PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(flexmb_fe PUBLIC flexmb PRIVATE ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARIES} m)
 set_target_properties(flexmb_fe PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# Regenerate the shipped wing modal files bit for bit (tools/gen_wing_modes.sh records the
+# exact commands): cmake --build <build> --target wing_modes
+add_custom_target(wing_modes
+  COMMAND sh ${PROJECT_SOURCE_DIR}/tools/gen_wing_modes.sh $<TARGET_FILE:flexmb_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  COMMENT "Regenerating models/wings/*.fmbmodal.yaml with flexmb modal"
+  VERBATIM)
+add_dependencies(wing_modes flexmb_cli)

@@ -160,6 +160,10 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
   fm->cc.nmethods = 1;
   fm->cc.method[0].ordering = CHOLMOD_AMD;
   fm->cc.postorder = 1;
+  /* always LL' (supernodal): it fails on a matrix that is not positive definite, which
+   * proves that no eigenvalue lies below the shift, so the Ritz values found nearest above
+   * it are the lowest modes (a simplicial LDL' would factor an indefinite matrix) */
+  fm->cc.supernodal = CHOLMOD_SUPERNODAL;
 
   size_t nel = (size_t)nx * (size_t)nz;
   size_t nzmax = nel * (36 + 78) + (size_t)nd;
