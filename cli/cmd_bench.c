@@ -83,8 +83,7 @@ int fmb_cli_bench(int argc, char **argv) {
   if (json)
     printf("{\"reps_per_batch\": %d, \"batches\": %d, \"scenarios\": {", reps, batches);
   else
-    printf("%-12s %6s %12s %14s %10s\n", "scenario", "ny", "forward_us", "gill_step_us",
-           "run_s");
+    printf("%-12s %6s %12s %14s %10s\n", "scenario", "ny", "forward_us", "gill_step_us", "run_s");
   for (int p = 0; p < np; p++) {
     fmb_error err;
     fmb_scenario *sc = fmb_scenario_load(paths[p], &err);

@@ -13,8 +13,7 @@ typedef struct {
   int ny, n;
 } eval_inputs_t;
 
-static int const_inputs(double t, const double *state, double *tau, double *wrench,
-                        void *user) {
+static int const_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
   (void)t, (void)state;
   eval_inputs_t *e = user;
   memcpy(tau, e->tau, sizeof(double) * (size_t)e->ny);
@@ -122,8 +121,8 @@ int fmb_cli_eval(int argc, char **argv) {
       char *end;
       double v = strtod(f[c], &end);
       if (end == f[c] || *end != '\0' || !isfinite(v)) {
-        fprintf(stderr, "flexmb: %s:%d: column '%d': not a finite number: '%s'\n", argv[2],
-                lineno, c + 1, f[c]);
+        fprintf(stderr, "flexmb: %s:%d: column '%d': not a finite number: '%s'\n", argv[2], lineno,
+                c + 1, f[c]);
         rc = 2;
         goto out;
       }

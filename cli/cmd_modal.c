@@ -21,7 +21,8 @@ static void modal_usage(FILE *fp) {
           "z in [0, L], root edge z = 0 (spec PAPER_MODEL.md §4). MITC4 Mindlin plate + QM6\n"
           "membrane elements, lumped translational masses, block Lanczos shift-invert on a\n"
           "CHOLMOD factorization. Prints every mode's frequency, type (bending, torsion,\n"
-          "in-plane, rigid) and residual ||K phi - w^2 M phi|| / ||K phi||.\n"
+          "in-plane, rigid) and residual ||K phi - w^2 M phi|| / ||K phi||, with its rounding\n"
+          "floor eps || |K| |phi| || / ||K phi|| in brackets.\n"
           "\n"
           "plate (SI units):\n"
           "  --length L          length along z (m), required\n"
@@ -69,11 +70,16 @@ typedef struct wing_ref {
   double spec[5];
 } wing_ref;
 
-static const wing_ref wing_refs[2] = {
-    {"robot wing B2/B3", 8.88, 2.33, {0.5661, 3.2373, 3.9854, 7.9756, 10.646},
-     {0.850, 5.315, 6.560, 14.92, 20.30}},
-    {"target wing B11/B12", 16.262, 2.29, {0.1841, 1.1154, 2.4119, 3.0026, 5.4288},
-     {0.2517, 1.577, 3.524, 4.421, 8.684}}};
+static const wing_ref wing_refs[2] = {{"robot wing B2/B3",
+                                       8.88,
+                                       2.33,
+                                       {0.5661, 3.2373, 3.9854, 7.9756, 10.646},
+                                       {0.850, 5.315, 6.560, 14.92, 20.30}},
+                                      {"target wing B11/B12",
+                                       16.262,
+                                       2.29,
+                                       {0.1841, 1.1154, 2.4119, 3.0026, 5.4288},
+                                       {0.2517, 1.577, 3.524, 4.421, 8.684}}};
 
 static const wing_ref *match_wing(const fmb_fe_plate *p) {
   for (int i = 0; i < 2; i++) {
@@ -187,8 +193,7 @@ static int write_summary(const char *path, const char *generator, const fmb_fe_p
           ",\n  \"plate\": {\"length\": %.17g, \"width\": %.17g, \"thickness\": %.17g, "
           "\"density\": %.17g, \"youngs\": %.17g, \"poisson\": %.17g, \"shear_factor\": "
           "%.17g},\n",
-          p->length, p->width, p->thickness, p->density, p->youngs, p->poisson,
-          p->shear_factor);
+          p->length, p->width, p->thickness, p->density, p->youngs, p->poisson, p->shear_factor);
   fprintf(fp, "  \"bc\": \"%s\",\n  \"segment_width\": %.17g,\n", fmb_fe_bc_name(p->bc),
           p->bc == FMB_FE_BC_ROOT_SEGMENT ? p->segment_width : 0.0);
   fprintf(fp, "  \"mesh\": [%d, %d],\n  \"n_nodes\": %d,\n  \"n_dof\": %d,\n", p->nx, p->nz,
@@ -205,7 +210,8 @@ static int write_summary(const char *path, const char *generator, const fmb_fe_p
     fprintf(fp, "%s\"%s\"", i ? ", " : "", fmb_fe_mode_type_name(r->type[i]));
   fprintf(fp, "],\n");
   json_list(fp, "inplane_share", r->inplane_share, r->n_modes, 0);
-  json_list(fp, "residuals", r->residual, r->n_modes, ref == NULL);
+  json_list(fp, "residuals", r->residual, r->n_modes, 0);
+  json_list(fp, "residual_floors", r->residual_floor, r->n_modes, ref == NULL);
   if (ref) {
     fprintf(fp, "  \"reference\": {\"name\": \"%s\",\n", ref->name);
     fprintf(fp, "  ");
@@ -225,25 +231,24 @@ static int write_summary(const char *path, const char *generator, const fmb_fe_p
 
 static void print_table(const fmb_fe_plate *p, const fmb_fe_modes *r, double seconds,
                         const wing_ref *ref) {
-  printf("plate L = %g m, w = %g m, c = %g m, rho = %g, E = %g, nu = %g; BC %s",
-         p->length, p->width, p->thickness, p->density, p->youngs, p->poisson,
-         fmb_fe_bc_name(p->bc));
+  printf("plate L = %g m, w = %g m, c = %g m, rho = %g, E = %g, nu = %g; BC %s", p->length,
+         p->width, p->thickness, p->density, p->youngs, p->poisson, fmb_fe_bc_name(p->bc));
   if (p->bc == FMB_FE_BC_ROOT_SEGMENT)
     printf(" (width %g m)", p->segment_width);
-  printf("\nmesh %d x %d: %d nodes, %d DOFs; Lanczos basis %d, %d solves, %.2f s\n", p->nx,
-         p->nz, r->n_nodes, r->n_dof, r->basis_size, r->n_solves, seconds);
+  printf("\nmesh %d x %d: %d nodes, %d DOFs; Lanczos basis %d, %d solves, %.2f s\n", p->nx, p->nz,
+         r->n_nodes, r->n_dof, r->basis_size, r->n_solves, seconds);
   printf("mass-normalization error %.2e\n", fmb_fe_normalization_error(r));
   if (ref)
     printf("%s: Table 3 = paper (ANSYS); spec = converged root-clamped FE (PAPER_MODEL §4)\n",
            ref->name);
-  printf("mode  freq (Hz)      type       residual");
+  printf("mode  freq (Hz)      type       residual  (floor)  ");
   if (ref)
     printf("   Table 3 (Hz)  spec (Hz)");
   printf("\n");
   int elastic = 0;
   for (int i = 0; i < r->n_modes; i++) {
-    printf("%4d  %-13.6g  %-9s  %8.2e", i + 1, r->freq_hz[i], fmb_fe_mode_type_name(r->type[i]),
-           r->residual[i]);
+    printf("%4d  %-13.6g  %-9s  %8.2e (%7.1e)", i + 1, r->freq_hz[i],
+           fmb_fe_mode_type_name(r->type[i]), r->residual[i], r->residual_floor[i]);
     if (ref && r->type[i] != FMB_FE_MODE_RIGID && elastic < 5) {
       printf("   %-12.5g  %-9.4g", ref->table3[elastic], ref->spec[elastic]);
       elastic++;
@@ -285,8 +290,8 @@ static int run_table3(int nx) {
         }
       fmb_fe_modes_free(r);
     }
-    printf("%s (L = %g m, w = %g m), mesh %d x %d; elastic modes in Hz\n", ref->name,
-           ref->length, ref->width, p.nx, p.nz);
+    printf("%s (L = %g m, w = %g m), mesh %d x %d; elastic modes in Hz\n", ref->name, ref->length,
+           ref->width, p.nx, p.nz);
     printf("order  Table 3    spec clamp | root-clamped  root-segment:%.4g  point      "
            "   free\n",
            0.5 * p.width);
@@ -324,8 +329,7 @@ int fmb_cli_modal(int argc, char **argv) {
   double hinge[3] = {0.0, 0.0, 0.0};
   int mirror = 0, quiet = 0, table3 = 0, nx_opt = 12, have_mesh = 0;
   int have[5] = {0, 0, 0, 0, 0};
-  static const char *required[5] = {"--length", "--width", "--thickness", "--density",
-                                    "--youngs"};
+  static const char *required[5] = {"--length", "--width", "--thickness", "--density", "--youngs"};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = NULL;
     char name[64];

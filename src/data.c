@@ -42,7 +42,9 @@ void fmb_data_free(fmb_data *d) {
   free(d);
 }
 
-static double *dalloc(size_t n) { return calloc(n > 0 ? n : 1, sizeof(double)); }
+static double *dalloc(size_t n) {
+  return calloc(n > 0 ? n : 1, sizeof(double));
+}
 
 fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error *err) {
   fmb_data *d = calloc(1, sizeof *d);
@@ -76,10 +78,9 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->solve_work = dalloc(ny * ny + 4 * ny);
   d->solve_iwork = calloc(2 * ny + 1, sizeof(int));
   d->scratch_state = dalloc(2 * (size_t)m->nstate);
-  if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M ||
-      !d->f || !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Z || !d->zbar ||
-      !d->tau || !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork ||
-      !d->scratch_state)
+  if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
+      !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Z || !d->zbar || !d->tau ||
+      !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
     goto nomem;
   return d;
 nomem:
@@ -92,18 +93,34 @@ nomem:
   return NULL;
 }
 
-void fmb_data_set_options(fmb_data *d, const fmb_options *opt) { d->opt = *opt; }
-double *fmb_data_state(fmb_data *d) { return d->state; }
-const double *fmb_data_state_const(const fmb_data *d) { return d->state; }
-double fmb_data_time(const fmb_data *d) { return d->t; }
-void fmb_data_set_time(fmb_data *d, double t) { d->t = t; }
+void fmb_data_set_options(fmb_data *d, const fmb_options *opt) {
+  d->opt = *opt;
+}
+double *fmb_data_state(fmb_data *d) {
+  return d->state;
+}
+const double *fmb_data_state_const(const fmb_data *d) {
+  return d->state;
+}
+double fmb_data_time(const fmb_data *d) {
+  return d->t;
+}
+void fmb_data_set_time(fmb_data *d, double t) {
+  d->t = t;
+}
 void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user) {
   d->input = fn;
   d->input_user = user;
 }
-const double *fmb_data_Z(const fmb_data *d) { return d->Z; }
-const double *fmb_data_zbar(const fmb_data *d) { return d->zbar; }
-int fmb_data_solver_iterations(const fmb_data *d) { return d->solver_iters; }
+const double *fmb_data_Z(const fmb_data *d) {
+  return d->Z;
+}
+const double *fmb_data_zbar(const fmb_data *d) {
+  return d->zbar;
+}
+int fmb_data_solver_iterations(const fmb_data *d) {
+  return d->solver_iters;
+}
 void fmb_data_body_pose(const fmb_data *d, int b, double pos[3], double A[9]) {
   memcpy(pos, d->r + 3 * b, 3 * sizeof(double));
   memcpy(A, d->A + 9 * b, 9 * sizeof(double));

@@ -20,14 +20,14 @@ static fmb_status numeric_error(fmb_error *err, double t, const char *where, con
   return FMB_ERR_NUMERIC;
 }
 
-fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y,
-                                const double *yd, double t, fmb_error *err) {
+fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
+                                double t, fmb_error *err) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[6] = {0};
   for (int j = 0; j < m->n; j++) {
     const fmb_body *b = &m->body[j];
     const fmb_hinge *h = &m->hinge[j];
     int p = h->parent;
-    fmb_hinge_kin k = {d->A + 9 * j, d->r + 3 * j,         d->rij + 3 * j,
+    fmb_hinge_kin k = {d->A + 9 * j,   d->r + 3 * j,      d->rij + 3 * j,
                        d->V + b->voff, d->U + m->uoff[j], d->beta + b->voff};
     const double *Ai = p >= 0 ? d->A + 9 * p : E;
     const double *ri = p >= 0 ? d->r + 3 * p : zero;
@@ -61,8 +61,8 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y) {
       f[r] = -f[r] + wr[r];
     const double *da = d->V + b->voff + 6;
     for (int i = 0; i < b->nmodes; i++)
-      f[6 + i] = -f[6 + i] - (b->omega[i] * b->omega[i] * a[i] +
-                              2.0 * b->zeta[i] * b->omega[i] * da[i]);
+      f[6 + i] =
+          -f[6 + i] - (b->omega[i] * b->omega[i] * a[i] + 2.0 * b->zeta[i] * b->omega[i] * da[i]);
   }
 }
 

@@ -51,7 +51,8 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
   /* eq. 18 */
   double N[9] = {1, 0, sb, 0, ca, -sa * cb, 0, sa, ca * cb};
   double da = dpsi[0], db = dpsi[1];
-  double Nd[9] = {0, 0, cb * db, 0, -sa * da, -ca * cb * da + sa * sb * db,
+  double Nd[9] = {0, 0,        cb * db,
+                  0, -sa * da, -ca * cb * da + sa * sb * db,
                   0, ca * da,  -sa * cb * da - ca * sb * db};
   int ny = h->ny;
   double *U = k->U;
@@ -81,8 +82,7 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
  *   beta_v = w_i x (w_i x A_0i p) + w_j x (w_j x c_j) + dq (w_i x h_j) x c_j
  *   beta_w = dq w_i x h_j. */
 static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
-                           const double *Vi, const double *q, const double *qd,
-                           fmb_hinge_kin *k) {
+                           const double *Vi, const double *q, const double *qd, fmb_hinge_kin *k) {
   double Rz[9], AD[9];
   m3_rotz(Rz, cos(q[0]), sin(q[0]));
   m3_mul(AD, Ai, h->D0);

@@ -119,8 +119,7 @@ static int mb_rhs(double t, const double *y, double *ydot, void *user) {
   return fmb_forward(c->m, c->d, t, y, ydot, c->err) == FMB_OK ? 0 : -1;
 }
 
-fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h,
-                    fmb_error *err) {
+fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
   mb_ctx c = {m, d, err};
   /* step a copy so that a failed step leaves the last good state in d */
   double *y = d->scratch_state;

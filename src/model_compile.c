@@ -42,8 +42,8 @@ static void sym3_eigenvalues(const double *A, double ev[3]) {
   if (p1 == 0.0) {
     ev[0] = A[0], ev[1] = A[4], ev[2] = A[8];
   } else {
-    double p2 = (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) +
-                2.0 * p1;
+    double p2 =
+        (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
     double p = sqrt(p2 / 6.0);
     double B[9];
     for (int i = 0; i < 9; i++)
@@ -147,8 +147,8 @@ static int compile_flexible(fmb_body *b, const fmb_body_spec *bs, const fmb_mode
   b->phi_t = calloc(3 * s1, sizeof(double));
   b->phi_r = calloc(3 * s1, sizeof(double));
   b->tip_phi = calloc(3 * s1, sizeof(double));
-  if (!b->Psi || !b->Q0 || !b->C || !b->Maa || !b->omega || !b->zeta || !b->phi_t ||
-      !b->phi_r || !b->tip_phi) {
+  if (!b->Psi || !b->Q0 || !b->C || !b->Maa || !b->omega || !b->zeta || !b->phi_t || !b->phi_r ||
+      !b->tip_phi) {
     fail(err, spec, bs->line, bs->name, "out of memory");
     err->status = FMB_ERR_NOMEM;
     return 0;
@@ -243,8 +243,8 @@ static int compile_flexible(fmb_body *b, const fmb_body_spec *bs, const fmb_mode
     double scale = 1.0 + sqrt(v3_dot(bs->tip_point, bs->tip_point));
     if (kb < 0 || best > 1e-6 * scale) {
       fail(err, spec, bs->line, bs->name,
-           "tip point [%g, %g, %g] is not an FE node (nearest node is %g m away)",
-           bs->tip_point[0], bs->tip_point[1], bs->tip_point[2], best);
+           "tip point [%g, %g, %g] is not an FE node (nearest node is %g m away)", bs->tip_point[0],
+           bs->tip_point[1], bs->tip_point[2], best);
       return 0;
     }
     memcpy(b->tip_phi, md->phi + (size_t)kb * 3 * s, 3 * (size_t)s * sizeof(double));
@@ -294,7 +294,7 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
   int *parent_h = malloc(sizeof(int) * (size_t)nb); /* spec hinge whose child is body i */
   int *hpar = malloc(sizeof(int) * (size_t)(nh > 0 ? nh : 1));
   int *hchi = malloc(sizeof(int) * (size_t)(nh > 0 ? nh : 1));
-  int *owner = malloc(sizeof(int) * (size_t)nb);      /* compiled owner (spec index) */
+  int *owner = malloc(sizeof(int) * (size_t)nb);        /* compiled owner (spec index) */
   double *oR = malloc(sizeof(double) * 9 * (size_t)nb); /* body frame -> owner frame */
   double *ot = malloc(sizeof(double) * 3 * (size_t)nb);
   int *order = malloc(sizeof(int) * (size_t)nb);
@@ -343,8 +343,7 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
     }
     if (h->type == FMB_HINGE_FREE) {
       if (hpar[j] != -1) {
-        fail(err, spec, h->line, h->name, "a free hinge must have parent B0 (got '%s')",
-             h->parent);
+        fail(err, spec, h->line, h->name, "a free hinge must have parent B0 (got '%s')", h->parent);
         goto done;
       }
       double E[9];
@@ -445,8 +444,7 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
     sym3_eigenvalues(I, ev);
     if (!(ev[0] > 0)) {
       fail(err, spec, b->line, b->name,
-           "inertia tensor is not positive definite (smallest principal moment %g kg m^2)",
-           ev[0]);
+           "inertia tensor is not positive definite (smallest principal moment %g kg m^2)", ev[0]);
       goto done;
     }
     if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12)) {

@@ -250,7 +250,7 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modal file path is too long");
   FILE *fp = fopen(path, "rb");
   if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_IO, vline, where, "cannot open modal file '%s': %s", path,
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "cannot open modal file '%s': %s", path,
                          strerror(errno));
   fclose(fp);
   fmb_modal *m = fmb_modal_load(path, &opt, y->err);

@@ -52,9 +52,9 @@ typedef struct fmb_hinge {
 
 struct fmb_model {
   char name[FMB_NAME_MAX * 2];
-  int n;     /* bodies = hinges */
-  int ny;    /* generalized coordinates */
-  int nvel;  /* sum of body dims (size of V) */
+  int n;    /* bodies = hinges */
+  int ny;   /* generalized coordinates */
+  int nvel; /* sum of body dims (size of V) */
   int nstate;
   fmb_body *body;
   fmb_hinge *hinge;
@@ -66,13 +66,13 @@ struct fmb_model {
   int *cols;    /* all lists */
   int *goff;    /* [n] offset of G_j (dim_j x ncol_j) in the G workspace */
   int gsize;
-  int *uoff;    /* [n] offset of U_j (dim_j x ny_j) */
+  int *uoff; /* [n] offset of U_j (dim_j x ny_j) */
   int usize;
-  int *moff;    /* [n] offset of M_j (dim_j x dim_j) */
+  int *moff; /* [n] offset of M_j (dim_j x dim_j) */
   int msize;
-  int smax;     /* most modes of any body */
-  int dmax;     /* largest body dimension */
-  int *is_anc;  /* [n][n] is_anc[k*n+j] = 1 if B_k < B_j */
+  int smax;    /* most modes of any body */
+  int dmax;    /* largest body dimension */
+  int *is_anc; /* [n][n] is_anc[k*n+j] = 1 if B_k < B_j */
   int has_ee;
   int ee_body;
   double ee_offset[3];
@@ -99,23 +99,21 @@ struct fmb_data {
   double *f;     /* [nvel] f_j (eq. 87, 90) */
   double *Qwork; /* [9 smax] deformed moments scratch */
   /* assembly (jourdain.c) */
-  double *ghat;  /* [nvel] sum_l g_{j,l} (eq. 80, 102) */
-  double *G;     /* G_j blocks, dim_j x ncol_j at goff[j] (eq. 79) */
-  double *fstar; /* [nvel] f*_j (eq. 102) */
-  double *H;     /* scratch dim_max x ny: M_j G_j */
-  double *Z;     /* [ny][ny] eq. 95, 98, 100 */
-  double *zbar;  /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
-  double *tau;   /* [ny] generalized hinge forces f_ey (eq. 85) */
+  double *ghat;   /* [nvel] sum_l g_{j,l} (eq. 80, 102) */
+  double *G;      /* G_j blocks, dim_j x ncol_j at goff[j] (eq. 79) */
+  double *fstar;  /* [nvel] f*_j (eq. 102) */
+  double *H;      /* scratch dim_max x ny: M_j G_j */
+  double *Z;      /* [ny][ny] eq. 95, 98, 100 */
+  double *zbar;   /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
+  double *tau;    /* [ny] generalized hinge forces f_ey (eq. 85) */
   double *wrench; /* [6n] external wrench per body, inertial (eq. 87's f_i^o) */
-  double *ydd;   /* [ny] */
+  double *ydd;    /* [ny] */
   double *solve_work;
   int *solve_iwork;
   int solver_iters;
-  double power_in;   /* last evaluation: power of hinge forces and wrenches */
-  double power_damp; /* last evaluation: power dissipated by modal damping */
+  double power_in;       /* last evaluation: power of hinge forces and wrenches */
+  double power_damp;     /* last evaluation: power dissipated by modal damping */
   double *scratch_state; /* [2 nstate] for outputs and steppers that need it */
 };
-
-
 
 #endif

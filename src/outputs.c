@@ -11,8 +11,7 @@
 #include "stages.h"
 #include "vec3.h"
 
-fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out,
-                            fmb_error *err) {
+fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, fmb_error *err) {
   int ny = m->ny;
   const double *y = d->state, *yd = d->state + ny;
   memset(out, 0, sizeof *out);

@@ -101,7 +101,7 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
   fmb_yaml c = {path, y->err, NULL}; /* errors inside the CSV name the CSV */
   FILE *fp = fopen(path, "r");
   if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_IO, yline, where, "cannot open table file '%s': %s", path,
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where, "cannot open table file '%s': %s", path,
                          strerror(errno));
   char *buf = malloc(CSV_MAX_LINE);
   char **fields = malloc(CSV_MAX_COLS * sizeof *fields);
@@ -511,8 +511,8 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "model path is too long");
   FILE *fp = fopen(sc->model_file, "rb");
   if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_IO, line, "", "cannot open model file '%s': %s", sc->model_file,
-                         strerror(errno));
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "cannot open model file '%s': %s",
+                         sc->model_file, strerror(errno));
   fclose(fp);
   sc->model = fmb_model_load(sc->model_file, y->err);
   if (!sc->model) {

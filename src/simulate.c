@@ -9,28 +9,43 @@
 #include "flexmb/run.h"
 #include "model_internal.h"
 
-enum { COL_T, COL_Y, COL_YD, COL_P, COL_L, COL_EK, COL_EE, COL_ET, COL_WI, COL_WD, COL_EEP,
-       COL_TIP, COL_TAU };
+enum {
+  COL_T,
+  COL_Y,
+  COL_YD,
+  COL_P,
+  COL_L,
+  COL_EK,
+  COL_EE,
+  COL_ET,
+  COL_WI,
+  COL_WD,
+  COL_EEP,
+  COL_TIP,
+  COL_TAU
+};
 
 typedef struct {
   int kind;
   int idx;
 } colspec;
 
-void fmb_run_options_default(fmb_run_options *o) { memset(o, 0, sizeof *o); }
+void fmb_run_options_default(fmb_run_options *o) {
+  memset(o, 0, sizeof *o);
+}
 
 /* Enumerate columns (names may be NULL to count). kinds/idx filled when spec != NULL. */
 static int enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], colspec *spec, int max) {
   int c = 0;
-#define ADD(kind_, idx_, ...)                                                                \
-  do {                                                                                       \
-    if (c < max) {                                                                           \
-      if (names)                                                                             \
-        snprintf(names[c], FMB_NAME_MAX, __VA_ARGS__);                                       \
-      if (spec)                                                                              \
-        spec[c].kind = kind_, spec[c].idx = idx_;                                            \
-    }                                                                                        \
-    c++;                                                                                     \
+#define ADD(kind_, idx_, ...)                                                                      \
+  do {                                                                                             \
+    if (c < max) {                                                                                 \
+      if (names)                                                                                   \
+        snprintf(names[c], FMB_NAME_MAX, __VA_ARGS__);                                             \
+      if (spec)                                                                                    \
+        spec[c].kind = kind_, spec[c].idx = idx_;                                                  \
+    }                                                                                              \
+    c++;                                                                                           \
   } while (0)
   static const char *xyz[3] = {"x", "y", "z"};
   static const char *eul[3] = {"alpha", "beta", "gamma"};
@@ -62,8 +77,7 @@ static int enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], colspec *s
     }
   for (int j = 0; j < m->n; j++)
     if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
-      ADD(COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
-          m->coord_name[m->hinge[j].yoff]);
+      ADD(COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6, m->coord_name[m->hinge[j].yoff]);
 #undef ADD
   return c;
 }
@@ -116,19 +130,45 @@ static fmb_status write_row(FILE *fp, const fmb_model *m, fmb_data *d, const col
     double v = 0;
     int i = cols[c].idx;
     switch (cols[c].kind) {
-    case COL_T: v = d->t; break;
-    case COL_Y: v = d->state[i]; break;
-    case COL_YD: v = d->state[m->ny + i]; break;
-    case COL_P: v = o->momentum[i]; break;
-    case COL_L: v = o->angmom[i]; break;
-    case COL_EK: v = o->energy_kinetic; break;
-    case COL_EE: v = o->energy_elastic; break;
-    case COL_ET: v = o->energy_kinetic + o->energy_elastic; break;
-    case COL_WI: v = o->work_input; break;
-    case COL_WD: v = o->work_damping; break;
-    case COL_EEP: v = i < 3 ? o->ee_pos[i] : o->ee_euler[i - 3]; break;
-    case COL_TIP: v = fmb_data_tip_deflection(m, d, i); break;
-    case COL_TAU: v = d->tau[i]; break;
+    case COL_T:
+      v = d->t;
+      break;
+    case COL_Y:
+      v = d->state[i];
+      break;
+    case COL_YD:
+      v = d->state[m->ny + i];
+      break;
+    case COL_P:
+      v = o->momentum[i];
+      break;
+    case COL_L:
+      v = o->angmom[i];
+      break;
+    case COL_EK:
+      v = o->energy_kinetic;
+      break;
+    case COL_EE:
+      v = o->energy_elastic;
+      break;
+    case COL_ET:
+      v = o->energy_kinetic + o->energy_elastic;
+      break;
+    case COL_WI:
+      v = o->work_input;
+      break;
+    case COL_WD:
+      v = o->work_damping;
+      break;
+    case COL_EEP:
+      v = i < 3 ? o->ee_pos[i] : o->ee_euler[i - 3];
+      break;
+    case COL_TIP:
+      v = fmb_data_tip_deflection(m, d, i);
+      break;
+    case COL_TAU:
+      v = d->tau[i];
+      break;
     }
     fprintf(fp, c ? ",%.17g" : "%.17g", v);
   }
@@ -136,10 +176,12 @@ static fmb_status write_row(FILE *fp, const fmb_model *m, fmb_data *d, const col
   return ferror(fp) ? FMB_ERR_IO : FMB_OK;
 }
 
-static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+static double norm3(const double *v) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
-fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro,
-                            const char *csv_path, fmb_run_report *rep, fmb_error *err) {
+fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, const char *csv_path,
+                            fmb_run_report *rep, fmb_error *err) {
   const fmb_model *m = sc->model;
   fmb_run_report dummy;
   if (!rep)
@@ -174,7 +216,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro,
     }
   int nall = enumerate(m, NULL, NULL, 0);
   colspec allc[1024];
-  char (*alln)[FMB_NAME_MAX] = NULL;
+  char(*alln)[FMB_NAME_MAX] = NULL;
   if (nall > 1024)
     return set_err(err, FMB_ERR_INPUT, sc->file, "columns", "too many columns");
   char names[1024][FMB_NAME_MAX];
@@ -302,8 +344,8 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro,
   } else if (csv_path) {
     size_t len = strlen(err->msg);
     snprintf(err->msg + len, sizeof err->msg - len,
-             "; run stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",
-             d->t, tf, rep->rows, rep->out_path);
+             "; run stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'", d->t,
+             tf, rep->rows, rep->out_path);
   }
   fmb_stepper_free(stp);
   fmb_data_free(d);

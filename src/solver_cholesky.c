@@ -8,8 +8,7 @@ extern void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, i
 extern void dpotrs_(const char *uplo, const int *n, const int *nrhs, const double *a,
                     const int *lda, double *b, const int *ldb, int *info);
 
-fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x,
-                              double *work) {
+fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x, double *work) {
   int info = 0, one = 1;
   memcpy(work, A, sizeof(double) * (size_t)n * (size_t)n);
   dpotrf_("L", &n, work, &n, &info);

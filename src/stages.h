@@ -6,8 +6,8 @@
 #include "model_internal.h"
 
 /* A_0j, r_j, r_ij, V_j, U_ij, beta_ij for every body (hinges.c per hinge). */
-fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y,
-                                const double *yd, double t, fmb_error *err);
+fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
+                                double t, fmb_error *err);
 /* M_j and f_j = -w_j + f_j^o - f_j^u for every body (eq. 86-92). */
 void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y);
 /* G, g (eq. 79-80) and Z, z̄ = z + f_ey (eq. 95-102, 104). */

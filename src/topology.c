@@ -32,11 +32,21 @@ int fmb_model_is_ancestor(const fmb_model *m, int k, int j) {
   return m->is_anc[k * m->n + j];
 }
 
-int fmb_model_nbody(const fmb_model *m) { return m->n; }
-int fmb_model_nhinge(const fmb_model *m) { return m->n; }
-int fmb_model_ny(const fmb_model *m) { return m->ny; }
-int fmb_model_nstate(const fmb_model *m) { return m->nstate; }
-const char *fmb_model_name(const fmb_model *m) { return m->name; }
+int fmb_model_nbody(const fmb_model *m) {
+  return m->n;
+}
+int fmb_model_nhinge(const fmb_model *m) {
+  return m->n;
+}
+int fmb_model_ny(const fmb_model *m) {
+  return m->ny;
+}
+int fmb_model_nstate(const fmb_model *m) {
+  return m->nstate;
+}
+const char *fmb_model_name(const fmb_model *m) {
+  return m->name;
+}
 const char *fmb_model_body_name(const fmb_model *m, int b) {
   return b >= 0 && b < m->n ? m->body[b].name : NULL;
 }
@@ -70,12 +80,30 @@ int fmb_model_find_body(const fmb_model *m, const char *name) {
       return b;
   return -1;
 }
-int fmb_model_body_nmodes(const fmb_model *m, int b) { return m->body[b].nmodes; }
-int fmb_model_body_has_tip(const fmb_model *m, int b) { return m->body[b].has_tip; }
-int fmb_model_hinge_type(const fmb_model *m, int j) { return (int)m->hinge[j].type; }
-int fmb_model_hinge_parent(const fmb_model *m, int j) { return m->hinge[j].parent; }
-int fmb_model_hinge_yoff(const fmb_model *m, int j) { return m->hinge[j].yoff; }
-int fmb_model_hinge_ny(const fmb_model *m, int j) { return m->hinge[j].ny; }
-double fmb_model_total_mass(const fmb_model *m) { return m->total_mass; }
-double fmb_model_body_mass(const fmb_model *m, int b) { return m->body[b].mass; }
-double fmb_model_mode_omega(const fmb_model *m, int b, int k) { return m->body[b].omega[k]; }
+int fmb_model_body_nmodes(const fmb_model *m, int b) {
+  return m->body[b].nmodes;
+}
+int fmb_model_body_has_tip(const fmb_model *m, int b) {
+  return m->body[b].has_tip;
+}
+int fmb_model_hinge_type(const fmb_model *m, int j) {
+  return (int)m->hinge[j].type;
+}
+int fmb_model_hinge_parent(const fmb_model *m, int j) {
+  return m->hinge[j].parent;
+}
+int fmb_model_hinge_yoff(const fmb_model *m, int j) {
+  return m->hinge[j].yoff;
+}
+int fmb_model_hinge_ny(const fmb_model *m, int j) {
+  return m->hinge[j].ny;
+}
+double fmb_model_total_mass(const fmb_model *m) {
+  return m->total_mass;
+}
+double fmb_model_body_mass(const fmb_model *m, int b) {
+  return m->body[b].mass;
+}
+double fmb_model_mode_omega(const fmb_model *m, int b, int k) {
+  return m->body[b].omega[k];
+}

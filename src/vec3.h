@@ -10,7 +10,9 @@ static inline void v3_set(double *r, double x, double y, double z) {
   r[1] = y;
   r[2] = z;
 }
-static inline void v3_copy(double *r, const double *a) { memcpy(r, a, 3 * sizeof(double)); }
+static inline void v3_copy(double *r, const double *a) {
+  memcpy(r, a, 3 * sizeof(double));
+}
 static inline void v3_add(double *r, const double *a, const double *b) {
   r[0] = a[0] + b[0];
   r[1] = a[1] + b[1];
@@ -87,6 +89,8 @@ static inline void m3_rotz(double *R, double c, double s) {
   R[7] = 0;
   R[8] = 1;
 }
-static inline double m3_trace(const double *A) { return A[0] + A[4] + A[8]; }
+static inline double m3_trace(const double *A) {
+  return A[0] + A[4] + A[8];
+}
 
 #endif

@@ -33,7 +33,7 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct f
   *root = NULL;
   FILE *fp = fopen(path, "rb");
   if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_IO, 0, "", "cannot open file: %s", strerror(errno));
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot open file: %s", strerror(errno));
   fclose(fp);
 
   /* Collect libfyaml's diagnostics instead of letting it print them. */

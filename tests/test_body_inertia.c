@@ -124,8 +124,7 @@ static void test_brute_force_energy(void) {
     }
     worst = fmax(worst, fabs((T - Tbase) - Tb) / Tb);
   }
-  fprintf(stderr, "flexible body: invariant-based vs brute-force kinetic energy: %.2e\n",
-          worst);
+  fprintf(stderr, "flexible body: invariant-based vs brute-force kinetic energy: %.2e\n", worst);
   CHECK(worst < 1e-8);
   free(pp), free(pm), free(y), free(yd);
   fmb_data_free(d);

@@ -54,11 +54,13 @@ static void test_v1(void) {
       hdr[0] = '\0';
     fclose(fp);
   }
-  const char *req[] = {"t",          "x1",         "y1",         "z1",        "alpha1",
-                       "beta1",      "gamma1",     "theta1",     "theta7",    "q2",
-                       "q3",         "dx1",        "dtheta1",    "dq3",       "momentum_x",
-                       "momentum_y", "momentum_z", "angmom_x",   "angmom_y",  "angmom_z",
-                       "energy_kinetic"};
+  const char *req[] = {"t",          "x1",         "y1",
+                       "z1",         "alpha1",     "beta1",
+                       "gamma1",     "theta1",     "theta7",
+                       "q2",         "q3",         "dx1",
+                       "dtheta1",    "dq3",        "momentum_x",
+                       "momentum_y", "momentum_z", "angmom_x",
+                       "angmom_y",   "angmom_z",   "energy_kinetic"};
   for (size_t k = 0; k < sizeof req / sizeof *req; k++) {
     char pat[64];
     snprintf(pat, sizeof pat, ",%s,", req[k]);

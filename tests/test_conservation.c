@@ -31,8 +31,9 @@ static void test_momentum(const char *scen) {
   drift(sc, 0.004, &p1, &l1);
   drift(sc, 0.002, &p2, &l2);
   drift(sc, 0.001, &p3, &l3);
-  fprintf(stderr, "%s momentum drift %.2e %.2e %.2e (ratios %.1f %.1f), angular %.2e %.2e %.2e "
-                  "(ratios %.1f %.1f)\n",
+  fprintf(stderr,
+          "%s momentum drift %.2e %.2e %.2e (ratios %.1f %.1f), angular %.2e %.2e %.2e "
+          "(ratios %.1f %.1f)\n",
           scen, p1, p2, p3, p1 / p2, p2 / p3, l1, l2, l3, l1 / l2, l2 / l3);
   CHECK(p1 / p2 > 12 && p2 / p3 > 12); /* fourth order: 16 */
   CHECK(l1 / l2 > 12 && l2 / l3 > 12);
@@ -89,8 +90,8 @@ static void test_energy(void) {
   }
   sc->state0[ny + fmb_model_find_coord(m, "x1")] = 0.002;
   double e1 = energy_balance(sc, 0.004, 20.0), e2 = energy_balance(sc, 0.002, 20.0);
-  fprintf(stderr, "V2 free motion: energy drift %.2e (dt 0.004), %.2e (dt 0.002), ratio %.1f\n",
-          e1, e2, e1 / e2);
+  fprintf(stderr, "V2 free motion: energy drift %.2e (dt 0.004), %.2e (dt 0.002), ratio %.1f\n", e1,
+          e2, e1 / e2);
   CHECK(e2 < 1e-10);
   CHECK(e1 / e2 > 12);
   fmb_scenario_free(sc);

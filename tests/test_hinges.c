@@ -127,8 +127,8 @@ static void test_recursions(const char *model) {
       }
     }
   }
-  fprintf(stderr, "%s: worst rel. error v %.2e, omega %.2e, dV/dt %.2e\n", model, worst_v,
-          worst_w, worst_a);
+  fprintf(stderr, "%s: worst rel. error v %.2e, omega %.2e, dV/dt %.2e\n", model, worst_v, worst_w,
+          worst_a);
   CHECK(worst_v < 1e-8);
   CHECK(worst_w < 1e-8);
   CHECK(worst_a < 1e-7);

@@ -25,8 +25,8 @@ static double osc_error(fmb_method meth, double h) {
 
 static void test_order_oscillator(fmb_method meth) {
   double e1 = osc_error(meth, 0.02), e2 = osc_error(meth, 0.01), e3 = osc_error(meth, 0.005);
-  fprintf(stderr, "%s oscillator: errors %.3e %.3e %.3e, ratios %.2f %.2f\n",
-          fmb_method_name(meth), e1, e2, e3, e1 / e2, e2 / e3);
+  fprintf(stderr, "%s oscillator: errors %.3e %.3e %.3e, ratios %.2f %.2f\n", fmb_method_name(meth),
+          e1, e2, e3, e1 / e2, e2 / e3);
   CHECK(e1 / e2 > 14 && e1 / e2 < 18);
   CHECK(e2 / e3 > 14 && e2 / e3 < 18);
 }
@@ -63,8 +63,8 @@ static void test_order_v1(void) {
   double a = v1_theta(sc, 0.04), b = v1_theta(sc, 0.02), c = v1_theta(sc, 0.01),
          r = v1_theta(sc, 0.0025);
   double e1 = fabs(a - r), e2 = fabs(b - r), e3 = fabs(c - r);
-  fprintf(stderr, "Gill on V1 theta7(2 s): errors %.3e %.3e %.3e, ratios %.2f %.2f\n", e1, e2,
-          e3, e1 / e2, e2 / e3);
+  fprintf(stderr, "Gill on V1 theta7(2 s): errors %.3e %.3e %.3e, ratios %.2f %.2f\n", e1, e2, e3,
+          e1 / e2, e2 / e3);
   CHECK(e1 / e2 > 12 && e1 / e2 < 20);
   CHECK(e2 / e3 > 12 && e2 / e3 < 20);
   fmb_scenario_free(sc);

@@ -69,9 +69,9 @@ static void test_spec_ok(void) {
   if (b3->modal) {
     const fmb_modal *m = b3->modal;
     CHECK(m->n_modes == 1 && m->n_nodes == 2);
-    CHECK(m->freq_hz[0] == 0.5661 && m->zeta[0] == 0.005);   /* overrides applied */
-    CHECK(m->node_pos[2] == -1.0 && m->node_pos[5] == -2.0); /* mirrored */
-    CHECK(m->phi_r[0] == -7 && m->phi_t[2] == -5);
+    CHECK(m->freq_hz[0] == 0.5661 && m->zeta[0] == 0.005);                   /* overrides applied */
+    CHECK(m->node_pos[2] == -1.0 && m->node_pos[5] == -2.0);                 /* mirrored */
+    CHECK(m->phi[(0 * 3 + 1) * 1] == 0.3 && m->phi[(1 * 3 + 1) * 1] == 0.4); /* mode 1, y */
     CHECK_NEAR(b3->mass, 8.0, 0.0);
   }
   CHECK(b3->has_tip && b3->tip_point[0] == -0.5 && b3->tip_point[2] == -2);
@@ -109,9 +109,9 @@ static void test_spec_ok(void) {
 static void test_loader_errors(void) {
   fmb_error e;
   CHECK(fmb_model_spec_load(DATA("no_such_model.yaml"), &e) == NULL);
-  check_error(&e, FMB_ERR_IO, "no_such_model.yaml", 0, "cannot open");
+  check_error(&e, FMB_ERR_INPUT, "no_such_model.yaml", 0, "cannot open");
   CHECK(fmb_model_load(DATA("no_such_model.yaml"), &e) == NULL);
-  CHECK(e.status == FMB_ERR_IO);
+  CHECK(e.status == FMB_ERR_INPUT);
 
   CHECK(fmb_model_spec_load(DATA("model_malformed.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_malformed.yaml", 5, "YAML syntax error");
@@ -143,7 +143,7 @@ static void test_loader_errors(void) {
   check_error(&e, FMB_ERR_INPUT, "model_freq_count.yaml", 18, "2 values but 1 mode is kept");
 
   CHECK(fmb_model_spec_load(DATA("model_modal_missing.yaml"), &e) == NULL);
-  check_error(&e, FMB_ERR_IO, "model_modal_missing.yaml", 15, "no_such_file.fmbmodal.yaml");
+  check_error(&e, FMB_ERR_INPUT, "model_modal_missing.yaml", 15, "no_such_file.fmbmodal.yaml");
 
   CHECK(fmb_model_spec_load(DATA("model_dup_body.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_dup_body.yaml", 21, "used twice");

@@ -41,15 +41,15 @@ typedef enum fmb_fe_bc {
 
 /* The plate and its mesh. */
 typedef struct fmb_fe_plate {
-  double length;        /* L, along z (m) */
-  double width;         /* w, along x (m) */
-  double thickness;     /* c, along y (m) */
-  double density;       /* rho (kg/m^3) */
-  double youngs;        /* E (Pa) */
-  double poisson;       /* nu, in [0, 0.5) */
-  double shear_factor;  /* Mindlin shear correction factor kappa (5/6) */
-  int nx;               /* elements across the width (x); even puts nodes on x = 0 */
-  int nz;               /* elements along the length (z) */
+  double length;       /* L, along z (m) */
+  double width;        /* w, along x (m) */
+  double thickness;    /* c, along y (m) */
+  double density;      /* rho (kg/m^3) */
+  double youngs;       /* E (Pa) */
+  double poisson;      /* nu, in [0, 0.5) */
+  double shear_factor; /* Mindlin shear correction factor kappa (5/6) */
+  int nx;              /* elements across the width (x); even puts nodes on x = 0 */
+  int nz;              /* elements along the length (z) */
   fmb_fe_bc bc;
   double segment_width; /* FMB_FE_BC_ROOT_SEGMENT only: clamped root width (m) */
 } fmb_fe_plate;
@@ -92,18 +92,21 @@ typedef struct fmb_fe_modes {
   double *node_pos;          /* [n_nodes][3] (m) */
   double *node_mass;         /* [n_nodes] lumped masses (kg), sum = rho·L·w·c */
   unsigned char *node_fixed; /* [n_nodes] bit k set: DOF k constrained */
-  double *shape;   /* [n_modes][n_nodes][5]: u_x, u_y, u_z, theta_x, theta_z, with
-                      sum_k m_k u_k·u_k' = delta (translations mass-normalized) */
-  double *omega2;  /* [n_modes] eigenvalues omega^2 (rad^2/s^2), ascending */
-  double *freq_hz; /* [n_modes] sqrt(max(omega2, 0))/(2 pi) */
+  double *shape;             /* [n_modes][n_nodes][5]: u_x, u_y, u_z, theta_x, theta_z, with
+                                sum_k m_k u_k·u_k' = delta (translations mass-normalized) */
+  double *omega2;            /* [n_modes] eigenvalues omega^2 (rad^2/s^2), ascending */
+  double *freq_hz;           /* [n_modes] sqrt(max(omega2, 0))/(2 pi) */
   double *residual; /* [n_modes] ||K phi - omega^2 M phi|| / max(||K phi||, |sigma| ||M phi||) */
-  fmb_fe_mode_type *type;  /* [n_modes] */
-  double *inplane_share;   /* [n_modes] in-plane part of sum_k m_k |u_k|^2 (0..1) */
-  double *antisym_share;   /* [n_modes] part of the out-of-plane share that is odd in x */
-  double shift;            /* sigma used (rad^2/s^2) */
-  int basis_size;          /* Lanczos basis size at convergence */
-  int n_solves;            /* right-hand sides solved with the factorization */
-  double factor_nnz;       /* nonzeros in the Cholesky factor */
+  double *residual_floor; /* [n_modes] what rounding alone gives: DBL_EPSILON ·
+                             || |K| |phi| || over the same denominator; a residual near its
+                             floor is converged as far as double precision allows */
+  fmb_fe_mode_type *type; /* [n_modes] */
+  double *inplane_share;  /* [n_modes] in-plane part of sum_k m_k |u_k|^2 (0..1) */
+  double *antisym_share;  /* [n_modes] part of the out-of-plane share that is odd in x */
+  double shift;           /* sigma used (rad^2/s^2) */
+  int basis_size;         /* Lanczos basis size at convergence */
+  int n_solves;           /* right-hand sides solved with the factorization */
+  double factor_nnz;      /* nonzeros in the Cholesky factor */
 } fmb_fe_modes;
 
 /* Mesh, assemble, factorize and solve for the lowest opt->n_modes modes.
@@ -114,7 +117,7 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *p, const fmb_fe_options *opt, fmb_fe
 void fmb_fe_modes_free(fmb_fe_modes *r);
 
 const char *fmb_fe_mode_type_name(fmb_fe_mode_type t); /* "rigid", "bending", ... */
-const char *fmb_fe_bc_name(fmb_fe_bc bc);               /* "root-clamped", ... */
+const char *fmb_fe_bc_name(fmb_fe_bc bc);              /* "root-clamped", ... */
 
 /* Index of the node at point p (within tol, m), or -1. */
 int fmb_fe_find_node(const fmb_fe_modes *r, const double p[3], double tol);

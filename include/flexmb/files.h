@@ -35,16 +35,15 @@ void fmb_signal_free(fmb_signal *s);
  * ---------------------------------------------------------------------------------------- */
 
 typedef struct fmb_modal_load_options {
-  int normalize;      /* 1: rescale modes to unit modal mass instead of rejecting them */
-  double norm_tol;    /* max |sum m Phi^T Phi - I| accepted (default 1e-8) */
-  int n_modes;        /* keep the first n modes (-1: all) */
-  int mirror_z;       /* 1: mirror the data through the plane z = 0 (B3, B12 of spec §4) */
+  int normalize;   /* 1: rescale modes to unit modal mass instead of rejecting them */
+  double norm_tol; /* max |sum m Phi^T Phi - I| accepted (default 1e-8) */
+  int n_modes;     /* keep the first n modes (-1: all) */
+  int mirror_z;    /* 1: mirror the data through the plane z = 0 (B3, B12 of spec §4) */
 } fmb_modal_load_options;
 
 void fmb_modal_load_options_default(fmb_modal_load_options *opt);
 /* Read, validate and transform a modal data file. NULL on error (file, line, field named). */
-fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt,
-                          fmb_error *err);
+fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err);
 /* Write a modal data file; comment is stored in the header (e.g. the generating command). */
 fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, const char *comment,
                            fmb_error *err);
@@ -73,11 +72,11 @@ typedef struct fmb_scenario {
   fmb_model *model;              /* owned */
   double t_final;
   double dt;
-  int output_every;    /* write a row every k steps (1 = every step) */
+  int output_every; /* write a row every k steps (1 = every step) */
   fmb_method method;
   fmb_options options;
-  double *state0;      /* [nstate] initial ȳ (work accumulators 0) */
-  fmb_signal **hinge_input; /* [ny] generalized force per coordinate, NULL = 0 */
+  double *state0;            /* [nstate] initial ȳ (work accumulators 0) */
+  fmb_signal **hinge_input;  /* [ny] generalized force per coordinate, NULL = 0 */
   fmb_signal **wrench_input; /* [6 n] per body: force xyz, torque xyz (inertial), NULL = 0 */
   int n_columns;             /* 0: default column set */
   char (*columns)[FMB_NAME_MAX];

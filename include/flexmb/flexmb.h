@@ -37,9 +37,9 @@ extern "C" {
 
 typedef enum fmb_status {
   FMB_OK = 0,
-  FMB_ERR_INPUT = 2,   /* bad model, scenario, modal file or argument */
+  FMB_ERR_INPUT = 2,   /* bad or missing model, scenario, modal file, or a bad argument */
   FMB_ERR_NUMERIC = 3, /* non-finite state, singular Z, Euler singularity, no convergence */
-  FMB_ERR_IO = 4,      /* cannot open, read or write a file */
+  FMB_ERR_IO = 4,      /* cannot write an output file */
   FMB_ERR_NOMEM = 5    /* allocation failed */
 } fmb_status;
 
@@ -48,8 +48,8 @@ typedef enum fmb_status {
 
 typedef struct fmb_error {
   fmb_status status;
-  char file[FMB_PATH_MAX]; /* file the problem is in, "" if none */
-  int line;                /* 1-based line in that file, 0 if none */
+  char file[FMB_PATH_MAX];      /* file the problem is in, "" if none */
+  int line;                     /* 1-based line in that file, 0 if none */
   char where[FMB_NAME_MAX * 2]; /* body, hinge, coordinate or field name, "" if none */
   double time;                  /* simulation time of a numerical failure, NaN otherwise */
   char msg[1024];               /* what went wrong and what was expected */
@@ -178,10 +178,10 @@ typedef enum fmb_method {
 
 typedef struct fmb_options {
   fmb_solver_kind solver;
-  double refine_eps;      /* §4.1.2 step (5) threshold epsilon */
-  int refine_max_iter;    /* iteration cap; not converging is FMB_ERR_NUMERIC */
-  double euler_cos_min;   /* guard: |cos beta| below this stops the run */
-  double max_omega_dt;    /* guard: refuse dt when omega_max·dt exceeds this (RK4 ~2.8) */
+  double refine_eps;    /* §4.1.2 step (5) threshold epsilon */
+  int refine_max_iter;  /* iteration cap; not converging is FMB_ERR_NUMERIC */
+  double euler_cos_min; /* guard: |cos beta| below this stops the run */
+  double max_omega_dt;  /* guard: refuse dt when omega_max·dt exceeds this (RK4 ~2.8) */
 } fmb_options;
 
 /* Defaults: Gauss, eps 1e-12, 20 iterations, |cos beta| >= 1e-3, omega·dt <= 2.5. */
@@ -209,8 +209,7 @@ void fmb_data_set_time(fmb_data *d, double t);
  * fills the generalized hinge forces tau[ny] (only hinge coordinates are read: revolute
  * torques; free-hinge entries are ignored) and the external wrenches wrench[6*n] on each
  * body (inertial frame: force at the body origin, then torque). Both arrive zeroed. */
-typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench,
-                            void *user);
+typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench, void *user);
 void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
 
 /* ------------------------------------------------------------------------------------------
@@ -239,8 +238,7 @@ int fmb_data_solver_iterations(const fmb_data *d);
 fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, double eps,
                            int max_iter, double *work, int *iwork, int *iters);
 /* Solve A x = b for symmetric positive definite A via LAPACK Cholesky. work: n*n doubles. */
-fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x,
-                              double *work);
+fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x, double *work);
 
 /* ------------------------------------------------------------------------------------------
  * Integrators on a generic right-hand side (SUNDIALS' callback shape)
@@ -264,17 +262,17 @@ fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, f
  * ---------------------------------------------------------------------------------------- */
 
 typedef struct fmb_outputs {
-  double momentum[3];        /* total linear momentum (kg m/s), inertial frame */
-  double angmom[3];          /* total angular momentum about the inertial origin */
-  double momentum_scale;     /* sum over bodies of |p_j|: scale for relative momentum drift */
-  double angmom_scale;       /* sum over bodies of |r_j x p_j| + |h_j|: same for L */
-  double energy_kinetic;     /* exact kinetic energy, flexible parts included (J) */
-  double energy_elastic;     /* 1/2 a^T K a summed over flexible bodies (J) */
-  double work_input;         /* cumulative work of hinge torques and wrenches (J) */
-  double work_damping;       /* cumulative energy dissipated by modal damping (J) */
-  double ee_pos[3];          /* end-effector point, inertial (m); 0 if none */
-  double ee_euler[3];        /* end-effector body x-y-z Euler angles (rad) */
-  double base_pos[3];        /* body 0 origin */
+  double momentum[3];    /* total linear momentum (kg m/s), inertial frame */
+  double angmom[3];      /* total angular momentum about the inertial origin */
+  double momentum_scale; /* sum over bodies of |p_j|: scale for relative momentum drift */
+  double angmom_scale;   /* sum over bodies of |r_j x p_j| + |h_j|: same for L */
+  double energy_kinetic; /* exact kinetic energy, flexible parts included (J) */
+  double energy_elastic; /* 1/2 a^T K a summed over flexible bodies (J) */
+  double work_input;     /* cumulative work of hinge torques and wrenches (J) */
+  double work_damping;   /* cumulative energy dissipated by modal damping (J) */
+  double ee_pos[3];      /* end-effector point, inertial (m); 0 if none */
+  double ee_euler[3];    /* end-effector body x-y-z Euler angles (rad) */
+  double base_pos[3];    /* body 0 origin */
   double base_euler[3];
 } fmb_outputs;
 

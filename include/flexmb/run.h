@@ -28,14 +28,14 @@ typedef struct fmb_run_options {
 } fmb_run_options;
 
 typedef struct fmb_run_report {
-  long steps;           /* steps taken */
-  double t_end;         /* time reached */
-  long rows;            /* CSV rows written (header excluded) */
-  double wall_s;        /* wall time of the run */
-  double dt;            /* step used */
-  double momentum_drift; /* max |p(t) - p(0)| / (|p|_ref), reference max(|p0|, m v_scale) */
-  double angmom_drift;   /* same for angular momentum */
-  int completed;         /* 1 if t_final was reached */
+  long steps;                  /* steps taken */
+  double t_end;                /* time reached */
+  long rows;                   /* CSV rows written (header excluded) */
+  double wall_s;               /* wall time of the run */
+  double dt;                   /* step used */
+  double momentum_drift;       /* max |p(t) - p(0)| / (|p|_ref), reference max(|p0|, m v_scale) */
+  double angmom_drift;         /* same for angular momentum */
+  int completed;               /* 1 if t_final was reached */
   char out_path[FMB_PATH_MAX]; /* file actually written (".partial" when not completed) */
 } fmb_run_report;
 

@@ -167,8 +167,8 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
 
   size_t nel = (size_t)nx * (size_t)nz;
   size_t nzmax = nel * (36 + 78) + (size_t)nd;
-  cholmod_triplet *T = cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL,
-                                                &fm->cc);
+  cholmod_triplet *T =
+      cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL, &fm->cc);
   if (!T) {
     fe_model_free(fm);
     return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
@@ -178,8 +178,7 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
   size_t nt = 0;
   for (int ez = 0; ez < nz; ez++)
     for (int ex = 0; ex < nx; ex++) {
-      int en[4] = {ez * nnx + ex, ez * nnx + ex + 1, (ez + 1) * nnx + ex + 1,
-                   (ez + 1) * nnx + ex};
+      int en[4] = {ez * nnx + ex, ez * nnx + ex + 1, (ez + 1) * nnx + ex + 1, (ez + 1) * nnx + ex};
       int gm[8], gb[12];
       for (int i = 0; i < 4; i++) {
         gm[2 * i] = fm->dof[en[i] * FE_NDOF + FE_UX];
@@ -255,4 +254,20 @@ fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fm
       for (int d = 0; d < fm->n_dof; d++)
         y[(size_t)c * fm->n_dof + d] += fm->sigma * fm->mdiag[d] * x[(size_t)c * fm->n_dof + d];
   return FMB_OK;
+}
+
+void fe_model_abs_kmult(const fe_model *fm, const double *x, double *y) {
+  const cholmod_sparse *A = fm->A;
+  const int *Ap = A->p, *Ai = A->i;
+  const double *Ax = A->x;
+  int nd = fm->n_dof;
+  for (int d = 0; d < nd; d++)
+    y[d] = fabs(fm->sigma) * fm->mdiag[d] * fabs(x[d]);
+  for (int j = 0; j < nd; j++) /* upper triangle stored (stype 1) */
+    for (int q = Ap[j]; q < Ap[j + 1]; q++) {
+      int i = Ai[q];
+      y[i] += fabs(Ax[q] * x[j]);
+      if (i != j)
+        y[j] += fabs(Ax[q] * x[i]);
+    }
 }

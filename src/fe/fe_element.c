@@ -137,10 +137,10 @@ void fe_plate_stiffness(double a, double b, double E, double nu, double c, doubl
   /* tying-point shear strains as rows over the 12 DOFs (w_i: 3i, theta_x: 3i+1, theta_z: 3i+2)
    * gamma_xy = dw/dx - theta_z, gamma_zy = dw/dz + theta_x */
   double gA[12] = {0}, gC[12] = {0}, gD[12] = {0}, gB[12] = {0};
-  gA[0] = -1.0 / a, gA[3] = 1.0 / a, gA[2] = -0.5, gA[5] = -0.5;    /* edge 1-2, eta = -1 */
-  gC[9] = -1.0 / a, gC[6] = 1.0 / a, gC[8] = -0.5, gC[11] = -0.5;   /* edge 4-3, eta = +1 */
-  gD[0] = -1.0 / b, gD[9] = 1.0 / b, gD[1] = 0.5, gD[10] = 0.5;     /* edge 1-4, xi = -1 */
-  gB[3] = -1.0 / b, gB[6] = 1.0 / b, gB[4] = 0.5, gB[7] = 0.5;      /* edge 2-3, xi = +1 */
+  gA[0] = -1.0 / a, gA[3] = 1.0 / a, gA[2] = -0.5, gA[5] = -0.5;  /* edge 1-2, eta = -1 */
+  gC[9] = -1.0 / a, gC[6] = 1.0 / a, gC[8] = -0.5, gC[11] = -0.5; /* edge 4-3, eta = +1 */
+  gD[0] = -1.0 / b, gD[9] = 1.0 / b, gD[1] = 0.5, gD[10] = 0.5;   /* edge 1-4, xi = -1 */
+  gB[3] = -1.0 / b, gB[6] = 1.0 / b, gB[4] = 0.5, gB[7] = 0.5;    /* edge 2-3, xi = +1 */
 
   for (int gi = 0; gi < 2; gi++)
     for (int gj = 0; gj < 2; gj++) {

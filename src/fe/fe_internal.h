@@ -35,6 +35,8 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
 void fe_model_free(fe_model *fm);
 /* y = K x for a block of ncol vectors of n_dof (column-major). */
 fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fmb_error *err);
+/* y = |K| |x| (entrywise absolute values, one vector): the scale of rounding in K x. */
+void fe_model_abs_kmult(const fe_model *fm, const double *x, double *y);
 
 /* Lowest n_modes eigenpairs of K x = lambda M x by block Lanczos on (K - sigma M)^-1 M.
  * lambda[n_modes] ascending, X[n_modes][n_dof] with X^T M X = I. */
@@ -48,10 +50,10 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
                       fmb_error *err);
 
 /* LAPACK (Fortran interface). */
-void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
-            double *w, double *work, const int *lwork, int *info);
+void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w,
+            double *work, const int *lwork, int *info);
 void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
-            const int *lda, double *b, const int *ldb, double *w, double *work,
-            const int *lwork, int *info);
+            const int *lda, double *b, const int *ldb, double *w, double *work, const int *lwork,
+            int *info);
 
 #endif /* FLEXMB_FE_INTERNAL_H */

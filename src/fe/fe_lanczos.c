@@ -21,9 +21,9 @@
 
 typedef struct lz_work {
   fe_model *fm;
-  int nt;        /* translational (massed) DOFs */
-  int *tdof;     /* [nt] reduced DOF index */
-  double *tsq;   /* [nt] sqrt(mass) */
+  int nt;           /* translational (massed) DOFs */
+  int *tdof;        /* [nt] reduced DOF index */
+  double *tsq;      /* [nt] sqrt(mass) */
   cholmod_dense *B; /* n_dof x block right-hand sides */
   int n_solves;
 } lz_work;
@@ -81,8 +81,8 @@ static double dot(int n, const double *a, const double *b) {
 
 /* Orthogonalize the ncol columns of W against the k columns of V twice (CGS2); the
  * coefficients are added to H[0:k, col0:col0+ncol] (H column-major, leading dim ldh). */
-static void orth_against(int nt, int k, const double *V, int ncol, double *W, double *H,
-                         int ldh, int col0) {
+static void orth_against(int nt, int k, const double *V, int ncol, double *W, double *H, int ldh,
+                         int col0) {
   for (int pass = 0; pass < 2; pass++)
     for (int c = 0; c < ncol; c++) {
       double *wc = W + (size_t)c * nt;
@@ -124,8 +124,8 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
       w.nt++;
   if (n_modes > w.nt)
     return fe_fail(err, FMB_ERR_INPUT, "modes",
-                   "%d modes requested but the mesh has only %d free translational DOFs",
-                   n_modes, w.nt);
+                   "%d modes requested but the mesh has only %d free translational DOFs", n_modes,
+                   w.nt);
   int nt = w.nt, p = block;
   if (p > nt)
     p = nt;
@@ -146,8 +146,7 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
   double *Yr = malloc(sizeof(double) * (size_t)nt * (size_t)n_modes);
   double *Rb = calloc((size_t)p * (size_t)p, sizeof(double));
   if (!w.tdof || !w.tsq || !V || !H || !T || !ev || !Wb || !Yr || !Rb) {
-    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for a Lanczos basis of %d x %d", nt,
-                 kmax);
+    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for a Lanczos basis of %d x %d", nt, kmax);
     goto done;
   }
   for (int d = 0, i = 0; d < nd; d++)

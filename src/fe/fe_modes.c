@@ -1,5 +1,6 @@
 /* Public API of the FE modal tool: plate checks, the solve driver, mode classification,
  * hinge-point matrices and conversion to the engine's modal data (docs/fe_modal.md). */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,7 +37,9 @@ void fmb_fe_options_default(fmb_fe_options *opt) {
   opt->seed = 20240101UL;
 }
 
-static int positive_finite(double v) { return isfinite(v) && v > 0.0; }
+static int positive_finite(double v) {
+  return isfinite(v) && v > 0.0;
+}
 
 fmb_status fmb_fe_plate_check(const fmb_fe_plate *p, fmb_error *err) {
   struct {
@@ -51,11 +54,11 @@ fmb_status fmb_fe_plate_check(const fmb_fe_plate *p, fmb_error *err) {
   if (!(isfinite(p->poisson) && p->poisson >= 0.0 && p->poisson < 0.5))
     return fe_fail(err, FMB_ERR_INPUT, "poisson", "must be in [0, 0.5), got %g", p->poisson);
   if (p->nx < 1 || p->nz < 1)
-    return fe_fail(err, FMB_ERR_INPUT, "mesh", "needs at least 1 x 1 elements, got %d x %d",
-                   p->nx, p->nz);
+    return fe_fail(err, FMB_ERR_INPUT, "mesh", "needs at least 1 x 1 elements, got %d x %d", p->nx,
+                   p->nz);
   if ((double)(p->nx + 1) * (double)(p->nz + 1) > 4e6)
-    return fe_fail(err, FMB_ERR_INPUT, "mesh", "%d x %d elements is more than 4e6 nodes",
-                   p->nx, p->nz);
+    return fe_fail(err, FMB_ERR_INPUT, "mesh", "%d x %d elements is more than 4e6 nodes", p->nx,
+                   p->nz);
   if (p->bc < FMB_FE_BC_ROOT_CLAMPED || p->bc > FMB_FE_BC_FREE)
     return fe_fail(err, FMB_ERR_INPUT, "bc", "unknown boundary condition %d", (int)p->bc);
   if (p->bc == FMB_FE_BC_ROOT_SEGMENT &&
@@ -104,6 +107,7 @@ void fmb_fe_modes_free(fmb_fe_modes *r) {
   free(r->omega2);
   free(r->freq_hz);
   free(r->residual);
+  free(r->residual_floor);
   free(r->type);
   free(r->inplane_share);
   free(r->antisym_share);
@@ -119,8 +123,8 @@ static double auto_shift(const fmb_fe_plate *p) {
     return 0.0;
   double l = p->length > p->width ? p->length : p->width;
   double beta = 4.730040744862704 / l;
-  double lam = beta * beta * beta * beta * p->youngs * p->thickness * p->thickness /
-               (12.0 * p->density);
+  double lam =
+      beta * beta * beta * beta * p->youngs * p->thickness * p->thickness / (12.0 * p->density);
   return -0.1 * lam;
 }
 
@@ -144,8 +148,12 @@ static void fix_sign(int nn, double *shape) {
     }
 }
 
-static void classify(const fmb_fe_plate *p, const double *mass, const double *shape,
-                     double omega2, double shift, fmb_fe_mode_type *type, double *inplane,
+/* Mode type from where the modal mass sits: in-plane vs out-of-plane translation, and for
+ * out-of-plane modes the part of w that is odd in x (torsion) or even (bending). A mode is
+ * rigid when omega^2 cannot be told from zero: below 1e-6 |sigma| or below 100 times the
+ * rounding floor of phi^T K phi (zero_floor). */
+static void classify(const fmb_fe_plate *p, const double *mass, const double *shape, double omega2,
+                     double shift, double zero_floor, fmb_fe_mode_type *type, double *inplane,
                      double *antisym) {
   int nnx = p->nx + 1, nn = nnx * (p->nz + 1);
   double eip = 0.0, eop = 0.0, eanti = 0.0;
@@ -159,7 +167,7 @@ static void classify(const fmb_fe_plate *p, const double *mass, const double *sh
   }
   *inplane = eip + eop > 0.0 ? eip / (eip + eop) : 0.0;
   *antisym = eop > 0.0 ? eanti / eop : 0.0;
-  if (omega2 <= 0.0 || (shift != 0.0 && omega2 < 1e-6 * fabs(shift)))
+  if (omega2 <= 100.0 * zero_floor || (shift != 0.0 && omega2 < 1e-6 * fabs(shift)))
     *type = FMB_FE_MODE_RIGID;
   else if (*inplane > 0.5)
     *type = FMB_FE_MODE_INPLANE;
@@ -215,8 +223,8 @@ static void separate_families(const fe_model *fm, int m, double *X) {
   }
 }
 
-fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt,
-                        fmb_fe_modes **out, fmb_error *err) {
+fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fmb_fe_modes **out,
+                        fmb_error *err) {
   *out = NULL;
   fmb_fe_options o;
   if (opt)
@@ -234,8 +242,7 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt,
     return fe_fail(err, FMB_ERR_INPUT, "block_size", "block size and basis cap must be >= 0");
   int block = o.block_size ? o.block_size : plate->bc == FMB_FE_BC_FREE ? 6 : 4;
   int max_basis = o.max_basis ? o.max_basis
-                              : (12 * o.n_modes > o.n_modes + 80 ? 12 * o.n_modes
-                                                                 : o.n_modes + 80);
+                              : (12 * o.n_modes > o.n_modes + 80 ? 12 * o.n_modes : o.n_modes + 80);
   double sigma = isnan(o.shift) ? auto_shift(plate) : o.shift;
   if (!isfinite(sigma))
     return fe_fail(err, FMB_ERR_INPUT, "shift", "must be finite");
@@ -252,7 +259,8 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt,
   fmb_fe_modes *r = calloc(1, sizeof *r);
   double *X = malloc(sizeof(double) * (size_t)nd * (size_t)m);
   double *KX = malloc(sizeof(double) * (size_t)nd * (size_t)m);
-  if (!r || !X || !KX) {
+  double *AKX = malloc(sizeof(double) * (size_t)nd);
+  if (!r || !X || !KX || !AKX) {
     st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
     goto fail;
   }
@@ -269,11 +277,12 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt,
   r->omega2 = malloc(sizeof(double) * (size_t)m);
   r->freq_hz = malloc(sizeof(double) * (size_t)m);
   r->residual = malloc(sizeof(double) * (size_t)m);
+  r->residual_floor = malloc(sizeof(double) * (size_t)m);
   r->type = malloc(sizeof(fmb_fe_mode_type) * (size_t)m);
   r->inplane_share = malloc(sizeof(double) * (size_t)m);
   r->antisym_share = malloc(sizeof(double) * (size_t)m);
-  if (!r->node_pos || !r->node_mass || !r->node_fixed || !r->shape || !r->omega2 ||
-      !r->freq_hz || !r->residual || !r->type || !r->inplane_share || !r->antisym_share) {
+  if (!r->node_pos || !r->node_mass || !r->node_fixed || !r->shape || !r->omega2 || !r->freq_hz ||
+      !r->residual || !r->residual_floor || !r->type || !r->inplane_share || !r->antisym_share) {
     st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
     goto fail;
   }
@@ -305,6 +314,13 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt,
     }
     double den = fmax(sqrt(kk), fabs(sigma) * sqrt(mm));
     r->residual[i] = den > 0.0 ? sqrt(rr) / den : sqrt(rr);
+    fe_model_abs_kmult(&fm, x, AKX);
+    double aa = 0.0, q = 0.0;
+    for (int d = 0; d < nd; d++) {
+      aa += AKX[d] * AKX[d];
+      q += fabs(x[d]) * AKX[d];
+    }
+    r->residual_floor[i] = DBL_EPSILON * (den > 0.0 ? sqrt(aa) / den : sqrt(aa));
     double *sh = r->shape + (size_t)i * nn * FE_NDOF;
     for (int n = 0; n < nn; n++)
       for (int k = 0; k < FE_NDOF; k++) {
@@ -312,19 +328,21 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt,
         sh[n * FE_NDOF + k] = d >= 0 ? x[d] : 0.0;
       }
     fix_sign(nn, sh);
-    classify(plate, r->node_mass, sh, r->omega2[i], sigma, &r->type[i], &r->inplane_share[i],
-             &r->antisym_share[i]);
+    classify(plate, r->node_mass, sh, r->omega2[i], sigma, DBL_EPSILON * q, &r->type[i],
+             &r->inplane_share[i], &r->antisym_share[i]);
     /* a rigid-body mode has no stiffness: its frequency is 0, omega2 keeps the rounding */
     r->freq_hz[i] = r->type[i] == FMB_FE_MODE_RIGID ? 0.0 : sqrt(r->omega2[i]) / (2.0 * FE_PI);
   }
   free(X);
   free(KX);
+  free(AKX);
   fe_model_free(&fm);
   *out = r;
   return FMB_OK;
 fail:
   free(X);
   free(KX);
+  free(AKX);
   fmb_fe_modes_free(r);
   fe_model_free(&fm);
   return st;
@@ -385,8 +403,7 @@ fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *
       if (q[0] < x0 - tol || q[0] > x0 + a + tol)
         continue;
       double xi = 2.0 * (q[0] - x0) / a - 1.0, eta = 2.0 * (q[2] - z0) / b - 1.0;
-      int en[4] = {ez * nnx + ex, ez * nnx + ex + 1, (ez + 1) * nnx + ex + 1,
-                   (ez + 1) * nnx + ex};
+      int en[4] = {ez * nnx + ex, ez * nnx + ex + 1, (ez + 1) * nnx + ex + 1, (ez + 1) * nnx + ex};
       static const double sx[4] = {-1, 1, 1, -1}, sz[4] = {-1, -1, 1, 1};
       for (int i = 0; i < m; i++) {
         const double *sh = r->shape + (size_t)i * nn * FE_NDOF;

@@ -13,7 +13,7 @@ bodies:
   - name: B3
     mass: 3
     flexible:
-      modal: modal_ok.fmbmodal.yaml
+      modal: modal_clamped.fmbmodal.yaml
       mirror: z
       modes: 1
       frequencies_hz: [0.5661]

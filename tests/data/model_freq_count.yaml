@@ -12,7 +12,7 @@ bodies:
     com: [0, 0.5, 0]
   - name: B3
     flexible:
-      modal: modal_ok.fmbmodal.yaml
+      modal: modal_clamped.fmbmodal.yaml
       mirror: z
       modes: 1
       frequencies_hz: [0.5661, 3.2373]

@@ -1,0 +1,25 @@
+#!/bin/sh
+# Regenerate the shipped solar-wing modal data files (spec PAPER_MODEL.md §4) with the
+# project's own FE tool, bit for bit:
+#   models/wings/robot_wing.fmbmodal.yaml   wings B2/B3 (B3 via the model file's mirror: z)
+#   models/wings/target_wing.fmbmodal.yaml  wings B11/B12 (B12 via mirror: z)
+# Plates of Table 2 clamped along the whole root edge, floating frame at the hinge (root
+# edge centre), 5 modes, zero damping. Each file records its command in `generator`.
+# Usage: tools/gen_wing_modes.sh [path/to/flexmb]   (default: build/flexmb)
+# or:    cmake --build build --target wing_modes
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+flexmb=${1:-$root/build/flexmb}
+case $flexmb in
+/*) ;;
+*) flexmb=$(pwd)/$flexmb ;;
+esac
+cd "$root"
+mkdir -p models/wings
+# The commands below are recorded verbatim in the files (run from the repository root).
+"$flexmb" modal --length 8.88 --width 2.33 --thickness 0.025 --density 30 --youngs 8e9 \
+  --poisson 0.3 --mesh 16x64 --bc root-clamped --modes 5 --damping 0 --hinge 0,0,0 \
+  -o models/wings/robot_wing.fmbmodal.yaml
+"$flexmb" modal --length 16.262 --width 2.29 --thickness 0.025 --density 30 --youngs 8e9 \
+  --poisson 0.3 --mesh 16x112 --bc root-clamped --modes 5 --damping 0 --hinge 0,0,0 \
+  -o models/wings/target_wing.fmbmodal.yaml
