@@ -39,6 +39,12 @@ void fmb_data_free(fmb_data *d) {
   free(d->solve_work);
   free(d->solve_iwork);
   free(d->scratch_state);
+  free(d->presc);
+  free(d->lambda);
+  free(d->Zr);
+  free(d->zr);
+  free(d->xr);
+  free(d->ridx);
   free(d);
 }
 
@@ -78,6 +84,12 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->solve_work = dalloc(ny * ny + 4 * ny);
   d->solve_iwork = calloc(2 * ny + 1, sizeof(int));
   d->scratch_state = dalloc(2 * (size_t)m->nstate);
+  d->presc = calloc(ny + 1, 1);
+  d->lambda = dalloc(ny);
+  d->Zr = dalloc(ny * ny);
+  d->zr = dalloc(ny);
+  d->xr = dalloc(ny);
+  d->ridx = calloc(ny + 1, sizeof(int));
   if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
       !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Z || !d->zbar || !d->tau ||
       !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
@@ -124,4 +136,26 @@ int fmb_data_solver_iterations(const fmb_data *d) {
 void fmb_data_body_pose(const fmb_data *d, int b, double pos[3], double A[9]) {
   memcpy(pos, d->r + 3 * b, 3 * sizeof(double));
   memcpy(A, d->A + 9 * b, 9 * sizeof(double));
+}
+
+fmb_status fmb_data_set_prescribed(fmb_data *d, int iy, int on) {
+  if (iy < 0 || iy >= d->m->ny)
+    return FMB_ERR_INPUT;
+  if (!d->presc[iy] != !on)
+    d->npresc += on ? 1 : -1;
+  d->presc[iy] = on ? 1 : 0;
+  return FMB_OK;
+}
+int fmb_data_is_prescribed(const fmb_data *d, int iy) {
+  return iy >= 0 && iy < d->m->ny && d->presc[iy];
+}
+void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user) {
+  d->presc_fn = fn;
+  d->presc_user = user;
+}
+const double *fmb_data_constraint_forces(const fmb_data *d) {
+  return d->lambda;
+}
+const double *fmb_data_applied_forces(const fmb_data *d) {
+  return d->tau;
 }

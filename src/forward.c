@@ -98,8 +98,70 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
     for (int i = 0; i < b->nmodes; i++)
       pd += 2.0 * b->zeta[i] * b->omega[i] * V[6 + i] * V[6 + i];
   }
+  for (int i = 0; i < m->ny; i++)
+    pin += d->lambda[i] * yd[i];
   d->power_in = pin;
   d->power_damp = pd;
+}
+
+static fmb_status solve_system(const fmb_data *d, int n, const double *A, const double *b,
+                               double *x, int *iters) {
+  if (d->opt.solver == FMB_SOLVER_CHOLESKY)
+    return fmb_solve_cholesky(n, A, b, x, d->solve_work);
+  return fmb_solve_gauss(n, A, b, x, d->opt.refine_eps, d->opt.refine_max_iter, d->solve_work,
+                         d->solve_iwork, iters);
+}
+
+static fmb_status solve_full(fmb_data *d, int ny) {
+  memset(d->lambda, 0, sizeof(double) * (size_t)ny);
+  return solve_system(d, ny, d->Z, d->zbar, d->ydd, &d->solver_iters);
+}
+
+/* Z_uu ÿ_u = z̄_u - Z_up ÿ_p;  lambda_p = (Z ÿ - z̄)_p */
+static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, const double *state,
+                                   fmb_error *err) {
+  int ny = m->ny, nu = 0;
+  memset(d->ydd, 0, sizeof(double) * (size_t)ny);
+  if (d->presc_fn && d->presc_fn(t, state, d->ydd, d->presc_user) != 0) {
+    numeric_error(err, t, "prescribed", "the prescribed-motion callback reported a failure");
+    return FMB_ERR_INPUT;
+  }
+  for (int i = 0; i < ny; i++) {
+    if (d->presc[i]) {
+      if (!isfinite(d->ydd[i])) {
+        numeric_error(err, t, m->coord_name[i], "non-finite prescribed acceleration");
+        return FMB_ERR_INPUT;
+      }
+    } else {
+      d->ydd[i] = 0.0;
+      d->ridx[nu++] = i;
+    }
+  }
+  for (int a = 0; a < nu; a++) {
+    int ia = d->ridx[a];
+    double r = d->zbar[ia];
+    for (int k = 0; k < ny; k++)
+      if (d->presc[k])
+        r -= d->Z[ia * ny + k] * d->ydd[k];
+    d->zr[a] = r;
+    for (int b = 0; b < nu; b++)
+      d->Zr[a * nu + b] = d->Z[ia * ny + d->ridx[b]];
+  }
+  fmb_status st = nu > 0 ? solve_system(d, nu, d->Zr, d->zr, d->xr, &d->solver_iters) : FMB_OK;
+  if (st != FMB_OK)
+    return st;
+  for (int a = 0; a < nu; a++)
+    d->ydd[d->ridx[a]] = d->xr[a];
+  for (int i = 0; i < ny; i++) {
+    d->lambda[i] = 0.0;
+    if (!d->presc[i])
+      continue;
+    double r = -d->zbar[i];
+    for (int k = 0; k < ny; k++)
+      r += d->Z[i * ny + k] * d->ydd[k];
+    d->lambda[i] = r;
+  }
+  return FMB_OK;
 }
 
 fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
@@ -120,12 +182,10 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
     return st;
   fmb_stage_body_terms(m, d, y);
   fmb_stage_assemble(m, d);
-  /* eq. 113: Z ÿ = z̄ */
-  if (d->opt.solver == FMB_SOLVER_CHOLESKY)
-    st = fmb_solve_cholesky(ny, d->Z, d->zbar, d->ydd, d->solve_work);
-  else
-    st = fmb_solve_gauss(ny, d->Z, d->zbar, d->ydd, d->opt.refine_eps, d->opt.refine_max_iter,
-                         d->solve_work, d->solve_iwork, &d->solver_iters);
+  /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
+  st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
+  if (st == FMB_ERR_INPUT)
+    return st;
   if (st != FMB_OK)
     return numeric_error(err, t, "Z",
                          d->opt.solver == FMB_SOLVER_CHOLESKY

@@ -114,6 +114,16 @@ struct fmb_data {
   double power_in;       /* last evaluation: power of hinge forces and wrenches */
   double power_damp;     /* last evaluation: power dissipated by modal damping */
   double *scratch_state; /* [2 nstate] for outputs and steppers that need it */
+  /* prescribed coordinates (forward.c) */
+  unsigned char *presc; /* [ny] 1 if prescribed */
+  int npresc;
+  fmb_prescribe_fn presc_fn;
+  void *presc_user;
+  double *lambda; /* [ny] constraint forces */
+  double *Zr;     /* [ny*ny] reduced matrix */
+  double *zr;     /* [ny] reduced right-hand side */
+  double *xr;     /* [ny] reduced solution */
+  int *ridx;      /* [ny] free coordinates */
 };
 
 #endif

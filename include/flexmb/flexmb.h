@@ -212,6 +212,26 @@ void fmb_data_set_time(fmb_data *d, double t);
 typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench, void *user);
 void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
 
+/* Prescribed coordinates (prescribed motion, joint locking, held wing hinges). A prescribed
+ * coordinate's acceleration is imposed instead of computed: the reduced system
+ *   Z_uu ÿ_u = z̄_u - Z_up ÿ_p
+ * is solved for the others, and the generalized force the constraint must add,
+ *   lambda_p = (Z ÿ - z̄)_p,
+ * is reported (the joint torque beyond the applied input: a locked joint's constraint
+ * torque, or, with zero input, the torque that realizes the prescribed motion). Its power
+ * lambda·ẏ_p is included in the input work. The callback, when set, is called at every
+ * right-hand-side evaluation after the inputs and fills ydd[iy] for prescribed iy (arrives
+ * zeroed, so a locked coordinate needs no callback). Modal coordinates may be prescribed
+ * too. fmb_data_set_prescribed returns FMB_ERR_INPUT for an index out of range. */
+typedef int (*fmb_prescribe_fn)(double t, const double *state, double *ydd, void *user);
+fmb_status fmb_data_set_prescribed(fmb_data *d, int iy, int prescribed);
+int fmb_data_is_prescribed(const fmb_data *d, int iy);
+void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user);
+/* After fmb_forward: lambda [ny] (zero on coordinates that are not prescribed). */
+const double *fmb_data_constraint_forces(const fmb_data *d);
+/* After fmb_forward: the hinge torques applied by the input callback [ny]. */
+const double *fmb_data_applied_forces(const fmb_data *d);
+
 /* ------------------------------------------------------------------------------------------
  * Forward dynamics
  * ---------------------------------------------------------------------------------------- */

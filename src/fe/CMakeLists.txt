@@ -1,7 +1,12 @@
 # flexmb_fe: FE modal analysis of rectangular plates (docs/fe_modal.md), kept apart from the
 # dynamics engine. Needs CHOLMOD (Debian: libsuitesparse-dev) and LAPACK.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY)
+  message(WARNING "CHOLMOD not found (Debian: libsuitesparse-dev): building without "
+                  "flexmb_fe and the `flexmb modal` command")
+  return()
+endif()
 
 add_library(flexmb_fe
   fe_element.c

@@ -218,8 +218,8 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
         st = fe_fail(err, FMB_ERR_NUMERIC, "", "dsyev failed on the Lanczos projection");
         goto done;
       }
-      converged = 1;
-      for (int i = 0; i < n_modes; i++) {
+      converged = k >= n_modes; /* enough Ritz values to judge */
+      for (int i = 0; i < n_modes && converged; i++) {
         int col = k - 1 - i; /* largest theta first */
         const double *s = T + (size_t)col * k + cur;
         double res2 = 0.0;
@@ -242,6 +242,13 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
     if ((st = apply_op(&w, p, V + (size_t)cur * nt, Wn, NULL, err)) != FMB_OK)
       goto done;
     orth_against(nt, k, V, p, Wn, H, (int)ldh, cur);
+  }
+  if (k < n_modes) {
+    st = fe_fail(err, FMB_ERR_INPUT, "modes",
+                 "%d modes need a Lanczos basis of at least that size; the mesh gives %d "
+                 "(refine it or ask for fewer modes)",
+                 n_modes, k);
+    goto done;
   }
   if (!converged && k < nt) {
     st = fe_fail(err, FMB_ERR_NUMERIC, "modes",
