@@ -44,24 +44,110 @@ static void scenario_label(const char *path, char *out, size_t sz) {
     *dot = '\0';
 }
 
+/* Node scaling: the post-impact flexible model with synthetic wing modal data of n_nodes
+ * nodes and 3 modes per wing; prints the median forward time per node count. The invariants
+ * are precomputed at compile time, so the time should not depend on the node count. */
+static int node_scaling(int json, int reps, int batches) {
+  char path[FMB_PATH_MAX];
+  snprintf(path, sizeof path, "%s/post_impact_flex.yaml", FLEXMB_MODELS_DIR);
+  fmb_error err;
+  fmb_model_spec *spec = fmb_model_spec_load(path, &err);
+  if (!spec)
+    return fmb_cli_report(&err);
+  static const int counts[4] = {50, 500, 5000, 50000};
+  const fmb_modal *saved[64];
+  int nb = spec->n_bodies < 64 ? spec->n_bodies : 64;
+  for (int b = 0; b < nb; b++)
+    saved[b] = spec->bodies[b].modal;
+  if (json)
+    printf(", \"node_scaling\": {");
+  else
+    printf("\nnode scaling (post-impact model, 4 wings, 3 modes each, synthetic modal data)\n"
+           "%10s %12s\n",
+           "nodes/wing", "forward_us");
+  unsigned long long rng = 12345;
+  for (int c = 0; c < 4; c++) {
+    int N = counts[c], s = 3;
+    fmb_modal *md = fmb_modal_alloc(N, s);
+    for (int k = 0; k < N; k++) {
+      md->node_mass[k] = 30.0 / N;
+      for (int q = 0; q < 3; q++) {
+        rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+        md->node_pos[3 * k + q] = (double)(rng >> 11) / 9007199254740992.0 * (q == 2 ? 8 : 1);
+      }
+      for (int q = 0; q < 3 * s; q++) {
+        rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+        md->phi[(size_t)k * 3 * s + q] = ((double)(rng >> 11) / 9007199254740992.0 - 0.5) * 0.1;
+      }
+    }
+    for (int i = 0; i < s; i++)
+      md->freq_hz[i] = 0.5 * (i + 1);
+    for (int b = 0; b < nb; b++)
+      if (saved[b]) {
+        spec->bodies[b].modal = md;
+        spec->bodies[b].has_tip = 0;
+      }
+    fmb_model *m = fmb_model_compile(spec, &err);
+    if (!m) {
+      fmb_modal_free(md);
+      for (int b = 0; b < nb; b++)
+        spec->bodies[b].modal = saved[b];
+      fmb_model_spec_free(spec);
+      return fmb_cli_report(&err);
+    }
+    fmb_data *d = fmb_data_create(m, NULL, &err);
+    int ns = fmb_model_nstate(m);
+    double *st = calloc((size_t)ns, sizeof(double)), *ds = calloc((size_t)ns, sizeof(double));
+    double *samples = calloc((size_t)batches, sizeof(double));
+    for (int i = 0; i < fmb_model_ny(m); i++)
+      st[i] = 0.1, st[fmb_model_ny(m) + i] = 0.05;
+    for (int b = 0; b < batches; b++) {
+      double t0 = now_s();
+      for (int r = 0; r < reps; r++)
+        fmb_forward(m, d, 0.0, st, ds, &err);
+      samples[b] = (now_s() - t0) / reps * 1e6;
+    }
+    double fwd = median_us(samples, batches);
+    if (json)
+      printf("%s\"%d\": %.4f", c ? ", " : "", N, fwd);
+    else
+      printf("%10d %12.3f\n", N, fwd);
+    free(st), free(ds), free(samples);
+    fmb_data_free(d);
+    fmb_model_free(m);
+    fmb_modal_free(md);
+  }
+  if (json)
+    printf("}");
+  for (int b = 0; b < nb; b++)
+    spec->bodies[b].modal = saved[b];
+  fmb_model_spec_free(spec);
+  return 0;
+}
+
 int fmb_cli_bench(int argc, char **argv) {
-  int json = 0, reps = 2000, batches = 31;
+  int json = 0, reps = 2000, batches = 31, scaling = 0;
   const char *paths[64];
   int np = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--json"))
       json = 1;
+    else if (!strcmp(argv[i], "--node-scaling"))
+      scaling = 1;
     else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
       reps = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-      printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N]\n\n"
+      printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n\n"
              "For each scenario (default: V1 and V2 of models/scenarios), times one\n"
              "forward-dynamics evaluation (kinematics, body terms, assembly, solve) and one\n"
              "Gill step at the scenario's initial state: median over %d batches of N calls\n"
              "(default 2000), in microseconds; and the wall time of the whole run without\n"
              "CSV output, in seconds. --json prints\n"
              "{\"scenarios\": {\"V2\": {\"forward_us\": .., \"gill_step_us\": .., \"run_s\": "
-             "..}, ..}}\n",
+             "..}, ..}}\n"
+             "--node-scaling also times the post-impact flexible model with 50 to 50000 FE\n"
+             "nodes per wing (synthetic modal data, 3 modes): the modal inertia invariants are\n"
+             "precomputed, so the time per evaluation must not grow with the node count.\n",
              batches);
       return 0;
     } else if (argv[i][0] == '-') {
@@ -143,6 +229,9 @@ int fmb_cli_bench(int argc, char **argv) {
     fmb_scenario_free(sc);
   }
   if (json)
-    printf("}}\n");
-  return 0;
+    printf("}");
+  int rc = scaling ? node_scaling(json, reps, batches) : 0;
+  if (json)
+    printf("}\n");
+  return rc;
 }

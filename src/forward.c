@@ -32,7 +32,7 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
     const double *Ai = p >= 0 ? d->A + 9 * p : E;
     const double *ri = p >= 0 ? d->r + 3 * p : zero;
     const double *Vi = p >= 0 ? d->V + m->body[p].voff : zero;
-    if (fmb_hinge_kinematics(h, b->dim, Ai, ri, Vi, y, yd, d->opt.euler_cos_min, &k) != 0) {
+    if (fmb_hinge_kinematics(h, b, Ai, ri, Vi, y, yd, d->opt.euler_cos_min, &k) != 0) {
       char msg[256];
       snprintf(msg, sizeof msg,
                "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "

@@ -130,11 +130,157 @@ static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const 
   }
 }
 
-int fmb_hinge_kinematics(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
-                         const double *Vi, const double *y, const double *yd, double cos_min,
-                         fmb_hinge_kin *k) {
+/* A(u) = (1 - cos t)/t^2 and B(u) = (t - sin t)/t^3 with u = t^2, and their u-derivatives;
+ * series below u = 1e-2 (truncation < 1e-16) to avoid cancellation. */
+static void jl_coeffs(double u, double *A, double *B, double *Au, double *Bu) {
+  if (u < 1e-2) {
+    *A = 0.5 - u / 24.0 + u * u / 720.0 - u * u * u / 40320.0 + u * u * u * u / 3628800.0;
+    *B = 1.0 / 6.0 - u / 120.0 + u * u / 5040.0 - u * u * u / 362880.0 + u * u * u * u / 39916800.0;
+    *Au = -1.0 / 24.0 + u / 360.0 - u * u / 13440.0 + u * u * u / 907200.0;
+    *Bu = -1.0 / 120.0 + u / 2520.0 - u * u / 120960.0 + u * u * u / 9979200.0;
+  } else {
+    double t = sqrt(u), c = cos(t), sn = sin(t);
+    *A = (1.0 - c) / u;
+    *B = (t - sn) / (u * t);
+    *Au = (t * sn - 2.0 * (1.0 - c)) / (2.0 * u * u);
+    *Bu = ((1.0 - c) * t - 3.0 * (t - sn)) / (2.0 * u * u * t);
+  }
+}
+
+/* R = exp(e~) (Rodrigues), J_l(e) = E + A e~ + B e~^2 (left Jacobian: the angular velocity of
+ * R is J_l de), and dJ = d/dt(J_l) de along de. */
+static void exp_map(const double *e, const double *de, double *R, double *Jl, double *dJde) {
+  double u = v3_dot(e, e), A, B, Au, Bu;
+  jl_coeffs(u, &A, &B, &Au, &Bu);
+  double K[9] = {0, -e[2], e[1], e[2], 0, -e[0], -e[1], e[0], 0}, K2[9];
+  m3_mul(K2, K, K);
+  /* exp(K) = E + sin t / t K + (1 - cos t)/t^2 K^2 = E + (1 - u B) K + A K^2 */
+  double sinc = 1.0 - u * B;
+  for (int q = 0; q < 9; q++) {
+    double I = q % 4 == 0 ? 1.0 : 0.0;
+    R[q] = I + sinc * K[q] + A * K2[q];
+    Jl[q] = I + A * K[q] + B * K2[q];
+  }
+  /* d/dt J_l de = (Au du) K de + A dK de + (Bu du) K^2 de + B (dK K + K dK) de, dK de = 0 */
+  double du = 2.0 * v3_dot(e, de);
+  double Kde[3], K2de[3], dKKde[3];
+  m3_mulv(Kde, K, de);
+  m3_mulv(K2de, K2, de);
+  v3_cross(dKKde, de, Kde); /* dK (K de) = de x (e x de) */
+  for (int r = 0; r < 3; r++)
+    dJde[r] = Au * du * Kde[r] + Bu * du * K2de[r] + B * dKKde[r];
+}
+
+/* Revolute hinge to a flexible child whose modes move the hinge point (eq. 55-73). The
+ * material frame at the hinge point Q^ is the hinge frame A_Q = A_0i D_j0 Rz(q); it is
+ * rotated by the deformation through eps = phi_r a and displaced by u = phi_t a (eq. 56,
+ * 62), so the floating frame is
+ *   A_0j = A_Q R(eps)^T,  R = exp(eps~)          (eq. 57 with the exact rotation for E + eps~)
+ *   r_j  = r_i + A_0i p + c,  c = A_0j (a_j - phi_t a)                   (eq. 61, 63)
+ * and differentiating exactly (J_l the left Jacobian of exp, J_l = E + O(eps)):
+ *   w_j = w_i + h dq - A_0j J_l phi_r da                                 (eq. 64, 66)
+ *   v_j = v_i + w_i x r_ij + (h x c) dq + [c~ A_0j J_l phi_r - A_0j phi_t] da  (eq. 67, 69)
+ * which reduce to the paper's linearized eq. 64-72 for small eps. Velocity products:
+ *   beta_w = dq w_i x h - w_j x (A_0j J_l de) - A_0j (dJ_l de),   de = phi_r da
+ *   beta_v = w_i x (w_i x A_0i p) + w_j x (w_j x c) - 2 w_j x (A_0j phi_t da) + beta_w x c. */
+static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const double *Ai,
+                              const double *ri, const double *Vi, const double *q, const double *qd,
+                              fmb_hinge_kin *k) {
+  int s = b->nmodes, dim = b->dim, ny = h->ny;
+  const double *a = q + 1, *da = qd + 1;
+  double eps[3] = {0, 0, 0}, deps[3] = {0, 0, 0}, ut[3] = {0, 0, 0}, dut[3] = {0, 0, 0};
+  for (int i = 0; i < s; i++)
+    for (int r = 0; r < 3; r++) {
+      eps[r] += b->phi_r[r * s + i] * a[i];
+      deps[r] += b->phi_r[r * s + i] * da[i];
+      ut[r] += b->phi_t[r * s + i] * a[i];
+      dut[r] += b->phi_t[r * s + i] * da[i];
+    }
+  double R[9], Jl[9], dJde[3];
+  exp_map(eps, deps, R, Jl, dJde);
+  double Rz[9], AD[9], AQ[9];
+  m3_rotz(Rz, cos(q[0]), sin(q[0]));
+  m3_mul(AD, Ai, h->D0);
+  m3_mul(AQ, AD, Rz);
+  m3_mul_bt(k->A, AQ, R);
+  const double *A = k->A;
+  double hj[3] = {AQ[2], AQ[5], AQ[8]}; /* hinge axis: z of the hinge frame */
+  double P[3], bvec[3], c[3];
+  m3_mulv(P, Ai, h->p);
+  v3_sub(bvec, h->a, ut);
+  m3_mulv(c, A, bvec);
+  v3_add(k->rij, P, c);
+  v3_add(k->r, ri, k->rij);
+  /* U: column 0 (dq), columns 1..s (da) */
+  double *U = k->U;
+  memset(U, 0, sizeof(double) * (size_t)dim * (size_t)ny);
+  double hxc[3];
+  v3_cross(hxc, hj, c);
+  double AJl[9];
+  m3_mul(AJl, A, Jl);
+  for (int r = 0; r < 3; r++) {
+    U[r * ny] = hxc[r];
+    U[(3 + r) * ny] = hj[r];
+  }
+  for (int i = 0; i < s; i++) {
+    double pr[3] = {b->phi_r[i], b->phi_r[s + i], b->phi_r[2 * s + i]};
+    double pt[3] = {b->phi_t[i], b->phi_t[s + i], b->phi_t[2 * s + i]};
+    double wcol[3], tcol[3], cxw[3];
+    m3_mulv(wcol, AJl, pr);
+    m3_mulv(tcol, A, pt);
+    v3_cross(cxw, c, wcol);
+    for (int r = 0; r < 3; r++) {
+      U[r * ny + 1 + i] = cxw[r] - tcol[r];
+      U[(3 + r) * ny + 1 + i] = -wcol[r];
+    }
+    U[(6 + i) * ny + 1 + i] = 1.0;
+  }
+  /* V_j = Gamma V_i + U ẏ_j */
+  const double *wi = Vi + 3;
+  for (int r = 0; r < dim; r++) {
+    double v = 0;
+    for (int cc = 0; cc < ny; cc++)
+      v += U[r * ny + cc] * qd[cc];
+    k->V[r] = v;
+  }
+  double t[3];
+  v3_cross(t, wi, k->rij);
+  for (int r = 0; r < 3; r++) {
+    k->V[r] += Vi[r] + t[r];
+    k->V[3 + r] += wi[r];
+  }
+  const double *wj = k->V + 3;
+  double dq = qd[0];
+  double wh[3], AJde[3], wAJde[3], AdJ[3], bw[3];
+  v3_cross(wh, wi, hj);
+  m3_mulv(AJde, AJl, deps);
+  v3_cross(wAJde, wj, AJde);
+  m3_mulv(AdJ, A, dJde);
+  for (int r = 0; r < 3; r++)
+    bw[r] = dq * wh[r] - wAJde[r] - AdJ[r];
+  double wP[3], wwP[3], wc[3], wwc[3], Adut[3], wAdut[3], bwc[3];
+  v3_cross(wP, wi, P);
+  v3_cross(wwP, wi, wP);
+  v3_cross(wc, wj, c);
+  v3_cross(wwc, wj, wc);
+  m3_mulv(Adut, A, dut);
+  v3_cross(wAdut, wj, Adut);
+  v3_cross(bwc, bw, c);
+  memset(k->beta, 0, sizeof(double) * (size_t)dim);
+  for (int r = 0; r < 3; r++) {
+    k->beta[r] = wwP[r] + wwc[r] - 2.0 * wAdut[r] + bwc[r];
+    k->beta[3 + r] = bw[r];
+  }
+}
+
+int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const double *Ai,
+                         const double *ri, const double *Vi, const double *y, const double *yd,
+                         double cos_min, fmb_hinge_kin *k) {
   if (h->type == FMB_HINGE_FREE)
-    return free_hinge(h, dim, y + h->yoff, yd + h->yoff, cos_min, k);
-  revolute_hinge(h, dim, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+    return free_hinge(h, child->dim, y + h->yoff, yd + h->yoff, cos_min, k);
+  if (child->moves_hinge)
+    revolute_flexible(h, child, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+  else
+    revolute_hinge(h, child->dim, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
   return 0;
 }

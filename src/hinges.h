@@ -13,10 +13,10 @@ typedef struct fmb_hinge_kin {
   double *beta; /* [dim] beta_ij */
 } fmb_hinge_kin;
 
-/* Kinematics of hinge h (child dimension dim) given the parent's A, r, V (unused for a free
- * hinge). Returns 0, or -1 at the Euler-angle singularity |cos beta| < cos_min. */
-int fmb_hinge_kinematics(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
-                         const double *Vi, const double *y, const double *yd, double cos_min,
-                         fmb_hinge_kin *k);
+/* Kinematics of hinge h with child body `child` given the parent's A, r, V (unused for a
+ * free hinge). Returns 0, or -1 at the Euler-angle singularity |cos beta| < cos_min. */
+int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const double *Ai,
+                         const double *ri, const double *Vi, const double *y, const double *yd,
+                         double cos_min, fmb_hinge_kin *k);
 
 #endif

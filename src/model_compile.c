@@ -212,15 +212,11 @@ static int compile_flexible(fmb_body *b, const fmb_body_spec *bs, const fmb_mode
       return 0;
     }
   }
-  /* Modes that move the hinge point (eq. 55-56, 61-62, 66, 69) are not implemented yet:
-   * refuse them rather than silently dropping the terms. */
+  /* modes that move the hinge point use the deformation terms of eq. 55-73 (hinges.c) */
+  b->moves_hinge = 0;
   for (int i = 0; i < 3 * s; i++)
-    if (b->phi_t[i] != 0.0 || b->phi_r[i] != 0.0) {
-      fail(err, spec, bs->line, bs->name,
-           "modal data has non-zero hinge-point matrices phi_t/phi_r (modes that move the "
-           "hinge point); only modes clamped at the hinge are supported so far");
-      return 0;
-    }
+    if (b->phi_t[i] != 0.0 || b->phi_r[i] != 0.0)
+      b->moves_hinge = 1;
   /* The floating frame origin is the hinge point (spec §3): the FE frame's hinge point
    * must be its origin. */
   if (fabs(md->hinge_point[0]) + fabs(md->hinge_point[1]) + fabs(md->hinge_point[2]) > 1e-12) {

@@ -34,6 +34,7 @@ typedef struct fmb_body {
   double *zeta;  /* [s] */
   double *phi_t; /* [3][s] */
   double *phi_r; /* [3][s] */
+  int moves_hinge; /* 1 if phi_t or phi_r is not zero (hinge-point deformation terms) */
   int has_tip;
   double *tip_phi; /* [3][s] mode shapes at the tip node */
 } fmb_body;

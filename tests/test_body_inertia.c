@@ -74,8 +74,13 @@ static void nodes(const fmb_model *m, const fmb_data *d, const fmb_modal *md, co
   (void)m;
 }
 
-static void test_brute_force_energy(void) {
+static void test_brute_force_energy(int moves_hinge) {
   fmb_modal *md = synthetic(60, 4);
+  if (moves_hinge) /* modes that translate and rotate the hinge point (eq. 56, 62) */
+    for (int q = 0; q < 3 * 4; q++) {
+      md->phi_t[q] = 0.1 * tm_rand();
+      md->phi_r[q] = 0.2 * tm_rand();
+    }
   fmb_body_spec b[2];
   fmb_hinge_spec h[2];
   fmb_model *m = two_body(md, b, h);
@@ -191,7 +196,8 @@ static void test_zero_modes(void) {
 }
 
 int main(void) {
-  test_brute_force_energy();
+  test_brute_force_energy(0);
+  test_brute_force_energy(1);
   test_zero_modes();
   TEST_MAIN_END();
 }

@@ -174,7 +174,7 @@ static void test_Z_spd(void) {
 /* A synthetic rigid-flexible tree: free base B1, flexible B2 (random lumped masses and
  * modes, not normalized, damped) on a revolute hinge, rigid B3 on B1, and a flexible B4 with a
  * free hinge of its own. Checks the flexible body terms (eq. 89-92) through Lagrange. */
-static fmb_modal *synthetic_modal(int N, int s) {
+static fmb_modal *synthetic_modal(int N, int s, int moves_hinge) {
   fmb_modal *md = fmb_modal_alloc(N, s);
   for (int k = 0; k < N; k++) {
     md->node_mass[k] = 0.5 + 0.4 * tm_rand();
@@ -188,15 +188,20 @@ static fmb_modal *synthetic_modal(int N, int s) {
     md->freq_hz[i] = 0.5 + i;
     md->zeta[i] = 0.02 * i;
   }
+  if (moves_hinge) /* hinge-point deformation terms (eq. 55-73) */
+    for (int q = 0; q < 3 * s; q++) {
+      md->phi_t[q] = 0.1 * tm_rand();
+      md->phi_r[q] = 0.3 * tm_rand();
+    }
   return md;
 }
 
-static void test_lagrange_flexible(void) {
+static void test_lagrange_flexible(int moves_hinge) {
   fmb_body_spec b[4];
   fmb_hinge_spec h[4];
   memset(b, 0, sizeof b);
   memset(h, 0, sizeof h);
-  fmb_modal *md2 = synthetic_modal(40, 3), *md4 = synthetic_modal(25, 2);
+  fmb_modal *md2 = synthetic_modal(40, 3, moves_hinge), *md4 = synthetic_modal(25, 2, 0);
   const char *bn[4] = {"B1", "B2", "B3", "B4"}, *par[4] = {"B0", "B1", "B1", "B0"};
   for (int i = 0; i < 4; i++) {
     strcpy(b[i].name, bn[i]);
@@ -231,7 +236,8 @@ static void test_lagrange_flexible(void) {
   if (m) {
     CHECK(fmb_model_ny(m) == 6 + 4 + 1 + 8);
     double r = lagrange_residual(m, 6);
-    fprintf(stderr, "synthetic rigid-flexible tree: Lagrange residual (relative) %.2e\n", r);
+    fprintf(stderr, "synthetic rigid-flexible tree%s: Lagrange residual (relative) %.2e\n",
+            moves_hinge ? " (modes move the hinge point)" : "", r);
     CHECK(r < 1e-6);
     fmb_model_free(m);
   }
@@ -240,7 +246,8 @@ static void test_lagrange_flexible(void) {
 }
 
 int main(void) {
-  test_lagrange_flexible();
+  test_lagrange_flexible(0);
+  test_lagrange_flexible(1);
   test_lagrange("models/pre_impact_rigid.yaml");
   test_lagrange("models/post_impact_rigid.yaml");
   test_Z_spd();
