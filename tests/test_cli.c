@@ -121,7 +121,27 @@ static void test_numerical_failure(void) {
   CHECK(n > 100 && n < 200); /* beta reaches pi/2 near t = 1.57 s */
 }
 
+static void test_eval(void) {
+  write_file("states.csv", "t,theta1,theta2,dtheta1,a2_1,da11_2,tau_theta3\n"
+                           "0,1.0471975511965976,1.5707963267948966,0.1,0.01,0.02,3\n"
+                           "1,0.5,0.2,0,0,0,0\n");
+  int rc = sh("%s eval %s/models/post_impact_flex.yaml states.csv", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0);
+  CHECK(strncmp(out, "ddx1,ddy1,ddz1,ddalpha1", 23) == 0);
+  CHECK(strstr(out, "dda12_3") != NULL);
+  int lines = 0, commas = 0;
+  for (const char *c = out; *c; c++)
+    lines += *c == '\n', commas += *c == ',';
+  CHECK(lines == 3);
+  CHECK(commas == 3 * 28); /* 29 generalized accelerations per row */
+  write_file("states_bad.csv", "theta1,bogus\n1,2\n");
+  rc = sh("%s eval %s/models/post_impact_flex.yaml states_bad.csv", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 2);
+  CHECK(strstr(out, "bogus") != NULL);
+}
+
 int main(void) {
+  test_eval();
   test_v1();
   test_bad_input();
   test_numerical_failure();

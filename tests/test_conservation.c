@@ -100,6 +100,7 @@ static void test_energy(void) {
 int main(void) {
   test_momentum("models/scenarios/V1.yaml");
   test_momentum("models/scenarios/V2.yaml");
+  test_momentum("models/scenarios/V3.yaml");
   test_energy();
   TEST_MAIN_END();
 }
