@@ -22,7 +22,16 @@ endif()
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd) # libccd: collision narrow phase
 find_package(LAPACK REQUIRED)
+# SUNDIALS (Debian libsundials-dev, 6.x): CVODE and ARKODE for the adaptive integrators.
+set(FLEXMB_SUNDIALS_LIBS "")
+foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense
+    sundials_sunlinsoldense)
+  find_library(FLEXMB_${lib}_LIBRARY NAMES ${lib} REQUIRED)
+  list(APPEND FLEXMB_SUNDIALS_LIBS ${FLEXMB_${lib}_LIBRARY})
+endforeach()
+find_path(FLEXMB_SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
 
 # Core engine: topology, hinges, bodies, Jourdain assembly, solvers, integrators, files.
 file(GLOB FLEXMB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
@@ -30,7 +39,9 @@ add_library(flexmb ${FLEXMB_CORE_SOURCES})
 target_include_directories(flexmb PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(flexmb PRIVATE PkgConfig::FYAML ${LAPACK_LIBRARIES} PUBLIC m)
+target_link_libraries(flexmb PRIVATE PkgConfig::FYAML PkgConfig::CCD ${LAPACK_LIBRARIES} ${FLEXMB_SUNDIALS_LIBS}
+  PUBLIC m)
+target_include_directories(flexmb PRIVATE ${FLEXMB_SUNDIALS_INCLUDE_DIR})
 set_target_properties(flexmb PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 # FE modal analysis (kept apart from the dynamics engine).
@@ -43,7 +54,9 @@ file(GLOB FLEXMB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 add_executable(flexmb_cli ${FLEXMB_CLI_SOURCES})
 set_target_properties(flexmb_cli PROPERTIES OUTPUT_NAME flexmb)
 target_link_libraries(flexmb_cli PRIVATE flexmb)
-target_compile_definitions(flexmb_cli PRIVATE FLEXMB_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" FLEXMB_BT)
+target_compile_definitions(flexmb_cli PRIVATE FLEXMB_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
+  FLEXMB_C_FLAGS="${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${FLEXMB_BT}}")
 if(TARGET flexmb_fe AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_modal.c)
   target_link_libraries(flexmb_cli PRIVATE flexmb_fe)
   target_compile_definitions(flexmb_cli PRIVATE FLEXMB_HAVE_FE=1)

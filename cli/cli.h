@@ -4,10 +4,16 @@
 #define FLEXMB_CLI_H
 
 #include "flexmb/flexmb.h"
+#include "flexmb/run.h"
 
 int fmb_cli_run(int argc, char **argv);
 int fmb_cli_bench(int argc, char **argv);
 int fmb_cli_eval(int argc, char **argv);
+int fmb_cli_capture(int argc, char **argv);
+/* `flexmb run` of a scenario with a mission: section: CSV, OUT.summary.json, summary. */
+int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char *scen,
+                        const char *out, int quiet);
+int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceeded */
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
 #endif

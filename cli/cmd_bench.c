@@ -9,6 +9,9 @@
 #include "cli.h"
 #include "flexmb/run.h"
 
+#ifndef FLEXMB_C_FLAGS
+#define FLEXMB_C_FLAGS "unknown"
+#endif
 #ifndef FLEXMB_MODELS_DIR
 #define FLEXMB_MODELS_DIR "models"
 #endif
@@ -42,6 +45,60 @@ static void scenario_label(const char *path, char *out, size_t sz) {
   char *dot = strrchr(out, '.');
   if (dot)
     *dot = '\0';
+}
+
+typedef struct {
+  double forward_us, step_us, run_s;
+} path_times;
+
+/* Median times of one forward evaluation and one Gill step at the scenario's initial state
+ * with the given options, and the wall time of the whole run (no CSV). */
+static int time_path(const fmb_scenario *sc, const fmb_options *opt, int reps, int batches,
+                     path_times *out) {
+  const fmb_model *m = sc->model;
+  fmb_error err;
+  fmb_data *d = fmb_data_create(m, opt, &err);
+  int ns = fmb_model_nstate(m);
+  fmb_stepper *stp = fmb_stepper_create(FMB_METHOD_GILL, ns);
+  double *ds = calloc((size_t)ns, sizeof(double));
+  double *samples = calloc((size_t)batches, sizeof(double));
+  int rc = 0;
+  if (!d || !stp || !ds || !samples) {
+    rc = -1;
+    goto out;
+  }
+  fmb_data_set_input(d, fmb_scenario_inputs, (void *)sc);
+  for (int b = 0; b < batches; b++) {
+    double t0 = now_s();
+    for (int r = 0; r < reps; r++)
+      rc |= fmb_forward(m, d, 0.0, sc->state0, ds, &err) != FMB_OK;
+    samples[b] = (now_s() - t0) / reps * 1e6;
+  }
+  out->forward_us = median_us(samples, batches);
+  int sreps = reps / 4 > 0 ? reps / 4 : 1;
+  for (int b = 0; b < batches; b++) {
+    memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)ns);
+    fmb_data_set_time(d, 0);
+    double t0 = now_s();
+    for (int r = 0; r < sreps; r++)
+      rc |= fmb_step(m, d, stp, sc->dt, &err) != FMB_OK;
+    samples[b] = (now_s() - t0) / sreps * 1e6;
+  }
+  out->step_us = median_us(samples, batches);
+  fmb_run_options ro;
+  fmb_run_options_default(&ro);
+  ro.method_set = 1, ro.method = FMB_METHOD_GILL;
+  ro.solver_set = 1, ro.solver = opt->solver;
+  ro.assembly_set = 1, ro.assembly = opt->assembly;
+  fmb_run_report rep;
+  rc |= fmb_run_scenario(sc, &ro, NULL, &rep, &err) != FMB_OK;
+  out->run_s = rep.wall_s;
+out:
+  free(ds);
+  free(samples);
+  fmb_stepper_free(stp);
+  fmb_data_free(d);
+  return rc;
 }
 
 /* Node scaling: the post-impact flexible model with synthetic wing modal data of n_nodes
@@ -166,10 +223,33 @@ int fmb_cli_bench(int argc, char **argv) {
     paths[1] = defv[1];
     np = 2;
   }
+  char cpu[256] = "unknown";
+  {
+    FILE *fp = fopen("/proc/cpuinfo", "r");
+    char line[512];
+    while (fp && fgets(line, sizeof line, fp))
+      if (!strncmp(line, "model name", 10)) {
+        char *c = strchr(line, ':');
+        if (c) {
+          snprintf(cpu, sizeof cpu, "%s", c + 2);
+          cpu[strcspn(cpu, "\n\"")] = '\0';
+        }
+        break;
+      }
+    if (fp)
+      fclose(fp);
+  }
   if (json)
-    printf("{\"reps_per_batch\": %d, \"batches\": %d, \"scenarios\": {", reps, batches);
+    printf("{\"machine\": \"%s\", \"compiler\": \"gcc %s\", \"flags\": \"%s\", "
+           "\"reps_per_batch\": %d, \"batches\": %d, \"scenarios\": {",
+           cpu, __VERSION__, FLEXMB_C_FLAGS, reps, batches);
   else
-    printf("%-12s %6s %12s %14s %10s\n", "scenario", "ny", "forward_us", "gill_step_us", "run_s");
+    printf("machine: %s; gcc %s; flags %s\n"
+           "fast path: composite-body assembly + tree L^T D L; reference: eq. 98-102 + "
+           "complete-pivot Gauss with refinement (the paper's)\n\n"
+           "%-10s %4s %11s %13s %9s %13s %15s %9s\n",
+           cpu, __VERSION__, FLEXMB_C_FLAGS, "scenario", "ny", "forward_us", "gill_step_us",
+           "run_s", "ref_forward_us", "ref_gill_step_us", "ref_run_s");
   for (int p = 0; p < np; p++) {
     fmb_error err;
     fmb_scenario *sc = fmb_scenario_load(paths[p], &err);
@@ -178,54 +258,30 @@ int fmb_cli_bench(int argc, char **argv) {
         printf("}}\n");
       return fmb_cli_report(&err);
     }
-    const fmb_model *m = sc->model;
-    fmb_data *d = fmb_data_create(m, &sc->options, &err);
-    fmb_stepper *stp = fmb_stepper_create(FMB_METHOD_GILL, fmb_model_nstate(m));
-    int ns = fmb_model_nstate(m);
-    double *ds = calloc((size_t)ns, sizeof(double));
-    double *samples = calloc((size_t)batches, sizeof(double));
-    if (!d || !stp || !ds || !samples) {
-      fprintf(stderr, "flexmb bench: out of memory\n");
-      return 5;
+    fmb_options fast = sc->options, ref = sc->options;
+    fast.assembly = FMB_ASSEMBLY_COMPOSITE;
+    fast.solver = FMB_SOLVER_TREE;
+    ref.assembly = FMB_ASSEMBLY_JOURDAIN;
+    ref.solver = FMB_SOLVER_GAUSS;
+    path_times tf, tr;
+    if (time_path(sc, &fast, reps, batches, &tf) || time_path(sc, &ref, reps, batches, &tr)) {
+      fprintf(stderr, "flexmb bench: %s: a path failed\n", paths[p]);
+      fmb_scenario_free(sc);
+      if (json)
+        printf("}}\n");
+      return 3;
     }
-    fmb_data_set_input(d, fmb_scenario_inputs, sc);
-    memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)ns);
-    for (int b = 0; b < batches; b++) {
-      double t0 = now_s();
-      for (int r = 0; r < reps; r++)
-        fmb_forward(m, d, 0.0, sc->state0, ds, &err);
-      samples[b] = (now_s() - t0) / reps * 1e6;
-    }
-    double fwd = median_us(samples, batches);
-    for (int b = 0; b < batches; b++) {
-      memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)ns);
-      fmb_data_set_time(d, 0);
-      int sreps = reps / 4 > 0 ? reps / 4 : 1;
-      double t0 = now_s();
-      for (int r = 0; r < sreps; r++)
-        fmb_step(m, d, stp, sc->dt, &err);
-      samples[b] = (now_s() - t0) / sreps * 1e6;
-    }
-    double gill = median_us(samples, batches);
-    fmb_run_options ro;
-    fmb_run_options_default(&ro);
-    ro.method_set = 1;
-    ro.method = FMB_METHOD_GILL;
-    fmb_run_report rep;
-    fmb_status st = fmb_run_scenario(sc, &ro, NULL, &rep, &err);
     char label[128];
     scenario_label(paths[p], label, sizeof label);
     if (json)
-      printf("%s\"%s\": {\"ny\": %d, \"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": "
-             "%.6f}",
-             p ? ", " : "", label, fmb_model_ny(m), fwd, gill, st == FMB_OK ? rep.wall_s : -1);
+      printf("%s\"%s\": {\"ny\": %d, \"forward_us\": %.4f, \"gill_step_us\": %.4f, "
+             "\"run_s\": %.6f, \"reference\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, "
+             "\"run_s\": %.6f}}",
+             p ? ", " : "", label, fmb_model_ny(sc->model), tf.forward_us, tf.step_us, tf.run_s,
+             tr.forward_us, tr.step_us, tr.run_s);
     else
-      printf("%-12s %6d %12.3f %14.3f %10.4f\n", label, fmb_model_ny(m), fwd, gill,
-             st == FMB_OK ? rep.wall_s : -1);
-    free(ds);
-    free(samples);
-    fmb_stepper_free(stp);
-    fmb_data_free(d);
+      printf("%-10s %4d %11.3f %13.3f %9.4f %13.3f %15.3f %9.4f\n", label, fmb_model_ny(sc->model),
+             tf.forward_us, tf.step_us, tf.run_s, tr.forward_us, tr.step_us, tr.run_s);
     fmb_scenario_free(sc);
   }
   if (json)

@@ -7,35 +7,47 @@
 #include "flexmb/run.h"
 
 static void run_usage(FILE *fp) {
-  fprintf(fp, "usage: flexmb run SCENARIO.yaml -o OUT.csv [options]\n"
-              "\n"
-              "Integrates the scenario (model, initial state, inputs, t_final, dt, integrator,\n"
-              "solver, output columns) and writes a CSV with a header row. While running, the\n"
-              "rows go to OUT.csv.partial; the file is renamed to OUT.csv when the run completes.\n"
-              "A run that fails keeps OUT.csv.partial with every row computed and says so.\n"
-              "\n"
-              "options:\n"
-              "  -o, --output FILE     CSV output (required unless --no-output)\n"
-              "  --no-output           integrate without writing a CSV\n"
-              "  --dt SECONDS          override the scenario's step\n"
-              "  --t-final SECONDS     override the scenario's final time\n"
-              "  --integrator NAME     gill (eq. 110-111) | rk4\n"
-              "  --solver NAME         gauss (complete pivot + refinement, §4.1.2) | cholesky\n"
-              "  --every K             write every K-th step (default: scenario's output_every)\n"
-              "  -q, --quiet           no summary on stderr\n"
-              "\n"
-              "columns (all by default; a scenario's `columns:` selects):\n"
-              "  t; every generalized coordinate (x1 y1 z1 alpha1 beta1 gamma1, q2 q3,\n"
-              "  theta1..theta7, q11 q12, modal a2_1.. a3_.. a11_.. a12_..); the same with a\n"
-              "  leading d for rates (dx1, dtheta1, da2_1, ...); momentum_x/y/z (kg m/s),\n"
-              "  angmom_x/y/z (about the inertial origin, kg m^2/s), energy_kinetic,\n"
-              "  energy_elastic, energy_total (J), work_input (work of hinge torques and external\n"
-              "  wrenches), work_damping (energy dissipated by modal damping); ee_x ee_y ee_z\n"
-              "  (end-effector point, inertial, m) and ee_alpha ee_beta ee_gamma (x-y-z Euler\n"
-              "  angles of its body); tipN_y (tip deflection of flexible body BN, m); tau_<coord>\n"
-              "  (applied hinge torque, N m). Angles in radians.\n"
-              "\n"
-              "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
+  fprintf(fp,
+          "usage: flexmb run SCENARIO.yaml -o OUT.csv [options]\n"
+          "\n"
+          "Integrates the scenario (model, initial state, inputs, t_final, dt, integrator,\n"
+          "solver, output columns) and writes a CSV with a header row. While running, the\n"
+          "rows go to OUT.csv.partial; the file is renamed to OUT.csv when the run completes.\n"
+          "A run that fails keeps OUT.csv.partial with every row computed and says so.\n"
+          "\n"
+          "options:\n"
+          "  -o, --output FILE     CSV output (required unless --no-output)\n"
+          "  --no-output           integrate without writing a CSV\n"
+          "  --dt SECONDS          override the scenario's step\n"
+          "  --t-final SECONDS     override the scenario's final time\n"
+          "  --integrator NAME     gill (eq. 110-111, fixed step dt) | rk4 | cvode-bdf |\n"
+          "                        cvode-adams | arkode-erk | arkode-dirk (SUNDIALS, adaptive:\n"
+          "                        dt is then only the output interval, the solver chooses\n"
+          "                        its steps to meet rtol/atol; output by dense\n"
+          "                        interpolation at the output times)\n"
+          "  --rtol X              SUNDIALS relative tolerance (default: scenario, 1e-8)\n"
+          "  --atol X              SUNDIALS absolute tolerance (default: scenario, 1e-10)\n"
+          "  --solver NAME         gauss (complete pivot + refinement, §4.1.2) | cholesky |\n"
+          "                        tree (L^T D L following the tree's sparsity)\n"
+          "  --assembly NAME       composite (default, composite-body recursion) |\n"
+          "                        jourdain (eq. 98-102 term by term, the reference)\n"
+          "  --every K             write every K-th step (default: scenario's output_every)\n"
+          "  -q, --quiet           no summary on stderr (the summary ends with the\n"
+          "                        integrator statistics: steps, right-hand-side\n"
+          "                        evaluations, error test and nonlinear failures)\n"
+          "\n"
+          "columns (all by default; a scenario's `columns:` selects):\n"
+          "  t; every generalized coordinate (x1 y1 z1 alpha1 beta1 gamma1, q2 q3,\n"
+          "  theta1..theta7, q11 q12, modal a2_1.. a3_.. a11_.. a12_..); the same with a\n"
+          "  leading d for rates (dx1, dtheta1, da2_1, ...); momentum_x/y/z (kg m/s),\n"
+          "  angmom_x/y/z (about the inertial origin, kg m^2/s), energy_kinetic,\n"
+          "  energy_elastic, energy_total (J), work_input (work of hinge torques and external\n"
+          "  wrenches), work_damping (energy dissipated by modal damping); ee_x ee_y ee_z\n"
+          "  (end-effector point, inertial, m) and ee_alpha ee_beta ee_gamma (x-y-z Euler\n"
+          "  angles of its body); tipN_y (tip deflection of flexible body BN, m); tau_<coord>\n"
+          "  (applied hinge torque, N m). Angles in radians.\n"
+          "\n"
+          "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
 }
 
 static int parse_double(const char *s, double *v) {
@@ -84,15 +96,22 @@ int fmb_cli_run(int argc, char **argv) {
     } else if (!strcmp(a, "--integrator")) {
       if (!val)
         goto missing;
-      if (!strcmp(val, "gill"))
-        ro.method = FMB_METHOD_GILL;
-      else if (!strcmp(val, "rk4"))
-        ro.method = FMB_METHOD_RK4;
-      else {
-        fprintf(stderr, "flexmb run: unknown integrator '%s' (gill, rk4)\n", val);
+      if (!fmb_method_from_name(val, &ro.method)) {
+        fprintf(stderr, "flexmb run: unknown integrator '%s' (%s)\n", val, FMB_METHOD_NAMES);
         return 2;
       }
       ro.method_set = 1, i++;
+    } else if (!strcmp(a, "--rtol") || !strcmp(a, "--atol")) {
+      double v;
+      if (!val || !parse_double(val, &v) || !(v > 0) || !(v < 1)) {
+        fprintf(stderr, "flexmb run: %s needs a number in (0, 1)\n", a);
+        return 2;
+      }
+      if (a[2] == 'r')
+        ro.rtol = v, ro.rtol_set = 1;
+      else
+        ro.atol = v, ro.atol_set = 1;
+      i++;
     } else if (!strcmp(a, "--solver")) {
       if (!val)
         goto missing;
@@ -100,11 +119,25 @@ int fmb_cli_run(int argc, char **argv) {
         ro.solver = FMB_SOLVER_GAUSS;
       else if (!strcmp(val, "cholesky"))
         ro.solver = FMB_SOLVER_CHOLESKY;
+      else if (!strcmp(val, "tree"))
+        ro.solver = FMB_SOLVER_TREE;
       else {
-        fprintf(stderr, "flexmb run: unknown solver '%s' (gauss, cholesky)\n", val);
+        fprintf(stderr, "flexmb run: unknown solver '%s' (gauss, cholesky, tree)\n", val);
         return 2;
       }
       ro.solver_set = 1, i++;
+    } else if (!strcmp(a, "--assembly")) {
+      if (!val)
+        goto missing;
+      if (!strcmp(val, "composite"))
+        ro.assembly = FMB_ASSEMBLY_COMPOSITE;
+      else if (!strcmp(val, "jourdain"))
+        ro.assembly = FMB_ASSEMBLY_JOURDAIN;
+      else {
+        fprintf(stderr, "flexmb run: unknown assembly '%s' (composite, jourdain)\n", val);
+        return 2;
+      }
+      ro.assembly_set = 1, i++;
     } else if (a[0] == '-') {
       fprintf(stderr, "flexmb run: unknown option '%s' (see flexmb run --help)\n", a);
       return 2;
@@ -127,6 +160,11 @@ int fmb_cli_run(int argc, char **argv) {
   fmb_scenario *sc = fmb_scenario_load(scen, &err);
   if (!sc)
     return fmb_cli_report(&err);
+  if (sc->mission_line > 0) { /* a mission scenario: the closed loop of cli/cmd_mission.c */
+    int code = fmb_cli_run_mission(sc, &ro, scen, no_output ? NULL : out, quiet);
+    fmb_scenario_free(sc);
+    return code;
+  }
   fmb_run_report rep;
   fmb_status st = fmb_run_scenario(sc, &ro, no_output ? NULL : out, &rep, &err);
   if (st != FMB_OK) {
@@ -136,10 +174,17 @@ int fmb_cli_run(int argc, char **argv) {
   }
   if (!quiet)
     fprintf(stderr,
-            "flexmb: %s: %ld steps of %g s to t = %g s in %.3f s; %ld rows -> %s\n"
+            "flexmb: %s: %ld steps %s %g s to t = %g s in %.3f s; %ld rows -> %s\n"
             "flexmb: momentum drift %.2e, angular momentum drift %.2e (relative)\n",
-            scen, rep.steps, rep.dt, rep.t_end, rep.wall_s, rep.rows,
-            no_output ? "(none)" : rep.out_path, rep.momentum_drift, rep.angmom_drift);
+            scen, rep.steps, FMB_METHOD_IS_SUNDIALS(rep.method) ? "(adaptive), output every" : "of",
+            rep.dt, rep.t_end, rep.wall_s, rep.rows, no_output ? "(none)" : rep.out_path,
+            rep.momentum_drift, rep.angmom_drift);
+  if (!quiet)
+    fprintf(stderr,
+            "flexmb: integrator %s: %ld steps, %ld rhs evaluations, %ld error test failures, "
+            "%ld nonlinear iterations, %ld nonlinear failures, %ld Jacobians, last step %.3g s\n",
+            fmb_method_name(rep.method), rep.steps, rep.rhs_evals, rep.err_test_fails,
+            rep.nonlin_iters, rep.nonlin_fails, rep.jac_evals, rep.last_step);
   fmb_scenario_free(sc);
   return 0;
 }

@@ -13,7 +13,10 @@ static void usage(FILE *fp) {
           "commands:\n"
           "  run SCENARIO -o OUT.csv   integrate a scenario, write a CSV trajectory\n"
           "  eval MODEL STATES.csv     print generalized accelerations for given states\n"
+          "  capture SCENARIO -o OUT.csv  a whole capture: approach, contact, capture, after\n"
           "  bench [SCENARIO...]       time forward dynamics and Gill steps (--json)\n"
+          "  compare A.csv B.csv       max abs/relative errors per column vs reference B\n"
+          "                            (eq. 114-117), --tol, --json; exit 1 if exceeded\n"
 #ifdef FLEXMB_HAVE_FE
           "  modal [options] -o FILE   FE modal analysis of a rectangular plate (solar wing)\n"
 #endif
@@ -51,6 +54,10 @@ int main(int argc, char **argv) {
     return fmb_cli_bench(argc - 1, argv + 1);
   if (!strcmp(cmd, "eval"))
     return fmb_cli_eval(argc - 1, argv + 1);
+  if (!strcmp(cmd, "capture"))
+    return fmb_cli_capture(argc - 1, argv + 1);
+  if (!strcmp(cmd, "compare"))
+    return fmb_cli_compare(argc - 1, argv + 1);
 #ifdef FLEXMB_HAVE_FE
   if (!strcmp(cmd, "modal"))
     return fmb_cli_modal(argc - 1, argv + 1);

@@ -127,6 +127,31 @@ void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_momen
   m3_mulv(w + 3, A, wwb);
 }
 
+/* Rigid body (s = 0): the same M and w with the constant inertia J0 about the origin,
+ * M = [[m E, -(A S0)~], [(A S0)~, A J0 A^T]], w = [w x (w x A S0); w x (A J0 A^T w)]. */
+void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, double *M,
+                          double *w) {
+  double AJ[9], J[9], h[3];
+  m3_mul(AJ, A, b->J0);
+  for (int r = 0; r < 3; r++)
+    for (int c = r; c < 3; c++)
+      J[3 * r + c] = J[3 * c + r] =
+          AJ[3 * r] * A[3 * c] + AJ[3 * r + 1] * A[3 * c + 1] + AJ[3 * r + 2] * A[3 * c + 2];
+  m3_mulv(h, A, b->S0);
+  double ms = b->mass;
+  double Mr[36] = {ms,   0, 0,     0,    h[2],  -h[1], 0,     ms,    0,    -h[2], 0,    h[0],
+                   0,    0, ms,    h[1], -h[0], 0,     0,     -h[2], h[1], J[0],  J[1], J[2],
+                   h[2], 0, -h[0], J[3], J[4],  J[5],  -h[1], h[0],  0,    J[6],  J[7], J[8]};
+  memcpy(M, Mr, sizeof Mr);
+  const double *om = V + 3;
+  double Jw[3], t1[3], t2[3];
+  m3_mulv(Jw, J, om);
+  v3_cross(w + 3, om, Jw);
+  v3_cross(t1, om, h);
+  v3_cross(t2, om, t1);
+  v3_copy(w, t2);
+}
+
 double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V) {
   int n = b->dim;
   double T = 0;

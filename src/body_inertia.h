@@ -19,6 +19,9 @@ void fmb_body_mass_matrix(const fmb_body *b, const double *A, const fmb_body_mom
 /* w_i (dim), inertial frame (eq. 88, 91). */
 void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
                         const double *V, double *w);
+/* Both for a rigid body (s = 0), without the modal machinery. */
+void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, double *M,
+                          double *w);
 /* 1/2 V^T M V */
 double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V);
 

@@ -8,6 +8,7 @@
 
 void fmb_options_default(fmb_options *opt) {
   opt->solver = FMB_SOLVER_GAUSS;
+  opt->assembly = FMB_ASSEMBLY_COMPOSITE;
   opt->refine_eps = 1e-12;
   opt->refine_max_iter = 20;
   opt->euler_cos_min = 1e-3;
@@ -31,6 +32,9 @@ void fmb_data_free(fmb_data *d) {
   free(d->G);
   free(d->fstar);
   free(d->H);
+  free(d->Kc);
+  free(d->Fc);
+  free(d->U0);
   free(d->Z);
   free(d->zbar);
   free(d->tau);
@@ -76,6 +80,9 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->G = dalloc((size_t)m->gsize);
   d->fstar = dalloc(nv);
   d->H = dalloc((size_t)m->dmax * ny);
+  d->Kc = dalloc((size_t)m->msize > 13 * n ? (size_t)m->msize : 13 * n);
+  d->Fc = dalloc(nv);
+  d->U0 = dalloc(6 * ny);
   d->Z = dalloc(ny * ny);
   d->zbar = dalloc(ny);
   d->tau = dalloc(ny);
@@ -91,8 +98,9 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->xr = dalloc(ny);
   d->ridx = calloc(ny + 1, sizeof(int));
   if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
-      !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Z || !d->zbar || !d->tau ||
-      !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
+      !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc || !d->U0 || !d->Z ||
+      !d->zbar || !d->tau || !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork ||
+      !d->scratch_state)
     goto nomem;
   return d;
 nomem:

@@ -7,6 +7,7 @@
 
 #include "body_inertia.h"
 #include "hinges.h"
+#include "solver_tree.h"
 #include "stages.h"
 
 static fmb_status numeric_error(fmb_error *err, double t, const char *where, const char *msg) {
@@ -48,13 +49,17 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y) {
   for (int j = 0; j < m->n; j++) {
     const fmb_body *b = &m->body[j];
     const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
-    fmb_body_moments_t mo;
-    mo.Q = d->Qwork;
-    fmb_body_moments(b, a, &mo);
     const double *A = d->A + 9 * j;
     double *f = d->f + b->voff;
-    fmb_body_mass_matrix(b, A, &mo, d->M + m->moff[j]);
-    fmb_body_quadratic(b, A, &mo, d->V + b->voff, f);
+    if (b->nmodes == 0) {
+      fmb_body_terms_rigid(b, A, d->V + b->voff, d->M + m->moff[j], f);
+    } else {
+      fmb_body_moments_t mo;
+      mo.Q = d->Qwork;
+      fmb_body_moments(b, a, &mo);
+      fmb_body_mass_matrix(b, A, &mo, d->M + m->moff[j]);
+      fmb_body_quadratic(b, A, &mo, d->V + b->voff, f);
+    }
     /* f = -w + f^o - f^u (eq. 87, 90, 92) */
     const double *wr = d->wrench + 6 * j;
     for (int r = 0; r < 6; r++)
@@ -108,6 +113,13 @@ static fmb_status solve_system(const fmb_data *d, int n, const double *A, const 
                                double *x, int *iters) {
   if (d->opt.solver == FMB_SOLVER_CHOLESKY)
     return fmb_solve_cholesky(n, A, b, x, d->solve_work);
+  if (d->opt.solver == FMB_SOLVER_TREE) {
+    if (n == d->m->ny)
+      return fmb_tree_ldl_solve(n, d->m->anc_off, d->m->anc, A, b, x, d->solve_work);
+    /* reduced system of prescribed motion: the kept coordinates need not form the same
+     * tree, so factor it densely */
+    return fmb_solve_cholesky(n, A, b, x, d->solve_work);
+  }
   return fmb_solve_gauss(n, A, b, x, d->opt.refine_eps, d->opt.refine_max_iter, d->solve_work,
                          d->solve_iwork, iters);
 }
@@ -181,7 +193,10 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   if ((st = eval_inputs(m, d, t, state, err)) != FMB_OK)
     return st;
   fmb_stage_body_terms(m, d, y);
-  fmb_stage_assemble(m, d);
+  if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
+    fmb_stage_assemble(m, d);
+  else
+    fmb_stage_assemble_composite(m, d);
   /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
   st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
   if (st == FMB_ERR_INPUT)

@@ -83,10 +83,15 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
  *   beta_w = dq w_i x h_j. */
 static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
                            const double *Vi, const double *q, const double *qd, fmb_hinge_kin *k) {
-  double Rz[9], AD[9];
-  m3_rotz(Rz, cos(q[0]), sin(q[0]));
+  double AD[9], c0 = cos(q[0]), s0 = sin(q[0]);
   m3_mul(AD, Ai, h->D0);
-  m3_mul(k->A, AD, Rz);
+  /* A = AD Rz(q): column 0 = c a0 + s a1, column 1 = -s a0 + c a1, column 2 = a2 */
+  for (int r = 0; r < 3; r++) {
+    double a0 = AD[3 * r], a1 = AD[3 * r + 1];
+    k->A[3 * r] = c0 * a0 + s0 * a1;
+    k->A[3 * r + 1] = -s0 * a0 + c0 * a1;
+    k->A[3 * r + 2] = AD[3 * r + 2];
+  }
   double hj[3] = {k->A[2], k->A[5], k->A[8]};
   double P[3], c[3];
   m3_mulv(P, Ai, h->p);

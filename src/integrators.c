@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "flexmb/flexmb.h"
 #include "model_internal.h"
@@ -52,8 +53,25 @@ const char *fmb_method_name(fmb_method m) {
     return "gill";
   case FMB_METHOD_RK4:
     return "rk4";
+  case FMB_METHOD_CVODE_BDF:
+    return "cvode-bdf";
+  case FMB_METHOD_CVODE_ADAMS:
+    return "cvode-adams";
+  case FMB_METHOD_ARKODE_ERK:
+    return "arkode-erk";
+  case FMB_METHOD_ARKODE_DIRK:
+    return "arkode-dirk";
   }
   return "unknown";
+}
+
+int fmb_method_from_name(const char *name, fmb_method *method) {
+  for (int k = FMB_METHOD_GILL; k <= FMB_METHOD_ARKODE_DIRK; k++)
+    if (name && !strcmp(name, fmb_method_name((fmb_method)k))) {
+      *method = (fmb_method)k;
+      return 1;
+    }
+  return 0;
 }
 
 /* eq. 110-111 */

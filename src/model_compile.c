@@ -122,6 +122,9 @@ void fmb_model_free(fmb_model *m) {
   free(m->goff);
   free(m->uoff);
   free(m->moff);
+  free(m->lambda);
+  free(m->anc_off);
+  free(m->anc);
   free(m->is_anc);
   free(m);
 }
@@ -624,6 +627,33 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
     fail(err, spec, 0, "", "out of memory");
     goto done;
   }
+  m->lambda = calloc((size_t)(ny > 0 ? ny : 1), sizeof(int));
+  if (!m->lambda) {
+    fail(err, spec, 0, "", "out of memory");
+    goto done;
+  }
+  for (int c = 0; c < n; c++) {
+    const fmb_hinge *hc = &m->hinge[c];
+    int p = hc->parent;
+    for (int q = 0; q < hc->ny; q++)
+      m->lambda[hc->yoff + q] =
+          q > 0 ? hc->yoff + q - 1 : (p >= 0 ? m->hinge[p].yoff + m->hinge[p].ny - 1 : -1);
+  }
+  m->anc_off = calloc((size_t)ny + 1, sizeof(int));
+  m->anc = calloc((size_t)ny * (size_t)(ny + 1) / 2 + 1, sizeof(int));
+  if (!m->anc_off || !m->anc) {
+    fail(err, spec, 0, "", "out of memory");
+    goto done;
+  }
+  {
+    int off = 0;
+    for (int k = 0; k < ny; k++) {
+      m->anc_off[k] = off;
+      for (int i = m->lambda[k]; i >= 0; i = m->lambda[i])
+        m->anc[off++] = i;
+    }
+    m->anc_off[ny] = off;
+  }
   m->usize = m->msize = m->smax = m->dmax = 0;
   for (int c = 0; c < n; c++) {
     m->uoff[c] = m->usize;
@@ -647,6 +677,12 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
     m->ee_body = cidx[eb];
     m3_mulv(m->ee_offset, oR + 9 * eb, spec->ee_offset);
     v3_add(m->ee_offset, m->ee_offset, ot + 3 * eb);
+  }
+  for (int c = 0; c < n; c++) {
+    fmb_body *b = &m->body[c];
+    double tr = m3_trace(b->D0);
+    for (int q = 0; q < 9; q++)
+      b->J0[q] = (q % 4 == 0 ? tr : 0.0) - b->D0[q];
   }
   m->omega_max = 0;
   for (int c = 0; c < n; c++)

@@ -26,6 +26,7 @@ typedef struct fmb_body {
   double mass;
   double S0[3];
   double D0[9];
+  double J0[9];   /* tr(D0) E - D0: inertia about the origin, body frame */
   double *Psi;   /* [3][s] */
   double *Q0;    /* [s][9] */
   double *C;     /* [s][s][9] */
@@ -71,6 +72,9 @@ struct fmb_model {
   int usize;
   int *moff; /* [n] offset of M_j (dim_j x dim_j) */
   int msize;
+  int *lambda; /* [ny] parent coordinate in the coordinate tree (-1: root), lambda[i] < i */
+  int *anc_off; /* [ny+1] ancestors of coordinate k: anc[anc_off[k] ..], nearest first */
+  int *anc;
   int smax;    /* most modes of any body */
   int dmax;    /* largest body dimension */
   int *is_anc; /* [n][n] is_anc[k*n+j] = 1 if B_k < B_j */
@@ -104,6 +108,9 @@ struct fmb_data {
   double *G;      /* G_j blocks, dim_j x ncol_j at goff[j] (eq. 79) */
   double *fstar;  /* [nvel] f*_j (eq. 102) */
   double *H;      /* scratch dim_max x ny: M_j G_j */
+  double *Kc;     /* composite K_j blocks at moff[j] (composite.c) */
+  double *Fc;     /* [nvel] composite forces */
+  double *U0;     /* [6 ny] motion columns at the inertial origin (composite.c) */
   double *Z;      /* [ny][ny] eq. 95, 98, 100 */
   double *zbar;   /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
   double *tau;    /* [ny] generalized hinge forces f_ey (eq. 85) */

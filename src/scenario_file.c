@@ -16,13 +16,17 @@ static const char *const top_keys[] = {"format",
                                        "t_final",
                                        "dt",
                                        "integrator",
+                                       "rtol",
+                                       "atol",
                                        "solver",
+                                       "assembly",
                                        "refine_epsilon",
                                        "refine_max_iterations",
                                        "output_every",
                                        "columns",
                                        "initial",
                                        "inputs",
+                                       "mission", /* parsed by fmb_mission_load (mission_file.c) */
                                        NULL};
 static const char *const sine_keys[] = {"amplitude", "period",    "frequency_hz", "omega",
                                         "phase",     "phase_deg", "offset",       NULL};
@@ -485,19 +489,6 @@ static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, 
  * The scenario
  * ------------------------------------------------------------------------------------- */
 
-static fmb_status read_choice(const fmb_yaml *y, struct fy_node *root, const char *key,
-                              const char *a, const char *b, int *out) {
-  int line;
-  char buf[32];
-  struct fy_node *n = fmb_yaml_get(root, key, &line);
-  if (!n)
-    return FMB_OK;
-  if (fmb_yaml_string(y, n, line, "", key, buf, sizeof buf) || (strcmp(buf, a) && strcmp(buf, b)))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must be %s or %s", key, a, b);
-  *out = !strcmp(buf, b);
-  return FMB_OK;
-}
-
 static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
   struct fy_node *n;
   int line;
@@ -527,7 +518,7 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
 static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
   fmb_status st;
   struct fy_node *n;
-  int line, present, choice;
+  int line, present;
   if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
     return st;
   if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
@@ -559,15 +550,58 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "output_every must be >= 1, got %ld", k);
     sc->output_every = (int)k;
   }
-  choice = 0;
-  if ((st = read_choice(y, root, "integrator", "gill", "rk4", &choice)))
-    return st;
-  sc->method = choice ? FMB_METHOD_RK4 : FMB_METHOD_GILL;
+  sc->method = FMB_METHOD_GILL;
+  if ((n = fmb_yaml_get(root, "integrator", &line))) {
+    char buf[32];
+    if (fmb_yaml_string(y, n, line, "", "integrator", buf, sizeof buf) ||
+        !fmb_method_from_name(buf, &sc->method))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be %s", FMB_METHOD_NAMES);
+  }
+  /* tolerances of the adaptive (SUNDIALS) integrators; ignored by gill and rk4 */
+  sc->rtol = 1e-8;
+  sc->atol = 1e-10;
+  static const char *const tol_keys[] = {"rtol", "atol"};
+  for (int k = 0; k < 2; k++) {
+    double v;
+    if ((st = opt_number(y, root, "", tol_keys[k], &v, &present)))
+      return st;
+    if (present) {
+      fmb_yaml_get(root, tol_keys[k], &line);
+      if (!(v > 0) || !isfinite(v))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must be finite and > 0, got %.17g",
+                             tol_keys[k], v);
+      *(k ? &sc->atol : &sc->rtol) = v;
+    }
+  }
   fmb_options_default(&sc->options);
-  choice = sc->options.solver == FMB_SOLVER_CHOLESKY;
-  if ((st = read_choice(y, root, "solver", "gauss", "cholesky", &choice)))
-    return st;
-  sc->options.solver = choice ? FMB_SOLVER_CHOLESKY : FMB_SOLVER_GAUSS;
+  {
+    /* solver: gauss | cholesky | tree; assembly: composite | jourdain */
+    static const char *const solvers[] = {"gauss", "cholesky", "tree"};
+    static const char *const assemblies[] = {"composite", "jourdain"};
+    char buf[32];
+    struct fy_node *n = fmb_yaml_get(root, "solver", &line);
+    if (n) {
+      if ((st = fmb_yaml_string(y, n, line, "", "solver", buf, sizeof buf)))
+        return st;
+      int k = 0;
+      while (k < 3 && strcmp(buf, solvers[k]))
+        k++;
+      if (k == 3)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
+      sc->options.solver = (fmb_solver_kind)k;
+    }
+    n = fmb_yaml_get(root, "assembly", &line);
+    if (n) {
+      if ((st = fmb_yaml_string(y, n, line, "", "assembly", buf, sizeof buf)))
+        return st;
+      int k = 0;
+      while (k < 2 && strcmp(buf, assemblies[k]))
+        k++;
+      if (k == 2)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "assembly must be composite or jourdain");
+      sc->options.assembly = (fmb_assembly_kind)k;
+    }
+  }
   double eps;
   if ((st = opt_number(y, root, "", "refine_epsilon", &eps, &present)))
     return st;
@@ -623,6 +657,8 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
     return st;
   if ((n = fmb_yaml_get(root, "inputs", &line)) && (st = read_inputs(y, n, line, sc)))
     return st;
+  if ((n = fmb_yaml_get(root, "mission", &line)))
+    sc->mission_line = line;
   return FMB_OK;
 }
 

@@ -3,11 +3,13 @@
  * the run completes, so a failed run never leaves a file that looks like a finished result. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "flexmb/run.h"
 #include "model_internal.h"
+#include "sundials_integrators.h"
 
 enum {
   COL_T,
@@ -176,6 +178,53 @@ static fmb_status write_row(FILE *fp, const fmb_model *m, fmb_data *d, const col
   return ferror(fp) ? FMB_ERR_IO : FMB_OK;
 }
 
+/* LAPACK: generalized symmetric-definite eigenproblem A x = lambda B x */
+void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
+            const int *lda, double *b, const int *ldb, double *w, double *work, const int *lwork,
+            int *info);
+
+/* Highest vibration frequency of the coupled system linearized at the initial state:
+ * K x = omega^2 Z x with Z the mass matrix of eq. 113 and K the modal stiffness diag(omega_k^2)
+ * on the modal coordinates. On a free-floating base the wing vibrates against the rest of the
+ * system, so this is higher than the highest cantilever frequency (25 % higher for 5 modes
+ * per wing, docs/verification.md): the stability guard must use it. 0 without modes. */
+static fmb_status coupled_omega_max(const fmb_model *m, fmb_data *d, const double *state0,
+                                    double *wmax, fmb_error *err) {
+  int ny = m->ny, nmodes = 0;
+  *wmax = 0;
+  for (int b = 0; b < m->n; b++)
+    nmodes += m->body[b].nmodes;
+  if (nmodes == 0)
+    return FMB_OK;
+  size_t nn = (size_t)ny * (size_t)ny;
+  double *K = calloc(2 * nn + (size_t)m->nstate + (size_t)ny, sizeof(double));
+  if (!K)
+    return set_err(err, FMB_ERR_NOMEM, "", "", "out of memory");
+  double *Z = K + nn, *dstate = Z + nn, *lam = dstate + m->nstate;
+  fmb_status st = fmb_forward(m, d, 0.0, state0, dstate, err);
+  if (st == FMB_OK) {
+    memcpy(Z, fmb_data_Z(d), sizeof(double) * nn);
+    for (int b = 0; b < m->n; b++) {
+      int a0 = m->hinge[b].yoff + fmb_model_hinge_ny(m, b) - m->body[b].nmodes;
+      for (int k = 0; k < m->body[b].nmodes; k++)
+        K[(size_t)(a0 + k) * (size_t)ny + (size_t)(a0 + k)] =
+            m->body[b].omega[k] * m->body[b].omega[k];
+    }
+    int itype = 1, info = 0, lwork = -1;
+    double wq;
+    dsygv_(&itype, "N", "U", &ny, K, &ny, Z, &ny, lam, &wq, &lwork, &info);
+    lwork = (int)wq;
+    double *work = info == 0 ? malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1)) : NULL;
+    if (work)
+      dsygv_(&itype, "N", "U", &ny, K, &ny, Z, &ny, lam, work, &lwork, &info);
+    if (work && info == 0)
+      *wmax = sqrt(fmax(lam[ny - 1], 0.0));
+    free(work);
+  }
+  free(K);
+  return st;
+}
+
 static double norm3(const double *v) {
   return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
@@ -194,14 +243,21 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   fmb_options opt = sc->options;
   if (ro && ro->solver_set)
     opt.solver = ro->solver;
+  if (ro && ro->assembly_set)
+    opt.assembly = ro->assembly;
   fmb_method method = ro && ro->method_set ? ro->method : sc->method;
+  double rtol = ro && ro->rtol_set ? ro->rtol : sc->rtol;
+  double atol = ro && ro->atol_set ? ro->atol : sc->atol;
+  int adaptive = FMB_METHOD_IS_SUNDIALS(method);
+  rep->method = method;
   char msg[1400];
   if (!(dt > 0) || !isfinite(dt) || !(tf > 0) || !isfinite(tf) || every < 1)
     return set_err(err, FMB_ERR_INPUT, sc->file, "dt",
                    "dt and t_final must be finite and > 0, output_every >= 1");
   /* Stability guard for the stiffest mode: explicit RK4/Gill is stable for
-   * |lambda| dt below about 2.8 on the imaginary axis. */
-  for (int b = 0; b < m->n; b++)
+   * |lambda| dt below about 2.8 on the imaginary axis. (The adaptive SUNDIALS methods
+   * choose their own steps; dt is only their output interval.) */
+  for (int b = 0; b < m->n && !adaptive; b++)
     for (int k = 0; k < m->body[b].nmodes; k++) {
       double w = m->body[b].omega[k];
       if (w * dt > opt.max_omega_dt) {
@@ -244,20 +300,49 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   fmb_data *d = fmb_data_create(m, &opt, err);
   if (!d)
     return err->status;
-  fmb_stepper *stp = fmb_stepper_create(method, m->nstate);
-  if (!stp) {
-    fmb_data_free(d);
-    return set_err(err, FMB_ERR_NOMEM, "", "", "cannot create the integrator");
-  }
   memcpy(d->state, sc->state0, sizeof(double) * (size_t)m->nstate);
   d->t = 0;
   fmb_data_set_input(d, fmb_scenario_inputs, (void *)sc);
+  if (!adaptive && m->omega_max > 0) {
+    /* the same guard on the coupled system's highest frequency (see coupled_omega_max) */
+    double wc;
+    fmb_status gst = coupled_omega_max(m, d, sc->state0, &wc, err);
+    if (gst == FMB_OK && wc * dt > opt.max_omega_dt) {
+      snprintf(msg, sizeof msg,
+               "dt = %g s is too large for the highest vibration of the coupled system (%.4g Hz "
+               "at the initial state; the highest cantilever mode is %.4g Hz): omega*dt = %.3g "
+               "exceeds %.3g, where the explicit integrator goes unstable; use dt <= %.3g s or "
+               "fewer modes",
+               dt, wc / (2 * M_PI), m->omega_max / (2 * M_PI), wc * dt, opt.max_omega_dt,
+               opt.max_omega_dt / wc);
+      gst = set_err(err, FMB_ERR_INPUT, sc->file, "dt", msg);
+    }
+    if (gst != FMB_OK) {
+      fmb_data_free(d);
+      return gst;
+    }
+  }
+  fmb_stepper *stp = NULL;
+  fmb_sun *sun = NULL;
+  if (adaptive) {
+    sun = fmb_sun_create(method, m, d, rtol, atol, tf, err);
+    if (!sun) {
+      fmb_data_free(d);
+      if (!err->file[0])
+        copy_str(err->file, sizeof err->file, sc->file);
+      return err->status;
+    }
+  } else if (!(stp = fmb_stepper_create(method, m->nstate))) {
+    fmb_data_free(d);
+    return set_err(err, FMB_ERR_NOMEM, "", "", "cannot create the integrator");
+  }
   FILE *fp = NULL;
   if (csv_path) {
     snprintf(rep->out_path, sizeof rep->out_path, "%s.partial", csv_path);
     fp = fopen(rep->out_path, "w");
     if (!fp) {
       fmb_stepper_free(stp);
+      fmb_sun_free(sun);
       fmb_data_free(d);
       snprintf(msg, sizeof msg, "cannot open '%s' for writing", rep->out_path);
       return set_err(err, FMB_ERR_IO, rep->out_path, "", msg);
@@ -290,7 +375,8 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   for (long k = 0; k < nsteps && st == FMB_OK; k++) {
     double t_next = (k + 1 == nsteps) ? tf : (double)(k + 1) * dt;
     double h = t_next - d->t;
-    st = fmb_step(m, d, stp, h, err);
+    /* Gill/RK4: one step of h; SUNDIALS: adaptive steps to t_next, dense output there */
+    st = sun ? fmb_sun_advance(sun, t_next, err) : fmb_step(m, d, stp, h, err);
     if (st != FMB_OK)
       break;
     d->t = t_next;
@@ -319,6 +405,20 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   }
   rep->wall_s = now_s() - t0;
   rep->t_end = d->t;
+  if (sun) {
+    fmb_sun_stats ss;
+    fmb_sun_get_stats(sun, &ss);
+    rep->steps = ss.steps;
+    rep->rhs_evals = ss.rhs_evals;
+    rep->err_test_fails = ss.err_test_fails;
+    rep->nonlin_iters = ss.nonlin_iters;
+    rep->nonlin_fails = ss.nonlin_fails;
+    rep->jac_evals = ss.jac_evals;
+    rep->last_step = ss.last_h;
+  } else {
+    rep->rhs_evals = 4 * rep->steps;
+    rep->last_step = dt;
+  }
   {
     /* momentum of a free-floating system driven by internal torques stays at its initial
      * value; the drift is relative to the largest sum over bodies of |p_j| (|L_j|) seen,
@@ -348,6 +448,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
              tf, rep->rows, rep->out_path);
   }
   fmb_stepper_free(stp);
+  fmb_sun_free(sun);
   fmb_data_free(d);
   return st;
 }

@@ -65,7 +65,11 @@ static void test_recursions(const char *model) {
   CHECK(m != NULL);
   if (!m)
     return;
-  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  /* G and g^ of eq. 79-80 are formed by the term-by-term assembly */
+  fmb_options o;
+  fmb_options_default(&o);
+  o.assembly = FMB_ASSEMBLY_JOURDAIN;
+  fmb_data *d = fmb_data_create(m, &o, NULL);
   int ny = m->ny, n = m->n, nv = m->nvel;
   double *s = calloc((size_t)m->nstate, sizeof(double)), *ds = calloc((size_t)m->nstate, 8);
   double *y = calloc((size_t)ny, 8), *yd = calloc((size_t)ny, 8), *ydd = calloc((size_t)ny, 8);

@@ -2,7 +2,7 @@
 # Installs flexmb's build and test dependencies from Debian's packages (idempotent).
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
-      libsuitesparse-dev libsundials-dev libccd-dev)
+      libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

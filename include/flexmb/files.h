@@ -74,12 +74,14 @@ typedef struct fmb_scenario {
   double dt;
   int output_every; /* write a row every k steps (1 = every step) */
   fmb_method method;
+  double rtol, atol; /* SUNDIALS methods (defaults 1e-8, 1e-10); dt is the output interval */
   fmb_options options;
   double *state0;            /* [nstate] initial ȳ (work accumulators 0) */
   fmb_signal **hinge_input;  /* [ny] generalized force per coordinate, NULL = 0 */
   fmb_signal **wrench_input; /* [6 n] per body: force xyz, torque xyz (inertial), NULL = 0 */
   int n_columns;             /* 0: default column set */
   char (*columns)[FMB_NAME_MAX];
+  int mission_line; /* line of the optional `mission:` section, 0 if none (flexmb/mission.h) */
 } fmb_scenario;
 
 fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err);

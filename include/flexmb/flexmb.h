@@ -167,24 +167,38 @@ int fmb_model_is_ancestor(const fmb_model *m, int k, int j);
  * ---------------------------------------------------------------------------------------- */
 
 typedef enum fmb_solver_kind {
-  FMB_SOLVER_GAUSS = 0,   /* complete-pivot Gaussian elimination + iterative refinement */
-  FMB_SOLVER_CHOLESKY = 1 /* LAPACK dpotrf/dpotrs (Z is symmetric positive definite) */
+  FMB_SOLVER_GAUSS = 0,    /* complete-pivot Gaussian elimination + iterative refinement */
+  FMB_SOLVER_CHOLESKY = 1, /* LAPACK dpotrf/dpotrs (Z is symmetric positive definite) */
+  FMB_SOLVER_TREE = 2      /* L^T D L following the tree: no fill-in outside ancestor pairs */
 } fmb_solver_kind;
 
+typedef enum fmb_assembly_kind {
+  FMB_ASSEMBLY_COMPOSITE = 0, /* composite-body recursion for Z and z, O(n depth) (default) */
+  FMB_ASSEMBLY_JOURDAIN = 1   /* eq. 98-102 term by term, Z = sum G_i^T M_i G_i (reference) */
+} fmb_assembly_kind;
+
 typedef enum fmb_method {
-  FMB_METHOD_GILL = 0, /* Runge-Kutta-Gill, eq. 110-111 */
-  FMB_METHOD_RK4 = 1   /* classical fourth-order Runge-Kutta */
+  FMB_METHOD_GILL = 0,        /* Runge-Kutta-Gill, eq. 110-111 */
+  FMB_METHOD_RK4 = 1,         /* classical fourth-order Runge-Kutta */
+  FMB_METHOD_CVODE_BDF = 2,   /* SUNDIALS CVODE, variable-order BDF, Newton + dense LU */
+  FMB_METHOD_CVODE_ADAMS = 3, /* SUNDIALS CVODE, variable-order Adams-Moulton, fixed point */
+  FMB_METHOD_ARKODE_ERK = 4,  /* SUNDIALS ARKODE ERKStep, adaptive explicit RK (order 4) */
+  FMB_METHOD_ARKODE_DIRK = 5  /* SUNDIALS ARKODE ARKStep, adaptive implicit DIRK (order 4) */
 } fmb_method;
+/* 1 for the adaptive SUNDIALS methods (run by fmb_run_scenario, not by fmb_stepper). */
+#define FMB_METHOD_IS_SUNDIALS(m) ((m) >= FMB_METHOD_CVODE_BDF && (m) <= FMB_METHOD_ARKODE_DIRK)
 
 typedef struct fmb_options {
   fmb_solver_kind solver;
+  fmb_assembly_kind assembly;
   double refine_eps;    /* §4.1.2 step (5) threshold epsilon */
   int refine_max_iter;  /* iteration cap; not converging is FMB_ERR_NUMERIC */
   double euler_cos_min; /* guard: |cos beta| below this stops the run */
   double max_omega_dt;  /* guard: refuse dt when omega_max·dt exceeds this (RK4 ~2.8) */
 } fmb_options;
 
-/* Defaults: Gauss, eps 1e-12, 20 iterations, |cos beta| >= 1e-3, omega·dt <= 2.5. */
+/* Defaults: Gauss, composite assembly, eps 1e-12, 20 iterations, |cos beta| >= 1e-3,
+ * omega·dt <= 2.5. The paper's reference path is Gauss with FMB_ASSEMBLY_JOURDAIN. */
 void fmb_options_default(fmb_options *opt);
 
 /* ------------------------------------------------------------------------------------------
@@ -257,6 +271,12 @@ int fmb_data_solver_iterations(const fmb_data *d);
  * singular matrix or when max_iter refinements do not converge; *iters gets the count. */
 fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, double eps,
                            int max_iter, double *work, int *iwork, int *iters);
+/* Solve A x = b for symmetric positive definite A with tree sparsity: A_ij = 0 unless i is
+ * an ancestor of j or j of i in the coordinate tree lambda (lambda[i] < i, -1 for a root).
+ * L^T D L factorization touching only ancestor pairs (no fill-in).
+ * work: 2*n*n + 2*n doubles. */
+fmb_status fmb_solve_tree(int n, const int *lambda, const double *A, const double *b,
+                          double *x, double *work);
 /* Solve A x = b for symmetric positive definite A via LAPACK Cholesky. work: n*n doubles. */
 fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x, double *work);
 
@@ -270,7 +290,10 @@ typedef int (*fmb_rhs_fn)(double t, const double *y, double *ydot, void *user);
 typedef struct fmb_stepper fmb_stepper;
 fmb_stepper *fmb_stepper_create(fmb_method method, int n);
 void fmb_stepper_free(fmb_stepper *s);
-const char *fmb_method_name(fmb_method method);
+const char *fmb_method_name(fmb_method method); /* "gill", "rk4", "cvode-bdf", ... */
+/* Method from its name; returns 0 (method untouched) for an unknown name. */
+int fmb_method_from_name(const char *name, fmb_method *method);
+#define FMB_METHOD_NAMES "gill | rk4 | cvode-bdf | cvode-adams | arkode-erk | arkode-dirk"
 /* Advance y (in place) from t to t + h with one step; returns the rhs status (0 = ok). */
 int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y);
 

@@ -1,6 +1,7 @@
 /*
- * flexmb batch runs: a scenario integrated from t = 0 to t_final with a fixed step,
- * writing a CSV trajectory. Used by `flexmb run`; usable from C programs too.
+ * flexmb batch runs: a scenario integrated from t = 0 to t_final with a fixed step (Gill,
+ * RK4) or adaptively to rtol/atol with output every dt (SUNDIALS), writing a CSV
+ * trajectory. Used by `flexmb run`; usable from C programs too.
  */
 #ifndef FLEXMB_RUN_H
 #define FLEXMB_RUN_H
@@ -21,10 +22,16 @@ typedef struct fmb_run_options {
   double t_final;
   int method_set;
   fmb_method method;
+  int assembly_set;
+  fmb_assembly_kind assembly;
   int solver_set;
   fmb_solver_kind solver;
   int output_every_set;
   int output_every;
+  int rtol_set; /* SUNDIALS methods: relative and absolute tolerances */
+  double rtol;
+  int atol_set;
+  double atol;
 } fmb_run_options;
 
 typedef struct fmb_run_report {
@@ -36,6 +43,17 @@ typedef struct fmb_run_report {
   double momentum_drift;       /* max |p(t) - p(0)| / (|p|_ref), reference max(|p0|, m v_scale) */
   double angmom_drift;         /* same for angular momentum */
   int completed;               /* 1 if t_final was reached */
+  fmb_method method;           /* integrator used */
+  /* Integrator statistics. Gill/RK4: steps and 4 rhs_evals per step, the rest 0. SUNDIALS:
+   * internal steps (dt is then the output interval), rhs_evals including the difference
+   * quotients of the Jacobian, local error test failures, Newton iterations and convergence
+   * failures, Jacobian evaluations, the last internal step size. */
+  long rhs_evals;
+  long err_test_fails;
+  long nonlin_iters;
+  long nonlin_fails;
+  long jac_evals;
+  double last_step;
   char out_path[FMB_PATH_MAX]; /* file actually written (".partial" when not completed) */
 } fmb_run_report;
 

@@ -1,0 +1,143 @@
+/* flexmb capture SCENARIO -o OUT.csv: the whole capture (issue 7). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "flexmb/capture.h"
+
+static void capture_usage(FILE *fp) {
+  fprintf(fp,
+          "usage: flexmb capture CAPTURE.yaml -o OUT.csv [options]\n"
+          "\n"
+          "Simulates a whole capture (paper §2): the pre-impact scene (robot and free target)\n"
+          "under joint control with contact forces between the gripper and the grasp feature,\n"
+          "the capture event when the gripper frame is inside the capture box of the grasp\n"
+          "(nozzle) frame — the target is welded to the gripper body and the state is mapped\n"
+          "by the impulsive constraint that conserves total linear and angular momentum — and\n"
+          "the post-impact motion of the compounded system. Prints the capture report (time,\n"
+          "impulse, energy lost, momentum before/after, post-impact velocities) and the\n"
+          "clearance monitor's least distance; warns when a monitored pair comes closer than\n"
+          "its warn_distance. Format: docs/file_formats.md, \"Capture scenarios\".\n"
+          "\n"
+          "options:\n"
+          "  -o, --output FILE   CSV output (required unless --no-output)\n"
+          "  --no-output         no CSV\n"
+          "  --dt SECONDS        override the step\n"
+          "  --t-final SECONDS   override the final time\n"
+          "  --every K           write every K-th step\n"
+          "  -q, --quiet         no report on stdout\n"
+          "\n"
+          "columns: those of `flexmb run` for the scene model (the post-impact set is a\n"
+          "subset; after capture the target's free-hinge columns xt..gammat, dxt..dgammat are\n"
+          "computed from the composite body's motion), then phase (0 approach, 1 contact,\n"
+          "2 captured), contact_depth (m), contact_force (N), clearance_min (m),\n"
+          "energy_capture_loss (J, cumulative). At the capture time there are two rows: the\n"
+          "last pre-impact one (phase 0/1) and the first post-impact one (phase 2).\n"
+          "\n"
+          "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
+}
+
+static int positive(const char *s, double *v) {
+  char *end;
+  *v = strtod(s, &end);
+  return end != s && *end == '\0' && *v > 0;
+}
+
+int fmb_cli_capture(int argc, char **argv) {
+  const char *scen = NULL, *out = NULL;
+  int no_output = 0, quiet = 0;
+  fmb_run_options ro;
+  fmb_run_options_default(&ro);
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    double v;
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      capture_usage(stdout);
+      return 0;
+    } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && val) {
+      out = val, i++;
+    } else if (!strcmp(a, "--no-output")) {
+      no_output = 1;
+    } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+      quiet = 1;
+    } else if (!strcmp(a, "--dt") && val && positive(val, &v)) {
+      ro.dt_set = 1, ro.dt = v, i++;
+    } else if (!strcmp(a, "--t-final") && val && positive(val, &v)) {
+      ro.t_final_set = 1, ro.t_final = v, i++;
+    } else if (!strcmp(a, "--every") && val && positive(val, &v) && v == floor(v)) {
+      ro.output_every_set = 1, ro.output_every = (int)v, i++;
+    } else if (a[0] != '-' && !scen) {
+      scen = a;
+    } else {
+      fprintf(stderr, "flexmb capture: bad or incomplete option '%s'\n\n", a);
+      capture_usage(stderr);
+      return 2;
+    }
+  }
+  if (!scen || (!out && !no_output)) {
+    fprintf(stderr, "flexmb capture: need a scenario and -o OUT.csv (or --no-output)\n");
+    return 2;
+  }
+  fmb_error err;
+  fmb_capture_scenario *sc = fmb_capture_scenario_load(scen, &err);
+  if (!sc)
+    return fmb_cli_report(&err);
+  fmb_capture_run_report *rep = calloc(1, sizeof *rep);
+  if (!rep) {
+    fmb_capture_scenario_free(sc);
+    return 5;
+  }
+  fmb_status st = fmb_capture_run(sc, &ro, no_output ? NULL : out, rep, &err);
+  if (rep->clearance_warnings)
+    fprintf(stderr,
+            "flexmb capture: warning: clearance below warn_distance at %ld output steps "
+            "(first at t = %.4g s); least %.4g m (%s at t = %.4g s)%s\n",
+            rep->clearance_warnings, rep->t_first_warning, rep->clearance_min,
+            rep->clearance_pair, rep->t_clearance_min,
+            rep->clearance_min < 0 ? ": COLLISION" : "");
+  if (!quiet) {
+    printf("capture scenario %s: %ld steps, t_end = %.6g s, %ld rows -> %s (%.2f s wall)\n", scen,
+           rep->run.steps, rep->run.t_end, rep->run.rows, no_output ? "-" : rep->run.out_path,
+           rep->run.wall_s);
+    if (rep->contact)
+      printf("contact: first at t = %.6g s, deepest %.4g m, largest normal force %.4g N, "
+             "impulse %.4g N s before capture\n",
+             rep->t_contact, rep->max_depth, rep->max_force, rep->contact_impulse);
+    if (rep->captured) {
+      const fmb_capture_report *c = &rep->capture;
+      printf("capture: t = %.6g s, gripper in the grasp frame at [%.4g, %.4g, %.4g] m, "
+             "%.3g deg\n",
+             rep->t_capture, rep->capture_offset[0], rep->capture_offset[1],
+             rep->capture_offset[2], rep->capture_angle * 180 / 3.14159265358979323846);
+      printf("  momentum  before [%.10g, %.10g, %.10g]  after [%.10g, %.10g, %.10g]  "
+             "relative error %.3g\n",
+             c->momentum_pre[0], c->momentum_pre[1], c->momentum_pre[2], c->momentum_post[0],
+             c->momentum_post[1], c->momentum_post[2], c->momentum_error);
+      printf("  angmom    before [%.10g, %.10g, %.10g]  after [%.10g, %.10g, %.10g]  "
+             "relative error %.3g\n",
+             c->angmom_pre[0], c->angmom_pre[1], c->angmom_pre[2], c->angmom_post[0],
+             c->angmom_post[1], c->angmom_post[2], c->angmom_error);
+      printf("  kinetic energy %.8g J -> %.8g J, lost %.6g J; impulse on the target "
+             "[%.6g, %.6g, %.6g] N s, angular [%.6g, %.6g, %.6g] N m s\n",
+             c->energy_pre, c->energy_post, c->energy_lost, c->impulse[0], c->impulse[1],
+             c->impulse[2], c->angular_impulse[0], c->angular_impulse[1],
+             c->angular_impulse[2]);
+      printf("  post-impact rates:");
+      for (int i = 0; i < rep->n_post; i++)
+        printf(" d%s=%.6g", rep->post_names[i], rep->post_rates[i]);
+      printf("\n");
+    } else {
+      printf("capture: none (the gripper never entered the capture box)\n");
+    }
+    if (isfinite(rep->clearance_min))
+      printf("clearance: least %.4g m (%s at t = %.4g s)\n", rep->clearance_min,
+             rep->clearance_pair, rep->t_clearance_min);
+    printf("momentum drift over the run: linear %.3g, angular %.3g (relative)\n",
+           rep->run.momentum_drift, rep->run.angmom_drift);
+  }
+  free(rep);
+  fmb_capture_scenario_free(sc);
+  return st == FMB_OK ? 0 : fmb_cli_report(&err);
+}

@@ -1,0 +1,294 @@
+/*
+ * flexmb missions (paper §5-§6): the closed loop of planner, controller and multibody plant
+ * that the paper builds in Simulink (Fig. 19), as a C API.
+ *
+ *   planner       joint-space cubic (eq. 126-128) and quintic polynomials; the Cartesian
+ *                 circle of eq. 129-133 with a cubic (eq. 134-135) or quintic (eq. 136-138)
+ *                 phi(t); sampled joint trajectories (C2 splines) for inverse kinematics.
+ *   IK            the 7-DOF arm relative to the base frame O1: damped least squares with a
+ *                 null-space term, on the library's own forward kinematics.
+ *   joint control prescribed motion (the plan imposed exactly through the core's prescribed
+ *                 coordinates), or computed torque (PD + model feed-forward) at a fixed
+ *                 control rate with zero-order hold and torque limits; joint locking; base
+ *                 free-floating or attitude-held.
+ *   closed loop   fmb_loop: an integration step at dt, a controller callback at every control
+ *                 instant receiving (t, state) and setting hinge torques and the base wrench.
+ *   mission run   a scenario's `mission:` section run to a CSV and a summary (JSON).
+ *
+ * Everything is allocated by the *_create functions; stepping the loop allocates nothing.
+ * Functions return an fmb_status and fill a caller-supplied fmb_error. Units SI, radians.
+ */
+#ifndef FLEXMB_MISSION_H
+#define FLEXMB_MISSION_H
+
+#include <stdio.h>
+
+#include "flexmb/run.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FMB_MISSION_MAX_JOINTS 16
+#define FMB_MISSION_MAX_TIPS 8
+
+/* ------------------------------------------------------------------------------------------
+ * Planner (planner.c)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef enum fmb_profile {
+  FMB_PROFILE_CUBIC = 3,  /* zero boundary rates (eq. 126-128) */
+  FMB_PROFILE_QUINTIC = 5 /* zero boundary rates and accelerations (eq. 136-138) */
+} fmb_profile;
+
+/* Point-to-point polynomial x(t) = sum_k c[k] t^k on [0, tf]. */
+typedef struct fmb_poly {
+  double c[6];
+  double tf, x0, xf;
+} fmb_poly;
+
+/* Coefficients from x(0) = x0, x(tf) = xf and zero boundary rates (and accelerations). */
+void fmb_poly_init(fmb_poly *p, fmb_profile profile, double x0, double xf, double tf);
+/* x, dx/dt, d2x/dt2 at t (any may be NULL); held at x0 before 0 and at xf after tf. */
+void fmb_poly_eval(const fmb_poly *p, double t, double *x, double *xd, double *xdd);
+
+/* The circle of eq. 129-133 in the base frame O1: p = [ocx, ocy - r sin phi, ocz + r cos phi]. */
+typedef struct fmb_circle {
+  double center[3]; /* O_c (m), eq. 129 */
+  double radius;    /* r_c (m), eq. 130 */
+  fmb_poly phi;     /* phi(t) (rad), eq. 134-138 */
+} fmb_circle;
+
+/* Position, velocity, acceleration on the circle at t (any may be NULL); phi values too. */
+void fmb_circle_eval(const fmb_circle *c, double t, double p[3], double v[3], double a[3]);
+
+/* A C2 trajectory through samples taken every h seconds from t = 0: a clamped cubic spline
+ * per component (end slopes given, NULL = 0). Held at the last sample after the end. */
+typedef struct fmb_spline fmb_spline;
+fmb_spline *fmb_spline_create(int n_samples, int dim, double h, const double *values,
+                              const double *slope0, const double *slope1);
+void fmb_spline_free(fmb_spline *s);
+/* x, xd, xdd [dim] at t (any may be NULL). */
+void fmb_spline_eval(const fmb_spline *s, double t, double *x, double *xd, double *xdd);
+double fmb_spline_duration(const fmb_spline *s);
+
+/* ------------------------------------------------------------------------------------------
+ * Inverse kinematics relative to the base frame O1 (inverse_kinematics.c)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_ik_options {
+  double damping;        /* lambda of the damped least squares J^T (J J^T + lambda^2 I)^-1 */
+  double nullspace_gain; /* k of the null-space term (I - J+ J) k (q_ref - q), 0 < k <= 1 */
+  double tol_pos;        /* position residual accepted (m) */
+  double tol_rot;        /* orientation residual accepted (rad) */
+  int max_iter;
+  double fd_step; /* joint step of the central-difference Jacobian (rad) */
+} fmb_ik_options;
+
+/* Defaults: damping 1e-4, null-space gain 1, 1e-9 m, 1e-9 rad, 200 iterations, 1e-6. */
+void fmb_ik_options_default(fmb_ik_options *o);
+
+typedef struct fmb_ik_result {
+  double pos_residual; /* |p_d - p| (m) at the returned joints */
+  double rot_residual; /* rotation angle of R_d R^T (rad) */
+  int iterations;
+  int converged; /* 1 when both residuals are within tolerance */
+} fmb_ik_result;
+
+typedef struct fmb_ik fmb_ik;
+
+/* The task frame is attached to body `body`: point r_b + A_b offset, rotation A_b R_off
+ * (R_off NULL = identity), computed by the library's kinematics with the base at the origin
+ * of O1 (base pose zero), every coordinate but the joints at 0. joint_iy[n] are the
+ * coordinates moved by the solver. */
+fmb_ik *fmb_ik_create(const fmb_model *m, int n, const int *joint_iy, int body,
+                      const double offset[3], const double R_off[9], fmb_error *err);
+void fmb_ik_free(fmb_ik *ik);
+/* Task frame in O1 for joint values q[n]. */
+fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9],
+                          fmb_error *err);
+/* Geometric Jacobian J [6][n] (rows: linear velocity, angular velocity, in O1). */
+fmb_status fmb_ik_jacobian(fmb_ik *ik, const double *q, double *J, fmb_error *err);
+/* Solve for q (in: start, out: solution) reaching (pos_d, R_d); q_ref feeds the null-space
+ * term (NULL: no null-space term). FMB_ERR_NUMERIC when it does not converge (q and res
+ * then hold the best iterate). */
+fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9],
+                        const double *q_ref, double *q, const fmb_ik_options *o,
+                        fmb_ik_result *res, fmb_error *err);
+
+/* ------------------------------------------------------------------------------------------
+ * Joint and base control (joint_control.c)
+ * ---------------------------------------------------------------------------------------- */
+
+/* Computed torque with PD (per joint): the commanded acceleration
+ *   a = qdd_d + kd (qd_d - qd) + kp (q_d - q)
+ * is turned into torques by the full model (base and flexible coupling included: the reduced
+ * solve of prescribed coordinates with the joints' accelerations set to a), then clamped to
+ * +-tau_max. kp in 1/s^2, kd in 1/s, tau_max in N m. */
+typedef struct fmb_joint_ctrl fmb_joint_ctrl;
+fmb_joint_ctrl *fmb_joint_ctrl_create(const fmb_model *m, const fmb_options *opt, int n,
+                                      const int *joint_iy, fmb_error *err);
+void fmb_joint_ctrl_free(fmb_joint_ctrl *c);
+/* Coordinates held (prescribed, zero acceleration) in the plant, e.g. wing hinges: the
+ * controller's model must hold them too. */
+fmb_status fmb_joint_ctrl_hold(fmb_joint_ctrl *c, int iy);
+fmb_status fmb_joint_ctrl_torque(fmb_joint_ctrl *c, double t, const double *state,
+                                 const double *q_d, const double *qd_d, const double *qdd_d,
+                                 const double *kp, const double *kd, const double *tau_max,
+                                 const double base_wrench[6], double *tau, fmb_error *err);
+
+/* Base attitude hold: PD on the base attitude error (inertial frame), torque limited per
+ * axis. state holds the free hinge H1 at base_yoff: [r; alpha, beta, gamma] and rates. */
+typedef struct fmb_attitude_hold {
+  double kp;          /* N m / rad */
+  double kd;          /* N m s / rad */
+  double torque_max;  /* N m per axis */
+  double euler_ref[3];
+} fmb_attitude_hold;
+void fmb_attitude_hold_torque(const fmb_attitude_hold *g, const double *state, int ny,
+                              int base_yoff, double torque[3]);
+
+/* ------------------------------------------------------------------------------------------
+ * The closed loop (mission.c)
+ * ---------------------------------------------------------------------------------------- */
+
+/* Controller: called at t = 0 and every control period with the state [y; ẏ; ...]; writes
+ * hinge torques tau[ny] (by coordinate, like fmb_input_fn) and the wrench on the base body
+ * base_wrench[6] (force at its origin, then torque, inertial frame). Both arrive holding the
+ * previous output; they are held constant until the next call (zero-order hold). Return 0,
+ * or non-zero to stop the run (FMB_ERR_INPUT). */
+typedef int (*fmb_controller_fn)(double t, const double *state, double *tau,
+                                 double base_wrench[6], void *user);
+/* Trajectory of prescribed coordinates: fill y, yd, ydd [ny] at t for the coordinates
+ * prescribed with fmb_loop_prescribe (others are ignored). Return 0, non-zero = failure. */
+typedef int (*fmb_trajectory_fn)(double t, double *y, double *yd, double *ydd, void *user);
+
+typedef struct fmb_loop_options {
+  double dt;         /* integration step (s) */
+  double control_dt; /* control period (s): a multiple of dt (rounded to the nearest) */
+  fmb_method method;
+  fmb_options options; /* solver options of the plant */
+  int base_body;       /* body receiving base_wrench (default 0, the free-floating base) */
+} fmb_loop_options;
+
+/* Defaults: dt 0.01 s, control_dt 0.01 s, Gill, fmb_options_default, base body 0. */
+void fmb_loop_options_default(fmb_loop_options *o);
+
+typedef struct fmb_loop fmb_loop;
+fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_error *err);
+void fmb_loop_free(fmb_loop *L);
+/* The plant's data: set its state (fmb_data_state) before the first step. */
+fmb_data *fmb_loop_data(fmb_loop *L);
+void fmb_loop_set_controller(fmb_loop *L, fmb_controller_fn fn, void *user);
+void fmb_loop_set_trajectory(fmb_loop *L, fmb_trajectory_fn fn, void *user);
+/* Prescribe coordinate iy (on = 1) from the trajectory callback, or free it (on = 0). Its
+ * acceleration is imposed and, after every step, its y and ẏ are overwritten with the
+ * trajectory's so that integration error never accumulates in them. Without a trajectory
+ * callback a prescribed coordinate is held at its current value (e.g. wing hinges at 0). */
+fmb_status fmb_loop_prescribe(fmb_loop *L, int iy, int on);
+/* Lock coordinate iy now at its current value (ẏ = 0, ÿ = 0 from now on). A coordinate that
+ * still moves is stopped by the impulse that conserves the generalized momentum of the free
+ * coordinates (so a free-floating base keeps its momentum). */
+fmb_status fmb_loop_lock(fmb_loop *L, int iy, fmb_error *err);
+int fmb_loop_is_locked(const fmb_loop *L, int iy);
+/* Run the controller now if the current step is a control instant and it has not run for
+ * it yet (fmb_loop_step does this itself; call it first to see the new output at t). */
+fmb_status fmb_loop_control(fmb_loop *L, fmb_error *err);
+/* One integration step; the controller runs first when a control instant is due. */
+fmb_status fmb_loop_step(fmb_loop *L, fmb_error *err);
+double fmb_loop_time(const fmb_loop *L);
+/* Hinge torques at the current state [ny]: applied (controller output in force now) plus
+ * the constraint torque of prescribed and locked coordinates (fmb_data_constraint_forces).
+ * applied and constraint may be NULL. */
+fmb_status fmb_loop_hinge_torques(fmb_loop *L, double *total, double *applied,
+                                  double *constraint, fmb_error *err);
+/* The controller output in force [ny] and [6]. */
+const double *fmb_loop_tau(const fmb_loop *L);
+const double *fmb_loop_base_wrench(const fmb_loop *L);
+
+/* ------------------------------------------------------------------------------------------
+ * Missions from scenario files (mission_file.c, mission.c)
+ * ---------------------------------------------------------------------------------------- */
+
+typedef enum fmb_plan_kind { FMB_PLAN_JOINT = 0, FMB_PLAN_CIRCLE = 1 } fmb_plan_kind;
+typedef enum fmb_control_mode {
+  FMB_CONTROL_PRESCRIBED = 0,     /* plan imposed exactly, required torques reported */
+  FMB_CONTROL_COMPUTED_TORQUE = 1 /* PD + feed-forward at control_dt, ZOH, torque limits */
+} fmb_control_mode;
+typedef enum fmb_base_mode { FMB_BASE_FREE = 0, FMB_BASE_ATTITUDE_HOLD = 1 } fmb_base_mode;
+
+typedef struct fmb_mission {
+  char file[FMB_PATH_MAX];
+  int line; /* line of the mission: section */
+  int n_joints;
+  int joint_iy[FMB_MISSION_MAX_JOINTS];
+  fmb_plan_kind plan;
+  fmb_profile profile;
+  double t_move; /* motion from 0 to t_move (s), then the joints lock */
+  /* joint plan: from the scenario's initial joints to q_final */
+  double q_final[FMB_MISSION_MAX_JOINTS];
+  /* circle plan: task frame on task_body, following the circle in O1 */
+  fmb_circle circle;
+  int task_body;
+  double task_offset[3];
+  double task_rot[9];
+  fmb_ik_options ik;
+  double ik_sample_dt; /* IK solved every ik_sample_dt along the path (s) */
+  /* control */
+  fmb_control_mode control;
+  double control_dt;
+  double kp[FMB_MISSION_MAX_JOINTS], kd[FMB_MISSION_MAX_JOINTS];
+  double tau_max[FMB_MISSION_MAX_JOINTS];
+  int lock_after_motion;
+  int n_hold;
+  int hold_iy[FMB_MISSION_MAX_JOINTS]; /* coordinates held at their initial value */
+  fmb_base_mode base;
+  fmb_attitude_hold base_gains;
+} fmb_mission;
+
+/* Parse the `mission:` section of a scenario file (docs/missions.md). FMB_ERR_INPUT with
+ * file, line and field for a bad section, or when the scenario has none. */
+fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *err);
+/* 1 when the scenario file has a mission: section. */
+int fmb_scenario_has_mission(const fmb_scenario *sc);
+
+typedef struct fmb_mission_summary {
+  double t_lock; /* end of the motion (s) */
+  int n_tips;
+  char tip_column[FMB_MISSION_MAX_TIPS][FMB_NAME_MAX]; /* CSV names, e.g. "tip11_y" */
+  double tip_max_motion[FMB_MISSION_MAX_TIPS];     /* max |tip| for t <= t_lock (m) */
+  double tip_max_residual[FMB_MISSION_MAX_TIPS];   /* max |tip| for t > t_lock (m) */
+  double base_pos0[3], base_pos1[3];                /* base centroid at 0 and at the end */
+  double base_euler0[3], base_euler1[3];            /* base attitude at 0 and at the end */
+  double base_pos_excursion, base_rot_excursion;    /* max |dr|, max attitude angle (m, rad) */
+  int n_joints;
+  char joint_name[FMB_MISSION_MAX_JOINTS][FMB_NAME_MAX];
+  double peak_torque_motion[FMB_MISSION_MAX_JOINTS]; /* max |total joint torque| moving */
+  double peak_torque_locked[FMB_MISSION_MAX_JOINTS]; /* max |constraint torque| locked */
+  int ik_samples;
+  double ik_max_pos_residual, ik_max_rot_residual; /* along the path (circle plans) */
+  double track_max_pos_error, track_max_rot_error; /* task frame vs plan in O1, in the run */
+  double momentum_drift, angmom_drift;             /* as fmb_run_report */
+  long steps, rows;
+  double t_end, wall_s;
+  int completed;
+  char csv_path[FMB_PATH_MAX];
+} fmb_mission_summary;
+
+/* Run the mission: CSV to csv_path (NULL: none) with the columns of fmb_run_scenario plus
+ * target_x.._gamma (task frame, inertial) and, for circle plans, phi; tau_<coord> is the
+ * total hinge torque (applied + constraint). Written as ".partial" until complete. */
+fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
+                           const fmb_run_options *ro, const char *csv_path,
+                           fmb_mission_summary *sum, fmb_error *err);
+/* Summary as JSON (keys max_tip_deflection_m, residual_tip_deflection_m, ...). */
+fmb_status fmb_mission_write_summary(const char *path, const fmb_scenario *sc,
+                                     const fmb_mission *ms, const fmb_mission_summary *sum,
+                                     fmb_error *err);
+/* Human-readable summary. */
+void fmb_mission_print_summary(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FLEXMB_MISSION_H */

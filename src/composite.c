@@ -1,0 +1,202 @@
+/* Composite-body assembly of Z and z (a fast path for eq. 95-102, same equations).
+ *
+ * Z = sum_i G_i^T M_i G_i with G_{i,k} = X_ik U_k for B_k on the path to B_i, where X_ik
+ * shifts a 6-velocity from the origin of B_k to that of B_i (the product of the Gamma of
+ * eq. 47/71 along the path; modal rows of Gamma are zero). Grouping the sum by subtrees:
+ *   K_j  = M_j + [sum_{c child of j} X_cj^T K_c(0:6,0:6) X_cj in the 6x6 block]
+ *   Z_jj = U_j^T K_j U_j,   Z_jk = (U_j^T K_j(:, 0:6)) X_jk U_k(0:6, :)  for B_k < B_j
+ *   z_j  = U_j^T Fc_j,      Fc_j = f*_j + [sum_c X_cj^T Fc_c(0:6)],  f*_j = f_j - M_j g^_j
+ *
+ * Two facts keep this cheap. (1) The 6x6 block of every M_i (rigid, eq. 86, or flexible,
+ * eq. 89) and of every composite has the form [[m E, -h~], [h~, J]]: mass m, first moment h
+ * and inertia J about the frame origin; a shift of the origin by r is
+ *   h' = h + m r,   J' = J + m(|r|^2 E - r r^T) + 2 (r.h) E - r h^T - h r^T.
+ * (2) Z_jk = F . U_k is a power, the same at any reference point, so the row block
+ * F = U_j^T K_j(:, 0:6) and the columns U_k(0:6, :) are both moved once to the inertial
+ * origin (f_w += r x f_v, u_v -= u_w x r) and then paired directly. Z costs
+ * O(sum over bodies of depth) dot products of length 6; z costs O(n). */
+#include <string.h>
+
+#include "stages.h"
+#include "vec3.h"
+
+typedef struct {
+  double m, h[3], J[9];
+} inertia6;
+
+/* the 6x6 block of a dense body mass matrix (row stride dim) */
+static void inertia_of(const double *M, int dim, inertia6 *I) {
+  I->m = M[0];
+  /* M_vw = -h~ = [[0, h2, -h1], [-h2, 0, h0], [h1, -h0, 0]] */
+  I->h[0] = M[1 * dim + 5];
+  I->h[1] = M[2 * dim + 3];
+  I->h[2] = M[0 * dim + 4];
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++)
+      I->J[3 * r + c] = M[(3 + r) * dim + 3 + c];
+}
+
+/* P += child shifted to the parent's origin; r = child origin - parent origin */
+static void add_shifted(inertia6 *P, const inertia6 *C, const double *r) {
+  double rr = v3_dot(r, r), rh = v3_dot(r, C->h);
+  for (int a = 0; a < 3; a++) {
+    P->h[a] += C->h[a] + C->m * r[a];
+    for (int b = 0; b < 3; b++)
+      P->J[3 * a + b] += C->J[3 * a + b] - C->m * r[a] * r[b] - r[a] * C->h[b] - C->h[a] * r[b] +
+                         (a == b ? C->m * rr + 2.0 * rh : 0.0);
+  }
+  P->m += C->m;
+}
+
+/* y = [[m E, -h~], [h~, J]] x for a 6-vector x */
+static inline void inertia_mul(const inertia6 *I, const double *x, double *y) {
+  double hw[3], hv[3], Jw[3];
+  v3_cross(hw, I->h, x + 3);
+  v3_cross(hv, I->h, x);
+  m3_mulv(Jw, I->J, x + 3);
+  for (int a = 0; a < 3; a++) {
+    y[a] = I->m * x[a] - hw[a];
+    y[3 + a] = hv[a] + Jw[a];
+  }
+}
+
+void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
+  int ny = m->ny, n = m->n;
+  inertia6 *C = (inertia6 *)d->Kc; /* n composites (Kc holds msize >= 13 n doubles) */
+  /* g^_j = Gamma_ij g^_i + beta_ij (eq. 80); f*_j = f_j - M_j g^_j (eq. 102); Fc_j = f*_j */
+  for (int j = 0; j < n; j++) {
+    const fmb_body *b = &m->body[j];
+    int dim = b->dim, p = m->hinge[j].parent;
+    double *g = d->ghat + b->voff;
+    const double *beta = d->beta + b->voff;
+    if (p >= 0) {
+      const double *gp = d->ghat + m->body[p].voff, *r = d->rij + 3 * j;
+      double rxw[3];
+      v3_cross(rxw, r, gp + 3);
+      for (int q = 0; q < 3; q++) {
+        g[q] = gp[q] - rxw[q] + beta[q];
+        g[3 + q] = gp[3 + q] + beta[3 + q];
+      }
+      for (int q = 6; q < dim; q++)
+        g[q] = beta[q];
+    } else {
+      memcpy(g, beta, sizeof(double) * (size_t)dim);
+    }
+    const double *M = d->M + m->moff[j];
+    double *fc = d->Fc + b->voff;
+    inertia_of(M, dim, &C[j]);
+    if (dim == 6) {
+      double Mg[6];
+      inertia_mul(&C[j], g, Mg);
+      for (int r = 0; r < 6; r++)
+        fc[r] = d->f[b->voff + r] - Mg[r];
+    } else {
+      for (int r = 0; r < dim; r++) {
+        double acc = d->f[b->voff + r];
+        for (int k = 0; k < dim; k++)
+          acc -= M[r * dim + k] * g[k];
+        fc[r] = acc;
+      }
+    }
+  }
+  /* children into parents, leaves first */
+  for (int j = n - 1; j >= 0; j--) {
+    int p = m->hinge[j].parent;
+    if (p < 0)
+      continue;
+    const double *r = d->rij + 3 * j;
+    add_shifted(&C[p], &C[j], r);
+    const double *fc = d->Fc + m->body[j].voff;
+    double *fp = d->Fc + m->body[p].voff, rxf[3];
+    v3_cross(rxf, r, fc);
+    for (int q = 0; q < 3; q++) {
+      fp[q] += fc[q];
+      fp[3 + q] += fc[3 + q] + rxf[q];
+    }
+  }
+  /* motion columns of every hinge at the inertial origin: u_v - u_w x r_k */
+  double *U0 = d->U0;
+  for (int k = 0; k < n; k++) {
+    int nyk = m->hinge[k].ny;
+    const double *U = d->U + m->uoff[k], *rk = d->r + 3 * k;
+    double *u0 = U0 + 6 * m->hinge[k].yoff; /* column-major: 6 per coordinate */
+    for (int c = 0; c < nyk; c++) {
+      double uv[3] = {U[c], U[nyk + c], U[2 * nyk + c]};
+      double uw[3] = {U[3 * nyk + c], U[4 * nyk + c], U[5 * nyk + c]}, wxr[3];
+      v3_cross(wxr, uw, rk);
+      for (int q = 0; q < 3; q++) {
+        u0[6 * c + q] = uv[q] - wxr[q];
+        u0[6 * c + 3 + q] = uw[q];
+      }
+    }
+  }
+  /* pairs that share no path stay zero (eq. 100) */
+  memset(d->Z, 0, sizeof(double) * (size_t)ny * (size_t)ny);
+  for (int j = 0; j < n; j++) {
+    const fmb_body *b = &m->body[j];
+    const fmb_hinge *h = &m->hinge[j];
+    int dim = b->dim, nyj = h->ny, y0 = h->yoff;
+    const double *U = d->U + m->uoff[j], *fc = d->Fc + b->voff, *rj = d->r + 3 * j;
+    double *KU = d->H; /* dim x nyj */
+    if (dim == 6) {
+      for (int c = 0; c < nyj; c++) {
+        double u[6] = {U[c],           U[nyj + c],     U[2 * nyj + c],
+                       U[3 * nyj + c], U[4 * nyj + c], U[5 * nyj + c]},
+               y[6];
+        inertia_mul(&C[j], u, y);
+        for (int r = 0; r < 6; r++)
+          KU[r * nyj + c] = y[r];
+      }
+    } else {
+      /* flexible: the composite replaces the 6x6 block of M_j */
+      const double *M = d->M + m->moff[j];
+      for (int c = 0; c < nyj; c++) {
+        double u[6], y[6];
+        for (int q = 0; q < 6; q++)
+          u[q] = U[q * nyj + c];
+        inertia_mul(&C[j], u, y);
+        for (int r = 0; r < dim; r++) {
+          double acc = r < 6 ? y[r] : 0.0;
+          for (int k = r < 6 ? 6 : 0; k < dim; k++)
+            acc += M[r * dim + k] * U[k * nyj + c];
+          KU[r * nyj + c] = acc;
+        }
+      }
+    }
+    for (int a = 0; a < nyj; a++) {
+      double za = 0;
+      for (int r = 0; r < dim; r++)
+        za += U[r * nyj + a] * fc[r];
+      d->zbar[y0 + a] = za;
+      for (int c = a; c < nyj; c++) {
+        double acc = 0;
+        for (int r = 0; r < dim; r++)
+          acc += U[r * nyj + a] * KU[r * nyj + c];
+        d->Z[(y0 + a) * ny + y0 + c] = d->Z[(y0 + c) * ny + y0 + a] = acc;
+      }
+    }
+    /* rows of F = (K U)(0:6, :)^T moved to the inertial origin, paired with every ancestor */
+    const int *cols = m->cols + m->col_off[j];
+    int nanc = m->ncol[j] - nyj;
+    for (int a = 0; a < nyj; a++) {
+      double f[6] = {KU[a],           KU[nyj + a],     KU[2 * nyj + a],
+                     KU[3 * nyj + a], KU[4 * nyj + a], KU[5 * nyj + a]},
+             rxf[3];
+      v3_cross(rxf, rj, f);
+      v3_add(f + 3, f + 3, rxf);
+      double *Zrow = d->Z + (size_t)(y0 + a) * ny;
+      for (int q = 0; q < nanc; q++) {
+        int c = cols[q];
+        const double *u = U0 + 6 * c;
+        double z =
+            f[0] * u[0] + f[1] * u[1] + f[2] * u[2] + f[3] * u[3] + f[4] * u[4] + f[5] * u[5];
+        Zrow[c] = z;
+        d->Z[(size_t)c * ny + y0 + a] = z;
+      }
+    }
+  }
+  /* z̄ = z + f_ey (eq. 104, 85) */
+  for (int j = 0; j < n; j++)
+    if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
+      d->zbar[m->hinge[j].yoff] += d->tau[m->hinge[j].yoff];
+}

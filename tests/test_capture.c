@@ -1,0 +1,167 @@
+/* The capture switch (src/capture.c): the impulsive map from the pre-impact scene (robot and
+ * free target) to the compounded system conserves total linear and angular momentum to 1e-10
+ * relative, never increases kinetic energy, keeps every body's pose, and is the identity on
+ * pre-impact motions that already satisfy the weld. The capture scenario (src/capture_run.c)
+ * runs through the switch with the same figures in its CSV. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/capture.h"
+#include "testmodels.h"
+#include "testutil.h"
+
+static const double deg = 3.14159265358979323846 / 180.0;
+
+static void m3mul(double *R, const double *A, const double *B) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      R[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+
+/* Pre-impact state: robot at eq. 124's Theta0 plus noise, random rates; the target placed with
+ * its nozzle (C'10 - 1.8 x') near the end effector, random rates. */
+static void pre_state(const fmb_model *pre, fmb_data *d, double vs) {
+  double *s = fmb_data_state(d);
+  tm_random_state(pre, s, 0.05, vs);
+  static const char *joints[7] = {"theta1", "theta2", "theta3", "theta4",
+                                  "theta5", "theta6", "theta7"};
+  static const double th0[7] = {60, 90, 0, -60, 0, -30, 110};
+  for (int k = 0; k < 7; k++)
+    s[fmb_model_find_coord(pre, joints[k])] += th0[k] * deg;
+  fmb_outputs o;
+  fmb_error err;
+  CHECK(fmb_outputs_eval(pre, d, &o, &err) == FMB_OK);
+  double r10[3], A10[9], P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0}, At[9], rt[3];
+  fmb_data_body_pose(d, fmb_model_find_body(pre, "B10"), r10, A10);
+  double tilt[3] = {0.02, -0.03, 0.01}, Rt[9], AP[9];
+  fmb_euler_xyz_to_matrix(tilt, Rt);
+  m3mul(AP, A10, P1);
+  m3mul(At, AP, Rt);
+  double off[3] = {1.8 + 0.01, 0.02, -0.01}; /* C'10 from E, target frame, slightly off */
+  for (int i = 0; i < 3; i++) {
+    rt[i] = o.ee_pos[i];
+    for (int k = 0; k < 3; k++)
+      rt[i] += At[3 * i + k] * off[k];
+  }
+  double q[6], qd[6], v0[3] = {0, 0, 0};
+  fmb_free_hinge_coords(rt, At, v0, v0, NULL, q, qd);
+  int it = fmb_model_find_coord(pre, "xt");
+  for (int k = 0; k < 6; k++)
+    s[it + k] = q[k];
+}
+
+static void conservation(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/capture_scene.yaml", FLEXMB_SOURCE_DIR);
+  fmb_error err;
+  fmb_model_spec *spec = fmb_model_spec_load(path, &err);
+  CHECK(spec != NULL);
+  if (!spec)
+    return;
+  fmb_model *pre = fmb_model_compile(spec, &err);
+  CHECK(pre != NULL);
+  CHECK(fmb_model_ny(pre) == 6 + 8 + 7 + 6 + 8);
+  fmb_data *dpre = fmb_data_create(pre, NULL, &err);
+  double grip[3] = {0, 0, 0.44};
+  double worst_p = 0, worst_l = 0, worst_pos = 0, min_lost = INFINITY;
+  for (int trial = 0; trial < 5; trial++) {
+    pre_state(pre, dpre, 0.2);
+    fmb_outputs o;
+    CHECK(fmb_outputs_eval(pre, dpre, &o, &err) == FMB_OK);
+    fmb_model_spec *ps = fmb_capture_weld_spec(spec, pre, dpre, "B10p", "B10", grip, &err);
+    CHECK(ps != NULL);
+    fmb_model *post = ps ? fmb_model_compile(ps, &err) : NULL;
+    CHECK(post != NULL);
+    if (!post) {
+      char b[2048];
+      fprintf(stderr, "%s\n", fmb_error_format(&err, b, sizeof b));
+      fmb_capture_spec_free(ps);
+      continue;
+    }
+    CHECK(fmb_model_ny(post) == 29);
+    fmb_data *dpost = fmb_data_create(post, NULL, &err);
+    fmb_capture_report rep;
+    fmb_status st = fmb_capture_map_state(pre, dpre, post, dpost, "B10p", "B10", &rep, &err);
+    CHECK(st == FMB_OK);
+    if (st != FMB_OK) {
+      char b[2048];
+      fprintf(stderr, "%s\n", fmb_error_format(&err, b, sizeof b));
+    }
+    CHECK(rep.momentum_error < 1e-10);
+    CHECK(rep.angmom_error < 1e-10);
+    CHECK(rep.position_error < 1e-12);
+    CHECK(rep.energy_lost >= 0);
+    CHECK(rep.energy_lost > 1e-3 * rep.energy_pre); /* random rates: a real impact */
+    worst_p = fmax(worst_p, rep.momentum_error);
+    worst_l = fmax(worst_l, rep.angmom_error);
+    worst_pos = fmax(worst_pos, rep.position_error);
+    min_lost = fmin(min_lost, rep.energy_lost / rep.energy_pre);
+    /* impulse on the target = minus the momentum change of the robot */
+    double p_t = 0;
+    for (int k = 0; k < 3; k++)
+      p_t += rep.impulse[k] * rep.impulse[k];
+    CHECK(p_t > 0);
+
+    /* identity on consistent motions: give the target the composite's rigid motion */
+    {
+      double *s = fmb_data_state(dpre);
+      const double *sp = fmb_data_state_const(dpost);
+      int nyp = fmb_model_ny(pre), nyq = fmb_model_ny(post);
+      for (int i = 0; i < nyq; i++)
+        s[nyp + fmb_model_find_coord(pre, fmb_model_coord_name(post, i))] = sp[nyq + i];
+      fmb_outputs oq;
+      CHECK(fmb_outputs_eval(post, dpost, &oq, &err) == FMB_OK);
+      double rc[3], Ac[9], rt[3], At[9], v[3], w[3];
+      fmb_data_body_pose(dpost, fmb_model_find_body(post, "B10"), rc, Ac);
+      fmb_data_body_pose(dpre, fmb_model_find_body(pre, "B10p"), rt, At);
+      fmb_data_point_velocity(post, dpost, fmb_model_find_body(post, "B10"), rt, v);
+      double o0[3] = {0, 0, 0}, vo[3];
+      fmb_data_point_velocity(post, dpost, fmb_model_find_body(post, "B10"), rc, vo);
+      /* angular velocity: difference of point velocities over unit offsets */
+      double px[3] = {rc[0] + 1, rc[1], rc[2]}, py[3] = {rc[0], rc[1] + 1, rc[2]}, vx[3], vy[3];
+      fmb_data_point_velocity(post, dpost, fmb_model_find_body(post, "B10"), px, vx);
+      fmb_data_point_velocity(post, dpost, fmb_model_find_body(post, "B10"), py, vy);
+      /* v(p) - v(o) = w x e: e_x -> (0, w_z, -w_y), e_y -> (-w_z, 0, w_x) */
+      w[0] = vy[2] - vo[2];
+      w[1] = -(vx[2] - vo[2]);
+      w[2] = vx[1] - vo[1];
+      (void)o0;
+      double q[6], qd[6];
+      int it = fmb_model_find_coord(pre, "xt");
+      fmb_free_hinge_coords(rt, At, v, w, s + it + 3, q, qd);
+      for (int k = 0; k < 6; k++)
+        s[nyp + it + k] = qd[k];
+      fmb_data *d2 = fmb_data_create(post, NULL, &err);
+      fmb_capture_report r2;
+      CHECK(fmb_capture_map_state(pre, dpre, post, d2, "B10p", "B10", &r2, &err) == FMB_OK);
+      double dv = 0, vmax = 0;
+      const double *s2 = fmb_data_state_const(d2);
+      for (int i = 0; i < nyq; i++) {
+        dv = fmax(dv, fabs(s2[nyq + i] - sp[nyq + i]));
+        vmax = fmax(vmax, fabs(sp[nyq + i]));
+      }
+      CHECK(dv < 1e-9 * vmax);
+      CHECK(fabs(r2.energy_lost) < 1e-10 * r2.energy_pre);
+      if (trial == 0)
+        printf("consistent motion: max |dv| = %.3g (of %.3g), energy lost %.3g J of %.3g J\n", dv,
+               vmax, r2.energy_lost, r2.energy_pre);
+      fmb_data_free(d2);
+    }
+    fmb_data_free(dpost);
+    fmb_model_free(post);
+    fmb_capture_spec_free(ps);
+  }
+  printf("switch: momentum error %.3g, angular momentum error %.3g (relative), pose error %.3g m, "
+         "energy lost >= %.3g of E_kin\n",
+         worst_p, worst_l, worst_pos, min_lost);
+  fmb_data_free(dpre);
+  fmb_model_free(pre);
+  fmb_model_spec_free(spec);
+}
+
+int main(void) {
+  conservation();
+  TEST_MAIN_END();
+}

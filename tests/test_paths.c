@@ -1,0 +1,118 @@
+/* Every computational path agrees with the paper's reference path (eq. 98-102 assembly,
+ * complete-pivot Gauss with refinement) on random states of every shipped model:
+ * composite-body assembly (src/composite.c), LAPACK Cholesky, and the tree L^T D L
+ * (src/solver_tree.c), to 1e-10 relative; the two assemblies give the same Z and z̄. */
+#include <math.h>
+#include <string.h>
+
+#include "testmodels.h"
+#include "testutil.h"
+
+typedef struct {
+  double *tau;
+  int ny;
+} tin;
+static int inputs(double t, const double *s, double *tau, double *w, void *u) {
+  (void)t, (void)s;
+  tin *ti = u;
+  memcpy(tau, ti->tau, sizeof(double) * (size_t)ti->ny);
+  w[0] = 3.0, w[4] = -2.0; /* a wrench on the base, too */
+  return 0;
+}
+
+static void check_model(const char *rel) {
+  fmb_model *m = tm_load(rel);
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  int ny = fmb_model_ny(m), ns = fmb_model_nstate(m);
+  struct {
+    fmb_assembly_kind a;
+    fmb_solver_kind s;
+  } paths[5] = {{FMB_ASSEMBLY_JOURDAIN, FMB_SOLVER_GAUSS},
+                {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_GAUSS},
+                {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_CHOLESKY},
+                {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_TREE},
+                {FMB_ASSEMBLY_JOURDAIN, FMB_SOLVER_TREE}};
+  fmb_data *d[5];
+  double *tau = calloc((size_t)ny, 8);
+  tin ti = {tau, ny};
+  for (int p = 0; p < 5; p++) {
+    fmb_options o;
+    fmb_options_default(&o);
+    o.assembly = paths[p].a;
+    o.solver = paths[p].s;
+    d[p] = fmb_data_create(m, &o, NULL);
+    fmb_data_set_input(d[p], inputs, &ti);
+  }
+  double *s = calloc((size_t)ns, 8), *ref = calloc((size_t)ns, 8), *x = calloc((size_t)ns, 8);
+  double worst[5] = {0}, zworst = 0;
+  for (int tr = 0; tr < 10; tr++) {
+    tm_random_state(m, s, 1.0, 1.0);
+    for (int i = 0; i < ny; i++)
+      tau[i] = 5 * tm_rand();
+    fmb_error err;
+    CHECK(fmb_forward(m, d[0], 0, s, ref, &err) == FMB_OK);
+    double sc = 0;
+    for (int i = 0; i < ny; i++)
+      sc = fmax(sc, fabs(ref[ny + i]));
+    for (int p = 1; p < 5; p++) {
+      CHECK(fmb_forward(m, d[p], 0, s, x, &err) == FMB_OK);
+      for (int i = 0; i < ny; i++)
+        worst[p] = fmax(worst[p], fabs(x[ny + i] - ref[ny + i]) / sc);
+    }
+    /* same Z and z̄ from both assemblies */
+    const double *Z0 = fmb_data_Z(d[0]), *Z1 = fmb_data_Z(d[1]);
+    const double *z0 = fmb_data_zbar(d[0]), *z1 = fmb_data_zbar(d[1]);
+    double zs = 0, bs = 0;
+    for (int i = 0; i < ny * ny; i++)
+      zs = fmax(zs, fabs(Z0[i]));
+    for (int i = 0; i < ny; i++)
+      bs = fmax(bs, fabs(z0[i]));
+    for (int i = 0; i < ny * ny; i++)
+      zworst = fmax(zworst, fabs(Z0[i] - Z1[i]) / zs);
+    for (int i = 0; i < ny; i++)
+      zworst = fmax(zworst, fabs(z0[i] - z1[i]) / bs);
+  }
+  fprintf(stderr,
+          "%s: vs reference: composite+gauss %.1e, composite+cholesky %.1e, composite+tree "
+          "%.1e, jourdain+tree %.1e; Z, z̄ %.1e\n",
+          rel, worst[1], worst[2], worst[3], worst[4], zworst);
+  for (int p = 1; p < 5; p++)
+    CHECK(worst[p] < 1e-10);
+  CHECK(zworst < 1e-12);
+  for (int p = 0; p < 5; p++)
+    fmb_data_free(d[p]);
+  free(s), free(ref), free(x), free(tau);
+  fmb_model_free(m);
+}
+
+/* the tree solver on a matrix with tree sparsity against Gauss */
+static void test_tree_solver(void) {
+  /* coordinate tree: 0 <- 1 <- 2, 0 <- 3 <- 4, 3 <- 5 */
+  int lambda[6] = {-1, 0, 1, 0, 3, 3};
+  double A[36] = {0};
+  for (int i = 0; i < 6; i++) {
+    A[i * 6 + i] = 10 + i;
+    for (int j = lambda[i]; j >= 0; j = lambda[j])
+      A[i * 6 + j] = A[j * 6 + i] = 1.0 + 0.5 * tm_rand();
+  }
+  double b[6] = {1, -2, 3, 0.5, -1, 2}, xt[6], xg[6], w[2 * 36 + 12];
+  int iw[12], it;
+  CHECK(fmb_solve_tree(6, lambda, A, b, xt, w) == FMB_OK);
+  CHECK(fmb_solve_gauss(6, A, b, xg, 1e-15, 10, w, iw, &it) == FMB_OK);
+  for (int i = 0; i < 6; i++)
+    CHECK_NEAR(xt[i], xg[i], 1e-14);
+  A[0] = -100; /* not positive definite */
+  CHECK(fmb_solve_tree(6, lambda, A, b, xt, w) == FMB_ERR_NUMERIC);
+}
+
+int main(void) {
+  test_tree_solver();
+  const char *models[] = {"models/pre_impact_rigid.yaml", "models/post_impact_rigid.yaml",
+                          "models/pre_impact_flex.yaml", "models/post_impact_flex.yaml",
+                          "models/post_impact_flex_table3.yaml"};
+  for (int k = 0; k < 5; k++)
+    check_model(models[k]);
+  TEST_MAIN_END();
+}
