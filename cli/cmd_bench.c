@@ -101,6 +101,113 @@ out:
   return rc;
 }
 
+/* A generated serial chain: free base B1 and N revolute links, axes alternating by D0 = P1. */
+static fmb_model *chain_model(int N, fmb_error *err) {
+  fmb_model_spec sp;
+  memset(&sp, 0, sizeof sp);
+  sp.n_bodies = sp.n_hinges = N + 1;
+  sp.bodies = calloc((size_t)N + 1, sizeof(fmb_body_spec));
+  sp.hinges = calloc((size_t)N + 1, sizeof(fmb_hinge_spec));
+  snprintf(sp.file, sizeof sp.file, "(generated chain of %d links)", N);
+  if (!sp.bodies || !sp.hinges) {
+    free(sp.bodies), free(sp.hinges);
+    return NULL;
+  }
+  const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0}, E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  static const char *c6[6] = {"x1", "y1", "z1", "alpha1", "beta1", "gamma1"};
+  for (int i = 0; i <= N; i++) {
+    fmb_body_spec *b = &sp.bodies[i];
+    fmb_hinge_spec *h = &sp.hinges[i];
+    snprintf(b->name, sizeof b->name, "B%d", i + 1);
+    b->mass = i ? 1.0 : 50.0;
+    b->inertia[0] = b->inertia[4] = i ? 0.1 : 5.0;
+    b->inertia[8] = i ? 0.02 : 5.0;
+    snprintf(h->name, sizeof h->name, "H%d", i + 1);
+    snprintf(h->child, sizeof h->child, "B%d", i + 1);
+    if (i == 0) {
+      h->type = FMB_HINGE_FREE;
+      snprintf(h->parent, sizeof h->parent, "B0");
+      memcpy(h->D0, E, sizeof E);
+      for (int k = 0; k < 6; k++)
+        snprintf(h->coord[k], sizeof h->coord[k], "%s", c6[k]);
+    } else {
+      h->type = FMB_HINGE_REVOLUTE;
+      snprintf(h->parent, sizeof h->parent, "B%d", i);
+      memcpy(h->D0, P1, sizeof P1);
+      h->p[2] = i > 1 ? 0.25 : 0.5;
+      h->a[2] = 0.25;
+      snprintf(h->coord[0], sizeof h->coord[0], "q%d", i + 1);
+    }
+  }
+  fmb_model *m = fmb_model_compile(&sp, err);
+  free(sp.bodies);
+  free(sp.hinges);
+  return m;
+}
+
+static double time_forward(const fmb_model *m, const fmb_options *o, int reps, int batches) {
+  fmb_error err;
+  fmb_data *d = fmb_data_create(m, o, &err);
+  int ns = fmb_model_nstate(m), ny = fmb_model_ny(m);
+  double *st = calloc((size_t)ns, sizeof(double)), *ds = calloc((size_t)ns, sizeof(double));
+  double *samples = calloc((size_t)batches, sizeof(double));
+  double res = -1;
+  if (d && st && ds && samples) {
+    for (int i = 0; i < ny; i++)
+      st[i] = 0.3 * sin(1.0 + i), st[ny + i] = 0.2 * cos(2.0 + i);
+    for (int b = 0; b < batches; b++) {
+      double t0 = now_s();
+      for (int r = 0; r < reps; r++)
+        fmb_forward(m, d, 0.0, st, ds, &err);
+      samples[b] = (now_s() - t0) / reps * 1e6;
+    }
+    res = median_us(samples, batches);
+  }
+  free(st), free(ds), free(samples);
+  fmb_data_free(d);
+  return res;
+}
+
+/* Scaling with the chain length: the composite assembly and the tree solve are O(n^2) for a
+ * chain (every pair of links shares a path), the term-by-term assembly O(n^3). */
+static int chain_scaling(int json, int reps, int batches) {
+  static const int Ns[6] = {5, 10, 20, 50, 100, 200};
+  if (json)
+    printf(", \"chain_scaling\": {");
+  else
+    printf("\nchain scaling (free base + N revolute links), forward evaluation in us\n"
+           "%6s %12s %12s %16s %12s\n",
+           "N", "composite+tree", "articulated", "composite+gauss", "reference");
+  for (int c = 0; c < 6; c++) {
+    fmb_error err;
+    fmb_model *m = chain_model(Ns[c], &err);
+    if (!m)
+      return fmb_cli_report(&err);
+    fmb_options fast, cg, ref, aba;
+    fmb_options_default(&fast);
+    cg = ref = aba = fast;
+    fast.solver = FMB_SOLVER_TREE;
+    ref.assembly = FMB_ASSEMBLY_JOURDAIN;
+    aba.assembly = FMB_ASSEMBLY_ARTICULATED;
+    int r = reps / (Ns[c] / 5 > 0 ? Ns[c] / 5 : 1);
+    if (r < 3)
+      r = 3;
+    double tf = time_forward(m, &fast, r, batches), tc = time_forward(m, &cg, r, batches);
+    double ta = time_forward(m, &aba, r, batches);
+    double tr = Ns[c] <= 100 ? time_forward(m, &ref, r > 10 ? r / 10 : 1, batches) : -1;
+    if (json)
+      printf("%s\"%d\": {\"composite_tree_us\": %.3f, \"articulated_us\": %.3f, "
+             "\"composite_gauss_us\": %.3f, \"reference_us\": %.3f}",
+             c ? ", " : "", Ns[c], tf, ta, tc, tr);
+    else
+      printf("%6d %14.2f %12.2f %16.2f %12.2f\n", Ns[c], tf, ta, tc, tr);
+    fmb_model_free(m);
+  }
+  if (json)
+    printf("}");
+  return 0;
+}
+
 /* Node scaling: the post-impact flexible model with synthetic wing modal data of n_nodes
  * nodes and 3 modes per wing; prints the median forward time per node count. The invariants
  * are precomputed at compile time, so the time should not depend on the node count. */
@@ -183,7 +290,7 @@ static int node_scaling(int json, int reps, int batches) {
 }
 
 int fmb_cli_bench(int argc, char **argv) {
-  int json = 0, reps = 2000, batches = 31, scaling = 0;
+  int json = 0, reps = 2000, batches = 31, scaling = 0, chains = 0;
   const char *paths[64];
   int np = 0;
   for (int i = 1; i < argc; i++) {
@@ -191,10 +298,13 @@ int fmb_cli_bench(int argc, char **argv) {
       json = 1;
     else if (!strcmp(argv[i], "--node-scaling"))
       scaling = 1;
+    else if (!strcmp(argv[i], "--chain-scaling"))
+      chains = 1;
     else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
       reps = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-      printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n\n"
+      printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n"
+             "                    [--chain-scaling]\n\n"
              "For each scenario (default: V1 and V2 of models/scenarios), times one\n"
              "forward-dynamics evaluation (kinematics, body terms, assembly, solve) and one\n"
              "Gill step at the scenario's initial state: median over %d batches of N calls\n"
@@ -204,7 +314,8 @@ int fmb_cli_bench(int argc, char **argv) {
              "..}, ..}}\n"
              "--node-scaling also times the post-impact flexible model with 50 to 50000 FE\n"
              "nodes per wing (synthetic modal data, 3 modes): the modal inertia invariants are\n"
-             "precomputed, so the time per evaluation must not grow with the node count.\n",
+             "precomputed, so the time per evaluation must not grow with the node count.\n"
+             "--chain-scaling times generated serial chains of N = 5..200 rigid links.\n",
              batches);
       return 0;
     } else if (argv[i][0] == '-') {
@@ -247,9 +358,9 @@ int fmb_cli_bench(int argc, char **argv) {
     printf("machine: %s; gcc %s; flags %s\n"
            "fast path: composite-body assembly + tree L^T D L; reference: eq. 98-102 + "
            "complete-pivot Gauss with refinement (the paper's)\n\n"
-           "%-10s %4s %11s %13s %9s %13s %15s %9s\n",
+           "%-10s %4s %11s %13s %9s %13s %15s %9s %11s %11s\n",
            cpu, __VERSION__, FLEXMB_C_FLAGS, "scenario", "ny", "forward_us", "gill_step_us",
-           "run_s", "ref_forward_us", "ref_gill_step_us", "ref_run_s");
+           "run_s", "ref_forward_us", "ref_gill_step_us", "ref_run_s", "aba_fwd_us", "aba_step_us");
   for (int p = 0; p < np; p++) {
     fmb_error err;
     fmb_scenario *sc = fmb_scenario_load(paths[p], &err);
@@ -263,8 +374,11 @@ int fmb_cli_bench(int argc, char **argv) {
     fast.solver = FMB_SOLVER_TREE;
     ref.assembly = FMB_ASSEMBLY_JOURDAIN;
     ref.solver = FMB_SOLVER_GAUSS;
-    path_times tf, tr;
-    if (time_path(sc, &fast, reps, batches, &tf) || time_path(sc, &ref, reps, batches, &tr)) {
+    fmb_options aba = sc->options;
+    aba.assembly = FMB_ASSEMBLY_ARTICULATED;
+    path_times tf, tr, ta;
+    if (time_path(sc, &fast, reps, batches, &tf) || time_path(sc, &ref, reps, batches, &tr) ||
+        time_path(sc, &aba, reps, batches, &ta)) {
       fprintf(stderr, "flexmb bench: %s: a path failed\n", paths[p]);
       fmb_scenario_free(sc);
       if (json)
@@ -276,17 +390,21 @@ int fmb_cli_bench(int argc, char **argv) {
     if (json)
       printf("%s\"%s\": {\"ny\": %d, \"forward_us\": %.4f, \"gill_step_us\": %.4f, "
              "\"run_s\": %.6f, \"reference\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, "
-             "\"run_s\": %.6f}}",
+             "\"run_s\": %.6f}, \"articulated\": {\"forward_us\": %.4f, \"gill_step_us\": "
+             "%.4f, \"run_s\": %.6f}}",
              p ? ", " : "", label, fmb_model_ny(sc->model), tf.forward_us, tf.step_us, tf.run_s,
-             tr.forward_us, tr.step_us, tr.run_s);
+             tr.forward_us, tr.step_us, tr.run_s, ta.forward_us, ta.step_us, ta.run_s);
     else
-      printf("%-10s %4d %11.3f %13.3f %9.4f %13.3f %15.3f %9.4f\n", label, fmb_model_ny(sc->model),
-             tf.forward_us, tf.step_us, tf.run_s, tr.forward_us, tr.step_us, tr.run_s);
+      printf("%-10s %4d %11.3f %13.3f %9.4f %13.3f %15.3f %9.4f %11.3f %11.3f\n", label,
+             fmb_model_ny(sc->model), tf.forward_us, tf.step_us, tf.run_s, tr.forward_us,
+             tr.step_us, tr.run_s, ta.forward_us, ta.step_us);
     fmb_scenario_free(sc);
   }
   if (json)
     printf("}");
   int rc = scaling ? node_scaling(json, reps, batches) : 0;
+  if (!rc && chains)
+    rc = chain_scaling(json, reps, batches);
   if (json)
     printf("}\n");
   return rc;

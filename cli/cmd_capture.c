@@ -8,35 +8,34 @@
 #include "flexmb/capture.h"
 
 static void capture_usage(FILE *fp) {
-  fprintf(fp,
-          "usage: flexmb capture CAPTURE.yaml -o OUT.csv [options]\n"
-          "\n"
-          "Simulates a whole capture (paper §2): the pre-impact scene (robot and free target)\n"
-          "under joint control with contact forces between the gripper and the grasp feature,\n"
-          "the capture event when the gripper frame is inside the capture box of the grasp\n"
-          "(nozzle) frame — the target is welded to the gripper body and the state is mapped\n"
-          "by the impulsive constraint that conserves total linear and angular momentum — and\n"
-          "the post-impact motion of the compounded system. Prints the capture report (time,\n"
-          "impulse, energy lost, momentum before/after, post-impact velocities) and the\n"
-          "clearance monitor's least distance; warns when a monitored pair comes closer than\n"
-          "its warn_distance. Format: docs/file_formats.md, \"Capture scenarios\".\n"
-          "\n"
-          "options:\n"
-          "  -o, --output FILE   CSV output (required unless --no-output)\n"
-          "  --no-output         no CSV\n"
-          "  --dt SECONDS        override the step\n"
-          "  --t-final SECONDS   override the final time\n"
-          "  --every K           write every K-th step\n"
-          "  -q, --quiet         no report on stdout\n"
-          "\n"
-          "columns: those of `flexmb run` for the scene model (the post-impact set is a\n"
-          "subset; after capture the target's free-hinge columns xt..gammat, dxt..dgammat are\n"
-          "computed from the composite body's motion), then phase (0 approach, 1 contact,\n"
-          "2 captured), contact_depth (m), contact_force (N), clearance_min (m),\n"
-          "energy_capture_loss (J, cumulative). At the capture time there are two rows: the\n"
-          "last pre-impact one (phase 0/1) and the first post-impact one (phase 2).\n"
-          "\n"
-          "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
+  fprintf(fp, "usage: flexmb capture CAPTURE.yaml -o OUT.csv [options]\n"
+              "\n"
+              "Simulates a whole capture (paper §2): the pre-impact scene (robot and free target)\n"
+              "under joint control with contact forces between the gripper and the grasp feature,\n"
+              "the capture event when the gripper frame is inside the capture box of the grasp\n"
+              "(nozzle) frame — the target is welded to the gripper body and the state is mapped\n"
+              "by the impulsive constraint that conserves total linear and angular momentum — and\n"
+              "the post-impact motion of the compounded system. Prints the capture report (time,\n"
+              "impulse, energy lost, momentum before/after, post-impact velocities) and the\n"
+              "clearance monitor's least distance; warns when a monitored pair comes closer than\n"
+              "its warn_distance. Format: docs/file_formats.md, \"Capture scenarios\".\n"
+              "\n"
+              "options:\n"
+              "  -o, --output FILE   CSV output (required unless --no-output)\n"
+              "  --no-output         no CSV\n"
+              "  --dt SECONDS        override the step\n"
+              "  --t-final SECONDS   override the final time\n"
+              "  --every K           write every K-th step\n"
+              "  -q, --quiet         no report on stdout\n"
+              "\n"
+              "columns: those of `flexmb run` for the scene model (the post-impact set is a\n"
+              "subset; after capture the target's free-hinge columns xt..gammat, dxt..dgammat are\n"
+              "computed from the composite body's motion), then phase (0 approach, 1 contact,\n"
+              "2 captured), contact_depth (m), contact_force (N), clearance_min (m),\n"
+              "energy_capture_loss (J, cumulative). At the capture time there are two rows: the\n"
+              "last pre-impact one (phase 0/1) and the first post-impact one (phase 2).\n"
+              "\n"
+              "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
 }
 
 static int positive(const char *s, double *v) {
@@ -94,9 +93,8 @@ int fmb_cli_capture(int argc, char **argv) {
     fprintf(stderr,
             "flexmb capture: warning: clearance below warn_distance at %ld output steps "
             "(first at t = %.4g s); least %.4g m (%s at t = %.4g s)%s\n",
-            rep->clearance_warnings, rep->t_first_warning, rep->clearance_min,
-            rep->clearance_pair, rep->t_clearance_min,
-            rep->clearance_min < 0 ? ": COLLISION" : "");
+            rep->clearance_warnings, rep->t_first_warning, rep->clearance_min, rep->clearance_pair,
+            rep->t_clearance_min, rep->clearance_min < 0 ? ": COLLISION" : "");
   if (!quiet) {
     printf("capture scenario %s: %ld steps, t_end = %.6g s, %ld rows -> %s (%.2f s wall)\n", scen,
            rep->run.steps, rep->run.t_end, rep->run.rows, no_output ? "-" : rep->run.out_path,
@@ -109,8 +107,8 @@ int fmb_cli_capture(int argc, char **argv) {
       const fmb_capture_report *c = &rep->capture;
       printf("capture: t = %.6g s, gripper in the grasp frame at [%.4g, %.4g, %.4g] m, "
              "%.3g deg\n",
-             rep->t_capture, rep->capture_offset[0], rep->capture_offset[1],
-             rep->capture_offset[2], rep->capture_angle * 180 / 3.14159265358979323846);
+             rep->t_capture, rep->capture_offset[0], rep->capture_offset[1], rep->capture_offset[2],
+             rep->capture_angle * 180 / 3.14159265358979323846);
       printf("  momentum  before [%.10g, %.10g, %.10g]  after [%.10g, %.10g, %.10g]  "
              "relative error %.3g\n",
              c->momentum_pre[0], c->momentum_pre[1], c->momentum_pre[2], c->momentum_post[0],
@@ -122,8 +120,7 @@ int fmb_cli_capture(int argc, char **argv) {
       printf("  kinetic energy %.8g J -> %.8g J, lost %.6g J; impulse on the target "
              "[%.6g, %.6g, %.6g] N s, angular [%.6g, %.6g, %.6g] N m s\n",
              c->energy_pre, c->energy_post, c->energy_lost, c->impulse[0], c->impulse[1],
-             c->impulse[2], c->angular_impulse[0], c->angular_impulse[1],
-             c->angular_impulse[2]);
+             c->impulse[2], c->angular_impulse[0], c->angular_impulse[1], c->angular_impulse[2]);
       printf("  post-impact rates:");
       for (int i = 0; i < rep->n_post; i++)
         printf(" d%s=%.6g", rep->post_names[i], rep->post_rates[i]);

@@ -144,15 +144,15 @@ static int in_tree(const fmb_model *m, int k, int root) {
 }
 
 fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb_model *post,
-                                 fmb_data *dpost, const char *target_body,
-                                 const char *gripper_body, fmb_capture_report *rep,
-                                 fmb_error *err) {
+                                 fmb_data *dpost, const char *target_body, const char *gripper_body,
+                                 fmb_capture_report *rep, fmb_error *err) {
   fmb_capture_report dummy;
   if (!rep)
     rep = &dummy;
   memset(rep, 0, sizeof *rep);
   int bt = fmb_model_find_body(pre, target_body);
-  int gpost = fmb_model_find_body(post, gripper_body), gpre = fmb_model_find_body(pre, gripper_body);
+  int gpost = fmb_model_find_body(post, gripper_body),
+      gpre = fmb_model_find_body(pre, gripper_body);
   if (bt < 0 || gpost < 0 || gpre < 0)
     return fail(err, FMB_ERR_INPUT, "capture", "target or gripper body '%s' not found",
                 bt < 0 ? target_body : gripper_body);
@@ -293,12 +293,9 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
   rep->energy_pre = opre.energy_kinetic;
   rep->energy_post = opost.energy_kinetic;
   rep->energy_lost = opre.energy_kinetic - opost.energy_kinetic;
-  /* grasp point: the weld's hinge point = the gripper body's origin + A p; use the gripper
-   * origin moved to the target tree's momentum reference below */
+  /* reference point of the angular impulse: the gripper body's origin */
   double rg[3], Ag[9];
   fmb_data_body_pose(dpost, gpost, rg, Ag);
-  const fmb_hinge *hw = NULL;
-  (void)hw;
   v3_copy(rep->grasp_point, rg);
   /* target tree: change of its momentum (impulse of the grasp on it) */
   for (int k = 0; k < npre; k++) {

@@ -73,10 +73,10 @@ void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
 
 static const double pi = 3.14159265358979323846;
 
-static const char *const top_keys[] = {
-    "format",  "version", "model",     "t_final",  "dt",      "integrator", "output_every",
-    "initial", "gripper", "target",    "capture",  "geometry", "contact",   "clearance",
-    "joint_control", NULL};
+static const char *const top_keys[] = {"format",  "version",    "model",         "t_final",
+                                       "dt",      "integrator", "output_every",  "initial",
+                                       "gripper", "target",     "capture",       "geometry",
+                                       "contact", "clearance",  "joint_control", NULL};
 
 static fmb_status get_num(const fmb_yaml *y, struct fy_node *map, const char *where,
                           const char *key, int required, double *out) {
@@ -167,8 +167,8 @@ static void frame_z(const double u[3], double R[9]) {
   }
 }
 
-static const char *const shape_keys[] = {"name", "body",   "shape",       "pos",    "rot",
-                                         "half", "radius", "top_radius",  "length", "from",
+static const char *const shape_keys[] = {"name", "body",   "shape",      "pos",    "rot",
+                                         "half", "radius", "top_radius", "length", "from",
                                          "to",   "points", NULL};
 
 static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
@@ -190,8 +190,7 @@ static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
                          sc->shape_body[i]);
   for (int k = 0; k < i; k++)
     if (!strcmp(sc->shapes[k].name, s->name))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "shape name '%s' is used twice",
-                           s->name);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "shape name '%s' is used twice", s->name);
   int kk = fmb_shape_kind_parse(kind);
   if (kk < 0)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
@@ -414,9 +413,9 @@ static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capt
   fmb_ccd_options_default(&sc->ccd);
   struct fy_node *c = fmb_yaml_get(root, "contact", &line);
   if (c) {
-    static const char *const keys[] = {"pairs",    "law",           "stiffness", "exponent",
-                                       "damping",  "friction",      "slip_velocity",
-                                       "method",   NULL};
+    static const char *const keys[] = {"pairs",         "law",     "stiffness",
+                                       "exponent",      "damping", "friction",
+                                       "slip_velocity", "method",  NULL};
     if ((st = fmb_yaml_map(y, c, line, "", "contact")) ||
         (st = fmb_yaml_check_keys(y, c, fmb_yaml_line(c, line), "contact", keys)))
       return st;
@@ -440,8 +439,7 @@ static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capt
                                     sizeof nm)))
             return st;
           if ((sc->pair[i][k] = find_shape(sc, nm)) < 0)
-            return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "no shape '%s' in geometry",
-                                 nm);
+            return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "no shape '%s' in geometry", nm);
         }
       }
       sc->n_pairs = cnt;
@@ -612,8 +610,28 @@ fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err
  * The run
  * ------------------------------------------------------------------------------------- */
 
-enum { C_T, C_Y, C_YD, C_TY, C_TYD, C_P, C_L, C_EK, C_EE, C_ET, C_WI, C_WD, C_EEP, C_TIP, C_TAU,
-       C_PHASE, C_DEPTH, C_FORCE, C_CLEAR, C_LOSS };
+enum {
+  C_T,
+  C_Y,
+  C_YD,
+  C_TY,
+  C_TYD,
+  C_P,
+  C_L,
+  C_EK,
+  C_EE,
+  C_ET,
+  C_WI,
+  C_WD,
+  C_EEP,
+  C_TIP,
+  C_TAU,
+  C_PHASE,
+  C_DEPTH,
+  C_FORCE,
+  C_CLEAR,
+  C_LOSS
+};
 
 typedef struct {
   int kind, idx;
@@ -678,8 +696,8 @@ static void setup_phase(phase_ctx *c, const double Rw[9], const double pw[3], in
     c->ctrl[i] = fmb_model_find_coord(c->m, sc->ctrl_name[i]);
   for (int k = 0; k < sc->n_pairs; k++) {
     int a = sc->pair[k][0], b = sc->pair[k][1];
-    fmb_contact_pair p = {&c->placed_def[a], c->shape_body[a], &c->placed_def[b],
-                          c->shape_body[b], sc->law};
+    fmb_contact_pair p = {&c->placed_def[a], c->shape_body[a], &c->placed_def[b], c->shape_body[b],
+                          sc->law};
     c->pairs[k] = p;
   }
 }
@@ -785,8 +803,9 @@ static int resolve_col(const char *nm, const fmb_model *m, const fmb_capture_sce
   static const struct {
     const char *n;
     int k;
-  } fixed[] = {{"energy_kinetic", C_EK}, {"energy_elastic", C_EE}, {"energy_total", C_ET},
-               {"work_input", C_WI},     {"work_damping", C_WD},   {"phase", C_PHASE},
+  } fixed[] = {{"energy_kinetic", C_EK},   {"energy_elastic", C_EE},
+               {"energy_total", C_ET},     {"work_input", C_WI},
+               {"work_damping", C_WD},     {"phase", C_PHASE},
                {"contact_depth", C_DEPTH}, {"contact_force", C_FORCE},
                {"clearance_min", C_CLEAR}, {"energy_capture_loss", C_LOSS}};
   for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
@@ -891,11 +910,20 @@ static fmb_status write_row(FILE *fp, const phase_ctx *c, const col *cols, int n
   return ferror(fp) ? FMB_ERR_IO : FMB_OK;
 }
 
+/* bounded copy: long messages are truncated, without a format-truncation warning */
+static void copy_bounded(char *dst, size_t n, const char *src) {
+  size_t k = strlen(src);
+  if (k >= n)
+    k = n - 1;
+  memcpy(dst, src, k);
+  dst[k] = '\0';
+}
+
 static fmb_status run_fail(fmb_error *err, fmb_status st, const char *where, const char *msg) {
   fmb_error_clear(err);
   err->status = st;
-  snprintf(err->where, sizeof err->where, "%s", where);
-  snprintf(err->msg, sizeof err->msg, "%s", msg);
+  copy_bounded(err->where, sizeof err->where, where);
+  copy_bounded(err->msg, sizeof err->msg, msg);
   return st;
 }
 
@@ -943,8 +971,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   for (int b = 0; b < pre->n; b++)
     for (int k = 0; k < pre->body[b].nmodes; k++)
       if (pre->body[b].omega[k] * dt > opt.max_omega_dt) {
-        snprintf(msg, sizeof msg, "dt = %g s is too large for mode %d of %s (omega dt = %.3g)",
-                 dt, k + 1, pre->body[b].name, pre->body[b].omega[k] * dt);
+        snprintf(msg, sizeof msg, "dt = %g s is too large for mode %d of %s (omega dt = %.3g)", dt,
+                 k + 1, pre->body[b].name, pre->body[b].omega[k] * dt);
         return run_fail(err, FMB_ERR_INPUT, pre->body[b].name, msg);
       }
   /* --- columns: the scene's (a superset of the post-impact set), then the capture ones --- */
@@ -961,7 +989,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
     if (!resolve_col(names[k], pre, sc, pre, &cpre[k]))
       return run_fail(err, FMB_ERR_INPUT, names[k], "column cannot be resolved");
   /* --- pre-impact setup --- */
-  int tb = fmb_model_find_body(pre, sc->target_body), gb = fmb_model_find_body(pre, sc->gripper_body);
+  int tb = fmb_model_find_body(pre, sc->target_body),
+      gb = fmb_model_find_body(pre, sc->gripper_body);
   fmb_data *d = fmb_data_create(pre, &opt, err), *dpost = NULL;
   fmb_stepper *stp = d ? fmb_stepper_create(method, pre->nstate) : NULL;
   fmb_model_spec *pspec = NULL;
@@ -1095,8 +1124,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
                                     &rep->capture, err)) != FMB_OK)
       break;
     loss = rep->capture.energy_lost;
-    rep->n_post = post->ny < FMB_CAPTURE_MAX_REPORT_COORDS ? post->ny
-                                                           : FMB_CAPTURE_MAX_REPORT_COORDS;
+    rep->n_post =
+        post->ny < FMB_CAPTURE_MAX_REPORT_COORDS ? post->ny : FMB_CAPTURE_MAX_REPORT_COORDS;
     for (int i = 0; i < rep->n_post; i++) {
       snprintf(rep->post_names[i], FMB_NAME_MAX, "%s", post->coord_name[i]);
       rep->post_rates[i] = dpost->state[post->ny + i];

@@ -35,6 +35,14 @@ void fmb_data_free(fmb_data *d) {
   free(d->Kc);
   free(d->Fc);
   free(d->U0);
+  free(d->Ia);
+  free(d->pa);
+  free(d->IaU);
+  free(d->Dfac);
+  free(d->dfoff);
+  free(d->uj);
+  free(d->Irw);
+  free(d->Vd);
   free(d->Z);
   free(d->zbar);
   free(d->tau);
@@ -83,6 +91,21 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->Kc = dalloc((size_t)m->msize > 13 * n ? (size_t)m->msize : 13 * n);
   d->Fc = dalloc(nv);
   d->U0 = dalloc(6 * ny);
+  d->Ia = dalloc((size_t)m->msize);
+  d->pa = dalloc(nv);
+  d->IaU = dalloc((size_t)m->usize);
+  d->dfoff = calloc(n + 1, sizeof(int));
+  {
+    size_t dsz = 0;
+    for (int j = 0; d->dfoff && j < m->n; j++) {
+      d->dfoff[j] = (int)dsz;
+      dsz += (size_t)m->hinge[j].ny * (size_t)m->hinge[j].ny;
+    }
+    d->Dfac = dalloc(dsz);
+  }
+  d->uj = dalloc(ny);
+  d->Irw = dalloc((size_t)m->dmax * (size_t)m->dmax);
+  d->Vd = dalloc(nv);
   d->Z = dalloc(ny * ny);
   d->zbar = dalloc(ny);
   d->tau = dalloc(ny);
@@ -98,8 +121,9 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->xr = dalloc(ny);
   d->ridx = calloc(ny + 1, sizeof(int));
   if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
-      !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc || !d->U0 || !d->Z ||
-      !d->zbar || !d->tau || !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork ||
+      !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc || !d->U0 ||
+      !d->Ia || !d->pa || !d->IaU || !d->dfoff || !d->Dfac || !d->uj || !d->Irw || !d->Vd ||
+      !d->Z || !d->zbar || !d->tau || !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork ||
       !d->scratch_state)
     goto nomem;
   return d;

@@ -193,12 +193,18 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   if ((st = eval_inputs(m, d, t, state, err)) != FMB_OK)
     return st;
   fmb_stage_body_terms(m, d, y);
-  if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
-    fmb_stage_assemble(m, d);
-  else
-    fmb_stage_assemble_composite(m, d);
-  /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
-  st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
+  if (d->opt.assembly == FMB_ASSEMBLY_ARTICULATED && d->npresc == 0) {
+    /* O(n): ÿ without forming Z */
+    memset(d->lambda, 0, sizeof(double) * (size_t)ny);
+    st = fmb_stage_articulated(m, d);
+  } else {
+    if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
+      fmb_stage_assemble(m, d);
+    else
+      fmb_stage_assemble_composite(m, d);
+    /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
+    st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
+  }
   if (st == FMB_ERR_INPUT)
     return st;
   if (st != FMB_OK)

@@ -20,8 +20,8 @@ struct fmb_ik {
   int iy[FMB_MISSION_MAX_JOINTS];
   double offset[3], Roff[9];
   /* workspace */
-  double *J;        /* [6][n] */
-  double *qw;       /* [n] */
+  double *J;  /* [6][n] */
+  double *qw; /* [n] */
   double A6[36], b6[6], work[36 + 24];
   int iwork[12];
 };
@@ -90,8 +90,7 @@ void fmb_ik_free(fmb_ik *ik) {
   free(ik);
 }
 
-fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9],
-                          fmb_error *err) {
+fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9], fmb_error *err) {
   double *s = fmb_data_state(ik->d);
   memset(s, 0, sizeof(double) * (size_t)fmb_model_nstate(ik->m));
   for (int k = 0; k < ik->n; k++)
@@ -164,9 +163,8 @@ static double norm3(const double *v) {
   return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
-fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9],
-                        const double *q_ref, double *q, const fmb_ik_options *opt,
-                        fmb_ik_result *res, fmb_error *err) {
+fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], const double *q_ref,
+                        double *q, const fmb_ik_options *opt, fmb_ik_result *res, fmb_error *err) {
   fmb_ik_options def;
   if (!opt) {
     fmb_ik_options_default(&def);

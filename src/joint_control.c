@@ -21,8 +21,8 @@ struct fmb_joint_ctrl {
   fmb_data *d;
   int n, ny, nstate;
   int iy[FMB_MISSION_MAX_JOINTS];
-  double *acc;   /* [ny] commanded accelerations of prescribed coordinates */
-  double *ds;    /* [nstate] */
+  double *acc; /* [ny] commanded accelerations of prescribed coordinates */
+  double *ds;  /* [nstate] */
   double wrench_base[6];
 };
 

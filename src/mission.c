@@ -86,8 +86,7 @@ static int loop_prescribe_cb(double t, const double *state, double *ydd, void *u
   return 0;
 }
 
-static int loop_input_cb(double t, const double *state, double *tau, double *wrench,
-                         void *user) {
+static int loop_input_cb(double t, const double *state, double *tau, double *wrench, void *user) {
   (void)t, (void)state;
   fmb_loop *L = user;
   for (int i = 0; i < L->ny; i++)
@@ -225,8 +224,8 @@ fmb_status fmb_loop_lock(fmb_loop *L, int iy, fmb_error *err) {
         L->Zr[a * nu + b] = Z[L->ridx[a] * ny + L->ridx[b]];
     }
     int iters;
-    if (nu > 0 && fmb_solve_gauss(nu, L->Zr, L->zr, L->xr, 1e-13, 20, L->work, L->iwork,
-                                  &iters) != FMB_OK)
+    if (nu > 0 &&
+        fmb_solve_gauss(nu, L->Zr, L->zr, L->xr, 1e-13, 20, L->work, L->iwork, &iters) != FMB_OK)
       return loop_fail(err, FMB_ERR_NUMERIC, fmb_data_time(L->d), "lock",
                        "singular Z_uu in the locking impulse");
     for (int a = 0; a < nu; a++)
@@ -289,8 +288,8 @@ fmb_status fmb_loop_step(fmb_loop *L, fmb_error *err) {
   return FMB_OK;
 }
 
-fmb_status fmb_loop_hinge_torques(fmb_loop *L, double *total, double *applied,
-                                  double *constraint, fmb_error *err) {
+fmb_status fmb_loop_hinge_torques(fmb_loop *L, double *total, double *applied, double *constraint,
+                                  fmb_error *err) {
   fmb_status st = fmb_forward(L->m, L->d, fmb_data_time(L->d), fmb_data_state(L->d), L->ds, err);
   if (st != FMB_OK)
     return st;
@@ -370,8 +369,23 @@ static int mission_controller(double t, const double *state, double *tau, double
 }
 
 /* CSV columns of a mission: those of fmb_csv_columns plus target pose and phi. */
-enum { MC_T, MC_Y, MC_YD, MC_P, MC_L, MC_EK, MC_EE, MC_ET, MC_WI, MC_WD, MC_EEP, MC_TIP,
-       MC_TAU, MC_TGT, MC_PHI };
+enum {
+  MC_T,
+  MC_Y,
+  MC_YD,
+  MC_P,
+  MC_L,
+  MC_EK,
+  MC_EE,
+  MC_ET,
+  MC_WI,
+  MC_WD,
+  MC_EEP,
+  MC_TIP,
+  MC_TAU,
+  MC_TGT,
+  MC_PHI
+};
 typedef struct {
   int kind, idx;
 } mcol;
@@ -510,9 +524,8 @@ typedef struct run_bufs {
   char names[MC_MAX][FMB_NAME_MAX];
 } run_bufs;
 
-fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
-                           const fmb_run_options *ro, const char *csv_path,
-                           fmb_mission_summary *sum, fmb_error *err) {
+fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const fmb_run_options *ro,
+                           const char *csv_path, fmb_mission_summary *sum, fmb_error *err) {
   const fmb_model *m = sc->model;
   fmb_mission_summary dummy;
   if (!sum)
@@ -599,6 +612,15 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
     long ns = lround(ms->t_move / ms->ik_sample_dt);
     if (ns < 2)
       ns = 2;
+    /* samples on step boundaries: the spline's acceleration is linear inside every step,
+     * which Gill/RK4 integrate exactly (a kink inside a step costs their order) */
+    long nmove = lround(ms->t_move / dt);
+    if (fabs((double)nmove * dt - ms->t_move) < 1e-9 * ms->t_move && nmove >= 2) {
+      long k = ns < nmove ? ns : nmove;
+      while (nmove % k != 0)
+        k++;
+      ns = k;
+    }
     double h = ms->t_move / (double)ns;
     samples = malloc(sizeof(double) * (size_t)(nj * (ns + 1)));
     if (!samples) {
@@ -671,7 +693,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
     st = run_fail(err, FMB_ERR_INPUT, sc->file, "columns", "too many columns%.0s", 0);
     goto done;
   }
-  static const char *const extra[] = {"target_x",    "target_y",    "target_z", "target_alpha",
+  static const char *const extra[] = {"target_x",    "target_y",     "target_z", "target_alpha",
                                       "target_beta", "target_gamma", "phi"};
   int nextra = ms->plan == FMB_PLAN_CIRCLE ? 7 : 6;
   if (sc->n_columns > 0) {
@@ -724,9 +746,9 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
   memcpy(sum->base_pos0, o0.base_pos, sizeof sum->base_pos0);
   memcpy(sum->base_euler0, o0.base_euler, sizeof sum->base_euler0);
   pref = sqrt(o0.momentum[0] * o0.momentum[0] + o0.momentum[1] * o0.momentum[1] +
-                     o0.momentum[2] * o0.momentum[2]);
-  lref = sqrt(o0.angmom[0] * o0.angmom[0] + o0.angmom[1] * o0.angmom[1] +
-                     o0.angmom[2] * o0.angmom[2]);
+              o0.momentum[2] * o0.momentum[2]);
+  lref =
+      sqrt(o0.angmom[0] * o0.angmom[0] + o0.angmom[1] * o0.angmom[1] + o0.angmom[2] * o0.angmom[2]);
   double R0rel[9];
   {
     double pt[3], Rt[9], prl[3];
@@ -811,21 +833,51 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
         int i = rb->cols[cc].idx;
         double v = 0;
         switch (rb->cols[cc].kind) {
-        case MC_T: v = t; break;
-        case MC_Y: v = s[i]; break;
-        case MC_YD: v = s[ny + i]; break;
-        case MC_P: v = o.momentum[i]; break;
-        case MC_L: v = o.angmom[i]; break;
-        case MC_EK: v = o.energy_kinetic; break;
-        case MC_EE: v = o.energy_elastic; break;
-        case MC_ET: v = o.energy_kinetic + o.energy_elastic; break;
-        case MC_WI: v = o.work_input; break;
-        case MC_WD: v = o.work_damping; break;
-        case MC_EEP: v = i < 3 ? o.ee_pos[i] : o.ee_euler[i - 3]; break;
-        case MC_TIP: v = fmb_data_tip_deflection(m, d, i); break;
-        case MC_TAU: v = tq[i]; break;
-        case MC_TGT: v = i < 3 ? pt[i] : eul[i - 3]; break;
-        case MC_PHI: v = phi; break;
+        case MC_T:
+          v = t;
+          break;
+        case MC_Y:
+          v = s[i];
+          break;
+        case MC_YD:
+          v = s[ny + i];
+          break;
+        case MC_P:
+          v = o.momentum[i];
+          break;
+        case MC_L:
+          v = o.angmom[i];
+          break;
+        case MC_EK:
+          v = o.energy_kinetic;
+          break;
+        case MC_EE:
+          v = o.energy_elastic;
+          break;
+        case MC_ET:
+          v = o.energy_kinetic + o.energy_elastic;
+          break;
+        case MC_WI:
+          v = o.work_input;
+          break;
+        case MC_WD:
+          v = o.work_damping;
+          break;
+        case MC_EEP:
+          v = i < 3 ? o.ee_pos[i] : o.ee_euler[i - 3];
+          break;
+        case MC_TIP:
+          v = fmb_data_tip_deflection(m, d, i);
+          break;
+        case MC_TAU:
+          v = tq[i];
+          break;
+        case MC_TGT:
+          v = i < 3 ? pt[i] : eul[i - 3];
+          break;
+        case MC_PHI:
+          v = phi;
+          break;
         }
         fprintf(fp, cc ? ",%.17g" : "%.17g", v);
       }
@@ -930,8 +982,7 @@ fmb_status fmb_mission_write_summary(const char *path, const fmb_scenario *sc,
   fprintf(fp, "  \"plan\": \"%s\",\n  \"profile\": \"%s\",\n  \"control\": \"%s\",\n",
           plan_name(ms), profile_name(ms),
           ms->control == FMB_CONTROL_PRESCRIBED ? "prescribed" : "computed_torque");
-  fprintf(fp, "  \"base_mode\": \"%s\",\n",
-          ms->base == FMB_BASE_FREE ? "free" : "attitude_hold");
+  fprintf(fp, "  \"base_mode\": \"%s\",\n", ms->base == FMB_BASE_FREE ? "free" : "attitude_hold");
   fprintf(fp, "  \"t_move_s\": ");
   json_num(fp, s->t_lock);
   fprintf(fp, ",\n  \"t_end_s\": ");
@@ -1003,6 +1054,6 @@ void fmb_mission_print_summary(FILE *fp, const fmb_mission *ms, const fmb_missio
             s->ik_max_pos_residual, s->ik_max_rot_residual);
   fprintf(fp, "  task frame vs plan in O1: max %.3g m, %.3g rad\n", s->track_max_pos_error,
           s->track_max_rot_error);
-  fprintf(fp, "  momentum drift %.2e, angular momentum drift %.2e (relative)\n",
-          s->momentum_drift, s->angmom_drift);
+  fprintf(fp, "  momentum drift %.2e, angular momentum drift %.2e (relative)\n", s->momentum_drift,
+          s->angmom_drift);
 }

@@ -14,15 +14,13 @@ static const double deg = 3.14159265358979323846 / 180.0;
 
 static const char *const mission_keys[] = {"joints", "plan", "control", "lock_after_motion",
                                            "hold",   "base", NULL};
-static const char *const plan_keys[] = {"type",          "profile",     "duration",
-                                        "final",         "final_deg",   "center",
-                                        "radius",        "phi_start",   "phi_end",
-                                        "phi_start_deg", "phi_end_deg", "task_body",
-                                        "ik",            NULL};
-static const char *const ik_keys[] = {"damping",        "nullspace_gain", "tolerance_m",
-                                      "tolerance_rad",  "max_iterations", "sample_dt",
-                                      NULL};
-static const char *const control_keys[] = {"mode", "rate_hz", "period", "kp",
+static const char *const plan_keys[] = {
+    "type",      "profile", "duration",      "final",       "final_deg", "center", "radius",
+    "phi_start", "phi_end", "phi_start_deg", "phi_end_deg", "task_body", "ik",     NULL};
+static const char *const ik_keys[] = {
+    "damping",        "nullspace_gain", "tolerance_m", "tolerance_rad",
+    "max_iterations", "sample_dt",      NULL};
+static const char *const control_keys[] = {"mode", "rate_hz",      "period", "kp",
                                            "kd",   "torque_limit", NULL};
 static const char *const base_keys[] = {"mode", "kp", "kd", "torque_limit", NULL};
 
@@ -46,8 +44,8 @@ static fmb_status positive(const fmb_yaml *y, struct fy_node *map, const char *w
   if (!fmb_yaml_get(map, key, &line))
     return FMB_OK;
   if (!(v > 0) || !isfinite(v))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be finite and > 0, got %.17g",
-                         key, v);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be finite and > 0, got %.17g", key,
+                         v);
   return FMB_OK;
 }
 
@@ -75,8 +73,8 @@ static fmb_status per_joint(const fmb_yaml *y, struct fy_node *map, const char *
   return FMB_OK;
 }
 
-static fmb_status choice(const fmb_yaml *y, struct fy_node *map, const char *where,
-                         const char *key, const char *const *names, int *out) {
+static fmb_status choice(const fmb_yaml *y, struct fy_node *map, const char *where, const char *key,
+                         const char *const *names, int *out) {
   int line;
   char buf[40];
   struct fy_node *n = fmb_yaml_get(map, key, &line);
@@ -98,15 +96,15 @@ static fmb_status choice(const fmb_yaml *y, struct fy_node *map, const char *whe
 }
 
 /* A list of coordinate names resolved against the model. */
-static fmb_status coord_list(const fmb_yaml *y, const fmb_model *m, struct fy_node *seq,
-                             int line, const char *where, const char *key, int *n, int *iy) {
+static fmb_status coord_list(const fmb_yaml *y, const fmb_model *m, struct fy_node *seq, int line,
+                             const char *where, const char *key, int *n, int *iy) {
   int count;
   fmb_status st = fmb_yaml_seq(y, seq, line, where, key, &count);
   if (st)
     return st;
   if (count > FMB_MISSION_MAX_JOINTS)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: at most %d coordinates, found %d",
-                         key, FMB_MISSION_MAX_JOINTS, count);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: at most %d coordinates, found %d", key,
+                         FMB_MISSION_MAX_JOINTS, count);
   for (int k = 0; k < count; k++) {
     struct fy_node *it = fmb_yaml_item(seq, k);
     int iline = fmb_yaml_line(it, line);
@@ -116,8 +114,8 @@ static fmb_status coord_list(const fmb_yaml *y, const fmb_model *m, struct fy_no
       return st;
     int c = fmb_model_find_coord(m, name);
     if (c < 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: model %s has no coordinate '%s'",
-                           f, fmb_model_name(m), name);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: model %s has no coordinate '%s'", f,
+                           fmb_model_name(m), name);
     for (int j = 0; j < k; j++)
       if (iy[j] == c)
         return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: '%s' is listed twice", f, name);
@@ -231,8 +229,8 @@ static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
   ms->base_gains.torque_max = INFINITY;
 }
 
-static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p,
-                            int line, fmb_mission *ms) {
+static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p, int line,
+                            fmb_mission *ms) {
   const char *w = "mission.plan";
   fmb_status st;
   int present, k;
@@ -261,12 +259,12 @@ static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy
   if (!(ms->t_move > 0))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "duration must be > 0, got %.17g", ms->t_move);
   if (ms->plan == FMB_PLAN_JOINT) {
-    const char *bad[] = {"center", "radius", "phi_start", "phi_end", "phi_start_deg",
-                         "phi_end_deg", "task_body", "ik", NULL};
+    const char *bad[] = {"center",      "radius",    "phi_start", "phi_end", "phi_start_deg",
+                         "phi_end_deg", "task_body", "ik",        NULL};
     for (int i = 0; bad[i]; i++)
       if (fmb_yaml_get(p, bad[i], &tl))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "'%s' belongs to a circle plan, not a joint plan",
-                             bad[i]);
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w,
+                             "'%s' belongs to a circle plan, not a joint plan", bad[i]);
     struct fy_node *f = fmb_yaml_get(p, "final", &tl);
     struct fy_node *fd = fmb_yaml_get(p, "final_deg", &k);
     if (!f == !fd)
@@ -418,14 +416,16 @@ static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct
       (st = coord_list(y, m, n, kl, "mission", "joints", &ms->n_joints, ms->joint_iy)))
     return st;
   if (ms->n_joints < 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission",
-                         "no joints: model %s has no theta1..theta7, list them in joints:",
-                         fmb_model_name(m));
+    return fmb_yaml_fail(
+        y, FMB_ERR_INPUT, line, "mission",
+        "no joints: model %s has no theta1..theta7, list them in joints:", fmb_model_name(m));
   for (int k = 0; k < ms->n_joints; k++)
-    if (fmb_model_hinge_type(m, fmb_model_find_hinge(m, fmb_model_coord_name(m, ms->joint_iy[k]))) !=
+    if (fmb_model_hinge_type(m,
+                             fmb_model_find_hinge(m, fmb_model_coord_name(m, ms->joint_iy[k]))) !=
         FMB_HINGE_REVOLUTE)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "mission", "joints[%d] (%s) is not a revolute hinge",
-                           k, fmb_model_coord_name(m, ms->joint_iy[k]));
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "mission",
+                           "joints[%d] (%s) is not a revolute hinge", k,
+                           fmb_model_coord_name(m, ms->joint_iy[k]));
   if ((n = fmb_yaml_get(mn, "hold", &kl))) {
     if ((st = coord_list(y, m, n, kl, "mission", "hold", &ms->n_hold, ms->hold_iy)))
       return st;
@@ -460,9 +460,10 @@ static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct
     return st;
   if (ms->plan == FMB_PLAN_JOINT && ms->task_body < 0) {
     /* tracking is reported for the end-effector body's frame */
-    ms->task_body = ms->joint_iy[ms->n_joints - 1] >= 0
-                        ? fmb_model_find_hinge(m, fmb_model_coord_name(m, ms->joint_iy[ms->n_joints - 1]))
-                        : 0;
+    ms->task_body =
+        ms->joint_iy[ms->n_joints - 1] >= 0
+            ? fmb_model_find_hinge(m, fmb_model_coord_name(m, ms->joint_iy[ms->n_joints - 1]))
+            : 0;
   }
   return FMB_OK;
 }

@@ -111,6 +111,15 @@ struct fmb_data {
   double *Kc;     /* composite K_j blocks at moff[j] (composite.c) */
   double *Fc;     /* [nvel] composite forces */
   double *U0;     /* [6 ny] motion columns at the inertial origin (composite.c) */
+  /* articulated-body path (articulated.c) */
+  double *Ia;   /* articulated inertias at moff[j] */
+  double *pa;   /* [nvel] articulated bias forces */
+  double *IaU;  /* Ia_j U_j at uoff[j] */
+  double *Dfac; /* Cholesky factors of D_j at dfoff[j] */
+  int *dfoff;   /* [n] */
+  double *uj;   /* [ny] */
+  double *Irw;  /* [dmax^2] */
+  double *Vd;   /* [nvel] body accelerations */
   double *Z;      /* [ny][ny] eq. 95, 98, 100 */
   double *zbar;   /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
   double *tau;    /* [ny] generalized hinge forces f_ey (eq. 85) */

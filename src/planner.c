@@ -84,8 +84,8 @@ void fmb_circle_eval(const fmb_circle *c, double t, double p[3], double v[3], do
 struct fmb_spline {
   int n, dim;
   double h;
-  double *y;  /* [n][dim] samples */
-  double *M;  /* [n][dim] second derivatives at the samples */
+  double *y; /* [n][dim] samples */
+  double *M; /* [n][dim] second derivatives at the samples */
 };
 
 fmb_spline *fmb_spline_create(int n, int dim, double h, const double *values, const double *s0,
@@ -107,7 +107,7 @@ fmb_spline *fmb_spline_create(int n, int dim, double h, const double *values, co
   memcpy(s->y, values, sizeof(double) * (size_t)(n * dim));
   for (int k = 0; k < dim; k++) {
     const double *y = values;
-#define Y(i) y[(i) * dim + k]
+#define Y(i) y[(i)*dim + k]
     double a0 = s0 ? s0[k] : 0.0, a1 = s1 ? s1[k] : 0.0;
     /* tridiagonal system for M (clamped ends): sub = sup = 1, diag 2 at the ends, 4 inside */
     for (int i = 0; i < n; i++) {

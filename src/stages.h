@@ -12,6 +12,8 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
 void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y);
 /* G, g (eq. 79-80) and Z, z̄ = z + f_ey (eq. 95-102, 104). */
 void fmb_stage_assemble(const fmb_model *m, fmb_data *d);
+/* ÿ by the articulated-body recursion, without Z (articulated.c). */
+fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d);
 /* The same Z and z̄ by the composite-body recursion (composite.c). */
 void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d);
 

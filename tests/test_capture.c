@@ -161,7 +161,84 @@ static void conservation(void) {
   fmb_model_spec_free(spec);
 }
 
+/* The shipped capture scenario, cut at 6 s: approach, contact, capture, then the compounded
+ * system; the CSV's momentum columns are continuous across the two rows at the capture time
+ * and kinetic energy drops there by the reported loss. */
+static void scenario(void) {
+  char path[1024], out[1100];
+  snprintf(path, sizeof path, "%s/models/scenarios/capture.yaml", FLEXMB_SOURCE_DIR);
+  snprintf(out, sizeof out, "test_capture_out.csv");
+  fmb_error err;
+  fmb_capture_scenario *sc = fmb_capture_scenario_load(path, &err);
+  CHECK(sc != NULL);
+  if (!sc) {
+    char b[2048];
+    fprintf(stderr, "%s\n", fmb_error_format(&err, b, sizeof b));
+    return;
+  }
+  fmb_run_options ro;
+  fmb_run_options_default(&ro);
+  ro.t_final_set = 1, ro.t_final = 6.0;
+  static fmb_capture_run_report rep;
+  CHECK(fmb_capture_run(sc, &ro, out, &rep, &err) == FMB_OK);
+  CHECK(rep.contact && rep.captured);
+  CHECK(rep.t_contact > 0 && rep.t_contact < rep.t_capture);
+  CHECK(rep.capture.momentum_error < 1e-10 && rep.capture.angmom_error < 1e-10);
+  CHECK(rep.capture.energy_lost >= 0);
+  CHECK(rep.clearance_min > 0);
+  /* read back the two rows at the capture time */
+  FILE *fp = fopen(out, "r");
+  CHECK(fp != NULL);
+  if (!fp) {
+    fmb_capture_scenario_free(sc);
+    return;
+  }
+  static char line[65536];
+  char *names[1024];
+  int nc = 0, iph = -1, ip = -1, il = -1, iek = -1;
+  if (fgets(line, sizeof line, fp)) {
+    for (char *tok = strtok(line, ",\n"); tok && nc < 1024; tok = strtok(NULL, ",\n"))
+      names[nc++] = tok;
+    for (int k = 0; k < nc; k++) {
+      iph = strcmp(names[k], "phase") ? iph : k;
+      ip = strcmp(names[k], "momentum_x") ? ip : k;
+      il = strcmp(names[k], "angmom_x") ? il : k;
+      iek = strcmp(names[k], "energy_kinetic") ? iek : k;
+    }
+  }
+  CHECK(iph >= 0 && ip >= 0 && il >= 0 && iek >= 0);
+  static double prev[1024], cur[1024];
+  int found = 0;
+  while (fgets(line, sizeof line, fp) && !found) {
+    int k = 0;
+    for (char *tok = strtok(line, ",\n"); tok && k < 1024; tok = strtok(NULL, ",\n"))
+      cur[k++] = strtod(tok, NULL);
+    if (iph >= 0 && cur[iph] == 2 && prev[iph] != 2 && prev[0] > 0) {
+      found = 1;
+      double pn = 0, dp = 0, ln = 0, dl = 0;
+      for (int c = 0; c < 3; c++) {
+        pn += prev[ip + c] * prev[ip + c], dp += pow(cur[ip + c] - prev[ip + c], 2);
+        ln += prev[il + c] * prev[il + c], dl += pow(cur[il + c] - prev[il + c], 2);
+      }
+      CHECK(cur[0] == prev[0]); /* same time */
+      CHECK(sqrt(dp / pn) < 1e-10);
+      CHECK(sqrt(dl / ln) < 1e-10);
+      CHECK(cur[iek] <= prev[iek]);
+      CHECK_NEAR(prev[iek] - cur[iek], rep.capture.energy_lost, 1e-12 * prev[iek]);
+      printf("capture CSV at t = %.6g s: |dp|/|p| = %.3g, |dL|/|L| = %.3g, energy lost %.6g J "
+             "of %.6g J\n",
+             cur[0], sqrt(dp / pn), sqrt(dl / ln), prev[iek] - cur[iek], prev[iek]);
+    }
+    memcpy(prev, cur, sizeof cur);
+  }
+  CHECK(found);
+  fclose(fp);
+  remove(out);
+  fmb_capture_scenario_free(sc);
+}
+
 int main(void) {
   conservation();
+  scenario();
   TEST_MAIN_END();
 }

@@ -59,10 +59,10 @@ static fmb_model *ball_model(double mass) {
 }
 
 typedef struct {
-  double v_out;     /* rebound speed */
-  double duration;  /* contact time, crossings interpolated */
+  double v_out;    /* rebound speed */
+  double duration; /* contact time, crossings interpolated */
   double max_depth;
-  double slide_v;   /* final tangential speed (friction case) */
+  double slide_v; /* final tangential speed (friction case) */
 } impact;
 
 /* Ball of radius 0.1 at x = 0.1 + gap moving at -v0 into the wall face x = 0. */
@@ -129,8 +129,8 @@ static void hertz(void) {
   impact r = run(&law, m, v0, 0, 0, 2e-6, 0.03);
   double dmax = pow(5 * m * v0 * v0 / (4 * law.stiffness), 0.4);
   double tc = 2.9432 * dmax / v0; /* 2 int_0^1 dx / sqrt(1 - x^(5/2)) = 2.94320 */
-  printf("Hertz: e = %.8f, duration %.6g s (exact %.6g), d_max %.6g m (exact %.6g)\n",
-         r.v_out / v0, r.duration, tc, r.max_depth, dmax);
+  printf("Hertz: e = %.8f, duration %.6g s (exact %.6g), d_max %.6g m (exact %.6g)\n", r.v_out / v0,
+         r.duration, tc, r.max_depth, dmax);
   CHECK_NEAR(r.v_out / v0, 1.0, 1e-6);
   CHECK_NEAR(r.duration / tc, 1.0, 2e-4);
   CHECK_NEAR(r.max_depth / dmax, 1.0, 1e-4);
@@ -186,8 +186,7 @@ static void spring_damper(void) {
   impact r = run(&law, m, v0, 0, 0, 1e-5, 0.2);
   printf("spring-damper: e = %.8f (exact %.8f; unclamped exp(-zeta pi/sqrt(1-zeta^2)) = %.6f), "
          "duration %.6g s (exact %.6g)\n",
-         r.v_out / v0, -v_end / v0, exp(-zeta * M_PI / sqrt(1 - zeta * zeta)), r.duration,
-         t_cross);
+         r.v_out / v0, -v_end / v0, exp(-zeta * M_PI / sqrt(1 - zeta * zeta)), r.duration, t_cross);
   /* the force has a kink where it reaches zero, so RK4 is only first order there */
   CHECK_NEAR(r.v_out / v0, -v_end / v0, 1e-4);
   CHECK_NEAR(r.duration, t_cross, 1e-6);
@@ -218,8 +217,8 @@ static void laws(void) {
   fmb_contact_law_default(&law);
   fmb_error err;
   CHECK(fmb_contact_law_validate(&law, &err) == FMB_OK);
-  CHECK(fmb_contact_normal_force(&law, -1e-3, 1) == 0);      /* apart: no force */
-  CHECK(fmb_contact_normal_force(&law, 1e-3, -100) == 0);    /* never pulls */
+  CHECK(fmb_contact_normal_force(&law, -1e-3, 1) == 0);   /* apart: no force */
+  CHECK(fmb_contact_normal_force(&law, 1e-3, -100) == 0); /* never pulls */
   CHECK_NEAR(fmb_contact_normal_force(&law, 1e-2, 0), 1e5 * pow(1e-2, 1.5), 1e-9);
   law.stiffness = -1;
   CHECK(fmb_contact_law_validate(&law, &err) == FMB_ERR_INPUT);

@@ -1,7 +1,8 @@
 /* Every computational path agrees with the paper's reference path (eq. 98-102 assembly,
  * complete-pivot Gauss with refinement) on random states of every shipped model:
- * composite-body assembly (src/composite.c), LAPACK Cholesky, and the tree L^T D L
- * (src/solver_tree.c), to 1e-10 relative; the two assemblies give the same Z and z̄. */
+ * composite-body assembly (src/composite.c), LAPACK Cholesky, the tree L^T D L
+ * (src/solver_tree.c) and the O(n) articulated-body path (src/articulated.c), to 1e-10
+ * relative; the two assemblies give the same Z and z̄. */
 #include <math.h>
 #include <string.h>
 
@@ -20,24 +21,89 @@ static int inputs(double t, const double *s, double *tau, double *w, void *u) {
   return 0;
 }
 
+static void check_compiled(fmb_model *m, const char *rel);
+
 static void check_model(const char *rel) {
   fmb_model *m = tm_load(rel);
   CHECK(m != NULL);
-  if (!m)
-    return;
+  if (m)
+    check_compiled(m, rel);
+}
+
+/* A synthetic system the shipped models do not exercise: a flexible body on a free hinge
+ * (a tree of its own), a flexible child whose modes move its hinge point, and a rigid link
+ * with an offset centroid. */
+static void check_synthetic(void) {
+  fmb_modal *md[2];
+  int nn[2] = {20, 30}, ss[2] = {2, 3};
+  for (int q = 0; q < 2; q++) {
+    md[q] = fmb_modal_alloc(nn[q], ss[q]);
+    for (int k = 0; k < nn[q]; k++) {
+      md[q]->node_mass[k] = 0.5 + 0.3 * tm_rand();
+      for (int c = 0; c < 3; c++)
+        md[q]->node_pos[3 * k + c] = tm_rand();
+      for (int c = 0; c < 3 * ss[q]; c++)
+        md[q]->phi[(size_t)k * 3 * ss[q] + c] = 0.2 * tm_rand();
+    }
+    for (int i = 0; i < ss[q]; i++)
+      md[q]->freq_hz[i] = 1 + i, md[q]->zeta[i] = 0.01;
+  }
+  for (int c = 0; c < 3 * ss[1]; c++)
+    md[1]->phi_t[c] = 0.1 * tm_rand(), md[1]->phi_r[c] = 0.2 * tm_rand();
+  fmb_body_spec b[4];
+  fmb_hinge_spec h[4];
+  memset(b, 0, sizeof b);
+  memset(h, 0, sizeof h);
+  const char *bn[4] = {"B1", "B2", "B3", "B4"}, *par[4] = {"B0", "B1", "B1", "B0"};
+  for (int i = 0; i < 4; i++) {
+    strcpy(b[i].name, bn[i]);
+    strcpy(h[i].child, bn[i]);
+    strcpy(h[i].parent, par[i]);
+    snprintf(h[i].name, sizeof h[i].name, "H%d", i + 1);
+    h[i].D0[0] = h[i].D0[4] = h[i].D0[8] = 1;
+    h[i].type = (i == 1 || i == 2) ? FMB_HINGE_REVOLUTE : FMB_HINGE_FREE;
+    if (h[i].type == FMB_HINGE_REVOLUTE)
+      snprintf(h[i].coord[0], sizeof h[i].coord[0], "q%d", i + 1);
+    else
+      for (int k = 0; k < 6; k++)
+        snprintf(h[i].coord[k], sizeof h[i].coord[k], "c%d_%d", i + 1, k);
+  }
+  b[0].mass = 20, b[0].inertia[0] = 3, b[0].inertia[4] = 4, b[0].inertia[8] = 5;
+  b[1].modal = md[1]; /* hinge-moving modes */
+  b[2].mass = 4, b[2].inertia[0] = 1, b[2].inertia[4] = 1.5, b[2].inertia[8] = 2;
+  b[2].com[1] = 0.3;
+  b[3].modal = md[0]; /* free flexible body */
+  h[1].p[2] = 0.5, h[2].p[0] = 0.4, h[2].a[2] = 0.2;
+  fmb_model_spec sp;
+  memset(&sp, 0, sizeof sp);
+  strcpy(sp.file, "synthetic");
+  sp.n_bodies = sp.n_hinges = 4, sp.bodies = b, sp.hinges = h;
+  fmb_error err;
+  fmb_model *m = fmb_model_compile(&sp, &err);
+  CHECK(m != NULL);
+  if (!m) {
+    char buf[2048];
+    fprintf(stderr, "%s\n", fmb_error_format(&err, buf, sizeof buf));
+  }
+  if (m)
+    check_compiled(m, "synthetic (free flexible body, hinge-moving modes)");
+  fmb_modal_free(md[0]);
+  fmb_modal_free(md[1]);
+}
+
+static void check_compiled(fmb_model *m, const char *rel) {
   int ny = fmb_model_ny(m), ns = fmb_model_nstate(m);
   struct {
     fmb_assembly_kind a;
     fmb_solver_kind s;
-  } paths[5] = {{FMB_ASSEMBLY_JOURDAIN, FMB_SOLVER_GAUSS},
-                {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_GAUSS},
-                {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_CHOLESKY},
-                {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_TREE},
-                {FMB_ASSEMBLY_JOURDAIN, FMB_SOLVER_TREE}};
-  fmb_data *d[5];
+  } paths[6] = {
+      {FMB_ASSEMBLY_JOURDAIN, FMB_SOLVER_GAUSS},     {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_GAUSS},
+      {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_CHOLESKY}, {FMB_ASSEMBLY_COMPOSITE, FMB_SOLVER_TREE},
+      {FMB_ASSEMBLY_JOURDAIN, FMB_SOLVER_TREE},      {FMB_ASSEMBLY_ARTICULATED, FMB_SOLVER_GAUSS}};
+  fmb_data *d[6];
   double *tau = calloc((size_t)ny, 8);
   tin ti = {tau, ny};
-  for (int p = 0; p < 5; p++) {
+  for (int p = 0; p < 6; p++) {
     fmb_options o;
     fmb_options_default(&o);
     o.assembly = paths[p].a;
@@ -46,7 +112,7 @@ static void check_model(const char *rel) {
     fmb_data_set_input(d[p], inputs, &ti);
   }
   double *s = calloc((size_t)ns, 8), *ref = calloc((size_t)ns, 8), *x = calloc((size_t)ns, 8);
-  double worst[5] = {0}, zworst = 0;
+  double worst[6] = {0}, zworst = 0;
   for (int tr = 0; tr < 10; tr++) {
     tm_random_state(m, s, 1.0, 1.0);
     for (int i = 0; i < ny; i++)
@@ -56,7 +122,7 @@ static void check_model(const char *rel) {
     double sc = 0;
     for (int i = 0; i < ny; i++)
       sc = fmax(sc, fabs(ref[ny + i]));
-    for (int p = 1; p < 5; p++) {
+    for (int p = 1; p < 6; p++) {
       CHECK(fmb_forward(m, d[p], 0, s, x, &err) == FMB_OK);
       for (int i = 0; i < ny; i++)
         worst[p] = fmax(worst[p], fabs(x[ny + i] - ref[ny + i]) / sc);
@@ -76,12 +142,12 @@ static void check_model(const char *rel) {
   }
   fprintf(stderr,
           "%s: vs reference: composite+gauss %.1e, composite+cholesky %.1e, composite+tree "
-          "%.1e, jourdain+tree %.1e; Z, z̄ %.1e\n",
-          rel, worst[1], worst[2], worst[3], worst[4], zworst);
-  for (int p = 1; p < 5; p++)
+          "%.1e, jourdain+tree %.1e, articulated %.1e; Z, z̄ %.1e\n",
+          rel, worst[1], worst[2], worst[3], worst[4], worst[5], zworst);
+  for (int p = 1; p < 6; p++)
     CHECK(worst[p] < 1e-10);
   CHECK(zworst < 1e-12);
-  for (int p = 0; p < 5; p++)
+  for (int p = 0; p < 6; p++)
     fmb_data_free(d[p]);
   free(s), free(ref), free(x), free(tau);
   fmb_model_free(m);
@@ -114,5 +180,6 @@ int main(void) {
                           "models/post_impact_flex_table3.yaml"};
   for (int k = 0; k < 5; k++)
     check_model(models[k]);
+  check_synthetic();
   TEST_MAIN_END();
 }

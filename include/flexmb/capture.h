@@ -44,14 +44,14 @@ void fmb_capture_spec_free(fmb_model_spec *spec);
 typedef struct fmb_capture_report {
   double momentum_pre[3], momentum_post[3]; /* total linear momentum (kg m/s) */
   double angmom_pre[3], angmom_post[3];     /* total angular momentum about the origin */
-  double momentum_error; /* |p+ - p-| / max(|p-|, sum_j |p_j-|) */
-  double angmom_error;   /* |L+ - L-| / max(|L-|, sum_j |r_j x p_j| + |h_j|) */
-  double energy_pre;     /* kinetic energy before (J) */
-  double energy_post;    /* kinetic energy after (J) */
-  double energy_lost;    /* energy_pre - energy_post (>= 0) */
-  double impulse[3];     /* linear impulse on the target tree (change of its momentum, N s) */
+  double momentum_error;                    /* |p+ - p-| / max(|p-|, sum_j |p_j-|) */
+  double angmom_error;                      /* |L+ - L-| / max(|L-|, sum_j |r_j x p_j| + |h_j|) */
+  double energy_pre;                        /* kinetic energy before (J) */
+  double energy_post;                       /* kinetic energy after (J) */
+  double energy_lost;                       /* energy_pre - energy_post (>= 0) */
+  double impulse[3];         /* linear impulse on the target tree (change of its momentum, N s) */
   double angular_impulse[3]; /* on the target tree about grasp_point (N m s) */
-  double grasp_point[3];     /* the weld's hinge point, inertial (m) */
+  double grasp_point[3];     /* reference of angular_impulse: gripper body origin (m) */
   double position_error;     /* max pose mismatch of bodies present in both models (m) */
 } fmb_capture_report;
 
@@ -61,16 +61,14 @@ typedef struct fmb_capture_report {
  * under its own name except target_body, which merges into gripper_body. Allocates its
  * workspace (once per switch). */
 fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb_model *post,
-                                 fmb_data *dpost, const char *target_body,
-                                 const char *gripper_body, fmb_capture_report *rep,
-                                 fmb_error *err);
+                                 fmb_data *dpost, const char *target_body, const char *gripper_body,
+                                 fmb_capture_report *rep, fmb_error *err);
 
 /* Free-hinge coordinates q = [r; alpha, beta, gamma] and rates qd = [v; dPsi] of a frame with
  * origin r, rotation A, origin velocity v and angular velocity w (inertial), eq. 18 inverted.
  * euler_ref (may be NULL): alpha and gamma are shifted by multiples of 2 pi to be nearest. */
 void fmb_free_hinge_coords(const double r[3], const double A[9], const double v[3],
-                           const double w[3], const double *euler_ref, double q[6],
-                           double qd[6]);
+                           const double w[3], const double *euler_ref, double q[6], double qd[6]);
 
 /* ------------------------------------------------------------------------------------------
  * Capture scenarios (docs/file_formats.md, "Capture scenarios") and the capture run
@@ -97,10 +95,10 @@ typedef struct fmb_capture_run_report {
   double capture_offset[3]; /* gripper origin in the grasp frame at capture (m) */
   double capture_angle;     /* gripper-grasp rotation angle at capture (rad) */
   fmb_capture_report capture;
-  int n_post;               /* post-impact rates, by coordinate */
+  int n_post; /* post-impact rates, by coordinate */
   char post_names[FMB_CAPTURE_MAX_REPORT_COORDS][FMB_NAME_MAX];
   double post_rates[FMB_CAPTURE_MAX_REPORT_COORDS];
-  double clearance_min;     /* least distance over the clearance pairs along the run (m) */
+  double clearance_min; /* least distance over the clearance pairs along the run (m) */
   double t_clearance_min;
   char clearance_pair[2 * FMB_NAME_MAX + 4];
   long clearance_warnings; /* output steps at which some pair was closer than warn_distance */

@@ -92,8 +92,8 @@ void fmb_ccd_options_default(fmb_ccd_options *o);
 typedef struct fmb_proximity {
   int intersecting;  /* 1 if the shapes overlap */
   double distance;   /* separation when apart (>= 0); minus the penetration depth otherwise */
-  double normal[3];  /* unit, from a towards b: translating b by -distance... along it
-                        separates them (intersecting) / the direction of the gap (apart) */
+  double normal[3];  /* unit, from a towards b (intersecting: translating b by the depth
+                        along it separates the shapes) */
   double point[3];   /* contact point (intersecting: libccd's, or midway between the surface
                         points for margin contacts); midpoint of the witness points (apart) */
   double point_a[3]; /* closest point on a (apart; intersecting: deepest point of a in b) */

@@ -174,7 +174,10 @@ typedef enum fmb_solver_kind {
 
 typedef enum fmb_assembly_kind {
   FMB_ASSEMBLY_COMPOSITE = 0, /* composite-body recursion for Z and z, O(n depth) (default) */
-  FMB_ASSEMBLY_JOURDAIN = 1   /* eq. 98-102 term by term, Z = sum G_i^T M_i G_i (reference) */
+  FMB_ASSEMBLY_JOURDAIN = 1,  /* eq. 98-102 term by term, Z = sum G_i^T M_i G_i (reference) */
+  FMB_ASSEMBLY_ARTICULATED = 2 /* O(n) articulated-body recursion: ÿ without forming Z (the
+                                * solver option is then unused; with prescribed coordinates
+                                * the composite path is used instead) */
 } fmb_assembly_kind;
 
 typedef enum fmb_method {

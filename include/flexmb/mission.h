@@ -105,16 +105,14 @@ fmb_ik *fmb_ik_create(const fmb_model *m, int n, const int *joint_iy, int body,
                       const double offset[3], const double R_off[9], fmb_error *err);
 void fmb_ik_free(fmb_ik *ik);
 /* Task frame in O1 for joint values q[n]. */
-fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9],
-                          fmb_error *err);
+fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9], fmb_error *err);
 /* Geometric Jacobian J [6][n] (rows: linear velocity, angular velocity, in O1). */
 fmb_status fmb_ik_jacobian(fmb_ik *ik, const double *q, double *J, fmb_error *err);
 /* Solve for q (in: start, out: solution) reaching (pos_d, R_d); q_ref feeds the null-space
  * term (NULL: no null-space term). FMB_ERR_NUMERIC when it does not converge (q and res
  * then hold the best iterate). */
-fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9],
-                        const double *q_ref, double *q, const fmb_ik_options *o,
-                        fmb_ik_result *res, fmb_error *err);
+fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], const double *q_ref,
+                        double *q, const fmb_ik_options *o, fmb_ik_result *res, fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Joint and base control (joint_control.c)
@@ -140,9 +138,9 @@ fmb_status fmb_joint_ctrl_torque(fmb_joint_ctrl *c, double t, const double *stat
 /* Base attitude hold: PD on the base attitude error (inertial frame), torque limited per
  * axis. state holds the free hinge H1 at base_yoff: [r; alpha, beta, gamma] and rates. */
 typedef struct fmb_attitude_hold {
-  double kp;          /* N m / rad */
-  double kd;          /* N m s / rad */
-  double torque_max;  /* N m per axis */
+  double kp;         /* N m / rad */
+  double kd;         /* N m s / rad */
+  double torque_max; /* N m per axis */
   double euler_ref[3];
 } fmb_attitude_hold;
 void fmb_attitude_hold_torque(const fmb_attitude_hold *g, const double *state, int ny,
@@ -157,8 +155,8 @@ void fmb_attitude_hold_torque(const fmb_attitude_hold *g, const double *state, i
  * base_wrench[6] (force at its origin, then torque, inertial frame). Both arrive holding the
  * previous output; they are held constant until the next call (zero-order hold). Return 0,
  * or non-zero to stop the run (FMB_ERR_INPUT). */
-typedef int (*fmb_controller_fn)(double t, const double *state, double *tau,
-                                 double base_wrench[6], void *user);
+typedef int (*fmb_controller_fn)(double t, const double *state, double *tau, double base_wrench[6],
+                                 void *user);
 /* Trajectory of prescribed coordinates: fill y, yd, ydd [ny] at t for the coordinates
  * prescribed with fmb_loop_prescribe (others are ignored). Return 0, non-zero = failure. */
 typedef int (*fmb_trajectory_fn)(double t, double *y, double *yd, double *ydd, void *user);
@@ -200,8 +198,8 @@ double fmb_loop_time(const fmb_loop *L);
 /* Hinge torques at the current state [ny]: applied (controller output in force now) plus
  * the constraint torque of prescribed and locked coordinates (fmb_data_constraint_forces).
  * applied and constraint may be NULL. */
-fmb_status fmb_loop_hinge_torques(fmb_loop *L, double *total, double *applied,
-                                  double *constraint, fmb_error *err);
+fmb_status fmb_loop_hinge_torques(fmb_loop *L, double *total, double *applied, double *constraint,
+                                  fmb_error *err);
 /* The controller output in force [ny] and [6]. */
 const double *fmb_loop_tau(const fmb_loop *L);
 const double *fmb_loop_base_wrench(const fmb_loop *L);
@@ -256,11 +254,11 @@ typedef struct fmb_mission_summary {
   double t_lock; /* end of the motion (s) */
   int n_tips;
   char tip_column[FMB_MISSION_MAX_TIPS][FMB_NAME_MAX]; /* CSV names, e.g. "tip11_y" */
-  double tip_max_motion[FMB_MISSION_MAX_TIPS];     /* max |tip| for t <= t_lock (m) */
-  double tip_max_residual[FMB_MISSION_MAX_TIPS];   /* max |tip| for t > t_lock (m) */
-  double base_pos0[3], base_pos1[3];                /* base centroid at 0 and at the end */
-  double base_euler0[3], base_euler1[3];            /* base attitude at 0 and at the end */
-  double base_pos_excursion, base_rot_excursion;    /* max |dr|, max attitude angle (m, rad) */
+  double tip_max_motion[FMB_MISSION_MAX_TIPS];         /* max |tip| for t <= t_lock (m) */
+  double tip_max_residual[FMB_MISSION_MAX_TIPS];       /* max |tip| for t > t_lock (m) */
+  double base_pos0[3], base_pos1[3];                   /* base centroid at 0 and at the end */
+  double base_euler0[3], base_euler1[3];               /* base attitude at 0 and at the end */
+  double base_pos_excursion, base_rot_excursion;       /* max |dr|, max attitude angle (m, rad) */
   int n_joints;
   char joint_name[FMB_MISSION_MAX_JOINTS][FMB_NAME_MAX];
   double peak_torque_motion[FMB_MISSION_MAX_JOINTS]; /* max |total joint torque| moving */
@@ -278,9 +276,8 @@ typedef struct fmb_mission_summary {
 /* Run the mission: CSV to csv_path (NULL: none) with the columns of fmb_run_scenario plus
  * target_x.._gamma (task frame, inertial) and, for circle plans, phi; tau_<coord> is the
  * total hinge torque (applied + constraint). Written as ".partial" until complete. */
-fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
-                           const fmb_run_options *ro, const char *csv_path,
-                           fmb_mission_summary *sum, fmb_error *err);
+fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const fmb_run_options *ro,
+                           const char *csv_path, fmb_mission_summary *sum, fmb_error *err);
 /* Summary as JSON (keys max_tip_deflection_m, residual_tip_deflection_m, ...). */
 fmb_status fmb_mission_write_summary(const char *path, const fmb_scenario *sc,
                                      const fmb_mission *ms, const fmb_mission_summary *sum,

@@ -35,15 +35,15 @@ typedef struct fmb_run_options {
 } fmb_run_options;
 
 typedef struct fmb_run_report {
-  long steps;                  /* steps taken */
-  double t_end;                /* time reached */
-  long rows;                   /* CSV rows written (header excluded) */
-  double wall_s;               /* wall time of the run */
-  double dt;                   /* step used */
-  double momentum_drift;       /* max |p(t) - p(0)| / (|p|_ref), reference max(|p0|, m v_scale) */
-  double angmom_drift;         /* same for angular momentum */
-  int completed;               /* 1 if t_final was reached */
-  fmb_method method;           /* integrator used */
+  long steps;            /* steps taken */
+  double t_end;          /* time reached */
+  long rows;             /* CSV rows written (header excluded) */
+  double wall_s;         /* wall time of the run */
+  double dt;             /* step used */
+  double momentum_drift; /* max |p(t) - p(0)| / (|p|_ref), reference max(|p0|, m v_scale) */
+  double angmom_drift;   /* same for angular momentum */
+  int completed;         /* 1 if t_final was reached */
+  fmb_method method;     /* integrator used */
   /* Integrator statistics. Gill/RK4: steps and 4 rhs_evals per step, the rest 0. SUNDIALS:
    * internal steps (dt is then the output interval), rhs_evals including the difference
    * quotients of the Jacobian, local error test failures, Newton iterations and convergence

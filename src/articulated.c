@@ -1,0 +1,213 @@
+/* Articulated-body forward dynamics, O(n): the third path to ÿ (no Z is formed).
+ *
+ * With V_j = Gamma_j V_i + U_j ẏ_j and dV_j = Gamma_j dV_i + U_j ÿ_j + beta_j (eq. 74-75),
+ * Jourdain's principle for the coordinates of hinge j reads U_j^T F_j = tau_j, where F_j is
+ * the force the subtree of B_j needs through its hinge: F_j = sum over the subtree of the
+ * shifted (M_i dV_i - f_i). Eliminating the hinges from the leaves inwards gives
+ * F_j = Ia_j dV_j + pa_j with
+ *   Ia_j = M_j + sum_c Gamma_c^T Ir_c Gamma_c,      pa_j = -f_j + sum_c Gamma_c^T pr_c,
+ *   D_j = U_j^T Ia_j U_j,  u_j = tau_j - U_j^T pa_j,
+ *   Ir_j = Ia_j - Ia_j U_j D_j^-1 U_j^T Ia_j,  pr_j = pa_j + Ir_j beta_j + Ia_j U_j D_j^-1 u_j,
+ * and then, from the root outwards (dV_0 = 0),
+ *   ÿ_j = D_j^-1 (u_j - U_j^T Ia_j (Gamma_j dV_i + beta_j)),
+ *   dV_j = Gamma_j dV_i + beta_j + U_j ÿ_j.
+ * Gamma_c acts on the parent's rigid 6-block only (eq. 47, 71), so Gamma^T X Gamma is the
+ * shift of the 6x6 block of X to the parent's origin. This is Featherstone's articulated-body
+ * algorithm written in the paper's velocity variables; it gives the same ÿ as eq. 113. */
+#include <math.h>
+#include <string.h>
+
+#include "stages.h"
+#include "vec3.h"
+
+/* Kp(0:6,0:6) += X^T C X, C = the 6x6 block of Kc, X = [[E, -r~], [0, E]]:
+ *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~. */
+static void add_shifted6(double *Kp, int ldp, const double *Kc, int ldc, const double *r) {
+  double A[9], B[9], D[9], S[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      A[3 * i + j] = Kc[i * ldc + j];
+      B[3 * i + j] = Kc[i * ldc + 3 + j];
+      D[3 * i + j] = Kc[(3 + i) * ldc + 3 + j];
+    }
+  double AS[9], SB[9], SAS[9];
+  m3_mul(AS, A, S);
+  m3_mul(SB, S, B);
+  m3_mul(SAS, S, AS);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double b = B[3 * i + j] - AS[3 * i + j];
+      /* B^T r~ = -(r~ B)^T */
+      double dd = D[3 * i + j] + SB[3 * i + j] + SB[3 * j + i] - SAS[3 * i + j];
+      Kp[i * ldp + j] += A[3 * i + j];
+      Kp[i * ldp + 3 + j] += b;
+      Kp[(3 + j) * ldp + i] += b;
+      Kp[(3 + i) * ldp + 3 + j] += dd;
+    }
+}
+
+/* In-place Cholesky of a small SPD matrix (n x n); -1 if not positive definite. */
+static int chol_small(int n, double *L) {
+  for (int j = 0; j < n; j++) {
+    double d = L[j * n + j];
+    for (int k = 0; k < j; k++)
+      d -= L[j * n + k] * L[j * n + k];
+    if (!(d > 0) || !isfinite(d))
+      return -1;
+    d = sqrt(d);
+    L[j * n + j] = d;
+    for (int i = j + 1; i < n; i++) {
+      double v = L[i * n + j];
+      for (int k = 0; k < j; k++)
+        v -= L[i * n + k] * L[j * n + k];
+      L[i * n + j] = v / d;
+    }
+  }
+  return 0;
+}
+
+/* x = (L L^T)^-1 x */
+static void chol_solve_small(int n, const double *L, double *x) {
+  for (int i = 0; i < n; i++) {
+    double v = x[i];
+    for (int k = 0; k < i; k++)
+      v -= L[i * n + k] * x[k];
+    x[i] = v / L[i * n + i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = x[i];
+    for (int k = i + 1; k < n; k++)
+      v -= L[k * n + i] * x[k];
+    x[i] = v / L[i * n + i];
+  }
+}
+
+fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
+  int n = m->n;
+  for (int j = 0; j < n; j++) {
+    const fmb_body *b = &m->body[j];
+    memcpy(d->Ia + m->moff[j], d->M + m->moff[j], sizeof(double) * (size_t)b->dim * b->dim);
+    for (int r = 0; r < b->dim; r++)
+      d->pa[b->voff + r] = -d->f[b->voff + r];
+  }
+  /* leaves to root */
+  for (int j = n - 1; j >= 0; j--) {
+    const fmb_body *b = &m->body[j];
+    const fmb_hinge *h = &m->hinge[j];
+    int dim = b->dim, nyj = h->ny;
+    double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
+    const double *U = d->U + m->uoff[j], *beta = d->beta + b->voff;
+    double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
+    for (int r = 0; r < dim; r++)
+      for (int c = 0; c < nyj; c++) {
+        double acc = 0;
+        for (int k = 0; k < dim; k++)
+          acc += Ia[r * dim + k] * U[k * nyj + c];
+        IaU[r * nyj + c] = acc;
+      }
+    for (int a = 0; a < nyj; a++) {
+      double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? d->tau[h->yoff] : 0.0;
+      for (int r = 0; r < dim; r++)
+        ua -= U[r * nyj + a] * pa[r];
+      u[a] = ua;
+      for (int c = 0; c <= a; c++) {
+        double acc = 0;
+        for (int r = 0; r < dim; r++)
+          acc += U[r * nyj + a] * IaU[r * nyj + c];
+        L[a * nyj + c] = L[c * nyj + a] = acc;
+      }
+    }
+    if (chol_small(nyj, L) != 0)
+      return FMB_ERR_NUMERIC;
+    int p = h->parent;
+    if (p < 0)
+      continue;
+    /* Ir = Ia - IaU D^-1 IaU^T ; pr = pa + Ir beta + IaU D^-1 u ; only the 6x6 block and
+     * the first 6 rows reach the parent */
+    double W[6 * 8], Du[8]; /* W = D^-1 IaU^T restricted to rows 0..5 of IaU (ny <= 8) */
+    double *Ir = d->Irw;
+    memcpy(Du, u, sizeof(double) * (size_t)nyj);
+    chol_solve_small(nyj, L, Du);
+    for (int r = 0; r < 6; r++) {
+      double x[8];
+      for (int c = 0; c < nyj; c++)
+        x[c] = IaU[r * nyj + c];
+      chol_solve_small(nyj, L, x);
+      for (int c = 0; c < nyj; c++)
+        W[r * nyj + c] = x[c];
+    }
+    for (int r = 0; r < dim; r++)
+      for (int c = 0; c < dim; c++) {
+        double acc = Ia[r * dim + c];
+        if (r < 6 || c < 6) {
+          /* (IaU D^-1 IaU^T)_rc = IaU_r . W_c for c < 6, else W_r . IaU_c */
+          double s = 0;
+          if (c < 6)
+            for (int q = 0; q < nyj; q++)
+              s += IaU[r * nyj + q] * W[c * nyj + q];
+          else
+            for (int q = 0; q < nyj; q++)
+              s += W[r * nyj + q] * IaU[c * nyj + q];
+          acc -= s;
+        } else {
+          acc = 0; /* not needed: only rows/cols 0..5 of Ir reach the parent */
+        }
+        Ir[r * dim + c] = acc;
+      }
+    double pr[6];
+    for (int r = 0; r < 6; r++) {
+      double acc = pa[r];
+      for (int c = 0; c < dim; c++)
+        acc += Ir[r * dim + c] * beta[c];
+      for (int q = 0; q < nyj; q++)
+        acc += IaU[r * nyj + q] * Du[q];
+      pr[r] = acc;
+    }
+    const fmb_body *bp = &m->body[p];
+    const double *rj = d->rij + 3 * j;
+    add_shifted6(d->Ia + m->moff[p], bp->dim, Ir, dim, rj);
+    double *pp = d->pa + bp->voff, rxf[3];
+    v3_cross(rxf, rj, pr);
+    for (int q = 0; q < 3; q++) {
+      pp[q] += pr[q];
+      pp[3 + q] += pr[3 + q] + rxf[q];
+    }
+  }
+  /* root to leaves */
+  for (int j = 0; j < n; j++) {
+    const fmb_body *b = &m->body[j];
+    const fmb_hinge *h = &m->hinge[j];
+    int dim = b->dim, nyj = h->ny, p = h->parent;
+    double *a = d->Vd + b->voff;
+    const double *beta = d->beta + b->voff;
+    if (p >= 0) {
+      const double *ap = d->Vd + m->body[p].voff, *r = d->rij + 3 * j;
+      double rxw[3];
+      v3_cross(rxw, r, ap + 3);
+      for (int q = 0; q < 3; q++) {
+        a[q] = ap[q] - rxw[q] + beta[q];
+        a[3 + q] = ap[3 + q] + beta[3 + q];
+      }
+      for (int q = 6; q < dim; q++)
+        a[q] = beta[q];
+    } else {
+      memcpy(a, beta, sizeof(double) * (size_t)dim);
+    }
+    const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
+    const double *L = d->Dfac + d->dfoff[j];
+    double x[8];
+    for (int c = 0; c < nyj; c++) {
+      double acc = d->uj[h->yoff + c];
+      for (int r = 0; r < dim; r++)
+        acc -= IaU[r * nyj + c] * a[r];
+      x[c] = acc;
+    }
+    chol_solve_small(nyj, L, x);
+    for (int c = 0; c < nyj; c++)
+      d->ydd[h->yoff + c] = x[c];
+    for (int r = 0; r < dim; r++)
+      for (int c = 0; c < nyj; c++)
+        a[r] += U[r * nyj + c] * x[c];
+  }
+  return FMB_OK;
+}

@@ -1,0 +1,9 @@
+format: flexmb-scenario
+version: 1
+model: ../../models/post_impact_rigid.yaml
+t_final: 1
+dt: 0.01
+mission:
+  plan:
+    type: spiral
+    duration: 1
