@@ -137,6 +137,30 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
     const fmb_hinge *h = &m->hinge[j];
     int dim = b->dim, nyj = h->ny, y0 = h->yoff;
     const double *U = d->U + m->uoff[j], *fc = d->Fc + b->voff, *rj = d->r + 3 * j;
+    const int *cols = m->cols + m->col_off[j];
+    int nanc = m->ncol[j] - nyj;
+    if (dim == 6 && nyj == 1) {
+      /* the common case, a rigid body on a revolute hinge: u is a single 6-vector */
+      double u[6] = {U[0], U[1], U[2], U[3], U[4], U[5]}, f[6], rxf[3];
+      inertia_mul(&C[j], u, f);
+      double zjj = 0, zj = 0;
+      for (int q = 0; q < 6; q++)
+        zjj += u[q] * f[q], zj += u[q] * fc[q];
+      d->Z[(size_t)y0 * ny + y0] = zjj;
+      d->zbar[y0] = zj;
+      v3_cross(rxf, rj, f);
+      v3_add(f + 3, f + 3, rxf);
+      double *Zrow = d->Z + (size_t)y0 * ny;
+      for (int q = 0; q < nanc; q++) {
+        int c = cols[q];
+        const double *u0 = U0 + 6 * c;
+        double z =
+            f[0] * u0[0] + f[1] * u0[1] + f[2] * u0[2] + f[3] * u0[3] + f[4] * u0[4] + f[5] * u0[5];
+        Zrow[c] = z;
+        d->Z[(size_t)c * ny + y0] = z;
+      }
+      continue;
+    }
     double *KU = d->H; /* dim x nyj */
     if (dim == 6) {
       for (int c = 0; c < nyj; c++) {
@@ -176,8 +200,6 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
       }
     }
     /* rows of F = (K U)(0:6, :)^T moved to the inertial origin, paired with every ancestor */
-    const int *cols = m->cols + m->col_off[j];
-    int nanc = m->ncol[j] - nyj;
     for (int a = 0; a < nyj; a++) {
       double f[6] = {KU[a],           KU[nyj + a],     KU[2 * nyj + a],
                      KU[3 * nyj + a], KU[4 * nyj + a], KU[5 * nyj + a]},
