@@ -37,6 +37,21 @@ void fmb_matrix_to_euler_xyz(const double A[9], double e[3]) {
   }
 }
 
+/* AD = A_0i D_j0; a signed-permutation D_j0 (P1, P2, E of the paper) only moves columns */
+static inline void parent_times_D0(double *AD, const double *Ai, const fmb_hinge *h) {
+  if (!h->d0_perm) {
+    m3_mul(AD, Ai, h->D0);
+    return;
+  }
+  for (int c = 0; c < 3; c++) {
+    int r = h->d0_row[c];
+    double sg = h->d0_sign[c];
+    AD[c] = sg * Ai[r];
+    AD[3 + c] = sg * Ai[3 + r];
+    AD[6 + c] = sg * Ai[6 + r];
+  }
+}
+
 /* Free hinge H1 (eq. 21, 29, 31-35, 49-51, 53): q = [r; alpha, beta, gamma].
  * V = [ṙ; N(Psi) dPsi; da], U = diag(E, N, E_s), beta = [0; dN dPsi; 0]. */
 static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double *qd,
@@ -84,7 +99,7 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
 static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
                            const double *Vi, const double *q, const double *qd, fmb_hinge_kin *k) {
   double AD[9], c0 = cos(q[0]), s0 = sin(q[0]);
-  m3_mul(AD, Ai, h->D0);
+  parent_times_D0(AD, Ai, h);
   /* A = AD Rz(q): column 0 = c a0 + s a1, column 1 = -s a0 + c a1, column 2 = a2 */
   for (int r = 0; r < 3; r++) {
     double a0 = AD[3 * r], a1 = AD[3 * r + 1];
@@ -205,7 +220,7 @@ static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const doubl
   exp_map(eps, deps, R, Jl, dJde);
   double Rz[9], AD[9], AQ[9];
   m3_rotz(Rz, cos(q[0]), sin(q[0]));
-  m3_mul(AD, Ai, h->D0);
+  parent_times_D0(AD, Ai, h);
   m3_mul(AQ, AD, Rz);
   m3_mul_bt(k->A, AQ, R);
   const double *A = k->A;

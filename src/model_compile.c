@@ -684,6 +684,25 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
     for (int q = 0; q < 9; q++)
       b->J0[q] = (q % 4 == 0 ? tr : 0.0) - b->D0[q];
   }
+  for (int c = 0; c < n; c++) {
+    fmb_hinge *h = &m->hinge[c];
+    h->d0_perm = 1;
+    for (int col = 0; col < 3 && h->d0_perm; col++) {
+      int nz = 0;
+      for (int r = 0; r < 3; r++) {
+        double v = h->D0[3 * r + col];
+        if (v == 1.0 || v == -1.0) {
+          h->d0_row[col] = r;
+          h->d0_sign[col] = v;
+          nz++;
+        } else if (v != 0.0) {
+          nz = 99;
+        }
+      }
+      if (nz != 1)
+        h->d0_perm = 0;
+    }
+  }
   m->omega_max = 0;
   for (int c = 0; c < n; c++)
     for (int k = 0; k < m->body[c].nmodes; k++)

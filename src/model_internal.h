@@ -45,6 +45,9 @@ typedef struct fmb_hinge {
   fmb_hinge_type type; /* FREE or REVOLUTE after compile */
   int parent;          /* compiled body index, -1 = B0 */
   double D0[9];
+  int d0_perm;       /* 1 if D0 is a signed permutation: column c = d0_sign[c] e_{d0_row[c]} */
+  int d0_row[3];
+  double d0_sign[3];
   double p[3];
   double a[3];
   int nq;   /* 6 (free) or 1 (revolute) */
