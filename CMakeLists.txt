@@ -88,3 +88,25 @@ if(FLEXMB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Performance tools (docs/performance.md): a small driver for callgrind counts
+# (tools/callgrind_count.sh) and, when MuJoCo (Debian libmujoco-dev) is installed, the
+# flexmb-vs-MuJoCo comparison on the same rigid model.
+add_executable(flexmb_perf_driver tools/perf_driver.c)
+target_link_libraries(flexmb_perf_driver PRIVATE flexmb)
+find_library(FLEXMB_MUJOCO_LIBRARY NAMES mujoco)
+find_path(FLEXMB_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR)
+  add_executable(flexmb_vs_mujoco tools/mujoco_compare/mujoco_compare.c)
+  target_include_directories(flexmb_vs_mujoco PRIVATE ${FLEXMB_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(flexmb_vs_mujoco PRIVATE flexmb ${FLEXMB_MUJOCO_LIBRARY})
+  target_compile_definitions(flexmb_vs_mujoco PRIVATE
+    FLEXMB_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+  if(FLEXMB_BUILD_TESTS)
+    # same system in both engines: V2 hinge angles and base position after 1 s within 1e-6
+    add_test(NAME mujoco_agreement COMMAND flexmb_vs_mujoco --check-only)
+  endif()
+  message(STATUS "MuJoCo found (${FLEXMB_MUJOCO_LIBRARY}): building flexmb_vs_mujoco")
+else()
+  message(STATUS "MuJoCo not found (libmujoco-dev): flexmb_vs_mujoco is not built")
+endif()

@@ -7,15 +7,16 @@
  *
  * Everything is allocated at setup, except at the capture event itself: the post-impact
  * model is compiled there, once, because its weld comes from the relative pose at capture. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "number_format.h"
 #include "flexmb/capture.h"
 #include "model_internal.h"
+#include "run_common.h"
+#include "scenario_read.h"
 #include "vec3.h"
 #include "yaml_read.h"
 
@@ -78,26 +79,28 @@ static const char *const top_keys[] = {"format",  "version",    "model",        
                                        "gripper", "target",     "capture",       "geometry",
                                        "contact", "clearance",  "joint_control", NULL};
 
-static fmb_status get_num(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, int required, double *out) {
+/* A number (count 0) or a vector of count numbers; absent: an error if required, else out
+ * is left as it is. */
+static fmb_status get_values(const fmb_yaml *y, struct fy_node *map, const char *where,
+                             const char *key, int required, int count, double *out) {
   int line;
   struct fy_node *n = fmb_yaml_get(map, key, &line);
   if (!n)
     return required ? fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(map, 1), where,
                                     "missing required field '%s'", key)
                     : FMB_OK;
-  return fmb_yaml_number(y, n, line, where, key, out);
+  return count ? fmb_yaml_vec(y, n, line, where, key, count, out)
+               : fmb_yaml_number(y, n, line, where, key, out);
+}
+
+static fmb_status get_num(const fmb_yaml *y, struct fy_node *map, const char *where,
+                          const char *key, int required, double *out) {
+  return get_values(y, map, where, key, required, 0, out);
 }
 
 static fmb_status get_vec(const fmb_yaml *y, struct fy_node *map, const char *where,
                           const char *key, int required, double *out) {
-  int line;
-  struct fy_node *n = fmb_yaml_get(map, key, &line);
-  if (!n)
-    return required ? fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(map, 1), where,
-                                    "missing required field '%s'", key)
-                    : FMB_OK;
-  return fmb_yaml_vec(y, n, line, where, key, 3, out);
+  return get_values(y, map, where, key, required, 3, out);
 }
 
 static fmb_status get_str(const fmb_yaml *y, struct fy_node *map, const char *where,
@@ -301,12 +304,7 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
     char key[FMB_NAME_MAX + 8], name[FMB_NAME_MAX + 8];
     if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
       break;
-    size_t len = strlen(key);
-    int deg = len > 4 && !strcmp(key + len - 4, "_deg");
-    snprintf(name, sizeof name, "%.*s", (int)(deg ? len - 4 : len), key);
-    int iy = fmb_model_find_coord(m, name), rate = 0;
-    if (iy < 0 && name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
-      rate = 1;
+    int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
     if (iy < 0)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
                            "unknown coordinate or rate '%s' of model %s", name, fmb_model_name(m));
@@ -487,24 +485,17 @@ static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capt
   return FMB_OK;
 }
 
-static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, fmb_capture_scenario *sc) {
+static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_capture_scenario *sc = obj;
   fmb_status st;
   struct fy_node *n;
   int line;
+  snprintf(sc->file, sizeof sc->file, "%s", y->file);
   if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)) ||
       (st = fmb_yaml_header(y, root, "flexmb-capture")))
     return st;
-  char rel[FMB_PATH_MAX];
-  if ((st = fmb_yaml_require(y, root, 1, "", "model", &n, &line)) ||
-      (st = fmb_yaml_string(y, n, line, "", "model", rel, sizeof rel)))
+  if ((st = fmb_scenario_model_path(y, root, sc->model_file, sizeof sc->model_file, &line)))
     return st;
-  if (fmb_path_join_dir(y->file, rel, sc->model_file, sizeof sc->model_file))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "model path is too long");
-  FILE *fp = fopen(sc->model_file, "rb");
-  if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "cannot open model file '%s': %s",
-                         sc->model_file, strerror(errno));
-  fclose(fp);
   if (!(sc->spec = fmb_model_spec_load(sc->model_file, y->err)) ||
       !(sc->model = fmb_model_compile(sc->spec, y->err)))
     return y->err->status;
@@ -579,53 +570,23 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, fmb_capture
   return read_contact(y, root, sc);
 }
 
+static void capture_scenario_destroy(void *sc) {
+  fmb_capture_scenario_free(sc);
+}
+
 fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err) {
-  fmb_error local;
-  if (!err)
-    err = &local;
-  fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL};
-  if (!path || strlen(path) >= FMB_PATH_MAX) {
-    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no capture scenario given, or its path is too long");
-    return NULL;
-  }
-  struct fy_node *root;
-  if (fmb_yaml_open(&y, path, err, &root))
-    return NULL;
-  fmb_capture_scenario *sc = calloc(1, sizeof *sc);
-  fmb_status st = sc ? FMB_OK : fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if (!st) {
-    snprintf(sc->file, sizeof sc->file, "%s", path);
-    st = read_file(&y, root, sc);
-  }
-  fmb_yaml_close(&y);
-  if (st) {
-    fmb_capture_scenario_free(sc);
-    return NULL;
-  }
-  return sc;
+  return fmb_yaml_load(path, err, "capture scenario", sizeof(fmb_capture_scenario), read_file,
+                       capture_scenario_destroy);
 }
 
 /* ---------------------------------------------------------------------------------------
  * The run
  * ------------------------------------------------------------------------------------- */
 
+/* column kinds: those of fmb_csv_columns (run_common.h), then the capture run's own */
 enum {
-  C_T,
-  C_Y,
-  C_YD,
-  C_TY,
-  C_TYD,
-  C_P,
-  C_L,
-  C_EK,
-  C_EE,
-  C_ET,
-  C_WI,
-  C_WD,
-  C_EEP,
-  C_TIP,
-  C_TAU,
+  C_TY = FMB_COL_STANDARD_END, /* target free-hinge coordinate after capture (idx 0-5) */
+  C_TYD,                       /* its rate */
   C_PHASE,
   C_DEPTH,
   C_FORCE,
@@ -766,15 +727,14 @@ static void grip_in_grasp(const phase_ctx *c, int gbody, int tbody, const double
 
 static int resolve_col(const char *nm, const fmb_model *m, const fmb_capture_scenario *sc,
                        const fmb_model *pre, col *out) {
-  static const char *xyz = "xyz";
   out->idx = 0;
   if (!strcmp(nm, "t"))
-    return out->kind = C_T, 1;
+    return out->kind = FMB_COL_T, 1;
   int iy = fmb_model_find_coord(m, nm);
   if (iy >= 0)
-    return out->kind = C_Y, out->idx = iy, 1;
+    return out->kind = FMB_COL_Y, out->idx = iy, 1;
   if (nm[0] == 'd' && (iy = fmb_model_find_coord(m, nm + 1)) >= 0)
-    return out->kind = C_YD, out->idx = iy, 1;
+    return out->kind = FMB_COL_YD, out->idx = iy, 1;
   /* target free-hinge coordinates after capture */
   int tb = fmb_model_find_body(pre, sc->target_body), yo = fmb_model_hinge_yoff(pre, tb);
   for (int k = 0; k < 6; k++) {
@@ -784,35 +744,21 @@ static int resolve_col(const char *nm, const fmb_model *m, const fmb_capture_sce
     if (nm[0] == 'd' && !strcmp(nm + 1, cn))
       return out->kind = C_TYD, out->idx = k, 1;
   }
-  for (int k = 0; k < 3; k++) {
-    char b[32];
-    snprintf(b, sizeof b, "momentum_%c", xyz[k]);
-    if (!strcmp(nm, b))
-      return out->kind = C_P, out->idx = k, 1;
-    snprintf(b, sizeof b, "angmom_%c", xyz[k]);
-    if (!strcmp(nm, b))
-      return out->kind = C_L, out->idx = k, 1;
-    snprintf(b, sizeof b, "ee_%c", xyz[k]);
-    if (!strcmp(nm, b))
-      return out->kind = C_EEP, out->idx = k, 1;
-  }
-  static const char *eul[3] = {"ee_alpha", "ee_beta", "ee_gamma"};
-  for (int k = 0; k < 3; k++)
-    if (!strcmp(nm, eul[k]))
-      return out->kind = C_EEP, out->idx = 3 + k, 1;
+  if (fmb_column_parse_vector(nm, &out->kind, &out->idx))
+    return 1;
   static const struct {
     const char *n;
     int k;
-  } fixed[] = {{"energy_kinetic", C_EK},   {"energy_elastic", C_EE},
-               {"energy_total", C_ET},     {"work_input", C_WI},
-               {"work_damping", C_WD},     {"phase", C_PHASE},
-               {"contact_depth", C_DEPTH}, {"contact_force", C_FORCE},
-               {"clearance_min", C_CLEAR}, {"energy_capture_loss", C_LOSS}};
+  } fixed[] = {{"energy_kinetic", FMB_COL_EK}, {"energy_elastic", FMB_COL_EE},
+               {"energy_total", FMB_COL_ET},   {"work_input", FMB_COL_WI},
+               {"work_damping", FMB_COL_WD},   {"phase", C_PHASE},
+               {"contact_depth", C_DEPTH},     {"contact_force", C_FORCE},
+               {"clearance_min", C_CLEAR},     {"energy_capture_loss", C_LOSS}};
   for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
     if (!strcmp(nm, fixed[k].n))
       return out->kind = fixed[k].k, 1;
   if (!strncmp(nm, "tau_", 4) && (iy = fmb_model_find_coord(m, nm + 4)) >= 0)
-    return out->kind = C_TAU, out->idx = iy, 1;
+    return out->kind = FMB_COL_TAU, out->idx = iy, 1;
   if (!strncmp(nm, "tip", 3)) {
     char bn[FMB_NAME_MAX];
     size_t L = strlen(nm);
@@ -820,7 +766,7 @@ static int resolve_col(const char *nm, const fmb_model *m, const fmb_capture_sce
       snprintf(bn, sizeof bn, "B%.*s", (int)(L - 5), nm + 3);
       int b = fmb_model_find_body(m, bn);
       if (b >= 0)
-        return out->kind = C_TIP, out->idx = b, 1;
+        return out->kind = FMB_COL_TIP, out->idx = b, 1;
     }
   }
   return 0;
@@ -841,49 +787,13 @@ static fmb_status write_row(FILE *fp, const phase_ctx *c, const col *cols, int n
     double v = 0;
     int i = cols[k].idx;
     switch (cols[k].kind) {
-    case C_T:
-      v = fmb_data_time(c->d);
-      break;
-    case C_Y:
-      v = s[i];
-      break;
-    case C_YD:
-      v = s[ny + i];
-      break;
     case C_TY:
       v = x->tq[i];
       break;
     case C_TYD:
       v = x->tqd[i];
       break;
-    case C_P:
-      v = o->momentum[i];
-      break;
-    case C_L:
-      v = o->angmom[i];
-      break;
-    case C_EK:
-      v = o->energy_kinetic;
-      break;
-    case C_EE:
-      v = o->energy_elastic;
-      break;
-    case C_ET:
-      v = o->energy_kinetic + o->energy_elastic;
-      break;
-    case C_WI:
-      v = o->work_input;
-      break;
-    case C_WD:
-      v = o->work_damping;
-      break;
-    case C_EEP:
-      v = i < 3 ? o->ee_pos[i] : o->ee_euler[i - 3];
-      break;
-    case C_TIP:
-      v = fmb_data_tip_deflection(m, c->d, i);
-      break;
-    case C_TAU:
+    case FMB_COL_TAU:
       for (int j = 0; j < c->sc->n_ctrl; j++)
         if (c->ctrl[j] == i)
           v = -c->sc->kp * (s[i] - c->sc->ctrl_ref[j]) - c->sc->kd * s[ny + i];
@@ -903,34 +813,19 @@ static fmb_status write_row(FILE *fp, const phase_ctx *c, const col *cols, int n
     case C_LOSS:
       v = x->loss;
       break;
+    default:
+      v = fmb_column_value(m, c->d, o, cols[k].kind, i);
+      break;
     }
-    fprintf(fp, k ? ",%.17g" : "%.17g", v);
+    fmb_csv_put(fp, k == 0, v);
   }
   fputc('\n', fp);
   return ferror(fp) ? FMB_ERR_IO : FMB_OK;
 }
 
-/* bounded copy: long messages are truncated, without a format-truncation warning */
-static void copy_bounded(char *dst, size_t n, const char *src) {
-  size_t k = strlen(src);
-  if (k >= n)
-    k = n - 1;
-  memcpy(dst, src, k);
-  dst[k] = '\0';
-}
-
+/* An error of the run, naming where (a field, a body or the CSV) */
 static fmb_status run_fail(fmb_error *err, fmb_status st, const char *where, const char *msg) {
-  fmb_error_clear(err);
-  err->status = st;
-  copy_bounded(err->where, sizeof err->where, where);
-  copy_bounded(err->msg, sizeof err->msg, msg);
-  return st;
-}
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+  return fmb_error_set(err, st, "", where, msg);
 }
 
 static double n3(const double *v) {
@@ -1015,15 +910,13 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
       st = run_fail(err, FMB_ERR_IO, rep->run.out_path, msg);
       goto done;
     }
-    for (int k = 0; k < nc; k++)
-      fprintf(fp, k ? ",%s" : "%s", names[k]);
-    fputc('\n', fp);
+    fmb_csv_write_header(fp, names, nc);
   }
   long nsteps = (long)ceil(tf / dt - 1e-9);
   rep->run.dt = dt;
   rep->clearance_min = INFINITY;
   rep->t_first_warning = NAN;
-  double t0 = now_s(), Rw[9], pw[3], loss = 0, last_euler[3] = {0, 0, 0};
+  double t0 = fmb_now_s(), Rw[9], pw[3], loss = 0, last_euler[3] = {0, 0, 0};
   int comp = -1;
   fmb_outputs o0, o;
   double pmax = 0, lmax = 0, dp = 0, dl = 0;
@@ -1164,7 +1057,7 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   }
   if (c.contact_fail && st != FMB_OK)
     *err = c.contact_err;
-  rep->run.wall_s = now_s() - t0;
+  rep->run.wall_s = fmb_now_s() - t0;
   rep->run.t_end = d->t;
   rep->run.momentum_drift = dp / fmax(fmax(n3(o0.momentum), pmax), 1e-300);
   rep->run.angmom_drift = dl / fmax(fmax(n3(o0.angmom), lmax), 1e-300);

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "flexmb/compare.h"
+#include "run_common.h"
 
 static fmb_status fail(fmb_error *err, fmb_status st, const char *file, long line,
                        const char *where, const char *fmt, ...) {
@@ -42,20 +43,6 @@ int fmb_trace_find(const fmb_trace *tr, const char *name) {
     if (!strcmp(tr->names[c], name))
       return c;
   return -1;
-}
-
-/* Trim s in place (spaces, a trailing '\r', surrounding double quotes); returns the start. */
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s))
-    s++;
-  size_t n = strlen(s);
-  while (n && isspace((unsigned char)s[n - 1]))
-    s[--n] = '\0';
-  if (n >= 2 && s[0] == '"' && s[n - 1] == '"') {
-    s[n - 1] = '\0';
-    s++;
-  }
-  return s;
 }
 
 static int count_fields(const char *s) {
@@ -158,7 +145,7 @@ fmb_trace *fmb_trace_load(const char *path, fmb_error *err) {
     char *e = strchr(s, ',');
     if (e)
       *e = '\0';
-    char *nm = trim(s);
+    char *nm = fmb_csv_trim(s);
     if (!*nm || strlen(nm) >= FMB_NAME_MAX) {
       fail(err, FMB_ERR_INPUT, path, line, "header",
            "column %d of the header has an empty or too long name", c + 1);
@@ -215,7 +202,7 @@ fmb_trace *fmb_trace_load(const char *path, fmb_error *err) {
       char *e = strchr(s, ',');
       if (e)
         *e = '\0';
-      char *f = trim(s), *end;
+      char *f = fmb_csv_trim(s), *end;
       errno = 0;
       row[c] = strtod(f, &end);
       if (!*f || *end) {

@@ -8,6 +8,7 @@
 
 #include "flexmb/flexmb.h"
 #include "model_internal.h"
+#include "run_common.h"
 
 struct fmb_stepper {
   fmb_method method;
@@ -137,26 +138,20 @@ static int mb_rhs(double t, const double *y, double *ydot, void *user) {
   return fmb_forward(c->m, c->d, t, y, ydot, c->err) == FMB_OK ? 0 : -1;
 }
 
-fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
-  mb_ctx c = {m, d, err};
-  /* step a copy so that a failed step leaves the last good state in d */
-  double *y = d->scratch_state;
-  for (int i = 0; i < m->nstate; i++)
-    y[i] = d->state[i];
-  if (fmb_stepper_step(s, mb_rhs, &c, d->t, h, y) != 0)
-    return err ? err->status : FMB_ERR_NUMERIC;
-  /* a step may jump over the Euler-angle singularity band: cos(beta) changing sign means
-   * the attitude passed through beta = +-pi/2 (eq. 18 singular), which is not tolerated */
+/* cos(beta) changing sign between two states means the attitude passed through
+ * beta = +-pi/2 (eq. 18 singular), which is not tolerated */
+fmb_status fmb_euler_band_check(const fmb_model *m, const double *from, const double *to, double t,
+                                fmb_error *err) {
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *hj = &m->hinge[j];
     if (hj->type != FMB_HINGE_FREE)
       continue;
-    double b0 = d->state[hj->yoff + 4], b1 = y[hj->yoff + 4];
+    double b0 = from[hj->yoff + 4], b1 = to[hj->yoff + 4];
     if (cos(b0) * cos(b1) <= 0.0) {
       if (err) {
         fmb_error_clear(err);
         err->status = FMB_ERR_NUMERIC;
-        err->time = d->t + h;
+        err->time = t;
         snprintf(err->where, sizeof err->where, "%s", hj->name);
         snprintf(err->msg, sizeof err->msg,
                  "Euler-angle singularity: beta went from %.6f to %.6f rad, through +-pi/2, "
@@ -166,6 +161,21 @@ fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, f
       return FMB_ERR_NUMERIC;
     }
   }
+  return FMB_OK;
+}
+
+fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
+  mb_ctx c = {m, d, err};
+  /* step a copy so that a failed step leaves the last good state in d */
+  double *y = d->scratch_state;
+  for (int i = 0; i < m->nstate; i++)
+    y[i] = d->state[i];
+  if (fmb_stepper_step(s, mb_rhs, &c, d->t, h, y) != 0)
+    return err ? err->status : FMB_ERR_NUMERIC;
+  /* a step may jump over the Euler-angle singularity band */
+  fmb_status st = fmb_euler_band_check(m, d->state, y, d->t + h, err);
+  if (st != FMB_OK)
+    return st;
   for (int i = 0; i < m->nstate; i++)
     d->state[i] = y[i];
   d->t += h;

@@ -12,9 +12,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "number_format.h"
 #include "flexmb/mission.h"
+#include "run_common.h"
 
 struct fmb_loop {
   const fmb_model *m;
@@ -370,44 +371,24 @@ static int mission_controller(double t, const double *state, double *tau, double
 
 /* CSV columns of a mission: those of fmb_csv_columns plus target pose and phi. */
 enum {
-  MC_T,
-  MC_Y,
-  MC_YD,
-  MC_P,
-  MC_L,
-  MC_EK,
-  MC_EE,
-  MC_ET,
-  MC_WI,
-  MC_WD,
-  MC_EEP,
-  MC_TIP,
-  MC_TAU,
-  MC_TGT,
+  MC_TGT = FMB_COL_STANDARD_END, /* target_x/y/z/alpha/beta/gamma (idx 0-5) */
   MC_PHI
 };
 typedef struct {
   int kind, idx;
 } mcol;
 
-static void tip_name(const fmb_model *m, int b, char *buf, size_t n) {
-  const char *nm = fmb_model_body_name(m, b);
-  const char *dg = (nm[0] == 'B' && nm[1] >= '0' && nm[1] <= '9') ? nm + 1 : nm;
-  snprintf(buf, n, "tip%.*s_y", FMB_NAME_MAX - 8, dg);
-}
-
 static int map_column(const fmb_model *m, const char *name, mcol *c) {
-  static const char *const xyz[3] = {"x", "y", "z"};
   static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
   static const struct {
     const char *name;
     int kind;
-  } fixed[] = {{"t", MC_T},
-               {"energy_kinetic", MC_EK},
-               {"energy_elastic", MC_EE},
-               {"energy_total", MC_ET},
-               {"work_input", MC_WI},
-               {"work_damping", MC_WD},
+  } fixed[] = {{"t", FMB_COL_T},
+               {"energy_kinetic", FMB_COL_EK},
+               {"energy_elastic", FMB_COL_EE},
+               {"energy_total", FMB_COL_ET},
+               {"work_input", FMB_COL_WI},
+               {"work_damping", FMB_COL_WD},
                {"phi", MC_PHI}};
   char buf[FMB_NAME_MAX + 16];
   c->idx = 0;
@@ -416,32 +397,23 @@ static int map_column(const fmb_model *m, const char *name, mcol *c) {
       return c->kind = fixed[k].kind, 1;
   int iy = fmb_model_find_coord(m, name);
   if (iy >= 0)
-    return c->kind = MC_Y, c->idx = iy, 1;
+    return c->kind = FMB_COL_Y, c->idx = iy, 1;
   if (name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
-    return c->kind = MC_YD, c->idx = iy, 1;
+    return c->kind = FMB_COL_YD, c->idx = iy, 1;
   if (!strncmp(name, "tau_", 4) && (iy = fmb_model_find_coord(m, name + 4)) >= 0)
-    return c->kind = MC_TAU, c->idx = iy, 1;
-  for (int k = 0; k < 3; k++) {
-    snprintf(buf, sizeof buf, "momentum_%s", xyz[k]);
-    if (!strcmp(name, buf))
-      return c->kind = MC_P, c->idx = k, 1;
-    snprintf(buf, sizeof buf, "angmom_%s", xyz[k]);
-    if (!strcmp(name, buf))
-      return c->kind = MC_L, c->idx = k, 1;
-  }
+    return c->kind = FMB_COL_TAU, c->idx = iy, 1;
+  if (fmb_column_parse_vector(name, &c->kind, &c->idx))
+    return 1;
   for (int k = 0; k < 6; k++) {
-    snprintf(buf, sizeof buf, "ee_%s", pose[k]);
-    if (!strcmp(name, buf))
-      return c->kind = MC_EEP, c->idx = k, 1;
     snprintf(buf, sizeof buf, "target_%s", pose[k]);
     if (!strcmp(name, buf))
       return c->kind = MC_TGT, c->idx = k, 1;
   }
   for (int b = 0; b < fmb_model_nbody(m); b++)
     if (fmb_model_body_has_tip(m, b)) {
-      tip_name(m, b, buf, sizeof buf);
+      fmb_tip_column_name(m, b, buf, sizeof buf);
       if (!strcmp(name, buf))
-        return c->kind = MC_TIP, c->idx = b, 1;
+        return c->kind = FMB_COL_TIP, c->idx = b, 1;
     }
   return 0;
 }
@@ -511,12 +483,6 @@ static void to_base_frame(const fmb_data *d, int base, const double p[3], const 
   }
 }
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 #define MC_MAX 1024
 
 typedef struct run_bufs {
@@ -584,7 +550,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   run_bufs *rb = NULL;
   FILE *fp = NULL;
   double *state0 = NULL, *tq = NULL, *lam = NULL, *samples = NULL;
-  double pref = 0, lref = 0, ps = 0, ls = 0, dp = 0, dl = 0, t0w = now_s();
+  double pref = 0, lref = 0, ps = 0, ls = 0, dp = 0, dl = 0, t0w = fmb_now_s();
   ik = fmb_ik_create(m, nj, ms->joint_iy, ms->task_body, ms->task_offset, ms->task_rot, err);
   rb = malloc(sizeof *rb);
   state0 = malloc(sizeof(double) * (size_t)fmb_model_nstate(m));
@@ -722,9 +688,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
       st = run_fail(err, FMB_ERR_IO, sum->csv_path, "", "cannot open the CSV for writing%.0s", 0);
       goto done;
     }
-    for (int k = 0; k < ncols; k++)
-      fprintf(fp, k ? ",%s" : "%s", rb->names[k]);
-    fputc('\n', fp);
+    fmb_csv_write_header(fp, rb->names, ncols);
   }
 
   /* --- summary bookkeeping --- */
@@ -732,7 +696,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   for (int b = 0; b < nb && sum->n_tips < FMB_MISSION_MAX_TIPS; b++)
     if (fmb_model_body_has_tip(m, b)) {
       tipb[sum->n_tips] = b;
-      tip_name(m, b, sum->tip_column[sum->n_tips], FMB_NAME_MAX);
+      fmb_tip_column_name(m, b, sum->tip_column[sum->n_tips], FMB_NAME_MAX);
       sum->n_tips++;
     }
   sum->n_joints = nj;
@@ -828,48 +792,11 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
     if (fp && (k % every == 0 || k == nsteps)) {
       double eul[3];
       fmb_matrix_to_euler_xyz(Rt, eul);
-      const double *s = fmb_data_state_const(d);
       for (int cc = 0; cc < ncols; cc++) {
         int i = rb->cols[cc].idx;
         double v = 0;
         switch (rb->cols[cc].kind) {
-        case MC_T:
-          v = t;
-          break;
-        case MC_Y:
-          v = s[i];
-          break;
-        case MC_YD:
-          v = s[ny + i];
-          break;
-        case MC_P:
-          v = o.momentum[i];
-          break;
-        case MC_L:
-          v = o.angmom[i];
-          break;
-        case MC_EK:
-          v = o.energy_kinetic;
-          break;
-        case MC_EE:
-          v = o.energy_elastic;
-          break;
-        case MC_ET:
-          v = o.energy_kinetic + o.energy_elastic;
-          break;
-        case MC_WI:
-          v = o.work_input;
-          break;
-        case MC_WD:
-          v = o.work_damping;
-          break;
-        case MC_EEP:
-          v = i < 3 ? o.ee_pos[i] : o.ee_euler[i - 3];
-          break;
-        case MC_TIP:
-          v = fmb_data_tip_deflection(m, d, i);
-          break;
-        case MC_TAU:
+        case FMB_COL_TAU:
           v = tq[i];
           break;
         case MC_TGT:
@@ -878,8 +805,11 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
         case MC_PHI:
           v = phi;
           break;
+        default:
+          v = fmb_column_value(m, d, &o, rb->cols[cc].kind, i);
+          break;
         }
-        fprintf(fp, cc ? ",%.17g" : "%.17g", v);
+        fmb_csv_put(fp, cc == 0, v);
       }
       fputc('\n', fp);
       if (ferror(fp)) {
@@ -903,7 +833,7 @@ done:
     sum->momentum_drift = dp / fmax(fmax(pref, ps), 1e-300);
     sum->angmom_drift = dl / fmax(fmax(lref, ls), 1e-300);
   }
-  sum->wall_s = now_s() - t0w;
+  sum->wall_s = fmb_now_s() - t0w;
   if (fp && fclose(fp) != 0 && st == FMB_OK)
     st = run_fail(err, FMB_ERR_IO, sum->csv_path, "", "error writing the CSV%.0s", 0);
   if (csv_path && fp) {

@@ -185,6 +185,21 @@ static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, c
   return FMB_OK;
 }
 
+/* The default hold list: every revolute coordinate that is not one of the joints. */
+static void default_hold(const fmb_model *m, fmb_mission *ms) {
+  int nh = 0;
+  for (int j = 0; j < fmb_model_nhinge(m); j++) {
+    if (fmb_model_hinge_type(m, j) != FMB_HINGE_REVOLUTE)
+      continue;
+    int c = fmb_model_hinge_yoff(m, j), is_joint = 0;
+    for (int k = 0; k < ms->n_joints; k++)
+      is_joint |= ms->joint_iy[k] == c;
+    if (!is_joint && nh < FMB_MISSION_MAX_JOINTS)
+      ms->hold_iy[nh++] = c;
+  }
+  ms->n_hold = nh;
+}
+
 static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
   const fmb_model *m = sc->model;
   memset(ms, 0, sizeof *ms);
@@ -214,15 +229,7 @@ static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
   }
   ms->lock_after_motion = 1;
   /* default hold: every revolute coordinate that is not a joint (the solar-wing hinges) */
-  for (int j = 0; j < fmb_model_nhinge(m); j++) {
-    if (fmb_model_hinge_type(m, j) != FMB_HINGE_REVOLUTE)
-      continue;
-    int c = fmb_model_hinge_yoff(m, j), is_joint = 0;
-    for (int k = 0; k < ms->n_joints; k++)
-      is_joint |= ms->joint_iy[k] == c;
-    if (!is_joint && ms->n_hold < FMB_MISSION_MAX_JOINTS)
-      ms->hold_iy[ms->n_hold++] = c;
-  }
+  default_hold(m, ms);
   ms->base = FMB_BASE_FREE;
   ms->base_gains.kp = 1000.0;
   ms->base_gains.kd = 2000.0;
@@ -345,17 +352,28 @@ static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy
   return FMB_OK;
 }
 
+/* A section mission.<field> with a mode: a mapping of the allowed keys whose "mode" is one of
+ * modes (*k its index); *line becomes the section's line. */
+static fmb_status mode_section(const fmb_yaml *y, struct fy_node *n, int *line, const char *field,
+                               const char *const *keys, const char *const *modes, int *k) {
+  char w[32];
+  snprintf(w, sizeof w, "mission.%s", field);
+  fmb_status st = fmb_yaml_map(y, n, *line, "mission", field);
+  if (st)
+    return st;
+  *line = fmb_yaml_line(n, *line);
+  if ((st = fmb_yaml_check_keys(y, n, *line, w, keys)))
+    return st;
+  return choice(y, n, w, "mode", modes, k);
+}
+
 static fmb_status read_control(const fmb_yaml *y, struct fy_node *c, int line, fmb_mission *ms) {
   const char *w = "mission.control";
   static const char *const modes[] = {"prescribed", "computed_torque", NULL};
   fmb_status st;
   int k = 0, has_rate, has_period;
   double rate = 0, period = 0;
-  if ((st = fmb_yaml_map(y, c, line, "mission", "control")))
-    return st;
-  line = fmb_yaml_line(c, line);
-  if ((st = fmb_yaml_check_keys(y, c, line, w, control_keys)) ||
-      (st = choice(y, c, w, "mode", modes, &k)))
+  if ((st = mode_section(y, c, &line, "control", control_keys, modes, &k)))
     return st;
   ms->control = k ? FMB_CONTROL_COMPUTED_TORQUE : FMB_CONTROL_PRESCRIBED;
   if ((st = opt_num(y, c, w, "rate_hz", &rate, &has_rate)) ||
@@ -381,11 +399,7 @@ static fmb_status read_base(const fmb_yaml *y, struct fy_node *b, int line, fmb_
   static const char *const modes[] = {"free", "attitude_hold", NULL};
   fmb_status st;
   int k = 0;
-  if ((st = fmb_yaml_map(y, b, line, "mission", "base")))
-    return st;
-  line = fmb_yaml_line(b, line);
-  if ((st = fmb_yaml_check_keys(y, b, line, w, base_keys)) ||
-      (st = choice(y, b, w, "mode", modes, &k)))
+  if ((st = mode_section(y, b, &line, "base", base_keys, modes, &k)))
     return st;
   ms->base = k ? FMB_BASE_ATTITUDE_HOLD : FMB_BASE_FREE;
   fmb_attitude_hold *g = &ms->base_gains;
@@ -430,18 +444,7 @@ static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct
     if ((st = coord_list(y, m, n, kl, "mission", "hold", &ms->n_hold, ms->hold_iy)))
       return st;
   } else {
-    /* default: revolute coordinates that are not joints (recomputed for a custom joint list) */
-    int nh = 0;
-    for (int j = 0; j < fmb_model_nhinge(m); j++) {
-      if (fmb_model_hinge_type(m, j) != FMB_HINGE_REVOLUTE)
-        continue;
-      int c = fmb_model_hinge_yoff(m, j), is_joint = 0;
-      for (int k = 0; k < ms->n_joints; k++)
-        is_joint |= ms->joint_iy[k] == c;
-      if (!is_joint && nh < FMB_MISSION_MAX_JOINTS)
-        ms->hold_iy[nh++] = c;
-    }
-    ms->n_hold = nh;
+    default_hold(m, ms); /* recomputed for a custom joint list */
   }
   for (int k = 0; k < ms->n_hold; k++)
     for (int j = 0; j < ms->n_joints; j++)

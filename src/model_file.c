@@ -473,10 +473,12 @@ static fmb_status hinge_fn(const fmb_yaml *y, struct fy_node *item, int i, int l
   return read_hinge(y, item, i, line, h);
 }
 
-static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, fmb_model_spec *spec) {
+static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_model_spec *spec = obj;
   fmb_status st;
   struct fy_node *n;
   int line;
+  snprintf(spec->file, sizeof spec->file, "%s", y->file);
   if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
     return st;
   if ((st = fmb_yaml_header(y, root, "flexmb-model")))
@@ -511,6 +513,10 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, fmb_model_
   return FMB_OK;
 }
 
+static void spec_destroy(void *spec) {
+  fmb_model_spec_free(spec);
+}
+
 fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
   fmb_error local;
   if (!err)
@@ -526,21 +532,7 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
                   FMB_PATH_MAX - 1);
     return NULL;
   }
-  struct fy_node *root;
-  if (fmb_yaml_open(&y, path, err, &root))
-    return NULL;
-  fmb_model_spec *spec = calloc(1, sizeof *spec);
-  fmb_status st = spec ? FMB_OK : fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if (!st) {
-    snprintf(spec->file, sizeof spec->file, "%s", path);
-    st = read_model(&y, root, spec);
-  }
-  fmb_yaml_close(&y);
-  if (st) {
-    fmb_model_spec_free(spec);
-    return NULL;
-  }
-  return spec;
+  return fmb_yaml_load(path, err, "model file", sizeof(fmb_model_spec), read_model, spec_destroy);
 }
 
 fmb_model *fmb_model_load(const char *path, fmb_error *err) {

@@ -125,18 +125,11 @@ int fmb_format_double(char *buf, double x) {
   return (int)(p - buf);
 }
 
-void fmb_csv_write_values(FILE *fp, const double *v, int n) {
-  char line[32 * 64];
-  int len = 0;
-  for (int i = 0; i < n; i++) {
-    if (len > (int)sizeof line - 40) {
-      fwrite(line, 1, (size_t)len, fp);
-      len = 0;
-    }
-    if (i)
-      line[len++] = ',';
-    len += fmb_format_double(line + len, v[i]);
-  }
-  line[len++] = '\n';
-  fwrite(line, 1, (size_t)len, fp);
+void fmb_csv_put(FILE *fp, int first, double v) {
+  char buf[40];
+  int n = 0;
+  if (!first)
+    buf[n++] = ',';
+  n += fmb_format_double(buf + n, v);
+  fwrite(buf, 1, (size_t)n, fp);
 }

@@ -7,7 +7,7 @@
 /* Writes x with 17 significant digits in the layout of %.17g (at most 25 chars + NUL) and
  * returns the length. The text reads back (strtod) to exactly x. */
 int fmb_format_double(char *buf, double x);
-/* One CSV row: the values separated by commas, then a newline. */
-void fmb_csv_write_values(FILE *fp, const double *v, int n);
+/* One CSV field: a comma unless it is the first of its row, then the value. */
+void fmb_csv_put(FILE *fp, int first, double v);
 
 #endif

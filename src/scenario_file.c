@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "run_common.h"
+#include "scenario_read.h"
 #include "yaml_read.h"
 
 static const char *const top_keys[] = {"format",
@@ -78,17 +80,8 @@ static int csv_split(char *line, char **fields, int maxf) {
     char *end = strchr(s, ',');
     if (end)
       *end = '\0';
-    while (isspace((unsigned char)*s))
-      s++;
-    size_t len = strlen(s);
-    while (len && isspace((unsigned char)s[len - 1]))
-      s[--len] = '\0';
-    if (len >= 2 && s[0] == '"' && s[len - 1] == '"') {
-      s[len - 1] = '\0';
-      s++;
-    }
     if (n < maxf)
-      fields[n] = s;
+      fields[n] = fmb_csv_trim(s);
     n++;
     if (!end)
       break;
@@ -361,6 +354,18 @@ static void coord_list(const fmb_model *m, char *buf, size_t bufsz) {
   }
 }
 
+int fmb_scenario_initial_coord(const fmb_model *m, const char *key, char *name, size_t namesz,
+                               int *rate, int *deg) {
+  size_t len = strlen(key);
+  *deg = len > 4 && !strcmp(key + len - 4, "_deg");
+  snprintf(name, namesz, "%.*s", (int)(*deg ? len - 4 : len), key);
+  int iy = fmb_model_find_coord(m, name);
+  *rate = 0;
+  if (iy < 0 && name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
+    *rate = 1;
+  return iy;
+}
+
 static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
   const fmb_model *m = sc->model;
   int ny = fmb_model_ny(m);
@@ -379,12 +384,7 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
     if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
       break;
     snprintf(where, sizeof where, "initial.%s", key);
-    size_t len = strlen(key);
-    int deg = len > 4 && !strcmp(key + len - 4, "_deg");
-    snprintf(name, sizeof name, "%.*s", (int)(deg ? len - 4 : len), key);
-    int iy = fmb_model_find_coord(m, name), rate = 0;
-    if (iy < 0 && name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
-      rate = 1;
+    int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
     if (iy < 0 || iy >= ny) {
       char list[600];
       coord_list(m, list, sizeof list);
@@ -489,22 +489,30 @@ static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, 
  * The scenario
  * ------------------------------------------------------------------------------------- */
 
-static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+fmb_status fmb_scenario_model_path(const fmb_yaml *y, struct fy_node *root, char *path,
+                                   size_t pathsz, int *line) {
   struct fy_node *n;
-  int line;
   char rel[FMB_PATH_MAX];
-  fmb_status st = fmb_yaml_require(y, root, 1, "", "model", &n, &line);
+  fmb_status st = fmb_yaml_require(y, root, 1, "", "model", &n, line);
   if (!st)
-    st = fmb_yaml_string(y, n, line, "", "model", rel, sizeof rel);
+    st = fmb_yaml_string(y, n, *line, "", "model", rel, sizeof rel);
   if (st)
     return st;
-  if (fmb_path_join_dir(y->file, rel, sc->model_file, sizeof sc->model_file))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "model path is too long");
-  FILE *fp = fopen(sc->model_file, "rb");
+  if (fmb_path_join_dir(y->file, rel, path, pathsz))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "model path is too long");
+  FILE *fp = fopen(path, "rb");
   if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "cannot open model file '%s': %s",
-                         sc->model_file, strerror(errno));
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "cannot open model file '%s': %s", path,
+                         strerror(errno));
   fclose(fp);
+  return FMB_OK;
+}
+
+static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+  int line;
+  fmb_status st = fmb_scenario_model_path(y, root, sc->model_file, sizeof sc->model_file, &line);
+  if (st)
+    return st;
   sc->model = fmb_model_load(sc->model_file, y->err);
   if (!sc->model) {
     fmb_error *e = y->err;
@@ -515,10 +523,12 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
   return FMB_OK;
 }
 
-static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_scenario *sc = obj;
   fmb_status st;
   struct fy_node *n;
   int line, present;
+  snprintf(sc->file, sizeof sc->file, "%s", y->file);
   if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
     return st;
   if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
@@ -662,29 +672,11 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, fmb_sce
   return FMB_OK;
 }
 
+static void scenario_destroy(void *sc) {
+  fmb_scenario_free(sc);
+}
+
 fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err) {
-  fmb_error local;
-  if (!err)
-    err = &local;
-  fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL};
-  if (!path || strlen(path) >= FMB_PATH_MAX) {
-    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no scenario file given, or its path is too long");
-    return NULL;
-  }
-  struct fy_node *root;
-  if (fmb_yaml_open(&y, path, err, &root))
-    return NULL;
-  fmb_scenario *sc = calloc(1, sizeof *sc);
-  fmb_status st = sc ? FMB_OK : fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if (!st) {
-    snprintf(sc->file, sizeof sc->file, "%s", path);
-    st = read_scenario(&y, root, sc);
-  }
-  fmb_yaml_close(&y);
-  if (st) {
-    fmb_scenario_free(sc);
-    return NULL;
-  }
-  return sc;
+  return fmb_yaml_load(path, err, "scenario file", sizeof(fmb_scenario), read_scenario,
+                       scenario_destroy);
 }

@@ -5,27 +5,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "number_format.h"
 #include "flexmb/run.h"
 #include "model_internal.h"
+#include "run_common.h"
 #include "sundials_integrators.h"
-
-enum {
-  COL_T,
-  COL_Y,
-  COL_YD,
-  COL_P,
-  COL_L,
-  COL_EK,
-  COL_EE,
-  COL_ET,
-  COL_WI,
-  COL_WD,
-  COL_EEP,
-  COL_TIP,
-  COL_TAU
-};
 
 typedef struct {
   int kind;
@@ -51,35 +36,36 @@ static int enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], colspec *s
   } while (0)
   static const char *xyz[3] = {"x", "y", "z"};
   static const char *eul[3] = {"alpha", "beta", "gamma"};
-  ADD(COL_T, 0, "t");
+  ADD(FMB_COL_T, 0, "t");
   for (int i = 0; i < m->ny; i++)
-    ADD(COL_Y, i, "%s", m->coord_name[i]);
+    ADD(FMB_COL_Y, i, "%s", m->coord_name[i]);
   for (int i = 0; i < m->ny; i++)
-    ADD(COL_YD, i, "d%.*s", FMB_NAME_MAX - 2, m->coord_name[i]);
+    ADD(FMB_COL_YD, i, "d%.*s", FMB_NAME_MAX - 2, m->coord_name[i]);
   for (int k = 0; k < 3; k++)
-    ADD(COL_P, k, "momentum_%s", xyz[k]);
+    ADD(FMB_COL_P, k, "momentum_%s", xyz[k]);
   for (int k = 0; k < 3; k++)
-    ADD(COL_L, k, "angmom_%s", xyz[k]);
-  ADD(COL_EK, 0, "energy_kinetic");
-  ADD(COL_EE, 0, "energy_elastic");
-  ADD(COL_ET, 0, "energy_total");
-  ADD(COL_WI, 0, "work_input");
-  ADD(COL_WD, 0, "work_damping");
+    ADD(FMB_COL_L, k, "angmom_%s", xyz[k]);
+  ADD(FMB_COL_EK, 0, "energy_kinetic");
+  ADD(FMB_COL_EE, 0, "energy_elastic");
+  ADD(FMB_COL_ET, 0, "energy_total");
+  ADD(FMB_COL_WI, 0, "work_input");
+  ADD(FMB_COL_WD, 0, "work_damping");
   if (m->has_ee) {
     for (int k = 0; k < 3; k++)
-      ADD(COL_EEP, k, "ee_%s", xyz[k]);
+      ADD(FMB_COL_EEP, k, "ee_%s", xyz[k]);
     for (int k = 0; k < 3; k++)
-      ADD(COL_EEP, 3 + k, "ee_%s", eul[k]);
+      ADD(FMB_COL_EEP, 3 + k, "ee_%s", eul[k]);
   }
   for (int b = 0; b < m->n; b++)
     if (m->body[b].has_tip) {
-      const char *nm = m->body[b].name;
-      const char *dg = (nm[0] == 'B' && nm[1] >= '0' && nm[1] <= '9') ? nm + 1 : nm;
-      ADD(COL_TIP, b, "tip%.*s_y", FMB_NAME_MAX - 8, dg);
+      char tip[FMB_NAME_MAX];
+      fmb_tip_column_name(m, b, tip, sizeof tip);
+      ADD(FMB_COL_TIP, b, "%s", tip);
     }
   for (int j = 0; j < m->n; j++)
     if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
-      ADD(COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6, m->coord_name[m->hinge[j].yoff]);
+      ADD(FMB_COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
+          m->coord_name[m->hinge[j].yoff]);
 #undef ADD
   return c;
 }
@@ -88,40 +74,12 @@ int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max) {
   return enumerate(m, names, NULL, max);
 }
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* bounded copy that truncates long messages without a format-truncation warning */
-static void copy_str(char *dst, size_t n, const char *src) {
-  size_t k = strlen(src ? src : "");
-  if (k >= n)
-    k = n - 1;
-  memcpy(dst, src ? src : "", k);
-  dst[k] = '\0';
-}
-
-static fmb_status set_err(fmb_error *err, fmb_status st, const char *file, const char *where,
-                          const char *msg) {
-  fmb_error_clear(err);
-  err->status = st;
-  copy_str(err->file, sizeof err->file, file);
-  copy_str(err->where, sizeof err->where, where);
-  copy_str(err->msg, sizeof err->msg, msg);
-  return st;
-}
-
-/* One CSV row at the state in d. */
+/* One CSV row at the state in d, whose outputs o the caller has just evaluated. */
 static fmb_status write_row(FILE *fp, const fmb_model *m, fmb_data *d, const colspec *cols,
-                            int ncols, fmb_outputs *o, fmb_error *err) {
-  fmb_status st = fmb_outputs_eval(m, d, o, err);
-  if (st != FMB_OK)
-    return st;
+                            int ncols, const fmb_outputs *o) {
   int need_tau = 0;
   for (int c = 0; c < ncols; c++)
-    need_tau |= cols[c].kind == COL_TAU;
+    need_tau |= cols[c].kind == FMB_COL_TAU;
   if (need_tau) {
     memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
     memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
@@ -129,50 +87,9 @@ static fmb_status write_row(FILE *fp, const fmb_model *m, fmb_data *d, const col
       d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
   }
   for (int c = 0; c < ncols; c++) {
-    double v = 0;
-    int i = cols[c].idx;
-    switch (cols[c].kind) {
-    case COL_T:
-      v = d->t;
-      break;
-    case COL_Y:
-      v = d->state[i];
-      break;
-    case COL_YD:
-      v = d->state[m->ny + i];
-      break;
-    case COL_P:
-      v = o->momentum[i];
-      break;
-    case COL_L:
-      v = o->angmom[i];
-      break;
-    case COL_EK:
-      v = o->energy_kinetic;
-      break;
-    case COL_EE:
-      v = o->energy_elastic;
-      break;
-    case COL_ET:
-      v = o->energy_kinetic + o->energy_elastic;
-      break;
-    case COL_WI:
-      v = o->work_input;
-      break;
-    case COL_WD:
-      v = o->work_damping;
-      break;
-    case COL_EEP:
-      v = i < 3 ? o->ee_pos[i] : o->ee_euler[i - 3];
-      break;
-    case COL_TIP:
-      v = fmb_data_tip_deflection(m, d, i);
-      break;
-    case COL_TAU:
-      v = d->tau[i];
-      break;
-    }
-    fprintf(fp, c ? ",%.17g" : "%.17g", v);
+    double v = cols[c].kind == FMB_COL_TAU ? d->tau[cols[c].idx]
+                                           : fmb_column_value(m, d, o, cols[c].kind, cols[c].idx);
+    fmb_csv_put(fp, c == 0, v);
   }
   fputc('\n', fp);
   return ferror(fp) ? FMB_ERR_IO : FMB_OK;
@@ -199,7 +116,7 @@ static fmb_status coupled_omega_max(const fmb_model *m, fmb_data *d, const doubl
   size_t nn = (size_t)ny * (size_t)ny;
   double *K = calloc(2 * nn + (size_t)m->nstate + (size_t)ny, sizeof(double));
   if (!K)
-    return set_err(err, FMB_ERR_NOMEM, "", "", "out of memory");
+    return fmb_error_set(err, FMB_ERR_NOMEM, "", "", "out of memory");
   double *Z = K + nn, *dstate = Z + nn, *lam = dstate + m->nstate;
   fmb_status st = fmb_forward(m, d, 0.0, state0, dstate, err);
   if (st == FMB_OK) {
@@ -252,8 +169,8 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   rep->method = method;
   char msg[1400];
   if (!(dt > 0) || !isfinite(dt) || !(tf > 0) || !isfinite(tf) || every < 1)
-    return set_err(err, FMB_ERR_INPUT, sc->file, "dt",
-                   "dt and t_final must be finite and > 0, output_every >= 1");
+    return fmb_error_set(err, FMB_ERR_INPUT, sc->file, "dt",
+                         "dt and t_final must be finite and > 0, output_every >= 1");
   /* Stability guard for the stiffest mode: explicit RK4/Gill is stable for
    * |lambda| dt below about 2.8 on the imaginary axis. (The adaptive SUNDIALS methods
    * choose their own steps; dt is only their output interval.) */
@@ -267,14 +184,14 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
                  "modes",
                  dt, k + 1, m->body[b].name, w / (2 * M_PI), w * dt, opt.max_omega_dt,
                  opt.max_omega_dt / w);
-        return set_err(err, FMB_ERR_INPUT, sc->file, m->body[b].name, msg);
+        return fmb_error_set(err, FMB_ERR_INPUT, sc->file, m->body[b].name, msg);
       }
     }
   int nall = enumerate(m, NULL, NULL, 0);
   colspec allc[1024];
   char(*alln)[FMB_NAME_MAX] = NULL;
   if (nall > 1024)
-    return set_err(err, FMB_ERR_INPUT, sc->file, "columns", "too many columns");
+    return fmb_error_set(err, FMB_ERR_INPUT, sc->file, "columns", "too many columns");
   char names[1024][FMB_NAME_MAX];
   alln = names;
   enumerate(m, alln, allc, nall);
@@ -289,7 +206,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
       if (found < 0) {
         snprintf(msg, sizeof msg, "unknown output column '%s' (see flexmb run --help)",
                  sc->columns[c]);
-        return set_err(err, FMB_ERR_INPUT, sc->file, "columns", msg);
+        return fmb_error_set(err, FMB_ERR_INPUT, sc->file, "columns", msg);
       }
       cols[ncols++] = allc[found];
     }
@@ -315,7 +232,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
                "fewer modes",
                dt, wc / (2 * M_PI), m->omega_max / (2 * M_PI), wc * dt, opt.max_omega_dt,
                opt.max_omega_dt / wc);
-      gst = set_err(err, FMB_ERR_INPUT, sc->file, "dt", msg);
+      gst = fmb_error_set(err, FMB_ERR_INPUT, sc->file, "dt", msg);
     }
     if (gst != FMB_OK) {
       fmb_data_free(d);
@@ -329,12 +246,12 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
     if (!sun) {
       fmb_data_free(d);
       if (!err->file[0])
-        copy_str(err->file, sizeof err->file, sc->file);
+        fmb_copy_bounded(err->file, sizeof err->file, sc->file);
       return err->status;
     }
   } else if (!(stp = fmb_stepper_create(method, m->nstate))) {
     fmb_data_free(d);
-    return set_err(err, FMB_ERR_NOMEM, "", "", "cannot create the integrator");
+    return fmb_error_set(err, FMB_ERR_NOMEM, "", "", "cannot create the integrator");
   }
   FILE *fp = NULL;
   if (csv_path) {
@@ -345,7 +262,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
       fmb_sun_free(sun);
       fmb_data_free(d);
       snprintf(msg, sizeof msg, "cannot open '%s' for writing", rep->out_path);
-      return set_err(err, FMB_ERR_IO, rep->out_path, "", msg);
+      return fmb_error_set(err, FMB_ERR_IO, rep->out_path, "", msg);
     }
     for (int c = 0; c < ncols; c++) {
       int k = 0;
@@ -358,7 +275,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   }
   long nsteps = (long)ceil(tf / dt - 1e-9);
   rep->dt = dt;
-  double t0 = now_s();
+  double t0 = fmb_now_s();
   fmb_outputs o0, o;
   fmb_status st = fmb_outputs_eval(m, d, &o0, err);
   double pref = 0, lref = 0;
@@ -367,7 +284,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
     pref = norm3(o0.momentum);
     lref = norm3(o0.angmom);
     if (fp)
-      st = write_row(fp, m, d, cols, ncols, &o, err);
+      st = write_row(fp, m, d, cols, ncols, &o0);
     if (fp && st == FMB_OK)
       rep->rows++;
   }
@@ -397,13 +314,13 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
     if (o.angmom_scale > lmax)
       lmax = o.angmom_scale;
     if (fp && out_now) {
-      st = write_row(fp, m, d, cols, ncols, &o, err);
+      st = write_row(fp, m, d, cols, ncols, &o);
       if (st != FMB_OK)
         break;
       rep->rows++;
     }
   }
-  rep->wall_s = now_s() - t0;
+  rep->wall_s = fmb_now_s() - t0;
   rep->t_end = d->t;
   if (sun) {
     fmb_sun_stats ss;
@@ -429,14 +346,14 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   }
   if (fp) {
     if (fclose(fp) != 0 && st == FMB_OK)
-      st = set_err(err, FMB_ERR_IO, rep->out_path, "", "error writing the CSV file");
+      st = fmb_error_set(err, FMB_ERR_IO, rep->out_path, "", "error writing the CSV file");
   }
   if (st == FMB_OK) {
     rep->completed = 1;
     if (csv_path) {
       if (rename(rep->out_path, csv_path) != 0) {
         snprintf(msg, sizeof msg, "cannot rename '%s' to '%s'", rep->out_path, csv_path);
-        st = set_err(err, FMB_ERR_IO, csv_path, "", msg);
+        st = fmb_error_set(err, FMB_ERR_IO, csv_path, "", msg);
       } else {
         snprintf(rep->out_path, sizeof rep->out_path, "%s", csv_path);
       }

@@ -24,6 +24,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "model_internal.h"
+#include "run_common.h"
 #include "sundials_integrators.h"
 
 enum { KIND_CVODE, KIND_ERK, KIND_ARK };
@@ -49,21 +50,10 @@ static const char *solver_name(const fmb_sun *s) {
                                : "ARKODE/ARKStep";
 }
 
-static void copy_str(char *dst, size_t n, const char *src) {
-  size_t k = strlen(src ? src : "");
-  if (k >= n)
-    k = n - 1;
-  memcpy(dst, src ? src : "", k);
-  dst[k] = '\0';
-}
-
 static fmb_status fail(fmb_error *err, fmb_status st, double t, const char *where,
                        const char *msg) {
-  fmb_error_clear(err);
-  err->status = st;
+  fmb_error_set(err, st, "", where, msg);
   err->time = t;
-  copy_str(err->where, sizeof err->where, where);
-  copy_str(err->msg, sizeof err->msg, msg);
   return st;
 }
 
@@ -249,20 +239,9 @@ fmb_status fmb_sun_advance(fmb_sun *s, double tout, fmb_error *err) {
   const double *y = N_VGetArrayPointer(s->y);
   /* as in fmb_step: passing through beta = +-pi/2 between two output times is the Euler-angle
    * singularity of eq. 18, not tolerated even if no right-hand side was evaluated there */
-  for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *hj = &m->hinge[j];
-    if (hj->type != FMB_HINGE_FREE)
-      continue;
-    double b0 = d->state[hj->yoff + 4], b1 = y[hj->yoff + 4];
-    if (cos(b0) * cos(b1) <= 0.0) {
-      char msg[400];
-      snprintf(msg, sizeof msg,
-               "Euler-angle singularity: beta went from %.6f to %.6f rad, through +-pi/2, "
-               "where the x-y-z angles cannot represent the attitude",
-               b0, b1);
-      return fail(err, FMB_ERR_NUMERIC, tout, hj->name, msg);
-    }
-  }
+  fmb_status st = fmb_euler_band_check(m, d->state, y, tout, err);
+  if (st != FMB_OK)
+    return st;
   for (int i = 0; i < m->nstate; i++)
     d->state[i] = y[i];
   d->t = tout;

@@ -81,6 +81,32 @@ void fmb_yaml_close(fmb_yaml *y) {
   y->doc = NULL;
 }
 
+void *fmb_yaml_load(const char *path, fmb_error *err, const char *what, size_t size,
+                    fmb_yaml_read_fn read, void (*destroy)(void *)) {
+  fmb_error local;
+  if (!err)
+    err = &local;
+  fmb_error_clear(err);
+  fmb_yaml y = {path, err, NULL};
+  if (!path || strlen(path) >= FMB_PATH_MAX) {
+    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no %s given, or its path is too long", what);
+    return NULL;
+  }
+  struct fy_node *root;
+  if (fmb_yaml_open(&y, path, err, &root))
+    return NULL;
+  void *obj = calloc(1, size);
+  fmb_status st = obj ? FMB_OK : fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
+  if (!st)
+    st = read(&y, root, obj);
+  fmb_yaml_close(&y);
+  if (st) {
+    destroy(obj);
+    return NULL;
+  }
+  return obj;
+}
+
 int fmb_yaml_line(struct fy_node *n, int fallback) {
   if (!n)
     return fallback;

@@ -21,6 +21,15 @@ typedef struct fmb_yaml {
 fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root);
 void fmb_yaml_close(fmb_yaml *y);
 
+/* Reads the document's root into obj, an object fmb_yaml_load allocated. */
+typedef fmb_status (*fmb_yaml_read_fn)(const fmb_yaml *y, struct fy_node *root, void *obj);
+/* The frame of a loader: clear err (NULL: messages are dropped); refuse a NULL or too long
+ * path ("no <what> given, or its path is too long"); open and parse it; allocate a zeroed
+ * object of size bytes; fill it with read; close the document. On any failure the object is
+ * given to destroy and NULL is returned. */
+void *fmb_yaml_load(const char *path, fmb_error *err, const char *what, size_t size,
+                    fmb_yaml_read_fn read, void (*destroy)(void *));
+
 /* Record an error (status, line, where, printf-style message); returns status. */
 fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const char *where,
                          const char *fmt, ...)

@@ -4,25 +4,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "testshell.h"
 #include "testutil.h"
 
 static char out[8192];
 
 /* run a shell command, capture stderr+stdout into out, return the exit code */
 static int sh(const char *fmt, const char *a, const char *b) {
-  char cmd[4096], full[4400];
+  char cmd[4096];
   snprintf(cmd, sizeof cmd, fmt, a, b);
-  snprintf(full, sizeof full, "%s > cli_out.txt 2>&1", cmd);
-  int rc = system(full);
-  FILE *fp = fopen("cli_out.txt", "r");
-  size_t n = fp ? fread(out, 1, sizeof out - 1, fp) : 0;
-  out[n] = '\0';
-  if (fp)
-    fclose(fp);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return tu_sh(cmd, "cli_out.txt", out, sizeof out);
 }
 
 static int count_lines(const char *path) {
@@ -34,12 +27,6 @@ static int count_lines(const char *path) {
     n += c == '\n';
   fclose(fp);
   return n;
-}
-
-static void write_file(const char *path, const char *text) {
-  FILE *fp = fopen(path, "w");
-  fputs(text, fp);
-  fclose(fp);
 }
 
 static void test_v1(void) {
@@ -87,12 +74,12 @@ static void test_bad_input(void) {
   rc = sh("%s frobnicate %s", FLEXMB_CLI, "");
   CHECK(rc == 2);
   /* a model with a negative mass: message names the file, the line and the body */
-  write_file("neg.yaml", "format: flexmb-model\nversion: 1\nname: neg\nbodies:\n"
-                         "  - name: B1\n    mass: -3\n    inertia: [1, 1, 1]\n"
-                         "hinges:\n  - name: H1\n    type: free\n    parent: B0\n"
-                         "    child: B1\n    coords: [x1, y1, z1, alpha1, beta1, gamma1]\n");
-  write_file("neg_s.yaml", "format: flexmb-scenario\nversion: 1\nmodel: neg.yaml\n"
-                           "t_final: 1\ndt: 0.01\n");
+  tu_write_file("neg.yaml", "format: flexmb-model\nversion: 1\nname: neg\nbodies:\n"
+                            "  - name: B1\n    mass: -3\n    inertia: [1, 1, 1]\n"
+                            "hinges:\n  - name: H1\n    type: free\n    parent: B0\n"
+                            "    child: B1\n    coords: [x1, y1, z1, alpha1, beta1, gamma1]\n");
+  tu_write_file("neg_s.yaml", "format: flexmb-scenario\nversion: 1\nmodel: neg.yaml\n"
+                              "t_final: 1\ndt: 0.01\n");
   rc = sh("%s run neg_s.yaml -o %s", FLEXMB_CLI, "neg.csv");
   CHECK(rc == 2);
   CHECK(strstr(out, "neg.yaml") != NULL);
@@ -103,12 +90,12 @@ static void test_bad_input(void) {
 
 static void test_numerical_failure(void) {
   /* a base tumbling into the Euler-angle singularity beta1 = pi/2 */
-  write_file("sing.yaml", "format: flexmb-model\nversion: 1\nname: one body\nbodies:\n"
-                          "  - name: B1\n    mass: 10\n    inertia: [1, 2, 3]\n"
-                          "hinges:\n  - name: H1\n    type: free\n    parent: B0\n"
-                          "    child: B1\n    coords: [x1, y1, z1, alpha1, beta1, gamma1]\n");
-  write_file("sing_s.yaml", "format: flexmb-scenario\nversion: 1\nmodel: sing.yaml\n"
-                            "t_final: 5\ndt: 0.01\ninitial: {dbeta1: 1.0}\n");
+  tu_write_file("sing.yaml", "format: flexmb-model\nversion: 1\nname: one body\nbodies:\n"
+                             "  - name: B1\n    mass: 10\n    inertia: [1, 2, 3]\n"
+                             "hinges:\n  - name: H1\n    type: free\n    parent: B0\n"
+                             "    child: B1\n    coords: [x1, y1, z1, alpha1, beta1, gamma1]\n");
+  tu_write_file("sing_s.yaml", "format: flexmb-scenario\nversion: 1\nmodel: sing.yaml\n"
+                               "t_final: 5\ndt: 0.01\ninitial: {dbeta1: 1.0}\n");
   remove("sing.csv");
   remove("sing.csv.partial");
   int rc = sh("%s run sing_s.yaml -o %s", FLEXMB_CLI, "sing.csv");
@@ -122,9 +109,9 @@ static void test_numerical_failure(void) {
 }
 
 static void test_eval(void) {
-  write_file("states.csv", "t,theta1,theta2,dtheta1,a2_1,da11_2,tau_theta3\n"
-                           "0,1.0471975511965976,1.5707963267948966,0.1,0.01,0.02,3\n"
-                           "1,0.5,0.2,0,0,0,0\n");
+  tu_write_file("states.csv", "t,theta1,theta2,dtheta1,a2_1,da11_2,tau_theta3\n"
+                              "0,1.0471975511965976,1.5707963267948966,0.1,0.01,0.02,3\n"
+                              "1,0.5,0.2,0,0,0,0\n");
   int rc = sh("%s eval %s/models/post_impact_flex.yaml states.csv", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
   CHECK(rc == 0);
   CHECK(strncmp(out, "ddx1,ddy1,ddz1,ddalpha1", 23) == 0);
@@ -134,7 +121,7 @@ static void test_eval(void) {
     lines += *c == '\n', commas += *c == ',';
   CHECK(lines == 3);
   CHECK(commas == 3 * 28); /* 29 generalized accelerations per row */
-  write_file("states_bad.csv", "theta1,bogus\n1,2\n");
+  tu_write_file("states_bad.csv", "theta1,bogus\n1,2\n");
   rc = sh("%s eval %s/models/post_impact_flex.yaml states_bad.csv", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
   CHECK(rc == 2);
   CHECK(strstr(out, "bogus") != NULL);

@@ -5,29 +5,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
 #include "flexmb/compare.h"
+#include "testshell.h"
 #include "testutil.h"
 
 static char out[16384];
 
 static int sh(const char *cmd) {
-  char full[4096];
-  snprintf(full, sizeof full, "%s > compare_out.txt 2>&1", cmd);
-  int rc = system(full);
-  FILE *fp = fopen("compare_out.txt", "r");
-  size_t n = fp ? fread(out, 1, sizeof out - 1, fp) : 0;
-  out[n] = '\0';
-  if (fp)
-    fclose(fp);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-static void write_file(const char *path, const char *text) {
-  FILE *fp = fopen(path, "w");
-  fputs(text, fp);
-  fclose(fp);
+  return tu_sh(cmd, "compare_out.txt", out, sizeof out);
 }
 
 /* A: x = sin t with +1e-4 at t = 0.5, y = cos t with +2e-3 at t = 1, z only in A;
@@ -118,21 +104,21 @@ static void test_interpolation(void) {
 static void test_bad_input(void) {
   fmb_compare_result r;
   fmb_error err;
-  write_file("bad_fields.csv", "t,x\n0,1\n0.1,2,3\n");
+  tu_write_file("bad_fields.csv", "t,x\n0,1\n0.1,2,3\n");
   CHECK(fmb_compare_files("bad_fields.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
   CHECK(err.line == 3 && strstr(err.file, "bad_fields.csv") != NULL);
-  write_file("bad_num.csv", "t,x\n0,1\n0.1,abc\n");
+  tu_write_file("bad_num.csv", "t,x\n0,1\n0.1,abc\n");
   CHECK(fmb_compare_files("cmp_a.csv", "bad_num.csv", NULL, &r, &err) == FMB_ERR_INPUT);
   CHECK(err.line == 3 && !strcmp(err.where, "x") && strstr(err.msg, "abc") != NULL);
-  write_file("bad_time.csv", "t,x\n0,1\n0,2\n");
+  tu_write_file("bad_time.csv", "t,x\n0,1\n0,2\n");
   CHECK(fmb_compare_files("bad_time.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
   CHECK(err.line == 3);
-  write_file("no_time.csv", "s,x\n0,1\n");
+  tu_write_file("no_time.csv", "s,x\n0,1\n");
   CHECK(fmb_compare_files("no_time.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
-  write_file("other_cols.csv", "t,u,v\n0,1,2\n1,1,2\n");
+  tu_write_file("other_cols.csv", "t,u,v\n0,1,2\n1,1,2\n");
   CHECK(fmb_compare_files("other_cols.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
   CHECK(strstr(err.msg, "no column in common") != NULL);
-  write_file("late.csv", "t,x\n5,1\n6,1\n");
+  tu_write_file("late.csv", "t,x\n5,1\n6,1\n");
   CHECK(fmb_compare_files("late.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
   CHECK(strstr(err.msg, "do not overlap") != NULL);
   CHECK(fmb_compare_files("missing.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
@@ -174,7 +160,7 @@ static void test_cli(void) {
   snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv cmp_b.csv --tol x=", FLEXMB_CLI);
   CHECK(sh(cmd) == 2);
   /* a diverged trace: NaN fails even without a tolerance */
-  write_file("nan.csv", "t,x\n0,0\n0.01,nan\n");
+  tu_write_file("nan.csv", "t,x\n0,0\n0.01,nan\n");
   snprintf(cmd, sizeof cmd, "%s compare nan.csv cmp_b.csv --json", FLEXMB_CLI);
   CHECK(sh(cmd) == 1);
   CHECK(strstr(out, "\"abs_max\": null") != NULL);

@@ -6,24 +6,16 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
 #include "flexmb/compare.h"
 #include "flexmb/run.h"
+#include "testshell.h"
 #include "testutil.h"
 
 static char out[8192];
 
 static int sh(const char *cmd) {
-  char full[4096];
-  snprintf(full, sizeof full, "%s > convergence_out.txt 2>&1", cmd);
-  int rc = system(full);
-  FILE *fp = fopen("convergence_out.txt", "r");
-  size_t n = fp ? fread(out, 1, sizeof out - 1, fp) : 0;
-  out[n] = '\0';
-  if (fp)
-    fclose(fp);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return tu_sh(cmd, "convergence_out.txt", out, sizeof out);
 }
 
 static char *slurp(const char *path) {

@@ -6,22 +6,10 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "testerror.h"
 #include "testutil.h"
 
 #define DATA(name) FLEXMB_TEST_DATA "/" name
-
-/* A failed load: status, the file named, the line, and words of the message. */
-static void check_error(const fmb_error *e, fmb_status st, const char *file, int line,
-                        const char *words) {
-  char buf[2048];
-  CHECK(e->status == st);
-  CHECK(strstr(e->file, file) != NULL);
-  CHECK(e->line == line);
-  CHECK(strstr(e->msg, words) != NULL || strstr(e->where, words) != NULL);
-  if (e->status != st || !strstr(e->file, file) || e->line != line ||
-      (!strstr(e->msg, words) && !strstr(e->where, words)))
-    fprintf(stderr, "  got: %s\n", fmb_error_format(e, buf, sizeof buf));
-}
 
 static void test_load_ok(void) {
   fmb_error e;

@@ -5,24 +5,11 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "testerror.h"
 #include "testutil.h"
 
 #define DATA(name) FLEXMB_TEST_DATA "/" name
 #define MODELS(name) FLEXMB_SOURCE_DIR "/models/" name
-
-static void check_error(const fmb_error *e, fmb_status st, const char *file, int line,
-                        const char *words) {
-  char buf[2048];
-  int ok = e->status == st && strstr(e->file, file) && e->line == line &&
-           (strstr(e->msg, words) || strstr(e->where, words));
-  CHECK(e->status == st);
-  CHECK(strstr(e->file, file) != NULL);
-  CHECK(e->line == line);
-  CHECK(strstr(e->msg, words) != NULL || strstr(e->where, words) != NULL);
-  if (!ok)
-    fprintf(stderr, "  expected %s:%d '%s', got: %s\n", file, line, words,
-            fmb_error_format(e, buf, sizeof buf));
-}
 
 static const fmb_body_spec *body(const fmb_model_spec *s, const char *name) {
   for (int i = 0; i < s->n_bodies; i++)

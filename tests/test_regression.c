@@ -24,16 +24,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
 #include "flexmb/compare.h"
+#include "testshell.h"
 #include "testutil.h"
 
 static int sh(const char *cmd) {
-  char full[20000];
-  snprintf(full, sizeof full, "%s > regression_out.txt 2>&1", cmd);
-  int rc = system(full);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return tu_sh(cmd, "regression_out.txt", NULL, 0);
 }
 
 enum { NGROUP = 4 };

@@ -6,26 +6,13 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "testerror.h"
 #include "testutil.h"
 
 #define DATA(name) FLEXMB_TEST_DATA "/" name
 #define SCEN(name) FLEXMB_SOURCE_DIR "/models/scenarios/" name
 
 static const double pi = 3.14159265358979323846;
-
-static void check_error(const fmb_error *e, fmb_status st, const char *file, int line,
-                        const char *words) {
-  char buf[2048];
-  int ok = e->status == st && strstr(e->file, file) && e->line == line &&
-           (strstr(e->msg, words) || strstr(e->where, words));
-  CHECK(e->status == st);
-  CHECK(strstr(e->file, file) != NULL);
-  CHECK(e->line == line);
-  CHECK(strstr(e->msg, words) != NULL || strstr(e->where, words) != NULL);
-  if (!ok)
-    fprintf(stderr, "  expected %s:%d '%s', got: %s\n", file, line, words,
-            fmb_error_format(e, buf, sizeof buf));
-}
 
 static int coord(const fmb_scenario *sc, const char *name) {
   int iy = fmb_model_find_coord(sc->model, name);

@@ -3,19 +3,8 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "testmodels.h"
 #include "testutil.h"
-
-static fmb_model *load(const char *rel) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/%s", FLEXMB_SOURCE_DIR, rel);
-  fmb_error err;
-  fmb_model *m = fmb_model_load(path, &err);
-  if (!m) {
-    char buf[2048];
-    fprintf(stderr, "load %s: %s\n", rel, fmb_error_format(&err, buf, sizeof buf));
-  }
-  return m;
-}
 
 /* S_Rbt of eq. 1 (rows B0..B10, columns H1..H10) */
 static void expected_S_rbt(double *S, int ncols) {
@@ -27,7 +16,7 @@ static void expected_S_rbt(double *S, int ncols) {
 }
 
 static void test_pre_impact(void) {
-  fmb_model *m = load("models/pre_impact_rigid.yaml");
+  fmb_model *m = tm_load("models/pre_impact_rigid.yaml");
   CHECK(m != NULL);
   if (!m)
     return;
@@ -64,7 +53,7 @@ static void test_pre_impact(void) {
 }
 
 static void test_post_impact(void) {
-  fmb_model *m = load("models/post_impact_rigid.yaml");
+  fmb_model *m = tm_load("models/post_impact_rigid.yaml");
   CHECK(m != NULL);
   if (!m)
     return;

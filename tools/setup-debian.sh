@@ -2,7 +2,8 @@
 # Installs flexmb's build and test dependencies from Debian's packages (idempotent).
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
-      libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox)
+      libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox
+      libmujoco-dev valgrind) # the last two: optional performance tools (docs/performance.md)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

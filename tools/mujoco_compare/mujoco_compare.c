@@ -1,0 +1,741 @@
+/* flexmb_vs_mujoco [SCENARIO.yaml] [--json] [--reps N] [--batches B] [--check-only]
+ *                  [--check-tol TOL] [--xml FILE]
+ *
+ * Builds the same rigid multibody system in MuJoCo as a flexmb scenario's model (MJCF text
+ * generated in memory from the model description, loaded through a virtual file system),
+ * checks that the two are the same system (accelerations at t = 0 and a 1-s integration with
+ * small steps from the same state under the same constant torques), and times MuJoCo's
+ * mj_forward and RK4 mj_step next to flexmb's fmb_forward and Gill fmb_step on three flexmb
+ * paths (composite + tree, articulated, reference Jourdain + Gauss).
+ *
+ * Mapping (PAPER_MODEL.md §3): the revolute hinge j with parent i has A_0j = A_0i D_j0 Rz(q_j)
+ * and r_j = r_i + A_0i p_ij + A_0j a_j, so at q_j = 0 the child frame sits at p_ij + D_j0 a_j
+ * in the parent frame with orientation D_j0, and it turns about its own z axis through the
+ * hinge point, which is at -a_j in the child frame: <body pos="p + D0 a" quat="quat(D0)">
+ * <joint type="hinge" pos="-a" axis="0 0 1"/>. A fixed hinge (weld) gives a child body
+ * without a joint; the free hinge (parent B0) a <freejoint/> whose qpos is set from r and
+ * the x-y-z Euler angles. Inertia about the centroid in the body frame is <inertial
+ * fullinertia>. Zero gravity, no contacts, zero damping and armature.
+ *
+ * Only rigid models can be compared (MuJoCo has no floating-frame modal bodies); the wrench
+ * inputs of a scenario are not mapped (the verification scenarios have none).
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <mujoco/mujoco.h>
+
+#include "flexmb/files.h"
+#include "flexmb/run.h"
+
+#ifndef FLEXMB_MODELS_DIR
+#define FLEXMB_MODELS_DIR "models"
+#endif
+
+/* ------------------------------------------------------------------------------------------
+ * MJCF generation
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct {
+  char *buf;
+  size_t len, cap;
+  int failed;
+} strbuf;
+
+static void sb_printf(strbuf *s, const char *fmt, ...) {
+  for (;;) {
+    va_list ap;
+    va_start(ap, fmt);
+    size_t room = s->cap - s->len;
+    int n = vsnprintf(s->buf ? s->buf + s->len : NULL, s->buf ? room : 0, fmt, ap);
+    va_end(ap);
+    if (n < 0) {
+      s->failed = 1;
+      return;
+    }
+    if (s->buf && (size_t)n < room) {
+      s->len += (size_t)n;
+      return;
+    }
+    size_t cap = s->cap ? 2 * s->cap : 4096;
+    while (cap < s->len + (size_t)n + 1)
+      cap *= 2;
+    char *nb = realloc(s->buf, cap);
+    if (!nb) {
+      s->failed = 1;
+      return;
+    }
+    s->buf = nb, s->cap = cap;
+  }
+}
+
+/* Unit quaternion [w x y z] of a rotation matrix (row-major), Shepperd's method. */
+static void mat_to_quat(const double R[9], double q[4]) {
+  double tr = R[0] + R[4] + R[8];
+  if (tr > 0) {
+    double s = 2.0 * sqrt(1.0 + tr);
+    q[0] = 0.25 * s, q[1] = (R[7] - R[5]) / s, q[2] = (R[2] - R[6]) / s, q[3] = (R[3] - R[1]) / s;
+  } else if (R[0] > R[4] && R[0] > R[8]) {
+    double s = 2.0 * sqrt(1.0 + R[0] - R[4] - R[8]);
+    q[0] = (R[7] - R[5]) / s, q[1] = 0.25 * s, q[2] = (R[1] + R[3]) / s, q[3] = (R[2] + R[6]) / s;
+  } else if (R[4] > R[8]) {
+    double s = 2.0 * sqrt(1.0 + R[4] - R[0] - R[8]);
+    q[0] = (R[2] - R[6]) / s, q[1] = (R[1] + R[3]) / s, q[2] = 0.25 * s, q[3] = (R[5] + R[7]) / s;
+  } else {
+    double s = 2.0 * sqrt(1.0 + R[8] - R[0] - R[4]);
+    q[0] = (R[3] - R[1]) / s, q[1] = (R[2] + R[6]) / s, q[2] = (R[5] + R[7]) / s, q[3] = 0.25 * s;
+  }
+  if (q[0] < 0)
+    for (int k = 0; k < 4; k++)
+      q[k] = -q[k];
+}
+
+static const fmb_body_spec *spec_body(const fmb_model_spec *sp, const char *name) {
+  for (int b = 0; b < sp->n_bodies; b++)
+    if (!strcmp(sp->bodies[b].name, name))
+      return &sp->bodies[b];
+  return NULL;
+}
+
+#define G17 "%.17g"
+
+static int emit_body(const fmb_model_spec *sp, const fmb_hinge_spec *h, int depth, strbuf *s,
+                     char *msg, size_t msgsz) {
+  const fmb_body_spec *b = spec_body(sp, h->child);
+  if (!b) {
+    snprintf(msg, msgsz, "hinge %s: no body %s", h->name, h->child);
+    return -1;
+  }
+  if (b->modal) {
+    snprintf(msg, msgsz, "body %s is flexible: only rigid models can be built in MuJoCo", b->name);
+    return -1;
+  }
+  if (depth > 64) {
+    snprintf(msg, msgsz, "tree deeper than 64 at body %s", b->name);
+    return -1;
+  }
+  int ind = 2 * depth + 4;
+  double pos[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
+  if (h->type == FMB_HINGE_FREE) {
+    if (strcmp(h->parent, "B0")) {
+      snprintf(msg, msgsz, "free hinge %s: MuJoCo needs its parent to be the world", h->name);
+      return -1;
+    }
+  } else {
+    for (int r = 0; r < 3; r++)
+      pos[r] = h->p[r] + h->D0[3 * r] * h->a[0] + h->D0[3 * r + 1] * h->a[1] +
+               h->D0[3 * r + 2] * h->a[2];
+    mat_to_quat(h->D0, q);
+  }
+  sb_printf(s,
+            "%*s<body name=\"%s\" pos=\"" G17 " " G17 " " G17 "\" quat=\"" G17 " " G17 " " G17
+            " " G17 "\">\n",
+            ind, "", b->name, pos[0], pos[1], pos[2], q[0], q[1], q[2], q[3]);
+  if (h->type == FMB_HINGE_FREE)
+    sb_printf(s, "%*s<freejoint name=\"%s\"/>\n", ind + 2, "", h->name);
+  else if (h->type == FMB_HINGE_REVOLUTE)
+    sb_printf(s,
+              "%*s<joint name=\"%s\" type=\"hinge\" pos=\"" G17 " " G17 " " G17 "\" axis=\"0 0 1\""
+              " limited=\"false\" damping=\"0\" armature=\"0\" stiffness=\"0\""
+              " frictionloss=\"0\"/>\n",
+              ind + 2, "", h->name, 0.0 - h->a[0], 0.0 - h->a[1], 0.0 - h->a[2]);
+  const double *I = b->inertia;
+  sb_printf(s,
+            "%*s<inertial pos=\"" G17 " " G17 " " G17 "\" mass=\"" G17 "\" fullinertia=\"" G17
+            " " G17 " " G17 " " G17 " " G17 " " G17 "\"/>\n",
+            ind + 2, "", b->com[0], b->com[1], b->com[2], b->mass, I[0], I[4], I[8], I[1], I[2],
+            I[5]);
+  for (int g = 0; g < sp->n_hinges; g++)
+    if (!strcmp(sp->hinges[g].parent, b->name) &&
+        emit_body(sp, &sp->hinges[g], depth + 1, s, msg, msgsz))
+      return -1;
+  sb_printf(s, "%*s</body>\n", ind, "");
+  return 0;
+}
+
+/* MJCF text of a rigid flexmb model description; NULL (and msg) on error. */
+static char *mjcf_from_spec(const fmb_model_spec *sp, double timestep, char *msg, size_t msgsz) {
+  strbuf s = {0};
+  sb_printf(&s,
+            "<mujoco model=\"flexmb\">\n"
+            "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\""
+            " boundinertia=\"0\" balanceinertia=\"false\" fusestatic=\"false\"/>\n"
+            "  <option timestep=\"" G17 "\" gravity=\"0 0 0\" integrator=\"RK4\">\n"
+            "    <flag contact=\"disable\"/>\n"
+            "  </option>\n"
+            "  <worldbody>\n",
+            timestep);
+  for (int g = 0; g < sp->n_hinges; g++)
+    if (!strcmp(sp->hinges[g].parent, "B0") && emit_body(sp, &sp->hinges[g], 0, &s, msg, msgsz)) {
+      free(s.buf);
+      return NULL;
+    }
+  sb_printf(&s, "  </worldbody>\n</mujoco>\n");
+  if (s.failed) {
+    snprintf(msg, msgsz, "out of memory writing the MJCF text");
+    free(s.buf);
+    return NULL;
+  }
+  return s.buf;
+}
+
+static mjModel *load_mjcf(const char *xml, char *msg, size_t msgsz) {
+  mjVFS *vfs = malloc(sizeof *vfs);
+  if (!vfs) {
+    snprintf(msg, msgsz, "out of memory");
+    return NULL;
+  }
+  mj_defaultVFS(vfs);
+  int len = (int)strlen(xml);
+  mjModel *mm = NULL;
+  if (mj_makeEmptyFileVFS(vfs, "flexmb_model.xml", len) == 0) {
+    int i = mj_findFileVFS(vfs, "flexmb_model.xml");
+    memcpy(vfs->filedata[i], xml, (size_t)len);
+    mm = mj_loadXML("flexmb_model.xml", vfs, msg, (int)msgsz);
+  } else
+    snprintf(msg, msgsz, "cannot create the MuJoCo virtual file");
+  mj_deleteVFS(vfs);
+  free(vfs);
+  return mm;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * State and input mapping
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct {
+  const fmb_model *fm;
+  mjModel *mm;
+  int nh;
+  int *jnt;          /* [nh] MuJoCo joint of flexmb hinge j */
+  const double *tau; /* constant generalized forces [ny] (flexmb layout) */
+} pair_t;
+
+static int const_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
+  (void)t, (void)state, (void)wrench;
+  const pair_t *p = user;
+  memcpy(tau, p->tau, sizeof(double) * (size_t)fmb_model_ny(p->fm));
+  return 0;
+}
+
+static int map_joints(pair_t *p, char *msg, size_t msgsz) {
+  for (int j = 0; j < p->nh; j++) {
+    const char *name = fmb_model_hinge_name(p->fm, j);
+    int id = mj_name2id(p->mm, mjOBJ_JOINT, name);
+    if (id < 0) {
+      snprintf(msg, msgsz, "hinge %s has no MuJoCo joint", name);
+      return -1;
+    }
+    int t = fmb_model_hinge_type(p->fm, j), mt = p->mm->jnt_type[id];
+    if ((t == FMB_HINGE_FREE) != (mt == mjJNT_FREE) ||
+        (t == FMB_HINGE_REVOLUTE) != (mt == mjJNT_HINGE)) {
+      snprintf(msg, msgsz, "hinge %s: joint type mismatch", name);
+      return -1;
+    }
+    p->jnt[j] = id;
+  }
+  return 0;
+}
+
+/* flexmb state [y; ẏ] -> MuJoCo qpos, qvel. Free joint: qpos = [r; quat(A_01)],
+ * qvel = [ṙ; A_01^T N(Psi) dPsi] (MuJoCo's angular velocity is in the body frame). */
+static void state_to_mj(const pair_t *p, const double *st, mjData *md) {
+  int ny = fmb_model_ny(p->fm);
+  for (int j = 0; j < p->nh; j++) {
+    int yo = fmb_model_hinge_yoff(p->fm, j), id = p->jnt[j];
+    double *qp = md->qpos + p->mm->jnt_qposadr[id], *qv = md->qvel + p->mm->jnt_dofadr[id];
+    const double *y = st + yo, *yd = st + ny + yo;
+    if (fmb_model_hinge_type(p->fm, j) == FMB_HINGE_FREE) {
+      double A[9], q[4];
+      fmb_euler_xyz_to_matrix(y + 3, A);
+      mat_to_quat(A, q);
+      double ca = cos(y[3]), sa = sin(y[3]), cb = cos(y[4]), sb = sin(y[4]);
+      double N[9] = {1, 0, sb, 0, ca, -sa * cb, 0, sa, ca * cb}, w[3];
+      for (int r = 0; r < 3; r++)
+        w[r] = N[3 * r] * yd[3] + N[3 * r + 1] * yd[4] + N[3 * r + 2] * yd[5];
+      for (int r = 0; r < 3; r++) {
+        qp[r] = y[r], qv[r] = yd[r];
+        qv[3 + r] = A[r] * w[0] + A[3 + r] * w[1] + A[6 + r] * w[2];
+      }
+      for (int k = 0; k < 4; k++)
+        qp[3 + k] = q[k];
+    } else
+      qp[0] = y[0], qv[0] = yd[0];
+  }
+}
+
+static void tau_to_mj(const pair_t *p, mjData *md) {
+  mju_zero(md->qfrc_applied, p->mm->nv);
+  for (int j = 0; j < p->nh; j++)
+    if (fmb_model_hinge_type(p->fm, j) == FMB_HINGE_REVOLUTE)
+      md->qfrc_applied[p->mm->jnt_dofadr[p->jnt[j]]] = p->tau[fmb_model_hinge_yoff(p->fm, j)];
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Agreement checks
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct {
+  double qacc_abs, qacc_scale; /* t = 0: max |ÿ_flexmb - qacc_mujoco| over hinge coordinates */
+  double base_acc_abs;         /* t = 0: base linear and angular (body frame) acceleration */
+} acc_check;
+
+typedef struct {
+  double h;
+  double hinge_abs;    /* after 1 s: max |q_flexmb - q_mujoco| over revolute hinges (rad) */
+  double base_pos_abs; /* |r1 difference| (m) */
+  double base_rot_abs; /* rotation angle of A_flexmb^T A_mujoco of the base (rad) */
+  double body_pos_abs; /* max over bodies of the origin position difference (m) */
+  double hinge_motion; /* max |q(1 s) - q(0)| over hinges: the size of the motion compared */
+  double base_motion;  /* |r1(1 s) - r1(0)| */
+} traj_check;
+
+/* Rotation angle of A^T B (both row-major rotations). */
+static double rot_angle_between(const double A[9], const double B[9]) {
+  double R[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      R[3 * i + j] = A[i] * B[j] + A[3 + i] * B[3 + j] + A[6 + i] * B[6 + j];
+  double s0 = R[7] - R[5], s1 = R[2] - R[6], s2 = R[3] - R[1];
+  return atan2(0.5 * sqrt(s0 * s0 + s1 * s1 + s2 * s2), 0.5 * (R[0] + R[4] + R[8] - 1.0));
+}
+
+static int check_accelerations(const pair_t *p, const double *st0, acc_check *out) {
+  const fmb_model *fm = p->fm;
+  int ny = fmb_model_ny(fm), ns = fmb_model_nstate(fm);
+  fmb_error err;
+  fmb_options o;
+  fmb_options_default(&o);
+  o.assembly = FMB_ASSEMBLY_JOURDAIN, o.solver = FMB_SOLVER_GAUSS;
+  fmb_data *d = fmb_data_create(fm, &o, &err);
+  double *ds = calloc((size_t)ns, sizeof(double));
+  mjData *md = mj_makeData(p->mm);
+  int rc = -1;
+  if (d && ds && md) {
+    fmb_data_set_input(d, const_inputs, (void *)p);
+    if (fmb_forward(fm, d, 0.0, st0, ds, &err) == FMB_OK) {
+      state_to_mj(p, st0, md);
+      tau_to_mj(p, md);
+      mj_forward(p->mm, md);
+      const double *ydd = ds + ny;
+      out->qacc_abs = out->qacc_scale = out->base_acc_abs = 0;
+      for (int j = 0; j < p->nh; j++) {
+        int yo = fmb_model_hinge_yoff(fm, j), da = p->mm->jnt_dofadr[p->jnt[j]];
+        if (fmb_model_hinge_type(fm, j) == FMB_HINGE_REVOLUTE) {
+          out->qacc_abs = fmax(out->qacc_abs, fabs(ydd[yo] - md->qacc[da]));
+          out->qacc_scale = fmax(out->qacc_scale, fabs(ydd[yo]));
+        } else {
+          /* body-frame angular acceleration A^T (N ψ̈ + Ṅ ψ̇); at rest only A^T N ψ̈ */
+          const double *y = st0 + yo, *yd = st0 + ny + yo, *a = ydd + yo;
+          double A[9];
+          fmb_euler_xyz_to_matrix(y + 3, A);
+          double ca = cos(y[3]), sa = sin(y[3]), cb = cos(y[4]), sb = sin(y[4]);
+          double N[9] = {1, 0, sb, 0, ca, -sa * cb, 0, sa, ca * cb};
+          double Nd[9] = {0, 0,           cb * yd[4],
+                          0, -sa * yd[3], -ca * cb * yd[3] + sa * sb * yd[4],
+                          0, ca * yd[3],  -sa * cb * yd[3] - ca * sb * yd[4]};
+          double wd[3], wl[3];
+          for (int r = 0; r < 3; r++)
+            wd[r] = N[3 * r] * a[3] + N[3 * r + 1] * a[4] + N[3 * r + 2] * a[5] +
+                    Nd[3 * r] * yd[3] + Nd[3 * r + 1] * yd[4] + Nd[3 * r + 2] * yd[5];
+          for (int r = 0; r < 3; r++)
+            wl[r] = A[r] * wd[0] + A[3 + r] * wd[1] + A[6 + r] * wd[2];
+          for (int r = 0; r < 3; r++) {
+            out->base_acc_abs = fmax(out->base_acc_abs, fabs(a[r] - md->qacc[da + r]));
+            out->base_acc_abs = fmax(out->base_acc_abs, fabs(wl[r] - md->qacc[da + 3 + r]));
+          }
+        }
+      }
+      rc = 0;
+    }
+  }
+  mj_deleteData(md);
+  free(ds);
+  fmb_data_free(d);
+  return rc;
+}
+
+/* Integrate both for t_end with step h (flexmb: method; MuJoCo: RK4) and compare. */
+static int check_trajectory(const pair_t *p, const double *st0, double h, double t_end,
+                            fmb_method method, traj_check *out) {
+  const fmb_model *fm = p->fm;
+  int ny = fmb_model_ny(fm), ns = fmb_model_nstate(fm), nb = fmb_model_nbody(fm);
+  fmb_error err;
+  fmb_options o;
+  fmb_options_default(&o);
+  o.assembly = FMB_ASSEMBLY_JOURDAIN, o.solver = FMB_SOLVER_GAUSS;
+  fmb_data *d = fmb_data_create(fm, &o, &err);
+  fmb_stepper *stp = fmb_stepper_create(method, ns);
+  mjData *md = mj_makeData(p->mm);
+  int rc = -1;
+  if (!d || !stp || !md)
+    goto out;
+  fmb_data_set_input(d, const_inputs, (void *)p);
+  memcpy(fmb_data_state(d), st0, sizeof(double) * (size_t)ns);
+  fmb_data_set_time(d, 0);
+  double save_dt = p->mm->opt.timestep;
+  p->mm->opt.timestep = h;
+  state_to_mj(p, st0, md);
+  tau_to_mj(p, md);
+  long nsteps = lround(t_end / h);
+  for (long k = 0; k < nsteps; k++) {
+    if (fmb_step(fm, d, stp, h, &err) != FMB_OK) {
+      p->mm->opt.timestep = save_dt;
+      goto out;
+    }
+    mj_step(p->mm, md);
+  }
+  p->mm->opt.timestep = save_dt;
+  mj_forward(p->mm, md); /* xpos, xmat at the final state */
+  fmb_outputs fo;
+  if (fmb_outputs_eval(fm, d, &fo, &err) != FMB_OK)
+    goto out;
+  const double *y = fmb_data_state_const(d);
+  memset(out, 0, sizeof *out);
+  out->h = h;
+  for (int j = 0; j < p->nh; j++) {
+    int yo = fmb_model_hinge_yoff(fm, j), id = p->jnt[j];
+    const double *qp = md->qpos + p->mm->jnt_qposadr[id];
+    if (fmb_model_hinge_type(fm, j) == FMB_HINGE_REVOLUTE) {
+      out->hinge_abs = fmax(out->hinge_abs, fabs(y[yo] - qp[0]));
+      out->hinge_motion = fmax(out->hinge_motion, fabs(y[yo] - st0[yo]));
+    } else if (fmb_model_hinge_type(fm, j) == FMB_HINGE_FREE) {
+      double dr = 0, mr = 0, A[9], B[9];
+      for (int r = 0; r < 3; r++) {
+        dr += (y[yo + r] - qp[r]) * (y[yo + r] - qp[r]);
+        mr += (y[yo + r] - st0[yo + r]) * (y[yo + r] - st0[yo + r]);
+      }
+      out->base_pos_abs = fmax(out->base_pos_abs, sqrt(dr));
+      out->base_motion = fmax(out->base_motion, sqrt(mr));
+      fmb_euler_xyz_to_matrix(y + yo + 3, A);
+      mju_quat2Mat(B, qp + 3);
+      out->base_rot_abs = fmax(out->base_rot_abs, rot_angle_between(A, B));
+    }
+  }
+  (void)ny;
+  for (int b = 0; b < nb; b++) {
+    int id = mj_name2id(p->mm, mjOBJ_BODY, fmb_model_body_name(fm, b));
+    if (id < 0)
+      continue;
+    double pos[3], A[9], e = 0;
+    fmb_data_body_pose(d, b, pos, A);
+    for (int r = 0; r < 3; r++)
+      e += (pos[r] - md->xpos[3 * id + r]) * (pos[r] - md->xpos[3 * id + r]);
+    out->body_pos_abs = fmax(out->body_pos_abs, sqrt(e));
+  }
+  rc = 0;
+out:
+  mj_deleteData(md);
+  fmb_stepper_free(stp);
+  fmb_data_free(d);
+  return rc;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Timing (median over batches of the mean per call, as `flexmb bench`)
+ * ---------------------------------------------------------------------------------------- */
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double median(double *v, int n) {
+  qsort(v, (size_t)n, sizeof(double), cmp_d);
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+typedef struct {
+  double forward_us, step_us;
+} times_t;
+
+static int time_flexmb(const pair_t *p, const double *st0, const fmb_options *opt, double h,
+                       int reps, int batches, times_t *out) {
+  const fmb_model *fm = p->fm;
+  int ns = fmb_model_nstate(fm);
+  fmb_error err;
+  fmb_data *d = fmb_data_create(fm, opt, &err);
+  fmb_stepper *stp = fmb_stepper_create(FMB_METHOD_GILL, ns);
+  double *ds = calloc((size_t)ns, sizeof(double));
+  double *smp = calloc((size_t)batches, sizeof(double));
+  int rc = 0;
+  if (!d || !stp || !ds || !smp) {
+    rc = -1;
+    goto out;
+  }
+  fmb_data_set_input(d, const_inputs, (void *)p);
+  for (int r = 0; r < reps; r++) /* warm-up */
+    rc |= fmb_forward(fm, d, 0.0, st0, ds, &err) != FMB_OK;
+  for (int b = 0; b < batches; b++) {
+    double t0 = now_s();
+    for (int r = 0; r < reps; r++)
+      rc |= fmb_forward(fm, d, 0.0, st0, ds, &err) != FMB_OK;
+    smp[b] = (now_s() - t0) / reps * 1e6;
+  }
+  out->forward_us = median(smp, batches);
+  int sreps = reps / 4 > 0 ? reps / 4 : 1;
+  for (int b = 0; b < batches; b++) {
+    memcpy(fmb_data_state(d), st0, sizeof(double) * (size_t)ns);
+    fmb_data_set_time(d, 0);
+    double t0 = now_s();
+    for (int r = 0; r < sreps; r++)
+      rc |= fmb_step(fm, d, stp, h, &err) != FMB_OK;
+    smp[b] = (now_s() - t0) / sreps * 1e6;
+  }
+  out->step_us = median(smp, batches);
+out:
+  free(ds);
+  free(smp);
+  fmb_stepper_free(stp);
+  fmb_data_free(d);
+  return rc;
+}
+
+static int time_mujoco(const pair_t *p, const double *st0, double h, int reps, int batches,
+                       times_t *out) {
+  mjData *md = mj_makeData(p->mm);
+  double *smp = calloc((size_t)batches, sizeof(double));
+  if (!md || !smp) {
+    mj_deleteData(md);
+    free(smp);
+    return -1;
+  }
+  p->mm->opt.timestep = h;
+  p->mm->opt.integrator = mjINT_RK4;
+  state_to_mj(p, st0, md);
+  tau_to_mj(p, md);
+  for (int r = 0; r < reps; r++) /* warm-up */
+    mj_forward(p->mm, md);
+  for (int b = 0; b < batches; b++) {
+    double t0 = now_s();
+    for (int r = 0; r < reps; r++)
+      mj_forward(p->mm, md);
+    smp[b] = (now_s() - t0) / reps * 1e6;
+  }
+  out->forward_us = median(smp, batches);
+  int sreps = reps / 4 > 0 ? reps / 4 : 1;
+  for (int b = 0; b < batches; b++) {
+    mj_resetData(p->mm, md);
+    state_to_mj(p, st0, md);
+    tau_to_mj(p, md);
+    double t0 = now_s();
+    for (int r = 0; r < sreps; r++)
+      mj_step(p->mm, md);
+    smp[b] = (now_s() - t0) / sreps * 1e6;
+  }
+  out->step_us = median(smp, batches);
+  mj_deleteData(md);
+  free(smp);
+  return 0;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Driver
+ * ---------------------------------------------------------------------------------------- */
+
+static void usage(void) {
+  printf("usage: flexmb_vs_mujoco [SCENARIO.yaml] [--json] [--reps N] [--batches B]\n"
+         "                        [--check-only] [--check-tol TOL] [--xml FILE]\n\n"
+         "Builds the scenario's rigid model (default models/scenarios/V2.yaml) in MuJoCo %s,\n"
+         "checks that both are the same system (accelerations at t = 0; a 1-s integration\n"
+         "from the initial state under the torques at t = 0 held constant, flexmb RK4 and\n"
+         "Gill against MuJoCo RK4 with h = 1e-2 and 1e-3), then times mj_forward and the RK4\n"
+         "mj_step against fmb_forward and the Gill fmb_step (median over B batches, default\n"
+         "31, of N calls, default 2000; steps N/4) on the fast, articulated and reference\n"
+         "paths. --check-only skips the timing and exits 1 when the h = 1e-3 RK4 hinge\n"
+         "angles or base position differ by more than TOL (default 1e-6). --xml writes the\n"
+         "generated MJCF.\n",
+         mj_versionString());
+}
+
+int main(int argc, char **argv) {
+  const char *path = NULL, *xml_out = NULL;
+  int json = 0, reps = 2000, batches = 31, check_only = 0;
+  double tol = 1e-6;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--json"))
+      json = 1;
+    else if (!strcmp(argv[i], "--check-only"))
+      check_only = 1;
+    else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
+      reps = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--batches") && i + 1 < argc)
+      batches = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--check-tol") && i + 1 < argc)
+      tol = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--xml") && i + 1 < argc)
+      xml_out = argv[++i];
+    else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      usage();
+      return 0;
+    } else if (argv[i][0] == '-') {
+      fprintf(stderr, "flexmb_vs_mujoco: unknown option '%s' (see --help)\n", argv[i]);
+      return 2;
+    } else
+      path = argv[i];
+  }
+  if (reps < 4)
+    reps = 4;
+  if (batches < 1)
+    batches = 1;
+  char defpath[FMB_PATH_MAX];
+  if (!path) {
+    snprintf(defpath, sizeof defpath, "%s/scenarios/V2.yaml", FLEXMB_MODELS_DIR);
+    path = defpath;
+  }
+  fmb_error err;
+  char ebuf[2048], msg[1024] = "";
+  fmb_scenario *sc = fmb_scenario_load(path, &err);
+  if (!sc) {
+    fprintf(stderr, "flexmb_vs_mujoco: %s\n", fmb_error_format(&err, ebuf, sizeof ebuf));
+    return 2;
+  }
+  fmb_model_spec *sp = fmb_model_spec_load(sc->model_file, &err);
+  if (!sp) {
+    fprintf(stderr, "flexmb_vs_mujoco: %s\n", fmb_error_format(&err, ebuf, sizeof ebuf));
+    fmb_scenario_free(sc);
+    return 2;
+  }
+  const fmb_model *fm = sc->model;
+  int ny = fmb_model_ny(fm), nh = fmb_model_nhinge(fm);
+  char *xml = mjcf_from_spec(sp, sc->dt, msg, sizeof msg);
+  mjModel *mm = xml ? load_mjcf(xml, msg, sizeof msg) : NULL;
+  if (xml && xml_out) {
+    FILE *fp = fopen(xml_out, "w");
+    if (fp) {
+      fputs(xml, fp);
+      fclose(fp);
+    }
+  }
+  free(xml);
+  fmb_model_spec_free(sp);
+  int *jnt = calloc((size_t)nh, sizeof(int));
+  double *tau = calloc((size_t)ny, sizeof(double));
+  double *wr = calloc(6 * (size_t)fmb_model_nbody(fm), sizeof(double));
+  pair_t p = {fm, mm, nh, jnt, tau};
+  if (!mm || !jnt || !tau || !wr || map_joints(&p, msg, sizeof msg)) {
+    fprintf(stderr, "flexmb_vs_mujoco: %s: %s\n", path, msg[0] ? msg : "out of memory");
+    free(jnt), free(tau), free(wr);
+    mj_deleteModel(mm);
+    fmb_scenario_free(sc);
+    return 2;
+  }
+  /* the scenario's inputs at t = 0, held constant */
+  fmb_scenario_inputs(0.0, sc->state0, tau, wr, sc);
+  double wmax = 0;
+  for (int k = 0; k < 6 * fmb_model_nbody(fm); k++)
+    wmax = fmax(wmax, fabs(wr[k]));
+  const double *st0 = sc->state0;
+
+  acc_check ac;
+  traj_check tc[4];
+  const double hs[2] = {1e-2, 1e-3};
+  int rc = check_accelerations(&p, st0, &ac);
+  for (int k = 0; k < 2 && !rc; k++) {
+    rc |= check_trajectory(&p, st0, hs[k], 1.0, FMB_METHOD_RK4, &tc[k]);
+    rc |= check_trajectory(&p, st0, hs[k], 1.0, FMB_METHOD_GILL, &tc[2 + k]);
+  }
+  if (rc) {
+    fprintf(stderr, "flexmb_vs_mujoco: %s: a flexmb evaluation failed in the agreement check\n",
+            path);
+    free(jnt), free(tau), free(wr);
+    mj_deleteModel(mm);
+    fmb_scenario_free(sc);
+    return 3;
+  }
+  int agree = tc[1].hinge_abs <= tol && tc[1].base_pos_abs <= tol;
+
+  times_t tm = {0}, tfast = {0}, taba = {0}, tref = {0};
+  if (!check_only) {
+    fmb_options fast = sc->options, aba = sc->options, ref = sc->options;
+    fast.assembly = FMB_ASSEMBLY_COMPOSITE, fast.solver = FMB_SOLVER_TREE;
+    aba.assembly = FMB_ASSEMBLY_ARTICULATED;
+    ref.assembly = FMB_ASSEMBLY_JOURDAIN, ref.solver = FMB_SOLVER_GAUSS;
+    rc |= time_mujoco(&p, st0, sc->dt, reps, batches, &tm);
+    rc |= time_flexmb(&p, st0, &fast, sc->dt, reps, batches, &tfast);
+    rc |= time_flexmb(&p, st0, &aba, sc->dt, reps, batches, &taba);
+    rc |= time_flexmb(&p, st0, &ref, sc->dt, reps, batches, &tref);
+    if (rc) {
+      fprintf(stderr, "flexmb_vs_mujoco: %s: a timed path failed\n", path);
+      free(jnt), free(tau), free(wr);
+      mj_deleteModel(mm);
+      fmb_scenario_free(sc);
+      return 3;
+    }
+  }
+
+  static const char *cname[4] = {"rk4_h1e-2", "rk4_h1e-3", "gill_h1e-2", "gill_h1e-3"};
+  if (json) {
+    printf("{\"scenario\": \"%s\", \"mujoco_version\": \"%s\", \"ny\": %d, \"nv_mujoco\": %d, "
+           "\"nbody_mujoco\": %d, \"dt\": %g, \"reps_per_batch\": %d, \"batches\": %d,\n"
+           " \"agreement\": {\"t0_hinge_qacc_abs\": %.3e, \"t0_hinge_qacc_scale\": %.3e, "
+           "\"t0_base_acc_abs\": %.3e",
+           path, mj_versionString(), ny, mm->nv, mm->nbody - 1, sc->dt, reps, batches, ac.qacc_abs,
+           ac.qacc_scale, ac.base_acc_abs);
+    for (int k = 0; k < 4; k++)
+      printf(",\n  \"%s\": {\"hinge_abs\": %.3e, \"base_pos_abs\": %.3e, \"base_rot_abs\": "
+             "%.3e, \"body_pos_abs\": %.3e, \"hinge_motion\": %.4f, \"base_motion\": %.4e}",
+             cname[k], tc[k].hinge_abs, tc[k].base_pos_abs, tc[k].base_rot_abs, tc[k].body_pos_abs,
+             tc[k].hinge_motion, tc[k].base_motion);
+    printf(",\n  \"tolerance\": %.1e, \"pass\": %s}", tol, agree ? "true" : "false");
+    if (!check_only)
+      printf(",\n \"timing_us\": {\"mujoco\": {\"forward\": %.4f, \"rk4_step\": %.4f}, "
+             "\"fast\": {\"forward\": %.4f, \"gill_step\": %.4f}, \"articulated\": {\"forward\": "
+             "%.4f, \"gill_step\": %.4f}, \"reference\": {\"forward\": %.4f, \"gill_step\": "
+             "%.4f}},\n \"ratio_flexmb_over_mujoco\": {\"fast\": {\"forward\": %.3f, \"step\": "
+             "%.3f}, \"articulated\": {\"forward\": %.3f, \"step\": %.3f}, \"reference\": "
+             "{\"forward\": %.3f, \"step\": %.3f}}",
+             tm.forward_us, tm.step_us, tfast.forward_us, tfast.step_us, taba.forward_us,
+             taba.step_us, tref.forward_us, tref.step_us, tfast.forward_us / tm.forward_us,
+             tfast.step_us / tm.step_us, taba.forward_us / tm.forward_us, taba.step_us / tm.step_us,
+             tref.forward_us / tm.forward_us, tref.step_us / tm.step_us);
+    printf("}\n");
+  } else {
+    printf("scenario %s: ny = %d; MuJoCo %s model: %d bodies, nv = %d\n", path, ny,
+           mj_versionString(), mm->nbody - 1, mm->nv);
+    if (wmax > 0)
+      printf("note: the scenario's external wrenches are not mapped to MuJoCo\n");
+    printf("\nsame system? accelerations at t = 0 (flexmb reference path vs mj_forward):\n"
+           "  hinge coordinates max |diff| %.3e rad/s^2 (max |qacc| %.3e); base %.3e\n",
+           ac.qacc_abs, ac.qacc_scale, ac.base_acc_abs);
+    printf("1-s integration, torques at t = 0 held constant, MuJoCo RK4 vs flexmb:\n"
+           "  %-12s %12s %12s %12s %12s %12s\n",
+           "flexmb, h", "hinge rad", "base pos m", "base rot rad", "body pos m", "motion rad");
+    for (int k = 0; k < 4; k++)
+      printf("  %-12s %12.3e %12.3e %12.3e %12.3e %12.4f\n", cname[k], tc[k].hinge_abs,
+             tc[k].base_pos_abs, tc[k].base_rot_abs, tc[k].body_pos_abs, tc[k].hinge_motion);
+    printf("  agreement at h = 1e-3 (RK4) within %.1e: %s\n", tol, agree ? "yes" : "NO");
+    if (!check_only) {
+      printf("\ntiming at the initial state, h = %g: median of %d batches of %d calls (steps "
+             "%d)\n",
+             sc->dt, batches, reps, reps / 4);
+      printf("  %-37s %12s %12s %10s %10s\n", "", "forward_us", "step_us", "fwd/MuJoCo",
+             "step/MuJoCo");
+      printf("  %-37s %12.3f %12.3f %10s %10s\n", "MuJoCo mj_forward / mj_step RK4", tm.forward_us,
+             tm.step_us, "1", "1");
+      const times_t *tt[3] = {&tfast, &taba, &tref};
+      static const char *nm[3] = {"flexmb fast (composite + tree), Gill",
+                                  "flexmb articulated, Gill",
+                                  "flexmb reference (Jourdain + Gauss)"};
+      for (int k = 0; k < 3; k++)
+        printf("  %-37s %12.3f %12.3f %10.2f %10.2f\n", nm[k], tt[k]->forward_us, tt[k]->step_us,
+               tt[k]->forward_us / tm.forward_us, tt[k]->step_us / tm.step_us);
+      printf("  target: flexmb Gill step <= 0.5 x MuJoCo RK4 step (%.3f us): fast path %s\n",
+             0.5 * tm.step_us, tfast.step_us <= 0.5 * tm.step_us ? "meets it" : "misses it");
+    }
+  }
+  free(jnt), free(tau), free(wr);
+  mj_deleteModel(mm);
+  fmb_scenario_free(sc);
+  return agree ? 0 : 1;
+}
