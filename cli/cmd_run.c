@@ -30,7 +30,8 @@ static void run_usage(FILE *fp) {
           "  --solver NAME         gauss (complete pivot + refinement, §4.1.2) | cholesky |\n"
           "                        tree (L^T D L following the tree's sparsity)\n"
           "  --assembly NAME       composite (default, composite-body recursion) |\n"
-          "                        jourdain (eq. 98-102 term by term, the reference)\n"
+          "                        jourdain (eq. 98-102 term by term, the reference) |\n"
+          "                        articulated (O(n) articulated-body recursion, no Z)\n"
           "  --every K             write every K-th step (default: scenario's output_every)\n"
           "  -q, --quiet           no summary on stderr (the summary ends with the\n"
           "                        integrator statistics: steps, right-hand-side\n"
@@ -133,8 +134,11 @@ int fmb_cli_run(int argc, char **argv) {
         ro.assembly = FMB_ASSEMBLY_COMPOSITE;
       else if (!strcmp(val, "jourdain"))
         ro.assembly = FMB_ASSEMBLY_JOURDAIN;
+      else if (!strcmp(val, "articulated"))
+        ro.assembly = FMB_ASSEMBLY_ARTICULATED;
       else {
-        fprintf(stderr, "flexmb run: unknown assembly '%s' (composite, jourdain)\n", val);
+        fprintf(stderr, "flexmb run: unknown assembly '%s' (composite, jourdain, articulated)\n",
+                val);
         return 2;
       }
       ro.assembly_set = 1, i++;

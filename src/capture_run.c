@@ -845,11 +845,17 @@ static void target_state(const phase_ctx *c, int comp, const double Rw[9], const
   fmb_free_hinge_coords(rt, At, v, w, ref, q, qd);
 }
 
+typedef struct {
+  char names[CAP_MAX_COLS][FMB_NAME_MAX];
+  col cpre[CAP_MAX_COLS], cpost[CAP_MAX_COLS];
+  phase_ctx c;
+} capture_ws;
+
 fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options *ro,
                            const char *csv_path, fmb_capture_run_report *rep, fmb_error *err) {
-  static fmb_capture_run_report dummy;
+  fmb_capture_run_report local_rep;
   if (!rep)
-    rep = &dummy;
+    rep = &local_rep;
   memset(rep, 0, sizeof *rep);
   fmb_error_clear(err);
   const fmb_model *pre = sc->model;
@@ -871,18 +877,28 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
         return run_fail(err, FMB_ERR_INPUT, pre->body[b].name, msg);
       }
   /* --- columns: the scene's (a superset of the post-impact set), then the capture ones --- */
-  static char names[CAP_MAX_COLS][FMB_NAME_MAX];
-  static col cpre[CAP_MAX_COLS], cpost[CAP_MAX_COLS];
+  /* the run's tables and phase context live in one allocation, so that runs are
+   * independent (no static state) and nothing is allocated in the loop */
+  capture_ws *ws = calloc(1, sizeof *ws);
+  if (!ws)
+    return run_fail(err, FMB_ERR_NOMEM, "", "out of memory for the capture run");
+  char(*names)[FMB_NAME_MAX] = ws->names;
+  col *cpre = ws->cpre, *cpost = ws->cpost;
   int nc = fmb_csv_columns(pre, names, CAP_MAX_COLS - 5);
-  if (nc > CAP_MAX_COLS - 5)
+  if (nc > CAP_MAX_COLS - 5) {
+    free(ws);
     return run_fail(err, FMB_ERR_INPUT, "columns", "too many columns");
+  }
   static const char *extra[5] = {"phase", "contact_depth", "contact_force", "clearance_min",
                                  "energy_capture_loss"};
   for (int k = 0; k < 5; k++)
     snprintf(names[nc++], FMB_NAME_MAX, "%s", extra[k]);
   for (int k = 0; k < nc; k++)
-    if (!resolve_col(names[k], pre, sc, pre, &cpre[k]))
-      return run_fail(err, FMB_ERR_INPUT, names[k], "column cannot be resolved");
+    if (!resolve_col(names[k], pre, sc, pre, &cpre[k])) {
+      fmb_status fs = run_fail(err, FMB_ERR_INPUT, names[k], "column cannot be resolved");
+      free(ws);
+      return fs;
+    }
   /* --- pre-impact setup --- */
   int tb = fmb_model_find_body(pre, sc->target_body),
       gb = fmb_model_find_body(pre, sc->gripper_body);
@@ -890,9 +906,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   fmb_stepper *stp = d ? fmb_stepper_create(method, pre->nstate) : NULL;
   fmb_model_spec *pspec = NULL;
   fmb_model *post = NULL;
-  static phase_ctx c;
-  memset(&c, 0, sizeof c);
-  c.sc = sc, c.m = pre, c.d = d;
+  phase_ctx *cp = &ws->c;
+  cp->sc = sc, cp->m = pre, cp->d = d;
   FILE *fp = NULL;
   fmb_status st = FMB_OK;
   if (!d || !stp) {
@@ -901,8 +916,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   }
   memcpy(d->state, sc->state0, sizeof(double) * (size_t)pre->nstate);
   d->t = 0;
-  setup_phase(&c, NULL, NULL, -1);
-  fmb_data_set_input(d, capture_inputs, &c);
+  setup_phase(cp, NULL, NULL, -1);
+  fmb_data_set_input(d, capture_inputs, cp);
   if (csv_path) {
     snprintf(rep->run.out_path, sizeof rep->run.out_path, "%s.partial", csv_path);
     if (!(fp = fopen(rep->run.out_path, "w"))) {
@@ -926,22 +941,22 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   for (long k = 0; k <= nsteps; k++) {
     if (k > 0) {
       double t_next = (k == nsteps) ? tf : (double)k * dt;
-      if ((st = fmb_step(c.m, d, stp, t_next - d->t, err)) != FMB_OK)
+      if ((st = fmb_step(cp->m, d, stp, t_next - d->t, err)) != FMB_OK)
         break;
       d->t = t_next;
       rep->run.steps++;
     }
-    if ((st = fmb_outputs_eval(c.m, d, &o, err)) != FMB_OK)
+    if ((st = fmb_outputs_eval(cp->m, d, &o, err)) != FMB_OK)
       break;
     if (k == 0)
       o0 = o;
     /* contact state at the step end (kinematics of d are current) */
     x.depth = 0, x.force = 0;
-    if (!c.post)
+    if (!cp->post)
       for (int p = 0; p < sc->n_pairs; p++) {
         fmb_contact_result r;
         fmb_error e2;
-        if (fmb_contact_pair_eval(c.m, d, &c.pairs[p], &sc->ccd, NULL, &r, &e2) == FMB_OK &&
+        if (fmb_contact_pair_eval(cp->m, d, &cp->pairs[p], &sc->ccd, NULL, &r, &e2) == FMB_OK &&
             r.prox.intersecting) {
           x.depth = fmax(x.depth, -r.prox.distance);
           x.force += r.fn;
@@ -951,10 +966,10 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
       }
     rep->max_depth = fmax(rep->max_depth, x.depth);
     rep->max_force = fmax(rep->max_force, x.force);
-    if (k > 0 && !c.post)
+    if (k > 0 && !cp->post)
       rep->contact_impulse += x.force * dt;
     int which;
-    x.clear = sc->n_clear ? clearance(&c, &which) : NAN;
+    x.clear = sc->n_clear ? clearance(cp, &which) : NAN;
     if (sc->n_clear && x.clear < rep->clearance_min) {
       rep->clearance_min = x.clear, rep->t_clearance_min = d->t;
       int a = sc->clear[which][0], b = sc->clear[which][1];
@@ -966,10 +981,10 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
         rep->t_first_warning = d->t;
       rep->clearance_warnings++;
     }
-    x.phase = c.post ? 2 : (x.depth > 0 ? 1 : 0);
+    x.phase = cp->post ? 2 : (x.depth > 0 ? 1 : 0);
     x.loss = loss;
-    if (c.post)
-      target_state(&c, comp, Rw, pw, last_euler, x.tq, x.tqd);
+    if (cp->post)
+      target_state(cp, comp, Rw, pw, last_euler, x.tq, x.tqd);
     else
       v3_copy(last_euler, d->state + pre->hinge[tb].yoff + 3);
     for (int r = 0; r < 3; r++) {
@@ -981,13 +996,13 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
     /* capture check on the pre-impact scene */
     double off[3], ang = 0;
     int capture_now = 0;
-    if (!c.post) {
-      grip_in_grasp(&c, gb, tb, NULL, NULL, off, &ang);
+    if (!cp->post) {
+      grip_in_grasp(cp, gb, tb, NULL, NULL, off, &ang);
       capture_now = fabs(off[0]) <= sc->box[0] && fabs(off[1]) <= sc->box[1] &&
                     fabs(off[2]) <= sc->box[2] && ang <= sc->max_angle;
     }
     if (fp && (k % every == 0 || k == nsteps || capture_now)) {
-      if ((st = write_row(fp, &c, cols, nc, &o, &x)) != FMB_OK) {
+      if ((st = write_row(fp, cp, cols, nc, &o, &x)) != FMB_OK) {
         run_fail(err, st, rep->run.out_path, "error writing the CSV file");
         break;
       }
@@ -1028,10 +1043,10 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
     fmb_data_free(d);
     d = dpost;
     dpost = NULL;
-    c.m = post, c.d = d, c.post = 1;
+    cp->m = post, cp->d = d, cp->post = 1;
     comp = fmb_model_find_body(post, sc->gripper_body);
-    setup_phase(&c, Rw, pw, comp);
-    fmb_data_set_input(d, capture_inputs, &c);
+    setup_phase(cp, Rw, pw, comp);
+    fmb_data_set_input(d, capture_inputs, cp);
     for (int i = 0; i < nc; i++)
       if (!resolve_col(names[i], post, sc, pre, &cpost[i])) {
         st = run_fail(err, FMB_ERR_INPUT, names[i], "column cannot be resolved after capture");
@@ -1043,20 +1058,20 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
     }
     cols = cpost;
     /* the first post-impact row, at the same time */
-    if ((st = fmb_outputs_eval(c.m, d, &o, err)) != FMB_OK)
+    if ((st = fmb_outputs_eval(cp->m, d, &o, err)) != FMB_OK)
       break;
     x.phase = 2, x.depth = 0, x.force = 0, x.loss = loss;
-    target_state(&c, comp, Rw, pw, last_euler, x.tq, x.tqd);
+    target_state(cp, comp, Rw, pw, last_euler, x.tq, x.tqd);
     if (fp) {
-      if ((st = write_row(fp, &c, cols, nc, &o, &x)) != FMB_OK) {
+      if ((st = write_row(fp, cp, cols, nc, &o, &x)) != FMB_OK) {
         run_fail(err, st, rep->run.out_path, "error writing the CSV file");
         break;
       }
       rep->run.rows++;
     }
   }
-  if (c.contact_fail && st != FMB_OK)
-    *err = c.contact_err;
+  if (cp->contact_fail && st != FMB_OK)
+    *err = cp->contact_err;
   rep->run.wall_s = fmb_now_s() - t0;
   rep->run.t_end = d->t;
   rep->run.momentum_drift = dp / fmax(fmax(n3(o0.momentum), pmax), 1e-300);
@@ -1085,5 +1100,6 @@ done:
   fmb_data_free(dpost);
   fmb_model_free(post);
   fmb_capture_spec_free(pspec);
+  free(ws);
   return st;
 }

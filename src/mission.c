@@ -510,6 +510,8 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   lo.options = sc->options;
   if (ro && ro->solver_set)
     lo.options.solver = ro->solver;
+  if (ro && ro->assembly_set)
+    lo.options.assembly = ro->assembly;
   if (!(dt > 0) || !(tf > 0) || every < 1)
     return run_fail(err, FMB_ERR_INPUT, sc->file, "dt", "dt and t_final must be > 0%.0s", 0);
   if (lo.method != FMB_METHOD_GILL && lo.method != FMB_METHOD_RK4)

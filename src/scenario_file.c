@@ -587,7 +587,7 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
   {
     /* solver: gauss | cholesky | tree; assembly: composite | jourdain */
     static const char *const solvers[] = {"gauss", "cholesky", "tree"};
-    static const char *const assemblies[] = {"composite", "jourdain"};
+    static const char *const assemblies[] = {"composite", "jourdain", "articulated"};
     char buf[32];
     struct fy_node *n = fmb_yaml_get(root, "solver", &line);
     if (n) {
@@ -605,10 +605,11 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
       if ((st = fmb_yaml_string(y, n, line, "", "assembly", buf, sizeof buf)))
         return st;
       int k = 0;
-      while (k < 2 && strcmp(buf, assemblies[k]))
+      while (k < 3 && strcmp(buf, assemblies[k]))
         k++;
-      if (k == 2)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "assembly must be composite or jourdain");
+      if (k == 3)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                             "assembly must be composite, jourdain or articulated");
       sc->options.assembly = (fmb_assembly_kind)k;
     }
   }
