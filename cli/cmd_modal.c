@@ -49,6 +49,10 @@ static void modal_usage(FILE *fp) {
           "  -o, --output FILE   write the modal data file (docs/modal_format.md)\n"
           "  --damping Z[,Z...]  modal damping ratios: one for all modes or M values (0)\n"
           "  --hinge X,Y,Z       hinge point Q for phi_t, phi_r (default 0,0,0 = root centre)\n"
+          "  --attach X,Y,Z      an attachment point for a child hinge (repeatable): a mesh\n"
+          "                      node (error naming the nearest otherwise); phi_t = its mode\n"
+          "                      shapes, phi_r = (theta_x, 0, theta_z): the drilling rotation\n"
+          "                      about the plate normal y is not a DOF and is written 0\n"
           "  --mirror z|none     mirror the written data through z = 0 (wings B3, B12)\n"
           "  --summary-json FILE frequencies_hz, mode_types, residuals and run details\n"
           "  --compare robot|target|none|auto  print the paper's Table 3 beside the result\n"
@@ -320,13 +324,15 @@ static void command_line(int argc, char **argv, char *buf, size_t n) {
   }
 }
 
-int fmb_cli_modal(int argc, char **argv) {
+/* The command, with room for the --attach points (at most one per argument). */
+static int run_modal(int argc, char **argv, double *attach) {
   fmb_fe_plate p;
   fmb_fe_plate_default(&p);
   fmb_fe_options o;
   fmb_fe_options_default(&o);
   const char *out = NULL, *summary = NULL, *compare = "auto", *damping = NULL;
   double hinge[3] = {0.0, 0.0, 0.0};
+  int n_attach = 0;
   int mirror = 0, quiet = 0, table3 = 0, nx_opt = 12, have_mesh = 0;
   int have[5] = {0, 0, 0, 0, 0};
   static const char *required[5] = {"--length", "--width", "--thickness", "--density", "--youngs"};
@@ -401,6 +407,10 @@ int fmb_cli_modal(int argc, char **argv) {
     } else if (!strcmp(name, "--hinge")) {
       if (parse_list(v, hinge, 3) != 3)
         return bad_arg(name, v, "X,Y,Z");
+    } else if (!strcmp(name, "--attach")) {
+      if (parse_list(v, attach + 3 * n_attach, 3) != 3)
+        return bad_arg(name, v, "X,Y,Z");
+      n_attach++;
     } else if (!strcmp(name, "--mirror")) {
       if (!strcmp(v, "z"))
         mirror = 1;
@@ -479,7 +489,7 @@ int fmb_cli_modal(int argc, char **argv) {
     print_table(&p, r, seconds, ref);
   if (out) {
     fmb_modal *md = NULL;
-    if (fmb_fe_to_modal(r, hinge, zeta, mirror, &md, &err) != FMB_OK ||
+    if (fmb_fe_to_modal_attach(r, hinge, zeta, n_attach, attach, mirror, &md, &err) != FMB_OK ||
         fmb_modal_write(out, md, generator, &err) != FMB_OK)
       rc = fmb_cli_report(&err);
     else if (!quiet)
@@ -490,6 +500,15 @@ int fmb_cli_modal(int argc, char **argv) {
     rc = write_summary(summary, generator, &p, r, seconds, ref);
   fmb_fe_modes_free(r);
   free(zeta);
+  return rc;
+}
+
+int fmb_cli_modal(int argc, char **argv) {
+  double *attach = malloc(sizeof(double) * 3 * (size_t)(argc > 0 ? argc : 1));
+  if (!attach)
+    return 5;
+  int rc = run_modal(argc, argv, attach);
+  free(attach);
   return rc;
 }
 #else

@@ -165,6 +165,42 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     }
     const fmb_body *bp = &m->body[p];
     const double *rj = d->rij + 3 * j;
+    if (h->ps > 0) {
+      /* Gamma = [X(r), mc] on a flexible parent: its modal blocks,
+       * Ia_p(0:6, 6+q) += X^T Ir mc_q, Ia_p(6+q, 6+q') += mc_q . Ir mc_q',
+       * pa_p(6+q) += mc_q . pr */
+      int ps = h->ps, dp = bp->dim;
+      const double *mc = d->mcol + h->mcoff;
+      double *Ip = d->Ia + m->moff[p], *pp = d->pa + bp->voff;
+      double t[6 * FMB_MAX_ATTACH_MODES];
+      for (int q = 0; q < ps; q++) {
+        for (int r = 0; r < 6; r++) {
+          double acc = 0;
+          for (int c = 0; c < 6; c++)
+            acc += Ir[r * dim + c] * mc[c * ps + q];
+          t[6 * q + r] = acc;
+        }
+        const double *tq = t + 6 * q;
+        double rxt[3], fq = 0;
+        v3_cross(rxt, rj, tq);
+        for (int k = 0; k < 3; k++) {
+          Ip[k * dp + 6 + q] += tq[k];
+          Ip[(3 + k) * dp + 6 + q] += tq[3 + k] + rxt[k];
+          Ip[(6 + q) * dp + k] += tq[k];
+          Ip[(6 + q) * dp + 3 + k] += tq[3 + k] + rxt[k];
+        }
+        for (int k = 0; k < 6; k++)
+          fq += mc[k * ps + q] * pr[k];
+        pp[6 + q] += fq;
+      }
+      for (int q = 0; q < ps; q++)
+        for (int q2 = 0; q2 < ps; q2++) {
+          double acc = 0;
+          for (int k = 0; k < 6; k++)
+            acc += mc[k * ps + q] * t[6 * q2 + k];
+          Ip[(6 + q) * dp + 6 + q2] += acc;
+        }
+    }
     add_shifted6(d->Ia + m->moff[p], bp->dim, Ir, dim, rj);
     double *pp = d->pa + bp->voff, rxf[3];
     v3_cross(rxf, rj, pr);
@@ -188,6 +224,9 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
         a[q] = ap[q] - rxw[q] + beta[q];
         a[3 + q] = ap[3 + q] + beta[3 + q];
       }
+      for (int q = 0; q < h->ps; q++) /* Gamma's modal columns on a flexible parent */
+        for (int r = 0; r < 6; r++)
+          a[r] += d->mcol[h->mcoff + r * h->ps + q] * ap[6 + q];
       for (int q = 6; q < dim; q++)
         a[q] = beta[q];
     } else {

@@ -60,6 +60,35 @@ static inline void inertia_mul(const inertia6 *I, const double *x, double *y) {
   }
 }
 
+/* Z_row,c = f . (motion column c at the origin) for every coordinate c of the hinges on the
+ * path to B_j (f: a force row of body j at the origin). Through a hinge on a flexible parent
+ * the parent's columns are those seen through that hinge (W0), otherwise U0. */
+static void pair_with_ancestors(const fmb_model *m, fmb_data *d, int j, const int *cols, int nanc,
+                                const double *f, int row) {
+  int ny = m->ny;
+  double *Zrow = d->Z + (size_t)row * ny;
+  if (m->mcsize == 0) { /* no flexible parents: one flat list of ancestor coordinates */
+    for (int q = 0; q < nanc; q++) {
+      int c = cols[q];
+      const double *u = d->U0 + 6 * c;
+      double z = f[0] * u[0] + f[1] * u[1] + f[2] * u[2] + f[3] * u[3] + f[4] * u[4] + f[5] * u[5];
+      Zrow[c] = z;
+      d->Z[(size_t)c * ny + row] = z;
+    }
+    return;
+  }
+  for (int a = j; m->hinge[a].parent >= 0; a = m->hinge[a].parent) {
+    const fmb_hinge *hk = &m->hinge[m->hinge[a].parent];
+    const double *w = m->hinge[a].ps ? d->W0 + m->hinge[a].woff : d->U0 + 6 * hk->yoff;
+    for (int q = 0; q < hk->ny; q++) {
+      const double *u = w + 6 * q;
+      double z = f[0] * u[0] + f[1] * u[1] + f[2] * u[2] + f[3] * u[3] + f[4] * u[4] + f[5] * u[5];
+      Zrow[hk->yoff + q] = z;
+      d->Z[(size_t)(hk->yoff + q) * ny + row] = z;
+    }
+  }
+}
+
 void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
   int ny = m->ny, n = m->n;
   inertia6 *C = (inertia6 *)d->Kc; /* n composites (Kc holds msize >= 13 n doubles) */
@@ -77,6 +106,10 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
         g[q] = gp[q] - rxw[q] + beta[q];
         g[3 + q] = gp[3 + q] + beta[3 + q];
       }
+      const fmb_hinge *hj = &m->hinge[j];
+      for (int q = 0; q < hj->ps; q++) /* Gamma's modal columns on a flexible parent */
+        for (int r = 0; r < 6; r++)
+          g[r] += d->mcol[hj->mcoff + r * hj->ps + q] * gp[6 + q];
       for (int q = 6; q < dim; q++)
         g[q] = beta[q];
     } else {
@@ -85,6 +118,8 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
     const double *M = d->M + m->moff[j];
     double *fc = d->Fc + b->voff;
     inertia_of(M, dim, &C[j]);
+    if (dim > 6)
+      memcpy(d->Kd + m->moff[j], M, sizeof(double) * (size_t)dim * (size_t)dim);
     if (dim == 6) {
       double Mg[6];
       inertia_mul(&C[j], g, Mg);
@@ -105,9 +140,43 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
     if (p < 0)
       continue;
     const double *r = d->rij + 3 * j;
-    add_shifted(&C[p], &C[j], r);
     const double *fc = d->Fc + m->body[j].voff;
     double *fp = d->Fc + m->body[p].voff, rxf[3];
+    const fmb_hinge *hj = &m->hinge[j];
+    if (hj->ps > 0) {
+      /* Gamma = [X(r), mc]: the modal blocks of the parent's composite and force,
+       * Kd_p(0:6, 6+q) += X^T C mc_q, Kd_p(6+q, 6+q') += mc_q . C mc_q',
+       * Fc_p(6+q) += mc_q . Fc_j(0:6) */
+      int ps = hj->ps, dp = m->body[p].dim;
+      const double *mc = d->mcol + hj->mcoff;
+      double *Kp = d->Kd + m->moff[p], t[6 * FMB_MAX_ATTACH_MODES];
+      for (int q = 0; q < ps; q++) {
+        double mq[6], tq[6], rxt[3];
+        for (int k = 0; k < 6; k++)
+          mq[k] = mc[k * ps + q];
+        inertia_mul(&C[j], mq, tq);
+        memcpy(t + 6 * q, tq, sizeof tq);
+        v3_cross(rxt, r, tq);
+        for (int k = 0; k < 3; k++) {
+          Kp[k * dp + 6 + q] += tq[k];
+          Kp[(3 + k) * dp + 6 + q] += tq[3 + k] + rxt[k];
+          Kp[(6 + q) * dp + k] += tq[k];
+          Kp[(6 + q) * dp + 3 + k] += tq[3 + k] + rxt[k];
+        }
+        double fq = 0;
+        for (int k = 0; k < 6; k++)
+          fq += mq[k] * fc[k];
+        fp[6 + q] += fq;
+      }
+      for (int q = 0; q < ps; q++)
+        for (int q2 = 0; q2 < ps; q2++) {
+          double acc = 0;
+          for (int k = 0; k < 6; k++)
+            acc += mc[k * ps + q] * t[6 * q2 + k];
+          Kp[(6 + q) * dp + 6 + q2] += acc;
+        }
+    }
+    add_shifted(&C[p], &C[j], r);
     v3_cross(rxf, r, fc);
     for (int q = 0; q < 3; q++) {
       fp[q] += fc[q];
@@ -127,6 +196,27 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
       for (int q = 0; q < 3; q++) {
         u0[6 * c + q] = uv[q] - wxr[q];
         u0[6 * c + 3 + q] = uw[q];
+      }
+    }
+  }
+  /* through a hinge c on a flexible parent p, p's modal columns also move c by Gamma's modal
+   * columns: W0_c = U0_p + [0 | mc shifted to the origin] */
+  for (int c = 0; c < n; c++) {
+    const fmb_hinge *hc = &m->hinge[c];
+    if (hc->ps == 0)
+      continue;
+    const fmb_hinge *hp = &m->hinge[hc->parent];
+    double *w0 = d->W0 + hc->woff;
+    const double *mc = d->mcol + hc->mcoff, *rc = d->r + 3 * c;
+    memcpy(w0, U0 + 6 * hp->yoff, sizeof(double) * 6 * (size_t)hp->ny);
+    for (int q = 0; q < hc->ps; q++) {
+      double mv[3] = {mc[q], mc[hc->ps + q], mc[2 * hc->ps + q]};
+      double mw[3] = {mc[3 * hc->ps + q], mc[4 * hc->ps + q], mc[5 * hc->ps + q]}, wxr[3];
+      v3_cross(wxr, mw, rc);
+      double *col = w0 + 6 * (hp->nq + q);
+      for (int k = 0; k < 3; k++) {
+        col[k] += mv[k] - wxr[k];
+        col[3 + k] += mw[k];
       }
     }
   }
@@ -150,15 +240,7 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
       d->zbar[y0] = zj;
       v3_cross(rxf, rj, f);
       v3_add(f + 3, f + 3, rxf);
-      double *Zrow = d->Z + (size_t)y0 * ny;
-      for (int q = 0; q < nanc; q++) {
-        int c = cols[q];
-        const double *u0 = U0 + 6 * c;
-        double z =
-            f[0] * u0[0] + f[1] * u0[1] + f[2] * u0[2] + f[3] * u0[3] + f[4] * u0[4] + f[5] * u0[5];
-        Zrow[c] = z;
-        d->Z[(size_t)c * ny + y0] = z;
-      }
+      pair_with_ancestors(m, d, j, cols, nanc, f, y0);
       continue;
     }
     double *KU = d->H; /* dim x nyj */
@@ -172,8 +254,8 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
           KU[r * nyj + c] = y[r];
       }
     } else {
-      /* flexible: the composite replaces the 6x6 block of M_j */
-      const double *M = d->M + m->moff[j];
+      /* flexible: the composite replaces the 6x6 block of M_j; Kd holds the other blocks */
+      const double *M = d->Kd + m->moff[j];
       for (int c = 0; c < nyj; c++) {
         double u[6], y[6];
         for (int q = 0; q < 6; q++)
@@ -206,15 +288,7 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
              rxf[3];
       v3_cross(rxf, rj, f);
       v3_add(f + 3, f + 3, rxf);
-      double *Zrow = d->Z + (size_t)(y0 + a) * ny;
-      for (int q = 0; q < nanc; q++) {
-        int c = cols[q];
-        const double *u = U0 + 6 * c;
-        double z =
-            f[0] * u[0] + f[1] * u[1] + f[2] * u[2] + f[3] * u[3] + f[4] * u[4] + f[5] * u[5];
-        Zrow[c] = z;
-        d->Z[(size_t)c * ny + y0 + a] = z;
-      }
+      pair_with_ancestors(m, d, j, cols, nanc, f, y0 + a);
     }
   }
   /* z̄ = z + f_ey (eq. 104, 85) */

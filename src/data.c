@@ -35,6 +35,9 @@ void fmb_data_free(fmb_data *d) {
   free(d->Kc);
   free(d->Fc);
   free(d->U0);
+  free(d->mcol);
+  free(d->W0);
+  free(d->Kd);
   free(d->Ia);
   free(d->pa);
   free(d->IaU);
@@ -91,6 +94,9 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->Kc = dalloc((size_t)m->msize > 13 * n ? (size_t)m->msize : 13 * n);
   d->Fc = dalloc(nv);
   d->U0 = dalloc(6 * ny);
+  d->mcol = dalloc((size_t)m->mcsize);
+  d->W0 = dalloc((size_t)m->wsize);
+  d->Kd = dalloc((size_t)m->msize);
   d->Ia = dalloc((size_t)m->msize);
   d->pa = dalloc(nv);
   d->IaU = dalloc((size_t)m->usize);
@@ -122,9 +128,9 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->ridx = calloc(ny + 1, sizeof(int));
   if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
       !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc || !d->U0 ||
-      !d->Ia || !d->pa || !d->IaU || !d->dfoff || !d->Dfac || !d->uj || !d->Irw || !d->Vd ||
-      !d->Z || !d->zbar || !d->tau || !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork ||
-      !d->scratch_state)
+      !d->mcol || !d->W0 || !d->Kd || !d->Ia || !d->pa || !d->IaU || !d->dfoff || !d->Dfac ||
+      !d->uj || !d->Irw || !d->Vd || !d->Z || !d->zbar || !d->tau || !d->wrench || !d->ydd ||
+      !d->solve_work || !d->solve_iwork || !d->scratch_state)
     goto nomem;
   return d;
 nomem:

@@ -28,12 +28,19 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
     const fmb_body *b = &m->body[j];
     const fmb_hinge *h = &m->hinge[j];
     int p = h->parent;
-    fmb_hinge_kin k = {d->A + 9 * j,   d->r + 3 * j,      d->rij + 3 * j,
-                       d->V + b->voff, d->U + m->uoff[j], d->beta + b->voff};
+    fmb_hinge_kin k = {d->A + 9 * j,
+                       d->r + 3 * j,
+                       d->rij + 3 * j,
+                       d->V + b->voff,
+                       d->U + m->uoff[j],
+                       d->beta + b->voff,
+                       h->ps ? d->mcol + h->mcoff : NULL};
     const double *Ai = p >= 0 ? d->A + 9 * p : E;
     const double *ri = p >= 0 ? d->r + 3 * p : zero;
     const double *Vi = p >= 0 ? d->V + m->body[p].voff : zero;
-    if (fmb_hinge_kinematics(h, b, Ai, ri, Vi, y, yd, d->opt.euler_cos_min, &k) != 0) {
+    const fmb_body *pb = p >= 0 ? &m->body[p] : NULL;
+    const double *ap = p >= 0 ? y + m->hinge[p].yoff + m->hinge[p].nq : NULL;
+    if (fmb_hinge_kinematics(h, b, pb, ap, Ai, ri, Vi, y, yd, d->opt.euler_cos_min, &k) != 0) {
       char msg[256];
       snprintf(msg, sizeof msg,
                "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "

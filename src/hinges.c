@@ -293,14 +293,106 @@ static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const doubl
   }
 }
 
-int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const double *Ai,
-                         const double *ri, const double *Vi, const double *y, const double *yd,
-                         double cos_min, fmb_hinge_kin *k) {
+/* The material frame of a flexible parent B_i at the attachment point P of a child hinge
+ * (the parent-side counterpart of eq. 55-66). P sits at s_P = p + Phi_P a_i in the floating
+ * frame and is rotated by eps_P = Psi_P a_i, so, exactly as for the child side,
+ *   A_P = A_0i R(eps_P),   r_P = r_i + A_0i s_P,
+ *   v_P = v_i + w_i x (A_0i s_P) + A_0i Phi_P da_i,   w_P = w_i + A_0i J_l Psi_P da_i,
+ * i.e. V_P = [X(A_0i s_P), Mc] V_i with the modal columns Mc = [A_0i Phi_P; A_0i J_l Psi_P],
+ * and the velocity products
+ *   beta_P,v = w_i x (w_i x A_0i s_P) + 2 w_i x (A_0i Phi_P da_i)
+ *   beta_P,w = w_i x (A_0i J_l deps) + A_0i (dJ_l deps),   deps = Psi_P da_i. */
+static void attachment_frame(const fmb_body *bp, int att, const double *Ai, const double *ri,
+                             const double *Vi, const double *a, double *AP, double *rP, double *VP,
+                             double *betaP, double *Mc, double *rho) {
+  int s = bp->nmodes;
+  const double *pt = bp->attach_point + 3 * att, *Ft = bp->attach_phi_t + (size_t)att * 3 * s,
+               *Fr = bp->attach_phi_r + (size_t)att * 3 * s, *wi = Vi + 3, *da = Vi + 6;
+  double sP[3], eps[3] = {0, 0, 0}, deps[3] = {0, 0, 0}, ut[3] = {0, 0, 0};
+  v3_copy(sP, pt);
+  for (int q = 0; q < s; q++)
+    for (int r = 0; r < 3; r++) {
+      sP[r] += Ft[r * s + q] * a[q];
+      ut[r] += Ft[r * s + q] * da[q];
+      eps[r] += Fr[r * s + q] * a[q];
+      deps[r] += Fr[r * s + q] * da[q];
+    }
+  double R[9], Jl[9], dJde[3], AJl[9];
+  exp_map(eps, deps, R, Jl, dJde);
+  m3_mul(AP, Ai, R);
+  m3_mul(AJl, Ai, Jl);
+  m3_mulv(rho, Ai, sP);
+  v3_add(rP, ri, rho);
+  double Aut[3], wxr[3], AJde[3], Adj[3];
+  m3_mulv(Aut, Ai, ut);
+  v3_cross(wxr, wi, rho);
+  m3_mulv(AJde, AJl, deps);
+  m3_mulv(Adj, Ai, dJde);
+  for (int r = 0; r < 3; r++) {
+    VP[r] = Vi[r] + wxr[r] + Aut[r];
+    VP[3 + r] = wi[r] + AJde[r];
+  }
+  double wwr[3], wAu[3], wAJ[3];
+  v3_cross(wwr, wi, wxr);
+  v3_cross(wAu, wi, Aut);
+  v3_cross(wAJ, wi, AJde);
+  for (int r = 0; r < 3; r++) {
+    betaP[r] = wwr[r] + 2.0 * wAu[r];
+    betaP[3 + r] = wAJ[r] + Adj[r];
+  }
+  for (int q = 0; q < s; q++) {
+    double ft[3] = {Ft[q], Ft[s + q], Ft[2 * s + q]}, fr[3] = {Fr[q], Fr[s + q], Fr[2 * s + q]};
+    double cv[3], cw[3];
+    m3_mulv(cv, Ai, ft);
+    m3_mulv(cw, AJl, fr);
+    for (int r = 0; r < 3; r++) {
+      Mc[r * s + q] = cv[r];
+      Mc[(3 + r) * s + q] = cw[r];
+    }
+  }
+}
+
+int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_body *parent,
+                         const double *ap, const double *Ai, const double *ri, const double *Vi,
+                         const double *y, const double *yd, double cos_min, fmb_hinge_kin *k) {
   if (h->type == FMB_HINGE_FREE)
     return free_hinge(h, child->dim, y + h->yoff, yd + h->yoff, cos_min, k);
+  if (h->attach < 0) {
+    if (child->moves_hinge)
+      revolute_flexible(h, child, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+    else
+      revolute_hinge(h, child->dim, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+    return 0;
+  }
+  /* on a flexible parent: the hinge acts at the parent's material frame P, which moves with
+   * the parent's deformation; relative to P it is an ordinary hinge with p = 0 */
+  int s = parent->nmodes;
+  double AP[9], rP[3], VP[6], bP[6], rho[3], Mc[6 * FMB_MAX_ATTACH_MODES];
+  attachment_frame(parent, h->attach, Ai, ri, Vi, ap, AP, rP, VP, bP, Mc, rho);
+  fmb_hinge hp = *h;
+  v3_set(hp.p, 0, 0, 0);
+  hp.d0_perm = 0; /* AP is a general rotation times D0: take the general product */
   if (child->moves_hinge)
-    revolute_flexible(h, child, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+    revolute_flexible(&hp, child, AP, rP, VP, y + h->yoff, yd + h->yoff, k);
   else
-    revolute_hinge(h, child->dim, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+    revolute_hinge(&hp, child->dim, AP, rP, VP, y + h->yoff, yd + h->yoff, k);
+  /* k->rij is now c = r_j - r_P; Gamma_ij = X(c) [X(rho), Mc] = [X(rho + c), X(c) Mc] */
+  double c[3], cxw[3];
+  v3_copy(c, k->rij);
+  v3_add(k->rij, c, rho);
+  v3_cross(cxw, c, bP + 3);
+  for (int r = 0; r < 3; r++) {
+    k->beta[r] += bP[r] - cxw[r];
+    k->beta[3 + r] += bP[3 + r];
+  }
+  for (int q = 0; q < s; q++) {
+    double mv[3] = {Mc[q], Mc[s + q], Mc[2 * s + q]};
+    double mw[3] = {Mc[3 * s + q], Mc[4 * s + q], Mc[5 * s + q]}, cxm[3];
+    v3_cross(cxm, c, mw);
+    for (int r = 0; r < 3; r++) {
+      k->mcol[r * s + q] = mv[r] - cxm[r];
+      k->mcol[(3 + r) * s + q] = mw[r];
+    }
+  }
   return 0;
 }

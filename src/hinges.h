@@ -11,12 +11,15 @@ typedef struct fmb_hinge_kin {
   double *V;    /* [dim] V_j */
   double *U;    /* [dim x ny] U_ij, row-major */
   double *beta; /* [dim] beta_ij */
+  double *mcol; /* [6 x ps] modal columns of Gamma_ij (hinge on a flexible parent), or NULL */
 } fmb_hinge_kin;
 
 /* Kinematics of hinge h with child body `child` given the parent's A, r, V (unused for a
  * free hinge). Returns 0, or -1 at the Euler-angle singularity |cos beta| < cos_min. */
-int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const double *Ai,
-                         const double *ri, const double *Vi, const double *y, const double *yd,
-                         double cos_min, fmb_hinge_kin *k);
+/* parent: the parent body (NULL for B0) and ap its modal coordinates, used when the hinge
+ * sits on an attachment point of a flexible parent. */
+int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_body *parent,
+                         const double *ap, const double *Ai, const double *ri, const double *Vi,
+                         const double *y, const double *yd, double cos_min, fmb_hinge_kin *k);
 
 #endif

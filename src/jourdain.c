@@ -13,9 +13,10 @@
 #include "stages.h"
 #include "vec3.h"
 
-/* out (dim_j rows) = Gamma_ij x for x with dim_i rows and ncols columns (row stride ldx). */
-static void apply_gamma(const double *rij, int dim_j, const double *x, int ldx, int ncols,
-                        double *out, int ldo) {
+/* out (dim_j rows) = Gamma_ij x for x with dim_i rows and ncols columns (row stride ldx).
+ * On a flexible parent Gamma_ij also has modal columns mc (6 x ps) acting on x's rows 6.. */
+static void apply_gamma(const double *rij, const double *mc, int ps, int dim_j, const double *x,
+                        int ldx, int ncols, double *out, int ldo) {
   for (int c = 0; c < ncols; c++) {
     double v[3] = {x[c], x[ldx + c], x[2 * ldx + c]};
     double w[3] = {x[3 * ldx + c], x[4 * ldx + c], x[5 * ldx + c]};
@@ -24,6 +25,11 @@ static void apply_gamma(const double *rij, int dim_j, const double *x, int ldx, 
     for (int r = 0; r < 3; r++) {
       out[r * ldo + c] = v[r] - rxw[r];
       out[(3 + r) * ldo + c] = w[r];
+    }
+    for (int q = 0; q < ps; q++) {
+      double xq = x[(6 + q) * ldx + c];
+      for (int r = 0; r < 6; r++)
+        out[r * ldo + c] += mc[r * ps + q] * xq;
     }
     for (int r = 6; r < dim_j; r++)
       out[r * ldo + c] = 0.0;
@@ -44,8 +50,9 @@ void fmb_stage_assemble(const fmb_model *m, fmb_data *d) {
     int npc = 0;
     if (p >= 0) {
       npc = m->ncol[p];
-      apply_gamma(d->rij + 3 * j, dim, d->G + m->goff[p], npc, npc, Gj, nc);
-      apply_gamma(d->rij + 3 * j, dim, d->ghat + m->body[p].voff, 1, 1, gj, 1);
+      const double *mc = d->mcol + h->mcoff;
+      apply_gamma(d->rij + 3 * j, mc, h->ps, dim, d->G + m->goff[p], npc, npc, Gj, nc);
+      apply_gamma(d->rij + 3 * j, mc, h->ps, dim, d->ghat + m->body[p].voff, 1, 1, gj, 1);
     } else {
       memset(gj, 0, sizeof(double) * (size_t)dim);
     }

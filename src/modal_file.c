@@ -45,9 +45,27 @@ fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
   return m;
 }
 
+fmb_status fmb_modal_alloc_attachments(fmb_modal *m, int n) {
+  free(m->attach_point);
+  free(m->attach_phi_t);
+  free(m->attach_phi_r);
+  m->n_attach = 0;
+  size_t s = m->n_modes > 0 ? (size_t)m->n_modes : 1, na = n > 0 ? (size_t)n : 1;
+  m->attach_point = calloc(3 * na, sizeof(double));
+  m->attach_phi_t = calloc(3 * s * na, sizeof(double));
+  m->attach_phi_r = calloc(3 * s * na, sizeof(double));
+  if (!m->attach_point || !m->attach_phi_t || !m->attach_phi_r)
+    return FMB_ERR_NOMEM;
+  m->n_attach = n;
+  return FMB_OK;
+}
+
 void fmb_modal_free(fmb_modal *m) {
   if (!m)
     return;
+  free(m->attach_point);
+  free(m->attach_phi_t);
+  free(m->attach_phi_r);
   free(m->node_pos);
   free(m->node_mass);
   free(m->phi);
@@ -188,11 +206,60 @@ static fmb_status read_count(const fmb_yaml *y, struct fy_node *root, const char
   return FMB_OK;
 }
 
+/* Optional attachments (docs/modal_format.md): points where child hinges sit on this body,
+ * each with the translation and small-rotation mode matrices of the material point. Two
+ * attachments may not share a point: a hinge would not know which one it sits at. */
+static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+  static const char *const keys[] = {"point", "phi_t", "phi_r", NULL};
+  struct fy_node *a, *n;
+  int line, count = 0, s = m->n_modes;
+  fmb_status st;
+  if (!(a = fmb_yaml_get(root, "attachments", &line)))
+    return FMB_OK;
+  if ((st = fmb_yaml_seq(y, a, line, "", "attachments", &count)))
+    return st;
+  if (count > 100000)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "attachments",
+                         "at most 100000 attachments, found %d", count);
+  if (fmb_modal_alloc_attachments(m, count))
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments", "out of memory for %d attachments",
+                         count);
+  for (int j = 0; j < count; j++) {
+    struct fy_node *item = fmb_yaml_item(a, j);
+    char where[40], field[48];
+    int iline = fmb_yaml_line(item, line), vline;
+    double *pt = m->attach_point + 3 * (size_t)j;
+    size_t off = (size_t)j * 3 * (size_t)s;
+    snprintf(where, sizeof where, "attachments[%d]", j);
+    if ((st = fmb_yaml_map(y, item, iline, where, "an attachment")) ||
+        (st = fmb_yaml_check_keys(y, item, iline, where, keys)) ||
+        (st = fmb_yaml_require(y, item, iline, where, "point", &n, &vline)) ||
+        (st = fmb_yaml_vec(y, n, vline, where, "point", 3, pt)))
+      return st;
+    for (int i = 0; i < j; i++) {
+      const double *q = m->attach_point + 3 * (size_t)i;
+      if (pt[0] == q[0] && pt[1] == q[1] && pt[2] == q[2])
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                             "point (%.17g, %.17g, %.17g) is already attachment %d", pt[0], pt[1],
+                             pt[2], i);
+    }
+    snprintf(field, sizeof field, "attachments[%d].phi_t", j);
+    if ((st = fmb_yaml_require(y, item, iline, where, "phi_t", &n, &vline)) ||
+        (st = read_rows(y, n, vline, field, 3, s, "x, y, z", m->attach_phi_t + off)))
+      return st;
+    snprintf(field, sizeof field, "attachments[%d].phi_r", j);
+    if ((st = fmb_yaml_require(y, item, iline, where, "phi_r", &n, &vline)) ||
+        (st = read_rows(y, n, vline, field, 3, s, "x, y, z", m->attach_phi_r + off)))
+      return st;
+  }
+  return FMB_OK;
+}
+
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
                              int *modes_line) {
   static const char *const keys[] = {
       "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
-      "frequencies_hz", "damping_ratios", "hinge", "nodes",       "modes",     NULL};
+      "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",   NULL};
   static const char *const hinge_keys[] = {"point", "phi_t", "phi_r", NULL};
   fmb_status st;
   struct fy_node *n, *h;
@@ -240,6 +307,8 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
   if (!st)
     st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
+  if (!st)
+    st = read_attachments(y, root, m);
 
   if (!st)
     st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &line);
@@ -293,10 +362,22 @@ static fmb_modal *truncate_modes(fmb_modal *m, int k) {
     for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
       t->phi[row * (size_t)k + (size_t)i] = m->phi[row * (size_t)s + (size_t)i];
   }
+  if (m->n_attach > 0) {
+    if (fmb_modal_alloc_attachments(t, m->n_attach)) {
+      fmb_modal_free(t);
+      return NULL;
+    }
+    memcpy(t->attach_point, m->attach_point, 3 * (size_t)m->n_attach * sizeof(double));
+    for (size_t row = 0; row < 3 * (size_t)m->n_attach; row++)
+      for (int i = 0; i < k; i++) {
+        t->attach_phi_t[row * (size_t)k + (size_t)i] = m->attach_phi_t[row * (size_t)s + (size_t)i];
+        t->attach_phi_r[row * (size_t)k + (size_t)i] = m->attach_phi_r[row * (size_t)s + (size_t)i];
+      }
+  }
   return t;
 }
 
-/* Scale mode i of the shapes and of the hinge-point matrices by c. */
+/* Scale mode i of the shapes, of the hinge-point and of the attachment matrices by c. */
 static void scale_mode(fmb_modal *m, int i, double c) {
   int s = m->n_modes;
   for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
@@ -304,6 +385,10 @@ static void scale_mode(fmb_modal *m, int i, double c) {
   for (int r = 0; r < 3; r++) {
     m->phi_t[r * s + i] *= c;
     m->phi_r[r * s + i] *= c;
+  }
+  for (size_t row = 0; row < 3 * (size_t)m->n_attach; row++) {
+    m->attach_phi_t[row * (size_t)s + (size_t)i] *= c;
+    m->attach_phi_r[row * (size_t)s + (size_t)i] *= c;
   }
 }
 
@@ -322,6 +407,16 @@ static void mirror_z(fmb_modal *m) {
     m->phi_t[2 * s + i] = -m->phi_t[2 * s + i];
     m->phi_r[0 * s + i] = -m->phi_r[0 * s + i];
     m->phi_r[1 * s + i] = -m->phi_r[1 * s + i];
+  }
+  for (int j = 0; j < m->n_attach; j++) {
+    double *T = m->attach_phi_t + (size_t)j * 3 * (size_t)s;
+    double *R = m->attach_phi_r + (size_t)j * 3 * (size_t)s;
+    m->attach_point[3 * j + 2] = -m->attach_point[3 * j + 2];
+    for (int i = 0; i < s; i++) {
+      T[2 * s + i] = -T[2 * s + i];
+      R[0 * s + i] = -R[0 * s + i];
+      R[1 * s + i] = -R[1 * s + i];
+    }
   }
 }
 
@@ -448,6 +543,22 @@ static void write_quoted(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
+/* The phi_t and phi_r lines of a hinge or an attachment: 3 rows of s numbers each. */
+static void write_matrices(FILE *fp, const char *indent, const double *phi_t, const double *phi_r,
+                           size_t s) {
+  const char *names[2] = {"phi_t", "phi_r"};
+  const double *mats[2] = {phi_t, phi_r};
+  for (int a = 0; a < 2; a++) {
+    fprintf(fp, "\n%s%s: [", indent, names[a]);
+    for (int r = 0; r < 3; r++) {
+      if (r)
+        fputs(", ", fp);
+      write_list(fp, mats[a] + (size_t)r * s, s, 1);
+    }
+    fputc(']', fp);
+  }
+}
+
 static int all_finite(const double *v, size_t n) {
   for (size_t i = 0; i < n; i++)
     if (!isfinite(v[i]))
@@ -461,10 +572,14 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
   if (!m || m->n_nodes < 1 || m->n_modes < 0)
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
   size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
+  size_t na = m->n_attach > 0 ? (size_t)m->n_attach : 0;
   if (!all_finite(m->node_pos, 3 * nn) || !all_finite(m->node_mass, nn) ||
       !all_finite(m->phi, 3 * nn * s) || !all_finite(m->freq_hz, s) || !all_finite(m->zeta, s) ||
       !all_finite(m->phi_t, 3 * s) || !all_finite(m->phi_r, 3 * s) ||
-      !all_finite(m->hinge_point, 3))
+      !all_finite(m->hinge_point, 3) ||
+      (na > 0 &&
+       (!all_finite(m->attach_point, 3 * na) || !all_finite(m->attach_phi_t, 3 * na * s) ||
+        !all_finite(m->attach_phi_r, 3 * na * s))))
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
                          "modal data holds non-finite values; refusing to write them");
   FILE *fp = fopen(path, "w");
@@ -485,16 +600,13 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
   write_list(fp, m->zeta, s, 1);
   fprintf(fp, "\nhinge:\n  point: ");
   write_list(fp, m->hinge_point, 3, 1);
-  const char *names[2] = {"phi_t", "phi_r"};
-  const double *mats[2] = {m->phi_t, m->phi_r};
-  for (int a = 0; a < 2; a++) {
-    fprintf(fp, "\n  %s: [", names[a]);
-    for (int r = 0; r < 3; r++) {
-      if (r)
-        fputs(", ", fp);
-      write_list(fp, mats[a] + (size_t)r * s, s, 1);
-    }
-    fputc(']', fp);
+  write_matrices(fp, "  ", m->phi_t, m->phi_r, s);
+  if (na > 0)
+    fprintf(fp, "\nattachments:  # child hinge points: translation, small rotation per mode");
+  for (size_t j = 0; j < na; j++) {
+    fprintf(fp, "\n  - point: ");
+    write_list(fp, m->attach_point + 3 * j, 3, 1);
+    write_matrices(fp, "    ", m->attach_phi_t + 3 * s * j, m->attach_phi_r + 3 * s * j, s);
   }
   fprintf(fp, "\nnodes:  # [x, y, z, mass]\n");
   for (size_t k = 0; k < nn; k++) {

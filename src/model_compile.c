@@ -112,6 +112,9 @@ void fmb_model_free(fmb_model *m) {
     free(b->phi_t);
     free(b->phi_r);
     free(b->tip_phi);
+    free(b->attach_point);
+    free(b->attach_phi_t);
+    free(b->attach_phi_r);
   }
   free(m->body);
   free(m->hinge);
@@ -227,6 +230,30 @@ static int compile_flexible(fmb_body *b, const fmb_body_spec *bs, const fmb_mode
          "modal data hinge point must be the floating-frame origin (got [%g, %g, %g])",
          md->hinge_point[0], md->hinge_point[1], md->hinge_point[2]);
     return 0;
+  }
+  b->n_attach = md->n_attach > 0 ? md->n_attach : 0;
+  if (b->n_attach > 0) {
+    size_t na = (size_t)b->n_attach, sz = 3 * na * (size_t)s;
+    b->attach_point = malloc(sizeof(double) * 3 * na);
+    b->attach_phi_t = calloc(sz ? sz : 1, sizeof(double));
+    b->attach_phi_r = calloc(sz ? sz : 1, sizeof(double));
+    if (!b->attach_point || !b->attach_phi_t || !b->attach_phi_r) {
+      fail(err, spec, bs->line, bs->name, "out of memory");
+      return 0;
+    }
+    memcpy(b->attach_point, md->attach_point, sizeof(double) * 3 * na);
+    memcpy(b->attach_phi_t, md->attach_phi_t, sizeof(double) * sz);
+    memcpy(b->attach_phi_r, md->attach_phi_r, sizeof(double) * sz);
+    for (size_t q = 0; q < 3 * na; q++)
+      if (!isfinite(b->attach_point[q])) {
+        fail(err, spec, bs->line, bs->name, "attachment points must be finite");
+        return 0;
+      }
+    for (size_t q = 0; q < sz; q++)
+      if (!isfinite(b->attach_phi_t[q]) || !isfinite(b->attach_phi_r[q])) {
+        fail(err, spec, bs->line, bs->name, "attachment mode matrices must be finite");
+        return 0;
+      }
   }
   b->has_tip = 0;
   if (bs->has_tip) {
@@ -545,11 +572,35 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
       v3_copy(h->p, hs->p);
     }
     v3_copy(h->a, hs->a);
+    h->attach = -1;
+    h->ps = 0;
     if (h->parent >= 0 && m->body[h->parent].nmodes > 0) {
-      fail(err, spec, hs->line, hs->name,
-           "parent body '%s' is flexible: hinges on flexible bodies are not supported",
-           m->body[h->parent].name);
-      goto done;
+      /* a hinge on a flexible parent sits at one of its attachment points */
+      const fmb_body *pb = &m->body[h->parent];
+      double best = INFINITY;
+      for (int q = 0; q < pb->n_attach; q++) {
+        double dx[3];
+        v3_sub(dx, pb->attach_point + 3 * q, h->p);
+        double dd = sqrt(v3_dot(dx, dx));
+        if (dd < best)
+          best = dd, h->attach = q;
+      }
+      if (h->attach < 0 || best > 1e-9 * (1.0 + sqrt(v3_dot(h->p, h->p)))) {
+        fail(err, spec, hs->line, hs->name,
+             "parent body '%s' is flexible: the hinge point p = [%g, %g, %g] must be one of "
+             "its attachment points (modal data 'attachments'; %d given%s)",
+             pb->name, h->p[0], h->p[1], h->p[2], pb->n_attach, pb->n_attach ? ", none at p" : "");
+        h->attach = -1;
+        goto done;
+      }
+      if (pb->nmodes > FMB_MAX_ATTACH_MODES) {
+        fail(err, spec, hs->line, hs->name,
+             "parent body '%s' has %d modes: a body that carries hinges may have at most %d",
+             pb->name, pb->nmodes, FMB_MAX_ATTACH_MODES);
+        h->attach = -1;
+        goto done;
+      }
+      h->ps = pb->nmodes;
     }
     h->nq = h->type == FMB_HINGE_FREE ? 6 : 1;
     h->yoff = ny;
@@ -653,6 +704,16 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
         m->anc[off++] = i;
     }
     m->anc_off[ny] = off;
+  }
+  m->mcsize = m->wsize = 0;
+  for (int c = 0; c < n; c++) {
+    fmb_hinge *hc = &m->hinge[c];
+    hc->mcoff = m->mcsize;
+    hc->woff = m->wsize;
+    if (hc->ps > 0) {
+      m->mcsize += 6 * hc->ps;
+      m->wsize += 6 * m->hinge[hc->parent].ny;
+    }
   }
   m->usize = m->msize = m->smax = m->dmax = 0;
   for (int c = 0; c < n; c++) {

@@ -18,6 +18,9 @@
  *   Maa    = sum m_k Phi_k^T Phi_k              (s x s)
  * Rigid body with centroid c and centroidal inertia Ic: S0 = m c, inertia about the origin
  * Io = Ic + m(|c|^2 E - c c^T) and D0 = tr(Io)/2 E - Io. */
+/* most modes of a flexible body that carries child hinges (stack buffers in hinges.c) */
+#define FMB_MAX_ATTACH_MODES 32
+
 typedef struct fmb_body {
   char name[FMB_NAME_MAX];
   int nmodes; /* s */
@@ -26,16 +29,20 @@ typedef struct fmb_body {
   double mass;
   double S0[3];
   double D0[9];
-  double J0[9];   /* tr(D0) E - D0: inertia about the origin, body frame */
-  double *Psi;   /* [3][s] */
-  double *Q0;    /* [s][9] */
-  double *C;     /* [s][s][9] */
-  double *Maa;   /* [s][s] */
-  double *omega; /* [s] rad/s */
-  double *zeta;  /* [s] */
-  double *phi_t; /* [3][s] */
-  double *phi_r; /* [3][s] */
-  int moves_hinge; /* 1 if phi_t or phi_r is not zero (hinge-point deformation terms) */
+  double J0[9];         /* tr(D0) E - D0: inertia about the origin, body frame */
+  double *Psi;          /* [3][s] */
+  double *Q0;           /* [s][9] */
+  double *C;            /* [s][s][9] */
+  double *Maa;          /* [s][s] */
+  double *omega;        /* [s] rad/s */
+  double *zeta;         /* [s] */
+  double *phi_t;        /* [3][s] */
+  double *phi_r;        /* [3][s] */
+  int moves_hinge;      /* 1 if phi_t or phi_r is not zero (hinge-point deformation terms) */
+  int n_attach;         /* attachment points of child hinges (flexible parents) */
+  double *attach_point; /* [n_attach][3] */
+  double *attach_phi_t; /* [n_attach][3][s] */
+  double *attach_phi_r; /* [n_attach][3][s] */
   int has_tip;
   double *tip_phi; /* [3][s] mode shapes at the tip node */
 } fmb_body;
@@ -45,14 +52,18 @@ typedef struct fmb_hinge {
   fmb_hinge_type type; /* FREE or REVOLUTE after compile */
   int parent;          /* compiled body index, -1 = B0 */
   double D0[9];
-  int d0_perm;       /* 1 if D0 is a signed permutation: column c = d0_sign[c] e_{d0_row[c]} */
+  int d0_perm; /* 1 if D0 is a signed permutation: column c = d0_sign[c] e_{d0_row[c]} */
   int d0_row[3];
   double d0_sign[3];
   double p[3];
   double a[3];
-  int nq;   /* 6 (free) or 1 (revolute) */
-  int yoff; /* first coordinate of y_j = [q_j; a_j] (eq. 23) */
-  int ny;   /* nq + s_j */
+  int attach; /* index of the parent's attachment point (flexible parent), -1 if none */
+  int ps;     /* modes of a flexible parent (columns of the modal part of Gamma), else 0 */
+  int mcoff;  /* offset of this hinge's Gamma modal columns (6 x ps) in fmb_data.mcol */
+  int woff;   /* offset of W0 (6 x ny_parent) in fmb_data.W0 */
+  int nq;     /* 6 (free) or 1 (revolute) */
+  int yoff;   /* first coordinate of y_j = [q_j; a_j] (eq. 23) */
+  int ny;     /* nq + s_j */
 } fmb_hinge;
 
 struct fmb_model {
@@ -75,9 +86,11 @@ struct fmb_model {
   int usize;
   int *moff; /* [n] offset of M_j (dim_j x dim_j) */
   int msize;
-  int *lambda; /* [ny] parent coordinate in the coordinate tree (-1: root), lambda[i] < i */
+  int *lambda;  /* [ny] parent coordinate in the coordinate tree (-1: root), lambda[i] < i */
   int *anc_off; /* [ny+1] ancestors of coordinate k: anc[anc_off[k] ..], nearest first */
   int *anc;
+  int mcsize;  /* sum over hinges of 6 ps */
+  int wsize;   /* sum over hinges on flexible parents of 6 ny_parent */
   int smax;    /* most modes of any body */
   int dmax;    /* largest body dimension */
   int *is_anc; /* [n][n] is_anc[k*n+j] = 1 if B_k < B_j */
@@ -107,22 +120,25 @@ struct fmb_data {
   double *f;     /* [nvel] f_j (eq. 87, 90) */
   double *Qwork; /* [9 smax] deformed moments scratch */
   /* assembly (jourdain.c) */
-  double *ghat;   /* [nvel] sum_l g_{j,l} (eq. 80, 102) */
-  double *G;      /* G_j blocks, dim_j x ncol_j at goff[j] (eq. 79) */
-  double *fstar;  /* [nvel] f*_j (eq. 102) */
-  double *H;      /* scratch dim_max x ny: M_j G_j */
-  double *Kc;     /* composite K_j blocks at moff[j] (composite.c) */
-  double *Fc;     /* [nvel] composite forces */
-  double *U0;     /* [6 ny] motion columns at the inertial origin (composite.c) */
+  double *ghat;  /* [nvel] sum_l g_{j,l} (eq. 80, 102) */
+  double *G;     /* G_j blocks, dim_j x ncol_j at goff[j] (eq. 79) */
+  double *fstar; /* [nvel] f*_j (eq. 102) */
+  double *H;     /* scratch dim_max x ny: M_j G_j */
+  double *Kc;    /* composite K_j blocks at moff[j] (composite.c) */
+  double *Fc;    /* [nvel] composite forces */
+  double *U0;    /* [6 ny] motion columns at the inertial origin (composite.c) */
+  double *mcol;  /* Gamma's modal columns for hinges on flexible parents (6 x ps each) */
+  double *W0;    /* parent motion columns seen through such hinges, at the origin */
+  double *Kd;    /* dense composite blocks of flexible bodies at moff[j] */
   /* articulated-body path (articulated.c) */
-  double *Ia;   /* articulated inertias at moff[j] */
-  double *pa;   /* [nvel] articulated bias forces */
-  double *IaU;  /* Ia_j U_j at uoff[j] */
-  double *Dfac; /* Cholesky factors of D_j at dfoff[j] */
-  int *dfoff;   /* [n] */
-  double *uj;   /* [ny] */
-  double *Irw;  /* [dmax^2] */
-  double *Vd;   /* [nvel] body accelerations */
+  double *Ia;     /* articulated inertias at moff[j] */
+  double *pa;     /* [nvel] articulated bias forces */
+  double *IaU;    /* Ia_j U_j at uoff[j] */
+  double *Dfac;   /* Cholesky factors of D_j at dfoff[j] */
+  int *dfoff;     /* [n] */
+  double *uj;     /* [ny] */
+  double *Irw;    /* [dmax^2] */
+  double *Vd;     /* [nvel] body accelerations */
   double *Z;      /* [ny][ny] eq. 95, 98, 100 */
   double *zbar;   /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
   double *tau;    /* [ny] generalized hinge forces f_ey (eq. 85) */

@@ -112,6 +112,124 @@ static void test_normalization(void) {
   fmb_modal_free(m);
 }
 
+/* attach_phi_t / attach_phi_r entry: attachment j, row r, mode i, s modes. */
+static double at(const double *a, int s, int j, int r, int i) {
+  return a[((size_t)j * 3 + (size_t)r) * (size_t)s + (size_t)i];
+}
+
+static void test_attachments(void) {
+  fmb_error e;
+  fmb_modal_load_options opt;
+  fmb_modal_load_options_default(&opt);
+  fmb_modal *m = fmb_modal_load(DATA("modal_ok.fmbmodal.yaml"), NULL, &e);
+  CHECK(m != NULL && m->n_attach == 0); /* the field is optional */
+  fmb_modal_free(m);
+
+  m = fmb_modal_load(DATA("modal_attach.fmbmodal.yaml"), NULL, &e);
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  CHECK(m->n_attach == 2);
+  CHECK(m->attach_point[0] == 0.5 && m->attach_point[1] == 0.25 && m->attach_point[2] == 1.0);
+  CHECK(m->attach_point[3] == -0.5 && m->attach_point[5] == 2.0);
+  CHECK(at(m->attach_phi_t, 2, 0, 1, 1) == 0.4 && at(m->attach_phi_t, 2, 1, 1, 1) == -0.3);
+  CHECK(at(m->attach_phi_r, 2, 0, 0, 0) == -0.1 && at(m->attach_phi_r, 2, 0, 2, 1) == 0.6);
+  CHECK(at(m->attach_phi_r, 2, 1, 0, 1) == 0.8 && at(m->attach_phi_r, 2, 1, 2, 0) == 1.5);
+  fmb_modal *full = m;
+
+  /* n_modes keeps the first columns */
+  opt.n_modes = 1;
+  m = fmb_modal_load(DATA("modal_attach.fmbmodal.yaml"), &opt, &e);
+  CHECK(m != NULL && m->n_modes == 1 && m->n_attach == 2);
+  if (m) {
+    int ok = 1;
+    for (int j = 0; j < 2; j++)
+      for (int r = 0; r < 3; r++) {
+        ok &= at(m->attach_phi_t, 1, j, r, 0) == at(full->attach_phi_t, 2, j, r, 0);
+        ok &= at(m->attach_phi_r, 1, j, r, 0) == at(full->attach_phi_r, 2, j, r, 0);
+        ok &= m->attach_point[3 * j + r] == full->attach_point[3 * j + r];
+      }
+    CHECK(ok);
+  }
+  fmb_modal_free(m);
+  opt.n_modes = 0;
+  m = fmb_modal_load(DATA("modal_attach.fmbmodal.yaml"), &opt, &e);
+  CHECK(m != NULL && m->n_modes == 0 && m->n_attach == 2 && m->attach_point[5] == 2.0);
+  fmb_modal_free(m);
+
+  /* mirror: point z, phi_t z-row and phi_r x, y rows change sign, like the hinge matrices */
+  fmb_modal_load_options_default(&opt);
+  opt.mirror_z = 1;
+  m = fmb_modal_load(DATA("modal_attach.fmbmodal.yaml"), &opt, &e);
+  CHECK(m != NULL);
+  if (m) {
+    int ok = 1;
+    for (int j = 0; j < 2; j++) {
+      ok &= m->attach_point[3 * j] == full->attach_point[3 * j];
+      ok &= m->attach_point[3 * j + 1] == full->attach_point[3 * j + 1];
+      ok &= m->attach_point[3 * j + 2] == -full->attach_point[3 * j + 2];
+      for (int i = 0; i < 2; i++) {
+        for (int r = 0; r < 3; r++) {
+          double st = r == 2 ? -1.0 : 1.0, sr = r == 2 ? 1.0 : -1.0;
+          ok &= at(m->attach_phi_t, 2, j, r, i) == st * at(full->attach_phi_t, 2, j, r, i);
+          ok &= at(m->attach_phi_r, 2, j, r, i) == sr * at(full->attach_phi_r, 2, j, r, i);
+        }
+        /* and exactly as the hinge matrices are mirrored */
+        ok &= (m->phi_t[2 * 2 + i] == -full->phi_t[2 * 2 + i]) &&
+              (m->phi_r[0 * 2 + i] == -full->phi_r[0 * 2 + i]);
+      }
+    }
+    CHECK(ok);
+  }
+  fmb_modal_free(m);
+  fmb_modal_free(full);
+
+  /* normalize scales the attachment columns like the mode shapes */
+  fmb_modal_load_options_default(&opt);
+  CHECK(fmb_modal_load(DATA("modal_attach_unnormalized.fmbmodal.yaml"), &opt, &e) == NULL);
+  opt.normalize = 1;
+  m = fmb_modal_load(DATA("modal_attach_unnormalized.fmbmodal.yaml"), &opt, &e);
+  CHECK(m != NULL && m->n_attach == 1);
+  if (m) {
+    CHECK_NEAR(at(m->attach_phi_t, 2, 0, 1, 0), 0.3, 1e-15); /* mode 1 halved */
+    CHECK_NEAR(at(m->attach_phi_r, 2, 0, 0, 0), -0.1, 1e-15);
+    CHECK_NEAR(at(m->attach_phi_r, 2, 0, 2, 0), 0.5, 1e-15);
+    CHECK(at(m->attach_phi_t, 2, 0, 1, 1) == 0.4); /* mode 2 untouched */
+    CHECK(at(m->attach_phi_r, 2, 0, 2, 1) == 0.6);
+  }
+  fmb_modal_free(m);
+
+  /* validation: dimensions, finiteness, unknown and duplicate fields, file:line */
+  CHECK(fmb_modal_load(DATA("modal_attach_wrong_dims.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_wrong_dims.fmbmodal.yaml", 20,
+              "expected 2 values, found 3");
+  CHECK(strcmp(e.where, "attachments[1].phi_r[2]") == 0);
+  CHECK(fmb_modal_load(DATA("modal_attach_rows.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_rows.fmbmodal.yaml", 16,
+              "expected 3 rows (x, y, z), found 2");
+  CHECK(strcmp(e.where, "attachments[0].phi_t") == 0);
+  CHECK(fmb_modal_load(DATA("modal_attach_unknown_key.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_unknown_key.fmbmodal.yaml", 17,
+              "unknown field 'phi' (expected one of: point, phi_t, phi_r)");
+  CHECK(strcmp(e.where, "attachments[0]") == 0);
+  CHECK(fmb_modal_load(DATA("modal_attach_dup_key.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_dup_key.fmbmodal.yaml", 17, "duplicate");
+  CHECK(fmb_modal_load(DATA("modal_attach_nan.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_nan.fmbmodal.yaml", 18,
+              "point[1] must be a finite number, got '.inf'");
+  CHECK(strcmp(e.where, "attachments[1]") == 0);
+  CHECK(fmb_modal_load(DATA("modal_attach_dup_point.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_dup_point.fmbmodal.yaml", 18,
+              "point (0.5, 0.25, 1) is already attachment 0");
+  CHECK(fmb_modal_load(DATA("modal_attach_missing.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_missing.fmbmodal.yaml", 15,
+              "missing required field 'phi_r'");
+  CHECK(strcmp(e.where, "attachments[0]") == 0);
+  CHECK(fmb_modal_load(DATA("modal_attach_not_list.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_attach_not_list.fmbmodal.yaml", 15,
+              "attachments must be a sequence, got a mapping");
+}
+
 /* Modal data with awkward doubles, mass-normalized by Gram-Schmidt in the mass inner product. */
 static fmb_modal *make_modal(void) {
   int nn = 5, s = 3;
@@ -150,6 +268,18 @@ static fmb_modal *make_modal(void) {
   return m;
 }
 
+/* Two attachments with awkward doubles (-0 and a subnormal among them). */
+static void add_attachments(fmb_modal *m) {
+  int s = m->n_modes;
+  CHECK(fmb_modal_alloc_attachments(m, 2) == FMB_OK);
+  for (int q = 0; q < 6; q++)
+    m->attach_point[q] = q == 1 ? -0.0 : q == 5 ? 4.9e-320 : sqrt(q + 0.5) / 3.0;
+  for (int q = 0; q < 2 * 3 * s; q++) {
+    m->attach_phi_t[q] = q == 3 ? -0.0 : sin(0.7 * q + 0.1) / 7.0;
+    m->attach_phi_r[q] = cos(1.9 * q) * 1e-3 / 3.0;
+  }
+}
+
 static int same_bits(const double *a, const double *b, size_t n) {
   return memcmp(a, b, n * sizeof *a) == 0;
 }
@@ -159,6 +289,17 @@ static void test_round_trip_and_mirror(void) {
   fmb_modal *m = make_modal();
   const char *path = "test_modal_roundtrip.fmbmodal.yaml";
   CHECK(fmb_modal_normalization_error(m) < 1e-13);
+  /* no attachments: no attachments field */
+  CHECK(fmb_modal_write(path, m, NULL, &e) == FMB_OK);
+  FILE *fp = fopen(path, "r");
+  char line[4096];
+  int has_attach = 0;
+  while (fp && fgets(line, sizeof line, fp))
+    has_attach |= strstr(line, "attachments") != NULL;
+  if (fp)
+    fclose(fp);
+  CHECK(fp != NULL && !has_attach);
+  add_attachments(m);
   CHECK(fmb_modal_write(path, m, "flexmb modal --test \"quoted\" \\ back\\slash", &e) == FMB_OK);
   fmb_modal *r = fmb_modal_load(path, NULL, &e);
   CHECK(r != NULL);
@@ -174,6 +315,13 @@ static void test_round_trip_and_mirror(void) {
     CHECK(same_bits(r->phi_r, m->phi_r, 3 * s));
     CHECK(same_bits(r->hinge_point, m->hinge_point, 3));
     CHECK(signbit(r->node_pos[3 * 2 + 1])); /* -0 survives */
+    CHECK(r->n_attach == 2);
+    if (r->n_attach == 2) {
+      CHECK(same_bits(r->attach_point, m->attach_point, 6));
+      CHECK(same_bits(r->attach_phi_t, m->attach_phi_t, 6 * s));
+      CHECK(same_bits(r->attach_phi_r, m->attach_phi_r, 6 * s));
+      CHECK(signbit(r->attach_point[1]) && signbit(r->attach_phi_t[3]));
+    }
   }
   fmb_modal_free(r);
 
@@ -204,7 +352,17 @@ static void test_round_trip_and_mirror(void) {
       ok &= r->freq_hz[i] == m->freq_hz[i];
     }
     ok &= r->hinge_point[0] == m->hinge_point[0] && r->hinge_point[2] == -m->hinge_point[2];
-    CHECK(ok);
+    for (int j = 0; j < 2 && r->n_attach == 2; j++) {
+      ok &= r->attach_point[3 * j + 1] == m->attach_point[3 * j + 1];
+      ok &= r->attach_point[3 * j + 2] == -m->attach_point[3 * j + 2];
+      for (int i = 0; i < s; i++) {
+        ok &= at(r->attach_phi_t, s, j, 0, i) == at(m->attach_phi_t, s, j, 0, i);
+        ok &= at(r->attach_phi_t, s, j, 2, i) == -at(m->attach_phi_t, s, j, 2, i);
+        ok &= at(r->attach_phi_r, s, j, 1, i) == -at(m->attach_phi_r, s, j, 1, i);
+        ok &= at(r->attach_phi_r, s, j, 2, i) == at(m->attach_phi_r, s, j, 2, i);
+      }
+    }
+    CHECK(ok && r->n_attach == 2);
     CHECK(fmb_modal_normalization_error(r) < 1e-13); /* a reflection keeps the masses */
   }
   fmb_modal_free(r);
@@ -213,6 +371,9 @@ static void test_round_trip_and_mirror(void) {
   m->phi[4] = NAN;
   CHECK(fmb_modal_write(path, m, NULL, &e) == FMB_ERR_INPUT);
   m->phi[4] = 0.0;
+  m->attach_phi_r[5] = INFINITY;
+  CHECK(fmb_modal_write(path, m, NULL, &e) == FMB_ERR_INPUT);
+  m->attach_phi_r[5] = 0.0;
   CHECK(fmb_modal_write("/nonexistent-dir/x.fmbmodal.yaml", m, NULL, &e) == FMB_ERR_IO);
   CHECK(strstr(e.file, "/nonexistent-dir/x.fmbmodal.yaml") != NULL);
   fmb_modal_free(m);
@@ -234,6 +395,7 @@ int main(void) {
   test_load_ok();
   test_errors();
   test_normalization();
+  test_attachments();
   test_round_trip_and_mirror();
   TEST_MAIN_END();
 }

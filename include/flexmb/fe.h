@@ -139,6 +139,21 @@ fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *
 fmb_status fmb_fe_to_modal(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
                            int mirror_z, fmb_modal **out, fmb_error *err);
 
+/* Attachment matrices (docs/modal_format.md) at the mesh node at point p: phi_t, phi_r
+ * [3][n_modes] row-major. phi_t is the node's translational shape (the written modes, so
+ * mass-normalized alike); phi_r = (theta_x, 0, theta_z), the node's rotation vector (a fibre
+ * point at height y moves by theta x (y e_y), so theta_x = -dw/dz): the drilling rotation
+ * about the plate normal y is not a DOF of the element and is written 0. FMB_ERR_INPUT
+ * naming the nearest node when no node is within 1e-9·max(L, w) of p. */
+fmb_status fmb_fe_attachment_modes(const fmb_fe_modes *r, const double p[3], double *phi_t,
+                                   double *phi_r, fmb_error *err);
+/* fmb_fe_to_modal with n_attach attachments at the mesh nodes at attach[n_attach][3] (given
+ * before mirroring, written as given, each at a different node); fmb_fe_to_modal is this
+ * with n_attach = 0. */
+fmb_status fmb_fe_to_modal_attach(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
+                                  int n_attach, const double *attach, int mirror_z, fmb_modal **out,
+                                  fmb_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -85,6 +85,13 @@ typedef struct fmb_modal {
   double *phi_t;         /* [3][n_modes] hinge-point translation modes (eq. 62) */
   double *phi_r;         /* [3][n_modes] hinge-point rotation modes (eq. 56) */
   double hinge_point[3]; /* hinge point Q in the FE frame (m) */
+  /* Attachment points, where child hinges sit on this body (a flexible parent): at each,
+   * the translation and small-rotation mode matrices of the material point. A hinge whose
+   * parent is flexible must have its p at one of these points. */
+  int n_attach;
+  double *attach_point; /* [n_attach][3] */
+  double *attach_phi_t; /* [n_attach][3][n_modes] */
+  double *attach_phi_r; /* [n_attach][3][n_modes] */
 } fmb_modal;
 
 typedef struct fmb_body_spec {

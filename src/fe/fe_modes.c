@@ -435,8 +435,105 @@ fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *
   return FMB_OK;
 }
 
+/* The node within the mesh tolerance of p, or -1 with the nearest node and its distance. */
+static int attachment_node(const fmb_fe_modes *r, const double p[3], int *nearest, double *dist) {
+  int nn = r->n_nodes;
+  double w = r->node_pos[3 * r->nx] - r->node_pos[0], L = r->node_pos[3 * (nn - 1) + 2];
+  double tol = 1e-9 * (w > L ? w : L);
+  *nearest = 0;
+  *dist = INFINITY;
+  for (int n = 0; n < nn; n++) {
+    const double *x = r->node_pos + 3 * n;
+    double d = sqrt((x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) +
+                    (x[2] - p[2]) * (x[2] - p[2]));
+    if (d < *dist) {
+      *dist = d;
+      *nearest = n;
+    }
+  }
+  return fmb_fe_find_node(r, p, tol);
+}
+
+fmb_status fmb_fe_attachment_modes(const fmb_fe_modes *r, const double p[3], double *phi_t,
+                                   double *phi_r, fmb_error *err) {
+  int near, nn = r->n_nodes, m = r->n_modes;
+  double dist;
+  int node = attachment_node(r, p, &near, &dist);
+  if (node < 0) {
+    const double *x = r->node_pos + 3 * near;
+    return fe_fail(err, FMB_ERR_INPUT, "attach",
+                   "attachment point (%g, %g, %g) is not a mesh node; the nearest node is %d at "
+                   "(%g, %g, %g), %g m away (mesh %d x %d)",
+                   p[0], p[1], p[2], near, x[0], x[1], x[2], dist, r->nx, r->nz);
+  }
+  /* the node's own DOFs, with the mass-normalized scaling of the translational shapes */
+  for (int i = 0; i < m; i++) {
+    const double *u = r->shape + ((size_t)i * nn + node) * FE_NDOF;
+    phi_t[0 * m + i] = u[FE_UX];
+    phi_t[1 * m + i] = u[FE_UY];
+    phi_t[2 * m + i] = u[FE_UZ];
+    /* rotation vector theta: a fibre point at height y moves by theta x (y e_y), so
+     * theta_x = -dw/dz and theta_z = dw/dx (Kirchhoff limit); the drilling rotation about y
+     * is not a DOF of the plate element and is written 0 */
+    phi_r[0 * m + i] = u[FE_RX];
+    phi_r[1 * m + i] = 0.0;
+    phi_r[2 * m + i] = u[FE_RZ];
+  }
+  return FMB_OK;
+}
+
 fmb_status fmb_fe_to_modal(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
                            int mirror_z, fmb_modal **out, fmb_error *err) {
+  return fmb_fe_to_modal_attach(r, hinge, zeta, 0, NULL, mirror_z, out, err);
+}
+
+/* Attachments of fmb_fe_to_modal_attach: one per point, each at a different node. */
+static fmb_status add_attachments(const fmb_fe_modes *r, int n_attach, const double *attach,
+                                  int mirror_z, fmb_modal *md, fmb_error *err) {
+  int m = r->n_modes;
+  if (n_attach < 0 || (n_attach > 0 && !attach))
+    return fe_fail(err, FMB_ERR_INPUT, "attach", "bad attachment count %d", n_attach);
+  if (n_attach == 0)
+    return FMB_OK;
+  if (fmb_modal_alloc_attachments(md, n_attach) != FMB_OK)
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for %d attachments", n_attach);
+  for (int j = 0; j < n_attach; j++) {
+    const double *p = attach + 3 * j;
+    double *T = md->attach_phi_t + (size_t)j * 3 * (size_t)m;
+    double *R = md->attach_phi_r + (size_t)j * 3 * (size_t)m;
+    int near, node;
+    double dist;
+    fmb_status st = fmb_fe_attachment_modes(r, p, T, R, err);
+    if (st != FMB_OK)
+      return st;
+    node = attachment_node(r, p, &near, &dist);
+    for (int k = 0; k < j; k++) {
+      int other = attachment_node(r, attach + 3 * k, &near, &dist);
+      if (other == node)
+        return fe_fail(err, FMB_ERR_INPUT, "attach",
+                       "attachment points %d (%g, %g, %g) and %d (%g, %g, %g) are the same "
+                       "mesh node %d",
+                       k + 1, attach[3 * k], attach[3 * k + 1], attach[3 * k + 2], j + 1, p[0],
+                       p[1], p[2], node);
+    }
+    /* the point as given (within the mesh tolerance of the node); mirrored like the hinge */
+    for (int k = 0; k < 3; k++)
+      md->attach_point[3 * j + k] = p[k];
+    if (mirror_z) {
+      md->attach_point[3 * j + 2] = 0.0 - p[2];
+      for (int i = 0; i < m; i++) {
+        T[2 * m + i] = 0.0 - T[2 * m + i];
+        R[0 * m + i] = 0.0 - R[0 * m + i];
+        R[1 * m + i] = 0.0 - R[1 * m + i];
+      }
+    }
+  }
+  return FMB_OK;
+}
+
+fmb_status fmb_fe_to_modal_attach(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
+                                  int n_attach, const double *attach, int mirror_z, fmb_modal **out,
+                                  fmb_error *err) {
   *out = NULL;
   int nn = r->n_nodes, m = r->n_modes;
   if (zeta)
@@ -448,6 +545,8 @@ fmb_status fmb_fe_to_modal(const fmb_fe_modes *r, const double hinge[3], const d
   if (!md)
     return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for modal data");
   fmb_status st = fmb_fe_hinge_modes(r, hinge, md->phi_t, md->phi_r, err);
+  if (st == FMB_OK)
+    st = add_attachments(r, n_attach, attach, mirror_z, md, err);
   if (st != FMB_OK) {
     fmb_modal_free(md);
     return st;

@@ -57,6 +57,11 @@ int main(void) {
   CHECK(run(WING "--mesh 7x32 --bc point --quiet") == 2);
   CHECK(run(WING "--mesh 8x32 --hinge 0,1,0 -o fe_cli_bad.yaml --quiet") == 2);
   CHECK(run(WING "--mesh 8x32 --quiet -o /nonexistent-dir/x.yaml") == 4);
+  CHECK(run(WING "--mesh 8x32 --attach 0,8.88 --quiet -o fe_cli_bad.yaml") == 2);
+  CHECK(run(WING "--mesh 8x32 --attach 0.1,0,8.88 --quiet -o fe_cli_bad.yaml") == 2);
+  CHECK(run(WING "--mesh 8x32 --attach 0,0,8.88 --attach=0,0,8.88 --quiet -o fe_cli_bad.yaml") ==
+        2);
+  remove("fe_cli_bad.yaml");
 
   /* a run with every output, then the same run again: identical bytes */
   const char *cmd = WING "--mesh 8x32 --modes 3 --damping 0.01 --quiet -o fe_cli_wing.yaml "
@@ -83,6 +88,24 @@ int main(void) {
     CHECK_NEAR(md->freq_hz[0], 0.85, 0.01);
     fmb_modal_free(md);
   }
+  /* attachments at the tip and at mid-length, on the root edge (clamped: zero) */
+  CHECK(run(WING "--mesh 8x32 --modes 3 --quiet --attach 0,0,8.88 --attach=-1.165,0,4.44 "
+                 "--attach 0.29125,0,0 -o fe_cli_wing.yaml") == 0);
+  md = fmb_modal_load("fe_cli_wing.yaml", &lo, &err);
+  CHECK(md != NULL && md->n_attach == 3);
+  if (md && md->n_attach == 3) {
+    int kt = 32 * 9 + 4, ok = 1;
+    CHECK(md->attach_point[2] == 8.88 && md->attach_point[3] == -1.165);
+    for (int i = 0; i < 3; i++)
+      for (int a = 0; a < 3; a++) {
+        ok &= md->attach_phi_t[a * 3 + i] == md->phi[(kt * 3 + a) * 3 + i];
+        ok &= md->attach_phi_t[18 + a * 3 + i] == 0.0 && md->attach_phi_r[18 + a * 3 + i] == 0.0;
+        ok &= md->attach_phi_r[9 * (a % 3) + 3 + i] == 0.0; /* no drilling rotation */
+      }
+    CHECK(ok);
+    CHECK(md->attach_phi_r[0] < 0.0); /* theta_x = -dw/dz < 0: the first mode rises to the tip */
+  }
+  fmb_modal_free(md);
   /* mirrored file for B3: every z <= 0 */
   CHECK(run(WING "--mesh 8x32 --modes 3 --mirror z --bc free --modes 8 --quiet "
                  "-o fe_cli_wing.yaml") == 0);

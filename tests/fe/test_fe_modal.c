@@ -1,6 +1,6 @@
 /* From FE modes to the engine's modal data (spec PAPER_MODEL.md §5, docs/modal_format.md):
- * lumped masses summing to rho L w c, mass normalization to 1e-10, hinge matrices, the
- * z mirror, file round trip and bit-for-bit reproducibility. */
+ * lumped masses summing to rho L w c, mass normalization to 1e-10, hinge matrices,
+ * attachments, the z mirror, file round trip and bit-for-bit reproducibility. */
 #include <stdlib.h>
 
 #include "fe_test.h"
@@ -141,8 +141,125 @@ static void test_free_hinge(void) {
   fmb_fe_modes_free(r);
 }
 
+/* Attachments (docs/fe_modal.md §5): at the tip of a cantilever, phi_t is the tip node's
+ * mode shape exactly and phi_r = (theta_x, 0, theta_z) the plate's rotation vector, which
+ * (thin plate, Kirchhoff limit) is (-dw/dz, 0, dw/dx) from the translational shapes. */
+static void test_attachments(void) {
+  double L = 8.88, w = 2.33;
+  int nx = 8, nz = 128, nnx = nx + 1, s = 5;
+  fmb_fe_modes *r = fe_test_wing(0, nx, nz, FMB_FE_BC_ROOT_CLAMPED, 0, s);
+  CHECK(r != NULL);
+  if (!r)
+    return;
+  double root[3] = {0, 0, 0}, pts[6] = {0.0, 0.0, L, w / 2, 0.0, L / 2};
+  fmb_modal *md = NULL, *mm = NULL;
+  fmb_error err;
+  memset(&err, 0, sizeof err);
+  CHECK(fmb_fe_to_modal_attach(r, root, NULL, 2, pts, 0, &md, &err) == FMB_OK);
+  CHECK(fmb_fe_to_modal_attach(r, root, NULL, 2, pts, 1, &mm, &err) == FMB_OK);
+  if (!md || !mm)
+    return;
+  CHECK(md->n_attach == 2 && mm->n_attach == 2);
+  int kt = fmb_fe_find_node(r, pts, 0.0), km = fmb_fe_find_node(r, pts + 3, 1e-9 * L);
+  CHECK(kt == nz * nnx + nx / 2 && km >= 0);
+  const double *T = md->attach_phi_t, *R = md->attach_phi_r, *Tm = T + 3 * s;
+  int exact = 1, drill = 1;
+  for (int i = 0; i < s; i++)
+    for (int a = 0; a < 3; a++) {
+      exact &= T[a * s + i] == md->phi[(kt * 3 + a) * s + i];
+      exact &= Tm[a * s + i] == md->phi[(km * 3 + a) * s + i];
+      drill &= R[s + i] == 0.0 && R[3 * s + s + i] == 0.0;
+    }
+  CHECK(exact); /* the tip node's mode shape, bit for bit */
+  CHECK(drill); /* no drilling DOF: written 0 */
+  CHECK(md->attach_point[2] == L && md->attach_point[3] == w / 2 && md->attach_point[5] == L / 2);
+
+  /* slopes of w from the written translational shapes (second-order one-sided in z along
+   * x = 0, central in x along the tip edge) */
+  double b = L / nz, a = w / nx;
+  for (int i = 0; i < s; i++) {
+    const double *sh = r->shape + (size_t)i * r->n_nodes * 5;
+#define W(n) sh[(n)*5 + 1]
+    double dwdz = (3.0 * W(kt) - 4.0 * W(kt - nnx) + W(kt - 2 * nnx)) / (2.0 * b);
+    double dwdx = (W(kt + 1) - W(kt - 1)) / (2.0 * a);
+#undef W
+    double tx = R[i], tz = R[2 * s + i], scale = fmax(fabs(dwdz), fabs(dwdx));
+    printf("mode %d (%s): theta_x %.6g vs -dw/dz %.6g, theta_z %.6g vs dw/dx %.6g\n", i + 1,
+           fmb_fe_mode_type_name(r->type[i]), tx, -dwdz, tz, dwdx);
+    CHECK(fabs(tx + dwdz) <= 1e-2 * scale);
+    CHECK(fabs(tz - dwdx) <= 1e-2 * scale);
+    if (r->type[i] == FMB_FE_MODE_BENDING) {
+      CHECK(fabs(dwdz) > 0.1 * fabs(T[s + i])); /* a real slope, not a rounding test */
+      CHECK(fabs(tx + dwdz) <= 1e-2 * fabs(dwdz));
+    }
+  }
+
+  /* mirror: point z, phi_t z-row and phi_r x, y rows change sign (axial vectors) */
+  int mir = 1;
+  for (int j = 0; j < 2; j++) {
+    mir &= mm->attach_point[3 * j + 2] == -md->attach_point[3 * j + 2];
+    mir &= mm->attach_point[3 * j] == md->attach_point[3 * j];
+    for (int i = 0; i < s; i++) {
+      const double *t0 = md->attach_phi_t + 3 * s * j, *t1 = mm->attach_phi_t + 3 * s * j;
+      const double *r0 = md->attach_phi_r + 3 * s * j, *r1 = mm->attach_phi_r + 3 * s * j;
+      mir &= t1[i] == t0[i] && t1[s + i] == t0[s + i] && t1[2 * s + i] == -t0[2 * s + i];
+      mir &= r1[i] == -r0[i] && r1[s + i] == -r0[s + i] && r1[2 * s + i] == r0[2 * s + i];
+      /* the mirrored attachment is the mirrored node's shape */
+      mir &= t1[2 * s + i] == mm->phi[(kt * 3 + 2) * s + i] || j == 1;
+    }
+  }
+  CHECK(mir);
+
+  /* round trip through the file format */
+  char path[] = "fe_modal_attach.fmbmodal.yaml";
+  CHECK(fmb_modal_write(path, md, "test_fe_modal", &err) == FMB_OK);
+  fmb_modal *back = fmb_modal_load(path, NULL, &err);
+  CHECK(back != NULL && back->n_attach == 2);
+  if (back && back->n_attach == 2) {
+    CHECK(memcmp(back->attach_point, md->attach_point, 6 * sizeof(double)) == 0);
+    CHECK(memcmp(back->attach_phi_t, md->attach_phi_t, 6 * (size_t)s * sizeof(double)) == 0);
+    CHECK(memcmp(back->attach_phi_r, md->attach_phi_r, 6 * (size_t)s * sizeof(double)) == 0);
+  }
+  remove(path);
+  fmb_modal_free(back);
+  fmb_modal_free(md);
+  fmb_modal_free(mm);
+
+  /* not a node: the message names the nearest; two points at one node */
+  double off[3] = {0.1, 0.0, L}, twice[6] = {0.0, 0.0, L, 0.0, 0.0, L * (1 + 1e-13)};
+  fmb_modal *bad = NULL;
+  CHECK(fmb_fe_to_modal_attach(r, root, NULL, 1, off, 0, &bad, &err) == FMB_ERR_INPUT && !bad);
+  CHECK(strstr(err.msg, "not a mesh node") && strstr(err.msg, "nearest node is") &&
+        strstr(err.msg, "(0, 0, 8.88)"));
+  printf("%s: %s\n", err.where, err.msg);
+  CHECK(fmb_fe_to_modal_attach(r, root, NULL, 2, twice, 0, &bad, &err) == FMB_ERR_INPUT && !bad);
+  CHECK(strstr(err.msg, "same mesh node") != NULL);
+  fmb_fe_modes_free(r);
+
+  /* free plate: in the rigid rotations about x and z every attachment rotates with the hinge */
+  r = fe_test_wing(0, 8, 32, FMB_FE_BC_FREE, 0, 6);
+  CHECK(r != NULL);
+  if (!r)
+    return;
+  double tip[3] = {0.0, 0.0, L};
+  CHECK(fmb_fe_to_modal_attach(r, root, NULL, 1, tip, 0, &md, &err) == FMB_OK);
+  if (md) {
+    double worst = 0.0, scale = 0.0;
+    for (int i = 0; i < 6; i++)
+      for (int k = 0; k < 3; k += 2) {
+        worst = fmax(worst, fabs(md->attach_phi_r[k * 6 + i] - md->phi_r[k * 6 + i]));
+        scale = fmax(scale, fabs(md->phi_r[k * 6 + i]));
+      }
+    printf("free plate: tip attachment vs hinge rotations, worst %.2e of %.2e\n", worst, scale);
+    CHECK(scale > 0.0 && worst < 1e-6 * scale);
+  }
+  fmb_modal_free(md);
+  fmb_fe_modes_free(r);
+}
+
 int main(void) {
   test_clamped_wing();
   test_free_hinge();
+  test_attachments();
   TEST_MAIN_END();
 }
