@@ -102,7 +102,39 @@ out:
 }
 
 /* A generated serial chain: free base B1 and N revolute links, axes alternating by D0 = P1. */
-static fmb_model *chain_model(int N, fmb_error *err) {
+/* Synthetic modal data of one flexible link along z (length 0.5 m, 10 nodes, s modes) with an
+ * attachment at its far end for the next hinge. */
+static fmb_modal *flex_link_modes(int s) {
+  fmb_modal *md = fmb_modal_alloc(10, s);
+  if (!md || fmb_modal_alloc_attachments(md, 1) != FMB_OK) {
+    fmb_modal_free(md);
+    return NULL;
+  }
+  for (int k = 0; k < 10; k++) {
+    md->node_mass[k] = 0.1;
+    md->node_pos[3 * k] = k % 2 ? 0.02 : -0.02;
+    md->node_pos[3 * k + 2] = 0.05 * (k + 1);
+    for (int i = 0; i < s; i++) {
+      double z = 0.1 * (k + 1), sh = pow(z, i + 2) / sqrt(0.1 * 10);
+      md->phi[(size_t)k * 3 * s + s + i] = sh;   /* y bending */
+      md->phi[(size_t)k * 3 * s + i] = 0.5 * sh; /* x bending */
+    }
+  }
+  md->attach_point[2] = 0.5;
+  for (int i = 0; i < s; i++) {
+    md->freq_hz[i] = 2.0 * (i + 1);
+    md->attach_phi_t[s + i] = md->phi[(size_t)9 * 3 * s + s + i];
+    md->attach_phi_t[i] = md->phi[(size_t)9 * 3 * s + i];
+    md->attach_phi_r[i] = -2.0 * md->attach_phi_t[s + i]; /* small rotations at the tip */
+    md->attach_phi_r[s + i] = 2.0 * md->attach_phi_t[i];
+  }
+  return md;
+}
+
+/* A generated serial chain: free base B1 and N links, axes alternating by D0 = P1; rigid
+ * links (md NULL), or flexible links sharing the modal data md (hinges at the previous
+ * link's attachment point). */
+static fmb_model *chain_model_with(int N, const fmb_modal *md, fmb_error *err) {
   fmb_model_spec sp;
   memset(&sp, 0, sizeof sp);
   sp.n_bodies = sp.n_hinges = N + 1;
@@ -134,8 +166,13 @@ static fmb_model *chain_model(int N, fmb_error *err) {
       h->type = FMB_HINGE_REVOLUTE;
       snprintf(h->parent, sizeof h->parent, "B%d", i);
       memcpy(h->D0, P1, sizeof P1);
-      h->p[2] = i > 1 ? 0.25 : 0.5;
-      h->a[2] = 0.25;
+      if (md) {
+        b->modal = md; /* floating frame at the hinge */
+        h->p[2] = i > 1 ? 0.5 : 0.5;
+      } else {
+        h->p[2] = i > 1 ? 0.25 : 0.5;
+        h->a[2] = 0.25;
+      }
       snprintf(h->coord[0], sizeof h->coord[0], "q%d", i + 1);
     }
   }
@@ -143,6 +180,10 @@ static fmb_model *chain_model(int N, fmb_error *err) {
   free(sp.bodies);
   free(sp.hinges);
   return m;
+}
+
+static fmb_model *chain_model(int N, fmb_error *err) {
+  return chain_model_with(N, NULL, err);
 }
 
 static double time_forward(const fmb_model *m, const fmb_options *o, int reps, int batches) {
@@ -203,6 +244,39 @@ static int chain_scaling(int json, int reps, int batches) {
       printf("%6d %14.2f %12.2f %16.2f %12.2f\n", Ns[c], tf, ta, tc, tr);
     fmb_model_free(m);
   }
+  if (json)
+    printf("}, \"flexible_chain_scaling\": {");
+  else
+    printf("\nflexible chain (free base + N flexible links, 2 modes each), forward evaluation in "
+           "us\n%6s %6s %14s %12s\n",
+           "N", "ny", "composite+tree", "articulated");
+  fmb_modal *md = flex_link_modes(2);
+  if (!md)
+    return 5;
+  for (int c = 0; c < 6; c++) {
+    fmb_error err;
+    fmb_model *m = chain_model_with(Ns[c], md, &err);
+    if (!m) {
+      fmb_modal_free(md);
+      return fmb_cli_report(&err);
+    }
+    fmb_options fast, aba;
+    fmb_options_default(&fast);
+    aba = fast;
+    fast.solver = FMB_SOLVER_TREE;
+    aba.assembly = FMB_ASSEMBLY_ARTICULATED;
+    int r = reps / (Ns[c] / 5 > 0 ? Ns[c] / 5 : 1);
+    if (r < 3)
+      r = 3;
+    double tf = time_forward(m, &fast, r, batches), ta = time_forward(m, &aba, r, batches);
+    if (json)
+      printf("%s\"%d\": {\"ny\": %d, \"composite_tree_us\": %.3f, \"articulated_us\": %.3f}",
+             c ? ", " : "", Ns[c], fmb_model_ny(m), tf, ta);
+    else
+      printf("%6d %6d %14.2f %12.2f\n", Ns[c], fmb_model_ny(m), tf, ta);
+    fmb_model_free(m);
+  }
+  fmb_modal_free(md);
   if (json)
     printf("}");
   return 0;
