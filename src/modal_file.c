@@ -46,6 +46,8 @@ fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
 }
 
 fmb_status fmb_modal_alloc_attachments(fmb_modal *m, int n) {
+  if (n < 0)
+    return FMB_ERR_INPUT;
   free(m->attach_point);
   free(m->attach_phi_t);
   free(m->attach_phi_r);

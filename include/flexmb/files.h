@@ -50,7 +50,8 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, const char 
 /* Worst deviation of sum_k m_k Phi_k^T Phi_k from the identity. */
 double fmb_modal_normalization_error(const fmb_modal *modal);
 fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
-/* (Re)allocate n_attach zeroed attachments; FMB_ERR_NOMEM on failure. */
+/* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
+ * FMB_ERR_NOMEM on failure. */
 fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
 void fmb_modal_free(fmb_modal *modal);
 
