@@ -9,6 +9,7 @@
 
 #include "model_internal.h"
 #include "stages.h"
+#include "testkinematics.h"
 #include "testlagrange.h"
 #include "testmodels.h"
 #include "testutil.h"
@@ -86,72 +87,13 @@ static fmb_model *build(fmb_error *err, int bad_point) {
 }
 
 static void test_kinematics(const fmb_model *m) {
-  fmb_options o;
-  fmb_options_default(&o);
-  o.assembly = FMB_ASSEMBLY_JOURDAIN; /* forms G and g^ */
-  fmb_data *d = fmb_data_create(m, &o, NULL);
-  int ny = m->ny, n = m->n, nv = m->nvel, ns = m->nstate;
-  double *s = calloc((size_t)ns, 8), *ds = calloc((size_t)ns, 8), *ydd = calloc((size_t)ny, 8);
-  double *yy = calloc((size_t)ny, 8), *vv = calloc((size_t)ny, 8), *V0 = calloc((size_t)nv, 8);
-  double *acc = calloc((size_t)nv, 8), *Vp = calloc((size_t)nv, 8), *Vm = calloc((size_t)nv, 8);
-  double *rp = calloc(3 * (size_t)n, 8), *rm = calloc(3 * (size_t)n, 8);
-  double *Ap = calloc(9 * (size_t)n, 8), *Am = calloc(9 * (size_t)n, 8);
-  double *A0 = calloc(9 * (size_t)n, 8);
-  double wv = 0, ww = 0, wa = 0;
-  fmb_error err;
-  for (int tr = 0; tr < 5; tr++) {
-    tm_random_state(m, s, 0.6, 0.7);
-    for (int i = 0; i < ny; i++)
-      ydd[i] = tm_rand();
-    CHECK(fmb_forward(m, d, 0, s, ds, &err) == FMB_OK);
-    memcpy(V0, d->V, sizeof(double) * (size_t)nv);
-    memcpy(A0, d->A, sizeof(double) * 9 * (size_t)n);
-    for (int j = 0; j < n; j++) {
-      const fmb_body *b = &m->body[j];
-      for (int r = 0; r < b->dim; r++) {
-        double a = d->ghat[b->voff + r];
-        for (int c = 0; c < m->ncol[j]; c++)
-          a += d->G[m->goff[j] + r * m->ncol[j] + c] * ydd[m->cols[m->col_off[j] + c]];
-        acc[b->voff + r] = a;
-      }
-    }
-    double h = 1e-5;
-    for (int sg = -1; sg <= 1; sg += 2) {
-      for (int i = 0; i < ny; i++)
-        yy[i] = s[i] + sg * h * s[ny + i] + 0.5 * h * h * ydd[i],
-        vv[i] = s[ny + i] + sg * h * ydd[i];
-      fmb_stage_kinematics(m, d, yy, vv, 0, &err);
-      memcpy(sg > 0 ? Vp : Vm, d->V, sizeof(double) * (size_t)nv);
-      memcpy(sg > 0 ? rp : rm, d->r, sizeof(double) * 3 * (size_t)n);
-      memcpy(sg > 0 ? Ap : Am, d->A, sizeof(double) * 9 * (size_t)n);
-    }
-    for (int j = 0; j < n; j++) {
-      const fmb_body *b = &m->body[j];
-      for (int r = 0; r < 3; r++) {
-        double fd = (rp[3 * j + r] - rm[3 * j + r]) / (2 * h);
-        wv = fmax(wv, fabs(fd - V0[b->voff + r]) / (1 + fabs(fd)));
-      }
-      double dA[9], W[9];
-      for (int q = 0; q < 9; q++)
-        dA[q] = (Ap[9 * j + q] - Am[9 * j + q]) / (2 * h);
-      m3_mul_bt(W, dA, A0 + 9 * j);
-      double w[3] = {W[7], W[2], W[3]};
-      for (int r = 0; r < 3; r++)
-        ww = fmax(ww, fabs(w[r] - V0[b->voff + 3 + r]) / (1 + fabs(w[r])));
-      for (int r = 0; r < b->dim; r++) {
-        double fd = (Vp[b->voff + r] - Vm[b->voff + r]) / (2 * h);
-        wa = fmax(wa, fabs(fd - acc[b->voff + r]) / (1 + fabs(fd)));
-      }
-    }
-  }
+  double wv, ww, wa;
+  tk_check_recursions(m, 0.6, 0.7, &wv, &ww, &wa);
   fprintf(stderr, "flexible parents: worst rel. error v %.2e, omega %.2e, dV/dt %.2e\n", wv, ww,
           wa);
   CHECK(wv < 1e-8);
   CHECK(ww < 1e-8);
   CHECK(wa < 1e-7);
-  free(s), free(ds), free(ydd), free(yy), free(vv), free(V0), free(acc), free(Vp), free(Vm);
-  free(rp), free(rm), free(Ap), free(Am), free(A0);
-  fmb_data_free(d);
 }
 
 static void test_paths_and_lagrange(const fmb_model *m) {

@@ -180,8 +180,8 @@ typedef enum fmb_solver_kind {
 } fmb_solver_kind;
 
 typedef enum fmb_assembly_kind {
-  FMB_ASSEMBLY_COMPOSITE = 0, /* composite-body recursion for Z and z, O(n depth) (default) */
-  FMB_ASSEMBLY_JOURDAIN = 1,  /* eq. 98-102 term by term, Z = sum G_i^T M_i G_i (reference) */
+  FMB_ASSEMBLY_COMPOSITE = 0,  /* composite-body recursion for Z and z, O(n depth) (default) */
+  FMB_ASSEMBLY_JOURDAIN = 1,   /* eq. 98-102 term by term, Z = sum G_i^T M_i G_i (reference) */
   FMB_ASSEMBLY_ARTICULATED = 2 /* O(n) articulated-body recursion: ÿ without forming Z (the
                                 * solver option is then unused; with prescribed coordinates
                                 * the composite path is used instead) */
@@ -285,8 +285,8 @@ fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, d
  * an ancestor of j or j of i in the coordinate tree lambda (lambda[i] < i, -1 for a root).
  * L^T D L factorization touching only ancestor pairs (no fill-in).
  * work: 2*n*n + 2*n doubles. */
-fmb_status fmb_solve_tree(int n, const int *lambda, const double *A, const double *b,
-                          double *x, double *work);
+fmb_status fmb_solve_tree(int n, const int *lambda, const double *A, const double *b, double *x,
+                          double *work);
 /* Solve A x = b for symmetric positive definite A via LAPACK Cholesky. work: n*n doubles. */
 fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x, double *work);
 
