@@ -98,70 +98,94 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
     const double *U = d->U + m->uoff[j], *beta = d->beta + b->voff;
     double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
-    for (int r = 0; r < dim; r++)
-      for (int c = 0; c < nyj; c++) {
-        double acc = 0;
-        for (int k = 0; k < dim; k++)
-          acc += Ia[r * dim + k] * U[k * nyj + c];
-        IaU[r * nyj + c] = acc;
-      }
-    for (int a = 0; a < nyj; a++) {
-      double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? d->tau[h->yoff] : 0.0;
-      for (int r = 0; r < dim; r++)
-        ua -= U[r * nyj + a] * pa[r];
-      u[a] = ua;
-      for (int c = 0; c <= a; c++) {
-        double acc = 0;
-        for (int r = 0; r < dim; r++)
-          acc += U[r * nyj + a] * IaU[r * nyj + c];
-        L[a * nyj + c] = L[c * nyj + a] = acc;
-      }
-    }
-    if (chol_small(nyj, L) != 0)
-      return FMB_ERR_NUMERIC;
+    double *Ir = d->Irw, pr[6];
     int p = h->parent;
-    if (p < 0)
-      continue;
-    /* Ir = Ia - IaU D^-1 IaU^T ; pr = pa + Ir beta + IaU D^-1 u ; only the 6x6 block and
-     * the first 6 rows reach the parent */
-    double W[6 * 8], Du[8]; /* W = D^-1 IaU^T restricted to rows 0..5 of IaU (ny <= 8) */
-    double *Ir = d->Irw;
-    memcpy(Du, u, sizeof(double) * (size_t)nyj);
-    chol_solve_small(nyj, L, Du);
-    for (int r = 0; r < 6; r++) {
-      double x[8];
-      for (int c = 0; c < nyj; c++)
-        x[c] = IaU[r * nyj + c];
-      chol_solve_small(nyj, L, x);
-      for (int c = 0; c < nyj; c++)
-        W[r * nyj + c] = x[c];
-    }
-    for (int r = 0; r < dim; r++)
-      for (int c = 0; c < dim; c++) {
-        double acc = Ia[r * dim + c];
-        if (r < 6 || c < 6) {
-          /* (IaU D^-1 IaU^T)_rc = IaU_r . W_c for c < 6, else W_r . IaU_c */
-          double s = 0;
-          if (c < 6)
-            for (int q = 0; q < nyj; q++)
-              s += IaU[r * nyj + q] * W[c * nyj + q];
-          else
-            for (int q = 0; q < nyj; q++)
-              s += W[r * nyj + q] * IaU[c * nyj + q];
-          acc -= s;
-        } else {
-          acc = 0; /* not needed: only rows/cols 0..5 of Ir reach the parent */
-        }
-        Ir[r * dim + c] = acc;
+    if (dim == 6 && nyj == 1) {
+      /* the common case, a rigid body on a revolute hinge: U is one 6-vector */
+      double Dj = 0, uj = d->tau[h->yoff];
+      for (int r = 0; r < 6; r++) {
+        double acc = 0;
+        for (int k = 0; k < 6; k++)
+          acc += Ia[r * 6 + k] * U[k];
+        IaU[r] = acc;
+        Dj += U[r] * acc;
+        uj -= U[r] * pa[r];
       }
-    double pr[6];
-    for (int r = 0; r < 6; r++) {
-      double acc = pa[r];
-      for (int c = 0; c < dim; c++)
-        acc += Ir[r * dim + c] * beta[c];
-      for (int q = 0; q < nyj; q++)
-        acc += IaU[r * nyj + q] * Du[q];
-      pr[r] = acc;
+      if (!(Dj > 0) || !isfinite(Dj))
+        return FMB_ERR_NUMERIC;
+      L[0] = sqrt(Dj);
+      u[0] = uj;
+      if (p < 0)
+        continue;
+      double inv = 1.0 / Dj;
+      for (int r = 0; r < 6; r++)
+        for (int c = r; c < 6; c++)
+          Ir[r * 6 + c] = Ir[c * 6 + r] = Ia[r * 6 + c] - IaU[r] * IaU[c] * inv;
+      for (int r = 0; r < 6; r++) {
+        double acc = pa[r] + IaU[r] * uj * inv;
+        for (int c = 0; c < 6; c++)
+          acc += Ir[r * 6 + c] * beta[c];
+        pr[r] = acc;
+      }
+    } else {
+      for (int r = 0; r < dim; r++)
+        for (int c = 0; c < nyj; c++) {
+          double acc = 0;
+          for (int k = 0; k < dim; k++)
+            acc += Ia[r * dim + k] * U[k * nyj + c];
+          IaU[r * nyj + c] = acc;
+        }
+      for (int a = 0; a < nyj; a++) {
+        double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? d->tau[h->yoff] : 0.0;
+        for (int r = 0; r < dim; r++)
+          ua -= U[r * nyj + a] * pa[r];
+        u[a] = ua;
+        for (int c = 0; c <= a; c++) {
+          double acc = 0;
+          for (int r = 0; r < dim; r++)
+            acc += U[r * nyj + a] * IaU[r * nyj + c];
+          L[a * nyj + c] = L[c * nyj + a] = acc;
+        }
+      }
+      if (chol_small(nyj, L) != 0)
+        return FMB_ERR_NUMERIC;
+      if (p < 0)
+        continue;
+      /* Ir = Ia - IaU D^-1 IaU^T ; pr = pa + Ir beta + IaU D^-1 u ; only the 6x6 block and
+       * the first 6 rows reach the parent. W = D^-1 IaU^T on rows 0..5 of IaU. */
+      double *W = d->abaw, *Du = d->abaw + 6 * (size_t)nyj;
+      memcpy(Du, u, sizeof(double) * (size_t)nyj);
+      chol_solve_small(nyj, L, Du);
+      for (int r = 0; r < 6; r++) {
+        double *x = W + (size_t)r * nyj;
+        for (int c = 0; c < nyj; c++)
+          x[c] = IaU[r * nyj + c];
+        chol_solve_small(nyj, L, x);
+      }
+      for (int r = 0; r < dim; r++)
+        for (int c = 0; c < dim; c++) {
+          double acc = 0;
+          if (r < 6 || c < 6) {
+            /* (IaU D^-1 IaU^T)_rc = IaU_r . W_c for c < 6, else W_r . IaU_c */
+            double sum = 0;
+            if (c < 6)
+              for (int q = 0; q < nyj; q++)
+                sum += IaU[r * nyj + q] * W[c * nyj + q];
+            else
+              for (int q = 0; q < nyj; q++)
+                sum += W[r * nyj + q] * IaU[c * nyj + q];
+            acc = Ia[r * dim + c] - sum;
+          } /* else not needed: only rows/cols 0..5 of Ir reach the parent */
+          Ir[r * dim + c] = acc;
+        }
+      for (int r = 0; r < 6; r++) {
+        double acc = pa[r];
+        for (int c = 0; c < dim; c++)
+          acc += Ir[r * dim + c] * beta[c];
+        for (int q = 0; q < nyj; q++)
+          acc += IaU[r * nyj + q] * Du[q];
+        pr[r] = acc;
+      }
     }
     const fmb_body *bp = &m->body[p];
     const double *rj = d->rij + 3 * j;
@@ -234,7 +258,17 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     }
     const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
     const double *L = d->Dfac + d->dfoff[j];
-    double x[8];
+    if (dim == 6 && nyj == 1) {
+      double acc = d->uj[h->yoff];
+      for (int r = 0; r < 6; r++)
+        acc -= IaU[r] * a[r];
+      double x0 = acc / (L[0] * L[0]);
+      d->ydd[h->yoff] = x0;
+      for (int r = 0; r < 6; r++)
+        a[r] += U[r] * x0;
+      continue;
+    }
+    double *x = d->abaw;
     for (int c = 0; c < nyj; c++) {
       double acc = d->uj[h->yoff + c];
       for (int r = 0; r < dim; r++)

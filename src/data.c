@@ -46,6 +46,7 @@ void fmb_data_free(fmb_data *d) {
   free(d->uj);
   free(d->Irw);
   free(d->Vd);
+  free(d->abaw);
   free(d->Z);
   free(d->zbar);
   free(d->tau);
@@ -112,6 +113,13 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->uj = dalloc(ny);
   d->Irw = dalloc((size_t)m->dmax * (size_t)m->dmax);
   d->Vd = dalloc(nv);
+  {
+    int nymax = 1;
+    for (int j = 0; j < m->n; j++)
+      if (m->hinge[j].ny > nymax)
+        nymax = m->hinge[j].ny;
+    d->abaw = dalloc(7 * (size_t)nymax);
+  }
   d->Z = dalloc(ny * ny);
   d->zbar = dalloc(ny);
   d->tau = dalloc(ny);
@@ -129,8 +137,8 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
       !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc || !d->U0 ||
       !d->mcol || !d->W0 || !d->Kd || !d->Ia || !d->pa || !d->IaU || !d->dfoff || !d->Dfac ||
-      !d->uj || !d->Irw || !d->Vd || !d->Z || !d->zbar || !d->tau || !d->wrench || !d->ydd ||
-      !d->solve_work || !d->solve_iwork || !d->scratch_state)
+      !d->uj || !d->Irw || !d->Vd || !d->abaw || !d->Z || !d->zbar || !d->tau || !d->wrench ||
+      !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
     goto nomem;
   return d;
 nomem:

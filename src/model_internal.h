@@ -139,6 +139,7 @@ struct fmb_data {
   double *uj;     /* [ny] */
   double *Irw;    /* [dmax^2] */
   double *Vd;     /* [nvel] body accelerations */
+  double *abaw;   /* [7 ny_max] scratch of the articulated path */
   double *Z;      /* [ny][ny] eq. 95, 98, 100 */
   double *zbar;   /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
   double *tau;    /* [ny] generalized hinge forces f_ey (eq. 85) */

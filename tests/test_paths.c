@@ -35,7 +35,7 @@ static void check_model(const char *rel) {
  * with an offset centroid. */
 static void check_synthetic(void) {
   fmb_modal *md[2];
-  int nn[2] = {20, 30}, ss[2] = {2, 3};
+  int nn[2] = {20, 30}, ss[2] = {4, 3}; /* the free flexible body: 6 + 4 > 8 coordinates */
   for (int q = 0; q < 2; q++) {
     md[q] = fmb_modal_alloc(nn[q], ss[q]);
     for (int k = 0; k < nn[q]; k++) {
