@@ -127,25 +127,31 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
   struct fy_node *row;
   int r = 0;
   while ((row = fy_node_sequence_iterate(n, &it))) {
+    /* the row's name and line are formatted only for a message (a 5000-node file has
+     * 100,000 numbers) */
     char where[64];
-    int len = 0, rline = fmb_yaml_line(row, line);
-    snprintf(where, sizeof where, "%s[%d]", field, r);
-    if (!fy_node_is_sequence(row))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected a sequence of %d values",
-                           ncols);
-    len = fy_node_sequence_item_count(row);
-    if (len != ncols)
+    int len = 0;
+    if (!fy_node_is_sequence(row) || (len = fy_node_sequence_item_count(row)) != ncols) {
+      int rline = fmb_yaml_line(row, line);
+      snprintf(where, sizeof where, "%s[%d]", field, r);
+      if (!fy_node_is_sequence(row))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected a sequence of %d values",
+                             ncols);
       return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected %d values, found %d", ncols,
                            len);
+    }
     void *it2 = NULL;
     struct fy_node *v;
     int c = 0;
     while ((v = fy_node_sequence_iterate(row, &it2))) {
-      char f[32];
-      snprintf(f, sizeof f, "value %d", c);
-      if ((st =
-               fmb_yaml_number(y, v, rline, where, f, &out[(size_t)r * (size_t)ncols + (size_t)c])))
-        return st;
+      double *dst = &out[(size_t)r * (size_t)ncols + (size_t)c];
+      if (!fmb_yaml_number_quick(v, dst)) {
+        char f[32];
+        snprintf(where, sizeof where, "%s[%d]", field, r);
+        snprintf(f, sizeof f, "value %d", c);
+        if ((st = fmb_yaml_number(y, v, fmb_yaml_line(row, line), where, f, dst)))
+          return st;
+      }
       c++;
     }
     r++;

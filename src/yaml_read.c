@@ -240,6 +240,32 @@ fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line
   return FMB_OK;
 }
 
+int fmb_yaml_number_quick(struct fy_node *n, double *out) {
+  if (!n || !fy_node_is_scalar(n) || fy_node_get_style(n) != FYNS_PLAIN)
+    return 0;
+  size_t len = 0;
+  const char *t = fy_node_get_scalar(n, &len);
+  char buf[80];
+  if (!t || len == 0 || len >= sizeof buf)
+    return 0;
+  memcpy(buf, t, len);
+  buf[len] = '\0';
+  /* only plain decimal numbers; anything else (null, .nan, inf, hex) takes the full path */
+  for (size_t i = 0; i < len; i++) {
+    char c = buf[i];
+    if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
+      return 0;
+  }
+  if (buf[0] == '.' || ((buf[0] == '-' || buf[0] == '+') && buf[1] == '.'))
+    return 0;
+  char *end = NULL;
+  double v = strtod(buf, &end);
+  if (end == buf || *end != '\0' || !isfinite(v))
+    return 0;
+  *out = v;
+  return 1;
+}
+
 fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                            const char *field, double *out) {
   char buf[80], g[96];

@@ -57,6 +57,9 @@ fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line
                             const char *key, struct fy_node **val, int *line);
 
 /* Typed reads of a node; field names the value in messages (e.g. "mass", "p[2]"). */
+/* Parse a plain finite decimal scalar without any reporting: 1 and *out on success, 0 for
+ * anything else (the caller then calls fmb_yaml_number for the exact message). */
+int fmb_yaml_number_quick(struct fy_node *n, double *out);
 fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                            const char *field, double *out);
 fmb_status fmb_yaml_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
