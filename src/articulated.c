@@ -11,8 +11,9 @@
  * and then, from the root outwards (dV_0 = 0),
  *   ÿ_j = D_j^-1 (u_j - U_j^T Ia_j (Gamma_j dV_i + beta_j)),
  *   dV_j = Gamma_j dV_i + beta_j + U_j ÿ_j.
- * Gamma_c acts on the parent's rigid 6-block only (eq. 47, 71), so Gamma^T X Gamma is the
- * shift of the 6x6 block of X to the parent's origin. This is Featherstone's articulated-body
+ * Gamma_c acts on the parent's rigid 6-block (eq. 47, 71), so Gamma^T X Gamma is the shift
+ * of the 6x6 block of X to the parent's origin, plus, on a flexible parent, the blocks of
+ * Gamma's modal columns. This is Featherstone's articulated-body
  * algorithm written in the paper's velocity variables; it gives the same ÿ as eq. 113. */
 #include <math.h>
 #include <string.h>

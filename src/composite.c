@@ -2,7 +2,10 @@
  *
  * Z = sum_i G_i^T M_i G_i with G_{i,k} = X_ik U_k for B_k on the path to B_i, where X_ik
  * shifts a 6-velocity from the origin of B_k to that of B_i (the product of the Gamma of
- * eq. 47/71 along the path; modal rows of Gamma are zero). Grouping the sum by subtrees:
+ * eq. 47/71 along the path; modal rows of Gamma are zero). Grouping the sum by subtrees
+ * (on a flexible parent Gamma also has modal columns Mc: they add the blocks
+ * X^T C Mc and Mc^T C Mc to the parent's composite, Mc^T Fc to its force, and the parent's
+ * modal columns seen through that child, W0, replace U0 in the pairing below):
  *   K_j  = M_j + [sum_{c child of j} X_cj^T K_c(0:6,0:6) X_cj in the 6x6 block]
  *   Z_jj = U_j^T K_j U_j,   Z_jk = (U_j^T K_j(:, 0:6)) X_jk U_k(0:6, :)  for B_k < B_j
  *   z_j  = U_j^T Fc_j,      Fc_j = f*_j + [sum_c X_cj^T Fc_c(0:6)],  f*_j = f_j - M_j g^_j

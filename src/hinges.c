@@ -2,8 +2,9 @@
  * the orientation A_0j, the origin r_j, the velocity V_j = Gamma_ij V_i + U_ij ẏ_j
  * (eq. 46, 49, 70) and the velocity-product acceleration beta_ij (eq. 53, 54, 73).
  *
- * Gamma_ij always has the form [[E, -r~_ij, 0], [0, E, 0], [0, 0, 0]] (eq. 47, 71): the
- * parent is rigid at the hinge, so only r_ij is stored. */
+ * Gamma_ij has the form [[E, -r~_ij, Mc], [0, E, Mc_w], [0, 0, 0]] (eq. 47, 71): r_ij is
+ * stored, and the modal columns Mc (6 x s_i) exist only for a hinge on a flexible parent,
+ * at one of its attachment points (zero in the paper's system, whose parents are rigid). */
 #include <math.h>
 #include <string.h>
 

@@ -7,7 +7,8 @@
  *   Z[c_j, c_j] += G_j^T M_j G_j,  z[c_j] += G_j^T f*_j        (eq. 98-101),
  * where c_j lists the coordinates of the hinges on the path B0 -> B_j (the parent's list
  * followed by y_j's own), so only the blocks of eq. 100 that are not zero are formed.
- * Gamma_ij = [[E, -r~_ij, 0], [0, E, 0], [0, 0, 0]] (eq. 47, 71) is applied in closed form. */
+ * Gamma_ij = [[E, -r~_ij, Mc], [0, E, Mc_w], [0, 0, 0]] (eq. 47, 71) is applied in closed
+ * form; the modal columns Mc exist only for hinges on flexible parents (hinges.c). */
 #include <string.h>
 
 #include "stages.h"
