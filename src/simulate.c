@@ -299,6 +299,8 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
     d->t = t_next;
     rep->steps++;
     int out_now = ((k + 1) % every == 0) || (k + 1 == nsteps);
+    if (!out_now)
+      continue; /* outputs (and the drift figures) are sampled at the output rows only */
     st = fmb_outputs_eval(m, d, &o, err);
     if (st != FMB_OK)
       break;

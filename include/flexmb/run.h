@@ -40,7 +40,8 @@ typedef struct fmb_run_report {
   long rows;             /* CSV rows written (header excluded) */
   double wall_s;         /* wall time of the run */
   double dt;             /* step used */
-  double momentum_drift; /* max |p(t) - p(0)| / (|p|_ref), reference max(|p0|, m v_scale) */
+  double momentum_drift; /* max over the output rows of |p(t) - p(0)|, relative to the largest
+                          * sum over bodies of |p_j| seen (the total may be 0) */
   double angmom_drift;   /* same for angular momentum */
   int completed;         /* 1 if t_final was reached */
   fmb_method method;     /* integrator used */
