@@ -21,30 +21,73 @@
 #include "stages.h"
 #include "vec3.h"
 
-/* Kp(0:6,0:6) += X^T C X, C = the 6x6 block of Kc, X = [[E, -r~], [0, E]]:
- *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~. */
+/* Kp(0:6,0:6) += X^T C X for the symmetric 6x6 C = [[A, B], [B^T, D]] (row stride ldc) and
+ * X = [[E, -r~], [0, E]] (the shift of eq. 47 from the child's origin to the parent's):
+ *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~.
+ * With T = A r~ (row i: a_i x r, a_i the rows of A) and S = r~ B (column k: r x b_k),
+ * B^T r~ = -S^T and r~ A r~ = r~ T, so D' = D + S + S^T - r~ T: nine cross products. */
 static void add_shifted6(double *Kp, int ldp, const double *Kc, int ldc, const double *r) {
-  double A[9], B[9], D[9], S[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0};
-  for (int i = 0; i < 3; i++)
+  double T[9], S[9], RT[9];
+  for (int i = 0; i < 3; i++) {
+    const double *a = Kc + i * ldc;
+    T[3 * i] = a[1] * r[2] - a[2] * r[1];
+    T[3 * i + 1] = a[2] * r[0] - a[0] * r[2];
+    T[3 * i + 2] = a[0] * r[1] - a[1] * r[0];
+  }
+  for (int k = 0; k < 3; k++) {
+    double b0 = Kc[3 + k], b1 = Kc[ldc + 3 + k], b2 = Kc[2 * ldc + 3 + k];
+    S[k] = r[1] * b2 - r[2] * b1;
+    S[3 + k] = r[2] * b0 - r[0] * b2;
+    S[6 + k] = r[0] * b1 - r[1] * b0;
+    double t0 = T[k], t1 = T[3 + k], t2 = T[6 + k];
+    RT[k] = r[1] * t2 - r[2] * t1;
+    RT[3 + k] = r[2] * t0 - r[0] * t2;
+    RT[6 + k] = r[0] * t1 - r[1] * t0;
+  }
+  for (int i = 0; i < 3; i++) {
+    double *ka = Kp + i * ldp, *kd = Kp + (3 + i) * ldp;
+    const double *ca = Kc + i * ldc, *cd = Kc + (3 + i) * ldc;
     for (int j = 0; j < 3; j++) {
-      A[3 * i + j] = Kc[i * ldc + j];
-      B[3 * i + j] = Kc[i * ldc + 3 + j];
-      D[3 * i + j] = Kc[(3 + i) * ldc + 3 + j];
-    }
-  double AS[9], SB[9], SAS[9];
-  m3_mul(AS, A, S);
-  m3_mul(SB, S, B);
-  m3_mul(SAS, S, AS);
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double b = B[3 * i + j] - AS[3 * i + j];
-      /* B^T r~ = -(r~ B)^T */
-      double dd = D[3 * i + j] + SB[3 * i + j] + SB[3 * j + i] - SAS[3 * i + j];
-      Kp[i * ldp + j] += A[3 * i + j];
-      Kp[i * ldp + 3 + j] += b;
+      double b = ca[3 + j] - T[3 * i + j];
+      ka[j] += ca[j];
+      ka[3 + j] += b;
       Kp[(3 + j) * ldp + i] += b;
-      Kp[(3 + i) * ldp + 3 + j] += dd;
+      kd[3 + j] += cd[3 + j] + S[3 * i + j] + S[3 * j + i] - RT[3 * i + j];
     }
+  }
+}
+
+/* The backward step of a rigid body on a revolute hinge, U = u one 6-vector:
+ *   IaU = Ia u,  D = u . IaU,  u_j = tau - u . pa,
+ *   Ir = Ia - IaU IaU^T / D,   pr = pa + Ir beta + IaU u_j / D
+ * with Ir beta = Ia beta - IaU (IaU . beta) / D. Returns -1 if D is not positive. */
+static int backward_revolute_rigid(const double *Ia, const double *pa, const double *u,
+                                   const double *beta, double tau, double *IaU, double *Dj,
+                                   double *uj, double *Ir, double *pr) {
+  double Ib[6], D = 0, us = tau, ib = 0;
+  for (int r = 0; r < 6; r++) {
+    const double *row = Ia + 6 * r;
+    double x = row[0] * u[0] + row[1] * u[1] + row[2] * u[2] + row[3] * u[3] + row[4] * u[4] +
+               row[5] * u[5];
+    Ib[r] = row[0] * beta[0] + row[1] * beta[1] + row[2] * beta[2] + row[3] * beta[3] +
+            row[4] * beta[4] + row[5] * beta[5];
+    IaU[r] = x;
+    D += u[r] * x;
+    us -= u[r] * pa[r];
+    ib += x * beta[r];
+  }
+  if (!(D > 0) || !isfinite(D))
+    return -1;
+  double inv = 1.0 / D, s = (us - ib) * inv;
+  *Dj = D;
+  *uj = us;
+  for (int r = 0; r < 6; r++) {
+    double w = IaU[r] * inv;
+    for (int c = r; c < 6; c++)
+      Ir[6 * r + c] = Ir[6 * c + r] = Ia[6 * r + c] - w * IaU[c];
+    pr[r] = pa[r] + Ib[r] + IaU[r] * s;
+  }
+  return 0;
 }
 
 /* In-place Cholesky of a small SPD matrix (n x n); -1 if not positive definite. */
@@ -85,12 +128,8 @@ static void chol_solve_small(int n, const double *L, double *x) {
 
 fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
   int n = m->n;
-  for (int j = 0; j < n; j++) {
-    const fmb_body *b = &m->body[j];
-    memcpy(d->Ia + m->moff[j], d->M + m->moff[j], sizeof(double) * (size_t)b->dim * b->dim);
-    for (int r = 0; r < b->dim; r++)
-      d->pa[b->voff + r] = -d->f[b->voff + r];
-  }
+  for (int i = 0; i < m->nvel; i++)
+    d->pa[i] = -d->f[i];
   /* leaves to root */
   for (int j = n - 1; j >= 0; j--) {
     const fmb_body *b = &m->body[j];
@@ -101,33 +140,22 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
     double *Ir = d->Irw, pr[6];
     int p = h->parent;
+    if (p < 0 && h->type == FMB_HINGE_FREE && dim == 6) {
+      /* a free-floating rigid root: U = diag(E, N) is invertible, so U^T (Ia dV + pa) = 0
+       * (no generalized force on H1) gives Ia dV = -pa; factor Ia here, solve below */
+      memcpy(L, Ia, 36 * sizeof(double));
+      if (chol_small(6, L) != 0)
+        return FMB_ERR_NUMERIC;
+      continue;
+    }
     if (dim == 6 && nyj == 1) {
       /* the common case, a rigid body on a revolute hinge: U is one 6-vector */
-      double Dj = 0, uj = d->tau[h->yoff];
-      for (int r = 0; r < 6; r++) {
-        double acc = 0;
-        for (int k = 0; k < 6; k++)
-          acc += Ia[r * 6 + k] * U[k];
-        IaU[r] = acc;
-        Dj += U[r] * acc;
-        uj -= U[r] * pa[r];
-      }
-      if (!(Dj > 0) || !isfinite(Dj))
+      double Dj;
+      if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dj, u, Ir, pr) != 0)
         return FMB_ERR_NUMERIC;
-      L[0] = sqrt(Dj);
-      u[0] = uj;
+      L[0] = Dj; /* D itself (not its square root) for a single coordinate */
       if (p < 0)
         continue;
-      double inv = 1.0 / Dj;
-      for (int r = 0; r < 6; r++)
-        for (int c = r; c < 6; c++)
-          Ir[r * 6 + c] = Ir[c * 6 + r] = Ia[r * 6 + c] - IaU[r] * IaU[c] * inv;
-      for (int r = 0; r < 6; r++) {
-        double acc = pa[r] + IaU[r] * uj * inv;
-        for (int c = 0; c < 6; c++)
-          acc += Ir[r * 6 + c] * beta[c];
-        pr[r] = acc;
-      }
     } else {
       for (int r = 0; r < dim; r++)
         for (int c = 0; c < nyj; c++) {
@@ -257,13 +285,29 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     } else {
       memcpy(a, beta, sizeof(double) * (size_t)dim);
     }
+    if (p < 0 && h->type == FMB_HINGE_FREE && dim == 6) {
+      /* dV = -Ia^-1 pa, then ÿ = U^-1 (dV - beta): ÿ_r = dV_v, N dPsi'' = dV_w - beta_w with
+       * N of eq. 18, N = [[1, 0, sb], [0, ca, -sa cb], [0, sa, ca cb]], det N = cb */
+      const double *Nm = d->U + m->uoff[j] + 3 * 6 + 3, *L = d->Dfac + d->dfoff[j];
+      for (int r = 0; r < 6; r++)
+        a[r] = -d->pa[b->voff + r];
+      chol_solve_small(6, L, a);
+      double *yr = d->ydd + h->yoff, w1 = a[4] - beta[4], w2 = a[5] - beta[5];
+      double ca = Nm[6 + 1], sa = Nm[12 + 1], sb = Nm[2], cb = ca * Nm[12 + 2] - sa * Nm[6 + 2];
+      for (int r = 0; r < 3; r++)
+        yr[r] = a[r] - beta[r];
+      yr[4] = ca * w1 + sa * w2;
+      yr[5] = (ca * w2 - sa * w1) / cb;
+      yr[3] = a[3] - beta[3] - sb * yr[5];
+      continue;
+    }
     const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
     const double *L = d->Dfac + d->dfoff[j];
     if (dim == 6 && nyj == 1) {
       double acc = d->uj[h->yoff];
       for (int r = 0; r < 6; r++)
         acc -= IaU[r] * a[r];
-      double x0 = acc / (L[0] * L[0]);
+      double x0 = acc / L[0];
       d->ydd[h->yoff] = x0;
       for (int r = 0; r < 6; r++)
         a[r] += U[r] * x0;

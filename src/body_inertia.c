@@ -128,28 +128,45 @@ void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_momen
 }
 
 /* Rigid body (s = 0): the same M and w with the constant inertia J0 about the origin,
- * M = [[m E, -(A S0)~], [(A S0)~, A J0 A^T]], w = [w x (w x A S0); w x (A J0 A^T w)]. */
+ * M = [[m E, -(A S0)~], [(A S0)~, A J0 A^T]], w = [w x (w x A S0); w x (A J0 A^T w)].
+ * Written out for the hot path: J = A J0 A^T from its six distinct entries. */
 void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, double *M,
                           double *w) {
-  double AJ[9], J[9], h[3];
-  m3_mul(AJ, A, b->J0);
-  for (int r = 0; r < 3; r++)
-    for (int c = r; c < 3; c++)
-      J[3 * r + c] = J[3 * c + r] =
-          AJ[3 * r] * A[3 * c] + AJ[3 * r + 1] * A[3 * c + 1] + AJ[3 * r + 2] * A[3 * c + 2];
-  m3_mulv(h, A, b->S0);
+  const double *J0 = b->J0, *S0 = b->S0, *om = V + 3;
+  double AJ[9];
+  for (int i = 0; i < 3; i++) {
+    double a0 = A[3 * i], a1 = A[3 * i + 1], a2 = A[3 * i + 2];
+    AJ[3 * i] = a0 * J0[0] + a1 * J0[3] + a2 * J0[6];
+    AJ[3 * i + 1] = a0 * J0[1] + a1 * J0[4] + a2 * J0[7];
+    AJ[3 * i + 2] = a0 * J0[2] + a1 * J0[5] + a2 * J0[8];
+  }
+  double j00 = AJ[0] * A[0] + AJ[1] * A[1] + AJ[2] * A[2];
+  double j01 = AJ[0] * A[3] + AJ[1] * A[4] + AJ[2] * A[5];
+  double j02 = AJ[0] * A[6] + AJ[1] * A[7] + AJ[2] * A[8];
+  double j11 = AJ[3] * A[3] + AJ[4] * A[4] + AJ[5] * A[5];
+  double j12 = AJ[3] * A[6] + AJ[4] * A[7] + AJ[5] * A[8];
+  double j22 = AJ[6] * A[6] + AJ[7] * A[7] + AJ[8] * A[8];
+  double h0 = A[0] * S0[0] + A[1] * S0[1] + A[2] * S0[2];
+  double h1 = A[3] * S0[0] + A[4] * S0[1] + A[5] * S0[2];
+  double h2 = A[6] * S0[0] + A[7] * S0[1] + A[8] * S0[2];
   double ms = b->mass;
-  double Mr[36] = {ms,   0, 0,     0,    h[2],  -h[1], 0,     ms,    0,    -h[2], 0,    h[0],
-                   0,    0, ms,    h[1], -h[0], 0,     0,     -h[2], h[1], J[0],  J[1], J[2],
-                   h[2], 0, -h[0], J[3], J[4],  J[5],  -h[1], h[0],  0,    J[6],  J[7], J[8]};
-  memcpy(M, Mr, sizeof Mr);
-  const double *om = V + 3;
-  double Jw[3], t1[3], t2[3];
-  m3_mulv(Jw, J, om);
-  v3_cross(w + 3, om, Jw);
-  v3_cross(t1, om, h);
-  v3_cross(t2, om, t1);
-  v3_copy(w, t2);
+  double *r0 = M, *r1 = M + 6, *r2 = M + 12, *r3 = M + 18, *r4 = M + 24, *r5 = M + 30;
+  r0[0] = ms, r0[1] = 0, r0[2] = 0, r0[3] = 0, r0[4] = h2, r0[5] = -h1;
+  r1[0] = 0, r1[1] = ms, r1[2] = 0, r1[3] = -h2, r1[4] = 0, r1[5] = h0;
+  r2[0] = 0, r2[1] = 0, r2[2] = ms, r2[3] = h1, r2[4] = -h0, r2[5] = 0;
+  r3[0] = 0, r3[1] = -h2, r3[2] = h1, r3[3] = j00, r3[4] = j01, r3[5] = j02;
+  r4[0] = h2, r4[1] = 0, r4[2] = -h0, r4[3] = j01, r4[4] = j11, r4[5] = j12;
+  r5[0] = -h1, r5[1] = h0, r5[2] = 0, r5[3] = j02, r5[4] = j12, r5[5] = j22;
+  double w0 = om[0], w1 = om[1], w2 = om[2];
+  double Jw0 = j00 * w0 + j01 * w1 + j02 * w2, Jw1 = j01 * w0 + j11 * w1 + j12 * w2,
+         Jw2 = j02 * w0 + j12 * w1 + j22 * w2;
+  w[3] = w1 * Jw2 - w2 * Jw1;
+  w[4] = w2 * Jw0 - w0 * Jw2;
+  w[5] = w0 * Jw1 - w1 * Jw0;
+  double t0 = w1 * h2 - w2 * h1, t1 = w2 * h0 - w0 * h2, t2 = w0 * h1 - w1 * h0;
+  w[0] = w1 * t2 - w2 * t1;
+  w[1] = w2 * t0 - w0 * t2;
+  w[2] = w0 * t1 - w1 * t0;
 }
 
 double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V) {

@@ -52,25 +52,27 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
   return FMB_OK;
 }
 
-void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y) {
+void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst) {
   for (int j = 0; j < m->n; j++) {
     const fmb_body *b = &m->body[j];
-    const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
-    const double *A = d->A + 9 * j;
-    double *f = d->f + b->voff;
+    const double *A = d->A + 9 * j, *wr = d->wrench + 6 * j;
+    double *f = d->f + b->voff, *M = Mdst + m->moff[j];
     if (b->nmodes == 0) {
-      fmb_body_terms_rigid(b, A, d->V + b->voff, d->M + m->moff[j], f);
-    } else {
-      fmb_body_moments_t mo;
-      mo.Q = d->Qwork;
-      fmb_body_moments(b, a, &mo);
-      fmb_body_mass_matrix(b, A, &mo, d->M + m->moff[j]);
-      fmb_body_quadratic(b, A, &mo, d->V + b->voff, f);
+      fmb_body_terms_rigid(b, A, d->V + b->voff, M, f);
+      /* f = -w + f^o (eq. 87) */
+      for (int r = 0; r < 6; r++)
+        f[r] = wr[r] - f[r];
+      continue;
     }
+    const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
+    fmb_body_moments_t mo;
+    mo.Q = d->Qwork;
+    fmb_body_moments(b, a, &mo);
+    fmb_body_mass_matrix(b, A, &mo, M);
+    fmb_body_quadratic(b, A, &mo, d->V + b->voff, f);
     /* f = -w + f^o - f^u (eq. 87, 90, 92) */
-    const double *wr = d->wrench + 6 * j;
     for (int r = 0; r < 6; r++)
-      f[r] = -f[r] + wr[r];
+      f[r] = wr[r] - f[r];
     const double *da = d->V + b->voff + 6;
     for (int i = 0; i < b->nmodes; i++)
       f[6 + i] =
@@ -199,8 +201,10 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
     return st;
   if ((st = eval_inputs(m, d, t, state, err)) != FMB_OK)
     return st;
-  fmb_stage_body_terms(m, d, y);
-  if (d->opt.assembly == FMB_ASSEMBLY_ARTICULATED && d->npresc == 0) {
+  int articulated = d->opt.assembly == FMB_ASSEMBLY_ARTICULATED && d->npresc == 0;
+  /* the articulated path starts its recursion from M_j in place (Ia_j) */
+  fmb_stage_body_terms(m, d, y, articulated ? d->Ia : d->M);
+  if (articulated) {
     /* O(n): ÿ without forming Z */
     memset(d->lambda, 0, sizeof(double) * (size_t)ny);
     st = fmb_stage_articulated(m, d);
