@@ -83,8 +83,10 @@ static int backward_revolute_rigid(const double *Ia, const double *pa, const dou
   *uj = us;
   for (int r = 0; r < 6; r++) {
     double w = IaU[r] * inv;
-    for (int c = r; c < 6; c++)
-      Ir[6 * r + c] = Ir[6 * c + r] = Ia[6 * r + c] - w * IaU[c];
+    const double *ia = Ia + 6 * r;
+    double *ir = Ir + 6 * r;
+    for (int c = 0; c < 6; c++)
+      ir[c] = ia[c] - w * IaU[c];
     pr[r] = pa[r] + Ib[r] + IaU[r] * s;
   }
   return 0;

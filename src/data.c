@@ -28,6 +28,7 @@ void fmb_data_free(fmb_data *d) {
   free(d->M);
   free(d->f);
   free(d->Qwork);
+  free(d->cs);
   free(d->ghat);
   free(d->G);
   free(d->fstar);
@@ -88,6 +89,7 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->M = dalloc((size_t)m->msize);
   d->f = dalloc(nv);
   d->Qwork = dalloc(9 * (size_t)m->smax);
+  d->cs = dalloc(2 * (size_t)m->n);
   d->ghat = dalloc(nv);
   d->G = dalloc((size_t)m->gsize);
   d->fstar = dalloc(nv);
@@ -135,10 +137,10 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->xr = dalloc(ny);
   d->ridx = calloc(ny + 1, sizeof(int));
   if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
-      !d->Qwork || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc || !d->U0 ||
-      !d->mcol || !d->W0 || !d->Kd || !d->Ia || !d->pa || !d->IaU || !d->dfoff || !d->Dfac ||
-      !d->uj || !d->Irw || !d->Vd || !d->abaw || !d->Z || !d->zbar || !d->tau || !d->wrench ||
-      !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
+      !d->Qwork || !d->cs || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc ||
+      !d->U0 || !d->mcol || !d->W0 || !d->Kd || !d->Ia || !d->pa || !d->IaU || !d->dfoff ||
+      !d->Dfac || !d->uj || !d->Irw || !d->Vd || !d->abaw || !d->Z || !d->zbar || !d->tau ||
+      !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
     goto nomem;
   return d;
 nomem:

@@ -10,6 +10,15 @@
 #include "solver_tree.h"
 #include "stages.h"
 
+/* 1 if every x[i] is finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN one,
+ * so one sum answers for the whole vector (exact; no branch per entry). */
+static int all_finite(const double *x, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; i++)
+    s += x[i] * 0.0;
+  return s == 0.0;
+}
+
 static fmb_status numeric_error(fmb_error *err, double t, const char *where, const char *msg) {
   if (err) {
     fmb_error_clear(err);
@@ -24,6 +33,15 @@ static fmb_status numeric_error(fmb_error *err, double t, const char *where, con
 fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
                                 double t, fmb_error *err) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[6] = {0};
+  /* the hinge angles' cosines and sines first: they do not depend on the parents, and out
+   * of the recursion they overlap with each other */
+  double *cs = d->cs;
+  for (int j = 0; j < m->n; j++)
+    if (m->hinge[j].type == FMB_HINGE_REVOLUTE) {
+      double q = y[m->hinge[j].yoff];
+      cs[2 * j] = cos(q);
+      cs[2 * j + 1] = sin(q);
+    }
   for (int j = 0; j < m->n; j++) {
     const fmb_body *b = &m->body[j];
     const fmb_hinge *h = &m->hinge[j];
@@ -34,7 +52,9 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
                        d->V + b->voff,
                        d->U + m->uoff[j],
                        d->beta + b->voff,
-                       h->ps ? d->mcol + h->mcoff : NULL};
+                       h->ps ? d->mcol + h->mcoff : NULL,
+                       cs[2 * j],
+                       cs[2 * j + 1]};
     const double *Ai = p >= 0 ? d->A + 9 * p : E;
     const double *ri = p >= 0 ? d->r + 3 * p : zero;
     const double *Vi = p >= 0 ? d->V + m->body[p].voff : zero;
@@ -90,12 +110,14 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
     if (rc != 0)
       return numeric_error(err, t, "inputs", "the input callback reported a failure");
   }
-  for (int i = 0; i < m->ny; i++)
-    if (!isfinite(d->tau[i]))
-      return numeric_error(err, t, m->coord_name[i], "non-finite hinge torque from the inputs");
-  for (int i = 0; i < 6 * m->n; i++)
-    if (!isfinite(d->wrench[i]))
-      return numeric_error(err, t, m->body[i / 6].name, "non-finite external wrench");
+  if (!all_finite(d->tau, m->ny))
+    for (int i = 0; i < m->ny; i++)
+      if (!isfinite(d->tau[i]))
+        return numeric_error(err, t, m->coord_name[i], "non-finite hinge torque from the inputs");
+  if (!all_finite(d->wrench, 6 * m->n))
+    for (int i = 0; i < 6 * m->n; i++)
+      if (!isfinite(d->wrench[i]))
+        return numeric_error(err, t, m->body[i / 6].name, "non-finite external wrench");
   return FMB_OK;
 }
 
@@ -189,13 +211,14 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
                        double *dstate, fmb_error *err) {
   int ny = m->ny;
   const double *y = state, *yd = state + ny;
-  for (int i = 0; i < 2 * ny; i++)
-    if (!isfinite(state[i])) {
-      char msg[160];
-      snprintf(msg, sizeof msg, "non-finite state: %s%s = %g", i < ny ? "" : "d",
-               m->coord_name[i % ny], state[i]);
-      return numeric_error(err, t, m->coord_name[i % ny], msg);
-    }
+  if (!all_finite(state, 2 * ny))
+    for (int i = 0; i < 2 * ny; i++)
+      if (!isfinite(state[i])) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "non-finite state: %s%s = %g", i < ny ? "" : "d",
+                 m->coord_name[i % ny], state[i]);
+        return numeric_error(err, t, m->coord_name[i % ny], msg);
+      }
   fmb_status st = fmb_stage_kinematics(m, d, y, yd, t, err);
   if (st != FMB_OK)
     return st;
@@ -224,9 +247,10 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
                              ? "Z is not positive definite (Cholesky failed)"
                              : "Z is singular or iterative refinement did not converge "
                                "(complete-pivot Gauss, §4.1.2)");
-  for (int i = 0; i < ny; i++)
-    if (!isfinite(d->ydd[i]))
-      return numeric_error(err, t, m->coord_name[i], "non-finite generalized acceleration");
+  if (!all_finite(d->ydd, ny))
+    for (int i = 0; i < ny; i++)
+      if (!isfinite(d->ydd[i]))
+        return numeric_error(err, t, m->coord_name[i], "non-finite generalized acceleration");
   eval_power(m, d, yd);
   memcpy(dstate, yd, sizeof(double) * (size_t)ny);
   memcpy(dstate + ny, d->ydd, sizeof(double) * (size_t)ny);

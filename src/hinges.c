@@ -11,10 +11,10 @@
 #include "hinges.h"
 #include "vec3.h"
 
-void fmb_euler_xyz_to_matrix(const double e[3], double A[9]) {
-  /* eq. 29 with the corrected Ry (spec §3): A = Rx(alpha) Ry(beta) Rz(gamma). */
-  double ca = cos(e[0]), sa = sin(e[0]), cb = cos(e[1]), sb = sin(e[1]), cg = cos(e[2]),
-         sg = sin(e[2]);
+/* eq. 29 with the corrected Ry (spec §3): A = Rx(alpha) Ry(beta) Rz(gamma), from the cosines
+ * and sines of the three angles. */
+static void euler_matrix(double ca, double sa, double cb, double sb, double cg, double sg,
+                         double A[9]) {
   A[0] = cb * cg;
   A[1] = -cb * sg;
   A[2] = sb;
@@ -24,6 +24,10 @@ void fmb_euler_xyz_to_matrix(const double e[3], double A[9]) {
   A[6] = sa * sg - ca * sb * cg;
   A[7] = sa * cg + ca * sb * sg;
   A[8] = ca * cb;
+}
+
+void fmb_euler_xyz_to_matrix(const double e[3], double A[9]) {
+  euler_matrix(cos(e[0]), sin(e[0]), cos(e[1]), sin(e[1]), cos(e[2]), sin(e[2]), A);
 }
 
 void fmb_matrix_to_euler_xyz(const double A[9], double e[3]) {
@@ -61,7 +65,7 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
   double ca = cos(psi[0]), sa = sin(psi[0]), cb = cos(psi[1]), sb = sin(psi[1]);
   if (fabs(cb) < cos_min)
     return -1;
-  fmb_euler_xyz_to_matrix(psi, k->A);
+  euler_matrix(ca, sa, cb, sb, cos(psi[2]), sin(psi[2]), k->A);
   v3_copy(k->r, q);
   v3_set(k->rij, 0, 0, 0);
   /* eq. 18 */
@@ -98,56 +102,61 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
  *   beta_v = w_i x (w_i x A_0i p) + w_j x (w_j x c_j) + dq (w_i x h_j) x c_j
  *   beta_w = dq w_i x h_j. */
 static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
-                           const double *Vi, const double *q, const double *qd, fmb_hinge_kin *k) {
-  double AD[9], c0 = cos(q[0]), s0 = sin(q[0]);
+                           const double *Vi, const double *qd, fmb_hinge_kin *k) {
+  double AD[9], c0 = k->cq, s0 = k->sq;
   parent_times_D0(AD, Ai, h);
   /* A = AD Rz(q): column 0 = c a0 + s a1, column 1 = -s a0 + c a1, column 2 = a2 */
+  double *A = k->A;
   for (int r = 0; r < 3; r++) {
     double a0 = AD[3 * r], a1 = AD[3 * r + 1];
-    k->A[3 * r] = c0 * a0 + s0 * a1;
-    k->A[3 * r + 1] = -s0 * a0 + c0 * a1;
-    k->A[3 * r + 2] = AD[3 * r + 2];
+    A[3 * r] = c0 * a0 + s0 * a1;
+    A[3 * r + 1] = -s0 * a0 + c0 * a1;
+    A[3 * r + 2] = AD[3 * r + 2];
   }
-  double hj[3] = {k->A[2], k->A[5], k->A[8]};
-  double P[3], c[3];
-  m3_mulv(P, Ai, h->p);
-  m3_mulv(c, k->A, h->a);
-  v3_add(k->rij, P, c);
-  v3_add(k->r, ri, k->rij);
-  const double *wi = Vi + 3;
-  double dq = qd[0];
-  double hxc[3];
+  const double hj[3] = {A[2], A[5], A[8]}, *pp = h->p, *aa = h->a, *wi = Vi + 3;
+  double P[3], c[3], hxc[3], wh[3];
+  m3_mulv(P, Ai, pp);
+  m3_mulv(c, A, aa);
+  double *rij = k->rij, *V = k->V, *U = k->U, *beta = k->beta, dq = qd[0];
+  v3_add(rij, P, c);
+  v3_add(k->r, ri, rij);
   v3_cross(hxc, hj, c);
+  v3_cross(wh, wi, hj);
+  /* V_j = Gamma V_i + U ẏ_j; U's first column is [h x c; h] */
+  double vi0 = Vi[0] + wi[1] * rij[2] - wi[2] * rij[1];
+  double vi1 = Vi[1] + wi[2] * rij[0] - wi[0] * rij[2];
+  double vi2 = Vi[2] + wi[0] * rij[1] - wi[1] * rij[0];
+  V[0] = vi0 + hxc[0] * dq;
+  V[1] = vi1 + hxc[1] * dq;
+  V[2] = vi2 + hxc[2] * dq;
+  V[3] = wi[0] + hj[0] * dq;
+  V[4] = wi[1] + hj[1] * dq;
+  V[5] = wi[2] + hj[2] * dq;
   int ny = h->ny;
-  double *U = k->U;
-  memset(U, 0, sizeof(double) * (size_t)dim * (size_t)ny);
   for (int r = 0; r < 3; r++) {
     U[r * ny] = hxc[r];
     U[(3 + r) * ny] = hj[r];
   }
-  for (int r = 6; r < dim; r++)
-    U[r * ny + (r - 5)] = 1.0;
-  /* V_j = Gamma V_i + U ẏ_j */
-  double t[3];
-  v3_cross(t, wi, k->rij);
-  for (int r = 0; r < 3; r++) {
-    k->V[r] = Vi[r] + t[r] + hxc[r] * dq;
-    k->V[3 + r] = wi[r] + hj[r] * dq;
+  if (dim > 6) { /* root-clamped flexible child: the modal rows of U are [0 | E_s] */
+    for (int r = 0; r < 6; r++)
+      memset(U + r * ny + 1, 0, sizeof(double) * (size_t)(ny - 1));
+    for (int r = 6; r < dim; r++) {
+      memset(U + r * ny, 0, sizeof(double) * (size_t)ny);
+      U[r * ny + (r - 5)] = 1.0;
+      V[r] = qd[r - 5];
+      beta[r] = 0.0;
+    }
   }
-  for (int r = 6; r < dim; r++)
-    k->V[r] = qd[r - 5];
-  const double *wj = k->V + 3;
-  double wP[3], wwP[3], wc[3], wwc[3], wh[3], whc[3];
+  const double *wj = V + 3;
+  double wP[3], wc[3], wwP[3], wwc[3], whc[3];
   v3_cross(wP, wi, P);
-  v3_cross(wwP, wi, wP);
   v3_cross(wc, wj, c);
+  v3_cross(wwP, wi, wP);
   v3_cross(wwc, wj, wc);
-  v3_cross(wh, wi, hj);
   v3_cross(whc, wh, c);
-  memset(k->beta, 0, sizeof(double) * (size_t)dim);
   for (int r = 0; r < 3; r++) {
-    k->beta[r] = wwP[r] + wwc[r] + dq * whc[r];
-    k->beta[3 + r] = dq * wh[r];
+    beta[r] = wwP[r] + wwc[r] + dq * whc[r];
+    beta[3 + r] = dq * wh[r];
   }
 }
 
@@ -220,7 +229,7 @@ static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const doubl
   double R[9], Jl[9], dJde[3];
   exp_map(eps, deps, R, Jl, dJde);
   double Rz[9], AD[9], AQ[9];
-  m3_rotz(Rz, cos(q[0]), sin(q[0]));
+  m3_rotz(Rz, k->cq, k->sq);
   parent_times_D0(AD, Ai, h);
   m3_mul(AQ, AD, Rz);
   m3_mul_bt(k->A, AQ, R);
@@ -362,7 +371,7 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
     if (child->moves_hinge)
       revolute_flexible(h, child, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
     else
-      revolute_hinge(h, child->dim, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+      revolute_hinge(h, child->dim, Ai, ri, Vi, yd + h->yoff, k);
     return 0;
   }
   /* on a flexible parent: the hinge acts at the parent's material frame P, which moves with
@@ -376,7 +385,7 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
   if (child->moves_hinge)
     revolute_flexible(&hp, child, AP, rP, VP, y + h->yoff, yd + h->yoff, k);
   else
-    revolute_hinge(&hp, child->dim, AP, rP, VP, y + h->yoff, yd + h->yoff, k);
+    revolute_hinge(&hp, child->dim, AP, rP, VP, yd + h->yoff, k);
   /* k->rij is now c = r_j - r_P; Gamma_ij = X(c) [X(rho), Mc] = [X(rho + c), X(c) Mc] */
   double c[3], cxw[3];
   v3_copy(c, k->rij);

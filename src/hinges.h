@@ -5,13 +5,14 @@
 #include "model_internal.h"
 
 typedef struct fmb_hinge_kin {
-  double *A;    /* [9]  A_0j */
-  double *r;    /* [3]  origin of the child frame */
-  double *rij;  /* [3]  r_ij of Gamma_ij (eq. 45, 68) */
-  double *V;    /* [dim] V_j */
-  double *U;    /* [dim x ny] U_ij, row-major */
-  double *beta; /* [dim] beta_ij */
-  double *mcol; /* [6 x ps] modal columns of Gamma_ij (hinge on a flexible parent), or NULL */
+  double *A;     /* [9]  A_0j */
+  double *r;     /* [3]  origin of the child frame */
+  double *rij;   /* [3]  r_ij of Gamma_ij (eq. 45, 68) */
+  double *V;     /* [dim] V_j */
+  double *U;     /* [dim x ny] U_ij, row-major */
+  double *beta;  /* [dim] beta_ij */
+  double *mcol;  /* [6 x ps] modal columns of Gamma_ij (hinge on a flexible parent), or NULL */
+  double cq, sq; /* revolute hinge: cos q_j and sin q_j, evaluated by the caller */
 } fmb_hinge_kin;
 
 /* Kinematics of hinge h with child body `child` given the parent's A, r, V (unused for a

@@ -110,6 +110,7 @@ struct fmb_data {
   void *input_user;
   /* kinematics, per body (hinges.c) */
   double *A;    /* [n][9] A_0j */
+  double *cs;   /* [n][2] cos q_j, sin q_j of revolute hinges */
   double *r;    /* [n][3] origin of the body frame */
   double *rij;  /* [n][3] r_ij of Gamma_ij */
   double *V;    /* [nvel] V_j = [v; omega; da] (eq. 16, 20) */
