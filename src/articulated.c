@@ -92,6 +92,13 @@ static int backward_revolute_rigid(const double *Ia, const double *pa, const dou
   return 0;
 }
 
+/* Columns of U_j whose rigid rows (0..5) may be non-zero: the hinge's own coordinates, and
+ * the modal ones only when the child's modes move the hinge point (eq. 64-69); for a free
+ * hinge and a root-clamped flexible child the modal columns are [0; E_s] (eq. 49-51, 70). */
+static inline int u_rigid_columns(const fmb_hinge *h, const fmb_body *b) {
+  return h->type == FMB_HINGE_REVOLUTE && b->moves_hinge ? h->ny : h->nq;
+}
+
 /* In-place Cholesky of a small SPD matrix (n x n); -1 if not positive definite. */
 static int chol_small(int n, double *L) {
   for (int j = 0; j < n; j++) {
@@ -159,21 +166,32 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
       if (p < 0)
         continue;
     } else {
-      for (int r = 0; r < dim; r++)
-        for (int c = 0; c < nyj; c++) {
-          double acc = 0;
-          for (int k = 0; k < dim; k++)
-            acc += Ia[r * dim + k] * U[k * nyj + c];
-          IaU[r * nyj + c] = acc;
+      /* a hinge with several coordinates (free, or a flexible child): U = [[U6], [0 | E_s]],
+       * rows 0..5 dense and modal row 6+k picking coordinate nq+k (eq. 49-51, 70), so
+       * products with U touch six dense rows and one entry per mode */
+      int nq = h->nq, n6 = u_rigid_columns(h, b);
+      for (int r = 0; r < dim; r++) {
+        const double *ia = Ia + r * dim;
+        double *iau = IaU + r * nyj;
+        for (int c = 0; c < n6; c++) {
+          double acc = c >= nq ? ia[6 + c - nq] : 0.0;
+          for (int k = 0; k < 6; k++)
+            acc += ia[k] * U[k * nyj + c];
+          iau[c] = acc;
         }
+        for (int c = n6; c < nyj; c++)
+          iau[c] = ia[6 + c - nq];
+      }
       for (int a = 0; a < nyj; a++) {
         double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? d->tau[h->yoff] : 0.0;
-        for (int r = 0; r < dim; r++)
+        if (a >= nq)
+          ua -= pa[6 + a - nq];
+        for (int r = 0; a < n6 && r < 6; r++)
           ua -= U[r * nyj + a] * pa[r];
         u[a] = ua;
         for (int c = 0; c <= a; c++) {
-          double acc = 0;
-          for (int r = 0; r < dim; r++)
+          double acc = a >= nq ? IaU[(6 + a - nq) * nyj + c] : 0.0;
+          for (int r = 0; a < n6 && r < 6; r++)
             acc += U[r * nyj + a] * IaU[r * nyj + c];
           L[a * nyj + c] = L[c * nyj + a] = acc;
         }
@@ -182,39 +200,39 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
         return FMB_ERR_NUMERIC;
       if (p < 0)
         continue;
-      /* Ir = Ia - IaU D^-1 IaU^T ; pr = pa + Ir beta + IaU D^-1 u ; only the 6x6 block and
-       * the first 6 rows reach the parent. W = D^-1 IaU^T on rows 0..5 of IaU. */
-      double *W = d->abaw, *Du = d->abaw + 6 * (size_t)nyj;
-      memcpy(Du, u, sizeof(double) * (size_t)nyj);
-      chol_solve_small(nyj, L, Du);
+      /* Only the 6x6 block of Ir and rows 0..5 of pr reach the parent. With D = L L^T and
+       * Y = IaU(0:6, :) L^-T:  Ir6 = Ia6 - Y Y^T, and
+       * pr = pa + Ia(0:6, :) beta + IaU(0:6, :) D^-1 (u - IaU^T beta). */
+      double *Y = d->abaw, *xb = d->abaw + 6 * (size_t)nyj;
       for (int r = 0; r < 6; r++) {
-        double *x = W + (size_t)r * nyj;
-        for (int c = 0; c < nyj; c++)
-          x[c] = IaU[r * nyj + c];
-        chol_solve_small(nyj, L, x);
-      }
-      for (int r = 0; r < dim; r++)
-        for (int c = 0; c < dim; c++) {
-          double acc = 0;
-          if (r < 6 || c < 6) {
-            /* (IaU D^-1 IaU^T)_rc = IaU_r . W_c for c < 6, else W_r . IaU_c */
-            double sum = 0;
-            if (c < 6)
-              for (int q = 0; q < nyj; q++)
-                sum += IaU[r * nyj + q] * W[c * nyj + q];
-            else
-              for (int q = 0; q < nyj; q++)
-                sum += W[r * nyj + q] * IaU[c * nyj + q];
-            acc = Ia[r * dim + c] - sum;
-          } /* else not needed: only rows/cols 0..5 of Ir reach the parent */
-          Ir[r * dim + c] = acc;
+        double *y = Y + (size_t)r * nyj;
+        for (int c = 0; c < nyj; c++) {
+          double v = IaU[r * nyj + c];
+          for (int k = 0; k < c; k++)
+            v -= L[c * nyj + k] * y[k];
+          y[c] = v / L[c * nyj + c];
         }
+      }
+      for (int r = 0; r < 6; r++)
+        for (int c = r; c < 6; c++) {
+          double acc = Ia[r * dim + c];
+          for (int q = 0; q < nyj; q++)
+            acc -= Y[r * nyj + q] * Y[c * nyj + q];
+          Ir[6 * r + c] = Ir[6 * c + r] = acc;
+        }
+      for (int q = 0; q < nyj; q++) {
+        double acc = u[q];
+        for (int r = 0; r < dim; r++)
+          acc -= IaU[r * nyj + q] * beta[r];
+        xb[q] = acc;
+      }
+      chol_solve_small(nyj, L, xb);
       for (int r = 0; r < 6; r++) {
         double acc = pa[r];
         for (int c = 0; c < dim; c++)
-          acc += Ir[r * dim + c] * beta[c];
+          acc += Ia[r * dim + c] * beta[c];
         for (int q = 0; q < nyj; q++)
-          acc += IaU[r * nyj + q] * Du[q];
+          acc += IaU[r * nyj + q] * xb[q];
         pr[r] = acc;
       }
     }
@@ -232,7 +250,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
         for (int r = 0; r < 6; r++) {
           double acc = 0;
           for (int c = 0; c < 6; c++)
-            acc += Ir[r * dim + c] * mc[c * ps + q];
+            acc += Ir[6 * r + c] * mc[c * ps + q];
           t[6 * q + r] = acc;
         }
         const double *tq = t + 6 * q;
@@ -256,7 +274,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
           Ip[(6 + q) * dp + 6 + q2] += acc;
         }
     }
-    add_shifted6(d->Ia + m->moff[p], bp->dim, Ir, dim, rj);
+    add_shifted6(d->Ia + m->moff[p], bp->dim, Ir, 6, rj);
     double *pp = d->pa + bp->voff, rxf[3];
     v3_cross(rxf, rj, pr);
     for (int q = 0; q < 3; q++) {
@@ -325,9 +343,12 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     chol_solve_small(nyj, L, x);
     for (int c = 0; c < nyj; c++)
       d->ydd[h->yoff + c] = x[c];
-    for (int r = 0; r < dim; r++)
-      for (int c = 0; c < nyj; c++)
+    int n6 = u_rigid_columns(h, b);
+    for (int r = 0; r < 6; r++)
+      for (int c = 0; c < n6; c++)
         a[r] += U[r * nyj + c] * x[c];
+    for (int k = 6; k < dim; k++)
+      a[k] += x[h->nq + k - 6];
   }
   return FMB_OK;
 }
