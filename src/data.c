@@ -8,7 +8,7 @@
 
 void fmb_options_default(fmb_options *opt) {
   opt->solver = FMB_SOLVER_GAUSS;
-  opt->assembly = FMB_ASSEMBLY_COMPOSITE;
+  opt->assembly = FMB_ASSEMBLY_ARTICULATED;
   opt->refine_eps = 1e-12;
   opt->refine_max_iter = 20;
   opt->euler_cos_min = 1e-3;

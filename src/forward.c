@@ -242,11 +242,14 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   if (st == FMB_ERR_INPUT)
     return st;
   if (st != FMB_OK)
-    return numeric_error(err, t, "Z",
-                         d->opt.solver == FMB_SOLVER_CHOLESKY
-                             ? "Z is not positive definite (Cholesky failed)"
-                             : "Z is singular or iterative refinement did not converge "
-                               "(complete-pivot Gauss, §4.1.2)");
+    return numeric_error(
+        err, t, "Z",
+        articulated ? "the mass matrix is not positive definite (articulated-body recursion: a "
+                      "hinge's articulated inertia U^T Ia U is singular)"
+        : d->opt.solver == FMB_SOLVER_CHOLESKY ? "Z is not positive definite (Cholesky failed)"
+        : d->opt.solver == FMB_SOLVER_TREE     ? "Z is not positive definite (tree L^T D L)"
+                                               : "Z is singular or iterative refinement did not "
+                                                 "converge (complete-pivot Gauss, §4.1.2)");
   if (!all_finite(d->ydd, ny))
     for (int i = 0; i < ny; i++)
       if (!isfinite(d->ydd[i]))
@@ -256,5 +259,23 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   memcpy(dstate + ny, d->ydd, sizeof(double) * (size_t)ny);
   dstate[2 * ny] = d->power_in;
   dstate[2 * ny + 1] = d->power_damp;
+  return FMB_OK;
+}
+
+fmb_status fmb_mass_matrix(const fmb_model *m, fmb_data *d, double t, const double *state,
+                           fmb_error *err) {
+  int ny = m->ny;
+  if (!all_finite(state, 2 * ny))
+    return numeric_error(err, t, "state", "non-finite state");
+  fmb_status st = fmb_stage_kinematics(m, d, state, state + ny, t, err);
+  if (st == FMB_OK)
+    st = eval_inputs(m, d, t, state, err);
+  if (st != FMB_OK)
+    return st;
+  fmb_stage_body_terms(m, d, state, d->M);
+  if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
+    fmb_stage_assemble(m, d);
+  else
+    fmb_stage_assemble_composite(m, d);
   return FMB_OK;
 }

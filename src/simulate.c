@@ -114,11 +114,11 @@ static fmb_status coupled_omega_max(const fmb_model *m, fmb_data *d, const doubl
   if (nmodes == 0)
     return FMB_OK;
   size_t nn = (size_t)ny * (size_t)ny;
-  double *K = calloc(2 * nn + (size_t)m->nstate + (size_t)ny, sizeof(double));
+  double *K = calloc(2 * nn + (size_t)ny, sizeof(double));
   if (!K)
     return fmb_error_set(err, FMB_ERR_NOMEM, "", "", "out of memory");
-  double *Z = K + nn, *dstate = Z + nn, *lam = dstate + m->nstate;
-  fmb_status st = fmb_forward(m, d, 0.0, state0, dstate, err);
+  double *Z = K + nn, *lam = Z + nn;
+  fmb_status st = fmb_mass_matrix(m, d, 0.0, state0, err);
   if (st == FMB_OK) {
     memcpy(Z, fmb_data_Z(d), sizeof(double) * nn);
     for (int b = 0; b < m->n; b++) {

@@ -227,9 +227,16 @@ static void test_stability_limit(void) {
   snprintf(cmd, sizeof cmd, "%s run modes_5_s.yaml -o guard.csv --dt %.6f --t-final 0.5 -q",
            FLEXMB_CLI, 0.98 * 2.5 / wc);
   CHECK(sh(cmd) == 0);
-  snprintf(cmd, sizeof cmd, "%s run modes_5_s.yaml -o guard.csv --dt %.6f --t-final 0.5 -q",
-           FLEXMB_CLI, 1.02 * 2.5 / wc);
-  CHECK(sh(cmd) == 2);
+  /* on every path: the articulated one forms no Z, and the guard must still see the coupled
+   * frequency (fmb_mass_matrix) */
+  const char *paths[] = {"articulated", "composite", "jourdain"};
+  for (int k = 0; k < 3; k++) {
+    snprintf(cmd, sizeof cmd,
+             "%s run modes_5_s.yaml -o guard.csv --dt %.6f --t-final 0.5 -q --assembly %s",
+             FLEXMB_CLI, 1.02 * 2.5 / wc, paths[k]);
+    CHECK(sh(cmd) == 2);
+    CHECK(strstr(out, "coupled system (") != NULL);
+  }
   /* the adaptive integrators choose their own steps: no guard on their output interval */
   snprintf(cmd, sizeof cmd,
            "%s run modes_5_s.yaml -o guard.csv --dt 0.05 --t-final 0.5 -q --integrator "

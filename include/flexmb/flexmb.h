@@ -180,9 +180,10 @@ typedef enum fmb_solver_kind {
 } fmb_solver_kind;
 
 typedef enum fmb_assembly_kind {
-  FMB_ASSEMBLY_COMPOSITE = 0,  /* composite-body recursion for Z and z, O(n depth) (default) */
+  FMB_ASSEMBLY_COMPOSITE = 0,  /* composite-body recursion for Z and z, O(n depth) */
   FMB_ASSEMBLY_JOURDAIN = 1,   /* eq. 98-102 term by term, Z = sum G_i^T M_i G_i (reference) */
   FMB_ASSEMBLY_ARTICULATED = 2 /* O(n) articulated-body recursion: ÿ without forming Z (the
+                                * default: the fastest path on every shipped model; the
                                 * solver option is then unused; with prescribed coordinates
                                 * the composite path is used instead) */
 } fmb_assembly_kind;
@@ -207,8 +208,9 @@ typedef struct fmb_options {
   double max_omega_dt;  /* guard: refuse dt when omega_max·dt exceeds this (RK4 ~2.8) */
 } fmb_options;
 
-/* Defaults: Gauss, composite assembly, eps 1e-12, 20 iterations, |cos beta| >= 1e-3,
- * omega·dt <= 2.5. The paper's reference path is Gauss with FMB_ASSEMBLY_JOURDAIN. */
+/* Defaults: articulated path (Gauss when a Z-forming assembly is chosen), eps 1e-12,
+ * 20 iterations, |cos beta| >= 1e-3, omega·dt <= 2.5. The paper's reference path is
+ * FMB_ASSEMBLY_JOURDAIN with FMB_SOLVER_GAUSS; every path agrees with it to 1e-10. */
 void fmb_options_default(fmb_options *opt);
 
 /* ------------------------------------------------------------------------------------------
@@ -265,7 +267,14 @@ const double *fmb_data_applied_forces(const fmb_data *d);
 fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
                        double *dstate, fmb_error *err);
 
-/* After fmb_forward: the assembled Z (ny x ny, row-major) and z̄ = z + f_ey (ny). */
+/* Z (eq. 95, 98, 100) and z̄ = z + f_ey (eq. 96, 99, 101, 104) at (t, state), whatever the
+ * options' assembly: the articulated path does not form Z, so code that needs the mass
+ * matrix (linearization, eigen-analysis) calls this. Evaluates the inputs at t. Read the
+ * result with fmb_data_Z / fmb_data_zbar. */
+fmb_status fmb_mass_matrix(const fmb_model *m, fmb_data *d, double t, const double *state,
+                           fmb_error *err);
+/* Z (ny x ny, row-major) and z̄ (ny): after fmb_mass_matrix, or after fmb_forward on a path
+ * that assembles Z (FMB_ASSEMBLY_COMPOSITE or _JOURDAIN; not after an articulated one). */
 const double *fmb_data_Z(const fmb_data *d);
 const double *fmb_data_zbar(const fmb_data *d);
 /* Refinement iterations used by the last Gauss solve. */

@@ -10,7 +10,8 @@ model: ../post_impact_flex.yaml
 t_final: 20
 dt: 0.01
 integrator: gill
-solver: gauss
+# path: the default (O(n) articulated-body recursion); the paper's reference path is
+# assembly: jourdain with solver: gauss (or --assembly jourdain --solver gauss)
 output_every: 1               # every step: 2001 rows including t = 0
 initial:                      # Theta0 = [60, 90, 0, -60, 0, -30, 110] deg (eq. 124)
   theta1_deg: 60
