@@ -1,10 +1,13 @@
 /* flexmb bench [SCENARIO...] [--json]: median microseconds per forward-dynamics evaluation
- * and per Gill step, and the wall time of the whole run, per scenario. */
+ * and per Gill step, and the wall time of the whole run (with and without its CSV), per
+ * scenario and computational path. */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "flexmb/run.h"
@@ -48,13 +51,14 @@ static void scenario_label(const char *path, char *out, size_t sz) {
 }
 
 typedef struct {
-  double forward_us, step_us, run_s;
+  double forward_us, step_us, run_s, run_csv_s;
 } path_times;
 
 /* Median times of one forward evaluation and one Gill step at the scenario's initial state
- * with the given options, and the wall time of the whole run (no CSV). */
+ * with the given options, and the wall time of the whole run: without output, and (when
+ * csv_path is not NULL) writing its CSV to csv_path. */
 static int time_path(const fmb_scenario *sc, const fmb_options *opt, int reps, int batches,
-                     path_times *out) {
+                     const char *csv_path, path_times *out) {
   const fmb_model *m = sc->model;
   fmb_error err;
   fmb_data *d = fmb_data_create(m, opt, &err);
@@ -93,6 +97,12 @@ static int time_path(const fmb_scenario *sc, const fmb_options *opt, int reps, i
   fmb_run_report rep;
   rc |= fmb_run_scenario(sc, &ro, NULL, &rep, &err) != FMB_OK;
   out->run_s = rep.wall_s;
+  out->run_csv_s = -1;
+  if (csv_path) {
+    rc |= fmb_run_scenario(sc, &ro, csv_path, &rep, &err) != FMB_OK;
+    out->run_csv_s = rep.wall_s;
+    remove(csv_path);
+  }
 out:
   free(ds);
   free(samples);
@@ -227,8 +237,9 @@ static int chain_scaling(int json, int reps, int batches) {
     fmb_options fast, cg, ref, aba;
     fmb_options_default(&fast);
     cg = ref = aba = fast;
-    fast.solver = FMB_SOLVER_TREE;
-    ref.assembly = FMB_ASSEMBLY_JOURDAIN;
+    fast.assembly = FMB_ASSEMBLY_COMPOSITE, fast.solver = FMB_SOLVER_TREE;
+    cg.assembly = FMB_ASSEMBLY_COMPOSITE, cg.solver = FMB_SOLVER_GAUSS;
+    ref.assembly = FMB_ASSEMBLY_JOURDAIN, ref.solver = FMB_SOLVER_GAUSS;
     aba.assembly = FMB_ASSEMBLY_ARTICULATED;
     int r = reps / (Ns[c] / 5 > 0 ? Ns[c] / 5 : 1);
     if (r < 3)
@@ -263,7 +274,7 @@ static int chain_scaling(int json, int reps, int batches) {
     fmb_options fast, aba;
     fmb_options_default(&fast);
     aba = fast;
-    fast.solver = FMB_SOLVER_TREE;
+    fast.assembly = FMB_ASSEMBLY_COMPOSITE, fast.solver = FMB_SOLVER_TREE;
     aba.assembly = FMB_ASSEMBLY_ARTICULATED;
     int r = reps / (Ns[c] / 5 > 0 ? Ns[c] / 5 : 1);
     if (r < 3)
@@ -300,7 +311,8 @@ static int node_scaling(int json, int reps, int batches) {
   if (json)
     printf(", \"node_scaling\": {");
   else
-    printf("\nnode scaling (post-impact model, 4 wings, 3 modes each, synthetic modal data)\n"
+    printf("\nnode scaling (post-impact model, 4 wings, 3 modes each, synthetic modal data; "
+           "default path)\n"
            "%10s %12s\n",
            "nodes/wing", "forward_us");
   unsigned long long rng = 12345;
@@ -379,17 +391,25 @@ int fmb_cli_bench(int argc, char **argv) {
     else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
       printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n"
              "                    [--chain-scaling]\n\n"
-             "For each scenario (default: V1 and V2 of models/scenarios), times one\n"
-             "forward-dynamics evaluation (kinematics, body terms, assembly, solve) and one\n"
-             "Gill step at the scenario's initial state: median over %d batches of N calls\n"
-             "(default 2000), in microseconds; and the wall time of the whole run without\n"
-             "CSV output, in seconds. --json prints\n"
-             "{\"scenarios\": {\"V2\": {\"forward_us\": .., \"gill_step_us\": .., \"run_s\": "
-             "..}, ..}}\n"
+             "For each scenario (default: V1, V2, V3, V3_5modes and V3_10modes of\n"
+             "models/scenarios: the post-impact system with 3, 5 and 10 modes per wing),\n"
+             "times one forward-dynamics evaluation (kinematics, body terms, assembly, solve)\n"
+             "and one Gill step at the scenario's initial state: median over %d batches of N\n"
+             "calls (default 2000, fewer for larger systems), in microseconds; and the wall\n"
+             "time of the whole run, without output and with its CSV (written to a temporary\n"
+             "directory), in seconds. Three paths: the default (O(n) articulated-body\n"
+             "recursion), composite (composite-body assembly + tree L^T D L) and reference\n"
+             "(eq. 98-102 term by term + complete-pivot Gauss with refinement, the paper's).\n"
+             "--json prints {\"machine\": .., \"compiler\": .., \"flags\": .., "
+             "\"reps_per_batch\": ..,\n"
+             "\"batches\": .., \"scenarios\": {\"V2\": {\"forward_us\": .., \"gill_step_us\": ..,\n"
+             "\"run_s\": .., \"run_csv_s\": .., \"path\": \"articulated\", \"composite\": {..},\n"
+             "\"reference\": {..}}, ..}}\n"
              "--node-scaling also times the post-impact flexible model with 50 to 50000 FE\n"
              "nodes per wing (synthetic modal data, 3 modes): the modal inertia invariants are\n"
              "precomputed, so the time per evaluation must not grow with the node count.\n"
-             "--chain-scaling times generated serial chains of N = 5..200 rigid links.\n",
+             "--chain-scaling times generated serial chains of N = 5..200 rigid links, and of\n"
+             "N flexible links with 2 modes each, on each path.\n",
              batches);
       return 0;
     } else if (argv[i][0] == '-') {
@@ -400,14 +420,21 @@ int fmb_cli_bench(int argc, char **argv) {
   }
   if (reps < 1)
     reps = 1;
-  static char defv[2][FMB_PATH_MAX];
+  static char defv[5][FMB_PATH_MAX];
   if (np == 0) {
-    snprintf(defv[0], sizeof defv[0], "%s/scenarios/V1.yaml", FLEXMB_MODELS_DIR);
-    snprintf(defv[1], sizeof defv[1], "%s/scenarios/V2.yaml", FLEXMB_MODELS_DIR);
-    paths[0] = defv[0];
-    paths[1] = defv[1];
-    np = 2;
+    static const char *const def[5] = {"V1", "V2", "V3", "V3_5modes", "V3_10modes"};
+    for (int k = 0; k < 5; k++) {
+      snprintf(defv[k], sizeof defv[k], "%s/scenarios/%s.yaml", FLEXMB_MODELS_DIR, def[k]);
+      paths[k] = defv[k];
+    }
+    np = 5;
   }
+  char tmpdir[] = "/tmp/flexmb-bench-XXXXXX", csv[sizeof tmpdir + 16];
+  if (!mkdtemp(tmpdir)) {
+    fprintf(stderr, "flexmb bench: cannot create a temporary directory in /tmp\n");
+    return 4;
+  }
+  snprintf(csv, sizeof csv, "%s/run.csv", tmpdir);
   char cpu[256] = "unknown";
   {
     FILE *fp = fopen("/proc/cpuinfo", "r");
@@ -430,53 +457,61 @@ int fmb_cli_bench(int argc, char **argv) {
            cpu, __VERSION__, FLEXMB_C_FLAGS, reps, batches);
   else
     printf("machine: %s; gcc %s; flags %s\n"
-           "fast path: composite-body assembly + tree L^T D L; reference: eq. 98-102 + "
-           "complete-pivot Gauss with refinement (the paper's)\n\n"
-           "%-10s %4s %11s %13s %9s %13s %15s %9s %11s %11s\n",
-           cpu, __VERSION__, FLEXMB_C_FLAGS, "scenario", "ny", "forward_us", "gill_step_us",
-           "run_s", "ref_forward_us", "ref_gill_step_us", "ref_run_s", "aba_fwd_us", "aba_step_us");
-  for (int p = 0; p < np; p++) {
+           "default path: O(n) articulated-body recursion; composite: composite-body assembly "
+           "+ tree L^T D L;\nreference: eq. 98-102 + complete-pivot Gauss with refinement (the "
+           "paper's). Times in us (forward, step) and s (runs).\n\n"
+           "%-11s %4s %10s %10s %8s %8s | %10s %10s %8s | %10s %10s %8s\n",
+           cpu, __VERSION__, FLEXMB_C_FLAGS, "scenario", "ny", "forward", "gill_step", "run",
+           "run_csv", "comp_fwd", "comp_step", "comp_run", "ref_fwd", "ref_step", "ref_run");
+  int rc = 0;
+  for (int p = 0; p < np && rc == 0; p++) {
     fmb_error err;
     fmb_scenario *sc = fmb_scenario_load(paths[p], &err);
     if (!sc) {
-      if (json)
-        printf("}}\n");
-      return fmb_cli_report(&err);
+      rc = fmb_cli_report(&err);
+      break;
     }
-    fmb_options fast = sc->options, ref = sc->options;
-    fast.assembly = FMB_ASSEMBLY_COMPOSITE;
-    fast.solver = FMB_SOLVER_TREE;
-    ref.assembly = FMB_ASSEMBLY_JOURDAIN;
-    ref.solver = FMB_SOLVER_GAUSS;
-    fmb_options aba = sc->options;
+    fmb_options aba = sc->options, comp = sc->options, ref = sc->options;
     aba.assembly = FMB_ASSEMBLY_ARTICULATED;
-    path_times tf, tr, ta;
-    if (time_path(sc, &fast, reps, batches, &tf) || time_path(sc, &ref, reps, batches, &tr) ||
-        time_path(sc, &aba, reps, batches, &ta)) {
+    comp.assembly = FMB_ASSEMBLY_COMPOSITE, comp.solver = FMB_SOLVER_TREE;
+    ref.assembly = FMB_ASSEMBLY_JOURDAIN, ref.solver = FMB_SOLVER_GAUSS;
+    /* about the same time per scenario: fewer calls for larger systems */
+    int ny = fmb_model_ny(sc->model), r = (int)((double)reps * 17.0 / (ny > 17 ? ny : 17));
+    r = r < 20 ? 20 : r;
+    path_times ta, tc, tr;
+    if (time_path(sc, &aba, r, batches, csv, &ta) || time_path(sc, &comp, r, batches, NULL, &tc) ||
+        time_path(sc, &ref, r > 40 ? r / 4 : 10, batches, NULL, &tr)) {
       fprintf(stderr, "flexmb bench: %s: a path failed\n", paths[p]);
       fmb_scenario_free(sc);
-      if (json)
-        printf("}}\n");
-      return 3;
+      rc = 3;
+      break;
     }
     char label[128];
     scenario_label(paths[p], label, sizeof label);
     if (json)
-      printf("%s\"%s\": {\"ny\": %d, \"forward_us\": %.4f, \"gill_step_us\": %.4f, "
-             "\"run_s\": %.6f, \"reference\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, "
-             "\"run_s\": %.6f}, \"articulated\": {\"forward_us\": %.4f, \"gill_step_us\": "
-             "%.4f, \"run_s\": %.6f}}",
-             p ? ", " : "", label, fmb_model_ny(sc->model), tf.forward_us, tf.step_us, tf.run_s,
-             tr.forward_us, tr.step_us, tr.run_s, ta.forward_us, ta.step_us, ta.run_s);
+      printf("%s\"%s\": {\"ny\": %d, \"path\": \"articulated\", \"forward_us\": %.4f, "
+             "\"gill_step_us\": %.4f, \"run_s\": %.6f, \"run_csv_s\": %.6f, \"reps\": %d, "
+             "\"articulated\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}, "
+             "\"composite\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}, "
+             "\"reference\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}}",
+             p ? ", " : "", label, ny, ta.forward_us, ta.step_us, ta.run_s, ta.run_csv_s, r,
+             ta.forward_us, ta.step_us, ta.run_s, tc.forward_us, tc.step_us, tc.run_s,
+             tr.forward_us, tr.step_us, tr.run_s);
     else
-      printf("%-10s %4d %11.3f %13.3f %9.4f %13.3f %15.3f %9.4f %11.3f %11.3f\n", label,
-             fmb_model_ny(sc->model), tf.forward_us, tf.step_us, tf.run_s, tr.forward_us,
-             tr.step_us, tr.run_s, ta.forward_us, ta.step_us);
+      printf("%-11s %4d %10.3f %10.3f %8.4f %8.4f | %10.3f %10.3f %8.4f | %10.3f %10.3f %8.4f\n",
+             label, ny, ta.forward_us, ta.step_us, ta.run_s, ta.run_csv_s, tc.forward_us,
+             tc.step_us, tc.run_s, tr.forward_us, tr.step_us, tr.run_s);
     fmb_scenario_free(sc);
+  }
+  rmdir(tmpdir);
+  if (rc) {
+    if (json)
+      printf("}}\n");
+    return rc;
   }
   if (json)
     printf("}");
-  int rc = scaling ? node_scaling(json, reps, batches) : 0;
+  rc = scaling ? node_scaling(json, reps, batches) : 0;
   if (!rc && chains)
     rc = chain_scaling(json, reps, batches);
   if (json)

@@ -3,8 +3,10 @@
 # project's own FE tool, bit for bit:
 #   models/wings/robot_wing.fmbmodal.yaml   wings B2/B3 (B3 via the model file's mirror: z)
 #   models/wings/target_wing.fmbmodal.yaml  wings B11/B12 (B12 via mirror: z)
+# and the same plates with 10 modes (*_10modes.fmbmodal.yaml: the post-impact system with
+# 10 modes per wing, models/post_impact_flex_10modes.yaml, used by `flexmb bench`).
 # Plates of Table 2 clamped along the whole root edge, floating frame at the hinge (root
-# edge centre), 5 modes, zero damping. Each file records its command in `generator`.
+# edge centre), 5 (10) modes, zero damping. Each file records its command in `generator`.
 # Usage: tools/gen_wing_modes.sh [path/to/flexmb]   (default: build/flexmb)
 # or:    cmake --build build --target wing_modes
 set -eu
@@ -23,3 +25,9 @@ mkdir -p models/wings
 "$flexmb" modal --length 16.262 --width 2.29 --thickness 0.025 --density 30 --youngs 8e9 \
   --poisson 0.3 --mesh 16x112 --bc root-clamped --modes 5 --damping 0 --hinge 0,0,0 \
   -o models/wings/target_wing.fmbmodal.yaml
+"$flexmb" modal --length 8.88 --width 2.33 --thickness 0.025 --density 30 --youngs 8e9 \
+  --poisson 0.3 --mesh 16x64 --bc root-clamped --modes 10 --damping 0 --hinge 0,0,0 \
+  -o models/wings/robot_wing_10modes.fmbmodal.yaml
+"$flexmb" modal --length 16.262 --width 2.29 --thickness 0.025 --density 30 --youngs 8e9 \
+  --poisson 0.3 --mesh 16x112 --bc root-clamped --modes 10 --damping 0 --hinge 0,0,0 \
+  -o models/wings/target_wing_10modes.fmbmodal.yaml
