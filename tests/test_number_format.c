@@ -61,7 +61,15 @@ int main(void) {
                          0.30000000000000004,
                          100.0,
                          1e300,
-                         1e-300};
+                         1e-300,
+                         1234567890123456.25,
+                         1234567890123456.75,
+                         1e-16,
+                         9.9999999999999998e-17,
+                         1e44,
+                         9.999999999999999e43,
+                         0.5,
+                         7450580596923828125.0};
   for (size_t k = 0; k < sizeof edge / sizeof *edge; k++) {
     fmb_format_double(buf, edge[k]);
     snprintf(ref, sizeof ref, "%.17g", edge[k]);
@@ -69,6 +77,22 @@ int main(void) {
     if (strcmp(buf, ref))
       fprintf(stderr, "  %s vs %s\n", buf, ref);
   }
+  /* exact ties at the 18th digit: n + 1/4 and n + 3/4 for 16-digit integers n have 18
+   * significant digits ending in 5, so %.17g rounds them half to even; and integers beyond
+   * 2^53 (19-20 digits) */
+  long tie_differ = 0;
+  for (long i = 0; i < 200000; i++) {
+    double n0 = 1e15 + (double)(next() % 1000000000000000ull), x = n0 + (i % 2 ? 0.25 : 0.75);
+    if (i % 3 == 0)
+      x = ldexp((double)(next() >> 11), 10 + (int)(i % 20));
+    fmb_format_double(buf, i % 5 ? x : -x);
+    snprintf(ref, sizeof ref, "%.17g", i % 5 ? x : -x);
+    tie_differ += strcmp(ref, buf) != 0;
+    if (strcmp(ref, buf) && tie_differ < 5)
+      fprintf(stderr, "  tie: %s vs %s\n", buf, ref);
+  }
+  fprintf(stderr, "200000 tie and large-integer values: %ld differ from %%.17g\n", tie_differ);
+  CHECK(tie_differ == 0);
   fmb_format_double(buf, NAN);
   CHECK(strcmp(buf, "nan") == 0);
   fmb_format_double(buf, -INFINITY);
