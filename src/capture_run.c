@@ -783,6 +783,8 @@ static fmb_status write_row(FILE *fp, const phase_ctx *c, const col *cols, int n
   const fmb_model *m = c->m;
   const double *s = fmb_data_state_const(c->d);
   int ny = m->ny;
+  fmb_csv_row row;
+  fmb_csv_row_begin(&row, fp);
   for (int k = 0; k < ncols; k++) {
     double v = 0;
     int i = cols[k].idx;
@@ -817,9 +819,9 @@ static fmb_status write_row(FILE *fp, const phase_ctx *c, const col *cols, int n
       v = fmb_column_value(m, c->d, o, cols[k].kind, i);
       break;
     }
-    fmb_csv_put(fp, k == 0, v);
+    fmb_csv_row_put(&row, v);
   }
-  fputc('\n', fp);
+  fmb_csv_row_end(&row);
   return ferror(fp) ? FMB_ERR_IO : FMB_OK;
 }
 

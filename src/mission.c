@@ -794,6 +794,8 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
     if (fp && (k % every == 0 || k == nsteps)) {
       double eul[3];
       fmb_matrix_to_euler_xyz(Rt, eul);
+      fmb_csv_row row;
+      fmb_csv_row_begin(&row, fp);
       for (int cc = 0; cc < ncols; cc++) {
         int i = rb->cols[cc].idx;
         double v = 0;
@@ -811,9 +813,9 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
           v = fmb_column_value(m, d, &o, rb->cols[cc].kind, i);
           break;
         }
-        fmb_csv_put(fp, cc == 0, v);
+        fmb_csv_row_put(&row, v);
       }
-      fputc('\n', fp);
+      fmb_csv_row_end(&row);
       if (ferror(fp)) {
         st = run_fail(err, FMB_ERR_IO, sum->csv_path, "", "error writing the CSV%.0s", 0);
         goto done;

@@ -352,7 +352,7 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
 }
 
 /* Keep the first k modes. */
-static fmb_modal *truncate_modes(fmb_modal *m, int k) {
+static fmb_modal *truncate_modes(const fmb_modal *m, int k) {
   fmb_modal *t = fmb_modal_alloc(m->n_nodes, k);
   if (!t)
     return NULL;
@@ -504,6 +504,13 @@ fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in
   return m;
 }
 
+fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror) {
+  fmb_modal *m = src ? truncate_modes(src, src->n_modes) : NULL;
+  if (m && mirror)
+    mirror_z(m);
+  return m;
+}
+
 /* ---------------------------------------------------------------------------------------
  * Writing (every double reads back bit for bit)
  * ------------------------------------------------------------------------------------- */
@@ -576,7 +583,7 @@ static int all_finite(const double *v, size_t n) {
 
 fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *comment,
                            fmb_error *err) {
-  fmb_yaml y = {path, err, NULL};
+  fmb_yaml y = {path, err, NULL, NULL};
   if (!m || m->n_nodes < 1 || m->n_modes < 0)
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
   size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "run_common.h"
 #include "yaml_read.h"
 
 static const char *const top_keys[] = {"format", "version",      "name", "bodies",
@@ -210,6 +211,55 @@ static fmb_status read_override(const fmb_yaml *y, struct fy_node *flex, const c
   return st;
 }
 
+/* Modal files read during one model load: bodies that name the same file with the same
+ * options (B2/B3 and B11/B12: only the mirror differs) share one parse; each body gets its own
+ * copy, mirrored as it asks. */
+#define MODAL_CACHE_MAX 16
+typedef struct modal_cache {
+  int n;
+  struct {
+    char path[FMB_PATH_MAX];
+    fmb_modal_load_options opt; /* mirror_z = 0: the cached data are unmirrored */
+    fmb_modal *m;
+  } e[MODAL_CACHE_MAX];
+} modal_cache;
+
+static void modal_cache_free(modal_cache *c) {
+  for (int i = 0; i < c->n; i++)
+    fmb_modal_free(c->e[i].m);
+  c->n = 0;
+}
+
+static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal_load_options *opt,
+                               fmb_error *err) {
+  fmb_modal_load_options key = *opt;
+  key.mirror_z = 0;
+  for (int i = 0; c && i < c->n; i++)
+    if (!strcmp(c->e[i].path, path) && c->e[i].opt.n_modes == key.n_modes &&
+        c->e[i].opt.normalize == key.normalize && c->e[i].opt.norm_tol == key.norm_tol) {
+      fmb_modal *m = fmb_modal_copy(c->e[i].m, opt->mirror_z);
+      if (!m)
+        fmb_error_set(err, FMB_ERR_NOMEM, path, "", "out of memory");
+      return m;
+    }
+  if (!c || c->n == MODAL_CACHE_MAX)
+    return fmb_modal_load(path, opt, err);
+  fmb_modal *raw = fmb_modal_load(path, &key, err);
+  if (!raw)
+    return NULL;
+  fmb_modal *m = fmb_modal_copy(raw, opt->mirror_z);
+  if (!m) {
+    fmb_modal_free(raw);
+    fmb_error_set(err, FMB_ERR_NOMEM, path, "", "out of memory");
+    return NULL;
+  }
+  snprintf(c->e[c->n].path, sizeof c->e[c->n].path, "%s", path);
+  c->e[c->n].opt = key;
+  c->e[c->n].m = raw;
+  c->n++;
+  return m;
+}
+
 static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int line,
                                 const char *where, fmb_body_spec *b) {
   fmb_status st;
@@ -253,7 +303,7 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "cannot open modal file '%s': %s", path,
                          strerror(errno));
   fclose(fp);
-  fmb_modal *m = fmb_modal_load(path, &opt, y->err);
+  fmb_modal *m = modal_cached(y->user, path, &opt, y->err);
   if (!m) {
     /* The error is located in the modal file; say which body asked for it. */
     fmb_error *e = y->err;
@@ -491,8 +541,13 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
     base = base ? base + 1 : y->file;
     snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
   }
-  if ((st = read_list(y, root, "bodies", sizeof(fmb_body_spec), (void **)&spec->bodies,
-                      &spec->n_bodies, body_fn)))
+  modal_cache cache = {0};
+  fmb_yaml yc = *y;
+  yc.user = &cache;
+  st = read_list(&yc, root, "bodies", sizeof(fmb_body_spec), (void **)&spec->bodies,
+                 &spec->n_bodies, body_fn);
+  modal_cache_free(&cache);
+  if (st)
     return st;
   if ((st = read_list(y, root, "hinges", sizeof(fmb_hinge_spec), (void **)&spec->hinges,
                       &spec->n_hinges, hinge_fn)))
@@ -522,7 +577,7 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL};
+  fmb_yaml y = {path, err, NULL, NULL};
   if (!path) {
     fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no model file given");
     return NULL;

@@ -226,11 +226,25 @@ int fmb_format_double(char *buf, double x) {
   return (int)(p - buf);
 }
 
-void fmb_csv_put(FILE *fp, int first, double v) {
-  char buf[40];
-  int n = 0;
-  if (!first)
-    buf[n++] = ',';
-  n += fmb_format_double(buf + n, v);
-  fwrite(buf, 1, (size_t)n, fp);
+void fmb_csv_row_begin(fmb_csv_row *r, FILE *fp) {
+  r->fp = fp;
+  r->n = 0;
+  r->fields = 0;
+}
+
+void fmb_csv_row_put(fmb_csv_row *r, double v) {
+  if (r->n > sizeof r->buf - 40) { /* room for a separator and 25 characters */
+    fwrite(r->buf, 1, r->n, r->fp);
+    r->n = 0;
+  }
+  if (r->fields++)
+    r->buf[r->n++] = ',';
+  r->n += (size_t)fmb_format_double(r->buf + r->n, v);
+}
+
+void fmb_csv_row_end(fmb_csv_row *r) {
+  r->buf[r->n++] = '\n';
+  fwrite(r->buf, 1, r->n, r->fp);
+  r->n = 0;
+  r->fields = 0;
 }

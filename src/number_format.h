@@ -7,7 +7,17 @@
 /* Writes x with 17 significant digits in the layout of %.17g (at most 25 chars + NUL) and
  * returns the length. The text reads back (strtod) to exactly x. */
 int fmb_format_double(char *buf, double x);
-/* One CSV field: a comma unless it is the first of its row, then the value. */
-void fmb_csv_put(FILE *fp, int first, double v);
+/* A CSV row built in memory and written in large pieces (one fwrite per row or per 4 KB),
+ * not one call per field:  fmb_csv_row r; fmb_csv_row_begin(&r, fp);
+ * fmb_csv_row_put(&r, v) for each field; fmb_csv_row_end(&r) writes the newline. */
+typedef struct fmb_csv_row {
+  FILE *fp;
+  size_t n;
+  int fields;
+  char buf[4096];
+} fmb_csv_row;
+void fmb_csv_row_begin(fmb_csv_row *r, FILE *fp);
+void fmb_csv_row_put(fmb_csv_row *r, double v);
+void fmb_csv_row_end(fmb_csv_row *r);
 
 #endif

@@ -86,12 +86,13 @@ static fmb_status write_row(FILE *fp, const fmb_model *m, fmb_data *d, const col
     if (d->input)
       d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
   }
-  for (int c = 0; c < ncols; c++) {
-    double v = cols[c].kind == FMB_COL_TAU ? d->tau[cols[c].idx]
-                                           : fmb_column_value(m, d, o, cols[c].kind, cols[c].idx);
-    fmb_csv_put(fp, c == 0, v);
-  }
-  fputc('\n', fp);
+  fmb_csv_row row;
+  fmb_csv_row_begin(&row, fp);
+  for (int c = 0; c < ncols; c++)
+    fmb_csv_row_put(&row, cols[c].kind == FMB_COL_TAU
+                              ? d->tau[cols[c].idx]
+                              : fmb_column_value(m, d, o, cols[c].kind, cols[c].idx));
+  fmb_csv_row_end(&row);
   return ferror(fp) ? FMB_ERR_IO : FMB_OK;
 }
 

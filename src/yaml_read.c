@@ -30,6 +30,7 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct f
   y->file = path;
   y->err = err;
   y->doc = NULL;
+  y->user = NULL;
   *root = NULL;
   FILE *fp = fopen(path, "rb");
   if (!fp)
@@ -87,7 +88,7 @@ void *fmb_yaml_load(const char *path, fmb_error *err, const char *what, size_t s
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL};
+  fmb_yaml y = {path, err, NULL, NULL};
   if (!path || strlen(path) >= FMB_PATH_MAX) {
     fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no %s given, or its path is too long", what);
     return NULL;

@@ -15,6 +15,7 @@ typedef struct fmb_yaml {
   const char *file; /* path for messages */
   fmb_error *err;
   struct fy_document *doc;
+  void *user; /* the reader's own context (e.g. the model loader's modal-file cache) */
 } fmb_yaml;
 
 /* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. */

@@ -50,6 +50,9 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, const char 
 /* Worst deviation of sum_k m_k Phi_k^T Phi_k from the identity. */
 double fmb_modal_normalization_error(const fmb_modal *modal);
 fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
+/* A deep copy of src; mirrored through the plane z = 0 when mirror is 1 (the load option
+ * mirror_z). NULL if out of memory. */
+fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
 /* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
  * FMB_ERR_NOMEM on failure. */
 fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
