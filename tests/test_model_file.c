@@ -250,7 +250,55 @@ static void test_error_record(void) {
   CHECK(!strcmp(fmb_status_name(FMB_OK), "ok"));
 }
 
+/* Bodies naming one modal file (B2/B3, B11/B12) share one parse: each still gets its own
+ * data, the same bytes as loading the file for it alone (mirrored for B3 and B12). */
+static void same_modal(const fmb_modal *a, const fmb_modal *b) {
+  CHECK(a && b && a != b);
+  if (!a || !b)
+    return;
+  CHECK(a->n_nodes == b->n_nodes && a->n_modes == b->n_modes && a->n_attach == b->n_attach);
+  size_t nn = (size_t)a->n_nodes, s = (size_t)a->n_modes;
+  CHECK(!memcmp(a->node_pos, b->node_pos, 3 * nn * sizeof(double)));
+  CHECK(!memcmp(a->node_mass, b->node_mass, nn * sizeof(double)));
+  CHECK(!memcmp(a->phi, b->phi, 3 * nn * s * sizeof(double)));
+  CHECK(!memcmp(a->freq_hz, b->freq_hz, s * sizeof(double)));
+  CHECK(!memcmp(a->phi_t, b->phi_t, 3 * s * sizeof(double)));
+  CHECK(!memcmp(a->phi_r, b->phi_r, 3 * s * sizeof(double)));
+}
+
+static void test_shared_modal_files(void) {
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(MODELS("post_impact_flex.yaml"), &e);
+  CHECK(s != NULL);
+  if (!s)
+    return;
+  const char *names[4] = {"B2", "B3", "B11", "B12"};
+  const char *files[4] = {"robot_wing", "robot_wing", "target_wing", "target_wing"};
+  for (int k = 0; k < 4; k++) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/models/wings/%s.fmbmodal.yaml", FLEXMB_SOURCE_DIR, files[k]);
+    fmb_modal_load_options o;
+    fmb_modal_load_options_default(&o);
+    o.n_modes = 3;
+    o.mirror_z = k % 2; /* B3 and B12 mirror the file */
+    fmb_modal *alone = fmb_modal_load(path, &o, &e);
+    const fmb_body_spec *b = body(s, names[k]);
+    CHECK(b != NULL);
+    if (b)
+      same_modal(b->modal, alone);
+    fmb_modal_free(alone);
+  }
+  /* a copy is deep: changing one body's data leaves its twin alone */
+  fmb_modal *b2 = (fmb_modal *)body(s, "B2")->modal;
+  const fmb_modal *b3 = body(s, "B3")->modal;
+  double f3 = b3->freq_hz[0];
+  b2->freq_hz[0] += 1.0;
+  CHECK(b3->freq_hz[0] == f3);
+  fmb_model_spec_free(s);
+}
+
 int main(void) {
+  test_shared_modal_files();
   test_spec_ok();
   test_loader_errors();
   test_compile_errors();
