@@ -7,7 +7,9 @@ set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+# Release flags: CMake's default for Release, -O3 -DNDEBUG (override with
+# -DCMAKE_C_FLAGS_RELEASE=...). No -ffast-math and no -march: -std=c11 keeps floating-point
+# contraction off, so -O3 gives bit-identical results to -O2 (checked on V1-V3 and a mission).
 
 option(FLEXMB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FLEXMB_BUILD_TESTS "Build the test suite" ON)

@@ -21,21 +21,39 @@
 #include "stages.h"
 #include "vec3.h"
 
-/* Kp(0:6,0:6) += X^T C X for the symmetric 6x6 C = [[A, B], [B^T, D]] (row stride ldc) and
- * X = [[E, -r~], [0, E]] (the shift of eq. 47 from the child's origin to the parent's):
+/* Kp(0:6,0:6) += X^T C' X for C' = C - w w^T winv (w NULL: C' = C), C' symmetric 6x6 =
+ * [[A, B], [B^T, D]] (row stride ldc), and X = [[E, -r~], [0, E]] (the shift of eq. 47
+ * from the child's origin to the parent's):
  *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~.
  * With T = A r~ (row i: a_i x r, a_i the rows of A) and S = r~ B (column k: r x b_k),
- * B^T r~ = -S^T and r~ A r~ = r~ T, so D' = D + S + S^T - r~ T: nine cross products. */
-static void add_shifted6(double *Kp, int ldp, const double *Kc, int ldc, const double *r) {
-  double T[9], S[9], RT[9];
+ * B^T r~ = -S^T and r~ A r~ = r~ T, so D' = D + S + S^T - r~ T: nine cross products. The
+ * rank-one term lets the rigid-revolute step hand over Ia - IaU IaU^T / D without storing it. */
+static void add_shifted6(double *restrict Kp, int ldp, const double *restrict C, int ldc,
+                         const double *restrict w, double winv, const double *restrict r) {
+  double A[9], B[9], D[9], T[9], S[9], RT[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      A[3 * i + j] = C[i * ldc + j];
+      B[3 * i + j] = C[i * ldc + 3 + j];
+      D[3 * i + j] = C[(3 + i) * ldc + 3 + j];
+    }
+  if (w)
+    for (int i = 0; i < 3; i++) {
+      double wi = w[i] * winv, wd = w[3 + i] * winv;
+      for (int j = 0; j < 3; j++) {
+        A[3 * i + j] -= wi * w[j];
+        B[3 * i + j] -= wi * w[3 + j];
+        D[3 * i + j] -= wd * w[3 + j];
+      }
+    }
   for (int i = 0; i < 3; i++) {
-    const double *a = Kc + i * ldc;
+    const double *a = A + 3 * i;
     T[3 * i] = a[1] * r[2] - a[2] * r[1];
     T[3 * i + 1] = a[2] * r[0] - a[0] * r[2];
     T[3 * i + 2] = a[0] * r[1] - a[1] * r[0];
   }
   for (int k = 0; k < 3; k++) {
-    double b0 = Kc[3 + k], b1 = Kc[ldc + 3 + k], b2 = Kc[2 * ldc + 3 + k];
+    double b0 = B[k], b1 = B[3 + k], b2 = B[6 + k];
     S[k] = r[1] * b2 - r[2] * b1;
     S[3 + k] = r[2] * b0 - r[0] * b2;
     S[6 + k] = r[0] * b1 - r[1] * b0;
@@ -46,24 +64,25 @@ static void add_shifted6(double *Kp, int ldp, const double *Kc, int ldc, const d
   }
   for (int i = 0; i < 3; i++) {
     double *ka = Kp + i * ldp, *kd = Kp + (3 + i) * ldp;
-    const double *ca = Kc + i * ldc, *cd = Kc + (3 + i) * ldc;
     for (int j = 0; j < 3; j++) {
-      double b = ca[3 + j] - T[3 * i + j];
-      ka[j] += ca[j];
-      ka[3 + j] += b;
-      Kp[(3 + j) * ldp + i] += b;
-      kd[3 + j] += cd[3 + j] + S[3 * i + j] + S[3 * j + i] - RT[3 * i + j];
+      double bb = B[3 * i + j] - T[3 * i + j];
+      ka[j] += A[3 * i + j];
+      ka[3 + j] += bb;
+      Kp[(3 + j) * ldp + i] += bb;
+      kd[3 + j] += D[3 * i + j] + S[3 * i + j] + S[3 * j + i] - RT[3 * i + j];
     }
   }
 }
 
 /* The backward step of a rigid body on a revolute hinge, U = u one 6-vector:
  *   IaU = Ia u,  D = u . IaU,  u_j = tau - u . pa,
- *   Ir = Ia - IaU IaU^T / D,   pr = pa + Ir beta + IaU u_j / D
- * with Ir beta = Ia beta - IaU (IaU . beta) / D. Returns -1 if D is not positive. */
-static int backward_revolute_rigid(const double *Ia, const double *pa, const double *u,
-                                   const double *beta, double tau, double *IaU, double *Dj,
-                                   double *uj, double *Ir, double *pr) {
+ *   Ir = Ia - IaU IaU^T / D (handed to add_shifted6 as Ia and the rank-one term),
+ *   pr = pa + Ir beta + IaU u_j / D  with  Ir beta = Ia beta - IaU (IaU . beta) / D.
+ * Returns -1 if D is not positive. */
+static int backward_revolute_rigid(const double *restrict Ia, const double *restrict pa,
+                                   const double *restrict u, const double *restrict beta,
+                                   double tau, double *restrict IaU, double *Dj, double *uj,
+                                   double *restrict pr) {
   double Ib[6], D = 0, us = tau, ib = 0;
   for (int r = 0; r < 6; r++) {
     const double *row = Ia + 6 * r;
@@ -78,17 +97,11 @@ static int backward_revolute_rigid(const double *Ia, const double *pa, const dou
   }
   if (!(D > 0) || !isfinite(D))
     return -1;
-  double inv = 1.0 / D, s = (us - ib) * inv;
+  double s = (us - ib) / D;
   *Dj = D;
   *uj = us;
-  for (int r = 0; r < 6; r++) {
-    double w = IaU[r] * inv;
-    const double *ia = Ia + 6 * r;
-    double *ir = Ir + 6 * r;
-    for (int c = 0; c < 6; c++)
-      ir[c] = ia[c] - w * IaU[c];
+  for (int r = 0; r < 6; r++)
     pr[r] = pa[r] + Ib[r] + IaU[r] * s;
-  }
   return 0;
 }
 
@@ -147,7 +160,11 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
     const double *U = d->U + m->uoff[j], *beta = d->beta + b->voff;
     double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
-    double *Ir = d->Irw, pr[6];
+    /* what reaches the parent: Ir's 6x6 block, Ir6 (row stride ldr) less Irank Irank^T
+     * Irank_inv, and pr */
+    double *Ir = d->Irw, pr[6], Irank_inv = 0.0;
+    const double *Ir6 = Ir, *Irank = NULL;
+    int ldr = 6;
     int p = h->parent;
     if (p < 0 && h->type == FMB_HINGE_FREE && dim == 6) {
       /* a free-floating rigid root: U = diag(E, N) is invertible, so U^T (Ia dV + pa) = 0
@@ -160,11 +177,12 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     if (dim == 6 && nyj == 1) {
       /* the common case, a rigid body on a revolute hinge: U is one 6-vector */
       double Dj;
-      if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dj, u, Ir, pr) != 0)
+      if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dj, u, pr) != 0)
         return FMB_ERR_NUMERIC;
       L[0] = Dj; /* D itself (not its square root) for a single coordinate */
       if (p < 0)
         continue;
+      Irank = IaU, Irank_inv = 1.0 / Dj, Ir6 = Ia, ldr = 6;
     } else {
       /* a hinge with several coordinates (free, or a flexible child): U = [[U6], [0 | E_s]],
        * rows 0..5 dense and modal row 6+k picking coordinate nq+k (eq. 49-51, 70), so
@@ -248,9 +266,9 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
       double t[6 * FMB_MAX_ATTACH_MODES];
       for (int q = 0; q < ps; q++) {
         for (int r = 0; r < 6; r++) {
-          double acc = 0;
+          double acc = 0, rk = Irank ? Irank[r] * Irank_inv : 0.0;
           for (int c = 0; c < 6; c++)
-            acc += Ir[6 * r + c] * mc[c * ps + q];
+            acc += (Ir6[ldr * r + c] - (Irank ? rk * Irank[c] : 0.0)) * mc[c * ps + q];
           t[6 * q + r] = acc;
         }
         const double *tq = t + 6 * q;
@@ -274,7 +292,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
           Ip[(6 + q) * dp + 6 + q2] += acc;
         }
     }
-    add_shifted6(d->Ia + m->moff[p], bp->dim, Ir, 6, rj);
+    add_shifted6(d->Ia + m->moff[p], bp->dim, Ir6, ldr, Irank, Irank_inv, rj);
     double *pp = d->pa + bp->voff, rxf[3];
     v3_cross(rxf, rj, pr);
     for (int q = 0; q < 3; q++) {

@@ -306,7 +306,7 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
     double Vk[6], Pk[6], rel[3];
     int j = bmap[k];
     const double *Vj = dpost->V + post->body[j].voff;
-    double Pj[64];
+    double Pj[64] = {0};
     const double *pnew;
     if (k == bt) { /* rigid motion of the composite at the target's frame */
       double dr[3], wxr[3];

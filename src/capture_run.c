@@ -935,7 +935,7 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   rep->t_first_warning = NAN;
   double t0 = fmb_now_s(), Rw[9], pw[3], loss = 0, last_euler[3] = {0, 0, 0};
   int comp = -1;
-  fmb_outputs o0, o;
+  fmb_outputs o0 = {0}, o = {0};
   double pmax = 0, lmax = 0, dp = 0, dl = 0;
   row_extra x;
   memset(&x, 0, sizeof x);

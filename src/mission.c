@@ -704,7 +704,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   sum->n_joints = nj;
   for (int k = 0; k < nj; k++)
     snprintf(sum->joint_name[k], FMB_NAME_MAX, "%s", fmb_model_coord_name(m, ms->joint_iy[k]));
-  fmb_outputs o, o0;
+  fmb_outputs o = {0}, o0 = {0};
   double A10[9], pbase0[3];
   if ((st = fmb_outputs_eval(m, d, &o0, err)))
     goto done;

@@ -277,7 +277,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   long nsteps = (long)ceil(tf / dt - 1e-9);
   rep->dt = dt;
   double t0 = fmb_now_s();
-  fmb_outputs o0, o;
+  fmb_outputs o0 = {0}, o = {0};
   fmb_status st = fmb_outputs_eval(m, d, &o0, err);
   double pref = 0, lref = 0;
   if (st == FMB_OK) {
