@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hinges.h"
 #include "model_internal.h"
 
 void fmb_options_default(fmb_options *opt) {
@@ -28,7 +29,7 @@ void fmb_data_free(fmb_data *d) {
   free(d->M);
   free(d->f);
   free(d->Qwork);
-  free(d->cs);
+  free(d->hk);
   free(d->ghat);
   free(d->G);
   free(d->fstar);
@@ -89,7 +90,7 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->M = dalloc((size_t)m->msize);
   d->f = dalloc(nv);
   d->Qwork = dalloc(9 * (size_t)m->smax);
-  d->cs = dalloc(2 * (size_t)m->n);
+  d->hk = calloc((size_t)m->n, sizeof *d->hk);
   d->ghat = dalloc(nv);
   d->G = dalloc((size_t)m->gsize);
   d->fstar = dalloc(nv);
@@ -137,11 +138,13 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   d->xr = dalloc(ny);
   d->ridx = calloc(ny + 1, sizeof(int));
   if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
-      !d->Qwork || !d->cs || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc ||
+      !d->Qwork || !d->hk || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc ||
       !d->U0 || !d->mcol || !d->W0 || !d->Kd || !d->Ia || !d->pa || !d->IaU || !d->dfoff ||
       !d->Dfac || !d->uj || !d->Irw || !d->Vd || !d->abaw || !d->Z || !d->zbar || !d->tau ||
       !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
     goto nomem;
+  for (int j = 0; j < m->n; j++)
+    fmb_hinge_kin_bind(m, d, j, &d->hk[j]);
   return d;
 nomem:
   fmb_data_free(d);

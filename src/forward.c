@@ -32,35 +32,21 @@ static fmb_status numeric_error(fmb_error *err, double t, const char *where, con
 
 fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
                                 double t, fmb_error *err) {
-  static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[6] = {0};
   /* the hinge angles' cosines and sines first: they do not depend on the parents, and out
    * of the recursion they overlap with each other */
-  double *cs = d->cs;
+  fmb_hinge_kin *hk = d->hk;
   for (int j = 0; j < m->n; j++)
     if (m->hinge[j].type == FMB_HINGE_REVOLUTE) {
       double q = y[m->hinge[j].yoff];
-      cs[2 * j] = cos(q);
-      cs[2 * j + 1] = sin(q);
+      hk[j].cq = cos(q);
+      hk[j].sq = sin(q);
     }
   for (int j = 0; j < m->n; j++) {
-    const fmb_body *b = &m->body[j];
     const fmb_hinge *h = &m->hinge[j];
     int p = h->parent;
-    fmb_hinge_kin k = {d->A + 9 * j,
-                       d->r + 3 * j,
-                       d->rij + 3 * j,
-                       d->V + b->voff,
-                       d->U + m->uoff[j],
-                       d->beta + b->voff,
-                       h->ps ? d->mcol + h->mcoff : NULL,
-                       cs[2 * j],
-                       cs[2 * j + 1]};
-    const double *Ai = p >= 0 ? d->A + 9 * p : E;
-    const double *ri = p >= 0 ? d->r + 3 * p : zero;
-    const double *Vi = p >= 0 ? d->V + m->body[p].voff : zero;
     const fmb_body *pb = p >= 0 ? &m->body[p] : NULL;
     const double *ap = p >= 0 ? y + m->hinge[p].yoff + m->hinge[p].nq : NULL;
-    if (fmb_hinge_kinematics(h, b, pb, ap, Ai, ri, Vi, y, yd, d->opt.euler_cos_min, &k) != 0) {
+    if (fmb_hinge_kinematics(h, &m->body[j], pb, ap, y, yd, d->opt.euler_cos_min, &hk[j]) != 0) {
       char msg[256];
       snprintf(msg, sizeof msg,
                "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "

@@ -362,9 +362,29 @@ static void attachment_frame(const fmb_body *bp, int att, const double *Ai, cons
   }
 }
 
+void fmb_hinge_kin_bind(const fmb_model *m, fmb_data *d, int j, fmb_hinge_kin *k) {
+  static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[6] = {0};
+  const fmb_body *b = &m->body[j];
+  const fmb_hinge *h = &m->hinge[j];
+  int p = h->parent;
+  k->A = d->A + 9 * j;
+  k->r = d->r + 3 * j;
+  k->rij = d->rij + 3 * j;
+  k->V = d->V + b->voff;
+  k->U = d->U + m->uoff[j];
+  k->beta = d->beta + b->voff;
+  k->mcol = h->ps ? d->mcol + h->mcoff : NULL;
+  k->Ai = p >= 0 ? d->A + 9 * p : E;
+  k->ri = p >= 0 ? d->r + 3 * p : zero;
+  k->Vi = p >= 0 ? d->V + m->body[p].voff : zero;
+  k->cq = 1.0;
+  k->sq = 0.0;
+}
+
 int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_body *parent,
-                         const double *ap, const double *Ai, const double *ri, const double *Vi,
-                         const double *y, const double *yd, double cos_min, fmb_hinge_kin *k) {
+                         const double *ap, const double *y, const double *yd, double cos_min,
+                         fmb_hinge_kin *k) {
+  const double *Ai = k->Ai, *ri = k->ri, *Vi = k->Vi;
   if (h->type == FMB_HINGE_FREE)
     return free_hinge(h, child->dim, y + h->yoff, yd + h->yoff, cos_min, k);
   if (h->attach < 0) {

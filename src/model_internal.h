@@ -109,13 +109,13 @@ struct fmb_data {
   fmb_input_fn input;
   void *input_user;
   /* kinematics, per body (hinges.c) */
-  double *A;    /* [n][9] A_0j */
-  double *cs;   /* [n][2] cos q_j, sin q_j of revolute hinges */
-  double *r;    /* [n][3] origin of the body frame */
-  double *rij;  /* [n][3] r_ij of Gamma_ij */
-  double *V;    /* [nvel] V_j = [v; omega; da] (eq. 16, 20) */
-  double *beta; /* [nvel] beta_ij (eq. 53, 54, 73) */
-  double *U;    /* U_ij blocks, dim_j x ny_j at uoff[j] */
+  double *A;                /* [n][9] A_0j */
+  struct fmb_hinge_kin *hk; /* [n] each hinge's kinematics inputs and outputs (hinges.h) */
+  double *r;                /* [n][3] origin of the body frame */
+  double *rij;              /* [n][3] r_ij of Gamma_ij */
+  double *V;                /* [nvel] V_j = [v; omega; da] (eq. 16, 20) */
+  double *beta;             /* [nvel] beta_ij (eq. 53, 54, 73) */
+  double *U;                /* U_ij blocks, dim_j x ny_j at uoff[j] */
   /* body terms (body_inertia.c) */
   double *M;     /* M_j blocks, dim_j x dim_j at moff[j] */
   double *f;     /* [nvel] f_j (eq. 87, 90) */
