@@ -21,39 +21,25 @@
 #include "stages.h"
 #include "vec3.h"
 
-/* Kp(0:6,0:6) += X^T C' X for C' = C - w w^T winv (w NULL: C' = C), C' symmetric 6x6 =
- * [[A, B], [B^T, D]] (row stride ldc), and X = [[E, -r~], [0, E]] (the shift of eq. 47
- * from the child's origin to the parent's):
- *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~.
+/* Kp(0:6,0:6) += X^T (C - w w^T winv) X  (w NULL: no rank-one term) for the symmetric 6x6
+ * C = [[A, B], [B^T, D]] (row stride ldc) and X = [[E, -r~], [0, E]], the shift of eq. 47
+ * from the child's origin to the parent's:
+ *   X^T C X = [[A, B - A r~], [sym, D + r~ B - B^T r~ - r~ A r~]].
  * With T = A r~ (row i: a_i x r, a_i the rows of A) and S = r~ B (column k: r x b_k),
- * B^T r~ = -S^T and r~ A r~ = r~ T, so D' = D + S + S^T - r~ T: nine cross products. The
- * rank-one term lets the rigid-revolute step hand over Ia - IaU IaU^T / D without storing it. */
+ * B^T r~ = -S^T and r~ A r~ = r~ T, so the last block is D + S + S^T - r~ T: nine cross
+ * products. The rank-one term shifts as (X^T w)(X^T w)^T winv, X^T w = [w_v; w_w + r x w_v],
+ * which lets the rigid-revolute step hand over Ia - IaU IaU^T / D without forming it. */
 static void add_shifted6(double *restrict Kp, int ldp, const double *restrict C, int ldc,
                          const double *restrict w, double winv, const double *restrict r) {
-  double A[9], B[9], D[9], T[9], S[9], RT[9];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      A[3 * i + j] = C[i * ldc + j];
-      B[3 * i + j] = C[i * ldc + 3 + j];
-      D[3 * i + j] = C[(3 + i) * ldc + 3 + j];
-    }
-  if (w)
-    for (int i = 0; i < 3; i++) {
-      double wi = w[i] * winv, wd = w[3 + i] * winv;
-      for (int j = 0; j < 3; j++) {
-        A[3 * i + j] -= wi * w[j];
-        B[3 * i + j] -= wi * w[3 + j];
-        D[3 * i + j] -= wd * w[3 + j];
-      }
-    }
+  double T[9], S[9], RT[9], ws[6] = {0, 0, 0, 0, 0, 0}, wt[6] = {0, 0, 0, 0, 0, 0};
   for (int i = 0; i < 3; i++) {
-    const double *a = A + 3 * i;
+    const double *a = C + i * ldc;
     T[3 * i] = a[1] * r[2] - a[2] * r[1];
     T[3 * i + 1] = a[2] * r[0] - a[0] * r[2];
     T[3 * i + 2] = a[0] * r[1] - a[1] * r[0];
   }
   for (int k = 0; k < 3; k++) {
-    double b0 = B[k], b1 = B[3 + k], b2 = B[6 + k];
+    double b0 = C[3 + k], b1 = C[ldc + 3 + k], b2 = C[2 * ldc + 3 + k];
     S[k] = r[1] * b2 - r[2] * b1;
     S[3 + k] = r[2] * b0 - r[0] * b2;
     S[6 + k] = r[0] * b1 - r[1] * b0;
@@ -62,14 +48,23 @@ static void add_shifted6(double *restrict Kp, int ldp, const double *restrict C,
     RT[3 + k] = r[2] * t0 - r[0] * t2;
     RT[6 + k] = r[0] * t1 - r[1] * t0;
   }
+  if (w) { /* wt = X^T w, ws = wt winv */
+    wt[0] = w[0], wt[1] = w[1], wt[2] = w[2];
+    wt[3] = w[3] + r[1] * w[2] - r[2] * w[1];
+    wt[4] = w[4] + r[2] * w[0] - r[0] * w[2];
+    wt[5] = w[5] + r[0] * w[1] - r[1] * w[0];
+    for (int k = 0; k < 6; k++)
+      ws[k] = wt[k] * winv;
+  }
   for (int i = 0; i < 3; i++) {
     double *ka = Kp + i * ldp, *kd = Kp + (3 + i) * ldp;
+    const double *ca = C + i * ldc, *cd = C + (3 + i) * ldc;
     for (int j = 0; j < 3; j++) {
-      double bb = B[3 * i + j] - T[3 * i + j];
-      ka[j] += A[3 * i + j];
+      double bb = ca[3 + j] - T[3 * i + j] - ws[i] * wt[3 + j];
+      ka[j] += ca[j] - ws[i] * wt[j];
       ka[3 + j] += bb;
       Kp[(3 + j) * ldp + i] += bb;
-      kd[3 + j] += D[3 * i + j] + S[3 * i + j] + S[3 * j + i] - RT[3 * i + j];
+      kd[3 + j] += cd[3 + j] + S[3 * i + j] + S[3 * j + i] - RT[3 * i + j] - ws[3 + i] * wt[3 + j];
     }
   }
 }
