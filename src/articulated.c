@@ -127,6 +127,32 @@ static int chol_small(int n, double *L) {
   return 0;
 }
 
+/* X = (L L^T)^-1 X for the n x m row-major X (m right-hand sides side by side) */
+static void chol_solve_rows(int n, const double *restrict L, double *restrict X, int m) {
+  for (int i = 0; i < n; i++) {
+    double *xi = X + (size_t)i * m, inv = 1.0 / L[i * n + i];
+    for (int k = 0; k < i; k++) {
+      double l = L[i * n + k];
+      const double *xk = X + (size_t)k * m;
+      for (int c = 0; c < m; c++)
+        xi[c] -= l * xk[c];
+    }
+    for (int c = 0; c < m; c++)
+      xi[c] *= inv;
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double *xi = X + (size_t)i * m, inv = 1.0 / L[i * n + i];
+    for (int k = i + 1; k < n; k++) {
+      double l = L[k * n + i];
+      const double *xk = X + (size_t)k * m;
+      for (int c = 0; c < m; c++)
+        xi[c] -= l * xk[c];
+    }
+    for (int c = 0; c < m; c++)
+      xi[c] *= inv;
+  }
+}
+
 /* x = (L L^T)^-1 x */
 static void chol_solve_small(int n, const double *L, double *x) {
   for (int i = 0; i < n; i++) {
@@ -169,7 +195,54 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
         return FMB_ERR_NUMERIC;
       continue;
     }
-    if (dim == 6 && nyj == 1) {
+    if (h->type == FMB_HINGE_REVOLUTE && dim > 6 && !b->moves_hinge) {
+      /* A flexible child on a revolute hinge whose modes leave the hinge point in place
+       * (root-clamped, eq. 70 with phi_t = phi_r = 0): U = [[u, 0], [0, E_s]]. Its modal
+       * rows, Ia6 dV6 + Iaa dVa + pa_a = 0, give dVa = -(G dV6 + pt) with G = Iaa^-1 Ia6 and
+       * pt = Iaa^-1 pa_a; the rigid rows then see a rigid articulated body
+       *   Ia' = I66 - I6a G,  pa' = pa6 - I6a pt
+       * on the revolute hinge alone. The same elimination as with the whole U, ordered
+       * modes first; it keeps every loop on the six rigid rows. */
+      int s = dim - 6;
+      double *Laa = L + 1, *G = IaU + 6, *pt = u + 1, *Ip = d->Irw, *x = d->abaw, u6[6];
+      for (int a = 0; a < s; a++)
+        for (int c = 0; c < s; c++)
+          Laa[a * s + c] = Ia[(6 + a) * dim + 6 + c];
+      if (chol_small(s, Laa) != 0)
+        return FMB_ERR_NUMERIC;
+      /* [G | pt] = Iaa^-1 [Ia6 | pa_a], seven right-hand sides in one sweep */
+      for (int a = 0; a < s; a++) {
+        memcpy(x + 7 * a, Ia + (6 + a) * dim, 6 * sizeof(double));
+        x[7 * a + 6] = pa[6 + a];
+      }
+      chol_solve_rows(s, Laa, x, 7);
+      for (int a = 0; a < s; a++) {
+        memcpy(G + 6 * a, x + 7 * a, 6 * sizeof(double));
+        pt[a] = x[7 * a + 6];
+      }
+      double pp6[6];
+      for (int r = 0; r < 6; r++) {
+        const double *i6a = Ia + r * dim + 6;
+        double acc = pa[r], *ip = Ip + 6 * r;
+        memcpy(ip, Ia + r * dim, 6 * sizeof(double));
+        for (int a = 0; a < s; a++) {
+          double l = i6a[a];
+          const double *g = G + 6 * a;
+          acc -= l * pt[a];
+          for (int c = 0; c < 6; c++)
+            ip[c] -= l * g[c];
+        }
+        pp6[r] = acc;
+        u6[r] = U[r * nyj];
+      }
+      double Dj;
+      if (backward_revolute_rigid(Ip, pp6, u6, beta, d->tau[h->yoff], IaU, &Dj, u, pr) != 0)
+        return FMB_ERR_NUMERIC;
+      L[0] = Dj;
+      if (p < 0)
+        continue;
+      Irank = IaU, Irank_inv = 1.0 / Dj, Ir6 = Ip, ldr = 6;
+    } else if (dim == 6 && nyj == 1) {
       /* the common case, a rigid body on a revolute hinge: U is one 6-vector */
       double Dj;
       if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dj, u, pr) != 0)
@@ -336,6 +409,26 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     }
     const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
     const double *L = d->Dfac + d->dfoff[j];
+    if (h->type == FMB_HINGE_REVOLUTE && dim > 6 && !b->moves_hinge) {
+      /* the revolute coordinate on Ia', then the modes: dVa = -(G dV6 + pt) */
+      int s = dim - 6;
+      const double *G = IaU + 6, *pt = d->uj + h->yoff + 1;
+      double acc = d->uj[h->yoff];
+      for (int r = 0; r < 6; r++)
+        acc -= IaU[r] * a[r];
+      double x0 = acc / L[0];
+      d->ydd[h->yoff] = x0;
+      for (int r = 0; r < 6; r++)
+        a[r] += U[r * nyj] * x0;
+      for (int k = 0; k < s; k++) {
+        double v = -pt[k];
+        for (int r = 0; r < 6; r++)
+          v -= G[k * 6 + r] * a[r];
+        d->ydd[h->yoff + 1 + k] = v - beta[6 + k];
+        a[6 + k] = v;
+      }
+      continue;
+    }
     if (dim == 6 && nyj == 1) {
       double acc = d->uj[h->yoff];
       for (int r = 0; r < 6; r++)

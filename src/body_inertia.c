@@ -26,14 +26,17 @@ void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo
   int s = b->nmodes;
   v3_copy(mo->S1, b->S0);
   memcpy(mo->D, b->D0, 9 * sizeof(double));
+  /* Q = Q0 + sum_j a_j C_j. (all i at once: C_j. = C[j][0..s) is contiguous) */
+  size_t n9 = 9 * (size_t)s;
+  memcpy(mo->Q, b->Q0, n9 * sizeof(double));
+  for (int j = 0; j < s; j++) {
+    const double *Cj = b->C + n9 * (size_t)j;
+    double aj = a[j];
+    for (size_t q = 0; q < n9; q++)
+      mo->Q[q] += aj * Cj[q];
+  }
   for (int i = 0; i < s; i++) {
-    double *Qi = mo->Q + 9 * i;
-    memcpy(Qi, b->Q0 + 9 * i, 9 * sizeof(double));
-    for (int j = 0; j < s; j++) {
-      const double *Cji = b->C + 9 * ((size_t)j * s + i);
-      for (int q = 0; q < 9; q++)
-        Qi[q] += a[j] * Cji[q];
-    }
+    const double *Qi = mo->Q + 9 * i;
     const double *Q0i = b->Q0 + 9 * i;
     for (int r = 0; r < 3; r++) {
       mo->S1[r] += b->Psi[r * s + i] * a[i];
@@ -101,13 +104,15 @@ void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_momen
     double Qw[3];
     m3_mulv(Qw, Qi, wb);
     double wa = v3_dot(wb, Qw) - ww * m3_trace(Qi);
+    /* sum m Phi_j x Phi_i = ax(C_ij - C_ji), precomputed as Cx_ij */
+    const double *Cx = b->Cx + 3 * (size_t)i * (size_t)s;
+    double e0 = 0, e1 = 0, e2 = 0;
     for (int j = 0; j < s; j++) {
-      /* sum m Phi_j x Phi_i = ax(C_ij - C_ji) = (X32, X13, X21) of X = C_ij - C_ji */
-      const double *Cij = b->C + 9 * ((size_t)i * s + j);
-      const double *Cji = b->C + 9 * ((size_t)j * s + i);
-      double e[3] = {Cij[7] - Cji[7], Cij[2] - Cji[2], Cij[3] - Cji[3]};
-      wa += 2.0 * da[j] * v3_dot(wb, e);
+      e0 += da[j] * Cx[3 * j];
+      e1 += da[j] * Cx[3 * j + 1];
+      e2 += da[j] * Cx[3 * j + 2];
     }
+    wa += 2.0 * (wb[0] * e0 + wb[1] * e1 + wb[2] * e2);
     w[6 + i] = wa;
   }
   /* w_v = w x (w x A S1) + 2 w x (A u) */

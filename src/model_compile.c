@@ -106,6 +106,7 @@ void fmb_model_free(fmb_model *m) {
     free(b->Psi);
     free(b->Q0);
     free(b->C);
+    free(b->Cx);
     free(b->Maa);
     free(b->omega);
     free(b->zeta);
@@ -147,14 +148,15 @@ static int compile_flexible(fmb_body *b, const fmb_body_spec *bs, const fmb_mode
   b->Psi = calloc(3 * s1, sizeof(double));
   b->Q0 = calloc(9 * s1, sizeof(double));
   b->C = calloc(9 * s1 * s1, sizeof(double));
+  b->Cx = calloc(3 * s1 * s1, sizeof(double));
   b->Maa = calloc(s1 * s1, sizeof(double));
   b->omega = calloc(s1, sizeof(double));
   b->zeta = calloc(s1, sizeof(double));
   b->phi_t = calloc(3 * s1, sizeof(double));
   b->phi_r = calloc(3 * s1, sizeof(double));
   b->tip_phi = calloc(3 * s1, sizeof(double));
-  if (!b->Psi || !b->Q0 || !b->C || !b->Maa || !b->omega || !b->zeta || !b->phi_t || !b->phi_r ||
-      !b->tip_phi) {
+  if (!b->Psi || !b->Q0 || !b->C || !b->Cx || !b->Maa || !b->omega || !b->zeta || !b->phi_t ||
+      !b->phi_r || !b->tip_phi) {
     fail(err, spec, bs->line, bs->name, "out of memory");
     err->status = FMB_ERR_NOMEM;
     return 0;
@@ -196,6 +198,16 @@ static int compile_flexible(fmb_body *b, const fmb_body_spec *bs, const fmb_mode
       }
     }
   }
+  /* Cx_ij = sum m Phi_j x Phi_i = ax(C_ij - C_ji) = (X32, X13, X21) of X = C_ij - C_ji, the
+   * Coriolis coupling of modes i and j (body_inertia.c) */
+  for (int i = 0; i < s; i++)
+    for (int j = 0; j < s; j++) {
+      const double *Cij = b->C + 9 * ((size_t)i * s + j), *Cji = b->C + 9 * ((size_t)j * s + i);
+      double *x = b->Cx + 3 * ((size_t)i * s + j);
+      x[0] = Cij[7] - Cji[7];
+      x[1] = Cij[2] - Cji[2];
+      x[2] = Cij[3] - Cji[3];
+    }
   double omax = 0;
   for (int i = 0; i < s; i++) {
     if (!isfinite(md->freq_hz[i]) || md->freq_hz[i] < 0 || !isfinite(md->zeta[i]) ||

@@ -33,6 +33,7 @@ typedef struct fmb_body {
   double *Psi;          /* [3][s] */
   double *Q0;           /* [s][9] */
   double *C;            /* [s][s][9] */
+  double *Cx;           /* [s][s][3] ax(C_ij - C_ji) = sum m Phi_j x Phi_i */
   double *Maa;          /* [s][s] */
   double *omega;        /* [s] rad/s */
   double *zeta;         /* [s] */

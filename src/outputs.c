@@ -21,12 +21,17 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
   for (int j = 0; j < m->n; j++) {
     const fmb_body *b = &m->body[j];
     const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
-    fmb_body_moments_t mo;
-    mo.Q = d->Qwork;
-    fmb_body_moments(b, a, &mo);
     double *M = d->M + m->moff[j];
-    fmb_body_mass_matrix(b, d->A + 9 * j, &mo, M);
     const double *V = d->V + b->voff;
+    if (b->nmodes == 0) {
+      double w[6]; /* the quadratic terms are not needed here */
+      fmb_body_terms_rigid(b, d->A + 9 * j, V, M, w);
+    } else {
+      fmb_body_moments_t mo;
+      mo.Q = d->Qwork;
+      fmb_body_moments(b, a, &mo);
+      fmb_body_mass_matrix(b, d->A + 9 * j, &mo, M);
+    }
     double pv[6] = {0};
     for (int r = 0; r < 6; r++)
       for (int c = 0; c < b->dim; c++)
