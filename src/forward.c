@@ -2,6 +2,7 @@
  * solve of eq. 113, plus the power of the inputs and of the damping (for the work-energy
  * balance, integrated as two extra states). */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -10,13 +11,28 @@
 #include "solver_tree.h"
 #include "stages.h"
 
-/* 1 if every x[i] is finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN one,
- * so one sum answers for the whole vector (exact; no branch per entry). */
+/* 1 if every x[i] is finite: an infinite or NaN double has all eleven exponent bits set, so
+ * exponent + 1 carries into bit 11. An integer OR over the vector (no branch per entry, no
+ * floating-point dependency chain; the compiler vectorizes it). */
 static int all_finite(const double *x, int n) {
-  double s = 0.0;
-  for (int i = 0; i < n; i++)
-    s += x[i] * 0.0;
-  return s == 0.0;
+  uint64_t bad = 0;
+  for (int i = 0; i < n; i++) {
+    uint64_t b;
+    memcpy(&b, x + i, sizeof b);
+    bad |= (((b >> 52) & 0x7ff) + 1) >> 11;
+  }
+  return bad == 0;
+}
+
+/* 1 if some x[i] is not zero (either sign) */
+static int any_nonzero(const double *x, int n) {
+  uint64_t any = 0;
+  for (int i = 0; i < n; i++) {
+    uint64_t b;
+    memcpy(&b, x + i, sizeof b);
+    any |= b << 1;
+  }
+  return any != 0;
 }
 
 static fmb_status numeric_error(fmb_error *err, double t, const char *where, const char *msg) {
@@ -66,8 +82,12 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, doub
     if (b->nmodes == 0) {
       fmb_body_terms_rigid(b, A, d->V + b->voff, M, f);
       /* f = -w + f^o (eq. 87) */
-      for (int r = 0; r < 6; r++)
-        f[r] = wr[r] - f[r];
+      if (d->wrench_any)
+        for (int r = 0; r < 6; r++)
+          f[r] = wr[r] - f[r];
+      else
+        for (int r = 0; r < 6; r++)
+          f[r] = -f[r];
       continue;
     }
     const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
@@ -104,6 +124,8 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
     for (int i = 0; i < 6 * m->n; i++)
       if (!isfinite(d->wrench[i]))
         return numeric_error(err, t, m->body[i / 6].name, "non-finite external wrench");
+  /* most runs apply no external wrench: the body terms and the power then skip them */
+  d->wrench_any = any_nonzero(d->wrench, 6 * m->n);
   return FMB_OK;
 }
 
@@ -115,12 +137,12 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
     if (h->type == FMB_HINGE_REVOLUTE)
       pin += d->tau[h->yoff] * yd[h->yoff];
     const double *V = d->V + b->voff, *wr = d->wrench + 6 * j;
-    for (int r = 0; r < 6; r++)
+    for (int r = 0; d->wrench_any && r < 6; r++)
       pin += wr[r] * V[r];
     for (int i = 0; i < b->nmodes; i++)
       pd += 2.0 * b->zeta[i] * b->omega[i] * V[6 + i] * V[6 + i];
   }
-  for (int i = 0; i < m->ny; i++)
+  for (int i = 0; d->npresc > 0 && i < m->ny; i++)
     pin += d->lambda[i] * yd[i];
   d->power_in = pin;
   d->power_damp = pd;

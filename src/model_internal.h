@@ -146,6 +146,7 @@ struct fmb_data {
   double *zbar;   /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
   double *tau;    /* [ny] generalized hinge forces f_ey (eq. 85) */
   double *wrench; /* [6n] external wrench per body, inertial (eq. 87's f_i^o) */
+  int wrench_any; /* 1 if the last inputs applied a non-zero wrench */
   double *ydd;    /* [ny] */
   double *solve_work;
   int *solve_iwork;
