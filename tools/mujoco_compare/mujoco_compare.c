@@ -6,7 +6,7 @@
  * checks that the two are the same system (accelerations at t = 0 and a 1-s integration with
  * small steps from the same state under the same constant torques), and times MuJoCo's
  * mj_forward and RK4 mj_step next to flexmb's fmb_forward and Gill fmb_step on three flexmb
- * paths (composite + tree, articulated, reference Jourdain + Gauss).
+ * paths (the default articulated one, composite + tree, reference Jourdain + Gauss).
  *
  * Mapping (PAPER_MODEL.md §3): the revolute hinge j with parent i has A_0j = A_0i D_j0 Rz(q_j)
  * and r_j = r_i + A_0i p_ij + A_0j a_j, so at q_j = 0 the child frame sits at p_ij + D_j0 a_j
@@ -539,6 +539,49 @@ static int time_mujoco(const pair_t *p, const double *st0, double h, int reps, i
   return 0;
 }
 
+/* The step ratio flexmb / MuJoCo with the two alternating batch by batch (MuJoCo's steps,
+ * then flexmb's, B times): the median of the per-batch ratios, which a drifting machine load
+ * does not bias the way it can bias two medians measured one after the other. */
+static int time_ratio_interleaved(const pair_t *p, const double *st0, const fmb_options *opt,
+                                  double h, int reps, int batches, double *ratio) {
+  const fmb_model *fm = p->fm;
+  int ns = fmb_model_nstate(fm), sreps = reps / 4 > 0 ? reps / 4 : 1, rc = 0;
+  fmb_error err;
+  fmb_data *d = fmb_data_create(fm, opt, &err);
+  fmb_stepper *stp = fmb_stepper_create(FMB_METHOD_GILL, ns);
+  mjData *md = mj_makeData(p->mm);
+  double *smp = calloc((size_t)batches, sizeof(double));
+  if (!d || !stp || !md || !smp) {
+    rc = -1;
+    goto out;
+  }
+  fmb_data_set_input(d, const_inputs, (void *)p);
+  p->mm->opt.timestep = h;
+  p->mm->opt.integrator = mjINT_RK4;
+  for (int b = 0; b < batches; b++) {
+    mj_resetData(p->mm, md);
+    state_to_mj(p, st0, md);
+    tau_to_mj(p, md);
+    double t0 = now_s();
+    for (int r = 0; r < sreps; r++)
+      mj_step(p->mm, md);
+    double tm = now_s() - t0;
+    memcpy(fmb_data_state(d), st0, sizeof(double) * (size_t)ns);
+    fmb_data_set_time(d, 0);
+    t0 = now_s();
+    for (int r = 0; r < sreps; r++)
+      rc |= fmb_step(fm, d, stp, h, &err) != FMB_OK;
+    smp[b] = (now_s() - t0) / tm;
+  }
+  *ratio = median(smp, batches);
+out:
+  free(smp);
+  mj_deleteData(md);
+  fmb_stepper_free(stp);
+  fmb_data_free(d);
+  return rc;
+}
+
 /* ------------------------------------------------------------------------------------------
  * Driver
  * ---------------------------------------------------------------------------------------- */
@@ -551,7 +594,8 @@ static void usage(void) {
          "from the initial state under the torques at t = 0 held constant, flexmb RK4 and\n"
          "Gill against MuJoCo RK4 with h = 1e-2 and 1e-3), then times mj_forward and the RK4\n"
          "mj_step against fmb_forward and the Gill fmb_step (median over B batches, default\n"
-         "31, of N calls, default 2000; steps N/4) on the fast, articulated and reference\n"
+         "31, of N calls, default 2000; steps N/4) on the default (articulated), composite\n"
+         "+ tree and reference paths, and the step ratio with the two alternating.\n"
          "paths. --check-only skips the timing and exits 1 when the h = 1e-3 RK4 hinge\n"
          "angles or base position differ by more than TOL (default 1e-6). --xml writes the\n"
          "generated MJCF.\n",
@@ -656,15 +700,17 @@ int main(int argc, char **argv) {
   int agree = tc[1].hinge_abs <= tol && tc[1].base_pos_abs <= tol;
 
   times_t tm = {0}, tfast = {0}, taba = {0}, tref = {0};
+  double ratio_il = 0;
   if (!check_only) {
     fmb_options fast = sc->options, aba = sc->options, ref = sc->options;
     fast.assembly = FMB_ASSEMBLY_COMPOSITE, fast.solver = FMB_SOLVER_TREE;
-    aba.assembly = FMB_ASSEMBLY_ARTICULATED;
+    aba.assembly = FMB_ASSEMBLY_ARTICULATED; /* the default path */
     ref.assembly = FMB_ASSEMBLY_JOURDAIN, ref.solver = FMB_SOLVER_GAUSS;
     rc |= time_mujoco(&p, st0, sc->dt, reps, batches, &tm);
-    rc |= time_flexmb(&p, st0, &fast, sc->dt, reps, batches, &tfast);
     rc |= time_flexmb(&p, st0, &aba, sc->dt, reps, batches, &taba);
+    rc |= time_flexmb(&p, st0, &fast, sc->dt, reps, batches, &tfast);
     rc |= time_flexmb(&p, st0, &ref, sc->dt, reps, batches, &tref);
+    rc |= time_ratio_interleaved(&p, st0, &aba, sc->dt, reps, batches, &ratio_il);
     if (rc) {
       fprintf(stderr, "flexmb_vs_mujoco: %s: a timed path failed\n", path);
       free(jnt), free(tau), free(wr);
@@ -690,15 +736,16 @@ int main(int argc, char **argv) {
     printf(",\n  \"tolerance\": %.1e, \"pass\": %s}", tol, agree ? "true" : "false");
     if (!check_only)
       printf(",\n \"timing_us\": {\"mujoco\": {\"forward\": %.4f, \"rk4_step\": %.4f}, "
-             "\"fast\": {\"forward\": %.4f, \"gill_step\": %.4f}, \"articulated\": {\"forward\": "
-             "%.4f, \"gill_step\": %.4f}, \"reference\": {\"forward\": %.4f, \"gill_step\": "
-             "%.4f}},\n \"ratio_flexmb_over_mujoco\": {\"fast\": {\"forward\": %.3f, \"step\": "
-             "%.3f}, \"articulated\": {\"forward\": %.3f, \"step\": %.3f}, \"reference\": "
-             "{\"forward\": %.3f, \"step\": %.3f}}",
+             "\"composite\": {\"forward\": %.4f, \"gill_step\": %.4f}, \"articulated\": "
+             "{\"forward\": %.4f, \"gill_step\": %.4f}, \"reference\": {\"forward\": %.4f, "
+             "\"gill_step\": %.4f}},\n \"default_path\": \"articulated\",\n "
+             "\"ratio_flexmb_over_mujoco\": {\"composite\": {\"forward\": %.3f, \"step\": "
+             "%.3f}, \"articulated\": {\"forward\": %.3f, \"step\": %.3f, "
+             "\"step_interleaved\": %.3f}, \"reference\": {\"forward\": %.3f, \"step\": %.3f}}",
              tm.forward_us, tm.step_us, tfast.forward_us, tfast.step_us, taba.forward_us,
              taba.step_us, tref.forward_us, tref.step_us, tfast.forward_us / tm.forward_us,
              tfast.step_us / tm.step_us, taba.forward_us / tm.forward_us, taba.step_us / tm.step_us,
-             tref.forward_us / tm.forward_us, tref.step_us / tm.step_us);
+             ratio_il, tref.forward_us / tm.forward_us, tref.step_us / tm.step_us);
     printf("}\n");
   } else {
     printf("scenario %s: ny = %d; MuJoCo %s model: %d bodies, nv = %d\n", path, ny,
@@ -723,15 +770,19 @@ int main(int argc, char **argv) {
              "step/MuJoCo");
       printf("  %-37s %12.3f %12.3f %10s %10s\n", "MuJoCo mj_forward / mj_step RK4", tm.forward_us,
              tm.step_us, "1", "1");
-      const times_t *tt[3] = {&tfast, &taba, &tref};
-      static const char *nm[3] = {"flexmb fast (composite + tree), Gill",
-                                  "flexmb articulated, Gill",
+      const times_t *tt[3] = {&taba, &tfast, &tref};
+      static const char *nm[3] = {"flexmb default (articulated), Gill",
+                                  "flexmb composite + tree, Gill",
                                   "flexmb reference (Jourdain + Gauss)"};
       for (int k = 0; k < 3; k++)
         printf("  %-37s %12.3f %12.3f %10.2f %10.2f\n", nm[k], tt[k]->forward_us, tt[k]->step_us,
                tt[k]->forward_us / tm.forward_us, tt[k]->step_us / tm.step_us);
-      printf("  target: flexmb Gill step <= 0.5 x MuJoCo RK4 step (%.3f us): fast path %s\n",
-             0.5 * tm.step_us, tfast.step_us <= 0.5 * tm.step_us ? "meets it" : "misses it");
+      printf("  step ratio with MuJoCo and flexmb (default path) alternating batch by batch: "
+             "%.2f\n",
+             ratio_il);
+      printf("  target: flexmb Gill step <= 0.5 x MuJoCo RK4 step (%.3f us): default path %s\n",
+             0.5 * tm.step_us,
+             taba.step_us <= 0.5 * tm.step_us && ratio_il <= 0.5 ? "meets it" : "misses it");
     }
   }
   free(jnt), free(tau), free(wr);
