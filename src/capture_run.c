@@ -865,9 +865,7 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   double tf = ro && ro->t_final_set ? ro->t_final : sc->t_final;
   int every = ro && ro->output_every_set ? ro->output_every : sc->output_every;
   fmb_method method = ro && ro->method_set ? ro->method : sc->method;
-  fmb_options opt = sc->options;
-  if (ro && ro->solver_set)
-    opt.solver = ro->solver;
+  fmb_options opt = fmb_run_path(&sc->options, ro);
   if (!(dt > 0) || !(tf > 0) || every < 1)
     return run_fail(err, FMB_ERR_INPUT, "dt", "dt and t_final must be > 0, output_every >= 1");
   char msg[1400];

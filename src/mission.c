@@ -507,11 +507,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   lo.dt = dt;
   lo.control_dt = ms->control_dt > 0 ? ms->control_dt : dt;
   lo.method = ro && ro->method_set ? ro->method : sc->method;
-  lo.options = sc->options;
-  if (ro && ro->solver_set)
-    lo.options.solver = ro->solver;
-  if (ro && ro->assembly_set)
-    lo.options.assembly = ro->assembly;
+  lo.options = fmb_run_path(&sc->options, ro);
   if (!(dt > 0) || !(tf > 0) || every < 1)
     return run_fail(err, FMB_ERR_INPUT, sc->file, "dt", "dt and t_final must be > 0%.0s", 0);
   if (lo.method != FMB_METHOD_GILL && lo.method != FMB_METHOD_RK4)

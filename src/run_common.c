@@ -1,5 +1,6 @@
 /* Internal helpers shared by the run drivers and the CSV readers (see run_common.h). */
 #include "run_common.h"
+#include "flexmb/run.h"
 
 #include <ctype.h>
 #include <string.h>
@@ -102,4 +103,16 @@ char *fmb_csv_trim(char *s) {
     s++;
   }
   return s;
+}
+
+fmb_options fmb_run_path(const fmb_options *scenario, const fmb_run_options *ro) {
+  fmb_options o = *scenario;
+  if (ro && ro->solver_set) {
+    o.solver = ro->solver;
+    if (!ro->assembly_set && o.assembly == FMB_ASSEMBLY_ARTICULATED)
+      o.assembly = FMB_ASSEMBLY_COMPOSITE;
+  }
+  if (ro && ro->assembly_set)
+    o.assembly = ro->assembly;
+  return o;
 }

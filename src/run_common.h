@@ -12,6 +12,12 @@
 
 #include "flexmb/flexmb.h"
 
+/* The computational path of a run: the scenario's options with the run options' solver and
+ * assembly applied. A solver chosen without an assembly asks for a path that solves Z, so
+ * the articulated default (which forms no Z) gives way to the composite assembly. */
+struct fmb_run_options;
+fmb_options fmb_run_path(const fmb_options *scenario, const struct fmb_run_options *ro);
+
 /* Monotonic wall-clock time in seconds (for the reports' wall_s). */
 double fmb_now_s(void);
 

@@ -585,7 +585,7 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
   }
   fmb_options_default(&sc->options);
   {
-    /* solver: gauss | cholesky | tree; assembly: composite | jourdain */
+    /* solver: gauss | cholesky | tree; assembly: composite | jourdain | articulated */
     static const char *const solvers[] = {"gauss", "cholesky", "tree"};
     static const char *const assemblies[] = {"composite", "jourdain", "articulated"};
     char buf[32];
@@ -611,6 +611,10 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
         return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
                              "assembly must be composite, jourdain or articulated");
       sc->options.assembly = (fmb_assembly_kind)k;
+    } else if (fmb_yaml_get(root, "solver", &line)) {
+      /* a solver without an assembly: a path that solves Z (the articulated default forms
+       * none) */
+      sc->options.assembly = FMB_ASSEMBLY_COMPOSITE;
     }
   }
   double eps;

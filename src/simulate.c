@@ -158,11 +158,7 @@ fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, c
   double dt = ro && ro->dt_set ? ro->dt : sc->dt;
   double tf = ro && ro->t_final_set ? ro->t_final : sc->t_final;
   int every = ro && ro->output_every_set ? ro->output_every : sc->output_every;
-  fmb_options opt = sc->options;
-  if (ro && ro->solver_set)
-    opt.solver = ro->solver;
-  if (ro && ro->assembly_set)
-    opt.assembly = ro->assembly;
+  fmb_options opt = fmb_run_path(&sc->options, ro);
   fmb_method method = ro && ro->method_set ? ro->method : sc->method;
   double rtol = ro && ro->rtol_set ? ro->rtol : sc->rtol;
   double atol = ro && ro->atol_set ? ro->atol : sc->atol;

@@ -6,6 +6,8 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "flexmb/run.h"
+#include "run_common.h"
 #include "testerror.h"
 #include "testutil.h"
 
@@ -31,6 +33,8 @@ static void test_ok(void) {
   CHECK(strstr(sc->file, "scen_ok.yaml") && strstr(sc->model_file, "data/model_ok.yaml"));
   CHECK(sc->t_final == 2.5 && sc->dt == 0.005 && sc->output_every == 4);
   CHECK(sc->method == FMB_METHOD_RK4 && sc->options.solver == FMB_SOLVER_CHOLESKY);
+  /* a solver without an assembly asks for a path that solves Z */
+  CHECK(sc->options.assembly == FMB_ASSEMBLY_COMPOSITE);
   CHECK(sc->options.refine_eps == 1e-10 && sc->options.refine_max_iter == 7);
   fmb_options def;
   fmb_options_default(&def);
@@ -83,6 +87,7 @@ static void check_verification(const char *path, int n_wings, int ny_expected) {
   CHECK(ny == ny_expected);
   CHECK(sc->t_final == 20 && sc->dt == 0.01 && sc->output_every == 1);
   CHECK(sc->method == FMB_METHOD_GILL && sc->options.solver == FMB_SOLVER_GAUSS);
+  CHECK(sc->options.assembly == FMB_ASSEMBLY_ARTICULATED); /* the default path */
   CHECK(sc->n_columns == 0);
   const double theta0[7] = {60, 90, 0, -60, 0, -30, 110};
   for (int i = 0; i < 7; i++) {
@@ -156,7 +161,29 @@ static void test_errors(void) {
   check_error(&e, FMB_ERR_INPUT, "scen_missing_model.yaml", 4, "no_such_model.yaml");
 }
 
+/* The run options' path: a solver alone selects the composite assembly (the articulated
+ * default forms no Z); an assembly given with it is kept. */
+static void test_run_path(void) {
+  fmb_options base;
+  fmb_options_default(&base);
+  CHECK(base.assembly == FMB_ASSEMBLY_ARTICULATED);
+  fmb_run_options ro;
+  fmb_run_options_default(&ro);
+  fmb_options o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_ARTICULATED);
+  ro.solver_set = 1, ro.solver = FMB_SOLVER_GAUSS;
+  o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_COMPOSITE && o.solver == FMB_SOLVER_GAUSS);
+  ro.assembly_set = 1, ro.assembly = FMB_ASSEMBLY_JOURDAIN;
+  o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_JOURDAIN && o.solver == FMB_SOLVER_GAUSS);
+  ro.solver_set = 0, ro.assembly = FMB_ASSEMBLY_ARTICULATED;
+  o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_ARTICULATED);
+}
+
 int main(void) {
+  test_run_path();
   test_ok();
   check_verification(SCEN("V1.yaml"), 2, 15);
   check_verification(SCEN("V2.yaml"), 4, 17);
