@@ -28,7 +28,8 @@ void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo
   memcpy(mo->D, b->D0, 9 * sizeof(double));
   /* Q = Q0 + sum_j a_j C_j. (all i at once: C_j. = C[j][0..s) is contiguous) */
   size_t n9 = 9 * (size_t)s;
-  memcpy(mo->Q, b->Q0, n9 * sizeof(double));
+  if (s > 0) /* a rigid body has no modal arrays */
+    memcpy(mo->Q, b->Q0, n9 * sizeof(double));
   for (int j = 0; j < s; j++) {
     const double *Cj = b->C + n9 * (size_t)j;
     double aj = a[j];
