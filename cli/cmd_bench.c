@@ -247,12 +247,17 @@ static int chain_scaling(int json, int reps, int batches) {
     double tf = time_forward(m, &fast, r, batches), tc = time_forward(m, &cg, r, batches);
     double ta = time_forward(m, &aba, r, batches);
     double tr = Ns[c] <= 100 ? time_forward(m, &ref, r > 10 ? r / 10 : 1, batches) : -1;
+    char trs[32]; /* the reference path is not timed beyond N = 100 (seconds per call) */
+    if (tr >= 0)
+      snprintf(trs, sizeof trs, "%.3f", tr);
+    else
+      snprintf(trs, sizeof trs, json ? "null" : "-");
     if (json)
       printf("%s\"%d\": {\"composite_tree_us\": %.3f, \"articulated_us\": %.3f, "
-             "\"composite_gauss_us\": %.3f, \"reference_us\": %.3f}",
-             c ? ", " : "", Ns[c], tf, ta, tc, tr);
+             "\"composite_gauss_us\": %.3f, \"reference_us\": %s}",
+             c ? ", " : "", Ns[c], tf, ta, tc, trs);
     else
-      printf("%6d %14.2f %12.2f %16.2f %12.2f\n", Ns[c], tf, ta, tc, tr);
+      printf("%6d %14.2f %12.2f %16.2f %12s\n", Ns[c], tf, ta, tc, trs);
     fmb_model_free(m);
   }
   if (json)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Instruction counts (valgrind --tool=callgrind) per forward-dynamics evaluation and per Gill
-# step, per pipeline stage, for the fast, articulated and reference paths of flexmb:
+# step, per pipeline stage, for the articulated (default), composite and reference paths of flexmb:
 # a machine-independent, repeatable complement to `flexmb bench` (docs/performance.md).
 #
 # usage: tools/callgrind_count.sh [-B BUILD_DIR] [-n N] [--json] [SCENARIO.yaml...]
@@ -67,9 +67,9 @@ nstep=$(( n / 4 > 0 ? n / 4 : 1 ))
 rows=()
 for sc in "${scen[@]}"; do
   label="$(basename "$sc" .yaml)"
-  count "$sc" fast forward 0 "$tmp/f_0" # baseline: load, compile, create; no evaluation
+  count "$sc" articulated forward 0 "$tmp/f_0" # baseline: load, compile, create; no evaluation
   cp "$tmp/f_0" "$tmp/s_0"
-  for path in fast articulated reference; do
+  for path in articulated composite reference; do
     count "$sc" "$path" forward "$n" "$tmp/f_n"
     count "$sc" "$path" step "$nstep" "$tmp/s_n"
     fwd=$(per "$tmp/f_n" "$tmp/f_0" fmb_forward "$n")
@@ -108,7 +108,7 @@ else
     set -- $r
     printf '%-8s %-12s %9s %9s %7s %9s %9s %11s %9s %7s %10s\n' "$@"
   done
-  echo "assembly = fmb_stage_assemble_composite (fast) or fmb_stage_assemble (reference);"
+  echo "assembly = fmb_stage_assemble_composite (composite) or fmb_stage_assemble (reference);"
   echo "solve = fmb_tree_ldl_solve or fmb_solve_gauss; other = the rest of fmb_forward"
   echo "(state checks, power of the inputs, copies); inputs = the scenario's signals."
 fi

@@ -1,10 +1,10 @@
-/* flexmb_perf_driver SCENARIO.yaml fast|articulated|reference forward|step N
+/* flexmb_perf_driver SCENARIO.yaml articulated|composite|reference forward|step N
  *
  * Runs N forward-dynamics evaluations at the scenario's initial state, or N Gill steps of
  * the scenario's dt from it, on one computational path, and nothing else: a fixed workload
  * for instruction counts (tools/callgrind_count.sh, docs/performance.md).
- *   fast:        composite-body assembly + tree L^T D L
- *   articulated: O(n) articulated-body recursion
+ *   articulated: O(n) articulated-body recursion (the default path)
+ *   composite:   composite-body assembly + tree L^T D L ("fast" is accepted too)
  *   reference:   eq. 98-102 term by term + complete-pivot Gauss with refinement
  */
 #include <stdio.h>
@@ -16,7 +16,8 @@
 int main(int argc, char **argv) {
   if (argc != 5) {
     fprintf(stderr,
-            "usage: flexmb_perf_driver SCENARIO.yaml fast|articulated|reference forward|step N\n");
+            "usage: flexmb_perf_driver SCENARIO.yaml articulated|composite|reference forward|step "
+            "N\n");
     return 2;
   }
   fmb_error err;
@@ -27,7 +28,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   fmb_options o = sc->options;
-  if (!strcmp(argv[2], "fast"))
+  if (!strcmp(argv[2], "composite") || !strcmp(argv[2], "fast"))
     o.assembly = FMB_ASSEMBLY_COMPOSITE, o.solver = FMB_SOLVER_TREE;
   else if (!strcmp(argv[2], "articulated"))
     o.assembly = FMB_ASSEMBLY_ARTICULATED;
