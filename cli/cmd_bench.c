@@ -114,6 +114,7 @@ out:
 /* A generated serial chain: free base B1 and N revolute links, axes alternating by D0 = P1. */
 /* Synthetic modal data of one flexible link along z (length 0.5 m, 10 nodes, s modes) with an
  * attachment at its far end for the next hinge. */
+#define FMB_BENCH_MAX_LINK_MODES 8 /* the synthetic link's 10 nodes carry at most 8 shapes */
 static fmb_modal *flex_link_modes(int s) {
   fmb_modal *md = fmb_modal_alloc(10, s);
   if (!md || fmb_modal_alloc_attachments(md, 1) != FMB_OK) {
@@ -221,7 +222,7 @@ static double time_forward(const fmb_model *m, const fmb_options *o, int reps, i
 
 /* Scaling with the chain length: the composite assembly and the tree solve are O(n^2) for a
  * chain (every pair of links shares a path), the term-by-term assembly O(n^3). */
-static int chain_scaling(int json, int reps, int batches) {
+static int chain_scaling(int json, int reps, int batches, int smodes) {
   static const int Ns[6] = {5, 10, 20, 50, 100, 200};
   if (json)
     printf(", \"chain_scaling\": {");
@@ -261,12 +262,12 @@ static int chain_scaling(int json, int reps, int batches) {
     fmb_model_free(m);
   }
   if (json)
-    printf("}, \"flexible_chain_scaling\": {");
+    printf("}, \"flexible_chain_modes\": %d, \"flexible_chain_scaling\": {", smodes);
   else
-    printf("\nflexible chain (free base + N flexible links, 2 modes each), forward evaluation in "
-           "us\n%6s %6s %14s %12s\n",
-           "N", "ny", "composite+tree", "articulated");
-  fmb_modal *md = flex_link_modes(2);
+    printf("\nflexible chain (free base + N flexible links, %d modes each), forward evaluation "
+           "in us\n%6s %6s %14s %12s\n",
+           smodes, "N", "ny", "composite+tree", "articulated");
+  fmb_modal *md = flex_link_modes(smodes);
   if (!md)
     return 5;
   for (int c = 0; c < 6; c++) {
@@ -381,7 +382,7 @@ static int node_scaling(int json, int reps, int batches) {
 }
 
 int fmb_cli_bench(int argc, char **argv) {
-  int json = 0, reps = 2000, batches = 31, scaling = 0, chains = 0;
+  int json = 0, reps = 2000, batches = 31, scaling = 0, chains = 0, smodes = 2;
   const char *paths[64];
   int np = 0;
   for (int i = 1; i < argc; i++) {
@@ -393,9 +394,15 @@ int fmb_cli_bench(int argc, char **argv) {
       chains = 1;
     else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
       reps = atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+    else if (!strcmp(argv[i], "--chain-modes") && i + 1 < argc) {
+      smodes = atoi(argv[++i]);
+      if (smodes < 1 || smodes > FMB_BENCH_MAX_LINK_MODES) {
+        fprintf(stderr, "flexmb bench: --chain-modes must be 1..%d\n", FMB_BENCH_MAX_LINK_MODES);
+        return 2;
+      }
+    } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
       printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n"
-             "                    [--chain-scaling]\n\n"
+             "                    [--chain-scaling] [--chain-modes S]\n\n"
              "For each scenario (default: V1, V2, V3, V3_5modes and V3_10modes of\n"
              "models/scenarios: the post-impact system with 3, 5 and 10 modes per wing),\n"
              "times one forward-dynamics evaluation (kinematics, body terms, assembly, solve)\n"
@@ -414,7 +421,7 @@ int fmb_cli_bench(int argc, char **argv) {
              "nodes per wing (synthetic modal data, 3 modes): the modal inertia invariants are\n"
              "precomputed, so the time per evaluation must not grow with the node count.\n"
              "--chain-scaling times generated serial chains of N = 5..200 rigid links, and of\n"
-             "N flexible links with 2 modes each, on each path.\n",
+             "N flexible links with S modes each (--chain-modes, default 2), on each path.\n",
              batches);
       return 0;
     } else if (argv[i][0] == '-') {
@@ -518,7 +525,7 @@ int fmb_cli_bench(int argc, char **argv) {
     printf("}");
   rc = scaling ? node_scaling(json, reps, batches) : 0;
   if (!rc && chains)
-    rc = chain_scaling(json, reps, batches);
+    rc = chain_scaling(json, reps, batches, smodes);
   if (json)
     printf("}\n");
   return rc;
