@@ -476,7 +476,7 @@ fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {sc->file, err, NULL, NULL};
+  fmb_yaml y = {sc->file, err, NULL, NULL, NULL};
   mission_defaults(sc, ms);
   if (!fmb_scenario_has_mission(sc))
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");

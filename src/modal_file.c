@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "modal_read.h"
 #include "yaml_read.h"
 
 void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
@@ -263,8 +264,141 @@ static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_
   return FMB_OK;
 }
 
+/* ---------------------------------------------------------------------------------------
+ * The bulk tables (nodes, modes) without a YAML node per number
+ *
+ * A 2000-node file holds some 40,000 numbers; as a YAML document each is a node, and the
+ * tree of a 0.4 MB file takes about 15 MB (a fresh process pays for it in page faults). So
+ * the loader first reads the two tables straight from the text when they have the layout
+ * fmb_modal_write gives them, one flow sequence of plain decimals per line:
+ *     nodes:            # (a comment may follow)
+ *       - [x, y, z, m]
+ * then blanks those lines (newlines kept, so every line number stays) and parses the rest
+ * as YAML. Anything else (another layout, a quoted or non-decimal value, a row of the wrong
+ * length or count, a mass <= 0) makes it parse the whole file as YAML instead, which gives
+ * the same data, or the same message for the same fault.
+ * ------------------------------------------------------------------------------------- */
+
+typedef struct bulk_table {
+  int found; /* 1 when read from the text */
+  int line;  /* the key's line */
+  int nrows, ncols;
+  double *v; /* [nrows][ncols] */
+} bulk_table;
+
+/* start of the line after p (or end) */
+static char *next_line(char *p, char *end) {
+  while (p < end && *p != '\n')
+    p++;
+  return p < end ? p + 1 : end;
+}
+
+/* the row "  - [a, b, ...]" (optional trailing comment) starting at p, ending before eol:
+ * count its values, and store them when out is not NULL; -1 if it is not such a row */
+static int bulk_row(const char *p, const char *eol, double *out) {
+  while (p < eol && *p == ' ')
+    p++;
+  if (eol - p < 4 || p[0] != '-' || p[1] != ' ')
+    return -1;
+  p += 2;
+  while (p < eol && *p == ' ')
+    p++;
+  if (p >= eol || *p != '[')
+    return -1;
+  p++;
+  int n = 0;
+  for (;;) {
+    while (p < eol && *p == ' ')
+      p++;
+    if (p < eol && *p == ']' && n == 0) {
+      p++;
+      break;
+    }
+    const char *t = p;
+    while (p < eol && *p != ',' && *p != ']' && *p != ' ')
+      p++;
+    double v;
+    if (!fmb_number_plain(t, (size_t)(p - t), &v))
+      return -1;
+    if (out)
+      out[n] = v;
+    n++;
+    while (p < eol && *p == ' ')
+      p++;
+    if (p < eol && *p == ',') {
+      p++;
+      continue;
+    }
+    if (p < eol && *p == ']') {
+      p++;
+      break;
+    }
+    return -1;
+  }
+  while (p < eol && *p == ' ')
+    p++;
+  return p == eol || *p == '#' ? n : -1;
+}
+
+/* Find the top-level key `key:` in text, read its rows into b and blank them. 0 if the key
+ * or its layout is not the expected one (nothing is changed then). */
+static int bulk_read(char *text, size_t len, const char *key, bulk_table *b) {
+  char *end = text + len, *p = text;
+  size_t kl = strlen(key);
+  int line = 1;
+  for (; p < end; p = next_line(p, end), line++) {
+    if (strncmp(p, key, kl) || p + kl >= end || p[kl] != ':')
+      continue;
+    const char *q = p + kl + 1;
+    while (q < end && *q == ' ')
+      q++;
+    if (q < end && *q != '\n' && *q != '#')
+      return 0; /* a value on the key's line: not the table layout */
+    break;
+  }
+  if (p >= end)
+    return 0;
+  b->line = line;
+  char *first = next_line(p, end), *r = first;
+  int rows = 0, cols = -1;
+  for (; r < end; r = next_line(r, end)) {
+    char *eol = r;
+    while (eol < end && *eol != '\n')
+      eol++;
+    int n = bulk_row(r, eol, NULL);
+    if (n < 0)
+      break;
+    if (cols >= 0 && n != cols)
+      return 0;
+    cols = n;
+    rows++;
+  }
+  /* the table must end at the next top-level key, a top-level comment or the end */
+  if (rows == 0 || (r < end && (*r == ' ' || *r == '-' || *r == '\n')))
+    return 0;
+  b->v = malloc(sizeof(double) * ((size_t)rows * (size_t)cols + 1));
+  if (!b->v)
+    return 0;
+  b->nrows = rows;
+  b->ncols = cols;
+  int k = 0;
+  for (char *q = first; k < rows; q = next_line(q, end), k++) {
+    char *eol = q;
+    while (eol < end && *eol != '\n')
+      eol++;
+    bulk_row(q, eol, b->v + (size_t)k * (size_t)cols);
+    memset(q, ' ', (size_t)(eol - q)); /* the line stays, empty */
+  }
+  b->found = 1;
+  return 1;
+}
+
+/* nodes, modes: the tables read from the text (found), or NULL to read them from the
+ * document. *fallback = 1 when the tables do not fit the header (read the whole file as
+ * YAML for the exact message). */
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
-                             int *modes_line) {
+                             int *modes_line, const bulk_table *nodes, const bulk_table *modes,
+                             int *fallback) {
   static const char *const keys[] = {
       "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
       "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",   NULL};
@@ -318,6 +452,27 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
   if (!st)
     st = read_attachments(y, root, m);
 
+  if (!st && nodes) {
+    /* the tables from the text: they must fit n_nodes, n_modes and have positive masses */
+    int ok = nodes->nrows == nn && nodes->ncols == 4 && modes->nrows == nn &&
+             (modes->ncols == 3 * s || (s == 0 && modes->ncols == 0));
+    for (int k = 0; ok && k < nn; k++) {
+      const double *row = nodes->v + 4 * (size_t)k;
+      for (int r = 0; r < 3; r++)
+        m->node_pos[3 * k + r] = row[r];
+      m->node_mass[k] = row[3];
+      ok = row[3] > 0;
+    }
+    if (ok) {
+      if (s > 0)
+        memcpy(m->phi, modes->v, sizeof(double) * (size_t)nn * 3 * (size_t)s);
+      *modes_line = modes->line;
+      *out = m;
+      return FMB_OK;
+    }
+    *fallback = 1;
+    st = FMB_ERR_INPUT;
+  }
   if (!st)
     st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &line);
   if (!st) {
@@ -465,19 +620,89 @@ static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
   return FMB_OK;
 }
 
-fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in, fmb_error *err) {
+/* The whole file as text (NUL-terminated, *len bytes), or NULL. */
+static char *read_text(const char *path, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp)
+    return NULL;
+  char *buf = NULL;
+  size_t cap = 0, n = 0;
+  for (;;) {
+    if (n + 65536 + 1 > cap) {
+      size_t nc = cap ? 2 * cap : 262144;
+      char *b = realloc(buf, nc);
+      if (!b) {
+        free(buf);
+        fclose(fp);
+        return NULL;
+      }
+      buf = b, cap = nc;
+    }
+    size_t got = fread(buf + n, 1, 65536, fp);
+    n += got;
+    if (got < 65536)
+      break;
+  }
+  int bad = ferror(fp);
+  fclose(fp);
+  if (bad) {
+    free(buf);
+    return NULL;
+  }
+  buf[n] = '\0';
+  *len = n;
+  return buf;
+}
+
+/* Open the document, the bulk tables read from the text first when fast is 1 and they have
+ * the plain layout (nodes->found, modes->found). */
+static fmb_status open_modal(fmb_yaml *y, const char *path, int fast, bulk_table *nodes,
+                             bulk_table *modes, fmb_error *err, struct fy_node **root) {
+  size_t len = 0;
+  char *text = fast ? read_text(path, &len) : NULL;
+  if (text && !strchr(text, '\r') && strlen(text) == len && bulk_read(text, len, "nodes", nodes)) {
+    if (!bulk_read(text, len, "modes", modes)) {
+      /* put the nodes table back: read the whole file as YAML */
+      free(nodes->v);
+      memset(nodes, 0, sizeof *nodes);
+      free(text);
+      text = NULL;
+    }
+  } else {
+    free(text);
+    text = NULL;
+  }
+  if (text)
+    return fmb_yaml_open_text(y, path, text, len, err, root);
+  return fmb_yaml_open(y, path, err, root);
+}
+
+fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *opt_in, int fast,
+                               fmb_error *err) {
   fmb_modal_load_options opt;
   fmb_yaml y;
   struct fy_node *root;
   fmb_modal *m = NULL;
-  int modes_line = 0;
+  int modes_line = 0, fallback = 0;
+  bulk_table nodes = {0}, modes = {0};
   if (opt_in)
     opt = *opt_in;
   else
     fmb_modal_load_options_default(&opt);
-  if (fmb_yaml_open(&y, path, err, &root))
-    return NULL;
-  fmb_status st = read_modal(&y, root, &m, &modes_line);
+  if (open_modal(&y, path, fast, &nodes, &modes, err, &root)) {
+    free(nodes.v), free(modes.v);
+    /* a syntax error in the blanked text is also one in the file: say it of the file */
+    return nodes.found ? fmb_modal_load_path(path, opt_in, 0, err) : NULL;
+  }
+  fmb_status st = read_modal(&y, root, &m, &modes_line, nodes.found ? &nodes : NULL,
+                             nodes.found ? &modes : NULL, &fallback);
+  free(nodes.v), free(modes.v);
+  if (st && (fallback || nodes.found)) {
+    /* the tables did not fit, or a message would name a line of the blanked text: read the
+     * whole file as YAML, which finds the same data or gives the exact message */
+    fmb_yaml_close(&y);
+    return fmb_modal_load_path(path, opt_in, 0, err);
+  }
   if (!st && opt.n_modes >= 0 && opt.n_modes != m->n_modes) {
     if (opt.n_modes > m->n_modes) {
       int line = 0;
@@ -502,6 +727,10 @@ fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt_in
     return NULL;
   }
   return m;
+}
+
+fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err) {
+  return fmb_modal_load_path(path, opt, 1, err);
 }
 
 fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror) {
@@ -583,7 +812,7 @@ static int all_finite(const double *v, size_t n) {
 
 fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *comment,
                            fmb_error *err) {
-  fmb_yaml y = {path, err, NULL, NULL};
+  fmb_yaml y = {path, err, NULL, NULL, NULL};
   if (!m || m->n_nodes < 1 || m->n_modes < 0)
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
   size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;

@@ -577,7 +577,7 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL, NULL};
+  fmb_yaml y = {path, err, NULL, NULL, NULL};
   if (!path) {
     fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no model file given");
     return NULL;

@@ -95,7 +95,7 @@ static int csv_split(char *line, char **fields, int maxf) {
 
 static fmb_status read_table(const fmb_yaml *y, const char *path, const char *column, int yline,
                              const char *where, fmb_signal **out) {
-  fmb_yaml c = {path, y->err, NULL, NULL}; /* errors inside the CSV name the CSV */
+  fmb_yaml c = {path, y->err, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
   FILE *fp = fopen(path, "r");
   if (!fp)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where, "cannot open table file '%s': %s", path,

@@ -26,16 +26,21 @@ fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const c
   return status;
 }
 
-fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root) {
+/* text: NULL to read path, or the file's text (malloc'd, len bytes; the document takes it) */
+static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
+                            struct fy_node **root) {
   y->file = path;
   y->err = err;
   y->doc = NULL;
   y->user = NULL;
+  y->text = NULL;
   *root = NULL;
-  FILE *fp = fopen(path, "rb");
-  if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot open file: %s", strerror(errno));
-  fclose(fp);
+  if (!text) {
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot open file: %s", strerror(errno));
+    fclose(fp);
+  }
 
   /* Collect libfyaml's diagnostics instead of letting it print them. */
   struct fy_diag_cfg dcfg;
@@ -43,14 +48,18 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct f
   dcfg.fp = NULL;
   dcfg.colorize = false;
   struct fy_diag *diag = fy_diag_create(&dcfg);
-  if (!diag)
+  if (!diag) {
+    free(text);
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory creating parser");
+  }
   fy_diag_set_collect_errors(diag, true);
   struct fy_parse_cfg pcfg;
   memset(&pcfg, 0, sizeof pcfg);
   pcfg.flags = FYPCF_QUIET; /* duplicate keys stay errors */
   pcfg.diag = diag;
-  y->doc = fy_document_build_from_file(&pcfg, path);
+  y->text = text; /* the document reads it in place; freed by fmb_yaml_close */
+  y->doc = text ? fy_document_build_from_string(&pcfg, text, len)
+                : fy_document_build_from_file(&pcfg, path);
   if (!y->doc) {
     void *it = NULL;
     struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
@@ -61,6 +70,8 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct f
     else
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "file is empty or holds no YAML document");
     fy_diag_destroy(diag);
+    free(y->text);
+    y->text = NULL;
     return st;
   }
   fy_diag_destroy(diag);
@@ -76,10 +87,21 @@ fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct f
   return FMB_OK;
 }
 
+fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root) {
+  return yaml_open(y, path, NULL, 0, err, root);
+}
+
+fmb_status fmb_yaml_open_text(fmb_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
+                              struct fy_node **root) {
+  return yaml_open(y, path, text, len, err, root);
+}
+
 void fmb_yaml_close(fmb_yaml *y) {
   if (y->doc)
     fy_document_destroy(y->doc);
   y->doc = NULL;
+  free(y->text);
+  y->text = NULL;
 }
 
 void *fmb_yaml_load(const char *path, fmb_error *err, const char *what, size_t size,
@@ -88,7 +110,7 @@ void *fmb_yaml_load(const char *path, fmb_error *err, const char *what, size_t s
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL, NULL};
+  fmb_yaml y = {path, err, NULL, NULL, NULL};
   if (!path || strlen(path) >= FMB_PATH_MAX) {
     fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no %s given, or its path is too long", what);
     return NULL;
@@ -246,6 +268,10 @@ int fmb_yaml_number_quick(struct fy_node *n, double *out) {
     return 0;
   size_t len = 0;
   const char *t = fy_node_get_scalar(n, &len);
+  return fmb_number_plain(t, len, out);
+}
+
+int fmb_number_plain(const char *t, size_t len, double *out) {
   char buf[80];
   if (!t || len == 0 || len >= sizeof buf)
     return 0;

@@ -16,10 +16,15 @@ typedef struct fmb_yaml {
   fmb_error *err;
   struct fy_document *doc;
   void *user; /* the reader's own context (e.g. the model loader's modal-file cache) */
+  char *text; /* the text the document was built from (fmb_yaml_open_text), or NULL */
 } fmb_yaml;
 
 /* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. */
 fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root);
+/* The same from the file's text already read (text malloc'd, len bytes; y owns it from then
+ * on: freed by fmb_yaml_close, or here on failure); path names the file in messages. */
+fmb_status fmb_yaml_open_text(fmb_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
+                              struct fy_node **root);
 void fmb_yaml_close(fmb_yaml *y);
 
 /* Reads the document's root into obj, an object fmb_yaml_load allocated. */
@@ -61,6 +66,8 @@ fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line
 /* Parse a plain finite decimal scalar without any reporting: 1 and *out on success, 0 for
  * anything else (the caller then calls fmb_yaml_number for the exact message). */
 int fmb_yaml_number_quick(struct fy_node *n, double *out);
+/* The same test on the text of a plain scalar (t, len): 1 and *out for a finite decimal. */
+int fmb_number_plain(const char *t, size_t len, double *out);
 fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                            const char *field, double *out);
 fmb_status fmb_yaml_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,

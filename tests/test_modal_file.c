@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "modal_read.h"
 #include "testerror.h"
 #include "testutil.h"
 
@@ -391,7 +392,119 @@ static void test_round_trip_and_mirror(void) {
   remove(path);
 }
 
+/* The loader reads the nodes and modes tables straight from the text when they have the
+ * writer's layout (modal_file.c): it must give the same data, and the same message for the
+ * same fault, as reading the whole file through the YAML document. */
+static int same_doubles(const double *a, const double *b, size_t n) {
+  return n == 0 || (a && b && !memcmp(a, b, n * sizeof *a));
+}
+
+static void fast_equals_document(const char *path) {
+  for (int variant = 0; variant < 4; variant++) {
+    fmb_modal_load_options o;
+    fmb_modal_load_options_default(&o);
+    o.n_modes = variant == 1 ? 1 : -1;
+    o.mirror_z = variant == 2;
+    o.normalize = variant == 3;
+    fmb_error ef, ed;
+    fmb_modal *f = fmb_modal_load_path(path, &o, 1, &ef);
+    fmb_modal *d = fmb_modal_load_path(path, &o, 0, &ed);
+    CHECK((f == NULL) == (d == NULL));
+    if (!f && !d) {
+      int same = ef.status == ed.status && ef.line == ed.line && !strcmp(ef.where, ed.where) &&
+                 !strcmp(ef.msg, ed.msg) && !strcmp(ef.file, ed.file);
+      CHECK(same);
+      if (!same)
+        fprintf(stderr, "  %s: fast '%s' (line %d) vs document '%s' (line %d)\n", path, ef.msg,
+                ef.line, ed.msg, ed.line);
+    } else if (f && d) {
+      size_t nn = (size_t)d->n_nodes, s = (size_t)d->n_modes, na = (size_t)d->n_attach;
+      CHECK(f->n_nodes == d->n_nodes && f->n_modes == d->n_modes && f->n_attach == d->n_attach);
+      CHECK(same_doubles(f->node_pos, d->node_pos, 3 * nn));
+      CHECK(same_doubles(f->node_mass, d->node_mass, nn));
+      CHECK(same_doubles(f->phi, d->phi, 3 * nn * s));
+      CHECK(same_doubles(f->freq_hz, d->freq_hz, s) && same_doubles(f->zeta, d->zeta, s));
+      CHECK(same_doubles(f->phi_t, d->phi_t, 3 * s) && same_doubles(f->phi_r, d->phi_r, 3 * s));
+      CHECK(same_doubles(f->attach_phi_t, d->attach_phi_t, 3 * na * s));
+      CHECK(same_doubles(f->hinge_point, d->hinge_point, 3));
+    }
+    fmb_modal_free(f);
+    fmb_modal_free(d);
+  }
+}
+
+static void write_text(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  CHECK(fp != NULL);
+  if (fp) {
+    fputs(text, fp);
+    fclose(fp);
+  }
+}
+
+static void test_fast_tables(void) {
+  static const char *files[] = {"modal_attach.fmbmodal.yaml",
+                                "modal_attach_dup_key.fmbmodal.yaml",
+                                "modal_attach_dup_point.fmbmodal.yaml",
+                                "modal_attach_missing.fmbmodal.yaml",
+                                "modal_attach_nan.fmbmodal.yaml",
+                                "modal_attach_not_list.fmbmodal.yaml",
+                                "modal_attach_rows.fmbmodal.yaml",
+                                "modal_attach_unknown_key.fmbmodal.yaml",
+                                "modal_attach_unnormalized.fmbmodal.yaml",
+                                "modal_attach_wrong_dims.fmbmodal.yaml",
+                                "modal_clamped.fmbmodal.yaml",
+                                "modal_missing_field.fmbmodal.yaml",
+                                "modal_nan.fmbmodal.yaml",
+                                "modal_nonorthogonal.fmbmodal.yaml",
+                                "modal_ok.fmbmodal.yaml",
+                                "modal_unnormalized.fmbmodal.yaml",
+                                "modal_wrong_dims.fmbmodal.yaml",
+                                "modal_zero_mass.fmbmodal.yaml"};
+  for (size_t k = 0; k < sizeof files / sizeof *files; k++) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", FLEXMB_TEST_DATA, files[k]);
+    fast_equals_document(path);
+  }
+  static const char *wings[] = {"robot_wing", "target_wing", "robot_wing_10modes",
+                                "target_wing_10modes"};
+  for (size_t k = 0; k < 4; k++) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/models/wings/%s.fmbmodal.yaml", FLEXMB_SOURCE_DIR, wings[k]);
+    fast_equals_document(path);
+  }
+  /* layouts and values around the fast reader's edges */
+  static const char *head = "format: flexmb-modal\nversion: 1\nn_nodes: 2\nn_modes: 1\n"
+                            "frequencies_hz: [1.5]\nhinge:\n  point: [0, 0, 0]\n"
+                            "  phi_t: [[0], [0], [0]]\n  phi_r: [[0], [0], [0]]\n";
+  static const char *tails[] = {
+      /* plain tables with comments, signs and exponents: read fast */
+      "nodes:   # x y z m\n  - [0, 0, 1e0, +2.0]   # first\n  -  [ 0 ,0, -2, 2 ]\n"
+      "modes:\n  - [0, 0.5, 0]\n  - [0, 0.5e-0, -0]\n",
+      /* the same in flow style on the key line: the document reads it */
+      "nodes: [[0, 0, 1, 2], [0, 0, -2, 2]]\nmodes: [[0, 0.5, 0], [0, 0.5, 0]]\n",
+      /* a quoted value, a short row, a missing row, a zero mass: all the document's messages */
+      "nodes:\n  - [0, 0, 1, \"2\"]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      "nodes:\n  - [0, 0, 1, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 0]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      /* a table row continued on an indented line, and .inf: the document's reading */
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2,\n     2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, .inf, "
+      "0]\n",
+      /* a syntax error after the tables: the message names the file's own line */
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n"
+      "extra: [1, 2\n"};
+  for (size_t k = 0; k < sizeof tails / sizeof *tails; k++) {
+    char text[2048];
+    snprintf(text, sizeof text, "%s%s", head, tails[k]);
+    write_text("fast_tables.fmbmodal.yaml", text);
+    fast_equals_document("fast_tables.fmbmodal.yaml");
+  }
+  remove("fast_tables.fmbmodal.yaml");
+}
+
 int main(void) {
+  test_fast_tables();
   test_load_ok();
   test_errors();
   test_normalization();

@@ -1,0 +1,13 @@
+/* Modal data loading (internal; see modal_file.c). */
+#ifndef FLEXMB_MODAL_READ_H
+#define FLEXMB_MODAL_READ_H
+
+#include "flexmb/files.h"
+
+/* fmb_modal_load with the bulk tables (nodes, modes) read straight from the text when fast
+ * is 1 (what fmb_modal_load does) or through the YAML document when 0; the two give the same
+ * data and the same messages (tests/test_modal_file.c compares them). */
+fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *opt, int fast,
+                               fmb_error *err);
+
+#endif
