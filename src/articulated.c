@@ -127,45 +127,26 @@ static int chol_small(int n, double *L) {
   return 0;
 }
 
-/* X = (L L^T)^-1 X for the n x m row-major X (m right-hand sides side by side) */
+/* X = (L L^T)^-1 X for the n x m row-major X (m right-hand sides side by side): forward then
+ * backward substitution, each row of X updated as a whole */
+static inline void row_sub_scaled(double *restrict xi, const double *restrict xk, double l, int m) {
+  for (int c = 0; c < m; c++)
+    xi[c] -= l * xk[c];
+}
 static void chol_solve_rows(int n, const double *restrict L, double *restrict X, int m) {
   for (int i = 0; i < n; i++) {
     double *xi = X + (size_t)i * m, inv = 1.0 / L[i * n + i];
-    for (int k = 0; k < i; k++) {
-      double l = L[i * n + k];
-      const double *xk = X + (size_t)k * m;
-      for (int c = 0; c < m; c++)
-        xi[c] -= l * xk[c];
-    }
+    for (int k = 0; k < i; k++)
+      row_sub_scaled(xi, X + (size_t)k * m, L[i * n + k], m);
     for (int c = 0; c < m; c++)
       xi[c] *= inv;
   }
   for (int i = n - 1; i >= 0; i--) {
     double *xi = X + (size_t)i * m, inv = 1.0 / L[i * n + i];
-    for (int k = i + 1; k < n; k++) {
-      double l = L[k * n + i];
-      const double *xk = X + (size_t)k * m;
-      for (int c = 0; c < m; c++)
-        xi[c] -= l * xk[c];
-    }
+    for (int k = i + 1; k < n; k++)
+      row_sub_scaled(xi, X + (size_t)k * m, L[k * n + i], m);
     for (int c = 0; c < m; c++)
       xi[c] *= inv;
-  }
-}
-
-/* x = (L L^T)^-1 x */
-static void chol_solve_small(int n, const double *L, double *x) {
-  for (int i = 0; i < n; i++) {
-    double v = x[i];
-    for (int k = 0; k < i; k++)
-      v -= L[i * n + k] * x[k];
-    x[i] = v / L[i * n + i];
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double v = x[i];
-    for (int k = i + 1; k < n; k++)
-      v -= L[k * n + i] * x[k];
-    x[i] = v / L[i * n + i];
   }
 }
 
@@ -312,7 +293,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
           acc -= IaU[r * nyj + q] * beta[r];
         xb[q] = acc;
       }
-      chol_solve_small(nyj, L, xb);
+      chol_solve_rows(nyj, L, xb, 1);
       for (int r = 0; r < 6; r++) {
         double acc = pa[r];
         for (int c = 0; c < dim; c++)
@@ -397,7 +378,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
       const double *Nm = d->U + m->uoff[j] + 3 * 6 + 3, *L = d->Dfac + d->dfoff[j];
       for (int r = 0; r < 6; r++)
         a[r] = -d->pa[b->voff + r];
-      chol_solve_small(6, L, a);
+      chol_solve_rows(6, L, a, 1);
       double *yr = d->ydd + h->yoff, w1 = a[4] - beta[4], w2 = a[5] - beta[5];
       double ca = Nm[6 + 1], sa = Nm[12 + 1], sb = Nm[2], cb = ca * Nm[12 + 2] - sa * Nm[6 + 2];
       for (int r = 0; r < 3; r++)
@@ -446,7 +427,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
         acc -= IaU[r * nyj + c] * a[r];
       x[c] = acc;
     }
-    chol_solve_small(nyj, L, x);
+    chol_solve_rows(nyj, L, x, 1);
     for (int c = 0; c < nyj; c++)
       d->ydd[h->yoff + c] = x[c];
     int n6 = u_rigid_columns(h, b);

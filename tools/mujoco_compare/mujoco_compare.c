@@ -459,6 +459,29 @@ typedef struct {
   double forward_us, step_us;
 } times_t;
 
+/* Seconds for n RK4 mj_steps from the initial state st0. */
+static double mj_step_batch(const pair_t *p, mjData *md, const double *st0, int n) {
+  mj_resetData(p->mm, md);
+  state_to_mj(p, st0, md);
+  tau_to_mj(p, md);
+  double t0 = now_s();
+  for (int r = 0; r < n; r++)
+    mj_step(p->mm, md);
+  return now_s() - t0;
+}
+
+/* Seconds for n Gill fmb_steps of h from st0 (*rc |= 1 on a failed step). */
+static double fmb_step_batch(const fmb_model *fm, fmb_data *d, fmb_stepper *stp, const double *st0,
+                             double h, int n, int *rc) {
+  fmb_error err;
+  memcpy(fmb_data_state(d), st0, sizeof(double) * (size_t)fmb_model_nstate(fm));
+  fmb_data_set_time(d, 0);
+  double t0 = now_s();
+  for (int r = 0; r < n; r++)
+    *rc |= fmb_step(fm, d, stp, h, &err) != FMB_OK;
+  return now_s() - t0;
+}
+
 static int time_flexmb(const pair_t *p, const double *st0, const fmb_options *opt, double h,
                        int reps, int batches, times_t *out) {
   const fmb_model *fm = p->fm;
@@ -484,14 +507,8 @@ static int time_flexmb(const pair_t *p, const double *st0, const fmb_options *op
   }
   out->forward_us = median(smp, batches);
   int sreps = reps / 4 > 0 ? reps / 4 : 1;
-  for (int b = 0; b < batches; b++) {
-    memcpy(fmb_data_state(d), st0, sizeof(double) * (size_t)ns);
-    fmb_data_set_time(d, 0);
-    double t0 = now_s();
-    for (int r = 0; r < sreps; r++)
-      rc |= fmb_step(fm, d, stp, h, &err) != FMB_OK;
-    smp[b] = (now_s() - t0) / sreps * 1e6;
-  }
+  for (int b = 0; b < batches; b++)
+    smp[b] = fmb_step_batch(fm, d, stp, st0, h, sreps, &rc) / sreps * 1e6;
   out->step_us = median(smp, batches);
 out:
   free(ds);
@@ -524,15 +541,8 @@ static int time_mujoco(const pair_t *p, const double *st0, double h, int reps, i
   }
   out->forward_us = median(smp, batches);
   int sreps = reps / 4 > 0 ? reps / 4 : 1;
-  for (int b = 0; b < batches; b++) {
-    mj_resetData(p->mm, md);
-    state_to_mj(p, st0, md);
-    tau_to_mj(p, md);
-    double t0 = now_s();
-    for (int r = 0; r < sreps; r++)
-      mj_step(p->mm, md);
-    smp[b] = (now_s() - t0) / sreps * 1e6;
-  }
+  for (int b = 0; b < batches; b++)
+    smp[b] = mj_step_batch(p, md, st0, sreps) / sreps * 1e6;
   out->step_us = median(smp, batches);
   mj_deleteData(md);
   free(smp);
@@ -559,19 +569,8 @@ static int time_ratio_interleaved(const pair_t *p, const double *st0, const fmb_
   p->mm->opt.timestep = h;
   p->mm->opt.integrator = mjINT_RK4;
   for (int b = 0; b < batches; b++) {
-    mj_resetData(p->mm, md);
-    state_to_mj(p, st0, md);
-    tau_to_mj(p, md);
-    double t0 = now_s();
-    for (int r = 0; r < sreps; r++)
-      mj_step(p->mm, md);
-    double tm = now_s() - t0;
-    memcpy(fmb_data_state(d), st0, sizeof(double) * (size_t)ns);
-    fmb_data_set_time(d, 0);
-    t0 = now_s();
-    for (int r = 0; r < sreps; r++)
-      rc |= fmb_step(fm, d, stp, h, &err) != FMB_OK;
-    smp[b] = (now_s() - t0) / tm;
+    double tm = mj_step_batch(p, md, st0, sreps);
+    smp[b] = fmb_step_batch(fm, d, stp, st0, h, sreps, &rc) / tm;
   }
   *ratio = median(smp, batches);
 out:
