@@ -73,10 +73,10 @@ static void add_shifted6(double *restrict Kp, int ldp, const double *restrict C,
  *   IaU = Ia u,  D = u . IaU,  u_j = tau - u . pa,
  *   Ir = Ia - IaU IaU^T / D (handed to add_shifted6 as Ia and the rank-one term),
  *   pr = pa + Ir beta + IaU u_j / D  with  Ir beta = Ia beta - IaU (IaU . beta) / D.
- * Returns -1 if D is not positive. */
+ * *Dinv = 1 / D. Returns -1 if D is not positive. */
 static int backward_revolute_rigid(const double *restrict Ia, const double *restrict pa,
                                    const double *restrict u, const double *restrict beta,
-                                   double tau, double *restrict IaU, double *Dj, double *uj,
+                                   double tau, double *restrict IaU, double *Dinv, double *uj,
                                    double *restrict pr) {
   double Ib[6], D = 0, us = tau, ib = 0;
   for (int r = 0; r < 6; r++) {
@@ -92,8 +92,8 @@ static int backward_revolute_rigid(const double *restrict Ia, const double *rest
   }
   if (!(D > 0) || !isfinite(D))
     return -1;
-  double s = (us - ib) / D;
-  *Dj = D;
+  double inv = 1.0 / D, s = (us - ib) * inv;
+  *Dinv = inv;
   *uj = us;
   for (int r = 0; r < 6; r++)
     pr[r] = pa[r] + Ib[r] + IaU[r] * s;
@@ -117,11 +117,12 @@ static int chol_small(int n, double *L) {
       return -1;
     d = sqrt(d);
     L[j * n + j] = d;
+    double inv = 1.0 / d;
     for (int i = j + 1; i < n; i++) {
       double v = L[i * n + j];
       for (int k = 0; k < j; k++)
         v -= L[i * n + k] * L[j * n + k];
-      L[i * n + j] = v / d;
+      L[i * n + j] = v * inv;
     }
   }
   return 0;
@@ -216,22 +217,22 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
         pp6[r] = acc;
         u6[r] = U[r * nyj];
       }
-      double Dj;
-      if (backward_revolute_rigid(Ip, pp6, u6, beta, d->tau[h->yoff], IaU, &Dj, u, pr) != 0)
+      double Dinv;
+      if (backward_revolute_rigid(Ip, pp6, u6, beta, d->tau[h->yoff], IaU, &Dinv, u, pr) != 0)
         return FMB_ERR_NUMERIC;
-      L[0] = Dj;
+      L[0] = Dinv; /* 1 / D for the single revolute coordinate */
       if (p < 0)
         continue;
-      Irank = IaU, Irank_inv = 1.0 / Dj, Ir6 = Ip, ldr = 6;
+      Irank = IaU, Irank_inv = Dinv, Ir6 = Ip, ldr = 6;
     } else if (dim == 6 && nyj == 1) {
       /* the common case, a rigid body on a revolute hinge: U is one 6-vector */
-      double Dj;
-      if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dj, u, pr) != 0)
+      double Dinv;
+      if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dinv, u, pr) != 0)
         return FMB_ERR_NUMERIC;
-      L[0] = Dj; /* D itself (not its square root) for a single coordinate */
+      L[0] = Dinv; /* 1 / D for a single coordinate */
       if (p < 0)
         continue;
-      Irank = IaU, Irank_inv = 1.0 / Dj, Ir6 = Ia, ldr = 6;
+      Irank = IaU, Irank_inv = Dinv, Ir6 = Ia, ldr = 6;
     } else {
       /* a hinge with several coordinates (free, or a flexible child): U = [[U6], [0 | E_s]],
        * rows 0..5 dense and modal row 6+k picking coordinate nq+k (eq. 49-51, 70), so
@@ -397,7 +398,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
       double acc = d->uj[h->yoff];
       for (int r = 0; r < 6; r++)
         acc -= IaU[r] * a[r];
-      double x0 = acc / L[0];
+      double x0 = acc * L[0];
       d->ydd[h->yoff] = x0;
       for (int r = 0; r < 6; r++)
         a[r] += U[r * nyj] * x0;
@@ -414,7 +415,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
       double acc = d->uj[h->yoff];
       for (int r = 0; r < 6; r++)
         acc -= IaU[r] * a[r];
-      double x0 = acc / L[0];
+      double x0 = acc * L[0];
       d->ydd[h->yoff] = x0;
       for (int r = 0; r < 6; r++)
         a[r] += U[r] * x0;
