@@ -1,4 +1,4 @@
-/* Articulated-body forward dynamics, O(n): the third path to ÿ (no Z is formed).
+/* Articulated-body forward dynamics, O(n): the default path to ÿ (no Z is formed).
  *
  * With V_j = Gamma_j V_i + U_j ẏ_j and dV_j = Gamma_j dV_i + U_j ÿ_j + beta_j (eq. 74-75),
  * Jourdain's principle for the coordinates of hinge j reads U_j^T F_j = tau_j, where F_j is
@@ -14,7 +14,13 @@
  * Gamma_c acts on the parent's rigid 6-block (eq. 47, 71), so Gamma^T X Gamma is the shift
  * of the 6x6 block of X to the parent's origin, plus, on a flexible parent, the blocks of
  * Gamma's modal columns. This is Featherstone's articulated-body
- * algorithm written in the paper's velocity variables; it gives the same ÿ as eq. 113. */
+ * algorithm written in the paper's velocity variables; it gives the same ÿ as eq. 113.
+ *
+ * The hinges of the paper's system get kernels of their own (the same equations, with the
+ * structure of U used): a rigid body on a revolute hinge (U one 6-vector; Ir never formed),
+ * a free-floating rigid root (U invertible: Ia dV = -pa), and a flexible child on a
+ * root-clamped revolute hinge (its modes eliminated first, then the rigid kernel). Every
+ * other hinge takes the general branch. */
 #include <math.h>
 #include <string.h>
 
