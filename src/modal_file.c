@@ -335,9 +335,11 @@ static int bulk_row(const char *p, const char *eol, double *out) {
     }
     return -1;
   }
-  while (p < eol && *p == ' ')
-    p++;
-  return p == eol || *p == '#' ? n : -1;
+  /* then the end of the line, or a comment after a space (YAML's rule for '#') */
+  const char *q = p;
+  while (q < eol && *q == ' ')
+    q++;
+  return q == eol || (*q == '#' && q > p) ? n : -1;
 }
 
 /* Find the top-level key `key:` in text, read its rows into b and blank them. 0 if the key
@@ -349,10 +351,10 @@ static int bulk_read(char *text, size_t len, const char *key, bulk_table *b) {
   for (; p < end; p = next_line(p, end), line++) {
     if (strncmp(p, key, kl) || p + kl >= end || p[kl] != ':')
       continue;
-    const char *q = p + kl + 1;
+    const char *c = p + kl + 1, *q = c;
     while (q < end && *q == ' ')
       q++;
-    if (q < end && *q != '\n' && *q != '#')
+    if (q < end && *q != '\n' && !(*q == '#' && q > c))
       return 0; /* a value on the key's line: not the table layout */
     break;
   }

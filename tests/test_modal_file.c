@@ -491,6 +491,11 @@ static void test_fast_tables(void) {
       /* a table row continued on an indented line, and .inf: the document's reading */
       "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2,\n     2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, .inf, "
       "0]\n",
+      /* '#' without a space before it is no comment */
+      "nodes:\n  - [0, 0, 1, 2]# x\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      "nodes:#x\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      /* space-separated values inside a row: one plain scalar "1 2" for YAML */
+      "nodes:\n  - [0, 0, 1 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
       /* a syntax error after the tables: the message names the file's own line */
       "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n"
       "extra: [1, 2\n"};
