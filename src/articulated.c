@@ -106,6 +106,19 @@ static int backward_revolute_rigid(const double *restrict Ia, const double *rest
   return 0;
 }
 
+/* The outward step of a revolute coordinate: q̈ = (u_j - IaU . a) / D, then a += u q̈ on the six
+ * rigid rows (u's entries ustride apart); a holds Gamma dV_i + beta on entry. Returns q̈. */
+static double forward_revolute(const double *IaU, double uj, double Dinv, const double *u,
+                               int ustride, double *a) {
+  double acc = uj;
+  for (int r = 0; r < 6; r++)
+    acc -= IaU[r] * a[r];
+  double x0 = acc * Dinv;
+  for (int r = 0; r < 6; r++)
+    a[r] += u[r * ustride] * x0;
+  return x0;
+}
+
 /* Columns of U_j whose rigid rows (0..5) may be non-zero: the hinge's own coordinates, and
  * the modal ones only when the child's modes move the hinge point (eq. 64-69); for a free
  * hinge and a root-clamped flexible child the modal columns are [0; E_s] (eq. 49-51, 70). */
@@ -401,13 +414,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
       /* the revolute coordinate on Ia', then the modes: dVa = -(G dV6 + pt) */
       int s = dim - 6;
       const double *G = IaU + 6, *pt = d->uj + h->yoff + 1;
-      double acc = d->uj[h->yoff];
-      for (int r = 0; r < 6; r++)
-        acc -= IaU[r] * a[r];
-      double x0 = acc * L[0];
-      d->ydd[h->yoff] = x0;
-      for (int r = 0; r < 6; r++)
-        a[r] += U[r * nyj] * x0;
+      d->ydd[h->yoff] = forward_revolute(IaU, d->uj[h->yoff], L[0], U, nyj, a);
       for (int k = 0; k < s; k++) {
         double v = -pt[k];
         for (int r = 0; r < 6; r++)
@@ -418,13 +425,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
       continue;
     }
     if (dim == 6 && nyj == 1) {
-      double acc = d->uj[h->yoff];
-      for (int r = 0; r < 6; r++)
-        acc -= IaU[r] * a[r];
-      double x0 = acc * L[0];
-      d->ydd[h->yoff] = x0;
-      for (int r = 0; r < 6; r++)
-        a[r] += U[r] * x0;
+      d->ydd[h->yoff] = forward_revolute(IaU, d->uj[h->yoff], L[0], U, 1, a);
       continue;
     }
     double *x = d->abaw;
