@@ -126,6 +126,13 @@ static inline int u_rigid_columns(const fmb_hinge *h, const fmb_body *b) {
   return h->type == FMB_HINGE_REVOLUTE && b->moves_hinge ? h->ny : h->nq;
 }
 
+/* A flexible child on a revolute hinge whose modes leave the hinge point in place (root-clamped,
+ * eq. 70 with phi_t = phi_r = 0): the modes are condensed before the revolute coordinate.
+ * Both passes must choose the same kernel. */
+static inline int condensed_flexible(const fmb_hinge *h, const fmb_body *b) {
+  return h->type == FMB_HINGE_REVOLUTE && b->nmodes > 0 && !b->moves_hinge;
+}
+
 /* In-place Cholesky of a small SPD matrix (n x n); -1 if not positive definite. */
 static int chol_small(int n, double *L) {
   for (int j = 0; j < n; j++) {
@@ -196,7 +203,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
         return FMB_ERR_NUMERIC;
       continue;
     }
-    if (h->type == FMB_HINGE_REVOLUTE && dim > 6 && !b->moves_hinge) {
+    if (condensed_flexible(h, b)) {
       /* A flexible child on a revolute hinge whose modes leave the hinge point in place
        * (root-clamped, eq. 70 with phi_t = phi_r = 0): U = [[u, 0], [0, E_s]]. Its modal
        * rows, Ia6 dV6 + Iaa dVa + pa_a = 0, give dVa = -(G dV6 + pt) with G = Iaa^-1 Ia6 and
@@ -205,7 +212,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
        * on the revolute hinge alone. The same elimination as with the whole U, ordered
        * modes first; it keeps every loop on the six rigid rows. */
       int s = dim - 6;
-      double *Laa = L + 1, *G = IaU + 6, *pt = u + 1, *Ip = d->Irw, *x = d->abaw, u6[6];
+      double *Laa = L + 1, *G = IaU + 6, *pt = u + 1, *Ip = Ir, *x = d->abaw, u6[6];
       for (int a = 0; a < s; a++)
         for (int c = 0; c < s; c++)
           Laa[a * s + c] = Ia[(6 + a) * dim + 6 + c];
@@ -410,7 +417,7 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
     }
     const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
     const double *L = d->Dfac + d->dfoff[j];
-    if (h->type == FMB_HINGE_REVOLUTE && dim > 6 && !b->moves_hinge) {
+    if (condensed_flexible(h, b)) {
       /* the revolute coordinate on Ia', then the modes: dVa = -(G dV6 + pt) */
       int s = dim - 6;
       const double *G = IaU + 6, *pt = d->uj + h->yoff + 1;

@@ -139,11 +139,11 @@ static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const 
   }
   if (dim > 6) { /* root-clamped flexible child: the modal rows of U are [0 | E_s] */
     for (int r = 0; r < 6; r++)
-      for (int c = 1; c < ny; c++)
-        U[r * ny + c] = 0.0;
+      for (int col = 1; col < ny; col++)
+        U[r * ny + col] = 0.0;
     for (int r = 6; r < dim; r++) {
-      for (int c = 0; c < ny; c++)
-        U[r * ny + c] = 0.0;
+      for (int col = 0; col < ny; col++)
+        U[r * ny + col] = 0.0;
       U[r * ny + (r - 5)] = 1.0;
       V[r] = qd[r - 5];
       beta[r] = 0.0;
