@@ -395,12 +395,11 @@ static int bulk_read(char *text, size_t len, const char *key, bulk_table *b) {
   return 1;
 }
 
-/* nodes, modes: the tables read from the text (found), or NULL to read them from the
- * document. *fallback = 1 when the tables do not fit the header (read the whole file as
- * YAML for the exact message). */
+/* nodes, modes: the tables read from the text, or NULL to read them from the document.
+ * With tables that do not fit the header this fails without a message: the caller then
+ * reads the whole file as YAML, which gives the exact one. */
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
-                             int *modes_line, const bulk_table *nodes, const bulk_table *modes,
-                             int *fallback) {
+                             int *modes_line, const bulk_table *nodes, const bulk_table *modes) {
   static const char *const keys[] = {
       "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
       "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",   NULL};
@@ -472,7 +471,6 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
       *out = m;
       return FMB_OK;
     }
-    *fallback = 1;
     st = FMB_ERR_INPUT;
   }
   if (!st)
@@ -685,7 +683,7 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
   fmb_yaml y;
   struct fy_node *root;
   fmb_modal *m = NULL;
-  int modes_line = 0, fallback = 0;
+  int modes_line = 0;
   bulk_table nodes = {0}, modes = {0};
   if (opt_in)
     opt = *opt_in;
@@ -697,9 +695,9 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
     return nodes.found ? fmb_modal_load_path(path, opt_in, 0, err) : NULL;
   }
   fmb_status st = read_modal(&y, root, &m, &modes_line, nodes.found ? &nodes : NULL,
-                             nodes.found ? &modes : NULL, &fallback);
+                             nodes.found ? &modes : NULL);
   free(nodes.v), free(modes.v);
-  if (st && (fallback || nodes.found)) {
+  if (st && nodes.found) {
     /* the tables did not fit, or a message would name a line of the blanked text: read the
      * whole file as YAML, which finds the same data or gives the exact message */
     fmb_yaml_close(&y);
