@@ -234,29 +234,25 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
                                fmb_error *err) {
   fmb_modal_load_options key = *opt;
   key.mirror_z = 0;
-  for (int i = 0; c && i < c->n; i++)
-    if (!strcmp(c->e[i].path, path) && c->e[i].opt.n_modes == key.n_modes &&
-        c->e[i].opt.normalize == key.normalize && c->e[i].opt.norm_tol == key.norm_tol) {
-      fmb_modal *m = fmb_modal_copy(c->e[i].m, opt->mirror_z);
-      if (!m)
-        fmb_error_set(err, FMB_ERR_NOMEM, path, "", "out of memory");
-      return m;
-    }
-  if (!c || c->n == MODAL_CACHE_MAX)
+  int i = 0;
+  while (c && i < c->n &&
+         !(!strcmp(c->e[i].path, path) && c->e[i].opt.n_modes == key.n_modes &&
+           c->e[i].opt.normalize == key.normalize && c->e[i].opt.norm_tol == key.norm_tol))
+    i++;
+  if (!c || i == MODAL_CACHE_MAX)
     return fmb_modal_load(path, opt, err);
-  fmb_modal *raw = fmb_modal_load(path, &key, err);
-  if (!raw)
-    return NULL;
-  fmb_modal *m = fmb_modal_copy(raw, opt->mirror_z);
-  if (!m) {
-    fmb_modal_free(raw);
-    fmb_error_set(err, FMB_ERR_NOMEM, path, "", "out of memory");
-    return NULL;
+  if (i == c->n) { /* not read yet: parse it once, unmirrored */
+    fmb_modal *raw = fmb_modal_load(path, &key, err);
+    if (!raw)
+      return NULL;
+    snprintf(c->e[i].path, sizeof c->e[i].path, "%s", path);
+    c->e[i].opt = key;
+    c->e[i].m = raw;
+    c->n++;
   }
-  snprintf(c->e[c->n].path, sizeof c->e[c->n].path, "%s", path);
-  c->e[c->n].opt = key;
-  c->e[c->n].m = raw;
-  c->n++;
+  fmb_modal *m = fmb_modal_copy(c->e[i].m, opt->mirror_z);
+  if (!m)
+    fmb_error_set(err, FMB_ERR_NOMEM, path, "", "out of memory");
   return m;
 }
 
