@@ -35,12 +35,62 @@ foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatri
 endforeach()
 find_path(FLEXMB_SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
 
-# Core engine: topology, hinges, bodies, Jourdain assembly, solvers, integrators, files.
-file(GLOB FLEXMB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
-add_library(flexmb ${FLEXMB_CORE_SOURCES})
+# The library, layer by layer (docs/architecture.md): a folder includes only its own
+# headers and those of the layers listed before it (tools/check_layers.sh).
+set(FLEXMB_SOURCES
+  # util
+  src/util/clock.c
+  src/util/error.c
+  # engine
+  src/engine/articulated.c
+  src/engine/body_inertia.c
+  src/engine/composite.c
+  src/engine/data.c
+  src/engine/euler_guard.c
+  src/engine/forward.c
+  src/engine/hinges.c
+  src/engine/jourdain.c
+  src/engine/outputs.c
+  src/engine/solver_cholesky.c
+  src/engine/solver_gauss.c
+  src/engine/solver_tree.c
+  src/engine/topology.c
+  # compiler
+  src/compiler/model_compile.c
+  # integrate
+  src/integrate/integrators.c
+  src/integrate/sundials.c
+  # contact
+  src/contact/collision.c
+  src/contact/contact.c
+  # io
+  src/io/csv.c
+  src/mission/mission_file.c
+  src/io/modal_file.c
+  src/io/model_file.c
+  src/io/number_format.c
+  src/io/scenario_file.c
+  src/io/signal.c
+  src/io/yaml_read.c
+  # run
+  src/run/columns.c
+  src/run/compare.c
+  src/run/run_options.c
+  src/run/simulate.c
+  # mission
+  src/mission/inverse_kinematics.c
+  src/mission/joint_control.c
+  src/mission/mission.c
+  src/mission/planner.c
+  # capture
+  src/capture/capture.c
+  src/capture/capture_run.c
+)
+add_library(flexmb ${FLEXMB_SOURCES})
 target_include_directories(flexmb PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(flexmb PRIVATE PkgConfig::FYAML PkgConfig::CCD ${LAPACK_LIBRARIES} ${FLEXMB_SUNDIALS_LIBS}
   PUBLIC m)
 target_include_directories(flexmb PRIVATE ${FLEXMB_SUNDIALS_INCLUDE_DIR})
@@ -52,8 +102,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/fe/CMakeLists.txt)
 endif()
 
 # Command-line driver.
-file(GLOB FLEXMB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
-add_executable(flexmb_cli ${FLEXMB_CLI_SOURCES})
+add_executable(flexmb_cli
+  cli/main.c
+  cli/cmd_run.c
+  cli/cmd_capture.c
+  cli/cmd_mission.c
+  cli/cmd_compare.c
+  cli/cmd_eval.c
+  cli/cmd_bench.c
+  cli/cmd_modal.c)
 set_target_properties(flexmb_cli PROPERTIES OUTPUT_NAME flexmb)
 target_link_libraries(flexmb_cli PRIVATE flexmb)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" FLEXMB_BT)

@@ -1,4 +1,4 @@
-/* flexmb capture SCENARIO -o OUT.csv: the whole capture (issue 7). */
+/* flexmb capture SCENARIO -o OUT.csv: the whole capture. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

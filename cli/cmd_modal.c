@@ -18,7 +18,7 @@ static void modal_usage(FILE *fp) {
           "       flexmb modal --table3 [--nx N]\n"
           "\n"
           "FE modal analysis of a flat rectangular plate: mid-surface y = 0, x in [-W/2, W/2],\n"
-          "z in [0, L], root edge z = 0 (spec PAPER_MODEL.md §4). MITC4 Mindlin plate + QM6\n"
+          "z in [0, L], root edge z = 0 (spec conventions §4). MITC4 Mindlin plate + QM6\n"
           "membrane elements, lumped translational masses, block Lanczos shift-invert on a\n"
           "CHOLMOD factorization. Prints every mode's frequency, type (bending, torsion,\n"
           "in-plane, rigid) and residual ||K phi - w^2 M phi|| / ||K phi||, with its rounding\n"
@@ -66,7 +66,7 @@ static void modal_usage(FILE *fp) {
           "2 bad input, 3 numerical failure, 4 I/O error, 5 out of memory.\n");
 }
 
-/* Paper Table 3 (ANSYS) and the spec's converged root-clamped values, PAPER_MODEL.md §4. */
+/* Paper Table 3 (ANSYS) and the spec's converged root-clamped values, conventions §4. */
 typedef struct wing_ref {
   const char *name;
   double length, width;
@@ -243,7 +243,7 @@ static void print_table(const fmb_fe_plate *p, const fmb_fe_modes *r, double sec
          r->n_nodes, r->n_dof, r->basis_size, r->n_solves, seconds);
   printf("mass-normalization error %.2e\n", fmb_fe_normalization_error(r));
   if (ref)
-    printf("%s: Table 3 = paper (ANSYS); spec = converged root-clamped FE (PAPER_MODEL §4)\n",
+    printf("%s: Table 3 = paper (ANSYS); spec = converged root-clamped FE (conventions §4)\n",
            ref->name);
   printf("mode  freq (Hz)      type       residual  (floor)  ");
   if (ref)

@@ -1,6 +1,6 @@
-# Capture scene (issue 7): the pre-impact space robot and the free-flying flexible target in one
+# Capture scene: the pre-impact space robot and the free-flying flexible target in one
 # model, two trees on B0 — the robot on H1, the target base B'10 (B10p) on its own free hinge HT
-# with its two flexible wings B11, B12 (PAPER_MODEL.md §2-§5; same bodies and hinges as
+# with its two flexible wings B11, B12 (conventions §2-§5; same bodies and hinges as
 # models/pre_impact_flex.yaml and models/post_impact_flex.yaml). The capture run
 # (flexmb capture models/scenarios/capture.yaml) welds B10p to B10 when the gripper is in the
 # nozzle's capture box. Solar wings are flexible bodies with 3 modes each, from
@@ -21,7 +21,7 @@ bodies:
   - name: B3  # solar wing, flexible: FE modes of the plate clamped along its root edge
     flexible:
       modal: wings/robot_wing.fmbmodal.yaml
-      mirror: z                 # points along -z (spec §4)
+      mirror: z                 # points along -z (conventions §4)
       modes: 3
       tip_point: [0, 0, -8.88]
   - name: B4                  # link 1
@@ -56,10 +56,10 @@ bodies:
   - name: B12  # solar wing, flexible: FE modes of the plate clamped along its root edge
     flexible:
       modal: wings/target_wing.fmbmodal.yaml
-      mirror: z                 # points along -z (spec §4)
+      mirror: z                 # points along -z (conventions §4)
       modes: 3
       tip_point: [0, 0, -16.262]
-hinges:                       # PAPER_MODEL.md §3 hinge table
+hinges:                       # conventions §3 hinge table
   - name: H1
     type: free
     parent: B0

@@ -1,5 +1,5 @@
 # post-impact space robot and target, flexible wings with 5 modes each: post_impact_flex.yaml
-# otherwise (PAPER_MODEL.md §2-§5), for timing the post-impact system with 5 and 10 modes per
+# otherwise (conventions §2-§5), for timing the post-impact system with 5 and 10 modes per
 # wing (`flexmb bench`). Wing modes: models/wings/*.fmbmodal.yaml (tools/gen_wing_modes.sh).
 format: flexmb-model
 version: 1
@@ -16,7 +16,7 @@ bodies:
   - name: B3  # solar wing, flexible: FE modes of the plate clamped along its root edge
     flexible:
       modal: wings/robot_wing.fmbmodal.yaml
-      mirror: z                 # points along -z (spec §4)
+      mirror: z                 # points along -z (conventions §4)
       modes: 5
       tip_point: [0, 0, -8.88]
   - name: B4                  # link 1
@@ -51,10 +51,10 @@ bodies:
   - name: B12  # solar wing, flexible: FE modes of the plate clamped along its root edge
     flexible:
       modal: wings/target_wing.fmbmodal.yaml
-      mirror: z                 # points along -z (spec §4)
+      mirror: z                 # points along -z (conventions §4)
       modes: 5
       tip_point: [0, 0, -16.262]
-hinges:                       # PAPER_MODEL.md §3 hinge table
+hinges:                       # conventions §3 hinge table
   - name: H1
     type: free
     parent: B0

@@ -1,4 +1,4 @@
-# Post-impact ("compounded") system of Xu et al. (PAPER_MODEL.md §2-§4), rigid-wing variant:
+# Post-impact ("compounded") system of Xu et al. (conventions §2-§4), rigid-wing variant:
 # the pre-impact robot B1..B10, the target base B10p (B'10) welded to B10 by the fixed hinge
 # W10, and the target solar wings B11, B12 as rigid plates on H11, H12.
 # Wing numbers: m = rho L w c = 30 * 8.88 * 2.33 * 0.025 (B2, B3) and 30 * 16.262 * 2.29 * 0.025
@@ -51,7 +51,7 @@ bodies:
     mass: 27.929985
     inertia: [615.5146530309138, 627.71883453907, 12.20709088159375]
     com: [0, 0, -8.131]
-hinges:                       # PAPER_MODEL.md §3 hinge table
+hinges:                       # conventions §3 hinge table
   - name: H1
     type: free
     parent: B0

@@ -1,4 +1,4 @@
-# Pre-impact space robot of Xu et al. (PAPER_MODEL.md §2-§4), rigid-wing variant:
+# Pre-impact space robot of Xu et al. (conventions §2-§4), rigid-wing variant:
 # base B1, robot solar wings B2 and B3 as rigid plates, manipulator links B4..B10.
 # Wing numbers: m = rho L w c = 30 * 8.88 * 2.33 * 0.025, centroid (0, 0, +-L/2) in the wing
 # frame, Ixx = m (L^2 + c^2)/12, Iyy = m (L^2 + w^2)/12, Izz = m (w^2 + c^2)/12 (exact values
@@ -39,7 +39,7 @@ bodies:
   - name: B10                 # link 7 (end-effector link)
     mass: 30
     inertia: [2, 2, 2]
-hinges:                       # PAPER_MODEL.md §3 hinge table
+hinges:                       # conventions §3 hinge table
   - name: H1
     type: free
     parent: B0

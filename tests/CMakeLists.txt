@@ -1,22 +1,57 @@
-# Each tests/test_*.c is one test program mirroring a source file; helpers in tests/testutil.h.
-file(GLOB FLEXMB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
-foreach(src ${FLEXMB_TESTS})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE flexmb m)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+# The test suite mirrors src/: tests/<layer>/test_<file>.c tests src/<layer>/<file>.c; physics/
+# holds the invariants that cross files (conservation, convergence), cli/ the command itself.
+# Shared helpers (testutil.h and friends) sit at the top of tests/, fixtures in tests/data/.
+set(FLEXMB_TESTS
+  engine/test_topology
+  engine/test_hinges
+  engine/test_body_inertia
+  engine/test_jourdain
+  engine/test_solvers
+  engine/test_flexible
+  engine/test_flexible_parent
+  engine/test_prescribed
+  engine/test_paths
+  physics/test_conservation
+  physics/test_convergence
+  integrate/test_integrators
+  integrate/test_sundials
+  contact/test_collision
+  contact/test_contact
+  io/test_number_format
+  io/test_signal
+  io/test_modal_file
+  io/test_model_file
+  io/test_scenario_file
+  run/test_compare
+  run/test_regression
+  mission/test_planner
+  mission/test_inverse_kinematics
+  mission/test_joint_control
+  mission/test_mission
+  capture/test_capture
+  cli/test_cli)
+
+function(flexmb_add_test path)
+  get_filename_component(name ${path} NAME)
+  add_executable(${name} ${path}.c)
+  target_link_libraries(${name} PRIVATE flexmb ${ARGN} m)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
-    FLEXMB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FLEXMB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FLEXMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXMB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     FLEXMB_CLI="$<TARGET_FILE:flexmb_cli>")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+foreach(t ${FLEXMB_TESTS})
+  flexmb_add_test(${t})
 endforeach()
+
 if(TARGET flexmb_fe)
-  file(GLOB FLEXMB_FE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fe/test_*.c)
-  foreach(src ${FLEXMB_FE_TESTS})
-    get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE flexmb_fe flexmb m)
-    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-    add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  foreach(t fe/test_fe_element fe/test_fe_bc fe/test_fe_modal fe/test_fe_leissa
+      fe/test_fe_convergence fe/test_fe_cli)
+    flexmb_add_test(${t} flexmb_fe)
   endforeach()
 endif()
+
+# No file includes a header of a layer above its own (docs/architecture.md).
+add_test(NAME layers COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})

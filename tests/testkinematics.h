@@ -7,11 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model_internal.h"
-#include "stages.h"
+#include "engine/model_internal.h"
+#include "engine/stages.h"
 #include "testmodels.h"
 #include "testutil.h"
-#include "vec3.h"
+#include "util/vec3.h"
 
 static inline void tk_check_recursions(const fmb_model *m, double qs, double vs, double *wv,
                                        double *ww, double *wa) {

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model_internal.h"
+#include "engine/model_internal.h"
 #include "testmodels.h"
 #include "testutil.h"
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Regenerate the shipped solar-wing modal data files (spec PAPER_MODEL.md §4) with the
+# Regenerate the shipped solar-wing modal data files (spec conventions §4) with the
 # project's own FE tool, bit for bit:
 #   models/wings/robot_wing.fmbmodal.yaml   wings B2/B3 (B3 via the model file's mirror: z)
 #   models/wings/target_wing.fmbmodal.yaml  wings B11/B12 (B12 via mirror: z)

@@ -1,5 +1,5 @@
 /*
- * flexmb collision geometry and contact (issue 7: the contact/impact phase of capture, §2).
+ * flexmb collision geometry and contact (the contact/impact phase of capture, §2).
  *
  * Convex shapes fixed to bodies, seen by the narrow phase only through support functions
  * (libccd's model). Distances between separated shapes come from GJK on the shapes' cores

@@ -8,7 +8,7 @@
  * rotation). Bending: MITC4 Mindlin-Reissner element (Bathe-Dvorkin assumed transverse shear,
  * no shear locking). Membrane: QM6 (bilinear + incompatible modes, exact in-plane bending on
  * rectangles). Mass: lumped translational masses only (rho·c·area/4 per element corner, no
- * rotary inertia), the same masses the engine uses (spec PAPER_MODEL.md §5), so the
+ * rotary inertia), the same masses the engine uses (spec conventions §5), so the
  * eigenvectors come out mass-normalized against exactly those masses.
  * Eigen-solver: block Lanczos with full reorthogonalization on the shift-inverted pencil
  * (K - sigma M)^-1 M, factorized once with CHOLMOD, then a Rayleigh-Ritz refinement with K.
@@ -131,7 +131,7 @@ double fmb_fe_normalization_error(const fmb_fe_modes *r);
 fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *phi_t,
                               double *phi_r, fmb_error *err);
 
-/* Build the modal data of the engine (spec §5): all nodes with their lumped masses,
+/* Build the modal data of the engine (conventions §5): all nodes with their lumped masses,
  * translational shapes, frequencies, damping ratios zeta[n_modes] (NULL: 0) and the hinge
  * matrices at hinge[3]. mirror_z applies the z -> -z mirror of docs/modal_format.md
  * (wings B3, B12); the hinge point is given before mirroring. *out is freed with

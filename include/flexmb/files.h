@@ -38,7 +38,7 @@ typedef struct fmb_modal_load_options {
   int normalize;   /* 1: rescale modes to unit modal mass instead of rejecting them */
   double norm_tol; /* max |sum m Phi^T Phi - I| accepted (default 1e-8) */
   int n_modes;     /* keep the first n modes (-1: all) */
-  int mirror_z;    /* 1: mirror the data through the plane z = 0 (B3, B12 of spec §4) */
+  int mirror_z;    /* 1: mirror the data through the plane z = 0 (B3, B12 of conventions §4) */
 } fmb_modal_load_options;
 
 void fmb_modal_load_options_default(fmb_modal_load_options *opt);

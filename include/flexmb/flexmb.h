@@ -25,42 +25,13 @@
 
 #include <stddef.h>
 
+#include "flexmb/error.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 #define FMB_VERSION_STRING "0.1.0"
-
-/* ------------------------------------------------------------------------------------------
- * Status and error record
- * ---------------------------------------------------------------------------------------- */
-
-typedef enum fmb_status {
-  FMB_OK = 0,
-  FMB_ERR_INPUT = 2,   /* bad or missing model, scenario, modal file, or a bad argument */
-  FMB_ERR_NUMERIC = 3, /* non-finite state, singular Z, Euler singularity, no convergence */
-  FMB_ERR_IO = 4,      /* cannot write an output file */
-  FMB_ERR_NOMEM = 5    /* allocation failed */
-} fmb_status;
-
-#define FMB_NAME_MAX 48
-#define FMB_PATH_MAX 512
-
-typedef struct fmb_error {
-  fmb_status status;
-  char file[FMB_PATH_MAX];      /* file the problem is in, "" if none */
-  int line;                     /* 1-based line in that file, 0 if none */
-  char where[FMB_NAME_MAX * 2]; /* body, hinge, coordinate or field name, "" if none */
-  double time;                  /* simulation time of a numerical failure, NaN otherwise */
-  char msg[1024];               /* what went wrong and what was expected */
-} fmb_error;
-
-/* Clear an error record (status FMB_OK, time NaN). */
-void fmb_error_clear(fmb_error *err);
-/* One-line human-readable form: "file:line: where: msg" (parts omitted when empty). */
-const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz);
-/* Name of a status code. */
-const char *fmb_status_name(fmb_status s);
 
 /* ------------------------------------------------------------------------------------------
  * Model description (input to the compiler)
@@ -72,7 +43,7 @@ typedef enum fmb_hinge_type {
   FMB_HINGE_FIXED = 2     /* weld: child merged into parent as one composite rigid body */
 } fmb_hinge_type;
 
-/* Finite-element modal data of one flexible body, in its floating frame (spec §5).
+/* Finite-element modal data of one flexible body, in its floating frame (conventions §5).
  * Node k sits at  r_j + A_0j (s_k0 + Phi_k a)  with lumped translational mass m_k. */
 typedef struct fmb_modal {
   int n_nodes;
@@ -344,7 +315,7 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
  * origin position and rotation A_0i (row-major). */
 void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
 /* Tip deflection of flexible body: y-component, in the floating frame, of the elastic
- * displacement of its tip point (spec §4). 0 for rigid bodies. */
+ * displacement of its tip point (conventions §4). 0 for rigid bodies. */
 double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int body);
 
 /* ------------------------------------------------------------------------------------------

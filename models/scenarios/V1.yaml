@@ -1,4 +1,4 @@
-# Verification scenario V1 (PAPER_MODEL.md §7; paper §4.2.2): pre-impact system, rigid wings.
+# Verification scenario V1 (conventions §7; paper §4.2.2): pre-impact system, rigid wings.
 # Base free-floating (no external wrench), no gravity, base pose and all velocities zero,
 # manipulator at the capturing configuration (eq. 124), wing hinges and angles at 0.
 # Joint torques of Table 4 on H4..H10; the solar-wing hinges turn freely (zero torque).

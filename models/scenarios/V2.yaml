@@ -1,4 +1,4 @@
-# Verification scenario V2 (PAPER_MODEL.md §7; paper §4.2.2):
+# Verification scenario V2 (conventions §7; paper §4.2.2):
 # post-impact system (target captured), rigid wings.
 # Base free-floating (no external wrench), no gravity, base pose and all velocities zero,
 # manipulator at the capturing configuration (eq. 124), wing hinges and angles at 0.

@@ -1,4 +1,4 @@
-# Verification scenario V3 (PAPER_MODEL.md §7; paper §4.2.2, Fig. 16): post-impact system,
+# Verification scenario V3 (conventions §7; paper §4.2.2, Fig. 16): post-impact system,
 # flexible wings with 3 cantilever modes each, zero damping, modal coordinates 0 at t = 0.
 # Same setup as V2 otherwise:
 # Base free-floating (no external wrench), no gravity, base pose and all velocities zero,

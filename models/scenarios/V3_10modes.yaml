@@ -1,4 +1,4 @@
-# V3 (PAPER_MODEL.md §7) with 10 cantilever modes per wing instead of 3: the post-impact system
+# V3 (conventions §7) with 10 cantilever modes per wing instead of 3: the post-impact system
 # timed by `flexmb bench` with 5 and 10 modes per wing.
 # dt = 0.002 s: with 10 modes the coupled system's highest vibration needs dt below ~4 ms
 # (the run's stability guard says so).

@@ -1,4 +1,4 @@
-# V3 (PAPER_MODEL.md §7) with 5 cantilever modes per wing instead of 3: the post-impact system
+# V3 (conventions §7) with 5 cantilever modes per wing instead of 3: the post-impact system
 # timed by `flexmb bench` with 5 and 10 modes per wing.
 # Same setup as V2 otherwise:
 # Base free-floating (no external wrench), no gravity, base pose and all velocities zero,

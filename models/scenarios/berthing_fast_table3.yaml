@@ -1,4 +1,4 @@
-# Target berthing, Case 1, faster motion (paper §6.1, Figs. 23-26; PAPER_MODEL.md §8), Table-3-calibrated wing frequencies (FE mode shapes).
+# Target berthing, Case 1, faster motion (paper §6.1, Figs. 23-26; conventions §8), Table-3-calibrated wing frequencies (FE mode shapes).
 # Cubic joint trajectories (eq. 126-128) from the capturing configuration Theta0 (eq. 124) to
 # the berthing configuration Thetaf (eq. 125) over 0-30 s, imposed exactly (prescribed motion);
 # then every joint locks; simulated to 60 s. Base free-floating, solar-wing hinges held at 0.

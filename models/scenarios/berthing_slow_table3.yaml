@@ -1,4 +1,4 @@
-# Target berthing, Case 2, slower motion (paper §6.1, Figs. 27-30; PAPER_MODEL.md §8), Table-3-calibrated wing frequencies (FE mode shapes).
+# Target berthing, Case 2, slower motion (paper §6.1, Figs. 27-30; conventions §8), Table-3-calibrated wing frequencies (FE mode shapes).
 # Cubic joint trajectories (eq. 126-128) from the capturing configuration Theta0 (eq. 124) to
 # the berthing configuration Thetaf (eq. 125) over 0-90 s, imposed exactly (prescribed motion);
 # then every joint locks; simulated to 150 s. Base free-floating, solar-wing hinges held at 0.

@@ -1,4 +1,4 @@
-# Capture of a slowly tumbling flexible target (issue 7; paper §2's three phases, §3.1.3's
+# Capture of a slowly tumbling flexible target (paper §2's three phases, §3.1.3's
 # apogee-nozzle frame). Run: flexmb capture models/scenarios/capture.yaml -o out/capture.csv
 #
 # Pre-impact: the robot waits at the capturing configuration Theta0 (eq. 124) with its joints
@@ -31,7 +31,7 @@ joint_control:                  # tau = -kp (theta - theta(0)) - kd dtheta, befo
   kp: 500                       # N m / rad
   kd: 100                       # N m s / rad
 gripper:                        # gripper frame: at E (b10 of Table 1), axes A_0,10 P1 — the
-  body: B10                     # target frame's at capture (PAPER_MODEL.md §3)
+  body: B10                     # target frame's at capture (conventions §3)
   pos: [0, 0, 0.44]
   rot: P1
 target:

@@ -1,4 +1,4 @@
-# Manipulating the target along a circle (paper §6.2, Figs. 32-35; PAPER_MODEL.md §8),
+# Manipulating the target along a circle (paper §6.2, Figs. 32-35; conventions §8),
 # cubic phi(t) (eq. 134-135), FE-derived wing modes (plate clamped along its root edge).
 # The target centroid C'10 follows the circle of eq. 129-133 (centre [4.7, 3.95, 1.0] m, radius
 # 1 m, in the base frame O1), phi from 360 deg to 0 in 75 s, the target's orientation constant

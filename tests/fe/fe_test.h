@@ -31,7 +31,7 @@ static inline fmb_fe_modes *fe_test_solve(double L, double w, double c, double r
   return r;
 }
 
-/* Table 2 wings (spec PAPER_MODEL.md §4). */
+/* Table 2 wings (spec conventions §4). */
 static inline fmb_fe_modes *fe_test_wing(int target, int nx, int nz, fmb_fe_bc bc, double seg,
                                          int n_modes) {
   return fe_test_solve(target ? 16.262 : 8.88, target ? 2.29 : 2.33, 0.025, 30.0, 8e9, 0.3, nx, nz,

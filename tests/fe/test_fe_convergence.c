@@ -1,5 +1,5 @@
 /* Mesh convergence (second order for MITC4 with lumped masses) and the converged
- * root-clamped frequencies of spec PAPER_MODEL.md §4 for both Table 2 wings, within 1%. */
+ * root-clamped frequencies of spec conventions §4 for both Table 2 wings, within 1%. */
 #include "fe_test.h"
 
 static void test_order(void) {
@@ -26,7 +26,7 @@ static void test_order(void) {
 }
 
 static void test_spec_values(void) {
-  /* spec §4: converged FE of the plate clamped along its whole root edge */
+  /* conventions §4: converged FE of the plate clamped along its whole root edge */
   const double spec[2][5] = {{0.850, 5.315, 6.560, 14.92, 20.30},
                              {0.2517, 1.577, 3.524, 4.421, 8.684}};
   const fmb_fe_mode_type types[5] = {FMB_FE_MODE_BENDING, FMB_FE_MODE_BENDING, FMB_FE_MODE_TORSION,

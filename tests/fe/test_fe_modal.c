@@ -1,4 +1,4 @@
-/* From FE modes to the engine's modal data (spec PAPER_MODEL.md §5, docs/modal_format.md):
+/* From FE modes to the engine's modal data (spec conventions §5, docs/modal_format.md):
  * lumped masses summing to rho L w c, mass normalization to 1e-10, hinge matrices,
  * attachments, the z mirror, file round trip and bit-for-bit reproducibility. */
 #include <stdlib.h>

@@ -8,7 +8,7 @@
  * mj_forward and RK4 mj_step next to flexmb's fmb_forward and Gill fmb_step on three flexmb
  * paths (the default articulated one, composite + tree, reference Jourdain + Gauss).
  *
- * Mapping (PAPER_MODEL.md §3): the revolute hinge j with parent i has A_0j = A_0i D_j0 Rz(q_j)
+ * Mapping (conventions §3): the revolute hinge j with parent i has A_0j = A_0i D_j0 Rz(q_j)
  * and r_j = r_i + A_0i p_ij + A_0j a_j, so at q_j = 0 the child frame sits at p_ij + D_j0 a_j
  * in the parent frame with orientation D_j0, and it turns about its own z axis through the
  * hinge point, which is at -a_j in the child frame: <body pos="p + D0 a" quat="quat(D0)">

@@ -1,0 +1,48 @@
+/*
+ * flexmb status codes and the error record every function fills (file, line, where, time,
+ * message). Included by every other flexmb header.
+ */
+#ifndef FLEXMB_ERROR_H
+#define FLEXMB_ERROR_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------------------
+ * Status and error record
+ * ---------------------------------------------------------------------------------------- */
+
+typedef enum fmb_status {
+  FMB_OK = 0,
+  FMB_ERR_INPUT = 2,   /* bad or missing model, scenario, modal file, or a bad argument */
+  FMB_ERR_NUMERIC = 3, /* non-finite state, singular Z, Euler singularity, no convergence */
+  FMB_ERR_IO = 4,      /* cannot write an output file */
+  FMB_ERR_NOMEM = 5    /* allocation failed */
+} fmb_status;
+
+#define FMB_NAME_MAX 48
+#define FMB_PATH_MAX 512
+
+typedef struct fmb_error {
+  fmb_status status;
+  char file[FMB_PATH_MAX];      /* file the problem is in, "" if none */
+  int line;                     /* 1-based line in that file, 0 if none */
+  char where[FMB_NAME_MAX * 2]; /* body, hinge, coordinate or field name, "" if none */
+  double time;                  /* simulation time of a numerical failure, NaN otherwise */
+  char msg[1024];               /* what went wrong and what was expected */
+} fmb_error;
+
+/* Clear an error record (status FMB_OK, time NaN). */
+void fmb_error_clear(fmb_error *err);
+/* One-line human-readable form: "file:line: where: msg" (parts omitted when empty). */
+const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz);
+/* Name of a status code. */
+const char *fmb_status_name(fmb_status s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FLEXMB_ERROR_H */

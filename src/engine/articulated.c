@@ -1,0 +1,456 @@
+/* Articulated-body forward dynamics, O(n): the default path to ÿ (no Z is formed).
+ *
+ * With V_j = Gamma_j V_i + U_j ẏ_j and dV_j = Gamma_j dV_i + U_j ÿ_j + beta_j (eq. 74-75),
+ * Jourdain's principle for the coordinates of hinge j reads U_j^T F_j = tau_j, where F_j is
+ * the force the subtree of B_j needs through its hinge: F_j = sum over the subtree of the
+ * shifted (M_i dV_i - f_i). Eliminating the hinges from the leaves inwards gives
+ * F_j = Ia_j dV_j + pa_j with
+ *   Ia_j = M_j + sum_c Gamma_c^T Ir_c Gamma_c,      pa_j = -f_j + sum_c Gamma_c^T pr_c,
+ *   D_j = U_j^T Ia_j U_j,  u_j = tau_j - U_j^T pa_j,
+ *   Ir_j = Ia_j - Ia_j U_j D_j^-1 U_j^T Ia_j,  pr_j = pa_j + Ir_j beta_j + Ia_j U_j D_j^-1 u_j,
+ * and then, from the root outwards (dV_0 = 0),
+ *   ÿ_j = D_j^-1 (u_j - U_j^T Ia_j (Gamma_j dV_i + beta_j)),
+ *   dV_j = Gamma_j dV_i + beta_j + U_j ÿ_j.
+ * Gamma_c acts on the parent's rigid 6-block (eq. 47, 71), so Gamma^T X Gamma is the shift
+ * of the 6x6 block of X to the parent's origin, plus, on a flexible parent, the blocks of
+ * Gamma's modal columns. This is Featherstone's articulated-body
+ * algorithm written in the paper's velocity variables; it gives the same ÿ as eq. 113.
+ *
+ * The hinges of the paper's system get kernels of their own (the same equations, with the
+ * structure of U used): a rigid body on a revolute hinge (U one 6-vector; Ir never formed),
+ * a free-floating rigid root (U invertible: Ia dV = -pa), and a flexible child on a
+ * root-clamped revolute hinge (its modes eliminated first, then the rigid kernel). Every
+ * other hinge takes the general branch. */
+#include <math.h>
+#include <string.h>
+
+#include "engine/stages.h"
+#include "util/vec3.h"
+
+/* Kp(0:6,0:6) += X^T (C - w w^T winv) X  (w NULL: no rank-one term) for the symmetric 6x6
+ * C = [[A, B], [B^T, D]] (row stride ldc) and X = [[E, -r~], [0, E]], the shift of eq. 47
+ * from the child's origin to the parent's:
+ *   X^T C X = [[A, B - A r~], [sym, D + r~ B - B^T r~ - r~ A r~]].
+ * With T = A r~ (row i: a_i x r, a_i the rows of A) and S = r~ B (column k: r x b_k),
+ * B^T r~ = -S^T and r~ A r~ = r~ T, so the last block is D + S + S^T - r~ T: nine cross
+ * products. The rank-one term shifts as (X^T w)(X^T w)^T winv, X^T w = [w_v; w_w + r x w_v],
+ * which lets the rigid-revolute step hand over Ia - IaU IaU^T / D without forming it. */
+static void add_shifted6(double *restrict Kp, int ldp, const double *restrict C, int ldc,
+                         const double *restrict w, double winv, const double *restrict r) {
+  double T[9], S[9], RT[9], ws[6] = {0, 0, 0, 0, 0, 0}, wt[6] = {0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 3; i++) {
+    const double *a = C + i * ldc;
+    T[3 * i] = a[1] * r[2] - a[2] * r[1];
+    T[3 * i + 1] = a[2] * r[0] - a[0] * r[2];
+    T[3 * i + 2] = a[0] * r[1] - a[1] * r[0];
+  }
+  for (int k = 0; k < 3; k++) {
+    double b0 = C[3 + k], b1 = C[ldc + 3 + k], b2 = C[2 * ldc + 3 + k];
+    S[k] = r[1] * b2 - r[2] * b1;
+    S[3 + k] = r[2] * b0 - r[0] * b2;
+    S[6 + k] = r[0] * b1 - r[1] * b0;
+    double t0 = T[k], t1 = T[3 + k], t2 = T[6 + k];
+    RT[k] = r[1] * t2 - r[2] * t1;
+    RT[3 + k] = r[2] * t0 - r[0] * t2;
+    RT[6 + k] = r[0] * t1 - r[1] * t0;
+  }
+  if (w) { /* wt = X^T w, ws = wt winv */
+    wt[0] = w[0], wt[1] = w[1], wt[2] = w[2];
+    wt[3] = w[3] + r[1] * w[2] - r[2] * w[1];
+    wt[4] = w[4] + r[2] * w[0] - r[0] * w[2];
+    wt[5] = w[5] + r[0] * w[1] - r[1] * w[0];
+    for (int k = 0; k < 6; k++)
+      ws[k] = wt[k] * winv;
+  }
+  for (int i = 0; i < 3; i++) {
+    double *ka = Kp + i * ldp, *kd = Kp + (3 + i) * ldp;
+    const double *ca = C + i * ldc, *cd = C + (3 + i) * ldc;
+    for (int j = 0; j < 3; j++) {
+      double bb = ca[3 + j] - T[3 * i + j] - ws[i] * wt[3 + j];
+      ka[j] += ca[j] - ws[i] * wt[j];
+      ka[3 + j] += bb;
+      Kp[(3 + j) * ldp + i] += bb;
+      kd[3 + j] += cd[3 + j] + S[3 * i + j] + S[3 * j + i] - RT[3 * i + j] - ws[3 + i] * wt[3 + j];
+    }
+  }
+}
+
+/* The backward step of a rigid body on a revolute hinge, U = u one 6-vector:
+ *   IaU = Ia u,  D = u . IaU,  u_j = tau - u . pa,
+ *   Ir = Ia - IaU IaU^T / D (handed to add_shifted6 as Ia and the rank-one term),
+ *   pr = pa + Ir beta + IaU u_j / D  with  Ir beta = Ia beta - IaU (IaU . beta) / D.
+ * *Dinv = 1 / D. Returns -1 if D is not positive. */
+static int backward_revolute_rigid(const double *restrict Ia, const double *restrict pa,
+                                   const double *restrict u, const double *restrict beta,
+                                   double tau, double *restrict IaU, double *Dinv, double *uj,
+                                   double *restrict pr) {
+  double Ib[6], D = 0, us = tau, ib = 0;
+  for (int r = 0; r < 6; r++) {
+    const double *row = Ia + 6 * r;
+    double x = row[0] * u[0] + row[1] * u[1] + row[2] * u[2] + row[3] * u[3] + row[4] * u[4] +
+               row[5] * u[5];
+    Ib[r] = row[0] * beta[0] + row[1] * beta[1] + row[2] * beta[2] + row[3] * beta[3] +
+            row[4] * beta[4] + row[5] * beta[5];
+    IaU[r] = x;
+    D += u[r] * x;
+    us -= u[r] * pa[r];
+    ib += x * beta[r];
+  }
+  if (!(D > 0) || !isfinite(D))
+    return -1;
+  double inv = 1.0 / D, s = (us - ib) * inv;
+  *Dinv = inv;
+  *uj = us;
+  for (int r = 0; r < 6; r++)
+    pr[r] = pa[r] + Ib[r] + IaU[r] * s;
+  return 0;
+}
+
+/* The outward step of a revolute coordinate: q̈ = (u_j - IaU . a) / D, then a += u q̈ on the six
+ * rigid rows (u's entries ustride apart); a holds Gamma dV_i + beta on entry. Returns q̈. */
+static double forward_revolute(const double *IaU, double uj, double Dinv, const double *u,
+                               int ustride, double *a) {
+  double acc = uj;
+  for (int r = 0; r < 6; r++)
+    acc -= IaU[r] * a[r];
+  double x0 = acc * Dinv;
+  for (int r = 0; r < 6; r++)
+    a[r] += u[r * ustride] * x0;
+  return x0;
+}
+
+/* Columns of U_j whose rigid rows (0..5) may be non-zero: the hinge's own coordinates, and
+ * the modal ones only when the child's modes move the hinge point (eq. 64-69); for a free
+ * hinge and a root-clamped flexible child the modal columns are [0; E_s] (eq. 49-51, 70). */
+static inline int u_rigid_columns(const fmb_hinge *h, const fmb_body *b) {
+  return h->type == FMB_HINGE_REVOLUTE && b->moves_hinge ? h->ny : h->nq;
+}
+
+/* A flexible child on a revolute hinge whose modes leave the hinge point in place (root-clamped,
+ * eq. 70 with phi_t = phi_r = 0): the modes are condensed before the revolute coordinate.
+ * Both passes must choose the same kernel. */
+static inline int condensed_flexible(const fmb_hinge *h, const fmb_body *b) {
+  return h->type == FMB_HINGE_REVOLUTE && b->nmodes > 0 && !b->moves_hinge;
+}
+
+/* In-place Cholesky of a small SPD matrix (n x n); -1 if not positive definite. */
+static int chol_small(int n, double *L) {
+  for (int j = 0; j < n; j++) {
+    double d = L[j * n + j];
+    for (int k = 0; k < j; k++)
+      d -= L[j * n + k] * L[j * n + k];
+    if (!(d > 0) || !isfinite(d))
+      return -1;
+    d = sqrt(d);
+    L[j * n + j] = d;
+    double inv = 1.0 / d;
+    for (int i = j + 1; i < n; i++) {
+      double v = L[i * n + j];
+      for (int k = 0; k < j; k++)
+        v -= L[i * n + k] * L[j * n + k];
+      L[i * n + j] = v * inv;
+    }
+  }
+  return 0;
+}
+
+/* X = (L L^T)^-1 X for the n x m row-major X (m right-hand sides side by side): forward then
+ * backward substitution, each row of X updated as a whole */
+static inline void row_sub_scaled(double *restrict xi, const double *restrict xk, double l, int m) {
+  for (int c = 0; c < m; c++)
+    xi[c] -= l * xk[c];
+}
+static void chol_solve_rows(int n, const double *restrict L, double *restrict X, int m) {
+  for (int i = 0; i < n; i++) {
+    double *xi = X + (size_t)i * m, inv = 1.0 / L[i * n + i];
+    for (int k = 0; k < i; k++)
+      row_sub_scaled(xi, X + (size_t)k * m, L[i * n + k], m);
+    for (int c = 0; c < m; c++)
+      xi[c] *= inv;
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double *xi = X + (size_t)i * m, inv = 1.0 / L[i * n + i];
+    for (int k = i + 1; k < n; k++)
+      row_sub_scaled(xi, X + (size_t)k * m, L[k * n + i], m);
+    for (int c = 0; c < m; c++)
+      xi[c] *= inv;
+  }
+}
+
+fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
+  int n = m->n;
+  for (int i = 0; i < m->nvel; i++)
+    d->pa[i] = -d->f[i];
+  /* leaves to root */
+  for (int j = n - 1; j >= 0; j--) {
+    const fmb_body *b = &m->body[j];
+    const fmb_hinge *h = &m->hinge[j];
+    int dim = b->dim, nyj = h->ny;
+    double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
+    const double *U = d->U + m->uoff[j], *beta = d->beta + b->voff;
+    double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
+    /* what reaches the parent: Ir's 6x6 block, Ir6 (row stride ldr) less Irank Irank^T
+     * Irank_inv, and pr */
+    double *Ir = d->Irw, pr[6], Irank_inv = 0.0;
+    const double *Ir6 = Ir, *Irank = NULL;
+    int ldr = 6;
+    int p = h->parent;
+    if (p < 0 && h->type == FMB_HINGE_FREE && dim == 6) {
+      /* a free-floating rigid root: U = diag(E, N) is invertible, so U^T (Ia dV + pa) = 0
+       * (no generalized force on H1) gives Ia dV = -pa; factor Ia here, solve below */
+      memcpy(L, Ia, 36 * sizeof(double));
+      if (chol_small(6, L) != 0)
+        return FMB_ERR_NUMERIC;
+      continue;
+    }
+    if (condensed_flexible(h, b)) {
+      /* A flexible child on a revolute hinge whose modes leave the hinge point in place
+       * (root-clamped, eq. 70 with phi_t = phi_r = 0): U = [[u, 0], [0, E_s]]. Its modal
+       * rows, Ia6 dV6 + Iaa dVa + pa_a = 0, give dVa = -(G dV6 + pt) with G = Iaa^-1 Ia6 and
+       * pt = Iaa^-1 pa_a; the rigid rows then see a rigid articulated body
+       *   Ia' = I66 - I6a G,  pa' = pa6 - I6a pt
+       * on the revolute hinge alone. The same elimination as with the whole U, ordered
+       * modes first; it keeps every loop on the six rigid rows. */
+      int s = dim - 6;
+      double *Laa = L + 1, *G = IaU + 6, *pt = u + 1, *Ip = Ir, *x = d->abaw, u6[6];
+      for (int a = 0; a < s; a++)
+        for (int c = 0; c < s; c++)
+          Laa[a * s + c] = Ia[(6 + a) * dim + 6 + c];
+      if (chol_small(s, Laa) != 0)
+        return FMB_ERR_NUMERIC;
+      /* [G | pt] = Iaa^-1 [Ia6 | pa_a], seven right-hand sides in one sweep */
+      for (int a = 0; a < s; a++) {
+        memcpy(x + 7 * a, Ia + (6 + a) * dim, 6 * sizeof(double));
+        x[7 * a + 6] = pa[6 + a];
+      }
+      chol_solve_rows(s, Laa, x, 7);
+      for (int a = 0; a < s; a++) {
+        memcpy(G + 6 * a, x + 7 * a, 6 * sizeof(double));
+        pt[a] = x[7 * a + 6];
+      }
+      double pp6[6];
+      for (int r = 0; r < 6; r++) {
+        const double *i6a = Ia + r * dim + 6;
+        double acc = pa[r], *ip = Ip + 6 * r;
+        memcpy(ip, Ia + r * dim, 6 * sizeof(double));
+        for (int a = 0; a < s; a++) {
+          double l = i6a[a];
+          const double *g = G + 6 * a;
+          acc -= l * pt[a];
+          for (int c = 0; c < 6; c++)
+            ip[c] -= l * g[c];
+        }
+        pp6[r] = acc;
+        u6[r] = U[r * nyj];
+      }
+      double Dinv;
+      if (backward_revolute_rigid(Ip, pp6, u6, beta, d->tau[h->yoff], IaU, &Dinv, u, pr) != 0)
+        return FMB_ERR_NUMERIC;
+      L[0] = Dinv; /* 1 / D for the single revolute coordinate */
+      if (p < 0)
+        continue;
+      Irank = IaU, Irank_inv = Dinv, Ir6 = Ip, ldr = 6;
+    } else if (dim == 6 && nyj == 1) {
+      /* the common case, a rigid body on a revolute hinge: U is one 6-vector */
+      double Dinv;
+      if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dinv, u, pr) != 0)
+        return FMB_ERR_NUMERIC;
+      L[0] = Dinv; /* 1 / D for a single coordinate */
+      if (p < 0)
+        continue;
+      Irank = IaU, Irank_inv = Dinv, Ir6 = Ia, ldr = 6;
+    } else {
+      /* a hinge with several coordinates (free, or a flexible child): U = [[U6], [0 | E_s]],
+       * rows 0..5 dense and modal row 6+k picking coordinate nq+k (eq. 49-51, 70), so
+       * products with U touch six dense rows and one entry per mode */
+      int nq = h->nq, n6 = u_rigid_columns(h, b);
+      for (int r = 0; r < dim; r++) {
+        const double *ia = Ia + r * dim;
+        double *iau = IaU + r * nyj;
+        for (int c = 0; c < n6; c++) {
+          double acc = c >= nq ? ia[6 + c - nq] : 0.0;
+          for (int k = 0; k < 6; k++)
+            acc += ia[k] * U[k * nyj + c];
+          iau[c] = acc;
+        }
+        for (int c = n6; c < nyj; c++)
+          iau[c] = ia[6 + c - nq];
+      }
+      for (int a = 0; a < nyj; a++) {
+        double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? d->tau[h->yoff] : 0.0;
+        if (a >= nq)
+          ua -= pa[6 + a - nq];
+        for (int r = 0; a < n6 && r < 6; r++)
+          ua -= U[r * nyj + a] * pa[r];
+        u[a] = ua;
+        for (int c = 0; c <= a; c++) {
+          double acc = a >= nq ? IaU[(6 + a - nq) * nyj + c] : 0.0;
+          for (int r = 0; a < n6 && r < 6; r++)
+            acc += U[r * nyj + a] * IaU[r * nyj + c];
+          L[a * nyj + c] = L[c * nyj + a] = acc;
+        }
+      }
+      if (chol_small(nyj, L) != 0)
+        return FMB_ERR_NUMERIC;
+      if (p < 0)
+        continue;
+      /* Only the 6x6 block of Ir and rows 0..5 of pr reach the parent. With D = L L^T and
+       * Y = IaU(0:6, :) L^-T:  Ir6 = Ia6 - Y Y^T, and
+       * pr = pa + Ia(0:6, :) beta + IaU(0:6, :) D^-1 (u - IaU^T beta). */
+      double *Y = d->abaw, *xb = d->abaw + 6 * (size_t)nyj;
+      for (int r = 0; r < 6; r++) {
+        double *y = Y + (size_t)r * nyj;
+        for (int c = 0; c < nyj; c++) {
+          double v = IaU[r * nyj + c];
+          for (int k = 0; k < c; k++)
+            v -= L[c * nyj + k] * y[k];
+          y[c] = v / L[c * nyj + c];
+        }
+      }
+      for (int r = 0; r < 6; r++)
+        for (int c = r; c < 6; c++) {
+          double acc = Ia[r * dim + c];
+          for (int q = 0; q < nyj; q++)
+            acc -= Y[r * nyj + q] * Y[c * nyj + q];
+          Ir[6 * r + c] = Ir[6 * c + r] = acc;
+        }
+      for (int q = 0; q < nyj; q++) {
+        double acc = u[q];
+        for (int r = 0; r < dim; r++)
+          acc -= IaU[r * nyj + q] * beta[r];
+        xb[q] = acc;
+      }
+      chol_solve_rows(nyj, L, xb, 1);
+      for (int r = 0; r < 6; r++) {
+        double acc = pa[r];
+        for (int c = 0; c < dim; c++)
+          acc += Ia[r * dim + c] * beta[c];
+        for (int q = 0; q < nyj; q++)
+          acc += IaU[r * nyj + q] * xb[q];
+        pr[r] = acc;
+      }
+    }
+    const fmb_body *bp = &m->body[p];
+    const double *rj = d->rij + 3 * j;
+    if (h->ps > 0) {
+      /* Gamma = [X(r), mc] on a flexible parent: its modal blocks,
+       * Ia_p(0:6, 6+q) += X^T Ir mc_q, Ia_p(6+q, 6+q') += mc_q . Ir mc_q',
+       * pa_p(6+q) += mc_q . pr */
+      int ps = h->ps, dp = bp->dim;
+      const double *mc = d->mcol + h->mcoff;
+      double *Ip = d->Ia + m->moff[p], *pp = d->pa + bp->voff;
+      double t[6 * FMB_MAX_ATTACH_MODES];
+      for (int q = 0; q < ps; q++) {
+        for (int r = 0; r < 6; r++) {
+          double acc = 0, rk = Irank ? Irank[r] * Irank_inv : 0.0;
+          for (int c = 0; c < 6; c++)
+            acc += (Ir6[ldr * r + c] - (Irank ? rk * Irank[c] : 0.0)) * mc[c * ps + q];
+          t[6 * q + r] = acc;
+        }
+        const double *tq = t + 6 * q;
+        double rxt[3], fq = 0;
+        v3_cross(rxt, rj, tq);
+        for (int k = 0; k < 3; k++) {
+          Ip[k * dp + 6 + q] += tq[k];
+          Ip[(3 + k) * dp + 6 + q] += tq[3 + k] + rxt[k];
+          Ip[(6 + q) * dp + k] += tq[k];
+          Ip[(6 + q) * dp + 3 + k] += tq[3 + k] + rxt[k];
+        }
+        for (int k = 0; k < 6; k++)
+          fq += mc[k * ps + q] * pr[k];
+        pp[6 + q] += fq;
+      }
+      for (int q = 0; q < ps; q++)
+        for (int q2 = 0; q2 < ps; q2++) {
+          double acc = 0;
+          for (int k = 0; k < 6; k++)
+            acc += mc[k * ps + q] * t[6 * q2 + k];
+          Ip[(6 + q) * dp + 6 + q2] += acc;
+        }
+    }
+    add_shifted6(d->Ia + m->moff[p], bp->dim, Ir6, ldr, Irank, Irank_inv, rj);
+    double *pp = d->pa + bp->voff, rxf[3];
+    v3_cross(rxf, rj, pr);
+    for (int q = 0; q < 3; q++) {
+      pp[q] += pr[q];
+      pp[3 + q] += pr[3 + q] + rxf[q];
+    }
+  }
+  /* root to leaves */
+  for (int j = 0; j < n; j++) {
+    const fmb_body *b = &m->body[j];
+    const fmb_hinge *h = &m->hinge[j];
+    int dim = b->dim, nyj = h->ny, p = h->parent;
+    double *a = d->Vd + b->voff;
+    const double *beta = d->beta + b->voff;
+    if (p >= 0) {
+      const double *ap = d->Vd + m->body[p].voff, *r = d->rij + 3 * j;
+      double rxw[3];
+      v3_cross(rxw, r, ap + 3);
+      for (int q = 0; q < 3; q++) {
+        a[q] = ap[q] - rxw[q] + beta[q];
+        a[3 + q] = ap[3 + q] + beta[3 + q];
+      }
+      for (int q = 0; q < h->ps; q++) /* Gamma's modal columns on a flexible parent */
+        for (int r = 0; r < 6; r++)
+          a[r] += d->mcol[h->mcoff + r * h->ps + q] * ap[6 + q];
+      for (int q = 6; q < dim; q++)
+        a[q] = beta[q];
+    } else {
+      memcpy(a, beta, sizeof(double) * (size_t)dim);
+    }
+    if (p < 0 && h->type == FMB_HINGE_FREE && dim == 6) {
+      /* dV = -Ia^-1 pa, then ÿ = U^-1 (dV - beta): ÿ_r = dV_v, N dPsi'' = dV_w - beta_w with
+       * N of eq. 18, N = [[1, 0, sb], [0, ca, -sa cb], [0, sa, ca cb]], det N = cb */
+      const double *Nm = d->U + m->uoff[j] + 3 * 6 + 3, *L = d->Dfac + d->dfoff[j];
+      for (int r = 0; r < 6; r++)
+        a[r] = -d->pa[b->voff + r];
+      chol_solve_rows(6, L, a, 1);
+      double *yr = d->ydd + h->yoff, w1 = a[4] - beta[4], w2 = a[5] - beta[5];
+      double ca = Nm[6 + 1], sa = Nm[12 + 1], sb = Nm[2], cb = ca * Nm[12 + 2] - sa * Nm[6 + 2];
+      for (int r = 0; r < 3; r++)
+        yr[r] = a[r] - beta[r];
+      yr[4] = ca * w1 + sa * w2;
+      yr[5] = (ca * w2 - sa * w1) / cb;
+      yr[3] = a[3] - beta[3] - sb * yr[5];
+      continue;
+    }
+    const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
+    const double *L = d->Dfac + d->dfoff[j];
+    if (condensed_flexible(h, b)) {
+      /* the revolute coordinate on Ia', then the modes: dVa = -(G dV6 + pt) */
+      int s = dim - 6;
+      const double *G = IaU + 6, *pt = d->uj + h->yoff + 1;
+      d->ydd[h->yoff] = forward_revolute(IaU, d->uj[h->yoff], L[0], U, nyj, a);
+      for (int k = 0; k < s; k++) {
+        double v = -pt[k];
+        for (int r = 0; r < 6; r++)
+          v -= G[k * 6 + r] * a[r];
+        d->ydd[h->yoff + 1 + k] = v - beta[6 + k];
+        a[6 + k] = v;
+      }
+      continue;
+    }
+    if (dim == 6 && nyj == 1) {
+      d->ydd[h->yoff] = forward_revolute(IaU, d->uj[h->yoff], L[0], U, 1, a);
+      continue;
+    }
+    double *x = d->abaw;
+    for (int c = 0; c < nyj; c++) {
+      double acc = d->uj[h->yoff + c];
+      for (int r = 0; r < dim; r++)
+        acc -= IaU[r * nyj + c] * a[r];
+      x[c] = acc;
+    }
+    chol_solve_rows(nyj, L, x, 1);
+    for (int c = 0; c < nyj; c++)
+      d->ydd[h->yoff + c] = x[c];
+    int n6 = u_rigid_columns(h, b);
+    for (int r = 0; r < 6; r++)
+      for (int c = 0; c < n6; c++)
+        a[r] += U[r * nyj + c] * x[c];
+    for (int k = 6; k < dim; k++)
+      a[k] += x[h->nq + k - 6];
+  }
+  return FMB_OK;
+}

@@ -1,0 +1,28 @@
+/* Body terms M_i, w_i (internal; see body_inertia.c for the derivation). */
+#ifndef FLEXMB_BODY_INERTIA_H
+#define FLEXMB_BODY_INERTIA_H
+
+#include "engine/model_internal.h"
+
+/* Moments of the deformed body about its origin, body frame (O(s^2) from the invariants). */
+typedef struct fmb_body_moments_t {
+  double S1[3]; /* sum m_k s_k */
+  double D[9];  /* sum m_k s_k s_k^T */
+  double J[9];  /* inertia about the origin: tr(D) E - D */
+  double *Q;    /* [s][9] sum m_k s_k Phi_ki^T; caller-provided storage */
+} fmb_body_moments_t;
+
+void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo);
+/* M_i (dim x dim, row-major), inertial frame (eq. 86, 89). */
+void fmb_body_mass_matrix(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
+                          double *M);
+/* w_i (dim), inertial frame (eq. 88, 91). */
+void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
+                        const double *V, double *w);
+/* Both for a rigid body (s = 0), without the modal machinery. */
+void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, double *M,
+                          double *w);
+/* 1/2 V^T M V */
+double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V);
+
+#endif

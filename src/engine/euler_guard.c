@@ -1,0 +1,31 @@
+/* The Euler-angle guard of the free hinge: a step may jump over the band where
+ * |cos beta| is small, so the sign of cos beta is compared across the step. */
+#include <math.h>
+#include <stdio.h>
+
+#include "engine/euler_guard.h"
+#include "engine/model_internal.h"
+
+fmb_status fmb_euler_band_check(const fmb_model *m, const double *from, const double *to, double t,
+                                fmb_error *err) {
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *hj = &m->hinge[j];
+    if (hj->type != FMB_HINGE_FREE)
+      continue;
+    double b0 = from[hj->yoff + 4], b1 = to[hj->yoff + 4];
+    if (cos(b0) * cos(b1) <= 0.0) {
+      if (err) {
+        fmb_error_clear(err);
+        err->status = FMB_ERR_NUMERIC;
+        err->time = t;
+        snprintf(err->where, sizeof err->where, "%s", hj->name);
+        snprintf(err->msg, sizeof err->msg,
+                 "Euler-angle singularity: beta went from %.6f to %.6f rad, through +-pi/2, "
+                 "where the x-y-z angles cannot represent the attitude",
+                 b0, b1);
+      }
+      return FMB_ERR_NUMERIC;
+    }
+  }
+  return FMB_OK;
+}

@@ -1,0 +1,289 @@
+/* Forward dynamics f(t, ȳ) of eq. 108-113: the pipeline of §4.1.1 steps (2)-(5) and the
+ * solve of eq. 113, plus the power of the inputs and of the damping (for the work-energy
+ * balance, integrated as two extra states). */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "engine/body_inertia.h"
+#include "engine/hinges.h"
+#include "engine/solver_tree.h"
+#include "engine/stages.h"
+
+/* 1 if every x[i] is finite: an infinite or NaN double has all eleven exponent bits set, so
+ * exponent + 1 carries into bit 11. An integer OR over the vector (no branch per entry, no
+ * floating-point dependency chain; the compiler vectorizes it). */
+static int all_finite(const double *x, int n) {
+  uint64_t bad = 0;
+  for (int i = 0; i < n; i++) {
+    uint64_t b;
+    memcpy(&b, x + i, sizeof b);
+    bad |= (((b >> 52) & 0x7ff) + 1) >> 11;
+  }
+  return bad == 0;
+}
+
+/* 1 if some x[i] is not zero (either sign) */
+static int any_nonzero(const double *x, int n) {
+  uint64_t any = 0;
+  for (int i = 0; i < n; i++) {
+    uint64_t b;
+    memcpy(&b, x + i, sizeof b);
+    any |= b << 1;
+  }
+  return any != 0;
+}
+
+static fmb_status numeric_error(fmb_error *err, double t, const char *where, const char *msg) {
+  if (err) {
+    fmb_error_clear(err);
+    err->status = FMB_ERR_NUMERIC;
+    err->time = t;
+    snprintf(err->where, sizeof err->where, "%s", where);
+    snprintf(err->msg, sizeof err->msg, "%s", msg);
+  }
+  return FMB_ERR_NUMERIC;
+}
+
+fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
+                                double t, fmb_error *err) {
+  /* the hinge angles' cosines and sines first: they do not depend on the parents, and out
+   * of the recursion they overlap with each other */
+  fmb_hinge_kin *hk = d->hk;
+  for (int j = 0; j < m->n; j++)
+    if (m->hinge[j].type == FMB_HINGE_REVOLUTE) {
+      double q = y[m->hinge[j].yoff];
+      hk[j].cq = cos(q);
+      hk[j].sq = sin(q);
+    }
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *h = &m->hinge[j];
+    int p = h->parent;
+    const fmb_body *pb = p >= 0 ? &m->body[p] : NULL;
+    const double *ap = p >= 0 ? y + m->hinge[p].yoff + m->hinge[p].nq : NULL;
+    if (fmb_hinge_kinematics(h, &m->body[j], pb, ap, y, yd, d->opt.euler_cos_min, &hk[j]) != 0) {
+      char msg[256];
+      snprintf(msg, sizeof msg,
+               "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "
+               "x-y-z angles of this free hinge cannot represent the attitude here",
+               fabs(cos(y[h->yoff + 4])), d->opt.euler_cos_min, y[h->yoff + 4]);
+      return numeric_error(err, t, h->name, msg);
+    }
+  }
+  return FMB_OK;
+}
+
+void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst) {
+  for (int j = 0; j < m->n; j++) {
+    const fmb_body *b = &m->body[j];
+    const double *A = d->A + 9 * j, *wr = d->wrench + 6 * j;
+    double *f = d->f + b->voff, *M = Mdst + m->moff[j];
+    if (b->nmodes == 0) {
+      fmb_body_terms_rigid(b, A, d->V + b->voff, M, f);
+      /* f = -w + f^o (eq. 87) */
+      if (d->wrench_any)
+        for (int r = 0; r < 6; r++)
+          f[r] = wr[r] - f[r];
+      else
+        for (int r = 0; r < 6; r++)
+          f[r] = -f[r];
+      continue;
+    }
+    const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
+    fmb_body_moments_t mo;
+    mo.Q = d->Qwork;
+    fmb_body_moments(b, a, &mo);
+    fmb_body_mass_matrix(b, A, &mo, M);
+    fmb_body_quadratic(b, A, &mo, d->V + b->voff, f);
+    /* f = -w + f^o - f^u (eq. 87, 90, 92) */
+    for (int r = 0; r < 6; r++)
+      f[r] = wr[r] - f[r];
+    const double *da = d->V + b->voff + 6;
+    for (int i = 0; i < b->nmodes; i++)
+      f[6 + i] =
+          -f[6 + i] - (b->omega[i] * b->omega[i] * a[i] + 2.0 * b->zeta[i] * b->omega[i] * da[i]);
+  }
+}
+
+/* Inputs and their power at the current kinematics. */
+static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const double *state,
+                              fmb_error *err) {
+  memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
+  memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
+  if (d->input) {
+    int rc = d->input(t, state, d->tau, d->wrench, d->input_user);
+    if (rc != 0)
+      return numeric_error(err, t, "inputs", "the input callback reported a failure");
+  }
+  if (!all_finite(d->tau, m->ny))
+    for (int i = 0; i < m->ny; i++)
+      if (!isfinite(d->tau[i]))
+        return numeric_error(err, t, m->coord_name[i], "non-finite hinge torque from the inputs");
+  if (!all_finite(d->wrench, 6 * m->n))
+    for (int i = 0; i < 6 * m->n; i++)
+      if (!isfinite(d->wrench[i]))
+        return numeric_error(err, t, m->body[i / 6].name, "non-finite external wrench");
+  /* most runs apply no external wrench: the body terms and the power then skip them */
+  d->wrench_any = any_nonzero(d->wrench, 6 * m->n);
+  return FMB_OK;
+}
+
+static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
+  double pin = 0, pd = 0;
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *h = &m->hinge[j];
+    const fmb_body *b = &m->body[j];
+    if (h->type == FMB_HINGE_REVOLUTE)
+      pin += d->tau[h->yoff] * yd[h->yoff];
+    const double *V = d->V + b->voff, *wr = d->wrench + 6 * j;
+    for (int r = 0; d->wrench_any && r < 6; r++)
+      pin += wr[r] * V[r];
+    for (int i = 0; i < b->nmodes; i++)
+      pd += 2.0 * b->zeta[i] * b->omega[i] * V[6 + i] * V[6 + i];
+  }
+  for (int i = 0; d->npresc > 0 && i < m->ny; i++)
+    pin += d->lambda[i] * yd[i];
+  d->power_in = pin;
+  d->power_damp = pd;
+}
+
+static fmb_status solve_system(const fmb_data *d, int n, const double *A, const double *b,
+                               double *x, int *iters) {
+  if (d->opt.solver == FMB_SOLVER_CHOLESKY)
+    return fmb_solve_cholesky(n, A, b, x, d->solve_work);
+  if (d->opt.solver == FMB_SOLVER_TREE) {
+    if (n == d->m->ny)
+      return fmb_tree_ldl_solve(n, d->m->anc_off, d->m->anc, A, b, x, d->solve_work);
+    /* reduced system of prescribed motion: the kept coordinates need not form the same
+     * tree, so factor it densely */
+    return fmb_solve_cholesky(n, A, b, x, d->solve_work);
+  }
+  return fmb_solve_gauss(n, A, b, x, d->opt.refine_eps, d->opt.refine_max_iter, d->solve_work,
+                         d->solve_iwork, iters);
+}
+
+static fmb_status solve_full(fmb_data *d, int ny) {
+  memset(d->lambda, 0, sizeof(double) * (size_t)ny);
+  return solve_system(d, ny, d->Z, d->zbar, d->ydd, &d->solver_iters);
+}
+
+/* Z_uu ÿ_u = z̄_u - Z_up ÿ_p;  lambda_p = (Z ÿ - z̄)_p */
+static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, const double *state,
+                                   fmb_error *err) {
+  int ny = m->ny, nu = 0;
+  memset(d->ydd, 0, sizeof(double) * (size_t)ny);
+  if (d->presc_fn && d->presc_fn(t, state, d->ydd, d->presc_user) != 0) {
+    numeric_error(err, t, "prescribed", "the prescribed-motion callback reported a failure");
+    return FMB_ERR_INPUT;
+  }
+  for (int i = 0; i < ny; i++) {
+    if (d->presc[i]) {
+      if (!isfinite(d->ydd[i])) {
+        numeric_error(err, t, m->coord_name[i], "non-finite prescribed acceleration");
+        return FMB_ERR_INPUT;
+      }
+    } else {
+      d->ydd[i] = 0.0;
+      d->ridx[nu++] = i;
+    }
+  }
+  for (int a = 0; a < nu; a++) {
+    int ia = d->ridx[a];
+    double r = d->zbar[ia];
+    for (int k = 0; k < ny; k++)
+      if (d->presc[k])
+        r -= d->Z[ia * ny + k] * d->ydd[k];
+    d->zr[a] = r;
+    for (int b = 0; b < nu; b++)
+      d->Zr[a * nu + b] = d->Z[ia * ny + d->ridx[b]];
+  }
+  fmb_status st = nu > 0 ? solve_system(d, nu, d->Zr, d->zr, d->xr, &d->solver_iters) : FMB_OK;
+  if (st != FMB_OK)
+    return st;
+  for (int a = 0; a < nu; a++)
+    d->ydd[d->ridx[a]] = d->xr[a];
+  for (int i = 0; i < ny; i++) {
+    d->lambda[i] = 0.0;
+    if (!d->presc[i])
+      continue;
+    double r = -d->zbar[i];
+    for (int k = 0; k < ny; k++)
+      r += d->Z[i * ny + k] * d->ydd[k];
+    d->lambda[i] = r;
+  }
+  return FMB_OK;
+}
+
+fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
+                       double *dstate, fmb_error *err) {
+  int ny = m->ny;
+  const double *y = state, *yd = state + ny;
+  if (!all_finite(state, 2 * ny))
+    for (int i = 0; i < 2 * ny; i++)
+      if (!isfinite(state[i])) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "non-finite state: %s%s = %g", i < ny ? "" : "d",
+                 m->coord_name[i % ny], state[i]);
+        return numeric_error(err, t, m->coord_name[i % ny], msg);
+      }
+  fmb_status st = fmb_stage_kinematics(m, d, y, yd, t, err);
+  if (st != FMB_OK)
+    return st;
+  if ((st = eval_inputs(m, d, t, state, err)) != FMB_OK)
+    return st;
+  int articulated = d->opt.assembly == FMB_ASSEMBLY_ARTICULATED && d->npresc == 0;
+  /* the articulated path starts its recursion from M_j in place (Ia_j) */
+  fmb_stage_body_terms(m, d, y, articulated ? d->Ia : d->M);
+  if (articulated) {
+    /* O(n): ÿ without forming Z */
+    memset(d->lambda, 0, sizeof(double) * (size_t)ny);
+    st = fmb_stage_articulated(m, d);
+  } else {
+    if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
+      fmb_stage_assemble(m, d);
+    else
+      fmb_stage_assemble_composite(m, d);
+    /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
+    st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
+  }
+  if (st == FMB_ERR_INPUT)
+    return st;
+  if (st != FMB_OK)
+    return numeric_error(
+        err, t, "Z",
+        articulated ? "the mass matrix is not positive definite (articulated-body recursion: a "
+                      "hinge's articulated inertia U^T Ia U is singular)"
+        : d->opt.solver == FMB_SOLVER_CHOLESKY ? "Z is not positive definite (Cholesky failed)"
+        : d->opt.solver == FMB_SOLVER_TREE     ? "Z is not positive definite (tree L^T D L)"
+                                               : "Z is singular or iterative refinement did not "
+                                                 "converge (complete-pivot Gauss, §4.1.2)");
+  if (!all_finite(d->ydd, ny))
+    for (int i = 0; i < ny; i++)
+      if (!isfinite(d->ydd[i]))
+        return numeric_error(err, t, m->coord_name[i], "non-finite generalized acceleration");
+  eval_power(m, d, yd);
+  memcpy(dstate, yd, sizeof(double) * (size_t)ny);
+  memcpy(dstate + ny, d->ydd, sizeof(double) * (size_t)ny);
+  dstate[2 * ny] = d->power_in;
+  dstate[2 * ny + 1] = d->power_damp;
+  return FMB_OK;
+}
+
+fmb_status fmb_mass_matrix(const fmb_model *m, fmb_data *d, double t, const double *state,
+                           fmb_error *err) {
+  int ny = m->ny;
+  if (!all_finite(state, 2 * ny))
+    return numeric_error(err, t, "state", "non-finite state");
+  fmb_status st = fmb_stage_kinematics(m, d, state, state + ny, t, err);
+  if (st == FMB_OK)
+    st = eval_inputs(m, d, t, state, err);
+  if (st != FMB_OK)
+    return st;
+  fmb_stage_body_terms(m, d, state, d->M);
+  if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
+    fmb_stage_assemble(m, d);
+  else
+    fmb_stage_assemble_composite(m, d);
+  return FMB_OK;
+}

@@ -1,0 +1,78 @@
+/* Derived outputs: momentum, angular momentum about the inertial origin, kinetic and elastic
+ * energy, the work accumulators, the end-effector and base poses, tip deflections.
+ *
+ * For body j with V_j = [v; w; da] about its origin r_j, the rows of M_j V_j are the linear
+ * momentum p_j (rows 0-2) and the angular momentum about r_j (rows 3-5) of all its mass
+ * (conventions §5, exact for the lumped model), so  L = sum_j (r_j x p_j + h_j). */
+#include <math.h>
+#include <string.h>
+
+#include "engine/body_inertia.h"
+#include "engine/stages.h"
+#include "util/vec3.h"
+
+fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, fmb_error *err) {
+  int ny = m->ny;
+  const double *y = d->state, *yd = d->state + ny;
+  memset(out, 0, sizeof *out);
+  fmb_status st = fmb_stage_kinematics(m, d, y, yd, d->t, err);
+  if (st != FMB_OK)
+    return st;
+  for (int j = 0; j < m->n; j++) {
+    const fmb_body *b = &m->body[j];
+    const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
+    double *M = d->M + m->moff[j];
+    const double *V = d->V + b->voff;
+    if (b->nmodes == 0) {
+      double w[6]; /* the quadratic terms are not needed here */
+      fmb_body_terms_rigid(b, d->A + 9 * j, V, M, w);
+    } else {
+      fmb_body_moments_t mo;
+      mo.Q = d->Qwork;
+      fmb_body_moments(b, a, &mo);
+      fmb_body_mass_matrix(b, d->A + 9 * j, &mo, M);
+    }
+    double pv[6] = {0};
+    for (int r = 0; r < 6; r++)
+      for (int c = 0; c < b->dim; c++)
+        pv[r] += M[r * b->dim + c] * V[c];
+    double rxp[3];
+    v3_cross(rxp, d->r + 3 * j, pv);
+    double Lj[3];
+    for (int r = 0; r < 3; r++) {
+      Lj[r] = rxp[r] + pv[3 + r];
+      out->momentum[r] += pv[r];
+      out->angmom[r] += Lj[r];
+    }
+    out->momentum_scale += sqrt(v3_dot(pv, pv));
+    out->angmom_scale += sqrt(v3_dot(rxp, rxp)) + sqrt(v3_dot(pv + 3, pv + 3));
+    out->energy_kinetic += fmb_body_kinetic_energy(b, M, V);
+    for (int i = 0; i < b->nmodes; i++)
+      out->energy_elastic += 0.5 * b->omega[i] * b->omega[i] * a[i] * a[i];
+  }
+  out->work_input = d->state[2 * ny];
+  out->work_damping = d->state[2 * ny + 1];
+  if (m->n > 0) {
+    v3_copy(out->base_pos, d->r);
+    fmb_matrix_to_euler_xyz(d->A, out->base_euler);
+  }
+  if (m->has_ee) {
+    const double *A = d->A + 9 * m->ee_body;
+    double off[3];
+    m3_mulv(off, A, m->ee_offset);
+    v3_add(out->ee_pos, d->r + 3 * m->ee_body, off);
+    fmb_matrix_to_euler_xyz(A, out->ee_euler);
+  }
+  return FMB_OK;
+}
+
+double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int b) {
+  const fmb_body *bd = &m->body[b];
+  if (!bd->has_tip)
+    return 0.0;
+  const double *a = d->state + m->hinge[b].yoff + m->hinge[b].nq;
+  double u = 0;
+  for (int i = 0; i < bd->nmodes; i++)
+    u += bd->tip_phi[bd->nmodes + i] * a[i]; /* row y of the 3 x s tip mode matrix */
+  return u;
+}

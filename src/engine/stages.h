@@ -1,0 +1,22 @@
+/* The forward-dynamics pipeline stages (internal), in the paper's order (§4.1.1):
+ * kinematics (eq. 24-73) -> body terms (eq. 86-92) -> assembly (eq. 79-102) -> solve. */
+#ifndef FLEXMB_STAGES_H
+#define FLEXMB_STAGES_H
+
+#include "engine/model_internal.h"
+
+/* A_0j, r_j, r_ij, V_j, U_ij, beta_ij for every body (hinges.c per hinge). */
+fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
+                                double t, fmb_error *err);
+/* M_j (written to Mdst at moff[j]: d->M, or d->Ia for the articulated path) and
+ * f_j = -w_j + f_j^o - f_j^u for every body (eq. 86-92). */
+void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst);
+/* G, g (eq. 79-80) and Z, z̄ = z + f_ey (eq. 95-102, 104). */
+void fmb_stage_assemble(const fmb_model *m, fmb_data *d);
+/* ÿ by the articulated-body recursion, without Z (articulated.c); d->Ia must hold M_j
+ * (fmb_stage_body_terms with Mdst = d->Ia), and is overwritten. */
+fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d);
+/* The same Z and z̄ by the composite-body recursion (composite.c). */
+void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d);
+
+#endif

@@ -1,0 +1,109 @@
+/* System topology (§3.2): incidence matrix S (eq. 2), channel matrix T (eq. 6), the
+ * ancestor relation of eq. 79-80, and the model's read-only accessors. */
+#include <string.h>
+
+#include "engine/model_internal.h"
+
+/* eq. 2: S_ij = 1 if B_i = i+(j) (inboard), -1 if B_i = i-(j) (outboard, = B_j), else 0.
+ * Rows B0..Bn, columns H1..Hn. */
+void fmb_model_incidence(const fmb_model *m, double *S) {
+  int n = m->n;
+  memset(S, 0, sizeof(double) * (size_t)(n + 1) * (size_t)n);
+  for (int j = 0; j < n; j++) {
+    S[(m->hinge[j].parent + 1) * n + j] = 1.0;
+    S[(j + 1) * n + j] = -1.0;
+  }
+}
+
+/* eq. 6: T_ji = -1 if H_j lies on the path from B0 to B_i pointing away from B0 (every hinge
+ * of a tree built from parent -> child pairs does), else 0. Rows hinges, columns bodies. */
+void fmb_model_channel(const fmb_model *m, double *T) {
+  int n = m->n;
+  memset(T, 0, sizeof(double) * (size_t)n * (size_t)n);
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++)
+      if (j == i || m->is_anc[j * n + i])
+        T[j * n + i] = -1.0;
+}
+
+int fmb_model_is_ancestor(const fmb_model *m, int k, int j) {
+  if (k < 0 || j < 0 || k >= m->n || j >= m->n)
+    return 0;
+  return m->is_anc[k * m->n + j];
+}
+
+int fmb_model_nbody(const fmb_model *m) {
+  return m->n;
+}
+int fmb_model_nhinge(const fmb_model *m) {
+  return m->n;
+}
+int fmb_model_ny(const fmb_model *m) {
+  return m->ny;
+}
+int fmb_model_nstate(const fmb_model *m) {
+  return m->nstate;
+}
+const char *fmb_model_name(const fmb_model *m) {
+  return m->name;
+}
+const char *fmb_model_body_name(const fmb_model *m, int b) {
+  return b >= 0 && b < m->n ? m->body[b].name : NULL;
+}
+const char *fmb_model_hinge_name(const fmb_model *m, int j) {
+  return j >= 0 && j < m->n ? m->hinge[j].name : NULL;
+}
+const char *fmb_model_coord_name(const fmb_model *m, int iy) {
+  return iy >= 0 && iy < m->ny ? m->coord_name[iy] : NULL;
+}
+int fmb_model_find_coord(const fmb_model *m, const char *name) {
+  for (int i = 0; i < m->ny; i++)
+    if (strcmp(m->coord_name[i], name) == 0)
+      return i;
+  return -1;
+}
+int fmb_model_find_hinge(const fmb_model *m, const char *name) {
+  for (int j = 0; j < m->n; j++)
+    if (strcmp(m->hinge[j].name, name) == 0)
+      return j;
+  int iy = fmb_model_find_coord(m, name);
+  if (iy < 0)
+    return -1;
+  for (int j = 0; j < m->n; j++)
+    if (iy >= m->hinge[j].yoff && iy < m->hinge[j].yoff + m->hinge[j].nq)
+      return j;
+  return -1;
+}
+int fmb_model_find_body(const fmb_model *m, const char *name) {
+  for (int b = 0; b < m->n; b++)
+    if (strcmp(m->body[b].name, name) == 0)
+      return b;
+  return -1;
+}
+int fmb_model_body_nmodes(const fmb_model *m, int b) {
+  return m->body[b].nmodes;
+}
+int fmb_model_body_has_tip(const fmb_model *m, int b) {
+  return m->body[b].has_tip;
+}
+int fmb_model_hinge_type(const fmb_model *m, int j) {
+  return (int)m->hinge[j].type;
+}
+int fmb_model_hinge_parent(const fmb_model *m, int j) {
+  return m->hinge[j].parent;
+}
+int fmb_model_hinge_yoff(const fmb_model *m, int j) {
+  return m->hinge[j].yoff;
+}
+int fmb_model_hinge_ny(const fmb_model *m, int j) {
+  return m->hinge[j].ny;
+}
+double fmb_model_total_mass(const fmb_model *m) {
+  return m->total_mass;
+}
+double fmb_model_body_mass(const fmb_model *m, int b) {
+  return m->body[b].mass;
+}
+double fmb_model_mode_omega(const fmb_model *m, int b, int k) {
+  return m->body[b].omega[k];
+}

@@ -1,0 +1,876 @@
+/* Modal data files (docs/modal_format.md): reading with validation and the load-time
+ * transforms (truncation, explicit mass-normalization, mirror through z = 0), and writing. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "io/modal_read.h"
+#include "io/yaml_read.h"
+
+void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
+  opt->normalize = 0;
+  opt->norm_tol = 1e-8;
+  opt->n_modes = -1;
+  opt->mirror_z = 0;
+}
+
+/* calloc that never returns NULL for a zero count (n_modes may be 0). */
+static double *zalloc(size_t count) {
+  return calloc(count ? count : 1, sizeof(double));
+}
+
+fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
+  if (n_nodes < 0 || n_modes < 0)
+    return NULL;
+  fmb_modal *m = calloc(1, sizeof *m);
+  if (!m)
+    return NULL;
+  size_t nn = (size_t)n_nodes, s = (size_t)n_modes;
+  m->n_nodes = n_nodes;
+  m->n_modes = n_modes;
+  m->node_pos = zalloc(3 * nn);
+  m->node_mass = zalloc(nn);
+  m->phi = zalloc(3 * nn * s);
+  m->freq_hz = zalloc(s);
+  m->zeta = zalloc(s);
+  m->phi_t = zalloc(3 * s);
+  m->phi_r = zalloc(3 * s);
+  if (!m->node_pos || !m->node_mass || !m->phi || !m->freq_hz || !m->zeta || !m->phi_t ||
+      !m->phi_r) {
+    fmb_modal_free(m);
+    return NULL;
+  }
+  return m;
+}
+
+fmb_status fmb_modal_alloc_attachments(fmb_modal *m, int n) {
+  if (n < 0)
+    return FMB_ERR_INPUT;
+  free(m->attach_point);
+  free(m->attach_phi_t);
+  free(m->attach_phi_r);
+  m->n_attach = 0;
+  size_t s = m->n_modes > 0 ? (size_t)m->n_modes : 1, na = n > 0 ? (size_t)n : 1;
+  m->attach_point = calloc(3 * na, sizeof(double));
+  m->attach_phi_t = calloc(3 * s * na, sizeof(double));
+  m->attach_phi_r = calloc(3 * s * na, sizeof(double));
+  if (!m->attach_point || !m->attach_phi_t || !m->attach_phi_r)
+    return FMB_ERR_NOMEM;
+  m->n_attach = n;
+  return FMB_OK;
+}
+
+void fmb_modal_free(fmb_modal *m) {
+  if (!m)
+    return;
+  free(m->attach_point);
+  free(m->attach_phi_t);
+  free(m->attach_phi_r);
+  free(m->node_pos);
+  free(m->node_mass);
+  free(m->phi);
+  free(m->freq_hz);
+  free(m->zeta);
+  free(m->phi_t);
+  free(m->phi_r);
+  free(m);
+}
+
+/* G_ij = sum_k m_k (Phi_k^T Phi_k)_ij; worst |G - I| and where it occurs. */
+static double normalization_error(const fmb_modal *m, int *wi, int *wj) {
+  int s = m->n_modes;
+  double worst = 0.0;
+  if (wi)
+    *wi = 0;
+  if (wj)
+    *wj = 0;
+  for (int i = 0; i < s; i++)
+    for (int j = i; j < s; j++) {
+      double g = 0.0;
+      for (int k = 0; k < m->n_nodes; k++) {
+        const double *P = m->phi + (size_t)k * 3 * (size_t)s;
+        g += m->node_mass[k] * (P[i] * P[j] + P[s + i] * P[s + j] + P[2 * s + i] * P[2 * s + j]);
+      }
+      double dev = fabs(g - (i == j ? 1.0 : 0.0));
+      if (!(dev <= worst)) { /* also catches NaN */
+        worst = dev;
+        if (wi)
+          *wi = i;
+        if (wj)
+          *wj = j;
+      }
+    }
+  return worst;
+}
+
+double fmb_modal_normalization_error(const fmb_modal *modal) {
+  return modal ? normalization_error(modal, NULL, NULL) : NAN;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Reading
+ * ------------------------------------------------------------------------------------- */
+
+/* nrows rows of ncols numbers each into out (row-major). */
+static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, const char *field,
+                            int nrows, int ncols, const char *what, double *out) {
+  int count = 0;
+  fmb_status st = fmb_yaml_seq(y, n, line, "", field, &count);
+  if (st)
+    return st;
+  if (count != nrows)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, field, "expected %d rows (%s), found %d", nrows,
+                         what, count);
+  void *it = NULL;
+  struct fy_node *row;
+  int r = 0;
+  while ((row = fy_node_sequence_iterate(n, &it))) {
+    /* the row's name and line are formatted only for a message (a 5000-node file has
+     * 100,000 numbers) */
+    char where[64];
+    int len = 0;
+    if (!fy_node_is_sequence(row) || (len = fy_node_sequence_item_count(row)) != ncols) {
+      int rline = fmb_yaml_line(row, line);
+      snprintf(where, sizeof where, "%s[%d]", field, r);
+      if (!fy_node_is_sequence(row))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected a sequence of %d values",
+                             ncols);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected %d values, found %d", ncols,
+                           len);
+    }
+    void *it2 = NULL;
+    struct fy_node *v;
+    int c = 0;
+    while ((v = fy_node_sequence_iterate(row, &it2))) {
+      double *dst = &out[(size_t)r * (size_t)ncols + (size_t)c];
+      if (!fmb_yaml_number_quick(v, dst)) {
+        char f[32];
+        snprintf(where, sizeof where, "%s[%d]", field, r);
+        snprintf(f, sizeof f, "value %d", c);
+        if ((st = fmb_yaml_number(y, v, fmb_yaml_line(row, line), where, f, dst)))
+          return st;
+      }
+      c++;
+    }
+    r++;
+  }
+  return FMB_OK;
+}
+
+/* A sequence of count numbers, each >= 0. */
+static fmb_status read_nonneg(const fmb_yaml *y, struct fy_node *map, const char *key, int count,
+                              double *out) {
+  struct fy_node *n;
+  int line;
+  fmb_status st = fmb_yaml_require(y, map, 1, "", key, &n, &line);
+  if (!st)
+    st = fmb_yaml_vec(y, n, line, "", key, count, out);
+  if (st)
+    return st;
+  for (int i = 0; i < count; i++)
+    if (out[i] < 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key, "value %d must be >= 0, got %.17g", i,
+                           out[i]);
+  return FMB_OK;
+}
+
+static fmb_status read_units(const fmb_yaml *y, struct fy_node *root) {
+  static const char *const keys[] = {"length", "mass", "frequency", NULL};
+  static const char *const want[] = {"m", "kg", "Hz"};
+  struct fy_node *u, *v;
+  int line, vline;
+  fmb_status st = fmb_yaml_require(y, root, 1, "", "units", &u, &line);
+  if (!st)
+    st = fmb_yaml_map(y, u, line, "", "units");
+  if (!st)
+    st = fmb_yaml_check_keys(y, u, line, "units", keys);
+  for (int i = 0; !st && i < 3; i++) {
+    char buf[16];
+    st = fmb_yaml_require(y, u, line, "units", keys[i], &v, &vline);
+    if (!st)
+      st = fmb_yaml_string(y, v, vline, "units", keys[i], buf, sizeof buf);
+    if (!st && strcmp(buf, want[i]))
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'", keys[i],
+                         want[i], buf);
+  }
+  return st;
+}
+
+static fmb_status read_count(const fmb_yaml *y, struct fy_node *root, const char *key, long min,
+                             long max, int *out, int *line) {
+  struct fy_node *n;
+  long v;
+  fmb_status st = fmb_yaml_require(y, root, 1, "", key, &n, line);
+  if (!st)
+    st = fmb_yaml_int(y, n, *line, "", key, &v);
+  if (st)
+    return st;
+  if (v < min || v > max)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld", key, min,
+                         max, v);
+  *out = (int)v;
+  return FMB_OK;
+}
+
+/* Optional attachments (docs/modal_format.md): points where child hinges sit on this body,
+ * each with the translation and small-rotation mode matrices of the material point. Two
+ * attachments may not share a point: a hinge would not know which one it sits at. */
+static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+  static const char *const keys[] = {"point", "phi_t", "phi_r", NULL};
+  struct fy_node *a, *n;
+  int line, count = 0, s = m->n_modes;
+  fmb_status st;
+  if (!(a = fmb_yaml_get(root, "attachments", &line)))
+    return FMB_OK;
+  if ((st = fmb_yaml_seq(y, a, line, "", "attachments", &count)))
+    return st;
+  if (count > 100000)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "attachments",
+                         "at most 100000 attachments, found %d", count);
+  if (fmb_modal_alloc_attachments(m, count))
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments", "out of memory for %d attachments",
+                         count);
+  for (int j = 0; j < count; j++) {
+    struct fy_node *item = fmb_yaml_item(a, j);
+    char where[40], field[48];
+    int iline = fmb_yaml_line(item, line), vline;
+    double *pt = m->attach_point + 3 * (size_t)j;
+    size_t off = (size_t)j * 3 * (size_t)s;
+    snprintf(where, sizeof where, "attachments[%d]", j);
+    if ((st = fmb_yaml_map(y, item, iline, where, "an attachment")) ||
+        (st = fmb_yaml_check_keys(y, item, iline, where, keys)) ||
+        (st = fmb_yaml_require(y, item, iline, where, "point", &n, &vline)) ||
+        (st = fmb_yaml_vec(y, n, vline, where, "point", 3, pt)))
+      return st;
+    for (int i = 0; i < j; i++) {
+      const double *q = m->attach_point + 3 * (size_t)i;
+      if (pt[0] == q[0] && pt[1] == q[1] && pt[2] == q[2])
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                             "point (%.17g, %.17g, %.17g) is already attachment %d", pt[0], pt[1],
+                             pt[2], i);
+    }
+    snprintf(field, sizeof field, "attachments[%d].phi_t", j);
+    if ((st = fmb_yaml_require(y, item, iline, where, "phi_t", &n, &vline)) ||
+        (st = read_rows(y, n, vline, field, 3, s, "x, y, z", m->attach_phi_t + off)))
+      return st;
+    snprintf(field, sizeof field, "attachments[%d].phi_r", j);
+    if ((st = fmb_yaml_require(y, item, iline, where, "phi_r", &n, &vline)) ||
+        (st = read_rows(y, n, vline, field, 3, s, "x, y, z", m->attach_phi_r + off)))
+      return st;
+  }
+  return FMB_OK;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * The bulk tables (nodes, modes) without a YAML node per number
+ *
+ * A 2000-node file holds some 40,000 numbers; as a YAML document each is a node, and the
+ * tree of a 0.4 MB file takes about 15 MB (a fresh process pays for it in page faults). So
+ * the loader first reads the two tables straight from the text when they have the layout
+ * fmb_modal_write gives them, one flow sequence of plain decimals per line:
+ *     nodes:            # (a comment may follow)
+ *       - [x, y, z, m]
+ * then blanks those lines (newlines kept, so every line number stays) and parses the rest
+ * as YAML. Anything else (another layout, a quoted or non-decimal value, a row of the wrong
+ * length or count, a mass <= 0) makes it parse the whole file as YAML instead, which gives
+ * the same data, or the same message for the same fault.
+ * ------------------------------------------------------------------------------------- */
+
+typedef struct bulk_table {
+  int found; /* 1 when read from the text */
+  int line;  /* the key's line */
+  int nrows, ncols;
+  double *v; /* [nrows][ncols] */
+} bulk_table;
+
+/* start of the line after p (or end) */
+static char *next_line(char *p, char *end) {
+  while (p < end && *p != '\n')
+    p++;
+  return p < end ? p + 1 : end;
+}
+
+/* the row "  - [a, b, ...]" (optional trailing comment) starting at p, ending before eol:
+ * count its values, and store them when out is not NULL; -1 if it is not such a row */
+static int bulk_row(const char *p, const char *eol, double *out) {
+  while (p < eol && *p == ' ')
+    p++;
+  if (eol - p < 4 || p[0] != '-' || p[1] != ' ')
+    return -1;
+  p += 2;
+  while (p < eol && *p == ' ')
+    p++;
+  if (p >= eol || *p != '[')
+    return -1;
+  p++;
+  int n = 0;
+  for (;;) {
+    while (p < eol && *p == ' ')
+      p++;
+    if (p < eol && *p == ']' && n == 0) {
+      p++;
+      break;
+    }
+    const char *t = p;
+    while (p < eol && *p != ',' && *p != ']' && *p != ' ')
+      p++;
+    double v;
+    if (!fmb_number_plain(t, (size_t)(p - t), &v))
+      return -1;
+    if (out)
+      out[n] = v;
+    n++;
+    while (p < eol && *p == ' ')
+      p++;
+    if (p < eol && *p == ',') {
+      p++;
+      continue;
+    }
+    if (p < eol && *p == ']') {
+      p++;
+      break;
+    }
+    return -1;
+  }
+  /* then the end of the line, or a comment after a space (YAML's rule for '#') */
+  const char *q = p;
+  while (q < eol && *q == ' ')
+    q++;
+  return q == eol || (*q == '#' && q > p) ? n : -1;
+}
+
+/* Find the top-level key `key:` in text, read its rows into b and blank them. 0 if the key
+ * or its layout is not the expected one (nothing is changed then). */
+static int bulk_read(char *text, size_t len, const char *key, bulk_table *b) {
+  char *end = text + len, *p = text;
+  size_t kl = strlen(key);
+  int line = 1;
+  for (; p < end; p = next_line(p, end), line++) {
+    if (strncmp(p, key, kl) || p + kl >= end || p[kl] != ':')
+      continue;
+    const char *c = p + kl + 1, *q = c;
+    while (q < end && *q == ' ')
+      q++;
+    if (q < end && *q != '\n' && !(*q == '#' && q > c))
+      return 0; /* a value on the key's line: not the table layout */
+    break;
+  }
+  if (p >= end)
+    return 0;
+  b->line = line;
+  char *first = next_line(p, end), *r = first;
+  int rows = 0, cols = -1;
+  for (; r < end; r = next_line(r, end)) {
+    char *eol = r;
+    while (eol < end && *eol != '\n')
+      eol++;
+    int n = bulk_row(r, eol, NULL);
+    if (n < 0)
+      break;
+    if (cols >= 0 && n != cols)
+      return 0;
+    cols = n;
+    rows++;
+  }
+  /* the table must end at the next top-level key, a top-level comment or the end */
+  if (rows == 0 || (r < end && (*r == ' ' || *r == '-' || *r == '\n')))
+    return 0;
+  b->v = malloc(sizeof(double) * ((size_t)rows * (size_t)cols + 1));
+  if (!b->v)
+    return 0;
+  b->nrows = rows;
+  b->ncols = cols;
+  int k = 0;
+  for (char *q = first; k < rows; q = next_line(q, end), k++) {
+    char *eol = q;
+    while (eol < end && *eol != '\n')
+      eol++;
+    bulk_row(q, eol, b->v + (size_t)k * (size_t)cols);
+    memset(q, ' ', (size_t)(eol - q)); /* the line stays, empty */
+  }
+  b->found = 1;
+  return 1;
+}
+
+/* nodes, modes: the tables read from the text, or NULL to read them from the document.
+ * With tables that do not fit the header this fails without a message: the caller then
+ * reads the whole file as YAML, which gives the exact one. */
+static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
+                             int *modes_line, const bulk_table *nodes, const bulk_table *modes) {
+  static const char *const keys[] = {
+      "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
+      "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",   NULL};
+  static const char *const hinge_keys[] = {"point", "phi_t", "phi_r", NULL};
+  fmb_status st;
+  struct fy_node *n, *h;
+  int line, hline, nn, s;
+  char text[FMB_PATH_MAX * 2];
+  *out = NULL;
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", keys)))
+    return st;
+  if ((st = fmb_yaml_header(y, root, "flexmb-modal")))
+    return st;
+  if ((st = read_units(y, root)))
+    return st;
+  if ((n = fmb_yaml_get(root, "description", &line)) &&
+      (st = fmb_yaml_string(y, n, line, "", "description", text, sizeof text)))
+    return st;
+  if ((n = fmb_yaml_get(root, "generator", &line)) &&
+      (st = fmb_yaml_string(y, n, line, "", "generator", text, sizeof text)))
+    return st;
+  if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line)))
+    return st;
+  if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line)))
+    return st;
+
+  fmb_modal *m = fmb_modal_alloc(nn, s);
+  if (!m)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory for %d nodes", nn);
+  st = read_nonneg(y, root, "frequencies_hz", s, m->freq_hz);
+  if (!st)
+    st = read_nonneg(y, root, "damping_ratios", s, m->zeta);
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "hinge", &h, &hline);
+  if (!st)
+    st = fmb_yaml_map(y, h, hline, "", "hinge");
+  if (!st)
+    st = fmb_yaml_check_keys(y, h, hline, "hinge", hinge_keys);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &line);
+  if (!st)
+    st = fmb_yaml_vec(y, n, line, "hinge", "point", 3, m->hinge_point);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
+  if (!st)
+    st = read_rows(y, n, line, "hinge.phi_t", 3, s, "x, y, z", m->phi_t);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
+  if (!st)
+    st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
+  if (!st)
+    st = read_attachments(y, root, m);
+
+  if (!st && nodes) {
+    /* the tables from the text: they must fit n_nodes, n_modes and have positive masses */
+    int ok = nodes->nrows == nn && nodes->ncols == 4 && modes->nrows == nn &&
+             (modes->ncols == 3 * s || (s == 0 && modes->ncols == 0));
+    for (int k = 0; ok && k < nn; k++) {
+      const double *row = nodes->v + 4 * (size_t)k;
+      for (int r = 0; r < 3; r++)
+        m->node_pos[3 * k + r] = row[r];
+      m->node_mass[k] = row[3];
+      ok = row[3] > 0;
+    }
+    if (ok) {
+      if (s > 0)
+        memcpy(m->phi, modes->v, sizeof(double) * (size_t)nn * 3 * (size_t)s);
+      *modes_line = modes->line;
+      *out = m;
+      return FMB_OK;
+    }
+    st = FMB_ERR_INPUT;
+  }
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &line);
+  if (!st) {
+    double *rows = malloc((size_t)nn * 4 * sizeof *rows);
+    if (!rows)
+      st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "nodes", "out of memory");
+    if (!st)
+      st = read_rows(y, n, line, "nodes", nn, 4, "n_nodes", rows);
+    for (int k = 0; !st && k < nn; k++) {
+      for (int r = 0; r < 3; r++)
+        m->node_pos[3 * k + r] = rows[4 * k + r];
+      m->node_mass[k] = rows[4 * k + 3];
+      if (!(m->node_mass[k] > 0)) {
+        char where[32];
+        snprintf(where, sizeof where, "nodes[%d]", k);
+        st = fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(fmb_yaml_item(n, k), line), where,
+                           "node mass must be > 0, got %.17g", m->node_mass[k]);
+      }
+    }
+    free(rows);
+  }
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "modes", &n, modes_line);
+  if (!st)
+    st = read_rows(y, n, *modes_line, "modes", nn, 3 * s, "n_nodes", m->phi);
+  if (st) {
+    fmb_modal_free(m);
+    return st;
+  }
+  *out = m;
+  return FMB_OK;
+}
+
+/* Keep the first k modes. */
+static fmb_modal *truncate_modes(const fmb_modal *m, int k) {
+  fmb_modal *t = fmb_modal_alloc(m->n_nodes, k);
+  if (!t)
+    return NULL;
+  int s = m->n_modes;
+  memcpy(t->node_pos, m->node_pos, 3 * (size_t)m->n_nodes * sizeof(double));
+  memcpy(t->node_mass, m->node_mass, (size_t)m->n_nodes * sizeof(double));
+  memcpy(t->hinge_point, m->hinge_point, sizeof t->hinge_point);
+  for (int i = 0; i < k; i++) {
+    t->freq_hz[i] = m->freq_hz[i];
+    t->zeta[i] = m->zeta[i];
+    for (int r = 0; r < 3; r++) {
+      t->phi_t[r * k + i] = m->phi_t[r * s + i];
+      t->phi_r[r * k + i] = m->phi_r[r * s + i];
+    }
+    for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
+      t->phi[row * (size_t)k + (size_t)i] = m->phi[row * (size_t)s + (size_t)i];
+  }
+  if (m->n_attach > 0) {
+    if (fmb_modal_alloc_attachments(t, m->n_attach)) {
+      fmb_modal_free(t);
+      return NULL;
+    }
+    memcpy(t->attach_point, m->attach_point, 3 * (size_t)m->n_attach * sizeof(double));
+    for (size_t row = 0; row < 3 * (size_t)m->n_attach; row++)
+      for (int i = 0; i < k; i++) {
+        t->attach_phi_t[row * (size_t)k + (size_t)i] = m->attach_phi_t[row * (size_t)s + (size_t)i];
+        t->attach_phi_r[row * (size_t)k + (size_t)i] = m->attach_phi_r[row * (size_t)s + (size_t)i];
+      }
+  }
+  return t;
+}
+
+/* Scale mode i of the shapes, of the hinge-point and of the attachment matrices by c. */
+static void scale_mode(fmb_modal *m, int i, double c) {
+  int s = m->n_modes;
+  for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
+    m->phi[row * (size_t)s + (size_t)i] *= c;
+  for (int r = 0; r < 3; r++) {
+    m->phi_t[r * s + i] *= c;
+    m->phi_r[r * s + i] *= c;
+  }
+  for (size_t row = 0; row < 3 * (size_t)m->n_attach; row++) {
+    m->attach_phi_t[row * (size_t)s + (size_t)i] *= c;
+    m->attach_phi_r[row * (size_t)s + (size_t)i] *= c;
+  }
+}
+
+/* Mirror through the plane z = 0: positions and translations flip their z component;
+ * rotations are axial vectors, so phi_r flips its x and y components instead. */
+static void mirror_z(fmb_modal *m) {
+  int s = m->n_modes;
+  m->hinge_point[2] = -m->hinge_point[2];
+  for (int k = 0; k < m->n_nodes; k++) {
+    m->node_pos[3 * k + 2] = -m->node_pos[3 * k + 2];
+    double *Pz = m->phi + ((size_t)k * 3 + 2) * (size_t)s;
+    for (int i = 0; i < s; i++)
+      Pz[i] = -Pz[i];
+  }
+  for (int i = 0; i < s; i++) {
+    m->phi_t[2 * s + i] = -m->phi_t[2 * s + i];
+    m->phi_r[0 * s + i] = -m->phi_r[0 * s + i];
+    m->phi_r[1 * s + i] = -m->phi_r[1 * s + i];
+  }
+  for (int j = 0; j < m->n_attach; j++) {
+    double *T = m->attach_phi_t + (size_t)j * 3 * (size_t)s;
+    double *R = m->attach_phi_r + (size_t)j * 3 * (size_t)s;
+    m->attach_point[3 * j + 2] = -m->attach_point[3 * j + 2];
+    for (int i = 0; i < s; i++) {
+      T[2 * s + i] = -T[2 * s + i];
+      R[0 * s + i] = -R[0 * s + i];
+      R[1 * s + i] = -R[1 * s + i];
+    }
+  }
+}
+
+/* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option. */
+static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
+                                      const fmb_modal_load_options *opt, int line) {
+  int wi, wj;
+  if (opt->normalize) {
+    for (int i = 0; i < m->n_modes; i++) {
+      double g = 0.0;
+      for (int k = 0; k < m->n_nodes; k++) {
+        const double *P = m->phi + (size_t)k * 3 * (size_t)m->n_modes;
+        int s = m->n_modes;
+        g += m->node_mass[k] * (P[i] * P[i] + P[s + i] * P[s + i] + P[2 * s + i] * P[2 * s + i]);
+      }
+      if (!(g > 0) || !isfinite(g))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                             "mode %d has zero modal mass (all its shape values are 0) and "
+                             "cannot be normalized",
+                             i + 1);
+      scale_mode(m, i, 1.0 / sqrt(g));
+    }
+  }
+  double dev = normalization_error(m, &wi, &wj);
+  if (!(dev <= opt->norm_tol)) {
+    if (opt->normalize)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                           "modes are not orthogonal with respect to the node masses: after "
+                           "rescaling, max |sum m Phi^T Phi - I| = %.3g between mode %d and "
+                           "mode %d (tolerance %.3g); normalize only rescales modes",
+                           dev, wi + 1, wj + 1, opt->norm_tol);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                         "modes are not mass-normalized against the node masses: max |sum m "
+                         "Phi^T Phi - I| = %.3g at mode pair (%d, %d) (tolerance %.3g); fix "
+                         "the file or request normalization (model file: normalize: true)",
+                         dev, wi + 1, wj + 1, opt->norm_tol);
+  }
+  return FMB_OK;
+}
+
+/* The whole file as text (NUL-terminated, *len bytes), or NULL. */
+static char *read_text(const char *path, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp)
+    return NULL;
+  char *buf = NULL;
+  size_t cap = 0, n = 0;
+  for (;;) {
+    if (n + 65536 + 1 > cap) {
+      size_t nc = cap ? 2 * cap : 262144;
+      char *b = realloc(buf, nc);
+      if (!b) {
+        free(buf);
+        fclose(fp);
+        return NULL;
+      }
+      buf = b, cap = nc;
+    }
+    size_t got = fread(buf + n, 1, 65536, fp);
+    n += got;
+    if (got < 65536)
+      break;
+  }
+  int bad = ferror(fp);
+  fclose(fp);
+  if (bad) {
+    free(buf);
+    return NULL;
+  }
+  buf[n] = '\0';
+  *len = n;
+  return buf;
+}
+
+/* Open the document, the bulk tables read from the text first when fast is 1 and they have
+ * the plain layout (nodes->found, modes->found). */
+static fmb_status open_modal(fmb_yaml *y, const char *path, int fast, bulk_table *nodes,
+                             bulk_table *modes, fmb_error *err, struct fy_node **root) {
+  size_t len = 0;
+  char *text = fast ? read_text(path, &len) : NULL;
+  if (text && !strchr(text, '\r') && strlen(text) == len && bulk_read(text, len, "nodes", nodes)) {
+    if (!bulk_read(text, len, "modes", modes)) {
+      /* put the nodes table back: read the whole file as YAML */
+      free(nodes->v);
+      memset(nodes, 0, sizeof *nodes);
+      free(text);
+      text = NULL;
+    }
+  } else {
+    free(text);
+    text = NULL;
+  }
+  if (text)
+    return fmb_yaml_open_text(y, path, text, len, err, root);
+  return fmb_yaml_open(y, path, err, root);
+}
+
+fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *opt_in, int fast,
+                               fmb_error *err) {
+  fmb_modal_load_options opt;
+  fmb_yaml y;
+  struct fy_node *root;
+  fmb_modal *m = NULL;
+  int modes_line = 0;
+  bulk_table nodes = {0}, modes = {0};
+  if (opt_in)
+    opt = *opt_in;
+  else
+    fmb_modal_load_options_default(&opt);
+  if (open_modal(&y, path, fast, &nodes, &modes, err, &root)) {
+    free(nodes.v), free(modes.v);
+    /* a syntax error in the blanked text is also one in the file: say it of the file */
+    return nodes.found ? fmb_modal_load_path(path, opt_in, 0, err) : NULL;
+  }
+  fmb_status st = read_modal(&y, root, &m, &modes_line, nodes.found ? &nodes : NULL,
+                             nodes.found ? &modes : NULL);
+  free(nodes.v), free(modes.v);
+  if (st && nodes.found) {
+    /* the tables did not fit, or a message would name a line of the blanked text: read the
+     * whole file as YAML, which finds the same data or gives the exact message */
+    fmb_yaml_close(&y);
+    return fmb_modal_load_path(path, opt_in, 0, err);
+  }
+  if (!st && opt.n_modes >= 0 && opt.n_modes != m->n_modes) {
+    if (opt.n_modes > m->n_modes) {
+      int line = 0;
+      fmb_yaml_get(root, "n_modes", &line);
+      st = fmb_yaml_fail(&y, FMB_ERR_INPUT, line, "n_modes",
+                         "%d modes requested but the file has only %d", opt.n_modes, m->n_modes);
+    } else {
+      fmb_modal *t = truncate_modes(m, opt.n_modes);
+      if (!t)
+        st = fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
+      fmb_modal_free(m);
+      m = t;
+    }
+  }
+  if (!st)
+    st = check_normalization(&y, m, &opt, modes_line);
+  if (!st && opt.mirror_z)
+    mirror_z(m);
+  fmb_yaml_close(&y);
+  if (st) {
+    fmb_modal_free(m);
+    return NULL;
+  }
+  return m;
+}
+
+fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err) {
+  return fmb_modal_load_path(path, opt, 1, err);
+}
+
+fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror) {
+  fmb_modal *m = src ? truncate_modes(src, src->n_modes) : NULL;
+  if (m && mirror)
+    mirror_z(m);
+  return m;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Writing (every double reads back bit for bit)
+ * ------------------------------------------------------------------------------------- */
+
+/* The shortest of %.15g, %.16g, %.17g that reads back to the same double (%.17g always does),
+ * so files stay readable and write -> read is bit-exact. */
+static void write_number(FILE *fp, double v) {
+  char buf[40];
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (prec == 17 || strtod(buf, NULL) == v)
+      break;
+  }
+  if (v == 0.0 && signbit(v))
+    snprintf(buf, sizeof buf, "-0"); /* keep the sign of zero */
+  fputs(buf, fp);
+}
+
+static void write_list(FILE *fp, const double *v, size_t n, size_t stride) {
+  fputc('[', fp);
+  for (size_t i = 0; i < n; i++) {
+    if (i)
+      fputs(", ", fp);
+    write_number(fp, v[i * stride]);
+  }
+  fputc(']', fp);
+}
+
+/* A YAML double-quoted string. */
+static void write_quoted(FILE *fp, const char *s) {
+  fputc('"', fp);
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\')
+      fprintf(fp, "\\%c", c);
+    else if (c == '\n')
+      fputs("\\n", fp);
+    else if (c == '\t')
+      fputs("\\t", fp);
+    else if (c < 0x20 || c == 0x7f)
+      fprintf(fp, "\\x%02x", c);
+    else
+      fputc(c, fp);
+  }
+  fputc('"', fp);
+}
+
+/* The phi_t and phi_r lines of a hinge or an attachment: 3 rows of s numbers each. */
+static void write_matrices(FILE *fp, const char *indent, const double *phi_t, const double *phi_r,
+                           size_t s) {
+  const char *names[2] = {"phi_t", "phi_r"};
+  const double *mats[2] = {phi_t, phi_r};
+  for (int a = 0; a < 2; a++) {
+    fprintf(fp, "\n%s%s: [", indent, names[a]);
+    for (int r = 0; r < 3; r++) {
+      if (r)
+        fputs(", ", fp);
+      write_list(fp, mats[a] + (size_t)r * s, s, 1);
+    }
+    fputc(']', fp);
+  }
+}
+
+static int all_finite(const double *v, size_t n) {
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(v[i]))
+      return 0;
+  return 1;
+}
+
+fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *comment,
+                           fmb_error *err) {
+  fmb_yaml y = {path, err, NULL, NULL, NULL};
+  if (!m || m->n_nodes < 1 || m->n_modes < 0)
+    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
+  size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
+  size_t na = m->n_attach > 0 ? (size_t)m->n_attach : 0;
+  if (!all_finite(m->node_pos, 3 * nn) || !all_finite(m->node_mass, nn) ||
+      !all_finite(m->phi, 3 * nn * s) || !all_finite(m->freq_hz, s) || !all_finite(m->zeta, s) ||
+      !all_finite(m->phi_t, 3 * s) || !all_finite(m->phi_r, 3 * s) ||
+      !all_finite(m->hinge_point, 3) ||
+      (na > 0 &&
+       (!all_finite(m->attach_point, 3 * na) || !all_finite(m->attach_phi_t, 3 * na * s) ||
+        !all_finite(m->attach_phi_r, 3 * na * s))))
+    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
+                         "modal data holds non-finite values; refusing to write them");
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "cannot open file for writing: %s",
+                         strerror(errno));
+  fprintf(fp, "# flexmb modal data file (docs/modal_format.md)\n");
+  fprintf(fp, "format: flexmb-modal\nversion: 1\n");
+  fprintf(fp, "units: {length: m, mass: kg, frequency: Hz}\n");
+  if (comment && comment[0]) {
+    fprintf(fp, "generator: ");
+    write_quoted(fp, comment);
+    fputc('\n', fp);
+  }
+  fprintf(fp, "n_nodes: %d\nn_modes: %d\nfrequencies_hz: ", m->n_nodes, m->n_modes);
+  write_list(fp, m->freq_hz, s, 1);
+  fprintf(fp, "\ndamping_ratios: ");
+  write_list(fp, m->zeta, s, 1);
+  fprintf(fp, "\nhinge:\n  point: ");
+  write_list(fp, m->hinge_point, 3, 1);
+  write_matrices(fp, "  ", m->phi_t, m->phi_r, s);
+  if (na > 0)
+    fprintf(fp, "\nattachments:  # child hinge points: translation, small rotation per mode");
+  for (size_t j = 0; j < na; j++) {
+    fprintf(fp, "\n  - point: ");
+    write_list(fp, m->attach_point + 3 * j, 3, 1);
+    write_matrices(fp, "    ", m->attach_phi_t + 3 * s * j, m->attach_phi_r + 3 * s * j, s);
+  }
+  fprintf(fp, "\nnodes:  # [x, y, z, mass]\n");
+  for (size_t k = 0; k < nn; k++) {
+    double row[4] = {m->node_pos[3 * k], m->node_pos[3 * k + 1], m->node_pos[3 * k + 2],
+                     m->node_mass[k]};
+    fputs("  - ", fp);
+    write_list(fp, row, 4, 1);
+    fputc('\n', fp);
+  }
+  fprintf(fp, "modes:  # [Phi_x modes 1..s, Phi_y modes 1..s, Phi_z modes 1..s]\n");
+  for (size_t k = 0; k < nn; k++) {
+    fputs("  - ", fp);
+    write_list(fp, m->phi + k * 3 * s, 3 * s, 1);
+    fputc('\n', fp);
+  }
+  int bad = ferror(fp);
+  if (fclose(fp) != 0)
+    bad = 1;
+  if (bad)
+    return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "error while writing the file: %s",
+                         strerror(errno));
+  return FMB_OK;
+}

@@ -1,0 +1,608 @@
+/* Model files (docs/file_formats.md): YAML -> fmb_model_spec -> fmb_model_compile.
+ * The loader checks what a file can get wrong on its own (syntax, field names, types,
+ * sizes, finiteness, mass > 0, rotation matrices, unique names); topology and inertia
+ * positivity are checked by fmb_model_compile, using the .line recorded here. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "util/errors.h"
+#include "io/yaml_read.h"
+
+static const char *const top_keys[] = {"format", "version",      "name", "bodies",
+                                       "hinges", "end_effector", NULL};
+static const char *const body_keys[] = {"name", "mass", "inertia", "com", "flexible", NULL};
+static const char *const flex_keys[] = {
+    "modal", "mirror", "modes", "frequencies_hz", "damping_ratios", "normalize", "tip_point", NULL};
+static const char *const hinge_keys[] = {"name", "type", "parent", "child", "D0",
+                                         "p",    "a",    "coords", "coord", NULL};
+static const char *const ee_keys[] = {"body", "offset", NULL};
+
+void fmb_model_spec_free(fmb_model_spec *spec) {
+  if (!spec)
+    return;
+  for (int i = 0; spec->bodies && i < spec->n_bodies; i++)
+    fmb_modal_free((fmb_modal *)spec->bodies[i].modal); /* the spec owns what it loaded */
+  free(spec->bodies);
+  free(spec->hinges);
+  free(spec);
+}
+
+/* Body and hinge names: letters, digits, '_', '-', '.'. */
+static int valid_name(const char *s) {
+  if (!s[0])
+    return 0;
+  for (; *s; s++)
+    if (!isalnum((unsigned char)*s) && *s != '_' && *s != '-' && *s != '.')
+      return 0;
+  return 1;
+}
+
+/* Coordinate names are identifiers; '_deg' is reserved for degree-valued inputs. */
+static int valid_coord(const char *s) {
+  size_t n = strlen(s);
+  if (!n || !(isalpha((unsigned char)s[0]) || s[0] == '_'))
+    return 0;
+  for (size_t i = 0; i < n; i++)
+    if (!isalnum((unsigned char)s[i]) && s[i] != '_')
+      return 0;
+  return !(n >= 4 && !strcmp(s + n - 4, "_deg"));
+}
+
+/* The digits of a name ("B10p" -> "10"), or the whole name if it has none. */
+static void name_digits(const char *name, char *out, size_t outsz) {
+  size_t k = 0;
+  for (const char *s = name; *s && k + 1 < outsz; s++)
+    if (isdigit((unsigned char)*s))
+      out[k++] = *s;
+  out[k] = '\0';
+  if (!k)
+    snprintf(out, outsz, "%s", name);
+}
+
+static fmb_status read_name(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                            const char *key, char *out) {
+  struct fy_node *n;
+  int vline;
+  fmb_status st = fmb_yaml_require(y, map, line, where, key, &n, &vline);
+  if (!st)
+    st = fmb_yaml_string(y, n, vline, where, key, out, FMB_NAME_MAX);
+  if (!st && !valid_name(out))
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                       "%s '%s' is not a valid name (letters, digits, '_', '-', '.')", key, out);
+  return st;
+}
+
+/* inertia: 3 values (diagonal), 6 values [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or 3 rows of 3. */
+static fmb_status read_inertia(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                               double I[9]) {
+  static const char *shape =
+      "inertia must be 3 values (diagonal), 6 values [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or 3 "
+      "rows of 3";
+  int count = 0;
+  fmb_status st = fmb_yaml_seq(y, n, line, where, "inertia", &count);
+  if (st)
+    return st;
+  struct fy_node *first = fmb_yaml_item(n, 0);
+  memset(I, 0, 9 * sizeof *I);
+  if (count == 3 && first && fy_node_is_sequence(first)) {
+    for (int r = 0; r < 3; r++) {
+      char f[32];
+      snprintf(f, sizeof f, "inertia[%d]", r);
+      struct fy_node *row = fmb_yaml_item(n, r);
+      if ((st = fmb_yaml_vec(y, row, line, where, f, 3, I + 3 * r)))
+        return st;
+    }
+    double scale = 0.0;
+    for (int i = 0; i < 9; i++)
+      scale = fmax(scale, fabs(I[i]));
+    for (int r = 0; r < 3; r++)
+      for (int c = r + 1; c < 3; c++)
+        if (fabs(I[3 * r + c] - I[3 * c + r]) > 1e-12 * scale)
+          return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                               "inertia must be symmetric: element [%d][%d] = %.17g but "
+                               "[%d][%d] = %.17g",
+                               r, c, I[3 * r + c], c, r, I[3 * c + r]);
+    return FMB_OK;
+  }
+  if (count == 3 || count == 6) {
+    double v[6];
+    if ((st = fmb_yaml_vec(y, n, line, where, "inertia", count, v)))
+      return st;
+    I[0] = v[0];
+    I[4] = v[1];
+    I[8] = v[2];
+    if (count == 6) {
+      I[1] = I[3] = v[3];
+      I[2] = I[6] = v[4];
+      I[5] = I[7] = v[5];
+    }
+    return FMB_OK;
+  }
+  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s, found %d entries", shape, count);
+}
+
+/* D0: E | P1 | P2 | 3 rows of 3 forming a proper rotation. */
+static fmb_status read_rotation(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                                double D[9]) {
+  static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  static const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0};
+  static const double P2[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
+  fmb_status st;
+  if (n && fy_node_is_scalar(n)) {
+    char name[8];
+    if ((st = fmb_yaml_string(y, n, line, where, "D0", name, sizeof name)) ||
+        (strcmp(name, "E") && strcmp(name, "P1") && strcmp(name, "P2")))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                           "D0 must be E, P1, P2 or 3 rows of 3 numbers");
+    memcpy(D, !strcmp(name, "E") ? E : !strcmp(name, "P1") ? P1 : P2, 9 * sizeof *D);
+    return FMB_OK;
+  }
+  int count = 0;
+  if ((st = fmb_yaml_seq(y, n, line, where, "D0", &count)))
+    return st;
+  if (count != 3)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "D0 must be E, P1, P2 or 3 rows of 3 numbers, found %d rows", count);
+  for (int r = 0; r < 3; r++) {
+    char f[16];
+    snprintf(f, sizeof f, "D0[%d]", r);
+    if ((st = fmb_yaml_vec(y, fmb_yaml_item(n, r), line, where, f, 3, D + 3 * r)))
+      return st;
+  }
+  double worst = 0.0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double g = D[3 * i] * D[3 * j] + D[3 * i + 1] * D[3 * j + 1] + D[3 * i + 2] * D[3 * j + 2];
+      worst = fmax(worst, fabs(g - (i == j)));
+    }
+  double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
+               D[2] * (D[3] * D[7] - D[4] * D[6]);
+  if (worst > 1e-9 || det < 0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "D0 must be a rotation matrix (orthonormal, det = +1); "
+                         "max |D D^T - I| = %.3g, det = %.6g",
+                         worst, det);
+  return FMB_OK;
+}
+
+/* Optional vector field: default 0 when absent. */
+static fmb_status opt_vec(const fmb_yaml *y, struct fy_node *map, const char *where,
+                          const char *key, double v[3], int *present) {
+  int line;
+  struct fy_node *n = fmb_yaml_get(map, key, &line);
+  if (present)
+    *present = n != NULL;
+  if (!n) {
+    v[0] = v[1] = v[2] = 0.0;
+    return FMB_OK;
+  }
+  return fmb_yaml_vec(y, n, line, where, key, 3, v);
+}
+
+/* A sequence of per-mode values (>= 0) replacing the modal file's. */
+static fmb_status read_override(const fmb_yaml *y, struct fy_node *flex, const char *where,
+                                const char *key, int s, double *out) {
+  int line, count;
+  struct fy_node *n = fmb_yaml_get(flex, key, &line);
+  if (!n)
+    return FMB_OK;
+  fmb_status st = fmb_yaml_seq(y, n, line, where, key, &count);
+  if (st)
+    return st;
+  if (count != s)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s has %d values but %d mode%s kept", key,
+                         count, s, s == 1 ? " is" : "s are");
+  double *v = malloc((size_t)(s ? s : 1) * sizeof *v);
+  if (!v)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  st = fmb_yaml_vec(y, n, line, where, key, s, v);
+  for (int i = 0; !st && i < s; i++) {
+    if (v[i] < 0)
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s[%d] must be >= 0, got %.17g", key, i,
+                         v[i]);
+    out[i] = v[i];
+  }
+  free(v);
+  return st;
+}
+
+/* Modal files read during one model load: bodies that name the same file with the same
+ * options (B2/B3 and B11/B12: only the mirror differs) share one parse; each body gets its own
+ * copy, mirrored as it asks. */
+#define MODAL_CACHE_MAX 16
+typedef struct modal_cache {
+  int n;
+  struct {
+    char path[FMB_PATH_MAX];
+    fmb_modal_load_options opt; /* mirror_z = 0: the cached data are unmirrored */
+    fmb_modal *m;
+  } e[MODAL_CACHE_MAX];
+} modal_cache;
+
+static void modal_cache_free(modal_cache *c) {
+  for (int i = 0; i < c->n; i++)
+    fmb_modal_free(c->e[i].m);
+  c->n = 0;
+}
+
+static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal_load_options *opt,
+                               fmb_error *err) {
+  fmb_modal_load_options key = *opt;
+  key.mirror_z = 0;
+  int i = 0;
+  while (c && i < c->n &&
+         !(!strcmp(c->e[i].path, path) && c->e[i].opt.n_modes == key.n_modes &&
+           c->e[i].opt.normalize == key.normalize && c->e[i].opt.norm_tol == key.norm_tol))
+    i++;
+  if (!c || i == MODAL_CACHE_MAX)
+    return fmb_modal_load(path, opt, err);
+  if (i == c->n) { /* not read yet: parse it once, unmirrored */
+    fmb_modal *raw = fmb_modal_load(path, &key, err);
+    if (!raw)
+      return NULL;
+    snprintf(c->e[i].path, sizeof c->e[i].path, "%s", path);
+    c->e[i].opt = key;
+    c->e[i].m = raw;
+    c->n++;
+  }
+  fmb_modal *m = fmb_modal_copy(c->e[i].m, opt->mirror_z);
+  if (!m)
+    fmb_errorf(err, FMB_ERR_NOMEM, path, 0, "", "out of memory");
+  return m;
+}
+
+static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int line,
+                                const char *where, fmb_body_spec *b) {
+  fmb_status st;
+  struct fy_node *n;
+  int vline;
+  char rel[FMB_PATH_MAX], path[FMB_PATH_MAX], mirror[8] = "none";
+  fmb_modal_load_options opt;
+  fmb_modal_load_options_default(&opt);
+  if ((st = fmb_yaml_map(y, flex, line, where, "flexible")))
+    return st;
+  if ((st = fmb_yaml_check_keys(y, flex, line, where, flex_keys)))
+    return st;
+  if ((n = fmb_yaml_get(flex, "mirror", &vline))) {
+    if ((st = fmb_yaml_string(y, n, vline, where, "mirror", mirror, sizeof mirror)) ||
+        (strcmp(mirror, "none") && strcmp(mirror, "z")))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "mirror must be none or z");
+    opt.mirror_z = !strcmp(mirror, "z");
+  }
+  if ((n = fmb_yaml_get(flex, "modes", &vline))) {
+    long k;
+    if ((st = fmb_yaml_int(y, n, vline, where, "modes", &k)))
+      return st;
+    if (k < 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modes must be >= 0, got %ld", k);
+    opt.n_modes = (int)k;
+  }
+  if ((n = fmb_yaml_get(flex, "normalize", &vline)) &&
+      (st = fmb_yaml_bool(y, n, vline, where, "normalize", &opt.normalize)))
+    return st;
+  if ((st = opt_vec(y, flex, where, "tip_point", b->tip_point, &b->has_tip)))
+    return st;
+
+  if ((st = fmb_yaml_require(y, flex, line, where, "modal", &n, &vline)))
+    return st;
+  if ((st = fmb_yaml_string(y, n, vline, where, "modal", rel, sizeof rel)))
+    return st;
+  if (fmb_path_join_dir(y->file, rel, path, sizeof path))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modal file path is too long");
+  FILE *fp = fopen(path, "rb");
+  if (!fp)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "cannot open modal file '%s': %s", path,
+                         strerror(errno));
+  fclose(fp);
+  fmb_modal *m = modal_cached(y->user, path, &opt, y->err);
+  if (!m) {
+    /* The error is located in the modal file; say which body asked for it. */
+    fmb_error *e = y->err;
+    size_t used = strlen(e->msg);
+    snprintf(e->msg + used, sizeof e->msg - used, " (modal data of body %s, %s:%d)", b->name,
+             y->file, vline);
+    return e->status;
+  }
+  b->modal = m;
+  if ((st = read_override(y, flex, where, "frequencies_hz", m->n_modes, m->freq_hz)))
+    return st;
+  if ((st = read_override(y, flex, where, "damping_ratios", m->n_modes, m->zeta)))
+    return st;
+  b->mass = 0.0;
+  for (int k = 0; k < m->n_nodes; k++)
+    b->mass += m->node_mass[k];
+  return FMB_OK;
+}
+
+static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, int line,
+                            fmb_body_spec *b) {
+  char where[FMB_NAME_MAX * 2];
+  fmb_status st;
+  struct fy_node *n, *flex;
+  int vline;
+  snprintf(where, sizeof where, "bodies[%d]", index);
+  if ((st = fmb_yaml_map(y, item, line, where, "a body")))
+    return st;
+  b->line = line = fmb_yaml_line(item, line);
+  if ((st = read_name(y, item, line, where, "name", b->name)))
+    return st;
+  if (!strcmp(b->name, "B0"))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "B0 is reserved for the inertial frame; choose another body name");
+  snprintf(where, sizeof where, "bodies[%d] (%s)", index, b->name);
+  if ((st = fmb_yaml_check_keys(y, item, line, where, body_keys)))
+    return st;
+
+  if ((flex = fmb_yaml_get(item, "flexible", &vline))) {
+    static const char *const rigid_only[] = {"mass", "inertia", "com"};
+    for (int i = 0; i < 3; i++) {
+      int l;
+      if (fmb_yaml_get(item, rigid_only[i], &l))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, l, where,
+                             "%s must not be given for a flexible body (its mass and inertia "
+                             "come from the modal file's nodes)",
+                             rigid_only[i]);
+    }
+    return read_flexible(y, flex, vline, where, b);
+  }
+  if ((st = fmb_yaml_require(y, item, line, where, "mass", &n, &vline)))
+    return st;
+  if ((st = fmb_yaml_number(y, n, vline, where, "mass", &b->mass)))
+    return st;
+  if (!(b->mass > 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "mass must be > 0, got %.17g", b->mass);
+  if ((st = fmb_yaml_require(y, item, line, where, "inertia", &n, &vline)))
+    return st;
+  if ((st = read_inertia(y, n, vline, where, b->inertia)))
+    return st;
+  return opt_vec(y, item, where, "com", b->com, NULL);
+}
+
+static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index, int line,
+                             fmb_hinge_spec *h) {
+  static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  char where[FMB_NAME_MAX * 2], type[16], digits[FMB_NAME_MAX];
+  fmb_status st;
+  struct fy_node *n;
+  int vline;
+  snprintf(where, sizeof where, "hinges[%d]", index);
+  if ((st = fmb_yaml_map(y, item, line, where, "a hinge")))
+    return st;
+  h->line = line = fmb_yaml_line(item, line);
+  if ((st = read_name(y, item, line, where, "name", h->name)))
+    return st;
+  snprintf(where, sizeof where, "hinges[%d] (%s)", index, h->name);
+  if ((st = fmb_yaml_check_keys(y, item, line, where, hinge_keys)))
+    return st;
+  if ((st = fmb_yaml_require(y, item, line, where, "type", &n, &vline)))
+    return st;
+  if ((st = fmb_yaml_string(y, n, vline, where, "type", type, sizeof type)) ||
+      (strcmp(type, "free") && strcmp(type, "revolute") && strcmp(type, "fixed")))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "type must be free, revolute or fixed");
+  h->type = !strcmp(type, "free")       ? FMB_HINGE_FREE
+            : !strcmp(type, "revolute") ? FMB_HINGE_REVOLUTE
+                                        : FMB_HINGE_FIXED;
+  if ((st = read_name(y, item, line, where, "parent", h->parent)))
+    return st;
+  if ((st = read_name(y, item, line, where, "child", h->child)))
+    return st;
+  memcpy(h->D0, E, sizeof E);
+  if ((n = fmb_yaml_get(item, "D0", &vline)) && (st = read_rotation(y, n, vline, where, h->D0)))
+    return st;
+  if ((st = opt_vec(y, item, where, "p", h->p, NULL)))
+    return st;
+  if ((st = opt_vec(y, item, where, "a", h->a, NULL)))
+    return st;
+
+  struct fy_node *coords = fmb_yaml_get(item, "coords", &vline);
+  int cline;
+  struct fy_node *coord = fmb_yaml_get(item, "coord", &cline);
+  if (h->type != FMB_HINGE_FREE && coords)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "coords (6 names) is for free hinges%s",
+                         h->type == FMB_HINGE_REVOLUTE ? "; a revolute hinge takes coord" : "");
+  if (h->type != FMB_HINGE_REVOLUTE && coord)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, cline, where, "coord (1 name) is for revolute hinges%s",
+                         h->type == FMB_HINGE_FREE ? "; a free hinge takes coords" : "");
+  if (h->type == FMB_HINGE_FREE) {
+    static const char *const base[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
+    if (coords) {
+      int count = 0;
+      if ((st = fmb_yaml_seq(y, coords, vline, where, "coords", &count)))
+        return st;
+      if (count != 6)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                             "coords must have 6 names (x, y, z, alpha, beta, gamma), "
+                             "found %d",
+                             count);
+      for (int i = 0; i < 6; i++) {
+        char f[16];
+        snprintf(f, sizeof f, "coords[%d]", i);
+        if ((st = fmb_yaml_string(y, fmb_yaml_item(coords, i), vline, where, f, h->coord[i],
+                                  FMB_NAME_MAX)))
+          return st;
+      }
+    } else {
+      name_digits(h->child, digits, sizeof digits);
+      for (int i = 0; i < 6; i++)
+        snprintf(h->coord[i], FMB_NAME_MAX, "%s%.40s", base[i], digits);
+    }
+  } else if (h->type == FMB_HINGE_REVOLUTE) {
+    if (coord) {
+      if ((st = fmb_yaml_string(y, coord, cline, where, "coord", h->coord[0], FMB_NAME_MAX)))
+        return st;
+    } else {
+      name_digits(h->name, digits, sizeof digits);
+      snprintf(h->coord[0], FMB_NAME_MAX, "q%.46s", digits);
+    }
+  }
+  int nc = h->type == FMB_HINGE_FREE ? 6 : h->type == FMB_HINGE_REVOLUTE ? 1 : 0;
+  for (int i = 0; i < nc; i++)
+    if (!valid_coord(h->coord[i]))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT,
+                           coords  ? vline
+                           : coord ? cline
+                                   : line,
+                           where,
+                           "coordinate name '%s' is not an identifier (letters, digits, '_'; "
+                           "not ending in _deg)",
+                           h->coord[i]);
+  return FMB_OK;
+}
+
+/* Names the compiler and the scenario files look up must be unique. */
+static fmb_status check_unique(const fmb_yaml *y, const fmb_model_spec *s) {
+  for (int i = 0; i < s->n_bodies; i++)
+    for (int j = 0; j < i; j++)
+      if (!strcmp(s->bodies[i].name, s->bodies[j].name))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, s->bodies[i].line, s->bodies[i].name,
+                             "body name %s is used twice (first at line %d)", s->bodies[i].name,
+                             s->bodies[j].line);
+  for (int i = 0; i < s->n_hinges; i++)
+    for (int j = 0; j < i; j++)
+      if (!strcmp(s->hinges[i].name, s->hinges[j].name))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, s->hinges[i].line, s->hinges[i].name,
+                             "hinge name %s is used twice (first at line %d)", s->hinges[i].name,
+                             s->hinges[j].line);
+  for (int i = 0; i < s->n_hinges; i++) {
+    const fmb_hinge_spec *h = &s->hinges[i];
+    int nc = h->type == FMB_HINGE_FREE ? 6 : h->type == FMB_HINGE_REVOLUTE ? 1 : 0;
+    for (int c = 0; c < nc; c++)
+      for (int j = 0; j <= i; j++) {
+        const fmb_hinge_spec *g = &s->hinges[j];
+        int gc = g->type == FMB_HINGE_FREE ? 6 : g->type == FMB_HINGE_REVOLUTE ? 1 : 0;
+        for (int d = 0; d < gc && (j < i || d < c); d++)
+          if (!strcmp(h->coord[c], g->coord[d]))
+            return fmb_yaml_fail(y, FMB_ERR_INPUT, h->line, h->name,
+                                 "coordinate name %s is used twice (also by hinge %s)", h->coord[c],
+                                 g->name);
+      }
+  }
+  return FMB_OK;
+}
+
+/* A sequence of mappings read by fn into an array of n items of size sz. */
+static fmb_status
+read_list(const fmb_yaml *y, struct fy_node *root, const char *key, size_t sz, void **arr, int *n,
+          fmb_status (*fn)(const fmb_yaml *, struct fy_node *, int, int, void *)) {
+  struct fy_node *seq, *item;
+  int line, count;
+  fmb_status st = fmb_yaml_require(y, root, 1, "", key, &seq, &line);
+  if (!st)
+    st = fmb_yaml_seq(y, seq, line, "", key, &count);
+  if (st)
+    return st;
+  if (count < 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must list at least one entry", key);
+  *arr = calloc((size_t)count, sz);
+  if (!*arr)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
+  void *it = NULL;
+  int i = 0;
+  while ((item = fy_node_sequence_iterate(seq, &it))) {
+    *n = i + 1; /* counted before reading, so a partly read body's modal data is freed */
+    if ((st = fn(y, item, i, line, (char *)*arr + (size_t)i * sz)))
+      return st;
+    i++;
+  }
+  return FMB_OK;
+}
+
+static fmb_status body_fn(const fmb_yaml *y, struct fy_node *item, int i, int line, void *b) {
+  return read_body(y, item, i, line, b);
+}
+static fmb_status hinge_fn(const fmb_yaml *y, struct fy_node *item, int i, int line, void *h) {
+  return read_hinge(y, item, i, line, h);
+}
+
+static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_model_spec *spec = obj;
+  fmb_status st;
+  struct fy_node *n;
+  int line;
+  snprintf(spec->file, sizeof spec->file, "%s", y->file);
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
+    return st;
+  if ((st = fmb_yaml_header(y, root, "flexmb-model")))
+    return st;
+  if ((n = fmb_yaml_get(root, "name", &line))) {
+    if ((st = fmb_yaml_string(y, n, line, "", "name", spec->name, sizeof spec->name)))
+      return st;
+  } else { /* default: the file name without directory and extension */
+    const char *base = strrchr(y->file, '/');
+    base = base ? base + 1 : y->file;
+    snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
+  }
+  modal_cache cache = {0};
+  fmb_yaml yc = *y;
+  yc.user = &cache;
+  st = read_list(&yc, root, "bodies", sizeof(fmb_body_spec), (void **)&spec->bodies,
+                 &spec->n_bodies, body_fn);
+  modal_cache_free(&cache);
+  if (st)
+    return st;
+  if ((st = read_list(y, root, "hinges", sizeof(fmb_hinge_spec), (void **)&spec->hinges,
+                      &spec->n_hinges, hinge_fn)))
+    return st;
+  if ((st = check_unique(y, spec)))
+    return st;
+  if ((n = fmb_yaml_get(root, "end_effector", &line))) {
+    if ((st = fmb_yaml_map(y, n, line, "", "end_effector")))
+      return st;
+    if ((st = fmb_yaml_check_keys(y, n, line, "end_effector", ee_keys)))
+      return st;
+    if ((st = read_name(y, n, line, "end_effector", "body", spec->ee_body)))
+      return st;
+    if ((st = opt_vec(y, n, "end_effector", "offset", spec->ee_offset, NULL)))
+      return st;
+    spec->has_end_effector = 1;
+  }
+  return FMB_OK;
+}
+
+static void spec_destroy(void *spec) {
+  fmb_model_spec_free(spec);
+}
+
+fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
+  fmb_error local;
+  if (!err)
+    err = &local;
+  fmb_error_clear(err);
+  fmb_yaml y = {path, err, NULL, NULL, NULL};
+  if (!path) {
+    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no model file given");
+    return NULL;
+  }
+  if (strlen(path) >= FMB_PATH_MAX) {
+    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "path is too long (at most %d characters)",
+                  FMB_PATH_MAX - 1);
+    return NULL;
+  }
+  return fmb_yaml_load(path, err, "model file", sizeof(fmb_model_spec), read_model, spec_destroy);
+}
+
+fmb_model *fmb_model_load(const char *path, fmb_error *err) {
+  fmb_error local;
+  if (!err)
+    err = &local;
+  fmb_model_spec *spec = fmb_model_spec_load(path, err);
+  if (!spec)
+    return NULL;
+  fmb_error_clear(err);
+  fmb_model *m = fmb_model_compile(spec, err); /* compile copies what it needs */
+  if (!m) {
+    if (err->status == FMB_OK) {
+      err->status = FMB_ERR_INPUT;
+      snprintf(err->msg, sizeof err->msg, "the model could not be compiled");
+    }
+    if (!err->file[0])
+      snprintf(err->file, sizeof err->file, "%s", spec->file);
+  }
+  fmb_model_spec_free(spec);
+  return m;
+}

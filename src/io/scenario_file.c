@@ -1,0 +1,687 @@
+/* Scenario files (docs/file_formats.md): a model, run settings, initial state and input
+ * signals. Names in the file are resolved against the compiled model's accessors. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "io/csv.h"
+#include "io/scenario_read.h"
+#include "io/yaml_read.h"
+
+static const char *const top_keys[] = {"format",
+                                       "version",
+                                       "model",
+                                       "t_final",
+                                       "dt",
+                                       "integrator",
+                                       "rtol",
+                                       "atol",
+                                       "solver",
+                                       "assembly",
+                                       "refine_epsilon",
+                                       "refine_max_iterations",
+                                       "output_every",
+                                       "columns",
+                                       "initial",
+                                       "inputs",
+                                       "mission", /* parsed by fmb_mission_load (mission_file.c) */
+                                       NULL};
+static const char *const sine_keys[] = {"amplitude", "period",    "frequency_hz", "omega",
+                                        "phase",     "phase_deg", "offset",       NULL};
+static const char *const table_keys[] = {"file", "column", NULL};
+static const char *const wrench_keys[] = {"force", "torque", NULL};
+
+static const double fmb_pi = 3.14159265358979323846;
+
+void fmb_scenario_free(fmb_scenario *sc) {
+  if (!sc)
+    return;
+  if (sc->model) {
+    int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
+    for (int i = 0; sc->hinge_input && i < ny; i++)
+      fmb_signal_free(sc->hinge_input[i]);
+    for (int i = 0; sc->wrench_input && i < 6 * n; i++)
+      fmb_signal_free(sc->wrench_input[i]);
+    fmb_model_free(sc->model);
+  }
+  free(sc->hinge_input);
+  free(sc->wrench_input);
+  free(sc->state0);
+  free(sc->columns);
+  free(sc);
+}
+
+int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
+  const fmb_scenario *sc = user;
+  (void)state;
+  int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
+  for (int i = 0; i < ny; i++)
+    if (sc->hinge_input[i])
+      tau[i] += fmb_signal_eval(sc->hinge_input[i], t);
+  for (int i = 0; i < 6 * n; i++)
+    if (sc->wrench_input[i])
+      wrench[i] += fmb_signal_eval(sc->wrench_input[i], t);
+  return 0;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Tabulated signals: CSV with a header row, first column t
+ * ------------------------------------------------------------------------------------- */
+
+/* Split a CSV line in place into at most maxf trimmed fields; returns the count. */
+static int csv_split(char *line, char **fields, int maxf) {
+  int n = 0;
+  char *s = line;
+  for (;;) {
+    char *end = strchr(s, ',');
+    if (end)
+      *end = '\0';
+    if (n < maxf)
+      fields[n] = fmb_csv_trim(s);
+    n++;
+    if (!end)
+      break;
+    s = end + 1;
+  }
+  return n;
+}
+
+#define CSV_MAX_COLS 256
+#define CSV_MAX_LINE 8192
+
+static fmb_status read_table(const fmb_yaml *y, const char *path, const char *column, int yline,
+                             const char *where, fmb_signal **out) {
+  fmb_yaml c = {path, y->err, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
+  FILE *fp = fopen(path, "r");
+  if (!fp)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where, "cannot open table file '%s': %s", path,
+                         strerror(errno));
+  char *buf = malloc(CSV_MAX_LINE);
+  char **fields = malloc(CSV_MAX_COLS * sizeof *fields);
+  double *t = NULL, *v = NULL;
+  int n = 0, cap = 0, ncol = 0, col = -1, lineno = 0;
+  fmb_status st = FMB_OK;
+  if (!buf || !fields)
+    st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, 0, "", "out of memory");
+  while (!st && fgets(buf, CSV_MAX_LINE, fp)) {
+    lineno++;
+    size_t len = strlen(buf);
+    if (len == CSV_MAX_LINE - 1 && buf[len - 1] != '\n') {
+      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "line too long");
+      break;
+    }
+    buf[strcspn(buf, "\r\n")] = '\0';
+    char *p = buf;
+    while (isspace((unsigned char)*p))
+      p++;
+    if (!*p || *p == '#')
+      continue;
+    int nf = csv_split(p, fields, CSV_MAX_COLS);
+    if (nf > CSV_MAX_COLS) {
+      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "more than %d columns", CSV_MAX_COLS);
+      break;
+    }
+    if (ncol == 0) { /* header row */
+      ncol = nf;
+      if (ncol < 2) {
+        st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
+                           "the header must name at least 2 columns (t and a value), found %d",
+                           ncol);
+        break;
+      }
+      if (!column)
+        col = 1;
+      else
+        for (int i = 1; i < ncol; i++)
+          if (!strcmp(fields[i], column))
+            col = i;
+      if (col < 0) {
+        st = fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where,
+                           "table file '%s' has no column '%s' (after the time column)", path,
+                           column);
+        break;
+      }
+      continue;
+    }
+    if (nf != ncol) {
+      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "expected %d values, found %d", ncol, nf);
+      break;
+    }
+    double val[2];
+    const char *txt[2] = {fields[0], fields[col]};
+    for (int k = 0; k < 2 && !st; k++) {
+      char *end;
+      val[k] = strtod(txt[k], &end);
+      if (end == txt[k] || *end || !isfinite(val[k]))
+        st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
+                           "column %d must be a finite number, got '%s'", k ? col + 1 : 1, txt[k]);
+    }
+    if (st)
+      break;
+    if (n > 0 && !(val[0] > t[n - 1])) {
+      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
+                         "time must increase strictly: %.17g follows %.17g", val[0], t[n - 1]);
+      break;
+    }
+    if (n == cap) {
+      cap = cap ? 2 * cap : 64;
+      double *nt = realloc(t, (size_t)cap * sizeof *t), *nv;
+      if (nt)
+        t = nt;
+      nv = nt ? realloc(v, (size_t)cap * sizeof *v) : NULL;
+      if (nv)
+        v = nv;
+      if (!nt || !nv) {
+        st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, lineno, "", "out of memory");
+        break;
+      }
+    }
+    t[n] = val[0];
+    v[n] = val[1];
+    n++;
+  }
+  if (!st && ncol == 0)
+    st = fmb_yaml_fail(&c, FMB_ERR_INPUT, 0, "", "empty table file (expected a header row)");
+  if (!st && n == 0)
+    st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "the table has no data rows");
+  if (!st && !(*out = fmb_signal_table(t, v, n)))
+    st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, 0, "", "out of memory");
+  fclose(fp);
+  free(buf);
+  free(fields);
+  free(t);
+  free(v);
+  return st;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Signals: number | {sine: {...}} | {sum: [...]} | {table: {...}}
+ * ------------------------------------------------------------------------------------- */
+
+static fmb_status opt_number(const fmb_yaml *y, struct fy_node *map, const char *where,
+                             const char *key, double *v, int *present) {
+  int line;
+  struct fy_node *n = fmb_yaml_get(map, key, &line);
+  *present = n != NULL;
+  return n ? fmb_yaml_number(y, n, line, where, key, v) : FMB_OK;
+}
+
+static fmb_status read_sine(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                            fmb_signal **out) {
+  fmb_status st;
+  double amp, period = 0, fhz = 0, omega = 0, phase = 0, phase_deg = 0, offset = 0;
+  int has_p, has_f, has_w, has_ph, has_phd, has_off, vline;
+  struct fy_node *a;
+  if ((st = fmb_yaml_map(y, n, line, where, "sine")))
+    return st;
+  line = fmb_yaml_line(n, line);
+  if ((st = fmb_yaml_check_keys(y, n, line, where, sine_keys)))
+    return st;
+  if ((st = fmb_yaml_require(y, n, line, where, "amplitude", &a, &vline)))
+    return st;
+  if ((st = fmb_yaml_number(y, a, vline, where, "amplitude", &amp)))
+    return st;
+  if ((st = opt_number(y, n, where, "period", &period, &has_p)) ||
+      (st = opt_number(y, n, where, "frequency_hz", &fhz, &has_f)) ||
+      (st = opt_number(y, n, where, "omega", &omega, &has_w)) ||
+      (st = opt_number(y, n, where, "phase", &phase, &has_ph)) ||
+      (st = opt_number(y, n, where, "phase_deg", &phase_deg, &has_phd)) ||
+      (st = opt_number(y, n, where, "offset", &offset, &has_off)))
+    return st;
+  if (has_p + has_f + has_w != 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "sine needs exactly one of period (s), frequency_hz or omega (rad/s)");
+  if (has_ph && has_phd)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "give phase (rad) or phase_deg, not both");
+  if (has_p) {
+    if (!(period > 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "period must be > 0, got %.17g", period);
+    omega = 2.0 * fmb_pi / period;
+  } else if (has_f) {
+    omega = 2.0 * fmb_pi * fhz;
+  }
+  if (has_phd)
+    phase = phase_deg * fmb_pi / 180.0;
+  *out = fmb_signal_sine(amp, omega, phase, offset);
+  return *out ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+}
+
+static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                              fmb_signal **out);
+
+static fmb_status read_sum(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                           fmb_signal **out) {
+  int count;
+  fmb_status st = fmb_yaml_seq(y, n, line, where, "sum", &count);
+  if (st)
+    return st;
+  line = fmb_yaml_line(n, line);
+  if (count < 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "sum needs at least one term");
+  fmb_signal **terms = calloc((size_t)count, sizeof *terms);
+  if (!terms)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  void *it = NULL;
+  struct fy_node *item;
+  int i = 0;
+  while (!st && (item = fy_node_sequence_iterate(n, &it)))
+    st = read_signal(y, item, line, where, &terms[i++]);
+  if (!st) {
+    *out = fmb_signal_sum(terms, count); /* takes the terms, even on failure */
+    if (!*out)
+      st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  } else {
+    for (int k = 0; k < count; k++)
+      fmb_signal_free(terms[k]);
+  }
+  free(terms);
+  return st;
+}
+
+static fmb_status read_table_signal(const fmb_yaml *y, struct fy_node *n, int line,
+                                    const char *where, fmb_signal **out) {
+  char rel[FMB_PATH_MAX], path[FMB_PATH_MAX], column[FMB_NAME_MAX];
+  struct fy_node *f, *c;
+  int fline, cline;
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, n, line, where, "table")))
+    return st;
+  line = fmb_yaml_line(n, line);
+  if ((st = fmb_yaml_check_keys(y, n, line, where, table_keys)))
+    return st;
+  if ((st = fmb_yaml_require(y, n, line, where, "file", &f, &fline)))
+    return st;
+  if ((st = fmb_yaml_string(y, f, fline, where, "file", rel, sizeof rel)))
+    return st;
+  if (fmb_path_join_dir(y->file, rel, path, sizeof path))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, fline, where, "table file path is too long");
+  c = fmb_yaml_get(n, "column", &cline);
+  if (c && (st = fmb_yaml_string(y, c, cline, where, "column", column, sizeof column)))
+    return st;
+  return read_table(y, path, c ? column : NULL, fline, where, out);
+}
+
+static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                              fmb_signal **out) {
+  *out = NULL;
+  line = fmb_yaml_line(n, line);
+  if (n && fy_node_is_scalar(n)) {
+    double v;
+    fmb_status st = fmb_yaml_number(y, n, line, where, "signal", &v);
+    if (st)
+      return st;
+    *out = fmb_signal_const(v);
+    return *out ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  }
+  if (!n || !fy_node_is_mapping(n) || fy_node_mapping_item_count(n) != 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "a signal is a number, {sine: {...}}, {sum: [...]} or "
+                         "{table: {file: ..., column: ...}}");
+  void *it = NULL;
+  struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
+  struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
+  int vline = fmb_yaml_line(v, line);
+  size_t len = 0;
+  const char *key = k && fy_node_is_scalar(k) ? fy_node_get_scalar(k, &len) : "";
+  if (len == 4 && !memcmp(key, "sine", 4))
+    return read_sine(y, v, vline, where, out);
+  if (len == 3 && !memcmp(key, "sum", 3))
+    return read_sum(y, v, vline, where, out);
+  if (len == 5 && !memcmp(key, "table", 5))
+    return read_table_signal(y, v, vline, where, out);
+  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                       "unknown signal kind '%.*s' (expected sine, sum or table, or a number)",
+                       (int)(len > 40 ? 40 : len), key);
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Name resolution
+ * ------------------------------------------------------------------------------------- */
+
+/* "x1, y1, ..." for messages. */
+static void coord_list(const fmb_model *m, char *buf, size_t bufsz) {
+  size_t used = 0;
+  buf[0] = '\0';
+  for (int i = 0; i < fmb_model_ny(m) && used + 1 < bufsz; i++) {
+    const char *name = fmb_model_coord_name(m, i);
+    int k = snprintf(buf + used, bufsz - used, "%s%s", i ? ", " : "", name ? name : "?");
+    if (k > 0)
+      used += (size_t)k;
+  }
+}
+
+int fmb_scenario_initial_coord(const fmb_model *m, const char *key, char *name, size_t namesz,
+                               int *rate, int *deg) {
+  size_t len = strlen(key);
+  *deg = len > 4 && !strcmp(key + len - 4, "_deg");
+  snprintf(name, namesz, "%.*s", (int)(*deg ? len - 4 : len), key);
+  int iy = fmb_model_find_coord(m, name);
+  *rate = 0;
+  if (iy < 0 && name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
+    *rate = 1;
+  return iy;
+}
+
+static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
+  const fmb_model *m = sc->model;
+  int ny = fmb_model_ny(m);
+  fmb_status st = fmb_yaml_map(y, map, line, "", "initial");
+  if (st)
+    return st;
+  char *set = calloc((size_t)(2 * ny + 1), 1);
+  if (!set)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "initial", "out of memory");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while (!st && (p = fy_node_mapping_iterate(map, &it))) {
+    struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
+    int kline = fmb_yaml_line(k, line);
+    char key[FMB_NAME_MAX + 8], name[FMB_NAME_MAX + 8], where[FMB_NAME_MAX + 16];
+    if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
+      break;
+    snprintf(where, sizeof where, "initial.%s", key);
+    int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
+    if (iy < 0 || iy >= ny) {
+      char list[600];
+      coord_list(m, list, sizeof list);
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
+                         "unknown coordinate or rate '%s' (coordinates: %s; a rate is 'd' + "
+                         "coordinate; '_deg' means degrees)",
+                         name, list);
+      break;
+    }
+    double val;
+    if ((st = fmb_yaml_number(y, v, kline, where, "value", &val)))
+      break;
+    int slot = rate * ny + iy;
+    if (set[slot]) {
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial", "%s%s is given twice", rate ? "d" : "",
+                         fmb_model_coord_name(m, iy));
+      break;
+    }
+    set[slot] = 1;
+    sc->state0[slot] = deg ? val * fmb_pi / 180.0 : val;
+  }
+  free(set);
+  return st;
+}
+
+static fmb_status read_wrench(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                              fmb_scenario *sc, int body) {
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, v, line, where, "a body input")))
+    return st;
+  line = fmb_yaml_line(v, line);
+  if ((st = fmb_yaml_check_keys(y, v, line, where, wrench_keys)))
+    return st;
+  for (int part = 0; part < 2; part++) {
+    int vline, count;
+    struct fy_node *seq = fmb_yaml_get(v, wrench_keys[part], &vline);
+    if (!seq)
+      continue;
+    if ((st = fmb_yaml_seq(y, seq, vline, where, wrench_keys[part], &count)))
+      return st;
+    if (count != 3)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                           "%s must have 3 signals (x, y, z, inertial frame), found %d",
+                           wrench_keys[part], count);
+    for (int i = 0; i < 3; i++) {
+      fmb_signal **slot = &sc->wrench_input[6 * body + 3 * part + i];
+      if ((st = read_signal(y, fmb_yaml_item(seq, i), vline, where, slot)))
+        return st;
+    }
+  }
+  return FMB_OK;
+}
+
+static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
+  const fmb_model *m = sc->model;
+  fmb_status st = fmb_yaml_map(y, map, line, "", "inputs");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while (!st && (p = fy_node_mapping_iterate(map, &it))) {
+    struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
+    int kline = fmb_yaml_line(k, line), vline = fmb_yaml_line(v, kline);
+    char key[FMB_NAME_MAX], where[FMB_NAME_MAX + 16];
+    if ((st = fmb_yaml_string(y, k, kline, "inputs", "key", key, sizeof key)))
+      break;
+    snprintf(where, sizeof where, "inputs.%s", key);
+    int b = fmb_model_find_body(m, key);
+    if (b >= 0) {
+      st = read_wrench(y, v, vline, where, sc, b);
+      continue;
+    }
+    int j = fmb_model_find_hinge(m, key);
+    if (j < 0) {
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
+                         "'%s' is not a hinge, revolute coordinate or body of model %s", key,
+                         fmb_model_name(m));
+      break;
+    }
+    const char *hname = fmb_model_hinge_name(m, j);
+    int type = fmb_model_hinge_type(m, j);
+    if (type != FMB_HINGE_REVOLUTE) {
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
+                         "hinge %s is %s: only revolute hinges take a torque input%s", hname,
+                         type == FMB_HINGE_FREE ? "a free hinge" : "fixed",
+                         type == FMB_HINGE_FREE
+                             ? "; put forces on its child body as {force: [...], torque: [...]}"
+                             : "");
+      break;
+    }
+    int iy = fmb_model_hinge_yoff(m, j);
+    if (sc->hinge_input[iy]) {
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
+                         "the torque of hinge %s is given twice (by hinge or coordinate name)",
+                         hname);
+      break;
+    }
+    st = read_signal(y, v, vline, where, &sc->hinge_input[iy]);
+  }
+  return st;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * The scenario
+ * ------------------------------------------------------------------------------------- */
+
+fmb_status fmb_scenario_model_path(const fmb_yaml *y, struct fy_node *root, char *path,
+                                   size_t pathsz, int *line) {
+  struct fy_node *n;
+  char rel[FMB_PATH_MAX];
+  fmb_status st = fmb_yaml_require(y, root, 1, "", "model", &n, line);
+  if (!st)
+    st = fmb_yaml_string(y, n, *line, "", "model", rel, sizeof rel);
+  if (st)
+    return st;
+  if (fmb_path_join_dir(y->file, rel, path, pathsz))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "model path is too long");
+  FILE *fp = fopen(path, "rb");
+  if (!fp)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "cannot open model file '%s': %s", path,
+                         strerror(errno));
+  fclose(fp);
+  return FMB_OK;
+}
+
+static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+  int line;
+  fmb_status st = fmb_scenario_model_path(y, root, sc->model_file, sizeof sc->model_file, &line);
+  if (st)
+    return st;
+  sc->model = fmb_model_load(sc->model_file, y->err);
+  if (!sc->model) {
+    fmb_error *e = y->err;
+    size_t used = strlen(e->msg);
+    snprintf(e->msg + used, sizeof e->msg - used, " (model of scenario %s:%d)", y->file, line);
+    return e->status;
+  }
+  return FMB_OK;
+}
+
+static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_scenario *sc = obj;
+  fmb_status st;
+  struct fy_node *n;
+  int line, present;
+  snprintf(sc->file, sizeof sc->file, "%s", y->file);
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
+    return st;
+  if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
+    return st;
+  if ((st = read_model_ref(y, root, sc)))
+    return st;
+  const fmb_model *m = sc->model;
+  int ny = fmb_model_ny(m), nb = fmb_model_nbody(m), nstate = fmb_model_nstate(m);
+
+  if ((st = fmb_yaml_require(y, root, 1, "", "t_final", &n, &line)) ||
+      (st = fmb_yaml_number(y, n, line, "", "t_final", &sc->t_final)))
+    return st;
+  if (!(sc->t_final > 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "t_final must be > 0, got %.17g", sc->t_final);
+  if ((st = fmb_yaml_require(y, root, 1, "", "dt", &n, &line)) ||
+      (st = fmb_yaml_number(y, n, line, "", "dt", &sc->dt)))
+    return st;
+  if (!(sc->dt > 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "dt must be > 0, got %.17g", sc->dt);
+  if (sc->dt > sc->t_final)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "dt (%.17g) must not exceed t_final (%.17g)",
+                         sc->dt, sc->t_final);
+  sc->output_every = 1;
+  if ((n = fmb_yaml_get(root, "output_every", &line))) {
+    long k;
+    if ((st = fmb_yaml_int(y, n, line, "", "output_every", &k)))
+      return st;
+    if (k < 1)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "output_every must be >= 1, got %ld", k);
+    sc->output_every = (int)k;
+  }
+  sc->method = FMB_METHOD_GILL;
+  if ((n = fmb_yaml_get(root, "integrator", &line))) {
+    char buf[32];
+    if (fmb_yaml_string(y, n, line, "", "integrator", buf, sizeof buf) ||
+        !fmb_method_from_name(buf, &sc->method))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be %s", FMB_METHOD_NAMES);
+  }
+  /* tolerances of the adaptive (SUNDIALS) integrators; ignored by gill and rk4 */
+  sc->rtol = 1e-8;
+  sc->atol = 1e-10;
+  static const char *const tol_keys[] = {"rtol", "atol"};
+  for (int k = 0; k < 2; k++) {
+    double v;
+    if ((st = opt_number(y, root, "", tol_keys[k], &v, &present)))
+      return st;
+    if (present) {
+      fmb_yaml_get(root, tol_keys[k], &line);
+      if (!(v > 0) || !isfinite(v))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must be finite and > 0, got %.17g",
+                             tol_keys[k], v);
+      *(k ? &sc->atol : &sc->rtol) = v;
+    }
+  }
+  fmb_options_default(&sc->options);
+  {
+    /* solver: gauss | cholesky | tree; assembly: composite | jourdain | articulated */
+    static const char *const solvers[] = {"gauss", "cholesky", "tree"};
+    static const char *const assemblies[] = {"composite", "jourdain", "articulated"};
+    char buf[32];
+    struct fy_node *n = fmb_yaml_get(root, "solver", &line);
+    if (n) {
+      if ((st = fmb_yaml_string(y, n, line, "", "solver", buf, sizeof buf)))
+        return st;
+      int k = 0;
+      while (k < 3 && strcmp(buf, solvers[k]))
+        k++;
+      if (k == 3)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
+      sc->options.solver = (fmb_solver_kind)k;
+    }
+    n = fmb_yaml_get(root, "assembly", &line);
+    if (n) {
+      if ((st = fmb_yaml_string(y, n, line, "", "assembly", buf, sizeof buf)))
+        return st;
+      int k = 0;
+      while (k < 3 && strcmp(buf, assemblies[k]))
+        k++;
+      if (k == 3)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                             "assembly must be composite, jourdain or articulated");
+      sc->options.assembly = (fmb_assembly_kind)k;
+    } else if (fmb_yaml_get(root, "solver", &line)) {
+      /* a solver without an assembly: a path that solves Z (the articulated default forms
+       * none) */
+      sc->options.assembly = FMB_ASSEMBLY_COMPOSITE;
+    }
+  }
+  double eps;
+  if ((st = opt_number(y, root, "", "refine_epsilon", &eps, &present)))
+    return st;
+  if (present) {
+    fmb_yaml_get(root, "refine_epsilon", &line);
+    if (!(eps > 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "refine_epsilon must be > 0, got %.17g",
+                           eps);
+    sc->options.refine_eps = eps;
+  }
+  if ((n = fmb_yaml_get(root, "refine_max_iterations", &line))) {
+    long k;
+    if ((st = fmb_yaml_int(y, n, line, "", "refine_max_iterations", &k)))
+      return st;
+    if (k < 1)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                           "refine_max_iterations must be >= 1, got %ld", k);
+    sc->options.refine_max_iter = (int)k;
+  }
+
+  if ((n = fmb_yaml_get(root, "columns", &line))) {
+    int count;
+    if ((st = fmb_yaml_seq(y, n, line, "", "columns", &count)))
+      return st;
+    line = fmb_yaml_line(n, line);
+    if (count < 1)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                           "columns must name at least one column (leave it out for all)");
+    sc->columns = calloc((size_t)count, sizeof *sc->columns);
+    if (!sc->columns)
+      return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
+    for (int i = 0; i < count; i++) {
+      char f[24];
+      snprintf(f, sizeof f, "columns[%d]", i);
+      struct fy_node *item = fmb_yaml_item(n, i);
+      int iline = fmb_yaml_line(item, line);
+      if ((st = fmb_yaml_string(y, item, iline, "", f, sc->columns[i], FMB_NAME_MAX)))
+        return st;
+      for (int j = 0; j < i; j++)
+        if (!strcmp(sc->columns[i], sc->columns[j]))
+          return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, "", "column %s is listed twice",
+                               sc->columns[i]);
+      sc->n_columns = i + 1;
+    }
+  }
+
+  sc->state0 = calloc((size_t)(nstate > 0 ? nstate : 1), sizeof *sc->state0);
+  sc->hinge_input = calloc((size_t)(ny > 0 ? ny : 1), sizeof *sc->hinge_input);
+  sc->wrench_input = calloc((size_t)(nb > 0 ? 6 * nb : 1), sizeof *sc->wrench_input);
+  if (!sc->state0 || !sc->hinge_input || !sc->wrench_input)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
+  if ((n = fmb_yaml_get(root, "initial", &line)) && (st = read_initial(y, n, line, sc)))
+    return st;
+  if ((n = fmb_yaml_get(root, "inputs", &line)) && (st = read_inputs(y, n, line, sc)))
+    return st;
+  if ((n = fmb_yaml_get(root, "mission", &line)))
+    sc->mission_line = line;
+  return FMB_OK;
+}
+
+static void scenario_destroy(void *sc) {
+  fmb_scenario_free(sc);
+}
+
+fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err) {
+  return fmb_yaml_load(path, err, "scenario file", sizeof(fmb_scenario), read_scenario,
+                       scenario_destroy);
+}

@@ -1,0 +1,41 @@
+/* The output columns every run writes (internal): their kinds and values. */
+#ifndef FLEXMB_RUN_COLUMNS_H
+#define FLEXMB_RUN_COLUMNS_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "flexmb/flexmb.h"
+
+/* The columns of fmb_csv_columns, in its order. A driver with columns of its own numbers them
+ * from FMB_COL_STANDARD_END on. */
+enum {
+  FMB_COL_T,   /* t */
+  FMB_COL_Y,   /* a generalized coordinate (idx = iy) */
+  FMB_COL_YD,  /* its rate */
+  FMB_COL_P,   /* momentum_x/y/z (idx 0-2) */
+  FMB_COL_L,   /* angmom_x/y/z */
+  FMB_COL_EK,  /* energy_kinetic */
+  FMB_COL_EE,  /* energy_elastic */
+  FMB_COL_ET,  /* energy_total */
+  FMB_COL_WI,  /* work_input */
+  FMB_COL_WD,  /* work_damping */
+  FMB_COL_EEP, /* ee_x/y/z (idx 0-2), ee_alpha/beta/gamma (idx 3-5) */
+  FMB_COL_TIP, /* tip deflection of body idx */
+  FMB_COL_TAU, /* hinge torque of coordinate idx: the driver's own (inputs, control law) */
+  FMB_COL_STANDARD_END
+};
+
+/* Value of a column of kind FMB_COL_T to FMB_COL_TIP at the time and state of d, o being its
+ * outputs (fmb_outputs_eval); 0 for any other kind. */
+double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
+                        int idx);
+
+/* The vector columns among them: momentum_x/y/z, angmom_x/y/z and ee_x/y/z/alpha/beta/gamma.
+ * 1 with *kind and *idx set if name is one of them, else 0. */
+int fmb_column_parse_vector(const char *name, int *kind, int *idx);
+
+/* Name of the tip-deflection column of body b: "tipN_y" for a body BN, "tip<name>_y" else. */
+void fmb_tip_column_name(const fmb_model *m, int b, char *buf, size_t n);
+
+#endif /* FLEXMB_RUN_COLUMNS_H */

@@ -1,0 +1,201 @@
+/* Topology (src/topology.c, src/model_compile.c): incidence and channel matrices of the paper's
+ * systems (eq. 1-14, conventions §9), the ancestor relation, and rejected topologies. */
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "testmodels.h"
+#include "testutil.h"
+
+/* S_Rbt of eq. 1 (rows B0..B10, columns H1..H10) */
+static void expected_S_rbt(double *S, int ncols) {
+  int parent[11] = {0, 0, 1, 1, 1, 4, 5, 6, 7, 8, 9}; /* i+(j), j = 1..10 (eq. 3) */
+  for (int j = 1; j <= 10; j++) {
+    S[parent[j] * ncols + (j - 1)] = 1;
+    S[j * ncols + (j - 1)] = -1;
+  }
+}
+
+static void test_pre_impact(void) {
+  fmb_model *m = tm_load("models/pre_impact_rigid.yaml");
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  CHECK(fmb_model_nbody(m) == 10);
+  CHECK(fmb_model_ny(m) == 15); /* 6 + 2 + 7 */
+  double S[11 * 10], Se[11 * 10] = {0}, T[100];
+  fmb_model_incidence(m, S);
+  expected_S_rbt(Se, 10);
+  int same = 1;
+  for (int i = 0; i < 110; i++)
+    same &= S[i] == Se[i];
+  CHECK(same);
+  /* eq. 5: row 1 (H1) all -1; H2 -> B2 only; H3 -> B3 only; H_j (j >= 4) on B_j..B10. */
+  fmb_model_channel(m, T);
+  int okT = 1;
+  for (int j = 1; j <= 10; j++)
+    for (int i = 1; i <= 10; i++) {
+      double e = 0;
+      if (j == 1)
+        e = -1;
+      else if (j <= 3)
+        e = i == j ? -1 : 0;
+      else
+        e = i >= j ? -1 : 0;
+      okT &= T[(j - 1) * 10 + (i - 1)] == e;
+    }
+  CHECK(okT);
+  /* B_k < B_j relation */
+  CHECK(fmb_model_is_ancestor(m, 0, 9));  /* B1 < B10 */
+  CHECK(fmb_model_is_ancestor(m, 3, 9));  /* B4 < B10 */
+  CHECK(!fmb_model_is_ancestor(m, 1, 9)); /* B2 not < B10 */
+  CHECK(!fmb_model_is_ancestor(m, 9, 9));
+  fmb_model_free(m);
+}
+
+static void test_post_impact(void) {
+  fmb_model *m = tm_load("models/post_impact_rigid.yaml");
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  CHECK(fmb_model_nbody(m) == 12); /* B'10 welded into B^10 */
+  CHECK(fmb_model_ny(m) == 17);
+  CHECK(strcmp(fmb_model_hinge_name(m, 10), "H11") == 0);
+  CHECK(strcmp(fmb_model_hinge_name(m, 11), "H12") == 0);
+  double S[13 * 12], Se[13 * 12] = {0}, T[144];
+  fmb_model_incidence(m, S);
+  expected_S_rbt(Se, 12);
+  /* eq. 8 corrected (conventions §9): the B^10 row of S_12 is [1, 1]; S_22 = -E (eq. 10) */
+  Se[10 * 12 + 10] = 1;
+  Se[10 * 12 + 11] = 1;
+  Se[11 * 12 + 10] = -1;
+  Se[12 * 12 + 11] = -1;
+  int same = 1;
+  for (int i = 0; i < 13 * 12; i++)
+    same &= S[i] == Se[i];
+  CHECK(same);
+  fmb_model_channel(m, T);
+  /* eq. 11-14 corrected: T_Rbt block as eq. 5; T_12 columns (H1..H10 for B11, B12) are
+   * [-1 0 0 -1 ... -1]; T_21 = 0; T_22 = -E. */
+  int okT = 1;
+  for (int j = 1; j <= 12; j++)
+    for (int i = 1; i <= 12; i++) {
+      double e;
+      if (j == 1)
+        e = -1;
+      else if (j <= 3)
+        e = i == j ? -1 : 0;
+      else if (j <= 10)
+        e = (i >= j) ? -1 : 0; /* includes B11, B12 (> 10) */
+      else
+        e = i == j ? -1 : 0;
+      okT &= T[(j - 1) * 12 + (i - 1)] == e;
+    }
+  CHECK(okT);
+  CHECK(fmb_model_is_ancestor(m, 9, 10));   /* B^10 < B11 */
+  CHECK(!fmb_model_is_ancestor(m, 10, 11)); /* B11 not < B12: both hang on B^10 */
+  /* composite B^10 = B10 + B'10 */
+  CHECK_NEAR(fmb_model_body_mass(m, 9), 5030.0, 1e-9);
+  fmb_model_free(m);
+}
+
+/* A small spec: B1 free, B2 on B1, B3 on B2. */
+static void chain(fmb_model_spec *s, fmb_body_spec *b, fmb_hinge_spec *h) {
+  memset(s, 0, sizeof *s);
+  memset(b, 0, 3 * sizeof *b);
+  memset(h, 0, 3 * sizeof *h);
+  strcpy(s->file, "chain.yaml");
+  const char *bn[3] = {"B1", "B2", "B3"};
+  const char *par[3] = {"B0", "B1", "B2"};
+  for (int i = 0; i < 3; i++) {
+    strcpy(b[i].name, bn[i]);
+    b[i].mass = 1;
+    b[i].inertia[0] = b[i].inertia[4] = b[i].inertia[8] = 1;
+    b[i].line = 10 + i;
+    snprintf(h[i].name, sizeof h[i].name, "H%d", i + 1);
+    h[i].type = i == 0 ? FMB_HINGE_FREE : FMB_HINGE_REVOLUTE;
+    strcpy(h[i].parent, par[i]);
+    strcpy(h[i].child, bn[i]);
+    h[i].D0[0] = h[i].D0[4] = h[i].D0[8] = 1;
+    h[i].line = 20 + i;
+    if (i == 0) {
+      const char *c[6] = {"x1", "y1", "z1", "alpha1", "beta1", "gamma1"};
+      for (int k = 0; k < 6; k++)
+        strcpy(h[i].coord[k], c[k]);
+    } else {
+      snprintf(h[i].coord[0], sizeof h[i].coord[0], "q%d", i + 1);
+    }
+  }
+  s->n_bodies = 3;
+  s->n_hinges = 3;
+  s->bodies = b;
+  s->hinges = h;
+}
+
+static void expect_reject(fmb_model_spec *s, const char *where, const char *needle, int line) {
+  fmb_error err;
+  fmb_model *m = fmb_model_compile(s, &err);
+  CHECK(m == NULL);
+  fmb_model_free(m);
+  CHECK(err.status == FMB_ERR_INPUT);
+  CHECK(strcmp(err.where, where) == 0);
+  CHECK(strstr(err.msg, needle) != NULL);
+  CHECK(strcmp(err.file, "chain.yaml") == 0);
+  CHECK(err.line == line);
+  if (strcmp(err.where, where) != 0 || !strstr(err.msg, needle))
+    fprintf(stderr, "  got where='%s' msg='%s'\n", err.where, err.msg);
+}
+
+static void test_rejections(void) {
+  fmb_model_spec s;
+  fmb_body_spec b[3];
+  fmb_hinge_spec h[3];
+  fmb_error err;
+  chain(&s, b, h);
+  fmb_model *m = fmb_model_compile(&s, &err);
+  CHECK(m != NULL);
+  fmb_model_free(m);
+
+  chain(&s, b, h); /* cycle: B2's parent is B3, B3's parent is B2 */
+  strcpy(h[1].parent, "B3");
+  expect_reject(&s, "H2", "cycle", 21);
+
+  chain(&s, b, h); /* two parents */
+  strcpy(h[2].parent, "B1");
+  strcpy(h[2].child, "B2");
+  expect_reject(&s, "H3", "two parents", 22);
+
+  chain(&s, b, h); /* detached body: no hinge reaches B3 */
+  s.n_hinges = 2;
+  expect_reject(&s, "B3", "detached", 12);
+
+  chain(&s, b, h); /* unknown parent */
+  strcpy(h[2].parent, "B7");
+  expect_reject(&s, "H3", "does not exist", 22);
+
+  chain(&s, b, h); /* negative mass */
+  b[1].mass = -15;
+  expect_reject(&s, "B2", "mass", 11);
+
+  chain(&s, b, h); /* non-positive-definite inertia */
+  b[2].inertia[8] = -1;
+  expect_reject(&s, "B3", "positive definite", 12);
+
+  chain(&s, b, h); /* triangle inequality */
+  b[2].inertia[8] = 3;
+  expect_reject(&s, "B3", "triangle", 12);
+
+  chain(&s, b, h); /* D0 not a rotation */
+  h[1].D0[0] = 2;
+  expect_reject(&s, "H2", "rotation", 21);
+
+  chain(&s, b, h); /* free hinge not on B0 */
+  h[1].type = FMB_HINGE_FREE;
+  expect_reject(&s, "H2", "free hinge", 21);
+}
+
+int main(void) {
+  test_pre_impact();
+  test_post_impact();
+  test_rejections();
+  TEST_MAIN_END();
+}

@@ -1,0 +1,308 @@
+/* Tests of src/model_file.c: model files into specs (every field, defaults, errors with file
+ * and line), and compiled models, including the shipped models of conventions §2-§4. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "testerror.h"
+#include "testutil.h"
+
+#define DATA(name) FLEXMB_TEST_DATA "/" name
+#define MODELS(name) FLEXMB_SOURCE_DIR "/models/" name
+
+static const fmb_body_spec *body(const fmb_model_spec *s, const char *name) {
+  for (int i = 0; i < s->n_bodies; i++)
+    if (!strcmp(s->bodies[i].name, name))
+      return &s->bodies[i];
+  return NULL;
+}
+static const fmb_hinge_spec *hinge(const fmb_model_spec *s, const char *name) {
+  for (int i = 0; i < s->n_hinges; i++)
+    if (!strcmp(s->hinges[i].name, name))
+      return &s->hinges[i];
+  return NULL;
+}
+static int same9(const double *a, const double *b) {
+  return !memcmp(a, b, 9 * sizeof *a);
+}
+
+static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+static const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0};
+static const double P2[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
+
+static void test_spec_ok(void) {
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(DATA("model_ok.yaml"), &e);
+  CHECK(s != NULL);
+  if (!s)
+    return;
+  CHECK(strstr(s->file, "model_ok.yaml") != NULL);
+  CHECK(!strcmp(s->name, "loader test model"));
+  CHECK(s->n_bodies == 4 && s->n_hinges == 4);
+  const fmb_body_spec *b1 = body(s, "B1"), *b2 = body(s, "B2"), *b3 = body(s, "B3"),
+                      *b4 = body(s, "B4");
+  CHECK(b1 && b2 && b3 && b4);
+  if (!b1 || !b2 || !b3 || !b4)
+    return;
+  CHECK(b1->line == 6 && b2->line == 9 && b3->line == 13 && b4->line == 21);
+  const double I1[9] = {10, 0, 0, 0, 20, 0, 0, 0, 30};
+  const double I2[9] = {3, 0.1, 0.2, 0.1, 4, 0.3, 0.2, 0.3, 5};
+  const double I4[9] = {2, 0.5, 0, 0.5, 2, 0, 0, 0, 3};
+  CHECK(b1->mass == 100 && same9(b1->inertia, I1) && b1->com[0] == 0 && !b1->modal);
+  CHECK(b2->mass == 2.5 && same9(b2->inertia, I2) && b2->com[1] == 0.5);
+  CHECK(same9(b4->inertia, I4));
+  CHECK(b3->modal != NULL);
+  if (b3->modal) {
+    const fmb_modal *m = b3->modal;
+    CHECK(m->n_modes == 1 && m->n_nodes == 2);
+    CHECK(m->freq_hz[0] == 0.5661 && m->zeta[0] == 0.005);                   /* overrides applied */
+    CHECK(m->node_pos[2] == -1.0 && m->node_pos[5] == -2.0);                 /* mirrored */
+    CHECK(m->phi[(0 * 3 + 1) * 1] == 0.3 && m->phi[(1 * 3 + 1) * 1] == 0.4); /* mode 1, y */
+    CHECK_NEAR(b3->mass, 8.0, 0.0);
+  }
+  CHECK(b3->has_tip && b3->tip_point[0] == -0.5 && b3->tip_point[2] == -2);
+  CHECK(!b1->has_tip);
+
+  const fmb_hinge_spec *h1 = hinge(s, "H1"), *h2 = hinge(s, "H2"), *h3 = hinge(s, "H3"),
+                       *h4 = hinge(s, "H4");
+  CHECK(h1 && h2 && h3 && h4);
+  if (!h1 || !h2 || !h3 || !h4)
+    return;
+  CHECK(h1->line == 25 && h2->line == 29 && h3->line == 37 && h4->line == 42);
+  CHECK(h1->type == FMB_HINGE_FREE && !strcmp(h1->parent, "B0") && !strcmp(h1->child, "B1"));
+  const char *free_names[6] = {"x1", "y1", "z1", "alpha1", "beta1", "gamma1"};
+  for (int i = 0; i < 6; i++)
+    CHECK(!strcmp(h1->coord[i], free_names[i])); /* defaults */
+  CHECK(same9(h1->D0, E));
+  CHECK(h2->type == FMB_HINGE_REVOLUTE && same9(h2->D0, P1) && !strcmp(h2->coord[0], "theta1"));
+  CHECK(h2->p[0] == 0.9 && h2->p[1] == 1.1 && h2->a[2] == 0.15);
+  CHECK(!strcmp(h3->coord[0], "q3") && same9(h3->D0, E) && h3->p[2] == -0.75 && h3->a[2] == 0);
+  CHECK(same9(h4->D0, P2) && !strcmp(h4->coord[0], "q4") && !strcmp(h4->parent, "B2"));
+  CHECK(s->has_end_effector && !strcmp(s->ee_body, "B2") && s->ee_offset[2] == 0.44);
+  fmb_model_spec_free(s);
+
+  fmb_model *m = fmb_model_load(DATA("model_ok.yaml"), &e);
+  CHECK(m != NULL);
+  if (m) {
+    CHECK(fmb_model_nbody(m) == 4);
+    CHECK(fmb_model_ny(m) == 6 + 1 + (1 + 1) + 1);
+    CHECK(fmb_model_find_coord(m, "theta1") >= 0 && fmb_model_find_coord(m, "q4") >= 0);
+    CHECK_NEAR(fmb_model_total_mass(m), 100 + 2.5 + 8 + 1, 1e-12);
+  }
+  fmb_model_free(m);
+}
+
+static void test_loader_errors(void) {
+  fmb_error e;
+  CHECK(fmb_model_spec_load(DATA("no_such_model.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "no_such_model.yaml", 0, "cannot open");
+  CHECK(fmb_model_load(DATA("no_such_model.yaml"), &e) == NULL);
+  CHECK(e.status == FMB_ERR_INPUT);
+
+  CHECK(fmb_model_spec_load(DATA("model_malformed.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_malformed.yaml", 5, "YAML syntax error");
+
+  CHECK(fmb_model_spec_load(DATA("model_negative_mass.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_negative_mass.yaml", 10, "mass must be > 0, got -15");
+  CHECK(!strcmp(e.where, "bodies[1] (B2)"));
+  char buf[2048];
+  fmb_error_format(&e, buf, sizeof buf);
+  CHECK(strstr(buf, "model_negative_mass.yaml:10: bodies[1] (B2): mass must be > 0, got -15"));
+
+  CHECK(fmb_model_spec_load(DATA("model_nan.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_nan.yaml", 10, "finite number, got 'nan'");
+
+  CHECK(fmb_model_spec_load(DATA("model_missing_field.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_missing_field.yaml", 29, "missing required field 'child'");
+  CHECK(strstr(e.where, "H2") != NULL);
+
+  CHECK(fmb_model_spec_load(DATA("model_unknown_key.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_unknown_key.yaml", 12, "unknown field 'centroid'");
+
+  CHECK(fmb_model_spec_load(DATA("model_wrong_len.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_wrong_len.yaml", 34, "p must have 3 values, found 2");
+
+  CHECK(fmb_model_spec_load(DATA("model_flex_mass.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_flex_mass.yaml", 14, "flexible body");
+
+  CHECK(fmb_model_spec_load(DATA("model_freq_count.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_freq_count.yaml", 18, "2 values but 1 mode is kept");
+
+  CHECK(fmb_model_spec_load(DATA("model_modal_missing.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_modal_missing.yaml", 15, "no_such_file.fmbmodal.yaml");
+
+  CHECK(fmb_model_spec_load(DATA("model_dup_body.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_dup_body.yaml", 21, "used twice");
+
+  CHECK(fmb_model_spec_load(DATA("model_bad_d0.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_bad_d0.yaml", 46, "rotation matrix");
+
+  /* the modal file's own error, with the body that asked for it */
+  CHECK(fmb_model_spec_load(DATA("model_modal_unnorm.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_unnormalized.fmbmodal.yaml", 17, "mass-normalized");
+  CHECK(strstr(e.msg, "normalize: true") && strstr(e.msg, "body B3"));
+  fmb_model_spec *s = fmb_model_spec_load(DATA("model_modal_normalize.yaml"), &e);
+  CHECK(s != NULL);
+  if (s) {
+    const fmb_modal *m = body(s, "B3")->modal;
+    CHECK(m && m->n_modes == 2 && fmb_modal_normalization_error(m) < 1e-14);
+  }
+  fmb_model_spec_free(s);
+}
+
+static void test_compile_errors(void) {
+  fmb_error e;
+  /* the loader accepts these; the compiler rejects them at the recorded line */
+  fmb_model_spec *s = fmb_model_spec_load(DATA("model_nonpd.yaml"), &e);
+  CHECK(s != NULL);
+  fmb_model_spec_free(s);
+  CHECK(fmb_model_load(DATA("model_nonpd.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_nonpd.yaml", 9, "B2");
+  CHECK(strstr(e.msg, "positive definite") != NULL);
+
+  CHECK(fmb_model_load(DATA("model_unknown_parent.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_unknown_parent.yaml", 42, "B99");
+  CHECK(strstr(e.where, "H4") != NULL || strstr(e.msg, "H4") != NULL);
+}
+
+/* The shipped models of conventions §2-§4 (rigid-wing variants). */
+static void test_shipped_models(void) {
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(MODELS("post_impact_rigid.yaml"), &e);
+  CHECK(s != NULL);
+  if (!s)
+    return;
+  const char *bodies[13] = {"B1", "B2", "B3",  "B4",   "B5",  "B6", "B7",
+                            "B8", "B9", "B10", "B10p", "B11", "B12"};
+  const char *hinges[13] = {"H1", "H2", "H3",  "H4",  "H5",  "H6", "H7",
+                            "H8", "H9", "H10", "W10", "H11", "H12"};
+  CHECK(s->n_bodies == 13 && s->n_hinges == 13);
+  for (int i = 0; i < 13 && i < s->n_bodies; i++)
+    CHECK(!strcmp(s->bodies[i].name, bodies[i]));
+  for (int i = 0; i < 13 && i < s->n_hinges; i++)
+    CHECK(!strcmp(s->hinges[i].name, hinges[i]));
+  const double link_mass[7] = {15, 15, 30, 30, 15, 15, 30};
+  for (int i = 0; i < 7; i++)
+    CHECK(s->bodies[3 + i].mass == link_mass[i]);
+  const fmb_body_spec *b2 = body(s, "B2"), *b3 = body(s, "B3"), *b11 = body(s, "B11");
+  double m2 = 30 * 8.88 * 2.33 * 0.025, L = 8.88, w = 2.33, c = 0.025;
+  CHECK_NEAR(b2->mass, m2, 1e-13);
+  CHECK_NEAR(b2->inertia[0], m2 * (L * L + c * c) / 12, 1e-12);
+  CHECK_NEAR(b2->inertia[4], m2 * (L * L + w * w) / 12, 1e-12);
+  CHECK_NEAR(b2->inertia[8], m2 * (w * w + c * c) / 12, 1e-13);
+  CHECK(b2->com[2] == 4.44 && b3->com[2] == -4.44 && same9(b2->inertia, b3->inertia));
+  double m11 = 30 * 16.262 * 2.29 * 0.025, L11 = 16.262, w11 = 2.29;
+  CHECK_NEAR(b11->mass, m11, 1e-13);
+  CHECK_NEAR(b11->inertia[0], m11 * (L11 * L11 + c * c) / 12, 1e-11);
+  CHECK_NEAR(b11->inertia[4], m11 * (L11 * L11 + w11 * w11) / 12, 1e-11);
+  CHECK_NEAR(b11->inertia[8], m11 * (w11 * w11 + c * c) / 12, 1e-12);
+  CHECK(b11->com[2] == 8.131 && body(s, "B12")->com[2] == -8.131);
+  CHECK(body(s, "B10p")->mass == 5000 && body(s, "B10p")->inertia[8] == 300);
+  /* hinge table of conventions §3 */
+  const fmb_hinge_spec *h;
+  CHECK((h = hinge(s, "H4")) && same9(h->D0, P1) && h->p[0] == 0.9 && h->p[1] == 1.1 &&
+        h->a[2] == 0.15 && !strcmp(h->coord[0], "theta1"));
+  CHECK((h = hinge(s, "H6")) && same9(h->D0, P1) && h->p[1] == -0.15 && h->a[1] == 1.15 &&
+        h->a[2] == -0.15);
+  CHECK((h = hinge(s, "H8")) && same9(h->D0, E) && h->p[1] == 1.15 && h->a[2] == -0.15);
+  CHECK((h = hinge(s, "H10")) && same9(h->D0, P2) && h->a[2] == 0.25 &&
+        !strcmp(h->coord[0], "theta7"));
+  CHECK((h = hinge(s, "W10")) && h->type == FMB_HINGE_FIXED && same9(h->D0, P1) &&
+        h->p[2] == 0.44 && h->a[0] == 1.8);
+  CHECK((h = hinge(s, "H11")) && same9(h->D0, P1) && h->p[1] == 1.05 &&
+        !strcmp(h->parent, "B10p") && !strcmp(h->coord[0], "q11"));
+  CHECK((h = hinge(s, "H12")) && h->p[1] == -1.05 && !strcmp(h->coord[0], "q12"));
+  CHECK(s->has_end_effector && !strcmp(s->ee_body, "B10") && s->ee_offset[2] == 0.44);
+  fmb_model_spec_free(s);
+
+  fmb_model *pre = fmb_model_load(MODELS("pre_impact_rigid.yaml"), &e);
+  fmb_model *post = fmb_model_load(MODELS("post_impact_rigid.yaml"), &e);
+  CHECK(pre != NULL && post != NULL);
+  if (pre) {
+    CHECK(fmb_model_nbody(pre) == 10 && fmb_model_ny(pre) == 15);
+    CHECK_NEAR(fmb_model_total_mass(pre), 1500 + 2 * 15.5178 + 150, 1e-9);
+  }
+  if (post) {
+    CHECK(fmb_model_nbody(post) == 12 && fmb_model_ny(post) == 17);
+    CHECK_NEAR(fmb_model_total_mass(post), 1500 + 2 * 15.5178 + 150 + 5000 + 2 * 27.929985, 1e-9);
+  }
+  fmb_model_free(pre);
+  fmb_model_free(post);
+}
+
+static void test_error_record(void) {
+  fmb_error e;
+  char buf[256];
+  fmb_error_clear(&e);
+  CHECK(e.status == FMB_OK && e.line == 0 && isnan(e.time) && !e.file[0]);
+  snprintf(e.msg, sizeof e.msg, "singular Z");
+  e.status = FMB_ERR_NUMERIC;
+  e.time = 1.5;
+  CHECK(!strcmp(fmb_error_format(&e, buf, sizeof buf), "singular Z (at t = 1.5 s)"));
+  snprintf(e.file, sizeof e.file, "m.yaml");
+  snprintf(e.where, sizeof e.where, "H4");
+  e.time = NAN;
+  CHECK(!strcmp(fmb_error_format(&e, buf, sizeof buf), "m.yaml: H4: singular Z"));
+  e.line = 3;
+  CHECK(!strcmp(fmb_error_format(&e, buf, sizeof buf), "m.yaml:3: H4: singular Z"));
+  CHECK(!strcmp(fmb_status_name(FMB_ERR_IO), "I/O error"));
+  CHECK(!strcmp(fmb_status_name(FMB_OK), "ok"));
+}
+
+/* Bodies naming one modal file (B2/B3, B11/B12) share one parse: each still gets its own
+ * data, the same bytes as loading the file for it alone (mirrored for B3 and B12). */
+static void same_modal(const fmb_modal *a, const fmb_modal *b) {
+  CHECK(a && b && a != b);
+  if (!a || !b)
+    return;
+  CHECK(a->n_nodes == b->n_nodes && a->n_modes == b->n_modes && a->n_attach == b->n_attach);
+  size_t nn = (size_t)a->n_nodes, s = (size_t)a->n_modes;
+  CHECK(!memcmp(a->node_pos, b->node_pos, 3 * nn * sizeof(double)));
+  CHECK(!memcmp(a->node_mass, b->node_mass, nn * sizeof(double)));
+  CHECK(!memcmp(a->phi, b->phi, 3 * nn * s * sizeof(double)));
+  CHECK(!memcmp(a->freq_hz, b->freq_hz, s * sizeof(double)));
+  CHECK(!memcmp(a->phi_t, b->phi_t, 3 * s * sizeof(double)));
+  CHECK(!memcmp(a->phi_r, b->phi_r, 3 * s * sizeof(double)));
+}
+
+static void test_shared_modal_files(void) {
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(MODELS("post_impact_flex.yaml"), &e);
+  CHECK(s != NULL);
+  if (!s)
+    return;
+  const char *names[4] = {"B2", "B3", "B11", "B12"};
+  const char *files[4] = {"robot_wing", "robot_wing", "target_wing", "target_wing"};
+  for (int k = 0; k < 4; k++) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/models/wings/%s.fmbmodal.yaml", FLEXMB_SOURCE_DIR, files[k]);
+    fmb_modal_load_options o;
+    fmb_modal_load_options_default(&o);
+    o.n_modes = 3;
+    o.mirror_z = k % 2; /* B3 and B12 mirror the file */
+    fmb_modal *alone = fmb_modal_load(path, &o, &e);
+    const fmb_body_spec *b = body(s, names[k]);
+    CHECK(b != NULL);
+    if (b)
+      same_modal(b->modal, alone);
+    fmb_modal_free(alone);
+  }
+  /* a copy is deep: changing one body's data leaves its twin alone */
+  fmb_modal *b2 = (fmb_modal *)body(s, "B2")->modal;
+  const fmb_modal *b3 = body(s, "B3")->modal;
+  double f3 = b3->freq_hz[0];
+  b2->freq_hz[0] += 1.0;
+  CHECK(b3->freq_hz[0] == f3);
+  fmb_model_spec_free(s);
+}
+
+int main(void) {
+  test_shared_modal_files();
+  test_spec_ok();
+  test_loader_errors();
+  test_compile_errors();
+  test_shipped_models();
+  test_error_record();
+  TEST_MAIN_END();
+}

@@ -1,0 +1,193 @@
+/* Tests of src/scenario_file.c: every field, name mapping onto the compiled model, the input
+ * callback, the verification scenarios V1 and V2 of conventions §7, and errors with file and line.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "flexmb/run.h"
+#include "run/run_options.h"
+#include "testerror.h"
+#include "testutil.h"
+
+#define DATA(name) FLEXMB_TEST_DATA "/" name
+#define SCEN(name) FLEXMB_SOURCE_DIR "/models/scenarios/" name
+
+static const double pi = 3.14159265358979323846;
+
+static int coord(const fmb_scenario *sc, const char *name) {
+  int iy = fmb_model_find_coord(sc->model, name);
+  CHECK(iy >= 0);
+  return iy < 0 ? 0 : iy;
+}
+
+static void test_ok(void) {
+  fmb_error e;
+  fmb_scenario *sc = fmb_scenario_load(DATA("scen_ok.yaml"), &e);
+  CHECK(sc != NULL);
+  if (!sc)
+    return;
+  const fmb_model *m = sc->model;
+  int ny = fmb_model_ny(m), nb = fmb_model_nbody(m);
+  CHECK(strstr(sc->file, "scen_ok.yaml") && strstr(sc->model_file, "data/model_ok.yaml"));
+  CHECK(sc->t_final == 2.5 && sc->dt == 0.005 && sc->output_every == 4);
+  CHECK(sc->method == FMB_METHOD_RK4 && sc->options.solver == FMB_SOLVER_CHOLESKY);
+  /* a solver without an assembly asks for a path that solves Z */
+  CHECK(sc->options.assembly == FMB_ASSEMBLY_COMPOSITE);
+  CHECK(sc->options.refine_eps == 1e-10 && sc->options.refine_max_iter == 7);
+  fmb_options def;
+  fmb_options_default(&def);
+  CHECK(sc->options.euler_cos_min == def.euler_cos_min);
+  CHECK(sc->n_columns == 3 && !strcmp(sc->columns[0], "t") && !strcmp(sc->columns[2], "dtheta1"));
+  /* initial state: [y; ydot; work accumulators] */
+  CHECK_NEAR(sc->state0[coord(sc, "theta1")], 60 * pi / 180, 1e-15);
+  CHECK(sc->state0[ny + coord(sc, "theta1")] == 0.25);
+  CHECK(sc->state0[coord(sc, "z1")] == 1.5);
+  CHECK_NEAR(sc->state0[ny + coord(sc, "q4")], 10 * pi / 180, 1e-15);
+  CHECK(sc->state0[coord(sc, "q4")] == 0 && sc->state0[2 * ny] == 0 && sc->state0[2 * ny + 1] == 0);
+  CHECK(fmb_model_nstate(m) == 2 * ny + 2);
+
+  /* inputs: added into what the caller passes */
+  double *tau = calloc((size_t)ny, sizeof *tau), *w = calloc((size_t)(6 * nb), sizeof *w);
+  int b1 = fmb_model_find_body(m, "B1");
+  CHECK(b1 >= 0);
+  double times[4] = {0.0, 1.0, 2.0, 4.0}, table[4] = {0.0, 10.0, 20.0, 30.0};
+  for (int k = 0; k < 4; k++) {
+    double t = times[k];
+    for (int i = 0; i < ny; i++)
+      tau[i] = 1.0;
+    memset(w, 0, (size_t)(6 * nb) * sizeof *w);
+    CHECK(fmb_scenario_inputs(t, sc->state0, tau, w, sc) == 0);
+    CHECK_NEAR(tau[coord(sc, "theta1")], 1.0 + 10 * sin(2 * pi * t / 5), 1e-13);
+    CHECK(tau[coord(sc, "q3")] == 1.0 + 2.0);
+    CHECK_NEAR(tau[coord(sc, "q4")], 1.0 - 3.0 + 0.5 + sin(pi * t + pi / 2), 1e-13);
+    CHECK(tau[coord(sc, "x1")] == 1.0); /* no input */
+    CHECK(w[6 * b1 + 0] == 1.0 && w[6 * b1 + 1] == 0.0);
+    CHECK_NEAR(w[6 * b1 + 2], table[k], 1e-13);
+    CHECK_NEAR(w[6 * b1 + 4], 2 * sin(3 * t), 1e-13);
+    CHECK(w[6 * b1 + 3] == 0.0 && w[6 * b1 + 5] == 0.0);
+  }
+  free(tau);
+  free(w);
+  fmb_scenario_free(sc);
+}
+
+/* Spec §7: Table 4 torques, Theta0, tf 20, Gill 0.01, every step. */
+static void check_verification(const char *path, int n_wings, int ny_expected) {
+  fmb_error e;
+  fmb_scenario *sc = fmb_scenario_load(path, &e);
+  CHECK(sc != NULL);
+  if (!sc) {
+    char buf[2048];
+    fprintf(stderr, "  %s\n", fmb_error_format(&e, buf, sizeof buf));
+    return;
+  }
+  int ny = fmb_model_ny(sc->model);
+  CHECK(ny == ny_expected);
+  CHECK(sc->t_final == 20 && sc->dt == 0.01 && sc->output_every == 1);
+  CHECK(sc->method == FMB_METHOD_GILL && sc->options.solver == FMB_SOLVER_GAUSS);
+  CHECK(sc->options.assembly == FMB_ASSEMBLY_ARTICULATED); /* the default path */
+  CHECK(sc->n_columns == 0);
+  const double theta0[7] = {60, 90, 0, -60, 0, -30, 110};
+  for (int i = 0; i < 7; i++) {
+    char name[16];
+    snprintf(name, sizeof name, "theta%d", i + 1);
+    CHECK_NEAR(sc->state0[coord(sc, name)], theta0[i] * pi / 180, 1e-15);
+  }
+  for (int i = 0; i < ny; i++) {
+    const char *name = fmb_model_coord_name(sc->model, i);
+    if (strncmp(name, "theta", 5))
+      CHECK(sc->state0[i] == 0.0);
+    CHECK(sc->state0[ny + i] == 0.0);
+  }
+  double *tau = calloc((size_t)ny, sizeof *tau);
+  double *w = calloc((size_t)(6 * fmb_model_nbody(sc->model)), sizeof *w);
+  for (double t = 0.0; t <= 20.0; t += 0.73) {
+    for (int i = 0; i < ny; i++)
+      tau[i] = 0.0;
+    fmb_scenario_inputs(t, sc->state0, tau, w, sc);
+    const double want[7] = {10 * sin(2 * pi * t / 5),      2, -3, 5 * sin(pi * t),
+                            10 * sin(pi * t / 2 + pi / 4), 3, 5};
+    for (int i = 0; i < 7; i++) {
+      char name[16];
+      snprintf(name, sizeof name, "theta%d", i + 1);
+      CHECK_NEAR(tau[coord(sc, name)], want[i], 1e-12);
+    }
+    const char *wings[4] = {"q2", "q3", "q11", "q12"};
+    for (int i = 0; i < n_wings; i++)
+      CHECK(tau[coord(sc, wings[i])] == 0.0);
+    for (int i = 0; i < 6; i++)
+      CHECK(tau[i] == 0.0); /* free base: no generalized force */
+  }
+  for (int i = 0; i < 6 * fmb_model_nbody(sc->model); i++)
+    CHECK(w[i] == 0.0);
+  free(tau);
+  free(w);
+  fmb_scenario_free(sc);
+}
+
+static void test_errors(void) {
+  fmb_error e;
+  CHECK(fmb_scenario_load(DATA("no_such_scenario.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "no_such_scenario.yaml", 0, "cannot open");
+  CHECK(fmb_scenario_load(DATA("scen_bad_dt.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_bad_dt.yaml", 6, "dt must be > 0, got 0");
+  CHECK(fmb_scenario_load(DATA("scen_missing_tfinal.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_missing_tfinal.yaml", 1, "missing required field 't_final'");
+  CHECK(fmb_scenario_load(DATA("scen_unknown_field.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_unknown_field.yaml", 5, "unknown field 't_end'");
+  CHECK(fmb_scenario_load(DATA("scen_output_every.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_output_every.yaml", 11, "output_every must be >= 1");
+  CHECK(fmb_scenario_load(DATA("scen_unknown_coord.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_unknown_coord.yaml", 17,
+              "unknown coordinate or rate 'theta9'");
+  CHECK(fmb_scenario_load(DATA("scen_unknown_input.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_unknown_input.yaml", 20, "'H99' is not a hinge");
+  CHECK(fmb_scenario_load(DATA("scen_free_input.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_free_input.yaml", 20, "free hinge");
+  CHECK(fmb_scenario_load(DATA("scen_twice.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_twice.yaml", 20, "given twice");
+  CHECK(fmb_scenario_load(DATA("scen_bad_signal.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_bad_signal.yaml", 19, "period");
+  CHECK(strcmp(e.where, "inputs.H2") == 0);
+  CHECK(fmb_scenario_load(DATA("scen_nan.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_nan.yaml", 16, "finite");
+  /* errors inside a CSV table name the CSV */
+  CHECK(fmb_scenario_load(DATA("scen_bad_table.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "tau_bad.csv", 4, "increase");
+  /* a missing model is reported where the scenario names it */
+  CHECK(fmb_scenario_load(DATA("scen_missing_model.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_missing_model.yaml", 4, "no_such_model.yaml");
+}
+
+/* The run options' path: a solver alone selects the composite assembly (the articulated
+ * default forms no Z); an assembly given with it is kept. */
+static void test_run_path(void) {
+  fmb_options base;
+  fmb_options_default(&base);
+  CHECK(base.assembly == FMB_ASSEMBLY_ARTICULATED);
+  fmb_run_options ro;
+  fmb_run_options_default(&ro);
+  fmb_options o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_ARTICULATED);
+  ro.solver_set = 1, ro.solver = FMB_SOLVER_GAUSS;
+  o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_COMPOSITE && o.solver == FMB_SOLVER_GAUSS);
+  ro.assembly_set = 1, ro.assembly = FMB_ASSEMBLY_JOURDAIN;
+  o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_JOURDAIN && o.solver == FMB_SOLVER_GAUSS);
+  ro.solver_set = 0, ro.assembly = FMB_ASSEMBLY_ARTICULATED;
+  o = fmb_run_path(&base, &ro);
+  CHECK(o.assembly == FMB_ASSEMBLY_ARTICULATED);
+}
+
+int main(void) {
+  test_run_path();
+  test_ok();
+  check_verification(SCEN("V1.yaml"), 2, 15);
+  check_verification(SCEN("V2.yaml"), 4, 17);
+  test_errors();
+  TEST_MAIN_END();
+}
