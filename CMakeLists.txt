@@ -65,7 +65,6 @@ set(FLEXMB_SOURCES
   src/contact/contact.c
   # io
   src/io/csv.c
-  src/mission/mission_file.c
   src/io/modal_file.c
   src/io/model_file.c
   src/io/number_format.c
@@ -75,12 +74,21 @@ set(FLEXMB_SOURCES
   # run
   src/run/columns.c
   src/run/compare.c
+  src/run/run_books.c
+  src/run/run_core.c
   src/run/run_options.c
+  src/run/run_output.c
+  src/run/stability_guard.c
+  src/run/summary_json.c
   src/run/simulate.c
   # mission
   src/mission/inverse_kinematics.c
   src/mission/joint_control.c
-  src/mission/mission.c
+  src/mission/loop.c
+  src/mission/mission_file.c
+  src/mission/mission_plan.c
+  src/mission/mission_run.c
+  src/mission/mission_summary.c
   src/mission/planner.c
   # capture
   src/capture/capture.c

@@ -7,14 +7,6 @@
 #include "cli.h"
 #include "flexmb/mission.h"
 
-/* OUT.csv -> OUT.summary.json (OUT.summary.json beside any other name) */
-static void summary_path(const char *csv, char *buf, size_t n) {
-  size_t len = strlen(csv);
-  if (len > 4 && !strcmp(csv + len - 4, ".csv"))
-    len -= 4;
-  snprintf(buf, n, "%.*s.summary.json", (int)len, csv);
-}
-
 int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char *scen,
                         const char *out, int quiet) {
   fmb_error err;
@@ -25,19 +17,13 @@ int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char 
   fmb_status st = fmb_mission_run(sc, &ms, ro, out, &sum, &err);
   if (st != FMB_OK)
     return fmb_cli_report(&err);
-  char js[FMB_PATH_MAX + 32] = "";
-  if (out) {
-    summary_path(out, js, sizeof js);
-    if (fmb_mission_write_summary(js, sc, &ms, &sum, &err) != FMB_OK)
-      return fmb_cli_report(&err);
-  }
   if (!quiet) {
     fprintf(stderr, "flexmb: %s: %ld steps of %g s to t = %g s in %.3f s; %ld rows -> %s\n", scen,
-            sum.steps, ro && ro->dt_set ? ro->dt : sc->dt, sum.t_end, sum.wall_s, sum.rows,
-            out ? sum.csv_path : "(none)");
+            sum.run.steps, sum.run.dt, sum.run.t_end, sum.run.wall_s, sum.run.rows,
+            out ? sum.run.out_path : "(none)");
     fmb_mission_print_summary(stderr, &ms, &sum);
     if (out)
-      fprintf(stderr, "flexmb: summary -> %s\n", js);
+      fprintf(stderr, "flexmb: summary -> %s\n", sum.run.summary_path);
   }
   return 0;
 }

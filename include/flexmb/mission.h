@@ -266,22 +266,16 @@ typedef struct fmb_mission_summary {
   int ik_samples;
   double ik_max_pos_residual, ik_max_rot_residual; /* along the path (circle plans) */
   double track_max_pos_error, track_max_rot_error; /* task frame vs plan in O1, in the run */
-  double momentum_drift, angmom_drift;             /* as fmb_run_report */
-  long steps, rows;
-  double t_end, wall_s;
-  int completed;
-  char csv_path[FMB_PATH_MAX];
+  fmb_run_report run; /* steps, rows, t_end, completed, the CSV written, wall time, drifts */
 } fmb_mission_summary;
 
 /* Run the mission: CSV to csv_path (NULL: none) with the columns of fmb_run_scenario plus
  * target_x.._gamma (task frame, inertial) and, for circle plans, phi; tau_<coord> is the
- * total hinge torque (applied + constraint). Written as ".partial" until complete. */
+ * total hinge torque (applied + constraint). Written as ".partial" until complete; the
+ * summary as JSON beside it (OUT.summary.json: the run's keys and max_tip_deflection_m,
+ * residual_tip_deflection_m, ...). */
 fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const fmb_run_options *ro,
                            const char *csv_path, fmb_mission_summary *sum, fmb_error *err);
-/* Summary as JSON (keys max_tip_deflection_m, residual_tip_deflection_m, ...). */
-fmb_status fmb_mission_write_summary(const char *path, const fmb_scenario *sc,
-                                     const fmb_mission *ms, const fmb_mission_summary *sum,
-                                     fmb_error *err);
 /* Human-readable summary. */
 void fmb_mission_print_summary(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
 

@@ -43,6 +43,9 @@ typedef struct fmb_run_report {
   double momentum_drift; /* max over the output rows of |p(t) - p(0)|, relative to the largest
                           * sum over bodies of |p_j| seen (the total may be 0) */
   double angmom_drift;   /* same for angular momentum */
+  double energy_drift;   /* max over the same rows of the change of the work-energy balance
+                          * E_kin + E_el - W_in + W_damp (+ energy taken out by a capture),
+                          * relative to the largest E_kin + E_el + |W_in| + |W_damp| seen */
   int completed;         /* 1 if t_final was reached */
   fmb_method method;     /* integrator used */
   /* Integrator statistics. Gill/RK4: steps and 4 rhs_evals per step, the rest 0. SUNDIALS:
@@ -55,7 +58,8 @@ typedef struct fmb_run_report {
   long nonlin_fails;
   long jac_evals;
   double last_step;
-  char out_path[FMB_PATH_MAX]; /* file actually written (".partial" when not completed) */
+  char out_path[FMB_PATH_MAX];          /* file actually written (".partial" when not completed) */
+  char summary_path[FMB_PATH_MAX + 32]; /* its summary JSON: OUT.summary.json ("" without CSV) */
 } fmb_run_report;
 
 void fmb_run_options_default(fmb_run_options *o);
@@ -68,7 +72,9 @@ int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max);
 
 /* Integrate the scenario and write the CSV to csv_path (NULL: no CSV). The file is written
  * as csv_path + ".partial" and renamed when the run completes; a run that fails keeps the
- * ".partial" file with every row computed so far, and says so in err. */
+ * ".partial" file with every row computed so far, and says so in err. With a CSV, the run's
+ * summary goes to OUT.summary.json beside it (OUT.csv -> OUT.summary.json; a failed run's to
+ * OUT.summary.json.partial): scenario, integrator, steps, rows, drifts, completed. */
 fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *opt,
                             const char *csv_path, fmb_run_report *rep, fmb_error *err);
 

@@ -1,8 +1,103 @@
-/* The output columns every run writes (see columns.h). */
-#include "run/columns.h"
-#include "flexmb/run.h"
-
+/* The output columns every run writes (see columns.h): their names in the default order,
+ * the name of a column resolved on a model, and its value at a state. */
+#include <stdio.h>
 #include <string.h>
+
+#include "engine/model_internal.h"
+#include "flexmb/run.h"
+#include "run/columns.h"
+
+static const char *const xyz[3] = {"x", "y", "z"};
+static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
+
+static const struct {
+  const char *name;
+  int kind;
+} scalar_columns[] = {{"t", FMB_COL_T},
+                      {"energy_kinetic", FMB_COL_EK},
+                      {"energy_elastic", FMB_COL_EE},
+                      {"energy_total", FMB_COL_ET},
+                      {"work_input", FMB_COL_WI},
+                      {"work_damping", FMB_COL_WD}};
+
+/* The default column set, in order (names and kinds may be NULL: count only). */
+int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *kinds, int *idxs,
+                         int max) {
+  int c = 0;
+#define ADD(kind_, idx_, ...)                                                                      \
+  do {                                                                                             \
+    if (c < max) {                                                                                 \
+      if (names)                                                                                   \
+        snprintf(names[c], FMB_NAME_MAX, __VA_ARGS__);                                             \
+      if (kinds)                                                                                   \
+        kinds[c] = kind_, idxs[c] = idx_;                                                          \
+    }                                                                                              \
+    c++;                                                                                           \
+  } while (0)
+  ADD(FMB_COL_T, 0, "t");
+  for (int i = 0; i < m->ny; i++)
+    ADD(FMB_COL_Y, i, "%s", m->coord_name[i]);
+  for (int i = 0; i < m->ny; i++)
+    ADD(FMB_COL_YD, i, "d%.*s", FMB_NAME_MAX - 2, m->coord_name[i]);
+  for (int k = 0; k < 3; k++)
+    ADD(FMB_COL_P, k, "momentum_%s", xyz[k]);
+  for (int k = 0; k < 3; k++)
+    ADD(FMB_COL_L, k, "angmom_%s", xyz[k]);
+  for (size_t k = 1; k < sizeof scalar_columns / sizeof scalar_columns[0]; k++)
+    ADD(scalar_columns[k].kind, 0, "%s", scalar_columns[k].name);
+  for (int k = 0; k < 6 && m->has_ee; k++)
+    ADD(FMB_COL_EEP, k, "ee_%s", pose[k]);
+  for (int b = 0; b < m->n; b++)
+    if (m->body[b].has_tip) {
+      char tip[FMB_NAME_MAX];
+      fmb_tip_column_name(m, b, tip, sizeof tip);
+      ADD(FMB_COL_TIP, b, "%s", tip);
+    }
+  for (int j = 0; j < m->n; j++)
+    if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
+      ADD(FMB_COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
+          m->coord_name[m->hinge[j].yoff]);
+#undef ADD
+  return c;
+}
+
+int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max) {
+  return fmb_column_enumerate(m, names, NULL, NULL, max);
+}
+
+/* The coordinate of a revolute hinge named coord, -1 if none. */
+static int revolute_coord(const fmb_model *m, const char *coord) {
+  int iy = fmb_model_find_coord(m, coord);
+  for (int j = 0; j < m->n && iy >= 0; j++)
+    if (m->hinge[j].type == FMB_HINGE_REVOLUTE && m->hinge[j].yoff == iy)
+      return iy;
+  return -1;
+}
+
+int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx) {
+  *idx = 0;
+  for (size_t k = 0; k < sizeof scalar_columns / sizeof scalar_columns[0]; k++)
+    if (!strcmp(name, scalar_columns[k].name))
+      return *kind = scalar_columns[k].kind, 1;
+  int iy = fmb_model_find_coord(m, name);
+  if (iy >= 0)
+    return *kind = FMB_COL_Y, *idx = iy, 1;
+  if (name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
+    return *kind = FMB_COL_YD, *idx = iy, 1;
+  if (!strncmp(name, "tau_", 4) && (iy = revolute_coord(m, name + 4)) >= 0)
+    return *kind = FMB_COL_TAU, *idx = iy, 1;
+  if (fmb_column_parse_vector(name, kind, idx))
+    return *kind != FMB_COL_EEP || m->has_ee;
+  if (!strncmp(name, "tip", 3))
+    for (int b = 0; b < m->n; b++)
+      if (m->body[b].has_tip) {
+        char tip[FMB_NAME_MAX];
+        fmb_tip_column_name(m, b, tip, sizeof tip);
+        if (!strcmp(name, tip))
+          return *kind = FMB_COL_TIP, *idx = b, 1;
+      }
+  return 0;
+}
 
 double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
                         int idx) {
@@ -38,7 +133,6 @@ double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs
 }
 
 int fmb_column_parse_vector(const char *name, int *kind, int *idx) {
-  static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
   static const struct {
     const char *prefix;
     int kind, n;

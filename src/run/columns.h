@@ -26,6 +26,14 @@ enum {
   FMB_COL_STANDARD_END
 };
 
+/* The default column set of m, in order: names (may be NULL), kinds and indices (both may
+ * be NULL) of at most max columns; returns the count (which may exceed max). */
+int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *kinds, int *idxs,
+                         int max);
+
+/* A column name resolved on m: any name of the default set (1 with *kind, *idx), else 0. */
+int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx);
+
 /* Value of a column of kind FMB_COL_T to FMB_COL_TIP at the time and state of d, o being its
  * outputs (fmb_outputs_eval); 0 for any other kind. */
 double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,

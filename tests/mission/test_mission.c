@@ -102,8 +102,8 @@ int main(void) {
     CHECK_NEAR(fast.base_pos1[i], slow.base_pos1[i], 5e-3);
     CHECK_NEAR(fast.base_euler1[i], slow.base_euler1[i], 5e-3);
   }
-  CHECK(fast.momentum_drift < 1e-10 && fast.angmom_drift < 1e-10);
-  CHECK(slow.momentum_drift < 1e-10 && slow.angmom_drift < 1e-10);
+  CHECK(fast.run.momentum_drift < 1e-10 && fast.run.angmom_drift < 1e-10);
+  CHECK(slow.run.momentum_drift < 1e-10 && slow.run.angmom_drift < 1e-10);
   CHECK(fast.track_max_pos_error < 1e-12 && slow.track_max_pos_error < 1e-12);
 
   /* --- circle: cubic vs quintic phi(t) --- */
@@ -125,10 +125,10 @@ int main(void) {
   printf("circle tracking in O1: %.3g m, %.3g rad\n", cub.track_max_pos_error,
          cub.track_max_rot_error);
   CHECK(cub.track_max_pos_error < 1e-5 && cub.track_max_rot_error < 1e-5);
-  printf("circle momentum drift: cubic %.3g / %.3g, quintic %.3g / %.3g\n", cub.momentum_drift,
-         cub.angmom_drift, qui.momentum_drift, qui.angmom_drift);
-  CHECK(cub.momentum_drift < 1e-9 && cub.angmom_drift < 1e-9);
-  CHECK(qui.momentum_drift < 1e-9 && qui.angmom_drift < 1e-9);
+  printf("circle momentum drift: cubic %.3g / %.3g, quintic %.3g / %.3g\n", cub.run.momentum_drift,
+         cub.run.angmom_drift, qui.run.momentum_drift, qui.run.angmom_drift);
+  CHECK(cub.run.momentum_drift < 1e-9 && cub.run.angmom_drift < 1e-9);
+  CHECK(qui.run.momentum_drift < 1e-9 && qui.run.angmom_drift < 1e-9);
 
   /* --- prescribed motion vs a stiff computed-torque controller (fast berthing to 34 s) --- */
   CHECK(run("models/scenarios/berthing_fast.yaml", 0.01, 0, &ms, &pr, NULL, 34));
@@ -150,9 +150,9 @@ int main(void) {
   for (int k = 0; k < ct.n_joints; k++)
     CHECK_NEAR(pr.peak_torque_motion[k], ct.peak_torque_motion[k],
                0.1 * pr.peak_torque_motion[k] + 0.5);
-  printf("computed torque: momentum drift %.3g, angular %.3g\n", ct.momentum_drift,
-         ct.angmom_drift);
-  CHECK(ct.momentum_drift < 1e-8 && ct.angmom_drift < 1e-8);
+  printf("computed torque: momentum drift %.3g, angular %.3g\n", ct.run.momentum_drift,
+         ct.run.angmom_drift);
+  CHECK(ct.run.momentum_drift < 1e-8 && ct.run.angmom_drift < 1e-8);
 
   /* --- the closed-loop API: controller at the control rate, zero-order hold --- */
   fmb_model *m = tm_load("models/post_impact_flex.yaml");

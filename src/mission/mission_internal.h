@@ -1,0 +1,29 @@
+/* The mission run's parts (internal to src/mission/): the plan, the run's context, and its
+ * summary. */
+#ifndef FLEXMB_MISSION_MISSION_INTERNAL_H
+#define FLEXMB_MISSION_MISSION_INTERNAL_H
+
+#include <stdio.h>
+
+#include "flexmb/mission.h"
+
+/* The joint plan: one polynomial per joint, or a spline through the IK solutions. */
+typedef struct fmb_mission_plan {
+  int nj;
+  fmb_poly poly[FMB_MISSION_MAX_JOINTS];
+  fmb_spline *spline; /* circle: the IK solution along the path */
+  double q[FMB_MISSION_MAX_JOINTS], qd[FMB_MISSION_MAX_JOINTS], qdd[FMB_MISSION_MAX_JOINTS];
+} fmb_mission_plan;
+
+/* Build the plan from the joints in state0; a circle plan moves the joints of state0 onto
+ * the circle's start and records its IK residuals in sum. */
+fmb_status fmb_mission_plan_init(fmb_mission_plan *p, const fmb_mission *ms, fmb_ik *ik, double dt,
+                                 double *state0, fmb_mission_summary *sum, fmb_error *err);
+/* The plan at t into p->q, p->qd, p->qdd. */
+void fmb_mission_plan_eval(fmb_mission_plan *p, double t);
+void fmb_mission_plan_free(fmb_mission_plan *p);
+
+/* The summary's keys after the run core's own. */
+void fmb_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
+
+#endif

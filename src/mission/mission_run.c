@@ -1,0 +1,389 @@
+/* The run of a mission scenario (paper §6): the plan, the closed loop of planner, controller
+ * and plant (loop.c), and the mission's bookkeeping (tip deflections, joint and lock
+ * torques, base excursions, tracking of the plan), as a client of the run core. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mission/mission_internal.h"
+#include "run/columns.h"
+#include "run/run_core.h"
+#include "util/errors.h"
+
+/* The mission's own columns, after those of every run. */
+enum {
+  MC_TGT = FMB_COL_STANDARD_END, /* target_x/y/z/alpha/beta/gamma (idx 0-5) */
+  MC_PHI
+};
+
+typedef struct mission_run {
+  const fmb_mission *ms;
+  fmb_mission_summary *sum;
+  const fmb_model *m;
+  int ny, nj, base_body, base_yoff;
+  fmb_mission_plan plan;
+  fmb_ik *ik;
+  fmb_loop *L;
+  fmb_joint_ctrl *jc;
+  int joints_locked;
+  double *state0, *tq, *lam; /* initial state; total and constraint hinge torques [ny] */
+  double tj[FMB_MISSION_MAX_JOINTS];
+  int tipb[FMB_MISSION_MAX_TIPS];
+  double pbase0[3], A10[9], R0rel[9];
+  double pt[3], eul[3], phi; /* task frame (inertial) and circle angle at the sample */
+  fmb_error *err;
+} mission_run;
+
+static int mission_traj(double t, double *y, double *yd, double *ydd, void *user) {
+  mission_run *c = user;
+  fmb_mission_plan_eval(&c->plan, t);
+  for (int k = 0; k < c->nj; k++) {
+    int i = c->ms->joint_iy[k];
+    y[i] = c->plan.q[k];
+    yd[i] = c->plan.qd[k];
+    ydd[i] = c->plan.qdd[k];
+  }
+  return 0;
+}
+
+/* The mission's controller: base attitude hold (GNC of the base) and, in computed-torque
+ * mode, the joint controller. */
+static int mission_controller(double t, const double *state, double *tau, double wrench[6],
+                              void *user) {
+  mission_run *c = user;
+  const fmb_mission *ms = c->ms;
+  for (int k = 0; k < 6; k++)
+    wrench[k] = 0.0;
+  if (ms->base == FMB_BASE_ATTITUDE_HOLD && c->base_yoff >= 0)
+    fmb_attitude_hold_torque(&ms->base_gains, state, c->ny, c->base_yoff, wrench + 3);
+  if (ms->control != FMB_CONTROL_COMPUTED_TORQUE)
+    return 0;
+  for (int k = 0; k < c->nj; k++)
+    tau[ms->joint_iy[k]] = 0.0;
+  if (c->joints_locked)
+    return 0;
+  fmb_mission_plan_eval(&c->plan, t);
+  if (fmb_joint_ctrl_torque(c->jc, t, state, c->plan.q, c->plan.qd, c->plan.qdd, ms->kp, ms->kd,
+                            ms->tau_max, wrench, c->tj, c->err) != FMB_OK)
+    return -1;
+  for (int k = 0; k < c->nj; k++)
+    tau[ms->joint_iy[k]] = c->tj[k];
+  return 0;
+}
+
+/* Task frame (position, rotation) of the mission in the inertial frame, at the state in d
+ * (after fmb_outputs_eval). */
+static void task_frame(const fmb_mission *ms, const fmb_data *d, double p[3], double R[9]) {
+  double r[3], A[9];
+  fmb_data_body_pose(d, ms->task_body, r, A);
+  for (int i = 0; i < 3; i++) {
+    p[i] = r[i];
+    for (int k = 0; k < 3; k++)
+      p[i] += A[3 * i + k] * ms->task_offset[k];
+    for (int j = 0; j < 3; j++) {
+      double v = 0;
+      for (int k = 0; k < 3; k++)
+        v += A[3 * i + k] * ms->task_rot[3 * k + j];
+      R[3 * i + j] = v;
+    }
+  }
+}
+
+/* angle of the rotation Ra Rb^T */
+static double rot_angle(const double Ra[9], const double Rb[9]) {
+  double tr = 0;
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      tr += Ra[3 * i + k] * Rb[3 * i + k];
+  double c = 0.5 * (tr - 1.0);
+  double w[3], E[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double v = 0;
+      for (int k = 0; k < 3; k++)
+        v += Ra[3 * i + k] * Rb[3 * j + k];
+      E[3 * i + j] = v;
+    }
+  w[0] = 0.5 * (E[7] - E[5]), w[1] = 0.5 * (E[2] - E[6]), w[2] = 0.5 * (E[3] - E[1]);
+  return atan2(sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), c);
+}
+
+/* Express an inertial pose in the base frame O1: p_rel = A01^T (p - r1), R_rel = A01^T R. */
+static void to_base_frame(const fmb_data *d, int base, const double p[3], const double R[9],
+                          double pr[3], double Rr[9]) {
+  double r1[3], A1[9];
+  fmb_data_body_pose(d, base, r1, A1);
+  for (int i = 0; i < 3; i++) {
+    pr[i] = 0;
+    for (int k = 0; k < 3; k++)
+      pr[i] += A1[3 * k + i] * (p[k] - r1[k]);
+    for (int j = 0; j < 3; j++) {
+      double v = 0;
+      for (int k = 0; k < 3; k++)
+        v += A1[3 * k + i] * R[3 * k + j];
+      Rr[3 * i + j] = v;
+    }
+  }
+}
+
+static double dist3(const double a[3], const double b[3]) {
+  double e[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+}
+
+/* The loop on the run's settings: holds, the trajectory, and the control mode. */
+static fmb_status loop_setup(mission_run *c, fmb_run *r, fmb_error *err) {
+  const fmb_mission *ms = c->ms;
+  fmb_loop_options lo;
+  fmb_loop_options_default(&lo);
+  lo.dt = fmb_run_dt(r);
+  lo.control_dt = ms->control_dt > 0 ? ms->control_dt : lo.dt;
+  lo.method = fmb_run_method(r);
+  lo.options = *fmb_run_path_options(r);
+  c->base_body = lo.base_body;
+  c->base_yoff = -1;
+  for (int j = 0; j < fmb_model_nhinge(c->m); j++)
+    if (fmb_model_hinge_type(c->m, j) == FMB_HINGE_FREE && j == lo.base_body)
+      c->base_yoff = fmb_model_hinge_yoff(c->m, j);
+  if (!(c->L = fmb_loop_create(c->m, &lo, err)))
+    return err->status;
+  fmb_data *d = fmb_loop_data(c->L);
+  memcpy(fmb_data_state(d), c->state0, sizeof(double) * (size_t)fmb_model_nstate(c->m));
+  fmb_data_set_time(d, 0.0);
+  fmb_status st = FMB_OK;
+  for (int k = 0; k < ms->n_hold && st == FMB_OK; k++)
+    st = fmb_loop_prescribe(c->L, ms->hold_iy[k], 1);
+  fmb_loop_set_trajectory(c->L, mission_traj, c);
+  if (ms->control == FMB_CONTROL_PRESCRIBED) {
+    for (int k = 0; k < c->nj && st == FMB_OK; k++)
+      st = fmb_loop_prescribe(c->L, ms->joint_iy[k], 1);
+  } else if (st == FMB_OK) {
+    if (!(c->jc = fmb_joint_ctrl_create(c->m, &lo.options, c->nj, ms->joint_iy, err)))
+      return err->status ? err->status : FMB_ERR_NOMEM;
+    for (int k = 0; k < ms->n_hold; k++)
+      fmb_joint_ctrl_hold(c->jc, ms->hold_iy[k]);
+  }
+  if (ms->control == FMB_CONTROL_COMPUTED_TORQUE || ms->base == FMB_BASE_ATTITUDE_HOLD)
+    fmb_loop_set_controller(c->L, mission_controller, c);
+  fmb_run_use_data(r, d);
+  return st;
+}
+
+/* The summary's references at the initial state: tips, joints, base pose, task frame. */
+static fmb_status summary_setup(mission_run *c, fmb_error *err) {
+  fmb_mission_summary *sum = c->sum;
+  const fmb_model *m = c->m;
+  fmb_data *d = fmb_loop_data(c->L);
+  for (int b = 0; b < fmb_model_nbody(m) && sum->n_tips < FMB_MISSION_MAX_TIPS; b++)
+    if (fmb_model_body_has_tip(m, b)) {
+      c->tipb[sum->n_tips] = b;
+      fmb_tip_column_name(m, b, sum->tip_column[sum->n_tips], FMB_NAME_MAX);
+      sum->n_tips++;
+    }
+  sum->n_joints = c->nj;
+  for (int k = 0; k < c->nj; k++)
+    fmb_copy_bounded(sum->joint_name[k], FMB_NAME_MAX, fmb_model_coord_name(m, c->ms->joint_iy[k]));
+  fmb_outputs o0;
+  fmb_status st = fmb_outputs_eval(m, d, &o0, err);
+  if (st != FMB_OK)
+    return st;
+  fmb_data_body_pose(d, c->base_body, c->pbase0, c->A10);
+  memcpy(sum->base_pos0, o0.base_pos, sizeof sum->base_pos0);
+  memcpy(sum->base_euler0, o0.base_euler, sizeof sum->base_euler0);
+  double pt[3], Rt[9], prl[3];
+  task_frame(c->ms, d, pt, Rt);
+  to_base_frame(d, c->base_body, pt, Rt, prl, c->R0rel);
+  return FMB_OK;
+}
+
+static fmb_status mission_setup(fmb_run *r, void *user, fmb_error *err) {
+  mission_run *c = user;
+  const fmb_mission *ms = c->ms;
+  int ns = fmb_model_nstate(c->m);
+  c->ik =
+      fmb_ik_create(c->m, c->nj, ms->joint_iy, ms->task_body, ms->task_offset, ms->task_rot, err);
+  c->state0 = malloc(sizeof(double) * (size_t)ns);
+  c->tq = calloc((size_t)c->ny, sizeof(double));
+  c->lam = calloc((size_t)c->ny, sizeof(double));
+  if (!c->ik || !c->state0 || !c->tq || !c->lam)
+    return c->ik ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory") : err->status;
+  memcpy(c->state0, fmb_data_state(fmb_run_data(r)), sizeof(double) * (size_t)ns);
+  fmb_status st = fmb_mission_plan_init(&c->plan, ms, c->ik, fmb_run_dt(r), c->state0, c->sum, err);
+  if (st == FMB_OK)
+    st = loop_setup(c, r, err);
+  if (st == FMB_OK)
+    st = summary_setup(c, err);
+  return st;
+}
+
+static fmb_status mission_advance(fmb_run *r, double t_next, void *user, fmb_error *err) {
+  (void)r, (void)t_next; /* the loop steps at its own fixed rate, t_k = k dt */
+  mission_run *c = user;
+  return fmb_loop_step(c->L, err);
+}
+
+/* At every sample: the lock at the end of the motion, the controller, the hinge torques. */
+static fmb_status mission_before(fmb_run *r, long k, void *user, fmb_error *err) {
+  (void)k;
+  mission_run *c = user;
+  const fmb_mission *ms = c->ms;
+  double t = fmb_loop_time(c->L), dt = fmb_run_dt(r);
+  fmb_status st = FMB_OK;
+  if (ms->lock_after_motion && !c->joints_locked && t >= ms->t_move - 1e-9 * dt) {
+    for (int j = 0; j < c->nj && st == FMB_OK; j++)
+      st = fmb_loop_lock(c->L, ms->joint_iy[j], err);
+    if (st != FMB_OK)
+      return st;
+    c->joints_locked = 1;
+    if (ms->control == FMB_CONTROL_COMPUTED_TORQUE) {
+      /* the controller's joint torques stop at the lock */
+      double *tau = (double *)fmb_loop_tau(c->L);
+      for (int j = 0; j < c->nj; j++)
+        tau[ms->joint_iy[j]] = 0.0;
+    }
+  }
+  /* the torque row: what acts from t on; the controller runs first */
+  if ((st = fmb_loop_control(c->L, err)) != FMB_OK)
+    return st;
+  return fmb_loop_hinge_torques(c->L, c->tq, NULL, c->lam, err);
+}
+
+/* The task frame against the plan, in O1. */
+static fmb_status track(mission_run *c, const fmb_data *d, double t, fmb_error *err) {
+  const fmb_mission *ms = c->ms;
+  fmb_mission_summary *sum = c->sum;
+  double Rt[9], prl[3], Rrl[9], pplan[3], Rp[9];
+  task_frame(ms, d, c->pt, Rt);
+  fmb_matrix_to_euler_xyz(Rt, c->eul);
+  to_base_frame(d, c->base_body, c->pt, Rt, prl, Rrl);
+  c->phi = 0;
+  if (ms->plan == FMB_PLAN_CIRCLE) {
+    fmb_circle_eval(&ms->circle, t, pplan, NULL, NULL);
+    fmb_poly_eval(&ms->circle.phi, t, &c->phi, NULL, NULL);
+    memcpy(Rp, c->R0rel, sizeof Rp);
+  } else {
+    fmb_mission_plan_eval(&c->plan, t);
+    fmb_status st = fmb_ik_forward(c->ik, c->plan.q, pplan, Rp, err);
+    if (st != FMB_OK)
+      return st;
+  }
+  sum->track_max_pos_error = fmax(sum->track_max_pos_error, dist3(prl, pplan));
+  sum->track_max_rot_error = fmax(sum->track_max_rot_error, rot_angle(Rrl, Rp));
+  return FMB_OK;
+}
+
+/* The mission's bookkeeping at every sample. */
+static fmb_status mission_after(fmb_run *r, long k, int *row, void *user, fmb_error *err) {
+  (void)k, (void)row;
+  mission_run *c = user;
+  fmb_mission_summary *sum = c->sum;
+  const fmb_data *d = fmb_run_data_const(r);
+  const fmb_outputs *o;
+  fmb_status st = fmb_run_outputs(r, &o, err);
+  if (st != FMB_OK)
+    return st;
+  double t = fmb_data_time(d), dt = fmb_run_dt(r), t_lock = c->ms->t_move;
+  int moving = t < t_lock - 1e-9 * dt;
+  for (int i = 0; i < sum->n_tips; i++) {
+    double v = fabs(fmb_data_tip_deflection(c->m, d, c->tipb[i]));
+    if (t <= t_lock + 1e-9 * dt)
+      sum->tip_max_motion[i] = fmax(sum->tip_max_motion[i], v);
+    else
+      sum->tip_max_residual[i] = fmax(sum->tip_max_residual[i], v);
+  }
+  for (int j = 0; j < c->nj; j++) {
+    int i = c->ms->joint_iy[j];
+    if (moving || !c->joints_locked)
+      sum->peak_torque_motion[j] = fmax(sum->peak_torque_motion[j], fabs(c->tq[i]));
+    else
+      sum->peak_torque_locked[j] = fmax(sum->peak_torque_locked[j], fabs(c->lam[i]));
+  }
+  double rb1[3], A1[9];
+  fmb_data_body_pose(d, c->base_body, rb1, A1);
+  sum->base_pos_excursion = fmax(sum->base_pos_excursion, dist3(rb1, c->pbase0));
+  sum->base_rot_excursion = fmax(sum->base_rot_excursion, rot_angle(A1, c->A10));
+  memcpy(sum->base_pos1, o->base_pos, sizeof sum->base_pos1);
+  memcpy(sum->base_euler1, o->base_euler, sizeof sum->base_euler1);
+  return track(c, d, t, err);
+}
+
+static int mission_column(const fmb_run *r, const char *name, fmb_run_col *col, void *user) {
+  (void)r, (void)user;
+  static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
+  if (!strcmp(name, "phi"))
+    return col->kind = MC_PHI, col->idx = 0, 1;
+  for (int k = 0; k < 6; k++)
+    if (!strncmp(name, "target_", 7) && !strcmp(name + 7, pose[k]))
+      return col->kind = MC_TGT, col->idx = k, 1;
+  return 0;
+}
+
+/* tau_<coord> is the total hinge torque (applied + constraint); the task frame; phi. */
+static int mission_value(const fmb_run *r, const fmb_run_col *col, double *v, void *user) {
+  (void)r;
+  const mission_run *c = user;
+  switch (col->kind) {
+  case FMB_COL_TAU:
+    return *v = c->tq[col->idx], 1;
+  case MC_TGT:
+    return *v = col->idx < 3 ? c->pt[col->idx] : c->eul[col->idx - 3], 1;
+  case MC_PHI:
+    return *v = c->phi, 1;
+  default:
+    return 0;
+  }
+}
+
+static void mission_summary(const fmb_run *r, FILE *fp, void *user) {
+  (void)r;
+  const mission_run *c = user;
+  fmb_mission_summary_json(fp, c->ms, c->sum);
+}
+
+static fmb_status check_mission(const fmb_model *m, const fmb_mission *ms, fmb_error *err) {
+  if (ms->n_joints < 1 || ms->n_joints > FMB_MISSION_MAX_JOINTS || ms->task_body < 0 ||
+      ms->task_body >= fmb_model_nbody(m))
+    return fmb_errorf(err, FMB_ERR_INPUT, ms->file, ms->line, "mission",
+                      "bad mission: %d joints (1 to %d), task body %d of %d", ms->n_joints,
+                      FMB_MISSION_MAX_JOINTS, ms->task_body, fmb_model_nbody(m));
+  return FMB_OK;
+}
+
+fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const fmb_run_options *ro,
+                           const char *csv_path, fmb_mission_summary *sum, fmb_error *err) {
+  static const char *const extra[] = {"target_x",    "target_y",     "target_z", "target_alpha",
+                                      "target_beta", "target_gamma", "phi"};
+  fmb_mission_summary dummy;
+  if (!sum)
+    sum = &dummy;
+  memset(sum, 0, sizeof *sum);
+  fmb_error_clear(err);
+  fmb_status st = check_mission(sc->model, ms, err);
+  if (st != FMB_OK)
+    return st;
+  sum->t_lock = ms->t_move;
+  mission_run c = {.ms = ms, .sum = sum, .m = sc->model, .err = err};
+  c.ny = fmb_model_ny(c.m);
+  c.nj = ms->n_joints;
+  fmb_run_hooks hooks = {.what = "mission",
+                         .fixed_step_only = 1,
+                         .outputs_every_sample = 1,
+                         .setup = mission_setup,
+                         .advance = mission_advance,
+                         .before_sample = mission_before,
+                         .after_sample = mission_after,
+                         .column = mission_column,
+                         .value = mission_value,
+                         .summary = mission_summary,
+                         .extra_columns = extra,
+                         .n_extra = ms->plan == FMB_PLAN_CIRCLE ? 7 : 6};
+  fmb_run_base base;
+  fmb_run_base_from_scenario(sc, &base);
+  st = fmb_run_execute(&base, ro, &hooks, &c, csv_path, &sum->run, err);
+  fmb_loop_free(c.L);
+  fmb_ik_free(c.ik);
+  fmb_joint_ctrl_free(c.jc);
+  fmb_mission_plan_free(&c.plan);
+  free(c.state0), free(c.tq), free(c.lam);
+  return st;
+}

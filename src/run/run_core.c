@@ -1,0 +1,235 @@
+/* The run core: one pipeline for every driver (see run_core.h). Everything is allocated in
+ * fmb_run_execute's setup; the sample loop allocates nothing (a client's event may). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/model_internal.h"
+#include "io/csv.h"
+#include "io/number_format.h"
+#include "run/columns.h"
+#include "run/run_core.h"
+#include "run/run_options.h"
+#include "run/run_internal.h"
+#include "run/stability_guard.h"
+#include "util/clock.h"
+#include "util/errors.h"
+
+const fmb_model *fmb_run_model(const fmb_run *r) {
+  return r->m;
+}
+fmb_data *fmb_run_data(fmb_run *r) {
+  return r->d;
+}
+const fmb_data *fmb_run_data_const(const fmb_run *r) {
+  return r->d;
+}
+double fmb_run_dt(const fmb_run *r) {
+  return r->dt;
+}
+double fmb_run_t_final(const fmb_run *r) {
+  return r->tf;
+}
+fmb_method fmb_run_method(const fmb_run *r) {
+  return r->method;
+}
+const fmb_options *fmb_run_path_options(const fmb_run *r) {
+  return &r->opt;
+}
+void fmb_run_use_data(fmb_run *r, fmb_data *d) {
+  r->d = d;
+  r->o_valid = 0;
+}
+
+fmb_status fmb_run_outputs(fmb_run *r, const fmb_outputs **o, fmb_error *err) {
+  if (!r->o_valid) {
+    fmb_status st = fmb_outputs_eval(r->m, r->d, &r->o, err);
+    if (st != FMB_OK)
+      return st;
+    r->o_valid = 1;
+  }
+  *o = &r->o;
+  return FMB_OK;
+}
+
+/* The scenario's settings with the overrides of ro (each applies when its flag is set). */
+static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_error *err) {
+  const fmb_run_base *b = r->base;
+  r->dt = ro && ro->dt_set ? ro->dt : b->dt;
+  r->tf = ro && ro->t_final_set ? ro->t_final : b->t_final;
+  r->every = ro && ro->output_every_set ? ro->output_every : b->output_every;
+  r->method = ro && ro->method_set ? ro->method : b->method;
+  r->rtol = ro && ro->rtol_set ? ro->rtol : b->rtol;
+  r->atol = ro && ro->atol_set ? ro->atol : b->atol;
+  r->opt = fmb_run_path(&b->options, ro);
+  if (!(r->dt > 0) || !isfinite(r->dt) || !(r->tf > 0) || !isfinite(r->tf) || r->every < 1)
+    return fmb_errorf(err, FMB_ERR_INPUT, b->file, 0, "dt",
+                      "dt and t_final must be finite and > 0, output_every >= 1");
+  if (r->hooks->fixed_step_only && FMB_METHOD_IS_SUNDIALS(r->method))
+    return fmb_errorf(err, FMB_ERR_INPUT, b->file, 0, "integrator",
+                      "a %s steps with a fixed step (and a fixed control rate): use gill or rk4",
+                      r->hooks->what);
+  /* The step-count rule of every run: steps of dt, the last one shortened to end at t_final
+   * (a t_final within 1e-9 steps of a multiple of dt is that multiple). */
+  r->nsteps = (long)ceil(r->tf / r->dt - 1e-9);
+  if (r->nsteps < 1)
+    r->nsteps = 1;
+  return FMB_OK;
+}
+
+/* The integrator of the run's own advance, set up on the plant's current time and state. */
+static fmb_status integrator_setup(fmb_run *r, fmb_error *err) {
+  fmb_stepper_free(r->stp);
+  fmb_sun_free(r->sun);
+  r->stp = NULL, r->sun = NULL;
+  if (r->hooks->advance)
+    return FMB_OK;
+  if (FMB_METHOD_IS_SUNDIALS(r->method)) {
+    r->sun = fmb_sun_create(r->method, r->m, r->d, r->rtol, r->atol, r->tf, err);
+    if (!r->sun && !err->file[0])
+      fmb_copy_bounded(err->file, sizeof err->file, r->base->file);
+    return r->sun ? FMB_OK : err->status;
+  }
+  r->stp = fmb_stepper_create(r->method, r->m->nstate);
+  return r->stp ? FMB_OK
+                : fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "cannot create the integrator");
+}
+
+/* Advance to sample k: t_k = k dt, the last one t_final exactly. */
+static fmb_status advance(fmb_run *r, long k, fmb_error *err) {
+  double t_next = (k == r->nsteps) ? r->tf : (double)k * r->dt;
+  fmb_status st;
+  if (r->hooks->advance)
+    st = r->hooks->advance(r, t_next, r->user, err);
+  else if (r->sun)
+    st = fmb_sun_advance(r->sun, t_next, err);
+  else
+    st = fmb_step(r->m, r->d, r->stp, t_next - r->d->t, err);
+  if (st != FMB_OK)
+    return st;
+  if (!r->hooks->advance)
+    r->d->t = t_next;
+  r->rep->steps++;
+  return FMB_OK;
+}
+
+fmb_status fmb_run_switch_model(fmb_run *r, const fmb_model *m, fmb_data *d, fmb_error *err) {
+  r->m = m;
+  r->d = d;
+  r->o_valid = 0;
+  fmb_status st = fmb_run_output_resolve(&r->out, r, err);
+  if (st == FMB_OK && !FMB_METHOD_IS_SUNDIALS(r->method))
+    st = fmb_stability_guard(m, &r->opt, d->state, r->dt, r->base->file, err);
+  if (st == FMB_OK)
+    st = integrator_setup(r, err);
+  return st;
+}
+
+/* One sample: the client's hooks around the outputs, the bookkeeping and the row(s). */
+static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
+  const fmb_run_hooks *h = r->hooks;
+  fmb_status st = FMB_OK;
+  r->o_valid = 0;
+  if (h->before_sample && (st = h->before_sample(r, k, r->user, err)) != FMB_OK)
+    return st;
+  int row = (k % r->every == 0) || (k == r->nsteps);
+  const fmb_outputs *o;
+  if (row || h->outputs_every_sample) {
+    if ((st = fmb_run_outputs(r, &o, err)) != FMB_OK)
+      return st;
+    fmb_run_books_add(&r->books, o);
+  }
+  if (h->after_sample && (st = h->after_sample(r, k, &row, r->user, err)) != FMB_OK)
+    return st;
+  if (row && (st = fmb_run_output_row(&r->out, r, err)) != FMB_OK)
+    return st;
+  if (!h->event || k == r->nsteps)
+    return FMB_OK;
+  row = 0;
+  if ((st = h->event(r, k, &row, r->user, err)) != FMB_OK || !row)
+    return st;
+  r->o_valid = 0;
+  return fmb_run_output_row(&r->out, r, err);
+}
+
+static fmb_status run_loop(fmb_run *r, fmb_error *err) {
+  fmb_status st = FMB_OK;
+  for (long k = 0; k <= r->nsteps && st == FMB_OK; k++) {
+    if (k > 0 && (st = advance(r, k, err)) != FMB_OK)
+      break;
+    st = sample(r, k, err);
+  }
+  return st;
+}
+
+/* The run's data, the guard, the client's setup, the integrator and the columns. */
+static fmb_status setup(fmb_run *r, const char *csv_path, fmb_error *err) {
+  const fmb_run_base *b = r->base;
+  fmb_status st = FMB_OK;
+  if (!FMB_METHOD_IS_SUNDIALS(r->method) &&
+      (st = fmb_stability_guard(r->m, &r->opt, b->state0, r->dt, b->file, err)) != FMB_OK)
+    return st;
+  if (!(r->d_own = fmb_data_create(r->m, &r->opt, err)))
+    return err->status;
+  r->d = r->d_own;
+  memcpy(r->d->state, b->state0, sizeof(double) * (size_t)r->m->nstate);
+  r->d->t = 0;
+  if (r->hooks->setup && (st = r->hooks->setup(r, r->user, err)) != FMB_OK)
+    return st;
+  if ((st = integrator_setup(r, err)) != FMB_OK)
+    return st;
+  if ((st = fmb_run_output_init(&r->out, r, csv_path, err)) != FMB_OK)
+    return st;
+  return fmb_run_output_resolve(&r->out, r, err);
+}
+
+/* The report's integrator statistics and drift figures. */
+static void finish_report(fmb_run *r) {
+  fmb_run_report *rep = r->rep;
+  rep->t_end = r->d ? r->d->t : 0.0;
+  if (r->sun) {
+    fmb_sun_stats ss;
+    fmb_sun_get_stats(r->sun, &ss);
+    rep->steps = ss.steps;
+    rep->rhs_evals = ss.rhs_evals;
+    rep->err_test_fails = ss.err_test_fails;
+    rep->nonlin_iters = ss.nonlin_iters;
+    rep->nonlin_fails = ss.nonlin_fails;
+    rep->jac_evals = ss.jac_evals;
+    rep->last_step = ss.last_h;
+  } else {
+    rep->rhs_evals = 4 * rep->steps;
+    rep->last_step = r->dt;
+  }
+  fmb_run_books_report(&r->books, rep);
+}
+
+fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
+                           const fmb_run_hooks *hooks, void *user, const char *csv_path,
+                           fmb_run_report *rep, fmb_error *err) {
+  fmb_run_report dummy;
+  if (!rep)
+    rep = &dummy;
+  memset(rep, 0, sizeof *rep);
+  fmb_error_clear(err);
+  fmb_run r;
+  memset(&r, 0, sizeof r);
+  r.base = base, r.hooks = hooks, r.user = user, r.rep = rep, r.m = base->model;
+  fmb_run_books_init(&r.books);
+  fmb_status st = resolve_settings(&r, opt, err);
+  rep->method = r.method;
+  rep->dt = r.dt;
+  double t0 = fmb_now_s();
+  if (st == FMB_OK)
+    st = setup(&r, csv_path, err);
+  if (st == FMB_OK)
+    st = run_loop(&r, err);
+  rep->wall_s = fmb_now_s() - t0;
+  finish_report(&r);
+  st = fmb_run_output_finish(&r.out, &r, st, err);
+  fmb_stepper_free(r.stp);
+  fmb_sun_free(r.sun);
+  fmb_data_free(r.d_own);
+  return st;
+}

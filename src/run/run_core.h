@@ -1,0 +1,102 @@
+/*
+ * The run core (internal): the one pipeline every driver goes through — plain runs
+ * (simulate.c), missions (mission/mission_run.c) and captures (capture/capture_run.c).
+ *
+ * It owns what every run must get right once: the scenario's settings with the run options
+ * applied, the stability guard on the coupled system, the step-count rule, the output columns
+ * and rows, the ".partial" file and its rename, the momentum and work-energy bookkeeping, the
+ * report and the summary JSON. A driver is a client: hooks set up its plant, act at every
+ * sample (control, events, its own bookkeeping), advance a plant of its own, and add columns
+ * and summary keys.
+ *
+ * The sample loop, for k = 0 .. nsteps (t_k = k dt, the last one t_final):
+ *   k > 0: advance the plant to t_k          (hooks.advance, else the run's integrator)
+ *          before_sample(k)                   control, locks
+ *          outputs at t_k                     at rows, or every sample if asked
+ *          after_sample(k, &row)              bookkeeping; may ask for a row
+ *          the row                            every output_every samples, the last, or asked
+ *          event(k, &row)                     may switch the model; may ask for a second row
+ */
+#ifndef FLEXMB_RUN_RUN_CORE_H
+#define FLEXMB_RUN_RUN_CORE_H
+
+#include <stdio.h>
+
+#include "flexmb/run.h"
+#include "integrate/sundials.h"
+
+/* What a scenario says about a run (the scenario file's settings, before the overrides). */
+typedef struct fmb_run_base {
+  const char *file;       /* scenario file, for messages and the summary */
+  const char *model_file; /* its model file */
+  const fmb_model *model;
+  double t_final, dt;
+  int output_every;
+  fmb_method method;
+  double rtol, atol;
+  fmb_options options;
+  const double *state0; /* [nstate] */
+  int n_columns;        /* 0: the default set (the model's columns, then the client's extra) */
+  const char (*columns)[FMB_NAME_MAX];
+} fmb_run_base;
+
+/* One output column: a kind of run/columns.h (or a client's, from FMB_COL_STANDARD_END on)
+ * and its index. */
+typedef struct fmb_run_col {
+  int kind, idx;
+} fmb_run_col;
+
+typedef struct fmb_run fmb_run;
+
+typedef struct fmb_run_hooks {
+  const char *what;         /* "run", "mission", "capture": names the run in messages */
+  int fixed_step_only;      /* the client steps with a fixed step (Gill, RK4) */
+  int outputs_every_sample; /* evaluate the outputs at every sample, not only at the rows */
+  /* The plant is ready (the run's data holds the initial state, time 0): inputs, prescribed
+   * coordinates, a loop of the client's own. */
+  fmb_status (*setup)(fmb_run *r, void *user, fmb_error *err);
+  /* Advance the plant to t_next (NULL: the run's integrator). */
+  fmb_status (*advance)(fmb_run *r, double t_next, void *user, fmb_error *err);
+  fmb_status (*before_sample)(fmb_run *r, long k, void *user, fmb_error *err);
+  fmb_status (*after_sample)(fmb_run *r, long k, int *row, void *user, fmb_error *err);
+  fmb_status (*event)(fmb_run *r, long k, int *row, void *user, fmb_error *err);
+  /* A column name the run does not know (1: resolved into *c), for the current model. */
+  int (*column)(const fmb_run *r, const char *name, fmb_run_col *c, void *user);
+  /* The value of a column (1: given in *v); asked first, so a client may take any kind. */
+  int (*value)(const fmb_run *r, const fmb_run_col *c, double *v, void *user);
+  /* Keys of the summary JSON after the run's own (each line "  \"key\": value,\n"). */
+  void (*summary)(const fmb_run *r, FILE *fp, void *user);
+  const char *const *extra_columns; /* default columns after the model's */
+  int n_extra;
+} fmb_run_hooks;
+
+/* The run core's view of a scenario file (pointers into sc). */
+void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b);
+
+/* Run base with the overrides opt (may be NULL) through the hooks; csv_path NULL: no CSV and
+ * no summary. The report rep is filled in every case, err on failure. */
+fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
+                           const fmb_run_hooks *hooks, void *user, const char *csv_path,
+                           fmb_run_report *rep, fmb_error *err);
+
+/* ---- for the hooks ---- */
+
+const fmb_model *fmb_run_model(const fmb_run *r);
+fmb_data *fmb_run_data(fmb_run *r);
+const fmb_data *fmb_run_data_const(const fmb_run *r);
+/* The settings in force (scenario with the overrides). */
+double fmb_run_dt(const fmb_run *r);
+double fmb_run_t_final(const fmb_run *r);
+fmb_method fmb_run_method(const fmb_run *r);
+const fmb_options *fmb_run_path_options(const fmb_run *r);
+/* The outputs at the current sample (evaluated when the run needs them; a hook that reads
+ * them in after_sample gets them evaluated). */
+fmb_status fmb_run_outputs(fmb_run *r, const fmb_outputs **o, fmb_error *err);
+/* Use another plant from now on (a client's own data, e.g. a control loop's). */
+void fmb_run_use_data(fmb_run *r, fmb_data *d);
+/* Switch to another model and its data (the capture event): the columns are resolved again
+ * by name, the integrator is set up anew, the stability guard is checked on the new model.
+ * The run takes ownership of neither. */
+fmb_status fmb_run_switch_model(fmb_run *r, const fmb_model *m, fmb_data *d, fmb_error *err);
+
+#endif

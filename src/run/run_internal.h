@@ -1,0 +1,67 @@
+/* The run in progress (internal to src/run/: the core, its output and its bookkeeping). */
+#ifndef FLEXMB_RUN_RUN_INTERNAL_H
+#define FLEXMB_RUN_RUN_INTERNAL_H
+
+#include <stdio.h>
+
+#include "run/run_core.h"
+
+/* Momentum and work-energy bookkeeping over the samples whose outputs were evaluated. */
+typedef struct fmb_run_books {
+  int n;                   /* samples seen */
+  double p0[3], L0[3], e0; /* at the first sample; e = E_kin + E_el - W_in + W_damp + lost */
+  double dp, dl, de;       /* largest deviations from them */
+  double pref, lref;       /* |p0|, |L0| */
+  double pscale, lscale;   /* largest sum over bodies of |p_j| (|r_j x p_j| + |h_j|) */
+  double escale;           /* largest E_kin + E_el + |W_in| + |W_damp| */
+  double lost;             /* energy taken out by events (impulsive captures) */
+} fmb_run_books;
+
+void fmb_run_books_init(fmb_run_books *b);
+void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o);
+void fmb_run_books_report(const fmb_run_books *b, fmb_run_report *rep);
+
+/* The output of a run: its columns, the CSV written as ".partial" and renamed at the end,
+ * and the summary JSON. */
+typedef struct fmb_run_output {
+  int ncols;
+  char (*names)[FMB_NAME_MAX]; /* [ncols] header */
+  fmb_run_col *cols;           /* [ncols] resolved on the current model */
+  int any_tau;                 /* some column is a hinge torque of the inputs */
+  const char *csv_path;        /* NULL: no CSV */
+  FILE *fp;
+} fmb_run_output;
+
+fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
+                               fmb_error *err);
+fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_error *err);
+fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err);
+/* Close, rename or keep the ".partial", write the summary; frees out. Returns the run's
+ * final status (st, or an I/O error of the end). */
+fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st, fmb_error *err);
+
+struct fmb_run {
+  const fmb_run_base *base;
+  const fmb_run_hooks *hooks;
+  void *user;
+  /* settings in force */
+  double dt, tf, rtol, atol;
+  int every;
+  fmb_method method;
+  fmb_options opt;
+  long nsteps;
+  /* the plant */
+  const fmb_model *m;
+  fmb_data *d;     /* the plant in use */
+  fmb_data *d_own; /* the run's own data (the plant unless a client brings its own) */
+  fmb_stepper *stp;
+  fmb_sun *sun;
+  /* outputs at the current sample */
+  fmb_outputs o;
+  int o_valid;
+  fmb_run_books books;
+  fmb_run_output out;
+  fmb_run_report *rep;
+};
+
+#endif

@@ -1,0 +1,177 @@
+/* The output of a run: the columns resolved on the model in use, the CSV rows, the ".partial"
+ * file renamed only when the run completes, and the summary JSON beside the CSV. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/model_internal.h"
+#include "io/csv.h"
+#include "io/number_format.h"
+#include "run/columns.h"
+#include "run/run_internal.h"
+#include "run/summary_json.h"
+#include "util/errors.h"
+
+/* The header: the scenario's columns, else the model's default set and the client's extra. */
+static fmb_status choose_names(fmb_run_output *out, const fmb_run *r, fmb_error *err) {
+  const fmb_run_base *b = r->base;
+  int n = b->n_columns > 0 ? b->n_columns
+                           : fmb_column_enumerate(r->m, NULL, NULL, NULL, 0) + r->hooks->n_extra;
+  out->names = calloc((size_t)(n > 0 ? n : 1), sizeof *out->names);
+  out->cols = calloc((size_t)(n > 0 ? n : 1), sizeof *out->cols);
+  if (!out->names || !out->cols)
+    return fmb_errorf(err, FMB_ERR_NOMEM, b->file, 0, "columns", "out of memory for %d columns", n);
+  out->ncols = n;
+  if (b->n_columns > 0) {
+    memcpy(out->names, b->columns, sizeof *out->names * (size_t)n);
+    return FMB_OK;
+  }
+  int k = fmb_column_enumerate(r->m, out->names, NULL, NULL, n);
+  for (int e = 0; e < r->hooks->n_extra; e++)
+    fmb_copy_bounded(out->names[k + e], FMB_NAME_MAX, r->hooks->extra_columns[e]);
+  return FMB_OK;
+}
+
+fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
+                               fmb_error *err) {
+  memset(out, 0, sizeof *out);
+  out->csv_path = csv_path;
+  fmb_status st = choose_names(out, r, err);
+  if (st != FMB_OK || !csv_path)
+    return st;
+  snprintf(r->rep->out_path, sizeof r->rep->out_path, "%s.partial", csv_path);
+  if (!(out->fp = fopen(r->rep->out_path, "w")))
+    return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL, "cannot open '%s' for writing",
+                      r->rep->out_path);
+  fmb_csv_write_header(out->fp, (const char(*)[FMB_NAME_MAX])out->names, out->ncols);
+  return FMB_OK;
+}
+
+fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_error *err) {
+  out->any_tau = 0;
+  for (int c = 0; c < out->ncols; c++) {
+    fmb_run_col *col = &out->cols[c];
+    const char *nm = out->names[c];
+    if (!fmb_column_resolve(r->m, nm, &col->kind, &col->idx) &&
+        !(r->hooks->column && r->hooks->column(r, nm, col, r->user)))
+      return fmb_errorf(err, FMB_ERR_INPUT, r->base->file, 0, "columns",
+                        "unknown output column '%s' (see flexmb run --help)", nm);
+    out->any_tau |= col->kind == FMB_COL_TAU;
+  }
+  return FMB_OK;
+}
+
+/* The hinge torques of the inputs at the plant's time and state, into d->tau. */
+static void input_torques(const fmb_model *m, fmb_data *d) {
+  memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
+  memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
+  if (d->input)
+    d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
+}
+
+fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err) {
+  if (!out->fp)
+    return FMB_OK;
+  const fmb_outputs *o;
+  fmb_status st = fmb_run_outputs(r, &o, err);
+  if (st != FMB_OK)
+    return st;
+  int tau_done = 0;
+  fmb_csv_row row;
+  fmb_csv_row_begin(&row, out->fp);
+  for (int c = 0; c < out->ncols; c++) {
+    const fmb_run_col *col = &out->cols[c];
+    double v;
+    if (r->hooks->value && r->hooks->value(r, col, &v, r->user)) {
+    } else if (col->kind == FMB_COL_TAU) {
+      if (!tau_done)
+        input_torques(r->m, r->d), tau_done = 1;
+      v = r->d->tau[col->idx];
+    } else {
+      v = fmb_column_value(r->m, r->d, o, col->kind, col->idx);
+    }
+    fmb_csv_row_put(&row, v);
+  }
+  fmb_csv_row_end(&row);
+  if (ferror(out->fp))
+    return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL, "error writing the CSV file");
+  r->rep->rows++;
+  return FMB_OK;
+}
+
+/* OUT.csv -> OUT.summary.json (OUT.summary.json beside any other name). */
+static void summary_path(const char *csv, char *buf, size_t n) {
+  size_t len = strlen(csv);
+  if (len > 4 && !strcmp(csv + len - 4, ".csv"))
+    len -= 4;
+  snprintf(buf, n, "%.*s.summary.json", (int)len, csv);
+}
+
+/* The summary JSON: the run's keys, then the client's. */
+static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *err) {
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot open the summary for writing");
+  const fmb_run_report *rep = r->rep;
+  fprintf(fp, "{\n");
+  fmb_json_str(fp, "scenario", r->base->file);
+  fmb_json_str(fp, "model", r->base->model_file);
+  fmb_json_str(fp, "kind", r->hooks->what);
+  fmb_json_str(fp, "integrator", fmb_method_name(rep->method));
+  fmb_json_num(fp, "dt_s", rep->dt);
+  fmb_json_num(fp, "t_final_s", r->tf);
+  fmb_json_bool(fp, "completed", rep->completed);
+  fmb_json_num(fp, "t_end_s", rep->t_end);
+  fmb_json_int(fp, "steps", rep->steps);
+  fmb_json_int(fp, "rhs_evals", rep->rhs_evals);
+  fmb_json_int(fp, "rows", rep->rows);
+  fmb_json_num(fp, "wall_s", rep->wall_s);
+  fmb_json_num(fp, "momentum_drift", rep->momentum_drift);
+  fmb_json_num(fp, "angular_momentum_drift", rep->angmom_drift);
+  fmb_json_num(fp, "energy_balance_drift", rep->energy_drift);
+  if (r->hooks->summary)
+    r->hooks->summary(r, fp, r->user);
+  fprintf(fp, "  \"csv\": ");
+  fmb_json_write_string(fp, rep->out_path);
+  fprintf(fp, "\n}\n");
+  if (fclose(fp) != 0)
+    return fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "error writing the summary");
+  return FMB_OK;
+}
+
+/* A completed run: the ".partial" renamed into place and the summary written; a failed one
+ * keeps the ".partial" and says so (with its summary as ".summary.json.partial"). */
+fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st, fmb_error *err) {
+  fmb_run_report *rep = r->rep;
+  if (out->fp && fclose(out->fp) != 0 && st == FMB_OK)
+    st = fmb_errorf(err, FMB_ERR_IO, rep->out_path, 0, NULL, "error writing the CSV file");
+  int had_csv = out->fp != NULL;
+  out->fp = NULL;
+  if (st == FMB_OK && out->csv_path) {
+    if (rename(rep->out_path, out->csv_path) != 0)
+      st = fmb_errorf(err, FMB_ERR_IO, out->csv_path, 0, NULL, "cannot rename '%s' to '%s'",
+                      rep->out_path, out->csv_path);
+    else
+      fmb_copy_bounded(rep->out_path, sizeof rep->out_path, out->csv_path);
+  }
+  rep->completed = st == FMB_OK;
+  if (had_csv) {
+    char *js = rep->summary_path;
+    size_t jsz = sizeof rep->summary_path;
+    summary_path(out->csv_path, js, jsz);
+    if (st != FMB_OK) {
+      fmb_error_append(err,
+                       "; %s stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",
+                       r->hooks->what, rep->t_end, r->tf, rep->rows, rep->out_path);
+      strncat(js, ".partial", jsz - strlen(js) - 1);
+      fmb_error keep = *err;
+      write_summary(r, js, &keep); /* best effort: the run's own error stays */
+    } else {
+      st = write_summary(r, js, err);
+    }
+  }
+  free(out->names);
+  free(out->cols);
+  return st;
+}

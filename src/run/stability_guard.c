@@ -1,0 +1,97 @@
+/* The stability guard of the fixed-step integrators. Explicit RK4 and Gill are stable for
+ * |lambda| dt below about 2.8 on the imaginary axis; an undamped vibration of frequency
+ * omega has lambda = +-i omega, so omega dt must stay below that (opt->max_omega_dt, 2.5 by
+ * default). On a free-floating base a wing vibrates against the rest of the system, so the
+ * coupled system's highest frequency is higher than the highest cantilever mode (25 % higher
+ * for 5 modes per wing, docs/verification.md): the guard checks both. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/model_internal.h"
+#include "run/stability_guard.h"
+#include "util/errors.h"
+
+/* LAPACK: generalized symmetric-definite eigenproblem A x = lambda B x */
+void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
+            const int *lda, double *b, const int *ldb, double *w, double *work, const int *lwork,
+            int *info);
+
+/* Largest eigenvalue of K x = lambda Z x (both ny x ny, overwritten); 0 if LAPACK fails. */
+static double largest_generalized_eigenvalue(int ny, double *K, double *Z, double *lam) {
+  int itype = 1, info = 0, lwork = -1;
+  double wq;
+  dsygv_(&itype, "N", "U", &ny, K, &ny, Z, &ny, lam, &wq, &lwork, &info);
+  lwork = (int)wq;
+  double *work = info == 0 ? malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1)) : NULL;
+  double top = 0;
+  if (work)
+    dsygv_(&itype, "N", "U", &ny, K, &ny, Z, &ny, lam, work, &lwork, &info);
+  if (work && info == 0)
+    top = lam[ny - 1];
+  free(work);
+  return top;
+}
+
+fmb_status fmb_coupled_omega_max(const fmb_model *m, const fmb_options *opt, const double *state,
+                                 double *omega_max, fmb_error *err) {
+  int ny = m->ny, nmodes = 0;
+  *omega_max = 0;
+  for (int b = 0; b < m->n; b++)
+    nmodes += m->body[b].nmodes;
+  if (nmodes == 0)
+    return FMB_OK;
+  size_t nn = (size_t)ny * (size_t)ny;
+  double *K = calloc(2 * nn + (size_t)ny, sizeof(double));
+  fmb_data *d = fmb_data_create(m, opt, err);
+  if (!K || !d) {
+    free(K);
+    fmb_data_free(d);
+    return d ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory") : err->status;
+  }
+  double *Z = K + nn, *lam = Z + nn;
+  fmb_status st = fmb_mass_matrix(m, d, 0.0, state, err);
+  if (st == FMB_OK) {
+    memcpy(Z, fmb_data_Z(d), sizeof(double) * nn);
+    for (int b = 0; b < m->n; b++) {
+      int a0 = m->hinge[b].yoff + fmb_model_hinge_ny(m, b) - m->body[b].nmodes;
+      for (int k = 0; k < m->body[b].nmodes; k++)
+        K[(size_t)(a0 + k) * (size_t)ny + (size_t)(a0 + k)] =
+            m->body[b].omega[k] * m->body[b].omega[k];
+    }
+    *omega_max = sqrt(fmax(largest_generalized_eigenvalue(ny, K, Z, lam), 0.0));
+  }
+  free(K);
+  fmb_data_free(d);
+  return st;
+}
+
+fmb_status fmb_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
+                               double dt, const char *file, fmb_error *err) {
+  double lim = opt->max_omega_dt;
+  for (int b = 0; b < m->n; b++)
+    for (int k = 0; k < m->body[b].nmodes; k++) {
+      double w = m->body[b].omega[k];
+      if (w * dt > lim)
+        return fmb_errorf(err, FMB_ERR_INPUT, file, 0, m->body[b].name,
+                          "dt = %g s is too large for mode %d of %s (%.4g Hz): omega*dt = %.3g "
+                          "exceeds %.3g, where the explicit integrator goes unstable; use dt <= "
+                          "%.3g s (the highest mode of the model, %.4g Hz) or fewer modes",
+                          dt, k + 1, m->body[b].name, w / (2 * M_PI), w * dt, lim,
+                          lim / m->omega_max, m->omega_max / (2 * M_PI));
+    }
+  if (!(m->omega_max > 0))
+    return FMB_OK;
+  double wc;
+  fmb_status st = fmb_coupled_omega_max(m, opt, state, &wc, err);
+  if (st != FMB_OK)
+    return st;
+  if (wc * dt > lim)
+    return fmb_errorf(err, FMB_ERR_INPUT, file, 0, "dt",
+                      "dt = %g s is too large for the highest vibration of the coupled system "
+                      "(%.4g Hz at the initial state; the highest cantilever mode is %.4g Hz): "
+                      "omega*dt = %.3g exceeds %.3g, where the explicit integrator goes "
+                      "unstable; use dt <= %.3g s or fewer modes",
+                      dt, wc / (2 * M_PI), m->omega_max / (2 * M_PI), wc * dt, lim, lim / wc);
+  return FMB_OK;
+}
