@@ -92,6 +92,8 @@ set(FLEXMB_SOURCES
   src/mission/planner.c
   # capture
   src/capture/capture.c
+  src/capture/capture_file.c
+  src/capture/capture_phase.c
   src/capture/capture_run.c
 )
 add_library(flexmb ${FLEXMB_SOURCES})

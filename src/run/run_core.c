@@ -83,8 +83,6 @@ static fmb_status integrator_setup(fmb_run *r, fmb_error *err) {
   fmb_stepper_free(r->stp);
   fmb_sun_free(r->sun);
   r->stp = NULL, r->sun = NULL;
-  if (r->hooks->advance)
-    return FMB_OK;
   if (FMB_METHOD_IS_SUNDIALS(r->method)) {
     r->sun = fmb_sun_create(r->method, r->m, r->d, r->rtol, r->atol, r->tf, err);
     if (!r->sun && !err->file[0])
@@ -96,22 +94,26 @@ static fmb_status integrator_setup(fmb_run *r, fmb_error *err) {
                 : fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "cannot create the integrator");
 }
 
+fmb_status fmb_run_integrate_to(fmb_run *r, double t_next, fmb_error *err) {
+  fmb_status st = r->sun ? fmb_sun_advance(r->sun, t_next, err)
+                         : fmb_step(r->m, r->d, r->stp, t_next - r->d->t, err);
+  if (st == FMB_OK)
+    r->d->t = t_next;
+  return st;
+}
+
+void fmb_run_energy_removed(fmb_run *r, double energy) {
+  r->books.lost += energy;
+}
+
 /* Advance to sample k: t_k = k dt, the last one t_final exactly. */
 static fmb_status advance(fmb_run *r, long k, fmb_error *err) {
   double t_next = (k == r->nsteps) ? r->tf : (double)k * r->dt;
-  fmb_status st;
-  if (r->hooks->advance)
-    st = r->hooks->advance(r, t_next, r->user, err);
-  else if (r->sun)
-    st = fmb_sun_advance(r->sun, t_next, err);
-  else
-    st = fmb_step(r->m, r->d, r->stp, t_next - r->d->t, err);
-  if (st != FMB_OK)
-    return st;
-  if (!r->hooks->advance)
-    r->d->t = t_next;
-  r->rep->steps++;
-  return FMB_OK;
+  fmb_status st = r->hooks->advance ? r->hooks->advance(r, t_next, r->user, err)
+                                    : fmb_run_integrate_to(r, t_next, err);
+  if (st == FMB_OK)
+    r->rep->steps++;
+  return st;
 }
 
 fmb_status fmb_run_switch_model(fmb_run *r, const fmb_model *m, fmb_data *d, fmb_error *err) {

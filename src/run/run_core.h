@@ -92,6 +92,12 @@ const fmb_options *fmb_run_path_options(const fmb_run *r);
 /* The outputs at the current sample (evaluated when the run needs them; a hook that reads
  * them in after_sample gets them evaluated). */
 fmb_status fmb_run_outputs(fmb_run *r, const fmb_outputs **o, fmb_error *err);
+/* The run's integrator from the plant's time to t_next (the default advance; a client's
+ * advance may wrap it). */
+fmb_status fmb_run_integrate_to(fmb_run *r, double t_next, fmb_error *err);
+/* An event took energy out of the system (an impulsive capture): the work-energy balance
+ * counts it from now on. */
+void fmb_run_energy_removed(fmb_run *r, double energy);
 /* Use another plant from now on (a client's own data, e.g. a control loop's). */
 void fmb_run_use_data(fmb_run *r, fmb_data *d);
 /* Switch to another model and its data (the capture event): the columns are resolved again

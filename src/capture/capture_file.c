@@ -1,0 +1,531 @@
+/* Capture scenarios (docs/file_formats.md, "Capture scenarios"): the reader. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "capture/capture_internal.h"
+#include "engine/model_internal.h"
+#include "io/scenario_read.h"
+#include "io/yaml_read.h"
+#include "util/vec3.h"
+
+const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc) {
+  return sc->model;
+}
+
+void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
+  if (!sc)
+    return;
+  fmb_model_free(sc->model);
+  fmb_model_spec_free(sc->spec);
+  free(sc->state0);
+  free(sc);
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Loader
+ * ------------------------------------------------------------------------------------- */
+
+static const double pi = 3.14159265358979323846;
+
+static const char *const top_keys[] = {"format",  "version",    "model",         "t_final",
+                                       "dt",      "integrator", "output_every",  "initial",
+                                       "gripper", "target",     "capture",       "geometry",
+                                       "contact", "clearance",  "joint_control", NULL};
+
+/* A number (count 0) or a vector of count numbers; absent: an error if required, else out
+ * is left as it is. */
+static fmb_status get_values(const fmb_yaml *y, struct fy_node *map, const char *where,
+                             const char *key, int required, int count, double *out) {
+  int line;
+  struct fy_node *n = fmb_yaml_get(map, key, &line);
+  if (!n)
+    return required ? fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(map, 1), where,
+                                    "missing required field '%s'", key)
+                    : FMB_OK;
+  return count ? fmb_yaml_vec(y, n, line, where, key, count, out)
+               : fmb_yaml_number(y, n, line, where, key, out);
+}
+
+static fmb_status get_num(const fmb_yaml *y, struct fy_node *map, const char *where,
+                          const char *key, int required, double *out) {
+  return get_values(y, map, where, key, required, 0, out);
+}
+
+static fmb_status get_vec(const fmb_yaml *y, struct fy_node *map, const char *where,
+                          const char *key, int required, double *out) {
+  return get_values(y, map, where, key, required, 3, out);
+}
+
+static fmb_status get_str(const fmb_yaml *y, struct fy_node *map, const char *where,
+                          const char *key, char *buf, size_t sz) {
+  int line;
+  struct fy_node *n;
+  fmb_status st = fmb_yaml_require(y, map, fmb_yaml_line(map, 1), where, key, &n, &line);
+  return st ? st : fmb_yaml_string(y, n, line, where, key, buf, sz);
+}
+
+/* rot: E | P1 | P2 | [9 numbers, row-major] | {euler_deg: [a, b, g]} (x-y-z, eq. 29) */
+static fmb_status get_rot(const fmb_yaml *y, struct fy_node *map, const char *where,
+                          const char *key, double R[9]) {
+  int line;
+  m3_identity(R);
+  struct fy_node *n = fmb_yaml_get(map, key, &line);
+  if (!n)
+    return FMB_OK;
+  static const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0}, P2[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
+  if (fy_node_is_scalar(n)) {
+    char b[8];
+    fmb_status st = fmb_yaml_string(y, n, line, where, key, b, sizeof b);
+    if (st)
+      return st;
+    if (!strcmp(b, "E"))
+      return FMB_OK;
+    if (!strcmp(b, "P1") || !strcmp(b, "P2")) {
+      memcpy(R, b[1] == '1' ? P1 : P2, sizeof P1);
+      return FMB_OK;
+    }
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "%s must be E, P1, P2, 9 numbers or {euler_deg: [...]}", key);
+  }
+  if (fy_node_is_sequence(n))
+    return fmb_yaml_vec(y, n, line, where, key, 9, R);
+  double e[3];
+  struct fy_node *en = fmb_yaml_get(n, "euler_deg", &line);
+  if (!en)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "%s must be E, P1, P2, 9 numbers or {euler_deg: [...]}", key);
+  fmb_status st = fmb_yaml_vec(y, en, line, where, "euler_deg", 3, e);
+  if (st)
+    return st;
+  for (int k = 0; k < 3; k++)
+    e[k] *= pi / 180;
+  fmb_euler_xyz_to_matrix(e, R);
+  return FMB_OK;
+}
+
+/* frame with z along u */
+static void frame_z(const double u[3], double R[9]) {
+  double z[3], x[3], yv[3], t[3] = {1, 0, 0};
+  v3_copy(z, u);
+  if (fabs(z[0]) > 0.8)
+    v3_set(t, 0, 1, 0);
+  v3_cross(x, t, z);
+  v3_scale(x, x, 1.0 / sqrt(v3_dot(x, x)));
+  v3_cross(yv, z, x);
+  for (int i = 0; i < 3; i++) {
+    R[3 * i] = x[i];
+    R[3 * i + 1] = yv[i];
+    R[3 * i + 2] = z[i];
+  }
+}
+
+static const char *const shape_keys[] = {"name", "body",   "shape",      "pos",    "rot",
+                                         "half", "radius", "top_radius", "length", "from",
+                                         "to",   "points", NULL};
+
+static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
+                             fmb_capture_scenario *sc, int i) {
+  char where[48], kind[16];
+  snprintf(where, sizeof where, "geometry[%d]", i);
+  fmb_shape *s = &sc->shapes[i];
+  memset(s, 0, sizeof *s);
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, n, line, where, "a shape")) ||
+      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), where, shape_keys)) ||
+      (st = get_str(y, n, where, "name", s->name, sizeof s->name)) ||
+      (st = get_str(y, n, where, "body", sc->shape_body[i], FMB_NAME_MAX)) ||
+      (st = get_str(y, n, where, "shape", kind, sizeof kind)))
+    return st;
+  line = fmb_yaml_line(n, line);
+  if (fmb_capture_body_or_b0(sc->model, sc->shape_body[i]) < 0 && strcmp(sc->shape_body[i], "B0"))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "no body '%s' in the model",
+                         sc->shape_body[i]);
+  for (int k = 0; k < i; k++)
+    if (!strcmp(sc->shapes[k].name, s->name))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "shape name '%s' is used twice", s->name);
+  int kk = fmb_shape_kind_parse(kind);
+  if (kk < 0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "unknown shape '%s' (sphere, box, capsule, cylinder, cone, hull)", kind);
+  s->kind = (fmb_shape_kind)kk;
+  if ((st = get_vec(y, n, where, "pos", 0, s->pos)) || (st = get_rot(y, n, where, "rot", s->R)))
+    return st;
+  int fl;
+  struct fy_node *from = fmb_yaml_get(n, "from", &fl);
+  switch (s->kind) {
+  case FMB_SHAPE_SPHERE:
+    st = get_num(y, n, where, "radius", 1, &s->radius);
+    break;
+  case FMB_SHAPE_BOX:
+    st = get_vec(y, n, where, "half", 1, s->half);
+    break;
+  case FMB_SHAPE_CAPSULE:
+  case FMB_SHAPE_CYLINDER:
+  case FMB_SHAPE_CONE:
+    if ((st = get_num(y, n, where, "radius", 1, &s->radius)))
+      return st;
+    if (s->kind == FMB_SHAPE_CONE && (st = get_num(y, n, where, "top_radius", 0, &s->radius2)))
+      return st;
+    if (from) { /* axis from 'from' (cone: base) to 'to' (cone: top), body frame */
+      double a[3], b[3], u[3];
+      if ((st = get_vec(y, n, where, "from", 1, a)) || (st = get_vec(y, n, where, "to", 1, b)))
+        return st;
+      v3_sub(u, b, a);
+      double L = sqrt(v3_dot(u, u));
+      if (!(L > 0))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, fl, where, "'from' and 'to' coincide");
+      v3_scale(u, u, 1.0 / L);
+      frame_z(u, s->R);
+      for (int k = 0; k < 3; k++)
+        s->pos[k] = 0.5 * (a[k] + b[k]);
+      s->half_length = 0.5 * L;
+    } else {
+      double L = 0;
+      if ((st = get_num(y, n, where, "length", 1, &L)))
+        return st;
+      s->half_length = 0.5 * L;
+    }
+    break;
+  case FMB_SHAPE_HULL: {
+    int pl, cnt;
+    struct fy_node *pts = fmb_yaml_get(n, "points", &pl);
+    if (!pts)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "missing required field 'points'");
+    if ((st = fmb_yaml_seq(y, pts, pl, where, "points", &cnt)))
+      return st;
+    if (cnt < 1 || cnt > FMB_HULL_MAX_POINTS)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, where, "a hull needs 1 to %d points, got %d",
+                           FMB_HULL_MAX_POINTS, cnt);
+    s->n_points = cnt;
+    for (int k = 0; k < cnt && !st; k++)
+      st = fmb_yaml_vec(y, fmb_yaml_item(pts, k), pl, where, "points[]", 3, s->points[k]);
+    break;
+  }
+  }
+  if (st)
+    return st;
+  fmb_error e2;
+  if (fmb_shape_validate(s, &e2) != FMB_OK)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: %s", s->name, e2.msg);
+  return FMB_OK;
+}
+
+static int find_shape(const fmb_capture_scenario *sc, const char *name) {
+  for (int i = 0; i < sc->n_shapes; i++)
+    if (!strcmp(sc->shapes[i].name, name))
+      return i;
+  return -1;
+}
+
+/* A list of body or shape names into a shape set (marks[]). */
+static fmb_status read_group(const fmb_yaml *y, struct fy_node *map, const char *key,
+                             const fmb_capture_scenario *sc, char *marks) {
+  int line, cnt;
+  struct fy_node *n;
+  fmb_status st = fmb_yaml_require(y, map, fmb_yaml_line(map, 1), "clearance", key, &n, &line);
+  if (st || (st = fmb_yaml_seq(y, n, line, "clearance", key, &cnt)))
+    return st;
+  for (int i = 0; i < cnt; i++) {
+    char nm[FMB_NAME_MAX];
+    if ((st = fmb_yaml_string(y, fmb_yaml_item(n, i), line, "clearance", key, nm, sizeof nm)))
+      return st;
+    int hit = 0;
+    for (int s = 0; s < sc->n_shapes; s++)
+      if (!strcmp(sc->shapes[s].name, nm) || !strcmp(sc->shape_body[s], nm))
+        marks[s] = 1, hit = 1;
+    if (!hit)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
+                           "'%s' names no shape and no body with a shape", nm);
+  }
+  return FMB_OK;
+}
+
+static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
+                               fmb_capture_scenario *sc) {
+  const fmb_model *m = sc->model;
+  int ny = fmb_model_ny(m);
+  fmb_status st = fmb_yaml_map(y, map, line, "", "initial");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while (!st && (p = fy_node_mapping_iterate(map, &it))) {
+    struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
+    int kline = fmb_yaml_line(k, line);
+    char key[FMB_NAME_MAX + 8], name[FMB_NAME_MAX + 8];
+    if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
+      break;
+    int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
+    if (iy < 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
+                           "unknown coordinate or rate '%s' of model %s", name, fmb_model_name(m));
+    double val;
+    if ((st = fmb_yaml_number(y, v, kline, "initial", key, &val)))
+      break;
+    sc->state0[rate * ny + iy] = deg ? val * pi / 180 : val;
+  }
+  return st;
+}
+
+static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capture_scenario *sc) {
+  fmb_status st;
+  struct fy_node *n, *t;
+  int line;
+  const fmb_model *m = sc->model;
+  /* gripper */
+  if ((st = fmb_yaml_require(y, root, 1, "", "gripper", &n, &line)) ||
+      (st = fmb_yaml_map(y, n, line, "", "gripper")) ||
+      (st = get_str(y, n, "gripper", "body", sc->gripper_body, FMB_NAME_MAX)) ||
+      (st = get_vec(y, n, "gripper", "pos", 1, sc->grip_pos)) ||
+      (st = get_rot(y, n, "gripper", "rot", sc->grip_R)))
+    return st;
+  if (fmb_model_find_body(m, sc->gripper_body) < 0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "gripper", "no body '%s'", sc->gripper_body);
+  /* target */
+  if ((st = fmb_yaml_require(y, root, 1, "", "target", &t, &line)) ||
+      (st = fmb_yaml_map(y, t, line, "", "target")) ||
+      (st = get_str(y, t, "target", "body", sc->target_body, FMB_NAME_MAX)))
+    return st;
+  int tb = fmb_model_find_body(m, sc->target_body);
+  if (tb < 0 || fmb_model_hinge_type(m, tb) != FMB_HINGE_FREE)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "target",
+                         "target body '%s' must be a body on a free hinge", sc->target_body);
+  struct fy_node *g;
+  int gl;
+  if ((st = fmb_yaml_require(y, t, line, "target", "grasp", &g, &gl)) ||
+      (st = get_vec(y, g, "target.grasp", "pos", 1, sc->grasp_pos)) ||
+      (st = get_rot(y, g, "target.grasp", "rot", sc->grasp_R)))
+    return st;
+  /* initial target pose from the grasp frame's offset in the gripper frame */
+  double off[3] = {0, 0, 0}, eul[3] = {0, 0, 0}, vel[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+  struct fy_node *s0 = fmb_yaml_get(t, "start", &gl);
+  if (s0 && ((st = get_vec(y, s0, "target.start", "offset", 1, off)) ||
+             (st = get_vec(y, s0, "target.start", "euler_deg", 0, eul))))
+    return st;
+  if ((st = get_vec(y, t, "target", "velocity", 0, vel)) ||
+      (st = get_vec(y, t, "target", "angular_velocity_deg", 0, w)))
+    return st;
+  {
+    fmb_data *d = fmb_data_create(m, &sc->options, y->err);
+    if (!d)
+      return y->err->status;
+    memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)m->nstate);
+    fmb_outputs o;
+    st = fmb_outputs_eval(m, d, &o, y->err);
+    if (!st) {
+      double rb[3], Ab[9], rG[3], AG[9], rN[3], AN[9], AT[9], rT[3], Re[9], tmp[3];
+      fmb_data_body_pose(d, fmb_model_find_body(m, sc->gripper_body), rb, Ab);
+      m3_mul(AG, Ab, sc->grip_R);
+      m3_mulv(tmp, Ab, sc->grip_pos);
+      v3_add(rG, rb, tmp);
+      m3_mulv(tmp, AG, off);
+      v3_add(rN, rG, tmp);
+      for (int k = 0; k < 3; k++)
+        eul[k] *= pi / 180, w[k] *= pi / 180;
+      fmb_euler_xyz_to_matrix(eul, Re);
+      m3_mul(AN, AG, Re);
+      m3_mul_bt(AT, AN, sc->grasp_R);
+      m3_mulv(tmp, AT, sc->grasp_pos);
+      v3_sub(rT, rN, tmp);
+      double vT[3], wT[3], q[6], qd[6];
+      m3_mulv(vT, AN, vel); /* velocity in the grasp frame's axes at t = 0 */
+      m3_mulv(wT, AT, w);   /* angular velocity in the target frame */
+      fmb_free_hinge_coords(rT, AT, vT, wT, NULL, q, qd);
+      int it = m->hinge[tb].yoff;
+      for (int k = 0; k < 6; k++) {
+        sc->state0[it + k] = q[k];
+        sc->state0[m->ny + it + k] = qd[k];
+      }
+    }
+    fmb_data_free(d);
+    if (st)
+      return st;
+  }
+  /* capture box */
+  if ((st = fmb_yaml_require(y, root, 1, "", "capture", &n, &line)) ||
+      (st = get_vec(y, n, "capture", "box", 1, sc->box)))
+    return st;
+  sc->max_angle = 10;
+  if ((st = get_num(y, n, "capture", "max_angle_deg", 0, &sc->max_angle)))
+    return st;
+  sc->max_angle *= pi / 180;
+  for (int k = 0; k < 3; k++)
+    if (!(sc->box[k] > 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "capture", "box half extents must be > 0");
+  return FMB_OK;
+}
+
+static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capture_scenario *sc) {
+  int line;
+  fmb_status st;
+  fmb_contact_law_default(&sc->law);
+  fmb_ccd_options_default(&sc->ccd);
+  struct fy_node *c = fmb_yaml_get(root, "contact", &line);
+  if (c) {
+    static const char *const keys[] = {"pairs",         "law",     "stiffness",
+                                       "exponent",      "damping", "friction",
+                                       "slip_velocity", "method",  NULL};
+    if ((st = fmb_yaml_map(y, c, line, "", "contact")) ||
+        (st = fmb_yaml_check_keys(y, c, fmb_yaml_line(c, line), "contact", keys)))
+      return st;
+    int pl, cnt;
+    struct fy_node *pairs = fmb_yaml_get(c, "pairs", &pl);
+    if (pairs) {
+      if ((st = fmb_yaml_seq(y, pairs, pl, "contact", "pairs", &cnt)))
+        return st;
+      if (cnt > CAP_MAX_PAIRS)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "at most %d pairs", CAP_MAX_PAIRS);
+      for (int i = 0; i < cnt; i++) {
+        struct fy_node *pr = fmb_yaml_item(pairs, i);
+        int n2;
+        if ((st = fmb_yaml_seq(y, pr, pl, "contact", "pairs[]", &n2)))
+          return st;
+        if (n2 != 2)
+          return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "a pair names two shapes");
+        for (int k = 0; k < 2; k++) {
+          char nm[FMB_NAME_MAX];
+          if ((st = fmb_yaml_string(y, fmb_yaml_item(pr, k), pl, "contact", "pairs[]", nm,
+                                    sizeof nm)))
+            return st;
+          if ((sc->pair[i][k] = find_shape(sc, nm)) < 0)
+            return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "no shape '%s' in geometry", nm);
+        }
+      }
+      sc->n_pairs = cnt;
+    }
+    char law[32] = "hunt_crossley", meth[16] = "mpr";
+    struct fy_node *ln = fmb_yaml_get(c, "law", &pl);
+    if (ln && (st = fmb_yaml_string(y, ln, pl, "contact", "law", law, sizeof law)))
+      return st;
+    if (!strcmp(law, "spring_damper"))
+      sc->law.kind = FMB_CONTACT_SPRING_DAMPER, sc->law.exponent = 1;
+    else if (strcmp(law, "hunt_crossley"))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact",
+                           "law must be hunt_crossley or spring_damper, got '%s'", law);
+    ln = fmb_yaml_get(c, "method", &pl);
+    if (ln && (st = fmb_yaml_string(y, ln, pl, "contact", "method", meth, sizeof meth)))
+      return st;
+    if (!strcmp(meth, "gjk_epa"))
+      sc->ccd.method = FMB_CCD_GJK_EPA;
+    else if (strcmp(meth, "mpr"))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "method must be mpr or gjk_epa");
+    if ((st = get_num(y, c, "contact", "stiffness", 0, &sc->law.stiffness)) ||
+        (st = get_num(y, c, "contact", "exponent", 0, &sc->law.exponent)) ||
+        (st = get_num(y, c, "contact", "damping", 0, &sc->law.damping)) ||
+        (st = get_num(y, c, "contact", "friction", 0, &sc->law.friction)) ||
+        (st = get_num(y, c, "contact", "slip_velocity", 0, &sc->law.slip_velocity)))
+      return st;
+    fmb_error e2;
+    if (fmb_contact_law_validate(&sc->law, &e2))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "contact", "%s", e2.msg);
+  }
+  struct fy_node *cl = fmb_yaml_get(root, "clearance", &line);
+  if (cl) {
+    char ma[CAP_MAX_SHAPES] = {0}, mb[CAP_MAX_SHAPES] = {0};
+    if ((st = read_group(y, cl, "a", sc, ma)) || (st = read_group(y, cl, "b", sc, mb)) ||
+        (st = get_num(y, cl, "clearance", "warn_distance", 0, &sc->warn_distance)))
+      return st;
+    for (int i = 0; i < sc->n_shapes; i++)
+      for (int j = 0; j < sc->n_shapes; j++)
+        if (ma[i] && mb[j] && i != j && sc->n_clear < CAP_MAX_CLEAR) {
+          sc->clear[sc->n_clear][0] = i;
+          sc->clear[sc->n_clear][1] = j;
+          sc->n_clear++;
+        }
+  }
+  return FMB_OK;
+}
+
+static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_capture_scenario *sc = obj;
+  fmb_status st;
+  struct fy_node *n;
+  int line;
+  snprintf(sc->file, sizeof sc->file, "%s", y->file);
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)) ||
+      (st = fmb_yaml_header(y, root, "flexmb-capture")))
+    return st;
+  if ((st = fmb_scenario_model_path(y, root, sc->model_file, sizeof sc->model_file, &line)))
+    return st;
+  if (!(sc->spec = fmb_model_spec_load(sc->model_file, y->err)) ||
+      !(sc->model = fmb_model_compile(sc->spec, y->err)))
+    return y->err->status;
+  const fmb_model *m = sc->model;
+  if ((st = get_num(y, root, "", "t_final", 1, &sc->t_final)) ||
+      (st = get_num(y, root, "", "dt", 1, &sc->dt)))
+    return st;
+  if (!(sc->t_final > 0) || !(sc->dt > 0) || sc->dt > sc->t_final)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, 1, "", "need t_final > 0 and 0 < dt <= t_final");
+  sc->output_every = 1;
+  double ev = 1;
+  if ((st = get_num(y, root, "", "output_every", 0, &ev)))
+    return st;
+  if (!(ev >= 1) || ev != floor(ev))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, 1, "", "output_every must be an integer >= 1");
+  sc->output_every = (int)ev;
+  sc->method = FMB_METHOD_GILL;
+  if ((n = fmb_yaml_get(root, "integrator", &line))) {
+    char b[16];
+    if ((st = fmb_yaml_string(y, n, line, "", "integrator", b, sizeof b)))
+      return st;
+    if (!strcmp(b, "rk4"))
+      sc->method = FMB_METHOD_RK4;
+    else if (strcmp(b, "gill"))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be gill or rk4");
+  }
+  fmb_options_default(&sc->options);
+  sc->state0 = calloc((size_t)m->nstate, sizeof(double));
+  if (!sc->state0)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
+  if ((n = fmb_yaml_get(root, "initial", &line)) && (st = read_initial(y, n, line, sc)))
+    return st;
+  /* joint control: tau = -kp (q - q0) - kd dq about the initial angles */
+  if ((n = fmb_yaml_get(root, "joint_control", &line))) {
+    int cl, cnt;
+    struct fy_node *cs;
+    if ((st = fmb_yaml_require(y, n, line, "joint_control", "coords", &cs, &cl)) ||
+        (st = fmb_yaml_seq(y, cs, cl, "joint_control", "coords", &cnt)) ||
+        (st = get_num(y, n, "joint_control", "kp", 1, &sc->kp)) ||
+        (st = get_num(y, n, "joint_control", "kd", 1, &sc->kd)))
+      return st;
+    if (cnt > CAP_MAX_CTRL)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "joint_control", "too many coordinates");
+    for (int i = 0; i < cnt; i++) {
+      if ((st = fmb_yaml_string(y, fmb_yaml_item(cs, i), cl, "joint_control", "coords",
+                                sc->ctrl_name[i], FMB_NAME_MAX)))
+        return st;
+      int iy = fmb_model_find_coord(m, sc->ctrl_name[i]);
+      int h = iy >= 0 ? fmb_model_find_hinge(m, sc->ctrl_name[i]) : -1;
+      if (h < 0 || fmb_model_hinge_type(m, h) != FMB_HINGE_REVOLUTE ||
+          fmb_model_hinge_yoff(m, h) != iy)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "joint_control",
+                             "'%s' is not the coordinate of a revolute hinge", sc->ctrl_name[i]);
+      sc->ctrl_ref[i] = sc->state0[iy];
+    }
+    sc->n_ctrl = cnt;
+  }
+  if ((n = fmb_yaml_get(root, "geometry", &line))) {
+    int cnt;
+    if ((st = fmb_yaml_seq(y, n, line, "", "geometry", &cnt)))
+      return st;
+    if (cnt > CAP_MAX_SHAPES)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "at most %d shapes", CAP_MAX_SHAPES);
+    for (int i = 0; i < cnt; i++) {
+      if ((st = read_shape(y, fmb_yaml_item(n, i), line, sc, i)))
+        return st;
+      sc->n_shapes = i + 1;
+    }
+  }
+  if ((st = read_capture(y, root, sc)))
+    return st;
+  return read_contact(y, root, sc);
+}
+
+static void capture_scenario_destroy(void *sc) {
+  fmb_capture_scenario_free(sc);
+}
+
+fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err) {
+  return fmb_yaml_load(path, err, "capture scenario", sizeof(fmb_capture_scenario), read_file,
+                       capture_scenario_destroy);
+}

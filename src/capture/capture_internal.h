@@ -1,0 +1,79 @@
+/* The capture's parts (internal to src/capture/): the scenario as read, and the phase of the
+ * run (the model in use and where each shape sits on it). */
+#ifndef FLEXMB_CAPTURE_CAPTURE_INTERNAL_H
+#define FLEXMB_CAPTURE_CAPTURE_INTERNAL_H
+
+#include "flexmb/capture.h"
+
+#define CAP_MAX_CTRL 64
+#define CAP_MAX_SHAPES 64
+#define CAP_MAX_PAIRS 16
+#define CAP_MAX_CLEAR 256
+
+struct fmb_capture_scenario {
+  char file[FMB_PATH_MAX];
+  char model_file[FMB_PATH_MAX];
+  fmb_model_spec *spec;
+  fmb_model *model;
+  double t_final, dt;
+  int output_every;
+  fmb_method method;
+  fmb_options options;
+  double *state0;
+  int n_ctrl;
+  char ctrl_name[CAP_MAX_CTRL][FMB_NAME_MAX];
+  double ctrl_ref[CAP_MAX_CTRL];
+  double kp, kd;
+  char target_body[FMB_NAME_MAX], gripper_body[FMB_NAME_MAX];
+  double grip_pos[3], grip_R[9];   /* gripper frame in the gripper body's frame */
+  double grasp_pos[3], grasp_R[9]; /* grasp frame in the target body's frame */
+  double box[3], max_angle;
+  int n_shapes;
+  fmb_shape shapes[CAP_MAX_SHAPES];
+  char shape_body[CAP_MAX_SHAPES][FMB_NAME_MAX];
+  int n_pairs;
+  int pair[CAP_MAX_PAIRS][2];
+  fmb_contact_law law;
+  fmb_ccd_options ccd;
+  int n_clear;
+  int clear[CAP_MAX_CLEAR][2];
+  double warn_distance;
+};
+
+/* A body of m by name, -1 for "B0" (the inertial frame). */
+int fmb_capture_body_or_b0(const fmb_model *m, const char *name);
+
+/* Phase-dependent state of the run: the model in use and where each shape sits. */
+typedef struct fmb_capture_phase {
+  const fmb_capture_scenario *sc;
+  const fmb_model *m;
+  fmb_data *d;
+  int post;                       /* 0 before capture, 1 after */
+  int shape_body[CAP_MAX_SHAPES]; /* body of each shape in the current model, -1 = B0 */
+  double shape_off_R[CAP_MAX_SHAPES][9], shape_off_p[CAP_MAX_SHAPES][3]; /* body -> member */
+  fmb_shape placed_def[CAP_MAX_SHAPES]; /* shapes re-expressed in the current body frame */
+  int ctrl[CAP_MAX_CTRL];
+  fmb_contact_pair pairs[CAP_MAX_PAIRS];
+  fmb_contact_result last[CAP_MAX_PAIRS];
+  int contact_fail;
+  fmb_error contact_err;
+} fmb_capture_phase;
+
+/* fmb_input_fn of the capture: joint control about the initial angles, and before capture
+ * the contact wrenches of the pairs (user = the phase). */
+int fmb_capture_inputs(double t, const double *state, double *tau, double *wrench, void *user);
+/* Shapes, pairs and controlled coordinates in the phase's model. In the post model a shape on
+ * the target body sits on the composite: its frame is composed with the weld (Rw, pw). */
+void fmb_capture_phase_setup(fmb_capture_phase *c, const double Rw[9], const double pw[3],
+                             int post_target);
+/* Least clearance over the monitored pairs at the kinematics in c->d (*which: the pair). */
+double fmb_capture_clearance(const fmb_capture_phase *c, int *which);
+/* Gripper frame in the grasp frame: offset and rotation angle; tR, tp: the target frame in
+ * the composite after capture (NULL before). */
+void fmb_capture_grip_in_grasp(const fmb_capture_phase *c, int gbody, int tbody, const double *tR,
+                               const double *tp, double off[3], double *angle);
+/* Target free-hinge state after capture, from the composite's motion and the weld. */
+void fmb_capture_target_state(const fmb_capture_phase *c, int comp, const double Rw[9],
+                              const double pw[3], const double *ref, double q[6], double qd[6]);
+
+#endif
