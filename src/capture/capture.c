@@ -143,98 +143,116 @@ static int in_tree(const fmb_model *m, int k, int root) {
   return 0;
 }
 
-fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb_model *post,
-                                 fmb_data *dpost, const char *target_body, const char *gripper_body,
-                                 fmb_capture_report *rep, fmb_error *err) {
-  fmb_capture_report dummy;
-  if (!rep)
-    rep = &dummy;
-  memset(rep, 0, sizeof *rep);
-  int bt = fmb_model_find_body(pre, target_body);
-  int gpost = fmb_model_find_body(post, gripper_body),
-      gpre = fmb_model_find_body(pre, gripper_body);
-  if (bt < 0 || gpost < 0 || gpre < 0)
-    return fail(err, FMB_ERR_INPUT, "capture", "target or gripper body '%s' not found",
-                bt < 0 ? target_body : gripper_body);
-  int ny = post->ny, nvel = post->nvel, npre = pre->n;
-  /* --- body map and coordinate map --- */
-  int *bmap = malloc(sizeof(int) * (size_t)npre);
-  double *J = calloc((size_t)nvel * (size_t)ny, sizeof(double));
-  double *Z = calloc((size_t)ny * (size_t)ny + 1, sizeof(double));
-  double *rhs = calloc((size_t)ny + 1, sizeof(double));
-  double *x = calloc((size_t)ny + 1, sizeof(double));
-  double *P = calloc((size_t)nvel + 1, sizeof(double));
-  double *yd = calloc((size_t)ny + 1, sizeof(double));
-  double *work = calloc((size_t)ny * (size_t)ny + 4 * (size_t)ny + 1, sizeof(double));
-  int *iwork = calloc(2 * (size_t)ny + 1, sizeof(int));
-  double *Ppre = calloc((size_t)pre->nvel + 1, sizeof(double));
-  fmb_status st = FMB_OK;
-  if (!bmap || !J || !Z || !rhs || !x || !P || !yd || !work || !iwork || !Ppre) {
-    st = fail(err, FMB_ERR_NOMEM, "capture", "%s", "out of memory");
-    goto done;
-  }
-  for (int k = 0; k < npre && !st; k++) {
+/* Workspace of the impulsive map (allocated once per switch). */
+typedef struct map_ws {
+  int *bmap;   /* [n_pre] post body of each pre body */
+  double *J;   /* [nvel][ny] G = dV/dẏ of the post model */
+  double *Z;   /* [ny][ny] */
+  double *rhs; /* [ny] G^T P */
+  double *x;   /* [ny] ẏ+ */
+  double *P;   /* [nvel] pre momenta on the post bodies */
+  double *yd;  /* [ny] a unit rate */
+  double *work;
+  int *iwork;
+  double *Ppre; /* [nvel_pre] pre momenta of the pre bodies */
+} map_ws;
+
+static void map_ws_free(map_ws *w) {
+  free(w->bmap), free(w->J), free(w->Z), free(w->rhs), free(w->x), free(w->P), free(w->yd);
+  free(w->work), free(w->iwork), free(w->Ppre);
+}
+
+static fmb_status map_ws_alloc(map_ws *w, const fmb_model *pre, const fmb_model *post,
+                               fmb_error *err) {
+  size_t ny = (size_t)post->ny, nvel = (size_t)post->nvel;
+  w->bmap = malloc(sizeof(int) * (size_t)pre->n);
+  w->J = calloc(nvel * ny, sizeof(double));
+  w->Z = calloc(ny * ny + 1, sizeof(double));
+  w->rhs = calloc(ny + 1, sizeof(double));
+  w->x = calloc(ny + 1, sizeof(double));
+  w->P = calloc(nvel + 1, sizeof(double));
+  w->yd = calloc(ny + 1, sizeof(double));
+  w->work = calloc(ny * ny + 4 * ny + 1, sizeof(double));
+  w->iwork = calloc(2 * ny + 1, sizeof(int));
+  w->Ppre = calloc((size_t)pre->nvel + 1, sizeof(double));
+  if (!w->bmap || !w->J || !w->Z || !w->rhs || !w->x || !w->P || !w->yd || !w->work || !w->iwork ||
+      !w->Ppre)
+    return fail(err, FMB_ERR_NOMEM, "capture", "%s", "out of memory");
+  return FMB_OK;
+}
+
+/* Every pre body on a post body of its name; the target on the gripper's composite. */
+static fmb_status map_bodies(const fmb_model *pre, const fmb_model *post, int bt, int gpost,
+                             int *bmap, fmb_error *err) {
+  for (int k = 0; k < pre->n; k++) {
     bmap[k] = k == bt ? gpost : fmb_model_find_body(post, pre->body[k].name);
     if (bmap[k] < 0)
-      st = fail(err, FMB_ERR_INPUT, "capture", "pre-impact body '%s' is not in the post model",
-                pre->body[k].name);
-    else if (post->body[bmap[k]].nmodes != pre->body[k].nmodes && k != bt)
-      st = fail(err, FMB_ERR_INPUT, "capture", "body '%s' has different modes before and after",
-                pre->body[k].name);
+      return fail(err, FMB_ERR_INPUT, "capture", "pre-impact body '%s' is not in the post model",
+                  pre->body[k].name);
+    if (post->body[bmap[k]].nmodes != pre->body[k].nmodes && k != bt)
+      return fail(err, FMB_ERR_INPUT, "capture", "body '%s' has different modes before and after",
+                  pre->body[k].name);
   }
-  if (st)
-    goto done;
-  /* --- pre-impact momenta (kinematics and M of dpre) --- */
-  fmb_outputs opre, opost;
-  if ((st = fmb_outputs_eval(pre, dpre, &opre, err)))
-    goto done;
-  for (int k = 0; k < npre; k++)
-    body_momentum(pre, dpre, k, dpre->V + pre->body[k].voff, Ppre + pre->body[k].voff);
-  /* --- positions by name; the work accumulators carry over --- */
-  double *ypost = dpost->state;
-  for (int i = 0; i < ny && !st; i++) {
+  return FMB_OK;
+}
+
+/* Positions by name; the work accumulators and the time carry over. */
+static fmb_status map_positions(const fmb_model *pre, const fmb_data *dpre, const fmb_model *post,
+                                fmb_data *dpost, fmb_error *err) {
+  int ny = post->ny;
+  for (int i = 0; i < ny; i++) {
     int ip = fmb_model_find_coord(pre, post->coord_name[i]);
     if (ip < 0)
-      st = fail(err, FMB_ERR_INPUT, "capture", "post-impact coordinate '%s' is not in the scene",
-                post->coord_name[i]);
-    else
-      ypost[i] = dpre->state[ip];
+      return fail(err, FMB_ERR_INPUT, "capture", "post-impact coordinate '%s' is not in the scene",
+                  post->coord_name[i]);
+    dpost->state[i] = dpre->state[ip];
   }
-  if (st)
-    goto done;
   dpost->state[2 * ny] = dpre->state[2 * pre->ny];
   dpost->state[2 * ny + 1] = dpre->state[2 * pre->ny + 1];
   dpost->t = dpre->t;
-  /* --- G columns: V(y, e_i) --- */
-  for (int i = 0; i < ny && !st; i++) {
-    memset(yd, 0, sizeof(double) * (size_t)ny);
-    yd[i] = 1.0;
-    if ((st = fmb_stage_kinematics(post, dpost, ypost, yd, dpost->t, err)))
-      break;
-    for (int r = 0; r < nvel; r++)
-      J[(size_t)r * ny + i] = dpost->V[r];
+  return FMB_OK;
+}
+
+/* G column by column: V(y, e_i), the velocity kinematics with unit rates (V is linear in ẏ). */
+static fmb_status velocity_jacobian(const fmb_model *post, fmb_data *dpost, map_ws *w,
+                                    fmb_error *err) {
+  int ny = post->ny;
+  for (int i = 0; i < ny; i++) {
+    memset(w->yd, 0, sizeof(double) * (size_t)ny);
+    w->yd[i] = 1.0;
+    fmb_status st = fmb_stage_kinematics(post, dpost, dpost->state, w->yd, dpost->t, err);
+    if (st != FMB_OK)
+      return st;
+    for (int r = 0; r < post->nvel; r++)
+      w->J[(size_t)r * ny + i] = dpost->V[r];
   }
-  if (st)
-    goto done;
-  mass_matrices(post, dpost, ypost);
-  /* --- position continuity of the bodies present in both models --- */
-  for (int k = 0; k < npre; k++) {
+  return FMB_OK;
+}
+
+/* Largest pose mismatch of the bodies present in both models (the weld keeps every pose). */
+static double position_error(const fmb_model *pre, const fmb_data *dpre, const fmb_data *dpost,
+                             int bt, const int *bmap) {
+  double err = 0;
+  for (int k = 0; k < pre->n; k++) {
     if (k == bt)
       continue;
     int j = bmap[k];
-    double e = 0;
     for (int c = 0; c < 3; c++)
-      e = fmax(e, fabs(dpre->r[3 * k + c] - dpost->r[3 * j + c]));
+      err = fmax(err, fabs(dpre->r[3 * k + c] - dpost->r[3 * j + c]));
     for (int c = 0; c < 9; c++)
-      e = fmax(e, fabs(dpre->A[9 * k + c] - dpost->A[9 * j + c]));
-    rep->position_error = fmax(rep->position_error, e);
+      err = fmax(err, fabs(dpre->A[9 * k + c] - dpost->A[9 * j + c]));
   }
-  /* --- P_j: pre momenta gathered on the post bodies, shifted to their origins --- */
-  for (int k = 0; k < npre; k++) {
-    int j = bmap[k];
+  return err;
+}
+
+/* P_j: the pre momenta gathered on the post bodies, shifted to their origins. */
+static void gather_momenta(const fmb_model *pre, const fmb_data *dpre, const fmb_model *post,
+                           const fmb_data *dpost, const map_ws *w) {
+  for (int k = 0; k < pre->n; k++) {
+    int j = w->bmap[k];
     const fmb_body *bk = &pre->body[k], *bj = &post->body[j];
-    const double *pk = Ppre + bk->voff;
-    double *pj = P + bj->voff;
+    const double *pk = w->Ppre + bk->voff;
+    double *pj = w->P + bj->voff;
     if (bj->nmodes > 0) {
       for (int r = 0; r < bj->dim; r++)
         pj[r] += pk[r];
@@ -248,86 +266,92 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
       pj[3 + c] += pk[3 + c] + sh[c];
     }
   }
-  /* --- rhs = G^T P, Z = G^T M G (block diagonal M) --- */
+}
+
+/* rhs = G^T P, Z = G^T M G (block-diagonal M). */
+static void assemble_map(const fmb_model *post, const fmb_data *dpost, const map_ws *w) {
+  int ny = post->ny;
   for (int j = 0; j < post->n; j++) {
     const fmb_body *b = &post->body[j];
     const double *M = dpost->M + post->moff[j];
     for (int r = 0; r < b->dim; r++) {
-      const double *Jr = J + (size_t)(b->voff + r) * ny;
+      const double *Jr = w->J + (size_t)(b->voff + r) * ny;
       for (int i = 0; i < ny; i++)
-        rhs[i] += Jr[i] * P[b->voff + r];
+        w->rhs[i] += Jr[i] * w->P[b->voff + r];
       for (int c = 0; c < b->dim; c++) {
         double mrc = M[r * b->dim + c];
         if (mrc == 0)
           continue;
-        const double *Jc = J + (size_t)(b->voff + c) * ny;
+        const double *Jc = w->J + (size_t)(b->voff + c) * ny;
         for (int i = 0; i < ny; i++) {
           double a = mrc * Jr[i];
           if (a != 0)
             for (int l = 0; l < ny; l++)
-              Z[(size_t)i * ny + l] += a * Jc[l];
+              w->Z[(size_t)i * ny + l] += a * Jc[l];
         }
       }
     }
   }
-  int iters = 0;
-  if (fmb_solve_gauss(ny, Z, rhs, x, 1e-14, 50, work, iwork, &iters) != FMB_OK &&
-      fmb_solve_gauss(ny, Z, rhs, x, 1e-12, 50, work, iwork, &iters) != FMB_OK) {
-    st = fail(err, FMB_ERR_NUMERIC, "capture", "%s",
-              "the impulsive map's Z_post is singular or refinement did not converge");
-    goto done;
-  }
-  memcpy(dpost->state + ny, x, sizeof(double) * (size_t)ny);
-  if ((st = fmb_outputs_eval(post, dpost, &opost, err)))
-    goto done;
-  /* --- report --- */
-  v3_copy(rep->momentum_pre, opre.momentum);
-  v3_copy(rep->momentum_post, opost.momentum);
-  v3_copy(rep->angmom_pre, opre.angmom);
-  v3_copy(rep->angmom_post, opost.angmom);
+}
+
+/* Momentum, angular momentum and kinetic energy before and after. */
+static void report_conservation(const fmb_outputs *opre, const fmb_outputs *opost,
+                                fmb_capture_report *rep) {
+  v3_copy(rep->momentum_pre, opre->momentum);
+  v3_copy(rep->momentum_post, opost->momentum);
+  v3_copy(rep->angmom_pre, opre->angmom);
+  v3_copy(rep->angmom_post, opost->angmom);
   double dp[3], dl[3];
-  v3_sub(dp, opost.momentum, opre.momentum);
-  v3_sub(dl, opost.angmom, opre.angmom);
-  rep->momentum_error = norm3(dp) / fmax(fmax(norm3(opre.momentum), opre.momentum_scale), 1e-300);
-  rep->angmom_error = norm3(dl) / fmax(fmax(norm3(opre.angmom), opre.angmom_scale), 1e-300);
-  rep->energy_pre = opre.energy_kinetic;
-  rep->energy_post = opost.energy_kinetic;
-  rep->energy_lost = opre.energy_kinetic - opost.energy_kinetic;
-  /* reference point of the angular impulse: the gripper body's origin */
+  v3_sub(dp, opost->momentum, opre->momentum);
+  v3_sub(dl, opost->angmom, opre->angmom);
+  rep->momentum_error = norm3(dp) / fmax(fmax(norm3(opre->momentum), opre->momentum_scale), 1e-300);
+  rep->angmom_error = norm3(dl) / fmax(fmax(norm3(opre->angmom), opre->angmom_scale), 1e-300);
+  rep->energy_pre = opre->energy_kinetic;
+  rep->energy_post = opost->energy_kinetic;
+  rep->energy_lost = opre->energy_kinetic - opost->energy_kinetic;
+}
+
+/* Momentum of pre body k after the map: for the target, the rigid motion of the composite at
+ * the target's frame; for the others, their post body's. 0 if it has too many coordinates. */
+static int momentum_after(const fmb_model *pre, const fmb_data *dpre, const fmb_model *post,
+                          const fmb_data *dpost, int k, int bt, int j, double Pk[64]) {
+  const double *Vj = dpost->V + post->body[j].voff;
+  if (k != bt) {
+    if (post->body[j].dim > 64)
+      return 0;
+    memset(Pk, 0, sizeof(double) * 64);
+    body_momentum(post, dpost, j, Vj, Pk);
+    return 1;
+  }
+  double dr[3], wxr[3], Vk[6];
+  v3_sub(dr, dpre->r + 3 * k, dpost->r + 3 * j);
+  v3_cross(wxr, Vj + 3, dr);
+  v3_add(Vk, Vj, wxr);
+  v3_copy(Vk + 3, Vj + 3);
+  const double *M = dpre->M + pre->moff[k];
+  for (int r = 0; r < 6; r++) {
+    Pk[r] = 0;
+    for (int c = 0; c < 6; c++)
+      Pk[r] += M[r * 6 + c] * Vk[c];
+  }
+  return 1;
+}
+
+/* The impulse of the grasp on the target tree: the change of its momentum, and of its
+ * angular momentum about the gripper body's origin. */
+static void target_impulse(const fmb_model *pre, const fmb_data *dpre, const fmb_model *post,
+                           const fmb_data *dpost, int bt, int gpost, const map_ws *w,
+                           fmb_capture_report *rep) {
   double rg[3], Ag[9];
   fmb_data_body_pose(dpost, gpost, rg, Ag);
   v3_copy(rep->grasp_point, rg);
-  /* target tree: change of its momentum (impulse of the grasp on it) */
-  for (int k = 0; k < npre; k++) {
+  for (int k = 0; k < pre->n; k++) {
     if (!in_tree(pre, k, bt))
       continue;
-    const fmb_body *bk = &pre->body[k];
-    const double *pk = Ppre + bk->voff;
-    double Vk[6], Pk[6], rel[3];
-    int j = bmap[k];
-    const double *Vj = dpost->V + post->body[j].voff;
-    double Pj[64] = {0};
-    const double *pnew;
-    if (k == bt) { /* rigid motion of the composite at the target's frame */
-      double dr[3], wxr[3];
-      v3_sub(dr, dpre->r + 3 * k, dpost->r + 3 * j);
-      v3_cross(wxr, Vj + 3, dr);
-      v3_add(Vk, Vj, wxr);
-      v3_copy(Vk + 3, Vj + 3);
-      const double *M = dpre->M + pre->moff[k];
-      for (int r = 0; r < 6; r++) {
-        Pk[r] = 0;
-        for (int c = 0; c < 6; c++)
-          Pk[r] += M[r * 6 + c] * Vk[c];
-      }
-      pnew = Pk;
-    } else {
-      if (post->body[j].dim > 64)
-        continue;
-      body_momentum(post, dpost, j, Vj, Pj);
-      pnew = Pj;
-    }
-    double L0[3], L1[3];
+    const double *pk = w->Ppre + pre->body[k].voff;
+    double pnew[64], rel[3], L0[3], L1[3];
+    if (!momentum_after(pre, dpre, post, dpost, k, bt, w->bmap[k], pnew))
+      continue;
     v3_sub(rel, dpre->r + 3 * k, rg);
     v3_cross(L0, rel, pk);
     v3_cross(L1, rel, pnew);
@@ -336,16 +360,62 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
       rep->angular_impulse[c] += (L1[c] + pnew[3 + c]) - (L0[c] + pk[3 + c]);
     }
   }
-done:
-  free(bmap);
-  free(J);
-  free(Z);
-  free(rhs);
-  free(x);
-  free(P);
-  free(yd);
-  free(work);
-  free(iwork);
-  free(Ppre);
+}
+
+/* eq. (1) of flexmb/capture.h: Z_post ẏ+ = G_post^T P_pre, solved for ẏ+. */
+static fmb_status solve_map(const fmb_model *pre, fmb_data *dpre, const fmb_model *post,
+                            fmb_data *dpost, int bt, map_ws *w, fmb_capture_report *rep,
+                            fmb_error *err) {
+  int ny = post->ny;
+  for (int k = 0; k < pre->n; k++)
+    body_momentum(pre, dpre, k, dpre->V + pre->body[k].voff, w->Ppre + pre->body[k].voff);
+  fmb_status st = map_positions(pre, dpre, post, dpost, err);
+  if (st == FMB_OK)
+    st = velocity_jacobian(post, dpost, w, err);
+  if (st != FMB_OK)
+    return st;
+  mass_matrices(post, dpost, dpost->state);
+  rep->position_error = position_error(pre, dpre, dpost, bt, w->bmap);
+  gather_momenta(pre, dpre, post, dpost, w);
+  assemble_map(post, dpost, w);
+  int iters = 0;
+  if (fmb_solve_gauss(ny, w->Z, w->rhs, w->x, 1e-14, 50, w->work, w->iwork, &iters) != FMB_OK &&
+      fmb_solve_gauss(ny, w->Z, w->rhs, w->x, 1e-12, 50, w->work, w->iwork, &iters) != FMB_OK)
+    return fail(err, FMB_ERR_NUMERIC, "capture", "%s",
+                "the impulsive map's Z_post is singular or refinement did not converge");
+  memcpy(dpost->state + ny, w->x, sizeof(double) * (size_t)ny);
+  return FMB_OK;
+}
+
+fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb_model *post,
+                                 fmb_data *dpost, const char *target_body, const char *gripper_body,
+                                 fmb_capture_report *rep, fmb_error *err) {
+  fmb_capture_report dummy;
+  if (!rep)
+    rep = &dummy;
+  memset(rep, 0, sizeof *rep);
+  int bt = fmb_model_find_body(pre, target_body);
+  int gpost = fmb_model_find_body(post, gripper_body),
+      gpre = fmb_model_find_body(pre, gripper_body);
+  if (bt < 0 || gpost < 0 || gpre < 0)
+    return fail(err, FMB_ERR_INPUT, "capture", "target or gripper body '%s' not found",
+                bt < 0 ? target_body : gripper_body);
+  map_ws w = {0};
+  fmb_outputs opre, opost;
+  fmb_status st = map_ws_alloc(&w, pre, post, err);
+  if (st == FMB_OK)
+    st = map_bodies(pre, post, bt, gpost, w.bmap, err);
+  /* pre-impact momenta from the kinematics and M of dpre */
+  if (st == FMB_OK)
+    st = fmb_outputs_eval(pre, dpre, &opre, err);
+  if (st == FMB_OK)
+    st = solve_map(pre, dpre, post, dpost, bt, &w, rep, err);
+  if (st == FMB_OK)
+    st = fmb_outputs_eval(post, dpost, &opost, err);
+  if (st == FMB_OK) {
+    report_conservation(&opre, &opost, rep);
+    target_impulse(pre, dpre, post, dpost, bt, gpost, &w, rep);
+  }
+  map_ws_free(&w);
   return st;
 }
