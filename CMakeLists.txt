@@ -41,6 +41,7 @@ set(FLEXMB_SOURCES
   # util
   src/util/clock.c
   src/util/error.c
+  src/util/suggest.c
   # engine
   src/engine/articulated.c
   src/engine/body_inertia.c
@@ -120,9 +121,12 @@ add_executable(flexmb_cli
   cli/cmd_compare.c
   cli/cmd_eval.c
   cli/cmd_bench.c
-  cli/cmd_modal.c)
+  cli/cmd_modal.c
+  cli/run_args.c)
 set_target_properties(flexmb_cli PROPERTIES OUTPUT_NAME flexmb)
 target_link_libraries(flexmb_cli PRIVATE flexmb)
+# the CLI is the project's own top layer: it may use the library's internal helpers (src/util)
+target_include_directories(flexmb_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" FLEXMB_BT)
 target_compile_definitions(flexmb_cli PRIVATE FLEXMB_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
   FLEXMB_C_FLAGS="${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${FLEXMB_BT}}")

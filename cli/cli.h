@@ -17,6 +17,17 @@ int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceed
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
 #endif
+/* The options of the running commands (run, capture): the scenario, -o, --no-output, -q,
+ * --help and the run options (--dt, --t-final, --every, --integrator, --rtol, --atol,
+ * --solver, --assembly), as "--opt value" or "--opt=value". */
+typedef struct fmb_cli_run_args {
+  const char *scenario, *out;
+  int no_output, quiet, help;
+  fmb_run_options ro;
+} fmb_cli_run_args;
+/* 0 when parsed (a->help: print the usage), else the exit code (a message was printed). */
+int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a);
+
 /* Print "flexmb: <formatted error>" to stderr and return the exit code for err. */
 int fmb_cli_report(const fmb_error *err);
 

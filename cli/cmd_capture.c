@@ -26,6 +26,8 @@ static void capture_usage(FILE *fp) {
               "  --dt SECONDS        override the step\n"
               "  --t-final SECONDS   override the final time\n"
               "  --every K           write every K-th step\n"
+              "  --integrator NAME   gill (default) | rk4: the capture steps with a fixed step\n"
+              "  --assembly NAME, --solver NAME   the computational path, as for flexmb run\n"
               "  -q, --quiet         no report on stdout\n"
               "\n"
               "columns: those of `flexmb run` for the scene model (the post-impact set is a\n"
@@ -38,47 +40,17 @@ static void capture_usage(FILE *fp) {
               "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
 }
 
-static int positive(const char *s, double *v) {
-  char *end;
-  *v = strtod(s, &end);
-  return end != s && *end == '\0' && *v > 0;
-}
-
 int fmb_cli_capture(int argc, char **argv) {
-  const char *scen = NULL, *out = NULL;
-  int no_output = 0, quiet = 0;
-  fmb_run_options ro;
-  fmb_run_options_default(&ro);
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-    double v;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+  fmb_cli_run_args a;
+  int code = fmb_cli_parse_run_args("capture", argc, argv, &a);
+  if (code || a.help) {
+    if (a.help)
       capture_usage(stdout);
-      return 0;
-    } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && val) {
-      out = val, i++;
-    } else if (!strcmp(a, "--no-output")) {
-      no_output = 1;
-    } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-      quiet = 1;
-    } else if (!strcmp(a, "--dt") && val && positive(val, &v)) {
-      ro.dt_set = 1, ro.dt = v, i++;
-    } else if (!strcmp(a, "--t-final") && val && positive(val, &v)) {
-      ro.t_final_set = 1, ro.t_final = v, i++;
-    } else if (!strcmp(a, "--every") && val && positive(val, &v) && v == floor(v)) {
-      ro.output_every_set = 1, ro.output_every = (int)v, i++;
-    } else if (a[0] != '-' && !scen) {
-      scen = a;
-    } else {
-      fprintf(stderr, "flexmb capture: bad or incomplete option '%s'\n\n", a);
-      capture_usage(stderr);
-      return 2;
-    }
+    return code;
   }
-  if (!scen || (!out && !no_output)) {
-    fprintf(stderr, "flexmb capture: need a scenario and -o OUT.csv (or --no-output)\n");
-    return 2;
-  }
+  const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;
+  int quiet = a.quiet;
+  fmb_run_options ro = a.ro;
   fmb_error err;
   fmb_capture_scenario *sc = fmb_capture_scenario_load(scen, &err);
   if (!sc)
@@ -88,7 +60,12 @@ int fmb_cli_capture(int argc, char **argv) {
     fmb_capture_scenario_free(sc);
     return 5;
   }
-  fmb_status st = fmb_capture_run(sc, &ro, no_output ? NULL : out, rep, &err);
+  fmb_status st = fmb_capture_run(sc, &ro, out, rep, &err);
+  if (st != FMB_OK) { /* what was computed is in the .partial file; no report of a result */
+    free(rep);
+    fmb_capture_scenario_free(sc);
+    return fmb_cli_report(&err);
+  }
   if (rep->clearance_warnings)
     fprintf(stderr,
             "flexmb capture: warning: clearance below warn_distance at %ld output steps "
@@ -97,7 +74,7 @@ int fmb_cli_capture(int argc, char **argv) {
             rep->t_clearance_min, rep->clearance_min < 0 ? ": COLLISION" : "");
   if (!quiet) {
     printf("capture scenario %s: %ld steps, t_end = %.6g s, %ld rows -> %s (%.2f s wall)\n", scen,
-           rep->run.steps, rep->run.t_end, rep->run.rows, no_output ? "-" : rep->run.out_path,
+           rep->run.steps, rep->run.t_end, rep->run.rows, out ? rep->run.out_path : "-",
            rep->run.wall_s);
     if (rep->contact)
       printf("contact: first at t = %.6g s, deepest %.4g m, largest normal force %.4g N, "
@@ -136,5 +113,5 @@ int fmb_cli_capture(int argc, char **argv) {
   }
   free(rep);
   fmb_capture_scenario_free(sc);
-  return st == FMB_OK ? 0 : fmb_cli_report(&err);
+  return 0;
 }

@@ -54,144 +54,51 @@ static void run_usage(FILE *fp) {
           "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
 }
 
-static int parse_double(const char *s, double *v) {
-  char *end;
-  *v = strtod(s, &end);
-  return end != s && *end == '\0';
+/* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
+static void print_report(const char *scen, const fmb_run_report *rep, int csv) {
+  fprintf(stderr,
+          "flexmb: %s: %ld steps %s %g s to t = %g s in %.3f s; %ld rows -> %s\n"
+          "flexmb: momentum drift %.2e, angular momentum drift %.2e, work-energy balance "
+          "drift %.2e (relative)\n",
+          scen, rep->steps, FMB_METHOD_IS_SUNDIALS(rep->method) ? "(adaptive), output every" : "of",
+          rep->dt, rep->t_end, rep->wall_s, rep->rows, csv ? rep->out_path : "(none)",
+          rep->momentum_drift, rep->angmom_drift, rep->energy_drift);
+  fprintf(stderr,
+          "flexmb: integrator %s: %ld steps, %ld rhs evaluations, %ld error test failures, "
+          "%ld nonlinear iterations, %ld nonlinear failures, %ld Jacobians, last step %.3g s\n",
+          fmb_method_name(rep->method), rep->steps, rep->rhs_evals, rep->err_test_fails,
+          rep->nonlin_iters, rep->nonlin_fails, rep->jac_evals, rep->last_step);
 }
 
 int fmb_cli_run(int argc, char **argv) {
-  const char *scen = NULL, *out = NULL;
-  int no_output = 0, quiet = 0;
-  fmb_run_options ro;
-  fmb_run_options_default(&ro);
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+  fmb_cli_run_args a;
+  int code = fmb_cli_parse_run_args("run", argc, argv, &a);
+  if (code || a.help) {
+    if (a.help)
       run_usage(stdout);
-      return 0;
-    } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
-      if (!val)
-        goto missing;
-      out = val, i++;
-    } else if (!strcmp(a, "--no-output")) {
-      no_output = 1;
-    } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-      quiet = 1;
-    } else if (!strcmp(a, "--dt")) {
-      if (!val || !parse_double(val, &ro.dt) || !(ro.dt > 0)) {
-        fprintf(stderr, "flexmb run: --dt needs a positive number\n");
-        return 2;
-      }
-      ro.dt_set = 1, i++;
-    } else if (!strcmp(a, "--t-final")) {
-      if (!val || !parse_double(val, &ro.t_final) || !(ro.t_final > 0)) {
-        fprintf(stderr, "flexmb run: --t-final needs a positive number\n");
-        return 2;
-      }
-      ro.t_final_set = 1, i++;
-    } else if (!strcmp(a, "--every")) {
-      if (!val || atoi(val) < 1) {
-        fprintf(stderr, "flexmb run: --every needs a positive integer\n");
-        return 2;
-      }
-      ro.output_every = atoi(val), ro.output_every_set = 1, i++;
-    } else if (!strcmp(a, "--integrator")) {
-      if (!val)
-        goto missing;
-      if (!fmb_method_from_name(val, &ro.method)) {
-        fprintf(stderr, "flexmb run: unknown integrator '%s' (%s)\n", val, FMB_METHOD_NAMES);
-        return 2;
-      }
-      ro.method_set = 1, i++;
-    } else if (!strcmp(a, "--rtol") || !strcmp(a, "--atol")) {
-      double v;
-      if (!val || !parse_double(val, &v) || !(v > 0) || !(v < 1)) {
-        fprintf(stderr, "flexmb run: %s needs a number in (0, 1)\n", a);
-        return 2;
-      }
-      if (a[2] == 'r')
-        ro.rtol = v, ro.rtol_set = 1;
-      else
-        ro.atol = v, ro.atol_set = 1;
-      i++;
-    } else if (!strcmp(a, "--solver")) {
-      if (!val)
-        goto missing;
-      if (!strcmp(val, "gauss"))
-        ro.solver = FMB_SOLVER_GAUSS;
-      else if (!strcmp(val, "cholesky"))
-        ro.solver = FMB_SOLVER_CHOLESKY;
-      else if (!strcmp(val, "tree"))
-        ro.solver = FMB_SOLVER_TREE;
-      else {
-        fprintf(stderr, "flexmb run: unknown solver '%s' (gauss, cholesky, tree)\n", val);
-        return 2;
-      }
-      ro.solver_set = 1, i++;
-    } else if (!strcmp(a, "--assembly")) {
-      if (!val)
-        goto missing;
-      if (!strcmp(val, "composite"))
-        ro.assembly = FMB_ASSEMBLY_COMPOSITE;
-      else if (!strcmp(val, "jourdain"))
-        ro.assembly = FMB_ASSEMBLY_JOURDAIN;
-      else if (!strcmp(val, "articulated"))
-        ro.assembly = FMB_ASSEMBLY_ARTICULATED;
-      else {
-        fprintf(stderr, "flexmb run: unknown assembly '%s' (composite, jourdain, articulated)\n",
-                val);
-        return 2;
-      }
-      ro.assembly_set = 1, i++;
-    } else if (a[0] == '-') {
-      fprintf(stderr, "flexmb run: unknown option '%s' (see flexmb run --help)\n", a);
-      return 2;
-    } else if (!scen) {
-      scen = a;
-    } else {
-      fprintf(stderr, "flexmb run: unexpected argument '%s'\n", a);
-      return 2;
-    }
-    continue;
-  missing:
-    fprintf(stderr, "flexmb run: option '%s' needs a value\n", a);
-    return 2;
+    return code;
   }
-  if (!scen || (!out && !no_output)) {
-    run_usage(stderr);
-    return 2;
-  }
+  const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;
+  int quiet = a.quiet;
+  const fmb_run_options ro = a.ro;
   fmb_error err;
   fmb_scenario *sc = fmb_scenario_load(scen, &err);
   if (!sc)
     return fmb_cli_report(&err);
   if (sc->mission_line > 0) { /* a mission scenario: the closed loop of cli/cmd_mission.c */
-    int code = fmb_cli_run_mission(sc, &ro, scen, no_output ? NULL : out, quiet);
+    code = fmb_cli_run_mission(sc, &ro, scen, out, quiet);
     fmb_scenario_free(sc);
     return code;
   }
   fmb_run_report rep;
-  fmb_status st = fmb_run_scenario(sc, &ro, no_output ? NULL : out, &rep, &err);
+  fmb_status st = fmb_run_scenario(sc, &ro, out, &rep, &err);
   if (st != FMB_OK) {
-    int code = fmb_cli_report(&err);
+    code = fmb_cli_report(&err);
     fmb_scenario_free(sc);
     return code;
   }
   if (!quiet)
-    fprintf(stderr,
-            "flexmb: %s: %ld steps %s %g s to t = %g s in %.3f s; %ld rows -> %s\n"
-            "flexmb: momentum drift %.2e, angular momentum drift %.2e (relative)\n",
-            scen, rep.steps, FMB_METHOD_IS_SUNDIALS(rep.method) ? "(adaptive), output every" : "of",
-            rep.dt, rep.t_end, rep.wall_s, rep.rows, no_output ? "(none)" : rep.out_path,
-            rep.momentum_drift, rep.angmom_drift);
-  if (!quiet)
-    fprintf(stderr,
-            "flexmb: integrator %s: %ld steps, %ld rhs evaluations, %ld error test failures, "
-            "%ld nonlinear iterations, %ld nonlinear failures, %ld Jacobians, last step %.3g s\n",
-            fmb_method_name(rep.method), rep.steps, rep.rhs_evals, rep.err_test_fails,
-            rep.nonlin_iters, rep.nonlin_fails, rep.jac_evals, rep.last_step);
+    print_report(scen, &rep, out != NULL);
   fmb_scenario_free(sc);
   return 0;
 }
