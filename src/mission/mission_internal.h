@@ -23,6 +23,9 @@ fmb_status fmb_mission_plan_init(fmb_mission_plan *p, const fmb_mission *ms, fmb
 void fmb_mission_plan_eval(fmb_mission_plan *p, double t);
 void fmb_mission_plan_free(fmb_mission_plan *p);
 
+/* Rotation vector (axis * angle) of Ra Rb^T, exact for angles below pi. */
+void fmb_rotation_error(const double Ra[9], const double Rb[9], double e[3]);
+
 /* The summary's keys after the run core's own. */
 void fmb_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
 

@@ -91,21 +91,9 @@ static void task_frame(const fmb_mission *ms, const fmb_data *d, double p[3], do
 
 /* angle of the rotation Ra Rb^T */
 static double rot_angle(const double Ra[9], const double Rb[9]) {
-  double tr = 0;
-  for (int i = 0; i < 3; i++)
-    for (int k = 0; k < 3; k++)
-      tr += Ra[3 * i + k] * Rb[3 * i + k];
-  double c = 0.5 * (tr - 1.0);
-  double w[3], E[9];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double v = 0;
-      for (int k = 0; k < 3; k++)
-        v += Ra[3 * i + k] * Rb[3 * j + k];
-      E[3 * i + j] = v;
-    }
-  w[0] = 0.5 * (E[7] - E[5]), w[1] = 0.5 * (E[2] - E[6]), w[2] = 0.5 * (E[3] - E[1]);
-  return atan2(sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), c);
+  double e[3];
+  fmb_rotation_error(Ra, Rb, e);
+  return sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
 }
 
 /* Express an inertial pose in the base frame O1: p_rel = A01^T (p - r1), R_rel = A01^T R. */
