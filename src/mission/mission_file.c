@@ -236,11 +236,122 @@ static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
   ms->base_gains.torque_max = INFINITY;
 }
 
+/* A joint plan: the final joint angles, final (rad) or final_deg. */
+static fmb_status read_joint_plan(const fmb_yaml *y, struct fy_node *p, int line, const char *w,
+                                  fmb_mission *ms) {
+  static const char *const circle_only[] = {
+      "center",      "radius",    "phi_start", "phi_end", "phi_start_deg",
+      "phi_end_deg", "task_body", "ik",        NULL};
+  int tl, k;
+  for (int i = 0; circle_only[i]; i++)
+    if (fmb_yaml_get(p, circle_only[i], &tl))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w,
+                           "'%s' belongs to a circle plan, not a joint plan", circle_only[i]);
+  struct fy_node *f = fmb_yaml_get(p, "final", &tl);
+  struct fy_node *fd = fmb_yaml_get(p, "final_deg", &k);
+  if (!f == !fd)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w,
+                         "a joint plan needs exactly one of final (rad) or final_deg, with %d "
+                         "values (one per joint)",
+                         ms->n_joints);
+  if (fd)
+    tl = k;
+  fmb_status st =
+      fmb_yaml_vec(y, f ? f : fd, tl, w, f ? "final" : "final_deg", ms->n_joints, ms->q_final);
+  if (st)
+    return st;
+  if (fd)
+    for (int i = 0; i < ms->n_joints; i++)
+      ms->q_final[i] *= deg;
+  return FMB_OK;
+}
+
+/* The circle's angle range: phi_start / phi_end in rad or _deg (default 2 pi to 0). */
+static fmb_status read_circle_phi(const fmb_yaml *y, struct fy_node *p, int line, const char *w,
+                                  fmb_mission *ms) {
+  double phi[2] = {2 * 180.0 * deg, 0.0};
+  const char *names[2][2] = {{"phi_start", "phi_start_deg"}, {"phi_end", "phi_end_deg"}};
+  for (int i = 0; i < 2; i++) {
+    double v;
+    int pr, prd;
+    fmb_status st = opt_num(y, p, w, names[i][0], &v, &pr);
+    if (st)
+      return st;
+    if (pr)
+      phi[i] = v;
+    if ((st = opt_num(y, p, w, names[i][1], &v, &prd)))
+      return st;
+    if (pr && prd)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "give %s or %s, not both", names[i][0],
+                           names[i][1]);
+    if (prd)
+      phi[i] = v * deg;
+  }
+  fmb_poly_init(&ms->circle.phi, ms->profile, phi[0], phi[1], ms->t_move);
+  return FMB_OK;
+}
+
+/* The circle plan's inverse kinematics settings (mission.plan.ik). */
+static fmb_status read_ik(const fmb_yaml *y, struct fy_node *ik, int tl, const char *w,
+                          fmb_mission *ms) {
+  const char *wi = "mission.plan.ik";
+  int present, kl;
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, ik, tl, w, "ik")))
+    return st;
+  tl = fmb_yaml_line(ik, tl);
+  if ((st = fmb_yaml_check_keys(y, ik, tl, wi, ik_keys)))
+    return st;
+  double it = ms->ik.max_iter;
+  if ((st = opt_num(y, ik, wi, "damping", &ms->ik.damping, &present)) ||
+      (st = opt_num(y, ik, wi, "nullspace_gain", &ms->ik.nullspace_gain, &present)) ||
+      (st = opt_num(y, ik, wi, "tolerance_m", &ms->ik.tol_pos, &present)) ||
+      (st = positive(y, ik, wi, "tolerance_m", ms->ik.tol_pos)) ||
+      (st = opt_num(y, ik, wi, "tolerance_rad", &ms->ik.tol_rot, &present)) ||
+      (st = positive(y, ik, wi, "tolerance_rad", ms->ik.tol_rot)) ||
+      (st = opt_num(y, ik, wi, "max_iterations", &it, &present)) ||
+      (st = positive(y, ik, wi, "max_iterations", it)) ||
+      (st = opt_num(y, ik, wi, "sample_dt", &ms->ik_sample_dt, &present)) ||
+      (st = positive(y, ik, wi, "sample_dt", ms->ik_sample_dt)))
+    return st;
+  ms->ik.max_iter = (int)it;
+  if (fmb_yaml_get(ik, "damping", &kl) && !(ms->ik.damping >= 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi, "damping must be >= 0");
+  if (fmb_yaml_get(ik, "nullspace_gain", &kl) &&
+      !(ms->ik.nullspace_gain >= 0 && ms->ik.nullspace_gain <= 1))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi, "nullspace_gain must be in [0, 1]");
+  return FMB_OK;
+}
+
+/* A circle plan (eq. 129-138): center, radius, the angle range, the task body, the IK. */
+static fmb_status read_circle_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p,
+                                   int line, const char *w, fmb_mission *ms) {
+  struct fy_node *n;
+  int tl;
+  fmb_status st;
+  if (fmb_yaml_get(p, "final", &tl) || fmb_yaml_get(p, "final_deg", &tl))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "final/final_deg belong to a joint plan");
+  if ((st = fmb_yaml_require(y, p, line, w, "center", &n, &tl)) ||
+      (st = fmb_yaml_vec(y, n, tl, w, "center", 3, ms->circle.center)))
+    return st;
+  if ((st = opt_num(y, p, w, "radius", &ms->circle.radius, NULL)) ||
+      (st = positive(y, p, w, "radius", ms->circle.radius)) ||
+      (st = read_circle_phi(y, p, line, w, ms)))
+    return st;
+  char body[FMB_NAME_MAX];
+  if ((st = fmb_yaml_require(y, p, line, w, "task_body", &n, &tl)) ||
+      (st = fmb_yaml_string(y, n, tl, w, "task_body", body, sizeof body)) ||
+      (st = resolve_task_body(y, sc, body, tl, ms)))
+    return st;
+  struct fy_node *ik = fmb_yaml_get(p, "ik", &tl);
+  return ik ? read_ik(y, ik, tl, w, ms) : FMB_OK;
+}
+
 static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p, int line,
                             fmb_mission *ms) {
   const char *w = "mission.plan";
   fmb_status st;
-  int present, k;
+  int k;
   static const char *const types[] = {"joint", "circle", NULL};
   static const char *const profiles[] = {"cubic", "quintic", NULL};
   if ((st = fmb_yaml_map(y, p, line, "mission", "plan")))
@@ -265,91 +376,8 @@ static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy
     return st;
   if (!(ms->t_move > 0))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "duration must be > 0, got %.17g", ms->t_move);
-  if (ms->plan == FMB_PLAN_JOINT) {
-    const char *bad[] = {"center",      "radius",    "phi_start", "phi_end", "phi_start_deg",
-                         "phi_end_deg", "task_body", "ik",        NULL};
-    for (int i = 0; bad[i]; i++)
-      if (fmb_yaml_get(p, bad[i], &tl))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w,
-                             "'%s' belongs to a circle plan, not a joint plan", bad[i]);
-    struct fy_node *f = fmb_yaml_get(p, "final", &tl);
-    struct fy_node *fd = fmb_yaml_get(p, "final_deg", &k);
-    if (!f == !fd)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w,
-                           "a joint plan needs exactly one of final (rad) or final_deg, with %d "
-                           "values (one per joint)",
-                           ms->n_joints);
-    if (fd)
-      tl = k;
-    if ((st = fmb_yaml_vec(y, f ? f : fd, tl, w, f ? "final" : "final_deg", ms->n_joints,
-                           ms->q_final)))
-      return st;
-    if (fd)
-      for (int i = 0; i < ms->n_joints; i++)
-        ms->q_final[i] *= deg;
-    return FMB_OK;
-  }
-  /* circle */
-  if (fmb_yaml_get(p, "final", &tl) || fmb_yaml_get(p, "final_deg", &tl))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "final/final_deg belong to a joint plan");
-  if ((st = fmb_yaml_require(y, p, line, w, "center", &n, &tl)) ||
-      (st = fmb_yaml_vec(y, n, tl, w, "center", 3, ms->circle.center)))
-    return st;
-  if ((st = opt_num(y, p, w, "radius", &ms->circle.radius, NULL)) ||
-      (st = positive(y, p, w, "radius", ms->circle.radius)))
-    return st;
-  double phi[2] = {2 * 180.0 * deg, 0.0};
-  const char *names[2][2] = {{"phi_start", "phi_start_deg"}, {"phi_end", "phi_end_deg"}};
-  for (int i = 0; i < 2; i++) {
-    double v;
-    int pr, prd;
-    if ((st = opt_num(y, p, w, names[i][0], &v, &pr)))
-      return st;
-    if (pr)
-      phi[i] = v;
-    if ((st = opt_num(y, p, w, names[i][1], &v, &prd)))
-      return st;
-    if (pr && prd)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "give %s or %s, not both", names[i][0],
-                           names[i][1]);
-    if (prd)
-      phi[i] = v * deg;
-  }
-  fmb_poly_init(&ms->circle.phi, ms->profile, phi[0], phi[1], ms->t_move);
-  char body[FMB_NAME_MAX];
-  if ((st = fmb_yaml_require(y, p, line, w, "task_body", &n, &tl)) ||
-      (st = fmb_yaml_string(y, n, tl, w, "task_body", body, sizeof body)) ||
-      (st = resolve_task_body(y, sc, body, tl, ms)))
-    return st;
-  struct fy_node *ik = fmb_yaml_get(p, "ik", &tl);
-  if (ik) {
-    const char *wi = "mission.plan.ik";
-    if ((st = fmb_yaml_map(y, ik, tl, w, "ik")))
-      return st;
-    tl = fmb_yaml_line(ik, tl);
-    if ((st = fmb_yaml_check_keys(y, ik, tl, wi, ik_keys)))
-      return st;
-    double it = ms->ik.max_iter;
-    if ((st = opt_num(y, ik, wi, "damping", &ms->ik.damping, &present)) ||
-        (st = opt_num(y, ik, wi, "nullspace_gain", &ms->ik.nullspace_gain, &present)) ||
-        (st = opt_num(y, ik, wi, "tolerance_m", &ms->ik.tol_pos, &present)) ||
-        (st = positive(y, ik, wi, "tolerance_m", ms->ik.tol_pos)) ||
-        (st = opt_num(y, ik, wi, "tolerance_rad", &ms->ik.tol_rot, &present)) ||
-        (st = positive(y, ik, wi, "tolerance_rad", ms->ik.tol_rot)) ||
-        (st = opt_num(y, ik, wi, "max_iterations", &it, &present)) ||
-        (st = positive(y, ik, wi, "max_iterations", it)) ||
-        (st = opt_num(y, ik, wi, "sample_dt", &ms->ik_sample_dt, &present)) ||
-        (st = positive(y, ik, wi, "sample_dt", ms->ik_sample_dt)))
-      return st;
-    ms->ik.max_iter = (int)it;
-    int kl;
-    if (fmb_yaml_get(ik, "damping", &kl) && !(ms->ik.damping >= 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi, "damping must be >= 0");
-    if (fmb_yaml_get(ik, "nullspace_gain", &kl) &&
-        !(ms->ik.nullspace_gain >= 0 && ms->ik.nullspace_gain <= 1))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi, "nullspace_gain must be in [0, 1]");
-  }
-  return FMB_OK;
+  return ms->plan == FMB_PLAN_JOINT ? read_joint_plan(y, p, line, w, ms)
+                                    : read_circle_plan(y, sc, p, line, w, ms);
 }
 
 /* A section mission.<field> with a mode: a mapping of the allowed keys whose "mode" is one of
