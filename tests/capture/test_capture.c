@@ -238,7 +238,7 @@ static void scenario(void) {
 }
 
 int main(void) {
-  conservation();
-  scenario();
+  RUN_CASE(conservation());
+  RUN_CASE(scenario());
   TEST_MAIN_END();
 }

@@ -128,9 +128,9 @@ static void test_eval(void) {
 }
 
 int main(void) {
-  test_eval();
-  test_v1();
-  test_bad_input();
-  test_numerical_failure();
+  RUN_CASE(test_eval());
+  RUN_CASE(test_v1());
+  RUN_CASE(test_bad_input());
+  RUN_CASE(test_numerical_failure());
   TEST_MAIN_END();
 }

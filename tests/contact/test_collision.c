@@ -213,10 +213,10 @@ static void validation(void) {
 }
 
 int main(void) {
-  sphere_box_face();
-  sphere_box_edge_corner();
-  box_box();
-  other_shapes();
-  validation();
+  RUN_CASE(sphere_box_face());
+  RUN_CASE(sphere_box_edge_corner());
+  RUN_CASE(box_box());
+  RUN_CASE(other_shapes());
+  RUN_CASE(validation());
   TEST_MAIN_END();
 }

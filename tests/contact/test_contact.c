@@ -225,10 +225,10 @@ static void laws(void) {
 }
 
 int main(void) {
-  laws();
-  hertz();
-  hunt_crossley();
-  spring_damper();
-  friction();
+  RUN_CASE(laws());
+  RUN_CASE(hertz());
+  RUN_CASE(hunt_crossley());
+  RUN_CASE(spring_damper());
+  RUN_CASE(friction());
   TEST_MAIN_END();
 }

@@ -196,8 +196,8 @@ static void test_zero_modes(void) {
 }
 
 int main(void) {
-  test_brute_force_energy(0);
-  test_brute_force_energy(1);
-  test_zero_modes();
+  RUN_CASE(test_brute_force_energy(0));
+  RUN_CASE(test_brute_force_energy(1));
+  RUN_CASE(test_zero_modes());
   TEST_MAIN_END();
 }

@@ -194,7 +194,7 @@ static void test_energy(void) {
 }
 
 int main(void) {
-  test_modal_frequency();
-  test_energy();
+  RUN_CASE(test_modal_frequency());
+  RUN_CASE(test_energy());
   TEST_MAIN_END();
 }

@@ -190,9 +190,9 @@ int main(void) {
     fprintf(stderr, "%s\n", fmb_error_format(&err, buf, sizeof buf));
   } else {
     CHECK(fmb_model_ny(m) == 6 + 4 + 1 + 3 + 1);
-    test_kinematics(m);
-    test_paths_and_lagrange(m);
-    test_conservation(m);
+    RUN_CASE(test_kinematics(m));
+    RUN_CASE(test_paths_and_lagrange(m));
+    RUN_CASE(test_conservation(m));
     fmb_model_free(m);
   }
   /* a hinge on a flexible parent away from every attachment point is refused */

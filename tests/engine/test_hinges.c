@@ -70,8 +70,8 @@ static void test_recursions(const char *model) {
 }
 
 int main(void) {
-  test_forward_kinematics();
-  test_recursions("models/pre_impact_rigid.yaml");
-  test_recursions("models/post_impact_rigid.yaml");
+  RUN_CASE(test_forward_kinematics());
+  RUN_CASE(test_recursions("models/pre_impact_rigid.yaml"));
+  RUN_CASE(test_recursions("models/post_impact_rigid.yaml"));
   TEST_MAIN_END();
 }

@@ -149,10 +149,10 @@ static void test_lagrange_flexible(int moves_hinge) {
 }
 
 int main(void) {
-  test_lagrange_flexible(0);
-  test_lagrange_flexible(1);
-  test_lagrange("models/pre_impact_rigid.yaml");
-  test_lagrange("models/post_impact_rigid.yaml");
-  test_Z_spd();
+  RUN_CASE(test_lagrange_flexible(0));
+  RUN_CASE(test_lagrange_flexible(1));
+  RUN_CASE(test_lagrange("models/pre_impact_rigid.yaml"));
+  RUN_CASE(test_lagrange("models/post_impact_rigid.yaml"));
+  RUN_CASE(test_Z_spd());
   TEST_MAIN_END();
 }

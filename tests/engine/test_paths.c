@@ -174,14 +174,14 @@ static void test_tree_solver(void) {
 }
 
 int main(void) {
-  test_tree_solver();
+  RUN_CASE(test_tree_solver());
   const char *models[] = {
       "models/pre_impact_rigid.yaml",         "models/post_impact_rigid.yaml",
       "models/pre_impact_flex.yaml",          "models/post_impact_flex.yaml",
       "models/post_impact_flex_table3.yaml",  "models/post_impact_flex_5modes.yaml",
       "models/post_impact_flex_10modes.yaml", "models/capture_scene.yaml"};
   for (size_t k = 0; k < sizeof models / sizeof *models; k++)
-    check_model(models[k]);
-  check_synthetic();
+    RUN_CASE(check_model(models[k]));
+  RUN_CASE(check_synthetic());
   TEST_MAIN_END();
 }

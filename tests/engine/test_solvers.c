@@ -109,10 +109,10 @@ static void test_on_Z(void) {
 }
 
 int main(void) {
-  test_agree(5);
-  test_agree(29);
-  test_agree(60);
-  test_pivoting();
-  test_on_Z();
+  RUN_CASE(test_agree(5));
+  RUN_CASE(test_agree(29));
+  RUN_CASE(test_agree(60));
+  RUN_CASE(test_pivoting());
+  RUN_CASE(test_on_Z());
   TEST_MAIN_END();
 }

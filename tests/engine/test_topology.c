@@ -194,8 +194,8 @@ static void test_rejections(void) {
 }
 
 int main(void) {
-  test_pre_impact();
-  test_post_impact();
-  test_rejections();
+  RUN_CASE(test_pre_impact());
+  RUN_CASE(test_post_impact());
+  RUN_CASE(test_rejections());
   TEST_MAIN_END();
 }

@@ -111,9 +111,9 @@ static void test_bad_input(void) {
 }
 
 int main(void) {
-  test_free_square();
-  test_free_wing();
-  test_clamps();
-  test_bad_input();
+  RUN_CASE(test_free_square());
+  RUN_CASE(test_free_wing());
+  RUN_CASE(test_clamps());
+  RUN_CASE(test_bad_input());
   TEST_MAIN_END();
 }

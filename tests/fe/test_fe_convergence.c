@@ -54,7 +54,7 @@ static void test_spec_values(void) {
 }
 
 int main(void) {
-  test_order();
-  test_spec_values();
+  RUN_CASE(test_order());
+  RUN_CASE(test_spec_values());
   TEST_MAIN_END();
 }

@@ -103,7 +103,7 @@ static void test_plate(void) {
 }
 
 int main(void) {
-  test_membrane();
-  test_plate();
+  RUN_CASE(test_membrane());
+  RUN_CASE(test_plate());
   TEST_MAIN_END();
 }

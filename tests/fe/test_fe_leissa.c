@@ -58,7 +58,7 @@ static void test_euler_bernoulli_limit(void) {
 }
 
 int main(void) {
-  test_leissa_square_cantilever();
-  test_euler_bernoulli_limit();
+  RUN_CASE(test_leissa_square_cantilever());
+  RUN_CASE(test_euler_bernoulli_limit());
   TEST_MAIN_END();
 }

@@ -258,8 +258,8 @@ static void test_attachments(void) {
 }
 
 int main(void) {
-  test_clamped_wing();
-  test_free_hinge();
-  test_attachments();
+  RUN_CASE(test_clamped_wing());
+  RUN_CASE(test_free_hinge());
+  RUN_CASE(test_attachments());
   TEST_MAIN_END();
 }

@@ -71,14 +71,14 @@ static void test_order_v1(void) {
 }
 
 int main(void) {
-  test_order_oscillator(FMB_METHOD_GILL);
-  test_order_oscillator(FMB_METHOD_RK4);
+  RUN_CASE(test_order_oscillator(FMB_METHOD_GILL));
+  RUN_CASE(test_order_oscillator(FMB_METHOD_RK4));
   fmb_stepper *s = fmb_stepper_create(FMB_METHOD_GILL, 1);
   double y = 1;
   fmb_stepper_step(s, cst, NULL, 0, 0.5, &y);
   CHECK_NEAR(y, 2.5, 1e-15);
   fmb_stepper_free(s);
   CHECK(fmb_stepper_create((fmb_method)7, 3) == NULL);
-  test_order_v1();
+  RUN_CASE(test_order_v1());
   TEST_MAIN_END();
 }

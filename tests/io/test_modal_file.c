@@ -509,11 +509,11 @@ static void test_fast_tables(void) {
 }
 
 int main(void) {
-  test_fast_tables();
-  test_load_ok();
-  test_errors();
-  test_normalization();
-  test_attachments();
-  test_round_trip_and_mirror();
+  RUN_CASE(test_fast_tables());
+  RUN_CASE(test_load_ok());
+  RUN_CASE(test_errors());
+  RUN_CASE(test_normalization());
+  RUN_CASE(test_attachments());
+  RUN_CASE(test_round_trip_and_mirror());
   TEST_MAIN_END();
 }

@@ -298,11 +298,11 @@ static void test_shared_modal_files(void) {
 }
 
 int main(void) {
-  test_shared_modal_files();
-  test_spec_ok();
-  test_loader_errors();
-  test_compile_errors();
-  test_shipped_models();
-  test_error_record();
+  RUN_CASE(test_shared_modal_files());
+  RUN_CASE(test_spec_ok());
+  RUN_CASE(test_loader_errors());
+  RUN_CASE(test_compile_errors());
+  RUN_CASE(test_shipped_models());
+  RUN_CASE(test_error_record());
   TEST_MAIN_END();
 }

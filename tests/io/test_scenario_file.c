@@ -184,10 +184,10 @@ static void test_run_path(void) {
 }
 
 int main(void) {
-  test_run_path();
-  test_ok();
-  check_verification(SCEN("V1.yaml"), 2, 15);
-  check_verification(SCEN("V2.yaml"), 4, 17);
-  test_errors();
+  RUN_CASE(test_run_path());
+  RUN_CASE(test_ok());
+  RUN_CASE(check_verification(SCEN("V1.yaml"), 2, 15));
+  RUN_CASE(check_verification(SCEN("V2.yaml"), 4, 17));
+  RUN_CASE(test_errors());
   TEST_MAIN_END();
 }

@@ -66,8 +66,8 @@ static void test_table(void) {
 }
 
 int main(void) {
-  test_const_and_sine();
-  test_sum();
-  test_table();
+  RUN_CASE(test_const_and_sine());
+  RUN_CASE(test_sum());
+  RUN_CASE(test_table());
   TEST_MAIN_END();
 }

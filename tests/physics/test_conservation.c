@@ -98,9 +98,9 @@ static void test_energy(void) {
 }
 
 int main(void) {
-  test_momentum("models/scenarios/V1.yaml");
-  test_momentum("models/scenarios/V2.yaml");
-  test_momentum("models/scenarios/V3.yaml");
-  test_energy();
+  RUN_CASE(test_momentum("models/scenarios/V1.yaml"));
+  RUN_CASE(test_momentum("models/scenarios/V2.yaml"));
+  RUN_CASE(test_momentum("models/scenarios/V3.yaml"));
+  RUN_CASE(test_energy());
   TEST_MAIN_END();
 }

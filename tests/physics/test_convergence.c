@@ -269,8 +269,8 @@ static void test_stability_limit(void) {
 }
 
 int main(void) {
-  test_gill_order();
-  test_modes();
-  test_stability_limit();
+  RUN_CASE(test_gill_order());
+  RUN_CASE(test_modes());
+  RUN_CASE(test_stability_limit());
   TEST_MAIN_END();
 }

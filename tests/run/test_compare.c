@@ -170,9 +170,9 @@ static void test_cli(void) {
 }
 
 int main(void) {
-  test_known_errors();
-  test_interpolation();
-  test_bad_input();
-  test_cli();
+  RUN_CASE(test_known_errors());
+  RUN_CASE(test_interpolation());
+  RUN_CASE(test_bad_input());
+  RUN_CASE(test_cli());
   TEST_MAIN_END();
 }

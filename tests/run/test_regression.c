@@ -119,8 +119,8 @@ static void regress(const char *v, int flexible) {
 }
 
 int main(void) {
-  regress("V1", 0);
-  regress("V2", 0);
-  regress("V3", 1);
+  RUN_CASE(regress("V1", 0));
+  RUN_CASE(regress("V2", 0));
+  RUN_CASE(regress("V3", 1));
   TEST_MAIN_END();
 }
