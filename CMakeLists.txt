@@ -13,8 +13,17 @@ endif()
 
 option(FLEXMB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FLEXMB_BUILD_TESTS "Build the test suite" ON)
+option(FLEXMB_WERROR "Treat compiler warnings as errors (tools/test.sh turns it on)" OFF)
+# OFF (default): static libraries only (libflexmb.a, libflexmb_fe.a). ON: the shared libraries
+# (libflexmb.so.0.1.0, soname libflexmb.so.0) too, beside the static ones; the CLI and the
+# tests then use the shared ones. README.md, "Install and use", says how a user picks one.
+option(BUILD_SHARED_LIBS "Build the shared libraries beside the static ones" OFF)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
-add_compile_options(-Wall -Wextra -Werror)
+add_compile_options(-Wall -Wextra)
+if(FLEXMB_WERROR)
+  add_compile_options(-Werror)
+endif()
 add_compile_definitions(_XOPEN_SOURCE=700)
 if(FLEXMB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -22,18 +31,24 @@ if(FLEXMB_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+# Dependencies, all through imported targets, so that nothing installed names a path of this
+# machine: libfyaml and libccd by pkg-config, LAPACK by CMake's FindLAPACK, SUNDIALS (Debian
+# libsundials-dev, 6.x: CVODE and ARKODE for the adaptive integrators) by its CMake package.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd) # libccd: collision narrow phase
 find_package(LAPACK REQUIRED)
-# SUNDIALS (Debian libsundials-dev, 6.x): CVODE and ARKODE for the adaptive integrators.
-set(FLEXMB_SUNDIALS_LIBS "")
-foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense
-    sundials_sunlinsoldense)
-  find_library(FLEXMB_${lib}_LIBRARY NAMES ${lib} REQUIRED)
-  list(APPEND FLEXMB_SUNDIALS_LIBS ${FLEXMB_${lib}_LIBRARY})
+set(FLEXMB_SUNDIALS_COMPONENTS cvode arkode nvecserial sunmatrixdense sunlinsoldense)
+find_package(SUNDIALS 6 CONFIG REQUIRED COMPONENTS ${FLEXMB_SUNDIALS_COMPONENTS})
+set(FLEXMB_SUNDIALS_TARGETS "")
+foreach(c ${FLEXMB_SUNDIALS_COMPONENTS})
+  list(APPEND FLEXMB_SUNDIALS_TARGETS SUNDIALS::${c})
 endforeach()
-find_path(FLEXMB_SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+string(REGEX MATCH "^[0-9]+" FLEXMB_SUNDIALS_VERSION_MAJOR "${SUNDIALS_VERSION}")
+
+# The version, written once (project() above): <flexmb/version.h> is generated in the build tree
+# and installed; flexmb.h includes it, pkg-config and the CMake package carry the same number.
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/flexmb/version.h @ONLY)
 
 # The library, layer by layer (docs/architecture.md): a folder includes only its own
 # headers and those of the layers listed before it (tools/check_layers.sh).
@@ -86,24 +101,58 @@ set(FLEXMB_SOURCES
   src/capture/capture.c
   src/capture/capture_run.c
 )
-add_library(flexmb ${FLEXMB_SOURCES})
-target_include_directories(flexmb PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(flexmb PRIVATE PkgConfig::FYAML PkgConfig::CCD ${LAPACK_LIBRARIES} ${FLEXMB_SUNDIALS_LIBS}
-  PUBLIC m)
-target_include_directories(flexmb PRIVATE ${FLEXMB_SUNDIALS_INCLUDE_DIR})
-set_target_properties(flexmb PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+# flexmb_add_library(NAME TYPE EXPORT_NAME): the library, static or shared, named
+# flexmb::EXPORT_NAME for the users of an installed flexmb.
+function(flexmb_add_library name type export_name)
+  add_library(${name} ${type} ${FLEXMB_SOURCES})
+  target_include_directories(${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+           $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name}
+    PRIVATE PkgConfig::FYAML PkgConfig::CCD LAPACK::LAPACK ${FLEXMB_SUNDIALS_TARGETS}
+    PUBLIC m)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb EXPORT_NAME ${export_name})
+  if(type STREQUAL "SHARED")
+    set_target_properties(${name} PROPERTIES VERSION ${PROJECT_VERSION}
+                                             SOVERSION ${PROJECT_VERSION_MAJOR})
+  endif()
+endfunction()
+# `flexmb` is the library the CLI, the tests and the tools link: the shared one with
+# BUILD_SHARED_LIBS (the static one is then `flexmb_static`), else the static one.
+if(BUILD_SHARED_LIBS)
+  flexmb_add_library(flexmb SHARED flexmb_shared)
+  flexmb_add_library(flexmb_static STATIC flexmb_static)
+  set(FLEXMB_LIBRARY_TARGETS flexmb flexmb_static)
+  add_library(flexmb::flexmb_shared ALIAS flexmb)
+  add_library(flexmb::flexmb_static ALIAS flexmb_static)
+else()
+  flexmb_add_library(flexmb STATIC flexmb_static)
+  set(FLEXMB_LIBRARY_TARGETS flexmb)
+  add_library(flexmb::flexmb_static ALIAS flexmb)
+endif()
+# the names an installed flexmb gives (cmake/flexmbConfig.cmake.in), for in-tree users too
+add_library(flexmb::flexmb ALIAS flexmb)
 
 # FE modal analysis (kept apart from the dynamics engine).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/fe/CMakeLists.txt)
   add_subdirectory(src/fe)
 endif()
 
-# Command-line driver.
+# Where things go when installed, relative to the prefix (GNUInstallDirs), and the paths
+# between them that the installed files use, so that an installed tree can be moved.
+set(FLEXMB_MODELS_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/flexmb/models)
+set(FLEXMB_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
+file(RELATIVE_PATH FLEXMB_BIN_TO_MODELS "/r/${CMAKE_INSTALL_BINDIR}" "/r/${FLEXMB_MODELS_INSTALL_DIR}")
+file(RELATIVE_PATH FLEXMB_BIN_TO_LIB "/r/${CMAKE_INSTALL_BINDIR}" "/r/${CMAKE_INSTALL_LIBDIR}")
+
+# Command-line driver. It looks for the models (`flexmb bench` without arguments, `flexmb
+# --models-dir`) next to its executable (bin/../share/flexmb/models), then in this source tree
+# (cli/models_dir.c, `flexmb --help`).
 add_executable(flexmb_cli
   cli/main.c
+  cli/models_dir.c
   cli/cmd_run.c
   cli/cmd_capture.c
   cli/cmd_mission.c
@@ -112,36 +161,91 @@ add_executable(flexmb_cli
   cli/cmd_bench.c
   cli/cmd_modal.c)
 set_target_properties(flexmb_cli PROPERTIES OUTPUT_NAME flexmb)
+if(BUILD_SHARED_LIBS) # the installed CLI finds libflexmb.so.0 relative to itself
+  set_target_properties(flexmb_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${FLEXMB_BIN_TO_LIB}")
+endif()
 target_link_libraries(flexmb_cli PRIVATE flexmb)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" FLEXMB_BT)
 target_compile_definitions(flexmb_cli PRIVATE FLEXMB_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
+  FLEXMB_MODELS_FROM_BIN="${FLEXMB_BIN_TO_MODELS}"
   FLEXMB_C_FLAGS="${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${FLEXMB_BT}}")
 if(TARGET flexmb_fe AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_modal.c)
   target_link_libraries(flexmb_cli PRIVATE flexmb_fe)
   target_compile_definitions(flexmb_cli PRIVATE FLEXMB_HAVE_FE=1)
 endif()
 
-# Install: library, headers, CLI, pkg-config and CMake package config.
-install(TARGETS flexmb flexmb_cli EXPORT flexmbTargets
+# Examples (examples/, with their own CMakeLists.txt) are added here, after the libraries and
+# the CLI and before the tests; they link flexmb::flexmb as a user's project does.
+
+# Install (README.md, "Install and use"): the libraries (the static ones always, the shared
+# ones with BUILD_SHARED_LIBS), the public headers with the generated version.h, the CLI, the
+# models under share/flexmb/models, pkg-config files and the CMake package. fe.h is installed
+# with its library by src/fe/CMakeLists.txt.
+install(TARGETS ${FLEXMB_LIBRARY_TARGETS} flexmb_cli EXPORT flexmbTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/flexmb DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT flexmbTargets NAMESPACE flexmb:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
+install(DIRECTORY include/flexmb DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN fe.h EXCLUDE)
+install(FILES ${PROJECT_BINARY_DIR}/include/flexmb/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexmb)
+install(DIRECTORY models/ DESTINATION ${FLEXMB_MODELS_INSTALL_DIR})
+install(EXPORT flexmbTargets NAMESPACE flexmb:: DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/flexmbConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
+  INSTALL_DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR}
+  PATH_VARS FLEXMB_MODELS_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexmbConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexmb)
-# relocatable pkg-config file: prefix relative to the .pc file's own directory
+  DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
+
+# pkg-config files, relocatable (prefix relative to the .pc file's own directory):
+#   flexmb, flexmb_fe                the shared library when built, else the static one
+#   flexmb-static, flexmb_fe-static  always the static library, with everything it needs
 file(RELATIVE_PATH FLEXMB_PC_REL "/r/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/r")
+string(REGEX REPLACE "/$" "" FLEXMB_PC_REL "${FLEXMB_PC_REL}")
 set(FLEXMB_PC_PREFIX "\${pcfiledir}/${FLEXMB_PC_REL}")
-configure_file(cmake/flexmb.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flexmb.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexmb.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+set(FLEXMB_PC_DEPS "-lsundials_arkode -lsundials_cvode -lsundials_sunlinsoldense \
+-lsundials_sunmatrixdense -lsundials_nvecserial -llapack -lblas -lm")
+set(FLEXMB_FE_PC_DEPS "-lcholmod -llapack -lblas -lm")
+# flexmb_pkgconfig(NAME WHAT DESCRIPTION REQUIRES REQUIRES_PRIVATE LIBS LIBS_PRIVATE)
+function(flexmb_pkgconfig name what description requires requires_private libs libs_private)
+  set(PC_NAME ${name})
+  set(PC_WHAT "${what}")
+  set(PC_DESCRIPTION "${description}")
+  set(PC_REQUIRES "${requires}")
+  set(PC_REQUIRES_PRIVATE "${requires_private}")
+  set(PC_LIBS "${libs}")
+  set(PC_LIBS_PRIVATE "${libs_private}")
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/flexmb.pc.in ${PROJECT_BINARY_DIR}/${name}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/${name}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endfunction()
+set(FLEXMB_PC_DESCRIPTION "Recursive rigid-flexible multibody dynamics of flexible-base space robots")
+set(FLEXMB_FE_PC_DESCRIPTION "FE modal analysis of solar-wing plates for flexmb")
+if(BUILD_SHARED_LIBS)
+  flexmb_pkgconfig(flexmb "the shared library libflexmb.so.0" "${FLEXMB_PC_DESCRIPTION}"
+    "" "libfyaml ccd" "-L\${libdir} -lflexmb" "${FLEXMB_PC_DEPS}")
+else()
+  flexmb_pkgconfig(flexmb "the static library (no shared one is installed)"
+    "${FLEXMB_PC_DESCRIPTION}" "libfyaml ccd" "" "-L\${libdir} -lflexmb ${FLEXMB_PC_DEPS}" "")
+endif()
+flexmb_pkgconfig(flexmb-static "the static library libflexmb.a" "${FLEXMB_PC_DESCRIPTION}"
+  "libfyaml ccd" "" "\${libdir}/libflexmb.a ${FLEXMB_PC_DEPS}" "")
+if(TARGET flexmb_fe)
+  if(BUILD_SHARED_LIBS)
+    flexmb_pkgconfig(flexmb_fe "the shared library libflexmb_fe.so.0" "${FLEXMB_FE_PC_DESCRIPTION}"
+      "flexmb" "" "-L\${libdir} -lflexmb_fe" "${FLEXMB_FE_PC_DEPS}")
+  else()
+    flexmb_pkgconfig(flexmb_fe "the static library (no shared one is installed)"
+      "${FLEXMB_FE_PC_DESCRIPTION}" "flexmb" "" "-L\${libdir} -lflexmb_fe ${FLEXMB_FE_PC_DEPS}" "")
+  endif()
+  flexmb_pkgconfig(flexmb_fe-static "the static library libflexmb_fe.a"
+    "${FLEXMB_FE_PC_DESCRIPTION}" "flexmb-static" "" "\${libdir}/libflexmb_fe.a ${FLEXMB_FE_PC_DEPS}" "")
+  install(FILES cmake/FindCHOLMOD.cmake DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
+endif()
 
 if(FLEXMB_BUILD_TESTS)
   enable_testing()

@@ -17,6 +17,11 @@ int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceed
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
 #endif
+/* The shipped models' directory (cli/models_dir.c: $FLEXMB_MODELS, then bin/../share/flexmb/
+ * models beside the executable, then the source tree, then ./models), or NULL if none holds
+ * them. fmb_cli_models_candidates lists the places in that order, with why each is there. */
+const char *fmb_cli_models_dir(void);
+int fmb_cli_models_candidates(char dirs[][FMB_PATH_MAX], const char *why[], int max);
 /* Print "flexmb: <formatted error>" to stderr and return the exit code for err. */
 int fmb_cli_report(const fmb_error *err);
 

@@ -15,9 +15,6 @@
 #ifndef FLEXMB_C_FLAGS
 #define FLEXMB_C_FLAGS "unknown"
 #endif
-#ifndef FLEXMB_MODELS_DIR
-#define FLEXMB_MODELS_DIR "models"
-#endif
 
 static double now_s(void) {
   struct timespec ts;
@@ -304,7 +301,12 @@ static int chain_scaling(int json, int reps, int batches, int smodes) {
  * are precomputed at compile time, so the time should not depend on the node count. */
 static int node_scaling(int json, int reps, int batches) {
   char path[FMB_PATH_MAX];
-  snprintf(path, sizeof path, "%s/post_impact_flex.yaml", FLEXMB_MODELS_DIR);
+  const char *models = fmb_cli_models_dir();
+  if (!models) {
+    fprintf(stderr, "flexmb bench: the shipped models are not found (flexmb --help)\n");
+    return 2;
+  }
+  snprintf(path, sizeof path, "%s/post_impact_flex.yaml", models);
   fmb_error err;
   fmb_model_spec *spec = fmb_model_spec_load(path, &err);
   if (!spec)
@@ -435,8 +437,14 @@ int fmb_cli_bench(int argc, char **argv) {
   static char defv[5][FMB_PATH_MAX];
   if (np == 0) {
     static const char *const def[5] = {"V1", "V2", "V3", "V3_5modes", "V3_10modes"};
+    const char *models = fmb_cli_models_dir();
+    if (!models) {
+      fprintf(stderr, "flexmb bench: no scenario given and the shipped models are not found "
+                      "(flexmb --help)\n");
+      return 2;
+    }
     for (int k = 0; k < 5; k++) {
-      snprintf(defv[k], sizeof defv[k], "%s/scenarios/%s.yaml", FLEXMB_MODELS_DIR, def[k]);
+      snprintf(defv[k], sizeof defv[k], "%s/scenarios/%s.yaml", models, def[k]);
       paths[k] = defv[k];
     }
     np = 5;

@@ -4,6 +4,21 @@
 
 #include "cli.h"
 
+/* the models' search order (cli/models_dir.c), each place with its path, and the one found */
+static void models_help(FILE *fp) {
+  char dirs[4][FMB_PATH_MAX];
+  const char *why[4];
+  int n = fmb_cli_models_candidates(dirs, why, 4);
+  const char *found = fmb_cli_models_dir();
+  fprintf(fp, "\nshipped models (`flexmb bench` without scenarios; `flexmb --models-dir` prints "
+              "the directory):\nthe first of these that holds them, in order: $FLEXMB_MODELS, "
+              "bin/../share/flexmb/models\nbeside the executable (an installed flexmb), the "
+              "source tree, ./models\n");
+  for (int k = 0; k < n; k++)
+    fprintf(fp, "  %d. %-22s %s\n", k + 1, why[k], dirs[k]);
+  fprintf(fp, "found: %s\n", found ? found : "none");
+}
+
 static void usage(FILE *fp) {
   fprintf(fp,
           "flexmb %s - rigid-flexible multibody dynamics of a flexible-base space robot\n"
@@ -21,11 +36,13 @@ static void usage(FILE *fp) {
           "  modal [options] -o FILE   FE modal analysis of a rectangular plate (solar wing)\n"
 #endif
           "\n"
-          "`flexmb <command> --help` documents each command.\n"
+          "`flexmb <command> --help` documents each command; `flexmb --version`, `flexmb "
+          "--models-dir`.\n"
           "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error, 5 out of "
           "memory\n"
           "file formats: docs/file_formats.md (model, scenario), docs/modal_format.md\n",
           FMB_VERSION_STRING);
+  models_help(fp);
 }
 
 int fmb_cli_report(const fmb_error *err) {
@@ -42,6 +59,16 @@ int main(int argc, char **argv) {
   const char *cmd = argv[1];
   if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
     usage(stdout);
+    return 0;
+  }
+  if (!strcmp(cmd, "--models-dir")) {
+    const char *dir = fmb_cli_models_dir();
+    if (!dir) {
+      fprintf(stderr, "flexmb: the shipped models are not found\n");
+      models_help(stderr);
+      return 2;
+    }
+    printf("%s\n", dir);
     return 0;
   }
   if (!strcmp(cmd, "--version")) {

@@ -26,12 +26,11 @@
 #include <stddef.h>
 
 #include "flexmb/error.h"
+#include <flexmb/version.h> /* FMB_VERSION_STRING, generated from project(VERSION) */
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-#define FMB_VERSION_STRING "0.1.0"
 
 /* ------------------------------------------------------------------------------------------
  * Model description (input to the compiler)

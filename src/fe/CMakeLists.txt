@@ -1,23 +1,49 @@
 # flexmb_fe: FE modal analysis of rectangular plates (docs/fe_modal.md), kept apart from the
-# dynamics engine. Needs CHOLMOD (Debian: libsuitesparse-dev) and LAPACK.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
-find_library(CHOLMOD_LIBRARY cholmod)
-if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY)
+# dynamics engine. Needs CHOLMOD (Debian: libsuitesparse-dev; cmake/FindCHOLMOD.cmake) and
+# LAPACK. Built like flexmb: static always, shared too with BUILD_SHARED_LIBS; include/flexmb/fe.h
+# is installed with it.
+find_package(CHOLMOD MODULE)
+if(NOT CHOLMOD_FOUND)
   message(WARNING "CHOLMOD not found (Debian: libsuitesparse-dev): building without "
                   "flexmb_fe and the `flexmb modal` command")
   return()
 endif()
 
-add_library(flexmb_fe
+set(FLEXMB_FE_SOURCES
   fe_element.c
   fe_assemble.c
   fe_lanczos.c
   fe_modes.c)
-target_include_directories(flexmb_fe
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  PRIVATE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(flexmb_fe PUBLIC flexmb PRIVATE ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARIES} m)
-set_target_properties(flexmb_fe PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+# flexmb_add_fe_library(NAME TYPE EXPORT_NAME FLEXMB_TARGET)
+function(flexmb_add_fe_library name type export_name flexmb_target)
+  add_library(${name} ${type} ${FLEXMB_FE_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PUBLIC ${flexmb_target}
+    PRIVATE CHOLMOD::CHOLMOD LAPACK::LAPACK m)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb_fe EXPORT_NAME ${export_name})
+  if(type STREQUAL "SHARED")
+    set_target_properties(${name} PROPERTIES VERSION ${PROJECT_VERSION}
+                                             SOVERSION ${PROJECT_VERSION_MAJOR})
+  endif()
+endfunction()
+if(BUILD_SHARED_LIBS)
+  flexmb_add_fe_library(flexmb_fe SHARED flexmb_fe_shared flexmb)
+  flexmb_add_fe_library(flexmb_fe_static STATIC flexmb_fe_static flexmb_static)
+  set(FLEXMB_FE_TARGETS flexmb_fe flexmb_fe_static)
+  add_library(flexmb::flexmb_fe_shared ALIAS flexmb_fe)
+  add_library(flexmb::flexmb_fe_static ALIAS flexmb_fe_static)
+else()
+  flexmb_add_fe_library(flexmb_fe STATIC flexmb_fe_static flexmb)
+  set(FLEXMB_FE_TARGETS flexmb_fe)
+  add_library(flexmb::flexmb_fe_static ALIAS flexmb_fe)
+endif()
+add_library(flexmb::flexmb_fe ALIAS flexmb_fe)
+
+install(TARGETS ${FLEXMB_FE_TARGETS} EXPORT flexmbTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/include/flexmb/fe.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexmb)
 
 # Regenerate the shipped wing modal files bit for bit (tools/gen_wing_modes.sh records the
 # exact commands): cmake --build <build> --target wing_modes
