@@ -1,37 +1,179 @@
 #!/usr/bin/env bash
-# Installs the build in BUILD_DIR into a temporary prefix and builds a small user program
-# against it twice: with pkg-config and with CMake's find_package(flexmb).
+# Checks that an installed flexmb is usable the way a user uses it (README.md, "Install and
+# use"). For each BUILD_DIR (default: build-shared; a directory without CMakeCache.txt is
+# configured with -DBUILD_SHARED_LIBS=ON -DFLEXMB_BUILD_TESTS=OFF first) it builds, installs
+# into a temporary prefix, and then:
+#   - checks that no installed pkg-config or CMake file names an absolute path;
+#   - builds a small user program (a model loaded with flexmb, a small plate solved with
+#     flexmb_fe, the version from <flexmb/version.h>) against the static libraries and, when
+#     the build has them, against the shared ones, each through pkg-config and through
+#     find_package(flexmb); readelf -d must show NEEDED libflexmb.so.0 and libflexmb_fe.so.0
+#     for the shared links and neither for the static ones; every program runs on an
+#     installed model and reports the version pkg-config and the CMake package report;
+#   - runs the installed CLI on an installed scenario, and checks that it finds the installed
+#     models beside itself;
+#   - moves the prefix elsewhere and does the pkg-config build and the CLI run again.
+# Fails unless at least one shared build was checked.
+#   tools/check-install.sh [BUILD_DIR...]        e.g. tools/check-install.sh build build-shared
 set -euo pipefail
-build=${1:-build}
-prefix=$(mktemp -d)
+cd "$(dirname "$0")/.."
+src=$(pwd)
+[ $# -gt 0 ] || set -- build-shared
 work=$(mktemp -d)
-trap 'rm -rf "$prefix" "$work"' EXIT
-cmake --install "$build" --prefix "$prefix" > /dev/null
+trap 'rm -rf "$work"' EXIT
+shared_checked=0
+
+fail() {
+  echo "check-install: $*" >&2
+  exit 1
+}
+cache_value() { # build dir, variable
+  sed -n "s/^$2:[A-Z]*=//p" "$1/CMakeCache.txt"
+}
+
 cat > "$work/user.c" <<'C'
+/* A user's program: flexmb (a model file) and flexmb_fe (a small clamped plate). */
+#include <flexmb/fe.h>
 #include <flexmb/files.h>
+#include <flexmb/version.h>
 #include <stdio.h>
+
 int main(int argc, char **argv) {
+  char b[2048];
   fmb_error err;
   fmb_model *m = fmb_model_load(argv[argc - 1], &err);
-  if (!m) { char b[2048]; fprintf(stderr, "%s\n", fmb_error_format(&err, b, sizeof b)); return 1; }
-  printf("%s: %d bodies, %d coordinates\n", fmb_model_name(m), fmb_model_nbody(m), fmb_model_ny(m));
+  if (!m) {
+    fprintf(stderr, "%s\n", fmb_error_format(&err, b, sizeof b));
+    return 1;
+  }
+  fmb_fe_plate p;
+  fmb_fe_plate_default(&p);
+  p.length = 2, p.width = 1, p.thickness = 0.02, p.density = 30, p.youngs = 8e9;
+  p.nx = 4, p.nz = 8;
+  fmb_fe_options o;
+  fmb_fe_options_default(&o);
+  o.n_modes = 2;
+  fmb_fe_modes *r = NULL;
+  if (fmb_fe_solve(&p, &o, &r, &err) != FMB_OK) {
+    fprintf(stderr, "%s\n", fmb_error_format(&err, b, sizeof b));
+    return 1;
+  }
+  printf("version %s: %s: %d bodies, %d coordinates; plate f1 = %.4f Hz\n", FMB_VERSION_STRING,
+         fmb_model_name(m), fmb_model_nbody(m), fmb_model_ny(m), r->freq_hz[0]);
+  fmb_fe_modes_free(r);
   fmb_model_free(m);
   return 0;
 }
 C
-export PKG_CONFIG_PATH="$prefix/lib/pkgconfig:$prefix/lib/$(gcc -print-multiarch)/pkgconfig"
-cc -std=c11 -Wall -Wextra -Werror "$work/user.c" -o "$work/user_pc" \
-  $(pkg-config --cflags flexmb) $(pkg-config --libs --static flexmb)
-LD_LIBRARY_PATH="$prefix/lib:$prefix/lib/$(gcc -print-multiarch)" "$work/user_pc" models/post_impact_rigid.yaml
-mkdir -p "$work/cm"
-cat > "$work/cm/CMakeLists.txt" <<'CM'
+cat > "$work/CMakeLists.txt" <<'CM'
 cmake_minimum_required(VERSION 3.18)
 project(user C)
-find_package(flexmb REQUIRED)
-add_executable(user ../user.c)
-target_link_libraries(user PRIVATE flexmb::flexmb)
+find_package(flexmb 0.1 REQUIRED COMPONENTS fe)
+add_executable(user user.c)
+target_link_libraries(user PRIVATE flexmb::flexmb flexmb::flexmb_fe)
+file(WRITE ${CMAKE_BINARY_DIR}/found.txt
+  "${flexmb_VERSION} ${flexmb_HAVE_SHARED} ${flexmb_MODELS_DIR}\n")
 CM
-cmake -S "$work/cm" -B "$work/cm/build" -DCMAKE_PREFIX_PATH="$prefix" > /dev/null
-cmake --build "$work/cm/build" > /dev/null
-"$work/cm/build/user" models/pre_impact_rigid.yaml
-echo "install check: pkg-config and find_package(flexmb) both work"
+
+# check_links PROGRAM KIND: readelf -d agrees with KIND (static | shared)
+check_links() {
+  local needed
+  needed=$(readelf -d "$1" | sed -n 's/.*(NEEDED).*\[\(libflexmb[^]]*\)\].*/\1/p' | sort | tr '\n' ' ')
+  if [ "$2" = shared ]; then
+    [ "$needed" = "libflexmb.so.0 libflexmb_fe.so.0 " ] ||
+      fail "$1: a shared link needs libflexmb.so.0 and libflexmb_fe.so.0, readelf -d: '$needed'"
+  else
+    [ -z "$needed" ] || fail "$1: a static link needs no libflexmb*.so, readelf -d: '$needed'"
+  fi
+  echo "  $(basename "$1"): readelf -d: NEEDED ${needed:-no libflexmb*.so}"
+}
+# run_user PROGRAM KIND PREFIX LIBDIR: runs it on an installed model, checks the version
+run_user() {
+  local out
+  out=$(LD_LIBRARY_PATH="$3/$4" "$1" "$3/share/flexmb/models/post_impact_rigid.yaml")
+  echo "  $2: $out"
+  case $out in
+  "version $version: "*) ;;
+  *) fail "$1: expected version $version, got: $out" ;;
+  esac
+  if [ "$2" = shared ]; then
+    LD_LIBRARY_PATH="$3/$4" ldd "$1" | grep -q "libflexmb.so.0 => $3/$4/libflexmb.so.0" ||
+      fail "$1 does not load libflexmb.so.0 from $3/$4"
+  fi
+}
+
+for b in "$@"; do
+  if [ ! -f "$b/CMakeCache.txt" ]; then
+    echo "== configuring $b (shared and static libraries)"
+    cmake -S "$src" -B "$b" -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON \
+      -DFLEXMB_BUILD_TESTS=OFF > "$work/configure.log" || { cat "$work/configure.log"; exit 1; }
+  fi
+  cmake --build "$b" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
+  shared=$(cache_value "$b" BUILD_SHARED_LIBS)
+  libdir=$(cache_value "$b" CMAKE_INSTALL_LIBDIR)
+  version=$(sed -n 's/^#define FMB_VERSION_STRING "\(.*\)"/\1/p' "$b/include/flexmb/version.h")
+  prefix="$work/prefix-$(basename "$b")"
+  echo "== $b (BUILD_SHARED_LIBS=${shared:-OFF}) installed into a temporary prefix"
+  cmake --install "$b" --prefix "$prefix" > /dev/null
+  [ -f "$prefix/include/flexmb/version.h" ] || fail "version.h is not installed"
+  [ -f "$prefix/include/flexmb/fe.h" ] && [ -f "$prefix/$libdir/libflexmb_fe.a" ] ||
+    fail "fe.h and libflexmb_fe.a are not installed together"
+  if grep -rn "$src\|$work\|/usr/" "$prefix/$libdir/pkgconfig" "$prefix/$libdir/cmake/flexmb"; then
+    fail "an installed pkg-config or CMake file names an absolute path (above)"
+  fi
+  export PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig"
+  [ "$(pkg-config --modversion flexmb)" = "$version" ] || fail "pkg-config version differs"
+
+  kinds=static
+  case ${shared^^} in ON | TRUE | 1 | YES) kinds="static shared" ;; esac
+  for kind in $kinds; do
+    # pkg-config: flexmb-static / flexmb_fe-static always link the static libraries;
+    # flexmb / flexmb_fe the shared ones when they are installed
+    if [ $kind = static ]; then pcs="flexmb_fe-static flexmb-static"; else pcs="flexmb_fe flexmb"; fi
+    cc -std=c11 -Wall -Wextra -Werror "$work/user.c" -o "$work/user_pc_$kind" \
+      $(pkg-config --cflags --libs $pcs)
+    check_links "$work/user_pc_$kind" $kind
+    run_user "$work/user_pc_$kind" "$kind (pkg-config)" "$prefix" "$libdir"
+    if [ "$kinds" = static ]; then # no shared library: flexmb and flexmb_fe are the static ones
+      cc -std=c11 "$work/user.c" -o "$work/user_pc_default" $(pkg-config --cflags --libs flexmb_fe flexmb)
+      check_links "$work/user_pc_default" static
+      run_user "$work/user_pc_default" "static (pkg-config flexmb_fe flexmb)" "$prefix" "$libdir"
+    fi
+    # find_package(flexmb): flexmb::flexmb is the shared library when installed, unless
+    # flexmb_USE_STATIC_LIBS is ON
+    use_static=OFF
+    [ $kind = static ] && use_static=ON
+    cmake -S "$work" -B "$work/cm_$kind" -DCMAKE_PREFIX_PATH="$prefix" \
+      -Dflexmb_USE_STATIC_LIBS=$use_static > "$work/cm.log" || { cat "$work/cm.log"; exit 1; }
+    cmake --build "$work/cm_$kind" > "$work/cm.log" || { cat "$work/cm.log"; exit 1; }
+    read -r cm_version cm_shared cm_models < "$work/cm_$kind/found.txt"
+    [ "$cm_version" = "$version" ] || fail "find_package(flexmb) version $cm_version"
+    [ -f "$cm_models/scenarios/V1.yaml" ] || fail "flexmb_MODELS_DIR $cm_models has no models"
+    check_links "$work/cm_$kind/user" $kind
+    run_user "$work/cm_$kind/user" "$kind (find_package)" "$prefix" "$libdir"
+    [ $kind = shared ] && shared_checked=1
+  done
+
+  # the installed CLI on an installed scenario; it finds the installed models beside itself
+  (cd "$work" && "$prefix/bin/flexmb" run "$prefix/share/flexmb/models/scenarios/V1.yaml" \
+    -o "$work/v1.csv" -q --t-final 0.5) || fail "the installed CLI failed on V1"
+  [ "$(wc -l < "$work/v1.csv")" = 52 ] || fail "V1 to 0.5 s should write a header and 51 rows"
+  found=$(cd / && "$prefix/bin/flexmb" --models-dir)
+  [ "$found" = "$(cd "$prefix/share/flexmb/models" && pwd -P)" ] ||
+    fail "the installed CLI finds the models in '$found', not in the installed tree"
+  echo "  CLI: flexmb run V1 (51 rows), models found in the installed tree"
+
+  # the prefix moved: pkg-config and the CLI still work
+  moved="$work/moved-$(basename "$b")"
+  mv "$prefix" "$moved"
+  export PKG_CONFIG_PATH="$moved/$libdir/pkgconfig"
+  kind=${kinds##* }
+  if [ $kind = static ]; then pcs="flexmb_fe-static flexmb-static"; else pcs="flexmb_fe flexmb"; fi
+  cc -std=c11 "$work/user.c" -o "$work/user_moved" $(pkg-config --cflags --libs $pcs)
+  run_user "$work/user_moved" "$kind (pkg-config, prefix moved)" "$moved" "$libdir"
+  [ "$(cd / && "$moved/bin/flexmb" --models-dir)" = "$(cd "$moved/share/flexmb/models" && pwd -P)" ] ||
+    fail "the moved CLI does not find its models"
+  echo "  CLI: models found after the move"
+done
+[ $shared_checked = 1 ] || fail "no shared build was checked (give a build with BUILD_SHARED_LIBS=ON)"
+echo "install check: static and shared libraries, pkg-config and find_package(flexmb), flexmb_fe, the CLI and its models all work"

@@ -7,7 +7,7 @@
 # subsampled to every 0.05 s (--every 5: 401 rows) and reduced to the columns the
 # verification compares (t, every generalized coordinate, tip deflections, end-effector
 # pose, total energy) to keep the files small.
-# rtol 1e-13 is 100 times tighter than the 1e-11 of the issue, on measurement: on V2, CVODE
+# rtol 1e-13 is 100 times tighter than the 1e-11 first asked for, on measurement: on V2, CVODE
 # at 1e-11 differs from 1e-13 by 1e-8 rad (joint angles), within a factor 3 of Gill's error
 # at dt = 0.005 that the regression test measures, and at 1e-12 by 5e-11 rad in the base
 # attitude, the size of Gill's dt = 0.005 error there. At 1e-13, BDF and Adams agree to

@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 out=${1:-out/verify}
 build=${BUILD:-build}
 tools/setup-debian.sh
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+[ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$build" -j2 --target flexmb_cli > /dev/null
 fmb="$build/flexmb"
 mkdir -p "$out"
