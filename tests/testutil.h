@@ -1,9 +1,9 @@
-/* Minimal test harness: CHECK macros count failures; main returns the failure count.
+/* Minimal test harness: CHECK macros count failures; main returns 1 if any check failed.
  *
  * Cases: main() runs each case through RUN_CASE(call), e.g. RUN_CASE(test_energy()) or
  * RUN_CASE(test_lagrange("models/pre_impact_rigid.yaml")). The call's text is the case's name:
  * a failing check says which case it was in,
- *   FAILED in case test_energy(): tests/engine/test_flexible.c:88: CHECK(e < 1e-9)
+ *   FAILED in case test_lagrange("models/pre_impact_rigid.yaml"): <file>:<line>: CHECK(<expr>)
  * and TEST_MAIN_END() lists the cases that failed. Checks outside RUN_CASE belong to "main". */
 #ifndef FLEXMB_TESTUTIL_H
 #define FLEXMB_TESTUTIL_H

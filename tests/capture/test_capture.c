@@ -1,8 +1,8 @@
-/* The capture switch (src/capture.c): the impulsive map from the pre-impact scene (robot and
- * free target) to the compounded system conserves total linear and angular momentum to 1e-10
+/* The capture switch (src/capture/capture.c): the impulsive map from the pre-impact scene (robot
+ * and free target) to the compounded system conserves total linear and angular momentum to 1e-10
  * relative, never increases kinetic energy, keeps every body's pose, and is the identity on
- * pre-impact motions that already satisfy the weld. The capture scenario (src/capture_run.c)
- * runs through the switch with the same figures in its CSV. */
+ * pre-impact motions that already satisfy the weld. The capture scenario
+ * (src/capture/capture_run.c) runs through the switch with the same figures in its CSV. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* The flexmb CLI end to end (cli/, src/simulate.c): a paper scenario writes the required
+/* The flexmb CLI end to end (cli/, src/run/simulate.c): a paper scenario writes the required
  * columns and rows; bad input gives its message and exit code 2; a numerical failure gives
  * exit code 3 and keeps the rows computed in a ".partial" file, never a finished-looking CSV. */
 #include <stdio.h>

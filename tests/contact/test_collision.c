@@ -1,4 +1,4 @@
-/* Collision geometry (src/collision.c) against analytic cases: sphere-box and box-box
+/* Collision geometry (src/contact/collision.c) against analytic cases: sphere-box and box-box
  * distances and penetrations (depth, normal, contact point), capsules, cylinders, cones and
  * hulls, for both libccd methods (MPR, GJK + EPA) and with and without core margins. */
 #include <math.h>

@@ -1,4 +1,4 @@
-/* Contact force laws (src/contact.c) on a case with a known solution: a rigid ball (free
+/* Contact force laws (src/contact/contact.c) on a case with a known solution: a rigid ball (free
  * hinge) hitting a fixed wall (a box on B0) at v0, integrated by flexmb with the contact
  * wrench from the input callback. Checked against the exact solutions:
  *   Hertz (Hunt-Crossley, alpha = 0): restitution 1, contact time 2.9432 d_max / v0,

@@ -1,4 +1,4 @@
-/* Body terms (src/body_inertia.c): the kinetic energy 1/2 V^T M V of a flexible body built
+/* Body terms (src/engine/body_inertia.c): the kinetic energy 1/2 V^T M V of a flexible body built
  * from the precomputed invariants equals the brute-force kinetic energy of its lumped masses,
  * sum 1/2 m_k |d/dt (r + A (s_k0 + Phi_k a))|^2, with node velocities from finite differences
  * of the node positions (conventions §5). Also: a zero-mode flexible body equals the rigid body

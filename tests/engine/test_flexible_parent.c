@@ -1,4 +1,4 @@
-/* Hinges on flexible parents (src/hinges.c attachment frames, and every assembly path): a
+/* Hinges on flexible parents (src/engine/hinges.c attachment frames, and every assembly path): a
  * tree in which a flexible body carries a rigid link and a second flexible body (whose own
  * modes move its hinge point), which carries a rigid link in turn. Checked against
  * finite differences of the positions (velocities, accelerations), against Lagrange's

@@ -1,5 +1,5 @@
-/* Hinge kinematics (src/hinges.c): forward kinematics of conventions §9, and the velocity and
- * acceleration recursions (eq. 46-54, 70-75) against finite differences of the positions. */
+/* Hinge kinematics (src/engine/hinges.c): forward kinematics of conventions §9, and the velocity
+ * and acceleration recursions (eq. 46-54, 70-75) against finite differences of the positions. */
 #include <math.h>
 #include <string.h>
 

@@ -1,7 +1,7 @@
-/* Jourdain assembly (src/jourdain.c with src/body_inertia.c): the equations Z ÿ = z + f_ey
- * (eq. 97) are checked against Lagrange's equations built by finite differences of the
- * kinetic energy alone,  d/dt(dT/dẏ) - dT/dy = Q,  on random states of the shipped models;
- * Z is symmetric positive definite along a V2 trajectory. */
+/* Jourdain assembly (src/engine/jourdain.c with src/engine/body_inertia.c): the equations Z ÿ = z +
+ * f_ey (eq. 97) are checked against Lagrange's equations built by finite differences of the kinetic
+ * energy alone,  d/dt(dT/dẏ) - dT/dy = Q,  on random states of the shipped models; Z is symmetric
+ * positive definite along a V2 trajectory. */
 #include <math.h>
 #include <string.h>
 

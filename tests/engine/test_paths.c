@@ -1,8 +1,8 @@
 /* Every computational path agrees with the paper's reference path (eq. 98-102 assembly,
  * complete-pivot Gauss with refinement) on random states of every shipped model:
- * composite-body assembly (src/composite.c), LAPACK Cholesky, the tree L^T D L
- * (src/solver_tree.c) and the O(n) articulated-body path (src/articulated.c), to 1e-10
- * relative; the two assemblies give the same Z and z̄. */
+ * composite-body assembly (src/engine/composite.c), LAPACK Cholesky, the tree L^T D L
+ * (src/engine/solver_tree.c) and the O(n) articulated-body path (src/engine/articulated.c), to
+ * 1e-10 relative; the two assemblies give the same Z and z̄. */
 #include <math.h>
 #include <string.h>
 

@@ -1,5 +1,5 @@
-/* Prescribed coordinates (src/forward.c): the reduced solve reproduces the free solution when
- * the prescribed accelerations are those of the free motion (with lambda = 0), the constraint
+/* Prescribed coordinates (src/engine/forward.c): the reduced solve reproduces the free solution
+ * when the prescribed accelerations are those of the free motion (with lambda = 0), the constraint
  * force equals the torque that produces the motion when the input is removed, and locked
  * joints hold with lambda = -tau. */
 #include <math.h>

@@ -1,5 +1,5 @@
-/* Linear solvers (src/solver_gauss.c, src/solver_cholesky.c): complete-pivot Gauss with
- * iterative refinement (§4.1.2) against Cholesky and against known solutions. */
+/* Linear solvers (src/engine/solver_gauss.c, src/engine/solver_cholesky.c): complete-pivot Gauss
+ * with iterative refinement (§4.1.2) against Cholesky and against known solutions. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

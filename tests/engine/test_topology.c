@@ -1,5 +1,6 @@
-/* Topology (src/topology.c, src/model_compile.c): incidence and channel matrices of the paper's
- * systems (eq. 1-14, conventions §9), the ancestor relation, and rejected topologies. */
+/* Topology (src/engine/topology.c, src/compiler/model_compile.c): incidence and channel matrices of
+ * the paper's systems (eq. 1-14, conventions §9), the ancestor relation, and rejected topologies.
+ */
 #include <string.h>
 
 #include "flexmb/files.h"

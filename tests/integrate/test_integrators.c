@@ -1,5 +1,5 @@
-/* Integrators (src/integrators.c): Gill (eq. 110-111) and RK4 have order 4 — the error ratio
- * is about 16 when dt halves — on a linear oscillator with a known solution and on V1. */
+/* Integrators (src/integrate/integrators.c): Gill (eq. 110-111) and RK4 have order 4 — the error
+ * ratio is about 16 when dt halves — on a linear oscillator with a known solution and on V1. */
 #include <math.h>
 #include <string.h>
 

@@ -1,4 +1,4 @@
-/* SUNDIALS integrators (src/sundials_integrators.c): every adaptive method, run at a tight
+/* SUNDIALS integrators (src/integrate/sundials.c): every adaptive method, run at a tight
  * tolerance on V2 for 3 s, agrees with Gill at a small step (whose own error there is below
  * 1e-11 rad, measured in test_convergence), reports consistent statistics, and keeps the
  * momentum of the free-floating system to its tolerance. */

@@ -1,4 +1,4 @@
-/* Tests of src/modal_file.c: reading, validation, truncation, normalization, mirroring and
+/* Tests of src/io/modal_file.c: reading, validation, truncation, normalization, mirroring and
  * the bit-exact write -> read round trip. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* Tests of src/model_file.c: model files into specs (every field, defaults, errors with file
+/* Tests of src/io/model_file.c: model files into specs (every field, defaults, errors with file
  * and line), and compiled models, including the shipped models of conventions §2-§4. */
 #include <math.h>
 #include <stdio.h>

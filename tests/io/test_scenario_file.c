@@ -1,4 +1,4 @@
-/* Tests of src/scenario_file.c: every field, name mapping onto the compiled model, the input
+/* Tests of src/io/scenario_file.c: every field, name mapping onto the compiled model, the input
  * callback, the verification scenarios V1 and V2 of conventions §7, and errors with file and line.
  */
 #include <math.h>

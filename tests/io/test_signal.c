@@ -1,4 +1,4 @@
-/* Tests of src/signal.c: constants, sinusoids, sums, tables. */
+/* Tests of src/io/signal.c: constants, sinusoids, sums, tables. */
 #include <math.h>
 #include <stdlib.h>
 

@@ -1,6 +1,6 @@
-/* Inverse kinematics relative to O1 (src/inverse_kinematics.c): the forward kinematics of the
- * target frame at eq. 131's Theta0 (conventions §9), the Jacobian against finite differences, and
- * solutions along the circle of eq. 129-133 with bounded position and orientation residuals,
+/* Inverse kinematics relative to O1 (src/mission/inverse_kinematics.c): the forward kinematics of
+ * the target frame at eq. 131's Theta0 (conventions §9), the Jacobian against finite differences,
+ * and solutions along the circle of eq. 129-133 with bounded position and orientation residuals,
  * the null-space term keeping the redundant arm near its reference configuration. */
 #include <math.h>
 #include <string.h>

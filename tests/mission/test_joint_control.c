@@ -1,5 +1,5 @@
-/* Joint and base control (src/joint_control.c) and the loop's prescriptions and locks
- * (src/mission.c): computed torque realizes the commanded joint accelerations on the full
+/* Joint and base control (src/mission/joint_control.c) and the loop's prescriptions and locks
+ * (src/mission/mission.c): computed torque realizes the commanded joint accelerations on the full
  * flexible free-floating model, torque limits clamp, the attitude hold opposes the error,
  * a lock of a moving joint conserves momentum, held coordinates stay put. */
 #include <math.h>

@@ -1,5 +1,5 @@
-/* Missions (src/mission.c, src/mission_file.c): the closed-loop API, the shipped mission
- * scenarios and the trends of the paper's §6, asserted on measured values:
+/* Missions (src/mission/mission.c, src/mission/mission_file.c): the closed-loop API, the shipped
+ * mission scenarios and the trends of the paper's §6, asserted on measured values:
  *  - fast berthing vibrates more than slow, for B2 and B11; B11 more than B2;
  *  - the quintic circle leaves less residual vibration than the cubic one, both wings;
  *  - prescribed motion and a stiff computed-torque controller give nearly the same response;

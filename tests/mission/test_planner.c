@@ -1,4 +1,4 @@
-/* Planner (src/planner.c): boundary conditions and coefficients of the cubic (eq. 126-128)
+/* Planner (src/mission/planner.c): boundary conditions and coefficients of the cubic (eq. 126-128)
  * and quintic (eq. 136-138, a5 with the corrected sign) polynomials, the circle of
  * eq. 129-133 and its derivatives, and the C2 splines through sampled trajectories. */
 #include <math.h>

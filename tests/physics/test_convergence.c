@@ -1,6 +1,6 @@
 /* Convergence studies (docs/verification.md): Gill's order on V3; the tip deflection of B2
  * and B11 against the number of modes per wing, 1..5; the step at which Gill goes unstable
- * for the highest mode, and the guard (fmb_options.max_omega_dt, src/simulate.c) that
+ * for the highest mode, and the guard (fmb_options.max_omega_dt, src/run/simulate.c) that
  * refuses such a step with a clear message and exit code 2. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* Trace comparison (src/compare.c, cli/cmd_compare.c) on traces whose errors are known:
+/* Trace comparison (src/run/compare.c, cli/cmd_compare.c) on traces whose errors are known:
  * eq. 114-115 values, time of the maximum, alignment of different grids by interpolation,
  * tolerances and exit codes, bad input named with file:line. */
 #include <math.h>

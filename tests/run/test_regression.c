@@ -1,6 +1,6 @@
 /* Regression of `flexmb run` (Gill, eq. 110-111) on V1, V2, V3 against the CVODE reference
  * traces tests/ref/V*.csv (tools/gen_refs.sh), through the compare library and the
- * `flexmb compare` CLI (src/compare.c, cli/cmd_compare.c).
+ * `flexmb compare` CLI (src/run/compare.c, cli/cmd_compare.c).
  *
  * The tolerances are derived from the measured Gill error, not chosen to pass. Gill is of
  * order 4: its global error is e(h) = C h^4 + D h^5 + ..., so the errors measured at
