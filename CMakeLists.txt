@@ -80,7 +80,6 @@ set(FLEXMB_SOURCES
   src/contact/contact.c
   # io
   src/io/csv.c
-  src/mission/mission_file.c
   src/io/modal_file.c
   src/io/model_file.c
   src/io/number_format.c
@@ -96,6 +95,7 @@ set(FLEXMB_SOURCES
   src/mission/inverse_kinematics.c
   src/mission/joint_control.c
   src/mission/mission.c
+  src/mission/mission_file.c
   src/mission/planner.c
   # capture
   src/capture/capture.c
