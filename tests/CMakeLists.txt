@@ -55,3 +55,12 @@ endif()
 
 # No file includes a header of a layer above its own (docs/architecture.md).
 add_test(NAME layers COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
+
+# The CLI reports the version written in project() and, in the build tree, finds the models
+# of this source tree (cli/models_dir.c; an installed CLI is checked by tools/check-install.sh).
+file(REAL_PATH ${PROJECT_SOURCE_DIR}/models FLEXMB_REAL_MODELS_DIR)
+add_test(NAME cli_version COMMAND flexmb_cli --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "^flexmb ${PROJECT_VERSION}\n$")
+add_test(NAME cli_models_dir COMMAND flexmb_cli --models-dir WORKING_DIRECTORY /)
+set_tests_properties(cli_models_dir PROPERTIES ENVIRONMENT "FLEXMB_MODELS="
+  PASS_REGULAR_EXPRESSION "^${FLEXMB_REAL_MODELS_DIR}\n$")
