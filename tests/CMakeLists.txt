@@ -58,7 +58,7 @@ add_test(NAME layers COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PR
 
 # The CLI reports the version written in project() and, in the build tree, finds the models
 # of this source tree (cli/models_dir.c; an installed CLI is checked by tools/check-install.sh).
-file(REAL_PATH ${PROJECT_SOURCE_DIR}/models FLEXMB_REAL_MODELS_DIR)
+get_filename_component(FLEXMB_REAL_MODELS_DIR ${PROJECT_SOURCE_DIR}/models REALPATH)
 add_test(NAME cli_version COMMAND flexmb_cli --version)
 set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "^flexmb ${PROJECT_VERSION}\n$")
 add_test(NAME cli_models_dir COMMAND flexmb_cli --models-dir WORKING_DIRECTORY /)
