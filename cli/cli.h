@@ -28,6 +28,11 @@ typedef struct fmb_cli_run_args {
 /* 0 when parsed (a->help: print the usage), else the exit code (a message was printed). */
 int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a);
 
+/* The shipped models' directory (cli/models_dir.c: $FLEXMB_MODELS, then bin/../share/flexmb/
+ * models beside the executable, then the source tree, then ./models), or NULL if none holds
+ * them. fmb_cli_models_candidates lists the places in that order, with why each is there. */
+const char *fmb_cli_models_dir(void);
+int fmb_cli_models_candidates(char dirs[][FMB_PATH_MAX], const char *why[], int max);
 /* Print "flexmb: <formatted error>" to stderr and return the exit code for err. */
 int fmb_cli_report(const fmb_error *err);
 

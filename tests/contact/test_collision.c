@@ -1,4 +1,4 @@
-/* Collision geometry (src/collision.c) against analytic cases: sphere-box and box-box
+/* Collision geometry (src/contact/collision.c) against analytic cases: sphere-box and box-box
  * distances and penetrations (depth, normal, contact point), capsules, cylinders, cones and
  * hulls, for both libccd methods (MPR, GJK + EPA) and with and without core margins. */
 #include <math.h>
@@ -213,10 +213,10 @@ static void validation(void) {
 }
 
 int main(void) {
-  sphere_box_face();
-  sphere_box_edge_corner();
-  box_box();
-  other_shapes();
-  validation();
+  RUN_CASE(sphere_box_face());
+  RUN_CASE(sphere_box_edge_corner());
+  RUN_CASE(box_box());
+  RUN_CASE(other_shapes());
+  RUN_CASE(validation());
   TEST_MAIN_END();
 }

@@ -1,5 +1,5 @@
-/* Hinge kinematics (src/hinges.c): forward kinematics of conventions §9, and the velocity and
- * acceleration recursions (eq. 46-54, 70-75) against finite differences of the positions. */
+/* Hinge kinematics (src/engine/hinges.c): forward kinematics of conventions §9, and the velocity
+ * and acceleration recursions (eq. 46-54, 70-75) against finite differences of the positions. */
 #include <math.h>
 #include <string.h>
 
@@ -70,8 +70,8 @@ static void test_recursions(const char *model) {
 }
 
 int main(void) {
-  test_forward_kinematics();
-  test_recursions("models/pre_impact_rigid.yaml");
-  test_recursions("models/post_impact_rigid.yaml");
+  RUN_CASE(test_forward_kinematics());
+  RUN_CASE(test_recursions("models/pre_impact_rigid.yaml"));
+  RUN_CASE(test_recursions("models/post_impact_rigid.yaml"));
   TEST_MAIN_END();
 }

@@ -1,8 +1,8 @@
 /* Every computational path agrees with the paper's reference path (eq. 98-102 assembly,
  * complete-pivot Gauss with refinement) on random states of every shipped model:
- * composite-body assembly (src/composite.c), LAPACK Cholesky, the tree L^T D L
- * (src/solver_tree.c) and the O(n) articulated-body path (src/articulated.c), to 1e-10
- * relative; the two assemblies give the same Z and z̄. */
+ * composite-body assembly (src/engine/composite.c), LAPACK Cholesky, the tree L^T D L
+ * (src/engine/solver_tree.c) and the O(n) articulated-body path (src/engine/articulated.c), to
+ * 1e-10 relative; the two assemblies give the same Z and z̄. */
 #include <math.h>
 #include <string.h>
 
@@ -174,14 +174,14 @@ static void test_tree_solver(void) {
 }
 
 int main(void) {
-  test_tree_solver();
+  RUN_CASE(test_tree_solver());
   const char *models[] = {
       "models/pre_impact_rigid.yaml",         "models/post_impact_rigid.yaml",
       "models/pre_impact_flex.yaml",          "models/post_impact_flex.yaml",
       "models/post_impact_flex_table3.yaml",  "models/post_impact_flex_5modes.yaml",
       "models/post_impact_flex_10modes.yaml", "models/capture_scene.yaml"};
   for (size_t k = 0; k < sizeof models / sizeof *models; k++)
-    check_model(models[k]);
-  check_synthetic();
+    RUN_CASE(check_model(models[k]));
+  RUN_CASE(check_synthetic());
   TEST_MAIN_END();
 }

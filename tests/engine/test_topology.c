@@ -1,5 +1,6 @@
-/* Topology (src/topology.c, src/model_compile.c): incidence and channel matrices of the paper's
- * systems (eq. 1-14, conventions §9), the ancestor relation, and rejected topologies. */
+/* Topology (src/engine/topology.c, src/compiler/model_compile.c): incidence and channel matrices of
+ * the paper's systems (eq. 1-14, conventions §9), the ancestor relation, and rejected topologies.
+ */
 #include <string.h>
 
 #include "flexmb/files.h"
@@ -194,8 +195,8 @@ static void test_rejections(void) {
 }
 
 int main(void) {
-  test_pre_impact();
-  test_post_impact();
-  test_rejections();
+  RUN_CASE(test_pre_impact());
+  RUN_CASE(test_post_impact());
+  RUN_CASE(test_rejections());
   TEST_MAIN_END();
 }

@@ -1,4 +1,4 @@
-/* Tests of src/signal.c: constants, sinusoids, sums, tables. */
+/* Tests of src/io/signal.c: constants, sinusoids, sums, tables. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -66,8 +66,8 @@ static void test_table(void) {
 }
 
 int main(void) {
-  test_const_and_sine();
-  test_sum();
-  test_table();
+  RUN_CASE(test_const_and_sine());
+  RUN_CASE(test_sum());
+  RUN_CASE(test_table());
   TEST_MAIN_END();
 }

@@ -1,4 +1,4 @@
-/* Trace comparison (src/compare.c, cli/cmd_compare.c) on traces whose errors are known:
+/* Trace comparison (src/run/compare.c, cli/cmd_compare.c) on traces whose errors are known:
  * eq. 114-115 values, time of the maximum, alignment of different grids by interpolation,
  * tolerances and exit codes, bad input named with file:line. */
 #include <math.h>
@@ -170,9 +170,9 @@ static void test_cli(void) {
 }
 
 int main(void) {
-  test_known_errors();
-  test_interpolation();
-  test_bad_input();
-  test_cli();
+  RUN_CASE(test_known_errors());
+  RUN_CASE(test_interpolation());
+  RUN_CASE(test_bad_input());
+  RUN_CASE(test_cli());
   TEST_MAIN_END();
 }
