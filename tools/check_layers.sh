@@ -21,7 +21,7 @@ rank() {
 # layer of a public header
 public_layer() {
   case $1 in
-  error.h) echo util ;;
+  error.h | version.h) echo util ;;
   flexmb.h) echo engine ;;
   collision.h) echo contact ;;
   files.h) echo io ;;
@@ -31,6 +31,12 @@ public_layer() {
   capture.h) echo capture ;;
   *) echo unknown ;;
   esac
+}
+
+# the project's includes of a file: "path" and <flexmb/...>
+includes() {
+  sed -n -e 's/^[ \t]*#[ \t]*include[ \t]*"\([^"]*\)".*/\1/p' \
+    -e 's/^[ \t]*#[ \t]*include[ \t]*<\(flexmb\/[^>]*\)>.*/\1/p' "$1"
 }
 
 bad=0
@@ -51,14 +57,14 @@ check() { # file, its layer, included path
 for f in $(find src -name '*.[ch]' | sort); do
   layer=$(echo "$f" | cut -d/ -f2)
   [ "$(rank "$layer")" = 99 ] && { echo "$f: not in a known layer"; bad=1; continue; }
-  for inc in $(sed -n 's/^[ \t]*#[ \t]*include[ \t]*"\([^"]*\)".*/\1/p' "$f"); do
+  for inc in $(includes "$f"); do
     check "$f" "$layer" "$inc"
   done
 done
 for f in include/flexmb/*.h; do
   layer=$(public_layer "$(basename "$f")")
   [ "$layer" = unknown ] && { echo "$f: public header of no known layer"; bad=1; continue; }
-  for inc in $(sed -n 's/^[ \t]*#[ \t]*include[ \t]*"\([^"]*\)".*/\1/p' "$f"); do
+  for inc in $(includes "$f"); do
     check "$f" "$layer" "$inc"
   done
 done
