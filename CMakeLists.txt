@@ -92,6 +92,7 @@ set(FLEXMB_SOURCES
   src/run/compare.c
   src/run/run_books.c
   src/run/run_core.c
+  src/run/run_health.c
   src/run/run_options.c
   src/run/run_output.c
   src/run/stability_guard.c

@@ -56,6 +56,9 @@ static void run_usage(FILE *fp) {
 
 /* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
 static void print_report(const char *scen, const fmb_run_report *rep, int csv) {
+  if (rep->health.warnings)
+    fprintf(stderr, "flexmb: warning: %s (%d warning%s; see the summary's health block)\n",
+            rep->health.first_warning, rep->health.warnings, rep->health.warnings > 1 ? "s" : "");
   fprintf(stderr,
           "flexmb: %s: %ld steps %s %g s to t = %g s in %.3f s; %ld rows -> %s\n"
           "flexmb: momentum drift %.2e, angular momentum drift %.2e, work-energy balance "

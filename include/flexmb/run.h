@@ -14,6 +14,39 @@
 extern "C" {
 #endif
 
+/* The run health monitor's thresholds (every driver: plain runs, missions, captures). At
+ * every sample whose outputs are evaluated (the output rows; every step for missions and
+ * captures) the monitor checks:
+ *   - the state and every output are finite;
+ *   - the work-energy balance E_kin + E_el - W_in + W_damp (+ what a capture took out)
+ *     against its initial value, relative to the largest E_kin + |E_el| + |W_in| + |W_damp|
+ *     seen (fmb_run_report.energy_drift);
+ *   - for a free-floating system without external wrenches, the momentum and angular
+ *     momentum against their initial values, relative to the largest sum over bodies of
+ *     |p_j| (|r_j x p_j| + |h_j|) seen;
+ *   - for the fixed-step methods, the largest rotation of a body in one step, |omega_j| dt,
+ *     against the stability limit omega dt of explicit Runge-Kutta (the step guard checks
+ *     the coupled system's vibration frequencies before the run).
+ * A drift above *_stop stops the run (FMB_ERR_NUMERIC, the time, the quantity and its value;
+ * the .partial is kept); above *_warn it is a warning in the report. */
+typedef struct fmb_health_options {
+  double energy_warn, energy_stop;     /* defaults 1e-6, 1e-2 */
+  double momentum_warn, momentum_stop; /* defaults 1e-6, 1e-2 */
+  double rotation_stop;                /* |omega| dt limit (rad), default 2.5 */
+} fmb_health_options;
+void fmb_health_options_default(fmb_health_options *h);
+
+/* What the monitor saw. */
+typedef struct fmb_health_report {
+  int momentum_checked;         /* 1 if the system conserves momentum (free-floating) */
+  int energy_warning;           /* the energy drift passed energy_warn */
+  int momentum_warning;         /* the momentum drift passed momentum_warn */
+  double max_rotation_per_step; /* largest |omega_j| dt seen (rad; fixed-step methods) */
+  double t_max_rotation;        /* when */
+  int warnings;                 /* number of warnings */
+  char first_warning[256];      /* the first one, in words */
+} fmb_health_report;
+
 /* Overrides of the scenario's settings (a field applies when its *_set flag is 1). */
 typedef struct fmb_run_options {
   int dt_set;
@@ -32,6 +65,8 @@ typedef struct fmb_run_options {
   double rtol;
   int atol_set;
   double atol;
+  int health_set; /* the monitor's thresholds (default: fmb_health_options_default) */
+  fmb_health_options health;
 } fmb_run_options;
 
 typedef struct fmb_run_report {
@@ -58,6 +93,7 @@ typedef struct fmb_run_report {
   long nonlin_fails;
   long jac_evals;
   double last_step;
+  fmb_health_report health;             /* the health monitor's findings */
   char out_path[FMB_PATH_MAX];          /* file actually written (".partial" when not completed) */
   char summary_path[FMB_PATH_MAX + 32]; /* its summary JSON: OUT.summary.json ("" without CSV) */
 } fmb_run_report;

@@ -312,7 +312,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
                        .output_every = sc->output_every,
                        .method = sc->method,
                        .options = sc->options,
-                       .state0 = sc->state0};
+                       .state0 = sc->state0,
+                       .momentum_conserved = 1}; /* contact forces are internal */
   fmb_status st = fmb_run_execute(&base, ro, &hooks, x, csv_path, &rep->run, err);
   fmb_data_free(x->dpost);
   fmb_model_free(x->post);

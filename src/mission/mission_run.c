@@ -367,6 +367,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
                          .n_extra = ms->plan == FMB_PLAN_CIRCLE ? 7 : 6};
   fmb_run_base base;
   fmb_run_base_from_scenario(sc, &base);
+  base.momentum_conserved &= ms->base == FMB_BASE_FREE; /* attitude hold: an external torque */
   st = fmb_run_execute(&base, ro, &hooks, &c, csv_path, &sum->run, err);
   fmb_loop_free(c.L);
   fmb_ik_free(c.ik);

@@ -40,8 +40,12 @@ void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o) {
                                   fabs(o->work_damping));
 }
 
+void fmb_run_books_current(const fmb_run_books *b, double *de, double *dp, double *dl) {
+  *dp = b->dp / fmax(fmax(b->pref, b->pscale), 1e-300);
+  *dl = b->dl / fmax(fmax(b->lref, b->lscale), 1e-300);
+  *de = b->de / fmax(b->escale, 1e-300);
+}
+
 void fmb_run_books_report(const fmb_run_books *b, fmb_run_report *rep) {
-  rep->momentum_drift = b->dp / fmax(fmax(b->pref, b->pscale), 1e-300);
-  rep->angmom_drift = b->dl / fmax(fmax(b->lref, b->lscale), 1e-300);
-  rep->energy_drift = b->de / fmax(b->escale, 1e-300);
+  fmb_run_books_current(b, &rep->energy_drift, &rep->momentum_drift, &rep->angmom_drift);
 }

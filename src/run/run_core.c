@@ -63,6 +63,10 @@ static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_er
   r->rtol = ro && ro->rtol_set ? ro->rtol : b->rtol;
   r->atol = ro && ro->atol_set ? ro->atol : b->atol;
   r->opt = fmb_run_path(&b->options, ro);
+  if (ro && ro->health_set)
+    r->health = ro->health;
+  else
+    fmb_health_options_default(&r->health);
   if (!(r->dt > 0) || !isfinite(r->dt) || !(r->tf > 0) || !isfinite(r->tf) || r->every < 1)
     return fmb_errorf(err, FMB_ERR_INPUT, b->file, 0, "dt",
                       "dt and t_final must be finite and > 0, output_every >= 1");
@@ -141,6 +145,8 @@ static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
     if ((st = fmb_run_outputs(r, &o, err)) != FMB_OK)
       return st;
     fmb_run_books_add(&r->books, o);
+    if ((st = fmb_run_health_check(r, o, err)) != FMB_OK)
+      return st;
   }
   if (h->after_sample && (st = h->after_sample(r, k, &row, r->user, err)) != FMB_OK)
     return st;

@@ -35,8 +35,9 @@ typedef struct fmb_run_base {
   fmb_method method;
   double rtol, atol;
   fmb_options options;
-  const double *state0; /* [nstate] */
-  int n_columns;        /* 0: the default set (the model's columns, then the client's extra) */
+  const double *state0;   /* [nstate] */
+  int momentum_conserved; /* free-floating, no external wrench: the monitor checks p and L */
+  int n_columns;          /* 0: the default set (the model's columns, then the client's extra) */
   const char (*columns)[FMB_NAME_MAX];
 } fmb_run_base;
 
@@ -70,6 +71,8 @@ typedef struct fmb_run_hooks {
   int n_extra;
 } fmb_run_hooks;
 
+/* 1 when the scenario's system conserves momentum (every hinge on B0 free, no wrench input). */
+int fmb_scenario_conserves_momentum(const fmb_scenario *sc);
 /* The run core's view of a scenario file (pointers into sc). */
 void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b);
 

@@ -20,6 +20,11 @@ typedef struct fmb_run_books {
 void fmb_run_books_init(fmb_run_books *b);
 void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o);
 void fmb_run_books_report(const fmb_run_books *b, fmb_run_report *rep);
+/* The relative drifts so far: work-energy balance, momentum, angular momentum. */
+void fmb_run_books_current(const fmb_run_books *b, double *de, double *dp, double *dl);
+
+/* The health monitor at a sample whose outputs o were evaluated (run_health.c). */
+fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err);
 
 /* The output of a run: its columns, the CSV written as ".partial" and renamed at the end,
  * and the summary JSON. */
@@ -49,6 +54,7 @@ struct fmb_run {
   int every;
   fmb_method method;
   fmb_options opt;
+  fmb_health_options health;
   long nsteps;
   /* the plant */
   const fmb_model *m;

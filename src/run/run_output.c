@@ -108,6 +108,19 @@ static void summary_path(const char *csv, char *buf, size_t n) {
   snprintf(buf, n, "%.*s.summary.json", (int)len, csv);
 }
 
+/* "health": what the monitor saw. */
+static void write_health(FILE *fp, const fmb_health_report *h) {
+  fprintf(fp,
+          "  \"health\": {\"momentum_checked\": %s, \"energy_warning\": %s, "
+          "\"momentum_warning\": %s, \"max_rotation_per_step_rad\": ",
+          h->momentum_checked ? "true" : "false", h->energy_warning ? "true" : "false",
+          h->momentum_warning ? "true" : "false");
+  fmb_json_write_number(fp, h->max_rotation_per_step);
+  fprintf(fp, ", \"warnings\": %d, \"first_warning\": ", h->warnings);
+  fmb_json_write_string(fp, h->first_warning);
+  fprintf(fp, "},\n");
+}
+
 /* The summary JSON: the run's keys, then the client's. */
 static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *err) {
   FILE *fp = fopen(path, "w");
@@ -130,6 +143,7 @@ static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *e
   fmb_json_num(fp, "momentum_drift", rep->momentum_drift);
   fmb_json_num(fp, "angular_momentum_drift", rep->angmom_drift);
   fmb_json_num(fp, "energy_balance_drift", rep->energy_drift);
+  write_health(fp, &rep->health);
   if (r->hooks->summary)
     r->hooks->summary(r, fp, r->user);
   fprintf(fp, "  \"csv\": ");
@@ -161,6 +175,9 @@ fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st,
     size_t jsz = sizeof rep->summary_path;
     summary_path(out->csv_path, js, jsz);
     if (st != FMB_OK) {
+      /* an earlier run's complete result would stand beside this failed one's .partial */
+      remove(out->csv_path);
+      remove(js);
       fmb_error_append(err,
                        "; %s stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",
                        r->hooks->what, rep->t_end, r->tf, rep->rows, rep->out_path);

@@ -16,6 +16,19 @@ static fmb_status plain_setup(fmb_run *r, void *user, fmb_error *err) {
   return FMB_OK;
 }
 
+/* A free-floating system without external wrenches keeps its momentum: every hinge on the
+ * inertial frame is free and no body has a wrench input. */
+int fmb_scenario_conserves_momentum(const fmb_scenario *sc) {
+  const fmb_model *m = sc->model;
+  for (int j = 0; j < fmb_model_nhinge(m); j++)
+    if (fmb_model_hinge_parent(m, j) < 0 && fmb_model_hinge_type(m, j) != FMB_HINGE_FREE)
+      return 0;
+  for (int k = 0; k < 6 * fmb_model_nbody(m); k++)
+    if (sc->wrench_input && sc->wrench_input[k])
+      return 0;
+  return 1;
+}
+
 /* The run core's view of a scenario file. */
 void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
   memset(b, 0, sizeof *b);
@@ -30,6 +43,7 @@ void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
   b->atol = sc->atol;
   b->options = sc->options;
   b->state0 = sc->state0;
+  b->momentum_conserved = fmb_scenario_conserves_momentum(sc);
   b->n_columns = sc->n_columns;
   b->columns = (const char(*)[FMB_NAME_MAX])sc->columns;
 }

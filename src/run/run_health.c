@@ -1,0 +1,129 @@
+/* The run health monitor (flexmb/run.h, fmb_health_options): finite state and outputs, the
+ * work-energy balance, the momentum of a free-floating system, and the rotation per step.
+ * A run that goes wrong says so, with the time, the quantity and its value. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "engine/model_internal.h"
+#include "run/run_internal.h"
+#include "util/errors.h"
+
+void fmb_health_options_default(fmb_health_options *h) {
+  h->energy_warn = 1e-6;
+  h->energy_stop = 1e-2;
+  h->momentum_warn = 1e-6;
+  h->momentum_stop = 1e-2;
+  h->rotation_stop = 2.5;
+}
+
+static int all_finite(const double *v, int n) {
+  int bad = 0;
+  for (int i = 0; i < n; i++)
+    bad |= !isfinite(v[i]);
+  return !bad;
+}
+
+/* The first output that is not finite, NULL if all are. */
+static const char *nonfinite_output(const fmb_outputs *o, double *v) {
+  const struct {
+    const char *name;
+    const double *p;
+    int n;
+  } q[] = {{"momentum", o->momentum, 3},
+           {"angular momentum", o->angmom, 3},
+           {"energy_kinetic", &o->energy_kinetic, 1},
+           {"energy_elastic", &o->energy_elastic, 1},
+           {"work_input", &o->work_input, 1},
+           {"work_damping", &o->work_damping, 1},
+           {"end-effector pose", o->ee_pos, 3},
+           {"end-effector attitude", o->ee_euler, 3}};
+  for (size_t k = 0; k < sizeof q / sizeof q[0]; k++)
+    for (int i = 0; i < q[k].n; i++)
+      if (!isfinite(q[k].p[i]))
+        return *v = q[k].p[i], q[k].name;
+  return NULL;
+}
+
+static void warn(fmb_health_report *h, int *flag, const char *fmt, double v, double t) {
+  if (*flag)
+    return;
+  *flag = 1;
+  if (h->warnings++ == 0)
+    snprintf(h->first_warning, sizeof h->first_warning, fmt, v, t);
+}
+
+/* Largest |omega_j| over the bodies, from the velocities of the last kinematics. */
+static double max_body_rate(const fmb_model *m, const fmb_data *d) {
+  double w = 0;
+  for (int j = 0; j < m->n; j++) {
+    const double *om = d->V + m->body[j].voff + 3;
+    w = fmax(w, sqrt(om[0] * om[0] + om[1] * om[1] + om[2] * om[2]));
+  }
+  return w;
+}
+
+static fmb_status check_finite(const fmb_run *r, const fmb_outputs *o, fmb_error *err) {
+  double t = r->d->t, v = 0;
+  if (!all_finite(r->d->state, r->m->nstate))
+    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "state",
+                         "the state is not finite: the motion left the range of doubles");
+  const char *q = nonfinite_output(o, &v);
+  if (q)
+    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, q,
+                         "%s is %g: the motion left the range of doubles (positions or rates "
+                         "too large for their products: check the initial state and the inputs)",
+                         q, v);
+  return FMB_OK;
+}
+
+static fmb_status check_rotation(fmb_run *r, fmb_error *err) {
+  fmb_health_report *h = &r->rep->health;
+  if (FMB_METHOD_IS_SUNDIALS(r->method))
+    return FMB_OK; /* adaptive: the solver controls its own steps */
+  double rot = max_body_rate(r->m, r->d) * r->dt, t = r->d->t;
+  if (rot > h->max_rotation_per_step)
+    h->max_rotation_per_step = rot, h->t_max_rotation = t;
+  if (rot > r->health.rotation_stop)
+    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "dt",
+                         "a body turns %.3g rad in one step of %g s (limit %.3g, where the "
+                         "explicit integrator goes unstable): use a smaller dt",
+                         rot, r->dt, r->health.rotation_stop);
+  return FMB_OK;
+}
+
+static fmb_status check_balances(fmb_run *r, fmb_error *err) {
+  fmb_health_report *h = &r->rep->health;
+  const fmb_health_options *ho = &r->health;
+  double de, dp, dl, t = r->d->t;
+  fmb_run_books_current(&r->books, &de, &dp, &dl);
+  if (de > ho->energy_stop)
+    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "energy",
+                         "the work-energy balance E_kin + E_el - W_in + W_damp drifted by %.3g "
+                         "of the motion's energy scale (limit %.3g): the integration is not "
+                         "accurate at dt = %g s; use a smaller dt or an adaptive integrator",
+                         de, ho->energy_stop, r->dt);
+  if (de > ho->energy_warn)
+    warn(h, &h->energy_warning, "work-energy balance drift %.3g at t = %.6g s", de, t);
+  h->momentum_checked = r->base->momentum_conserved;
+  if (!h->momentum_checked)
+    return FMB_OK;
+  double dm = fmax(dp, dl);
+  if (dm > ho->momentum_stop)
+    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, dp >= dl ? "momentum" : "angular momentum",
+                         "the %s of this free-floating system drifted by %.3g of its scale "
+                         "(limit %.3g): the integration is not accurate at dt = %g s",
+                         dp >= dl ? "momentum" : "angular momentum", dm, ho->momentum_stop, r->dt);
+  if (dm > ho->momentum_warn)
+    warn(h, &h->momentum_warning, "momentum drift %.3g at t = %.6g s", dm, t);
+  return FMB_OK;
+}
+
+fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err) {
+  fmb_status st = check_finite(r, o, err);
+  if (st == FMB_OK)
+    st = check_rotation(r, err);
+  if (st == FMB_OK)
+    st = check_balances(r, err);
+  return st;
+}
