@@ -56,6 +56,12 @@ set(FLEXMB_SOURCES
   src/engine/solver_tree.c
   src/engine/topology.c
   # compiler
+  src/compiler/compile_bodies.c
+  src/compiler/compile_layout.c
+  src/compiler/compile_modal.c
+  src/compiler/compile_order.c
+  src/compiler/compile_validate.c
+  src/compiler/compile_welds.c
   src/compiler/model_compile.c
   # integrate
   src/integrate/integrators.c

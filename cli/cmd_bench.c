@@ -145,7 +145,7 @@ static fmb_modal *flex_link_modes(int s) {
 /* A generated serial chain: free base B1 and N links, axes alternating by D0 = P1; rigid
  * links (md NULL), or flexible links sharing the modal data md (hinges at the previous
  * link's attachment point). */
-static fmb_model *chain_model_with(int N, const fmb_modal *md, fmb_error *err) {
+static fmb_model *chain_model_with(int N, fmb_modal *md, fmb_error *err) {
   fmb_model_spec sp;
   memset(&sp, 0, sizeof sp);
   sp.n_bodies = sp.n_hinges = N + 1;
@@ -310,10 +310,7 @@ static int node_scaling(int json, int reps, int batches) {
   if (!spec)
     return fmb_cli_report(&err);
   static const int counts[4] = {50, 500, 5000, 50000};
-  const fmb_modal *saved[64];
-  int nb = spec->n_bodies < 64 ? spec->n_bodies : 64;
-  for (int b = 0; b < nb; b++)
-    saved[b] = spec->bodies[b].modal;
+  int nb = spec->n_bodies;
   if (json)
     printf(", \"node_scaling\": {");
   else
@@ -339,15 +336,14 @@ static int node_scaling(int json, int reps, int batches) {
     for (int i = 0; i < s; i++)
       md->freq_hz[i] = 0.5 * (i + 1);
     for (int b = 0; b < nb; b++)
-      if (saved[b]) {
-        spec->bodies[b].modal = md;
+      if (spec->bodies[b].modal) { /* the wing takes a reference to md, releasing its own */
+        fmb_modal_free(spec->bodies[b].modal);
+        spec->bodies[b].modal = fmb_modal_ref(md);
         spec->bodies[b].has_tip = 0;
       }
+    fmb_modal_free(md); /* the spec holds it now */
     fmb_model *m = fmb_model_compile(spec, &err);
     if (!m) {
-      fmb_modal_free(md);
-      for (int b = 0; b < nb; b++)
-        spec->bodies[b].modal = saved[b];
       fmb_model_spec_free(spec);
       return fmb_cli_report(&err);
     }
@@ -371,12 +367,9 @@ static int node_scaling(int json, int reps, int batches) {
     free(st), free(ds), free(samples);
     fmb_data_free(d);
     fmb_model_free(m);
-    fmb_modal_free(md);
   }
   if (json)
     printf("}");
-  for (int b = 0; b < nb; b++)
-    spec->bodies[b].modal = saved[b];
   fmb_model_spec_free(spec);
   return 0;
 }

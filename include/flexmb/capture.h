@@ -33,13 +33,13 @@ extern "C" {
 /* Post-impact description: a copy of pre_spec in which the free hinge of target_body becomes
  * a fixed hinge to gripper_body, with p = grip_point (gripper body frame) and D0, a taken from
  * the relative pose of the two bodies held in dpre (after fmb_outputs_eval or fmb_forward),
- * so that the compiled post model reproduces every body's pose. Modal data stay borrowed
- * from pre_spec. Free with fmb_capture_spec_free. NULL on error. */
+ * so that the compiled post model reproduces every body's pose. NULL on error.
+ * The caller owns the spec (its modal data shared with pre_spec by reference counts): free
+ * it with fmb_model_spec_free, before or after pre_spec. */
 fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_model *pre,
                                       const fmb_data *dpre, const char *target_body,
                                       const char *gripper_body, const double grip_point[3],
                                       fmb_error *err);
-void fmb_capture_spec_free(fmb_model_spec *spec);
 
 typedef struct fmb_capture_report {
   double momentum_pre[3], momentum_post[3]; /* total linear momentum (kg m/s) */

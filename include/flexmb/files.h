@@ -42,30 +42,45 @@ typedef struct fmb_modal_load_options {
 } fmb_modal_load_options;
 
 void fmb_modal_load_options_default(fmb_modal_load_options *opt);
-/* Read, validate and transform a modal data file. NULL on error (file, line, field named). */
+/* Read, transform and judge a modal data file; the caller owns the one reference returned.
+ * A standalone load makes the structural checks while parsing (fields, counts, row lengths,
+ * finite numbers, distinct attachment points), the format's mass-normalization rule, and the
+ * physical checks of fmb_modal_check (node masses > 0, frequencies and damping ratios >= 0);
+ * what a body needs of its data (hinge point at the origin, ...) is left to the compiler.
+ * The model loader reads the files it names without the physical checks: fmb_model_compile
+ * makes them, once, with the body named. NULL on error (file, line, field named). */
 fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err);
 /* Write a modal data file; comment is stored in the header (e.g. the generating command). */
 fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, const char *comment,
                            fmb_error *err);
 /* Worst deviation of sum_k m_k Phi_k^T Phi_k from the identity. */
 double fmb_modal_normalization_error(const fmb_modal *modal);
+/* Zeroed modal data (src empty); the caller owns the one reference returned. NULL if out of
+ * memory or a count < 0. */
 fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
-/* A deep copy of src; mirrored through the plane z = 0 when mirror is 1 (the load option
- * mirror_z). NULL if out of memory. */
+/* A deep copy of src (its source record too), mirrored through the plane z = 0 when mirror is
+ * 1 (the load option mirror_z); the caller owns the one reference returned. NULL if out of
+ * memory. */
 fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
 /* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
  * FMB_ERR_NOMEM on failure. */
 fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
+/* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
+fmb_modal *fmb_modal_ref(fmb_modal *modal);
+/* Release one reference; the data are freed with the last one. NULL is ignored. */
 void fmb_modal_free(fmb_modal *modal);
 
 /* ------------------------------------------------------------------------------------------
  * Model files (YAML, docs/file_formats.md)
  * ---------------------------------------------------------------------------------------- */
 
-/* Parse a model file into a spec (modal files it names are loaded and owned by the spec). */
+/* Parse a model file into a spec that the caller owns (with the modal data it loaded). The
+ * loader parses and locates (syntax, fields, types, sizes, finite numbers, and the line of
+ * every entry and judged field); fmb_model_compile judges the values. */
 fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err);
+/* Free a spec: its arrays and one reference of each body's modal data. NULL is ignored. */
 void fmb_model_spec_free(fmb_model_spec *spec);
-/* Parse and compile. */
+/* Parse and compile; the caller owns the model (the spec is freed). */
 fmb_model *fmb_model_load(const char *path, fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------

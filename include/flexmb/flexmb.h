@@ -43,8 +43,23 @@ typedef enum fmb_hinge_type {
   FMB_HINGE_FIXED = 2     /* weld: child merged into parent as one composite rigid body */
 } fmb_hinge_type;
 
+/* Where modal data were read (fmb_modal_load fills it; "" and 0 for data built in memory),
+ * so that a message of the compiler about them names that file and line. */
+typedef struct fmb_modal_source {
+  char file[FMB_PATH_MAX];
+  int freq_line, zeta_line; /* frequencies_hz, damping_ratios */
+  int hinge_line;           /* hinge */
+  int attach_line;          /* attachments */
+  int nodes_line;           /* nodes (the key) */
+  int node_row;             /* line of row 0 of nodes when row k is on line node_row + k, else 0 */
+  int modes_line;           /* modes (the key) */
+} fmb_modal_source;
+
 /* Finite-element modal data of one flexible body, in its floating frame (conventions §5).
- * Node k sits at  r_j + A_0j (s_k0 + Phi_k a)  with lumped translational mass m_k. */
+ * Node k sits at  r_j + A_0j (s_k0 + Phi_k a)  with lumped translational mass m_k.
+ * Reference counted: fmb_modal_alloc, fmb_modal_copy and fmb_modal_load return one reference,
+ * fmb_modal_ref adds one and fmb_modal_free releases one (files.h); data held by several
+ * owners (bodies of specs) are shared, so change them only through a reference of your own. */
 typedef struct fmb_modal {
   int n_nodes;
   int n_modes;           /* s >= 0 */
@@ -63,17 +78,26 @@ typedef struct fmb_modal {
   double *attach_point; /* [n_attach][3] */
   double *attach_phi_t; /* [n_attach][3][n_modes] */
   double *attach_phi_r; /* [n_attach][3][n_modes] */
+  fmb_modal_source src; /* where the data were read, for messages */
+  int refs;             /* owners (1 when made); fmb_modal_free frees the data at 0 */
 } fmb_modal;
 
+/* Field lines (line of the key in the model file, 0 if none: messages then give the entry's
+ * line) locate the compiler's judgement of a value read from a file. */
 typedef struct fmb_body_spec {
   char name[FMB_NAME_MAX];
-  double mass;       /* rigid: total mass (kg); flexible: ignored (sum of node masses) */
-  double com[3];     /* centroid in the body frame (rigid; 0 for the paper's centroid frames) */
-  double inertia[9]; /* inertia about the centroid, body frame, row-major (kg m^2) */
-  const fmb_modal *modal; /* NULL for a rigid body; borrowed, only read during compile */
-  int has_tip;            /* flexible: 1 if tip_point names a node for tip outputs */
-  double tip_point[3];    /* flexible: undeformed point whose deflection is reported */
-  int line;               /* line in the model file, for messages (0 if none) */
+  double mass;         /* rigid: total mass (kg); flexible: ignored (the sum of node masses) */
+  double com[3];       /* centroid in the body frame (rigid; 0 for the paper's centroid frames) */
+  double inertia[9];   /* inertia about the centroid, body frame, row-major (kg m^2) */
+  fmb_modal *modal;    /* NULL for a rigid body; one reference owned by the spec */
+  int has_tip;         /* flexible: 1 if tip_point names a node for tip outputs */
+  double tip_point[3]; /* flexible: undeformed point whose deflection is reported */
+  int line;            /* line of the body's entry in the model file, for messages (0 if none) */
+  int mass_line, inertia_line; /* field lines of mass and inertia */
+  int modal_line;              /* field line of flexible.modal (the modal file's name) */
+  int freq_line, zeta_line;    /* field lines of flexible.frequencies_hz / damping_ratios, the
+                                * values that replace the modal data's own; 0 if not replaced */
+  int tip_line;                /* field line of flexible.tip_point */
 } fmb_body_spec;
 
 typedef struct fmb_hinge_spec {
@@ -85,9 +109,13 @@ typedef struct fmb_hinge_spec {
   double p[3];  /* hinge point on the parent, from the parent origin, parent frame */
   double a[3];  /* child origin from the hinge point, child frame */
   char coord[6][FMB_NAME_MAX]; /* coordinate names: 6 for free, 1 for revolute */
-  int line;
+  int line;                    /* line of the hinge's entry in the model file (0 if none) */
+  int D0_line;                 /* field line of D0 */
 } fmb_hinge_spec;
 
+/* A model description. A spec made by fmb_model_spec_load or fmb_capture_weld_spec owns its
+ * arrays and one reference of each body's modal data: free it with fmb_model_spec_free
+ * (files.h), the one destructor of specs. A spec built in C owns what its builder says. */
 typedef struct fmb_model_spec {
   char name[FMB_NAME_MAX * 2];
   char file[FMB_PATH_MAX]; /* source file, for messages */
@@ -100,14 +128,23 @@ typedef struct fmb_model_spec {
   double ee_offset[3];
 } fmb_model_spec;
 
+/* Judge modal data, the physical checks of the compiler on a flexible body's data (which
+ * fmb_modal_load makes too): n_nodes >= 1, node masses finite and > 0, positions, shapes and
+ * matrices finite, frequencies and damping ratios finite and >= 0. Messages name src.file and
+ * the field's line. The compiler also asks what the data's use as a body needs: the hinge
+ * point at the floating-frame origin, the tip node, an attachment point under each hinge. */
+fmb_status fmb_modal_check(const fmb_modal *modal, fmb_error *err);
+
 /* ------------------------------------------------------------------------------------------
  * Compiled model (immutable)
  * ---------------------------------------------------------------------------------------- */
 
 typedef struct fmb_model fmb_model;
 
-/* Compile a description: validates it (masses, inertia, topology, modal data), merges welded
- * bodies, orders the tree, precomputes the modal inertia invariants. NULL on error. */
+/* Compile a description (read only, nothing kept): validates it (names, masses, inertia,
+ * rotations, topology, modal data: the one place of these checks; messages name the spec's
+ * file and the recorded lines), merges welded bodies, orders the tree, precomputes the modal
+ * inertia invariants. NULL on error. */
 fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err);
 void fmb_model_free(fmb_model *m);
 

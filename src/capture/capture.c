@@ -25,14 +25,6 @@ static fmb_status fail(fmb_error *err, fmb_status st, const char *where, const c
   return st;
 }
 
-void fmb_capture_spec_free(fmb_model_spec *s) {
-  if (!s)
-    return;
-  free(s->bodies);
-  free(s->hinges);
-  free(s);
-}
-
 fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_model *pre,
                                       const fmb_data *dpre, const char *target_body,
                                       const char *gripper_body, const double grip_point[3],
@@ -53,18 +45,22 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
     return NULL;
   }
   fmb_model_spec *s = calloc(1, sizeof *s);
-  if (s) {
-    *s = *pre_spec;
-    s->bodies = malloc(sizeof *s->bodies * (size_t)(s->n_bodies > 0 ? s->n_bodies : 1));
-    s->hinges = malloc(sizeof *s->hinges * (size_t)(s->n_hinges > 0 ? s->n_hinges : 1));
-  }
-  if (!s || !s->bodies || !s->hinges) {
-    fmb_capture_spec_free(s);
+  size_t nb = (size_t)(pre_spec->n_bodies > 0 ? pre_spec->n_bodies : 1);
+  size_t nh = (size_t)(pre_spec->n_hinges > 0 ? pre_spec->n_hinges : 1);
+  fmb_body_spec *bodies = malloc(sizeof *bodies * nb);
+  fmb_hinge_spec *hinges = malloc(sizeof *hinges * nh);
+  if (!s || !bodies || !hinges) {
+    free(s), free(bodies), free(hinges);
     fail(err, FMB_ERR_NOMEM, "capture", "%s", "out of memory");
     return NULL;
   }
+  *s = *pre_spec;
+  s->bodies = bodies;
+  s->hinges = hinges;
   memcpy(s->bodies, pre_spec->bodies, sizeof *s->bodies * (size_t)s->n_bodies);
   memcpy(s->hinges, pre_spec->hinges, sizeof *s->hinges * (size_t)s->n_hinges);
+  for (int i = 0; i < s->n_bodies; i++) /* the modal data are shared: one reference each */
+    fmb_modal_ref(s->bodies[i].modal);
   snprintf(s->name, sizeof s->name, "%.*s, captured", (int)sizeof s->name - 12, pre_spec->name);
   /* weld: A_t = A_g D0, r_t = r_g + A_g p + A_t a (conventions §3 position recursion) */
   double rg[3], Ag[9], rt[3], At[9], d[3], gp[3];

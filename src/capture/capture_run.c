@@ -1103,7 +1103,7 @@ done:
   fmb_data_free(d);
   fmb_data_free(dpost);
   fmb_model_free(post);
-  fmb_capture_spec_free(pspec);
+  fmb_model_spec_free(pspec);
   free(ws);
   return st;
 }

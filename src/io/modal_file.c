@@ -1,5 +1,8 @@
-/* Modal data files (docs/modal_format.md): reading with validation and the load-time
- * transforms (truncation, explicit mass-normalization, mirror through z = 0), and writing. */
+/* Modal data files (docs/modal_format.md): reading (the structure is checked while parsing,
+ * and where each field is, is recorded in fmb_modal.src), the load-time transforms
+ * (truncation, explicit mass-normalization, mirror through z = 0), and writing. The physical
+ * judgement of the data is fmb_modal_check's (src/compiler/compile_modal.c): fmb_modal_load
+ * calls it; the model loader leaves it to fmb_model_compile. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -31,6 +34,7 @@ fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
   size_t nn = (size_t)n_nodes, s = (size_t)n_modes;
   m->n_nodes = n_nodes;
   m->n_modes = n_modes;
+  m->refs = 1;
   m->node_pos = zalloc(3 * nn);
   m->node_mass = zalloc(nn);
   m->phi = zalloc(3 * nn * s);
@@ -63,9 +67,19 @@ fmb_status fmb_modal_alloc_attachments(fmb_modal *m, int n) {
   return FMB_OK;
 }
 
+fmb_modal *fmb_modal_ref(fmb_modal *m) {
+  if (m)
+    m->refs++;
+  return m;
+}
+
 void fmb_modal_free(fmb_modal *m) {
   if (!m)
     return;
+  if (m->refs > 1) {
+    m->refs--;
+    return;
+  }
   free(m->attach_point);
   free(m->attach_phi_t);
   free(m->attach_phi_r);
@@ -160,21 +174,14 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
   return FMB_OK;
 }
 
-/* A sequence of count numbers, each >= 0. */
-static fmb_status read_nonneg(const fmb_yaml *y, struct fy_node *map, const char *key, int count,
-                              double *out) {
+/* A sequence of count numbers (judged by fmb_modal_check), and its line. */
+static fmb_status read_values(const fmb_yaml *y, struct fy_node *map, const char *key, int count,
+                              double *out, int *line) {
   struct fy_node *n;
-  int line;
-  fmb_status st = fmb_yaml_require(y, map, 1, "", key, &n, &line);
+  fmb_status st = fmb_yaml_require(y, map, 1, "", key, &n, line);
   if (!st)
-    st = fmb_yaml_vec(y, n, line, "", key, count, out);
-  if (st)
-    return st;
-  for (int i = 0; i < count; i++)
-    if (out[i] < 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key, "value %d must be >= 0, got %.17g", i,
-                           out[i]);
-  return FMB_OK;
+    st = fmb_yaml_vec(y, n, *line, "", key, count, out);
+  return st;
 }
 
 static fmb_status read_units(const fmb_yaml *y, struct fy_node *root) {
@@ -225,6 +232,7 @@ static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_
   fmb_status st;
   if (!(a = fmb_yaml_get(root, "attachments", &line)))
     return FMB_OK;
+  m->src.attach_line = line;
   if ((st = fmb_yaml_seq(y, a, line, "", "attachments", &count)))
     return st;
   if (count > 100000)
@@ -395,18 +403,112 @@ static int bulk_read(char *text, size_t len, const char *key, bulk_table *b) {
   return 1;
 }
 
+/* Frequencies, damping ratios, the hinge point and its matrices, the attachments. */
+static fmb_status read_modes_hinge(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+  static const char *const hinge_keys[] = {"point", "phi_t", "phi_r", NULL};
+  struct fy_node *n, *h;
+  int line, hline, s = m->n_modes;
+  fmb_status st = read_values(y, root, "frequencies_hz", s, m->freq_hz, &m->src.freq_line);
+  if (!st)
+    st = read_values(y, root, "damping_ratios", s, m->zeta, &m->src.zeta_line);
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "hinge", &h, &hline);
+  if (!st)
+    st = fmb_yaml_map(y, h, hline, "", "hinge");
+  if (!st)
+    st = fmb_yaml_check_keys(y, h, hline, "hinge", hinge_keys);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &m->src.hinge_line);
+  if (!st)
+    st = fmb_yaml_vec(y, n, m->src.hinge_line, "hinge", "point", 3, m->hinge_point);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
+  if (!st)
+    st = read_rows(y, n, line, "hinge.phi_t", 3, s, "x, y, z", m->phi_t);
+  if (!st)
+    st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
+  if (!st)
+    st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
+  if (!st)
+    st = read_attachments(y, root, m);
+  return st;
+}
+
+/* The tables read from the text: 0 if they do not fit n_nodes and n_modes. */
+static int tables_from_text(fmb_modal *m, const bulk_table *nodes, const bulk_table *modes) {
+  int nn = m->n_nodes, s = m->n_modes;
+  if (nodes->nrows != nn || nodes->ncols != 4 || modes->nrows != nn ||
+      !(modes->ncols == 3 * s || (s == 0 && modes->ncols == 0)))
+    return 0;
+  for (int k = 0; k < nn; k++) {
+    const double *row = nodes->v + 4 * (size_t)k;
+    for (int r = 0; r < 3; r++)
+      m->node_pos[3 * k + r] = row[r];
+    m->node_mass[k] = row[3];
+  }
+  if (s > 0)
+    memcpy(m->phi, modes->v, sizeof(double) * (size_t)nn * 3 * (size_t)s);
+  m->src.nodes_line = nodes->line;
+  m->src.node_row = nodes->line + 1; /* the rows follow the key, one per line */
+  m->src.modes_line = modes->line;
+  return 1;
+}
+
+/* Line of row 0 of a sequence when row k is on that line + k, else 0. */
+static int row_lines(struct fy_node *seq, int fallback) {
+  void *it = NULL;
+  struct fy_node *row;
+  int first = 0, k = 0;
+  while ((row = fy_node_sequence_iterate(seq, &it))) {
+    int l = fmb_yaml_line(row, 0);
+    if (k == 0)
+      first = l;
+    else if (l != first + k)
+      return 0;
+    k++;
+  }
+  return first > fallback ? first : 0;
+}
+
+/* The nodes and modes tables from the document. */
+static fmb_status tables_from_document(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+  struct fy_node *n;
+  int nn = m->n_nodes, s = m->n_modes;
+  fmb_modal_source *src = &m->src;
+  fmb_status st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &src->nodes_line);
+  if (!st) {
+    double *rows = malloc((size_t)nn * 4 * sizeof *rows);
+    if (!rows)
+      st = fmb_yaml_fail(y, FMB_ERR_NOMEM, src->nodes_line, "nodes", "out of memory");
+    if (!st)
+      st = read_rows(y, n, src->nodes_line, "nodes", nn, 4, "n_nodes", rows);
+    for (int k = 0; !st && k < nn; k++) {
+      for (int r = 0; r < 3; r++)
+        m->node_pos[3 * k + r] = rows[4 * k + r];
+      m->node_mass[k] = rows[4 * k + 3];
+    }
+    free(rows);
+  }
+  if (!st)
+    src->node_row = row_lines(n, src->nodes_line);
+  if (!st)
+    st = fmb_yaml_require(y, root, 1, "", "modes", &n, &src->modes_line);
+  if (!st)
+    st = read_rows(y, n, src->modes_line, "modes", nn, 3 * s, "n_nodes", m->phi);
+  return st;
+}
+
 /* nodes, modes: the tables read from the text, or NULL to read them from the document.
  * With tables that do not fit the header this fails without a message: the caller then
  * reads the whole file as YAML, which gives the exact one. */
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
-                             int *modes_line, const bulk_table *nodes, const bulk_table *modes) {
+                             const bulk_table *nodes, const bulk_table *modes) {
   static const char *const keys[] = {
       "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
       "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",   NULL};
-  static const char *const hinge_keys[] = {"point", "phi_t", "phi_r", NULL};
   fmb_status st;
-  struct fy_node *n, *h;
-  int line, hline, nn, s;
+  struct fy_node *n;
+  int line, nn, s;
   char text[FMB_PATH_MAX * 2];
   *out = NULL;
   if ((st = fmb_yaml_check_keys(y, root, 1, "", keys)))
@@ -425,79 +527,15 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     return st;
   if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line)))
     return st;
-
   fmb_modal *m = fmb_modal_alloc(nn, s);
   if (!m)
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory for %d nodes", nn);
-  st = read_nonneg(y, root, "frequencies_hz", s, m->freq_hz);
-  if (!st)
-    st = read_nonneg(y, root, "damping_ratios", s, m->zeta);
-  if (!st)
-    st = fmb_yaml_require(y, root, 1, "", "hinge", &h, &hline);
-  if (!st)
-    st = fmb_yaml_map(y, h, hline, "", "hinge");
-  if (!st)
-    st = fmb_yaml_check_keys(y, h, hline, "hinge", hinge_keys);
-  if (!st)
-    st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &line);
-  if (!st)
-    st = fmb_yaml_vec(y, n, line, "hinge", "point", 3, m->hinge_point);
-  if (!st)
-    st = fmb_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
-  if (!st)
-    st = read_rows(y, n, line, "hinge.phi_t", 3, s, "x, y, z", m->phi_t);
-  if (!st)
-    st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
-  if (!st)
-    st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
-  if (!st)
-    st = read_attachments(y, root, m);
-
-  if (!st && nodes) {
-    /* the tables from the text: they must fit n_nodes, n_modes and have positive masses */
-    int ok = nodes->nrows == nn && nodes->ncols == 4 && modes->nrows == nn &&
-             (modes->ncols == 3 * s || (s == 0 && modes->ncols == 0));
-    for (int k = 0; ok && k < nn; k++) {
-      const double *row = nodes->v + 4 * (size_t)k;
-      for (int r = 0; r < 3; r++)
-        m->node_pos[3 * k + r] = row[r];
-      m->node_mass[k] = row[3];
-      ok = row[3] > 0;
-    }
-    if (ok) {
-      if (s > 0)
-        memcpy(m->phi, modes->v, sizeof(double) * (size_t)nn * 3 * (size_t)s);
-      *modes_line = modes->line;
-      *out = m;
-      return FMB_OK;
-    }
-    st = FMB_ERR_INPUT;
-  }
-  if (!st)
-    st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &line);
-  if (!st) {
-    double *rows = malloc((size_t)nn * 4 * sizeof *rows);
-    if (!rows)
-      st = fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "nodes", "out of memory");
-    if (!st)
-      st = read_rows(y, n, line, "nodes", nn, 4, "n_nodes", rows);
-    for (int k = 0; !st && k < nn; k++) {
-      for (int r = 0; r < 3; r++)
-        m->node_pos[3 * k + r] = rows[4 * k + r];
-      m->node_mass[k] = rows[4 * k + 3];
-      if (!(m->node_mass[k] > 0)) {
-        char where[32];
-        snprintf(where, sizeof where, "nodes[%d]", k);
-        st = fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(fmb_yaml_item(n, k), line), where,
-                           "node mass must be > 0, got %.17g", m->node_mass[k]);
-      }
-    }
-    free(rows);
-  }
-  if (!st)
-    st = fmb_yaml_require(y, root, 1, "", "modes", &n, modes_line);
-  if (!st)
-    st = read_rows(y, n, *modes_line, "modes", nn, 3 * s, "n_nodes", m->phi);
+  snprintf(m->src.file, sizeof m->src.file, "%s", y->file);
+  st = read_modes_hinge(y, root, m);
+  if (!st && nodes)
+    st = tables_from_text(m, nodes, modes) ? FMB_OK : FMB_ERR_INPUT;
+  else if (!st)
+    st = tables_from_document(y, root, m);
   if (st) {
     fmb_modal_free(m);
     return st;
@@ -515,6 +553,7 @@ static fmb_modal *truncate_modes(const fmb_modal *m, int k) {
   memcpy(t->node_pos, m->node_pos, 3 * (size_t)m->n_nodes * sizeof(double));
   memcpy(t->node_mass, m->node_mass, (size_t)m->n_nodes * sizeof(double));
   memcpy(t->hinge_point, m->hinge_point, sizeof t->hinge_point);
+  t->src = m->src;
   for (int i = 0; i < k; i++) {
     t->freq_hz[i] = m->freq_hz[i];
     t->zeta[i] = m->zeta[i];
@@ -583,10 +622,16 @@ static void mirror_z(fmb_modal *m) {
   }
 }
 
-/* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option. */
+/* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option.
+ * The rule is defined by positive node masses: data with another mass are left as they are,
+ * for fmb_modal_check to reject (fmb_modal_load runs it first; for the model loader,
+ * fmb_model_compile does). */
 static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
                                       const fmb_modal_load_options *opt, int line) {
   int wi, wj;
+  for (int k = 0; k < m->n_nodes; k++)
+    if (!(m->node_mass[k] > 0))
+      return FMB_OK;
   if (opt->normalize) {
     for (int i = 0; i < m->n_modes; i++) {
       double g = 0.0;
@@ -677,13 +722,28 @@ static fmb_status open_modal(fmb_yaml *y, const char *path, int fast, bulk_table
   return fmb_yaml_open(y, path, err, root);
 }
 
+/* Keep the first opt->n_modes modes (all when -1). */
+static fmb_status keep_modes(const fmb_yaml *y, struct fy_node *root, fmb_modal **m, int n_modes) {
+  if (n_modes < 0 || n_modes == (*m)->n_modes)
+    return FMB_OK;
+  if (n_modes > (*m)->n_modes) {
+    int line = 0;
+    fmb_yaml_get(root, "n_modes", &line);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "n_modes",
+                         "%d modes requested but the file has only %d", n_modes, (*m)->n_modes);
+  }
+  fmb_modal *t = truncate_modes(*m, n_modes);
+  fmb_modal_free(*m);
+  *m = t;
+  return t ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
+}
+
 fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *opt_in, int fast,
-                               fmb_error *err) {
+                               int judge, fmb_error *err) {
   fmb_modal_load_options opt;
   fmb_yaml y;
   struct fy_node *root;
   fmb_modal *m = NULL;
-  int modes_line = 0;
   bulk_table nodes = {0}, modes = {0};
   if (opt_in)
     opt = *opt_in;
@@ -692,33 +752,23 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
   if (open_modal(&y, path, fast, &nodes, &modes, err, &root)) {
     free(nodes.v), free(modes.v);
     /* a syntax error in the blanked text is also one in the file: say it of the file */
-    return nodes.found ? fmb_modal_load_path(path, opt_in, 0, err) : NULL;
+    return nodes.found ? fmb_modal_load_path(path, opt_in, 0, judge, err) : NULL;
   }
-  fmb_status st = read_modal(&y, root, &m, &modes_line, nodes.found ? &nodes : NULL,
-                             nodes.found ? &modes : NULL);
+  fmb_status st =
+      read_modal(&y, root, &m, nodes.found ? &nodes : NULL, nodes.found ? &modes : NULL);
   free(nodes.v), free(modes.v);
   if (st && nodes.found) {
     /* the tables did not fit, or a message would name a line of the blanked text: read the
      * whole file as YAML, which finds the same data or gives the exact message */
     fmb_yaml_close(&y);
-    return fmb_modal_load_path(path, opt_in, 0, err);
-  }
-  if (!st && opt.n_modes >= 0 && opt.n_modes != m->n_modes) {
-    if (opt.n_modes > m->n_modes) {
-      int line = 0;
-      fmb_yaml_get(root, "n_modes", &line);
-      st = fmb_yaml_fail(&y, FMB_ERR_INPUT, line, "n_modes",
-                         "%d modes requested but the file has only %d", opt.n_modes, m->n_modes);
-    } else {
-      fmb_modal *t = truncate_modes(m, opt.n_modes);
-      if (!t)
-        st = fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
-      fmb_modal_free(m);
-      m = t;
-    }
+    return fmb_modal_load_path(path, opt_in, 0, judge, err);
   }
   if (!st)
-    st = check_normalization(&y, m, &opt, modes_line);
+    st = keep_modes(&y, root, &m, opt.n_modes);
+  if (!st && judge)
+    st = fmb_modal_check(m, err);
+  if (!st)
+    st = check_normalization(&y, m, &opt, m->src.modes_line);
   if (!st && opt.mirror_z)
     mirror_z(m);
   fmb_yaml_close(&y);
@@ -730,7 +780,7 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
 }
 
 fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err) {
-  return fmb_modal_load_path(path, opt, 1, err);
+  return fmb_modal_load_path(path, opt, 1, 1, err);
 }
 
 fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror) {

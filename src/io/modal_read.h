@@ -6,8 +6,10 @@
 
 /* fmb_modal_load with the bulk tables (nodes, modes) read straight from the text when fast
  * is 1 (what fmb_modal_load does) or through the YAML document when 0; the two give the same
- * data and the same messages (tests/test_modal_file.c compares them). */
+ * data and the same messages (tests/test_modal_file.c compares them). judge 1 makes the
+ * physical checks of fmb_modal_check (what fmb_modal_load does); the model loader passes 0 and
+ * leaves them to fmb_model_compile, which makes them with the body named. */
 fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *opt, int fast,
-                               fmb_error *err);
+                               int judge, fmb_error *err);
 
 #endif

@@ -1,17 +1,18 @@
 /* Model files (docs/file_formats.md): YAML -> fmb_model_spec -> fmb_model_compile.
- * The loader checks what a file can get wrong on its own (syntax, field names, types,
- * sizes, finiteness, mass > 0, rotation matrices, unique names); topology and inertia
- * positivity are checked by fmb_model_compile, using the .line recorded here. */
+ * The loader parses and locates: syntax, field names, types, sizes, finite numbers, name
+ * syntax, and the line of every entry and of every field the compiler judges (mass, inertia,
+ * D0, the modal file and its overrides). What the values mean (masses, inertia, rotations,
+ * unique names, topology, the modal data) is judged once, by fmb_model_compile. */
 #include <ctype.h>
 #include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "flexmb/files.h"
-#include "util/errors.h"
+#include "io/modal_read.h"
 #include "io/yaml_read.h"
+#include "util/errors.h"
 
 static const char *const top_keys[] = {"format", "version",      "name", "bodies",
                                        "hinges", "end_effector", NULL};
@@ -26,7 +27,7 @@ void fmb_model_spec_free(fmb_model_spec *spec) {
   if (!spec)
     return;
   for (int i = 0; spec->bodies && i < spec->n_bodies; i++)
-    fmb_modal_free((fmb_modal *)spec->bodies[i].modal); /* the spec owns what it loaded */
+    fmb_modal_free(spec->bodies[i].modal); /* the spec's reference */
   free(spec->bodies);
   free(spec->hinges);
   free(spec);
@@ -97,17 +98,7 @@ static fmb_status read_inertia(const fmb_yaml *y, struct fy_node *n, int line, c
       if ((st = fmb_yaml_vec(y, row, line, where, f, 3, I + 3 * r)))
         return st;
     }
-    double scale = 0.0;
-    for (int i = 0; i < 9; i++)
-      scale = fmax(scale, fabs(I[i]));
-    for (int r = 0; r < 3; r++)
-      for (int c = r + 1; c < 3; c++)
-        if (fabs(I[3 * r + c] - I[3 * c + r]) > 1e-12 * scale)
-          return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                               "inertia must be symmetric: element [%d][%d] = %.17g but "
-                               "[%d][%d] = %.17g",
-                               r, c, I[3 * r + c], c, r, I[3 * c + r]);
-    return FMB_OK;
+    return FMB_OK; /* symmetric and positive definite: fmb_model_compile */
   }
   if (count == 3 || count == 6) {
     double v[6];
@@ -126,7 +117,7 @@ static fmb_status read_inertia(const fmb_yaml *y, struct fy_node *n, int line, c
   return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s, found %d entries", shape, count);
 }
 
-/* D0: E | P1 | P2 | 3 rows of 3 forming a proper rotation. */
+/* D0: E | P1 | P2 | 3 rows of 3 (a proper rotation: fmb_model_compile). */
 static fmb_status read_rotation(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                                 double D[9]) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -154,19 +145,6 @@ static fmb_status read_rotation(const fmb_yaml *y, struct fy_node *n, int line, 
     if ((st = fmb_yaml_vec(y, fmb_yaml_item(n, r), line, where, f, 3, D + 3 * r)))
       return st;
   }
-  double worst = 0.0;
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double g = D[3 * i] * D[3 * j] + D[3 * i + 1] * D[3 * j + 1] + D[3 * i + 2] * D[3 * j + 2];
-      worst = fmax(worst, fabs(g - (i == j)));
-    }
-  double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
-               D[2] * (D[3] * D[7] - D[4] * D[6]);
-  if (worst > 1e-9 || det < 0)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "D0 must be a rotation matrix (orthonormal, det = +1); "
-                         "max |D D^T - I| = %.3g, det = %.6g",
-                         worst, det);
   return FMB_OK;
 }
 
@@ -184,13 +162,15 @@ static fmb_status opt_vec(const fmb_yaml *y, struct fy_node *map, const char *wh
   return fmb_yaml_vec(y, n, line, where, key, 3, v);
 }
 
-/* A sequence of per-mode values (>= 0) replacing the modal file's. */
+/* A sequence of per-mode values replacing the modal file's (judged by fmb_model_compile at
+ * *line, the field's line; 0 when absent). */
 static fmb_status read_override(const fmb_yaml *y, struct fy_node *flex, const char *where,
-                                const char *key, int s, double *out) {
+                                const char *key, int s, double *out, int *line_out) {
   int line, count;
   struct fy_node *n = fmb_yaml_get(flex, key, &line);
   if (!n)
     return FMB_OK;
+  *line_out = line;
   fmb_status st = fmb_yaml_seq(y, n, line, where, key, &count);
   if (st)
     return st;
@@ -201,19 +181,17 @@ static fmb_status read_override(const fmb_yaml *y, struct fy_node *flex, const c
   if (!v)
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
   st = fmb_yaml_vec(y, n, line, where, key, s, v);
-  for (int i = 0; !st && i < s; i++) {
-    if (v[i] < 0)
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s[%d] must be >= 0, got %.17g", key, i,
-                         v[i]);
-    out[i] = v[i];
-  }
+  if (!st)
+    memcpy(out, v, sizeof *v * (size_t)s);
   free(v);
   return st;
 }
 
 /* Modal files read during one model load: bodies that name the same file with the same
- * options (B2/B3 and B11/B12: only the mirror differs) share one parse; each body gets its own
- * copy, mirrored as it asks. */
+ * options (B2/B3 and B11/B12: only the mirror differs) share one parse. A body that takes the
+ * data as read holds a reference to the parse itself; one that mirrors them or replaces
+ * frequencies or damping ratios gets its own copy. The cache's references are released at
+ * the end of the load. */
 #define MODAL_CACHE_MAX 16
 typedef struct modal_cache {
   int n;
@@ -231,7 +209,7 @@ static void modal_cache_free(modal_cache *c) {
 }
 
 static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal_load_options *opt,
-                               fmb_error *err) {
+                               int own_copy, fmb_error *err) {
   fmb_modal_load_options key = *opt;
   key.mirror_z = 0;
   int i = 0;
@@ -240,9 +218,9 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
            c->e[i].opt.normalize == key.normalize && c->e[i].opt.norm_tol == key.norm_tol))
     i++;
   if (!c || i == MODAL_CACHE_MAX)
-    return fmb_modal_load(path, opt, err);
+    return fmb_modal_load_path(path, opt, 1, 0, err);
   if (i == c->n) { /* not read yet: parse it once, unmirrored */
-    fmb_modal *raw = fmb_modal_load(path, &key, err);
+    fmb_modal *raw = fmb_modal_load_path(path, &key, 1, 0, err);
     if (!raw)
       return NULL;
     snprintf(c->e[i].path, sizeof c->e[i].path, "%s", path);
@@ -250,6 +228,8 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
     c->e[i].m = raw;
     c->n++;
   }
+  if (!own_copy && !opt->mirror_z)
+    return fmb_modal_ref(c->e[i].m);
   fmb_modal *m = fmb_modal_copy(c->e[i].m, opt->mirror_z);
   if (!m)
     fmb_errorf(err, FMB_ERR_NOMEM, path, 0, "", "out of memory");
@@ -287,9 +267,11 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return st;
   if ((st = opt_vec(y, flex, where, "tip_point", b->tip_point, &b->has_tip)))
     return st;
+  fmb_yaml_get(flex, "tip_point", &b->tip_line);
 
   if ((st = fmb_yaml_require(y, flex, line, where, "modal", &n, &vline)))
     return st;
+  b->modal_line = vline;
   if ((st = fmb_yaml_string(y, n, vline, where, "modal", rel, sizeof rel)))
     return st;
   if (fmb_path_join_dir(y->file, rel, path, sizeof path))
@@ -299,7 +281,9 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "cannot open modal file '%s': %s", path,
                          strerror(errno));
   fclose(fp);
-  fmb_modal *m = modal_cached(y->user, path, &opt, y->err);
+  int own_copy =
+      fmb_yaml_get(flex, "frequencies_hz", NULL) || fmb_yaml_get(flex, "damping_ratios", NULL);
+  fmb_modal *m = modal_cached(y->user, path, &opt, own_copy, y->err);
   if (!m) {
     /* The error is located in the modal file; say which body asked for it. */
     fmb_error *e = y->err;
@@ -309,14 +293,9 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return e->status;
   }
   b->modal = m;
-  if ((st = read_override(y, flex, where, "frequencies_hz", m->n_modes, m->freq_hz)))
+  if ((st = read_override(y, flex, where, "frequencies_hz", m->n_modes, m->freq_hz, &b->freq_line)))
     return st;
-  if ((st = read_override(y, flex, where, "damping_ratios", m->n_modes, m->zeta)))
-    return st;
-  b->mass = 0.0;
-  for (int k = 0; k < m->n_nodes; k++)
-    b->mass += m->node_mass[k];
-  return FMB_OK;
+  return read_override(y, flex, where, "damping_ratios", m->n_modes, m->zeta, &b->zeta_line);
 }
 
 static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, int line,
@@ -331,9 +310,6 @@ static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, 
   b->line = line = fmb_yaml_line(item, line);
   if ((st = read_name(y, item, line, where, "name", b->name)))
     return st;
-  if (!strcmp(b->name, "B0"))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "B0 is reserved for the inertial frame; choose another body name");
   snprintf(where, sizeof where, "bodies[%d] (%s)", index, b->name);
   if ((st = fmb_yaml_check_keys(y, item, line, where, body_keys)))
     return st;
@@ -350,14 +326,13 @@ static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, 
     }
     return read_flexible(y, flex, vline, where, b);
   }
-  if ((st = fmb_yaml_require(y, item, line, where, "mass", &n, &vline)))
+  if ((st = fmb_yaml_require(y, item, line, where, "mass", &n, &b->mass_line)))
     return st;
-  if ((st = fmb_yaml_number(y, n, vline, where, "mass", &b->mass)))
+  if ((st = fmb_yaml_number(y, n, b->mass_line, where, "mass", &b->mass)))
     return st;
-  if (!(b->mass > 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "mass must be > 0, got %.17g", b->mass);
   if ((st = fmb_yaml_require(y, item, line, where, "inertia", &n, &vline)))
     return st;
+  b->inertia_line = vline;
   if ((st = read_inertia(y, n, vline, where, b->inertia)))
     return st;
   return opt_vec(y, item, where, "com", b->com, NULL);
@@ -392,7 +367,8 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   if ((st = read_name(y, item, line, where, "child", h->child)))
     return st;
   memcpy(h->D0, E, sizeof E);
-  if ((n = fmb_yaml_get(item, "D0", &vline)) && (st = read_rotation(y, n, vline, where, h->D0)))
+  if ((n = fmb_yaml_get(item, "D0", &h->D0_line)) &&
+      (st = read_rotation(y, n, h->D0_line, where, h->D0)))
     return st;
   if ((st = opt_vec(y, item, where, "p", h->p, NULL)))
     return st;
@@ -451,37 +427,6 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
                            "coordinate name '%s' is not an identifier (letters, digits, '_'; "
                            "not ending in _deg)",
                            h->coord[i]);
-  return FMB_OK;
-}
-
-/* Names the compiler and the scenario files look up must be unique. */
-static fmb_status check_unique(const fmb_yaml *y, const fmb_model_spec *s) {
-  for (int i = 0; i < s->n_bodies; i++)
-    for (int j = 0; j < i; j++)
-      if (!strcmp(s->bodies[i].name, s->bodies[j].name))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, s->bodies[i].line, s->bodies[i].name,
-                             "body name %s is used twice (first at line %d)", s->bodies[i].name,
-                             s->bodies[j].line);
-  for (int i = 0; i < s->n_hinges; i++)
-    for (int j = 0; j < i; j++)
-      if (!strcmp(s->hinges[i].name, s->hinges[j].name))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, s->hinges[i].line, s->hinges[i].name,
-                             "hinge name %s is used twice (first at line %d)", s->hinges[i].name,
-                             s->hinges[j].line);
-  for (int i = 0; i < s->n_hinges; i++) {
-    const fmb_hinge_spec *h = &s->hinges[i];
-    int nc = h->type == FMB_HINGE_FREE ? 6 : h->type == FMB_HINGE_REVOLUTE ? 1 : 0;
-    for (int c = 0; c < nc; c++)
-      for (int j = 0; j <= i; j++) {
-        const fmb_hinge_spec *g = &s->hinges[j];
-        int gc = g->type == FMB_HINGE_FREE ? 6 : g->type == FMB_HINGE_REVOLUTE ? 1 : 0;
-        for (int d = 0; d < gc && (j < i || d < c); d++)
-          if (!strcmp(h->coord[c], g->coord[d]))
-            return fmb_yaml_fail(y, FMB_ERR_INPUT, h->line, h->name,
-                                 "coordinate name %s is used twice (also by hinge %s)", h->coord[c],
-                                 g->name);
-      }
-  }
   return FMB_OK;
 }
 
@@ -547,8 +492,6 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
     return st;
   if ((st = read_list(y, root, "hinges", sizeof(fmb_hinge_spec), (void **)&spec->hinges,
                       &spec->n_hinges, hinge_fn)))
-    return st;
-  if ((st = check_unique(y, spec)))
     return st;
   if ((n = fmb_yaml_get(root, "end_effector", &line))) {
     if ((st = fmb_yaml_map(y, n, line, "", "end_effector")))

@@ -77,7 +77,7 @@ static void conservation(void) {
     if (!post) {
       char b[2048];
       fprintf(stderr, "%s\n", fmb_error_format(&err, b, sizeof b));
-      fmb_capture_spec_free(ps);
+      fmb_model_spec_free(ps);
       continue;
     }
     CHECK(fmb_model_ny(post) == 29);
@@ -151,7 +151,7 @@ static void conservation(void) {
     }
     fmb_data_free(dpost);
     fmb_model_free(post);
-    fmb_capture_spec_free(ps);
+    fmb_model_spec_free(ps);
   }
   printf("switch: momentum error %.3g, angular momentum error %.3g (relative), pose error %.3g m, "
          "energy lost >= %.3g of E_kin\n",
@@ -237,7 +237,45 @@ static void scenario(void) {
   fmb_capture_scenario_free(sc);
 }
 
+/* The weld spec shares the scene's modal data (one more reference each) and is freed by
+ * fmb_model_spec_free in any order with the scene's spec. */
+static void weld_spec_ownership(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/capture_scene.yaml", FLEXMB_SOURCE_DIR);
+  fmb_error err;
+  fmb_model_spec *spec = fmb_model_spec_load(path, &err);
+  fmb_model *pre = spec ? fmb_model_compile(spec, &err) : NULL;
+  fmb_data *dpre = pre ? fmb_data_create(pre, NULL, &err) : NULL;
+  CHECK(spec && pre && dpre);
+  if (!dpre)
+    return;
+  pre_state(pre, dpre, 0.2);
+  fmb_outputs o;
+  CHECK(fmb_outputs_eval(pre, dpre, &o, &err) == FMB_OK);
+  double grip[3] = {0, 0, 0.44};
+  fmb_model_spec *ps = fmb_capture_weld_spec(spec, pre, dpre, "B10p", "B10", grip, &err);
+  CHECK(ps != NULL && ps->bodies != spec->bodies);
+  int flexible = 0;
+  for (int k = 0; ps && k < ps->n_bodies; k++)
+    if (spec->bodies[k].modal) {
+      flexible++;
+      CHECK(ps->bodies[k].modal == spec->bodies[k].modal && ps->bodies[k].modal->refs == 2);
+    }
+  CHECK(flexible == 4);
+  fmb_model_spec_free(spec); /* the scene first: the weld spec keeps its data */
+  for (int k = 0; ps && k < ps->n_bodies; k++)
+    if (ps->bodies[k].modal)
+      CHECK(ps->bodies[k].modal->refs == 1);
+  fmb_model *post = ps ? fmb_model_compile(ps, &err) : NULL;
+  CHECK(post != NULL && fmb_model_ny(post) == 29);
+  fmb_model_free(post);
+  fmb_model_spec_free(ps);
+  fmb_data_free(dpre);
+  fmb_model_free(pre);
+}
+
 int main(void) {
+  weld_spec_ownership();
   conservation();
   scenario();
   TEST_MAIN_END();

@@ -27,7 +27,7 @@ static fmb_modal *synthetic(int N, int s) {
   return md;
 }
 
-static fmb_model *two_body(const fmb_modal *md, fmb_body_spec *b, fmb_hinge_spec *h) {
+static fmb_model *two_body(fmb_modal *md, fmb_body_spec *b, fmb_hinge_spec *h) {
   memset(b, 0, 2 * sizeof *b);
   memset(h, 0, 2 * sizeof *h);
   strcpy(b[0].name, "B1");

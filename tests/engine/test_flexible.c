@@ -45,7 +45,7 @@ static fmb_modal *beam(double len, double mass, double zeta) {
   return md;
 }
 
-static fmb_model *robot(const fmb_modal *md, double base_mass, double base_inertia) {
+static fmb_model *robot(fmb_modal *md, double base_mass, double base_inertia) {
   fmb_body_spec b[3];
   fmb_hinge_spec h[3];
   memset(b, 0, sizeof b);

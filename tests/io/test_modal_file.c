@@ -400,15 +400,16 @@ static int same_doubles(const double *a, const double *b, size_t n) {
 }
 
 static void fast_equals_document(const char *path) {
-  for (int variant = 0; variant < 4; variant++) {
+  for (int variant = 0; variant < 8; variant++) {
     fmb_modal_load_options o;
     fmb_modal_load_options_default(&o);
-    o.n_modes = variant == 1 ? 1 : -1;
-    o.mirror_z = variant == 2;
-    o.normalize = variant == 3;
+    o.n_modes = variant % 4 == 1 ? 1 : -1;
+    o.mirror_z = variant % 4 == 2;
+    o.normalize = variant % 4 == 3;
+    int judge = variant < 4; /* with and without the physical checks */
     fmb_error ef, ed;
-    fmb_modal *f = fmb_modal_load_path(path, &o, 1, &ef);
-    fmb_modal *d = fmb_modal_load_path(path, &o, 0, &ed);
+    fmb_modal *f = fmb_modal_load_path(path, &o, 1, judge, &ef);
+    fmb_modal *d = fmb_modal_load_path(path, &o, 0, judge, &ed);
     CHECK((f == NULL) == (d == NULL));
     if (!f && !d) {
       int same = ef.status == ed.status && ef.line == ed.line && !strcmp(ef.where, ed.where) &&
@@ -427,6 +428,11 @@ static void fast_equals_document(const char *path) {
       CHECK(same_doubles(f->phi_t, d->phi_t, 3 * s) && same_doubles(f->phi_r, d->phi_r, 3 * s));
       CHECK(same_doubles(f->attach_phi_t, d->attach_phi_t, 3 * na * s));
       CHECK(same_doubles(f->hinge_point, d->hinge_point, 3));
+      /* the same locations, so the compiler's messages are the same too */
+      CHECK(!strcmp(f->src.file, d->src.file) && f->src.freq_line == d->src.freq_line &&
+            f->src.zeta_line == d->src.zeta_line && f->src.hinge_line == d->src.hinge_line &&
+            f->src.nodes_line == d->src.nodes_line && f->src.node_row == d->src.node_row &&
+            f->src.modes_line == d->src.modes_line && f->src.attach_line == d->src.attach_line);
     }
     fmb_modal_free(f);
     fmb_modal_free(d);

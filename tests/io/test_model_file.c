@@ -59,8 +59,13 @@ static void test_spec_ok(void) {
     CHECK(m->freq_hz[0] == 0.5661 && m->zeta[0] == 0.005);                   /* overrides applied */
     CHECK(m->node_pos[2] == -1.0 && m->node_pos[5] == -2.0);                 /* mirrored */
     CHECK(m->phi[(0 * 3 + 1) * 1] == 0.3 && m->phi[(1 * 3 + 1) * 1] == 0.4); /* mode 1, y */
-    CHECK_NEAR(b3->mass, 8.0, 0.0);
   }
+  /* the lines the compiler's messages use */
+  CHECK(b2->mass_line == 10 && b2->inertia_line == 11 && b1->mass_line == 7);
+  CHECK(b3->modal_line == 15 && b3->freq_line == 18 && b3->zeta_line == 19 && b3->tip_line == 20);
+  CHECK(b3->mass_line == 0 && b1->freq_line == 0 && b1->modal_line == 0);
+  CHECK(b3->modal && strstr(b3->modal->src.file, "modal_clamped.fmbmodal.yaml") &&
+        b3->modal->src.freq_line == 8 && b3->modal->src.node_row == 15);
   CHECK(b3->has_tip && b3->tip_point[0] == -0.5 && b3->tip_point[2] == -2);
   CHECK(!b1->has_tip);
 
@@ -79,6 +84,7 @@ static void test_spec_ok(void) {
   CHECK(h2->p[0] == 0.9 && h2->p[1] == 1.1 && h2->a[2] == 0.15);
   CHECK(!strcmp(h3->coord[0], "q3") && same9(h3->D0, E) && h3->p[2] == -0.75 && h3->a[2] == 0);
   CHECK(same9(h4->D0, P2) && !strcmp(h4->coord[0], "q4") && !strcmp(h4->parent, "B2"));
+  CHECK(h2->D0_line == 33 && h4->D0_line == 46 && h1->D0_line == 0);
   CHECK(s->has_end_effector && !strcmp(s->ee_body, "B2") && s->ee_offset[2] == 0.44);
   fmb_model_spec_free(s);
 
@@ -89,6 +95,8 @@ static void test_spec_ok(void) {
     CHECK(fmb_model_ny(m) == 6 + 1 + (1 + 1) + 1);
     CHECK(fmb_model_find_coord(m, "theta1") >= 0 && fmb_model_find_coord(m, "q4") >= 0);
     CHECK_NEAR(fmb_model_total_mass(m), 100 + 2.5 + 8 + 1, 1e-12);
+    /* a flexible body's mass is the compiler's sum of its node masses */
+    CHECK(fmb_model_body_mass(m, fmb_model_find_body(m, "B3")) == 8.0);
   }
   fmb_model_free(m);
 }
@@ -103,12 +111,13 @@ static void test_loader_errors(void) {
   CHECK(fmb_model_spec_load(DATA("model_malformed.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_malformed.yaml", 5, "YAML syntax error");
 
-  CHECK(fmb_model_spec_load(DATA("model_negative_mass.yaml"), &e) == NULL);
+  /* judged by the compiler, at the field's line (test_judged_once) */
+  CHECK(fmb_model_load(DATA("model_negative_mass.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_negative_mass.yaml", 10, "mass must be > 0, got -15");
-  CHECK(!strcmp(e.where, "bodies[1] (B2)"));
+  CHECK(!strcmp(e.where, "B2"));
   char buf[2048];
   fmb_error_format(&e, buf, sizeof buf);
-  CHECK(strstr(buf, "model_negative_mass.yaml:10: bodies[1] (B2): mass must be > 0, got -15"));
+  CHECK(strstr(buf, "model_negative_mass.yaml:10: B2: mass must be > 0, got -15"));
 
   CHECK(fmb_model_spec_load(DATA("model_nan.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_nan.yaml", 10, "finite number, got 'nan'");
@@ -132,11 +141,13 @@ static void test_loader_errors(void) {
   CHECK(fmb_model_spec_load(DATA("model_modal_missing.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_modal_missing.yaml", 15, "no_such_file.fmbmodal.yaml");
 
-  CHECK(fmb_model_spec_load(DATA("model_dup_body.yaml"), &e) == NULL);
+  CHECK(fmb_model_load(DATA("model_dup_body.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_dup_body.yaml", 21, "used twice");
+  CHECK(strstr(e.msg, "first at line") != NULL);
 
-  CHECK(fmb_model_spec_load(DATA("model_bad_d0.yaml"), &e) == NULL);
+  CHECK(fmb_model_load(DATA("model_bad_d0.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_bad_d0.yaml", 46, "rotation matrix");
+  CHECK(strstr(e.msg, "det = -1") != NULL && !strcmp(e.where, "H4"));
 
   /* the modal file's own error, with the body that asked for it */
   CHECK(fmb_model_spec_load(DATA("model_modal_unnorm.yaml"), &e) == NULL);
@@ -297,11 +308,140 @@ static void test_shared_modal_files(void) {
   fmb_model_spec_free(s);
 }
 
+/* Each check lives in one place: the loaders parse and locate, fmb_model_compile judges. These
+ * files all load as specs, and the compiler rejects each at the line the loader recorded. */
+static void test_judged_once(void) {
+  static const char *const judged[] = {"model_negative_mass.yaml",  "model_dup_body.yaml",
+                                       "model_bad_d0.yaml",         "model_freq_negative.yaml",
+                                       "model_modal_bad_freq.yaml", "model_modal_zero_mass.yaml"};
+  fmb_error e;
+  for (int k = 0; k < 6; k++) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", FLEXMB_TEST_DATA, judged[k]);
+    fmb_model_spec *s = fmb_model_spec_load(path, &e);
+    CHECK(s != NULL);
+    if (!s) {
+      fprintf(stderr, "  %s: the loader judged it\n", judged[k]);
+      continue;
+    }
+    fmb_model *m = fmb_model_compile(s, &e);
+    CHECK(m == NULL && e.status == FMB_ERR_INPUT && e.line > 0);
+    fmb_model_free(m);
+    fmb_model_spec_free(s);
+  }
+
+  /* a modal file's bad frequency: the compiler names the modal file and its line, the body,
+   * and the model file's line that named the file */
+  CHECK(fmb_model_load(DATA("model_modal_bad_freq.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_bad_freq.fmbmodal.yaml", 8, "must be finite and >= 0");
+  CHECK(!strcmp(e.where, "frequencies_hz") && strstr(e.msg, "mode 2") && strstr(e.msg, "got -5.3"));
+  CHECK(strstr(e.msg, "(modal data of body B3, ") &&
+        strstr(e.msg, "model_modal_bad_freq.yaml:15)"));
+  /* a standalone load keeps the physical checks: the same file and line, no body */
+  CHECK(fmb_modal_load(DATA("modal_bad_freq.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_bad_freq.fmbmodal.yaml", 8, "mode 2");
+  CHECK(!strcmp(e.where, "frequencies_hz") && !strstr(e.msg, "body"));
+
+  /* a frequency replaced in the model file is judged at that line */
+  CHECK(fmb_model_load(DATA("model_freq_negative.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_freq_negative.yaml", 18, "frequencies_hz[0] (mode 1)");
+  CHECK(!strcmp(e.where, "B3") && strstr(e.msg, "got -0.566"));
+
+  /* a node of zero mass in a modal file (not mass-normalized either: the judgement of the
+   * masses comes first), at the node's line */
+  CHECK(fmb_model_load(DATA("model_modal_zero_mass.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_zero_mass.fmbmodal.yaml", 15, "node mass must be > 0");
+  CHECK(!strcmp(e.where, "nodes[0]") && strstr(e.msg, "body B3"));
+}
+
+/* A spec built in C gets the same judgement as a file: a bad frequency is rejected by
+ * fmb_model_compile with the body named, and by fmb_modal_check on the data alone. */
+static void test_judged_in_c(void) {
+  fmb_body_spec b[2];
+  fmb_hinge_spec h[2];
+  fmb_model_spec s;
+  memset(b, 0, sizeof b), memset(h, 0, sizeof h), memset(&s, 0, sizeof s);
+  snprintf(s.file, sizeof s.file, "built in C");
+  fmb_modal *md = fmb_modal_alloc(2, 1);
+  CHECK(md != NULL);
+  if (!md)
+    return;
+  md->node_mass[0] = md->node_mass[1] = 1.0;
+  md->node_pos[2] = 1.0, md->node_pos[5] = 2.0;
+  md->phi[0] = md->phi[1] = sqrt(0.5); /* x of mode 1 at both nodes */
+  md->freq_hz[0] = -2.0;
+  snprintf(b[0].name, sizeof b[0].name, "B1");
+  b[0].mass = 10, b[0].inertia[0] = b[0].inertia[4] = b[0].inertia[8] = 1;
+  snprintf(b[1].name, sizeof b[1].name, "B2");
+  b[1].modal = md;
+  b[1].line = 7;
+  const char *c6[6] = {"x1", "y1", "z1", "alpha1", "beta1", "gamma1"};
+  for (int j = 0; j < 2; j++) {
+    snprintf(h[j].name, sizeof h[j].name, "H%d", j + 1);
+    snprintf(h[j].parent, sizeof h[j].parent, "%s", j ? "B1" : "B0");
+    snprintf(h[j].child, sizeof h[j].child, "%s", j ? "B2" : "B1");
+    h[j].type = j ? FMB_HINGE_REVOLUTE : FMB_HINGE_FREE;
+    h[j].D0[0] = h[j].D0[4] = h[j].D0[8] = 1;
+    for (int k = 0; k < (j ? 1 : 6); k++)
+      snprintf(h[j].coord[k], sizeof h[j].coord[k], "%s", j ? "q2" : c6[k]);
+  }
+  s.n_bodies = s.n_hinges = 2;
+  s.bodies = b;
+  s.hinges = h;
+  fmb_error e;
+  fmb_model *m = fmb_model_compile(&s, &e);
+  CHECK(m == NULL);
+  check_error(&e, FMB_ERR_INPUT, "built in C", 7, "frequencies_hz");
+  CHECK(!strcmp(e.where, "B2") && strstr(e.msg, "mode 1") && strstr(e.msg, "got -2"));
+  CHECK(fmb_modal_check(md, &e) == FMB_ERR_INPUT && !strcmp(e.where, "frequencies_hz"));
+  md->freq_hz[0] = 2.0; /* the frequency was the only fault */
+  CHECK(fmb_modal_check(md, &e) == FMB_OK);
+  m = fmb_model_compile(&s, &e);
+  CHECK(m != NULL);
+  if (m)
+    CHECK(fmb_model_body_mass(m, 1) == 2.0 && fmb_model_mode_omega(m, 1, 0) == 4.0 * M_PI);
+  fmb_model_free(m);
+  md->zeta[0] = NAN;
+  CHECK(fmb_model_compile(&s, &e) == NULL && strstr(e.msg, "damping_ratios"));
+  md->zeta[0] = 0;
+  md->node_mass[1] = 0;
+  CHECK(fmb_model_compile(&s, &e) == NULL && strstr(e.msg, "nodes[1]") &&
+        strstr(e.msg, "node mass must be > 0"));
+  fmb_modal_free(md);
+}
+
+/* The spec owns its modal data by reference counts: bodies that take one file as read share
+ * one parse; a body that mirrors or replaces values has its own copy; a reference of your own
+ * outlives the spec. */
+static void test_modal_ownership(void) {
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(DATA("model_modal_shared.yaml"), &e);
+  CHECK(s != NULL);
+  if (!s)
+    return;
+  fmb_modal *m2 = s->bodies[1].modal, *m3 = s->bodies[2].modal, *m4 = s->bodies[3].modal,
+            *m5 = s->bodies[4].modal;
+  CHECK(m2 && m2 == m3 && m2->refs == 2);
+  CHECK(m4 && m4 != m2 && m4->refs == 1 && m4->node_pos[2] == -m2->node_pos[2]);
+  CHECK(m5 && m5 != m2 && m5->refs == 1 && m5->freq_hz[1] == 2.0 && m2->freq_hz[1] == 5.31);
+  fmb_model *m = fmb_model_compile(s, &e);
+  CHECK(m != NULL && fmb_model_ny(m) == 6 + 4 * 3);
+  fmb_model_free(m);
+  fmb_modal *mine = fmb_modal_ref(m2);
+  CHECK(mine == m2 && m2->refs == 3);
+  fmb_model_spec_free(s);
+  CHECK(mine->refs == 1 && mine->n_nodes == 2 && mine->node_mass[1] == 4.0);
+  fmb_modal_free(mine);
+}
+
 int main(void) {
   test_shared_modal_files();
   test_spec_ok();
   test_loader_errors();
   test_compile_errors();
+  test_judged_once();
+  test_judged_in_c();
+  test_modal_ownership();
   test_shipped_models();
   test_error_record();
   TEST_MAIN_END();

@@ -1,0 +1,66 @@
+/* The model compiler's stages (internal). fmb_model_compile (model_compile.c) runs them in
+ * order on one context:
+ *   validate  compile_validate.c  every judgement of the spec: names, hinges, topology,
+ *                                 rigid masses and inertia, flexible bodies' modal data
+ *                                 (compile_modal.c), coordinate names, end effector;
+ *   welds     compile_welds.c     the owner of each body and its frame in the owner's
+ *                                 (conventions §3: B'10 joins B10 as B^10);
+ *   order     compile_order.c     compiled bodies parents-first, file order otherwise;
+ *   bodies    compile_bodies.c    body terms m, S0, D0, J0 (composites for welds), and the
+ *                                 flexible bodies' modal invariants (compile_modal.c);
+ *   layout    compile_layout.c    hinges re-parented to owners, the coordinates y (eq. 23),
+ *                                 ancestor columns and G layout (eq. 79), workspace sizes.
+ * The stages after validate assume a valid spec: they fail only when out of memory. */
+#ifndef FLEXMB_COMPILE_INTERNAL_H
+#define FLEXMB_COMPILE_INTERNAL_H
+
+#include <stddef.h>
+
+#include "engine/model_internal.h"
+
+typedef struct fmb_compile {
+  const fmb_model_spec *spec;
+  fmb_error *err;
+  int nb, nh;      /* spec bodies and hinges */
+  int *parent_h;   /* [nb] spec hinge whose child is spec body i */
+  int *hpar;       /* [nh] parent spec body of hinge j, -1 for B0 */
+  int *hchi;       /* [nh] child spec body of hinge j */
+  int *attach;     /* [nh] attachment point of hinge j on a flexible parent, else -1 */
+  int *tip_node;   /* [nb] FE node of a flexible body's tip point, else -1 */
+  int *owner;      /* [nb] spec body that body i is welded into (itself if not welded) */
+  double *oR, *ot; /* [nb][9], [nb][3] body i's frame in its owner's: x_o = R x + t */
+  int n;           /* compiled bodies */
+  int *order;      /* [n] spec body of compiled body c */
+  int *cidx;       /* [nb] compiled body of spec body i (its owner's) */
+  fmb_model *m;    /* the model being built */
+} fmb_compile;
+
+/* Fill the error record: status FMB_ERR_INPUT, file (NULL: the spec's file), line, where
+ * and the message; returns FMB_ERR_INPUT. */
+fmb_status fmb_compile_fail(fmb_compile *c, const char *file, int line, const char *where,
+                            const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+fmb_status fmb_compile_nomem(fmb_compile *c);
+
+fmb_status fmb_compile_validate(fmb_compile *c);
+fmb_status fmb_compile_welds(fmb_compile *c);
+fmb_status fmb_compile_order(fmb_compile *c);
+fmb_status fmb_compile_bodies(fmb_compile *c);
+fmb_status fmb_compile_layout(fmb_compile *c);
+
+/* compile_modal.c: the judgement of a flexible body's modal data (with its tip node and the
+ * attachment points of the hinges it carries), and its invariants (model_internal.h). */
+fmb_status fmb_compile_check_flexible(fmb_compile *c, int body);
+fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body);
+
+/* Small helpers shared by the stages. */
+int fmb_compile_find_body(const fmb_model_spec *s, const char *name); /* -1 if none */
+int fmb_compile_finite(const double *x, int n);
+int fmb_compile_hinge_nq(fmb_hinge_type type); /* 6 free, 1 revolute, 0 fixed */
+/* Modal coordinate name: "a" + digits of the body name ("B11" -> "a11_2"), else name. */
+void fmb_compile_modal_coord_name(char *out, size_t sz, const char *body, int k);
+
+#endif

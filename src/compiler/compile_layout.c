@@ -1,0 +1,220 @@
+/* Compiler stage 5, layout: the compiled hinges (re-parented to the owners of welded bodies),
+ * the generalized coordinates y = [y_1; ...; y_n], y_j = [q_j; a_j] (eq. 23), the ancestor
+ * columns and G layout (eq. 79), the coordinate tree and the workspace sizes. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "compiler/compile_internal.h"
+#include "util/vec3.h"
+
+/* Hinge c of the compiled model: its parent frame is the owner's, D0' = R D0, p' = t + R p;
+ * its coordinates start at *ny (eq. 23) and its child's velocity V_c at *nvel. */
+static void layout_hinge(fmb_compile *c, int j, int *ny, int *nvel) {
+  fmb_model *m = c->m;
+  int i = c->order[j], hj = c->parent_h[i];
+  const fmb_hinge_spec *hs = &c->spec->hinges[hj];
+  fmb_hinge *h = &m->hinge[j];
+  snprintf(h->name, sizeof h->name, "%s", hs->name);
+  h->type = hs->type;
+  int ps = c->hpar[hj];
+  h->parent = ps < 0 ? -1 : c->cidx[ps];
+  if (ps >= 0 && c->owner[ps] != ps) {
+    m3_mul(h->D0, c->oR + 9 * ps, hs->D0);
+    m3_mulv(h->p, c->oR + 9 * ps, hs->p);
+    v3_add(h->p, h->p, c->ot + 3 * ps);
+  } else {
+    memcpy(h->D0, hs->D0, sizeof h->D0);
+    v3_copy(h->p, hs->p);
+  }
+  v3_copy(h->a, hs->a);
+  /* a hinge on a flexible parent sits at one of its attachment points (compile_modal.c) */
+  h->attach = c->attach[hj];
+  h->ps = h->attach >= 0 ? m->body[h->parent].nmodes : 0;
+  h->nq = fmb_compile_hinge_nq(h->type);
+  h->yoff = *ny;
+  h->ny = h->nq + m->body[j].nmodes;
+  *ny += h->ny;
+  m->body[j].voff = *nvel;
+  *nvel += m->body[j].dim;
+}
+
+/* Coordinate names in the order of y: each hinge's q names, then its child's modal names. */
+static fmb_status layout_coord_names(fmb_compile *c) {
+  fmb_model *m = c->m;
+  m->coord_name = calloc((size_t)(m->ny > 0 ? m->ny : 1), sizeof *m->coord_name);
+  if (!m->coord_name)
+    return fmb_compile_nomem(c);
+  for (int j = 0; j < c->n; j++) {
+    const fmb_hinge_spec *hs = &c->spec->hinges[c->parent_h[c->order[j]]];
+    const fmb_hinge *h = &m->hinge[j];
+    for (int k = 0; k < h->nq; k++)
+      snprintf(m->coord_name[h->yoff + k], FMB_NAME_MAX, "%s", hs->coord[k]);
+    for (int k = 0; k < m->body[j].nmodes; k++)
+      fmb_compile_modal_coord_name(m->coord_name[h->yoff + h->nq + k], FMB_NAME_MAX,
+                                   m->body[j].name, k);
+  }
+  return FMB_OK;
+}
+
+/* Ancestor lists (eq. 79: B_k < B_j) and the G layout: the columns of body j are those of
+ * every hinge from B0 to j, its parent's list followed by its own y_j. */
+static fmb_status layout_columns(fmb_compile *c) {
+  fmb_model *m = c->m;
+  int n = m->n, total_cols = 0;
+  m->col_off = calloc((size_t)n, sizeof(int));
+  m->ncol = calloc((size_t)n, sizeof(int));
+  m->goff = calloc((size_t)n, sizeof(int));
+  m->is_anc = calloc((size_t)n * (size_t)n, sizeof(int));
+  if (!m->col_off || !m->ncol || !m->goff || !m->is_anc)
+    return fmb_compile_nomem(c);
+  for (int j = 0; j < n; j++) {
+    int p = m->hinge[j].parent;
+    m->ncol[j] = (p >= 0 ? m->ncol[p] : 0) + m->hinge[j].ny;
+    total_cols += m->ncol[j];
+  }
+  m->cols = calloc((size_t)(total_cols > 0 ? total_cols : 1), sizeof(int));
+  if (!m->cols)
+    return fmb_compile_nomem(c);
+  int off = 0, goff = 0;
+  for (int j = 0; j < n; j++) {
+    int p = m->hinge[j].parent, k = 0;
+    m->col_off[j] = off;
+    if (p >= 0) {
+      memcpy(m->cols + off, m->cols + m->col_off[p], sizeof(int) * (size_t)m->ncol[p]);
+      k = m->ncol[p];
+      for (int q = 0; q < n; q++)
+        m->is_anc[q * n + j] = m->is_anc[q * n + p];
+      m->is_anc[p * n + j] = 1;
+    }
+    for (int q = 0; q < m->hinge[j].ny; q++)
+      m->cols[off + k + q] = m->hinge[j].yoff + q;
+    off += m->ncol[j];
+    m->goff[j] = goff;
+    goff += m->body[j].dim * m->ncol[j];
+  }
+  m->gsize = goff;
+  return FMB_OK;
+}
+
+/* The coordinate tree: lambda[i] is the coordinate before i on the path from B0 (the previous
+ * one of the same hinge, or the last of the parent hinge), and each coordinate's ancestors,
+ * nearest first (the sparsity of Z that fmb_solve_tree uses). */
+static fmb_status layout_coord_tree(fmb_compile *c) {
+  fmb_model *m = c->m;
+  int ny = m->ny;
+  m->lambda = calloc((size_t)(ny > 0 ? ny : 1), sizeof(int));
+  m->anc_off = calloc((size_t)ny + 1, sizeof(int));
+  m->anc = calloc((size_t)ny * (size_t)(ny + 1) / 2 + 1, sizeof(int));
+  if (!m->lambda || !m->anc_off || !m->anc)
+    return fmb_compile_nomem(c);
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *hc = &m->hinge[j];
+    int p = hc->parent;
+    for (int q = 0; q < hc->ny; q++)
+      m->lambda[hc->yoff + q] =
+          q > 0 ? hc->yoff + q - 1 : (p >= 0 ? m->hinge[p].yoff + m->hinge[p].ny - 1 : -1);
+  }
+  int off = 0;
+  for (int k = 0; k < ny; k++) {
+    m->anc_off[k] = off;
+    for (int i = m->lambda[k]; i >= 0; i = m->lambda[i])
+      m->anc[off++] = i;
+  }
+  m->anc_off[ny] = off;
+  return FMB_OK;
+}
+
+/* Offsets and sizes of the per-body blocks of fmb_data (U_j, M_j, Gamma's modal columns, W0). */
+static fmb_status layout_sizes(fmb_compile *c) {
+  fmb_model *m = c->m;
+  m->uoff = calloc((size_t)m->n, sizeof(int));
+  m->moff = calloc((size_t)m->n, sizeof(int));
+  if (!m->uoff || !m->moff)
+    return fmb_compile_nomem(c);
+  m->mcsize = m->wsize = 0;
+  for (int j = 0; j < m->n; j++) {
+    fmb_hinge *hc = &m->hinge[j];
+    hc->mcoff = m->mcsize;
+    hc->woff = m->wsize;
+    if (hc->ps > 0) {
+      m->mcsize += 6 * hc->ps;
+      m->wsize += 6 * m->hinge[hc->parent].ny;
+    }
+  }
+  m->usize = m->msize = m->smax = m->dmax = 0;
+  for (int j = 0; j < m->n; j++) {
+    const fmb_body *b = &m->body[j];
+    m->uoff[j] = m->usize;
+    m->usize += b->dim * m->hinge[j].ny;
+    m->moff[j] = m->msize;
+    m->msize += b->dim * b->dim;
+    if (b->nmodes > m->smax)
+      m->smax = b->nmodes;
+    if (b->dim > m->dmax)
+      m->dmax = b->dim;
+  }
+  return FMB_OK;
+}
+
+/* D0 as a signed permutation when it is one (the common E, P1, P2): hinges.c then permutes
+ * instead of multiplying. */
+static void d0_permutation(fmb_hinge *h) {
+  h->d0_perm = 1;
+  for (int col = 0; col < 3 && h->d0_perm; col++) {
+    int nz = 0;
+    for (int r = 0; r < 3; r++) {
+      double v = h->D0[3 * r + col];
+      if (v == 1.0 || v == -1.0) {
+        h->d0_row[col] = r;
+        h->d0_sign[col] = v;
+        nz++;
+      } else if (v != 0.0) {
+        nz = 99;
+      }
+    }
+    if (nz != 1)
+      h->d0_perm = 0;
+  }
+}
+
+/* The end-effector point in the frame of the compiled body that carries it. */
+static void layout_end_effector(fmb_compile *c) {
+  const fmb_model_spec *spec = c->spec;
+  fmb_model *m = c->m;
+  m->has_ee = 0;
+  if (!spec->has_end_effector)
+    return;
+  int eb = fmb_compile_find_body(spec, spec->ee_body);
+  m->has_ee = 1;
+  m->ee_body = c->cidx[eb];
+  m3_mulv(m->ee_offset, c->oR + 9 * eb, spec->ee_offset);
+  v3_add(m->ee_offset, m->ee_offset, c->ot + 3 * eb);
+}
+
+fmb_status fmb_compile_layout(fmb_compile *c) {
+  fmb_model *m = c->m;
+  fmb_status st;
+  m->hinge = calloc((size_t)c->n, sizeof(fmb_hinge));
+  if (!m->hinge)
+    return fmb_compile_nomem(c);
+  int ny = 0, nvel = 0;
+  for (int j = 0; j < c->n; j++)
+    layout_hinge(c, j, &ny, &nvel);
+  m->ny = ny;
+  m->nvel = nvel;
+  m->nstate = 2 * ny + 2;
+  if ((st = layout_coord_names(c)) || (st = layout_columns(c)) || (st = layout_coord_tree(c)) ||
+      (st = layout_sizes(c)))
+    return st;
+  layout_end_effector(c);
+  for (int j = 0; j < c->n; j++)
+    d0_permutation(&m->hinge[j]);
+  m->omega_max = 0;
+  for (int j = 0; j < c->n; j++)
+    for (int k = 0; k < m->body[j].nmodes; k++)
+      if (m->body[j].omega[k] > m->omega_max)
+        m->omega_max = m->body[j].omega[k];
+  return FMB_OK;
+}

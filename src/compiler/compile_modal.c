@@ -1,0 +1,327 @@
+/* Flexible bodies: the judgement of their modal data (the one place where node masses,
+ * frequencies, damping ratios, the hinge point and the attachment data are checked: for the
+ * compiler, and for fmb_modal_load through fmb_modal_check) and the modal inertia invariants
+ * of model_internal.h, computed once, so that the per-step cost does not grow with the FE
+ * node count. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "compiler/compile_internal.h"
+#include "util/errors.h"
+#include "util/vec3.h"
+
+/* Who asks about the modal data: a body of a spec (its name, the model file and the lines of
+ * its modal: field and of its frequency and damping overrides), or nobody (fmb_modal_check). */
+typedef struct modal_judge {
+  const fmb_modal *md;
+  const fmb_model_spec *spec; /* NULL for fmb_modal_check */
+  const fmb_body_spec *body;
+  fmb_error *err;
+} modal_judge;
+
+/* A fault at line (of the modal file when it was read from one) and field of the modal data.
+ * Read from a file: "file:line: field: msg (modal data of body B3, model.yaml:15)"; built
+ * in memory: "model.yaml:<body line>: B3: field: msg". */
+static fmb_status modal_fail(const modal_judge *j, int line, const char *field, const char *fmt,
+                             ...) FMB_PRINTF(4, 5);
+static fmb_status modal_fail(const modal_judge *j, int line, const char *field, const char *fmt,
+                             ...) {
+  char msg[sizeof j->err->msg];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  const fmb_modal_source *src = &j->md->src;
+  if (src->file[0]) {
+    fmb_errorf(j->err, FMB_ERR_INPUT, src->file, line, field, "%s", msg);
+    if (j->body)
+      fmb_error_append(j->err, " (modal data of body %s, %s:%d)", j->body->name, j->spec->file,
+                       j->body->modal_line);
+  } else if (j->body) {
+    fmb_errorf(j->err, FMB_ERR_INPUT, j->spec->file, j->body->line, j->body->name,
+               "modal data %s: %s", field, msg);
+  } else {
+    fmb_errorf(j->err, FMB_ERR_INPUT, NULL, 0, field, "%s", msg);
+  }
+  return FMB_ERR_INPUT;
+}
+
+/* Node k's row of the nodes table: its own line when the rows are one per line. */
+static int node_line(const fmb_modal_source *src, int k) {
+  return src->node_row > 0 ? src->node_row + k : src->nodes_line;
+}
+
+static fmb_status judge_nodes(const modal_judge *j) {
+  const fmb_modal *md = j->md;
+  int s = md->n_modes;
+  char field[32];
+  for (int k = 0; k < md->n_nodes; k++) {
+    double mk = md->node_mass[k];
+    snprintf(field, sizeof field, "nodes[%d]", k);
+    if (!isfinite(mk) || !(mk > 0))
+      return modal_fail(j, node_line(&md->src, k), field, "node mass must be %s, got %.17g",
+                        isfinite(mk) ? "> 0" : "finite", mk);
+    if (!fmb_compile_finite(md->node_pos + 3 * k, 3))
+      return modal_fail(j, node_line(&md->src, k), field, "node position must be finite");
+    if (!fmb_compile_finite(md->phi + (size_t)k * 3 * s, 3 * s)) {
+      snprintf(field, sizeof field, "modes[%d]", k);
+      return modal_fail(j, md->src.modes_line, field, "mode shapes must be finite");
+    }
+  }
+  return FMB_OK;
+}
+
+/* Frequencies and damping ratios: finite and >= 0 (K = diag(omega^2), C = diag(2 zeta omega)).
+ * A body's override in the model file is judged at its own line there. */
+static fmb_status judge_modes(const modal_judge *j) {
+  const fmb_modal *md = j->md;
+  const char *key[2] = {"frequencies_hz", "damping_ratios"};
+  const double *v[2] = {md->freq_hz, md->zeta};
+  int src_line[2] = {md->src.freq_line, md->src.zeta_line};
+  int override[2] = {j->body ? j->body->freq_line : 0, j->body ? j->body->zeta_line : 0};
+  for (int q = 0; q < 2; q++)
+    for (int i = 0; i < md->n_modes; i++) {
+      if (isfinite(v[q][i]) && v[q][i] >= 0)
+        continue;
+      if (override[q] > 0)
+        return fmb_errorf(j->err, FMB_ERR_INPUT, j->spec->file, override[q], j->body->name,
+                          "flexible.%s[%d] (mode %d) must be finite and >= 0, got %.17g", key[q], i,
+                          i + 1, v[q][i]);
+      return modal_fail(j, src_line[q], key[q],
+                        "value %d (mode %d) must be finite and >= 0, got %.17g", i, i + 1, v[q][i]);
+    }
+  return FMB_OK;
+}
+
+/* The hinge point Q and the attachment points with their mode matrices. */
+static fmb_status judge_points(const modal_judge *j) {
+  const fmb_modal *md = j->md;
+  int s = md->n_modes, line = md->src.hinge_line;
+  if ((md->phi_t && !fmb_compile_finite(md->phi_t, 3 * s)) ||
+      (md->phi_r && !fmb_compile_finite(md->phi_r, 3 * s)) ||
+      !fmb_compile_finite(md->hinge_point, 3))
+    return modal_fail(j, line, "hinge", "hinge point and its modal matrices must be finite");
+  size_t na = md->n_attach > 0 ? (size_t)md->n_attach : 0, sz = 3 * na * (size_t)s;
+  if (na > 0 && !fmb_compile_finite(md->attach_point, (int)(3 * na)))
+    return modal_fail(j, md->src.attach_line, "attachments", "attachment points must be finite");
+  if (na > 0 && (!fmb_compile_finite(md->attach_phi_t, (int)sz) ||
+                 !fmb_compile_finite(md->attach_phi_r, (int)sz)))
+    return modal_fail(j, md->src.attach_line, "attachments",
+                      "attachment mode matrices must be finite");
+  return FMB_OK;
+}
+
+static fmb_status judge(const modal_judge *j) {
+  const fmb_modal *md = j->md;
+  if (md->n_nodes < 1 || md->n_modes < 0)
+    return modal_fail(j, 0, "n_nodes", "modal data must have at least one node and s >= 0");
+  fmb_status st = judge_nodes(j);
+  if (!st)
+    st = judge_modes(j);
+  if (!st)
+    st = judge_points(j);
+  return st;
+}
+
+fmb_status fmb_modal_check(const fmb_modal *md, fmb_error *err) {
+  if (err)
+    fmb_error_clear(err);
+  if (!md)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "", "no modal data");
+  fmb_error local;
+  modal_judge j = {md, NULL, NULL, err ? err : &local};
+  return judge(&j);
+}
+
+/* The FE node at a body's tip point (tip outputs, conventions §4). */
+static fmb_status find_tip(fmb_compile *c, int body) {
+  const fmb_body_spec *bs = &c->spec->bodies[body];
+  const fmb_modal *md = bs->modal;
+  double best = INFINITY;
+  int kb = -1;
+  for (int k = 0; k < md->n_nodes; k++) {
+    double dx[3];
+    v3_sub(dx, md->node_pos + 3 * k, bs->tip_point);
+    double dd = sqrt(v3_dot(dx, dx));
+    if (dd < best)
+      best = dd, kb = k;
+  }
+  double scale = 1.0 + sqrt(v3_dot(bs->tip_point, bs->tip_point));
+  if (kb < 0 || best > 1e-6 * scale)
+    return fmb_compile_fail(c, NULL, bs->tip_line > 0 ? bs->tip_line : bs->line, bs->name,
+                            "tip point [%g, %g, %g] is not an FE node (nearest node is %g m away)",
+                            bs->tip_point[0], bs->tip_point[1], bs->tip_point[2], best);
+  c->tip_node[body] = kb;
+  return FMB_OK;
+}
+
+/* A hinge on a flexible parent sits at one of its attachment points (hinges.c). */
+static fmb_status find_attachment(fmb_compile *c, int hinge) {
+  const fmb_hinge_spec *hs = &c->spec->hinges[hinge];
+  const fmb_body_spec *pb = &c->spec->bodies[c->hpar[hinge]];
+  const fmb_modal *md = pb->modal;
+  double best = INFINITY;
+  int q = -1;
+  for (int k = 0; k < md->n_attach; k++) {
+    double dx[3];
+    v3_sub(dx, md->attach_point + 3 * k, hs->p);
+    double dd = sqrt(v3_dot(dx, dx));
+    if (dd < best)
+      best = dd, q = k;
+  }
+  if (q < 0 || best > 1e-9 * (1.0 + sqrt(v3_dot(hs->p, hs->p))))
+    return fmb_compile_fail(c, NULL, hs->line, hs->name,
+                            "parent body '%s' is flexible: the hinge point p = [%g, %g, %g] must "
+                            "be one of its attachment points (modal data 'attachments'; %d "
+                            "given%s)",
+                            pb->name, hs->p[0], hs->p[1], hs->p[2], md->n_attach,
+                            md->n_attach ? ", none at p" : "");
+  if (md->n_modes > FMB_MAX_ATTACH_MODES)
+    return fmb_compile_fail(c, NULL, hs->line, hs->name,
+                            "parent body '%s' has %d modes: a body that carries hinges may have "
+                            "at most %d",
+                            pb->name, md->n_modes, FMB_MAX_ATTACH_MODES);
+  c->attach[hinge] = q;
+  return FMB_OK;
+}
+
+/* The floating frame origin is the hinge point (conventions §3): the FE frame's hinge point
+ * must be its origin. A condition of the data's use as a body, not of the data themselves
+ * (fmb_modal_check does not ask it). */
+static fmb_status judge_frame(const modal_judge *j) {
+  const double *Q = j->md->hinge_point;
+  if (fabs(Q[0]) + fabs(Q[1]) + fabs(Q[2]) > 1e-12)
+    return modal_fail(j, j->md->src.hinge_line, "hinge",
+                      "the hinge point must be the floating-frame origin (got [%g, %g, %g])", Q[0],
+                      Q[1], Q[2]);
+  return FMB_OK;
+}
+
+fmb_status fmb_compile_check_flexible(fmb_compile *c, int body) {
+  const fmb_body_spec *bs = &c->spec->bodies[body];
+  modal_judge j = {bs->modal, c->spec, bs, c->err};
+  fmb_status st = judge(&j);
+  if (!st)
+    st = judge_frame(&j);
+  if (!st && bs->has_tip)
+    st = find_tip(c, body);
+  /* the hinges it carries (when it has modes to move them) */
+  for (int h = 0; !st && h < c->nh; h++)
+    if (c->hpar[h] == body && bs->modal->n_modes > 0)
+      st = find_attachment(c, h);
+  return st;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * The invariants (model_internal.h). Cost O(N s^2), once.
+ * ------------------------------------------------------------------------------------- */
+
+static fmb_status alloc_flexible(fmb_compile *c, fmb_body *b, int s, int n_attach) {
+  size_t s1 = s > 0 ? (size_t)s : 1;
+  b->Psi = calloc(3 * s1, sizeof(double));
+  b->Q0 = calloc(9 * s1, sizeof(double));
+  b->C = calloc(9 * s1 * s1, sizeof(double));
+  b->Cx = calloc(3 * s1 * s1, sizeof(double));
+  b->Maa = calloc(s1 * s1, sizeof(double));
+  b->omega = calloc(s1, sizeof(double));
+  b->zeta = calloc(s1, sizeof(double));
+  b->phi_t = calloc(3 * s1, sizeof(double));
+  b->phi_r = calloc(3 * s1, sizeof(double));
+  b->tip_phi = calloc(3 * s1, sizeof(double));
+  int ok = b->Psi && b->Q0 && b->C && b->Cx && b->Maa && b->omega && b->zeta && b->phi_t &&
+           b->phi_r && b->tip_phi;
+  if (ok && n_attach > 0) {
+    size_t na = (size_t)n_attach, sz = 3 * na * (size_t)s;
+    b->attach_point = malloc(sizeof(double) * 3 * na);
+    b->attach_phi_t = calloc(sz ? sz : 1, sizeof(double));
+    b->attach_phi_r = calloc(sz ? sz : 1, sizeof(double));
+    ok = b->attach_point && b->attach_phi_t && b->attach_phi_r;
+  }
+  return ok ? FMB_OK : fmb_compile_nomem(c);
+}
+
+/* m, S0, D0, Psi, Q0, C and Maa: sums over the FE nodes (model_internal.h). */
+static void node_sums(fmb_body *b, const fmb_modal *md) {
+  int s = md->n_modes;
+  b->mass = 0;
+  memset(b->S0, 0, sizeof b->S0);
+  memset(b->D0, 0, sizeof b->D0);
+  for (int k = 0; k < md->n_nodes; k++) {
+    double mk = md->node_mass[k];
+    const double *x = md->node_pos + 3 * k;
+    const double *P = md->phi + (size_t)k * 3 * s; /* Phi_k, 3 x s row-major */
+    b->mass += mk;
+    for (int r = 0; r < 3; r++) {
+      b->S0[r] += mk * x[r];
+      for (int q = 0; q < 3; q++)
+        b->D0[3 * r + q] += mk * x[r] * x[q];
+    }
+    for (int i = 0; i < s; i++) {
+      double pi[3] = {P[i], P[s + i], P[2 * s + i]};
+      for (int r = 0; r < 3; r++) {
+        b->Psi[r * s + i] += mk * pi[r];
+        for (int q = 0; q < 3; q++)
+          b->Q0[9 * i + 3 * r + q] += mk * x[r] * pi[q];
+      }
+      for (int j = 0; j < s; j++) {
+        double pj[3] = {P[j], P[s + j], P[2 * s + j]};
+        double *Cij = b->C + 9 * ((size_t)i * s + j);
+        for (int r = 0; r < 3; r++)
+          for (int q = 0; q < 3; q++)
+            Cij[3 * r + q] += mk * pi[r] * pj[q];
+        b->Maa[i * s + j] += mk * v3_dot(pi, pj);
+      }
+    }
+  }
+  /* Cx_ij = sum m Phi_j x Phi_i = ax(C_ij - C_ji) = (X32, X13, X21) of X = C_ij - C_ji, the
+   * Coriolis coupling of modes i and j (body_inertia.c) */
+  for (int i = 0; i < s; i++)
+    for (int j = 0; j < s; j++) {
+      const double *Cij = b->C + 9 * ((size_t)i * s + j), *Cji = b->C + 9 * ((size_t)j * s + i);
+      double *x = b->Cx + 3 * ((size_t)i * s + j);
+      x[0] = Cij[7] - Cji[7];
+      x[1] = Cij[2] - Cji[2];
+      x[2] = Cij[3] - Cji[3];
+    }
+}
+
+fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
+  const fmb_body_spec *bs = &c->spec->bodies[body];
+  const fmb_modal *md = bs->modal;
+  int s = md->n_modes;
+  b->nmodes = s;
+  b->dim = 6 + s;
+  b->n_attach = md->n_attach > 0 ? md->n_attach : 0;
+  fmb_status st = alloc_flexible(c, b, s, b->n_attach);
+  if (st)
+    return st;
+  node_sums(b, md);
+  for (int i = 0; i < s; i++) {
+    b->omega[i] = 2.0 * M_PI * md->freq_hz[i]; /* K = diag(omega^2) */
+    b->zeta[i] = md->zeta[i];
+  }
+  for (int i = 0; i < 3 * s; i++) {
+    b->phi_t[i] = md->phi_t ? md->phi_t[i] : 0.0;
+    b->phi_r[i] = md->phi_r ? md->phi_r[i] : 0.0;
+  }
+  /* modes that move the hinge point use the deformation terms of eq. 55-73 (hinges.c) */
+  b->moves_hinge = 0;
+  for (int i = 0; i < 3 * s; i++)
+    if (b->phi_t[i] != 0.0 || b->phi_r[i] != 0.0)
+      b->moves_hinge = 1;
+  if (b->n_attach > 0) {
+    size_t na = (size_t)b->n_attach, sz = 3 * na * (size_t)s;
+    memcpy(b->attach_point, md->attach_point, sizeof(double) * 3 * na);
+    memcpy(b->attach_phi_t, md->attach_phi_t, sizeof(double) * sz);
+    memcpy(b->attach_phi_r, md->attach_phi_r, sizeof(double) * sz);
+  }
+  b->has_tip = 0;
+  if (bs->has_tip) {
+    memcpy(b->tip_phi, md->phi + (size_t)c->tip_node[body] * 3 * s, 3 * (size_t)s * sizeof(double));
+    b->has_tip = 1;
+  }
+  return FMB_OK;
+}

@@ -1,0 +1,34 @@
+/* Compiler stage 3, order: the compiled bodies are the spec bodies that are not welded into
+ * another, parents first (a parent's index is below its children's, as the recursions of
+ * eq. 24-73 and 79-102 need), in file order otherwise. */
+#include <stdlib.h>
+
+#include "compiler/compile_internal.h"
+
+fmb_status fmb_compile_order(fmb_compile *c) {
+  char *placed = calloc((size_t)c->nb, 1);
+  if (!placed)
+    return fmb_compile_nomem(c);
+  int n = 0, progress = 1;
+  while (progress) {
+    progress = 0;
+    for (int i = 0; i < c->nb; i++) {
+      if (placed[i] || c->owner[i] != i)
+        continue;
+      int ph = c->parent_h[i];
+      int pb = c->hpar[ph] < 0 ? -1 : c->owner[c->hpar[ph]];
+      if (pb < 0 || placed[pb]) {
+        placed[i] = 1;
+        c->cidx[i] = n;
+        c->order[n++] = i;
+        progress = 1;
+      }
+    }
+  }
+  free(placed);
+  for (int i = 0; i < c->nb; i++)
+    if (c->owner[i] != i)
+      c->cidx[i] = c->cidx[c->owner[i]];
+  c->n = n;
+  return FMB_OK;
+}

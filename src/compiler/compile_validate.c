@@ -1,0 +1,283 @@
+/* Compiler stage 1, validate: every judgement of a model description, in one place. The
+ * loaders only parse and locate (fmb_body_spec.line and the field lines); what a value means
+ * (masses, inertia, rotations, topology, names, modal data) is judged here, so a spec built
+ * in C gets the same checks and messages as one read from a file. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "compiler/compile_internal.h"
+#include "util/vec3.h"
+
+/* the line of a field, or of its entry when the field has none */
+static int at(int field_line, int line) {
+  return field_line > 0 ? field_line : line;
+}
+
+static fmb_status check_names(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  for (int i = 0; i < c->nb; i++) {
+    const fmb_body_spec *b = &s->bodies[i];
+    if (b->name[0] == '\0')
+      return fmb_compile_fail(c, NULL, b->line, "bodies", "body %d has no name", i + 1);
+    if (strcmp(b->name, "B0") == 0)
+      return fmb_compile_fail(c, NULL, b->line, b->name,
+                              "B0 is reserved for the inertial frame; choose another body name");
+    for (int k = 0; k < i; k++)
+      if (strcmp(s->bodies[k].name, b->name) == 0)
+        return fmb_compile_fail(c, NULL, b->line, b->name,
+                                "body name %s is used twice (first at line %d)", b->name,
+                                s->bodies[k].line);
+  }
+  for (int j = 0; j < c->nh; j++) {
+    const fmb_hinge_spec *h = &s->hinges[j];
+    for (int k = 0; k < j; k++)
+      if (strcmp(s->hinges[k].name, h->name) == 0)
+        return fmb_compile_fail(c, NULL, h->line, h->name,
+                                "hinge name %s is used twice (first at line %d)", h->name,
+                                s->hinges[k].line);
+  }
+  return FMB_OK;
+}
+
+/* D0 must be a proper rotation (conventions §3: D_j0 of eq. 25). */
+static fmb_status check_rotation(fmb_compile *c, const fmb_hinge_spec *h) {
+  const double *D = h->D0;
+  double worst = 0.0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double g = D[3 * i] * D[3 * j] + D[3 * i + 1] * D[3 * j + 1] + D[3 * i + 2] * D[3 * j + 2];
+      worst = fmax(worst, fabs(g - (i == j ? 1.0 : 0.0)));
+    }
+  double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
+               D[2] * (D[3] * D[7] - D[4] * D[6]);
+  if (!(worst <= 1e-9) || !(fabs(det - 1.0) < 1e-9))
+    return fmb_compile_fail(c, NULL, at(h->D0_line, h->line), h->name,
+                            "D0 must be a rotation matrix (orthonormal, det = +1); "
+                            "max |D D^T - I| = %.3g, det = %.6g",
+                            worst, det);
+  return FMB_OK;
+}
+
+/* A free hinge has q = [r; Psi] of the child frame itself (eq. 15-18). */
+static fmb_status check_free(fmb_compile *c, int j) {
+  const fmb_hinge_spec *h = &c->spec->hinges[j];
+  if (c->hpar[j] != -1)
+    return fmb_compile_fail(c, NULL, h->line, h->name,
+                            "a free hinge must have parent B0 (got '%s')", h->parent);
+  double E[9];
+  m3_identity(E);
+  int nontrivial = 0;
+  for (int k = 0; k < 9; k++)
+    nontrivial |= h->D0[k] != E[k];
+  for (int k = 0; k < 3; k++)
+    nontrivial |= h->p[k] != 0.0 || h->a[k] != 0.0;
+  if (nontrivial)
+    return fmb_compile_fail(c, NULL, h->line, h->name,
+                            "a free hinge has q = [r; Psi] of the child frame itself: D0 must be "
+                            "E and p, a zero");
+  return FMB_OK;
+}
+
+/* A weld joins two rigid bodies into one composite (conventions §3). */
+static fmb_status check_fixed(fmb_compile *c, int j) {
+  const fmb_model_spec *s = c->spec;
+  const fmb_hinge_spec *h = &s->hinges[j];
+  if (c->hpar[j] < 0)
+    return fmb_compile_fail(c, NULL, h->line, h->name,
+                            "a fixed hinge must have a body as parent, not B0");
+  if (s->bodies[c->hchi[j]].modal)
+    return fmb_compile_fail(c, NULL, h->line, h->name, "flexible body '%s' cannot be welded",
+                            h->child);
+  if (s->bodies[c->hpar[j]].modal) {
+    const fmb_body_spec *b = &s->bodies[c->hchi[j]];
+    return fmb_compile_fail(c, NULL, b->line, b->name, "cannot weld to flexible body '%s'",
+                            h->parent);
+  }
+  return FMB_OK;
+}
+
+/* Hinge j: its ends exist, its child has no other parent, its geometry is sound. */
+static fmb_status check_hinge(fmb_compile *c, int j) {
+  const fmb_model_spec *s = c->spec;
+  const fmb_hinge_spec *h = &s->hinges[j];
+  c->hpar[j] = strcmp(h->parent, "B0") == 0 ? -1 : fmb_compile_find_body(s, h->parent);
+  if (c->hpar[j] == -1 && strcmp(h->parent, "B0") != 0)
+    return fmb_compile_fail(c, NULL, h->line, h->name, "parent body '%s' does not exist",
+                            h->parent);
+  c->hchi[j] = fmb_compile_find_body(s, h->child);
+  if (c->hchi[j] < 0)
+    return fmb_compile_fail(c, NULL, h->line, h->name, "child body '%s' does not exist%s", h->child,
+                            strcmp(h->child, "B0") == 0 ? " (B0 is the inertial frame)" : "");
+  if (c->hpar[j] == c->hchi[j])
+    return fmb_compile_fail(c, NULL, h->line, h->name, "hinge connects body '%s' to itself",
+                            h->child);
+  int other = c->parent_h[c->hchi[j]];
+  if (other >= 0)
+    return fmb_compile_fail(c, NULL, h->line, h->name,
+                            "body '%s' has two parents: hinge '%s' already connects it to '%s'",
+                            h->child, s->hinges[other].name, s->hinges[other].parent);
+  c->parent_h[c->hchi[j]] = j;
+  if (!fmb_compile_finite(h->D0, 9) || !fmb_compile_finite(h->p, 3) || !fmb_compile_finite(h->a, 3))
+    return fmb_compile_fail(c, NULL, h->line, h->name, "D0, p and a must be finite");
+  fmb_status st = check_rotation(c, h);
+  if (st)
+    return st;
+  if (h->type == FMB_HINGE_FREE)
+    return check_free(c, j);
+  if (h->type == FMB_HINGE_FIXED)
+    return check_fixed(c, j);
+  if (h->type != FMB_HINGE_REVOLUTE)
+    return fmb_compile_fail(c, NULL, h->line, h->name, "unknown hinge type");
+  return FMB_OK;
+}
+
+/* Every body hangs on exactly one hinge and its parent chain reaches B0. */
+static fmb_status check_tree(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  for (int i = 0; i < c->nb; i++)
+    if (c->parent_h[i] < 0)
+      return fmb_compile_fail(c, NULL, s->bodies[i].line, s->bodies[i].name,
+                              "body is detached: no hinge has it as child");
+  for (int i = 0; i < c->nb; i++) {
+    int b = i, steps = 0;
+    while (b >= 0 && steps <= c->nb) {
+      b = c->hpar[c->parent_h[b]];
+      steps++;
+    }
+    if (b >= 0) {
+      const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
+      return fmb_compile_fail(c, NULL, h->line, h->name,
+                              "topology has a cycle through body '%s': it is not connected to B0",
+                              h->child);
+    }
+  }
+  return FMB_OK;
+}
+
+/* Eigenvalues of a symmetric 3x3 matrix (trigonometric method), ascending. */
+static void sym3_eigenvalues(const double *A, double ev[3]) {
+  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
+  double q = m3_trace(A) / 3.0;
+  if (p1 == 0.0) {
+    ev[0] = A[0], ev[1] = A[4], ev[2] = A[8];
+  } else {
+    double p2 =
+        (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
+    double p = sqrt(p2 / 6.0);
+    double B[9];
+    for (int i = 0; i < 9; i++)
+      B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
+    double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) +
+                  B[2] * (B[3] * B[7] - B[4] * B[6]);
+    double rr = detB / 2.0;
+    double phi = rr <= -1 ? M_PI / 3.0 : (rr >= 1 ? 0.0 : acos(rr) / 3.0);
+    ev[2] = q + 2.0 * p * cos(phi);
+    ev[0] = q + 2.0 * p * cos(phi + 2.0 * M_PI / 3.0);
+    ev[1] = 3.0 * q - ev[0] - ev[2];
+  }
+  for (int i = 0; i < 2; i++)
+    for (int j = i + 1; j < 3; j++)
+      if (ev[j] < ev[i]) {
+        double t = ev[i];
+        ev[i] = ev[j];
+        ev[j] = t;
+      }
+}
+
+/* A rigid body: mass > 0, a symmetric positive definite inertia that some mass distribution
+ * has (the triangle inequality of principal moments). */
+static fmb_status check_rigid(fmb_compile *c, const fmb_body_spec *b) {
+  if (!isfinite(b->mass) || !(b->mass > 0))
+    return fmb_compile_fail(c, NULL, at(b->mass_line, b->line), b->name,
+                            "mass must be %s, got %.17g", isfinite(b->mass) ? "> 0" : "finite",
+                            b->mass);
+  if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
+    return fmb_compile_fail(c, NULL, b->line, b->name, "inertia and centroid must be finite");
+  const double *I = b->inertia;
+  double scale = 0.0;
+  for (int i = 0; i < 9; i++)
+    scale = fmax(scale, fabs(I[i]));
+  for (int r = 0; r < 3; r++)
+    for (int k = r + 1; k < 3; k++)
+      if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
+        return fmb_compile_fail(c, NULL, at(b->inertia_line, b->line), b->name,
+                                "inertia must be symmetric: element [%d][%d] = %.17g but "
+                                "[%d][%d] = %.17g",
+                                r, k, I[3 * r + k], k, r, I[3 * k + r]);
+  double ev[3];
+  sym3_eigenvalues(I, ev);
+  if (!(ev[0] > 0))
+    return fmb_compile_fail(
+        c, NULL, b->line, b->name,
+        "inertia tensor is not positive definite (smallest principal moment %g kg m^2)", ev[0]);
+  if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
+    return fmb_compile_fail(c, NULL, b->line, b->name,
+                            "inertia tensor violates the triangle inequality (principal moments "
+                            "%g, %g, %g): no mass distribution has it",
+                            ev[0], ev[1], ev[2]);
+  return FMB_OK;
+}
+
+/* The name of coordinate k of hinge j: its own q names, then its child's modal a names. */
+static const char *coord_name(const fmb_compile *c, int j, int k, char *buf) {
+  const fmb_hinge_spec *h = &c->spec->hinges[j];
+  int nq = fmb_compile_hinge_nq(h->type);
+  if (k < nq)
+    return h->coord[k];
+  fmb_compile_modal_coord_name(buf, FMB_NAME_MAX, h->child, k - nq);
+  return buf;
+}
+
+static int hinge_ny(const fmb_compile *c, int j) {
+  const fmb_modal *md = c->spec->bodies[c->hchi[j]].modal;
+  return fmb_compile_hinge_nq(c->spec->hinges[j].type) + (md ? md->n_modes : 0);
+}
+
+/* Coordinate names (eq. 23's y, the scenario files' and the CSV columns' names) are given
+ * and unique, the generated modal ones included. */
+static fmb_status check_coords(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  char a[FMB_NAME_MAX], b[FMB_NAME_MAX];
+  for (int j = 0; j < c->nh; j++) {
+    const fmb_hinge_spec *h = &s->hinges[j];
+    for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++)
+      if (h->coord[k][0] == '\0')
+        return fmb_compile_fail(c, NULL, h->line, h->name, "coordinate %d has no name", k + 1);
+  }
+  for (int j = 0; j < c->nh; j++)
+    for (int k = 0; k < hinge_ny(c, j); k++) {
+      const char *name = coord_name(c, j, k, a);
+      for (int i = 0; i <= j; i++)
+        for (int l = 0; l < (i < j ? hinge_ny(c, i) : k); l++)
+          if (strcmp(name, coord_name(c, i, l, b)) == 0)
+            return fmb_compile_fail(c, NULL, s->hinges[j].line, s->hinges[j].name,
+                                    "coordinate name %s is used twice (also by hinge %s)", name,
+                                    s->hinges[i].name);
+    }
+  return FMB_OK;
+}
+
+fmb_status fmb_compile_validate(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  fmb_status st;
+  if (c->nb < 1)
+    return fmb_compile_fail(c, NULL, 0, "bodies", "a model needs at least one body");
+  if ((st = check_names(c)))
+    return st;
+  for (int j = 0; j < c->nh; j++)
+    if ((st = check_hinge(c, j)))
+      return st;
+  if ((st = check_tree(c)))
+    return st;
+  for (int i = 0; i < c->nb; i++) {
+    const fmb_body_spec *b = &s->bodies[i];
+    if ((st = b->modal ? fmb_compile_check_flexible(c, i) : check_rigid(c, b)))
+      return st;
+  }
+  if ((st = check_coords(c)))
+    return st;
+  if (s->has_end_effector && fmb_compile_find_body(s, s->ee_body) < 0)
+    return fmb_compile_fail(c, NULL, 0, "end_effector", "body '%s' does not exist", s->ee_body);
+  return FMB_OK;
+}
