@@ -54,22 +54,24 @@ static int node_line(const fmb_modal_source *src, int k) {
   return src->node_row > 0 ? src->node_row + k : src->nodes_line;
 }
 
+/* The nodes: masses finite and > 0, positions and mode shapes finite. The field's name is
+ * formatted only for a message (a wing has thousands of nodes). */
 static fmb_status judge_nodes(const modal_judge *j) {
   const fmb_modal *md = j->md;
   int s = md->n_modes;
   char field[32];
   for (int k = 0; k < md->n_nodes; k++) {
     double mk = md->node_mass[k];
-    snprintf(field, sizeof field, "nodes[%d]", k);
-    if (!isfinite(mk) || !(mk > 0))
+    int mass_ok = isfinite(mk) && mk > 0, pos_ok = fmb_compile_finite(md->node_pos + 3 * k, 3);
+    if (mass_ok && pos_ok && fmb_compile_finite(md->phi + (size_t)k * 3 * s, 3 * s))
+      continue;
+    snprintf(field, sizeof field, "%s[%d]", mass_ok && pos_ok ? "modes" : "nodes", k);
+    if (!mass_ok)
       return modal_fail(j, node_line(&md->src, k), field, "node mass must be %s, got %.17g",
                         isfinite(mk) ? "> 0" : "finite", mk);
-    if (!fmb_compile_finite(md->node_pos + 3 * k, 3))
+    if (!pos_ok)
       return modal_fail(j, node_line(&md->src, k), field, "node position must be finite");
-    if (!fmb_compile_finite(md->phi + (size_t)k * 3 * s, 3 * s)) {
-      snprintf(field, sizeof field, "modes[%d]", k);
-      return modal_fail(j, md->src.modes_line, field, "mode shapes must be finite");
-    }
+    return modal_fail(j, md->src.modes_line, field, "mode shapes must be finite");
   }
   return FMB_OK;
 }
