@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include "engine/model_internal.h"
+#include "util/errors.h"
 
 typedef struct fmb_compile {
   const fmb_model_spec *spec;
@@ -35,14 +36,10 @@ typedef struct fmb_compile {
   fmb_model *m;    /* the model being built */
 } fmb_compile;
 
-/* Fill the error record: status FMB_ERR_INPUT, file (NULL: the spec's file), line, where
- * and the message; returns FMB_ERR_INPUT. */
-fmb_status fmb_compile_fail(fmb_compile *c, const char *file, int line, const char *where,
-                            const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 5, 6)))
-#endif
-    ;
+/* Fill the error record: status FMB_ERR_INPUT, the spec's file, line, where
+ * and the message; returns FMB_ERR_INPUT. fmb_compile_nomem: FMB_ERR_NOMEM. */
+fmb_status fmb_compile_fail(fmb_compile *c, int line, const char *where, const char *fmt, ...)
+    FMB_PRINTF(4, 5);
 fmb_status fmb_compile_nomem(fmb_compile *c);
 
 fmb_status fmb_compile_validate(fmb_compile *c);

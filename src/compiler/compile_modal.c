@@ -153,7 +153,7 @@ static fmb_status find_tip(fmb_compile *c, int body) {
   }
   double scale = 1.0 + sqrt(v3_dot(bs->tip_point, bs->tip_point));
   if (kb < 0 || best > 1e-6 * scale)
-    return fmb_compile_fail(c, NULL, bs->tip_line > 0 ? bs->tip_line : bs->line, bs->name,
+    return fmb_compile_fail(c, bs->tip_line > 0 ? bs->tip_line : bs->line, bs->name,
                             "tip point [%g, %g, %g] is not an FE node (nearest node is %g m away)",
                             bs->tip_point[0], bs->tip_point[1], bs->tip_point[2], best);
   c->tip_node[body] = kb;
@@ -175,14 +175,14 @@ static fmb_status find_attachment(fmb_compile *c, int hinge) {
       best = dd, q = k;
   }
   if (q < 0 || best > 1e-9 * (1.0 + sqrt(v3_dot(hs->p, hs->p))))
-    return fmb_compile_fail(c, NULL, hs->line, hs->name,
+    return fmb_compile_fail(c, hs->line, hs->name,
                             "parent body '%s' is flexible: the hinge point p = [%g, %g, %g] must "
                             "be one of its attachment points (modal data 'attachments'; %d "
                             "given%s)",
                             pb->name, hs->p[0], hs->p[1], hs->p[2], md->n_attach,
                             md->n_attach ? ", none at p" : "");
   if (md->n_modes > FMB_MAX_ATTACH_MODES)
-    return fmb_compile_fail(c, NULL, hs->line, hs->name,
+    return fmb_compile_fail(c, hs->line, hs->name,
                             "parent body '%s' has %d modes: a body that carries hinges may have "
                             "at most %d",
                             pb->name, md->n_modes, FMB_MAX_ATTACH_MODES);

@@ -19,13 +19,13 @@ static fmb_status check_names(fmb_compile *c) {
   for (int i = 0; i < c->nb; i++) {
     const fmb_body_spec *b = &s->bodies[i];
     if (b->name[0] == '\0')
-      return fmb_compile_fail(c, NULL, b->line, "bodies", "body %d has no name", i + 1);
+      return fmb_compile_fail(c, b->line, "bodies", "body %d has no name", i + 1);
     if (strcmp(b->name, "B0") == 0)
-      return fmb_compile_fail(c, NULL, b->line, b->name,
+      return fmb_compile_fail(c, b->line, b->name,
                               "B0 is reserved for the inertial frame; choose another body name");
     for (int k = 0; k < i; k++)
       if (strcmp(s->bodies[k].name, b->name) == 0)
-        return fmb_compile_fail(c, NULL, b->line, b->name,
+        return fmb_compile_fail(c, b->line, b->name,
                                 "body name %s is used twice (first at line %d)", b->name,
                                 s->bodies[k].line);
   }
@@ -33,7 +33,7 @@ static fmb_status check_names(fmb_compile *c) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < j; k++)
       if (strcmp(s->hinges[k].name, h->name) == 0)
-        return fmb_compile_fail(c, NULL, h->line, h->name,
+        return fmb_compile_fail(c, h->line, h->name,
                                 "hinge name %s is used twice (first at line %d)", h->name,
                                 s->hinges[k].line);
   }
@@ -52,7 +52,7 @@ static fmb_status check_rotation(fmb_compile *c, const fmb_hinge_spec *h) {
   double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
                D[2] * (D[3] * D[7] - D[4] * D[6]);
   if (!(worst <= 1e-9) || !(fabs(det - 1.0) < 1e-9))
-    return fmb_compile_fail(c, NULL, at(h->D0_line, h->line), h->name,
+    return fmb_compile_fail(c, at(h->D0_line, h->line), h->name,
                             "D0 must be a rotation matrix (orthonormal, det = +1); "
                             "max |D D^T - I| = %.3g, det = %.6g",
                             worst, det);
@@ -63,8 +63,8 @@ static fmb_status check_rotation(fmb_compile *c, const fmb_hinge_spec *h) {
 static fmb_status check_free(fmb_compile *c, int j) {
   const fmb_hinge_spec *h = &c->spec->hinges[j];
   if (c->hpar[j] != -1)
-    return fmb_compile_fail(c, NULL, h->line, h->name,
-                            "a free hinge must have parent B0 (got '%s')", h->parent);
+    return fmb_compile_fail(c, h->line, h->name, "a free hinge must have parent B0 (got '%s')",
+                            h->parent);
   double E[9];
   m3_identity(E);
   int nontrivial = 0;
@@ -73,7 +73,7 @@ static fmb_status check_free(fmb_compile *c, int j) {
   for (int k = 0; k < 3; k++)
     nontrivial |= h->p[k] != 0.0 || h->a[k] != 0.0;
   if (nontrivial)
-    return fmb_compile_fail(c, NULL, h->line, h->name,
+    return fmb_compile_fail(c, h->line, h->name,
                             "a free hinge has q = [r; Psi] of the child frame itself: D0 must be "
                             "E and p, a zero");
   return FMB_OK;
@@ -84,15 +84,13 @@ static fmb_status check_fixed(fmb_compile *c, int j) {
   const fmb_model_spec *s = c->spec;
   const fmb_hinge_spec *h = &s->hinges[j];
   if (c->hpar[j] < 0)
-    return fmb_compile_fail(c, NULL, h->line, h->name,
+    return fmb_compile_fail(c, h->line, h->name,
                             "a fixed hinge must have a body as parent, not B0");
   if (s->bodies[c->hchi[j]].modal)
-    return fmb_compile_fail(c, NULL, h->line, h->name, "flexible body '%s' cannot be welded",
-                            h->child);
+    return fmb_compile_fail(c, h->line, h->name, "flexible body '%s' cannot be welded", h->child);
   if (s->bodies[c->hpar[j]].modal) {
     const fmb_body_spec *b = &s->bodies[c->hchi[j]];
-    return fmb_compile_fail(c, NULL, b->line, b->name, "cannot weld to flexible body '%s'",
-                            h->parent);
+    return fmb_compile_fail(c, b->line, b->name, "cannot weld to flexible body '%s'", h->parent);
   }
   return FMB_OK;
 }
@@ -103,23 +101,21 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   const fmb_hinge_spec *h = &s->hinges[j];
   c->hpar[j] = strcmp(h->parent, "B0") == 0 ? -1 : fmb_compile_find_body(s, h->parent);
   if (c->hpar[j] == -1 && strcmp(h->parent, "B0") != 0)
-    return fmb_compile_fail(c, NULL, h->line, h->name, "parent body '%s' does not exist",
-                            h->parent);
+    return fmb_compile_fail(c, h->line, h->name, "parent body '%s' does not exist", h->parent);
   c->hchi[j] = fmb_compile_find_body(s, h->child);
   if (c->hchi[j] < 0)
-    return fmb_compile_fail(c, NULL, h->line, h->name, "child body '%s' does not exist%s", h->child,
+    return fmb_compile_fail(c, h->line, h->name, "child body '%s' does not exist%s", h->child,
                             strcmp(h->child, "B0") == 0 ? " (B0 is the inertial frame)" : "");
   if (c->hpar[j] == c->hchi[j])
-    return fmb_compile_fail(c, NULL, h->line, h->name, "hinge connects body '%s' to itself",
-                            h->child);
+    return fmb_compile_fail(c, h->line, h->name, "hinge connects body '%s' to itself", h->child);
   int other = c->parent_h[c->hchi[j]];
   if (other >= 0)
-    return fmb_compile_fail(c, NULL, h->line, h->name,
+    return fmb_compile_fail(c, h->line, h->name,
                             "body '%s' has two parents: hinge '%s' already connects it to '%s'",
                             h->child, s->hinges[other].name, s->hinges[other].parent);
   c->parent_h[c->hchi[j]] = j;
   if (!fmb_compile_finite(h->D0, 9) || !fmb_compile_finite(h->p, 3) || !fmb_compile_finite(h->a, 3))
-    return fmb_compile_fail(c, NULL, h->line, h->name, "D0, p and a must be finite");
+    return fmb_compile_fail(c, h->line, h->name, "D0, p and a must be finite");
   fmb_status st = check_rotation(c, h);
   if (st)
     return st;
@@ -128,7 +124,7 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   if (h->type == FMB_HINGE_FIXED)
     return check_fixed(c, j);
   if (h->type != FMB_HINGE_REVOLUTE)
-    return fmb_compile_fail(c, NULL, h->line, h->name, "unknown hinge type");
+    return fmb_compile_fail(c, h->line, h->name, "unknown hinge type");
   return FMB_OK;
 }
 
@@ -137,7 +133,7 @@ static fmb_status check_tree(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   for (int i = 0; i < c->nb; i++)
     if (c->parent_h[i] < 0)
-      return fmb_compile_fail(c, NULL, s->bodies[i].line, s->bodies[i].name,
+      return fmb_compile_fail(c, s->bodies[i].line, s->bodies[i].name,
                               "body is detached: no hinge has it as child");
   for (int i = 0; i < c->nb; i++) {
     int b = i, steps = 0;
@@ -147,7 +143,7 @@ static fmb_status check_tree(fmb_compile *c) {
     }
     if (b >= 0) {
       const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
-      return fmb_compile_fail(c, NULL, h->line, h->name,
+      return fmb_compile_fail(c, h->line, h->name,
                               "topology has a cycle through body '%s': it is not connected to B0",
                               h->child);
     }
@@ -189,11 +185,10 @@ static void sym3_eigenvalues(const double *A, double ev[3]) {
  * has (the triangle inequality of principal moments). */
 static fmb_status check_rigid(fmb_compile *c, const fmb_body_spec *b) {
   if (!isfinite(b->mass) || !(b->mass > 0))
-    return fmb_compile_fail(c, NULL, at(b->mass_line, b->line), b->name,
-                            "mass must be %s, got %.17g", isfinite(b->mass) ? "> 0" : "finite",
-                            b->mass);
+    return fmb_compile_fail(c, at(b->mass_line, b->line), b->name, "mass must be %s, got %.17g",
+                            isfinite(b->mass) ? "> 0" : "finite", b->mass);
   if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
-    return fmb_compile_fail(c, NULL, b->line, b->name, "inertia and centroid must be finite");
+    return fmb_compile_fail(c, b->line, b->name, "inertia and centroid must be finite");
   const double *I = b->inertia;
   double scale = 0.0;
   for (int i = 0; i < 9; i++)
@@ -201,7 +196,7 @@ static fmb_status check_rigid(fmb_compile *c, const fmb_body_spec *b) {
   for (int r = 0; r < 3; r++)
     for (int k = r + 1; k < 3; k++)
       if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
-        return fmb_compile_fail(c, NULL, at(b->inertia_line, b->line), b->name,
+        return fmb_compile_fail(c, at(b->inertia_line, b->line), b->name,
                                 "inertia must be symmetric: element [%d][%d] = %.17g but "
                                 "[%d][%d] = %.17g",
                                 r, k, I[3 * r + k], k, r, I[3 * k + r]);
@@ -209,10 +204,10 @@ static fmb_status check_rigid(fmb_compile *c, const fmb_body_spec *b) {
   sym3_eigenvalues(I, ev);
   if (!(ev[0] > 0))
     return fmb_compile_fail(
-        c, NULL, b->line, b->name,
+        c, b->line, b->name,
         "inertia tensor is not positive definite (smallest principal moment %g kg m^2)", ev[0]);
   if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
-    return fmb_compile_fail(c, NULL, b->line, b->name,
+    return fmb_compile_fail(c, b->line, b->name,
                             "inertia tensor violates the triangle inequality (principal moments "
                             "%g, %g, %g): no mass distribution has it",
                             ev[0], ev[1], ev[2]);
@@ -243,7 +238,7 @@ static fmb_status check_coords(fmb_compile *c) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++)
       if (h->coord[k][0] == '\0')
-        return fmb_compile_fail(c, NULL, h->line, h->name, "coordinate %d has no name", k + 1);
+        return fmb_compile_fail(c, h->line, h->name, "coordinate %d has no name", k + 1);
   }
   for (int j = 0; j < c->nh; j++)
     for (int k = 0; k < hinge_ny(c, j); k++) {
@@ -251,7 +246,7 @@ static fmb_status check_coords(fmb_compile *c) {
       for (int i = 0; i <= j; i++)
         for (int l = 0; l < (i < j ? hinge_ny(c, i) : k); l++)
           if (strcmp(name, coord_name(c, i, l, b)) == 0)
-            return fmb_compile_fail(c, NULL, s->hinges[j].line, s->hinges[j].name,
+            return fmb_compile_fail(c, s->hinges[j].line, s->hinges[j].name,
                                     "coordinate name %s is used twice (also by hinge %s)", name,
                                     s->hinges[i].name);
     }
@@ -262,7 +257,7 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   fmb_status st;
   if (c->nb < 1)
-    return fmb_compile_fail(c, NULL, 0, "bodies", "a model needs at least one body");
+    return fmb_compile_fail(c, 0, "bodies", "a model needs at least one body");
   if ((st = check_names(c)))
     return st;
   for (int j = 0; j < c->nh; j++)
@@ -278,6 +273,6 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
   if ((st = check_coords(c)))
     return st;
   if (s->has_end_effector && fmb_compile_find_body(s, s->ee_body) < 0)
-    return fmb_compile_fail(c, NULL, 0, "end_effector", "body '%s' does not exist", s->ee_body);
+    return fmb_compile_fail(c, 0, "end_effector", "body '%s' does not exist", s->ee_body);
   return FMB_OK;
 }

@@ -12,14 +12,13 @@
 #include "compiler/compile_internal.h"
 #include "util/errors.h"
 
-fmb_status fmb_compile_fail(fmb_compile *c, const char *file, int line, const char *where,
-                            const char *fmt, ...) {
+fmb_status fmb_compile_fail(fmb_compile *c, int line, const char *where, const char *fmt, ...) {
   char msg[sizeof c->err->msg];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return fmb_errorf(c->err, FMB_ERR_INPUT, file ? file : c->spec->file, line, where, "%s", msg);
+  return fmb_errorf(c->err, FMB_ERR_INPUT, c->spec->file, line, where, "%s", msg);
 }
 
 fmb_status fmb_compile_nomem(fmb_compile *c) {
