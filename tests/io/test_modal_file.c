@@ -514,7 +514,45 @@ static void test_fast_tables(void) {
   remove("fast_tables.fmbmodal.yaml");
 }
 
+/* The reading locates, fmb_modal_check judges (once, in the compiler's code): without the
+ * judgement (the model loader's path) a negative frequency or a node of zero mass is read,
+ * with where it is; fmb_modal_load and fmb_modal_check refuse them at that place. */
+static void test_judgement(void) {
+  fmb_error e;
+  for (int fast = 0; fast < 2; fast++) {
+    fmb_modal *m = fmb_modal_load_path(DATA("modal_bad_freq.fmbmodal.yaml"), NULL, fast, 0, &e);
+    CHECK(m != NULL);
+    if (m) {
+      CHECK(m->freq_hz[1] == -5.31 && m->src.freq_line == 8 && m->src.zeta_line == 9);
+      CHECK(m->src.hinge_line == 11 && m->src.nodes_line == 14 && m->src.node_row == 15);
+      CHECK(m->src.modes_line == 17 && strstr(m->src.file, "modal_bad_freq.fmbmodal.yaml"));
+      CHECK(fmb_modal_check(m, &e) == FMB_ERR_INPUT);
+      check_error(&e, FMB_ERR_INPUT, "modal_bad_freq.fmbmodal.yaml", 8, "value 1 (mode 2)");
+      m->freq_hz[1] = 5.31;
+      CHECK(fmb_modal_check(m, &e) == FMB_OK);
+    }
+    fmb_modal_free(m);
+    m = fmb_modal_load_path(DATA("modal_zero_mass.fmbmodal.yaml"), NULL, fast, 0, &e);
+    CHECK(m != NULL && m->node_mass[0] == 0.0);
+    fmb_modal_free(m);
+  }
+  CHECK(fmb_modal_load(DATA("modal_bad_freq.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_bad_freq.fmbmodal.yaml", 8, "must be finite and >= 0");
+  /* the hinge point off the origin is the compiler's concern (a body's floating frame), not
+   * the data's: the data alone pass */
+  fmb_modal *m = fmb_modal_load(DATA("modal_clamped.fmbmodal.yaml"), NULL, &e);
+  CHECK(m != NULL);
+  if (m) {
+    m->hinge_point[0] = 0.5;
+    CHECK(fmb_modal_check(m, &e) == FMB_OK);
+    m->zeta[0] = -0.1;
+    CHECK(fmb_modal_check(m, &e) == FMB_ERR_INPUT && !strcmp(e.where, "damping_ratios"));
+  }
+  fmb_modal_free(m);
+}
+
 int main(void) {
+  test_judgement();
   test_fast_tables();
   test_load_ok();
   test_errors();
