@@ -317,7 +317,7 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   fmb_status st = fmb_run_execute(&base, ro, &hooks, x, csv_path, &rep->run, err);
   fmb_data_free(x->dpost);
   fmb_model_free(x->post);
-  fmb_capture_spec_free(x->pspec);
+  fmb_model_spec_free(x->pspec);
   free(x);
   return st;
 }

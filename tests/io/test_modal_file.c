@@ -400,15 +400,16 @@ static int same_doubles(const double *a, const double *b, size_t n) {
 }
 
 static void fast_equals_document(const char *path) {
-  for (int variant = 0; variant < 4; variant++) {
+  for (int variant = 0; variant < 8; variant++) {
     fmb_modal_load_options o;
     fmb_modal_load_options_default(&o);
-    o.n_modes = variant == 1 ? 1 : -1;
-    o.mirror_z = variant == 2;
-    o.normalize = variant == 3;
+    o.n_modes = variant % 4 == 1 ? 1 : -1;
+    o.mirror_z = variant % 4 == 2;
+    o.normalize = variant % 4 == 3;
+    int judge = variant < 4; /* with and without the physical checks */
     fmb_error ef, ed;
-    fmb_modal *f = fmb_modal_load_path(path, &o, 1, &ef);
-    fmb_modal *d = fmb_modal_load_path(path, &o, 0, &ed);
+    fmb_modal *f = fmb_modal_load_path(path, &o, 1, judge, &ef);
+    fmb_modal *d = fmb_modal_load_path(path, &o, 0, judge, &ed);
     CHECK((f == NULL) == (d == NULL));
     if (!f && !d) {
       int same = ef.status == ed.status && ef.line == ed.line && !strcmp(ef.where, ed.where) &&
@@ -427,6 +428,11 @@ static void fast_equals_document(const char *path) {
       CHECK(same_doubles(f->phi_t, d->phi_t, 3 * s) && same_doubles(f->phi_r, d->phi_r, 3 * s));
       CHECK(same_doubles(f->attach_phi_t, d->attach_phi_t, 3 * na * s));
       CHECK(same_doubles(f->hinge_point, d->hinge_point, 3));
+      /* the same locations, so the compiler's messages are the same too */
+      CHECK(!strcmp(f->src.file, d->src.file) && f->src.freq_line == d->src.freq_line &&
+            f->src.zeta_line == d->src.zeta_line && f->src.hinge_line == d->src.hinge_line &&
+            f->src.nodes_line == d->src.nodes_line && f->src.node_row == d->src.node_row &&
+            f->src.modes_line == d->src.modes_line && f->src.attach_line == d->src.attach_line);
     }
     fmb_modal_free(f);
     fmb_modal_free(d);
@@ -508,7 +514,45 @@ static void test_fast_tables(void) {
   remove("fast_tables.fmbmodal.yaml");
 }
 
+/* The reading locates, fmb_modal_check judges (once, in the compiler's code): without the
+ * judgement (the model loader's path) a negative frequency or a node of zero mass is read,
+ * with where it is; fmb_modal_load and fmb_modal_check refuse them at that place. */
+static void test_judgement(void) {
+  fmb_error e;
+  for (int fast = 0; fast < 2; fast++) {
+    fmb_modal *m = fmb_modal_load_path(DATA("modal_bad_freq.fmbmodal.yaml"), NULL, fast, 0, &e);
+    CHECK(m != NULL);
+    if (m) {
+      CHECK(m->freq_hz[1] == -5.31 && m->src.freq_line == 8 && m->src.zeta_line == 9);
+      CHECK(m->src.hinge_line == 11 && m->src.nodes_line == 14 && m->src.node_row == 15);
+      CHECK(m->src.modes_line == 17 && strstr(m->src.file, "modal_bad_freq.fmbmodal.yaml"));
+      CHECK(fmb_modal_check(m, &e) == FMB_ERR_INPUT);
+      check_error(&e, FMB_ERR_INPUT, "modal_bad_freq.fmbmodal.yaml", 8, "value 1 (mode 2)");
+      m->freq_hz[1] = 5.31;
+      CHECK(fmb_modal_check(m, &e) == FMB_OK);
+    }
+    fmb_modal_free(m);
+    m = fmb_modal_load_path(DATA("modal_zero_mass.fmbmodal.yaml"), NULL, fast, 0, &e);
+    CHECK(m != NULL && m->node_mass[0] == 0.0);
+    fmb_modal_free(m);
+  }
+  CHECK(fmb_modal_load(DATA("modal_bad_freq.fmbmodal.yaml"), NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_bad_freq.fmbmodal.yaml", 8, "must be finite and >= 0");
+  /* the hinge point off the origin is the compiler's concern (a body's floating frame), not
+   * the data's: the data alone pass */
+  fmb_modal *m = fmb_modal_load(DATA("modal_clamped.fmbmodal.yaml"), NULL, &e);
+  CHECK(m != NULL);
+  if (m) {
+    m->hinge_point[0] = 0.5;
+    CHECK(fmb_modal_check(m, &e) == FMB_OK);
+    m->zeta[0] = -0.1;
+    CHECK(fmb_modal_check(m, &e) == FMB_ERR_INPUT && !strcmp(e.where, "damping_ratios"));
+  }
+  fmb_modal_free(m);
+}
+
 int main(void) {
+  RUN_CASE(test_judgement());
   RUN_CASE(test_fast_tables());
   RUN_CASE(test_load_ok());
   RUN_CASE(test_errors());
