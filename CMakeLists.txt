@@ -58,7 +58,10 @@ set(FLEXMB_SOURCES
   # compiler
   src/compiler/model_compile.c
   # integrate
+  src/integrate/advance.c
   src/integrate/integrators.c
+  src/integrate/stepper.c
+  src/integrate/sun_compat.c
   src/integrate/sundials.c
   # contact
   src/contact/collision.c

@@ -163,13 +163,12 @@ typedef enum fmb_method {
   FMB_METHOD_GILL = 0,        /* Runge-Kutta-Gill, eq. 110-111 */
   FMB_METHOD_RK4 = 1,         /* classical fourth-order Runge-Kutta */
   FMB_METHOD_CVODE_BDF = 2,   /* SUNDIALS CVODE, variable-order BDF, Newton + dense LU */
-  FMB_METHOD_CVODE_ADAMS = 3, /* SUNDIALS CVODE, variable-order Adams-Moulton, fixed point */
+  FMB_METHOD_CVODE_ADAMS = 3, /* SUNDIALS CVODE, variable-order Adams-Moulton, Newton + dense LU */
   FMB_METHOD_ARKODE_ERK = 4,  /* SUNDIALS ARKODE ERKStep, adaptive explicit RK (order 4) */
   FMB_METHOD_ARKODE_DIRK = 5  /* SUNDIALS ARKODE ARKStep, adaptive implicit DIRK (order 4) */
 } fmb_method;
-/* 1 for the adaptive SUNDIALS methods (run by fmb_run_scenario, not by fmb_stepper). */
+/* 1 for the adaptive SUNDIALS methods (they choose their own steps: see fmb_stepper_advance). */
 #define FMB_METHOD_IS_SUNDIALS(m) ((m) >= FMB_METHOD_CVODE_BDF && (m) <= FMB_METHOD_ARKODE_DIRK)
-
 typedef struct fmb_options {
   fmb_solver_kind solver;
   fmb_assembly_kind assembly;
@@ -272,23 +271,88 @@ fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x
 
 /* ------------------------------------------------------------------------------------------
  * Integrators on a generic right-hand side (SUNDIALS' callback shape)
+ *
+ * An fmb_stepper integrates dy/dt = f(t, y) for a state of n doubles by one method: Gill or
+ * RK4 (fixed step: one step per call, allocation-free) or a SUNDIALS one (adaptive: its own
+ * steps to the tolerances, output by its dense interpolant; SUNDIALS allocates when it
+ * starts). The caller owns the stepper (create / free) and the state: every call passes
+ * (t, y) in and gets y back. An adaptive stepper keeps its step history between calls and
+ * restarts from the caller's (t, y) by itself when t, y, f or user differ from where the
+ * last call left off; fmb_stepper_reset forces the restart the stepper cannot see (the
+ * right-hand side changed behind the same f and user: an input switch, a new model
+ * parameter). Methods are named as fmb_method_name says ("gill", "cvode-bdf", ...).
  * ---------------------------------------------------------------------------------------- */
 
-/* Return 0 on success, < 0 unrecoverable, > 0 recoverable. */
+/* Return 0 on success, < 0 unrecoverable, > 0 recoverable (an adaptive method retries with
+ * a smaller step; a fixed-step method stops on any non-zero value). */
 typedef int (*fmb_rhs_fn)(double t, const double *y, double *ydot, void *user);
 
+typedef struct fmb_stepper_options {
+  double rtol;     /* relative tolerance, finite and > 0 (adaptive methods; default 1e-8) */
+  double atol;     /* absolute tolerance on every component, finite and > 0 (default 1e-10) */
+  long max_steps;  /* most steps in one advance, >= 1 (default 1000000) */
+  double max_step; /* largest step |h| (s), >= 0; 0: no limit (default). A fixed-step method
+                    * splits an advance longer than this into equal steps. */
+  double t_stop;   /* never integrate past this time: advancing beyond it is FMB_ERR_INPUT;
+                    * the adaptive methods also never step past it. Default INFINITY: none. */
+} fmb_stepper_options;
+
+/* Fill the defaults above. */
+void fmb_stepper_options_default(fmb_stepper_options *opt);
+
 typedef struct fmb_stepper fmb_stepper;
+/* A stepper of method for a state of n >= 1 doubles; opt NULL: the defaults. NULL on error,
+ * with FMB_ERR_INPUT (unknown method, n < 1, an option out of range, named in err->where)
+ * or FMB_ERR_NOMEM in err (may be NULL). */
+fmb_stepper *fmb_stepper_create_with(fmb_method method, int n, const fmb_stepper_options *opt,
+                                     fmb_error *err);
+/* The same with the default options. */
 fmb_stepper *fmb_stepper_create(fmb_method method, int n);
 void fmb_stepper_free(fmb_stepper *s);
+fmb_method fmb_stepper_method(const fmb_stepper *s);
 const char *fmb_method_name(fmb_method method); /* "gill", "rk4", "cvode-bdf", ... */
 /* Method from its name; returns 0 (method untouched) for an unknown name. */
 int fmb_method_from_name(const char *name, fmb_method *method);
 #define FMB_METHOD_NAMES "gill | rk4 | cvode-bdf | cvode-adams | arkode-erk | arkode-dirk"
-/* Advance y (in place) from t to t + h with one step; returns the rhs status (0 = ok). */
-int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y);
 
-/* One step of the multibody state held in d (Gill or RK4 per method). */
+/* Advance y (in place) from t to t + h with one step; returns the rhs status (0 = ok).
+ * An adaptive stepper advances to t + h as fmb_stepper_advance (-1 on its failure). */
+int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y);
+/* Advance y (in place) from t to t_out. Gill and RK4 take one step of t_out - t (exactly
+ * fmb_stepper_step), or equal steps no longer than max_step; the adaptive methods integrate
+ * with their own steps and return their dense-output state at t_out. FMB_ERR_NUMERIC when
+ * the right-hand side or the solver fails (err: the time and the cause), FMB_ERR_INPUT for
+ * t_out past t_stop or more than max_steps fixed steps; on failure y is left unchanged. */
+fmb_status fmb_stepper_advance(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double t_out,
+                               double *y, fmb_error *err);
+/* Forget the step history: the next advance starts afresh from the (t, y) it is given. Call
+ * it after changing the state or the right-hand side discontinuously (an impact, a restart,
+ * a prescribed overwrite, an input switch). No effect on Gill and RK4. */
+void fmb_stepper_reset(fmb_stepper *s);
+
+/* Statistics, cumulative since fmb_stepper_create (across restarts). */
+typedef struct fmb_stepper_stats {
+  long steps;          /* steps taken (the adaptive methods' internal steps) */
+  long rhs_evals;      /* right-hand-side evaluations, Jacobian difference quotients included */
+  long err_test_fails; /* local error test failures (0 for Gill and RK4) */
+  long nonlin_iters;   /* nonlinear (Newton) iterations (0 for the explicit methods) */
+  long nonlin_fails;   /* nonlinear solver convergence failures */
+  long jac_evals;      /* Jacobian evaluations (difference quotients) */
+  long restarts;       /* restarts of an adaptive method after a reset or a discontinuity */
+  double last_step;    /* last step size (s); 0 before the first step */
+} fmb_stepper_stats;
+void fmb_stepper_get_stats(const fmb_stepper *s, fmb_stepper_stats *stats);
+
+/* One step of h of the multibody state held in d (d->t += h). With an adaptive stepper,
+ * fmb_advance to t + h. */
 fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err);
+/* Advance the multibody state held in d from its time to t_out (then d's time is t_out) by
+ * fmb_stepper_advance on fmb_forward, with fmb_step's guards: no free hinge's beta may pass
+ * through +-pi/2 (between two fixed steps or two outputs of an adaptive method), the state
+ * must stay finite, and on failure d keeps its time and state (the last good ones) and err
+ * names the time and the cause. The stepper's n must be fmb_model_nstate(m). */
+fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
+                       fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Derived outputs

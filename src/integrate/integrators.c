@@ -1,97 +1,70 @@
-/* Explicit one-step integrators on a generic right-hand side f(t, y) (SUNDIALS' callback
- * shape): Runge-Kutta-Gill exactly as eq. 110-111, and classical RK4. Workspace is
- * allocated by fmb_stepper_create; a step allocates nothing. */
+/* The fixed-step integrators on a generic right-hand side f(t, y) (SUNDIALS' callback
+ * shape): Runge-Kutta-Gill exactly as eq. 110-111, and classical RK4. Their content is the
+ * stage workspace, allocated once at creation; a step allocates nothing. */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
-#include "flexmb/flexmb.h"
-#include "engine/model_internal.h"
-#include "engine/euler_guard.h"
+#include "integrate/stepper.h"
+#include "util/errors.h"
 
-struct fmb_stepper {
+typedef struct fixed {
   fmb_method method;
   int n;
-  double *k0, *k1, *k2, *k3, *ytmp;
-};
+  fmb_stepper_options opt;
+  double *k0, *k1, *k2, *k3, *ytmp, *ywork; /* ywork: an advance of several steps */
+  long steps, rhs_evals;
+  double last_h;
+} fixed;
 
-fmb_stepper *fmb_stepper_create(fmb_method method, int n) {
-  if (method != FMB_METHOD_GILL && method != FMB_METHOD_RK4)
-    return NULL;
-  fmb_stepper *s = calloc(1, sizeof *s);
+static void fixed_free(void *content) {
+  fixed *s = content;
+  if (!s)
+    return;
+  free(s->k0);
+  free(s);
+}
+
+void *fmb_fixed_create(fmb_method method, int n, const fmb_stepper_options *opt) {
+  fixed *s = calloc(1, sizeof *s);
   if (!s)
     return NULL;
   s->method = method;
   s->n = n;
+  s->opt = *opt;
   size_t sz = (size_t)(n > 0 ? n : 1);
-  s->k0 = calloc(sz, sizeof(double));
-  s->k1 = calloc(sz, sizeof(double));
-  s->k2 = calloc(sz, sizeof(double));
-  s->k3 = calloc(sz, sizeof(double));
-  s->ytmp = calloc(sz, sizeof(double));
-  if (!s->k0 || !s->k1 || !s->k2 || !s->k3 || !s->ytmp) {
-    fmb_stepper_free(s);
+  if (!(s->k0 = calloc(6 * sz, sizeof(double)))) {
+    fixed_free(s);
     return NULL;
   }
+  s->k1 = s->k0 + sz;
+  s->k2 = s->k1 + sz;
+  s->k3 = s->k2 + sz;
+  s->ytmp = s->k3 + sz;
+  s->ywork = s->ytmp + sz;
   return s;
 }
 
-void fmb_stepper_free(fmb_stepper *s) {
-  if (!s)
-    return;
-  free(s->k0);
-  free(s->k1);
-  free(s->k2);
-  free(s->k3);
-  free(s->ytmp);
-  free(s);
-}
-
-const char *fmb_method_name(fmb_method m) {
-  switch (m) {
-  case FMB_METHOD_GILL:
-    return "gill";
-  case FMB_METHOD_RK4:
-    return "rk4";
-  case FMB_METHOD_CVODE_BDF:
-    return "cvode-bdf";
-  case FMB_METHOD_CVODE_ADAMS:
-    return "cvode-adams";
-  case FMB_METHOD_ARKODE_ERK:
-    return "arkode-erk";
-  case FMB_METHOD_ARKODE_DIRK:
-    return "arkode-dirk";
-  }
-  return "unknown";
-}
-
-int fmb_method_from_name(const char *name, fmb_method *method) {
-  for (int k = FMB_METHOD_GILL; k <= FMB_METHOD_ARKODE_DIRK; k++)
-    if (name && !strcmp(name, fmb_method_name((fmb_method)k))) {
-      *method = (fmb_method)k;
-      return 1;
-    }
-  return 0;
-}
-
 /* eq. 110-111 */
-static int gill_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y) {
+static int gill_step(fixed *s, fmb_rhs_fn f, void *user, double t, double h, double *y) {
   const double r2 = sqrt(2.0);
   int n = s->n, rc;
   double *k0 = s->k0, *k1 = s->k1, *k2 = s->k2, *k3 = s->k3, *yt = s->ytmp;
+  s->rhs_evals++;
   if ((rc = f(t, y, k0, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
     yt[i] = y[i] + 0.5 * k0[i] * h;
+  s->rhs_evals++;
   if ((rc = f(t + 0.5 * h, yt, k1, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
     yt[i] = y[i] + (r2 - 1.0) / 2.0 * k0[i] * h + (2.0 - r2) / 2.0 * k1[i] * h;
+  s->rhs_evals++;
   if ((rc = f(t + 0.5 * h, yt, k2, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
     yt[i] = y[i] - r2 / 2.0 * k1[i] * h + (2.0 + r2) / 2.0 * k2[i] * h;
+  s->rhs_evals++;
   if ((rc = f(t + h, yt, k3, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
@@ -99,21 +72,25 @@ static int gill_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double 
   return 0;
 }
 
-static int rk4_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y) {
+static int rk4_step(fixed *s, fmb_rhs_fn f, void *user, double t, double h, double *y) {
   int n = s->n, rc;
   double *k0 = s->k0, *k1 = s->k1, *k2 = s->k2, *k3 = s->k3, *yt = s->ytmp;
+  s->rhs_evals++;
   if ((rc = f(t, y, k0, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
     yt[i] = y[i] + 0.5 * h * k0[i];
+  s->rhs_evals++;
   if ((rc = f(t + 0.5 * h, yt, k1, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
     yt[i] = y[i] + 0.5 * h * k1[i];
+  s->rhs_evals++;
   if ((rc = f(t + 0.5 * h, yt, k2, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
     yt[i] = y[i] + h * k2[i];
+  s->rhs_evals++;
   if ((rc = f(t + h, yt, k3, user)) != 0)
     return rc;
   for (int i = 0; i < n; i++)
@@ -121,40 +98,60 @@ static int rk4_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h
   return 0;
 }
 
-int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y) {
-  return s->method == FMB_METHOD_GILL ? gill_step(s, f, user, t, h, y)
-                                      : rk4_step(s, f, user, t, h, y);
+int fmb_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, double *y) {
+  fixed *s = content;
+  int rc =
+      s->method == FMB_METHOD_GILL ? gill_step(s, f, user, t, h, y) : rk4_step(s, f, user, t, h, y);
+  if (rc == 0) {
+    s->steps++;
+    s->last_h = h;
+  }
+  return rc;
 }
 
-/* The multibody right-hand side in the generic shape. */
-typedef struct {
-  const fmb_model *m;
-  fmb_data *d;
-  fmb_error *err;
-} mb_ctx;
-
-static int mb_rhs(double t, const double *y, double *ydot, void *user) {
-  mb_ctx *c = user;
-  return fmb_forward(c->m, c->d, t, y, ydot, c->err) == FMB_OK ? 0 : -1;
+long fmb_fixed_nsteps(const fmb_stepper_options *opt, double dt) {
+  if (!(opt->max_step > 0) || fabs(dt) <= opt->max_step)
+    return 1;
+  double k = ceil(fabs(dt) / opt->max_step);
+  return k < 1e18 ? (long)k : (long)1e18;
 }
 
-/* cos(beta) changing sign between two states means the attitude passed through
- * beta = +-pi/2 (eq. 18 singular), which is not tolerated */
-
-fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
-  mb_ctx c = {m, d, err};
-  /* step a copy so that a failed step leaves the last good state in d */
-  double *y = d->scratch_state;
-  for (int i = 0; i < m->nstate; i++)
-    y[i] = d->state[i];
-  if (fmb_stepper_step(s, mb_rhs, &c, d->t, h, y) != 0)
-    return err ? err->status : FMB_ERR_NUMERIC;
-  /* a step may jump over the Euler-angle singularity band */
-  fmb_status st = fmb_euler_band_check(m, d->state, y, d->t + h, err);
-  if (st != FMB_OK)
-    return st;
-  for (int i = 0; i < m->nstate; i++)
-    d->state[i] = y[i];
-  d->t += h;
+/* One step of t_out - t, or k equal steps on a copy (y unchanged on failure). */
+static fmb_status fixed_advance(void *content, fmb_rhs_fn f, void *user, double t, double t_out,
+                                double *y, fmb_error *err) {
+  fixed *s = content;
+  double dt = t_out - t;
+  long k = fmb_fixed_nsteps(&s->opt, dt);
+  if (k > s->opt.max_steps)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "max_steps",
+                      "advancing %g s in steps of at most max_step = %g s takes %ld steps, more "
+                      "than max_steps = %ld",
+                      dt, s->opt.max_step, k, s->opt.max_steps);
+  double *w = k == 1 ? y : s->ywork, h = k == 1 ? dt : dt / (double)k;
+  for (int i = 0; w != y && i < s->n; i++)
+    w[i] = y[i];
+  for (long i = 0; i < k; i++) {
+    double ti = t + (double)i * h;
+    int rc = fmb_fixed_step(s, f, user, ti, h, w);
+    if (rc != 0)
+      return fmb_errorf_at(err, FMB_ERR_NUMERIC, ti, "integrator",
+                           "%s: the right-hand side returned %d in the step from t = %.9g s",
+                           fmb_method_name(s->method), rc, ti);
+  }
+  for (int i = 0; w != y && i < s->n; i++)
+    y[i] = w[i];
   return FMB_OK;
 }
+
+static void fixed_reset(void *content) {
+  (void)content; /* a one-step method keeps no history */
+}
+
+static void fixed_get_stats(const void *content, fmb_stepper_stats *st) {
+  const fixed *s = content;
+  st->steps = s->steps;
+  st->rhs_evals = s->rhs_evals;
+  st->last_step = s->last_h;
+}
+
+const fmb_stepper_ops fmb_fixed_ops = {fixed_advance, fixed_reset, fixed_get_stats, fixed_free};

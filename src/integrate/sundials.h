@@ -1,6 +1,8 @@
-/* Internal: the SUNDIALS bridge (CVODE BDF/Adams, ARKODE ERK/DIRK) used by fmb_run_scenario.
- * The right-hand side is fmb_forward in the generalized-callback shape f(t, y, ydot, user);
- * the state vector is the whole integrated state [y; ẏ; work_in; work_damp]. */
+/* Internal: the SUNDIALS bridge (CVODE BDF/Adams, ARKODE ERK/DIRK) as the run driver used it
+ * before the public stepper (fmb_stepper_create_with, fmb_advance, fmb_stepper_get_stats in
+ * flexmb.h) could run those methods; a thin layer over it (sun_compat.c), kept until the run
+ * driver switches. The right-hand side is fmb_forward; the state vector is the whole
+ * integrated state [y; ẏ; work_in; work_damp]. */
 #ifndef FLEXMB_SUNDIALS_INTEGRATORS_H
 #define FLEXMB_SUNDIALS_INTEGRATORS_H
 
@@ -19,8 +21,9 @@ typedef struct fmb_sun_stats {
   double last_h;       /* last internal step size (s) */
 } fmb_sun_stats;
 
-/* Set up the integrator on d's current time and state (d->t, d->state). Inputs and
- * prescribed motion are those set on d. t_stop: never step past it. NULL on error. */
+/* Set up the integrator for d (it starts from d's time and state at the first advance).
+ * Inputs and prescribed motion are those set on d. t_stop: never step past it. NULL on
+ * error. */
 fmb_sun *fmb_sun_create(fmb_method method, const fmb_model *m, fmb_data *d, double rtol,
                         double atol, double t_stop, fmb_error *err);
 /* Integrate to tout and put the dense-output state there into d (d->t = tout). On failure,

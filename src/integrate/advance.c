@@ -1,0 +1,139 @@
+/* A stepper on the multibody state held in fmb_data: the right-hand side of eq. 108
+ * (fmb_forward) in the generic shape, and the guards every driver needs. fmb_step takes one
+ * step; fmb_advance goes to an output time with any method. Both step a copy of the state, so
+ * that a failed step leaves the last good state in d, and check that no free hinge's beta
+ * passed through +-pi/2 (eq. 18 is singular there): a step may jump over the band where
+ * fmb_forward's |cos beta| guard would have stopped it. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "engine/euler_guard.h"
+#include "engine/model_internal.h"
+#include "integrate/stepper.h"
+#include "util/errors.h"
+
+/* fmb_forward in SUNDIALS' shape. A numerical failure (singular Z, the Euler-angle guard,
+ * non-finite values) is recoverable: an adaptive method retries with a smaller step. */
+static int mb_rhs(double t, const double *y, double *ydot, void *user) {
+  fmb_mb_rhs *c = user;
+  fmb_status st = fmb_forward(c->m, c->d, t, y, ydot, c->err);
+  if (st == FMB_OK)
+    return 0;
+  c->failed = 1;
+  return st == FMB_ERR_NUMERIC ? 1 : -1;
+}
+
+fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
+  if (s->ops != &fmb_fixed_ops)
+    return fmb_advance(m, d, s, d->t + h, err);
+  fmb_mb_rhs c = {m, d, err, 0, {0}};
+  /* step a copy so that a failed step leaves the last good state in d */
+  double *y = d->scratch_state;
+  for (int i = 0; i < m->nstate; i++)
+    y[i] = d->state[i];
+  if (fmb_fixed_step(s->content, mb_rhs, &c, d->t, h, y) != 0)
+    return err ? err->status : FMB_ERR_NUMERIC;
+  /* a step may jump over the Euler-angle singularity band */
+  fmb_status st = fmb_euler_band_check(m, d->state, y, d->t + h, err);
+  if (st != FMB_OK)
+    return st;
+  for (int i = 0; i < m->nstate; i++)
+    d->state[i] = y[i];
+  d->t += h;
+  return FMB_OK;
+}
+
+/* Gill or RK4: one step of t_out - t (k = 1, as fmb_step), or k equal ones, each checked. */
+static fmb_status advance_fixed(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
+                                double *y, fmb_error *err) {
+  double dt = t_out - d->t;
+  long k = fmb_fixed_nsteps(&s->opt, dt);
+  if (k > s->opt.max_steps)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "max_steps",
+                      "advancing %g s in steps of at most max_step = %g s takes %ld steps, more "
+                      "than max_steps = %ld",
+                      dt, s->opt.max_step, k, s->opt.max_steps);
+  double h = k == 1 ? dt : dt / (double)k;
+  fmb_mb_rhs c = {m, d, err, 0, {0}};
+  const double *from = d->state;
+  for (long i = 0; i < k; i++) {
+    double ti = d->t + (double)i * h;
+    if (k > 1) {
+      memcpy(s->yprev, y, sizeof(double) * (size_t)m->nstate);
+      from = s->yprev;
+    }
+    if (fmb_fixed_step(s->content, mb_rhs, &c, ti, h, y) != 0)
+      return err ? err->status : FMB_ERR_NUMERIC;
+    fmb_status st = fmb_euler_band_check(m, from, y, i + 1 == k ? t_out : ti + h, err);
+    if (st != FMB_OK)
+      return st;
+  }
+  return FMB_OK;
+}
+
+/* An adaptive method: its own steps to t_out; fmb_forward's failures are kept in the
+ * stepper's own record (the solver may recover from them) and reported when it gives up. */
+static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
+                                   double *y, fmb_error *err) {
+  fmb_mb_rhs *c = &s->mb;
+  if (c->m != m || c->d != d)
+    fmb_stepper_reset(s); /* another system: no history to go on from */
+  c->m = m, c->d = d, c->err = &c->own, c->failed = 0;
+  fmb_error_clear(&c->own);
+  fmb_error serr;
+  fmb_status st = fmb_stepper_advance(s, mb_rhs, c, d->t, t_out, y, &serr);
+  if (st == FMB_OK) {
+    /* as in fmb_step: passing through beta = +-pi/2 between two output times is the
+     * Euler-angle singularity of eq. 18, even if no right-hand side was evaluated there */
+    return fmb_euler_band_check(m, d->state, y, t_out, err);
+  }
+  if (err && st == FMB_ERR_NUMERIC && c->failed && c->own.status != FMB_OK) {
+    /* the cause is the dynamics (singular Z, Euler-angle guard, ...): keep its words */
+    *err = c->own;
+    fmb_error_append(err, " (%s gave up at t = %.9g s after repeated right-hand-side failures)",
+                     fmb_sundials_solver_name(s->method), serr.time);
+    if (!isfinite(err->time))
+      err->time = serr.time;
+  } else if (err) {
+    *err = serr;
+  }
+  return st;
+}
+
+/* The name of state component i: a coordinate, its rate, or a work accumulator. */
+static void state_name(const fmb_model *m, int i, char *name, size_t sz) {
+  int ny = m->ny;
+  if (i < 2 * ny)
+    snprintf(name, sz, "%s%s", i < ny ? "" : "d", m->coord_name[i % ny]);
+  else
+    snprintf(name, sz, "%s", i == 2 * ny ? "work_input" : "work_damping");
+}
+
+fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
+                       fmb_error *err) {
+  if (s->n != m->nstate)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "integrator",
+                      "the stepper integrates %d values, the model's state has %d", s->n,
+                      m->nstate);
+  fmb_status st = fmb_stepper_check_times(s, d->t, t_out, err);
+  if (st != FMB_OK)
+    return st;
+  /* work on a copy so that a failure leaves the last good state in d */
+  double *y = d->scratch_state;
+  memcpy(y, d->state, sizeof(double) * (size_t)m->nstate);
+  st = s->ops == &fmb_fixed_ops ? advance_fixed(m, d, s, t_out, y, err)
+                                : advance_adaptive(m, d, s, t_out, y, err);
+  if (st != FMB_OK)
+    return st;
+  for (int i = 0; i < m->nstate; i++)
+    if (!isfinite(y[i])) {
+      char name[FMB_NAME_MAX + 1];
+      state_name(m, i, name, sizeof name);
+      return fmb_errorf_at(err, FMB_ERR_NUMERIC, t_out, name,
+                           "non-finite state at t = %.9g s: %s = %g", t_out, name, y[i]);
+    }
+  memcpy(d->state, y, sizeof(double) * (size_t)m->nstate);
+  d->t = t_out;
+  return FMB_OK;
+}
