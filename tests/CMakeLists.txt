@@ -15,6 +15,8 @@ set(FLEXMB_TESTS
   physics/test_convergence
   integrate/test_integrators
   integrate/test_sundials
+  integrate/test_stepper
+  integrate/test_advance
   contact/test_collision
   contact/test_contact
   io/test_number_format
