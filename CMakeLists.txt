@@ -150,6 +150,7 @@ if(FLEXMB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(examples) # option FLEXMB_BUILD_EXAMPLES (default ON)
 
 # Performance tools (docs/performance.md): a small driver for callgrind counts
 # (tools/callgrind_count.sh) and, when MuJoCo (Debian libmujoco-dev) is installed, the
