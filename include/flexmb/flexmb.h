@@ -277,14 +277,17 @@ fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x
  * steps to the tolerances, output by its dense interpolant; SUNDIALS allocates when it
  * starts). The caller owns the stepper (create / free) and the state: every call passes
  * (t, y) in and gets y back. An adaptive stepper keeps its step history between calls and
- * restarts from the caller's (t, y) by itself when t, y, f or user differ from where the
- * last call left off; fmb_stepper_reset forces the restart the stepper cannot see (the
+ * restarts from the caller's (t, y) by itself when t, y, f, user or the direction differ
+ * from where the last call left off; fmb_stepper_reset forces the restart it cannot see (the
  * right-hand side changed behind the same f and user: an input switch, a new model
  * parameter). Methods are named as fmb_method_name says ("gill", "cvode-bdf", ...).
+ * Measured accuracy (tests/integrate/test_stepper.c): CVODE and ARKODE ERK keep the global
+ * error within 100 rtol on the test problems; ARKODE DIRK, with SUNDIALS 6.4 reusing its
+ * Newton matrix across steps, does not follow rtol (1e-3 at rtol 1e-6 on an oscillator).
  * ---------------------------------------------------------------------------------------- */
 
-/* Return 0 on success, < 0 unrecoverable, > 0 recoverable (an adaptive method retries with
- * a smaller step; a fixed-step method stops on any non-zero value). */
+/* Return 0 on success, < 0 unrecoverable, > 0 recoverable (CVODE and ARKODE DIRK retry
+ * with a smaller step; ARKODE ERK and the fixed-step methods stop on any non-zero value). */
 typedef int (*fmb_rhs_fn)(double t, const double *y, double *ydot, void *user);
 
 typedef struct fmb_stepper_options {

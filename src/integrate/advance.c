@@ -47,14 +47,11 @@ fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, f
 /* Gill or RK4: one step of t_out - t (k = 1, as fmb_step), or k equal ones, each checked. */
 static fmb_status advance_fixed(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
                                 double *y, fmb_error *err) {
-  double dt = t_out - d->t;
-  long k = fmb_fixed_nsteps(&s->opt, dt);
-  if (k > s->opt.max_steps)
-    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "max_steps",
-                      "advancing %g s in steps of at most max_step = %g s takes %ld steps, more "
-                      "than max_steps = %ld",
-                      dt, s->opt.max_step, k, s->opt.max_steps);
-  double h = k == 1 ? dt : dt / (double)k;
+  long k;
+  double h;
+  fmb_status st = fmb_fixed_substeps(&s->opt, t_out - d->t, &k, &h, err);
+  if (st != FMB_OK)
+    return st;
   fmb_mb_rhs c = {m, d, err, 0, {0}};
   const double *from = d->state;
   for (long i = 0; i < k; i++) {
@@ -65,7 +62,7 @@ static fmb_status advance_fixed(const fmb_model *m, fmb_data *d, fmb_stepper *s,
     }
     if (fmb_fixed_step(s->content, mb_rhs, &c, ti, h, y) != 0)
       return err ? err->status : FMB_ERR_NUMERIC;
-    fmb_status st = fmb_euler_band_check(m, from, y, i + 1 == k ? t_out : ti + h, err);
+    st = fmb_euler_band_check(m, from, y, i + 1 == k ? t_out : ti + h, err);
     if (st != FMB_OK)
       return st;
   }

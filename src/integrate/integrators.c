@@ -109,25 +109,31 @@ int fmb_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, 
   return rc;
 }
 
-long fmb_fixed_nsteps(const fmb_stepper_options *opt, double dt) {
+fmb_status fmb_fixed_substeps(const fmb_stepper_options *opt, double dt, long *k, double *h,
+                              fmb_error *err) {
+  *k = 1, *h = dt;
   if (!(opt->max_step > 0) || fabs(dt) <= opt->max_step)
-    return 1;
-  double k = ceil(fabs(dt) / opt->max_step);
-  return k < 1e18 ? (long)k : (long)1e18;
+    return FMB_OK;
+  double n = ceil(fabs(dt) / opt->max_step);
+  if (n > (double)opt->max_steps)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "max_steps",
+                      "advancing %g s in steps of at most max_step = %g s takes %.0f steps, more "
+                      "than max_steps = %ld",
+                      dt, opt->max_step, n, opt->max_steps);
+  *k = (long)n, *h = dt / n;
+  return FMB_OK;
 }
 
 /* One step of t_out - t, or k equal steps on a copy (y unchanged on failure). */
 static fmb_status fixed_advance(void *content, fmb_rhs_fn f, void *user, double t, double t_out,
                                 double *y, fmb_error *err) {
   fixed *s = content;
-  double dt = t_out - t;
-  long k = fmb_fixed_nsteps(&s->opt, dt);
-  if (k > s->opt.max_steps)
-    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "max_steps",
-                      "advancing %g s in steps of at most max_step = %g s takes %ld steps, more "
-                      "than max_steps = %ld",
-                      dt, s->opt.max_step, k, s->opt.max_steps);
-  double *w = k == 1 ? y : s->ywork, h = k == 1 ? dt : dt / (double)k;
+  long k;
+  double h;
+  fmb_status st = fmb_fixed_substeps(&s->opt, t_out - t, &k, &h, err);
+  if (st != FMB_OK)
+    return st;
+  double *w = k == 1 ? y : s->ywork;
   for (int i = 0; w != y && i < s->n; i++)
     w[i] = y[i];
   for (long i = 0; i < k; i++) {

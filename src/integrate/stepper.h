@@ -44,8 +44,10 @@ extern const fmb_stepper_ops fmb_fixed_ops;
 void *fmb_fixed_create(fmb_method method, int n, const fmb_stepper_options *opt);
 /* One step of h, the rhs status (0 = ok); y unchanged on failure. */
 int fmb_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, double *y);
-/* The number of equal steps an advance over dt takes under the options (>= 1). */
-long fmb_fixed_nsteps(const fmb_stepper_options *opt, double dt);
+/* The k >= 1 equal steps h of an advance over dt under the options (k = 1, h = dt without
+ * max_step); FMB_ERR_INPUT when k would exceed max_steps. */
+fmb_status fmb_fixed_substeps(const fmb_stepper_options *opt, double dt, long *k, double *h,
+                              fmb_error *err);
 
 /* The SUNDIALS family (sundials.c): NULL on error (err filled). */
 extern const fmb_stepper_ops fmb_sundials_ops;

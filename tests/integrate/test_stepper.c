@@ -146,10 +146,12 @@ static void test_fixed_bitwise(void) {
     prob q = {.k = 1, .fail_at = 3, .fail_rc = -7};
     double y = 2;
     fmb_error err;
-    CHECK(fmb_stepper_step(a, decay, &q, 0, 0.1, &y) == -7);
+    fmb_stepper *e = fmb_stepper_create(fixed[k], 1);
+    CHECK(fmb_stepper_step(e, decay, &q, 0, 0.1, &y) == -7);
     q.calls = 0;
-    CHECK(fmb_stepper_advance(a, decay, &q, 0, 0.1, &y, &err) == FMB_ERR_NUMERIC);
+    CHECK(fmb_stepper_advance(e, decay, &q, 0, 0.1, &y, &err) == FMB_ERR_NUMERIC);
     CHECK(y == 2 && strstr(err.msg, "returned -7") != NULL);
+    fmb_stepper_free(e);
     /* more steps than max_steps */
     o.max_steps = 3;
     fmb_stepper *d = fmb_stepper_create_with(fixed[k], 1, &o, NULL);
