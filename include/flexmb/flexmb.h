@@ -169,6 +169,7 @@ typedef enum fmb_method {
 } fmb_method;
 /* 1 for the adaptive SUNDIALS methods (they choose their own steps: see fmb_stepper_advance). */
 #define FMB_METHOD_IS_SUNDIALS(m) ((m) >= FMB_METHOD_CVODE_BDF && (m) <= FMB_METHOD_ARKODE_DIRK)
+
 typedef struct fmb_options {
   fmb_solver_kind solver;
   fmb_assembly_kind assembly;
