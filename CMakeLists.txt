@@ -80,7 +80,10 @@ set(FLEXMB_SOURCES
   src/compiler/compile_welds.c
   src/compiler/model_compile.c
   # integrate
+  src/integrate/advance.c
   src/integrate/integrators.c
+  src/integrate/stepper.c
+  src/integrate/sun_compat.c
   src/integrate/sundials.c
   # contact
   src/contact/collision.c
@@ -272,6 +275,7 @@ if(FLEXMB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(examples) # option FLEXMB_BUILD_EXAMPLES (default ON)
 
 # Performance tools (docs/performance.md): a small driver for callgrind counts
 # (tools/callgrind_count.sh) and, when MuJoCo (Debian libmujoco-dev) is installed, the
