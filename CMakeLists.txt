@@ -83,7 +83,6 @@ set(FLEXMB_SOURCES
   src/integrate/advance.c
   src/integrate/integrators.c
   src/integrate/stepper.c
-  src/integrate/sun_compat.c
   src/integrate/sundials.c
   # contact
   src/contact/collision.c

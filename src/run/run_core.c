@@ -82,28 +82,25 @@ static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_er
   return FMB_OK;
 }
 
-/* The integrator of the run's own advance, set up on the plant's current time and state. */
+/* The integrator of the run's own advance (any method, through the public stepper API),
+ * set up on the plant's current time and state: it never steps past t_final. */
 static fmb_status integrator_setup(fmb_run *r, fmb_error *err) {
   fmb_stepper_free(r->stp);
-  fmb_sun_free(r->sun);
-  r->stp = NULL, r->sun = NULL;
-  if (FMB_METHOD_IS_SUNDIALS(r->method)) {
-    r->sun = fmb_sun_create(r->method, r->m, r->d, r->rtol, r->atol, r->tf, err);
-    if (!r->sun && !err->file[0])
-      fmb_copy_bounded(err->file, sizeof err->file, r->base->file);
-    return r->sun ? FMB_OK : err->status;
-  }
-  r->stp = fmb_stepper_create(r->method, r->m->nstate);
-  return r->stp ? FMB_OK
-                : fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "cannot create the integrator");
+  fmb_stepper_options so;
+  fmb_stepper_options_default(&so);
+  if (r->rtol != 0) /* a scenario without tolerances (a capture's) keeps the defaults */
+    so.rtol = r->rtol;
+  if (r->atol != 0)
+    so.atol = r->atol;
+  so.t_stop = r->tf;
+  r->stp = fmb_stepper_create_with(r->method, r->m->nstate, &so, err);
+  if (!r->stp && !err->file[0])
+    fmb_copy_bounded(err->file, sizeof err->file, r->base->file);
+  return r->stp ? FMB_OK : err->status;
 }
 
 fmb_status fmb_run_integrate_to(fmb_run *r, double t_next, fmb_error *err) {
-  fmb_status st = r->sun ? fmb_sun_advance(r->sun, t_next, err)
-                         : fmb_step(r->m, r->d, r->stp, t_next - r->d->t, err);
-  if (st == FMB_OK)
-    r->d->t = t_next;
-  return st;
+  return fmb_advance(r->m, r->d, r->stp, t_next, err);
 }
 
 void fmb_run_energy_removed(fmb_run *r, double energy) {
@@ -196,17 +193,19 @@ static fmb_status setup(fmb_run *r, const char *csv_path, fmb_error *err) {
 static void finish_report(fmb_run *r) {
   fmb_run_report *rep = r->rep;
   rep->t_end = r->d ? r->d->t : 0.0;
-  if (r->sun) {
-    fmb_sun_stats ss;
-    fmb_sun_get_stats(r->sun, &ss);
-    rep->steps = ss.steps;
+  if (r->stp) {
+    fmb_stepper_stats ss;
+    fmb_stepper_get_stats(r->stp, &ss);
+    if (FMB_METHOD_IS_SUNDIALS(r->method))
+      rep->steps = ss.steps; /* internal steps; a fixed-step client's own steps stay */
     rep->rhs_evals = ss.rhs_evals;
     rep->err_test_fails = ss.err_test_fails;
     rep->nonlin_iters = ss.nonlin_iters;
     rep->nonlin_fails = ss.nonlin_fails;
     rep->jac_evals = ss.jac_evals;
-    rep->last_step = ss.last_h;
-  } else {
+    rep->last_step = ss.last_step;
+  }
+  if (!FMB_METHOD_IS_SUNDIALS(r->method)) {
     rep->rhs_evals = 4 * rep->steps;
     rep->last_step = r->dt;
   }
@@ -237,7 +236,6 @@ fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
   finish_report(&r);
   st = fmb_run_output_finish(&r.out, &r, st, err);
   fmb_stepper_free(r.stp);
-  fmb_sun_free(r.sun);
   fmb_data_free(r.d_own);
   return st;
 }

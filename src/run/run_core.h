@@ -23,7 +23,6 @@
 #include <stdio.h>
 
 #include "flexmb/run.h"
-#include "integrate/sundials.h"
 
 /* What a scenario says about a run (the scenario file's settings, before the overrides). */
 typedef struct fmb_run_base {

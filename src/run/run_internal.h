@@ -60,8 +60,7 @@ struct fmb_run {
   const fmb_model *m;
   fmb_data *d;     /* the plant in use */
   fmb_data *d_own; /* the run's own data (the plant unless a client brings its own) */
-  fmb_stepper *stp;
-  fmb_sun *sun;
+  fmb_stepper *stp; /* the run's integrator (any method, through the public stepper) */
   /* outputs at the current sample */
   fmb_outputs o;
   int o_valid;

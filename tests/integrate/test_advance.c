@@ -369,10 +369,10 @@ static void test_restarts(void) {
 }
 
 int main(void) {
-  test_against_gill();
-  test_fixed_bitwise();
-  test_guards();
-  test_finite_output();
-  test_restarts();
+  RUN_CASE(test_against_gill());
+  RUN_CASE(test_fixed_bitwise());
+  RUN_CASE(test_guards());
+  RUN_CASE(test_finite_output());
+  RUN_CASE(test_restarts());
   TEST_MAIN_END();
 }

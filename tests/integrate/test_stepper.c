@@ -360,10 +360,10 @@ static void test_adaptive_stats_and_failures(void) {
 }
 
 int main(void) {
-  test_exact_solutions();
-  test_fixed_bitwise();
-  test_restarts();
-  test_options();
-  test_adaptive_stats_and_failures();
+  RUN_CASE(test_exact_solutions());
+  RUN_CASE(test_fixed_bitwise());
+  RUN_CASE(test_restarts());
+  RUN_CASE(test_options());
+  RUN_CASE(test_adaptive_stats_and_failures());
   TEST_MAIN_END();
 }
