@@ -196,6 +196,9 @@ static fmb_status first_start(sun *s, double t, fmb_error *err) {
     SETUP(ARKStepSStolerances(s->mem, o->rtol, o->atol));
     SETUP(ARKStepSetOrder(s->mem, 4));
     SETUP(ARKStepSetLinearSolver(s->mem, s->LS, s->A));
+    /* a fresh Newton matrix every step: with ARKStep's default reuse (up to 20 steps) the
+     * DIRK's global error does not follow rtol (1.4e-3 at rtol 1e-6 on an oscillator) */
+    SETUP(ARKStepSetLSetupFrequency(s->mem, 1));
     SETUP(ARKStepSetMaxNumSteps(s->mem, o->max_steps));
     if (o->max_step > 0)
       SETUP(ARKStepSetMaxStep(s->mem, o->max_step));

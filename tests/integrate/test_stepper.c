@@ -73,16 +73,12 @@ static double oscillator_error(fmb_method meth, double rtol) {
   return worst;
 }
 
-/* The global error of each method over the test, in units of rtol. CVODE and ERKStep stay
- * within 100 rtol. ARKStep's DIRK, as the bridge configures it (SUNDIALS 6.4, dense Newton,
- * the linear-solver set-up reused for up to 20 steps), does not follow rtol: on this
- * oscillator 3e-4 at rtol 1e-4, 1.4e-3 at 1e-6, 1.4e-4 at 1e-8, 1.7e-7 at 1e-12 (with a
- * set-up every step, ARKStepSetLSetupFrequency 1, it is 0.1 rtol); its bound here is what
- * it does, so that a change shows. */
+/* The global error of each method over the test, in units of rtol: every method within
+ * 100 rtol. (ARKStep's DIRK needs a Newton set-up every step for that: with its default reuse
+ * it gave 1.4e-3 at rtol 1e-6 and 1.4e-4 at 1e-8 on this oscillator.) */
 static double error_bound(fmb_method meth, double rtol) {
-  if (meth != FMB_METHOD_ARKODE_DIRK)
-    return 100 * rtol;
-  return rtol >= 1e-6 ? 3e-3 : 1e-4;
+  (void)meth;
+  return 100 * rtol;
 }
 
 static void test_exact_solutions(void) {
@@ -91,10 +87,10 @@ static void test_exact_solutions(void) {
     fprintf(stderr, "%-12s oscillator to 5 s: error %.2e at rtol 1e-6, %.2e at rtol 1e-9\n",
             fmb_method_name(adaptive[k]), e6, e9);
     /* the global error follows the local tolerance, and 1000 times tighter rtol gives at
-     * least 30 (DIRK: 10) times less error */
+     * least 30 times less error */
     CHECK(e6 < error_bound(adaptive[k], 1e-6));
     CHECK(e9 < error_bound(adaptive[k], 1e-9));
-    CHECK(e9 < e6 / (adaptive[k] == FMB_METHOD_ARKODE_DIRK ? 10 : 30));
+    CHECK(e9 < e6 / 30);
     /* exponential decay, to 3 s and back to 0 (a restart in the other direction) */
     fmb_stepper *s = make(adaptive[k], 1, 1e-9);
     if (!s)
