@@ -177,280 +177,399 @@ static void chol_solve_rows(int n, const double *restrict L, double *restrict X,
   }
 }
 
-fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
-  int n = m->n;
+/* A free-floating rigid root: U = diag(E, N) (eq. 18) is invertible. Both passes must choose
+ * the same kernel. */
+static inline int free_rigid_root(const fmb_hinge *h, const fmb_body *b) {
+  return h->parent < 0 && h->type == FMB_HINGE_FREE && b->dim == 6;
+}
+
+/* What body j hands to its parent: Ir's 6x6 block, Ir6 (6x6, row-major) less
+ * Irank Irank^T Irank_inv (Irank NULL: no rank-one term), and the rigid rows of pr. */
+typedef struct {
+  const double *Ir6, *Irank;
+  double Irank_inv;
+  double pr[6];
+} handover;
+
+/* Inward step of a free-floating rigid root: U^T (Ia dV + pa) = 0 (no generalized force on H1)
+ * gives Ia dV = -pa; factor Ia here, solve in the outward pass. -1 if Ia is not SPD. */
+static int inward_free_root(const double *Ia, double *L) {
+  memcpy(L, Ia, 36 * sizeof(double));
+  return chol_small(6, L);
+}
+
+/* The modes of a root-clamped flexible child (eq. 70 with phi_t = phi_r = 0) condensed: the
+ * modal rows, Ia6 dV6 + Iaa dVa + pa_a = 0, give dVa = -(G dV6 + pt) with G = Iaa^-1 Ia6 and
+ * pt = Iaa^-1 pa_a; the rigid rows then see a rigid articulated body
+ *   Ia' = I66 - I6a G,  pa' = pa6 - I6a pt
+ * written to Ip (6x6) and pp6. Laa receives the Cholesky factor of Iaa, x is scratch (7 s).
+ * -1 if Iaa is not SPD. */
+static int condense_modes(int s, int dim, const double *Ia, const double *pa, double *Laa,
+                          double *G, double *pt, double *x, double *Ip, double *pp6) {
+  for (int a = 0; a < s; a++)
+    for (int c = 0; c < s; c++)
+      Laa[a * s + c] = Ia[(6 + a) * dim + 6 + c];
+  if (chol_small(s, Laa) != 0)
+    return -1;
+  /* [G | pt] = Iaa^-1 [Ia6 | pa_a], seven right-hand sides in one sweep */
+  for (int a = 0; a < s; a++) {
+    memcpy(x + 7 * a, Ia + (6 + a) * dim, 6 * sizeof(double));
+    x[7 * a + 6] = pa[6 + a];
+  }
+  chol_solve_rows(s, Laa, x, 7);
+  for (int a = 0; a < s; a++) {
+    memcpy(G + 6 * a, x + 7 * a, 6 * sizeof(double));
+    pt[a] = x[7 * a + 6];
+  }
+  for (int r = 0; r < 6; r++) {
+    const double *i6a = Ia + r * dim + 6;
+    double acc = pa[r], *ip = Ip + 6 * r;
+    memcpy(ip, Ia + r * dim, 6 * sizeof(double));
+    for (int a = 0; a < s; a++) {
+      double l = i6a[a];
+      const double *g = G + 6 * a;
+      acc -= l * pt[a];
+      for (int c = 0; c < 6; c++)
+        ip[c] -= l * g[c];
+    }
+    pp6[r] = acc;
+  }
+  return 0;
+}
+
+/* Inward step of a flexible child on a revolute hinge whose modes leave the hinge point in
+ * place (root-clamped, eq. 70 with phi_t = phi_r = 0): U = [[u, 0], [0, E_s]]. The modes are
+ * condensed first (condense_modes), then the revolute coordinate on the rigid articulated
+ * body Ia', pa' (backward_revolute_rigid). The same elimination as with the whole U, ordered
+ * modes first; it keeps every loop on the six rigid rows. G lands in IaU(6:), pt in
+ * uj(1:). -1 if a pivot is not positive. */
+static int inward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, handover *o) {
+  const fmb_body *b = &m->body[j];
+  const fmb_hinge *h = &m->hinge[j];
+  int dim = b->dim, nyj = h->ny;
+  const double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
+  const double *U = d->U + m->uoff[j], *beta = d->beta + b->voff;
+  double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
+  double *Ip = d->Irw, pp6[6], u6[6], Dinv;
+  if (condense_modes(dim - 6, dim, Ia, pa, L + 1, IaU + 6, u + 1, d->abaw, Ip, pp6) != 0)
+    return -1;
+  for (int r = 0; r < 6; r++)
+    u6[r] = U[r * nyj];
+  if (backward_revolute_rigid(Ip, pp6, u6, beta, d->tau[h->yoff], IaU, &Dinv, u, o->pr) != 0)
+    return -1;
+  L[0] = Dinv; /* 1 / D for the single revolute coordinate */
+  o->Ir6 = Ip, o->Irank = IaU, o->Irank_inv = Dinv;
+  return 0;
+}
+
+/* Inward step of the common case, a rigid body on a revolute hinge: U is one 6-vector
+ * (backward_revolute_rigid). -1 if D is not positive. */
+static int inward_revolute_rigid(const fmb_model *m, fmb_data *d, int j, handover *o) {
+  const fmb_body *b = &m->body[j];
+  const fmb_hinge *h = &m->hinge[j];
+  const double *Ia = d->Ia + m->moff[j];
+  double Dinv;
+  if (backward_revolute_rigid(Ia, d->pa + b->voff, d->U + m->uoff[j], d->beta + b->voff,
+                              d->tau[h->yoff], d->IaU + m->uoff[j], &Dinv, d->uj + h->yoff,
+                              o->pr) != 0)
+    return -1;
+  d->Dfac[d->dfoff[j]] = Dinv; /* 1 / D for a single coordinate */
+  o->Ir6 = Ia, o->Irank = d->IaU + m->uoff[j], o->Irank_inv = Dinv;
+  return 0;
+}
+
+/* IaU = Ia U, u_j = tau_j - U^T pa and D = U^T Ia U = L L^T for a hinge with several
+ * coordinates (free, or a flexible child): U = [[U6], [0 | E_s]], rows 0..5 dense and modal
+ * row 6+k picking coordinate nq+k (eq. 49-51, 70), so products with U touch six dense rows and
+ * one entry per mode. tau: the hinge's first generalized force. -1 if D is not SPD. */
+static int general_factor(const fmb_hinge *h, const fmb_body *b, const double *Ia, const double *pa,
+                          const double *U, const double *tau, double *IaU, double *u, double *L) {
+  int dim = b->dim, nyj = h->ny, nq = h->nq, n6 = u_rigid_columns(h, b);
+  for (int r = 0; r < dim; r++) {
+    const double *ia = Ia + r * dim;
+    double *iau = IaU + r * nyj;
+    for (int c = 0; c < n6; c++) {
+      double acc = c >= nq ? ia[6 + c - nq] : 0.0;
+      for (int k = 0; k < 6; k++)
+        acc += ia[k] * U[k * nyj + c];
+      iau[c] = acc;
+    }
+    for (int c = n6; c < nyj; c++)
+      iau[c] = ia[6 + c - nq];
+  }
+  for (int a = 0; a < nyj; a++) {
+    double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? tau[0] : 0.0;
+    if (a >= nq)
+      ua -= pa[6 + a - nq];
+    for (int r = 0; a < n6 && r < 6; r++)
+      ua -= U[r * nyj + a] * pa[r];
+    u[a] = ua;
+    for (int c = 0; c <= a; c++) {
+      double acc = a >= nq ? IaU[(6 + a - nq) * nyj + c] : 0.0;
+      for (int r = 0; a < n6 && r < 6; r++)
+        acc += U[r * nyj + a] * IaU[r * nyj + c];
+      L[a * nyj + c] = L[c * nyj + a] = acc;
+    }
+  }
+  return chol_small(nyj, L);
+}
+
+/* Only the 6x6 block of Ir and rows 0..5 of pr reach the parent. With D = L L^T and
+ * Y = IaU(0:6, :) L^-T:  Ir6 = Ia6 - Y Y^T, and
+ * pr = pa + Ia(0:6, :) beta + IaU(0:6, :) D^-1 (u - IaU^T beta).
+ * w: scratch of 7 nyj. */
+static void general_handover(int nyj, int dim, const double *Ia, const double *pa,
+                             const double *IaU, const double *L, const double *u,
+                             const double *beta, double *w, double *Ir, double *pr) {
+  double *Y = w, *xb = w + 6 * (size_t)nyj;
+  for (int r = 0; r < 6; r++) {
+    double *y = Y + (size_t)r * nyj;
+    for (int c = 0; c < nyj; c++) {
+      double v = IaU[r * nyj + c];
+      for (int k = 0; k < c; k++)
+        v -= L[c * nyj + k] * y[k];
+      y[c] = v / L[c * nyj + c];
+    }
+  }
+  for (int r = 0; r < 6; r++)
+    for (int c = r; c < 6; c++) {
+      double acc = Ia[r * dim + c];
+      for (int q = 0; q < nyj; q++)
+        acc -= Y[r * nyj + q] * Y[c * nyj + q];
+      Ir[6 * r + c] = Ir[6 * c + r] = acc;
+    }
+  for (int q = 0; q < nyj; q++) {
+    double acc = u[q];
+    for (int r = 0; r < dim; r++)
+      acc -= IaU[r * nyj + q] * beta[r];
+    xb[q] = acc;
+  }
+  chol_solve_rows(nyj, L, xb, 1);
+  for (int r = 0; r < 6; r++) {
+    double acc = pa[r];
+    for (int c = 0; c < dim; c++)
+      acc += Ia[r * dim + c] * beta[c];
+    for (int q = 0; q < nyj; q++)
+      acc += IaU[r * nyj + q] * xb[q];
+    pr[r] = acc;
+  }
+}
+
+/* Inward step of any other hinge: D_j, u_j (general_factor), then, below a parent, Ir6 and pr
+ * (general_handover). -1 if D is not SPD. */
+static int inward_general(const fmb_model *m, fmb_data *d, int j, handover *o) {
+  const fmb_body *b = &m->body[j];
+  const fmb_hinge *h = &m->hinge[j];
+  const double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
+  double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
+  if (general_factor(h, b, Ia, pa, d->U + m->uoff[j], d->tau + h->yoff, IaU, u, L) != 0)
+    return -1;
+  if (h->parent < 0)
+    return 0;
+  general_handover(h->ny, b->dim, Ia, pa, IaU, L, u, d->beta + b->voff, d->abaw, d->Irw, o->pr);
+  o->Ir6 = d->Irw, o->Irank = NULL, o->Irank_inv = 0.0;
+  return 0;
+}
+
+/* Gamma = [X(r), mc] on a flexible parent (eq. 71): its modal blocks,
+ * Ia_p(0:6, 6+q) += X^T Ir mc_q, Ia_p(6+q, 6+q') += mc_q . Ir mc_q',
+ * pa_p(6+q) += mc_q . pr */
+static void add_modal_columns(const fmb_model *m, fmb_data *d, int j, const handover *o) {
+  const fmb_hinge *h = &m->hinge[j];
+  const fmb_body *bp = &m->body[h->parent];
+  int ps = h->ps, dp = bp->dim;
+  const double *mc = d->mcol + h->mcoff, *rj = d->rij + 3 * j, *Ir6 = o->Ir6, *Irank = o->Irank;
+  const double *pr = o->pr;
+  double Irank_inv = o->Irank_inv;
+  double *Ip = d->Ia + m->moff[h->parent], *pp = d->pa + bp->voff;
+  double t[6 * FMB_MAX_ATTACH_MODES];
+  for (int q = 0; q < ps; q++) {
+    for (int r = 0; r < 6; r++) {
+      double acc = 0, rk = Irank ? Irank[r] * Irank_inv : 0.0;
+      for (int c = 0; c < 6; c++)
+        acc += (Ir6[6 * r + c] - (Irank ? rk * Irank[c] : 0.0)) * mc[c * ps + q];
+      t[6 * q + r] = acc;
+    }
+    const double *tq = t + 6 * q;
+    double rxt[3], fq = 0;
+    v3_cross(rxt, rj, tq);
+    for (int k = 0; k < 3; k++) {
+      Ip[k * dp + 6 + q] += tq[k];
+      Ip[(3 + k) * dp + 6 + q] += tq[3 + k] + rxt[k];
+      Ip[(6 + q) * dp + k] += tq[k];
+      Ip[(6 + q) * dp + 3 + k] += tq[3 + k] + rxt[k];
+    }
+    for (int k = 0; k < 6; k++)
+      fq += mc[k * ps + q] * pr[k];
+    pp[6 + q] += fq;
+  }
+  for (int q = 0; q < ps; q++)
+    for (int q2 = 0; q2 < ps; q2++) {
+      double acc = 0;
+      for (int k = 0; k < 6; k++)
+        acc += mc[k * ps + q] * t[6 * q2 + k];
+      Ip[(6 + q) * dp + 6 + q2] += acc;
+    }
+}
+
+/* Ia_p += Gamma^T Ir Gamma, pa_p += Gamma^T pr: body j's articulated inertia and bias shifted
+ * to its parent's origin (eq. 47, 71). */
+static void shift_to_parent(const fmb_model *m, fmb_data *d, int j, const handover *o) {
+  const fmb_hinge *h = &m->hinge[j];
+  const fmb_body *bp = &m->body[h->parent];
+  const double *rj = d->rij + 3 * j, *pr = o->pr;
+  if (h->ps > 0)
+    add_modal_columns(m, d, j, o);
+  add_shifted6(d->Ia + m->moff[h->parent], bp->dim, o->Ir6, 6, o->Irank, o->Irank_inv, rj);
+  double *pp = d->pa + bp->voff, rxf[3];
+  v3_cross(rxf, rj, pr);
+  for (int q = 0; q < 3; q++) {
+    pp[q] += pr[q];
+    pp[3 + q] += pr[3 + q] + rxf[q];
+  }
+}
+
+/* The inward pass, leaves to root: pa_j = -f_j, then for every body D_j, u_j and what its
+ * parent gets, Ia_p += Gamma^T Ir_j Gamma, pa_p += Gamma^T pr_j; d->Ia holds M_j on entry. */
+static fmb_status inward_pass(const fmb_model *m, fmb_data *d) {
   for (int i = 0; i < m->nvel; i++)
     d->pa[i] = -d->f[i];
-  /* leaves to root */
-  for (int j = n - 1; j >= 0; j--) {
+  for (int j = m->n - 1; j >= 0; j--) {
     const fmb_body *b = &m->body[j];
     const fmb_hinge *h = &m->hinge[j];
-    int dim = b->dim, nyj = h->ny;
-    double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
-    const double *U = d->U + m->uoff[j], *beta = d->beta + b->voff;
-    double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
-    /* what reaches the parent: Ir's 6x6 block, Ir6 (row stride ldr) less Irank Irank^T
-     * Irank_inv, and pr */
-    double *Ir = d->Irw, pr[6], Irank_inv = 0.0;
-    const double *Ir6 = Ir, *Irank = NULL;
-    int ldr = 6;
-    int p = h->parent;
-    if (p < 0 && h->type == FMB_HINGE_FREE && dim == 6) {
-      /* a free-floating rigid root: U = diag(E, N) is invertible, so U^T (Ia dV + pa) = 0
-       * (no generalized force on H1) gives Ia dV = -pa; factor Ia here, solve below */
-      memcpy(L, Ia, 36 * sizeof(double));
-      if (chol_small(6, L) != 0)
+    handover o;
+    int rc;
+    if (free_rigid_root(h, b)) {
+      if (inward_free_root(d->Ia + m->moff[j], d->Dfac + d->dfoff[j]) != 0)
         return FMB_ERR_NUMERIC;
       continue;
     }
-    if (condensed_flexible(h, b)) {
-      /* A flexible child on a revolute hinge whose modes leave the hinge point in place
-       * (root-clamped, eq. 70 with phi_t = phi_r = 0): U = [[u, 0], [0, E_s]]. Its modal
-       * rows, Ia6 dV6 + Iaa dVa + pa_a = 0, give dVa = -(G dV6 + pt) with G = Iaa^-1 Ia6 and
-       * pt = Iaa^-1 pa_a; the rigid rows then see a rigid articulated body
-       *   Ia' = I66 - I6a G,  pa' = pa6 - I6a pt
-       * on the revolute hinge alone. The same elimination as with the whole U, ordered
-       * modes first; it keeps every loop on the six rigid rows. */
-      int s = dim - 6;
-      double *Laa = L + 1, *G = IaU + 6, *pt = u + 1, *Ip = Ir, *x = d->abaw, u6[6];
-      for (int a = 0; a < s; a++)
-        for (int c = 0; c < s; c++)
-          Laa[a * s + c] = Ia[(6 + a) * dim + 6 + c];
-      if (chol_small(s, Laa) != 0)
-        return FMB_ERR_NUMERIC;
-      /* [G | pt] = Iaa^-1 [Ia6 | pa_a], seven right-hand sides in one sweep */
-      for (int a = 0; a < s; a++) {
-        memcpy(x + 7 * a, Ia + (6 + a) * dim, 6 * sizeof(double));
-        x[7 * a + 6] = pa[6 + a];
-      }
-      chol_solve_rows(s, Laa, x, 7);
-      for (int a = 0; a < s; a++) {
-        memcpy(G + 6 * a, x + 7 * a, 6 * sizeof(double));
-        pt[a] = x[7 * a + 6];
-      }
-      double pp6[6];
-      for (int r = 0; r < 6; r++) {
-        const double *i6a = Ia + r * dim + 6;
-        double acc = pa[r], *ip = Ip + 6 * r;
-        memcpy(ip, Ia + r * dim, 6 * sizeof(double));
-        for (int a = 0; a < s; a++) {
-          double l = i6a[a];
-          const double *g = G + 6 * a;
-          acc -= l * pt[a];
-          for (int c = 0; c < 6; c++)
-            ip[c] -= l * g[c];
-        }
-        pp6[r] = acc;
-        u6[r] = U[r * nyj];
-      }
-      double Dinv;
-      if (backward_revolute_rigid(Ip, pp6, u6, beta, d->tau[h->yoff], IaU, &Dinv, u, pr) != 0)
-        return FMB_ERR_NUMERIC;
-      L[0] = Dinv; /* 1 / D for the single revolute coordinate */
-      if (p < 0)
-        continue;
-      Irank = IaU, Irank_inv = Dinv, Ir6 = Ip, ldr = 6;
-    } else if (dim == 6 && nyj == 1) {
-      /* the common case, a rigid body on a revolute hinge: U is one 6-vector */
-      double Dinv;
-      if (backward_revolute_rigid(Ia, pa, U, beta, d->tau[h->yoff], IaU, &Dinv, u, pr) != 0)
-        return FMB_ERR_NUMERIC;
-      L[0] = Dinv; /* 1 / D for a single coordinate */
-      if (p < 0)
-        continue;
-      Irank = IaU, Irank_inv = Dinv, Ir6 = Ia, ldr = 6;
-    } else {
-      /* a hinge with several coordinates (free, or a flexible child): U = [[U6], [0 | E_s]],
-       * rows 0..5 dense and modal row 6+k picking coordinate nq+k (eq. 49-51, 70), so
-       * products with U touch six dense rows and one entry per mode */
-      int nq = h->nq, n6 = u_rigid_columns(h, b);
-      for (int r = 0; r < dim; r++) {
-        const double *ia = Ia + r * dim;
-        double *iau = IaU + r * nyj;
-        for (int c = 0; c < n6; c++) {
-          double acc = c >= nq ? ia[6 + c - nq] : 0.0;
-          for (int k = 0; k < 6; k++)
-            acc += ia[k] * U[k * nyj + c];
-          iau[c] = acc;
-        }
-        for (int c = n6; c < nyj; c++)
-          iau[c] = ia[6 + c - nq];
-      }
-      for (int a = 0; a < nyj; a++) {
-        double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? d->tau[h->yoff] : 0.0;
-        if (a >= nq)
-          ua -= pa[6 + a - nq];
-        for (int r = 0; a < n6 && r < 6; r++)
-          ua -= U[r * nyj + a] * pa[r];
-        u[a] = ua;
-        for (int c = 0; c <= a; c++) {
-          double acc = a >= nq ? IaU[(6 + a - nq) * nyj + c] : 0.0;
-          for (int r = 0; a < n6 && r < 6; r++)
-            acc += U[r * nyj + a] * IaU[r * nyj + c];
-          L[a * nyj + c] = L[c * nyj + a] = acc;
-        }
-      }
-      if (chol_small(nyj, L) != 0)
-        return FMB_ERR_NUMERIC;
-      if (p < 0)
-        continue;
-      /* Only the 6x6 block of Ir and rows 0..5 of pr reach the parent. With D = L L^T and
-       * Y = IaU(0:6, :) L^-T:  Ir6 = Ia6 - Y Y^T, and
-       * pr = pa + Ia(0:6, :) beta + IaU(0:6, :) D^-1 (u - IaU^T beta). */
-      double *Y = d->abaw, *xb = d->abaw + 6 * (size_t)nyj;
-      for (int r = 0; r < 6; r++) {
-        double *y = Y + (size_t)r * nyj;
-        for (int c = 0; c < nyj; c++) {
-          double v = IaU[r * nyj + c];
-          for (int k = 0; k < c; k++)
-            v -= L[c * nyj + k] * y[k];
-          y[c] = v / L[c * nyj + c];
-        }
-      }
-      for (int r = 0; r < 6; r++)
-        for (int c = r; c < 6; c++) {
-          double acc = Ia[r * dim + c];
-          for (int q = 0; q < nyj; q++)
-            acc -= Y[r * nyj + q] * Y[c * nyj + q];
-          Ir[6 * r + c] = Ir[6 * c + r] = acc;
-        }
-      for (int q = 0; q < nyj; q++) {
-        double acc = u[q];
-        for (int r = 0; r < dim; r++)
-          acc -= IaU[r * nyj + q] * beta[r];
-        xb[q] = acc;
-      }
-      chol_solve_rows(nyj, L, xb, 1);
-      for (int r = 0; r < 6; r++) {
-        double acc = pa[r];
-        for (int c = 0; c < dim; c++)
-          acc += Ia[r * dim + c] * beta[c];
-        for (int q = 0; q < nyj; q++)
-          acc += IaU[r * nyj + q] * xb[q];
-        pr[r] = acc;
-      }
-    }
-    const fmb_body *bp = &m->body[p];
-    const double *rj = d->rij + 3 * j;
-    if (h->ps > 0) {
-      /* Gamma = [X(r), mc] on a flexible parent: its modal blocks,
-       * Ia_p(0:6, 6+q) += X^T Ir mc_q, Ia_p(6+q, 6+q') += mc_q . Ir mc_q',
-       * pa_p(6+q) += mc_q . pr */
-      int ps = h->ps, dp = bp->dim;
-      const double *mc = d->mcol + h->mcoff;
-      double *Ip = d->Ia + m->moff[p], *pp = d->pa + bp->voff;
-      double t[6 * FMB_MAX_ATTACH_MODES];
-      for (int q = 0; q < ps; q++) {
-        for (int r = 0; r < 6; r++) {
-          double acc = 0, rk = Irank ? Irank[r] * Irank_inv : 0.0;
-          for (int c = 0; c < 6; c++)
-            acc += (Ir6[ldr * r + c] - (Irank ? rk * Irank[c] : 0.0)) * mc[c * ps + q];
-          t[6 * q + r] = acc;
-        }
-        const double *tq = t + 6 * q;
-        double rxt[3], fq = 0;
-        v3_cross(rxt, rj, tq);
-        for (int k = 0; k < 3; k++) {
-          Ip[k * dp + 6 + q] += tq[k];
-          Ip[(3 + k) * dp + 6 + q] += tq[3 + k] + rxt[k];
-          Ip[(6 + q) * dp + k] += tq[k];
-          Ip[(6 + q) * dp + 3 + k] += tq[3 + k] + rxt[k];
-        }
-        for (int k = 0; k < 6; k++)
-          fq += mc[k * ps + q] * pr[k];
-        pp[6 + q] += fq;
-      }
-      for (int q = 0; q < ps; q++)
-        for (int q2 = 0; q2 < ps; q2++) {
-          double acc = 0;
-          for (int k = 0; k < 6; k++)
-            acc += mc[k * ps + q] * t[6 * q2 + k];
-          Ip[(6 + q) * dp + 6 + q2] += acc;
-        }
-    }
-    add_shifted6(d->Ia + m->moff[p], bp->dim, Ir6, ldr, Irank, Irank_inv, rj);
-    double *pp = d->pa + bp->voff, rxf[3];
-    v3_cross(rxf, rj, pr);
-    for (int q = 0; q < 3; q++) {
-      pp[q] += pr[q];
-      pp[3 + q] += pr[3 + q] + rxf[q];
-    }
+    if (condensed_flexible(h, b))
+      rc = inward_condensed_flexible(m, d, j, &o);
+    else if (b->dim == 6 && h->ny == 1)
+      rc = inward_revolute_rigid(m, d, j, &o);
+    else
+      rc = inward_general(m, d, j, &o);
+    if (rc != 0)
+      return FMB_ERR_NUMERIC;
+    if (h->parent >= 0)
+      shift_to_parent(m, d, j, &o);
   }
-  /* root to leaves */
-  for (int j = 0; j < n; j++) {
-    const fmb_body *b = &m->body[j];
-    const fmb_hinge *h = &m->hinge[j];
-    int dim = b->dim, nyj = h->ny, p = h->parent;
-    double *a = d->Vd + b->voff;
-    const double *beta = d->beta + b->voff;
-    if (p >= 0) {
-      const double *ap = d->Vd + m->body[p].voff, *r = d->rij + 3 * j;
-      double rxw[3];
-      v3_cross(rxw, r, ap + 3);
-      for (int q = 0; q < 3; q++) {
-        a[q] = ap[q] - rxw[q] + beta[q];
-        a[3 + q] = ap[3 + q] + beta[3 + q];
-      }
-      for (int q = 0; q < h->ps; q++) /* Gamma's modal columns on a flexible parent */
-        for (int r = 0; r < 6; r++)
-          a[r] += d->mcol[h->mcoff + r * h->ps + q] * ap[6 + q];
-      for (int q = 6; q < dim; q++)
-        a[q] = beta[q];
-    } else {
-      memcpy(a, beta, sizeof(double) * (size_t)dim);
-    }
-    if (p < 0 && h->type == FMB_HINGE_FREE && dim == 6) {
-      /* dV = -Ia^-1 pa, then ÿ = U^-1 (dV - beta): ÿ_r = dV_v, N dPsi'' = dV_w - beta_w with
-       * N of eq. 18, N = [[1, 0, sb], [0, ca, -sa cb], [0, sa, ca cb]], det N = cb */
-      const double *Nm = d->U + m->uoff[j] + 3 * 6 + 3, *L = d->Dfac + d->dfoff[j];
-      for (int r = 0; r < 6; r++)
-        a[r] = -d->pa[b->voff + r];
-      chol_solve_rows(6, L, a, 1);
-      double *yr = d->ydd + h->yoff, w1 = a[4] - beta[4], w2 = a[5] - beta[5];
-      double ca = Nm[6 + 1], sa = Nm[12 + 1], sb = Nm[2], cb = ca * Nm[12 + 2] - sa * Nm[6 + 2];
-      for (int r = 0; r < 3; r++)
-        yr[r] = a[r] - beta[r];
-      yr[4] = ca * w1 + sa * w2;
-      yr[5] = (ca * w2 - sa * w1) / cb;
-      yr[3] = a[3] - beta[3] - sb * yr[5];
-      continue;
-    }
-    const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
-    const double *L = d->Dfac + d->dfoff[j];
-    if (condensed_flexible(h, b)) {
-      /* the revolute coordinate on Ia', then the modes: dVa = -(G dV6 + pt) */
-      int s = dim - 6;
-      const double *G = IaU + 6, *pt = d->uj + h->yoff + 1;
-      d->ydd[h->yoff] = forward_revolute(IaU, d->uj[h->yoff], L[0], U, nyj, a);
-      for (int k = 0; k < s; k++) {
-        double v = -pt[k];
-        for (int r = 0; r < 6; r++)
-          v -= G[k * 6 + r] * a[r];
-        d->ydd[h->yoff + 1 + k] = v - beta[6 + k];
-        a[6 + k] = v;
-      }
-      continue;
-    }
-    if (dim == 6 && nyj == 1) {
-      d->ydd[h->yoff] = forward_revolute(IaU, d->uj[h->yoff], L[0], U, 1, a);
-      continue;
-    }
-    double *x = d->abaw;
-    for (int c = 0; c < nyj; c++) {
-      double acc = d->uj[h->yoff + c];
-      for (int r = 0; r < dim; r++)
-        acc -= IaU[r * nyj + c] * a[r];
-      x[c] = acc;
-    }
-    chol_solve_rows(nyj, L, x, 1);
-    for (int c = 0; c < nyj; c++)
-      d->ydd[h->yoff + c] = x[c];
-    int n6 = u_rigid_columns(h, b);
+  return FMB_OK;
+}
+
+/* a = Gamma_j dV_i + beta_j: body j's acceleration before its own coordinates' (eq. 75 without
+ * U_j ÿ_j; dV_0 = 0 above a root). */
+static void outward_bias(const fmb_model *m, fmb_data *d, int j, double *a) {
+  const fmb_hinge *h = &m->hinge[j];
+  int dim = m->body[j].dim, p = h->parent;
+  const double *beta = d->beta + m->body[j].voff;
+  if (p < 0) {
+    memcpy(a, beta, sizeof(double) * (size_t)dim);
+    return;
+  }
+  const double *ap = d->Vd + m->body[p].voff, *r = d->rij + 3 * j;
+  double rxw[3];
+  v3_cross(rxw, r, ap + 3);
+  for (int q = 0; q < 3; q++) {
+    a[q] = ap[q] - rxw[q] + beta[q];
+    a[3 + q] = ap[3 + q] + beta[3 + q];
+  }
+  for (int q = 0; q < h->ps; q++) /* Gamma's modal columns on a flexible parent */
     for (int r = 0; r < 6; r++)
-      for (int c = 0; c < n6; c++)
-        a[r] += U[r * nyj + c] * x[c];
-    for (int k = 6; k < dim; k++)
-      a[k] += x[h->nq + k - 6];
+      a[r] += d->mcol[h->mcoff + r * h->ps + q] * ap[6 + q];
+  for (int q = 6; q < dim; q++)
+    a[q] = beta[q];
+}
+
+/* Outward step of a free-floating rigid root: dV = -Ia^-1 pa, then ÿ = U^-1 (dV - beta):
+ * ÿ_r = dV_v, N dPsi'' = dV_w - beta_w with N of eq. 18,
+ * N = [[1, 0, sb], [0, ca, -sa cb], [0, sa, ca cb]], det N = cb */
+static void outward_free_root(const fmb_model *m, fmb_data *d, int j, double *a) {
+  const fmb_body *b = &m->body[j];
+  const fmb_hinge *h = &m->hinge[j];
+  const double *beta = d->beta + b->voff;
+  const double *Nm = d->U + m->uoff[j] + 3 * 6 + 3, *L = d->Dfac + d->dfoff[j];
+  for (int r = 0; r < 6; r++)
+    a[r] = -d->pa[b->voff + r];
+  chol_solve_rows(6, L, a, 1);
+  double *yr = d->ydd + h->yoff, w1 = a[4] - beta[4], w2 = a[5] - beta[5];
+  double ca = Nm[6 + 1], sa = Nm[12 + 1], sb = Nm[2], cb = ca * Nm[12 + 2] - sa * Nm[6 + 2];
+  for (int r = 0; r < 3; r++)
+    yr[r] = a[r] - beta[r];
+  yr[4] = ca * w1 + sa * w2;
+  yr[5] = (ca * w2 - sa * w1) / cb;
+  yr[3] = a[3] - beta[3] - sb * yr[5];
+}
+
+/* Outward step of a condensed flexible child: the revolute coordinate on Ia', then the modes:
+ * dVa = -(G dV6 + pt) */
+static void outward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, double *a) {
+  const fmb_hinge *h = &m->hinge[j];
+  int s = m->body[j].dim - 6;
+  const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
+  const double *beta = d->beta + m->body[j].voff, *L = d->Dfac + d->dfoff[j];
+  const double *G = IaU + 6, *pt = d->uj + h->yoff + 1;
+  d->ydd[h->yoff] = forward_revolute(IaU, d->uj[h->yoff], L[0], U, h->ny, a);
+  for (int k = 0; k < s; k++) {
+    double v = -pt[k];
+    for (int r = 0; r < 6; r++)
+      v -= G[k * 6 + r] * a[r];
+    d->ydd[h->yoff + 1 + k] = v - beta[6 + k];
+    a[6 + k] = v;
   }
+}
+
+/* Outward step of any other hinge: ÿ_j = D_j^-1 (u_j - IaU_j^T a), then a += U_j ÿ_j */
+static void outward_general(const fmb_model *m, fmb_data *d, int j, double *a) {
+  const fmb_body *b = &m->body[j];
+  const fmb_hinge *h = &m->hinge[j];
+  int dim = b->dim, nyj = h->ny;
+  const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
+  const double *L = d->Dfac + d->dfoff[j];
+  double *x = d->abaw;
+  for (int c = 0; c < nyj; c++) {
+    double acc = d->uj[h->yoff + c];
+    for (int r = 0; r < dim; r++)
+      acc -= IaU[r * nyj + c] * a[r];
+    x[c] = acc;
+  }
+  chol_solve_rows(nyj, L, x, 1);
+  for (int c = 0; c < nyj; c++)
+    d->ydd[h->yoff + c] = x[c];
+  int n6 = u_rigid_columns(h, b);
+  for (int r = 0; r < 6; r++)
+    for (int c = 0; c < n6; c++)
+      a[r] += U[r * nyj + c] * x[c];
+  for (int k = 6; k < dim; k++)
+    a[k] += x[h->nq + k - 6];
+}
+
+/* The outward pass, root to leaves (dV_0 = 0):
+ *   ÿ_j = D_j^-1 (u_j - U_j^T Ia_j (Gamma_j dV_i + beta_j)),  dV_j = Gamma_j dV_i + beta_j + U_j
+ * ÿ_j */
+static void outward_pass(const fmb_model *m, fmb_data *d) {
+  for (int j = 0; j < m->n; j++) {
+    const fmb_body *b = &m->body[j];
+    const fmb_hinge *h = &m->hinge[j];
+    double *a = d->Vd + b->voff;
+    outward_bias(m, d, j, a);
+    if (free_rigid_root(h, b))
+      outward_free_root(m, d, j, a);
+    else if (condensed_flexible(h, b))
+      outward_condensed_flexible(m, d, j, a);
+    else if (b->dim == 6 && h->ny == 1)
+      d->ydd[h->yoff] = forward_revolute(d->IaU + m->uoff[j], d->uj[h->yoff], d->Dfac[d->dfoff[j]],
+                                         d->U + m->uoff[j], 1, a);
+    else
+      outward_general(m, d, j, a);
+  }
+}
+
+fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
+  fmb_status st = inward_pass(m, d);
+  if (st != FMB_OK)
+    return st;
+  outward_pass(m, d);
   return FMB_OK;
 }
