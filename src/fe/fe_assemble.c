@@ -97,26 +97,11 @@ void fe_model_free(fe_model *fm) {
   memset(fm, 0, sizeof *fm);
 }
 
-fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err) {
-  memset(fm, 0, sizeof *fm);
-  fm->plate = *p;
-  fm->sigma = sigma;
+/* Nodes on the uniform nx x nz grid and their lumped masses: a quarter of the element mass
+ * rho t a b per corner */
+static void mesh_nodes(fe_model *fm) {
+  const fmb_fe_plate *p = &fm->plate;
   int nx = p->nx, nz = p->nz, nnx = nx + 1;
-  int nn = nnx * (nz + 1);
-  fm->n_nodes = nn;
-  fm->dof = malloc(sizeof(int) * (size_t)nn * FE_NDOF);
-  fm->node_pos = malloc(sizeof(double) * 3 * (size_t)nn);
-  fm->node_mass = calloc((size_t)nn, sizeof(double));
-  fm->fixed = malloc((size_t)nn);
-  if (!fm->dof || !fm->node_pos || !fm->node_mass || !fm->fixed) {
-    fe_model_free(fm);
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory meshing %d nodes", nn);
-  }
-  fmb_status st = apply_bc(p, fm->fixed, err);
-  if (st != FMB_OK) {
-    fe_model_free(fm);
-    return st;
-  }
   double a = p->width / nx, b = p->length / nz;
   double me = p->density * p->thickness * a * b; /* element mass, a quarter per corner */
   for (int iz = 0; iz <= nz; iz++)
@@ -128,30 +113,30 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
       int cx = (ix == 0 || ix == nx) ? 1 : 2, cz = (iz == 0 || iz == nz) ? 1 : 2;
       fm->node_mass[n] = 0.25 * me * cx * cz;
     }
-  int nd = 0;
+}
+
+/* Reduced DOF numbers (constrained: -1) and the diagonal of M on them: the node's lumped mass
+ * on its translations, 0 on its rotations (no rotary inertia) */
+static fmb_status number_dofs(fe_model *fm, fmb_error *err) {
+  int nn = fm->n_nodes, nd = 0;
   for (int n = 0; n < nn; n++)
     for (int k = 0; k < FE_NDOF; k++)
       fm->dof[n * FE_NDOF + k] = (fm->fixed[n] >> k) & 1u ? -1 : nd++;
   fm->n_dof = nd;
-  if (nd == 0) {
-    fe_model_free(fm);
+  if (nd == 0)
     return fe_fail(err, FMB_ERR_INPUT, "bc", "every DOF is constrained");
-  }
   fm->mdiag = calloc((size_t)nd, sizeof(double));
-  if (!fm->mdiag) {
-    fe_model_free(fm);
+  if (!fm->mdiag)
     return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
-  }
   for (int n = 0; n < nn; n++)
     for (int k = FE_UX; k <= FE_UZ; k++)
       if (fm->dof[n * FE_NDOF + k] >= 0)
         fm->mdiag[fm->dof[n * FE_NDOF + k]] = fm->node_mass[n];
+  return FMB_OK;
+}
 
-  /* one element matrix serves every element of the uniform mesh */
-  double Km[8][8], Kb[12][12];
-  fe_membrane_stiffness(a, b, p->youngs, p->poisson, p->thickness, Km);
-  fe_plate_stiffness(a, b, p->youngs, p->poisson, p->thickness, p->shear_factor, Kb);
-
+/* CHOLMOD's settings for A = K - sigma M */
+static void start_cholmod(fe_model *fm) {
   cholmod_start(&fm->cc);
   fm->cc_started = 1;
   fm->cc.print = 0;
@@ -164,17 +149,19 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
    * proves that no eigenvalue lies below the shift, so the Ritz values found nearest above
    * it are the lowest modes (a simplicial LDL' would factor an indefinite matrix) */
   fm->cc.supernodal = CHOLMOD_SUPERNODAL;
+}
 
-  size_t nel = (size_t)nx * (size_t)nz;
-  size_t nzmax = nel * (36 + 78) + (size_t)nd;
-  cholmod_triplet *T =
-      cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL, &fm->cc);
-  if (!T) {
-    fe_model_free(fm);
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
-  }
-  int *Ti = T->i, *Tj = T->j;
-  double *Tx = T->x;
+/* The upper triangle of A = K - sigma M as triplets: the membrane (u_x, u_z) and plate
+ * (u_y, r_x, r_z) element matrices of every element, then -sigma M on the diagonal.
+ * Returns the number of entries. */
+static size_t element_triplets(const fe_model *fm, int *Ti, int *Tj, double *Tx) {
+  const fmb_fe_plate *p = &fm->plate;
+  int nx = p->nx, nz = p->nz, nnx = nx + 1;
+  double a = p->width / nx, b = p->length / nz;
+  /* one element matrix serves every element of the uniform mesh */
+  double Km[8][8], Kb[12][12];
+  fe_membrane_stiffness(a, b, p->youngs, p->poisson, p->thickness, Km);
+  fe_plate_stiffness(a, b, p->youngs, p->poisson, p->thickness, p->shear_factor, Kb);
   size_t nt = 0;
   for (int ez = 0; ez < nz; ez++)
     for (int ex = 0; ex < nx; ex++) {
@@ -200,38 +187,78 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
             nt++;
           }
     }
-  if (sigma != 0.0)
-    for (int d = 0; d < nd; d++)
+  if (fm->sigma != 0.0)
+    for (int d = 0; d < fm->n_dof; d++)
       if (fm->mdiag[d] != 0.0) {
-        Ti[nt] = d, Tj[nt] = d, Tx[nt] = -sigma * fm->mdiag[d];
+        Ti[nt] = d, Tj[nt] = d, Tx[nt] = -fm->sigma * fm->mdiag[d];
         nt++;
       }
+  return nt;
+}
+
+/* A = K - sigma M assembled (element_triplets) into CHOLMOD's sparse form */
+static fmb_status assemble_shifted(fe_model *fm, fmb_error *err) {
+  int nd = fm->n_dof;
+  size_t nel = (size_t)fm->plate.nx * (size_t)fm->plate.nz;
+  size_t nzmax = nel * (36 + 78) + (size_t)nd;
+  cholmod_triplet *T =
+      cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL, &fm->cc);
+  if (!T)
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
+  size_t nt = element_triplets(fm, T->i, T->j, T->x);
   T->nnz = nt;
   fm->A = cholmod_triplet_to_sparse(T, nt, &fm->cc);
   cholmod_free_triplet(&T, &fm->cc);
-  if (!fm->A) {
-    fe_model_free(fm);
+  if (!fm->A)
     return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
-  }
+  return FMB_OK;
+}
+
+/* A = L L^T (supernodal Cholesky); its failure proves an eigenvalue below the shift */
+static fmb_status factor_shifted(fe_model *fm, fmb_error *err) {
   fm->L = cholmod_analyze(fm->A, &fm->cc);
-  if (!fm->L) {
-    fe_model_free(fm);
-    return fe_fail(err, FMB_ERR_NOMEM, "", "CHOLMOD analysis failed (%d DOFs)", nd);
-  }
+  if (!fm->L)
+    return fe_fail(err, FMB_ERR_NOMEM, "", "CHOLMOD analysis failed (%d DOFs)", fm->n_dof);
   cholmod_factorize(fm->A, fm->L, &fm->cc);
-  if (fm->cc.status == CHOLMOD_NOT_POSDEF || fm->L->minor < fm->L->n) {
-    fe_model_free(fm);
+  if (fm->cc.status == CHOLMOD_NOT_POSDEF || fm->L->minor < fm->L->n)
     return fe_fail(err, FMB_ERR_NUMERIC, "bc",
                    "K - sigma M (sigma = %g) is not positive definite: the boundary "
                    "conditions leave a rigid-body motion or the shift is too high",
-                   sigma);
-  }
-  if (fm->cc.status < CHOLMOD_OK) {
-    fe_model_free(fm);
+                   fm->sigma);
+  if (fm->cc.status < CHOLMOD_OK)
     return fe_fail(err, FMB_ERR_NOMEM, "", "CHOLMOD factorization failed (status %d)",
                    fm->cc.status);
-  }
   return FMB_OK;
+}
+
+fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err) {
+  memset(fm, 0, sizeof *fm);
+  fm->plate = *p;
+  fm->sigma = sigma;
+  int nn = (p->nx + 1) * (p->nz + 1);
+  fm->n_nodes = nn;
+  fm->dof = malloc(sizeof(int) * (size_t)nn * FE_NDOF);
+  fm->node_pos = malloc(sizeof(double) * 3 * (size_t)nn);
+  fm->node_mass = calloc((size_t)nn, sizeof(double));
+  fm->fixed = malloc((size_t)nn);
+  fmb_status st = FMB_OK;
+  if (!fm->dof || !fm->node_pos || !fm->node_mass || !fm->fixed)
+    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory meshing %d nodes", nn);
+  if (st == FMB_OK)
+    st = apply_bc(p, fm->fixed, err);
+  if (st == FMB_OK) {
+    mesh_nodes(fm);
+    st = number_dofs(fm, err);
+  }
+  if (st == FMB_OK) {
+    start_cholmod(fm);
+    st = assemble_shifted(fm, err);
+  }
+  if (st == FMB_OK)
+    st = factor_shifted(fm, err);
+  if (st != FMB_OK)
+    fe_model_free(fm);
+  return st;
 }
 
 fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fmb_error *err) {

@@ -26,6 +26,14 @@ typedef struct lz_work {
   double *tsq;      /* [nt] sqrt(mass) */
   cholmod_dense *B; /* n_dof x block right-hand sides */
   int n_solves;
+  int p;                 /* block size */
+  size_t ldh;            /* leading dimension of H: basis cap + p */
+  double *V;             /* [nt x ldh] the orthonormal basis, a block of p columns at a time */
+  double *H;             /* [ldh x ldh] V^T C V, column-major */
+  double *T;             /* [ldh^2] the projection's eigenvectors (k x k, column-major) */
+  double *ev;            /* [ldh] its eigenvalues theta, ascending */
+  double *Rb;            /* [p x p] R of the newest block's QR: R[j][c] = Rb[c*p+j] */
+  unsigned long long rs; /* random state (start block, deflation) */
 } lz_work;
 
 static unsigned long long rng_next(unsigned long long *s) {
@@ -112,6 +120,244 @@ static int sym_eig(int k, double *T, double *ev) {
   return info;
 }
 
+/* P and S: the translational (massed) DOFs, tdof, and sqrt of their masses, tsq */
+static void select_translational(lz_work *w) {
+  const fe_model *fm = w->fm;
+  for (int d = 0, i = 0; d < fm->n_dof; d++)
+    if (fm->mdiag[d] > 0.0) {
+      w->tdof[i] = d;
+      w->tsq[i] = sqrt(fm->mdiag[d]);
+      i++;
+    }
+}
+
+/* Column c of the newest block, vc (k + c < nt), lost its direction: continue with a fresh
+ * random direction orthogonal to V[:, 0:k] and to the block's first c columns (twice); its
+ * coupling coefficient is 0. Returns its norm. */
+static double fresh_direction(lz_work *w, int k, int c, double *vc) {
+  int nt = w->nt;
+  const double *Vn = w->V + (size_t)k * nt;
+  for (int i = 0; i < nt; i++)
+    vc[i] = rng_uniform(&w->rs);
+  for (int pass = 0; pass < 2; pass++) {
+    orth_against(nt, k, w->V, 1, vc, NULL, 0, 0);
+    for (int j = 0; j < c; j++) {
+      double h = dot(nt, Vn + (size_t)j * nt, vc);
+      for (int i = 0; i < nt; i++)
+        vc[i] -= h * Vn[(size_t)j * nt + i];
+    }
+  }
+  w->Rb[c * w->p + c] = 0.0;
+  return sqrt(dot(nt, vc, vc));
+}
+
+/* QR of the newest block V[:, k:k+p] in place (for k = 0 the start block): CGS2 within the
+ * block, R into Rb; a direction the block Krylov space lost is replaced (deflation) */
+static void orthonormalize_block(lz_work *w, int k) {
+  int nt = w->nt, p = w->p;
+  double *Vn = w->V + (size_t)k * nt, *Rb = w->Rb;
+  memset(Rb, 0, sizeof(double) * (size_t)p * (size_t)p);
+  for (int c = 0; c < p; c++) {
+    double *vc = Vn + (size_t)c * nt;
+    double before = sqrt(dot(nt, vc, vc));
+    for (int pass = 0; pass < 2; pass++)
+      for (int j = 0; j < c; j++) {
+        double h = dot(nt, Vn + (size_t)j * nt, vc);
+        Rb[c * p + j] += h;
+        for (int i = 0; i < nt; i++)
+          vc[i] -= h * Vn[(size_t)j * nt + i];
+      }
+    double nrm = sqrt(dot(nt, vc, vc));
+    if (nrm > 1e-10 * before && nrm > 0.0)
+      Rb[c * p + c] = nrm;
+    else if (k + c < nt)
+      nrm = fresh_direction(w, k, c, vc);
+    if (nrm > 0.0)
+      for (int i = 0; i < nt; i++)
+        vc[i] /= nrm;
+  }
+}
+
+/* Rayleigh-Ritz on the k-column basis, T = (H + H^T)/2 = S diag(theta) S^T, and the test:
+ * converged when the n_modes largest theta have || R s_last || <= tol |theta|. The residual
+ * norms of the Ritz pairs use Rb, the coupling to the block just built (columns cur..). */
+static fmb_status ritz_test(lz_work *w, int k, int cur, int n_modes, double tol, int *converged,
+                            fmb_error *err) {
+  int p = w->p;
+  size_t ldh = w->ldh;
+  const double *H = w->H, *Rb = w->Rb, *ev = w->ev;
+  double *T = w->T;
+  for (int c = 0; c < k; c++)
+    for (int r = 0; r < k; r++)
+      T[(size_t)c * k + r] =
+          0.5 * (H[(size_t)c * ldh + (size_t)r] + H[(size_t)r * ldh + (size_t)c]);
+  if (sym_eig(k, T, w->ev) != 0)
+    return fe_fail(err, FMB_ERR_NUMERIC, "", "dsyev failed on the Lanczos projection");
+  *converged = k >= n_modes; /* enough Ritz values to judge */
+  for (int i = 0; i < n_modes && *converged; i++) {
+    int col = k - 1 - i; /* largest theta first */
+    const double *s = T + (size_t)col * k + cur;
+    double res2 = 0.0;
+    for (int j = 0; j < p; j++) { /* || R s_last || with R[j][c] = Rb[c*p+j] */
+      double rj = 0.0;
+      for (int c = j; c < p; c++)
+        rj += Rb[c * p + j] * s[c];
+      res2 += rj * rj;
+    }
+    if (!(sqrt(res2) <= tol * fabs(ev[col])))
+      *converged = 0;
+  }
+  return FMB_OK;
+}
+
+/* Ritz vectors y = V s / theta for the n_modes largest theta, into Y (nt x n_modes): lifted by
+ * x = A^-1 P^T S y they keep the M-norm of y */
+static void ritz_vectors(const lz_work *w, int k, int n_modes, double *Y) {
+  int nt = w->nt;
+  for (int i = 0; i < n_modes; i++) {
+    int col = k - 1 - i;
+    const double *s = w->T + (size_t)col * k;
+    double *y = Y + (size_t)i * nt;
+    memset(y, 0, sizeof(double) * (size_t)nt);
+    for (int j = 0; j < k; j++)
+      for (int r = 0; r < nt; r++)
+        y[r] += w->V[(size_t)j * nt + r] * s[j];
+    for (int r = 0; r < nt; r++) /* x = A^-1 P^T S y / theta has the M-norm of y */
+      y[r] /= w->ev[col];
+  }
+}
+
+/* Kp = X^T K X and Mp = X^T M X (m x m, column-major, symmetrized), KX = K X given */
+static void project_km(const fe_model *fm, int m, const double *X, const double *KX, double *Kp,
+                       double *Mp) {
+  int nd = fm->n_dof;
+  for (int i = 0; i < m; i++)
+    for (int j = 0; j < m; j++) {
+      double kij = 0.0, mij = 0.0;
+      const double *xi = X + (size_t)i * nd, *xj = X + (size_t)j * nd;
+      const double *kxj = KX + (size_t)j * nd;
+      for (int d = 0; d < nd; d++) {
+        kij += xi[d] * kxj[d];
+        mij += xi[d] * fm->mdiag[d] * xj[d];
+      }
+      Kp[j * m + i] = kij;
+      Mp[j * m + i] = mij;
+    }
+  for (int i = 0; i < m; i++) /* symmetrize */
+    for (int j = i + 1; j < m; j++) {
+      Kp[j * m + i] = Kp[i * m + j] = 0.5 * (Kp[j * m + i] + Kp[i * m + j]);
+      Mp[j * m + i] = Mp[i * m + j] = 0.5 * (Mp[j * m + i] + Mp[i * m + j]);
+    }
+}
+
+/* Kp G = Mp G diag(lambda), G^T Mp G = E (LAPACK dsygv); G overwrites Kp */
+static fmb_status solve_projected(int m, double *Kp, double *Mp, double *lambda, fmb_error *err) {
+  int itype = 1, lwork = -1, linfo = 0;
+  double wq;
+  dsygv_(&itype, "V", "U", &m, Kp, &m, Mp, &m, lambda, &wq, &lwork, &linfo);
+  lwork = (int)wq;
+  double *work = malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1));
+  if (!work)
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+  dsygv_(&itype, "V", "U", &m, Kp, &m, Mp, &m, lambda, work, &lwork, &linfo);
+  free(work);
+  if (linfo != 0)
+    return fe_fail(err, FMB_ERR_NUMERIC, "", "dsygv failed (info %d) on the Ritz vectors", linfo);
+  return FMB_OK;
+}
+
+/* Rayleigh-Ritz with K and M on the m lifted vectors X (n_dof x m): X <- X G with the
+ * eigenvectors G of the projected pencil, exact M-orthonormality; lambda their eigenvalues */
+static fmb_status km_rayleigh_ritz(fe_model *fm, int m, double *X, double *lambda, fmb_error *err) {
+  int nd = fm->n_dof;
+  double *KX = malloc(sizeof(double) * (size_t)nd * (size_t)m);
+  double *Kp = malloc(sizeof(double) * (size_t)m * (size_t)m);
+  double *Mp = malloc(sizeof(double) * (size_t)m * (size_t)m);
+  double *Xn = malloc(sizeof(double) * (size_t)nd * (size_t)m);
+  if (!KX || !Kp || !Mp || !Xn) {
+    free(KX), free(Kp), free(Mp), free(Xn);
+    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+  }
+  fmb_status st = fe_model_kmult(fm, m, X, KX, err);
+  if (st == FMB_OK) {
+    project_km(fm, m, X, KX, Kp, Mp);
+    st = solve_projected(m, Kp, Mp, lambda, err);
+  }
+  if (st == FMB_OK) {
+    memset(Xn, 0, sizeof(double) * (size_t)nd * (size_t)m);
+    for (int j = 0; j < m; j++)
+      for (int i = 0; i < m; i++) {
+        double g = Kp[j * m + i];
+        const double *xi = X + (size_t)i * nd;
+        double *xo = Xn + (size_t)j * nd;
+        for (int d = 0; d < nd; d++)
+          xo[d] += g * xi[d];
+      }
+    memcpy(X, Xn, sizeof(double) * (size_t)nd * (size_t)m);
+  }
+  free(KX), free(Kp), free(Mp), free(Xn);
+  return st;
+}
+
+/* Block Lanczos on C from a start block C W (W random): orthonormalize the newest block, store
+ * its coupling as H's subdiagonal block, test the Ritz pairs, else expand by W = C V_new
+ * orthogonalized against the basis (CGS2). *k: the basis size reached. */
+static fmb_status lanczos_iterate(lz_work *w, int n_modes, int kmax, double tol, int *k_out,
+                                  int *converged, fmb_error *err) {
+  int nt = w->nt, p = w->p;
+  size_t ldh = w->ldh;
+  double *V = w->V;
+  int k = 0; /* basis columns accepted */
+  int cur = 0;
+  fmb_status st = FMB_OK;
+  *converged = 0;
+  for (;;) {
+    orthonormalize_block(w, k);
+    if (k > 0) /* subdiagonal block of the previous block column */
+      for (int c = 0; c < p; c++)
+        for (int j = 0; j < p; j++)
+          w->H[(size_t)(cur + c) * ldh + (size_t)(k + j)] = w->Rb[c * p + j];
+    if (k > 0) {
+      if ((st = ritz_test(w, k, cur, n_modes, tol, converged, err)) != FMB_OK)
+        break;
+      if (*converged || k >= kmax || k + p > nt)
+        break;
+    }
+    /* accept the new block and expand: W = C V_new */
+    cur = k;
+    k += p;
+    double *Wn = V + (size_t)k * nt;
+    if ((st = apply_op(w, p, V + (size_t)cur * nt, Wn, NULL, err)) != FMB_OK)
+      break;
+    orth_against(nt, k, V, p, Wn, w->H, (int)ldh, cur);
+  }
+  *k_out = k;
+  return st;
+}
+
+/* basis cap: a multiple of the block size p, or every translational DOF */
+static int basis_cap(int n_modes, int p, int nt, int max_basis) {
+  int kmax = max_basis > n_modes + p ? max_basis : n_modes + p;
+  kmax += (p - kmax % p) % p;
+  if (kmax > nt)
+    kmax = nt;
+  return kmax;
+}
+
+/* The basis and its projection for w->nt, w->p, w->ldh; -1: out of memory (freed by the
+ * caller) */
+static int lz_alloc(lz_work *w) {
+  size_t nt = (size_t)w->nt, ldh = w->ldh, p = (size_t)w->p;
+  w->tdof = malloc(sizeof(int) * nt);
+  w->tsq = malloc(sizeof(double) * nt);
+  w->V = malloc(sizeof(double) * nt * ldh);
+  w->H = calloc(ldh * ldh, sizeof(double));
+  w->T = malloc(sizeof(double) * ldh * ldh);
+  w->ev = malloc(sizeof(double) * ldh);
+  w->Rb = calloc(p * p, sizeof(double));
+  return w->tdof && w->tsq && w->V && w->H && w->T && w->ev && w->Rb ? 0 : -1;
+}
+
 fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
                       unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
                       fmb_error *err) {
@@ -129,120 +375,29 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
   int nt = w.nt, p = block;
   if (p > nt)
     p = nt;
-  /* basis cap: a multiple of the block size, or every translational DOF */
-  int kmax = max_basis > n_modes + p ? max_basis : n_modes + p;
-  kmax += (p - kmax % p) % p;
-  if (kmax > nt)
-    kmax = nt;
+  int kmax = basis_cap(n_modes, p, nt, max_basis);
   fmb_status st = FMB_OK;
-  size_t ldh = (size_t)kmax + (size_t)p;
-  w.tdof = malloc(sizeof(int) * (size_t)nt);
-  w.tsq = malloc(sizeof(double) * (size_t)nt);
-  double *V = malloc(sizeof(double) * (size_t)nt * ldh);
-  double *H = calloc(ldh * ldh, sizeof(double));
-  double *T = malloc(sizeof(double) * ldh * ldh);
-  double *ev = malloc(sizeof(double) * ldh);
+  w.p = p;
+  w.ldh = (size_t)kmax + (size_t)p;
   double *Wb = malloc(sizeof(double) * (size_t)nt * (size_t)p);
   double *Yr = malloc(sizeof(double) * (size_t)nt * (size_t)n_modes);
-  double *Rb = calloc((size_t)p * (size_t)p, sizeof(double));
-  if (!w.tdof || !w.tsq || !V || !H || !T || !ev || !Wb || !Yr || !Rb) {
+  int k = 0, converged = 0;
+  if (lz_alloc(&w) != 0 || !Wb || !Yr) {
     st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for a Lanczos basis of %d x %d", nt, kmax);
     goto done;
   }
-  for (int d = 0, i = 0; d < nd; d++)
-    if (fm->mdiag[d] > 0.0) {
-      w.tdof[i] = d;
-      w.tsq[i] = sqrt(fm->mdiag[d]);
-      i++;
-    }
-  unsigned long long rs = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)seed;
-  if (rs == 0)
-    rs = 1;
+  select_translational(&w);
+  w.rs = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)seed;
+  if (w.rs == 0)
+    w.rs = 1;
 
   /* start block: C applied to a random block, so it already favours the wanted modes */
   for (size_t i = 0; i < (size_t)nt * (size_t)p; i++)
-    Wb[i] = rng_uniform(&rs);
-  if ((st = apply_op(&w, p, Wb, V, NULL, err)) != FMB_OK)
+    Wb[i] = rng_uniform(&w.rs);
+  if ((st = apply_op(&w, p, Wb, w.V, NULL, err)) != FMB_OK)
     goto done;
-  int k = 0; /* basis columns accepted */
-  int converged = 0, cur = 0;
-  for (;;) {
-    /* orthonormalize the newest block (in V[:, k:k+p]; for k = 0 the start block) */
-    double *Vn = V + (size_t)k * nt;
-    memset(Rb, 0, sizeof(double) * (size_t)p * (size_t)p);
-    for (int c = 0; c < p; c++) {
-      double *vc = Vn + (size_t)c * nt;
-      double before = sqrt(dot(nt, vc, vc));
-      for (int pass = 0; pass < 2; pass++)
-        for (int j = 0; j < c; j++) {
-          double h = dot(nt, Vn + (size_t)j * nt, vc);
-          Rb[c * p + j] += h;
-          for (int i = 0; i < nt; i++)
-            vc[i] -= h * Vn[(size_t)j * nt + i];
-        }
-      double nrm = sqrt(dot(nt, vc, vc));
-      if (nrm > 1e-10 * before && nrm > 0.0) {
-        Rb[c * p + c] = nrm;
-      } else if (k + c < nt) {
-        /* deflation: the block Krylov space lost a direction; continue with a fresh random
-         * direction (its coupling coefficient is 0) */
-        for (int i = 0; i < nt; i++)
-          vc[i] = rng_uniform(&rs);
-        for (int pass = 0; pass < 2; pass++) {
-          orth_against(nt, k, V, 1, vc, NULL, 0, 0);
-          for (int j = 0; j < c; j++) {
-            double h = dot(nt, Vn + (size_t)j * nt, vc);
-            for (int i = 0; i < nt; i++)
-              vc[i] -= h * Vn[(size_t)j * nt + i];
-          }
-        }
-        nrm = sqrt(dot(nt, vc, vc));
-        Rb[c * p + c] = 0.0;
-      }
-      if (nrm > 0.0)
-        for (int i = 0; i < nt; i++)
-          vc[i] /= nrm;
-    }
-    if (k > 0) /* subdiagonal block of the previous block column */
-      for (int c = 0; c < p; c++)
-        for (int j = 0; j < p; j++)
-          H[(size_t)(cur + c) * ldh + (size_t)(k + j)] = Rb[c * p + j];
-    /* the residual norms of the Ritz pairs use Rb, the coupling to the block just built */
-    if (k > 0) {
-      /* Rayleigh-Ritz on the k-column basis */
-      for (int c = 0; c < k; c++)
-        for (int r = 0; r < k; r++)
-          T[(size_t)c * k + r] =
-              0.5 * (H[(size_t)c * ldh + (size_t)r] + H[(size_t)r * ldh + (size_t)c]);
-      if (sym_eig(k, T, ev) != 0) {
-        st = fe_fail(err, FMB_ERR_NUMERIC, "", "dsyev failed on the Lanczos projection");
-        goto done;
-      }
-      converged = k >= n_modes; /* enough Ritz values to judge */
-      for (int i = 0; i < n_modes && converged; i++) {
-        int col = k - 1 - i; /* largest theta first */
-        const double *s = T + (size_t)col * k + cur;
-        double res2 = 0.0;
-        for (int j = 0; j < p; j++) { /* || R s_last || with R[j][c] = Rb[c*p+j] */
-          double rj = 0.0;
-          for (int c = j; c < p; c++)
-            rj += Rb[c * p + j] * s[c];
-          res2 += rj * rj;
-        }
-        if (!(sqrt(res2) <= tol * fabs(ev[col])))
-          converged = 0;
-      }
-      if (converged || k >= kmax || k + p > nt)
-        break;
-    }
-    /* accept the new block and expand: W = C V_new */
-    cur = k;
-    k += p;
-    double *Wn = V + (size_t)k * nt;
-    if ((st = apply_op(&w, p, V + (size_t)cur * nt, Wn, NULL, err)) != FMB_OK)
-      goto done;
-    orth_against(nt, k, V, p, Wn, H, (int)ldh, cur);
-  }
+  if ((st = lanczos_iterate(&w, n_modes, kmax, tol, &k, &converged, err)) != FMB_OK)
+    goto done;
   if (k < n_modes) {
     st = fe_fail(err, FMB_ERR_INPUT, "modes",
                  "%d modes need a Lanczos basis of at least that size; the mesh gives %d "
@@ -257,85 +412,18 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
                  tol, k);
     goto done;
   }
-  /* Ritz vectors y = V s for the n_modes largest theta, lifted to all DOFs */
-  for (int i = 0; i < n_modes; i++) {
-    int col = k - 1 - i;
-    const double *s = T + (size_t)col * k;
-    double *y = Yr + (size_t)i * nt;
-    memset(y, 0, sizeof(double) * (size_t)nt);
-    for (int j = 0; j < k; j++)
-      for (int r = 0; r < nt; r++)
-        y[r] += V[(size_t)j * nt + r] * s[j];
-    for (int r = 0; r < nt; r++) /* x = A^-1 P^T S y / theta has the M-norm of y */
-      y[r] /= ev[col];
-  }
+  /* Ritz vectors lifted to all DOFs, then Rayleigh-Ritz with K and M on them */
+  ritz_vectors(&w, k, n_modes, Yr);
   if ((st = apply_op(&w, n_modes, Yr, NULL, X, err)) != FMB_OK)
     goto done;
-  /* Rayleigh-Ritz with K and M on the lifted vectors: exact M-orthonormality */
-  {
-    int m = n_modes;
-    double *KX = malloc(sizeof(double) * (size_t)nd * (size_t)m);
-    double *Kp = malloc(sizeof(double) * (size_t)m * (size_t)m);
-    double *Mp = malloc(sizeof(double) * (size_t)m * (size_t)m);
-    double *Xn = malloc(sizeof(double) * (size_t)nd * (size_t)m);
-    if (!KX || !Kp || !Mp || !Xn) {
-      free(KX), free(Kp), free(Mp), free(Xn);
-      st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
-      goto done;
-    }
-    st = fe_model_kmult(fm, m, X, KX, err);
-    for (int i = 0; i < m && st == FMB_OK; i++)
-      for (int j = 0; j < m; j++) {
-        double kij = 0.0, mij = 0.0;
-        const double *xi = X + (size_t)i * nd, *xj = X + (size_t)j * nd;
-        const double *kxj = KX + (size_t)j * nd;
-        for (int d = 0; d < nd; d++) {
-          kij += xi[d] * kxj[d];
-          mij += xi[d] * fm->mdiag[d] * xj[d];
-        }
-        Kp[j * m + i] = kij;
-        Mp[j * m + i] = mij;
-      }
-    for (int i = 0; i < m && st == FMB_OK; i++) /* symmetrize */
-      for (int j = i + 1; j < m; j++) {
-        Kp[j * m + i] = Kp[i * m + j] = 0.5 * (Kp[j * m + i] + Kp[i * m + j]);
-        Mp[j * m + i] = Mp[i * m + j] = 0.5 * (Mp[j * m + i] + Mp[i * m + j]);
-      }
-    if (st == FMB_OK) {
-      int itype = 1, lwork = -1, linfo = 0;
-      double wq;
-      dsygv_(&itype, "V", "U", &m, Kp, &m, Mp, &m, lambda, &wq, &lwork, &linfo);
-      lwork = (int)wq;
-      double *work = malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1));
-      if (!work) {
-        st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
-      } else {
-        dsygv_(&itype, "V", "U", &m, Kp, &m, Mp, &m, lambda, work, &lwork, &linfo);
-        free(work);
-        if (linfo != 0)
-          st = fe_fail(err, FMB_ERR_NUMERIC, "", "dsygv failed (info %d) on the Ritz vectors",
-                       linfo);
-      }
-    }
-    if (st == FMB_OK) {
-      memset(Xn, 0, sizeof(double) * (size_t)nd * (size_t)m);
-      for (int j = 0; j < m; j++)
-        for (int i = 0; i < m; i++) {
-          double g = Kp[j * m + i];
-          const double *xi = X + (size_t)i * nd;
-          double *xo = Xn + (size_t)j * nd;
-          for (int d = 0; d < nd; d++)
-            xo[d] += g * xi[d];
-        }
-      memcpy(X, Xn, sizeof(double) * (size_t)nd * (size_t)m);
-    }
-    free(KX), free(Kp), free(Mp), free(Xn);
-  }
+  if ((st = km_rayleigh_ritz(fm, n_modes, X, lambda, err)) != FMB_OK)
+    goto done;
   if (info) {
     info->basis_size = k;
     info->n_solves = w.n_solves;
   }
 done:
-  free(w.tdof), free(w.tsq), free(V), free(H), free(T), free(ev), free(Wb), free(Yr), free(Rb);
+  free(w.tdof), free(w.tsq), free(w.V), free(w.H), free(w.T), free(w.ev), free(Wb), free(Yr),
+      free(w.Rb);
   return st;
 }

@@ -223,52 +223,42 @@ static void separate_families(const fe_model *fm, int m, double *X) {
   }
 }
 
-fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fmb_fe_modes **out,
-                        fmb_error *err) {
-  *out = NULL;
-  fmb_fe_options o;
-  if (opt)
-    o = *opt;
-  else
-    fmb_fe_options_default(&o);
-  fmb_status st = fmb_fe_plate_check(plate, err);
-  if (st != FMB_OK)
-    return st;
-  if (o.n_modes < 1)
-    return fe_fail(err, FMB_ERR_INPUT, "modes", "at least 1 mode, got %d", o.n_modes);
-  if (!(o.tol > 0.0 && o.tol < 1e-2))
-    return fe_fail(err, FMB_ERR_INPUT, "tol", "must be in (0, 0.01), got %g", o.tol);
-  if (o.block_size < 0 || o.max_basis < 0)
+/* The solver's settings checked, and those left to their defaults chosen: the block size
+ * (6 free, 4 otherwise), the basis cap and the shift (auto_shift) */
+static fmb_status solver_settings(const fmb_fe_plate *plate, const fmb_fe_options *o, int *block,
+                                  int *max_basis, double *sigma, fmb_error *err) {
+  if (o->n_modes < 1)
+    return fe_fail(err, FMB_ERR_INPUT, "modes", "at least 1 mode, got %d", o->n_modes);
+  if (!(o->tol > 0.0 && o->tol < 1e-2))
+    return fe_fail(err, FMB_ERR_INPUT, "tol", "must be in (0, 0.01), got %g", o->tol);
+  if (o->block_size < 0 || o->max_basis < 0)
     return fe_fail(err, FMB_ERR_INPUT, "block_size", "block size and basis cap must be >= 0");
-  int block = o.block_size ? o.block_size : plate->bc == FMB_FE_BC_FREE ? 6 : 4;
-  int max_basis = o.max_basis ? o.max_basis
-                              : (12 * o.n_modes > o.n_modes + 80 ? 12 * o.n_modes : o.n_modes + 80);
-  double sigma = isnan(o.shift) ? auto_shift(plate) : o.shift;
-  if (!isfinite(sigma))
+  *block = o->block_size ? o->block_size : plate->bc == FMB_FE_BC_FREE ? 6 : 4;
+  *max_basis = o->max_basis
+                   ? o->max_basis
+                   : (12 * o->n_modes > o->n_modes + 80 ? 12 * o->n_modes : o->n_modes + 80);
+  *sigma = isnan(o->shift) ? auto_shift(plate) : o->shift;
+  if (!isfinite(*sigma))
     return fe_fail(err, FMB_ERR_INPUT, "shift", "must be finite");
-  if (plate->bc == FMB_FE_BC_FREE && !(sigma < 0.0))
+  if (plate->bc == FMB_FE_BC_FREE && !(*sigma < 0.0))
     return fe_fail(err, FMB_ERR_INPUT, "shift",
                    "a free plate has rigid-body modes at zero: the shift must be < 0, got %g",
-                   sigma);
+                   *sigma);
+  return FMB_OK;
+}
 
-  fe_model fm;
-  st = fe_model_build(&fm, plate, sigma, err);
-  if (st != FMB_OK)
-    return st;
-  int m = o.n_modes, nd = fm.n_dof, nn = fm.n_nodes;
+/* The result's arrays for m modes, and the mesh copied from the FE model. NULL: out of
+ * memory. */
+static fmb_fe_modes *modes_alloc(const fe_model *fm, int m, double sigma) {
+  int nn = fm->n_nodes;
   fmb_fe_modes *r = calloc(1, sizeof *r);
-  double *X = malloc(sizeof(double) * (size_t)nd * (size_t)m);
-  double *KX = malloc(sizeof(double) * (size_t)nd * (size_t)m);
-  double *AKX = malloc(sizeof(double) * (size_t)nd);
-  if (!r || !X || !KX || !AKX) {
-    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
-    goto fail;
-  }
-  r->nx = plate->nx;
-  r->nz = plate->nz;
+  if (!r)
+    return NULL;
+  r->nx = fm->plate.nx;
+  r->nz = fm->plate.nz;
   r->n_nodes = nn;
   r->n_modes = m;
-  r->n_dof = nd;
+  r->n_dof = fm->n_dof;
   r->shift = sigma;
   r->node_pos = malloc(sizeof(double) * 3 * (size_t)nn);
   r->node_mass = malloc(sizeof(double) * (size_t)nn);
@@ -283,69 +273,122 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fm
   r->antisym_share = malloc(sizeof(double) * (size_t)m);
   if (!r->node_pos || !r->node_mass || !r->node_fixed || !r->shape || !r->omega2 || !r->freq_hz ||
       !r->residual || !r->residual_floor || !r->type || !r->inplane_share || !r->antisym_share) {
-    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
-    goto fail;
+    fmb_fe_modes_free(r);
+    return NULL;
   }
-  memcpy(r->node_pos, fm.node_pos, sizeof(double) * 3 * (size_t)nn);
-  memcpy(r->node_mass, fm.node_mass, sizeof(double) * (size_t)nn);
-  memcpy(r->node_fixed, fm.fixed, (size_t)nn);
-  r->factor_nnz = fm.cc.lnz;
+  memcpy(r->node_pos, fm->node_pos, sizeof(double) * 3 * (size_t)nn);
+  memcpy(r->node_mass, fm->node_mass, sizeof(double) * (size_t)nn);
+  memcpy(r->node_fixed, fm->fixed, (size_t)nn);
+  r->factor_nnz = fm->cc.lnz;
+  return r;
+}
 
+/* Mode i's residual ||K x - lambda M x|| / max(||K x||, |sigma| ||M x||) and its rounding floor
+ * DBL_EPSILON || |K| |x| || over the same denominator; returns |x| . |K| |x| (the scale of the
+ * rounding in x^T K x). AKX: scratch of n_dof. */
+static double mode_residual(const fe_model *fm, fmb_fe_modes *r, int i, const double *x,
+                            const double *kx, double *AKX) {
+  int nd = fm->n_dof;
+  double rr = 0.0, kk = 0.0, mm = 0.0;
+  for (int d = 0; d < nd; d++) {
+    double mx = fm->mdiag[d] * x[d];
+    double rd = kx[d] - r->omega2[i] * mx;
+    rr += rd * rd;
+    kk += kx[d] * kx[d];
+    mm += mx * mx;
+  }
+  double den = fmax(sqrt(kk), fabs(fm->sigma) * sqrt(mm));
+  r->residual[i] = den > 0.0 ? sqrt(rr) / den : sqrt(rr);
+  fe_model_abs_kmult(fm, x, AKX);
+  double aa = 0.0, q = 0.0;
+  for (int d = 0; d < nd; d++) {
+    aa += AKX[d] * AKX[d];
+    q += fabs(x[d]) * AKX[d];
+  }
+  r->residual_floor[i] = DBL_EPSILON * (den > 0.0 ? sqrt(aa) / den : sqrt(aa));
+  return q;
+}
+
+/* Mode i's shape on every node (constrained DOFs 0) with its deterministic sign, its type and
+ * frequency; q: the rounding scale from mode_residual */
+static void finish_mode(const fe_model *fm, const fmb_fe_plate *plate, fmb_fe_modes *r, int i,
+                        const double *x, double q) {
+  int nn = fm->n_nodes;
+  double *sh = r->shape + (size_t)i * nn * FE_NDOF;
+  for (int n = 0; n < nn; n++)
+    for (int k = 0; k < FE_NDOF; k++) {
+      int d = fm->dof[n * FE_NDOF + k];
+      sh[n * FE_NDOF + k] = d >= 0 ? x[d] : 0.0;
+    }
+  fix_sign(nn, sh);
+  classify(plate, r->node_mass, sh, r->omega2[i], fm->sigma, DBL_EPSILON * q, &r->type[i],
+           &r->inplane_share[i], &r->antisym_share[i]);
+  /* a rigid-body mode has no stiffness: its frequency is 0, omega2 keeps the rounding */
+  r->freq_hz[i] = r->type[i] == FMB_FE_MODE_RIGID ? 0.0 : sqrt(r->omega2[i]) / (2.0 * FE_PI);
+}
+
+/* The lowest m modes of the built model fm into r: block Lanczos, the separation of mode
+ * families, then every mode's residual, shape, type and frequency */
+static fmb_status solve_modes(fe_model *fm, const fmb_fe_plate *plate, const fmb_fe_options *o,
+                              int block, int max_basis, fmb_fe_modes *r, fmb_error *err) {
+  int m = r->n_modes, nd = fm->n_dof;
+  double *X = malloc(sizeof(double) * (size_t)nd * (size_t)m);
+  double *KX = malloc(sizeof(double) * (size_t)nd * (size_t)m);
+  double *AKX = malloc(sizeof(double) * (size_t)nd);
+  fmb_status st = FMB_OK;
   fe_lanczos_info info = {0, 0};
-  st = fe_lanczos(&fm, m, block, max_basis, o.tol, o.seed, r->omega2, X, &info, err);
-  if (st != FMB_OK)
-    goto fail;
-  r->basis_size = info.basis_size;
-  r->n_solves = info.n_solves;
-  separate_families(&fm, m, X);
-
-  /* residuals ||K x - lambda M x|| / max(||K x||, |sigma| ||M x||) */
-  if ((st = fe_model_kmult(&fm, m, X, KX, err)) != FMB_OK)
-    goto fail;
-  for (int i = 0; i < m; i++) {
+  if (!X || !KX || !AKX)
+    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+  if (st == FMB_OK)
+    st = fe_lanczos(fm, m, block, max_basis, o->tol, o->seed, r->omega2, X, &info, err);
+  if (st == FMB_OK) {
+    r->basis_size = info.basis_size;
+    r->n_solves = info.n_solves;
+    separate_families(fm, m, X);
+    st = fe_model_kmult(fm, m, X, KX, err);
+  }
+  for (int i = 0; i < m && st == FMB_OK; i++) {
     const double *x = X + (size_t)i * nd, *kx = KX + (size_t)i * nd;
-    double rr = 0.0, kk = 0.0, mm = 0.0;
-    for (int d = 0; d < nd; d++) {
-      double mx = fm.mdiag[d] * x[d];
-      double rd = kx[d] - r->omega2[i] * mx;
-      rr += rd * rd;
-      kk += kx[d] * kx[d];
-      mm += mx * mx;
-    }
-    double den = fmax(sqrt(kk), fabs(sigma) * sqrt(mm));
-    r->residual[i] = den > 0.0 ? sqrt(rr) / den : sqrt(rr);
-    fe_model_abs_kmult(&fm, x, AKX);
-    double aa = 0.0, q = 0.0;
-    for (int d = 0; d < nd; d++) {
-      aa += AKX[d] * AKX[d];
-      q += fabs(x[d]) * AKX[d];
-    }
-    r->residual_floor[i] = DBL_EPSILON * (den > 0.0 ? sqrt(aa) / den : sqrt(aa));
-    double *sh = r->shape + (size_t)i * nn * FE_NDOF;
-    for (int n = 0; n < nn; n++)
-      for (int k = 0; k < FE_NDOF; k++) {
-        int d = fm.dof[n * FE_NDOF + k];
-        sh[n * FE_NDOF + k] = d >= 0 ? x[d] : 0.0;
-      }
-    fix_sign(nn, sh);
-    classify(plate, r->node_mass, sh, r->omega2[i], sigma, DBL_EPSILON * q, &r->type[i],
-             &r->inplane_share[i], &r->antisym_share[i]);
-    /* a rigid-body mode has no stiffness: its frequency is 0, omega2 keeps the rounding */
-    r->freq_hz[i] = r->type[i] == FMB_FE_MODE_RIGID ? 0.0 : sqrt(r->omega2[i]) / (2.0 * FE_PI);
+    double q = mode_residual(fm, r, i, x, kx, AKX);
+    finish_mode(fm, plate, r, i, x, q);
   }
   free(X);
   free(KX);
   free(AKX);
+  return st;
+}
+
+fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fmb_fe_modes **out,
+                        fmb_error *err) {
+  *out = NULL;
+  fmb_fe_options o;
+  if (opt)
+    o = *opt;
+  else
+    fmb_fe_options_default(&o);
+  fmb_status st = fmb_fe_plate_check(plate, err);
+  if (st != FMB_OK)
+    return st;
+  int block = 0, max_basis = 0;
+  double sigma = 0.0;
+  if ((st = solver_settings(plate, &o, &block, &max_basis, &sigma, err)) != FMB_OK)
+    return st;
+  fe_model fm;
+  st = fe_model_build(&fm, plate, sigma, err);
+  if (st != FMB_OK)
+    return st;
+  fmb_fe_modes *r = modes_alloc(&fm, o.n_modes, sigma);
+  if (!r)
+    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+  else
+    st = solve_modes(&fm, plate, &o, block, max_basis, r, err);
   fe_model_free(&fm);
+  if (st != FMB_OK) {
+    fmb_fe_modes_free(r);
+    return st;
+  }
   *out = r;
   return FMB_OK;
-fail:
-  free(X);
-  free(KX);
-  free(AKX);
-  fmb_fe_modes_free(r);
-  fe_model_free(&fm);
-  return st;
 }
 
 int fmb_fe_find_node(const fmb_fe_modes *r, const double p[3], double tol) {
