@@ -3,27 +3,13 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "flexmb/compare.h"
 #include "io/csv.h"
-
-static fmb_status fail(fmb_error *err, fmb_status st, const char *file, long line,
-                       const char *where, const char *fmt, ...) {
-  fmb_error_clear(err);
-  err->status = st;
-  snprintf(err->file, sizeof err->file, "%s", file ? file : "");
-  err->line = (int)line;
-  snprintf(err->where, sizeof err->where, "%s", where ? where : "");
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-  va_end(ap);
-  return st;
-}
+#include "util/errors.h"
 
 /* ---------------------------------------------------------------------------------------
  * CSV traces
@@ -103,132 +89,142 @@ static int skip_line(const char *s) {
   return *s == '\0' || *s == '#';
 }
 
-fmb_trace *fmb_trace_load(const char *path, fmb_error *err) {
-  fmb_error local;
-  if (!err)
-    err = &local;
-  fmb_error_clear(err);
-  if (!path || strlen(path) >= FMB_PATH_MAX) {
-    fail(err, FMB_ERR_INPUT, "", 0, "", "no CSV file given, or its path is too long");
-    return NULL;
-  }
-  size_t len = 0;
-  char *buf = read_all(path, &len);
-  if (!buf) {
-    fail(err, FMB_ERR_INPUT, path, 0, "", "cannot read CSV file: %s", strerror(errno));
-    return NULL;
-  }
-  fmb_trace *tr = calloc(1, sizeof *tr);
-  if (!tr) {
-    free(buf);
-    fail(err, FMB_ERR_NOMEM, path, 0, "", "out of memory");
-    return NULL;
-  }
-  snprintf(tr->path, sizeof tr->path, "%s", path);
-  tr->tcol = -1;
-  char *cur = buf, *s;
-  long line = 0;
-  /* header */
-  while ((s = next_line(&cur)) && (++line, skip_line(s)))
-    ;
-  if (!s) {
-    fail(err, FMB_ERR_INPUT, path, line, "", "empty CSV file: no header row");
-    goto bad;
-  }
+/* The header row s (line): the column names, unique and not empty, and the time column
+ * ('t' or 'time') */
+static fmb_status read_header(fmb_trace *tr, char *s, long line, fmb_error *err) {
+  const char *path = tr->path;
   tr->ncols = count_fields(s);
   tr->names = calloc((size_t)tr->ncols, sizeof *tr->names);
-  if (!tr->names) {
-    fail(err, FMB_ERR_NOMEM, path, line, "", "out of memory");
-    goto bad;
-  }
+  if (!tr->names)
+    return fmb_errorf(err, FMB_ERR_NOMEM, path, line, "", "out of memory");
   for (int c = 0; c < tr->ncols; c++) {
     char *e = strchr(s, ',');
     if (e)
       *e = '\0';
     char *nm = fmb_csv_trim(s);
-    if (!*nm || strlen(nm) >= FMB_NAME_MAX) {
-      fail(err, FMB_ERR_INPUT, path, line, "header",
-           "column %d of the header has an empty or too long name", c + 1);
-      goto bad;
-    }
+    if (!*nm || strlen(nm) >= FMB_NAME_MAX)
+      return fmb_errorf(err, FMB_ERR_INPUT, path, line, "header",
+                        "column %d of the header has an empty or too long name", c + 1);
     for (int k = 0; k < c; k++)
-      if (!strcmp(tr->names[k], nm)) {
-        fail(err, FMB_ERR_INPUT, path, line, "header", "column '%s' appears twice", nm);
-        goto bad;
-      }
+      if (!strcmp(tr->names[k], nm))
+        return fmb_errorf(err, FMB_ERR_INPUT, path, line, "header", "column '%s' appears twice",
+                          nm);
     snprintf(tr->names[c], FMB_NAME_MAX, "%s", nm);
     s = e ? e + 1 : s + strlen(s);
   }
   tr->tcol = fmb_trace_find(tr, "t");
   if (tr->tcol < 0)
     tr->tcol = fmb_trace_find(tr, "time");
-  if (tr->tcol < 0) {
-    fail(err, FMB_ERR_INPUT, path, line, "header", "no time column ('t' or 'time') in the header");
-    goto bad;
+  if (tr->tcol < 0)
+    return fmb_errorf(err, FMB_ERR_INPUT, path, line, "header",
+                      "no time column ('t' or 'time') in the header");
+  return FMB_OK;
+}
+
+/* Room for row tr->nrows: the row storage doubled when full (*cap rows) */
+static fmb_status reserve_row(fmb_trace *tr, long *cap, long line, fmb_error *err) {
+  if (tr->nrows < *cap)
+    return FMB_OK;
+  *cap *= 2;
+  double *nv = realloc(tr->v, sizeof(double) * (size_t)*cap * (size_t)tr->ncols);
+  if (nv)
+    tr->v = nv;
+  long *nl = realloc(tr->line, sizeof(long) * (size_t)*cap);
+  if (nl)
+    tr->line = nl;
+  if (!nv || !nl)
+    return fmb_errorf(err, FMB_ERR_NOMEM, tr->path, line, "", "out of memory");
+  return FMB_OK;
+}
+
+/* Data row s (line) appended: as many numbers as the header has names, its time finite and
+ * greater than the previous row's */
+static fmb_status read_row(fmb_trace *tr, char *s, long line, long *cap, fmb_error *err) {
+  const char *path = tr->path;
+  int nf = count_fields(s);
+  if (nf != tr->ncols)
+    return fmb_errorf(err, FMB_ERR_INPUT, path, line, "",
+                      "expected %d fields as in the header, got %d", tr->ncols, nf);
+  fmb_status st = reserve_row(tr, cap, line, err);
+  if (st != FMB_OK)
+    return st;
+  double *row = tr->v + tr->nrows * tr->ncols;
+  for (int c = 0; c < tr->ncols; c++) {
+    char *e = strchr(s, ',');
+    if (e)
+      *e = '\0';
+    char *f = fmb_csv_trim(s), *end;
+    errno = 0;
+    row[c] = strtod(f, &end);
+    if (!*f || *end)
+      return fmb_errorf(err, FMB_ERR_INPUT, path, line, tr->names[c], "'%.40s' is not a number", f);
+    s = e ? e + 1 : s + strlen(s);
   }
-  /* rows */
+  double t = row[tr->tcol];
+  if (!isfinite(t) || (tr->nrows > 0 && !(t > tr->v[(tr->nrows - 1) * tr->ncols + tr->tcol])))
+    return fmb_errorf(err, FMB_ERR_INPUT, path, line, tr->names[tr->tcol],
+                      "time %.17g is not finite or not greater than the previous row's", t);
+  tr->line[tr->nrows++] = line;
+  return FMB_OK;
+}
+
+/* The header (after blank and comment lines), then every data row of the text in buf */
+static fmb_status read_trace(fmb_trace *tr, char *buf, fmb_error *err) {
+  const char *path = tr->path;
+  char *cur = buf, *s;
+  long line = 0;
+  while ((s = next_line(&cur)) && (++line, skip_line(s)))
+    ;
+  if (!s)
+    return fmb_errorf(err, FMB_ERR_INPUT, path, line, "", "empty CSV file: no header row");
+  fmb_status st = read_header(tr, s, line, err);
+  if (st != FMB_OK)
+    return st;
   long cap = 1024;
   tr->v = malloc(sizeof(double) * (size_t)cap * (size_t)tr->ncols);
   tr->line = malloc(sizeof(long) * (size_t)cap);
-  if (!tr->v || !tr->line) {
-    fail(err, FMB_ERR_NOMEM, path, line, "", "out of memory");
-    goto bad;
-  }
+  if (!tr->v || !tr->line)
+    return fmb_errorf(err, FMB_ERR_NOMEM, path, line, "", "out of memory");
   while ((s = next_line(&cur))) {
     line++;
-    if (skip_line(s))
-      continue;
-    int nf = count_fields(s);
-    if (nf != tr->ncols) {
-      fail(err, FMB_ERR_INPUT, path, line, "", "expected %d fields as in the header, got %d",
-           tr->ncols, nf);
-      goto bad;
-    }
-    if (tr->nrows == cap) {
-      cap *= 2;
-      double *nv = realloc(tr->v, sizeof(double) * (size_t)cap * (size_t)tr->ncols);
-      if (nv)
-        tr->v = nv;
-      long *nl = realloc(tr->line, sizeof(long) * (size_t)cap);
-      if (nl)
-        tr->line = nl;
-      if (!nv || !nl) {
-        fail(err, FMB_ERR_NOMEM, path, line, "", "out of memory");
-        goto bad;
-      }
-    }
-    double *row = tr->v + tr->nrows * tr->ncols;
-    for (int c = 0; c < tr->ncols; c++) {
-      char *e = strchr(s, ',');
-      if (e)
-        *e = '\0';
-      char *f = fmb_csv_trim(s), *end;
-      errno = 0;
-      row[c] = strtod(f, &end);
-      if (!*f || *end) {
-        fail(err, FMB_ERR_INPUT, path, line, tr->names[c], "'%.40s' is not a number", f);
-        goto bad;
-      }
-      s = e ? e + 1 : s + strlen(s);
-    }
-    double t = row[tr->tcol];
-    if (!isfinite(t) || (tr->nrows > 0 && !(t > tr->v[(tr->nrows - 1) * tr->ncols + tr->tcol]))) {
-      fail(err, FMB_ERR_INPUT, path, line, tr->names[tr->tcol],
-           "time %.17g is not finite or not greater than the previous row's", t);
-      goto bad;
-    }
-    tr->line[tr->nrows++] = line;
+    if (!skip_line(s) && (st = read_row(tr, s, line, &cap, err)) != FMB_OK)
+      return st;
   }
-  if (tr->nrows == 0) {
-    fail(err, FMB_ERR_INPUT, path, line, "", "no data rows after the header");
-    goto bad;
+  if (tr->nrows == 0)
+    return fmb_errorf(err, FMB_ERR_INPUT, path, line, "", "no data rows after the header");
+  return FMB_OK;
+}
+
+fmb_trace *fmb_trace_load(const char *path, fmb_error *err) {
+  fmb_error local;
+  if (!err)
+    err = &local;
+  fmb_error_clear(err);
+  if (!path || strlen(path) >= FMB_PATH_MAX) {
+    fmb_errorf(err, FMB_ERR_INPUT, "", 0, "", "no CSV file given, or its path is too long");
+    return NULL;
   }
+  size_t len = 0;
+  char *buf = read_all(path, &len);
+  if (!buf) {
+    fmb_errorf(err, FMB_ERR_INPUT, path, 0, "", "cannot read CSV file: %s", strerror(errno));
+    return NULL;
+  }
+  fmb_trace *tr = calloc(1, sizeof *tr);
+  if (!tr) {
+    free(buf);
+    fmb_errorf(err, FMB_ERR_NOMEM, path, 0, "", "out of memory");
+    return NULL;
+  }
+  snprintf(tr->path, sizeof tr->path, "%s", path);
+  tr->tcol = -1;
+  fmb_status st = read_trace(tr, buf, err);
   free(buf);
+  if (st != FMB_OK) {
+    fmb_trace_free(tr);
+    return NULL;
+  }
   return tr;
-bad:
-  free(buf);
-  fmb_trace_free(tr);
-  return NULL;
 }
 
 /* ---------------------------------------------------------------------------------------
@@ -311,38 +307,24 @@ static void find_tol(const fmb_compare_options *opt, const char *name, double *a
     }
 }
 
-fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
-                              const fmb_compare_options *opt_in, fmb_compare_result *res,
-                              fmb_error *err) {
-  fmb_error local;
-  if (!err)
-    err = &local;
-  fmb_error_clear(err);
-  memset(res, 0, sizeof *res);
-  fmb_compare_options defopt;
-  fmb_compare_options_default(&defopt);
-  const fmb_compare_options *opt = opt_in ? opt_in : &defopt;
+/* t outside the compared interval [lo, hi] (its ends within same_time) */
+static int outside(double t, double lo, double hi) {
+  return (t < lo && !same_time(t, lo)) || (t > hi && !same_time(t, hi));
+}
 
-  /* columns: as given, or every common one except time */
-  int maxc = opt->columns ? opt->n_columns : a->ncols;
-  res->columns = calloc((size_t)(maxc > 0 ? maxc : 1), sizeof *res->columns);
-  int *ca = calloc((size_t)(maxc > 0 ? maxc : 1), sizeof(int));
-  int *cb = calloc((size_t)(maxc > 0 ? maxc : 1), sizeof(int));
-  fmb_status st = FMB_OK;
-  if (!res->columns || !ca || !cb) {
-    st = fail(err, FMB_ERR_NOMEM, "", 0, "", "out of memory");
-    goto done;
-  }
+/* The compared columns, A's index ca and B's cb of each, into res: those named in opt, or every
+ * column the traces share except time (counting those only one has) */
+static fmb_status select_columns(const fmb_trace *a, const fmb_trace *b,
+                                 const fmb_compare_options *opt, fmb_compare_result *res, int *ca,
+                                 int *cb, fmb_error *err) {
   int nc = 0;
   if (opt->columns) {
     for (int k = 0; k < opt->n_columns; k++) {
       const char *nm = opt->columns[k];
       int ia = fmb_trace_find(a, nm), ib = fmb_trace_find(b, nm);
-      if (ia < 0 || ib < 0) {
-        st = fail(err, FMB_ERR_INPUT, ia < 0 ? a->path : b->path, 0, nm,
-                  "no column '%s' in this file", nm);
-        goto done;
-      }
+      if (ia < 0 || ib < 0)
+        return fmb_errorf(err, FMB_ERR_INPUT, ia < 0 ? a->path : b->path, 0, nm,
+                          "no column '%s' in this file", nm);
       ca[nc] = ia, cb[nc] = ib;
       snprintf(res->columns[nc++].name, FMB_NAME_MAX, "%s", nm);
     }
@@ -363,71 +345,70 @@ fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
         res->n_only_b++;
   }
   res->n_columns = nc;
-  if (nc == 0) {
-    st = fail(err, FMB_ERR_INPUT, a->path, 0, "columns",
-              "no column to compare: '%s' and '%s' have no column in common besides time", a->path,
-              b->path);
-    goto done;
-  }
+  if (nc == 0)
+    return fmb_errorf(err, FMB_ERR_INPUT, a->path, 0, "columns",
+                      "no column to compare: '%s' and '%s' have no column in common besides time",
+                      a->path, b->path);
+  return FMB_OK;
+}
+
+/* Every tolerance given for a named column names a compared column */
+static fmb_status check_tol_columns(const fmb_compare_options *opt, const fmb_compare_result *res,
+                                    fmb_error *err) {
   for (int k = 0; k < opt->n_tols; k++)
     if (opt->tols[k].column[0]) {
       int found = 0;
-      for (int c = 0; c < nc; c++)
+      for (int c = 0; c < res->n_columns; c++)
         found |= !strcmp(opt->tols[k].column, res->columns[c].name);
-      if (!found) {
-        st = fail(err, FMB_ERR_INPUT, "", 0, opt->tols[k].column,
-                  "a tolerance is given for column '%s', which is not compared",
-                  opt->tols[k].column);
-        goto done;
-      }
+      if (!found)
+        return fmb_errorf(err, FMB_ERR_INPUT, "", 0, opt->tols[k].column,
+                          "a tolerance is given for column '%s', which is not compared",
+                          opt->tols[k].column);
     }
+  return FMB_OK;
+}
 
-  /* the compared interval */
-  double a0 = tval(a, 0), a1 = tval(a, a->nrows - 1);
-  double b0 = tval(b, 0), b1 = tval(b, b->nrows - 1);
-  double lo = fmax(a0, b0), hi = fmin(a1, b1);
-  if (!(lo <= hi) && !same_time(lo, hi)) {
-    st = fail(err, FMB_ERR_INPUT, a->path, 0, "t",
-              "the time ranges do not overlap: '%s' covers [%g, %g] s, '%s' covers [%g, %g] s",
-              a->path, a0, a1, b->path, b0, b1);
-    goto done;
-  }
-  /* are all B times inside [lo, hi] also times of A? then compare at those, exactly */
+/* Are all B times inside [lo, hi] also times of A? then compare at those, exactly */
+static int b_times_in_a(const fmb_trace *a, const fmb_trace *b, double lo, double hi) {
   int subset = 1;
-  {
-    long ia = 0;
-    for (long ib = 0; ib < b->nrows && subset; ib++) {
-      double t = tval(b, ib);
-      if ((t < lo && !same_time(t, lo)) || (t > hi && !same_time(t, hi)))
-        continue;
-      while (ia < a->nrows && tval(a, ia) < t && !same_time(tval(a, ia), t))
-        ia++;
-      subset = ia < a->nrows && same_time(tval(a, ia), t);
-    }
+  long ia = 0;
+  for (long ib = 0; ib < b->nrows && subset; ib++) {
+    double t = tval(b, ib);
+    if (outside(t, lo, hi))
+      continue;
+    while (ia < a->nrows && tval(a, ia) < t && !same_time(tval(a, ia), t))
+      ia++;
+    subset = ia < a->nrows && same_time(tval(a, ia), t);
   }
-  res->interpolated = !subset;
-  for (int c = 0; c < nc; c++) {
-    fmb_compare_column *col = &res->columns[c];
-    col->abs_max = 0;
-    col->t_at_max = lo;
-    find_tol(opt, col->name, &col->tol_abs, &col->tol_percent);
-  }
-  /* eq. 115's denominator: the reference's own samples in the compared interval */
+  return subset;
+}
+
+/* eq. 115's denominator: max |x_B| over the reference's own samples in the compared interval
+ * (a non-finite value sticks) */
+static void reference_max(const fmb_trace *b, const int *cb, double lo, double hi,
+                          fmb_compare_result *res) {
   for (long ib = 0; ib < b->nrows; ib++) {
     double t = tval(b, ib);
-    if ((t < lo && !same_time(t, lo)) || (t > hi && !same_time(t, hi)))
+    if (outside(t, lo, hi))
       continue;
-    for (int c = 0; c < nc; c++) {
+    for (int c = 0; c < res->n_columns; c++) {
       double v = fabs(b->v[ib * b->ncols + cb[c]]);
       if (v > res->columns[c].ref_max_abs || !isfinite(v))
         res->columns[c].ref_max_abs = v;
     }
   }
+}
+
+/* eq. 114: max_t |x_A(t) - x_B(t)| and its time, over A's times in [lo, hi] (only the common
+ * times when subset; B interpolated at A's times otherwise) */
+static void max_differences(const fmb_trace *a, const fmb_trace *b, const int *ca, const int *cb,
+                            double lo, double hi, int subset, fmb_interp how,
+                            fmb_compare_result *res) {
   res->t_first = NAN;
   long ib = 0;
   for (long ia = 0; ia < a->nrows; ia++) {
     double t = tval(a, ia);
-    if ((t < lo && !same_time(t, lo)) || (t > hi && !same_time(t, hi))) {
+    if (outside(t, lo, hi)) {
       res->a_rows_outside++;
       continue;
     }
@@ -441,9 +422,9 @@ fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
       res->t_first = t;
     res->t_last = t;
     res->n_points++;
-    for (int c = 0; c < nc; c++) {
+    for (int c = 0; c < res->n_columns; c++) {
       fmb_compare_column *col = &res->columns[c];
-      double vb = exact ? b->v[ib * b->ncols + cb[c]] : interp_at(b, cb[c], ib, t, opt->interp);
+      double vb = exact ? b->v[ib * b->ncols + cb[c]] : interp_at(b, cb[c], ib, t, how);
       double diff = fabs(a->v[ia * a->ncols + ca[c]] - vb);
       if (!(diff <= col->abs_max) && !isnan(col->abs_max)) { /* NaN sticks */
         col->abs_max = diff;
@@ -451,7 +432,12 @@ fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
       }
     }
   }
-  for (int c = 0; c < nc; c++) {
+}
+
+/* eq. 115: Δx_max % = Δx_max / max_t |x_B| × 100 per column, and whether it exceeds its
+ * tolerances */
+static void relative_errors(fmb_compare_result *res) {
+  for (int c = 0; c < res->n_columns; c++) {
     fmb_compare_column *col = &res->columns[c];
     if (isnan(col->abs_max) || !isfinite(col->ref_max_abs))
       col->rel_max_percent = NAN;
@@ -463,7 +449,62 @@ fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
                     (col->tol_percent >= 0 && !(col->rel_max_percent <= col->tol_percent));
     res->n_exceeded += col->exceeded;
   }
-done:
+}
+
+/* The compared interval [lo, hi], where both traces have samples (eq. 114's t) */
+static fmb_status compared_interval(const fmb_trace *a, const fmb_trace *b, double *lo, double *hi,
+                                    fmb_error *err) {
+  double a0 = tval(a, 0), a1 = tval(a, a->nrows - 1);
+  double b0 = tval(b, 0), b1 = tval(b, b->nrows - 1);
+  *lo = fmax(a0, b0), *hi = fmin(a1, b1);
+  if (!(*lo <= *hi) && !same_time(*lo, *hi))
+    return fmb_errorf(
+        err, FMB_ERR_INPUT, a->path, 0, "t",
+        "the time ranges do not overlap: '%s' covers [%g, %g] s, '%s' covers [%g, %g] s", a->path,
+        a0, a1, b->path, b0, b1);
+  return FMB_OK;
+}
+
+fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
+                              const fmb_compare_options *opt_in, fmb_compare_result *res,
+                              fmb_error *err) {
+  fmb_error local;
+  if (!err)
+    err = &local;
+  fmb_error_clear(err);
+  memset(res, 0, sizeof *res);
+  fmb_compare_options defopt;
+  fmb_compare_options_default(&defopt);
+  const fmb_compare_options *opt = opt_in ? opt_in : &defopt;
+
+  /* columns: as given, or every common one except time */
+  int maxc = opt->columns ? opt->n_columns : a->ncols;
+  res->columns = calloc((size_t)(maxc > 0 ? maxc : 1), sizeof *res->columns);
+  int *ca = calloc((size_t)(maxc > 0 ? maxc : 1), sizeof(int));
+  int *cb = calloc((size_t)(maxc > 0 ? maxc : 1), sizeof(int));
+  fmb_status st = FMB_OK;
+  double lo = 0, hi = 0;
+  if (!res->columns || !ca || !cb)
+    st = fmb_errorf(err, FMB_ERR_NOMEM, "", 0, "", "out of memory");
+  if (st == FMB_OK)
+    st = select_columns(a, b, opt, res, ca, cb, err);
+  if (st == FMB_OK)
+    st = check_tol_columns(opt, res, err);
+  if (st == FMB_OK)
+    st = compared_interval(a, b, &lo, &hi, err);
+  if (st == FMB_OK) {
+    int subset = b_times_in_a(a, b, lo, hi);
+    res->interpolated = !subset;
+    for (int c = 0; c < res->n_columns; c++) {
+      fmb_compare_column *col = &res->columns[c];
+      col->abs_max = 0;
+      col->t_at_max = lo;
+      find_tol(opt, col->name, &col->tol_abs, &col->tol_percent);
+    }
+    reference_max(b, cb, lo, hi, res);
+    max_differences(a, b, ca, cb, lo, hi, subset, opt->interp, res);
+    relative_errors(res);
+  }
   free(ca);
   free(cb);
   if (st != FMB_OK)
