@@ -11,6 +11,7 @@
 #include "io/csv.h"
 #include "io/scenario_read.h"
 #include "io/yaml_read.h"
+#include "util/errors.h"
 
 static const char *const top_keys[] = {"format",
                                        "version",
@@ -93,108 +94,119 @@ static int csv_split(char *line, char **fields, int maxf) {
 #define CSV_MAX_COLS 256
 #define CSV_MAX_LINE 8192
 
+/* A table being read: its file's error context, the chosen column and the samples so far */
+typedef struct {
+  const fmb_yaml *y; /* the scenario: errors about the table as a whole name it */
+  fmb_yaml c;        /* errors inside the CSV name the CSV */
+  const char *path, *column, *where;
+  int yline, ncol, col, lineno;
+  double *t, *v;
+  int n, cap;
+} table_reader;
+
+/* The header row: at least t and one value, and the value column (column, or the second) */
+static fmb_status table_header(table_reader *r, char **fields, int nf) {
+  r->ncol = nf;
+  if (r->ncol < 2)
+    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "",
+                         "the header must name at least 2 columns (t and a value), found %d",
+                         r->ncol);
+  if (!r->column)
+    r->col = 1;
+  else
+    for (int i = 1; i < r->ncol; i++)
+      if (!strcmp(fields[i], r->column))
+        r->col = i;
+  if (r->col < 0)
+    return fmb_yaml_fail(r->y, FMB_ERR_INPUT, r->yline, r->where,
+                         "table file '%s' has no column '%s' (after the time column)", r->path,
+                         r->column);
+  return FMB_OK;
+}
+
+/* A data row: t and the chosen value, finite, t strictly increasing; appended */
+static fmb_status table_row(table_reader *r, char **fields, int nf) {
+  if (nf != r->ncol)
+    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "", "expected %d values, found %d",
+                         r->ncol, nf);
+  double val[2];
+  const char *txt[2] = {fields[0], fields[r->col]};
+  for (int k = 0; k < 2; k++) {
+    char *end;
+    val[k] = strtod(txt[k], &end);
+    if (end == txt[k] || *end || !isfinite(val[k]))
+      return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "",
+                           "column %d must be a finite number, got '%s'", k ? r->col + 1 : 1,
+                           txt[k]);
+  }
+  if (r->n > 0 && !(val[0] > r->t[r->n - 1]))
+    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "",
+                         "time must increase strictly: %.17g follows %.17g", val[0],
+                         r->t[r->n - 1]);
+  if (r->n == r->cap) {
+    r->cap = r->cap ? 2 * r->cap : 64;
+    double *nt = realloc(r->t, (size_t)r->cap * sizeof *r->t), *nv;
+    if (nt)
+      r->t = nt;
+    nv = nt ? realloc(r->v, (size_t)r->cap * sizeof *r->v) : NULL;
+    if (nv)
+      r->v = nv;
+    if (!nt || !nv)
+      return fmb_yaml_fail(&r->c, FMB_ERR_NOMEM, r->lineno, "", "out of memory");
+  }
+  r->t[r->n] = val[0];
+  r->v[r->n] = val[1];
+  r->n++;
+  return FMB_OK;
+}
+
+/* One line of the CSV (in buf, CSV_MAX_LINE): skipped if blank or a comment, else the header
+ * or a data row */
+static fmb_status table_line(table_reader *r, char *buf, char **fields) {
+  size_t len = strlen(buf);
+  if (len == CSV_MAX_LINE - 1 && buf[len - 1] != '\n')
+    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "", "line too long");
+  buf[strcspn(buf, "\r\n")] = '\0';
+  char *p = buf;
+  while (isspace((unsigned char)*p))
+    p++;
+  if (!*p || *p == '#')
+    return FMB_OK;
+  int nf = csv_split(p, fields, CSV_MAX_COLS);
+  if (nf > CSV_MAX_COLS)
+    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "", "more than %d columns", CSV_MAX_COLS);
+  return r->ncol == 0 ? table_header(r, fields, nf) : table_row(r, fields, nf);
+}
+
 static fmb_status read_table(const fmb_yaml *y, const char *path, const char *column, int yline,
                              const char *where, fmb_signal **out) {
-  fmb_yaml c = {path, y->err, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
+  table_reader r = {
+      .y = y, .path = path, .column = column, .where = where, .yline = yline, .col = -1};
+  r.c = (fmb_yaml){path, y->err, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
   FILE *fp = fopen(path, "r");
   if (!fp)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where, "cannot open table file '%s': %s", path,
                          strerror(errno));
   char *buf = malloc(CSV_MAX_LINE);
   char **fields = malloc(CSV_MAX_COLS * sizeof *fields);
-  double *t = NULL, *v = NULL;
-  int n = 0, cap = 0, ncol = 0, col = -1, lineno = 0;
   fmb_status st = FMB_OK;
   if (!buf || !fields)
-    st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, 0, "", "out of memory");
+    st = fmb_yaml_fail(&r.c, FMB_ERR_NOMEM, 0, "", "out of memory");
   while (!st && fgets(buf, CSV_MAX_LINE, fp)) {
-    lineno++;
-    size_t len = strlen(buf);
-    if (len == CSV_MAX_LINE - 1 && buf[len - 1] != '\n') {
-      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "line too long");
-      break;
-    }
-    buf[strcspn(buf, "\r\n")] = '\0';
-    char *p = buf;
-    while (isspace((unsigned char)*p))
-      p++;
-    if (!*p || *p == '#')
-      continue;
-    int nf = csv_split(p, fields, CSV_MAX_COLS);
-    if (nf > CSV_MAX_COLS) {
-      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "more than %d columns", CSV_MAX_COLS);
-      break;
-    }
-    if (ncol == 0) { /* header row */
-      ncol = nf;
-      if (ncol < 2) {
-        st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
-                           "the header must name at least 2 columns (t and a value), found %d",
-                           ncol);
-        break;
-      }
-      if (!column)
-        col = 1;
-      else
-        for (int i = 1; i < ncol; i++)
-          if (!strcmp(fields[i], column))
-            col = i;
-      if (col < 0) {
-        st = fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where,
-                           "table file '%s' has no column '%s' (after the time column)", path,
-                           column);
-        break;
-      }
-      continue;
-    }
-    if (nf != ncol) {
-      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "expected %d values, found %d", ncol, nf);
-      break;
-    }
-    double val[2];
-    const char *txt[2] = {fields[0], fields[col]};
-    for (int k = 0; k < 2 && !st; k++) {
-      char *end;
-      val[k] = strtod(txt[k], &end);
-      if (end == txt[k] || *end || !isfinite(val[k]))
-        st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
-                           "column %d must be a finite number, got '%s'", k ? col + 1 : 1, txt[k]);
-    }
-    if (st)
-      break;
-    if (n > 0 && !(val[0] > t[n - 1])) {
-      st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "",
-                         "time must increase strictly: %.17g follows %.17g", val[0], t[n - 1]);
-      break;
-    }
-    if (n == cap) {
-      cap = cap ? 2 * cap : 64;
-      double *nt = realloc(t, (size_t)cap * sizeof *t), *nv;
-      if (nt)
-        t = nt;
-      nv = nt ? realloc(v, (size_t)cap * sizeof *v) : NULL;
-      if (nv)
-        v = nv;
-      if (!nt || !nv) {
-        st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, lineno, "", "out of memory");
-        break;
-      }
-    }
-    t[n] = val[0];
-    v[n] = val[1];
-    n++;
+    r.lineno++;
+    st = table_line(&r, buf, fields);
   }
-  if (!st && ncol == 0)
-    st = fmb_yaml_fail(&c, FMB_ERR_INPUT, 0, "", "empty table file (expected a header row)");
-  if (!st && n == 0)
-    st = fmb_yaml_fail(&c, FMB_ERR_INPUT, lineno, "", "the table has no data rows");
-  if (!st && !(*out = fmb_signal_table(t, v, n)))
-    st = fmb_yaml_fail(&c, FMB_ERR_NOMEM, 0, "", "out of memory");
+  if (!st && r.ncol == 0)
+    st = fmb_yaml_fail(&r.c, FMB_ERR_INPUT, 0, "", "empty table file (expected a header row)");
+  if (!st && r.n == 0)
+    st = fmb_yaml_fail(&r.c, FMB_ERR_INPUT, r.lineno, "", "the table has no data rows");
+  if (!st && !(*out = fmb_signal_table(r.t, r.v, r.n)))
+    st = fmb_yaml_fail(&r.c, FMB_ERR_NOMEM, 0, "", "out of memory");
   fclose(fp);
   free(buf);
   free(fields);
-  free(t);
-  free(v);
+  free(r.t);
+  free(r.v);
   return st;
 }
 
@@ -515,29 +527,17 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
     return st;
   sc->model = fmb_model_load(sc->model_file, y->err);
   if (!sc->model) {
-    fmb_error *e = y->err;
-    size_t used = strlen(e->msg);
-    snprintf(e->msg + used, sizeof e->msg - used, " (model of scenario %s:%d)", y->file, line);
-    return e->status;
+    fmb_error_append(y->err, " (model of scenario %s:%d)", y->file, line);
+    return y->err->status;
   }
   return FMB_OK;
 }
 
-static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *obj) {
-  fmb_scenario *sc = obj;
+/* t_final > 0, 0 < dt <= t_final, and output_every >= 1 (default 1) */
+static fmb_status read_time_grid(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
   fmb_status st;
   struct fy_node *n;
-  int line, present;
-  snprintf(sc->file, sizeof sc->file, "%s", y->file);
-  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
-    return st;
-  if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
-    return st;
-  if ((st = read_model_ref(y, root, sc)))
-    return st;
-  const fmb_model *m = sc->model;
-  int ny = fmb_model_ny(m), nb = fmb_model_nbody(m), nstate = fmb_model_nstate(m);
-
+  int line;
   if ((st = fmb_yaml_require(y, root, 1, "", "t_final", &n, &line)) ||
       (st = fmb_yaml_number(y, n, line, "", "t_final", &sc->t_final)))
     return st;
@@ -560,6 +560,14 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "output_every must be >= 1, got %ld", k);
     sc->output_every = (int)k;
   }
+  return FMB_OK;
+}
+
+/* The integrator (default gill) and the tolerances of the adaptive ones */
+static fmb_status read_integrator(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+  fmb_status st;
+  struct fy_node *n;
+  int line, present;
   sc->method = FMB_METHOD_GILL;
   if ((n = fmb_yaml_get(root, "integrator", &line))) {
     char buf[32];
@@ -583,40 +591,52 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
       *(k ? &sc->atol : &sc->rtol) = v;
     }
   }
-  fmb_options_default(&sc->options);
-  {
-    /* solver: gauss | cholesky | tree; assembly: composite | jourdain | articulated */
-    static const char *const solvers[] = {"gauss", "cholesky", "tree"};
-    static const char *const assemblies[] = {"composite", "jourdain", "articulated"};
-    char buf[32];
-    struct fy_node *n = fmb_yaml_get(root, "solver", &line);
-    if (n) {
-      if ((st = fmb_yaml_string(y, n, line, "", "solver", buf, sizeof buf)))
-        return st;
-      int k = 0;
-      while (k < 3 && strcmp(buf, solvers[k]))
-        k++;
-      if (k == 3)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
-      sc->options.solver = (fmb_solver_kind)k;
-    }
-    n = fmb_yaml_get(root, "assembly", &line);
-    if (n) {
-      if ((st = fmb_yaml_string(y, n, line, "", "assembly", buf, sizeof buf)))
-        return st;
-      int k = 0;
-      while (k < 3 && strcmp(buf, assemblies[k]))
-        k++;
-      if (k == 3)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                             "assembly must be composite, jourdain or articulated");
-      sc->options.assembly = (fmb_assembly_kind)k;
-    } else if (fmb_yaml_get(root, "solver", &line)) {
-      /* a solver without an assembly: a path that solves Z (the articulated default forms
-       * none) */
-      sc->options.assembly = FMB_ASSEMBLY_COMPOSITE;
-    }
+  return FMB_OK;
+}
+
+/* The computational path: solver: gauss | cholesky | tree; assembly: composite | jourdain |
+ * articulated (a solver alone selects composite: a path that solves Z) */
+static fmb_status read_path(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+  static const char *const solvers[] = {"gauss", "cholesky", "tree"};
+  static const char *const assemblies[] = {"composite", "jourdain", "articulated"};
+  fmb_status st;
+  char buf[32];
+  int line;
+  struct fy_node *n = fmb_yaml_get(root, "solver", &line);
+  if (n) {
+    if ((st = fmb_yaml_string(y, n, line, "", "solver", buf, sizeof buf)))
+      return st;
+    int k = 0;
+    while (k < 3 && strcmp(buf, solvers[k]))
+      k++;
+    if (k == 3)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
+    sc->options.solver = (fmb_solver_kind)k;
   }
+  n = fmb_yaml_get(root, "assembly", &line);
+  if (n) {
+    if ((st = fmb_yaml_string(y, n, line, "", "assembly", buf, sizeof buf)))
+      return st;
+    int k = 0;
+    while (k < 3 && strcmp(buf, assemblies[k]))
+      k++;
+    if (k == 3)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                           "assembly must be composite, jourdain or articulated");
+    sc->options.assembly = (fmb_assembly_kind)k;
+  } else if (fmb_yaml_get(root, "solver", &line)) {
+    /* a solver without an assembly: a path that solves Z (the articulated default forms
+     * none) */
+    sc->options.assembly = FMB_ASSEMBLY_COMPOSITE;
+  }
+  return FMB_OK;
+}
+
+/* The iterative refinement of the Gauss solve: refine_epsilon > 0, refine_max_iterations >= 1 */
+static fmb_status read_refinement(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+  fmb_status st;
+  struct fy_node *n;
+  int line, present;
   double eps;
   if ((st = opt_number(y, root, "", "refine_epsilon", &eps, &present)))
     return st;
@@ -636,33 +656,61 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
                            "refine_max_iterations must be >= 1, got %ld", k);
     sc->options.refine_max_iter = (int)k;
   }
+  return FMB_OK;
+}
 
-  if ((n = fmb_yaml_get(root, "columns", &line))) {
-    int count;
-    if ((st = fmb_yaml_seq(y, n, line, "", "columns", &count)))
+/* The output columns, a list of distinct names (absent: all) */
+static fmb_status read_columns(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+  fmb_status st;
+  int line, count;
+  struct fy_node *n = fmb_yaml_get(root, "columns", &line);
+  if (!n)
+    return FMB_OK;
+  if ((st = fmb_yaml_seq(y, n, line, "", "columns", &count)))
+    return st;
+  line = fmb_yaml_line(n, line);
+  if (count < 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                         "columns must name at least one column (leave it out for all)");
+  sc->columns = calloc((size_t)count, sizeof *sc->columns);
+  if (!sc->columns)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
+  for (int i = 0; i < count; i++) {
+    char f[24];
+    snprintf(f, sizeof f, "columns[%d]", i);
+    struct fy_node *item = fmb_yaml_item(n, i);
+    int iline = fmb_yaml_line(item, line);
+    if ((st = fmb_yaml_string(y, item, iline, "", f, sc->columns[i], FMB_NAME_MAX)))
       return st;
-    line = fmb_yaml_line(n, line);
-    if (count < 1)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                           "columns must name at least one column (leave it out for all)");
-    sc->columns = calloc((size_t)count, sizeof *sc->columns);
-    if (!sc->columns)
-      return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
-    for (int i = 0; i < count; i++) {
-      char f[24];
-      snprintf(f, sizeof f, "columns[%d]", i);
-      struct fy_node *item = fmb_yaml_item(n, i);
-      int iline = fmb_yaml_line(item, line);
-      if ((st = fmb_yaml_string(y, item, iline, "", f, sc->columns[i], FMB_NAME_MAX)))
-        return st;
-      for (int j = 0; j < i; j++)
-        if (!strcmp(sc->columns[i], sc->columns[j]))
-          return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, "", "column %s is listed twice",
-                               sc->columns[i]);
-      sc->n_columns = i + 1;
-    }
+    for (int j = 0; j < i; j++)
+      if (!strcmp(sc->columns[i], sc->columns[j]))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, "", "column %s is listed twice",
+                             sc->columns[i]);
+    sc->n_columns = i + 1;
   }
+  return FMB_OK;
+}
 
+static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_scenario *sc = obj;
+  fmb_status st;
+  struct fy_node *n;
+  int line;
+  snprintf(sc->file, sizeof sc->file, "%s", y->file);
+  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
+    return st;
+  if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
+    return st;
+  if ((st = read_model_ref(y, root, sc)))
+    return st;
+  const fmb_model *m = sc->model;
+  int ny = fmb_model_ny(m), nb = fmb_model_nbody(m), nstate = fmb_model_nstate(m);
+  if ((st = read_time_grid(y, root, sc)) || (st = read_integrator(y, root, sc)))
+    return st;
+  fmb_options_default(&sc->options);
+  if ((st = read_path(y, root, sc)) || (st = read_refinement(y, root, sc)) ||
+      (st = read_columns(y, root, sc)))
+    return st;
   sc->state0 = calloc((size_t)(nstate > 0 ? nstate : 1), sizeof *sc->state0);
   sc->hinge_input = calloc((size_t)(ny > 0 ? ny : 1), sizeof *sc->hinge_input);
   sc->wrench_input = calloc((size_t)(nb > 0 ? 6 * nb : 1), sizeof *sc->wrench_input);
