@@ -185,99 +185,133 @@ static void print_table(const char *pa, const char *pb, const fmb_compare_result
            r->n_columns);
 }
 
-int fmb_cli_compare(int argc, char **argv) {
-  const char *pa = NULL, *pb = NULL;
-  int json = 0, quiet = 0;
+enum { MAXT = 512, MAXC = 1024 };
+
+/* What the command line asks for */
+typedef struct {
+  const char *pa, *pb;
+  int json, quiet;
   fmb_compare_options opt;
-  fmb_compare_options_default(&opt);
-  enum { MAXT = 512, MAXC = 1024 };
-  static fmb_compare_tol tols[MAXT];
-  int ntols = 0;
-  static char colbuf[16384];
+  fmb_compare_tol tols[MAXT];
+  int ntols;
+  char colbuf[16384];
   const char *cols[MAXC];
-  int ncols = -1;
+  int ncols; /* -1: every common column */
+} compare_args;
+
+/* --columns LIST: the names, split in place in colbuf; returns 0 or the exit code */
+static int parse_columns(compare_args *ca, const char *val) {
+  if (strlen(val) >= sizeof ca->colbuf) {
+    fprintf(stderr, "flexmb compare: --columns list too long\n");
+    return 2;
+  }
+  strcpy(ca->colbuf, val);
+  ca->ncols = 0;
+  for (char *tok = strtok(ca->colbuf, ","); tok; tok = strtok(NULL, ","))
+    if (ca->ncols < MAXC)
+      ca->cols[ca->ncols++] = tok;
+  if (ca->ncols == 0) {
+    fprintf(stderr, "flexmb compare: --columns needs at least one column name\n");
+    return 2;
+  }
+  return 0;
+}
+
+/* Option a with its value val (NULL if none); *used = 1 if val was taken. Returns -1 to go on,
+ * else the exit code. */
+static int parse_option(compare_args *ca, const char *a, const char *val, int *used) {
+  *used = 0;
+  if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+    compare_usage(stdout);
+    return 0;
+  }
+  if (!strcmp(a, "--json")) {
+    ca->json = 1;
+    return -1;
+  }
+  if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+    ca->quiet = 1;
+    return -1;
+  }
+  int tol = !strcmp(a, "--tol") || !strcmp(a, "--tol-percent");
+  if (!tol && strcmp(a, "--columns") && strcmp(a, "--interp")) {
+    fprintf(stderr, "flexmb compare: unknown option '%s' (see flexmb compare --help)\n", a);
+    return 2;
+  }
+  if (!val) {
+    fprintf(stderr, "flexmb compare: option '%s' needs a value\n", a);
+    return 2;
+  }
+  *used = 1;
+  if (tol) {
+    if (!parse_tols(val, a[5] == '-', ca->tols, &ca->ntols, MAXT)) {
+      fprintf(stderr, "flexmb compare: %s needs a number >= 0 or a list col=X,... (got '%s')\n", a,
+              val);
+      return 2;
+    }
+  } else if (!strcmp(a, "--columns")) {
+    int rc = parse_columns(ca, val);
+    if (rc)
+      return rc;
+  } else if (!strcmp(val, "cubic")) {
+    ca->opt.interp = FMB_INTERP_CUBIC;
+  } else if (!strcmp(val, "linear")) {
+    ca->opt.interp = FMB_INTERP_LINEAR;
+  } else {
+    fprintf(stderr, "flexmb compare: --interp must be cubic or linear\n");
+    return 2;
+  }
+  return -1;
+}
+
+/* The command line into ca: options and the two files. Returns -1 to go on, else the exit
+ * code. */
+static int parse_compare_args(int argc, char **argv, compare_args *ca) {
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-      compare_usage(stdout);
-      return 0;
-    } else if (!strcmp(a, "--json")) {
-      json = 1;
-    } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-      quiet = 1;
-    } else if (!strcmp(a, "--tol") || !strcmp(a, "--tol-percent")) {
-      if (!val)
-        goto missing;
-      if (!parse_tols(val, a[5] == '-', tols, &ntols, MAXT)) {
-        fprintf(stderr, "flexmb compare: %s needs a number >= 0 or a list col=X,... (got '%s')\n",
-                a, val);
-        return 2;
-      }
-      i++;
-    } else if (!strcmp(a, "--columns")) {
-      if (!val)
-        goto missing;
-      if (strlen(val) >= sizeof colbuf) {
-        fprintf(stderr, "flexmb compare: --columns list too long\n");
-        return 2;
-      }
-      strcpy(colbuf, val);
-      ncols = 0;
-      for (char *tok = strtok(colbuf, ","); tok; tok = strtok(NULL, ","))
-        if (ncols < MAXC)
-          cols[ncols++] = tok;
-      if (ncols == 0) {
-        fprintf(stderr, "flexmb compare: --columns needs at least one column name\n");
-        return 2;
-      }
-      i++;
-    } else if (!strcmp(a, "--interp")) {
-      if (!val)
-        goto missing;
-      if (!strcmp(val, "cubic"))
-        opt.interp = FMB_INTERP_CUBIC;
-      else if (!strcmp(val, "linear"))
-        opt.interp = FMB_INTERP_LINEAR;
-      else {
-        fprintf(stderr, "flexmb compare: --interp must be cubic or linear\n");
-        return 2;
-      }
-      i++;
-    } else if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "flexmb compare: unknown option '%s' (see flexmb compare --help)\n", a);
-      return 2;
-    } else if (!pa) {
-      pa = a;
-    } else if (!pb) {
-      pb = a;
+    if (a[0] == '-' && a[1]) {
+      int used, rc = parse_option(ca, a, i + 1 < argc ? argv[i + 1] : NULL, &used);
+      if (rc >= 0)
+        return rc;
+      i += used;
+    } else if (!ca->pa) {
+      ca->pa = a;
+    } else if (!ca->pb) {
+      ca->pb = a;
     } else {
       fprintf(stderr, "flexmb compare: unexpected argument '%s'\n", a);
       return 2;
     }
-    continue;
-  missing:
-    fprintf(stderr, "flexmb compare: option '%s' needs a value\n", a);
-    return 2;
   }
-  if (!pa || !pb) {
+  if (!ca->pa || !ca->pb) {
     compare_usage(stderr);
     return 2;
   }
-  if (ncols > 0) {
-    opt.columns = cols;
-    opt.n_columns = ncols;
+  return -1;
+}
+
+int fmb_cli_compare(int argc, char **argv) {
+  static compare_args ca; /* large: kept off the stack */
+  memset(&ca, 0, sizeof ca);
+  fmb_compare_options_default(&ca.opt);
+  ca.ncols = -1;
+  int rc = parse_compare_args(argc, argv, &ca);
+  if (rc >= 0)
+    return rc;
+  if (ca.ncols > 0) {
+    ca.opt.columns = ca.cols;
+    ca.opt.n_columns = ca.ncols;
   }
-  opt.tols = tols;
-  opt.n_tols = ntols;
+  ca.opt.tols = ca.tols;
+  ca.opt.n_tols = ca.ntols;
   fmb_error err;
   fmb_compare_result res;
-  if (fmb_compare_files(pa, pb, &opt, &res, &err) != FMB_OK)
+  if (fmb_compare_files(ca.pa, ca.pb, &ca.opt, &res, &err) != FMB_OK)
     return fmb_cli_report(&err);
-  if (json)
-    print_json(pa, pb, &res);
+  if (ca.json)
+    print_json(ca.pa, ca.pb, &res);
   else
-    print_table(pa, pb, &res, quiet);
+    print_table(ca.pa, ca.pb, &res, ca.quiet);
   int code = res.n_exceeded ? 1 : 0;
   fmb_compare_result_free(&res);
   return code;
