@@ -42,6 +42,102 @@ static int split(char *line, char **f, int max) {
   return n;
 }
 
+enum { EVAL_MAX_COLS = 1024 };
+
+/* One evaluation's buffers and the meaning of every column of the states file */
+typedef struct {
+  const fmb_model *m;
+  fmb_data *d;
+  const char *path; /* the states file, for messages */
+  int ny, ns;
+  double *state, *ds, *tau;
+  int map[EVAL_MAX_COLS]; /* column -> -1 (t), coordinate, 100000 + rate, 200000 + torque */
+  int nc;
+} eval_ctx;
+
+/* The header's names: t, a coordinate, d<coordinate> (its rate) or tau_<coordinate>. Returns 0
+ * or the exit code. */
+static int map_columns(eval_ctx *e, char **f, int nc) {
+  e->nc = nc;
+  for (int c = 0; c < nc; c++) {
+    int iy;
+    if (!strcmp(f[c], "t"))
+      e->map[c] = -1;
+    else if ((iy = fmb_model_find_coord(e->m, f[c])) >= 0)
+      e->map[c] = iy;
+    else if (f[c][0] == 'd' && (iy = fmb_model_find_coord(e->m, f[c] + 1)) >= 0)
+      e->map[c] = 100000 + iy;
+    else if (!strncmp(f[c], "tau_", 4) && (iy = fmb_model_find_coord(e->m, f[c] + 4)) >= 0)
+      e->map[c] = 200000 + iy;
+    else {
+      fprintf(stderr, "flexmb: %s:1: unknown column '%s'\n", e->path, f[c]);
+      return 2;
+    }
+  }
+  return 0;
+}
+
+/* One row (lineno): the state and torques it gives (the rest 0), ÿ by eq. 113, printed.
+ * Returns 0 or the exit code. */
+static int eval_row(eval_ctx *e, char **f, int k, int lineno) {
+  int ny = e->ny, nc = e->nc;
+  if (k != nc) {
+    fprintf(stderr, "flexmb: %s:%d: expected %d values, found %d\n", e->path, lineno, nc, k);
+    return 2;
+  }
+  memset(e->state, 0, sizeof(double) * (size_t)e->ns);
+  memset(e->tau, 0, sizeof(double) * (size_t)ny);
+  double t = 0;
+  for (int c = 0; c < nc; c++) {
+    char *end;
+    double v = strtod(f[c], &end);
+    if (end == f[c] || *end != '\0' || !isfinite(v)) {
+      fprintf(stderr, "flexmb: %s:%d: column '%d': not a finite number: '%s'\n", e->path, lineno,
+              c + 1, f[c]);
+      return 2;
+    }
+    if (e->map[c] == -1)
+      t = v;
+    else if (e->map[c] >= 200000)
+      e->tau[e->map[c] - 200000] = v;
+    else if (e->map[c] >= 100000)
+      e->state[ny + e->map[c] - 100000] = v;
+    else
+      e->state[e->map[c]] = v;
+  }
+  fmb_error err;
+  if (fmb_forward(e->m, e->d, t, e->state, e->ds, &err) != FMB_OK)
+    return fmb_cli_report(&err);
+  for (int i = 0; i < ny; i++)
+    printf(i ? ",%.17g" : "%.17g", e->ds[ny + i]);
+  printf("\n");
+  return 0;
+}
+
+/* The states file: its header, then a row of dd<coord> per row. Returns 0 or the exit code. */
+static int eval_file(eval_ctx *e, FILE *fp) {
+  static char line[1 << 16], *f[EVAL_MAX_COLS];
+  if (!fgets(line, sizeof line, fp)) {
+    fprintf(stderr, "flexmb: %s:1: empty states file\n", e->path);
+    return 2;
+  }
+  int rc = map_columns(e, f, split(line, f, EVAL_MAX_COLS));
+  if (rc)
+    return rc;
+  for (int i = 0; i < e->ny; i++)
+    printf(i ? ",dd%s" : "dd%s", fmb_model_coord_name(e->m, i));
+  printf("\n");
+  int lineno = 1;
+  while (fgets(line, sizeof line, fp)) {
+    lineno++;
+    if (line[0] == '\n' || line[0] == '\0')
+      continue;
+    if ((rc = eval_row(e, f, split(line, f, EVAL_MAX_COLS), lineno)))
+      return rc;
+  }
+  return 0;
+}
+
 int fmb_cli_eval(int argc, char **argv) {
   if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
     printf("usage: flexmb eval MODEL.yaml STATES.csv\n\n"
@@ -66,90 +162,27 @@ int fmb_cli_eval(int argc, char **argv) {
     fmb_model_free(m);
     return 4;
   }
-  int ny = fmb_model_ny(m), n = fmb_model_nbody(m), ns = fmb_model_nstate(m);
-  double *state = calloc((size_t)ns, sizeof(double)), *ds = calloc((size_t)ns, sizeof(double));
-  double *tau = calloc((size_t)ny, sizeof(double)), *wr = calloc(6 * (size_t)n, sizeof(double));
-  static char line[1 << 16], *f[1024];
-  int map[1024]; /* column -> kind*100000 + index */
-  int nc = 0, rc = 0, lineno = 1;
-  fmb_data *d = fmb_data_create(m, NULL, &err);
-  if (!state || !ds || !tau || !wr || !d) {
-    rc = 5;
-    goto out;
+  static eval_ctx e;
+  memset(&e, 0, sizeof e);
+  e.m = m, e.path = argv[2];
+  e.ny = fmb_model_ny(m), e.ns = fmb_model_nstate(m);
+  int n = fmb_model_nbody(m);
+  e.state = calloc((size_t)e.ns, sizeof(double)), e.ds = calloc((size_t)e.ns, sizeof(double));
+  e.tau = calloc((size_t)e.ny, sizeof(double));
+  double *wr = calloc(6 * (size_t)n, sizeof(double));
+  e.d = fmb_data_create(m, NULL, &err);
+  int rc = 5;
+  if (e.state && e.ds && e.tau && wr && e.d) {
+    eval_inputs_t ei = {e.tau, wr, e.ny, n};
+    fmb_data_set_input(e.d, const_inputs, &ei);
+    rc = eval_file(&e, fp);
   }
-  eval_inputs_t ei = {tau, wr, ny, n};
-  fmb_data_set_input(d, const_inputs, &ei);
-  if (!fgets(line, sizeof line, fp)) {
-    fprintf(stderr, "flexmb: %s:1: empty states file\n", argv[2]);
-    rc = 2;
-    goto out;
-  }
-  nc = split(line, f, 1024);
-  for (int c = 0; c < nc; c++) {
-    int iy;
-    if (!strcmp(f[c], "t"))
-      map[c] = -1;
-    else if ((iy = fmb_model_find_coord(m, f[c])) >= 0)
-      map[c] = iy;
-    else if (f[c][0] == 'd' && (iy = fmb_model_find_coord(m, f[c] + 1)) >= 0)
-      map[c] = 100000 + iy;
-    else if (!strncmp(f[c], "tau_", 4) && (iy = fmb_model_find_coord(m, f[c] + 4)) >= 0)
-      map[c] = 200000 + iy;
-    else {
-      fprintf(stderr, "flexmb: %s:1: unknown column '%s'\n", argv[2], f[c]);
-      rc = 2;
-      goto out;
-    }
-  }
-  for (int i = 0; i < ny; i++)
-    printf(i ? ",dd%s" : "dd%s", fmb_model_coord_name(m, i));
-  printf("\n");
-  while (fgets(line, sizeof line, fp)) {
-    lineno++;
-    if (line[0] == '\n' || line[0] == '\0')
-      continue;
-    int k = split(line, f, 1024);
-    if (k != nc) {
-      fprintf(stderr, "flexmb: %s:%d: expected %d values, found %d\n", argv[2], lineno, nc, k);
-      rc = 2;
-      goto out;
-    }
-    memset(state, 0, sizeof(double) * (size_t)ns);
-    memset(tau, 0, sizeof(double) * (size_t)ny);
-    double t = 0;
-    for (int c = 0; c < nc; c++) {
-      char *end;
-      double v = strtod(f[c], &end);
-      if (end == f[c] || *end != '\0' || !isfinite(v)) {
-        fprintf(stderr, "flexmb: %s:%d: column '%d': not a finite number: '%s'\n", argv[2], lineno,
-                c + 1, f[c]);
-        rc = 2;
-        goto out;
-      }
-      if (map[c] == -1)
-        t = v;
-      else if (map[c] >= 200000)
-        tau[map[c] - 200000] = v;
-      else if (map[c] >= 100000)
-        state[ny + map[c] - 100000] = v;
-      else
-        state[map[c]] = v;
-    }
-    if (fmb_forward(m, d, t, state, ds, &err) != FMB_OK) {
-      rc = fmb_cli_report(&err);
-      goto out;
-    }
-    for (int i = 0; i < ny; i++)
-      printf(i ? ",%.17g" : "%.17g", ds[ny + i]);
-    printf("\n");
-  }
-out:
   fclose(fp);
-  free(state);
-  free(ds);
-  free(tau);
+  free(e.state);
+  free(e.ds);
+  free(e.tau);
   free(wr);
-  fmb_data_free(d);
+  fmb_data_free(e.d);
   fmb_model_free(m);
   return rc;
 }
