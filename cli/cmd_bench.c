@@ -111,7 +111,6 @@ out:
   return rc;
 }
 
-/* A generated serial chain: free base B1 and N revolute links, axes alternating by D0 = P1. */
 /* Synthetic modal data of one flexible link along z (length 0.5 m, 10 nodes, s modes) with an
  * attachment at its far end for the next hinge. */
 #define FMB_BENCH_MAX_LINK_MODES 8 /* the synthetic link's 10 nodes carry at most 8 shapes */
@@ -381,92 +380,102 @@ static int node_scaling(int json, int reps, int batches) {
   return 0;
 }
 
-int fmb_cli_bench(int argc, char **argv) {
-  int json = 0, reps = 2000, batches = 31, scaling = 0, chains = 0, smodes = 2;
+static void bench_usage(int batches) {
+  printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n"
+         "                    [--chain-scaling] [--chain-modes S]\n\n"
+         "For each scenario (default: V1, V2, V3, V3_5modes and V3_10modes of\n"
+         "models/scenarios: the post-impact system with 3, 5 and 10 modes per wing),\n"
+         "times one forward-dynamics evaluation (kinematics, body terms, assembly, solve)\n"
+         "and one Gill step at the scenario's initial state: median over %d batches of N\n"
+         "calls (default 2000, fewer for larger systems), in microseconds; and the wall\n"
+         "time of the whole run, without output and with its CSV (written to a temporary\n"
+         "directory), in seconds. Three paths: the default (O(n) articulated-body\n"
+         "recursion), composite (composite-body assembly + tree L^T D L) and reference\n"
+         "(eq. 98-102 term by term + complete-pivot Gauss with refinement, the paper's).\n"
+         "--json prints {\"machine\": .., \"compiler\": .., \"flags\": .., "
+         "\"reps_per_batch\": ..,\n"
+         "\"batches\": .., \"scenarios\": {\"V2\": {\"forward_us\": .., \"gill_step_us\": ..,\n"
+         "\"run_s\": .., \"run_csv_s\": .., \"path\": \"articulated\", \"composite\": {..},\n"
+         "\"reference\": {..}}, ..}}\n"
+         "--node-scaling also times the post-impact flexible model with 50 to 50000 FE\n"
+         "nodes per wing (synthetic modal data, 3 modes): the modal inertia invariants are\n"
+         "precomputed, so the time per evaluation must not grow with the node count.\n"
+         "--chain-scaling times generated serial chains of N = 5..200 rigid links, and of\n"
+         "N flexible links with S modes each (--chain-modes, default 2), on each path.\n",
+         batches);
+}
+
+/* What the command line asks for */
+typedef struct {
+  int json, reps, batches, scaling, chains, smodes;
   const char *paths[64];
-  int np = 0;
+  int np;
+} bench_args;
+
+/* The command line into ba (the scenarios default to V1, V2, V3, V3_5modes, V3_10modes).
+ * Returns -1 to go on, else the exit code. */
+static int parse_bench_args(int argc, char **argv, bench_args *ba) {
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--json"))
-      json = 1;
+      ba->json = 1;
     else if (!strcmp(argv[i], "--node-scaling"))
-      scaling = 1;
+      ba->scaling = 1;
     else if (!strcmp(argv[i], "--chain-scaling"))
-      chains = 1;
+      ba->chains = 1;
     else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
-      reps = atoi(argv[++i]);
+      ba->reps = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--chain-modes") && i + 1 < argc) {
-      smodes = atoi(argv[++i]);
-      if (smodes < 1 || smodes > FMB_BENCH_MAX_LINK_MODES) {
+      ba->smodes = atoi(argv[++i]);
+      if (ba->smodes < 1 || ba->smodes > FMB_BENCH_MAX_LINK_MODES) {
         fprintf(stderr, "flexmb bench: --chain-modes must be 1..%d\n", FMB_BENCH_MAX_LINK_MODES);
         return 2;
       }
     } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-      printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n"
-             "                    [--chain-scaling] [--chain-modes S]\n\n"
-             "For each scenario (default: V1, V2, V3, V3_5modes and V3_10modes of\n"
-             "models/scenarios: the post-impact system with 3, 5 and 10 modes per wing),\n"
-             "times one forward-dynamics evaluation (kinematics, body terms, assembly, solve)\n"
-             "and one Gill step at the scenario's initial state: median over %d batches of N\n"
-             "calls (default 2000, fewer for larger systems), in microseconds; and the wall\n"
-             "time of the whole run, without output and with its CSV (written to a temporary\n"
-             "directory), in seconds. Three paths: the default (O(n) articulated-body\n"
-             "recursion), composite (composite-body assembly + tree L^T D L) and reference\n"
-             "(eq. 98-102 term by term + complete-pivot Gauss with refinement, the paper's).\n"
-             "--json prints {\"machine\": .., \"compiler\": .., \"flags\": .., "
-             "\"reps_per_batch\": ..,\n"
-             "\"batches\": .., \"scenarios\": {\"V2\": {\"forward_us\": .., \"gill_step_us\": ..,\n"
-             "\"run_s\": .., \"run_csv_s\": .., \"path\": \"articulated\", \"composite\": {..},\n"
-             "\"reference\": {..}}, ..}}\n"
-             "--node-scaling also times the post-impact flexible model with 50 to 50000 FE\n"
-             "nodes per wing (synthetic modal data, 3 modes): the modal inertia invariants are\n"
-             "precomputed, so the time per evaluation must not grow with the node count.\n"
-             "--chain-scaling times generated serial chains of N = 5..200 rigid links, and of\n"
-             "N flexible links with S modes each (--chain-modes, default 2), on each path.\n",
-             batches);
+      bench_usage(ba->batches);
       return 0;
     } else if (argv[i][0] == '-') {
       fprintf(stderr, "flexmb bench: unknown option '%s'\n", argv[i]);
       return 2;
-    } else if (np < 64)
-      paths[np++] = argv[i];
+    } else if (ba->np < 64)
+      ba->paths[ba->np++] = argv[i];
   }
-  if (reps < 1)
-    reps = 1;
+  if (ba->reps < 1)
+    ba->reps = 1;
   static char defv[5][FMB_PATH_MAX];
-  if (np == 0) {
+  if (ba->np == 0) {
     static const char *const def[5] = {"V1", "V2", "V3", "V3_5modes", "V3_10modes"};
     for (int k = 0; k < 5; k++) {
       snprintf(defv[k], sizeof defv[k], "%s/scenarios/%s.yaml", FLEXMB_MODELS_DIR, def[k]);
-      paths[k] = defv[k];
+      ba->paths[k] = defv[k];
     }
-    np = 5;
+    ba->np = 5;
   }
-  char tmpdir[] = "/tmp/flexmb-bench-XXXXXX", csv[sizeof tmpdir + 16];
-  if (!mkdtemp(tmpdir)) {
-    fprintf(stderr, "flexmb bench: cannot create a temporary directory in /tmp\n");
-    return 4;
-  }
-  snprintf(csv, sizeof csv, "%s/run.csv", tmpdir);
-  char cpu[256] = "unknown";
-  {
-    FILE *fp = fopen("/proc/cpuinfo", "r");
-    char line[512];
-    while (fp && fgets(line, sizeof line, fp))
-      if (!strncmp(line, "model name", 10)) {
-        char *c = strchr(line, ':');
-        if (c) {
-          snprintf(cpu, sizeof cpu, "%s", c + 2);
-          cpu[strcspn(cpu, "\n\"")] = '\0';
-        }
-        break;
+  return -1;
+}
+
+/* The CPU's model name from /proc/cpuinfo ("unknown" if none) */
+static void cpu_model(char *cpu, size_t n) {
+  snprintf(cpu, n, "unknown");
+  FILE *fp = fopen("/proc/cpuinfo", "r");
+  char line[512];
+  while (fp && fgets(line, sizeof line, fp))
+    if (!strncmp(line, "model name", 10)) {
+      char *c = strchr(line, ':');
+      if (c) {
+        snprintf(cpu, n, "%s", c + 2);
+        cpu[strcspn(cpu, "\n\"")] = '\0';
       }
-    if (fp)
-      fclose(fp);
-  }
-  if (json)
+      break;
+    }
+  if (fp)
+    fclose(fp);
+}
+
+static void print_bench_header(const bench_args *ba, const char *cpu) {
+  if (ba->json)
     printf("{\"machine\": \"%s\", \"compiler\": \"gcc %s\", \"flags\": \"%s\", "
            "\"reps_per_batch\": %d, \"batches\": %d, \"scenarios\": {",
-           cpu, __VERSION__, FLEXMB_C_FLAGS, reps, batches);
+           cpu, __VERSION__, FLEXMB_C_FLAGS, ba->reps, ba->batches);
   else
     printf("machine: %s; gcc %s; flags %s\n"
            "default path: O(n) articulated-body recursion; composite: composite-body assembly "
@@ -475,58 +484,78 @@ int fmb_cli_bench(int argc, char **argv) {
            "%-11s %4s %10s %10s %8s %8s | %10s %10s %8s | %10s %10s %8s\n",
            cpu, __VERSION__, FLEXMB_C_FLAGS, "scenario", "ny", "forward", "gill_step", "run",
            "run_csv", "comp_fwd", "comp_step", "comp_run", "ref_fwd", "ref_step", "ref_run");
-  int rc = 0;
-  for (int p = 0; p < np && rc == 0; p++) {
-    fmb_error err;
-    fmb_scenario *sc = fmb_scenario_load(paths[p], &err);
-    if (!sc) {
-      rc = fmb_cli_report(&err);
-      break;
-    }
-    fmb_options aba = sc->options, comp = sc->options, ref = sc->options;
-    aba.assembly = FMB_ASSEMBLY_ARTICULATED;
-    comp.assembly = FMB_ASSEMBLY_COMPOSITE, comp.solver = FMB_SOLVER_TREE;
-    ref.assembly = FMB_ASSEMBLY_JOURDAIN, ref.solver = FMB_SOLVER_GAUSS;
-    /* about the same time per scenario: fewer calls for larger systems */
-    int ny = fmb_model_ny(sc->model), r = (int)((double)reps * 17.0 / (ny > 17 ? ny : 17));
-    r = r < 20 ? 20 : r;
-    path_times ta, tc, tr;
-    if (time_path(sc, &aba, r, batches, csv, &ta) || time_path(sc, &comp, r, batches, NULL, &tc) ||
-        time_path(sc, &ref, r > 40 ? r / 4 : 10, batches, NULL, &tr)) {
-      fprintf(stderr, "flexmb bench: %s: a path failed\n", paths[p]);
-      fmb_scenario_free(sc);
-      rc = 3;
-      break;
-    }
-    char label[128];
-    scenario_label(paths[p], label, sizeof label);
-    if (json)
-      printf("%s\"%s\": {\"ny\": %d, \"path\": \"articulated\", \"forward_us\": %.4f, "
-             "\"gill_step_us\": %.4f, \"run_s\": %.6f, \"run_csv_s\": %.6f, \"reps\": %d, "
-             "\"articulated\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}, "
-             "\"composite\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}, "
-             "\"reference\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}}",
-             p ? ", " : "", label, ny, ta.forward_us, ta.step_us, ta.run_s, ta.run_csv_s, r,
-             ta.forward_us, ta.step_us, ta.run_s, tc.forward_us, tc.step_us, tc.run_s,
-             tr.forward_us, tr.step_us, tr.run_s);
-    else
-      printf("%-11s %4d %10.3f %10.3f %8.4f %8.4f | %10.3f %10.3f %8.4f | %10.3f %10.3f %8.4f\n",
-             label, ny, ta.forward_us, ta.step_us, ta.run_s, ta.run_csv_s, tc.forward_us,
-             tc.step_us, tc.run_s, tr.forward_us, tr.step_us, tr.run_s);
+}
+
+/* Scenario p of ba on the three paths (articulated with its CSV run written to csv), one row
+ * or JSON entry. Returns 0 or the exit code. */
+static int bench_scenario(const bench_args *ba, int p, const char *csv) {
+  fmb_error err;
+  fmb_scenario *sc = fmb_scenario_load(ba->paths[p], &err);
+  if (!sc)
+    return fmb_cli_report(&err);
+  fmb_options aba = sc->options, comp = sc->options, ref = sc->options;
+  aba.assembly = FMB_ASSEMBLY_ARTICULATED;
+  comp.assembly = FMB_ASSEMBLY_COMPOSITE, comp.solver = FMB_SOLVER_TREE;
+  ref.assembly = FMB_ASSEMBLY_JOURDAIN, ref.solver = FMB_SOLVER_GAUSS;
+  /* about the same time per scenario: fewer calls for larger systems */
+  int ny = fmb_model_ny(sc->model), r = (int)((double)ba->reps * 17.0 / (ny > 17 ? ny : 17));
+  r = r < 20 ? 20 : r;
+  int batches = ba->batches;
+  path_times ta, tc, tr;
+  if (time_path(sc, &aba, r, batches, csv, &ta) || time_path(sc, &comp, r, batches, NULL, &tc) ||
+      time_path(sc, &ref, r > 40 ? r / 4 : 10, batches, NULL, &tr)) {
+    fprintf(stderr, "flexmb bench: %s: a path failed\n", ba->paths[p]);
     fmb_scenario_free(sc);
+    return 3;
   }
+  char label[128];
+  scenario_label(ba->paths[p], label, sizeof label);
+  if (ba->json)
+    printf("%s\"%s\": {\"ny\": %d, \"path\": \"articulated\", \"forward_us\": %.4f, "
+           "\"gill_step_us\": %.4f, \"run_s\": %.6f, \"run_csv_s\": %.6f, \"reps\": %d, "
+           "\"articulated\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}, "
+           "\"composite\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}, "
+           "\"reference\": {\"forward_us\": %.4f, \"gill_step_us\": %.4f, \"run_s\": %.6f}}",
+           p ? ", " : "", label, ny, ta.forward_us, ta.step_us, ta.run_s, ta.run_csv_s, r,
+           ta.forward_us, ta.step_us, ta.run_s, tc.forward_us, tc.step_us, tc.run_s, tr.forward_us,
+           tr.step_us, tr.run_s);
+  else
+    printf("%-11s %4d %10.3f %10.3f %8.4f %8.4f | %10.3f %10.3f %8.4f | %10.3f %10.3f %8.4f\n",
+           label, ny, ta.forward_us, ta.step_us, ta.run_s, ta.run_csv_s, tc.forward_us, tc.step_us,
+           tc.run_s, tr.forward_us, tr.step_us, tr.run_s);
+  fmb_scenario_free(sc);
+  return 0;
+}
+
+int fmb_cli_bench(int argc, char **argv) {
+  bench_args ba = {.reps = 2000, .batches = 31, .smodes = 2};
+  int rc = parse_bench_args(argc, argv, &ba);
+  if (rc >= 0)
+    return rc;
+  char tmpdir[] = "/tmp/flexmb-bench-XXXXXX", csv[sizeof tmpdir + 16];
+  if (!mkdtemp(tmpdir)) {
+    fprintf(stderr, "flexmb bench: cannot create a temporary directory in /tmp\n");
+    return 4;
+  }
+  snprintf(csv, sizeof csv, "%s/run.csv", tmpdir);
+  char cpu[256];
+  cpu_model(cpu, sizeof cpu);
+  print_bench_header(&ba, cpu);
+  rc = 0;
+  for (int p = 0; p < ba.np && rc == 0; p++)
+    rc = bench_scenario(&ba, p, csv);
   rmdir(tmpdir);
   if (rc) {
-    if (json)
+    if (ba.json)
       printf("}}\n");
     return rc;
   }
-  if (json)
+  if (ba.json)
     printf("}");
-  rc = scaling ? node_scaling(json, reps, batches) : 0;
-  if (!rc && chains)
-    rc = chain_scaling(json, reps, batches, smodes);
-  if (json)
+  rc = ba.scaling ? node_scaling(ba.json, ba.reps, ba.batches) : 0;
+  if (!rc && ba.chains)
+    rc = chain_scaling(ba.json, ba.reps, ba.batches, ba.smodes);
+  if (ba.json)
     printf("}\n");
   return rc;
 }
