@@ -325,17 +325,94 @@ static void command_line(int argc, char **argv, char *buf, size_t n) {
 }
 
 /* The command, with room for the --attach points (at most one per argument). */
-static int run_modal(int argc, char **argv, double *attach) {
+/* What the command line asks for */
+typedef struct {
   fmb_fe_plate p;
-  fmb_fe_plate_default(&p);
   fmb_fe_options o;
-  fmb_fe_options_default(&o);
-  const char *out = NULL, *summary = NULL, *compare = "auto", *damping = NULL;
-  double hinge[3] = {0.0, 0.0, 0.0};
-  int n_attach = 0;
-  int mirror = 0, quiet = 0, table3 = 0, nx_opt = 12, have_mesh = 0;
-  int have[5] = {0, 0, 0, 0, 0};
-  static const char *required[5] = {"--length", "--width", "--thickness", "--density", "--youngs"};
+  const char *out, *summary, *compare, *damping;
+  double hinge[3];
+  double *attach; /* [3 n_attach] */
+  int n_attach;
+  int mirror, quiet, table3, nx_opt, have_mesh;
+  int have[5]; /* the required plate values given: length, width, thickness, density, youngs */
+} modal_args;
+
+/* A plate or solver value: --length .. --youngs, --poisson, --shear-factor, --tol; NULL if name
+ * is none of them (*req: the index in have[] of a required one, else -1) */
+static double *number_option(modal_args *ma, const char *name, int *req) {
+  static const char *const names[8] = {"--length", "--width",   "--thickness",    "--density",
+                                       "--youngs", "--poisson", "--shear-factor", "--tol"};
+  double *dst[8] = {&ma->p.length, &ma->p.width,   &ma->p.thickness,    &ma->p.density,
+                    &ma->p.youngs, &ma->p.poisson, &ma->p.shear_factor, &ma->o.tol};
+  for (int k = 0; k < 8; k++)
+    if (!strcmp(name, names[k])) {
+      *req = k < 5 ? k : -1;
+      return dst[k];
+    }
+  return NULL;
+}
+
+/* Option name with its value v (a, the argument as given, for the message). Returns -1 to go
+ * on, else the exit code. */
+static int parse_modal_option(modal_args *ma, const char *name, const char *a, const char *v) {
+  int req = -1;
+  double *dst = number_option(ma, name, &req);
+  if (dst) {
+    if (!parse_double(v, dst))
+      return bad_arg(name, v, "a finite number");
+    if (req >= 0)
+      ma->have[req] = 1;
+  } else if (!strcmp(name, "--modes")) {
+    if (!parse_int(v, &ma->o.n_modes) || ma->o.n_modes < 1)
+      return bad_arg(name, v, "an integer >= 1");
+  } else if (!strcmp(name, "--block")) {
+    if (!parse_int(v, &ma->o.block_size) || ma->o.block_size < 1)
+      return bad_arg(name, v, "an integer >= 1");
+  } else if (!strcmp(name, "--nx")) {
+    if (!parse_int(v, &ma->nx_opt) || ma->nx_opt < 1)
+      return bad_arg(name, v, "an integer >= 1");
+  } else if (!strcmp(name, "--mesh")) {
+    char tail;
+    if (sscanf(v, "%dx%d%c", &ma->p.nx, &ma->p.nz, &tail) != 2 || ma->p.nx < 1 || ma->p.nz < 1)
+      return bad_arg(name, v, "NXxNZ with positive integers, e.g. 16x64");
+    ma->have_mesh = 1;
+  } else if (!strcmp(name, "--bc")) {
+    if (!parse_bc(v, &ma->p))
+      return bad_arg(name, v, "root-clamped, root-segment:WIDTH, point or free");
+  } else if (!strcmp(name, "--hinge")) {
+    if (parse_list(v, ma->hinge, 3) != 3)
+      return bad_arg(name, v, "X,Y,Z");
+  } else if (!strcmp(name, "--attach")) {
+    if (parse_list(v, ma->attach + 3 * ma->n_attach, 3) != 3)
+      return bad_arg(name, v, "X,Y,Z");
+    ma->n_attach++;
+  } else if (!strcmp(name, "--mirror")) {
+    if (!strcmp(v, "z"))
+      ma->mirror = 1;
+    else if (!strcmp(v, "none"))
+      ma->mirror = 0;
+    else
+      return bad_arg(name, v, "z or none");
+  } else if (!strcmp(name, "--damping")) {
+    ma->damping = v;
+  } else if (!strcmp(name, "-o") || !strcmp(name, "--output")) {
+    ma->out = v;
+  } else if (!strcmp(name, "--summary-json")) {
+    ma->summary = v;
+  } else if (!strcmp(name, "--compare")) {
+    if (strcmp(v, "robot") && strcmp(v, "target") && strcmp(v, "none") && strcmp(v, "auto"))
+      return bad_arg(name, v, "robot, target, none or auto");
+    ma->compare = v;
+  } else {
+    fprintf(stderr, "flexmb modal: unknown option '%s' (see --help)\n", a);
+    return 2;
+  }
+  return -1;
+}
+
+/* The command line into ma: --name value or --name=value. Returns -1 to go on, else the exit
+ * code. */
+static int parse_modal_args(int argc, char **argv, modal_args *ma) {
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = NULL;
     char name[64];
@@ -352,11 +429,11 @@ static int run_modal(int argc, char **argv, double *attach) {
       return 0;
     }
     if (!strcmp(name, "--quiet")) {
-      quiet = 1;
+      ma->quiet = 1;
       continue;
     }
     if (!strcmp(name, "--table3")) {
-      table3 = 1;
+      ma->table3 = 1;
       continue;
     }
     if (!v) {
@@ -364,141 +441,116 @@ static int run_modal(int argc, char **argv, double *attach) {
         return bad_arg(name, NULL, "a value");
       v = argv[++i];
     }
-    double *dst = NULL;
-    int req = -1;
-    if (!strcmp(name, "--length"))
-      dst = &p.length, req = 0;
-    else if (!strcmp(name, "--width"))
-      dst = &p.width, req = 1;
-    else if (!strcmp(name, "--thickness"))
-      dst = &p.thickness, req = 2;
-    else if (!strcmp(name, "--density"))
-      dst = &p.density, req = 3;
-    else if (!strcmp(name, "--youngs"))
-      dst = &p.youngs, req = 4;
-    else if (!strcmp(name, "--poisson"))
-      dst = &p.poisson;
-    else if (!strcmp(name, "--shear-factor"))
-      dst = &p.shear_factor;
-    else if (!strcmp(name, "--tol"))
-      dst = &o.tol;
-    if (dst) {
-      if (!parse_double(v, dst))
-        return bad_arg(name, v, "a finite number");
-      if (req >= 0)
-        have[req] = 1;
-    } else if (!strcmp(name, "--modes")) {
-      if (!parse_int(v, &o.n_modes) || o.n_modes < 1)
-        return bad_arg(name, v, "an integer >= 1");
-    } else if (!strcmp(name, "--block")) {
-      if (!parse_int(v, &o.block_size) || o.block_size < 1)
-        return bad_arg(name, v, "an integer >= 1");
-    } else if (!strcmp(name, "--nx")) {
-      if (!parse_int(v, &nx_opt) || nx_opt < 1)
-        return bad_arg(name, v, "an integer >= 1");
-    } else if (!strcmp(name, "--mesh")) {
-      char tail;
-      if (sscanf(v, "%dx%d%c", &p.nx, &p.nz, &tail) != 2 || p.nx < 1 || p.nz < 1)
-        return bad_arg(name, v, "NXxNZ with positive integers, e.g. 16x64");
-      have_mesh = 1;
-    } else if (!strcmp(name, "--bc")) {
-      if (!parse_bc(v, &p))
-        return bad_arg(name, v, "root-clamped, root-segment:WIDTH, point or free");
-    } else if (!strcmp(name, "--hinge")) {
-      if (parse_list(v, hinge, 3) != 3)
-        return bad_arg(name, v, "X,Y,Z");
-    } else if (!strcmp(name, "--attach")) {
-      if (parse_list(v, attach + 3 * n_attach, 3) != 3)
-        return bad_arg(name, v, "X,Y,Z");
-      n_attach++;
-    } else if (!strcmp(name, "--mirror")) {
-      if (!strcmp(v, "z"))
-        mirror = 1;
-      else if (!strcmp(v, "none"))
-        mirror = 0;
-      else
-        return bad_arg(name, v, "z or none");
-    } else if (!strcmp(name, "--damping")) {
-      damping = v;
-    } else if (!strcmp(name, "-o") || !strcmp(name, "--output")) {
-      out = v;
-    } else if (!strcmp(name, "--summary-json")) {
-      summary = v;
-    } else if (!strcmp(name, "--compare")) {
-      if (strcmp(v, "robot") && strcmp(v, "target") && strcmp(v, "none") && strcmp(v, "auto"))
-        return bad_arg(name, v, "robot, target, none or auto");
-      compare = v;
-    } else {
-      fprintf(stderr, "flexmb modal: unknown option '%s' (see --help)\n", a);
-      return 2;
-    }
+    int rc = parse_modal_option(ma, name, a, v);
+    if (rc >= 0)
+      return rc;
   }
-  if (table3)
-    return run_table3(nx_opt);
+  return -1;
+}
+
+/* The plate: every required value given, the mesh (--mesh, or --nx across with near-square
+ * elements), checked. Returns -1 to go on, else the exit code. */
+static int complete_plate(modal_args *ma) {
+  static const char *required[5] = {"--length", "--width", "--thickness", "--density", "--youngs"};
   for (int k = 0; k < 5; k++)
-    if (!have[k]) {
+    if (!ma->have[k]) {
       fprintf(stderr, "flexmb modal: %s is required (see --help)\n", required[k]);
       return 2;
     }
-  if (!have_mesh) {
-    p.nx = nx_opt;
-    p.nz = 0;
-    fmb_fe_plate_auto_mesh(&p);
+  if (!ma->have_mesh) {
+    ma->p.nx = ma->nx_opt;
+    ma->p.nz = 0;
+    fmb_fe_plate_auto_mesh(&ma->p);
   }
   fmb_error err;
   memset(&err, 0, sizeof err);
-  if (fmb_fe_plate_check(&p, &err) != FMB_OK)
+  if (fmb_fe_plate_check(&ma->p, &err) != FMB_OK)
     return fmb_cli_report(&err);
-  double *zeta = calloc((size_t)o.n_modes, sizeof(double));
-  if (!zeta)
-    return 5;
-  if (damping) {
-    int nz = parse_list(damping, zeta, o.n_modes);
-    if (nz == 1)
-      for (int i = 1; i < o.n_modes; i++)
-        zeta[i] = zeta[0];
-    else if (nz != o.n_modes) {
-      free(zeta);
-      return bad_arg("--damping", damping, "one ratio or one per mode (--modes values)");
-    }
-    for (int i = 0; i < o.n_modes; i++)
-      if (zeta[i] < 0.0) {
-        free(zeta);
-        return bad_arg("--damping", damping, "ratios >= 0");
-      }
-  }
-  const wing_ref *ref = NULL;
-  if (!strcmp(compare, "auto"))
-    ref = match_wing(&p);
-  else if (!strcmp(compare, "robot"))
-    ref = &wing_refs[0];
-  else if (!strcmp(compare, "target"))
-    ref = &wing_refs[1];
+  return -1;
+}
 
-  char generator[4096];
-  command_line(argc, argv, generator, sizeof generator);
+/* --damping: one ratio for every mode or one per mode, all >= 0, into zeta (0 if not given).
+ * Returns -1 to go on, else the exit code. */
+static int damping_ratios(const modal_args *ma, double *zeta) {
+  if (!ma->damping)
+    return -1;
+  int m = ma->o.n_modes, nz = parse_list(ma->damping, zeta, m);
+  if (nz == 1)
+    for (int i = 1; i < m; i++)
+      zeta[i] = zeta[0];
+  else if (nz != m)
+    return bad_arg("--damping", ma->damping, "one ratio or one per mode (--modes values)");
+  for (int i = 0; i < m; i++)
+    if (zeta[i] < 0.0)
+      return bad_arg("--damping", ma->damping, "ratios >= 0");
+  return -1;
+}
+
+/* The reference printed beside the result: --compare auto (a Table 2 wing), robot, target or
+ * none */
+static const wing_ref *reference_wing(const modal_args *ma) {
+  if (!strcmp(ma->compare, "auto"))
+    return match_wing(&ma->p);
+  if (!strcmp(ma->compare, "robot"))
+    return &wing_refs[0];
+  if (!strcmp(ma->compare, "target"))
+    return &wing_refs[1];
+  return NULL;
+}
+
+/* Solve, print the table, write the modal file (-o) and the summary (--summary-json) */
+static int solve_and_write(const modal_args *ma, const double *zeta, const char *generator) {
+  const wing_ref *ref = reference_wing(ma);
+  fmb_error err;
+  memset(&err, 0, sizeof err);
   double t0 = now_seconds();
   fmb_fe_modes *r = NULL;
-  if (fmb_fe_solve(&p, &o, &r, &err) != FMB_OK) {
-    free(zeta);
+  if (fmb_fe_solve(&ma->p, &ma->o, &r, &err) != FMB_OK)
     return fmb_cli_report(&err);
-  }
   double seconds = now_seconds() - t0;
   int rc = 0;
-  if (!quiet)
-    print_table(&p, r, seconds, ref);
-  if (out) {
+  if (!ma->quiet)
+    print_table(&ma->p, r, seconds, ref);
+  if (ma->out) {
     fmb_modal *md = NULL;
-    if (fmb_fe_to_modal_attach(r, hinge, zeta, n_attach, attach, mirror, &md, &err) != FMB_OK ||
-        fmb_modal_write(out, md, generator, &err) != FMB_OK)
+    if (fmb_fe_to_modal_attach(r, ma->hinge, zeta, ma->n_attach, ma->attach, ma->mirror, &md,
+                               &err) != FMB_OK ||
+        fmb_modal_write(ma->out, md, generator, &err) != FMB_OK)
       rc = fmb_cli_report(&err);
-    else if (!quiet)
-      printf("wrote %s\n", out);
+    else if (!ma->quiet)
+      printf("wrote %s\n", ma->out);
     fmb_modal_free(md);
   }
-  if (rc == 0 && summary)
-    rc = write_summary(summary, generator, &p, r, seconds, ref);
+  if (rc == 0 && ma->summary)
+    rc = write_summary(ma->summary, generator, &ma->p, r, seconds, ref);
   fmb_fe_modes_free(r);
+  return rc;
+}
+
+static int run_modal(int argc, char **argv, double *attach) {
+  modal_args ma;
+  memset(&ma, 0, sizeof ma);
+  fmb_fe_plate_default(&ma.p);
+  fmb_fe_options_default(&ma.o);
+  ma.compare = "auto";
+  ma.attach = attach;
+  ma.nx_opt = 12;
+  int rc = parse_modal_args(argc, argv, &ma);
+  if (rc >= 0)
+    return rc;
+  if (ma.table3)
+    return run_table3(ma.nx_opt);
+  if ((rc = complete_plate(&ma)) >= 0)
+    return rc;
+  double *zeta = calloc((size_t)ma.o.n_modes, sizeof(double));
+  if (!zeta)
+    return 5;
+  rc = damping_ratios(&ma, zeta);
+  if (rc < 0) {
+    char generator[4096];
+    command_line(argc, argv, generator, sizeof generator);
+    rc = solve_and_write(&ma, zeta, generator);
+  }
   free(zeta);
   return rc;
 }
