@@ -15,7 +15,7 @@ add_library(flexmb_fe
   fe_modes.c)
 target_include_directories(flexmb_fe
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(flexmb_fe PUBLIC flexmb PRIVATE ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARIES} m)
 set_target_properties(flexmb_fe PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 

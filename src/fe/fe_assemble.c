@@ -1,26 +1,10 @@
 /* Mesh, boundary conditions, lumped masses, assembly of A = K - sigma M and its CHOLMOD
  * factorization (docs/fe_modal.md §1-3). */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fe_internal.h"
-
-fmb_status fe_fail(fmb_error *err, fmb_status st, const char *where, const char *fmt, ...) {
-  if (err) {
-    err->status = st;
-    err->file[0] = '\0';
-    err->line = 0;
-    snprintf(err->where, sizeof err->where, "%s", where ? where : "");
-    err->time = NAN;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-    va_end(ap);
-  }
-  return st;
-}
 
 /* Node coordinates: exactly symmetric in x (x = 0 is a node line when nx is even) and
  * exactly 0 and L at the root and the tip. */
@@ -57,17 +41,17 @@ static fmb_status apply_bc(const fmb_fe_plate *p, unsigned char *fixed, fmb_erro
         count++;
       }
     if (count < 2)
-      return fe_fail(err, FMB_ERR_INPUT, "bc",
-                     "root segment of width %g m holds %d root node(s) of a mesh with %d "
-                     "elements across %g m: it must hold at least 2 (widen it, refine the "
-                     "mesh, or use the point BC)",
-                     p->segment_width, count, nx, p->width);
+      return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "bc",
+                        "root segment of width %g m holds %d root node(s) of a mesh with %d "
+                        "elements across %g m: it must hold at least 2 (widen it, refine the "
+                        "mesh, or use the point BC)",
+                        p->segment_width, count, nx, p->width);
     break;
   }
   case FMB_FE_BC_POINT:
     if (nx % 2 != 0)
-      return fe_fail(err, FMB_ERR_INPUT, "mesh",
-                     "the point BC clamps the node (0, 0, 0): nx must be even, got %d", nx);
+      return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "mesh",
+                        "the point BC clamps the node (0, 0, 0): nx must be even, got %d", nx);
     fixed[nx / 2] = all;
     /* hold the drilling rotation about y at the point: u_z = 0 at both root neighbours */
     fixed[nx / 2 - 1] |= 1u << FE_UZ;
@@ -76,7 +60,8 @@ static fmb_status apply_bc(const fmb_fe_plate *p, unsigned char *fixed, fmb_erro
   case FMB_FE_BC_FREE:
     break;
   default:
-    return fe_fail(err, FMB_ERR_INPUT, "bc", "unknown boundary condition %d", (int)p->bc);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "bc", "unknown boundary condition %d",
+                      (int)p->bc);
   }
   return FMB_OK;
 }
@@ -124,10 +109,10 @@ static fmb_status number_dofs(fe_model *fm, fmb_error *err) {
       fm->dof[n * FE_NDOF + k] = (fm->fixed[n] >> k) & 1u ? -1 : nd++;
   fm->n_dof = nd;
   if (nd == 0)
-    return fe_fail(err, FMB_ERR_INPUT, "bc", "every DOF is constrained");
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "bc", "every DOF is constrained");
   fm->mdiag = calloc((size_t)nd, sizeof(double));
   if (!fm->mdiag)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   for (int n = 0; n < nn; n++)
     for (int k = FE_UX; k <= FE_UZ; k++)
       if (fm->dof[n * FE_NDOF + k] >= 0)
@@ -204,13 +189,13 @@ static fmb_status assemble_shifted(fe_model *fm, fmb_error *err) {
   cholmod_triplet *T =
       cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL, &fm->cc);
   if (!T)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory assembling %d DOFs", nd);
   size_t nt = element_triplets(fm, T->i, T->j, T->x);
   T->nnz = nt;
   fm->A = cholmod_triplet_to_sparse(T, nt, &fm->cc);
   cholmod_free_triplet(&T, &fm->cc);
   if (!fm->A)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory assembling %d DOFs", nd);
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory assembling %d DOFs", nd);
   return FMB_OK;
 }
 
@@ -218,16 +203,17 @@ static fmb_status assemble_shifted(fe_model *fm, fmb_error *err) {
 static fmb_status factor_shifted(fe_model *fm, fmb_error *err) {
   fm->L = cholmod_analyze(fm->A, &fm->cc);
   if (!fm->L)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "CHOLMOD analysis failed (%d DOFs)", fm->n_dof);
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "CHOLMOD analysis failed (%d DOFs)",
+                      fm->n_dof);
   cholmod_factorize(fm->A, fm->L, &fm->cc);
   if (fm->cc.status == CHOLMOD_NOT_POSDEF || fm->L->minor < fm->L->n)
-    return fe_fail(err, FMB_ERR_NUMERIC, "bc",
-                   "K - sigma M (sigma = %g) is not positive definite: the boundary "
-                   "conditions leave a rigid-body motion or the shift is too high",
-                   fm->sigma);
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "bc",
+                      "K - sigma M (sigma = %g) is not positive definite: the boundary "
+                      "conditions leave a rigid-body motion or the shift is too high",
+                      fm->sigma);
   if (fm->cc.status < CHOLMOD_OK)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "CHOLMOD factorization failed (status %d)",
-                   fm->cc.status);
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "CHOLMOD factorization failed (status %d)",
+                      fm->cc.status);
   return FMB_OK;
 }
 
@@ -243,7 +229,7 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
   fm->fixed = malloc((size_t)nn);
   fmb_status st = FMB_OK;
   if (!fm->dof || !fm->node_pos || !fm->node_mass || !fm->fixed)
-    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory meshing %d nodes", nn);
+    st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory meshing %d nodes", nn);
   if (st == FMB_OK)
     st = apply_bc(p, fm->fixed, err);
   if (st == FMB_OK) {
@@ -275,7 +261,7 @@ fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fm
   Y.x = y;
   double one[2] = {1.0, 0.0}, zero[2] = {0.0, 0.0};
   if (!cholmod_sdmult(fm->A, 0, one, zero, &X, &Y, &fm->cc))
-    return fe_fail(err, FMB_ERR_NUMERIC, "", "sparse product failed");
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "sparse product failed");
   if (fm->sigma != 0.0)
     for (int c = 0; c < ncol; c++)
       for (int d = 0; d < fm->n_dof; d++)

@@ -3,15 +3,11 @@
 #ifndef FLEXMB_FE_INTERNAL_H
 #define FLEXMB_FE_INTERNAL_H
 
-#include <stdarg.h>
-
 #include <cholmod.h>
 
 #include "fe_element.h"
 #include "flexmb/fe.h"
-
-/* Record an error (the fe library does not depend on the core's error helpers). */
-fmb_status fe_fail(fmb_error *err, fmb_status st, const char *where, const char *fmt, ...);
+#include "util/errors.h" /* fmb_errorf: errors are filled by the one helper of every layer */
 
 /* Assembled FE model of the plate: reduced DOF numbering and A = K - sigma M (upper). */
 typedef struct fe_model {

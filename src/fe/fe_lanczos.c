@@ -58,7 +58,7 @@ static fmb_status apply_op(lz_work *w, int ncol, const double *Y, double *Yout, 
   size_t nd = (size_t)fm->n_dof;
   cholmod_dense *B = cholmod_allocate_dense(nd, (size_t)ncol, nd, CHOLMOD_REAL, &fm->cc);
   if (!B)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory in the Lanczos solve");
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory in the Lanczos solve");
   double *bx = B->x;
   memset(bx, 0, sizeof(double) * nd * (size_t)ncol);
   for (int c = 0; c < ncol; c++)
@@ -67,7 +67,7 @@ static fmb_status apply_op(lz_work *w, int ncol, const double *Y, double *Yout, 
   cholmod_dense *X = cholmod_solve(CHOLMOD_A, fm->L, B, &fm->cc);
   cholmod_free_dense(&B, &fm->cc);
   if (!X)
-    return fe_fail(err, FMB_ERR_NUMERIC, "", "CHOLMOD solve failed");
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "CHOLMOD solve failed");
   w->n_solves += ncol;
   const double *xx = X->x;
   if (Yout)
@@ -192,7 +192,7 @@ static fmb_status ritz_test(lz_work *w, int k, int cur, int n_modes, double tol,
       T[(size_t)c * k + r] =
           0.5 * (H[(size_t)c * ldh + (size_t)r] + H[(size_t)r * ldh + (size_t)c]);
   if (sym_eig(k, T, w->ev) != 0)
-    return fe_fail(err, FMB_ERR_NUMERIC, "", "dsyev failed on the Lanczos projection");
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "dsyev failed on the Lanczos projection");
   *converged = k >= n_modes; /* enough Ritz values to judge */
   for (int i = 0; i < n_modes && *converged; i++) {
     int col = k - 1 - i; /* largest theta first */
@@ -258,11 +258,12 @@ static fmb_status solve_projected(int m, double *Kp, double *Mp, double *lambda,
   lwork = (int)wq;
   double *work = malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1));
   if (!work)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   dsygv_(&itype, "V", "U", &m, Kp, &m, Mp, &m, lambda, work, &lwork, &linfo);
   free(work);
   if (linfo != 0)
-    return fe_fail(err, FMB_ERR_NUMERIC, "", "dsygv failed (info %d) on the Ritz vectors", linfo);
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "",
+                      "dsygv failed (info %d) on the Ritz vectors", linfo);
   return FMB_OK;
 }
 
@@ -276,7 +277,7 @@ static fmb_status km_rayleigh_ritz(fe_model *fm, int m, double *X, double *lambd
   double *Xn = malloc(sizeof(double) * (size_t)nd * (size_t)m);
   if (!KX || !Kp || !Mp || !Xn) {
     free(KX), free(Kp), free(Mp), free(Xn);
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   }
   fmb_status st = fe_model_kmult(fm, m, X, KX, err);
   if (st == FMB_OK) {
@@ -369,9 +370,9 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
     if (fm->mdiag[d] > 0.0)
       w.nt++;
   if (n_modes > w.nt)
-    return fe_fail(err, FMB_ERR_INPUT, "modes",
-                   "%d modes requested but the mesh has only %d free translational DOFs", n_modes,
-                   w.nt);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "modes",
+                      "%d modes requested but the mesh has only %d free translational DOFs",
+                      n_modes, w.nt);
   int nt = w.nt, p = block;
   if (p > nt)
     p = nt;
@@ -383,7 +384,8 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
   double *Yr = malloc(sizeof(double) * (size_t)nt * (size_t)n_modes);
   int k = 0, converged = 0;
   if (lz_alloc(&w) != 0 || !Wb || !Yr) {
-    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for a Lanczos basis of %d x %d", nt, kmax);
+    st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for a Lanczos basis of %d x %d",
+                    nt, kmax);
     goto done;
   }
   select_translational(&w);
@@ -399,17 +401,17 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
   if ((st = lanczos_iterate(&w, n_modes, kmax, tol, &k, &converged, err)) != FMB_OK)
     goto done;
   if (k < n_modes) {
-    st = fe_fail(err, FMB_ERR_INPUT, "modes",
-                 "%d modes need a Lanczos basis of at least that size; the mesh gives %d "
-                 "(refine it or ask for fewer modes)",
-                 n_modes, k);
+    st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "modes",
+                    "%d modes need a Lanczos basis of at least that size; the mesh gives %d "
+                    "(refine it or ask for fewer modes)",
+                    n_modes, k);
     goto done;
   }
   if (!converged && k < nt) {
-    st = fe_fail(err, FMB_ERR_NUMERIC, "modes",
-                 "block Lanczos did not converge to %g with a basis of %d vectors; raise "
-                 "max_basis or loosen tol",
-                 tol, k);
+    st = fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "modes",
+                    "block Lanczos did not converge to %g with a basis of %d vectors; raise "
+                    "max_basis or loosen tol",
+                    tol, k);
     goto done;
   }
   /* Ritz vectors lifted to all DOFs, then Rayleigh-Ritz with K and M on them */

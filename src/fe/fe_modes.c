@@ -49,23 +49,25 @@ fmb_status fmb_fe_plate_check(const fmb_fe_plate *p, fmb_error *err) {
              {"density", p->density}, {"youngs", p->youngs}, {"shear_factor", p->shear_factor}};
   for (size_t i = 0; i < sizeof pos / sizeof pos[0]; i++)
     if (!positive_finite(pos[i].v))
-      return fe_fail(err, FMB_ERR_INPUT, pos[i].name, "must be a finite number > 0, got %g",
-                     pos[i].v);
+      return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, pos[i].name,
+                        "must be a finite number > 0, got %g", pos[i].v);
   if (!(isfinite(p->poisson) && p->poisson >= 0.0 && p->poisson < 0.5))
-    return fe_fail(err, FMB_ERR_INPUT, "poisson", "must be in [0, 0.5), got %g", p->poisson);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "poisson", "must be in [0, 0.5), got %g",
+                      p->poisson);
   if (p->nx < 1 || p->nz < 1)
-    return fe_fail(err, FMB_ERR_INPUT, "mesh", "needs at least 1 x 1 elements, got %d x %d", p->nx,
-                   p->nz);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "mesh",
+                      "needs at least 1 x 1 elements, got %d x %d", p->nx, p->nz);
   if ((double)(p->nx + 1) * (double)(p->nz + 1) > 4e6)
-    return fe_fail(err, FMB_ERR_INPUT, "mesh", "%d x %d elements is more than 4e6 nodes", p->nx,
-                   p->nz);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "mesh",
+                      "%d x %d elements is more than 4e6 nodes", p->nx, p->nz);
   if (p->bc < FMB_FE_BC_ROOT_CLAMPED || p->bc > FMB_FE_BC_FREE)
-    return fe_fail(err, FMB_ERR_INPUT, "bc", "unknown boundary condition %d", (int)p->bc);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "bc", "unknown boundary condition %d",
+                      (int)p->bc);
   if (p->bc == FMB_FE_BC_ROOT_SEGMENT &&
       !(positive_finite(p->segment_width) && p->segment_width <= p->width * (1.0 + 1e-12)))
-    return fe_fail(err, FMB_ERR_INPUT, "bc",
-                   "root segment width must be in (0, width = %g], got %g", p->width,
-                   p->segment_width);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "bc",
+                      "root segment width must be in (0, width = %g], got %g", p->width,
+                      p->segment_width);
   return FMB_OK;
 }
 
@@ -228,22 +230,23 @@ static void separate_families(const fe_model *fm, int m, double *X) {
 static fmb_status solver_settings(const fmb_fe_plate *plate, const fmb_fe_options *o, int *block,
                                   int *max_basis, double *sigma, fmb_error *err) {
   if (o->n_modes < 1)
-    return fe_fail(err, FMB_ERR_INPUT, "modes", "at least 1 mode, got %d", o->n_modes);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "modes", "at least 1 mode, got %d", o->n_modes);
   if (!(o->tol > 0.0 && o->tol < 1e-2))
-    return fe_fail(err, FMB_ERR_INPUT, "tol", "must be in (0, 0.01), got %g", o->tol);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "tol", "must be in (0, 0.01), got %g", o->tol);
   if (o->block_size < 0 || o->max_basis < 0)
-    return fe_fail(err, FMB_ERR_INPUT, "block_size", "block size and basis cap must be >= 0");
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "block_size",
+                      "block size and basis cap must be >= 0");
   *block = o->block_size ? o->block_size : plate->bc == FMB_FE_BC_FREE ? 6 : 4;
   *max_basis = o->max_basis
                    ? o->max_basis
                    : (12 * o->n_modes > o->n_modes + 80 ? 12 * o->n_modes : o->n_modes + 80);
   *sigma = isnan(o->shift) ? auto_shift(plate) : o->shift;
   if (!isfinite(*sigma))
-    return fe_fail(err, FMB_ERR_INPUT, "shift", "must be finite");
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "shift", "must be finite");
   if (plate->bc == FMB_FE_BC_FREE && !(*sigma < 0.0))
-    return fe_fail(err, FMB_ERR_INPUT, "shift",
-                   "a free plate has rigid-body modes at zero: the shift must be < 0, got %g",
-                   *sigma);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "shift",
+                      "a free plate has rigid-body modes at zero: the shift must be < 0, got %g",
+                      *sigma);
   return FMB_OK;
 }
 
@@ -338,7 +341,7 @@ static fmb_status solve_modes(fe_model *fm, const fmb_fe_plate *plate, const fmb
   fmb_status st = FMB_OK;
   fe_lanczos_info info = {0, 0};
   if (!X || !KX || !AKX)
-    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+    st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   if (st == FMB_OK)
     st = fe_lanczos(fm, m, block, max_basis, o->tol, o->seed, r->omega2, X, &info, err);
   if (st == FMB_OK) {
@@ -379,7 +382,7 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fm
     return st;
   fmb_fe_modes *r = modes_alloc(&fm, o.n_modes, sigma);
   if (!r)
-    st = fe_fail(err, FMB_ERR_NOMEM, "", "out of memory");
+    st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   else
     st = solve_modes(&fm, plate, &o, block, max_basis, r, err);
   fe_model_free(&fm);
@@ -426,10 +429,10 @@ fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *
   double tol = 1e-9 * (w > L ? w : L);
   if (!(fabs(q[1]) <= tol && q[0] >= xmin - tol && q[0] <= xmax + tol && q[2] >= -tol &&
         q[2] <= zmax + tol))
-    return fe_fail(err, FMB_ERR_INPUT, "hinge",
-                   "hinge point (%g, %g, %g) is not on the plate mid-surface y = 0, "
-                   "x in [%g, %g], z in [0, %g]",
-                   q[0], q[1], q[2], xmin, xmax, zmax);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "hinge",
+                      "hinge point (%g, %g, %g) is not on the plate mid-surface y = 0, "
+                      "x in [%g, %g], z in [0, %g]",
+                      q[0], q[1], q[2], xmin, xmax, zmax);
   memset(phi_t, 0, sizeof(double) * 3 * (size_t)m);
   memset(phi_r, 0, sizeof(double) * 3 * (size_t)m);
   int node = fmb_fe_find_node(r, q, tol);
@@ -504,10 +507,10 @@ fmb_status fmb_fe_attachment_modes(const fmb_fe_modes *r, const double p[3], dou
   int node = attachment_node(r, p, &near, &dist);
   if (node < 0) {
     const double *x = r->node_pos + 3 * near;
-    return fe_fail(err, FMB_ERR_INPUT, "attach",
-                   "attachment point (%g, %g, %g) is not a mesh node; the nearest node is %d at "
-                   "(%g, %g, %g), %g m away (mesh %d x %d)",
-                   p[0], p[1], p[2], near, x[0], x[1], x[2], dist, r->nx, r->nz);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "attach",
+                      "attachment point (%g, %g, %g) is not a mesh node; the nearest node is %d at "
+                      "(%g, %g, %g), %g m away (mesh %d x %d)",
+                      p[0], p[1], p[2], near, x[0], x[1], x[2], dist, r->nx, r->nz);
   }
   /* the node's own DOFs, with the mass-normalized scaling of the translational shapes */
   for (int i = 0; i < m; i++) {
@@ -535,11 +538,12 @@ static fmb_status add_attachments(const fmb_fe_modes *r, int n_attach, const dou
                                   int mirror_z, fmb_modal *md, fmb_error *err) {
   int m = r->n_modes;
   if (n_attach < 0 || (n_attach > 0 && !attach))
-    return fe_fail(err, FMB_ERR_INPUT, "attach", "bad attachment count %d", n_attach);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "attach", "bad attachment count %d", n_attach);
   if (n_attach == 0)
     return FMB_OK;
   if (fmb_modal_alloc_attachments(md, n_attach) != FMB_OK)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for %d attachments", n_attach);
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for %d attachments",
+                      n_attach);
   for (int j = 0; j < n_attach; j++) {
     const double *p = attach + 3 * j;
     double *T = md->attach_phi_t + (size_t)j * 3 * (size_t)m;
@@ -553,11 +557,11 @@ static fmb_status add_attachments(const fmb_fe_modes *r, int n_attach, const dou
     for (int k = 0; k < j; k++) {
       int other = attachment_node(r, attach + 3 * k, &near, &dist);
       if (other == node)
-        return fe_fail(err, FMB_ERR_INPUT, "attach",
-                       "attachment points %d (%g, %g, %g) and %d (%g, %g, %g) are the same "
-                       "mesh node %d",
-                       k + 1, attach[3 * k], attach[3 * k + 1], attach[3 * k + 2], j + 1, p[0],
-                       p[1], p[2], node);
+        return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "attach",
+                          "attachment points %d (%g, %g, %g) and %d (%g, %g, %g) are the same "
+                          "mesh node %d",
+                          k + 1, attach[3 * k], attach[3 * k + 1], attach[3 * k + 2], j + 1, p[0],
+                          p[1], p[2], node);
     }
     /* the point as given (within the mesh tolerance of the node); mirrored like the hinge */
     for (int k = 0; k < 3; k++)
@@ -582,11 +586,11 @@ fmb_status fmb_fe_to_modal_attach(const fmb_fe_modes *r, const double hinge[3], 
   if (zeta)
     for (int i = 0; i < m; i++)
       if (!(isfinite(zeta[i]) && zeta[i] >= 0.0))
-        return fe_fail(err, FMB_ERR_INPUT, "damping", "damping ratio %d must be >= 0, got %g",
-                       i + 1, zeta[i]);
+        return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "damping",
+                          "damping ratio %d must be >= 0, got %g", i + 1, zeta[i]);
   fmb_modal *md = fmb_modal_alloc(nn, m);
   if (!md)
-    return fe_fail(err, FMB_ERR_NOMEM, "", "out of memory for modal data");
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for modal data");
   fmb_status st = fmb_fe_hinge_modes(r, hinge, md->phi_t, md->phi_r, err);
   if (st == FMB_OK)
     st = add_attachments(r, n_attach, attach, mirror_z, md, err);
