@@ -471,6 +471,7 @@ static void cpu_model(char *cpu, size_t n) {
     fclose(fp);
 }
 
+/* The machine line and the table's header, or the JSON object's opening */
 static void print_bench_header(const bench_args *ba, const char *cpu) {
   if (ba->json)
     printf("{\"machine\": \"%s\", \"compiler\": \"gcc %s\", \"flags\": \"%s\", "
@@ -527,6 +528,7 @@ static int bench_scenario(const bench_args *ba, int p, const char *csv) {
   return 0;
 }
 
+/* flexmb bench: every scenario on the three paths, then the optional scaling studies */
 int fmb_cli_bench(int argc, char **argv) {
   bench_args ba = {.reps = 2000, .batches = 31, .smodes = 2};
   int rc = parse_bench_args(argc, argv, &ba);

@@ -290,6 +290,7 @@ static int parse_compare_args(int argc, char **argv, compare_args *ca) {
   return -1;
 }
 
+/* flexmb compare A B: parse, compare the files, print; exit 1 when a tolerance is exceeded */
 int fmb_cli_compare(int argc, char **argv) {
   static compare_args ca; /* large: kept off the stack */
   memset(&ca, 0, sizeof ca);

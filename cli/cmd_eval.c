@@ -138,6 +138,7 @@ static int eval_file(eval_ctx *e, FILE *fp) {
   return 0;
 }
 
+/* flexmb eval MODEL STATES.csv: the model and its data, then eval_file */
 int fmb_cli_eval(int argc, char **argv) {
   if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
     printf("usage: flexmb eval MODEL.yaml STATES.csv\n\n"

@@ -527,6 +527,7 @@ static int solve_and_write(const modal_args *ma, const double *zeta, const char 
   return rc;
 }
 
+/* flexmb modal: parse, complete the plate, damping, then solve and write (or --table3) */
 static int run_modal(int argc, char **argv, double *attach) {
   modal_args ma;
   memset(&ma, 0, sizeof ma);

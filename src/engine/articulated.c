@@ -566,6 +566,7 @@ static void outward_pass(const fmb_model *m, fmb_data *d) {
   }
 }
 
+/* ÿ in two passes: Ia_j, pa_j, D_j from the leaves inwards, then ÿ_j, dV_j from the root out */
 fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
   fmb_status st = inward_pass(m, d);
   if (st != FMB_OK)

@@ -319,6 +319,7 @@ static void rows_of_general(const fmb_model *m, fmb_data *d, int j, const inerti
   }
 }
 
+/* Z and z̄ (eq. 95-102, 104): composites from the leaves inwards, then the rows of Z per hinge */
 void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
   int ny = m->ny, n = m->n;
   inertia6 *C = (inertia6 *)d->Kc; /* n composites (Kc holds msize >= 13 n doubles) */

@@ -217,6 +217,7 @@ static fmb_status factor_shifted(fe_model *fm, fmb_error *err) {
   return FMB_OK;
 }
 
+/* Mesh, boundary conditions, DOFs and masses, then A = K - sigma M assembled and factored */
 fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err) {
   memset(fm, 0, sizeof *fm);
   fm->plate = *p;

@@ -359,6 +359,8 @@ static int lz_alloc(lz_work *w) {
   return w->tdof && w->tsq && w->V && w->H && w->T && w->ev && w->Rb ? 0 : -1;
 }
 
+/* The n_modes eigenpairs nearest above the shift: select P, S; start block; iterate; lift;
+ * Rayleigh-Ritz with K and M */
 fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
                       unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
                       fmb_error *err) {

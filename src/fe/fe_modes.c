@@ -361,6 +361,7 @@ static fmb_status solve_modes(fe_model *fm, const fmb_fe_plate *plate, const fmb
   return st;
 }
 
+/* Check the plate and the settings, build and factor the model, solve for the modes */
 fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fmb_fe_modes **out,
                         fmb_error *err) {
   *out = NULL;

@@ -178,6 +178,7 @@ static fmb_status table_line(table_reader *r, char *buf, char **fields) {
   return r->ncol == 0 ? table_header(r, fields, nf) : table_row(r, fields, nf);
 }
 
+/* A table signal: the CSV at path, column `column` (NULL: the first after t) against t */
 static fmb_status read_table(const fmb_yaml *y, const char *path, const char *column, int yline,
                              const char *where, fmb_signal **out) {
   table_reader r = {
@@ -691,6 +692,7 @@ static fmb_status read_columns(const fmb_yaml *y, struct fy_node *root, fmb_scen
   return FMB_OK;
 }
 
+/* The scenario's sections in order: header, model, run settings, columns, initial, inputs */
 static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *obj) {
   fmb_scenario *sc = obj;
   fmb_status st;

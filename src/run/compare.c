@@ -195,6 +195,7 @@ static fmb_status read_trace(fmb_trace *tr, char *buf, fmb_error *err) {
   return FMB_OK;
 }
 
+/* The whole file read, then parsed (read_trace) into a trace that owns its values */
 fmb_trace *fmb_trace_load(const char *path, fmb_error *err) {
   fmb_error local;
   if (!err)
@@ -465,6 +466,7 @@ static fmb_status compared_interval(const fmb_trace *a, const fmb_trace *b, doub
   return FMB_OK;
 }
 
+/* Columns, interval and grid, then eq. 114-115 per column */
 fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
                               const fmb_compare_options *opt_in, fmb_compare_result *res,
                               fmb_error *err) {
