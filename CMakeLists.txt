@@ -103,6 +103,7 @@ set(FLEXMB_SOURCES
   src/run/run_health.c
   src/run/run_options.c
   src/run/run_output.c
+  src/run/run_restart.c
   src/run/stability_guard.c
   src/run/summary_json.c
   src/run/simulate.c
@@ -180,7 +181,8 @@ add_executable(flexmb_cli
   cli/cmd_eval.c
   cli/cmd_bench.c
   cli/cmd_modal.c
-  cli/run_args.c)
+  cli/run_args.c
+  cli/signals.c)
 set_target_properties(flexmb_cli PROPERTIES OUTPUT_NAME flexmb)
 if(BUILD_SHARED_LIBS) # the installed CLI finds libflexmb.so.0 relative to itself
   set_target_properties(flexmb_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${FLEXMB_BIN_TO_LIB}")

@@ -33,6 +33,12 @@ int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_a
  * them. fmb_cli_models_candidates lists the places in that order, with why each is there. */
 const char *fmb_cli_models_dir(void);
 int fmb_cli_models_candidates(char dirs[][FMB_PATH_MAX], const char *why[], int max);
+/* SIGINT and SIGTERM set ro->stop (the run stops cleanly at its next step); SIGXFSZ is
+ * ignored (a file over the size limit is then a write error the run reports); a note on
+ * stderr when the run will write a large CSV. */
+void fmb_cli_signals_install(fmb_run_options *ro);
+void fmb_cli_signals_restore(void);
+
 /* Print "flexmb: <formatted error>" to stderr and return the exit code for err. */
 int fmb_cli_report(const fmb_error *err);
 

@@ -51,6 +51,7 @@ int fmb_cli_capture(int argc, char **argv) {
   const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;
   int quiet = a.quiet;
   fmb_run_options ro = a.ro;
+  fmb_cli_signals_install(&ro);
   fmb_error err;
   fmb_capture_scenario *sc = fmb_capture_scenario_load(scen, &err);
   if (!sc)
@@ -61,6 +62,7 @@ int fmb_cli_capture(int argc, char **argv) {
     return 5;
   }
   fmb_status st = fmb_capture_run(sc, &ro, out, rep, &err);
+  fmb_cli_signals_restore();
   if (st != FMB_OK) { /* what was computed is in the .partial file; no report of a result */
     free(rep);
     fmb_capture_scenario_free(sc);

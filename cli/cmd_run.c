@@ -36,6 +36,16 @@ static void run_usage(FILE *fp) {
           "                        (L^T D L following the tree's sparsity); without\n"
           "                        --assembly it selects the composite assembly\n"
           "  --every K             write every K-th step (default: scenario's output_every)\n"
+          "  --restart FROM.csv[@T]  continue from the row at time T (default: the last row)\n"
+          "                        of an earlier run's CSV or .partial, with the same\n"
+          "                        scenario and dt: the new CSV holds that run's rows to T and\n"
+          "                        then the same rows an uninterrupted run writes, bit for bit\n"
+          "                        (plain runs, gill or rk4)\n"
+          "  --max-energy-drift X  stop when the work-energy balance drifts by more than X of\n"
+          "                        the motion's energy scale (default 1e-2)\n"
+          "  --max-momentum-drift X  the same for the momentum of a free-floating system\n"
+          "                        (default 1e-2)\n"
+          "  --warn-drift X        warn above X (default 1e-6)\n"
           "  -q, --quiet           no summary on stderr (the summary ends with the\n"
           "                        integrator statistics: steps, right-hand-side\n"
           "                        evaluations, error test and nonlinear failures)\n"
@@ -51,7 +61,11 @@ static void run_usage(FILE *fp) {
           "  angles of its body); tipN_y (tip deflection of flexible body BN, m); tau_<coord>\n"
           "  (applied hinge torque, N m). Angles in radians.\n"
           "\n"
-          "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
+          "Ctrl-C (SIGINT) or SIGTERM stops the run cleanly: OUT.csv.partial holds every row\n"
+          "computed, and --restart OUT.csv.partial continues it.\n"
+          "\n"
+          "exit codes: 0 success, 2 bad input, 3 numerical failure (including a breach of the\n"
+          "health monitor), 4 I/O error, 5 out of memory, 130/143 interrupted by SIGINT/SIGTERM\n");
 }
 
 /* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
@@ -83,7 +97,8 @@ int fmb_cli_run(int argc, char **argv) {
   }
   const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;
   int quiet = a.quiet;
-  const fmb_run_options ro = a.ro;
+  fmb_run_options ro = a.ro;
+  fmb_cli_signals_install(&ro);
   fmb_error err;
   fmb_scenario *sc = fmb_scenario_load(scen, &err);
   if (!sc)
@@ -95,6 +110,7 @@ int fmb_cli_run(int argc, char **argv) {
   }
   fmb_run_report rep;
   fmb_status st = fmb_run_scenario(sc, &ro, out, &rep, &err);
+  fmb_cli_signals_restore();
   if (st != FMB_OK) {
     code = fmb_cli_report(&err);
     fmb_scenario_free(sc);

@@ -48,6 +48,8 @@ static void usage(FILE *fp) {
 int fmb_cli_report(const fmb_error *err) {
   char buf[2048];
   fprintf(stderr, "flexmb: %s\n", fmb_error_format(err, buf, sizeof buf));
+  if (err->status == FMB_ERR_INTERRUPTED) /* the shell's convention: 128 + the signal */
+    return strstr(err->msg, "(signal 15)") ? 143 : 130;
   return err->status == FMB_OK ? 0 : (int)err->status;
 }
 

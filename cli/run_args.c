@@ -19,7 +19,9 @@ typedef enum {
   OPT_TOL,
   OPT_METHOD,
   OPT_SOLVER,
-  OPT_ASM
+  OPT_ASM,
+  OPT_RESTART,
+  OPT_DRIFT
 } opt_kind;
 
 typedef struct {
@@ -27,12 +29,24 @@ typedef struct {
   opt_kind kind;
 } opt_def;
 
-static const opt_def defs[] = {{"--output", "-o", OPT_PATH},       {"--no-output", NULL, OPT_FLAG},
-                               {"--quiet", "-q", OPT_FLAG},        {"--dt", NULL, OPT_TIME},
-                               {"--t-final", NULL, OPT_TIME},      {"--every", NULL, OPT_COUNT},
-                               {"--integrator", NULL, OPT_METHOD}, {"--rtol", NULL, OPT_TOL},
-                               {"--atol", NULL, OPT_TOL},          {"--solver", NULL, OPT_SOLVER},
-                               {"--assembly", NULL, OPT_ASM},      {"--help", "-h", OPT_FLAG}};
+static const opt_def defs[] = {
+    {"--output", "-o", OPT_PATH},
+    {"--no-output", NULL, OPT_FLAG},
+    {"--quiet", "-q", OPT_FLAG},
+    {"--dt", NULL, OPT_TIME},
+    {"--t-final", NULL, OPT_TIME},
+    {"--every", NULL, OPT_COUNT},
+    {"--integrator", NULL, OPT_METHOD},
+    {"--rtol", NULL, OPT_TOL},
+    {"--atol", NULL, OPT_TOL},
+    {"--solver", NULL, OPT_SOLVER},
+    {"--assembly", NULL, OPT_ASM},
+    {"--restart", NULL, OPT_RESTART},
+    {"--max-energy-drift", NULL, OPT_DRIFT},
+    {"--max-momentum-drift", NULL, OPT_DRIFT},
+    {"--warn-drift", NULL, OPT_DRIFT},
+    {"--help", "-h", OPT_FLAG},
+};
 #define NDEFS (int)(sizeof defs / sizeof defs[0])
 
 static const char *def_name(int i, void *user) {
@@ -80,6 +94,43 @@ static int parse_assembly(const char *s, fmb_assembly_kind *k) {
   return 0;
 }
 
+/* --restart FROM.csv[@T]: the CSV, and the time of its row (default: its last row). */
+static int parse_restart(const char *cmd, const char *v, fmb_cli_run_args *a) {
+  static char path[FMB_PATH_MAX];
+  const char *at = strrchr(v, '@');
+  size_t n = at ? (size_t)(at - v) : strlen(v);
+  if (n == 0 || n >= sizeof path)
+    return bad(cmd, "--restart", "FROM.csv or FROM.csv@T", v);
+  memcpy(path, v, n);
+  path[n] = '\0';
+  a->ro.restart_csv = path;
+  if (!at)
+    return 0;
+  char *end;
+  errno = 0;
+  a->ro.restart_t = strtod(at + 1, &end);
+  if (end == at + 1 || *end != '\0' || errno != 0 || !isfinite(a->ro.restart_t))
+    return bad(cmd, "--restart", "FROM.csv@T with T a time of the CSV's t column", v);
+  a->ro.restart_t_set = 1;
+  return 0;
+}
+
+/* --max-energy-drift, --max-momentum-drift, --warn-drift: the health monitor's thresholds. */
+static int parse_drift(const char *cmd, const char *name, const char *v, fmb_run_options *ro) {
+  double x;
+  if (!parse_positive(v, &x))
+    return bad(cmd, name, "a positive relative drift", v);
+  if (!ro->health_set)
+    fmb_health_options_default(&ro->health), ro->health_set = 1;
+  if (!strcmp(name, "--max-energy-drift"))
+    ro->health.energy_stop = x;
+  else if (!strcmp(name, "--max-momentum-drift"))
+    ro->health.momentum_stop = x;
+  else
+    ro->health.energy_warn = ro->health.momentum_warn = x;
+  return 0;
+}
+
 /* The value of option d into a. 0 on success, else the exit code. */
 static int take_value(const char *cmd, const opt_def *d, const char *v, fmb_cli_run_args *a) {
   fmb_run_options *ro = &a->ro;
@@ -116,6 +167,10 @@ static int take_value(const char *cmd, const opt_def *d, const char *v, fmb_cli_
     return parse_assembly(v, &ro->assembly)
                ? (ro->assembly_set = 1, 0)
                : bad(cmd, d->name, "composite | jourdain | articulated", v);
+  case OPT_RESTART:
+    return parse_restart(cmd, v, a);
+  case OPT_DRIFT:
+    return parse_drift(cmd, d->name, v, ro);
   case OPT_FLAG:
     break;
   }

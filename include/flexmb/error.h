@@ -17,10 +17,11 @@ extern "C" {
 
 typedef enum fmb_status {
   FMB_OK = 0,
-  FMB_ERR_INPUT = 2,   /* bad or missing model, scenario, modal file, or a bad argument */
-  FMB_ERR_NUMERIC = 3, /* non-finite state, singular Z, Euler singularity, no convergence */
-  FMB_ERR_IO = 4,      /* cannot write an output file */
-  FMB_ERR_NOMEM = 5    /* allocation failed */
+  FMB_ERR_INPUT = 2,      /* bad or missing model, scenario, modal file, or a bad argument */
+  FMB_ERR_NUMERIC = 3,    /* non-finite state, singular Z, Euler singularity, no convergence */
+  FMB_ERR_IO = 4,         /* cannot write an output file */
+  FMB_ERR_NOMEM = 5,      /* allocation failed */
+  FMB_ERR_INTERRUPTED = 6 /* the caller asked the run to stop (fmb_run_options.stop) */
 } fmb_status;
 
 #define FMB_NAME_MAX 48

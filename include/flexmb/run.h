@@ -6,6 +6,7 @@
 #ifndef FLEXMB_RUN_H
 #define FLEXMB_RUN_H
 
+#include <signal.h>
 #include <stdio.h>
 
 #include "flexmb/files.h"
@@ -47,6 +48,11 @@ typedef struct fmb_health_report {
   char first_warning[256];      /* the first one, in words */
 } fmb_health_report;
 
+struct fmb_run_report;
+/* Called once when a run starts (after its set-up, before the first step), with the report's
+ * plan filled: steps_planned, rows_planned, csv_bytes_planned. */
+typedef void (*fmb_run_start_fn)(const struct fmb_run_report *rep, void *user);
+
 /* Overrides of the scenario's settings (a field applies when its *_set flag is 1). */
 typedef struct fmb_run_options {
   int dt_set;
@@ -67,22 +73,37 @@ typedef struct fmb_run_options {
   double atol;
   int health_set; /* the monitor's thresholds (default: fmb_health_options_default) */
   fmb_health_options health;
+  /* Stop request: when *stop becomes non-zero (a signal handler's flag), the run stops at
+   * the next step with FMB_ERR_INTERRUPTED, its .partial complete up to that step. */
+  volatile sig_atomic_t *stop;
+  /* Restart (plain runs, fixed-step methods): continue from the row of an earlier run's CSV
+   * (a .partial too) at time restart_t (restart_t_set 0: its last row); the new CSV holds
+   * that run's rows up to there and then the same rows an uninterrupted run would write,
+   * bit for bit. The CSV must have every coordinate, rate, work_input and work_damping. */
+  const char *restart_csv;
+  int restart_t_set;
+  double restart_t;
+  fmb_run_start_fn on_start;
+  void *on_start_user;
 } fmb_run_options;
 
 typedef struct fmb_run_report {
-  long steps;            /* steps taken */
-  double t_end;          /* time reached */
-  long rows;             /* CSV rows written (header excluded) */
-  double wall_s;         /* wall time of the run */
-  double dt;             /* step used */
-  double momentum_drift; /* max over the output rows of |p(t) - p(0)|, relative to the largest
-                          * sum over bodies of |p_j| seen (the total may be 0) */
-  double angmom_drift;   /* same for angular momentum */
-  double energy_drift;   /* max over the same rows of the change of the work-energy balance
-                          * E_kin + E_el - W_in + W_damp (+ energy taken out by a capture),
-                          * relative to the largest E_kin + E_el + |W_in| + |W_damp| seen */
-  int completed;         /* 1 if t_final was reached */
-  fmb_method method;     /* integrator used */
+  long steps_planned;       /* steps from 0 to t_final */
+  long rows_planned;        /* CSV rows the run will write (0 without a CSV) */
+  double csv_bytes_planned; /* about how large the CSV will be */
+  long steps;               /* steps taken */
+  double t_end;             /* time reached */
+  long rows;                /* CSV rows written (header excluded) */
+  double wall_s;            /* wall time of the run */
+  double dt;                /* step used */
+  double momentum_drift;    /* max over the output rows of |p(t) - p(0)|, relative to the largest
+                             * sum over bodies of |p_j| seen (the total may be 0) */
+  double angmom_drift;      /* same for angular momentum */
+  double energy_drift;      /* max over the same rows of the change of the work-energy balance
+                             * E_kin + E_el - W_in + W_damp (+ energy taken out by a capture),
+                             * relative to the largest E_kin + E_el + |W_in| + |W_damp| seen */
+  int completed;            /* 1 if t_final was reached */
+  fmb_method method;        /* integrator used */
   /* Integrator statistics. Gill/RK4: steps and 4 rhs_evals per step, the rest 0. SUNDIALS:
    * internal steps (dt is then the output interval), rhs_evals including the difference
    * quotients of the Jacobian, local error test failures, Newton iterations and convergence

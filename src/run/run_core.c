@@ -76,7 +76,13 @@ static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_er
                       r->hooks->what);
   /* The step-count rule of every run: steps of dt, the last one shortened to end at t_final
    * (a t_final within 1e-9 steps of a multiple of dt is that multiple). */
-  r->nsteps = (long)ceil(r->tf / r->dt - 1e-9);
+  double steps = ceil(r->tf / r->dt - 1e-9);
+  if (!(steps <= 1e12))
+    return fmb_errorf(err, FMB_ERR_INPUT, b->file, 0, "dt",
+                      "t_final / dt = %.3g steps (t_final = %g s, dt = %g s): more than the 1e12 "
+                      "a run can take; check the units of dt and t_final",
+                      r->tf / r->dt, r->tf, r->dt);
+  r->nsteps = (long)steps;
   if (r->nsteps < 1)
     r->nsteps = 1;
   return FMB_OK;
@@ -158,20 +164,39 @@ static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
   return fmb_run_output_row(&r->out, r, err);
 }
 
-static fmb_status run_loop(fmb_run *r, fmb_error *err) {
+/* The samples k0 .. nsteps (k0 > 0: continued from a restart, whose sample k0 is written). */
+static fmb_status run_loop(fmb_run *r, const fmb_run_options *ro, long k0, fmb_error *err) {
   fmb_status st = FMB_OK;
-  for (long k = 0; k <= r->nsteps && st == FMB_OK; k++) {
-    if (k > 0 && (st = advance(r, k, err)) != FMB_OK)
+  volatile sig_atomic_t *stop = ro ? ro->stop : NULL;
+  for (long k = k0; k <= r->nsteps && st == FMB_OK; k++) {
+    if (stop && *stop)
+      return fmb_errorf_at(err, FMB_ERR_INTERRUPTED, r->d->t, NULL,
+                           "interrupted (signal %d); --restart from the .partial continues the run",
+                           (int)*stop);
+    if (k > k0 && (st = advance(r, k, err)) != FMB_OK)
       break;
-    st = sample(r, k, err);
+    if (k > k0 || k0 == 0)
+      st = sample(r, k, err);
   }
   return st;
 }
 
-/* The run's data, the guard, the client's setup, the integrator and the columns. */
-static fmb_status setup(fmb_run *r, const char *csv_path, fmb_error *err) {
+/* The plan of the run: steps, rows, and about how large the CSV will be (each value is at
+ * most 24 characters with its comma; 22 on average in the shipped runs). */
+static void plan(fmb_run *r, long k0) {
+  fmb_run_report *rep = r->rep;
+  rep->steps_planned = r->nsteps;
+  rep->rows_planned = r->out.csv_path ? (r->nsteps - k0) / r->every + 2 : 0;
+  rep->csv_bytes_planned = (double)rep->rows_planned * 22.0 * (double)r->out.ncols;
+}
+
+/* The run's data, the guard, the client's setup, the integrator, the columns and the CSV
+ * (with the rows of a run it continues). */
+static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_path, long *k0,
+                        fmb_error *err) {
   const fmb_run_base *b = r->base;
   fmb_status st = FMB_OK;
+  *k0 = 0;
   if (!FMB_METHOD_IS_SUNDIALS(r->method) &&
       (st = fmb_stability_guard(r->m, &r->opt, b->state0, r->dt, b->file, err)) != FMB_OK)
     return st;
@@ -182,11 +207,22 @@ static fmb_status setup(fmb_run *r, const char *csv_path, fmb_error *err) {
   r->d->t = 0;
   if (r->hooks->setup && (st = r->hooks->setup(r, r->user, err)) != FMB_OK)
     return st;
-  if ((st = integrator_setup(r, err)) != FMB_OK)
-    return st;
   if ((st = fmb_run_output_init(&r->out, r, csv_path, err)) != FMB_OK)
     return st;
-  return fmb_run_output_resolve(&r->out, r, err);
+  fmb_run_restart rs = {0};
+  if (ro && ro->restart_csv && (st = fmb_run_restart_load(r, ro, &rs, err)) == FMB_OK)
+    *k0 = rs.k0;
+  plan(r, *k0);
+  if (st == FMB_OK)
+    st = fmb_run_output_open(&r->out, r, err);
+  if (st == FMB_OK && rs.tr)
+    st = fmb_run_restart_apply(r, &rs, err);
+  fmb_run_restart_free(&rs);
+  if (st == FMB_OK)
+    st = integrator_setup(r, err);
+  if (st == FMB_OK)
+    st = fmb_run_output_resolve(&r->out, r, err);
+  return st;
 }
 
 /* The report's integrator statistics and drift figures. */
@@ -228,10 +264,13 @@ fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
   rep->method = r.method;
   rep->dt = r.dt;
   double t0 = fmb_now_s();
+  long k0 = 0;
   if (st == FMB_OK)
-    st = setup(&r, csv_path, err);
+    st = setup(&r, opt, csv_path, &k0, err);
+  if (st == FMB_OK && opt && opt->on_start)
+    opt->on_start(rep, opt->on_start_user);
   if (st == FMB_OK)
-    st = run_loop(&r, err);
+    st = run_loop(&r, opt, k0, err);
   rep->wall_s = fmb_now_s() - t0;
   finish_report(&r);
   st = fmb_run_output_finish(&r.out, &r, st, err);

@@ -52,6 +52,7 @@ typedef struct fmb_run_hooks {
   const char *what;         /* "run", "mission", "capture": names the run in messages */
   int fixed_step_only;      /* the client steps with a fixed step (Gill, RK4) */
   int outputs_every_sample; /* evaluate the outputs at every sample, not only at the rows */
+  int restartable;          /* the plant is the state alone: a run may continue from a CSV */
   /* The plant is ready (the run's data holds the initial state, time 0): inputs, prescribed
    * coordinates, a loop of the client's own. */
   fmb_status (*setup)(fmb_run *r, void *user, fmb_error *err);

@@ -23,6 +23,21 @@ void fmb_run_books_report(const fmb_run_books *b, fmb_run_report *rep);
 /* The relative drifts so far: work-energy balance, momentum, angular momentum. */
 void fmb_run_books_current(const fmb_run_books *b, double *de, double *dp, double *dl);
 
+/* A restart from an earlier run's CSV (run_restart.c): loaded before the output is opened,
+ * applied after its header. */
+typedef struct fmb_run_restart {
+  struct fmb_trace *tr;
+  long row; /* the row continued from */
+  long k0;  /* its step */
+  double t;
+  char *text; /* the CSV's rows up to it, as text */
+  size_t text_len;
+} fmb_run_restart;
+fmb_status fmb_run_restart_load(fmb_run *r, const fmb_run_options *ro, fmb_run_restart *rs,
+                                fmb_error *err);
+fmb_status fmb_run_restart_apply(fmb_run *r, fmb_run_restart *rs, fmb_error *err);
+void fmb_run_restart_free(fmb_run_restart *rs);
+
 /* The health monitor at a sample whose outputs o were evaluated (run_health.c). */
 fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err);
 
@@ -39,6 +54,9 @@ typedef struct fmb_run_output {
 
 fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
                                fmb_error *err);
+/* Open the ".partial" and write the header (after checking it overwrites no input and fits
+ * on the disk). */
+fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err);
 fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_error *err);
 fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err);
 /* Close, rename or keep the ".partial", write the summary; frees out. Returns the run's
@@ -58,8 +76,8 @@ struct fmb_run {
   long nsteps;
   /* the plant */
   const fmb_model *m;
-  fmb_data *d;     /* the plant in use */
-  fmb_data *d_own; /* the run's own data (the plant unless a client brings its own) */
+  fmb_data *d;      /* the plant in use */
+  fmb_data *d_own;  /* the run's own data (the plant unless a client brings its own) */
   fmb_stepper *stp; /* the run's integrator (any method, through the public stepper) */
   /* outputs at the current sample */
   fmb_outputs o;

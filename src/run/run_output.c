@@ -1,9 +1,12 @@
 /* The output of a run: the columns resolved on the model in use, the CSV rows, the ".partial"
  * file renamed only when the run completes, and the summary JSON beside the CSV. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 
 #include "engine/model_internal.h"
 #include "io/csv.h"
@@ -33,17 +36,81 @@ static fmb_status choose_names(fmb_run_output *out, const fmb_run *r, fmb_error 
   return FMB_OK;
 }
 
+/* OUT.csv -> OUT.summary.json (OUT.summary.json beside any other name). */
+static void summary_path(const char *csv, char *buf, size_t n) {
+  size_t len = strlen(csv);
+  if (len > 4 && !strcmp(csv + len - 4, ".csv"))
+    len -= 4;
+  snprintf(buf, n, "%.*s.summary.json", (int)len, csv);
+}
+
 fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
                                fmb_error *err) {
   memset(out, 0, sizeof *out);
   out->csv_path = csv_path;
-  fmb_status st = choose_names(out, r, err);
-  if (st != FMB_OK || !csv_path)
-    return st;
+  return choose_names(out, r, err);
+}
+
+/* 1 if the paths a and b name the same existing file. */
+static int same_file(const char *a, const char *b) {
+  struct stat sa, sb;
+  return a && b && stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
+}
+
+/* No output may overwrite an input of the run. */
+static fmb_status check_not_input(const fmb_run *r, const char *csv, const char *partial,
+                                  fmb_error *err) {
+  const char *inputs[2] = {r->base->file, r->base->model_file};
+  const char *what[2] = {"the scenario", "its model"};
+  char js[FMB_PATH_MAX + 32];
+  summary_path(csv, js, sizeof js);
+  const char *outs[3] = {csv, partial, js};
+  for (int i = 0; i < 2; i++)
+    for (int o = 0; o < 3; o++)
+      if (same_file(outs[o], inputs[i]))
+        return fmb_errorf(err, FMB_ERR_INPUT, csv, 0, "-o",
+                          "the output '%s' is %s itself ('%s'): choose another output name",
+                          outs[o], what[i], inputs[i]);
+  return FMB_OK;
+}
+
+/* The CSV's size from the plan; refused when the disk holds less. */
+static fmb_status check_space(const fmb_run *r, const char *partial, fmb_error *err) {
+  char dir[FMB_PATH_MAX];
+  fmb_copy_bounded(dir, sizeof dir, partial);
+  char *slash = strrchr(dir, '/');
+  if (slash)
+    slash[slash == dir ? 1 : 0] = '\0';
+  else
+    snprintf(dir, sizeof dir, ".");
+  struct statvfs fs;
+  if (statvfs(dir, &fs) != 0)
+    return FMB_OK; /* unknown: the writes will tell */
+  double avail = (double)fs.f_bavail * (double)fs.f_frsize;
+  if (r->rep->csv_bytes_planned > avail)
+    return fmb_errorf(err, FMB_ERR_IO, partial, 0, "-o",
+                      "the CSV would take about %.3g GB (%ld rows of %d columns), and '%s' has "
+                      "%.3g GB free: write every k-th step (--every, output_every) or fewer "
+                      "columns (columns:)",
+                      r->rep->csv_bytes_planned / 1e9, r->rep->rows_planned, r->out.ncols, dir,
+                      avail / 1e9);
+  return FMB_OK;
+}
+
+fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err) {
+  const char *csv_path = out->csv_path;
+  if (!csv_path)
+    return FMB_OK;
   snprintf(r->rep->out_path, sizeof r->rep->out_path, "%s.partial", csv_path);
+  fmb_status st = check_not_input(r, csv_path, r->rep->out_path, err);
+  if (st == FMB_OK)
+    st = check_space(r, r->rep->out_path, err);
+  if (st != FMB_OK)
+    return st;
   if (!(out->fp = fopen(r->rep->out_path, "w")))
-    return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL, "cannot open '%s' for writing",
-                      r->rep->out_path);
+    return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL,
+                      "cannot open '%s' for writing: %s", r->rep->out_path, strerror(errno));
   fmb_csv_write_header(out->fp, (const char(*)[FMB_NAME_MAX])out->names, out->ncols);
   return FMB_OK;
 }
@@ -95,17 +162,10 @@ fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err) {
   }
   fmb_csv_row_end(&row);
   if (ferror(out->fp))
-    return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL, "error writing the CSV file");
+    return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL, "error writing the CSV: %s",
+                      strerror(errno));
   r->rep->rows++;
   return FMB_OK;
-}
-
-/* OUT.csv -> OUT.summary.json (OUT.summary.json beside any other name). */
-static void summary_path(const char *csv, char *buf, size_t n) {
-  size_t len = strlen(csv);
-  if (len > 4 && !strcmp(csv + len - 4, ".csv"))
-    len -= 4;
-  snprintf(buf, n, "%.*s.summary.json", (int)len, csv);
 }
 
 /* "health": what the monitor saw. */
@@ -154,13 +214,28 @@ static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *e
   return FMB_OK;
 }
 
+/* The data rows a CSV file holds completely (lines ended by a newline, the header not). */
+static long complete_rows(const char *path) {
+  FILE *fp = fopen(path, "rb");
+  long lines = 0;
+  int ch;
+  while (fp && (ch = fgetc(fp)) != EOF)
+    lines += ch == '\n';
+  if (fp)
+    fclose(fp);
+  return lines > 0 ? lines - 1 : 0;
+}
+
 /* A completed run: the ".partial" renamed into place and the summary written; a failed one
  * keeps the ".partial" and says so (with its summary as ".summary.json.partial"). */
 fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st, fmb_error *err) {
   fmb_run_report *rep = r->rep;
   if (out->fp && fclose(out->fp) != 0 && st == FMB_OK)
-    st = fmb_errorf(err, FMB_ERR_IO, rep->out_path, 0, NULL, "error writing the CSV file");
+    st = fmb_errorf(err, FMB_ERR_IO, rep->out_path, 0, NULL, "error writing the CSV: %s",
+                    strerror(errno));
   int had_csv = out->fp != NULL;
+  if (had_csv && st == FMB_ERR_IO) /* rows in buffers the disk refused are not in the file */
+    rep->rows = complete_rows(rep->out_path);
   out->fp = NULL;
   if (st == FMB_OK && out->csv_path) {
     if (rename(rep->out_path, out->csv_path) != 0)

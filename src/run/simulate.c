@@ -50,7 +50,7 @@ void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
 
 fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, const char *csv_path,
                             fmb_run_report *rep, fmb_error *err) {
-  static const fmb_run_hooks hooks = {.what = "run", .setup = plain_setup};
+  static const fmb_run_hooks hooks = {.what = "run", .restartable = 1, .setup = plain_setup};
   fmb_run_base base;
   fmb_run_base_from_scenario(sc, &base);
   return fmb_run_execute(&base, ro, &hooks, (void *)sc, csv_path, rep, err);

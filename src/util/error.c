@@ -55,6 +55,8 @@ const char *fmb_status_name(fmb_status s) {
     return "numerical error";
   case FMB_ERR_IO:
     return "I/O error";
+  case FMB_ERR_INTERRUPTED:
+    return "interrupted";
   case FMB_ERR_NOMEM:
     return "out of memory";
   }
