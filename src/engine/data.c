@@ -1,11 +1,13 @@
 /* fmb_data: the time-varying state, the inputs and every workspace buffer, allocated once
- * (MuJoCo's mjData). Nothing is allocated after fmb_data_create. */
-#include <math.h>
+ * (MuJoCo's mjData) as one block laid out by the buffer list (data_buffers.h). Nothing is
+ * allocated after fmb_data_create. */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "engine/hinges.h"
 #include "engine/model_internal.h"
+#include "util/errors.h"
 
 void fmb_options_default(fmb_options *opt) {
   opt->solver = FMB_SOLVER_GAUSS;
@@ -16,144 +18,105 @@ void fmb_options_default(fmb_options *opt) {
   opt->max_omega_dt = 2.5;
 }
 
-void fmb_data_free(fmb_data *d) {
-  if (!d)
-    return;
-  free(d->state);
-  free(d->A);
-  free(d->r);
-  free(d->rij);
-  free(d->V);
-  free(d->beta);
-  free(d->U);
-  free(d->M);
-  free(d->f);
-  free(d->Qwork);
-  free(d->hk);
-  free(d->ghat);
-  free(d->G);
-  free(d->fstar);
-  free(d->H);
-  free(d->Kc);
-  free(d->Fc);
-  free(d->U0);
-  free(d->mcol);
-  free(d->W0);
-  free(d->Kd);
-  free(d->Ia);
-  free(d->pa);
-  free(d->IaU);
-  free(d->Dfac);
-  free(d->dfoff);
-  free(d->uj);
-  free(d->Irw);
-  free(d->Vd);
-  free(d->abaw);
-  free(d->Z);
-  free(d->zbar);
-  free(d->tau);
-  free(d->wrench);
-  free(d->ydd);
-  free(d->solve_work);
-  free(d->solve_iwork);
-  free(d->scratch_state);
-  free(d->presc);
-  free(d->lambda);
-  free(d->Zr);
-  free(d->zr);
-  free(d->xr);
-  free(d->ridx);
-  free(d);
+/* ------------------------------------------------------------------------------------------
+ * The arena: the struct, then every buffer of FMB_DATA_BUFFERS, each aligned to
+ * FMB_DATA_ALIGN, in one block
+ * ---------------------------------------------------------------------------------------- */
+
+size_t fmb_data_ny_max(const fmb_model *m) {
+  int nymax = 1;
+  for (int j = 0; j < m->n; j++)
+    if (m->hinge[j].ny > nymax)
+      nymax = m->hinge[j].ny;
+  return (size_t)nymax;
 }
 
-static double *dalloc(size_t n) {
-  return calloc(n > 0 ? n : 1, sizeof(double));
+size_t fmb_data_dfac_size(const fmb_model *m) {
+  size_t dsz = 0;
+  for (int j = 0; j < m->n; j++)
+    dsz += (size_t)m->hinge[j].ny * (size_t)m->hinge[j].ny;
+  return dsz;
+}
+
+static size_t align_up(size_t bytes) {
+  return (bytes + FMB_DATA_ALIGN - 1) / FMB_DATA_ALIGN * FMB_DATA_ALIGN;
+}
+
+/* bytes of a buffer of count elements (at least one) of elem_size bytes, padded to the
+ * alignment; 0 if the size does not fit in a size_t */
+static size_t buffer_bytes(size_t elem_size, long long count) {
+  size_t n = count > 1 ? (size_t)count : 1;
+  if (n > (SIZE_MAX - FMB_DATA_ALIGN) / elem_size)
+    return 0;
+  return align_up(n * elem_size);
+}
+
+/* Size of the block; 0 if it does not fit in a size_t. */
+static size_t data_bytes(const fmb_model *m) {
+  size_t total = align_up(sizeof(fmb_data)), b;
+#define FMB_DATA_SIZE(type, name, count)                                                           \
+  if ((b = buffer_bytes(sizeof(type), (long long)(count))) == 0 || total > SIZE_MAX - b)           \
+    return 0;                                                                                      \
+  total += b;
+  FMB_DATA_BUFFERS(FMB_DATA_SIZE)
+#undef FMB_DATA_SIZE
+  return total;
+}
+
+/* Point every buffer into the (zeroed) block, in the list's order. */
+static void carve_buffers(const fmb_model *m, fmb_data *d) {
+  char *at = (char *)d + align_up(sizeof *d);
+#define FMB_DATA_CARVE(type, name, count)                                                          \
+  d->name = (type *)(void *)at;                                                                    \
+  at += buffer_bytes(sizeof(type), (long long)(count));
+  FMB_DATA_BUFFERS(FMB_DATA_CARVE)
+#undef FMB_DATA_CARVE
 }
 
 fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error *err) {
-  fmb_data *d = calloc(1, sizeof *d);
-  if (!d)
-    goto nomem;
+  if (!m) {
+    fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_data_create", "no model (NULL)");
+    return NULL;
+  }
+  size_t nbytes = data_bytes(m);
+  fmb_data *d = nbytes ? aligned_alloc(FMB_DATA_ALIGN, nbytes) : NULL;
+  if (!d) {
+    fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, m->name,
+               "out of memory allocating the data object (%zu bytes)", nbytes);
+    return NULL;
+  }
+  memset(d, 0, nbytes);
   d->m = m;
+  d->nbytes = nbytes;
   if (opt)
     d->opt = *opt;
   else
     fmb_options_default(&d->opt);
-  size_t n = (size_t)m->n, ny = (size_t)m->ny, nv = (size_t)m->nvel;
-  d->state = dalloc((size_t)m->nstate);
-  d->A = dalloc(9 * n);
-  d->r = dalloc(3 * n);
-  d->rij = dalloc(3 * n);
-  d->V = dalloc(nv);
-  d->beta = dalloc(nv);
-  d->U = dalloc((size_t)m->usize);
-  d->M = dalloc((size_t)m->msize);
-  d->f = dalloc(nv);
-  d->Qwork = dalloc(9 * (size_t)m->smax);
-  d->hk = calloc((size_t)m->n, sizeof *d->hk);
-  d->ghat = dalloc(nv);
-  d->G = dalloc((size_t)m->gsize);
-  d->fstar = dalloc(nv);
-  d->H = dalloc((size_t)m->dmax * ny);
-  d->Kc = dalloc((size_t)m->msize > 13 * n ? (size_t)m->msize : 13 * n);
-  d->Fc = dalloc(nv);
-  d->U0 = dalloc(6 * ny);
-  d->mcol = dalloc((size_t)m->mcsize);
-  d->W0 = dalloc((size_t)m->wsize);
-  d->Kd = dalloc((size_t)m->msize);
-  d->Ia = dalloc((size_t)m->msize);
-  d->pa = dalloc(nv);
-  d->IaU = dalloc((size_t)m->usize);
-  d->dfoff = calloc(n + 1, sizeof(int));
-  {
-    size_t dsz = 0;
-    for (int j = 0; d->dfoff && j < m->n; j++) {
-      d->dfoff[j] = (int)dsz;
-      dsz += (size_t)m->hinge[j].ny * (size_t)m->hinge[j].ny;
-    }
-    d->Dfac = dalloc(dsz);
+  carve_buffers(m, d);
+  size_t dsz = 0;
+  for (int j = 0; j < m->n; j++) {
+    d->dfoff[j] = (int)dsz;
+    dsz += (size_t)m->hinge[j].ny * (size_t)m->hinge[j].ny;
   }
-  d->uj = dalloc(ny);
-  d->Irw = dalloc((size_t)m->dmax * (size_t)m->dmax);
-  d->Vd = dalloc(nv);
-  {
-    int nymax = 1;
-    for (int j = 0; j < m->n; j++)
-      if (m->hinge[j].ny > nymax)
-        nymax = m->hinge[j].ny;
-    d->abaw = dalloc(7 * (size_t)nymax);
-  }
-  d->Z = dalloc(ny * ny);
-  d->zbar = dalloc(ny);
-  d->tau = dalloc(ny);
-  d->wrench = dalloc(6 * n);
-  d->ydd = dalloc(ny);
-  d->solve_work = dalloc(ny * ny + 4 * ny);
-  d->solve_iwork = calloc(2 * ny + 1, sizeof(int));
-  d->scratch_state = dalloc(2 * (size_t)m->nstate);
-  d->presc = calloc(ny + 1, 1);
-  d->lambda = dalloc(ny);
-  d->Zr = dalloc(ny * ny);
-  d->zr = dalloc(ny);
-  d->xr = dalloc(ny);
-  d->ridx = calloc(ny + 1, sizeof(int));
-  if (!d->state || !d->A || !d->r || !d->rij || !d->V || !d->beta || !d->U || !d->M || !d->f ||
-      !d->Qwork || !d->hk || !d->ghat || !d->G || !d->fstar || !d->H || !d->Kc || !d->Fc ||
-      !d->U0 || !d->mcol || !d->W0 || !d->Kd || !d->Ia || !d->pa || !d->IaU || !d->dfoff ||
-      !d->Dfac || !d->uj || !d->Irw || !d->Vd || !d->abaw || !d->Z || !d->zbar || !d->tau ||
-      !d->wrench || !d->ydd || !d->solve_work || !d->solve_iwork || !d->scratch_state)
-    goto nomem;
   for (int j = 0; j < m->n; j++)
     fmb_hinge_kin_bind(m, d, j, &d->hk[j]);
   return d;
-nomem:
-  fmb_data_free(d);
-  if (err) {
-    fmb_error_clear(err);
-    err->status = FMB_ERR_NOMEM;
-    strcpy(err->msg, "out of memory allocating the data object");
-  }
-  return NULL;
+}
+
+/* The struct and every buffer are one block. */
+void fmb_data_free(fmb_data *d) {
+  free(d);
+}
+
+fmb_status fmb_data_model_mismatch(const fmb_model *m, const fmb_data *d, const char *fn,
+                                   fmb_error *err) {
+  const char *created = d->m ? d->m->name : "(none)", *given = m ? m->name : "(null)";
+  fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, fn, "fmb_data was created for model '%s', not '%s'%s",
+             created, given,
+             m && d->m && strcmp(created, given) == 0
+                 ? " (another compiled model of the same name: pass the one it was created for)"
+                 : "");
+  return FMB_ERR_INPUT;
 }
 
 void fmb_data_set_options(fmb_data *d, const fmb_options *opt) {

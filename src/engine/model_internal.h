@@ -4,6 +4,7 @@
 #ifndef FLEXMB_MODEL_INTERNAL_H
 #define FLEXMB_MODEL_INTERNAL_H
 
+#include "engine/data_buffers.h"
 #include "flexmb/flexmb.h"
 
 /* Mass description of one body about its frame origin, in its own frame. A rigid body is
@@ -102,68 +103,34 @@ struct fmb_model {
   double omega_max; /* highest modal frequency in the model (rad/s) */
 };
 
+/* The data object: the scalars below, then every buffer of FMB_DATA_BUFFERS (data_buffers.h)
+ * carved from the same block (fmb_data_create). */
 struct fmb_data {
-  const fmb_model *m;
+  const fmb_model *m; /* the model this data was created for (fmb_data_check_model) */
+  size_t nbytes;      /* size of the block holding this struct and every buffer */
   fmb_options opt;
   double t;
-  double *state; /* [nstate] */
   fmb_input_fn input;
   void *input_user;
-  /* kinematics, per body (hinges.c) */
-  double *A;                /* [n][9] A_0j */
-  struct fmb_hinge_kin *hk; /* [n] each hinge's kinematics inputs and outputs (hinges.h) */
-  double *r;                /* [n][3] origin of the body frame */
-  double *rij;              /* [n][3] r_ij of Gamma_ij */
-  double *V;                /* [nvel] V_j = [v; omega; da] (eq. 16, 20) */
-  double *beta;             /* [nvel] beta_ij (eq. 53, 54, 73) */
-  double *U;                /* U_ij blocks, dim_j x ny_j at uoff[j] */
-  /* body terms (body_inertia.c) */
-  double *M;     /* M_j blocks, dim_j x dim_j at moff[j] */
-  double *f;     /* [nvel] f_j (eq. 87, 90) */
-  double *Qwork; /* [9 smax] deformed moments scratch */
-  /* assembly (jourdain.c) */
-  double *ghat;  /* [nvel] sum_l g_{j,l} (eq. 80, 102) */
-  double *G;     /* G_j blocks, dim_j x ncol_j at goff[j] (eq. 79) */
-  double *fstar; /* [nvel] f*_j (eq. 102) */
-  double *H;     /* scratch dim_max x ny: M_j G_j */
-  double *Kc;    /* composite K_j blocks at moff[j] (composite.c) */
-  double *Fc;    /* [nvel] composite forces */
-  double *U0;    /* [6 ny] motion columns at the inertial origin (composite.c) */
-  double *mcol;  /* Gamma's modal columns for hinges on flexible parents (6 x ps each) */
-  double *W0;    /* parent motion columns seen through such hinges, at the origin */
-  double *Kd;    /* dense composite blocks of flexible bodies at moff[j] */
-  /* articulated-body path (articulated.c) */
-  double *Ia;     /* articulated inertias at moff[j] */
-  double *pa;     /* [nvel] articulated bias forces */
-  double *IaU;    /* Ia_j U_j at uoff[j] */
-  double *Dfac;   /* Cholesky factors of D_j at dfoff[j] */
-  int *dfoff;     /* [n] */
-  double *uj;     /* [ny] */
-  double *Irw;    /* [dmax^2] */
-  double *Vd;     /* [nvel] body accelerations */
-  double *abaw;   /* [7 ny_max] scratch of the articulated path */
-  double *Z;      /* [ny][ny] eq. 95, 98, 100 */
-  double *zbar;   /* [ny] z + f_ey (eq. 96, 99, 101, 104) */
-  double *tau;    /* [ny] generalized hinge forces f_ey (eq. 85) */
-  double *wrench; /* [6n] external wrench per body, inertial (eq. 87's f_i^o) */
   int wrench_any; /* 1 if the last inputs applied a non-zero wrench */
-  double *ydd;    /* [ny] */
-  double *solve_work;
-  int *solve_iwork;
   int solver_iters;
-  double power_in;       /* last evaluation: power of hinge forces and wrenches */
-  double power_damp;     /* last evaluation: power dissipated by modal damping */
-  double *scratch_state; /* [2 nstate] for outputs and steppers that need it */
-  /* prescribed coordinates (forward.c) */
-  unsigned char *presc; /* [ny] 1 if prescribed */
-  int npresc;
+  double power_in;   /* last evaluation: power of hinge forces and wrenches */
+  double power_damp; /* last evaluation: power dissipated by modal damping */
+  int npresc;        /* prescribed coordinates (forward.c) */
   fmb_prescribe_fn presc_fn;
   void *presc_user;
-  double *lambda; /* [ny] constraint forces */
-  double *Zr;     /* [ny*ny] reduced matrix */
-  double *zr;     /* [ny] reduced right-hand side */
-  double *xr;     /* [ny] reduced solution */
-  int *ridx;      /* [ny] free coordinates */
+#define FMB_DATA_FIELD(type, name, count) type *name;
+  FMB_DATA_BUFFERS(FMB_DATA_FIELD)
+#undef FMB_DATA_FIELD
 };
+
+/* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
+ * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */
+fmb_status fmb_data_model_mismatch(const fmb_model *m, const fmb_data *d, const char *fn,
+                                   fmb_error *err);
+static inline fmb_status fmb_data_check_model(const fmb_model *m, const fmb_data *d, const char *fn,
+                                              fmb_error *err) {
+  return d->m == m ? FMB_OK : fmb_data_model_mismatch(m, d, fn, err);
+}
 
 #endif
