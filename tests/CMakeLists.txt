@@ -3,6 +3,7 @@
 # Shared helpers (testutil.h and friends) sit at the top of tests/, fixtures in tests/data/.
 set(FLEXMB_TESTS
   engine/test_topology
+  engine/test_data
   engine/test_hinges
   engine/test_body_inertia
   engine/test_jourdain

@@ -163,7 +163,7 @@ fmb_status fmb_contact_pair_eval(const fmb_model *m, const fmb_data *d, const fm
                                  const fmb_ccd_options *opt, double *wrench,
                                  fmb_contact_result *res, fmb_error *err);
 /* Velocity of the material point at inertial position x of body b (rigid motion of its frame;
- * zero for b = -1), at the kinematics held in d. */
+ * zero for b = -1), at the kinematics held in d; NaN if d was created for another model. */
 void fmb_data_point_velocity(const fmb_model *m, const fmb_data *d, int body, const double x[3],
                              double v[3]);
 

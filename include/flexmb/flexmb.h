@@ -190,6 +190,14 @@ void fmb_options_default(fmb_options *opt);
 
 typedef struct fmb_data fmb_data;
 
+/* Create the data of model m (opt NULL: fmb_options_default), every buffer zeroed and carved
+ * from one block; m must outlive it. NULL with FMB_ERR_NOMEM (or FMB_ERR_INPUT for a NULL
+ * m) in err.
+ * A data belongs to the model it was created for: every function that takes both a model
+ * and a data (here, and in collision.h and capture.h) checks d against m (one pointer
+ * compare) and refuses a data created for another model, even one compiled from the same
+ * file, with FMB_ERR_INPUT and "fmb_data was created for model 'X', not 'Y'" in err, leaving
+ * d untouched; those without a status return NaN instead. Neither m nor d may be NULL. */
 fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error *err);
 void fmb_data_free(fmb_data *d);
 void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
@@ -315,7 +323,8 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
  * origin position and rotation A_0i (row-major). */
 void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
 /* Tip deflection of flexible body: y-component, in the floating frame, of the elastic
- * displacement of its tip point (conventions §4). 0 for rigid bodies. */
+ * displacement of its tip point (conventions §4). 0 for rigid bodies; NaN for a body out of
+ * range or a d created for another model. */
 double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int body);
 
 /* ------------------------------------------------------------------------------------------

@@ -37,6 +37,8 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
                                       const fmb_data *dpre, const char *target_body,
                                       const char *gripper_body, const double grip_point[3],
                                       fmb_error *err) {
+  if (fmb_data_check_model(pre, dpre, "fmb_capture_weld_spec", err) != FMB_OK)
+    return NULL;
   int bt = fmb_model_find_body(pre, target_body), bg = fmb_model_find_body(pre, gripper_body);
   if (bt < 0 || bg < 0) {
     fail(err, FMB_ERR_INPUT, "capture", "no body '%s' in the pre-impact model",
@@ -150,6 +152,11 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
   if (!rep)
     rep = &dummy;
   memset(rep, 0, sizeof *rep);
+  fmb_status st = fmb_data_check_model(pre, dpre, "fmb_capture_map_state", err);
+  if (st == FMB_OK)
+    st = fmb_data_check_model(post, dpost, "fmb_capture_map_state", err);
+  if (st != FMB_OK)
+    return st;
   int bt = fmb_model_find_body(pre, target_body);
   int gpost = fmb_model_find_body(post, gripper_body),
       gpre = fmb_model_find_body(pre, gripper_body);
@@ -168,7 +175,6 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
   double *work = calloc((size_t)ny * (size_t)ny + 4 * (size_t)ny + 1, sizeof(double));
   int *iwork = calloc(2 * (size_t)ny + 1, sizeof(int));
   double *Ppre = calloc((size_t)pre->nvel + 1, sizeof(double));
-  fmb_status st = FMB_OK;
   if (!bmap || !J || !Z || !rhs || !x || !P || !yd || !work || !iwork || !Ppre) {
     st = fail(err, FMB_ERR_NOMEM, "capture", "%s", "out of memory");
     goto done;

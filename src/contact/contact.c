@@ -95,6 +95,10 @@ void fmb_contact_force(const fmb_contact_law *law, const fmb_proximity *p, const
 
 void fmb_data_point_velocity(const fmb_model *m, const fmb_data *d, int body, const double x[3],
                              double v[3]) {
+  if (d->m != m) {
+    v3_set(v, NAN, NAN, NAN);
+    return;
+  }
   if (body < 0 || body >= m->n) {
     v3_set(v, 0, 0, 0);
     return;
@@ -138,13 +142,16 @@ fmb_status fmb_contact_pair_eval(const fmb_model *m, const fmb_data *d, const fm
   if (!res)
     res = &local;
   memset(res, 0, sizeof *res);
+  fmb_status st = fmb_data_check_model(m, d, "fmb_contact_pair_eval", err);
+  if (st != FMB_OK)
+    return st;
   double pa[3], Aa[9], pb[3], Ab[9];
   body_pose(m, d, c->body_a, pa, Aa);
   body_pose(m, d, c->body_b, pb, Ab);
   fmb_placed_shape sa, sb;
   fmb_shape_place(c->shape_a, pa, Aa, &sa);
   fmb_shape_place(c->shape_b, pb, Ab, &sb);
-  fmb_status st = fmb_shape_proximity(&sa, &sb, opt, &res->prox, err);
+  st = fmb_shape_proximity(&sa, &sb, opt, &res->prox, err);
   if (st != FMB_OK || !res->prox.intersecting)
     return st;
   double va[3], vb[3], vrel[3];

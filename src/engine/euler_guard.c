@@ -1,10 +1,10 @@
 /* The Euler-angle guard of the free hinge: a step may jump over the band where
  * |cos beta| is small, so the sign of cos beta is compared across the step. */
 #include <math.h>
-#include <stdio.h>
 
 #include "engine/euler_guard.h"
 #include "engine/model_internal.h"
+#include "util/errors.h"
 
 fmb_status fmb_euler_band_check(const fmb_model *m, const double *from, const double *to, double t,
                                 fmb_error *err) {
@@ -13,19 +13,11 @@ fmb_status fmb_euler_band_check(const fmb_model *m, const double *from, const do
     if (hj->type != FMB_HINGE_FREE)
       continue;
     double b0 = from[hj->yoff + 4], b1 = to[hj->yoff + 4];
-    if (cos(b0) * cos(b1) <= 0.0) {
-      if (err) {
-        fmb_error_clear(err);
-        err->status = FMB_ERR_NUMERIC;
-        err->time = t;
-        snprintf(err->where, sizeof err->where, "%s", hj->name);
-        snprintf(err->msg, sizeof err->msg,
-                 "Euler-angle singularity: beta went from %.6f to %.6f rad, through +-pi/2, "
-                 "where the x-y-z angles cannot represent the attitude",
-                 b0, b1);
-      }
-      return FMB_ERR_NUMERIC;
-    }
+    if (cos(b0) * cos(b1) <= 0.0)
+      return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, hj->name,
+                           "Euler-angle singularity: beta went from %.6f to %.6f rad, through "
+                           "+-pi/2, where the x-y-z angles cannot represent the attitude",
+                           b0, b1);
   }
   return FMB_OK;
 }

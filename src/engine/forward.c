@@ -3,13 +3,13 @@
  * balance, integrated as two extra states). */
 #include <math.h>
 #include <stdint.h>
-#include <stdio.h>
 #include <string.h>
 
 #include "engine/body_inertia.h"
 #include "engine/hinges.h"
 #include "engine/solver_tree.h"
 #include "engine/stages.h"
+#include "util/errors.h"
 
 /* 1 if every x[i] is finite: an infinite or NaN double has all eleven exponent bits set, so
  * exponent + 1 carries into bit 11. An integer OR over the vector (no branch per entry, no
@@ -36,14 +36,7 @@ static int any_nonzero(const double *x, int n) {
 }
 
 static fmb_status numeric_error(fmb_error *err, double t, const char *where, const char *msg) {
-  if (err) {
-    fmb_error_clear(err);
-    err->status = FMB_ERR_NUMERIC;
-    err->time = t;
-    snprintf(err->where, sizeof err->where, "%s", where);
-    snprintf(err->msg, sizeof err->msg, "%s", msg);
-  }
-  return FMB_ERR_NUMERIC;
+  return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, where, "%s", msg);
 }
 
 fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
@@ -63,12 +56,11 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
     const fmb_body *pb = p >= 0 ? &m->body[p] : NULL;
     const double *ap = p >= 0 ? y + m->hinge[p].yoff + m->hinge[p].nq : NULL;
     if (fmb_hinge_kinematics(h, &m->body[j], pb, ap, y, yd, d->opt.euler_cos_min, &hk[j]) != 0) {
-      char msg[256];
-      snprintf(msg, sizeof msg,
-               "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "
-               "x-y-z angles of this free hinge cannot represent the attitude here",
-               fabs(cos(y[h->yoff + 4])), d->opt.euler_cos_min, y[h->yoff + 4]);
-      return numeric_error(err, t, h->name, msg);
+      return fmb_errorf_at(
+          err, FMB_ERR_NUMERIC, t, h->name,
+          "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "
+          "x-y-z angles of this free hinge cannot represent the attitude here",
+          fabs(cos(y[h->yoff + 4])), d->opt.euler_cos_min, y[h->yoff + 4]);
     }
   }
   return FMB_OK;
@@ -173,16 +165,14 @@ static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, co
                                    fmb_error *err) {
   int ny = m->ny, nu = 0;
   memset(d->ydd, 0, sizeof(double) * (size_t)ny);
-  if (d->presc_fn && d->presc_fn(t, state, d->ydd, d->presc_user) != 0) {
-    numeric_error(err, t, "prescribed", "the prescribed-motion callback reported a failure");
-    return FMB_ERR_INPUT;
-  }
+  if (d->presc_fn && d->presc_fn(t, state, d->ydd, d->presc_user) != 0)
+    return fmb_errorf_at(err, FMB_ERR_INPUT, t, "prescribed",
+                         "the prescribed-motion callback reported a failure");
   for (int i = 0; i < ny; i++) {
     if (d->presc[i]) {
-      if (!isfinite(d->ydd[i])) {
-        numeric_error(err, t, m->coord_name[i], "non-finite prescribed acceleration");
-        return FMB_ERR_INPUT;
-      }
+      if (!isfinite(d->ydd[i]))
+        return fmb_errorf_at(err, FMB_ERR_INPUT, t, m->coord_name[i],
+                             "non-finite prescribed acceleration");
     } else {
       d->ydd[i] = 0.0;
       d->ridx[nu++] = i;
@@ -217,18 +207,18 @@ static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, co
 
 fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
                        double *dstate, fmb_error *err) {
+  fmb_status st = fmb_data_check_model(m, d, "fmb_forward", err);
+  if (st != FMB_OK)
+    return st;
   int ny = m->ny;
   const double *y = state, *yd = state + ny;
   if (!all_finite(state, 2 * ny))
     for (int i = 0; i < 2 * ny; i++)
-      if (!isfinite(state[i])) {
-        char msg[160];
-        snprintf(msg, sizeof msg, "non-finite state: %s%s = %g", i < ny ? "" : "d",
-                 m->coord_name[i % ny], state[i]);
-        return numeric_error(err, t, m->coord_name[i % ny], msg);
-      }
-  fmb_status st = fmb_stage_kinematics(m, d, y, yd, t, err);
-  if (st != FMB_OK)
+      if (!isfinite(state[i]))
+        return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, m->coord_name[i % ny],
+                             "non-finite state: %s%s = %g", i < ny ? "" : "d",
+                             m->coord_name[i % ny], state[i]);
+  if ((st = fmb_stage_kinematics(m, d, y, yd, t, err)) != FMB_OK)
     return st;
   if ((st = eval_inputs(m, d, t, state, err)) != FMB_OK)
     return st;
@@ -272,10 +262,13 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
 
 fmb_status fmb_mass_matrix(const fmb_model *m, fmb_data *d, double t, const double *state,
                            fmb_error *err) {
+  fmb_status st = fmb_data_check_model(m, d, "fmb_mass_matrix", err);
+  if (st != FMB_OK)
+    return st;
   int ny = m->ny;
   if (!all_finite(state, 2 * ny))
     return numeric_error(err, t, "state", "non-finite state");
-  fmb_status st = fmb_stage_kinematics(m, d, state, state + ny, t, err);
+  st = fmb_stage_kinematics(m, d, state, state + ny, t, err);
   if (st == FMB_OK)
     st = eval_inputs(m, d, t, state, err);
   if (st != FMB_OK)

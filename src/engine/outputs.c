@@ -12,11 +12,13 @@
 #include "util/vec3.h"
 
 fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, fmb_error *err) {
+  memset(out, 0, sizeof *out);
+  fmb_status st = fmb_data_check_model(m, d, "fmb_outputs_eval", err);
+  if (st != FMB_OK)
+    return st;
   int ny = m->ny;
   const double *y = d->state, *yd = d->state + ny;
-  memset(out, 0, sizeof *out);
-  fmb_status st = fmb_stage_kinematics(m, d, y, yd, d->t, err);
-  if (st != FMB_OK)
+  if ((st = fmb_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
     return st;
   for (int j = 0; j < m->n; j++) {
     const fmb_body *b = &m->body[j];
@@ -67,6 +69,8 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
 }
 
 double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int b) {
+  if (d->m != m || b < 0 || b >= m->n)
+    return NAN;
   const fmb_body *bd = &m->body[b];
   if (!bd->has_tip)
     return 0.0;

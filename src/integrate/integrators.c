@@ -142,6 +142,9 @@ static int mb_rhs(double t, const double *y, double *ydot, void *user) {
  * beta = +-pi/2 (eq. 18 singular), which is not tolerated */
 
 fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
+  fmb_status st = fmb_data_check_model(m, d, "fmb_step", err);
+  if (st != FMB_OK)
+    return st;
   mb_ctx c = {m, d, err};
   /* step a copy so that a failed step leaves the last good state in d */
   double *y = d->scratch_state;
@@ -150,8 +153,7 @@ fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, f
   if (fmb_stepper_step(s, mb_rhs, &c, d->t, h, y) != 0)
     return err ? err->status : FMB_ERR_NUMERIC;
   /* a step may jump over the Euler-angle singularity band */
-  fmb_status st = fmb_euler_band_check(m, d->state, y, d->t + h, err);
-  if (st != FMB_OK)
+  if ((st = fmb_euler_band_check(m, d->state, y, d->t + h, err)) != FMB_OK)
     return st;
   for (int i = 0; i < m->nstate; i++)
     d->state[i] = y[i];
