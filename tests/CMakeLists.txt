@@ -47,6 +47,10 @@ foreach(t ${FLEXMB_TESTS})
   flexmb_add_test(${t})
 endforeach()
 
+# Two whole runs in two threads at once (the library keeps no mutable global state).
+find_package(Threads REQUIRED)
+flexmb_add_test(run/test_threads Threads::Threads)
+
 if(TARGET flexmb_fe)
   foreach(t fe/test_fe_element fe/test_fe_bc fe/test_fe_modal fe/test_fe_leissa
       fe/test_fe_convergence fe/test_fe_cli)

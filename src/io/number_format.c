@@ -22,26 +22,28 @@
 
 #include "io/number_format.h"
 
-/* 10^k for k in [-350, 350], built once from exact powers (10^0..10^27 are exact in long
- * double) */
-static long double pow10_table[701];
-static int pow10_ready = 0;
-
-static void pow10_init(void) {
-  long double exact[28];
-  exact[0] = 1.0L;
-  for (int i = 1; i < 28; i++)
-    exact[i] = exact[i - 1] * 10.0L;
-  for (int k = 0; k <= 350; k++) {
-    /* 10^k = (10^27)^q 10^r with few roundings; powl for the large part */
-    int q = k / 27, r = k % 27;
-    long double v = exact[r];
-    if (q)
-      v *= powl(exact[27], (long double)q);
-    pow10_table[350 + k] = v;
-    pow10_table[350 - k] = 1.0L / v;
+/* 10^k and 10^-k for k in [0, 350] as long double constants: the compiler rounds each
+ * literal once (relative error <= 2^-64 with the x87 format), nothing is computed or written
+ * at run time, so any number of threads may format at once. */
+#define P10_(s, d)                                                                                 \
+  1e##s##d##0L, 1e##s##d##1L, 1e##s##d##2L, 1e##s##d##3L, 1e##s##d##4L, 1e##s##d##5L,              \
+      1e##s##d##6L, 1e##s##d##7L, 1e##s##d##8L, 1e##s##d##9L
+#define P10_TABLE(s)                                                                               \
+  {                                                                                                \
+    P10_(s, ), P10_(s, 1), P10_(s, 2), P10_(s, 3), P10_(s, 4), P10_(s, 5), P10_(s, 6), P10_(s, 7), \
+        P10_(s, 8), P10_(s, 9), P10_(s, 10), P10_(s, 11), P10_(s, 12), P10_(s, 13), P10_(s, 14),   \
+        P10_(s, 15), P10_(s, 16), P10_(s, 17), P10_(s, 18), P10_(s, 19), P10_(s, 20), P10_(s, 21), \
+        P10_(s, 22), P10_(s, 23), P10_(s, 24), P10_(s, 25), P10_(s, 26), P10_(s, 27), P10_(s, 28), \
+        P10_(s, 29), P10_(s, 30), P10_(s, 31), P10_(s, 32), P10_(s, 33), P10_(s, 34), 1e##s##350L  \
   }
-  pow10_ready = 1;
+static const long double pow10_pos[351] = P10_TABLE();  /* pow10_pos[k] = 10^k */
+static const long double pow10_neg[351] = P10_TABLE(-); /* pow10_neg[k] = 10^-k */
+#undef P10_TABLE
+#undef P10_
+
+/* 10^k for |k| <= 350 */
+static long double pow10_ld(int k) {
+  return k >= 0 ? pow10_pos[k] : pow10_neg[-k];
 }
 
 #if defined(__SIZEOF_INT128__)
@@ -117,12 +119,10 @@ static int digits17_exact(double x, int e, unsigned long long *mant, int *e_out)
 
 /* The same digits from long double, or -1 near a tie (the caller then uses printf). */
 static int digits17_long_double(double x, int e, unsigned long long *mant, int *e_out) {
-  if (!pow10_ready)
-    pow10_init();
   long double ax = fabsl((long double)x);
   for (int tries = 0; tries < 3; tries++) {
     int k = 16 - e;
-    long double scaled = ax * pow10_table[350 + k];
+    long double scaled = ax * pow10_ld(k);
     long double fl = floorl(scaled), frac = scaled - fl;
     if (fabsl(frac - 0.5L) < 0.02L) /* near a tie: let printf round the exact value */
       return -1;
