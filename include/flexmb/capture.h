@@ -67,8 +67,9 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
 /* Free-hinge coordinates q = [r; alpha, beta, gamma] and rates qd = [v; dPsi] of a frame with
  * origin r, rotation A, origin velocity v and angular velocity w (inertial), eq. 18 inverted.
  * euler_ref (may be NULL): alpha and gamma are shifted by multiples of 2 pi to be nearest. */
-void fmb_free_hinge_coords(const double r[3], const double A[9], const double v[3],
-                           const double w[3], const double *euler_ref, double q[6], double qd[6]);
+void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9], const double v[3],
+                                    const double w[3], const double *euler_ref, double q[6],
+                                    double qd[6]);
 
 /* ------------------------------------------------------------------------------------------
  * Capture scenarios (docs/file_formats.md, "Capture scenarios") and the capture run

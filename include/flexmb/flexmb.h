@@ -124,7 +124,7 @@ int fmb_model_find_hinge(const fmb_model *m, const char *name);  /* by hinge nam
 int fmb_model_find_body(const fmb_model *m, const char *name);
 int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
 int fmb_model_body_has_tip(const fmb_model *m, int body);
-int fmb_model_hinge_type(const fmb_model *m, int hinge);
+fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int hinge);
 int fmb_model_hinge_parent(const fmb_model *m, int hinge); /* -1 = B0 */
 int fmb_model_hinge_yoff(const fmb_model *m, int hinge);   /* first coordinate of y_j */
 int fmb_model_hinge_ny(const fmb_model *m, int hinge);     /* size of y_j (q_j and a_j) */
@@ -250,10 +250,10 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
  * options' assembly: the articulated path does not form Z, so code that needs the mass
  * matrix (linearization, eigen-analysis) calls this. Evaluates the inputs at t. Read the
  * result with fmb_data_Z / fmb_data_zbar. */
-fmb_status fmb_mass_matrix(const fmb_model *m, fmb_data *d, double t, const double *state,
-                           fmb_error *err);
-/* Z (ny x ny, row-major) and z̄ (ny): after fmb_mass_matrix, or after fmb_forward on a path
- * that assembles Z (FMB_ASSEMBLY_COMPOSITE or _JOURDAIN; not after an articulated one). */
+fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const double *state,
+                                fmb_error *err);
+/* Z (ny x ny, row-major) and z̄ (ny): after fmb_mass_matrix_eval, or after fmb_forward on a
+ * path that assembles Z (FMB_ASSEMBLY_COMPOSITE or _JOURDAIN; not after an articulated one). */
 const double *fmb_data_Z(const fmb_data *d);
 const double *fmb_data_zbar(const fmb_data *d);
 /* Refinement iterations used by the last Gauss solve. */

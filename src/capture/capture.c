@@ -88,8 +88,9 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
 }
 
 /* eq. 18 inverted: dPsi = N(Psi)^-1 w, N = [[1,0,sb],[0,ca,-sa cb],[0,sa,ca cb]] */
-void fmb_free_hinge_coords(const double r[3], const double A[9], const double v[3],
-                           const double w[3], const double *ref, double q[6], double qd[6]) {
+void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9], const double v[3],
+                                    const double w[3], const double *ref, double q[6],
+                                    double qd[6]) {
   double e[3];
   fmb_matrix_to_euler_xyz(A, e);
   if (ref) {

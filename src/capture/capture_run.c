@@ -383,7 +383,7 @@ static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capt
       double vT[3], wT[3], q[6], qd[6];
       m3_mulv(vT, AN, vel); /* velocity in the grasp frame's axes at t = 0 */
       m3_mulv(wT, AT, w);   /* angular velocity in the target frame */
-      fmb_free_hinge_coords(rT, AT, vT, wT, NULL, q, qd);
+      fmb_frame_to_free_hinge_coords(rT, AT, vT, wT, NULL, q, qd);
       int it = m->hinge[tb].yoff;
       for (int k = 0; k < 6; k++) {
         sc->state0[it + k] = q[k];
@@ -848,7 +848,7 @@ static void target_state(const phase_ctx *c, int comp, const double Rw[9], const
   v3_add(rt, rc, tmp);
   fmb_data_point_velocity(c->m, c->d, comp, rt, v);
   const double *w = c->d->V + c->m->body[comp].voff + 3;
-  fmb_free_hinge_coords(rt, At, v, w, ref, q, qd);
+  fmb_frame_to_free_hinge_coords(rt, At, v, w, ref, q, qd);
 }
 
 typedef struct {

@@ -260,9 +260,9 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   return FMB_OK;
 }
 
-fmb_status fmb_mass_matrix(const fmb_model *m, fmb_data *d, double t, const double *state,
-                           fmb_error *err) {
-  fmb_status st = fmb_data_check_model(m, d, "fmb_mass_matrix", err);
+fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const double *state,
+                                fmb_error *err) {
+  fmb_status st = fmb_data_check_model(m, d, "fmb_mass_matrix_eval", err);
   if (st != FMB_OK)
     return st;
   int ny = m->ny;

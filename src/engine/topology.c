@@ -86,8 +86,8 @@ int fmb_model_body_nmodes(const fmb_model *m, int b) {
 int fmb_model_body_has_tip(const fmb_model *m, int b) {
   return m->body[b].has_tip;
 }
-int fmb_model_hinge_type(const fmb_model *m, int j) {
-  return (int)m->hinge[j].type;
+fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int j) {
+  return m->hinge[j].type;
 }
 int fmb_model_hinge_parent(const fmb_model *m, int j) {
   return m->hinge[j].parent;

@@ -463,7 +463,7 @@ static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, 
       break;
     }
     const char *hname = fmb_model_hinge_name(m, j);
-    int type = fmb_model_hinge_type(m, j);
+    fmb_hinge_type type = fmb_model_hinge_type(m, j);
     if (type != FMB_HINGE_REVOLUTE) {
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
                          "hinge %s is %s: only revolute hinges take a torque input%s", hname,

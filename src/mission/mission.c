@@ -214,7 +214,7 @@ fmb_status fmb_loop_lock(fmb_loop *L, int iy, fmb_error *err) {
   int ny = L->ny;
   double v = s[ny + iy];
   if (v != 0.0) {
-    fmb_status st = fmb_mass_matrix(L->m, L->d, fmb_data_time(L->d), s, err);
+    fmb_status st = fmb_mass_matrix_eval(L->m, L->d, fmb_data_time(L->d), s, err);
     if (st != FMB_OK)
       return st;
     const double *Z = fmb_data_Z(L->d);

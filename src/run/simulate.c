@@ -122,7 +122,7 @@ static fmb_status coupled_omega_max(const fmb_model *m, fmb_data *d, const doubl
   if (!K)
     return fmb_errorf(err, FMB_ERR_NOMEM, "", 0, "", "out of memory");
   double *Z = K + nn, *lam = Z + nn;
-  fmb_status st = fmb_mass_matrix(m, d, 0.0, state0, err);
+  fmb_status st = fmb_mass_matrix_eval(m, d, 0.0, state0, err);
   if (st == FMB_OK) {
     memcpy(Z, fmb_data_Z(d), sizeof(double) * nn);
     for (int b = 0; b < m->n; b++) {

@@ -46,7 +46,7 @@ static void pre_state(const fmb_model *pre, fmb_data *d, double vs) {
       rt[i] += At[3 * i + k] * off[k];
   }
   double q[6], qd[6], v0[3] = {0, 0, 0};
-  fmb_free_hinge_coords(rt, At, v0, v0, NULL, q, qd);
+  fmb_frame_to_free_hinge_coords(rt, At, v0, v0, NULL, q, qd);
   int it = fmb_model_find_coord(pre, "xt");
   for (int k = 0; k < 6; k++)
     s[it + k] = q[k];
@@ -130,7 +130,7 @@ static void conservation(void) {
       (void)o0;
       double q[6], qd[6];
       int it = fmb_model_find_coord(pre, "xt");
-      fmb_free_hinge_coords(rt, At, v, w, s + it + 3, q, qd);
+      fmb_frame_to_free_hinge_coords(rt, At, v, w, s + it + 3, q, qd);
       for (int k = 0; k < 6; k++)
         s[nyp + it + k] = qd[k];
       fmb_data *d2 = fmb_data_create(post, NULL, &err);

@@ -168,7 +168,7 @@ static void check_no_allocation(const char *rel) {
         ok &= fmb_step(m, d, st, sc->dt, &err) == FMB_OK;
         ok &= fmb_step(m, d, rk, sc->dt, &err) == FMB_OK;
         ok &= fmb_forward(m, d, fmb_data_time(d), fmb_data_state(d), ds, &err) == FMB_OK;
-        ok &= fmb_mass_matrix(m, d, fmb_data_time(d), fmb_data_state(d), &err) == FMB_OK;
+        ok &= fmb_mass_matrix_eval(m, d, fmb_data_time(d), fmb_data_state(d), &err) == FMB_OK;
         ok &= fmb_outputs_eval(m, d, &out, &err) == FMB_OK;
       }
       long during = td_allocs - before;
@@ -231,8 +231,8 @@ static void check_foreign_data(void) {
   CHECK(fmb_forward(a, db, 0.0, sa, dsa, &err) == FMB_ERR_INPUT);
   check_refused(&err, "fmb_forward", b, a);
   fmb_error_clear(&err);
-  CHECK(fmb_mass_matrix(a, db, 0.0, sa, &err) == FMB_ERR_INPUT);
-  check_refused(&err, "fmb_mass_matrix", b, a);
+  CHECK(fmb_mass_matrix_eval(a, db, 0.0, sa, &err) == FMB_ERR_INPUT);
+  check_refused(&err, "fmb_mass_matrix_eval", b, a);
   fmb_outputs out;
   fmb_error_clear(&err);
   CHECK(fmb_outputs_eval(a, db, &out, &err) == FMB_ERR_INPUT);

@@ -38,7 +38,7 @@ static void test_Z_spd(void) {
   fmb_error err;
   for (int k = 0; k <= 2000; k += 1) {
     if (k % 100 == 0) {
-      CHECK(fmb_mass_matrix(m, d, fmb_data_time(d), fmb_data_state(d), &err) == FMB_OK);
+      CHECK(fmb_mass_matrix_eval(m, d, fmb_data_time(d), fmb_data_state(d), &err) == FMB_OK);
       const double *Z = fmb_data_Z(d);
       for (int i = 0; i < ny; i++)
         for (int j = 0; j < ny; j++)

@@ -228,7 +228,7 @@ static void test_stability_limit(void) {
            FLEXMB_CLI, 0.98 * 2.5 / wc);
   CHECK(sh(cmd) == 0);
   /* on every path: the articulated one forms no Z, and the guard must still see the coupled
-   * frequency (fmb_mass_matrix) */
+   * frequency (fmb_mass_matrix_eval) */
   const char *paths[] = {"articulated", "composite", "jourdain"};
   for (int k = 0; k < 3; k++) {
     snprintf(cmd, sizeof cmd,

@@ -230,7 +230,8 @@ static int map_joints(pair_t *p, char *msg, size_t msgsz) {
       snprintf(msg, msgsz, "hinge %s has no MuJoCo joint", name);
       return -1;
     }
-    int t = fmb_model_hinge_type(p->fm, j), mt = p->mm->jnt_type[id];
+    fmb_hinge_type t = fmb_model_hinge_type(p->fm, j);
+    int mt = p->mm->jnt_type[id];
     if ((t == FMB_HINGE_FREE) != (mt == mjJNT_FREE) ||
         (t == FMB_HINGE_REVOLUTE) != (mt == mjJNT_HINGE)) {
       snprintf(msg, msgsz, "hinge %s: joint type mismatch", name);
