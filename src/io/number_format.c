@@ -14,7 +14,7 @@
  * come from long double (64-bit mantissa): the scaled value carries a relative error below
  * 3e-19, under 0.01 units of the last digit, so its rounding is right unless it lies within
  * 0.02 units of a tie, and those values go to printf. Tested against printf in
- * tests/test_number_format.c (random bit patterns and magnitudes, exact ties). */
+ * tests/io/test_number_format.c (random bit patterns and magnitudes, exact ties). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* Exact double-to-text (src/number_format.c): every formatted value reads back to the same
+/* Exact double-to-text (src/io/number_format.c): every formatted value reads back to the same
  * double and is the same text as glibc's %.17g, over random bit patterns, random magnitudes
  * and edge cases. */
 #include <math.h>
