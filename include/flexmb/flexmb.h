@@ -16,7 +16,9 @@
  *   fmb_data        everything that changes in time: state, inputs, all scratch memory.
  *                   Allocated once by fmb_data_create; stepping never allocates.
  * Every *_create / *_load has its *_free. Functions return an fmb_status; messages go to a
- * caller-supplied fmb_error record. Nothing in the library prints or exits.
+ * caller-supplied fmb_error record. Nothing in the library prints or exits, and it keeps no
+ * mutable global state: threads may run at once on data objects of their own (sharing a
+ * model, which nothing writes after compile).
  *
  * Units: SI; angles in radians.
  */

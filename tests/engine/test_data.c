@@ -221,7 +221,7 @@ static void check_foreign_data(void) {
   if (!a || !twin || !b)
     return;
   fmb_data *da = fmb_data_create(a, NULL, &err), *db = fmb_data_create(b, NULL, &err);
-  int nsa = fmb_model_nstate(a), nsb = fmb_model_nstate(b);
+  int nsa = fmb_model_nstate(a);
   double *sa = calloc((size_t)nsa, sizeof(double)), *dsa = calloc((size_t)nsa, sizeof(double));
   double *before = malloc(db->nbytes);
   memcpy(before, db, db->nbytes);
@@ -300,7 +300,6 @@ static void check_foreign_data(void) {
   CHECK(fmb_forward(twin, da, 0.0, sa, dsa, &err) == FMB_ERR_INPUT);
   check_refused(&err, "fmb_forward", a, twin);
   CHECK(strstr(err.msg, "another compiled model of the same name") != NULL);
-  (void)nsb;
 
   fmb_data_free(dpost);
   fmb_model_free(post);
