@@ -22,58 +22,58 @@ size_t fmb_data_ny_max(const struct fmb_model *m);
 size_t fmb_data_dfac_size(const struct fmb_model *m);
 
 /* clang-format off */
-#define FMB_DATA_BUFFERS(X)                                                                     \
-  /* state */                                                                                   \
-  X(double, state,         m->nstate)                /* ȳ = [y; ẏ; work_in; work_damp] */     \
-  X(double, scratch_state, 2 * m->nstate)            /* for outputs and steppers */            \
-  /* kinematics, per body (hinges.c) */                                                         \
-  X(double, A,             9 * m->n)                 /* A_0j */                                 \
-  X(struct fmb_hinge_kin, hk, m->n)                  /* each hinge's inputs, outputs */        \
-  X(double, r,             3 * m->n)                 /* origin of the body frame */            \
-  X(double, rij,           3 * m->n)                 /* r_ij of Gamma_ij */                    \
-  X(double, V,             m->nvel)                  /* V_j = [v; omega; da] (eq. 16, 20) */   \
-  X(double, beta,          m->nvel)                  /* beta_ij (eq. 53, 54, 73) */            \
-  X(double, U,             m->usize)                 /* U_ij, dim_j x ny_j at uoff[j] */       \
-  /* body terms (body_inertia.c) */                                                             \
-  X(double, M,             m->msize)                 /* M_j, dim_j x dim_j at moff[j] */       \
-  X(double, f,             m->nvel)                  /* f_j (eq. 87, 90) */                    \
-  X(double, Qwork,         9 * m->smax)              /* deformed moments scratch */            \
-  /* assembly (jourdain.c, composite.c) */                                                      \
-  X(double, ghat,          m->nvel)                  /* sum_l g_{j,l} (eq. 80, 102) */         \
-  X(double, G,             m->gsize)                 /* G_j, dim_j x ncol_j at goff[j] */      \
-  X(double, fstar,         m->nvel)                  /* f*_j (eq. 102) */                      \
-  X(double, H,             m->dmax * m->ny)          /* scratch M_j G_j */                     \
-  X(double, Kc,            m->msize > 13 * m->n ? m->msize : 13 * m->n) /* composite K_j */    \
-  X(double, Fc,            m->nvel)                  /* composite forces */                    \
-  X(double, U0,            6 * m->ny)                /* motion columns at the origin */        \
-  X(double, mcol,          m->mcsize)                /* Gamma's modal columns, 6 x ps each */  \
-  X(double, W0,            m->wsize)                 /* parent columns via flexible parents */ \
-  X(double, Kd,            m->msize)                 /* dense composite blocks, flexible */    \
-  /* articulated-body path (articulated.c) */                                                   \
-  X(double, Ia,            m->msize)                 /* articulated inertias at moff[j] */     \
-  X(double, pa,            m->nvel)                  /* articulated bias forces */             \
-  X(double, IaU,           m->usize)                 /* Ia_j U_j at uoff[j] */                 \
-  X(double, Dfac,          fmb_data_dfac_size(m))    /* Cholesky factors of D_j at dfoff */    \
-  X(int,    dfoff,         m->n + 1)                 /* offsets into Dfac */                   \
-  X(double, uj,            m->ny)                                                              \
-  X(double, Irw,           m->dmax * m->dmax)                                                  \
-  X(double, Vd,            m->nvel)                  /* body accelerations */                  \
-  X(double, abaw,          7 * fmb_data_ny_max(m))   /* scratch of the articulated path */     \
-  /* the system and its solve (forward.c) */                                                    \
-  X(double, Z,             m->ny * m->ny)            /* eq. 95, 98, 100 */                     \
-  X(double, zbar,          m->ny)                    /* z + f_ey (eq. 96, 99, 101, 104) */     \
-  X(double, tau,           m->ny)                    /* hinge forces f_ey (eq. 85) */          \
-  X(double, wrench,        6 * m->n)                 /* external wrenches, inertial */         \
-  X(double, ydd,           m->ny)                    /* generalized accelerations */           \
-  X(double, solve_work,    m->ny * m->ny + 4 * m->ny) /* fmb_solve_gauss / _tree / _chol */    \
-  X(int,    solve_iwork,   2 * m->ny + 1)            /* fmb_solve_gauss pivots */              \
-  /* prescribed coordinates (forward.c) */                                                      \
-  X(unsigned char, presc,  m->ny + 1)                /* 1 if prescribed */                     \
-  X(double, lambda,        m->ny)                    /* constraint forces */                   \
-  X(double, Zr,            m->ny * m->ny)            /* reduced matrix */                      \
-  X(double, zr,            m->ny)                    /* reduced right-hand side */             \
-  X(double, xr,            m->ny)                    /* reduced solution */                    \
-  X(int,    ridx,          m->ny + 1)                /* free coordinates */
+#define FMB_DATA_BUFFERS(X)                                                                        \
+  /* state */                                                                                      \
+  X(double, state, m->nstate)                  /* ȳ = [y; ẏ; work_in; work_damp] (eq. 103) */      \
+  X(double, scratch_state, 2 * m->nstate)      /* for outputs and steppers that need it */         \
+  /* kinematics, per body (hinges.c) */                                                            \
+  X(double, A, 9 * m->n)                       /* A_0j */                                          \
+  X(struct fmb_hinge_kin, hk, m->n)            /* each hinge's inputs and outputs (hinges.h) */    \
+  X(double, r, 3 * m->n)                       /* origin of the body frame */                      \
+  X(double, rij, 3 * m->n)                     /* r_ij of Gamma_ij */                              \
+  X(double, V, m->nvel)                        /* V_j = [v; omega; da] (eq. 16, 20) */             \
+  X(double, beta, m->nvel)                     /* beta_ij (eq. 53, 54, 73) */                      \
+  X(double, U, m->usize)                       /* U_ij blocks, dim_j x ny_j at uoff[j] */          \
+  /* body terms (body_inertia.c) */                                                                \
+  X(double, M, m->msize)                       /* M_j blocks, dim_j x dim_j at moff[j] */          \
+  X(double, f, m->nvel)                        /* f_j (eq. 87, 90) */                              \
+  X(double, Qwork, 9 * m->smax)                /* deformed moments scratch */                      \
+  /* assembly (jourdain.c, composite.c) */                                                         \
+  X(double, ghat, m->nvel)                     /* sum_l g_{j,l} (eq. 80, 102) */                   \
+  X(double, G, m->gsize)                       /* G_j, dim_j x ncol_j at goff[j] (eq. 79) */       \
+  X(double, fstar, m->nvel)                    /* f*_j (eq. 102) */                                \
+  X(double, H, m->dmax * m->ny)                /* scratch dim_max x ny: M_j G_j */                 \
+  X(double, Kc, m->msize > 13 * m->n ? m->msize : 13 * m->n) /* composite K_j at moff[j] */        \
+  X(double, Fc, m->nvel)                       /* composite forces */                              \
+  X(double, U0, 6 * m->ny)                     /* motion columns at the inertial origin */         \
+  X(double, mcol, m->mcsize)                   /* Gamma's modal columns, flexible parents */       \
+  X(double, W0, m->wsize)                      /* parent columns through such hinges */            \
+  X(double, Kd, m->msize)                      /* dense composite blocks, flexible bodies */       \
+  /* articulated-body path (articulated.c) */                                                      \
+  X(double, Ia, m->msize)                      /* articulated inertias at moff[j] */               \
+  X(double, pa, m->nvel)                       /* articulated bias forces */                       \
+  X(double, IaU, m->usize)                     /* Ia_j U_j at uoff[j] */                           \
+  X(double, Dfac, fmb_data_dfac_size(m))       /* Cholesky factors of D_j at dfoff[j] */           \
+  X(int, dfoff, m->n + 1)                      /* offsets into Dfac */                             \
+  X(double, uj, m->ny)                         /* u_j = tau - U^T pa, per coordinate */            \
+  X(double, Irw, m->dmax * m->dmax)            /* Ir handed to the parent */                       \
+  X(double, Vd, m->nvel)                       /* body accelerations */                            \
+  X(double, abaw, 7 * fmb_data_ny_max(m))      /* scratch of one hinge */                          \
+  /* the system and its solve (forward.c) */                                                       \
+  X(double, Z, m->ny * m->ny)                  /* eq. 95, 98, 100 */                               \
+  X(double, zbar, m->ny)                       /* z + f_ey (eq. 96, 99, 101, 104) */               \
+  X(double, tau, m->ny)                        /* generalized hinge forces f_ey (eq. 85) */        \
+  X(double, wrench, 6 * m->n)                  /* per body, inertial (eq. 87's f_i^o) */           \
+  X(double, ydd, m->ny)                        /* generalized accelerations */                     \
+  X(double, solve_work, m->ny * m->ny + 4 * m->ny) /* the linear solvers' workspace */             \
+  X(int, solve_iwork, 2 * m->ny + 1)           /* fmb_solve_gauss's pivots */                      \
+  /* prescribed coordinates (forward.c) */                                                         \
+  X(unsigned char, presc, m->ny + 1)           /* 1 if prescribed */                               \
+  X(double, lambda, m->ny)                     /* constraint forces */                             \
+  X(double, Zr, m->ny * m->ny)                 /* reduced matrix */                                \
+  X(double, zr, m->ny)                         /* reduced right-hand side */                       \
+  X(double, xr, m->ny)                         /* reduced solution */                              \
+  X(int, ridx, m->ny + 1)                      /* free coordinates */
 /* clang-format on */
 
 #endif
