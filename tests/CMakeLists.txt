@@ -3,6 +3,7 @@
 # Shared helpers (testutil.h and friends) sit at the top of tests/, fixtures in tests/data/.
 set(FLEXMB_TESTS
   engine/test_topology
+  engine/test_data
   engine/test_hinges
   engine/test_body_inertia
   engine/test_jourdain
@@ -47,6 +48,10 @@ endfunction()
 foreach(t ${FLEXMB_TESTS})
   flexmb_add_test(${t})
 endforeach()
+
+# Two whole runs in two threads at once (the library keeps no mutable global state).
+find_package(Threads REQUIRED)
+flexmb_add_test(run/test_threads Threads::Threads)
 
 if(TARGET flexmb_fe)
   foreach(t fe/test_fe_element fe/test_fe_bc fe/test_fe_modal fe/test_fe_leissa

@@ -16,7 +16,9 @@
  *   fmb_data        everything that changes in time: state, inputs, all scratch memory.
  *                   Allocated once by fmb_data_create; stepping never allocates.
  * Every *_create / *_load has its *_free. Functions return an fmb_status; messages go to a
- * caller-supplied fmb_error record. Nothing in the library prints or exits.
+ * caller-supplied fmb_error record. Nothing in the library prints or exits, and it keeps no
+ * mutable global state: threads may run at once on data objects of their own (sharing a
+ * model, which nothing writes after compile).
  *
  * Units: SI; angles in radians.
  */
@@ -160,7 +162,7 @@ int fmb_model_find_hinge(const fmb_model *m, const char *name);  /* by hinge nam
 int fmb_model_find_body(const fmb_model *m, const char *name);
 int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
 int fmb_model_body_has_tip(const fmb_model *m, int body);
-int fmb_model_hinge_type(const fmb_model *m, int hinge);
+fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int hinge);
 int fmb_model_hinge_parent(const fmb_model *m, int hinge); /* -1 = B0 */
 int fmb_model_hinge_yoff(const fmb_model *m, int hinge);   /* first coordinate of y_j */
 int fmb_model_hinge_ny(const fmb_model *m, int hinge);     /* size of y_j (q_j and a_j) */
@@ -226,6 +228,14 @@ void fmb_options_default(fmb_options *opt);
 
 typedef struct fmb_data fmb_data;
 
+/* Create the data of model m (opt NULL: fmb_options_default), every buffer zeroed and carved
+ * from one block; m must outlive it. NULL with FMB_ERR_NOMEM (or FMB_ERR_INPUT for a NULL
+ * m) in err.
+ * A data belongs to the model it was created for: every function that takes both a model
+ * and a data (here, and in collision.h and capture.h) checks d against m (one pointer
+ * compare) and refuses a data created for another model, even one compiled from the same
+ * file, with FMB_ERR_INPUT and "fmb_data was created for model 'X', not 'Y'" in err, leaving
+ * d untouched; those without a status return NaN instead. Neither m nor d may be NULL. */
 fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error *err);
 void fmb_data_free(fmb_data *d);
 void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
@@ -278,10 +288,10 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
  * options' assembly: the articulated path does not form Z, so code that needs the mass
  * matrix (linearization, eigen-analysis) calls this. Evaluates the inputs at t. Read the
  * result with fmb_data_Z / fmb_data_zbar. */
-fmb_status fmb_mass_matrix(const fmb_model *m, fmb_data *d, double t, const double *state,
-                           fmb_error *err);
-/* Z (ny x ny, row-major) and z̄ (ny): after fmb_mass_matrix, or after fmb_forward on a path
- * that assembles Z (FMB_ASSEMBLY_COMPOSITE or _JOURDAIN; not after an articulated one). */
+fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const double *state,
+                                fmb_error *err);
+/* Z (ny x ny, row-major) and z̄ (ny): after fmb_mass_matrix_eval, or after fmb_forward on a
+ * path that assembles Z (FMB_ASSEMBLY_COMPOSITE or _JOURDAIN; not after an articulated one). */
 const double *fmb_data_Z(const fmb_data *d);
 const double *fmb_data_zbar(const fmb_data *d);
 /* Refinement iterations used by the last Gauss solve. */
@@ -419,7 +429,8 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
  * origin position and rotation A_0i (row-major). */
 void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
 /* Tip deflection of flexible body: y-component, in the floating frame, of the elastic
- * displacement of its tip point (conventions §4). 0 for rigid bodies. */
+ * displacement of its tip point (conventions §4). 0 for rigid bodies; NaN for a body out of
+ * range or a d created for another model. */
 double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int body);
 
 /* ------------------------------------------------------------------------------------------

@@ -29,6 +29,8 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
                                       const fmb_data *dpre, const char *target_body,
                                       const char *gripper_body, const double grip_point[3],
                                       fmb_error *err) {
+  if (fmb_data_check_model(pre, dpre, "fmb_capture_weld_spec", err) != FMB_OK)
+    return NULL;
   int bt = fmb_model_find_body(pre, target_body), bg = fmb_model_find_body(pre, gripper_body);
   if (bt < 0 || bg < 0) {
     fail(err, FMB_ERR_INPUT, "capture", "no body '%s' in the pre-impact model",
@@ -82,8 +84,9 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
 }
 
 /* eq. 18 inverted: dPsi = N(Psi)^-1 w, N = [[1,0,sb],[0,ca,-sa cb],[0,sa,ca cb]] */
-void fmb_free_hinge_coords(const double r[3], const double A[9], const double v[3],
-                           const double w[3], const double *ref, double q[6], double qd[6]) {
+void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9], const double v[3],
+                                    const double w[3], const double *ref, double q[6],
+                                    double qd[6]) {
   double e[3];
   fmb_matrix_to_euler_xyz(A, e);
   if (ref) {
@@ -398,7 +401,12 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
                 bt < 0 ? target_body : gripper_body);
   map_ws w = {0};
   fmb_outputs opre, opost;
-  fmb_status st = map_ws_alloc(&w, pre, post, err);
+  fmb_status st = fmb_data_check_model(pre, dpre, "fmb_capture_map_state", err);
+  if (st == FMB_OK)
+    st = fmb_data_check_model(post, dpost, "fmb_capture_map_state", err);
+  if (st != FMB_OK)
+    return st;
+  st = map_ws_alloc(&w, pre, post, err);
   if (st == FMB_OK)
     st = map_bodies(pre, post, bt, gpost, w.bmap, err);
   /* pre-impact momenta from the kinematics and M of dpre */

@@ -330,7 +330,7 @@ static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capt
       double vT[3], wT[3], q[6], qd[6];
       m3_mulv(vT, AN, vel); /* velocity in the grasp frame's axes at t = 0 */
       m3_mulv(wT, AT, w);   /* angular velocity in the target frame */
-      fmb_free_hinge_coords(rT, AT, vT, wT, NULL, q, qd);
+      fmb_frame_to_free_hinge_coords(rT, AT, vT, wT, NULL, q, qd);
       int it = m->hinge[tb].yoff;
       for (int k = 0; k < 6; k++) {
         sc->state0[it + k] = q[k];

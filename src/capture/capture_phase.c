@@ -133,5 +133,5 @@ void fmb_capture_target_state(const fmb_capture_phase *c, int comp, const double
   v3_add(rt, rc, tmp);
   fmb_data_point_velocity(c->m, c->d, comp, rt, v);
   const double *w = c->d->V + c->m->body[comp].voff + 3;
-  fmb_free_hinge_coords(rt, At, v, w, ref, q, qd);
+  fmb_frame_to_free_hinge_coords(rt, At, v, w, ref, q, qd);
 }

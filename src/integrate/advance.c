@@ -25,6 +25,9 @@ static int mb_rhs(double t, const double *y, double *ydot, void *user) {
 }
 
 fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
+  fmb_status cst = fmb_data_check_model(m, d, "fmb_step", err);
+  if (cst != FMB_OK)
+    return cst;
   if (s->ops != &fmb_fixed_ops)
     return fmb_advance(m, d, s, d->t + h, err);
   fmb_mb_rhs c = {m, d, err, 0, {0}};
@@ -109,6 +112,9 @@ static void state_name(const fmb_model *m, int i, char *name, size_t sz) {
 
 fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
                        fmb_error *err) {
+  fmb_status cst = fmb_data_check_model(m, d, "fmb_advance", err);
+  if (cst != FMB_OK)
+    return cst;
   if (s->n != m->nstate)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "integrator",
                       "the stepper integrates %d values, the model's state has %d", s->n,

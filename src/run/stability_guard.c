@@ -50,7 +50,7 @@ fmb_status fmb_coupled_omega_max(const fmb_model *m, const fmb_options *opt, con
     return d ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory") : err->status;
   }
   double *Z = K + nn, *lam = Z + nn;
-  fmb_status st = fmb_mass_matrix(m, d, 0.0, state, err);
+  fmb_status st = fmb_mass_matrix_eval(m, d, 0.0, state, err);
   if (st == FMB_OK) {
     memcpy(Z, fmb_data_Z(d), sizeof(double) * nn);
     for (int b = 0; b < m->n; b++) {
