@@ -115,7 +115,7 @@ int main(void) {
   }
   for (int s = 0; s < NSCEN; s++)
     CHECK(pthread_join(th[s], NULL) == 0);
-  RUN_CASE(pthread_barrier_destroy(&start));
+  pthread_barrier_destroy(&start);
   char seq[NSCEN][128];
   for (int s = 0; s < NSCEN; s++) {
     snprintf(seq[s], sizeof seq[s], "threads_seq_%s.csv", scen[s]);
