@@ -71,3 +71,7 @@ set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "^flexmb ${P
 add_test(NAME cli_models_dir COMMAND flexmb_cli --models-dir WORKING_DIRECTORY /)
 set_tests_properties(cli_models_dir PROPERTIES ENVIRONMENT "FLEXMB_MODELS="
   PASS_REGULAR_EXPRESSION "^${FLEXMB_REAL_MODELS_DIR}\n$")
+
+# The battery of bad inputs and broken runs (tests/reliability/cases.tsv, docs/reliability.md).
+add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/run_cases.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reliability)
