@@ -13,17 +13,7 @@
 #include "flexmb/capture.h"
 #include "engine/stages.h"
 #include "util/vec3.h"
-
-static fmb_status fail(fmb_error *err, fmb_status st, const char *where, const char *fmt,
-                       const char *a) {
-  if (err) {
-    fmb_error_clear(err);
-    err->status = st;
-    snprintf(err->where, sizeof err->where, "%s", where);
-    snprintf(err->msg, sizeof err->msg, fmt, a);
-  }
-  return st;
-}
+#include "util/errors.h"
 
 fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_model *pre,
                                       const fmb_data *dpre, const char *target_body,
@@ -33,8 +23,8 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
     return NULL;
   int bt = fmb_model_find_body(pre, target_body), bg = fmb_model_find_body(pre, gripper_body);
   if (bt < 0 || bg < 0) {
-    fail(err, FMB_ERR_INPUT, "capture", "no body '%s' in the pre-impact model",
-         bt < 0 ? target_body : gripper_body);
+    fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "capture", "no body '%s' in the pre-impact model",
+               bt < 0 ? target_body : gripper_body);
     return NULL;
   }
   int hs = -1;
@@ -42,8 +32,8 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
     if (!strcmp(pre_spec->hinges[h].child, target_body))
       hs = h;
   if (hs < 0 || pre_spec->hinges[hs].type != FMB_HINGE_FREE) {
-    fail(err, FMB_ERR_INPUT, "capture", "target body '%s' must hang on a free hinge from B0",
-         target_body);
+    fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "capture",
+               "target body '%s' must hang on a free hinge from B0", target_body);
     return NULL;
   }
   fmb_model_spec *s = calloc(1, sizeof *s);
@@ -53,7 +43,7 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
   fmb_hinge_spec *hinges = malloc(sizeof *hinges * nh);
   if (!s || !bodies || !hinges) {
     free(s), free(bodies), free(hinges);
-    fail(err, FMB_ERR_NOMEM, "capture", "%s", "out of memory");
+    fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "capture", "%s", "out of memory");
     return NULL;
   }
   *s = *pre_spec;
@@ -176,7 +166,7 @@ static fmb_status map_ws_alloc(map_ws *w, const fmb_model *pre, const fmb_model 
   w->Ppre = calloc((size_t)pre->nvel + 1, sizeof(double));
   if (!w->bmap || !w->J || !w->Z || !w->rhs || !w->x || !w->P || !w->yd || !w->work || !w->iwork ||
       !w->Ppre)
-    return fail(err, FMB_ERR_NOMEM, "capture", "%s", "out of memory");
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "capture", "%s", "out of memory");
   return FMB_OK;
 }
 
@@ -186,11 +176,11 @@ static fmb_status map_bodies(const fmb_model *pre, const fmb_model *post, int bt
   for (int k = 0; k < pre->n; k++) {
     bmap[k] = k == bt ? gpost : fmb_model_find_body(post, pre->body[k].name);
     if (bmap[k] < 0)
-      return fail(err, FMB_ERR_INPUT, "capture", "pre-impact body '%s' is not in the post model",
-                  pre->body[k].name);
+      return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "capture",
+                        "pre-impact body '%s' is not in the post model", pre->body[k].name);
     if (post->body[bmap[k]].nmodes != pre->body[k].nmodes && k != bt)
-      return fail(err, FMB_ERR_INPUT, "capture", "body '%s' has different modes before and after",
-                  pre->body[k].name);
+      return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "capture",
+                        "body '%s' has different modes before and after", pre->body[k].name);
   }
   return FMB_OK;
 }
@@ -202,8 +192,8 @@ static fmb_status map_positions(const fmb_model *pre, const fmb_data *dpre, cons
   for (int i = 0; i < ny; i++) {
     int ip = fmb_model_find_coord(pre, post->coord_name[i]);
     if (ip < 0)
-      return fail(err, FMB_ERR_INPUT, "capture", "post-impact coordinate '%s' is not in the scene",
-                  post->coord_name[i]);
+      return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "capture",
+                        "post-impact coordinate '%s' is not in the scene", post->coord_name[i]);
     dpost->state[i] = dpre->state[ip];
   }
   dpost->state[2 * ny] = dpre->state[2 * pre->ny];
@@ -380,8 +370,8 @@ static fmb_status solve_map(const fmb_model *pre, fmb_data *dpre, const fmb_mode
   int iters = 0;
   if (fmb_solve_gauss(ny, w->Z, w->rhs, w->x, 1e-14, 50, w->work, w->iwork, &iters) != FMB_OK &&
       fmb_solve_gauss(ny, w->Z, w->rhs, w->x, 1e-12, 50, w->work, w->iwork, &iters) != FMB_OK)
-    return fail(err, FMB_ERR_NUMERIC, "capture", "%s",
-                "the impulsive map's Z_post is singular or refinement did not converge");
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "capture", "%s",
+                      "the impulsive map's Z_post is singular or refinement did not converge");
   memcpy(dpost->state + ny, w->x, sizeof(double) * (size_t)ny);
   return FMB_OK;
 }
@@ -397,8 +387,8 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
   int gpost = fmb_model_find_body(post, gripper_body),
       gpre = fmb_model_find_body(pre, gripper_body);
   if (bt < 0 || gpost < 0 || gpre < 0)
-    return fail(err, FMB_ERR_INPUT, "capture", "target or gripper body '%s' not found",
-                bt < 0 ? target_body : gripper_body);
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "capture",
+                      "target or gripper body '%s' not found", bt < 0 ? target_body : gripper_body);
   map_ws w = {0};
   fmb_outputs opre, opost;
   fmb_status st = fmb_data_check_model(pre, dpre, "fmb_capture_map_state", err);

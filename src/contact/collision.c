@@ -13,6 +13,7 @@
 
 #include "flexmb/collision.h"
 #include "util/vec3.h"
+#include "util/errors.h"
 
 static const char *const kind_names[] = {"sphere", "box", "capsule", "cylinder", "cone", "hull"};
 
@@ -35,13 +36,8 @@ void fmb_ccd_options_default(fmb_ccd_options *o) {
 }
 
 static fmb_status shape_fail(fmb_error *err, const fmb_shape *s, const char *msg) {
-  if (err) {
-    fmb_error_clear(err);
-    err->status = FMB_ERR_INPUT;
-    snprintf(err->where, sizeof err->where, "%s", s->name);
-    snprintf(err->msg, sizeof err->msg, "%s %s", fmb_shape_kind_name(s->kind), msg);
-  }
-  return FMB_ERR_INPUT;
+  return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, s->name, "%s %s", fmb_shape_kind_name(s->kind),
+                    msg);
 }
 
 static int finite_pos(double x) {
@@ -408,13 +404,7 @@ static void ccd_center(const void *obj, ccd_vec3_t *c) {
 }
 
 static fmb_status numeric(fmb_error *err, const char *msg) {
-  if (err) {
-    fmb_error_clear(err);
-    err->status = FMB_ERR_NUMERIC;
-    snprintf(err->where, sizeof err->where, "collision");
-    snprintf(err->msg, sizeof err->msg, "%s", msg);
-  }
-  return FMB_ERR_NUMERIC;
+  return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "collision", "%s", msg);
 }
 
 static fmb_status ccd_penetration(const fmb_placed_shape *a, const fmb_placed_shape *b,

@@ -19,6 +19,7 @@
 #include "flexmb/collision.h"
 #include "engine/model_internal.h"
 #include "util/vec3.h"
+#include "util/errors.h"
 
 void fmb_contact_law_default(fmb_contact_law *law) {
   memset(law, 0, sizeof *law);
@@ -47,13 +48,7 @@ fmb_status fmb_contact_law_validate(const fmb_contact_law *law, fmb_error *err) 
     msg = "slip_velocity must be finite and > 0 when there is friction";
   if (!msg)
     return FMB_OK;
-  if (err) {
-    fmb_error_clear(err);
-    err->status = FMB_ERR_INPUT;
-    snprintf(err->where, sizeof err->where, "contact");
-    snprintf(err->msg, sizeof err->msg, "%s", msg);
-  }
-  return FMB_ERR_INPUT;
+  return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "contact", "%s", msg);
 }
 
 double fmb_contact_normal_force(const fmb_contact_law *law, double depth, double depth_rate) {

@@ -13,6 +13,7 @@
 
 #include "flexmb/mission.h"
 #include "mission/mission_internal.h"
+#include "util/errors.h"
 
 struct fmb_ik {
   const fmb_model *m;
@@ -36,30 +37,22 @@ void fmb_ik_options_default(fmb_ik_options *o) {
   o->fd_step = 1e-6;
 }
 
-static fmb_status ik_fail(fmb_error *err, fmb_status st, const char *msg) {
-  if (err) {
-    fmb_error_clear(err);
-    err->status = st;
-    snprintf(err->where, sizeof err->where, "inverse kinematics");
-    snprintf(err->msg, sizeof err->msg, "%s", msg);
-  }
-  return st;
-}
-
 fmb_ik *fmb_ik_create(const fmb_model *m, int n, const int *joint_iy, int body,
                       const double offset[3], const double R_off[9], fmb_error *err) {
   if (n < 1 || n > FMB_MISSION_MAX_JOINTS || body < 0 || body >= fmb_model_nbody(m)) {
-    ik_fail(err, FMB_ERR_INPUT, "bad joint count or task body");
+    fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "inverse kinematics", "%s",
+               "bad joint count or task body");
     return NULL;
   }
   for (int k = 0; k < n; k++)
     if (joint_iy[k] < 0 || joint_iy[k] >= fmb_model_ny(m)) {
-      ik_fail(err, FMB_ERR_INPUT, "joint coordinate index out of range");
+      fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "inverse kinematics", "%s",
+                 "joint coordinate index out of range");
       return NULL;
     }
   fmb_ik *ik = calloc(1, sizeof *ik);
   if (!ik) {
-    ik_fail(err, FMB_ERR_NOMEM, "out of memory");
+    fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "inverse kinematics", "%s", "out of memory");
     return NULL;
   }
   ik->m = m;
@@ -75,7 +68,7 @@ fmb_ik *fmb_ik_create(const fmb_model *m, int n, const int *joint_iy, int body,
   ik->qw = calloc((size_t)n, sizeof(double));
   if (!ik->d || !ik->J || !ik->qw) {
     if (ik->d)
-      ik_fail(err, FMB_ERR_NOMEM, "out of memory");
+      fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "inverse kinematics", "%s", "out of memory");
     fmb_ik_free(ik);
     return NULL;
   }
@@ -227,7 +220,8 @@ fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], 
       r.converged = 0;
       if (res)
         *res = r;
-      return ik_fail(err, FMB_ERR_NUMERIC, "J J^T is singular (the arm is at a singularity)");
+      return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "inverse kinematics", "%s",
+                        "J J^T is singular (the arm is at a singularity)");
     }
     double step = 0;
     for (int c = 0; c < n; c++) {
@@ -253,7 +247,7 @@ fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], 
              "did not converge in %d iterations: position residual %.3g m, orientation "
              "residual %.3g rad (target out of reach or at a singularity?)",
              r.iterations, r.pos_residual, r.rot_residual);
-    return ik_fail(err, FMB_ERR_NUMERIC, msg);
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "inverse kinematics", "%s", msg);
   }
   return FMB_OK;
 }

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "flexmb/mission.h"
+#include "util/errors.h"
 
 struct fmb_joint_ctrl {
   const fmb_model *m;
@@ -44,12 +45,8 @@ static int ctrl_input(double t, const double *state, double *tau, double *wrench
 fmb_joint_ctrl *fmb_joint_ctrl_create(const fmb_model *m, const fmb_options *opt, int n,
                                       const int *joint_iy, fmb_error *err) {
   if (n < 1 || n > FMB_MISSION_MAX_JOINTS) {
-    if (err) {
-      fmb_error_clear(err);
-      err->status = FMB_ERR_INPUT;
-      snprintf(err->msg, sizeof err->msg, "joint controller: %d joints (1..%d)", n,
+    fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "joint controller", "%d joints (1..%d)", n,
                FMB_MISSION_MAX_JOINTS);
-    }
     return NULL;
   }
   fmb_joint_ctrl *c = calloc(1, sizeof *c);
