@@ -98,6 +98,7 @@ set(FLEXMB_SOURCES
   # run
   src/run/columns.c
   src/run/compare.c
+  src/run/linear_rate.c
   src/run/run_books.c
   src/run/run_core.c
   src/run/run_health.c

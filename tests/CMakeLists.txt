@@ -27,6 +27,7 @@ set(FLEXMB_TESTS
   io/test_scenario_file
   run/test_compare
   run/test_regression
+  run/test_linear_rate
   mission/test_planner
   mission/test_inverse_kinematics
   mission/test_joint_control

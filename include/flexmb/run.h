@@ -43,6 +43,8 @@ typedef struct fmb_health_report {
   int energy_warning;           /* the energy drift passed energy_warn */
   int momentum_warning;         /* the momentum drift passed momentum_warn */
   double max_rotation_per_step; /* largest |omega_j| dt seen (rad; fixed-step methods) */
+  double linear_rate;           /* largest |lambda| of the motion linearized at the start
+                                 * (1/s; fixed-step methods, models up to 150 coordinates) */
   double t_max_rotation;        /* when */
   int warnings;                 /* number of warnings */
   char first_warning[256];      /* the first one, in words */

@@ -9,6 +9,7 @@
 #include "io/csv.h"
 #include "io/number_format.h"
 #include "run/columns.h"
+#include "run/linear_rate.h"
 #include "run/run_core.h"
 #include "run/run_options.h"
 #include "run/run_internal.h"
@@ -181,6 +182,28 @@ static fmb_status run_loop(fmb_run *r, const fmb_run_options *ro, long k0, fmb_e
   return st;
 }
 
+/* The step against the fastest rate of the motion linearized at the start, with the
+ * client's inputs (controllers) in place: fixed-step methods, models up to
+ * FMB_LINEAR_RATE_MAX_NY coordinates. */
+static fmb_status linear_guard(fmb_run *r, fmb_error *err) {
+  if (FMB_METHOD_IS_SUNDIALS(r->method) || r->m->ny > FMB_LINEAR_RATE_MAX_NY)
+    return FMB_OK;
+  double rate;
+  fmb_status st = fmb_linear_rate_max(r->m, r->d, r->d->t, r->d->state, &rate, err);
+  if (st != FMB_OK)
+    return st;
+  r->rep->health.linear_rate = rate;
+  double lim = r->opt.max_omega_dt;
+  if (rate * r->dt > lim)
+    return fmb_errorf(err, FMB_ERR_INPUT, r->base->file, 0, "dt",
+                      "dt = %g s is too large for the fastest motion of the system linearized at "
+                      "the start, its inputs (controllers, contact) included: |lambda| = %.4g 1/s, "
+                      "|lambda| dt = %.3g exceeds %.3g, where the explicit integrator goes "
+                      "unstable; use dt <= %.3g s",
+                      r->dt, rate, rate * r->dt, lim, lim / rate);
+  return FMB_OK;
+}
+
 /* The plan of the run: steps, rows, and about how large the CSV will be (each value is at
  * most 24 characters with its comma; 22 on average in the shipped runs). */
 static void plan(fmb_run *r, long k0) {
@@ -206,6 +229,8 @@ static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_p
   memcpy(r->d->state, b->state0, sizeof(double) * (size_t)r->m->nstate);
   r->d->t = 0;
   if (r->hooks->setup && (st = r->hooks->setup(r, r->user, err)) != FMB_OK)
+    return st;
+  if ((st = linear_guard(r, err)) != FMB_OK)
     return st;
   if ((st = fmb_run_output_init(&r->out, r, csv_path, err)) != FMB_OK)
     return st;

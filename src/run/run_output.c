@@ -176,6 +176,8 @@ static void write_health(FILE *fp, const fmb_health_report *h) {
           h->momentum_checked ? "true" : "false", h->energy_warning ? "true" : "false",
           h->momentum_warning ? "true" : "false");
   fmb_json_write_number(fp, h->max_rotation_per_step);
+  fprintf(fp, ", \"linear_rate_per_s\": ");
+  fmb_json_write_number(fp, h->linear_rate);
   fprintf(fp, ", \"warnings\": %d, \"first_warning\": ", h->warnings);
   fmb_json_write_string(fp, h->first_warning);
   fprintf(fp, "},\n");
