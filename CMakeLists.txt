@@ -70,6 +70,7 @@ set(FLEXMB_SOURCES
   src/engine/solver_cholesky.c
   src/engine/solver_gauss.c
   src/engine/solver_tree.c
+  src/engine/state_layout.c
   src/engine/topology.c
   # compiler
   src/compiler/compile_bodies.c

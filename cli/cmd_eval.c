@@ -61,9 +61,12 @@ static int map_columns(eval_ctx *e, char **f, int nc) {
   e->nc = nc;
   for (int c = 0; c < nc; c++) {
     int iy;
+    int k = fmb_model_find_state(e->m, f[c]), nq = fmb_model_nq(e->m);
     if (!strcmp(f[c], "t"))
       e->map[c] = -1;
-    else if ((iy = fmb_model_find_coord(e->m, f[c])) >= 0)
+    else if (k >= 0 && k < nq + e->ny) /* a position (quat1_w ...) or a rate (omega1_x ...) */
+      e->map[c] = k < nq ? k : 100000 + k - nq;
+    else if ((iy = fmb_model_find_coord(e->m, f[c])) >= 0 && fmb_model_coord_qidx(e->m, iy) >= 0)
       e->map[c] = iy;
     else if (f[c][0] == 'd' && (iy = fmb_model_find_coord(e->m, f[c] + 1)) >= 0)
       e->map[c] = 100000 + iy;
@@ -101,15 +104,16 @@ static int eval_row(eval_ctx *e, char **f, int k, int lineno) {
     else if (e->map[c] >= 200000)
       e->tau[e->map[c] - 200000] = v;
     else if (e->map[c] >= 100000)
-      e->state[ny + e->map[c] - 100000] = v;
+      e->state[fmb_model_nq(e->m) + e->map[c] - 100000] = v;
     else
       e->state[e->map[c]] = v;
   }
   fmb_error err;
+  fmb_state_normalize_quats(e->m, e->state); /* a quaternion not given: the identity */
   if (fmb_forward(e->m, e->d, t, e->state, e->ds, &err) != FMB_OK)
     return fmb_cli_report(&err);
   for (int i = 0; i < ny; i++)
-    printf(i ? ",%.17g" : "%.17g", e->ds[ny + i]);
+    printf(i ? ",%.17g" : "%.17g", e->ds[fmb_model_nq(e->m) + i]);
   printf("\n");
   return 0;
 }

@@ -44,6 +44,13 @@ typedef enum fmb_hinge_type {
   FMB_HINGE_FIXED = 2     /* weld: child merged into parent as one composite rigid body */
 } fmb_hinge_type;
 
+/* Attitude of a free hinge (a project extension, conventions §3). EULER: the paper's x-y-z
+ * angles, q = [r; alpha, beta, gamma], rates [ṙ; dalpha, dbeta, dgamma], singular at
+ * beta = +-pi/2. QUATERNION: q = [r; w, x, y, z] (a unit quaternion, A_0j = R(q)), rates
+ * [ṙ; omega] with omega the body's angular velocity in inertial components (V_j's omega);
+ * no singularity. The hinge then has 7 position coordinates and 6 rates. */
+typedef enum fmb_attitude { FMB_ATTITUDE_EULER = 0, FMB_ATTITUDE_QUATERNION = 1 } fmb_attitude;
+
 /* Where modal data were read (fmb_modal_load fills it; "" and 0 for data built in memory),
  * so that a message of the compiler about them names that file and line. */
 typedef struct fmb_modal_source {
@@ -110,6 +117,7 @@ typedef struct fmb_hinge_spec {
   double p[3];  /* hinge point on the parent, from the parent origin, parent frame */
   double a[3];  /* child origin from the hinge point, child frame */
   char coord[6][FMB_NAME_MAX]; /* coordinate names: 6 for free, 1 for revolute */
+  fmb_attitude attitude;       /* free hinges: EULER (0, the default) or QUATERNION */
   int line;                    /* line of the hinge's entry in the model file (0 if none) */
   int D0_line;                 /* field line of D0 */
 } fmb_hinge_spec;
@@ -151,8 +159,20 @@ void fmb_model_free(fmb_model *m);
 
 int fmb_model_nbody(const fmb_model *m);  /* n: bodies after welding, B0 excluded */
 int fmb_model_nhinge(const fmb_model *m); /* = n */
-int fmb_model_ny(const fmb_model *m);     /* generalized coordinates y (eq. 23) */
-int fmb_model_nstate(const fmb_model *m); /* integrated state: [y; ẏ; work_in; work_damp] */
+/* Sizes (MuJoCo's nv and nq). ny: the rates ẏ (generalized velocities), the size of Z, of
+ * tau, of ÿ and of every per-coordinate array; coordinate iy in 0..ny-1 names a rate. nq: the
+ * position coordinates, ny plus one per quaternion free hinge (7 positions for its 6 rates);
+ * nq = ny when every free hinge uses Euler angles (the paper's models). */
+int fmb_model_ny(const fmb_model *m); /* rates ẏ = generalized velocities (eq. 23) */
+int fmb_model_nq(const fmb_model *m); /* position coordinates y */
+int fmb_model_nstate(
+    const fmb_model *m); /* integrated state: [y (nq); ẏ (ny); work_in; work_damp] */
+/* The name of state entry k in 0..nstate-1, which is also its CSV column: the coordinates
+ * (x1 ... gamma1, or x1 y1 z1 quat1_w ... quat1_z for a quaternion hinge), the rates ("d" +
+ * coordinate, or omega1_x/y/z for a quaternion hinge's angular velocity), work_input and
+ * work_damping. NULL out of range. fmb_model_find_state: its index, -1 if none. */
+const char *fmb_model_state_name(const fmb_model *m, int k);
+int fmb_model_find_state(const fmb_model *m, const char *name);
 const char *fmb_model_name(const fmb_model *m);
 const char *fmb_model_body_name(const fmb_model *m, int body);   /* body in 0..n-1 */
 const char *fmb_model_hinge_name(const fmb_model *m, int hinge); /* hinge j has child body j */
@@ -164,8 +184,14 @@ int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
 int fmb_model_body_has_tip(const fmb_model *m, int body);
 fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int hinge);
 int fmb_model_hinge_parent(const fmb_model *m, int hinge); /* -1 = B0 */
-int fmb_model_hinge_yoff(const fmb_model *m, int hinge);   /* first coordinate of y_j */
-int fmb_model_hinge_ny(const fmb_model *m, int hinge);     /* size of y_j (q_j and a_j) */
+int fmb_model_hinge_yoff(const fmb_model *m, int hinge);   /* first rate of ẏ_j */
+int fmb_model_hinge_ny(const fmb_model *m, int hinge);     /* rates of ẏ_j (q_j and a_j) */
+int fmb_model_hinge_qoff(const fmb_model *m, int hinge);   /* first position of y_j in y */
+int fmb_model_hinge_nqpos(const fmb_model *m, int hinge);  /* positions of y_j */
+fmb_attitude fmb_model_hinge_attitude(const fmb_model *m, int hinge); /* EULER unless free+quat */
+/* The position index of coordinate iy (a rate index), -1 for the angular rates of a
+ * quaternion hinge (which have no position coordinate of their own). */
+int fmb_model_coord_qidx(const fmb_model *m, int iy);
 double fmb_model_total_mass(const fmb_model *m);
 /* Body mass after welding, and modal frequencies in use (rad/s) */
 double fmb_model_body_mass(const fmb_model *m, int body);
@@ -240,13 +266,24 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
 void fmb_data_free(fmb_data *d);
 void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
 
-/* State vector ȳ = [y; ẏ] (eq. 103) followed by two work accumulators:
- * [ny + ny + 0] cumulative work of hinge torques and external wrenches (J),
- * [ny + ny + 1] cumulative energy dissipated by modal damping (J). */
+/* State vector ȳ = [y; ẏ] (eq. 103), y the nq positions and ẏ the ny rates (fmb_model_nq),
+ * followed by two work accumulators:
+ * [nq + ny + 0] cumulative work of hinge torques and external wrenches (J),
+ * [nq + ny + 1] cumulative energy dissipated by modal damping (J).
+ * A quaternion hinge's quaternion is kept of unit norm by fmb_step / fmb_advance
+ * (normalized after every step; fmb_data_quat_drift reports the largest | |q| - 1 | seen). */
 double *fmb_data_state(fmb_data *d);
 const double *fmb_data_state_const(const fmb_data *d);
 double fmb_data_time(const fmb_data *d);
 void fmb_data_set_time(fmb_data *d, double t);
+/* Largest | |q| - 1 | of a quaternion hinge's quaternion seen before the normalization that
+ * ends every fmb_step / fmb_advance (0 without quaternion hinges); reset to 0 by
+ * fmb_data_reset_quat_drift. */
+double fmb_data_quat_drift(const fmb_data *d);
+void fmb_data_reset_quat_drift(fmb_data *d);
+/* Normalize the quaternion of every quaternion hinge in state (nstate entries) and return
+ * the largest | |q| - 1 | found before (a zero quaternion becomes [1, 0, 0, 0]). */
+double fmb_state_normalize_quats(const fmb_model *m, double *state);
 
 /* Inputs. An input callback, when set, is called at every right-hand-side evaluation and
  * fills the generalized hinge forces tau[ny] (only hinge coordinates are read: revolute
@@ -441,6 +478,24 @@ double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int body);
 void fmb_euler_xyz_to_matrix(const double euler[3], double A[9]);
 /* Inverse of the above; beta in [-pi/2, pi/2]. */
 void fmb_matrix_to_euler_xyz(const double A[9], double euler[3]);
+/* Unit quaternion q = [w, x, y, z] and its rotation matrix (Hamilton convention, A v = q v q*);
+ * fmb_quat_to_matrix normalizes q first; fmb_matrix_to_quat returns w >= 0. */
+void fmb_quat_to_matrix(const double q[4], double A[9]);
+void fmb_matrix_to_quat(const double A[9], double q[4]);
+
+/* Write the state of a free hinge (positions and rates) from its child frame: origin r,
+ * rotation A, origin velocity v and angular velocity w (inertial components), in the
+ * hinge's own attitude form (Euler: eq. 18 inverted, alpha and gamma nearest euler_ref when
+ * it is not NULL; quaternion: R(q) = A, omega = w). */
+void fmb_state_set_free_hinge(const fmb_model *m, double *state, int hinge, const double r[3],
+                              const double A[9], const double v[3], const double w[3],
+                              const double *euler_ref);
+/* The model's state from coordinates and rates in the paper's form, y[ny] and yd[ny], where
+ * every free hinge has x-y-z Euler angles and their rates: a quaternion hinge gets the
+ * quaternion of the angles and omega = N(Psi) dPsi (eq. 18). The work accumulators are set to
+ * 0. For a model without quaternion hinges, state = [y; yd; 0; 0]. */
+void fmb_state_from_euler_form(const fmb_model *m, const double *y, const double *yd,
+                               double *state);
 
 #ifdef __cplusplus
 }

@@ -46,6 +46,11 @@ typedef struct fmb_health_report {
   double t_max_rotation;        /* when */
   int warnings;                 /* number of warnings */
   char first_warning[256];      /* the first one, in words */
+  /* quaternion free hinges (0 and unused without them) */
+  int quaternion;             /* 1 if the model has a quaternion hinge */
+  double quat_drift_max;      /* largest | |q| - 1 | before a normalization */
+  int euler_singular_warning; /* its Euler columns passed |cos beta| < euler_cos_min */
+  double t_euler_singular;    /* first time they did */
 } fmb_health_report;
 
 struct fmb_run_report;

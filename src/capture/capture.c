@@ -111,7 +111,7 @@ static void mass_matrices(const fmb_model *m, fmb_data *d, const double *y) {
     const fmb_body *b = &m->body[j];
     fmb_body_moments_t mo;
     mo.Q = d->Qwork;
-    fmb_body_moments(b, y + m->hinge[j].yoff + m->hinge[j].nq, &mo);
+    fmb_body_moments(b, y + m->hinge[j].qoff + m->hinge[j].npos, &mo);
     fmb_body_mass_matrix(b, d->A + 9 * j, &mo, d->M + m->moff[j]);
   }
 }
@@ -198,16 +198,16 @@ static fmb_status map_bodies(const fmb_model *pre, const fmb_model *post, int bt
 /* Positions by name; the work accumulators and the time carry over. */
 static fmb_status map_positions(const fmb_model *pre, const fmb_data *dpre, const fmb_model *post,
                                 fmb_data *dpost, fmb_error *err) {
-  int ny = post->ny;
-  for (int i = 0; i < ny; i++) {
-    int ip = fmb_model_find_coord(pre, post->coord_name[i]);
-    if (ip < 0)
+  int nq = post->nq, ny = post->ny;
+  for (int i = 0; i < nq; i++) { /* state names: quaternion hinges map by their quat* names */
+    int ip = fmb_model_find_state(pre, post->state_name[i]);
+    if (ip < 0 || ip >= pre->nq)
       return fail(err, FMB_ERR_INPUT, "capture", "post-impact coordinate '%s' is not in the scene",
-                  post->coord_name[i]);
+                  post->state_name[i]);
     dpost->state[i] = dpre->state[ip];
   }
-  dpost->state[2 * ny] = dpre->state[2 * pre->ny];
-  dpost->state[2 * ny + 1] = dpre->state[2 * pre->ny + 1];
+  dpost->state[nq + ny] = dpre->state[pre->nq + pre->ny];
+  dpost->state[nq + ny + 1] = dpre->state[pre->nq + pre->ny + 1];
   dpost->t = dpre->t;
   return FMB_OK;
 }
@@ -382,7 +382,7 @@ static fmb_status solve_map(const fmb_model *pre, fmb_data *dpre, const fmb_mode
       fmb_solve_gauss(ny, w->Z, w->rhs, w->x, 1e-12, 50, w->work, w->iwork, &iters) != FMB_OK)
     return fail(err, FMB_ERR_NUMERIC, "capture", "%s",
                 "the impulsive map's Z_post is singular or refinement did not converge");
-  memcpy(dpost->state + ny, w->x, sizeof(double) * (size_t)ny);
+  memcpy(dpost->state + post->nq, w->x, sizeof(double) * (size_t)ny);
   return FMB_OK;
 }
 

@@ -245,8 +245,14 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *map, const char 
 static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
                                fmb_capture_scenario *sc) {
   const fmb_model *m = sc->model;
-  int ny = fmb_model_ny(m);
+  int ny = fmb_model_ny(m), nb = fmb_scenario_initial_size(m);
   fmb_status st = fmb_yaml_map(y, map, line, "", "initial");
+  char *set = calloc((size_t)nb + 1, 1);
+  double *buf = calloc((size_t)nb + 1, sizeof *buf);
+  if (!set || !buf) {
+    free(set), free(buf);
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "initial", "out of memory");
+  }
   void *it = NULL;
   struct fy_node_pair *p;
   while (!st && (p = fy_node_mapping_iterate(map, &it))) {
@@ -256,14 +262,24 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
     if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
       break;
     int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
-    if (iy < 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
-                           "unknown coordinate or rate '%s' of model %s", name, fmb_model_name(m));
+    int direct = iy < 0 ? fmb_scenario_initial_direct(m, name) : -1;
+    if (iy < 0 && direct < 0) {
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
+                         "unknown coordinate or rate '%s' of model %s", name, fmb_model_name(m));
+      break;
+    }
     double val;
     if ((st = fmb_yaml_number(y, v, kline, "initial", key, &val)))
       break;
-    sc->state0[rate * ny + iy] = deg ? val * pi / 180 : val;
+    int slot = direct >= 0 ? 2 * ny + direct : rate * ny + iy;
+    set[slot] = 1;
+    buf[slot] = deg ? val * pi / 180 : val;
   }
+  char msg[256];
+  if (!st && fmb_scenario_initial_finish(m, buf, set, sc->state0, msg, sizeof msg) != FMB_OK)
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "initial", "%s", msg);
+  free(set);
+  free(buf);
   return st;
 }
 
@@ -327,15 +343,10 @@ static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capt
       m3_mul_bt(AT, AN, sc->grasp_R);
       m3_mulv(tmp, AT, sc->grasp_pos);
       v3_sub(rT, rN, tmp);
-      double vT[3], wT[3], q[6], qd[6];
+      double vT[3], wT[3];
       m3_mulv(vT, AN, vel); /* velocity in the grasp frame's axes at t = 0 */
       m3_mulv(wT, AT, w);   /* angular velocity in the target frame */
-      fmb_frame_to_free_hinge_coords(rT, AT, vT, wT, NULL, q, qd);
-      int it = m->hinge[tb].yoff;
-      for (int k = 0; k < 6; k++) {
-        sc->state0[it + k] = q[k];
-        sc->state0[m->ny + it + k] = qd[k];
-      }
+      fmb_state_set_free_hinge(m, sc->state0, tb, rT, AT, vT, wT, NULL);
     }
     fmb_data_free(d);
     if (st)
@@ -479,6 +490,8 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) 
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
   if ((n = fmb_yaml_get(root, "initial", &line)) && (st = read_initial(y, n, line, sc)))
     return st;
+  if (!n) /* the zero configuration: a quaternion hinge at the identity */
+    fmb_state_normalize_quats(m, sc->state0);
   /* joint control: tau = -kp (q - q0) - kd dq about the initial angles */
   if ((n = fmb_yaml_get(root, "joint_control", &line))) {
     int cl, cnt;
@@ -500,7 +513,7 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) 
           fmb_model_hinge_yoff(m, h) != iy)
         return fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "joint_control",
                              "'%s' is not the coordinate of a revolute hinge", sc->ctrl_name[i]);
-      sc->ctrl_ref[i] = sc->state0[iy];
+      sc->ctrl_ref[i] = sc->state0[fmb_model_coord_qidx(m, iy)];
     }
     sc->n_ctrl = cnt;
   }

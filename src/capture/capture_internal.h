@@ -72,8 +72,12 @@ double fmb_capture_clearance(const fmb_capture_phase *c, int *which);
  * the composite after capture (NULL before). */
 void fmb_capture_grip_in_grasp(const fmb_capture_phase *c, int gbody, int tbody, const double *tR,
                                const double *tp, double off[3], double *angle);
-/* Target free-hinge state after capture, from the composite's motion and the weld. */
+/* Target free-hinge state after capture, from the composite's motion and the weld, in the
+ * form of the target's hinge tb in the pre-impact model pre: positions q (6 Euler or 7 with
+ * the quaternion; a quaternion of the sign nearest ref_q), rates qd [v; dPsi] or [v; omega],
+ * and the x-y-z Euler angles eul (alpha, gamma nearest ref). */
 void fmb_capture_target_state(const fmb_capture_phase *c, int comp, const double Rw[9],
-                              const double pw[3], const double *ref, double q[6], double qd[6]);
+                              const double pw[3], const fmb_model *pre, int tb, const double *ref,
+                              const double *ref_q, double q[7], double qd[6], double eul[3]);
 
 #endif

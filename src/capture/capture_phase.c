@@ -15,11 +15,11 @@ int fmb_capture_body_or_b0(const fmb_model *m, const char *name) {
 int fmb_capture_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
   fmb_capture_phase *c = user;
   const fmb_capture_scenario *sc = c->sc;
-  int ny = c->m->ny;
+  int nq = c->m->nq;
   (void)t;
   for (int i = 0; i < sc->n_ctrl; i++) {
-    int iy = c->ctrl[i];
-    tau[iy] += -sc->kp * (state[iy] - sc->ctrl_ref[i]) - sc->kd * state[ny + iy];
+    int iy = c->ctrl[i]; /* a revolute coordinate: it has a position of its own */
+    tau[iy] += -sc->kp * (state[c->m->qidx[iy]] - sc->ctrl_ref[i]) - sc->kd * state[nq + iy];
   }
   if (!c->post)
     for (int k = 0; k < sc->n_pairs; k++)
@@ -125,7 +125,8 @@ void fmb_capture_grip_in_grasp(const fmb_capture_phase *c, int gbody, int tbody,
 
 /* Target free-hinge state after capture, from the composite's motion and the weld. */
 void fmb_capture_target_state(const fmb_capture_phase *c, int comp, const double Rw[9],
-                              const double pw[3], const double *ref, double q[6], double qd[6]) {
+                              const double pw[3], const fmb_model *pre, int tb, const double *ref,
+                              const double *ref_q, double q[7], double qd[6], double eul[3]) {
   double rc[3], Ac[9], At[9], rt[3], tmp[3], v[3];
   fmb_data_body_pose(c->d, comp, rc, Ac);
   m3_mul(At, Ac, Rw);
@@ -133,5 +134,19 @@ void fmb_capture_target_state(const fmb_capture_phase *c, int comp, const double
   v3_add(rt, rc, tmp);
   fmb_data_point_velocity(c->m, c->d, comp, rt, v);
   const double *w = c->d->V + c->m->body[comp].voff + 3;
-  fmb_frame_to_free_hinge_coords(rt, At, v, w, ref, q, qd);
+  double e6[6], ed6[6];
+  fmb_frame_to_free_hinge_coords(rt, At, v, w, ref, e6, ed6);
+  v3_copy(eul, e6 + 3);
+  if (pre->hinge[tb].attitude != FMB_ATTITUDE_QUATERNION) {
+    memcpy(q, e6, sizeof e6);
+    memcpy(qd, ed6, sizeof ed6);
+    return;
+  }
+  v3_copy(q, rt);
+  fmb_matrix_to_quat(At, q + 3);
+  if (ref_q && q[3] * ref_q[0] + q[4] * ref_q[1] + q[5] * ref_q[2] + q[6] * ref_q[3] < 0)
+    for (int k = 3; k < 7; k++)
+      q[k] = -q[k];
+  v3_copy(qd, v);
+  v3_copy(qd + 3, w);
 }

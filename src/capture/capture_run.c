@@ -22,8 +22,9 @@
 
 /* column kinds: those of every run (run/columns.h), then the capture run's own */
 enum {
-  C_TY = FMB_COL_STANDARD_END, /* target free-hinge coordinate after capture (idx 0-5) */
-  C_TYD,                       /* its rate */
+  C_TY = FMB_COL_STANDARD_END, /* target free-hinge position after capture (idx 0-6) */
+  C_TYD,                       /* its rate (idx 0-5) */
+  C_TEUL,                      /* its Euler angles, for a quaternion hinge (idx 0-2) */
   C_PHASE,
   C_DEPTH,
   C_FORCE,
@@ -46,7 +47,8 @@ typedef struct capture_run {
   /* the capture's columns at the sample */
   double depth, force, clear, loss;
   int phase;
-  double tq[6], tqd[6]; /* target free-hinge state after capture */
+  double tq[7], tqd[6], teul[3]; /* target free-hinge state after capture */
+  double last_quat[4];           /* the target's quaternion (quaternion hinge) at the last sample */
 } capture_run;
 
 static fmb_status capture_setup(fmb_run *r, void *user, fmb_error *err) {
@@ -112,6 +114,14 @@ static void clearance_state(capture_run *x) {
   }
 }
 
+/* The target's free-hinge columns after capture, continuous with the last sample's. */
+static void target_state(capture_run *x) {
+  fmb_capture_target_state(&x->c, x->comp, x->Rw, x->pw, x->sc->model, x->tb, x->last_euler,
+                           x->last_quat, x->tq, x->tqd, x->teul);
+  if (x->sc->model->hinge[x->tb].attitude == FMB_ATTITUDE_QUATERNION)
+    memcpy(x->last_quat, x->tq + 3, sizeof x->last_quat);
+}
+
 /* Every sample: contact, clearance, the phase, the target's state, the capture check (the
  * sample of the capture is always a row). */
 static fmb_status capture_after(fmb_run *r, long k, int *row, void *user, fmb_error *err) {
@@ -121,10 +131,20 @@ static fmb_status capture_after(fmb_run *r, long k, int *row, void *user, fmb_er
   contact_state(x, k, fmb_run_dt(r));
   clearance_state(x);
   x->phase = x->c.post ? 2 : (x->depth > 0 ? 1 : 0);
-  if (x->c.post)
-    fmb_capture_target_state(&x->c, x->comp, x->Rw, x->pw, x->last_euler, x->tq, x->tqd);
-  else
-    v3_copy(x->last_euler, x->c.d->state + sc->model->hinge[x->tb].yoff + 3);
+  if (x->c.post) {
+    target_state(x);
+  } else {
+    const fmb_hinge *th = &sc->model->hinge[x->tb];
+    const double *q = x->c.d->state + th->qoff + 3;
+    if (th->attitude == FMB_ATTITUDE_QUATERNION) {
+      double A[9];
+      fmb_quat_to_matrix(q, A);
+      fmb_matrix_to_euler_xyz(A, x->last_euler);
+      memcpy(x->last_quat, q, sizeof x->last_quat);
+    } else {
+      v3_copy(x->last_euler, q);
+    }
+  }
   x->capture_now = 0;
   if (!x->c.post) {
     fmb_capture_grip_in_grasp(&x->c, x->gb, x->tb, NULL, NULL, x->off, &x->ang);
@@ -178,7 +198,7 @@ static fmb_status capture_event(fmb_run *r, long k, int *row, void *user, fmb_er
       x->post->ny < FMB_CAPTURE_MAX_REPORT_COORDS ? x->post->ny : FMB_CAPTURE_MAX_REPORT_COORDS;
   for (int i = 0; i < rep->n_post; i++) {
     fmb_copy_bounded(rep->post_names[i], FMB_NAME_MAX, x->post->coord_name[i]);
-    rep->post_rates[i] = x->dpost->state[x->post->ny + i];
+    rep->post_rates[i] = x->dpost->state[x->post->nq + i];
   }
   x->c.m = x->post, x->c.d = x->dpost, x->c.post = 1;
   x->comp = fmb_model_find_body(x->post, sc->gripper_body);
@@ -187,7 +207,7 @@ static fmb_status capture_event(fmb_run *r, long k, int *row, void *user, fmb_er
   if ((st = fmb_run_switch_model(r, x->post, x->dpost, err)) != FMB_OK)
     return st;
   x->phase = 2, x->depth = 0, x->force = 0;
-  fmb_capture_target_state(&x->c, x->comp, x->Rw, x->pw, x->last_euler, x->tq, x->tqd);
+  target_state(x);
   *row = 1;
   return FMB_OK;
 }
@@ -197,14 +217,16 @@ static int capture_column(const fmb_run *r, const char *nm, fmb_run_col *col, vo
   (void)r;
   const capture_run *x = user;
   const fmb_model *pre = x->sc->model;
-  int yo = fmb_model_hinge_yoff(pre, x->tb);
-  for (int k = 0; k < 6; k++) {
-    const char *cn = fmb_model_coord_name(pre, yo + k);
-    if (!strcmp(nm, cn))
+  const fmb_hinge *th = &pre->hinge[x->tb];
+  for (int k = 0; k < th->npos; k++)
+    if (!strcmp(nm, pre->state_name[th->qoff + k]))
       return col->kind = C_TY, col->idx = k, 1;
-    if (nm[0] == 'd' && !strcmp(nm + 1, cn))
+  for (int k = 0; k < 6; k++)
+    if (!strcmp(nm, pre->state_name[pre->nq + th->yoff + k]))
       return col->kind = C_TYD, col->idx = k, 1;
-  }
+  for (int k = 0; th->attitude == FMB_ATTITUDE_QUATERNION && k < 3; k++)
+    if (!strcmp(nm, pre->coord_name[th->yoff + 3 + k]))
+      return col->kind = C_TEUL, col->idx = k, 1;
   static const struct {
     const char *n;
     int k;
@@ -223,11 +245,11 @@ static int capture_column(const fmb_run *r, const char *nm, fmb_run_col *col, vo
 static double control_torque(const capture_run *x, int iy) {
   const fmb_capture_scenario *sc = x->sc;
   const double *s = fmb_data_state_const(x->c.d);
-  int ny = x->c.m->ny;
+  const fmb_model *m = x->c.m;
   double v = 0;
   for (int j = 0; j < sc->n_ctrl; j++)
     if (x->c.ctrl[j] == iy)
-      v = -sc->kp * (s[iy] - sc->ctrl_ref[j]) - sc->kd * s[ny + iy];
+      v = -sc->kp * (s[m->qidx[iy]] - sc->ctrl_ref[j]) - sc->kd * s[m->nq + iy];
   return v;
 }
 
@@ -241,6 +263,8 @@ static int capture_value(const fmb_run *r, const fmb_run_col *col, double *v, vo
     return *v = x->tq[col->idx], 1;
   case C_TYD:
     return *v = x->tqd[col->idx], 1;
+  case C_TEUL:
+    return *v = x->teul[col->idx], 1;
   case C_PHASE:
     return *v = x->phase, 1;
   case C_DEPTH:

@@ -11,7 +11,7 @@
 
 /* Hinge c of the compiled model: its parent frame is the owner's, D0' = R D0, p' = t + R p;
  * its coordinates start at *ny (eq. 23) and its child's velocity V_c at *nvel. */
-static void layout_hinge(fmb_compile *c, int j, int *ny, int *nvel) {
+static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
   fmb_model *m = c->m;
   int i = c->order[j], hj = c->parent_h[i];
   const fmb_hinge_spec *hs = &c->spec->hinges[hj];
@@ -36,6 +36,10 @@ static void layout_hinge(fmb_compile *c, int j, int *ny, int *nvel) {
   h->yoff = *ny;
   h->ny = h->nq + m->body[j].nmodes;
   *ny += h->ny;
+  h->attitude = h->type == FMB_HINGE_FREE ? (int)hs->attitude : FMB_ATTITUDE_EULER;
+  h->npos = h->nq + (h->attitude == FMB_ATTITUDE_QUATERNION);
+  h->qoff = *nq;
+  *nq += h->npos + m->body[j].nmodes;
   m->body[j].voff = *nvel;
   *nvel += m->body[j].dim;
 }
@@ -55,6 +59,44 @@ static fmb_status layout_coord_names(fmb_compile *c) {
       fmb_compile_modal_coord_name(m->coord_name[h->yoff + h->nq + k], FMB_NAME_MAX,
                                    m->body[j].name, k);
   }
+  return FMB_OK;
+}
+
+/* The suffix of a hinge's quaternion and omega names: "1" for H1, else the hinge's name. */
+static const char *hinge_suffix(const char *name) {
+  return name[0] == 'H' && name[1] >= '0' && name[1] <= '9' ? name + 1 : name;
+}
+
+/* The names of the state (its CSV columns) and the position index of every rate. */
+static fmb_status layout_state_names(fmb_compile *c) {
+  static const char *const wxyz = "wxyz";
+  fmb_model *m = c->m;
+  m->state_name = calloc((size_t)m->nstate, sizeof *m->state_name);
+  m->qidx = calloc((size_t)(m->ny > 0 ? m->ny : 1), sizeof(int));
+  if (!m->state_name || !m->qidx)
+    return fmb_compile_nomem(c);
+  char(*sn)[FMB_NAME_MAX] = m->state_name;
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *h = &m->hinge[j];
+    int quat = h->attitude == FMB_ATTITUDE_QUATERNION;
+    const char *sfx = hinge_suffix(h->name);
+    for (int k = 0; k < h->ny; k++) {
+      int iq = k < 3 || !quat ? h->qoff + k : (k < 6 ? -1 : h->qoff + k + 1);
+      m->qidx[h->yoff + k] = iq;
+      if (iq >= 0)
+        snprintf(sn[iq], FMB_NAME_MAX, "%s", m->coord_name[h->yoff + k]);
+      if (quat && k >= 3 && k < 6)
+        snprintf(sn[m->nq + h->yoff + k], FMB_NAME_MAX, "omega%.*s_%c", FMB_NAME_MAX - 9, sfx,
+                 "xyz"[k - 3]);
+      else
+        snprintf(sn[m->nq + h->yoff + k], FMB_NAME_MAX, "d%.*s", FMB_NAME_MAX - 2,
+                 m->coord_name[h->yoff + k]);
+    }
+    for (int k = 0; quat && k < 4; k++)
+      snprintf(sn[h->qoff + 3 + k], FMB_NAME_MAX, "quat%.*s_%c", FMB_NAME_MAX - 8, sfx, wxyz[k]);
+  }
+  snprintf(sn[m->nq + m->ny], FMB_NAME_MAX, "work_input");
+  snprintf(sn[m->nq + m->ny + 1], FMB_NAME_MAX, "work_damping");
   return FMB_OK;
 }
 
@@ -199,14 +241,16 @@ fmb_status fmb_compile_layout(fmb_compile *c) {
   m->hinge = calloc((size_t)c->n, sizeof(fmb_hinge));
   if (!m->hinge)
     return fmb_compile_nomem(c);
-  int ny = 0, nvel = 0;
+  int ny = 0, nq = 0, nvel = 0;
   for (int j = 0; j < c->n; j++)
-    layout_hinge(c, j, &ny, &nvel);
+    layout_hinge(c, j, &ny, &nq, &nvel);
   m->ny = ny;
+  m->nq = nq;
+  m->nquat = nq - ny;
   m->nvel = nvel;
-  m->nstate = 2 * ny + 2;
-  if ((st = layout_coord_names(c)) || (st = layout_columns(c)) || (st = layout_coord_tree(c)) ||
-      (st = layout_sizes(c)))
+  m->nstate = nq + ny + 2;
+  if ((st = layout_coord_names(c)) || (st = layout_state_names(c)) || (st = layout_columns(c)) ||
+      (st = layout_coord_tree(c)) || (st = layout_sizes(c)))
     return st;
   layout_end_effector(c);
   for (int j = 0; j < c->n; j++)

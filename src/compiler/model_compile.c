@@ -79,6 +79,8 @@ void fmb_model_free(fmb_model *m) {
   free(m->body);
   free(m->hinge);
   free(m->coord_name);
+  free(m->state_name);
+  free(m->qidx);
   free(m->col_off);
   free(m->ncol);
   free(m->cols);

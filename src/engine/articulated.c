@@ -494,6 +494,11 @@ static void outward_free_root(const fmb_model *m, fmb_data *d, int j, double *a)
     a[r] = -d->pa[b->voff + r];
   chol_solve_rows(6, L, a, 1);
   double *yr = d->ydd + h->yoff, w1 = a[4] - beta[4], w2 = a[5] - beta[5];
+  if (h->attitude == FMB_ATTITUDE_QUATERNION) { /* U = E: the rates are V itself */
+    for (int r = 0; r < 6; r++)
+      yr[r] = a[r] - beta[r];
+    return;
+  }
   double ca = Nm[6 + 1], sa = Nm[12 + 1], sb = Nm[2], cb = ca * Nm[12 + 2] - sa * Nm[6 + 2];
   for (int r = 0; r < 3; r++)
     yr[r] = a[r] - beta[r];

@@ -100,6 +100,10 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   }
   for (int j = 0; j < m->n; j++)
     fmb_hinge_kin_bind(m, d, j, &d->hk[j]);
+  /* the zero configuration: a quaternion hinge starts at the identity, as Euler angles 0 */
+  for (int j = 0; j < m->n; j++)
+    if (m->hinge[j].attitude == FMB_ATTITUDE_QUATERNION)
+      d->state[m->hinge[j].qoff + 3] = 1.0;
   return d;
 }
 
@@ -133,6 +137,12 @@ double fmb_data_time(const fmb_data *d) {
 }
 void fmb_data_set_time(fmb_data *d, double t) {
   d->t = t;
+}
+double fmb_data_quat_drift(const fmb_data *d) {
+  return d->quat_drift;
+}
+void fmb_data_reset_quat_drift(fmb_data *d) {
+  d->quat_drift = 0.0;
 }
 void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user) {
   d->input = fn;

@@ -10,9 +10,9 @@ fmb_status fmb_euler_band_check(const fmb_model *m, const double *from, const do
                                 fmb_error *err) {
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *hj = &m->hinge[j];
-    if (hj->type != FMB_HINGE_FREE)
+    if (hj->type != FMB_HINGE_FREE || hj->attitude == FMB_ATTITUDE_QUATERNION)
       continue;
-    double b0 = from[hj->yoff + 4], b1 = to[hj->yoff + 4];
+    double b0 = from[hj->qoff + 4], b1 = to[hj->qoff + 4];
     if (cos(b0) * cos(b1) <= 0.0)
       return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, hj->name,
                            "Euler-angle singularity: beta went from %.6f to %.6f rad, through "

@@ -10,6 +10,7 @@
 #include "engine/solver_tree.h"
 #include "engine/stages.h"
 #include "util/errors.h"
+#include "util/vec3.h"
 
 /* 1 if every x[i] is finite: an infinite or NaN double has all eleven exponent bits set, so
  * exponent + 1 carries into bit 11. An integer OR over the vector (no branch per entry, no
@@ -46,7 +47,7 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
   fmb_hinge_kin *hk = d->hk;
   for (int j = 0; j < m->n; j++)
     if (m->hinge[j].type == FMB_HINGE_REVOLUTE) {
-      double q = y[m->hinge[j].yoff];
+      double q = y[m->hinge[j].qoff];
       hk[j].cq = cos(q);
       hk[j].sq = sin(q);
     }
@@ -54,13 +55,13 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
     const fmb_hinge *h = &m->hinge[j];
     int p = h->parent;
     const fmb_body *pb = p >= 0 ? &m->body[p] : NULL;
-    const double *ap = p >= 0 ? y + m->hinge[p].yoff + m->hinge[p].nq : NULL;
+    const double *ap = p >= 0 ? y + m->hinge[p].qoff + m->hinge[p].npos : NULL;
     if (fmb_hinge_kinematics(h, &m->body[j], pb, ap, y, yd, d->opt.euler_cos_min, &hk[j]) != 0) {
       return fmb_errorf_at(
           err, FMB_ERR_NUMERIC, t, h->name,
           "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "
           "x-y-z angles of this free hinge cannot represent the attitude here",
-          fabs(cos(y[h->yoff + 4])), d->opt.euler_cos_min, y[h->yoff + 4]);
+          fabs(cos(y[h->qoff + 4])), d->opt.euler_cos_min, y[h->qoff + 4]);
     }
   }
   return FMB_OK;
@@ -82,7 +83,7 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, doub
           f[r] = -f[r];
       continue;
     }
-    const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
+    const double *a = y + m->hinge[j].qoff + m->hinge[j].npos;
     fmb_body_moments_t mo;
     mo.Q = d->Qwork;
     fmb_body_moments(b, a, &mo);
@@ -205,19 +206,42 @@ static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, co
   return FMB_OK;
 }
 
+void fmb_position_rates(const fmb_model *m, const double *y, const double *yd, double *dy) {
+  if (m->nquat == 0) {
+    memcpy(dy, yd, sizeof(double) * (size_t)m->ny);
+    return;
+  }
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *h = &m->hinge[j];
+    const double *v = yd + h->yoff;
+    double *dq = dy + h->qoff;
+    if (h->attitude != FMB_ATTITUDE_QUATERNION) {
+      memcpy(dq, v, sizeof(double) * (size_t)h->ny);
+      continue;
+    }
+    /* q̇ = 1/2 (0, omega) ⊗ q with omega in inertial components (conventions §3) */
+    const double *q = y + h->qoff + 3, *w = v + 3;
+    v3_copy(dq, v);
+    dq[3] = -0.5 * (w[0] * q[1] + w[1] * q[2] + w[2] * q[3]);
+    dq[4] = 0.5 * (w[0] * q[0] + w[1] * q[3] - w[2] * q[2]);
+    dq[5] = 0.5 * (w[1] * q[0] + w[2] * q[1] - w[0] * q[3]);
+    dq[6] = 0.5 * (w[2] * q[0] + w[0] * q[2] - w[1] * q[1]);
+    memcpy(dq + 7, v + 6, sizeof(double) * (size_t)(h->ny - 6));
+  }
+}
+
 fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
                        double *dstate, fmb_error *err) {
   fmb_status st = fmb_data_check_model(m, d, "fmb_forward", err);
   if (st != FMB_OK)
     return st;
-  int ny = m->ny;
-  const double *y = state, *yd = state + ny;
-  if (!all_finite(state, 2 * ny))
-    for (int i = 0; i < 2 * ny; i++)
+  int ny = m->ny, nq = m->nq;
+  const double *y = state, *yd = state + nq;
+  if (!all_finite(state, nq + ny))
+    for (int i = 0; i < nq + ny; i++)
       if (!isfinite(state[i]))
-        return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, m->coord_name[i % ny],
-                             "non-finite state: %s%s = %g", i < ny ? "" : "d",
-                             m->coord_name[i % ny], state[i]);
+        return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, m->state_name[i], "non-finite state: %s = %g",
+                             m->state_name[i], state[i]);
   if ((st = fmb_stage_kinematics(m, d, y, yd, t, err)) != FMB_OK)
     return st;
   if ((st = eval_inputs(m, d, t, state, err)) != FMB_OK)
@@ -253,10 +277,10 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
       if (!isfinite(d->ydd[i]))
         return numeric_error(err, t, m->coord_name[i], "non-finite generalized acceleration");
   eval_power(m, d, yd);
-  memcpy(dstate, yd, sizeof(double) * (size_t)ny);
-  memcpy(dstate + ny, d->ydd, sizeof(double) * (size_t)ny);
-  dstate[2 * ny] = d->power_in;
-  dstate[2 * ny + 1] = d->power_damp;
+  fmb_position_rates(m, y, yd, dstate);
+  memcpy(dstate + nq, d->ydd, sizeof(double) * (size_t)ny);
+  dstate[nq + ny] = d->power_in;
+  dstate[nq + ny + 1] = d->power_damp;
   return FMB_OK;
 }
 
@@ -265,10 +289,9 @@ fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const
   fmb_status st = fmb_data_check_model(m, d, "fmb_mass_matrix_eval", err);
   if (st != FMB_OK)
     return st;
-  int ny = m->ny;
-  if (!all_finite(state, 2 * ny))
+  if (!all_finite(state, m->nq + m->ny))
     return numeric_error(err, t, "state", "non-finite state");
-  st = fmb_stage_kinematics(m, d, state, state + ny, t, err);
+  st = fmb_stage_kinematics(m, d, state, state + m->nq, t, err);
   if (st == FMB_OK)
     st = eval_inputs(m, d, t, state, err);
   if (st != FMB_OK)

@@ -30,6 +30,51 @@ void fmb_euler_xyz_to_matrix(const double e[3], double A[9]) {
   euler_matrix(cos(e[0]), sin(e[0]), cos(e[1]), sin(e[1]), cos(e[2]), sin(e[2]), A);
 }
 
+void fmb_quat_to_matrix(const double q[4], double A[9]) {
+  double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  double s = n2 > 0 ? 2.0 / n2 : 0.0;
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  A[0] = 1 - s * (y * y + z * z);
+  A[1] = s * (x * y - w * z);
+  A[2] = s * (x * z + w * y);
+  A[3] = s * (x * y + w * z);
+  A[4] = 1 - s * (x * x + z * z);
+  A[5] = s * (y * z - w * x);
+  A[6] = s * (x * z - w * y);
+  A[7] = s * (y * z + w * x);
+  A[8] = 1 - s * (x * x + y * y);
+}
+
+/* Shepperd's method: the largest of the four squares first, for accuracy */
+void fmb_matrix_to_quat(const double A[9], double q[4]) {
+  double tr = A[0] + A[4] + A[8], d[4] = {tr, A[0], A[4], A[8]};
+  int k = 0;
+  for (int i = 1; i < 4; i++)
+    if (d[i] > d[k])
+      k = i;
+  double v;
+  if (k == 0) {
+    v = 0.5 * sqrt(1 + tr);
+    q[0] = v, q[1] = (A[7] - A[5]) / (4 * v), q[2] = (A[2] - A[6]) / (4 * v);
+    q[3] = (A[3] - A[1]) / (4 * v);
+  } else if (k == 1) {
+    v = 0.5 * sqrt(1 + A[0] - A[4] - A[8]);
+    q[1] = v, q[0] = (A[7] - A[5]) / (4 * v), q[2] = (A[1] + A[3]) / (4 * v);
+    q[3] = (A[2] + A[6]) / (4 * v);
+  } else if (k == 2) {
+    v = 0.5 * sqrt(1 - A[0] + A[4] - A[8]);
+    q[2] = v, q[0] = (A[2] - A[6]) / (4 * v), q[1] = (A[1] + A[3]) / (4 * v);
+    q[3] = (A[5] + A[7]) / (4 * v);
+  } else {
+    v = 0.5 * sqrt(1 - A[0] - A[4] + A[8]);
+    q[3] = v, q[0] = (A[3] - A[1]) / (4 * v), q[1] = (A[2] + A[6]) / (4 * v);
+    q[2] = (A[5] + A[7]) / (4 * v);
+  }
+  if (q[0] < 0)
+    for (int i = 0; i < 4; i++)
+      q[i] = -q[i];
+}
+
 void fmb_matrix_to_euler_xyz(const double A[9], double e[3]) {
   double sb = A[2] > 1.0 ? 1.0 : (A[2] < -1.0 ? -1.0 : A[2]);
   e[1] = asin(sb);
@@ -91,6 +136,21 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
   memset(k->beta, 0, sizeof(double) * (size_t)dim);
   m3_mulv(k->beta + 3, Nd, dpsi);
   return 0;
+}
+
+/* Free hinge with a quaternion attitude (a project extension, conventions §3):
+ * q = [r; w, x, y, z], rates [ṙ; omega; da] with omega inertial, so V = ẏ_j, U = E and
+ * beta = 0: the attitude enters only through A_0j = R(q). */
+static void free_hinge_quat(int dim, const double *q, const double *qd, fmb_hinge_kin *k) {
+  fmb_quat_to_matrix(q + 3, k->A);
+  v3_copy(k->r, q);
+  v3_set(k->rij, 0, 0, 0);
+  memset(k->U, 0, sizeof(double) * (size_t)dim * (size_t)dim);
+  for (int r = 0; r < dim; r++) {
+    k->U[r * dim + r] = 1.0;
+    k->V[r] = qd[r];
+    k->beta[r] = 0.0;
+  }
 }
 
 /* Revolute hinge, rigid-rigid (eq. 24-25, 30, 36-48, 52, 54) and rigid-flexible with a
@@ -387,11 +447,15 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
                          const double *ap, const double *y, const double *yd, double cos_min,
                          fmb_hinge_kin *k) {
   const double *Ai = k->Ai, *ri = k->ri, *Vi = k->Vi;
+  if (h->type == FMB_HINGE_FREE && h->attitude == FMB_ATTITUDE_QUATERNION) {
+    free_hinge_quat(child->dim, y + h->qoff, yd + h->yoff, k);
+    return 0;
+  }
   if (h->type == FMB_HINGE_FREE)
-    return free_hinge(h, child->dim, y + h->yoff, yd + h->yoff, cos_min, k);
+    return free_hinge(h, child->dim, y + h->qoff, yd + h->yoff, cos_min, k);
   if (h->attach < 0) {
     if (child->moves_hinge)
-      revolute_flexible(h, child, Ai, ri, Vi, y + h->yoff, yd + h->yoff, k);
+      revolute_flexible(h, child, Ai, ri, Vi, y + h->qoff, yd + h->yoff, k);
     else
       revolute_hinge(h, child->dim, Ai, ri, Vi, yd + h->yoff, k);
     return 0;
@@ -405,7 +469,7 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
   v3_set(hp.p, 0, 0, 0);
   hp.d0_perm = 0; /* AP is a general rotation times D0: take the general product */
   if (child->moves_hinge)
-    revolute_flexible(&hp, child, AP, rP, VP, y + h->yoff, yd + h->yoff, k);
+    revolute_flexible(&hp, child, AP, rP, VP, y + h->qoff, yd + h->yoff, k);
   else
     revolute_hinge(&hp, child->dim, AP, rP, VP, yd + h->yoff, k);
   /* k->rij is now c = r_j - r_P; Gamma_ij = X(c) [X(rho), Mc] = [X(rho + c), X(c) Mc] */

@@ -28,4 +28,7 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
                          const double *ap, const double *y, const double *yd, double cos_min,
                          fmb_hinge_kin *k);
 
+/* y and yd in these functions are the positions (nq, at h->qoff) and the rates (ny, at
+ * h->yoff) of the whole model. */
+
 #endif

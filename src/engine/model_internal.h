@@ -59,21 +59,28 @@ typedef struct fmb_hinge {
   double d0_sign[3];
   double p[3];
   double a[3];
-  int attach; /* index of the parent's attachment point (flexible parent), -1 if none */
-  int ps;     /* modes of a flexible parent (columns of the modal part of Gamma), else 0 */
-  int mcoff;  /* offset of this hinge's Gamma modal columns (6 x ps) in fmb_data.mcol */
-  int woff;   /* offset of W0 (6 x ny_parent) in fmb_data.W0 */
-  int nq;     /* 6 (free) or 1 (revolute) */
-  int yoff;   /* first coordinate of y_j = [q_j; a_j] (eq. 23) */
-  int ny;     /* nq + s_j */
+  int attach;   /* index of the parent's attachment point (flexible parent), -1 if none */
+  int ps;       /* modes of a flexible parent (columns of the modal part of Gamma), else 0 */
+  int mcoff;    /* offset of this hinge's Gamma modal columns (6 x ps) in fmb_data.mcol */
+  int woff;     /* offset of W0 (6 x ny_parent) in fmb_data.W0 */
+  int nq;       /* rates of the hinge: 6 (free) or 1 (revolute) */
+  int yoff;     /* first rate of ẏ_j = [q̇_j; ȧ_j] (eq. 23) in ẏ */
+  int ny;       /* rates of ẏ_j: nq + s_j */
+  int attitude; /* fmb_attitude of a free hinge (EULER for every other) */
+  int npos;     /* positions of q_j: 7 (quaternion), 6 (Euler) or 1 (revolute) */
+  int qoff;     /* first position of y_j = [q_j; a_j] in y; a_j at y[qoff + npos] */
 } fmb_hinge;
 
 struct fmb_model {
   char name[FMB_NAME_MAX * 2];
-  int n;    /* bodies = hinges */
-  int ny;   /* generalized coordinates */
-  int nvel; /* sum of body dims (size of V) */
-  int nstate;
+  int n;                            /* bodies = hinges */
+  int ny;                           /* rates ẏ (generalized velocities; MuJoCo's nv) */
+  int nq;                           /* positions y: ny + nquat (MuJoCo's nq) */
+  int nquat;                        /* quaternion free hinges */
+  int nvel;                         /* sum of body dims (size of V) */
+  int nstate;                       /* nq + ny + 2 */
+  char (*state_name)[FMB_NAME_MAX]; /* [nstate] the state's names = its CSV columns */
+  int *qidx; /* [ny] position index of rate iy, -1 for a quaternion hinge's omega */
   fmb_body *body;
   fmb_hinge *hinge;
   char (*coord_name)[FMB_NAME_MAX]; /* [ny] */
@@ -117,6 +124,7 @@ struct fmb_data {
   double power_in;   /* last evaluation: power of hinge forces and wrenches */
   double power_damp; /* last evaluation: power dissipated by modal damping */
   int npresc;        /* prescribed coordinates (forward.c) */
+  double quat_drift; /* largest | |q| - 1 | before normalization (advance.c) */
   fmb_prescribe_fn presc_fn;
   void *presc_user;
 #define FMB_DATA_FIELD(type, name, count) type *name;

@@ -16,13 +16,13 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
   fmb_status st = fmb_data_check_model(m, d, "fmb_outputs_eval", err);
   if (st != FMB_OK)
     return st;
-  int ny = m->ny;
-  const double *y = d->state, *yd = d->state + ny;
+  int ny = m->ny, nq = m->nq;
+  const double *y = d->state, *yd = d->state + nq;
   if ((st = fmb_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
     return st;
   for (int j = 0; j < m->n; j++) {
     const fmb_body *b = &m->body[j];
-    const double *a = y + m->hinge[j].yoff + m->hinge[j].nq;
+    const double *a = y + m->hinge[j].qoff + m->hinge[j].npos;
     double *M = d->M + m->moff[j];
     const double *V = d->V + b->voff;
     if (b->nmodes == 0) {
@@ -52,8 +52,8 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
     for (int i = 0; i < b->nmodes; i++)
       out->energy_elastic += 0.5 * b->omega[i] * b->omega[i] * a[i] * a[i];
   }
-  out->work_input = d->state[2 * ny];
-  out->work_damping = d->state[2 * ny + 1];
+  out->work_input = d->state[nq + ny];
+  out->work_damping = d->state[nq + ny + 1];
   if (m->n > 0) {
     v3_copy(out->base_pos, d->r);
     fmb_matrix_to_euler_xyz(d->A, out->base_euler);
@@ -74,7 +74,7 @@ double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int b) {
   const fmb_body *bd = &m->body[b];
   if (!bd->has_tip)
     return 0.0;
-  const double *a = d->state + m->hinge[b].yoff + m->hinge[b].nq;
+  const double *a = d->state + m->hinge[b].qoff + m->hinge[b].npos;
   double u = 0;
   for (int i = 0; i < bd->nmodes; i++)
     u += bd->tip_phi[bd->nmodes + i] * a[i]; /* row y of the 3 x s tip mode matrix */

@@ -19,4 +19,8 @@ fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d);
 /* The same Z and z̄ by the composite-body recursion (composite.c). */
 void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d);
 
+/* The derivative of the positions y (nq) from the rates yd (ny): ẏ itself, except for a
+ * quaternion hinge's quaternion, q̇ = 1/2 (0, omega) ⊗ q (forward.c). */
+void fmb_position_rates(const fmb_model *m, const double *y, const double *yd, double *dy);
+
 #endif

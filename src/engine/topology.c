@@ -41,8 +41,32 @@ int fmb_model_nhinge(const fmb_model *m) {
 int fmb_model_ny(const fmb_model *m) {
   return m->ny;
 }
+int fmb_model_nq(const fmb_model *m) {
+  return m->nq;
+}
 int fmb_model_nstate(const fmb_model *m) {
   return m->nstate;
+}
+const char *fmb_model_state_name(const fmb_model *m, int k) {
+  return k >= 0 && k < m->nstate ? m->state_name[k] : NULL;
+}
+int fmb_model_find_state(const fmb_model *m, const char *name) {
+  for (int k = 0; k < m->nstate; k++)
+    if (strcmp(m->state_name[k], name) == 0)
+      return k;
+  return -1;
+}
+int fmb_model_coord_qidx(const fmb_model *m, int iy) {
+  return iy >= 0 && iy < m->ny ? m->qidx[iy] : -1;
+}
+int fmb_model_hinge_qoff(const fmb_model *m, int j) {
+  return m->hinge[j].qoff;
+}
+int fmb_model_hinge_nqpos(const fmb_model *m, int j) {
+  return m->hinge[j].npos + m->body[j].nmodes;
+}
+fmb_attitude fmb_model_hinge_attitude(const fmb_model *m, int j) {
+  return (fmb_attitude)m->hinge[j].attitude;
 }
 const char *fmb_model_name(const fmb_model *m) {
   return m->name;

@@ -3,7 +3,10 @@
  * step; fmb_advance goes to an output time with any method. Both step a copy of the state, so
  * that a failed step leaves the last good state in d, and check that no free hinge's beta
  * passed through +-pi/2 (eq. 18 is singular there): a step may jump over the band where
- * fmb_forward's |cos beta| guard would have stopped it. */
+ * fmb_forward's |cos beta| guard would have stopped it. A quaternion hinge's quaternion is
+ * normalized after every fixed step, and at an output time of an adaptive method when it has
+ * drifted by more than QUAT_REINIT_DRIFT (normalizing restarts the method's history); the
+ * largest drift | |q| - 1 | before normalization is kept in d->quat_drift. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -12,6 +15,24 @@
 #include "engine/model_internal.h"
 #include "integrate/stepper.h"
 #include "util/errors.h"
+
+#define QUAT_REINIT_DRIFT 1e-9
+
+/* Normalize the quaternions of y (when the drift exceeds min_drift) and keep the largest drift. */
+static void normalize_quats(const fmb_model *m, fmb_data *d, double *y, double min_drift) {
+  if (m->nquat == 0)
+    return;
+  double drift = 0.0;
+  for (int j = 0; j < m->n; j++)
+    if (m->hinge[j].attitude == FMB_ATTITUDE_QUATERNION) {
+      const double *q = y + m->hinge[j].qoff + 3;
+      drift = fmax(drift, fabs(sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0));
+    }
+  if (isfinite(drift) && drift > d->quat_drift)
+    d->quat_drift = drift;
+  if (drift > min_drift)
+    fmb_state_normalize_quats(m, y);
+}
 
 /* fmb_forward in SUNDIALS' shape. A numerical failure (singular Z, the Euler-angle guard,
  * non-finite values) is recoverable: an adaptive method retries with a smaller step. */
@@ -41,6 +62,7 @@ fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, f
   fmb_status st = fmb_euler_band_check(m, d->state, y, d->t + h, err);
   if (st != FMB_OK)
     return st;
+  normalize_quats(m, d, y, 0.0);
   for (int i = 0; i < m->nstate; i++)
     d->state[i] = y[i];
   d->t += h;
@@ -68,6 +90,7 @@ static fmb_status advance_fixed(const fmb_model *m, fmb_data *d, fmb_stepper *s,
     st = fmb_euler_band_check(m, from, y, i + 1 == k ? t_out : ti + h, err);
     if (st != FMB_OK)
       return st;
+    normalize_quats(m, d, y, 0.0);
   }
   return FMB_OK;
 }
@@ -86,7 +109,10 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
   if (st == FMB_OK) {
     /* as in fmb_step: passing through beta = +-pi/2 between two output times is the
      * Euler-angle singularity of eq. 18, even if no right-hand side was evaluated there */
-    return fmb_euler_band_check(m, d->state, y, t_out, err);
+    st = fmb_euler_band_check(m, d->state, y, t_out, err);
+    if (st == FMB_OK)
+      normalize_quats(m, d, y, QUAT_REINIT_DRIFT);
+    return st;
   }
   if (err && st == FMB_ERR_NUMERIC && c->failed && c->own.status != FMB_OK) {
     /* the cause is the dynamics (singular Z, Euler-angle guard, ...): keep its words */
@@ -99,15 +125,6 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
     *err = serr;
   }
   return st;
-}
-
-/* The name of state component i: a coordinate, its rate, or a work accumulator. */
-static void state_name(const fmb_model *m, int i, char *name, size_t sz) {
-  int ny = m->ny;
-  if (i < 2 * ny)
-    snprintf(name, sz, "%s%s", i < ny ? "" : "d", m->coord_name[i % ny]);
-  else
-    snprintf(name, sz, "%s", i == 2 * ny ? "work_input" : "work_damping");
 }
 
 fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
@@ -131,8 +148,7 @@ fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t
     return st;
   for (int i = 0; i < m->nstate; i++)
     if (!isfinite(y[i])) {
-      char name[FMB_NAME_MAX + 1];
-      state_name(m, i, name, sizeof name);
+      const char *name = m->state_name[i];
       return fmb_errorf_at(err, FMB_ERR_NUMERIC, t_out, name,
                            "non-finite state at t = %.9g s: %s = %g", t_out, name, y[i]);
     }

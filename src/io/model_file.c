@@ -19,8 +19,8 @@ static const char *const top_keys[] = {"format", "version",      "name", "bodies
 static const char *const body_keys[] = {"name", "mass", "inertia", "com", "flexible", NULL};
 static const char *const flex_keys[] = {
     "modal", "mirror", "modes", "frequencies_hz", "damping_ratios", "normalize", "tip_point", NULL};
-static const char *const hinge_keys[] = {"name", "type", "parent", "child", "D0",
-                                         "p",    "a",    "coords", "coord", NULL};
+static const char *const hinge_keys[] = {"name", "type",   "parent", "child",    "D0", "p",
+                                         "a",    "coords", "coord",  "attitude", NULL};
 static const char *const ee_keys[] = {"body", "offset", NULL};
 
 void fmb_model_spec_free(fmb_model_spec *spec) {
@@ -384,6 +384,18 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   if (h->type != FMB_HINGE_REVOLUTE && coord)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, cline, where, "coord (1 name) is for revolute hinges%s",
                          h->type == FMB_HINGE_FREE ? "; a free hinge takes coords" : "");
+  int aline;
+  struct fy_node *att = fmb_yaml_get(item, "attitude", &aline);
+  if (att) {
+    char a[16];
+    if ((st = fmb_yaml_string(y, att, aline, where, "attitude", a, sizeof a)) ||
+        (strcmp(a, "euler") && strcmp(a, "quaternion")))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, aline, where, "attitude must be euler or quaternion");
+    if (h->type != FMB_HINGE_FREE)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, aline, where,
+                           "attitude (euler or quaternion) is for free hinges");
+    h->attitude = strcmp(a, "quaternion") ? FMB_ATTITUDE_EULER : FMB_ATTITUDE_QUATERNION;
+  }
   if (h->type == FMB_HINGE_FREE) {
     static const char *const base[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
     if (coords) {

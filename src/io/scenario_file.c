@@ -379,15 +379,79 @@ int fmb_scenario_initial_coord(const fmb_model *m, const char *key, char *name, 
   return iy;
 }
 
+int fmb_scenario_initial_size(const fmb_model *m) {
+  return 2 * fmb_model_ny(m) + fmb_model_nstate(m);
+}
+
+int fmb_scenario_initial_direct(const fmb_model *m, const char *name) {
+  int k = fmb_model_find_state(m, name), nq = fmb_model_nq(m);
+  if (k < 0 || k >= nq + fmb_model_ny(m) || fmb_model_nq(m) == fmb_model_ny(m))
+    return -1;
+  /* only the quaternion and omega entries: the others are coordinates or their rates */
+  for (int j = 0; j < fmb_model_nhinge(m); j++) {
+    if (fmb_model_hinge_attitude(m, j) != FMB_ATTITUDE_QUATERNION)
+      continue;
+    int q0 = fmb_model_hinge_qoff(m, j) + 3, w0 = nq + fmb_model_hinge_yoff(m, j) + 3;
+    if ((k >= q0 && k < q0 + 4) || (k >= w0 && k < w0 + 3))
+      return k;
+  }
+  return -1;
+}
+
+int fmb_scenario_initial_finish(const fmb_model *m, const double *buf, const char *set,
+                                double *state0, char *msg, size_t msgsz) {
+  int ny = fmb_model_ny(m), nq = fmb_model_nq(m), ns = fmb_model_nstate(m);
+  const double *direct = buf + 2 * ny;
+  const char *dset = set + 2 * ny;
+  for (int j = 0; j < fmb_model_nhinge(m); j++) {
+    if (fmb_model_hinge_attitude(m, j) != FMB_ATTITUDE_QUATERNION)
+      continue;
+    int q0 = fmb_model_hinge_qoff(m, j) + 3, iy = fmb_model_hinge_yoff(m, j) + 3, nset = 0;
+    for (int k = 0; k < 4; k++)
+      nset += dset[q0 + k];
+    int angles = set[iy] || set[iy + 1] || set[iy + 2];
+    int rates = set[ny + iy] || set[ny + iy + 1] || set[ny + iy + 2];
+    int omega = dset[nq + iy] || dset[nq + iy + 1] || dset[nq + iy + 2];
+    const char *h = fmb_model_hinge_name(m, j);
+    if (nset && nset < 4)
+      return snprintf(msg, msgsz, "the quaternion of hinge %s needs its four components (%s)", h,
+                      fmb_model_state_name(m, q0)),
+             FMB_ERR_INPUT;
+    if (nset && angles)
+      return snprintf(msg, msgsz,
+                      "hinge %s is given both Euler angles and a quaternion: give one of them", h),
+             FMB_ERR_INPUT;
+    if (omega && rates)
+      return snprintf(msg, msgsz,
+                      "hinge %s is given both Euler-angle rates and omega: give one of them", h),
+             FMB_ERR_INPUT;
+    double n2 = 0;
+    for (int k = 0; nset && k < 4; k++)
+      n2 += direct[q0 + k] * direct[q0 + k];
+    if (nset && !(n2 > 1e-300 && isfinite(n2)))
+      return snprintf(msg, msgsz, "the quaternion of hinge %s has no finite, non-zero norm", h),
+             FMB_ERR_INPUT;
+  }
+  fmb_state_from_euler_form(m, buf, buf + ny, state0);
+  for (int k = 0; k < ns; k++)
+    if (dset[k])
+      state0[k] = direct[k];
+  fmb_state_normalize_quats(m, state0);
+  return FMB_OK;
+}
+
 static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
   const fmb_model *m = sc->model;
-  int ny = fmb_model_ny(m);
+  int ny = fmb_model_ny(m), nb = fmb_scenario_initial_size(m);
   fmb_status st = fmb_yaml_map(y, map, line, "", "initial");
   if (st)
     return st;
-  char *set = calloc((size_t)(2 * ny + 1), 1);
-  if (!set)
+  char *set = calloc((size_t)nb + 1, 1);
+  double *buf = calloc((size_t)nb + 1, sizeof *buf);
+  if (!set || !buf) {
+    free(set), free(buf);
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "initial", "out of memory");
+  }
   void *it = NULL;
   struct fy_node_pair *p;
   while (!st && (p = fy_node_mapping_iterate(map, &it))) {
@@ -398,7 +462,11 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
       break;
     snprintf(where, sizeof where, "initial.%s", key);
     int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
-    if (iy < 0 || iy >= ny) {
+    int direct = iy < 0 ? fmb_scenario_initial_direct(m, name) : -1;
+    if (direct >= 0) {
+      iy = 0, rate = 0;
+    }
+    if (direct < 0 && (iy < 0 || iy >= ny)) {
       char list[600];
       coord_list(m, list, sizeof list);
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
@@ -410,16 +478,21 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
     double val;
     if ((st = fmb_yaml_number(y, v, kline, where, "value", &val)))
       break;
-    int slot = rate * ny + iy;
+    int slot = direct >= 0 ? 2 * ny + direct : rate * ny + iy;
     if (set[slot]) {
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial", "%s%s is given twice", rate ? "d" : "",
-                         fmb_model_coord_name(m, iy));
+      st = fmb_yaml_fail(
+          y, FMB_ERR_INPUT, kline, "initial", "%s%s is given twice", direct < 0 && rate ? "d" : "",
+          direct >= 0 ? fmb_model_state_name(m, direct) : fmb_model_coord_name(m, iy));
       break;
     }
     set[slot] = 1;
-    sc->state0[slot] = deg ? val * fmb_pi / 180.0 : val;
+    buf[slot] = deg ? val * fmb_pi / 180.0 : val;
   }
+  char msg[256];
+  if (!st && fmb_scenario_initial_finish(m, buf, set, sc->state0, msg, sizeof msg) != FMB_OK)
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "initial", "%s", msg);
   free(set);
+  free(buf);
   return st;
 }
 
@@ -720,6 +793,8 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
   if ((n = fmb_yaml_get(root, "initial", &line)) && (st = read_initial(y, n, line, sc)))
     return st;
+  if (!n) /* the zero configuration: a quaternion hinge at the identity */
+    fmb_state_normalize_quats(m, sc->state0);
   if ((n = fmb_yaml_get(root, "inputs", &line)) && (st = read_inputs(y, n, line, sc)))
     return st;
   if ((n = fmb_yaml_get(root, "mission", &line)))

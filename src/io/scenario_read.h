@@ -22,4 +22,17 @@ fmb_status fmb_scenario_model_path(const fmb_yaml *y, struct fy_node *root, char
 int fmb_scenario_initial_coord(const fmb_model *m, const char *key, char *name, size_t namesz,
                                int *rate, int *deg);
 
+/* The initial values of a quaternion-hinge model are gathered in a buffer of
+ * 2 ny + nstate values (fmb_scenario_initial_size) with a flag per value: slot rate * ny + iy
+ * for a key of fmb_scenario_initial_coord (the paper's form, Euler angles and their rates),
+ * 2 ny + k for a state entry k named directly (quat1_w ... quat1_z, omega1_x ...; -1 from
+ * fmb_scenario_initial_direct if name is none of those). fmb_scenario_initial_finish makes
+ * the state: Euler angles become the quaternion, their rates omega (eq. 18); a quaternion
+ * given directly needs its four components and no angle of the same hinge, and is
+ * normalized. FMB_ERR_INPUT with the reason in msg otherwise. */
+int fmb_scenario_initial_size(const fmb_model *m);
+int fmb_scenario_initial_direct(const fmb_model *m, const char *name);
+int fmb_scenario_initial_finish(const fmb_model *m, const double *buf, const char *set,
+                                double *state0, char *msg, size_t msgsz);
+
 #endif /* FLEXMB_SCENARIO_READ_H */

@@ -334,6 +334,11 @@ static fmb_status check_mission(const fmb_model *m, const fmb_mission *ms, fmb_e
     return fmb_errorf(err, FMB_ERR_INPUT, ms->file, ms->line, "mission",
                       "bad mission: %d joints (1 to %d), task body %d of %d", ms->n_joints,
                       FMB_MISSION_MAX_JOINTS, ms->task_body, fmb_model_nbody(m));
+  if (fmb_model_nq(m) != fmb_model_ny(m))
+    return fmb_errorf(err, FMB_ERR_INPUT, ms->file, ms->line, "mission",
+                      "missions need the paper's Euler angles on every free hinge (the base "
+                      "attitude control reads them): this model has a hinge with attitude: "
+                      "quaternion");
   return FMB_OK;
 }
 

@@ -35,10 +35,18 @@ int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *k
     c++;                                                                                           \
   } while (0)
   ADD(FMB_COL_T, 0, "t");
+  /* the positions; a quaternion hinge's x-y-z angles (computed) come before its quaternion */
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *h = &m->hinge[j];
+    for (int k = 0; k < h->npos + m->body[j].nmodes; k++) {
+      if (h->attitude == FMB_ATTITUDE_QUATERNION && k == 3)
+        for (int e = 0; e < 3; e++)
+          ADD(FMB_COL_EULER, 3 * j + e, "%s", m->coord_name[h->yoff + 3 + e]);
+      ADD(FMB_COL_Y, h->qoff + k, "%s", m->state_name[h->qoff + k]);
+    }
+  }
   for (int i = 0; i < m->ny; i++)
-    ADD(FMB_COL_Y, i, "%s", m->coord_name[i]);
-  for (int i = 0; i < m->ny; i++)
-    ADD(FMB_COL_YD, i, "d%.*s", FMB_NAME_MAX - 2, m->coord_name[i]);
+    ADD(FMB_COL_YD, i, "%s", m->state_name[m->nq + i]);
   for (int k = 0; k < 3; k++)
     ADD(FMB_COL_P, k, "momentum_%s", xyz[k]);
   for (int k = 0; k < 3; k++)
@@ -79,11 +87,15 @@ int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx
   for (size_t k = 0; k < sizeof scalar_columns / sizeof scalar_columns[0]; k++)
     if (!strcmp(name, scalar_columns[k].name))
       return *kind = scalar_columns[k].kind, 1;
-  int iy = fmb_model_find_coord(m, name);
-  if (iy >= 0)
-    return *kind = FMB_COL_Y, *idx = iy, 1;
-  if (name[0] == 'd' && (iy = fmb_model_find_coord(m, name + 1)) >= 0)
-    return *kind = FMB_COL_YD, *idx = iy, 1;
+  int k = fmb_model_find_state(m, name), iy;
+  if (k >= 0 && k < m->nq)
+    return *kind = FMB_COL_Y, *idx = k, 1;
+  if (k >= m->nq && k < m->nq + m->ny)
+    return *kind = FMB_COL_YD, *idx = k - m->nq, 1;
+  if ((iy = fmb_model_find_coord(m, name)) >= 0 && m->qidx[iy] < 0) /* a quaternion's angle */
+    for (int j = 0; j < m->n; j++)
+      if (iy >= m->hinge[j].yoff + 3 && iy < m->hinge[j].yoff + 6)
+        return *kind = FMB_COL_EULER, *idx = 3 * j + iy - m->hinge[j].yoff - 3, 1;
   if (!strncmp(name, "tau_", 4) && (iy = revolute_coord(m, name + 4)) >= 0)
     return *kind = FMB_COL_TAU, *idx = iy, 1;
   if (fmb_column_parse_vector(name, kind, idx))
@@ -108,7 +120,13 @@ double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs
   case FMB_COL_Y:
     return s[idx];
   case FMB_COL_YD:
-    return s[fmb_model_ny(m) + idx];
+    return s[m->nq + idx];
+  case FMB_COL_EULER: {
+    double A[9], e[3];
+    fmb_quat_to_matrix(s + m->hinge[idx / 3].qoff + 3, A);
+    fmb_matrix_to_euler_xyz(A, e);
+    return e[idx % 3];
+  }
   case FMB_COL_P:
     return o->momentum[idx];
   case FMB_COL_L:

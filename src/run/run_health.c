@@ -119,7 +119,31 @@ static fmb_status check_balances(fmb_run *r, fmb_error *err) {
   return FMB_OK;
 }
 
+/* A quaternion hinge: the quaternion's drift before normalization, and its x-y-z Euler
+ * columns near their singularity (the motion goes on: the quaternion has none). */
+static void check_quaternions(fmb_run *r) {
+  const fmb_model *m = r->m;
+  fmb_health_report *h = &r->rep->health;
+  if (m->nquat == 0)
+    return;
+  h->quaternion = 1;
+  h->quat_drift_max = fmax(h->quat_drift_max, fmb_data_quat_drift(r->d));
+  for (int j = 0; j < m->n; j++) {
+    if (m->hinge[j].attitude != FMB_ATTITUDE_QUATERNION)
+      continue;
+    double sb = r->d->A[9 * j + 2], cb = sqrt(fmax(0.0, 1.0 - sb * sb));
+    if (cb < r->d->opt.euler_cos_min && !h->euler_singular_warning) {
+      h->t_euler_singular = r->d->t;
+      warn(h, &h->euler_singular_warning,
+           "quaternion hinge: its Euler columns are near their singularity, |cos beta| = %.3g at "
+           "t = %.6g s (alpha and gamma are ill-defined there; the quat columns are exact)",
+           cb, r->d->t);
+    }
+  }
+}
+
 fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err) {
+  check_quaternions(r);
   fmb_status st = check_finite(r, o, err);
   if (st == FMB_OK)
     st = check_rotation(r, err);

@@ -178,6 +178,13 @@ static void write_health(FILE *fp, const fmb_health_report *h) {
   fmb_json_write_number(fp, h->max_rotation_per_step);
   fprintf(fp, ", \"warnings\": %d, \"first_warning\": ", h->warnings);
   fmb_json_write_string(fp, h->first_warning);
+  if (h->quaternion) {
+    fprintf(fp, ", \"quaternion_drift_max\": ");
+    fmb_json_write_number(fp, h->quat_drift_max);
+    fprintf(fp, ", \"euler_singular_warning\": %s, \"t_euler_singular_s\": ",
+            h->euler_singular_warning ? "true" : "false");
+    fmb_json_write_number(fp, h->euler_singular_warning ? h->t_euler_singular : NAN);
+  }
   fprintf(fp, "},\n");
 }
 

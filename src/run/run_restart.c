@@ -22,18 +22,13 @@ static long restart_row(const fmb_trace *tr, const fmb_run_options *ro) {
   return -1;
 }
 
-/* The state of row i: every coordinate, its rate, and the two work accumulators. */
+/* The state of row i: every position coordinate, every rate, and the two work accumulators
+ * (a quaternion hinge's Euler columns are outputs only: its quaternion is read). */
 static fmb_status state_from_row(const fmb_run *r, const fmb_trace *tr, long i, double *state,
                                  fmb_error *err) {
   const fmb_model *m = r->m;
-  char name[FMB_NAME_MAX + 2];
   for (int k = 0; k < m->nstate; k++) {
-    if (k < m->ny)
-      snprintf(name, sizeof name, "%s", m->coord_name[k]);
-    else if (k < 2 * m->ny)
-      snprintf(name, sizeof name, "d%s", m->coord_name[k - m->ny]);
-    else
-      snprintf(name, sizeof name, "%s", k == 2 * m->ny ? "work_input" : "work_damping");
+    const char *name = m->state_name[k]; /* a quaternion hinge: its quat* and omega* columns */
     int c = fmb_trace_find(tr, name);
     if (c < 0)
       return fmb_errorf(err, FMB_ERR_INPUT, tr->path, 1, name,
