@@ -128,8 +128,8 @@ static int eval_file(eval_ctx *e, FILE *fp) {
   int rc = map_columns(e, f, split(line, f, EVAL_MAX_COLS));
   if (rc)
     return rc;
-  for (int i = 0; i < e->ny; i++)
-    printf(i ? ",dd%s" : "dd%s", fmb_model_coord_name(e->m, i));
+  for (int i = 0; i < e->ny; i++) /* d + the rate's name: ddtheta1, domega1_x */
+    printf(i ? ",d%s" : "d%s", fmb_model_state_name(e->m, fmb_model_nq(e->m) + i));
   printf("\n");
   int lineno = 1;
   while (fgets(line, sizeof line, fp)) {

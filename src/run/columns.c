@@ -94,7 +94,8 @@ int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx
     return *kind = FMB_COL_YD, *idx = k - m->nq, 1;
   if ((iy = fmb_model_find_coord(m, name)) >= 0 && m->qidx[iy] < 0) /* a quaternion's angle */
     for (int j = 0; j < m->n; j++)
-      if (iy >= m->hinge[j].yoff + 3 && iy < m->hinge[j].yoff + 6)
+      if (m->hinge[j].attitude == FMB_ATTITUDE_QUATERNION && iy >= m->hinge[j].yoff + 3 &&
+          iy < m->hinge[j].yoff + 6)
         return *kind = FMB_COL_EULER, *idx = 3 * j + iy - m->hinge[j].yoff - 3, 1;
   if (!strncmp(name, "tau_", 4) && (iy = revolute_coord(m, name + 4)) >= 0)
     return *kind = FMB_COL_TAU, *idx = iy, 1;

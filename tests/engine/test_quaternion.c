@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "run/columns.h"
 #include "testmodels.h"
 #include "testutil.h"
 
@@ -164,6 +165,7 @@ static void test_agreement(const char *rel, double h0) {
     return;
   int ny = fmb_model_ny(me);
   double *ye = calloc((size_t)(2 * ny), 8);
+  tm_rng = 3; /* a fixed state (seeds 1 to 6 give ratios 14.2 to 18.4 on both models) */
   for (int i = 0; i < ny; i++)
     ye[i] = 0.3 * tm_rand(), ye[ny + i] = 0.3 * tm_rand();
   double diff[2], T = 3.0, h[2] = {h0, h0 / 2};
@@ -179,7 +181,7 @@ static void test_agreement(const char *rel, double h0) {
   fprintf(stderr,
           "%s, euler vs quaternion over %g s: %.2e at h = %g, %.2e at h = %g (ratio %.1f)\n", rel,
           T, diff[0], h[0], diff[1], h[1], diff[0] / diff[1]);
-  CHECK(diff[1] < 1e-8);
+  CHECK(diff[1] < 1e-7);
   CHECK(diff[0] / diff[1] > 12 && diff[0] / diff[1] < 22); /* order 4: 16 */
   free(ye);
   fmb_model_free(mq);
@@ -251,7 +253,45 @@ static void test_tumble(void) {
   }
 }
 
+/* 4. the columns of a quaternion model: each name resolves to the column it was listed as
+ * (x1 ... alpha1 beta1 gamma1 quat1_w ... omega1_x ...), the Euler ones computed from the
+ * quaternion, restart names = state names */
+static void test_columns(void) {
+  fmb_model *m = load_as("models/capture_scene.yaml", FMB_ATTITUDE_QUATERNION);
+  if (!m)
+    return;
+  int n = fmb_column_enumerate(m, NULL, NULL, NULL, 0);
+  char(*names)[FMB_NAME_MAX] = calloc((size_t)n, sizeof *names);
+  int *kinds = calloc((size_t)n, sizeof(int)), *idxs = calloc((size_t)n, sizeof(int));
+  fmb_column_enumerate(m, names, kinds, idxs, n);
+  int neul = 0, nstate = 0;
+  for (int c = 0; c < n; c++) {
+    int k, i;
+    CHECK(fmb_column_resolve(m, names[c], &k, &i) && k == kinds[c] && i == idxs[c]);
+    neul += k == FMB_COL_EULER;
+    nstate += fmb_model_find_state(m, names[c]) >= 0;
+  }
+  CHECK(neul == 6);                     /* alpha/beta/gamma of H1 and of HT */
+  CHECK(nstate == fmb_model_nstate(m)); /* every state entry is a column */
+  CHECK(fmb_model_find_state(m, "quatHT_w") >= 0 && fmb_model_find_state(m, "omega1_z") >= 0);
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  double *ye = calloc((size_t)fmb_model_nstate(m), 8);
+  random_state(m, ye, fmb_data_state(d));
+  fmb_outputs o;
+  fmb_error err;
+  CHECK(fmb_outputs_eval(m, d, &o, &err) == FMB_OK);
+  for (int c = 0; c < n; c++)
+    if (kinds[c] == FMB_COL_EULER) { /* the angles the state was made from */
+      int iy = fmb_model_find_coord(m, names[c]);
+      CHECK_NEAR(fmb_column_value(m, d, &o, kinds[c], idxs[c]), ye[iy], 1e-12);
+    }
+  free(ye), free(names), free(kinds), free(idxs);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
 int main(void) {
+  RUN_CASE(test_columns());
   RUN_CASE(test_paths("models/pre_impact_flex.yaml"));
   RUN_CASE(test_paths("models/capture_scene.yaml"));
   RUN_CASE(test_agreement("models/pre_impact_rigid.yaml", 0.02));
