@@ -53,10 +53,7 @@ static void random_state(const fmb_model *m, double *ye, double *state) {
 }
 
 /* 1. paths on a quaternion model, and the same physics as the Euler model */
-static void test_paths(const char *rel) {
-  fmb_model *mq = load_as(rel, FMB_ATTITUDE_QUATERNION), *me = load_as(rel, FMB_ATTITUDE_EULER);
-  if (!mq || !me)
-    return;
+static void check_paths(fmb_model *mq, fmb_model *me, const char *rel) {
   int ny = fmb_model_ny(mq), nq = fmb_model_nq(mq), nfree = 0;
   for (int j = 0; j < fmb_model_nhinge(mq); j++)
     nfree += fmb_model_hinge_type(mq, j) == FMB_HINGE_FREE;
@@ -135,6 +132,57 @@ static void test_paths(const char *rel) {
   free(ye), free(sq), free(ref), free(x), free(dse), free(tau);
   fmb_model_free(mq);
   fmb_model_free(me);
+}
+
+static void test_paths(const char *rel) {
+  fmb_model *mq = load_as(rel, FMB_ATTITUDE_QUATERNION), *me = load_as(rel, FMB_ATTITUDE_EULER);
+  if (mq && me)
+    check_paths(mq, me, rel);
+}
+
+/* a flexible body on a quaternion free hinge (its modes follow the quaternion's 7 positions)
+ * carrying a rigid link */
+static void test_flexible_free(void) {
+  fmb_modal *md = fmb_modal_alloc(20, 3);
+  for (int k = 0; k < 20; k++) {
+    md->node_mass[k] = 0.5 + 0.3 * tm_rand();
+    for (int c = 0; c < 3; c++)
+      md->node_pos[3 * k + c] = tm_rand();
+    for (int c = 0; c < 9; c++)
+      md->phi[(size_t)k * 9 + c] = 0.2 * tm_rand();
+  }
+  for (int i = 0; i < 3; i++)
+    md->freq_hz[i] = 1 + i, md->zeta[i] = 0.01;
+  fmb_body_spec b[2];
+  fmb_hinge_spec h[2];
+  memset(b, 0, sizeof b);
+  memset(h, 0, sizeof h);
+  strcpy(b[0].name, "B1"), strcpy(b[1].name, "B2");
+  b[0].modal = md;
+  b[1].mass = 4, b[1].inertia[0] = 1, b[1].inertia[4] = 1.5, b[1].inertia[8] = 2;
+  b[1].com[1] = 0.3;
+  strcpy(h[0].name, "H1"), strcpy(h[0].parent, "B0"), strcpy(h[0].child, "B1");
+  strcpy(h[1].name, "H2"), strcpy(h[1].parent, "B0"), strcpy(h[1].child, "B2");
+  h[0].type = FMB_HINGE_FREE;
+  h[1].type = FMB_HINGE_FREE;
+  for (int j = 0; j < 2; j++) {
+    h[j].D0[0] = h[j].D0[4] = h[j].D0[8] = 1;
+    for (int k = 0; k < 6; k++)
+      snprintf(h[j].coord[k], sizeof h[j].coord[k], "c%d_%d", j + 1, k);
+  }
+  fmb_model_spec sp;
+  memset(&sp, 0, sizeof sp);
+  strcpy(sp.file, "synthetic");
+  sp.n_bodies = sp.n_hinges = 2, sp.bodies = b, sp.hinges = h;
+  fmb_error err;
+  fmb_model *me = fmb_model_compile(&sp, &err);
+  h[0].attitude = h[1].attitude = FMB_ATTITUDE_QUATERNION;
+  fmb_model *mq = fmb_model_compile(&sp, &err);
+  CHECK(me && mq && fmb_model_nq(mq) == fmb_model_ny(mq) + 2);
+  CHECK(mq && fmb_model_hinge_qoff(mq, 1) == 10 && fmb_model_hinge_yoff(mq, 1) == 9);
+  if (me && mq)
+    check_paths(mq, me, "synthetic (a flexible body on a quaternion hinge)");
+  fmb_modal_free(md);
 }
 
 /* the base pose and energy after T s with RK4 at step h from the paper-form state ye */
@@ -294,6 +342,7 @@ int main(void) {
   RUN_CASE(test_columns());
   RUN_CASE(test_paths("models/pre_impact_flex.yaml"));
   RUN_CASE(test_paths("models/capture_scene.yaml"));
+  RUN_CASE(test_flexible_free());
   RUN_CASE(test_agreement("models/pre_impact_rigid.yaml", 0.02));
   /* the wings' modes need smaller steps to reach the asymptotic regime */
   RUN_CASE(test_agreement("models/pre_impact_flex.yaml", 0.005));
