@@ -1,8 +1,10 @@
 /* The fastest rate of the linearized motion, inputs included (joint controllers, contact):
- * the eigenvalues lambda of the Jacobian of x' = f(t, x), x = [y; ẏ],
- *     J = [ 0  I ]      A = d ÿ / d y,  B = d ÿ / d ẏ
- *         [ A  B ],
- * by one-sided differences of the forward dynamics (2 ny evaluations). An explicit
+ * the eigenvalues lambda of the Jacobian of x' = f(t, x), x = [y; ẏ] (positions, nq of them
+ * with a quaternion per quaternion hinge, and ny rates),
+ *     J = [ d y'/d y   d y'/d ẏ ]     (y' = ẏ, or ½ (0, omega) ⊗ q for a quaternion)
+ *         [ d ÿ /d y   d ÿ /d ẏ ],
+ * by one-sided differences of the forward dynamics (nq + ny evaluations). A quaternion's
+ * direction off the unit sphere adds an eigenvalue near 0, which changes nothing. An explicit
  * Runge-Kutta step is stable for |lambda| dt below about 2.8 on the imaginary axis and 2.78
  * on the negative real axis: a stiff controller or a fast rotation shows here before the
  * run, where the modal guard (stability_guard.c) sees only the elastic vibration. */
@@ -38,27 +40,24 @@ static double spectral_radius(int n, double *J, double *wr, double *wi) {
   return rho;
 }
 
-/* Columns ny..2ny-1 of J's lower half (d ÿ / d x_i), by one-sided differences. */
-static fmb_status jacobian(const fmb_model *m, fmb_data *d, double t, double *J, double *x,
+/* J column by column (column-major), by one-sided differences of f. */
+static fmb_status jacobian(const fmb_model *m, fmb_data *d, double t, int n, double *J, double *x,
                            double *f0, double *f1, fmb_error *err) {
-  int ny = m->ny, n = 2 * ny;
   fmb_status st = fmb_forward(m, d, t, x, f0, err);
   for (int i = 0; i < n && st == FMB_OK; i++) {
     double xi = x[i], h = 1e-7 * fmax(1.0, fabs(xi));
     x[i] = xi + h;
     st = fmb_forward(m, d, t, x, f1, err);
     x[i] = xi;
-    for (int r = 0; r < ny && st == FMB_OK; r++)
-      J[(size_t)i * n + ny + r] = (f1[ny + r] - f0[ny + r]) / h; /* column-major */
+    for (int r = 0; r < n && st == FMB_OK; r++)
+      J[(size_t)i * n + r] = (f1[r] - f0[r]) / h;
   }
-  for (int i = 0; i < ny; i++)
-    J[(size_t)(ny + i) * n + i] = 1.0; /* d ẏ / d ẏ = I */
   return st;
 }
 
 fmb_status fmb_linear_rate_max(const fmb_model *m, fmb_data *d, double t, const double *state,
                                double *rate, fmb_error *err) {
-  int ny = m->ny, n = 2 * ny, ns = m->nstate;
+  int n = fmb_model_nq(m) + m->ny, ns = m->nstate;
   *rate = 0;
   size_t nn = (size_t)n * (size_t)n;
   double *J = calloc(nn + 2 * (size_t)n + 3 * (size_t)ns, sizeof(double));
@@ -66,7 +65,7 @@ fmb_status fmb_linear_rate_max(const fmb_model *m, fmb_data *d, double t, const 
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   double *wr = J + nn, *wi = wr + n, *x = wi + n, *f0 = x + ns, *f1 = f0 + ns;
   memcpy(x, state, sizeof(double) * (size_t)ns);
-  fmb_status st = jacobian(m, d, t, J, x, f0, f1, err);
+  fmb_status st = jacobian(m, d, t, n, J, x, f0, f1, err);
   if (st == FMB_OK)
     *rate = fmax(spectral_radius(n, J, wr, wi), 0.0);
   free(J);
