@@ -27,6 +27,9 @@ typedef struct fmb_cli_run_args {
 } fmb_cli_run_args;
 /* 0 when parsed (a->help: print the usage), else the exit code (a message was printed). */
 int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a);
+/* A capture scenario (format: flexmb-capture) run with a's options, its report printed: what
+ * flexmb capture does, and flexmb run given a capture scenario. Returns the exit code. */
+int fmb_cli_capture_scenario(const fmb_cli_run_args *a);
 
 /* The shipped models' directory (cli/models_dir.c: $FLEXMB_MODELS, then bin/../share/flexmb/
  * models beside the executable, then the source tree, then ./models), or NULL if none holds
@@ -39,7 +42,73 @@ int fmb_cli_models_candidates(char dirs[][FMB_PATH_MAX], const char *why[], int 
 void fmb_cli_signals_install(fmb_run_options *ro);
 void fmb_cli_signals_restore(void);
 
-/* Print "flexmb: <formatted error>" to stderr and return the exit code for err. */
+/* Print "flexmb: <formatted error>" to stderr and return the exit code for err: its status
+ * (2 bad input, 3 numerical failure, 4 I/O error, 5 out of memory; an interruption 130 or
+ * 143), except that bad input caused by a file that cannot be read (missing, a directory, no
+ * permission: the file the error names, or one it names with errno's text) is an I/O error,
+ * exit 4, with errno's text. The one place where an error becomes an exit code. */
 int fmb_cli_report(const fmb_error *err);
+
+/* ---------------------------------------------------------------------------------------
+ * Options (cli/args.c): every command reads its command line with these
+ * ------------------------------------------------------------------------------------- */
+
+enum { FMB_CLI_FLAG = 0 }; /* an option without a value; any other kind takes one */
+
+/* One option of a command's table: its name ("--dt"), an alias ("-o") or NULL, its kind
+ * (FMB_CLI_FLAG, or a kind of the command's own that takes a value). */
+typedef struct fmb_cli_opt {
+  const char *name, *alias;
+  int kind;
+} fmb_cli_opt;
+
+/* The argument argv[*i] read against the table defs[0..n-1]: an option (*opt its index, *val
+ * its value, from "--name=value" or the next argument, which *i then passes; NULL for a
+ * flag) or an operand (*opt = -1, *val the argument; "-" alone is one). Returns 0, or 2
+ * after a message: an unknown option with the closest known one ("did you mean"), a flag
+ * given a value, an option without its value. */
+int fmb_cli_next_arg(const char *cmd, const fmb_cli_opt *defs, int n, int argc, char **argv, int *i,
+                     int *opt, const char **val);
+/* "flexmb CMD: OPT needs WHAT, got 'VAL'" on stderr; returns 2. */
+int fmb_cli_bad_value(const char *cmd, const char *opt, const char *what, const char *val);
+/* A whole number from lo to hi with nothing after it (strtol, no overflow): 1 and *v, else 0. */
+int fmb_cli_parse_long(const char *s, long lo, long hi, long *v);
+int fmb_cli_parse_int(const char *s, int lo, int hi, int *v);
+/* A finite number with nothing after it (strtod): 1 and *v, else 0. */
+int fmb_cli_parse_double(const char *s, double *v);
+/* "flexmb CMD: out of memory (WHAT)" on stderr; returns 5. */
+int fmb_cli_nomem(const char *cmd, const char *what);
+
+/* ---------------------------------------------------------------------------------------
+ * What a file is (cli/file_kind.c): its `format:` decides the command that takes it
+ * ------------------------------------------------------------------------------------- */
+
+typedef enum fmb_cli_file_kind {
+  FMB_CLI_FILE_UNKNOWN = 0, /* unreadable, or no top-level format: line found */
+  FMB_CLI_FILE_MODEL,       /* format: flexmb-model */
+  FMB_CLI_FILE_SCENARIO,    /* format: flexmb-scenario (plain runs and missions) */
+  FMB_CLI_FILE_CAPTURE,     /* format: flexmb-capture */
+  FMB_CLI_FILE_MODAL,       /* format: flexmb-modal */
+  FMB_CLI_FILE_OTHER        /* another format: value */
+} fmb_cli_file_kind;
+
+typedef struct fmb_cli_file_info {
+  fmb_cli_file_kind kind;
+  char format[64];          /* the format: value as written */
+  int format_line;          /* its line */
+  char model[FMB_PATH_MAX]; /* a scenario's model: as written, "" if none found */
+  int model_line;
+} fmb_cli_file_info;
+
+/* The top-level format: (and model:) lines of a YAML file, read as text before any loader sees
+ * it: a hint for the command, the loader still judges the whole file (an unknown kind is left
+ * to it). */
+void fmb_cli_file_peek(const char *path, fmb_cli_file_info *info);
+/* 0 when the file at path (peeked into info) is of kind want or of no known kind, else the exit
+ * code 2 after a located message saying what it is, what flexmb cmd takes (takes, or NULL:
+ * a file of kind want) and what takes it (for a scenario given where a model is wanted, its
+ * model). */
+int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_cli_file_info *info,
+                        fmb_cli_file_kind want, const char *takes);
 
 #endif

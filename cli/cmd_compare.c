@@ -1,5 +1,6 @@
 /* flexmb compare A.csv B.csv: maximum absolute and relative errors per column (eq. 114-117),
  * B being the reference; exit 1 when a tolerance is exceeded. */
+#define _POSIX_C_SOURCE 200809L /* strdup */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -45,43 +46,6 @@ static void compare_usage(FILE *fp) {
       "            1 a tolerance exceeded or a difference not finite (NaN/inf),\n"
       "            2 bad input (missing file, malformed CSV with file:line, no common\n"
       "              column, unknown column, time ranges that do not overlap)\n");
-}
-
-/* Parse "X" or "col=X,col2=Y,Z" into tols (percent selects which bound is set). */
-static int parse_tols(const char *arg, int percent, fmb_compare_tol *tols, int *n, int max) {
-  char buf[4096];
-  if (strlen(arg) >= sizeof buf)
-    return 0;
-  strcpy(buf, arg);
-  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-    char *eq = strchr(tok, '=');
-    const char *name = "";
-    char *num = tok;
-    if (eq) {
-      *eq = '\0';
-      name = tok;
-      num = eq + 1;
-      if (!*name || strlen(name) >= FMB_NAME_MAX)
-        return 0;
-    }
-    char *end;
-    double v = strtod(num, &end);
-    if (end == num || *end || !(v >= 0) || !isfinite(v))
-      return 0;
-    int k = 0;
-    while (k < *n && strcmp(tols[k].column, name))
-      k++;
-    if (k == *n) {
-      if (*n == max)
-        return 0;
-      memset(&tols[k], 0, sizeof tols[k]);
-      snprintf(tols[k].column, FMB_NAME_MAX, "%s", name);
-      tols[k].abs = tols[k].percent = -1;
-      (*n)++;
-    }
-    *(percent ? &tols[k].percent : &tols[k].abs) = v;
-  }
-  return 1;
 }
 
 static void json_num(double v) {
@@ -185,135 +149,182 @@ static void print_table(const char *pa, const char *pb, const fmb_compare_result
            r->n_columns);
 }
 
-enum { MAXT = 512, MAXC = 1024 };
-
-/* What the command line asks for */
+/* What the command line asks for (its lists as long as given) */
 typedef struct {
   const char *pa, *pb;
   int json, quiet;
   fmb_compare_options opt;
-  fmb_compare_tol tols[MAXT];
+  fmb_compare_tol *tols; /* [ntols] */
   int ntols;
-  char colbuf[16384];
-  const char *cols[MAXC];
-  int ncols; /* -1: every common column */
+  char *colbuf;      /* --columns, split in place */
+  const char **cols; /* [ncols] into colbuf */
+  int ncols;         /* -1: every common column */
 } compare_args;
 
-/* --columns LIST: the names, split in place in colbuf; returns 0 or the exit code */
-static int parse_columns(compare_args *ca, const char *val) {
-  if (strlen(val) >= sizeof ca->colbuf) {
-    fprintf(stderr, "flexmb compare: --columns list too long\n");
-    return 2;
+static void compare_args_free(compare_args *ca) {
+  free(ca->tols);
+  free(ca->colbuf);
+  free((void *)ca->cols);
+}
+
+/* The tolerance of column name ("" for the default), added if new (abs and percent unset) */
+static fmb_compare_tol *tol_of(compare_args *ca, const char *name) {
+  for (int k = 0; k < ca->ntols; k++)
+    if (!strcmp(ca->tols[k].column, name))
+      return &ca->tols[k];
+  fmb_compare_tol *nt = realloc(ca->tols, sizeof *nt * (size_t)(ca->ntols + 1));
+  if (!nt)
+    return NULL;
+  ca->tols = nt;
+  fmb_compare_tol *t = &ca->tols[ca->ntols++];
+  memset(t, 0, sizeof *t);
+  snprintf(t->column, FMB_NAME_MAX, "%s", name);
+  t->abs = t->percent = -1;
+  return t;
+}
+
+/* --tol or --tol-percent (opt) with "X" or "col=X,col2=Y,Z" into ca's tolerances. Returns 0 or
+ * the exit code. */
+static int parse_tols(compare_args *ca, const char *opt, const char *arg) {
+  static const char what[] = "a number >= 0 or a list col=X,... of them";
+  int percent = !strcmp(opt, "--tol-percent"), rc = 0;
+  char *buf = strdup(arg);
+  if (!buf)
+    return fmb_cli_nomem("compare", opt);
+  for (char *tok = strtok(buf, ","); tok && !rc; tok = strtok(NULL, ",")) {
+    char *eq = strchr(tok, '='), *num = eq ? eq + 1 : tok;
+    const char *name = "";
+    if (eq) {
+      *eq = '\0', name = tok;
+      if (!*name || strlen(name) >= FMB_NAME_MAX) {
+        rc = fmb_cli_bad_value("compare", opt, what, arg);
+        break;
+      }
+    }
+    double v;
+    fmb_compare_tol *t;
+    if (!fmb_cli_parse_double(num, &v) || !(v >= 0))
+      rc = fmb_cli_bad_value("compare", opt, what, arg);
+    else if (!(t = tol_of(ca, name)))
+      rc = fmb_cli_nomem("compare", opt);
+    else
+      *(percent ? &t->percent : &t->abs) = v;
   }
-  strcpy(ca->colbuf, val);
+  free(buf);
+  return rc;
+}
+
+/* --columns LIST: the names, split in place in a copy; returns 0 or the exit code */
+static int parse_columns(compare_args *ca, const char *val) {
+  free(ca->colbuf);
+  free((void *)ca->cols);
+  size_t n = 1;
+  for (const char *c = val; *c; c++)
+    n += *c == ',';
+  ca->colbuf = strdup(val);
+  ca->cols = malloc(sizeof *ca->cols * n);
+  if (!ca->colbuf || !ca->cols)
+    return fmb_cli_nomem("compare", "--columns");
   ca->ncols = 0;
   for (char *tok = strtok(ca->colbuf, ","); tok; tok = strtok(NULL, ","))
-    if (ca->ncols < MAXC)
-      ca->cols[ca->ncols++] = tok;
-  if (ca->ncols == 0) {
-    fprintf(stderr, "flexmb compare: --columns needs at least one column name\n");
-    return 2;
-  }
+    ca->cols[ca->ncols++] = tok;
+  if (ca->ncols == 0)
+    return fmb_cli_bad_value("compare", "--columns", "at least one column name", val);
   return 0;
 }
 
-/* Option a with its value val (NULL if none); *used = 1 if val was taken. Returns -1 to go on,
- * else the exit code. */
-static int parse_option(compare_args *ca, const char *a, const char *val, int *used) {
-  *used = 0;
-  if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+enum { O_HELP = FMB_CLI_FLAG, O_JSON = 100, O_QUIET, O_TOL, O_COLUMNS, O_INTERP };
+static const fmb_cli_opt compare_opts[] = {
+    {"--help", "-h", FMB_CLI_FLAG}, {"--json", NULL, FMB_CLI_FLAG}, {"--quiet", "-q", FMB_CLI_FLAG},
+    {"--tol", NULL, O_TOL},         {"--tol-percent", NULL, O_TOL}, {"--columns", NULL, O_COLUMNS},
+    {"--interp", NULL, O_INTERP},
+};
+#define N_COMPARE_OPTS (int)(sizeof compare_opts / sizeof compare_opts[0])
+
+/* Option k with its value val (NULL for a flag). Returns -1 to go on, else the exit code. */
+static int take_option(compare_args *ca, int k, const char *val) {
+  const fmb_cli_opt *o = &compare_opts[k];
+  int rc = 0;
+  if (!strcmp(o->name, "--help")) {
     compare_usage(stdout);
     return 0;
   }
-  if (!strcmp(a, "--json")) {
+  if (!strcmp(o->name, "--json"))
     ca->json = 1;
-    return -1;
-  }
-  if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+  else if (!strcmp(o->name, "--quiet"))
     ca->quiet = 1;
-    return -1;
-  }
-  int tol = !strcmp(a, "--tol") || !strcmp(a, "--tol-percent");
-  if (!tol && strcmp(a, "--columns") && strcmp(a, "--interp")) {
-    fprintf(stderr, "flexmb compare: unknown option '%s' (see flexmb compare --help)\n", a);
-    return 2;
-  }
-  if (!val) {
-    fprintf(stderr, "flexmb compare: option '%s' needs a value\n", a);
-    return 2;
-  }
-  *used = 1;
-  if (tol) {
-    if (!parse_tols(val, a[5] == '-', ca->tols, &ca->ntols, MAXT)) {
-      fprintf(stderr, "flexmb compare: %s needs a number >= 0 or a list col=X,... (got '%s')\n", a,
-              val);
-      return 2;
-    }
-  } else if (!strcmp(a, "--columns")) {
-    int rc = parse_columns(ca, val);
-    if (rc)
-      return rc;
-  } else if (!strcmp(val, "cubic")) {
+  else if (o->kind == O_TOL)
+    rc = parse_tols(ca, o->name, val);
+  else if (o->kind == O_COLUMNS)
+    rc = parse_columns(ca, val);
+  else if (!strcmp(val, "cubic"))
     ca->opt.interp = FMB_INTERP_CUBIC;
-  } else if (!strcmp(val, "linear")) {
+  else if (!strcmp(val, "linear"))
     ca->opt.interp = FMB_INTERP_LINEAR;
-  } else {
-    fprintf(stderr, "flexmb compare: --interp must be cubic or linear\n");
-    return 2;
-  }
-  return -1;
+  else
+    rc = fmb_cli_bad_value("compare", o->name, "cubic or linear", val);
+  return rc ? rc : -1;
 }
 
 /* The command line into ca: options and the two files. Returns -1 to go on, else the exit
  * code. */
 static int parse_compare_args(int argc, char **argv, compare_args *ca) {
   for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (a[0] == '-' && a[1]) {
-      int used, rc = parse_option(ca, a, i + 1 < argc ? argv[i + 1] : NULL, &used);
-      if (rc >= 0)
+    int k;
+    const char *v;
+    int rc = fmb_cli_next_arg("compare", compare_opts, N_COMPARE_OPTS, argc, argv, &i, &k, &v);
+    if (rc)
+      return rc;
+    if (k >= 0) {
+      if ((rc = take_option(ca, k, v)) >= 0)
         return rc;
-      i += used;
     } else if (!ca->pa) {
-      ca->pa = a;
+      ca->pa = v;
     } else if (!ca->pb) {
-      ca->pb = a;
+      ca->pb = v;
     } else {
-      fprintf(stderr, "flexmb compare: unexpected argument '%s'\n", a);
+      fprintf(stderr, "flexmb compare: unexpected argument '%s' (two files: A.csv B.csv)\n", v);
       return 2;
     }
   }
   if (!ca->pa || !ca->pb) {
-    compare_usage(stderr);
+    fprintf(stderr, "flexmb compare: %s (flexmb compare A.csv B.csv [options]; see --help)\n",
+            ca->pa ? "no reference file B.csv given" : "no files given");
     return 2;
   }
   return -1;
 }
 
-/* flexmb compare A B: parse, compare the files, print; exit 1 when a tolerance is exceeded */
+/* The files compared as ca asks, the result printed; exit 1 when a tolerance is exceeded */
+static int compare_files(compare_args *ca) {
+  if (ca->ncols > 0) {
+    ca->opt.columns = ca->cols;
+    ca->opt.n_columns = ca->ncols;
+  }
+  ca->opt.tols = ca->tols;
+  ca->opt.n_tols = ca->ntols;
+  fmb_error err;
+  fmb_compare_result res;
+  if (fmb_compare_files(ca->pa, ca->pb, &ca->opt, &res, &err) != FMB_OK)
+    return fmb_cli_report(&err);
+  if (ca->json)
+    print_json(ca->pa, ca->pb, &res);
+  else
+    print_table(ca->pa, ca->pb, &res, ca->quiet);
+  int code = res.n_exceeded ? 1 : 0;
+  fmb_compare_result_free(&res);
+  return code;
+}
+
+/* flexmb compare A B: parse, then compare_files */
 int fmb_cli_compare(int argc, char **argv) {
-  static compare_args ca; /* large: kept off the stack */
+  compare_args ca;
   memset(&ca, 0, sizeof ca);
   fmb_compare_options_default(&ca.opt);
   ca.ncols = -1;
   int rc = parse_compare_args(argc, argv, &ca);
-  if (rc >= 0)
-    return rc;
-  if (ca.ncols > 0) {
-    ca.opt.columns = ca.cols;
-    ca.opt.n_columns = ca.ncols;
-  }
-  ca.opt.tols = ca.tols;
-  ca.opt.n_tols = ca.ntols;
-  fmb_error err;
-  fmb_compare_result res;
-  if (fmb_compare_files(ca.pa, ca.pb, &ca.opt, &res, &err) != FMB_OK)
-    return fmb_cli_report(&err);
-  if (ca.json)
-    print_json(ca.pa, ca.pb, &res);
-  else
-    print_table(ca.pa, ca.pb, &res, ca.quiet);
-  int code = res.n_exceeded ? 1 : 0;
-  fmb_compare_result_free(&res);
-  return code;
+  if (rc < 0)
+    rc = compare_files(&ca);
+  compare_args_free(&ca);
+  return rc;
 }

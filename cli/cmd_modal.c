@@ -1,6 +1,7 @@
 /* flexmb modal: FE modal analysis of a rectangular plate (solar wing) and the modal data file
  * for the engine (docs/fe_modal.md, docs/modal_format.md). */
 #ifdef FLEXMB_HAVE_FE
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -97,28 +98,28 @@ static const wing_ref *match_wing(const fmb_fe_plate *p) {
 }
 
 static int bad_arg(const char *opt, const char *val, const char *expected) {
-  fprintf(stderr, "flexmb modal: %s: expected %s, got '%s' (see --help)\n", opt, expected,
-          val ? val : "");
-  return 2;
+  return fmb_cli_bad_value("modal", opt, expected, val);
 }
 
 static int parse_double(const char *s, double *v) {
-  char *end;
-  if (!s || !*s)
-    return 0;
-  *v = strtod(s, &end);
-  return *end == '\0' && isfinite(*v);
+  return fmb_cli_parse_double(s, v);
 }
 
-static int parse_int(const char *s, int *v) {
-  char *end;
-  if (!s || !*s)
+/* The counts of the mesh and the solver: whole numbers up to a million (the mesh and the
+ * eigen-solver's blocks grow with them long before) */
+#define FMB_MODAL_MAX_COUNT 1000000
+static int parse_count(const char *s, int *v) {
+  return fmb_cli_parse_int(s, 1, FMB_MODAL_MAX_COUNT, v);
+}
+
+/* NXxNZ: two whole numbers from 1 to FMB_MODAL_MAX_COUNT */
+static int parse_mesh(const char *s, int *nx, int *nz) {
+  const char *x = strchr(s, 'x');
+  char a[32];
+  if (!x || (size_t)(x - s) >= sizeof a)
     return 0;
-  long l = strtol(s, &end, 10);
-  if (*end != '\0' || l < -1000000000L || l > 1000000000L)
-    return 0;
-  *v = (int)l;
-  return 1;
+  snprintf(a, sizeof a, "%.*s", (int)(x - s), s);
+  return parse_count(a, nx) && parse_count(x + 1, nz);
 }
 
 /* Comma-separated list of up to max finite numbers; returns the count or -1. */
@@ -185,7 +186,7 @@ static int write_summary(const char *path, const char *generator, const fmb_fe_p
                          const fmb_fe_modes *r, double seconds, const wing_ref *ref) {
   FILE *fp = fopen(path, "w");
   if (!fp) {
-    fprintf(stderr, "flexmb modal: %s: cannot open for writing\n", path);
+    fprintf(stderr, "flexmb modal: %s: cannot open for writing: %s\n", path, strerror(errno));
     return 4;
   }
   double total = 0.0;
@@ -225,9 +226,9 @@ static int write_summary(const char *path, const char *generator, const fmb_fe_p
     fprintf(fp, "  }\n");
   }
   fprintf(fp, "}\n");
-  int bad = ferror(fp);
+  int bad = ferror(fp), e = errno;
   if (fclose(fp) != 0 || bad) {
-    fprintf(stderr, "flexmb modal: %s: write error\n", path);
+    fprintf(stderr, "flexmb modal: %s: write error: %s\n", path, strerror(bad ? e : errno));
     return 4;
   }
   return 0;
@@ -352,29 +353,46 @@ static double *number_option(modal_args *ma, const char *name, int *req) {
   return NULL;
 }
 
-/* Option name with its value v (a, the argument as given, for the message). Returns -1 to go
- * on, else the exit code. */
-static int parse_modal_option(modal_args *ma, const char *name, const char *a, const char *v) {
+enum { M_VALUE = 100 }; /* every option but the flags takes a value */
+static const fmb_cli_opt modal_opts[] = {
+    {"--help", "-h", FMB_CLI_FLAG},   {"--quiet", NULL, FMB_CLI_FLAG},
+    {"--table3", NULL, FMB_CLI_FLAG}, {"--length", NULL, M_VALUE},
+    {"--width", NULL, M_VALUE},       {"--thickness", NULL, M_VALUE},
+    {"--density", NULL, M_VALUE},     {"--youngs", NULL, M_VALUE},
+    {"--poisson", NULL, M_VALUE},     {"--shear-factor", NULL, M_VALUE},
+    {"--tol", NULL, M_VALUE},         {"--modes", NULL, M_VALUE},
+    {"--block", NULL, M_VALUE},       {"--nx", NULL, M_VALUE},
+    {"--mesh", NULL, M_VALUE},        {"--bc", NULL, M_VALUE},
+    {"--hinge", NULL, M_VALUE},       {"--attach", NULL, M_VALUE},
+    {"--mirror", NULL, M_VALUE},      {"--damping", NULL, M_VALUE},
+    {"--output", "-o", M_VALUE},      {"--summary-json", NULL, M_VALUE},
+    {"--compare", NULL, M_VALUE},
+};
+#define N_MODAL_OPTS (int)(sizeof modal_opts / sizeof modal_opts[0])
+
+/* Option name (of the table) with its value v. Returns -1 to go on, else the exit code. */
+static int parse_modal_option(modal_args *ma, const char *name, const char *v) {
   int req = -1;
   double *dst = number_option(ma, name, &req);
+  char what[64];
+  snprintf(what, sizeof what, "a whole number from 1 to %d", FMB_MODAL_MAX_COUNT);
   if (dst) {
     if (!parse_double(v, dst))
       return bad_arg(name, v, "a finite number");
     if (req >= 0)
       ma->have[req] = 1;
   } else if (!strcmp(name, "--modes")) {
-    if (!parse_int(v, &ma->o.n_modes) || ma->o.n_modes < 1)
-      return bad_arg(name, v, "an integer >= 1");
+    if (!parse_count(v, &ma->o.n_modes))
+      return bad_arg(name, v, what);
   } else if (!strcmp(name, "--block")) {
-    if (!parse_int(v, &ma->o.block_size) || ma->o.block_size < 1)
-      return bad_arg(name, v, "an integer >= 1");
+    if (!parse_count(v, &ma->o.block_size))
+      return bad_arg(name, v, what);
   } else if (!strcmp(name, "--nx")) {
-    if (!parse_int(v, &ma->nx_opt) || ma->nx_opt < 1)
-      return bad_arg(name, v, "an integer >= 1");
+    if (!parse_count(v, &ma->nx_opt))
+      return bad_arg(name, v, what);
   } else if (!strcmp(name, "--mesh")) {
-    char tail;
-    if (sscanf(v, "%dx%d%c", &ma->p.nx, &ma->p.nz, &tail) != 2 || ma->p.nx < 1 || ma->p.nz < 1)
-      return bad_arg(name, v, "NXxNZ with positive integers, e.g. 16x64");
+    if (!parse_mesh(v, &ma->p.nx, &ma->p.nz))
+      return bad_arg(name, v, "NXxNZ with whole numbers from 1 to 1000000, e.g. 16x64");
     ma->have_mesh = 1;
   } else if (!strcmp(name, "--bc")) {
     if (!parse_bc(v, &ma->p))
@@ -395,17 +413,15 @@ static int parse_modal_option(modal_args *ma, const char *name, const char *a, c
       return bad_arg(name, v, "z or none");
   } else if (!strcmp(name, "--damping")) {
     ma->damping = v;
-  } else if (!strcmp(name, "-o") || !strcmp(name, "--output")) {
+  } else if (!strcmp(name, "--output")) {
     ma->out = v;
   } else if (!strcmp(name, "--summary-json")) {
     ma->summary = v;
-  } else if (!strcmp(name, "--compare")) {
-    if (strcmp(v, "robot") && strcmp(v, "target") && strcmp(v, "none") && strcmp(v, "auto"))
-      return bad_arg(name, v, "robot, target, none or auto");
-    ma->compare = v;
+  } else if (strcmp(v, "robot") && strcmp(v, "target") && strcmp(v, "none") &&
+             strcmp(v, "auto")) { /* --compare */
+    return bad_arg(name, v, "robot, target, none or auto");
   } else {
-    fprintf(stderr, "flexmb modal: unknown option '%s' (see --help)\n", a);
-    return 2;
+    ma->compare = v;
   }
   return -1;
 }
@@ -414,35 +430,28 @@ static int parse_modal_option(modal_args *ma, const char *name, const char *a, c
  * code. */
 static int parse_modal_args(int argc, char **argv, modal_args *ma) {
   for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *v = NULL;
-    char name[64];
-    const char *eq = strchr(a, '=');
-    if (!strncmp(a, "--", 2) && eq && (size_t)(eq - a) < sizeof name) {
-      memcpy(name, a, (size_t)(eq - a));
-      name[eq - a] = '\0';
-      v = eq + 1;
-    } else {
-      snprintf(name, sizeof name, "%s", a);
+    int k;
+    const char *v;
+    int rc = fmb_cli_next_arg("modal", modal_opts, N_MODAL_OPTS, argc, argv, &i, &k, &v);
+    if (rc)
+      return rc;
+    if (k < 0) {
+      fprintf(stderr,
+              "flexmb modal: unexpected argument '%s' (every value follows its "
+              "option; see --help)\n",
+              v);
+      return 2;
     }
-    if (!strcmp(name, "-h") || !strcmp(name, "--help")) {
+    const char *name = modal_opts[k].name;
+    if (!strcmp(name, "--help")) {
       modal_usage(stdout);
       return 0;
     }
-    if (!strcmp(name, "--quiet")) {
+    if (!strcmp(name, "--quiet"))
       ma->quiet = 1;
-      continue;
-    }
-    if (!strcmp(name, "--table3")) {
+    else if (!strcmp(name, "--table3"))
       ma->table3 = 1;
-      continue;
-    }
-    if (!v) {
-      if (i + 1 >= argc)
-        return bad_arg(name, NULL, "a value");
-      v = argv[++i];
-    }
-    int rc = parse_modal_option(ma, name, a, v);
-    if (rc >= 0)
+    else if ((rc = parse_modal_option(ma, name, v)) >= 0)
       return rc;
   }
   return -1;
@@ -545,7 +554,7 @@ static int run_modal(int argc, char **argv, double *attach) {
     return rc;
   double *zeta = calloc((size_t)ma.o.n_modes, sizeof(double));
   if (!zeta)
-    return 5;
+    return fmb_cli_nomem("modal", "the damping ratios");
   rc = damping_ratios(&ma, zeta);
   if (rc < 0) {
     char generator[4096];
@@ -559,7 +568,7 @@ static int run_modal(int argc, char **argv, double *attach) {
 int fmb_cli_modal(int argc, char **argv) {
   double *attach = malloc(sizeof(double) * 3 * (size_t)(argc > 0 ? argc : 1));
   if (!attach)
-    return 5;
+    return fmb_cli_nomem("modal", "the attachment points");
   int rc = run_modal(argc, argv, attach);
   free(attach);
   return rc;

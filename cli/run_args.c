@@ -1,6 +1,6 @@
-/* The options every running command shares (flexmb run, flexmb capture): one table, parsed
- * the same way everywhere. "--opt value" and "--opt=value"; numbers must be whole numbers
- * (no trailing text); an unknown option names the closest known one. */
+/* The options every running command shares (flexmb run, flexmb capture): one table, read by
+ * the parser of every command (cli/args.c): "--opt value" and "--opt=value"; numbers must be
+ * whole numbers (no trailing text); an unknown option names the closest known one. */
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -9,10 +9,9 @@
 #include <string.h>
 
 #include "cli.h"
-#include "util/suggest.h"
 
 typedef enum {
-  OPT_FLAG,
+  OPT_FLAG = FMB_CLI_FLAG,
   OPT_PATH,
   OPT_TIME,
   OPT_COUNT,
@@ -24,10 +23,7 @@ typedef enum {
   OPT_DRIFT
 } opt_kind;
 
-typedef struct {
-  const char *name, *alias;
-  opt_kind kind;
-} opt_def;
+typedef fmb_cli_opt opt_def; /* kind: an opt_kind */
 
 static const opt_def defs[] = {
     {"--output", "-o", OPT_PATH},
@@ -49,33 +45,18 @@ static const opt_def defs[] = {
 };
 #define NDEFS (int)(sizeof defs / sizeof defs[0])
 
-static const char *def_name(int i, void *user) {
-  (void)user;
-  return i < NDEFS ? defs[i].name : NULL;
-}
-
 static int bad(const char *cmd, const char *opt, const char *what, const char *val) {
-  fprintf(stderr, "flexmb %s: %s needs %s, got '%s'\n", cmd, opt, what, val);
-  return 2;
+  return fmb_cli_bad_value(cmd, opt, what, val);
 }
 
 /* A finite number > 0 with nothing after it. */
 static int parse_positive(const char *s, double *v) {
-  char *end;
-  errno = 0;
-  *v = strtod(s, &end);
-  return end != s && *end == '\0' && errno == 0 && isfinite(*v) && *v > 0;
+  return fmb_cli_parse_double(s, v) && *v > 0;
 }
 
 /* A whole number from 1 to INT_MAX with nothing after it. */
 static int parse_count(const char *s, int *v) {
-  char *end;
-  errno = 0;
-  long k = strtol(s, &end, 10);
-  if (end == s || *end != '\0' || errno != 0 || k < 1 || k > INT_MAX)
-    return 0;
-  *v = (int)k;
-  return 1;
+  return fmb_cli_parse_int(s, 1, INT_MAX, v);
 }
 
 static int parse_solver(const char *s, fmb_solver_kind *k) {
@@ -177,58 +158,31 @@ static int take_value(const char *cmd, const opt_def *d, const char *v, fmb_cli_
   return 0;
 }
 
-static const opt_def *find_def(const char *arg, size_t len) {
-  for (int k = 0; k < NDEFS; k++)
-    if ((strlen(defs[k].name) == len && !strncmp(arg, defs[k].name, len)) ||
-        (defs[k].alias && strlen(defs[k].alias) == len && !strncmp(arg, defs[k].alias, len)))
-      return &defs[k];
-  return NULL;
-}
-
-static int unknown_option(const char *cmd, const char *arg, size_t len) {
-  char name[64];
-  snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), arg);
-  const char *near = fmb_suggest(name, def_name, NULL);
-  fprintf(stderr, "flexmb %s: unknown option '%s'%s%s%s (see flexmb %s --help)\n", cmd, name,
-          near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "", cmd);
-  return 2;
-}
-
-/* One option at argv[*i] (its value may be the next argument). */
-static int take_option(const char *cmd, int argc, char **argv, int *i, fmb_cli_run_args *a) {
-  const char *arg = argv[*i], *eq = strchr(arg, '=');
-  size_t len = eq && arg[1] == '-' ? (size_t)(eq - arg) : strlen(arg);
-  const opt_def *d = find_def(arg, len);
-  if (!d)
-    return unknown_option(cmd, arg, len);
-  if (d->kind == OPT_FLAG) {
-    if (eq && arg[1] == '-')
-      return bad(cmd, d->name, "no value", eq + 1);
-    if (!strcmp(d->name, "--help"))
-      a->help = 1;
-    else if (!strcmp(d->name, "--no-output"))
-      a->no_output = 1;
-    else
-      a->quiet = 1;
-    return 0;
-  }
-  const char *v = eq && arg[1] == '-' ? eq + 1 : (*i + 1 < argc ? argv[++*i] : NULL);
-  if (!v) {
-    fprintf(stderr, "flexmb %s: option '%s' needs a value\n", cmd, d->name);
-    return 2;
-  }
-  return take_value(cmd, d, v, a);
+/* A flag of the table: --help, --no-output or --quiet. */
+static void take_flag(const opt_def *d, fmb_cli_run_args *a) {
+  if (!strcmp(d->name, "--help"))
+    a->help = 1;
+  else if (!strcmp(d->name, "--no-output"))
+    a->no_output = 1;
+  else
+    a->quiet = 1;
 }
 
 int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a) {
   memset(a, 0, sizeof *a);
   fmb_run_options_default(&a->ro);
   for (int i = 1; i < argc; i++) {
-    int code = 0;
-    if (argv[i][0] == '-' && argv[i][1] != '\0')
-      code = take_option(cmd, argc, argv, &i, a);
+    int k;
+    const char *v;
+    int code = fmb_cli_next_arg(cmd, defs, NDEFS, argc, argv, &i, &k, &v);
+    if (code)
+      return code;
+    if (k >= 0 && defs[k].kind == OPT_FLAG)
+      take_flag(&defs[k], a);
+    else if (k >= 0)
+      code = take_value(cmd, &defs[k], v, a);
     else if (!a->scenario)
-      a->scenario = argv[i];
+      a->scenario = v;
     else {
       fprintf(stderr, "flexmb %s: unexpected argument '%s' (one scenario per run)\n", cmd, argv[i]);
       code = 2;

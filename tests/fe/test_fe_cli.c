@@ -1,6 +1,7 @@
 /* `flexmb modal` (cli/cmd_modal.c, compiled into this test): options, exit codes, the
  * modal data file and the JSON summary, bit-for-bit regeneration. */
 #define FLEXMB_HAVE_FE 1
+#include "../../cli/args.c" /* the command-line parser cmd_modal.c uses */
 #include "../../cli/cmd_modal.c"
 
 #include "testutil.h"
