@@ -37,37 +37,17 @@ static void capture_usage(FILE *fp) {
               "energy_capture_loss (J, cumulative). At the capture time there are two rows: the\n"
               "last pre-impact one (phase 0/1) and the first post-impact one (phase 2).\n"
               "\n"
-              "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error\n");
+              "A plain scenario (format: flexmb-scenario) is refused, naming `flexmb run`;\n"
+              "`flexmb run` given a capture scenario runs it as this command does.\n"
+              "\n"
+              "exit codes: 0 success, 2 bad input, 3 numerical failure, 4 I/O error (a file\n"
+              "that cannot be read or written, with errno's text), 5 out of memory, 130/143\n"
+              "interrupted by SIGINT/SIGTERM\n");
 }
 
-int fmb_cli_capture(int argc, char **argv) {
-  fmb_cli_run_args a;
-  int code = fmb_cli_parse_run_args("capture", argc, argv, &a);
-  if (code || a.help) {
-    if (a.help)
-      capture_usage(stdout);
-    return code;
-  }
-  const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;
-  int quiet = a.quiet;
-  fmb_run_options ro = a.ro;
-  fmb_cli_signals_install(&ro);
-  fmb_error err;
-  fmb_capture_scenario *sc = fmb_capture_scenario_load(scen, &err);
-  if (!sc)
-    return fmb_cli_report(&err);
-  fmb_capture_run_report *rep = calloc(1, sizeof *rep);
-  if (!rep) {
-    fmb_capture_scenario_free(sc);
-    return 5;
-  }
-  fmb_status st = fmb_capture_run(sc, &ro, out, rep, &err);
-  fmb_cli_signals_restore();
-  if (st != FMB_OK) { /* what was computed is in the .partial file; no report of a result */
-    free(rep);
-    fmb_capture_scenario_free(sc);
-    return fmb_cli_report(&err);
-  }
+/* The report of a capture that completed, on stdout and (clearance warnings) stderr */
+static void print_capture_report(const char *scen, const char *out,
+                                 const fmb_capture_run_report *rep, int quiet) {
   if (rep->clearance_warnings)
     fprintf(stderr,
             "flexmb capture: warning: clearance below warn_distance at %ld output steps "
@@ -113,7 +93,49 @@ int fmb_cli_capture(int argc, char **argv) {
     printf("momentum drift over the run: linear %.3g, angular %.3g (relative)\n",
            rep->run.momentum_drift, rep->run.angmom_drift);
   }
+}
+
+/* A capture scenario run (flexmb capture, and flexmb run given one) */
+int fmb_cli_capture_scenario(const fmb_cli_run_args *a) {
+  const char *scen = a->scenario, *out = a->no_output ? NULL : a->out;
+  fmb_run_options ro = a->ro;
+  fmb_cli_signals_install(&ro);
+  fmb_error err;
+  fmb_capture_scenario *sc = fmb_capture_scenario_load(scen, &err);
+  if (!sc) {
+    fmb_cli_signals_restore();
+    return fmb_cli_report(&err);
+  }
+  fmb_capture_run_report *rep = calloc(1, sizeof *rep);
+  if (!rep) {
+    fmb_cli_signals_restore();
+    fmb_capture_scenario_free(sc);
+    return fmb_cli_nomem("capture", "the capture report");
+  }
+  fmb_status st = fmb_capture_run(sc, &ro, out, rep, &err);
+  fmb_cli_signals_restore();
+  if (st != FMB_OK) { /* what was computed is in the .partial file; no report of a result */
+    free(rep);
+    fmb_capture_scenario_free(sc);
+    return fmb_cli_report(&err);
+  }
+  print_capture_report(scen, out, rep, a->quiet);
   free(rep);
   fmb_capture_scenario_free(sc);
   return 0;
+}
+
+int fmb_cli_capture(int argc, char **argv) {
+  fmb_cli_run_args a;
+  int code = fmb_cli_parse_run_args("capture", argc, argv, &a);
+  if (code || a.help) {
+    if (a.help)
+      capture_usage(stdout);
+    return code;
+  }
+  fmb_cli_file_info info;
+  fmb_cli_file_peek(a.scenario, &info);
+  if ((code = fmb_cli_file_expect("capture", a.scenario, &info, FMB_CLI_FILE_CAPTURE, NULL)))
+    return code;
+  return fmb_cli_capture_scenario(&a);
 }

@@ -14,6 +14,9 @@ static void run_usage(FILE *fp) {
           "solver, output columns) and writes a CSV with a header row. While running, the\n"
           "rows go to OUT.csv.partial; the file is renamed to OUT.csv when the run completes.\n"
           "A run that fails keeps OUT.csv.partial with every row computed and says so.\n"
+          "A scenario with a mission: section runs its closed loop (docs/missions.md). A\n"
+          "capture scenario (format: flexmb-capture) runs as `flexmb capture` runs it, with\n"
+          "its options and its report; a model or modal file is refused, naming what takes it.\n"
           "\n"
           "options:\n"
           "  -o, --output FILE     CSV output (required unless --no-output)\n"
@@ -65,7 +68,8 @@ static void run_usage(FILE *fp) {
           "computed, and --restart OUT.csv.partial continues it.\n"
           "\n"
           "exit codes: 0 success, 2 bad input, 3 numerical failure (including a breach of the\n"
-          "health monitor), 4 I/O error, 5 out of memory, 130/143 interrupted by SIGINT/SIGTERM\n");
+          "health monitor), 4 I/O error (a file that cannot be read or written, with errno's\n"
+          "text), 5 out of memory, 130/143 interrupted by SIGINT/SIGTERM\n");
 }
 
 /* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
@@ -95,16 +99,26 @@ int fmb_cli_run(int argc, char **argv) {
       run_usage(stdout);
     return code;
   }
+  fmb_cli_file_info info; /* the file's format: decides: a capture runs as flexmb capture */
+  fmb_cli_file_peek(a.scenario, &info);
+  if (info.kind == FMB_CLI_FILE_CAPTURE)
+    return fmb_cli_capture_scenario(&a);
+  if ((code = fmb_cli_file_expect("run", a.scenario, &info, FMB_CLI_FILE_SCENARIO,
+                                  "a scenario (format: flexmb-scenario or flexmb-capture)")))
+    return code;
   const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;
   int quiet = a.quiet;
   fmb_run_options ro = a.ro;
   fmb_cli_signals_install(&ro);
   fmb_error err;
   fmb_scenario *sc = fmb_scenario_load(scen, &err);
-  if (!sc)
+  if (!sc) {
+    fmb_cli_signals_restore();
     return fmb_cli_report(&err);
+  }
   if (sc->mission_line > 0) { /* a mission scenario: the closed loop of cli/cmd_mission.c */
     code = fmb_cli_run_mission(sc, &ro, scen, out, quiet);
+    fmb_cli_signals_restore();
     fmb_scenario_free(sc);
     return code;
   }
