@@ -2,6 +2,7 @@
  * maximum absolute and relative errors of eq. 114-117. */
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,34 +39,52 @@ static int count_fields(const char *s) {
   return n;
 }
 
-static char *read_all(const char *path, size_t *len) {
+/* The whole file at path into *buf (NUL-terminated, *len bytes): FMB_OK, or FMB_ERR_IO with
+ * the file and errno's text (missing, a directory, no permission, a read error), or
+ * FMB_ERR_NOMEM. */
+static fmb_status read_all(const char *path, char **buf, size_t *len, fmb_error *err) {
+  *buf = NULL;
   FILE *fp = fopen(path, "rb");
   if (!fp)
-    return NULL;
+    return fmb_errorf(err, FMB_ERR_IO, path, 0, "", "cannot open the CSV file: %s",
+                      strerror(errno));
   size_t cap = 1 << 16, n = 0;
-  char *buf = malloc(cap);
-  while (buf) {
-    size_t k = fread(buf + n, 1, cap - n - 1, fp);
-    n += k;
+  char *b = malloc(cap);
+  while (b) {
+    n += fread(b + n, 1, cap - n - 1, fp);
     if (n + 1 < cap)
       break;
-    char *nb = realloc(buf, cap *= 2);
-    if (!nb) {
-      free(buf);
-      buf = NULL;
-    } else {
-      buf = nb;
-    }
+    char *nb = cap <= ((size_t)-1) / 2 ? realloc(b, cap *= 2) : NULL;
+    if (!nb)
+      free(b);
+    b = nb;
   }
-  int bad = ferror(fp);
+  int e = errno, bad = b && ferror(fp);
   fclose(fp);
-  if (!buf || bad) {
-    free(buf);
-    return NULL;
+  if (!b)
+    return fmb_errorf(err, FMB_ERR_NOMEM, path, 0, "", "out of memory reading the CSV file");
+  if (bad) {
+    free(b);
+    return fmb_errorf(err, FMB_ERR_IO, path, 0, "", "cannot read the CSV file: %s", strerror(e));
   }
-  buf[n] = '\0';
-  *len = n;
-  return buf;
+  b[n] = '\0';
+  *buf = b, *len = n;
+  return FMB_OK;
+}
+
+/* A NUL byte would end the text early (the rest of its line and of the file lost): refused
+ * with its line and character. */
+static fmb_status check_no_nul(const char *path, const char *buf, size_t len, fmb_error *err) {
+  const char *nul = memchr(buf, '\0', len);
+  if (!nul)
+    return FMB_OK;
+  long line = 1;
+  const char *bol = buf;
+  for (const char *c = buf; c < nul; c++)
+    if (*c == '\n')
+      line++, bol = c + 1;
+  return fmb_errorf(err, FMB_ERR_INPUT, path, line > INT_MAX ? 0 : (int)line, "",
+                    "a NUL byte at character %ld: not a text CSV file", (long)(nul - bol) + 1);
 }
 
 /* Next line of the buffer (terminated in place), NULL at the end. */
@@ -206,9 +225,11 @@ fmb_trace *fmb_trace_load(const char *path, fmb_error *err) {
     return NULL;
   }
   size_t len = 0;
-  char *buf = read_all(path, &len);
-  if (!buf) {
-    fmb_errorf(err, FMB_ERR_INPUT, path, 0, "", "cannot read CSV file: %s", strerror(errno));
+  char *buf;
+  if (read_all(path, &buf, &len, err) != FMB_OK)
+    return NULL;
+  if (check_no_nul(path, buf, len, err) != FMB_OK) {
+    free(buf);
     return NULL;
   }
   fmb_trace *tr = calloc(1, sizeof *tr);

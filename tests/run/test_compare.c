@@ -121,8 +121,43 @@ static void test_bad_input(void) {
   tu_write_file("late.csv", "t,x\n5,1\n6,1\n");
   CHECK(fmb_compare_files("late.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
   CHECK(strstr(err.msg, "do not overlap") != NULL);
-  CHECK(fmb_compare_files("missing.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
+  /* a file that cannot be read is an I/O error with errno's text: missing, a directory */
+  CHECK(fmb_compare_files("missing.csv", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_IO);
   CHECK(strstr(err.file, "missing.csv") != NULL);
+  CHECK(strstr(err.msg, "No such file or directory") != NULL);
+  CHECK(fmb_compare_files(".", "cmp_b.csv", NULL, &r, &err) == FMB_ERR_IO);
+  CHECK(strstr(err.msg, "Is a directory") != NULL);
+}
+
+/* A NUL byte ends a C string: the rest of its line (and file) would be lost, and a trace
+ * whose differing rows follow one would pass. Refused with its line and character. */
+static void test_nul_byte(void) {
+  static const char a[] = "t,x\n0,1\n1,2\0,9\n2,100\n";
+  FILE *fp = fopen("nul_a.csv", "wb");
+  CHECK(fp != NULL);
+  if (fp) {
+    fwrite(a, 1, sizeof a - 1, fp);
+    fclose(fp);
+  }
+  tu_write_file("nul_b.csv", "t,x\n0,1\n1,2\n2,3\n");
+  fmb_compare_result r;
+  fmb_error err;
+  CHECK(fmb_compare_files("nul_a.csv", "nul_b.csv", NULL, &r, &err) == FMB_ERR_INPUT);
+  CHECK(strstr(err.file, "nul_a.csv") != NULL);
+  CHECK(err.line == 3);
+  CHECK(strstr(err.msg, "NUL byte at character 4") != NULL);
+  /* a NUL as the file's last byte, after the last row */
+  fp = fopen("nul_end.csv", "wb");
+  if (fp) {
+    fwrite("t,x\n0,1\n1,2\n\0", 1, 13, fp);
+    fclose(fp);
+  }
+  CHECK(fmb_compare_files("nul_b.csv", "nul_end.csv", NULL, &r, &err) == FMB_ERR_INPUT);
+  CHECK(strstr(err.file, "nul_end.csv") != NULL && err.line == 4);
+  char cmd[2048];
+  snprintf(cmd, sizeof cmd, "%s compare nul_a.csv nul_b.csv", FLEXMB_CLI);
+  CHECK(sh(cmd) == 2);
+  CHECK(strstr(out, "nul_a.csv:3: a NUL byte") != NULL);
 }
 
 static void test_cli(void) {
@@ -153,8 +188,8 @@ static void test_cli(void) {
   CHECK(sh(cmd) == 2);
   CHECK(strstr(out, "bad_num.csv:3") != NULL);
   snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv missing.csv", FLEXMB_CLI);
-  CHECK(sh(cmd) == 2);
-  CHECK(strstr(out, "missing.csv") != NULL);
+  CHECK(sh(cmd) == 4);
+  CHECK(strstr(out, "missing.csv: cannot open the CSV file: No such file or directory") != NULL);
   snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv other_cols.csv", FLEXMB_CLI);
   CHECK(sh(cmd) == 2);
   snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv cmp_b.csv --tol x=", FLEXMB_CLI);
@@ -167,12 +202,52 @@ static void test_cli(void) {
   snprintf(cmd, sizeof cmd, "%s compare --help", FLEXMB_CLI);
   CHECK(sh(cmd) == 0);
   CHECK(strstr(out, "--tol") != NULL && strstr(out, "--json") != NULL);
+  /* options read strictly: --opt=value, numbers whole, unknown ones named */
+  snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv cmp_b.csv --tol=3e-3 --columns=y", FLEXMB_CLI);
+  CHECK(sh(cmd) == 0);
+  CHECK(strstr(out, "\ny ") != NULL && strstr(out, "\nx ") == NULL);
+  snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv cmp_b.csv --tol 3e-3x", FLEXMB_CLI);
+  CHECK(sh(cmd) == 2);
+  CHECK(strstr(out, "got '3e-3x'") != NULL);
+  snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv cmp_b.csv --colums x", FLEXMB_CLI);
+  CHECK(sh(cmd) == 2);
+  CHECK(strstr(out, "did you mean '--columns'?") != NULL);
+  snprintf(cmd, sizeof cmd, "%s compare cmp_a.csv cmp_b.csv --interp", FLEXMB_CLI);
+  CHECK(sh(cmd) == 2);
+  CHECK(strstr(out, "option '--interp' needs a value") != NULL);
+  /* more columns than any fixed table held: 2000 named, the last one differing */
+  for (int f = 0; f < 2; f++) {
+    FILE *wa = fopen(f ? "wide2.csv" : "wide.csv", "w");
+    if (!wa)
+      continue;
+    fprintf(wa, "t");
+    for (int c = 0; c < 2000; c++)
+      fprintf(wa, ",c%d", c);
+    for (int k = 0; k < 2; k++) {
+      fprintf(wa, "\n%d", k);
+      for (int c = 0; c < 2000; c++)
+        fprintf(wa, ",%d", c == 1999 && f ? k : 0);
+    }
+    fprintf(wa, "\n");
+    fclose(wa);
+  }
+  char *big = malloc(32000);
+  if (big) {
+    size_t n = (size_t)snprintf(big, 32000, "%s compare wide.csv wide2.csv -q --tol 0.5 --columns ",
+                                FLEXMB_CLI);
+    for (int c = 0; c < 2000; c++)
+      n += (size_t)snprintf(big + n, 32000 - n, c ? ",c%d" : "c%d", c);
+    CHECK(sh(big) == 1);
+    CHECK(strstr(out, "c1999 ") != NULL && strstr(out, "1 of 2000 columns exceed") != NULL);
+    free(big);
+  }
 }
 
 int main(void) {
   RUN_CASE(test_known_errors());
   RUN_CASE(test_interpolation());
   RUN_CASE(test_bad_input());
+  RUN_CASE(test_nul_byte());
   RUN_CASE(test_cli());
   TEST_MAIN_END();
 }
