@@ -1,8 +1,10 @@
 /* flexmb bench [SCENARIO...] [--json]: median microseconds per forward-dynamics evaluation
  * and per Gill step, and the wall time of the whole run (with and without its CSV), per
  * scenario and computational path. */
-#define _POSIX_C_SOURCE 200809L /* mkdtemp */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp, sigaction */
+#include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +13,7 @@
 
 #include "cli.h"
 #include "flexmb/run.h"
+#include "util/errors.h"
 
 #ifndef FLEXMB_C_FLAGS
 #define FLEXMB_C_FLAGS "unknown"
@@ -51,38 +54,55 @@ typedef struct {
   double forward_us, step_us, run_s, run_csv_s;
 } path_times;
 
+/* The files a run writing csv leaves: the CSV, its .partial and their summaries */
+static void remove_run_files(const char *csv) {
+  static const char *const tails[] = {"", ".partial"};
+  char p[FMB_PATH_MAX + 32];
+  size_t len = strlen(csv);
+  if (len > 4 && !strcmp(csv + len - 4, ".csv"))
+    len -= 4;
+  for (int k = 0; k < 2; k++) {
+    snprintf(p, sizeof p, "%s%s", csv, tails[k]);
+    remove(p);
+    snprintf(p, sizeof p, "%.*s.summary.json%s", (int)len, csv, tails[k]);
+    remove(p);
+  }
+}
+
 /* Median times of one forward evaluation and one Gill step at the scenario's initial state
  * with the given options, and the wall time of the whole run: without output, and (when
- * csv_path is not NULL) writing its CSV to csv_path. */
-static int time_path(const fmb_scenario *sc, const fmb_options *opt, int reps, int batches,
-                     const char *csv_path, path_times *out) {
+ * csv_path is not NULL) writing its CSV to csv_path (removed after). FMB_OK, or the first
+ * failure in err. */
+static fmb_status time_path(const fmb_scenario *sc, const fmb_options *opt, int reps, int batches,
+                            const char *csv_path, path_times *out, fmb_error *err) {
   const fmb_model *m = sc->model;
-  fmb_error err;
-  fmb_data *d = fmb_data_create(m, opt, &err);
+  fmb_data *d = fmb_data_create(m, opt, err);
   int ns = fmb_model_nstate(m);
   fmb_stepper *stp = fmb_stepper_create(FMB_METHOD_GILL, ns);
   double *ds = calloc((size_t)ns, sizeof(double));
   double *samples = calloc((size_t)batches, sizeof(double));
-  int rc = 0;
-  if (!d || !stp || !ds || !samples) {
-    rc = -1;
+  fmb_status st = FMB_OK;
+  if (!d)
+    st = err->status;
+  else if (!stp || !ds || !samples)
+    st = fmb_errorf(err, FMB_ERR_NOMEM, "", 0, "", "out of memory for the timing buffers");
+  if (st != FMB_OK)
     goto out;
-  }
   fmb_data_set_input(d, fmb_scenario_inputs, (void *)sc);
-  for (int b = 0; b < batches; b++) {
+  for (int b = 0; b < batches && st == FMB_OK; b++) {
     double t0 = now_s();
-    for (int r = 0; r < reps; r++)
-      rc |= fmb_forward(m, d, 0.0, sc->state0, ds, &err) != FMB_OK;
+    for (int r = 0; r < reps && st == FMB_OK; r++)
+      st = fmb_forward(m, d, 0.0, sc->state0, ds, err);
     samples[b] = (now_s() - t0) / reps * 1e6;
   }
   out->forward_us = median_us(samples, batches);
   int sreps = reps / 4 > 0 ? reps / 4 : 1;
-  for (int b = 0; b < batches; b++) {
+  for (int b = 0; b < batches && st == FMB_OK; b++) {
     memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)ns);
     fmb_data_set_time(d, 0);
     double t0 = now_s();
-    for (int r = 0; r < sreps; r++)
-      rc |= fmb_step(m, d, stp, sc->dt, &err) != FMB_OK;
+    for (int r = 0; r < sreps && st == FMB_OK; r++)
+      st = fmb_step(m, d, stp, sc->dt, err);
     samples[b] = (now_s() - t0) / sreps * 1e6;
   }
   out->step_us = median_us(samples, batches);
@@ -92,20 +112,23 @@ static int time_path(const fmb_scenario *sc, const fmb_options *opt, int reps, i
   ro.solver_set = 1, ro.solver = opt->solver;
   ro.assembly_set = 1, ro.assembly = opt->assembly;
   fmb_run_report rep;
-  rc |= fmb_run_scenario(sc, &ro, NULL, &rep, &err) != FMB_OK;
+  memset(&rep, 0, sizeof rep);
+  if (st == FMB_OK)
+    st = fmb_run_scenario(sc, &ro, NULL, &rep, err);
   out->run_s = rep.wall_s;
   out->run_csv_s = -1;
-  if (csv_path) {
-    rc |= fmb_run_scenario(sc, &ro, csv_path, &rep, &err) != FMB_OK;
+  if (csv_path && st == FMB_OK) {
+    st = fmb_run_scenario(sc, &ro, csv_path, &rep, err);
     out->run_csv_s = rep.wall_s;
-    remove(csv_path);
   }
+  if (csv_path)
+    remove_run_files(csv_path);
 out:
   free(ds);
   free(samples);
   fmb_stepper_free(stp);
   fmb_data_free(d);
-  return rc;
+  return st;
 }
 
 /* Synthetic modal data of one flexible link along z (length 0.5 m, 10 nodes, s modes) with an
@@ -265,7 +288,7 @@ static int chain_scaling(int json, int reps, int batches, int smodes) {
            smodes, "N", "ny", "composite+tree", "articulated");
   fmb_modal *md = flex_link_modes(smodes);
   if (!md)
-    return 5;
+    return fmb_cli_nomem("bench", "the synthetic link's modal data");
   for (int c = 0; c < 6; c++) {
     fmb_error err;
     fmb_model *m = chain_model_with(Ns[c], md, &err);
@@ -323,6 +346,10 @@ static int node_scaling(int json, int reps, int batches) {
   for (int c = 0; c < 4; c++) {
     int N = counts[c], s = 3;
     fmb_modal *md = fmb_modal_alloc(N, s);
+    if (!md) {
+      fmb_model_spec_free(spec);
+      return fmb_cli_nomem("bench", "the synthetic modal data");
+    }
     for (int k = 0; k < N; k++) {
       md->node_mass[k] = 30.0 / N;
       for (int q = 0; q < 3; q++) {
@@ -352,13 +379,24 @@ static int node_scaling(int json, int reps, int batches) {
     int ns = fmb_model_nstate(m);
     double *st = calloc((size_t)ns, sizeof(double)), *ds = calloc((size_t)ns, sizeof(double));
     double *samples = calloc((size_t)batches, sizeof(double));
-    for (int i = 0; i < fmb_model_ny(m); i++)
+    int rc = !d                         ? fmb_cli_report(&err)
+             : (!st || !ds || !samples) ? fmb_cli_nomem("bench", "the timing buffers")
+                                        : 0;
+    for (int i = 0; i < fmb_model_ny(m) && !rc; i++)
       st[i] = 0.1, st[fmb_model_ny(m) + i] = 0.05;
-    for (int b = 0; b < batches; b++) {
+    for (int b = 0; b < batches && !rc; b++) {
       double t0 = now_s();
-      for (int r = 0; r < reps; r++)
-        fmb_forward(m, d, 0.0, st, ds, &err);
+      for (int r = 0; r < reps && !rc; r++)
+        if (fmb_forward(m, d, 0.0, st, ds, &err) != FMB_OK)
+          rc = fmb_cli_report(&err);
       samples[b] = (now_s() - t0) / reps * 1e6;
+    }
+    if (rc) {
+      free(st), free(ds), free(samples);
+      fmb_data_free(d);
+      fmb_model_free(m);
+      fmb_model_spec_free(spec);
+      return rc;
     }
     double fwd = median_us(samples, batches);
     if (json)
@@ -403,39 +441,69 @@ static void bench_usage(int batches) {
 /* What the command line asks for */
 typedef struct {
   int json, reps, batches, scaling, chains, smodes;
-  const char *paths[64];
+  const char **paths; /* [np]: the command line's, or the defaults (room for argc + 5) */
   int np;
 } bench_args;
 
-/* The command line into ba (the scenarios default to V1, V2, V3, V3_5modes, V3_10modes).
- * Returns -1 to go on, else the exit code. */
+enum { B_REPS = 100, B_MODES };
+static const fmb_cli_opt bench_opts[] = {
+    {"--help", "-h", FMB_CLI_FLAG},
+    {"--json", NULL, FMB_CLI_FLAG},
+    {"--node-scaling", NULL, FMB_CLI_FLAG},
+    {"--chain-scaling", NULL, FMB_CLI_FLAG},
+    {"--reps", NULL, B_REPS},
+    {"--chain-modes", NULL, B_MODES},
+};
+#define N_BENCH_OPTS (int)(sizeof bench_opts / sizeof bench_opts[0])
+#define FMB_BENCH_MAX_REPS 100000000 /* calls per batch: the products stay ints */
+
+/* Option k with its value v (NULL for a flag) into ba. Returns -1 to go on, else the exit
+ * code. */
+static int take_bench_option(bench_args *ba, int k, const char *v) {
+  const char *name = bench_opts[k].name;
+  if (!strcmp(name, "--help")) {
+    bench_usage(ba->batches);
+    return 0;
+  }
+  if (!strcmp(name, "--json"))
+    ba->json = 1;
+  else if (!strcmp(name, "--node-scaling"))
+    ba->scaling = 1;
+  else if (!strcmp(name, "--chain-scaling"))
+    ba->chains = 1;
+  else if (!strcmp(name, "--reps")) {
+    if (!fmb_cli_parse_int(v, 1, FMB_BENCH_MAX_REPS, &ba->reps))
+      return fmb_cli_bad_value("bench", name, "a whole number from 1 to 100000000", v);
+  } else if (!fmb_cli_parse_int(v, 1, FMB_BENCH_MAX_LINK_MODES, &ba->smodes)) {
+    char what[64];
+    snprintf(what, sizeof what, "a whole number from 1 to %d", FMB_BENCH_MAX_LINK_MODES);
+    return fmb_cli_bad_value("bench", name, what, v);
+  }
+  return -1;
+}
+
+/* The command line into ba (the scenarios default to V1, V2, V3, V3_5modes, V3_10modes), each
+ * scenario a plain one. Returns -1 to go on, else the exit code. */
 static int parse_bench_args(int argc, char **argv, bench_args *ba) {
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--json"))
-      ba->json = 1;
-    else if (!strcmp(argv[i], "--node-scaling"))
-      ba->scaling = 1;
-    else if (!strcmp(argv[i], "--chain-scaling"))
-      ba->chains = 1;
-    else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
-      ba->reps = atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--chain-modes") && i + 1 < argc) {
-      ba->smodes = atoi(argv[++i]);
-      if (ba->smodes < 1 || ba->smodes > FMB_BENCH_MAX_LINK_MODES) {
-        fprintf(stderr, "flexmb bench: --chain-modes must be 1..%d\n", FMB_BENCH_MAX_LINK_MODES);
-        return 2;
-      }
-    } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-      bench_usage(ba->batches);
-      return 0;
-    } else if (argv[i][0] == '-') {
-      fprintf(stderr, "flexmb bench: unknown option '%s'\n", argv[i]);
-      return 2;
-    } else if (ba->np < 64)
-      ba->paths[ba->np++] = argv[i];
+    int k;
+    const char *v;
+    int rc = fmb_cli_next_arg("bench", bench_opts, N_BENCH_OPTS, argc, argv, &i, &k, &v);
+    if (rc)
+      return rc;
+    if (k >= 0 && (rc = take_bench_option(ba, k, v)) >= 0)
+      return rc;
+    if (k < 0)
+      ba->paths[ba->np++] = v;
   }
-  if (ba->reps < 1)
-    ba->reps = 1;
+  for (int p = 0; p < ba->np; p++) {
+    fmb_cli_file_info info;
+    fmb_cli_file_peek(ba->paths[p], &info);
+    int rc = fmb_cli_file_expect("bench", ba->paths[p], &info, FMB_CLI_FILE_SCENARIO,
+                                 "a plain scenario (format: flexmb-scenario)");
+    if (rc)
+      return rc;
+  }
   static char defv[5][FMB_PATH_MAX];
   if (ba->np == 0) {
     static const char *const def[5] = {"V1", "V2", "V3", "V3_5modes", "V3_10modes"};
@@ -504,11 +572,17 @@ static int bench_scenario(const bench_args *ba, int p, const char *csv) {
   r = r < 20 ? 20 : r;
   int batches = ba->batches;
   path_times ta, tc, tr;
-  if (time_path(sc, &aba, r, batches, csv, &ta) || time_path(sc, &comp, r, batches, NULL, &tc) ||
-      time_path(sc, &ref, r > 40 ? r / 4 : 10, batches, NULL, &tr)) {
-    fprintf(stderr, "flexmb bench: %s: a path failed\n", ba->paths[p]);
+  const char *failed = NULL;
+  if (time_path(sc, &aba, r, batches, csv, &ta, &err) != FMB_OK)
+    failed = "the default (articulated)";
+  else if (time_path(sc, &comp, r, batches, NULL, &tc, &err) != FMB_OK)
+    failed = "the composite (composite assembly, tree solver)";
+  else if (time_path(sc, &ref, r > 40 ? r / 4 : 10, batches, NULL, &tr, &err) != FMB_OK)
+    failed = "the reference (jourdain assembly, gauss solver)";
+  if (failed) { /* which scenario, which path, and why */
+    fmb_error_append(&err, " (flexmb bench: scenario %s, %s path)", ba->paths[p], failed);
     fmb_scenario_free(sc);
-    return 3;
+    return fmb_cli_report(&err);
   }
   char label[128];
   scenario_label(ba->paths[p], label, sizeof label);
@@ -529,32 +603,87 @@ static int bench_scenario(const bench_args *ba, int p, const char *csv) {
   return 0;
 }
 
+/* The temporary folder of the CSV runs: created in $TMPDIR (default /tmp), removed with what
+ * a run left in it on every way out, a SIGINT, SIGTERM or SIGHUP included. */
+static char bench_tmp[FMB_PATH_MAX], bench_csv[FMB_PATH_MAX + 16];
+static char bench_leftovers[4][FMB_PATH_MAX + 48]; /* what a run writing bench_csv may leave */
+
+static int bench_tmp_remove(void) {
+  if (!bench_tmp[0])
+    return 0;
+  for (int k = 0; k < 4; k++)
+    unlink(bench_leftovers[k]); /* async-signal-safe, as rmdir */
+  return rmdir(bench_tmp);
+}
+
+static void bench_on_signal(int sig) {
+  bench_tmp_remove();
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+/* The folder and the CSV path in it. 0, or the exit code 4 with errno's text. */
+static int bench_tmp_create(void) {
+  const char *base = getenv("TMPDIR");
+  if (!base || !*base)
+    base = "/tmp";
+  int n = snprintf(bench_tmp, sizeof bench_tmp, "%s/flexmb-bench-XXXXXX", base);
+  if (n < 0 || (size_t)n >= sizeof bench_tmp || !mkdtemp(bench_tmp)) {
+    fprintf(stderr, "flexmb bench: cannot create a temporary folder in %s: %s\n", base,
+            n < 0 || (size_t)n >= sizeof bench_tmp ? strerror(ENAMETOOLONG) : strerror(errno));
+    bench_tmp[0] = '\0';
+    return 4;
+  }
+  snprintf(bench_csv, sizeof bench_csv, "%s/run.csv", bench_tmp);
+  snprintf(bench_leftovers[0], sizeof bench_leftovers[0], "%s/run.csv", bench_tmp);
+  snprintf(bench_leftovers[1], sizeof bench_leftovers[1], "%s/run.csv.partial", bench_tmp);
+  snprintf(bench_leftovers[2], sizeof bench_leftovers[2], "%s/run.summary.json", bench_tmp);
+  snprintf(bench_leftovers[3], sizeof bench_leftovers[3], "%s/run.summary.json.partial", bench_tmp);
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = bench_on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGHUP, &sa, NULL);
+  return 0;
+}
+
+/* The scenarios on the three paths, one row each (or the JSON object), in the temporary
+ * folder. Returns 0 or the exit code. */
+static int bench_scenarios(const bench_args *ba) {
+  int rc = bench_tmp_create();
+  if (rc)
+    return rc;
+  char cpu[256];
+  cpu_model(cpu, sizeof cpu);
+  print_bench_header(ba, cpu);
+  for (int p = 0; p < ba->np && rc == 0; p++)
+    rc = bench_scenario(ba, p, bench_csv);
+  if (bench_tmp_remove() != 0)
+    fprintf(stderr, "flexmb bench: warning: the temporary folder %s is left: %s\n", bench_tmp,
+            strerror(errno));
+  bench_tmp[0] = '\0';
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  signal(SIGHUP, SIG_DFL);
+  if (ba->json)
+    printf(rc ? "}}\n" : "}");
+  return rc;
+}
+
 /* flexmb bench: every scenario on the three paths, then the optional scaling studies */
 int fmb_cli_bench(int argc, char **argv) {
   bench_args ba = {.reps = 2000, .batches = 31, .smodes = 2};
+  ba.paths = malloc(sizeof *ba.paths * (size_t)(argc + 5));
+  if (!ba.paths)
+    return fmb_cli_nomem("bench", "the scenario list");
   int rc = parse_bench_args(argc, argv, &ba);
-  if (rc >= 0)
+  if (rc < 0)
+    rc = bench_scenarios(&ba);
+  free(ba.paths);
+  if (rc)
     return rc;
-  char tmpdir[] = "/tmp/flexmb-bench-XXXXXX", csv[sizeof tmpdir + 16];
-  if (!mkdtemp(tmpdir)) {
-    fprintf(stderr, "flexmb bench: cannot create a temporary directory in /tmp\n");
-    return 4;
-  }
-  snprintf(csv, sizeof csv, "%s/run.csv", tmpdir);
-  char cpu[256];
-  cpu_model(cpu, sizeof cpu);
-  print_bench_header(&ba, cpu);
-  rc = 0;
-  for (int p = 0; p < ba.np && rc == 0; p++)
-    rc = bench_scenario(&ba, p, csv);
-  rmdir(tmpdir);
-  if (rc) {
-    if (ba.json)
-      printf("}}\n");
-    return rc;
-  }
-  if (ba.json)
-    printf("}");
   rc = ba.scaling ? node_scaling(ba.json, ba.reps, ba.batches) : 0;
   if (!rc && ba.chains)
     rc = chain_scaling(ba.json, ba.reps, ba.batches, ba.smodes);
