@@ -94,8 +94,8 @@ int fmb_cli_next_arg(const char *cmd, const fmb_cli_opt *defs, int n, int argc, 
   if (defs[k].kind == FMB_CLI_FLAG)
     return eq ? fmb_cli_bad_value(cmd, defs[k].name, "no value", eq + 1) : 0;
   *val = eq ? eq + 1 : (*i + 1 < argc ? argv[++*i] : NULL);
-  if (!*val) {
-    fprintf(stderr, "flexmb %s: option '%s' needs a value\n", cmd, defs[k].name);
+  if (!*val) { /* named as given: "-o" or "--output" */
+    fprintf(stderr, "flexmb %s: option '%.*s' needs a value\n", cmd, (int)len, arg);
     return 2;
   }
   return 0;
