@@ -1,6 +1,8 @@
 /* Internal YAML reading helpers for the loaders (see yaml_read.h). */
 #include "io/yaml_read.h"
 
+#include "util/errors.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -11,19 +13,132 @@
 
 fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const char *where,
                          const char *fmt, ...) {
-  fmb_error *err = y->err;
-  if (!err)
-    return status;
+  char msg[sizeof y->err->msg];
   va_list ap;
-  err->status = status;
-  snprintf(err->file, sizeof err->file, "%s", y->file ? y->file : "");
-  err->line = line;
-  snprintf(err->where, sizeof err->where, "%s", where ? where : "");
-  err->time = NAN;
   va_start(ap, fmt);
-  vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+  vsnprintf(msg, sizeof msg, fmt, ap); /* first: an argument may be the record's own text */
   va_end(ap);
-  return status;
+  return fmb_errorf(y->err, status, y->file, line, where, "%s", msg);
+}
+
+/* ---------------------------------------------------------------------------------------
+ * The text guard: what libfyaml is given has been checked here first
+ * ------------------------------------------------------------------------------------- */
+
+/* The whole file into *text (malloc'd, NUL-terminated, *len bytes, at most
+ * FMB_YAML_MAX_BYTES). */
+static fmb_status read_text(const fmb_yaml *y, const char *path, char **text, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot open file: %s", strerror(errno));
+  char *buf = NULL;
+  size_t cap = 0, n = 0;
+  fmb_status st = FMB_OK;
+  for (;;) {
+    if (n + 65536 + 1 > cap) {
+      size_t nc = cap ? 2 * cap : 65536 + 1;
+      char *b = realloc(buf, nc);
+      if (!b) {
+        st = fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory reading the file");
+        break;
+      }
+      buf = b, cap = nc;
+    }
+    size_t got = fread(buf + n, 1, 65536, fp);
+    n += got;
+    if (n > FMB_YAML_MAX_BYTES) {
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "file is larger than %d MiB",
+                         FMB_YAML_MAX_BYTES >> 20);
+      break;
+    }
+    if (got < 65536) {
+      if (ferror(fp))
+        st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot read file: %s", strerror(errno));
+      break;
+    }
+  }
+  fclose(fp);
+  if (st) {
+    free(buf);
+    return st;
+  }
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return FMB_OK;
+}
+
+/* Length of the UTF-8 sequence at s (n bytes left) and its code point in *cp; 0 if the bytes
+ * are not well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF). */
+static int utf8_decode(const unsigned char *s, size_t n, unsigned long *cp) {
+  unsigned char c = s[0];
+  int len;
+  unsigned long v, min;
+  if (c < 0x80) {
+    *cp = c;
+    return 1;
+  }
+  if (c >= 0xc2 && c <= 0xdf)
+    len = 2, v = c & 0x1f, min = 0x80;
+  else if (c >= 0xe0 && c <= 0xef)
+    len = 3, v = c & 0x0f, min = 0x800;
+  else if (c >= 0xf0 && c <= 0xf4)
+    len = 4, v = c & 0x07, min = 0x10000;
+  else
+    return 0; /* a continuation byte, 0xc0, 0xc1 or 0xf5..0xff */
+  if ((size_t)len > n)
+    return 0;
+  for (int i = 1; i < len; i++) {
+    if ((s[i] & 0xc0) != 0x80)
+      return 0;
+    v = (v << 6) | (s[i] & 0x3f);
+  }
+  if (v < min || v > 0x10ffff || (v >= 0xd800 && v <= 0xdfff))
+    return 0;
+  *cp = v;
+  return len;
+}
+
+/* YAML 1.2 §5.1: the characters a stream may hold (tab, line breaks, printable ASCII, U+0085,
+ * U+00A0 and above except surrogates, U+FFFE and U+FFFF). */
+static int yaml_printable(unsigned long cp) {
+  return cp == 0x09 || cp == 0x0a || cp == 0x0d || (cp >= 0x20 && cp <= 0x7e) || cp == 0x85 ||
+         (cp >= 0xa0 && cp != 0xfffe && cp != 0xffff);
+}
+
+/* The text must be UTF-8 holding only the characters YAML allows (so no NUL byte): libfyaml
+ * 0.7.12 loops forever on some other texts (a '%' directive line with a byte that is not
+ * UTF-8) and takes others silently (such a byte in a plain scalar). The failure names the line
+ * and the byte offset (from 0) of the first offending byte. */
+static fmb_status check_text(const fmb_yaml *y, const char *text, size_t len) {
+  const unsigned char *s = (const unsigned char *)text;
+  int line = 1;
+  size_t bol = 0; /* offset of the line's first byte */
+  for (size_t i = 0; i < len;) {
+    unsigned long cp = 0;
+    int k = utf8_decode(s + i, len - i, &cp);
+    if (!k)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                           "the file is not valid UTF-8: byte 0x%02x at byte offset %zu (column "
+                           "%zu) does not begin a well-formed UTF-8 character",
+                           s[i], i, i - bol + 1);
+    if (!yaml_printable(cp)) {
+      if (cp == 0)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                             "NUL byte at byte offset %zu (column %zu): a YAML file is text", i,
+                             i - bol + 1);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                           "character U+%04lX at byte offset %zu (column %zu) is not allowed "
+                           "in YAML (a control character or a non-character)",
+                           cp, i, i - bol + 1);
+    }
+    i += (size_t)k;
+    if (cp == '\n' || (cp == '\r' && (i >= len || s[i] != '\n'))) {
+      line++;
+      bol = i;
+    }
+  }
+  return FMB_OK;
 }
 
 /* text: NULL to read path, or the file's text (malloc'd, len bytes; the document takes it) */
@@ -35,11 +150,12 @@ static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t le
   y->user = NULL;
   y->text = NULL;
   *root = NULL;
-  if (!text) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot open file: %s", strerror(errno));
-    fclose(fp);
+  fmb_status st = text ? FMB_OK : read_text(y, path, &text, &len);
+  if (st)
+    return st;
+  if ((st = check_text(y, text, len))) {
+    free(text);
+    return st;
   }
 
   /* Collect libfyaml's diagnostics instead of letting it print them. */
@@ -58,12 +174,10 @@ static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t le
   pcfg.flags = FYPCF_QUIET; /* duplicate keys stay errors */
   pcfg.diag = diag;
   y->text = text; /* the document reads it in place; freed by fmb_yaml_close */
-  y->doc = text ? fy_document_build_from_string(&pcfg, text, len)
-                : fy_document_build_from_file(&pcfg, path);
+  y->doc = fy_document_build_from_string(&pcfg, text, len);
   if (!y->doc) {
     void *it = NULL;
     struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
-    fmb_status st;
     if (e)
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, e->line, "", "YAML syntax error: %s",
                          e->msg ? e->msg : "unknown");
@@ -77,9 +191,8 @@ static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t le
   fy_diag_destroy(diag);
   struct fy_node *r = fy_document_root(y->doc);
   if (!r || !fy_node_is_mapping(r)) {
-    fmb_status st =
-        fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(r, 1), "",
-                      "the document must be a mapping of fields (got %s)", fmb_yaml_kind(r));
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(r, 1), "",
+                       "the document must be a mapping of fields (got %s)", fmb_yaml_kind(r));
     fmb_yaml_close(y);
     return st;
   }

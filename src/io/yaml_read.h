@@ -19,10 +19,17 @@ typedef struct fmb_yaml {
   char *text; /* the text the document was built from (fmb_yaml_open_text), or NULL */
 } fmb_yaml;
 
-/* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. */
+/* The largest YAML file a loader reads (the largest shipped one, a modal file, is 0.7 MB). */
+#define FMB_YAML_MAX_BYTES (256 << 20)
+
+/* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. The
+ * text is checked before libfyaml sees it: at most FMB_YAML_MAX_BYTES, UTF-8, only the
+ * characters YAML allows (no NUL byte, no control character); a failure names the line and
+ * the byte offset. */
 fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root);
 /* The same from the file's text already read (text malloc'd, len bytes; y owns it from then
- * on: freed by fmb_yaml_close, or here on failure); path names the file in messages. */
+ * on: freed by fmb_yaml_close, or here on failure); path names the file in messages. The
+ * same checks of the text apply. */
 fmb_status fmb_yaml_open_text(fmb_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
                               struct fy_node **root);
 void fmb_yaml_close(fmb_yaml *y);
