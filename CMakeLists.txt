@@ -11,7 +11,13 @@ endif()
 # -DCMAKE_C_FLAGS_RELEASE=...). No -ffast-math and no -march: -std=c11 keeps floating-point
 # contraction off, so -O3 gives bit-identical results to -O2 (checked on V1-V3 and a mission).
 
+# FLEXMB_SANITIZE: AddressSanitizer + UndefinedBehaviorSanitizer, every report fatal; with clang
+# (what tools/test.sh uses) also float-cast-overflow, which gcc does not have: a double turned
+# into an integer it does not fit (a step count from t_final / dt, say) is then reported.
 option(FLEXMB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# FLEXMB_FUZZ: the libFuzzer harnesses of tests/fuzz (clang only; tools/fuzz.sh runs them). The
+# whole build then carries the fuzzer's coverage instrumentation and ASan + UBSan.
+option(FLEXMB_FUZZ "Build the libFuzzer harnesses of the file readers (clang)" OFF)
 option(FLEXMB_BUILD_TESTS "Build the test suite" ON)
 option(FLEXMB_WERROR "Treat compiler warnings as errors (tools/test.sh turns it on)" OFF)
 # OFF (default): static libraries only (libflexmb.a, libflexmb_fe.a). ON: the shared libraries
@@ -25,9 +31,20 @@ if(FLEXMB_WERROR)
   add_compile_options(-Werror)
 endif()
 add_compile_definitions(_XOPEN_SOURCE=700)
-if(FLEXMB_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+set(FLEXMB_SANITIZERS address,undefined)
+if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+  string(APPEND FLEXMB_SANITIZERS ",float-cast-overflow")
+endif()
+if(FLEXMB_FUZZ AND NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "FLEXMB_FUZZ needs clang (libFuzzer): -DCMAKE_C_COMPILER=clang")
+endif()
+if(FLEXMB_SANITIZE OR FLEXMB_FUZZ)
+  add_compile_options(-fsanitize=${FLEXMB_SANITIZERS} -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${FLEXMB_SANITIZERS})
+endif()
+if(FLEXMB_FUZZ) # coverage for the fuzzer everywhere; the harnesses link libFuzzer's main
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)
@@ -264,6 +281,9 @@ endif()
 if(FLEXMB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FLEXMB_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Performance tools (docs/performance.md): a small driver for callgrind counts

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Installs flexmb's build and test dependencies from Debian's packages (idempotent).
 set -euo pipefail
+# clang and its runtimes (libclang-rt-dev: libclang-rt-14-dev on Debian 12) build the sanitizer
+# suite (float-cast-overflow is clang's) and the fuzzers (libFuzzer) of tools/test.sh.
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
-      libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox
+      libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
       libmujoco-dev valgrind) # the last two: optional performance tools (docs/performance.md)
 missing=()
 for p in "${pkgs[@]}"; do
