@@ -22,6 +22,7 @@ set(FLEXMB_TESTS
   io/test_modal_file
   io/test_model_file
   io/test_scenario_file
+  io/test_yaml_read
   run/test_compare
   run/test_regression
   mission/test_planner
@@ -52,6 +53,9 @@ if(TARGET flexmb_fe)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
 endif()
+
+# a reader that hangs again fails by the timeout
+set_tests_properties(test_yaml_read PROPERTIES TIMEOUT 120)
 
 # No file includes a header of a layer above its own (docs/architecture.md).
 add_test(NAME layers COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
