@@ -24,6 +24,7 @@ set(FLEXMB_TESTS
   io/test_scenario_file
   io/test_yaml_read
   run/test_compare
+  run/test_run_core
   run/test_regression
   mission/test_planner
   mission/test_inverse_kinematics

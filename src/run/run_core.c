@@ -53,6 +53,9 @@ fmb_status fmb_run_outputs(fmb_run *r, const fmb_outputs **o, fmb_error *err) {
   return FMB_OK;
 }
 
+/* More steps than a run can ever take (at a microsecond a step, 30 years). */
+#define FMB_RUN_MAX_STEPS 1e15
+
 /* The scenario's settings with the overrides of ro (each applies when its flag is set). */
 static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_error *err) {
   const fmb_run_base *b = r->base;
@@ -72,7 +75,12 @@ static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_er
                       r->hooks->what);
   /* The step-count rule of every run: steps of dt, the last one shortened to end at t_final
    * (a t_final within 1e-9 steps of a multiple of dt is that multiple). */
-  r->nsteps = (long)ceil(r->tf / r->dt - 1e-9);
+  double steps = ceil(r->tf / r->dt - 1e-9);
+  if (!(steps <= FMB_RUN_MAX_STEPS)) /* also keeps the conversion to long defined */
+    return fmb_errorf(err, FMB_ERR_INPUT, b->file, 0, "dt",
+                      "t_final / dt = %.3g steps: more than the %.0e a run can take", steps,
+                      FMB_RUN_MAX_STEPS);
+  r->nsteps = (long)steps;
   if (r->nsteps < 1)
     r->nsteps = 1;
   return FMB_OK;
