@@ -55,8 +55,12 @@ if(TARGET flexmb_fe)
   endforeach()
 endif()
 
-# a reader that hangs again fails by the timeout
-set_tests_properties(test_yaml_read PROPERTIES TIMEOUT 120)
+# The inputs the fuzzers found (tests/data/fuzz), through the harnesses' work tree; a reader that
+# hangs again fails by the timeout.
+flexmb_add_test(fuzz/test_fuzz_regressions)
+target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_common.c)
+target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+set_tests_properties(test_fuzz_regressions test_yaml_read PROPERTIES TIMEOUT 120)
 
 # No file includes a header of a layer above its own (docs/architecture.md).
 add_test(NAME layers COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
