@@ -460,8 +460,12 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) 
   double ev = 1;
   if ((st = get_num(y, root, "", "output_every", 0, &ev)))
     return st;
-  if (!(ev >= 1) || ev != floor(ev))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, 1, "", "output_every must be an integer >= 1");
+  if (!(ev >= 1 && ev <= 1e9) || ev != floor(ev)) { /* 1e9: (int) below is defined */
+    line = 1;
+    fmb_yaml_get(root, "output_every", &line);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                         "output_every must be an integer from 1 to 1000000000, got %.17g", ev);
+  }
   sc->output_every = (int)ev;
   sc->method = FMB_METHOD_GILL;
   if ((n = fmb_yaml_get(root, "integrator", &line))) {

@@ -314,6 +314,9 @@ static fmb_status read_ik(const fmb_yaml *y, struct fy_node *ik, int tl, const c
       (st = opt_num(y, ik, wi, "sample_dt", &ms->ik_sample_dt, &present)) ||
       (st = positive(y, ik, wi, "sample_dt", ms->ik_sample_dt)))
     return st;
+  if (fmb_yaml_get(ik, "max_iterations", &kl) && !(it <= 1e9 && it == floor(it)))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi,
+                         "max_iterations must be an integer from 1 to 1000000000, got %.17g", it);
   ms->ik.max_iter = (int)it;
   if (fmb_yaml_get(ik, "damping", &kl) && !(ms->ik.damping >= 0))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi, "damping must be >= 0");

@@ -87,7 +87,17 @@ static void test_yaml_directive_not_utf8(void) {
   fails(MODAL, f, FUZZ_MODAL, 1, w);
 }
 
+/* Numbers too large for the int they were converted to (UB; clang's float-cast-overflow):
+ * found by review, reproduced by the capture and scenario harnesses. */
+static void test_float_to_int(void) {
+  fails(CAPTURE, "capture-output-every-huge.yaml", FUZZ_CAPTURE, 7,
+        "output_every must be an integer from 1 to 1000000000, got 1.0000000000000001e+300");
+  fails(MISSION, "mission-ik-max-iterations-huge.yaml", FUZZ_SCENARIO, 17,
+        "max_iterations must be an integer from 1 to 1000000000");
+}
+
 int main(void) {
   RUN_CASE(test_yaml_directive_not_utf8());
+  RUN_CASE(test_float_to_int());
   TEST_MAIN_END();
 }
