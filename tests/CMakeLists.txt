@@ -23,6 +23,7 @@ set(FLEXMB_TESTS
   io/test_model_file
   io/test_scenario_file
   io/test_yaml_read
+  io/test_csv
   run/test_compare
   run/test_run_core
   run/test_regression
