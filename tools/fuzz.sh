@@ -15,12 +15,15 @@
 #   build-fuzz/tests/fuzz/fuzz_NAME FILE
 # and becomes a regression test: tests/data/fuzz/ and tests/fuzz/test_fuzz_regressions.c.
 # The corpora grow in build-fuzz/fuzz/corpus/NAME/ from one run to the next.
-# Usage: tools/fuzz.sh [SECONDS]        environment: CC (default clang), FUZZ_JOBS (default 2)
+# Usage: tools/fuzz.sh [SECONDS]
+# Environment: CC (default clang); FUZZ_BUILD, the build directory (default build-fuzz);
+# FUZZ_JOBS, fuzzers run at a time (default 2); FUZZ_ONLY, the names of the fuzzers to run
+# (default all); FUZZ_FLAGS, more libFuzzer flags (e.g. -use_value_profile=1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-30}
 jobs=${FUZZ_JOBS:-2}
-build=build-fuzz
+build=${FUZZ_BUILD:-build-fuzz}
 t0=$(date +%s)
 cmake -S . -B $build -DCMAKE_C_COMPILER="${CC:-clang}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DFLEXMB_FUZZ=ON -DFLEXMB_BUILD_TESTS=OFF \
@@ -48,11 +51,15 @@ seed() {
   return 0
 }
 shopt -s nullglob
-seed model models/*.yaml tests/data/model_*.yaml tests/data/fuzz/model-*
+# (tests/data/fuzz/NAME-*: the inputs found before; yaml-*: any YAML reader's; mission-*: the
+# scenario harness's, which reads the mission: section too)
+seed model models/*.yaml tests/data/model_*.yaml tests/data/fuzz/model-* tests/data/fuzz/yaml-*
 seed scenario models/scenarios/[!c]*.yaml models/scenarios/circle*.yaml tests/data/scen_*.yaml \
-  tests/data/mission_*.yaml tests/data/fuzz/scenario-*
-seed capture models/scenarios/capture.yaml tests/data/fuzz/capture-*
-seed modal tests/fuzz/models/wings/*.yaml tests/data/modal_*.yaml tests/data/fuzz/modal-*
+  tests/data/mission_*.yaml tests/data/fuzz/scenario-* tests/data/fuzz/mission-* \
+  tests/data/fuzz/yaml-*
+seed capture models/scenarios/capture.yaml tests/data/fuzz/capture-* tests/data/fuzz/yaml-*
+seed modal tests/fuzz/models/wings/*.yaml tests/data/modal_*.yaml tests/data/fuzz/modal-* \
+  tests/data/fuzz/yaml-*
 seed trace tests/data/*.csv tests/data/fuzz/trace-*
 seed table tests/data/*.csv tests/data/fuzz/table-*
 for r in tests/ref/*.csv; do # the reference traces, trimmed to their first rows
@@ -68,11 +75,18 @@ run() {
     "$build/tests/fuzz/fuzz_$name" "$out/corpus/$name" "$out/seeds/$name" \
     -dict="tests/fuzz/$dict.dict" -max_len="$max_len" -max_total_time="$secs" -timeout=10 \
     -rss_limit_mb=2048 -detect_leaks=1 -print_final_stats=1 \
-    -artifact_prefix="$out/artifacts/$name/" > "$out/logs/$name.log" 2>&1 || rc=$?
+    -artifact_prefix="$out/artifacts/$name/" ${FUZZ_FLAGS:-} > "$out/logs/$name.log" 2>&1 || rc=$?
   echo $rc > "$out/logs/$name.rc"
 }
 fuzzers="model:model:8192 scenario:scenario:8192 capture:capture:8192 modal:modal:16384
   trace:csv:4096 table:csv:4096"
+if [ -n "${FUZZ_ONLY:-}" ]; then
+  chosen=""
+  for f in $fuzzers; do
+    case " $FUZZ_ONLY " in *" ${f%%:*} "*) chosen="$chosen $f" ;; esac
+  done
+  fuzzers=$chosen
+fi
 running=0
 for f in $fuzzers; do
   IFS=: read -r name dict max_len <<< "$f"

@@ -87,6 +87,16 @@ static void test_yaml_directive_not_utf8(void) {
   fails(MODAL, f, FUZZ_MODAL, 1, w);
 }
 
+/* The same hang as the fuzzers found it, within seconds, before yaml_read.c checked the text:
+ * '%' and 0xff 0xff 0xff 0x13 (model harness), and a shipped scenario whose first line became
+ * '%# Target berthi...' with 0xc2 0xff... further on (scenario harness). */
+static void test_fuzzer_hangs(void) {
+  fails(MODEL, "model-hang-directive.yaml", FUZZ_MODEL, 1,
+        "not valid UTF-8: byte 0xff at byte offset 1 (column 2)");
+  fails(SCENARIO, "scenario-hang-directive.yaml", FUZZ_SCENARIO, 1,
+        "not valid UTF-8: byte 0xc2 at byte offset 49 (column 50)");
+}
+
 /* Numbers too large for the int they were converted to (UB; clang's float-cast-overflow):
  * found by review, reproduced by the capture and scenario harnesses. */
 static void test_float_to_int(void) {
@@ -98,6 +108,7 @@ static void test_float_to_int(void) {
 
 int main(void) {
   RUN_CASE(test_yaml_directive_not_utf8());
+  RUN_CASE(test_fuzzer_hangs());
   RUN_CASE(test_float_to_int());
   TEST_MAIN_END();
 }
