@@ -128,7 +128,7 @@ double fmb_modal_normalization_error(const fmb_modal *modal) {
  * Reading
  * ------------------------------------------------------------------------------------- */
 
-/* nrows rows of ncols numbers each into out (row-major). */
+/* nrows rows of ncols numbers each into out (row-major); out NULL: the shape only. */
 static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, const char *field,
                             int nrows, int ncols, const char *what, double *out) {
   int count = 0;
@@ -158,7 +158,7 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
     void *it2 = NULL;
     struct fy_node *v;
     int c = 0;
-    while ((v = fy_node_sequence_iterate(row, &it2))) {
+    while (out && (v = fy_node_sequence_iterate(row, &it2))) {
       double *dst = &out[(size_t)r * (size_t)ncols + (size_t)c];
       if (!fmb_yaml_number_quick(v, dst)) {
         char f[32];
@@ -276,15 +276,22 @@ static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_
  * The bulk tables (nodes, modes) without a YAML node per number
  *
  * A 2000-node file holds some 40,000 numbers; as a YAML document each is a node, and the
- * tree of a 0.4 MB file takes about 15 MB (a fresh process pays for it in page faults). So
- * the loader first reads the two tables straight from the text when they have the layout
- * fmb_modal_write gives them, one flow sequence of plain decimals per line:
+ * tree of a 0.4 MB file takes about 15 MB and four times the time (a fresh process pays for
+ * it in page faults). So the loader first reads the two tables straight from the text when
+ * they have the layout fmb_modal_write gives them, one flow sequence of plain decimals per
+ * line, every row at one indentation, LF, CR LF or CR line ends:
  *     nodes:            # (a comment may follow)
  *       - [x, y, z, m]
- * then blanks those lines (newlines kept, so every line number stays) and parses the rest
- * as YAML. Anything else (another layout, a quoted or non-decimal value, a row of the wrong
- * length or count, a mass <= 0) makes it parse the whole file as YAML instead, which gives
- * the same data, or the same message for the same fault.
+ * then blanks those lines (line breaks kept, so every line number stays) and parses the rest
+ * as YAML. The fast reading is taken only when it is provably the document's: the rows are
+ * printable ASCII of that one layout (YAML reads each as a sequence of the same plain
+ * scalars, which fmb_number_plain converts on both paths), the table ends at a line that
+ * starts a key or a comment at the left margin (or at the end), and the document parsed from
+ * the blanked text is a block mapping whose key `nodes` (`modes`) is the one found, at the
+ * left margin of that line, with nothing left as its value (so every blanked row was part of
+ * it, and no row of the table is anywhere else). Anything else (another layout, a quoted or
+ * non-decimal value, a tag, a row of the wrong length or count, a second document) makes it
+ * parse the whole file as YAML instead: the same data, or the same message for the same fault.
  * ------------------------------------------------------------------------------------- */
 
 typedef struct bulk_table {
@@ -294,18 +301,41 @@ typedef struct bulk_table {
   double *v; /* [nrows][ncols] */
 } bulk_table;
 
-/* start of the line after p (or end) */
-static char *next_line(char *p, char *end) {
-  while (p < end && *p != '\n')
+/* the end of the line at p: its first CR or LF (or end) */
+static char *line_end(char *p, char *end) {
+  while (p < end && *p != '\n' && *p != '\r')
     p++;
-  return p < end ? p + 1 : end;
+  return p;
+}
+
+/* the start of the line after the one ending at eol (CR LF is one break) */
+static char *after_break(char *eol, char *end) {
+  if (eol < end && *eol == '\r')
+    eol++;
+  else if (eol < end)
+    return eol + 1;
+  return eol < end && *eol == '\n' ? eol + 1 : eol;
+}
+
+/* 1 if [p, eol) holds printable ASCII only (no tab, no control, no multi-byte character that
+ * YAML might read as a line break) */
+static int printable_ascii(const char *p, const char *eol) {
+  for (; p < eol; p++)
+    if (*p < 0x20 || *p > 0x7e)
+      return 0;
+  return 1;
 }
 
 /* the row "  - [a, b, ...]" (optional trailing comment) starting at p, ending before eol:
- * count its values, and store them when out is not NULL; -1 if it is not such a row */
-static int bulk_row(const char *p, const char *eol, double *out) {
+ * count its values, *indent its leading spaces, and store the values when out is not NULL;
+ * -1 if it is not such a row */
+static int bulk_row(const char *p, const char *eol, int *indent, double *out) {
+  const char *line = p;
+  if (!printable_ascii(p, eol))
+    return -1;
   while (p < eol && *p == ' ')
     p++;
+  *indent = (int)(p - line);
   if (eol - p < 4 || p[0] != '-' || p[1] != ' ')
     return -1;
   p += 2;
@@ -350,57 +380,94 @@ static int bulk_row(const char *p, const char *eol, double *out) {
   return q == eol || (*q == '#' && q > p) ? n : -1;
 }
 
+/* 1 if the line at p may follow a table: the end, a key or a comment at the left margin */
+static int table_may_end_at(const char *p, const char *end) {
+  return p == end || *p == '#' || *p == '_' || (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z');
+}
+
+/* The line of the top-level key `key:` with no value on its line (a comment may follow):
+ * *at its start; 0 if there is none or it has a value. */
+static int find_table_key(char *text, char *end, const char *key, char **at) {
+  size_t kl = strlen(key);
+  int line = 1;
+  for (char *p = text; p < end; line++) {
+    char *eol = line_end(p, end);
+    if ((size_t)(eol - p) > kl && !strncmp(p, key, kl) && p[kl] == ':') {
+      const char *c = p + kl + 1, *q = c;
+      while (q < eol && *q == ' ')
+        q++;
+      if (!printable_ascii(p, eol) || (q < eol && !(*q == '#' && q > c)))
+        return 0; /* a value on the key's line: not the table layout */
+      *at = p;
+      return line;
+    }
+    p = after_break(eol, end);
+  }
+  return 0;
+}
+
 /* Find the top-level key `key:` in text, read its rows into b and blank them. 0 if the key
  * or its layout is not the expected one (nothing is changed then). */
 static int bulk_read(char *text, size_t len, const char *key, bulk_table *b) {
-  char *end = text + len, *p = text;
-  size_t kl = strlen(key);
-  int line = 1;
-  for (; p < end; p = next_line(p, end), line++) {
-    if (strncmp(p, key, kl) || p + kl >= end || p[kl] != ':')
-      continue;
-    const char *c = p + kl + 1, *q = c;
-    while (q < end && *q == ' ')
-      q++;
-    if (q < end && *q != '\n' && !(*q == '#' && q > c))
-      return 0; /* a value on the key's line: not the table layout */
-    break;
-  }
-  if (p >= end)
+  char *end = text + len, *p = NULL;
+  int line = find_table_key(text, end, key, &p);
+  if (!line)
     return 0;
-  b->line = line;
-  char *first = next_line(p, end), *r = first;
-  int rows = 0, cols = -1;
-  for (; r < end; r = next_line(r, end)) {
-    char *eol = r;
-    while (eol < end && *eol != '\n')
-      eol++;
-    int n = bulk_row(r, eol, NULL);
+  char *first = after_break(line_end(p, end), end), *r = first;
+  int rows = 0, cols = -1, indent = -1;
+  for (; r < end; r = after_break(line_end(r, end), end)) {
+    int ind, n = bulk_row(r, line_end(r, end), &ind, NULL);
     if (n < 0)
       break;
-    if (cols >= 0 && n != cols)
+    if ((cols >= 0 && n != cols) || (indent >= 0 && ind != indent))
       return 0;
     cols = n;
+    indent = ind;
     rows++;
   }
-  /* the table must end at the next top-level key, a top-level comment or the end */
-  if (rows == 0 || (r < end && (*r == ' ' || *r == '-' || *r == '\n')))
+  if (rows == 0 || !table_may_end_at(r, end))
     return 0;
   b->v = malloc(sizeof(double) * ((size_t)rows * (size_t)cols + 1));
   if (!b->v)
     return 0;
+  b->line = line;
   b->nrows = rows;
   b->ncols = cols;
-  int k = 0;
-  for (char *q = first; k < rows; q = next_line(q, end), k++) {
-    char *eol = q;
-    while (eol < end && *eol != '\n')
-      eol++;
-    bulk_row(q, eol, b->v + (size_t)k * (size_t)cols);
+  int k = 0, ind;
+  for (char *q = first; k < rows; k++) {
+    char *eol = line_end(q, end);
+    bulk_row(q, eol, &ind, b->v + (size_t)k * (size_t)cols);
     memset(q, ' ', (size_t)(eol - q)); /* the line stays, empty */
+    q = after_break(eol, end);
   }
   b->found = 1;
   return 1;
+}
+
+/* 1 if the document's root is a block mapping whose key `key` starts line `line` at the left
+ * margin and holds nothing (the blanked table was its whole value). */
+static int blanked_table_key(struct fy_node *root, const char *key, int line) {
+  if (fy_node_get_style(root) != FYNS_BLOCK)
+    return 0;
+  void *it = NULL;
+  struct fy_node_pair *p;
+  size_t kl = strlen(key), len = 0;
+  while ((p = fy_node_mapping_iterate(root, &it))) {
+    struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
+    const char *t = k && fy_node_is_scalar(k) ? fy_node_get_scalar(k, &len) : NULL;
+    if (!t || len != kl || memcmp(t, key, kl) || fy_node_get_style(k) != FYNS_PLAIN)
+      continue;
+    struct fy_token *tok = fy_node_get_scalar_token(k);
+    const struct fy_mark *mk = tok ? fy_token_start_mark(tok) : NULL;
+    if (!mk || mk->line + 1 != line || mk->column != 0)
+      return 0;
+    if (!v)
+      return 1;
+    t = fy_node_is_scalar(v) && fy_node_get_style(v) == FYNS_PLAIN ? fy_node_get_scalar(v, &len)
+                                                                   : NULL;
+    return t && len == 0;
+  }
+  return 0;
 }
 
 /* Frequencies, damping ratios, the hinge point and its matrices, the attachments. */
@@ -434,12 +501,18 @@ static fmb_status read_modes_hinge(const fmb_yaml *y, struct fy_node *root, fmb_
   return st;
 }
 
-/* The tables read from the text: 0 if they do not fit n_nodes and n_modes. */
-static int tables_from_text(fmb_modal *m, const bulk_table *nodes, const bulk_table *modes) {
+/* 1 if the tables read from the text are the document's (see above) and fit n_nodes and
+ * n_modes (nn, s). */
+static int tables_fit(struct fy_node *root, const bulk_table *nodes, const bulk_table *modes,
+                      int nn, int s) {
+  return nodes->nrows == nn && nodes->ncols == 4 && modes->nrows == nn && modes->ncols == 3 * s &&
+         blanked_table_key(root, "nodes", nodes->line) &&
+         blanked_table_key(root, "modes", modes->line);
+}
+
+/* The tables read from the text into m (tables_fit said yes). */
+static void tables_from_text(fmb_modal *m, const bulk_table *nodes, const bulk_table *modes) {
   int nn = m->n_nodes, s = m->n_modes;
-  if (nodes->nrows != nn || nodes->ncols != 4 || modes->nrows != nn ||
-      !(modes->ncols == 3 * s || (s == 0 && modes->ncols == 0)))
-    return 0;
   for (int k = 0; k < nn; k++) {
     const double *row = nodes->v + 4 * (size_t)k;
     for (int r = 0; r < 3; r++)
@@ -451,7 +524,6 @@ static int tables_from_text(fmb_modal *m, const bulk_table *nodes, const bulk_ta
   m->src.nodes_line = nodes->line;
   m->src.node_row = nodes->line + 1; /* the rows follow the key, one per line */
   m->src.modes_line = modes->line;
-  return 1;
 }
 
 /* Line of row 0 of a sequence when row k is on that line + k, else 0. */
@@ -468,6 +540,21 @@ static int row_lines(struct fy_node *seq, int fallback) {
     k++;
   }
   return first > fallback ? first : 0;
+}
+
+/* The shapes of the nodes and modes tables in the document: n_nodes rows of 4 and of 3
+ * n_modes values (before anything of their size is allocated). */
+static fmb_status table_shapes(const fmb_yaml *y, struct fy_node *root, int nn, int s) {
+  static const char *const keys[2] = {"nodes", "modes"};
+  struct fy_node *n;
+  int line;
+  fmb_status st = FMB_OK;
+  for (int k = 0; !st && k < 2; k++) {
+    st = fmb_yaml_require(y, root, 1, "", keys[k], &n, &line);
+    if (!st)
+      st = read_rows(y, n, line, keys[k], nn, k ? 3 * s : 4, "n_nodes", NULL);
+  }
+  return st;
 }
 
 /* The nodes and modes tables from the document. */
@@ -509,7 +596,6 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
   fmb_status st;
   struct fy_node *n;
   int line, nn, s;
-  char text[FMB_PATH_MAX * 2];
   *out = NULL;
   if ((st = fmb_yaml_check_keys(y, root, 1, "", keys)))
     return st;
@@ -517,15 +603,18 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     return st;
   if ((st = read_units(y, root)))
     return st;
-  if ((n = fmb_yaml_get(root, "description", &line)) &&
-      (st = fmb_yaml_string(y, n, line, "", "description", text, sizeof text)))
-    return st;
-  if ((n = fmb_yaml_get(root, "generator", &line)) &&
-      (st = fmb_yaml_string(y, n, line, "", "generator", text, sizeof text)))
-    return st;
+  static const char *const texts[] = {"description", "generator"};
+  for (int k = 0; k < 2; k++)
+    if ((n = fmb_yaml_get(root, texts[k], &line)) && (st = fmb_yaml_text(y, n, line, "", texts[k])))
+      return st;
   if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line)))
     return st;
   if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line)))
+    return st;
+  /* the declared counts are allocated only once the tables hold them */
+  if (nodes && !tables_fit(root, nodes, modes, nn, s))
+    return FMB_ERR_INPUT; /* without a message: the caller reads the whole file as YAML */
+  if (!nodes && (st = table_shapes(y, root, nn, s)))
     return st;
   fmb_modal *m = fmb_modal_alloc(nn, s);
   if (!m)
@@ -533,7 +622,7 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
   snprintf(m->src.file, sizeof m->src.file, "%s", y->file);
   st = read_modes_hinge(y, root, m);
   if (!st && nodes)
-    st = tables_from_text(m, nodes, modes) ? FMB_OK : FMB_ERR_INPUT;
+    tables_from_text(m, nodes, modes);
   else if (!st)
     st = tables_from_document(y, root, m);
   if (st) {
@@ -705,7 +794,7 @@ static fmb_status open_modal(fmb_yaml *y, const char *path, int fast, bulk_table
                              bulk_table *modes, fmb_error *err, struct fy_node **root) {
   size_t len = 0;
   char *text = fast ? read_text(path, &len) : NULL;
-  if (text && !strchr(text, '\r') && strlen(text) == len && bulk_read(text, len, "nodes", nodes)) {
+  if (text && strlen(text) == len && bulk_read(text, len, "nodes", nodes)) {
     if (!bulk_read(text, len, "modes", modes)) {
       /* put the nodes table back: read the whole file as YAML */
       free(nodes->v);

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <strings.h>
 
+#include "util/suggest.h"
+
 fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const char *where,
                          const char *fmt, ...) {
   fmb_error *err = y->err;
@@ -87,13 +89,161 @@ static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t le
   return FMB_OK;
 }
 
+/* ---------------------------------------------------------------------------------------
+ * What the loaders accept of YAML (docs/file_formats.md, "Rules common to every file"): one
+ * document per file, no tags, no anchors or aliases. libfyaml reads the first document of a
+ * stream and keeps the rest unread, gives a tagged scalar its plain text (`!!str 100` would
+ * read as the number 100), and leaves aliases unresolved: each is refused at its line.
+ * ------------------------------------------------------------------------------------- */
+
+/* Scan state over the text after the first document: the first line with content. */
+typedef struct tail_scan {
+  int line;       /* 1-based line of the current character */
+  int in_comment; /* inside a comment up to the end of the line */
+  int after_cr;   /* the previous character was a CR (a CR LF is one break) */
+  int found;      /* line of the first content, 0 if none yet */
+} tail_scan;
+
+static void tail_feed(tail_scan *t, const char *p, size_t n) {
+  for (size_t i = 0; i < n && !t->found; i++) {
+    char c = p[i];
+    int cr_lf = t->after_cr && c == '\n';
+    t->after_cr = c == '\r';
+    if (c == '\n' || c == '\r') {
+      t->line += !cr_lf;
+      t->in_comment = 0;
+    } else if (c == '#') {
+      t->in_comment = 1;
+    } else if (!t->in_comment && c != ' ' && c != '\t') {
+      t->found = t->line;
+    }
+  }
+}
+
+/* The line where a second document starts (0 if none): the first document ends at end (its
+ * end mark); after it only blanks and comments may follow. text is the file's text (len
+ * bytes) or NULL to read the file's tail. */
+static int second_document_line(const fmb_yaml *y, const char *text, size_t len) {
+  struct fy_document_state *ds = fy_document_get_document_state(y->doc);
+  const struct fy_mark *end = ds ? fy_document_state_end_mark(ds) : NULL;
+  if (!end)
+    return 0;
+  size_t pos = end->input_pos, back = pos < 3 ? pos : 3;
+  tail_scan t = {end->line + 1, 0, 0, 0};
+  char marker[3] = {0, 0, 0};
+  if (text) {
+    if (pos > len)
+      return 0;
+    memcpy(marker, text + pos - back, back);
+    tail_feed(&t, text + pos, len - pos);
+  } else {
+    FILE *fp = fopen(y->file, "rb");
+    if (!fp)
+      return 0; /* it was just read: the parse stands */
+    char buf[4096];
+    size_t got = 0;
+    if (fseek(fp, (long)(pos - back), SEEK_SET) == 0 && fread(marker, 1, back, fp) == back)
+      while (!t.found && (got = fread(buf, 1, sizeof buf, fp)) > 0)
+        tail_feed(&t, buf, got);
+    fclose(fp);
+  }
+  /* a document ended by the start of the next ("---", maybe with nothing after it) */
+  if (fy_document_state_end_implicit(ds) && back == 3 && !memcmp(marker, "---", 3))
+    return end->line + 1;
+  return t.found;
+}
+
+/* "!!str" for libfyaml's "tag:yaml.org,2002:str" (others as written), into buf. */
+static const char *tag_text(const char *tag, size_t len, char *buf, size_t bufsz) {
+  static const char core[] = "tag:yaml.org,2002:";
+  size_t cl = sizeof core - 1;
+  if (len >= cl && !memcmp(tag, core, cl))
+    snprintf(buf, bufsz, "!!%.*s", (int)(len - cl > 40 ? 40 : len - cl), tag + cl);
+  else
+    snprintf(buf, bufsz, "%.*s", (int)(len > 40 ? 40 : len), tag);
+  return buf;
+}
+
+/* Node n (under key, whose line is key_line, for messages) and everything in it: no tag,
+ * anchor or alias. A collection's tag or anchor is written before its first item: its line
+ * is the tag's, else the key's. */
+static fmb_status check_plain_node(const fmb_yaml *y, struct fy_node *n, const char *key,
+                                   int key_line, int depth) {
+  if (!n)
+    return FMB_OK;
+  size_t len = 0;
+  const char *tag = fy_node_get_tag(n, &len);
+  struct fy_anchor *anchor = fy_node_get_anchor(n);
+  struct fy_token *tt = tag ? fy_node_get_tag_token(n) : NULL;
+  const struct fy_mark *tm = tt ? fy_token_start_mark(tt) : NULL;
+  int line = tm                     ? tm->line + 1
+             : fy_node_is_scalar(n) ? fmb_yaml_line(n, key_line)
+             : key_line > 0         ? key_line
+                                    : fmb_yaml_line(n, 0);
+  char buf[64];
+  if (tag)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key,
+                         "the YAML tag '%s' is not accepted: flexmb files take no tags (a number "
+                         "is written plain, a string plain or quoted)",
+                         tag_text(tag, len, buf, sizeof buf));
+  if (anchor || fy_node_is_alias(n)) {
+    const char *name = anchor ? fy_anchor_get_text(anchor, &len) : fy_node_get_scalar(n, &len);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key,
+                         "the YAML %s '%c%.*s' is not accepted: flexmb files take no anchors or "
+                         "aliases (write the values out)",
+                         anchor ? "anchor" : "alias", anchor ? '&' : '*',
+                         (int)(name && len < 40 ? len : 0), name ? name : "");
+  }
+  if (depth > 256)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key, "the document is nested too deeply");
+  fmb_status st = FMB_OK;
+  void *it = NULL;
+  if (fy_node_is_mapping(n)) {
+    struct fy_node_pair *p;
+    while (!st && (p = fy_node_mapping_iterate(n, &it))) {
+      struct fy_node *k = fy_node_pair_key(p);
+      char name[FMB_NAME_MAX];
+      size_t kl = 0;
+      const char *ks =
+          k && fy_node_is_scalar(k) && !fy_node_is_alias(k) ? fy_node_get_scalar(k, &kl) : NULL;
+      snprintf(name, sizeof name, "%.*s", (int)(ks && kl < sizeof name ? kl : 0), ks ? ks : "");
+      int kl_line = fmb_yaml_line(k, line);
+      st = check_plain_node(y, k, key, kl_line, depth + 1);
+      if (!st)
+        st = check_plain_node(y, fy_node_pair_value(p), name[0] ? name : key, kl_line, depth + 1);
+    }
+  } else if (fy_node_is_sequence(n)) {
+    struct fy_node *item;
+    while (!st && (item = fy_node_sequence_iterate(n, &it)))
+      st = check_plain_node(y, item, key, 0, depth + 1);
+  }
+  return st;
+}
+
+/* The rules above on an open document (closed on failure). */
+static fmb_status check_document(fmb_yaml *y, const char *text, size_t len, struct fy_node *root) {
+  int second = second_document_line(y, text, len);
+  fmb_status st = FMB_OK;
+  if (second > 0)
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, second, "",
+                       "a second YAML document starts here: a flexmb file holds one document "
+                       "(remove the '---' line and what follows it, or split the file)");
+  if (!st)
+    st = check_plain_node(y, root, "", 0, 0);
+  if (st)
+    fmb_yaml_close(y);
+  return st;
+}
+
 fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root) {
-  return yaml_open(y, path, NULL, 0, err, root);
+  fmb_status st = yaml_open(y, path, NULL, 0, err, root);
+  return st ? st : check_document(y, NULL, 0, *root);
 }
 
 fmb_status fmb_yaml_open_text(fmb_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
                               struct fy_node **root) {
-  return yaml_open(y, path, text, len, err, root);
+  fmb_status st = yaml_open(y, path, text, len, err, root);
+  return st ? st : check_document(y, y->text, len, *root);
 }
 
 void fmb_yaml_close(fmb_yaml *y) {
@@ -225,14 +375,17 @@ fmb_status fmb_yaml_check_keys(const fmb_yaml *y, struct fy_node *map, int map_l
       if (key_is(k, allowed[i]))
         ok = 1;
     if (!ok) {
-      char list[512] = "", name[64];
+      char list[512] = "", name[64], hint[96] = "";
       size_t used = 0;
       for (int i = 0; allowed[i] && used < sizeof list; i++)
         used +=
             (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
+      scalar_text(k, name, sizeof name);
+      const char *close = fmb_suggest_list(name, allowed);
+      if (close)
+        snprintf(hint, sizeof hint, "did you mean '%s'? ", close);
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                           "unknown field '%s' (expected one of: %s)",
-                           scalar_text(k, name, sizeof name), list);
+                           "unknown field '%s' (%sexpected one of: %s)", name, hint, list);
     }
   }
   return FMB_OK;
@@ -324,6 +477,23 @@ fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const
   return FMB_OK;
 }
 
+fmb_status fmb_yaml_bound(const fmb_yaml *y, int line, const char *where, const char *field,
+                          double v, double bound, const char *unit) {
+  if (fabs(v) <= bound)
+    return FMB_OK;
+  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                       "%s = %.6g is out of bounds: |%s| must be at most %g%s%s (larger values "
+                       "overflow in what they are multiplied into)",
+                       field, v, field, bound, unit && unit[0] ? " " : "", unit ? unit : "");
+}
+
+fmb_status fmb_yaml_number_bounded(const fmb_yaml *y, struct fy_node *n, int line,
+                                   const char *where, const char *field, double bound,
+                                   const char *unit, double *out) {
+  fmb_status st = fmb_yaml_number(y, n, line, where, field, out);
+  return st ? st : fmb_yaml_bound(y, fmb_yaml_line(n, line), where, field, *out, bound, unit);
+}
+
 fmb_status fmb_yaml_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                         const char *field, long *out) {
   char buf[80], g[96];
@@ -375,6 +545,15 @@ fmb_status fmb_yaml_string(const fmb_yaml *y, struct fy_node *n, int line, const
                          field, bufsz - 1);
   memcpy(buf, s, len);
   buf[len] = '\0';
+  return FMB_OK;
+}
+
+fmb_status fmb_yaml_text(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                         const char *field) {
+  char g[96];
+  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_is_alias(n))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(n, line), where,
+                         "%s must be a string, got %s", field, got(n, g, sizeof g));
   return FMB_OK;
 }
 

@@ -19,7 +19,8 @@ typedef struct fmb_yaml {
   char *text; /* the text the document was built from (fmb_yaml_open_text), or NULL */
 } fmb_yaml;
 
-/* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. */
+/* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. The
+ * file must hold one document, and no tags, anchors or aliases (each refused at its line). */
 fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root);
 /* The same from the file's text already read (text malloc'd, len bytes; y owns it from then
  * on: freed by fmb_yaml_close, or here on failure); path names the file in messages. */
@@ -53,7 +54,8 @@ const char *fmb_yaml_kind(struct fy_node *n);
 /* 1 if the node is absent or a YAML null (empty plain scalar, ~, null). */
 int fmb_yaml_is_null(struct fy_node *n);
 
-/* Every key of map must be a scalar found in allowed (NULL-terminated). */
+/* Every key of map must be a scalar found in allowed (NULL-terminated); an unknown one is named
+ * with the closest allowed key when it looks misspelt ("did you mean 'mass'?"). */
 fmb_status fmb_yaml_check_keys(const fmb_yaml *y, struct fy_node *map, int map_line,
                                const char *where, const char *const *allowed);
 /* Value of key in map (NULL if absent); *line gets the key's line. */
@@ -70,6 +72,14 @@ int fmb_yaml_number_quick(struct fy_node *n, double *out);
 int fmb_number_plain(const char *t, size_t len, double *out);
 fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                            const char *field, double *out);
+/* |v| <= bound, else an error naming the field, its value, the bound and its unit (values
+ * beyond the bounds of util/bounds.h overflow in the products they enter). */
+fmb_status fmb_yaml_bound(const fmb_yaml *y, int line, const char *where, const char *field,
+                          double v, double bound, const char *unit);
+/* fmb_yaml_number and fmb_yaml_bound. */
+fmb_status fmb_yaml_number_bounded(const fmb_yaml *y, struct fy_node *n, int line,
+                                   const char *where, const char *field, double bound,
+                                   const char *unit, double *out);
 fmb_status fmb_yaml_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                         const char *field, long *out);
 fmb_status fmb_yaml_bool(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
@@ -77,6 +87,9 @@ fmb_status fmb_yaml_bool(const fmb_yaml *y, struct fy_node *n, int line, const c
 /* A scalar copied into buf (bufsz including the terminator; longer is an error). */
 fmb_status fmb_yaml_string(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                            const char *field, char *buf, size_t bufsz);
+/* A scalar string of any length (a comment-like field that is checked, not kept). */
+fmb_status fmb_yaml_text(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                         const char *field);
 /* A sequence of exactly n numbers. */
 fmb_status fmb_yaml_vec(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                         const char *field, int count, double *out);

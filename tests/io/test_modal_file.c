@@ -411,6 +411,9 @@ static void fast_equals_document(const char *path) {
     fmb_modal *f = fmb_modal_load_path(path, &o, 1, judge, &ef);
     fmb_modal *d = fmb_modal_load_path(path, &o, 0, judge, &ed);
     CHECK((f == NULL) == (d == NULL));
+    if ((f == NULL) != (d == NULL))
+      fprintf(stderr, "  %s: fast %s, document %s\n", path, f ? "read it" : ef.msg,
+              d ? "read it" : ed.msg);
     if (!f && !d) {
       int same = ef.status == ed.status && ef.line == ed.line && !strcmp(ef.where, ed.where) &&
                  !strcmp(ef.msg, ed.msg) && !strcmp(ef.file, ed.file);
@@ -480,9 +483,11 @@ static void test_fast_tables(void) {
     fast_equals_document(path);
   }
   /* layouts and values around the fast reader's edges */
-  static const char *head = "format: flexmb-modal\nversion: 1\nn_nodes: 2\nn_modes: 1\n"
-                            "frequencies_hz: [1.5]\nhinge:\n  point: [0, 0, 0]\n"
-                            "  phi_t: [[0], [0], [0]]\n  phi_r: [[0], [0], [0]]\n";
+  static const char *head = "format: flexmb-modal\nversion: 1\n"
+                            "units: {length: m, mass: kg, frequency: Hz}\nn_nodes: 2\nn_modes: 1\n"
+                            "frequencies_hz: [1.5]\ndamping_ratios: [0]\nhinge:\n"
+                            "  point: [0, 0, 0]\n  phi_t: [[0], [0], [0]]\n"
+                            "  phi_r: [[0], [0], [0]]\n";
   static const char *tails[] = {
       /* plain tables with comments, signs and exponents: read fast */
       "nodes:   # x y z m\n  - [0, 0, 1e0, +2.0]   # first\n  -  [ 0 ,0, -2, 2 ]\n"
@@ -504,14 +509,103 @@ static void test_fast_tables(void) {
       "nodes:\n  - [0, 0, 1 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
       /* a syntax error after the tables: the message names the file's own line */
       "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n"
-      "extra: [1, 2\n"};
+      "extra: [1, 2\n",
+      /* a comment line at the left margin does not end the table: a third row follows */
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\n# more\n  - [0, 0, 3, 2]\nmodes:\n"
+      "  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      /* rows at two indentations: no YAML sequence */
+      "nodes:\n  - [0, 0, 1, 2]\n    - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n - [0, 0.5, 0]\n",
+      /* a table ended by a line that is neither a key nor a comment */
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\n\t- [0, 0, 3, 2]\nmodes:\n  - [0, 0.5, 0]\n"
+      "  - [0, 0.5, 0]\n",
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\n... \nmodes:\n  - [0, 0.5, 0]\n"
+      "  - [0, 0.5, 0]\n",
+      /* a tab inside a row */
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0,\t0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      /* a line separator (U+2028) inside a row's comment */
+      "nodes:\n  - [0, 0, 1, 2] # a\xe2\x80\xa8  - [0, 0, 5, 2]\n  - [0, 0, -2, 2]\nmodes:\n"
+      "  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      /* the tables in a second document, the first holding others */
+      "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n"
+      "---\nnodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, "
+      "0]\n",
+      "modes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n---\nnodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, "
+      "2]\n",
+      /* a "nodes:" line inside a quoted string, the real table after it */
+      "description: \"x\nnodes:\n  - [0, 0, 7, 2]\n  - [0, 0, 8, 2]\nmodes:\n  - [0, 0.5, 0]\n"
+      "  - [0, 0.5, 0]\n  \"\nnodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n"
+      "  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n",
+      /* the same tables with CR LF and CR line ends (below, the whole file) */
+      "nodes:\r\n  - [0, 0, 1, 2]\r\n  - [0, 0, -2, 2]\r\nmodes:\r\n  - [0, 0.5, 0]\r\n"
+      "  - [0, 0.5, 0]\r\n",
+      "nodes:\r  - [0, 0, 1, 2]\r  - [0, 0, -2, 2]\rmodes:\r  - [0, 0.5, 0]\r  - [0, 0.5, 0]\r",
+      /* a tag or an anchor on a row */
+      "nodes:\n  - [0, 0, 1, 2]\n  - !!seq [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, "
+      "0]\n",
+      "nodes:\n  - &r [0, 0, 1, 2]\n  - *r\nmodes:\n  - [0, 0.5, 0]\n  - [0, 0.5, 0]\n"};
   for (size_t k = 0; k < sizeof tails / sizeof *tails; k++) {
     char text[2048];
     snprintf(text, sizeof text, "%s%s", head, tails[k]);
     write_text("fast_tables.fmbmodal.yaml", text);
     fast_equals_document("fast_tables.fmbmodal.yaml");
+    /* the plain layout and its CR LF and CR forms are read (the others may be refused) */
+    if (k == 0 || strstr(tails[k], "\r")) {
+      fmb_error e;
+      fmb_modal *m = fmb_modal_load_path("fast_tables.fmbmodal.yaml", NULL, 1, 1, &e);
+      CHECK(m && m->node_pos[2] == 1.0 && m->node_pos[5] == -2.0 && m->node_mass[1] == 2.0);
+      CHECK(m && m->src.nodes_line == 12 && m->src.node_row == 13 && m->src.modes_line == 15);
+      fmb_modal_free(m);
+    }
   }
+  /* a flow mapping as the root, its nodes key at the left margin: no block sequence may
+   * follow inside it, so the document refuses it */
+  write_text("fast_tables.fmbmodal.yaml",
+             "{format: flexmb-modal, version: 1, units: {length: m, mass: kg, frequency: Hz},\n"
+             "n_nodes: 2, n_modes: 1, frequencies_hz: [1.5], damping_ratios: [0],\n"
+             "hinge: {point: [0, 0, 0], phi_t: [[0], [0], [0]], phi_r: [[0], [0], [0]]},\n"
+             "nodes:\n  - [0, 0, 1, 2]\n  - [0, 0, -2, 2]\nmodes:\n  - [0, 0.5, 0]\n"
+             "  - [0, 0.5, 0]\n}\n");
+  fast_equals_document("fast_tables.fmbmodal.yaml");
   remove("fast_tables.fmbmodal.yaml");
+}
+
+/* A shipped wing in LF, CR LF and CR line ends: the same data and lines, bit for bit. */
+static void test_line_ends(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/wings/robot_wing.fmbmodal.yaml", FLEXMB_SOURCE_DIR);
+  fmb_error e;
+  fmb_modal *lf = fmb_modal_load(path, NULL, &e);
+  CHECK(lf != NULL);
+  FILE *in = fopen(path, "rb");
+  CHECK(in != NULL);
+  if (!lf || !in)
+    return;
+  static const char *ends[2] = {"\r\n", "\r"};
+  for (int k = 0; k < 2; k++) {
+    FILE *out = fopen("line_ends.fmbmodal.yaml", "wb");
+    int c;
+    rewind(in);
+    while ((c = fgetc(in)) != EOF)
+      c == '\n' ? (void)fputs(ends[k], out) : (void)fputc(c, out);
+    fclose(out);
+    fmb_modal *m = fmb_modal_load("line_ends.fmbmodal.yaml", NULL, &e);
+    CHECK(m != NULL);
+    if (m) {
+      size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
+      CHECK(m->n_nodes == lf->n_nodes && m->n_modes == lf->n_modes);
+      CHECK(same_doubles(m->node_pos, lf->node_pos, 3 * nn) &&
+            same_doubles(m->node_mass, lf->node_mass, nn) &&
+            same_doubles(m->phi, lf->phi, 3 * nn * s));
+      CHECK(m->src.nodes_line == lf->src.nodes_line && m->src.node_row == lf->src.node_row &&
+            m->src.modes_line == lf->src.modes_line && m->src.freq_line == lf->src.freq_line);
+    }
+    fmb_modal_free(m);
+    fast_equals_document("line_ends.fmbmodal.yaml");
+  }
+  fclose(in);
+  fmb_modal_free(lf);
+  remove("line_ends.fmbmodal.yaml");
 }
 
 /* The reading locates, fmb_modal_check judges (once, in the compiler's code): without the
@@ -554,6 +648,7 @@ static void test_judgement(void) {
 int main(void) {
   RUN_CASE(test_judgement());
   RUN_CASE(test_fast_tables());
+  RUN_CASE(test_line_ends());
   RUN_CASE(test_load_ok());
   RUN_CASE(test_errors());
   RUN_CASE(test_normalization());

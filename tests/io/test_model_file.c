@@ -162,6 +162,48 @@ static void test_loader_errors(void) {
   fmb_model_spec_free(s);
 }
 
+/* One document, no tags, anchors or aliases (yaml_read.c), each refused at its line; a
+ * misspelt field is named with the one it resembles. */
+#define BAD(name) FLEXMB_TEST_DATA "/bad/" name
+static void test_yaml_rules(void) {
+  fmb_error e;
+  CHECK(fmb_model_spec_load(BAD("model_two_docs.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_two_docs.yaml", 10, "a second YAML document");
+  CHECK(fmb_model_spec_load(BAD("model_tag.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_tag.yaml", 6, "tag '!!str' is not accepted");
+  CHECK(!strcmp(e.where, "mass"));
+  CHECK(fmb_model_spec_load(BAD("model_alias.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_alias.yaml", 6, "anchor '&I' is not accepted");
+  CHECK(fmb_model_spec_load(BAD("model_misspelt_key.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "model_misspelt_key.yaml", 7, "did you mean 'inertia'?");
+  CHECK(fmb_model_spec_load(BAD("model_modal_second_doc.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "modal_second_doc.fmbmodal.yaml", 13, "a second YAML document");
+  /* an explicit end of the one document, a comment after it, and an explicit start */
+  static const char *const texts[] = {
+      "--- # the model\nformat: flexmb-model\nversion: 1\nbodies: [{name: B1, mass: 1, "
+      "inertia: [1, 1, 1]}]\nhinges: [{name: H1, type: free, parent: B0, child: B1}]\n...\n"
+      "# done\n\n",
+      "format: flexmb-model\nversion: 1\nbodies: [{name: B1, mass: 1, inertia: [1, 1, 1]}]\n"
+      "hinges: [{name: H1, type: free, parent: B0, child: B1}]\n---\n",
+      "format: flexmb-model\nversion: 1\nbodies: [{name: B1, mass: 1, inertia: [1, 1, 1]}]\n"
+      "hinges: [{name: H1, type: free, parent: B0, child: B1}]\n...\n%YAML 1.2\n---\n"};
+  static const int second_line[] = {0, 5, 6};
+  for (int k = 0; k < 3; k++) {
+    FILE *fp = fopen("docs.yaml", "w");
+    CHECK(fp != NULL);
+    if (!fp)
+      continue;
+    fputs(texts[k], fp);
+    fclose(fp);
+    fmb_model_spec *s = fmb_model_spec_load("docs.yaml", &e);
+    CHECK((s != NULL) == (second_line[k] == 0));
+    if (!s)
+      check_error(&e, FMB_ERR_INPUT, "docs.yaml", second_line[k], "a second YAML document");
+    fmb_model_spec_free(s);
+  }
+  remove("docs.yaml");
+}
+
 static void test_compile_errors(void) {
   fmb_error e;
   /* the loader accepts these; the compiler rejects them at the recorded line */
@@ -438,6 +480,7 @@ int main(void) {
   RUN_CASE(test_shared_modal_files());
   RUN_CASE(test_spec_ok());
   RUN_CASE(test_loader_errors());
+  RUN_CASE(test_yaml_rules());
   RUN_CASE(test_compile_errors());
   RUN_CASE(test_judged_once());
   RUN_CASE(test_judged_in_c());
