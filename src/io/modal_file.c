@@ -222,6 +222,21 @@ static fmb_status read_count(const fmb_yaml *y, struct fy_node *root, const char
   return FMB_OK;
 }
 
+/* Room for cap attachments (the first n_attach kept). */
+static int grow_attachments(fmb_modal *m, int cap) {
+  size_t s = m->n_modes > 0 ? (size_t)m->n_modes : 1, c = (size_t)cap;
+  double *p = realloc(m->attach_point, sizeof(double) * 3 * c);
+  if (p)
+    m->attach_point = p;
+  double *t = p ? realloc(m->attach_phi_t, sizeof(double) * 3 * s * c) : NULL;
+  if (t)
+    m->attach_phi_t = t;
+  double *r = t ? realloc(m->attach_phi_r, sizeof(double) * 3 * s * c) : NULL;
+  if (r)
+    m->attach_phi_r = r;
+  return r ? 0 : -1;
+}
+
 /* Optional attachments (docs/modal_format.md): points where child hinges sit on this body,
  * each with the translation and small-rotation mode matrices of the material point. Two
  * attachments may not share a point: a hinge would not know which one it sits at. */
@@ -238,11 +253,15 @@ static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_
   if (count > 100000)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "attachments",
                          "at most 100000 attachments, found %d", count);
-  if (fmb_modal_alloc_attachments(m, count))
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments", "out of memory for %d attachments",
-                         count);
-  for (int j = 0; j < count; j++) {
+  if (fmb_modal_alloc_attachments(m, 0))
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments", "out of memory");
+  for (int j = 0, cap = 0; j < count; j++) {
     struct fy_node *item = fmb_yaml_item(a, j);
+    /* room as they are read: the memory follows the data, not the count */
+    if (j == cap && grow_attachments(m, cap = 2 * cap + 4))
+      return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments",
+                           "out of memory for %d attachments", cap);
+    m->n_attach = j + 1;
     char where[40], field[48];
     int iline = fmb_yaml_line(item, line), vline;
     double *pt = m->attach_point + 3 * (size_t)j;
