@@ -22,9 +22,11 @@
  * root-clamped revolute hinge (its modes eliminated first, then the rigid kernel). Every
  * other hinge takes the general branch. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "engine/stages.h"
+#include "util/errors.h"
 #include "util/vec3.h"
 
 /* Kp(0:6,0:6) += X^T (C - w w^T winv) X  (w NULL: no rank-one term) for the symmetric 6x6
@@ -429,9 +431,26 @@ static void shift_to_parent(const fmb_model *m, fmb_data *d, int j, const handov
   }
 }
 
+/* Hinge j's D_j = U_j^T Ia_j U_j is not positive definite: name the hinge, its body and why. */
+static fmb_status singular_inertia(const fmb_model *m, int j, double t, fmb_error *err) {
+  const fmb_hinge *h = &m->hinge[j];
+  const char *body = m->body[j].name, *coord = h->ny > 0 ? m->coord_name[h->yoff] : "";
+  char more[FMB_NAME_MAX + 48] = "";
+  if (m->body[j].nmodes > 0)
+    snprintf(more, sizeof more, " and the %d modal coordinates of %s", m->body[j].nmodes, body);
+  return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, h->name,
+                       "the articulated inertia of hinge %s (body %s) is singular: U^T Ia U of "
+                       "%s%s is not positive definite, so a load on them meets no inertia. Body "
+                       "%s and what it carries have no inertia for that motion: for a revolute "
+                       "hinge, their mass lies on the hinge axis (a flexible body whose nodes "
+                       "are all on it, a point mass on the axis)",
+                       h->name, body, coord, more, body);
+}
+
 /* The inward pass, leaves to root: pa_j = -f_j, then for every body D_j, u_j and what its
- * parent gets, Ia_p += Gamma^T Ir_j Gamma, pa_p += Gamma^T pr_j; d->Ia holds M_j on entry. */
-static fmb_status inward_pass(const fmb_model *m, fmb_data *d) {
+ * parent gets, Ia_p += Gamma^T Ir_j Gamma, pa_p += Gamma^T pr_j; d->Ia holds M_j on entry.
+ * *failed gets the hinge whose D_j is singular. */
+static fmb_status inward_pass(const fmb_model *m, fmb_data *d, int *failed) {
   for (int i = 0; i < m->nvel; i++)
     d->pa[i] = -d->f[i];
   for (int j = m->n - 1; j >= 0; j--) {
@@ -441,7 +460,7 @@ static fmb_status inward_pass(const fmb_model *m, fmb_data *d) {
     int rc;
     if (free_rigid_root(h, b)) {
       if (inward_free_root(d->Ia + m->moff[j], d->Dfac + d->dfoff[j]) != 0)
-        return FMB_ERR_NUMERIC;
+        return *failed = j, FMB_ERR_NUMERIC;
       continue;
     }
     if (condensed_flexible(h, b))
@@ -451,7 +470,7 @@ static fmb_status inward_pass(const fmb_model *m, fmb_data *d) {
     else
       rc = inward_general(m, d, j, &o);
     if (rc != 0)
-      return FMB_ERR_NUMERIC;
+      return *failed = j, FMB_ERR_NUMERIC;
     if (h->parent >= 0)
       shift_to_parent(m, d, j, &o);
   }
@@ -567,10 +586,11 @@ static void outward_pass(const fmb_model *m, fmb_data *d) {
 }
 
 /* ÿ in two passes: Ia_j, pa_j, D_j from the leaves inwards, then ÿ_j, dV_j from the root out */
-fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d) {
-  fmb_status st = inward_pass(m, d);
+fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d, double t, fmb_error *err) {
+  int failed = 0;
+  fmb_status st = inward_pass(m, d, &failed);
   if (st != FMB_OK)
-    return st;
+    return singular_inertia(m, failed, t, err);
   outward_pass(m, d);
   return FMB_OK;
 }

@@ -228,7 +228,7 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   if (articulated) {
     /* O(n): ÿ without forming Z */
     memset(d->lambda, 0, sizeof(double) * (size_t)ny);
-    st = fmb_stage_articulated(m, d);
+    st = fmb_stage_articulated(m, d, t, err);
   } else {
     if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
       fmb_stage_assemble(m, d);
@@ -237,17 +237,15 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
     /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
     st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
   }
-  if (st == FMB_ERR_INPUT)
+  if (st == FMB_ERR_INPUT || (st != FMB_OK && articulated)) /* located by the stage */
     return st;
+  if (st != FMB_OK && d->opt.solver == FMB_SOLVER_GAUSS)
+    return fmb_solve_gauss_error(err, t, d->solve_work, d->solver_iters, d->opt.refine_eps);
   if (st != FMB_OK)
-    return numeric_error(
-        err, t, "Z",
-        articulated ? "the mass matrix is not positive definite (articulated-body recursion: a "
-                      "hinge's articulated inertia U^T Ia U is singular)"
-        : d->opt.solver == FMB_SOLVER_CHOLESKY ? "Z is not positive definite (Cholesky failed)"
-        : d->opt.solver == FMB_SOLVER_TREE     ? "Z is not positive definite (tree L^T D L)"
-                                               : "Z is singular or iterative refinement did not "
-                                                 "converge (complete-pivot Gauss, §4.1.2)");
+    return numeric_error(err, t, "Z",
+                         d->opt.solver == FMB_SOLVER_CHOLESKY
+                             ? "Z is not positive definite (Cholesky failed)"
+                             : "Z is not positive definite (tree L^T D L)");
   if (!all_finite(d->ydd, ny))
     for (int i = 0; i < ny; i++)
       if (!isfinite(d->ydd[i]))

@@ -5,7 +5,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "engine/stages.h"
 #include "flexmb/flexmb.h"
+#include "util/errors.h"
 
 /* In-place LU with complete pivoting: LU (n x n) row-major, rp/cp permutations.
  * Returns 0, or -1 if the largest remaining pivot is zero or non-finite. */
@@ -81,6 +83,34 @@ static void lu_solve(int n, const double *LU, const int *rp, const int *cp, cons
     x[cp[i]] = tmp[i];
 }
 
+/* A failure leaves in work[0] (the factors are of no use then) the last relative correction
+ * max|dx|/(1+|x|) the refinement reached, or -1 when the matrix is singular: what
+ * fmb_solve_gauss_error reports. */
+static fmb_status gauss_fail(double *work, double reached) {
+  work[0] = reached;
+  return FMB_ERR_NUMERIC;
+}
+
+fmb_status fmb_solve_gauss_error(fmb_error *err, double t, const double *work, int iters,
+                                 double eps) {
+  double r = work[0];
+  if (r < 0)
+    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
+                         "Z is singular: complete-pivot Gauss (§4.1.2) found no pivot above "
+                         "round-off in its remaining columns");
+  if (!isfinite(r))
+    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
+                         "refinement diverged: the correction became non-finite after %d "
+                         "iterations (complete-pivot Gauss, §4.1.2)",
+                         iters);
+  return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
+                       "refinement did not converge: residual %.3g after %d iterations, eps %.3g "
+                       "(complete-pivot Gauss, §4.1.2; the residual is the last correction "
+                       "max|dx|/(1+|x|), which round-off keeps near 1e-16 times the condition "
+                       "of Z: raise refine_epsilon)",
+                       r, iters, eps);
+}
+
 fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, double eps,
                            int max_iter, double *work, int *iwork, int *iters) {
   double *LU = work, *R = work + (size_t)n * n, *dx = R + n, *tmp = dx + n;
@@ -89,8 +119,9 @@ fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, d
     *iters = 0;
   memcpy(LU, A, sizeof(double) * (size_t)n * (size_t)n);
   if (lu_complete(n, LU, rp, cp) != 0)
-    return FMB_ERR_NUMERIC;
+    return gauss_fail(work, -1.0);
   lu_solve(n, LU, rp, cp, b, x, tmp); /* step (1) */
+  double last = NAN;
   for (int it = 1; it <= max_iter; it++) {
     for (int i = 0; i < n; i++) { /* step (2) */
       long double s = b[i];
@@ -111,7 +142,8 @@ fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, d
     if (delta < eps)
       return FMB_OK;
     if (!isfinite(delta))
-      return FMB_ERR_NUMERIC;
+      return gauss_fail(work, delta);
+    last = delta;
   }
-  return FMB_ERR_NUMERIC;
+  return gauss_fail(work, last);
 }

@@ -14,8 +14,13 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, doub
 /* G, g (eq. 79-80) and Z, z̄ = z + f_ey (eq. 95-102, 104). */
 void fmb_stage_assemble(const fmb_model *m, fmb_data *d);
 /* ÿ by the articulated-body recursion, without Z (articulated.c); d->Ia must hold M_j
- * (fmb_stage_body_terms with Mdst = d->Ia), and is overwritten. */
-fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d);
+ * (fmb_stage_body_terms with Mdst = d->Ia), and is overwritten. A singular articulated
+ * inertia is FMB_ERR_NUMERIC at time t with err naming the hinge and its body. */
+fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d, double t, fmb_error *err);
+/* err for a failed fmb_solve_gauss (solver_gauss.c) on the workspace work, after iters
+ * refinements towards eps: the residual it reached, or that the matrix is singular. */
+fmb_status fmb_solve_gauss_error(fmb_error *err, double t, const double *work, int iters,
+                                 double eps);
 /* The same Z and z̄ by the composite-body recursion (composite.c). */
 void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d);
 
