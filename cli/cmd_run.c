@@ -103,6 +103,10 @@ int fmb_cli_run(int argc, char **argv) {
   fmb_scenario *sc = fmb_scenario_load(scen, &err);
   if (!sc)
     return fmb_cli_report(&err);
+  for (int i = 0; i < sc->n_warnings; i++) { /* the loader's doubts, printed even with -q */
+    char buf[2048];
+    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&sc->warnings[i], buf, sizeof buf));
+  }
   if (sc->mission_line > 0) { /* a mission scenario: the closed loop of cli/cmd_mission.c */
     code = fmb_cli_run_mission(sc, &ro, scen, out, quiet);
     fmb_scenario_free(sc);

@@ -102,7 +102,13 @@ typedef struct fmb_scenario {
   fmb_signal **wrench_input; /* [6 n] per body: force xyz, torque xyz (inertial), NULL = 0 */
   int n_columns;             /* 0: default column set */
   char (*columns)[FMB_NAME_MAX];
-  int mission_line; /* line of the optional `mission:` section, 0 if none (flexmb/mission.h) */
+  int *column_lines; /* [n_columns] the line of each name of columns:, for messages */
+  int mission_line;  /* line of the optional `mission:` section, 0 if none (flexmb/mission.h) */
+  /* What the loader accepted but doubts (an angle of 60 rad: meant theta1_deg?), each located
+   * like an error (file, line, where, message; status FMB_OK). The library never prints
+   * them: the CLI writes them to stderr as "flexmb: warning: ...". */
+  int n_warnings;
+  fmb_error *warnings; /* [n_warnings] */
 } fmb_scenario;
 
 fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err);

@@ -3,6 +3,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +12,9 @@
 #include "io/csv.h"
 #include "io/scenario_read.h"
 #include "io/yaml_read.h"
+#include "util/bounds.h"
 #include "util/errors.h"
+#include "util/suggest.h"
 
 static const char *const top_keys[] = {"format",
                                        "version",
@@ -53,6 +56,8 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->wrench_input);
   free(sc->state0);
   free(sc->columns);
+  free(sc->column_lines);
+  free(sc->warnings);
   free(sc);
 }
 
@@ -73,28 +78,9 @@ int fmb_scenario_inputs(double t, const double *state, double *tau, double *wren
  * Tabulated signals: CSV with a header row, first column t
  * ------------------------------------------------------------------------------------- */
 
-/* Split a CSV line in place into at most maxf trimmed fields; returns the count. */
-static int csv_split(char *line, char **fields, int maxf) {
-  int n = 0;
-  char *s = line;
-  for (;;) {
-    char *end = strchr(s, ',');
-    if (end)
-      *end = '\0';
-    if (n < maxf)
-      fields[n] = fmb_csv_trim(s);
-    n++;
-    if (!end)
-      break;
-    s = end + 1;
-  }
-  return n;
-}
-
-#define CSV_MAX_COLS 256
-#define CSV_MAX_LINE 8192
-
-/* A table being read: its file's error context, the chosen column and the samples so far */
+/* A table being read: its file's error context, the chosen column and the samples so far.
+ * Lines and fields have no fixed limit: the line buffer and the field list grow with the
+ * file. */
 typedef struct {
   const fmb_yaml *y; /* the scenario: errors about the table as a whole name it */
   fmb_yaml c;        /* errors inside the CSV name the CSV */
@@ -102,7 +88,59 @@ typedef struct {
   int yline, ncol, col, lineno;
   double *t, *v;
   int n, cap;
+  char *buf; /* the current line */
+  size_t len, bufcap;
+  char **fields;
+  int fieldcap;
 } table_reader;
+
+/* The next line of fp into r->buf (its break, LF, CR LF or CR, dropped; NUL-terminated, with
+ * r->len bytes, NULs inside kept): 0 at the end of the file, -1 out of memory. */
+static int table_next_line(table_reader *r, FILE *fp) {
+  int ch;
+  r->len = 0;
+  while ((ch = getc(fp)) != EOF && ch != '\n' && ch != '\r') {
+    if (r->len + 1 >= r->bufcap) {
+      size_t nc = r->bufcap ? 2 * r->bufcap : 256;
+      char *b = realloc(r->buf, nc);
+      if (!b)
+        return -1;
+      r->buf = b, r->bufcap = nc;
+    }
+    r->buf[r->len++] = (char)ch;
+  }
+  if (ch == EOF && r->len == 0)
+    return 0;
+  if (ch == '\r' && (ch = getc(fp)) != '\n' && ch != EOF)
+    ungetc(ch, fp);
+  if (!r->buf && !(r->buf = malloc(r->bufcap = 256)))
+    return -1;
+  r->buf[r->len] = '\0';
+  return 1;
+}
+
+/* Split line in place into trimmed fields (r->fields, grown as needed, NULL after the last);
+ * the count, -1 out of memory. */
+static int table_split(table_reader *r, char *line) {
+  int n = 0;
+  for (char *s = line;;) {
+    char *end = strchr(s, ',');
+    if (end)
+      *end = '\0';
+    if (n + 1 >= r->fieldcap) {
+      int nc = r->fieldcap ? 2 * r->fieldcap : 16;
+      char **f = realloc(r->fields, (size_t)nc * sizeof *f);
+      if (!f)
+        return -1;
+      r->fields = f, r->fieldcap = nc;
+    }
+    r->fields[n++] = fmb_csv_trim(s);
+    r->fields[n] = NULL;
+    if (!end)
+      return n;
+    s = end + 1;
+  }
+}
 
 /* The header row: at least t and one value, and the value column (column, or the second) */
 static fmb_status table_header(table_reader *r, char **fields, int nf) {
@@ -117,14 +155,18 @@ static fmb_status table_header(table_reader *r, char **fields, int nf) {
     for (int i = 1; i < r->ncol; i++)
       if (!strcmp(fields[i], r->column))
         r->col = i;
-  if (r->col < 0)
+  if (r->col < 0) {
+    const char *close = fmb_suggest_list(r->column, (const char *const *)fields + 1);
     return fmb_yaml_fail(r->y, FMB_ERR_INPUT, r->yline, r->where,
-                         "table file '%s' has no column '%s' (after the time column)", r->path,
-                         r->column);
+                         "table file '%s' has no column '%s' (after the time column)%s%s%s",
+                         r->path, r->column, close ? "; did you mean '" : "", close ? close : "",
+                         close ? "'?" : "");
+  }
   return FMB_OK;
 }
 
-/* A data row: t and the chosen value, finite, t strictly increasing; appended */
+/* A data row: t and the chosen value, finite and within their bounds, t strictly increasing;
+ * appended */
 static fmb_status table_row(table_reader *r, char **fields, int nf) {
   if (nf != r->ncol)
     return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "", "expected %d values, found %d",
@@ -132,12 +174,17 @@ static fmb_status table_row(table_reader *r, char **fields, int nf) {
   double val[2];
   const char *txt[2] = {fields[0], fields[r->col]};
   for (int k = 0; k < 2; k++) {
-    char *end;
+    char *end, name[32];
     val[k] = strtod(txt[k], &end);
     if (end == txt[k] || *end || !isfinite(val[k]))
       return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "",
                            "column %d must be a finite number, got '%s'", k ? r->col + 1 : 1,
                            txt[k]);
+    snprintf(name, sizeof name, "column %d", k ? r->col + 1 : 1);
+    fmb_status st = fmb_yaml_bound(&r->c, r->lineno, "", name, val[k],
+                                   k ? FMB_BOUND_LOAD : FMB_BOUND_TIME, k ? "(N or N m)" : "s");
+    if (st)
+      return st;
   }
   if (r->n > 0 && !(val[0] > r->t[r->n - 1]))
     return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "",
@@ -160,22 +207,23 @@ static fmb_status table_row(table_reader *r, char **fields, int nf) {
   return FMB_OK;
 }
 
-/* One line of the CSV (in buf, CSV_MAX_LINE): skipped if blank or a comment, else the header
- * or a data row */
-static fmb_status table_line(table_reader *r, char *buf, char **fields) {
-  size_t len = strlen(buf);
-  if (len == CSV_MAX_LINE - 1 && buf[len - 1] != '\n')
-    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "", "line too long");
-  buf[strcspn(buf, "\r\n")] = '\0';
-  char *p = buf;
+/* The line in r->buf: refused if it holds a NUL byte, skipped if blank or a comment, else the
+ * header or a data row */
+static fmb_status table_line(table_reader *r) {
+  if (memchr(r->buf, '\0', r->len))
+    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "",
+                         "a NUL byte at column %zu: a table is a text file (not binary, not "
+                         "UTF-16)",
+                         (size_t)((char *)memchr(r->buf, '\0', r->len) - r->buf) + 1);
+  char *p = r->buf;
   while (isspace((unsigned char)*p))
     p++;
   if (!*p || *p == '#')
     return FMB_OK;
-  int nf = csv_split(p, fields, CSV_MAX_COLS);
-  if (nf > CSV_MAX_COLS)
-    return fmb_yaml_fail(&r->c, FMB_ERR_INPUT, r->lineno, "", "more than %d columns", CSV_MAX_COLS);
-  return r->ncol == 0 ? table_header(r, fields, nf) : table_row(r, fields, nf);
+  int nf = table_split(r, p);
+  if (nf < 0)
+    return fmb_yaml_fail(&r->c, FMB_ERR_NOMEM, r->lineno, "", "out of memory");
+  return r->ncol == 0 ? table_header(r, r->fields, nf) : table_row(r, r->fields, nf);
 }
 
 /* A table signal: the CSV at path, column `column` (NULL: the first after t) against t */
@@ -184,19 +232,20 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
   table_reader r = {
       .y = y, .path = path, .column = column, .where = where, .yline = yline, .col = -1};
   r.c = (fmb_yaml){path, y->err, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
-  FILE *fp = fopen(path, "r");
+  FILE *fp = fopen(path, "rb");
   if (!fp)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where, "cannot open table file '%s': %s", path,
                          strerror(errno));
-  char *buf = malloc(CSV_MAX_LINE);
-  char **fields = malloc(CSV_MAX_COLS * sizeof *fields);
   fmb_status st = FMB_OK;
-  if (!buf || !fields)
-    st = fmb_yaml_fail(&r.c, FMB_ERR_NOMEM, 0, "", "out of memory");
-  while (!st && fgets(buf, CSV_MAX_LINE, fp)) {
+  int got;
+  while (!st && (got = table_next_line(&r, fp)) != 0) {
     r.lineno++;
-    st = table_line(&r, buf, fields);
+    st = got < 0 ? fmb_yaml_fail(&r.c, FMB_ERR_NOMEM, r.lineno, "", "out of memory")
+                 : table_line(&r);
   }
+  if (!st && ferror(fp))
+    st = fmb_yaml_fail(&r.c, FMB_ERR_IO, r.lineno, "", "error reading the table: %s",
+                       strerror(errno));
   if (!st && r.ncol == 0)
     st = fmb_yaml_fail(&r.c, FMB_ERR_INPUT, 0, "", "empty table file (expected a header row)");
   if (!st && r.n == 0)
@@ -204,8 +253,8 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
   if (!st && !(*out = fmb_signal_table(r.t, r.v, r.n)))
     st = fmb_yaml_fail(&r.c, FMB_ERR_NOMEM, 0, "", "out of memory");
   fclose(fp);
-  free(buf);
-  free(fields);
+  free(r.buf);
+  free(r.fields);
   free(r.t);
   free(r.v);
   return st;
@@ -223,11 +272,54 @@ static fmb_status opt_number(const fmb_yaml *y, struct fy_node *map, const char 
   return n ? fmb_yaml_number(y, n, line, where, key, v) : FMB_OK;
 }
 
+/* The same with |v| <= bound (util/bounds.h). */
+static fmb_status opt_bounded(const fmb_yaml *y, struct fy_node *map, const char *where,
+                              const char *key, double bound, const char *unit, double *v,
+                              int *present) {
+  int line;
+  struct fy_node *n = fmb_yaml_get(map, key, &line);
+  *present = n != NULL;
+  return n ? fmb_yaml_number_bounded(y, n, line, where, key, bound, unit, v) : FMB_OK;
+}
+
+/* The angular frequency of a sine from period, frequency_hz or omega, within FMB_BOUND_OMEGA
+ * (omega t must stay finite, and so must what it drives). */
+static fmb_status sine_omega(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                             double *omega) {
+  const double two_pi = 2.0 * fmb_pi;
+  double period = 0, fhz = 0;
+  int has_p, has_f, has_w, pl = line;
+  fmb_status st;
+  if ((st = opt_number(y, n, where, "period", &period, &has_p)) ||
+      (st = opt_bounded(y, n, where, "frequency_hz", FMB_BOUND_OMEGA / two_pi, "Hz", &fhz,
+                        &has_f)) ||
+      (st = opt_bounded(y, n, where, "omega", FMB_BOUND_OMEGA, "rad/s", omega, &has_w)))
+    return st;
+  if (has_p + has_f + has_w != 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "sine needs exactly one of period (s), frequency_hz or omega (rad/s)");
+  if (has_p) {
+    fmb_yaml_get(n, "period", &pl);
+    if (!(period > 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, where, "period must be > 0, got %.17g", period);
+    if (!(period >= two_pi / FMB_BOUND_OMEGA) || period > FMB_BOUND_TIME)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, where,
+                           "period = %.6g s is out of bounds: it must be in [%.6g, %g] s (2 pi / "
+                           "period, the angular frequency, at most %g rad/s)",
+                           period, two_pi / FMB_BOUND_OMEGA, FMB_BOUND_TIME, FMB_BOUND_OMEGA);
+    *omega = two_pi / period;
+  } else if (has_f) {
+    *omega = two_pi * fhz;
+  }
+  return FMB_OK;
+}
+
 static fmb_status read_sine(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                             fmb_signal **out) {
+  static const char *load = "(N or N m)";
   fmb_status st;
-  double amp, period = 0, fhz = 0, omega = 0, phase = 0, phase_deg = 0, offset = 0;
-  int has_p, has_f, has_w, has_ph, has_phd, has_off, vline;
+  double amp, omega = 0, phase = 0, phase_deg = 0, offset = 0;
+  int has_ph, has_phd, has_off, vline;
   struct fy_node *a;
   if ((st = fmb_yaml_map(y, n, line, where, "sine")))
     return st;
@@ -236,27 +328,16 @@ static fmb_status read_sine(const fmb_yaml *y, struct fy_node *n, int line, cons
     return st;
   if ((st = fmb_yaml_require(y, n, line, where, "amplitude", &a, &vline)))
     return st;
-  if ((st = fmb_yaml_number(y, a, vline, where, "amplitude", &amp)))
+  if ((st = fmb_yaml_number_bounded(y, a, vline, where, "amplitude", FMB_BOUND_LOAD, load, &amp)))
     return st;
-  if ((st = opt_number(y, n, where, "period", &period, &has_p)) ||
-      (st = opt_number(y, n, where, "frequency_hz", &fhz, &has_f)) ||
-      (st = opt_number(y, n, where, "omega", &omega, &has_w)) ||
-      (st = opt_number(y, n, where, "phase", &phase, &has_ph)) ||
-      (st = opt_number(y, n, where, "phase_deg", &phase_deg, &has_phd)) ||
-      (st = opt_number(y, n, where, "offset", &offset, &has_off)))
+  if ((st = sine_omega(y, n, line, where, &omega)) ||
+      (st = opt_bounded(y, n, where, "phase", FMB_BOUND_ANGLE, "rad", &phase, &has_ph)) ||
+      (st = opt_bounded(y, n, where, "phase_deg", FMB_BOUND_ANGLE * 180.0 / fmb_pi, "deg",
+                        &phase_deg, &has_phd)) ||
+      (st = opt_bounded(y, n, where, "offset", FMB_BOUND_LOAD, load, &offset, &has_off)))
     return st;
-  if (has_p + has_f + has_w != 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "sine needs exactly one of period (s), frequency_hz or omega (rad/s)");
   if (has_ph && has_phd)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "give phase (rad) or phase_deg, not both");
-  if (has_p) {
-    if (!(period > 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "period must be > 0, got %.17g", period);
-    omega = 2.0 * fmb_pi / period;
-  } else if (has_f) {
-    omega = 2.0 * fmb_pi * fhz;
-  }
   if (has_phd)
     phase = phase_deg * fmb_pi / 180.0;
   *out = fmb_signal_sine(amp, omega, phase, offset);
@@ -324,7 +405,8 @@ static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line, co
   line = fmb_yaml_line(n, line);
   if (n && fy_node_is_scalar(n)) {
     double v;
-    fmb_status st = fmb_yaml_number(y, n, line, where, "signal", &v);
+    fmb_status st =
+        fmb_yaml_number_bounded(y, n, line, where, "signal", FMB_BOUND_LOAD, "(N or N m)", &v);
     if (st)
       return st;
     *out = fmb_signal_const(v);
@@ -379,8 +461,115 @@ int fmb_scenario_initial_coord(const fmb_model *m, const char *key, char *name, 
   return iy;
 }
 
-static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
-  const fmb_model *m = sc->model;
+fmb_coord_kind fmb_scenario_coord_kind(const fmb_model *m, int iy) {
+  for (int j = 0; j < fmb_model_nhinge(m); j++) {
+    int k = iy - fmb_model_hinge_yoff(m, j);
+    if (k < 0 || k >= fmb_model_hinge_ny(m, j))
+      continue;
+    fmb_hinge_type type = fmb_model_hinge_type(m, j);
+    if (type == FMB_HINGE_FREE && k < 6)
+      return k < 3 ? FMB_COORD_LENGTH : FMB_COORD_ANGLE;
+    if (type == FMB_HINGE_REVOLUTE && k == 0)
+      return FMB_COORD_ANGLE;
+    return FMB_COORD_MODAL;
+  }
+  return FMB_COORD_MODAL;
+}
+
+void fmb_scenario_warn(fmb_error **list, int *n, const char *file, int line, const char *where,
+                       const char *fmt, ...) {
+  fmb_error *l = realloc(*list, sizeof **list * (size_t)(*n + 1));
+  if (!l)
+    return;
+  *list = l;
+  fmb_error *w = &l[*n];
+  fmb_errorf(w, FMB_OK, file, line, where, "%s", "");
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(w->msg, sizeof w->msg, fmt, ap);
+  va_end(ap);
+  (*n)++;
+}
+
+static const char *coord_next(int i, void *m) {
+  return i < fmb_model_ny(m) ? fmb_model_coord_name(m, i) : NULL;
+}
+
+/* An unknown key of initial: (name without '_deg'): the closest coordinate or rate, as the
+ * key would be written ("theta1_deg", "dtheta1"), into buf; 0 if none is close. */
+static int initial_suggestion(const fmb_model *m, const char *name, int deg, char *buf,
+                              size_t bufsz) {
+  const char *c = fmb_suggest(name, coord_next, (void *)m);
+  const char *r = name[0] == 'd' ? fmb_suggest(name + 1, coord_next, (void *)m) : NULL;
+  int rate = r && (!c || fmb_edit_distance(name + 1, r, 8) <= fmb_edit_distance(name, c, 8));
+  if (rate)
+    c = r;
+  if (c)
+    snprintf(buf, bufsz, "%s%s%s", rate ? "d" : "", c, deg ? "_deg" : "");
+  return c != NULL;
+}
+
+/* The bound of an initial value of coordinate iy (a rate when rate) in the key's unit. */
+static double initial_bound(fmb_coord_kind kind, int rate, int deg, const char **unit) {
+  static const char *const units[3][2] = {
+      {"m", "m/s"}, {"rad", "rad/s"}, {"(modal amplitude)", "(modal rate)"}};
+  static const char *const deg_units[2] = {"deg", "deg/s"};
+  double b = rate                       ? FMB_BOUND_RATE
+             : kind == FMB_COORD_LENGTH ? FMB_BOUND_LENGTH
+             : kind == FMB_COORD_ANGLE  ? FMB_BOUND_ANGLE
+                                        : FMB_BOUND_RATE;
+  *unit = deg ? deg_units[rate] : units[kind][rate];
+  return deg ? b * 180.0 / fmb_pi : b;
+}
+
+/* One entry key: v of initial: into state0 (set: the slots given so far). */
+static fmb_status initial_entry(const fmb_yaml *y, const fmb_model *m, struct fy_node *k,
+                                struct fy_node *v, int line, double *state0, char *set,
+                                fmb_error **warnings, int *n_warnings) {
+  int ny = fmb_model_ny(m), kline = fmb_yaml_line(k, line);
+  char key[FMB_NAME_MAX + 8], name[FMB_NAME_MAX + 8], where[FMB_NAME_MAX + 16], hint[80];
+  fmb_status st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key);
+  if (st)
+    return st;
+  snprintf(where, sizeof where, "initial.%s", key);
+  int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
+  if (iy < 0 || iy >= ny) {
+    char list[600];
+    if (initial_suggestion(m, name, deg, hint, sizeof hint))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
+                           "unknown coordinate or rate '%s': did you mean '%s'?", key, hint);
+    coord_list(m, list, sizeof list);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
+                         "unknown coordinate or rate '%s' (coordinates: %s; a rate is 'd' + "
+                         "coordinate; '_deg' means degrees)",
+                         name, list);
+  }
+  fmb_coord_kind kind = fmb_scenario_coord_kind(m, iy);
+  const char *cname = fmb_model_coord_name(m, iy), *unit;
+  if (deg && kind != FMB_COORD_ANGLE)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
+                         "'%s': '_deg' is for angles, and %s is %s", key, cname,
+                         kind == FMB_COORD_LENGTH ? "a position (m)" : "a modal coordinate");
+  double val, bound = initial_bound(kind, rate, deg, &unit);
+  if ((st = fmb_yaml_number(y, v, kline, where, "value", &val)) ||
+      (st = fmb_yaml_bound(y, fmb_yaml_line(v, kline), "initial", key, val, bound, unit)))
+    return st;
+  int slot = rate * ny + iy;
+  if (set[slot])
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial", "%s%s is given twice", rate ? "d" : "",
+                         cname);
+  set[slot] = 1;
+  state0[slot] = deg ? val * fmb_pi / 180.0 : val;
+  if (kind == FMB_COORD_ANGLE && !rate && !deg && fabs(val) > 2.0 * fmb_pi)
+    fmb_scenario_warn(warnings, n_warnings, y->file, kline, "initial",
+                      "%s = %g rad is more than a full turn (2 pi): did you mean %s_deg: %g?", key,
+                      val, key, val);
+  return FMB_OK;
+}
+
+fmb_status fmb_scenario_read_initial(const fmb_yaml *y, const fmb_model *m, struct fy_node *map,
+                                     int line, double *state0, fmb_error **warnings,
+                                     int *n_warnings) {
   int ny = fmb_model_ny(m);
   fmb_status st = fmb_yaml_map(y, map, line, "", "initial");
   if (st)
@@ -390,35 +579,9 @@ static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "initial", "out of memory");
   void *it = NULL;
   struct fy_node_pair *p;
-  while (!st && (p = fy_node_mapping_iterate(map, &it))) {
-    struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
-    int kline = fmb_yaml_line(k, line);
-    char key[FMB_NAME_MAX + 8], name[FMB_NAME_MAX + 8], where[FMB_NAME_MAX + 16];
-    if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
-      break;
-    snprintf(where, sizeof where, "initial.%s", key);
-    int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
-    if (iy < 0 || iy >= ny) {
-      char list[600];
-      coord_list(m, list, sizeof list);
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
-                         "unknown coordinate or rate '%s' (coordinates: %s; a rate is 'd' + "
-                         "coordinate; '_deg' means degrees)",
-                         name, list);
-      break;
-    }
-    double val;
-    if ((st = fmb_yaml_number(y, v, kline, where, "value", &val)))
-      break;
-    int slot = rate * ny + iy;
-    if (set[slot]) {
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial", "%s%s is given twice", rate ? "d" : "",
-                         fmb_model_coord_name(m, iy));
-      break;
-    }
-    set[slot] = 1;
-    sc->state0[slot] = deg ? val * fmb_pi / 180.0 : val;
-  }
+  while (!st && (p = fy_node_mapping_iterate(map, &it)))
+    st = initial_entry(y, m, fy_node_pair_key(p), fy_node_pair_value(p), line, state0, set,
+                       warnings, n_warnings);
   free(set);
   return st;
 }
@@ -451,6 +614,21 @@ static fmb_status read_wrench(const fmb_yaml *y, struct fy_node *v, int line, co
   return FMB_OK;
 }
 
+/* The names an input may take: hinges, bodies, then the revolute coordinates. */
+static const char *input_name_next(int i, void *user) {
+  const fmb_model *m = user;
+  int n = fmb_model_nhinge(m);
+  if (i < n)
+    return fmb_model_hinge_name(m, i);
+  if (i < 2 * n)
+    return fmb_model_body_name(m, i - n);
+  i -= 2 * n;
+  return i < n ? (fmb_model_hinge_type(m, i) == FMB_HINGE_REVOLUTE
+                      ? fmb_model_coord_name(m, fmb_model_hinge_yoff(m, i))
+                      : fmb_model_hinge_name(m, i))
+               : NULL;
+}
+
 static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, fmb_scenario *sc) {
   const fmb_model *m = sc->model;
   fmb_status st = fmb_yaml_map(y, map, line, "", "inputs");
@@ -470,9 +648,11 @@ static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, 
     }
     int j = fmb_model_find_hinge(m, key);
     if (j < 0) {
+      const char *close = fmb_suggest(key, input_name_next, (void *)m);
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
-                         "'%s' is not a hinge, revolute coordinate or body of model %s", key,
-                         fmb_model_name(m));
+                         "'%s' is not a hinge, revolute coordinate or body of model %s%s%s%s", key,
+                         fmb_model_name(m), close ? ": did you mean '" : "", close ? close : "",
+                         close ? "'?" : "");
       break;
     }
     const char *hname = fmb_model_hinge_name(m, j);
@@ -652,9 +832,11 @@ static fmb_status read_refinement(const fmb_yaml *y, struct fy_node *root, fmb_s
     long k;
     if ((st = fmb_yaml_int(y, n, line, "", "refine_max_iterations", &k)))
       return st;
-    if (k < 1)
+    if (k < 1 || k > FMB_BOUND_ITERATIONS)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                           "refine_max_iterations must be >= 1, got %ld", k);
+                           "refine_max_iterations must be in [1, %d], got %ld (a refinement "
+                           "that has not converged in a few iterations does not converge)",
+                           FMB_BOUND_ITERATIONS, k);
     sc->options.refine_max_iter = (int)k;
   }
   return FMB_OK;
@@ -674,7 +856,8 @@ static fmb_status read_columns(const fmb_yaml *y, struct fy_node *root, fmb_scen
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
                          "columns must name at least one column (leave it out for all)");
   sc->columns = calloc((size_t)count, sizeof *sc->columns);
-  if (!sc->columns)
+  sc->column_lines = calloc((size_t)count, sizeof *sc->column_lines);
+  if (!sc->columns || !sc->column_lines)
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
   for (int i = 0; i < count; i++) {
     char f[24];
@@ -683,6 +866,7 @@ static fmb_status read_columns(const fmb_yaml *y, struct fy_node *root, fmb_scen
     int iline = fmb_yaml_line(item, line);
     if ((st = fmb_yaml_string(y, item, iline, "", f, sc->columns[i], FMB_NAME_MAX)))
       return st;
+    sc->column_lines[i] = iline;
     for (int j = 0; j < i; j++)
       if (!strcmp(sc->columns[i], sc->columns[j]))
         return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, "", "column %s is listed twice",
@@ -718,12 +902,19 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
   sc->wrench_input = calloc((size_t)(nb > 0 ? 6 * nb : 1), sizeof *sc->wrench_input);
   if (!sc->state0 || !sc->hinge_input || !sc->wrench_input)
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if ((n = fmb_yaml_get(root, "initial", &line)) && (st = read_initial(y, n, line, sc)))
-    return st;
-  if ((n = fmb_yaml_get(root, "inputs", &line)) && (st = read_inputs(y, n, line, sc)))
+  if ((n = fmb_yaml_get(root, "initial", &line)) &&
+      (st = fmb_scenario_read_initial(y, m, n, line, sc->state0, &sc->warnings, &sc->n_warnings)))
     return st;
   if ((n = fmb_yaml_get(root, "mission", &line)))
     sc->mission_line = line;
+  if ((n = fmb_yaml_get(root, "inputs", &line)) && sc->mission_line > 0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "inputs",
+                         "a mission scenario (mission: at line %d) takes no inputs: its joint "
+                         "control computes every torque, and inputs would be ignored (remove "
+                         "inputs:, or mission: for a plain run)",
+                         sc->mission_line);
+  if (n && (st = read_inputs(y, n, line, sc)))
+    return st;
   return FMB_OK;
 }
 

@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "io/yaml_read.h"
+#include "util/errors.h"
 
 /* The required "model:" field of root, a path relative to the scenario's directory, joined
  * into path (pathsz bytes) and checked to open; *line gets the field's line. */
@@ -21,5 +22,23 @@ fmb_status fmb_scenario_model_path(const fmb_yaml *y, struct fy_node *root, char
  * key names no coordinate or rate. */
 int fmb_scenario_initial_coord(const fmb_model *m, const char *key, char *name, size_t namesz,
                                int *rate, int *deg);
+
+/* A warning (status FMB_OK, file, line, where, message) appended to *list (*n entries,
+ * grown as needed; a warning that cannot be stored for want of memory is dropped). */
+void fmb_scenario_warn(fmb_error **list, int *n, const char *file, int line, const char *where,
+                       const char *fmt, ...) FMB_PRINTF(6, 7);
+
+/* What a coordinate of m measures: a length (m), an angle (rad) or a modal amplitude. */
+typedef enum { FMB_COORD_LENGTH, FMB_COORD_ANGLE, FMB_COORD_MODAL } fmb_coord_kind;
+fmb_coord_kind fmb_scenario_coord_kind(const fmb_model *m, int iy);
+
+/* The entries of "initial:" (a mapping at line) into state0 ([y; ẏ] of m): each key a
+ * coordinate or a rate (fmb_scenario_initial_coord), given once, its value bounded
+ * (util/bounds.h) in the key's unit, '_deg' only on angles; an unknown key is named with the
+ * closest coordinate. An angle above 2 pi in radians is stored and warned about (a warning
+ * into *warnings, *n_warnings). */
+fmb_status fmb_scenario_read_initial(const fmb_yaml *y, const fmb_model *m, struct fy_node *map,
+                                     int line, double *state0, fmb_error **warnings,
+                                     int *n_warnings);
 
 #endif /* FLEXMB_SCENARIO_READ_H */

@@ -482,8 +482,8 @@ fmb_status fmb_yaml_bound(const fmb_yaml *y, int line, const char *where, const 
   if (fabs(v) <= bound)
     return FMB_OK;
   return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                       "%s = %.6g is out of bounds: |%s| must be at most %g%s%s (larger values "
-                       "overflow in what they are multiplied into)",
+                       "%s = %.6g is beyond its bound: |%s| <= %g%s%s (larger values overflow "
+                       "in the products they enter)",
                        field, v, field, bound, unit && unit[0] ? " " : "", unit ? unit : "");
 }
 

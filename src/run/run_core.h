@@ -38,6 +38,7 @@ typedef struct fmb_run_base {
   int momentum_conserved; /* free-floating, no external wrench: the monitor checks p and L */
   int n_columns;          /* 0: the default set (the model's columns, then the client's extra) */
   const char (*columns)[FMB_NAME_MAX];
+  const int *column_lines; /* [n_columns] the line of each in the file (NULL: none) */
 } fmb_run_base;
 
 /* One output column: a kind of run/columns.h (or a client's, from FMB_COL_STANDARD_END on)

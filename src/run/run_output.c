@@ -15,6 +15,7 @@
 #include "run/run_internal.h"
 #include "run/summary_json.h"
 #include "util/errors.h"
+#include "util/suggest.h"
 
 /* The header: the scenario's columns, else the model's default set and the client's extra. */
 static fmb_status choose_names(fmb_run_output *out, const fmb_run *r, fmb_error *err) {
@@ -115,15 +116,42 @@ fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err) 
   return FMB_OK;
 }
 
+/* The column of the model's default set and the client's extra closest to name, into buf
+ * ("" if none is close). */
+static void closest_column(const fmb_run *r, const char *name, char *buf, size_t n) {
+  int nd = fmb_column_enumerate(r->m, NULL, NULL, NULL, 0), ne = r->hooks->n_extra;
+  char(*names)[FMB_NAME_MAX] = calloc((size_t)(nd + 1), sizeof *names);
+  const char **list = calloc((size_t)(nd + ne + 1), sizeof *list);
+  buf[0] = '\0';
+  if (names && list) {
+    fmb_column_enumerate(r->m, names, NULL, NULL, nd);
+    for (int k = 0; k < nd; k++)
+      list[k] = names[k];
+    for (int e = 0; e < ne; e++)
+      list[nd + e] = r->hooks->extra_columns[e];
+    const char *c = fmb_suggest_list(name, list);
+    if (c)
+      fmb_copy_bounded(buf, n, c);
+  }
+  free(names);
+  free(list);
+}
+
 fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_error *err) {
   out->any_tau = 0;
+  const fmb_run_base *b = r->base;
   for (int c = 0; c < out->ncols; c++) {
     fmb_run_col *col = &out->cols[c];
     const char *nm = out->names[c];
     if (!fmb_column_resolve(r->m, nm, &col->kind, &col->idx) &&
-        !(r->hooks->column && r->hooks->column(r, nm, col, r->user)))
-      return fmb_errorf(err, FMB_ERR_INPUT, r->base->file, 0, "columns",
-                        "unknown output column '%s' (see flexmb run --help)", nm);
+        !(r->hooks->column && r->hooks->column(r, nm, col, r->user))) {
+      char close[FMB_NAME_MAX];
+      closest_column(r, nm, close, sizeof close);
+      return fmb_errorf(err, FMB_ERR_INPUT, b->file,
+                        b->n_columns > 0 && b->column_lines ? b->column_lines[c] : 0, "columns",
+                        "unknown output column '%s' (%s%s%ssee flexmb run --help)", nm,
+                        close[0] ? "did you mean '" : "", close, close[0] ? "'? " : "");
+    }
     out->any_tau |= col->kind == FMB_COL_TAU;
   }
   return FMB_OK;

@@ -46,6 +46,7 @@ void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
   b->momentum_conserved = fmb_scenario_conserves_momentum(sc);
   b->n_columns = sc->n_columns;
   b->columns = (const char(*)[FMB_NAME_MAX])sc->columns;
+  b->column_lines = sc->column_lines;
 }
 
 fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, const char *csv_path,

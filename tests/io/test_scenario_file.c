@@ -142,7 +142,7 @@ static void test_errors(void) {
   check_error(&e, FMB_ERR_INPUT, "scen_output_every.yaml", 11, "output_every must be >= 1");
   CHECK(fmb_scenario_load(DATA("scen_unknown_coord.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "scen_unknown_coord.yaml", 17,
-              "unknown coordinate or rate 'theta9'");
+              "unknown coordinate or rate 'theta9_deg': did you mean 'theta1_deg'?");
   CHECK(fmb_scenario_load(DATA("scen_unknown_input.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "scen_unknown_input.yaml", 20, "'H99' is not a hinge");
   CHECK(fmb_scenario_load(DATA("scen_free_input.yaml"), &e) == NULL);
@@ -160,6 +160,122 @@ static void test_errors(void) {
   /* a missing model is reported where the scenario names it */
   CHECK(fmb_scenario_load(DATA("scen_missing_model.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "scen_missing_model.yaml", 4, "no_such_model.yaml");
+}
+
+#define BAD(name) FLEXMB_TEST_DATA "/bad/" name
+
+/* A scenario with the model of model_ok.yaml and the given lines after the time grid,
+ * written to scen_hard.yaml beside a copy of tau.csv's directory (tests/data). */
+static fmb_scenario *load_text(const char *extra, fmb_error *e) {
+  FILE *fp = fopen("scen_hard.yaml", "w");
+  CHECK(fp != NULL);
+  if (!fp)
+    return NULL;
+  fprintf(fp, "format: flexmb-scenario\nversion: 1\nmodel: %s\nt_final: 1\ndt: 0.1\n%s",
+          DATA("model_ok.yaml"), extra);
+  fclose(fp);
+  return fmb_scenario_load("scen_hard.yaml", e);
+}
+
+/* A table of the given bytes (n of them) as the force of B1, x; the scenario's load. */
+static fmb_scenario *load_table(const char *bytes, size_t n, fmb_error *e) {
+  FILE *fp = fopen("hard_table.csv", "wb");
+  CHECK(fp != NULL);
+  if (!fp)
+    return NULL;
+  fwrite(bytes, 1, n, fp);
+  fclose(fp);
+  return load_text("inputs:\n  B1: {force: [{table: {file: hard_table.csv}}, 0, 0]}\n", e);
+}
+
+/* Bounds, warnings, the mission's inputs, the lines of the columns, and tables without fixed
+ * limits that refuse NUL bytes. */
+static void test_hardened(void) {
+  fmb_error e;
+  fmb_scenario *sc;
+  /* values whose products overflow later, each refused at its line with its bound */
+  static const struct {
+    const char *text, *words;
+    int line;
+  } bad[] = {
+      {"initial:\n  theta1_deg: 1e308\n", "|theta1_deg| <= 5.72958e+07 deg", 7},
+      {"initial:\n  dz1: 1e160\n", "|dz1| <= 1e+06 m/s", 7},
+      {"initial:\n  z1: -1e300\n", "|z1| <= 1e+09 m", 7},
+      {"initial:\n  z1_deg: 1\n", "'_deg' is for angles, and z1 is a position", 7},
+      {"inputs:\n  H2: {sine: {amplitude: 1,\n    frequency_hz: 1e308}}\n", "|frequency_hz|", 8},
+      {"inputs:\n  H2: {sine: {amplitude: 1,\n    period: 1e-320}}\n", "period = ", 8},
+      {"inputs:\n  H2: {sine: {amplitude: 1, omega: 1e10}}\n", "|omega| <= 1e+09", 7},
+      {"inputs:\n  H2: {sine: {amplitude: 1e300, omega: 1}}\n", "|amplitude| <= 1e+12", 7},
+      {"inputs:\n  H2: 1e13\n", "|signal| <= 1e+12", 7},
+      {"refine_max_iterations: 1000000000\n", "must be in [1, 1000]", 6},
+      {"initial:\n  thetaa1: 1\n", "did you mean 'theta1'?", 7},
+      {"initial:\n  dthetaa1_deg: 1\n", "did you mean 'dtheta1_deg'?", 7},
+      {"inputs:\n  H22: 1\n", "did you mean 'H2'?", 7},
+      {"mission:\n  plan: {type: joint}\ninputs:\n  H2: 1\n", "takes no inputs", 8}};
+  for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+    CHECK(load_text(bad[k].text, &e) == NULL);
+    check_error(&e, FMB_ERR_INPUT, "scen_hard.yaml", bad[k].line, bad[k].words);
+  }
+  /* an angle above 2 pi in radians: accepted, with a warning that names the _deg key */
+  sc = load_text("initial:\n  theta1: 60\n  dtheta1: 60\n  z1: 60\n", &e);
+  CHECK(sc && sc->n_warnings == 1);
+  if (sc && sc->n_warnings == 1) {
+    const fmb_error *w = &sc->warnings[0];
+    CHECK(w->status == FMB_OK && w->line == 7 && strstr(w->file, "scen_hard.yaml"));
+    CHECK(strstr(w->msg, "did you mean theta1_deg: 60?") != NULL);
+    CHECK(sc->state0[coord(sc, "theta1")] == 60.0);
+  }
+  fmb_scenario_free(sc);
+  sc = load_text("initial:\n  theta1: 6\n", &e);
+  CHECK(sc && sc->n_warnings == 0);
+  fmb_scenario_free(sc);
+  /* the line of every column name */
+  sc = load_text("columns:\n  - t\n  - theta1\n", &e);
+  CHECK(sc && sc->n_columns == 2 && sc->column_lines && sc->column_lines[0] == 7 &&
+        sc->column_lines[1] == 8);
+  fmb_scenario_free(sc);
+  /* tables: a NUL byte is refused at its line, CR and CR LF end lines, no limit on the line
+   * length or the number of columns */
+  static const char nul[] = "t,f\n0,1\n1,\0002\n2,3\n";
+  CHECK(load_table(nul, sizeof nul - 1, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "hard_table.csv", 3, "a NUL byte at column 3");
+  static const char cr[] = "t,f\r0,1\r1,2\r\n2,4\n";
+  sc = load_table(cr, sizeof cr - 1, &e);
+  CHECK(sc != NULL);
+  if (sc) {
+    int b1 = fmb_model_find_body(sc->model, "B1");
+    double tau[64] = {0}, w[64] = {0};
+    fmb_scenario_inputs(1.5, sc->state0, tau, w, sc);
+    CHECK(b1 >= 0 && w[6 * b1] == 3.0);
+  }
+  fmb_scenario_free(sc);
+  size_t cols = 3000, cap = 64 * cols;
+  char *wide = malloc(cap);
+  CHECK(wide != NULL);
+  if (wide) {
+    size_t n = 0;
+    for (int row = -1; row < 2; row++) {
+      for (size_t c = 0; c < cols; c++)
+        n += (size_t)snprintf(wide + n, cap - n, c ? ",%s%zu" : "%s%zu",
+                              row < 0 ? (c ? "col" : "t") : "",
+                              row < 0 ? c : (size_t)row * (c ? c : 1));
+      wide[n++] = '\n';
+    }
+    sc = load_table(wide, n, &e);
+    CHECK(sc != NULL);
+    if (!sc)
+      fprintf(stderr, "  %s\n", e.msg);
+    if (sc) {
+      int b1 = fmb_model_find_body(sc->model, "B1");
+      double tau[64] = {0}, w[64] = {0};
+      fmb_scenario_inputs(0.5, sc->state0, tau, w, sc);
+      CHECK(b1 >= 0 && w[6 * b1] == 0.5); /* column 1: 0 at t = 0, 1 at t = 1 */
+    }
+    fmb_scenario_free(sc);
+    free(wide);
+  }
+  remove("hard_table.csv");
+  remove("scen_hard.yaml");
 }
 
 /* The run options' path: a solver alone selects the composite assembly (the articulated
@@ -189,5 +305,6 @@ int main(void) {
   RUN_CASE(check_verification(SCEN("V1.yaml"), 2, 15));
   RUN_CASE(check_verification(SCEN("V2.yaml"), 4, 17));
   RUN_CASE(test_errors());
+  RUN_CASE(test_hardened());
   TEST_MAIN_END();
 }

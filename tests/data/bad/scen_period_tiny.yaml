@@ -1,0 +1,9 @@
+# period: 1e-320 (line 9): omega = 2 pi / period overflows.
+format: flexmb-scenario
+version: 1
+model: ../../../models/pre_impact_rigid.yaml
+t_final: 0.1
+dt: 0.01
+inputs:
+  H4: {sine: {amplitude: 1,
+             period: 1e-320}}
