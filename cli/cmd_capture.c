@@ -56,6 +56,11 @@ int fmb_cli_capture(int argc, char **argv) {
   fmb_capture_scenario *sc = fmb_capture_scenario_load(scen, &err);
   if (!sc)
     return fmb_cli_report(&err);
+  const fmb_error *warn;
+  for (int i = 0, nw = fmb_capture_scenario_warnings(sc, &warn); i < nw; i++) {
+    char buf[2048];
+    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&warn[i], buf, sizeof buf));
+  }
   fmb_capture_run_report *rep = calloc(1, sizeof *rep);
   if (!rep) {
     fmb_capture_scenario_free(sc);

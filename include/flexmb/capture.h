@@ -81,6 +81,10 @@ fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err
 void fmb_capture_scenario_free(fmb_capture_scenario *sc);
 /* The pre-impact scene model of a loaded capture scenario. */
 const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc);
+/* What the loader accepted but doubts (an angle of 60 rad in initial:), each located like an
+ * error (status FMB_OK): *warnings gets the list, the count is returned. Never printed by the
+ * library. */
+int fmb_capture_scenario_warnings(const fmb_capture_scenario *sc, const fmb_error **warnings);
 
 #define FMB_CAPTURE_MAX_REPORT_COORDS 128
 

@@ -8,10 +8,17 @@
 #include "engine/model_internal.h"
 #include "io/scenario_read.h"
 #include "io/yaml_read.h"
+#include "util/bounds.h"
+#include "util/suggest.h"
 #include "util/vec3.h"
 
 const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc) {
   return sc->model;
+}
+
+int fmb_capture_scenario_warnings(const fmb_capture_scenario *sc, const fmb_error **warnings) {
+  *warnings = sc->warnings;
+  return sc->n_warnings;
 }
 
 void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
@@ -20,6 +27,7 @@ void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
   fmb_model_free(sc->model);
   fmb_model_spec_free(sc->spec);
   free(sc->state0);
+  free(sc->warnings);
   free(sc);
 }
 
@@ -34,28 +42,69 @@ static const char *const top_keys[] = {"format",  "version",    "model",        
                                        "gripper", "target",     "capture",       "geometry",
                                        "contact", "clearance",  "joint_control", NULL};
 
-/* A number (count 0) or a vector of count numbers; absent: an error if required, else out
- * is left as it is. */
+/* The bound of a value (util/bounds.h) and its unit, for messages. */
+typedef struct bound {
+  double max;
+  const char *unit;
+} bound;
+static const bound LENGTH = {FMB_BOUND_LENGTH, "m"}, RATE = {FMB_BOUND_RATE, "m/s"},
+                   RATE_DEG = {FMB_BOUND_RATE * 180 / 3.14159265358979323846, "deg/s"},
+                   ANGLE_DEG = {FMB_BOUND_ANGLE * 180 / 3.14159265358979323846, "deg"},
+                   GAIN = {FMB_BOUND_GAIN, ""}, TIME = {FMB_BOUND_TIME, "s"}, EXPONENT = {10, ""},
+                   FRICTION = {100, ""};
+
+/* A number (count 0) or a vector of count numbers within b; absent: an error if required,
+ * else out is left as it is. */
 static fmb_status get_values(const fmb_yaml *y, struct fy_node *map, const char *where,
-                             const char *key, int required, int count, double *out) {
+                             const char *key, int required, int count, bound b, double *out) {
   int line;
   struct fy_node *n = fmb_yaml_get(map, key, &line);
   if (!n)
     return required ? fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(map, 1), where,
                                     "missing required field '%s'", key)
                     : FMB_OK;
-  return count ? fmb_yaml_vec(y, n, line, where, key, count, out)
-               : fmb_yaml_number(y, n, line, where, key, out);
+  fmb_status st = count ? fmb_yaml_vec(y, n, line, where, key, count, out)
+                        : fmb_yaml_number(y, n, line, where, key, out);
+  for (int k = 0; !st && k < (count ? count : 1); k++) {
+    char f[FMB_NAME_MAX + 16];
+    snprintf(f, sizeof f, count ? "%s[%d]" : "%s", key, k);
+    st = fmb_yaml_bound(y, line, where, f, out[k], b.max, b.unit);
+  }
+  return st;
 }
 
 static fmb_status get_num(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, int required, double *out) {
-  return get_values(y, map, where, key, required, 0, out);
+                          const char *key, int required, bound b, double *out) {
+  return get_values(y, map, where, key, required, 0, b, out);
 }
 
 static fmb_status get_vec(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, int required, double *out) {
-  return get_values(y, map, where, key, required, 3, out);
+                          const char *key, int required, bound b, double *out) {
+  return get_values(y, map, where, key, required, 3, b, out);
+}
+
+/* A value of map (absent: left as it is) that must be >= 0 (positive: > 0) and within b. */
+static fmb_status get_nonneg(const fmb_yaml *y, struct fy_node *map, const char *where,
+                             const char *key, int required, int positive, bound b, double *out) {
+  fmb_status st = get_num(y, map, where, key, required, b, out);
+  int line;
+  if (!st && fmb_yaml_get(map, key, &line) && (positive ? !(*out > 0) : !(*out >= 0)))
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s, got %.17g", key,
+                       positive ? "> 0" : ">= 0", *out);
+  return st;
+}
+
+/* The closest of the model's bodies to name, as " (did you mean 'B10'?)", or "". */
+static const char *body_next(int i, void *m) {
+  return i < fmb_model_nbody(m) ? fmb_model_body_name(m, i) : NULL;
+}
+static const char *coord_next(int i, void *m) {
+  return i < fmb_model_ny(m) ? fmb_model_coord_name(m, i) : NULL;
+}
+static const char *body_hint(const fmb_model *m, const char *name, char *buf, size_t n) {
+  const char *c = fmb_suggest(name, body_next, (void *)m);
+  snprintf(buf, n, c ? " (did you mean '%s'?)" : "%s", c ? c : "");
+  return buf;
 }
 
 static fmb_status get_str(const fmb_yaml *y, struct fy_node *map, const char *where,
@@ -64,6 +113,25 @@ static fmb_status get_str(const fmb_yaml *y, struct fy_node *map, const char *wh
   struct fy_node *n;
   fmb_status st = fmb_yaml_require(y, map, fmb_yaml_line(map, 1), where, key, &n, &line);
   return st ? st : fmb_yaml_string(y, n, line, where, key, buf, sz);
+}
+
+/* The 9 numbers of a frame's rot must be a rotation: R R^T = E to 1e-9, det R = +1. */
+static fmb_status check_rotation(const fmb_yaml *y, int line, const char *where, const char *key,
+                                 const double R[9]) {
+  double worst = 0.0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double g = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] + R[3 * i + 2] * R[3 * j + 2];
+      worst = fmax(worst, fabs(g - (i == j ? 1.0 : 0.0)));
+    }
+  double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+               R[2] * (R[3] * R[7] - R[4] * R[6]);
+  if (!(worst <= 1e-9) || !(fabs(det - 1.0) < 1e-9))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "%s must be a rotation matrix (orthonormal, det = +1), row-major; max "
+                         "|R R^T - E| = %.3g, det = %.6g",
+                         key, worst, det);
+  return FMB_OK;
 }
 
 /* rot: E | P1 | P2 | [9 numbers, row-major] | {euler_deg: [a, b, g]} (x-y-z, eq. 29) */
@@ -89,14 +157,19 @@ static fmb_status get_rot(const fmb_yaml *y, struct fy_node *map, const char *wh
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                          "%s must be E, P1, P2, 9 numbers or {euler_deg: [...]}", key);
   }
-  if (fy_node_is_sequence(n))
-    return fmb_yaml_vec(y, n, line, where, key, 9, R);
+  if (fy_node_is_sequence(n)) {
+    fmb_status st = fmb_yaml_vec(y, n, line, where, key, 9, R);
+    return st ? st : check_rotation(y, line, where, key, R);
+  }
+  static const char *const euler_keys[] = {"euler_deg", NULL};
   double e[3];
-  struct fy_node *en = fmb_yaml_get(n, "euler_deg", &line);
+  struct fy_node *en = fy_node_is_mapping(n) ? fmb_yaml_get(n, "euler_deg", &line) : NULL;
   if (!en)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                          "%s must be E, P1, P2, 9 numbers or {euler_deg: [...]}", key);
-  fmb_status st = fmb_yaml_vec(y, en, line, where, "euler_deg", 3, e);
+  fmb_status st = fmb_yaml_check_keys(y, n, line, where, euler_keys);
+  if (!st)
+    st = get_vec(y, n, where, "euler_deg", 1, ANGLE_DEG, e);
   if (st)
     return st;
   for (int k = 0; k < 3; k++)
@@ -139,38 +212,48 @@ static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
       (st = get_str(y, n, where, "shape", kind, sizeof kind)))
     return st;
   line = fmb_yaml_line(n, line);
+  char hint[FMB_NAME_MAX + 32];
   if (fmb_capture_body_or_b0(sc->model, sc->shape_body[i]) < 0 && strcmp(sc->shape_body[i], "B0"))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "no body '%s' in the model",
-                         sc->shape_body[i]);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "no body '%s' in the model%s",
+                         sc->shape_body[i],
+                         body_hint(sc->model, sc->shape_body[i], hint, sizeof hint));
   for (int k = 0; k < i; k++)
     if (!strcmp(sc->shapes[k].name, s->name))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "shape name '%s' is used twice", s->name);
   int kk = fmb_shape_kind_parse(kind);
-  if (kk < 0)
+  if (kk < 0) {
+    static const char *const kinds[] = {"sphere", "box",  "capsule", "cylinder",
+                                        "cone",   "hull", NULL};
+    const char *c = fmb_suggest_list(kind, kinds);
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "unknown shape '%s' (sphere, box, capsule, cylinder, cone, hull)", kind);
+                         "unknown shape '%s' (%s%s%ssphere, box, capsule, cylinder, cone, hull)",
+                         kind, c ? "did you mean '" : "", c ? c : "", c ? "'? " : "");
+  }
   s->kind = (fmb_shape_kind)kk;
-  if ((st = get_vec(y, n, where, "pos", 0, s->pos)) || (st = get_rot(y, n, where, "rot", s->R)))
+  if ((st = get_vec(y, n, where, "pos", 0, LENGTH, s->pos)) ||
+      (st = get_rot(y, n, where, "rot", s->R)))
     return st;
   int fl;
   struct fy_node *from = fmb_yaml_get(n, "from", &fl);
   switch (s->kind) {
   case FMB_SHAPE_SPHERE:
-    st = get_num(y, n, where, "radius", 1, &s->radius);
+    st = get_num(y, n, where, "radius", 1, LENGTH, &s->radius);
     break;
   case FMB_SHAPE_BOX:
-    st = get_vec(y, n, where, "half", 1, s->half);
+    st = get_vec(y, n, where, "half", 1, LENGTH, s->half);
     break;
   case FMB_SHAPE_CAPSULE:
   case FMB_SHAPE_CYLINDER:
   case FMB_SHAPE_CONE:
-    if ((st = get_num(y, n, where, "radius", 1, &s->radius)))
+    if ((st = get_num(y, n, where, "radius", 1, LENGTH, &s->radius)))
       return st;
-    if (s->kind == FMB_SHAPE_CONE && (st = get_num(y, n, where, "top_radius", 0, &s->radius2)))
+    if (s->kind == FMB_SHAPE_CONE &&
+        (st = get_num(y, n, where, "top_radius", 0, LENGTH, &s->radius2)))
       return st;
     if (from) { /* axis from 'from' (cone: base) to 'to' (cone: top), body frame */
       double a[3], b[3], u[3];
-      if ((st = get_vec(y, n, where, "from", 1, a)) || (st = get_vec(y, n, where, "to", 1, b)))
+      if ((st = get_vec(y, n, where, "from", 1, LENGTH, a)) ||
+          (st = get_vec(y, n, where, "to", 1, LENGTH, b)))
         return st;
       v3_sub(u, b, a);
       double L = sqrt(v3_dot(u, u));
@@ -183,7 +266,7 @@ static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
       s->half_length = 0.5 * L;
     } else {
       double L = 0;
-      if ((st = get_num(y, n, where, "length", 1, &L)))
+      if ((st = get_num(y, n, where, "length", 1, LENGTH, &L)))
         return st;
       s->half_length = 0.5 * L;
     }
@@ -199,8 +282,13 @@ static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
       return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, where, "a hull needs 1 to %d points, got %d",
                            FMB_HULL_MAX_POINTS, cnt);
     s->n_points = cnt;
-    for (int k = 0; k < cnt && !st; k++)
-      st = fmb_yaml_vec(y, fmb_yaml_item(pts, k), pl, where, "points[]", 3, s->points[k]);
+    for (int k = 0; k < cnt && !st; k++) {
+      struct fy_node *pt = fmb_yaml_item(pts, k);
+      int ptl = fmb_yaml_line(pt, pl);
+      st = fmb_yaml_vec(y, pt, ptl, where, "points[]", 3, s->points[k]);
+      for (int c = 0; !st && c < 3; c++)
+        st = fmb_yaml_bound(y, ptl, where, "points[]", s->points[k][c], LENGTH.max, LENGTH.unit);
+    }
     break;
   }
   }
@@ -210,6 +298,26 @@ static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
   if (fmb_shape_validate(s, &e2) != FMB_OK)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: %s", s->name, e2.msg);
   return FMB_OK;
+}
+
+/* Shape names, then (with_bodies) the bodies that carry shapes, for "did you mean". */
+typedef struct shape_names {
+  const fmb_capture_scenario *sc;
+  int with_bodies;
+} shape_names;
+static const char *shape_next(int i, void *user) {
+  const shape_names *sn = user;
+  int n = sn->sc->n_shapes;
+  return i < n                          ? sn->sc->shapes[i].name
+         : sn->with_bodies && i < 2 * n ? sn->sc->shape_body[i - n]
+                                        : NULL;
+}
+static const char *shape_hint(const fmb_capture_scenario *sc, const char *name, int with_bodies,
+                              char *buf, size_t n) {
+  shape_names sn = {sc, with_bodies};
+  const char *c = fmb_suggest(name, shape_next, &sn);
+  snprintf(buf, n, c ? " (did you mean '%s'?)" : "%s", c ? c : "");
+  return buf;
 }
 
 static int find_shape(const fmb_capture_scenario *sc, const char *name) {
@@ -228,43 +336,21 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *map, const char 
   if (st || (st = fmb_yaml_seq(y, n, line, "clearance", key, &cnt)))
     return st;
   for (int i = 0; i < cnt; i++) {
-    char nm[FMB_NAME_MAX];
-    if ((st = fmb_yaml_string(y, fmb_yaml_item(n, i), line, "clearance", key, nm, sizeof nm)))
+    char nm[FMB_NAME_MAX], hint[FMB_NAME_MAX + 32];
+    struct fy_node *item = fmb_yaml_item(n, i);
+    int il = fmb_yaml_line(item, line);
+    if ((st = fmb_yaml_string(y, item, il, "clearance", key, nm, sizeof nm)))
       return st;
     int hit = 0;
     for (int s = 0; s < sc->n_shapes; s++)
       if (!strcmp(sc->shapes[s].name, nm) || !strcmp(sc->shape_body[s], nm))
         marks[s] = 1, hit = 1;
     if (!hit)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
-                           "'%s' names no shape and no body with a shape", nm);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, il, "clearance",
+                           "'%s' names no shape and no body with a shape%s", nm,
+                           shape_hint(sc, nm, 1, hint, sizeof hint));
   }
   return FMB_OK;
-}
-
-static fmb_status read_initial(const fmb_yaml *y, struct fy_node *map, int line,
-                               fmb_capture_scenario *sc) {
-  const fmb_model *m = sc->model;
-  int ny = fmb_model_ny(m);
-  fmb_status st = fmb_yaml_map(y, map, line, "", "initial");
-  void *it = NULL;
-  struct fy_node_pair *p;
-  while (!st && (p = fy_node_mapping_iterate(map, &it))) {
-    struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
-    int kline = fmb_yaml_line(k, line);
-    char key[FMB_NAME_MAX + 8], name[FMB_NAME_MAX + 8];
-    if ((st = fmb_yaml_string(y, k, kline, "initial", "key", key, sizeof key)))
-      break;
-    int rate, deg, iy = fmb_scenario_initial_coord(m, key, name, sizeof name, &rate, &deg);
-    if (iy < 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "initial",
-                           "unknown coordinate or rate '%s' of model %s", name, fmb_model_name(m));
-    double val;
-    if ((st = fmb_yaml_number(y, v, kline, "initial", key, &val)))
-      break;
-    sc->state0[rate * ny + iy] = deg ? val * pi / 180 : val;
-  }
-  return st;
 }
 
 static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capture_scenario *sc) {
@@ -272,38 +358,57 @@ static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capt
   struct fy_node *n, *t;
   int line;
   const fmb_model *m = sc->model;
+  static const char *const gripper_keys[] = {"body", "pos", "rot", NULL};
+  static const char *const target_keys[] = {
+      "body", "grasp", "start", "velocity", "angular_velocity_deg", NULL};
+  static const char *const grasp_keys[] = {"pos", "rot", NULL};
+  static const char *const start_keys[] = {"offset", "euler_deg", NULL};
+  static const char *const capture_keys[] = {"box", "max_angle_deg", NULL};
   /* gripper */
   if ((st = fmb_yaml_require(y, root, 1, "", "gripper", &n, &line)) ||
       (st = fmb_yaml_map(y, n, line, "", "gripper")) ||
+      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), "gripper", gripper_keys)) ||
       (st = get_str(y, n, "gripper", "body", sc->gripper_body, FMB_NAME_MAX)) ||
-      (st = get_vec(y, n, "gripper", "pos", 1, sc->grip_pos)) ||
+      (st = get_vec(y, n, "gripper", "pos", 1, LENGTH, sc->grip_pos)) ||
       (st = get_rot(y, n, "gripper", "rot", sc->grip_R)))
     return st;
+  char hint[FMB_NAME_MAX + 32];
+  int bl = line;
+  fmb_yaml_get(n, "body", &bl);
   if (fmb_model_find_body(m, sc->gripper_body) < 0)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "gripper", "no body '%s'", sc->gripper_body);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, bl, "gripper", "no body '%s'%s", sc->gripper_body,
+                         body_hint(m, sc->gripper_body, hint, sizeof hint));
   /* target */
   if ((st = fmb_yaml_require(y, root, 1, "", "target", &t, &line)) ||
       (st = fmb_yaml_map(y, t, line, "", "target")) ||
+      (st = fmb_yaml_check_keys(y, t, fmb_yaml_line(t, line), "target", target_keys)) ||
       (st = get_str(y, t, "target", "body", sc->target_body, FMB_NAME_MAX)))
     return st;
   int tb = fmb_model_find_body(m, sc->target_body);
+  bl = line;
+  fmb_yaml_get(t, "body", &bl);
   if (tb < 0 || fmb_model_hinge_type(m, tb) != FMB_HINGE_FREE)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "target",
-                         "target body '%s' must be a body on a free hinge", sc->target_body);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, bl, "target",
+                         "target body '%s' must be a body on a free hinge%s", sc->target_body,
+                         tb < 0 ? body_hint(m, sc->target_body, hint, sizeof hint) : "");
   struct fy_node *g;
   int gl;
   if ((st = fmb_yaml_require(y, t, line, "target", "grasp", &g, &gl)) ||
-      (st = get_vec(y, g, "target.grasp", "pos", 1, sc->grasp_pos)) ||
+      (st = fmb_yaml_map(y, g, gl, "target", "grasp")) ||
+      (st = fmb_yaml_check_keys(y, g, fmb_yaml_line(g, gl), "target.grasp", grasp_keys)) ||
+      (st = get_vec(y, g, "target.grasp", "pos", 1, LENGTH, sc->grasp_pos)) ||
       (st = get_rot(y, g, "target.grasp", "rot", sc->grasp_R)))
     return st;
   /* initial target pose from the grasp frame's offset in the gripper frame */
   double off[3] = {0, 0, 0}, eul[3] = {0, 0, 0}, vel[3] = {0, 0, 0}, w[3] = {0, 0, 0};
   struct fy_node *s0 = fmb_yaml_get(t, "start", &gl);
-  if (s0 && ((st = get_vec(y, s0, "target.start", "offset", 1, off)) ||
-             (st = get_vec(y, s0, "target.start", "euler_deg", 0, eul))))
+  if (s0 && ((st = fmb_yaml_map(y, s0, gl, "target", "start")) ||
+             (st = fmb_yaml_check_keys(y, s0, fmb_yaml_line(s0, gl), "target.start", start_keys)) ||
+             (st = get_vec(y, s0, "target.start", "offset", 1, LENGTH, off)) ||
+             (st = get_vec(y, s0, "target.start", "euler_deg", 0, ANGLE_DEG, eul))))
     return st;
-  if ((st = get_vec(y, t, "target", "velocity", 0, vel)) ||
-      (st = get_vec(y, t, "target", "angular_velocity_deg", 0, w)))
+  if ((st = get_vec(y, t, "target", "velocity", 0, RATE, vel)) ||
+      (st = get_vec(y, t, "target", "angular_velocity_deg", 0, RATE_DEG, w)))
     return st;
   {
     fmb_data *d = fmb_data_create(m, &sc->options, y->err);
@@ -343,15 +448,24 @@ static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capt
   }
   /* capture box */
   if ((st = fmb_yaml_require(y, root, 1, "", "capture", &n, &line)) ||
-      (st = get_vec(y, n, "capture", "box", 1, sc->box)))
+      (st = fmb_yaml_map(y, n, line, "", "capture")) ||
+      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), "capture", capture_keys)) ||
+      (st = get_vec(y, n, "capture", "box", 1, LENGTH, sc->box)))
     return st;
-  sc->max_angle = 10;
-  if ((st = get_num(y, n, "capture", "max_angle_deg", 0, &sc->max_angle)))
-    return st;
-  sc->max_angle *= pi / 180;
+  int al = line;
+  fmb_yaml_get(n, "box", &al);
   for (int k = 0; k < 3; k++)
     if (!(sc->box[k] > 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "capture", "box half extents must be > 0");
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, al, "capture", "box half extents must be > 0");
+  sc->max_angle = 10;
+  if ((st = get_num(y, n, "capture", "max_angle_deg", 0, ANGLE_DEG, &sc->max_angle)))
+    return st;
+  if (fmb_yaml_get(n, "max_angle_deg", &al) && !(sc->max_angle > 0 && sc->max_angle <= 180))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, al, "capture",
+                         "max_angle_deg must be in (0, 180] (the largest angle between the "
+                         "gripper and grasp frames at capture), got %.17g",
+                         sc->max_angle);
+  sc->max_angle *= pi / 180;
   return FMB_OK;
 }
 
@@ -377,19 +491,35 @@ static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capt
         return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "at most %d pairs", CAP_MAX_PAIRS);
       for (int i = 0; i < cnt; i++) {
         struct fy_node *pr = fmb_yaml_item(pairs, i);
-        int n2;
-        if ((st = fmb_yaml_seq(y, pr, pl, "contact", "pairs[]", &n2)))
+        int n2, prl = fmb_yaml_line(pr, pl);
+        if ((st = fmb_yaml_seq(y, pr, prl, "contact", "pairs[]", &n2)))
           return st;
         if (n2 != 2)
-          return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "a pair names two shapes");
+          return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact", "a pair names two shapes");
+        char nm[2][FMB_NAME_MAX], hint[FMB_NAME_MAX + 32];
         for (int k = 0; k < 2; k++) {
-          char nm[FMB_NAME_MAX];
-          if ((st = fmb_yaml_string(y, fmb_yaml_item(pr, k), pl, "contact", "pairs[]", nm,
-                                    sizeof nm)))
+          if ((st = fmb_yaml_string(y, fmb_yaml_item(pr, k), prl, "contact", "pairs[]", nm[k],
+                                    sizeof nm[k])))
             return st;
-          if ((sc->pair[i][k] = find_shape(sc, nm)) < 0)
-            return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "no shape '%s' in geometry", nm);
+          if ((sc->pair[i][k] = find_shape(sc, nm[k])) < 0)
+            return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact", "no shape '%s' in geometry%s",
+                                 nm[k], shape_hint(sc, nm[k], 0, hint, sizeof hint));
         }
+        if (sc->pair[i][0] == sc->pair[i][1])
+          return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
+                               "the pair [%s, %s] names one shape twice: a contact pair is two "
+                               "shapes",
+                               nm[0], nm[1]);
+        if (!strcmp(sc->shape_body[sc->pair[i][0]], sc->shape_body[sc->pair[i][1]]))
+          return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
+                               "the pair [%s, %s]: both shapes are on body %s, which cannot "
+                               "touch itself",
+                               nm[0], nm[1], sc->shape_body[sc->pair[i][0]]);
+        for (int j = 0; j < i; j++)
+          if ((sc->pair[j][0] == sc->pair[i][0] && sc->pair[j][1] == sc->pair[i][1]) ||
+              (sc->pair[j][0] == sc->pair[i][1] && sc->pair[j][1] == sc->pair[i][0]))
+            return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
+                                 "the pair [%s, %s] is listed twice", nm[0], nm[1]);
       }
       sc->n_pairs = cnt;
     }
@@ -409,11 +539,11 @@ static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capt
       sc->ccd.method = FMB_CCD_GJK_EPA;
     else if (strcmp(meth, "mpr"))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "method must be mpr or gjk_epa");
-    if ((st = get_num(y, c, "contact", "stiffness", 0, &sc->law.stiffness)) ||
-        (st = get_num(y, c, "contact", "exponent", 0, &sc->law.exponent)) ||
-        (st = get_num(y, c, "contact", "damping", 0, &sc->law.damping)) ||
-        (st = get_num(y, c, "contact", "friction", 0, &sc->law.friction)) ||
-        (st = get_num(y, c, "contact", "slip_velocity", 0, &sc->law.slip_velocity)))
+    if ((st = get_num(y, c, "contact", "stiffness", 0, GAIN, &sc->law.stiffness)) ||
+        (st = get_num(y, c, "contact", "exponent", 0, EXPONENT, &sc->law.exponent)) ||
+        (st = get_num(y, c, "contact", "damping", 0, GAIN, &sc->law.damping)) ||
+        (st = get_num(y, c, "contact", "friction", 0, FRICTION, &sc->law.friction)) ||
+        (st = get_num(y, c, "contact", "slip_velocity", 0, RATE, &sc->law.slip_velocity)))
       return st;
     fmb_error e2;
     if (fmb_contact_law_validate(&sc->law, &e2))
@@ -421,18 +551,96 @@ static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capt
   }
   struct fy_node *cl = fmb_yaml_get(root, "clearance", &line);
   if (cl) {
+    static const char *const clear_keys[] = {"a", "b", "warn_distance", NULL};
     char ma[CAP_MAX_SHAPES] = {0}, mb[CAP_MAX_SHAPES] = {0};
-    if ((st = read_group(y, cl, "a", sc, ma)) || (st = read_group(y, cl, "b", sc, mb)) ||
-        (st = get_num(y, cl, "clearance", "warn_distance", 0, &sc->warn_distance)))
+    if ((st = fmb_yaml_map(y, cl, line, "", "clearance")) ||
+        (st = fmb_yaml_check_keys(y, cl, fmb_yaml_line(cl, line), "clearance", clear_keys)) ||
+        (st = read_group(y, cl, "a", sc, ma)) || (st = read_group(y, cl, "b", sc, mb)) ||
+        (st = get_nonneg(y, cl, "clearance", "warn_distance", 0, 0, LENGTH, &sc->warn_distance)))
       return st;
     for (int i = 0; i < sc->n_shapes; i++)
       for (int j = 0; j < sc->n_shapes; j++)
-        if (ma[i] && mb[j] && i != j && sc->n_clear < CAP_MAX_CLEAR) {
+        if (ma[i] && mb[j] && i != j) {
+          if (sc->n_clear == CAP_MAX_CLEAR) /* refused, never cut short */
+            return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
+                                 "the groups a and b make more than %d pairs of shapes to "
+                                 "monitor: name fewer shapes",
+                                 CAP_MAX_CLEAR);
           sc->clear[sc->n_clear][0] = i;
           sc->clear[sc->n_clear][1] = j;
           sc->n_clear++;
         }
   }
+  return FMB_OK;
+}
+
+/* t_final > 0, 0 < dt <= t_final, output_every a whole number >= 1 (default 1), each
+ * refused at its own line. */
+static fmb_status read_time_grid(const fmb_yaml *y, struct fy_node *root,
+                                 fmb_capture_scenario *sc) {
+  int tl = 1, dl = 1, el;
+  fmb_status st;
+  if ((st = get_nonneg(y, root, "", "t_final", 1, 1, TIME, &sc->t_final)) ||
+      (st = get_nonneg(y, root, "", "dt", 1, 1, TIME, &sc->dt)))
+    return st;
+  fmb_yaml_get(root, "t_final", &tl);
+  fmb_yaml_get(root, "dt", &dl);
+  if (sc->dt > sc->t_final)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, dl, "", "dt (%.17g) must not exceed t_final (%.17g)",
+                         sc->dt, sc->t_final);
+  sc->output_every = 1;
+  struct fy_node *n = fmb_yaml_get(root, "output_every", &el);
+  long k;
+  if (n && (st = fmb_yaml_int(y, n, el, "", "output_every", &k)))
+    return st;
+  if (n && k < 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, el, "", "output_every must be >= 1, got %ld", k);
+  if (n)
+    sc->output_every = (int)k;
+  return FMB_OK;
+}
+
+/* joint control: tau = -kp (q - q0) - kd dq about the initial angles of revolute
+ * coordinates, each named once; kp, kd >= 0. */
+static fmb_status read_joint_control(const fmb_yaml *y, struct fy_node *n, int line,
+                                     fmb_capture_scenario *sc) {
+  static const char *const keys[] = {"coords", "kp", "kd", NULL};
+  const fmb_model *m = sc->model;
+  int cl, cnt;
+  struct fy_node *cs;
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, n, line, "", "joint_control")) ||
+      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), "joint_control", keys)) ||
+      (st = fmb_yaml_require(y, n, line, "joint_control", "coords", &cs, &cl)) ||
+      (st = fmb_yaml_seq(y, cs, cl, "joint_control", "coords", &cnt)) ||
+      (st = get_nonneg(y, n, "joint_control", "kp", 1, 0, GAIN, &sc->kp)) ||
+      (st = get_nonneg(y, n, "joint_control", "kd", 1, 0, GAIN, &sc->kd)))
+    return st;
+  if (cnt > CAP_MAX_CTRL)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "joint_control", "at most %d coordinates, found %d",
+                         CAP_MAX_CTRL, cnt);
+  for (int i = 0; i < cnt; i++) {
+    struct fy_node *item = fmb_yaml_item(cs, i);
+    int il = fmb_yaml_line(item, cl);
+    if ((st = fmb_yaml_string(y, item, il, "joint_control", "coords", sc->ctrl_name[i],
+                              FMB_NAME_MAX)))
+      return st;
+    int iy = fmb_model_find_coord(m, sc->ctrl_name[i]);
+    int h = iy >= 0 ? fmb_model_find_hinge(m, sc->ctrl_name[i]) : -1;
+    if (h < 0 || fmb_model_hinge_type(m, h) != FMB_HINGE_REVOLUTE ||
+        fmb_model_hinge_yoff(m, h) != iy) {
+      const char *c = iy < 0 ? fmb_suggest(sc->ctrl_name[i], coord_next, (void *)m) : NULL;
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, il, "joint_control",
+                           "'%s' is not the coordinate of a revolute hinge%s%s%s", sc->ctrl_name[i],
+                           c ? " (did you mean '" : "", c ? c : "", c ? "'?)" : "");
+    }
+    for (int k = 0; k < i; k++)
+      if (!strcmp(sc->ctrl_name[k], sc->ctrl_name[i]))
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, il, "joint_control", "'%s' is listed twice",
+                             sc->ctrl_name[i]);
+    sc->ctrl_ref[i] = sc->state0[iy];
+  }
+  sc->n_ctrl = cnt;
   return FMB_OK;
 }
 
@@ -451,18 +659,8 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) 
       !(sc->model = fmb_model_compile(sc->spec, y->err)))
     return y->err->status;
   const fmb_model *m = sc->model;
-  if ((st = get_num(y, root, "", "t_final", 1, &sc->t_final)) ||
-      (st = get_num(y, root, "", "dt", 1, &sc->dt)))
+  if ((st = read_time_grid(y, root, sc)))
     return st;
-  if (!(sc->t_final > 0) || !(sc->dt > 0) || sc->dt > sc->t_final)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, 1, "", "need t_final > 0 and 0 < dt <= t_final");
-  sc->output_every = 1;
-  double ev = 1;
-  if ((st = get_num(y, root, "", "output_every", 0, &ev)))
-    return st;
-  if (!(ev >= 1) || ev != floor(ev))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, 1, "", "output_every must be an integer >= 1");
-  sc->output_every = (int)ev;
   sc->method = FMB_METHOD_GILL;
   if ((n = fmb_yaml_get(root, "integrator", &line))) {
     char b[16];
@@ -477,33 +675,11 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) 
   sc->state0 = calloc((size_t)m->nstate, sizeof(double));
   if (!sc->state0)
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if ((n = fmb_yaml_get(root, "initial", &line)) && (st = read_initial(y, n, line, sc)))
+  if ((n = fmb_yaml_get(root, "initial", &line)) &&
+      (st = fmb_scenario_read_initial(y, m, n, line, sc->state0, &sc->warnings, &sc->n_warnings)))
     return st;
-  /* joint control: tau = -kp (q - q0) - kd dq about the initial angles */
-  if ((n = fmb_yaml_get(root, "joint_control", &line))) {
-    int cl, cnt;
-    struct fy_node *cs;
-    if ((st = fmb_yaml_require(y, n, line, "joint_control", "coords", &cs, &cl)) ||
-        (st = fmb_yaml_seq(y, cs, cl, "joint_control", "coords", &cnt)) ||
-        (st = get_num(y, n, "joint_control", "kp", 1, &sc->kp)) ||
-        (st = get_num(y, n, "joint_control", "kd", 1, &sc->kd)))
-      return st;
-    if (cnt > CAP_MAX_CTRL)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "joint_control", "too many coordinates");
-    for (int i = 0; i < cnt; i++) {
-      if ((st = fmb_yaml_string(y, fmb_yaml_item(cs, i), cl, "joint_control", "coords",
-                                sc->ctrl_name[i], FMB_NAME_MAX)))
-        return st;
-      int iy = fmb_model_find_coord(m, sc->ctrl_name[i]);
-      int h = iy >= 0 ? fmb_model_find_hinge(m, sc->ctrl_name[i]) : -1;
-      if (h < 0 || fmb_model_hinge_type(m, h) != FMB_HINGE_REVOLUTE ||
-          fmb_model_hinge_yoff(m, h) != iy)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "joint_control",
-                             "'%s' is not the coordinate of a revolute hinge", sc->ctrl_name[i]);
-      sc->ctrl_ref[i] = sc->state0[iy];
-    }
-    sc->n_ctrl = cnt;
-  }
+  if ((n = fmb_yaml_get(root, "joint_control", &line)) && (st = read_joint_control(y, n, line, sc)))
+    return st;
   if ((n = fmb_yaml_get(root, "geometry", &line))) {
     int cnt;
     if ((st = fmb_yaml_seq(y, n, line, "", "geometry", &cnt)))

@@ -38,6 +38,8 @@ struct fmb_capture_scenario {
   int n_clear;
   int clear[CAP_MAX_CLEAR][2];
   double warn_distance;
+  int n_warnings;      /* the loader's doubts (fmb_capture_scenario_warnings) */
+  fmb_error *warnings; /* [n_warnings] */
 };
 
 /* A body of m by name, -1 for "B0" (the inertial frame). */
