@@ -9,6 +9,8 @@
 
 #include "flexmb/mission.h"
 #include "io/yaml_read.h"
+#include "util/bounds.h"
+#include "util/suggest.h"
 
 static const double deg = 3.14159265358979323846 / 180.0;
 
@@ -49,9 +51,42 @@ static fmb_status positive(const fmb_yaml *y, struct fy_node *map, const char *w
   return FMB_OK;
 }
 
-/* A number (same for every joint) or a list of n numbers. */
+/* An optional value of map within [lo, hi] (unit for the message); absent: v unchanged. */
+static fmb_status opt_range(const fmb_yaml *y, struct fy_node *map, const char *where,
+                            const char *key, double lo, double hi, const char *unit, double *v,
+                            int *present) {
+  int line, here;
+  fmb_status st = opt_num(y, map, where, key, v, &here);
+  if (present)
+    *present = here;
+  if (st || !here)
+    return st;
+  fmb_yaml_get(map, key, &line);
+  if (!(*v >= lo && *v <= hi))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "%s = %.6g is out of its range [%g, %g]%s%s (beyond it the values it "
+                         "enters overflow or lose their meaning)",
+                         key, *v, lo, hi, unit[0] ? " " : "", unit);
+  return FMB_OK;
+}
+
+static const char *coord_next(int i, void *m) {
+  return i < fmb_model_ny(m) ? fmb_model_coord_name(m, i) : NULL;
+}
+static const char *body_next(int i, void *m) {
+  return i < fmb_model_nbody(m) ? fmb_model_body_name(m, i) : NULL;
+}
+/* " (did you mean 'x'?)" for the closest name next gives, or "". */
+static const char *hint(const char *name, const char *(*next)(int, void *), const void *m,
+                        char *buf, size_t n) {
+  const char *c = fmb_suggest(name, next, (void *)m);
+  snprintf(buf, n, c ? " (did you mean '%s'?)" : "%s", c ? c : "");
+  return buf;
+}
+
+/* A number (same for every joint) or a list of n numbers, each at most bound. */
 static fmb_status per_joint(const fmb_yaml *y, struct fy_node *map, const char *where,
-                            const char *key, int n, double *out, int need_positive) {
+                            const char *key, int n, double *out, int need_positive, double bound) {
   int line;
   struct fy_node *v = fmb_yaml_get(map, key, &line);
   fmb_status st;
@@ -66,10 +101,15 @@ static fmb_status per_joint(const fmb_yaml *y, struct fy_node *map, const char *
   } else if ((st = fmb_yaml_vec(y, v, line, where, key, n, out))) {
     return st;
   }
-  for (int k = 0; k < n; k++)
+  for (int k = 0; k < n; k++) {
     if (need_positive ? !(out[k] > 0) : !(out[k] >= 0))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s[%d] must be %s, got %.17g", key, k,
                            need_positive ? "> 0" : ">= 0", out[k]);
+    char f[FMB_NAME_MAX + 16];
+    snprintf(f, sizeof f, "%s[%d]", key, k);
+    if ((st = fmb_yaml_bound(y, line, where, f, out[k], bound, "")))
+      return st;
+  }
   return FMB_OK;
 }
 
@@ -113,9 +153,10 @@ static fmb_status coord_list(const fmb_yaml *y, const fmb_model *m, struct fy_no
     if ((st = fmb_yaml_string(y, it, iline, where, f, name, sizeof name)))
       return st;
     int c = fmb_model_find_coord(m, name);
+    char h[FMB_NAME_MAX + 32];
     if (c < 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: model %s has no coordinate '%s'", f,
-                           fmb_model_name(m), name);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: model %s has no coordinate '%s'%s",
+                           f, fmb_model_name(m), name, hint(name, coord_next, m, h, sizeof h));
     for (int j = 0; j < k; j++)
       if (iy[j] == c)
         return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: '%s' is listed twice", f, name);
@@ -154,9 +195,10 @@ static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, c
       if (!strcmp(spec->hinges[j].child, cur))
         h = &spec->hinges[j];
     if (!h || h->type != FMB_HINGE_FIXED) {
+      char hb[FMB_NAME_MAX + 32];
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
-                         "task_body '%s' is neither a body of model %s nor welded to one", name,
-                         fmb_model_name(m));
+                         "task_body '%s' is neither a body of model %s nor welded to one%s", name,
+                         fmb_model_name(m), hint(name, body_next, m, hb, sizeof hb));
       break;
     }
     double R2[9], t2[3];
@@ -185,8 +227,9 @@ static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, c
   return FMB_OK;
 }
 
-/* The default hold list: every revolute coordinate that is not one of the joints. */
-static void default_hold(const fmb_model *m, fmb_mission *ms) {
+/* The default hold list: every revolute coordinate that is not one of the joints. Returns
+ * their count, which may exceed what the list holds (FMB_MISSION_MAX_JOINTS). */
+static int default_hold(const fmb_model *m, fmb_mission *ms) {
   int nh = 0;
   for (int j = 0; j < fmb_model_nhinge(m); j++) {
     if (fmb_model_hinge_type(m, j) != FMB_HINGE_REVOLUTE)
@@ -195,9 +238,11 @@ static void default_hold(const fmb_model *m, fmb_mission *ms) {
     for (int k = 0; k < ms->n_joints; k++)
       is_joint |= ms->joint_iy[k] == c;
     if (!is_joint && nh < FMB_MISSION_MAX_JOINTS)
-      ms->hold_iy[nh++] = c;
+      ms->hold_iy[nh] = c;
+    nh += !is_joint;
   }
-  ms->n_hold = nh;
+  ms->n_hold = nh < FMB_MISSION_MAX_JOINTS ? nh : FMB_MISSION_MAX_JOINTS;
+  return nh;
 }
 
 static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
@@ -258,6 +303,12 @@ static fmb_status read_joint_plan(const fmb_yaml *y, struct fy_node *p, int line
     tl = k;
   fmb_status st =
       fmb_yaml_vec(y, f ? f : fd, tl, w, f ? "final" : "final_deg", ms->n_joints, ms->q_final);
+  for (int i = 0; !st && i < ms->n_joints; i++) {
+    char field[32];
+    snprintf(field, sizeof field, "%s[%d]", f ? "final" : "final_deg", i);
+    st = fmb_yaml_bound(y, tl, w, field, ms->q_final[i],
+                        f ? FMB_BOUND_ANGLE : FMB_BOUND_ANGLE / deg, f ? "rad" : "deg");
+  }
   if (st)
     return st;
   if (fd)
@@ -274,12 +325,14 @@ static fmb_status read_circle_phi(const fmb_yaml *y, struct fy_node *p, int line
   for (int i = 0; i < 2; i++) {
     double v;
     int pr, prd;
-    fmb_status st = opt_num(y, p, w, names[i][0], &v, &pr);
+    fmb_status st =
+        opt_range(y, p, w, names[i][0], -FMB_BOUND_ANGLE, FMB_BOUND_ANGLE, "rad", &v, &pr);
     if (st)
       return st;
     if (pr)
       phi[i] = v;
-    if ((st = opt_num(y, p, w, names[i][1], &v, &prd)))
+    if ((st = opt_range(y, p, w, names[i][1], -FMB_BOUND_ANGLE / deg, FMB_BOUND_ANGLE / deg, "deg",
+                        &v, &prd)))
       return st;
     if (pr && prd)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "give %s or %s, not both", names[i][0],
@@ -302,24 +355,29 @@ static fmb_status read_ik(const fmb_yaml *y, struct fy_node *ik, int tl, const c
   tl = fmb_yaml_line(ik, tl);
   if ((st = fmb_yaml_check_keys(y, ik, tl, wi, ik_keys)))
     return st;
-  double it = ms->ik.max_iter;
-  if ((st = opt_num(y, ik, wi, "damping", &ms->ik.damping, &present)) ||
-      (st = opt_num(y, ik, wi, "nullspace_gain", &ms->ik.nullspace_gain, &present)) ||
-      (st = opt_num(y, ik, wi, "tolerance_m", &ms->ik.tol_pos, &present)) ||
+  struct fy_node *n;
+  /* the damping enters squared (damped least squares); tolerances > 0 */
+  if ((st = opt_range(y, ik, wi, "damping", 0, 1e6, "", &ms->ik.damping, &present)) ||
+      (st = opt_range(y, ik, wi, "nullspace_gain", 0, 1, "", &ms->ik.nullspace_gain, &present)) ||
+      (st = opt_range(y, ik, wi, "tolerance_m", 0, FMB_BOUND_LENGTH, "m", &ms->ik.tol_pos,
+                      &present)) ||
       (st = positive(y, ik, wi, "tolerance_m", ms->ik.tol_pos)) ||
-      (st = opt_num(y, ik, wi, "tolerance_rad", &ms->ik.tol_rot, &present)) ||
+      (st = opt_range(y, ik, wi, "tolerance_rad", 0, FMB_BOUND_ANGLE, "rad", &ms->ik.tol_rot,
+                      &present)) ||
       (st = positive(y, ik, wi, "tolerance_rad", ms->ik.tol_rot)) ||
-      (st = opt_num(y, ik, wi, "max_iterations", &it, &present)) ||
-      (st = positive(y, ik, wi, "max_iterations", it)) ||
-      (st = opt_num(y, ik, wi, "sample_dt", &ms->ik_sample_dt, &present)) ||
+      (st = opt_range(y, ik, wi, "sample_dt", 0, FMB_BOUND_TIME, "s", &ms->ik_sample_dt,
+                      &present)) ||
       (st = positive(y, ik, wi, "sample_dt", ms->ik_sample_dt)))
     return st;
-  ms->ik.max_iter = (int)it;
-  if (fmb_yaml_get(ik, "damping", &kl) && !(ms->ik.damping >= 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi, "damping must be >= 0");
-  if (fmb_yaml_get(ik, "nullspace_gain", &kl) &&
-      !(ms->ik.nullspace_gain >= 0 && ms->ik.nullspace_gain <= 1))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi, "nullspace_gain must be in [0, 1]");
+  if ((n = fmb_yaml_get(ik, "max_iterations", &kl))) {
+    long k;
+    if ((st = fmb_yaml_int(y, n, kl, wi, "max_iterations", &k)))
+      return st;
+    if (k < 1 || k > 1000000)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi,
+                           "max_iterations must be in [1, 1000000], got %ld", k);
+    ms->ik.max_iter = (int)k;
+  }
   return FMB_OK;
 }
 
@@ -334,7 +392,13 @@ static fmb_status read_circle_plan(const fmb_yaml *y, const fmb_scenario *sc, st
   if ((st = fmb_yaml_require(y, p, line, w, "center", &n, &tl)) ||
       (st = fmb_yaml_vec(y, n, tl, w, "center", 3, ms->circle.center)))
     return st;
-  if ((st = opt_num(y, p, w, "radius", &ms->circle.radius, NULL)) ||
+  for (int k = 0; k < 3; k++) {
+    char field[16];
+    snprintf(field, sizeof field, "center[%d]", k);
+    if ((st = fmb_yaml_bound(y, tl, w, field, ms->circle.center[k], FMB_BOUND_LENGTH, "m")))
+      return st;
+  }
+  if ((st = opt_range(y, p, w, "radius", 0, FMB_BOUND_LENGTH, "m", &ms->circle.radius, NULL)) ||
       (st = positive(y, p, w, "radius", ms->circle.radius)) ||
       (st = read_circle_phi(y, p, line, w, ms)))
     return st;
@@ -344,7 +408,16 @@ static fmb_status read_circle_plan(const fmb_yaml *y, const fmb_scenario *sc, st
       (st = resolve_task_body(y, sc, body, tl, ms)))
     return st;
   struct fy_node *ik = fmb_yaml_get(p, "ik", &tl);
-  return ik ? read_ik(y, ik, tl, w, ms) : FMB_OK;
+  if (ik && (st = read_ik(y, ik, tl, w, ms)))
+    return st;
+  /* one inverse kinematics solve per sample along the motion */
+  double samples = ms->t_move / ms->ik_sample_dt;
+  if (!(samples <= 1e6))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, ik ? tl : line, w,
+                         "the motion of %.6g s sampled every %.6g s (ik.sample_dt) takes %.3g "
+                         "inverse kinematics solves: at most 1e6 (a larger sample_dt)",
+                         ms->t_move, ms->ik_sample_dt, samples);
+  return FMB_OK;
 }
 
 static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p, int line,
@@ -376,6 +449,12 @@ static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy
     return st;
   if (!(ms->t_move > 0))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "duration must be > 0, got %.17g", ms->t_move);
+  /* the profile's rates and accelerations divide by the duration and its square */
+  if (!(ms->t_move >= 1e-6 && ms->t_move <= FMB_BOUND_TIME))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w,
+                         "duration = %.6g s is out of its range [1e-06, %g] s (the profile's "
+                         "accelerations divide by its square)",
+                         ms->t_move, FMB_BOUND_TIME);
   return ms->plan == FMB_PLAN_JOINT ? read_joint_plan(y, p, line, w, ms)
                                     : read_circle_plan(y, sc, p, line, w, ms);
 }
@@ -404,10 +483,9 @@ static fmb_status read_control(const fmb_yaml *y, struct fy_node *c, int line, f
   if ((st = mode_section(y, c, &line, "control", control_keys, modes, &k)))
     return st;
   ms->control = k ? FMB_CONTROL_COMPUTED_TORQUE : FMB_CONTROL_PRESCRIBED;
-  if ((st = opt_num(y, c, w, "rate_hz", &rate, &has_rate)) ||
-      (st = positive(y, c, w, "rate_hz", rate)) ||
-      (st = opt_num(y, c, w, "period", &period, &has_period)) ||
-      (st = positive(y, c, w, "period", period)))
+  /* the control period is a whole number of steps: within [1e-9, 1e6] s */
+  if ((st = opt_range(y, c, w, "rate_hz", 1e-6, 1e9, "Hz", &rate, &has_rate)) ||
+      (st = opt_range(y, c, w, "period", 1e-9, 1e6, "s", &period, &has_period)))
     return st;
   if (has_rate && has_period)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "give rate_hz or period, not both");
@@ -415,9 +493,9 @@ static fmb_status read_control(const fmb_yaml *y, struct fy_node *c, int line, f
     ms->control_dt = 1.0 / rate;
   if (has_period)
     ms->control_dt = period;
-  if ((st = per_joint(y, c, w, "kp", ms->n_joints, ms->kp, 0)) ||
-      (st = per_joint(y, c, w, "kd", ms->n_joints, ms->kd, 0)) ||
-      (st = per_joint(y, c, w, "torque_limit", ms->n_joints, ms->tau_max, 1)))
+  if ((st = per_joint(y, c, w, "kp", ms->n_joints, ms->kp, 0, FMB_BOUND_GAIN)) ||
+      (st = per_joint(y, c, w, "kd", ms->n_joints, ms->kd, 0, FMB_BOUND_GAIN)) ||
+      (st = per_joint(y, c, w, "torque_limit", ms->n_joints, ms->tau_max, 1, FMB_BOUND_LOAD)))
     return st;
   return FMB_OK;
 }
@@ -431,12 +509,11 @@ static fmb_status read_base(const fmb_yaml *y, struct fy_node *b, int line, fmb_
     return st;
   ms->base = k ? FMB_BASE_ATTITUDE_HOLD : FMB_BASE_FREE;
   fmb_attitude_hold *g = &ms->base_gains;
-  if ((st = opt_num(y, b, w, "kp", &g->kp, NULL)) || (st = opt_num(y, b, w, "kd", &g->kd, NULL)) ||
-      (st = opt_num(y, b, w, "torque_limit", &g->torque_max, NULL)) ||
+  if ((st = opt_range(y, b, w, "kp", 0, FMB_BOUND_GAIN, "", &g->kp, NULL)) ||
+      (st = opt_range(y, b, w, "kd", 0, FMB_BOUND_GAIN, "", &g->kd, NULL)) ||
+      (st = opt_range(y, b, w, "torque_limit", 0, FMB_BOUND_LOAD, "N m", &g->torque_max, NULL)) ||
       (st = positive(y, b, w, "torque_limit", g->torque_max)))
     return st;
-  if (!(g->kp >= 0) || !(g->kd >= 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "kp and kd must be >= 0");
   return FMB_OK;
 }
 
@@ -471,8 +548,11 @@ static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct
   if ((n = fmb_yaml_get(mn, "hold", &kl))) {
     if ((st = coord_list(y, m, n, kl, "mission", "hold", &ms->n_hold, ms->hold_iy)))
       return st;
-  } else {
-    default_hold(m, ms); /* recomputed for a custom joint list */
+  } else if (default_hold(m, ms) > FMB_MISSION_MAX_JOINTS) { /* for a custom joint list */
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission",
+                         "model %s has more than %d revolute coordinates besides the joints, all "
+                         "held by default: list the ones to hold in hold: (at most %d)",
+                         fmb_model_name(m), FMB_MISSION_MAX_JOINTS, FMB_MISSION_MAX_JOINTS);
   }
   for (int k = 0; k < ms->n_hold; k++)
     for (int j = 0; j < ms->n_joints; j++)
