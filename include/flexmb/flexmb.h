@@ -127,6 +127,7 @@ typedef struct fmb_model_spec {
   int has_end_effector;
   char ee_body[FMB_NAME_MAX]; /* end-effector point E = origin + A·ee_offset */
   double ee_offset[3];
+  int ee_line; /* line of end_effector in the model file, for messages (0 if none) */
 } fmb_model_spec;
 
 /* Judge modal data, the physical checks of the compiler on a flexible body's data (which

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "compiler/compile_internal.h"
+#include "util/bounds.h"
 #include "util/errors.h"
 #include "util/vec3.h"
 
@@ -62,38 +63,51 @@ static fmb_status judge_nodes(const modal_judge *j) {
   char field[32];
   for (int k = 0; k < md->n_nodes; k++) {
     double mk = md->node_mass[k];
-    int mass_ok = isfinite(mk) && mk > 0, pos_ok = fmb_compile_finite(md->node_pos + 3 * k, 3);
+    const double *x = md->node_pos + 3 * k;
+    int mass_ok = isfinite(mk) && mk > 0 && mk <= FMB_BOUND_MASS;
+    int pos_ok = fabs(x[0]) <= FMB_BOUND_LENGTH && fabs(x[1]) <= FMB_BOUND_LENGTH &&
+                 fabs(x[2]) <= FMB_BOUND_LENGTH;
     if (mass_ok && pos_ok && fmb_compile_finite(md->phi + (size_t)k * 3 * s, 3 * s))
       continue;
     snprintf(field, sizeof field, "%s[%d]", mass_ok && pos_ok ? "modes" : "nodes", k);
     if (!mass_ok)
       return modal_fail(j, node_line(&md->src, k), field, "node mass must be %s, got %.17g",
-                        isfinite(mk) ? "> 0" : "finite", mk);
+                        !isfinite(mk) ? "finite"
+                        : mk > 0      ? "at most 1e+12 kg (larger values overflow in the "
+                                        "products they enter)"
+                                      : "> 0",
+                        mk);
     if (!pos_ok)
-      return modal_fail(j, node_line(&md->src, k), field, "node position must be finite");
+      return modal_fail(j, node_line(&md->src, k), field,
+                        "node position must be finite and within |x| <= %g m, got [%g, %g, %g]",
+                        FMB_BOUND_LENGTH, x[0], x[1], x[2]);
     return modal_fail(j, md->src.modes_line, field, "mode shapes must be finite");
   }
   return FMB_OK;
 }
 
-/* Frequencies and damping ratios: finite and >= 0 (K = diag(omega^2), C = diag(2 zeta omega)).
- * A body's override in the model file is judged at its own line there. */
+/* Frequencies and damping ratios: finite, >= 0 and within their bounds (K = diag(omega^2),
+ * C = diag(2 zeta omega): 1e9 Hz and 1e3). A body's override in the model file is judged at
+ * its own line there. */
 static fmb_status judge_modes(const modal_judge *j) {
   const fmb_modal *md = j->md;
   const char *key[2] = {"frequencies_hz", "damping_ratios"};
   const double *v[2] = {md->freq_hz, md->zeta};
   int src_line[2] = {md->src.freq_line, md->src.zeta_line};
   int override[2] = {j->body ? j->body->freq_line : 0, j->body ? j->body->zeta_line : 0};
+  const double bound[2] = {FMB_BOUND_FREQ_HZ, FMB_BOUND_ZETA};
   for (int q = 0; q < 2; q++)
     for (int i = 0; i < md->n_modes; i++) {
-      if (isfinite(v[q][i]) && v[q][i] >= 0)
+      if (isfinite(v[q][i]) && v[q][i] >= 0 && v[q][i] <= bound[q])
         continue;
+      const char *what = v[q][i] > bound[q] ? "at most" : "finite and >=";
+      double lim = v[q][i] > bound[q] ? bound[q] : 0;
       if (override[q] > 0)
         return fmb_errorf(j->err, FMB_ERR_INPUT, j->spec->file, override[q], j->body->name,
-                          "flexible.%s[%d] (mode %d) must be finite and >= 0, got %.17g", key[q], i,
-                          i + 1, v[q][i]);
-      return modal_fail(j, src_line[q], key[q],
-                        "value %d (mode %d) must be finite and >= 0, got %.17g", i, i + 1, v[q][i]);
+                          "flexible.%s[%d] (mode %d) must be %s %g, got %.17g", key[q], i, i + 1,
+                          what, lim, v[q][i]);
+      return modal_fail(j, src_line[q], key[q], "value %d (mode %d) must be %s %g, got %.17g", i,
+                        i + 1, what, lim, v[q][i]);
     }
   return FMB_OK;
 }

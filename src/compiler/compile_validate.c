@@ -3,15 +3,44 @@
  * (masses, inertia, rotations, topology, names, modal data) is judged here, so a spec built
  * in C gets the same checks and messages as one read from a file. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "compiler/compile_internal.h"
+#include "util/bounds.h"
+#include "util/suggest.h"
 #include "util/vec3.h"
 
 /* the line of a field, or of its entry when the field has none */
 static int at(int field_line, int line) {
   return field_line > 0 ? field_line : line;
+}
+
+/* " (did you mean 'B10'?)" for the body of the spec closest to name, else "" */
+static const char *body_next(int i, void *spec) {
+  const fmb_model_spec *s = spec;
+  return i < s->n_bodies ? s->bodies[i].name : NULL;
+}
+static const char *body_hint(const fmb_model_spec *s, const char *name, char *buf, size_t n) {
+  const char *c = fmb_suggest(name, body_next, (void *)s);
+  snprintf(buf, n, c ? " (did you mean '%s'?)" : "%s", c ? c : "");
+  return buf;
+}
+
+/* The n values v of a field within +-bound (unit), at line of entry `where`. */
+static fmb_status check_bound(fmb_compile *c, int line, const char *where, const char *field,
+                              const double *v, int n, double bound, const char *unit) {
+  for (int k = 0; k < n; k++)
+    if (!(fabs(v[k]) <= bound)) {
+      char f[32];
+      snprintf(f, sizeof f, n > 1 ? "%s[%d]" : "%s", field, k);
+      return fmb_compile_fail(c, line, where,
+                              "%s = %.6g is beyond its bound: |%s| <= %g %s (larger values "
+                              "overflow in the products they enter)",
+                              f, v[k], f, bound, unit);
+    }
+  return FMB_OK;
 }
 
 static fmb_status check_names(fmb_compile *c) {
@@ -99,13 +128,17 @@ static fmb_status check_fixed(fmb_compile *c, int j) {
 static fmb_status check_hinge(fmb_compile *c, int j) {
   const fmb_model_spec *s = c->spec;
   const fmb_hinge_spec *h = &s->hinges[j];
+  char hint[FMB_NAME_MAX + 32];
   c->hpar[j] = strcmp(h->parent, "B0") == 0 ? -1 : fmb_compile_find_body(s, h->parent);
   if (c->hpar[j] == -1 && strcmp(h->parent, "B0") != 0)
-    return fmb_compile_fail(c, h->line, h->name, "parent body '%s' does not exist", h->parent);
+    return fmb_compile_fail(c, h->line, h->name, "parent body '%s' does not exist%s", h->parent,
+                            body_hint(s, h->parent, hint, sizeof hint));
   c->hchi[j] = fmb_compile_find_body(s, h->child);
   if (c->hchi[j] < 0)
     return fmb_compile_fail(c, h->line, h->name, "child body '%s' does not exist%s", h->child,
-                            strcmp(h->child, "B0") == 0 ? " (B0 is the inertial frame)" : "");
+                            strcmp(h->child, "B0") == 0
+                                ? " (B0 is the inertial frame)"
+                                : body_hint(s, h->child, hint, sizeof hint));
   if (c->hpar[j] == c->hchi[j])
     return fmb_compile_fail(c, h->line, h->name, "hinge connects body '%s' to itself", h->child);
   int other = c->parent_h[c->hchi[j]];
@@ -116,7 +149,11 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   c->parent_h[c->hchi[j]] = j;
   if (!fmb_compile_finite(h->D0, 9) || !fmb_compile_finite(h->p, 3) || !fmb_compile_finite(h->a, 3))
     return fmb_compile_fail(c, h->line, h->name, "D0, p and a must be finite");
-  fmb_status st = check_rotation(c, h);
+  fmb_status st = check_bound(c, h->line, h->name, "p", h->p, 3, FMB_BOUND_LENGTH, "m");
+  if (!st)
+    st = check_bound(c, h->line, h->name, "a", h->a, 3, FMB_BOUND_LENGTH, "m");
+  if (!st)
+    st = check_rotation(c, h);
   if (st)
     return st;
   if (h->type == FMB_HINGE_FREE)
@@ -189,6 +226,15 @@ static fmb_status check_rigid(fmb_compile *c, const fmb_body_spec *b) {
                             isfinite(b->mass) ? "> 0" : "finite", b->mass);
   if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
     return fmb_compile_fail(c, b->line, b->name, "inertia and centroid must be finite");
+  fmb_status st =
+      check_bound(c, at(b->mass_line, b->line), b->name, "mass", &b->mass, 1, FMB_BOUND_MASS, "kg");
+  if (!st)
+    st = check_bound(c, at(b->inertia_line, b->line), b->name, "inertia", b->inertia, 9,
+                     FMB_BOUND_INERTIA, "kg m^2");
+  if (!st)
+    st = check_bound(c, b->line, b->name, "com", b->com, 3, FMB_BOUND_LENGTH, "m");
+  if (st)
+    return st;
   const double *I = b->inertia;
   double scale = 0.0;
   for (int i = 0; i < 9; i++)
@@ -236,13 +282,31 @@ static fmb_status check_coords(fmb_compile *c) {
   char a[FMB_NAME_MAX], b[FMB_NAME_MAX];
   for (int j = 0; j < c->nh; j++) {
     const fmb_hinge_spec *h = &s->hinges[j];
-    for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++)
+    for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++) {
       if (h->coord[k][0] == '\0')
         return fmb_compile_fail(c, h->line, h->name, "coordinate %d has no name", k + 1);
+      /* the output columns add "tau_" (revolute) or "dd" (accelerations) to it */
+      size_t max = h->type == FMB_HINGE_REVOLUTE ? FMB_NAME_MAX - 6 : FMB_NAME_MAX - 3;
+      if (strlen(h->coord[k]) > max)
+        return fmb_compile_fail(c, h->line, h->name,
+                                "coordinate name '%s' has %zu characters: at most %zu, so that "
+                                "its output columns (%s) keep the whole name",
+                                h->coord[k], strlen(h->coord[k]), max,
+                                h->type == FMB_HINGE_REVOLUTE ? "d<name>, tau_<name>"
+                                                              : "d<name>, dd<name>");
+    }
   }
   for (int j = 0; j < c->nh; j++)
     for (int k = 0; k < hinge_ny(c, j); k++) {
       const char *name = coord_name(c, j, k, a);
+      if (k >= fmb_compile_hinge_nq(s->hinges[j].type) && strlen(name) > FMB_NAME_MAX - 3) {
+        const fmb_body_spec *b = &s->bodies[c->hchi[j]];
+        return fmb_compile_fail(c, b->line, b->name,
+                                "body name '%s' is too long for the names of its modal "
+                                "coordinates (a<name>_<k>, at most %d characters with 'dd' "
+                                "before them in the output columns)",
+                                b->name, FMB_NAME_MAX - 3);
+      }
       for (int i = 0; i <= j; i++)
         for (int l = 0; l < (i < j ? hinge_ny(c, i) : k); l++)
           if (strcmp(name, coord_name(c, i, l, b)) == 0)
@@ -272,7 +336,14 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
   }
   if ((st = check_coords(c)))
     return st;
-  if (s->has_end_effector && fmb_compile_find_body(s, s->ee_body) < 0)
-    return fmb_compile_fail(c, 0, "end_effector", "body '%s' does not exist", s->ee_body);
+  if (s->has_end_effector) {
+    char hint[FMB_NAME_MAX + 32];
+    if (fmb_compile_find_body(s, s->ee_body) < 0)
+      return fmb_compile_fail(c, s->ee_line, "end_effector", "body '%s' does not exist%s",
+                              s->ee_body, body_hint(s, s->ee_body, hint, sizeof hint));
+    if ((st = check_bound(c, s->ee_line, "end_effector", "offset", s->ee_offset, 3,
+                          FMB_BOUND_LENGTH, "m")))
+      return st;
+  }
   return FMB_OK;
 }

@@ -496,6 +496,8 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
   if ((n = fmb_yaml_get(root, "end_effector", &line))) {
     if ((st = fmb_yaml_map(y, n, line, "", "end_effector")))
       return st;
+    spec->ee_line = line;
+    fmb_yaml_get(n, "body", &spec->ee_line);
     if ((st = fmb_yaml_check_keys(y, n, line, "end_effector", ee_keys)))
       return st;
     if ((st = read_name(y, n, line, "end_effector", "body", spec->ee_body)))

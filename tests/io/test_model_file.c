@@ -204,6 +204,27 @@ static void test_yaml_rules(void) {
   remove("docs.yaml");
 }
 
+/* Values beyond their bounds, names that would be cut in the output columns, and the lines of
+ * the end effector and of misspelt bodies (with the body meant). */
+static void test_bounds_and_names(void) {
+  fmb_error e;
+  static const struct {
+    const char *file, *words;
+    int line;
+  } cases[] = {
+      {"model_mass_huge.yaml", "|mass| <= 1e+12 kg", 6},
+      {"model_freq_huge.yaml", "frequencies_hz[0] (mode 1) must be at most 1e+09", 8},
+      {"model_ee_missing.yaml", "body 'B20' does not exist (did you mean 'B2'?)", 10},
+      {"model_long_coord.yaml", "has 47 characters: at most 42", 9},
+      {"model_parent_misspelt.yaml", "parent body 'B11' does not exist (did you mean 'B1'?)", 9}};
+  for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/bad/%s", FLEXMB_TEST_DATA, cases[k].file);
+    CHECK(fmb_model_load(path, &e) == NULL);
+    check_error(&e, FMB_ERR_INPUT, cases[k].file, cases[k].line, cases[k].words);
+  }
+}
+
 static void test_compile_errors(void) {
   fmb_error e;
   /* the loader accepts these; the compiler rejects them at the recorded line */
@@ -481,6 +502,7 @@ int main(void) {
   RUN_CASE(test_spec_ok());
   RUN_CASE(test_loader_errors());
   RUN_CASE(test_yaml_rules());
+  RUN_CASE(test_bounds_and_names());
   RUN_CASE(test_compile_errors());
   RUN_CASE(test_judged_once());
   RUN_CASE(test_judged_in_c());

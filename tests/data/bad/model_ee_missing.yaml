@@ -1,0 +1,10 @@
+# The end effector on a body that does not exist (line 10): B20; B2 does.
+format: flexmb-model
+version: 1
+bodies:
+  - {name: B1, mass: 100, inertia: [10, 10, 10]}
+  - {name: B2, mass: 10, inertia: [1, 1, 1]}
+hinges:
+  - {name: H1, type: free, parent: B0, child: B1}
+  - {name: H2, type: revolute, parent: B1, child: B2, p: [1, 0, 0]}
+end_effector: {body: B20, offset: [0, 0, 1]}
