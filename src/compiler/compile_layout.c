@@ -84,9 +84,9 @@ static fmb_status layout_columns(fmb_compile *c) {
     if (p >= 0) {
       memcpy(m->cols + off, m->cols + m->col_off[p], sizeof(int) * (size_t)m->ncol[p]);
       k = m->ncol[p];
-      for (int q = 0; q < n; q++)
-        m->is_anc[q * n + j] = m->is_anc[q * n + p];
-      m->is_anc[p * n + j] = 1;
+      /* the ancestors of j: its parent chain (not a pass over all n bodies) */
+      for (int q = p; q >= 0; q = m->hinge[q].parent)
+        m->is_anc[(size_t)q * (size_t)n + (size_t)j] = 1;
     }
     for (int q = 0; q < m->hinge[j].ny; q++)
       m->cols[off + k + q] = m->hinge[j].yoff + q;
@@ -106,8 +106,7 @@ static fmb_status layout_coord_tree(fmb_compile *c) {
   int ny = m->ny;
   m->lambda = calloc((size_t)(ny > 0 ? ny : 1), sizeof(int));
   m->anc_off = calloc((size_t)ny + 1, sizeof(int));
-  m->anc = calloc((size_t)ny * (size_t)(ny + 1) / 2 + 1, sizeof(int));
-  if (!m->lambda || !m->anc_off || !m->anc)
+  if (!m->lambda || !m->anc_off)
     return fmb_compile_nomem(c);
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *hc = &m->hinge[j];
@@ -116,6 +115,16 @@ static fmb_status layout_coord_tree(fmb_compile *c) {
       m->lambda[hc->yoff + q] =
           q > 0 ? hc->yoff + q - 1 : (p >= 0 ? m->hinge[p].yoff + m->hinge[p].ny - 1 : -1);
   }
+  /* the lists' total size from the tree itself (ny (ny + 1) / 2 only for a chain): the depth
+   * of k, 1 + its parent's (lambda[k] < k), held in anc_off until the lists are laid out */
+  size_t total = 0;
+  for (int k = 0; k < ny; k++) {
+    m->anc_off[k] = m->lambda[k] < 0 ? 0 : m->anc_off[m->lambda[k]] + 1;
+    total += (size_t)m->anc_off[k];
+  }
+  m->anc = calloc(total + 1, sizeof(int));
+  if (!m->anc)
+    return fmb_compile_nomem(c);
   int off = 0;
   for (int k = 0; k < ny; k++) {
     m->anc_off[k] = off;
