@@ -424,57 +424,71 @@ int fmb_yaml_number_quick(struct fy_node *n, double *out) {
   return fmb_number_plain(t, len, out);
 }
 
+/* t[0..len) NUL-terminated in stack (sz bytes) or, when longer, in memory of its own (free it
+ * when it is not stack); NULL out of memory. Numbers have no fixed length. */
+static char *text_copy(const char *t, size_t len, char *stack, size_t sz) {
+  char *buf = len < sz ? stack : malloc(len + 1);
+  if (buf) {
+    memcpy(buf, t, len);
+    buf[len] = '\0';
+  }
+  return buf;
+}
+
 int fmb_number_plain(const char *t, size_t len, double *out) {
-  char buf[80];
-  if (!t || len == 0 || len >= sizeof buf)
+  if (!t || len == 0)
     return 0;
-  memcpy(buf, t, len);
-  buf[len] = '\0';
   /* only plain decimal numbers; anything else (null, .nan, inf, hex) takes the full path */
   for (size_t i = 0; i < len; i++) {
-    char c = buf[i];
+    char c = t[i];
     if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
       return 0;
   }
-  if (buf[0] == '.' || ((buf[0] == '-' || buf[0] == '+') && buf[1] == '.'))
+  if (t[0] == '.' || (len > 1 && (t[0] == '-' || t[0] == '+') && t[1] == '.'))
     return 0;
-  char *end = NULL;
+  char stack[80], *buf = text_copy(t, len, stack, sizeof stack), *end = NULL;
+  if (!buf)
+    return 0;
   double v = strtod(buf, &end);
-  if (end == buf || *end != '\0' || !isfinite(v))
-    return 0;
-  *out = v;
-  return 1;
+  int ok = end != buf && *end == '\0' && isfinite(v);
+  if (buf != stack)
+    free(buf);
+  if (ok)
+    *out = v;
+  return ok;
 }
 
 fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                            const char *field, double *out) {
-  char buf[80], g[96];
+  char stack[80], g[96];
   line = fmb_yaml_line(n, line);
   if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_get_style(n) != FYNS_PLAIN)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got %s", field,
                          got(n, g, sizeof g));
   size_t len = 0;
-  fy_node_get_scalar(n, &len);
-  if (len >= sizeof buf)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: number too long", field);
-  scalar_text(n, buf, sizeof buf);
+  const char *t = fy_node_get_scalar(n, &len);
+  char *buf = text_copy(t ? t : "", t ? len : 0, stack, sizeof stack);
+  if (!buf)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
   const char *s = buf + (buf[0] == '+' || buf[0] == '-');
   if (s[0] == '.')
     s++; /* YAML's .nan, .inf */
-  if (!strcasecmp(s, "nan") || !strcasecmp(s, "inf") || !strcasecmp(s, "infinity"))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'",
-                         field, buf);
   char *end = NULL;
-  errno = 0;
   double v = strtod(buf, &end);
-  if (end == buf || *end != '\0')
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got '%s'", field,
-                         buf);
-  if (!isfinite(v))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'",
-                         field, buf);
-  *out = v;
-  return FMB_OK;
+  fmb_status st = FMB_OK;
+  if (!strcasecmp(s, "nan") || !strcasecmp(s, "inf") || !strcasecmp(s, "infinity"))
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'", field,
+                       buf);
+  else if (end == buf || *end != '\0' || memchr(buf, '\0', len))
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got '%s'", field, buf);
+  else if (!isfinite(v))
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'", field,
+                       buf);
+  else
+    *out = v;
+  if (buf != stack)
+    free(buf);
+  return st;
 }
 
 fmb_status fmb_yaml_bound(const fmb_yaml *y, int line, const char *where, const char *field,
