@@ -1,10 +1,10 @@
-# Declares 10,000,000 nodes and 1 mode (line 6) but holds two rows: the counts are checked
-# against the tables before anything of their size is allocated (560 MB).
+# Declares 10,000,000 nodes and 10,000 modes (lines 6-7) but holds two rows: the counts are
+# checked against the tables (line 14) before anything of their size (2.4 TB) is allocated.
 format: flexmb-modal
 version: 1
 units: {length: m, mass: kg, frequency: Hz}
 n_nodes: 10000000
-n_modes: 1
+n_modes: 10000
 frequencies_hz: [1.5]
 damping_ratios: [0]
 hinge:

@@ -1,4 +1,4 @@
-# A flexible body whose modal file declares 10,000,000 nodes.
+# A flexible body whose modal file declares 10,000,000 nodes and 10,000 modes.
 format: flexmb-model
 version: 1
 bodies:
