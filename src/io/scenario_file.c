@@ -724,6 +724,8 @@ static fmb_status read_time_grid(const fmb_yaml *y, struct fy_node *root, fmb_sc
     return st;
   if (!(sc->t_final > 0))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "t_final must be > 0, got %.17g", sc->t_final);
+  if ((st = fmb_yaml_bound(y, line, "", "t_final", sc->t_final, FMB_BOUND_TIME, "s")))
+    return st; /* omega t of the inputs stays finite */
   if ((st = fmb_yaml_require(y, root, 1, "", "dt", &n, &line)) ||
       (st = fmb_yaml_number(y, n, line, "", "dt", &sc->dt)))
     return st;
