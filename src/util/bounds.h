@@ -7,17 +7,17 @@
 #ifndef FLEXMB_UTIL_BOUNDS_H
 #define FLEXMB_UTIL_BOUNDS_H
 
-#define FMB_BOUND_LENGTH 1e9  /* m: positions, offsets, points, extents, radii */
-#define FMB_BOUND_ANGLE 1e6   /* rad: angles, phases (about 5.7e7 deg) */
-#define FMB_BOUND_RATE 1e6    /* m/s, rad/s, and modal coordinates and their rates */
-#define FMB_BOUND_LOAD 1e12   /* N, N m: forces, torques, their limits */
-#define FMB_BOUND_OMEGA 1e9   /* rad/s: the angular frequency of a sine (2 pi f, 2 pi / T) */
-#define FMB_BOUND_GAIN 1e12   /* control gains (N m/rad, N m s/rad), contact stiffness */
-#define FMB_BOUND_TIME 1e12   /* s: times of tables, durations, periods */
-#define FMB_BOUND_MASS 1e12   /* kg: body and node masses */
-#define FMB_BOUND_INERTIA 1e24 /* kg m^2: inertia tensor elements */
-#define FMB_BOUND_FREQ_HZ 1e9 /* Hz: modal frequencies (K = (2 pi f)^2) */
-#define FMB_BOUND_ZETA 1e3    /* modal damping ratios (C = 2 zeta omega) */
+#define FMB_BOUND_LENGTH 1e9      /* m: positions, offsets, points, extents, radii */
+#define FMB_BOUND_ANGLE 1e6       /* rad: angles, phases (about 5.7e7 deg) */
+#define FMB_BOUND_RATE 1e6        /* m/s, rad/s, and modal coordinates and their rates */
+#define FMB_BOUND_LOAD 1e12       /* N, N m: forces, torques, their limits */
+#define FMB_BOUND_OMEGA 1e9       /* rad/s: the angular frequency of a sine (2 pi f, 2 pi / T) */
+#define FMB_BOUND_GAIN 1e12       /* control gains (N m/rad, N m s/rad), contact stiffness */
+#define FMB_BOUND_TIME 1e12       /* s: times of tables, durations, periods */
+#define FMB_BOUND_MASS 1e12       /* kg: body and node masses */
+#define FMB_BOUND_INERTIA 1e24    /* kg m^2: inertia tensor elements */
+#define FMB_BOUND_FREQ_HZ 1e9     /* Hz: modal frequencies (K = (2 pi f)^2) */
+#define FMB_BOUND_ZETA 1e3        /* modal damping ratios (C = 2 zeta omega) */
 #define FMB_BOUND_ITERATIONS 1000 /* iterations of the Gauss solve's refinement */
 
 #endif
