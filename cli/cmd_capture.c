@@ -106,6 +106,11 @@ int fmb_cli_capture_scenario(const fmb_cli_run_args *a) {
     fmb_cli_signals_restore();
     return fmb_cli_report(&err);
   }
+  const fmb_error *warn;
+  for (int i = 0, nw = fmb_capture_scenario_warnings(sc, &warn); i < nw; i++) {
+    char buf[2048]; /* the loader's doubts, printed even with -q */
+    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&warn[i], buf, sizeof buf));
+  }
   fmb_capture_run_report *rep = calloc(1, sizeof *rep);
   if (!rep) {
     fmb_cli_signals_restore();

@@ -101,9 +101,9 @@ static void test_fuzzer_hangs(void) {
  * found by review, reproduced by the capture and scenario harnesses. */
 static void test_float_to_int(void) {
   fails(CAPTURE, "capture-output-every-huge.yaml", FUZZ_CAPTURE, 7,
-        "output_every must be an integer from 1 to 1000000000, got 1.0000000000000001e+300");
+        "output_every must be an integer, got '1e300'");
   fails(MISSION, "mission-ik-max-iterations-huge.yaml", FUZZ_SCENARIO, 17,
-        "max_iterations must be an integer from 1 to 1000000000");
+        "max_iterations must be an integer, got '1e300'");
 }
 
 int main(void) {
