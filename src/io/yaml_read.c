@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "util/suggest.h"
 
@@ -137,7 +138,8 @@ static int second_document_line(const fmb_yaml *y, const char *text, size_t len)
     memcpy(marker, text + pos - back, back);
     tail_feed(&t, text + pos, len - pos);
   } else {
-    FILE *fp = fopen(y->file, "rb");
+    struct stat sb; /* a pipe was read once already: opening it again would wait for ever */
+    FILE *fp = stat(y->file, &sb) == 0 && S_ISREG(sb.st_mode) ? fopen(y->file, "rb") : NULL;
     if (!fp)
       return 0; /* it was just read: the parse stands */
     char buf[4096];
