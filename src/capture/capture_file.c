@@ -469,109 +469,136 @@ static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capt
   return FMB_OK;
 }
 
+/* Contact pair i, the sequence pr at line prl: two shapes on two bodies, not listed before. */
+static fmb_status read_pair(const fmb_yaml *y, struct fy_node *pr, int prl, int i,
+                            fmb_capture_scenario *sc) {
+  int n2;
+  fmb_status st = fmb_yaml_seq(y, pr, prl, "contact", "pairs[]", &n2);
+  if (st)
+    return st;
+  if (n2 != 2)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact", "a pair names two shapes");
+  char nm[2][FMB_NAME_MAX], hint[FMB_NAME_MAX + 32];
+  int *pair = sc->pair[i];
+  for (int k = 0; k < 2; k++) {
+    if ((st = fmb_yaml_string(y, fmb_yaml_item(pr, k), prl, "contact", "pairs[]", nm[k],
+                              sizeof nm[k])))
+      return st;
+    if ((pair[k] = find_shape(sc, nm[k])) < 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact", "no shape '%s' in geometry%s", nm[k],
+                           shape_hint(sc, nm[k], 0, hint, sizeof hint));
+  }
+  if (pair[0] == pair[1])
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
+                         "the pair [%s, %s] names one shape twice: a contact pair is two shapes",
+                         nm[0], nm[1]);
+  if (!strcmp(sc->shape_body[pair[0]], sc->shape_body[pair[1]]))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
+                         "the pair [%s, %s]: both shapes are on body %s, which cannot touch "
+                         "itself",
+                         nm[0], nm[1], sc->shape_body[pair[0]]);
+  for (int j = 0; j < i; j++)
+    if ((sc->pair[j][0] == pair[0] && sc->pair[j][1] == pair[1]) ||
+        (sc->pair[j][0] == pair[1] && sc->pair[j][1] == pair[0]))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact", "the pair [%s, %s] is listed twice",
+                           nm[0], nm[1]);
+  return FMB_OK;
+}
+
+/* contact.pairs (optional). */
+static fmb_status read_pairs(const fmb_yaml *y, struct fy_node *c, fmb_capture_scenario *sc) {
+  int pl, cnt;
+  struct fy_node *pairs = fmb_yaml_get(c, "pairs", &pl);
+  if (!pairs)
+    return FMB_OK;
+  fmb_status st = fmb_yaml_seq(y, pairs, pl, "contact", "pairs", &cnt);
+  if (st)
+    return st;
+  if (cnt > CAP_MAX_PAIRS)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "at most %d pairs", CAP_MAX_PAIRS);
+  for (int i = 0; i < cnt; i++) {
+    struct fy_node *pr = fmb_yaml_item(pairs, i);
+    if ((st = read_pair(y, pr, fmb_yaml_line(pr, pl), i, sc)))
+      return st;
+  }
+  sc->n_pairs = cnt;
+  return FMB_OK;
+}
+
+/* The contact law and the collision method of contact: (a mapping at line). */
+static fmb_status read_law(const fmb_yaml *y, struct fy_node *c, int line,
+                           fmb_capture_scenario *sc) {
+  char law[32] = "hunt_crossley", meth[16] = "mpr";
+  int pl;
+  fmb_status st;
+  struct fy_node *ln = fmb_yaml_get(c, "law", &pl);
+  if (ln && (st = fmb_yaml_string(y, ln, pl, "contact", "law", law, sizeof law)))
+    return st;
+  if (!strcmp(law, "spring_damper"))
+    sc->law.kind = FMB_CONTACT_SPRING_DAMPER, sc->law.exponent = 1;
+  else if (strcmp(law, "hunt_crossley"))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact",
+                         "law must be hunt_crossley or spring_damper, got '%s'", law);
+  ln = fmb_yaml_get(c, "method", &pl);
+  if (ln && (st = fmb_yaml_string(y, ln, pl, "contact", "method", meth, sizeof meth)))
+    return st;
+  if (!strcmp(meth, "gjk_epa"))
+    sc->ccd.method = FMB_CCD_GJK_EPA;
+  else if (strcmp(meth, "mpr"))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "method must be mpr or gjk_epa");
+  if ((st = get_num(y, c, "contact", "stiffness", 0, GAIN, &sc->law.stiffness)) ||
+      (st = get_num(y, c, "contact", "exponent", 0, EXPONENT, &sc->law.exponent)) ||
+      (st = get_num(y, c, "contact", "damping", 0, GAIN, &sc->law.damping)) ||
+      (st = get_num(y, c, "contact", "friction", 0, FRICTION, &sc->law.friction)) ||
+      (st = get_num(y, c, "contact", "slip_velocity", 0, RATE, &sc->law.slip_velocity)))
+    return st;
+  fmb_error e2;
+  if (fmb_contact_law_validate(&sc->law, &e2))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "contact", "%s", e2.msg);
+  return FMB_OK;
+}
+
+/* clearance: (a mapping at line): the pairs of shapes of a and b monitored. */
+static fmb_status read_clearance(const fmb_yaml *y, struct fy_node *cl, int line,
+                                 fmb_capture_scenario *sc) {
+  static const char *const clear_keys[] = {"a", "b", "warn_distance", NULL};
+  char ma[CAP_MAX_SHAPES] = {0}, mb[CAP_MAX_SHAPES] = {0};
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, cl, line, "", "clearance")) ||
+      (st = fmb_yaml_check_keys(y, cl, fmb_yaml_line(cl, line), "clearance", clear_keys)) ||
+      (st = read_group(y, cl, "a", sc, ma)) || (st = read_group(y, cl, "b", sc, mb)) ||
+      (st = get_nonneg(y, cl, "clearance", "warn_distance", 0, 0, LENGTH, &sc->warn_distance)))
+    return st;
+  for (int i = 0; i < sc->n_shapes; i++)
+    for (int j = 0; j < sc->n_shapes; j++)
+      if (ma[i] && mb[j] && i != j) {
+        if (sc->n_clear == CAP_MAX_CLEAR) /* refused, never cut short */
+          return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
+                               "the groups a and b make more than %d pairs of shapes to "
+                               "monitor: name fewer shapes",
+                               CAP_MAX_CLEAR);
+        sc->clear[sc->n_clear][0] = i;
+        sc->clear[sc->n_clear][1] = j;
+        sc->n_clear++;
+      }
+  return FMB_OK;
+}
+
 static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capture_scenario *sc) {
+  static const char *const keys[] = {"pairs",         "law",     "stiffness",
+                                     "exponent",      "damping", "friction",
+                                     "slip_velocity", "method",  NULL};
   int line;
   fmb_status st;
   fmb_contact_law_default(&sc->law);
   fmb_ccd_options_default(&sc->ccd);
   struct fy_node *c = fmb_yaml_get(root, "contact", &line);
-  if (c) {
-    static const char *const keys[] = {"pairs",         "law",     "stiffness",
-                                       "exponent",      "damping", "friction",
-                                       "slip_velocity", "method",  NULL};
-    if ((st = fmb_yaml_map(y, c, line, "", "contact")) ||
-        (st = fmb_yaml_check_keys(y, c, fmb_yaml_line(c, line), "contact", keys)))
-      return st;
-    int pl, cnt;
-    struct fy_node *pairs = fmb_yaml_get(c, "pairs", &pl);
-    if (pairs) {
-      if ((st = fmb_yaml_seq(y, pairs, pl, "contact", "pairs", &cnt)))
-        return st;
-      if (cnt > CAP_MAX_PAIRS)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "at most %d pairs", CAP_MAX_PAIRS);
-      for (int i = 0; i < cnt; i++) {
-        struct fy_node *pr = fmb_yaml_item(pairs, i);
-        int n2, prl = fmb_yaml_line(pr, pl);
-        if ((st = fmb_yaml_seq(y, pr, prl, "contact", "pairs[]", &n2)))
-          return st;
-        if (n2 != 2)
-          return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact", "a pair names two shapes");
-        char nm[2][FMB_NAME_MAX], hint[FMB_NAME_MAX + 32];
-        for (int k = 0; k < 2; k++) {
-          if ((st = fmb_yaml_string(y, fmb_yaml_item(pr, k), prl, "contact", "pairs[]", nm[k],
-                                    sizeof nm[k])))
-            return st;
-          if ((sc->pair[i][k] = find_shape(sc, nm[k])) < 0)
-            return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact", "no shape '%s' in geometry%s",
-                                 nm[k], shape_hint(sc, nm[k], 0, hint, sizeof hint));
-        }
-        if (sc->pair[i][0] == sc->pair[i][1])
-          return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
-                               "the pair [%s, %s] names one shape twice: a contact pair is two "
-                               "shapes",
-                               nm[0], nm[1]);
-        if (!strcmp(sc->shape_body[sc->pair[i][0]], sc->shape_body[sc->pair[i][1]]))
-          return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
-                               "the pair [%s, %s]: both shapes are on body %s, which cannot "
-                               "touch itself",
-                               nm[0], nm[1], sc->shape_body[sc->pair[i][0]]);
-        for (int j = 0; j < i; j++)
-          if ((sc->pair[j][0] == sc->pair[i][0] && sc->pair[j][1] == sc->pair[i][1]) ||
-              (sc->pair[j][0] == sc->pair[i][1] && sc->pair[j][1] == sc->pair[i][0]))
-            return fmb_yaml_fail(y, FMB_ERR_INPUT, prl, "contact",
-                                 "the pair [%s, %s] is listed twice", nm[0], nm[1]);
-      }
-      sc->n_pairs = cnt;
-    }
-    char law[32] = "hunt_crossley", meth[16] = "mpr";
-    struct fy_node *ln = fmb_yaml_get(c, "law", &pl);
-    if (ln && (st = fmb_yaml_string(y, ln, pl, "contact", "law", law, sizeof law)))
-      return st;
-    if (!strcmp(law, "spring_damper"))
-      sc->law.kind = FMB_CONTACT_SPRING_DAMPER, sc->law.exponent = 1;
-    else if (strcmp(law, "hunt_crossley"))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact",
-                           "law must be hunt_crossley or spring_damper, got '%s'", law);
-    ln = fmb_yaml_get(c, "method", &pl);
-    if (ln && (st = fmb_yaml_string(y, ln, pl, "contact", "method", meth, sizeof meth)))
-      return st;
-    if (!strcmp(meth, "gjk_epa"))
-      sc->ccd.method = FMB_CCD_GJK_EPA;
-    else if (strcmp(meth, "mpr"))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "method must be mpr or gjk_epa");
-    if ((st = get_num(y, c, "contact", "stiffness", 0, GAIN, &sc->law.stiffness)) ||
-        (st = get_num(y, c, "contact", "exponent", 0, EXPONENT, &sc->law.exponent)) ||
-        (st = get_num(y, c, "contact", "damping", 0, GAIN, &sc->law.damping)) ||
-        (st = get_num(y, c, "contact", "friction", 0, FRICTION, &sc->law.friction)) ||
-        (st = get_num(y, c, "contact", "slip_velocity", 0, RATE, &sc->law.slip_velocity)))
-      return st;
-    fmb_error e2;
-    if (fmb_contact_law_validate(&sc->law, &e2))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "contact", "%s", e2.msg);
-  }
+  if (c && ((st = fmb_yaml_map(y, c, line, "", "contact")) ||
+            (st = fmb_yaml_check_keys(y, c, fmb_yaml_line(c, line), "contact", keys)) ||
+            (st = read_pairs(y, c, sc)) || (st = read_law(y, c, line, sc))))
+    return st;
   struct fy_node *cl = fmb_yaml_get(root, "clearance", &line);
-  if (cl) {
-    static const char *const clear_keys[] = {"a", "b", "warn_distance", NULL};
-    char ma[CAP_MAX_SHAPES] = {0}, mb[CAP_MAX_SHAPES] = {0};
-    if ((st = fmb_yaml_map(y, cl, line, "", "clearance")) ||
-        (st = fmb_yaml_check_keys(y, cl, fmb_yaml_line(cl, line), "clearance", clear_keys)) ||
-        (st = read_group(y, cl, "a", sc, ma)) || (st = read_group(y, cl, "b", sc, mb)) ||
-        (st = get_nonneg(y, cl, "clearance", "warn_distance", 0, 0, LENGTH, &sc->warn_distance)))
-      return st;
-    for (int i = 0; i < sc->n_shapes; i++)
-      for (int j = 0; j < sc->n_shapes; j++)
-        if (ma[i] && mb[j] && i != j) {
-          if (sc->n_clear == CAP_MAX_CLEAR) /* refused, never cut short */
-            return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
-                                 "the groups a and b make more than %d pairs of shapes to "
-                                 "monitor: name fewer shapes",
-                                 CAP_MAX_CLEAR);
-          sc->clear[sc->n_clear][0] = i;
-          sc->clear[sc->n_clear][1] = j;
-          sc->n_clear++;
-        }
-  }
-  return FMB_OK;
+  return cl ? read_clearance(y, cl, line, sc) : FMB_OK;
 }
 
 /* t_final > 0, 0 < dt <= t_final, output_every a whole number >= 1 (default 1), each
