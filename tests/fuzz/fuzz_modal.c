@@ -41,7 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   fmb_error ea, eb;
   fuzz_write(FUZZ_MODAL, data, size, path);
   fmb_modal *a = fmb_modal_load(path, NULL, &ea);
-  fmb_modal *b = fmb_modal_load_path(path, NULL, 0, &eb);
+  fmb_modal *b = fmb_modal_load_path(path, NULL, 0, 1, &eb);
   if (!a)
     fuzz_check_failure("fmb_modal_load", &ea, path, data, size);
   if (!b)
