@@ -3,9 +3,10 @@
 set -euo pipefail
 # clang and its runtimes (libclang-rt-dev: libclang-rt-14-dev on Debian 12) build the sanitizer
 # suite (float-cast-overflow is clang's) and the fuzzers (libFuzzer) of tools/test.sh.
+# libxml2 reads URDF files; MuJoCo (libmujoco-dev) is the independent engine of the URDF tests.
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
       libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
-      libmujoco-dev valgrind) # the last two: optional performance tools (docs/performance.md)
+      libxml2-dev libmujoco-dev valgrind) # the last two: optional performance tools (docs/performance.md)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -40,8 +40,9 @@ extern "C" {
 
 typedef enum fmb_hinge_type {
   FMB_HINGE_FREE = 0,     /* 6 DOF, q = [r; alpha, beta, gamma] x-y-z Euler (eq. 15-18, 21) */
-  FMB_HINGE_REVOLUTE = 1, /* 1 DOF about the child frame's z axis (eq. 22-25, 30, 38) */
-  FMB_HINGE_FIXED = 2     /* weld: child merged into parent as one composite rigid body */
+  FMB_HINGE_REVOLUTE = 1, /* 1 DOF rotation about the hinge axis (eq. 22-25, 30, 38) */
+  FMB_HINGE_FIXED = 2,    /* weld: child merged into parent as one composite rigid body */
+  FMB_HINGE_PRISMATIC = 3 /* 1 DOF translation along the hinge axis (a sliding joint) */
 } fmb_hinge_type;
 
 /* Attitude of a free hinge (a project extension, conventions §3). EULER: the paper's x-y-z
@@ -116,11 +117,44 @@ typedef struct fmb_hinge_spec {
   double D0[9]; /* D_j0, zero-configuration rotation parent->child, row-major (eq. 25) */
   double p[3];  /* hinge point on the parent, from the parent origin, parent frame */
   double a[3];  /* child origin from the hinge point, child frame */
-  char coord[6][FMB_NAME_MAX]; /* coordinate names: 6 for free, 1 for revolute */
+  char coord[6][FMB_NAME_MAX]; /* coordinate names: 6 for free, 1 for revolute/prismatic */
   fmb_attitude attitude;       /* free hinges: EULER (0, the default) or QUATERNION */
-  int line;                    /* line of the hinge's entry in the model file (0 if none) */
-  int D0_line;                 /* field line of D0 */
+  /* Revolute and prismatic hinges (conventions §3): the axis, a unit vector in the child
+   * frame, fixed in both bodies (all zero: the child's z axis, the paper's hinges). A
+   * revolute hinge turns the child about it through the hinge point, a prismatic one slides
+   * the child along it: A_0j = A_0i D_j0 Rot(axis, q) or A_0i D_j0. */
+  double axis[3];
+  double damping; /* viscous joint damping c >= 0: generalized force -c q̇ (N m s or N s/m) */
+  int has_limits; /* 1: the position limits lower <= q <= upper (rad or m) are kept */
+  double lower, upper;
+  double effort; /* largest |generalized force| of the joint (N m or N); 0: none given */
+  int line;      /* line of the hinge's entry in the model file (0 if none) */
+  int D0_line;   /* field line of D0 */
+  int axis_line, damping_line, limits_line; /* field lines of axis, damping, limits */
 } fmb_hinge_spec;
+
+/* Geometry of a body, for display and contact (a URDF link's <visual> and <collision>, or a
+ * model file's geometry: list). The shape is centred at pos with its axes R (row-major,
+ * columns the shape's axes) in the body frame; a cylinder's axis is its z. */
+typedef enum fmb_geom_kind {
+  FMB_GEOM_BOX = 0,      /* size: the three full edge lengths */
+  FMB_GEOM_CYLINDER = 1, /* size: radius, length */
+  FMB_GEOM_SPHERE = 2,   /* size: radius */
+  FMB_GEOM_MESH = 3      /* mesh: the file name as written; size: the scale factors */
+} fmb_geom_kind;
+typedef struct fmb_geom {
+  char name[FMB_NAME_MAX]; /* "" if none */
+  char body[FMB_NAME_MAX]; /* the body that carries it ("B0": the inertial frame) */
+  fmb_geom_kind kind;
+  int collision; /* 1: a collision shape, 0: visual only */
+  double size[3];
+  double pos[3];
+  double R[9];
+  double rgba[4];          /* colour (0 0 0 0: none given) */
+  char mesh[FMB_PATH_MAX]; /* FMB_GEOM_MESH: the file name as the source wrote it */
+  char file[FMB_PATH_MAX]; /* where it was read (the URDF or model file), for messages */
+  int line;
+} fmb_geom;
 
 /* A model description. A spec made by fmb_model_spec_load or fmb_capture_weld_spec owns its
  * arrays and one reference of each body's modal data: free it with fmb_model_spec_free
@@ -136,6 +170,8 @@ typedef struct fmb_model_spec {
   char ee_body[FMB_NAME_MAX]; /* end-effector point E = origin + A·ee_offset */
   double ee_offset[3];
   int ee_line; /* line of end_effector in the model file, for messages (0 if none) */
+  int n_geoms;    /* body geometry (owned by the spec) */
+  fmb_geom *geoms;
 } fmb_model_spec;
 
 /* Judge modal data, the physical checks of the compiler on a flexible body's data (which

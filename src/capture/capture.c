@@ -41,14 +41,18 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
   size_t nh = (size_t)(pre_spec->n_hinges > 0 ? pre_spec->n_hinges : 1);
   fmb_body_spec *bodies = malloc(sizeof *bodies * nb);
   fmb_hinge_spec *hinges = malloc(sizeof *hinges * nh);
-  if (!s || !bodies || !hinges) {
-    free(s), free(bodies), free(hinges);
+  fmb_geom *geoms = malloc(sizeof *geoms * (size_t)(pre_spec->n_geoms > 0 ? pre_spec->n_geoms : 1));
+  if (!s || !bodies || !hinges || !geoms) {
+    free(s), free(bodies), free(hinges), free(geoms);
     fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "capture", "%s", "out of memory");
     return NULL;
   }
   *s = *pre_spec;
   s->bodies = bodies;
   s->hinges = hinges;
+  s->geoms = geoms;
+  if (s->n_geoms > 0)
+    memcpy(s->geoms, pre_spec->geoms, sizeof *s->geoms * (size_t)s->n_geoms);
   memcpy(s->bodies, pre_spec->bodies, sizeof *s->bodies * (size_t)s->n_bodies);
   memcpy(s->hinges, pre_spec->hinges, sizeof *s->hinges * (size_t)s->n_hinges);
   for (int i = 0; i < s->n_bodies; i++) /* the modal data are shared: one reference each */

@@ -30,6 +30,7 @@ void fmb_model_spec_free(fmb_model_spec *spec) {
     fmb_modal_free(spec->bodies[i].modal); /* the spec's reference */
   free(spec->bodies);
   free(spec->hinges);
+  free(spec->geoms);
   free(spec);
 }
 
