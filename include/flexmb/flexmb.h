@@ -170,7 +170,7 @@ typedef struct fmb_model_spec {
   char ee_body[FMB_NAME_MAX]; /* end-effector point E = origin + A·ee_offset */
   double ee_offset[3];
   int ee_line; /* line of end_effector in the model file, for messages (0 if none) */
-  int n_geoms;    /* body geometry (owned by the spec) */
+  int n_geoms; /* body geometry (owned by the spec) */
   fmb_geom *geoms;
 } fmb_model_spec;
 
@@ -221,10 +221,17 @@ int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
 int fmb_model_body_has_tip(const fmb_model *m, int body);
 fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int hinge);
 int fmb_model_hinge_parent(const fmb_model *m, int hinge); /* -1 = B0 */
-int fmb_model_hinge_yoff(const fmb_model *m, int hinge);   /* first rate of ẏ_j */
-int fmb_model_hinge_ny(const fmb_model *m, int hinge);     /* rates of ẏ_j (q_j and a_j) */
-int fmb_model_hinge_qoff(const fmb_model *m, int hinge);   /* first position of y_j in y */
-int fmb_model_hinge_nqpos(const fmb_model *m, int hinge);  /* positions of y_j */
+/* Joint properties of a revolute or prismatic hinge: its unit axis in the child frame, the
+ * viscous damping c, the position limits (returns 1 and fills lower/upper, either may be
+ * NULL, when the hinge has them; 0 otherwise) and the effort limit (0: none given). */
+void fmb_model_hinge_axis(const fmb_model *m, int hinge, double axis[3]);
+double fmb_model_hinge_damping(const fmb_model *m, int hinge);
+int fmb_model_hinge_limits(const fmb_model *m, int hinge, double *lower, double *upper);
+double fmb_model_hinge_effort(const fmb_model *m, int hinge);
+int fmb_model_hinge_yoff(const fmb_model *m, int hinge);  /* first rate of ẏ_j */
+int fmb_model_hinge_ny(const fmb_model *m, int hinge);    /* rates of ẏ_j (q_j and a_j) */
+int fmb_model_hinge_qoff(const fmb_model *m, int hinge);  /* first position of y_j in y */
+int fmb_model_hinge_nqpos(const fmb_model *m, int hinge); /* positions of y_j */
 fmb_attitude fmb_model_hinge_attitude(const fmb_model *m, int hinge); /* EULER unless free+quat */
 /* The position index of coordinate iy (a rate index), -1 for the angular rates of a
  * quaternion hinge (which have no position coordinate of their own). */

@@ -9,6 +9,22 @@
 #include "compiler/compile_internal.h"
 #include "util/vec3.h"
 
+/* The joint properties of a hinge: its unit axis (zero in the spec: the child's z axis, the
+ * paper's hinges; compile_validate.c judges the spec's), damping, limits and effort. */
+static void layout_hinge_axis(fmb_hinge *h, const fmb_hinge_spec *hs) {
+  double n = sqrt(v3_dot(hs->axis, hs->axis));
+  if (n > 0)
+    v3_set(h->axis, hs->axis[0] / n, hs->axis[1] / n, hs->axis[2] / n);
+  else
+    v3_set(h->axis, 0, 0, 1);
+  h->axis_z = h->axis[0] == 0 && h->axis[1] == 0 && h->axis[2] == 1;
+  h->damping = hs->damping;
+  h->has_limits = hs->has_limits;
+  h->lower = hs->lower;
+  h->upper = hs->upper;
+  h->effort = hs->effort;
+}
+
 /* Hinge c of the compiled model: its parent frame is the owner's, D0' = R D0, p' = t + R p;
  * its coordinates start at *ny (eq. 23) and its child's velocity V_c at *nvel. */
 static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
@@ -29,6 +45,7 @@ static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
     v3_copy(h->p, hs->p);
   }
   v3_copy(h->a, hs->a);
+  layout_hinge_axis(h, hs);
   /* a hinge on a flexible parent sits at one of its attachment points (compile_modal.c) */
   h->attach = c->attach[hj];
   h->ps = h->attach >= 0 ? m->body[h->parent].nmodes : 0;

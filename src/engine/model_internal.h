@@ -59,16 +59,22 @@ typedef struct fmb_hinge {
   double d0_sign[3];
   double p[3];
   double a[3];
-  int attach;   /* index of the parent's attachment point (flexible parent), -1 if none */
-  int ps;       /* modes of a flexible parent (columns of the modal part of Gamma), else 0 */
-  int mcoff;    /* offset of this hinge's Gamma modal columns (6 x ps) in fmb_data.mcol */
-  int woff;     /* offset of W0 (6 x ny_parent) in fmb_data.W0 */
-  int nq;       /* rates of the hinge: 6 (free) or 1 (revolute) */
-  int yoff;     /* first rate of ẏ_j = [q̇_j; ȧ_j] (eq. 23) in ẏ */
-  int ny;       /* rates of ẏ_j: nq + s_j */
-  int attitude; /* fmb_attitude of a free hinge (EULER for every other) */
-  int npos;     /* positions of q_j: 7 (quaternion), 6 (Euler) or 1 (revolute) */
-  int qoff;     /* first position of y_j = [q_j; a_j] in y; a_j at y[qoff + npos] */
+  int attach;     /* index of the parent's attachment point (flexible parent), -1 if none */
+  int ps;         /* modes of a flexible parent (columns of the modal part of Gamma), else 0 */
+  int mcoff;      /* offset of this hinge's Gamma modal columns (6 x ps) in fmb_data.mcol */
+  int woff;       /* offset of W0 (6 x ny_parent) in fmb_data.W0 */
+  int nq;         /* rates of the hinge: 6 (free) or 1 (revolute) */
+  int yoff;       /* first rate of ẏ_j = [q̇_j; ȧ_j] (eq. 23) in ẏ */
+  int ny;         /* rates of ẏ_j: nq + s_j */
+  int attitude;   /* fmb_attitude of a free hinge (EULER for every other) */
+  int npos;       /* positions of q_j: 7 (quaternion), 6 (Euler) or 1 (revolute) */
+  int qoff;       /* first position of y_j = [q_j; a_j] in y; a_j at y[qoff + npos] */
+  double axis[3]; /* revolute/prismatic: unit axis in the child frame (e_z for the paper's) */
+  int axis_z;     /* 1 if axis is e_z exactly (the paper's hinges: no hinge-frame product) */
+  double damping; /* viscous joint damping c: generalized force -c q̇ */
+  int has_limits; /* position limits lower <= q <= upper kept (reported when left) */
+  double lower, upper;
+  double effort; /* largest |generalized force| (0: none given) */
 } fmb_hinge;
 
 struct fmb_model {

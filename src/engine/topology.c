@@ -113,6 +113,23 @@ int fmb_model_body_has_tip(const fmb_model *m, int b) {
 fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int j) {
   return m->hinge[j].type;
 }
+void fmb_model_hinge_axis(const fmb_model *m, int j, double axis[3]) {
+  for (int k = 0; k < 3; k++)
+    axis[k] = m->hinge[j].axis[k];
+}
+double fmb_model_hinge_damping(const fmb_model *m, int j) {
+  return m->hinge[j].damping;
+}
+int fmb_model_hinge_limits(const fmb_model *m, int j, double *lower, double *upper) {
+  if (lower)
+    *lower = m->hinge[j].lower;
+  if (upper)
+    *upper = m->hinge[j].upper;
+  return m->hinge[j].has_limits;
+}
+double fmb_model_hinge_effort(const fmb_model *m, int j) {
+  return m->hinge[j].effort;
+}
 int fmb_model_hinge_parent(const fmb_model *m, int j) {
   return m->hinge[j].parent;
 }
