@@ -107,6 +107,7 @@ set(FLEXMB_SOURCES
   src/contact/contact.c
   # io
   src/io/csv.c
+  src/io/mjcf_export.c
   src/io/modal_file.c
   src/io/model_file.c
   src/io/number_format.c
@@ -198,6 +199,8 @@ add_executable(flexmb_cli
   cli/cmd_mission.c
   cli/cmd_compare.c
   cli/cmd_eval.c
+  cli/cmd_info.c
+  cli/cmd_export_mjcf.c
   cli/cmd_bench.c
   cli/cmd_modal.c
   cli/run_args.c

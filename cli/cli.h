@@ -14,6 +14,8 @@ int fmb_cli_capture(int argc, char **argv);
 int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char *scen,
                         const char *out, int quiet);
 int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceeded */
+int fmb_cli_info(int argc, char **argv);
+int fmb_cli_export_mjcf(int argc, char **argv);
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
 #endif
@@ -110,5 +112,10 @@ void fmb_cli_file_peek(const char *path, fmb_cli_file_info *info);
  * model). */
 int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_cli_file_info *info,
                         fmb_cli_file_kind want, const char *takes);
+
+/* The model of path, a model file or a scenario (format: flexmb-scenario; *sc its scenario,
+ * which owns the model: free *sc, or *m when *sc is NULL), for flexmb info and export-mjcf:
+ * 0, or the exit code after a message (another kind of file named with what takes it). */
+int fmb_cli_load_model_source(const char *cmd, const char *path, fmb_model **m, fmb_scenario **sc);
 
 #endif

@@ -103,7 +103,8 @@ int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_cli_file_in
   fmb_errorf(&err, FMB_ERR_INPUT, path, info->format_line, "",
              "this is %s (format: %s), and flexmb %s takes %s: ", kinds[got].what,
              kinds[got].format, cmd, takes ? takes : wanted);
-  if (want == FMB_CLI_FILE_MODEL && is_scenario(info->kind) && info->model[0]) {
+  if (want == FMB_CLI_FILE_MODEL && is_scenario(info->kind) && info->model[0] &&
+      !strcmp(cmd, "eval")) {
     char model[FMB_PATH_MAX + 8];
     model_path(path, info->model, model, sizeof model);
     fmb_error_append(&err, "this scenario's model (line %d) is %s: flexmb %s %s STATES.csv",
@@ -112,4 +113,29 @@ int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_cli_file_in
     fmb_error_append(&err, kinds[got].hint, path);
   }
   return fmb_cli_report(&err);
+}
+
+int fmb_cli_load_model_source(const char *cmd, const char *path, fmb_model **m, fmb_scenario **sc) {
+  fmb_cli_file_info info;
+  fmb_error err;
+  *m = NULL, *sc = NULL;
+  fmb_cli_file_peek(path, &info);
+  if (info.kind != FMB_CLI_FILE_SCENARIO) {
+    int rc = fmb_cli_file_expect(cmd, path, &info, FMB_CLI_FILE_MODEL,
+                                 "a model file (format: flexmb-model) or a scenario "
+                                 "(format: flexmb-scenario)");
+    if (rc)
+      return rc;
+    *m = fmb_model_load(path, &err);
+    return *m ? 0 : fmb_cli_report(&err);
+  }
+  if (!(*sc = fmb_scenario_load(path, &err)))
+    return fmb_cli_report(&err);
+  for (int i = 0; i < (*sc)->n_warnings; i++) {
+    char buf[2048];
+    fprintf(stderr, "flexmb: warning: %s\n",
+            fmb_error_format(&(*sc)->warnings[i], buf, sizeof buf));
+  }
+  *m = (*sc)->model;
+  return 0;
 }

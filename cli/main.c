@@ -38,6 +38,9 @@ static void usage(FILE *fp) {
           "  bench [SCENARIO...]       time forward dynamics and Gill steps (--json)\n"
           "  compare A.csv B.csv       max abs/relative errors per column vs reference B\n"
           "                            (eq. 114-117), --tol, --json; exit 1 if exceeded\n"
+          "  info MODEL [--json]       bodies, hinges, coordinates, CSV columns; the coupled\n"
+          "                            system's highest frequency and largest stable step\n"
+          "  export-mjcf MODEL -o X.xml  the rigid part of a model as MuJoCo MJCF (--dt)\n"
 #ifdef FLEXMB_HAVE_FE
           "  modal [options] -o FILE   FE modal analysis of a rectangular plate (solar wing)\n"
 #endif
@@ -50,7 +53,7 @@ static void usage(FILE *fp) {
           "  errno's text, 5 out of memory; 130/143 a run interrupted by SIGINT/SIGTERM\n"
           "a file's format: decides the command: flexmb-scenario for run (or bench),\n"
           "flexmb-capture for capture (flexmb run runs it as flexmb capture does),\n"
-          "flexmb-model for eval\n"
+          "flexmb-model for eval (info and export-mjcf take a model or a scenario)\n"
           "file formats: docs/file_formats.md (model, scenario), docs/modal_format.md\n",
           FMB_VERSION_STRING);
   models_help(fp);
@@ -149,12 +152,16 @@ static int run_command(int argc, char **argv) {
     return fmb_cli_capture(argc - 1, argv + 1);
   if (!strcmp(cmd, "compare"))
     return fmb_cli_compare(argc - 1, argv + 1);
+  if (!strcmp(cmd, "info"))
+    return fmb_cli_info(argc - 1, argv + 1);
+  if (!strcmp(cmd, "export-mjcf"))
+    return fmb_cli_export_mjcf(argc - 1, argv + 1);
 #ifdef FLEXMB_HAVE_FE
   if (!strcmp(cmd, "modal"))
     return fmb_cli_modal(argc - 1, argv + 1);
 #endif
-  static const char *const commands[] = {"run",     "eval",  "capture", "bench",
-                                         "compare", "modal", "help",    NULL};
+  static const char *const commands[] = {"run",  "eval",        "capture", "bench", "compare",
+                                         "info", "export-mjcf", "modal",   "help",  NULL};
   const char *near = fmb_suggest_list(cmd, commands);
   fprintf(stderr, "flexmb: unknown command '%s'%s%s%s\n\n", cmd, near ? "; did you mean '" : "",
           near ? near : "", near ? "'?" : "");

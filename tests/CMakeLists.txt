@@ -65,6 +65,16 @@ if(TARGET flexmb_fe)
   endforeach()
 endif()
 
+# The MJCF export against MuJoCo itself (Debian libmujoco-dev, which tools/setup-debian.sh
+# installs): the exported V1 and V2 models give MuJoCo's qacc = fmb_forward's ÿ on random
+# states; built when MuJoCo is found, as tools/mujoco_compare is.
+find_library(FLEXMB_MUJOCO_LIBRARY NAMES mujoco)
+find_path(FLEXMB_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR)
+  flexmb_add_test(io/test_mjcf_export ${FLEXMB_MUJOCO_LIBRARY})
+  target_include_directories(test_mjcf_export PRIVATE ${FLEXMB_MUJOCO_INCLUDE_DIR})
+endif()
+
 # The inputs the fuzzers found (tests/data/fuzz), through the harnesses' work tree; a reader that
 # hangs again fails by the timeout.
 flexmb_add_test(fuzz/test_fuzz_regressions)

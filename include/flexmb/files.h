@@ -116,6 +116,28 @@ void fmb_scenario_free(fmb_scenario *sc);
 /* fmb_input_fn that evaluates the scenario's signals; user = the scenario. */
 int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user);
 
+/* ------------------------------------------------------------------------------------------
+ * MuJoCo MJCF export (the rigid part of a model; docs/file_formats.md, "MJCF export")
+ * ---------------------------------------------------------------------------------------- */
+
+typedef struct fmb_mjcf_options {
+  double timestep; /* <option timestep> (s), default 0.001 */
+} fmb_mjcf_options;
+void fmb_mjcf_options_default(fmb_mjcf_options *o);
+/* The MJCF text of compiled model m (opt NULL: the defaults), malloc'd (free() it), NULL on
+ * error. Bodies after welding, named as in flexmb, each with its mass, centroid and inertia
+ * about the centroid; a free hinge is a <freejoint/>, a revolute one a hinge joint and a
+ * prismatic one a slide joint along its axis (child frame) at the hinge point, with the
+ * hinge's damping and limits (range=, limited="true"); a flexible body is written as its
+ * undeformed rigid equivalent (a = 0), without its modes (a caller warns about it: see
+ * fmb_model_body_nmodes). Zero gravity, contacts off, RK4. A box site per body (its
+ * equivalent-inertia box) for a viewer. FMB_ERR_INPUT for what MuJoCo cannot hold (a free
+ * hinge whose parent is not B0, a body named "world"). */
+char *fmb_mjcf_text(const fmb_model *m, const fmb_mjcf_options *opt, fmb_error *err);
+/* The same text written to path (FMB_ERR_IO with errno's text when it cannot be). */
+fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fmb_mjcf_options *opt,
+                          fmb_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -240,6 +240,16 @@ double fmb_model_total_mass(const fmb_model *m);
 /* Body mass after welding, and modal frequencies in use (rad/s) */
 double fmb_model_body_mass(const fmb_model *m, int body);
 double fmb_model_mode_omega(const fmb_model *m, int body, int mode);
+double fmb_model_mode_zeta(const fmb_model *m, int body, int mode); /* modal damping ratio */
+/* Centroid c (body frame, m) and inertia Ic about it (body frame, row-major, kg m^2) of a body
+ * after welding; a flexible body's undeformed ones (a = 0): with its node sums m, S0 and J0
+ * about the frame origin, c = S0 / m and Ic = J0 - m (|c|^2 E - c c^T) (parallel axes). */
+void fmb_model_body_com(const fmb_model *m, int body, double com[3]);
+void fmb_model_body_inertia(const fmb_model *m, int body, double inertia[9]);
+/* The zero-configuration frame of hinge j after welding (conventions §3): D_j0 (row-major),
+ * the hinge point p on the parent (parent frame) and the child origin a from it (child
+ * frame). Any of the three may be NULL. */
+void fmb_model_hinge_frame(const fmb_model *m, int hinge, double D0[9], double p[3], double a[3]);
 
 /* Topology (§3.2). S: (n+1) x n incidence matrix, row-major, rows B0..Bn, columns H1..Hn
  * (eq. 2). T: n x n channel matrix, rows hinges, columns bodies (eq. 6). */

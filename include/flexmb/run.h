@@ -134,6 +134,32 @@ void fmb_run_options_default(fmb_run_options *o);
  * ee_x..ee_gamma (with an end effector), tipN_y (flexible bodies with a tip), tau_<coord>. */
 int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max);
 
+/* The stability bound of the fixed-step integrators on the imaginary axis: Gill and RK4 (any
+ * explicit 4-stage method of order 4: the amplification factor of y' = lambda y is
+ * 1 + z + z^2/2 + z^3/6 + z^4/24, z = lambda dt) keep |R(i w dt)| <= 1 up to w dt = 2 sqrt 2. */
+#define FMB_RK4_IMAG_LIMIT 2.8284271247461903
+
+/* The step limits of the fixed-step integrators for a model at a state: what the run core's
+ * step guard checks before a fixed-step run (and after a capture switches the model). */
+typedef struct fmb_step_limits {
+  double omega_mode_max; /* highest cantilever mode of the model (rad/s); 0 when rigid */
+  /* Highest angular frequency of the coupled system linearized at the state: the generalized
+   * eigenproblem K x = omega^2 Z x, K = diag(omega_k^2) on the modal coordinates (0
+   * elsewhere), Z the full mass matrix at the state (eq. 95-102). 0 without modes. */
+  double omega_max;
+  double f_max_hz;      /* omega_max / 2 pi */
+  double dt_max_stable; /* FMB_RK4_IMAG_LIMIT / omega_max: the Gill / RK4 bound (inf if rigid) */
+  double max_omega_dt;  /* the guard's limit of omega dt (fmb_options.max_omega_dt) */
+  /* max_omega_dt / max(omega_max, omega_mode_max): the largest step the guard lets through
+   * (inf if rigid) */
+  double dt_max_guard;
+} fmb_step_limits;
+
+/* Fill lim for model m at state (nstate entries; opt NULL: fmb_options_default). FMB_ERR_*
+ * when Z cannot be formed at the state (a singular Euler angle). */
+fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, const double *state,
+                                fmb_step_limits *lim, fmb_error *err);
+
 /* Integrate the scenario and write the CSV to csv_path (NULL: no CSV). The file is written
  * as csv_path + ".partial" and renamed when the run completes; a run that fails keeps the
  * ".partial" file with every row computed so far, and says so in err. With a CSV, the run's

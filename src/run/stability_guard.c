@@ -1,14 +1,17 @@
 /* The stability guard of the fixed-step integrators. Explicit RK4 and Gill are stable for
- * |lambda| dt below about 2.8 on the imaginary axis; an undamped vibration of frequency
- * omega has lambda = +-i omega, so omega dt must stay below that (opt->max_omega_dt, 2.5 by
- * default). On a free-floating base a wing vibrates against the rest of the system, so the
- * coupled system's highest frequency is higher than the highest cantilever mode (25 % higher
- * for 5 modes per wing, docs/verification.md): the guard checks both. */
+ * |lambda| dt below 2 sqrt 2 = 2.83 on the imaginary axis (FMB_RK4_IMAG_LIMIT); an undamped
+ * vibration of frequency omega has lambda = +-i omega, so omega dt must stay below that
+ * (opt->max_omega_dt, 2.5 by default). On a free-floating base a wing vibrates against the rest of
+ * the system, so the coupled system's highest frequency is higher than the highest cantilever mode
+ * (25 % higher for 5 modes per wing, docs/verification.md): the guard checks both.
+ * fmb_step_limits_eval (flexmb/run.h) gives the same frequencies and the largest steps, for `flexmb
+ * info` and C users; the guard takes its coupled frequency from there. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "engine/model_internal.h"
+#include "flexmb/run.h"
 #include "run/stability_guard.h"
 #include "util/errors.h"
 
@@ -66,6 +69,30 @@ fmb_status fmb_coupled_omega_max(const fmb_model *m, const fmb_options *opt, con
   return st;
 }
 
+fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, const double *state,
+                                fmb_step_limits *lim, fmb_error *err) {
+  fmb_options def;
+  if (!opt) {
+    fmb_options_default(&def);
+    opt = &def;
+  }
+  memset(lim, 0, sizeof *lim);
+  lim->omega_mode_max = m->omega_max;
+  lim->max_omega_dt = opt->max_omega_dt;
+  lim->dt_max_stable = lim->dt_max_guard = INFINITY;
+  fmb_status st = fmb_coupled_omega_max(m, opt, state, &lim->omega_max, err);
+  if (st != FMB_OK)
+    return st;
+  /* lambda = +-i omega: stable while omega dt stays inside the imaginary-axis interval */
+  lim->f_max_hz = lim->omega_max / (2 * M_PI);
+  double w = fmax(lim->omega_max, lim->omega_mode_max);
+  if (lim->omega_max > 0)
+    lim->dt_max_stable = FMB_RK4_IMAG_LIMIT / lim->omega_max;
+  if (w > 0)
+    lim->dt_max_guard = opt->max_omega_dt / w;
+  return FMB_OK;
+}
+
 fmb_status fmb_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
                                double dt, const char *file, fmb_error *err) {
   double lim = opt->max_omega_dt;
@@ -82,16 +109,17 @@ fmb_status fmb_stability_guard(const fmb_model *m, const fmb_options *opt, const
     }
   if (!(m->omega_max > 0))
     return FMB_OK;
-  double wc;
-  fmb_status st = fmb_coupled_omega_max(m, opt, state, &wc, err);
+  fmb_step_limits sl;
+  fmb_status st = fmb_step_limits_eval(m, opt, state, &sl, err);
   if (st != FMB_OK)
     return st;
+  double wc = sl.omega_max;
   if (wc * dt > lim)
     return fmb_errorf(err, FMB_ERR_INPUT, file, 0, "dt",
                       "dt = %g s is too large for the highest vibration of the coupled system "
                       "(%.4g Hz at the initial state; the highest cantilever mode is %.4g Hz): "
                       "omega*dt = %.3g exceeds %.3g, where the explicit integrator goes "
                       "unstable; use dt <= %.3g s or fewer modes",
-                      dt, wc / (2 * M_PI), m->omega_max / (2 * M_PI), wc * dt, lim, lim / wc);
+                      dt, sl.f_max_hz, m->omega_max / (2 * M_PI), wc * dt, lim, lim / wc);
   return FMB_OK;
 }
