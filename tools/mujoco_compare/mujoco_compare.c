@@ -1,27 +1,21 @@
 /* flexmb_vs_mujoco [SCENARIO.yaml] [--json] [--reps N] [--batches B] [--check-only]
  *                  [--check-tol TOL] [--xml FILE]
  *
- * Builds the same rigid multibody system in MuJoCo as a flexmb scenario's model (MJCF text
- * generated in memory from the model description, loaded through a virtual file system),
- * checks that the two are the same system (accelerations at t = 0 and a 1-s integration with
- * small steps from the same state under the same constant torques), and times MuJoCo's
+ * Builds the same rigid multibody system in MuJoCo as a flexmb scenario's model (the MJCF
+ * text of the library's export, fmb_mjcf_text, loaded through a virtual file system), checks
+ * that the two are the same system (accelerations at t = 0 and a 1-s integration with small
+ * steps from the same state under the same constant torques), and times MuJoCo's
  * mj_forward and RK4 mj_step next to flexmb's fmb_forward and Gill fmb_step on three flexmb
  * paths (the default articulated one, composite + tree, reference Jourdain + Gauss).
  *
- * Mapping (conventions §3): the revolute hinge j with parent i has A_0j = A_0i D_j0 Rz(q_j)
- * and r_j = r_i + A_0i p_ij + A_0j a_j, so at q_j = 0 the child frame sits at p_ij + D_j0 a_j
- * in the parent frame with orientation D_j0, and it turns about its own z axis through the
- * hinge point, which is at -a_j in the child frame: <body pos="p + D0 a" quat="quat(D0)">
- * <joint type="hinge" pos="-a" axis="0 0 1"/>. A fixed hinge (weld) gives a child body
- * without a joint; the free hinge (parent B0) a <freejoint/> whose qpos is set from r and
- * the x-y-z Euler angles. Inertia about the centroid in the body frame is <inertial
- * fullinertia>. Zero gravity, no contacts, zero damping and armature.
+ * The mapping of bodies and hinges is the export's (src/io/mjcf_export.c, conventions §3):
+ * the free hinge's <freejoint/> has qpos [r; quat(A_01)] set here from the x-y-z Euler
+ * angles, and its angular velocity is in the body frame.
  *
  * Only rigid models can be compared (MuJoCo has no floating-frame modal bodies); the wrench
  * inputs of a scenario are not mapped (the verification scenarios have none).
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,41 +31,9 @@
 #endif
 
 /* ------------------------------------------------------------------------------------------
- * MJCF generation
+ * The MuJoCo model: the library's MJCF export (fmb_mjcf_text, src/io/mjcf_export.c), loaded
+ * from memory
  * ---------------------------------------------------------------------------------------- */
-
-typedef struct {
-  char *buf;
-  size_t len, cap;
-  int failed;
-} strbuf;
-
-static void sb_printf(strbuf *s, const char *fmt, ...) {
-  for (;;) {
-    va_list ap;
-    va_start(ap, fmt);
-    size_t room = s->cap - s->len;
-    int n = vsnprintf(s->buf ? s->buf + s->len : NULL, s->buf ? room : 0, fmt, ap);
-    va_end(ap);
-    if (n < 0) {
-      s->failed = 1;
-      return;
-    }
-    if (s->buf && (size_t)n < room) {
-      s->len += (size_t)n;
-      return;
-    }
-    size_t cap = s->cap ? 2 * s->cap : 4096;
-    while (cap < s->len + (size_t)n + 1)
-      cap *= 2;
-    char *nb = realloc(s->buf, cap);
-    if (!nb) {
-      s->failed = 1;
-      return;
-    }
-    s->buf = nb, s->cap = cap;
-  }
-}
 
 /* Unit quaternion [w x y z] of a rotation matrix (row-major), Shepperd's method. */
 static void mat_to_quat(const double R[9], double q[4]) {
@@ -92,95 +54,6 @@ static void mat_to_quat(const double R[9], double q[4]) {
   if (q[0] < 0)
     for (int k = 0; k < 4; k++)
       q[k] = -q[k];
-}
-
-static const fmb_body_spec *spec_body(const fmb_model_spec *sp, const char *name) {
-  for (int b = 0; b < sp->n_bodies; b++)
-    if (!strcmp(sp->bodies[b].name, name))
-      return &sp->bodies[b];
-  return NULL;
-}
-
-#define G17 "%.17g"
-
-static int emit_body(const fmb_model_spec *sp, const fmb_hinge_spec *h, int depth, strbuf *s,
-                     char *msg, size_t msgsz) {
-  const fmb_body_spec *b = spec_body(sp, h->child);
-  if (!b) {
-    snprintf(msg, msgsz, "hinge %s: no body %s", h->name, h->child);
-    return -1;
-  }
-  if (b->modal) {
-    snprintf(msg, msgsz, "body %s is flexible: only rigid models can be built in MuJoCo", b->name);
-    return -1;
-  }
-  if (depth > 64) {
-    snprintf(msg, msgsz, "tree deeper than 64 at body %s", b->name);
-    return -1;
-  }
-  int ind = 2 * depth + 4;
-  double pos[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
-  if (h->type == FMB_HINGE_FREE) {
-    if (strcmp(h->parent, "B0")) {
-      snprintf(msg, msgsz, "free hinge %s: MuJoCo needs its parent to be the world", h->name);
-      return -1;
-    }
-  } else {
-    for (int r = 0; r < 3; r++)
-      pos[r] = h->p[r] + h->D0[3 * r] * h->a[0] + h->D0[3 * r + 1] * h->a[1] +
-               h->D0[3 * r + 2] * h->a[2];
-    mat_to_quat(h->D0, q);
-  }
-  sb_printf(s,
-            "%*s<body name=\"%s\" pos=\"" G17 " " G17 " " G17 "\" quat=\"" G17 " " G17 " " G17
-            " " G17 "\">\n",
-            ind, "", b->name, pos[0], pos[1], pos[2], q[0], q[1], q[2], q[3]);
-  if (h->type == FMB_HINGE_FREE)
-    sb_printf(s, "%*s<freejoint name=\"%s\"/>\n", ind + 2, "", h->name);
-  else if (h->type == FMB_HINGE_REVOLUTE)
-    sb_printf(s,
-              "%*s<joint name=\"%s\" type=\"hinge\" pos=\"" G17 " " G17 " " G17 "\" axis=\"0 0 1\""
-              " limited=\"false\" damping=\"0\" armature=\"0\" stiffness=\"0\""
-              " frictionloss=\"0\"/>\n",
-              ind + 2, "", h->name, 0.0 - h->a[0], 0.0 - h->a[1], 0.0 - h->a[2]);
-  const double *I = b->inertia;
-  sb_printf(s,
-            "%*s<inertial pos=\"" G17 " " G17 " " G17 "\" mass=\"" G17 "\" fullinertia=\"" G17
-            " " G17 " " G17 " " G17 " " G17 " " G17 "\"/>\n",
-            ind + 2, "", b->com[0], b->com[1], b->com[2], b->mass, I[0], I[4], I[8], I[1], I[2],
-            I[5]);
-  for (int g = 0; g < sp->n_hinges; g++)
-    if (!strcmp(sp->hinges[g].parent, b->name) &&
-        emit_body(sp, &sp->hinges[g], depth + 1, s, msg, msgsz))
-      return -1;
-  sb_printf(s, "%*s</body>\n", ind, "");
-  return 0;
-}
-
-/* MJCF text of a rigid flexmb model description; NULL (and msg) on error. */
-static char *mjcf_from_spec(const fmb_model_spec *sp, double timestep, char *msg, size_t msgsz) {
-  strbuf s = {0};
-  sb_printf(&s,
-            "<mujoco model=\"flexmb\">\n"
-            "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\""
-            " boundinertia=\"0\" balanceinertia=\"false\" fusestatic=\"false\"/>\n"
-            "  <option timestep=\"" G17 "\" gravity=\"0 0 0\" integrator=\"RK4\">\n"
-            "    <flag contact=\"disable\"/>\n"
-            "  </option>\n"
-            "  <worldbody>\n",
-            timestep);
-  for (int g = 0; g < sp->n_hinges; g++)
-    if (!strcmp(sp->hinges[g].parent, "B0") && emit_body(sp, &sp->hinges[g], 0, &s, msg, msgsz)) {
-      free(s.buf);
-      return NULL;
-    }
-  sb_printf(&s, "  </worldbody>\n</mujoco>\n");
-  if (s.failed) {
-    snprintf(msg, msgsz, "out of memory writing the MJCF text");
-    free(s.buf);
-    return NULL;
-  }
-  return s.buf;
 }
 
 static mjModel *load_mjcf(const char *xml, char *msg, size_t msgsz) {
@@ -644,15 +517,23 @@ int main(int argc, char **argv) {
     fprintf(stderr, "flexmb_vs_mujoco: %s\n", fmb_error_format(&err, ebuf, sizeof ebuf));
     return 2;
   }
-  fmb_model_spec *sp = fmb_model_spec_load(sc->model_file, &err);
-  if (!sp) {
-    fprintf(stderr, "flexmb_vs_mujoco: %s\n", fmb_error_format(&err, ebuf, sizeof ebuf));
-    fmb_scenario_free(sc);
-    return 2;
-  }
   const fmb_model *fm = sc->model;
   int ny = fmb_model_ny(fm), nh = fmb_model_nhinge(fm);
-  char *xml = mjcf_from_spec(sp, sc->dt, msg, sizeof msg);
+  for (int b = 0; b < fmb_model_nbody(fm); b++)
+    if (fmb_model_body_nmodes(fm, b) > 0) {
+      fprintf(stderr,
+              "flexmb_vs_mujoco: %s: body %s is flexible: only rigid models can be compared "
+              "(MuJoCo has no modal bodies)\n",
+              path, fmb_model_body_name(fm, b));
+      fmb_scenario_free(sc);
+      return 2;
+    }
+  fmb_mjcf_options mo;
+  fmb_mjcf_options_default(&mo);
+  mo.timestep = sc->dt;
+  char *xml = fmb_mjcf_text(fm, &mo, &err);
+  if (!xml)
+    fmb_error_format(&err, msg, sizeof msg);
   mjModel *mm = xml ? load_mjcf(xml, msg, sizeof msg) : NULL;
   if (xml && xml_out) {
     FILE *fp = fopen(xml_out, "w");
@@ -662,7 +543,6 @@ int main(int argc, char **argv) {
     }
   }
   free(xml);
-  fmb_model_spec_free(sp);
   int *jnt = calloc((size_t)nh, sizeof(int));
   double *tau = calloc((size_t)ny, sizeof(double));
   double *wr = calloc(6 * (size_t)fmb_model_nbody(fm), sizeof(double));
@@ -681,7 +561,7 @@ int main(int argc, char **argv) {
     wmax = fmax(wmax, fabs(wr[k]));
   const double *st0 = sc->state0;
 
-  acc_check ac;
+  acc_check ac = {0};
   traj_check tc[4];
   const double hs[2] = {1e-2, 1e-3};
   int rc = check_accelerations(&p, st0, &ac);
