@@ -308,6 +308,92 @@ static void test_bench_failure(void) {
   CHECK(rc == 0);
 }
 
+/* flexmb info: the JSON parses and holds the model; its dt_max_guard is the run's own guard
+ * (a step 1 % above it is refused by flexmb run, 1 % below accepted); its columns are those
+ * of a run's CSV. */
+static void test_info(void) {
+  int rc = sh("(%s info %s/models/scenarios/V3.yaml --json > info_v3.json)", FLEXMB_CLI,
+              FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0);
+  rc = sh("python3 -c 'import json, math; d = json.load(open(\"info_v3.json\")); "
+          "assert len(d[\"bodies\"]) == 12 and len(d[\"hinges\"]) == 12; "
+          "assert len(d[\"coordinates\"]) == 29 and d[\"coordinates\"][6] == \"q2\"; "
+          "assert sum(len(b[\"modes\"]) for b in d[\"bodies\"]) == 12; "
+          "assert abs(d[\"f_max_hz\"] * 2 * math.pi - d[\"omega_max_rad_s\"]) < 1e-9; "
+          "assert abs(d[\"dt_max_stable\"] * d[\"omega_max_rad_s\"] - 2 * math.sqrt(2)) < 1e-12; "
+          "print(\"%%.17g\" %% d[\"dt_max_guard\"]); print(\",\".join(d[\"columns\"]))'%s",
+          "", "");
+  CHECK(rc == 0);
+  char dtg[64] = "", *cols = strchr(out, '\n');
+  snprintf(dtg, sizeof dtg, "%.*s", cols ? (int)(cols - out) : 0, out);
+  double g = atof(dtg);
+  CHECK(g > 0.01 && g < 0.1);
+  char hi[64], lo[64];
+  snprintf(hi, sizeof hi, "%.17g", 1.01 * g);
+  snprintf(lo, sizeof lo, "%.17g", 0.99 * g);
+  char cmd[4096];
+  snprintf(cmd, sizeof cmd, "%s run %s/models/scenarios/V3.yaml --t-final 0.1 -q -o info_run.csv",
+           FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  char colbuf[8192] = "";
+  if (cols)
+    snprintf(colbuf, sizeof colbuf, "%s", cols + 1);
+  rc = sh("%s --dt %s", cmd, hi);
+  CHECK(rc == 2 && strstr(out, "highest vibration of the coupled system") != NULL);
+  rc = sh("%s --dt %s", cmd, lo);
+  CHECK(rc == 0);
+  FILE *fp = fopen("info_run.csv", "r");
+  char hdr[8192] = "";
+  if (fp) {
+    if (!fgets(hdr, sizeof hdr, fp))
+      hdr[0] = '\0';
+    fclose(fp);
+  }
+  CHECK(hdr[0] && !strcmp(hdr, colbuf));
+  /* a rigid model file: its zero state, no vibration, the table */
+  rc = sh("%s info %s/models/pre_impact_rigid.yaml", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0 && strstr(out, "no modal coordinates") != NULL);
+  CHECK(strstr(out, "  H4       revolute  B1       B4 ") != NULL);
+  rc = sh("%s info %s/models/pre_impact_rigid.yaml --json | python3 -c 'import json, sys; "
+          "d = json.load(sys.stdin); assert d[\"dt_max_stable\"] is None and d[\"f_max_hz\"] == 0'",
+          FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0);
+  rc = sh("%s info %s/models/pre_impact_rigid.yaml --jsn", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 2 && strstr(out, "did you mean '--json'?") != NULL);
+  rc = sh("%s info no_such_model.yaml%s", FLEXMB_CLI, "");
+  CHECK(rc == 4);
+  rc = sh("%s info %s/models/wings/robot_wing.fmbmodal.yaml", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 2 && strstr(out, "this is a modal data file") != NULL);
+}
+
+/* flexmb export-mjcf: a warning per flexible body, the file written; bad options refused */
+static void test_export_mjcf(void) {
+  remove("exp_v3.xml");
+  int rc =
+      sh("%s export-mjcf %s/models/scenarios/V3.yaml -o exp_v3.xml", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0);
+  int warnings = 0;
+  for (const char *p = out; (p = strstr(p, "is flexible (3 modes)")) != NULL; p++)
+    warnings++;
+  CHECK(warnings == 4);
+  CHECK(count_lines("exp_v3.xml") > 20);
+  rc = sh("python3 -c 'import xml.etree.ElementTree as E; r = E.parse(\"exp_v3.xml\").getroot(); "
+          "assert len(r.findall(\".//body\")) == 12 and len(r.findall(\".//freejoint\")) == 1; "
+          "assert r.find(\"option\").get(\"timestep\") == \"0.001\"'%s%s",
+          "", "");
+  CHECK(rc == 0);
+  rc = sh("%s export-mjcf %s/models/pre_impact_rigid.yaml --dt 0.02 -o exp_v1.xml", FLEXMB_CLI,
+          FLEXMB_SOURCE_DIR);
+  CHECK(rc == 0 && out[0] == '\0'); /* a rigid model: no warning */
+  rc = sh("%s export-mjcf %s/models/pre_impact_rigid.yaml", FLEXMB_CLI, FLEXMB_SOURCE_DIR);
+  CHECK(rc == 2 && strstr(out, "no output file given (-o)") != NULL);
+  rc = sh("%s export-mjcf %s/models/pre_impact_rigid.yaml --dt 0 -o x.xml", FLEXMB_CLI,
+          FLEXMB_SOURCE_DIR);
+  CHECK(rc == 2 && strstr(out, "--dt needs a step > 0 (s), got '0'") != NULL);
+  rc = sh("%s export-mjcf %s/models/pre_impact_rigid.yaml -o no_such_dir/x.xml", FLEXMB_CLI,
+          FLEXMB_SOURCE_DIR);
+  CHECK(rc == 4 && strstr(out, "No such file or directory") != NULL);
+}
+
 int main(void) {
   RUN_CASE(test_eval());
   RUN_CASE(test_eval_run_csv());
@@ -315,6 +401,8 @@ int main(void) {
   RUN_CASE(test_format_decides());
   RUN_CASE(test_strict_options());
   RUN_CASE(test_bench_failure());
+  RUN_CASE(test_info());
+  RUN_CASE(test_export_mjcf());
   RUN_CASE(test_v1());
   RUN_CASE(test_bad_input());
   RUN_CASE(test_numerical_failure());
