@@ -137,7 +137,11 @@ static void text_limits(const info_t *in) {
          l->dt_max_stable);
   printf("  largest step the run's guard accepts  dt_max_guard = %.6g s (%.3g / omega)\n",
          l->dt_max_guard, l->max_omega_dt);
-  printf("  %s.\n  %s.\n", FREQ_DEF, STEP_DEF);
+  printf("  where omega_max is the largest omega of K x = omega^2 Z x: K = diag(omega_k^2) on the "
+         "modal\n  coordinates (0 on the hinge coordinates), Z the full mass matrix at the state "
+         "(eq. 95-102);\n  Gill and RK4 are stable on the imaginary axis (lambda = +-i omega) up "
+         "to omega dt = 2 sqrt 2;\n  the guard of flexmb run refuses omega dt > max_omega_dt, "
+         "omega the larger of omega_max\n  and the highest cantilever mode\n");
 }
 
 static void print_text(const info_t *in) {
