@@ -313,7 +313,8 @@ void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
 /* State vector ȳ = [y; ẏ] (eq. 103), y the nq positions and ẏ the ny rates (fmb_model_nq),
  * followed by two work accumulators:
  * [nq + ny + 0] cumulative work of hinge torques and external wrenches (J),
- * [nq + ny + 1] cumulative energy dissipated by modal damping (J).
+ * [nq + ny + 1] cumulative energy dissipated by damping (J): modal (2 zeta omega ȧ^2) and
+ *                joint (c q̇^2 of each hinge's viscous damping tau_d = -c q̇).
  * A quaternion hinge's quaternion is kept of unit norm by fmb_step / fmb_advance
  * (normalized after every step; fmb_data_quat_drift reports the largest | |q| - 1 | seen). */
 double *fmb_data_state(fmb_data *d);
@@ -353,7 +354,9 @@ int fmb_data_is_prescribed(const fmb_data *d, int iy);
 void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user);
 /* After fmb_forward: lambda [ny] (zero on coordinates that are not prescribed). */
 const double *fmb_data_constraint_forces(const fmb_data *d);
-/* After fmb_forward: the hinge torques applied by the input callback [ny]. */
+/* After fmb_forward: the hinge torques applied by the input callback [ny], the inputs only:
+ * a hinge's viscous damping -c q̇ (fmb_model_hinge_damping) acts beside them on the same
+ * coordinate but is not included (its power is the damping's, not the inputs'). */
 const double *fmb_data_applied_forces(const fmb_data *d);
 
 /* ------------------------------------------------------------------------------------------
@@ -361,7 +364,11 @@ const double *fmb_data_applied_forces(const fmb_data *d);
  * ---------------------------------------------------------------------------------------- */
 
 /* Right-hand side of eq. 108: given t and ȳ, fill dȳ = [ẏ; ÿ; P_in; P_damp].
- * Runs kinematics, body terms, assembly and the solve of eq. 113. */
+ * Runs kinematics, body terms, assembly and the solve of eq. 113. The hinge forces f_ey
+ * (eq. 85) are the inputs' tau plus, on every revolute or prismatic hinge, the viscous joint
+ * damping tau_d = -c q̇ (c = fmb_model_hinge_damping, >= 0). P_in is the power of the inputs
+ * (tau, wrenches, constraint forces); P_damp the power dissipated by damping, modal and
+ * joint (c q̇^2 >= 0), so that E_kin + E_el - W_in + W_damp stays constant. */
 fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
                        double *dstate, fmb_error *err);
 
@@ -497,7 +504,7 @@ typedef struct fmb_outputs {
   double energy_kinetic; /* exact kinetic energy, flexible parts included (J) */
   double energy_elastic; /* 1/2 a^T K a summed over flexible bodies (J) */
   double work_input;     /* cumulative work of hinge torques and wrenches (J) */
-  double work_damping;   /* cumulative energy dissipated by modal damping (J) */
+  double work_damping;   /* cumulative energy dissipated by modal and joint damping (J) */
   double ee_pos[3];      /* end-effector point, inertial (m); 0 if none */
   double ee_euler[3];    /* end-effector body x-y-z Euler angles (rad) */
   double base_pos[3];    /* body 0 origin */

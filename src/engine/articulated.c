@@ -7,6 +7,7 @@
  * F_j = Ia_j dV_j + pa_j with
  *   Ia_j = M_j + sum_c Gamma_c^T Ir_c Gamma_c,      pa_j = -f_j + sum_c Gamma_c^T pr_c,
  *   D_j = U_j^T Ia_j U_j,  u_j = tau_j - U_j^T pa_j,
+ * (tau_j: the hinge's generalized forces f_ey, its inputs plus the joint damping -c q̇),
  *   Ir_j = Ia_j - Ia_j U_j D_j^-1 U_j^T Ia_j,  pr_j = pa_j + Ir_j beta_j + Ia_j U_j D_j^-1 u_j,
  * and then, from the root outwards (dV_0 = 0),
  *   ÿ_j = D_j^-1 (u_j - U_j^T Ia_j (Gamma_j dV_i + beta_j)),
@@ -257,7 +258,7 @@ static int inward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, han
     return -1;
   for (int r = 0; r < 6; r++)
     u6[r] = U[r * nyj];
-  if (backward_revolute_rigid(Ip, pp6, u6, beta, d->tau[h->yoff], IaU, &Dinv, u, o->pr) != 0)
+  if (backward_revolute_rigid(Ip, pp6, u6, beta, d->fey[h->yoff], IaU, &Dinv, u, o->pr) != 0)
     return -1;
   L[0] = Dinv; /* 1 / D for the single revolute coordinate */
   o->Ir6 = Ip, o->Irank = IaU, o->Irank_inv = Dinv;
@@ -272,7 +273,7 @@ static int inward_revolute_rigid(const fmb_model *m, fmb_data *d, int j, handove
   const double *Ia = d->Ia + m->moff[j];
   double Dinv;
   if (backward_revolute_rigid(Ia, d->pa + b->voff, d->U + m->uoff[j], d->beta + b->voff,
-                              d->tau[h->yoff], d->IaU + m->uoff[j], &Dinv, d->uj + h->yoff,
+                              d->fey[h->yoff], d->IaU + m->uoff[j], &Dinv, d->uj + h->yoff,
                               o->pr) != 0)
     return -1;
   d->Dfac[d->dfoff[j]] = Dinv; /* 1 / D for a single coordinate */
@@ -300,7 +301,7 @@ static int general_factor(const fmb_hinge *h, const fmb_body *b, const double *I
       iau[c] = ia[6 + c - nq];
   }
   for (int a = 0; a < nyj; a++) {
-    double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? tau[0] : 0.0;
+    double ua = h->nq == 1 && h->type != FMB_HINGE_FREE && a == 0 ? tau[0] : 0.0;
     if (a >= nq)
       ua -= pa[6 + a - nq];
     for (int r = 0; a < n6 && r < 6; r++)
@@ -364,7 +365,7 @@ static int inward_general(const fmb_model *m, fmb_data *d, int j, handover *o) {
   const fmb_hinge *h = &m->hinge[j];
   const double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
   double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
-  if (general_factor(h, b, Ia, pa, d->U + m->uoff[j], d->tau + h->yoff, IaU, u, L) != 0)
+  if (general_factor(h, b, Ia, pa, d->U + m->uoff[j], d->fey + h->yoff, IaU, u, L) != 0)
     return -1;
   if (h->parent < 0)
     return 0;

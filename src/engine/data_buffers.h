@@ -62,7 +62,8 @@ size_t fmb_data_dfac_size(const struct fmb_model *m);
   /* the system and its solve (forward.c) */                                                       \
   X(double, Z, m->ny * m->ny)                  /* eq. 95, 98, 100 */                               \
   X(double, zbar, m->ny)                       /* z + f_ey (eq. 96, 99, 101, 104) */               \
-  X(double, tau, m->ny)                        /* generalized hinge forces f_ey (eq. 85) */        \
+  X(double, tau, m->ny)                        /* hinge forces of the inputs (eq. 85) */           \
+  X(double, fey, m->ny)                        /* f_ey: tau plus joint damping -c q̇ */             \
   X(double, wrench, 6 * m->n)                  /* per body, inertial (eq. 87's f_i^o) */           \
   X(double, ydd, m->ny)                        /* generalized accelerations */                     \
   X(double, solve_work, m->ny * m->ny + 4 * m->ny) /* the linear solvers' workspace */             \

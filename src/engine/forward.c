@@ -1,6 +1,6 @@
 /* Forward dynamics f(t, ȳ) of eq. 108-113: the pipeline of §4.1.1 steps (2)-(5) and the
- * solve of eq. 113, plus the power of the inputs and of the damping (for the work-energy
- * balance, integrated as two extra states). */
+ * solve of eq. 113, plus the power of the inputs and of the damping, modal and joint (for the
+ * work-energy balance, integrated as two extra states). */
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
@@ -99,6 +99,20 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, doub
   }
 }
 
+/* The generalized hinge forces f_ey of eq. 85 that the assemblies add to z (eq. 104): the
+ * inputs' tau plus, on each 1-DOF hinge (revolute, prismatic), the viscous joint damping
+ * tau_d = -c q̇. Like tau it is a generalized force on the hinge's own coordinate, so by
+ * Jourdain's principle (eq. 93: the virtual power of f_ey on δq̇) it enters z̄ exactly where
+ * tau does, on every path. With c = 0 f_ey is tau, bit for bit. */
+static void hinge_forces(const fmb_model *m, fmb_data *d, const double *yd) {
+  memcpy(d->fey, d->tau, sizeof(double) * (size_t)m->ny);
+  for (int j = 0; j < m->n; j++) {
+    const fmb_hinge *h = &m->hinge[j];
+    if (h->nq == 1 && h->type != FMB_HINGE_FREE && h->damping != 0)
+      d->fey[h->yoff] -= h->damping * yd[h->yoff];
+  }
+}
+
 /* Inputs and their power at the current kinematics. */
 static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const double *state,
                               fmb_error *err) {
@@ -119,16 +133,24 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
         return numeric_error(err, t, m->body[i / 6].name, "non-finite external wrench");
   /* most runs apply no external wrench: the body terms and the power then skip them */
   d->wrench_any = any_nonzero(d->wrench, 6 * m->n);
+  hinge_forces(m, d, state + m->nq);
   return FMB_OK;
 }
 
+/* The power of the inputs (hinge forces tau, wrenches, and the constraint forces of prescribed
+ * coordinates) and the power dissipated by damping: modal, 2 zeta omega ȧ^2 (eq. 92), and
+ * joint, c q̇^2 (the power -tau_d q̇ of the damping force tau_d = -c q̇). */
 static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   double pin = 0, pd = 0;
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *h = &m->hinge[j];
     const fmb_body *b = &m->body[j];
-    if (h->type == FMB_HINGE_REVOLUTE)
-      pin += d->tau[h->yoff] * yd[h->yoff];
+    if (h->nq == 1 && h->type != FMB_HINGE_FREE) {
+      double qd = yd[h->yoff];
+      pin += d->tau[h->yoff] * qd;
+      if (h->damping != 0)
+        pd += h->damping * qd * qd;
+    }
     const double *V = d->V + b->voff, *wr = d->wrench + 6 * j;
     for (int r = 0; d->wrench_any && r < 6; r++)
       pin += wr[r] * V[r];

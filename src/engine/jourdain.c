@@ -98,6 +98,6 @@ void fmb_stage_assemble(const fmb_model *m, fmb_data *d) {
       d->Z[c * ny + a] = d->Z[a * ny + c];
   /* z̄ = z + f_ey (eq. 104): hinge torques on revolute coordinates (eq. 85) */
   for (int j = 0; j < m->n; j++)
-    if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
-      d->zbar[m->hinge[j].yoff] += d->tau[m->hinge[j].yoff];
+    if (m->hinge[j].nq == 1 && m->hinge[j].type != FMB_HINGE_FREE)
+      d->zbar[m->hinge[j].yoff] += d->fey[m->hinge[j].yoff];
 }
