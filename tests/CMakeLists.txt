@@ -13,6 +13,7 @@ set(FLEXMB_TESTS
   engine/test_prescribed
   engine/test_paths
   engine/test_quaternion
+  engine/test_damping
   physics/test_conservation
   physics/test_convergence
   integrate/test_integrators
