@@ -14,6 +14,9 @@ int fmb_cli_capture(int argc, char **argv);
 int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char *scen,
                         const char *out, int quiet);
 int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceeded */
+/* "flexmb: warning: joint ..." on stderr for every joint of h that left its position limits
+ * or exceeded its effort (every running command prints them, even with -q). */
+void fmb_cli_print_joint_events(const fmb_health_report *h);
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
 #endif

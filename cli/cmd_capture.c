@@ -119,6 +119,7 @@ int fmb_cli_capture_scenario(const fmb_cli_run_args *a) {
   }
   fmb_status st = fmb_capture_run(sc, &ro, out, rep, &err);
   fmb_cli_signals_restore();
+  fmb_cli_print_joint_events(&rep->run.health);
   if (st != FMB_OK) { /* what was computed is in the .partial file; no report of a result */
     free(rep);
     fmb_capture_scenario_free(sc);

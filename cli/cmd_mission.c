@@ -15,6 +15,7 @@ int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char 
     return fmb_cli_report(&err);
   fmb_mission_summary sum;
   fmb_status st = fmb_mission_run(sc, &ms, ro, out, &sum, &err);
+  fmb_cli_print_joint_events(&sum.run.health);
   if (st != FMB_OK)
     return fmb_cli_report(&err);
   if (!quiet) {

@@ -49,6 +49,10 @@ static void run_usage(FILE *fp) {
           "  --max-momentum-drift X  the same for the momentum of a free-floating system\n"
           "                        (default 1e-2)\n"
           "  --warn-drift X        warn above X (default 1e-6)\n"
+          "  --stop-at-limits      stop (exit 3) when a joint leaves its position limits or\n"
+          "                        its effort; by default each such joint is a warning, one\n"
+          "                        line on stderr and an entry of the summary's joint_limits\n"
+          "                        or effort_exceeded\n"
           "  -q, --quiet           no summary on stderr (the summary ends with the\n"
           "                        integrator statistics: steps, right-hand-side\n"
           "                        evaluations, error test and nonlinear failures)\n"
@@ -70,6 +74,28 @@ static void run_usage(FILE *fp) {
           "exit codes: 0 success, 2 bad input, 3 numerical failure (including a breach of the\n"
           "health monitor), 4 I/O error (a file that cannot be read or written, with errno's\n"
           "text), 5 out of memory, 130/143 interrupted by SIGINT/SIGTERM\n");
+}
+
+/* One line per joint that left its position limits or exceeded its effort. */
+void fmb_cli_print_joint_events(const fmb_health_report *h) {
+  for (int k = 0; k < h->n_joint_limits; k++) {
+    const fmb_joint_event *e = &h->joint_limits[k];
+    fprintf(stderr,
+            "flexmb: warning: joint %s left its position limits [%.6g, %.6g] at t = %.6g s; "
+            "extreme %.6g (limit %.6g)\n",
+            e->joint, e->lower, e->upper, e->first_time, e->value,
+            e->value > e->upper ? e->upper : e->lower);
+  }
+  for (int k = 0; k < h->n_effort_exceeded; k++) {
+    const fmb_joint_event *e = &h->effort_exceeded[k];
+    fprintf(stderr,
+            "flexmb: warning: joint %s exceeded its effort %.6g at t = %.6g s; extreme force "
+            "%.6g\n",
+            e->joint, e->upper, e->first_time, e->value);
+  }
+  if (h->joint_events_dropped)
+    fprintf(stderr, "flexmb: warning: more than %d joints beyond their limits: see the summary\n",
+            FMB_JOINT_EVENTS_MAX);
 }
 
 /* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
@@ -129,6 +155,7 @@ int fmb_cli_run(int argc, char **argv) {
   fmb_run_report rep;
   fmb_status st = fmb_run_scenario(sc, &ro, out, &rep, &err);
   fmb_cli_signals_restore();
+  fmb_cli_print_joint_events(&rep.health); /* printed even with -q, like a failure */
   if (st != FMB_OK) {
     code = fmb_cli_report(&err);
     fmb_scenario_free(sc);

@@ -41,6 +41,7 @@ static const opt_def defs[] = {
     {"--max-energy-drift", NULL, OPT_DRIFT},
     {"--max-momentum-drift", NULL, OPT_DRIFT},
     {"--warn-drift", NULL, OPT_DRIFT},
+    {"--stop-at-limits", NULL, OPT_FLAG},
     {"--help", "-h", OPT_FLAG},
 };
 #define NDEFS (int)(sizeof defs / sizeof defs[0])
@@ -158,13 +159,17 @@ static int take_value(const char *cmd, const opt_def *d, const char *v, fmb_cli_
   return 0;
 }
 
-/* A flag of the table: --help, --no-output or --quiet. */
+/* A flag of the table: --help, --no-output, --stop-at-limits or --quiet. */
 static void take_flag(const opt_def *d, fmb_cli_run_args *a) {
   if (!strcmp(d->name, "--help"))
     a->help = 1;
   else if (!strcmp(d->name, "--no-output"))
     a->no_output = 1;
-  else
+  else if (!strcmp(d->name, "--stop-at-limits")) {
+    if (!a->ro.health_set)
+      fmb_health_options_default(&a->ro.health), a->ro.health_set = 1;
+    a->ro.health.limits_stop = 1;
+  } else
     a->quiet = 1;
 }
 

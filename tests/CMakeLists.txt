@@ -33,6 +33,7 @@ set(FLEXMB_TESTS
   run/test_run_core
   run/test_regression
   run/test_linear_rate
+  run/test_joint_limits
   mission/test_planner
   mission/test_inverse_kinematics
   mission/test_joint_control

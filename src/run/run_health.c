@@ -1,5 +1,6 @@
 /* The run health monitor (flexmb/run.h, fmb_health_options): finite state and outputs, the
- * work-energy balance, the momentum of a free-floating system, and the rotation per step.
+ * work-energy balance, the momentum of a free-floating system, the rotation per step, and the
+ * joints' limits and efforts (joint_limits.c).
  * A run that goes wrong says so, with the time, the quantity and its value. */
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +16,7 @@ void fmb_health_options_default(fmb_health_options *h) {
   h->momentum_warn = 1e-6;
   h->momentum_stop = 1e-2;
   h->rotation_stop = 2.5;
+  h->limits_stop = 0;
 }
 
 static int all_finite(const double *v, int n) {
@@ -149,5 +151,7 @@ fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err
     st = check_rotation(r, err);
   if (st == FMB_OK)
     st = check_balances(r, err);
+  if (st == FMB_OK)
+    st = fmb_run_joint_limits_check(r, err);
   return st;
 }

@@ -40,6 +40,10 @@ void fmb_run_restart_free(fmb_run_restart *rs);
 
 /* The health monitor at a sample whose outputs o were evaluated (run_health.c). */
 fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err);
+/* The joints' position limits and efforts at the current sample (joint_limits.c). */
+fmb_status fmb_run_joint_limits_check(fmb_run *r, fmb_error *err);
+/* The hinge torques of the inputs at the plant's time and state, into d->tau (run_output.c). */
+void fmb_run_input_torques(const fmb_model *m, fmb_data *d);
 
 /* The output of a run: its columns, the CSV written as ".partial" and renamed at the end,
  * and the summary JSON. */

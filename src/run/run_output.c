@@ -157,8 +157,7 @@ fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_err
   return FMB_OK;
 }
 
-/* The hinge torques of the inputs at the plant's time and state, into d->tau. */
-static void input_torques(const fmb_model *m, fmb_data *d) {
+void fmb_run_input_torques(const fmb_model *m, fmb_data *d) {
   memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
   memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
   if (d->input)
@@ -181,7 +180,7 @@ fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err) {
     if (r->hooks->value && r->hooks->value(r, col, &v, r->user)) {
     } else if (col->kind == FMB_COL_TAU) {
       if (!tau_done)
-        input_torques(r->m, r->d), tau_done = 1;
+        fmb_run_input_torques(r->m, r->d), tau_done = 1;
       v = r->d->tau[col->idx];
     } else {
       v = fmb_column_value(r->m, r->d, o, col->kind, col->idx);
@@ -215,7 +214,31 @@ static void write_health(FILE *fp, const fmb_health_report *h) {
             h->euler_singular_warning ? "true" : "false");
     fmb_json_write_number(fp, h->euler_singular_warning ? h->t_euler_singular : NAN);
   }
+  if (h->joint_events_dropped)
+    fprintf(fp, ", \"joint_events_dropped\": %d", h->joint_events_dropped);
   fprintf(fp, "},\n");
+}
+
+/* "key": [{"joint": ..., "first_time": ..., "value": ..., <lower/upper or effort>}, ...] */
+static void write_joint_events(FILE *fp, const char *key, const fmb_joint_event *ev, int n,
+                               int effort) {
+  fprintf(fp, "  \"%s\": [", key);
+  for (int k = 0; k < n; k++) {
+    fprintf(fp, "%s{\"joint\": ", k ? ", " : "");
+    fmb_json_write_string(fp, ev[k].joint);
+    fprintf(fp, ", \"first_time\": ");
+    fmb_json_write_number(fp, ev[k].first_time);
+    fprintf(fp, ", \"value\": ");
+    fmb_json_write_number(fp, ev[k].value);
+    fprintf(fp, effort ? ", \"effort\": " : ", \"lower\": ");
+    fmb_json_write_number(fp, effort ? ev[k].upper : ev[k].lower);
+    if (!effort) {
+      fprintf(fp, ", \"upper\": ");
+      fmb_json_write_number(fp, ev[k].upper);
+    }
+    fprintf(fp, "}");
+  }
+  fprintf(fp, "],\n");
 }
 
 /* The summary JSON: the run's keys, then the client's. */
@@ -241,6 +264,9 @@ static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *e
   fmb_json_num(fp, "angular_momentum_drift", rep->angmom_drift);
   fmb_json_num(fp, "energy_balance_drift", rep->energy_drift);
   write_health(fp, &rep->health);
+  write_joint_events(fp, "joint_limits", rep->health.joint_limits, rep->health.n_joint_limits, 0);
+  write_joint_events(fp, "effort_exceeded", rep->health.effort_exceeded,
+                     rep->health.n_effort_exceeded, 1);
   if (r->hooks->summary)
     r->hooks->summary(r, fp, r->user);
   fprintf(fp, "  \"csv\": ");
