@@ -122,7 +122,9 @@ fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], 
  *   a = qdd_d + kd (qd_d - qd) + kp (q_d - q)
  * is turned into torques by the full model (base and flexible coupling included: the reduced
  * solve of prescribed coordinates with the joints' accelerations set to a), then clamped to
- * +-tau_max. kp in 1/s^2, kd in 1/s, tau_max in N m. */
+ * +-tau_max. kp in 1/s^2, kd in 1/s, tau_max in N m. A joint without a limit of its own
+ * (tau_max NULL, or its entry INFINITY: a mission file without torque_limit) is clamped to
+ * its hinge's effort (fmb_model_hinge_effort, a URDF joint's effort), if it has one. */
 typedef struct fmb_joint_ctrl fmb_joint_ctrl;
 fmb_joint_ctrl *fmb_joint_ctrl_create(const fmb_model *m, const fmb_options *opt, int n,
                                       const int *joint_iy, fmb_error *err);

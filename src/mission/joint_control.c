@@ -22,6 +22,7 @@ struct fmb_joint_ctrl {
   fmb_data *d;
   int n, ny, nstate;
   int iy[FMB_MISSION_MAX_JOINTS];
+  double effort[FMB_MISSION_MAX_JOINTS]; /* each joint's hinge effort, INFINITY if none */
   double *acc; /* [ny] commanded accelerations of prescribed coordinates */
   double *ds;  /* [nstate] */
   double wrench_base[6];
@@ -42,6 +43,18 @@ static int ctrl_input(double t, const double *state, double *tau, double *wrench
   return 0;
 }
 
+/* The effort of each joint's hinge (a 1-DOF hinge whose coordinate it is), the default torque
+ * limit: INFINITY when the hinge gives none (effort 0). */
+static void joint_efforts(const fmb_model *m, int n, const int *joint_iy, double *effort) {
+  for (int k = 0; k < n; k++) {
+    effort[k] = INFINITY;
+    for (int j = 0; j < fmb_model_nbody(m); j++)
+      if (fmb_model_hinge_type(m, j) != FMB_HINGE_FREE &&
+          fmb_model_hinge_yoff(m, j) == joint_iy[k] && fmb_model_hinge_effort(m, j) > 0)
+        effort[k] = fmb_model_hinge_effort(m, j);
+  }
+}
+
 fmb_joint_ctrl *fmb_joint_ctrl_create(const fmb_model *m, const fmb_options *opt, int n,
                                       const int *joint_iy, fmb_error *err) {
   if (n < 1 || n > FMB_MISSION_MAX_JOINTS) {
@@ -57,6 +70,7 @@ fmb_joint_ctrl *fmb_joint_ctrl_create(const fmb_model *m, const fmb_options *opt
   c->ny = fmb_model_ny(m);
   c->nstate = fmb_model_nstate(m);
   memcpy(c->iy, joint_iy, sizeof(int) * (size_t)n);
+  joint_efforts(m, n, joint_iy, c->effort);
   c->d = fmb_data_create(m, opt, err);
   c->acc = calloc((size_t)c->ny, sizeof(double));
   c->ds = calloc((size_t)c->nstate, sizeof(double));
@@ -105,7 +119,8 @@ fmb_status fmb_joint_ctrl_torque(fmb_joint_ctrl *c, double t, const double *stat
   const double *lam = fmb_data_constraint_forces(c->d);
   for (int k = 0; k < c->n; k++) {
     double v = lam[c->iy[k]];
-    double lim = tau_max ? tau_max[k] : INFINITY;
+    /* the caller's limit, else (NULL or INFINITY: none set) the hinge's effort */
+    double lim = tau_max && isfinite(tau_max[k]) ? tau_max[k] : c->effort[k];
     tau[k] = v > lim ? lim : (v < -lim ? -lim : v);
   }
   return FMB_OK;

@@ -18,7 +18,67 @@ static int apply(double t, const double *s, double *tau, double *w, void *u) {
   return 0;
 }
 
+/* The hinge's effort is the default torque limit: joints whose hinge has an effort of 0.5 N m
+ * are clamped to it when the caller sets no limit (NULL or INFINITY, a mission file without
+ * torque_limit), and the caller's limit wins when it sets one; a joint without an effort is
+ * not clamped. */
+static void test_effort_default(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/post_impact_flex.yaml", FLEXMB_SOURCE_DIR);
+  fmb_error err;
+  fmb_model_spec *sp = fmb_model_spec_load(path, &err);
+  CHECK(sp != NULL);
+  if (!sp)
+    return;
+  fmb_model *m0 = fmb_model_compile(sp, &err);
+  for (int j = 0; j < sp->n_hinges; j++)
+    if (!strncmp(sp->hinges[j].coord[0], "theta", 5) && strcmp(sp->hinges[j].coord[0], "theta7"))
+      sp->hinges[j].effort = 0.5; /* theta1..theta6; theta7 has none */
+  fmb_model *m = fmb_model_compile(sp, &err);
+  fmb_model_spec_free(sp);
+  CHECK(m && m0);
+  if (!m || !m0)
+    return;
+  int ny = fmb_model_ny(m), iy[7];
+  for (int k = 0; k < 7; k++) {
+    char nm[16];
+    snprintf(nm, sizeof nm, "theta%d", k + 1);
+    iy[k] = fmb_model_find_coord(m, nm);
+  }
+  fmb_joint_ctrl *jc = fmb_joint_ctrl_create(m, NULL, 7, iy, &err);
+  fmb_joint_ctrl *jc0 = fmb_joint_ctrl_create(m0, NULL, 7, iy, &err);
+  double s[128] = {0}, q_d[7], qd_d[7], qdd_d[7], kp[7], kd[7], none[7], mine[7];
+  tm_random_state(m, s, 0.5, 0.2);
+  for (int k = 0; k < 7; k++) {
+    q_d[k] = s[iy[k]] + 0.3, qd_d[k] = 0, qdd_d[k] = 1.0;
+    kp[k] = 400, kd[k] = 40, none[k] = INFINITY, mine[k] = 1e6;
+  }
+  double free0[7], t_null[7], t_inf[7], t_mine[7];
+  CHECK(fmb_joint_ctrl_torque(jc0, 0, s, q_d, qd_d, qdd_d, kp, kd, NULL, NULL, free0, &err) ==
+        FMB_OK);
+  CHECK(fmb_joint_ctrl_torque(jc, 0, s, q_d, qd_d, qdd_d, kp, kd, NULL, NULL, t_null, &err) ==
+        FMB_OK);
+  CHECK(fmb_joint_ctrl_torque(jc, 0, s, q_d, qd_d, qdd_d, kp, kd, none, NULL, t_inf, &err) ==
+        FMB_OK);
+  CHECK(fmb_joint_ctrl_torque(jc, 0, s, q_d, qd_d, qdd_d, kp, kd, mine, NULL, t_mine, &err) ==
+        FMB_OK);
+  int clamped = 0;
+  for (int k = 0; k < 7; k++) {
+    double want = k < 6 ? fmax(-0.5, fmin(0.5, free0[k])) : free0[k];
+    clamped += k < 6 && fabs(free0[k]) > 0.5;
+    CHECK(t_null[k] == want && t_inf[k] == want);
+    CHECK(t_mine[k] == free0[k]); /* the caller's limit (1e6) wins over the effort */
+  }
+  CHECK(clamped >= 3); /* the commanded motion needs more than 0.5 N m on most joints */
+  (void)ny;
+  fmb_joint_ctrl_free(jc);
+  fmb_joint_ctrl_free(jc0);
+  fmb_model_free(m);
+  fmb_model_free(m0);
+}
+
 int main(void) {
+  RUN_CASE(test_effort_default());
   fmb_model *m = tm_load("models/post_impact_flex.yaml");
   CHECK(m != NULL);
   if (!m)
