@@ -39,7 +39,8 @@ set(FLEXMB_TESTS
   mission/test_joint_control
   mission/test_mission
   capture/test_capture
-  cli/test_cli)
+  cli/test_cli
+  cli/test_cli_limits)
 
 function(flexmb_add_test path)
   get_filename_component(name ${path} NAME)
@@ -55,6 +56,8 @@ endfunction()
 foreach(t ${FLEXMB_TESTS})
   flexmb_add_test(${t})
 endforeach()
+# skipped (77) until the model reader takes the hinge keys limits: and damping:
+set_tests_properties(test_cli_limits PROPERTIES SKIP_RETURN_CODE 77)
 
 # Two whole runs in two threads at once (the library keeps no mutable global state).
 find_package(Threads REQUIRED)
