@@ -7,69 +7,96 @@
 #include "flexmb/run.h"
 
 static void run_usage(FILE *fp) {
-  fprintf(fp,
-          "usage: flexmb run SCENARIO.yaml -o OUT.csv [options]\n"
-          "\n"
-          "Integrates the scenario (model, initial state, inputs, t_final, dt, integrator,\n"
-          "solver, output columns) and writes a CSV with a header row. While running, the\n"
-          "rows go to OUT.csv.partial; the file is renamed to OUT.csv when the run completes.\n"
-          "A run that fails keeps OUT.csv.partial with every row computed and says so.\n"
-          "A scenario with a mission: section runs its closed loop (docs/missions.md). A\n"
-          "capture scenario (format: flexmb-capture) runs as `flexmb capture` runs it, with\n"
-          "its options and its report; a model or modal file is refused, naming what takes it.\n"
-          "\n"
-          "options:\n"
-          "  -o, --output FILE     CSV output (required unless --no-output)\n"
-          "  --no-output           integrate without writing a CSV\n"
-          "  --dt SECONDS          override the scenario's step\n"
-          "  --t-final SECONDS     override the scenario's final time\n"
-          "  --integrator NAME     gill (eq. 110-111, fixed step dt) | rk4 | cvode-bdf |\n"
-          "                        cvode-adams | arkode-erk | arkode-dirk (SUNDIALS, adaptive:\n"
-          "                        dt is then only the output interval, the solver chooses\n"
-          "                        its steps to meet rtol/atol; output by dense\n"
-          "                        interpolation at the output times)\n"
-          "  --rtol X              SUNDIALS relative tolerance (default: scenario, 1e-8)\n"
-          "  --atol X              SUNDIALS absolute tolerance (default: scenario, 1e-10)\n"
-          "  --assembly NAME       articulated (default: O(n) articulated-body recursion, no\n"
-          "                        Z formed) | composite (composite-body recursion for Z) |\n"
-          "                        jourdain (eq. 98-102 term by term: with --solver gauss,\n"
-          "                        the paper's reference path)\n"
-          "  --solver NAME         how Z is solved on the composite and jourdain paths: gauss\n"
-          "                        (complete pivot + refinement, §4.1.2) | cholesky | tree\n"
-          "                        (L^T D L following the tree's sparsity); without\n"
-          "                        --assembly it selects the composite assembly\n"
-          "  --every K             write every K-th step (default: scenario's output_every)\n"
-          "  --restart FROM.csv[@T]  continue from the row at time T (default: the last row)\n"
-          "                        of an earlier run's CSV or .partial, with the same\n"
-          "                        scenario and dt: the new CSV holds that run's rows to T and\n"
-          "                        then the same rows an uninterrupted run writes, bit for bit\n"
-          "                        (plain runs, gill or rk4)\n"
-          "  --max-energy-drift X  stop when the work-energy balance drifts by more than X of\n"
-          "                        the motion's energy scale (default 1e-2)\n"
-          "  --max-momentum-drift X  the same for the momentum of a free-floating system\n"
-          "                        (default 1e-2)\n"
-          "  --warn-drift X        warn above X (default 1e-6)\n"
-          "  -q, --quiet           no summary on stderr (the summary ends with the\n"
-          "                        integrator statistics: steps, right-hand-side\n"
-          "                        evaluations, error test and nonlinear failures)\n"
-          "\n"
-          "columns (all by default; a scenario's `columns:` selects):\n"
-          "  t; every generalized coordinate (x1 y1 z1 alpha1 beta1 gamma1, q2 q3,\n"
-          "  theta1..theta7, q11 q12, modal a2_1.. a3_.. a11_.. a12_..); the same with a\n"
-          "  leading d for rates (dx1, dtheta1, da2_1, ...); momentum_x/y/z (kg m/s),\n"
-          "  angmom_x/y/z (about the inertial origin, kg m^2/s), energy_kinetic,\n"
-          "  energy_elastic, energy_total (J), work_input (work of hinge torques and external\n"
-          "  wrenches), work_damping (energy dissipated by modal damping); ee_x ee_y ee_z\n"
-          "  (end-effector point, inertial, m) and ee_alpha ee_beta ee_gamma (x-y-z Euler\n"
-          "  angles of its body); tipN_y (tip deflection of flexible body BN, m); tau_<coord>\n"
-          "  (applied hinge torque, N m). Angles in radians.\n"
-          "\n"
-          "Ctrl-C (SIGINT) or SIGTERM stops the run cleanly: OUT.csv.partial holds every row\n"
-          "computed, and --restart OUT.csv.partial continues it.\n"
-          "\n"
-          "exit codes: 0 success, 2 bad input, 3 numerical failure (including a breach of the\n"
-          "health monitor), 4 I/O error (a file that cannot be read or written, with errno's\n"
-          "text), 5 out of memory, 130/143 interrupted by SIGINT/SIGTERM\n");
+  fprintf(
+      fp,
+      "usage: flexmb run SCENARIO.yaml -o OUT.csv [options]\n"
+      "\n"
+      "Integrates the scenario (model, initial state, inputs, t_final, dt, integrator,\n"
+      "solver, output columns) and writes a CSV with a header row. While running, the\n"
+      "rows go to OUT.csv.partial; the file is renamed to OUT.csv when the run completes.\n"
+      "A run that fails keeps OUT.csv.partial with every row computed and says so.\n"
+      "A scenario with a mission: section runs its closed loop (docs/missions.md). A\n"
+      "capture scenario (format: flexmb-capture) runs as `flexmb capture` runs it, with\n"
+      "its options and its report; a model or modal file is refused, naming what takes it.\n"
+      "\n"
+      "options:\n"
+      "  -o, --output FILE     CSV output (required unless --no-output)\n"
+      "  --no-output           integrate without writing a CSV\n"
+      "  --dt SECONDS          override the scenario's step\n"
+      "  --t-final SECONDS     override the scenario's final time\n"
+      "  --integrator NAME     gill (eq. 110-111, fixed step dt) | rk4 | cvode-bdf |\n"
+      "                        cvode-adams | arkode-erk | arkode-dirk (SUNDIALS, adaptive:\n"
+      "                        dt is then only the output interval, the solver chooses\n"
+      "                        its steps to meet rtol/atol; output by dense\n"
+      "                        interpolation at the output times)\n"
+      "  --rtol X              SUNDIALS relative tolerance (default: scenario, 1e-8)\n"
+      "  --atol X              SUNDIALS absolute tolerance (default: scenario, 1e-10)\n"
+      "  --assembly NAME       articulated (default: O(n) articulated-body recursion, no\n"
+      "                        Z formed) | composite (composite-body recursion for Z) |\n"
+      "                        jourdain (eq. 98-102 term by term: with --solver gauss,\n"
+      "                        the paper's reference path)\n"
+      "  --solver NAME         how Z is solved on the composite and jourdain paths: gauss\n"
+      "                        (complete pivot + refinement, §4.1.2) | cholesky | tree\n"
+      "                        (L^T D L following the tree's sparsity); without\n"
+      "                        --assembly it selects the composite assembly\n"
+      "  --every K             write every K-th step (default: scenario's output_every)\n"
+      "  --restart FROM.csv[@T]  continue from the row at time T (default: the last row)\n"
+      "                        of an earlier run's CSV or .partial, with the same\n"
+      "                        scenario and dt: the new CSV holds that run's rows to T and\n"
+      "                        then the same rows an uninterrupted run writes, bit for bit\n"
+      "                        (plain runs, gill or rk4)\n"
+      "  --max-energy-drift X  stop when the work-energy balance drifts by more than X of\n"
+      "                        the motion's energy scale (default 1e-2)\n"
+      "  --max-momentum-drift X  the same for the momentum of a free-floating system\n"
+      "                        (default 1e-2)\n"
+      "  --warn-drift X        warn above X (default 1e-6)\n"
+      "  --stop-at-limits      stop (exit 3) when a joint leaves its position limits or\n"
+      "                        its effort; by default each such joint is a warning, one\n"
+      "                        line on stderr and an entry of the summary's joint_limits\n"
+      "                        or effort_exceeded\n"
+      "  -q, --quiet           no summary on stderr (the summary ends with the\n"
+      "                        integrator statistics: steps, right-hand-side\n"
+      "                        evaluations, error test and nonlinear failures)\n"
+      "\n"
+      "columns (all by default; a scenario's `columns:` selects):\n"
+      "  t; every generalized coordinate (x1 y1 z1 alpha1 beta1 gamma1, q2 q3,\n"
+      "  theta1..theta7, q11 q12, modal a2_1.. a3_.. a11_.. a12_..); the same with a\n"
+      "  leading d for rates (dx1, dtheta1, da2_1, ...); momentum_x/y/z (kg m/s),\n"
+      "  angmom_x/y/z (about the inertial origin, kg m^2/s), energy_kinetic,\n"
+      "  energy_elastic, energy_total (J), work_input (work of hinge torques and external\n"
+      "  wrenches), work_damping (energy dissipated by modal and joint damping); ee_x ee_y\n"
+      "  ee_z (end-effector point, inertial, m) and ee_alpha ee_beta ee_gamma (x-y-z\n"
+      "  Euler angles of its body); tipN_y (tip deflection of flexible body BN, m); tau_<coord>\n"
+      "  (applied hinge torque, N m). Angles in radians.\n"
+      "\n"
+      "Ctrl-C (SIGINT) or SIGTERM stops the run cleanly: OUT.csv.partial holds every row\n"
+      "computed, and --restart OUT.csv.partial continues it.\n"
+      "\n"
+      "exit codes: 0 success, 2 bad input, 3 numerical failure (including a breach of the\n"
+      "health monitor), 4 I/O error (a file that cannot be read or written, with errno's\n"
+      "text), 5 out of memory, 130/143 interrupted by SIGINT/SIGTERM\n");
+}
+
+/* One line per joint that left its position limits or exceeded its effort. */
+void fmb_cli_print_joint_events(const fmb_health_report *h) {
+  for (int k = 0; k < h->n_joint_limits; k++) {
+    const fmb_joint_event *e = &h->joint_limits[k];
+    fprintf(stderr,
+            "flexmb: warning: joint %s left its position limits [%.6g, %.6g] at t = %.6g s; "
+            "extreme %.6g (limit %.6g)\n",
+            e->joint, e->lower, e->upper, e->first_time, e->value,
+            e->value > e->upper ? e->upper : e->lower);
+  }
+  for (int k = 0; k < h->n_effort_exceeded; k++) {
+    const fmb_joint_event *e = &h->effort_exceeded[k];
+    fprintf(stderr,
+            "flexmb: warning: joint %s exceeded its effort %.6g at t = %.6g s; extreme force "
+            "%.6g\n",
+            e->joint, e->upper, e->first_time, e->value);
+  }
+  if (h->joint_events_dropped)
+    fprintf(stderr, "flexmb: warning: more than %d joints beyond their limits: see the summary\n",
+            FMB_JOINT_EVENTS_MAX);
 }
 
 /* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
@@ -129,6 +156,7 @@ int fmb_cli_run(int argc, char **argv) {
   fmb_run_report rep;
   fmb_status st = fmb_run_scenario(sc, &ro, out, &rep, &err);
   fmb_cli_signals_restore();
+  fmb_cli_print_joint_events(&rep.health); /* printed even with -q, like a failure */
   if (st != FMB_OK) {
     code = fmb_cli_report(&err);
     fmb_scenario_free(sc);
