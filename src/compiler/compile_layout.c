@@ -9,6 +9,22 @@
 #include "compiler/compile_internal.h"
 #include "util/vec3.h"
 
+/* P, the smallest rotation taking e_z to the unit axis u (about e_z x u), the hinge frame's
+ * orientation in the child frame (conventions §3): with v = e_z x u and c = u_z,
+ * P = E + v~ + v~^2 / (1 + c) (Rodrigues); for u = -e_z the half turn about x. */
+static void hinge_frame_rotation(const double u[3], double P[9]) {
+  if (u[2] <= -1.0 + 1e-12) {
+    const double H[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1};
+    memcpy(P, H, sizeof H);
+    return;
+  }
+  double v[3] = {-u[1], u[0], 0.0}, k = 1.0 / (1.0 + u[2]);
+  double V[9] = {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0}, V2[9];
+  m3_mul(V2, V, V);
+  for (int q = 0; q < 9; q++)
+    P[q] = (q % 4 == 0 ? 1.0 : 0.0) + V[q] + k * V2[q];
+}
+
 /* The joint properties of a hinge: its unit axis (zero in the spec: the child's z axis, the
  * paper's hinges; compile_validate.c judges the spec's), damping, limits and effort. */
 static void layout_hinge_axis(fmb_hinge *h, const fmb_hinge_spec *hs) {
@@ -18,6 +34,7 @@ static void layout_hinge_axis(fmb_hinge *h, const fmb_hinge_spec *hs) {
   else
     v3_set(h->axis, 0, 0, 1);
   h->axis_z = h->axis[0] == 0 && h->axis[1] == 0 && h->axis[2] == 1;
+  hinge_frame_rotation(h->axis, h->P);
   h->damping = hs->damping;
   h->has_limits = hs->has_limits;
   h->lower = hs->lower;
@@ -46,6 +63,7 @@ static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
   }
   v3_copy(h->a, hs->a);
   layout_hinge_axis(h, hs);
+  m3_mul(h->D0P, h->D0, h->P);
   /* a hinge on a flexible parent sits at one of its attachment points (compile_modal.c) */
   h->attach = c->attach[hj];
   h->ps = h->attach >= 0 ? m->body[h->parent].nmodes : 0;

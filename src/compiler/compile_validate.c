@@ -124,6 +124,55 @@ static fmb_status check_fixed(fmb_compile *c, int j) {
   return FMB_OK;
 }
 
+/* The joint properties (conventions §3): a revolute or prismatic hinge's axis is finite and not
+ * zero (all zero: the child's z axis), its damping finite and >= 0, its limits ordered, its
+ * effort >= 0; a free or fixed hinge has none of them. */
+static fmb_status check_joint(fmb_compile *c, const fmb_hinge_spec *h) {
+  int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
+  int al = at(h->axis_line, h->line), any = 0;
+  for (int k = 0; k < 3; k++)
+    any |= h->axis[k] != 0.0;
+  if (!fmb_compile_finite(h->axis, 3))
+    return fmb_compile_fail(c, al, h->name, "axis must be finite");
+  if (!one_dof && (any || h->damping != 0.0 || h->has_limits || h->effort != 0.0))
+    return fmb_compile_fail(c, any ? al : h->line, h->name,
+                            "axis, damping, limits and effort are for revolute and prismatic "
+                            "hinges, not a %s one",
+                            h->type == FMB_HINGE_FREE ? "free" : "fixed");
+  if (h->axis_line > 0 && !any)
+    return fmb_compile_fail(c, al, h->name, "axis must not be zero (a unit vector, child frame)");
+  if (!isfinite(h->damping) || !(h->damping >= 0.0))
+    return fmb_compile_fail(c, at(h->damping_line, h->line), h->name,
+                            "damping must be finite and >= 0, got %.17g", h->damping);
+  int ll = at(h->limits_line, h->line);
+  if (h->has_limits && (!isfinite(h->lower) || !isfinite(h->upper) || !(h->lower <= h->upper)))
+    return fmb_compile_fail(c, ll, h->name,
+                            "limits need finite lower <= upper, got lower %.17g, upper %.17g",
+                            h->lower, h->upper);
+  if (!isfinite(h->effort) || !(h->effort >= 0.0))
+    return fmb_compile_fail(c, ll, h->name, "effort must be finite and >= 0, got %.17g",
+                            h->effort);
+  return FMB_OK;
+}
+
+/* A prismatic hinge carries a rigid child or a flexible one whose modes leave the hinge point
+ * in place (root-clamped): the hinge-point deformation terms of eq. 55-73 are written for a
+ * revolute hinge only (hinges.c). */
+static fmb_status check_prismatic(fmb_compile *c, int j) {
+  const fmb_hinge_spec *h = &c->spec->hinges[j];
+  const fmb_modal *md = c->spec->bodies[c->hchi[j]].modal;
+  int moves = 0;
+  for (int i = 0; md && i < 3 * md->n_modes; i++)
+    moves |= (md->phi_t && md->phi_t[i] != 0.0) || (md->phi_r && md->phi_r[i] != 0.0);
+  if (moves)
+    return fmb_compile_fail(c, h->line, h->name,
+                            "a prismatic hinge needs a flexible child whose modes leave the "
+                            "hinge point in place (phi_t = phi_r = 0, modes clamped at the "
+                            "root); the modes of '%s' move it",
+                            h->child);
+  return FMB_OK;
+}
+
 /* Hinge j: its ends exist, its child has no other parent, its geometry is sound. */
 static fmb_status check_hinge(fmb_compile *c, int j) {
   const fmb_model_spec *s = c->spec;
@@ -156,12 +205,17 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
     st = check_rotation(c, h);
   if (st)
     return st;
+  if (h->type != FMB_HINGE_FREE && h->type != FMB_HINGE_FIXED && h->type != FMB_HINGE_REVOLUTE &&
+      h->type != FMB_HINGE_PRISMATIC)
+    return fmb_compile_fail(c, h->line, h->name, "unknown hinge type");
+  if ((st = check_joint(c, h)))
+    return st;
   if (h->type == FMB_HINGE_FREE)
     return check_free(c, j);
   if (h->type == FMB_HINGE_FIXED)
     return check_fixed(c, j);
-  if (h->type != FMB_HINGE_REVOLUTE)
-    return fmb_compile_fail(c, h->line, h->name, "unknown hinge type");
+  if (h->type == FMB_HINGE_PRISMATIC)
+    return check_prismatic(c, j);
   return FMB_OK;
 }
 
@@ -285,15 +339,15 @@ static fmb_status check_coords(fmb_compile *c) {
     for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++) {
       if (h->coord[k][0] == '\0')
         return fmb_compile_fail(c, h->line, h->name, "coordinate %d has no name", k + 1);
-      /* the output columns add "tau_" (revolute) or "dd" (accelerations) to it */
-      size_t max = h->type == FMB_HINGE_REVOLUTE ? FMB_NAME_MAX - 6 : FMB_NAME_MAX - 3;
+      /* the output columns add "tau_" (revolute, prismatic) or "dd" (accelerations) to it */
+      int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
+      size_t max = one_dof ? FMB_NAME_MAX - 6 : FMB_NAME_MAX - 3;
       if (strlen(h->coord[k]) > max)
         return fmb_compile_fail(c, h->line, h->name,
                                 "coordinate name '%s' has %zu characters: at most %zu, so that "
                                 "its output columns (%s) keep the whole name",
                                 h->coord[k], strlen(h->coord[k]), max,
-                                h->type == FMB_HINGE_REVOLUTE ? "d<name>, tau_<name>"
-                                                              : "d<name>, dd<name>");
+                                one_dof ? "d<name>, tau_<name>" : "d<name>, dd<name>");
     }
   }
   for (int j = 0; j < c->nh; j++)

@@ -125,14 +125,14 @@ static double forward_revolute(const double *IaU, double uj, double Dinv, const 
  * the modal ones only when the child's modes move the hinge point (eq. 64-69); for a free
  * hinge and a root-clamped flexible child the modal columns are [0; E_s] (eq. 49-51, 70). */
 static inline int u_rigid_columns(const fmb_hinge *h, const fmb_body *b) {
-  return h->type == FMB_HINGE_REVOLUTE && b->moves_hinge ? h->ny : h->nq;
+  return fmb_hinge_one_dof(h) && b->moves_hinge ? h->ny : h->nq;
 }
 
 /* A flexible child on a revolute hinge whose modes leave the hinge point in place (root-clamped,
  * eq. 70 with phi_t = phi_r = 0): the modes are condensed before the revolute coordinate.
  * Both passes must choose the same kernel. */
 static inline int condensed_flexible(const fmb_hinge *h, const fmb_body *b) {
-  return h->type == FMB_HINGE_REVOLUTE && b->nmodes > 0 && !b->moves_hinge;
+  return fmb_hinge_one_dof(h) && b->nmodes > 0 && !b->moves_hinge;
 }
 
 /* In-place Cholesky of a small SPD matrix (n x n); -1 if not positive definite. */
@@ -300,7 +300,7 @@ static int general_factor(const fmb_hinge *h, const fmb_body *b, const double *I
       iau[c] = ia[6 + c - nq];
   }
   for (int a = 0; a < nyj; a++) {
-    double ua = h->type == FMB_HINGE_REVOLUTE && a == 0 ? tau[0] : 0.0;
+    double ua = fmb_hinge_one_dof(h) && a == 0 ? tau[0] : 0.0;
     if (a >= nq)
       ua -= pa[6 + a - nq];
     for (int r = 0; a < n6 && r < 6; r++)

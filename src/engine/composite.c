@@ -344,6 +344,6 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
   }
   /* z̄ = z + f_ey (eq. 104, 85) */
   for (int j = 0; j < n; j++)
-    if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
+    if (fmb_hinge_one_dof(&m->hinge[j]))
       d->zbar[m->hinge[j].yoff] += d->tau[m->hinge[j].yoff];
 }

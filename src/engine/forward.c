@@ -127,7 +127,7 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *h = &m->hinge[j];
     const fmb_body *b = &m->body[j];
-    if (h->type == FMB_HINGE_REVOLUTE)
+    if (fmb_hinge_one_dof(h))
       pin += d->tau[h->yoff] * yd[h->yoff];
     const double *V = d->V + b->voff, *wr = d->wrench + 6 * j;
     for (int r = 0; d->wrench_any && r < 6; r++)

@@ -4,7 +4,12 @@
  *
  * Gamma_ij has the form [[E, -r~_ij, Mc], [0, E, Mc_w], [0, 0, 0]] (eq. 47, 71): r_ij is
  * stored, and the modal columns Mc (6 x s_i) exist only for a hinge on a flexible parent,
- * at one of its attachment points (zero in the paper's system, whose parents are rigid). */
+ * at one of its attachment points (zero in the paper's system, whose parents are rigid).
+ *
+ * A revolute hinge turns about, and a prismatic hinge slides along, a unit axis u fixed in the
+ * child frame (conventions §3). The paper's hinges have u = e_z and take the paper's formulas
+ * unchanged; a general axis goes through the hinge frame A_H = A_0i D_j0 P Rz(q), P e_z = u,
+ * with A_0j = A_H P^T, so that the axis is always the hinge frame's z. */
 #include <math.h>
 #include <string.h>
 
@@ -153,9 +158,45 @@ static void free_hinge_quat(int dim, const double *q, const double *qd, fmb_hing
   }
 }
 
+/* The hinge frame of a revolute hinge, A_H = A_0i D Rz(q) (conventions §3): D = D_j0 for the
+ * paper's hinges (axis e_z: A_H is the child frame A_0j itself), D = D_j0 P for a general axis
+ * u = P e_z (then A_0j = A_H P^T). Rz(q) mixes columns 0 and 1: column 0 = c d0 + s d1,
+ * column 1 = -s d0 + c d1, column 2 = d2, with d_k the columns of A_0i D. */
+static inline void hinge_frame(const fmb_hinge *h, const double *Ai, double c0, double s0,
+                               double *AH) {
+  double AD[9];
+  if (h->axis_z)
+    parent_times_D0(AD, Ai, h);
+  else
+    m3_mul(AD, Ai, h->D0P);
+  for (int r = 0; r < 3; r++) {
+    double a0 = AD[3 * r], a1 = AD[3 * r + 1];
+    AH[3 * r] = c0 * a0 + s0 * a1;
+    AH[3 * r + 1] = -s0 * a0 + c0 * a1;
+    AH[3 * r + 2] = AD[3 * r + 2];
+  }
+}
+
+/* A root-clamped flexible child (eq. 70 with phi_t = phi_r = 0): the modal rows of U are
+ * [0 | E_s], the modal columns' rigid rows zero, V's modal rows ȧ and beta's zero. */
+static void clamped_modal_rows(int dim, int ny, const double *qd, double *U, double *V,
+                               double *beta) {
+  for (int r = 0; r < 6; r++)
+    for (int col = 1; col < ny; col++)
+      U[r * ny + col] = 0.0;
+  for (int r = 6; r < dim; r++) {
+    for (int col = 0; col < ny; col++)
+      U[r * ny + col] = 0.0;
+    U[r * ny + (r - 5)] = 1.0;
+    V[r] = qd[r - 5];
+    beta[r] = 0.0;
+  }
+}
+
 /* Revolute hinge, rigid-rigid (eq. 24-25, 30, 36-48, 52, 54) and rigid-flexible with a
  * root-clamped child (eq. 57-73 with phi_t = phi_r = 0):
- *   A_0j = A_0i D_j0 Rz(q_j),  h_j = A_0j e_z (child's z axis, conventions §3),
+ *   A_0j = A_0i D_j0 Rot(u, q) = A_H P^T,  h_j = A_0j u = A_H e_z (conventions §3; the
+ *   paper's hinges have u = e_z, P = E: A_0j = A_0i D_j0 Rz(q_j), h_j the child's z axis),
  *   r_j = r_i + A_0i p_ij + A_0j a_j,  r_ij = A_0i p_ij + A_0j a_j,
  *   omega_j = omega_i + h_j dq_j,      v_j = v_i + omega_i x r_ij + (h_j x c_j) dq_j
  * with c_j = A_0j a_j = -s_jQ (eq. 44 with the tilde restored, conventions §6). Differentiating,
@@ -163,17 +204,15 @@ static void free_hinge_quat(int dim, const double *q, const double *qd, fmb_hing
  *   beta_w = dq w_i x h_j. */
 static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
                            const double *Vi, const double *qd, fmb_hinge_kin *k) {
-  double AD[9], c0 = k->cq, s0 = k->sq;
-  parent_times_D0(AD, Ai, h);
-  /* A = AD Rz(q): column 0 = c a0 + s a1, column 1 = -s a0 + c a1, column 2 = a2 */
-  double *A = k->A;
-  for (int r = 0; r < 3; r++) {
-    double a0 = AD[3 * r], a1 = AD[3 * r + 1];
-    A[3 * r] = c0 * a0 + s0 * a1;
-    A[3 * r + 1] = -s0 * a0 + c0 * a1;
-    A[3 * r + 2] = AD[3 * r + 2];
+  double *A = k->A, AH[9];
+  if (h->axis_z) {
+    hinge_frame(h, Ai, k->cq, k->sq, A);
+  } else {
+    hinge_frame(h, Ai, k->cq, k->sq, AH);
+    m3_mul_bt(A, AH, h->P);
   }
-  const double hj[3] = {A[2], A[5], A[8]}, *pp = h->p, *aa = h->a, *wi = Vi + 3;
+  const double *HA = h->axis_z ? A : AH;
+  const double hj[3] = {HA[2], HA[5], HA[8]}, *pp = h->p, *aa = h->a, *wi = Vi + 3;
   double P[3], c[3], hxc[3], wh[3];
   m3_mulv(P, Ai, pp);
   m3_mulv(c, A, aa);
@@ -197,18 +236,8 @@ static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const 
     U[r * ny] = hxc[r];
     U[(3 + r) * ny] = hj[r];
   }
-  if (dim > 6) { /* root-clamped flexible child: the modal rows of U are [0 | E_s] */
-    for (int r = 0; r < 6; r++)
-      for (int col = 1; col < ny; col++)
-        U[r * ny + col] = 0.0;
-    for (int r = 6; r < dim; r++) {
-      for (int col = 0; col < ny; col++)
-        U[r * ny + col] = 0.0;
-      U[r * ny + (r - 5)] = 1.0;
-      V[r] = qd[r - 5];
-      beta[r] = 0.0;
-    }
-  }
+  if (dim > 6)
+    clamped_modal_rows(dim, ny, qd, U, V, beta);
   const double *wj = V + 3;
   double wP[3], wc[3], wwP[3], wwc[3], whc[3];
   v3_cross(wP, wi, P);
@@ -220,6 +249,46 @@ static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const 
     beta[r] = wwP[r] + wwc[r] + dq * whc[r];
     beta[3 + r] = dq * wh[r];
   }
+}
+
+/* Prismatic hinge (a sliding joint along the unit axis u of the child frame, conventions §3),
+ * rigid child or root-clamped flexible child (the compiler refuses one whose modes move the
+ * hinge point). The relative rotation is constant and the child slides by q along h:
+ *   A_0j = A_0i D_j0,  h_j = A_0j u,
+ *   r_ij = A_0i p_ij + h_j q_j + A_0j a_j,  r_j = r_i + r_ij,
+ *   omega_j = omega_i,  v_j = v_i + omega_i x r_ij + h_j dq_j,
+ * since every vector of r_ij turns with omega_i: d/dt r_ij = omega_i x r_ij + h_j dq_j. So U's
+ * first column is [h_j; 0]. Differentiating v_j once more,
+ *   dv_j = dv_i + dw_i x r_ij + h_j ddq_j + w_i x (w_i x r_ij + h_j dq_j) + (w_i x h_j) dq_j,
+ * and Gamma dV_i = [dv_i + dw_i x r_ij; dw_i] leaves
+ *   beta_v = w_i x (w_i x r_ij) + 2 dq_j w_i x h_j,  beta_w = 0. */
+static void prismatic_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
+                            const double *Vi, const double *q, const double *qd,
+                            fmb_hinge_kin *k) {
+  double *A = k->A, *rij = k->rij, *V = k->V, *U = k->U, *beta = k->beta;
+  parent_times_D0(A, Ai, h);
+  const double *wi = Vi + 3;
+  double hj[3], P[3], c[3], wr[3], wwr[3], wh[3], dq = qd[0];
+  m3_mulv(hj, A, h->axis);
+  m3_mulv(P, Ai, h->p);
+  m3_mulv(c, A, h->a);
+  for (int r = 0; r < 3; r++)
+    rij[r] = P[r] + hj[r] * q[0] + c[r];
+  v3_add(k->r, ri, rij);
+  v3_cross(wr, wi, rij);
+  v3_cross(wwr, wi, wr);
+  v3_cross(wh, wi, hj);
+  int ny = h->ny;
+  for (int r = 0; r < 3; r++) {
+    V[r] = Vi[r] + wr[r] + hj[r] * dq;
+    V[3 + r] = wi[r];
+    U[r * ny] = hj[r];
+    U[(3 + r) * ny] = 0.0;
+    beta[r] = wwr[r] + 2.0 * dq * wh[r];
+    beta[3 + r] = 0.0;
+  }
+  if (dim > 6)
+    clamped_modal_rows(dim, ny, qd, U, V, beta);
 }
 
 /* A(u) = (1 - cos t)/t^2 and B(u) = (t - sin t)/t^3 with u = t^2, and their u-derivatives;
@@ -264,7 +333,8 @@ static void exp_map(const double *e, const double *de, double *R, double *Jl, do
 }
 
 /* Revolute hinge to a flexible child whose modes move the hinge point (eq. 55-73). The
- * material frame at the hinge point Q^ is the hinge frame A_Q = A_0i D_j0 Rz(q); it is
+ * material frame at the hinge point Q^ is A_Q = A_H P^T, A_H = A_0i D_j0 P Rz(q) the hinge
+ * frame (A_Q = A_H = A_0i D_j0 Rz(q) for the paper's axis e_z, conventions §3); it is
  * rotated by the deformation through eps = phi_r a and displaced by u = phi_t a (eq. 56,
  * 62), so the floating frame is
  *   A_0j = A_Q R(eps)^T,  R = exp(eps~)          (eq. 57 with the exact rotation for E + eps~)
@@ -290,13 +360,17 @@ static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const doubl
     }
   double R[9], Jl[9], dJde[3];
   exp_map(eps, deps, R, Jl, dJde);
-  double Rz[9], AD[9], AQ[9];
-  m3_rotz(Rz, k->cq, k->sq);
-  parent_times_D0(AD, Ai, h);
-  m3_mul(AQ, AD, Rz);
-  m3_mul_bt(k->A, AQ, R);
+  double AH[9];
+  hinge_frame(h, Ai, k->cq, k->sq, AH);
+  if (h->axis_z) {
+    m3_mul_bt(k->A, AH, R);
+  } else {
+    double AQ[9];
+    m3_mul_bt(AQ, AH, h->P);
+    m3_mul_bt(k->A, AQ, R);
+  }
   const double *A = k->A;
-  double hj[3] = {AQ[2], AQ[5], AQ[8]}; /* hinge axis: z of the hinge frame */
+  double hj[3] = {AH[2], AH[5], AH[8]}; /* hinge axis: z of the hinge frame */
   double P[3], bvec[3], c[3];
   m3_mulv(P, Ai, h->p);
   v3_sub(bvec, h->a, ut);
@@ -424,6 +498,19 @@ static void attachment_frame(const fmb_body *bp, int att, const double *Ai, cons
   }
 }
 
+/* A revolute or prismatic hinge from the parent's frame A_0i, r_i, V_i (a body's, or the
+ * material frame at an attachment point of a flexible parent) */
+static inline void one_dof_hinge(const fmb_hinge *h, const fmb_body *child, const double *Ai,
+                                 const double *ri, const double *Vi, const double *q,
+                                 const double *qd, fmb_hinge_kin *k) {
+  if (h->type == FMB_HINGE_PRISMATIC)
+    prismatic_hinge(h, child->dim, Ai, ri, Vi, q, qd, k);
+  else if (child->moves_hinge)
+    revolute_flexible(h, child, Ai, ri, Vi, q, qd, k);
+  else
+    revolute_hinge(h, child->dim, Ai, ri, Vi, qd, k);
+}
+
 void fmb_hinge_kin_bind(const fmb_model *m, fmb_data *d, int j, fmb_hinge_kin *k) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[6] = {0};
   const fmb_body *b = &m->body[j];
@@ -454,10 +541,7 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
   if (h->type == FMB_HINGE_FREE)
     return free_hinge(h, child->dim, y + h->qoff, yd + h->yoff, cos_min, k);
   if (h->attach < 0) {
-    if (child->moves_hinge)
-      revolute_flexible(h, child, Ai, ri, Vi, y + h->qoff, yd + h->yoff, k);
-    else
-      revolute_hinge(h, child->dim, Ai, ri, Vi, yd + h->yoff, k);
+    one_dof_hinge(h, child, Ai, ri, Vi, y + h->qoff, yd + h->yoff, k);
     return 0;
   }
   /* on a flexible parent: the hinge acts at the parent's material frame P, which moves with
@@ -468,10 +552,7 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
   fmb_hinge hp = *h;
   v3_set(hp.p, 0, 0, 0);
   hp.d0_perm = 0; /* AP is a general rotation times D0: take the general product */
-  if (child->moves_hinge)
-    revolute_flexible(&hp, child, AP, rP, VP, y + h->qoff, yd + h->yoff, k);
-  else
-    revolute_hinge(&hp, child->dim, AP, rP, VP, yd + h->yoff, k);
+  one_dof_hinge(&hp, child, AP, rP, VP, y + h->qoff, yd + h->yoff, k);
   /* k->rij is now c = r_j - r_P; Gamma_ij = X(c) [X(rho), Mc] = [X(rho + c), X(c) Mc] */
   double c[3], cxw[3];
   v3_copy(c, k->rij);

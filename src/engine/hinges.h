@@ -14,7 +14,7 @@ typedef struct fmb_hinge_kin {
   double *beta; /* [dim] beta_ij */
   double *mcol; /* [6 x ps] modal columns of Gamma_ij (hinge on a flexible parent), or NULL */
   const double *Ai, *ri, *Vi; /* the parent's A_0i, r_i, V_i (identity and zeros for B0) */
-  double cq, sq;              /* revolute hinge: cos q_j and sin q_j, set by the caller */
+  double cq, sq; /* revolute hinge: cos q_j and sin q_j, set by the caller (unused otherwise) */
 } fmb_hinge_kin;
 
 /* Point k into d's arrays for hinge j (once, at fmb_data_create). */

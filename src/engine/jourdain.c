@@ -96,8 +96,8 @@ void fmb_stage_assemble(const fmb_model *m, fmb_data *d) {
   for (int a = 0; a < ny; a++)
     for (int c = a + 1; c < ny; c++)
       d->Z[c * ny + a] = d->Z[a * ny + c];
-  /* z̄ = z + f_ey (eq. 104): hinge torques on revolute coordinates (eq. 85) */
+  /* z̄ = z + f_ey (eq. 104): hinge forces on the revolute and prismatic coordinates (eq. 85) */
   for (int j = 0; j < m->n; j++)
-    if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
+    if (fmb_hinge_one_dof(&m->hinge[j]))
       d->zbar[m->hinge[j].yoff] += d->tau[m->hinge[j].yoff];
 }

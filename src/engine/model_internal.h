@@ -51,7 +51,7 @@ typedef struct fmb_body {
 
 typedef struct fmb_hinge {
   char name[FMB_NAME_MAX];
-  fmb_hinge_type type; /* FREE or REVOLUTE after compile */
+  fmb_hinge_type type; /* FREE, REVOLUTE or PRISMATIC after compile (welds are merged) */
   int parent;          /* compiled body index, -1 = B0 */
   double D0[9];
   int d0_perm; /* 1 if D0 is a signed permutation: column c = d0_sign[c] e_{d0_row[c]} */
@@ -71,11 +71,19 @@ typedef struct fmb_hinge {
   int qoff;       /* first position of y_j = [q_j; a_j] in y; a_j at y[qoff + npos] */
   double axis[3]; /* revolute/prismatic: unit axis in the child frame (e_z for the paper's) */
   int axis_z;     /* 1 if axis is e_z exactly (the paper's hinges: no hinge-frame product) */
+  double P[9];    /* revolute: the hinge frame's rotation from the child frame, P e_z = axis */
+  double D0P[9];  /* revolute: D0 P, A_H = A_0i D0 P Rz(q) and A_0j = A_H P^T (conventions §3) */
   double damping; /* viscous joint damping c: generalized force -c q̇ */
   int has_limits; /* position limits lower <= q <= upper kept (reported when left) */
   double lower, upper;
   double effort; /* largest |generalized force| (0: none given) */
 } fmb_hinge;
+
+/* 1 for a hinge with one coordinate of its own (revolute or prismatic): it takes the hinge
+ * force tau of eq. 85 (a torque about, or a force along, its axis) */
+static inline int fmb_hinge_one_dof(const fmb_hinge *h) {
+  return h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
+}
 
 struct fmb_model {
   char name[FMB_NAME_MAX * 2];
