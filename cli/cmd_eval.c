@@ -97,7 +97,7 @@ static int split(eval_ctx *e, char *line) {
 }
 
 /* The names a column may have, for "did you mean": the model's default output columns (t,
- * coordinates, rates, momentum, ..., tau_<revolute coordinate>) and the drivers'. */
+ * coordinates, rates, momentum, ..., tau_<revolute or prismatic coordinate>) and the drivers'. */
 static const char *suggest_column(const fmb_model *m, const char *name) {
   int n = fmb_column_enumerate(m, NULL, NULL, NULL, 0);
   char(*names)[FMB_NAME_MAX] = malloc(sizeof *names * (size_t)(n > 0 ? n : 1));

@@ -12,6 +12,7 @@ set(FLEXMB_TESTS
   engine/test_flexible_parent
   engine/test_prescribed
   engine/test_paths
+  engine/test_prismatic
   engine/test_quaternion
   physics/test_conservation
   physics/test_convergence

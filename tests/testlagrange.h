@@ -67,8 +67,8 @@ static inline double lagrange_residual(const fmb_model *m, const fmb_options *op
   double worst = 0;
   for (int tr = 0; tr < trials; tr++) {
     tm_random_state(m, s, 1.0, 0.8);
-    for (int j = 0; j < m->n; j++) /* torques on revolute coordinates only */
-      if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
+    for (int j = 0; j < m->n; j++) /* forces on the revolute and prismatic coordinates only */
+      if (fmb_hinge_one_dof(&m->hinge[j]))
         tau[m->hinge[j].yoff] = 5 * tm_rand();
     fmb_data_set_input(d, const_tau, &ti);
     fmb_error err;

@@ -331,8 +331,9 @@ double fmb_state_normalize_quats(const fmb_model *m, double *state);
 
 /* Inputs. An input callback, when set, is called at every right-hand-side evaluation and
  * fills the generalized hinge forces tau[ny] (only hinge coordinates are read: revolute
- * torques; free-hinge entries are ignored) and the external wrenches wrench[6*n] on each
- * body (inertial frame: force at the body origin, then torque). Both arrive zeroed. */
+ * torques in N m, prismatic forces in N; free-hinge entries are ignored) and the external wrenches
+ * wrench[6*n] on each body (inertial frame: force at the body origin, then torque). Both arrive
+ * zeroed. */
 typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench, void *user);
 void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
 

@@ -150,8 +150,7 @@ static fmb_status check_joint(fmb_compile *c, const fmb_hinge_spec *h) {
                             "limits need finite lower <= upper, got lower %.17g, upper %.17g",
                             h->lower, h->upper);
   if (!isfinite(h->effort) || !(h->effort >= 0.0))
-    return fmb_compile_fail(c, ll, h->name, "effort must be finite and >= 0, got %.17g",
-                            h->effort);
+    return fmb_compile_fail(c, ll, h->name, "effort must be finite and >= 0, got %.17g", h->effort);
   return FMB_OK;
 }
 

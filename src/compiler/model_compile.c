@@ -40,9 +40,9 @@ int fmb_compile_finite(const double *x, int n) {
 }
 
 int fmb_compile_hinge_nq(fmb_hinge_type type) {
-  return type == FMB_HINGE_FREE                                    ? 6
+  return type == FMB_HINGE_FREE                                      ? 6
          : type == FMB_HINGE_REVOLUTE || type == FMB_HINGE_PRISMATIC ? 1
-                                                                       : 0;
+                                                                     : 0;
 }
 
 void fmb_compile_modal_coord_name(char *out, size_t sz, const char *body, int k) {

@@ -263,8 +263,7 @@ static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const 
  * and Gamma dV_i = [dv_i + dw_i x r_ij; dw_i] leaves
  *   beta_v = w_i x (w_i x r_ij) + 2 dq_j w_i x h_j,  beta_w = 0. */
 static void prismatic_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
-                            const double *Vi, const double *q, const double *qd,
-                            fmb_hinge_kin *k) {
+                            const double *Vi, const double *q, const double *qd, fmb_hinge_kin *k) {
   double *A = k->A, *rij = k->rij, *V = k->V, *U = k->U, *beta = k->beta;
   parent_times_D0(A, Ai, h);
   const double *wi = Vi + 3;

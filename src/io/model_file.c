@@ -19,8 +19,10 @@ static const char *const top_keys[] = {"format", "version",      "name", "bodies
 static const char *const body_keys[] = {"name", "mass", "inertia", "com", "flexible", NULL};
 static const char *const flex_keys[] = {
     "modal", "mirror", "modes", "frequencies_hz", "damping_ratios", "normalize", "tip_point", NULL};
-static const char *const hinge_keys[] = {"name", "type",   "parent", "child",    "D0", "p",
-                                         "a",    "coords", "coord",  "attitude", NULL};
+static const char *const hinge_keys[] = {"name", "type",    "parent", "child", "D0",
+                                         "p",    "a",       "coords", "coord", "attitude",
+                                         "axis", "damping", "limits", NULL};
+static const char *const limit_keys[] = {"lower", "upper", "effort", NULL};
 static const char *const ee_keys[] = {"body", "offset", NULL};
 
 void fmb_model_spec_free(fmb_model_spec *spec) {
@@ -339,6 +341,68 @@ static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, 
   return opt_vec(y, item, where, "com", b->com, NULL);
 }
 
+/* limits: {lower: L, upper: U, effort: F} of a revolute or prismatic hinge: each optional, lower
+ * and upper together, lower <= upper (rad or m), effort >= 0 (N m or N). */
+static fmb_status read_limits(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                              fmb_hinge_spec *h) {
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, n, line, where, "limits")) ||
+      (st = fmb_yaml_check_keys(y, n, line, where, limit_keys)))
+    return st;
+  int ll = line, ul = line, el = line;
+  struct fy_node *lo = fmb_yaml_get(n, "lower", &ll), *up = fmb_yaml_get(n, "upper", &ul),
+                 *ef = fmb_yaml_get(n, "effort", &el);
+  if ((lo && (st = fmb_yaml_number(y, lo, ll, where, "limits.lower", &h->lower))) ||
+      (up && (st = fmb_yaml_number(y, up, ul, where, "limits.upper", &h->upper))) ||
+      (ef && (st = fmb_yaml_number(y, ef, el, where, "limits.effort", &h->effort))))
+    return st;
+  if (!lo != !up)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, lo ? ll : ul, where,
+                         "limits.%s is given without limits.%s: give both or neither",
+                         lo ? "lower" : "upper", lo ? "upper" : "lower");
+  if (lo && !(h->lower <= h->upper))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, ll, where,
+                         "limits.lower (%.17g) must not exceed limits.upper (%.17g)", h->lower,
+                         h->upper);
+  if (ef && !(h->effort >= 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, el, where, "limits.effort must be >= 0, got %.17g",
+                         h->effort);
+  h->has_limits = lo != NULL;
+  return FMB_OK;
+}
+
+/* The joint properties of a revolute or prismatic hinge: axis (child frame, not zero; the
+ * compiler normalizes it), damping (>= 0) and limits. */
+static fmb_status read_joint(const fmb_yaml *y, struct fy_node *item, const char *where,
+                             fmb_hinge_spec *h) {
+  static const char *const keys[3] = {"axis", "damping", "limits"};
+  int *lines[3] = {&h->axis_line, &h->damping_line, &h->limits_line};
+  struct fy_node *n[3];
+  int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
+  fmb_status st;
+  for (int k = 0; k < 3; k++)
+    if ((n[k] = fmb_yaml_get(item, keys[k], lines[k])) && !one_dof)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, *lines[k], where,
+                           "%s is for revolute and prismatic hinges, not a %s one", keys[k],
+                           h->type == FMB_HINGE_FREE ? "free" : "fixed");
+  if (n[0]) {
+    if ((st = fmb_yaml_vec(y, n[0], h->axis_line, where, "axis", 3, h->axis)))
+      return st;
+    if (h->axis[0] == 0 && h->axis[1] == 0 && h->axis[2] == 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, h->axis_line, where,
+                           "axis must not be zero: a direction in the child frame, such as "
+                           "[0, 0, 1]");
+  }
+  if (n[1]) {
+    if ((st = fmb_yaml_number(y, n[1], h->damping_line, where, "damping", &h->damping)))
+      return st;
+    if (!(h->damping >= 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, h->damping_line, where,
+                           "damping must be >= 0, got %.17g", h->damping);
+  }
+  return n[2] ? read_limits(y, n[2], h->limits_line, where, h) : FMB_OK;
+}
+
 static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index, int line,
                              fmb_hinge_spec *h) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -358,11 +422,14 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   if ((st = fmb_yaml_require(y, item, line, where, "type", &n, &vline)))
     return st;
   if ((st = fmb_yaml_string(y, n, vline, where, "type", type, sizeof type)) ||
-      (strcmp(type, "free") && strcmp(type, "revolute") && strcmp(type, "fixed")))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "type must be free, revolute or fixed");
-  h->type = !strcmp(type, "free")       ? FMB_HINGE_FREE
-            : !strcmp(type, "revolute") ? FMB_HINGE_REVOLUTE
-                                        : FMB_HINGE_FIXED;
+      (strcmp(type, "free") && strcmp(type, "revolute") && strcmp(type, "prismatic") &&
+       strcmp(type, "fixed")))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                         "type must be free, revolute, prismatic or fixed");
+  h->type = !strcmp(type, "free")        ? FMB_HINGE_FREE
+            : !strcmp(type, "revolute")  ? FMB_HINGE_REVOLUTE
+            : !strcmp(type, "prismatic") ? FMB_HINGE_PRISMATIC
+                                         : FMB_HINGE_FIXED;
   if ((st = read_name(y, item, line, where, "parent", h->parent)))
     return st;
   if ((st = read_name(y, item, line, where, "child", h->child)))
@@ -375,15 +442,19 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
     return st;
   if ((st = opt_vec(y, item, where, "a", h->a, NULL)))
     return st;
+  if ((st = read_joint(y, item, where, h)))
+    return st;
+  int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
 
   struct fy_node *coords = fmb_yaml_get(item, "coords", &vline);
   int cline;
   struct fy_node *coord = fmb_yaml_get(item, "coord", &cline);
   if (h->type != FMB_HINGE_FREE && coords)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "coords (6 names) is for free hinges%s",
-                         h->type == FMB_HINGE_REVOLUTE ? "; a revolute hinge takes coord" : "");
-  if (h->type != FMB_HINGE_REVOLUTE && coord)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, cline, where, "coord (1 name) is for revolute hinges%s",
+                         one_dof ? "; a revolute or prismatic hinge takes coord" : "");
+  if (!one_dof && coord)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, cline, where,
+                         "coord (1 name) is for revolute and prismatic hinges%s",
                          h->type == FMB_HINGE_FREE ? "; a free hinge takes coords" : "");
   int aline;
   struct fy_node *att = fmb_yaml_get(item, "attitude", &aline);
@@ -420,16 +491,17 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
       for (int i = 0; i < 6; i++)
         snprintf(h->coord[i], FMB_NAME_MAX, "%s%.40s", base[i], digits);
     }
-  } else if (h->type == FMB_HINGE_REVOLUTE) {
+  } else if (one_dof) {
     if (coord) {
       if ((st = fmb_yaml_string(y, coord, cline, where, "coord", h->coord[0], FMB_NAME_MAX)))
         return st;
-    } else {
+    } else { /* q<digits> for a revolute hinge, s<digits> (a slide) for a prismatic one */
       name_digits(h->name, digits, sizeof digits);
-      snprintf(h->coord[0], FMB_NAME_MAX, "q%.46s", digits);
+      snprintf(h->coord[0], FMB_NAME_MAX, "%c%.46s", h->type == FMB_HINGE_PRISMATIC ? 's' : 'q',
+               digits);
     }
   }
-  int nc = h->type == FMB_HINGE_FREE ? 6 : h->type == FMB_HINGE_REVOLUTE ? 1 : 0;
+  int nc = h->type == FMB_HINGE_FREE ? 6 : one_dof ? 1 : 0;
   for (int i = 0; i < nc; i++)
     if (!valid_coord(h->coord[i]))
       return fmb_yaml_fail(y, FMB_ERR_INPUT,

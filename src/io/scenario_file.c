@@ -532,6 +532,8 @@ fmb_coord_kind fmb_scenario_coord_kind(const fmb_model *m, int iy) {
       return k < 3 ? FMB_COORD_LENGTH : FMB_COORD_ANGLE;
     if (type == FMB_HINGE_REVOLUTE && k == 0)
       return FMB_COORD_ANGLE;
+    if (type == FMB_HINGE_PRISMATIC && k == 0) /* a slide in m (no _deg form) */
+      return FMB_COORD_LENGTH;
     return FMB_COORD_MODAL;
   }
   return FMB_COORD_MODAL;
@@ -709,7 +711,7 @@ static fmb_status read_wrench(const fmb_yaml *y, struct fy_node *v, int line, co
   return FMB_OK;
 }
 
-/* The names an input may take: hinges, bodies, then the revolute coordinates. */
+/* The names an input may take: hinges, bodies, then the revolute and prismatic coordinates. */
 static const char *input_name_next(int i, void *user) {
   const fmb_model *m = user;
   int n = fmb_model_nhinge(m);
@@ -718,7 +720,8 @@ static const char *input_name_next(int i, void *user) {
   if (i < 2 * n)
     return fmb_model_body_name(m, i - n);
   i -= 2 * n;
-  return i < n ? (fmb_model_hinge_type(m, i) == FMB_HINGE_REVOLUTE
+  return i < n ? (fmb_model_hinge_type(m, i) == FMB_HINGE_REVOLUTE ||
+                          fmb_model_hinge_type(m, i) == FMB_HINGE_PRISMATIC
                       ? fmb_model_coord_name(m, fmb_model_hinge_yoff(m, i))
                       : fmb_model_hinge_name(m, i))
                : NULL;
@@ -745,17 +748,18 @@ static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, 
     if (j < 0) {
       const char *close = fmb_suggest(key, input_name_next, (void *)m);
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
-                         "'%s' is not a hinge, revolute coordinate or body of model %s%s%s%s", key,
+                         "'%s' is not a hinge, hinge coordinate or body of model %s%s%s%s", key,
                          fmb_model_name(m), close ? ": did you mean '" : "", close ? close : "",
                          close ? "'?" : "");
       break;
     }
     const char *hname = fmb_model_hinge_name(m, j);
     fmb_hinge_type type = fmb_model_hinge_type(m, j);
-    if (type != FMB_HINGE_REVOLUTE) {
+    if (type != FMB_HINGE_REVOLUTE && type != FMB_HINGE_PRISMATIC) {
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
-                         "hinge %s is %s: only revolute hinges take a torque input%s", hname,
-                         type == FMB_HINGE_FREE ? "a free hinge" : "fixed",
+                         "hinge %s is %s: only revolute hinges (a torque, N m) and prismatic "
+                         "hinges (a force, N) take a hinge input%s",
+                         hname, type == FMB_HINGE_FREE ? "a free hinge" : "fixed",
                          type == FMB_HINGE_FREE
                              ? "; put forces on its child body as {force: [...], torque: [...]}"
                              : "");
@@ -764,7 +768,7 @@ static fmb_status read_inputs(const fmb_yaml *y, struct fy_node *map, int line, 
     int iy = fmb_model_hinge_yoff(m, j);
     if (sc->hinge_input[iy]) {
       st = fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "inputs",
-                         "the torque of hinge %s is given twice (by hinge or coordinate name)",
+                         "the input of hinge %s is given twice (by hinge or coordinate name)",
                          hname);
       break;
     }

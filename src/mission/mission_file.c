@@ -227,12 +227,13 @@ static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, c
   return FMB_OK;
 }
 
-/* The default hold list: every revolute coordinate that is not one of the joints. Returns
- * their count, which may exceed what the list holds (FMB_MISSION_MAX_JOINTS). */
+/* The default hold list: every revolute or prismatic coordinate that is not one of the joints.
+ * Returns their count, which may exceed what the list holds (FMB_MISSION_MAX_JOINTS). */
 static int default_hold(const fmb_model *m, fmb_mission *ms) {
   int nh = 0;
   for (int j = 0; j < fmb_model_nhinge(m); j++) {
-    if (fmb_model_hinge_type(m, j) != FMB_HINGE_REVOLUTE)
+    fmb_hinge_type type = fmb_model_hinge_type(m, j);
+    if (type != FMB_HINGE_REVOLUTE && type != FMB_HINGE_PRISMATIC)
       continue;
     int c = fmb_model_hinge_yoff(m, j), is_joint = 0;
     for (int k = 0; k < ms->n_joints; k++)
@@ -273,7 +274,8 @@ static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
     ms->tau_max[k] = INFINITY;
   }
   ms->lock_after_motion = 1;
-  /* default hold: every revolute coordinate that is not a joint (the solar-wing hinges) */
+  /* default hold: every revolute or prismatic coordinate that is not a joint (the solar-wing
+   * hinges) */
   default_hold(m, ms);
   ms->base = FMB_BASE_FREE;
   ms->base_gains.kp = 1000.0;
@@ -542,16 +544,17 @@ static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct
     if (fmb_model_hinge_type(m,
                              fmb_model_find_hinge(m, fmb_model_coord_name(m, ms->joint_iy[k]))) !=
         FMB_HINGE_REVOLUTE)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "mission",
-                           "joints[%d] (%s) is not a revolute hinge", k,
-                           fmb_model_coord_name(m, ms->joint_iy[k]));
+      return fmb_yaml_fail(
+          y, FMB_ERR_INPUT, kl, "mission",
+          "joints[%d] (%s) is not a revolute hinge (a mission's arm joints are revolute)", k,
+          fmb_model_coord_name(m, ms->joint_iy[k]));
   if ((n = fmb_yaml_get(mn, "hold", &kl))) {
     if ((st = coord_list(y, m, n, kl, "mission", "hold", &ms->n_hold, ms->hold_iy)))
       return st;
   } else if (default_hold(m, ms) > FMB_MISSION_MAX_JOINTS) { /* for a custom joint list */
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission",
-                         "model %s has more than %d revolute coordinates besides the joints, all "
-                         "held by default: list the ones to hold in hold: (at most %d)",
+                         "model %s has more than %d revolute or prismatic coordinates besides the "
+                         "joints, all held by default: list the ones to hold in hold: (at most %d)",
                          fmb_model_name(m), FMB_MISSION_MAX_JOINTS, FMB_MISSION_MAX_JOINTS);
   }
   for (int k = 0; k < ms->n_hold; k++)

@@ -62,7 +62,7 @@ int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *k
       ADD(FMB_COL_TIP, b, "%s", tip);
     }
   for (int j = 0; j < m->n; j++)
-    if (m->hinge[j].type == FMB_HINGE_REVOLUTE)
+    if (fmb_hinge_one_dof(&m->hinge[j])) /* a torque (N m) or, prismatic, a force (N) */
       ADD(FMB_COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
           m->coord_name[m->hinge[j].yoff]);
 #undef ADD
@@ -73,11 +73,11 @@ int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max) {
   return fmb_column_enumerate(m, names, NULL, NULL, max);
 }
 
-/* The coordinate of a revolute hinge named coord, -1 if none. */
-static int revolute_coord(const fmb_model *m, const char *coord) {
+/* The coordinate of a revolute or prismatic hinge named coord, -1 if none. */
+static int one_dof_coord(const fmb_model *m, const char *coord) {
   int iy = fmb_model_find_coord(m, coord);
   for (int j = 0; j < m->n && iy >= 0; j++)
-    if (m->hinge[j].type == FMB_HINGE_REVOLUTE && m->hinge[j].yoff == iy)
+    if (fmb_hinge_one_dof(&m->hinge[j]) && m->hinge[j].yoff == iy)
       return iy;
   return -1;
 }
@@ -97,7 +97,7 @@ int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx
       if (m->hinge[j].attitude == FMB_ATTITUDE_QUATERNION && iy >= m->hinge[j].yoff + 3 &&
           iy < m->hinge[j].yoff + 6)
         return *kind = FMB_COL_EULER, *idx = 3 * j + iy - m->hinge[j].yoff - 3, 1;
-  if (!strncmp(name, "tau_", 4) && (iy = revolute_coord(m, name + 4)) >= 0)
+  if (!strncmp(name, "tau_", 4) && (iy = one_dof_coord(m, name + 4)) >= 0)
     return *kind = FMB_COL_TAU, *idx = iy, 1;
   if (fmb_column_parse_vector(name, kind, idx))
     return *kind != FMB_COL_EEP || m->has_ee;

@@ -137,12 +137,18 @@ static int emit_body(const fmb_model_spec *sp, const fmb_hinge_spec *h, int dept
             ind, "", b->name, pos[0], pos[1], pos[2], q[0], q[1], q[2], q[3]);
   if (h->type == FMB_HINGE_FREE)
     sb_printf(s, "%*s<freejoint name=\"%s\"/>\n", ind + 2, "", h->name);
-  else if (h->type == FMB_HINGE_REVOLUTE)
+  else if (h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC) {
+    /* the axis in the child frame (zero: the child's z); a revolute hinge turns about it
+     * through the hinge point (-a from the child's origin), a prismatic one slides along it */
+    int given = h->axis[0] != 0 || h->axis[1] != 0 || h->axis[2] != 0;
+    double u[3] = {given ? h->axis[0] : 0, given ? h->axis[1] : 0, given ? h->axis[2] : 1};
     sb_printf(s,
-              "%*s<joint name=\"%s\" type=\"hinge\" pos=\"" G17 " " G17 " " G17 "\" axis=\"0 0 1\""
-              " limited=\"false\" damping=\"0\" armature=\"0\" stiffness=\"0\""
-              " frictionloss=\"0\"/>\n",
-              ind + 2, "", h->name, 0.0 - h->a[0], 0.0 - h->a[1], 0.0 - h->a[2]);
+              "%*s<joint name=\"%s\" type=\"%s\" pos=\"" G17 " " G17 " " G17 "\" axis=\"" G17
+              " " G17 " " G17 "\" limited=\"false\" damping=\"0\" armature=\"0\""
+              " stiffness=\"0\" frictionloss=\"0\"/>\n",
+              ind + 2, "", h->name, h->type == FMB_HINGE_PRISMATIC ? "slide" : "hinge",
+              0.0 - h->a[0], 0.0 - h->a[1], 0.0 - h->a[2], u[0], u[1], u[2]);
+  }
   const double *I = b->inertia;
   sb_printf(s,
             "%*s<inertial pos=\"" G17 " " G17 " " G17 "\" mass=\"" G17 "\" fullinertia=\"" G17
@@ -233,7 +239,8 @@ static int map_joints(pair_t *p, char *msg, size_t msgsz) {
     fmb_hinge_type t = fmb_model_hinge_type(p->fm, j);
     int mt = p->mm->jnt_type[id];
     if ((t == FMB_HINGE_FREE) != (mt == mjJNT_FREE) ||
-        (t == FMB_HINGE_REVOLUTE) != (mt == mjJNT_HINGE)) {
+        (t == FMB_HINGE_REVOLUTE) != (mt == mjJNT_HINGE) ||
+        (t == FMB_HINGE_PRISMATIC) != (mt == mjJNT_SLIDE)) {
       snprintf(msg, msgsz, "hinge %s: joint type mismatch", name);
       return -1;
     }
@@ -272,7 +279,7 @@ static void state_to_mj(const pair_t *p, const double *st, mjData *md) {
 static void tau_to_mj(const pair_t *p, mjData *md) {
   mju_zero(md->qfrc_applied, p->mm->nv);
   for (int j = 0; j < p->nh; j++)
-    if (fmb_model_hinge_type(p->fm, j) == FMB_HINGE_REVOLUTE)
+    if (fmb_model_hinge_type(p->fm, j) != FMB_HINGE_FREE)
       md->qfrc_applied[p->mm->jnt_dofadr[p->jnt[j]]] = p->tau[fmb_model_hinge_yoff(p->fm, j)];
 }
 
@@ -326,7 +333,7 @@ static int check_accelerations(const pair_t *p, const double *st0, acc_check *ou
       out->qacc_abs = out->qacc_scale = out->base_acc_abs = 0;
       for (int j = 0; j < p->nh; j++) {
         int yo = fmb_model_hinge_yoff(fm, j), da = p->mm->jnt_dofadr[p->jnt[j]];
-        if (fmb_model_hinge_type(fm, j) == FMB_HINGE_REVOLUTE) {
+        if (fmb_model_hinge_type(fm, j) != FMB_HINGE_FREE) {
           out->qacc_abs = fmax(out->qacc_abs, fabs(ydd[yo] - md->qacc[da]));
           out->qacc_scale = fmax(out->qacc_scale, fabs(ydd[yo]));
         } else {
@@ -401,7 +408,7 @@ static int check_trajectory(const pair_t *p, const double *st0, double h, double
   for (int j = 0; j < p->nh; j++) {
     int yo = fmb_model_hinge_yoff(fm, j), id = p->jnt[j];
     const double *qp = md->qpos + p->mm->jnt_qposadr[id];
-    if (fmb_model_hinge_type(fm, j) == FMB_HINGE_REVOLUTE) {
+    if (fmb_model_hinge_type(fm, j) != FMB_HINGE_FREE) {
       out->hinge_abs = fmax(out->hinge_abs, fabs(y[yo] - qp[0]));
       out->hinge_motion = fmax(out->hinge_motion, fabs(y[yo] - st0[yo]));
     } else if (fmb_model_hinge_type(fm, j) == FMB_HINGE_FREE) {
