@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "flexmb/run.h"
 #include "testerror.h"
 #include "testutil.h"
 
@@ -202,6 +203,102 @@ static void test_yaml_rules(void) {
     fmb_model_spec_free(s);
   }
   remove("docs.yaml");
+}
+
+/* The joint keys of a revolute or prismatic hinge (axis, damping, limits) and the prismatic
+ * type: read into the spec and compiled, or refused at the field's line. Line 9 of the text
+ * is the hinge's first extra line. */
+static fmb_model_spec *load_joint_text(const char *type, const char *extra, fmb_error *e) {
+  FILE *fp = fopen("joint.yaml", "w");
+  CHECK(fp != NULL);
+  if (!fp)
+    return NULL;
+  fprintf(fp,
+          "format: flexmb-model\nversion: 1\n"
+          "bodies: [{name: B1, mass: 10, inertia: [1, 1, 1]}, {name: B2, mass: 1, "
+          "inertia: [1, 1, 1]}]\n"
+          "hinges:\n  - {name: H1, type: free, parent: B0, child: B1}\n"
+          "  - name: H2\n    type: %s\n    parent: B1\n%s    child: B2\n",
+          type, extra);
+  fclose(fp);
+  fmb_model_spec *s = fmb_model_spec_load("joint.yaml", e);
+  return s;
+}
+
+static void test_joint_keys(void) {
+  fmb_error e;
+  fmb_model_spec *s = load_joint_text(
+      "prismatic",
+      "    axis: [0, 3, 4]\n    damping: 0.5\n    limits: {lower: -0.2, upper: 0.3, effort: 40}\n",
+      &e);
+  CHECK(s != NULL);
+  if (s) {
+    const fmb_hinge_spec *h = &s->hinges[1];
+    CHECK(h->type == FMB_HINGE_PRISMATIC && !strcmp(h->coord[0], "s2"));
+    CHECK(h->axis[0] == 0 && h->axis[1] == 3 && h->axis[2] == 4 && h->axis_line == 9);
+    CHECK(h->damping == 0.5 && h->damping_line == 10);
+    CHECK(h->has_limits && h->lower == -0.2 && h->upper == 0.3 && h->effort == 40);
+    CHECK(h->limits_line == 11);
+    fmb_model *m = fmb_model_compile(s, &e);
+    CHECK(m != NULL);
+    if (m) {
+      double u[3], lo, up;
+      fmb_model_hinge_axis(m, 1, u);
+      CHECK_NEAR(u[0], 0, 0);
+      CHECK_NEAR(u[1], 0.6, 1e-15);
+      CHECK_NEAR(u[2], 0.8, 1e-15);
+      CHECK(fmb_model_hinge_type(m, 1) == FMB_HINGE_PRISMATIC && fmb_model_ny(m) == 7);
+      CHECK(fmb_model_hinge_limits(m, 1, &lo, &up) == 1 && lo == -0.2 && up == 0.3);
+      CHECK(fmb_model_hinge_damping(m, 1) == 0.5 && fmb_model_hinge_effort(m, 1) == 40);
+      CHECK(!strcmp(fmb_model_coord_name(m, 6), "s2"));
+      /* tau_s2 is a column (a force, N) */
+      char cols[512][FMB_NAME_MAX];
+      int nc = fmb_csv_columns(m, cols, 512), found = 0;
+      for (int k = 0; k < nc; k++)
+        found |= !strcmp(cols[k], "tau_s2");
+      CHECK(found);
+    }
+    fmb_model_free(m);
+  }
+  fmb_model_spec_free(s);
+  s = load_joint_text("prismatic", "    coord: slide\n    limits: {effort: 5}\n", &e);
+  CHECK(s && !strcmp(s->hinges[1].coord[0], "slide") && !s->hinges[1].has_limits &&
+        s->hinges[1].effort == 5);
+  fmb_model_spec_free(s);
+  static const struct {
+    const char *type, *extra;
+    int line;
+    const char *msg;
+  } bad[] = {
+      {"slider", "", 7, "type must be free, revolute, prismatic or fixed"},
+      {"revolute", "    axis: [0, 0, 0]\n", 9, "axis must not be zero"},
+      {"revolute", "    axis: [1, 0]\n", 9, "axis must have 3 values, found 2"},
+      {"prismatic", "    axis: [1, nan, 0]\n", 9, "finite number"},
+      {"fixed", "    axis: [1, 0, 0]\n", 9, "axis is for revolute and prismatic hinges"},
+      {"free", "    damping: 1\n", 9, "damping is for revolute and prismatic hinges"},
+      {"revolute", "    damping: -1\n", 9, "damping must be >= 0, got -1"},
+      {"prismatic", "    limits: [1, 2]\n", 9, "limits"},
+      {"prismatic", "    limits: {lower: 1}\n", 9, "limits.lower is given without limits.upper"},
+      {"prismatic", "    limits:\n      upper: 1\n", 10,
+       "limits.upper is given without limits.lower"},
+      {"revolute", "    limits: {lower: 2, upper: 1}\n", 9,
+       "limits.lower (2) must not exceed limits.upper (1)"},
+      {"revolute", "    limits: {effort: -3}\n", 9, "limits.effort must be >= 0, got -3"},
+      {"revolute", "    limits: {lowr: 1, upper: 2}\n", 9, "did you mean 'lower'"},
+      {"free", "    coord: s\n", 9, "coord (1 name) is for revolute and prismatic hinges"},
+      {"prismatic", "    axisx: [0, 0, 1]\n", 9, "did you mean 'axis'"},
+  };
+  for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+    s = load_joint_text(bad[k].type, bad[k].extra, &e);
+    CHECK(s == NULL);
+    if (s) {
+      fprintf(stderr, "case %zu was accepted\n", k);
+      fmb_model_spec_free(s);
+      continue;
+    }
+    check_error(&e, FMB_ERR_INPUT, "joint.yaml", bad[k].line, bad[k].msg);
+  }
+  remove("joint.yaml");
 }
 
 /* Values beyond their bounds, names that would be cut in the output columns, and the lines of
@@ -502,6 +599,7 @@ int main(void) {
   RUN_CASE(test_spec_ok());
   RUN_CASE(test_loader_errors());
   RUN_CASE(test_yaml_rules());
+  RUN_CASE(test_joint_keys());
   RUN_CASE(test_bounds_and_names());
   RUN_CASE(test_compile_errors());
   RUN_CASE(test_judged_once());
