@@ -17,9 +17,12 @@
  * algorithm written in the paper's velocity variables; it gives the same ÿ as eq. 113.
  *
  * The hinges of the paper's system get kernels of their own (the same equations, with the
- * structure of U used): a rigid body on a revolute hinge (U one 6-vector; Ir never formed),
+ * structure of U used): a rigid body on a revolute or prismatic hinge (U one 6-vector, [h x c; h]
+ * or [h; 0]; Ir never formed),
  * a free-floating rigid root (U invertible: Ia dV = -pa), and a flexible child on a
- * root-clamped revolute hinge (its modes eliminated first, then the rigid kernel). Every
+ * root-clamped revolute or prismatic hinge (its modes eliminated first, then the rigid kernel).
+ * The kernels read U, not the hinge type, so a prismatic hinge and a general axis (hinges.c)
+ * take them unchanged. Every
  * other hinge takes the general branch. */
 #include <math.h>
 #include <stdio.h>
