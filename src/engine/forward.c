@@ -145,7 +145,7 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *h = &m->hinge[j];
     const fmb_body *b = &m->body[j];
-    if (h->nq == 1 && h->type != FMB_HINGE_FREE) {
+    if (fmb_hinge_one_dof(h)) {
       double qd = yd[h->yoff];
       pin += d->tau[h->yoff] * qd;
       if (h->damping != 0)

@@ -106,7 +106,8 @@ static int map_joints(pair_t *p, char *msg, size_t msgsz) {
     fmb_hinge_type t = fmb_model_hinge_type(p->fm, j);
     int mt = p->mm->jnt_type[id];
     if ((t == FMB_HINGE_FREE) != (mt == mjJNT_FREE) ||
-        (t == FMB_HINGE_REVOLUTE) != (mt == mjJNT_HINGE)) {
+        (t == FMB_HINGE_REVOLUTE) != (mt == mjJNT_HINGE) ||
+        (t == FMB_HINGE_PRISMATIC) != (mt == mjJNT_SLIDE)) {
       snprintf(msg, msgsz, "hinge %s: joint type mismatch", name);
       return -1;
     }
@@ -145,7 +146,7 @@ static void state_to_mj(const pair_t *p, const double *st, mjData *md) {
 static void tau_to_mj(const pair_t *p, mjData *md) {
   mju_zero(md->qfrc_applied, p->mm->nv);
   for (int j = 0; j < p->nh; j++)
-    if (fmb_model_hinge_type(p->fm, j) == FMB_HINGE_REVOLUTE)
+    if (fmb_model_hinge_type(p->fm, j) != FMB_HINGE_FREE)
       md->qfrc_applied[p->mm->jnt_dofadr[p->jnt[j]]] = p->tau[fmb_model_hinge_yoff(p->fm, j)];
 }
 
@@ -199,7 +200,7 @@ static int check_accelerations(const pair_t *p, const double *st0, acc_check *ou
       out->qacc_abs = out->qacc_scale = out->base_acc_abs = 0;
       for (int j = 0; j < p->nh; j++) {
         int yo = fmb_model_hinge_yoff(fm, j), da = p->mm->jnt_dofadr[p->jnt[j]];
-        if (fmb_model_hinge_type(fm, j) == FMB_HINGE_REVOLUTE) {
+        if (fmb_model_hinge_type(fm, j) != FMB_HINGE_FREE) {
           out->qacc_abs = fmax(out->qacc_abs, fabs(ydd[yo] - md->qacc[da]));
           out->qacc_scale = fmax(out->qacc_scale, fabs(ydd[yo]));
         } else {
@@ -274,7 +275,7 @@ static int check_trajectory(const pair_t *p, const double *st0, double h, double
   for (int j = 0; j < p->nh; j++) {
     int yo = fmb_model_hinge_yoff(fm, j), id = p->jnt[j];
     const double *qp = md->qpos + p->mm->jnt_qposadr[id];
-    if (fmb_model_hinge_type(fm, j) == FMB_HINGE_REVOLUTE) {
+    if (fmb_model_hinge_type(fm, j) != FMB_HINGE_FREE) {
       out->hinge_abs = fmax(out->hinge_abs, fabs(y[yo] - qp[0]));
       out->hinge_motion = fmax(out->hinge_motion, fabs(y[yo] - st0[yo]));
     } else if (fmb_model_hinge_type(fm, j) == FMB_HINGE_FREE) {
