@@ -49,11 +49,12 @@ endif()
 
 include(GNUInstallDirs)
 # Dependencies, all through imported targets, so that nothing installed names a path of this
-# machine: libfyaml and libccd by pkg-config, LAPACK by CMake's FindLAPACK, SUNDIALS (Debian
+# machine: libfyaml, libccd and libxml2 by pkg-config, LAPACK by CMake's FindLAPACK, SUNDIALS (Debian
 # libsundials-dev, 6.x: CVODE and ARKODE for the adaptive integrators) by its CMake package.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd) # libccd: collision narrow phase
+pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0) # libxml2: URDF robot descriptions
 find_package(LAPACK REQUIRED)
 set(FLEXMB_SUNDIALS_COMPONENTS cvode arkode nvecserial sunmatrixdense sunlinsoldense)
 find_package(SUNDIALS 6 CONFIG REQUIRED COMPONENTS ${FLEXMB_SUNDIALS_COMPONENTS})
@@ -91,7 +92,9 @@ set(FLEXMB_SOURCES
   src/engine/topology.c
   # compiler
   src/compiler/compile_bodies.c
+  src/compiler/compile_geoms.c
   src/compiler/compile_layout.c
+  src/compiler/compile_mass.c
   src/compiler/compile_modal.c
   src/compiler/compile_order.c
   src/compiler/compile_validate.c
@@ -112,6 +115,10 @@ set(FLEXMB_SOURCES
   src/io/number_format.c
   src/io/scenario_file.c
   src/io/signal.c
+  src/io/urdf_geometry.c
+  src/io/urdf_inertial.c
+  src/io/urdf_read.c
+  src/io/urdf_xml.c
   src/io/yaml_read.c
   # run
   src/run/columns.c
@@ -151,7 +158,7 @@ function(flexmb_add_library name type export_name)
            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name}
-    PRIVATE PkgConfig::FYAML PkgConfig::CCD LAPACK::LAPACK ${FLEXMB_SUNDIALS_TARGETS}
+    PRIVATE PkgConfig::FYAML PkgConfig::CCD PkgConfig::XML2 LAPACK::LAPACK ${FLEXMB_SUNDIALS_TARGETS}
     PUBLIC m)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb EXPORT_NAME ${export_name})
   if(type STREQUAL "SHARED")
@@ -273,13 +280,13 @@ set(FLEXMB_PC_DESCRIPTION "Recursive rigid-flexible multibody dynamics of flexib
 set(FLEXMB_FE_PC_DESCRIPTION "FE modal analysis of solar-wing plates for flexmb")
 if(BUILD_SHARED_LIBS)
   flexmb_pkgconfig(flexmb "the shared library libflexmb.so.0" "${FLEXMB_PC_DESCRIPTION}"
-    "" "libfyaml ccd" "-L\${libdir} -lflexmb" "${FLEXMB_PC_DEPS}")
+    "" "libfyaml ccd libxml-2.0" "-L\${libdir} -lflexmb" "${FLEXMB_PC_DEPS}")
 else()
   flexmb_pkgconfig(flexmb "the static library (no shared one is installed)"
-    "${FLEXMB_PC_DESCRIPTION}" "libfyaml ccd" "" "-L\${libdir} -lflexmb ${FLEXMB_PC_DEPS}" "")
+    "${FLEXMB_PC_DESCRIPTION}" "libfyaml ccd libxml-2.0" "" "-L\${libdir} -lflexmb ${FLEXMB_PC_DEPS}" "")
 endif()
 flexmb_pkgconfig(flexmb-static "the static library libflexmb.a" "${FLEXMB_PC_DESCRIPTION}"
-  "libfyaml ccd" "" "\${libdir}/libflexmb.a ${FLEXMB_PC_DEPS}" "")
+  "libfyaml ccd libxml-2.0" "" "\${libdir}/libflexmb.a ${FLEXMB_PC_DEPS}" "")
 if(TARGET flexmb_fe)
   if(BUILD_SHARED_LIBS)
     flexmb_pkgconfig(flexmb_fe "the shared library libflexmb_fe.so.0" "${FLEXMB_FE_PC_DESCRIPTION}"

@@ -303,8 +303,14 @@ static void eval_usage(FILE *fp) {
 
 /* The model and its data, then eval_file. Returns the exit code. */
 static int eval_model(const char *model, const char *states) {
-  fmb_error err;
-  fmb_model *m = fmb_model_load(model, &err);
+  fmb_error err, *warn = NULL;
+  int nw = 0;
+  fmb_model *m = fmb_model_load_warn(model, &err, &warn, &nw);
+  for (int i = 0; i < nw; i++) { /* the model reader's (a URDF's ignored elements, ...) */
+    char buf[2048];
+    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&warn[i], buf, sizeof buf));
+  }
+  free(warn);
   if (!m)
     return fmb_cli_report(&err);
   FILE *fp = fopen(states, "r");

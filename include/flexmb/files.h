@@ -82,6 +82,10 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err);
 void fmb_model_spec_free(fmb_model_spec *spec);
 /* Parse and compile; the caller owns the model (the spec is freed). */
 fmb_model *fmb_model_load(const char *path, fmb_error *err);
+/* The same, handing over the reader's warnings (fmb_model_spec.warnings: *warnings is an
+ * array the caller frees, NULL when there are none; *n_warnings its length), on failure too. */
+fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
+                               int *n_warnings);
 
 /* ------------------------------------------------------------------------------------------
  * Scenario files (YAML, docs/file_formats.md)

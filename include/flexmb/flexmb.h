@@ -107,6 +107,8 @@ typedef struct fmb_body_spec {
   int freq_line, zeta_line;    /* field lines of flexible.frequencies_hz / damping_ratios, the
                                 * values that replace the modal data's own; 0 if not replaced */
   int tip_line;                /* field line of flexible.tip_point */
+  int src; /* the file it was read from: 0 the spec's file, k >= 1 spec->sources[k - 1] (a
+            * URDF file the model file names), for messages */
 } fmb_body_spec;
 
 typedef struct fmb_hinge_spec {
@@ -131,6 +133,7 @@ typedef struct fmb_hinge_spec {
   int line;      /* line of the hinge's entry in the model file (0 if none) */
   int D0_line;   /* field line of D0 */
   int axis_line, damping_line, limits_line; /* field lines of axis, damping, limits */
+  int src; /* the file it was read from, as fmb_body_spec.src */
 } fmb_hinge_spec;
 
 /* Geometry of a body, for display and contact (a URDF link's <visual> and <collision>, or a
@@ -172,6 +175,13 @@ typedef struct fmb_model_spec {
   int ee_line; /* line of end_effector in the model file, for messages (0 if none) */
   int n_geoms; /* body geometry (owned by the spec) */
   fmb_geom *geoms;
+  int n_sources; /* the other files bodies and hinges were read from (their src) */
+  char (*sources)[FMB_PATH_MAX];
+  /* What the reader accepted but reports (a URDF joint's friction ignored, the URDF elements
+   * without dynamics it read past), each located like an error (status FMB_OK). The library
+   * never prints them; the CLI writes them as "flexmb: warning: ...". */
+  int n_warnings;
+  fmb_error *warnings;
 } fmb_model_spec;
 
 /* Judge modal data, the physical checks of the compiler on a flexible body's data (which
@@ -237,6 +247,12 @@ fmb_attitude fmb_model_hinge_attitude(const fmb_model *m, int hinge); /* EULER u
  * quaternion hinge (which have no position coordinate of their own). */
 int fmb_model_coord_qidx(const fmb_model *m, int iy);
 double fmb_model_total_mass(const fmb_model *m);
+/* Body geometry (fmb_model_spec.geoms) after welding: geom k's pose (pos, R) is in the frame
+ * of the compiled body fmb_model_geom_body(m, k) carries it on (-1: B0, the inertial frame, for
+ * a body welded to it); its body field names that compiled body ("B0"). NULL / -1 out of range. */
+int fmb_model_ngeom(const fmb_model *m);
+const fmb_geom *fmb_model_geom(const fmb_model *m, int k);
+int fmb_model_geom_body(const fmb_model *m, int k);
 /* Body mass after welding, and modal frequencies in use (rad/s) */
 double fmb_model_body_mass(const fmb_model *m, int body);
 double fmb_model_mode_omega(const fmb_model *m, int body, int mode);

@@ -1,15 +1,20 @@
 /* The model compiler's stages (internal). fmb_model_compile (model_compile.c) runs them in
  * order on one context:
  *   validate  compile_validate.c  every judgement of the spec: names, hinges, topology,
- *                                 rigid masses and inertia, flexible bodies' modal data
- *                                 (compile_modal.c), coordinate names, end effector;
+ *                                 each rigid body's mass and inertia (compile_mass.c),
+ *                                 flexible bodies' modal data (compile_modal.c),
+ *                                 coordinate names, end effector;
  *   welds     compile_welds.c     the owner of each body and its frame in the owner's
- *                                 (conventions §3: B'10 joins B10 as B^10);
+ *                                 (conventions §3: B'10 joins B10 as B^10; owner -1: welded
+ *                                 to B0), then the judgement of what welding made: each
+ *                                 composite has mass (compile_mass.c), free hinges and the
+ *                                 end effector sit where they may (compile_validate.c);
  *   order     compile_order.c     compiled bodies parents-first, file order otherwise;
  *   bodies    compile_bodies.c    body terms m, S0, D0, J0 (composites for welds), and the
  *                                 flexible bodies' modal invariants (compile_modal.c);
  *   layout    compile_layout.c    hinges re-parented to owners, the coordinates y (eq. 23),
- *                                 ancestor columns and G layout (eq. 79), workspace sizes.
+ *                                 ancestor columns and G layout (eq. 79), workspace sizes;
+ *   geoms     compile_geoms.c     body geometry moved into the compiled bodies' frames.
  * The stages after validate assume a valid spec: they fail only when out of memory. */
 #ifndef FLEXMB_COMPILE_INTERNAL_H
 #define FLEXMB_COMPILE_INTERNAL_H
@@ -28,7 +33,8 @@ typedef struct fmb_compile {
   int *hchi;       /* [nh] child spec body of hinge j */
   int *attach;     /* [nh] attachment point of hinge j on a flexible parent, else -1 */
   int *tip_node;   /* [nb] FE node of a flexible body's tip point, else -1 */
-  int *owner;      /* [nb] spec body that body i is welded into (itself if not welded) */
+  int *owner;      /* [nb] spec body that body i is welded into (itself if not welded, -1 if
+                    * welded to B0) */
   double *oR, *ot; /* [nb][9], [nb][3] body i's frame in its owner's: x_o = R x + t */
   int n;           /* compiled bodies */
   int *order;      /* [n] spec body of compiled body c */
@@ -41,12 +47,30 @@ typedef struct fmb_compile {
 fmb_status fmb_compile_fail(fmb_compile *c, int line, const char *where, const char *fmt, ...)
     FMB_PRINTF(4, 5);
 fmb_status fmb_compile_nomem(fmb_compile *c);
+/* The same in the file a body or hinge was read from (its src: fmb_body_spec.src). */
+fmb_status fmb_compile_fail_src(fmb_compile *c, int src, int line, const char *where,
+                                const char *fmt, ...) FMB_PRINTF(5, 6);
+const char *fmb_compile_src_file(const fmb_compile *c, int src);
+/* The n values v of a field within +-bound (unit), at line of entry `where` in file src. */
+fmb_status fmb_compile_check_bound(fmb_compile *c, int src, int line, const char *where,
+                                   const char *field, const double *v, int n, double bound,
+                                   const char *unit);
 
 fmb_status fmb_compile_validate(fmb_compile *c);
 fmb_status fmb_compile_welds(fmb_compile *c);
 fmb_status fmb_compile_order(fmb_compile *c);
 fmb_status fmb_compile_bodies(fmb_compile *c);
 fmb_status fmb_compile_layout(fmb_compile *c);
+fmb_status fmb_compile_geoms(fmb_compile *c);
+
+/* compile_validate.c, after welds: a free hinge's parent is B0 or welded to it with the
+ * identity frame; the end effector is on a moving body; some body moves. */
+fmb_status fmb_compile_validate_welded(fmb_compile *c);
+/* compile_mass.c: a rigid body's own mass and inertia (finite, within bounds, mass >= 0, the
+ * inertia symmetric, positive definite with mass, semidefinite without, a mass
+ * distribution's); after welds, every moving composite has mass. */
+fmb_status fmb_compile_check_rigid(fmb_compile *c, int body);
+fmb_status fmb_compile_check_composites(fmb_compile *c);
 
 /* compile_modal.c: the judgement of a flexible body's modal data (with its tip node and the
  * attachment points of the hinges it carries), and its invariants (model_internal.h). */

@@ -1,6 +1,6 @@
 /* Compiler stage 3, order: the compiled bodies are the spec bodies that are not welded into
  * another, parents first (a parent's index is below its children's, as the recursions of
- * eq. 24-73 and 79-102 need), in file order otherwise. */
+ * eq. 24-73 and 79-102 need), in file order otherwise. Bodies welded to B0 are none of them. */
 #include <stdlib.h>
 
 #include "compiler/compile_internal.h"
@@ -27,8 +27,8 @@ fmb_status fmb_compile_order(fmb_compile *c) {
   }
   free(placed);
   for (int i = 0; i < c->nb; i++)
-    if (c->owner[i] != i)
-      c->cidx[i] = c->cidx[c->owner[i]];
+    if (c->owner[i] != i) /* a body welded to B0 (owner -1) has no compiled body: -1 */
+      c->cidx[i] = c->owner[i] < 0 ? -1 : c->cidx[c->owner[i]];
   c->n = n;
   return FMB_OK;
 }

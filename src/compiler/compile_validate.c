@@ -28,43 +28,29 @@ static const char *body_hint(const fmb_model_spec *s, const char *name, char *bu
   return buf;
 }
 
-/* The n values v of a field within +-bound (unit), at line of entry `where`. */
-static fmb_status check_bound(fmb_compile *c, int line, const char *where, const char *field,
-                              const double *v, int n, double bound, const char *unit) {
-  for (int k = 0; k < n; k++)
-    if (!(fabs(v[k]) <= bound)) {
-      char f[32];
-      snprintf(f, sizeof f, n > 1 ? "%s[%d]" : "%s", field, k);
-      return fmb_compile_fail(c, line, where,
-                              "%s = %.6g is beyond its bound: |%s| <= %g %s (larger values "
-                              "overflow in the products they enter)",
-                              f, v[k], f, bound, unit);
-    }
-  return FMB_OK;
-}
-
 static fmb_status check_names(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   for (int i = 0; i < c->nb; i++) {
     const fmb_body_spec *b = &s->bodies[i];
     if (b->name[0] == '\0')
-      return fmb_compile_fail(c, b->line, "bodies", "body %d has no name", i + 1);
+      return fmb_compile_fail_src(c, b->src, b->line, "bodies", "body %d has no name", i + 1);
     if (strcmp(b->name, "B0") == 0)
-      return fmb_compile_fail(c, b->line, b->name,
-                              "B0 is reserved for the inertial frame; choose another body name");
+      return fmb_compile_fail_src(
+          c, b->src, b->line, b->name,
+          "B0 is reserved for the inertial frame; choose another body name");
     for (int k = 0; k < i; k++)
       if (strcmp(s->bodies[k].name, b->name) == 0)
-        return fmb_compile_fail(c, b->line, b->name,
-                                "body name %s is used twice (first at line %d)", b->name,
-                                s->bodies[k].line);
+        return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                    "body name %s is used twice (first at %s:%d)", b->name,
+                                    fmb_compile_src_file(c, s->bodies[k].src), s->bodies[k].line);
   }
   for (int j = 0; j < c->nh; j++) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < j; k++)
       if (strcmp(s->hinges[k].name, h->name) == 0)
-        return fmb_compile_fail(c, h->line, h->name,
-                                "hinge name %s is used twice (first at line %d)", h->name,
-                                s->hinges[k].line);
+        return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                    "hinge name %s is used twice (first at %s:%d)", h->name,
+                                    fmb_compile_src_file(c, s->hinges[k].src), s->hinges[k].line);
   }
   return FMB_OK;
 }
@@ -88,36 +74,14 @@ static fmb_status check_rotation(fmb_compile *c, const fmb_hinge_spec *h) {
   return FMB_OK;
 }
 
-/* A free hinge has q = [r; Psi] of the child frame itself (eq. 15-18). */
-static fmb_status check_free(fmb_compile *c, int j) {
-  const fmb_hinge_spec *h = &c->spec->hinges[j];
-  if (c->hpar[j] != -1)
-    return fmb_compile_fail(c, h->line, h->name, "a free hinge must have parent B0 (got '%s')",
-                            h->parent);
-  double E[9];
-  m3_identity(E);
-  int nontrivial = 0;
-  for (int k = 0; k < 9; k++)
-    nontrivial |= h->D0[k] != E[k];
-  for (int k = 0; k < 3; k++)
-    nontrivial |= h->p[k] != 0.0 || h->a[k] != 0.0;
-  if (nontrivial)
-    return fmb_compile_fail(c, h->line, h->name,
-                            "a free hinge has q = [r; Psi] of the child frame itself: D0 must be "
-                            "E and p, a zero");
-  return FMB_OK;
-}
-
-/* A weld joins two rigid bodies into one composite (conventions §3). */
+/* A weld joins two rigid bodies into one composite (conventions §3), or a rigid body to B0
+ * (it is then part of the inertial frame). */
 static fmb_status check_fixed(fmb_compile *c, int j) {
   const fmb_model_spec *s = c->spec;
   const fmb_hinge_spec *h = &s->hinges[j];
-  if (c->hpar[j] < 0)
-    return fmb_compile_fail(c, h->line, h->name,
-                            "a fixed hinge must have a body as parent, not B0");
   if (s->bodies[c->hchi[j]].modal)
     return fmb_compile_fail(c, h->line, h->name, "flexible body '%s' cannot be welded", h->child);
-  if (s->bodies[c->hpar[j]].modal) {
+  if (c->hpar[j] >= 0 && s->bodies[c->hpar[j]].modal) {
     const fmb_body_spec *b = &s->bodies[c->hchi[j]];
     return fmb_compile_fail(c, b->line, b->name, "cannot weld to flexible body '%s'", h->parent);
   }
@@ -149,15 +113,15 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   c->parent_h[c->hchi[j]] = j;
   if (!fmb_compile_finite(h->D0, 9) || !fmb_compile_finite(h->p, 3) || !fmb_compile_finite(h->a, 3))
     return fmb_compile_fail(c, h->line, h->name, "D0, p and a must be finite");
-  fmb_status st = check_bound(c, h->line, h->name, "p", h->p, 3, FMB_BOUND_LENGTH, "m");
+  fmb_status st = fmb_compile_check_bound(c, h->src, h->line, h->name, "p", h->p, 3, FMB_BOUND_LENGTH, "m");
   if (!st)
-    st = check_bound(c, h->line, h->name, "a", h->a, 3, FMB_BOUND_LENGTH, "m");
+    st = fmb_compile_check_bound(c, h->src, h->line, h->name, "a", h->a, 3, FMB_BOUND_LENGTH, "m");
   if (!st)
     st = check_rotation(c, h);
   if (st)
     return st;
   if (h->type == FMB_HINGE_FREE)
-    return check_free(c, j);
+    return FMB_OK; /* its parent after welds: fmb_compile_validate_welded */
   if (h->type == FMB_HINGE_FIXED)
     return check_fixed(c, j);
   if (h->type != FMB_HINGE_REVOLUTE)
@@ -188,78 +152,6 @@ static fmb_status check_tree(fmb_compile *c) {
   return FMB_OK;
 }
 
-/* Eigenvalues of a symmetric 3x3 matrix (trigonometric method), ascending. */
-static void sym3_eigenvalues(const double *A, double ev[3]) {
-  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
-  double q = m3_trace(A) / 3.0;
-  if (p1 == 0.0) {
-    ev[0] = A[0], ev[1] = A[4], ev[2] = A[8];
-  } else {
-    double p2 =
-        (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
-    double p = sqrt(p2 / 6.0);
-    double B[9];
-    for (int i = 0; i < 9; i++)
-      B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
-    double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) +
-                  B[2] * (B[3] * B[7] - B[4] * B[6]);
-    double rr = detB / 2.0;
-    double phi = rr <= -1 ? M_PI / 3.0 : (rr >= 1 ? 0.0 : acos(rr) / 3.0);
-    ev[2] = q + 2.0 * p * cos(phi);
-    ev[0] = q + 2.0 * p * cos(phi + 2.0 * M_PI / 3.0);
-    ev[1] = 3.0 * q - ev[0] - ev[2];
-  }
-  for (int i = 0; i < 2; i++)
-    for (int j = i + 1; j < 3; j++)
-      if (ev[j] < ev[i]) {
-        double t = ev[i];
-        ev[i] = ev[j];
-        ev[j] = t;
-      }
-}
-
-/* A rigid body: mass > 0, a symmetric positive definite inertia that some mass distribution
- * has (the triangle inequality of principal moments). */
-static fmb_status check_rigid(fmb_compile *c, const fmb_body_spec *b) {
-  if (!isfinite(b->mass) || !(b->mass > 0))
-    return fmb_compile_fail(c, at(b->mass_line, b->line), b->name, "mass must be %s, got %.17g",
-                            isfinite(b->mass) ? "> 0" : "finite", b->mass);
-  if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
-    return fmb_compile_fail(c, b->line, b->name, "inertia and centroid must be finite");
-  fmb_status st =
-      check_bound(c, at(b->mass_line, b->line), b->name, "mass", &b->mass, 1, FMB_BOUND_MASS, "kg");
-  if (!st)
-    st = check_bound(c, at(b->inertia_line, b->line), b->name, "inertia", b->inertia, 9,
-                     FMB_BOUND_INERTIA, "kg m^2");
-  if (!st)
-    st = check_bound(c, b->line, b->name, "com", b->com, 3, FMB_BOUND_LENGTH, "m");
-  if (st)
-    return st;
-  const double *I = b->inertia;
-  double scale = 0.0;
-  for (int i = 0; i < 9; i++)
-    scale = fmax(scale, fabs(I[i]));
-  for (int r = 0; r < 3; r++)
-    for (int k = r + 1; k < 3; k++)
-      if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
-        return fmb_compile_fail(c, at(b->inertia_line, b->line), b->name,
-                                "inertia must be symmetric: element [%d][%d] = %.17g but "
-                                "[%d][%d] = %.17g",
-                                r, k, I[3 * r + k], k, r, I[3 * k + r]);
-  double ev[3];
-  sym3_eigenvalues(I, ev);
-  if (!(ev[0] > 0))
-    return fmb_compile_fail(
-        c, b->line, b->name,
-        "inertia tensor is not positive definite (smallest principal moment %g kg m^2)", ev[0]);
-  if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
-    return fmb_compile_fail(c, b->line, b->name,
-                            "inertia tensor violates the triangle inequality (principal moments "
-                            "%g, %g, %g): no mass distribution has it",
-                            ev[0], ev[1], ev[2]);
-  return FMB_OK;
-}
-
 /* The name of coordinate k of hinge j: its own q names, then its child's modal a names. */
 static const char *coord_name(const fmb_compile *c, int j, int k, char *buf) {
   const fmb_hinge_spec *h = &c->spec->hinges[j];
@@ -284,11 +176,12 @@ static fmb_status check_coords(fmb_compile *c) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++) {
       if (h->coord[k][0] == '\0')
-        return fmb_compile_fail(c, h->line, h->name, "coordinate %d has no name", k + 1);
+        return fmb_compile_fail_src(c, h->src, h->line, h->name, "coordinate %d has no name",
+                                    k + 1);
       /* the output columns add "tau_" (revolute) or "dd" (accelerations) to it */
       size_t max = h->type == FMB_HINGE_REVOLUTE ? FMB_NAME_MAX - 6 : FMB_NAME_MAX - 3;
       if (strlen(h->coord[k]) > max)
-        return fmb_compile_fail(c, h->line, h->name,
+        return fmb_compile_fail_src(c, h->src, h->line, h->name,
                                 "coordinate name '%s' has %zu characters: at most %zu, so that "
                                 "its output columns (%s) keep the whole name",
                                 h->coord[k], strlen(h->coord[k]), max,
@@ -310,7 +203,7 @@ static fmb_status check_coords(fmb_compile *c) {
       for (int i = 0; i <= j; i++)
         for (int l = 0; l < (i < j ? hinge_ny(c, i) : k); l++)
           if (strcmp(name, coord_name(c, i, l, b)) == 0)
-            return fmb_compile_fail(c, s->hinges[j].line, s->hinges[j].name,
+            return fmb_compile_fail_src(c, s->hinges[j].src, s->hinges[j].line, s->hinges[j].name,
                                     "coordinate name %s is used twice (also by hinge %s)", name,
                                     s->hinges[i].name);
     }
@@ -331,7 +224,7 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
     return st;
   for (int i = 0; i < c->nb; i++) {
     const fmb_body_spec *b = &s->bodies[i];
-    if ((st = b->modal ? fmb_compile_check_flexible(c, i) : check_rigid(c, b)))
+    if ((st = b->modal ? fmb_compile_check_flexible(c, i) : fmb_compile_check_rigid(c, i)))
       return st;
   }
   if ((st = check_coords(c)))
@@ -341,9 +234,58 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
     if (fmb_compile_find_body(s, s->ee_body) < 0)
       return fmb_compile_fail(c, s->ee_line, "end_effector", "body '%s' does not exist%s",
                               s->ee_body, body_hint(s, s->ee_body, hint, sizeof hint));
-    if ((st = check_bound(c, s->ee_line, "end_effector", "offset", s->ee_offset, 3,
-                          FMB_BOUND_LENGTH, "m")))
+    if ((st = fmb_compile_check_bound(c, 0, s->ee_line, "end_effector", "offset", s->ee_offset,
+                                      3, FMB_BOUND_LENGTH, "m")))
       return st;
   }
+  return FMB_OK;
+}
+
+/* A free hinge has q = [r; Psi] of the child frame itself (eq. 15-18): its parent is B0, or a
+ * body welded to B0 at the identity, and its own D0, p and a are trivial. */
+static fmb_status check_free(fmb_compile *c, int j) {
+  const fmb_hinge_spec *h = &c->spec->hinges[j];
+  int ps = c->hpar[j];
+  if (ps >= 0 && c->owner[ps] >= 0)
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "a free hinge must have parent B0 or a body welded to B0 (got "
+                                "'%s')",
+                                h->parent);
+  double E[9];
+  m3_identity(E);
+  int nontrivial = 0;
+  for (int k = 0; k < 9; k++)
+    nontrivial |= h->D0[k] != E[k] || (ps >= 0 && c->oR[9 * ps + k] != E[k]);
+  for (int k = 0; k < 3; k++)
+    nontrivial |= h->p[k] != 0.0 || h->a[k] != 0.0 || (ps >= 0 && c->ot[3 * ps + k] != 0.0);
+  if (nontrivial)
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "a free hinge has q = [r; Psi] of the child frame itself: D0 must "
+                                "be E and p, a zero%s",
+                                ps >= 0 ? ", and its parent welded to B0 at the origin with no "
+                                          "rotation"
+                                        : "");
+  return FMB_OK;
+}
+
+fmb_status fmb_compile_validate_welded(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  fmb_status st;
+  for (int j = 0; j < c->nh; j++)
+    if (s->hinges[j].type == FMB_HINGE_FREE && (st = check_free(c, j)))
+      return st;
+  int moving = 0;
+  for (int i = 0; i < c->nb; i++)
+    moving += c->owner[i] == i;
+  if (!moving)
+    return fmb_compile_fail(c, 0, "bodies",
+                            "every body is welded to B0 (fixed hinges): a model needs at least "
+                            "one moving body");
+  int eb = s->has_end_effector ? fmb_compile_find_body(s, s->ee_body) : -1;
+  if (eb >= 0 && c->owner[eb] < 0)
+    return fmb_compile_fail(c, s->ee_line, "end_effector",
+                            "body '%s' is welded to B0 (fixed hinges): the end effector must be "
+                            "on a moving body",
+                            s->ee_body);
   return FMB_OK;
 }

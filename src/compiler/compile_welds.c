@@ -1,6 +1,8 @@
 /* Compiler stage 2, welds: a body on a fixed hinge is merged into its parent as one composite
  * rigid body (conventions §3: B'10 joins B10 as B^10). Each spec body gets its owner, the
- * body it is merged into (itself when not welded), and its frame in the owner's frame. */
+ * body it is merged into (itself when not welded; -1 when its chain of fixed hinges reaches
+ * B0: it is then part of the inertial frame, a URDF root link welded in place), and its frame
+ * in the owner's frame (the inertial frame for owner -1). */
 #include <string.h>
 
 #include "compiler/compile_internal.h"
@@ -13,7 +15,7 @@ fmb_status fmb_compile_welds(fmb_compile *c) {
     double R[9], t[3];
     m3_identity(R);
     v3_set(t, 0, 0, 0);
-    while (spec->hinges[c->parent_h[b]].type == FMB_HINGE_FIXED) {
+    while (b >= 0 && spec->hinges[c->parent_h[b]].type == FMB_HINGE_FIXED) {
       const fmb_hinge_spec *h = &spec->hinges[c->parent_h[b]];
       /* child frame in parent frame: x_P = D0 x_C + (p + D0 a); compose. */
       double R2[9], t2[3], Da[3];

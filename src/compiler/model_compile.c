@@ -1,6 +1,7 @@
 /* Model compiler: fmb_model_spec -> immutable fmb_model, in the stages of compile_internal.h:
  * validate the description, merge welded bodies into composite rigid bodies (conventions §3:
- * B'10 joins B10 as B^10), order the tree parents-first, compute the body terms and the modal
+ * B'10 joins B10 as B^10; bodies welded to B0 join the inertial frame), order the tree
+ * parents-first, compute the body terms and the modal
  * inertia invariants of every flexible body, and lay out the generalized coordinates (eq. 23)
  * and the workspace, so that the per-step cost does not grow with the FE node count. */
 #include <math.h>
@@ -19,6 +20,36 @@ fmb_status fmb_compile_fail(fmb_compile *c, int line, const char *where, const c
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
   return fmb_errorf(c->err, FMB_ERR_INPUT, c->spec->file, line, where, "%s", msg);
+}
+
+const char *fmb_compile_src_file(const fmb_compile *c, int src) {
+  const fmb_model_spec *s = c->spec;
+  return src >= 1 && src <= s->n_sources && s->sources ? s->sources[src - 1] : s->file;
+}
+
+fmb_status fmb_compile_fail_src(fmb_compile *c, int src, int line, const char *where,
+                                const char *fmt, ...) {
+  char msg[sizeof c->err->msg];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return fmb_errorf(c->err, FMB_ERR_INPUT, fmb_compile_src_file(c, src), line, where, "%s", msg);
+}
+
+fmb_status fmb_compile_check_bound(fmb_compile *c, int src, int line, const char *where,
+                                   const char *field, const double *v, int n, double bound,
+                                   const char *unit) {
+  for (int k = 0; k < n; k++)
+    if (!(fabs(v[k]) <= bound)) {
+      char f[32];
+      snprintf(f, sizeof f, n > 1 ? "%s[%d]" : "%s", field, k);
+      return fmb_compile_fail_src(c, src, line, where,
+                                  "%s = %.6g is beyond its bound: |%s| <= %g %s (larger values "
+                                  "overflow in the products they enter)",
+                                  f, v[k], f, bound, unit);
+    }
+  return FMB_OK;
 }
 
 fmb_status fmb_compile_nomem(fmb_compile *c) {
@@ -91,6 +122,8 @@ void fmb_model_free(fmb_model *m) {
   free(m->anc_off);
   free(m->anc);
   free(m->is_anc);
+  free(m->geom);
+  free(m->geom_body);
   free(m);
 }
 
@@ -143,6 +176,10 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
   if (!st)
     st = fmb_compile_welds(&c);
   if (!st)
+    st = fmb_compile_check_composites(&c);
+  if (!st)
+    st = fmb_compile_validate_welded(&c);
+  if (!st)
     st = fmb_compile_order(&c);
   if (!st) {
     c.m->n = c.n;
@@ -151,6 +188,8 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
   }
   if (!st)
     st = fmb_compile_layout(&c);
+  if (!st)
+    st = fmb_compile_geoms(&c);
   fmb_model *m = NULL;
   if (!st) {
     m = c.m;

@@ -114,6 +114,9 @@ struct fmb_model {
   double ee_offset[3];
   double total_mass;
   double omega_max; /* highest modal frequency in the model (rad/s) */
+  int ngeom;        /* body geometry, poses in the compiled bodies' frames */
+  fmb_geom *geom;   /* [ngeom] */
+  int *geom_body;   /* [ngeom] compiled body, -1 for B0 */
 };
 
 /* The data object: the scalars below, then every buffer of FMB_DATA_BUFFERS (data_buffers.h)

@@ -142,6 +142,15 @@ int fmb_model_hinge_ny(const fmb_model *m, int j) {
 double fmb_model_total_mass(const fmb_model *m) {
   return m->total_mass;
 }
+int fmb_model_ngeom(const fmb_model *m) {
+  return m->ngeom;
+}
+const fmb_geom *fmb_model_geom(const fmb_model *m, int k) {
+  return k >= 0 && k < m->ngeom ? &m->geom[k] : NULL;
+}
+int fmb_model_geom_body(const fmb_model *m, int k) {
+  return k >= 0 && k < m->ngeom ? m->geom_body[k] : -1;
+}
 double fmb_model_body_mass(const fmb_model *m, int b) {
   return m->body[b].mass;
 }

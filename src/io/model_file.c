@@ -11,12 +11,18 @@
 
 #include "flexmb/files.h"
 #include "io/modal_read.h"
+#include "io/urdf_read.h"
 #include "io/yaml_read.h"
 #include "util/errors.h"
+#include "util/vec3.h"
 
 static const char *const top_keys[] = {"format", "version",      "name", "bodies",
-                                       "hinges", "end_effector", NULL};
-static const char *const body_keys[] = {"name", "mass", "inertia", "com", "flexible", NULL};
+                                       "hinges", "end_effector", "urdf", NULL};
+static const char *const body_keys[] = {"name", "mass",     "inertia", "com",
+                                        "flexible", "geometry", NULL};
+static const char *const geom_keys[] = {"shape", "size", "pos", "rpy", "collision", NULL};
+static const char *const urdf_keys[] = {"file", "parent", "origin", "prefix", NULL};
+static const char *const origin_keys[] = {"xyz", "rpy", NULL};
 static const char *const flex_keys[] = {
     "modal", "mirror", "modes", "frequencies_hz", "damping_ratios", "normalize", "tip_point", NULL};
 static const char *const hinge_keys[] = {"name", "type",   "parent", "child",    "D0", "p",
@@ -31,6 +37,8 @@ void fmb_model_spec_free(fmb_model_spec *spec) {
   free(spec->bodies);
   free(spec->hinges);
   free(spec->geoms);
+  free(spec->sources);
+  free(spec->warnings);
   free(spec);
 }
 
@@ -203,6 +211,13 @@ typedef struct modal_cache {
   } e[MODAL_CACHE_MAX];
 } modal_cache;
 
+/* What a model load keeps while it reads: the modal-file cache and the spec it fills (the
+ * bodies' geometry goes straight into it). */
+typedef struct model_ctx {
+  modal_cache cache;
+  fmb_model_spec *spec;
+} model_ctx;
+
 static void modal_cache_free(modal_cache *c) {
   for (int i = 0; i < c->n; i++)
     fmb_modal_free(c->e[i].m);
@@ -284,7 +299,8 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
   fclose(fp);
   int own_copy =
       fmb_yaml_get(flex, "frequencies_hz", NULL) || fmb_yaml_get(flex, "damping_ratios", NULL);
-  fmb_modal *m = modal_cached(y->user, path, &opt, own_copy, y->err);
+  model_ctx *ctx = y->user;
+  fmb_modal *m = modal_cached(ctx ? &ctx->cache : NULL, path, &opt, own_copy, y->err);
   if (!m) {
     /* The error is located in the modal file; say which body asked for it. */
     fmb_error *e = y->err;
@@ -297,6 +313,71 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
   if ((st = read_override(y, flex, where, "frequencies_hz", m->n_modes, m->freq_hz, &b->freq_line)))
     return st;
   return read_override(y, flex, where, "damping_ratios", m->n_modes, m->zeta, &b->zeta_line);
+}
+
+
+/* One shape of a body's geometry: list: {shape: box | cylinder | sphere, size, pos, rpy,
+ * collision}, appended to the spec (size: box the 3 edge lengths, cylinder radius and
+ * length along its z, sphere the radius; pos, rpy (URDF's roll-pitch-yaw) in the body frame). */
+static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, const char *where,
+                            const fmb_body_spec *b, fmb_model_spec *spec) {
+  static const char *const shapes[] = {"box", "cylinder", "sphere", NULL};
+  static const int sizes[] = {3, 2, 1};
+  fmb_status st;
+  struct fy_node *n;
+  int vline, k = 0;
+  char shape[16];
+  if ((st = fmb_yaml_map(y, item, line, where, "a geometry entry")))
+    return st;
+  line = fmb_yaml_line(item, line);
+  if ((st = fmb_yaml_check_keys(y, item, line, where, geom_keys)) ||
+      (st = fmb_yaml_require(y, item, line, where, "shape", &n, &vline)) ||
+      (st = fmb_yaml_string(y, n, vline, where, "shape", shape, sizeof shape)))
+    return st;
+  while (shapes[k] && strcmp(shapes[k], shape))
+    k++;
+  if (!shapes[k])
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                         "shape must be box, cylinder or sphere, got '%s'", shape);
+  fmb_geom g = {.kind = k == 0 ? FMB_GEOM_BOX : k == 1 ? FMB_GEOM_CYLINDER : FMB_GEOM_SPHERE,
+                .line = line};
+  snprintf(g.body, sizeof g.body, "%s", b->name);
+  snprintf(g.file, sizeof g.file, "%s", y->file);
+  double rpy[3];
+  if ((st = fmb_yaml_require(y, item, line, where, "size", &n, &vline)) ||
+      (st = fmb_yaml_vec(y, n, vline, where, "size", sizes[k], g.size)))
+    return st;
+  for (int i = 0; i < sizes[k]; i++)
+    if (!(g.size[i] > 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "size[%d] must be > 0, got %g", i,
+                           g.size[i]);
+  if ((st = opt_vec(y, item, where, "pos", g.pos, NULL)) ||
+      (st = opt_vec(y, item, where, "rpy", rpy, NULL)))
+    return st;
+  fmb_urdf_rpy(rpy, g.R);
+  if ((n = fmb_yaml_get(item, "collision", &vline)) &&
+      (st = fmb_yaml_bool(y, n, vline, where, "collision", &g.collision)))
+    return st;
+  fmb_geom *l = realloc(spec->geoms, sizeof *l * (size_t)(spec->n_geoms + 1));
+  if (!l)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  spec->geoms = l;
+  l[spec->n_geoms++] = g;
+  return FMB_OK;
+}
+
+static fmb_status read_geometry(const fmb_yaml *y, struct fy_node *item, const char *where,
+                                const fmb_body_spec *b) {
+  int line, count;
+  struct fy_node *seq = fmb_yaml_get(item, "geometry", &line), *g;
+  model_ctx *ctx = y->user;
+  if (!seq || !ctx)
+    return FMB_OK;
+  fmb_status st = fmb_yaml_seq(y, seq, line, where, "geometry", &count);
+  void *it = NULL;
+  while (!st && (g = fy_node_sequence_iterate(seq, &it)))
+    st = read_geom(y, g, line, where, b, ctx->spec);
+  return st;
 }
 
 static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, int line,
@@ -312,7 +393,8 @@ static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, 
   if ((st = read_name(y, item, line, where, "name", b->name)))
     return st;
   snprintf(where, sizeof where, "bodies[%d] (%s)", index, b->name);
-  if ((st = fmb_yaml_check_keys(y, item, line, where, body_keys)))
+  if ((st = fmb_yaml_check_keys(y, item, line, where, body_keys)) ||
+      (st = read_geometry(y, item, where, b)))
     return st;
 
   if ((flex = fmb_yaml_get(item, "flexible", &vline))) {
@@ -445,17 +527,23 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
 
 /* A sequence of mappings read by fn into an array of n items of size sz. */
 static fmb_status
-read_list(const fmb_yaml *y, struct fy_node *root, const char *key, size_t sz, void **arr, int *n,
+read_list(const fmb_yaml *y, struct fy_node *root, const char *key, int optional, size_t sz,
+          void **arr, int *n,
           fmb_status (*fn)(const fmb_yaml *, struct fy_node *, int, int, void *)) {
   struct fy_node *seq, *item;
   int line, count;
+  if (optional && fmb_yaml_is_null(fmb_yaml_get(root, key, &line)))
+    return FMB_OK; /* absent, or "bodies:" with nothing */
   fmb_status st = fmb_yaml_require(y, root, 1, "", key, &seq, &line);
   if (!st)
     st = fmb_yaml_seq(y, seq, line, "", key, &count);
   if (st)
     return st;
+  if (count < 1 && optional)
+    return FMB_OK;
   if (count < 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must list at least one entry", key);
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must list at least one entry%s", key,
+                         strcmp(key, "bodies") ? "" : " (or the model a urdf: list)");
   *arr = calloc((size_t)count, sz);
   if (!*arr)
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
@@ -477,6 +565,68 @@ static fmb_status hinge_fn(const fmb_yaml *y, struct fy_node *item, int i, int l
   return read_hinge(y, item, i, line, h);
 }
 
+
+/* origin: {xyz, rpy} of a urdf entry: the root link's frame in the parent's. */
+static fmb_status read_urdf_origin(const fmb_yaml *y, struct fy_node *item, const char *where,
+                                   fmb_urdf_entry *e) {
+  int line;
+  struct fy_node *o = fmb_yaml_get(item, "origin", &line);
+  double rpy[3] = {0, 0, 0};
+  v3_set(e->p, 0, 0, 0);
+  fmb_status st = FMB_OK;
+  if (o && !(st = fmb_yaml_map(y, o, line, where, "origin")) &&
+      !(st = fmb_yaml_check_keys(y, o, line, where, origin_keys)) &&
+      !(st = opt_vec(y, o, where, "xyz", e->p, NULL)))
+    st = opt_vec(y, o, where, "rpy", rpy, NULL);
+  fmb_urdf_rpy(rpy, e->R);
+  return st;
+}
+
+/* One entry of urdf: {file, parent, origin, prefix}, read into the spec (urdf_read.c). */
+static fmb_status read_urdf(const fmb_yaml *y, struct fy_node *item, int index, int line,
+                            fmb_model_spec *spec) {
+  char where[48], rel[FMB_PATH_MAX];
+  fmb_urdf_entry e = {.line = 0};
+  fmb_status st;
+  struct fy_node *n;
+  int vline;
+  snprintf(where, sizeof where, "urdf[%d]", index);
+  if ((st = fmb_yaml_map(y, item, line, where, "a urdf entry")))
+    return st;
+  e.line = line = fmb_yaml_line(item, line);
+  if ((st = fmb_yaml_check_keys(y, item, line, where, urdf_keys)) ||
+      (st = fmb_yaml_require(y, item, line, where, "file", &n, &vline)) ||
+      (st = fmb_yaml_string(y, n, vline, where, "file", rel, sizeof rel)) ||
+      (st = read_name(y, item, line, where, "parent", e.parent)))
+    return st;
+  if (fmb_path_join_dir(y->file, rel, e.path, sizeof e.path))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "URDF file path is too long");
+  if ((n = fmb_yaml_get(item, "prefix", &vline))) {
+    if ((st = fmb_yaml_string(y, n, vline, where, "prefix", e.prefix, sizeof e.prefix)))
+      return st;
+    if (e.prefix[0] && !valid_name(e.prefix))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                           "prefix '%s' is not a valid name start (letters, digits, '_', '-', "
+                           "'.')",
+                           e.prefix);
+  }
+  if ((st = read_urdf_origin(y, item, where, &e)))
+    return st;
+  return fmb_urdf_append(spec, &e, y->err);
+}
+
+static fmb_status read_urdf_list(const fmb_yaml *y, struct fy_node *root, fmb_model_spec *spec) {
+  int line, count;
+  struct fy_node *seq = fmb_yaml_get(root, "urdf", &line), *item;
+  if (!seq)
+    return FMB_OK;
+  fmb_status st = fmb_yaml_seq(y, seq, line, "", "urdf", &count);
+  void *it = NULL;
+  for (int i = 0; !st && (item = fy_node_sequence_iterate(seq, &it)); i++)
+    st = read_urdf(y, item, i, line, spec);
+  return st;
+}
+
 static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj) {
   fmb_model_spec *spec = obj;
   fmb_status st;
@@ -495,16 +645,19 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
     base = base ? base + 1 : y->file;
     snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
   }
-  modal_cache cache = {0};
+  model_ctx ctx = {.cache = {0}, .spec = spec};
   fmb_yaml yc = *y;
-  yc.user = &cache;
-  st = read_list(&yc, root, "bodies", sizeof(fmb_body_spec), (void **)&spec->bodies,
+  yc.user = &ctx;
+  int has_urdf = fmb_yaml_get(root, "urdf", NULL) != NULL; /* then bodies may be left out */
+  st = read_list(&yc, root, "bodies", has_urdf, sizeof(fmb_body_spec), (void **)&spec->bodies,
                  &spec->n_bodies, body_fn);
-  modal_cache_free(&cache);
+  modal_cache_free(&ctx.cache);
   if (st)
     return st;
-  if ((st = read_list(y, root, "hinges", sizeof(fmb_hinge_spec), (void **)&spec->hinges,
-                      &spec->n_hinges, hinge_fn)))
+  if ((st = read_list(y, root, "hinges", has_urdf || spec->n_bodies == 0,
+                      sizeof(fmb_hinge_spec), (void **)&spec->hinges, &spec->n_hinges,
+                      hinge_fn)) ||
+      (st = read_urdf_list(y, root, spec)))
     return st;
   if ((n = fmb_yaml_get(root, "end_effector", &line))) {
     if ((st = fmb_yaml_map(y, n, line, "", "end_effector")))
@@ -545,12 +698,23 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
 }
 
 fmb_model *fmb_model_load(const char *path, fmb_error *err) {
+  return fmb_model_load_warn(path, err, NULL, NULL);
+}
+
+fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
+                               int *n_warnings) {
   fmb_error local;
   if (!err)
     err = &local;
+  if (warnings)
+    *warnings = NULL, *n_warnings = 0;
   fmb_model_spec *spec = fmb_model_spec_load(path, err);
   if (!spec)
     return NULL;
+  if (warnings) {
+    *warnings = spec->warnings, *n_warnings = spec->n_warnings;
+    spec->warnings = NULL, spec->n_warnings = 0;
+  }
   fmb_error_clear(err);
   fmb_model *m = fmb_model_compile(spec, err); /* compile copies what it needs */
   if (!m) {

@@ -801,7 +801,13 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
   fmb_status st = fmb_scenario_model_path(y, root, sc->model_file, sizeof sc->model_file, &line);
   if (st)
     return st;
-  sc->model = fmb_model_load(sc->model_file, y->err);
+  fmb_error *w = NULL;
+  int nw = 0;
+  sc->model = fmb_model_load_warn(sc->model_file, y->err, &w, &nw);
+  for (int i = 0; i < nw; i++) /* the model reader's warnings are the scenario's too */
+    fmb_scenario_warn(&sc->warnings, &sc->n_warnings, w[i].file, w[i].line, w[i].where, "%s",
+                      w[i].msg);
+  free(w);
   if (!sc->model) {
     fmb_error_append(y->err, " (model of scenario %s:%d)", y->file, line);
     return y->err->status;

@@ -1,0 +1,134 @@
+/* The judgement of rigid masses and inertia, in two steps. Each rigid body's own values
+ * (validate): finite, within their bounds, mass >= 0, the inertia symmetric and one that some
+ * mass distribution has (positive definite with mass, semidefinite without: a massless body,
+ * a URDF link without <inertial>, is a frame). After welds: every compiled rigid body, the
+ * composite of a body and those welded to it, has mass (then its inertia is positive definite,
+ * a sum of a definite member and semidefinite ones); a massless body is accepted only welded
+ * into one with mass or to B0. */
+#include <math.h>
+#include <stdio.h>
+
+#include "compiler/compile_internal.h"
+#include "util/bounds.h"
+#include "util/vec3.h"
+
+/* the line of a field, or of its entry when the field has none */
+static int at(int field_line, int line) {
+  return field_line > 0 ? field_line : line;
+}
+
+/* Eigenvalues of a symmetric 3x3 matrix (trigonometric method), ascending. */
+static void sym3_eigenvalues(const double *A, double ev[3]) {
+  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
+  double q = m3_trace(A) / 3.0;
+  if (p1 == 0.0) {
+    ev[0] = A[0], ev[1] = A[4], ev[2] = A[8];
+  } else {
+    double p2 =
+        (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
+    double p = sqrt(p2 / 6.0);
+    double B[9];
+    for (int i = 0; i < 9; i++)
+      B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
+    double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) +
+                  B[2] * (B[3] * B[7] - B[4] * B[6]);
+    double rr = detB / 2.0;
+    double phi = rr <= -1 ? M_PI / 3.0 : (rr >= 1 ? 0.0 : acos(rr) / 3.0);
+    ev[2] = q + 2.0 * p * cos(phi);
+    ev[0] = q + 2.0 * p * cos(phi + 2.0 * M_PI / 3.0);
+    ev[1] = 3.0 * q - ev[0] - ev[2];
+  }
+  for (int i = 0; i < 2; i++)
+    for (int j = i + 1; j < 3; j++)
+      if (ev[j] < ev[i]) {
+        double t = ev[i];
+        ev[i] = ev[j];
+        ev[j] = t;
+      }
+}
+
+/* Finite values within their bounds, mass >= 0. */
+static fmb_status check_values(fmb_compile *c, const fmb_body_spec *b) {
+  int ml = at(b->mass_line, b->line);
+  if (!isfinite(b->mass) || b->mass < 0)
+    return fmb_compile_fail_src(c, b->src, ml, b->name, "mass must be %s, got %.17g",
+                                isfinite(b->mass) ? "> 0" : "finite", b->mass);
+  if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
+    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                "inertia and centroid must be finite");
+  fmb_status st =
+      fmb_compile_check_bound(c, b->src, ml, b->name, "mass", &b->mass, 1, FMB_BOUND_MASS, "kg");
+  if (!st)
+    st = fmb_compile_check_bound(c, b->src, at(b->inertia_line, b->line), b->name, "inertia",
+                                 b->inertia, 9, FMB_BOUND_INERTIA, "kg m^2");
+  if (!st)
+    st = fmb_compile_check_bound(c, b->src, b->line, b->name, "com", b->com, 3,
+                                 FMB_BOUND_LENGTH, "m");
+  return st;
+}
+
+fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
+  const fmb_body_spec *b = &c->spec->bodies[body];
+  fmb_status st = check_values(c, b);
+  if (st)
+    return st;
+  const double *I = b->inertia;
+  double scale = 0.0;
+  for (int i = 0; i < 9; i++)
+    scale = fmax(scale, fabs(I[i]));
+  for (int r = 0; r < 3; r++)
+    for (int k = r + 1; k < 3; k++)
+      if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
+        return fmb_compile_fail_src(c, b->src, at(b->inertia_line, b->line), b->name,
+                                    "inertia must be symmetric: element [%d][%d] = %.17g but "
+                                    "[%d][%d] = %.17g",
+                                    r, k, I[3 * r + k], k, r, I[3 * k + r]);
+  double ev[3];
+  sym3_eigenvalues(I, ev);
+  if (b->mass > 0 ? !(ev[0] > 0) : !(ev[0] >= -1e-12 * scale))
+    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                "inertia tensor is not positive %s (smallest principal moment "
+                                "%g kg m^2)",
+                                b->mass > 0 ? "definite" : "semidefinite", ev[0]);
+  if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
+    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                "inertia tensor violates the triangle inequality (principal "
+                                "moments %g, %g, %g): no mass distribution has it",
+                                ev[0], ev[1], ev[2]);
+  return FMB_OK;
+}
+
+/* The body welded into owner i (or i itself) with the most mass, -1 if none has any. */
+static int heaviest_member(const fmb_compile *c, int i) {
+  int best = -1;
+  for (int k = 0; k < c->nb; k++)
+    if (c->owner[k] == i && c->spec->bodies[k].mass > 0 &&
+        (best < 0 || c->spec->bodies[k].mass > c->spec->bodies[best].mass))
+      best = k;
+  return best;
+}
+
+fmb_status fmb_compile_check_composites(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  for (int i = 0; i < c->nb; i++) {
+    const fmb_body_spec *b = &s->bodies[i];
+    if (c->owner[i] != i || b->modal || heaviest_member(c, i) >= 0)
+      continue;
+    int members = 0;
+    for (int k = 0; k < c->nb; k++)
+      members += c->owner[k] == i;
+    const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
+    if (members == 1)
+      return fmb_compile_fail_src(c, b->src, at(b->mass_line, b->line), b->name,
+                                  "mass must be > 0, got %.17g (body '%s' moves on hinge '%s'; "
+                                  "a massless body must be welded by a fixed hinge to one with "
+                                  "mass or to B0)",
+                                  b->mass, b->name, h->name);
+    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                "body '%s' and the %d bodies welded to it have no mass, and it "
+                                "moves on hinge '%s' (a massless body must be welded by fixed "
+                                "hinges to one with mass or to B0)",
+                                b->name, members - 1, h->name);
+  }
+  return FMB_OK;
+}

@@ -1,0 +1,63 @@
+/* The URDF reader's shared parts (internal to urdf_read.c, urdf_inertial.c and
+ * urdf_geometry.c): the reading context, located failures, numbers in attributes, <origin>,
+ * the check of an element's children against the known and the ignored ones. */
+#ifndef FLEXMB_IO_URDF_INTERNAL_H
+#define FLEXMB_IO_URDF_INTERNAL_H
+
+#include <libxml/tree.h>
+
+#include "io/urdf_read.h"
+
+#define URDF_IGNORED_MAX 16
+
+typedef struct urdf_ctx {
+  const char *file; /* the URDF path, for messages */
+  fmb_error *err;
+  fmb_model_spec *spec;
+  int src;                    /* spec->sources index + 1 of this file */
+  const fmb_urdf_entry *entry; /* prefix, parent, origin */
+  xmlNodePtr robot;
+  /* elements read past (no dynamics), for the one summarizing warning */
+  int n_ignored;
+  struct {
+    const char *name;
+    int count, line;
+  } ignored[URDF_IGNORED_MAX];
+} urdf_ctx;
+
+/* "link 'x'" / "joint 'x'" for messages */
+typedef struct urdf_where {
+  char s[FMB_NAME_MAX * 2];
+} urdf_where;
+
+/* A failure at node's line (FMB_ERR_INPUT); returns FMB_ERR_INPUT. */
+fmb_status urdf_fail(urdf_ctx *c, xmlNodePtr node, const char *where, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+int urdf_line(xmlNodePtr node);
+/* Is node the element `name` (no namespace)? */
+int urdf_is(xmlNodePtr node, const char *name);
+/* Attribute attr of node as exactly n finite numbers; absent: *present = 0 (NULL present:
+ * a missing attribute is an error) and out untouched. */
+fmb_status urdf_numbers(urdf_ctx *c, xmlNodePtr node, const char *attr, int n, double *out,
+                        int *present, const char *where);
+/* The single child element `name` of node (NULL if none; two are an error). */
+fmb_status urdf_child(urdf_ctx *c, xmlNodePtr node, const char *name, const char *where,
+                      xmlNodePtr *out);
+/* <origin xyz rpy> under node (identity when absent): x_parent = R x + xyz. */
+fmb_status urdf_origin(urdf_ctx *c, xmlNodePtr node, const char *where, double xyz[3],
+                       double R[9]);
+/* Every child element of node is in known or in ignored (NULL-terminated lists; ignored ones
+ * are counted for the summary); any other is an error naming the known ones. */
+fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
+                               const char *const *known, const char *const *ignored);
+
+/* urdf_inertial.c: a link's <inertial> into mass, centroid and centroidal inertia in the link
+ * frame (all zero without one: a massless link), with the lines of mass and inertia. */
+fmb_status urdf_inertial(urdf_ctx *c, xmlNodePtr link, const char *where, fmb_body_spec *b);
+/* urdf_geometry.c: a link's <visual> and <collision> shapes appended to the spec. */
+fmb_status urdf_link_geoms(urdf_ctx *c, xmlNodePtr link, const char *where, const char *body);
+
+#endif
