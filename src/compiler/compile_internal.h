@@ -7,8 +7,8 @@
  *   welds     compile_welds.c     the owner of each body and its frame in the owner's
  *                                 (conventions §3: B'10 joins B10 as B^10; owner -1: welded
  *                                 to B0), then the judgement of what welding made: each
- *                                 composite has mass (compile_mass.c), free hinges and the
- *                                 end effector sit where they may (compile_validate.c);
+ *                                 composite has mass (compile_mass.c), the end effector
+ *                                 is on a moving body (compile_validate.c);
  *   order     compile_order.c     compiled bodies parents-first, file order otherwise;
  *   bodies    compile_bodies.c    body terms m, S0, D0, J0 (composites for welds), and the
  *                                 flexible bodies' modal invariants (compile_modal.c);
@@ -63,8 +63,7 @@ fmb_status fmb_compile_bodies(fmb_compile *c);
 fmb_status fmb_compile_layout(fmb_compile *c);
 fmb_status fmb_compile_geoms(fmb_compile *c);
 
-/* compile_validate.c, after welds: a free hinge's parent is B0 or welded to it with the
- * identity frame; the end effector is on a moving body; some body moves. */
+/* compile_validate.c, after welds: the end effector is on a moving body; some body moves. */
 fmb_status fmb_compile_validate_welded(fmb_compile *c);
 /* compile_mass.c: a rigid body's own mass and inertia (finite, within bounds, mass >= 0, the
  * inertia symmetric, positive definite with mass, semidefinite without, a mass

@@ -28,6 +28,11 @@ static const char *body_hint(const fmb_model_spec *s, const char *name, char *bu
   return buf;
 }
 
+/* where the first of two alike names is: "" in the same file (then "line N"), else its file */
+static const char *first_file(const fmb_compile *c, int src, int first_src) {
+  return src == first_src ? "" : fmb_compile_src_file(c, first_src);
+}
+
 static fmb_status check_names(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   for (int i = 0; i < c->nb; i++) {
@@ -41,16 +46,20 @@ static fmb_status check_names(fmb_compile *c) {
     for (int k = 0; k < i; k++)
       if (strcmp(s->bodies[k].name, b->name) == 0)
         return fmb_compile_fail_src(c, b->src, b->line, b->name,
-                                    "body name %s is used twice (first at %s:%d)", b->name,
-                                    fmb_compile_src_file(c, s->bodies[k].src), s->bodies[k].line);
+                                    "body name %s is used twice (first at %s%s%d)", b->name,
+                                    first_file(c, b->src, s->bodies[k].src),
+                                    b->src == s->bodies[k].src ? "line " : ":",
+                                    s->bodies[k].line);
   }
   for (int j = 0; j < c->nh; j++) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < j; k++)
       if (strcmp(s->hinges[k].name, h->name) == 0)
         return fmb_compile_fail_src(c, h->src, h->line, h->name,
-                                    "hinge name %s is used twice (first at %s:%d)", h->name,
-                                    fmb_compile_src_file(c, s->hinges[k].src), s->hinges[k].line);
+                                    "hinge name %s is used twice (first at %s%s%d)", h->name,
+                                    first_file(c, h->src, s->hinges[k].src),
+                                    h->src == s->hinges[k].src ? "line " : ":",
+                                    s->hinges[k].line);
   }
   return FMB_OK;
 }
@@ -121,7 +130,7 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   if (st)
     return st;
   if (h->type == FMB_HINGE_FREE)
-    return FMB_OK; /* its parent after welds: fmb_compile_validate_welded */
+    return FMB_OK; /* its parent, once the tree is known: check_free */
   if (h->type == FMB_HINGE_FIXED)
     return check_fixed(c, j);
   if (h->type != FMB_HINGE_REVOLUTE)
@@ -149,6 +158,40 @@ static fmb_status check_tree(fmb_compile *c) {
                               h->child);
     }
   }
+  return FMB_OK;
+}
+
+/* A free hinge has q = [r; Psi] of the child frame itself (eq. 15-18): its parent is B0, or a
+ * body welded by fixed hinges to B0 at the identity (a URDF root link welded in place), and
+ * its own D0, p and a are trivial. Walks the parent's fixed hinges as the welds stage will. */
+static fmb_status check_free(fmb_compile *c, int j) {
+  const fmb_model_spec *s = c->spec;
+  const fmb_hinge_spec *h = &s->hinges[j];
+  int b = c->hpar[j], trivial = 1;
+  while (b >= 0 && s->hinges[c->parent_h[b]].type == FMB_HINGE_FIXED) {
+    const fmb_hinge_spec *w = &s->hinges[c->parent_h[b]];
+    for (int k = 0; k < 9; k++)
+      trivial &= w->D0[k] == (k % 4 == 0 ? 1.0 : 0.0);
+    for (int k = 0; k < 3; k++)
+      trivial &= w->p[k] == 0.0 && w->a[k] == 0.0;
+    b = c->hpar[c->parent_h[b]];
+  }
+  if (b >= 0)
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "a free hinge must have parent B0 or a body welded to B0 (got "
+                                "'%s')",
+                                h->parent);
+  for (int k = 0; k < 9; k++)
+    trivial &= h->D0[k] == (k % 4 == 0 ? 1.0 : 0.0);
+  for (int k = 0; k < 3; k++)
+    trivial &= h->p[k] == 0.0 && h->a[k] == 0.0;
+  if (!trivial)
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "a free hinge has q = [r; Psi] of the child frame itself: D0 must "
+                                "be E and p, a zero%s",
+                                c->hpar[j] >= 0 ? ", and its parent welded to B0 at the origin "
+                                                  "with no rotation"
+                                                : "");
   return FMB_OK;
 }
 
@@ -222,6 +265,9 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
       return st;
   if ((st = check_tree(c)))
     return st;
+  for (int j = 0; j < c->nh; j++)
+    if (s->hinges[j].type == FMB_HINGE_FREE && (st = check_free(c, j)))
+      return st;
   for (int i = 0; i < c->nb; i++) {
     const fmb_body_spec *b = &s->bodies[i];
     if ((st = b->modal ? fmb_compile_check_flexible(c, i) : fmb_compile_check_rigid(c, i)))
@@ -241,39 +287,8 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
   return FMB_OK;
 }
 
-/* A free hinge has q = [r; Psi] of the child frame itself (eq. 15-18): its parent is B0, or a
- * body welded to B0 at the identity, and its own D0, p and a are trivial. */
-static fmb_status check_free(fmb_compile *c, int j) {
-  const fmb_hinge_spec *h = &c->spec->hinges[j];
-  int ps = c->hpar[j];
-  if (ps >= 0 && c->owner[ps] >= 0)
-    return fmb_compile_fail_src(c, h->src, h->line, h->name,
-                                "a free hinge must have parent B0 or a body welded to B0 (got "
-                                "'%s')",
-                                h->parent);
-  double E[9];
-  m3_identity(E);
-  int nontrivial = 0;
-  for (int k = 0; k < 9; k++)
-    nontrivial |= h->D0[k] != E[k] || (ps >= 0 && c->oR[9 * ps + k] != E[k]);
-  for (int k = 0; k < 3; k++)
-    nontrivial |= h->p[k] != 0.0 || h->a[k] != 0.0 || (ps >= 0 && c->ot[3 * ps + k] != 0.0);
-  if (nontrivial)
-    return fmb_compile_fail_src(c, h->src, h->line, h->name,
-                                "a free hinge has q = [r; Psi] of the child frame itself: D0 must "
-                                "be E and p, a zero%s",
-                                ps >= 0 ? ", and its parent welded to B0 at the origin with no "
-                                          "rotation"
-                                        : "");
-  return FMB_OK;
-}
-
 fmb_status fmb_compile_validate_welded(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
-  fmb_status st;
-  for (int j = 0; j < c->nh; j++)
-    if (s->hinges[j].type == FMB_HINGE_FREE && (st = check_free(c, j)))
-      return st;
   int moving = 0;
   for (int i = 0; i < c->nb; i++)
     moving += c->owner[i] == i;
