@@ -25,6 +25,7 @@ set(FLEXMB_TESTS
   io/test_signal
   io/test_modal_file
   io/test_model_file
+  io/test_urdf
   io/test_scenario_file
   io/test_yaml_read
   io/test_csv

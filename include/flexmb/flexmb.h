@@ -133,7 +133,7 @@ typedef struct fmb_hinge_spec {
   int line;      /* line of the hinge's entry in the model file (0 if none) */
   int D0_line;   /* field line of D0 */
   int axis_line, damping_line, limits_line; /* field lines of axis, damping, limits */
-  int src; /* the file it was read from, as fmb_body_spec.src */
+  int src;                                  /* the file it was read from, as fmb_body_spec.src */
 } fmb_hinge_spec;
 
 /* Geometry of a body, for display and contact (a URDF link's <visual> and <collision>, or a

@@ -26,8 +26,8 @@ static fmb_status place_geom(fmb_compile *c, const fmb_geom *g, fmb_geom *out, i
   int i = fmb_compile_find_body(c->spec, g->body);
   if (i < 0) {
     const char *hint = fmb_suggest(g->body, body_next, (void *)c->spec);
-    return fmb_errorf(c->err, FMB_ERR_INPUT, g->file[0] ? g->file : c->spec->file, g->line,
-                      g->name, "geometry on body '%s', which does not exist%s%s%s", g->body,
+    return fmb_errorf(c->err, FMB_ERR_INPUT, g->file[0] ? g->file : c->spec->file, g->line, g->name,
+                      "geometry on body '%s', which does not exist%s%s%s", g->body,
                       hint ? " (did you mean '" : "", hint ? hint : "", hint ? "'?)" : "");
   }
   const double *R = c->oR + 9 * i;

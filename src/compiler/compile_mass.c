@@ -54,16 +54,15 @@ static fmb_status check_values(fmb_compile *c, const fmb_body_spec *b) {
     return fmb_compile_fail_src(c, b->src, ml, b->name, "mass must be %s, got %.17g",
                                 isfinite(b->mass) ? "> 0" : "finite", b->mass);
   if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
-    return fmb_compile_fail_src(c, b->src, b->line, b->name,
-                                "inertia and centroid must be finite");
+    return fmb_compile_fail_src(c, b->src, b->line, b->name, "inertia and centroid must be finite");
   fmb_status st =
       fmb_compile_check_bound(c, b->src, ml, b->name, "mass", &b->mass, 1, FMB_BOUND_MASS, "kg");
   if (!st)
     st = fmb_compile_check_bound(c, b->src, at(b->inertia_line, b->line), b->name, "inertia",
                                  b->inertia, 9, FMB_BOUND_INERTIA, "kg m^2");
   if (!st)
-    st = fmb_compile_check_bound(c, b->src, b->line, b->name, "com", b->com, 3,
-                                 FMB_BOUND_LENGTH, "m");
+    st = fmb_compile_check_bound(c, b->src, b->line, b->name, "com", b->com, 3, FMB_BOUND_LENGTH,
+                                 "m");
   return st;
 }
 

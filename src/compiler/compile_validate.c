@@ -48,8 +48,7 @@ static fmb_status check_names(fmb_compile *c) {
         return fmb_compile_fail_src(c, b->src, b->line, b->name,
                                     "body name %s is used twice (first at %s%s%d)", b->name,
                                     first_file(c, b->src, s->bodies[k].src),
-                                    b->src == s->bodies[k].src ? "line " : ":",
-                                    s->bodies[k].line);
+                                    b->src == s->bodies[k].src ? "line " : ":", s->bodies[k].line);
   }
   for (int j = 0; j < c->nh; j++) {
     const fmb_hinge_spec *h = &s->hinges[j];
@@ -58,8 +57,7 @@ static fmb_status check_names(fmb_compile *c) {
         return fmb_compile_fail_src(c, h->src, h->line, h->name,
                                     "hinge name %s is used twice (first at %s%s%d)", h->name,
                                     first_file(c, h->src, s->hinges[k].src),
-                                    h->src == s->hinges[k].src ? "line " : ":",
-                                    s->hinges[k].line);
+                                    h->src == s->hinges[k].src ? "line " : ":", s->hinges[k].line);
   }
   return FMB_OK;
 }
@@ -122,7 +120,8 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   c->parent_h[c->hchi[j]] = j;
   if (!fmb_compile_finite(h->D0, 9) || !fmb_compile_finite(h->p, 3) || !fmb_compile_finite(h->a, 3))
     return fmb_compile_fail(c, h->line, h->name, "D0, p and a must be finite");
-  fmb_status st = fmb_compile_check_bound(c, h->src, h->line, h->name, "p", h->p, 3, FMB_BOUND_LENGTH, "m");
+  fmb_status st =
+      fmb_compile_check_bound(c, h->src, h->line, h->name, "p", h->p, 3, FMB_BOUND_LENGTH, "m");
   if (!st)
     st = fmb_compile_check_bound(c, h->src, h->line, h->name, "a", h->a, 3, FMB_BOUND_LENGTH, "m");
   if (!st)
@@ -225,11 +224,11 @@ static fmb_status check_coords(fmb_compile *c) {
       size_t max = h->type == FMB_HINGE_REVOLUTE ? FMB_NAME_MAX - 6 : FMB_NAME_MAX - 3;
       if (strlen(h->coord[k]) > max)
         return fmb_compile_fail_src(c, h->src, h->line, h->name,
-                                "coordinate name '%s' has %zu characters: at most %zu, so that "
-                                "its output columns (%s) keep the whole name",
-                                h->coord[k], strlen(h->coord[k]), max,
-                                h->type == FMB_HINGE_REVOLUTE ? "d<name>, tau_<name>"
-                                                              : "d<name>, dd<name>");
+                                    "coordinate name '%s' has %zu characters: at most %zu, so that "
+                                    "its output columns (%s) keep the whole name",
+                                    h->coord[k], strlen(h->coord[k]), max,
+                                    h->type == FMB_HINGE_REVOLUTE ? "d<name>, tau_<name>"
+                                                                  : "d<name>, dd<name>");
     }
   }
   for (int j = 0; j < c->nh; j++)
@@ -247,8 +246,8 @@ static fmb_status check_coords(fmb_compile *c) {
         for (int l = 0; l < (i < j ? hinge_ny(c, i) : k); l++)
           if (strcmp(name, coord_name(c, i, l, b)) == 0)
             return fmb_compile_fail_src(c, s->hinges[j].src, s->hinges[j].line, s->hinges[j].name,
-                                    "coordinate name %s is used twice (also by hinge %s)", name,
-                                    s->hinges[i].name);
+                                        "coordinate name %s is used twice (also by hinge %s)", name,
+                                        s->hinges[i].name);
     }
   return FMB_OK;
 }
@@ -280,8 +279,8 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
     if (fmb_compile_find_body(s, s->ee_body) < 0)
       return fmb_compile_fail(c, s->ee_line, "end_effector", "body '%s' does not exist%s",
                               s->ee_body, body_hint(s, s->ee_body, hint, sizeof hint));
-    if ((st = fmb_compile_check_bound(c, 0, s->ee_line, "end_effector", "offset", s->ee_offset,
-                                      3, FMB_BOUND_LENGTH, "m")))
+    if ((st = fmb_compile_check_bound(c, 0, s->ee_line, "end_effector", "offset", s->ee_offset, 3,
+                                      FMB_BOUND_LENGTH, "m")))
       return st;
   }
   return FMB_OK;

@@ -18,7 +18,7 @@
 
 static const char *const top_keys[] = {"format", "version",      "name", "bodies",
                                        "hinges", "end_effector", "urdf", NULL};
-static const char *const body_keys[] = {"name", "mass",     "inertia", "com",
+static const char *const body_keys[] = {"name",     "mass",     "inertia", "com",
                                         "flexible", "geometry", NULL};
 static const char *const geom_keys[] = {"shape", "size", "pos", "rpy", "collision", NULL};
 static const char *const urdf_keys[] = {"file", "parent", "origin", "prefix", NULL};
@@ -315,7 +315,6 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
   return read_override(y, flex, where, "damping_ratios", m->n_modes, m->zeta, &b->zeta_line);
 }
 
-
 /* One shape of a body's geometry: list: {shape: box | cylinder | sphere, size, pos, rpy,
  * collision}, appended to the spec (size: box the 3 edge lengths, cylinder radius and
  * length along its z, sphere the radius; pos, rpy (URDF's roll-pitch-yaw) in the body frame). */
@@ -339,7 +338,9 @@ static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, c
   if (!shapes[k])
     return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
                          "shape must be box, cylinder or sphere, got '%s'", shape);
-  fmb_geom g = {.kind = k == 0 ? FMB_GEOM_BOX : k == 1 ? FMB_GEOM_CYLINDER : FMB_GEOM_SPHERE,
+  fmb_geom g = {.kind = k == 0   ? FMB_GEOM_BOX
+                        : k == 1 ? FMB_GEOM_CYLINDER
+                                 : FMB_GEOM_SPHERE,
                 .line = line};
   snprintf(g.body, sizeof g.body, "%s", b->name);
   snprintf(g.file, sizeof g.file, "%s", y->file);
@@ -526,10 +527,10 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
 }
 
 /* A sequence of mappings read by fn into an array of n items of size sz. */
-static fmb_status
-read_list(const fmb_yaml *y, struct fy_node *root, const char *key, int optional, size_t sz,
-          void **arr, int *n,
-          fmb_status (*fn)(const fmb_yaml *, struct fy_node *, int, int, void *)) {
+static fmb_status read_list(const fmb_yaml *y, struct fy_node *root, const char *key, int optional,
+                            size_t sz, void **arr, int *n,
+                            fmb_status (*fn)(const fmb_yaml *, struct fy_node *, int, int,
+                                             void *)) {
   struct fy_node *seq, *item;
   int line, count;
   if (optional && fmb_yaml_is_null(fmb_yaml_get(root, key, &line)))
@@ -564,7 +565,6 @@ static fmb_status body_fn(const fmb_yaml *y, struct fy_node *item, int i, int li
 static fmb_status hinge_fn(const fmb_yaml *y, struct fy_node *item, int i, int line, void *h) {
   return read_hinge(y, item, i, line, h);
 }
-
 
 /* origin: {xyz, rpy} of a urdf entry: the root link's frame in the parent's. */
 static fmb_status read_urdf_origin(const fmb_yaml *y, struct fy_node *item, const char *where,
@@ -654,9 +654,8 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
   modal_cache_free(&ctx.cache);
   if (st)
     return st;
-  if ((st = read_list(y, root, "hinges", has_urdf || spec->n_bodies == 0,
-                      sizeof(fmb_hinge_spec), (void **)&spec->hinges, &spec->n_hinges,
-                      hinge_fn)) ||
+  if ((st = read_list(y, root, "hinges", has_urdf || spec->n_bodies == 0, sizeof(fmb_hinge_spec),
+                      (void **)&spec->hinges, &spec->n_hinges, hinge_fn)) ||
       (st = read_urdf_list(y, root, spec)))
     return st;
   if ((n = fmb_yaml_get(root, "end_effector", &line))) {

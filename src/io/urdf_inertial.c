@@ -50,8 +50,7 @@ fmb_status urdf_inertial(urdf_ctx *c, xmlNodePtr link, const char *where, fmb_bo
   if (!mass)
     return urdf_fail(c, in, where, "<inertial> needs <mass value=\"...\">");
   if (!inertia)
-    return urdf_fail(c, in, where,
-                     "<inertial> needs <inertia ixx ixy ixz iyy iyz izz> (all six)");
+    return urdf_fail(c, in, where, "<inertial> needs <inertia ixx ixy ixz iyy iyz izz> (all six)");
   if ((st = urdf_check_children(c, mass, where, none, none)) ||
       (st = urdf_check_children(c, inertia, where, none, none)) ||
       (st = urdf_numbers(c, mass, "value", 1, &b->mass, NULL, where)))

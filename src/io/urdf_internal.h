@@ -14,7 +14,7 @@ typedef struct urdf_ctx {
   const char *file; /* the URDF path, for messages */
   fmb_error *err;
   fmb_model_spec *spec;
-  int src;                    /* spec->sources index + 1 of this file */
+  int src;                     /* spec->sources index + 1 of this file */
   const fmb_urdf_entry *entry; /* prefix, parent, origin */
   xmlNodePtr robot;
   /* elements read past (no dynamics), for the one summarizing warning */
@@ -47,8 +47,7 @@ fmb_status urdf_numbers(urdf_ctx *c, xmlNodePtr node, const char *attr, int n, d
 fmb_status urdf_child(urdf_ctx *c, xmlNodePtr node, const char *name, const char *where,
                       xmlNodePtr *out);
 /* <origin xyz rpy> under node (identity when absent): x_parent = R x + xyz. */
-fmb_status urdf_origin(urdf_ctx *c, xmlNodePtr node, const char *where, double xyz[3],
-                       double R[9]);
+fmb_status urdf_origin(urdf_ctx *c, xmlNodePtr node, const char *where, double xyz[3], double R[9]);
 /* Every child element of node is in known or in ignored (NULL-terminated lists; ignored ones
  * are counted for the summary); any other is an error naming the known ones. */
 fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,

@@ -55,8 +55,9 @@ static fmb_status check_xacro(urdf_ctx *c, xmlNodePtr n) {
     if (n->type != XML_ELEMENT_NODE)
       continue;
     if (is_xacro_ns(n->ns))
-      return urdf_fail(c, n, "", "element <%s:%s>: %s", n->ns->prefix ? (const char *)n->ns->prefix : "xacro",
-                       (const char *)n->name, hint);
+      return urdf_fail(c, n, "", "element <%s:%s>: %s",
+                       n->ns->prefix ? (const char *)n->ns->prefix : "xacro", (const char *)n->name,
+                       hint);
     for (xmlNsPtr d = n->nsDef; d; d = d->next)
       if (is_xacro_ns(d))
         return urdf_fail(c, n, "", "the xacro namespace is declared on <%s>: %s",
@@ -66,11 +67,10 @@ static fmb_status check_xacro(urdf_ctx *c, xmlNodePtr n) {
       int expr = v && (strstr((const char *)v, "${") || strstr((const char *)v, "$("));
       xmlFree(v);
       if (is_xacro_ns(a->ns) || expr)
-        return urdf_fail(c, n, "", "attribute %s of <%s> %s: %s", (const char *)a->name,
-                         (const char *)n->name,
-                         expr ? "holds a xacro expression (${...} or $(...))"
-                              : "is in the xacro namespace",
-                         hint);
+        return urdf_fail(
+            c, n, "", "attribute %s of <%s> %s: %s", (const char *)a->name, (const char *)n->name,
+            expr ? "holds a xacro expression (${...} or $(...))" : "is in the xacro namespace",
+            hint);
     }
     fmb_status st = check_xacro(c, n->children);
     if (st)
@@ -84,8 +84,8 @@ static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
   FILE *fp = fopen(c->file, "rb");
   if (!fp)
     return fmb_errorf(c->err, FMB_ERR_IO, c->entry ? c->spec->file : c->file,
-                      c->entry ? c->entry->line : 0, "urdf",
-                      "cannot open URDF file '%s': %s", c->file, strerror(errno));
+                      c->entry ? c->entry->line : 0, "urdf", "cannot open URDF file '%s': %s",
+                      c->file, strerror(errno));
   fclose(fp);
   xmlInitParser();
   xmlParserCtxtPtr px = xmlNewParserCtxt();
@@ -102,8 +102,7 @@ static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
       snprintf(msg, sizeof msg, "%s", e->message);
       msg[strcspn(msg, "\n")] = '\0';
     }
-    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->file, e ? e->line : 0, "",
-                    "malformed XML: %s", msg);
+    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->file, e ? e->line : 0, "", "malformed XML: %s", msg);
   }
   xmlFreeParserCtxt(px);
   return st;
@@ -123,11 +122,15 @@ static fmb_status read_name(urdf_ctx *c, xmlNodePtr n, const char *kind, char *o
     snprintf(out, FMB_NAME_MAX, "%s%s", c->entry->prefix, (const char *)v);
   fmb_status st = FMB_OK;
   if (!ok)
-    st = urdf_fail(c, n, "", "%s name '%.60s' is not a valid name (letters, digits, '_', '-', "
-                   "'.')", kind, (const char *)v);
+    st = urdf_fail(c, n, "",
+                   "%s name '%.60s' is not a valid name (letters, digits, '_', '-', "
+                   "'.')",
+                   kind, (const char *)v);
   else if (len >= FMB_NAME_MAX)
-    st = urdf_fail(c, n, "", "%s name '%s%.60s' is too long (at most %d characters with the "
-                   "prefix)", kind, c->entry->prefix, (const char *)v, FMB_NAME_MAX - 1);
+    st = urdf_fail(c, n, "",
+                   "%s name '%s%.60s' is too long (at most %d characters with the "
+                   "prefix)",
+                   kind, c->entry->prefix, (const char *)v, FMB_NAME_MAX - 1);
   xmlFree(v);
   return st;
 }
@@ -312,8 +315,7 @@ static fmb_status read_axis(urdf_ctx *c, xmlNodePtr jn, const char *where, fmb_h
 }
 
 /* <dynamics damping friction>: damping >= 0 kept, friction reported as ignored. */
-static fmb_status read_dynamics(urdf_ctx *c, xmlNodePtr jn, const char *where,
-                                fmb_hinge_spec *h) {
+static fmb_status read_dynamics(urdf_ctx *c, xmlNodePtr jn, const char *where, fmb_hinge_spec *h) {
   static const char *const none[] = {NULL};
   xmlNodePtr d;
   double friction = 0;
@@ -366,26 +368,30 @@ static fmb_status read_limit(urdf_ctx *c, xmlNodePtr jn, const char *where, int 
 /* type: revolute | continuous | prismatic | fixed | floating (planar: not supported). */
 static fmb_status joint_type(urdf_ctx *c, xmlNodePtr jn, const char *where, fmb_hinge_type *type,
                              int *continuous) {
-  static const char *const types[] = {"revolute", "continuous", "prismatic", "fixed", "floating",
-                                      NULL};
+  static const char *const types[] = {"revolute", "continuous", "prismatic",
+                                      "fixed",    "floating",   NULL};
   static const fmb_hinge_type map[] = {FMB_HINGE_REVOLUTE, FMB_HINGE_REVOLUTE, FMB_HINGE_PRISMATIC,
                                        FMB_HINGE_FIXED, FMB_HINGE_FREE};
   xmlChar *v = xmlGetNoNsProp(jn, (const xmlChar *)"type");
   if (!v)
-    return urdf_fail(c, jn, where, "needs a type (revolute, continuous, prismatic, fixed, "
+    return urdf_fail(c, jn, where,
+                     "needs a type (revolute, continuous, prismatic, fixed, "
                      "floating)");
   int k = 0;
   while (types[k] && strcmp(types[k], (const char *)v))
     k++;
   fmb_status st = FMB_OK;
   if (!strcmp((const char *)v, "planar"))
-    st = urdf_fail(c, jn, where, "type planar is not supported (no planar hinge in flexmb: "
+    st = urdf_fail(c, jn, where,
+                   "type planar is not supported (no planar hinge in flexmb: "
                    "model it as two prismatic joints and a revolute one)");
   else if (!types[k]) {
     const char *near = fmb_suggest_list((const char *)v, types);
-    st = urdf_fail(c, jn, where, "unknown joint type '%.40s'%s%s%s (revolute, continuous, "
-                   "prismatic, fixed, floating)", (const char *)v, near ? "; did you mean '" : "",
-                   near ? near : "", near ? "'?" : "");
+    st = urdf_fail(c, jn, where,
+                   "unknown joint type '%.40s'%s%s%s (revolute, continuous, "
+                   "prismatic, fixed, floating)",
+                   (const char *)v, near ? "; did you mean '" : "", near ? near : "",
+                   near ? "'?" : "");
   } else {
     *type = map[k];
     *continuous = k == 1;
@@ -396,8 +402,8 @@ static fmb_status joint_type(urdf_ctx *c, xmlNodePtr jn, const char *where, fmb_
 
 static fmb_status read_joint(urdf_ctx *c, const urdf_tree *t, const urdf_joint *jt,
                              fmb_hinge_spec *h) {
-  static const char *const known[] = {"origin", "parent", "child", "axis", "dynamics", "limit",
-                                      NULL};
+  static const char *const known[] = {"origin",   "parent", "child", "axis",
+                                      "dynamics", "limit",  NULL};
   static const char *const ignored[] = {"safety_controller", "calibration", NULL};
   char where[FMB_NAME_MAX + 16];
   snprintf(where, sizeof where, "joint '%s'", jt->name);
@@ -411,7 +417,8 @@ static fmb_status read_joint(urdf_ctx *c, const urdf_tree *t, const urdf_joint *
   xmlNodePtr mimic;
   fmb_status st = urdf_child(c, jt->node, "mimic", where, &mimic);
   if (!st && mimic)
-    return urdf_fail(c, mimic, where, "<mimic> is not supported (a joint driven by another: "
+    return urdf_fail(c, mimic, where,
+                     "<mimic> is not supported (a joint driven by another: "
                      "flexmb has no joint couplings)");
   if (!st)
     st = urdf_check_children(c, jt->node, where, known, ignored);
@@ -509,8 +516,8 @@ static void warn_ignored(urdf_ctx *c) {
   char where[FMB_NAME_MAX + 16];
   snprintf(where, sizeof where, "robot '%.*s'", FMB_NAME_MAX, name ? (const char *)name : "");
   xmlFree(name);
-  fmb_spec_warn(c->spec, c->file, first, where, "%d element%s without dynamics ignored: %s",
-                total, total > 1 ? "s" : "", list);
+  fmb_spec_warn(c->spec, c->file, first, where, "%d element%s without dynamics ignored: %s", total,
+                total > 1 ? "s" : "", list);
 }
 
 static fmb_status read_robot(urdf_ctx *c, xmlDocPtr doc) {

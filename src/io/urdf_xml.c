@@ -95,9 +95,15 @@ void fmb_urdf_rpy(const double rpy[3], double R[9]) {
   double cr = cos(rpy[0]), sr = sin(rpy[0]), cp = cos(rpy[1]), sp = sin(rpy[1]);
   double cy = cos(rpy[2]), sy = sin(rpy[2]);
   /* Rz(yaw) Ry(pitch) Rx(roll), multiplied out */
-  double M[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-                 sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-                 -sp,     cp * sr,                cp * cr};
+  double M[9] = {cy * cp,
+                 cy * sp * sr - sy * cr,
+                 cy * sp * cr + sy * sr,
+                 sy * cp,
+                 sy * sp * sr + cy * cr,
+                 sy * sp * cr - cy * sr,
+                 -sp,
+                 cp * sr,
+                 cp * cr};
   memcpy(R, M, sizeof M);
 }
 
@@ -154,8 +160,8 @@ fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
     }
     char names[256] = "";
     for (const char *const *l = known; *l; l++)
-      snprintf(names + strlen(names), sizeof names - strlen(names), "%s<%s>",
-               names[0] ? ", " : "", *l);
+      snprintf(names + strlen(names), sizeof names - strlen(names), "%s<%s>", names[0] ? ", " : "",
+               *l);
     const char *near = fmb_suggest_list(name, known);
     if (!known[0])
       return urdf_fail(c, k, where, "unknown element <%s> in <%s> (it takes none)", name,

@@ -4,7 +4,9 @@
      joint, rotated joint and inertial frames, off-diagonal inertia. -->
 <robot name="arm">
   <material name="blue"><color rgba="0 0 1 1"/></material>
-  <link name="base_link"/>
+  <link name="base_link">
+    <visual><origin xyz="0.1 0 0"/><geometry><box size="0.3 0.3 0.05"/></geometry></visual>
+  </link>
   <link name="link1">
     <inertial>
       <origin xyz="0 0 0.25" rpy="0 0 0"/>
