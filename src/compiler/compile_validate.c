@@ -28,19 +28,9 @@ static const char *body_hint(const fmb_model_spec *s, const char *name, char *bu
   return buf;
 }
 
-/* The n values v of a field within +-bound (unit), at line of entry `where`. */
-static fmb_status check_bound(fmb_compile *c, int line, const char *where, const char *field,
-                              const double *v, int n, double bound, const char *unit) {
-  for (int k = 0; k < n; k++)
-    if (!(fabs(v[k]) <= bound)) {
-      char f[32];
-      snprintf(f, sizeof f, n > 1 ? "%s[%d]" : "%s", field, k);
-      return fmb_compile_fail(c, line, where,
-                              "%s = %.6g is beyond its bound: |%s| <= %g %s (larger values "
-                              "overflow in the products they enter)",
-                              f, v[k], f, bound, unit);
-    }
-  return FMB_OK;
+/* where the first of two alike names is: "" in the same file (then "line N"), else its file */
+static const char *first_file(const fmb_compile *c, int src, int first_src) {
+  return src == first_src ? "" : fmb_compile_src_file(c, first_src);
 }
 
 static fmb_status check_names(fmb_compile *c) {
@@ -48,23 +38,26 @@ static fmb_status check_names(fmb_compile *c) {
   for (int i = 0; i < c->nb; i++) {
     const fmb_body_spec *b = &s->bodies[i];
     if (b->name[0] == '\0')
-      return fmb_compile_fail(c, b->line, "bodies", "body %d has no name", i + 1);
+      return fmb_compile_fail_src(c, b->src, b->line, "bodies", "body %d has no name", i + 1);
     if (strcmp(b->name, "B0") == 0)
-      return fmb_compile_fail(c, b->line, b->name,
-                              "B0 is reserved for the inertial frame; choose another body name");
+      return fmb_compile_fail_src(
+          c, b->src, b->line, b->name,
+          "B0 is reserved for the inertial frame; choose another body name");
     for (int k = 0; k < i; k++)
       if (strcmp(s->bodies[k].name, b->name) == 0)
-        return fmb_compile_fail(c, b->line, b->name,
-                                "body name %s is used twice (first at line %d)", b->name,
-                                s->bodies[k].line);
+        return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                    "body name %s is used twice (first at %s%s%d)", b->name,
+                                    first_file(c, b->src, s->bodies[k].src),
+                                    b->src == s->bodies[k].src ? "line " : ":", s->bodies[k].line);
   }
   for (int j = 0; j < c->nh; j++) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < j; k++)
       if (strcmp(s->hinges[k].name, h->name) == 0)
-        return fmb_compile_fail(c, h->line, h->name,
-                                "hinge name %s is used twice (first at line %d)", h->name,
-                                s->hinges[k].line);
+        return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                    "hinge name %s is used twice (first at %s%s%d)", h->name,
+                                    first_file(c, h->src, s->hinges[k].src),
+                                    h->src == s->hinges[k].src ? "line " : ":", s->hinges[k].line);
   }
   return FMB_OK;
 }
@@ -81,45 +74,25 @@ static fmb_status check_rotation(fmb_compile *c, const fmb_hinge_spec *h) {
   double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
                D[2] * (D[3] * D[7] - D[4] * D[6]);
   if (!(worst <= 1e-9) || !(fabs(det - 1.0) < 1e-9))
-    return fmb_compile_fail(c, at(h->D0_line, h->line), h->name,
-                            "D0 must be a rotation matrix (orthonormal, det = +1); "
-                            "max |D D^T - I| = %.3g, det = %.6g",
-                            worst, det);
+    return fmb_compile_fail_src(c, h->src, at(h->D0_line, h->line), h->name,
+                                "D0 must be a rotation matrix (orthonormal, det = +1); "
+                                "max |D D^T - I| = %.3g, det = %.6g",
+                                worst, det);
   return FMB_OK;
 }
 
-/* A free hinge has q = [r; Psi] of the child frame itself (eq. 15-18). */
-static fmb_status check_free(fmb_compile *c, int j) {
-  const fmb_hinge_spec *h = &c->spec->hinges[j];
-  if (c->hpar[j] != -1)
-    return fmb_compile_fail(c, h->line, h->name, "a free hinge must have parent B0 (got '%s')",
-                            h->parent);
-  double E[9];
-  m3_identity(E);
-  int nontrivial = 0;
-  for (int k = 0; k < 9; k++)
-    nontrivial |= h->D0[k] != E[k];
-  for (int k = 0; k < 3; k++)
-    nontrivial |= h->p[k] != 0.0 || h->a[k] != 0.0;
-  if (nontrivial)
-    return fmb_compile_fail(c, h->line, h->name,
-                            "a free hinge has q = [r; Psi] of the child frame itself: D0 must be "
-                            "E and p, a zero");
-  return FMB_OK;
-}
-
-/* A weld joins two rigid bodies into one composite (conventions §3). */
+/* A weld joins two rigid bodies into one composite (conventions §3), or a rigid body to B0
+ * (it is then part of the inertial frame). */
 static fmb_status check_fixed(fmb_compile *c, int j) {
   const fmb_model_spec *s = c->spec;
   const fmb_hinge_spec *h = &s->hinges[j];
-  if (c->hpar[j] < 0)
-    return fmb_compile_fail(c, h->line, h->name,
-                            "a fixed hinge must have a body as parent, not B0");
   if (s->bodies[c->hchi[j]].modal)
-    return fmb_compile_fail(c, h->line, h->name, "flexible body '%s' cannot be welded", h->child);
-  if (s->bodies[c->hpar[j]].modal) {
+    return fmb_compile_fail_src(c, h->src, h->line, h->name, "flexible body '%s' cannot be welded",
+                                h->child);
+  if (c->hpar[j] >= 0 && s->bodies[c->hpar[j]].modal) {
     const fmb_body_spec *b = &s->bodies[c->hchi[j]];
-    return fmb_compile_fail(c, b->line, b->name, "cannot weld to flexible body '%s'", h->parent);
+    return fmb_compile_fail_src(c, b->src, b->line, b->name, "cannot weld to flexible body '%s'",
+                                h->parent);
   }
   return FMB_OK;
 }
@@ -133,24 +106,26 @@ static fmb_status check_joint(fmb_compile *c, const fmb_hinge_spec *h) {
   for (int k = 0; k < 3; k++)
     any |= h->axis[k] != 0.0;
   if (!fmb_compile_finite(h->axis, 3))
-    return fmb_compile_fail(c, al, h->name, "axis must be finite");
+    return fmb_compile_fail_src(c, h->src, al, h->name, "axis must be finite");
   if (!one_dof && (any || h->damping != 0.0 || h->has_limits || h->effort != 0.0))
-    return fmb_compile_fail(c, any ? al : h->line, h->name,
-                            "axis, damping, limits and effort are for revolute and prismatic "
-                            "hinges, not a %s one",
-                            h->type == FMB_HINGE_FREE ? "free" : "fixed");
+    return fmb_compile_fail_src(c, h->src, any ? al : h->line, h->name,
+                                "axis, damping, limits and effort are for revolute and prismatic "
+                                "hinges, not a %s one",
+                                h->type == FMB_HINGE_FREE ? "free" : "fixed");
   if (h->axis_line > 0 && !any)
-    return fmb_compile_fail(c, al, h->name, "axis must not be zero (a unit vector, child frame)");
+    return fmb_compile_fail_src(c, h->src, al, h->name,
+                                "axis must not be zero (a unit vector, child frame)");
   if (!isfinite(h->damping) || !(h->damping >= 0.0))
-    return fmb_compile_fail(c, at(h->damping_line, h->line), h->name,
-                            "damping must be finite and >= 0, got %.17g", h->damping);
+    return fmb_compile_fail_src(c, h->src, at(h->damping_line, h->line), h->name,
+                                "damping must be finite and >= 0, got %.17g", h->damping);
   int ll = at(h->limits_line, h->line);
   if (h->has_limits && (!isfinite(h->lower) || !isfinite(h->upper) || !(h->lower <= h->upper)))
-    return fmb_compile_fail(c, ll, h->name,
-                            "limits need finite lower <= upper, got lower %.17g, upper %.17g",
-                            h->lower, h->upper);
+    return fmb_compile_fail_src(c, h->src, ll, h->name,
+                                "limits need finite lower <= upper, got lower %.17g, upper %.17g",
+                                h->lower, h->upper);
   if (!isfinite(h->effort) || !(h->effort >= 0.0))
-    return fmb_compile_fail(c, ll, h->name, "effort must be finite and >= 0, got %.17g", h->effort);
+    return fmb_compile_fail_src(c, h->src, ll, h->name, "effort must be finite and >= 0, got %.17g",
+                                h->effort);
   return FMB_OK;
 }
 
@@ -164,11 +139,11 @@ static fmb_status check_prismatic(fmb_compile *c, int j) {
   for (int i = 0; md && i < 3 * md->n_modes; i++)
     moves |= (md->phi_t && md->phi_t[i] != 0.0) || (md->phi_r && md->phi_r[i] != 0.0);
   if (moves)
-    return fmb_compile_fail(c, h->line, h->name,
-                            "a prismatic hinge needs a flexible child whose modes leave the "
-                            "hinge point in place (phi_t = phi_r = 0, modes clamped at the "
-                            "root); the modes of '%s' move it",
-                            h->child);
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "a prismatic hinge needs a flexible child whose modes leave the "
+                                "hinge point in place (phi_t = phi_r = 0, modes clamped at the "
+                                "root); the modes of '%s' move it",
+                                h->child);
   return FMB_OK;
 }
 
@@ -179,38 +154,40 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   char hint[FMB_NAME_MAX + 32];
   c->hpar[j] = strcmp(h->parent, "B0") == 0 ? -1 : fmb_compile_find_body(s, h->parent);
   if (c->hpar[j] == -1 && strcmp(h->parent, "B0") != 0)
-    return fmb_compile_fail(c, h->line, h->name, "parent body '%s' does not exist%s", h->parent,
-                            body_hint(s, h->parent, hint, sizeof hint));
+    return fmb_compile_fail_src(c, h->src, h->line, h->name, "parent body '%s' does not exist%s",
+                                h->parent, body_hint(s, h->parent, hint, sizeof hint));
   c->hchi[j] = fmb_compile_find_body(s, h->child);
   if (c->hchi[j] < 0)
-    return fmb_compile_fail(c, h->line, h->name, "child body '%s' does not exist%s", h->child,
-                            strcmp(h->child, "B0") == 0
-                                ? " (B0 is the inertial frame)"
-                                : body_hint(s, h->child, hint, sizeof hint));
+    return fmb_compile_fail_src(
+        c, h->src, h->line, h->name, "child body '%s' does not exist%s", h->child,
+        strcmp(h->child, "B0") == 0 ? " (B0 is the inertial frame)"
+                                    : body_hint(s, h->child, hint, sizeof hint));
   if (c->hpar[j] == c->hchi[j])
-    return fmb_compile_fail(c, h->line, h->name, "hinge connects body '%s' to itself", h->child);
+    return fmb_compile_fail_src(c, h->src, h->line, h->name, "hinge connects body '%s' to itself",
+                                h->child);
   int other = c->parent_h[c->hchi[j]];
   if (other >= 0)
-    return fmb_compile_fail(c, h->line, h->name,
-                            "body '%s' has two parents: hinge '%s' already connects it to '%s'",
-                            h->child, s->hinges[other].name, s->hinges[other].parent);
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "body '%s' has two parents: hinge '%s' already connects it to '%s'",
+                                h->child, s->hinges[other].name, s->hinges[other].parent);
   c->parent_h[c->hchi[j]] = j;
   if (!fmb_compile_finite(h->D0, 9) || !fmb_compile_finite(h->p, 3) || !fmb_compile_finite(h->a, 3))
-    return fmb_compile_fail(c, h->line, h->name, "D0, p and a must be finite");
-  fmb_status st = check_bound(c, h->line, h->name, "p", h->p, 3, FMB_BOUND_LENGTH, "m");
+    return fmb_compile_fail_src(c, h->src, h->line, h->name, "D0, p and a must be finite");
+  fmb_status st =
+      fmb_compile_check_bound(c, h->src, h->line, h->name, "p", h->p, 3, FMB_BOUND_LENGTH, "m");
   if (!st)
-    st = check_bound(c, h->line, h->name, "a", h->a, 3, FMB_BOUND_LENGTH, "m");
+    st = fmb_compile_check_bound(c, h->src, h->line, h->name, "a", h->a, 3, FMB_BOUND_LENGTH, "m");
   if (!st)
     st = check_rotation(c, h);
   if (st)
     return st;
   if (h->type != FMB_HINGE_FREE && h->type != FMB_HINGE_FIXED && h->type != FMB_HINGE_REVOLUTE &&
       h->type != FMB_HINGE_PRISMATIC)
-    return fmb_compile_fail(c, h->line, h->name, "unknown hinge type");
+    return fmb_compile_fail_src(c, h->src, h->line, h->name, "unknown hinge type");
   if ((st = check_joint(c, h)))
     return st;
   if (h->type == FMB_HINGE_FREE)
-    return check_free(c, j);
+    return FMB_OK; /* its parent, once the tree is known: check_free */
   if (h->type == FMB_HINGE_FIXED)
     return check_fixed(c, j);
   if (h->type == FMB_HINGE_PRISMATIC)
@@ -223,8 +200,8 @@ static fmb_status check_tree(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   for (int i = 0; i < c->nb; i++)
     if (c->parent_h[i] < 0)
-      return fmb_compile_fail(c, s->bodies[i].line, s->bodies[i].name,
-                              "body is detached: no hinge has it as child");
+      return fmb_compile_fail_src(c, s->bodies[i].src, s->bodies[i].line, s->bodies[i].name,
+                                  "body is detached: no hinge has it as child");
   for (int i = 0; i < c->nb; i++) {
     int b = i, steps = 0;
     while (b >= 0 && steps <= c->nb) {
@@ -233,83 +210,45 @@ static fmb_status check_tree(fmb_compile *c) {
     }
     if (b >= 0) {
       const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
-      return fmb_compile_fail(c, h->line, h->name,
-                              "topology has a cycle through body '%s': it is not connected to B0",
-                              h->child);
+      return fmb_compile_fail_src(
+          c, h->src, h->line, h->name,
+          "topology has a cycle through body '%s': it is not connected to B0", h->child);
     }
   }
   return FMB_OK;
 }
 
-/* Eigenvalues of a symmetric 3x3 matrix (trigonometric method), ascending. */
-static void sym3_eigenvalues(const double *A, double ev[3]) {
-  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
-  double q = m3_trace(A) / 3.0;
-  if (p1 == 0.0) {
-    ev[0] = A[0], ev[1] = A[4], ev[2] = A[8];
-  } else {
-    double p2 =
-        (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
-    double p = sqrt(p2 / 6.0);
-    double B[9];
-    for (int i = 0; i < 9; i++)
-      B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
-    double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) +
-                  B[2] * (B[3] * B[7] - B[4] * B[6]);
-    double rr = detB / 2.0;
-    double phi = rr <= -1 ? M_PI / 3.0 : (rr >= 1 ? 0.0 : acos(rr) / 3.0);
-    ev[2] = q + 2.0 * p * cos(phi);
-    ev[0] = q + 2.0 * p * cos(phi + 2.0 * M_PI / 3.0);
-    ev[1] = 3.0 * q - ev[0] - ev[2];
+/* A free hinge has q = [r; Psi] of the child frame itself (eq. 15-18): its parent is B0, or a
+ * body welded by fixed hinges to B0 at the identity (a URDF root link welded in place), and
+ * its own D0, p and a are trivial. Walks the parent's fixed hinges as the welds stage will. */
+static fmb_status check_free(fmb_compile *c, int j) {
+  const fmb_model_spec *s = c->spec;
+  const fmb_hinge_spec *h = &s->hinges[j];
+  int b = c->hpar[j], trivial = 1;
+  while (b >= 0 && s->hinges[c->parent_h[b]].type == FMB_HINGE_FIXED) {
+    const fmb_hinge_spec *w = &s->hinges[c->parent_h[b]];
+    for (int k = 0; k < 9; k++)
+      trivial &= w->D0[k] == (k % 4 == 0 ? 1.0 : 0.0);
+    for (int k = 0; k < 3; k++)
+      trivial &= w->p[k] == 0.0 && w->a[k] == 0.0;
+    b = c->hpar[c->parent_h[b]];
   }
-  for (int i = 0; i < 2; i++)
-    for (int j = i + 1; j < 3; j++)
-      if (ev[j] < ev[i]) {
-        double t = ev[i];
-        ev[i] = ev[j];
-        ev[j] = t;
-      }
-}
-
-/* A rigid body: mass > 0, a symmetric positive definite inertia that some mass distribution
- * has (the triangle inequality of principal moments). */
-static fmb_status check_rigid(fmb_compile *c, const fmb_body_spec *b) {
-  if (!isfinite(b->mass) || !(b->mass > 0))
-    return fmb_compile_fail(c, at(b->mass_line, b->line), b->name, "mass must be %s, got %.17g",
-                            isfinite(b->mass) ? "> 0" : "finite", b->mass);
-  if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
-    return fmb_compile_fail(c, b->line, b->name, "inertia and centroid must be finite");
-  fmb_status st =
-      check_bound(c, at(b->mass_line, b->line), b->name, "mass", &b->mass, 1, FMB_BOUND_MASS, "kg");
-  if (!st)
-    st = check_bound(c, at(b->inertia_line, b->line), b->name, "inertia", b->inertia, 9,
-                     FMB_BOUND_INERTIA, "kg m^2");
-  if (!st)
-    st = check_bound(c, b->line, b->name, "com", b->com, 3, FMB_BOUND_LENGTH, "m");
-  if (st)
-    return st;
-  const double *I = b->inertia;
-  double scale = 0.0;
-  for (int i = 0; i < 9; i++)
-    scale = fmax(scale, fabs(I[i]));
-  for (int r = 0; r < 3; r++)
-    for (int k = r + 1; k < 3; k++)
-      if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
-        return fmb_compile_fail(c, at(b->inertia_line, b->line), b->name,
-                                "inertia must be symmetric: element [%d][%d] = %.17g but "
-                                "[%d][%d] = %.17g",
-                                r, k, I[3 * r + k], k, r, I[3 * k + r]);
-  double ev[3];
-  sym3_eigenvalues(I, ev);
-  if (!(ev[0] > 0))
-    return fmb_compile_fail(
-        c, b->line, b->name,
-        "inertia tensor is not positive definite (smallest principal moment %g kg m^2)", ev[0]);
-  if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
-    return fmb_compile_fail(c, b->line, b->name,
-                            "inertia tensor violates the triangle inequality (principal moments "
-                            "%g, %g, %g): no mass distribution has it",
-                            ev[0], ev[1], ev[2]);
+  if (b >= 0)
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "a free hinge must have parent B0 or a body welded to B0 (got "
+                                "'%s')",
+                                h->parent);
+  for (int k = 0; k < 9; k++)
+    trivial &= h->D0[k] == (k % 4 == 0 ? 1.0 : 0.0);
+  for (int k = 0; k < 3; k++)
+    trivial &= h->p[k] == 0.0 && h->a[k] == 0.0;
+  if (!trivial)
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "a free hinge has q = [r; Psi] of the child frame itself: D0 must "
+                                "be E and p, a zero%s",
+                                c->hpar[j] >= 0 ? ", and its parent welded to B0 at the origin "
+                                                  "with no rotation"
+                                                : "");
   return FMB_OK;
 }
 
@@ -337,16 +276,17 @@ static fmb_status check_coords(fmb_compile *c) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++) {
       if (h->coord[k][0] == '\0')
-        return fmb_compile_fail(c, h->line, h->name, "coordinate %d has no name", k + 1);
+        return fmb_compile_fail_src(c, h->src, h->line, h->name, "coordinate %d has no name",
+                                    k + 1);
       /* the output columns add "tau_" (revolute, prismatic) or "dd" (accelerations) to it */
       int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
       size_t max = one_dof ? FMB_NAME_MAX - 6 : FMB_NAME_MAX - 3;
       if (strlen(h->coord[k]) > max)
-        return fmb_compile_fail(c, h->line, h->name,
-                                "coordinate name '%s' has %zu characters: at most %zu, so that "
-                                "its output columns (%s) keep the whole name",
-                                h->coord[k], strlen(h->coord[k]), max,
-                                one_dof ? "d<name>, tau_<name>" : "d<name>, dd<name>");
+        return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                    "coordinate name '%s' has %zu characters: at most %zu, so that "
+                                    "its output columns (%s) keep the whole name",
+                                    h->coord[k], strlen(h->coord[k]), max,
+                                    one_dof ? "d<name>, tau_<name>" : "d<name>, dd<name>");
     }
   }
   for (int j = 0; j < c->nh; j++)
@@ -354,18 +294,18 @@ static fmb_status check_coords(fmb_compile *c) {
       const char *name = coord_name(c, j, k, a);
       if (k >= fmb_compile_hinge_nq(s->hinges[j].type) && strlen(name) > FMB_NAME_MAX - 3) {
         const fmb_body_spec *b = &s->bodies[c->hchi[j]];
-        return fmb_compile_fail(c, b->line, b->name,
-                                "body name '%s' is too long for the names of its modal "
-                                "coordinates (a<name>_<k>, at most %d characters with 'dd' "
-                                "before them in the output columns)",
-                                b->name, FMB_NAME_MAX - 3);
+        return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                    "body name '%s' is too long for the names of its modal "
+                                    "coordinates (a<name>_<k>, at most %d characters with 'dd' "
+                                    "before them in the output columns)",
+                                    b->name, FMB_NAME_MAX - 3);
       }
       for (int i = 0; i <= j; i++)
         for (int l = 0; l < (i < j ? hinge_ny(c, i) : k); l++)
           if (strcmp(name, coord_name(c, i, l, b)) == 0)
-            return fmb_compile_fail(c, s->hinges[j].line, s->hinges[j].name,
-                                    "coordinate name %s is used twice (also by hinge %s)", name,
-                                    s->hinges[i].name);
+            return fmb_compile_fail_src(c, s->hinges[j].src, s->hinges[j].line, s->hinges[j].name,
+                                        "coordinate name %s is used twice (also by hinge %s)", name,
+                                        s->hinges[i].name);
     }
   return FMB_OK;
 }
@@ -382,9 +322,12 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
       return st;
   if ((st = check_tree(c)))
     return st;
+  for (int j = 0; j < c->nh; j++)
+    if (s->hinges[j].type == FMB_HINGE_FREE && (st = check_free(c, j)))
+      return st;
   for (int i = 0; i < c->nb; i++) {
     const fmb_body_spec *b = &s->bodies[i];
-    if ((st = b->modal ? fmb_compile_check_flexible(c, i) : check_rigid(c, b)))
+    if ((st = b->modal ? fmb_compile_check_flexible(c, i) : fmb_compile_check_rigid(c, i)))
       return st;
   }
   if ((st = check_coords(c)))
@@ -394,9 +337,27 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
     if (fmb_compile_find_body(s, s->ee_body) < 0)
       return fmb_compile_fail(c, s->ee_line, "end_effector", "body '%s' does not exist%s",
                               s->ee_body, body_hint(s, s->ee_body, hint, sizeof hint));
-    if ((st = check_bound(c, s->ee_line, "end_effector", "offset", s->ee_offset, 3,
-                          FMB_BOUND_LENGTH, "m")))
+    if ((st = fmb_compile_check_bound(c, 0, s->ee_line, "end_effector", "offset", s->ee_offset, 3,
+                                      FMB_BOUND_LENGTH, "m")))
       return st;
   }
+  return FMB_OK;
+}
+
+fmb_status fmb_compile_validate_welded(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  int moving = 0;
+  for (int i = 0; i < c->nb; i++)
+    moving += c->owner[i] == i;
+  if (!moving)
+    return fmb_compile_fail(c, 0, "bodies",
+                            "every body is welded to B0 (fixed hinges): a model needs at least "
+                            "one moving body");
+  int eb = s->has_end_effector ? fmb_compile_find_body(s, s->ee_body) : -1;
+  if (eb >= 0 && c->owner[eb] < 0)
+    return fmb_compile_fail(c, s->ee_line, "end_effector",
+                            "body '%s' is welded to B0 (fixed hinges): the end effector must be "
+                            "on a moving body",
+                            s->ee_body);
   return FMB_OK;
 }
