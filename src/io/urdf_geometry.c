@@ -11,8 +11,10 @@
 
 static const char *const none[] = {NULL};
 
-/* <geometry>: exactly one shape. */
-static fmb_status read_shape(urdf_ctx *c, xmlNodePtr geo, const char *where, fmb_geom *g) {
+/* <geometry>: exactly one shape. *empty = 1 for a shape with a zero dimension (a placeholder
+ * some files carry: it is skipped with a warning); a negative dimension is an error. */
+static fmb_status read_shape(urdf_ctx *c, xmlNodePtr geo, const char *where, fmb_geom *g,
+                             int *empty) {
   static const char *const shapes[] = {"box", "cylinder", "sphere", "mesh", NULL};
   fmb_status st = urdf_check_children(c, geo, where, shapes, none);
   xmlNodePtr s = NULL;
@@ -59,9 +61,12 @@ static fmb_status read_shape(urdf_ctx *c, xmlNodePtr geo, const char *where, fmb
              : g->kind == FMB_GEOM_CYLINDER ? 2
              : g->kind == FMB_GEOM_SPHERE   ? 1
                                             : 0; /* a mesh's scale may be any number */
+  *empty = 0;
   for (int k = 0; !st && k < need; k++)
-    if (!(g->size[k] > 0))
-      st = urdf_fail(c, s, where, "<%s>: its dimensions must be > 0 (got %g)",
+    if (g->size[k] == 0)
+      *empty = 1;
+    else if (!(g->size[k] > 0))
+      st = urdf_fail(c, s, where, "<%s>: its dimensions must be >= 0 (got %g)",
                      (const char *)s->name, g->size[k]);
   return st;
 }
@@ -120,9 +125,16 @@ static fmb_status read_geom(urdf_ctx *c, xmlNodePtr v, const char *where, const 
   if (name)
     snprintf(g->name, sizeof g->name, "%s", (const char *)name);
   xmlFree(name);
-  if ((st = urdf_origin(c, v, where, g->pos, g->R)) || (st = read_shape(c, geo, where, g)) ||
+  int empty = 0;
+  if ((st = urdf_origin(c, v, where, g->pos, g->R)) ||
+      (st = read_shape(c, geo, where, g, &empty)) ||
       (mat && (st = read_material(c, mat, where, g->rgba, 0))))
     return st;
+  if (empty) {
+    fmb_spec_warn(sp, c->file, g->line, where, "a <%s> shape of zero size is skipped",
+                  (const char *)v->name);
+    return FMB_OK;
+  }
   sp->n_geoms++;
   return FMB_OK;
 }

@@ -46,8 +46,9 @@ static int is_xacro_ns(xmlNsPtr ns) {
                 (ns->prefix && !strcmp((const char *)ns->prefix, "xacro")));
 }
 
-/* A xacro file (its namespace, or "${...}" / "$(...)" in a value) is refused: xacro, ROS's
- * macro processor, makes the URDF from it. */
+/* A xacro file (an element or attribute in the xacro namespace, or "${...}" / "$(...)" in a
+ * value) is refused: xacro, ROS's macro processor, makes the URDF from it. The namespace's
+ * declaration alone is not: xacro's output keeps it on <robot>. */
 static fmb_status check_xacro(urdf_ctx *c, xmlNodePtr n) {
   static const char *hint = "this is a xacro file, not URDF: run xacro first "
                             "(xacro robot.urdf.xacro > robot.urdf)";
@@ -58,10 +59,6 @@ static fmb_status check_xacro(urdf_ctx *c, xmlNodePtr n) {
       return urdf_fail(c, n, "", "element <%s:%s>: %s",
                        n->ns->prefix ? (const char *)n->ns->prefix : "xacro", (const char *)n->name,
                        hint);
-    for (xmlNsPtr d = n->nsDef; d; d = d->next)
-      if (is_xacro_ns(d))
-        return urdf_fail(c, n, "", "the xacro namespace is declared on <%s>: %s",
-                         (const char *)n->name, hint);
     for (xmlAttrPtr a = n->properties; a; a = a->next) {
       xmlChar *v = xmlNodeGetContent((xmlNodePtr)a);
       int expr = v && (strstr((const char *)v, "${") || strstr((const char *)v, "$("));
@@ -279,14 +276,14 @@ static fmb_status build_tree(urdf_ctx *c, urdf_tree *t, int *root) {
 
 static fmb_status read_link(urdf_ctx *c, const urdf_link *l, fmb_body_spec *b) {
   static const char *const known[] = {"inertial", "visual", "collision", NULL};
-  static const char *const none[] = {NULL};
+  static const char *const ignored[] = {"self_collision_checking", NULL};
   char where[FMB_NAME_MAX + 16];
   snprintf(where, sizeof where, "link '%s'", l->name);
   memset(b, 0, sizeof *b);
   snprintf(b->name, sizeof b->name, "%s", l->name);
   b->line = urdf_line(l->node);
   b->src = c->src;
-  fmb_status st = urdf_check_children(c, l->node, where, known, none);
+  fmb_status st = urdf_check_children(c, l->node, where, known, ignored);
   if (!st)
     st = urdf_inertial(c, l->node, where, b);
   if (!st)
@@ -506,8 +503,9 @@ static void warn_ignored(urdf_ctx *c) {
   char list[512] = "";
   int total = 0, first = 0;
   for (int i = 0; i < c->n_ignored; i++) {
-    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%d <%s>", i ? ", " : "",
-             c->ignored[i].count, c->ignored[i].name);
+    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%d <%s%s%s>", i ? ", " : "",
+             c->ignored[i].count, c->ignored[i].prefix ? c->ignored[i].prefix : "",
+             c->ignored[i].prefix ? ":" : "", c->ignored[i].name);
     total += c->ignored[i].count;
     if (!first || (c->ignored[i].line && c->ignored[i].line < first))
       first = c->ignored[i].line;
@@ -522,7 +520,7 @@ static void warn_ignored(urdf_ctx *c) {
 
 static fmb_status read_robot(urdf_ctx *c, xmlDocPtr doc) {
   static const char *const known[] = {"link", "joint", "material", NULL};
-  static const char *const ignored[] = {"gazebo", "transmission", "mujoco", NULL};
+  static const char *const ignored[] = {"gazebo", "transmission", "mujoco", "frame", NULL};
   xmlNodePtr r = xmlDocGetRootElement(doc);
   fmb_status st = check_xacro(c, r);
   if (st)

@@ -131,13 +131,20 @@ static int in_list(const char *name, const char *const *list) {
   return 0;
 }
 
+static int same_prefix(const char *a, const xmlNs *ns) {
+  const char *b = ns && ns->prefix ? (const char *)ns->prefix : NULL;
+  return a == b || (a && b && !strcmp(a, b));
+}
+
 static void count_ignored(urdf_ctx *c, xmlNodePtr k) {
   int i = 0;
-  while (i < c->n_ignored && strcmp(c->ignored[i].name, (const char *)k->name))
+  while (i < c->n_ignored && (strcmp(c->ignored[i].name, (const char *)k->name) ||
+                              !same_prefix(c->ignored[i].prefix, k->ns)))
     i++;
   if (i == c->n_ignored) {
     if (i == URDF_IGNORED_MAX)
       return;
+    c->ignored[i].prefix = k->ns && k->ns->prefix ? (const char *)k->ns->prefix : NULL;
     c->ignored[i].name = (const char *)k->name;
     c->ignored[i].count = 0;
     c->ignored[i].line = urdf_line(k);
@@ -154,7 +161,7 @@ fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
     const char *name = (const char *)k->name;
     if (!k->ns && in_list(name, known))
       continue;
-    if (!k->ns && in_list(name, ignored)) {
+    if (k->ns || in_list(name, ignored)) { /* k->ns: an extension (xacro is refused before) */
       count_ignored(c, k);
       continue;
     }

@@ -302,7 +302,7 @@ typedef struct bad_case {
 #define R0 "<robot name=\"r\">\n"
 #define L(n)                                                                                       \
   "<link name=\"" n "\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "      \
-                    "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n"
+  "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n"
 #define J(n, t, p, c)                                                                              \
   "<joint name=\"" n "\" type=\"" t "\"><parent link=\"" p "\"/><child link=\"" c "\"/></joint>\n"
 
@@ -320,9 +320,10 @@ static const bad_case bad_cases[] = {
            "b") "<joint name=\"k\" type=\"revolute\"><parent link=\"a\"/><child link=\"c\"/>\n"
                 "<mimic joint=\"j\"/></joint>\n</robot>\n",
      "u.urdf", 7, "joint 'k'", "<mimic> is not supported"},
-    {"xacro namespace",
-     "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n" L("a") "</robot>\n",
-     "u.urdf", 1, "", "run xacro first"},
+    {"xacro property",
+     "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n"
+     "<xacro:property name=\"l\" value=\"0.5\"/>\n" L("a") "</robot>\n",
+     "u.urdf", 2, "", "run xacro first"},
     {"xacro element",
      R0 "<xacro:macro name=\"m\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"/>\n" L(
          "a") "</robot>\n",
@@ -435,6 +436,41 @@ static void test_bad(void) {
   }
 }
 
+/* What xacro's output and other tools leave in real files is read past with a warning: the
+ * xacro namespace declared but unused, a tool's own elements (<drake:...>), <frame>,
+ * <self_collision_checking>, and a zero-size placeholder shape (skipped). */
+static void test_extensions(void) {
+  write_file("u.urdf",
+             "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\" "
+             "xmlns:drake=\"http://drake.mit.edu\">\n"
+             "<link name=\"a\"><self_collision_checking/><visual><geometry><sphere "
+             "radius=\"0\"/></geometry></visual></link>\n" L("b") J(
+                 "j", "revolute", "a",
+                 "b") "<drake:collision_filter_group name=\"g\"/>\n<frame name=\"f\" link=\"b\"/>\n"
+                      "</robot>\n");
+  write_file("m.yaml", "format: flexmb-model\nversion: 1\nurdf:\n  - {file: u.urdf, parent: B0}\n");
+  char mp[128];
+  snprintf(mp, sizeof mp, "%s/m.yaml", dir);
+  fmb_error e, *w = NULL;
+  int nw = 0;
+  fmb_model *m = fmb_model_load_warn(mp, &e, &w, &nw);
+  CHECK(m != NULL);
+  if (!m)
+    fprintf(stderr, "  %s:%d: %s: %s\n", e.file, e.line, e.where, e.msg);
+  int zero = 0, ignored = 0;
+  for (int i = 0; i < nw; i++) {
+    zero += strstr(w[i].msg, "zero size is skipped") && w[i].line == 2;
+    ignored += strstr(w[i].msg, "3 elements without dynamics ignored") &&
+               strstr(w[i].msg, "<drake:collision_filter_group>") && strstr(w[i].msg, "<frame>") &&
+               strstr(w[i].msg, "<self_collision_checking>") != NULL;
+  }
+  CHECK(zero == 1);
+  CHECK(ignored == 1);
+  CHECK(m && fmb_model_ngeom(m) == 0);
+  free(w);
+  fmb_model_free(m);
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/fmb_urdf_XXXXXX");
   if (!mkdtemp(dir))
@@ -445,6 +481,7 @@ int main(void) {
   RUN_CASE(test_compiled());
   RUN_CASE(test_prefix_and_parent());
   RUN_CASE(test_bad());
+  RUN_CASE(test_extensions());
   char cmd[128];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0)
