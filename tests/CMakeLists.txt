@@ -87,3 +87,19 @@ set_tests_properties(cli_models_dir PROPERTIES ENVIRONMENT "FLEXMB_MODELS="
 # The battery of bad inputs and broken runs (tests/reliability/cases.tsv, docs/reliability.md).
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/run_cases.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reliability)
+
+# Real-world URDF arms (tests/data/urdf/real) in flexmb and in MuJoCo's own URDF parser, when
+# MuJoCo (Debian libmujoco-dev) is installed: accelerations and link poses on random states,
+# fixed and free base, and flexmb eval. libxml2 strips the copies MuJoCo reads of their shapes.
+find_library(FLEXMB_MUJOCO_LIBRARY NAMES mujoco)
+find_path(FLEXMB_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_package(LibXml2)
+if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR AND LibXml2_FOUND)
+  add_executable(test_urdf_mujoco io/test_urdf_mujoco.c)
+  target_link_libraries(test_urdf_mujoco PRIVATE flexmb ${FLEXMB_MUJOCO_LIBRARY} LibXml2::LibXml2 m)
+  target_include_directories(test_urdf_mujoco PRIVATE ${FLEXMB_MUJOCO_INCLUDE_DIR}
+    ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_urdf_mujoco PRIVATE
+    FLEXMB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" FLEXMB_CLI="$<TARGET_FILE:flexmb_cli>")
+  add_test(NAME urdf_mujoco COMMAND test_urdf_mujoco WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
