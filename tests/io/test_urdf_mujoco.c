@@ -57,9 +57,9 @@
 #define POSE_TOL 1e-12
 #define N_STATES 25
 
-static const char *const urdf_files[] = {"kuka_iiwa14",   "franka_panda_arm",
-                                         "franka_panda_arm_hand", "kinova_jaco_j2s7s300_arm",
-                                         "ur5",           "ur10"};
+static const char *const urdf_files[] = {
+    "kuka_iiwa14", "franka_panda_arm", "franka_panda_arm_hand", "kinova_jaco_j2s7s300_arm", "ur5",
+    "ur10"};
 #define N_FILES (int)(sizeof urdf_files / sizeof urdf_files[0])
 
 /* The spacecraft B1 of the free-base cases: 500 kg, an inertia with products of inertia
@@ -91,8 +91,8 @@ static void strip_shapes(xmlNodePtr node) {
   xmlNodePtr next;
   for (xmlNodePtr c = node->children; c; c = next) {
     next = c->next;
-    if (c->type == XML_ELEMENT_NODE && (!xmlStrcmp(c->name, BAD_CAST "visual") ||
-                                        !xmlStrcmp(c->name, BAD_CAST "collision"))) {
+    if (c->type == XML_ELEMENT_NODE &&
+        (!xmlStrcmp(c->name, BAD_CAST "visual") || !xmlStrcmp(c->name, BAD_CAST "collision"))) {
       xmlUnlinkNode(c);
       xmlFreeNode(c);
     } else
@@ -191,6 +191,84 @@ static int wrap_free(const char *mjcf, const char *dst) {
   return rc;
 }
 
+/* MuJoCo keeps a body's inertia as principal moments body_inertia in principal axes
+ * body_iquat, found by mju_eig3, which stops short of double precision: the tensors it gives
+ * back differ from the file's by up to 1e-7 relative (measured on the Panda's links), and the
+ * accelerations by as much. So the principal axes are refined here from the exact tensor I
+ * (body frame): A = R^T I R, nearly diagonal, is diagonalized by Jacobi rotations to the last
+ * bit, A = V D V^T, and the body gets the axes R V and the moments D. */
+static void jacobi_rotate(double A[9], double V[9], int p, int q) {
+  if (A[3 * p + q] == 0)
+    return;
+  double th = (A[3 * q + q] - A[3 * p + p]) / (2 * A[3 * p + q]);
+  double t = (th >= 0 ? 1 : -1) / (fabs(th) + sqrt(th * th + 1)), c = 1 / sqrt(t * t + 1);
+  double J[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, T[9];
+  J[3 * p + p] = c, J[3 * q + q] = c, J[3 * p + q] = t * c, J[3 * q + p] = -t * c;
+  mju_mulMatTMat(T, J, A, 3, 3, 3); /* A = J^T A J */
+  mju_mulMatMat(A, T, J, 3, 3, 3);
+  mju_mulMatMat(T, V, J, 3, 3, 3); /* V = V J */
+  mju_copy(V, T, 9);
+}
+
+static void mj_refine_inertia(mjModel *m, int b, const double I[9]) {
+  double R[9], T[9], A[9], V[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  mju_quat2Mat(R, m->body_iquat + 4 * b);
+  mju_mulMatTMat(T, R, I, 3, 3, 3);
+  mju_mulMatMat(A, T, R, 3, 3, 3);
+  for (int sweep = 0; sweep < 8; sweep++)
+    jacobi_rotate(A, V, 0, 1), jacobi_rotate(A, V, 0, 2), jacobi_rotate(A, V, 1, 2);
+  mju_mulMatMat(T, R, V, 3, 3, 3);
+  mju_mat2Quat(m->body_iquat + 4 * b, T);
+  for (int k = 0; k < 3; k++)
+    m->body_inertia[3 * b + k] = A[4 * k];
+}
+
+/* The tensor of URDF <inertia> elements [ixx iyy izz ixy ixz iyz] turned by R: R I R^T. */
+static void tensor(const double e[6], const double R[9], double I[9]) {
+  double C[9] = {e[0], e[3], e[4], e[3], e[1], e[5], e[4], e[5], e[2]}, T[9];
+  mju_mulMatMat(T, R, C, 3, 3, 3);
+  mju_mulMatMatT(I, T, R, 3, 3, 3);
+}
+
+static void attr_numbers(xmlNodePtr n, const char *attr, int k, double *v) {
+  xmlChar *s = n ? xmlGetProp(n, BAD_CAST attr) : NULL;
+  char *p = (char *)s;
+  for (int i = 0; i < k; i++)
+    v[i] = p ? strtod(p, &p) : 0;
+  xmlFree(s);
+}
+
+static xmlNodePtr child(xmlNodePtr n, const char *name) {
+  for (xmlNodePtr c = n ? n->children : NULL; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE && !xmlStrcmp(c->name, BAD_CAST name))
+      return c;
+  return NULL;
+}
+
+/* Every link of the URDF file with an <inertial>: its body in m (unfused: one body per link)
+ * gets the exact tensor of the file, R(rpy) I R(rpy)^T, in refined principal axes. */
+static void mj_refine_links(mjModel *m, const char *urdf) {
+  xmlDocPtr doc = xmlReadFile(urdf, NULL, XML_PARSE_NONET);
+  for (xmlNodePtr l = doc ? xmlDocGetRootElement(doc)->children : NULL; l; l = l->next) {
+    xmlNodePtr in = child(l, "inertial");
+    xmlChar *name = in ? xmlGetProp(l, BAD_CAST "name") : NULL;
+    int b = name ? mj_name2id(m, mjOBJ_BODY, (const char *)name) : -1;
+    xmlFree(name);
+    if (b <= 0 || l->type != XML_ELEMENT_NODE || xmlStrcmp(l->name, BAD_CAST "link"))
+      continue;
+    double rpy[3], q[4], R[9], e[6], I[9];
+    static const char *const keys[6] = {"ixx", "iyy", "izz", "ixy", "ixz", "iyz"};
+    attr_numbers(child(in, "origin"), "rpy", 3, rpy);
+    for (int k = 0; k < 6; k++)
+      attr_numbers(child(in, "inertia"), keys[k], 1, e + k);
+    rpy_quat(rpy, q);
+    mju_quat2Mat(R, q);
+    tensor(e, R, I);
+    mj_refine_inertia(m, b, I);
+  }
+  xmlFreeDoc(doc);
+}
+
 /* The numbers of every body and joint of src copied into dst by name (see the top). */
 static void mj_copy_numbers(const mjModel *src, mjModel *dst) {
   for (int b = 1; b < src->nbody; b++) {
@@ -227,8 +305,12 @@ static mjModel *mj_free_model(const mjModel *fixed, const char *name) {
   if (wrap_free(saved, wrapped) != 0)
     return NULL;
   mjModel *m = mj_load(wrapped);
-  if (m)
+  if (m) {
+    double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, I[9];
     mj_copy_numbers(fixed, m);
+    tensor(base_inertia, E, I);
+    mj_refine_inertia(m, mj_name2id(m, mjOBJ_BODY, "B1"), I);
+  }
   return m;
 }
 
@@ -469,7 +551,8 @@ static void mj_acc_other(const arm *a, const mjModel *other, mjData *od, double 
 }
 
 typedef struct {
-  double acc, pose, options; /* worst errors: flexmb vs MuJoCo, link poses, MuJoCo options */
+  double acc, pose;  /* worst errors: flexmb vs MuJoCo accelerations, link poses */
+  double options[2]; /* MuJoCo against itself: fusestatic on, inertiafromgeom false */
   int links, states;
 } result;
 
@@ -496,7 +579,7 @@ static void compare_states(arm *a, const char *what, mjModel *const *variants, r
       for (int k = 0; variants && variants[k]; k++) { /* the same arm, other MuJoCo options */
         mjData *od = mj_makeData(variants[k]);
         mj_acc_other(a, variants[k], od, acc_v);
-        r->options = fmax(r->options, rel_err(acc_v, a->md->qacc, a->mj->nv));
+        r->options[k] = fmax(r->options[k], rel_err(acc_v, a->md->qacc, a->mj->nv));
         mj_deleteData(od);
       }
     }
@@ -520,6 +603,8 @@ static void check_arm(const char *name, int free) {
   CHECK(write_stripped(urdf, fused, NULL) == 0 && write_stripped(urdf, nofuse, nf) == 0 &&
         write_stripped(urdf, noig, ng) == 0 && write_model(yaml, urdf, free) == 0);
   mjModel *mf = mj_load(fused), *mn = mj_load(nofuse), *mg = mj_load(noig);
+  if (mn && mg)
+    mj_refine_links(mn, urdf), mj_refine_links(mg, urdf);
   mjModel *mj = mn && free ? mj_free_model(mn, name) : mn ? mj_copyModel(NULL, mn) : NULL;
   fmb_model *fm = fmb_load(yaml, 0), *fm0 = fmb_load(yaml, 1);
   CHECK(mf && mn && mg && mj && fm && fm0);
@@ -535,8 +620,9 @@ static void check_arm(const char *name, int free) {
       int ok = arm_init(&a, name, free, zero ? mj0 : mj, zero ? fm0 : fm) == 0;
       CHECK(ok);
       if (ok)
-        compare_states(&a, zero ? (free ? "free base, no damping" : "fixed base, no damping")
-                                : (free ? "free base, damping" : "fixed base, damping"),
+        compare_states(&a,
+                       zero ? (free ? "free base, no damping" : "fixed base, no damping")
+                            : (free ? "free base, damping" : "fixed base, damping"),
                        free || zero ? NULL : variants, &r);
       arm_free(&a);
     }
@@ -544,9 +630,13 @@ static void check_arm(const char *name, int free) {
            "poses %.2e (%d links)",
            name, free ? "free " : "fixed", r.states, mj->nv, c, r.acc, r.pose, r.links);
     if (!free)
-      printf(", MuJoCo fusestatic/inertiafromgeom %.1e", r.options);
+      printf("; MuJoCo fusestatic on %.1e, inertiafromgeom false %.1e", r.options[0], r.options[1]);
     printf("\n");
-    CHECK(r.options <= 1e-13);
+    /* inertiafromgeom changes nothing (no geoms). Fusing adds the fixed links' inertia to
+     * their parent's, whose principal axes mju_eig3 finds only to ~1e-8 (not refined here:
+     * the fused tensor is MuJoCo's own sum), so fusing may move the accelerations by that. */
+    CHECK(r.options[1] <= 1e-13);
+    CHECK(r.options[0] <= 1e-6);
     mj_deleteModel(mj0);
   }
   mjModel *all[] = {mf, mn, mg, mj};
@@ -580,7 +670,7 @@ static int write_states(arm *a, const char *csv, int rows, double *mj_acc) {
     mju_copy(mj_acc + r * m->nv, a->md->qacc, m->nv);
     for (int c = 0; c < 3 * m->njnt; c++) {
       int j = c % m->njnt;
-      const double *src = c < m->njnt ? a->md->qpos + m->jnt_qposadr[j]
+      const double *src = c < m->njnt       ? a->md->qpos + m->jnt_qposadr[j]
                           : c < 2 * m->njnt ? a->md->qvel + m->jnt_dofadr[j]
                                             : a->md->qfrc_applied + m->jnt_dofadr[j];
       fprintf(fp, c ? ",%.17g" : "%.17g", *src);
@@ -625,6 +715,8 @@ static void check_cli_eval(const char *name) {
   const char *nf[] = {"fusestatic", "false", NULL};
   CHECK(write_stripped(urdf, nofuse, nf) == 0 && write_model(yaml, urdf, 0) == 0);
   mjModel *mj = mj_load(nofuse);
+  if (mj)
+    mj_refine_links(mj, urdf);
   fmb_model *fm = fmb_load(yaml, 0);
   CHECK(mj && fm);
   arm a = {0};
