@@ -63,6 +63,7 @@ if(TARGET flexmb_fe)
       fe/test_fe_convergence fe/test_fe_cli)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
+  flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)
 endif()
 
 # The inputs the fuzzers found (tests/data/fuzz), through the harnesses' work tree; a reader that

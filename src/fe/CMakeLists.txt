@@ -11,6 +11,11 @@ endif()
 
 set(FLEXMB_FE_SOURCES
   fe_element.c
+  fe_quad4.c
+  fe_tri3.c
+  fe_shell.c
+  fe_beam.c
+  fe_spring.c
   fe_assemble.c
   fe_lanczos.c
   fe_modes.c)
