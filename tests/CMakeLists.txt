@@ -70,6 +70,7 @@ if(TARGET flexmb_fe)
       fe/test_fe_convergence fe/test_fe_cli)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
+  flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)
 endif()
 
 # The MJCF export against MuJoCo itself (Debian libmujoco-dev, which tools/setup-debian.sh
