@@ -41,6 +41,27 @@ typedef struct fe_lanczos_info {
   int n_solves;
 } fe_lanczos_info;
 
+/* The pencil as the solver sees it, apart from any one model: n_dof reduced DOFs, the mass
+ * either diagonal (mdiag[n_dof], zero on DOFs without mass) or, mdiag NULL, n_mblk dense
+ * symmetric blocks (block b over the DOFs mblk_dof[mblk_ptr[b] .. mblk_ptr[b + 1] - 1], at
+ * most 6, its matrix at mblk_val + 36 b, row-major nb x nb); the Cholesky factor L of
+ * K - sigma M (in cc) and the product y = K x of a block of ncol vectors. */
+typedef struct fe_eig_op {
+  int n_dof;
+  const double *mdiag;
+  int n_mblk;
+  const int *mblk_ptr, *mblk_dof;
+  const double *mblk_val;
+  cholmod_common *cc;
+  cholmod_factor *L;
+  fmb_status (*kmult)(void *ctx, int ncol, const double *x, double *y, fmb_error *err);
+  void *ctx;
+} fe_eig_op;
+
+fmb_status fe_lanczos_op(const fe_eig_op *op, int n_modes, int block, int max_basis, double tol,
+                         unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
+                         fmb_error *err);
+/* fe_lanczos_op on the plate model's pencil */
 fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
                       unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
                       fmb_error *err);

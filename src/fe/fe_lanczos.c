@@ -20,11 +20,11 @@
 #include "fe_internal.h"
 
 typedef struct lz_work {
-  fe_model *fm;
-  int nt;           /* translational (massed) DOFs */
-  int *tdof;        /* [nt] reduced DOF index */
-  double *tsq;      /* [nt] sqrt(mass) */
-  cholmod_dense *B; /* n_dof x block right-hand sides */
+  const fe_eig_op *op;
+  int nt;     /* columns of S: the massed directions */
+  int *sptr;  /* [nt + 1] column c of S holds the entries sptr[c] .. sptr[c + 1] - 1 */
+  int *sdof;  /* [nnz(S)] reduced DOF index of each entry */
+  double *sv; /* [nnz(S)] its value (diagonal M: one entry sqrt(m) per massed DOF) */
   int n_solves;
   int p;                 /* block size */
   size_t ldh;            /* leading dimension of H: basis cap + p */
@@ -52,31 +52,51 @@ static double rng_uniform(unsigned long long *s) {
 
 /* Full-space solve: Xout[:, c] = A^-1 P^T S Y[:, c] for ncol columns; Xout is n_dof x ncol
  * (NULL: only return C Y in Yout, nt x ncol). */
+/* b = S y (b zeroed first; a diagonal M assigns b_d = sqrt(m_d) y_i, its one term) */
+static void s_apply(const lz_work *w, const double *y, double *b) {
+  if (w->op->mdiag)
+    for (int i = 0; i < w->nt; i++)
+      b[w->sdof[i]] = w->sv[i] * y[i];
+  else
+    for (int i = 0; i < w->nt; i++)
+      for (int q = w->sptr[i]; q < w->sptr[i + 1]; q++)
+        b[w->sdof[q]] += w->sv[q] * y[i];
+}
+
+/* y = S^T x */
+static void s_apply_t(const lz_work *w, const double *x, double *y) {
+  for (int i = 0; i < w->nt; i++) {
+    int q = w->sptr[i];
+    double s = w->sv[q] * x[w->sdof[q]];
+    for (q++; q < w->sptr[i + 1]; q++)
+      s += w->sv[q] * x[w->sdof[q]];
+    y[i] = s;
+  }
+}
+
 static fmb_status apply_op(lz_work *w, int ncol, const double *Y, double *Yout, double *Xout,
                            fmb_error *err) {
-  fe_model *fm = w->fm;
-  size_t nd = (size_t)fm->n_dof;
-  cholmod_dense *B = cholmod_allocate_dense(nd, (size_t)ncol, nd, CHOLMOD_REAL, &fm->cc);
+  const fe_eig_op *op = w->op;
+  size_t nd = (size_t)op->n_dof;
+  cholmod_dense *B = cholmod_allocate_dense(nd, (size_t)ncol, nd, CHOLMOD_REAL, op->cc);
   if (!B)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory in the Lanczos solve");
   double *bx = B->x;
   memset(bx, 0, sizeof(double) * nd * (size_t)ncol);
   for (int c = 0; c < ncol; c++)
-    for (int i = 0; i < w->nt; i++)
-      bx[(size_t)c * nd + (size_t)w->tdof[i]] = w->tsq[i] * Y[(size_t)c * w->nt + i];
-  cholmod_dense *X = cholmod_solve(CHOLMOD_A, fm->L, B, &fm->cc);
-  cholmod_free_dense(&B, &fm->cc);
+    s_apply(w, Y + (size_t)c * w->nt, bx + (size_t)c * nd);
+  cholmod_dense *X = cholmod_solve(CHOLMOD_A, op->L, B, op->cc);
+  cholmod_free_dense(&B, op->cc);
   if (!X)
     return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "CHOLMOD solve failed");
   w->n_solves += ncol;
   const double *xx = X->x;
   if (Yout)
     for (int c = 0; c < ncol; c++)
-      for (int i = 0; i < w->nt; i++)
-        Yout[(size_t)c * w->nt + i] = w->tsq[i] * xx[(size_t)c * nd + (size_t)w->tdof[i]];
+      s_apply_t(w, xx + (size_t)c * nd, Yout + (size_t)c * w->nt);
   if (Xout)
     memcpy(Xout, xx, sizeof(double) * nd * (size_t)ncol);
-  cholmod_free_dense(&X, &fm->cc);
+  cholmod_free_dense(&X, op->cc);
   return FMB_OK;
 }
 
@@ -120,15 +140,42 @@ static int sym_eig(int k, double *T, double *ev) {
   return info;
 }
 
-/* P and S: the translational (massed) DOFs, tdof, and sqrt of their masses, tsq */
-static void select_translational(lz_work *w) {
-  const fe_model *fm = w->fm;
-  for (int d = 0, i = 0; d < fm->n_dof; d++)
-    if (fm->mdiag[d] > 0.0) {
-      w->tdof[i] = d;
-      w->tsq[i] = sqrt(fm->mdiag[d]);
-      i++;
+/* S with M = S S^T. Diagonal M: one column sqrt(m_d) e_d per massed DOF d. Dense blocks
+ * M_b = Q diag(mu) Q^T (dsyev): the columns sqrt(mu_j) Q[:, j] for mu_j > 1e-12 max mu (the
+ * block's null directions carry no mass). nt counts the columns; sptr, sdof, sv NULL: count
+ * only. Returns nt, or -1 if dsyev failed. */
+static int build_s(const fe_eig_op *op, int *sptr, int *sdof, double *sv) {
+  int nt = 0, q = 0;
+  if (op->mdiag) {
+    for (int d = 0; d < op->n_dof; d++)
+      if (op->mdiag[d] > 0.0) {
+        if (sptr)
+          sptr[nt] = q, sdof[q] = d, sv[q] = sqrt(op->mdiag[d]);
+        nt++, q++;
+      }
+  } else
+    for (int b = 0; b < op->n_mblk; b++) {
+      int nb = op->mblk_ptr[b + 1] - op->mblk_ptr[b];
+      const int *dofs = op->mblk_dof + op->mblk_ptr[b];
+      double Q[36], mu[6], mmax = 0.0;
+      memcpy(Q, op->mblk_val + 36 * (size_t)b, sizeof(double) * (size_t)nb * (size_t)nb);
+      if (nb < 1 || nb > 6 || sym_eig(nb, Q, mu) != 0)
+        return -1;
+      for (int j = 0; j < nb; j++)
+        mmax = mu[j] > mmax ? mu[j] : mmax;
+      for (int j = 0; j < nb; j++)
+        if (mu[j] > 1e-12 * mmax && mmax > 0.0) {
+          if (sptr) {
+            sptr[nt] = q;
+            for (int r = 0; r < nb; r++)
+              sdof[q + r] = dofs[r], sv[q + r] = sqrt(mu[j]) * Q[j * nb + r];
+          }
+          nt++, q += nb;
+        }
     }
+  if (sptr)
+    sptr[nt] = q;
+  return nt;
 }
 
 /* Column c of the newest block, vc (k + c < nt), lost its direction: continue with a fresh
@@ -227,19 +274,24 @@ static void ritz_vectors(const lz_work *w, int k, int n_modes, double *Y) {
   }
 }
 
-/* Kp = X^T K X and Mp = X^T M X (m x m, column-major, symmetrized), KX = K X given */
-static void project_km(const fe_model *fm, int m, const double *X, const double *KX, double *Kp,
-                       double *Mp) {
-  int nd = fm->n_dof;
+/* Kp = X^T K X and Mp = X^T M X (m x m, column-major, symmetrized), KX = K X given; SX =
+ * S^T X (nt x m) for a block M (NULL for a diagonal one) */
+static void project_km(const lz_work *w, int m, const double *X, const double *KX, const double *SX,
+                       double *Kp, double *Mp) {
+  const fe_eig_op *op = w->op;
+  int nd = op->n_dof;
   for (int i = 0; i < m; i++)
     for (int j = 0; j < m; j++) {
       double kij = 0.0, mij = 0.0;
       const double *xi = X + (size_t)i * nd, *xj = X + (size_t)j * nd;
       const double *kxj = KX + (size_t)j * nd;
-      for (int d = 0; d < nd; d++) {
+      for (int d = 0; d < nd; d++)
         kij += xi[d] * kxj[d];
-        mij += xi[d] * fm->mdiag[d] * xj[d];
-      }
+      if (op->mdiag)
+        for (int d = 0; d < nd; d++)
+          mij += xi[d] * op->mdiag[d] * xj[d];
+      else
+        mij = dot(w->nt, SX + (size_t)i * w->nt, SX + (size_t)j * w->nt);
       Kp[j * m + i] = kij;
       Mp[j * m + i] = mij;
     }
@@ -269,19 +321,25 @@ static fmb_status solve_projected(int m, double *Kp, double *Mp, double *lambda,
 
 /* Rayleigh-Ritz with K and M on the m lifted vectors X (n_dof x m): X <- X G with the
  * eigenvectors G of the projected pencil, exact M-orthonormality; lambda their eigenvalues */
-static fmb_status km_rayleigh_ritz(fe_model *fm, int m, double *X, double *lambda, fmb_error *err) {
-  int nd = fm->n_dof;
+static fmb_status km_rayleigh_ritz(const lz_work *w, int m, double *X, double *lambda,
+                                   fmb_error *err) {
+  const fe_eig_op *op = w->op;
+  int nd = op->n_dof;
   double *KX = malloc(sizeof(double) * (size_t)nd * (size_t)m);
   double *Kp = malloc(sizeof(double) * (size_t)m * (size_t)m);
   double *Mp = malloc(sizeof(double) * (size_t)m * (size_t)m);
   double *Xn = malloc(sizeof(double) * (size_t)nd * (size_t)m);
-  if (!KX || !Kp || !Mp || !Xn) {
-    free(KX), free(Kp), free(Mp), free(Xn);
+  double *SX = op->mdiag ? NULL : malloc(sizeof(double) * (size_t)w->nt * (size_t)m);
+  if (!KX || !Kp || !Mp || !Xn || (!op->mdiag && !SX)) {
+    free(KX), free(Kp), free(Mp), free(Xn), free(SX);
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   }
-  fmb_status st = fe_model_kmult(fm, m, X, KX, err);
+  fmb_status st = op->kmult(op->ctx, m, X, KX, err);
   if (st == FMB_OK) {
-    project_km(fm, m, X, KX, Kp, Mp);
+    if (SX)
+      for (int j = 0; j < m; j++)
+        s_apply_t(w, X + (size_t)j * nd, SX + (size_t)j * w->nt);
+    project_km(w, m, X, KX, SX, Kp, Mp);
     st = solve_projected(m, Kp, Mp, lambda, err);
   }
   if (st == FMB_OK) {
@@ -296,7 +354,7 @@ static fmb_status km_rayleigh_ritz(fe_model *fm, int m, double *X, double *lambd
       }
     memcpy(X, Xn, sizeof(double) * (size_t)nd * (size_t)m);
   }
-  free(KX), free(Kp), free(Mp), free(Xn);
+  free(KX), free(Kp), free(Mp), free(Xn), free(SX);
   return st;
 }
 
@@ -349,28 +407,29 @@ static int basis_cap(int n_modes, int p, int nt, int max_basis) {
  * caller) */
 static int lz_alloc(lz_work *w) {
   size_t nt = (size_t)w->nt, ldh = w->ldh, p = (size_t)w->p;
-  w->tdof = malloc(sizeof(int) * nt);
-  w->tsq = malloc(sizeof(double) * nt);
+  size_t ns = w->op->mdiag ? nt : 6 * nt;
+  w->sptr = malloc(sizeof(int) * (nt + 1));
+  w->sdof = malloc(sizeof(int) * ns);
+  w->sv = malloc(sizeof(double) * ns);
   w->V = malloc(sizeof(double) * nt * ldh);
   w->H = calloc(ldh * ldh, sizeof(double));
   w->T = malloc(sizeof(double) * ldh * ldh);
   w->ev = malloc(sizeof(double) * ldh);
   w->Rb = calloc(p * p, sizeof(double));
-  return w->tdof && w->tsq && w->V && w->H && w->T && w->ev && w->Rb ? 0 : -1;
+  return w->sptr && w->sdof && w->sv && w->V && w->H && w->T && w->ev && w->Rb ? 0 : -1;
 }
 
 /* The n_modes eigenpairs nearest above the shift: select P, S; start block; iterate; lift;
  * Rayleigh-Ritz with K and M */
-fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
-                      unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
-                      fmb_error *err) {
+fmb_status fe_lanczos_op(const fe_eig_op *op, int n_modes, int block, int max_basis, double tol,
+                         unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
+                         fmb_error *err) {
   lz_work w;
   memset(&w, 0, sizeof w);
-  w.fm = fm;
-  int nd = fm->n_dof;
-  for (int d = 0; d < nd; d++)
-    if (fm->mdiag[d] > 0.0)
-      w.nt++;
+  w.op = op;
+  w.nt = build_s(op, NULL, NULL, NULL);
+  if (w.nt < 0)
+    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "dsyev failed on a mass block");
   if (n_modes > w.nt)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "modes",
                       "%d modes requested but the mesh has only %d free translational DOFs",
@@ -390,7 +449,7 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
                     nt, kmax);
     goto done;
   }
-  select_translational(&w);
+  build_s(op, w.sptr, w.sdof, w.sv);
   w.rs = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)seed;
   if (w.rs == 0)
     w.rs = 1;
@@ -420,14 +479,32 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
   ritz_vectors(&w, k, n_modes, Yr);
   if ((st = apply_op(&w, n_modes, Yr, NULL, X, err)) != FMB_OK)
     goto done;
-  if ((st = km_rayleigh_ritz(fm, n_modes, X, lambda, err)) != FMB_OK)
+  if ((st = km_rayleigh_ritz(&w, n_modes, X, lambda, err)) != FMB_OK)
     goto done;
   if (info) {
     info->basis_size = k;
     info->n_solves = w.n_solves;
   }
 done:
-  free(w.tdof), free(w.tsq), free(w.V), free(w.H), free(w.T), free(w.ev), free(Wb), free(Yr),
-      free(w.Rb);
+  free(w.sptr), free(w.sdof), free(w.sv), free(w.V), free(w.H), free(w.T), free(w.ev), free(Wb),
+      free(Yr), free(w.Rb);
   return st;
+}
+
+static fmb_status plate_kmult(void *ctx, int ncol, const double *x, double *y, fmb_error *err) {
+  return fe_model_kmult(ctx, ncol, x, y, err);
+}
+
+fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
+                      unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
+                      fmb_error *err) {
+  fe_eig_op op;
+  memset(&op, 0, sizeof op);
+  op.n_dof = fm->n_dof;
+  op.mdiag = fm->mdiag;
+  op.cc = &fm->cc;
+  op.L = fm->L;
+  op.kmult = plate_kmult;
+  op.ctx = fm;
+  return fe_lanczos_op(&op, n_modes, block, max_basis, tol, seed, lambda, X, info, err);
 }
