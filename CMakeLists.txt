@@ -200,6 +200,7 @@ add_executable(flexmb_cli
   cli/cmd_eval.c
   cli/cmd_bench.c
   cli/cmd_modal.c
+  cli/cmd_structure.c
   cli/run_args.c
   cli/args.c
   cli/file_kind.c

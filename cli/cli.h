@@ -16,6 +16,8 @@ int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char 
 int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceeded */
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
+/* flexmb modal STRUCTURE.yaml (a structure file, docs/fe_modal.md §10) */
+int fmb_cli_modal_structure(int argc, char **argv);
 #endif
 /* The options of the running commands (run, capture): the scenario, -o, --no-output, -q,
  * --help and the run options (--dt, --t-final, --every, --integrator, --rtol, --atol,

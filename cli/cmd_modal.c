@@ -17,6 +17,7 @@ static void modal_usage(FILE *fp) {
           "usage: flexmb modal --length L --width W --thickness C --density RHO --youngs E\n"
           "                    [options] [-o FILE] [--summary-json FILE]\n"
           "       flexmb modal --table3 [--nx N]\n"
+          "       flexmb modal STRUCTURE.yaml -o FILE [--modes N] [--summary-json FILE]\n"
           "\n"
           "FE modal analysis of a flat rectangular plate: mid-surface y = 0, x in [-W/2, W/2],\n"
           "z in [0, L], root edge z = 0 (spec conventions §4). MITC4 Mindlin plate + QM6\n"
@@ -566,6 +567,8 @@ static int run_modal(int argc, char **argv, double *attach) {
 }
 
 int fmb_cli_modal(int argc, char **argv) {
+  if (argc > 1 && argv[1][0] != '-') /* a structure file (cmd_structure.c) */
+    return fmb_cli_modal_structure(argc, argv);
   double *attach = malloc(sizeof(double) * 3 * (size_t)(argc > 0 ? argc : 1));
   if (!attach)
     return fmb_cli_nomem("modal", "the attachment points");

@@ -5,7 +5,7 @@ set -euo pipefail
 # suite (float-cast-overflow is clang's) and the fuzzers (libFuzzer) of tools/test.sh.
 # libxml2 reads URDF files; MuJoCo (libmujoco-dev) is the independent engine of the URDF tests.
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
-      libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
+      libsuitesparse-dev libgmsh-dev gmsh libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
       libxml2-dev libmujoco-dev valgrind) # the last two: optional performance tools (docs/performance.md)
 missing=()
 for p in "${pkgs[@]}"; do

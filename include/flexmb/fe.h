@@ -154,6 +154,35 @@ fmb_status fmb_fe_to_modal_attach(const fmb_fe_modes *r, const double hinge[3], 
                                   int n_attach, const double *attach, int mirror_z, fmb_modal **out,
                                   fmb_error *err);
 
+/* ------------------------------------------------------------------------------------------
+ * Structures meshed with Gmsh (structure files, format flexmb-structure, docs/fe_modal.md §10)
+ * ---------------------------------------------------------------------------------------- */
+
+/* What a structure solve reports besides the modal data. [0] the lumped model (the masses the
+ * modal file carries, point-mass inertias apart), [1] the consistent one (integrated over the
+ * elements, with the shells' thickness and the point masses' inertia). */
+typedef struct fmb_fe_structure_summary {
+  double mesh_size;
+  int n_nodes, n_shells, n_beams, n_springs, n_rigid, n_dof;
+  int n_modes;         /* elastic modes written */
+  int n_rigid_removed; /* rigid-body modes found and removed (6 when free-free, else 0) */
+  double *freq_hz;     /* [n_modes] */
+  double *eff_mass;    /* [n_modes][6] effective modal masses along x, y, z (kg) and about
+                          the axes x, y, z through the hinge point (kg m^2) */
+  double mass[2], com[2][3], inertia[2][9]; /* about the centroid, row-major */
+  int has_tip;
+  double tip[3];
+  double seconds;
+} fmb_fe_structure_summary;
+
+/* Read the structure file, mesh it through Gmsh, assemble, solve for n_modes elastic modes
+ * (<= 0: the file's `modes`) and build the modal data (*out, freed with fmb_modal_free). sum
+ * (may be NULL) is filled and freed with fmb_fe_structure_summary_free. FMB_ERR_INPUT with
+ * file, line and field for bad input (also when built without Gmsh). */
+fmb_status fmb_fe_structure_modal(const char *path, int n_modes, fmb_modal **out,
+                                  fmb_fe_structure_summary *sum, fmb_error *err);
+void fmb_fe_structure_summary_free(fmb_fe_structure_summary *sum);
+
 #ifdef __cplusplus
 }
 #endif

@@ -14,12 +14,33 @@ set(FLEXMB_FE_SOURCES
   fe_assemble.c
   fe_lanczos.c
   fe_modes.c)
+# Structures meshed with Gmsh (docs/fe_modal.md §10): optional, built when the Gmsh C API is
+# found (Debian: libgmsh-dev; tools/setup-debian.sh installs it); without it
+# fmb_fe_structure_modal reports that the build has no Gmsh.
+find_path(GMSH_INCLUDE_DIR gmshc.h)
+find_library(GMSH_LIBRARY gmsh)
+if(GMSH_INCLUDE_DIR AND GMSH_LIBRARY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fe_shell.c)
+  set(FLEXMB_HAVE_GMSH ON)
+  set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
+  list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_mesh.c structure_assemble.c
+       structure_modes.c)
+  message(STATUS "Gmsh found (${GMSH_LIBRARY}): structure files enabled")
+else()
+  set(FLEXMB_HAVE_GMSH OFF)
+  set(FLEXMB_HAVE_GMSH OFF PARENT_SCOPE)
+  list(APPEND FLEXMB_FE_SOURCES structure_none.c)
+  message(STATUS "Gmsh (libgmsh-dev) not found: building without structure files")
+endif()
 # flexmb_add_fe_library(NAME TYPE EXPORT_NAME FLEXMB_TARGET)
 function(flexmb_add_fe_library name type export_name flexmb_target)
   add_library(${name} ${type} ${FLEXMB_FE_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PUBLIC ${flexmb_target}
     PRIVATE CHOLMOD::CHOLMOD LAPACK::LAPACK m)
+  if(FLEXMB_HAVE_GMSH)
+    target_include_directories(${name} PRIVATE ${GMSH_INCLUDE_DIR})
+    target_link_libraries(${name} PRIVATE ${GMSH_LIBRARY})
+  endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb_fe EXPORT_NAME ${export_name})
   if(type STREQUAL "SHARED")
     set_target_properties(${name} PROPERTIES VERSION ${PROJECT_VERSION}

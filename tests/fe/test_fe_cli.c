@@ -3,6 +3,7 @@
 #define FLEXMB_HAVE_FE 1
 #include "../../cli/args.c" /* the command-line parser cmd_modal.c uses */
 #include "../../cli/cmd_modal.c"
+#include "../../cli/cmd_structure.c"
 
 #include "testutil.h"
 

@@ -1,0 +1,122 @@
+/* flexmb modal STRUCTURE.yaml: modes of a structure meshed with Gmsh (docs/fe_modal.md §10):
+ * the modal file (-o), a summary on stderr and in --summary-json. */
+#ifdef FLEXMB_HAVE_FE
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "flexmb/fe.h"
+#include "flexmb/files.h"
+
+static void print_summary(FILE *fp, const fmb_fe_structure_summary *s) {
+  fprintf(fp,
+          "structure: %d nodes, %d shells, %d beams, %d spring pairs, %d tied nodes, %d DOFs "
+          "(mesh size %g m), %.2f s\n",
+          s->n_nodes, s->n_shells, s->n_beams, s->n_springs, s->n_rigid, s->n_dof, s->mesh_size,
+          s->seconds);
+  if (s->n_rigid_removed)
+    fprintf(fp, "free-free: %d rigid-body modes found and left out of the file\n",
+            s->n_rigid_removed);
+  static const char *const what[2] = {"lumped", "consistent"};
+  for (int k = 0; k < 2; k++)
+    fprintf(fp,
+            "%-10s mass %.6g kg, centroid (%.6g, %.6g, %.6g) m, inertia about it xx %.6g yy "
+            "%.6g zz %.6g xy %.6g yz %.6g xz %.6g kg m^2\n",
+            what[k], s->mass[k], s->com[k][0], s->com[k][1], s->com[k][2], s->inertia[k][0],
+            s->inertia[k][4], s->inertia[k][8], s->inertia[k][1], s->inertia[k][5],
+            s->inertia[k][2]);
+  fprintf(fp,
+          "mode  freq (Hz)     effective mass x, y, z (kg); about x, y, z at the hinge (kg m^2)\n");
+  for (int i = 0; i < s->n_modes; i++) {
+    const double *e = s->eff_mass + 6 * i;
+    fprintf(fp, "%4d  %-12.6g  %.4g %.4g %.4g; %.4g %.4g %.4g\n", i + 1, s->freq_hz[i], e[0], e[1],
+            e[2], e[3], e[4], e[5]);
+  }
+  if (s->has_tip)
+    fprintf(fp, "tip point (%.6g, %.6g, %.6g)\n", s->tip[0], s->tip[1], s->tip[2]);
+}
+
+static void json_vec(FILE *fp, const char *key, const double *v, int n, const char *end) {
+  fprintf(fp, "  \"%s\": [", key);
+  for (int i = 0; i < n; i++)
+    fprintf(fp, "%s%.17g", i ? ", " : "", v[i]);
+  fprintf(fp, "]%s\n", end);
+}
+
+static int write_json(const char *path, const fmb_fe_structure_summary *s) {
+  FILE *fp = fopen(path, "w");
+  if (!fp) {
+    fprintf(stderr, "flexmb modal: cannot write %s\n", path);
+    return 1;
+  }
+  fprintf(fp, "{\n  \"mesh_size\": %.17g,\n  \"nodes\": %d,\n  \"shells\": %d,\n  \"beams\": %d,\n",
+          s->mesh_size, s->n_nodes, s->n_shells, s->n_beams);
+  fprintf(fp, "  \"spring_pairs\": %d,\n  \"tied_nodes\": %d,\n  \"dofs\": %d,\n", s->n_springs,
+          s->n_rigid, s->n_dof);
+  fprintf(fp, "  \"rigid_modes_removed\": %d,\n  \"seconds\": %.6g,\n", s->n_rigid_removed,
+          s->seconds);
+  json_vec(fp, "frequencies_hz", s->freq_hz, s->n_modes, ",");
+  json_vec(fp, "effective_mass", s->eff_mass, 6 * s->n_modes, ",");
+  static const char *const what[2] = {"lumped", "consistent"};
+  for (int k = 0; k < 2; k++) {
+    char key[64];
+    snprintf(key, sizeof key, "%s_mass", what[k]);
+    json_vec(fp, key, &s->mass[k], 1, ",");
+    snprintf(key, sizeof key, "%s_centroid", what[k]);
+    json_vec(fp, key, s->com[k], 3, ",");
+    snprintf(key, sizeof key, "%s_inertia", what[k]);
+    json_vec(fp, key, s->inertia[k], 9, k ? "" : ",");
+  }
+  fprintf(fp, "}\n");
+  return fclose(fp) == 0 ? 0 : 1;
+}
+
+/* flexmb modal STRUCTURE.yaml [-o FILE] [--modes N] [--summary-json F] */
+int fmb_cli_modal_structure(int argc, char **argv) {
+  const char *path = argv[1], *out = NULL, *json = NULL;
+  int n_modes = 0;
+  for (int i = 2; i < argc; i++) {
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(argv[i], "-o") && v)
+      out = v, i++;
+    else if (!strcmp(argv[i], "--summary-json") && v)
+      json = v, i++;
+    else if (!strcmp(argv[i], "--modes") && v) {
+      char *end;
+      long n = strtol(v, &end, 10);
+      if (*end || n < 1 || n > 1000) {
+        fprintf(stderr, "flexmb modal: --modes takes a count in [1, 1000], got '%s'\n", v);
+        return 2;
+      }
+      n_modes = (int)n, i++;
+    } else {
+      fprintf(stderr,
+              "flexmb modal: unknown or incomplete option '%s' for a structure file (usage: "
+              "flexmb modal STRUCTURE.yaml -o FILE [--modes N] [--summary-json F])\n",
+              argv[i]);
+      return 2;
+    }
+  }
+  fmb_error err;
+  memset(&err, 0, sizeof err);
+  fmb_modal *md = NULL;
+  fmb_fe_structure_summary sum;
+  if (fmb_fe_structure_modal(path, n_modes, &md, &sum, &err) != FMB_OK)
+    return fmb_cli_report(&err);
+  print_summary(stderr, &sum);
+  char generator[2048];
+  snprintf(generator, sizeof generator, "flexmb modal %s%s%s", path, out ? " -o " : "",
+           out ? out : "");
+  int rc = 0;
+  if (out && fmb_modal_write(out, md, generator, &err) != FMB_OK)
+    rc = fmb_cli_report(&err);
+  if (!rc && json)
+    rc = write_json(json, &sum);
+  fmb_fe_structure_summary_free(&sum);
+  fmb_modal_free(md);
+  return rc;
+}
+#else
+typedef int fmb_cli_modal_structure_unavailable;
+#endif

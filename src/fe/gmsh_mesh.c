@@ -1,0 +1,378 @@
+/* The mesh of a structure through the Gmsh API (gmshc.h): open the .geo, .msh or .step file,
+ * mesh it (geo, step) with the structure file's element size and order, then read the nodes
+ * and, group by group, the elements of every physical group the structure file names. A
+ * group named in the file but missing in the mesh is a located error listing the mesh's
+ * groups; a mesh group the file does not name, or an element type the group's role has no
+ * element for, is an error too. Only nodes of named groups are kept, renumbered densely. */
+#include <gmshc.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "structure.h"
+#include "util/suggest.h"
+
+typedef struct pgroup {
+  int dim, tag;
+  char name[FE_SNAME];
+} pgroup;
+
+typedef struct gmsh_ctx {
+  const fe_structure *s;
+  fmb_error *err;
+  int n_pg;
+  pgroup *pg;
+  size_t max_tag;
+  int *node_of_tag; /* [max_tag + 1] dense node index, -1 unused */
+} gmsh_ctx;
+
+static fmb_status gmsh_fail(gmsh_ctx *c, const char *what) {
+  char *msg = NULL;
+  int ierr = 0;
+  gmshLoggerGetLastError(&msg, &ierr);
+  fmb_status st = fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, c->s->mesh_line, "mesh",
+                             "Gmsh could not %s '%s'%s%s", what, c->s->mesh_file,
+                             msg && msg[0] ? ": " : "", msg ? msg : "");
+  gmshFree(msg);
+  return st;
+}
+
+/* Open the file; mesh geometry with the element size, order and recombination asked */
+static fmb_status gmsh_open_mesh(gmsh_ctx *c) {
+  const fe_structure *s = c->s;
+  int ierr = 0;
+  FILE *fp = fopen(s->mesh_file, "rb");
+  if (!fp)
+    return fmb_errorf(c->err, FMB_ERR_INPUT, s->file, s->mesh_line, "mesh",
+                      "cannot open the mesh source '%s'", s->mesh_file);
+  fclose(fp);
+  gmshOptionSetNumber("General.Terminal", 0, &ierr);
+  gmshOptionSetNumber("General.Verbosity", 1, &ierr);
+  gmshOpen(s->mesh_file, &ierr);
+  if (ierr)
+    return gmsh_fail(c, "read");
+  if (s->mesh_kind == 1)
+    return FMB_OK;
+  gmshOptionSetNumber("Mesh.CharacteristicLengthMax", s->mesh_size, &ierr);
+  gmshOptionSetNumber("Mesh.ElementOrder", s->element_order, &ierr);
+  if (s->recombine)
+    gmshOptionSetNumber("Mesh.RecombineAll", 1, &ierr);
+  int *dt = NULL;
+  size_t n = 0;
+  gmshModelGetEntities(&dt, &n, 3, &ierr);
+  gmshFree(dt);
+  gmshModelMeshGenerate(n ? 3 : 2, &ierr);
+  if (ierr)
+    return gmsh_fail(c, "mesh");
+  return FMB_OK;
+}
+
+static fmb_status read_pgroups(gmsh_ctx *c) {
+  int *dt = NULL, ierr = 0;
+  size_t n = 0;
+  gmshModelGetPhysicalGroups(&dt, &n, -1, &ierr);
+  c->n_pg = (int)(n / 2);
+  c->pg = calloc((size_t)(c->n_pg ? c->n_pg : 1), sizeof *c->pg);
+  if (!c->pg) {
+    gmshFree(dt);
+    return fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+  }
+  for (int i = 0; i < c->n_pg; i++) {
+    char *name = NULL;
+    c->pg[i].dim = dt[2 * i], c->pg[i].tag = dt[2 * i + 1];
+    gmshModelGetPhysicalName(c->pg[i].dim, c->pg[i].tag, &name, &ierr);
+    if (name && name[0])
+      snprintf(c->pg[i].name, sizeof c->pg[i].name, "%s", name);
+    else /* an unnamed group is known by its dimension and tag */
+      snprintf(c->pg[i].name, sizeof c->pg[i].name, "%d:%d", c->pg[i].dim, c->pg[i].tag);
+    gmshFree(name);
+  }
+  gmshFree(dt);
+  return FMB_OK;
+}
+
+static const char *pg_name(int i, void *user) {
+  const gmsh_ctx *c = user;
+  return i < c->n_pg ? c->pg[i].name : NULL;
+}
+
+static int find_pg(const gmsh_ctx *c, const char *name) {
+  for (int i = 0; i < c->n_pg; i++)
+    if (strcmp(c->pg[i].name, name) == 0)
+      return i;
+  return -1;
+}
+
+/* Every group of the structure file is in the mesh; every mesh group is in the file */
+static fmb_status match_groups(gmsh_ctx *c, int *gpg) {
+  const fe_structure *s = c->s;
+  char list[1024] = "";
+  for (int i = 0; i < c->n_pg; i++) {
+    size_t l = strlen(list);
+    snprintf(list + l, sizeof list - l, "%s%s (dim %d)", i ? ", " : "", c->pg[i].name,
+             c->pg[i].dim);
+  }
+  for (int g = 0; g < s->n_groups; g++) {
+    gpg[g] = find_pg(c, s->groups[g].name);
+    if (gpg[g] >= 0)
+      continue;
+    const char *guess = fmb_suggest(s->groups[g].name, pg_name, c);
+    char hint[FE_SNAME + 32] = "";
+    if (guess)
+      snprintf(hint, sizeof hint, " (did you mean '%s'?)", guess);
+    return fmb_errorf(c->err, FMB_ERR_INPUT, s->file, s->groups[g].line, "groups",
+                      "group '%s' is not a physical group of the mesh '%s'%s; the mesh has: %s",
+                      s->groups[g].name, s->mesh_file, hint, list[0] ? list : "no groups");
+  }
+  for (int i = 0; i < c->n_pg; i++) {
+    int named = 0;
+    for (int g = 0; g < s->n_groups; g++)
+      named |= gpg[g] == i;
+    if (!named && c->pg[i].dim >= 1)
+      return fmb_errorf(c->err, FMB_ERR_INPUT, s->file, 0, "groups",
+                        "the mesh's physical group '%s' (dimension %d) has no properties in the "
+                        "structure file: give it a role under groups (shell, beam, ...)",
+                        c->pg[i].name, c->pg[i].dim);
+  }
+  return FMB_OK;
+}
+
+/* Every node of the mesh: tag -> raw index, coordinates */
+static fmb_status read_nodes(gmsh_ctx *c, fe_mesh *m, size_t **tags, size_t *nt) {
+  double *xyz = NULL, *par = NULL;
+  size_t nx = 0, np = 0;
+  int ierr = 0;
+  gmshModelMeshGetNodes(tags, nt, &xyz, &nx, &par, &np, -1, -1, 0, 0, &ierr);
+  gmshFree(par);
+  if (ierr || *nt == 0) {
+    gmshFree(xyz);
+    return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, c->s->mesh_line, "mesh",
+                      "the mesh '%s' has no nodes", c->s->mesh_file);
+  }
+  c->max_tag = 0;
+  for (size_t i = 0; i < *nt; i++)
+    c->max_tag = (*tags)[i] > c->max_tag ? (*tags)[i] : c->max_tag;
+  c->node_of_tag = malloc(sizeof(int) * (c->max_tag + 1));
+  m->x = malloc(sizeof(double) * 3 * *nt);
+  if (!c->node_of_tag || !m->x) {
+    gmshFree(xyz);
+    return fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for %zu nodes", *nt);
+  }
+  for (size_t i = 0; i <= c->max_tag; i++)
+    c->node_of_tag[i] = -1;
+  for (size_t i = 0; i < *nt; i++) {
+    c->node_of_tag[(*tags)[i]] = (int)i; /* raw index for now */
+    memcpy(m->x + 3 * i, xyz + 3 * i, sizeof(double) * 3);
+  }
+  m->n_nodes = (int)*nt;
+  gmshFree(xyz);
+  return FMB_OK;
+}
+
+/* Element types: Gmsh 1 (2-node line), 2 (3-node triangle), 3 (4-node quadrangle), 15 (point) */
+static int nodes_of_type(int type) {
+  return type == 1 ? 2 : type == 2 ? 3 : type == 3 ? 4 : type == 15 ? 1 : 0;
+}
+
+static fmb_status type_error(gmsh_ctx *c, const fe_sgroup *g, int type, const char *why) {
+  char *ename = NULL;
+  int dim = 0, order = 0, nn = 0, npn = 0, ierr = 0;
+  double *lc = NULL;
+  size_t nlc = 0;
+  gmshModelMeshGetElementProperties(type, &ename, &dim, &order, &nn, &lc, &nlc, &npn, &ierr);
+  fmb_status st = fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, g->line, g->name,
+                             "the mesh gives group '%s' elements of type %s (Gmsh type %d), %s",
+                             g->name, ename ? ename : "?", type, why);
+  gmshFree(ename), gmshFree(lc);
+  return st;
+}
+
+static int grow_elements(fe_mesh *m, int *cap, size_t more) {
+  if ((size_t)m->n_el + more <= (size_t)*cap)
+    return 0;
+  size_t nc = 2 * ((size_t)m->n_el + more) + 64;
+  int *t = realloc(m->el_type, sizeof(int) * nc), *n = NULL, *g = NULL;
+  if (t)
+    m->el_type = t, n = realloc(m->el_nodes, sizeof(int) * 4 * nc);
+  if (n)
+    m->el_nodes = n, g = realloc(m->el_group, sizeof(int) * nc);
+  if (!g)
+    return -1;
+  m->el_group = g;
+  *cap = (int)nc;
+  return 0;
+}
+
+/* The elements of one entity of group gi: shells (tri3, quad4) or beams (line2) as the group's
+ * role asks; lines, faces or points of a node-set group carry no element */
+static fmb_status entity_elements(gmsh_ctx *c, fe_mesh *m, int gi, int dim, int tag, int *cap,
+                                  unsigned char *used) {
+  const fe_sgroup *g = &c->s->groups[gi];
+  int *types = NULL, ierr = 0;
+  size_t ntypes = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **ntags = NULL, *ntags_n = NULL,
+         ntags_nn = 0;
+  gmshModelMeshGetElements(&types, &ntypes, &etags, &etags_n, &etags_nn, &ntags, &ntags_n,
+                           &ntags_nn, dim, tag, &ierr);
+  fmb_status st = FMB_OK;
+  for (size_t t = 0; t < ntypes && !st; t++) {
+    int nn = nodes_of_type(types[t]);
+    int elem = (g->shell && (types[t] == 2 || types[t] == 3)) || (g->beam && types[t] == 1);
+    if (nn == 0)
+      st = type_error(c, g, types[t],
+                      "which the element library has no element for (linear "
+                      "shells, beams and points only)");
+    else if ((g->shell && types[t] == 1) || (g->beam && (types[t] == 2 || types[t] == 3)))
+      st = type_error(c, g, types[t],
+                      g->shell ? "but a shell takes faces" : "but a beam takes lines");
+    size_t ne = nn ? ntags_n[t] / (size_t)nn : 0;
+    if (!st && elem && grow_elements(m, cap, ne))
+      st = fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for the elements");
+    for (size_t e = 0; e < ne && !st; e++) {
+      int *en = elem ? m->el_nodes + 4 * (size_t)m->n_el : NULL;
+      for (int k = 0; k < nn; k++) {
+        size_t nt = ntags[t][e * (size_t)nn + (size_t)k];
+        int raw = nt <= c->max_tag ? c->node_of_tag[nt] : -1;
+        if (raw < 0)
+          return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, g->line, g->name,
+                            "the mesh's element refers to node %zu, which it does not have", nt);
+        used[raw] = 1;
+        if (en)
+          en[k] = raw;
+      }
+      if (en) {
+        if (nn == 3)
+          en[3] = -1;
+        m->el_type[m->n_el] = nn;
+        m->el_group[m->n_el++] = gi;
+      }
+    }
+  }
+  for (size_t t = 0; t < ntypes; t++)
+    gmshFree(etags[t]), gmshFree(ntags[t]);
+  gmshFree(types), gmshFree(etags), gmshFree(etags_n), gmshFree(ntags), gmshFree(ntags_n);
+  return st;
+}
+
+/* Group gi (physical group pg): its elements, its nodes (raw indices into gnode), used */
+static fmb_status group_mesh(gmsh_ctx *c, fe_mesh *m, int gi, const pgroup *pg, int *cap, int *gcap,
+                             unsigned char *used) {
+  const fe_sgroup *g = &c->s->groups[gi];
+  if ((g->shell && pg->dim != 2) || (g->beam && pg->dim != 1))
+    return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, g->line, g->name,
+                      "group '%s' is a %s but its physical group has dimension %d", g->name,
+                      g->shell ? "shell (dimension 2)" : "beam (dimension 1)", pg->dim);
+  int *ents = NULL, ierr = 0;
+  size_t ne = 0;
+  gmshModelGetEntitiesForPhysicalGroup(pg->dim, pg->tag, &ents, &ne, &ierr);
+  fmb_status st = FMB_OK;
+  for (size_t e = 0; e < ne && !st; e++)
+    st = entity_elements(c, m, gi, pg->dim, ents[e], cap, used);
+  gmshFree(ents);
+  if (st)
+    return st;
+  size_t *nt = NULL, nn = 0, nc = 0;
+  double *xyz = NULL;
+  gmshModelMeshGetNodesForPhysicalGroup(pg->dim, pg->tag, &nt, &nn, &xyz, &nc, &ierr);
+  gmshFree(xyz);
+  int base = m->gnode_ptr[gi];
+  if ((size_t)base + nn > (size_t)*gcap) {
+    size_t ncap = 2 * ((size_t)base + nn) + 64;
+    int *q = realloc(m->gnode, sizeof(int) * ncap);
+    if (!q) {
+      gmshFree(nt);
+      return fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+    }
+    m->gnode = q, *gcap = (int)ncap;
+  }
+  int k = 0;
+  for (size_t i = 0; i < nn; i++)
+    if (nt[i] <= c->max_tag && c->node_of_tag[nt[i]] >= 0) {
+      m->gnode[base + k++] = c->node_of_tag[nt[i]];
+      used[c->node_of_tag[nt[i]]] = 1;
+    }
+  gmshFree(nt);
+  m->gnode_ptr[gi + 1] = base + k;
+  if (k == 0)
+    return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, g->line, g->name,
+                      "group '%s' has no mesh nodes", g->name);
+  return FMB_OK;
+}
+
+/* Keep the used nodes only, renumbered in their order */
+static void compact_nodes(fe_mesh *m, const unsigned char *used) {
+  int *map = malloc(sizeof(int) * (size_t)m->n_nodes), n = 0;
+  if (!map)
+    return;
+  for (int i = 0; i < m->n_nodes; i++) {
+    map[i] = used[i] ? n : -1;
+    if (used[i]) {
+      memmove(m->x + 3 * (size_t)n, m->x + 3 * (size_t)i, sizeof(double) * 3);
+      n++;
+    }
+  }
+  for (int e = 0; e < m->n_el; e++)
+    for (int k = 0; k < m->el_type[e]; k++)
+      m->el_nodes[4 * e + k] = map[m->el_nodes[4 * e + k]];
+  m->n_nodes = n;
+  free(map);
+}
+
+static fmb_status load_groups(gmsh_ctx *c, fe_mesh *m) {
+  const fe_structure *s = c->s;
+  size_t *tags = NULL, nt = 0;
+  fmb_status st = read_nodes(c, m, &tags, &nt);
+  gmshFree(tags);
+  if (st)
+    return st;
+  int *gpg = malloc(sizeof(int) * (size_t)s->n_groups);
+  unsigned char *used = calloc((size_t)m->n_nodes, 1);
+  m->gnode_ptr = calloc((size_t)s->n_groups + 1, sizeof(int));
+  if (!gpg || !used || !m->gnode_ptr)
+    st = fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+  if (!st)
+    st = match_groups(c, gpg);
+  int cap = 0, gcap = 0;
+  for (int g = 0; g < s->n_groups && !st; g++)
+    st = group_mesh(c, m, g, &c->pg[gpg[g]], &cap, &gcap, used);
+  if (!st) {
+    int *map = malloc(sizeof(int) * (size_t)m->n_nodes), n = 0;
+    if (!map)
+      st = fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+    for (int i = 0; map && i < m->n_nodes; i++)
+      map[i] = used[i] ? n++ : -1;
+    for (int q = 0; map && q < m->gnode_ptr[s->n_groups]; q++)
+      m->gnode[q] = map[m->gnode[q]];
+    free(map);
+    if (!st)
+      compact_nodes(m, used);
+  }
+  free(gpg), free(used);
+  return st;
+}
+
+fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
+  memset(m, 0, sizeof *m);
+  gmsh_ctx c;
+  memset(&c, 0, sizeof c);
+  c.s = s, c.err = err;
+  int ierr = 0;
+  gmshInitialize(0, NULL, 0, &ierr);
+  if (ierr)
+    return fmb_errorf(err, FMB_ERR_INPUT, s->file, s->mesh_line, "mesh", "Gmsh did not start");
+  fmb_status st = gmsh_open_mesh(&c);
+  if (!st)
+    st = read_pgroups(&c);
+  if (!st)
+    st = load_groups(&c, m);
+  gmshFinalize(&ierr);
+  free(c.pg), free(c.node_of_tag);
+  if (st)
+    fe_mesh_free(m);
+  return st;
+}
+
+void fe_mesh_free(fe_mesh *m) {
+  free(m->x), free(m->el_type), free(m->el_nodes), free(m->el_group), free(m->gnode_ptr),
+      free(m->gnode);
+  memset(m, 0, sizeof *m);
+}

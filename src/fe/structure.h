@@ -1,0 +1,116 @@
+/* The 3-D structure path of the FE modal tool (docs/fe_modal.md §5): a structure file
+ * (format flexmb-structure) names a Gmsh mesh and what each physical group is; the mesh is
+ * read through the Gmsh API, assembled over six DOFs per node with the element library
+ * (fe_elem3d.h), constrained (clamps, rigid ties by elimination) and solved with the block
+ * Lanczos of fe_lanczos.c. Internal: the public entry is fmb_fe_structure_solve (fe.h). */
+#ifndef FLEXMB_FE_STRUCTURE_H
+#define FLEXMB_FE_STRUCTURE_H
+
+#include "fe_elem3d.h"
+#include "flexmb/fe.h"
+#include "util/errors.h"
+
+#define FE_SNAME 64
+
+typedef struct fe_smat {
+  char name[FE_SNAME];
+  int line;
+  fe_material m;
+} fe_smat;
+
+/* What a physical group is: any of these roles (a point may be a mass, an attachment and the
+ * tip at once). */
+typedef struct fe_sgroup {
+  char name[FE_SNAME];
+  int line;
+  int shell;                 /* shell surface */
+  double thickness;          /* shell */
+  int mat;                   /* shell / beam material index */
+  int beam;                  /* beam curve */
+  fe_beam_section sec;       /* beam */
+  int mass;                  /* point mass(es): each node of the group carries them */
+  double pmass, pinertia[6]; /* kg; kg m^2: xx, yy, zz, xy, yz, xz (global axes) */
+  int spring;                /* spring from each node of this group to the coincident node of to */
+  int spring_to;             /* group index */
+  double kt[3], kr[3];       /* totals over the node pairs (N/m, N m/rad), along the axes R */
+  double R[9];               /* columns: the spring's axes (axis, then two normals) */
+  int rigid;                 /* nodes tied rigidly to the single node of group rigid_to */
+  int rigid_to;
+  int clamp, hinge, attach, tip;
+  int dim; /* the mesh's dimension of the group (gmsh_mesh.c), -1 before */
+} fe_sgroup;
+
+typedef struct fe_structure {
+  char file[1024];
+  char mesh_file[1024]; /* resolved against the structure file's folder */
+  int mesh_kind;        /* 0 geo, 1 msh, 2 step */
+  int mesh_line;
+  double mesh_size;
+  int element_order;
+  int n_modes;
+  double damping; /* modal damping ratio written for every mode */
+  double shift;   /* sigma (rad^2/s^2), < 0 */
+  int recombine;  /* Gmsh recombination of triangles into quads (geo/step) */
+  int n_mat;
+  fe_smat *mat;
+  int n_groups;
+  fe_sgroup *groups;
+  int elements_table; /* write the elements: table (1) */
+} fe_structure;
+
+/* Read a structure file; errors located (file:line, field). */
+fmb_status fe_structure_read(const char *path, fe_structure *s, fmb_error *err);
+void fe_structure_free(fe_structure *s);
+
+/* The mesh: nodes, and elements of every group that carries them. */
+enum { FE_EL_TRI3 = 3, FE_EL_QUAD4 = 4, FE_EL_LINE2 = 2 };
+typedef struct fe_mesh {
+  int n_nodes;
+  double *x; /* [n_nodes][3] */
+  int n_el;
+  int *el_type;   /* [n_el] FE_EL_* (nodes per element) */
+  int *el_nodes;  /* [n_el][4] */
+  int *el_group;  /* [n_el] group index */
+  int *gnode_ptr; /* [n_groups + 1] nodes of each group in gnode */
+  int *gnode;
+} fe_mesh;
+
+fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err);
+void fe_mesh_free(fe_mesh *m);
+
+#endif /* FLEXMB_FE_STRUCTURE_H */
+
+#include <cholmod.h>
+
+/* The assembled structure: DOF map with constraints, masses, A = K - sigma M factored. A
+ * node's six DOFs are its own (dof >= 0), clamped (-1), or, for a node tied rigidly to a
+ * master (master >= 0), u = u_m + theta_m x (x - x_m), theta = theta_m. */
+typedef struct fe_sasm {
+  const fe_structure *s;
+  const fe_mesh *m;
+  int *master;          /* [n_nodes] master node, -1 */
+  unsigned char *clamp; /* [n_nodes] */
+  int *dof;             /* [n_nodes][6] */
+  int n_dof;
+  double *tmass; /* [n_nodes] translational lumped mass (kg) */
+  double *rin;   /* [n_nodes][9] rotary inertia of point masses (kg m^2), global axes */
+  int has_rin;
+  int n_pairs; /* spring node pairs */
+  int *pair;   /* [n_pairs][2] */
+  int *pair_group;
+  int *pair_count; /* [n_groups] pairs of each spring group */
+  int n_mblk;      /* mass blocks: one per owner node with mass */
+  int *mblk_ptr, *mblk_dof;
+  double *mblk_val; /* [n_mblk][36] */
+  double sigma;
+  cholmod_common cc;
+  int cc_started;
+  cholmod_sparse *A;
+  cholmod_factor *L;
+} fe_sasm;
+
+fmb_status fe_sasm_build(fe_sasm *a, const fe_structure *s, const fe_mesh *m, fmb_error *err);
+void fe_sasm_free(fe_sasm *a);
+/* The six DOFs of node n from a reduced vector x */
+void fe_sasm_expand(const fe_sasm *a, const double *x, int n, double u[6]);
+fmb_status fe_sasm_kmult(void *ctx, int ncol, const double *x, double *y, fmb_error *err);

@@ -1,0 +1,578 @@
+/* Reader of structure files (format flexmb-structure, docs/file_formats.md): the mesh source,
+ * meshing settings, materials and what each Gmsh physical group is. Every error names the
+ * file, the line and the field, with the valid names or a "did you mean". Group references
+ * (material, spring to, rigid to) are resolved here; whether a group exists in the mesh is
+ * checked when the mesh is read (gmsh_mesh.c). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/yaml_read.h"
+#include "structure.h"
+#include "util/suggest.h"
+
+#define FE_PI 3.14159265358979323846
+
+typedef struct sreader {
+  fmb_yaml y;
+  fe_structure *s;
+} sreader;
+
+static fmb_status num_pos(const fmb_yaml *y, struct fy_node *map, const char *where,
+                          const char *key, int required, double *out) {
+  int line = 0;
+  struct fy_node *v = fmb_yaml_get(map, key, &line);
+  if (!v) {
+    if (!required)
+      return FMB_OK;
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(map, 0), where,
+                         "missing required field '%s'", key);
+  }
+  fmb_status st = fmb_yaml_number_bounded(y, v, line, where, key, 1e15, "", out);
+  if (st)
+    return st;
+  if (!(*out > 0.0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be > 0, got %g", key, *out);
+  return FMB_OK;
+}
+
+/* materials: NAME: {youngs, poisson, density, shear_factor} */
+static fmb_status read_materials(const fmb_yaml *y, struct fy_node *mats, int line,
+                                 fe_structure *s) {
+  static const char *const keys[] = {"youngs", "poisson", "density", "shear_factor", NULL};
+  fmb_status st = fmb_yaml_map(y, mats, line, "", "materials");
+  if (st)
+    return st;
+  int n = fy_node_mapping_item_count(mats);
+  s->mat = calloc((size_t)(n > 0 ? n : 1), sizeof *s->mat);
+  if (!s->mat)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "materials", "out of memory");
+  void *it = NULL;
+  struct fy_node_pair *pr;
+  while ((pr = fy_node_mapping_iterate(mats, &it))) {
+    fe_smat *m = &s->mat[s->n_mat];
+    struct fy_node *k = fy_node_pair_key(pr), *v = fy_node_pair_value(pr);
+    int kl = fmb_yaml_line(k, line);
+    if ((st = fmb_yaml_string(y, k, kl, "materials", "name", m->name, sizeof m->name)))
+      return st;
+    char where[FE_SNAME + 16];
+    snprintf(where, sizeof where, "materials.%s", m->name);
+    m->line = kl;
+    if ((st = fmb_yaml_map(y, v, kl, where, m->name)) ||
+        (st = fmb_yaml_check_keys(y, v, kl, where, keys)))
+      return st;
+    m->m.poisson = 0.3;
+    m->m.shear_factor = 5.0 / 6.0;
+    if ((st = num_pos(y, v, where, "youngs", 1, &m->m.youngs)) ||
+        (st = num_pos(y, v, where, "density", 1, &m->m.density)) ||
+        (st = num_pos(y, v, where, "shear_factor", 0, &m->m.shear_factor)))
+      return st;
+    int pl = 0;
+    struct fy_node *pn = fmb_yaml_get(v, "poisson", &pl);
+    if (pn && (st = fmb_yaml_number(y, pn, pl, where, "poisson", &m->m.poisson)))
+      return st;
+    if (!(m->m.poisson >= 0.0 && m->m.poisson < 0.5))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl ? pl : kl, where,
+                           "poisson must be in [0, 0.5), got %g", m->m.poisson);
+    s->n_mat++;
+  }
+  return FMB_OK;
+}
+
+static const char *mat_name(int i, void *user) {
+  const fe_structure *s = user;
+  return i < s->n_mat ? s->mat[i].name : NULL;
+}
+
+static const char *group_name(int i, void *user) {
+  const fe_structure *s = user;
+  return i < s->n_groups ? s->groups[i].name : NULL;
+}
+
+/* The list of names for a message: "a, b, c" */
+static void name_list(const char *(*next)(int, void *), void *user, char *buf, size_t n) {
+  buf[0] = '\0';
+  for (int i = 0; next(i, user); i++) {
+    size_t l = strlen(buf);
+    snprintf(buf + l, n - l, "%s%s", i ? ", " : "", next(i, user));
+  }
+}
+
+/* Index of the name in a list, or a located error with did you mean / the valid names */
+static fmb_status find_name(const fmb_yaml *y, int line, const char *where, const char *what,
+                            const char *name, const char *(*next)(int, void *), void *user,
+                            int *out) {
+  for (int i = 0; next(i, user); i++)
+    if (strcmp(next(i, user), name) == 0)
+      return (*out = i), FMB_OK;
+  const char *g = fmb_suggest(name, next, user);
+  char list[1024];
+  name_list(next, user, list, sizeof list);
+  if (g)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "unknown %s '%s' (did you mean '%s'?)",
+                         what, name, g);
+  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "unknown %s '%s' (defined: %s)", what, name,
+                       list[0] ? list : "none");
+}
+
+static fmb_status ref_name(const fmb_yaml *y, struct fy_node *map, const char *where,
+                           const char *key, char *buf, int *line) {
+  struct fy_node *v;
+  fmb_status st = fmb_yaml_require(y, map, fmb_yaml_line(map, 0), where, key, &v, line);
+  if (st)
+    return st;
+  return fmb_yaml_string(y, v, *line, where, key, buf, FE_SNAME);
+}
+
+/* shell: {thickness, material} */
+static fmb_status read_shell(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                             fe_structure *s, fe_sgroup *g) {
+  static const char *const keys[] = {"thickness", "material", NULL};
+  char name[FE_SNAME];
+  int ml = 0;
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, v, line, where, "shell")) ||
+      (st = fmb_yaml_check_keys(y, v, line, where, keys)) ||
+      (st = num_pos(y, v, where, "thickness", 1, &g->thickness)) ||
+      (st = ref_name(y, v, where, "material", name, &ml)) ||
+      (st = find_name(y, ml, where, "material", name, mat_name, s, &g->mat)))
+    return st;
+  g->shell = 1;
+  return FMB_OK;
+}
+
+/* Torsion constant of a b x h rectangle, a >= c the sides (Roark, Table 10.7 case 4):
+ * J = a c^3 (1/3 - 0.21 (c/a) (1 - c^4 / (12 a^4))) */
+static double rect_torsion(double b, double h) {
+  double a = b > h ? b : h, c = b > h ? h : b, r = c / a;
+  return a * c * c * c * (1.0 / 3.0 - 0.21 * r * (1.0 - r * r * r * r / 12.0));
+}
+
+/* The beam's section: section {area, iy, iz, j}, tube {outer_diameter, wall} or rectangle
+ * {b, h} (b along y', h along z') */
+static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char *where,
+                               fe_beam_section *sec) {
+  static const char *const sk[] = {"area", "iy", "iz", "j", NULL};
+  static const char *const tk[] = {"outer_diameter", "wall", NULL};
+  static const char *const rk[] = {"b", "h", NULL};
+  int l = 0;
+  struct fy_node *n;
+  fmb_status st;
+  char w[FE_SNAME + 48];
+  if ((n = fmb_yaml_get(v, "section", &l))) {
+    snprintf(w, sizeof w, "%s.section", where);
+    if ((st = fmb_yaml_map(y, n, l, w, "section")) || (st = fmb_yaml_check_keys(y, n, l, w, sk)) ||
+        (st = num_pos(y, n, w, "area", 1, &sec->area)) ||
+        (st = num_pos(y, n, w, "iy", 1, &sec->iy)) || (st = num_pos(y, n, w, "iz", 1, &sec->iz)) ||
+        (st = num_pos(y, n, w, "j", 1, &sec->j)))
+      return st;
+  } else if ((n = fmb_yaml_get(v, "tube", &l))) {
+    double D = 0, t = 0;
+    snprintf(w, sizeof w, "%s.tube", where);
+    if ((st = fmb_yaml_map(y, n, l, w, "tube")) || (st = fmb_yaml_check_keys(y, n, l, w, tk)) ||
+        (st = num_pos(y, n, w, "outer_diameter", 1, &D)) || (st = num_pos(y, n, w, "wall", 1, &t)))
+      return st;
+    if (2.0 * t > D)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "wall %g m is more than the radius %g m", t,
+                           0.5 * D);
+    double d = D - 2.0 * t; /* A = pi (D^2 - d^2) / 4, I = pi (D^4 - d^4) / 64, J = 2 I */
+    sec->area = FE_PI * (D * D - d * d) / 4.0;
+    sec->iy = sec->iz = FE_PI * (D * D * D * D - d * d * d * d) / 64.0;
+    sec->j = 2.0 * sec->iy;
+  } else if ((n = fmb_yaml_get(v, "rectangle", &l))) {
+    double b = 0, h = 0;
+    snprintf(w, sizeof w, "%s.rectangle", where);
+    if ((st = fmb_yaml_map(y, n, l, w, "rectangle")) ||
+        (st = fmb_yaml_check_keys(y, n, l, w, rk)) || (st = num_pos(y, n, w, "b", 1, &b)) ||
+        (st = num_pos(y, n, w, "h", 1, &h)))
+      return st;
+    sec->area = b * h;
+    sec->iy = b * h * h * h / 12.0; /* about y': int z'^2 dA */
+    sec->iz = h * b * b * b / 12.0;
+    sec->j = rect_torsion(b, h);
+  } else
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(v, 0), where,
+                         "a beam needs one of section {area, iy, iz, j}, tube {outer_diameter, "
+                         "wall} or rectangle {b, h}");
+  return FMB_OK;
+}
+
+static fmb_status read_beam(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                            fe_structure *s, fe_sgroup *g) {
+  static const char *const keys[] = {"material",  "section",     "tube",
+                                     "rectangle", "orientation", NULL};
+  char name[FE_SNAME], w[FE_SNAME + 16];
+  int ml = 0, ol = 0;
+  fmb_status st;
+  snprintf(w, sizeof w, "%s.beam", where);
+  if ((st = fmb_yaml_map(y, v, line, where, "beam")) ||
+      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = ref_name(y, v, w, "material", name, &ml)) ||
+      (st = find_name(y, ml, w, "material", name, mat_name, s, &g->mat)) ||
+      (st = read_section(y, v, w, &g->sec)))
+    return st;
+  struct fy_node *o;
+  if ((st = fmb_yaml_require(y, v, line, w, "orientation", &o, &ol)) ||
+      (st = fmb_yaml_vec(y, o, ol, w, "orientation", 3, g->sec.v)))
+    return st;
+  if (!(g->sec.v[0] * g->sec.v[0] + g->sec.v[1] * g->sec.v[1] + g->sec.v[2] * g->sec.v[2] > 0.0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, ol, w, "orientation must not be zero");
+  g->beam = 1;
+  return FMB_OK;
+}
+
+static fmb_status read_mass(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                            fe_sgroup *g) {
+  static const char *const keys[] = {"mass", "inertia", NULL};
+  char w[FE_SNAME + 16];
+  snprintf(w, sizeof w, "%s.mass", where);
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, v, line, where, "mass")) ||
+      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = num_pos(y, v, w, "mass", 1, &g->pmass)))
+    return st;
+  int il = 0, count = 0;
+  struct fy_node *in = fmb_yaml_get(v, "inertia", &il);
+  if (in) {
+    if ((st = fmb_yaml_seq(y, in, il, w, "inertia", &count)))
+      return st;
+    if (count != 3 && count != 6)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, il, w,
+                           "inertia takes 3 numbers [Ixx, Iyy, Izz] or 6 [Ixx, Iyy, Izz, Ixy, "
+                           "Iyz, Ixz], got %d",
+                           count);
+    if ((st = fmb_yaml_vec(y, in, il, w, "inertia", count, g->pinertia)))
+      return st;
+    for (int k = 0; k < 3; k++)
+      if (g->pinertia[k] < 0.0)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, il, w, "inertia[%d] must be >= 0, got %g", k,
+                             g->pinertia[k]);
+  }
+  g->mass = 1;
+  return FMB_OK;
+}
+
+/* R's columns: a (normalized), then two normals to it */
+static void axes_from(const double a[3], double R[9]) {
+  double n = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), e1[3], e2[3], e3[3];
+  for (int k = 0; k < 3; k++)
+    e1[k] = a[k] / n;
+  double t[3] = {0, 0, 0};
+  t[fabs(e1[0]) < 0.9 ? 0 : 1] = 1.0;
+  e3[0] = e1[1] * t[2] - e1[2] * t[1], e3[1] = e1[2] * t[0] - e1[0] * t[2],
+  e3[2] = e1[0] * t[1] - e1[1] * t[0];
+  n = sqrt(e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
+  for (int k = 0; k < 3; k++)
+    e3[k] /= n;
+  e2[0] = e3[1] * e1[2] - e3[2] * e1[1], e2[1] = e3[2] * e1[0] - e3[0] * e1[2],
+  e2[2] = e3[0] * e1[1] - e3[1] * e1[0];
+  for (int k = 0; k < 3; k++)
+    R[3 * k + 0] = e1[k], R[3 * k + 1] = e2[k], R[3 * k + 2] = e3[k];
+}
+
+static fmb_status read_kvec(const fmb_yaml *y, struct fy_node *v, const char *w, const char *key,
+                            double *k) {
+  int l = 0;
+  struct fy_node *n = fmb_yaml_get(v, key, &l);
+  if (!n)
+    return FMB_OK;
+  fmb_status st = fmb_yaml_vec(y, n, l, w, key, 3, k);
+  for (int i = 0; !st && i < 3; i++)
+    if (!(k[i] >= 0.0) || k[i] > 1e15)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "%s[%d] must be in [0, 1e15], got %g", key, i,
+                           k[i]);
+  return st;
+}
+
+/* spring: {to, translational [3], rotational [3], axis [3]}; the group named by `to` is
+ * resolved once every group is read */
+static fmb_status read_spring(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                              fe_sgroup *g, char *to, int *to_line) {
+  static const char *const keys[] = {"to", "translational", "rotational", "axis", NULL};
+  char w[FE_SNAME + 16];
+  snprintf(w, sizeof w, "%s.spring", where);
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, v, line, where, "spring")) ||
+      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = ref_name(y, v, w, "to", to, to_line)) ||
+      (st = read_kvec(y, v, w, "translational", g->kt)) ||
+      (st = read_kvec(y, v, w, "rotational", g->kr)))
+    return st;
+  double a[3] = {1, 0, 0};
+  int al = 0;
+  struct fy_node *an = fmb_yaml_get(v, "axis", &al);
+  if (an && (st = fmb_yaml_vec(y, an, al, w, "axis", 3, a)))
+    return st;
+  if (!(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] > 0.0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, al, w, "axis must not be zero");
+  if (an)
+    axes_from(a, g->R);
+  else
+    g->R[0] = g->R[4] = g->R[8] = 1.0;
+  g->spring = 1;
+  return FMB_OK;
+}
+
+static fmb_status read_flag(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                            const char *key, int *flag) {
+  return fmb_yaml_bool(y, v, line, where, key, flag);
+}
+
+typedef struct gref {
+  char spring_to[FE_SNAME], rigid_to[FE_SNAME];
+  int spring_line, rigid_line;
+} gref;
+
+/* One group: NAME: {shell, beam, mass, spring, rigid, clamp, hinge, attach, tip} */
+static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_structure *s,
+                             fe_sgroup *g, gref *r) {
+  static const char *const keys[] = {"shell", "beam",  "mass",   "spring", "rigid",
+                                     "clamp", "hinge", "attach", "tip",    NULL};
+  static const char *const rkeys[] = {"to", NULL};
+  char where[FE_SNAME + 16];
+  snprintf(where, sizeof where, "groups.%s", g->name);
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, v, kl, where, g->name)) ||
+      (st = fmb_yaml_check_keys(y, v, kl, where, keys)))
+    return st;
+  int l = 0;
+  struct fy_node *n;
+  if ((n = fmb_yaml_get(v, "shell", &l)) && (st = read_shell(y, n, l, where, s, g)))
+    return st;
+  if ((n = fmb_yaml_get(v, "beam", &l)) && (st = read_beam(y, n, l, where, s, g)))
+    return st;
+  if ((n = fmb_yaml_get(v, "mass", &l)) && (st = read_mass(y, n, l, where, g)))
+    return st;
+  if ((n = fmb_yaml_get(v, "spring", &l)) &&
+      (st = read_spring(y, n, l, where, g, r->spring_to, &r->spring_line)))
+    return st;
+  if ((n = fmb_yaml_get(v, "rigid", &l))) {
+    char w[FE_SNAME + 16];
+    snprintf(w, sizeof w, "%s.rigid", where);
+    if ((st = fmb_yaml_map(y, n, l, where, "rigid")) ||
+        (st = fmb_yaml_check_keys(y, n, l, w, rkeys)) ||
+        (st = ref_name(y, n, w, "to", r->rigid_to, &r->rigid_line)))
+      return st;
+    g->rigid = 1;
+  }
+  const char *flags[] = {"clamp", "hinge", "attach", "tip"};
+  int *dst[] = {&g->clamp, &g->hinge, &g->attach, &g->tip};
+  for (int i = 0; i < 4; i++)
+    if ((n = fmb_yaml_get(v, flags[i], &l)) && (st = read_flag(y, n, l, where, flags[i], dst[i])))
+      return st;
+  if (g->shell && g->beam)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, where,
+                         "a group is a shell surface or a beam curve, not both");
+  return FMB_OK;
+}
+
+/* spring to / rigid to: existing groups, not the group itself */
+static fmb_status resolve_refs(const fmb_yaml *y, fe_structure *s, const gref *r) {
+  fmb_status st;
+  for (int i = 0; i < s->n_groups; i++) {
+    fe_sgroup *g = &s->groups[i];
+    char w[FE_SNAME + 16];
+    if (g->spring) {
+      snprintf(w, sizeof w, "groups.%s.spring", g->name);
+      if ((st = find_name(y, r[i].spring_line, w, "group", r[i].spring_to, group_name, s,
+                          &g->spring_to)))
+        return st;
+      if (g->spring_to == i)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, r[i].spring_line, w,
+                             "a spring joins two different groups");
+    }
+    if (g->rigid) {
+      snprintf(w, sizeof w, "groups.%s.rigid", g->name);
+      if ((st = find_name(y, r[i].rigid_line, w, "group", r[i].rigid_to, group_name, s,
+                          &g->rigid_to)))
+        return st;
+      if (g->rigid_to == i)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, r[i].rigid_line, w,
+                             "a group cannot be tied to itself");
+    }
+  }
+  return FMB_OK;
+}
+
+static fmb_status read_groups(const fmb_yaml *y, struct fy_node *gr, int line, fe_structure *s) {
+  fmb_status st = fmb_yaml_map(y, gr, line, "", "groups");
+  if (st)
+    return st;
+  int n = fy_node_mapping_item_count(gr);
+  if (n < 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "groups", "no group given");
+  s->groups = calloc((size_t)n, sizeof *s->groups);
+  gref *r = calloc((size_t)n, sizeof *r);
+  if (!s->groups || !r) {
+    free(r);
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "groups", "out of memory");
+  }
+  void *it = NULL;
+  struct fy_node_pair *pr;
+  while (!st && (pr = fy_node_mapping_iterate(gr, &it))) {
+    fe_sgroup *g = &s->groups[s->n_groups];
+    struct fy_node *k = fy_node_pair_key(pr);
+    g->line = fmb_yaml_line(k, line);
+    g->dim = -1;
+    st = fmb_yaml_string(y, k, g->line, "groups", "name", g->name, sizeof g->name);
+    for (int j = 0; !st && j < s->n_groups; j++)
+      if (strcmp(s->groups[j].name, g->name) == 0)
+        st = fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups", "group '%s' given twice", g->name);
+    if (!st)
+      st = read_group(y, fy_node_pair_value(pr), g->line, s, g, &r[s->n_groups]);
+    s->n_groups++;
+  }
+  if (!st)
+    st = resolve_refs(y, s, r);
+  free(r);
+  return st;
+}
+
+/* geo: / msh: / step: exactly one, resolved against the structure file's folder */
+static fmb_status read_source(const fmb_yaml *y, struct fy_node *root, fe_structure *s) {
+  static const char *const kinds[] = {"geo", "msh", "step"};
+  int found = 0;
+  for (int k = 0; k < 3; k++) {
+    int l = 0;
+    struct fy_node *n = fmb_yaml_get(root, kinds[k], &l);
+    if (!n)
+      continue;
+    if (found++)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, kinds[k],
+                           "give one mesh source: geo, msh or step, not two");
+    char rel[1024];
+    fmb_status st = fmb_yaml_string(y, n, l, "", kinds[k], rel, sizeof rel);
+    if (st)
+      return st;
+    if (fmb_path_join_dir(s->file, rel, s->mesh_file, sizeof s->mesh_file) != 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, kinds[k], "path too long");
+    s->mesh_kind = k;
+    s->mesh_line = l;
+  }
+  if (!found)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(root, 1), "",
+                         "missing the mesh source: geo: FILE.geo, msh: FILE.msh or step: "
+                         "FILE.step");
+  return FMB_OK;
+}
+
+static fmb_status read_settings(const fmb_yaml *y, struct fy_node *root, fe_structure *s) {
+  fmb_status st;
+  int l = 0;
+  struct fy_node *n;
+  if ((n = fmb_yaml_get(root, "mesh_size", &l))) {
+    if ((st = num_pos(y, root, "", "mesh_size", 1, &s->mesh_size)))
+      return st;
+  } else if (s->mesh_kind != 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, s->mesh_line, "mesh_size",
+                         "a geo or step source needs mesh_size (m), Gmsh's element size");
+  long v = 1;
+  if ((n = fmb_yaml_get(root, "element_order", &l)) &&
+      (st = fmb_yaml_int(y, n, l, "", "element_order", &v)))
+    return st;
+  if (v != 1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, "element_order",
+                         "the element library has linear elements only: element_order 1, got %ld",
+                         v);
+  s->element_order = 1;
+  v = 5;
+  if ((n = fmb_yaml_get(root, "modes", &l)) && (st = fmb_yaml_int(y, n, l, "", "modes", &v)))
+    return st;
+  if (v < 1 || v > 1000)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, "modes", "modes must be in [1, 1000], got %ld", v);
+  s->n_modes = (int)v;
+  if ((n = fmb_yaml_get(root, "damping", &l)) &&
+      (st = fmb_yaml_number(y, n, l, "", "damping", &s->damping)))
+    return st;
+  if (!(s->damping >= 0.0 && s->damping < 1.0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, "damping", "damping must be in [0, 1), got %g",
+                         s->damping);
+  double shz = 0.1; /* sigma = -(2 pi shift_hz)^2 */
+  if ((n = fmb_yaml_get(root, "shift_hz", &l)) && (st = num_pos(y, root, "", "shift_hz", 1, &shz)))
+    return st;
+  s->shift = -(2.0 * FE_PI * shz) * (2.0 * FE_PI * shz);
+  s->recombine = 0;
+  if ((n = fmb_yaml_get(root, "recombine", &l)) &&
+      (st = fmb_yaml_bool(y, n, l, "", "recombine", &s->recombine)))
+    return st;
+  s->elements_table = 1;
+  if ((n = fmb_yaml_get(root, "elements_table", &l)) &&
+      (st = fmb_yaml_bool(y, n, l, "", "elements_table", &s->elements_table)))
+    return st;
+  return FMB_OK;
+}
+
+/* At most one hinge and one tip group; a free structure (no clamp, no hinge) is fine */
+static fmb_status check_roles(const fmb_yaml *y, const fe_structure *s) {
+  int hinge = -1, tip = -1;
+  for (int i = 0; i < s->n_groups; i++) {
+    const fe_sgroup *g = &s->groups[i];
+    if (g->hinge && hinge >= 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
+                           "two hinge groups ('%s' and '%s'): the structure has one hinge point",
+                           s->groups[hinge].name, g->name);
+    if (g->tip && tip >= 0)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups", "two tip groups ('%s' and '%s')",
+                           s->groups[tip].name, g->name);
+    hinge = g->hinge ? i : hinge;
+    tip = g->tip ? i : tip;
+    if (!(g->shell || g->beam || g->mass || g->spring || g->rigid || g->clamp || g->hinge ||
+          g->attach || g->tip))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
+                           "group '%s' has no role: give it shell, beam, mass, spring, rigid, "
+                           "clamp, hinge, attach or tip",
+                           g->name);
+  }
+  return FMB_OK;
+}
+
+static fmb_status read_structure(const fmb_yaml *y, struct fy_node *root, fe_structure *s) {
+  static const char *const keys[] = {"format",    "version",   "description",    "geo",
+                                     "msh",       "step",      "mesh_size",      "element_order",
+                                     "recombine", "materials", "groups",         "modes",
+                                     "damping",   "shift_hz",  "elements_table", NULL};
+  fmb_status st;
+  int l = 0;
+  struct fy_node *n;
+  if ((st = fmb_yaml_header(y, root, "flexmb-structure")) ||
+      (st = fmb_yaml_check_keys(y, root, 1, "", keys)))
+    return st;
+  if ((n = fmb_yaml_get(root, "description", &l)) &&
+      (st = fmb_yaml_text(y, n, l, "", "description")))
+    return st;
+  if ((st = read_source(y, root, s)) || (st = read_settings(y, root, s)))
+    return st;
+  if ((st = fmb_yaml_require(y, root, 1, "", "materials", &n, &l)) ||
+      (st = read_materials(y, n, l, s)))
+    return st;
+  if ((st = fmb_yaml_require(y, root, 1, "", "groups", &n, &l)) || (st = read_groups(y, n, l, s)))
+    return st;
+  return check_roles(y, s);
+}
+
+fmb_status fe_structure_read(const char *path, fe_structure *s, fmb_error *err) {
+  memset(s, 0, sizeof *s);
+  if (!path || strlen(path) >= sizeof s->file)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "",
+                      "no structure file given, or its path is "
+                      "too long");
+  snprintf(s->file, sizeof s->file, "%s", path);
+  fmb_yaml y;
+  struct fy_node *root;
+  fmb_status st = fmb_yaml_open(&y, path, err, &root);
+  if (st)
+    return st;
+  st = read_structure(&y, root, s);
+  fmb_yaml_close(&y);
+  if (st)
+    fe_structure_free(s);
+  return st;
+}
+
+void fe_structure_free(fe_structure *s) {
+  free(s->mat);
+  free(s->groups);
+  s->mat = NULL, s->groups = NULL;
+  s->n_mat = s->n_groups = 0;
+}
