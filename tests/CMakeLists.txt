@@ -63,6 +63,9 @@ if(TARGET flexmb_fe)
       fe/test_fe_convergence fe/test_fe_cli)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
+  if(FLEXMB_HAVE_GMSH)
+    flexmb_add_test(fe/test_fe_structure flexmb_fe)
+  endif()
 endif()
 
 # The inputs the fuzzers found (tests/data/fuzz), through the harnesses' work tree; a reader that
