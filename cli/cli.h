@@ -21,6 +21,8 @@ int fmb_cli_export_mjcf(int argc, char **argv);
 void fmb_cli_print_joint_events(const fmb_health_report *h);
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
+/* flexmb modal STRUCTURE.yaml (a structure file, docs/fe_modal.md §10) */
+int fmb_cli_modal_structure(int argc, char **argv);
 #endif
 /* The options of the running commands (run, capture): the scenario, -o, --no-output, -q,
  * --help and the run options (--dt, --t-final, --every, --integrator, --rtol, --atol,

@@ -71,6 +71,9 @@ if(TARGET flexmb_fe)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
   flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)
+  if(FLEXMB_HAVE_GMSH)
+    flexmb_add_test(fe/test_fe_structure flexmb_fe)
+  endif()
 endif()
 
 # The MJCF export against MuJoCo itself (Debian libmujoco-dev, which tools/setup-debian.sh
