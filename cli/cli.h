@@ -21,7 +21,7 @@ int fmb_cli_export_mjcf(int argc, char **argv);
 void fmb_cli_print_joint_events(const fmb_health_report *h);
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
-/* flexmb modal STRUCTURE.yaml (a structure file, docs/fe_modal.md §10) */
+/* flexmb modal STRUCTURE.yaml (a structure file, docs/fe_modal.md §11) */
 int fmb_cli_modal_structure(int argc, char **argv);
 #endif
 /* The options of the running commands (run, capture): the scenario, -o, --no-output, -q,

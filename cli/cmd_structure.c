@@ -1,4 +1,4 @@
-/* flexmb modal STRUCTURE.yaml: modes of a structure meshed with Gmsh (docs/fe_modal.md §10):
+/* flexmb modal STRUCTURE.yaml: modes of a structure meshed with Gmsh (docs/fe_modal.md §11):
  * the modal file (-o), a summary on stderr and in --summary-json. */
 #ifdef FLEXMB_HAVE_FE
 #include <stdio.h>

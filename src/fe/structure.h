@@ -11,6 +11,7 @@
 #include "util/errors.h"
 
 #define FE_SNAME 64
+#define FE_SWHERE 512 /* "groups.NAME.kind..." locations in messages */
 
 typedef struct fe_smat {
   char name[FE_SNAME];

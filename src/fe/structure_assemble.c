@@ -208,12 +208,12 @@ static fmb_status spring_pairs(fe_sasm *a, fmb_error *err) {
     for (int i = 0; i < 3; i++)
       lo[i] = fmin(lo[i], m->x[3 * n + i]), hi[i] = fmax(hi[i], m->x[3 * n + i]);
   double tol = 1e-6 * dist(lo, hi);
-  int cap = 0;
+  size_t cap = 0;
   for (int g = 0; g < s->n_groups; g++)
-    cap += s->groups[g].spring ? GC(a, g) : 0;
-  a->pair = malloc(sizeof(int) * 2 * (size_t)(cap + 1));
-  a->pair_group = malloc(sizeof(int) * (size_t)(cap + 1));
-  a->pair_count = calloc((size_t)s->n_groups, sizeof(int));
+    cap += s->groups[g].spring && GC(a, g) > 0 ? (size_t)GC(a, g) : 0;
+  a->pair = malloc(sizeof(int) * 2 * (cap + 1));
+  a->pair_group = malloc(sizeof(int) * (cap + 1));
+  a->pair_count = calloc((size_t)(s->n_groups > 0 ? s->n_groups : 1), sizeof(int));
   if (!a->pair || !a->pair_group || !a->pair_count)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   for (int g = 0; g < s->n_groups; g++) {

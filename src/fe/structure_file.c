@@ -159,9 +159,9 @@ static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char 
   int l = 0;
   struct fy_node *n;
   fmb_status st;
-  char w[FE_SNAME + 48];
+  char w[FE_SWHERE];
   if ((n = fmb_yaml_get(v, "section", &l))) {
-    snprintf(w, sizeof w, "%s.section", where);
+    snprintf(w, sizeof w, "%.400s.section", where);
     if ((st = fmb_yaml_map(y, n, l, w, "section")) || (st = fmb_yaml_check_keys(y, n, l, w, sk)) ||
         (st = num_pos(y, n, w, "area", 1, &sec->area)) ||
         (st = num_pos(y, n, w, "iy", 1, &sec->iy)) || (st = num_pos(y, n, w, "iz", 1, &sec->iz)) ||
@@ -169,7 +169,7 @@ static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char 
       return st;
   } else if ((n = fmb_yaml_get(v, "tube", &l))) {
     double D = 0, t = 0;
-    snprintf(w, sizeof w, "%s.tube", where);
+    snprintf(w, sizeof w, "%.400s.tube", where);
     if ((st = fmb_yaml_map(y, n, l, w, "tube")) || (st = fmb_yaml_check_keys(y, n, l, w, tk)) ||
         (st = num_pos(y, n, w, "outer_diameter", 1, &D)) || (st = num_pos(y, n, w, "wall", 1, &t)))
       return st;
@@ -182,7 +182,7 @@ static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char 
     sec->j = 2.0 * sec->iy;
   } else if ((n = fmb_yaml_get(v, "rectangle", &l))) {
     double b = 0, h = 0;
-    snprintf(w, sizeof w, "%s.rectangle", where);
+    snprintf(w, sizeof w, "%.400s.rectangle", where);
     if ((st = fmb_yaml_map(y, n, l, w, "rectangle")) ||
         (st = fmb_yaml_check_keys(y, n, l, w, rk)) || (st = num_pos(y, n, w, "b", 1, &b)) ||
         (st = num_pos(y, n, w, "h", 1, &h)))
@@ -202,10 +202,10 @@ static fmb_status read_beam(const fmb_yaml *y, struct fy_node *v, int line, cons
                             fe_structure *s, fe_sgroup *g) {
   static const char *const keys[] = {"material",  "section",     "tube",
                                      "rectangle", "orientation", NULL};
-  char name[FE_SNAME], w[FE_SNAME + 16];
+  char name[FE_SNAME], w[FE_SWHERE];
   int ml = 0, ol = 0;
   fmb_status st;
-  snprintf(w, sizeof w, "%s.beam", where);
+  snprintf(w, sizeof w, "%.400s.beam", where);
   if ((st = fmb_yaml_map(y, v, line, where, "beam")) ||
       (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
       (st = ref_name(y, v, w, "material", name, &ml)) ||
@@ -225,8 +225,8 @@ static fmb_status read_beam(const fmb_yaml *y, struct fy_node *v, int line, cons
 static fmb_status read_mass(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                             fe_sgroup *g) {
   static const char *const keys[] = {"mass", "inertia", NULL};
-  char w[FE_SNAME + 16];
-  snprintf(w, sizeof w, "%s.mass", where);
+  char w[FE_SWHERE];
+  snprintf(w, sizeof w, "%.400s.mass", where);
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, line, where, "mass")) ||
       (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
@@ -290,8 +290,8 @@ static fmb_status read_kvec(const fmb_yaml *y, struct fy_node *v, const char *w,
 static fmb_status read_spring(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                               fe_sgroup *g, char *to, int *to_line) {
   static const char *const keys[] = {"to", "translational", "rotational", "axis", NULL};
-  char w[FE_SNAME + 16];
-  snprintf(w, sizeof w, "%s.spring", where);
+  char w[FE_SWHERE];
+  snprintf(w, sizeof w, "%.400s.spring", where);
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, line, where, "spring")) ||
       (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
@@ -348,8 +348,8 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_st
       (st = read_spring(y, n, l, where, g, r->spring_to, &r->spring_line)))
     return st;
   if ((n = fmb_yaml_get(v, "rigid", &l))) {
-    char w[FE_SNAME + 16];
-    snprintf(w, sizeof w, "%s.rigid", where);
+    char w[FE_SWHERE];
+    snprintf(w, sizeof w, "%.400s.rigid", where);
     if ((st = fmb_yaml_map(y, n, l, where, "rigid")) ||
         (st = fmb_yaml_check_keys(y, n, l, w, rkeys)) ||
         (st = ref_name(y, n, w, "to", r->rigid_to, &r->rigid_line)))
@@ -372,7 +372,7 @@ static fmb_status resolve_refs(const fmb_yaml *y, fe_structure *s, const gref *r
   fmb_status st;
   for (int i = 0; i < s->n_groups; i++) {
     fe_sgroup *g = &s->groups[i];
-    char w[FE_SNAME + 16];
+    char w[FE_SWHERE];
     if (g->spring) {
       snprintf(w, sizeof w, "groups.%s.spring", g->name);
       if ((st = find_name(y, r[i].spring_line, w, "group", r[i].spring_to, group_name, s,

@@ -1,4 +1,4 @@
-/* The structure solve (docs/fe_modal.md §10): read, mesh, assemble, block Lanczos with the
+/* The structure solve (docs/fe_modal.md §11): read, mesh, assemble, block Lanczos with the
  * negative shift, rigid-body modes removed (free-free), mechanisms refused, and the modal
  * data of the engine: nodes with translational mass, mode shapes, the hinge point's and the
  * attachments' matrices, the tip, the elements table; the summary. */
