@@ -110,6 +110,7 @@ set(FLEXMB_SOURCES
   src/io/modal_file.c
   src/io/model_file.c
   src/io/number_format.c
+  src/io/overrides.c
   src/io/scenario_file.c
   src/io/signal.c
   src/io/yaml_read.c

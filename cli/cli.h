@@ -4,6 +4,7 @@
 #define FLEXMB_CLI_H
 
 #include "flexmb/flexmb.h"
+#include "flexmb/files.h"
 #include "flexmb/run.h"
 
 int fmb_cli_run(int argc, char **argv);
@@ -27,6 +28,11 @@ typedef struct fmb_cli_run_args {
 } fmb_cli_run_args;
 /* 0 when parsed (a->help: print the usage), else the exit code (a message was printed). */
 int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a);
+/* --set PATH=VALUE: one more override of the process's set, active from then on for every
+ * load (flexmb/files.h); 0, or the exit code after a message. */
+int fmb_cli_set(const char *cmd, const char *spec);
+/* 0 when every override went into a file loaded so far, else the exit code after a message. */
+int fmb_cli_overrides_used(void);
 /* A capture scenario (format: flexmb-capture) run with a's options, its report printed: what
  * flexmb capture does, and flexmb run given a capture scenario. Returns the exit code. */
 int fmb_cli_capture_scenario(const fmb_cli_run_args *a);

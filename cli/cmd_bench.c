@@ -415,7 +415,7 @@ static int node_scaling(int json, int reps, int batches) {
 
 static void bench_usage(int batches) {
   printf("usage: flexmb bench [SCENARIO.yaml...] [--json] [--reps N] [--node-scaling]\n"
-         "                    [--chain-scaling] [--chain-modes S]\n\n"
+         "                    [--chain-scaling] [--chain-modes S] [--set PATH=VALUE]...\n\n"
          "For each scenario (default: V1, V2, V3, V3_5modes and V3_10modes of\n"
          "models/scenarios: the post-impact system with 3, 5 and 10 modes per wing),\n"
          "times one forward-dynamics evaluation (kinematics, body terms, assembly, solve)\n"
@@ -445,7 +445,7 @@ typedef struct {
   int np;
 } bench_args;
 
-enum { B_REPS = 100, B_MODES };
+enum { B_REPS = 100, B_MODES, B_SET };
 static const fmb_cli_opt bench_opts[] = {
     {"--help", "-h", FMB_CLI_FLAG},
     {"--json", NULL, FMB_CLI_FLAG},
@@ -453,6 +453,7 @@ static const fmb_cli_opt bench_opts[] = {
     {"--chain-scaling", NULL, FMB_CLI_FLAG},
     {"--reps", NULL, B_REPS},
     {"--chain-modes", NULL, B_MODES},
+    {"--set", NULL, B_SET},
 };
 #define N_BENCH_OPTS (int)(sizeof bench_opts / sizeof bench_opts[0])
 #define FMB_BENCH_MAX_REPS 100000000 /* calls per batch: the products stay ints */
@@ -471,7 +472,11 @@ static int take_bench_option(bench_args *ba, int k, const char *v) {
     ba->scaling = 1;
   else if (!strcmp(name, "--chain-scaling"))
     ba->chains = 1;
-  else if (!strcmp(name, "--reps")) {
+  else if (!strcmp(name, "--set")) {
+    int rc = fmb_cli_set("bench", v);
+    if (rc)
+      return rc;
+  } else if (!strcmp(name, "--reps")) {
     if (!fmb_cli_parse_int(v, 1, FMB_BENCH_MAX_REPS, &ba->reps))
       return fmb_cli_bad_value("bench", name, "a whole number from 1 to 100000000", v);
   } else if (!fmb_cli_parse_int(v, 1, FMB_BENCH_MAX_LINK_MODES, &ba->smodes)) {
@@ -563,6 +568,11 @@ static int bench_scenario(const bench_args *ba, int p, const char *csv) {
   fmb_scenario *sc = fmb_scenario_load(ba->paths[p], &err);
   if (!sc)
     return fmb_cli_report(&err);
+  int used = fmb_cli_overrides_used();
+  if (used) {
+    fmb_scenario_free(sc);
+    return used;
+  }
   fmb_options aba = sc->options, comp = sc->options, ref = sc->options;
   aba.assembly = FMB_ASSEMBLY_ARTICULATED;
   comp.assembly = FMB_ASSEMBLY_COMPOSITE, comp.solver = FMB_SOLVER_TREE;

@@ -28,6 +28,8 @@ static void capture_usage(FILE *fp) {
               "  --every K           write every K-th step\n"
               "  --integrator NAME   gill (default) | rk4: the capture steps with a fixed step\n"
               "  --assembly NAME, --solver NAME   the computational path, as for flexmb run\n"
+              "  --set PATH=VALUE    override a field of the scenario or its model (as for\n"
+              "                      flexmb run; e.g. target.angular_velocity_deg[2]); repeatable\n"
               "  -q, --quiet         no report on stdout\n"
               "\n"
               "columns: those of `flexmb run` for the scene model (the post-impact set is a\n"
@@ -105,6 +107,12 @@ int fmb_cli_capture_scenario(const fmb_cli_run_args *a) {
   if (!sc) {
     fmb_cli_signals_restore();
     return fmb_cli_report(&err);
+  }
+  int code = fmb_cli_overrides_used();
+  if (code) {
+    fmb_cli_signals_restore();
+    fmb_capture_scenario_free(sc);
+    return code;
   }
   const fmb_error *warn;
   for (int i = 0, nw = fmb_capture_scenario_warnings(sc, &warn); i < nw; i++) {

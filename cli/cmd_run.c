@@ -49,6 +49,11 @@ static void run_usage(FILE *fp) {
           "  --max-momentum-drift X  the same for the momentum of a free-floating system\n"
           "                        (default 1e-2)\n"
           "  --warn-drift X        warn above X (default 1e-6)\n"
+          "  --set PATH=VALUE      override a field of the scenario (dt, t_final,\n"
+          "                        initial.theta1_deg, mission.plan.duration,\n"
+          "                        inputs.H4.sine.amplitude) or of its model\n"
+          "                        (model.bodies.B1.mass, model.bodies.B2.flexible.\n"
+          "                        frequencies_hz[0]); repeatable; recorded in the summary\n"
           "  -q, --quiet           no summary on stderr (the summary ends with the\n"
           "                        integrator statistics: steps, right-hand-side\n"
           "                        evaluations, error test and nonlinear failures)\n"
@@ -115,6 +120,11 @@ int fmb_cli_run(int argc, char **argv) {
   if (!sc) {
     fmb_cli_signals_restore();
     return fmb_cli_report(&err);
+  }
+  if ((code = fmb_cli_overrides_used())) {
+    fmb_cli_signals_restore();
+    fmb_scenario_free(sc);
+    return code;
   }
   for (int i = 0; i < sc->n_warnings; i++) { /* the loader's doubts, printed even with -q */
     char buf[2048];

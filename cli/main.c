@@ -101,6 +101,7 @@ static int unreadable_cause(const fmb_error *err) {
 int fmb_cli_report(const fmb_error *err) {
   char buf[2048];
   fmb_error e = *err;
+  fmb_overrides_locate(fmb_overrides_active(), &e); /* an overridden field: name the --set */
   int cause = unreadable_cause(err);
   if (cause) {
     e.status = FMB_ERR_IO;

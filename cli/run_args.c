@@ -20,7 +20,8 @@ typedef enum {
   OPT_SOLVER,
   OPT_ASM,
   OPT_RESTART,
-  OPT_DRIFT
+  OPT_DRIFT,
+  OPT_SET
 } opt_kind;
 
 typedef fmb_cli_opt opt_def; /* kind: an opt_kind */
@@ -41,9 +42,30 @@ static const opt_def defs[] = {
     {"--max-energy-drift", NULL, OPT_DRIFT},
     {"--max-momentum-drift", NULL, OPT_DRIFT},
     {"--warn-drift", NULL, OPT_DRIFT},
+    {"--set", NULL, OPT_SET},
     {"--help", "-h", OPT_FLAG},
 };
 #define NDEFS (int)(sizeof defs / sizeof defs[0])
+
+/* The process's overrides (--set), active for every load of the command. */
+static fmb_overrides *overrides;
+
+int fmb_cli_set(const char *cmd, const char *spec) {
+  fmb_error err;
+  fmb_error_clear(&err);
+  if (!overrides && !(overrides = fmb_overrides_new()))
+    return fmb_cli_nomem(cmd, "--set");
+  if (fmb_overrides_add(overrides, spec, &err))
+    return fmb_cli_report(&err);
+  fmb_overrides_activate(overrides);
+  return 0;
+}
+
+int fmb_cli_overrides_used(void) {
+  fmb_error err;
+  fmb_error_clear(&err);
+  return fmb_overrides_check_used(overrides, &err) ? fmb_cli_report(&err) : 0;
+}
 
 static int bad(const char *cmd, const char *opt, const char *what, const char *val) {
   return fmb_cli_bad_value(cmd, opt, what, val);
@@ -152,6 +174,8 @@ static int take_value(const char *cmd, const opt_def *d, const char *v, fmb_cli_
     return parse_restart(cmd, v, a);
   case OPT_DRIFT:
     return parse_drift(cmd, d->name, v, ro);
+  case OPT_SET:
+    return fmb_cli_set(cmd, v);
   case OPT_FLAG:
     break;
   }

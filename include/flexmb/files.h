@@ -116,6 +116,37 @@ void fmb_scenario_free(fmb_scenario *sc);
 /* fmb_input_fn that evaluates the scenario's signals; user = the scenario. */
 int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user);
 
+/* ------------------------------------------------------------------------------------------
+ * Overrides (--set PATH=VALUE, docs/file_formats.md "Overrides")
+ * ---------------------------------------------------------------------------------------- */
+
+/* A set of overrides of scenario and model fields. PATH names a field of the scenario
+ * (`dt`, `mission.plan.duration`, `inputs.H4.sine.amplitude`) or, after `model.`, of its model
+ * file (`model.bodies.B1.mass`); an entry of a list of named entries by its name, a list item
+ * as name[i] (`model.bodies.B2.flexible.frequencies_hz[0]`). VALUE is YAML (a number, a word,
+ * a flow list). While a set is active, every scenario, capture scenario and model file the
+ * loaders of this thread open gets the overrides on its parsed document before its reader
+ * runs: the reader judges an overridden value as one written in the file. A field the file
+ * leaves out is added (the reader refuses a name it does not take, with the names it does). */
+typedef struct fmb_overrides fmb_overrides;
+
+fmb_overrides *fmb_overrides_new(void);
+void fmb_overrides_free(fmb_overrides *o);
+/* Add "PATH=VALUE" (FMB_ERR_INPUT for a malformed one or a path given twice). */
+fmb_status fmb_overrides_add(fmb_overrides *o, const char *spec, fmb_error *err);
+int fmb_overrides_count(const fmb_overrides *o);
+const char *fmb_overrides_path(const fmb_overrides *o, int i);
+const char *fmb_overrides_value(const fmb_overrides *o, int i);
+/* The set the loaders of this thread apply from now on (NULL: none); the caller keeps it. */
+void fmb_overrides_activate(fmb_overrides *o);
+const fmb_overrides *fmb_overrides_active(void);
+/* After the loads: an override that went into no document is an error. */
+fmb_status fmb_overrides_check_used(const fmb_overrides *o, fmb_error *err);
+/* A loader's or the compiler's error about an overridden field (its file and line) is
+ * re-located to the override: where becomes "--set PATH=VALUE", the file:line moves into the
+ * message. */
+void fmb_overrides_locate(const fmb_overrides *o, fmb_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -345,6 +345,8 @@ static fmb_status check_document(fmb_yaml *y, const char *text, size_t len, stru
                        "(remove the '---' line and what follows it, or split the file)");
   if (!st)
     st = check_plain_node(y, root, "", 0, 0);
+  if (!st)
+    st = fmb_overrides_apply(y, root); /* --set: before any reader sees the document */
   if (st)
     fmb_yaml_close(y);
   return st;

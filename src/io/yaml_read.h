@@ -109,6 +109,10 @@ fmb_status fmb_yaml_map(const fmb_yaml *y, struct fy_node *n, int line, const ch
 /* Item i of a sequence (NULL if out of range). */
 struct fy_node *fmb_yaml_item(struct fy_node *seq, int i);
 
+/* The active overrides (flexmb/files.h) on an open document whose format takes them (scenario,
+ * capture scenario, model); a path that does not fit the document is an error. */
+fmb_status fmb_overrides_apply(const fmb_yaml *y, struct fy_node *root);
+
 /* Check "format: <format>" and "version: 1" at the top of a document. */
 fmb_status fmb_yaml_header(const fmb_yaml *y, struct fy_node *root, const char *format);
 

@@ -218,6 +218,21 @@ static void write_health(FILE *fp, const fmb_health_report *h) {
   fprintf(fp, "},\n");
 }
 
+/* "overrides": {"PATH": "VALUE", ...}: the --set overrides the run's files were read with. */
+static void write_overrides(FILE *fp, const fmb_overrides *o) {
+  int n = fmb_overrides_count(o);
+  if (n == 0)
+    return;
+  fprintf(fp, "  \"overrides\": {");
+  for (int i = 0; i < n; i++) {
+    fprintf(fp, "%s", i ? ", " : "");
+    fmb_json_write_string(fp, fmb_overrides_path(o, i));
+    fprintf(fp, ": ");
+    fmb_json_write_string(fp, fmb_overrides_value(o, i));
+  }
+  fprintf(fp, "},\n");
+}
+
 /* The summary JSON: the run's keys, then the client's. */
 static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *err) {
   FILE *fp = fopen(path, "w");
@@ -241,6 +256,7 @@ static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *e
   fmb_json_num(fp, "angular_momentum_drift", rep->angmom_drift);
   fmb_json_num(fp, "energy_balance_drift", rep->energy_drift);
   write_health(fp, &rep->health);
+  write_overrides(fp, fmb_overrides_active());
   if (r->hooks->summary)
     r->hooks->summary(r, fp, r->user);
   fprintf(fp, "  \"csv\": ");
