@@ -141,6 +141,14 @@ set(FLEXMB_SOURCES
   src/capture/capture_file.c
   src/capture/capture_phase.c
   src/capture/capture_run.c
+  # study
+  src/study/study_cases.c
+  src/study/study_exec.c
+  src/study/study_file.c
+  src/study/study_optimize.c
+  src/study/study_results.c
+  src/study/study_run.c
+  src/study/study_summary.c
 )
 # flexmb_add_library(NAME TYPE EXPORT_NAME): the library, static or shared, named
 # flexmb::EXPORT_NAME for the users of an installed flexmb.
@@ -200,6 +208,7 @@ add_executable(flexmb_cli
   cli/cmd_compare.c
   cli/cmd_eval.c
   cli/cmd_bench.c
+  cli/cmd_sweep.c
   cli/cmd_modal.c
   cli/run_args.c
   cli/args.c
@@ -210,6 +219,12 @@ if(BUILD_SHARED_LIBS) # the installed CLI finds libflexmb.so.0 relative to itsel
   set_target_properties(flexmb_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${FLEXMB_BIN_TO_LIB}")
 endif()
 target_link_libraries(flexmb_cli PRIVATE flexmb)
+# MPI (OpenMPI from Debian) when found: `mpirun -np K flexmb sweep` spreads a study's cases.
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  target_link_libraries(flexmb_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(flexmb_cli PRIVATE FLEXMB_HAVE_MPI=1)
+endif()
 # the CLI is the project's own top layer: it may use the library's internal helpers (src/util)
 target_include_directories(flexmb_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" FLEXMB_BT)

@@ -15,6 +15,7 @@ int fmb_cli_capture(int argc, char **argv);
 int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char *scen,
                         const char *out, int quiet);
 int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceeded */
+int fmb_cli_sweep(int argc, char **argv);   /* exit 1 when a case failed */
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
 #endif

@@ -35,6 +35,7 @@ static void usage(FILE *fp) {
           "  run SCENARIO -o OUT.csv   integrate a scenario, write a CSV trajectory\n"
           "  eval MODEL STATES.csv     print generalized accelerations for given states\n"
           "  capture SCENARIO -o OUT.csv  a whole capture: approach, contact, capture, after\n"
+          "  sweep STUDY -o DIR [-j N]   a design study: cases of --set overrides, in parallel\n"
           "  bench [SCENARIO...]       time forward dynamics and Gill steps (--json)\n"
           "  compare A.csv B.csv       max abs/relative errors per column vs reference B\n"
           "                            (eq. 114-117), --tol, --json; exit 1 if exceeded\n"
@@ -150,12 +151,14 @@ static int run_command(int argc, char **argv) {
     return fmb_cli_capture(argc - 1, argv + 1);
   if (!strcmp(cmd, "compare"))
     return fmb_cli_compare(argc - 1, argv + 1);
+  if (!strcmp(cmd, "sweep"))
+    return fmb_cli_sweep(argc - 1, argv + 1);
 #ifdef FLEXMB_HAVE_FE
   if (!strcmp(cmd, "modal"))
     return fmb_cli_modal(argc - 1, argv + 1);
 #endif
-  static const char *const commands[] = {"run",     "eval",  "capture", "bench",
-                                         "compare", "modal", "help",    NULL};
+  static const char *const commands[] = {"run",   "eval",  "capture", "bench", "compare",
+                                         "sweep", "modal", "help",    NULL};
   const char *near = fmb_suggest_list(cmd, commands);
   fprintf(stderr, "flexmb: unknown command '%s'%s%s%s\n\n", cmd, near ? "; did you mean '" : "",
           near ? near : "", near ? "'?" : "");

@@ -14,6 +14,7 @@ rank() {
   io) echo 3 ;;
   run | fe) echo 4 ;;
   mission | capture) echo 5 ;;
+  study) echo 6 ;;
   *) echo 99 ;;
   esac
 }
@@ -29,6 +30,7 @@ public_layer() {
   run.h | compare.h) echo run ;;
   mission.h) echo mission ;;
   capture.h) echo capture ;;
+  study.h) echo study ;;
   *) echo unknown ;;
   esac
 }

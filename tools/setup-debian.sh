@@ -6,7 +6,8 @@ set -euo pipefail
 # libxml2 reads URDF files; MuJoCo (libmujoco-dev) is the independent engine of the URDF tests.
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
       libsuitesparse-dev libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
-      libxml2-dev libmujoco-dev valgrind) # the last two: optional performance tools (docs/performance.md)
+      libxml2-dev libmujoco-dev valgrind # valgrind: an optional performance tool (docs/performance.md)
+      libopenmpi-dev openmpi-bin) # MPI: `mpirun -np K flexmb sweep` (built when found)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

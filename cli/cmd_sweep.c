@@ -1,0 +1,261 @@
+/* flexmb sweep STUDY.yaml -o DIR [-j N] [--resume] [--shard i/n] [-q];
+ * flexmb sweep --merge DIR... -o OUT. Under mpirun (built with MPI) the ranks share the
+ * cases, each running its own; rank 0 writes the summary. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "flexmb/study.h"
+
+#ifdef FLEXMB_HAVE_MPI
+#include <mpi.h>
+#endif
+
+static void sweep_usage(FILE *fp) {
+  fprintf(fp, "usage: flexmb sweep STUDY.yaml -o DIR [-j N] [--resume] [--shard I/N] [-q]\n"
+              "       flexmb sweep --merge DIR... -o OUT\n"
+              "       mpirun -np K flexmb sweep STUDY.yaml -o DIR\n"
+              "\n"
+              "Runs the cases of a study (format: flexmb-study, docs/file_formats.md): each case\n"
+              "is `flexmb run` of the study's scenario with the case's --set overrides, a worker\n"
+              "process of its own. DIR/summary.csv has one row per case: case, status (ok, bad\n"
+              "input, numerical failure, ...), one column per parameter, the run's summary\n"
+              "metrics named by their key path in the summary JSON (max_tip_deflection_m.tip2_y,\n"
+              "...), and the message of a failed case. DIR/cases.tsv lists the cases; each\n"
+              "finished case leaves DIR/cases/ID/result.tsv (keep: csv|all keeps its CSV, its\n"
+              "summary JSON, its log). A study with optimize: writes DIR/optimize.json.\n"
+              "\n"
+              "options:\n"
+              "  -o, --output DIR   the output directory (must hold no other sweep)\n"
+              "  -j, --jobs N       worker processes at once (default: the cores; 1 per rank\n"
+              "                     under mpirun)\n"
+              "  --resume           continue an interrupted sweep in DIR: the finished cases\n"
+              "                     are kept, the others run\n"
+              "  --shard I/N        run only the cases with index %% N == I - 1 (job arrays);\n"
+              "                     join the shards' directories with --merge\n"
+              "  --merge DIR...     write OUT/summary.csv from the shards' directories\n"
+              "  -q, --quiet        no progress line on stderr\n"
+              "\n"
+              "exit codes: 0 every case ok, 1 some cases failed (their rows say why), 2 bad\n"
+              "input (the study), 4 I/O error, 130/143 interrupted (--resume continues)\n");
+}
+
+static volatile sig_atomic_t stop_flag;
+static void on_signal(int sig) {
+  stop_flag = sig;
+}
+
+typedef struct sweep_args {
+  const char *study, *out;
+  int jobs, resume, quiet, help, shard, n_shards, merge, n_dirs;
+  const char **dirs;
+} sweep_args;
+
+enum { S_OUT = 1, S_JOBS, S_SHARD };
+static const fmb_cli_opt sweep_opts[] = {
+    {"--help", "-h", FMB_CLI_FLAG},   {"--output", "-o", S_OUT},  {"--jobs", "-j", S_JOBS},
+    {"--resume", NULL, FMB_CLI_FLAG}, {"--shard", NULL, S_SHARD}, {"--merge", NULL, FMB_CLI_FLAG},
+    {"--quiet", "-q", FMB_CLI_FLAG},
+};
+#define N_SWEEP_OPTS (int)(sizeof sweep_opts / sizeof sweep_opts[0])
+
+static int take_option(sweep_args *a, int k, const char *v) {
+  const char *name = sweep_opts[k].name;
+  if (!strcmp(name, "--help"))
+    a->help = 1;
+  else if (!strcmp(name, "--resume"))
+    a->resume = 1;
+  else if (!strcmp(name, "--merge"))
+    a->merge = 1;
+  else if (!strcmp(name, "--quiet"))
+    a->quiet = 1;
+  else if (!strcmp(name, "--output"))
+    a->out = v;
+  else if (!strcmp(name, "--jobs")) {
+    if (!fmb_cli_parse_int(v, 1, 4096, &a->jobs))
+      return fmb_cli_bad_value("sweep", name, "a whole number from 1 to 4096", v);
+  } else {
+    char i[16], n[16];
+    const char *slash = strchr(v, '/');
+    if (!slash || slash - v >= 15 || strlen(slash + 1) >= 15)
+      return fmb_cli_bad_value("sweep", name, "I/N with 1 <= I <= N", v);
+    snprintf(i, sizeof i, "%.*s", (int)(slash - v), v);
+    snprintf(n, sizeof n, "%s", slash + 1);
+    if (!fmb_cli_parse_int(n, 1, 1000000, &a->n_shards) ||
+        !fmb_cli_parse_int(i, 1, a->n_shards, &a->shard))
+      return fmb_cli_bad_value("sweep", name, "I/N with 1 <= I <= N", v);
+  }
+  return -1;
+}
+
+static int parse_args(int argc, char **argv, sweep_args *a) {
+  memset(a, 0, sizeof *a);
+  a->shard = a->n_shards = 1;
+  if (!(a->dirs = calloc((size_t)argc, sizeof *a->dirs)))
+    return fmb_cli_nomem("sweep", "arguments");
+  for (int i = 1; i < argc; i++) {
+    int k;
+    const char *v;
+    int rc = fmb_cli_next_arg("sweep", sweep_opts, N_SWEEP_OPTS, argc, argv, &i, &k, &v);
+    if (rc)
+      return rc;
+    if (k >= 0 && (rc = take_option(a, k, v)) >= 0)
+      return rc;
+    if (k < 0)
+      a->dirs[a->n_dirs++] = v;
+  }
+  if (a->help)
+    return 0;
+  if (!a->out) {
+    fprintf(stderr, "flexmb sweep: no output directory given: add -o DIR\n");
+    return 2;
+  }
+  if (!a->merge && a->n_dirs != 1) {
+    fprintf(stderr, "flexmb sweep: give one study file (flexmb sweep STUDY.yaml -o DIR)\n");
+    return 2;
+  }
+  if (a->merge && a->n_dirs < 1) {
+    fprintf(stderr, "flexmb sweep: --merge needs the shards' directories\n");
+    return 2;
+  }
+  a->study = a->dirs[0];
+  return 0;
+}
+
+/* This process's rank and the number of ranks (0 and 1 outside mpirun). */
+static void mpi_start(int *argc, char ***argv, int *rank, int *size) {
+  *rank = 0, *size = 1;
+#ifdef FLEXMB_HAVE_MPI
+  if (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_RANK")) {
+    MPI_Init(argc, argv);
+    MPI_Comm_rank(MPI_COMM_WORLD, rank);
+    MPI_Comm_size(MPI_COMM_WORLD, size);
+  }
+#else
+  (void)argc, (void)argv;
+#endif
+}
+
+/* The largest code over the ranks (after every rank's cases are done). */
+static int mpi_join(int size, int code) {
+#ifdef FLEXMB_HAVE_MPI
+  if (size > 1) {
+    int all = code;
+    MPI_Allreduce(&code, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return all;
+  }
+#endif
+  (void)size;
+  return code;
+}
+
+static void mpi_barrier(int size) {
+#ifdef FLEXMB_HAVE_MPI
+  if (size > 1)
+    MPI_Barrier(MPI_COMM_WORLD);
+#endif
+  (void)size;
+}
+
+static int mpi_end(int size, int code) {
+#ifdef FLEXMB_HAVE_MPI
+  int on = 0;
+  MPI_Initialized(&on);
+  if (on)
+    MPI_Finalize();
+#endif
+  (void)size;
+  return code;
+}
+
+static int report(fmb_status st, const fmb_error *err) {
+  return st ? fmb_cli_report(err) : 0;
+}
+
+/* The cases of this rank (all of them outside mpirun, or of --shard). */
+static int run_study(const sweep_args *a, int rank, int size) {
+  fmb_error err;
+  fmb_error_clear(&err);
+  fmb_study *st = fmb_study_load(a->study, &err);
+  if (!st)
+    return mpi_join(size, fmb_cli_report(&err));
+  static char exe[FMB_PATH_MAX];
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  exe[n > 0 ? n : 0] = '\0';
+  long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  fmb_study_exec ex = {exe,
+                       a->out,
+                       a->jobs     ? a->jobs
+                       : size > 1  ? 1
+                       : cores > 0 ? (int)cores
+                                   : 1,
+                       a->resume,
+                       size > 1 ? rank : a->shard - 1,
+                       size > 1 ? size : a->n_shards,
+                       !a->quiet && rank == 0,
+                       rank == 0,
+                       &stop_flag};
+  int failed = 0, code = 0;
+  fmb_status s = FMB_OK;
+  if (size > 1) { /* rank 0 makes DIR and its case list, then every rank runs its share */
+    if (rank == 0 && st->optimize.enabled)
+      ex.n_shards = 1, ex.shard = 0;
+    int ready = rank == 0 ? report(fmb_study_prepare(st, &ex, &err), &err) : 0;
+    if ((ready = mpi_join(size, ready)) != 0) {
+      fmb_study_free(st);
+      return ready;
+    }
+    ex.prepare = 0;
+    if (!st->optimize.enabled || rank == 0)
+      s = fmb_study_run(st, &ex, 0, &failed, &err);
+    code = mpi_join(size, s ? fmb_cli_report(&err) : failed ? 1 : 0);
+    if (code < 2 && rank == 0 && !st->optimize.enabled) {
+      const char *dirs[1] = {a->out};
+      code = report(fmb_study_summarize(a->out, dirs, 1, &err), &err);
+      code = code ? code : failed ? 1 : 0;
+    }
+    mpi_barrier(size);
+  } else {
+    s = fmb_study_run(st, &ex, 1, &failed, &err);
+    code = s ? fmb_cli_report(&err) : failed ? 1 : 0;
+  }
+  if (rank == 0 && code < 2)
+    fprintf(stderr, "flexmb sweep: %d case%s, %d failed; summary -> %s/summary.csv%s\n",
+            st->optimize.enabled ? 0 : st->n_cases, st->n_cases == 1 ? "" : "s", failed, a->out,
+            st->optimize.enabled ? ", answer -> optimize.json" : "");
+  fmb_study_free(st);
+  return code;
+}
+
+int fmb_cli_sweep(int argc, char **argv) {
+  sweep_args a;
+  int code = parse_args(argc, argv, &a);
+  if (code || a.help) {
+    if (a.help)
+      sweep_usage(stdout);
+    free(a.dirs);
+    return code;
+  }
+  if (a.merge) {
+    fmb_error err;
+    fmb_error_clear(&err);
+    code = report(fmb_study_summarize(a.out, a.dirs, a.n_dirs, &err), &err);
+    free(a.dirs);
+    return code;
+  }
+  struct sigaction sa, old_int, old_term;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  int rank, size;
+  mpi_start(&argc, &argv, &rank, &size);
+  code = run_study(&a, rank, size);
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+  free(a.dirs);
+  return mpi_end(size, code);
+}

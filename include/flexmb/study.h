@@ -1,0 +1,92 @@
+/*
+ * Design studies (format: flexmb-study, docs/file_formats.md "Studies"): a base scenario and
+ * parameters (grid, zip, random design) expanded into cases, each a scenario with --set
+ * overrides and a deterministic id; the cases run as worker processes (each the `flexmb run`
+ * of its case), their summary metrics gathered into DIR/summary.csv; resume, shards, merge,
+ * and a one-parameter optimization by bracketing and bisection.
+ */
+#ifndef FLEXMB_STUDY_H
+#define FLEXMB_STUDY_H
+
+#include <signal.h>
+
+#include "flexmb/flexmb.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FMB_STUDY_PATH 128 /* the longest parameter path */
+#define FMB_STUDY_TEXT 64  /* the longest parameter value */
+#define FMB_STUDY_ID 24
+
+typedef enum { FMB_KEEP_SUMMARY = 0, FMB_KEEP_CSV, FMB_KEEP_ALL } fmb_study_keep;
+
+/* A constraint of an optimization: metric <= max (has_max) and metric >= min (has_min). */
+typedef struct fmb_study_constraint {
+  char metric[FMB_STUDY_PATH];
+  int has_min, has_max;
+  double min, max;
+} fmb_study_constraint;
+
+typedef struct fmb_study_optimize {
+  int enabled;
+  char parameter[FMB_STUDY_PATH];
+  int largest;      /* 0: the smallest value meeting the constraints, 1: the largest */
+  double lo, hi;    /* the search range */
+  double tolerance; /* stop when the bracket is narrower */
+  int n_constraints;
+  fmb_study_constraint *constraints;
+} fmb_study_optimize;
+
+typedef struct fmb_study {
+  char file[FMB_PATH_MAX];
+  char scenario[FMB_PATH_MAX]; /* resolved relative to the study file */
+  fmb_study_keep keep;
+  int n_fixed; /* set: the overrides of every case */
+  char (*fixed_path)[FMB_STUDY_PATH];
+  char (*fixed_value)[FMB_STUDY_TEXT];
+  int n_params; /* the parameters, in the order written (grid, zip, random) */
+  char (*params)[FMB_STUDY_PATH];
+  int n_cases;
+  char (*values)[FMB_STUDY_TEXT]; /* [n_cases * n_params], case-major */
+  fmb_study_optimize optimize;
+} fmb_study;
+
+fmb_study *fmb_study_load(const char *path, fmb_error *err);
+void fmb_study_free(fmb_study *st);
+/* The id of case i ("c0007"; the width fits the number of cases). */
+void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n);
+
+/* How the cases run. */
+typedef struct fmb_study_exec {
+  const char *exe;     /* the flexmb executable each case runs ("EXE run SCENARIO --set ...") */
+  const char *dir;     /* the output directory */
+  int workers;         /* worker processes at once (>= 1) */
+  int resume;          /* 1: keep the cases DIR holds results of; 0: DIR must hold no sweep */
+  int shard, n_shards; /* run the cases with index % n_shards == shard (0-based) */
+  int progress;        /* 1: a progress line on stderr */
+  int prepare;         /* 1: create DIR and its case list (0: another process did) */
+  volatile sig_atomic_t *stop; /* set by a signal: no new case starts */
+} fmb_study_exec;
+
+/* Run the study's cases (or its optimization) into ex->dir: DIR/cases.tsv (every case and its
+ * parameters), DIR/cases/ID/result.tsv per finished case, then DIR/summary.csv (unless
+ * write_summary is 0: the caller writes it after the other ranks, fmb_study_summarize). A
+ * failing case is recorded in its row; *n_failed counts them. FMB_ERR_INTERRUPTED when
+ * stopped. */
+fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
+                         int *n_failed, fmb_error *err);
+/* Only the first step of fmb_study_run: DIR and its case list (the refusals of a DIR that
+ * holds another sweep, or, without resume, any sweep). */
+fmb_status fmb_study_prepare(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err);
+/* DIR/summary.csv from the results in dirs[0..n_dirs-1] (shards of one study: the same
+ * cases.tsv); out is the directory written (one of dirs, or a new one holding the merge). A
+ * case found in no directory is an error. */
+fmb_status fmb_study_summarize(const char *out, const char *const *dirs, int n_dirs,
+                               fmb_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FLEXMB_STUDY_H */

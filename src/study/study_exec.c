@@ -1,0 +1,244 @@
+/* The worker processes of a study: each case is the `flexmb run` of its scenario with its
+ * overrides, a child process (fork and exec of the flexmb executable), so that a case runs
+ * exactly as the single run does (the same code, the same bits), and a case that crashes,
+ * aborts or runs out of memory takes only itself down. At most ex->workers run at once; each
+ * finished case writes DIR/cases/ID/result.tsv at once (written aside, then renamed), so an
+ * interrupted sweep resumes without redoing or losing a case. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "study/study_internal.h"
+#include "util/clock.h"
+#include "util/errors.h"
+
+#define MAX_ARGS 512
+
+/* Child: stdout and stderr to the case's log, then exec "EXE run SCENARIO -q -o OUT --set". */
+static void child(const fmb_study *st, const fmb_study_exec *ex, const fmb_study_job *j,
+                  const char *cdir) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL); /* a killed sweep leaves no case running */
+  char log[FMB_PATH_MAX], out[FMB_PATH_MAX];
+  fmb_study_path(log, sizeof log, cdir, "log.txt", NULL);
+  fmb_study_path(out, sizeof out, cdir, "out.csv", NULL);
+  int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  if (fd >= 0) {
+    dup2(fd, 1), dup2(fd, 2);
+    close(fd);
+  }
+  static char sets[MAX_ARGS][FMB_STUDY_PATH + FMB_STUDY_TEXT + 2];
+  char *argv[2 * MAX_ARGS + 8];
+  int a = 0, k = 0;
+  argv[a++] = (char *)ex->exe, argv[a++] = "run", argv[a++] = (char *)st->scenario;
+  argv[a++] = "-q", argv[a++] = "-o", argv[a++] = out;
+  for (int i = 0; i < j->n && k < MAX_ARGS; i++, k++) {
+    snprintf(sets[k], sizeof sets[k], "%s=%s", j->path[i], j->value[i]);
+    argv[a++] = "--set", argv[a++] = sets[k];
+  }
+  argv[a] = NULL;
+  execv(ex->exe, argv);
+  fprintf(stderr, "flexmb: cannot run '%s': %s\n", ex->exe, strerror(errno));
+  _exit(4);
+}
+
+/* The status of an exit code (NULL: interrupted, no result). */
+static const char *status_of(int ws, char *buf, size_t n) {
+  if (WIFSIGNALED(ws)) {
+    int sig = WTERMSIG(ws);
+    if (sig == SIGINT || sig == SIGTERM || sig == SIGKILL)
+      return NULL;
+    snprintf(buf, n, "crashed (signal %d)", sig);
+    return buf;
+  }
+  int code = WEXITSTATUS(ws);
+  static const char *const names[] = {"ok",       "error",        "bad input", "numerical failure",
+                                      "io error", "out of memory"};
+  if (code == 130 || code == 143)
+    return NULL;
+  if (code >= 0 && code <= 5)
+    return names[code];
+  snprintf(buf, n, "error (exit %d)", code);
+  return buf;
+}
+
+/* The last error line of the case's log ("flexmb: ..." other than a warning). */
+static void last_error(const char *cdir, char *msg, size_t n) {
+  char path[FMB_PATH_MAX], line[1200];
+  msg[0] = '\0';
+  fmb_study_path(path, sizeof path, cdir, "log.txt", NULL);
+  FILE *fp = fopen(path, "r");
+  while (fp && fgets(line, sizeof line, fp)) {
+    line[strcspn(line, "\r\n")] = '\0';
+    if (!strncmp(line, "flexmb: ", 8) && strncmp(line, "flexmb: warning", 15))
+      snprintf(msg, n, "%.1000s", line + 8);
+  }
+  if (fp)
+    fclose(fp);
+  for (char *p = msg; *p; p++)
+    if (*p == '\t')
+      *p = ' ';
+}
+
+/* A finished case's result file; keep: decides what else stays. */
+static int record(const fmb_study_exec *ex, fmb_study_keep keep, const char *cdir,
+                  const char *status) {
+  char js[FMB_PATH_MAX], res[FMB_PATH_MAX], tmp[FMB_PATH_MAX + 8], msg[1024] = "";
+  fmb_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
+  fmb_study_path(res, sizeof res, cdir, "result.tsv", NULL);
+  snprintf(tmp, sizeof tmp, "%s.tmp", res);
+  fmb_study_result r;
+  memset(&r, 0, sizeof r);
+  int ok = !strcmp(status, "ok");
+  if (ok) {
+    FILE *fp = fopen(js, "rb");
+    char *text = NULL;
+    size_t len = 0;
+    if (fp) {
+      FILE *m = open_memstream(&text, &len);
+      int c;
+      while (m && (c = fgetc(fp)) != EOF)
+        fputc(c, m);
+      if (m)
+        fclose(m);
+      fclose(fp);
+    }
+    if (!text || fmb_study_flatten_json(text, &r) != 0)
+      status = "error", snprintf(msg, sizeof msg, "the run's summary JSON cannot be read");
+    free(text);
+  } else {
+    last_error(cdir, msg, sizeof msg);
+  }
+  FILE *fp = fopen(tmp, "w");
+  if (!fp)
+    return -1;
+  fprintf(fp, "status\t%s\nmessage\t%s\n", status, msg);
+  for (int m = 0; m < r.n; m++)
+    fprintf(fp, "%s\t%s\n", r.key[m], r.val[m]);
+  fmb_study_result_free(&r);
+  if (fclose(fp) != 0 || rename(tmp, res) != 0)
+    return -1;
+  static const char *const extra[] = {"out.csv", "out.summary.json", "out.csv.partial",
+                                      "out.summary.json.partial", "log.txt"};
+  for (int i = keep == FMB_KEEP_ALL ? 5 : keep == FMB_KEEP_CSV ? 4 : 0; i < 5; i++) {
+    char p[FMB_PATH_MAX];
+    fmb_study_path(p, sizeof p, cdir, extra[i], NULL);
+    remove(p);
+  }
+  (void)ex;
+  return !strcmp(status, "ok") ? 0 : 1;
+}
+
+typedef struct pool {
+  const fmb_study *st;
+  const fmb_study_exec *ex;
+  int total, done, failed, ran; /* ran: cases run (not resumed) so far */
+  double t0;
+} pool;
+
+static void progress(const pool *p, int running) {
+  if (!p->ex->progress)
+    return;
+  double el = fmb_now_s() - p->t0;
+  int left = p->total - p->done;
+  double eta = p->ran > 0 ? el / p->ran * left : 0; /* at the rate of the cases run so far */
+  fprintf(stderr, "%ssweep: %d/%d cases done, %d failed, %d running, %.0f s elapsed, ETA %.0f s%s",
+          isatty(2) ? "\r" : "", p->done, p->total, p->failed, running, el, eta,
+          isatty(2) ? "" : "\n");
+  fflush(stderr);
+}
+
+/* The case's directory, made; 0 on success. */
+static int case_dir(const fmb_study_exec *ex, const char *id, char *cdir, size_t n) {
+  char cases[FMB_PATH_MAX];
+  fmb_study_path(cases, sizeof cases, ex->dir, "cases", NULL);
+  return fmb_study_path(cdir, n, cases, id, NULL) && fmb_study_mkdir(cases) == 0 &&
+                 fmb_study_mkdir(cdir) == 0
+             ? 0
+             : -1;
+}
+
+/* Wait for one child; its job recorded. Returns the job index, -1 when none is left. */
+static int reap(pool *p, const fmb_study_job *jobs, pid_t *pids, int n, int *interrupted) {
+  int ws;
+  pid_t pid = wait(&ws);
+  if (pid < 0)
+    return -1;
+  for (int i = 0; i < n; i++) {
+    if (pids[i] != pid)
+      continue;
+    pids[i] = 0;
+    char cdir[FMB_PATH_MAX], buf[64];
+    case_dir(p->ex, jobs[i].id, cdir, sizeof cdir);
+    const char *status = status_of(ws, buf, sizeof buf);
+    if (!status) {
+      *interrupted = 1;
+      return i;
+    }
+    int rc = record(p->ex, p->st->keep, cdir, status);
+    p->done++, p->ran++;
+    p->failed += rc != 0;
+    return i;
+  }
+  return -2; /* not one of ours */
+}
+
+fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
+                               const fmb_study_job *jobs, int n, int *n_failed, fmb_error *err) {
+  pool p = {st, ex, n, 0, 0, 0, fmb_now_s()};
+  pid_t *pids = calloc((size_t)n + 1, sizeof *pids);
+  if (!pids)
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  int next = 0, running = 0, interrupted = 0;
+  fmb_status s = FMB_OK;
+  while (!s && (next < n || running > 0)) {
+    while (!s && next < n && running < ex->workers && !interrupted && !(ex->stop && *ex->stop)) {
+      int i = next++;
+      fmb_study_result r;
+      if (fmb_study_result_read(ex->dir, jobs[i].id, &r)) { /* done before: resumed */
+        p.done++;
+        p.failed += strcmp(r.status, "ok") != 0;
+        fmb_study_result_free(&r);
+        continue;
+      }
+      char cdir[FMB_PATH_MAX];
+      if (case_dir(ex, jobs[i].id, cdir, sizeof cdir) != 0) {
+        s = fmb_errorf(err, FMB_ERR_IO, cdir, 0, NULL, "cannot create the case's directory");
+        break;
+      }
+      fflush(NULL);
+      pid_t pid = fork();
+      if (pid == 0)
+        child(st, ex, &jobs[i], cdir);
+      if (pid < 0)
+        s = fmb_errorf(err, FMB_ERR_IO, NULL, 0, NULL, "cannot start a worker: %s",
+                       strerror(errno));
+      else
+        pids[i] = pid, running++;
+    }
+    if (running == 0)
+      break;
+    if (reap(&p, jobs, pids, n, &interrupted) >= 0)
+      running--;
+    progress(&p, running);
+    if (ex->stop && *ex->stop && !interrupted)
+      for (int i = 0; i < n; i++) /* a SIGTERM to the sweep: its cases stop too */
+        if (pids[i] > 0)
+          kill(pids[i], SIGTERM);
+  }
+  if (ex->progress && isatty(2))
+    fprintf(stderr, "\n");
+  free(pids);
+  *n_failed = p.failed;
+  if (!s && (interrupted || (ex->stop && *ex->stop) || p.done < n))
+    s = fmb_errorf(err, FMB_ERR_INTERRUPTED, NULL, 0, NULL,
+                   "sweep interrupted: %d of %d cases done (--resume completes it)", p.done, n);
+  return s;
+}

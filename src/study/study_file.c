@@ -1,0 +1,125 @@
+/* Study files (format: flexmb-study): the base scenario, the fixed overrides, the parameters
+ * (grid, zip, random) expanded into cases (study_cases.c), keep:, optimize:. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "flexmb/study.h"
+#include "io/yaml_read.h"
+#include "study/study_internal.h"
+#include "util/errors.h"
+
+static const char *const top_keys[] = {"format", "version", "scenario", "set",      "grid",
+                                       "zip",    "random",  "keep",     "optimize", NULL};
+
+/* A key of a mapping pair as text into buf. */
+static void key_text(struct fy_node_pair *p, char *buf, size_t n) {
+  size_t len = 0;
+  struct fy_node *k = fy_node_pair_key(p);
+  const char *s = k && fy_node_is_scalar(k) ? fy_node_get_scalar(k, &len) : "";
+  snprintf(buf, n, "%.*s", (int)(len < n ? len : n - 1), s ? s : "");
+}
+
+/* A scalar value's text (a parameter value, passed on to --set as written). */
+fmb_status fmb_study_scalar(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                            char *buf) {
+  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "a value must be a number or a word, got %s", fmb_yaml_kind(n));
+  return fmb_yaml_string(y, n, line, where, "value", buf, FMB_STUDY_TEXT);
+}
+
+/* set: {PATH: VALUE, ...}: the overrides of every case. */
+static fmb_status read_fixed(const fmb_yaml *y, struct fy_node *map, int line, fmb_study *st) {
+  fmb_status s = fmb_yaml_map(y, map, line, "set", "set");
+  int n = s ? 0 : fy_node_mapping_item_count(map);
+  if (s)
+    return s;
+  if (n > FMB_STUDY_MAX_FIXED)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "set", "at most %d overrides",
+                         FMB_STUDY_MAX_FIXED);
+  st->fixed_path = calloc((size_t)n + 1, sizeof *st->fixed_path);
+  st->fixed_value = calloc((size_t)n + 1, sizeof *st->fixed_value);
+  if (!st->fixed_path || !st->fixed_value)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "set", "out of memory");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while ((p = fy_node_mapping_iterate(map, &it))) {
+    int kl = fmb_yaml_line(fy_node_pair_key(p), line);
+    key_text(p, st->fixed_path[st->n_fixed], FMB_STUDY_PATH);
+    if ((s = fmb_study_scalar(y, fy_node_pair_value(p), kl, st->fixed_path[st->n_fixed],
+                              st->fixed_value[st->n_fixed])))
+      return s;
+    st->n_fixed++;
+  }
+  return FMB_OK;
+}
+
+static fmb_status read_keep(const fmb_yaml *y, struct fy_node *n, int line, fmb_study *st) {
+  char buf[16];
+  fmb_status s = fmb_yaml_string(y, n, line, "keep", "keep", buf, sizeof buf);
+  if (s)
+    return s;
+  static const char *const names[] = {"summary", "csv", "all"};
+  for (int i = 0; i < 3; i++)
+    if (!strcmp(buf, names[i]))
+      return st->keep = (fmb_study_keep)i, FMB_OK;
+  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "keep", "keep must be summary, csv or all, got '%s'",
+                       buf);
+}
+
+static fmb_status read_study(const fmb_yaml *y, struct fy_node *root, void *obj) {
+  fmb_study *st = obj;
+  snprintf(st->file, sizeof st->file, "%s", y->file);
+  fmb_status s = fmb_yaml_header(y, root, "flexmb-study");
+  if (!s)
+    s = fmb_yaml_check_keys(y, root, 1, "", top_keys);
+  int line = 0;
+  struct fy_node *n = NULL;
+  char rel[FMB_PATH_MAX];
+  if (!s)
+    s = fmb_yaml_require(y, root, 1, "", "scenario", &n, &line);
+  if (!s)
+    s = fmb_yaml_string(y, n, line, "scenario", "scenario", rel, sizeof rel);
+  if (!s && fmb_path_join_dir(y->file, rel, st->scenario, sizeof st->scenario) != 0)
+    s = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "scenario", "the path is too long");
+  if (!s && access(st->scenario, R_OK) != 0)
+    s = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "scenario", "cannot open '%s'", st->scenario);
+  if (!s && (n = fmb_yaml_get(root, "set", &line)))
+    s = read_fixed(y, n, line, st);
+  if (!s && (n = fmb_yaml_get(root, "keep", &line)))
+    s = read_keep(y, n, line, st);
+  if (!s && (n = fmb_yaml_get(root, "optimize", &line)))
+    s = fmb_study_read_optimize(y, root, n, line, st);
+  else if (!s)
+    s = fmb_study_expand(y, root, st);
+  return s;
+}
+
+void fmb_study_free(fmb_study *st) {
+  if (!st)
+    return;
+  free(st->fixed_path);
+  free(st->fixed_value);
+  free(st->params);
+  free(st->values);
+  free(st->optimize.constraints);
+  free(st);
+}
+
+static void destroy(void *obj) {
+  fmb_study_free(obj);
+}
+
+fmb_study *fmb_study_load(const char *path, fmb_error *err) {
+  return fmb_yaml_load(path, err, "study file", sizeof(fmb_study), read_study, destroy);
+}
+
+void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n) {
+  int w = 4;
+  for (int m = 10000; m <= st->n_cases - 1; m *= 10)
+    w++;
+  snprintf(id, n, "c%0*d", w, i);
+}

@@ -1,0 +1,70 @@
+/* Internal: the parts of the study layer shared by its files. */
+#ifndef FLEXMB_STUDY_INTERNAL_H
+#define FLEXMB_STUDY_INTERNAL_H
+
+#include <stdio.h>
+
+#include "flexmb/study.h"
+#include "io/yaml_read.h"
+
+#define FMB_STUDY_MAX_FIXED 16 /* the most overrides a study's set: holds */
+
+/* A scalar value's text, at most FMB_STUDY_TEXT - 1 bytes, into buf. */
+fmb_status fmb_study_scalar(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                            char *buf);
+/* grid:, zip: and random: of root into st's parameters and cases (study_cases.c). */
+fmb_status fmb_study_expand(const fmb_yaml *y, struct fy_node *root, fmb_study *st);
+/* optimize: (a mapping at line) into st->optimize (study_optimize.c). */
+fmb_status fmb_study_read_optimize(const fmb_yaml *y, struct fy_node *root, struct fy_node *map,
+                                   int line, fmb_study *st);
+/* The shortest decimal text that reads back as v ("%.15g" when it does, else "%.17g"). */
+void fmb_study_number(double v, char *buf, size_t n);
+
+/* One case to run: its id and its overrides (the study's fixed ones come first). */
+typedef struct fmb_study_job {
+  char id[FMB_STUDY_ID];
+  int n;
+  const char (*path)[FMB_STUDY_PATH];
+  const char (*value)[FMB_STUDY_TEXT];
+} fmb_study_job;
+
+/* Run jobs[0..n-1] with ex's workers (study_exec.c); a job whose result DIR holds is skipped.
+ * Each finished job leaves DIR/cases/ID/result.tsv. *n_failed counts the failed ones. */
+fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
+                               const fmb_study_job *jobs, int n, int *n_failed, fmb_error *err);
+
+/* A result read back: its status text, message, and metrics (key, value text). */
+typedef struct fmb_study_result {
+  char status[32];
+  char message[1024];
+  int n;
+  char (*key)[FMB_STUDY_PATH];
+  char (*val)[40];
+} fmb_study_result;
+/* DIR/cases/ID/result.tsv into r (0 when there is none). */
+int fmb_study_result_read(const char *dir, const char *id, fmb_study_result *r);
+void fmb_study_result_free(fmb_study_result *r);
+/* The numeric and boolean leaves of a summary JSON text, each key path joined with dots (an
+ * array item as key[i]), into r (appended). 0 on success, -1 when the text is not JSON. */
+int fmb_study_flatten_json(const char *text, fmb_study_result *r);
+
+/* The case list DIR/cases.tsv: a header "case\tPATH..." and one line "ID\tVALUE..." per case
+ * (append: lines added to an existing list). */
+fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY_PATH],
+                                 int n_params, const char (*ids)[FMB_STUDY_ID],
+                                 const char (*values)[FMB_STUDY_TEXT], int n, int append,
+                                 fmb_error *err);
+/* fmb_study_summarize; all 0: the rows of the cases that have a result (a shard's). */
+fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, int n_dirs, int all,
+                                    fmb_error *err);
+/* The optimization of st (study_optimize.c): rounds of cases through fmb_study_exec_jobs,
+ * the answer in DIR/optimize.json. */
+fmb_status fmb_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex, int *n_failed,
+                                  fmb_error *err);
+
+/* "DIR/a/b" into buf; 0 when it does not fit. */
+int fmb_study_path(char *buf, size_t n, const char *dir, const char *a, const char *b);
+/* mkdir -p of one level; 0 on success or when it exists. */
+int fmb_study_mkdir(const char *path);
+
+#endif

@@ -1,0 +1,146 @@
+/* A study run: the output directory and its case list, the jobs of this shard, the workers,
+ * the summary. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "study/study_internal.h"
+#include "util/errors.h"
+
+/* 1 when the files at a and b hold the same text. */
+static int same_text(const char *a, const char *b) {
+  FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+  int same = fa && fb, ca, cb;
+  while (same && ((ca = fgetc(fa)) != EOF) | ((cb = fgetc(fb)) != EOF))
+    same = ca == cb;
+  if (fa)
+    fclose(fa);
+  if (fb)
+    fclose(fb);
+  return same;
+}
+
+/* DIR made, its case list written (resume: the one there must be the study's). */
+static fmb_status prepare(const fmb_study *st, const fmb_study_exec *ex, char (*ids)[FMB_STUDY_ID],
+                          fmb_error *err) {
+  char list[FMB_PATH_MAX];
+  fmb_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
+  int there = access(list, F_OK) == 0;
+  if (there && !ex->resume)
+    return fmb_errorf(err, FMB_ERR_INPUT, ex->dir, 0, NULL,
+                      "the directory holds a sweep already: --resume continues it, or choose "
+                      "another directory");
+  if (fmb_study_mkdir(ex->dir) != 0)
+    return fmb_errorf(err, FMB_ERR_IO, ex->dir, 0, NULL, "cannot create the directory");
+  if (st->optimize.enabled)
+    return FMB_OK; /* its list grows with its rounds */
+  return fmb_study_write_cases(ex->dir, (const char(*)[FMB_STUDY_PATH])st->params, st->n_params,
+                               (const char(*)[FMB_STUDY_ID])ids,
+                               (const char(*)[FMB_STUDY_TEXT])st->values, st->n_cases, 0, err);
+}
+
+/* The jobs of the cases of this shard: the fixed overrides, then the case's parameters. */
+static fmb_study_job *make_jobs(const fmb_study *st, const fmb_study_exec *ex,
+                                char (*ids)[FMB_STUDY_ID], char (**paths)[FMB_STUDY_PATH],
+                                char (**vals)[FMB_STUDY_TEXT], int *n_jobs) {
+  int per = st->n_fixed + st->n_params, n = 0;
+  fmb_study_job *jobs = calloc((size_t)st->n_cases + 1, sizeof *jobs);
+  *paths = calloc((size_t)per + 1, sizeof **paths);
+  *vals = calloc((size_t)st->n_cases * (size_t)per + 1, sizeof **vals);
+  if (!jobs || !*paths || !*vals)
+    return free(jobs), NULL;
+  for (int k = 0; k < st->n_fixed; k++)
+    memcpy((*paths)[k], st->fixed_path[k], FMB_STUDY_PATH);
+  for (int k = 0; k < st->n_params; k++)
+    memcpy((*paths)[st->n_fixed + k], st->params[k], FMB_STUDY_PATH);
+  for (int i = 0; i < st->n_cases; i++) {
+    if (i % ex->n_shards != ex->shard)
+      continue;
+    char(*v)[FMB_STUDY_TEXT] = *vals + (size_t)n * per;
+    for (int k = 0; k < st->n_fixed; k++)
+      memcpy(v[k], st->fixed_value[k], FMB_STUDY_TEXT);
+    for (int k = 0; k < st->n_params; k++)
+      memcpy(v[st->n_fixed + k], st->values[(size_t)i * st->n_params + k], FMB_STUDY_TEXT);
+    memcpy(jobs[n].id, ids[i], FMB_STUDY_ID);
+    jobs[n].n = per;
+    jobs[n].path = (const char(*)[FMB_STUDY_PATH]) * paths;
+    jobs[n].value = (const char(*)[FMB_STUDY_TEXT])v;
+    n++;
+  }
+  *n_jobs = n;
+  return jobs;
+}
+
+/* On resume, the case list there (set aside as cases.tsv.old) must be the one just written. */
+static fmb_status check_resume(const fmb_study_exec *ex, fmb_error *err) {
+  char list[FMB_PATH_MAX], old[FMB_PATH_MAX + 8];
+  fmb_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
+  snprintf(old, sizeof old, "%s.old", list);
+  int same = same_text(old, list);
+  rename(old, list);
+  return same ? FMB_OK
+              : fmb_errorf(err, FMB_ERR_INPUT, ex->dir, 0, NULL,
+                           "the directory holds a sweep of other cases (its cases.tsv differs "
+                           "from this study's): choose another directory");
+}
+
+static char (*case_ids(const fmb_study *st))[FMB_STUDY_ID] {
+  char(*ids)[FMB_STUDY_ID] = calloc((size_t)st->n_cases + 1, sizeof *ids);
+  for (int i = 0; ids && i < st->n_cases; i++)
+    fmb_study_case_id(st, i, ids[i], sizeof ids[i]);
+  return ids;
+}
+
+/* DIR and its case list; on resume the list there must be this study's. */
+static fmb_status prepare_dir(const fmb_study *st, const fmb_study_exec *ex,
+                              char (*ids)[FMB_STUDY_ID], fmb_error *err) {
+  fmb_status s = FMB_OK;
+  {
+    char list[FMB_PATH_MAX], old[FMB_PATH_MAX + 8];
+    fmb_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
+    snprintf(old, sizeof old, "%s.old", list);
+    int resumed = ex->resume && !st->optimize.enabled && access(list, F_OK) == 0;
+    if (resumed)
+      rename(list, old);
+    s = prepare(st, ex, ids, err);
+    if (!s && resumed)
+      s = check_resume(ex, err);
+  }
+  return s;
+}
+
+fmb_status fmb_study_prepare(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err) {
+  char(*ids)[FMB_STUDY_ID] = case_ids(st);
+  fmb_status s = ids ? prepare_dir(st, ex, ids, err)
+                     : fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  free(ids);
+  return s;
+}
+
+fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
+                         int *n_failed, fmb_error *err) {
+  *n_failed = 0;
+  char(*ids)[FMB_STUDY_ID] = case_ids(st);
+  if (!ids)
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  fmb_status s = ex->prepare ? prepare_dir(st, ex, ids, err) : FMB_OK;
+  if (!s && st->optimize.enabled) {
+    free(ids);
+    return fmb_study_optimize_run(st, ex, n_failed, err);
+  }
+  char(*paths)[FMB_STUDY_PATH] = NULL;
+  char(*vals)[FMB_STUDY_TEXT] = NULL;
+  int n = 0;
+  fmb_study_job *jobs = s ? NULL : make_jobs(st, ex, ids, &paths, &vals, &n);
+  if (!s && !jobs)
+    s = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  if (!s)
+    s = fmb_study_exec_jobs(st, ex, jobs, n, n_failed, err);
+  if (!s && write_summary) {
+    const char *dirs[1] = {ex->dir};
+    s = fmb_study_summarize_some(ex->dir, dirs, 1, ex->n_shards == 1, err);
+  }
+  free(jobs), free(paths), free(vals), free(ids);
+  return s;
+}
