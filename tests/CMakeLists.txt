@@ -84,6 +84,13 @@ add_test(NAME cli_models_dir COMMAND flexmb_cli --models-dir WORKING_DIRECTORY /
 set_tests_properties(cli_models_dir PROPERTIES ENVIRONMENT "FLEXMB_MODELS="
   PASS_REGULAR_EXPRESSION "^${FLEXMB_REAL_MODELS_DIR}\n$")
 
+# Studies: --set on every kind of path and its errors; flexmb sweep against single runs
+# (-j 1, -j 2, shards merged, mpirun -np 2 when built with MPI), resume, failing cases.
+add_test(NAME study_set COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_set.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+add_test(NAME study_sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_sweep.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+
 # The battery of bad inputs and broken runs (tests/reliability/cases.tsv, docs/reliability.md).
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/run_cases.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reliability)

@@ -70,7 +70,7 @@ static const char *status_of(int ws, char *buf, size_t n) {
 }
 
 /* The last error line of the case's log ("flexmb: ..." other than a warning). */
-static void last_error(const char *cdir, char *msg, size_t n) {
+static void last_error(const char *dir, const char *cdir, char *msg, size_t n) {
   char path[FMB_PATH_MAX], line[1200];
   msg[0] = '\0';
   fmb_study_path(path, sizeof path, cdir, "log.txt", NULL);
@@ -85,6 +85,13 @@ static void last_error(const char *cdir, char *msg, size_t n) {
   for (char *p = msg; *p; p++)
     if (*p == '\t')
       *p = ' ';
+  /* the case's files named from DIR (cases/ID/...): the same text wherever DIR is */
+  size_t dl = strlen(dir);
+  for (char *p = strstr(msg, dir); p && dl > 0; p = strstr(p, dir))
+    if (p[dl] == '/')
+      memmove(p, p + dl + 1, strlen(p + dl + 1) + 1);
+    else
+      p += dl;
 }
 
 /* A finished case's result file; keep: decides what else stays. */
@@ -114,7 +121,7 @@ static int record(const fmb_study_exec *ex, fmb_study_keep keep, const char *cdi
       status = "error", snprintf(msg, sizeof msg, "the run's summary JSON cannot be read");
     free(text);
   } else {
-    last_error(cdir, msg, sizeof msg);
+    last_error(ex->dir, cdir, msg, sizeof msg);
   }
   FILE *fp = fopen(tmp, "w");
   if (!fp)
@@ -132,7 +139,6 @@ static int record(const fmb_study_exec *ex, fmb_study_keep keep, const char *cdi
     fmb_study_path(p, sizeof p, cdir, extra[i], NULL);
     remove(p);
   }
-  (void)ex;
   return !strcmp(status, "ok") ? 0 : 1;
 }
 

@@ -28,7 +28,7 @@ static fmb_status prepare(const fmb_study *st, const fmb_study_exec *ex, char (*
   fmb_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
   int there = access(list, F_OK) == 0;
   if (there && !ex->resume)
-    return fmb_errorf(err, FMB_ERR_INPUT, ex->dir, 0, NULL,
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, ex->dir,
                       "the directory holds a sweep already: --resume continues it, or choose "
                       "another directory");
   if (fmb_study_mkdir(ex->dir) != 0)
@@ -80,7 +80,7 @@ static fmb_status check_resume(const fmb_study_exec *ex, fmb_error *err) {
   int same = same_text(old, list);
   rename(old, list);
   return same ? FMB_OK
-              : fmb_errorf(err, FMB_ERR_INPUT, ex->dir, 0, NULL,
+              : fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, ex->dir,
                            "the directory holds a sweep of other cases (its cases.tsv differs "
                            "from this study's): choose another directory");
 }

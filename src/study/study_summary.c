@@ -199,7 +199,7 @@ static fmb_status gather(case_list *l, const char *const *dirs, int n_dirs, int 
           i--;
   }
   if (missing && all)
-    return fmb_errorf(err, FMB_ERR_INPUT, dirs[0], 0, NULL,
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, dirs[0],
                       "%d of the %d cases have no result (the first: %s): a shard missing, or "
                       "a sweep not finished (--resume completes it)",
                       missing, l->n, first);
@@ -221,7 +221,7 @@ fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, in
     char *text = NULL;
     st = list_read(dirs[d], &o, &text, err);
     if (!st && strcmp(text, ref))
-      st = fmb_errorf(err, FMB_ERR_INPUT, dirs[d], 0, NULL,
+      st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, dirs[d],
                       "its case list differs from %s's: not a shard of the same study", dirs[0]);
     free(text);
     list_free(&o);

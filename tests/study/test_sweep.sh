@@ -1,0 +1,79 @@
+#!/bin/sh
+# flexmb sweep against single runs: a study's rows (and, kept, each case's CSV) equal the
+# single `flexmb run` of the same case bit for bit, for -j 1, -j 2, two merged shards and
+# mpirun -np 2 (when built with MPI); a killed sweep resumes with every case once; a bad-input
+# case and a diverging case are reported in their rows while the others complete.
+#   tests/study/test_sweep.sh FLEXMB SOURCE_DIR
+set -u
+F=$1
+SRC=$2
+T=$(mktemp -d "${TMPDIR:-/tmp}/flexmb_sweep_test.XXXXXX")
+trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
+fail=0
+check() { # name, command...
+  name=$1
+  shift
+  if "$@"; then echo "ok: $name"; else echo "FAIL: $name"; fail=1; fi
+}
+# summary.csv without the wall-time columns (the only ones that differ between runs)
+strip() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /wall_s$/) drop[i] = 1 }
+           { line = ""; for (i = 1; i <= NF; i++) if (!drop[i]) line = line $i ","; print line }' "$1"
+}
+same_summary() { strip "$1/summary.csv" >"$T/a.txt" && strip "$2/summary.csv" >"$T/b.txt" && cmp -s "$T/a.txt" "$T/b.txt"; }
+
+cat >"$T/study.yaml" <<EOS
+format: flexmb-study
+version: 1
+scenario: $SRC/models/scenarios/berthing_fast.yaml
+set: {t_final: 6}
+keep: csv
+grid:
+  mission.plan.duration: [4, 0.02, 5]
+  mission.plan.profile: [cubic, quartic, quintic]
+EOS
+"$F" sweep "$T/study.yaml" -o "$T/j1" -j 1 -q
+check "exit 1 when cases fail" test $? = 1
+n=$(($(wc -l <"$T/j1/summary.csv") - 1))
+check "9 rows" test "$n" = 9
+check "the bad-input case in its row" grep -q '^c0001,bad input,4,quartic,.*quartic' "$T/j1/summary.csv"
+check "the diverging case in its row" grep -q '^c0003,numerical failure,0.02,cubic,' "$T/j1/summary.csv"
+check "the others complete" test "$(grep -c ',ok,' "$T/j1/summary.csv")" = 4
+
+# every ok case: its CSV and its summary metrics equal the single run's
+while IFS="$(printf '\t')" read -r id dur prof; do
+  [ "$id" = case ] && continue
+  grep -q "^$id,ok," "$T/j1/summary.csv" || continue
+  "$F" run "$SRC/models/scenarios/berthing_fast.yaml" -q -o "$T/single_$id.csv" --set t_final=6 \
+    --set "mission.plan.duration=$dur" --set "mission.plan.profile=$prof"
+  check "$id: CSV equals the single run" cmp -s "$T/single_$id.csv" "$T/j1/cases/$id/out.csv"
+  v=$(grep -o '"tip11_y": [^,}]*' "$T/single_$id.summary.json" | sed -n 2p | cut -d' ' -f2)
+  check "$id: residual tip11_y in the row" grep -q "^$id,ok,.*,$v," "$T/j1/summary.csv"
+done <"$T/j1/cases.tsv"
+
+"$F" sweep "$T/study.yaml" -o "$T/j2" -j 2 -q
+check "-j 2 equals -j 1" same_summary "$T/j1" "$T/j2"
+for i in 1 2; do "$F" sweep "$T/study.yaml" -o "$T/s$i" -j 1 -q --shard $i/2; done
+"$F" sweep --merge "$T/s1" "$T/s2" -o "$T/merged"
+check "two merged shards equal -j 1" same_summary "$T/j1" "$T/merged"
+"$F" sweep --merge "$T/s1" -o "$T/half" 2>/dev/null
+check "a merge missing a shard is refused" test $? = 2
+if command -v mpirun >/dev/null 2>&1 && "$F" sweep --help | grep -q mpirun; then
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+    mpirun --oversubscribe -np 2 "$F" sweep "$T/study.yaml" -o "$T/mpi" -q
+  check "mpirun -np 2 equals -j 1" same_summary "$T/j1" "$T/mpi"
+fi
+
+# resume: kill the sweep once a case is done, resume, every case once
+"$F" sweep "$T/study.yaml" -o "$T/r" -j 1 -q &
+pid=$!
+while [ ! -f "$T/r/cases/c0002/result.tsv" ]; do sleep 0.05; done
+kill -9 $pid
+wait $pid 2>/dev/null
+check "killed mid-sweep" test ! -f "$T/r/summary.csv"
+"$F" sweep "$T/study.yaml" -o "$T/r" -j 2 -q --resume
+check "resumed sweep equals -j 1" same_summary "$T/j1" "$T/r"
+check "every case once" test "$(cut -d, -f1 "$T/r/summary.csv" | sort | uniq -d | wc -l)" = 0
+"$F" sweep "$T/study.yaml" -o "$T/r" -q 2>/dev/null
+check "a second sweep into the same directory is refused" test $? = 2
+exit $fail
