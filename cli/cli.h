@@ -4,6 +4,7 @@
 #define FLEXMB_CLI_H
 
 #include "flexmb/flexmb.h"
+#include "flexmb/files.h"
 #include "flexmb/run.h"
 
 int fmb_cli_run(int argc, char **argv);
@@ -19,6 +20,7 @@ int fmb_cli_export_mjcf(int argc, char **argv);
 /* "flexmb: warning: joint ..." on stderr for every joint of h that left its position limits
  * or exceeded its effort (every running command prints them, even with -q). */
 void fmb_cli_print_joint_events(const fmb_health_report *h);
+int fmb_cli_sweep(int argc, char **argv); /* exit 1 when a case failed */
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);
 /* flexmb modal STRUCTURE.yaml (a structure file, docs/fe_modal.md §11) */
@@ -34,6 +36,11 @@ typedef struct fmb_cli_run_args {
 } fmb_cli_run_args;
 /* 0 when parsed (a->help: print the usage), else the exit code (a message was printed). */
 int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a);
+/* --set PATH=VALUE: one more override of the process's set, active from then on for every
+ * load (flexmb/files.h); 0, or the exit code after a message. */
+int fmb_cli_set(const char *cmd, const char *spec);
+/* 0 when every override went into a file loaded so far, else the exit code after a message. */
+int fmb_cli_overrides_used(void);
 /* A capture scenario (format: flexmb-capture) run with a's options, its report printed: what
  * flexmb capture does, and flexmb run given a capture scenario. Returns the exit code. */
 int fmb_cli_capture_scenario(const fmb_cli_run_args *a);

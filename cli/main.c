@@ -35,6 +35,7 @@ static void usage(FILE *fp) {
           "  run SCENARIO -o OUT.csv   integrate a scenario, write a CSV trajectory\n"
           "  eval MODEL STATES.csv     print generalized accelerations for given states\n"
           "  capture SCENARIO -o OUT.csv  a whole capture: approach, contact, capture, after\n"
+          "  sweep STUDY -o DIR [-j N]   a design study: cases of --set overrides, in parallel\n"
           "  bench [SCENARIO...]       time forward dynamics and Gill steps (--json)\n"
           "  compare A.csv B.csv       max abs/relative errors per column vs reference B\n"
           "                            (eq. 114-117), --tol, --json; exit 1 if exceeded\n"
@@ -104,6 +105,7 @@ static int unreadable_cause(const fmb_error *err) {
 int fmb_cli_report(const fmb_error *err) {
   char buf[2048];
   fmb_error e = *err;
+  fmb_overrides_locate(fmb_overrides_active(), &e); /* an overridden field: name the --set */
   int cause = unreadable_cause(err);
   if (cause) {
     e.status = FMB_ERR_IO;
@@ -156,12 +158,15 @@ static int run_command(int argc, char **argv) {
     return fmb_cli_info(argc - 1, argv + 1);
   if (!strcmp(cmd, "export-mjcf"))
     return fmb_cli_export_mjcf(argc - 1, argv + 1);
+  if (!strcmp(cmd, "sweep"))
+    return fmb_cli_sweep(argc - 1, argv + 1);
 #ifdef FLEXMB_HAVE_FE
   if (!strcmp(cmd, "modal"))
     return fmb_cli_modal(argc - 1, argv + 1);
 #endif
-  static const char *const commands[] = {"run",  "eval",        "capture", "bench", "compare",
-                                         "info", "export-mjcf", "modal",   "help",  NULL};
+  static const char *const commands[] = {"run",     "eval",        "capture", "bench",
+                                         "compare", "info",        "sweep",   "modal",
+                                         "help",    "export-mjcf", NULL};
   const char *near = fmb_suggest_list(cmd, commands);
   fprintf(stderr, "flexmb: unknown command '%s'%s%s%s\n\n", cmd, near ? "; did you mean '" : "",
           near ? near : "", near ? "'?" : "");

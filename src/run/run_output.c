@@ -241,6 +241,21 @@ static void write_joint_events(FILE *fp, const char *key, const fmb_joint_event 
   fprintf(fp, "],\n");
 }
 
+/* "overrides": {"PATH": "VALUE", ...}: the --set overrides the run's files were read with. */
+static void write_overrides(FILE *fp, const fmb_overrides *o) {
+  int n = fmb_overrides_count(o);
+  if (n == 0)
+    return;
+  fprintf(fp, "  \"overrides\": {");
+  for (int i = 0; i < n; i++) {
+    fprintf(fp, "%s", i ? ", " : "");
+    fmb_json_write_string(fp, fmb_overrides_path(o, i));
+    fprintf(fp, ": ");
+    fmb_json_write_string(fp, fmb_overrides_value(o, i));
+  }
+  fprintf(fp, "},\n");
+}
+
 /* The summary JSON: the run's keys, then the client's. */
 static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *err) {
   FILE *fp = fopen(path, "w");
@@ -267,6 +282,7 @@ static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *e
   write_joint_events(fp, "joint_limits", rep->health.joint_limits, rep->health.n_joint_limits, 0);
   write_joint_events(fp, "effort_exceeded", rep->health.effort_exceeded,
                      rep->health.n_effort_exceeded, 1);
+  write_overrides(fp, fmb_overrides_active());
   if (r->hooks->summary)
     r->hooks->summary(r, fp, r->user);
   fprintf(fp, "  \"csv\": ");
