@@ -78,6 +78,7 @@ set(FLEXMB_SOURCES
   # engine
   src/engine/articulated.c
   src/engine/body_inertia.c
+  src/engine/body_geometric.c
   src/engine/composite.c
   src/engine/data.c
   src/engine/euler_guard.c
@@ -112,6 +113,7 @@ set(FLEXMB_SOURCES
   src/io/csv.c
   src/io/mjcf_export.c
   src/io/modal_file.c
+  src/io/modal_geometric.c
   src/io/model_file.c
   src/io/number_format.c
   src/io/overrides.c
@@ -222,6 +224,7 @@ add_executable(flexmb_cli
   cli/cmd_sweep.c
   cli/cmd_modal.c
   cli/cmd_structure.c
+  cli/cmd_beam.c
   cli/run_args.c
   cli/args.c
   cli/file_kind.c

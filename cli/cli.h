@@ -25,6 +25,7 @@ int fmb_cli_sweep(int argc, char **argv); /* exit 1 when a case failed */
 int fmb_cli_modal(int argc, char **argv);
 /* flexmb modal STRUCTURE.yaml (a structure file, docs/fe_modal.md §11) */
 int fmb_cli_modal_structure(int argc, char **argv);
+int fmb_cli_modal_beam(int argc, char **argv); /* flexmb modal --beam (cmd_beam.c) */
 #endif
 /* The options of the running commands (run, capture): the scenario, -o, --no-output, -q,
  * --help and the run options (--dt, --t-final, --every, --integrator, --rtol, --atol,

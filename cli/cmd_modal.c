@@ -18,6 +18,7 @@ static void modal_usage(FILE *fp) {
           "                    [options] [-o FILE] [--summary-json FILE]\n"
           "       flexmb modal --table3 [--nx N]\n"
           "       flexmb modal STRUCTURE.yaml -o FILE [--modes N] [--summary-json FILE]\n"
+          "       flexmb modal --beam --length L --mass-per-length RHOA --ei EI ... -o FILE\n"
           "\n"
           "FE modal analysis of a flat rectangular plate: mid-surface y = 0, x in [-W/2, W/2],\n"
           "z in [0, L], root edge z = 0 (spec conventions §4). MITC4 Mindlin plate + QM6\n"
@@ -569,6 +570,9 @@ static int run_modal(int argc, char **argv, double *attach) {
 int fmb_cli_modal(int argc, char **argv) {
   if (argc > 1 && argv[1][0] != '-') /* a structure file (cmd_structure.c) */
     return fmb_cli_modal_structure(argc, argv);
+  for (int i = 1; i < argc; i++) /* a straight beam (cmd_beam.c) */
+    if (!strcmp(argv[i], "--beam"))
+      return fmb_cli_modal_beam(argc, argv);
   double *attach = malloc(sizeof(double) * 3 * (size_t)(argc > 0 ? argc : 1));
   if (!attach)
     return fmb_cli_nomem("modal", "the attachment points");

@@ -183,6 +183,42 @@ fmb_status fmb_fe_structure_modal(const char *path, int n_modes, fmb_modal **out
                                   fmb_fe_structure_summary *sum, fmb_error *err);
 void fmb_fe_structure_summary_free(fmb_fe_structure_summary *sum);
 
+/* ------------------------------------------------------------------------------------------
+ * A straight beam with its geometric stiffness (docs/stiffening.md)
+ * ---------------------------------------------------------------------------------------- */
+
+/* A uniform beam along the x axis from the origin (the hinge point) to (length, 0, 0),
+ * clamped at the origin, on n_elements 3-D frame beams (Euler-Bernoulli) with lumped
+ * translational masses (rho A dl per node, half at the ends, the root's at the hinge). */
+typedef struct fmb_fe_beam {
+  double length;          /* L (m) */
+  double mass_per_length; /* rho A (kg/m) */
+  double ei_z;            /* bending stiffness in the x-y plane (displacement along y) (N m^2) */
+  double ei_y;            /* in the x-z plane (N m^2) */
+  double ea;              /* axial stiffness (N) */
+  double gj;              /* torsional stiffness (N m^2) */
+  int n_elements;
+  int n_modes;
+  double zeta; /* damping ratio of every mode */
+  int n_attach;
+  double attach_x[8]; /* attachment points (x, 0, 0), at nodes */
+} fmb_fe_beam;
+
+void fmb_fe_beam_default(fmb_fe_beam *b);
+/* The modes (the lowest n_modes of the bending planes and the axial direction, each pure in
+ * one direction; ties in the order y, z, x) and the geometric-stiffness block of the unit load
+ * cases (fmb_modal.kg) from the axial force of each case's static solution. *out is freed with
+ * fmb_modal_free. */
+fmb_status fmb_fe_beam_modal(const fmb_fe_beam *b, fmb_modal **out, fmb_error *err);
+
+/* The modal geometric stiffness Phi^T K_G Phi (s x s) of the 3-D beam elements (nodes[e][2]
+ * indices into X[n][3], axial stiffness ea[e], section orientation v) under the nodal
+ * displacements u[6 n] of a static solution: K_G from each element's axial force. Phi[6 n][s]
+ * (row-major) holds the modes on every DOF, rotations included. */
+void fmb_fe_beam_modal_kg(int n_elem, const int (*nodes)[2], const double (*X)[3],
+                          const double *ea, const double v[3], const double *u, const double *Phi,
+                          int n_dof, int s, double *kg);
+
 #ifdef __cplusplus
 }
 #endif

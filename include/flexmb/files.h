@@ -65,6 +65,9 @@ fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
 /* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
  * FMB_ERR_NOMEM on failure. */
 fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
+/* (Re)allocate the zeroed geometric-stiffness block (n_kg = FMB_MODAL_KG_INERTIAL + 3 n_attach
+ * matrices of n_modes x n_modes); FMB_ERR_NOMEM on failure. */
+fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
 /* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
 fmb_modal *fmb_modal_ref(fmb_modal *modal);
 /* Release one reference; the data are freed with the last one. NULL is ignored. */

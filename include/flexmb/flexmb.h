@@ -69,6 +69,7 @@ typedef struct fmb_modal_source {
  * Reference counted: fmb_modal_alloc, fmb_modal_copy and fmb_modal_load return one reference,
  * fmb_modal_ref adds one and fmb_modal_free releases one (files.h); data held by several
  * owners (bodies of specs) are shared, so change them only through a reference of your own. */
+#define FMB_MODAL_KG_INERTIAL 12
 typedef struct fmb_modal {
   int n_nodes;
   int n_modes;           /* s >= 0 */
@@ -87,6 +88,13 @@ typedef struct fmb_modal {
   double *attach_point; /* [n_attach][3] */
   double *attach_phi_t; /* [n_attach][3][n_modes] */
   double *attach_phi_r; /* [n_attach][3][n_modes] */
+  /* Geometric stiffness (optional, docs/modal_format.md): the modal geometric stiffness
+   * matrices of unit load cases, [n_kg][n_modes][n_modes]: the FMB_MODAL_KG_INERTIAL
+   * inertial ones (centrifugal w_x^2, w_y^2, w_z^2, w_x w_y, w_y w_z, w_z w_x; angular
+   * accelerations x, y, z; linear accelerations x, y, z of the frame), then unit forces x, y,
+   * z at each attachment point. NULL and 0 when the data have none. */
+  int n_kg;
+  double *kg;
   fmb_modal_source src; /* where the data were read, for messages */
   int refs;             /* owners (1 when made); fmb_modal_free frees the data at 0 */
 } fmb_modal;
@@ -107,6 +115,10 @@ typedef struct fmb_body_spec {
   int freq_line, zeta_line;    /* field lines of flexible.frequencies_hz / damping_ratios, the
                                 * values that replace the modal data's own; 0 if not replaced */
   int tip_line;                /* field line of flexible.tip_point */
+  int geometric_stiffening;    /* flexible: 1 adds the modal data's geometric stiffness of the
+                                * inertial load cases (docs/stiffening.md); 0, the paper's
+                                * linear modes, by default */
+  int stiffening_line;         /* field line of flexible.geometric_stiffening */
   int src; /* the file it was read from: 0 the spec's file, k >= 1 spec->sources[k - 1] (a
             * URDF file the model file names), for messages */
 } fmb_body_spec;

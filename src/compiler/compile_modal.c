@@ -216,10 +216,24 @@ static fmb_status judge_frame(const modal_judge *j) {
   return FMB_OK;
 }
 
+/* geometric_stiffening asks for the modal data's geometric-stiffness block. */
+static fmb_status judge_stiffening(fmb_compile *c, const fmb_body_spec *bs) {
+  const fmb_modal *md = bs->modal;
+  if (!bs->geometric_stiffening || (md->kg && md->n_kg >= FMB_MODAL_KG_INERTIAL))
+    return FMB_OK;
+  return fmb_compile_fail_src(c, bs->src, bs->stiffening_line, bs->name,
+                              "geometric_stiffening: true needs the modal data's "
+                              "geometric_stiffness block, which %s does not have "
+                              "(docs/modal_format.md; flexmb modal --beam writes it)",
+                              md->src.file[0] ? md->src.file : "the data");
+}
+
 fmb_status fmb_compile_check_flexible(fmb_compile *c, int body) {
   const fmb_body_spec *bs = &c->spec->bodies[body];
   modal_judge j = {bs->modal, c->spec, bs, c->err};
-  fmb_status st = judge(&j);
+  fmb_status st = judge_stiffening(c, bs);
+  if (!st)
+    st = judge(&j);
   if (!st)
     st = judge_frame(&j);
   if (!st && bs->has_tip)
@@ -338,6 +352,12 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
   if (bs->has_tip) {
     memcpy(b->tip_phi, md->phi + (size_t)c->tip_node[body] * 3 * s, 3 * (size_t)s * sizeof(double));
     b->has_tip = 1;
+  }
+  if (bs->geometric_stiffening) { /* the inertial load cases (judge_stiffening) */
+    size_t n = (size_t)FMB_KG_INERTIAL * (size_t)s * (size_t)s;
+    if (!(b->kg = malloc(sizeof(double) * (n ? n : 1))))
+      return fmb_compile_nomem(c);
+    memcpy(b->kg, md->kg, sizeof(double) * n);
   }
   return FMB_OK;
 }

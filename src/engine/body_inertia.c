@@ -48,6 +48,10 @@ void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo
   double tr = m3_trace(mo->D);
   for (int q = 0; q < 9; q++)
     mo->J[q] = (q % 4 == 0 ? tr : 0.0) - mo->D[q];
+  mo->a = a;
+  mo->kga = mo->Q + n9;
+  if (b->kg)
+    fmb_body_geometric_moments(b, a, mo);
 }
 
 void fmb_body_mass_matrix(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
@@ -82,6 +86,8 @@ void fmb_body_mass_matrix(const fmb_body *b, const double *A, const fmb_body_mom
     for (int j = 0; j < s; j++)
       M[(6 + i) * n + 6 + j] = b->Maa[i * s + j];
   }
+  if (b->kg)
+    fmb_body_geometric_mass(b, A, mo, M);
 }
 
 void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
@@ -131,6 +137,8 @@ void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_momen
   for (int r = 0; r < 3; r++)
     wwb[r] = wJw[r] + 2.0 * (trP * wb[r] - Pw[r]);
   m3_mulv(w + 3, A, wwb);
+  if (b->kg)
+    fmb_body_geometric_quadratic(b, A, mo, V, w, mo->kga + (size_t)FMB_KG_INERTIAL * s);
 }
 
 /* Rigid body (s = 0): the same M and w with the constant inertia J0 about the origin,

@@ -9,8 +9,16 @@ typedef struct fmb_body_moments_t {
   double S1[3]; /* sum m_k s_k */
   double D[9];  /* sum m_k s_k s_k^T */
   double J[9];  /* inertia about the origin: tr(D) E - D */
-  double *Q;    /* [s][9] sum m_k s_k Phi_ki^T; caller-provided storage */
+  double *Q;    /* [s][9] sum m_k s_k Phi_ki^T; caller-provided storage (FMB_QWORK(s)) */
+  /* geometric stiffening (body_geometric.c), when b->kg: */
+  const double *a; /* the modal coordinates */
+  double *kga;     /* [FMB_KG_INERTIAL][s] K_l a, storage after Q */
+  double dS[3];    /* 1/2 a^T Kt_e a: second-order first moment */
+  double dJ[9];    /* -a^T Kw a: second-order inertia about the origin, body frame */
 } fmb_body_moments_t;
+
+/* doubles of the caller-provided storage of the moments of a body with s modes */
+#define FMB_QWORK(s) ((9 + FMB_KG_INERTIAL) * (s))
 
 void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo);
 /* M_i (dim x dim, row-major), inertial frame (eq. 86, 89). */
@@ -22,6 +30,14 @@ void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_momen
 /* Both for a rigid body (s = 0), without the modal machinery. */
 void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, double *M,
                           double *w);
+/* Geometric stiffening (body_geometric.c; called by the three above when b->kg): */
+void fmb_body_geometric_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo);
+void fmb_body_geometric_mass(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
+                             double *M);
+/* work: FMB_KG_INERTIAL s doubles */
+void fmb_body_geometric_quadratic(const fmb_body *b, const double *A,
+                                  const fmb_body_moments_t *mo, const double *V, double *w,
+                                  double *work);
 /* 1/2 V^T M V */
 double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V);
 

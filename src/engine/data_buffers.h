@@ -37,7 +37,7 @@ size_t fmb_data_dfac_size(const struct fmb_model *m);
   /* body terms (body_inertia.c) */                                                                \
   X(double, M, m->msize)                       /* M_j blocks, dim_j x dim_j at moff[j] */          \
   X(double, f, m->nvel)                        /* f_j (eq. 87, 90) */                              \
-  X(double, Qwork, 9 * m->smax)                /* deformed moments scratch */                      \
+  X(double, Qwork, 2 * (9 + FMB_KG_INERTIAL) * m->smax) /* moments scratch (body_inertia.h) */ \
   /* assembly (jourdain.c, composite.c) */                                                         \
   X(double, ghat, m->nvel)                     /* sum_l g_{j,l} (eq. 80, 102) */                   \
   X(double, G, m->gsize)                       /* G_j, dim_j x ncol_j at goff[j] (eq. 79) */       \

@@ -22,6 +22,11 @@
 /* most modes of a flexible body that carries child hinges (stack buffers in hinges.c) */
 #define FMB_MAX_ATTACH_MODES 32
 
+/* The inertial load cases of the geometric stiffness (docs/modal_format.md): the centrifugal
+ * loads of the six products w_x^2, w_y^2, w_z^2, w_x w_y, w_y w_z, w_z w_x, the angular
+ * accelerations about x, y, z and the linear accelerations along x, y, z of the frame. */
+enum { FMB_KG_OMEGA = 0, FMB_KG_ALPHA = 6, FMB_KG_ACCEL = 9, FMB_KG_INERTIAL = 12 };
+
 typedef struct fmb_body {
   char name[FMB_NAME_MAX];
   int nmodes; /* s */
@@ -47,6 +52,9 @@ typedef struct fmb_body {
   double *attach_phi_r; /* [n_attach][3][s] */
   int has_tip;
   double *tip_phi; /* [3][s] mode shapes at the tip node */
+  /* geometric stiffening (body_geometric.c), NULL when off: the modal geometric stiffness of
+   * the inertial load cases, [FMB_KG_INERTIAL][s][s] in the order of FMB_KG_* */
+  double *kg;
 } fmb_body;
 
 typedef struct fmb_hinge {

@@ -15,6 +15,8 @@ set(FLEXMB_FE_SOURCES
   fe_tri3.c
   fe_shell.c
   fe_beam.c
+  fe_geometric.c
+  fe_beam_modal.c
   fe_spring.c
   fe_assemble.c
   fe_lanczos.c

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "io/modal_geometric.h"
 #include "io/modal_read.h"
 #include "io/yaml_read.h"
 
@@ -90,6 +91,7 @@ void fmb_modal_free(fmb_modal *m) {
   free(m->zeta);
   free(m->phi_t);
   free(m->phi_r);
+  fmb_modal_free_geometric(m);
   free(m);
 }
 
@@ -611,7 +613,8 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
                              const bulk_table *nodes, const bulk_table *modes) {
   static const char *const keys[] = {
       "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
-      "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",   NULL};
+      "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",
+      "geometric_stiffness", NULL};
   fmb_status st;
   struct fy_node *n;
   int line, nn, s;
@@ -644,6 +647,8 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     tables_from_text(m, nodes, modes);
   else if (!st)
     st = tables_from_document(y, root, m);
+  if (!st)
+    st = fmb_modal_read_geometric(y, root, m);
   if (st) {
     fmb_modal_free(m);
     return st;
@@ -684,6 +689,10 @@ static fmb_modal *truncate_modes(const fmb_modal *m, int k) {
         t->attach_phi_r[row * (size_t)k + (size_t)i] = m->attach_phi_r[row * (size_t)s + (size_t)i];
       }
   }
+  if (fmb_modal_truncate_geometric(t, m)) {
+    fmb_modal_free(t);
+    return NULL;
+  }
   return t;
 }
 
@@ -700,6 +709,7 @@ static void scale_mode(fmb_modal *m, int i, double c) {
     m->attach_phi_t[row * (size_t)s + (size_t)i] *= c;
     m->attach_phi_r[row * (size_t)s + (size_t)i] *= c;
   }
+  fmb_modal_scale_geometric(m, i, c);
 }
 
 /* Mirror through the plane z = 0: positions and translations flip their z component;
@@ -728,6 +738,7 @@ static void mirror_z(fmb_modal *m) {
       R[1 * s + i] = -R[1 * s + i];
     }
   }
+  fmb_modal_mirror_geometric(m);
 }
 
 /* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option.
@@ -981,7 +992,8 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
       !all_finite(m->hinge_point, 3) ||
       (na > 0 &&
        (!all_finite(m->attach_point, 3 * na) || !all_finite(m->attach_phi_t, 3 * na * s) ||
-        !all_finite(m->attach_phi_r, 3 * na * s))))
+        !all_finite(m->attach_phi_r, 3 * na * s))) ||
+      !fmb_modal_geometric_finite(m))
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
                          "modal data holds non-finite values; refusing to write them");
   FILE *fp = fopen(path, "w");
@@ -1024,6 +1036,7 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
     write_list(fp, m->phi + k * 3 * s, 3 * s, 1);
     fputc('\n', fp);
   }
+  fmb_modal_write_geometric(fp, m, write_number);
   int bad = ferror(fp);
   if (fclose(fp) != 0)
     bad = 1;

@@ -4,6 +4,7 @@
  * D0, the modal file and its overrides). What the values mean (masses, inertia, rotations,
  * unique names, topology, the modal data) is judged once, by fmb_model_compile. */
 #include <ctype.h>
+#include <math.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,8 +24,17 @@ static const char *const body_keys[] = {"name",     "mass",     "inertia", "com"
 static const char *const geom_keys[] = {"shape", "size", "pos", "rpy", "collision", NULL};
 static const char *const urdf_keys[] = {"file", "parent", "origin", "prefix", NULL};
 static const char *const origin_keys[] = {"xyz", "rpy", NULL};
-static const char *const flex_keys[] = {
-    "modal", "mirror", "modes", "frequencies_hz", "damping_ratios", "normalize", "tip_point", NULL};
+static const char *const flex_keys[] = {"modal",
+                                        "mirror",
+                                        "modes",
+                                        "frequencies_hz",
+                                        "damping_ratios",
+                                        "normalize",
+                                        "tip_point",
+                                        "geometric_stiffening",
+                                        "rayleigh_damping",
+                                        "structural_damping",
+                                        NULL};
 static const char *const hinge_keys[] = {"name", "type",    "parent", "child", "D0",
                                          "p",    "a",       "coords", "coord", "attitude",
                                          "axis", "damping", "limits", NULL};
@@ -254,6 +264,56 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
   return m;
 }
 
+/* The damping models that give the modal damping ratios (docs/file_formats.md): Rayleigh
+ * damping C = alpha M + beta K of the FE model projected on its mass-normalized modes,
+ * Phi^T C Phi = alpha E + beta diag(omega^2), i.e. zeta_i = alpha / (2 omega_i) + beta omega_i
+ * / 2; constant structural (hysteretic) damping eta, the complex stiffness (1 + i eta) K taken
+ * as the viscous damping of equal dissipation per cycle at each mode's frequency, zeta_i =
+ * eta / 2. Each replaces damping_ratios (given with it, refused). */
+static fmb_status read_damping_model(const fmb_yaml *y, struct fy_node *flex, const char *where,
+                                     fmb_body_spec *b) {
+  fmb_modal *m = b->modal;
+  struct fy_node *ray, *str;
+  int rline = 0, sline = 0;
+  ray = fmb_yaml_get(flex, "rayleigh_damping", &rline);
+  str = fmb_yaml_get(flex, "structural_damping", &sline);
+  if (!ray && !str)
+    return FMB_OK;
+  int line = ray ? rline : sline;
+  if ((ray && str) || b->zeta_line)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "give one of damping_ratios, rayleigh_damping and structural_damping");
+  b->zeta_line = line;
+  fmb_status st;
+  if (str) {
+    double eta;
+    if ((st = fmb_yaml_number_bounded(y, str, sline, where, "structural_damping", 2e3, "", &eta)))
+      return st;
+    if (!(eta >= 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, sline, where, "structural_damping must be >= 0, got %g",
+                           eta);
+    for (int i = 0; i < m->n_modes; i++)
+      m->zeta[i] = 0.5 * eta;
+    return FMB_OK;
+  }
+  double ab[2];
+  if ((st = fmb_yaml_vec(y, ray, rline, where, "rayleigh_damping", 2, ab)))
+    return st;
+  if (!(ab[0] >= 0 && ab[1] >= 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where,
+                         "rayleigh_damping [alpha, beta] must be >= 0, got [%g, %g]", ab[0], ab[1]);
+  for (int i = 0; i < m->n_modes; i++) {
+    double om = 2.0 * M_PI * m->freq_hz[i];
+    if (ab[0] > 0 && !(om > 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where,
+                           "rayleigh_damping: alpha > 0 needs every kept mode's frequency > 0 "
+                           "(mode %d has %g Hz)",
+                           i + 1, m->freq_hz[i]);
+    m->zeta[i] = (ab[0] > 0 ? ab[0] / (2.0 * om) : 0.0) + 0.5 * ab[1] * om;
+  }
+  return FMB_OK;
+}
+
 static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int line,
                                 const char *where, fmb_body_spec *b) {
   fmb_status st;
@@ -299,8 +359,10 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "cannot open modal file '%s': %s", path,
                          strerror(errno));
   fclose(fp);
-  int own_copy =
-      fmb_yaml_get(flex, "frequencies_hz", NULL) || fmb_yaml_get(flex, "damping_ratios", NULL);
+  int own_copy = fmb_yaml_get(flex, "frequencies_hz", NULL) ||
+                 fmb_yaml_get(flex, "damping_ratios", NULL) ||
+                 fmb_yaml_get(flex, "rayleigh_damping", NULL) ||
+                 fmb_yaml_get(flex, "structural_damping", NULL);
   model_ctx *ctx = y->user;
   fmb_modal *m = modal_cached(ctx ? &ctx->cache : NULL, path, &opt, own_copy, y->err);
   if (!m) {
@@ -314,7 +376,15 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
   b->modal = m;
   if ((st = read_override(y, flex, where, "frequencies_hz", m->n_modes, m->freq_hz, &b->freq_line)))
     return st;
-  return read_override(y, flex, where, "damping_ratios", m->n_modes, m->zeta, &b->zeta_line);
+  if ((st = read_override(y, flex, where, "damping_ratios", m->n_modes, m->zeta, &b->zeta_line)))
+    return st;
+  if ((st = read_damping_model(y, flex, where, b)))
+    return st;
+  if ((n = fmb_yaml_get(flex, "geometric_stiffening", &vline))) {
+    b->stiffening_line = vline;
+    st = fmb_yaml_bool(y, n, vline, where, "geometric_stiffening", &b->geometric_stiffening);
+  }
+  return st;
 }
 
 /* One shape of a body's geometry: list: {shape: box | cylinder | sphere, size, pos, rpy,

@@ -4,6 +4,7 @@
 #include "../../cli/args.c" /* the command-line parser cmd_modal.c uses */
 #include "../../cli/cmd_modal.c"
 #include "../../cli/cmd_structure.c"
+#include "../../cli/cmd_beam.c"
 
 #include "testutil.h"
 
