@@ -118,6 +118,7 @@ set(FLEXMB_SOURCES
   src/io/number_format.c
   src/io/overrides.c
   src/io/scenario_file.c
+  src/io/scenario_prescribed.c
   src/io/signal.c
   src/io/urdf_geometry.c
   src/io/urdf_inertial.c

@@ -17,6 +17,7 @@ set(FLEXMB_TESTS
   engine/test_damping
   physics/test_conservation
   physics/test_convergence
+  physics/test_spinup
   integrate/test_integrators
   integrate/test_sundials
   integrate/test_stepper

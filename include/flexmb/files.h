@@ -27,6 +27,11 @@ fmb_signal *fmb_signal_sum(fmb_signal **terms, int n_terms);
 /* Piecewise-linear interpolation of (t[i], v[i]), t strictly increasing, held constant
  * outside [t[0], t[n-1]]. Copies the arrays. */
 fmb_signal *fmb_signal_table(const double *t, const double *v, int n);
+/* The spin-up profile of Kane, Ryan and Banerjee (1987): the rate rises as (rate / T) [t -
+ * (T / 2 pi) sin(2 pi t / T)] to `rate` at t = T = ramp_time and stays there; derivative 0
+ * gives the angle (its integral from 0), 1 the rate, 2 the angular acceleration. NULL for a
+ * non-finite rate, ramp_time <= 0 or another derivative. */
+fmb_signal *fmb_signal_spinup(double rate, double ramp_time, int derivative);
 double fmb_signal_eval(const fmb_signal *s, double t);
 void fmb_signal_free(fmb_signal *s);
 
@@ -107,6 +112,11 @@ typedef struct fmb_scenario {
   double *state0;            /* [nstate] initial ȳ (work accumulators 0) */
   fmb_signal **hinge_input;  /* [ny] generalized force per coordinate, NULL = 0 */
   fmb_signal **wrench_input; /* [6 n] per body: force xyz, torque xyz (inertial), NULL = 0 */
+  /* Prescribed motion (`prescribed:`): prescribed[iy] 1 for a coordinate whose acceleration
+   * is presc_accel[iy] (NULL: held, zero acceleration); its constraint force does the work. */
+  unsigned char *prescribed; /* [ny] */
+  fmb_signal **presc_accel;  /* [ny] */
+  int n_prescribed;
   int n_columns;             /* 0: default column set */
   char (*columns)[FMB_NAME_MAX];
   int *column_lines; /* [n_columns] the line of each name of columns:, for messages */
@@ -122,6 +132,8 @@ fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err);
 void fmb_scenario_free(fmb_scenario *sc);
 /* fmb_input_fn that evaluates the scenario's signals; user = the scenario. */
 int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user);
+/* fmb_prescribe_fn of the scenario's prescribed coordinates; user = the scenario. */
+int fmb_scenario_prescribed(double t, const double *state, double *ydd, void *user);
 
 /* ------------------------------------------------------------------------------------------
  * MuJoCo MJCF export (the rigid part of a model; docs/file_formats.md, "MJCF export")

@@ -32,6 +32,7 @@ static const char *const top_keys[] = {"format",
                                        "columns",
                                        "initial",
                                        "inputs",
+                                       "prescribed",
                                        "mission", /* parsed by fmb_mission_load (mission_file.c) */
                                        NULL};
 static const char *const sine_keys[] = {"amplitude", "period",    "frequency_hz", "omega",
@@ -50,6 +51,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
       fmb_signal_free(sc->hinge_input[i]);
     for (int i = 0; sc->wrench_input && i < 6 * n; i++)
       fmb_signal_free(sc->wrench_input[i]);
+    fmb_scenario_free_prescribed(sc);
     fmb_model_free(sc->model);
   }
   free(sc->hinge_input);
@@ -1023,6 +1025,11 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
                          "inputs:, or mission: for a plain run)",
                          sc->mission_line);
   if (n && (st = read_inputs(y, n, line, sc)))
+    return st;
+  if ((n = fmb_yaml_get(root, "prescribed", &line)) && sc->mission_line > 0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "prescribed",
+                         "a mission scenario prescribes through its mission: section");
+  if (n && (st = fmb_scenario_read_prescribed(y, n, line, sc)))
     return st;
   return FMB_OK;
 }

@@ -11,6 +11,13 @@
 #include "io/yaml_read.h"
 #include "util/errors.h"
 
+/* The `prescribed:` section (scenario_prescribed.c) into sc->prescribed, sc->presc_accel;
+ * after initial: and inputs:. fmb_scenario_free_prescribed releases them. */
+struct fmb_scenario;
+fmb_status fmb_scenario_read_prescribed(const fmb_yaml *y, struct fy_node *map, int line,
+                                        struct fmb_scenario *sc);
+void fmb_scenario_free_prescribed(struct fmb_scenario *sc);
+
 /* The required "model:" field of root, a path relative to the scenario's directory, joined
  * into path (pathsz bytes) and checked to open; *line gets the field's line. */
 fmb_status fmb_scenario_model_path(const fmb_yaml *y, struct fy_node *root, char *path,

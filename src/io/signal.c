@@ -6,7 +6,7 @@
 
 #include "flexmb/files.h"
 
-typedef enum { SIG_CONST, SIG_SINE, SIG_SUM, SIG_TABLE } sig_kind;
+typedef enum { SIG_CONST, SIG_SINE, SIG_SUM, SIG_TABLE, SIG_SPINUP } sig_kind;
 
 struct fmb_signal {
   sig_kind kind;
@@ -15,6 +15,8 @@ struct fmb_signal {
   int n;                                  /* sum: terms; table: samples */
   fmb_signal **terms;                     /* sum */
   double *t, *v;                          /* table */
+  double rate, ramp;                      /* spin-up: Omega_s, T */
+  int derivative;                         /* spin-up: 0 angle, 1 rate, 2 acceleration */
 };
 
 static fmb_signal *sig_new(sig_kind kind) {
@@ -83,6 +85,36 @@ fmb_signal *fmb_signal_table(const double *t, const double *v, int n) {
   return s;
 }
 
+fmb_signal *fmb_signal_spinup(double rate, double ramp_time, int derivative) {
+  if (!isfinite(rate) || !(ramp_time > 0) || !isfinite(ramp_time) || derivative < 0 ||
+      derivative > 2)
+    return NULL;
+  fmb_signal *s = sig_new(SIG_SPINUP);
+  if (s)
+    s->rate = rate, s->ramp = ramp_time, s->derivative = derivative;
+  return s;
+}
+
+/* The spin-up of Kane, Ryan and Banerjee (J. Guidance 10(2), 1987, eq. 76): for t <= T
+ *   Omega(t) = (Omega_s / T) [t - (T / 2 pi) sin(2 pi t / T)],
+ * Omega_s after; its integral, the angle, (Omega_s / T) [t^2 / 2 + (T / 2 pi)^2 (cos(2 pi t /
+ * T) - 1)] (Omega_s T / 2 at T, then + Omega_s (t - T)), and its derivative (Omega_s / T)
+ * (1 - cos(2 pi t / T)) (0 after T). Before t = 0 all three are 0. */
+static double spinup_eval(const fmb_signal *s, double t) {
+  const double two_pi = 6.283185307179586;
+  double W = s->rate, T = s->ramp, c = T / two_pi;
+  if (t <= 0.0)
+    return 0.0;
+  if (t >= T)
+    return s->derivative == 0 ? 0.5 * W * T + W * (t - T) : s->derivative == 1 ? W : 0.0;
+  double x = two_pi * t / T;
+  if (s->derivative == 0)
+    return W / T * (0.5 * t * t + c * c * (cos(x) - 1.0));
+  if (s->derivative == 1)
+    return W / T * (t - c * sin(x));
+  return W / T * (1.0 - cos(x));
+}
+
 /* Linear interpolation in a strictly increasing table, constant outside it. */
 static double table_eval(const fmb_signal *s, double t) {
   if (t <= s->t[0])
@@ -117,6 +149,8 @@ double fmb_signal_eval(const fmb_signal *s, double t) {
   }
   case SIG_TABLE:
     return table_eval(s, t);
+  case SIG_SPINUP:
+    return spinup_eval(s, t);
   }
   return 0.0;
 }

@@ -5,14 +5,24 @@
 
 #include "flexmb/run.h"
 #include "run/run_core.h"
+#include "util/errors.h"
 
 void fmb_run_options_default(fmb_run_options *o) {
   memset(o, 0, sizeof *o);
 }
 
 static fmb_status plain_setup(fmb_run *r, void *user, fmb_error *err) {
-  (void)err;
-  fmb_data_set_input(fmb_run_data(r), fmb_scenario_inputs, user);
+  const fmb_scenario *sc = user;
+  fmb_data *d = fmb_run_data(r);
+  fmb_data_set_input(d, fmb_scenario_inputs, user);
+  if (sc->n_prescribed == 0)
+    return FMB_OK;
+  /* prescribed motion (scenario_prescribed.c): the reduced solve of the engine */
+  for (int i = 0; i < fmb_model_ny(sc->model); i++)
+    if (sc->prescribed[i] && fmb_data_set_prescribed(d, i, 1) != FMB_OK)
+      return fmb_errorf(err, FMB_ERR_INPUT, sc->file, 0, "prescribed", "cannot prescribe %s",
+                        fmb_model_coord_name(sc->model, i));
+  fmb_data_set_prescribe_fn(d, fmb_scenario_prescribed, user);
   return FMB_OK;
 }
 

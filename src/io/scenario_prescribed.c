@@ -1,0 +1,114 @@
+/* The `prescribed:` section of a scenario file (docs/file_formats.md): coordinates whose
+ * motion is imposed, each held (`hold`) or driven by the spin-up profile
+ * (`{spinup: {rate: W, ramp_time: T}}`, fmb_signal_spinup), through the prescribed-motion
+ * solve of the engine (fmb_data_set_prescribed): the constraint force that realizes it does
+ * the input work. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "io/scenario_read.h"
+
+static fmb_status read_spinup(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                              fmb_scenario *sc, int iy) {
+  static const char *const keys[] = {"spinup", NULL}, *const sp_keys[] = {"rate", "ramp_time", NULL};
+  struct fy_node *n, *r;
+  int sline, rline;
+  double rate, ramp;
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, v, line, where, "a prescribed motion (hold or {spinup: ...})")) ||
+      (st = fmb_yaml_check_keys(y, v, line, where, keys)) ||
+      (st = fmb_yaml_require(y, v, line, where, "spinup", &n, &sline)) ||
+      (st = fmb_yaml_map(y, n, sline, where, "spinup")) ||
+      (st = fmb_yaml_check_keys(y, n, sline, where, sp_keys)) ||
+      (st = fmb_yaml_require(y, n, sline, where, "rate", &r, &rline)) ||
+      (st = fmb_yaml_number_bounded(y, r, rline, where, "rate", 1e6, "rad/s", &rate)) ||
+      (st = fmb_yaml_require(y, n, sline, where, "ramp_time", &r, &rline)) ||
+      (st = fmb_yaml_number_bounded(y, r, rline, where, "ramp_time", 1e9, "s", &ramp)))
+    return st;
+  if (!(ramp > 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "ramp_time must be > 0, got %g", ramp);
+  if (sc->state0[fmb_model_nq(sc->model) + iy] != 0.0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, sline, where,
+                         "a spin-up starts at rest: the initial rate of %s must be 0",
+                         fmb_model_coord_name(sc->model, iy));
+  sc->presc_accel[iy] = fmb_signal_spinup(rate, ramp, 2);
+  return sc->presc_accel[iy] ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+}
+
+static fmb_status read_entry(const fmb_yaml *y, struct fy_node *k, struct fy_node *v, int kline,
+                             fmb_scenario *sc) {
+  const fmb_model *m = sc->model;
+  char key[FMB_NAME_MAX], where[FMB_NAME_MAX + 16], word[16];
+  int vline = fmb_yaml_line(v, kline);
+  fmb_status st = fmb_yaml_string(y, k, kline, "prescribed", "key", key, sizeof key);
+  if (st)
+    return st;
+  snprintf(where, sizeof where, "prescribed.%s", key);
+  int j = fmb_model_find_hinge(m, key);
+  if (j < 0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "prescribed",
+                         "'%s' is not a hinge or hinge coordinate of model %s", key,
+                         fmb_model_name(m));
+  fmb_hinge_type type = fmb_model_hinge_type(m, j);
+  if (type != FMB_HINGE_REVOLUTE && type != FMB_HINGE_PRISMATIC)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "prescribed",
+                         "hinge %s is not revolute or prismatic: only a hinge with one "
+                         "coordinate is prescribed here",
+                         fmb_model_hinge_name(m, j));
+  int iy = fmb_model_hinge_yoff(m, j);
+  if (sc->prescribed[iy])
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "prescribed", "hinge %s is given twice",
+                         fmb_model_hinge_name(m, j));
+  if (sc->hinge_input && sc->hinge_input[iy])
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "prescribed",
+                         "hinge %s has an input too: a prescribed coordinate takes none",
+                         fmb_model_hinge_name(m, j));
+  sc->prescribed[iy] = 1;
+  sc->n_prescribed++;
+  if (fy_node_is_scalar(v)) {
+    if ((st = fmb_yaml_string(y, v, vline, where, "value", word, sizeof word)))
+      return st;
+    if (strcmp(word, "hold"))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                           "expected hold or {spinup: {rate: ..., ramp_time: ...}}, got '%s'",
+                           word);
+    return FMB_OK;
+  }
+  return read_spinup(y, v, vline, where, sc, iy);
+}
+
+fmb_status fmb_scenario_read_prescribed(const fmb_yaml *y, struct fy_node *map, int line,
+                                        fmb_scenario *sc) {
+  int ny = fmb_model_ny(sc->model);
+  fmb_status st = fmb_yaml_map(y, map, line, "", "prescribed");
+  if (st)
+    return st;
+  sc->prescribed = calloc((size_t)(ny > 0 ? ny : 1), 1);
+  sc->presc_accel = calloc((size_t)(ny > 0 ? ny : 1), sizeof *sc->presc_accel);
+  if (!sc->prescribed || !sc->presc_accel)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "prescribed", "out of memory");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while (!st && (p = fy_node_mapping_iterate(map, &it))) {
+    struct fy_node *k = fy_node_pair_key(p);
+    st = read_entry(y, k, fy_node_pair_value(p), fmb_yaml_line(k, line), sc);
+  }
+  return st;
+}
+
+void fmb_scenario_free_prescribed(fmb_scenario *sc) {
+  for (int i = 0; sc->presc_accel && sc->model && i < fmb_model_ny(sc->model); i++)
+    fmb_signal_free(sc->presc_accel[i]);
+  free(sc->presc_accel);
+  free(sc->prescribed);
+}
+
+int fmb_scenario_prescribed(double t, const double *state, double *ydd, void *user) {
+  const fmb_scenario *sc = user;
+  (void)state;
+  for (int i = 0; i < fmb_model_ny(sc->model); i++)
+    if (sc->prescribed[i])
+      ydd[i] = fmb_signal_eval(sc->presc_accel[i], t);
+  return 0;
+}
