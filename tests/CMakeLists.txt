@@ -15,6 +15,7 @@ set(FLEXMB_TESTS
   engine/test_prismatic
   engine/test_quaternion
   engine/test_damping
+  engine/test_body_geometric
   physics/test_conservation
   physics/test_convergence
   physics/test_spinup
