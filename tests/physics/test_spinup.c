@@ -138,6 +138,17 @@ static int chain_spinup(int n, double rate, double t_end, double *tip, int *nout
   return rc;
 }
 
+/* The reference traces beside the test (for tools/plot_stiffening.sh): t, tip. */
+static void write_trace(const char *name, const double *tip, int n) {
+  FILE *fp = fopen(name, "w");
+  if (!fp)
+    return;
+  fprintf(fp, "t,tip_y\n");
+  for (int i = 0; i < n; i++)
+    fprintf(fp, "%.4f,%.17g\n", i * DT_OUT, tip[i]);
+  fclose(fp);
+}
+
 static double peak_abs(const double *x, int n) {
   double p = 0;
   for (int i = 0; i < n; i++)
@@ -163,6 +174,9 @@ static void test_reference_converges(void) {
   CHECK(chain_spinup(20, 4.0, 30.0, t20, &n20) == 0);
   CHECK(chain_spinup(40, 4.0, 30.0, ref40, &n40) == 0);
   CHECK(n10 == NOUT && n20 == NOUT && n40 == NOUT);
+  write_trace("spinup_chain10_omega4.csv", t10, n10);
+  write_trace("spinup_chain20_omega4.csv", t20, n20);
+  write_trace("spinup_chain40_omega4.csv", ref40, n40);
   double peak = peak_abs(ref40, NOUT), e1 = max_diff(t10, t20, NOUT),
          e2 = max_diff(t20, ref40, NOUT);
   printf("chain reference, Omega_s = 4: peak |tip| %.5f m; max |N10 - N20| %.3e, |N20 - N40| "
@@ -212,6 +226,7 @@ static void test_spinup_10(void) {
   CHECK(spinup(&s, 10.0, 30.0, 0.002, 0, tip, &n) == 0);
   CHECK(spinup(&sl, 10.0, 30.0, 0.002, 0, lin, &nl) == 0);
   CHECK(chain_spinup(20, 10.0, 30.0, ref, &nr) == 0);
+  write_trace("spinup_chain20_omega10.csv", ref, nr);
   double peak = peak_abs(ref, NOUT), pt = peak_abs(tip, NOUT), late = peak_abs(tip + 400, 201);
   printf("Omega_s = 10: peak |tip| modal %.4f m, chain(20) %.4f m, after 20 s %.4f m; max "
          "|modal - chain| %.3e m; linear model |tip| at 30 s %.3e m\n",

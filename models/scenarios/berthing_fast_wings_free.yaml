@@ -1,0 +1,32 @@
+# Variant of berthing_fast.yaml with the solar-wing hinges free (not held): they turn under the
+# reaction of the motion with zero torque; everything else as there.
+# Target berthing, Case 1, faster motion (paper §6.1, Figs. 23-26; conventions §8), FE-derived wing modes (plate clamped along its root edge).
+# Cubic joint trajectories (eq. 126-128) from the capturing configuration Theta0 (eq. 124) to
+# the berthing configuration Thetaf (eq. 125) over 0-30 s, imposed exactly (prescribed motion);
+# then every joint locks; simulated to 60 s. Base free-floating, solar-wing hinges held at 0.
+format: flexmb-scenario
+version: 1
+model: ../post_impact_flex.yaml
+t_final: 60
+dt: 0.01
+integrator: gill
+output_every: 2               # a row every 0.02 s (the summary looks at every step)
+initial:                      # Theta0 = [60, 90, 0, -60, 0, -30, 110] deg (eq. 124)
+  theta1_deg: 60
+  theta2_deg: 90
+  theta3_deg: 0
+  theta4_deg: -60
+  theta5_deg: 0
+  theta6_deg: -30
+  theta7_deg: 110
+mission:
+  joints: [theta1, theta2, theta3, theta4, theta5, theta6, theta7]
+  plan:
+    type: joint
+    profile: cubic            # eq. 126-128
+    duration: 30
+    final_deg: [90, 90, -80, -100, 90, 0, 90]   # Thetaf (eq. 125)
+  control: {mode: prescribed}
+  lock_after_motion: true
+  hold: []                  # the solar-wing hinges turn freely (zero torque)
+  base: {mode: free}
