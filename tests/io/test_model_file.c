@@ -594,7 +594,64 @@ static void test_modal_ownership(void) {
   fmb_modal_free(mine);
 }
 
+/* A beam body with the flexible keys given in `keys` (the model file text's flexible mapping
+ * continues with them), compiled; NULL and *e on failure. */
+static fmb_model *load_beam_text(const char *keys, fmb_error *e) {
+  FILE *fp = fopen("beam.yaml", "w");
+  if (!fp)
+    return NULL;
+  fprintf(fp,
+          "format: flexmb-model\nversion: 1\nbodies:\n  - name: B2\n    flexible:\n"
+          "      modal: %s/models/beams/krb_beam.fmbmodal.yaml\n%s"
+          "hinges: [{name: H2, type: revolute, parent: B0, child: B2}]\n",
+          FLEXMB_SOURCE_DIR, keys);
+  fclose(fp);
+  fmb_model *m = fmb_model_load("beam.yaml", e);
+  remove("beam.yaml");
+  return m;
+}
+
+/* Rayleigh and structural damping give zeta_i = alpha/(2 omega_i) + beta omega_i/2 and eta/2;
+ * one damping model at a time; geometric_stiffening needs the modal file's block (the plate
+ * files have none). */
+static void test_damping_and_stiffening_keys(void) {
+  fmb_error e;
+  fmb_model *m = load_beam_text("      rayleigh_damping: [0.05, 0.002]\n", &e);
+  CHECK(m != NULL);
+  for (int k = 0; m && k < 8; k++) {
+    double om = fmb_model_mode_omega(m, 0, k);
+    CHECK_NEAR(fmb_model_mode_zeta(m, 0, k), 0.05 / (2 * om) + 0.002 * om / 2, 1e-15);
+  }
+  fmb_model_free(m);
+  m = load_beam_text("      structural_damping: 0.01\n      geometric_stiffening: true\n", &e);
+  CHECK(m != NULL);
+  for (int k = 0; m && k < 8; k++)
+    CHECK(fmb_model_mode_zeta(m, 0, k) == 0.005);
+  fmb_model_free(m);
+  m = load_beam_text("      structural_damping: 0.01\n      damping_ratios: [0, 0, 0, 0, 0, 0, 0, 0]\n", &e);
+  CHECK(m == NULL && strstr(e.msg, "give one of damping_ratios"));
+  fmb_model_free(m);
+  m = load_beam_text("      rayleigh_damping: [-1, 0]\n", &e);
+  CHECK(m == NULL && strstr(e.msg, "must be >= 0"));
+  fmb_model_free(m);
+  FILE *fp = fopen("wing.yaml", "w");
+  if (fp) {
+    fprintf(fp,
+            "format: flexmb-model\nversion: 1\nbodies:\n  - name: B2\n    flexible:\n"
+            "      modal: %s/models/wings/robot_wing.fmbmodal.yaml\n      modes: 3\n"
+            "      geometric_stiffening: true\n"
+            "hinges: [{name: H2, type: revolute, parent: B0, child: B2}]\n",
+            FLEXMB_SOURCE_DIR);
+    fclose(fp);
+    m = fmb_model_load("wing.yaml", &e);
+    CHECK(m == NULL && e.line == 8 && strstr(e.msg, "geometric_stiffness block"));
+    fmb_model_free(m);
+    remove("wing.yaml");
+  }
+}
+
 int main(void) {
+  RUN_CASE(test_damping_and_stiffening_keys());
   RUN_CASE(test_shared_modal_files());
   RUN_CASE(test_spec_ok());
   RUN_CASE(test_loader_errors());

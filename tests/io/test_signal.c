@@ -65,7 +65,33 @@ static void test_table(void) {
   CHECK(fmb_signal_table(t, v, 0) == NULL);
 }
 
+/* The spin-up profile: rate, angle and acceleration at known points, each the derivative of
+ * the one before (central differences), continuous at T; refused arguments. */
+static void test_spinup(void) {
+  double W = 4, T = 15;
+  fmb_signal *q = fmb_signal_spinup(W, T, 0), *r = fmb_signal_spinup(W, T, 1),
+             *a = fmb_signal_spinup(W, T, 2);
+  CHECK(q && r && a);
+  CHECK(fmb_signal_eval(r, 0) == 0 && fmb_signal_eval(q, 0) == 0);
+  CHECK_NEAR(fmb_signal_eval(r, 7.5), W / T * 7.5, 1e-14); /* sin(pi) = 0 */
+  CHECK_NEAR(fmb_signal_eval(a, 7.5), 2 * W / T, 1e-14);
+  CHECK_NEAR(fmb_signal_eval(r, 20), W, 0);
+  CHECK_NEAR(fmb_signal_eval(q, T), 0.5 * W * T, 1e-12);
+  CHECK_NEAR(fmb_signal_eval(q, 20), 0.5 * W * T + W * 5, 1e-12);
+  const double ts[5] = {1.0, 6.3, 14.99, 15.01, 25};
+  for (int k = 0; k < 5; k++) {
+    double t = ts[k], h = 1e-5;
+    CHECK_NEAR((fmb_signal_eval(q, t + h) - fmb_signal_eval(q, t - h)) / (2 * h),
+               fmb_signal_eval(r, t), 1e-8);
+    CHECK_NEAR((fmb_signal_eval(r, t + h) - fmb_signal_eval(r, t - h)) / (2 * h),
+               fmb_signal_eval(a, t), 1e-8);
+  }
+  CHECK(!fmb_signal_spinup(W, 0, 1) && !fmb_signal_spinup(W, T, 3) && !fmb_signal_spinup(NAN, T, 0));
+  fmb_signal_free(q), fmb_signal_free(r), fmb_signal_free(a);
+}
+
 int main(void) {
+  RUN_CASE(test_spinup());
   RUN_CASE(test_const_and_sine());
   RUN_CASE(test_sum());
   RUN_CASE(test_table());
