@@ -25,8 +25,8 @@ static const char *const usage_text =
 enum { B_VALUE = 1 };
 
 static int set_value(fmb_fe_beam *b, const char *name, const char *val, double *ei_y) {
-  const char *names[8] = {"--length", "--mass-per-length", "--ei", "--ei-y",
-                          "--ea",     "--gj",              "--damping", "--attach"};
+  const char *names[8] = {"--length", "--mass-per-length", "--ei",    "--ei-y", "--ea",
+                          "--gj",     "--damping",         "--attach"};
   double *dst[8] = {&b->length, &b->mass_per_length, &b->ei_z, ei_y, &b->ea, &b->gj, &b->zeta,
                     NULL};
   for (int k = 0; k < 8; k++) {
@@ -51,12 +51,12 @@ static int set_value(fmb_fe_beam *b, const char *name, const char *val, double *
 
 int fmb_cli_modal_beam(int argc, char **argv) {
   static const fmb_cli_opt defs[] = {
-      {"--beam", NULL, FMB_CLI_FLAG},    {"--help", "-h", FMB_CLI_FLAG},
-      {"--length", NULL, B_VALUE},       {"--mass-per-length", NULL, B_VALUE},
-      {"--ei", NULL, B_VALUE},           {"--ei-y", NULL, B_VALUE},
-      {"--ea", NULL, B_VALUE},           {"--gj", NULL, B_VALUE},
-      {"--elements", NULL, B_VALUE},     {"--modes", NULL, B_VALUE},
-      {"--damping", NULL, B_VALUE},      {"--attach", NULL, B_VALUE},
+      {"--beam", NULL, FMB_CLI_FLAG}, {"--help", "-h", FMB_CLI_FLAG},
+      {"--length", NULL, B_VALUE},    {"--mass-per-length", NULL, B_VALUE},
+      {"--ei", NULL, B_VALUE},        {"--ei-y", NULL, B_VALUE},
+      {"--ea", NULL, B_VALUE},        {"--gj", NULL, B_VALUE},
+      {"--elements", NULL, B_VALUE},  {"--modes", NULL, B_VALUE},
+      {"--damping", NULL, B_VALUE},   {"--attach", NULL, B_VALUE},
       {"--output", "-o", B_VALUE}};
   fmb_fe_beam b;
   fmb_fe_beam_default(&b);

@@ -215,9 +215,9 @@ fmb_status fmb_fe_beam_modal(const fmb_fe_beam *b, fmb_modal **out, fmb_error *e
  * indices into X[n][3], axial stiffness ea[e], section orientation v) under the nodal
  * displacements u[6 n] of a static solution: K_G from each element's axial force. Phi[6 n][s]
  * (row-major) holds the modes on every DOF, rotations included. */
-void fmb_fe_beam_modal_kg(int n_elem, const int (*nodes)[2], const double (*X)[3],
-                          const double *ea, const double v[3], const double *u, const double *Phi,
-                          int n_dof, int s, double *kg);
+void fmb_fe_beam_modal_kg(int n_elem, const int (*nodes)[2], const double (*X)[3], const double *ea,
+                          const double v[3], const double *u, const double *Phi, int n_dof, int s,
+                          double *kg);
 
 #ifdef __cplusplus
 }

@@ -117,7 +117,7 @@ typedef struct fmb_scenario {
   unsigned char *prescribed; /* [ny] */
   fmb_signal **presc_accel;  /* [ny] */
   int n_prescribed;
-  int n_columns;             /* 0: default column set */
+  int n_columns; /* 0: default column set */
   char (*columns)[FMB_NAME_MAX];
   int *column_lines; /* [n_columns] the line of each name of columns:, for messages */
   int mission_line;  /* line of the optional `mission:` section, 0 if none (flexmb/mission.h) */

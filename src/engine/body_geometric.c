@@ -123,9 +123,8 @@ static void modal_rows(const fmb_body *b, const fmb_body_moments_t *mo, const do
   }
 }
 
-void fmb_body_geometric_quadratic(const fmb_body *b, const double *A,
-                                  const fmb_body_moments_t *mo, const double *V, double *w,
-                                  double *work) {
+void fmb_body_geometric_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
+                                  const double *V, double *w, double *work) {
   int s = b->nmodes;
   const double *om = V + 3, *da = V + 6;
   double wb[3];

@@ -35,9 +35,8 @@ void fmb_body_geometric_moments(const fmb_body *b, const double *a, fmb_body_mom
 void fmb_body_geometric_mass(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
                              double *M);
 /* work: FMB_KG_INERTIAL s doubles */
-void fmb_body_geometric_quadratic(const fmb_body *b, const double *A,
-                                  const fmb_body_moments_t *mo, const double *V, double *w,
-                                  double *work);
+void fmb_body_geometric_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
+                                  const double *V, double *w, double *work);
 /* 1/2 V^T M V */
 double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V);
 

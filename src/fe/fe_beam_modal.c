@@ -171,9 +171,9 @@ static int pick_modes(const beam_fe *f, int s, double *Phi, double *lam) {
   return ok ? 0 : -1;
 }
 
-void fmb_fe_beam_modal_kg(int n_elem, const int (*nodes)[2], const double (*X)[3],
-                          const double *ea, const double v[3], const double *u, const double *Phi,
-                          int n_dof, int s, double *kg) {
+void fmb_fe_beam_modal_kg(int n_elem, const int (*nodes)[2], const double (*X)[3], const double *ea,
+                          const double v[3], const double *u, const double *Phi, int n_dof, int s,
+                          double *kg) {
   (void)n_dof;
   memset(kg, 0, sizeof(double) * (size_t)s * (size_t)s);
   for (int e = 0; e < n_elem; e++) {
@@ -331,8 +331,9 @@ fmb_status fmb_fe_beam_modal(const fmb_fe_beam *b, fmb_modal **out, fmb_error *e
   f.elem = calloc((size_t)f.n, sizeof *f.elem), f.ea = calloc((size_t)f.n, sizeof(double));
   double *Phi = calloc(2 * nt * s, sizeof(double)), *Pn = calloc(6 * (nt / 3 + 1) * s, 8);
   double *lam = calloc(s, sizeof(double));
-  int info = 0, n = f.nt, ok = f.K && f.Lrr && f.Xrt && f.Kred && f.Lred && f.mass && f.X &&
-                               f.elem && f.ea && Phi && Pn && lam;
+  int info = 0, n = f.nt,
+      ok = f.K && f.Lrr && f.Xrt && f.Kred && f.Lred && f.mass && f.X && f.elem && f.ea && Phi &&
+           Pn && lam;
   if (ok && (assemble(b, &f) || condense(&f)))
     st = fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "beam", "the beam's stiffness is singular");
   if (ok && !st) {

@@ -11,7 +11,8 @@
  * fe_beam_stiffness does. */
 int fe_beam_geometric_stiffness(const double X[2][3], const double v[3], double N, double ip_a,
                                 double *KG);
-/* Axial force of a beam from its nodal displacements u[12] (global axes): E A (d1 - d0) . e_x / L. */
+/* Axial force of a beam from its nodal displacements u[12] (global axes): E A (d1 - d0) . e_x / L.
+ */
 double fe_beam_axial_force(const double X[2][3], double ea, const double *u);
 /* Geometric stiffness of a flat shell (corners X[nodes][3], nodes 3 or 4) under the membrane
  * stress resultants n = [N_11, N_22, N_12] (N/m) in the element's frame (e1 along corner 0 ->

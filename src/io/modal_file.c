@@ -612,9 +612,9 @@ static fmb_status tables_from_document(const fmb_yaml *y, struct fy_node *root, 
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
                              const bulk_table *nodes, const bulk_table *modes) {
   static const char *const keys[] = {
-      "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
-      "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",
-      "geometric_stiffness", NULL};
+      "format",      "version", "units",          "description",         "generator",
+      "n_nodes",     "n_modes", "frequencies_hz", "damping_ratios",      "hinge",
+      "attachments", "nodes",   "modes",          "geometric_stiffness", NULL};
   fmb_status st;
   struct fy_node *n;
   int line, nn, s;

@@ -161,7 +161,8 @@ void fmb_modal_mirror_geometric(fmb_modal *m) {
   static const double sign[FMB_MODAL_KG_INERTIAL] = {1, 1, 1, 1, -1, -1, -1, -1, 1, 1, 1, -1};
   int s = m->n_modes;
   for (int l = 0; m->kg && l < m->n_kg; l++) {
-    double c = l < FMB_MODAL_KG_INERTIAL ? sign[l] : ((l - FMB_MODAL_KG_INERTIAL) % 3 == 2 ? -1 : 1);
+    double c =
+        l < FMB_MODAL_KG_INERTIAL ? sign[l] : ((l - FMB_MODAL_KG_INERTIAL) % 3 == 2 ? -1 : 1);
     double *K = m->kg + (size_t)l * s * s;
     for (int q = 0; c < 0 && q < s * s; q++)
       K[q] = -K[q];

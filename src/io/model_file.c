@@ -290,8 +290,8 @@ static fmb_status read_damping_model(const fmb_yaml *y, struct fy_node *flex, co
     if ((st = fmb_yaml_number_bounded(y, str, sline, where, "structural_damping", 2e3, "", &eta)))
       return st;
     if (!(eta >= 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, sline, where, "structural_damping must be >= 0, got %g",
-                           eta);
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, sline, where,
+                           "structural_damping must be >= 0, got %g", eta);
     for (int i = 0; i < m->n_modes; i++)
       m->zeta[i] = 0.5 * eta;
     return FMB_OK;

@@ -8,10 +8,12 @@
 
 #include "flexmb/files.h"
 #include "io/scenario_read.h"
+#include "util/suggest.h"
 
 static fmb_status read_spinup(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                               fmb_scenario *sc, int iy) {
-  static const char *const keys[] = {"spinup", NULL}, *const sp_keys[] = {"rate", "ramp_time", NULL};
+  static const char *const keys[] = {"spinup", NULL}, *const sp_keys[] = {"rate", "ramp_time",
+                                                                          NULL};
   struct fy_node *n, *r;
   int sline, rline;
   double rate, ramp;
@@ -33,7 +35,13 @@ static fmb_status read_spinup(const fmb_yaml *y, struct fy_node *v, int line, co
                          "a spin-up starts at rest: the initial rate of %s must be 0",
                          fmb_model_coord_name(sc->model, iy));
   sc->presc_accel[iy] = fmb_signal_spinup(rate, ramp, 2);
-  return sc->presc_accel[iy] ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  return sc->presc_accel[iy] ? FMB_OK
+                             : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+}
+
+static const char *hinge_name_next(int i, void *user) {
+  const fmb_model *m = user;
+  return i < fmb_model_nhinge(m) ? fmb_model_hinge_name(m, i) : NULL;
 }
 
 static fmb_status read_entry(const fmb_yaml *y, struct fy_node *k, struct fy_node *v, int kline,
@@ -46,10 +54,13 @@ static fmb_status read_entry(const fmb_yaml *y, struct fy_node *k, struct fy_nod
     return st;
   snprintf(where, sizeof where, "prescribed.%s", key);
   int j = fmb_model_find_hinge(m, key);
-  if (j < 0)
+  if (j < 0) {
+    const char *close = fmb_suggest(key, hinge_name_next, (void *)m);
     return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "prescribed",
-                         "'%s' is not a hinge or hinge coordinate of model %s", key,
-                         fmb_model_name(m));
+                         "'%s' is not a hinge or hinge coordinate of model %s%s%s%s", key,
+                         fmb_model_name(m), close ? "; did you mean '" : "", close ? close : "",
+                         close ? "'?" : "");
+  }
   fmb_hinge_type type = fmb_model_hinge_type(m, j);
   if (type != FMB_HINGE_REVOLUTE && type != FMB_HINGE_PRISMATIC)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, kline, "prescribed",

@@ -57,9 +57,9 @@ static int no_accel(double t, const double *s, double *ydd, void *u) {
  * plane of rotation): Wright, Smith, Thresher and Wang, J. Appl. Mech. 49 (1982), Table 1,
  * hub radius 0, modes 1-3, T = 0 .. 10. */
 static const double wright[11][3] = {
-    {3.5160, 22.0345, 61.6972}, {3.6816, 22.1810, 61.8418}, {4.1373, 22.6149, 62.2732},
-    {4.7973, 23.3203, 62.9850}, {5.5850, 24.2733, 63.9668}, {6.4495, 25.4461, 65.2050},
-    {7.3604, 26.8091, 66.6840}, {8.2996, 28.3341, 68.3860}, {9.2568, 29.9954, 70.2930},
+    {3.5160, 22.0345, 61.6972},  {3.6816, 22.1810, 61.8418}, {4.1373, 22.6149, 62.2732},
+    {4.7973, 23.3203, 62.9850},  {5.5850, 24.2733, 63.9668}, {6.4495, 25.4461, 65.2050},
+    {7.3604, 26.8091, 66.6840},  {8.2996, 28.3341, 68.3860}, {9.2568, 29.9954, 70.2930},
     {10.2257, 31.7705, 72.3867}, {11.2023, 33.6404, 74.6493}};
 
 /* The spinning beam's frequencies from fmb_forward: K_eff = -d(a'')/da at a = 0 with the hub
@@ -318,8 +318,8 @@ static void test_modal_block(void) {
   for (int l = 0; l < 12; l++)
     for (int i = 0; i < 3; i++)
       for (int j = 0; j < 3; j++)
-        worst = fmax(worst, fabs(rd->kg[(l * 3 + i) * 3 + j] -
-                                 c[i] * c[j] * md->kg[(l * 3 + i) * 3 + j]));
+        worst = fmax(worst,
+                     fabs(rd->kg[(l * 3 + i) * 3 + j] - c[i] * c[j] * md->kg[(l * 3 + i) * 3 + j]));
   CHECK(worst < 1e-12);
   o.n_modes = 2, o.mirror_z = 1;
   fmb_modal *tr = fmb_modal_load(path, &o, &err);

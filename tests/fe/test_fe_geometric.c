@@ -64,7 +64,8 @@ static void test_shell_element(void) {
     CHECK(fabs(energy(KG, u, 6 * nodes)) < 1e-12);
     for (int a = 0; a < nodes; a++)
       u[6 * a + 2] = g[0] * X[a][0] + g[1] * X[a][1];
-    double want = 0.5 * area * (g[0] * (n[0] * g[0] + n[2] * g[1]) + g[1] * (n[2] * g[0] + n[1] * g[1]));
+    double want =
+        0.5 * area * (g[0] * (n[0] * g[0] + n[2] * g[1]) + g[1] * (n[2] * g[0] + n[1] * g[1]));
     CHECK_NEAR(energy(KG, u, 6 * nodes), want, 1e-12);
   }
 }

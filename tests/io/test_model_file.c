@@ -628,7 +628,8 @@ static void test_damping_and_stiffening_keys(void) {
   for (int k = 0; m && k < 8; k++)
     CHECK(fmb_model_mode_zeta(m, 0, k) == 0.005);
   fmb_model_free(m);
-  m = load_beam_text("      structural_damping: 0.01\n      damping_ratios: [0, 0, 0, 0, 0, 0, 0, 0]\n", &e);
+  m = load_beam_text(
+      "      structural_damping: 0.01\n      damping_ratios: [0, 0, 0, 0, 0, 0, 0, 0]\n", &e);
   CHECK(m == NULL && strstr(e.msg, "give one of damping_ratios"));
   fmb_model_free(m);
   m = load_beam_text("      rayleigh_damping: [-1, 0]\n", &e);

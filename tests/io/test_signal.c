@@ -86,7 +86,8 @@ static void test_spinup(void) {
     CHECK_NEAR((fmb_signal_eval(r, t + h) - fmb_signal_eval(r, t - h)) / (2 * h),
                fmb_signal_eval(a, t), 1e-8);
   }
-  CHECK(!fmb_signal_spinup(W, 0, 1) && !fmb_signal_spinup(W, T, 3) && !fmb_signal_spinup(NAN, T, 0));
+  CHECK(!fmb_signal_spinup(W, 0, 1) && !fmb_signal_spinup(W, T, 3) &&
+        !fmb_signal_spinup(NAN, T, 0));
   fmb_signal_free(q), fmb_signal_free(r), fmb_signal_free(a);
 }
 

@@ -56,8 +56,9 @@ static fmb_model *chain_model(int n) {
   fprintf(fp, "  - {name: B1, mass: 1, inertia: [1, 1, 1]}\n");
   for (int j = 1; j <= n; j++) {
     double len = j < n ? dl : 0.5 * dl, ms = RHO_A * len, I = ms * len * len / 12.0;
-    fprintf(fp, "  - {name: S%d, mass: %.17g, com: [%.17g, 0, 0], inertia: [%.17g, %.17g, %.17g]}\n",
-            j, ms, 0.5 * len, 1e-6 * I, I, I);
+    fprintf(fp,
+            "  - {name: S%d, mass: %.17g, com: [%.17g, 0, 0], inertia: [%.17g, %.17g, %.17g]}\n", j,
+            ms, 0.5 * len, 1e-6 * I, I, I);
   }
   fprintf(fp, "hinges:\n  - {name: H1, type: revolute, parent: B0, child: B1, coord: q1}\n");
   for (int j = 1; j <= n; j++)
@@ -231,9 +232,9 @@ static void test_spinup_10(void) {
   printf("Omega_s = 10: peak |tip| modal %.4f m, chain(20) %.4f m, after 20 s %.4f m; max "
          "|modal - chain| %.3e m; linear model |tip| at 30 s %.3e m\n",
          pt, peak, late, max_diff(tip, ref, NOUT), fabs(lin[NOUT - 1]));
-  CHECK(pt < 1.0 && late < 0.05);              /* bounded, and it settles */
+  CHECK(pt < 1.0 && late < 0.05);                /* bounded, and it settles */
   CHECK(max_diff(tip, ref, NOUT) < 0.05 * peak); /* against the 20-segment chain */
-  CHECK(!(fabs(lin[NOUT - 1]) < 1e3));          /* the linear model diverges */
+  CHECK(!(fabs(lin[NOUT - 1]) < 1e3));           /* the linear model diverges */
   fmb_model_free(m);
   fmb_model_free(ml);
 }
