@@ -358,6 +358,12 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
     if (!(b->kg = malloc(sizeof(double) * (n ? n : 1))))
       return fmb_compile_nomem(c);
     memcpy(b->kg, md->kg, sizeof(double) * n);
+    size_t na = (size_t)3 * (size_t)b->n_attach * (size_t)s * (size_t)s;
+    if (b->n_attach > 0 && md->n_kg >= FMB_KG_INERTIAL + 3 * b->n_attach) {
+      if (!(b->kg_attach = malloc(sizeof(double) * (na ? na : 1))))
+        return fmb_compile_nomem(c);
+      memcpy(b->kg_attach, md->kg + n, sizeof(double) * na);
+    }
   }
   return FMB_OK;
 }

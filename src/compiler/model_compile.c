@@ -109,6 +109,7 @@ void fmb_model_free(fmb_model *m) {
     free(b->attach_phi_t);
     free(b->attach_phi_r);
     free(b->kg);
+    free(b->kg_attach);
   }
   free(m->body);
   free(m->hinge);

@@ -447,6 +447,34 @@ static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const doubl
  * and the velocity products
  *   beta_P,v = w_i x (w_i x A_0i s_P) + 2 w_i x (A_0i Phi_P da_i)
  *   beta_P,w = w_i x (A_0i J_l deps) + A_0i (dJ_l deps),   deps = Psi_P da_i. */
+/* Geometric stiffening at an attachment point (docs/stiffening.md): with the unit-force load
+ * cases K_e of the point (K_e,ij = -e . G_P,ij, G_P the Hessian of its displacement), the point
+ * moves to s_P + Phi_P a + 1/2 G_P(a, a), i.e. component e of the second-order part is
+ * -1/2 a^T K_e a, its modal columns become Phi_P + G_P a (F[e][q] = Phi_P[e][q] - (K_e a)_q)
+ * and its acceleration gains G_P(da, da) (b[e] = -da^T K_e da). The hinge force f on P then
+ * does the virtual work that gives the parent's modal rows K_G(f) a, on every path (they all
+ * take the hinge's Gamma and beta). The small rotation at P keeps its linear modes.
+ * sP gets the second-order part added; F [3][s]; b [3]. */
+static void attachment_second_order(const fmb_body *bp, int att, const double *a, const double *da,
+                                    double *sP, double *F, double *b) {
+  int s = bp->nmodes;
+  const double *Ft = bp->attach_phi_t + (size_t)att * 3 * s;
+  for (int e = 0; e < 3; e++) {
+    const double *K = bp->kg_attach + ((size_t)att * 3 + e) * s * s;
+    double u2 = 0.0, bb = 0.0;
+    for (int q = 0; q < s; q++) {
+      double Ka = 0.0, Kd = 0.0;
+      for (int j = 0; j < s; j++)
+        Ka += K[q * s + j] * a[j], Kd += K[q * s + j] * da[j];
+      F[e * s + q] = Ft[e * s + q] - Ka;
+      u2 += a[q] * Ka;
+      bb += da[q] * Kd;
+    }
+    sP[e] -= 0.5 * u2;
+    b[e] = -bb;
+  }
+}
+
 static void attachment_frame(const fmb_body *bp, int att, const double *Ai, const double *ri,
                              const double *Vi, const double *a, double *AP, double *rP, double *VP,
                              double *betaP, double *Mc, double *rho) {
@@ -454,10 +482,16 @@ static void attachment_frame(const fmb_body *bp, int att, const double *Ai, cons
   const double *pt = bp->attach_point + 3 * att, *Ft = bp->attach_phi_t + (size_t)att * 3 * s,
                *Fr = bp->attach_phi_r + (size_t)att * 3 * s, *wi = Vi + 3, *da = Vi + 6;
   double sP[3], eps[3] = {0, 0, 0}, deps[3] = {0, 0, 0}, ut[3] = {0, 0, 0};
+  double Fg[3 * FMB_MAX_ATTACH_MODES], bg[3];
   v3_copy(sP, pt);
+  const double *Fa = Ft; /* the position's linear part */
+  if (bp->kg_attach) {   /* geometric stiffening: the second-order displacement of P */
+    attachment_second_order(bp, att, a, da, sP, Fg, bg);
+    Ft = Fg;
+  }
   for (int q = 0; q < s; q++)
     for (int r = 0; r < 3; r++) {
-      sP[r] += Ft[r * s + q] * a[q];
+      sP[r] += Fa[r * s + q] * a[q];
       ut[r] += Ft[r * s + q] * da[q];
       eps[r] += Fr[r * s + q] * a[q];
       deps[r] += Fr[r * s + q] * da[q];
@@ -484,6 +518,12 @@ static void attachment_frame(const fmb_body *bp, int att, const double *Ai, cons
   for (int r = 0; r < 3; r++) {
     betaP[r] = wwr[r] + 2.0 * wAu[r];
     betaP[3 + r] = wAJ[r] + Adj[r];
+  }
+  if (bp->kg_attach) { /* + A_0i G_P(da, da) */
+    double Abg[3];
+    m3_mulv(Abg, Ai, bg);
+    for (int r = 0; r < 3; r++)
+      betaP[r] += Abg[r];
   }
   for (int q = 0; q < s; q++) {
     double ft[3] = {Ft[q], Ft[s + q], Ft[2 * s + q]}, fr[3] = {Fr[q], Fr[s + q], Fr[2 * s + q]};

@@ -55,6 +55,7 @@ typedef struct fmb_body {
   /* geometric stiffening (body_geometric.c), NULL when off: the modal geometric stiffness of
    * the inertial load cases, [FMB_KG_INERTIAL][s][s] in the order of FMB_KG_* */
   double *kg;
+  double *kg_attach; /* [n_attach][3][s][s] unit forces x, y, z at each attachment point */
 } fmb_body;
 
 typedef struct fmb_hinge {

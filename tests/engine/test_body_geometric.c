@@ -133,8 +133,9 @@ static void test_rotating_frequencies(void) {
 }
 
 /* Random modal data with every load-case matrix random and symmetric. */
-static fmb_modal *random_modal(int nn, int s) {
+static fmb_modal *random_modal(int nn, int s, int n_attach) {
   fmb_modal *md = fmb_modal_alloc(nn, s);
+  fmb_modal_alloc_attachments(md, n_attach);
   for (int k = 0; k < nn; k++) {
     md->node_mass[k] = 0.5 + 0.3 * tm_rand();
     for (int c = 0; c < 3; c++)
@@ -144,6 +145,12 @@ static fmb_modal *random_modal(int nn, int s) {
   }
   for (int i = 0; i < s; i++)
     md->freq_hz[i] = 1 + i, md->zeta[i] = 0;
+  for (int j = 0; j < n_attach; j++) { /* at node j */
+    memcpy(md->attach_point + 3 * j, md->node_pos + 3 * j, 3 * sizeof(double));
+    for (int c = 0; c < 3 * s; c++)
+      md->attach_phi_t[3 * s * j + c] = 0.2 * tm_rand(),
+                                   md->attach_phi_r[3 * s * j + c] = 0.1 * tm_rand();
+  }
   fmb_modal_alloc_geometric(md);
   for (int l = 0; l < md->n_kg; l++)
     for (int i = 0; i < s; i++)
@@ -152,31 +159,35 @@ static fmb_modal *random_modal(int nn, int s) {
   return md;
 }
 
-/* B1 rigid on a free hinge; B2 flexible with stiffening on a revolute hinge of B1; B3 flexible
- * with stiffening on its own free hinge. */
+/* B1 rigid on a free hinge; B2 flexible with stiffening on a revolute hinge of B1, carrying
+ * the rigid B4 on a revolute hinge at its attachment point (the force load cases); B3
+ * flexible with stiffening on its own free hinge. */
 static fmb_model *stiff_model(int stiffening) {
-  fmb_modal *md[2] = {random_modal(15, 3), random_modal(12, 2)};
-  fmb_body_spec b[3];
-  fmb_hinge_spec h[3];
+  fmb_modal *md[2] = {random_modal(15, 3, 1), random_modal(12, 2, 0)};
+  fmb_body_spec b[4];
+  fmb_hinge_spec h[4];
   memset(b, 0, sizeof b), memset(h, 0, sizeof h);
-  const char *bn[3] = {"B1", "B2", "B3"}, *par[3] = {"B0", "B1", "B0"};
-  for (int i = 0; i < 3; i++) {
+  const char *bn[4] = {"B1", "B2", "B3", "B4"}, *par[4] = {"B0", "B1", "B0", "B2"};
+  for (int i = 0; i < 4; i++) {
     strcpy(b[i].name, bn[i]);
     strcpy(h[i].child, bn[i]), strcpy(h[i].parent, par[i]);
     snprintf(h[i].name, sizeof h[i].name, "H%d", i + 1);
     h[i].D0[0] = h[i].D0[4] = h[i].D0[8] = 1;
-    h[i].type = i == 1 ? FMB_HINGE_REVOLUTE : FMB_HINGE_FREE;
-    for (int k = 0; k < (i == 1 ? 1 : 6); k++)
+    h[i].type = i == 1 || i == 3 ? FMB_HINGE_REVOLUTE : FMB_HINGE_FREE;
+    for (int k = 0; k < (h[i].type == FMB_HINGE_REVOLUTE ? 1 : 6); k++)
       snprintf(h[i].coord[k], sizeof h[i].coord[k], "c%d_%d", i + 1, k);
   }
   b[0].mass = 20, b[0].inertia[0] = 3, b[0].inertia[4] = 4, b[0].inertia[8] = 5;
   b[1].modal = md[0], b[2].modal = md[1];
   b[1].geometric_stiffening = b[2].geometric_stiffening = stiffening;
   h[1].p[0] = 0.5, h[1].p[2] = 0.3, h[1].axis[0] = 0.6, h[1].axis[2] = 0.8;
+  b[3].mass = 3, b[3].inertia[0] = 0.5, b[3].inertia[4] = 0.7, b[3].inertia[8] = 0.9;
+  memcpy(h[3].p, md[0]->attach_point, 3 * sizeof(double));
+  h[3].a[0] = 0.4, h[3].axis[1] = 1.0;
   fmb_model_spec sp;
   memset(&sp, 0, sizeof sp);
   strcpy(sp.file, "synthetic");
-  sp.n_bodies = sp.n_hinges = 3, sp.bodies = b, sp.hinges = h;
+  sp.n_bodies = sp.n_hinges = 4, sp.bodies = b, sp.hinges = h;
   fmb_error err;
   fmb_model *m = fmb_model_compile(&sp, &err);
   if (!m) {
@@ -215,8 +226,8 @@ static void test_paths_agree(void) {
   fmb_error err;
   for (int tr = 0; tr < 10; tr++) {
     tm_random_state(m, s, 1.0, 1.0);
-    for (int i = 0; i < ny; i++)
-      s[i] *= (i >= 7 && i < 10) || i >= 16 ? 0.1 : 1.0; /* modal amplitudes */
+    for (int i = 0; i < ny; i++) /* modal amplitudes */
+      s[i] *= fmb_model_coord_name(m, i)[0] == 'a' ? 0.1 : 1.0;
     CHECK(fmb_forward(m, d[0], 0, s, ref, &err) == FMB_OK);
     double sc = 0;
     for (int i = 0; i < ny; i++)
@@ -263,7 +274,7 @@ static void test_conservation(void) {
   double *s = fmb_data_state(d);
   tm_random_state(m, s, 0.3, 0.8);
   for (int i = 0; i < ny; i++) /* modal amplitudes */
-    s[i] *= (i >= 7 && i < 10) || i >= 16 ? 0.3 : 1.0;
+    s[i] *= fmb_model_coord_name(m, i)[0] == 'a' ? 0.3 : 1.0;
   fmb_outputs o0, o1;
   fmb_error err;
   CHECK(fmb_outputs_eval(m, d, &o0, &err) == FMB_OK);
@@ -295,7 +306,7 @@ static void test_conservation(void) {
  * mirror: z flips the signs of the odd load cases of a reflection. */
 static void test_modal_block(void) {
   tm_rng = 7ull;
-  fmb_modal *md = random_modal(6, 3);
+  fmb_modal *md = random_modal(6, 3, 0);
   for (int k = 0; k < 6; k++) /* mass-normalize roughly: the reader asks normalize */
     md->node_mass[k] = 1.0;
   const char *path = "test_kg.fmbmodal.yaml";
