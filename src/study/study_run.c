@@ -11,9 +11,13 @@
 /* 1 when the files at a and b hold the same text. */
 static int same_text(const char *a, const char *b) {
   FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
-  int same = fa && fb, ca, cb;
-  while (same && ((ca = fgetc(fa)) != EOF) | ((cb = fgetc(fb)) != EOF))
+  int same = fa && fb;
+  while (same) { /* both files read in step: equal up to a common end */
+    int ca = fgetc(fa), cb = fgetc(fb);
     same = ca == cb;
+    if (ca == EOF)
+      break;
+  }
   if (fa)
     fclose(fa);
   if (fb)
