@@ -20,6 +20,9 @@ int fmb_cli_export_mjcf(int argc, char **argv);
 /* "flexmb: warning: joint ..." on stderr for every joint of h that left its position limits
  * or exceeded its effort (every running command prints them, even with -q). */
 void fmb_cli_print_joint_events(const fmb_health_report *h);
+/* "flexmb: warning: ..." with the health monitor's first warning (a drift above --warn-drift,
+ * a joint beyond its limits) and their count, when there was one (the commands' report). */
+void fmb_cli_print_health_warning(const fmb_health_report *h);
 int fmb_cli_sweep(int argc, char **argv); /* exit 1 when a case failed */
 #ifdef FLEXMB_HAVE_FE
 int fmb_cli_modal(int argc, char **argv);

@@ -57,6 +57,7 @@ static void print_capture_report(const char *scen, const char *out,
             rep->clearance_warnings, rep->t_first_warning, rep->clearance_min, rep->clearance_pair,
             rep->t_clearance_min, rep->clearance_min < 0 ? ": COLLISION" : "");
   if (!quiet) {
+    fmb_cli_print_health_warning(&rep->run.health);
     printf("capture scenario %s: %ld steps, t_end = %.6g s, %ld rows -> %s (%.2f s wall)\n", scen,
            rep->run.steps, rep->run.t_end, rep->run.rows, out ? rep->run.out_path : "-",
            rep->run.wall_s);

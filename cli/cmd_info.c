@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "cli.h"
+#include "flexmb/mission.h"
+#include "run/linear_rate.h"
 #include "run/summary_json.h"
 
 /* What info prints, gathered once for the table and the JSON. */
@@ -16,6 +18,10 @@ typedef struct {
   const fmb_scenario *sc; /* NULL: a model file, at its zero state */
   const char *path;
   fmb_step_limits lim;
+  /* The run's other step guard (run_core.c): the largest |lambda| of the first-order motion
+   * linearized at the state with the scenario's inputs (joint damping makes it real), and
+   * max_omega_dt / it; NAN when the model is too large to be linearized. */
+  double linear_rate, dt_max_linear;
   char (*cols)[FMB_NAME_MAX];
   int ncols;
 } info_t;
@@ -123,11 +129,25 @@ static void text_hinges(const fmb_model *m) {
   }
 }
 
+/* The linearized motion's fastest rate: what the run's guard also checks. */
+static void text_linear(const info_t *in) {
+  if (isnan(in->linear_rate))
+    return;
+  printf("  fastest rate of the motion linearized at the state (joint damping, %s):\n"
+         "    |lambda| = %.6g 1/s: the run's guard accepts dt <= %.6g s (%.3g / |lambda|)%s\n",
+         in->sc ? "the scenario's inputs" : "no inputs", in->linear_rate, in->dt_max_linear,
+         in->lim.max_omega_dt,
+         in->sc && fmb_scenario_has_mission(in->sc)
+             ? ";\n    a mission's controller and prescribed joints are not included"
+             : "");
+}
+
 static void text_limits(const info_t *in) {
   const fmb_step_limits *l = &in->lim;
   printf("\ncoupled system at %s:\n", in->sc ? "the scenario's initial state" : "the zero state");
   if (!(l->omega_max > 0)) {
     printf("  no modal coordinates: no elastic vibration, no step limit from it\n");
+    text_linear(in);
     return;
   }
   printf("  highest frequency  f_max = %.6g Hz (omega_max = %.6g rad/s; highest cantilever mode "
@@ -142,6 +162,7 @@ static void text_limits(const info_t *in) {
          "(eq. 95-102);\n  Gill and RK4 are stable on the imaginary axis (lambda = +-i omega) up "
          "to omega dt = 2 sqrt 2;\n  the guard of flexmb run refuses omega dt > max_omega_dt, "
          "omega the larger of omega_max\n  and the highest cantilever mode\n");
+  text_linear(in);
 }
 
 static void print_text(const info_t *in) {
@@ -273,6 +294,8 @@ static void print_json(const info_t *in) {
   printf(",\n  \"dt_max_guard\": "), jnum(l->dt_max_guard);
   printf(",\n  \"omega_mode_max_rad_s\": "), jnum(l->omega_mode_max);
   printf(",\n  \"max_omega_dt\": "), jnum(l->max_omega_dt);
+  printf(",\n  \"linear_rate_per_s\": "), jnum(in->linear_rate);
+  printf(",\n  \"dt_max_linear\": "), jnum(in->dt_max_linear);
   printf(",\n  \"frequency_definition\": "), fmb_json_write_string(stdout, FREQ_DEF);
   printf(",\n  \"step_definition\": "), fmb_json_write_string(stdout, STEP_DEF);
   printf("\n}\n");
@@ -308,6 +331,25 @@ static void info_usage(FILE *fp) {
           "memory\n");
 }
 
+/* in->linear_rate at the state, with the scenario's inputs (no mission: its controller is
+ * the run's), as the run core's linear guard computes it. */
+static fmb_status linear_limit(info_t *in, const double *state, fmb_error *err) {
+  in->linear_rate = in->dt_max_linear = NAN;
+  if (fmb_model_ny(in->m) > FMB_LINEAR_RATE_MAX_NY)
+    return FMB_OK;
+  fmb_data *d = fmb_data_create(in->m, in->sc ? &in->sc->options : NULL, err);
+  if (!d)
+    return err->status;
+  if (in->sc && !fmb_scenario_has_mission(in->sc))
+    fmb_data_set_input(d, fmb_scenario_inputs, (void *)in->sc);
+  fmb_status st = fmb_linear_rate_max(in->m, d, 0.0, state, &in->linear_rate, err);
+  fmb_data_free(d);
+  if (st == FMB_OK)
+    in->dt_max_linear =
+        in->linear_rate > 0 ? in->lim.max_omega_dt / in->linear_rate : (double)INFINITY;
+  return st;
+}
+
 /* The limits at the state, the columns, then the table or the JSON. The exit code. */
 static int info_model(info_t *in, int json) {
   fmb_error err;
@@ -317,8 +359,11 @@ static int info_model(info_t *in, int json) {
     return fmb_cli_nomem("info", "the state");
   if (zero) /* a unit quaternion for every quaternion hinge */
     fmb_state_normalize_quats(in->m, zero);
-  fmb_status st = fmb_step_limits_eval(in->m, in->sc ? &in->sc->options : NULL,
-                                       in->sc ? in->sc->state0 : zero, &in->lim, &err);
+  const double *state = in->sc ? in->sc->state0 : zero;
+  fmb_status st =
+      fmb_step_limits_eval(in->m, in->sc ? &in->sc->options : NULL, state, &in->lim, &err);
+  if (st == FMB_OK)
+    st = linear_limit(in, state, &err);
   free(zero);
   if (st != FMB_OK)
     return fmb_cli_report(&err);

@@ -19,6 +19,7 @@ int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char 
   if (st != FMB_OK)
     return fmb_cli_report(&err);
   if (!quiet) {
+    fmb_cli_print_health_warning(&sum.run.health);
     fprintf(stderr, "flexmb: %s: %ld steps of %g s to t = %g s in %.3f s; %ld rows -> %s\n", scen,
             sum.run.steps, sum.run.dt, sum.run.t_end, sum.run.wall_s, sum.run.rows,
             out ? sum.run.out_path : "(none)");

@@ -104,11 +104,15 @@ void fmb_cli_print_joint_events(const fmb_health_report *h) {
             FMB_JOINT_EVENTS_MAX);
 }
 
+void fmb_cli_print_health_warning(const fmb_health_report *h) {
+  if (h->warnings)
+    fprintf(stderr, "flexmb: warning: %s (%d warning%s; see the summary's health block)\n",
+            h->first_warning, h->warnings, h->warnings > 1 ? "s" : "");
+}
+
 /* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
 static void print_report(const char *scen, const fmb_run_report *rep, int csv) {
-  if (rep->health.warnings)
-    fprintf(stderr, "flexmb: warning: %s (%d warning%s; see the summary's health block)\n",
-            rep->health.first_warning, rep->health.warnings, rep->health.warnings > 1 ? "s" : "");
+  fmb_cli_print_health_warning(&rep->health);
   fprintf(stderr,
           "flexmb: %s: %ld steps %s %g s to t = %g s in %.3f s; %ld rows -> %s\n"
           "flexmb: momentum drift %.2e, angular momentum drift %.2e, work-energy balance "

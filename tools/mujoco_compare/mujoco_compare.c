@@ -179,6 +179,13 @@ static double rot_angle_between(const double A[9], const double B[9]) {
   return atan2(0.5 * sqrt(s0 * s0 + s1 * s1 + s2 * s2), 0.5 * (R[0] + R[4] + R[8] - 1.0));
 }
 
+/* What failed in a check, with flexmb's own message (a singular Euler angle, a bad step). */
+static void report_failure(const fmb_error *err, const char *what) {
+  char buf[2048];
+  fprintf(stderr, "flexmb_vs_mujoco: %s: %s\n", what,
+          err->status ? fmb_error_format(err, buf, sizeof buf) : "out of memory");
+}
+
 static int check_accelerations(const pair_t *p, const double *st0, acc_check *out) {
   const fmb_model *fm = p->fm;
   int ny = fmb_model_ny(fm), ns = fmb_model_nstate(fm);
@@ -228,6 +235,8 @@ static int check_accelerations(const pair_t *p, const double *st0, acc_check *ou
       rc = 0;
     }
   }
+  if (rc)
+    report_failure(&err, "the accelerations");
   mj_deleteData(md);
   free(ds);
   fmb_data_free(d);
@@ -304,6 +313,8 @@ static int check_trajectory(const pair_t *p, const double *st0, double h, double
   }
   rc = 0;
 out:
+  if (rc)
+    report_failure(&err, "the integration");
   mj_deleteData(md);
   fmb_stepper_free(stp);
   fmb_data_free(d);
@@ -564,7 +575,9 @@ int main(int argc, char **argv) {
 
   acc_check ac = {0};
   traj_check tc[4];
-  const double hs[2] = {1e-2, 1e-3};
+  /* the large step is the scenario's own when it is smaller than 1e-2 s (a model whose joint
+   * damping needs it: explicit RK4 and Gill are unstable beyond |lambda| h = 2.8) */
+  const double hs[2] = {fmin(1e-2, fmax(sc->dt, 1e-3)), 1e-3};
   int rc = check_accelerations(&p, st0, &ac);
   for (int k = 0; k < 2 && !rc; k++) {
     rc |= check_trajectory(&p, st0, hs[k], 1.0, FMB_METHOD_RK4, &tc[k]);
@@ -601,7 +614,10 @@ int main(int argc, char **argv) {
     }
   }
 
-  static const char *cname[4] = {"rk4_h1e-2", "rk4_h1e-3", "gill_h1e-2", "gill_h1e-3"};
+  char cname[4][24] = {"rk4_h1e-2", "rk4_h1e-3", "gill_h1e-2", "gill_h1e-3"};
+  if (hs[0] != 1e-2)
+    snprintf(cname[0], sizeof cname[0], "rk4_h%g", hs[0]),
+        snprintf(cname[2], sizeof cname[2], "gill_h%g", hs[0]);
   if (json) {
     printf("{\"scenario\": \"%s\", \"mujoco_version\": \"%s\", \"ny\": %d, \"nv_mujoco\": %d, "
            "\"nbody_mujoco\": %d, \"dt\": %g, \"reps_per_batch\": %d, \"batches\": %d,\n"
