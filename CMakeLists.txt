@@ -351,3 +351,15 @@ if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR)
 else()
   message(STATUS "MuJoCo not found (libmujoco-dev): flexmb_vs_mujoco is not built")
 endif()
+
+# The own-spacecraft tutorial (docs/own_spacecraft.md): every command of the page, run in a
+# copy of the files it uses, prints what the page shows (its MuJoCo step when
+# flexmb_vs_mujoco is built); it needs flexmb modal, so the FE tool.
+if(FLEXMB_BUILD_TESTS AND TARGET flexmb_fe)
+  set(FLEXMB_TUTORIAL_ARGS $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+  if(TARGET flexmb_vs_mujoco)
+    list(APPEND FLEXMB_TUTORIAL_ARGS $<TARGET_FILE:flexmb_vs_mujoco>)
+  endif()
+  add_test(NAME tutorial_own_spacecraft
+    COMMAND sh ${PROJECT_SOURCE_DIR}/tests/examples/test_tutorial.sh ${FLEXMB_TUTORIAL_ARGS})
+endif()

@@ -73,10 +73,21 @@ static int gather_columns(info_t *in) {
  * Text
  * ---------------------------------------------------------------------------------------- */
 
+/* The width of a name column: the longest body (or hinge) name, at least w. */
+static int name_width(const fmb_model *m, int hinges, int w) {
+  int n = hinges ? fmb_model_nhinge(m) : fmb_model_nbody(m);
+  for (int k = 0; k < n; k++) {
+    int len = (int)strlen(hinges ? fmb_model_hinge_name(m, k) : fmb_model_body_name(m, k));
+    w = len > w ? len : w;
+  }
+  return w;
+}
+
 static void text_bodies(const fmb_model *m) {
+  int wb = name_width(m, 0, 10);
   printf("\nbodies after welding (%d; total mass %.10g kg):\n", fmb_model_nbody(m),
          fmb_model_total_mass(m));
-  printf("  %-10s %-9s %12s  %-32s  %s\n", "body", "kind", "mass kg", "centroid m (body frame)",
+  printf("  %-*s %-9s %12s  %-32s  %s\n", wb, "body", "kind", "mass kg", "centroid m (body frame)",
          "inertia about the centroid, body frame, kg m^2: xx yy zz xy xz yz");
   for (int b = 0; b < fmb_model_nbody(m); b++) {
     double c[3], I[9];
@@ -85,11 +96,11 @@ static void text_bodies(const fmb_model *m) {
     fmb_model_body_inertia(m, b, I);
     snprintf(cs, sizeof cs, "%.6g %.6g %.6g", c[0], c[1], c[2]);
     int s = fmb_model_body_nmodes(m, b);
-    printf("  %-10s %-9s %12.6g  %-32s  %.6g %.6g %.6g %.6g %.6g %.6g\n", fmb_model_body_name(m, b),
-           s ? "flexible" : "rigid", fmb_model_body_mass(m, b), cs, I[0], I[4], I[8], I[1], I[2],
-           I[5]);
+    printf("  %-*s %-9s %12.6g  %-32s  %.6g %.6g %.6g %.6g %.6g %.6g\n", wb,
+           fmb_model_body_name(m, b), s ? "flexible" : "rigid", fmb_model_body_mass(m, b), cs, I[0],
+           I[4], I[8], I[1], I[2], I[5]);
     for (int k = 0; k < s; k++)
-      printf("  %-10s   mode %-3d %10.6g Hz  damping ratio %.4g\n", "", k + 1,
+      printf("  %-*s   mode %-3d %10.6g Hz  damping ratio %.4g\n", wb, "", k + 1,
              fmb_model_mode_omega(m, b, k) / (2 * M_PI), fmb_model_mode_zeta(m, b, k));
   }
 }
@@ -106,8 +117,9 @@ static void limits_text(const fmb_model *m, int j, char *buf, size_t n) {
 static void text_hinges(const fmb_model *m) {
   printf("\nhinges (%d) and their coordinates, in order (ny = %d rates, nq = %d positions):\n",
          fmb_model_nhinge(m), fmb_model_ny(m), fmb_model_nq(m));
-  printf("  %-8s %-9s %-8s %-8s %-20s %9s %-18s %8s  %s\n", "hinge", "type", "parent", "child",
-         "axis (child frame)", "damping", "limits", "effort", "coordinates");
+  int wh = name_width(m, 1, 8), wb = name_width(m, 0, 8);
+  printf("  %-*s %-9s %-*s %-*s %-20s %9s %-18s %8s  %s\n", wh, "hinge", "type", wb, "parent", wb,
+         "child", "axis (child frame)", "damping", "limits", "effort", "coordinates");
   for (int j = 0; j < fmb_model_nhinge(m); j++) {
     fmb_hinge_type t = fmb_model_hinge_type(m, j);
     char ax[64] = "-", lim[64], dmp[32] = "-", eff[32] = "-";
@@ -120,8 +132,8 @@ static void text_hinges(const fmb_model *m) {
         snprintf(eff, sizeof eff, "%.4g", fmb_model_hinge_effort(m, j));
     }
     limits_text(m, j, lim, sizeof lim);
-    printf("  %-8s %-9s %-8s %-8s %-20s %9s %-18s %8s ", fmb_model_hinge_name(m, j), type_name(t),
-           parent_name(m, j), fmb_model_body_name(m, j), ax, dmp, lim, eff);
+    printf("  %-*s %-9s %-*s %-*s %-20s %9s %-18s %8s ", wh, fmb_model_hinge_name(m, j),
+           type_name(t), wb, parent_name(m, j), wb, fmb_model_body_name(m, j), ax, dmp, lim, eff);
     int y0 = fmb_model_hinge_yoff(m, j);
     for (int i = y0; i < y0 + fmb_model_hinge_ny(m, j); i++)
       printf(" %s", fmb_model_coord_name(m, i));

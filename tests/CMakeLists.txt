@@ -112,6 +112,10 @@ add_test(NAME study_set COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_set.sh
 add_test(NAME study_sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_sweep.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
 
+# The own-spacecraft example (models/examples): healthy runs that keep their momentum.
+add_test(NAME example_own_spacecraft COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_own_spacecraft.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+
 # The battery of bad inputs and broken runs (tests/reliability/cases.tsv, docs/reliability.md).
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/run_cases.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reliability)

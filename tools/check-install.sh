@@ -10,8 +10,8 @@
 #     find_package(flexmb); readelf -d must show NEEDED libflexmb.so.0 and libflexmb_fe.so.0
 #     for the shared links and neither for the static ones; every program runs on an
 #     installed model and reports the version pkg-config and the CMake package report;
-#   - runs the installed CLI on an installed scenario, and checks that it finds the installed
-#     models beside itself;
+#   - runs the installed CLI on an installed scenario and on the installed own-spacecraft
+#     example (models/examples), and checks that it finds the installed models beside itself;
 #   - moves the prefix elsewhere and does the pkg-config build and the CLI run again.
 # Fails unless at least one shared build was checked.
 #   tools/check-install.sh [BUILD_DIR...]        e.g. tools/check-install.sh build build-shared
@@ -162,6 +162,15 @@ for b in "$@"; do
   [ "$found" = "$(cd "$prefix/share/flexmb/models" && pwd -P)" ] ||
     fail "the installed CLI finds the models in '$found', not in the installed tree"
   echo "  CLI: flexmb run V1 (51 rows), models found in the installed tree"
+  # the own-spacecraft example (docs/own_spacecraft.md): its model, URDF arm and modal file
+  # are installed with it and found relative to the installed scenario
+  (cd "$work" && "$prefix/bin/flexmb" run \
+    "$("$prefix/bin/flexmb" --models-dir)/examples/scenarios/own_spacecraft.yaml" \
+    -o "$work/own.csv" -q --set t_final=0.5 2> "$work/own.err") ||
+    { cat "$work/own.err"; fail "the installed CLI failed on the own-spacecraft example"; }
+  [ "$(wc -l < "$work/own.csv")" = 27 ] || fail "the example to 0.5 s should write a header and 26 rows"
+  grep -q '"warnings": 0,' "$work/own.summary.json" || fail "the installed example's run is not healthy"
+  echo "  CLI: flexmb run examples/scenarios/own_spacecraft.yaml (26 rows, healthy)"
 
   # the prefix moved: pkg-config and the CLI still work
   moved="$work/moved-$(basename "$b")"

@@ -4,7 +4,9 @@
 #   models/wings/robot_wing.fmbmodal.yaml   wings B2/B3 (B3 via the model file's mirror: z)
 #   models/wings/target_wing.fmbmodal.yaml  wings B11/B12 (B12 via mirror: z)
 # and the same plates with 10 modes (*_10modes.fmbmodal.yaml: the post-impact system with
-# 10 modes per wing, models/post_impact_flex_10modes.yaml, used by `flexmb bench`).
+# 10 modes per wing, models/post_impact_flex_10modes.yaml, used by `flexmb bench`), and the
+# solar panel of the own-spacecraft example (docs/own_spacecraft.md):
+#   models/examples/wings/panel.fmbmodal.yaml  (run from models/examples, 0.5 % damping)
 # Plates of Table 2 clamped along the whole root edge, floating frame at the hinge (root
 # edge centre), 5 (10) modes, zero damping. Each file records its command in `generator`.
 # Usage: tools/gen_wing_modes.sh [path/to/flexmb]   (default: build/flexmb)
@@ -31,3 +33,6 @@ mkdir -p models/wings
 "$flexmb" modal --length 16.262 --width 2.29 --thickness 0.025 --density 30 --youngs 8e9 \
   --poisson 0.3 --mesh 16x112 --bc root-clamped --modes 10 --damping 0 --hinge 0,0,0 \
   -o models/wings/target_wing_10modes.fmbmodal.yaml
+# the example's panel, with the tutorial's command as it is typed in models/examples
+(cd models/examples && mkdir -p wings && "$flexmb" modal --length 6 --width 2 --thickness 0.02 \
+  --density 120 --youngs 30e9 --mesh 8x24 --modes 4 --damping 0.005 -o wings/panel.fmbmodal.yaml)

@@ -76,6 +76,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/include/flexmb/fe.h
 add_custom_target(wing_modes
   COMMAND sh ${PROJECT_SOURCE_DIR}/tools/gen_wing_modes.sh $<TARGET_FILE:flexmb_cli>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  COMMENT "Regenerating models/wings/*.fmbmodal.yaml with flexmb modal"
+  COMMENT "Regenerating models/wings/*.fmbmodal.yaml and models/examples/wings/panel.fmbmodal.yaml with flexmb modal"
   VERBATIM)
 add_dependencies(wing_modes flexmb_cli)
