@@ -21,7 +21,7 @@ void fmb_run_books_init(fmb_run_books *b) {
   memset(b, 0, sizeof *b);
 }
 
-void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o) {
+void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o, double t) {
   if (b->n++ == 0) {
     memcpy(b->p0, o->momentum, sizeof b->p0);
     memcpy(b->L0, o->angmom, sizeof b->L0);
@@ -30,10 +30,15 @@ void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o) {
     b->lref = norm3(o->angmom);
   }
   for (int r = 0; r < 3; r++) {
-    b->dp = fmax(b->dp, fabs(o->momentum[r] - b->p0[r]));
-    b->dl = fmax(b->dl, fabs(o->angmom[r] - b->L0[r]));
+    double ep = fabs(o->momentum[r] - b->p0[r]), el = fabs(o->angmom[r] - b->L0[r]);
+    if (ep > b->dp)
+      b->dp = ep, b->t_dp = t;
+    if (el > b->dl)
+      b->dl = el, b->t_dl = t;
   }
-  b->de = fmax(b->de, fabs(balance(b, o) - b->e0));
+  double ee = fabs(balance(b, o) - b->e0);
+  if (ee > b->de)
+    b->de = ee, b->t_de = t;
   b->pscale = fmax(b->pscale, o->momentum_scale);
   b->lscale = fmax(b->lscale, o->angmom_scale);
   b->escale = fmax(b->escale, o->energy_kinetic + fabs(o->energy_elastic) + fabs(o->work_input) +

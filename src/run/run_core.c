@@ -148,7 +148,7 @@ static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
   if (row || h->outputs_every_sample) {
     if ((st = fmb_run_outputs(r, &o, err)) != FMB_OK)
       return st;
-    fmb_run_books_add(&r->books, o);
+    fmb_run_books_add(&r->books, o, r->d->t);
     if ((st = fmb_run_health_check(r, o, err)) != FMB_OK)
       return st;
   }
@@ -271,6 +271,7 @@ static void finish_report(fmb_run *r) {
     rep->last_step = r->dt;
   }
   fmb_run_books_report(&r->books, rep);
+  fmb_run_health_finish(r);
 }
 
 fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,

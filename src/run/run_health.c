@@ -105,8 +105,6 @@ static fmb_status check_balances(fmb_run *r, fmb_error *err) {
                          "of the motion's energy scale (limit %.3g): the integration is not "
                          "accurate at dt = %g s; use a smaller dt or an adaptive integrator",
                          de, ho->energy_stop, r->dt);
-  if (de > ho->energy_warn)
-    warn(h, &h->energy_warning, "work-energy balance drift %.3g at t = %.6g s", de, t);
   h->momentum_checked = r->base->momentum_conserved;
   if (!h->momentum_checked)
     return FMB_OK;
@@ -116,9 +114,29 @@ static fmb_status check_balances(fmb_run *r, fmb_error *err) {
                          "the %s of this free-floating system drifted by %.3g of its scale "
                          "(limit %.3g): the integration is not accurate at dt = %g s",
                          dp >= dl ? "momentum" : "angular momentum", dm, ho->momentum_stop, r->dt);
-  if (dm > ho->momentum_warn)
-    warn(h, &h->momentum_warning, "momentum drift %.3g at t = %.6g s", dm, t);
   return FMB_OK;
+}
+
+/* The drift warnings are judged at the end, against the scales of the whole run: a run that
+ * starts from rest has almost no energy or momentum in its first steps, and a drift relative
+ * to that is the integrator's error on a vanishing scale, not a fault. The stops above are
+ * judged at every sample, so a run that goes wrong is stopped when it does. */
+void fmb_run_health_finish(fmb_run *r) {
+  fmb_health_report *h = &r->rep->health;
+  const fmb_health_options *ho = &r->health;
+  const fmb_run_books *b = &r->books;
+  double de, dp, dl;
+  if (b->n == 0)
+    return;
+  fmb_run_books_current(b, &de, &dp, &dl);
+  if (de > ho->energy_warn)
+    warn(h, &h->energy_warning,
+         "work-energy balance drift %.3g of the run's energy scale (largest at t = %.6g s)", de,
+         b->t_de);
+  if (h->momentum_checked && fmax(dp, dl) > ho->momentum_warn)
+    warn(h, &h->momentum_warning,
+         "momentum drift %.3g of the run's momentum scale (largest at t = %.6g s)", fmax(dp, dl),
+         dp >= dl ? b->t_dp : b->t_dl);
 }
 
 /* A quaternion hinge: the quaternion's drift before normalization, and its x-y-z Euler

@@ -11,6 +11,7 @@ typedef struct fmb_run_books {
   int n;                   /* samples seen */
   double p0[3], L0[3], e0; /* at the first sample; e = E_kin + E_el - W_in + W_damp + lost */
   double dp, dl, de;       /* largest deviations from them */
+  double t_dp, t_dl, t_de; /* the times they were seen */
   double pref, lref;       /* |p0|, |L0| */
   double pscale, lscale;   /* largest sum over bodies of |p_j| (|r_j x p_j| + |h_j|) */
   double escale;           /* largest E_kin + E_el + |W_in| + |W_damp| */
@@ -18,7 +19,7 @@ typedef struct fmb_run_books {
 } fmb_run_books;
 
 void fmb_run_books_init(fmb_run_books *b);
-void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o);
+void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o, double t); /* sample at t */
 void fmb_run_books_report(const fmb_run_books *b, fmb_run_report *rep);
 /* The relative drifts so far: work-energy balance, momentum, angular momentum. */
 void fmb_run_books_current(const fmb_run_books *b, double *de, double *dp, double *dl);
@@ -40,6 +41,8 @@ void fmb_run_restart_free(fmb_run_restart *rs);
 
 /* The health monitor at a sample whose outputs o were evaluated (run_health.c). */
 fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err);
+/* At the end of the run, the drift warnings, judged against the scales of the whole run. */
+void fmb_run_health_finish(fmb_run *r);
 /* The joints' position limits and efforts at the current sample (joint_limits.c). */
 fmb_status fmb_run_joint_limits_check(fmb_run *r, fmb_error *err);
 /* The hinge torques of the inputs at the plant's time and state, into d->tau (run_output.c). */
