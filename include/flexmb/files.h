@@ -65,6 +65,9 @@ fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
 /* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
  * FMB_ERR_NOMEM on failure. */
 fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
+/* (Re)allocate n_elem >= 0 elements of the optional elements table, every index -1;
+ * FMB_ERR_INPUT for n_elem < 0, FMB_ERR_NOMEM on failure. */
+fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
 /* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
 fmb_modal *fmb_modal_ref(fmb_modal *modal);
 /* Release one reference; the data are freed with the last one. NULL is ignored. */

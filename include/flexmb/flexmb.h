@@ -59,6 +59,7 @@ typedef struct fmb_modal_source {
   int freq_line, zeta_line; /* frequencies_hz, damping_ratios */
   int hinge_line;           /* hinge */
   int attach_line;          /* attachments */
+  int elem_line, tip_line;  /* elements, tip */
   int nodes_line;           /* nodes (the key) */
   int node_row;             /* line of row 0 of nodes when row k is on line node_row + k, else 0 */
   int modes_line;           /* modes (the key) */
@@ -87,6 +88,12 @@ typedef struct fmb_modal {
   double *attach_point; /* [n_attach][3] */
   double *attach_phi_t; /* [n_attach][3][n_modes] */
   double *attach_phi_r; /* [n_attach][3][n_modes] */
+  /* Optional, for drawing the deformed body (docs/modal_format.md `elements`, `tip`): faces
+   * and lines by node index, and the point reported as the tip. The dynamics ignore them. */
+  int n_elem;
+  int *elem;            /* [n_elem][4] node indices; -1 past a line's 2 or a triangle's 3 */
+  int has_tip;          /* 1: tip_point is one of the nodes */
+  double tip_point[3];  /* undeformed tip point (m) */
   fmb_modal_source src; /* where the data were read, for messages */
   int refs;             /* owners (1 when made); fmb_modal_free frees the data at 0 */
 } fmb_modal;

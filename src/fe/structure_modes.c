@@ -336,6 +336,53 @@ static void node_modes(const fe_sasm *a, const double *X, int s, int n, double *
   }
 }
 
+/* The elements table (mesh elements by row of the file's nodes; an element with a node the
+ * file leaves out, one without mass, is left out) and the tip, which must be a written node */
+static fmb_status drawing_data(const fe_sasm *a, fmb_modal *md, fmb_error *err) {
+  const fe_mesh *m = a->m;
+  const fe_structure *s = a->s;
+  int *row = malloc(sizeof(int) * (size_t)(m->n_nodes + 1)), ne = 0;
+  if (!row)
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+  for (int n = 0, k = 0; n < m->n_nodes; n++)
+    row[n] = a->tmass[n] > 0.0 ? k++ : -1;
+  for (int e = 0; s->elements_table && e < m->n_el; e++) {
+    int ok = 1;
+    for (int k = 0; k < m->el_type[e]; k++)
+      ok &= row[m->el_nodes[4 * e + k]] >= 0;
+    ne += ok;
+  }
+  fmb_status st = fmb_modal_alloc_elements(md, ne) ? FMB_ERR_NOMEM : FMB_OK;
+  for (int e = 0, j = 0; !st && j < ne; e++) {
+    int ok = 1;
+    for (int k = 0; k < m->el_type[e]; k++)
+      ok &= row[m->el_nodes[4 * e + k]] >= 0;
+    for (int k = 0; ok && k < m->el_type[e]; k++)
+      md->elem[4 * j + k] = row[m->el_nodes[4 * e + k]];
+    j += ok;
+  }
+  if (st)
+    st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+  for (int g = 0; !st && g < s->n_groups; g++) {
+    if (!s->groups[g].tip)
+      continue;
+    int n = m->gnode[m->gnode_ptr[g]];
+    if (m->gnode_ptr[g + 1] - m->gnode_ptr[g] != 1)
+      st = fmb_errorf(err, FMB_ERR_INPUT, s->file, s->groups[g].line, s->groups[g].name,
+                      "the tip group must hold one node (a Physical Point), it has %d",
+                      m->gnode_ptr[g + 1] - m->gnode_ptr[g]);
+    else if (row[n] < 0)
+      st = fmb_errorf(err, FMB_ERR_INPUT, s->file, s->groups[g].line, s->groups[g].name,
+                      "the tip node (%g, %g, %g) carries no mass, so the modal file has no "
+                      "node there: put it on a shell or beam, or give it a point mass",
+                      m->x[3 * n], m->x[3 * n + 1], m->x[3 * n + 2]);
+    md->has_tip = !st;
+    memcpy(md->tip_point, m->x + 3 * n, sizeof md->tip_point);
+  }
+  free(row);
+  return st;
+}
+
 static fmb_status build_modal(const fe_sasm *a, const double *lam, const double *X, int s, int hn,
                               fmb_modal **out, fmb_error *err) {
   const fe_mesh *m = a->m;
@@ -372,6 +419,11 @@ static fmb_status build_modal(const fe_sasm *a, const double *lam, const double 
                  md->attach_phi_r + 3 * (size_t)j * (size_t)s);
     }
   free(pt);
+  fmb_status st = drawing_data(a, md, err);
+  if (st) {
+    fmb_modal_free(md);
+    return st;
+  }
   *out = md;
   return FMB_OK;
 }

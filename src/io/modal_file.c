@@ -67,6 +67,20 @@ fmb_status fmb_modal_alloc_attachments(fmb_modal *m, int n) {
   return FMB_OK;
 }
 
+fmb_status fmb_modal_alloc_elements(fmb_modal *m, int n) {
+  if (n < 0)
+    return FMB_ERR_INPUT;
+  free(m->elem);
+  m->n_elem = 0;
+  m->elem = malloc(sizeof(int) * 4 * (size_t)(n > 0 ? n : 1));
+  if (!m->elem)
+    return FMB_ERR_NOMEM;
+  for (size_t i = 0; i < 4 * (size_t)n; i++)
+    m->elem[i] = -1;
+  m->n_elem = n;
+  return FMB_OK;
+}
+
 fmb_modal *fmb_modal_ref(fmb_modal *m) {
   if (m)
     m->refs++;
@@ -83,6 +97,7 @@ void fmb_modal_free(fmb_modal *m) {
   free(m->attach_point);
   free(m->attach_phi_t);
   free(m->attach_phi_r);
+  free(m->elem);
   free(m->node_pos);
   free(m->node_mass);
   free(m->phi);
@@ -289,6 +304,87 @@ static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_
       return st;
   }
   return FMB_OK;
+}
+
+/* One row of the elements table: 2, 3 or 4 distinct node indices in [0, n_nodes) */
+static fmb_status read_element(const fmb_yaml *y, struct fy_node *row, int line, int j,
+                               const fmb_modal *m, int *out) {
+  char where[40];
+  int count = 0;
+  snprintf(where, sizeof where, "elements[%d]", j);
+  fmb_status st = fmb_yaml_seq(y, row, line, "", where, &count);
+  if (st)
+    return st;
+  if (count < 2 || count > 4)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                         "expected 2 (a line), 3 (a triangle) or 4 (a quadrilateral) node "
+                         "indices, found %d",
+                         count);
+  for (int k = 0; k < count; k++) {
+    long v;
+    char field[16];
+    snprintf(field, sizeof field, "[%d]", k);
+    if ((st = fmb_yaml_int(y, fmb_yaml_item(row, k), line, where, field, &v)))
+      return st;
+    if (v < 0 || v >= m->n_nodes)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                           "node index %ld out of range: the nodes are 0 .. %d", v, m->n_nodes - 1);
+    for (int i = 0; i < k; i++)
+      if (out[i] == v)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "node %ld is given twice", v);
+    out[k] = (int)v;
+  }
+  return FMB_OK;
+}
+
+/* Optional elements (docs/modal_format.md): faces and lines by node index, for drawing */
+static fmb_status read_elements(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+  struct fy_node *a;
+  int line, count = 0;
+  fmb_status st;
+  if (!(a = fmb_yaml_get(root, "elements", &line)))
+    return FMB_OK;
+  m->src.elem_line = line;
+  if ((st = fmb_yaml_seq(y, a, line, "", "elements", &count)))
+    return st;
+  if (count > 100000000)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "elements", "at most 100000000 elements, found %d",
+                         count);
+  if (fmb_modal_alloc_elements(m, count))
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "elements", "out of memory for %d elements",
+                         count);
+  for (int j = 0; j < count; j++) {
+    struct fy_node *row = fmb_yaml_item(a, j);
+    if ((st = read_element(y, row, fmb_yaml_line(row, line), j, m, m->elem + 4 * (size_t)j)))
+      return st;
+  }
+  return FMB_OK;
+}
+
+/* Optional tip: [x, y, z], one of the nodes (the point whose deflection is reported) */
+static fmb_status read_tip(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+  struct fy_node *n;
+  int line;
+  if (!(n = fmb_yaml_get(root, "tip", &line)))
+    return FMB_OK;
+  m->src.tip_line = line;
+  double *p = m->tip_point, best = INFINITY;
+  fmb_status st = fmb_yaml_vec(y, n, line, "", "tip", 3, p);
+  int near = 0;
+  for (int k = 0; !st && k < m->n_nodes; k++) {
+    const double *q = m->node_pos + 3 * (size_t)k;
+    double d = hypot(hypot(p[0] - q[0], p[1] - q[1]), p[2] - q[2]);
+    if (d < best)
+      best = d, near = k;
+  }
+  if (!st && best > 0.0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                         "tip (%.17g, %.17g, %.17g) is not a node; "
+                         "the nearest is node %d at (%.17g, %.17g, %.17g), %.3g m away",
+                         p[0], p[1], p[2], near, m->node_pos[3 * near], m->node_pos[3 * near + 1],
+                         m->node_pos[3 * near + 2], best);
+  m->has_tip = !st;
+  return st;
 }
 
 /* ---------------------------------------------------------------------------------------
@@ -609,9 +705,10 @@ static fmb_status tables_from_document(const fmb_yaml *y, struct fy_node *root, 
  * reads the whole file as YAML, which gives the exact one. */
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
                              const bulk_table *nodes, const bulk_table *modes) {
-  static const char *const keys[] = {
-      "format",         "version",        "units", "description", "generator", "n_nodes", "n_modes",
-      "frequencies_hz", "damping_ratios", "hinge", "attachments", "nodes",     "modes",   NULL};
+  static const char *const keys[] = {"format",         "version",  "units",       "description",
+                                     "generator",      "n_nodes",  "n_modes",     "frequencies_hz",
+                                     "damping_ratios", "hinge",    "attachments", "nodes",
+                                     "modes",          "elements", "tip",         NULL};
   fmb_status st;
   struct fy_node *n;
   int line, nn, s;
@@ -644,6 +741,10 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     tables_from_text(m, nodes, modes);
   else if (!st)
     st = tables_from_document(y, root, m);
+  if (!st)
+    st = read_tip(y, root, m);
+  if (!st)
+    st = read_elements(y, root, m);
   if (st) {
     fmb_modal_free(m);
     return st;
@@ -671,6 +772,15 @@ static fmb_modal *truncate_modes(const fmb_modal *m, int k) {
     }
     for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
       t->phi[row * (size_t)k + (size_t)i] = m->phi[row * (size_t)s + (size_t)i];
+  }
+  t->has_tip = m->has_tip;
+  memcpy(t->tip_point, m->tip_point, sizeof t->tip_point);
+  if (m->n_elem > 0) {
+    if (fmb_modal_alloc_elements(t, m->n_elem)) {
+      fmb_modal_free(t);
+      return NULL;
+    }
+    memcpy(t->elem, m->elem, sizeof(int) * 4 * (size_t)m->n_elem);
   }
   if (m->n_attach > 0) {
     if (fmb_modal_alloc_attachments(t, m->n_attach)) {
@@ -707,6 +817,7 @@ static void scale_mode(fmb_modal *m, int i, double c) {
 static void mirror_z(fmb_modal *m) {
   int s = m->n_modes;
   m->hinge_point[2] = -m->hinge_point[2];
+  m->tip_point[2] = -m->tip_point[2];
   for (int k = 0; k < m->n_nodes; k++) {
     m->node_pos[3 * k + 2] = -m->node_pos[3 * k + 2];
     double *Pz = m->phi + ((size_t)k * 3 + 2) * (size_t)s;
@@ -984,6 +1095,17 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
         !all_finite(m->attach_phi_r, 3 * na * s))))
     return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
                          "modal data holds non-finite values; refusing to write them");
+  if (m->has_tip && !all_finite(m->tip_point, 3))
+    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "tip", "the tip point is not finite");
+  for (int e = 0; e < m->n_elem; e++) {
+    int k = 0;
+    while (k < 4 && m->elem[4 * e + k] >= 0 && m->elem[4 * e + k] < m->n_nodes)
+      k++;
+    if (k < 2 || (k < 4 && m->elem[4 * e + k] >= 0))
+      return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "elements",
+                           "element %d has %d node indices in [0, %d) before a bad one", e, k,
+                           m->n_nodes);
+  }
   FILE *fp = fopen(path, "w");
   if (!fp)
     return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "cannot open file for writing: %s",
@@ -1010,6 +1132,10 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
     write_list(fp, m->attach_point + 3 * j, 3, 1);
     write_matrices(fp, "    ", m->attach_phi_t + 3 * s * j, m->attach_phi_r + 3 * s * j, s);
   }
+  if (m->has_tip) {
+    fprintf(fp, "\ntip: ");
+    write_list(fp, m->tip_point, 3, 1);
+  }
   fprintf(fp, "\nnodes:  # [x, y, z, mass]\n");
   for (size_t k = 0; k < nn; k++) {
     double row[4] = {m->node_pos[3 * k], m->node_pos[3 * k + 1], m->node_pos[3 * k + 2],
@@ -1023,6 +1149,14 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
     fputs("  - ", fp);
     write_list(fp, m->phi + k * 3 * s, 3 * s, 1);
     fputc('\n', fp);
+  }
+  if (m->n_elem > 0)
+    fprintf(fp, "elements:  # faces and lines by node index (rows of nodes, from 0)\n");
+  for (size_t e = 0; e < (size_t)(m->n_elem > 0 ? m->n_elem : 0); e++) {
+    fputs("  - [", fp);
+    for (int k = 0; k < 4 && m->elem[4 * e + k] >= 0; k++)
+      fprintf(fp, "%s%d", k ? ", " : "", m->elem[4 * e + k]);
+    fputs("]\n", fp);
   }
   int bad = ferror(fp);
   if (fclose(fp) != 0)
