@@ -451,6 +451,65 @@ static void write_text(const char *path, const char *text) {
   }
 }
 
+/* The optional elements table and tip (docs/modal_format.md): read, kept by truncation,
+ * copy and mirror, written back bit for bit, and bad rows refused at their line */
+static const char *elem_head =
+    "format: flexmb-modal\nversion: 1\nunits: {length: m, mass: kg, frequency: Hz}\n"
+    "n_nodes: 3\nn_modes: 1\nfrequencies_hz: [1]\ndamping_ratios: [0]\n"
+    "hinge:\n  point: [0, 0, 0]\n  phi_t: [[0], [0], [0]]\n  phi_r: [[0], [0], [0]]\n"
+    "nodes:\n  - [0, 0, 1, 1]\n  - [1, 0, 1, 1]\n  - [0, 1, 2, 1]\n"
+    "modes:\n  - [0, 0, 1]\n  - [0, 0, 0]\n  - [0, 0, 0]\n"; /* the tail starts on line 20 */
+
+static void elem_file(const char *path, const char *tail) {
+  char text[2048];
+  snprintf(text, sizeof text, "%s%s", elem_head, tail);
+  write_text(path, text);
+}
+
+static void test_elements_tip(void) {
+  fmb_error e;
+  const char *p = "test_modal_elem.fmbmodal.yaml";
+  elem_file(p, "tip: [0, 1, 2]\nelements:\n  - [0, 1, 2]\n  - [1, 2]\n");
+  fmb_modal *m = fmb_modal_load(p, NULL, &e);
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  CHECK(m->n_elem == 2 && m->has_tip && m->tip_point[2] == 2.0);
+  CHECK(m->elem[0] == 0 && m->elem[1] == 1 && m->elem[2] == 2 && m->elem[3] == -1);
+  CHECK(m->elem[4] == 1 && m->elem[5] == 2 && m->elem[6] == -1 && m->elem[7] == -1);
+  fmb_modal *c = fmb_modal_copy(m, 1);
+  CHECK(c && c->n_elem == 2 && c->elem[5] == 2 && c->has_tip && c->tip_point[2] == -2.0);
+  fmb_modal_free(c);
+  CHECK(fmb_modal_write("test_modal_elem_rt.fmbmodal.yaml", m, NULL, &e) == FMB_OK);
+  fmb_modal *r = fmb_modal_load("test_modal_elem_rt.fmbmodal.yaml", NULL, &e);
+  CHECK(r && r->n_elem == 2 && !memcmp(r->elem, m->elem, sizeof(int) * 8) && r->has_tip &&
+        !memcmp(r->tip_point, m->tip_point, sizeof r->tip_point));
+  fmb_modal_free(r);
+  fmb_modal_load_options opt;
+  fmb_modal_load_options_default(&opt);
+  opt.n_modes = 0;
+  r = fmb_modal_load(p, &opt, &e);
+  CHECK(r && r->n_modes == 0 && r->n_elem == 2 && r->has_tip);
+  fmb_modal_free(r);
+  fmb_modal_free(m);
+  /* bad input, at its line */
+  elem_file(p, "elements:\n  - [0, 1, 3]\n");
+  CHECK(fmb_modal_load(p, NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, p, 21, "out of range");
+  elem_file(p, "elements:\n  - [0, 1]\n  - [2]\n");
+  CHECK(fmb_modal_load(p, NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, p, 22, "found 1");
+  elem_file(p, "elements:\n  - [0, 1, 1]\n");
+  CHECK(fmb_modal_load(p, NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, p, 21, "given twice");
+  elem_file(p, "elements:\n  - [0, 1.5]\n");
+  CHECK(fmb_modal_load(p, NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, p, 21, "elements[0]");
+  elem_file(p, "tip: [0, 1, 2.5]\n");
+  CHECK(fmb_modal_load(p, NULL, &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, p, 20, "not a node");
+}
+
 static void test_fast_tables(void) {
   static const char *files[] = {"modal_attach.fmbmodal.yaml",
                                 "modal_attach_dup_key.fmbmodal.yaml",
@@ -658,5 +717,6 @@ int main(void) {
   RUN_CASE(test_normalization());
   RUN_CASE(test_attachments());
   RUN_CASE(test_round_trip_and_mirror());
+  RUN_CASE(test_elements_tip());
   TEST_MAIN_END();
 }
