@@ -73,6 +73,7 @@ if(TARGET flexmb_fe)
   flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)
   if(FLEXMB_HAVE_GMSH)
     flexmb_add_test(fe/test_fe_structure flexmb_fe)
+    flexmb_add_test(fe/test_fe_structure_cases flexmb_fe LAPACK::LAPACK)
   endif()
 endif()
 

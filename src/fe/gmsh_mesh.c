@@ -37,6 +37,28 @@ static fmb_status gmsh_fail(gmsh_ctx *c, const char *what) {
   return st;
 }
 
+/* Line of an `Exit;` statement of a .geo script (0 if none): Gmsh's parser ends the whole
+ * process there, even through the API. Block comments are not followed (an Exit inside one is
+ * refused too: the message says how to go on). */
+static int geo_exit_line(FILE *fp) {
+  char buf[4096];
+  int line = 0;
+  while (fgets(buf, sizeof buf, fp)) {
+    line++;
+    const char *p = buf;
+    while (*p == ' ' || *p == '\t')
+      p++;
+    if (strncmp(p, "Exit", 4) == 0) {
+      p += 4;
+      while (*p == ' ' || *p == '\t')
+        p++;
+      if (*p == ';')
+        return line;
+    }
+  }
+  return 0;
+}
+
 /* Open the file; mesh geometry with the element size, order and recombination asked */
 static fmb_status gmsh_open_mesh(gmsh_ctx *c) {
   const fe_structure *s = c->s;
@@ -45,7 +67,14 @@ static fmb_status gmsh_open_mesh(gmsh_ctx *c) {
   if (!fp)
     return fmb_errorf(c->err, FMB_ERR_INPUT, s->file, s->mesh_line, "mesh",
                       "cannot open the mesh source '%s'", s->mesh_file);
+  int exit_line = s->mesh_kind == 0 ? geo_exit_line(fp) : 0;
   fclose(fp);
+  if (exit_line)
+    return fmb_errorf(c->err, FMB_ERR_INPUT, s->file, s->mesh_line, "geo",
+                      "'%s' line %d says Exit;, which would end this process inside Gmsh: "
+                      "mesh it with the gmsh program (gmsh FILE.geo -2 -o FILE.msh) and name "
+                      "the mesh with msh:, or remove the Exit",
+                      s->mesh_file, exit_line);
   gmshOptionSetNumber("General.Terminal", 0, &ierr);
   gmshOptionSetNumber("General.Verbosity", 1, &ierr);
   gmshOpen(s->mesh_file, &ierr);
@@ -64,6 +93,47 @@ static fmb_status gmsh_open_mesh(gmsh_ctx *c) {
   gmshModelMeshGenerate(n ? 3 : 2, &ierr);
   if (ierr)
     return gmsh_fail(c, "mesh");
+  return FMB_OK;
+}
+
+/* Groups given by entities (structure file `entities:`) become physical groups of their name,
+ * so that the rest reads them like the mesh's own; a tag the model lacks is a located error */
+static fmb_status entity_groups(gmsh_ctx *c) {
+  const fe_structure *s = c->s;
+  for (int g = 0; g < s->n_groups; g++) {
+    const fe_sgroup *gr = &s->groups[g];
+    if (!gr->n_ent)
+      continue;
+    int *dt = NULL, ierr = 0, *tags = NULL;
+    size_t n = 0, nt = 0;
+    gmshModelGetEntities(&dt, &n, gr->ent_dim, &ierr);
+    tags = malloc(sizeof(int) * (n / 2 + (size_t)FE_MAXENT + 1));
+    fmb_status st = tags ? FMB_OK : fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+    for (size_t i = 0; !st && gr->n_ent < 0 && i < n / 2; i++)
+      tags[nt++] = dt[2 * i + 1];
+    for (int k = 0; !st && k < gr->n_ent; k++) {
+      int found = 0;
+      for (size_t i = 0; i < n / 2; i++)
+        found |= dt[2 * i + 1] == gr->ent_tag[k];
+      if (!found)
+        st = fmb_errorf(c->err, FMB_ERR_INPUT, s->file, gr->ent_line, gr->name,
+                        "entities: the model has no entity of dimension %d with tag %d (it has "
+                        "%zu of that dimension)",
+                        gr->ent_dim, gr->ent_tag[k], n / 2);
+      tags[nt++] = gr->ent_tag[k];
+    }
+    if (!st && nt == 0)
+      st = fmb_errorf(c->err, FMB_ERR_INPUT, s->file, gr->ent_line, gr->name,
+                      "entities: the model has no entity of dimension %d", gr->ent_dim);
+    if (!st) {
+      int tag = gmshModelAddPhysicalGroup(gr->ent_dim, tags, nt, -1, &ierr);
+      gmshModelSetPhysicalName(gr->ent_dim, tag, gr->name, &ierr);
+    }
+    gmshFree(dt);
+    free(tags);
+    if (st)
+      return st;
+  }
   return FMB_OK;
 }
 
@@ -360,6 +430,8 @@ fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
   if (ierr)
     return fmb_errorf(err, FMB_ERR_INPUT, s->file, s->mesh_line, "mesh", "Gmsh did not start");
   fmb_status st = gmsh_open_mesh(&c);
+  if (!st)
+    st = entity_groups(&c);
   if (!st)
     st = read_pgroups(&c);
   if (!st)

@@ -11,6 +11,7 @@
 #include "util/errors.h"
 
 #define FE_SNAME 64
+#define FE_MAXENT 256 /* entities of one group given by tag */
 #define FE_SWHERE 512 /* "groups.NAME.kind..." locations in messages */
 
 typedef struct fe_smat {
@@ -37,8 +38,13 @@ typedef struct fe_sgroup {
   double R[9];               /* columns: the spring's axes (axis, then two normals) */
   int rigid;                 /* nodes tied rigidly to the single node of group rigid_to */
   int rigid_to;
-  int clamp, hinge, attach, tip;
+  int clamp, pin, hinge, attach, tip; /* pin: the three translations fixed, rotations free */
   int dim; /* the mesh's dimension of the group (gmsh_mesh.c), -1 before */
+  /* entities: {dim, tags}: the group is made of these Gmsh entities (a mesh or STEP file
+   * without physical groups); n_ent -1 for every entity of the dimension, 0 when the group
+   * is a physical group of the mesh */
+  int ent_dim, n_ent, ent_line;
+  int ent_tag[FE_MAXENT];
 } fe_sgroup;
 
 typedef struct fe_structure {
@@ -90,7 +96,7 @@ typedef struct fe_sasm {
   const fe_structure *s;
   const fe_mesh *m;
   int *master;          /* [n_nodes] master node, -1 */
-  unsigned char *clamp; /* [n_nodes] */
+  unsigned char *clamp; /* [n_nodes] bit k: DOF k fixed (0x3f clamped, 0x07 pinned) */
   int *dof;             /* [n_nodes][6] */
   int n_dof;
   double *tmass; /* [n_nodes] translational lumped mass (kg) */

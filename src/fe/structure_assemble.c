@@ -16,9 +16,10 @@
 static fmb_status constraints(fe_sasm *a, fmb_error *err) {
   const fe_structure *s = a->s;
   for (int g = 0; g < s->n_groups; g++)
-    if (s->groups[g].clamp || s->groups[g].hinge)
-      for (int i = 0; i < GC(a, g); i++)
-        a->clamp[GN(a, g)[i]] = 1;
+    for (int i = 0; i < GC(a, g); i++)
+      a->clamp[GN(a, g)[i]] |= (s->groups[g].clamp || s->groups[g].hinge) ? 0x3f
+                               : s->groups[g].pin                         ? 0x07
+                                                                          : 0;
   for (int g = 0; g < s->n_groups; g++) {
     const fe_sgroup *gr = &s->groups[g];
     if (!gr->rigid)
@@ -49,7 +50,7 @@ static fmb_status constraints(fe_sasm *a, fmb_error *err) {
   int nd = 0;
   for (int n = 0; n < a->m->n_nodes; n++)
     for (int k = 0; k < 6; k++)
-      a->dof[6 * n + k] = (a->clamp[n] || a->master[n] >= 0) ? -1 : nd++;
+      a->dof[6 * n + k] = (((a->clamp[n] >> k) & 1) || a->master[n] >= 0) ? -1 : nd++;
   a->n_dof = nd;
   if (nd == 0)
     return fmb_errorf(err, FMB_ERR_INPUT, s->file, 0, "groups", "every DOF is constrained");

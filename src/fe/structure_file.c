@@ -324,11 +324,51 @@ typedef struct gref {
   int spring_line, rigid_line;
 } gref;
 
-/* One group: NAME: {shell, beam, mass, spring, rigid, clamp, hinge, attach, tip} */
+/* entities: {dim: 0..2, tags: [t, ...]} (tags left out: every entity of the dimension) */
+static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+                                fe_sgroup *g) {
+  static const char *const keys[] = {"dim", "tags", NULL};
+  char w[FE_SWHERE];
+  snprintf(w, sizeof w, "%.400s.entities", where);
+  struct fy_node *n;
+  int l = 0, count = 0;
+  long d;
+  fmb_status st;
+  if ((st = fmb_yaml_map(y, v, line, where, "entities")) ||
+      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = fmb_yaml_require(y, v, line, w, "dim", &n, &l)) ||
+      (st = fmb_yaml_int(y, n, l, w, "dim", &d)))
+    return st;
+  if (d < 0 || d > 2)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w,
+                         "dim is 0 (points), 1 (curves) or 2 (surfaces), got %ld", d);
+  g->ent_dim = (int)d, g->n_ent = -1, g->ent_line = line;
+  if (!(n = fmb_yaml_get(v, "tags", &l)))
+    return FMB_OK;
+  if ((st = fmb_yaml_seq(y, n, l, w, "tags", &count)))
+    return st;
+  if (count < 1 || count > FE_MAXENT)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "tags takes 1 to %d entity tags, got %d",
+                         FE_MAXENT, count);
+  for (int i = 0; i < count; i++) {
+    long t;
+    char f[24];
+    snprintf(f, sizeof f, "tags[%d]", i);
+    if ((st = fmb_yaml_int(y, fmb_yaml_item(n, i), l, w, f, &t)))
+      return st;
+    if (t < 1 || t > 2147483647L)
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "%s must be a Gmsh tag >= 1, got %ld", f, t);
+    g->ent_tag[i] = (int)t;
+  }
+  g->n_ent = count;
+  return FMB_OK;
+}
+
+/* One group: NAME: {shell, beam, mass, spring, rigid, clamp, hinge, attach, tip, entities} */
 static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_structure *s,
                              fe_sgroup *g, gref *r) {
-  static const char *const keys[] = {"shell", "beam",  "mass",   "spring", "rigid",
-                                     "clamp", "hinge", "attach", "tip",    NULL};
+  static const char *const keys[] = {"shell", "beam",  "mass",   "spring", "rigid",    "clamp",
+                                     "pin",   "hinge", "attach", "tip",    "entities", NULL};
   static const char *const rkeys[] = {"to", NULL};
   char where[FE_SNAME + 16];
   snprintf(where, sizeof where, "groups.%s", g->name);
@@ -338,6 +378,8 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_st
     return st;
   int l = 0;
   struct fy_node *n;
+  if ((n = fmb_yaml_get(v, "entities", &l)) && (st = read_entities(y, n, l, where, g)))
+    return st;
   if ((n = fmb_yaml_get(v, "shell", &l)) && (st = read_shell(y, n, l, where, s, g)))
     return st;
   if ((n = fmb_yaml_get(v, "beam", &l)) && (st = read_beam(y, n, l, where, s, g)))
@@ -356,9 +398,9 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_st
       return st;
     g->rigid = 1;
   }
-  const char *flags[] = {"clamp", "hinge", "attach", "tip"};
-  int *dst[] = {&g->clamp, &g->hinge, &g->attach, &g->tip};
-  for (int i = 0; i < 4; i++)
+  const char *flags[] = {"clamp", "pin", "hinge", "attach", "tip"};
+  int *dst[] = {&g->clamp, &g->pin, &g->hinge, &g->attach, &g->tip};
+  for (int i = 0; i < 5; i++)
     if ((n = fmb_yaml_get(v, flags[i], &l)) && (st = read_flag(y, n, l, where, flags[i], dst[i])))
       return st;
   if (g->shell && g->beam)
@@ -517,11 +559,11 @@ static fmb_status check_roles(const fmb_yaml *y, const fe_structure *s) {
                            s->groups[tip].name, g->name);
     hinge = g->hinge ? i : hinge;
     tip = g->tip ? i : tip;
-    if (!(g->shell || g->beam || g->mass || g->spring || g->rigid || g->clamp || g->hinge ||
-          g->attach || g->tip))
+    if (!(g->shell || g->beam || g->mass || g->spring || g->rigid || g->clamp || g->pin ||
+          g->hinge || g->attach || g->tip))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
                            "group '%s' has no role: give it shell, beam, mass, spring, rigid, "
-                           "clamp, hinge, attach or tip",
+                           "clamp, pin, hinge, attach or tip",
                            g->name);
   }
   return FMB_OK;
