@@ -39,6 +39,7 @@ typedef struct fe_sgroup {
   int rigid;                 /* nodes tied rigidly to the single node of group rigid_to */
   int rigid_to;
   int clamp, pin, hinge, attach, tip; /* pin: the three translations fixed, rotations free */
+  int ignore;                         /* a mesh group named with no role (left out) */
   int dim; /* the mesh's dimension of the group (gmsh_mesh.c), -1 before */
   /* entities: {dim, tags}: the group is made of these Gmsh entities (a mesh or STEP file
    * without physical groups); n_ent -1 for every entity of the dimension, 0 when the group

@@ -367,8 +367,9 @@ static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, 
 /* One group: NAME: {shell, beam, mass, spring, rigid, clamp, hinge, attach, tip, entities} */
 static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_structure *s,
                              fe_sgroup *g, gref *r) {
-  static const char *const keys[] = {"shell", "beam",  "mass",   "spring", "rigid",    "clamp",
-                                     "pin",   "hinge", "attach", "tip",    "entities", NULL};
+  static const char *const keys[] = {"shell",    "beam",   "mass",  "spring", "rigid",
+                                     "clamp",    "pin",    "hinge", "attach", "tip",
+                                     "entities", "ignore", NULL};
   static const char *const rkeys[] = {"to", NULL};
   char where[FE_SNAME + 16];
   snprintf(where, sizeof where, "groups.%s", g->name);
@@ -398,9 +399,9 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_st
       return st;
     g->rigid = 1;
   }
-  const char *flags[] = {"clamp", "pin", "hinge", "attach", "tip"};
-  int *dst[] = {&g->clamp, &g->pin, &g->hinge, &g->attach, &g->tip};
-  for (int i = 0; i < 5; i++)
+  const char *flags[] = {"clamp", "pin", "hinge", "attach", "tip", "ignore"};
+  int *dst[] = {&g->clamp, &g->pin, &g->hinge, &g->attach, &g->tip, &g->ignore};
+  for (int i = 0; i < 6; i++)
     if ((n = fmb_yaml_get(v, flags[i], &l)) && (st = read_flag(y, n, l, where, flags[i], dst[i])))
       return st;
   if (g->shell && g->beam)
@@ -560,10 +561,10 @@ static fmb_status check_roles(const fmb_yaml *y, const fe_structure *s) {
     hinge = g->hinge ? i : hinge;
     tip = g->tip ? i : tip;
     if (!(g->shell || g->beam || g->mass || g->spring || g->rigid || g->clamp || g->pin ||
-          g->hinge || g->attach || g->tip))
+          g->hinge || g->attach || g->tip || g->ignore))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
                            "group '%s' has no role: give it shell, beam, mass, spring, rigid, "
-                           "clamp, pin, hinge, attach or tip",
+                           "clamp, pin, hinge, attach, tip (or ignore: true)",
                            g->name);
   }
   return FMB_OK;

@@ -449,6 +449,59 @@ static void leissa_triangle(void) {
   fmb_modal_free(md);
 }
 
+/* A Gmsh input no one in this project wrote (tests/data/gmsh/SOURCES.md): pyvale's case24,
+ * a 100 x 50 mm plate of transfinite triangles (5 mm). Its script ends with Exit, which a
+ * geo: source refuses (Gmsh would end this process); run by the gmsh program as its authors
+ * do, it writes case24.msh, read with msh:. Clamped along bc-left (x = 0) as a 1 mm aluminium
+ * cantilever 100 mm long and 50 mm wide against the structured plate tool (32 x 64): the
+ * file's own coarse mesh (20 x 10 squares cut into triangles) is within 1 % in the first
+ * three modes. */
+static void real_gmsh_input(void) {
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd, "cp %s/gmsh/pyvale_case24.geo %s/case24.geo", FLEXMB_TEST_DATA, dir);
+  CHECK(system(cmd) == 0);
+  static const char *groups =
+      "materials:\n  al: {youngs: 7e10, poisson: 0.3, density: 2700}\n"
+      "groups:\n  plate-surf: {shell: {thickness: 0.001, material: al}}\n"
+      "  bc-left: {clamp: true}\n  bc-top: {ignore: true}\n  bc-base: {ignore: true}\n"
+      "  bc-right: {ignore: true}\nmodes: 3\n";
+  char text[2048];
+  snprintf(text, sizeof text,
+           "format: flexmb-structure\nversion: 1\ngeo: case24.geo\n"
+           "mesh_size: 0.005\n%s",
+           groups);
+  write_file("case24_geo.yaml", text);
+  fmb_modal *md = NULL;
+  fmb_error err;
+  snprintf(cmd, sizeof cmd, "%s/case24_geo.yaml", dir);
+  memset(&err, 0, sizeof err);
+  CHECK(fmb_fe_structure_modal(cmd, 0, &md, NULL, &err) == FMB_ERR_INPUT && md == NULL);
+  CHECK(strstr(err.msg, "Exit") != NULL && err.line == 3);
+  snprintf(cmd, sizeof cmd, "cd %s && gmsh case24.geo -parse_and_exit > gmsh24.log 2>&1", dir);
+  if (system(cmd) != 0) {
+    fprintf(stderr, "  the gmsh program is not there: case24 skipped\n");
+    return;
+  }
+  snprintf(text, sizeof text, "format: flexmb-structure\nversion: 1\nmsh: case24.msh\n%s", groups);
+  write_file("case24.yaml", text);
+  fmb_fe_structure_summary sum;
+  if (solve("case24.yaml", 0, &md, &sum, &err))
+    FAIL_RETURN();
+  fmb_fe_modes *r =
+      fe_test_solve(0.1, 0.05, 0.001, 2700, 7e10, 0.3, 32, 64, FMB_FE_BC_ROOT_CLAMPED, 0, 3);
+  CHECK(r != NULL && sum.n_nodes == 231 && sum.n_shells == 400);
+  for (int i = 0; r && i < 3; i++) {
+    fprintf(stderr, "  case24 mode %d: %.6g Hz, plate tool %.6g Hz\n", i + 1, md->freq_hz[i],
+            r->freq_hz[i]);
+    CHECK_NEAR(md->freq_hz[i] / r->freq_hz[i], 1.0, 1e-2);
+  }
+  CHECK_NEAR(sum.mass[1], 2700 * 0.001 * 0.1 * 0.05, 1e-12);
+  CHECK_NEAR(sum.com[1][0], 0.05, 1e-12);
+  fmb_fe_modes_free(r);
+  fmb_fe_structure_summary_free(&sum);
+  fmb_modal_free(md);
+}
+
 int main(void) {
   char cmd[600];
   snprintf(cmd, sizeof cmd, "mkdir -p %s", dir);
@@ -464,5 +517,6 @@ int main(void) {
   RUN_CASE(chain_mechanism());
   RUN_CASE(step_plate());
   RUN_CASE(leissa_triangle());
+  RUN_CASE(real_gmsh_input());
   TEST_MAIN_END();
 }
