@@ -79,3 +79,14 @@ add_custom_target(wing_modes
   COMMENT "Regenerating models/wings/*.fmbmodal.yaml with flexmb modal"
   VERBATIM)
 add_dependencies(wing_modes flexmb_cli)
+
+# Regenerate the shipped structure modal files bit for bit (tools/gen_structure_modes.sh):
+# cmake --build <build> --target structure_modes
+if(FLEXMB_HAVE_GMSH)
+  add_custom_target(structure_modes
+    COMMAND sh ${PROJECT_SOURCE_DIR}/tools/gen_structure_modes.sh $<TARGET_FILE:flexmb_cli>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    COMMENT "Regenerating models/structures/*.fmbmodal.yaml with flexmb modal"
+    VERBATIM)
+  add_dependencies(structure_modes flexmb_cli)
+endif()
