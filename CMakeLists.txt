@@ -266,6 +266,11 @@ install(FILES ${PROJECT_BINARY_DIR}/include/flexmb/version.h
 install(DIRECTORY models/ DESTINATION ${FLEXMB_MODELS_INSTALL_DIR})
 install(EXPORT flexmbTargets NAMESPACE flexmb:: DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
 include(CMakePackageConfigHelpers)
+if(FLEXMB_HAVE_GMSH)
+  set(FLEXMB_HAVE_GMSH_01 1)
+else()
+  set(FLEXMB_HAVE_GMSH_01 0)
+endif()
 configure_package_config_file(cmake/flexmbConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfig.cmake
   INSTALL_DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR}
@@ -285,6 +290,9 @@ set(FLEXMB_PC_PREFIX "\${pcfiledir}/${FLEXMB_PC_REL}")
 set(FLEXMB_PC_DEPS "-lsundials_arkode -lsundials_cvode -lsundials_sunlinsoldense \
 -lsundials_sunmatrixdense -lsundials_nvecserial -llapack -lblas -lm")
 set(FLEXMB_FE_PC_DEPS "-lcholmod -llapack -lblas -lm")
+if(FLEXMB_HAVE_GMSH)
+  set(FLEXMB_FE_PC_DEPS "-lgmsh ${FLEXMB_FE_PC_DEPS}")
+endif()
 # flexmb_pkgconfig(NAME WHAT DESCRIPTION REQUIRES REQUIRES_PRIVATE LIBS LIBS_PRIVATE)
 function(flexmb_pkgconfig name what description requires requires_private libs libs_private)
   set(PC_NAME ${name})
@@ -318,7 +326,7 @@ if(TARGET flexmb_fe)
   endif()
   flexmb_pkgconfig(flexmb_fe-static "the static library libflexmb_fe.a"
     "${FLEXMB_FE_PC_DESCRIPTION}" "flexmb-static" "" "\${libdir}/libflexmb_fe.a ${FLEXMB_FE_PC_DEPS}" "")
-  install(FILES cmake/FindCHOLMOD.cmake DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
+  install(FILES cmake/FindCHOLMOD.cmake cmake/FindGmsh.cmake DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
 endif()
 
 if(FLEXMB_BUILD_TESTS)

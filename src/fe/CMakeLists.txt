@@ -22,9 +22,8 @@ set(FLEXMB_FE_SOURCES
 # Structures meshed with Gmsh (docs/fe_modal.md §11): optional, built when the Gmsh C API is
 # found (Debian: libgmsh-dev; tools/setup-debian.sh installs it); without it
 # fmb_fe_structure_modal reports that the build has no Gmsh.
-find_path(GMSH_INCLUDE_DIR gmshc.h)
-find_library(GMSH_LIBRARY gmsh)
-if(GMSH_INCLUDE_DIR AND GMSH_LIBRARY)
+find_package(Gmsh MODULE QUIET) # cmake/FindGmsh.cmake: Gmsh::Gmsh
+if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
   list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_mesh.c structure_assemble.c
@@ -43,8 +42,7 @@ function(flexmb_add_fe_library name type export_name flexmb_target)
   target_link_libraries(${name} PUBLIC ${flexmb_target}
     PRIVATE CHOLMOD::CHOLMOD LAPACK::LAPACK m)
   if(FLEXMB_HAVE_GMSH)
-    target_include_directories(${name} PRIVATE ${GMSH_INCLUDE_DIR})
-    target_link_libraries(${name} PRIVATE ${GMSH_LIBRARY})
+    target_link_libraries(${name} PRIVATE Gmsh::Gmsh)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb_fe EXPORT_NAME ${export_name})
   if(type STREQUAL "SHARED")
