@@ -111,6 +111,7 @@ set(FLEXMB_SOURCES
   # io
   src/io/csv.c
   src/io/mjcf_export.c
+  src/io/mjcf_geoms.c
   src/io/modal_file.c
   src/io/model_file.c
   src/io/number_format.c

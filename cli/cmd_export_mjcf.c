@@ -17,14 +17,24 @@ static void export_usage(FILE *fp) {
           "joint along the hinge's axis (child frame) at the hinge point, with the hinge's\n"
           "damping (damping=) and limits (range=, limited=\"true\"). A flexible body is\n"
           "written as its undeformed rigid equivalent (modal coordinates 0), with a warning\n"
-          "on stderr. Zero gravity, contacts off, integrator RK4, a box site per body (its\n"
-          "equivalent-inertia box) for MuJoCo's viewer.\n"
+          "on stderr. Zero gravity, contacts off, integrator RK4. The bodies' geometry as\n"
+          "massless geoms without contact (visual group 2, collision group 3): boxes,\n"
+          "cylinders, spheres, and meshes whose files exist beside the URDF (STL, OBJ, MSH;\n"
+          "the others, package:// ones included, are skipped with a warning); a body\n"
+          "without geometry gets a box site of its equivalent-inertia box.\n"
           "\n"
           "  -o, --output FILE   the MJCF file to write\n"
           "  --dt S              the MJCF timestep (s), default 0.001\n"
           "\n"
           "exit codes: 0 success, 2 bad input (file:line), 4 I/O error (a file that cannot be\n"
           "read or written, with errno's text), 5 out of memory\n");
+}
+
+/* A part of the model the MJCF leaves out, as "flexmb export-mjcf: warning: FILE:LINE: ...". */
+static void warn(const fmb_error *w, void *user) {
+  (void)user;
+  char buf[2048];
+  fprintf(stderr, "flexmb export-mjcf: warning: %s\n", fmb_error_format(w, buf, sizeof buf));
 }
 
 /* Writes the file; a warning per flexible body. The exit code. */
@@ -50,6 +60,7 @@ int fmb_cli_export_mjcf(int argc, char **argv) {
   const char *model = NULL, *out = NULL;
   fmb_mjcf_options o;
   fmb_mjcf_options_default(&o);
+  o.warn = warn;
   for (int i = 1; i < argc; i++) {
     int k;
     const char *v;

@@ -9,6 +9,7 @@
 #   modal     fmb_modal_load              modal data files (fast and document paths agree)
 #   trace     fmb_trace_load              CSV traces (flexmb compare)
 #   table     fmb_scenario_load           the CSV table of a tabulated scenario input
+#   urdf      fmb_model_load              URDF files, mounted on B0 by a fixed model file
 # A hang longer than 10 s, a crash, a leak, a sanitizer report, more than 2 GB of memory or a
 # reader failing without a located error (tests/fuzz/fuzz_common.h) fails the fuzzer; the input
 # is kept in build-fuzz/fuzz/artifacts/NAME/, and tools/fuzz.sh exits 1. Each reproduces with
@@ -65,6 +66,7 @@ seed table tests/data/*.csv tests/data/fuzz/table-*
 for r in tests/ref/*.csv; do # the reference traces, trimmed to their first rows
   head -n 12 "$r" > "$out/seeds/trace/$(basename "$r")"
 done
+seed urdf tests/data/urdf/*.urdf tests/data/urdf/real/*.urdf tests/data/fuzz/urdf-*
 printf 't,tau\n0,0\n0.5,1e3\n1,-2.5\n' > "$out/seeds/table/tau_min.csv"
 
 # run NAME DICT MAX_LEN: one fuzzer, its log in $out/logs/NAME.log, its exit code in .rc
@@ -79,7 +81,7 @@ run() {
   echo $rc > "$out/logs/$name.rc"
 }
 fuzzers="model:model:8192 scenario:scenario:8192 capture:capture:8192 modal:modal:16384
-  trace:csv:4096 table:csv:4096"
+  trace:csv:4096 table:csv:4096 urdf:urdf:32768"
 if [ -n "${FUZZ_ONLY:-}" ]; then
   chosen=""
   for f in $fuzzers; do

@@ -126,6 +126,11 @@ int fmb_scenario_inputs(double t, const double *state, double *tau, double *wren
 
 typedef struct fmb_mjcf_options {
   double timestep; /* <option timestep> (s), default 0.001 */
+  /* Called (when not NULL) for each part of the model the MJCF leaves out, with a located
+   * record of status FMB_OK: a mesh whose file is not found, a package:// mesh, a mesh format
+   * MuJoCo does not read. Default NULL: silent. */
+  void (*warn)(const fmb_error *warning, void *user);
+  void *warn_user;
 } fmb_mjcf_options;
 void fmb_mjcf_options_default(fmb_mjcf_options *o);
 /* The MJCF text of compiled model m (opt NULL: the defaults), malloc'd (free() it), NULL on
@@ -134,8 +139,10 @@ void fmb_mjcf_options_default(fmb_mjcf_options *o);
  * prismatic one a slide joint along its axis (child frame) at the hinge point, with the
  * hinge's damping and limits (range=, limited="true"); a flexible body is written as its
  * undeformed rigid equivalent (a = 0), without its modes (a caller warns about it: see
- * fmb_model_body_nmodes). Zero gravity, contacts off, RK4. A box site per body (its
- * equivalent-inertia box) for a viewer. FMB_ERR_INPUT for what MuJoCo cannot hold (a free
+ * fmb_model_body_nmodes). Zero gravity, contacts off, RK4. The model's geometry
+ * (fmb_model_geom) as massless geoms that make no contact: boxes, cylinders, spheres, and
+ * meshes whose files exist (absolute paths; the others are skipped through opt->warn); a body
+ * without any gets a box site of its equivalent-inertia box for a viewer. FMB_ERR_INPUT for what MuJoCo cannot hold (a free
  * hinge whose parent is not B0, a body named "world"). */
 char *fmb_mjcf_text(const fmb_model *m, const fmb_mjcf_options *opt, fmb_error *err);
 /* The same text written to path (FMB_ERR_IO with errno's text when it cannot be). */

@@ -12,7 +12,7 @@
  * inertia about the centroid (body frame) are <inertial pos mass fullinertia>; a flexible body
  * is its undeformed rigid equivalent (a = 0: fmb_model_body_com, fmb_model_body_inertia).
  * Joint damping is damping= (the generalized force -c q̇ of both); limits are range= with
- * limited="true". Zero gravity, contacts off, RK4. */
+ * limited="true". Zero gravity, contacts off, RK4. The geometry: mjcf_geoms.c. */
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <errno.h>
 #include <math.h>
@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "io/mjcf_internal.h"
 #include "util/errors.h"
 
 void fmb_mjcf_options_default(fmb_mjcf_options *o) {
@@ -28,8 +29,7 @@ void fmb_mjcf_options_default(fmb_mjcf_options *o) {
   o->timestep = 1e-3;
 }
 
-/* x with the fewest digits (15 to 17) that read back to x exactly. */
-static const char *num(char buf[32], double x) {
+const char *fmb_mjcf_num(char buf[32], double x) {
   for (int p = 15; p <= 17; p++) {
     snprintf(buf, 32, "%.*g", p, x);
     if (strtod(buf, NULL) == x)
@@ -38,13 +38,12 @@ static const char *num(char buf[32], double x) {
   return buf;
 }
 
-static void put3(FILE *fp, const double v[3]) {
+void fmb_mjcf_put3(FILE *fp, const double v[3]) {
   char a[32], b[32], c[32];
-  fprintf(fp, "%s %s %s", num(a, v[0]), num(b, v[1]), num(c, v[2]));
+  fprintf(fp, "%s %s %s", fmb_mjcf_num(a, v[0]), fmb_mjcf_num(b, v[1]), fmb_mjcf_num(c, v[2]));
 }
 
-/* A name as XML attribute text (the five reserved characters escaped). */
-static void put_name(FILE *fp, const char *s) {
+void fmb_mjcf_put_name(FILE *fp, const char *s) {
   for (; *s; s++)
     switch (*s) {
     case '&':
@@ -68,7 +67,7 @@ static void put_name(FILE *fp, const char *s) {
 }
 
 /* Unit quaternion [w x y z] of a rotation matrix (row-major), Shepperd's method, w >= 0. */
-static void mat_to_quat(const double R[9], double q[4]) {
+void fmb_mjcf_mat_to_quat(const double R[9], double q[4]) {
   double tr = R[0] + R[4] + R[8];
   if (tr > 0) {
     double s = 2.0 * sqrt(1.0 + tr);
@@ -96,15 +95,15 @@ static void body_open(FILE *fp, const fmb_model *m, int j, int ind) {
   if (fmb_model_hinge_type(m, j) != FMB_HINGE_FREE) {
     for (int r = 0; r < 3; r++)
       pos[r] = p[r] + D0[3 * r] * a[0] + D0[3 * r + 1] * a[1] + D0[3 * r + 2] * a[2];
-    mat_to_quat(D0, q);
+    fmb_mjcf_mat_to_quat(D0, q);
   }
   char w[32];
   fprintf(fp, "%*s<body name=\"", ind, "");
-  put_name(fp, fmb_model_body_name(m, j));
+  fmb_mjcf_put_name(fp, fmb_model_body_name(m, j));
   fprintf(fp, "\" pos=\"");
-  put3(fp, pos);
-  fprintf(fp, "\" quat=\"%s ", num(w, q[0]));
-  put3(fp, q + 1);
+  fmb_mjcf_put3(fp, pos);
+  fprintf(fp, "\" quat=\"%s ", fmb_mjcf_num(w, q[0]));
+  fmb_mjcf_put3(fp, q + 1);
   fprintf(fp, "\">\n");
 }
 
@@ -112,7 +111,7 @@ static void body_open(FILE *fp, const fmb_model *m, int j, int ind) {
 static void joint(FILE *fp, const fmb_model *m, int j, int ind) {
   fmb_hinge_type t = fmb_model_hinge_type(m, j);
   fprintf(fp, "%*s<%s name=\"", ind, "", t == FMB_HINGE_FREE ? "freejoint" : "joint");
-  put_name(fp, fmb_model_hinge_name(m, j));
+  fmb_mjcf_put_name(fp, fmb_model_hinge_name(m, j));
   if (t == FMB_HINGE_FREE) {
     fprintf(fp, "\"/>\n");
     return;
@@ -124,42 +123,43 @@ static void joint(FILE *fp, const fmb_model *m, int j, int ind) {
   for (int k = 0; k < 3; k++)
     a[k] = 0.0 - a[k];
   fprintf(fp, "\" type=\"%s\" pos=\"", t == FMB_HINGE_PRISMATIC ? "slide" : "hinge");
-  put3(fp, a);
+  fmb_mjcf_put3(fp, a);
   fprintf(fp, "\" axis=\"");
-  put3(fp, axis);
+  fmb_mjcf_put3(fp, axis);
   if (fmb_model_hinge_limits(m, j, &lo, &hi))
-    fprintf(fp, "\" limited=\"true\" range=\"%s %s", num(l, lo), num(u, hi));
+    fprintf(fp, "\" limited=\"true\" range=\"%s %s", fmb_mjcf_num(l, lo), fmb_mjcf_num(u, hi));
   else
     fprintf(fp, "\" limited=\"false");
   fprintf(fp, "\" damping=\"%s\" armature=\"0\" stiffness=\"0\" frictionloss=\"0\"/>\n",
-          num(c, fmb_model_hinge_damping(m, j)));
+          fmb_mjcf_num(c, fmb_model_hinge_damping(m, j)));
 }
 
-/* <inertial> and, until the compiled model carries geometry, a box site of the body's
- * equivalent-inertia box (edges L_x^2 = 6 (I_yy + I_zz - I_xx) / m, ...) at the centroid, so
- * that a viewer shows something. Site, not geom: it has no mass and makes no contact. */
+/* <inertial>, then the body's geometry (mjcf_geoms.c) or, for a body without any, a box site
+ * of its equivalent-inertia box (edges L_x^2 = 6 (I_yy + I_zz - I_xx) / m, ...) at the
+ * centroid, so that a viewer shows something. Site, not geom: it has no mass and makes no
+ * contact. */
 static void inertial(FILE *fp, const fmb_model *m, int b, int ind) {
   double c[3], I[9], mass = fmb_model_body_mass(m, b), h[3];
   char s[6][32], ms[32];
   fmb_model_body_com(m, b, c);
   fmb_model_body_inertia(m, b, I);
   fprintf(fp, "%*s<inertial pos=\"", ind, "");
-  put3(fp, c);
-  fprintf(fp, "\" mass=\"%s\" fullinertia=\"%s %s %s %s %s %s\"/>\n", num(ms, mass),
-          num(s[0], I[0]), num(s[1], I[4]), num(s[2], I[8]), num(s[3], I[1]), num(s[4], I[2]),
-          num(s[5], I[5]));
-  /* GEOMETRY: when the compiled model carries the spec's geometry (fmb_geom), write each of
-   * this body's shapes here as a <geom> (box, cylinder, sphere, mesh) in place of the site. */
+  fmb_mjcf_put3(fp, c);
+  fprintf(fp, "\" mass=\"%s\" fullinertia=\"%s %s %s %s %s %s\"/>\n", fmb_mjcf_num(ms, mass),
+          fmb_mjcf_num(s[0], I[0]), fmb_mjcf_num(s[1], I[4]), fmb_mjcf_num(s[2], I[8]),
+          fmb_mjcf_num(s[3], I[1]), fmb_mjcf_num(s[4], I[2]), fmb_mjcf_num(s[5], I[5]));
+  if (fmb_mjcf_put_geoms(fp, m, b, ind) > 0)
+    return;
   for (int k = 0; k < 3; k++) {
     double e2 = 6.0 * (I[0] + I[4] + I[8] - 2.0 * I[4 * k]) / mass;
     h[k] = fmax(0.5 * sqrt(fmax(e2, 0.0)), 0.01);
   }
   fprintf(fp, "%*s<site name=\"", ind, "");
-  put_name(fp, fmb_model_body_name(m, b));
+  fmb_mjcf_put_name(fp, fmb_model_body_name(m, b));
   fprintf(fp, "_box\" type=\"box\" pos=\"");
-  put3(fp, c);
+  fmb_mjcf_put3(fp, c);
   fprintf(fp, "\" size=\"");
-  put3(fp, h);
+  fmb_mjcf_put3(fp, h);
   fprintf(fp, "\" rgba=\"%s\"/>\n",
           fmb_model_body_nmodes(m, b) ? "0.3 0.5 0.9 0.6" : "0.7 0.7 0.7 1");
 }
@@ -193,7 +193,7 @@ static fmb_status check_model(const fmb_model *m, fmb_error *err) {
 static void write_mjcf(FILE *fp, const fmb_model *m, const fmb_mjcf_options *o) {
   char ts[32];
   fprintf(fp, "<mujoco model=\"");
-  put_name(fp, fmb_model_name(m));
+  fmb_mjcf_put_name(fp, fmb_model_name(m));
   fprintf(fp,
           "\">\n"
           "  <!-- written by flexmb %s: the rigid part of the model; flexible bodies as their\n"
@@ -202,9 +202,11 @@ static void write_mjcf(FILE *fp, const fmb_model *m, const fmb_mjcf_options *o) 
           " boundinertia=\"0\" balanceinertia=\"false\" fusestatic=\"false\"/>\n"
           "  <option timestep=\"%s\" gravity=\"0 0 0\" integrator=\"RK4\">\n"
           "    <flag contact=\"disable\"/>\n"
-          "  </option>\n"
-          "  <worldbody>\n",
-          FMB_VERSION_STRING, num(ts, o->timestep));
+          "  </option>\n",
+          FMB_VERSION_STRING, fmb_mjcf_num(ts, o->timestep));
+  fmb_mjcf_put_assets(fp, m, o);
+  fprintf(fp, "  <worldbody>\n");
+  fmb_mjcf_put_geoms(fp, m, -1, 4); /* the shapes on B0 */
   for (int j = 0; j < fmb_model_nbody(m); j++)
     if (fmb_model_hinge_parent(m, j) < 0)
       emit_body(fp, m, j, 0);

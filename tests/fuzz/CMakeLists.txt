@@ -2,7 +2,7 @@
 # them, with the seed corpora and dictionaries of this folder). The whole build then carries
 # -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow (CMakeLists.txt); the
 # harnesses add libFuzzer's main.
-set(FLEXMB_FUZZERS model scenario capture modal trace table)
+set(FLEXMB_FUZZERS model scenario capture modal trace table urdf)
 add_custom_target(fuzzers)
 foreach(f ${FLEXMB_FUZZERS})
   add_executable(fuzz_${f} fuzz_${f}.c fuzz_common.c)

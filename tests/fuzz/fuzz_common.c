@@ -18,6 +18,11 @@ const char fuzz_table_scenario[] = "format: flexmb-scenario\n"
                                    "  H4: {table: {file: fuzz_table.csv, column: tau}}\n"
                                    "  H5: {table: {file: fuzz_table.csv}}\n";
 
+const char fuzz_urdf_model[] = "format: flexmb-model\n"
+                               "version: 1\n"
+                               "urdf:\n"
+                               "  - {file: fuzz.urdf, parent: B0}\n";
+
 static char work[FMB_PATH_MAX];   /* flexmb-fuzz-XXXXXX */
 static char models[FMB_PATH_MAX]; /* work/models */
 

@@ -28,6 +28,10 @@
 #define FUZZ_MODAL "fuzz.fmbmodal.yaml"
 #define FUZZ_TRACE "fuzz_trace.csv"
 #define FUZZ_TABLE "scenarios/fuzz_table.csv"
+#define FUZZ_URDF "fuzz.urdf"
+/* The URDF harness's fixed model file (FUZZ_URDF_MODEL), which mounts FUZZ_URDF on B0. */
+#define FUZZ_URDF_MODEL "fuzz_urdf_model.yaml"
+extern const char fuzz_urdf_model[];
 /* The table harness's fixed scenario (FUZZ_TABLE_SCENARIO), whose inputs read FUZZ_TABLE. */
 #define FUZZ_TABLE_SCENARIO "scenarios/fuzz_table.yaml"
 extern const char fuzz_table_scenario[];

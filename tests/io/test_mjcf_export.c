@@ -341,11 +341,188 @@ static void test_bad_timestep(void) {
   fmb_model_free(fm);
 }
 
+/* ---- geometry ---------------------------------------------------------------------------- */
+
+#define URDF_DATA FLEXMB_TEST_DATA "/urdf/"
+
+typedef struct {
+  int n;
+  fmb_error w[8];
+} warnings_t;
+static void keep_warning(const fmb_error *w, void *user) {
+  warnings_t *ws = user;
+  if (ws->n < 8)
+    ws->w[ws->n] = *w;
+  ws->n++;
+}
+
+static mjModel *export_warn(const fmb_model *fm, const char *xml, warnings_t *ws) {
+  fmb_error err;
+  fmb_mjcf_options o;
+  fmb_mjcf_options_default(&o);
+  o.warn = keep_warning, o.warn_user = ws;
+  CHECK(fmb_mjcf_write(fm, xml, &o, &err) == FMB_OK);
+  char msg[1024] = "";
+  mjModel *mm = mj_loadXML(xml, NULL, msg, sizeof msg);
+  if (!mm)
+    fprintf(stderr, "mj_loadXML(%s): %s\n", xml, msg);
+  return mm;
+}
+
+/* MuJoCo's geom of flexmb geom k (named BODY_gK) is its shape: type, MuJoCo's half sizes,
+ * pose in the body frame, the body, no mass and no contact, group 2 (visual) or 3. */
+static void check_geom(const fmb_model *fm, const mjModel *mm, int k) {
+  const fmb_geom *g = fmb_model_geom(fm, k);
+  char name[FMB_NAME_MAX + 16];
+  snprintf(name, sizeof name, "%s_g%d", g->body, k);
+  int id = mj_name2id(mm, mjOBJ_GEOM, name);
+  CHECK(id >= 0);
+  if (id < 0)
+    return;
+  static const int type[] = {mjGEOM_BOX, mjGEOM_CYLINDER, mjGEOM_SPHERE, mjGEOM_MESH};
+  double half[3] = {0.5 * g->size[0], 0.5 * g->size[1], 0.5 * g->size[2]}, q[4];
+  const double want[3][3] = {{half[0], half[1], half[2]}, {g->size[0], half[1]}, {g->size[0]}};
+  int b = fmb_model_geom_body(fm, k);
+  CHECK(mm->geom_type[id] == type[g->kind]);
+  CHECK(mm->geom_bodyid[id] ==
+        (b < 0 ? 0 : mj_name2id(mm, mjOBJ_BODY, fmb_model_body_name(fm, b))));
+  for (int r = 0; g->kind != FMB_GEOM_MESH && r < 3 - (int)g->kind; r++)
+    CHECK_NEAR(mm->geom_size[3 * id + r], want[g->kind][r], 1e-15);
+  mju_mat2Quat(q, g->R);
+  for (int r = 0; g->kind != FMB_GEOM_MESH && r < 3; r++)
+    CHECK_NEAR(mm->geom_pos[3 * id + r], g->pos[r], 1e-15);
+  double dot = 0; /* q and -q are one rotation */
+  for (int r = 0; g->kind != FMB_GEOM_MESH && r < 4; r++)
+    dot += q[r] * mm->geom_quat[4 * id + r];
+  CHECK(g->kind == FMB_GEOM_MESH || fabs(fabs(dot) - 1) < 1e-14);
+  CHECK(mm->geom_contype[id] == 0 && mm->geom_conaffinity[id] == 0);
+  CHECK(mm->geom_group[id] == (g->collision ? 3 : 2));
+  for (int r = 0; g->rgba[3] > 0 && r < 4; r++)
+    CHECK(mm->geom_rgba[4 * id + r] == (float)g->rgba[r]);
+}
+
+/* MuJoCo's qacc of two models of one system on the same random states: the largest
+ * difference relative to the largest |qacc|. */
+static double qacc_difference(const mjModel *a, const mjModel *b) {
+  CHECK(a->nq == b->nq && a->nv == b->nv);
+  mjData *da = mj_makeData(a), *db = mj_makeData(b);
+  double worst = 0;
+  for (int s = 0; s < 20; s++) {
+    for (int k = 0; k < a->nq; k++)
+      da->qpos[k] = db->qpos[k] = urand(-M_PI, M_PI);
+    for (int k = 0; k < a->nv; k++)
+      da->qvel[k] = db->qvel[k] = urand(-1, 1),
+      da->qfrc_applied[k] = db->qfrc_applied[k] = urand(-10, 10);
+    mj_forward(a, da), mj_forward(b, db);
+    double diff = 0, scale = 0;
+    for (int k = 0; k < a->nv; k++)
+      diff = fmax(diff, fabs(da->qacc[k] - db->qacc[k])), scale = fmax(scale, fabs(da->qacc[k]));
+    worst = fmax(worst, diff / scale);
+  }
+  mj_deleteData(da), mj_deleteData(db);
+  return worst;
+}
+
+/* The URDF arm (boxes, cylinders, a sphere, a package:// mesh; a box on its root link, which
+ * is welded to B0, and one on a link welded to another): every shape but the mesh is a MuJoCo
+ * geom of its size and pose; the mesh is skipped with a warning at its URDF line, its body
+ * keeps the inertia-box site; MuJoCo's bodies and accelerations are those of the export
+ * without geometry, exactly (the geoms are massless). */
+static void test_urdf_geometry(void) {
+  fmb_error err;
+  fmb_model_spec *sp = fmb_model_spec_load(URDF_DATA "arm_model.yaml", &err);
+  CHECK(sp != NULL);
+  if (!sp)
+    return;
+  fmb_model *fm = fmb_model_compile(sp, &err);
+  int ng = sp->n_geoms;
+  sp->n_geoms = 0; /* the same model without its geometry */
+  fmb_model *bare = fmb_model_compile(sp, &err);
+  sp->n_geoms = ng;
+  CHECK(fm != NULL && bare != NULL);
+  if (!fm || !bare)
+    goto done;
+  warnings_t ws = {0};
+  mjModel *mm = export_warn(fm, "mjcf_arm_geom.xml", &ws);
+  mjModel *mb = export_and_load(bare, "mjcf_arm_bare.xml");
+  CHECK(mm != NULL && mb != NULL);
+  int nmesh = 0, world = 0;
+  for (int k = 0; k < fmb_model_ngeom(fm); k++)
+    nmesh += fmb_model_geom(fm, k)->kind == FMB_GEOM_MESH, world += fmb_model_geom_body(fm, k) < 0;
+  CHECK(fmb_model_ngeom(fm) == 6 && nmesh == 1 && world == 1);
+  CHECK(ws.n == 1);
+  if (ws.n == 1) {
+    CHECK(ws.w[0].status == FMB_OK && ws.w[0].line == 42 && strstr(ws.w[0].file, "arm.urdf"));
+    CHECK(strstr(ws.w[0].msg, "package://arm/meshes/link2.stl") != NULL);
+    CHECK(strstr(ws.w[0].msg, "ROS package") != NULL);
+  }
+  if (mm && mb) {
+    CHECK(mm->ngeom == fmb_model_ngeom(fm) - nmesh && mb->ngeom == 0);
+    for (int k = 0; k < fmb_model_ngeom(fm); k++)
+      if (fmb_model_geom(fm, k)->kind != FMB_GEOM_MESH)
+        check_geom(fm, mm, k);
+    CHECK(mm->nsite == 1 && mj_name2id(mm, mjOBJ_SITE, "link2_box") >= 0);
+    CHECK(mb->nsite == fmb_model_nbody(fm));
+    for (int b = 0; b < mm->nbody; b++) {
+      CHECK(mm->body_mass[b] == mb->body_mass[b]);
+      for (int r = 0; r < 3; r++)
+        CHECK(mm->body_inertia[3 * b + r] == mb->body_inertia[3 * b + r]);
+    }
+    double d = qacc_difference(mm, mb);
+    printf("arm with and without geometry: max |qacc difference| / max |qacc| = %.3e\n", d);
+    CHECK(d == 0);
+  }
+  mj_deleteModel(mm);
+  mj_deleteModel(mb);
+done:
+  fmb_model_free(fm);
+  fmb_model_free(bare);
+  fmb_model_spec_free(sp);
+}
+
+/* A mesh whose file is beside the URDF is a MuJoCo mesh (scaled: its vertices are twice the
+ * file's); one whose file is missing is skipped with a warning naming it. */
+static void test_mesh_files(void) {
+  fmb_error err;
+  fmb_model *fm = fmb_model_load(URDF_DATA "mesh_link_model.yaml", &err);
+  CHECK(fm != NULL);
+  if (!fm)
+    return;
+  warnings_t ws = {0};
+  mjModel *mm = export_warn(fm, "mjcf_mesh.xml", &ws);
+  CHECK(mm != NULL);
+  CHECK(ws.n == 1 && ws.w[0].line == 19 && strstr(ws.w[0].msg, "meshes/missing.stl") &&
+        strstr(ws.w[0].msg, "no file"));
+  if (mm) {
+    CHECK(mm->nmesh == 1 && mm->ngeom == 1 && mm->geom_type[0] == mjGEOM_MESH);
+    CHECK(mm->geom_dataid[0] == 0 && mm->mesh_vertnum[0] >= 4);
+    /* MuJoCo moves a mesh to its centroid and principal axes; its diameter stays: the
+     * tetrahedron's longest edge, 0.1 sqrt(2) m in the file, scaled by 2 */
+    double diam = 0;
+    const float *vert = mm->mesh_vert + 3 * mm->mesh_vertadr[0];
+    for (int u = 0; u < mm->mesh_vertnum[0]; u++)
+      for (int v = 0; v < u; v++) {
+        double d2 = 0;
+        for (int r = 0; r < 3; r++)
+          d2 += ((double)vert[3 * u + r] - vert[3 * v + r]) *
+                ((double)vert[3 * u + r] - vert[3 * v + r]);
+        diam = fmax(diam, sqrt(d2));
+      }
+    CHECK_NEAR(diam, 0.2 * sqrt(2.0), 1e-6);
+    CHECK(mm->geom_contype[0] == 0 && mm->geom_group[0] == 2 && mm->nsite == 0);
+    CHECK(fabs(mm->body_mass[1] - 1.0) < 1e-15);
+  }
+  mj_deleteModel(mm);
+  fmb_model_free(fm);
+}
+
 int main(void) {
   RUN_CASE(test_scenario_model(MODELS "scenarios/V1.yaml", "V1"));
   RUN_CASE(test_scenario_model(MODELS "scenarios/V2.yaml", "V2"));
   RUN_CASE(test_flexible());
   RUN_CASE(test_damping_limits());
   RUN_CASE(test_bad_timestep());
+  RUN_CASE(test_urdf_geometry());
+  RUN_CASE(test_mesh_files());
   TEST_MAIN_END();
 }
