@@ -149,6 +149,7 @@ set(FLEXMB_SOURCES
   # capture
   src/capture/capture.c
   src/capture/capture_file.c
+  src/capture/capture_model_shapes.c
   src/capture/capture_phase.c
   src/capture/capture_run.c
   # study

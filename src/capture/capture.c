@@ -42,8 +42,11 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
   fmb_body_spec *bodies = malloc(sizeof *bodies * nb);
   fmb_hinge_spec *hinges = malloc(sizeof *hinges * nh);
   fmb_geom *geoms = malloc(sizeof *geoms * (size_t)(pre_spec->n_geoms > 0 ? pre_spec->n_geoms : 1));
-  if (!s || !bodies || !hinges || !geoms) {
-    free(s), free(bodies), free(hinges), free(geoms);
+  /* the files the bodies and hinges came from (a URDF's), for the compiler's messages */
+  char(*sources)[FMB_PATH_MAX] =
+      malloc(sizeof *sources * (size_t)(pre_spec->n_sources > 0 ? pre_spec->n_sources : 1));
+  if (!s || !bodies || !hinges || !geoms || !sources) {
+    free(s), free(bodies), free(hinges), free(geoms), free(sources);
     fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "capture", "%s", "out of memory");
     return NULL;
   }
@@ -51,6 +54,10 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
   s->bodies = bodies;
   s->hinges = hinges;
   s->geoms = geoms;
+  s->sources = sources;
+  s->n_warnings = 0, s->warnings = NULL; /* the scene's, reported when it was read */
+  if (s->n_sources > 0)
+    memcpy(s->sources, pre_spec->sources, sizeof *s->sources * (size_t)s->n_sources);
   if (s->n_geoms > 0)
     memcpy(s->geoms, pre_spec->geoms, sizeof *s->geoms * (size_t)s->n_geoms);
   memcpy(s->bodies, pre_spec->bodies, sizeof *s->bodies * (size_t)s->n_bodies);

@@ -198,10 +198,11 @@ static const char *const shape_keys[] = {"name", "body",   "shape",      "pos", 
                                          "half", "radius", "top_radius", "length", "from",
                                          "to",   "points", NULL};
 
+/* Entry item of geometry: into shape i (the entries before it may have made several). */
 static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
-                             fmb_capture_scenario *sc, int i) {
+                             fmb_capture_scenario *sc, int item, int i) {
   char where[48], kind[16];
-  snprintf(where, sizeof where, "geometry[%d]", i);
+  snprintf(where, sizeof where, "geometry[%d]", item);
   fmb_shape *s = &sc->shapes[i];
   memset(s, 0, sizeof *s);
   fmb_status st;
@@ -711,9 +712,18 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) 
     if (cnt > CAP_MAX_SHAPES)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "at most %d shapes", CAP_MAX_SHAPES);
     for (int i = 0; i < cnt; i++) {
-      if ((st = read_shape(y, fmb_yaml_item(n, i), line, sc, i)))
+      struct fy_node *item = fmb_yaml_item(n, i);
+      int fl;
+      char where[48];
+      snprintf(where, sizeof where, "geometry[%d]", i);
+      if (fy_node_is_mapping(item) && fmb_yaml_get(item, "from_model", &fl))
+        st = fmb_capture_model_shapes(y, item, line, where, sc); /* capture_model_shapes.c */
+      else if (sc->n_shapes == CAP_MAX_SHAPES)
+        st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "at most %d shapes", CAP_MAX_SHAPES);
+      else if (!(st = read_shape(y, item, line, sc, i, sc->n_shapes)))
+        sc->n_shapes++;
+      if (st)
         return st;
-      sc->n_shapes = i + 1;
     }
   }
   if ((st = read_capture(y, root, sc)))

@@ -42,6 +42,13 @@ struct fmb_capture_scenario {
   fmb_error *warnings; /* [n_warnings] */
 };
 
+struct fmb_yaml;
+struct fy_node;
+/* A geometry entry {name, body, from_model: true} at line (where: "geometry[i]"): the body's
+ * collision shapes in the compiled model appended to sc's shapes (capture_model_shapes.c). */
+fmb_status fmb_capture_model_shapes(const struct fmb_yaml *y, struct fy_node *n, int line,
+                                    const char *where, fmb_capture_scenario *sc);
+
 /* A body of m by name, -1 for "B0" (the inertial frame). */
 int fmb_capture_body_or_b0(const fmb_model *m, const char *name);
 

@@ -12,8 +12,12 @@
 static int same_text(const char *a, const char *b) {
   FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
   int same = fa && fb, ca, cb;
-  while (same && ((ca = fgetc(fa)) != EOF) | ((cb = fgetc(fb)) != EOF))
+  while (same) { /* both read each time: one file ending first differs */
+    ca = fgetc(fa), cb = fgetc(fb);
+    if (ca == EOF && cb == EOF)
+      break;
     same = ca == cb;
+  }
   if (fa)
     fclose(fa);
   if (fb)

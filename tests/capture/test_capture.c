@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "flexmb/capture.h"
+#include "testerror.h"
 #include "testmodels.h"
 #include "testutil.h"
 
@@ -274,9 +275,119 @@ static void weld_spec_ownership(void) {
   fmb_model_free(pre);
 }
 
+/* ---- shapes from the model ----------------------------------------------------------------- */
+
+#define CAPTURE_DATA FLEXMB_TEST_DATA "/capture/"
+
+/* The whole file at path (malloc'd, NUL-terminated; NULL if unreadable), its size in *n. */
+static char *slurp(const char *path, long *n) {
+  FILE *fp = fopen(path, "rb");
+  char *buf = NULL;
+  if (fp && fseek(fp, 0, SEEK_END) == 0 && (*n = ftell(fp)) >= 0 && fseek(fp, 0, SEEK_SET) == 0 &&
+      (buf = malloc((size_t)*n + 1)) && fread(buf, 1, (size_t)*n, fp) == (size_t)*n)
+    buf[*n] = '\0';
+  else
+    free(buf), buf = NULL;
+  if (fp)
+    fclose(fp);
+  return buf;
+}
+
+static int run_capture(const char *scenario, const char *csv, fmb_capture_run_report *rep) {
+  fmb_error err;
+  fmb_capture_scenario *sc = fmb_capture_scenario_load(scenario, &err);
+  CHECK(sc != NULL);
+  if (!sc) {
+    char buf[2048];
+    fprintf(stderr, "  %s\n", fmb_error_format(&err, buf, sizeof buf));
+    return -1;
+  }
+  fmb_run_options o;
+  fmb_run_options_default(&o);
+  fmb_status st = fmb_capture_run(sc, &o, csv, rep, &err);
+  CHECK(st == FMB_OK);
+  fmb_capture_scenario_free(sc);
+  return st == FMB_OK ? 0 : -1;
+}
+
+/* The URDF gripper's collision shapes taken from the model (a box, a rolled cylinder, and the
+ * sphere of a link welded into the palm) make the capture the shapes written out by hand
+ * make: the same CSV, byte for byte, through contact (with friction) and capture. */
+static void shapes_from_model(void) {
+  fmb_capture_run_report a, b;
+  if (run_capture(CAPTURE_DATA "from_model.yaml", "capture_from_model.csv", &a) ||
+      run_capture(CAPTURE_DATA "explicit.yaml", "capture_explicit.csv", &b))
+    return;
+  CHECK(a.contact && a.max_force > 1 && a.captured && a.t_contact < a.t_capture);
+  CHECK(a.max_force == b.max_force && a.t_capture == b.t_capture);
+  long na = 0, nb = 0;
+  char *ta = slurp("capture_from_model.csv", &na), *tb = slurp("capture_explicit.csv", &nb);
+  CHECK(ta && tb && na == nb && na > 1000 && memcmp(ta, tb, (size_t)na) == 0);
+  printf("shapes from the model: contact at %.4g s, largest force %.4g N, capture at %.4g s; "
+         "CSVs of %ld bytes identical: %s\n",
+         a.t_contact, a.max_force, a.t_capture, na,
+         ta && tb && na == nb && !memcmp(ta, tb, (size_t)na) ? "yes" : "no");
+  free(ta), free(tb);
+  remove("capture_from_model.csv"), remove("capture_explicit.csv");
+}
+
+/* from_model.yaml with its geometry[0] entry replaced by entry (its model named by its full
+ * path), written here. */
+static void model_shape_fails(const char *entry, int line, const char *words) {
+  long n = 0;
+  char *t = slurp(CAPTURE_DATA "from_model.yaml", &n), path[] = "capture_bad_entry.yaml";
+  const char *old = "  - {name: grip, body: palm, from_model: true}", *model = "model: scene.yaml";
+  char *at = t ? strstr(t, old) : NULL, *mo = t ? strstr(t, model) : NULL;
+  CHECK(at != NULL && mo != NULL && mo < at);
+  if (!at || !mo || mo > at) {
+    free(t);
+    return;
+  }
+  FILE *fp = fopen(path, "w");
+  CHECK(fp != NULL);
+  if (fp) {
+    fprintf(fp, "%.*smodel: %sscene.yaml%.*s%s%s", (int)(mo - t), t, CAPTURE_DATA,
+            (int)(at - mo - strlen(model)), mo + strlen(model), entry, at + strlen(old));
+    fclose(fp);
+  }
+  free(t);
+  fmb_error err;
+  fmb_capture_scenario *sc = fmb_capture_scenario_load(path, &err);
+  CHECK(sc == NULL);
+  fmb_capture_scenario_free(sc);
+  if (!sc)
+    check_error(&err, FMB_ERR_INPUT, "capture_bad_entry.yaml", line, words);
+  remove(path);
+}
+
+/* What a shape taken from the model refuses, each at the entry's line: a mesh (naming the
+ * URDF's line), a body without collision geometry, an unknown body, from_model false, a key
+ * of a written shape, a name taken twice. */
+static void model_shape_errors(void) {
+  fmb_error err;
+  fmb_capture_scenario *sc = fmb_capture_scenario_load(CAPTURE_DATA "mesh.yaml", &err);
+  CHECK(sc == NULL);
+  fmb_capture_scenario_free(sc);
+  if (!sc) {
+    check_error(&err, FMB_ERR_INPUT, "mesh.yaml", 6, "gripper_mesh.urdf:11 is a mesh");
+    CHECK(strstr(err.msg, "package://gripper/meshes/palm.stl") != NULL);
+  }
+  model_shape_fails("  - {name: grip, body: base, from_model: true}", 8,
+                    "body base has no collision geometry");
+  model_shape_fails("  - {name: grip, body: plam, from_model: true}", 8, "did you mean 'palm'");
+  model_shape_fails("  - {name: grip, body: palm, from_model: false}", 8,
+                    "from_model must be true");
+  model_shape_fails("  - {name: grip, body: palm, from_model: true, radius: 1}", 8, "radius");
+  model_shape_fails("  - {name: grip, body: palm, from_model: true}\n"
+                    "  - {name: grip_1, body: target, shape: sphere, radius: 0.1}",
+                    9, "shape name 'grip_1' is used twice");
+}
+
 int main(void) {
   RUN_CASE(weld_spec_ownership());
   RUN_CASE(conservation());
   RUN_CASE(scenario());
+  RUN_CASE(shapes_from_model());
+  RUN_CASE(model_shape_errors());
   TEST_MAIN_END();
 }
