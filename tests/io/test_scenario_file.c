@@ -299,6 +299,58 @@ static void test_run_path(void) {
   CHECK(o.assembly == FMB_ASSEMBLY_ARTICULATED);
 }
 
+/* A prismatic coordinate in a scenario: its initial value and rate in metres (no _deg form:
+ * s1_deg is refused at its line), a force input on the prismatic hinge (the generalized
+ * force of s1, N), and a run that moves the 2 kg slider as Newton says: under a constant
+ * force F, s1(T) = s0 + v0 T + F T^2 / (2 m), which RK4 integrates exactly (a quadratic). */
+static void test_prismatic(void) {
+  fmb_error e;
+  fmb_scenario *sc = fmb_scenario_load(DATA("scen_prismatic.yaml"), &e);
+  CHECK(sc != NULL);
+  if (!sc)
+    return;
+  const fmb_model *m = sc->model;
+  int iy = coord(sc, "s1"), nq = fmb_model_nq(m);
+  CHECK(fmb_model_hinge_type(m, 0) == FMB_HINGE_PRISMATIC && fmb_model_ny(m) == 1);
+  CHECK(sc->state0[fmb_model_coord_qidx(m, iy)] == 0.3 && sc->state0[nq + iy] == -0.1);
+  double tau = 0, wrench[6] = {0};
+  fmb_scenario_inputs(0.5, sc->state0, &tau, wrench, sc);
+  CHECK(tau == 4);
+  fmb_run_options ro;
+  fmb_run_options_default(&ro);
+  fmb_run_report rep;
+  CHECK(fmb_run_scenario(sc, &ro, "prismatic.csv", &rep, &e) == FMB_OK);
+  FILE *fp = fopen("prismatic.csv", "r");
+  CHECK(fp != NULL);
+  char line[4096], last[4096] = "", head[4096] = "";
+  while (fp && fgets(line, sizeof line, fp))
+    if (!head[0])
+      snprintf(head, sizeof head, "%s", line);
+    else
+      snprintf(last, sizeof last, "%s", line);
+  if (fp)
+    fclose(fp);
+  int col = -1, k = 0; /* the columns t and s1 */
+  for (char *tok = strtok(head, ",\n"); tok; tok = strtok(NULL, ",\n"), k++)
+    if (!strcmp(tok, "s1"))
+      col = k;
+  CHECK(col > 0);
+  double t = strtod(last, NULL), s1 = NAN;
+  k = 0;
+  for (char *tok = strtok(last, ",\n"); tok; tok = strtok(NULL, ",\n"), k++)
+    if (k == col)
+      s1 = strtod(tok, NULL);
+  double want = 0.3 - 0.1 * t + 4.0 * t * t / (2.0 * 2.0);
+  printf("prismatic slider: s1(%g) = %.17g, Newton %.17g\n", t, s1, want);
+  CHECK(t == 1);
+  CHECK_NEAR(s1, want, 1e-12);
+  remove("prismatic.csv");
+  fmb_scenario_free(sc);
+  CHECK(fmb_scenario_load(DATA("scen_prismatic_deg.yaml"), &e) == NULL);
+  check_error(&e, FMB_ERR_INPUT, "scen_prismatic_deg.yaml", 9,
+              "'s1_deg': '_deg' is for angles, and s1 is a position (m)");
+}
+
 int main(void) {
   RUN_CASE(test_run_path());
   RUN_CASE(test_ok());
@@ -306,5 +358,6 @@ int main(void) {
   RUN_CASE(check_verification(SCEN("V2.yaml"), 4, 17));
   RUN_CASE(test_errors());
   RUN_CASE(test_hardened());
+  RUN_CASE(test_prismatic());
   TEST_MAIN_END();
 }
