@@ -76,7 +76,34 @@ static fmb_status check_xacro(urdf_ctx *c, xmlNodePtr n) {
   return FMB_OK;
 }
 
-/* Parse the file: no network, no entity substitution, libxml2 silent (its message is ours). */
+/* The line of the first "<!ENTITY" of the file (1 if none is found). */
+static int entity_line(const char *file) {
+  static const char key[] = "<!ENTITY";
+  FILE *fp = fopen(file, "rb");
+  int line = 1, k = 0, ch;
+  while (fp && key[k] && (ch = getc(fp)) != EOF) {
+    line += ch == '\n';
+    k = ch == key[k] ? k + 1 : ch == key[0];
+  }
+  if (fp)
+    fclose(fp);
+  return key[k] ? 1 : line;
+}
+
+/* A document type that declares entities is refused: URDF has none, and flexmb expands none
+ * (an external one would read another file, an internal one could grow without bound). An
+ * external DTD named by <!DOCTYPE robot SYSTEM "..."> is never loaded. */
+static fmb_status check_entities(urdf_ctx *c, xmlDocPtr doc) {
+  xmlDtdPtr dtd = doc->intSubset;
+  if (!dtd || (!dtd->entities && !dtd->pentities))
+    return FMB_OK;
+  return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, entity_line(c->file), "",
+                    "the document type declares entities (<!ENTITY ...>): URDF has none, and "
+                    "flexmb neither expands nor loads them; write their text in the file");
+}
+
+/* Parse the file: no network, no entity substitution, no DTD loaded, libxml2 silent (its
+ * message is ours); a document declaring entities is refused (check_entities). */
 static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
   FILE *fp = fopen(c->file, "rb");
   if (!fp)
@@ -100,7 +127,8 @@ static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
       msg[strcspn(msg, "\n")] = '\0';
     }
     st = fmb_errorf(c->err, FMB_ERR_INPUT, c->file, e ? e->line : 0, "", "malformed XML: %s", msg);
-  }
+  } else
+    st = check_entities(c, *doc);
   xmlFreeParserCtxt(px);
   return st;
 }

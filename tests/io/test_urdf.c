@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "engine/model_internal.h"
@@ -471,6 +472,50 @@ static void test_extensions(void) {
   fmb_model_free(m);
 }
 
+/* No entity is expanded or loaded (XXE): a document type declaring an external entity, on a
+ * FIFO that would block the reader if it opened it, is refused at the declaration's line
+ * without reading it (a 30 s alarm fails the test instead of a hang); an internal one and a
+ * parameter entity too. An external DTD named by DOCTYPE is not loaded: the file reads. */
+static void test_entities(void) {
+  char fifo[128], mp[128];
+  snprintf(fifo, sizeof fifo, "%s/secret.xml", dir);
+  unlink(fifo);
+  CHECK(mkfifo(fifo, 0600) == 0);
+  snprintf(mp, sizeof mp, "%s/m.yaml", dir);
+  write_file("m.yaml", "format: flexmb-model\nversion: 1\nurdf:\n  - {file: u.urdf, parent: B0}\n");
+  static const char *const docs[] = {
+      "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [\n  <!ENTITY ext SYSTEM \"secret.xml\">\n]>\n" R0
+          L("a") L("b") J("j", "revolute", "a", "b") "&ext;\n</robot>\n",
+      "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [\n  <!ENTITY ext SYSTEM \"file:///etc/passwd\">\n"
+      "]>\n" R0 L("a") L("b") J("j", "revolute", "a", "b") "&ext;\n</robot>\n",
+      "<!DOCTYPE robot [\n\n  <!ENTITY n \"b\">\n]>\n" R0 L("a") L("b")
+          J("j", "revolute", "a", "&n;") "</robot>\n",
+      "<!DOCTYPE robot [<!ENTITY % p SYSTEM \"secret.xml\">\n\n]>\n" R0 L("a") L("b")
+          J("j", "revolute", "a", "b") "</robot>\n"};
+  static const int lines[] = {3, 3, 3, 1};
+  for (int i = 0; i < 4; i++) {
+    write_file("u.urdf", docs[i]);
+    fmb_error e;
+    alarm(30);
+    fmb_model *m = fmb_model_load(mp, &e);
+    alarm(0);
+    CHECK(m == NULL && e.status == FMB_ERR_INPUT && e.line == lines[i] &&
+          strstr(e.file, "u.urdf") && strstr(e.msg, "declares entities"));
+    if (m || e.line != lines[i])
+      fprintf(stderr, "  document %d: %s:%d: %s\n", i, e.file, e.line, e.msg);
+    fmb_model_free(m);
+  }
+  write_file("u.urdf", "<!DOCTYPE robot SYSTEM \"secret.xml\">\n" R0 L("a") L("b")
+                           J("j", "revolute", "a", "b") "</robot>\n");
+  fmb_error e;
+  alarm(30);
+  fmb_model *m = fmb_model_load(mp, &e);
+  alarm(0);
+  CHECK(m != NULL && fmb_model_nbody(m) == 1);
+  fmb_model_free(m);
+  unlink(fifo);
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/fmb_urdf_XXXXXX");
   if (!mkdtemp(dir))
@@ -482,6 +527,7 @@ int main(void) {
   RUN_CASE(test_prefix_and_parent());
   RUN_CASE(test_bad());
   RUN_CASE(test_extensions());
+  RUN_CASE(test_entities());
   char cmd[128];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0)
