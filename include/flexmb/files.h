@@ -142,8 +142,8 @@ void fmb_mjcf_options_default(fmb_mjcf_options *o);
  * fmb_model_body_nmodes). Zero gravity, contacts off, RK4. The model's geometry
  * (fmb_model_geom) as massless geoms that make no contact: boxes, cylinders, spheres, and
  * meshes whose files exist (absolute paths; the others are skipped through opt->warn); a body
- * without any gets a box site of its equivalent-inertia box for a viewer. FMB_ERR_INPUT for what MuJoCo cannot hold (a free
- * hinge whose parent is not B0, a body named "world"). */
+ * without any gets a box site of its equivalent-inertia box for a viewer. FMB_ERR_INPUT for
+ * what MuJoCo cannot hold (a free hinge whose parent is not B0, a body named "world"). */
 char *fmb_mjcf_text(const fmb_model *m, const fmb_mjcf_options *opt, fmb_error *err);
 /* The same text written to path (FMB_ERR_IO with errno's text when it cannot be). */
 fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fmb_mjcf_options *opt,
