@@ -14,7 +14,7 @@
 #include "testerror.h"
 #include "testutil.h"
 
-typedef enum { MODEL, SCENARIO, MISSION, CAPTURE, MODAL, TRACE, TABLE } reader;
+typedef enum { MODEL, SCENARIO, MISSION, CAPTURE, MODAL, TRACE, TABLE, URDF } reader;
 
 /* Put the input in place and read it: the reader's status, err filled. */
 static fmb_status load(reader r, const char *data_file, fmb_error *err) {
@@ -28,7 +28,7 @@ static fmb_status load(reader r, const char *data_file, fmb_error *err) {
   size_t n = fread(buf, 1, sizeof buf, fp);
   fclose(fp);
   static const char *const rel[] = {FUZZ_MODEL, FUZZ_SCENARIO, FUZZ_SCENARIO, FUZZ_CAPTURE,
-                                    FUZZ_MODAL, FUZZ_TRACE,    FUZZ_TABLE};
+                                    FUZZ_MODAL, FUZZ_TRACE,    FUZZ_TABLE,    FUZZ_URDF};
   fuzz_write(rel[r], buf, n, path);
   fmb_error_clear(err);
   void *obj = NULL;
@@ -55,6 +55,11 @@ static fmb_status load(reader r, const char *data_file, fmb_error *err) {
     break;
   case TRACE:
     fmb_trace_free(obj = fmb_trace_load(path, err));
+    break;
+  case URDF:
+    fuzz_write(FUZZ_URDF_MODEL, (const unsigned char *)fuzz_urdf_model, strlen(fuzz_urdf_model),
+               path);
+    fmb_model_free(obj = fmb_model_load(path, err));
     break;
   case TABLE:
     fuzz_write(FUZZ_TABLE_SCENARIO, (const unsigned char *)fuzz_table_scenario,
@@ -106,9 +111,18 @@ static void test_float_to_int(void) {
         "max_iterations must be an integer, got '1e300'");
 }
 
+/* Entities in a URDF's document type (review, and the URDF harness's seeds): an external one
+ * is never loaded, a declaration is refused (urdf_read.c); libxml2 itself stops the billion
+ * laughs (nested entities, 10^9 "lol") as a loop before flexmb sees the tree. */
+static void test_urdf_entities(void) {
+  fails(URDF, "urdf-external-entity.urdf", FUZZ_URDF, 3, "the document type declares entities");
+  fails(URDF, "urdf-billion-laughs.urdf", FUZZ_URDF, 15, "Detected an entity reference loop");
+}
+
 int main(void) {
   RUN_CASE(test_yaml_directive_not_utf8());
   RUN_CASE(test_fuzzer_hangs());
   RUN_CASE(test_float_to_int());
+  RUN_CASE(test_urdf_entities());
   TEST_MAIN_END();
 }
