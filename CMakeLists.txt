@@ -111,6 +111,7 @@ set(FLEXMB_SOURCES
   # io
   src/io/csv.c
   src/io/mjcf_export.c
+  src/io/mjcf_geoms.c
   src/io/modal_file.c
   src/io/model_file.c
   src/io/number_format.c
@@ -148,6 +149,7 @@ set(FLEXMB_SOURCES
   # capture
   src/capture/capture.c
   src/capture/capture_file.c
+  src/capture/capture_model_shapes.c
   src/capture/capture_phase.c
   src/capture/capture_run.c
   # study
