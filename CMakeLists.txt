@@ -121,6 +121,8 @@ set(FLEXMB_SOURCES
   src/io/urdf_inertial.c
   src/io/urdf_read.c
   src/io/urdf_xml.c
+  src/io/vtk_mesh.c
+  src/io/vtk_write.c
   src/io/yaml_read.c
   # run
   src/run/columns.c
@@ -218,6 +220,7 @@ add_executable(flexmb_cli
   cli/cmd_eval.c
   cli/cmd_info.c
   cli/cmd_export_mjcf.c
+  cli/cmd_vtk.c
   cli/cmd_bench.c
   cli/cmd_sweep.c
   cli/cmd_modal.c

@@ -42,6 +42,8 @@ static void usage(FILE *fp) {
           "  info MODEL [--json]       bodies, hinges, coordinates, CSV columns; the coupled\n"
           "                            system's highest frequency and largest stable step\n"
           "  export-mjcf MODEL -o X.xml  the rigid part of a model as MuJoCo MJCF (--dt)\n"
+          "  vtk MODEL RUN.csv -o DIR  VTK files for ParaView from a run's CSV (--every K,\n"
+          "                            --deform-scale S; docs/visualization.md)\n"
 #ifdef FLEXMB_HAVE_FE
           "  modal [options] -o FILE   FE modal analysis of a rectangular plate (solar wing)\n"
 #endif
@@ -160,13 +162,15 @@ static int run_command(int argc, char **argv) {
     return fmb_cli_export_mjcf(argc - 1, argv + 1);
   if (!strcmp(cmd, "sweep"))
     return fmb_cli_sweep(argc - 1, argv + 1);
+  if (!strcmp(cmd, "vtk"))
+    return fmb_cli_vtk(argc - 1, argv + 1);
 #ifdef FLEXMB_HAVE_FE
   if (!strcmp(cmd, "modal"))
     return fmb_cli_modal(argc - 1, argv + 1);
 #endif
   static const char *const commands[] = {"run",     "eval",        "capture", "bench",
                                          "compare", "info",        "sweep",   "modal",
-                                         "help",    "export-mjcf", NULL};
+                                         "help",    "export-mjcf", "vtk",     NULL};
   const char *near = fmb_suggest_list(cmd, commands);
   fprintf(stderr, "flexmb: unknown command '%s'%s%s%s\n\n", cmd, near ? "; did you mean '" : "",
           near ? near : "", near ? "'?" : "");

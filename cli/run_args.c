@@ -21,7 +21,10 @@ typedef enum {
   OPT_ASM,
   OPT_RESTART,
   OPT_DRIFT,
-  OPT_SET
+  OPT_SET,
+  OPT_VTK,
+  OPT_VTK_EVERY,
+  OPT_VTK_SCALE
 } opt_kind;
 
 typedef fmb_cli_opt opt_def; /* kind: an opt_kind */
@@ -44,6 +47,9 @@ static const opt_def defs[] = {
     {"--warn-drift", NULL, OPT_DRIFT},
     {"--stop-at-limits", NULL, OPT_FLAG},
     {"--set", NULL, OPT_SET},
+    {"--vtk", NULL, OPT_VTK},
+    {"--vtk-every", NULL, OPT_VTK_EVERY},
+    {"--vtk-deform-scale", NULL, OPT_VTK_SCALE},
     {"--help", "-h", OPT_FLAG},
 };
 #define NDEFS (int)(sizeof defs / sizeof defs[0])
@@ -177,6 +183,15 @@ static int take_value(const char *cmd, const opt_def *d, const char *v, fmb_cli_
     return parse_drift(cmd, d->name, v, ro);
   case OPT_SET:
     return fmb_cli_set(cmd, v);
+  case OPT_VTK:
+    ro->vtk_dir = v;
+    return 0;
+  case OPT_VTK_EVERY:
+    return parse_count(v, &ro->vtk_every) ? 0 : bad(cmd, d->name, "a whole number >= 1", v);
+  case OPT_VTK_SCALE:
+    return fmb_cli_parse_double(v, &ro->vtk.deform_scale) && ro->vtk.deform_scale >= 0
+               ? 0
+               : bad(cmd, d->name, "a number >= 0 (the elastic displacements drawn times it)", v);
   case OPT_FLAG:
     break;
   }

@@ -25,7 +25,7 @@ public_layer() {
   error.h | version.h) echo util ;;
   flexmb.h) echo engine ;;
   collision.h) echo contact ;;
-  files.h) echo io ;;
+  files.h | vtk.h) echo io ;;
   fe.h) echo fe ;;
   run.h | compare.h) echo run ;;
   mission.h) echo mission ;;

@@ -253,6 +253,19 @@ double fmb_model_total_mass(const fmb_model *m);
 int fmb_model_ngeom(const fmb_model *m);
 const fmb_geom *fmb_model_geom(const fmb_model *m, int k);
 int fmb_model_geom_body(const fmb_model *m, int k);
+/* Display boxes: for each rigid body of the spec that has no geometry, a box with the edges of
+ * the uniform box of its mass and principal moments (edge_x^2 = 6 (Iyy + Izz - Ixx) / m, ...),
+ * centred at its centroid along its principal axes, in the compiled body's frame like
+ * fmb_model_geom (kind FMB_GEOM_BOX, collision 0, body and name the spec body's). */
+int fmb_model_nequiv_box(const fmb_model *m);
+const fmb_geom *fmb_model_equiv_box(const fmb_model *m, int k);
+int fmb_model_equiv_box_body(const fmb_model *m, int k);
+/* The FE nodes of a flexible body, for display: their count (0 for a rigid body), undeformed
+ * positions s_k0 ([n][3], floating frame) and mode shapes Phi_k ([n][3][s], row-major per
+ * node); node k is at r_j + A_0j (s_k0 + Phi_k a) (conventions §5). NULL for a rigid body. */
+int fmb_model_body_nnodes(const fmb_model *m, int body);
+const double *fmb_model_body_node_pos(const fmb_model *m, int body);
+const double *fmb_model_body_node_phi(const fmb_model *m, int body);
 /* Body mass after welding, and modal frequencies in use (rad/s) */
 double fmb_model_body_mass(const fmb_model *m, int body);
 double fmb_model_mode_omega(const fmb_model *m, int body, int mode);

@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "flexmb/files.h"
+#include "flexmb/vtk.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -113,6 +114,11 @@ typedef struct fmb_run_options {
   double restart_t;
   fmb_run_start_fn on_start;
   void *on_start_user;
+  /* 3-D output (docs/visualization.md): with vtk_dir, a VTK frame at every vtk_every-th CSV
+   * row (default 1) into that folder, with vtk's deformation scale (default 1). */
+  const char *vtk_dir;
+  int vtk_every;
+  fmb_vtk_options vtk;
 } fmb_run_options;
 
 typedef struct fmb_run_report {

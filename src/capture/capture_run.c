@@ -280,6 +280,47 @@ static int capture_value(const fmb_run *r, const fmb_run_col *col, double *v, vo
   }
 }
 
+/* The VTK output: the scenario's shapes on the current model's bodies. */
+static void capture_vtk_shapes(const fmb_run *r, fmb_vtk_shapes *s, void *user) {
+  (void)r;
+  const capture_run *x = user;
+  s->n = x->sc->n_shapes;
+  s->shape = x->c.placed_def;
+  s->body = x->c.shape_body;
+}
+
+/* A VTK frame's grasp (nozzle) frame, on the target body or after capture on the composite
+ * through the weld (Rw, pw), and the contacts of the pairs with their forces (on b). */
+static void capture_vtk_marks(const fmb_run *r, fmb_vtk_marks *mk, void *user) {
+  (void)r;
+  const capture_run *x = user;
+  const fmb_capture_scenario *sc = x->sc;
+  double p[3], A[9], Rt[9], pt[3];
+  fmb_data_body_pose(x->c.d, x->c.post ? x->comp : x->tb, p, A);
+  if (x->c.post) { /* target frame: A Rw, at p + A pw */
+    m3_mul(Rt, A, x->Rw);
+    m3_mulv(pt, A, x->pw);
+    v3_add(pt, pt, p);
+  } else {
+    memcpy(Rt, A, sizeof Rt);
+    v3_copy(pt, p);
+  }
+  mk->has_grasp = 1;
+  m3_mul(mk->grasp_R, Rt, sc->grasp_R);
+  m3_mulv(mk->grasp_pos, Rt, sc->grasp_pos);
+  v3_add(mk->grasp_pos, mk->grasp_pos, pt);
+  mk->n_contacts = 0;
+  for (int k = 0; k < sc->n_pairs && !x->c.post && mk->n_contacts < FMB_VTK_MAX_CONTACTS; k++) {
+    fmb_contact_result cr;
+    fmb_error e2;
+    if (fmb_contact_pair_eval(x->c.m, x->c.d, &x->c.pairs[k], &sc->ccd, NULL, &cr, &e2) == FMB_OK &&
+        cr.prox.intersecting) {
+      v3_copy(mk->contact_pos[mk->n_contacts], cr.prox.point);
+      v3_copy(mk->contact_force[mk->n_contacts++], cr.force_b);
+    }
+  }
+}
+
 static void capture_summary(const fmb_run *r, FILE *fp, void *user) {
   (void)r;
   const capture_run *x = user;
@@ -326,6 +367,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
                                       .column = capture_column,
                                       .value = capture_value,
                                       .summary = capture_summary,
+                                      .vtk_shapes = capture_vtk_shapes,
+                                      .vtk_marks = capture_vtk_marks,
                                       .extra_columns = extra,
                                       .n_extra = 5};
   fmb_run_base base = {.file = sc->file,

@@ -1,8 +1,10 @@
 /* Compiler stage 6, geoms: the body geometry of the spec (URDF <visual> and <collision>, a
- * model file's geometry: lists) in the frame of the compiled body that carries it. A shape
+ * model file's geometry: lists) in the frame of the compiled body that carries it, and a
+ * display box for each rigid body without geometry. A shape
  * at (pos, R) in spec body i's frame, with i's frame at (oR, ot) in its owner's (welds), is at
  * (oR pos + ot, oR R) in the owner's: a shape on a body welded to B0 stays on B0 in the
  * inertial frame. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,12 +41,97 @@ static fmb_status place_geom(fmb_compile *c, const fmb_geom *g, fmb_geom *out, i
   return FMB_OK;
 }
 
+/* Eigenvectors V (columns) and eigenvalues ev of a symmetric 3x3 matrix A by cyclic Jacobi
+ * rotations (A = V diag(ev) V^T); a diagonal A (every shipped body) is returned as it is. */
+static void sym3_eigen(const double *A, double *V, double ev[3]) {
+  double a[9];
+  memcpy(a, A, sizeof a);
+  m3_identity(V);
+  for (int sweep = 0; sweep < 50; sweep++) {
+    double off = fabs(a[1]) + fabs(a[2]) + fabs(a[5]);
+    if (off <= 1e-15 * (fabs(a[0]) + fabs(a[4]) + fabs(a[8])))
+      break;
+    for (int p = 0; p < 2; p++)
+      for (int q = p + 1; q < 3; q++) {
+        double apq = a[3 * p + q];
+        if (apq == 0)
+          continue;
+        /* the rotation in the (p, q) plane that zeroes a_pq: tan 2th = 2 a_pq / (a_qq - a_pp) */
+        double th = 0.5 * atan2(2 * apq, a[3 * q + q] - a[3 * p + p]);
+        double cs = cos(th), sn = sin(th);
+        for (int k = 0; k < 3; k++) { /* a = a J, V = V J */
+          double akp = a[3 * k + p], akq = a[3 * k + q];
+          a[3 * k + p] = cs * akp - sn * akq, a[3 * k + q] = sn * akp + cs * akq;
+          double vkp = V[3 * k + p], vkq = V[3 * k + q];
+          V[3 * k + p] = cs * vkp - sn * vkq, V[3 * k + q] = sn * vkp + cs * vkq;
+        }
+        for (int k = 0; k < 3; k++) { /* a = J^T a */
+          double apk = a[3 * p + k], aqk = a[3 * q + k];
+          a[3 * p + k] = cs * apk - sn * aqk, a[3 * q + k] = sn * apk + cs * aqk;
+        }
+      }
+  }
+  for (int k = 0; k < 3; k++)
+    ev[k] = a[4 * k];
+}
+
+/* The display box of rigid spec body i: the uniform box of its mass m with its principal
+ * moments I1..I3 (about its centroid), I1 = m (b^2 + c^2) / 12 and so on, hence
+ * a^2 = 6 (I2 + I3 - I1) / m; placed at the centroid along the principal axes, then moved
+ * into the owner's frame like a geom. */
+static fmb_status equiv_box(fmb_compile *c, int i, fmb_geom *out, int *cb) {
+  const fmb_body_spec *b = &c->spec->bodies[i];
+  fmb_geom g;
+  memset(&g, 0, sizeof g);
+  snprintf(g.name, sizeof g.name, "%s", b->name);
+  snprintf(g.body, sizeof g.body, "%s", b->name);
+  g.kind = FMB_GEOM_BOX;
+  double ev[3];
+  sym3_eigen(b->inertia, g.R, ev);
+  for (int k = 0; k < 3; k++) {
+    double e2 = 6.0 * (ev[(k + 1) % 3] + ev[(k + 2) % 3] - ev[k]) / b->mass;
+    g.size[k] = e2 > 0 ? sqrt(e2) : 0.0;
+  }
+  v3_copy(g.pos, b->com);
+  snprintf(g.file, sizeof g.file, "%s", fmb_compile_src_file(c, b->src));
+  g.line = b->line;
+  return place_geom(c, &g, out, cb);
+}
+
+/* 1 if spec body i carries a geom of the spec. */
+static int has_geom(const fmb_model_spec *s, int i) {
+  for (int k = 0; k < s->n_geoms; k++)
+    if (!strcmp(s->geoms[k].body, s->bodies[i].name))
+      return 1;
+  return 0;
+}
+
+static fmb_status equiv_boxes(fmb_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  fmb_model *m = c->m;
+  m->nebox = 0;
+  m->ebox = malloc(sizeof *m->ebox * (size_t)(s->n_bodies > 0 ? s->n_bodies : 1));
+  m->ebox_body = malloc(sizeof *m->ebox_body * (size_t)(s->n_bodies > 0 ? s->n_bodies : 1));
+  if (!m->ebox || !m->ebox_body)
+    return fmb_compile_nomem(c);
+  for (int i = 0; i < s->n_bodies; i++) {
+    if (s->bodies[i].modal || !(s->bodies[i].mass > 0) || has_geom(s, i))
+      continue;
+    fmb_status st = equiv_box(c, i, &m->ebox[m->nebox], &m->ebox_body[m->nebox]);
+    if (st)
+      return st;
+    m->nebox++;
+  }
+  return FMB_OK;
+}
+
 fmb_status fmb_compile_geoms(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   fmb_model *m = c->m;
   m->ngeom = 0;
-  if (s->n_geoms <= 0)
-    return FMB_OK;
+  fmb_status est = equiv_boxes(c);
+  if (est || s->n_geoms <= 0)
+    return est;
   m->geom = malloc(sizeof *m->geom * (size_t)s->n_geoms);
   m->geom_body = malloc(sizeof *m->geom_body * (size_t)s->n_geoms);
   if (!m->geom || !m->geom_body)

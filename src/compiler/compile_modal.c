@@ -334,6 +334,14 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
     memcpy(b->attach_phi_t, md->attach_phi_t, sizeof(double) * sz);
     memcpy(b->attach_phi_r, md->attach_phi_r, sizeof(double) * sz);
   }
+  size_t nn = (size_t)md->n_nodes;
+  b->node_pos = malloc(sizeof(double) * 3 * nn);
+  b->node_phi = malloc(sizeof(double) * 3 * nn * (s > 0 ? (size_t)s : 1));
+  if (!b->node_pos || !b->node_phi)
+    return fmb_compile_nomem(c);
+  b->n_nodes = md->n_nodes;
+  memcpy(b->node_pos, md->node_pos, sizeof(double) * 3 * nn);
+  memcpy(b->node_phi, md->phi, sizeof(double) * 3 * nn * (size_t)s);
   b->has_tip = 0;
   if (bs->has_tip) {
     memcpy(b->tip_phi, md->phi + (size_t)c->tip_node[body] * 3 * s, 3 * (size_t)s * sizeof(double));

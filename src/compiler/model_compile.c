@@ -108,6 +108,8 @@ void fmb_model_free(fmb_model *m) {
     free(b->attach_point);
     free(b->attach_phi_t);
     free(b->attach_phi_r);
+    free(b->node_pos);
+    free(b->node_phi);
   }
   free(m->body);
   free(m->hinge);
@@ -126,6 +128,8 @@ void fmb_model_free(fmb_model *m) {
   free(m->is_anc);
   free(m->geom);
   free(m->geom_body);
+  free(m->ebox);
+  free(m->ebox_body);
   free(m);
 }
 

@@ -46,7 +46,10 @@ typedef struct fmb_body {
   double *attach_phi_t; /* [n_attach][3][s] */
   double *attach_phi_r; /* [n_attach][3][s] */
   int has_tip;
-  double *tip_phi; /* [3][s] mode shapes at the tip node */
+  double *tip_phi;  /* [3][s] mode shapes at the tip node */
+  int n_nodes;      /* flexible: the FE nodes, kept for display (not used by the dynamics) */
+  double *node_pos; /* [n_nodes][3] undeformed positions s_k0 */
+  double *node_phi; /* [n_nodes][3][s] mode shapes Phi_k */
 } fmb_body;
 
 typedef struct fmb_hinge {
@@ -125,6 +128,9 @@ struct fmb_model {
   int ngeom;        /* body geometry, poses in the compiled bodies' frames */
   fmb_geom *geom;   /* [ngeom] */
   int *geom_body;   /* [ngeom] compiled body, -1 for B0 */
+  int nebox;        /* display boxes of rigid spec bodies without geometry (compile_geoms.c) */
+  fmb_geom *ebox;   /* [nebox] */
+  int *ebox_body;   /* [nebox] compiled body, -1 for B0 */
 };
 
 /* The data object: the scalars below, then every buffer of FMB_DATA_BUFFERS (data_buffers.h)

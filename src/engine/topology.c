@@ -151,6 +151,24 @@ const fmb_geom *fmb_model_geom(const fmb_model *m, int k) {
 int fmb_model_geom_body(const fmb_model *m, int k) {
   return k >= 0 && k < m->ngeom ? m->geom_body[k] : -1;
 }
+int fmb_model_nequiv_box(const fmb_model *m) {
+  return m->nebox;
+}
+const fmb_geom *fmb_model_equiv_box(const fmb_model *m, int k) {
+  return k >= 0 && k < m->nebox ? &m->ebox[k] : NULL;
+}
+int fmb_model_equiv_box_body(const fmb_model *m, int k) {
+  return k >= 0 && k < m->nebox ? m->ebox_body[k] : -1;
+}
+int fmb_model_body_nnodes(const fmb_model *m, int body) {
+  return body >= 0 && body < m->n ? m->body[body].n_nodes : 0;
+}
+const double *fmb_model_body_node_pos(const fmb_model *m, int body) {
+  return fmb_model_body_nnodes(m, body) > 0 ? m->body[body].node_pos : NULL;
+}
+const double *fmb_model_body_node_phi(const fmb_model *m, int body) {
+  return fmb_model_body_nnodes(m, body) > 0 ? m->body[body].node_phi : NULL;
+}
 double fmb_model_body_mass(const fmb_model *m, int b) {
   return m->body[b].mass;
 }

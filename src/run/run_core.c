@@ -124,11 +124,39 @@ static fmb_status advance(fmb_run *r, long k, fmb_error *err) {
   return st;
 }
 
+/* The VTK writer's model: the current one, with the client's shapes. */
+static fmb_status vtk_model(fmb_run *r, fmb_error *err) {
+  if (!r->vtk)
+    return FMB_OK;
+  fmb_vtk_shapes sh = {0};
+  if (r->hooks->vtk_shapes)
+    r->hooks->vtk_shapes(r, &sh, r->user);
+  return fmb_vtk_writer_model(r->vtk, r->m, sh.n > 0 ? &sh : NULL, err);
+}
+
+/* A CSV row (when there is a CSV) and, at every vtk_every-th row, a VTK frame; the outputs
+ * evaluated make the kinematics current. */
+static fmb_status output_row(fmb_run *r, fmb_error *err) {
+  fmb_status st = fmb_run_output_row(&r->out, r, err);
+  if (st != FMB_OK || !r->vtk || r->rows_seen++ % r->vtk_every != 0)
+    return st;
+  const fmb_outputs *o;
+  if ((st = fmb_run_outputs(r, &o, err)) != FMB_OK)
+    return st;
+  fmb_vtk_marks mk;
+  mk.has_grasp = 0, mk.n_contacts = 0;
+  if (r->hooks->vtk_marks)
+    r->hooks->vtk_marks(r, &mk, r->user);
+  return fmb_vtk_writer_frame(r->vtk, r->d, &mk, err);
+}
+
 fmb_status fmb_run_switch_model(fmb_run *r, const fmb_model *m, fmb_data *d, fmb_error *err) {
   r->m = m;
   r->d = d;
   r->o_valid = 0;
   fmb_status st = fmb_run_output_resolve(&r->out, r, err);
+  if (st == FMB_OK)
+    st = vtk_model(r, err);
   if (st == FMB_OK && !FMB_METHOD_IS_SUNDIALS(r->method))
     st = fmb_stability_guard(m, &r->opt, d->state, r->dt, r->base->file, err);
   if (st == FMB_OK)
@@ -154,7 +182,7 @@ static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
   }
   if (h->after_sample && (st = h->after_sample(r, k, &row, r->user, err)) != FMB_OK)
     return st;
-  if (row && (st = fmb_run_output_row(&r->out, r, err)) != FMB_OK)
+  if (row && (st = output_row(r, err)) != FMB_OK)
     return st;
   if (!h->event || k == r->nsteps)
     return FMB_OK;
@@ -162,7 +190,7 @@ static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
   if ((st = h->event(r, k, &row, r->user, err)) != FMB_OK || !row)
     return st;
   r->o_valid = 0;
-  return fmb_run_output_row(&r->out, r, err);
+  return output_row(r, err);
 }
 
 /* The samples k0 .. nsteps (k0 > 0: continued from a restart, whose sample k0 is written). */
@@ -213,6 +241,15 @@ static void plan(fmb_run *r, long k0) {
   rep->csv_bytes_planned = (double)rep->rows_planned * 22.0 * (double)r->out.ncols;
 }
 
+/* The VTK writer of a run with --vtk: room for the rows the run plans (and a few a client
+ * asks for), a frame at every vtk_every-th. */
+static fmb_status vtk_open(fmb_run *r, const fmb_run_options *ro, fmb_error *err) {
+  r->vtk_every = ro->vtk_every > 0 ? ro->vtk_every : 1;
+  long rows = (r->nsteps - 0) / r->every + 2;
+  r->vtk = fmb_vtk_writer_open(ro->vtk_dir, &ro->vtk, rows / r->vtk_every + 16, err);
+  return r->vtk ? vtk_model(r, err) : err->status;
+}
+
 /* The run's data, the guard, the client's setup, the integrator, the columns and the CSV
  * (with the rows of a run it continues). */
 static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_path, long *k0,
@@ -247,6 +284,8 @@ static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_p
     st = integrator_setup(r, err);
   if (st == FMB_OK)
     st = fmb_run_output_resolve(&r->out, r, err);
+  if (st == FMB_OK && ro && ro->vtk_dir)
+    st = vtk_open(r, ro, err);
   return st;
 }
 
@@ -298,6 +337,13 @@ fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
     st = run_loop(&r, opt, k0, err);
   rep->wall_s = fmb_now_s() - t0;
   finish_report(&r);
+  if (r.vtk) {
+    fmb_error verr;
+    fmb_error_clear(&verr);
+    fmb_status vst = fmb_vtk_writer_close(r.vtk, &verr);
+    if (st == FMB_OK && vst != FMB_OK)
+      st = vst, *err = verr;
+  }
   st = fmb_run_output_finish(&r.out, &r, st, err);
   fmb_stepper_free(r.stp);
   fmb_data_free(r.d_own);

@@ -68,6 +68,11 @@ typedef struct fmb_run_hooks {
   int (*value)(const fmb_run *r, const fmb_run_col *c, double *v, void *user);
   /* Keys of the summary JSON after the run's own (each line "  \"key\": value,\n"). */
   void (*summary)(const fmb_run *r, FILE *fp, void *user);
+  /* The VTK output (--vtk): shapes that replace the model's geometry in the current model
+   * (asked at the start and after fmb_run_switch_model), and a frame's grasp frame and
+   * contacts (asked at each frame, the kinematics current). */
+  void (*vtk_shapes)(const fmb_run *r, fmb_vtk_shapes *s, void *user);
+  void (*vtk_marks)(const fmb_run *r, fmb_vtk_marks *mk, void *user);
   const char *const *extra_columns; /* default columns after the model's */
   int n_extra;
 } fmb_run_hooks;

@@ -89,6 +89,10 @@ struct fmb_run {
   fmb_run_books books;
   fmb_run_output out;
   fmb_run_report *rep;
+  /* the VTK output (NULL: none): a frame at every vtk_every-th row */
+  fmb_vtk_writer *vtk;
+  int vtk_every;
+  long rows_seen;
 };
 
 #endif

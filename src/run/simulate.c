@@ -8,6 +8,8 @@
 
 void fmb_run_options_default(fmb_run_options *o) {
   memset(o, 0, sizeof *o);
+  o->vtk_every = 1;
+  fmb_vtk_options_default(&o->vtk);
 }
 
 static fmb_status plain_setup(fmb_run *r, void *user, fmb_error *err) {

@@ -1,0 +1,403 @@
+/* The bodies mesh of the VTK output (vtk_internal.h): each rigid body's shapes tessellated in
+ * its frame, each flexible body's surface through its FE nodes.
+ *
+ * Which shapes: the driver's (a capture scenario's) on the bodies that carry one; else the
+ * model's visual geometry of the body, or its collision geometry when it has no visual one;
+ * else the display box of its inertia (fmb_model_equiv_box). Meshes (URDF mesh files) are not
+ * read and not drawn.
+ *
+ * A flexible body's surface: the modal file's element table when it has one (a later
+ * extension of the format: fmb_vtk_flex_cells is the place to read it); without one, when the
+ * nodes form a structured grid in a coordinate plane (the plate wings: nx x nz nodes in the
+ * plane y = 0), its quadrilaterals; otherwise the nodes alone, as vertices. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/vtk_internal.h"
+#include "util/errors.h"
+#include "util/vec3.h"
+
+#define SEG 32 /* segments around a round shape */
+#define LAT 12 /* latitude bands of a sphere */
+
+/* One convex primitive in a body frame: x_body = pos + R x_shape. */
+typedef struct prim {
+  fmb_shape_kind kind;
+  double half[3];         /* box */
+  double r1, r2, h;       /* cylinder / cone: radii at z = -h, +h; sphere, capsule: r1 (, h) */
+  const fmb_shape *shape; /* hull */
+  double pos[3], R[9];
+} prim;
+
+/* ---- growable arrays (the mesh is built once per model) ---- */
+
+/* Room for one more entry in the arrays p[k] (element sizes sz[k]) of capacity *cap. */
+static int room(void **p[], const size_t *sz, int k, int used, int *cap) {
+  if (used < *cap)
+    return 1;
+  int c = *cap ? 2 * *cap : 256;
+  for (int i = 0; i < k; i++) {
+    void *q = realloc(*p[i], (size_t)c * sz[i]);
+    if (!q)
+      return 0;
+    *p[i] = q;
+  }
+  *cap = c;
+  return 1;
+}
+
+static int add_point(fmb_vtk_mesh *m, int body, int node, const double x[3]) {
+  void **p[3] = {(void **)&m->local, (void **)&m->body, (void **)&m->node};
+  const size_t sz[3] = {3 * sizeof(double), sizeof(int), sizeof(int)};
+  if (!room(p, sz, 3, m->np, &m->cap_p))
+    return -1;
+  m->body[m->np] = body, m->node[m->np] = node;
+  v3_copy(m->local + 3 * m->np, x);
+  return m->np++;
+}
+
+static int add_poly(fmb_vtk_mesh *m, int body, const int *pts, int n) {
+  void **p[2] = {(void **)&m->offs, (void **)&m->poly_body};
+  const size_t sz[2] = {sizeof(int), sizeof(int)};
+  void **pc[1] = {(void **)&m->conn};
+  const size_t szc[1] = {sizeof(int)};
+  if (!room(p, sz, 2, m->npolys, &m->cap_c))
+    return 0;
+  for (int k = 0; k < n; k++) {
+    if (!room(pc, szc, 1, m->nconn, &m->cap_n))
+      return 0;
+    m->conn[m->nconn++] = pts[k];
+  }
+  m->offs[m->npolys] = m->nconn;
+  m->poly_body[m->npolys++] = body;
+  return 1;
+}
+
+static int add_vert(fmb_vtk_mesh *m, int body, int pt) {
+  void **p[2] = {(void **)&m->vert, (void **)&m->vert_body};
+  const size_t sz[2] = {sizeof(int), sizeof(int)};
+  if (!room(p, sz, 2, m->nverts, &m->cap_v))
+    return 0;
+  m->vert[m->nverts] = pt, m->vert_body[m->nverts++] = body;
+  return 1;
+}
+
+/* A point of the primitive, given in its own frame, into the body frame. */
+static int prim_point(fmb_vtk_mesh *m, int body, const prim *p, double x, double y, double z) {
+  double s[3] = {x, y, z}, b[3];
+  m3_mulv(b, p->R, s);
+  v3_add(b, b, p->pos);
+  return add_point(m, body, -1, b);
+}
+
+/* ---- tessellation ---- */
+
+static int tess_box(fmb_vtk_mesh *m, int body, const prim *p) {
+  static const int face[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                 {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  int base = m->np;
+  for (int k = 0; k < 8; k++) /* corner k: bit 0 x, bit 1 y, bit 2 z */
+    if (prim_point(m, body, p, (k & 1 ? 1 : -1) * p->half[0], (k & 2 ? 1 : -1) * p->half[1],
+                   (k & 4 ? 1 : -1) * p->half[2]) < 0)
+      return 0;
+  for (int f = 0; f < 6; f++) {
+    int q[4];
+    for (int k = 0; k < 4; k++)
+      q[k] = base + face[f][k];
+    if (!add_poly(m, body, q, 4))
+      return 0;
+  }
+  return 1;
+}
+
+/* A closed surface of revolution about z: rings k = 0..nr-1 at height z[k] with radius rho[k]
+ * (a radius 0 ring is one point, a pole), joined by quads, open ends closed by a polygon. */
+static int tess_revolution(fmb_vtk_mesh *m, int body, const prim *p, const double *z,
+                           const double *rho, int nr) {
+  int start[LAT + 2];
+  for (int k = 0; k < nr; k++) {
+    start[k] = m->np;
+    int n = rho[k] > 0 ? SEG : 1;
+    for (int s = 0; s < n; s++) {
+      double th = 2.0 * M_PI * s / SEG;
+      if (prim_point(m, body, p, rho[k] * cos(th), rho[k] * sin(th), z[k]) < 0)
+        return 0;
+    }
+  }
+  for (int k = 0; k + 1 < nr; k++)
+    for (int s = 0; s < SEG; s++) {
+      int a0 = rho[k] > 0 ? start[k] + s : start[k],
+          a1 = rho[k] > 0 ? start[k] + (s + 1) % SEG : a0;
+      int b0 = rho[k + 1] > 0 ? start[k + 1] + s : start[k + 1];
+      int b1 = rho[k + 1] > 0 ? start[k + 1] + (s + 1) % SEG : b0;
+      int q[4], n = 0;
+      q[n++] = a0;
+      if (a1 != a0)
+        q[n++] = a1;
+      q[n++] = b1;
+      if (b0 != b1)
+        q[n++] = b0;
+      if (!add_poly(m, body, q, n))
+        return 0;
+    }
+  for (int end = 0; end < 2; end++) { /* flat ends */
+    int k = end ? nr - 1 : 0;
+    if (!(rho[k] > 0))
+      continue;
+    int q[SEG];
+    for (int s = 0; s < SEG; s++)
+      q[s] = start[k] + (end ? s : SEG - 1 - s);
+    if (!add_poly(m, body, q, SEG))
+      return 0;
+  }
+  return 1;
+}
+
+/* Sphere (h = 0) or capsule: two hemispheres of radius r1 at z = -h and +h, joined by the
+ * equator ring twice (the capsule's cylinder). */
+static int tess_round(fmb_vtk_mesh *m, int body, const prim *p) {
+  double z[LAT + 2], rho[LAT + 2];
+  int nr = 0;
+  for (int k = 0; k <= LAT; k++) {
+    double th = M_PI * k / LAT; /* from the south pole */
+    double zz = -p->r1 * cos(th), rr = (k == 0 || k == LAT) ? 0.0 : p->r1 * sin(th);
+    if (k <= LAT / 2)
+      z[nr] = zz - p->h, rho[nr++] = rr;
+    if (k >= LAT / 2 && (k > LAT / 2 || p->h > 0))
+      z[nr] = zz + p->h, rho[nr++] = rr;
+  }
+  return tess_revolution(m, body, p, z, rho, nr);
+}
+
+static int tess_prim(fmb_vtk_mesh *m, int body, const prim *p) {
+  switch (p->kind) {
+  case FMB_SHAPE_BOX:
+    return tess_box(m, body, p);
+  case FMB_SHAPE_CYLINDER:
+  case FMB_SHAPE_CONE: {
+    double z[2] = {-p->h, p->h}, rho[2] = {p->r1, p->r2};
+    return tess_revolution(m, body, p, z, rho, 2);
+  }
+  case FMB_SHAPE_SPHERE:
+  case FMB_SHAPE_CAPSULE:
+    return tess_round(m, body, p);
+  case FMB_SHAPE_HULL: /* its points (a hull is not triangulated here) */
+    for (int k = 0; k < p->shape->n_points; k++) {
+      const double *x = p->shape->points[k];
+      int i = prim_point(m, body, p, x[0], x[1], x[2]);
+      if (i < 0 || !add_vert(m, body, i))
+        return 0;
+    }
+    return 1;
+  }
+  return 1;
+}
+
+static void prim_from_shape(prim *p, const fmb_shape *s) {
+  memset(p, 0, sizeof *p);
+  p->kind = s->kind;
+  v3_copy(p->half, s->half);
+  p->r1 = s->radius;
+  p->r2 = s->kind == FMB_SHAPE_CONE ? s->radius2 : s->radius;
+  p->h = s->half_length;
+  p->shape = s;
+  v3_copy(p->pos, s->pos);
+  memcpy(p->R, s->R, sizeof p->R);
+}
+
+/* A model geom as a primitive; 0 for a mesh (not drawn). */
+static int prim_from_geom(prim *p, const fmb_geom *g) {
+  memset(p, 0, sizeof *p);
+  v3_copy(p->pos, g->pos);
+  memcpy(p->R, g->R, sizeof p->R);
+  switch (g->kind) {
+  case FMB_GEOM_BOX:
+    p->kind = FMB_SHAPE_BOX;
+    v3_scale(p->half, g->size, 0.5);
+    return 1;
+  case FMB_GEOM_CYLINDER:
+    p->kind = FMB_SHAPE_CYLINDER;
+    p->r1 = p->r2 = g->size[0], p->h = 0.5 * g->size[1];
+    return 1;
+  case FMB_GEOM_SPHERE:
+    p->kind = FMB_SHAPE_SPHERE;
+    p->r1 = g->size[0];
+    return 1;
+  case FMB_GEOM_MESH:
+    return 0;
+  }
+  return 0;
+}
+
+/* ---- flexible bodies ---- */
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The distinct values of x[k*3 + axis] (within tol), sorted, into u; their count. */
+static int distinct(const double *x, int n, int axis, double tol, double *u) {
+  for (int k = 0; k < n; k++)
+    u[k] = x[3 * k + axis];
+  qsort(u, (size_t)n, sizeof *u, cmp_double);
+  int nu = 0;
+  for (int k = 0; k < n; k++)
+    if (nu == 0 || u[k] - u[nu - 1] > tol)
+      u[nu++] = u[k];
+  return nu;
+}
+
+static int find_value(const double *u, int nu, double v, double tol) {
+  int lo = 0, hi = nu - 1;
+  while (lo <= hi) {
+    int mid = (lo + hi) / 2;
+    if (fabs(u[mid] - v) <= tol)
+      return mid;
+    if (u[mid] < v)
+      lo = mid + 1;
+    else
+      hi = mid - 1;
+  }
+  return -1;
+}
+
+/* grid[i * nv + j] = the node at (u_i, v_j) in the plane of the two axes a, b (the nodes' third
+ * coordinate all within tol), or 0 when the nodes are not such a full grid. */
+static int detect_grid(const double *x, int n, int a, int b, double tol, double *u, double *v,
+                       int *nu, int *nv, int **grid) {
+  *nu = distinct(x, n, a, tol, u);
+  *nv = distinct(x, n, b, tol, v);
+  if ((long)*nu * *nv != n || *nu < 2 || *nv < 2)
+    return 0;
+  int *g = malloc(sizeof(int) * (size_t)n);
+  if (!g)
+    return -1;
+  for (int k = 0; k < n; k++)
+    g[k] = -1;
+  for (int k = 0; k < n; k++) {
+    int i = find_value(u, *nu, x[3 * k + a], tol), j = find_value(v, *nv, x[3 * k + b], tol);
+    if (i < 0 || j < 0 || g[i * *nv + j] >= 0) {
+      free(g);
+      return 0;
+    }
+    g[i * *nv + j] = k;
+  }
+  *grid = g;
+  return 1;
+}
+
+/* The cells of flexible body j whose nodes are points first..first+n-1: the element table of
+ * its modal data (not in the format yet), else the grid's quadrilaterals, else vertices. */
+static int fmb_vtk_flex_cells(fmb_vtk_mesh *m, int j, const double *x, int n, int first) {
+  double lo[3], hi[3];
+  v3_copy(lo, x), v3_copy(hi, x);
+  for (int k = 1; k < n; k++)
+    for (int c = 0; c < 3; c++)
+      lo[c] = fmin(lo[c], x[3 * k + c]), hi[c] = fmax(hi[c], x[3 * k + c]);
+  int normal = 0; /* the axis of least extent is the plate's normal */
+  for (int c = 1; c < 3; c++)
+    if (hi[c] - lo[c] < hi[normal] - lo[normal])
+      normal = c;
+  int a = (normal + 1) % 3, b = (normal + 2) % 3;
+  double ext = fmax(hi[a] - lo[a], hi[b] - lo[b]), tol = 1e-7 * (ext > 0 ? ext : 1);
+  double *u = malloc(sizeof(double) * 2 * (size_t)n);
+  int nu = 0, nv = 0, *grid = NULL, ok = 1;
+  int found = u && hi[normal] - lo[normal] <= tol
+                  ? detect_grid(x, n, a, b, tol, u, u + n, &nu, &nv, &grid)
+                  : (u ? 0 : -1);
+  free(u);
+  if (found < 0)
+    return 0;
+  if (found == 0) {
+    for (int k = 0; k < n && ok; k++)
+      ok = add_vert(m, j, first + k);
+    return ok;
+  }
+  for (int i = 0; i + 1 < nu && ok; i++)
+    for (int jj = 0; jj + 1 < nv && ok; jj++) {
+      int q[4] = {first + grid[i * nv + jj], first + grid[(i + 1) * nv + jj],
+                  first + grid[(i + 1) * nv + jj + 1], first + grid[i * nv + jj + 1]};
+      ok = add_poly(m, j, q, 4);
+    }
+  free(grid);
+  m->nflex_grid++;
+  return ok;
+}
+
+static int flex_body(fmb_vtk_mesh *m, const fmb_model *mod, int j) {
+  int n = fmb_model_body_nnodes(mod, j), first = m->np;
+  const double *x = fmb_model_body_node_pos(mod, j);
+  for (int k = 0; k < n; k++)
+    if (add_point(m, j, k, x + 3 * k) < 0)
+      return 0;
+  return n > 0 ? fmb_vtk_flex_cells(m, j, x, n, first) : 1;
+}
+
+/* ---- the model ---- */
+
+static int body_has_shape(const fmb_vtk_shapes *s, int j) {
+  for (int k = 0; s && k < s->n; k++)
+    if (s->body[k] == j)
+      return 1;
+  return 0;
+}
+
+/* The model's geoms of body j (visual ones when there are, else collision ones). */
+static int geom_body(fmb_vtk_mesh *m, const fmb_model *mod, int j) {
+  int nvis = 0, ok = 1;
+  for (int k = 0; k < fmb_model_ngeom(mod); k++)
+    nvis += fmb_model_geom_body(mod, k) == j && !fmb_model_geom(mod, k)->collision;
+  for (int k = 0; k < fmb_model_ngeom(mod) && ok; k++) {
+    const fmb_geom *g = fmb_model_geom(mod, k);
+    prim p;
+    if (fmb_model_geom_body(mod, k) == j && g->collision == (nvis == 0) && prim_from_geom(&p, g))
+      ok = tess_prim(m, j, &p);
+  }
+  for (int k = 0; k < fmb_model_nequiv_box(mod) && ok; k++) {
+    prim p;
+    if (fmb_model_equiv_box_body(mod, k) == j && prim_from_geom(&p, fmb_model_equiv_box(mod, k)))
+      ok = tess_prim(m, j, &p);
+  }
+  return ok;
+}
+
+static int build(fmb_vtk_mesh *m, const fmb_model *mod, const fmb_vtk_shapes *s) {
+  int nb = fmb_model_nbody(mod);
+  for (int j = -1; j < nb; j++) {
+    if (j >= 0 && fmb_model_body_nmodes(mod, j) + fmb_model_body_nnodes(mod, j) > 0) {
+      if (!flex_body(m, mod, j))
+        return 0;
+      continue;
+    }
+    if (!body_has_shape(s, j)) {
+      if (!geom_body(m, mod, j))
+        return 0;
+      continue;
+    }
+    for (int k = 0; k < s->n; k++) {
+      prim p;
+      prim_from_shape(&p, &s->shape[k]);
+      if (s->body[k] == j && !tess_prim(m, j, &p))
+        return 0;
+    }
+  }
+  return 1;
+}
+
+fmb_status fmb_vtk_mesh_build(fmb_vtk_mesh *m, const fmb_model *mod, const fmb_vtk_shapes *s,
+                              fmb_error *err) {
+  fmb_vtk_mesh_free(m);
+  if (!build(m, mod, s)) {
+    fmb_vtk_mesh_free(m);
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory for the VTK meshes");
+  }
+  return FMB_OK;
+}
+
+void fmb_vtk_mesh_free(fmb_vtk_mesh *m) {
+  free(m->body), free(m->node), free(m->local), free(m->vert), free(m->vert_body);
+  free(m->conn), free(m->offs), free(m->poly_body);
+  memset(m, 0, sizeof *m);
+}
