@@ -35,11 +35,18 @@ for s in berthing_fast berthing_slow circle_cubic circle_quintic; do
 done
 F="$csv/berthing_fast$variant.csv" S="$csv/berthing_slow$variant.csv"
 C="$csv/circle_cubic$variant.csv" Q="$csv/circle_quintic$variant.csv"
+# the target centroid C'10 and frame (Figs. 25, 29), the base attitude since the lock (Fig. 35)
+py=/usr/bin/python3; [ -x "$py" ] || py=python3
+"$py" tools/mission_target.py "$F" "$png/target_fast$variant.dat"
+"$py" tools/mission_target.py "$S" "$png/target_slow$variant.dat"
+"$py" tools/mission_target.py "$C" "$png/base_cubic$variant.dat" --lock 75
+"$py" tools/mission_target.py "$Q" "$png/base_quintic$variant.dat" --lock 75
 tag=${variant:+ (${variant#_} wing frequencies)}
 gnuplot <<GP
 set datafile separator ','
 set terminal pngcairo size 1000,700 font ',11' noenhanced
 set grid
+set key outside right top
 d = 180.0/pi
 set xlabel 't (s)'
 
@@ -58,13 +65,14 @@ do for [c in "fast slow"] {
   set ylabel 'attitude (deg)'
   plot file using (column("t")):(column("alpha1")*d) w l lw 2 t 'alpha1', '' using (column("t")):(column("beta1")*d) w l lw 2 t 'beta1', '' using (column("t")):(column("gamma1")*d) w l lw 2 t 'gamma1'
   unset multiplot
+  tfile = sprintf("$png/target_%s$variant.dat", c)
   set output sprintf("$png/fig%d_target_pose_%s$variant.png", n1+2, c)
-  set title sprintf("Fig. %d: pose of the target spacecraft, %ser berthing$tag", n1+2, c)
-  set multiplot layout 2,1
-  set ylabel 'position (m)'
-  plot file using (column("t")):(column("target_x")) w l lw 2 t 'x', '' using (column("t")):(column("target_y")) w l lw 2 t 'y', '' using (column("t")):(column("target_z")) w l lw 2 t 'z'
-  set ylabel 'attitude (deg)'
-  plot file using (column("t")):(column("target_alpha")*d) w l lw 2 t 'alpha', '' using (column("t")):(column("target_beta")*d) w l lw 2 t 'beta', '' using (column("t")):(column("target_gamma")*d) w l lw 2 t 'gamma'
+  set multiplot layout 2,1 title sprintf("Fig. %d: pose of the target spacecraft (centroid C'10, target frame; inertial), %ser berthing$tag", n1+2, c)
+  set title ''
+  set ylabel "C'10 position (m)"
+  plot tfile using "t":"cx" w l lw 2 t "x", '' using "t":"cy" w l lw 2 t "y", '' using "t":"cz" w l lw 2 t "z"
+  set ylabel 'attitude, x-y-z Euler (deg)'
+  plot tfile using "t":"calpha" w l lw 2 t 'alpha', '' using "t":"cbeta" w l lw 2 t 'beta', '' using "t":"cgamma" w l lw 2 t 'gamma'
   unset multiplot
   set output sprintf("$png/fig%d_wing_vibration_%s$variant.png", n1+3, c)
   set title sprintf("Fig. %d: solar-wing tip deflection, %ser berthing$tag", n1+3, c)
@@ -101,12 +109,16 @@ plot "$C" using (column("t")):(column("tip11_y")*1e3) w l lw 2 t 'cubic', "$Q" u
 unset multiplot
 
 set output "$png/fig35_base_attitude_residual$variant.png"
-set title "Fig. 35: base attitude from the residual vibration (t > 75 s)$tag"
-set multiplot layout 2,1
-set ylabel 'attitude (deg)'
-plot for [a in "alpha1 beta1 gamma1"] "$C" using (column("t")):(column(a)*d) w l lw 2 t a.' cubic', for [a in "alpha1 beta1 gamma1"] "$Q" using (column("t")):(column(a)*d) w l lw 2 dt 2 t a.' quintic'
-set ylabel 'rate (deg/s)'
-plot for [a in "dalpha1 dbeta1 dgamma1"] "$C" using (column("t")):(column(a)*d) w l lw 2 t a.' cubic', for [a in "dalpha1 dbeta1 dgamma1"] "$Q" using (column("t")):(column(a)*d) w l lw 2 dt 2 t a.' quintic'
+set multiplot layout 2,1 title "Fig. 35: base attitude from the residual vibration (t > 75 s)$tag"
+set title ''
+array col[3] = ["#1f77b4", "#d62728", "#2ca02c"]
+e = "alpha1 beta1 gamma1"
+set ylabel 'change since the lock (1e-3 deg)'
+plot for [i=1:3] "$png/base_cubic$variant.dat" using "t":(column(i+7)*1e3) w l lw 2 lc rgb col[i] t word(e, i).' cubic', \
+     for [i=1:3] "$png/base_quintic$variant.dat" using "t":(column(i+7)*1e3) w l lw 2 dt 2 lc rgb col[i] t word(e, i).' quintic'
+set ylabel 'Euler-angle rates (1e-3 deg/s)'
+plot for [i=1:3] "$C" using (column("t")):(column("d".word(e, i))*d*1e3) w l lw 2 lc rgb col[i] t 'd'.word(e, i).' cubic', \
+     for [i=1:3] "$Q" using (column("t")):(column("d".word(e, i))*d*1e3) w l lw 2 dt 2 lc rgb col[i] t 'd'.word(e, i).' quintic'
 unset multiplot
 GP
 ls "$png"/*.png | wc -l | xargs echo "plot_missions: PNGs written to $png:"

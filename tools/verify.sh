@@ -86,6 +86,8 @@ set terminal pngcairo size 1000,700 font ",10"
 set grid
 set key outside right
 set xlabel "t (s)"
+# one colour per coordinate, the same for its Gill line and its CVODE points (no pale ones)
+array col[7] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"]
 d = 180 / pi
 gill = "$out/V3_gill.csv"
 cv = "$out/V3_cvode.csv"
@@ -93,28 +95,33 @@ set output "$out/fig14_joint_angles.png"
 set title "Fig. 14 equivalent (V3): joint angles, Gill dt 0.01 (lines) vs CVODE (points)"
 set ylabel "deg"
 plot for [i=1:7] gill using "t":(column(sprintf("theta%d", i)) * d) with lines lw 1.5 \
-       title sprintf("theta%d Gill", i), \
+       lc rgb col[i] title sprintf("theta%d Gill", i), \
      for [i=1:7] cv using "t":(column(sprintf("theta%d", i)) * d) every 50 with points pt 6 \
-       ps 0.8 lc i title sprintf("theta%d CVODE", i)
+       ps 0.8 lc rgb col[i] title sprintf("theta%d CVODE", i)
 set output "$out/fig15_base.png"
 set multiplot layout 2,1 title "Fig. 15 equivalent (V3): base centroid position and attitude"
 set title ""
 set ylabel "m"
-plot for [c in "x1 y1 z1"] gill using "t":c with lines lw 1.5 title c." Gill", \
-     for [c in "x1 y1 z1"] cv using "t":c every 50 with points pt 6 title c." CVODE"
+plot for [i=1:3] gill using "t":(column(word("x1 y1 z1", i))) with lines lw 1.5 lc rgb col[i] \
+       title word("x1 y1 z1", i)." Gill", \
+     for [i=1:3] cv using "t":(column(word("x1 y1 z1", i))) every 50 with points pt 6 \
+       lc rgb col[i] title word("x1 y1 z1", i)." CVODE"
 set ylabel "deg"
-plot for [c in "alpha1 beta1 gamma1"] gill using "t":(column(c) * d) with lines lw 1.5 \
-       title c." Gill", \
-     for [c in "alpha1 beta1 gamma1"] cv using "t":(column(c) * d) every 50 with points pt 6 \
-       title c." CVODE"
+a = "alpha1 beta1 gamma1"
+plot for [i=1:3] gill using "t":(column(word(a, i)) * d) with lines lw 1.5 lc rgb col[i] \
+       title word(a, i)." Gill", \
+     for [i=1:3] cv using "t":(column(word(a, i)) * d) every 50 with points pt 6 lc rgb col[i] \
+       title word(a, i)." CVODE"
 unset multiplot
 set output "$out/fig16_tips.png"
 set multiplot layout 2,1 title "Fig. 16 equivalent (V3): tip deflection y of solar wings B2, B11"
 set ylabel "mm"
-plot gill using "t":(column("tip2_y") * 1000) with lines lw 1.5 title "B2 Gill", \
-     cv using "t":(column("tip2_y") * 1000) every 10 with points pt 6 title "B2 CVODE"
-plot gill using "t":(column("tip11_y") * 1000) with lines lw 1.5 title "B11 Gill", \
-     cv using "t":(column("tip11_y") * 1000) every 10 with points pt 6 title "B11 CVODE"
+plot gill using "t":(column("tip2_y") * 1000) with lines lw 1.5 lc rgb col[1] title "B2 Gill", \
+     cv using "t":(column("tip2_y") * 1000) every 10 with points pt 6 lc rgb col[1] \
+       title "B2 CVODE"
+plot gill using "t":(column("tip11_y") * 1000) with lines lw 1.5 lc rgb col[2] title "B11 Gill", \
+     cv using "t":(column("tip11_y") * 1000) every 10 with points pt 6 lc rgb col[2] \
+       title "B11 CVODE"
 unset multiplot
 GP
 gnuplot "$g"

@@ -227,8 +227,8 @@ fmb_status fmb_vtk_writer_model(fmb_vtk_writer *w, const fmb_model *m, const fmb
   size_t np = (size_t)(w->mesh.np > 0 ? w->mesh.np : 1);
   free(w->raw), free(w->x), free(w->disp), free(w->mx), free(w->mf), free(w->mverts);
   free(w->mlines);
-  /* markers: the path and E, 6 points per frame triad, 3 per contact */
-  w->nmk = (size_t)w->max_frames + 6 * (size_t)(m->n + 1) + 3 * FMB_VTK_MAX_CONTACTS + 4;
+  /* markers: the path and E, 6 points per frame triad and 4 per hinge, 3 per contact */
+  w->nmk = (size_t)w->max_frames + 10 * (size_t)(m->n + 1) + 3 * FMB_VTK_MAX_CONTACTS + 4;
   w->mx = malloc(sizeof(double) * 3 * w->nmk);
   w->mf = malloc(sizeof(double) * 3 * w->nmk);
   w->mverts = malloc(sizeof(int) * 4 * w->nmk);
@@ -376,7 +376,7 @@ static fmb_status write_bodies(fmb_vtk_writer *w, const fmb_data *d, const char 
 /* ---- markers ---- */
 
 /* Marker cell kinds (cell data "kind"; docs/visualization.md) */
-enum { MK_PATH = 0, MK_GRASP = 1, MK_FORCE = 2, MK_FRAME = 3, MK_EE = 4, MK_CONTACT = 5 };
+enum { MK_PATH = 0, MK_GRASP = 1, MK_FORCE = 2, MK_FRAME = 3, MK_EE = 4, MK_CONTACT = 5, MK_LINK = 6 };
 
 static int mk_point(fmb_vtk_writer *w, const double x[3], const double *f) {
   int k = w->mk_np++;
@@ -420,6 +420,22 @@ static void mk_build(fmb_vtk_writer *w, const fmb_data *d, const fmb_vtk_marks *
     if (w->nee >= 2)
       mk_cell(w, 1, 0, (int)w->nee, MK_PATH, -1);
     mk_cell(w, 0, mk_point(w, e, NULL), 1, MK_EE, -1);
+  }
+  for (int j = 0; j < m->n; j++) { /* the chain: parent origin, hinge point, child origin */
+    int i = m->hinge[j].parent;
+    if (i < 0)
+      continue;
+    double ri[3], Ai[9], hp[3];
+    fmb_data_body_pose(d, i, ri, Ai);
+    fmb_data_body_pose(d, j, r, A);
+    m3_mulv(hp, Ai, m->hinge[j].p);
+    v3_add(hp, hp, ri);
+    int k = mk_point(w, ri, NULL);
+    mk_point(w, hp, NULL);
+    mk_cell(w, 1, k, 2, MK_LINK, -1);
+    k = mk_point(w, hp, NULL);
+    mk_point(w, r, NULL);
+    mk_cell(w, 1, k, 2, MK_LINK, -1);
   }
   for (int j = 0; j < m->n && w->o.frame_length > 0; j++) {
     fmb_data_body_pose(d, j, r, A);

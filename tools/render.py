@@ -1,0 +1,365 @@
+#!/usr/bin/python3
+"""Render flexmb's VTK output (a scene.pvd of `flexmb run/capture --vtk DIR` or `flexmb vtk`)
+to PNG frames, and with ffmpeg to an MP4 or a GIF, offscreen with VTK (python3-vtk9).
+
+  tools/render.py DIR/scene.pvd -o frame.png [--time T | --frame K]
+  tools/render.py DIR/scene.pvd -o movie.mp4 [--fps 25] [--every N]     (or movie.gif)
+  tools/render.py DIR/scene.pvd -o frames/  --all                      (frames/frame_NNNNNN.png)
+
+Camera: --view iso|front|side|top|back (default iso) or --azimuth/--elevation (deg) about
+the scene's centre; --zoom Z; the camera is fixed over an animation (fitted to the first
+frame's bodies). Rigid bodies are coloured by body, flexible bodies by their deformation
+magnitude (m; the files' deform_scale is shown in the caption); the end-effector path, the
+grasp frame and contact forces are drawn from the markers; --frames adds every body frame.
+Without a display the script runs itself under xvfb-run (Debian's xvfb).
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+if not os.environ.get("DISPLAY") and not os.environ.get("FMB_RENDER_NO_XVFB"):
+    xvfb = shutil.which("xvfb-run")
+    if xvfb:
+        env = dict(os.environ, FMB_RENDER_NO_XVFB="1")
+        cmd = [xvfb, "-a", "-s", "-screen 0 2048x1536x24", sys.executable] + sys.argv
+        sys.exit(subprocess.call(cmd, env=env))
+
+import vtk  # noqa: E402
+from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
+
+# colours (RGB 0-1) by body name; others by kind
+COLOURS = {"B1": (0.85, 0.66, 0.25),    # the robot base: gold foil
+           "B10p": (0.80, 0.82, 0.86),  # the target base: silver
+           "B0": (0.5, 0.5, 0.5)}
+LINK = (0.92, 0.92, 0.95)
+TARGET = (0.78, 0.80, 0.86)
+VIEWS = {"iso": (-135.0, 25.0), "front": (-90.0, 0.0), "side": (0.0, 0.0),
+         "top": (-90.0, 89.0), "back": (90.0, 20.0)}
+
+
+def read_pvd(path):
+    """[(time, {part: file})] in the collection's order."""
+    root = ET.parse(path).getroot()
+    frames = {}
+    order = []
+    base = os.path.dirname(os.path.abspath(path))
+    for ds in root.iter("DataSet"):
+        t = float(ds.get("timestep"))
+        if t not in frames:
+            frames[t] = {}
+            order.append(t)
+        frames[t][int(ds.get("part", "0"))] = os.path.join(base, ds.get("file"))
+    return [(t, frames[t]) for t in order]
+
+
+def read_vtp(path):
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    if r.GetErrorCode():
+        raise SystemExit("render.py: cannot read %s" % path)
+    return r.GetOutput()
+
+
+def body_names(pd):
+    a = pd.GetFieldData().GetAbstractArray("body_names")
+    return [a.GetValue(i) for i in range(a.GetNumberOfValues())] if a else []
+
+
+def threshold(pd, name, lo, hi, cells=True):
+    th = vtk.vtkThreshold()
+    th.SetInputData(pd)
+    assoc = vtk.vtkDataObject.FIELD_ASSOCIATION_CELLS if cells else vtk.vtkDataObject.FIELD_ASSOCIATION_POINTS
+    th.SetInputArrayToProcess(0, 0, 0, assoc, name)
+    th.SetLowerThreshold(lo)
+    th.SetUpperThreshold(hi)
+    th.SetThresholdFunction(vtk.vtkThreshold.THRESHOLD_BETWEEN)
+    g = vtk.vtkGeometryFilter()
+    g.SetInputConnection(th.GetOutputPort())
+    g.Update()
+    return g.GetOutput()
+
+
+def flexible_bodies(pd):
+    body = vtk_to_numpy(pd.GetPointData().GetArray("body"))
+    node = vtk_to_numpy(pd.GetPointData().GetArray("node"))
+    return sorted(set(int(b) for b in body[node >= 0]))
+
+
+def body_colour(name, idx, names):
+    if name in COLOURS:
+        return COLOURS[name]
+    return LINK
+
+
+def surface_actor(pd, colour=None, lut=None, rng=None):
+    n = vtk.vtkPolyDataNormals()
+    n.SetInputData(pd)
+    n.SetFeatureAngle(35)
+    n.SplittingOn()
+    n.ConsistencyOn()
+    n.AutoOrientNormalsOff()
+    m = vtk.vtkPolyDataMapper()
+    m.SetInputConnection(n.GetOutputPort())
+    a = vtk.vtkActor()
+    a.SetMapper(m)
+    p = a.GetProperty()
+    p.SetSpecular(0.35)
+    p.SetSpecularPower(30)
+    p.SetDiffuse(0.85)
+    p.SetAmbient(0.15)
+    if lut is not None:
+        m.SetScalarModeToUsePointFieldData()
+        m.SelectColorArray("deformation")
+        m.SetLookupTable(lut)
+        m.SetScalarRange(*rng)
+        m.ScalarVisibilityOn()
+        p.SetSpecular(0.5)
+        p.BackfaceCullingOff()
+    else:
+        m.ScalarVisibilityOff()
+        p.SetColor(*colour)
+    return a
+
+
+def line_actor(pd, colour, width, tube=None):
+    src = pd
+    if tube:
+        t = vtk.vtkTubeFilter()
+        t.SetInputData(pd)
+        t.SetRadius(tube)
+        t.SetNumberOfSides(12)
+        t.Update()
+        src = t.GetOutput()
+    m = vtk.vtkPolyDataMapper()
+    m.SetInputData(src)
+    m.ScalarVisibilityOff()
+    a = vtk.vtkActor()
+    a.SetMapper(m)
+    a.GetProperty().SetColor(*colour)
+    a.GetProperty().SetLineWidth(width)
+    return a
+
+
+def wing_lut():
+    lut = vtk.vtkLookupTable()
+    ctf = vtk.vtkColorTransferFunction()
+    ctf.AddRGBPoint(0.0, 0.08, 0.16, 0.45)
+    ctf.AddRGBPoint(0.35, 0.10, 0.45, 0.80)
+    ctf.AddRGBPoint(0.7, 0.95, 0.75, 0.20)
+    ctf.AddRGBPoint(1.0, 0.90, 0.25, 0.10)
+    lut.SetNumberOfTableValues(256)
+    for i in range(256):
+        c = ctf.GetColor(i / 255.0)
+        lut.SetTableValue(i, c[0], c[1], c[2], 1.0)
+    lut.Build()
+    return lut
+
+
+def scene_actors(files, args, lut, rng):
+    """Actors of one frame: bodies, then markers."""
+    out = []
+    bodies = read_vtp(files[0])
+    names = body_names(bodies)
+    flex = flexible_bodies(bodies)
+    nb = len(names)
+    for j in range(-1, nb):
+        part = threshold(bodies, "body", j - 0.5, j + 0.5)
+        if part.GetNumberOfCells() == 0:
+            continue
+        name = names[j] if 0 <= j < nb else "B0"
+        if j in flex:
+            out.append(surface_actor(part, lut=lut, rng=rng))
+        else:
+            out.append(surface_actor(part, colour=body_colour(name, j, names)))
+    if 1 in files:
+        mk = read_vtp(files[1])
+        kinds = [(6, (0.55, 0.57, 0.62), 3, 0.045),  # the chain of hinges
+                 (0, (1.0, 0.45, 0.05), 3, 0.03),  # end-effector path
+                 (2, (0.9, 0.1, 0.1), 4, 0.02)]    # contact forces
+        if args.frames:
+            kinds.append((3, None, 2, None))
+        kinds.append((1, None, 4, 0.025))  # grasp frame
+        for kind, colour, width, tube in kinds:
+            part = threshold(mk, "kind", kind - 0.5, kind + 0.5)
+            if part.GetNumberOfCells() == 0:
+                continue
+            if colour is not None:
+                out.append(line_actor(part, colour, width, tube))
+                continue
+            for axis, c in enumerate([(0.9, 0.15, 0.15), (0.15, 0.75, 0.2), (0.2, 0.35, 0.95)]):
+                ax = threshold(part, "axis", axis - 0.5, axis + 0.5)
+                if ax.GetNumberOfCells():
+                    out.append(line_actor(ax, c, width, tube))
+    return out, bodies
+
+
+def deformation_range(frames):
+    """Largest deformation over a few frames (the colour scale's top)."""
+    top = 0.0
+    step = max(1, len(frames) // 20)
+    for _, files in frames[::step] + frames[-1:]:
+        a = read_vtp(files[0]).GetPointData().GetArray("deformation")
+        if a is not None and a.GetNumberOfTuples():
+            top = max(top, a.GetRange()[1])
+    return (0.0, top if top > 0 else 1e-3)
+
+
+def set_camera(ren, bounds, args):
+    cx = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2]
+    cam = ren.GetActiveCamera()
+    cam.SetFocalPoint(*cx)
+    cam.SetPosition(cx[0], cx[1] - 1.0, cx[2])
+    cam.SetViewUp(0, 0, 1)
+    az, el = VIEWS[args.view]
+    if args.azimuth is not None:
+        az = args.azimuth
+    if args.elevation is not None:
+        el = args.elevation
+    cam.Azimuth(az)
+    cam.Elevation(el)
+    cam.OrthogonalizeViewUp()
+    ren.ResetCamera(bounds)
+    cam.Zoom(args.zoom)
+
+
+def caption(ren, text, size):
+    t = vtk.vtkTextActor()
+    t.SetInput(text)
+    t.GetTextProperty().SetFontSize(max(12, size[1] // 40))
+    t.GetTextProperty().SetColor(0.1, 0.1, 0.15)
+    t.SetDisplayPosition(12, 10)
+    ren.AddViewProp(t)
+
+
+def colour_bar(ren, lut, rng, size):
+    bar = vtk.vtkScalarBarActor()
+    l2 = vtk.vtkLookupTable()
+    l2.DeepCopy(lut)
+    l2.SetRange(rng[0] * 1e3, rng[1] * 1e3)
+    bar.SetLookupTable(l2)
+    bar.SetTitle("deformation (mm)")
+    bar.SetNumberOfLabels(4)
+    bar.SetLabelFormat("%.3g")
+    bar.SetOrientationToHorizontal()
+    bar.SetPosition(0.62, 0.03)
+    bar.SetWidth(0.34)
+    bar.SetHeight(0.09)
+    for tp in (bar.GetTitleTextProperty(), bar.GetLabelTextProperty()):
+        tp.SetColor(0.1, 0.1, 0.15)
+        tp.ShadowOff()
+        tp.ItalicOff()
+    ren.AddViewProp(bar)
+
+
+class Renderer:
+    def __init__(self, frames, args):
+        self.args = args
+        self.size = [int(v) for v in args.size.split("x")]
+        self.lut = wing_lut()
+        self.rng = deformation_range(frames)
+        self.win = vtk.vtkRenderWindow()
+        self.win.SetOffScreenRendering(1)
+        self.win.SetSize(*self.size)
+        self.win.SetMultiSamples(8)
+        self.bounds = None
+
+    def render(self, t, files, png):
+        ren = vtk.vtkRenderer()
+        ren.GradientBackgroundOn()
+        ren.SetBackground(0.97, 0.97, 0.98)
+        ren.SetBackground2(0.72, 0.78, 0.86)
+        kit = vtk.vtkLightKit()
+        kit.AddLightsToRenderer(ren)
+        actors, bodies = scene_actors(files, self.args, self.lut, self.rng)
+        for a in actors:
+            ren.AddActor(a)
+        if self.bounds is None:
+            self.bounds = bodies.GetBounds()
+        set_camera(ren, self.bounds, self.args)
+        scale = bodies.GetFieldData().GetArray("deform_scale")
+        s = scale.GetValue(0) if scale else 1.0
+        title = (self.args.title + "   ") if self.args.title else ""
+        caption(ren, "%st = %.2f s   elastic deformation x %g" % (title, t, s), self.size)
+        if flexible_bodies(bodies):
+            colour_bar(ren, self.lut, self.rng, self.size)
+        rens = self.win.GetRenderers()
+        rens.RemoveAllItems()
+        self.win.AddRenderer(ren)
+        self.win.Render()
+        w2i = vtk.vtkWindowToImageFilter()
+        w2i.SetInput(self.win)
+        w2i.ReadFrontBufferOff()
+        w2i.Update()
+        wr = vtk.vtkPNGWriter()
+        wr.SetFileName(png)
+        wr.SetInputConnection(w2i.GetOutputPort())
+        wr.Write()
+
+
+def pick(frames, args):
+    if args.frame is not None:
+        if not -len(frames) <= args.frame < len(frames):
+            raise SystemExit("render.py: --frame %d: the collection has %d frames" % (args.frame, len(frames)))
+        return [frames[args.frame]]
+    if args.time is not None:
+        return [min(frames, key=lambda f: abs(f[0] - args.time))]
+    return frames[::args.every]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("pvd")
+    ap.add_argument("-o", "--output", required=True, help="PNG, MP4, GIF or a folder (with --all)")
+    ap.add_argument("--time", type=float)
+    ap.add_argument("--frame", type=int)
+    ap.add_argument("--all", action="store_true", help="every frame (PNG folder or a movie)")
+    ap.add_argument("--every", type=int, default=1, help="every N-th frame of a movie or --all")
+    ap.add_argument("--fps", type=int, default=25)
+    ap.add_argument("--view", choices=sorted(VIEWS), default="iso")
+    ap.add_argument("--azimuth", type=float)
+    ap.add_argument("--elevation", type=float)
+    ap.add_argument("--zoom", type=float, default=1.8)
+    ap.add_argument("--size", default="1280x800")
+    ap.add_argument("--frames", action="store_true", help="draw every body frame")
+    ap.add_argument("--title", default="")
+    args = ap.parse_args()
+    frames = read_pvd(args.pvd)
+    if not frames:
+        raise SystemExit("render.py: %s holds no frames" % args.pvd)
+    out = args.output
+    movie = out.lower().endswith((".mp4", ".gif"))
+    if not movie and not args.all and args.frame is None and args.time is None:
+        args.frame = -1  # a single PNG: the last frame
+    sel = pick(frames, args) if (args.frame is not None or args.time is not None) else frames[::args.every]
+    r = Renderer(frames, args)
+    if not movie and not args.all:
+        r.render(sel[0][0], sel[0][1], out)
+        print("render.py: t = %g s -> %s" % (sel[0][0], out))
+        return
+    folder = out if not movie else tempfile.mkdtemp(prefix="fmb_render_")
+    os.makedirs(folder, exist_ok=True)
+    for k, (t, files) in enumerate(sel):
+        r.render(t, files, os.path.join(folder, "frame_%06d.png" % k))
+    if movie:
+        ff = shutil.which("ffmpeg")
+        if not ff:
+            raise SystemExit("render.py: ffmpeg not found (apt-get install ffmpeg); frames in " + folder)
+        src = os.path.join(folder, "frame_%06d.png")
+        if out.lower().endswith(".gif"):
+            cmd = [ff, "-y", "-loglevel", "error", "-framerate", str(args.fps), "-i", src, "-vf",
+                   "scale=640:-1:flags=lanczos,split[a][b];[a]palettegen[p];[b][p]paletteuse", out]
+        else:
+            cmd = [ff, "-y", "-loglevel", "error", "-framerate", str(args.fps), "-i", src,
+                   "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", out]
+        subprocess.check_call(cmd)
+        shutil.rmtree(folder)
+    print("render.py: %d frames -> %s" % (len(sel), out))
+
+
+if __name__ == "__main__":
+    main()
