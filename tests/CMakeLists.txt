@@ -131,3 +131,21 @@ if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR AND LibXml2_FOUND)
     FLEXMB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" FLEXMB_CLI="$<TARGET_FILE:flexmb_cli>")
   add_test(NAME urdf_mujoco COMMAND test_urdf_mujoco WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# The 3-D output read by VTK's and ParaView's own readers, and a rendered frame
+# (docs/visualization.md). Debian's python3 (python3-vtk9, python3-paraview) comes first;
+# without them the tests are skipped (exit 77).
+find_program(FLEXMB_VIS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FLEXMB_VIS_PYTHON)
+  find_program(FLEXMB_VIS_PYTHON NAMES python3)
+endif()
+if(FLEXMB_VIS_PYTHON)
+  foreach(t vtk_output render)
+    add_test(NAME vis_${t} COMMAND ${FLEXMB_VIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_${t}.py
+      $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_${t})
+    set_tests_properties(vis_${t} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+add_test(NAME vis_pvpython COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_pvpython.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_pvpython)
+set_tests_properties(vis_pvpython PROPERTIES SKIP_RETURN_CODE 77)

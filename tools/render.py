@@ -284,8 +284,9 @@ class Renderer:
         scale = bodies.GetFieldData().GetArray("deform_scale")
         s = scale.GetValue(0) if scale else 1.0
         title = (self.args.title + "   ") if self.args.title else ""
-        caption(ren, "%st = %.2f s   elastic deformation x %g" % (title, t, s), self.size)
-        if flexible_bodies(bodies):
+        if not self.args.no_annotations:
+            caption(ren, "%st = %.2f s   elastic deformation x %g" % (title, t, s), self.size)
+        if flexible_bodies(bodies) and not self.args.no_annotations:
             colour_bar(ren, self.lut, self.rng, self.size)
         rens = self.win.GetRenderers()
         rens.RemoveAllItems()
@@ -323,10 +324,11 @@ def main():
     ap.add_argument("--view", choices=sorted(VIEWS), default="iso")
     ap.add_argument("--azimuth", type=float)
     ap.add_argument("--elevation", type=float)
-    ap.add_argument("--zoom", type=float, default=1.8)
+    ap.add_argument("--zoom", type=float, default=1.5)
     ap.add_argument("--size", default="1280x800")
     ap.add_argument("--frames", action="store_true", help="draw every body frame")
     ap.add_argument("--title", default="")
+    ap.add_argument("--no-annotations", action="store_true", help="no caption, no colour bar")
     args = ap.parse_args()
     frames = read_pvd(args.pvd)
     if not frames:

@@ -7,7 +7,12 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
       libsuitesparse-dev libgmsh-dev gmsh libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
       libxml2-dev libmujoco-dev valgrind # valgrind: an optional performance tool (docs/performance.md)
-      libopenmpi-dev openmpi-bin) # MPI: `mpirun -np K flexmb sweep` (built when found)
+      libopenmpi-dev openmpi-bin # MPI: `mpirun -np K flexmb sweep` (built when found)
+      # 3-D output (docs/visualization.md): VTK's readers and offscreen rendering for the tests
+      # and tools/render.py, ParaView's pvpython, ffmpeg for movies, matplotlib for tools/plot.py,
+      # xvfb for rendering without a display
+      python3-vtk9 python3-numpy python3-yaml python3-matplotlib python3-paraview paraview ffmpeg
+      xvfb xauth)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

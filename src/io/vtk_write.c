@@ -170,13 +170,29 @@ static int little_endian(void) {
   return c == 1;
 }
 
+/* mkdir -p: dir and its missing parents; 0 or -1 with errno. */
+static int make_dirs(const char *dir) {
+  char p[FMB_PATH_MAX];
+  if (strlen(dir) >= sizeof p)
+    return errno = ENAMETOOLONG, -1;
+  strcpy(p, dir);
+  for (char *c = p + 1; *c; c++)
+    if (*c == '/') {
+      *c = '\0';
+      if (mkdir(p, 0755) != 0 && errno != EEXIST)
+        return -1;
+      *c = '/';
+    }
+  return mkdir(p, 0755) != 0 && errno != EEXIST ? -1 : 0;
+}
+
 fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, long max_frames,
                                     fmb_error *err) {
   if (!little_endian()) {
     fmb_errorf(err, FMB_ERR_INPUT, dir, 0, NULL, "VTK output is written little-endian only");
     return NULL;
   }
-  if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
+  if (make_dirs(dir) != 0) {
     fmb_errorf(err, FMB_ERR_IO, dir, 0, NULL, "cannot make the VTK folder: %s", strerror(errno));
     return NULL;
   }
@@ -376,7 +392,15 @@ static fmb_status write_bodies(fmb_vtk_writer *w, const fmb_data *d, const char 
 /* ---- markers ---- */
 
 /* Marker cell kinds (cell data "kind"; docs/visualization.md) */
-enum { MK_PATH = 0, MK_GRASP = 1, MK_FORCE = 2, MK_FRAME = 3, MK_EE = 4, MK_CONTACT = 5, MK_LINK = 6 };
+enum {
+  MK_PATH = 0,
+  MK_GRASP = 1,
+  MK_FORCE = 2,
+  MK_FRAME = 3,
+  MK_EE = 4,
+  MK_CONTACT = 5,
+  MK_LINK = 6
+};
 
 static int mk_point(fmb_vtk_writer *w, const double x[3], const double *f) {
   int k = w->mk_np++;

@@ -1,0 +1,21 @@
+#!/bin/sh
+# ParaView's pvpython loads a V3 run's .pvd and renders a frame (skipped, exit 77, without
+# pvpython; under xvfb-run without a display).   test_pvpython.sh FLEXMB SOURCE_DIR WORK_DIR
+set -e
+flexmb=$1 src=$2 work=$3
+command -v pvpython > /dev/null || { echo "skipped: pvpython not installed"; exit 77; }
+x=""
+if [ -z "$DISPLAY" ]; then
+  command -v xvfb-run > /dev/null || { echo "skipped: no display and no xvfb-run"; exit 77; }
+  x="xvfb-run -a -s -screen\ 0\ 1280x1024x24"
+fi
+mkdir -p "$work"
+"$flexmb" run "$src/models/scenarios/V3.yaml" -o "$work/V3.csv" -q --t-final 2 --vtk "$work/v3" --vtk-every 50
+rm -f "$work/pv.png"
+if [ -n "$x" ]; then
+  xvfb-run -a -s "-screen 0 1280x1024x24" pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" 2>&1 | grep -v "^$" | tail -3
+else
+  pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png"
+fi
+test -s "$work/pv.png"
+echo "pvpython rendered $work/pv.png"
