@@ -143,9 +143,10 @@ if(FLEXMB_VIS_PYTHON)
   foreach(t vtk_output render)
     add_test(NAME vis_${t} COMMAND ${FLEXMB_VIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_${t}.py
       $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_${t})
-    set_tests_properties(vis_${t} PROPERTIES SKIP_RETURN_CODE 77)
+    set_tests_properties(vis_${t} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
   endforeach()
 endif()
 add_test(NAME vis_pvpython COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_pvpython.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_pvpython)
-set_tests_properties(vis_pvpython PROPERTIES SKIP_RETURN_CODE 77)
+# xvfb-run -a picks a free display number racily: one rendering test at a time
+set_tests_properties(vis_pvpython PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
