@@ -192,6 +192,16 @@ else()
 endif()
 # the names an installed flexmb gives (cmake/flexmbConfig.cmake.in), for in-tree users too
 add_library(flexmb::flexmb ALIAS flexmb)
+# The language bindings (python/, matlab/) link the static library into a loadable module:
+# it is then compiled position-independent, without semantic interposition (the same inlining
+# as the executables' PIE code; the results are bit-identical).
+option(FLEXMB_BINDINGS "Build the Python module and the Octave MEX when their tools are found" ON)
+if(FLEXMB_BINDINGS)
+  set_target_properties(flexmb PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(flexmb PRIVATE -fno-semantic-interposition)
+  endif()
+endif()
 
 # FE modal analysis (kept apart from the dynamics engine).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/fe/CMakeLists.txt)
@@ -326,6 +336,10 @@ if(FLEXMB_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(examples) # option FLEXMB_BUILD_EXAMPLES (default ON)
+if(FLEXMB_BINDINGS) # Python module (python/) and MATLAB/Octave MEX (matlab/)
+  add_subdirectory(python)
+  add_subdirectory(matlab)
+endif()
 if(FLEXMB_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
