@@ -1,1 +1,42 @@
-# placeholder
+# The MATLAB/Octave MEX flexmb_mex (docs/matlab.md): matlab/flexmb_mex.c on the MEX API, built
+# with Octave's `mkoctfile --mex` (Debian octave-dev) into build/matlab when it is found. The
+# same source builds under MATLAB with `mex` (docs/matlab.md says how).
+option(FLEXMB_MEX "Build the Octave MEX flexmb_mex when mkoctfile is found" ON)
+find_program(FLEXMB_MKOCTFILE mkoctfile)
+find_program(FLEXMB_OCTAVE octave-cli)
+if(NOT FLEXMB_MEX OR NOT FLEXMB_MKOCTFILE)
+  message(STATUS "mkoctfile (Debian octave-dev) not found: the MEX flexmb_mex is not built")
+  return()
+endif()
+message(STATUS "Octave MEX: ${FLEXMB_MKOCTFILE}")
+
+# What the static library needs at link time (the dependencies of flexmb.pc).
+set(FLEXMB_MEX_DIR ${PROJECT_BINARY_DIR}/matlab)
+list(TRANSFORM FYAML_LIBRARIES PREPEND -l OUTPUT_VARIABLE FLEXMB_MEX_FYAML)
+list(TRANSFORM CCD_LIBRARIES PREPEND -l OUTPUT_VARIABLE FLEXMB_MEX_CCD)
+list(TRANSFORM XML2_LIBRARIES PREPEND -l OUTPUT_VARIABLE FLEXMB_MEX_XML2)
+set(FLEXMB_MEX_LIBS -L$<TARGET_LINKER_FILE_DIR:flexmb> -Wl,-rpath,$<TARGET_LINKER_FILE_DIR:flexmb>
+  -lflexmb ${FLEXMB_MEX_FYAML} ${FLEXMB_MEX_CCD} ${FLEXMB_MEX_XML2} -lsundials_arkode
+  -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsundials_nvecserial
+  -llapack -lblas -lm)
+set(FLEXMB_MEX_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/flexmb_mex.c
+  ${PROJECT_SOURCE_DIR}/bindings/run_table.c)
+add_custom_command(OUTPUT ${FLEXMB_MEX_DIR}/flexmb_mex.mex
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${FLEXMB_MEX_DIR}
+  COMMAND ${CMAKE_COMMAND} -E env "CFLAGS=-O2 -fPIC -std=c11 -Wall -Wextra -Werror"
+          ${FLEXMB_MKOCTFILE} --mex -o ${FLEXMB_MEX_DIR}/flexmb_mex.mex
+          -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_BINARY_DIR}/include
+          -I${PROJECT_SOURCE_DIR}/bindings ${FLEXMB_MEX_SOURCES} ${FLEXMB_MEX_LIBS}
+  DEPENDS ${FLEXMB_MEX_SOURCES} ${PROJECT_SOURCE_DIR}/bindings/run_table.h flexmb
+  WORKING_DIRECTORY ${FLEXMB_MEX_DIR}
+  COMMENT "mkoctfile --mex flexmb_mex"
+  COMMAND_EXPAND_LISTS VERBATIM)
+add_custom_target(flexmb_mex ALL DEPENDS ${FLEXMB_MEX_DIR}/flexmb_mex.mex)
+
+# The Octave test: the V2 run through the MEX against the CLI's CSV, and errors as errors.
+if(FLEXMB_BUILD_TESTS AND FLEXMB_OCTAVE)
+  add_test(NAME octave_mex COMMAND ${FLEXMB_OCTAVE} --no-gui --norc --quiet --eval
+    "addpath('${FLEXMB_MEX_DIR}'); addpath('${CMAKE_CURRENT_SOURCE_DIR}/tests'); test_flexmb_mex('$<TARGET_FILE:flexmb_cli>', '${PROJECT_SOURCE_DIR}', '${CMAKE_CURRENT_BINARY_DIR}')"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(octave_mex PROPERTIES TIMEOUT 300)
+endif()

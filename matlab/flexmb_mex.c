@@ -1,0 +1,428 @@
+/*
+ * flexmb_mex: flexmb from MATLAB and Octave (docs/matlab.md), written to the MEX API alone
+ * (mex.h: mexFunction, mxArray) so that the same source builds under MATLAB
+ * (`mex flexmb_mex.c ../bindings/run_table.c -I../include -I../build/include -lflexmb ...`) and
+ * under Octave (`mkoctfile --mex`, what CMake does). Commands:
+ *
+ *   r = flexmb_mex('run', scenario [, {'PATH=VALUE', ...}])  struct of the CSV's columns
+ *   [r, json] = ...                                             and the summary JSON text
+ *   r = flexmb_mex('read_csv', file)                           a CSV as a struct of columns
+ *   h = flexmb_mex('load', model_file)                         a model and its data (a handle)
+ *   s = flexmb_mex('info', h)                                  sizes and names
+ *   flexmb_mex('set_state', h, q, qd [, t])                    the state (nq and ny values)
+ *   [q, qd, t] = flexmb_mex('get_state', h)
+ *   flexmb_mex('set_input', h, tau [, wrench])                 hinge forces held until changed
+ *   qdd = flexmb_mex('forward', h)                             accelerations (eq. 113)
+ *   Z = flexmb_mex('mass_matrix', h)
+ *   o = flexmb_mex('outputs', h)                               momentum, energies, poses, tips
+ *   flexmb_mex('integrator', h, name)                          gill (default) | rk4 | cvode-bdf...
+ *   flexmb_mex('step', h, dt [, n])                            n steps of dt
+ *   flexmb_mex('free', h)
+ *
+ * Every failure is an error (mexErrMsgIdAndTxt, identifier flexmb:input, flexmb:numeric,
+ * flexmb:io, flexmb:usage) with the library's message (file:line: field: what), never a
+ * crash: everything allocated is released before the error is raised.
+ */
+#include <ctype.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mex.h"
+
+#include <flexmb/files.h>
+
+#include "run_table.h"
+
+#define MAX_SESSIONS 256
+
+/* A loaded model with its data, its stepper and the inputs held for the steps. */
+typedef struct {
+  fmb_model *m;
+  fmb_data *d;
+  fmb_stepper *s;
+  fmb_method method;
+  double *tau, *wrench; /* [ny], [6 n] */
+} session;
+
+static session sessions[MAX_SESSIONS];
+static int registered;
+
+static void session_free(session *s) {
+  fmb_stepper_free(s->s);
+  fmb_data_free(s->d);
+  fmb_model_free(s->m);
+  mxFree(s->tau);
+  mxFree(s->wrench);
+  memset(s, 0, sizeof *s);
+}
+
+static void free_all(void) {
+  for (int k = 0; k < MAX_SESSIONS; k++)
+    session_free(&sessions[k]);
+}
+
+/* ---- errors --------------------------------------------------------------------------- */
+
+static void usage_error(const char *msg) {
+  mexErrMsgIdAndTxt("flexmb:usage", "%s", msg);
+}
+
+/* The library's error as a MATLAB error (does not return). */
+static void lib_error(const fmb_error *err) {
+  char buf[2048];
+  fmb_error_format(err, buf, sizeof buf);
+  const char *id = err->status == FMB_ERR_INPUT     ? "flexmb:input"
+                   : err->status == FMB_ERR_NUMERIC ? "flexmb:numeric"
+                   : err->status == FMB_ERR_IO      ? "flexmb:io"
+                                                    : "flexmb:error";
+  mexErrMsgIdAndTxt(id, "%s", buf);
+}
+
+/* ---- arguments ------------------------------------------------------------------------ */
+
+/* A string argument into buf (an error if it is not one). */
+static void get_string(const mxArray *a, char *buf, size_t n, const char *what) {
+  if (!mxIsChar(a) || mxGetString(a, buf, (mwSize)n) != 0) {
+    char msg[128];
+    snprintf(msg, sizeof msg, "%s must be a string (at most %zu characters)", what, n - 1);
+    usage_error(msg);
+  }
+}
+
+/* A real double array of exactly n values. */
+static const double *get_doubles(const mxArray *a, size_t n, const char *what) {
+  if (!mxIsDouble(a) || mxIsComplex(a) || mxGetNumberOfElements(a) != n) {
+    char msg[160];
+    snprintf(msg, sizeof msg, "%s must be a real double array of %zu values", what, n);
+    usage_error(msg);
+  }
+  return mxGetPr(a);
+}
+
+static double get_scalar(const mxArray *a, const char *what) {
+  return *get_doubles(a, 1, what);
+}
+
+/* The session of handle argument a. */
+static session *get_session(const mxArray *a) {
+  double h = get_scalar(a, "the handle");
+  int k = (int)h - 1;
+  if (!(h >= 1 && h <= MAX_SESSIONS) || (double)(k + 1) != h || !sessions[k].m)
+    usage_error("not a handle of a loaded model (flexmb_mex('load', file))");
+  return &sessions[k];
+}
+
+static mxArray *column(const double *v, size_t n) {
+  mxArray *a = mxCreateDoubleMatrix((mwSize)n, 1, mxREAL);
+  if (n)
+    memcpy(mxGetPr(a), v, n * sizeof(double));
+  return a;
+}
+
+/* A CSV name as a MATLAB field name: letters, digits and '_', starting with a letter (a
+ * name starting otherwise gets an 'x' before it). */
+static void field_name(const char *name, char *out, size_t n) {
+  size_t k = 0;
+  if (!isalpha((unsigned char)name[0]) && n > 1)
+    out[k++] = 'x';
+  for (; *name && k + 1 < n && k < 62; name++)
+    out[k++] = (isalnum((unsigned char)*name) || *name == '_') ? *name : '_';
+  out[k] = '\0';
+}
+
+/* ---- run, read_csv -------------------------------------------------------------------- */
+
+/* The table as a struct of column vectors; t is freed. */
+static mxArray *table_struct(fmb_table *t) {
+  const char **names = mxCalloc((size_t)(t->ncols > 0 ? t->ncols : 1), sizeof *names);
+  char(*buf)[64] = mxCalloc((size_t)(t->ncols > 0 ? t->ncols : 1), sizeof *buf);
+  for (int c = 0; c < t->ncols; c++) {
+    field_name(t->names[c], buf[c], sizeof buf[c]);
+    names[c] = buf[c];
+  }
+  mxArray *s = mxCreateStructMatrix(1, 1, t->ncols, names);
+  for (int c = 0; c < t->ncols; c++)
+    mxSetFieldByNumber(s, 0, c, column(t->values + (size_t)c * (size_t)t->nrows, (size_t)t->nrows));
+  mxFree(names);
+  mxFree(buf);
+  return s;
+}
+
+static void cmd_run(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {
+  char path[FMB_PATH_MAX];
+  if (nrhs < 2 || nrhs > 3)
+    usage_error("usage: r = flexmb_mex('run', scenario [, {'PATH=VALUE', ...}])");
+  get_string(prhs[1], path, sizeof path, "the scenario");
+  int n = 0;
+  char **ov = NULL;
+  if (nrhs == 3) {
+    if (!mxIsCell(prhs[2]))
+      usage_error("the overrides must be a cell array of strings 'PATH=VALUE'");
+    n = (int)mxGetNumberOfElements(prhs[2]);
+    ov = mxCalloc((size_t)(n > 0 ? n : 1), sizeof *ov);
+    for (int i = 0; i < n; i++) {
+      const mxArray *c = mxGetCell(prhs[2], i);
+      if (!c || !mxIsChar(c) || !(ov[i] = mxArrayToString(c)))
+        usage_error("the overrides must be a cell array of strings 'PATH=VALUE'");
+    }
+  }
+  fmb_table t;
+  fmb_error err;
+  fmb_status st = fmb_table_run(path, (const char *const *)ov, n, NULL, &t, &err);
+  for (int i = 0; i < n; i++)
+    mxFree(ov[i]);
+  mxFree(ov);
+  if (st != FMB_OK)
+    lib_error(&err);
+  mxArray *json = mxCreateString(t.summary_json);
+  plhs[0] = table_struct(&t);
+  fmb_table_free(&t);
+  if (nlhs > 1)
+    plhs[1] = json;
+  else
+    mxDestroyArray(json);
+}
+
+static void cmd_read_csv(int nrhs, const mxArray *prhs[], mxArray *plhs[]) {
+  char path[FMB_PATH_MAX];
+  if (nrhs != 2)
+    usage_error("usage: r = flexmb_mex('read_csv', file)");
+  get_string(prhs[1], path, sizeof path, "the file");
+  fmb_table t;
+  fmb_error err;
+  if (fmb_table_read_csv(path, &t, &err) != FMB_OK)
+    lib_error(&err);
+  plhs[0] = table_struct(&t);
+  fmb_table_free(&t);
+}
+
+/* ---- a model and its data ------------------------------------------------------------- */
+
+/* The inputs held in the session (set_input), for every evaluation. */
+static int held_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
+  const session *s = user;
+  (void)t, (void)state;
+  memcpy(tau, s->tau, sizeof(double) * (size_t)fmb_model_ny(s->m));
+  memcpy(wrench, s->wrench, sizeof(double) * 6 * (size_t)fmb_model_nbody(s->m));
+  return 0;
+}
+
+static void cmd_load(int nrhs, const mxArray *prhs[], mxArray *plhs[]) {
+  char path[FMB_PATH_MAX];
+  if (nrhs != 2)
+    usage_error("usage: h = flexmb_mex('load', model_file)");
+  get_string(prhs[1], path, sizeof path, "the model file");
+  int k = 0;
+  while (k < MAX_SESSIONS && sessions[k].m)
+    k++;
+  if (k == MAX_SESSIONS)
+    usage_error("too many models loaded: flexmb_mex('free', h) some");
+  fmb_error err;
+  session *s = &sessions[k];
+  if (!(s->m = fmb_model_load(path, &err)))
+    lib_error(&err);
+  s->d = fmb_data_create(s->m, NULL, &err);
+  s->tau = mxCalloc((size_t)fmb_model_ny(s->m), sizeof(double));
+  s->wrench = mxCalloc(6 * (size_t)fmb_model_nbody(s->m), sizeof(double));
+  mexMakeMemoryPersistent(s->tau);
+  mexMakeMemoryPersistent(s->wrench);
+  s->method = FMB_METHOD_GILL;
+  if (!s->d) {
+    session_free(s);
+    lib_error(&err);
+  }
+  fmb_data_set_input(s->d, held_inputs, s);
+  plhs[0] = mxCreateDoubleScalar(k + 1);
+}
+
+/* A cell array of the names name(m, off + k), k < n. */
+static mxArray *names_cell(const fmb_model *m, int off, int n,
+                           const char *(*name)(const fmb_model *, int)) {
+  mxArray *c = mxCreateCellMatrix(1, (mwSize)n);
+  for (int k = 0; k < n; k++)
+    mxSetCell(c, k, mxCreateString(name(m, off + k)));
+  return c;
+}
+
+static void cmd_info(const session *s, mxArray *plhs[]) {
+  static const char *f[] = {"name",   "nbody",   "nq",       "ny",    "nstate",
+                            "coords", "q_names", "qd_names", "bodies"};
+  const fmb_model *m = s->m;
+  int nq = fmb_model_nq(m), ny = fmb_model_ny(m);
+  mxArray *o = mxCreateStructMatrix(1, 1, 9, f);
+  mxSetField(o, 0, "name", mxCreateString(fmb_model_name(m)));
+  mxSetField(o, 0, "nbody", mxCreateDoubleScalar(fmb_model_nbody(m)));
+  mxSetField(o, 0, "nq", mxCreateDoubleScalar(nq));
+  mxSetField(o, 0, "ny", mxCreateDoubleScalar(ny));
+  mxSetField(o, 0, "nstate", mxCreateDoubleScalar(fmb_model_nstate(m)));
+  mxSetField(o, 0, "coords", names_cell(m, 0, ny, fmb_model_coord_name));
+  mxSetField(o, 0, "q_names", names_cell(m, 0, nq, fmb_model_state_name));
+  mxSetField(o, 0, "qd_names", names_cell(m, nq, ny, fmb_model_state_name));
+  mxSetField(o, 0, "bodies", names_cell(m, 0, fmb_model_nbody(m), fmb_model_body_name));
+  plhs[0] = o;
+}
+
+static void cmd_set_state(session *s, int nrhs, const mxArray *prhs[]) {
+  if (nrhs < 4 || nrhs > 5)
+    usage_error("usage: flexmb_mex('set_state', h, q, qd [, t])");
+  size_t nq = (size_t)fmb_model_nq(s->m), ny = (size_t)fmb_model_ny(s->m);
+  const double *q = get_doubles(prhs[2], nq, "q"), *qd = get_doubles(prhs[3], ny, "qd");
+  double *state = fmb_data_state(s->d);
+  memcpy(state, q, nq * sizeof(double));
+  memcpy(state + nq, qd, ny * sizeof(double));
+  if (nrhs == 5)
+    fmb_data_set_time(s->d, get_scalar(prhs[4], "t"));
+  if (s->s)
+    fmb_stepper_reset(s->s);
+}
+
+static void cmd_get_state(const session *s, int nlhs, mxArray *plhs[]) {
+  size_t nq = (size_t)fmb_model_nq(s->m), ny = (size_t)fmb_model_ny(s->m);
+  const double *state = fmb_data_state_const(s->d);
+  plhs[0] = column(state, nq);
+  if (nlhs > 1)
+    plhs[1] = column(state + nq, ny);
+  if (nlhs > 2)
+    plhs[2] = mxCreateDoubleScalar(fmb_data_time(s->d));
+}
+
+static void cmd_set_input(session *s, int nrhs, const mxArray *prhs[]) {
+  if (nrhs < 3 || nrhs > 4)
+    usage_error("usage: flexmb_mex('set_input', h, tau [, wrench])");
+  size_t ny = (size_t)fmb_model_ny(s->m), nw = 6 * (size_t)fmb_model_nbody(s->m);
+  memcpy(s->tau, get_doubles(prhs[2], ny, "tau (one per coordinate)"), ny * sizeof(double));
+  if (nrhs == 4)
+    memcpy(s->wrench, get_doubles(prhs[3], nw, "wrench (6 per body)"), nw * sizeof(double));
+}
+
+static void cmd_forward(session *s, mxArray *plhs[]) {
+  const fmb_model *m = s->m;
+  size_t nq = (size_t)fmb_model_nq(m), ny = (size_t)fmb_model_ny(m);
+  double *dstate = mxMalloc((size_t)fmb_model_nstate(m) * sizeof(double));
+  fmb_error err;
+  if (fmb_forward(m, s->d, fmb_data_time(s->d), fmb_data_state(s->d), dstate, &err) != FMB_OK) {
+    mxFree(dstate);
+    lib_error(&err);
+  }
+  plhs[0] = column(dstate + nq, ny); /* [dy/dt (nq); ÿ (ny); P_in; P_damp] (eq. 108) */
+  mxFree(dstate);
+}
+
+static void cmd_mass_matrix(session *s, mxArray *plhs[]) {
+  fmb_error err;
+  if (fmb_mass_matrix_eval(s->m, s->d, fmb_data_time(s->d), fmb_data_state(s->d), &err) != FMB_OK)
+    lib_error(&err);
+  size_t ny = (size_t)fmb_model_ny(s->m);
+  const double *Z = fmb_data_Z(s->d);
+  mxArray *a = mxCreateDoubleMatrix((mwSize)ny, (mwSize)ny, mxREAL);
+  double *o = mxGetPr(a);
+  for (size_t i = 0; i < ny; i++) /* row-major into column-major (Z is symmetric anyway) */
+    for (size_t j = 0; j < ny; j++)
+      o[j * ny + i] = Z[i * ny + j];
+  plhs[0] = a;
+}
+
+static void cmd_outputs(session *s, mxArray *plhs[]) {
+  static const char *f[] = {"momentum",   "angmom",       "energy_kinetic", "energy_elastic",
+                            "work_input", "work_damping", "ee_pos",         "ee_euler",
+                            "base_pos",   "base_euler",   "tip_deflection"};
+  fmb_outputs o;
+  fmb_error err;
+  if (fmb_outputs_eval(s->m, s->d, &o, &err) != FMB_OK)
+    lib_error(&err);
+  int n = fmb_model_nbody(s->m);
+  mxArray *r = mxCreateStructMatrix(1, 1, 11, f), *tip = mxCreateDoubleMatrix((mwSize)n, 1, mxREAL);
+  for (int b = 0; b < n; b++)
+    mxGetPr(tip)[b] = fmb_model_body_has_tip(s->m, b) ? fmb_data_tip_deflection(s->m, s->d, b) : 0;
+  const double *v[] = {o.momentum,    o.angmom,        &o.energy_kinetic, &o.energy_elastic,
+                       &o.work_input, &o.work_damping, o.ee_pos,          o.ee_euler,
+                       o.base_pos,    o.base_euler};
+  const size_t len[] = {3, 3, 1, 1, 1, 1, 3, 3, 3, 3};
+  for (int k = 0; k < 10; k++)
+    mxSetField(r, 0, f[k], column(v[k], len[k]));
+  mxSetField(r, 0, "tip_deflection", tip);
+  plhs[0] = r;
+}
+
+static void cmd_integrator(session *s, int nrhs, const mxArray *prhs[]) {
+  char name[64];
+  if (nrhs != 3)
+    usage_error("usage: flexmb_mex('integrator', h, name)");
+  get_string(prhs[2], name, sizeof name, "the integrator");
+  fmb_method method;
+  if (!fmb_method_from_name(name, &method))
+    mexErrMsgIdAndTxt("flexmb:input", "unknown integrator '%s'; valid: %s", name,
+                      FMB_METHOD_NAMES);
+  fmb_stepper_free(s->s);
+  s->s = NULL;
+  s->method = method;
+}
+
+static void cmd_step(session *s, int nrhs, const mxArray *prhs[]) {
+  if (nrhs < 3 || nrhs > 4)
+    usage_error("usage: flexmb_mex('step', h, dt [, n])");
+  double dt = get_scalar(prhs[2], "dt"), n = nrhs == 4 ? get_scalar(prhs[3], "n") : 1;
+  if (!(n >= 1 && n <= 1e12))
+    usage_error("n must be a whole number >= 1");
+  fmb_error err;
+  if (!s->s && !(s->s = fmb_stepper_create_with(s->method, fmb_model_nstate(s->m), NULL, &err)))
+    lib_error(&err);
+  for (long k = 0; k < (long)n; k++)
+    if (fmb_step(s->m, s->d, s->s, dt, &err) != FMB_OK)
+      lib_error(&err);
+}
+
+/* The commands on a handle: flexmb_mex(cmd, h, ...). */
+static void handle_command(const char *cmd, int nlhs, mxArray *plhs[], int nrhs,
+                           const mxArray *prhs[]) {
+  if (nrhs < 2)
+    usage_error("this command takes a handle: flexmb_mex(cmd, h, ...)");
+  session *s = get_session(prhs[1]);
+  if (!strcmp(cmd, "free"))
+    session_free(s);
+  else if (!strcmp(cmd, "info"))
+    cmd_info(s, plhs);
+  else if (!strcmp(cmd, "set_state"))
+    cmd_set_state(s, nrhs, prhs);
+  else if (!strcmp(cmd, "get_state"))
+    cmd_get_state(s, nlhs, plhs);
+  else if (!strcmp(cmd, "set_input"))
+    cmd_set_input(s, nrhs, prhs);
+  else if (!strcmp(cmd, "forward"))
+    cmd_forward(s, plhs);
+  else if (!strcmp(cmd, "mass_matrix"))
+    cmd_mass_matrix(s, plhs);
+  else if (!strcmp(cmd, "outputs"))
+    cmd_outputs(s, plhs);
+  else if (!strcmp(cmd, "integrator"))
+    cmd_integrator(s, nrhs, prhs);
+  else if (!strcmp(cmd, "step"))
+    cmd_step(s, nrhs, prhs);
+  else
+    mexErrMsgIdAndTxt("flexmb:usage",
+                      "unknown command '%s'; valid: run, read_csv, load, info, "
+                      "set_state, get_state, set_input, forward, mass_matrix, outputs, "
+                      "integrator, step, free",
+                      cmd);
+}
+
+void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {
+  char cmd[32];
+  if (!registered) {
+    mexAtExit(free_all);
+    registered = 1;
+  }
+  if (nrhs < 1)
+    usage_error("usage: flexmb_mex(command, ...); commands: run, read_csv, load, info, "
+                "set_state, get_state, set_input, forward, mass_matrix, outputs, integrator, "
+                "step, free (docs/matlab.md)");
+  get_string(prhs[0], cmd, sizeof cmd, "the command");
+  if (!strcmp(cmd, "run"))
+    cmd_run(nlhs, plhs, nrhs, prhs);
+  else if (!strcmp(cmd, "read_csv"))
+    cmd_read_csv(nrhs, prhs, plhs);
+  else if (!strcmp(cmd, "load"))
+    cmd_load(nrhs, prhs, plhs);
+  else
+    handle_command(cmd, nlhs, plhs, nrhs, prhs);
+}
