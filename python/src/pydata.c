@@ -271,7 +271,7 @@ void pyfmb_data_apply_input(pyfmb_data *o) {
 /* ---- forward, mass matrix, outputs: in pydata_eval.c; steps: in pydata_step.c ----------- */
 
 PyObject *pyfmb_data_forward(pyfmb_data *o, PyObject *args, PyObject *kw);
-PyObject *pyfmb_data_mass_matrix(pyfmb_data *o, PyObject *noargs);
+PyObject *pyfmb_data_mass_matrix(pyfmb_data *o, PyObject *args, PyObject *kw);
 PyObject *pyfmb_data_outputs(pyfmb_data *o, PyObject *noargs);
 PyObject *pyfmb_data_step(pyfmb_data *o, PyObject *args, PyObject *kw);
 PyObject *pyfmb_data_advance(pyfmb_data *o, PyObject *args);
@@ -279,8 +279,9 @@ PyObject *pyfmb_data_advance(pyfmb_data *o, PyObject *args);
 static PyMethodDef data_methods[] = {
     {"forward", (PyCFunction)(void (*)(void))pyfmb_data_forward, METH_VARARGS | METH_KEYWORDS,
      "forward(tau=None, wrench=None) -> ÿ: accelerations at (t, state) (eq. 113)"},
-    {"mass_matrix", (PyCFunction)pyfmb_data_mass_matrix, METH_NOARGS,
-     "Z (ny x ny, eq. 95-102) at (t, state)"},
+    {"mass_matrix", (PyCFunction)(void (*)(void))pyfmb_data_mass_matrix,
+     METH_VARARGS | METH_KEYWORDS,
+     "mass_matrix(rhs=False) -> Z (ny x ny, eq. 95-102), or (Z, zbar) with rhs=True"},
     {"outputs", (PyCFunction)pyfmb_data_outputs, METH_NOARGS,
      "momentum, energies, poses, tip deflections as a dict of arrays"},
     {"step", (PyCFunction)(void (*)(void))pyfmb_data_step, METH_VARARGS | METH_KEYWORDS,

@@ -56,8 +56,11 @@ PyObject *pyfmb_data_forward(pyfmb_data *o, PyObject *args, PyObject *kw) {
   return pyfmb_array_copy(o->dstate + fmb_model_nq(m), fmb_model_ny(m));
 }
 
-PyObject *pyfmb_data_mass_matrix(pyfmb_data *o, PyObject *noargs) {
-  (void)noargs;
+PyObject *pyfmb_data_mass_matrix(pyfmb_data *o, PyObject *args, PyObject *kw) {
+  static char *kws[] = {"rhs", NULL};
+  int rhs = 0;
+  if (!PyArg_ParseTupleAndKeywords(args, kw, "|p:mass_matrix", kws, &rhs))
+    return NULL;
   if (o->busy)
     return PyErr_Format(PyExc_RuntimeError, "the Data is in use by another thread");
   const fmb_model *m = o->model->m;
@@ -69,21 +72,23 @@ PyObject *pyfmb_data_mass_matrix(pyfmb_data *o, PyObject *noargs) {
   if (Z)
     memcpy(PyArray_DATA((PyArrayObject *)Z), fmb_data_Z(o->d),
            sizeof(double) * (size_t)(dims[0] * dims[1]));
-  return Z;
+  if (!Z || !rhs)
+    return Z;
+  return Py_BuildValue("(NN)", Z, pyfmb_array_copy(fmb_data_zbar(o->d), dims[0]));
 }
 
-/* d[key] = a new array of the n values at v (shape (n,) or, with rows > 0, (rows, n/rows)). */
+/* d[key] = a new array of the n values at v, of shape (n,) or, with rows > 0, (rows, n/rows)
+ * ((rows, 3, 3) for rotations). */
 static int put(PyObject *d, const char *key, const double *v, npy_intp n, npy_intp rows) {
-  PyObject *a = pyfmb_array_copy(v, n);
-  if (a && rows > 0) {
-    npy_intp dims[3] = {rows, n / rows, 0};
-    PyArray_Dims shape = {dims, 2};
-    if (n / rows == 9) /* rotations: (rows, 3, 3) */
-      dims[1] = 3, dims[2] = 3, shape.len = 3;
-    PyObject *r = PyArray_Newshape((PyArrayObject *)a, &shape, NPY_CORDER);
-    Py_DECREF(a);
-    a = r;
-  }
+  npy_intp dims[3] = {n, 3, 3};
+  int nd = 1;
+  if (rows > 0)
+    dims[0] = rows, dims[1] = n / rows, nd = n / rows == 9 ? 3 : 2;
+  if (nd == 3)
+    dims[1] = 3;
+  PyObject *a = PyArray_SimpleNew(nd, dims, NPY_DOUBLE);
+  if (a && n > 0)
+    memcpy(PyArray_DATA((PyArrayObject *)a), v, sizeof(double) * (size_t)n);
   int rc = a ? PyDict_SetItemString(d, key, a) : -1;
   Py_XDECREF(a);
   return rc;
