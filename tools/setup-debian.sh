@@ -7,7 +7,10 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
       libsuitesparse-dev libgmsh-dev gmsh libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
       libxml2-dev libmujoco-dev valgrind # valgrind: an optional performance tool (docs/performance.md)
-      libopenmpi-dev openmpi-bin) # MPI: `mpirun -np K flexmb sweep` (built when found)
+      libopenmpi-dev openmpi-bin # MPI: `mpirun -np K flexmb sweep` (built when found)
+      # the Python module (python/: headers, NumPy, pytest) and the Octave MEX (matlab/:
+      # mkoctfile --mex, and octave for its test), each built when found
+      python3-dev python3-numpy python3-pytest octave octave-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
