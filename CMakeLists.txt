@@ -192,14 +192,20 @@ else()
 endif()
 # the names an installed flexmb gives (cmake/flexmbConfig.cmake.in), for in-tree users too
 add_library(flexmb::flexmb ALIAS flexmb)
-# The language bindings (python/, matlab/) link the static library into a loadable module:
-# it is then compiled position-independent, without semantic interposition (the same inlining
-# as the executables' PIE code; the results are bit-identical).
+# The language bindings (python/, matlab/) link the static library into a loadable module (so
+# that an installed module needs no libflexmb.so beside it): it is then compiled
+# position-independent, without semantic interposition (the same inlining as the executables'
+# PIE code; the results are bit-identical).
 option(FLEXMB_BINDINGS "Build the Python module and the Octave MEX when their tools are found" ON)
 if(FLEXMB_BINDINGS)
-  set_target_properties(flexmb PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(BUILD_SHARED_LIBS)
+    set(FLEXMB_BINDINGS_LIBRARY flexmb_static)
+  else()
+    set(FLEXMB_BINDINGS_LIBRARY flexmb)
+  endif()
+  set_target_properties(${FLEXMB_BINDINGS_LIBRARY} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(flexmb PRIVATE -fno-semantic-interposition)
+    target_compile_options(${FLEXMB_BINDINGS_LIBRARY} PRIVATE -fno-semantic-interposition)
   endif()
 endif()
 

@@ -10,13 +10,13 @@ if(NOT FLEXMB_MEX OR NOT FLEXMB_MKOCTFILE)
 endif()
 message(STATUS "Octave MEX: ${FLEXMB_MKOCTFILE}")
 
-# What the static library needs at link time (the dependencies of flexmb.pc).
+# The static library (self-contained: the MEX can be installed anywhere) and what it needs at
+# link time (the dependencies of flexmb.pc).
 set(FLEXMB_MEX_DIR ${PROJECT_BINARY_DIR}/matlab)
 list(TRANSFORM FYAML_LIBRARIES PREPEND -l OUTPUT_VARIABLE FLEXMB_MEX_FYAML)
 list(TRANSFORM CCD_LIBRARIES PREPEND -l OUTPUT_VARIABLE FLEXMB_MEX_CCD)
 list(TRANSFORM XML2_LIBRARIES PREPEND -l OUTPUT_VARIABLE FLEXMB_MEX_XML2)
-set(FLEXMB_MEX_LIBS -L$<TARGET_LINKER_FILE_DIR:flexmb> -Wl,-rpath,$<TARGET_LINKER_FILE_DIR:flexmb>
-  -lflexmb ${FLEXMB_MEX_FYAML} ${FLEXMB_MEX_CCD} ${FLEXMB_MEX_XML2} -lsundials_arkode
+set(FLEXMB_MEX_LIBS $<TARGET_FILE:${FLEXMB_BINDINGS_LIBRARY}> ${FLEXMB_MEX_FYAML} ${FLEXMB_MEX_CCD} ${FLEXMB_MEX_XML2} -lsundials_arkode
   -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsundials_nvecserial
   -llapack -lblas -lm)
 set(FLEXMB_MEX_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/flexmb_mex.c
@@ -27,11 +27,16 @@ add_custom_command(OUTPUT ${FLEXMB_MEX_DIR}/flexmb_mex.mex
           ${FLEXMB_MKOCTFILE} --mex -o ${FLEXMB_MEX_DIR}/flexmb_mex.mex
           -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_BINARY_DIR}/include
           -I${PROJECT_SOURCE_DIR}/bindings ${FLEXMB_MEX_SOURCES} ${FLEXMB_MEX_LIBS}
-  DEPENDS ${FLEXMB_MEX_SOURCES} ${PROJECT_SOURCE_DIR}/bindings/run_table.h flexmb
+  DEPENDS ${FLEXMB_MEX_SOURCES} ${PROJECT_SOURCE_DIR}/bindings/run_table.h
+          ${FLEXMB_BINDINGS_LIBRARY}
   WORKING_DIRECTORY ${FLEXMB_MEX_DIR}
   COMMENT "mkoctfile --mex flexmb_mex"
   COMMAND_EXPAND_LISTS VERBATIM)
 add_custom_target(flexmb_mex ALL DEPENDS ${FLEXMB_MEX_DIR}/flexmb_mex.mex)
+
+# Installed with the example loop under share/flexmb/matlab (addpath there).
+install(FILES ${FLEXMB_MEX_DIR}/flexmb_mex.mex ${PROJECT_SOURCE_DIR}/examples/matlab/pd_loop.m
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/flexmb/matlab)
 
 # The Octave test: the V2 run through the MEX against the CLI's CSV, and errors as errors.
 if(FLEXMB_BUILD_TESTS AND FLEXMB_OCTAVE)

@@ -351,8 +351,7 @@ static void cmd_integrator(session *s, int nrhs, const mxArray *prhs[]) {
   get_string(prhs[2], name, sizeof name, "the integrator");
   fmb_method method;
   if (!fmb_method_from_name(name, &method))
-    mexErrMsgIdAndTxt("flexmb:input", "unknown integrator '%s'; valid: %s", name,
-                      FMB_METHOD_NAMES);
+    mexErrMsgIdAndTxt("flexmb:input", "unknown integrator '%s'; valid: %s", name, FMB_METHOD_NAMES);
   fmb_stepper_free(s->s);
   s->s = NULL;
   s->method = method;

@@ -12,7 +12,10 @@
 #     installed model and reports the version pkg-config and the CMake package report;
 #   - runs the installed CLI on an installed scenario, and checks that it finds the installed
 #     models beside itself;
-#   - moves the prefix elsewhere and does the pkg-config build and the CLI run again.
+#   - when the build has them, imports the installed Python package from the prefix's
+#     site-packages and runs the installed MEX in Octave, each on an installed scenario;
+#   - moves the prefix elsewhere and does the pkg-config build, the CLI run and the bindings'
+#     runs again.
 # Fails unless at least one shared build was checked.
 #   tools/check-install.sh [BUILD_DIR...]        e.g. tools/check-install.sh build build-shared
 set -euo pipefail
@@ -102,6 +105,33 @@ run_user() {
   fi
 }
 
+# check_bindings BUILD_DIR PREFIX: when the build has them, the installed Python package
+# (imported from the prefix's site-packages, nothing else on PYTHONPATH) and the installed MEX
+# (share/flexmb/matlab) run an installed scenario.
+check_bindings() {
+  local pydir py out scen="$2/share/flexmb/models/scenarios/V1.yaml"
+  pydir=$(cache_value "$1" FLEXMB_PYTHON_INSTALL_DIR)
+  py=$(cache_value "$1" Python3_EXECUTABLE)
+  if [ -n "$pydir" ] && [ -f "$1/python/flexmb/__init__.py" ]; then
+    [ -f "$2/$pydir/flexmb/__init__.py" ] || fail "the Python package is not in $2/$pydir"
+    out=$(cd "$work" && PYTHONPATH="$2/$pydir" "$py" -c '
+import sys, flexmb
+assert flexmb.__file__.startswith(sys.argv[1]), flexmb.__file__
+r = flexmb.run(sys.argv[2], overrides={"t_final": 0.5})
+assert len(r["t"]) == 51 and r.summary["completed"], r
+print("flexmb %s from %s: V1 to 0.5 s, %d rows" % (flexmb.__version__, sys.argv[1], len(r["t"])))
+' "$2/$pydir" "$scen") || fail "the installed Python package does not run V1"
+    echo "  Python: $out"
+  fi
+  if [ -f "$1/matlab/flexmb_mex.mex" ] && command -v octave-cli > /dev/null; then
+    [ -f "$2/share/flexmb/matlab/flexmb_mex.mex" ] || fail "the MEX is not installed"
+    out=$(cd "$work" && octave-cli --no-gui --norc --quiet --eval \
+      "addpath('$2/share/flexmb/matlab'); r = flexmb_mex('run', '$scen', {'t_final=0.5'}); printf('%d\n', numel(r.t))" 2> /dev/null)
+    [ "$out" = 51 ] || fail "the installed MEX does not run V1 (got '$out')"
+    echo "  Octave: flexmb_mex('run', V1) from the installed tree, 51 rows"
+  fi
+}
+
 for b in "$@"; do
   if [ ! -f "$b/CMakeCache.txt" ]; then
     echo "== configuring $b (shared and static libraries)"
@@ -162,6 +192,7 @@ for b in "$@"; do
   [ "$found" = "$(cd "$prefix/share/flexmb/models" && pwd -P)" ] ||
     fail "the installed CLI finds the models in '$found', not in the installed tree"
   echo "  CLI: flexmb run V1 (51 rows), models found in the installed tree"
+  check_bindings "$b" "$prefix"
 
   # the prefix moved: pkg-config and the CLI still work
   moved="$work/moved-$(basename "$b")"
@@ -174,6 +205,7 @@ for b in "$@"; do
   [ "$(cd / && "$moved/bin/flexmb" --models-dir)" = "$(cd "$moved/share/flexmb/models" && pwd -P)" ] ||
     fail "the moved CLI does not find its models"
   echo "  CLI: models found after the move"
+  check_bindings "$b" "$moved"
 done
 [ $shared_checked = 1 ] || fail "no shared build was checked (give a build with BUILD_SHARED_LIBS=ON)"
 echo "install check: static and shared libraries, pkg-config and find_package(flexmb), flexmb_fe, the CLI and its models all work"

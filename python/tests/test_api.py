@@ -127,9 +127,18 @@ def test_python_controller_closes_the_loop():
     assert max(abs(th - 0.3) for th in theta[-200:]) < 0.01  # settled at the target
     out = data.outputs()
     assert out["work_input"] > 0 and np.all(np.isfinite(out["body_pos"]))
-    # the base reacts: free-floating, it turns while its momentum stays zero (within the
-    # integrator's drift over 10 s, 1e-7 kg m/s against a base of 1500 kg)
-    assert np.allclose(out["momentum"], 0, atol=1e-6) and abs(out["base_euler"]).max() > 1e-4
+    assert abs(out["base_euler"]).max() > 1e-4  # free-floating: the base turns in reaction
+    # ... while the momentum stays zero up to the integrator's error, which falls as dt^4
+    # (Gill): halving the step cuts it by about 16
+    half = flexmb.Data(model)
+    half.set_input(pd(model))
+    half.step(flexmb.Stepper("gill"), 0.005, n=2000)
+    p_half = np.linalg.norm(half.outputs()["momentum"])
+    full = flexmb.Data(model)
+    full.set_input(pd(model))
+    full.step(flexmb.Stepper("gill"), 0.01, n=1000)
+    p_full = np.linalg.norm(full.outputs()["momentum"])
+    assert p_half < p_full / 8, (p_half, p_full)
 
 
 LEAK_CHECK = r"""

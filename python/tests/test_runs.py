@@ -39,6 +39,15 @@ def test_mission_equals_cli(run_cli):
     assert "max_tip_deflection_m" in r.summary
 
 
+def test_capture_equals_cli(run_cli):
+    scen = ROOT / "models" / "scenarios" / "capture.yaml"
+    _, (names, ref) = run_cli(scen)
+    r = flexmb.run(scen)
+    assert r.kind == "capture" and list(r.names) == names
+    for n in names:
+        assert same_bits(r[n], ref[n]), n
+
+
 def test_v2_stepped_from_python_equals_cli(run_cli):
     """The run's own loop from Python: the scenario's data and integrator, advanced to k dt."""
     _, (names, ref) = run_cli(V2)
@@ -104,3 +113,13 @@ def test_from_urdf_equals_model_file():
     da.q = db.q = rng.uniform(-1, 1, a.nq)
     da.qd = db.qd = rng.uniform(-1, 1, a.ny)
     assert same_bits(da.forward(), db.forward())
+
+
+def test_example_pd_loop(cli):
+    """examples/python/pd_loop.py (the closed loop of docs/python.md) runs and checks itself."""
+    import sys
+
+    out = subprocess.run([sys.executable, str(ROOT / "examples" / "python" / "pd_loop.py"), cli],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "equal to the CLI's CSV" in out.stdout
