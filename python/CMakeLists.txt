@@ -29,6 +29,7 @@ if(NOT Python3_FOUND OR NOT Python3_NumPy_FOUND)
 endif()
 message(STATUS "Python module: ${Python3_EXECUTABLE} ${Python3_VERSION}, NumPy ${Python3_NumPy_VERSION}")
 
+set(FLEXMB_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the module's interpreter")
 set(FLEXMB_PY_DIR ${PROJECT_BINARY_DIR}/python/flexmb)
 Python3_add_library(flexmb_python MODULE WITH_SOABI
   src/module.c src/pymodel.c src/pydata.c src/pydata_eval.c src/pydata_step.c

@@ -111,7 +111,7 @@ run_user() {
 check_bindings() {
   local pydir py out scen="$2/share/flexmb/models/scenarios/V1.yaml"
   pydir=$(cache_value "$1" FLEXMB_PYTHON_INSTALL_DIR)
-  py=$(cache_value "$1" Python3_EXECUTABLE)
+  py=$(cache_value "$1" FLEXMB_PYTHON_EXECUTABLE)
   if [ -n "$pydir" ] && [ -f "$1/python/flexmb/__init__.py" ]; then
     [ -f "$2/$pydir/flexmb/__init__.py" ] || fail "the Python package is not in $2/$pydir"
     out=$(cd "$work" && PYTHONPATH="$2/$pydir" "$py" -c '
@@ -208,4 +208,4 @@ for b in "$@"; do
   check_bindings "$b" "$moved"
 done
 [ $shared_checked = 1 ] || fail "no shared build was checked (give a build with BUILD_SHARED_LIBS=ON)"
-echo "install check: static and shared libraries, pkg-config and find_package(flexmb), flexmb_fe, the CLI and its models all work"
+echo "install check: static and shared libraries, pkg-config and find_package(flexmb), flexmb_fe, the CLI and its models, and the bindings when built all work"
