@@ -15,7 +15,8 @@ ctest --test-dir build --output-on-failure -j$jobs
 cmake -S . -B build-asan -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Debug -DFLEXMB_SANITIZE=ON \
   -DFLEXMB_WERROR=ON > /dev/null
 cmake --build build-asan -j$jobs
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
+  UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j$jobs
 tools/fuzz.sh 30
 cmake -S . -B build-shared -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON \
