@@ -20,7 +20,9 @@ typedef struct urdf_ctx {
   /* elements read past (no dynamics), for the one summarizing warning */
   int n_ignored;
   struct {
-    const char *prefix; /* namespace prefix of an extension element (drake:...), or NULL */
+    const char *prefix; /* namespace prefix of an extension element (drake:...), or NULL;
+                         * for an attribute, the element that carries it */
+    int attr;           /* 1: an attribute URDF does not define (<dynamics mu_viscous>) */
     const char *name;
     int count, line;
   } ignored[URDF_IGNORED_MAX];
@@ -50,7 +52,8 @@ fmb_status urdf_child(urdf_ctx *c, xmlNodePtr node, const char *name, const char
 /* <origin xyz rpy> under node (identity when absent): x_parent = R x + xyz. */
 fmb_status urdf_origin(urdf_ctx *c, xmlNodePtr node, const char *where, double xyz[3], double R[9]);
 /* Every child element of node is in known or in ignored (NULL-terminated lists; ignored ones
- * are counted for the summary), or is a tool's extension in a namespace of its own
+ * are counted for the summary; so are node's own attributes that URDF does not define for
+ * it, e.g. Gazebo's <dynamics K D>), or is a tool's extension in a namespace of its own
  * (<drake:...>, counted as ignored too: an extension carries no URDF dynamics); any other is
  * an error naming the known ones. */
 fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,

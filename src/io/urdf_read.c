@@ -524,26 +524,48 @@ static fmb_status append_tree(urdf_ctx *c, const urdf_tree *t, int root) {
   return FMB_OK;
 }
 
-/* One warning for every element read past (no dynamics), at the first one's line. */
+/* The elements (attr 0) or attributes (attr 1) read past, as "2 <gazebo>, 1 <dynamics K=>";
+ * returns their count and lowers *first to the earliest line. */
+static int ignored_list(const urdf_ctx *c, int attr, char *list, size_t n, int *first) {
+  int total = 0;
+  list[0] = '\0';
+  for (int i = 0; i < c->n_ignored; i++) {
+    if (c->ignored[i].attr != attr)
+      continue;
+    const char *pre = c->ignored[i].prefix, *name = c->ignored[i].name;
+    size_t at = strlen(list);
+    if (attr)
+      snprintf(list + at, n - at, "%s%d <%s %s=>", total ? ", " : "", c->ignored[i].count, pre,
+               name);
+    else
+      snprintf(list + at, n - at, "%s%d <%s%s%s>", total ? ", " : "", c->ignored[i].count,
+               pre ? pre : "", pre ? ":" : "", name);
+    total += c->ignored[i].count;
+    if (!*first || (c->ignored[i].line && c->ignored[i].line < *first))
+      *first = c->ignored[i].line;
+  }
+  return total;
+}
+
+/* One warning for everything read past (no dynamics in flexmb), at the first one's line. */
 static void warn_ignored(urdf_ctx *c) {
   if (!c->n_ignored)
     return;
-  char list[512] = "";
-  int total = 0, first = 0;
-  for (int i = 0; i < c->n_ignored; i++) {
-    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%d <%s%s%s>", i ? ", " : "",
-             c->ignored[i].count, c->ignored[i].prefix ? c->ignored[i].prefix : "",
-             c->ignored[i].prefix ? ":" : "", c->ignored[i].name);
-    total += c->ignored[i].count;
-    if (!first || (c->ignored[i].line && c->ignored[i].line < first))
-      first = c->ignored[i].line;
-  }
+  char el[400], at[400], msg[900] = "";
+  int first = 0, ne = ignored_list(c, 0, el, sizeof el, &first),
+      na = ignored_list(c, 1, at, sizeof at, &first);
+  if (ne)
+    snprintf(msg, sizeof msg, "%d element%s without dynamics ignored: %s", ne, ne > 1 ? "s" : "",
+             el);
+  if (na)
+    snprintf(msg + strlen(msg), sizeof msg - strlen(msg),
+             "%s%d attribute%s URDF does not define ignored: %s", ne ? "; " : "", na,
+             na > 1 ? "s" : "", at);
   xmlChar *name = xmlGetNoNsProp(c->robot, (const xmlChar *)"name");
   char where[FMB_NAME_MAX + 16];
   snprintf(where, sizeof where, "robot '%.*s'", FMB_NAME_MAX, name ? (const char *)name : "");
   xmlFree(name);
-  fmb_spec_warn(c->spec, c->file, first, where, "%d element%s without dynamics ignored: %s", total,
-                total > 1 ? "s" : "", list);
+  fmb_spec_warn(c->spec, c->file, first, where, "%s", msg);
 }
 
 static fmb_status read_robot(urdf_ctx *c, xmlDocPtr doc) {

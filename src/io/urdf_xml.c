@@ -145,6 +145,7 @@ static void count_ignored(urdf_ctx *c, xmlNodePtr k) {
     if (i == URDF_IGNORED_MAX)
       return;
     c->ignored[i].prefix = k->ns && k->ns->prefix ? (const char *)k->ns->prefix : NULL;
+    c->ignored[i].attr = 0;
     c->ignored[i].name = (const char *)k->name;
     c->ignored[i].count = 0;
     c->ignored[i].line = urdf_line(k);
@@ -153,8 +154,68 @@ static void count_ignored(urdf_ctx *c, xmlNodePtr k) {
   c->ignored[i].count++;
 }
 
+/* The attributes URDF defines for each element (the URDF XML specification). */
+static const char *const *urdf_attrs(const char *element) {
+  static const struct {
+    const char *element;
+    const char *attrs[8];
+  } table[] = {{"robot", {"name", "version"}},
+               {"link", {"name", "type"}},
+               {"joint", {"name", "type"}},
+               {"origin", {"xyz", "rpy"}},
+               {"axis", {"xyz"}},
+               {"limit", {"lower", "upper", "effort", "velocity"}},
+               {"dynamics", {"damping", "friction"}},
+               {"inertial", {NULL}},
+               {"mass", {"value"}},
+               {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+               {"visual", {"name"}},
+               {"collision", {"name"}},
+               {"geometry", {NULL}},
+               {"box", {"size"}},
+               {"cylinder", {"radius", "length"}},
+               {"sphere", {"radius"}},
+               {"mesh", {"filename", "scale"}},
+               {"material", {"name"}}};
+  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+    if (!strcmp(element, table[i].element))
+      return table[i].attrs;
+  return NULL;
+}
+
+static void count_attr(urdf_ctx *c, xmlNodePtr node, xmlAttrPtr a) {
+  int i = 0;
+  while (i < c->n_ignored &&
+         (!c->ignored[i].attr || strcmp(c->ignored[i].name, (const char *)a->name) ||
+          strcmp(c->ignored[i].prefix, (const char *)node->name)))
+    i++;
+  if (i == c->n_ignored) {
+    if (i == URDF_IGNORED_MAX)
+      return;
+    c->ignored[i].prefix = (const char *)node->name;
+    c->ignored[i].name = (const char *)a->name;
+    c->ignored[i].attr = 1;
+    c->ignored[i].count = 0;
+    c->ignored[i].line = urdf_line(node);
+    c->n_ignored++;
+  }
+  c->ignored[i].count++;
+}
+
+/* node's attributes that URDF does not define for it (namespaced ones are a tool's: counted
+ * too; xacro's were refused before) go to the summary of what was read past. */
+static void check_attrs(urdf_ctx *c, xmlNodePtr node) {
+  const char *const *known = urdf_attrs((const char *)node->name);
+  if (!known || node->ns)
+    return;
+  for (xmlAttrPtr a = node->properties; a; a = a->next)
+    if (a->ns || !in_list((const char *)a->name, known))
+      count_attr(c, node, a);
+}
+
 fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
                                const char *const *known, const char *const *ignored) {
+  check_attrs(c, node);
   for (xmlNodePtr k = node->children; k; k = k->next) {
     if (k->type != XML_ELEMENT_NODE)
       continue;

@@ -445,9 +445,10 @@ static void test_extensions(void) {
              "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\" "
              "xmlns:drake=\"http://drake.mit.edu\">\n"
              "<link name=\"a\"><self_collision_checking/><visual><geometry><sphere "
-             "radius=\"0\"/></geometry></visual></link>\n" L("b") J(
-                 "j", "revolute", "a",
-                 "b") "<drake:collision_filter_group name=\"g\"/>\n<frame name=\"f\" link=\"b\"/>\n"
+             "radius=\"0\"/></geometry></visual></link>\n" L(
+                 "b") "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>"
+                      "<dynamics damping=\"0.1\" K=\"7000\" mu_viscous=\"16\"/></joint>\n"
+                      "<drake:collision_filter_group name=\"g\"/>\n<frame name=\"f\" link=\"b\"/>\n"
                       "</robot>\n");
   write_file("m.yaml", "format: flexmb-model\nversion: 1\nurdf:\n  - {file: u.urdf, parent: B0}\n");
   char mp[128];
@@ -463,7 +464,9 @@ static void test_extensions(void) {
     zero += strstr(w[i].msg, "zero size is skipped") && w[i].line == 2;
     ignored += strstr(w[i].msg, "3 elements without dynamics ignored") &&
                strstr(w[i].msg, "<drake:collision_filter_group>") && strstr(w[i].msg, "<frame>") &&
-               strstr(w[i].msg, "<self_collision_checking>") != NULL;
+               strstr(w[i].msg, "<self_collision_checking>") &&
+               strstr(w[i].msg, "2 attributes URDF does not define ignored: 1 <dynamics K=>, 1 "
+                                "<dynamics mu_viscous=>") != NULL;
   }
   CHECK(zero == 1);
   CHECK(ignored == 1);
