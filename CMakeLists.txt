@@ -112,6 +112,7 @@ set(FLEXMB_SOURCES
   # io
   src/io/csv.c
   src/io/mjcf_export.c
+  src/io/mjcf_geoms.c
   src/io/modal_file.c
   src/io/modal_geometric.c
   src/io/model_file.c
@@ -124,6 +125,8 @@ set(FLEXMB_SOURCES
   src/io/urdf_inertial.c
   src/io/urdf_read.c
   src/io/urdf_xml.c
+  src/io/vtk_mesh.c
+  src/io/vtk_write.c
   src/io/yaml_read.c
   # run
   src/run/columns.c
@@ -151,6 +154,7 @@ set(FLEXMB_SOURCES
   # capture
   src/capture/capture.c
   src/capture/capture_file.c
+  src/capture/capture_model_shapes.c
   src/capture/capture_phase.c
   src/capture/capture_run.c
   # study
@@ -195,6 +199,22 @@ else()
 endif()
 # the names an installed flexmb gives (cmake/flexmbConfig.cmake.in), for in-tree users too
 add_library(flexmb::flexmb ALIAS flexmb)
+# The language bindings (python/, matlab/) link the static library into a loadable module (so
+# that an installed module needs no libflexmb.so beside it): it is then compiled
+# position-independent, without semantic interposition (the same inlining as the executables'
+# PIE code; the results are bit-identical).
+option(FLEXMB_BINDINGS "Build the Python module and the Octave MEX when their tools are found" ON)
+if(FLEXMB_BINDINGS)
+  if(BUILD_SHARED_LIBS)
+    set(FLEXMB_BINDINGS_LIBRARY flexmb_static)
+  else()
+    set(FLEXMB_BINDINGS_LIBRARY flexmb)
+  endif()
+  set_target_properties(${FLEXMB_BINDINGS_LIBRARY} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${FLEXMB_BINDINGS_LIBRARY} PRIVATE -fno-semantic-interposition)
+  endif()
+endif()
 
 # FE modal analysis (kept apart from the dynamics engine).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/fe/CMakeLists.txt)
@@ -221,6 +241,7 @@ add_executable(flexmb_cli
   cli/cmd_eval.c
   cli/cmd_info.c
   cli/cmd_export_mjcf.c
+  cli/cmd_vtk.c
   cli/cmd_bench.c
   cli/cmd_sweep.c
   cli/cmd_modal.c
@@ -270,6 +291,11 @@ install(FILES ${PROJECT_BINARY_DIR}/include/flexmb/version.h
 install(DIRECTORY models/ DESTINATION ${FLEXMB_MODELS_INSTALL_DIR})
 install(EXPORT flexmbTargets NAMESPACE flexmb:: DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
 include(CMakePackageConfigHelpers)
+if(FLEXMB_HAVE_GMSH)
+  set(FLEXMB_HAVE_GMSH_01 1)
+else()
+  set(FLEXMB_HAVE_GMSH_01 0)
+endif()
 configure_package_config_file(cmake/flexmbConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/flexmbConfig.cmake
   INSTALL_DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR}
@@ -289,6 +315,9 @@ set(FLEXMB_PC_PREFIX "\${pcfiledir}/${FLEXMB_PC_REL}")
 set(FLEXMB_PC_DEPS "-lsundials_arkode -lsundials_cvode -lsundials_sunlinsoldense \
 -lsundials_sunmatrixdense -lsundials_nvecserial -llapack -lblas -lm")
 set(FLEXMB_FE_PC_DEPS "-lcholmod -llapack -lblas -lm")
+if(FLEXMB_HAVE_GMSH)
+  set(FLEXMB_FE_PC_DEPS "-lgmsh ${FLEXMB_FE_PC_DEPS}")
+endif()
 # flexmb_pkgconfig(NAME WHAT DESCRIPTION REQUIRES REQUIRES_PRIVATE LIBS LIBS_PRIVATE)
 function(flexmb_pkgconfig name what description requires requires_private libs libs_private)
   set(PC_NAME ${name})
@@ -322,7 +351,7 @@ if(TARGET flexmb_fe)
   endif()
   flexmb_pkgconfig(flexmb_fe-static "the static library libflexmb_fe.a"
     "${FLEXMB_FE_PC_DESCRIPTION}" "flexmb-static" "" "\${libdir}/libflexmb_fe.a ${FLEXMB_FE_PC_DEPS}" "")
-  install(FILES cmake/FindCHOLMOD.cmake DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
+  install(FILES cmake/FindCHOLMOD.cmake cmake/FindGmsh.cmake DESTINATION ${FLEXMB_CMAKE_INSTALL_DIR})
 endif()
 
 if(FLEXMB_BUILD_TESTS)
@@ -330,6 +359,10 @@ if(FLEXMB_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(examples) # option FLEXMB_BUILD_EXAMPLES (default ON)
+if(FLEXMB_BINDINGS) # Python module (python/) and MATLAB/Octave MEX (matlab/)
+  add_subdirectory(python)
+  add_subdirectory(matlab)
+endif()
 if(FLEXMB_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
@@ -339,6 +372,11 @@ endif()
 # flexmb-vs-MuJoCo comparison on the same rigid model.
 add_executable(flexmb_perf_driver tools/perf_driver.c)
 target_link_libraries(flexmb_perf_driver PRIVATE flexmb)
+# The structure path's benchmark (20,000 nodes, 20 modes; not a test)
+if(TARGET flexmb_fe AND FLEXMB_HAVE_GMSH)
+  add_executable(flexmb_bench_structure tools/bench_structure.c)
+  target_link_libraries(flexmb_bench_structure PRIVATE flexmb_fe)
+endif()
 find_library(FLEXMB_MUJOCO_LIBRARY NAMES mujoco)
 find_path(FLEXMB_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR)
@@ -354,4 +392,16 @@ if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR)
   message(STATUS "MuJoCo found (${FLEXMB_MUJOCO_LIBRARY}): building flexmb_vs_mujoco")
 else()
   message(STATUS "MuJoCo not found (libmujoco-dev): flexmb_vs_mujoco is not built")
+endif()
+
+# The own-spacecraft tutorial (docs/own_spacecraft.md): every command of the page, run in a
+# copy of the files it uses, prints what the page shows (its MuJoCo step when
+# flexmb_vs_mujoco is built); it needs flexmb modal, so the FE tool.
+if(FLEXMB_BUILD_TESTS AND TARGET flexmb_fe)
+  set(FLEXMB_TUTORIAL_ARGS $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+  if(TARGET flexmb_vs_mujoco)
+    list(APPEND FLEXMB_TUTORIAL_ARGS $<TARGET_FILE:flexmb_vs_mujoco>)
+  endif()
+  add_test(NAME tutorial_own_spacecraft
+    COMMAND sh ${PROJECT_SOURCE_DIR}/tests/examples/test_tutorial.sh ${FLEXMB_TUTORIAL_ARGS})
 endif()

@@ -30,6 +30,9 @@ static void capture_usage(FILE *fp) {
               "  --assembly NAME, --solver NAME   the computational path, as for flexmb run\n"
               "  --set PATH=VALUE    override a field of the scenario or its model (as for\n"
               "                      flexmb run; e.g. target.angular_velocity_deg[2]); repeatable\n"
+              "  --vtk DIR, --vtk-every K, --vtk-deform-scale S   3-D output for ParaView, as\n"
+              "                      for flexmb run, with the scenario's shapes, the grasp\n"
+              "                      frame and the contact points and forces\n"
               "  -q, --quiet         no report on stdout\n"
               "\n"
               "columns: those of `flexmb run` for the scene model (the post-impact set is a\n"
@@ -57,6 +60,7 @@ static void print_capture_report(const char *scen, const char *out,
             rep->clearance_warnings, rep->t_first_warning, rep->clearance_min, rep->clearance_pair,
             rep->t_clearance_min, rep->clearance_min < 0 ? ": COLLISION" : "");
   if (!quiet) {
+    fmb_cli_print_health_warning(&rep->run.health);
     printf("capture scenario %s: %ld steps, t_end = %.6g s, %ld rows -> %s (%.2f s wall)\n", scen,
            rep->run.steps, rep->run.t_end, rep->run.rows, out ? rep->run.out_path : "-",
            rep->run.wall_s);

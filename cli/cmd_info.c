@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "cli.h"
+#include "flexmb/mission.h"
+#include "run/linear_rate.h"
 #include "run/summary_json.h"
 
 /* What info prints, gathered once for the table and the JSON. */
@@ -16,6 +18,10 @@ typedef struct {
   const fmb_scenario *sc; /* NULL: a model file, at its zero state */
   const char *path;
   fmb_step_limits lim;
+  /* The run's other step guard (run_core.c): the largest |lambda| of the first-order motion
+   * linearized at the state with the scenario's inputs (joint damping makes it real), and
+   * max_omega_dt / it; NAN when the model is too large to be linearized. */
+  double linear_rate, dt_max_linear;
   char (*cols)[FMB_NAME_MAX];
   int ncols;
 } info_t;
@@ -67,10 +73,21 @@ static int gather_columns(info_t *in) {
  * Text
  * ---------------------------------------------------------------------------------------- */
 
+/* The width of a name column: the longest body (or hinge) name, at least w. */
+static int name_width(const fmb_model *m, int hinges, int w) {
+  int n = hinges ? fmb_model_nhinge(m) : fmb_model_nbody(m);
+  for (int k = 0; k < n; k++) {
+    int len = (int)strlen(hinges ? fmb_model_hinge_name(m, k) : fmb_model_body_name(m, k));
+    w = len > w ? len : w;
+  }
+  return w;
+}
+
 static void text_bodies(const fmb_model *m) {
+  int wb = name_width(m, 0, 10);
   printf("\nbodies after welding (%d; total mass %.10g kg):\n", fmb_model_nbody(m),
          fmb_model_total_mass(m));
-  printf("  %-10s %-9s %12s  %-32s  %s\n", "body", "kind", "mass kg", "centroid m (body frame)",
+  printf("  %-*s %-9s %12s  %-32s  %s\n", wb, "body", "kind", "mass kg", "centroid m (body frame)",
          "inertia about the centroid, body frame, kg m^2: xx yy zz xy xz yz");
   for (int b = 0; b < fmb_model_nbody(m); b++) {
     double c[3], I[9];
@@ -79,11 +96,11 @@ static void text_bodies(const fmb_model *m) {
     fmb_model_body_inertia(m, b, I);
     snprintf(cs, sizeof cs, "%.6g %.6g %.6g", c[0], c[1], c[2]);
     int s = fmb_model_body_nmodes(m, b);
-    printf("  %-10s %-9s %12.6g  %-32s  %.6g %.6g %.6g %.6g %.6g %.6g\n", fmb_model_body_name(m, b),
-           s ? "flexible" : "rigid", fmb_model_body_mass(m, b), cs, I[0], I[4], I[8], I[1], I[2],
-           I[5]);
+    printf("  %-*s %-9s %12.6g  %-32s  %.6g %.6g %.6g %.6g %.6g %.6g\n", wb,
+           fmb_model_body_name(m, b), s ? "flexible" : "rigid", fmb_model_body_mass(m, b), cs, I[0],
+           I[4], I[8], I[1], I[2], I[5]);
     for (int k = 0; k < s; k++)
-      printf("  %-10s   mode %-3d %10.6g Hz  damping ratio %.4g\n", "", k + 1,
+      printf("  %-*s   mode %-3d %10.6g Hz  damping ratio %.4g\n", wb, "", k + 1,
              fmb_model_mode_omega(m, b, k) / (2 * M_PI), fmb_model_mode_zeta(m, b, k));
   }
 }
@@ -100,8 +117,9 @@ static void limits_text(const fmb_model *m, int j, char *buf, size_t n) {
 static void text_hinges(const fmb_model *m) {
   printf("\nhinges (%d) and their coordinates, in order (ny = %d rates, nq = %d positions):\n",
          fmb_model_nhinge(m), fmb_model_ny(m), fmb_model_nq(m));
-  printf("  %-8s %-9s %-8s %-8s %-20s %9s %-18s %8s  %s\n", "hinge", "type", "parent", "child",
-         "axis (child frame)", "damping", "limits", "effort", "coordinates");
+  int wh = name_width(m, 1, 8), wb = name_width(m, 0, 8);
+  printf("  %-*s %-9s %-*s %-*s %-20s %9s %-18s %8s  %s\n", wh, "hinge", "type", wb, "parent", wb,
+         "child", "axis (child frame)", "damping", "limits", "effort", "coordinates");
   for (int j = 0; j < fmb_model_nhinge(m); j++) {
     fmb_hinge_type t = fmb_model_hinge_type(m, j);
     char ax[64] = "-", lim[64], dmp[32] = "-", eff[32] = "-";
@@ -114,8 +132,8 @@ static void text_hinges(const fmb_model *m) {
         snprintf(eff, sizeof eff, "%.4g", fmb_model_hinge_effort(m, j));
     }
     limits_text(m, j, lim, sizeof lim);
-    printf("  %-8s %-9s %-8s %-8s %-20s %9s %-18s %8s ", fmb_model_hinge_name(m, j), type_name(t),
-           parent_name(m, j), fmb_model_body_name(m, j), ax, dmp, lim, eff);
+    printf("  %-*s %-9s %-*s %-*s %-20s %9s %-18s %8s ", wh, fmb_model_hinge_name(m, j),
+           type_name(t), wb, parent_name(m, j), wb, fmb_model_body_name(m, j), ax, dmp, lim, eff);
     int y0 = fmb_model_hinge_yoff(m, j);
     for (int i = y0; i < y0 + fmb_model_hinge_ny(m, j); i++)
       printf(" %s", fmb_model_coord_name(m, i));
@@ -123,11 +141,25 @@ static void text_hinges(const fmb_model *m) {
   }
 }
 
+/* The linearized motion's fastest rate: what the run's guard also checks. */
+static void text_linear(const info_t *in) {
+  if (isnan(in->linear_rate))
+    return;
+  printf("  fastest rate of the motion linearized at the state (joint damping, %s):\n"
+         "    |lambda| = %.6g 1/s: the run's guard accepts dt <= %.6g s (%.3g / |lambda|)%s\n",
+         in->sc ? "the scenario's inputs" : "no inputs", in->linear_rate, in->dt_max_linear,
+         in->lim.max_omega_dt,
+         in->sc && fmb_scenario_has_mission(in->sc)
+             ? ";\n    a mission's controller and prescribed joints are not included"
+             : "");
+}
+
 static void text_limits(const info_t *in) {
   const fmb_step_limits *l = &in->lim;
   printf("\ncoupled system at %s:\n", in->sc ? "the scenario's initial state" : "the zero state");
   if (!(l->omega_max > 0)) {
     printf("  no modal coordinates: no elastic vibration, no step limit from it\n");
+    text_linear(in);
     return;
   }
   printf("  highest frequency  f_max = %.6g Hz (omega_max = %.6g rad/s; highest cantilever mode "
@@ -142,6 +174,7 @@ static void text_limits(const info_t *in) {
          "(eq. 95-102);\n  Gill and RK4 are stable on the imaginary axis (lambda = +-i omega) up "
          "to omega dt = 2 sqrt 2;\n  the guard of flexmb run refuses omega dt > max_omega_dt, "
          "omega the larger of omega_max\n  and the highest cantilever mode\n");
+  text_linear(in);
 }
 
 static void print_text(const info_t *in) {
@@ -273,6 +306,8 @@ static void print_json(const info_t *in) {
   printf(",\n  \"dt_max_guard\": "), jnum(l->dt_max_guard);
   printf(",\n  \"omega_mode_max_rad_s\": "), jnum(l->omega_mode_max);
   printf(",\n  \"max_omega_dt\": "), jnum(l->max_omega_dt);
+  printf(",\n  \"linear_rate_per_s\": "), jnum(in->linear_rate);
+  printf(",\n  \"dt_max_linear\": "), jnum(in->dt_max_linear);
   printf(",\n  \"frequency_definition\": "), fmb_json_write_string(stdout, FREQ_DEF);
   printf(",\n  \"step_definition\": "), fmb_json_write_string(stdout, STEP_DEF);
   printf("\n}\n");
@@ -299,13 +334,36 @@ static void info_usage(FILE *fp) {
           "are stable on the imaginary axis up to |lambda| dt = 2 sqrt 2), dt_max_guard =\n"
           "max_omega_dt / omega (the step guard of flexmb run, 2.5 by default, omega the larger\n"
           "of omega_max and the highest cantilever mode). A rigid model has neither (JSON null).\n"
+          "The run's other guard: |lambda|, the fastest rate of the motion linearized at the\n"
+          "state with the scenario's inputs (joint damping included; not a mission's\n"
+          "controller), and dt_max_linear = max_omega_dt / |lambda|.\n"
           "\n"
           "  --json   one JSON object on stdout: model, bodies[], hinges[], coordinates[],\n"
-          "           columns[], omega_max_rad_s, f_max_hz, dt_max_stable, dt_max_guard, ...\n"
+          "           columns[], omega_max_rad_s, f_max_hz, dt_max_stable, dt_max_guard,\n"
+          "           linear_rate_per_s, dt_max_linear, ...\n"
           "\n"
           "exit codes: 0 success, 2 bad input (file:line), 3 numerical failure (Z singular at\n"
           "the state), 4 I/O error (a file that cannot be read, with errno's text), 5 out of\n"
           "memory\n");
+}
+
+/* in->linear_rate at the state, with the scenario's inputs (no mission: its controller is
+ * the run's), as the run core's linear guard computes it. */
+static fmb_status linear_limit(info_t *in, const double *state, fmb_error *err) {
+  in->linear_rate = in->dt_max_linear = NAN;
+  if (fmb_model_ny(in->m) > FMB_LINEAR_RATE_MAX_NY)
+    return FMB_OK;
+  fmb_data *d = fmb_data_create(in->m, in->sc ? &in->sc->options : NULL, err);
+  if (!d)
+    return err->status;
+  if (in->sc && !fmb_scenario_has_mission(in->sc))
+    fmb_data_set_input(d, fmb_scenario_inputs, (void *)in->sc);
+  fmb_status st = fmb_linear_rate_max(in->m, d, 0.0, state, &in->linear_rate, err);
+  fmb_data_free(d);
+  if (st == FMB_OK)
+    in->dt_max_linear =
+        in->linear_rate > 0 ? in->lim.max_omega_dt / in->linear_rate : (double)INFINITY;
+  return st;
 }
 
 /* The limits at the state, the columns, then the table or the JSON. The exit code. */
@@ -317,8 +375,11 @@ static int info_model(info_t *in, int json) {
     return fmb_cli_nomem("info", "the state");
   if (zero) /* a unit quaternion for every quaternion hinge */
     fmb_state_normalize_quats(in->m, zero);
-  fmb_status st = fmb_step_limits_eval(in->m, in->sc ? &in->sc->options : NULL,
-                                       in->sc ? in->sc->state0 : zero, &in->lim, &err);
+  const double *state = in->sc ? in->sc->state0 : zero;
+  fmb_status st =
+      fmb_step_limits_eval(in->m, in->sc ? &in->sc->options : NULL, state, &in->lim, &err);
+  if (st == FMB_OK)
+    st = linear_limit(in, state, &err);
   free(zero);
   if (st != FMB_OK)
     return fmb_cli_report(&err);

@@ -59,6 +59,13 @@ static void run_usage(FILE *fp) {
       "                        inputs.H4.sine.amplitude) or of its model\n"
       "                        (model.bodies.B1.mass, model.bodies.B2.flexible.\n"
       "                        frequencies_hz[0]); repeatable; recorded in the summary\n"
+      "  --vtk DIR             3-D output for ParaView: VTK files of the bodies (rigid\n"
+      "                        shapes, flexible bodies deformed by their modes) and\n"
+      "                        markers (end-effector path, body frames) at the CSV rows,\n"
+      "                        and DIR/scene.pvd with their times (docs/visualization.md)\n"
+      "  --vtk-every K         a VTK frame at every K-th CSV row (default 1)\n"
+      "  --vtk-deform-scale S  elastic displacements drawn S times (default 1; recorded\n"
+      "                        in each file's field data deform_scale)\n"
       "  -q, --quiet           no summary on stderr (the summary ends with the\n"
       "                        integrator statistics: steps, right-hand-side\n"
       "                        evaluations, error test and nonlinear failures)\n"
@@ -104,11 +111,15 @@ void fmb_cli_print_joint_events(const fmb_health_report *h) {
             FMB_JOINT_EVENTS_MAX);
 }
 
+void fmb_cli_print_health_warning(const fmb_health_report *h) {
+  if (h->warnings)
+    fprintf(stderr, "flexmb: warning: %s (%d warning%s; see the summary's health block)\n",
+            h->first_warning, h->warnings, h->warnings > 1 ? "s" : "");
+}
+
 /* The run's figures on stderr: steps, time, rows, drifts, integrator statistics. */
 static void print_report(const char *scen, const fmb_run_report *rep, int csv) {
-  if (rep->health.warnings)
-    fprintf(stderr, "flexmb: warning: %s (%d warning%s; see the summary's health block)\n",
-            rep->health.first_warning, rep->health.warnings, rep->health.warnings > 1 ? "s" : "");
+  fmb_cli_print_health_warning(&rep->health);
   fprintf(stderr,
           "flexmb: %s: %ld steps %s %g s to t = %g s in %.3f s; %ld rows -> %s\n"
           "flexmb: momentum drift %.2e, angular momentum drift %.2e, work-energy balance "

@@ -75,6 +75,7 @@ if(TARGET flexmb_fe)
   flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)
   if(FLEXMB_HAVE_GMSH)
     flexmb_add_test(fe/test_fe_structure flexmb_fe)
+    flexmb_add_test(fe/test_fe_structure_cases flexmb_fe LAPACK::LAPACK)
   endif()
 endif()
 
@@ -114,6 +115,10 @@ add_test(NAME study_set COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_set.sh
 add_test(NAME study_sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_sweep.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
 
+# The own-spacecraft example (models/examples): healthy runs that keep their momentum.
+add_test(NAME example_own_spacecraft COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_own_spacecraft.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+
 # The battery of bad inputs and broken runs (tests/reliability/cases.tsv, docs/reliability.md).
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/run_cases.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reliability)
@@ -133,3 +138,22 @@ if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR AND LibXml2_FOUND)
     FLEXMB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" FLEXMB_CLI="$<TARGET_FILE:flexmb_cli>")
   add_test(NAME urdf_mujoco COMMAND test_urdf_mujoco WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# The 3-D output read by VTK's and ParaView's own readers, and a rendered frame
+# (docs/visualization.md). Debian's python3 (python3-vtk9, python3-paraview) comes first;
+# without them the tests are skipped (exit 77).
+find_program(FLEXMB_VIS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FLEXMB_VIS_PYTHON)
+  find_program(FLEXMB_VIS_PYTHON NAMES python3)
+endif()
+if(FLEXMB_VIS_PYTHON)
+  foreach(t vtk_output render)
+    add_test(NAME vis_${t} COMMAND ${FLEXMB_VIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_${t}.py
+      $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_${t})
+    set_tests_properties(vis_${t} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
+  endforeach()
+endif()
+add_test(NAME vis_pvpython COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_pvpython.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_pvpython)
+# xvfb-run -a picks a free display number racily: one rendering test at a time
+set_tests_properties(vis_pvpython PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)

@@ -110,6 +110,8 @@ void fmb_model_free(fmb_model *m) {
     free(b->attach_phi_r);
     free(b->kg);
     free(b->kg_attach);
+    free(b->node_pos);
+    free(b->node_phi);
   }
   free(m->body);
   free(m->hinge);
@@ -128,6 +130,8 @@ void fmb_model_free(fmb_model *m) {
   free(m->is_anc);
   free(m->geom);
   free(m->geom_body);
+  free(m->ebox);
+  free(m->ebox_body);
   free(m);
 }
 

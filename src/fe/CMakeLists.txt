@@ -24,9 +24,8 @@ set(FLEXMB_FE_SOURCES
 # Structures meshed with Gmsh (docs/fe_modal.md §11): optional, built when the Gmsh C API is
 # found (Debian: libgmsh-dev; tools/setup-debian.sh installs it); without it
 # fmb_fe_structure_modal reports that the build has no Gmsh.
-find_path(GMSH_INCLUDE_DIR gmshc.h)
-find_library(GMSH_LIBRARY gmsh)
-if(GMSH_INCLUDE_DIR AND GMSH_LIBRARY)
+find_package(Gmsh MODULE QUIET) # cmake/FindGmsh.cmake: Gmsh::Gmsh
+if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
   list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_mesh.c structure_assemble.c
@@ -45,8 +44,7 @@ function(flexmb_add_fe_library name type export_name flexmb_target)
   target_link_libraries(${name} PUBLIC ${flexmb_target}
     PRIVATE CHOLMOD::CHOLMOD LAPACK::LAPACK m)
   if(FLEXMB_HAVE_GMSH)
-    target_include_directories(${name} PRIVATE ${GMSH_INCLUDE_DIR})
-    target_link_libraries(${name} PRIVATE ${GMSH_LIBRARY})
+    target_link_libraries(${name} PRIVATE Gmsh::Gmsh)
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb_fe EXPORT_NAME ${export_name})
   if(type STREQUAL "SHARED")
@@ -78,6 +76,17 @@ install(FILES ${PROJECT_SOURCE_DIR}/include/flexmb/fe.h
 add_custom_target(wing_modes
   COMMAND sh ${PROJECT_SOURCE_DIR}/tools/gen_wing_modes.sh $<TARGET_FILE:flexmb_cli>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  COMMENT "Regenerating models/wings/*.fmbmodal.yaml with flexmb modal"
+  COMMENT "Regenerating models/wings/*.fmbmodal.yaml and models/examples/wings/panel.fmbmodal.yaml with flexmb modal"
   VERBATIM)
 add_dependencies(wing_modes flexmb_cli)
+
+# Regenerate the shipped structure modal files bit for bit (tools/gen_structure_modes.sh):
+# cmake --build <build> --target structure_modes
+if(FLEXMB_HAVE_GMSH)
+  add_custom_target(structure_modes
+    COMMAND sh ${PROJECT_SOURCE_DIR}/tools/gen_structure_modes.sh $<TARGET_FILE:flexmb_cli>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    COMMENT "Regenerating models/structures/*.fmbmodal.yaml with flexmb modal"
+    VERBATIM)
+  add_dependencies(structure_modes flexmb_cli)
+endif()
