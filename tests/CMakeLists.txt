@@ -113,6 +113,10 @@ add_test(NAME study_set COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_set.sh
 add_test(NAME study_sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_sweep.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
 
+# The capture summary's tip deflections against its CSV, with and without a capture.
+add_test(NAME capture_tips COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/capture/test_capture_tips.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+
 # The own-spacecraft example (models/examples): healthy runs that keep their momentum.
 add_test(NAME example_own_spacecraft COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_own_spacecraft.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 #define CAP_MAX_SHAPES 64
 #define CAP_MAX_PAIRS 16
 #define CAP_MAX_CLEAR 256
+#define CAP_MAX_TIPS 16
 
 struct fmb_capture_scenario {
   char file[FMB_PATH_MAX];

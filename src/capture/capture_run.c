@@ -49,7 +49,45 @@ typedef struct capture_run {
   int phase;
   double tq[7], tqd[6], teul[3]; /* target free-hinge state after capture */
   double last_quat[4];           /* the target's quaternion (quaternion hinge) at the last sample */
+  /* tip deflections of the flexible bodies with a tip (summary): the bodies by name, their
+   * index in the model in use, max |tip| up to the capture and after it */
+  int n_tips;
+  char tip_body[CAP_MAX_TIPS][FMB_NAME_MAX], tip_column[CAP_MAX_TIPS][FMB_NAME_MAX];
+  int tipb[CAP_MAX_TIPS];
+  double tip_max[CAP_MAX_TIPS], tip_residual[CAP_MAX_TIPS];
 } capture_run;
+
+/* The bodies with a tip in the pre-impact model: names, columns and indices. */
+static void tips_setup(capture_run *x, const fmb_model *m) {
+  for (int b = 0; b < fmb_model_nbody(m) && x->n_tips < CAP_MAX_TIPS; b++)
+    if (fmb_model_body_has_tip(m, b)) {
+      fmb_copy_bounded(x->tip_body[x->n_tips], FMB_NAME_MAX, fmb_model_body_name(m, b));
+      fmb_tip_column_name(m, b, x->tip_column[x->n_tips], FMB_NAME_MAX);
+      x->tipb[x->n_tips] = b;
+      x->tip_residual[x->n_tips++] = NAN; /* no post-capture motion until the capture */
+    }
+}
+
+/* The same bodies in the post-impact model (found by name: the weld renumbers them). */
+static void tips_switch(capture_run *x) {
+  for (int i = 0; i < x->n_tips; i++) {
+    x->tipb[i] = fmb_model_find_body(x->post, x->tip_body[i]);
+    x->tip_residual[i] = 0;
+  }
+}
+
+/* |tip deflection| at the sample into the max (t <= t_capture: approach, contact and the
+ * capture instant, whose deflection the impulsive map leaves unchanged) or into the residual
+ * (t > t_capture, the compounded system's vibration), as a mission splits at its lock. */
+static void tips_sample(capture_run *x) {
+  for (int i = 0; i < x->n_tips; i++) {
+    double v = fabs(fmb_data_tip_deflection(x->c.m, x->c.d, x->tipb[i]));
+    if (x->c.post)
+      x->tip_residual[i] = fmax(x->tip_residual[i], v);
+    else
+      x->tip_max[i] = fmax(x->tip_max[i], v);
+  }
+}
 
 static fmb_status capture_setup(fmb_run *r, void *user, fmb_error *err) {
   (void)err;
@@ -61,6 +99,7 @@ static fmb_status capture_setup(fmb_run *r, void *user, fmb_error *err) {
   fmb_data_set_input(x->c.d, fmb_capture_inputs, &x->c);
   x->rep->clearance_min = INFINITY;
   x->rep->t_first_warning = NAN;
+  tips_setup(x, x->c.m);
   return FMB_OK;
 }
 
@@ -130,6 +169,7 @@ static fmb_status capture_after(fmb_run *r, long k, int *row, void *user, fmb_er
   const fmb_capture_scenario *sc = x->sc;
   contact_state(x, k, fmb_run_dt(r));
   clearance_state(x);
+  tips_sample(x);
   x->phase = x->c.post ? 2 : (x->depth > 0 ? 1 : 0);
   if (x->c.post) {
     target_state(x);
@@ -202,6 +242,7 @@ static fmb_status capture_event(fmb_run *r, long k, int *row, void *user, fmb_er
   }
   x->c.m = x->post, x->c.d = x->dpost, x->c.post = 1;
   x->comp = fmb_model_find_body(x->post, sc->gripper_body);
+  tips_switch(x);
   fmb_capture_phase_setup(&x->c, x->Rw, x->pw, x->comp);
   fmb_data_set_input(x->dpost, fmb_capture_inputs, &x->c);
   if ((st = fmb_run_switch_model(r, x->post, x->dpost, err)) != FMB_OK)
@@ -325,6 +366,9 @@ static void capture_summary(const fmb_run *r, FILE *fp, void *user) {
   (void)r;
   const capture_run *x = user;
   const fmb_capture_run_report *rep = x->rep;
+  double peak[CAP_MAX_TIPS];
+  for (int i = 0; i < x->n_tips; i++) /* fmax ignores the NaN residual of no capture */
+    peak[i] = fmax(x->tip_max[i], x->tip_residual[i]);
   fmb_json_bool(fp, "contact", rep->contact);
   fmb_json_num(fp, "t_contact_s", rep->contact ? rep->t_contact : NAN);
   fmb_json_num(fp, "max_contact_depth_m", rep->max_depth);
@@ -341,6 +385,9 @@ static void capture_summary(const fmb_run *r, FILE *fp, void *user) {
   fmb_json_num(fp, "t_clearance_min_s", rep->t_clearance_min);
   fmb_json_str(fp, "clearance_min_pair", rep->clearance_pair);
   fmb_json_int(fp, "clearance_warnings", rep->clearance_warnings);
+  fmb_json_named(fp, "max_tip_deflection_m", x->n_tips, x->tip_column, x->tip_max);
+  fmb_json_named(fp, "residual_tip_deflection_m", x->n_tips, x->tip_column, x->tip_residual);
+  fmb_json_named(fp, "peak_tip_deflection_m", x->n_tips, x->tip_column, peak);
 }
 
 fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options *ro,
