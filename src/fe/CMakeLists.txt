@@ -26,9 +26,21 @@ find_package(Gmsh MODULE QUIET) # cmake/FindGmsh.cmake: Gmsh::Gmsh
 if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
-  list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_mesh.c structure_assemble.c
+  list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_api.c gmsh_mesh.c structure_assemble.c
        structure_modes.c)
-  message(STATUS "Gmsh found (${GMSH_LIBRARY}): structure files enabled")
+  # Gmsh is loaded at the first mesh (gmsh_api.h), by its SONAME: linked, it and the ~90
+  # libraries it pulls in would be relocated at the start of every flexmb process.
+  set(GMSH_SONAME "")
+  if(CMAKE_OBJDUMP)
+    execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${GMSH_LIBRARY} OUTPUT_VARIABLE _gmsh_dyn
+                    ERROR_QUIET)
+    string(REGEX MATCH "SONAME +([^ \n]+)" _gmsh_so "${_gmsh_dyn}")
+    set(GMSH_SONAME "${CMAKE_MATCH_1}")
+  endif()
+  if(NOT GMSH_SONAME)
+    get_filename_component(GMSH_SONAME "${GMSH_LIBRARY}" NAME)
+  endif()
+  message(STATUS "Gmsh found (${GMSH_LIBRARY}, loaded as ${GMSH_SONAME}): structure files enabled")
 else()
   set(FLEXMB_HAVE_GMSH OFF)
   set(FLEXMB_HAVE_GMSH OFF PARENT_SCOPE)
@@ -42,7 +54,9 @@ function(flexmb_add_fe_library name type export_name flexmb_target)
   target_link_libraries(${name} PUBLIC ${flexmb_target}
     PRIVATE CHOLMOD::CHOLMOD LAPACK::LAPACK m)
   if(FLEXMB_HAVE_GMSH)
-    target_link_libraries(${name} PRIVATE Gmsh::Gmsh)
+    target_include_directories(${name} PRIVATE ${GMSH_INCLUDE_DIR})
+    target_compile_definitions(${name} PRIVATE FLEXMB_GMSH_SONAME="${GMSH_SONAME}")
+    target_link_libraries(${name} PRIVATE ${CMAKE_DL_LIBS})
   endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb_fe EXPORT_NAME ${export_name})
   if(type STREQUAL "SHARED")

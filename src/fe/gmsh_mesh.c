@@ -3,12 +3,13 @@
  * and, group by group, the elements of every physical group the structure file names. A
  * group named in the file but missing in the mesh is a located error listing the mesh's
  * groups; a mesh group the file does not name, or an element type the group's role has no
- * element for, is an error too. Only nodes of named groups are kept, renumbered densely. */
-#include <gmshc.h>
+ * element for, is an error too. Only nodes of named groups are kept, renumbered densely.
+ * Gmsh is loaded at the first mesh (gmsh_api.h), not linked. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "gmsh_api.h"
 #include "structure.h"
 #include "util/suggest.h"
 
@@ -19,6 +20,7 @@ typedef struct pgroup {
 
 typedef struct gmsh_ctx {
   const fe_structure *s;
+  const fe_gmsh_api *g; /* the loaded Gmsh API */
   fmb_error *err;
   int n_pg;
   pgroup *pg;
@@ -29,11 +31,11 @@ typedef struct gmsh_ctx {
 static fmb_status gmsh_fail(gmsh_ctx *c, const char *what) {
   char *msg = NULL;
   int ierr = 0;
-  gmshLoggerGetLastError(&msg, &ierr);
+  c->g->LoggerGetLastError(&msg, &ierr);
   fmb_status st = fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, c->s->mesh_line, "mesh",
                              "Gmsh could not %s '%s'%s%s", what, c->s->mesh_file,
                              msg && msg[0] ? ": " : "", msg ? msg : "");
-  gmshFree(msg);
+  c->g->Free(msg);
   return st;
 }
 
@@ -75,22 +77,22 @@ static fmb_status gmsh_open_mesh(gmsh_ctx *c) {
                       "mesh it with the gmsh program (gmsh FILE.geo -2 -o FILE.msh) and name "
                       "the mesh with msh:, or remove the Exit",
                       s->mesh_file, exit_line);
-  gmshOptionSetNumber("General.Terminal", 0, &ierr);
-  gmshOptionSetNumber("General.Verbosity", 1, &ierr);
-  gmshOpen(s->mesh_file, &ierr);
+  c->g->OptionSetNumber("General.Terminal", 0, &ierr);
+  c->g->OptionSetNumber("General.Verbosity", 1, &ierr);
+  c->g->Open(s->mesh_file, &ierr);
   if (ierr)
     return gmsh_fail(c, "read");
   if (s->mesh_kind == 1)
     return FMB_OK;
-  gmshOptionSetNumber("Mesh.CharacteristicLengthMax", s->mesh_size, &ierr);
-  gmshOptionSetNumber("Mesh.ElementOrder", s->element_order, &ierr);
+  c->g->OptionSetNumber("Mesh.CharacteristicLengthMax", s->mesh_size, &ierr);
+  c->g->OptionSetNumber("Mesh.ElementOrder", s->element_order, &ierr);
   if (s->recombine)
-    gmshOptionSetNumber("Mesh.RecombineAll", 1, &ierr);
+    c->g->OptionSetNumber("Mesh.RecombineAll", 1, &ierr);
   int *dt = NULL;
   size_t n = 0;
-  gmshModelGetEntities(&dt, &n, 3, &ierr);
-  gmshFree(dt);
-  gmshModelMeshGenerate(n ? 3 : 2, &ierr);
+  c->g->ModelGetEntities(&dt, &n, 3, &ierr);
+  c->g->Free(dt);
+  c->g->ModelMeshGenerate(n ? 3 : 2, &ierr);
   if (ierr)
     return gmsh_fail(c, "mesh");
   return FMB_OK;
@@ -106,7 +108,7 @@ static fmb_status entity_groups(gmsh_ctx *c) {
       continue;
     int *dt = NULL, ierr = 0, *tags = NULL;
     size_t n = 0, nt = 0;
-    gmshModelGetEntities(&dt, &n, gr->ent_dim, &ierr);
+    c->g->ModelGetEntities(&dt, &n, gr->ent_dim, &ierr);
     tags = malloc(sizeof(int) * (n / 2 + (size_t)FE_MAXENT + 1));
     fmb_status st = tags ? FMB_OK : fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
     for (size_t i = 0; !st && gr->n_ent < 0 && i < n / 2; i++)
@@ -126,10 +128,10 @@ static fmb_status entity_groups(gmsh_ctx *c) {
       st = fmb_errorf(c->err, FMB_ERR_INPUT, s->file, gr->ent_line, gr->name,
                       "entities: the model has no entity of dimension %d", gr->ent_dim);
     if (!st) {
-      int tag = gmshModelAddPhysicalGroup(gr->ent_dim, tags, nt, -1, &ierr);
-      gmshModelSetPhysicalName(gr->ent_dim, tag, gr->name, &ierr);
+      int tag = c->g->ModelAddPhysicalGroup(gr->ent_dim, tags, nt, -1, &ierr);
+      c->g->ModelSetPhysicalName(gr->ent_dim, tag, gr->name, &ierr);
     }
-    gmshFree(dt);
+    c->g->Free(dt);
     free(tags);
     if (st)
       return st;
@@ -140,24 +142,24 @@ static fmb_status entity_groups(gmsh_ctx *c) {
 static fmb_status read_pgroups(gmsh_ctx *c) {
   int *dt = NULL, ierr = 0;
   size_t n = 0;
-  gmshModelGetPhysicalGroups(&dt, &n, -1, &ierr);
+  c->g->ModelGetPhysicalGroups(&dt, &n, -1, &ierr);
   c->n_pg = (int)(n / 2);
   c->pg = calloc((size_t)(c->n_pg ? c->n_pg : 1), sizeof *c->pg);
   if (!c->pg) {
-    gmshFree(dt);
+    c->g->Free(dt);
     return fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
   }
   for (int i = 0; i < c->n_pg; i++) {
     char *name = NULL;
     c->pg[i].dim = dt[2 * i], c->pg[i].tag = dt[2 * i + 1];
-    gmshModelGetPhysicalName(c->pg[i].dim, c->pg[i].tag, &name, &ierr);
+    c->g->ModelGetPhysicalName(c->pg[i].dim, c->pg[i].tag, &name, &ierr);
     if (name && name[0])
       snprintf(c->pg[i].name, sizeof c->pg[i].name, "%s", name);
     else /* an unnamed group is known by its dimension and tag */
       snprintf(c->pg[i].name, sizeof c->pg[i].name, "%d:%d", c->pg[i].dim, c->pg[i].tag);
-    gmshFree(name);
+    c->g->Free(name);
   }
-  gmshFree(dt);
+  c->g->Free(dt);
   return FMB_OK;
 }
 
@@ -212,10 +214,10 @@ static fmb_status read_nodes(gmsh_ctx *c, fe_mesh *m, size_t **tags, size_t *nt)
   double *xyz = NULL, *par = NULL;
   size_t nx = 0, np = 0;
   int ierr = 0;
-  gmshModelMeshGetNodes(tags, nt, &xyz, &nx, &par, &np, -1, -1, 0, 0, &ierr);
-  gmshFree(par);
+  c->g->ModelMeshGetNodes(tags, nt, &xyz, &nx, &par, &np, -1, -1, 0, 0, &ierr);
+  c->g->Free(par);
   if (ierr || *nt == 0) {
-    gmshFree(xyz);
+    c->g->Free(xyz);
     return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, c->s->mesh_line, "mesh",
                       "the mesh '%s' has no nodes", c->s->mesh_file);
   }
@@ -225,7 +227,7 @@ static fmb_status read_nodes(gmsh_ctx *c, fe_mesh *m, size_t **tags, size_t *nt)
   c->node_of_tag = malloc(sizeof(int) * (c->max_tag + 1));
   m->x = malloc(sizeof(double) * 3 * *nt);
   if (!c->node_of_tag || !m->x) {
-    gmshFree(xyz);
+    c->g->Free(xyz);
     return fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for %zu nodes", *nt);
   }
   for (size_t i = 0; i <= c->max_tag; i++)
@@ -235,7 +237,7 @@ static fmb_status read_nodes(gmsh_ctx *c, fe_mesh *m, size_t **tags, size_t *nt)
     memcpy(m->x + 3 * i, xyz + 3 * i, sizeof(double) * 3);
   }
   m->n_nodes = (int)*nt;
-  gmshFree(xyz);
+  c->g->Free(xyz);
   return FMB_OK;
 }
 
@@ -249,11 +251,11 @@ static fmb_status type_error(gmsh_ctx *c, const fe_sgroup *g, int type, const ch
   int dim = 0, order = 0, nn = 0, npn = 0, ierr = 0;
   double *lc = NULL;
   size_t nlc = 0;
-  gmshModelMeshGetElementProperties(type, &ename, &dim, &order, &nn, &lc, &nlc, &npn, &ierr);
+  c->g->ModelMeshGetElementProperties(type, &ename, &dim, &order, &nn, &lc, &nlc, &npn, &ierr);
   fmb_status st = fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, g->line, g->name,
                              "the mesh gives group '%s' elements of type %s (Gmsh type %d), %s",
                              g->name, ename ? ename : "?", type, why);
-  gmshFree(ename), gmshFree(lc);
+  c->g->Free(ename), c->g->Free(lc);
   return st;
 }
 
@@ -281,8 +283,8 @@ static fmb_status entity_elements(gmsh_ctx *c, fe_mesh *m, int gi, int dim, int 
   int *types = NULL, ierr = 0;
   size_t ntypes = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **ntags = NULL, *ntags_n = NULL,
          ntags_nn = 0;
-  gmshModelMeshGetElements(&types, &ntypes, &etags, &etags_n, &etags_nn, &ntags, &ntags_n,
-                           &ntags_nn, dim, tag, &ierr);
+  c->g->ModelMeshGetElements(&types, &ntypes, &etags, &etags_n, &etags_nn, &ntags, &ntags_n,
+                             &ntags_nn, dim, tag, &ierr);
   fmb_status st = FMB_OK;
   for (size_t t = 0; t < ntypes && !st; t++) {
     int nn = nodes_of_type(types[t]);
@@ -318,8 +320,8 @@ static fmb_status entity_elements(gmsh_ctx *c, fe_mesh *m, int gi, int dim, int 
     }
   }
   for (size_t t = 0; t < ntypes; t++)
-    gmshFree(etags[t]), gmshFree(ntags[t]);
-  gmshFree(types), gmshFree(etags), gmshFree(etags_n), gmshFree(ntags), gmshFree(ntags_n);
+    c->g->Free(etags[t]), c->g->Free(ntags[t]);
+  c->g->Free(types), c->g->Free(etags), c->g->Free(etags_n), c->g->Free(ntags), c->g->Free(ntags_n);
   return st;
 }
 
@@ -333,23 +335,23 @@ static fmb_status group_mesh(gmsh_ctx *c, fe_mesh *m, int gi, const pgroup *pg, 
                       g->shell ? "shell (dimension 2)" : "beam (dimension 1)", pg->dim);
   int *ents = NULL, ierr = 0;
   size_t ne = 0;
-  gmshModelGetEntitiesForPhysicalGroup(pg->dim, pg->tag, &ents, &ne, &ierr);
+  c->g->ModelGetEntitiesForPhysicalGroup(pg->dim, pg->tag, &ents, &ne, &ierr);
   fmb_status st = FMB_OK;
   for (size_t e = 0; e < ne && !st; e++)
     st = entity_elements(c, m, gi, pg->dim, ents[e], cap, used);
-  gmshFree(ents);
+  c->g->Free(ents);
   if (st)
     return st;
   size_t *nt = NULL, nn = 0, nc = 0;
   double *xyz = NULL;
-  gmshModelMeshGetNodesForPhysicalGroup(pg->dim, pg->tag, &nt, &nn, &xyz, &nc, &ierr);
-  gmshFree(xyz);
+  c->g->ModelMeshGetNodesForPhysicalGroup(pg->dim, pg->tag, &nt, &nn, &xyz, &nc, &ierr);
+  c->g->Free(xyz);
   int base = m->gnode_ptr[gi];
   if ((size_t)base + nn > (size_t)*gcap) {
     size_t ncap = 2 * ((size_t)base + nn) + 64;
     int *q = realloc(m->gnode, sizeof(int) * ncap);
     if (!q) {
-      gmshFree(nt);
+      c->g->Free(nt);
       return fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
     }
     m->gnode = q, *gcap = (int)ncap;
@@ -360,7 +362,7 @@ static fmb_status group_mesh(gmsh_ctx *c, fe_mesh *m, int gi, const pgroup *pg, 
       m->gnode[base + k++] = c->node_of_tag[nt[i]];
       used[c->node_of_tag[nt[i]]] = 1;
     }
-  gmshFree(nt);
+  c->g->Free(nt);
   m->gnode_ptr[gi + 1] = base + k;
   if (k == 0)
     return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, g->line, g->name,
@@ -391,7 +393,7 @@ static fmb_status load_groups(gmsh_ctx *c, fe_mesh *m) {
   const fe_structure *s = c->s;
   size_t *tags = NULL, nt = 0;
   fmb_status st = read_nodes(c, m, &tags, &nt);
-  gmshFree(tags);
+  c->g->Free(tags);
   if (st)
     return st;
   int *gpg = malloc(sizeof(int) * (size_t)s->n_groups);
@@ -425,8 +427,10 @@ fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
   gmsh_ctx c;
   memset(&c, 0, sizeof c);
   c.s = s, c.err = err;
+  if (!(c.g = fe_gmsh_api_get(s->file, s->mesh_line, err)))
+    return err->status;
   int ierr = 0;
-  gmshInitialize(0, NULL, 0, &ierr);
+  c.g->Initialize(0, NULL, 0, &ierr);
   if (ierr)
     return fmb_errorf(err, FMB_ERR_INPUT, s->file, s->mesh_line, "mesh", "Gmsh did not start");
   fmb_status st = gmsh_open_mesh(&c);
@@ -436,7 +440,7 @@ fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
     st = read_pgroups(&c);
   if (!st)
     st = load_groups(&c, m);
-  gmshFinalize(&ierr);
+  c.g->Finalize(&ierr);
   free(c.pg), free(c.node_of_tag);
   if (st)
     fe_mesh_free(m);
