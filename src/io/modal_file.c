@@ -442,9 +442,9 @@ static int printable_ascii(const char *p, const char *eol) {
 }
 
 /* the row "  - [a, b, ...]" (optional trailing comment) starting at p, ending before eol:
- * count its values, *indent its leading spaces, and store the values when out is not NULL;
- * -1 if it is not such a row */
-static int bulk_row(const char *p, const char *eol, int *indent, double *out) {
+ * count its values, *indent its leading spaces, and store the values in out[0 .. room-1];
+ * -1 if it is not such a row, -2 if it has more than room values */
+static int bulk_row(const char *p, const char *eol, int *indent, double *out, size_t room) {
   const char *line = p;
   if (!printable_ascii(p, eol))
     return -1;
@@ -473,9 +473,9 @@ static int bulk_row(const char *p, const char *eol, int *indent, double *out) {
     double v;
     if (!fmb_number_plain(t, (size_t)(p - t), &v))
       return -1;
-    if (out)
-      out[n] = v;
-    n++;
+    if ((size_t)n == room)
+      return -2;
+    out[n++] = v;
     while (p < eol && *p == ' ')
       p++;
     if (p < eol && *p == ',') {
@@ -528,33 +528,46 @@ static int bulk_read(char *text, size_t len, const char *key, bulk_table *b) {
   int line = find_table_key(text, end, key, &p);
   if (!line)
     return 0;
+  /* one pass: each row is converted into v as it is checked (v grows by doubling), and the
+   * rows are blanked only once the whole table is known to have the layout */
   char *first = after_break(line_end(p, end), end), *r = first;
   int rows = 0, cols = -1, indent = -1;
+  size_t cap = 4096, used = 0;
+  double *v = malloc(sizeof(double) * cap);
+  if (!v)
+    return 0;
   for (; r < end; r = after_break(line_end(r, end), end)) {
-    int ind, n = bulk_row(r, line_end(r, end), &ind, NULL);
+    int ind, n;
+    while ((n = bulk_row(r, line_end(r, end), &ind, v + used, cap - used)) == -2) {
+      size_t nc = 2 * cap; /* the row did not fit: grow, read it again */
+      double *t = realloc(v, sizeof(double) * nc);
+      if (!t) {
+        free(v);
+        return 0;
+      }
+      v = t, cap = nc;
+    }
     if (n < 0)
       break;
-    if ((cols >= 0 && n != cols) || (indent >= 0 && ind != indent))
+    if ((cols >= 0 && n != cols) || (indent >= 0 && ind != indent)) {
+      free(v);
       return 0;
+    }
     cols = n;
     indent = ind;
+    used += (size_t)n;
     rows++;
   }
-  if (rows == 0 || !table_may_end_at(r, end))
+  if (rows == 0 || !table_may_end_at(r, end)) {
+    free(v);
     return 0;
-  b->v = malloc(sizeof(double) * ((size_t)rows * (size_t)cols + 1));
-  if (!b->v)
-    return 0;
+  }
+  b->v = v;
   b->line = line;
   b->nrows = rows;
   b->ncols = cols;
-  int k = 0, ind;
-  for (char *q = first; k < rows; k++) {
-    char *eol = line_end(q, end);
-    bulk_row(q, eol, &ind, b->v + (size_t)k * (size_t)cols);
-    memset(q, ' ', (size_t)(eol - q)); /* the line stays, empty */
-    q = after_break(eol, end);
-  }
+  for (char *q = first; q < r; q = after_break(line_end(q, end), end))
+    memset(q, ' ', (size_t)(line_end(q, end) - q)); /* the line stays, empty */
   b->found = 1;
   return 1;
 }
