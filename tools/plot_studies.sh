@@ -1,7 +1,8 @@
 #!/bin/sh
 # PNG plots of the shipped studies' summaries (gnuplot): berthing time against the max and
 # residual tip deflections of B2 and B11, cubic and quintic; the capture Monte Carlo's
-# distributions of the peak contact force and of the tip deflections after capture.
+# distributions of the peak contact force and of the tip deflections after capture (the
+# residual_tip_deflection_m of the captured cases).
 #   tools/plot_studies.sh BERTHING_DIR CAPTURE_DIR OUT_DIR
 set -eu
 B=$1 C=$2 O=$3
@@ -45,4 +46,21 @@ set output "$O/capture_mc_force_hist.png"
 set xlabel "peak contact force (N)"; set ylabel "cases"; unset cblabel
 bw = 1; set boxwidth bw; set style fill solid 0.5
 plot "$O/capture_mc.dat" u (bw*floor(\$3/bw)+bw/2):(1) smooth freq w boxes notitle
+EOG
+pick "$C/summary.csv" captured true residual_tip_deflection_m.tip2_y residual_tip_deflection_m.tip3_y \
+  residual_tip_deflection_m.tip11_y residual_tip_deflection_m.tip12_y >"$O/capture_mc_tips.dat"
+gnuplot <<EOG
+set terminal pngcairo size 1000,450
+set output "$O/capture_mc_tip_hist.png"
+set multiplot layout 1,2 title "tip deflection after capture (max |tip| for t > t_{capture}), captured cases"
+set grid; set ylabel "cases"; set style fill transparent solid 0.5
+bw = 0.05; set boxwidth bw
+set xlabel "robot wings (mm)"
+plot "$O/capture_mc_tips.dat" u (bw*floor(\$1*1000/bw)+bw/2):(1) smooth freq w boxes t "B2", \
+     "" u (bw*floor(\$2*1000/bw)+bw/2):(1) smooth freq w boxes t "B3"
+bw = 2; set boxwidth bw
+set xlabel "target wings (mm)"
+plot "$O/capture_mc_tips.dat" u (bw*floor(\$3*1000/bw)+bw/2):(1) smooth freq w boxes t "B11", \
+     "" u (bw*floor(\$4*1000/bw)+bw/2):(1) smooth freq w boxes t "B12"
+unset multiplot
 EOG
