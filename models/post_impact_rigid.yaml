@@ -4,6 +4,16 @@
 # Wing numbers: m = rho L w c = 30 * 8.88 * 2.33 * 0.025 (B2, B3) and 30 * 16.262 * 2.29 * 0.025
 # (B11, B12), centroid (0, 0, +-L/2) in the wing frame, Ixx = m (L^2 + c^2)/12,
 # Iyy = m (L^2 + w^2)/12, Izz = m (w^2 + c^2)/12 (exact values rounded once to double).
+# Display geometry (geometry: lists; visual only, no mass: the dynamics are those of mass and
+# inertia alone). From the paper: the target bus is DFH-4's 2.36 m x 2.1 m x 3.6 m box (§2), its
+# 2.1 m along the target y, where the wing hinges sit at +-1.05 m, the 3.6 m along z, across which
+# the 2.29 m wide wing roots run, so 2.36 m along x; its apogee nozzle (§3.1.3) stands out of the
+# -x face to the exit circle at x = -1.8 m, where E sits (C'10 = E + A [1.8, 0, 0]). The paper gives
+# no robot bus size nor link shapes: chosen here, consistent with the hinge table, are a
+# 2.4 x 2.0 x 1.5 m robot bus (wing hinges on its z faces at +-0.75 m, the 2.33 m wing roots
+# along x; joint 1 at [0.9, 1.1, 0], 0.1 m off the +y face), links as tubes along their hinge
+# offsets (r 0.06 m, the 2.3 m booms of links 3 and 4 r 0.08 m) with a housing on each joint
+# axis spanning the two links it joins, and a probe on link 7 ending at E.
 format: flexmb-model
 version: 1
 name: "post-impact space robot and target, rigid wings"
@@ -11,6 +21,8 @@ bodies:
   - name: B1                  # robot base, centroid frame O1
     mass: 1500
     inertia: [150, 150, 150]
+    geometry:
+      - {shape: box, size: [2.4, 2.0, 1.5]}   # bus; wing roots on the z faces, arm on +y
   - name: B2                  # robot solar wing, +z, rigid plate; frame at hinge H2
     mass: 15.5178
     inertia: [101.97137557875, 108.990949395, 7.02119025375]
@@ -22,27 +34,62 @@ bodies:
   - name: B4                  # link 1
     mass: 15
     inertia: [1, 1, 1]
+    geometry:
+      - {shape: cylinder, size: [0.1, 0.2], pos: [0, 0, -0.15]}   # joint 1 housing, on the bus face
+      - {shape: cylinder, size: [0.06, 0.15], pos: [0, 0, -0.075]}
+      - {shape: sphere, size: [0.06]}
+      - {shape: cylinder, size: [0.06, 0.15], pos: [0.075, 0, 0], rpy: [0, 1.5707963267948966, 0]}   # to joint 2
   - name: B5                  # link 2
     mass: 15
     inertia: [1, 1, 1]
+    geometry:
+      - {shape: cylinder, size: [0.1, 0.2], pos: [0, 0, -0.15]}   # joint 2 housing
+      - {shape: cylinder, size: [0.06, 0.15], pos: [0, 0, -0.075]}
+      - {shape: sphere, size: [0.06]}
+      - {shape: cylinder, size: [0.06, 0.15], pos: [0, -0.075, 0], rpy: [1.5707963267948966, 0, 0]}   # to joint 3
   - name: B6                  # link 3
     mass: 30
     inertia: [2, 2, 2]
+    geometry:
+      - {shape: cylinder, size: [0.12, 0.35], pos: [0, -1.15, 0.075]}   # joint 3 housing
+      - {shape: cylinder, size: [0.08, 2.3], rpy: [1.5707963267948966, 0, 0]}   # the boom, hinge to hinge
   - name: B7                  # link 4
     mass: 30
     inertia: [2, 2, 2]
+    geometry:
+      - {shape: cylinder, size: [0.12, 0.5], pos: [0, -1.15, 0.15]}   # joint 4 housing
+      - {shape: cylinder, size: [0.08, 2.3], rpy: [1.5707963267948966, 0, 0]}   # the boom
   - name: B8                  # link 5
     mass: 15
     inertia: [1, 1, 1]
+    geometry:
+      - {shape: cylinder, size: [0.1, 0.5], pos: [0, 0, 0.15]}   # joint 5 housing
+      - {shape: cylinder, size: [0.06, 0.15], pos: [0.075, 0, 0], rpy: [0, 1.5707963267948966, 0]}   # to joint 6
   - name: B9                  # link 6
     mass: 15
     inertia: [1, 1, 1]
+    geometry:
+      - {shape: cylinder, size: [0.1, 0.2], pos: [0, 0, -0.15]}   # joint 6 housing
+      - {shape: cylinder, size: [0.06, 0.15], pos: [0, 0, -0.075]}
+      - {shape: sphere, size: [0.06]}
+      - {shape: cylinder, size: [0.06, 0.15], pos: [0.075, 0, 0], rpy: [0, 1.5707963267948966, 0]}   # to joint 7
   - name: B10                 # link 7 (end-effector link)
     mass: 30
     inertia: [2, 2, 2]
+    geometry:
+      - {shape: cylinder, size: [0.1, 0.2], pos: [0, 0, -0.25]}   # joint 7 housing
+      - {shape: cylinder, size: [0.06, 0.55], pos: [0, 0, 0.025]}
+      - {shape: cylinder, size: [0.1, 0.04], pos: [0, 0, 0.32]}   # tool flange
+      - {shape: cylinder, size: [0.025, 0.1], pos: [0, 0, 0.39]}   # capture probe
+      - {shape: sphere, size: [0.04], pos: [0, 0, 0.44]}   # its tip at E
   - name: B10p                # target base B'10, centroid frame C'10 (welded to B10)
     mass: 5000
     inertia: [300, 300, 300]
+    geometry:
+      - {shape: box, size: [2.36, 2.1, 3.6]}   # DFH-4 bus (paper §2); wing hinges on the y faces
+      - {shape: cylinder, size: [0.14, 0.2], pos: [-1.28, 0, 0], rpy: [0, 1.5707963267948966, 0]}   # apogee nozzle: throat
+      - {shape: cylinder, size: [0.22, 0.22], pos: [-1.49, 0, 0], rpy: [0, 1.5707963267948966, 0]}
+      - {shape: cylinder, size: [0.3, 0.2], pos: [-1.7, 0, 0], rpy: [0, 1.5707963267948966, 0]}   # exit circle at x = -1.8
   - name: B11                 # target solar wing, +z of its frame (target +y), rigid plate
     mass: 27.929985
     inertia: [615.5146530309138, 627.71883453907, 12.20709088159375]

@@ -15,6 +15,7 @@ set(FLEXMB_TESTS
   engine/test_prismatic
   engine/test_quaternion
   engine/test_damping
+  compiler/test_compile_geoms
   physics/test_conservation
   physics/test_convergence
   integrate/test_integrators

@@ -3,7 +3,7 @@
 capture opens; point and cell counts equal the meshes' (the FE grids of the modal files, the
 shapes' tessellations); the deformed B2 tip in the files equals the CSV's tip2_y to 1e-12;
 the .pvd times equal the CSV's; the target centroid C'10 plotted in Figs. 25/29
-(tools/mission_target.py) equals the display box of B10p that the compiler welds to B10.
+(tools/mission_target.py) equals the centre of B10p's bus box that the compiler welds to B10.
 
   test_vtk_output.py FLEXMB SOURCE_DIR WORK_DIR        exit 77 (skipped) without python3-vtk9
 """
@@ -76,10 +76,12 @@ def check_v3():
     times = [t for t, p, _ in sets if p == 0]
     want = [float(r["t"]) for r in tab[::K]]
     check(times == want, "V3: .pvd times equal the CSV's every %d-th row (%d frames)" % (K, len(want)))
-    # mesh: 4 wings (FE grids) + 9 display boxes (B1, B4..B10, B10p) of 8 points, 6 quads
+    # mesh: 4 wings (FE grids) + the rigid bodies' shapes (the model's geometry; a body
+    # without any: its display box of 8 points, 6 quads)
     rn, rq = grid_counts(os.path.join(SRC, "models/wings/robot_wing.fmbmodal.yaml"))
     tn, tq = grid_counts(os.path.join(SRC, "models/wings/target_wing.fmbmodal.yaml"))
-    npts, ncell = 2 * rn + 2 * tn + 9 * 8, 2 * rq + 2 * tq + 9 * 6
+    sp, sc = model_shape_counts(os.path.join(SRC, "models/post_impact_flex.yaml"))
+    npts, ncell = 2 * rn + 2 * tn + sp, 2 * rq + 2 * tq + sc
     worst = 0.0
     for (t, part, f), r in zip([s for s in sets if s[1] == 0], tab[::K]):
         pd = read(f)
@@ -106,7 +108,26 @@ def check_v3():
 def shape_counts(kind):
     """Points and polygons of a tessellated shape (32 segments, 12 latitude bands)."""
     return {"box": (8, 6), "capsule": (12 * 32 + 2, 13 * 32), "sphere": (11 * 32 + 2, 12 * 32),
-            "cone": (64, 32 + 2)}[kind]
+            "cone": (64, 32 + 2), "cylinder": (64, 32 + 2)}[kind]
+
+
+def model_bodies(path):
+    import yaml
+    with open(path) as f:
+        return yaml.safe_load(f)["bodies"]
+
+
+def model_shape_counts(path, only=None):
+    """Points and polygons of the rigid bodies of a model file (or of body `only`): each
+    geometry entry's tessellation, a body without geometry its display box."""
+    npts = ncell = 0
+    for b in model_bodies(path):
+        if "flexible" in b or (only and b["name"] != only):
+            continue
+        for g in b.get("geometry", [{"shape": "box"}]):
+            p, c = shape_counts(g["shape"])
+            npts, ncell = npts + p, ncell + c
+    return npts, ncell
 
 
 def check_capture():
@@ -146,8 +167,8 @@ def check_capture():
 
 
 def check_target_centroid():
-    """Figs. 25/29: mission_target.py's C'10 from the CSV's task frame vs the B10p display box
-    (the compiler's weld of the model file) in `flexmb vtk` files of the same CSV."""
+    """Figs. 25/29: mission_target.py's C'10 from the CSV's task frame vs the centre of B10p's
+    bus box (the compiler's weld of the model file) in `flexmb vtk` files of the same CSV."""
     csvp = os.path.join(WORK, "berthing_fast.csv")
     run("run", os.path.join(SRC, "models/scenarios/berthing_fast.yaml"), "-o", csvp, "-q")
     dat = os.path.join(WORK, "target_fast.dat")
@@ -156,16 +177,23 @@ def check_target_centroid():
     d = os.path.join(WORK, "bf")
     run("vtk", os.path.join(SRC, "models/post_impact_flex.yaml"), csvp, "-o", d, "--every", str(K))
     plotted = np.loadtxt(dat, delimiter=",", skiprows=1)[::K, 1:4]
+    # B10p's bus: its first shape, a box centred at its centroid; B10p's shapes come after
+    # B10's in the welded body (spec order), so the box starts this many points from the end
+    model = os.path.join(SRC, "models/post_impact_flex.yaml")
+    g0 = [b for b in model_bodies(model) if b["name"] == "B10p"][0].get("geometry", [{"shape": "box"}])[0]
+    check(g0["shape"] == "box" and not any(g0.get("pos", [0, 0, 0])), "B10p's first shape is a box at C'10")
+    tail = model_shape_counts(model, "B10p")[0]
+    box = slice(-tail, -tail + 8 if tail > 8 else None)
     worst = 0.0
     for k, (t, part, f) in enumerate([s for s in pvd(os.path.join(d, "scene.pvd")) if s[1] == 0]):
         pd = read(f)
         names = pd.GetFieldData().GetAbstractArray("body_names")
         b10 = [names.GetValue(i) for i in range(names.GetNumberOfValues())].index("B10")
         P = v2n(pd.GetPoints().GetData())[v2n(pd.GetPointData().GetArray("body")) == b10]
-        centre = P[-8:].mean(axis=0)  # B10p's box, after B10's (spec order)
+        centre = P[box].mean(axis=0)
         worst = max(worst, float(np.abs(centre - plotted[k]).max()))
     check(np.abs(plotted[0] - [5.84, 5.58, 0.29]).max() < 0.01, "C'10 starts near [5.84, 5.58, 0.29] m: %s" % plotted[0])
-    check(worst < 1e-9, "Fig. 25 C'10 vs the welded B10p box centre: %.3g m" % worst)
+    check(worst < 1e-9, "Fig. 25 C'10 vs the welded B10p bus box centre: %.3g m" % worst)
     print("Fig. 25: C'10(0) = %s m, plotted vs welded box centre %.3g m" % (plotted[0], worst))
 
 
