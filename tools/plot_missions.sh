@@ -47,6 +47,8 @@ set datafile separator ','
 set terminal pngcairo size 1000,700 font ',11' noenhanced
 set grid
 set key outside right top
+# one strong colour per curve (theta1..7, x y z, ...), no pale yellow
+do for [k=1:7] { set linetype k lc rgb word("#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #17becf #8c564b", k) }
 d = 180.0/pi
 set xlabel 't (s)'
 

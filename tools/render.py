@@ -7,8 +7,9 @@ to PNG frames, and with ffmpeg to an MP4 or a GIF, offscreen with VTK (python3-v
   tools/render.py DIR/scene.pvd -o frames/  --all                      (frames/frame_NNNNNN.png)
 
 Camera: --view iso|front|side|top|back (default iso) or --azimuth/--elevation (deg) about
-the scene's centre; --zoom Z; the camera is fixed over an animation (fitted to the first
-frame's bodies). Rigid bodies are coloured by body, flexible bodies by their deformation
+the scene's centre; --zoom Z; the camera is fixed over an animation, fitted to the first
+frame's bodies (--fit all), its rigid bodies (--fit rigid) or the bodies named (--fit B1,B10p).
+--no-chain leaves out the hinge chain (for models whose links have shapes). Rigid bodies are coloured by body, flexible bodies by their deformation
 magnitude (m; the files' deform_scale is shown in the caption); the end-effector path, the
 grasp frame and contact forces are drawn from the markers; --frames adds every body frame.
 Without a display the script runs itself under xvfb-run (Debian's xvfb).
@@ -29,14 +30,14 @@ if not os.environ.get("DISPLAY") and not os.environ.get("FMB_RENDER_NO_XVFB"):
         sys.exit(subprocess.call(cmd, env=env))
 
 import vtk  # noqa: E402
+import numpy as np  # noqa: E402
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 # colours (RGB 0-1) by body name; others by kind
 COLOURS = {"B1": (0.85, 0.66, 0.25),    # the robot base: gold foil
-           "B10p": (0.80, 0.82, 0.86),  # the target base: silver
+           "B10p": (0.84, 0.86, 0.90),  # the target base: silver
            "B0": (0.5, 0.5, 0.5)}
-LINK = (0.92, 0.92, 0.95)
-TARGET = (0.78, 0.80, 0.86)
+LINKS = [(0.93, 0.93, 0.95), (0.50, 0.54, 0.60)]  # the arm's links: white and grey in turn
 VIEWS = {"iso": (-135.0, 25.0), "front": (-90.0, 0.0), "side": (0.0, 0.0),
          "top": (-90.0, 89.0), "back": (90.0, 20.0)}
 
@@ -93,7 +94,7 @@ def flexible_bodies(pd):
 def body_colour(name, idx, names):
     if name in COLOURS:
         return COLOURS[name]
-    return LINK
+    return LINKS[idx % 2]
 
 
 def surface_actor(pd, colour=None, lut=None, rng=None):
@@ -108,17 +109,19 @@ def surface_actor(pd, colour=None, lut=None, rng=None):
     a = vtk.vtkActor()
     a.SetMapper(m)
     p = a.GetProperty()
-    p.SetSpecular(0.35)
-    p.SetSpecularPower(30)
-    p.SetDiffuse(0.85)
-    p.SetAmbient(0.15)
+    p.SetSpecular(0.3)
+    p.SetSpecularPower(25)
+    p.SetDiffuse(0.8)
+    p.SetAmbient(0.22)
     if lut is not None:
         m.SetScalarModeToUsePointFieldData()
         m.SelectColorArray("deformation")
         m.SetLookupTable(lut)
         m.SetScalarRange(*rng)
         m.ScalarVisibilityOn()
-        p.SetSpecular(0.5)
+        p.SetSpecular(0.4)
+        p.SetAmbient(0.38)  # a panel seen edge-on to the lights stays in its colour
+        p.SetDiffuse(0.7)
         p.BackfaceCullingOff()
     else:
         m.ScalarVisibilityOff()
@@ -146,12 +149,13 @@ def line_actor(pd, colour, width, tube=None):
 
 
 def wing_lut():
+    """Solar-cell blue at rest, through cyan and yellow to red at the largest deformation."""
     lut = vtk.vtkLookupTable()
     ctf = vtk.vtkColorTransferFunction()
-    ctf.AddRGBPoint(0.0, 0.08, 0.16, 0.45)
-    ctf.AddRGBPoint(0.35, 0.10, 0.45, 0.80)
-    ctf.AddRGBPoint(0.7, 0.95, 0.75, 0.20)
-    ctf.AddRGBPoint(1.0, 0.90, 0.25, 0.10)
+    ctf.AddRGBPoint(0.0, 0.16, 0.30, 0.62)
+    ctf.AddRGBPoint(0.33, 0.20, 0.62, 0.86)
+    ctf.AddRGBPoint(0.66, 0.98, 0.82, 0.25)
+    ctf.AddRGBPoint(1.0, 0.88, 0.22, 0.12)
     lut.SetNumberOfTableValues(256)
     for i in range(256):
         c = ctf.GetColor(i / 255.0)
@@ -178,9 +182,10 @@ def scene_actors(files, args, lut, rng):
             out.append(surface_actor(part, colour=body_colour(name, j, names)))
     if 1 in files:
         mk = read_vtp(files[1])
-        kinds = [(6, (0.55, 0.57, 0.62), 3, 0.045),  # the chain of hinges
-                 (0, (1.0, 0.45, 0.05), 3, 0.03),  # end-effector path
+        kinds = [(0, (1.0, 0.45, 0.05), 3, 0.03),  # end-effector path
                  (2, (0.9, 0.1, 0.1), 4, 0.02)]    # contact forces
+        if not args.no_chain:
+            kinds.append((6, (0.55, 0.57, 0.62), 3, 0.045))  # the chain of hinges
         if args.frames:
             kinds.append((3, None, 2, None))
         kinds.append((1, None, 4, 0.025))  # grasp frame
@@ -207,6 +212,29 @@ def deformation_range(frames):
         if a is not None and a.GetNumberOfTuples():
             top = max(top, a.GetRange()[1])
     return (0.0, top if top > 0 else 1e-3)
+
+
+def fit_bounds(bodies, fit):
+    """Bounds the camera is fitted to: every body (all), the rigid ones (rigid: the shapes,
+    not the FE nodes), or the bodies named (B1,B10p,...)."""
+    if fit == "all":
+        return bodies.GetBounds()
+    P = vtk_to_numpy(bodies.GetPoints().GetData())
+    body = vtk_to_numpy(bodies.GetPointData().GetArray("body"))
+    node = vtk_to_numpy(bodies.GetPointData().GetArray("node"))
+    if fit == "rigid":
+        sel = node < 0
+    else:
+        names = body_names(bodies)
+        want = fit.split(",")
+        bad = [n for n in want if n not in names]
+        if bad:
+            raise SystemExit("render.py: --fit: no body %s (bodies: %s)" % (", ".join(bad), ", ".join(names)))
+        sel = np.isin(body, [names.index(n) for n in want])
+    if not sel.any():
+        return bodies.GetBounds()
+    lo, hi = P[sel].min(axis=0), P[sel].max(axis=0)
+    return (lo[0], hi[0], lo[1], hi[1], lo[2], hi[2])
 
 
 def set_camera(ren, bounds, args):
@@ -273,13 +301,17 @@ class Renderer:
         ren.GradientBackgroundOn()
         ren.SetBackground(0.97, 0.97, 0.98)
         ren.SetBackground2(0.72, 0.78, 0.86)
-        kit = vtk.vtkLightKit()
+        kit = vtk.vtkLightKit()  # key, fill, back and head lights; a bright fill keeps shadow sides readable
+        kit.SetKeyLightIntensity(0.95)
+        kit.SetKeyToFillRatio(2.0)
+        kit.SetKeyToHeadRatio(2.5)
         kit.AddLightsToRenderer(ren)
+        ren.TwoSidedLightingOn()
         actors, bodies = scene_actors(files, self.args, self.lut, self.rng)
         for a in actors:
             ren.AddActor(a)
         if self.bounds is None:
-            self.bounds = bodies.GetBounds()
+            self.bounds = fit_bounds(bodies, self.args.fit)
         set_camera(ren, self.bounds, self.args)
         scale = bodies.GetFieldData().GetArray("deform_scale")
         s = scale.GetValue(0) if scale else 1.0
@@ -326,7 +358,11 @@ def main():
     ap.add_argument("--elevation", type=float)
     ap.add_argument("--zoom", type=float, default=1.5)
     ap.add_argument("--size", default="1280x800")
+    ap.add_argument("--fit", default="all",
+                    help="fit the camera to: all (default), rigid (the rigid bodies) or B1,B10p,... (bodies)")
     ap.add_argument("--frames", action="store_true", help="draw every body frame")
+    ap.add_argument("--no-chain", action="store_true", help="no hinge chain (for models with geometry)")
+    ap.add_argument("--gif-width", type=int, default=640, help="width of a GIF (px)")
     ap.add_argument("--title", default="")
     ap.add_argument("--no-annotations", action="store_true", help="no caption, no colour bar")
     args = ap.parse_args()
@@ -354,7 +390,7 @@ def main():
         src = os.path.join(folder, "frame_%06d.png")
         if out.lower().endswith(".gif"):
             cmd = [ff, "-y", "-loglevel", "error", "-framerate", str(args.fps), "-i", src, "-vf",
-                   "scale=640:-1:flags=lanczos,split[a][b];[a]palettegen[p];[b][p]paletteuse", out]
+                   "scale=%d:-1:flags=lanczos,split[a][b];[a]palettegen[p];[b][p]paletteuse" % args.gif_width, out]
         else:
             cmd = [ff, "-y", "-loglevel", "error", "-framerate", str(args.fps), "-i", src,
                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", out]
