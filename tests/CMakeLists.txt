@@ -16,6 +16,7 @@ set(FLEXMB_TESTS
   engine/test_quaternion
   engine/test_damping
   engine/test_body_geometric
+  compiler/test_compile_geoms
   physics/test_conservation
   physics/test_convergence
   physics/test_spinup
