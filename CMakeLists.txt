@@ -75,6 +75,7 @@ set(FLEXMB_SOURCES
   src/util/clock.c
   src/util/error.c
   src/util/suggest.c
+  src/util/sym3_eigen.c
   # engine
   src/engine/articulated.c
   src/engine/body_inertia.c

@@ -2,6 +2,7 @@
 # holds the invariants that cross files (conservation, convergence), cli/ the command itself.
 # Shared helpers (testutil.h and friends) sit at the top of tests/, fixtures in tests/data/.
 set(FLEXMB_TESTS
+  util/test_sym3_eigen
   engine/test_topology
   engine/test_data
   engine/test_hinges

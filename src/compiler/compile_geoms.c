@@ -11,6 +11,7 @@
 
 #include "compiler/compile_internal.h"
 #include "util/suggest.h"
+#include "util/sym3_eigen.h"
 #include "util/vec3.h"
 
 static const char *body_next(int i, void *spec) {
@@ -41,40 +42,6 @@ static fmb_status place_geom(fmb_compile *c, const fmb_geom *g, fmb_geom *out, i
   return FMB_OK;
 }
 
-/* Eigenvectors V (columns) and eigenvalues ev of a symmetric 3x3 matrix A by cyclic Jacobi
- * rotations (A = V diag(ev) V^T); a diagonal A (every shipped body) is returned as it is. */
-static void sym3_eigen(const double *A, double *V, double ev[3]) {
-  double a[9];
-  memcpy(a, A, sizeof a);
-  m3_identity(V);
-  for (int sweep = 0; sweep < 50; sweep++) {
-    double off = fabs(a[1]) + fabs(a[2]) + fabs(a[5]);
-    if (off <= 1e-15 * (fabs(a[0]) + fabs(a[4]) + fabs(a[8])))
-      break;
-    for (int p = 0; p < 2; p++)
-      for (int q = p + 1; q < 3; q++) {
-        double apq = a[3 * p + q];
-        if (apq == 0)
-          continue;
-        /* the rotation in the (p, q) plane that zeroes a_pq: tan 2th = 2 a_pq / (a_qq - a_pp) */
-        double th = 0.5 * atan2(2 * apq, a[3 * q + q] - a[3 * p + p]);
-        double cs = cos(th), sn = sin(th);
-        for (int k = 0; k < 3; k++) { /* a = a J, V = V J */
-          double akp = a[3 * k + p], akq = a[3 * k + q];
-          a[3 * k + p] = cs * akp - sn * akq, a[3 * k + q] = sn * akp + cs * akq;
-          double vkp = V[3 * k + p], vkq = V[3 * k + q];
-          V[3 * k + p] = cs * vkp - sn * vkq, V[3 * k + q] = sn * vkp + cs * vkq;
-        }
-        for (int k = 0; k < 3; k++) { /* a = J^T a */
-          double apk = a[3 * p + k], aqk = a[3 * q + k];
-          a[3 * p + k] = cs * apk - sn * aqk, a[3 * q + k] = sn * apk + cs * aqk;
-        }
-      }
-  }
-  for (int k = 0; k < 3; k++)
-    ev[k] = a[4 * k];
-}
-
 /* The display box of rigid spec body i: the uniform box of its mass m with its principal
  * moments I1..I3 (about its centroid), I1 = m (b^2 + c^2) / 12 and so on, hence
  * a^2 = 6 (I2 + I3 - I1) / m; placed at the centroid along the principal axes, then moved
@@ -87,7 +54,7 @@ static fmb_status equiv_box(fmb_compile *c, int i, fmb_geom *out, int *cb) {
   snprintf(g.body, sizeof g.body, "%s", b->name);
   g.kind = FMB_GEOM_BOX;
   double ev[3];
-  sym3_eigen(b->inertia, g.R, ev);
+  fmb_sym3_eigen(b->inertia, g.R, ev); /* principal axes: a diagonal inertia keeps R = E */
   for (int k = 0; k < 3; k++) {
     double e2 = 6.0 * (ev[(k + 1) % 3] + ev[(k + 2) % 3] - ev[k]) / b->mass;
     g.size[k] = e2 > 0 ? sqrt(e2) : 0.0;

@@ -9,7 +9,10 @@
  * A prismatic hinge is a slide joint along h; the free hinge (parent B0) a <freejoint/> whose
  * qpos is [r; quat(A_01)] and whose angular velocity is in the body frame (MuJoCo's). Fixed
  * hinges are merged by the compiler: the composite is one body. The body's mass, centroid and
- * inertia about the centroid (body frame) are <inertial pos mass fullinertia>; a flexible body
+ * inertia about the centroid (body frame) are <inertial pos quat mass diaginertia>: I = V D V^T
+ * (fmb_sym3_eigen, exact to rounding), quat = quat(V), diaginertia = D, which MuJoCo keeps as
+ * they are (body_iquat, body_inertia); fullinertia would have MuJoCo diagonalize I itself, to
+ * about 1e-8 relative only. A diagonal I gives quat 1 0 0 0 and its diagonal. A flexible body
  * is its undeformed rigid equivalent (a = 0: fmb_model_body_com, fmb_model_body_inertia).
  * Joint damping is damping= (the generalized force -c q̇ of both); limits are range= with
  * limited="true". Zero gravity, contacts off, RK4. The geometry: mjcf_geoms.c. */
@@ -23,6 +26,7 @@
 #include "flexmb/files.h"
 #include "io/mjcf_internal.h"
 #include "util/errors.h"
+#include "util/sym3_eigen.h"
 
 void fmb_mjcf_options_default(fmb_mjcf_options *o) {
   memset(o, 0, sizeof *o);
@@ -139,15 +143,19 @@ static void joint(FILE *fp, const fmb_model *m, int j, int ind) {
  * centroid, so that a viewer shows something. Site, not geom: it has no mass and makes no
  * contact. */
 static void inertial(FILE *fp, const fmb_model *m, int b, int ind) {
-  double c[3], I[9], mass = fmb_model_body_mass(m, b), h[3];
-  char s[6][32], ms[32];
+  double c[3], I[9], mass = fmb_model_body_mass(m, b), h[3], V[9], D[3], q[4];
+  char w[32], ms[32];
   fmb_model_body_com(m, b, c);
   fmb_model_body_inertia(m, b, I);
+  fmb_sym3_eigen(I, V, D); /* the principal axes: columns of V, in the body frame */
+  fmb_mjcf_mat_to_quat(V, q);
   fprintf(fp, "%*s<inertial pos=\"", ind, "");
   fmb_mjcf_put3(fp, c);
-  fprintf(fp, "\" mass=\"%s\" fullinertia=\"%s %s %s %s %s %s\"/>\n", fmb_mjcf_num(ms, mass),
-          fmb_mjcf_num(s[0], I[0]), fmb_mjcf_num(s[1], I[4]), fmb_mjcf_num(s[2], I[8]),
-          fmb_mjcf_num(s[3], I[1]), fmb_mjcf_num(s[4], I[2]), fmb_mjcf_num(s[5], I[5]));
+  fprintf(fp, "\" quat=\"%s ", fmb_mjcf_num(w, q[0]));
+  fmb_mjcf_put3(fp, q + 1);
+  fprintf(fp, "\" mass=\"%s\" diaginertia=\"", fmb_mjcf_num(ms, mass));
+  fmb_mjcf_put3(fp, D);
+  fprintf(fp, "\"/>\n");
   if (fmb_mjcf_put_geoms(fp, m, b, ind) > 0)
     return;
   for (int k = 0; k < 3; k++) {

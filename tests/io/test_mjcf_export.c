@@ -1,10 +1,13 @@
 /* src/io/mjcf_export.c: the MJCF of a model, loaded by MuJoCo (mj_loadXML), is the same
  * rigid system: MuJoCo's generalized accelerations (mj_forward, qacc) equal fmb_forward's on
- * random states with random hinge torques, to 1e-10 of their size. The free joint's state is
- * [r; quat(A_01)] and [ṙ; omega in the body frame]: from flexmb's Euler angles omega_0 =
- * N(Psi) Psi' (eq. 18) and omega_body = A_01^T omega_0, d/dt omega_body = A_01^T omega_0'
- * (A' = [omega_0]x A, so the A'^T omega_0 term is -A^T omega_0 x omega_0 = 0), with
- * omega_0' = N Psi'' + N' Psi'; from a quaternion hinge's rates omega_0 directly. */
+ * random states with random hinge torques, to 1e-10 of their size: V1 and V2 (diagonal
+ * inertias), and the URDF arm and real arms, fixed and on a free base, damped (products of
+ * inertia, written in the export's principal axes, which MuJoCo keeps: read back). The free
+ * joint's state is [r; quat(A_01)] and [ṙ; omega in the body frame]: from flexmb's Euler
+ * angles omega_0 = N(Psi) Psi' (eq. 18) and omega_body = A_01^T omega_0, d/dt omega_body =
+ * A_01^T omega_0' (A' = [omega_0]x A, so the A'^T omega_0 term is -A^T omega_0 x omega_0 = 0),
+ * with omega_0' = N Psi'' + N' Psi'; from a quaternion hinge's rates omega_0 directly. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -153,8 +156,10 @@ static int map_joints(pair_t *p) {
   return 0;
 }
 
-/* A random state: hinge angles in [-pi, pi], base position in [-2, 2] m, Euler angles with
- * |beta| <= 1.2 (away from the singularity) or a random unit quaternion, rates in [-1, 1]. */
+/* A random state: hinge angles in [-pi, pi] (a hinge with limits: inside them, where
+ * MuJoCo's limit constraints are inactive; flexmb does not enforce limits), base position in
+ * [-2, 2] m, Euler angles with |beta| <= 1.2 (away from the singularity) or a random unit
+ * quaternion, rates in [-1, 1]. */
 static void random_state(const fmb_model *fm, double *st, double *tau) {
   int nq = fmb_model_nq(fm), ny = fmb_model_ny(fm);
   memset(st, 0, sizeof(double) * (size_t)fmb_model_nstate(fm));
@@ -162,7 +167,10 @@ static void random_state(const fmb_model *fm, double *st, double *tau) {
     st[k] = urand(-M_PI, M_PI);
   for (int k = 0; k < ny; k++)
     st[nq + k] = urand(-1, 1), tau[k] = urand(-10, 10);
-  for (int j = 0; j < fmb_model_nhinge(fm); j++)
+  for (int j = 0; j < fmb_model_nhinge(fm); j++) {
+    double lo, hi;
+    if (fmb_model_hinge_type(fm, j) != FMB_HINGE_FREE && fmb_model_hinge_limits(fm, j, &lo, &hi))
+      st[fmb_model_hinge_qoff(fm, j)] = urand(lo, hi);
     if (fmb_model_hinge_type(fm, j) == FMB_HINGE_FREE) {
       double *y = st + fmb_model_hinge_qoff(fm, j);
       for (int r = 0; r < 3; r++)
@@ -170,6 +178,7 @@ static void random_state(const fmb_model *fm, double *st, double *tau) {
       if (fmb_model_hinge_attitude(fm, j) == FMB_ATTITUDE_EULER)
         y[4] = urand(-1.2, 1.2);
     }
+  }
   fmb_state_normalize_quats(fm, st);
 }
 
@@ -206,6 +215,70 @@ static double worst_relative(pair_t *p, mjData *md, fmb_data *d, int nstates) {
   return worst;
 }
 
+/* MuJoCo keeps each body's inertia as principal moments body_inertia along the axes
+ * body_iquat; rebuilt, R diag(body_inertia) R^T, it is flexmb's tensor about the centroid to
+ * the rounding of the quaternion (the export's own principal axes, which MuJoCo takes as
+ * they are), and a diagonal tensor stays on the body axes, exactly. The largest difference
+ * relative to the tensor's largest element, over the bodies. */
+static double inertia_difference(const fmb_model *fm, const mjModel *mm) {
+  double worst = 0;
+  for (int b = 0; b < fmb_model_nbody(fm); b++) {
+    int id = mj_name2id(mm, mjOBJ_BODY, fmb_model_body_name(fm, b));
+    CHECK(id > 0);
+    if (id <= 0)
+      continue;
+    double I[9], R[9], T[9], D[9] = {0}, diff = 0, size = 0;
+    fmb_model_body_inertia(fm, b, I);
+    mju_quat2Mat(R, mm->body_iquat + 4 * id);
+    for (int k = 0; k < 3; k++)
+      D[4 * k] = mm->body_inertia[3 * id + k];
+    mju_mulMatMatT(T, D, R, 3, 3, 3); /* T = R D R^T */
+    mju_mulMatMat(D, R, T, 3, 3, 3);
+    for (int k = 0; k < 9; k++)
+      diff = fmax(diff, fabs(D[k] - I[k])), size = fmax(size, fabs(I[k]));
+    worst = fmax(worst, diff / size);
+    if (I[1] == 0 && I[2] == 0 && I[5] == 0) {
+      CHECK(mm->body_iquat[4 * id] == 1 && mm->body_iquat[4 * id + 1] == 0 &&
+            mm->body_iquat[4 * id + 2] == 0 && mm->body_iquat[4 * id + 3] == 0);
+      for (int k = 0; k < 3; k++)
+        CHECK(mm->body_inertia[3 * id + k] == I[4 * k]);
+    }
+  }
+  return worst;
+}
+
+/* The numbers of attribute attr (k of them) in the text at p, up to the element's end. */
+static int attr_numbers(const char *p, const char *attr, int k, double *v) {
+  const char *end = strchr(p, '>'), *a = strstr(p, attr);
+  if (!a || !end || a > end)
+    return -1;
+  char *q = (char *)a + strlen(attr);
+  for (int i = 0; i < k; i++)
+    v[i] = strtod(q, &q);
+  return 0;
+}
+
+/* MuJoCo takes the export's principal axes as they are: body k's body_inertia is the k-th
+ * <inertial>'s diaginertia, to the bit, and its body_iquat that quat (normalized by MuJoCo:
+ * to rounding). The bodies are MuJoCo's in the order written (depth first). */
+static void check_inertials_as_written(const fmb_model *fm, const mjModel *mm) {
+  fmb_error err;
+  char *text = fmb_mjcf_text(fm, NULL, &err);
+  CHECK(text != NULL);
+  int k = 1;
+  for (const char *p = text ? strstr(text, "<inertial ") : NULL; p && k < mm->nbody;
+       p = strstr(p + 1, "<inertial "), k++) {
+    double q[4], d[3];
+    CHECK(attr_numbers(p, "quat=\"", 4, q) == 0 && attr_numbers(p, "diaginertia=\"", 3, d) == 0);
+    for (int r = 0; r < 3; r++)
+      CHECK(mm->body_inertia[3 * k + r] == d[r]);
+    for (int r = 0; r < 4; r++)
+      CHECK(fabs(mm->body_iquat[4 * k + r] - q[r]) <= 2 * DBL_EPSILON);
+  }
+  CHECK(k == mm->nbody);
+  free(text);
+}
+
 /* Export fm, load it in MuJoCo, compare on 50 random states (reference path and default). */
 static void check_agreement(const fmb_model *fm, const char *xml_path, const char *label) {
   mjModel *mm = export_and_load(fm, xml_path);
@@ -215,6 +288,10 @@ static void check_agreement(const fmb_model *fm, const char *xml_path, const cha
   CHECK(mm->nv == fmb_model_ny(fm));
   CHECK(mm->nbody - 1 == fmb_model_nbody(fm));
   CHECK(fabs(mj_getTotalmass(mm) - fmb_model_total_mass(fm)) <= 1e-12 * fmb_model_total_mass(fm));
+  double di = inertia_difference(fm, mm);
+  printf("%s: MuJoCo's inertias against flexmb's: max relative difference %.3e\n", label, di);
+  CHECK(di <= 10 * DBL_EPSILON); /* the rounding of quat(V), its normalization, R D R^T */
+  check_inertials_as_written(fm, mm);
   double *tau = calloc((size_t)fmb_model_ny(fm), sizeof(double));
   pair_t p = {.fm = fm, .mm = mm, .tau = tau};
   CHECK(fmb_model_nhinge(fm) <= 64 && map_joints(&p) == 0);
@@ -262,6 +339,86 @@ static void test_scenario_model(const char *scenario, const char *tag) {
   fmb_model_free(mq);
   fmb_model_spec_free(sp);
   fmb_scenario_free(sc);
+}
+
+/* ---- URDF arms: inertias with products of inertia ----------------------------------------- */
+
+#define URDF_DATA FLEXMB_TEST_DATA "/urdf/"
+
+/* The spacecraft B1 of the free-base arms (tests/io/test_urdf_mujoco.c's): 500 kg, products
+ * of inertia ([Ixx, Iyy, Izz, Ixy, Ixz, Iyz]), the arm's root link at a turned mount. */
+static const double base_mass = 500;
+static const double base_inertia[6] = {410, 455, 362, 12.5, -8.25, 5.5};
+static const double mount_xyz[3] = {0.6, -0.3, 0.9};
+static const double mount_rpy[3] = {0.3, -0.5, 1.1};
+
+/* The model file of an arm on B0 (free == 0) or on the free body B1, pointing at the URDF by
+ * its absolute path. */
+static int write_arm_model(const char *yaml, const char *urdf, int free) {
+  FILE *fp = fopen(yaml, "w");
+  if (!fp)
+    return -1;
+  fprintf(fp, "format: flexmb-model\nversion: 1\nname: mjcf_arm\n");
+  if (free) {
+    const double *I = base_inertia;
+    fprintf(fp,
+            "bodies:\n  - name: B1\n    mass: %.17g\n    inertia: [%.17g, %.17g, %.17g, %.17g, "
+            "%.17g, %.17g]\nhinges:\n  - {name: H1, type: free, parent: B0, child: B1, "
+            "attitude: quaternion}\n",
+            base_mass, I[0], I[1], I[2], I[3], I[4], I[5]);
+    fprintf(fp,
+            "urdf:\n  - file: %s\n    parent: B1\n    origin: {xyz: [%.17g, %.17g, %.17g], rpy: "
+            "[%.17g, %.17g, %.17g]}\n",
+            urdf, mount_xyz[0], mount_xyz[1], mount_xyz[2], mount_rpy[0], mount_rpy[1],
+            mount_rpy[2]);
+  } else
+    fprintf(fp, "urdf:\n  - {file: %s, parent: B0}\n", urdf);
+  return fclose(fp) ? -1 : 0;
+}
+
+/* The model of yaml, every joint damped: a revolute or prismatic hinge without damping in its
+ * file gets 0.25 (N m s or N s/m). */
+static fmb_model *load_damped(const char *yaml) {
+  fmb_error err;
+  fmb_model_spec *sp = fmb_model_spec_load(yaml, &err);
+  CHECK(sp != NULL);
+  if (!sp)
+    return NULL;
+  for (int j = 0; j < sp->n_hinges; j++)
+    if ((sp->hinges[j].type == FMB_HINGE_REVOLUTE || sp->hinges[j].type == FMB_HINGE_PRISMATIC) &&
+        sp->hinges[j].damping == 0)
+      sp->hinges[j].damping = 0.25;
+  fmb_model *fm = fmb_model_compile(sp, &err);
+  CHECK(fm != NULL);
+  if (!fm) {
+    char buf[2048];
+    fprintf(stderr, "%s\n", fmb_error_format(&err, buf, sizeof buf));
+  }
+  fmb_model_spec_free(sp);
+  return fm;
+}
+
+/* The URDF arm (tests/data/urdf/arm.urdf: links with products of inertia) on B0 at a turned
+ * origin, damped. */
+static void test_urdf_arm(void) {
+  fmb_model *fm = load_damped(URDF_DATA "arm_model.yaml");
+  if (fm)
+    check_agreement(fm, "mjcf_arm.xml", "arm.urdf, damped");
+  fmb_model_free(fm);
+}
+
+/* A real arm (tests/data/urdf/real) on B0 or on the free spacecraft B1, damped. */
+static void test_real_arm(const char *name, int free) {
+  char urdf[1024], yaml[256], xml[256], label[256];
+  snprintf(urdf, sizeof urdf, "%s/urdf/real/%s.urdf", FLEXMB_TEST_DATA, name);
+  snprintf(yaml, sizeof yaml, "mjcf_%s_%s.yaml", name, free ? "free" : "fixed");
+  snprintf(xml, sizeof xml, "mjcf_%s_%s.xml", name, free ? "free" : "fixed");
+  snprintf(label, sizeof label, "%s, %s base, damped", name, free ? "free" : "fixed");
+  CHECK(write_arm_model(yaml, urdf, free) == 0);
+  fmb_model *fm = load_damped(yaml);
+  if (fm)
+    check_agreement(fm, xml, label);
+  fmb_model_free(fm);
 }
 
 /* A flexible model exports as its rigid equivalent: MuJoCo's bodies have flexmb's masses and
@@ -342,8 +499,6 @@ static void test_bad_timestep(void) {
 }
 
 /* ---- geometry ---------------------------------------------------------------------------- */
-
-#define URDF_DATA FLEXMB_TEST_DATA "/urdf/"
 
 typedef struct {
   int n;
@@ -519,6 +674,15 @@ static void test_mesh_files(void) {
 int main(void) {
   RUN_CASE(test_scenario_model(MODELS "scenarios/V1.yaml", "V1"));
   RUN_CASE(test_scenario_model(MODELS "scenarios/V2.yaml", "V2"));
+  RUN_CASE(test_urdf_arm());
+  RUN_CASE(test_real_arm("kuka_iiwa14", 0));
+  RUN_CASE(test_real_arm("kuka_iiwa14", 1));
+  RUN_CASE(test_real_arm("franka_panda_arm", 0));
+  RUN_CASE(test_real_arm("franka_panda_arm", 1));
+  RUN_CASE(test_real_arm("ur5", 0));
+  RUN_CASE(test_real_arm("ur5", 1));
+  RUN_CASE(test_real_arm("kinova_jaco_j2s7s300_arm", 0));
+  RUN_CASE(test_real_arm("kinova_jaco_j2s7s300_arm", 1));
   RUN_CASE(test_flexible());
   RUN_CASE(test_damping_limits());
   RUN_CASE(test_bad_timestep());
