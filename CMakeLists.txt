@@ -204,7 +204,16 @@ add_library(flexmb::flexmb ALIAS flexmb)
 # that an installed module needs no libflexmb.so beside it): it is then compiled
 # position-independent, without semantic interposition (the same inlining as the executables'
 # PIE code; the results are bit-identical).
-option(FLEXMB_BINDINGS "Build the Python module and the Octave MEX when their tools are found" ON)
+# The bindings are modules loaded by python3 and octave, which are not built with the
+# sanitizers: a sanitized module cannot be loaded into them, so a FLEXMB_SANITIZE build leaves
+# them out (their tests run in the Release suite).
+if(FLEXMB_SANITIZE OR FLEXMB_FUZZ)
+  set(FLEXMB_BINDINGS_DEFAULT OFF)
+else()
+  set(FLEXMB_BINDINGS_DEFAULT ON)
+endif()
+option(FLEXMB_BINDINGS "Build the Python module and the Octave MEX when their tools are found"
+       ${FLEXMB_BINDINGS_DEFAULT})
 if(FLEXMB_BINDINGS)
   if(BUILD_SHARED_LIBS)
     set(FLEXMB_BINDINGS_LIBRARY flexmb_static)

@@ -307,7 +307,7 @@ static void field_data(fmb_vtk_writer *w, const fmb_data *d) {
   puts_(w, "<FieldData>\n");
   put_doubles(w, "TimeValue", 1, &d->t, 1);
   put_doubles(w, "deform_scale", 1, &w->o.deform_scale, 1);
-  double *buf = (double *)(void *)(w->raw + 4); /* poses into the raw buffer's end */
+  unsigned char *buf = w->raw + 4; /* after the header: not 8-aligned */
   putf(w, "<Array type=\"String\" Name=\"body_names\" NumberOfTuples=\"%d\" format=\"ascii\">\n",
        m->n);
   for (int j = 0; j < m->n; j++) {
@@ -319,12 +319,12 @@ static void field_data(fmb_vtk_writer *w, const fmb_data *d) {
   double pos[3], A[9];
   for (int j = 0; j < m->n; j++) {
     fmb_data_body_pose(d, j, pos, A);
-    memcpy(buf + 3 * j, pos, sizeof pos);
+    memcpy(buf + sizeof pos * (size_t)j, pos, sizeof pos);
   }
   put_array(w, "Float64", "body_position", 3, sizeof(double) * 3 * (size_t)m->n);
   for (int j = 0; j < m->n; j++) {
     fmb_data_body_pose(d, j, pos, A);
-    memcpy(buf + 9 * j, A, sizeof A);
+    memcpy(buf + sizeof A * (size_t)j, A, sizeof A);
   }
   put_array(w, "Float64", "body_rotation", 9, sizeof(double) * 9 * (size_t)m->n);
   puts_(w, "</FieldData>\n");
@@ -351,9 +351,11 @@ static void bodies_cells(fmb_vtk_writer *w) {
 static void bodies_point_data(fmb_vtk_writer *w) {
   const fmb_vtk_mesh *me = &w->mesh;
   puts_(w, "<PointData Scalars=\"deformation\" Vectors=\"displacement\">\n");
-  double *v = (double *)(void *)(w->raw + 4);
-  for (int k = 0; k < me->np; k++)
-    v[k] = sqrt(v3_dot(w->disp + 3 * k, w->disp + 3 * k));
+  unsigned char *v = w->raw + 4; /* after the header: not 8-aligned */
+  for (int k = 0; k < me->np; k++) {
+    double mag = sqrt(v3_dot(w->disp + 3 * k, w->disp + 3 * k));
+    memcpy(v + sizeof mag * (size_t)k, &mag, sizeof mag);
+  }
   put_array(w, "Float64", "deformation", 1, sizeof(double) * (size_t)me->np);
   put_doubles(w, "displacement", 3, w->disp, 3 * (size_t)me->np);
   put_ints(w, "body", me->body, (size_t)me->np);
