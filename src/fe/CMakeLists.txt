@@ -27,7 +27,7 @@ if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
   list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_mesh.c structure_assemble.c
-       structure_modes.c)
+       structure_order.c structure_modes.c)
   message(STATUS "Gmsh found (${GMSH_LIBRARY}): structure files enabled")
 else()
   set(FLEXMB_HAVE_GMSH OFF)

@@ -56,6 +56,12 @@ typedef struct fe_eig_op {
   cholmod_factor *L;
   fmb_status (*kmult)(void *ctx, int ncol, const double *x, double *y, fmb_error *err);
   void *ctx;
+  /* 1: the dense work by blocks (block CGS2 in one sweep of the basis per pass, dot
+   * products with four partial sums, the Ritz vectors lifted from the kept full-space images
+   * A^-1 P^T S V instead of new solves: n_dof x basis doubles more memory). The same
+   * arithmetic up to rounding; 0 keeps the vector loops the shipped plate modal files were
+   * made with, bit for bit. */
+  int blocked;
 } fe_eig_op;
 
 fmb_status fe_lanczos_op(const fe_eig_op *op, int n_modes, int block, int max_basis, double tol,

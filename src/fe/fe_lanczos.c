@@ -34,6 +34,9 @@ typedef struct lz_work {
   double *ev;            /* [ldh] its eigenvalues theta, ascending */
   double *Rb;            /* [p x p] R of the newest block's QR: R[j][c] = Rb[c*p+j] */
   unsigned long long rs; /* random state (start block, deflation) */
+  cholmod_dense *B, *X, *Ys, *Es; /* the solve's right-hand sides, solution, workspace */
+  double *G;                      /* [ldh x p] block CGS2 coefficients (op->blocked) */
+  double **Z; /* [ldh / p] full-space images A^-1 P^T S V of the basis blocks (op->blocked) */
 } lz_work;
 
 static unsigned long long rng_next(unsigned long long *s) {
@@ -74,29 +77,31 @@ static void s_apply_t(const lz_work *w, const double *x, double *y) {
   }
 }
 
+/* The solve's dense blocks, kept across calls (cholmod_solve2 reuses X, Y, E when their
+ * shape fits): no allocation, no page faults per block */
 static fmb_status apply_op(lz_work *w, int ncol, const double *Y, double *Yout, double *Xout,
                            fmb_error *err) {
   const fe_eig_op *op = w->op;
   size_t nd = (size_t)op->n_dof;
-  cholmod_dense *B = cholmod_allocate_dense(nd, (size_t)ncol, nd, CHOLMOD_REAL, op->cc);
-  if (!B)
+  if (w->B && w->B->ncol != (size_t)ncol)
+    cholmod_free_dense(&w->B, op->cc);
+  if (!w->B)
+    w->B = cholmod_allocate_dense(nd, (size_t)ncol, nd, CHOLMOD_REAL, op->cc);
+  if (!w->B)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory in the Lanczos solve");
-  double *bx = B->x;
+  double *bx = w->B->x;
   memset(bx, 0, sizeof(double) * nd * (size_t)ncol);
   for (int c = 0; c < ncol; c++)
     s_apply(w, Y + (size_t)c * w->nt, bx + (size_t)c * nd);
-  cholmod_dense *X = cholmod_solve(CHOLMOD_A, op->L, B, op->cc);
-  cholmod_free_dense(&B, op->cc);
-  if (!X)
+  if (!cholmod_solve2(CHOLMOD_A, op->L, w->B, NULL, &w->X, NULL, &w->Ys, &w->Es, op->cc))
     return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "CHOLMOD solve failed");
   w->n_solves += ncol;
-  const double *xx = X->x;
+  const double *xx = w->X->x;
   if (Yout)
     for (int c = 0; c < ncol; c++)
       s_apply_t(w, xx + (size_t)c * nd, Yout + (size_t)c * w->nt);
   if (Xout)
     memcpy(Xout, xx, sizeof(double) * nd * (size_t)ncol);
-  cholmod_free_dense(&X, op->cc);
   return FMB_OK;
 }
 
@@ -123,6 +128,54 @@ static void orth_against(int nt, int k, const double *V, int ncol, double *W, do
           wc[i] -= h * vj[i];
       }
     }
+}
+
+/* op->blocked: a dot product with four partial sums (independent adds: vectorized and not
+ * bound by the latency of one chain of sums; rounding differs from dot's) */
+static double dot4(int n, const double *a, const double *b) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i], s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2], s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; i++)
+    s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+/* y[0:n] -= sum_j g[j] X[0:n, j] over nv columns of leading dimension ld, four columns per
+ * sweep of y (a quarter of the memory traffic of one axpy per column) */
+static void sub_columns(int n, int nv, const double *X, size_t ld, const double *g, double *y) {
+  int j = 0;
+  for (; j + 4 <= nv; j += 4) {
+    const double *a0 = X + (size_t)j * ld, *a1 = a0 + ld, *a2 = a1 + ld, *a3 = a2 + ld;
+    double g0 = g[j], g1 = g[j + 1], g2 = g[j + 2], g3 = g[j + 3];
+    for (int i = 0; i < n; i++)
+      y[i] -= (g0 * a0[i] + g1 * a1[i]) + (g2 * a2[i] + g3 * a3[i]);
+  }
+  for (; j < nv; j++) {
+    const double *a = X + (size_t)j * ld;
+    for (int i = 0; i < n; i++)
+      y[i] -= g[j] * a[i];
+  }
+}
+
+/* orth_against as block classical Gram-Schmidt twice (CGS2, "twice is enough"): per pass
+ * G = V^T W, then W -= V G, each a single sweep of V; the coefficients added to H as there.
+ * G: k x ncol work (column c at G + c k). */
+static void orth_against_blocked(int nt, int k, const double *V, int ncol, double *W, double *H,
+                                 int ldh, int col0, double *G) {
+  for (int pass = 0; pass < 2; pass++) {
+    for (int j = 0; j < k; j++)
+      for (int c = 0; c < ncol; c++)
+        G[(size_t)c * k + j] = dot4(nt, V + (size_t)j * nt, W + (size_t)c * nt);
+    for (int c = 0; c < ncol; c++) {
+      sub_columns(nt, k, V, (size_t)nt, G + (size_t)c * k, W + (size_t)c * nt);
+      for (int j = 0; j < k; j++)
+        H[(size_t)(col0 + c) * (size_t)ldh + (size_t)j] += G[(size_t)c * k + j];
+    }
+  }
 }
 
 /* Symmetric eigen-decomposition of the k x k matrix T (column-major, overwritten by the
@@ -274,6 +327,31 @@ static void ritz_vectors(const lz_work *w, int k, int n_modes, double *Y) {
   }
 }
 
+/* op->blocked: the lifted Ritz vectors without new solves, X = A^-1 P^T S V s / theta = Z s /
+ * theta with the images Z of the k basis columns (X: n_dof x n_modes), by row chunks that
+ * keep Z's rows in cache across the modes; -1: out of memory */
+static int lift_images(const lz_work *w, int k, int n_modes, double *X) {
+  int nd = w->op->n_dof, p = w->p;
+  double *Sm = malloc(sizeof(double) * (size_t)k * (size_t)n_modes);
+  if (!Sm)
+    return -1;
+  for (int i = 0; i < n_modes; i++) { /* negated: sub_columns subtracts */
+    int col = k - 1 - i;
+    for (int j = 0; j < k; j++)
+      Sm[(size_t)i * k + j] = -w->T[(size_t)col * k + j] / w->ev[col];
+  }
+  memset(X, 0, sizeof(double) * (size_t)nd * (size_t)n_modes);
+  for (int r0 = 0; r0 < nd; r0 += 1024) {
+    int len = nd - r0 < 1024 ? nd - r0 : 1024;
+    for (int i = 0; i < n_modes; i++)
+      for (int b = 0; b < k / p; b++)
+        sub_columns(len, p, w->Z[b] + r0, (size_t)nd, Sm + (size_t)i * k + (size_t)b * p,
+                    X + (size_t)i * nd + r0);
+  }
+  free(Sm);
+  return 0;
+}
+
 /* Kp = X^T K X and Mp = X^T M X (m x m, column-major, symmetrized), KX = K X given; SX =
  * S^T X (nt x m) for a block M (NULL for a diagonal one) */
 static void project_km(const lz_work *w, int m, const double *X, const double *KX, const double *SX,
@@ -285,13 +363,16 @@ static void project_km(const lz_work *w, int m, const double *X, const double *K
       double kij = 0.0, mij = 0.0;
       const double *xi = X + (size_t)i * nd, *xj = X + (size_t)j * nd;
       const double *kxj = KX + (size_t)j * nd;
-      for (int d = 0; d < nd; d++)
-        kij += xi[d] * kxj[d];
+      if (op->blocked)
+        kij = dot4(nd, xi, kxj);
+      else
+        for (int d = 0; d < nd; d++)
+          kij += xi[d] * kxj[d];
       if (op->mdiag)
         for (int d = 0; d < nd; d++)
           mij += xi[d] * op->mdiag[d] * xj[d];
       else
-        mij = dot(w->nt, SX + (size_t)i * w->nt, SX + (size_t)j * w->nt);
+        mij = (op->blocked ? dot4 : dot)(w->nt, SX + (size_t)i * w->nt, SX + (size_t)j * w->nt);
       Kp[j * m + i] = kij;
       Mp[j * m + i] = mij;
     }
@@ -342,7 +423,14 @@ static fmb_status km_rayleigh_ritz(const lz_work *w, int m, double *X, double *l
     project_km(w, m, X, KX, SX, Kp, Mp);
     st = solve_projected(m, Kp, Mp, lambda, err);
   }
-  if (st == FMB_OK) {
+  if (st == FMB_OK && op->blocked) {
+    memset(Xn, 0, sizeof(double) * (size_t)nd * (size_t)m);
+    for (int j = 0; j < m; j++) { /* X_new[:, j] = X G[:, j] by sub_columns of -G[:, j] */
+      for (int i = 0; i < m; i++)
+        Mp[i] = -Kp[j * m + i];
+      sub_columns(nd, m, X, (size_t)nd, Mp, Xn + (size_t)j * nd);
+    }
+  } else if (st == FMB_OK) {
     memset(Xn, 0, sizeof(double) * (size_t)nd * (size_t)m);
     for (int j = 0; j < m; j++)
       for (int i = 0; i < m; i++) {
@@ -352,8 +440,9 @@ static fmb_status km_rayleigh_ritz(const lz_work *w, int m, double *X, double *l
         for (int d = 0; d < nd; d++)
           xo[d] += g * xi[d];
       }
-    memcpy(X, Xn, sizeof(double) * (size_t)nd * (size_t)m);
   }
+  if (st == FMB_OK)
+    memcpy(X, Xn, sizeof(double) * (size_t)nd * (size_t)m);
   free(KX), free(Kp), free(Mp), free(Xn), free(SX);
   return st;
 }
@@ -364,7 +453,7 @@ static fmb_status km_rayleigh_ritz(const lz_work *w, int m, double *X, double *l
 static fmb_status lanczos_iterate(lz_work *w, int n_modes, int kmax, double tol, int *k_out,
                                   int *converged, fmb_error *err) {
   int nt = w->nt, p = w->p;
-  size_t ldh = w->ldh;
+  size_t ldh = w->ldh, nd = (size_t)w->op->n_dof;
   double *V = w->V;
   int k = 0; /* basis columns accepted */
   int cur = 0;
@@ -385,10 +474,17 @@ static fmb_status lanczos_iterate(lz_work *w, int n_modes, int kmax, double tol,
     /* accept the new block and expand: W = C V_new */
     cur = k;
     k += p;
-    double *Wn = V + (size_t)k * nt;
-    if ((st = apply_op(w, p, V + (size_t)cur * nt, Wn, NULL, err)) != FMB_OK)
+    double *Wn = V + (size_t)k * nt, *img = NULL;
+    if (w->op->blocked && !(img = w->Z[cur / p] = malloc(sizeof(double) * nd * (size_t)p))) {
+      st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for the Lanczos images");
       break;
-    orth_against(nt, k, V, p, Wn, w->H, (int)ldh, cur);
+    }
+    if ((st = apply_op(w, p, V + (size_t)cur * nt, Wn, img, err)) != FMB_OK)
+      break;
+    if (w->op->blocked)
+      orth_against_blocked(nt, k, V, p, Wn, w->H, (int)ldh, cur, w->G);
+    else
+      orth_against(nt, k, V, p, Wn, w->H, (int)ldh, cur);
   }
   *k_out = k;
   return st;
@@ -416,6 +512,12 @@ static int lz_alloc(lz_work *w) {
   w->T = malloc(sizeof(double) * ldh * ldh);
   w->ev = malloc(sizeof(double) * ldh);
   w->Rb = calloc(p * p, sizeof(double));
+  if (w->op->blocked) {
+    w->G = malloc(sizeof(double) * ldh * p);
+    w->Z = calloc(ldh / p + 1, sizeof(double *));
+    if (!w->G || !w->Z)
+      return -1;
+  }
   return w->sptr && w->sdof && w->sv && w->V && w->H && w->T && w->ev && w->Rb ? 0 : -1;
 }
 
@@ -476,8 +578,13 @@ fmb_status fe_lanczos_op(const fe_eig_op *op, int n_modes, int block, int max_ba
     goto done;
   }
   /* Ritz vectors lifted to all DOFs, then Rayleigh-Ritz with K and M on them */
-  ritz_vectors(&w, k, n_modes, Yr);
-  if ((st = apply_op(&w, n_modes, Yr, NULL, X, err)) != FMB_OK)
+  if (op->blocked && lift_images(&w, k, n_modes, X) != 0) {
+    st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+    goto done;
+  }
+  if (!op->blocked)
+    ritz_vectors(&w, k, n_modes, Yr);
+  if (!op->blocked && (st = apply_op(&w, n_modes, Yr, NULL, X, err)) != FMB_OK)
     goto done;
   if ((st = km_rayleigh_ritz(&w, n_modes, X, lambda, err)) != FMB_OK)
     goto done;
@@ -488,6 +595,11 @@ fmb_status fe_lanczos_op(const fe_eig_op *op, int n_modes, int block, int max_ba
 done:
   free(w.sptr), free(w.sdof), free(w.sv), free(w.V), free(w.H), free(w.T), free(w.ev), free(Wb),
       free(Yr), free(w.Rb);
+  cholmod_free_dense(&w.B, op->cc), cholmod_free_dense(&w.X, op->cc);
+  cholmod_free_dense(&w.Ys, op->cc), cholmod_free_dense(&w.Es, op->cc);
+  for (size_t b = 0; w.Z && b <= w.ldh / (size_t)w.p; b++)
+    free(w.Z[b]);
+  free(w.Z), free(w.G);
   return st;
 }
 

@@ -121,4 +121,6 @@ fmb_status fe_sasm_build(fe_sasm *a, const fe_structure *s, const fe_mesh *m, fm
 void fe_sasm_free(fe_sasm *a);
 /* The six DOFs of node n from a reduced vector x */
 void fe_sasm_expand(const fe_sasm *a, const double *x, int n, double u[6]);
+/* A fill-reducing DOF ordering of a->A (perm[n_dof]); -1 without METIS */
+int fe_sasm_ordering(fe_sasm *a, int *perm);
 fmb_status fe_sasm_kmult(void *ctx, int ncol, const double *x, double *y, fmb_error *err);

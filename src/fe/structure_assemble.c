@@ -350,6 +350,23 @@ static void node_groups(const fe_sasm *a, int n, char *buf, size_t sz) {
       }
 }
 
+/* Symbolic analysis with the node-graph nested dissection (structure_order.c), or CHOLMOD's
+ * AMD when METIS is not there */
+static cholmod_factor *analyze(fe_sasm *a) {
+  int *perm = malloc(sizeof(int) * (size_t)a->n_dof);
+  cholmod_factor *L = NULL;
+  if (perm && fe_sasm_ordering(a, perm) == 0) {
+    a->cc.method[0].ordering = CHOLMOD_GIVEN;
+    L = cholmod_analyze_p(a->A, perm, NULL, 0, &a->cc);
+  } else {
+    a->cc.status = CHOLMOD_OK;
+    a->cc.method[0].ordering = CHOLMOD_AMD;
+    L = cholmod_analyze(a->A, &a->cc);
+  }
+  free(perm);
+  return L;
+}
+
 static fmb_status factor(fe_sasm *a, fmb_error *err) {
   cholmod_start(&a->cc);
   a->cc_started = 1;
@@ -374,13 +391,15 @@ static fmb_status factor(fe_sasm *a, fmb_error *err) {
   cholmod_free_triplet(&T, &a->cc);
   if (st)
     return st;
-  a->L = cholmod_analyze(a->A, &a->cc);
+  a->L = analyze(a);
   if (!a->L)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "CHOLMOD analysis failed");
   cholmod_factorize(a->A, a->L, &a->cc);
   if (a->cc.status == CHOLMOD_NOT_POSDEF || a->L->minor < a->L->n) {
-    /* the first column that failed: a DOF neither stiff nor massed */
-    int bad = (int)a->L->minor, node = -1, k = 0;
+    /* the first column that failed, Perm[minor] (minor counts the permuted columns): a DOF
+     * neither stiff nor massed */
+    const int *perm = a->L->Perm;
+    int bad = a->L->minor < a->L->n ? perm[a->L->minor] : -1, node = -1, k = 0;
     for (int n = 0; n < a->m->n_nodes && node < 0; n++)
       for (int q = 0; q < 6; q++)
         if (a->dof[6 * n + q] == bad)

@@ -242,6 +242,7 @@ static fmb_status solve_modes(fe_sasm *a, int n_want, int n_rigid, double *lam, 
   op.mblk_ptr = a->mblk_ptr, op.mblk_dof = a->mblk_dof, op.mblk_val = a->mblk_val;
   op.cc = &a->cc, op.L = a->L;
   op.kmult = fe_sasm_kmult, op.ctx = a;
+  op.blocked = 1;
   int n = n_want + n_rigid;
   int basis = 12 * n > n + 80 ? 12 * n : n + 80;
   fmb_status st = fe_lanczos_op(&op, n, 6, basis, 1e-9, 20240101UL, lam, X, NULL, err);
