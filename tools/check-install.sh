@@ -11,7 +11,8 @@
 #     for the shared links and neither for the static ones; every program runs on an
 #     installed model and reports the version pkg-config and the CMake package report;
 #   - runs the installed CLI on an installed scenario and on the installed own-spacecraft
-#     example (models/examples), and checks that it finds the installed models beside itself;
+#     example (models/examples) and its solar-array variant (whose modal file is in
+#     models/structures), and checks that it finds the installed models beside itself;
 #   - when the build has them, imports the installed Python package from the prefix's
 #     site-packages and runs the installed MEX in Octave, each on an installed scenario;
 #   - moves the prefix elsewhere and does the pkg-config build, the CLI run and the bindings'
@@ -201,6 +202,15 @@ for b in "$@"; do
   [ "$(wc -l < "$work/own.csv")" = 27 ] || fail "the example to 0.5 s should write a header and 26 rows"
   grep -q '"warnings": 0,' "$work/own.summary.json" || fail "the installed example's run is not healthy"
   echo "  CLI: flexmb run examples/scenarios/own_spacecraft.yaml (26 rows, healthy)"
+  # its variant with the shipped solar arrays: the modal file is found in the installed
+  # structures/ through the model's relative path
+  (cd "$work" && "$prefix/bin/flexmb" run \
+    "$("$prefix/bin/flexmb" --models-dir)/examples/scenarios/own_spacecraft_array.yaml" \
+    -o "$work/own_array.csv" -q --set t_final=0.5 2> "$work/own_array.err") ||
+    { cat "$work/own_array.err"; fail "the installed CLI failed on the solar-array example"; }
+  [ "$(wc -l < "$work/own_array.csv")" = 27 ] || fail "the array example to 0.5 s should write a header and 26 rows"
+  grep -q '"warnings": 0,' "$work/own_array.summary.json" || fail "the installed array example's run is not healthy"
+  echo "  CLI: flexmb run examples/scenarios/own_spacecraft_array.yaml (26 rows, healthy)"
   check_bindings "$b" "$prefix"
 
   # the prefix moved: pkg-config and the CLI still work

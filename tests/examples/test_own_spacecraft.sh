@@ -5,7 +5,8 @@
 # internal forces only, the momentum and angular momentum of every CSV row equal to the first
 # row's to 1e-9 (kg m/s, kg m^2/s; the system's momenta are about 1 to 10, so 1e-9 is 1e-10 of
 # their scale and far above the integrator's 1e-12). The bus must react (turn by more than
-# 0.005 rad) and the panels vibrate (tip deflection above 0.01 mm) in the mission.
+# 0.005 rad) and the panels vibrate (tip deflection above 0.01 mm) in the mission, and so in
+# the mission with the shipped solar arrays (own_spacecraft_array.yaml).
 #   tests/examples/test_own_spacecraft.sh FLEXMB SOURCE_DIR
 set -u
 F=$1
@@ -50,6 +51,13 @@ awk -v a="$2" 'BEGIN { exit !(a > 0.005) }' || no "mission: the bus does not rea
 for c in tipPANEL_L_y tipPANEL_R_y; do
   set -- $(col_stats "$T/mission.csv" $c)
   awk -v a="$2" 'BEGIN { exit !(a > 1e-5) }' || no "mission: $c does not vibrate (max $2 m)"
+done
+check_run array "$E/own_spacecraft_array.yaml" --set t_final=2
+set -- $(col_stats "$T/array.csv" bus_roll)
+awk -v a="$2" 'BEGIN { exit !(a > 0.005) }' || no "array: the bus does not react (max |roll| $2 rad)"
+for c in tipARRAY_L_y tipARRAY_R_y; do
+  set -- $(col_stats "$T/array.csv" $c)
+  awk -v a="$2" 'BEGIN { exit !(a > 1e-5) }' || no "array: $c does not vibrate (max $2 m)"
 done
 check_run rigid "$E/own_spacecraft_rigid.yaml" --t-final 1
 set -- $(col_stats "$T/rigid.csv" angmom_z)

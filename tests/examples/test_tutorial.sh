@@ -1,9 +1,9 @@
 #!/bin/sh
 # docs/own_spacecraft.md stays true: every ```sh block of the page runs, in order, in a copy of
-# the checkout's files the page uses (models/examples, the plot script; build/ holding the built
-# programs), and every line of the ```text block after a command block (but "...") is a line
-# of that block's output. The modal file the page regenerates must be the shipped one bit for
-# bit, and the plot must be a PNG.
+# the checkout's files the page uses (models/examples and models/structures, the plot script;
+# build/ holding the built programs), and every line of the ```text block after a command
+# block (but "...") is a line of that block's output. The modal file the page regenerates must
+# be the shipped one bit for bit, and the plot must be a PNG.
 #   tests/examples/test_tutorial.sh FLEXMB SOURCE_DIR [FLEXMB_VS_MUJOCO]
 set -u
 F=$1 S=$2 V=${3:-}
@@ -12,7 +12,7 @@ trap 'rm -rf "$T"' EXIT
 mkdir -p "$T/build" "$T/models" "$T/tools" "$T/docs/img"
 ln -s "$F" "$T/build/flexmb"
 [ -n "$V" ] && [ -x "$V" ] && ln -s "$V" "$T/build/flexmb_vs_mujoco"
-cp -R "$S/models/examples" "$T/models/"
+cp -R "$S/models/examples" "$S/models/structures" "$T/models/"
 cp "$S/tools/plot_own_spacecraft.sh" "$T/tools/"
 # split the page into numbered blocks: B.n.sh (commands) and B.n.text (expected lines)
 awk -v dir="$T" '
