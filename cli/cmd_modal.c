@@ -57,6 +57,9 @@ static void modal_usage(FILE *fp) {
           "                      shapes, phi_r = (theta_x, 0, theta_z): the drilling rotation\n"
           "                      about the plate normal y is not a DOF and is written 0\n"
           "  --mirror z|none     mirror the written data through z = 0 (wings B3, B12)\n"
+          "  --geometric-stiffness  write the geometric_stiffness block: the modal K_G of\n"
+          "                      the unit inertial load cases and attachment forces\n"
+          "                      (docs/stiffening.md; not with --bc free)\n"
           "  --summary-json FILE frequencies_hz, mode_types, residuals and run details\n"
           "  --compare robot|target|none|auto  print the paper's Table 3 beside the result\n"
           "                      (auto, the default: when the plate is a Table 2 wing)\n"
@@ -336,7 +339,7 @@ typedef struct {
   double hinge[3];
   double *attach; /* [3 n_attach] */
   int n_attach;
-  int mirror, quiet, table3, nx_opt, have_mesh;
+  int mirror, quiet, table3, nx_opt, have_mesh, geometric;
   int have[5]; /* the required plate values given: length, width, thickness, density, youngs */
 } modal_args;
 
@@ -357,18 +360,18 @@ static double *number_option(modal_args *ma, const char *name, int *req) {
 
 enum { M_VALUE = 100 }; /* every option but the flags takes a value */
 static const fmb_cli_opt modal_opts[] = {
-    {"--help", "-h", FMB_CLI_FLAG},   {"--quiet", NULL, FMB_CLI_FLAG},
-    {"--table3", NULL, FMB_CLI_FLAG}, {"--length", NULL, M_VALUE},
-    {"--width", NULL, M_VALUE},       {"--thickness", NULL, M_VALUE},
-    {"--density", NULL, M_VALUE},     {"--youngs", NULL, M_VALUE},
-    {"--poisson", NULL, M_VALUE},     {"--shear-factor", NULL, M_VALUE},
-    {"--tol", NULL, M_VALUE},         {"--modes", NULL, M_VALUE},
-    {"--block", NULL, M_VALUE},       {"--nx", NULL, M_VALUE},
-    {"--mesh", NULL, M_VALUE},        {"--bc", NULL, M_VALUE},
-    {"--hinge", NULL, M_VALUE},       {"--attach", NULL, M_VALUE},
-    {"--mirror", NULL, M_VALUE},      {"--damping", NULL, M_VALUE},
-    {"--output", "-o", M_VALUE},      {"--summary-json", NULL, M_VALUE},
-    {"--compare", NULL, M_VALUE},
+    {"--help", "-h", FMB_CLI_FLAG},    {"--quiet", NULL, FMB_CLI_FLAG},
+    {"--table3", NULL, FMB_CLI_FLAG},  {"--geometric-stiffness", NULL, FMB_CLI_FLAG},
+    {"--length", NULL, M_VALUE},       {"--width", NULL, M_VALUE},
+    {"--thickness", NULL, M_VALUE},    {"--density", NULL, M_VALUE},
+    {"--youngs", NULL, M_VALUE},       {"--poisson", NULL, M_VALUE},
+    {"--shear-factor", NULL, M_VALUE}, {"--tol", NULL, M_VALUE},
+    {"--modes", NULL, M_VALUE},        {"--block", NULL, M_VALUE},
+    {"--nx", NULL, M_VALUE},           {"--mesh", NULL, M_VALUE},
+    {"--bc", NULL, M_VALUE},           {"--hinge", NULL, M_VALUE},
+    {"--attach", NULL, M_VALUE},       {"--mirror", NULL, M_VALUE},
+    {"--damping", NULL, M_VALUE},      {"--output", "-o", M_VALUE},
+    {"--summary-json", NULL, M_VALUE}, {"--compare", NULL, M_VALUE},
 };
 #define N_MODAL_OPTS (int)(sizeof modal_opts / sizeof modal_opts[0])
 
@@ -453,6 +456,8 @@ static int parse_modal_args(int argc, char **argv, modal_args *ma) {
       ma->quiet = 1;
     else if (!strcmp(name, "--table3"))
       ma->table3 = 1;
+    else if (!strcmp(name, "--geometric-stiffness"))
+      ma->geometric = 1;
     else if ((rc = parse_modal_option(ma, name, v)) >= 0)
       return rc;
   }
@@ -526,6 +531,7 @@ static int solve_and_write(const modal_args *ma, const double *zeta, const char 
     fmb_modal *md = NULL;
     if (fmb_fe_to_modal_attach(r, ma->hinge, zeta, ma->n_attach, ma->attach, ma->mirror, &md,
                                &err) != FMB_OK ||
+        (ma->geometric && fmb_fe_plate_geometric(&ma->p, r, ma->mirror, md, &err) != FMB_OK) ||
         fmb_modal_write(ma->out, md, generator, &err) != FMB_OK)
       rc = fmb_cli_report(&err);
     else if (!ma->quiet)

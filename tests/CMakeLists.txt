@@ -71,7 +71,7 @@ flexmb_add_test(run/test_threads Threads::Threads)
 
 if(TARGET flexmb_fe)
   foreach(t fe/test_fe_element fe/test_fe_bc fe/test_fe_modal fe/test_fe_leissa
-      fe/test_fe_convergence fe/test_fe_cli fe/test_fe_geometric)
+      fe/test_fe_convergence fe/test_fe_cli fe/test_fe_geometric fe/test_fe_plate_geometric)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
   flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)

@@ -154,6 +154,13 @@ fmb_status fmb_fe_to_modal_attach(const fmb_fe_modes *r, const double hinge[3], 
                                   int n_attach, const double *attach, int mirror_z, fmb_modal **out,
                                   fmb_error *err);
 
+/* The geometric-stiffness block (md->kg, docs/stiffening.md) of the plate's modal data md,
+ * made from r by fmb_fe_to_modal_attach with the same mirror_z: for each unit load case the
+ * static solution on the plate p (its BC; not free), the elements' membrane stresses and
+ * Phi^T K_G Phi on r's modes. FMB_ERR_INPUT for a free plate. */
+fmb_status fmb_fe_plate_geometric(const fmb_fe_plate *p, const fmb_fe_modes *r, int mirror_z,
+                                  fmb_modal *md, fmb_error *err);
+
 /* ------------------------------------------------------------------------------------------
  * Structures meshed with Gmsh (structure files, format flexmb-structure, docs/fe_modal.md §10)
  * ---------------------------------------------------------------------------------------- */

@@ -17,6 +17,7 @@ set(FLEXMB_FE_SOURCES
   fe_beam.c
   fe_geometric.c
   fe_beam_modal.c
+  fe_plate_geometric.c
   fe_spring.c
   fe_assemble.c
   fe_lanczos.c
