@@ -15,7 +15,7 @@ ctest --test-dir build --output-on-failure -j$jobs
 cmake -S . -B build-asan -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Debug -DFLEXMB_SANITIZE=ON \
   -DFLEXMB_WERROR=ON > /dev/null
 cmake --build build-asan -j$jobs
-ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
+ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
   UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j$jobs
 tools/fuzz.sh 30

@@ -509,33 +509,45 @@ static void real_gmsh_input(void) {
 }
 
 /* Compare two text files line by line, the generator line (which names the output) apart */
-static int same_but_generator(const char *a, const char *b) {
-  FILE *fa = fopen(a, "r"), *fb = fopen(b, "r");
-  int same = fa && fb;
-  char la[65536], lb[65536];
-  while (same) {
-    char *ra = fgets(la, sizeof la, fa), *rb = fgets(lb, sizeof lb, fb);
-    if (!ra || !rb) {
-      same = !ra && !rb;
-      break;
-    }
-    if (strncmp(la, "generator:", 10) || strncmp(lb, "generator:", 10))
-      same = strcmp(la, lb) == 0;
+/* The modal files at a and b hold the same structure and modes: nodes and masses to 1e-12,
+ * frequencies to 1e-8 relative, each mode shape (up to its sign) to 1e-7 of its largest
+ * entry. Not bytes: the eigen-solver's last digits follow the compiler and its flags (the
+ * release and the sanitizer builds differ by 1.0e-9 in the lowest frequency, whose shift-invert
+ * is the most sensitive, and 2e-11 in the shapes), while the shipped file is made by one. */
+static int same_modes(const char *a, const char *b) {
+  fmb_error err;
+  fmb_modal *x = fmb_modal_load(a, NULL, &err), *y = fmb_modal_load(b, NULL, &err);
+  int same = x && y && x->n_nodes == y->n_nodes && x->n_modes == y->n_modes;
+  for (int k = 0; same && k < x->n_nodes; k++) {
+    same = fabs(x->node_mass[k] - y->node_mass[k]) <= 1e-12 * fabs(y->node_mass[k]);
+    for (int r = 0; r < 3; r++)
+      same = same && fabs(x->node_pos[3 * k + r] - y->node_pos[3 * k + r]) <= 1e-12;
   }
-  if (fa)
-    fclose(fa);
-  if (fb)
-    fclose(fb);
+  int s = same ? x->n_modes : 0, nn = same ? x->n_nodes : 0;
+  for (int i = 0; same && i < s; i++) {
+    same = fabs(x->freq_hz[i] - y->freq_hz[i]) <= 1e-8 * y->freq_hz[i];
+    double big = 0, dp = 0, dm = 0;
+    for (int k = 0; k < 3 * nn; k++) {
+      double u = x->phi[(size_t)k * s + i], v = y->phi[(size_t)k * s + i];
+      big = fmax(big, fabs(v));
+      dp = fmax(dp, fabs(u - v));
+      dm = fmax(dm, fabs(u + v));
+    }
+    same = same && fmin(dp, dm) <= 1e-7 * big;
+  }
+  fmb_modal_free(x);
+  fmb_modal_free(y);
   return same;
 }
 
 /* The shipped solar array (models/structures/solar_array.*): its mass properties against the
- * drawing's and its modal file reproduced bit for bit. Mass: three panels rho t w a = 1.2 kg
+ * drawing's and its modal file reproduced. Mass: three panels rho t w a = 1.2 kg
  * each at z = 1.1, 2.1, 3.1; the yoke tube (A = pi (D^2 - d^2) / 4, D = 0.05, d = 0.046,
  * 1600 kg/m^3) 0.6 m along z at x = 0 and 1.6 m along x at z = 0.6; hinge masses 0.4 kg at
  * z = 0.6, 1.6, 2.6 and 0.6 kg at z = 0.6. Inertia about x through the centroid: panels
  * m (a^2 + t^2) / 12 + m dz^2, the arm m L^2 / 12 + rho L I + m dz^2, the bar rho L 2 I +
- * m dz^2 (I = pi (D^4 - d^4) / 64), the points their I_xx + m dz^2. */
+ * m dz^2 (I = pi (D^4 - d^4) / 64), the points their I_xx + m dz^2. The modal file: reproduced
+ * (same_modes). */
 static void shipped_array(void) {
   fmb_modal *md;
   fmb_fe_structure_summary sum;
@@ -582,7 +594,7 @@ static void shipped_array(void) {
            "2> /dev/null",
            FLEXMB_SOURCE_DIR, FLEXMB_CLI, getcwd_or_dot(), out);
   CHECK(system(cmd) == 0);
-  CHECK(same_but_generator(out, FLEXMB_SOURCE_DIR "/models/structures/solar_array.fmbmodal.yaml"));
+  CHECK(same_modes(out, FLEXMB_SOURCE_DIR "/models/structures/solar_array.fmbmodal.yaml"));
   fmb_modal *f = fmb_modal_load(out, NULL, &err);
   CHECK(f && f->n_elem > 0 && f->has_tip && f->tip_point[2] == 3.6);
   fmb_modal_free(f);
