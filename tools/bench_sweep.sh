@@ -40,3 +40,18 @@ if command -v mpirun >/dev/null 2>&1; then
     mpirun --oversubscribe -np 2 "$F" sweep "$T/study.yaml" -o "$T/mpi" -q)
   printf 'mpirun -np 2: %.2f s: speedup %.2fx\n' "$tm" "$(echo "$t1 / $tm" | bc -l)"
 fi
+# What the machine itself gives: the same berthing case run twice one after the other and
+# twice at once, no sweep involved. The sweep's -j 2 speedup cannot exceed this ratio (on a
+# virtual machine whose two cores share their hardware it is well below 2).
+S="$SRC/models/scenarios/berthing_fast.yaml"
+t0=$(now)
+"$F" run "$S" --no-output -q
+"$F" run "$S" --no-output -q
+ts=$(echo "$(now) - $t0" | bc -l)
+t0=$(now)
+"$F" run "$S" --no-output -q &
+"$F" run "$S" --no-output -q
+wait
+tp=$(echo "$(now) - $t0" | bc -l)
+printf 'two independent runs, in turn %.2f s, at once %.2f s: the machine'"'"'s own speedup %.2fx\n' \
+  "$ts" "$tp" "$(echo "$ts / $tp" | bc -l)"
