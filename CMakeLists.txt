@@ -115,6 +115,7 @@ set(FLEXMB_SOURCES
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
   src/io/modal_file.c
+  src/io/modal_share.c
   src/io/modal_geometric.c
   src/io/model_file.c
   src/io/number_format.c

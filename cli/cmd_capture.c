@@ -23,6 +23,7 @@ static void capture_usage(FILE *fp) {
               "options:\n"
               "  -o, --output FILE   CSV output (required unless --no-output)\n"
               "  --no-output         no CSV\n"
+              "  --summary-json FILE the summary JSON to FILE (default: beside the CSV)\n"
               "  --dt SECONDS        override the step\n"
               "  --t-final SECONDS   override the final time\n"
               "  --every K           write every K-th step\n"

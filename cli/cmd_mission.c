@@ -24,7 +24,7 @@ int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char 
             sum.run.steps, sum.run.dt, sum.run.t_end, sum.run.wall_s, sum.run.rows,
             out ? sum.run.out_path : "(none)");
     fmb_mission_print_summary(stderr, &ms, &sum);
-    if (out)
+    if (sum.run.summary_path[0])
       fprintf(stderr, "flexmb: summary -> %s\n", sum.run.summary_path);
   }
   return 0;

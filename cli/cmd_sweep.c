@@ -1,6 +1,6 @@
 /* flexmb sweep STUDY.yaml -o DIR [-j N] [--resume] [--shard i/n] [-q];
  * flexmb sweep --merge DIR... -o OUT. Under mpirun (built with MPI) the ranks share the
- * cases, each running its own; rank 0 writes the summary. */
+ * cases, each taking the next one nobody has claimed; rank 0 writes the summary. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "flexmb/capture.h"
+#include "flexmb/files.h"
 #include "flexmb/study.h"
 
 #ifdef FLEXMB_HAVE_MPI
@@ -130,6 +132,10 @@ static void mpi_start(int *argc, char ***argv, int *rank, int *size) {
   *rank = 0, *size = 1;
 #ifdef FLEXMB_HAVE_MPI
   if (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_RANK")) {
+    /* The ranks exchange two integers (the cases are shared through DIR): Open MPI's ob1
+     * messaging layer does that and starts in 0.05 s, where probing for UCX takes 0.25 s. A
+     * choice of the user's (OMPI_MCA_pml) stands. */
+    setenv("OMPI_MCA_pml", "ob1", 0);
     MPI_Init(argc, argv);
     MPI_Comm_rank(MPI_COMM_WORLD, rank);
     MPI_Comm_size(MPI_COMM_WORLD, size);
@@ -150,6 +156,19 @@ static int mpi_join(int size, int code) {
 #endif
   (void)size;
   return code;
+}
+
+/* The sum over the ranks. */
+static int mpi_sum(int size, int n) {
+#ifdef FLEXMB_HAVE_MPI
+  if (size > 1) {
+    int all = n;
+    MPI_Allreduce(&n, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    return all;
+  }
+#endif
+  (void)size;
+  return n;
 }
 
 static void mpi_barrier(int size) {
@@ -175,6 +194,21 @@ static int report(fmb_status st, const fmb_error *err) {
   return st ? fmb_cli_report(err) : 0;
 }
 
+/* The modal files of the study's scenario, read once here for every case this process forks
+ * (fmb_modal_share_begin): the base scenario loaded and let go. A scenario that does not load
+ * without the cases' overrides shares nothing; its cases read their files themselves. */
+static void share_modal_files(const char *scenario) {
+  fmb_modal_share_begin();
+  fmb_cli_file_info info;
+  fmb_cli_file_peek(scenario, &info);
+  fmb_error err;
+  fmb_error_clear(&err);
+  if (info.kind == FMB_CLI_FILE_CAPTURE)
+    fmb_capture_scenario_free(fmb_capture_scenario_load(scenario, &err));
+  else if (info.kind == FMB_CLI_FILE_SCENARIO)
+    fmb_scenario_free(fmb_scenario_load(scenario, &err));
+}
+
 /* The cases of this rank (all of them outside mpirun, or of --shard). */
 static int run_study(const sweep_args *a, int rank, int size) {
   fmb_error err;
@@ -193,16 +227,17 @@ static int run_study(const sweep_args *a, int rank, int size) {
                        : cores > 0 ? (int)cores
                                    : 1,
                        a->resume,
-                       size > 1 ? rank : a->shard - 1,
-                       size > 1 ? size : a->n_shards,
+                       size > 1 ? 0 : a->shard - 1, /* the ranks share the cases (claims) */
+                       size > 1 ? 1 : a->n_shards,
                        !a->quiet && rank == 0,
                        rank == 0,
-                       &stop_flag};
+                       &stop_flag,
+                       fmb_cli_run,
+                       size > 1};
+  share_modal_files(st->scenario);
   int failed = 0, code = 0;
   fmb_status s = FMB_OK;
-  if (size > 1) { /* rank 0 makes DIR and its case list, then every rank runs its share */
-    if (rank == 0 && st->optimize.enabled)
-      ex.n_shards = 1, ex.shard = 0;
+  if (size > 1) { /* rank 0 makes DIR and its case list, then the ranks take the cases */
     int ready = rank == 0 ? report(fmb_study_prepare(st, &ex, &err), &err) : 0;
     if ((ready = mpi_join(size, ready)) != 0) {
       fmb_study_free(st);
@@ -211,11 +246,13 @@ static int run_study(const sweep_args *a, int rank, int size) {
     ex.prepare = 0;
     if (!st->optimize.enabled || rank == 0)
       s = fmb_study_run(st, &ex, 0, &failed, &err);
-    code = mpi_join(size, s ? fmb_cli_report(&err) : failed ? 1 : 0);
+    int failed_here = failed;
+    failed = mpi_sum(size, failed_here);
+    code = mpi_join(size, s ? fmb_cli_report(&err) : failed_here ? 1 : 0);
     if (code < 2 && rank == 0 && !st->optimize.enabled) {
       const char *dirs[1] = {a->out};
-      code = report(fmb_study_summarize(a->out, dirs, 1, &err), &err);
-      code = code ? code : failed ? 1 : 0;
+      int written = report(fmb_study_summarize(a->out, dirs, 1, &err), &err);
+      code = written ? written : code;
     }
     mpi_barrier(size);
   } else {
@@ -227,6 +264,7 @@ static int run_study(const sweep_args *a, int rank, int size) {
             st->optimize.enabled ? 0 : st->n_cases, st->n_cases == 1 ? "" : "s", failed, a->out,
             st->optimize.enabled ? ", answer -> optimize.json" : "");
   fmb_study_free(st);
+  fmb_modal_share_end();
   return code;
 }
 

@@ -24,7 +24,8 @@ typedef enum {
   OPT_SET,
   OPT_VTK,
   OPT_VTK_EVERY,
-  OPT_VTK_SCALE
+  OPT_VTK_SCALE,
+  OPT_SUMMARY
 } opt_kind;
 
 typedef fmb_cli_opt opt_def; /* kind: an opt_kind */
@@ -32,6 +33,7 @@ typedef fmb_cli_opt opt_def; /* kind: an opt_kind */
 static const opt_def defs[] = {
     {"--output", "-o", OPT_PATH},
     {"--no-output", NULL, OPT_FLAG},
+    {"--summary-json", NULL, OPT_SUMMARY},
     {"--quiet", "-q", OPT_FLAG},
     {"--dt", NULL, OPT_TIME},
     {"--t-final", NULL, OPT_TIME},
@@ -185,6 +187,11 @@ static int take_value(const char *cmd, const opt_def *d, const char *v, fmb_cli_
     return fmb_cli_set(cmd, v);
   case OPT_VTK:
     ro->vtk_dir = v;
+    return 0;
+  case OPT_SUMMARY:
+    if (!v[0])
+      return bad(cmd, d->name, "a file name", v);
+    ro->summary_path = v;
     return 0;
   case OPT_VTK_EVERY:
     return parse_count(v, &ro->vtk_every) ? 0 : bad(cmd, d->name, "a whole number >= 1", v);

@@ -110,6 +110,10 @@ add_test(NAME cli_models_dir COMMAND flexmb_cli --models-dir WORKING_DIRECTORY /
 set_tests_properties(cli_models_dir PROPERTIES ENVIRONMENT "FLEXMB_MODELS="
   PASS_REGULAR_EXPRESSION "^${FLEXMB_REAL_MODELS_DIR}\n$")
 
+# A run's summary without its CSV (--no-output --summary-json) equals the summary with it.
+add_test(NAME run_summary_only COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run/test_summary_only.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+
 # Studies: --set on every kind of path and its errors; flexmb sweep against single runs
 # (-j 1, -j 2, shards merged, mpirun -np 2 when built with MPI), resume, failing cases.
 add_test(NAME study_set COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/study/test_set.sh

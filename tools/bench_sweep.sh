@@ -1,5 +1,5 @@
 #!/bin/sh
-# The cost of flexmb sweep on 8 berthing_fast cases (cubic and quintic, 27-30 s movements):
+# The cost of flexmb sweep on 24 berthing_fast cases (cubic and quintic, 27-38 s movements):
 # the overhead per case (worker process, loading the files, the summary) against the case's
 # own run time (wall_s of its summary), and the cases per second of -j 2 and mpirun -np 2
 # against -j 1. On a machine others use, the figures are noisy.
@@ -15,8 +15,9 @@ version: 1
 scenario: $SRC/models/scenarios/berthing_fast.yaml
 grid:
   mission.plan.profile: [cubic, quintic]
-  mission.plan.duration: [27, 28, 29, 30]
+  mission.plan.duration: [27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38]
 EOS
+N=24
 now() { date +%s.%N; }
 timed() { # output dir, command before "sweep"..., then the options after -- 
   out=$1
@@ -30,10 +31,10 @@ t2=$(timed j2 "$F" sweep "$T/study.yaml" -o "$T/j2" -q -j 2)
 # the cases' own run time: the mean of the wall_s column
 col=$(head -1 "$T/j1/summary.csv" | tr , '\n' | grep -nx wall_s | cut -d: -f1)
 run=$(tail -n +2 "$T/j1/summary.csv" | cut -d, -f"$col" | awk '{s += $1} END {print s / NR}')
-over=$(echo "$t1 / 8 - $run" | bc -l)
-printf 'case run time (wall_s, mean of 8): %.3f s\n' "$run"
-printf -- '-j 1: %.2f s for 8 cases: %.3f s per case, overhead %.4f s per case = %.2f %% of the run time\n' \
-  "$t1" "$(echo "$t1 / 8" | bc -l)" "$over" "$(echo "100 * $over / $run" | bc -l)"
+over=$(echo "$t1 / $N - $run" | bc -l)
+printf 'case run time (wall_s, mean of %d): %.3f s\n' "$N" "$run"
+printf -- '-j 1: %.2f s for %d cases: %.3f s per case, overhead %.4f s per case = %.2f %% of the run time\n' \
+  "$t1" "$N" "$(echo "$t1 / $N" | bc -l)" "$over" "$(echo "100 * $over / $run" | bc -l)"
 printf -- '-j 2: %.2f s: speedup %.2fx\n' "$t2" "$(echo "$t1 / $t2" | bc -l)"
 if command -v mpirun >/dev/null 2>&1; then
   tm=$(timed mpi env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \

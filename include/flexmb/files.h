@@ -76,6 +76,14 @@ fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
 /* (Re)allocate n_elem >= 0 elements of the optional elements table, every index -1;
  * FMB_ERR_INPUT for n_elem < 0, FMB_ERR_NOMEM on failure. */
 fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
+/* Modal files read once for a process's forked workers (flexmb sweep's cases): after
+ * fmb_modal_share_begin, every modal file a model load parses is kept, and a later model load
+ * in this process or in a child forked from it takes the kept data when the file is
+ * unchanged (device, inode, size, modification time) and loaded with the same options,
+ * instead of parsing it again; the same numbers. fmb_modal_share_end releases them. A
+ * process-wide switch, not thread-safe: for a process that loads models in one thread. */
+void fmb_modal_share_begin(void);
+void fmb_modal_share_end(void);
 /* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
 fmb_modal *fmb_modal_ref(fmb_modal *modal);
 /* Release one reference; the data are freed with the last one. NULL is ignored. */

@@ -119,6 +119,11 @@ typedef struct fmb_run_options {
   const char *vtk_dir;
   int vtk_every;
   fmb_vtk_options vtk;
+  /* The summary JSON's file. NULL: OUT.summary.json beside the CSV, and no summary without a
+   * CSV. Given, the summary goes there with or without a CSV (a failed run's to
+   * summary_path + ".partial"): a run that only needs its figures (a sweep's case) skips the
+   * CSV and still reports every row's bookkeeping, the same numbers as with the CSV. */
+  const char *summary_path;
 } fmb_run_options;
 
 typedef struct fmb_run_report {
@@ -127,7 +132,8 @@ typedef struct fmb_run_report {
   double csv_bytes_planned; /* about how large the CSV will be */
   long steps;               /* steps taken */
   double t_end;             /* time reached */
-  long rows;                /* CSV rows written (header excluded) */
+  long rows;                /* output rows (header excluded): those of the CSV, counted the same
+                             * without one */
   double wall_s;            /* wall time of the run */
   double dt;                /* step used */
   double momentum_drift;    /* max over the output rows of |p(t) - p(0)|, relative to the largest
@@ -150,7 +156,7 @@ typedef struct fmb_run_report {
   double last_step;
   fmb_health_report health;             /* the health monitor's findings */
   char out_path[FMB_PATH_MAX];          /* file actually written (".partial" when not completed) */
-  char summary_path[FMB_PATH_MAX + 32]; /* its summary JSON: OUT.summary.json ("" without CSV) */
+  char summary_path[FMB_PATH_MAX + 32]; /* the summary JSON written ("" if none) */
 } fmb_run_report;
 
 void fmb_run_options_default(fmb_run_options *o);
@@ -191,7 +197,8 @@ fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, cons
  * as csv_path + ".partial" and renamed when the run completes; a run that fails keeps the
  * ".partial" file with every row computed so far, and says so in err. With a CSV, the run's
  * summary goes to OUT.summary.json beside it (OUT.csv -> OUT.summary.json; a failed run's to
- * OUT.summary.json.partial): scenario, integrator, steps, rows, drifts, completed. */
+ * OUT.summary.json.partial), or to opt->summary_path when given (with or without a CSV):
+ * scenario, integrator, steps, rows, drifts, completed. */
 fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *opt,
                             const char *csv_path, fmb_run_report *rep, fmb_error *err);
 

@@ -68,6 +68,18 @@ typedef struct fmb_study_exec {
   int progress;        /* 1: a progress line on stderr */
   int prepare;         /* 1: create DIR and its case list (0: another process did) */
   volatile sig_atomic_t *stop; /* set by a signal: no new case starts */
+  /* The command a worker runs in the forked process itself, without exec: argv is
+   * {"run", SCENARIO, "-q", ..., NULL} and the return value the case's exit code. NULL: the
+   * worker execs "EXE run ...". The flexmb executable passes its own `flexmb run`, which
+   * spares each case the start of a program (loading the shared libraries: about 10 ms) and,
+   * with fmb_modal_share_begin before the sweep, the parse of the modal files the sweep's
+   * process has read; the case still runs alone in its own process, as the single run. */
+  int (*run)(int argc, char **argv);
+  /* 1: other processes run the cases of the same DIR at the same time (the ranks of mpirun):
+   * each process takes the next case nobody has claimed (DIR/cases/ID/claim, created
+   * exclusively), so that every case runs once and a faster process runs more of them. The
+   * claims of cases with no result are cleared when DIR is prepared for a resume. */
+  int share_cases;
 } fmb_study_exec;
 
 /* Run the study's cases (or its optimization) into ex->dir: DIR/cases.tsv (every case and its

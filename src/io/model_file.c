@@ -12,6 +12,7 @@
 
 #include "flexmb/files.h"
 #include "io/modal_read.h"
+#include "io/modal_share.h"
 #include "io/urdf_read.h"
 #include "io/yaml_read.h"
 #include "util/errors.h"
@@ -247,8 +248,10 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
     i++;
   if (!c || i == MODAL_CACHE_MAX)
     return fmb_modal_load_path(path, opt, 1, 0, err);
-  if (i == c->n) { /* not read yet: parse it once, unmirrored */
-    fmb_modal *raw = fmb_modal_load_path(path, &key, 1, 0, err);
+  if (i == c->n) { /* not read yet: parse it once, unmirrored (or take what a sweep read) */
+    fmb_modal *raw = fmb_modal_shared(path, &key);
+    if (!raw && (raw = fmb_modal_load_path(path, &key, 1, 0, err)) != NULL)
+      fmb_modal_share_keep(path, &key, raw);
     if (!raw)
       return NULL;
     snprintf(c->e[i].path, sizeof c->e[i].path, "%s", path);

@@ -37,8 +37,14 @@ static fmb_status choose_names(fmb_run_output *out, const fmb_run *r, fmb_error 
   return FMB_OK;
 }
 
-/* OUT.csv -> OUT.summary.json (OUT.summary.json beside any other name). */
-static void summary_path(const char *csv, char *buf, size_t n) {
+/* The summary's file: the one asked for, else OUT.csv -> OUT.summary.json (OUT.summary.json
+ * beside any other name); "" without either. */
+static void summary_path(const fmb_run_output *out, char *buf, size_t n) {
+  if (out->summary_path || !out->csv_path) {
+    snprintf(buf, n, "%s", out->summary_path ? out->summary_path : "");
+    return;
+  }
+  const char *csv = out->csv_path;
   size_t len = strlen(csv);
   if (len > 4 && !strcmp(csv + len - 4, ".csv"))
     len -= 4;
@@ -46,9 +52,10 @@ static void summary_path(const char *csv, char *buf, size_t n) {
 }
 
 fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
-                               fmb_error *err) {
+                               const char *summary, fmb_error *err) {
   memset(out, 0, sizeof *out);
   out->csv_path = csv_path;
+  out->summary_path = summary && summary[0] ? summary : NULL;
   return choose_names(out, r, err);
 }
 
@@ -60,17 +67,16 @@ static int same_file(const char *a, const char *b) {
 }
 
 /* No output may overwrite an input of the run. */
-static fmb_status check_not_input(const fmb_run *r, const char *csv, const char *partial,
-                                  fmb_error *err) {
+static fmb_status check_not_input(const fmb_run *r, const char *partial, fmb_error *err) {
   const char *inputs[2] = {r->base->file, r->base->model_file};
   const char *what[2] = {"the scenario", "its model"};
   char js[FMB_PATH_MAX + 32];
-  summary_path(csv, js, sizeof js);
-  const char *outs[3] = {csv, partial, js};
+  summary_path(&r->out, js, sizeof js);
+  const char *csv = r->out.csv_path, *outs[3] = {csv, partial, js};
   for (int i = 0; i < 2; i++)
     for (int o = 0; o < 3; o++)
-      if (same_file(outs[o], inputs[i]))
-        return fmb_errorf(err, FMB_ERR_INPUT, csv, 0, "-o",
+      if (outs[o] && outs[o][0] && same_file(outs[o], inputs[i]))
+        return fmb_errorf(err, FMB_ERR_INPUT, outs[o], 0, o == 2 && !csv ? "--summary-json" : "-o",
                           "the output '%s' is %s itself ('%s'): choose another output name",
                           outs[o], what[i], inputs[i]);
   return FMB_OK;
@@ -101,10 +107,13 @@ static fmb_status check_space(const fmb_run *r, const char *partial, fmb_error *
 
 fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err) {
   const char *csv_path = out->csv_path;
-  if (!csv_path)
-    return FMB_OK;
+  if (!csv_path) {
+    fmb_status st = out->summary_path ? check_not_input(r, NULL, err) : FMB_OK;
+    out->opened = st == FMB_OK;
+    return st;
+  }
   snprintf(r->rep->out_path, sizeof r->rep->out_path, "%s.partial", csv_path);
-  fmb_status st = check_not_input(r, csv_path, r->rep->out_path, err);
+  fmb_status st = check_not_input(r, r->rep->out_path, err);
   if (st == FMB_OK)
     st = check_space(r, r->rep->out_path, err);
   if (st != FMB_OK)
@@ -113,6 +122,7 @@ fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err) 
     return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL,
                       "cannot open '%s' for writing: %s", r->rep->out_path, strerror(errno));
   fmb_csv_write_header(out->fp, (const char(*)[FMB_NAME_MAX])out->names, out->ncols);
+  out->opened = 1;
   return FMB_OK;
 }
 
@@ -165,8 +175,10 @@ void fmb_run_input_torques(const fmb_model *m, fmb_data *d) {
 }
 
 fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err) {
-  if (!out->fp)
+  if (!out->fp) { /* the row the CSV would have: counted, so that the summary says the same */
+    r->rep->rows++;
     return FMB_OK;
+  }
   const fmb_outputs *o;
   fmb_status st = fmb_run_outputs(r, &o, err);
   if (st != FMB_OK)
@@ -324,17 +336,19 @@ fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st,
       fmb_copy_bounded(rep->out_path, sizeof rep->out_path, out->csv_path);
   }
   rep->completed = st == FMB_OK;
-  if (had_csv) {
+  if (had_csv || (out->summary_path && out->opened)) {
     char *js = rep->summary_path;
     size_t jsz = sizeof rep->summary_path;
-    summary_path(out->csv_path, js, jsz);
+    summary_path(out, js, jsz);
     if (st != FMB_OK) {
       /* an earlier run's complete result would stand beside this failed one's .partial */
-      remove(out->csv_path);
+      if (had_csv)
+        remove(out->csv_path);
       remove(js);
-      fmb_error_append(err,
-                       "; %s stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",
-                       r->hooks->what, rep->t_end, r->tf, rep->rows, rep->out_path);
+      if (had_csv)
+        fmb_error_append(
+            err, "; %s stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",
+            r->hooks->what, rep->t_end, r->tf, rep->rows, rep->out_path);
       strncat(js, ".partial", jsz - strlen(js) - 1);
       fmb_error keep = *err;
       write_summary(r, js, &keep); /* best effort: the run's own error stays */

@@ -1,9 +1,9 @@
 /* The worker processes of a study: each case is the `flexmb run` of its scenario with its
- * overrides, a child process (fork and exec of the flexmb executable), so that a case runs
- * exactly as the single run does (the same code, the same bits), and a case that crashes,
- * aborts or runs out of memory takes only itself down. At most ex->workers run at once; each
- * finished case writes DIR/cases/ID/result.tsv at once (written aside, then renamed), so an
- * interrupted sweep resumes without redoing or losing a case. */
+ * overrides, a child process (a fork running the command, or an exec of the flexmb
+ * executable), so that a case runs exactly as the single run does (the same code, the same
+ * bits), and a case that crashes, aborts or runs out of memory takes only itself down. At most
+ * ex->workers run at once; each finished case writes DIR/cases/ID/result.tsv at once (written
+ * aside, then renamed), so an interrupted sweep resumes without redoing or losing a case. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
@@ -22,28 +22,46 @@
 
 #define MAX_ARGS 512
 
-/* Child: stdout and stderr to the case's log, then exec "EXE run SCENARIO -q -o OUT --set". */
+/* Child: stdout and stderr to the case's log, then "run SCENARIO -q -o OUT.csv --set ..."
+ * (ex->run in this process, else an exec of EXE). A study that keeps only the summaries runs
+ * its cases with --no-output --summary-json OUT.summary.json: the same summary (every row's
+ * bookkeeping is done without the CSV) without writing and deleting a CSV per case. */
 static void child(const fmb_study *st, const fmb_study_exec *ex, const fmb_study_job *j,
-                  const char *cdir) {
+                  const char *cdir, pid_t sweep) {
   prctl(PR_SET_PDEATHSIG, SIGKILL); /* a killed sweep leaves no case running */
-  char log[FMB_PATH_MAX], out[FMB_PATH_MAX];
+  if (getppid() != sweep)           /* killed before that: this case must not run beside a resume */
+    _exit(130);
+  static const int sigs[] = {SIGINT, SIGTERM, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+  for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+    signal(sigs[i], SIG_DFL); /* the case's own, not the sweep's handlers (nor MPI's) */
+  char log[FMB_PATH_MAX], out[FMB_PATH_MAX], js[FMB_PATH_MAX];
   fmb_study_path(log, sizeof log, cdir, "log.txt", NULL);
   fmb_study_path(out, sizeof out, cdir, "out.csv", NULL);
+  fmb_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
   int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
   if (fd >= 0) {
     dup2(fd, 1), dup2(fd, 2);
     close(fd);
   }
   static char sets[MAX_ARGS][FMB_STUDY_PATH + FMB_STUDY_TEXT + 2];
-  char *argv[2 * MAX_ARGS + 8];
+  static char *argv[2 * MAX_ARGS + 12];
   int a = 0, k = 0;
   argv[a++] = (char *)ex->exe, argv[a++] = "run", argv[a++] = (char *)st->scenario;
-  argv[a++] = "-q", argv[a++] = "-o", argv[a++] = out;
+  argv[a++] = "-q";
+  if (st->keep == FMB_KEEP_SUMMARY)
+    argv[a++] = "--no-output", argv[a++] = "--summary-json", argv[a++] = js;
+  else
+    argv[a++] = "-o", argv[a++] = out;
   for (int i = 0; i < j->n && k < MAX_ARGS; i++, k++) {
     snprintf(sets[k], sizeof sets[k], "%s=%s", j->path[i], j->value[i]);
     argv[a++] = "--set", argv[a++] = sets[k];
   }
   argv[a] = NULL;
+  if (ex->run) {
+    int code = ex->run(a - 1, argv + 1);
+    fflush(NULL);
+    _exit(code); /* nothing of the sweep's process (its exit handlers, MPI) runs here */
+  }
   execv(ex->exe, argv);
   fprintf(stderr, "flexmb: cannot run '%s': %s\n", ex->exe, strerror(errno));
   _exit(4);
@@ -146,17 +164,36 @@ typedef struct pool {
   const fmb_study *st;
   const fmb_study_exec *ex;
   int total, done, failed, ran; /* ran: cases run (not resumed) so far */
+  int elsewhere;                /* cases another process claimed (share_cases) */
   double t0;
 } pool;
+
+/* 1 if this process may run the case: always, unless the processes share the cases and
+ * another one has claimed it (the claim is a file created with O_EXCL: one creator wins). */
+static int claim(const fmb_study_exec *ex, const char *cdir) {
+  if (!ex->share_cases)
+    return 1;
+  char path[FMB_PATH_MAX];
+  fmb_study_path(path, sizeof path, cdir, "claim", NULL);
+  int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
+  if (fd < 0)
+    return 0;
+  close(fd);
+  return 1;
+}
 
 static void progress(const pool *p, int running) {
   if (!p->ex->progress)
     return;
   double el = fmb_now_s() - p->t0;
-  int left = p->total - p->done;
+  int left = p->total - p->done - p->elsewhere;
   double eta = p->ran > 0 ? el / p->ran * left : 0; /* at the rate of the cases run so far */
-  fprintf(stderr, "%ssweep: %d/%d cases done, %d failed, %d running, %.0f s elapsed, ETA %.0f s%s",
-          isatty(2) ? "\r" : "", p->done, p->total, p->failed, running, el, eta,
+  char others[64] = "";
+  if (p->ex->share_cases) /* the other ranks' cases are theirs to report */
+    snprintf(others, sizeof others, ", %d taken by other ranks", p->elsewhere);
+  fprintf(stderr,
+          "%ssweep: %d/%d cases done%s, %d failed, %d running, %.0f s elapsed, ETA %.0f s%s",
+          isatty(2) ? "\r" : "", p->done, p->total, others, p->failed, running, el, eta,
           isatty(2) ? "" : "\n");
   fflush(stderr);
 }
@@ -198,7 +235,7 @@ static int reap(pool *p, const fmb_study_job *jobs, pid_t *pids, int n, int *int
 
 fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
                                const fmb_study_job *jobs, int n, int *n_failed, fmb_error *err) {
-  pool p = {st, ex, n, 0, 0, 0, fmb_now_s()};
+  pool p = {st, ex, n, 0, 0, 0, 0, fmb_now_s()};
   pid_t *pids = calloc((size_t)n + 1, sizeof *pids);
   if (!pids)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
@@ -219,10 +256,14 @@ fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
         s = fmb_errorf(err, FMB_ERR_IO, cdir, 0, NULL, "cannot create the case's directory");
         break;
       }
+      if (!claim(ex, cdir)) {
+        p.elsewhere++;
+        continue;
+      }
       fflush(NULL);
-      pid_t pid = fork();
+      pid_t self = getpid(), pid = fork();
       if (pid == 0)
-        child(st, ex, &jobs[i], cdir);
+        child(st, ex, &jobs[i], cdir, self);
       if (pid < 0)
         s = fmb_errorf(err, FMB_ERR_IO, NULL, 0, NULL, "cannot start a worker: %s",
                        strerror(errno));
@@ -243,7 +284,7 @@ fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
     fprintf(stderr, "\n");
   free(pids);
   *n_failed = p.failed;
-  if (!s && (interrupted || (ex->stop && *ex->stop) || p.done < n))
+  if (!s && (interrupted || (ex->stop && *ex->stop) || p.done + p.elsewhere < n))
     s = fmb_errorf(err, FMB_ERR_INTERRUPTED, NULL, 0, NULL,
                    "sweep interrupted: %d of %d cases done (--resume completes it)", p.done, n);
   return s;

@@ -96,6 +96,21 @@ static char (*case_ids(const fmb_study *st))[FMB_STUDY_ID] {
   return ids;
 }
 
+/* On resume, the claims of the cases that have no result (an interrupted run's) go: the
+ * processes that share the cases take them again. */
+static void clear_claims(const fmb_study_exec *ex, char (*ids)[FMB_STUDY_ID], int n) {
+  char cases[FMB_PATH_MAX], cdir[FMB_PATH_MAX], path[FMB_PATH_MAX];
+  fmb_study_path(cases, sizeof cases, ex->dir, "cases", NULL);
+  for (int i = 0; i < n; i++) {
+    fmb_study_path(cdir, sizeof cdir, cases, ids[i], NULL);
+    fmb_study_path(path, sizeof path, cdir, "result.tsv", NULL);
+    if (access(path, F_OK) == 0)
+      continue;
+    fmb_study_path(path, sizeof path, cdir, "claim", NULL);
+    remove(path);
+  }
+}
+
 /* DIR and its case list; on resume the list there must be this study's. */
 static fmb_status prepare_dir(const fmb_study *st, const fmb_study_exec *ex,
                               char (*ids)[FMB_STUDY_ID], fmb_error *err) {
@@ -110,6 +125,8 @@ static fmb_status prepare_dir(const fmb_study *st, const fmb_study_exec *ex,
     s = prepare(st, ex, ids, err);
     if (!s && resumed)
       s = check_resume(ex, err);
+    if (!s && resumed)
+      clear_claims(ex, ids, st->n_cases);
   }
   return s;
 }

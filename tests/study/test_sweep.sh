@@ -15,12 +15,15 @@ check() { # name, command...
   shift
   if "$@"; then echo "ok: $name"; else echo "FAIL: $name"; fail=1; fi
 }
-# summary.csv without the wall-time columns (the only ones that differ between runs)
-strip() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /wall_s$/) drop[i] = 1 }
-           { line = ""; for (i = 1; i <= NF; i++) if (!drop[i]) line = line $i ","; print line }' "$1"
+# summary.csv without the wall-time columns (the only ones that differ between runs); with
+# "message", without the last column (a message may hold commas: the rest of the line goes)
+strip() { # file [message]
+  awk -F, -v msg="${2:-}" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /wall_s$/) drop[i] = 1
+                                     last = msg == "message" && $NF == "message" ? NF - 1 : 0 }
+           { n = last ? last : NF; line = ""
+             for (i = 1; i <= n; i++) if (!drop[i]) line = line $i ","; print line }' "$1"
 }
-same_summary() { strip "$1/summary.csv" >"$T/a.txt" && strip "$2/summary.csv" >"$T/b.txt" && cmp -s "$T/a.txt" "$T/b.txt"; }
+same_summary() { strip "$1/summary.csv" "${3:-}" >"$T/a.txt" && strip "$2/summary.csv" "${3:-}" >"$T/b.txt" && cmp -s "$T/a.txt" "$T/b.txt"; }
 
 cat >"$T/study.yaml" <<EOS
 format: flexmb-study
@@ -53,6 +56,14 @@ done <"$T/j1/cases.tsv"
 
 "$F" sweep "$T/study.yaml" -o "$T/j2" -j 2 -q
 check "-j 2 equals -j 1" same_summary "$T/j1" "$T/j2"
+# keep: summary runs its cases without a CSV: the same rows (a failed case's message then
+# names no kept rows), and only the results stay
+sed 's/^keep: csv$/keep: summary/' "$T/study.yaml" >"$T/study_summary.yaml"
+"$F" sweep "$T/study_summary.yaml" -o "$T/ks" -j 2 -q
+check "keep: summary equals keep: csv" same_summary "$T/j1" "$T/ks" message
+check "  and its failed cases' messages name no CSV" test "$(grep -c 'rows computed are kept' "$T/ks/summary.csv")" = 0
+check "keep: summary keeps only the results" \
+  test "$(find "$T/ks/cases" -type f ! -name result.tsv | wc -l)" = 0
 for i in 1 2; do "$F" sweep "$T/study.yaml" -o "$T/s$i" -j 1 -q --shard $i/2; done
 "$F" sweep --merge "$T/s1" "$T/s2" -o "$T/merged"
 check "two merged shards equal -j 1" same_summary "$T/j1" "$T/merged"
@@ -62,12 +73,24 @@ if command -v mpirun >/dev/null 2>&1 && "$F" sweep --help | grep -q mpirun; then
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
     mpirun --oversubscribe -np 2 "$F" sweep "$T/study.yaml" -o "$T/mpi" -q
   check "mpirun -np 2 equals -j 1" same_summary "$T/j1" "$T/mpi"
+  check "the ranks claimed every case once" test "$(ls "$T"/mpi/cases/*/claim | wc -l)" = 9
+  # a case whose rank was killed: its claim stays, its result is missing; a resume under
+  # mpirun clears the claim and runs it again
+  rm "$T/mpi/cases/c0004/result.tsv" "$T/mpi/summary.csv"
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+    mpirun --oversubscribe -np 2 "$F" sweep "$T/study.yaml" -o "$T/mpi" -q --resume
+  check "mpirun resume runs the case left claimed" test -f "$T/mpi/cases/c0004/result.tsv"
+  check "mpirun resume equals -j 1" same_summary "$T/j1" "$T/mpi"
 fi
 
 # resume: kill the sweep once a case is done, resume, every case once
 "$F" sweep "$T/study.yaml" -o "$T/r" -j 1 -q &
 pid=$!
-while [ ! -f "$T/r/cases/c0002/result.tsv" ]; do sleep 0.05; done
+tries=0 # at most 60 s: a sweep that never gets there fails the test, it does not hang it
+while [ ! -f "$T/r/cases/c0002/result.tsv" ] && [ $tries -lt 1200 ]; do
+  sleep 0.05
+  tries=$((tries + 1))
+done
 kill -9 $pid
 wait $pid 2>/dev/null
 check "killed mid-sweep" test ! -f "$T/r/summary.csv"
