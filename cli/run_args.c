@@ -219,7 +219,16 @@ static void take_flag(const opt_def *d, fmb_cli_run_args *a) {
     a->quiet = 1;
 }
 
+/* The overrides of an earlier command in this process (a sweep worker runs one case after
+ * another) go: each command has only its own. */
+static void overrides_reset(void) {
+  fmb_overrides_activate(NULL);
+  fmb_overrides_free(overrides);
+  overrides = NULL;
+}
+
 int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a) {
+  overrides_reset();
   memset(a, 0, sizeof *a);
   fmb_run_options_default(&a->ro);
   for (int i = 1; i < argc; i++) {

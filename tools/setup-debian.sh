@@ -8,6 +8,7 @@ pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
       libsuitesparse-dev libgmsh-dev gmsh libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
       libxml2-dev libmujoco-dev valgrind # valgrind: an optional performance tool (docs/performance.md)
       libopenmpi-dev openmpi-bin # MPI: `mpirun -np K flexmb sweep` (built when found)
+      procps # pgrep: the sweep test finds a worker process to crash
       # 3-D output (docs/visualization.md): VTK's readers and offscreen rendering for the tests
       # and tools/render.py, ParaView's pvpython, ffmpeg for movies, matplotlib for tools/plot.py,
       # xvfb for rendering without a display

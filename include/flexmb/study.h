@@ -68,12 +68,12 @@ typedef struct fmb_study_exec {
   int progress;        /* 1: a progress line on stderr */
   int prepare;         /* 1: create DIR and its case list (0: another process did) */
   volatile sig_atomic_t *stop; /* set by a signal: no new case starts */
-  /* The command a worker runs in the forked process itself, without exec: argv is
-   * {"run", SCENARIO, "-q", ..., NULL} and the return value the case's exit code. NULL: the
-   * worker execs "EXE run ...". The flexmb executable passes its own `flexmb run`, which
-   * spares each case the start of a program (loading the shared libraries: about 10 ms) and,
-   * with fmb_modal_share_begin before the sweep, the parse of the modal files the sweep's
-   * process has read; the case still runs alone in its own process, as the single run. */
+  /* The command a worker runs in itself, without exec: argv is {"run", SCENARIO, "-q", ...,
+   * NULL}, the return value the case's exit code; it must leave nothing of a case to the
+   * next (the worker is kept and runs case after case; a case that crashes takes its worker,
+   * and a new one runs the next case). NULL: a fork and exec of "EXE run ..." per case. The
+   * flexmb executable passes its own `flexmb run`: no program start per case, and with
+   * fmb_modal_share_begin before the sweep no parse of the modal files the sweep read. */
   int (*run)(int argc, char **argv);
   /* 1: other processes run the cases of the same DIR at the same time (the ranks of mpirun):
    * each process takes the next case nobody has claimed (DIR/cases/ID/claim, created

@@ -1,9 +1,7 @@
-/* The worker processes of a study: each case is the `flexmb run` of its scenario with its
- * overrides, a child process (a fork running the command, or an exec of the flexmb
- * executable), so that a case runs exactly as the single run does (the same code, the same
- * bits), and a case that crashes, aborts or runs out of memory takes only itself down. At most
- * ex->workers run at once; each finished case writes DIR/cases/ID/result.tsv at once (written
- * aside, then renamed), so an interrupted sweep resumes without redoing or losing a case. */
+/* The cases of a study run: which case starts next (a resumed one skipped, one another rank
+ * claimed left to it), at most ex->workers at once in the processes of study_workers.c, and
+ * each finished case's DIR/cases/ID/result.tsv written at once (aside, then renamed), so
+ * that an interrupted sweep resumes without redoing or losing a case. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
@@ -11,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -19,53 +16,6 @@
 #include "study/study_internal.h"
 #include "util/clock.h"
 #include "util/errors.h"
-
-#define MAX_ARGS 512
-
-/* Child: stdout and stderr to the case's log, then "run SCENARIO -q -o OUT.csv --set ..."
- * (ex->run in this process, else an exec of EXE). A study that keeps only the summaries runs
- * its cases with --no-output --summary-json OUT.summary.json: the same summary (every row's
- * bookkeeping is done without the CSV) without writing and deleting a CSV per case. */
-static void child(const fmb_study *st, const fmb_study_exec *ex, const fmb_study_job *j,
-                  const char *cdir, pid_t sweep) {
-  prctl(PR_SET_PDEATHSIG, SIGKILL); /* a killed sweep leaves no case running */
-  if (getppid() != sweep)           /* killed before that: this case must not run beside a resume */
-    _exit(130);
-  static const int sigs[] = {SIGINT, SIGTERM, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
-  for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
-    signal(sigs[i], SIG_DFL); /* the case's own, not the sweep's handlers (nor MPI's) */
-  char log[FMB_PATH_MAX], out[FMB_PATH_MAX], js[FMB_PATH_MAX];
-  fmb_study_path(log, sizeof log, cdir, "log.txt", NULL);
-  fmb_study_path(out, sizeof out, cdir, "out.csv", NULL);
-  fmb_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
-  int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (fd >= 0) {
-    dup2(fd, 1), dup2(fd, 2);
-    close(fd);
-  }
-  static char sets[MAX_ARGS][FMB_STUDY_PATH + FMB_STUDY_TEXT + 2];
-  static char *argv[2 * MAX_ARGS + 12];
-  int a = 0, k = 0;
-  argv[a++] = (char *)ex->exe, argv[a++] = "run", argv[a++] = (char *)st->scenario;
-  argv[a++] = "-q";
-  if (st->keep == FMB_KEEP_SUMMARY)
-    argv[a++] = "--no-output", argv[a++] = "--summary-json", argv[a++] = js;
-  else
-    argv[a++] = "-o", argv[a++] = out;
-  for (int i = 0; i < j->n && k < MAX_ARGS; i++, k++) {
-    snprintf(sets[k], sizeof sets[k], "%s=%s", j->path[i], j->value[i]);
-    argv[a++] = "--set", argv[a++] = sets[k];
-  }
-  argv[a] = NULL;
-  if (ex->run) {
-    int code = ex->run(a - 1, argv + 1);
-    fflush(NULL);
-    _exit(code); /* nothing of the sweep's process (its exit handlers, MPI) runs here */
-  }
-  execv(ex->exe, argv);
-  fprintf(stderr, "flexmb: cannot run '%s': %s\n", ex->exe, strerror(errno));
-  _exit(4);
-}
 
 /* The status of an exit code (NULL: interrupted, no result). */
 static const char *status_of(int ws, char *buf, size_t n) {
@@ -208,81 +158,82 @@ static int case_dir(const fmb_study_exec *ex, const char *id, char *cdir, size_t
              : -1;
 }
 
-/* Wait for one child; its job recorded. Returns the job index, -1 when none is left. */
-static int reap(pool *p, const fmb_study_job *jobs, pid_t *pids, int n, int *interrupted) {
-  int ws;
-  pid_t pid = wait(&ws);
-  if (pid < 0)
-    return -1;
-  for (int i = 0; i < n; i++) {
-    if (pids[i] != pid)
-      continue;
-    pids[i] = 0;
-    char cdir[FMB_PATH_MAX], buf[64];
-    case_dir(p->ex, jobs[i].id, cdir, sizeof cdir);
-    const char *status = status_of(ws, buf, sizeof buf);
-    if (!status) {
-      *interrupted = 1;
-      return i;
-    }
-    int rc = record(p->ex, p->st->keep, cdir, status);
-    p->done++, p->ran++;
-    p->failed += rc != 0;
-    return i;
+/* The end of job i (wait status ws) recorded. */
+static void finished(pool *p, const fmb_study_job *jobs, int i, int ws, int *interrupted) {
+  char cdir[FMB_PATH_MAX], buf[64];
+  case_dir(p->ex, jobs[i].id, cdir, sizeof cdir);
+  const char *status = status_of(ws, buf, sizeof buf);
+  if (!status) {
+    *interrupted = 1;
+    return;
   }
-  return -2; /* not one of ours */
+  int rc = record(p->ex, p->st->keep, cdir, status);
+  p->done++, p->ran++;
+  p->failed += rc != 0;
+}
+
+/* The next job to start from *next on: 1 with *i; 0 when none is left (a resumed one counted
+ * done, one another process claimed counted elsewhere); -1 on a directory that cannot be
+ * made. */
+static int next_job(pool *p, const fmb_study_job *jobs, int n, int *next, int *i, fmb_error *err) {
+  while (*next < n) {
+    int k = (*next)++;
+    fmb_study_result r;
+    if (fmb_study_result_read(p->ex->dir, jobs[k].id, &r)) { /* done before: resumed */
+      p->done++;
+      p->failed += strcmp(r.status, "ok") != 0;
+      fmb_study_result_free(&r);
+      continue;
+    }
+    char cdir[FMB_PATH_MAX];
+    if (case_dir(p->ex, jobs[k].id, cdir, sizeof cdir) != 0) {
+      fmb_errorf(err, FMB_ERR_IO, cdir, 0, NULL, "cannot create the case's directory");
+      return -1;
+    }
+    if (!claim(p->ex, cdir)) {
+      p->elsewhere++;
+      continue;
+    }
+    *i = k;
+    return 1;
+  }
+  return 0;
 }
 
 fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
                                const fmb_study_job *jobs, int n, int *n_failed, fmb_error *err) {
   pool p = {st, ex, n, 0, 0, 0, 0, fmb_now_s()};
-  pid_t *pids = calloc((size_t)n + 1, sizeof *pids);
-  if (!pids)
+  fmb_study_launcher *l = fmb_study_launcher_new(st, ex, jobs, n);
+  if (!l)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  int next = 0, running = 0, interrupted = 0;
+  int next = 0, running = 0, interrupted = 0, i, ws, got;
   fmb_status s = FMB_OK;
   while (!s && (next < n || running > 0)) {
-    while (!s && next < n && running < ex->workers && !interrupted && !(ex->stop && *ex->stop)) {
-      int i = next++;
-      fmb_study_result r;
-      if (fmb_study_result_read(ex->dir, jobs[i].id, &r)) { /* done before: resumed */
-        p.done++;
-        p.failed += strcmp(r.status, "ok") != 0;
-        fmb_study_result_free(&r);
-        continue;
-      }
-      char cdir[FMB_PATH_MAX];
-      if (case_dir(ex, jobs[i].id, cdir, sizeof cdir) != 0) {
-        s = fmb_errorf(err, FMB_ERR_IO, cdir, 0, NULL, "cannot create the case's directory");
-        break;
-      }
-      if (!claim(ex, cdir)) {
-        p.elsewhere++;
-        continue;
-      }
-      fflush(NULL);
-      pid_t self = getpid(), pid = fork();
-      if (pid == 0)
-        child(st, ex, &jobs[i], cdir, self);
-      if (pid < 0)
+    while (!s && running < ex->workers && !interrupted && !(ex->stop && *ex->stop) &&
+           (got = next_job(&p, jobs, n, &next, &i, err)) != 0) {
+      if (got < 0)
+        s = err->status;
+      else if (fmb_study_launch(l, i) != 0)
         s = fmb_errorf(err, FMB_ERR_IO, NULL, 0, NULL, "cannot start a worker: %s",
                        strerror(errno));
       else
-        pids[i] = pid, running++;
+        running++;
     }
     if (running == 0)
       break;
-    if (reap(&p, jobs, pids, n, &interrupted) >= 0)
+    if ((got = fmb_study_launcher_wait(l, &i, &ws)) > 0) {
       running--;
+      finished(&p, jobs, i, ws, &interrupted);
+    } else if (got < 0) {
+      running = 0;
+    }
     progress(&p, running);
-    if (ex->stop && *ex->stop && !interrupted)
-      for (int i = 0; i < n; i++) /* a SIGTERM to the sweep: its cases stop too */
-        if (pids[i] > 0)
-          kill(pids[i], SIGTERM);
+    if (ex->stop && *ex->stop && !interrupted) /* a SIGTERM to the sweep: its cases stop too */
+      fmb_study_launcher_stop(l);
   }
   if (ex->progress && isatty(2))
     fprintf(stderr, "\n");
-  free(pids);
+  fmb_study_launcher_free(l);
   *n_failed = p.failed;
   if (!s && (interrupted || (ex->stop && *ex->stop) || p.done + p.elsewhere < n))
     s = fmb_errorf(err, FMB_ERR_INTERRUPTED, NULL, 0, NULL,

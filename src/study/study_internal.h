@@ -33,6 +33,22 @@ typedef struct fmb_study_job {
 fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
                                const fmb_study_job *jobs, int n, int *n_failed, fmb_error *err);
 
+/* The processes that run the cases (study_workers.c): kept worker processes that run case
+ * after case in themselves with ex->run, else one fork and exec of ex->exe per case. At most
+ * ex->workers at once. */
+typedef struct fmb_study_launcher fmb_study_launcher;
+fmb_study_launcher *fmb_study_launcher_new(const fmb_study *st, const fmb_study_exec *ex,
+                                           const fmb_study_job *jobs, int n_jobs);
+/* Start jobs[i] (its directory made); 0 on success, -1 (errno) when it cannot start. */
+int fmb_study_launch(fmb_study_launcher *l, int i);
+/* Wait until a case ends: 1 with *job and its wait status *ws; 0 when a signal came first
+ * (or a process not ours ended); -1 when none runs. */
+int fmb_study_launcher_wait(fmb_study_launcher *l, int *job, int *ws);
+/* SIGTERM to the running cases. */
+void fmb_study_launcher_stop(fmb_study_launcher *l);
+/* End the workers (after the cases). */
+void fmb_study_launcher_free(fmb_study_launcher *l);
+
 /* A result read back: its status text, message, and metrics (key, value text). */
 typedef struct fmb_study_result {
   char status[32];

@@ -99,4 +99,25 @@ check "resumed sweep equals -j 1" same_summary "$T/j1" "$T/r"
 check "every case once" test "$(cut -d, -f1 "$T/r/summary.csv" | sort | uniq -d | wc -l)" = 0
 "$F" sweep "$T/study.yaml" -o "$T/r" -q 2>/dev/null
 check "a second sweep into the same directory is refused" test $? = 2
+
+# a case that crashes takes only its worker down: its row says so, a new worker runs the rest
+cat >"$T/crash.yaml" <<EOS
+format: flexmb-study
+version: 1
+scenario: $SRC/models/scenarios/berthing_fast.yaml
+grid:
+  mission.plan.duration: [20, 21, 22, 23]
+EOS
+"$F" sweep "$T/crash.yaml" -o "$T/crash" -j 1 -q &
+pid=$!
+tries=0
+while [ ! -f "$T/crash/cases/c0001/log.txt" ] && [ $tries -lt 1200 ]; do
+  sleep 0.01
+  tries=$((tries + 1))
+done
+kill -SEGV "$(pgrep -P $pid)"
+wait $pid
+check "a crashed case: exit 1" test $? = 1
+check "  its row says so" grep -q '^c0001,crashed (signal 11),' "$T/crash/summary.csv"
+check "  the others complete" test "$(grep -c ',ok,' "$T/crash/summary.csv")" = 3
 exit $fail

@@ -12,10 +12,16 @@ fi
 mkdir -p "$work"
 "$flexmb" run "$src/models/scenarios/V3.yaml" -o "$work/V3.csv" -q --t-final 2 --vtk "$work/v3" --vtk-every 50
 rm -f "$work/pv.png"
+rc=0
 if [ -n "$x" ]; then
-  xvfb-run -a -s "-screen 0 1280x1024x24" pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" 2>&1 | grep -v "^$" | tail -3
+  xvfb-run -a -s "-screen 0 1280x1024x24" pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" >"$work/pv.log" 2>&1 || rc=$?
 else
-  pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png"
+  pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" >"$work/pv.log" 2>&1 || rc=$?
 fi
-test -s "$work/pv.png"
+if [ $rc -ne 0 ] || [ ! -s "$work/pv.png" ]; then # all it said, to tell why
+  echo "FAIL: pvpython exit $rc, picture $(test -s "$work/pv.png" && echo written || echo missing)"
+  cat "$work/pv.log"
+  exit 1
+fi
+grep -v "^$" "$work/pv.log" | tail -3
 echo "pvpython rendered $work/pv.png"
