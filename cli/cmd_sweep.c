@@ -148,6 +148,18 @@ static void mpi_start(int *argc, char ***argv, int *rank, int *size) {
 #endif
 }
 
+/* The number of processes mpirun started, read from its environment (1 outside mpirun):
+ * a flexmb built without MPI must not run the whole study once per rank. */
+static int mpi_launched_size(void) {
+  const char *names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
+  for (int i = 0; i < 3; i++) {
+    const char *v = getenv(names[i]);
+    if (v && atoi(v) > 1)
+      return atoi(v);
+  }
+  return 1;
+}
+
 /* The largest code over the ranks (after every rank's cases are done). */
 static int mpi_join(int size, int code) {
 #ifdef FLEXMB_HAVE_MPI
@@ -294,7 +306,20 @@ int fmb_cli_sweep(int argc, char **argv) {
   sigaction(SIGTERM, &sa, &old_term);
   int rank, size;
   mpi_start(&argc, &argv, &rank, &size);
-  code = run_study(&a, rank, size);
+  if (size == 1 && mpi_launched_size() > 1) {
+#ifdef FLEXMB_HAVE_MPI
+    const char *why = "MPI started this process alone (a mismatched mpirun?)";
+#else
+    const char *why = "this flexmb was built without MPI (install libopenmpi-dev and rebuild)";
+#endif
+    fprintf(stderr,
+            "flexmb sweep: started as one of %d MPI processes, but %s: every process would run "
+            "the whole study; run it without mpirun, with -j N worker processes\n",
+            mpi_launched_size(), why);
+    code = 2;
+  } else {
+    code = run_study(&a, rank, size);
+  }
   sigaction(SIGINT, &old_int, NULL);
   sigaction(SIGTERM, &old_term, NULL);
   free(a.dirs);
