@@ -160,30 +160,22 @@ static int mpi_launched_size(void) {
   return 1;
 }
 
-/* The largest code over the ranks (after every rank's cases are done). */
-static int mpi_join(int size, int code) {
+/* The largest value (sum 0) or the sum (sum 1) of v over the ranks; every rank gets it. */
+static int mpi_allreduce(int size, int v, int sum) {
 #ifdef FLEXMB_HAVE_MPI
   if (size > 1) {
-    int all = code;
-    MPI_Allreduce(&code, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    int all = v;
+    MPI_Allreduce(&v, &all, 1, MPI_INT, sum ? MPI_SUM : MPI_MAX, MPI_COMM_WORLD);
     return all;
   }
 #endif
-  (void)size;
-  return code;
+  (void)size, (void)sum;
+  return v;
 }
 
-/* The sum over the ranks. */
-static int mpi_sum(int size, int n) {
-#ifdef FLEXMB_HAVE_MPI
-  if (size > 1) {
-    int all = n;
-    MPI_Allreduce(&n, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-    return all;
-  }
-#endif
-  (void)size;
-  return n;
+/* The largest exit code over the ranks (after every rank's cases are done). */
+static int mpi_join(int size, int code) {
+  return mpi_allreduce(size, code, 0);
 }
 
 static void mpi_barrier(int size) {
@@ -262,7 +254,7 @@ static int run_study(const sweep_args *a, int rank, int size) {
     if (!st->optimize.enabled || rank == 0)
       s = fmb_study_run(st, &ex, 0, &failed, &err);
     int failed_here = failed;
-    failed = mpi_sum(size, failed_here);
+    failed = mpi_allreduce(size, failed_here, 1);
     code = mpi_join(size, s ? fmb_cli_report(&err) : failed_here ? 1 : 0);
     if (code < 2 && rank == 0 && !st->optimize.enabled) {
       const char *dirs[1] = {a->out};

@@ -7,14 +7,8 @@
 set -u
 F=$1
 SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/flexmb_summary_only.XXXXXX")
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail=0
-check() { # name, command...
-  name=$1
-  shift
-  if "$@"; then echo "ok: $name"; else echo "FAIL: $name"; fail=1; fi
-}
+. "$SRC/tests/shell/check.sh"
+scratch summary_only
 # the keys that must agree: all but the wall time and the CSV's name
 keys() { grep -v -e '"wall_s"' -e '"csv"' "$1"; }
 same() { keys "$1" >"$T/a.txt" && keys "$2" >"$T/b.txt" && cmp -s "$T/a.txt" "$T/b.txt"; }

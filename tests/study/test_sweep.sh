@@ -7,14 +7,8 @@
 set -u
 F=$1
 SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/flexmb_sweep_test.XXXXXX")
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail=0
-check() { # name, command...
-  name=$1
-  shift
-  if "$@"; then echo "ok: $name"; else echo "FAIL: $name"; fail=1; fi
-}
+. "$SRC/tests/shell/check.sh"
+scratch sweep_test
 # summary.csv without the wall-time columns (the only ones that differ between runs); with
 # "message", without the last column (a message may hold commas: the rest of the line goes)
 strip() { # file [message]
