@@ -150,7 +150,7 @@ if(FLEXMB_MUJOCO_LIBRARY AND FLEXMB_MUJOCO_INCLUDE_DIR AND LibXml2_FOUND)
 endif()
 
 # The 3-D output read by VTK's and ParaView's own readers, and a rendered frame
-# (docs/visualization.md). Debian's python3 (python3-vtk9, python3-paraview) comes first;
+# (docs/visualization.md). Debian's python3 (VTK's module from python3-paraview, or python3-vtk9) comes first;
 # without them the tests are skipped (exit 77).
 find_program(FLEXMB_VIS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT FLEXMB_VIS_PYTHON)

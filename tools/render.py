@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Render flexmb's VTK output (a scene.pvd of `flexmb run/capture --vtk DIR` or `flexmb vtk`)
-to PNG frames, and with ffmpeg to an MP4 or a GIF, offscreen with VTK (python3-vtk9).
+to PNG frames, and with ffmpeg to an MP4 or a GIF, offscreen with VTK (Debian's python3-paraview or python3-vtk9).
 
   tools/render.py DIR/scene.pvd -o frame.png [--time T | --frame K]
   tools/render.py DIR/scene.pvd -o movie.mp4 [--fps 25] [--every N]     (or movie.gif)

@@ -9,10 +9,12 @@ pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
       libxml2-dev libmujoco-dev valgrind # valgrind: an optional performance tool (docs/performance.md)
       libopenmpi-dev openmpi-bin # MPI: `mpirun -np K flexmb sweep` (built when found)
       procps # pgrep: the sweep test finds a worker process to crash
-      # 3-D output (docs/visualization.md): VTK's readers and offscreen rendering for the tests
-      # and tools/render.py, ParaView's pvpython, ffmpeg for movies, matplotlib for tools/plot.py,
-      # xvfb for rendering without a display
-      python3-vtk9 python3-numpy python3-yaml python3-matplotlib python3-paraview paraview ffmpeg
+      # 3-D output (docs/visualization.md): ParaView's pvpython, and VTK's readers and
+      # offscreen rendering for the tests and tools/render.py (python3-paraview carries VTK's
+      # Python modules, vtk and vtkmodules, and conflicts with python3-vtk9: installing both
+      # would remove one of them at every run), ffmpeg for movies, matplotlib for
+      # tools/plot.py, xvfb for rendering without a display
+      python3-numpy python3-yaml python3-matplotlib python3-paraview paraview ffmpeg
       xvfb xauth
       # the Python module (python/: headers, NumPy (above), pytest) and the Octave MEX (matlab/:
       # mkoctfile --mex, and octave for its test), each built when found

@@ -14,7 +14,7 @@ try:
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy
 except ImportError:
-    print("skipped: python3-vtk9 not installed")
+    print("skipped: no VTK Python module (python3-paraview or python3-vtk9)")
     sys.exit(77)
 if not os.environ.get("DISPLAY") and not shutil.which("xvfb-run"):
     print("skipped: no display and no xvfb-run")

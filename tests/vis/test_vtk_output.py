@@ -1,11 +1,12 @@
 #!/usr/bin/python3
-"""The VTK output read by VTK's own reader (python3-vtk9): every file of a V3 run and of the
+"""The VTK output read by VTK's own reader (VTK's Python module, from python3-paraview or
+python3-vtk9): every file of a V3 run and of the
 capture opens; point and cell counts equal the meshes' (the FE grids of the modal files, the
 shapes' tessellations); the deformed B2 tip in the files equals the CSV's tip2_y to 1e-12;
 the .pvd times equal the CSV's; the target centroid C'10 plotted in Figs. 25/29
 (tools/mission_target.py) equals the centre of B10p's bus box that the compiler welds to B10.
 
-  test_vtk_output.py FLEXMB SOURCE_DIR WORK_DIR        exit 77 (skipped) without python3-vtk9
+  test_vtk_output.py FLEXMB SOURCE_DIR WORK_DIR        exit 77 (skipped) without VTK's Python module
 """
 import csv
 import os
@@ -18,7 +19,7 @@ try:
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy as v2n
 except ImportError:
-    print("skipped: python3-vtk9 (and numpy) not installed")
+    print("skipped: no VTK Python module (python3-paraview or python3-vtk9) or no numpy")
     sys.exit(77)
 
 FLEXMB, SRC, WORK = sys.argv[1:4]
