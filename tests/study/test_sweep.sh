@@ -94,6 +94,25 @@ check "every case once" test "$(cut -d, -f1 "$T/r/summary.csv" | sort | uniq -d 
 "$F" sweep "$T/study.yaml" -o "$T/r" -q 2>/dev/null
 check "a second sweep into the same directory is refused" test $? = 2
 
+# the modal files the sweep reads once are the cases' only when loaded alike: a case that keeps
+# fewer modes of the same file (B2, B3) gets its own parse, the single run's numbers
+cat >"$T/modes.yaml" <<EOS
+format: flexmb-study
+version: 1
+scenario: $SRC/models/scenarios/berthing_fast.yaml
+set: {t_final: 2}
+keep: csv
+grid:
+  model.bodies.B2.flexible.modes: [2, 3]
+EOS
+"$F" sweep "$T/modes.yaml" -o "$T/modes" -j 2 -q
+for m in 2 3; do
+  id=$(awk -F'\t' -v m=$m '$2 == m { print $1 }' "$T/modes/cases.tsv")
+  "$F" run "$SRC/models/scenarios/berthing_fast.yaml" -q -o "$T/modes_$m.csv" --set t_final=2 \
+    --set "model.bodies.B2.flexible.modes=$m"
+  check "B2 with $m modes: CSV equals the single run" cmp -s "$T/modes_$m.csv" "$T/modes/cases/$id/out.csv"
+done
+
 # a case that crashes takes only its worker down: its row says so, a new worker runs the rest
 cat >"$T/crash.yaml" <<EOS
 format: flexmb-study
