@@ -165,5 +165,5 @@ if(FLEXMB_VIS_PYTHON)
 endif()
 add_test(NAME vis_pvpython COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_pvpython.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_pvpython)
-# xvfb-run -a picks a free display number racily: one rendering test at a time
+# one rendering test at a time (each starts its own Xvfb, tests/vis/xvfb.sh)
 set_tests_properties(vis_pvpython PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)

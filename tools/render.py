@@ -12,7 +12,7 @@ frame's bodies (--fit all), its rigid bodies (--fit rigid) or the bodies named (
 --no-chain leaves out the hinge chain (for models whose links have shapes). Rigid bodies are coloured by body, flexible bodies by their deformation
 magnitude (m; the files' deform_scale is shown in the caption); the end-effector path, the
 grasp frame and contact forces are drawn from the markers; --frames adds every body frame.
-Without a display the script runs itself under xvfb-run (Debian's xvfb).
+Without a display the script runs itself under a private Xvfb (Debian's xvfb).
 """
 import argparse
 import os
@@ -22,12 +22,30 @@ import sys
 import tempfile
 import xml.etree.ElementTree as ET
 
-if not os.environ.get("DISPLAY") and not os.environ.get("FMB_RENDER_NO_XVFB"):
-    xvfb = shutil.which("xvfb-run")
-    if xvfb:
-        env = dict(os.environ, FMB_RENDER_NO_XVFB="1")
-        cmd = [xvfb, "-a", "-s", "-screen 0 2048x1536x24", sys.executable] + sys.argv
-        sys.exit(subprocess.call(cmd, env=env))
+
+
+def run_under_xvfb():
+    """This script again under a private Xvfb: -displayfd lets the server pick a free display
+    number and say it once it accepts connections (no race for a number, as xvfb-run -a has
+    with a server still shutting down); the server is ended and waited for afterwards."""
+    r, w = os.pipe()
+    server = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "2048x1536x24",
+                               "-nolisten", "tcp"], pass_fds=(w,), stderr=subprocess.DEVNULL)
+    os.close(w)
+    with os.fdopen(r) as f:
+        display = f.readline().strip()
+    try:
+        if not display:
+            sys.exit("render.py: Xvfb did not start")
+        env = dict(os.environ, DISPLAY=":" + display)
+        return subprocess.call([sys.executable] + sys.argv, env=env)
+    finally:
+        server.terminate()
+        server.wait()
+
+
+if not os.environ.get("DISPLAY") and shutil.which("Xvfb"):
+    sys.exit(run_under_xvfb())
 
 import vtk  # noqa: E402
 import numpy as np  # noqa: E402

@@ -1,23 +1,24 @@
 #!/bin/sh
 # ParaView's pvpython loads a V3 run's .pvd and renders a frame (skipped, exit 77, without
-# pvpython; under xvfb-run without a display).   test_pvpython.sh FLEXMB SOURCE_DIR WORK_DIR
+# pvpython; under a private Xvfb without a display).   test_pvpython.sh FLEXMB SOURCE_DIR WORK_DIR
 set -e
 flexmb=$1 src=$2 work=$3
 command -v pvpython > /dev/null || { echo "skipped: pvpython not installed"; exit 77; }
 x=""
-if [ -z "$DISPLAY" ]; then
-  command -v xvfb-run > /dev/null || { echo "skipped: no display and no xvfb-run"; exit 77; }
-  x="xvfb-run -a -s -screen\ 0\ 1280x1024x24"
+if [ -z "${DISPLAY:-}" ]; then
+  command -v Xvfb > /dev/null || { echo "skipped: no display and no Xvfb"; exit 77; }
+  x=1
 fi
 mkdir -p "$work"
 "$flexmb" run "$src/models/scenarios/V3.yaml" -o "$work/V3.csv" -q --t-final 2 --vtk "$work/v3" --vtk-every 50
 rm -f "$work/pv.png"
 rc=0
 if [ -n "$x" ]; then
-  xvfb-run -a -s "-screen 0 1280x1024x24" pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" >"$work/pv.log" 2>&1 || rc=$?
-else
-  pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" >"$work/pv.log" 2>&1 || rc=$?
+  . "$src/tests/vis/xvfb.sh"
+  xvfb_start "$work"
+  trap xvfb_stop EXIT
 fi
+pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" >"$work/pv.log" 2>&1 || rc=$?
 if [ $rc -ne 0 ] || [ ! -s "$work/pv.png" ]; then # all it said, to tell why
   echo "FAIL: pvpython exit $rc, picture $(test -s "$work/pv.png" && echo written || echo missing)"
   cat "$work/pv.log"

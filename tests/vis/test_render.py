@@ -16,8 +16,8 @@ try:
 except ImportError:
     print("skipped: no VTK Python module (python3-paraview or python3-vtk9)")
     sys.exit(77)
-if not os.environ.get("DISPLAY") and not shutil.which("xvfb-run"):
-    print("skipped: no display and no xvfb-run")
+if not os.environ.get("DISPLAY") and not shutil.which("Xvfb"):
+    print("skipped: no display and no Xvfb")
     sys.exit(77)
 
 FLEXMB, SRC, WORK = sys.argv[1:4]
