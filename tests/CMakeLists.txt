@@ -46,7 +46,8 @@ set(FLEXMB_TESTS
   mission/test_mission
   capture/test_capture
   cli/test_cli
-  cli/test_cli_limits)
+  cli/test_cli_limits
+  study/test_study_exec)
 
 function(flexmb_add_test path)
   get_filename_component(name ${path} NAME)
