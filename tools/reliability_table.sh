@@ -1,6 +1,6 @@
 #!/bin/bash
 # The table of docs/reliability.md, "Every bad input tried": each case of the battery
-# (tests/reliability/cases.tsv) run as the ctest test runs it, with its exit code and the
+# (tests/reliability/cases*.tsv) run as the ctest test runs it, with its exit code and the
 # first line of its message.   tools/reliability_table.sh [BUILD_DIR] > table.md
 set -u
 cd "$(dirname "$0")/.."
@@ -21,5 +21,5 @@ while IFS=$'\t' read -r id code msg cmd; do
   first=${first//$SRC/<src>}
   first=${first//$WORK\/$id/<scratch>}
   printf '| `%s` | %s | %s |\n' "$id" "$rc" "${first:0:300}"
-done < tests/reliability/cases.tsv
+done < <(cat tests/reliability/cases*.tsv)
 rm -rf "$WORK"

@@ -34,6 +34,8 @@ typedef struct fmb_error {
   char where[FMB_NAME_MAX * 2]; /* body, hinge, coordinate or field name, "" if none */
   double time;                  /* simulation time of a numerical failure, NaN otherwise */
   char msg[1024];               /* what went wrong and what was expected */
+  int errnum; /* the operating system's errno of an I/O failure (FMB_ERR_IO), 0 if none */
+  int signum; /* the signal that stopped a run (FMB_ERR_INTERRUPTED), 0 if none */
 } fmb_error;
 
 /* Clear an error record (status FMB_OK, time NaN). */

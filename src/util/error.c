@@ -92,6 +92,19 @@ fmb_status fmb_errorf(fmb_error *err, fmb_status st, const char *file, int line,
   return st;
 }
 
+fmb_status fmb_errorf_errno(fmb_error *err, int e, const char *file, const char *where,
+                            const char *fmt, ...) {
+  if (!err)
+    return FMB_ERR_IO;
+  va_list ap;
+  va_start(ap, fmt);
+  error_fill(err, FMB_ERR_IO, file, 0, where, fmt, ap);
+  va_end(ap);
+  err->errnum = e;
+  fmb_error_append(err, ": %s", strerror(e));
+  return FMB_ERR_IO;
+}
+
 fmb_status fmb_errorf_at(fmb_error *err, fmb_status st, double t, const char *where,
                          const char *fmt, ...) {
   if (!err)

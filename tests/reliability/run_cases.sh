@@ -1,5 +1,5 @@
 #!/bin/bash
-# The battery of bad inputs and broken runs (docs/reliability.md): every case of cases.tsv is
+# The battery of bad inputs and broken runs (docs/reliability.md): every case of cases*.tsv is
 # run as a shell command and must exit with its code and print its message (a fixed string,
 # looked for in stderr and stdout), never crash, hang or exit 0 with a wrong result.
 #   run_cases.sh FLEXMB SOURCE_DIR [WORK_DIR]
@@ -26,6 +26,6 @@ while IFS=$'\t' read -r id code msg cmd; do
     printf 'FAILED case %s: exit %s (expected %s), output:\n%s\n(expected to contain: %s)\n\n' \
       "$id" "$rc" "$code" "$out" "$msg"
   fi
-done < "$SRC/tests/reliability/cases.tsv"
+done < <(cat "$SRC"/tests/reliability/cases*.tsv)
 echo "reliability battery: $pass passed, $fail failed"
 [ "$fail" = 0 ]
