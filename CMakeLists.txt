@@ -162,6 +162,7 @@ set(FLEXMB_SOURCES
   # study
   src/study/study_cases.c
   src/study/study_exec.c
+  src/study/study_lock.c
   src/study/study_workers.c
   src/study/study_file.c
   src/study/study_optimize.c

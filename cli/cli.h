@@ -55,6 +55,9 @@ int fmb_cli_capture_scenario(const fmb_cli_run_args *a);
  * them. fmb_cli_models_candidates lists the places in that order, with why each is there. */
 const char *fmb_cli_models_dir(void);
 int fmb_cli_models_candidates(char dirs[][FMB_PATH_MAX], const char *why[], int max);
+/* The number of processes mpirun (or another MPI launcher) started this one among, read from
+ * its environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_SIZE); 1 outside one. */
+int fmb_cli_mpi_launched_size(void);
 /* SIGINT and SIGTERM set ro->stop (the run stops cleanly at its next step); SIGXFSZ is
  * ignored (a file over the size limit is then a write error the run reports); a note on
  * stderr when the run will write a large CSV. */
@@ -108,6 +111,7 @@ typedef enum fmb_cli_file_kind {
   FMB_CLI_FILE_SCENARIO,    /* format: flexmb-scenario (plain runs and missions) */
   FMB_CLI_FILE_CAPTURE,     /* format: flexmb-capture */
   FMB_CLI_FILE_MODAL,       /* format: flexmb-modal */
+  FMB_CLI_FILE_STUDY,       /* format: flexmb-study (flexmb sweep) */
   FMB_CLI_FILE_OTHER        /* another format: value */
 } fmb_cli_file_kind;
 

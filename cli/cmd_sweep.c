@@ -148,16 +148,10 @@ static void mpi_start(int *argc, char ***argv, int *rank, int *size) {
 #endif
 }
 
-/* The number of processes mpirun started, read from its environment (1 outside mpirun):
- * a flexmb built without MPI must not run the whole study once per rank. */
+/* The number of processes mpirun started (1 outside mpirun): a flexmb built without MPI must
+ * not run the whole study once per rank. */
 static int mpi_launched_size(void) {
-  const char *names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
-  for (int i = 0; i < 3; i++) {
-    const char *v = getenv(names[i]);
-    if (v && atoi(v) > 1)
-      return atoi(v);
-  }
-  return 1;
+  return fmb_cli_mpi_launched_size();
 }
 
 /* The largest value (sum 0) or the sum (sum 1) of v over the ranks; every rank gets it. */
@@ -220,6 +214,11 @@ static void share_modal_files(const char *scenario) {
 static int run_study(const sweep_args *a, int rank, int size) {
   fmb_error err;
   fmb_error_clear(&err);
+  fmb_cli_file_info info;
+  fmb_cli_file_peek(a->study, &info);
+  int wrong = fmb_cli_file_expect("sweep", a->study, &info, FMB_CLI_FILE_STUDY, NULL);
+  if (wrong)
+    return mpi_join(size, wrong);
   fmb_study *st = fmb_study_load(a->study, &err);
   if (!st)
     return mpi_join(size, fmb_cli_report(&err));
@@ -234,19 +233,35 @@ static int run_study(const sweep_args *a, int rank, int size) {
                        : cores > 0 ? (int)cores
                                    : 1,
                        a->resume,
-                       size > 1 ? 0 : a->shard - 1, /* the ranks share the cases (claims) */
-                       size > 1 ? 1 : a->n_shards,
+                       a->shard - 1, /* under mpirun the ranks share this shard's cases */
+                       a->n_shards,
                        !a->quiet && rank == 0,
                        rank == 0,
                        &stop_flag,
                        fmb_cli_run,
-                       size > 1};
+                       size > 1,
+                       NULL};
+  if (st->optimize.enabled && a->n_shards > 1) { /* its rounds depend on one another */
+    fprintf(stderr,
+            "flexmb sweep: --shard %d/%d: %s is an optimization, whose rounds depend "
+            "on one another's results: it cannot be split into shards; run it whole "
+            "(-j N, or mpirun)\n",
+            a->shard, a->n_shards, a->study);
+    fmb_study_free(st);
+    return mpi_join(size, 2);
+  }
   share_modal_files(st->scenario);
   int failed = 0, code = 0;
   fmb_status s = FMB_OK;
-  if (size > 1) { /* rank 0 makes DIR and its case list, then the ranks take the cases */
-    int ready = rank == 0 ? report(fmb_study_prepare(st, &ex, &err), &err) : 0;
+  if (size > 1) { /* rank 0 locks DIR, makes it and its case list, then the ranks take the
+                   * cases; rank 0 holds the lock until the summary is written */
+    fmb_study_lock *lock = rank == 0 ? fmb_study_lock_take(st, a->out, &err) : NULL;
+    int ready = rank == 0 && !lock ? fmb_cli_report(&err) : 0;
+    ex.lock = lock;
+    if (!ready && rank == 0)
+      ready = report(fmb_study_prepare(st, &ex, &err), &err);
     if ((ready = mpi_join(size, ready)) != 0) {
+      fmb_study_lock_release(lock);
       fmb_study_free(st);
       return ready;
     }
@@ -257,11 +272,11 @@ static int run_study(const sweep_args *a, int rank, int size) {
     failed = mpi_allreduce(size, failed_here, 1);
     code = mpi_join(size, s ? fmb_cli_report(&err) : failed_here ? 1 : 0);
     if (code < 2 && rank == 0 && !st->optimize.enabled) {
-      const char *dirs[1] = {a->out};
-      int written = report(fmb_study_summarize(a->out, dirs, 1, &err), &err);
+      int written = report(fmb_study_finish(st, &ex, &err), &err);
       code = written ? written : code;
     }
     mpi_barrier(size);
+    fmb_study_lock_release(lock);
   } else {
     s = fmb_study_run(st, &ex, 1, &failed, &err);
     code = s ? fmb_cli_report(&err) : failed ? 1 : 0;
@@ -284,10 +299,21 @@ int fmb_cli_sweep(int argc, char **argv) {
     free(a.dirs);
     return code;
   }
-  if (a.merge) {
+  if (a.merge && mpi_launched_size() > 1) {
+    fprintf(stderr,
+            "flexmb sweep: --merge started as one of %d MPI processes: a merge is one "
+            "process; run it without mpirun\n",
+            mpi_launched_size());
+    free(a.dirs);
+    return 2;
+  }
+  if (a.merge) { /* OUT locked as a sweep's DIR: never a directory a sweep is running in */
     fmb_error err;
     fmb_error_clear(&err);
-    code = report(fmb_study_summarize(a.out, a.dirs, a.n_dirs, &err), &err);
+    fmb_study_lock *lock = fmb_study_lock_take(NULL, a.out, &err);
+    code = !lock ? fmb_cli_report(&err)
+                 : report(fmb_study_summarize(a.out, a.dirs, a.n_dirs, &err), &err);
+    fmb_study_lock_release(lock);
     free(a.dirs);
     return code;
   }

@@ -24,6 +24,8 @@ static const struct {
      "run it with flexmb capture %s -o OUT.csv"},
     {"flexmb-modal", FMB_CLI_FILE_MODAL, "a modal data file",
      "a model's flexible body names it with modal:"},
+    {"flexmb-study", FMB_CLI_FILE_STUDY, "a study file",
+     "run its cases with flexmb sweep %s -o DIR"},
 };
 #define NKINDS (int)(sizeof kinds / sizeof kinds[0])
 

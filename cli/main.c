@@ -1,11 +1,8 @@
 /* flexmb: command-line driver. */
-#define _POSIX_C_SOURCE 200809L /* open, fstat */
 #include <errno.h>
-#include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "cli.h"
 #include "util/suggest.h"
@@ -62,63 +59,45 @@ static void usage(FILE *fp) {
   models_help(fp);
 }
 
-/* The errno values that say a file cannot be read: absent, a directory, not allowed, ... */
-static const int unreadable_errnos[] = {ENOENT, ENOTDIR,      EISDIR, EACCES, EPERM,
-                                        ELOOP,  ENAMETOOLONG, EIO,    ENXIO};
-#define N_UNREADABLE (int)(sizeof unreadable_errnos / sizeof unreadable_errnos[0])
-
-/* errno's value when path cannot be opened and read as a file (a directory is EISDIR), else
- * 0. A FIFO is opened without waiting for a writer. */
-static int cannot_read(const char *path) {
-  int fd = open(path, O_RDONLY | O_NONBLOCK);
-  if (fd < 0)
-    return errno;
-  struct stat sb;
-  int e = fstat(fd, &sb) != 0 ? errno : S_ISDIR(sb.st_mode) ? EISDIR : 0;
-  close(fd);
-  return e;
-}
-
-/* The rule for a file that cannot be read (README, "Exit codes"; flexmb --help): it is an I/O
- * error, exit 4, with errno's text, whichever file it is (on the command line, or the model,
- * modal or table file another names). An error of bad input is one when the file it names as
- * a whole (no line) cannot be read now, or when its message gives errno's text for an
- * unreadable file after a colon (a loader's "cannot open model file 'X': No such file or
- * directory").
- * Returns that errno, or 0. A generated model names itself in parentheses, no file. */
-static int unreadable_cause(const fmb_error *err) {
-  if (err->status != FMB_ERR_INPUT)
-    return 0;
-  if (err->file[0] && err->file[0] != '(' && err->line == 0) {
-    int e = cannot_read(err->file);
-    for (int k = 0; k < N_UNREADABLE && e; k++)
-      if (e == unreadable_errnos[k])
-        return e;
-  }
-  for (int k = 0; k < N_UNREADABLE; k++) {
-    char t[128];
-    snprintf(t, sizeof t, ": %s", strerror(unreadable_errnos[k]));
-    if (strstr(err->msg, t))
-      return unreadable_errnos[k];
-  }
-  return 0;
-}
-
 int fmb_cli_report(const fmb_error *err) {
   char buf[2048];
   fmb_error e = *err;
+  /* a file that cannot be read is an I/O error, whichever file it is (on the command line, or
+   * the model, modal or table file another names): the library's rule, the bindings' too */
+  fmb_error_classify(&e);
   fmb_overrides_locate(fmb_overrides_active(), &e); /* an overridden field: name the --set */
-  int cause = unreadable_cause(err);
-  if (cause) {
-    e.status = FMB_ERR_IO;
-    const char *t = strerror(cause);
-    if (!strstr(e.msg, t)) /* the loader's message did not say why: errno's text does */
-      snprintf(e.msg, sizeof e.msg, "cannot read it: %s", t);
-  }
   fprintf(stderr, "flexmb: %s\n", fmb_error_format(&e, buf, sizeof buf));
-  if (e.status == FMB_ERR_INTERRUPTED) /* the shell's convention: 128 + the signal */
-    return strstr(e.msg, "(signal 15)") ? 143 : 130;
+  if (e.status == FMB_ERR_INTERRUPTED) { /* the shell's convention: 128 + the signal */
+    if (e.signum > 0 && e.signum < 64)
+      return 128 + e.signum;
+    return strstr(e.msg, "(signal 15)") ? 143 : 130; /* a record made without its signal */
+  }
   return e.status == FMB_OK ? 0 : (int)e.status;
+}
+
+int fmb_cli_mpi_launched_size(void) {
+  static const char *const names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
+  for (int i = 0; i < 3; i++) {
+    const char *v = getenv(names[i]);
+    if (v && atoi(v) > 1)
+      return atoi(v);
+  }
+  return 1;
+}
+
+/* Every command but sweep is one process: launched as one of K > 1 MPI processes, each would
+ * run the same command and write the same files (a run's .partial renamed by one while the
+ * next writes it), so it refuses, naming the command that shares work among ranks. */
+static int refuse_mpi_ranks(const char *cmd) {
+  int k = fmb_cli_mpi_launched_size();
+  if (k <= 1 || !strcmp(cmd, "sweep"))
+    return 0;
+  fprintf(stderr,
+          "flexmb %s: started as one of %d MPI processes: every process would run the same "
+          "command and write the same files; run it without mpirun (a run is one process), or "
+          "share a study's cases among the ranks with mpirun flexmb sweep STUDY.yaml -o DIR\n",
+          cmd, k);
+  return 2;
 }
 
 /* The command named by argv[1], run; its exit code. */
@@ -146,6 +125,9 @@ static int run_command(int argc, char **argv) {
     printf("flexmb %s\n", FMB_VERSION_STRING);
     return 0;
   }
+  int refused = refuse_mpi_ranks(cmd);
+  if (refused)
+    return refused;
   if (!strcmp(cmd, "run"))
     return fmb_cli_run(argc - 1, argv + 1);
   if (!strcmp(cmd, "bench"))

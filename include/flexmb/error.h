@@ -44,6 +44,16 @@ void fmb_error_clear(fmb_error *err);
 const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz);
 /* Name of a status code. */
 const char *fmb_status_name(fmb_status s);
+/* The rule for a file that cannot be read (docs/reliability.md, "Exit codes"), applied by the
+ * CLI and both bindings before they report err: a bad input (FMB_ERR_INPUT) caused by a file
+ * that cannot be opened and read (absent, a directory, not allowed, ...) is the I/O error it
+ * is: status FMB_ERR_IO, errnum set, errno's text in the message. Such a record gives errno's
+ * text after a colon already ("cannot open file: No such file or directory"), or quotes the
+ * path after "cannot open" or "cannot read" ("cannot open the mesh source 'plate.geo'": a
+ * path that cannot be read now, as written and relative to the record's file's folder). A
+ * record of bad input or I/O with errnum set is FMB_ERR_IO with errno's text. Returns err->status.
+ */
+fmb_status fmb_error_classify(fmb_error *err);
 
 #ifdef __cplusplus
 }

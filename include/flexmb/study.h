@@ -58,6 +58,17 @@ void fmb_study_free(fmb_study *st);
 /* The id of case i ("c0007"; the width fits the number of cases). */
 void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n);
 
+/* The lock of a sweep's output directory (study_lock.c): DIR judged and made (a directory or
+ * nothing: a symbolic link or one of the study's files is bad input, another file an I/O
+ * error, Not a directory), then DIR/.lock locked (flock, exclusive) for as long as the handle
+ * lives. Another process holding it: refused at once (FMB_ERR_INPUT, naming the lock and its
+ * holder's pid). The kernel releases the lock when the process ends, however it ends; the
+ * processes a sweep forks do not hold it. st may be NULL (a merge: no inputs to protect).
+ * NULL with err on failure. */
+typedef struct fmb_study_lock fmb_study_lock;
+fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_error *err);
+void fmb_study_lock_release(fmb_study_lock *lock);
+
 /* How the cases run. */
 typedef struct fmb_study_exec {
   const char *exe;     /* the flexmb executable each case runs ("EXE run SCENARIO --set ...") */
@@ -80,6 +91,11 @@ typedef struct fmb_study_exec {
    * exclusively), so that every case runs once and a faster process runs more of them. The
    * claims of cases with no result are cleared when DIR is prepared for a resume. */
   int share_cases;
+  /* DIR's lock, taken by the caller (fmb_study_lock_take) to hold it beyond one call (the
+   * rank that prepares DIR under mpirun, from fmb_study_prepare to the summary). NULL:
+   * fmb_study_prepare and fmb_study_run with prepare 1 take it for their own time; with
+   * prepare 0 (a rank joining another's sweep) none is taken. */
+  fmb_study_lock *lock;
 } fmb_study_exec;
 
 /* Run the study's cases (or its optimization) into ex->dir: DIR/cases.tsv (every case and its
@@ -92,6 +108,9 @@ fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int writ
 /* Only the first step of fmb_study_run: DIR and its case list (the refusals of a DIR that
  * holds another sweep, or, without resume, any sweep). */
 fmb_status fmb_study_prepare(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err);
+/* DIR/summary.csv of a study run with write_summary 0, once every rank's cases are done: all
+ * the cases' rows, or, with shards, those of this shard (--shard I/N combined with mpirun). */
+fmb_status fmb_study_finish(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err);
 /* DIR/summary.csv from the results in dirs[0..n_dirs-1] (shards of one study: the same
  * cases.tsv); out is the directory written (one of dirs, or a new one holding the merge). A
  * case found in no directory is an error. */

@@ -198,10 +198,14 @@ static fmb_status run_loop(fmb_run *r, const fmb_run_options *ro, long k0, fmb_e
   fmb_status st = FMB_OK;
   volatile sig_atomic_t *stop = ro ? ro->stop : NULL;
   for (long k = k0; k <= r->nsteps && st == FMB_OK; k++) {
-    if (stop && *stop)
-      return fmb_errorf_at(err, FMB_ERR_INTERRUPTED, r->d->t, NULL,
-                           "interrupted (signal %d); --restart from the .partial continues the run",
-                           (int)*stop);
+    if (stop && *stop) {
+      int sig = (int)*stop;
+      fmb_errorf_at(err, FMB_ERR_INTERRUPTED, r->d->t, NULL,
+                    "interrupted (signal %d); --restart from the .partial continues the run", sig);
+      if (err)
+        err->signum = sig;
+      return FMB_ERR_INTERRUPTED;
+    }
     if (k > k0 && (st = advance(r, k, err)) != FMB_OK)
       break;
     if (k > k0 || k0 == 0)

@@ -116,6 +116,7 @@ typedef struct pool {
   int total, done, failed, ran; /* ran: cases run (not resumed) so far */
   int elsewhere;                /* cases another process claimed (share_cases) */
   double t0;
+  int case_signal; /* the signal that interrupted a case (SIGINT, SIGTERM), 0: none */
 } pool;
 
 /* 1 if this process may run the case: always, unless the processes share the cases and
@@ -165,6 +166,9 @@ static void finished(pool *p, const fmb_study_job *jobs, int i, int ws, int *int
   const char *status = status_of(ws, buf, sizeof buf);
   if (!status) {
     *interrupted = 1;
+    int sig = WIFSIGNALED(ws) ? WTERMSIG(ws) : WEXITSTATUS(ws) - 128;
+    if (!p->case_signal && (sig == SIGINT || sig == SIGTERM))
+      p->case_signal = sig;
     return;
   }
   int rc = record(p->ex, p->st->keep, cdir, status);
@@ -202,7 +206,7 @@ static int next_job(pool *p, const fmb_study_job *jobs, int n, int *next, int *i
 
 fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
                                const fmb_study_job *jobs, int n, int *n_failed, fmb_error *err) {
-  pool p = {st, ex, n, 0, 0, 0, 0, fmb_now_s()};
+  pool p = {st, ex, n, 0, 0, 0, 0, fmb_now_s(), 0};
   fmb_study_launcher *l = fmb_study_launcher_new(st, ex, jobs, n);
   if (!l)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
@@ -235,8 +239,12 @@ fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
     fprintf(stderr, "\n");
   fmb_study_launcher_free(l);
   *n_failed = p.failed;
-  if (!s && (interrupted || (ex->stop && *ex->stop) || p.done + p.elsewhere < n))
+  if (!s && (interrupted || (ex->stop && *ex->stop) || p.done + p.elsewhere < n)) {
     s = fmb_errorf(err, FMB_ERR_INTERRUPTED, NULL, 0, NULL,
                    "sweep interrupted: %d of %d cases done (--resume completes it)", p.done, n);
+    /* the sweep's own signal; else the one that ended its cases (a signal to the group) */
+    if (err)
+      err->signum = ex->stop && *ex->stop ? (int)*ex->stop : p.case_signal;
+  }
   return s;
 }

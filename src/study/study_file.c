@@ -1,9 +1,13 @@
 /* Study files (format: flexmb-study): the base scenario, the fixed overrides, the parameters
  * (grid, zip, random) expanded into cases (study_cases.c), keep:, optimize:. */
+#define _POSIX_C_SOURCE 200809L /* open, fstat */
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "flexmb/study.h"
@@ -70,6 +74,25 @@ static fmb_status read_keep(const fmb_yaml *y, struct fy_node *n, int line, fmb_
                        buf);
 }
 
+/* The study's scenario can be opened and read as a file (an I/O error with errno's text, at
+ * the scenario: line, when it cannot: absent, a directory, not allowed). */
+static fmb_status scenario_readable(const fmb_yaml *y, int line, const char *path) {
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC), e = fd < 0 ? errno : 0;
+  struct stat sb;
+  if (fd >= 0 && (e = fstat(fd, &sb) != 0 ? errno : S_ISDIR(sb.st_mode) ? EISDIR : 0) == 0)
+    e = S_ISREG(sb.st_mode) ? 0 : -1;
+  if (fd >= 0)
+    close(fd);
+  if (e < 0)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "scenario",
+                         "'%s' is not a regular file: name the scenario file", path);
+  if (!e)
+    return FMB_OK;
+  fmb_errorf_errno(y->err, e, y->file, "scenario", "cannot open '%s'", path);
+  y->err->line = line;
+  return FMB_ERR_IO;
+}
+
 static fmb_status read_study(const fmb_yaml *y, struct fy_node *root, void *obj) {
   fmb_study *st = obj;
   snprintf(st->file, sizeof st->file, "%s", y->file);
@@ -85,8 +108,8 @@ static fmb_status read_study(const fmb_yaml *y, struct fy_node *root, void *obj)
     s = fmb_yaml_string(y, n, line, "scenario", "scenario", rel, sizeof rel);
   if (!s && fmb_path_join_dir(y->file, rel, st->scenario, sizeof st->scenario) != 0)
     s = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "scenario", "the path is too long");
-  if (!s && access(st->scenario, R_OK) != 0)
-    s = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "scenario", "cannot open '%s'", st->scenario);
+  if (!s)
+    s = scenario_readable(y, line, st->scenario);
   if (!s && (n = fmb_yaml_get(root, "set", &line)))
     s = read_fixed(y, n, line, st);
   if (!s && (n = fmb_yaml_get(root, "keep", &line)))

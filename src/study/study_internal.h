@@ -78,6 +78,11 @@ fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, in
 fmb_status fmb_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex, int *n_failed,
                                   fmb_error *err);
 
+/* In a process forked from the lock's holder (a kept worker): its copy of the lock's
+ * descriptor closed, so that only the holder keeps DIR locked (a worker that outlives the
+ * sweep by a moment never holds it). */
+void fmb_study_lock_close_inherited(const fmb_study_lock *l);
+
 /* "DIR/a/b" into buf; 0 when it does not fit. */
 int fmb_study_path(char *buf, size_t n, const char *dir, const char *a, const char *b);
 /* mkdir -p of one level; 0 on success or when it exists. */

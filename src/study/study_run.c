@@ -131,17 +131,36 @@ static fmb_status prepare_dir(const fmb_study *st, const fmb_study_exec *ex,
   return s;
 }
 
+/* The lock of DIR for a call that prepares it, unless the caller holds it already: *own is
+ * ex with the lock in place; *taken the lock taken here (NULL: none). */
+static fmb_status lock_for_call(const fmb_study *st, const fmb_study_exec *ex, int prepares,
+                                fmb_study_exec *own, fmb_study_lock **taken, fmb_error *err) {
+  *own = *ex, *taken = NULL;
+  if (ex->lock || !prepares)
+    return FMB_OK;
+  if (!(*taken = fmb_study_lock_take(st, ex->dir, err)))
+    return err->status;
+  own->lock = *taken;
+  return FMB_OK;
+}
+
 fmb_status fmb_study_prepare(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err) {
+  fmb_study_exec own;
+  fmb_study_lock *taken;
+  fmb_status s = lock_for_call(st, ex, 1, &own, &taken, err);
+  if (s)
+    return s;
   char(*ids)[FMB_STUDY_ID] = case_ids(st);
-  fmb_status s = ids ? prepare_dir(st, ex, ids, err)
-                     : fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  s = ids ? prepare_dir(st, &own, ids, err)
+          : fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   free(ids);
+  fmb_study_lock_release(taken);
   return s;
 }
 
-fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
-                         int *n_failed, fmb_error *err) {
-  *n_failed = 0;
+/* fmb_study_run with DIR locked. */
+static fmb_status run_locked(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
+                             int *n_failed, fmb_error *err) {
   char(*ids)[FMB_STUDY_ID] = case_ids(st);
   if (!ids)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
@@ -158,10 +177,27 @@ fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int writ
     s = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   if (!s)
     s = fmb_study_exec_jobs(st, ex, jobs, n, n_failed, err);
-  if (!s && write_summary) {
-    const char *dirs[1] = {ex->dir};
-    s = fmb_study_summarize_some(ex->dir, dirs, 1, ex->n_shards == 1, err);
-  }
+  if (!s && write_summary)
+    s = fmb_study_finish(st, ex, err);
   free(jobs), free(paths), free(vals), free(ids);
   return s;
+}
+
+fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
+                         int *n_failed, fmb_error *err) {
+  *n_failed = 0;
+  fmb_study_exec own;
+  fmb_study_lock *taken;
+  fmb_status s = lock_for_call(st, ex, ex->prepare, &own, &taken, err);
+  if (!s)
+    s = run_locked(st, &own, write_summary, n_failed, err);
+  fmb_study_lock_release(taken);
+  return s;
+}
+
+fmb_status fmb_study_finish(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err) {
+  (void)st;
+  const char *dirs[1] = {ex->dir};
+  /* a shard's summary holds the rows of its own cases */
+  return fmb_study_summarize_some(ex->dir, dirs, 1, ex->n_shards == 1, err);
 }

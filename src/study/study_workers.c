@@ -83,12 +83,14 @@ static void to_log(const char *cdir) {
   }
 }
 
-/* A new process of the sweep: dies with it, and takes the default signal handlers (the
- * case installs its own), not the sweep's nor MPI's. */
-static void child_start(pid_t sweep) {
+/* A new process of the sweep: dies with it, does not hold DIR's lock (the sweep alone holds
+ * it: a sweep killed releases it at once), and takes the default signal handlers (the case
+ * installs its own), not the sweep's nor MPI's. */
+static void child_start(const fmb_study_launcher *l, pid_t sweep) {
   prctl(PR_SET_PDEATHSIG, SIGKILL); /* a killed sweep leaves no case running */
   if (getppid() != sweep)           /* killed before that: no case may run beside a resume */
     _exit(130);
+  fmb_study_lock_close_inherited(l->ex->lock);
   static const int sigs[] = {SIGINT, SIGTERM, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGPIPE};
   for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
     signal(sigs[i], SIG_DFL);
@@ -126,7 +128,7 @@ static int worker_spawn(fmb_study_launcher *l, int k) {
   fflush(NULL);
   pid_t self = getpid(), pid = fork();
   if (pid == 0) {
-    child_start(self);
+    child_start(l, self);
     for (int o = 0; o < l->n; o++) /* the other workers' sockets are not this one's */
       if (l->s[o].fd >= 0)
         close(l->s[o].fd);
@@ -178,9 +180,13 @@ static int launch_exec(fmb_study_launcher *l, int k, int i) {
   fflush(NULL);
   pid_t self = getpid(), pid = fork();
   if (pid == 0) {
-    child_start(self);
+    child_start(l, self);
     to_log(cdir);
     case_argv(l, i, cdir, argv);
+    /* the case is one process, not one of mpirun's ranks (flexmb run refuses to be) */
+    static const char *const mpi_sizes[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
+    for (size_t k = 0; k < sizeof mpi_sizes / sizeof mpi_sizes[0]; k++)
+      unsetenv(mpi_sizes[k]);
     execv(l->ex->exe, argv);
     fprintf(stderr, "flexmb: cannot run '%s': %s\n", l->ex->exe, strerror(errno));
     _exit(4);

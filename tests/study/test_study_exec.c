@@ -84,7 +84,7 @@ static void test_exec_equals_workers(void) {
   fmb_error err;
   fmb_study *st = fmb_study_load(study, &err);
   CHECK(st != NULL && st->n_cases == 4);
-  fmb_study_exec ex = {FLEXMB_CLI, a, 2, 0, 0, 1, 0, 1, NULL, NULL, 0};
+  fmb_study_exec ex = {FLEXMB_CLI, a, 2, 0, 0, 1, 0, 1, NULL, NULL, 0, NULL};
   int failed = -1;
   CHECK(st && fmb_study_run(st, &ex, 1, &failed, &err) == FMB_OK);
   CHECK(failed == 3);
