@@ -14,6 +14,13 @@ int fmb_cli_capture(int argc, char **argv);
 /* `flexmb run` of a scenario with a mission: section: CSV, OUT.summary.json, summary. */
 int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char *scen,
                         const char *out, int quiet);
+/* The header of a run's CSV (names[0..n-1], path at line: 0 when unknown) checked against
+ * model m as flexmb eval reads it (cmd_eval.c): every column t, a coordinate, its rate
+ * d<coord>, a torque tau_<coord> or a column flexmb run or capture writes for m, none twice, so
+ * that the run of another model is refused. FMB_OK, or FMB_ERR_INPUT located in err (the
+ * column, "did you mean"). flexmb eval and flexmb vtk share it. */
+fmb_status fmb_cli_columns_check(const fmb_model *m, const char *path, int line,
+                                 const char *const *names, int n, fmb_error *err);
 int fmb_cli_compare(int argc, char **argv); /* exit 1 when a tolerance is exceeded */
 int fmb_cli_info(int argc, char **argv);
 int fmb_cli_export_mjcf(int argc, char **argv);

@@ -147,6 +147,37 @@ static int resolve_column(const fmb_model *m, const char *name, eval_col *c) {
   return 0;
 }
 
+/* The use of column c of names (the header of path, at line) into *col: t, a coordinate, a
+ * rate, a torque or a column a run writes, and not named before; else a located error. */
+static fmb_status column_use(const fmb_model *m, const char *path, int line,
+                             const char *const *names, int c, eval_col *col, fmb_error *err) {
+  const char *name = names[c];
+  if (resolve_column(m, name, col) != 0) {
+    const char *near = suggest_column(m, name);
+    return fmb_errorf(err, FMB_ERR_INPUT, path, line, name,
+                      "unknown column '%s' (column %d): not t, a coordinate of the model, a "
+                      "rate d<coord>, a torque tau_<coord> or a column flexmb run writes%s%s%s",
+                      name, c + 1, near ? "; did you mean '" : "", near ? near : "",
+                      near ? "'?" : "");
+  }
+  for (int k = 0; k < c; k++)
+    if (!strcmp(names[k], name))
+      return fmb_errorf(err, FMB_ERR_INPUT, path, line, name,
+                        "column '%s' appears twice (columns %d and %d)", name, k + 1, c + 1);
+  return FMB_OK;
+}
+
+fmb_status fmb_cli_columns_check(const fmb_model *m, const char *path, int line,
+                                 const char *const *names, int n, fmb_error *err) {
+  eval_col col;
+  for (int c = 0; c < n; c++) {
+    fmb_status st = column_use(m, path, line, names, c, &col, err);
+    if (st)
+      return st;
+  }
+  return FMB_OK;
+}
+
 /* The header's names (nc of them in e->f, in the line e->hdr) kept in e->names, and their
  * uses in e->col: each known, none twice. */
 static fmb_status map_columns(eval_ctx *e, int nc, int lineno) {
@@ -158,19 +189,10 @@ static fmb_status map_columns(eval_ctx *e, int nc, int lineno) {
   memcpy(e->names, e->f, sizeof *e->names * (size_t)nc);
   e->nc = nc;
   for (int c = 0; c < nc; c++) {
-    const char *name = e->names[c];
-    if (resolve_column(e->m, name, &e->col[c]) != 0) {
-      const char *near = suggest_column(e->m, name);
-      return fmb_errorf(&e->err, FMB_ERR_INPUT, e->path, lineno, name,
-                        "unknown column '%s' (column %d): not t, a coordinate of the model, a "
-                        "rate d<coord>, a torque tau_<coord> or a column flexmb run writes%s%s%s",
-                        name, c + 1, near ? "; did you mean '" : "", near ? near : "",
-                        near ? "'?" : "");
-    }
-    for (int k = 0; k < c; k++)
-      if (!strcmp(e->names[k], name))
-        return fmb_errorf(&e->err, FMB_ERR_INPUT, e->path, lineno, name,
-                          "column '%s' appears twice (columns %d and %d)", name, k + 1, c + 1);
+    fmb_status st =
+        column_use(e->m, e->path, lineno, (const char *const *)e->names, c, &e->col[c], &e->err);
+    if (st)
+      return st;
   }
   return FMB_OK;
 }

@@ -26,8 +26,20 @@ static void vtk_usage(FILE *fp) {
               "exit codes: 0 success, 2 bad input (file:line), 4 I/O error, 5 out of memory\n");
 }
 
-/* The CSV column of each position coordinate of m into col[nq]; the exit code. */
+/* The CSV's columns checked against m as flexmb eval checks them (a run of another model is
+ * refused), then the column of each position coordinate of m into col[nq]; the exit code. */
 static int map_columns(const fmb_model *m, const fmb_trace *tr, int *col) {
+  const char **names = malloc(sizeof *names * (size_t)(tr->ncols > 0 ? tr->ncols : 1));
+  if (!names)
+    return fmb_cli_nomem("vtk", "columns");
+  for (int c = 0; c < tr->ncols; c++)
+    names[c] = tr->names[c];
+  fmb_error err;
+  fmb_error_clear(&err);
+  fmb_status st = fmb_cli_columns_check(m, tr->path, 0, names, tr->ncols, &err);
+  free(names);
+  if (st)
+    return fmb_cli_report(&err);
   for (int k = 0; k < fmb_model_nq(m); k++) {
     const char *name = fmb_model_state_name(m, k);
     if ((col[k] = fmb_trace_find(tr, name)) < 0) {
