@@ -24,6 +24,7 @@
  * crash: everything allocated is released before the error is raised.
  */
 #include <ctype.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -67,9 +68,12 @@ static void usage_error(const char *msg) {
   mexErrMsgIdAndTxt("flexmb:usage", "%s", msg);
 }
 
-/* The library's error as a MATLAB error (does not return). */
-static void lib_error(const fmb_error *err) {
+/* The library's error as a MATLAB error (does not return). The library's rule for a file
+ * that cannot be read (fmb_error_classify, the CLI's exit 4) makes it flexmb:io. */
+static void lib_error(const fmb_error *record) {
   char buf[2048];
+  fmb_error copy = *record, *err = &copy;
+  fmb_error_classify(err);
   fmb_error_format(err, buf, sizeof buf);
   const char *id = err->status == FMB_ERR_INPUT     ? "flexmb:input"
                    : err->status == FMB_ERR_NUMERIC ? "flexmb:numeric"
@@ -361,8 +365,11 @@ static void cmd_step(session *s, int nrhs, const mxArray *prhs[]) {
   if (nrhs < 3 || nrhs > 4)
     usage_error("usage: flexmb_mex('step', h, dt [, n])");
   double dt = get_scalar(prhs[2], "dt"), n = nrhs == 4 ? get_scalar(prhs[3], "n") : 1;
-  if (!(n >= 1 && n <= 1e12))
-    usage_error("n must be a whole number >= 1");
+  if (!(n >= 1 && n <= 1e12 && n == floor(n))) /* as the CLI's counts: never rounded */
+    mexErrMsgIdAndTxt("flexmb:input",
+                      "flexmb_mex('step', h, dt, n): n must be a whole number from 1 to 1e12, "
+                      "got %.17g",
+                      n);
   fmb_error err;
   if (!s->s && !(s->s = fmb_stepper_create_with(s->method, fmb_model_nstate(s->m), NULL, &err)))
     lib_error(&err);

@@ -23,13 +23,24 @@ function test_flexmb_mex(cli, src, work)
   assert(numel(r2.t) == 51 && isequal(r2.theta1, r.theta1(1:51)), 'override t_final=0.5');
 
   % errors: identifier and the library's message (file, field, suggestion)
+  % a file that cannot be read is an I/O error, with errno's text (the CLI's exit 4)
   expect_error(@() flexmb_mex('run', fullfile(src, 'models', 'nope.yaml')), ...
-               'flexmb:input', 'nope.yaml');
+               'flexmb:io', 'nope.yaml: cannot open file: No such file or directory');
+  expect_error(@() flexmb_mex('load', fullfile(src, 'models')), 'flexmb:io', 'Is a directory');
   expect_error(@() flexmb_mex('run', scen, {'dtt=1'}), 'flexmb:input', 'did you mean ''dt''');
   h = flexmb_mex('load', fullfile(src, 'models', 'post_impact_rigid.yaml'));
   s = flexmb_mex('info', h);
   expect_error(@() flexmb_mex('set_state', h, 1, 2), 'flexmb:usage', 'q must be');
   expect_error(@() flexmb_mex('integrator', h, 'gil'), 'flexmb:input', 'unknown integrator');
+  % counts are whole numbers, as the CLI's: 2.5 steps is refused, not rounded to 2
+  [~, ~, tb] = flexmb_mex('get_state', h);
+  expect_error(@() flexmb_mex('step', h, 0.01, 2.5), 'flexmb:input', 'n must be a whole number');
+  expect_error(@() flexmb_mex('step', h, 0.01, 0), 'flexmb:input', 'got 0');
+  [~, ~, ta] = flexmb_mex('get_state', h);
+  assert(ta == tb, 'a refused step moved the time from %g to %g', tb, ta);
+  flexmb_mex('step', h, 0.01, 2);
+  [~, ~, ta] = flexmb_mex('get_state', h);
+  assert(abs(ta - (tb + 0.02)) < 1e-15, 'two whole steps: t = %g', ta);
   q = zeros(s.nq, 1); q(1) = NaN;
   flexmb_mex('set_state', h, q, zeros(s.ny, 1));
   expect_error(@() flexmb_mex('step', h, 0.01), 'flexmb:numeric', '');

@@ -3,6 +3,7 @@
 #include "pyflexmb.h"
 
 #include <math.h>
+#include <string.h>
 
 PyObject *pyfmb_error, *pyfmb_input_error, *pyfmb_numeric_error, *pyfmb_file_error;
 
@@ -17,9 +18,13 @@ static PyObject *str_or_none(const char *s) {
   return s[0] ? PyUnicode_FromString(s) : Py_NewRef(Py_None);
 }
 
-/* The exception instance of err: the formatted message, and the record as attributes. */
-static PyObject *error_instance(const fmb_error *err, PyObject **type) {
+/* The exception instance of err: the formatted message, and the record as attributes. The
+ * library's rule for a file that cannot be read (fmb_error_classify, the CLI's exit 4) picks
+ * FileError for it, with errno. */
+static PyObject *error_instance(const fmb_error *record, PyObject **type) {
   char buf[2048];
+  fmb_error copy = *record, *err = &copy;
+  fmb_error_classify(err);
   fmb_error_format(err, buf, sizeof buf);
   *type = err->status == FMB_ERR_INPUT     ? pyfmb_input_error
           : err->status == FMB_ERR_NUMERIC ? pyfmb_numeric_error
@@ -35,6 +40,9 @@ static PyObject *error_instance(const fmb_error *err, PyObject **type) {
   bad |= set_attr(e, "time", isnan(err->time) ? Py_NewRef(Py_None) : PyFloat_FromDouble(err->time));
   bad |= set_attr(e, "message", PyUnicode_FromString(err->msg));
   bad |= set_attr(e, "status", PyUnicode_FromString(fmb_status_name(err->status)));
+  if (err->errnum) /* FileError is an OSError: its errno (not strerror, which would make
+                    * str(e) "[Errno N] ..." instead of the library's located message) */
+    bad |= set_attr(e, "errno", PyLong_FromLong(err->errnum));
   if (bad)
     Py_CLEAR(e);
   return e;

@@ -1,5 +1,6 @@
 """The Python API: views on the C state, errors with locations, controllers, reference counts,
 threads."""
+import errno
 import gc
 import subprocess
 import sys
@@ -79,9 +80,28 @@ def test_errors_raise_with_locations(tmp_path):
     with pytest.raises(flexmb.InputError) as e:
         flexmb.Stepper("gil")
     assert e.value.field == "method" and "rk4" in str(e.value)
-    with pytest.raises(flexmb.Error) as e:
+    # a file that cannot be read is a FileError (an OSError with errno), as the CLI's exit 4
+    with pytest.raises(flexmb.FileError) as e:
         flexmb.Model.load(str(tmp_path / "missing.yaml"))
-    assert e.value.file.endswith("missing.yaml")
+    assert e.value.file.endswith("missing.yaml") and e.value.errno == errno.ENOENT
+    assert e.value.status == "I/O error" and "No such file or directory" in str(e.value)
+    with pytest.raises(flexmb.FileError) as e:
+        flexmb.run(str(tmp_path / "missing.yaml"))
+    assert e.value.errno == errno.ENOENT
+    with pytest.raises(flexmb.FileError) as e:
+        flexmb.Model.load(str(tmp_path))
+    assert e.value.errno == errno.EISDIR
+    # a model file naming a modal file that is not there: the modal file's errno
+    broken = tmp_path / "broken.yaml"
+    broken.write_text(
+        "format: flexmb-model\nversion: 1\nbodies:\n  - name: B2\n"
+        "    flexible: {modal: nothere.fmbmodal.yaml}\n"
+        "hinges: [{name: H2, type: revolute, parent: B0, child: B2}]\n"
+    )
+    with pytest.raises(flexmb.FileError) as e:
+        flexmb.Model.load(str(broken))
+    assert e.value.errno == errno.ENOENT and "nothere.fmbmodal.yaml" in str(e.value)
+    assert issubclass(flexmb.FileError, OSError)
     assert issubclass(flexmb.InputError, ValueError) and issubclass(flexmb.NumericError, ArithmeticError)
 
 
