@@ -1,6 +1,7 @@
 /* flexmb sweep STUDY.yaml -o DIR [-j N] [--resume] [--shard i/n] [-q];
  * flexmb sweep --merge DIR... -o OUT. Under mpirun (built with MPI) the ranks share the
- * cases, each taking the next one nobody has claimed; rank 0 writes the summary. */
+ * cases (of the shard, with --shard), each taking the next one nobody has claimed; rank 0
+ * locks DIR for the whole sweep and writes the summary. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,18 +35,23 @@ static void sweep_usage(FILE *fp) {
               "optimize: writes DIR/optimize.json.\n"
               "\n"
               "options:\n"
-              "  -o, --output DIR   the output directory (must hold no other sweep)\n"
+              "  -o, --output DIR   the output directory: a directory or nothing (never a\n"
+              "                     symbolic link), holding no other sweep; locked while the\n"
+              "                     sweep runs (DIR/.lock: a second sweep into DIR is refused)\n"
               "  -j, --jobs N       worker processes at once (default: the cores; 1 per rank\n"
               "                     under mpirun)\n"
               "  --resume           continue an interrupted sweep in DIR: the finished cases\n"
               "                     are kept, the others run\n"
-              "  --shard I/N        run only the cases with index %% N == I - 1 (job arrays);\n"
-              "                     join the shards' directories with --merge\n"
+              "  --shard I/N        run only the cases with index %% N == I - 1 (job arrays;\n"
+              "                     under mpirun the ranks share the shard's cases); join the\n"
+              "                     shards' directories with --merge\n"
               "  --merge DIR...     write OUT/summary.csv from the shards' directories\n"
               "  -q, --quiet        no progress line on stderr\n"
               "\n"
               "exit codes: 0 every case ok, 1 some cases failed (their rows say why), 2 bad\n"
-              "input (the study), 4 I/O error, 130/143 interrupted (--resume continues)\n");
+              "input (the study, DIR, another sweep holding DIR), 4 I/O error (a study file or\n"
+              "scenario that cannot be read, DIR that cannot be made), 130/143 interrupted by\n"
+              "SIGINT/SIGTERM (--resume continues)\n");
 }
 
 static volatile sig_atomic_t stop_flag;

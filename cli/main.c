@@ -51,6 +51,8 @@ static void usage(FILE *fp) {
           "  4 I/O error: a file that cannot be read (missing, a directory, no permission; the\n"
           "  one given or one it names: a model, a modal file, a table) or written, with\n"
           "  errno's text, 5 out of memory; 130/143 a run interrupted by SIGINT/SIGTERM\n"
+          "under mpirun -np K (K > 1) only flexmb sweep runs, sharing a study's cases among\n"
+          "the ranks; every other command refuses (exit 2): it is one process\n"
           "a file's format: decides the command: flexmb-scenario for run (or bench),\n"
           "flexmb-capture for capture (flexmb run runs it as flexmb capture does),\n"
           "flexmb-model for eval (info and export-mjcf take a model or a scenario)\n"

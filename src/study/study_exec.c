@@ -190,8 +190,9 @@ static int next_job(pool *p, const fmb_study_job *jobs, int n, int *next, int *i
       continue;
     }
     char cdir[FMB_PATH_MAX];
+    errno = 0; /* a path too long sets none */
     if (case_dir(p->ex, jobs[k].id, cdir, sizeof cdir) != 0) {
-      fmb_errorf(err, FMB_ERR_IO, cdir, 0, NULL, "cannot create the case's directory");
+      fmb_errorf_errno(err, errno ? errno : EIO, cdir, NULL, "cannot create the case's directory");
       return -1;
     }
     if (!claim(p->ex, cdir)) {
@@ -218,8 +219,7 @@ fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
       if (got < 0)
         s = err->status;
       else if (fmb_study_launch(l, i) != 0)
-        s = fmb_errorf(err, FMB_ERR_IO, NULL, 0, NULL, "cannot start a worker: %s",
-                       strerror(errno));
+        s = fmb_errorf_errno(err, errno, NULL, NULL, "cannot start a worker");
       else
         running++;
     }

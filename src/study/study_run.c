@@ -1,5 +1,6 @@
 /* A study run: the output directory and its case list, the jobs of this shard, the workers,
  * the summary. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,8 +36,9 @@ static fmb_status prepare(const fmb_study *st, const fmb_study_exec *ex, char (*
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, ex->dir,
                       "the directory holds a sweep already: --resume continues it, or choose "
                       "another directory");
+  errno = 0;
   if (fmb_study_mkdir(ex->dir) != 0)
-    return fmb_errorf(err, FMB_ERR_IO, ex->dir, 0, NULL, "cannot create the directory");
+    return fmb_errorf_errno(err, errno ? errno : EIO, ex->dir, NULL, "cannot create the directory");
   if (st->optimize.enabled)
     return FMB_OK; /* its list grows with its rounds */
   return fmb_study_write_cases(ex->dir, (const char(*)[FMB_STUDY_PATH])st->params, st->n_params,
