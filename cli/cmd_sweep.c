@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -313,12 +314,15 @@ int fmb_cli_sweep(int argc, char **argv) {
     free(a.dirs);
     return 2;
   }
-  if (a.merge) { /* OUT locked as a sweep's DIR: never a directory a sweep is running in */
+  if (a.merge) { /* an OUT there locked as a sweep's DIR: never one a sweep is running in (a
+                  * new one is left to the merge to make, or not, when the shards fail) */
     fmb_error err;
     fmb_error_clear(&err);
-    fmb_study_lock *lock = fmb_study_lock_take(NULL, a.out, &err);
-    code = !lock ? fmb_cli_report(&err)
-                 : report(fmb_study_summarize(a.out, a.dirs, a.n_dirs, &err), &err);
+    struct stat sb;
+    int there = lstat(a.out, &sb) == 0;
+    fmb_study_lock *lock = there ? fmb_study_lock_take(NULL, a.out, &err) : NULL;
+    code = there && !lock ? fmb_cli_report(&err)
+                          : report(fmb_study_summarize(a.out, a.dirs, a.n_dirs, &err), &err);
     fmb_study_lock_release(lock);
     free(a.dirs);
     return code;
