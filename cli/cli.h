@@ -63,7 +63,8 @@ int fmb_cli_capture_scenario(const fmb_cli_run_args *a);
 const char *fmb_cli_models_dir(void);
 int fmb_cli_models_candidates(char dirs[][FMB_PATH_MAX], const char *why[], int max);
 /* The number of processes mpirun (or another MPI launcher) started this one among, read from
- * its environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_SIZE); 1 outside one. */
+ * its environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_SIZE, MPICH's MPI_LOCALNRANKS); 1
+ * outside one. */
 int fmb_cli_mpi_launched_size(void);
 /* SIGINT and SIGTERM set ro->stop (the run stops cleanly at its next step); SIGXFSZ is
  * ignored (a file over the size limit is then a write error the run reports); a note on

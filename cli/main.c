@@ -78,8 +78,9 @@ int fmb_cli_report(const fmb_error *err) {
 }
 
 int fmb_cli_mpi_launched_size(void) {
-  static const char *const names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
-  for (int i = 0; i < 3; i++) {
+  static const char *const names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE",
+                                      "MPI_LOCALNRANKS"};
+  for (int i = 0; i < 4; i++) {
     const char *v = getenv(names[i]);
     if (v && atoi(v) > 1)
       return atoi(v);

@@ -184,7 +184,8 @@ static int launch_exec(fmb_study_launcher *l, int k, int i) {
     to_log(cdir);
     case_argv(l, i, cdir, argv);
     /* the case is one process, not one of mpirun's ranks (flexmb run refuses to be) */
-    static const char *const mpi_sizes[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
+    static const char *const mpi_sizes[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE",
+                                            "MPI_LOCALNRANKS"};
     for (size_t k = 0; k < sizeof mpi_sizes / sizeof mpi_sizes[0]; k++)
       unsetenv(mpi_sizes[k]);
     execv(l->ex->exe, argv);

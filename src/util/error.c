@@ -163,8 +163,9 @@ static int quoted_cause(const char *msg, const char *file) {
   for (int k = 0; k < 2; k++)
     for (const char *p = strstr(msg, phrases[k]); p; p = strstr(p + 1, phrases[k])) {
       const char *q = strchr(p, '\''), *end = q ? strchr(q + 1, '\'') : NULL;
-      if (!end || q - p > 48 || end == q + 1 || (size_t)(end - q) >= FMB_PATH_MAX)
-        continue; /* no quoted path close after the phrase */
+      if (!end || q - p > 48 || end == q + 1 || (size_t)(end - q) >= FMB_PATH_MAX ||
+          !strncmp(end + 1, " for writing", 12))
+        continue; /* no quoted path close after the phrase, or an output's */
       char path[FMB_PATH_MAX], joined[2 * FMB_PATH_MAX];
       snprintf(path, sizeof path, "%.*s", (int)(end - q - 1), q + 1);
       const char *slash = file ? strrchr(file, '/') : NULL;
