@@ -184,8 +184,10 @@ static int next_job(pool *p, const fmb_study_job *jobs, int n, int *next, int *i
     int k = (*next)++;
     fmb_study_result r;
     if (fmb_study_result_read(p->ex->dir, jobs[k].id, &r)) { /* done before: resumed */
-      p->done++;
-      p->failed += strcmp(r.status, "ok") != 0;
+      if (p->ex->share_cases && !p->ex->lock)
+        p->elsewhere++; /* counted by the process holding DIR's lock (rank 0), once */
+      else
+        p->done++, p->failed += strcmp(r.status, "ok") != 0;
       fmb_study_result_free(&r);
       continue;
     }
