@@ -113,7 +113,10 @@ fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **war
 typedef struct fmb_scenario {
   char file[FMB_PATH_MAX];
   char model_file[FMB_PATH_MAX]; /* resolved relative to the scenario file */
-  fmb_model *model;              /* owned */
+  /* Every file the scenario read (itself, its model, URDFs, modal files, input tables), which
+   * no output of a run may overwrite; owned (internal). */
+  struct fmb_file_list *inputs;
+  fmb_model *model; /* owned */
   double t_final;
   double dt;
   int output_every; /* write a row every k steps (1 = every step) */

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "io/input_files.h"
 #include "io/modal_read.h"
 #include "io/modal_share.h"
 #include "io/urdf_read.h"
@@ -842,11 +843,26 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
 }
 
 fmb_model *fmb_model_load(const char *path, fmb_error *err) {
-  return fmb_model_load_warn(path, err, NULL, NULL);
+  return fmb_model_load_inputs(path, err, NULL, NULL, NULL);
+}
+
+int fmb_spec_inputs(const fmb_model_spec *spec, fmb_file_list *l) {
+  int bad = fmb_file_list_add(l, spec->file, "the model");
+  for (int k = 0; k < spec->n_sources; k++)
+    bad |= fmb_file_list_add(l, spec->sources[k], "the URDF");
+  for (int i = 0; i < spec->n_bodies; i++)
+    if (spec->bodies[i].modal)
+      bad |= fmb_file_list_add(l, spec->bodies[i].modal->src.file, "a modal file");
+  return bad ? -1 : 0;
 }
 
 fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
                                int *n_warnings) {
+  return fmb_model_load_inputs(path, err, warnings, n_warnings, NULL);
+}
+
+fmb_model *fmb_model_load_inputs(const char *path, fmb_error *err, fmb_error **warnings,
+                                 int *n_warnings, fmb_file_list *inputs) {
   fmb_error local;
   if (!err)
     err = &local;
@@ -860,6 +876,11 @@ fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **war
     spec->warnings = NULL, spec->n_warnings = 0;
   }
   fmb_error_clear(err);
+  if (fmb_spec_inputs(spec, inputs) != 0) {
+    fmb_errorf(err, FMB_ERR_NOMEM, path, 0, NULL, "out of memory");
+    fmb_model_spec_free(spec);
+    return NULL;
+  }
   fmb_model *m = fmb_model_compile(spec, err); /* compile copies what it needs */
   if (!m) {
     if (err->status == FMB_OK) {

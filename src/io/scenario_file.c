@@ -10,6 +10,7 @@
 
 #include "flexmb/files.h"
 #include "io/csv.h"
+#include "io/input_files.h"
 #include "io/scenario_read.h"
 #include "io/yaml_read.h"
 #include "util/bounds.h"
@@ -60,6 +61,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->columns);
   free(sc->column_lines);
   free(sc->warnings);
+  fmb_file_list_free(sc->inputs);
   free(sc);
 }
 
@@ -238,6 +240,10 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
   if (!fp)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where, "cannot open table file '%s': %s", path,
                          strerror(errno));
+  if (fmb_file_list_add(y->user, path, "an input table") != 0) { /* the scenario's inputs */
+    fclose(fp);
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, yline, where, "out of memory");
+  }
   fmb_status st = FMB_OK;
   int got;
   while (!st && (got = table_next_line(&r, fp)) != 0) {
@@ -809,7 +815,7 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
     return st;
   fmb_error *w = NULL;
   int nw = 0;
-  sc->model = fmb_model_load_warn(sc->model_file, y->err, &w, &nw);
+  sc->model = fmb_model_load_inputs(sc->model_file, y->err, &w, &nw, sc->inputs);
   for (int i = 0; i < nw; i++) /* the model reader's warnings are the scenario's too */
     fmb_scenario_warn(&sc->warnings, &sc->n_warnings, w[i].file, w[i].line, w[i].where, "%s",
                       w[i].msg);
@@ -996,6 +1002,11 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
     return st;
   if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
     return st;
+  if (!(sc->inputs = fmb_file_list_new()) ||
+      fmb_file_list_add(sc->inputs, y->file, "the scenario") != 0)
+    return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
+  fmb_yaml yi = *y; /* the input tables are recorded in sc->inputs */
+  yi.user = sc->inputs;
   if ((st = read_model_ref(y, root, sc)))
     return st;
   const fmb_model *m = sc->model;
@@ -1024,7 +1035,7 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
                          "control computes every torque, and inputs would be ignored (remove "
                          "inputs:, or mission: for a plain run)",
                          sc->mission_line);
-  if (n && (st = read_inputs(y, n, line, sc)))
+  if (n && (st = read_inputs(&yi, n, line, sc)))
     return st;
   if ((n = fmb_yaml_get(root, "prescribed", &line)) && sc->mission_line > 0)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "prescribed",

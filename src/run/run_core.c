@@ -269,7 +269,7 @@ static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_p
     return st;
   if ((st = linear_guard(r, err)) != FMB_OK)
     return st;
-  if ((st = fmb_run_output_init(&r->out, r, csv_path, ro ? ro->summary_path : NULL, err)) != FMB_OK)
+  if ((st = fmb_run_output_init(&r->out, r, csv_path, ro, err)) != FMB_OK)
     return st;
   fmb_run_restart rs = {0};
   if (ro && ro->restart_csv && (st = fmb_run_restart_load(r, ro, &rs, err)) == FMB_OK)

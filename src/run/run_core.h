@@ -23,11 +23,13 @@
 #include <stdio.h>
 
 #include "flexmb/run.h"
+#include "util/output_file.h"
 
 /* What a scenario says about a run (the scenario file's settings, before the overrides). */
 typedef struct fmb_run_base {
-  const char *file;       /* scenario file, for messages and the summary */
-  const char *model_file; /* its model file */
+  const char *file;            /* scenario file, for messages and the summary */
+  const char *model_file;      /* its model file */
+  const fmb_file_list *inputs; /* every file the scenario read (NULL: the two above alone) */
   const fmb_model *model;
   double t_final, dt;
   int output_every;

@@ -57,12 +57,14 @@ typedef struct fmb_run_output {
   int any_tau;                 /* some column is a hinge torque of the inputs */
   const char *csv_path;        /* NULL: no CSV */
   const char *summary_path;    /* the summary JSON asked for (NULL: beside the CSV, if any) */
-  FILE *fp;
-  int opened; /* the outputs were opened (a run refused before has no summary) */
+  const char *restart_csv;     /* the CSV the run continues (NULL: none), one of its inputs */
+  fmb_output csv;              /* the ".partial" being written */
+  FILE *fp;                    /* csv.fp (NULL: no CSV) */
+  int opened;                  /* the outputs were opened (a run refused before has no summary) */
 } fmb_run_output;
 
 fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
-                               const char *summary_path, fmb_error *err);
+                               const fmb_run_options *ro, fmb_error *err);
 /* Open the ".partial" and write the header (after checking it overwrites no input and fits
  * on the disk). */
 fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err);

@@ -52,34 +52,50 @@ static void summary_path(const fmb_run_output *out, char *buf, size_t n) {
 }
 
 fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
-                               const char *summary, fmb_error *err) {
+                               const fmb_run_options *ro, fmb_error *err) {
   memset(out, 0, sizeof *out);
   out->csv_path = csv_path;
-  out->summary_path = summary && summary[0] ? summary : NULL;
+  out->summary_path = ro && ro->summary_path && ro->summary_path[0] ? ro->summary_path : NULL;
+  out->restart_csv = ro && ro->restart_csv && ro->restart_csv[0] ? ro->restart_csv : NULL;
   return choose_names(out, r, err);
 }
 
-/* 1 if the paths a and b name the same existing file. */
-static int same_file(const char *a, const char *b) {
-  struct stat sa, sb;
-  return a && b && stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-         sa.st_ino == sb.st_ino;
+/* Every file the run read: the scenario, its model, what they read, the restart CSV. */
+static int run_inputs(const fmb_run *r, fmb_file_list *in) {
+  const fmb_run_base *b = r->base;
+  return fmb_file_list_add(in, b->file, "the scenario itself") ||
+         fmb_file_list_add(in, b->model_file, "its model itself") ||
+         fmb_file_list_extend(in, b->inputs) ||
+         fmb_file_list_add(in, r->out.restart_csv, "the restart CSV");
 }
 
-/* No output may overwrite an input of the run. */
-static fmb_status check_not_input(const fmb_run *r, const char *partial, fmb_error *err) {
-  const char *inputs[2] = {r->base->file, r->base->model_file};
-  const char *what[2] = {"the scenario", "its model"};
-  char js[FMB_PATH_MAX + 32];
+/* Every output may be written: each a regular file or nothing, none an input of the run nor
+ * another of its outputs (the CSV, its ".partial", the summary and its ".partial"). */
+static fmb_status check_outputs(const fmb_run *r, const char *partial, fmb_error *err) {
+  fmb_file_list in = {0};
+  char js[FMB_PATH_MAX + 32], jsp[FMB_PATH_MAX + 48];
   summary_path(&r->out, js, sizeof js);
-  const char *csv = r->out.csv_path, *outs[3] = {csv, partial, js};
-  for (int i = 0; i < 2; i++)
-    for (int o = 0; o < 3; o++)
-      if (outs[o] && outs[o][0] && same_file(outs[o], inputs[i]))
-        return fmb_errorf(err, FMB_ERR_INPUT, outs[o], 0, o == 2 && !csv ? "--summary-json" : "-o",
-                          "the output '%s' is %s itself ('%s'): choose another output name",
-                          outs[o], what[i], inputs[i]);
-  return FMB_OK;
+  snprintf(jsp, sizeof jsp, "%s.partial", js);
+  const char *sum_opt = r->out.summary_path ? "--summary-json" : "-o";
+  const char *path[4] = {r->out.csv_path, partial, js[0] ? js : NULL, js[0] ? jsp : NULL};
+  const char *opt[4] = {"-o", "-o", sum_opt, sum_opt};
+  const char *what[4] = {"the CSV", "the CSV's .partial", "the summary JSON",
+                         "the summary's .partial"};
+  fmb_status st = run_inputs(r, &in)
+                      ? fmb_errorf(err, FMB_ERR_NOMEM, r->base->file, 0, NULL, "out of memory")
+                      : FMB_OK;
+  for (int o = 0; st == FMB_OK && o < 4; o++) {
+    if (!path[o])
+      continue;
+    st = fmb_output_check(path[o], opt[o], &in, NULL, err);
+    for (int p = 0; st == FMB_OK && p < o; p++)
+      if (path[p] && (!strcmp(path[p], path[o]) || fmb_same_file(path[p], path[o])))
+        st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, opt[o],
+                        "'%s' is also %s this run writes ('%s'): choose another output name",
+                        path[o], what[p], path[p]);
+  }
+  free(in.e);
+  return st;
 }
 
 /* The CSV's size from the plan; refused when the disk holds less. */
@@ -108,19 +124,19 @@ static fmb_status check_space(const fmb_run *r, const char *partial, fmb_error *
 fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err) {
   const char *csv_path = out->csv_path;
   if (!csv_path) {
-    fmb_status st = out->summary_path ? check_not_input(r, NULL, err) : FMB_OK;
+    fmb_status st = out->summary_path ? check_outputs(r, NULL, err) : FMB_OK;
     out->opened = st == FMB_OK;
     return st;
   }
   snprintf(r->rep->out_path, sizeof r->rep->out_path, "%s.partial", csv_path);
-  fmb_status st = check_not_input(r, r->rep->out_path, err);
+  fmb_status st = check_outputs(r, r->rep->out_path, err);
   if (st == FMB_OK)
     st = check_space(r, r->rep->out_path, err);
+  if (st == FMB_OK)
+    st = fmb_output_open(&out->csv, csv_path, r->rep->out_path, "-o", err);
   if (st != FMB_OK)
     return st;
-  if (!(out->fp = fopen(r->rep->out_path, "w")))
-    return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL,
-                      "cannot open '%s' for writing: %s", r->rep->out_path, strerror(errno));
+  out->fp = out->csv.fp;
   fmb_csv_write_header(out->fp, (const char(*)[FMB_NAME_MAX])out->names, out->ncols);
   out->opened = 1;
   return FMB_OK;
@@ -270,9 +286,14 @@ static void write_overrides(FILE *fp, const fmb_overrides *o) {
 
 /* The summary JSON: the run's keys, then the client's. */
 static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *err) {
-  FILE *fp = fopen(path, "w");
-  if (!fp)
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot open the summary for writing");
+  fmb_output o;
+  const char *opt = r->out.summary_path ? "--summary-json" : "-o";
+  fmb_status st = fmb_output_check(path, opt, NULL, NULL, err);
+  if (st == FMB_OK)
+    st = fmb_output_open(&o, path, NULL, opt, err);
+  if (st != FMB_OK)
+    return st;
+  FILE *fp = o.fp;
   const fmb_run_report *rep = r->rep;
   fprintf(fp, "{\n");
   fmb_json_str(fp, "scenario", r->base->file);
@@ -300,9 +321,7 @@ static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *e
   fprintf(fp, "  \"csv\": ");
   fmb_json_write_string(fp, rep->out_path);
   fprintf(fp, "\n}\n");
-  if (fclose(fp) != 0)
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "error writing the summary");
-  return FMB_OK;
+  return fmb_output_commit(&o, err);
 }
 
 /* The data rows a CSV file holds completely (lines ended by a newline, the header not). */
@@ -321,18 +340,15 @@ static long complete_rows(const char *path) {
  * keeps the ".partial" and says so (with its summary as ".summary.json.partial"). */
 fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st, fmb_error *err) {
   fmb_run_report *rep = r->rep;
-  if (out->fp && fclose(out->fp) != 0 && st == FMB_OK)
-    st = fmb_errorf(err, FMB_ERR_IO, rep->out_path, 0, NULL, "error writing the CSV: %s",
-                    strerror(errno));
   int had_csv = out->fp != NULL;
+  fmb_error cerr;
+  if (fmb_output_close(&out->csv, &cerr) != FMB_OK && st == FMB_OK)
+    st = fmb_errorf_errno(err, cerr.errnum, rep->out_path, "-o", "error writing the CSV");
   if (had_csv && st == FMB_ERR_IO) /* rows in buffers the disk refused are not in the file */
     rep->rows = complete_rows(rep->out_path);
   out->fp = NULL;
   if (st == FMB_OK && out->csv_path) {
-    if (rename(rep->out_path, out->csv_path) != 0)
-      st = fmb_errorf(err, FMB_ERR_IO, out->csv_path, 0, NULL, "cannot rename '%s' to '%s'",
-                      rep->out_path, out->csv_path);
-    else
+    if ((st = fmb_output_commit(&out->csv, err)) == FMB_OK)
       fmb_copy_bounded(rep->out_path, sizeof rep->out_path, out->csv_path);
   }
   rep->completed = st == FMB_OK;
@@ -343,8 +359,8 @@ fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st,
     if (st != FMB_OK) {
       /* an earlier run's complete result would stand beside this failed one's .partial */
       if (had_csv)
-        remove(out->csv_path);
-      remove(js);
+        fmb_output_remove_stale(out->csv_path);
+      fmb_output_remove_stale(js);
       if (had_csv)
         fmb_error_append(
             err, "; %s stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",

@@ -46,6 +46,7 @@ void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
   memset(b, 0, sizeof *b);
   b->file = sc->file;
   b->model_file = sc->model_file;
+  b->inputs = sc->inputs;
   b->model = sc->model;
   b->t_final = sc->t_final;
   b->dt = sc->dt;

@@ -56,6 +56,7 @@ typedef struct fmb_output {
   char path[FMB_PATH_MAX];
   char tmp[FMB_PATH_MAX + 40];
   const char *option;
+  int tmp_ours; /* tmp is a name of this module's (removed on failure) */
 } fmb_output;
 
 /* Open a file beside path for writing: tmp names it (the run's "PATH.partial", which must be
