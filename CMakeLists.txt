@@ -263,6 +263,7 @@ add_executable(flexmb_cli
   cli/run_args.c
   cli/args.c
   cli/file_kind.c
+  cli/output_check.c
   cli/signals.c)
 set_target_properties(flexmb_cli PROPERTIES OUTPUT_NAME flexmb)
 if(BUILD_SHARED_LIBS) # the installed CLI finds libflexmb.so.0 relative to itself

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "flexmb/files.h"
+#include "output_check.h"
 
 static void export_usage(FILE *fp) {
   fprintf(fp,
@@ -93,7 +94,14 @@ int fmb_cli_export_mjcf(int argc, char **argv) {
   int rc = fmb_cli_load_model_source("export-mjcf", model, &m, &sc);
   if (rc)
     return rc;
-  rc = export_model(m, model, out, &o);
+  fmb_file_list *in = fmb_file_list_new(); /* what the model read: never written over */
+  if (!in || fmb_cli_inputs_of(model, sc ? "the scenario itself" : "the model itself", sc, in))
+    rc = fmb_cli_nomem("export-mjcf", "the list of input files");
+  if (!rc)
+    rc = fmb_cli_check_output(out, "-o", in, NULL);
+  fmb_file_list_free(in);
+  if (!rc)
+    rc = export_model(m, model, out, &o);
   if (sc)
     fmb_scenario_free(sc);
   else

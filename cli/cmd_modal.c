@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "flexmb/fe.h"
 #include "flexmb/files.h"
+#include "output_check.h"
 
 static void modal_usage(FILE *fp) {
   fprintf(fp,
@@ -189,11 +190,11 @@ static void json_string(FILE *fp, const char *s) {
 
 static int write_summary(const char *path, const char *generator, const fmb_fe_plate *p,
                          const fmb_fe_modes *r, double seconds, const wing_ref *ref) {
-  FILE *fp = fopen(path, "w");
-  if (!fp) {
-    fprintf(stderr, "flexmb modal: %s: cannot open for writing: %s\n", path, strerror(errno));
-    return 4;
-  }
+  fmb_output o;
+  fmb_error err;
+  if (fmb_output_open(&o, path, NULL, "--summary-json", &err) != FMB_OK)
+    return fmb_cli_report(&err);
+  FILE *fp = o.fp;
   double total = 0.0;
   for (int n = 0; n < r->n_nodes; n++)
     total += r->node_mass[n];
@@ -231,12 +232,7 @@ static int write_summary(const char *path, const char *generator, const fmb_fe_p
     fprintf(fp, "  }\n");
   }
   fprintf(fp, "}\n");
-  int bad = ferror(fp), e = errno;
-  if (fclose(fp) != 0 || bad) {
-    fprintf(stderr, "flexmb modal: %s: write error: %s\n", path, strerror(bad ? e : errno));
-    return 4;
-  }
-  return 0;
+  return fmb_output_commit(&o, &err) == FMB_OK ? 0 : fmb_cli_report(&err);
 }
 
 static void print_table(const fmb_fe_plate *p, const fmb_fe_modes *r, double seconds,
@@ -517,6 +513,15 @@ static const wing_ref *reference_wing(const modal_args *ma) {
 /* Solve, print the table, write the modal file (-o) and the summary (--summary-json) */
 static int solve_and_write(const modal_args *ma, const double *zeta, const char *generator) {
   const wing_ref *ref = reference_wing(ma);
+  /* the two outputs: regular files or nothing, not one file */
+  const char *paths[2] = {ma->out, ma->summary}, *opts[2] = {"-o", "--summary-json"};
+  int rc = fmb_cli_check_distinct(paths, opts, 2);
+  if (!rc && ma->out)
+    rc = fmb_cli_check_output(ma->out, "-o", NULL, NULL);
+  if (!rc && ma->summary)
+    rc = fmb_cli_check_output(ma->summary, "--summary-json", NULL, NULL);
+  if (rc)
+    return rc;
   fmb_error err;
   memset(&err, 0, sizeof err);
   double t0 = now_seconds();
@@ -524,7 +529,6 @@ static int solve_and_write(const modal_args *ma, const double *zeta, const char 
   if (fmb_fe_solve(&ma->p, &ma->o, &r, &err) != FMB_OK)
     return fmb_cli_report(&err);
   double seconds = now_seconds() - t0;
-  int rc = 0;
   if (!ma->quiet)
     print_table(&ma->p, r, seconds, ref);
   if (ma->out) {

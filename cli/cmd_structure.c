@@ -8,6 +8,8 @@
 #include "cli.h"
 #include "flexmb/fe.h"
 #include "flexmb/files.h"
+#include "output_check.h"
+#include "io/yaml_read.h"
 
 static void print_summary(FILE *fp, const fmb_fe_structure_summary *s) {
   fprintf(fp,
@@ -45,11 +47,11 @@ static void json_vec(FILE *fp, const char *key, const double *v, int n, const ch
 }
 
 static int write_json(const char *path, const fmb_fe_structure_summary *s) {
-  FILE *fp = fopen(path, "w");
-  if (!fp) {
-    fprintf(stderr, "flexmb modal: cannot write %s\n", path);
-    return 1;
-  }
+  fmb_output o;
+  fmb_error err;
+  if (fmb_output_open(&o, path, NULL, "--summary-json", &err) != FMB_OK)
+    return fmb_cli_report(&err);
+  FILE *fp = o.fp;
   fprintf(fp, "{\n  \"mesh_size\": %.17g,\n  \"nodes\": %d,\n  \"shells\": %d,\n  \"beams\": %d,\n",
           s->mesh_size, s->n_nodes, s->n_shells, s->n_beams);
   fprintf(fp, "  \"spring_pairs\": %d,\n  \"tied_nodes\": %d,\n  \"dofs\": %d,\n", s->n_springs,
@@ -69,7 +71,39 @@ static int write_json(const char *path, const fmb_fe_structure_summary *s) {
     json_vec(fp, key, s->inertia[k], 9, k ? "" : ",");
   }
   fprintf(fp, "}\n");
-  return fclose(fp) == 0 ? 0 : 1;
+  return fmb_output_commit(&o, &err) == FMB_OK ? 0 : fmb_cli_report(&err);
+}
+
+/* The outputs may be written: regular files or nothing, neither the structure file nor its
+ * mesh, nor each other. 0 or the exit code. */
+static int check_outputs(const char *path, const char *out, const char *json) {
+  const char *paths[2] = {out, json}, *opts[2] = {"-o", "--summary-json"};
+  if (fmb_cli_check_distinct(paths, opts, 2))
+    return 2;
+  fmb_file_list *in = fmb_file_list_new();
+  int rc = !in || fmb_file_list_add(in, path, "the structure file itself");
+  fmb_yaml y = {path, NULL, NULL, NULL, NULL};
+  fmb_error err;
+  struct fy_node *root;
+  if (!rc && fmb_yaml_open(&y, path, &err, &root) == FMB_OK) { /* else the solve says why */
+    static const char *const kinds[] = {"geo", "msh", "step"}; /* its mesh source */
+    for (int k = 0; k < 3 && !rc; k++) {
+      struct fy_node *n = fmb_yaml_get(root, kinds[k], NULL);
+      char rel[FMB_PATH_MAX], mesh[FMB_PATH_MAX];
+      if (n && fmb_yaml_string(&y, n, 0, "", kinds[k], rel, sizeof rel) == FMB_OK &&
+          fmb_path_join_dir(path, rel, mesh, sizeof mesh) == 0)
+        rc = fmb_file_list_add(in, mesh, "the structure's mesh source");
+    }
+    fmb_yaml_close(&y);
+  }
+  if (rc)
+    rc = fmb_cli_nomem("modal", "the list of input files");
+  if (!rc && out)
+    rc = fmb_cli_check_output(out, "-o", in, NULL);
+  if (!rc && json)
+    rc = fmb_cli_check_output(json, "--summary-json", in, NULL);
+  fmb_file_list_free(in);
+  return rc;
 }
 
 /* flexmb modal STRUCTURE.yaml [-o FILE] [--modes N] [--summary-json F] */
@@ -98,6 +132,9 @@ int fmb_cli_modal_structure(int argc, char **argv) {
       return 2;
     }
   }
+  int rc = check_outputs(path, out, json);
+  if (rc)
+    return rc;
   fmb_error err;
   memset(&err, 0, sizeof err);
   fmb_modal *md = NULL;
@@ -108,7 +145,6 @@ int fmb_cli_modal_structure(int argc, char **argv) {
   char generator[2048];
   snprintf(generator, sizeof generator, "flexmb modal %s%s%s", path, out ? " -o " : "",
            out ? out : "");
-  int rc = 0;
   if (out && fmb_modal_write(out, md, generator, &err) != FMB_OK)
     rc = fmb_cli_report(&err);
   if (!rc && json)

@@ -26,6 +26,7 @@
 #include "flexmb/files.h"
 #include "io/mjcf_internal.h"
 #include "util/errors.h"
+#include "util/output_file.h"
 #include "util/sym3_eigen.h"
 
 void fmb_mjcf_options_default(fmb_mjcf_options *o) {
@@ -255,19 +256,14 @@ fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fmb_mjcf_o
   char *text = fmb_mjcf_text(m, opt, err);
   if (!text)
     return err->status;
-  FILE *fp = fopen(path, "w");
-  if (!fp) {
-    free(text);
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, "", "cannot write the MJCF file: %s",
-                      strerror(errno));
+  fmb_output out; /* beside path, renamed onto a regular file or nothing */
+  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
+  if (st == FMB_OK)
+    st = fmb_output_open(&out, path, NULL, "-o", err);
+  if (st == FMB_OK) {
+    fputs(text, out.fp);
+    st = fmb_output_commit(&out, err);
   }
-  size_t len = strlen(text);
-  int bad = fwrite(text, 1, len, fp) != len;
-  int e = errno;
-  bad |= fclose(fp) != 0;
   free(text);
-  if (bad)
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, "", "cannot write the MJCF file: %s",
-                      strerror(e ? e : errno));
-  return FMB_OK;
+  return st;
 }

@@ -13,6 +13,7 @@
 #include "io/modal_geometric.h"
 #include "io/modal_read.h"
 #include "io/yaml_read.h"
+#include "util/output_file.h"
 
 void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
   opt->normalize = 0;
@@ -1143,10 +1144,13 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
                            "element %d has %d node indices in [0, %d) before a bad one", e, k,
                            m->n_nodes);
   }
-  FILE *fp = fopen(path, "w");
-  if (!fp)
-    return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "cannot open file for writing: %s",
-                         strerror(errno));
+  fmb_output out; /* beside path, renamed onto a regular file or nothing */
+  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
+  if (st == FMB_OK)
+    st = fmb_output_open(&out, path, NULL, "-o", err);
+  if (st != FMB_OK)
+    return st;
+  FILE *fp = out.fp;
   fprintf(fp, "# flexmb modal data file (docs/modal_format.md)\n");
   fprintf(fp, "format: flexmb-modal\nversion: 1\n");
   fprintf(fp, "units: {length: m, mass: kg, frequency: Hz}\n");
@@ -1196,11 +1200,5 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
     fputs("]\n", fp);
   }
   fmb_modal_write_geometric(fp, m, write_number);
-  int bad = ferror(fp);
-  if (fclose(fp) != 0)
-    bad = 1;
-  if (bad)
-    return fmb_yaml_fail(&y, FMB_ERR_IO, 0, "", "error while writing the file: %s",
-                         strerror(errno));
-  return FMB_OK;
+  return fmb_output_commit(&out, err);
 }

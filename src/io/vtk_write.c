@@ -19,6 +19,7 @@
 #include "engine/model_internal.h"
 #include "io/vtk_internal.h"
 #include "util/errors.h"
+#include "util/output_file.h"
 #include "util/vec3.h"
 
 #define OUTBUF 65536
@@ -26,6 +27,8 @@
 struct fmb_vtk_writer {
   char dir[FMB_PATH_MAX];
   char path[FMB_PATH_MAX + 64]; /* the file being written */
+  char tmp[FMB_PATH_MAX + 72];  /* where: path + ".tmp", renamed onto path when complete */
+  char pvd_path[FMB_PATH_MAX + 64], pvd_tmp[FMB_PATH_MAX + 72];
   fmb_vtk_options o;
   const fmb_model *m;
   fmb_vtk_mesh mesh;
@@ -142,23 +145,35 @@ static void put_counting(fmb_vtk_writer *w, const char *name, size_t n, int from
   put_array(w, "Int32", name, 1, n * sizeof(int32_t));
 }
 
+/* Open DIR/name for writing, as name.tmp beside it (util/output_file.h: never through a link,
+ * never a device or a FIFO). */
 static fmb_status file_open(fmb_vtk_writer *w, const char *name, fmb_error *err) {
   snprintf(w->path, sizeof w->path, "%s/%s", w->dir, name);
-  w->fd = open(w->path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  snprintf(w->tmp, sizeof w->tmp, "%s.tmp", w->path);
   w->nout = 0;
+  w->fd = -1;
+  fmb_status st = fmb_output_check(w->path, "--vtk", NULL, NULL, err);
+  if (st == FMB_OK)
+    st = fmb_output_check(w->tmp, "--vtk", NULL, NULL, err);
+  if (st != FMB_OK)
+    return st;
+  w->fd = fmb_output_open_fd(w->tmp, 0);
+  if (w->fd == -2)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "--vtk", "'%s' is not a regular file", w->tmp);
   if (w->fd < 0)
-    return fmb_errorf(err, FMB_ERR_IO, w->path, 0, NULL, "cannot write: %s", strerror(errno));
+    return fmb_errorf_errno(err, errno, w->tmp, "--vtk", "cannot write");
   return FMB_OK;
 }
 
+/* Close the file and rename it into place. */
 static fmb_status file_close(fmb_vtk_writer *w, fmb_error *err) {
   flush(w);
   if (close(w->fd) != 0 && !w->failed)
     w->failed = errno;
   w->fd = -1;
   if (w->failed)
-    return fmb_errorf(err, FMB_ERR_IO, w->path, 0, NULL, "cannot write: %s", strerror(w->failed));
-  return FMB_OK;
+    return fmb_errorf_errno(err, w->failed, w->tmp, "--vtk", "cannot write");
+  return fmb_output_rename(w->tmp, w->path, "--vtk", err);
 }
 
 /* ---- the writer ---- */
@@ -170,32 +185,14 @@ static int little_endian(void) {
   return c == 1;
 }
 
-/* mkdir -p: dir and its missing parents; 0 or -1 with errno. */
-static int make_dirs(const char *dir) {
-  char p[FMB_PATH_MAX];
-  if (strlen(dir) >= sizeof p)
-    return errno = ENAMETOOLONG, -1;
-  strcpy(p, dir);
-  for (char *c = p + 1; *c; c++)
-    if (*c == '/') {
-      *c = '\0';
-      if (mkdir(p, 0755) != 0 && errno != EEXIST)
-        return -1;
-      *c = '/';
-    }
-  return mkdir(p, 0755) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, long max_frames,
                                     fmb_error *err) {
   if (!little_endian()) {
     fmb_errorf(err, FMB_ERR_INPUT, dir, 0, NULL, "VTK output is written little-endian only");
     return NULL;
   }
-  if (make_dirs(dir) != 0) {
-    fmb_errorf(err, FMB_ERR_IO, dir, 0, NULL, "cannot make the VTK folder: %s", strerror(errno));
+  if (fmb_output_dir(dir, "--vtk", 1, err) != FMB_OK)
     return NULL;
-  }
   fmb_vtk_writer *w = calloc(1, sizeof *w);
   if (w) {
     w->max_frames = max_frames > 1 ? max_frames : 1;
@@ -217,6 +214,8 @@ fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, l
     return NULL;
   }
   w->pvd = w->fd;
+  memcpy(w->pvd_path, w->path, sizeof w->pvd_path);
+  memcpy(w->pvd_tmp, w->tmp, sizeof w->pvd_tmp);
   return w;
 }
 
@@ -582,8 +581,9 @@ fmb_status fmb_vtk_writer_close(fmb_vtk_writer *w, fmb_error *err) {
     failed = errno;
   fmb_status st = FMB_OK;
   if (failed)
-    st = fmb_errorf(err, FMB_ERR_IO, w->dir, 0, NULL, "cannot write scene.pvd: %s",
-                    strerror(failed));
+    st = fmb_errorf_errno(err, failed, w->pvd_tmp, "--vtk", "cannot write scene.pvd");
+  else
+    st = fmb_output_rename(w->pvd_tmp, w->pvd_path, "--vtk", err);
   fmb_vtk_mesh_free(&w->mesh);
   free(w->raw), free(w->x), free(w->disp), free(w->mx), free(w->mf), free(w->mverts);
   free(w->mlines), free(w->ee);

@@ -275,6 +275,8 @@ static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_p
   if (ro && ro->restart_csv && (st = fmb_run_restart_load(r, ro, &rs, err)) == FMB_OK)
     *k0 = rs.k0;
   plan(r, *k0);
+  if (st == FMB_OK && ro && ro->vtk_dir) /* judged before any file is opened */
+    st = fmb_output_dir(ro->vtk_dir, "--vtk", 0, err);
   if (st == FMB_OK)
     st = fmb_run_output_open(&r->out, r, err);
   if (st == FMB_OK && rs.tr)

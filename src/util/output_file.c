@@ -163,6 +163,19 @@ fmb_status fmb_output_check(const char *path, const char *option, const fmb_file
   return FMB_OK;
 }
 
+fmb_status fmb_output_distinct(const char *const *paths, const char *const *options, int n,
+                               fmb_error *err) {
+  for (int b = 1; b < n; b++)
+    for (int a = 0; a < b; a++)
+      if (paths[a] && paths[b] &&
+          (!strcmp(paths[a], paths[b]) || fmb_same_file(paths[a], paths[b])))
+        return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, options[b],
+                          "'%s' (%s) and '%s' (%s) are the same file: each output of a command "
+                          "needs its own name",
+                          paths[b], options[b], paths[a], options[a]);
+  return FMB_OK;
+}
+
 fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_error *err) {
   if (!dir || !dir[0])
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option, "empty output folder name");
@@ -199,7 +212,7 @@ fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_e
 }
 
 /* Open name for writing without following a link or blocking on a FIFO; excl: a new file. */
-static int open_regular(const char *name, int excl) {
+int fmb_output_open_fd(const char *name, int excl) {
   int fd = open(
       name, O_WRONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC | (excl ? O_EXCL : 0), 0666);
   if (fd < 0)
@@ -235,11 +248,11 @@ fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, con
     if (st != FMB_OK)
       return st;
     fmb_copy_bounded(o->tmp, sizeof o->tmp, tmp);
-    fd = open_regular(o->tmp, 0);
+    fd = fmb_output_open_fd(o->tmp, 0);
   } else {
     for (int attempt = 0; attempt < 100; attempt++) {
       snprintf(o->tmp, sizeof o->tmp, "%s.%ld-%u.tmp", path, (long)getpid(), counter++);
-      if ((fd = open_regular(o->tmp, 1)) >= 0 || errno != EEXIST)
+      if ((fd = fmb_output_open_fd(o->tmp, 1)) >= 0 || errno != EEXIST)
         break;
     }
   }
@@ -283,13 +296,18 @@ void fmb_output_discard(fmb_output *o) {
   fmb_output_remove_stale(o->tmp);
 }
 
+fmb_status fmb_output_rename(const char *tmp, const char *path, const char *option,
+                             fmb_error *err) {
+  fmb_status st = check_regular(path, option, err); /* it may have changed since it was judged */
+  if (st == FMB_OK && rename(tmp, path) != 0)
+    st = fmb_errorf_errno(err, errno, path, option, "cannot rename '%s' to '%s'", tmp, path);
+  return st;
+}
+
 fmb_status fmb_output_commit(fmb_output *o, fmb_error *err) {
   fmb_status st = fmb_output_close(o, err);
   if (st == FMB_OK)
-    st = check_regular(o->path, o->option, err); /* it may have changed since it was judged */
-  if (st == FMB_OK && rename(o->tmp, o->path) != 0)
-    st = fmb_errorf_errno(err, errno, o->path, o->option, "cannot rename '%s' to '%s'", o->tmp,
-                          o->path);
+    st = fmb_output_rename(o->tmp, o->path, o->option, err);
   if (st != FMB_OK && o->tmp_ours)
     fmb_output_remove_stale(o->tmp);
   return st;

@@ -46,6 +46,11 @@ int fmb_same_file(const char *a, const char *b);
 fmb_status fmb_output_check(const char *path, const char *option, const fmb_file_list *inputs,
                             const fmb_file_list *outputs, fmb_error *err);
 
+/* The n outputs of one command (paths[k] given by options[k]; a NULL path skipped) are n
+ * files: refused (FMB_ERR_INPUT) when two name the same file (by name, or device and inode). */
+fmb_status fmb_output_distinct(const char *const *paths, const char *const *options, int n,
+                               fmb_error *err);
+
 /* Judge an output folder: refused when it exists and is not a directory, or is a symbolic
  * link; create 1: made when absent (its parents too), FMB_ERR_IO with errno's text on failure. */
 fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_error *err);
@@ -73,6 +78,12 @@ fmb_status fmb_output_close(fmb_output *o, fmb_error *err);
 fmb_status fmb_output_commit(fmb_output *o, fmb_error *err);
 /* Close and remove tmp (only while it is a regular file). */
 void fmb_output_discard(fmb_output *o);
+
+/* The file descriptor of fmb_output_open for a writer without stdio (excl 1: a new file):
+ * >= 0, or -1 with errno (the open failed), or -2 when name is not a regular file. */
+int fmb_output_open_fd(const char *name, int excl);
+/* Rename tmp onto path after checking (lstat) that path is a regular file or nothing. */
+fmb_status fmb_output_rename(const char *tmp, const char *path, const char *option, fmb_error *err);
 
 /* Remove path when it is a regular file (an earlier result), never anything else (lstat).
  * 1 removed, 0 not. */
