@@ -12,6 +12,7 @@
 
 #include "study/study_internal.h"
 #include "util/errors.h"
+#include "util/output_file.h"
 
 fmb_status fmb_study_read_optimize(const fmb_yaml *y, struct fy_node *root, struct fy_node *map,
                                    int line, fmb_study *st) {
@@ -149,9 +150,13 @@ static fmb_status report(const opt_ctx *c, int found, double value, double other
   const fmb_study_optimize *o = &c->st->optimize;
   char path[FMB_PATH_MAX], a[32], b[32];
   fmb_study_path(path, sizeof path, c->ex->dir, "optimize.json", NULL);
-  FILE *fp = fopen(path, "w");
-  if (!fp)
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot write the answer");
+  fmb_output out;
+  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
+  if (st == FMB_OK)
+    st = fmb_output_open(&out, path, NULL, "-o", err);
+  if (st != FMB_OK)
+    return st;
+  FILE *fp = out.fp;
   fmb_study_number(value, a, sizeof a);
   fmb_study_number(other, b, sizeof b);
   fprintf(fp, "{\n  \"parameter\": \"%s\",\n  \"find\": \"%s\",\n  \"found\": %s,\n", o->parameter,
@@ -171,8 +176,7 @@ static fmb_status report(const opt_ctx *c, int found, double value, double other
     fprintf(fp, "}");
   }
   fprintf(fp, "]\n}\n");
-  return fclose(fp) ? fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot write the answer")
-                    : FMB_OK;
+  return fmb_output_commit(&out, err);
 }
 
 /* The first feasible of ok[0..n-1], n if none. */

@@ -1,12 +1,15 @@
 /* The case list DIR/cases.tsv and DIR/summary.csv: one row per case (case, status, the
  * parameters, the metrics in the order the cases first give them, message), the same
  * whichever way and in whatever order the cases ran. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "study/study_internal.h"
 #include "util/errors.h"
+#include "util/output_file.h"
 
 fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY_PATH],
                                  int n_params, const char (*ids)[FMB_STUDY_ID],
@@ -14,9 +17,28 @@ fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY
                                  fmb_error *err) {
   char path[FMB_PATH_MAX];
   fmb_study_path(path, sizeof path, dir, "cases.tsv", NULL);
-  FILE *fp = fopen(path, append ? "a" : "w");
-  if (!fp)
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot write the case list");
+  fmb_output o;
+  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
+  if (st == FMB_OK && append) { /* more cases of a study: onto the regular file it wrote */
+    int fd = fmb_output_open_fd(path, 0);
+    memset(&o, 0, sizeof o);
+    if (fd >= 0 && lseek(fd, 0, SEEK_END) < 0)
+      close(fd), fd = -1;
+    if (fd == -2)
+      st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "-o", "'%s' is not a regular file", path);
+    else if (fd < 0 || !(o.fp = fdopen(fd, "a"))) {
+      st = fmb_errorf_errno(err, errno, path, NULL, "cannot write the case list");
+      if (fd >= 0)
+        close(fd);
+    }
+    fmb_copy_bounded(o.path, sizeof o.path, path);
+    fmb_copy_bounded(o.tmp, sizeof o.tmp, path);
+  } else if (st == FMB_OK) {
+    st = fmb_output_open(&o, path, NULL, "-o", err);
+  }
+  if (st != FMB_OK)
+    return st;
+  FILE *fp = o.fp;
   if (!append) {
     fprintf(fp, "case");
     for (int k = 0; k < n_params; k++)
@@ -29,8 +51,7 @@ fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY
       fprintf(fp, "\t%s", values[(size_t)i * n_params + k]);
     fprintf(fp, "\n");
   }
-  return fclose(fp) ? fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot write the case list")
-                    : FMB_OK;
+  return append ? fmb_output_close(&o, err) : fmb_output_commit(&o, err);
 }
 
 /* The whole text of a file (malloc'd), NULL if it cannot be read. */
@@ -159,14 +180,18 @@ static fmb_status write_summary(const char *out, case_list *l, fmb_study_result 
                                 fmb_error *err) {
   char(*keys)[FMB_STUDY_PATH] = NULL;
   int nk = columns(res, l->n, &keys);
-  char path[FMB_PATH_MAX], tmp[FMB_PATH_MAX + 8];
+  char path[FMB_PATH_MAX];
   fmb_study_path(path, sizeof path, out, "summary.csv", NULL);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *fp = nk < 0 ? NULL : fopen(tmp, "w");
-  if (!fp) {
+  fmb_output o;
+  fmb_status st = nk < 0 ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory")
+                         : fmb_output_check(path, "-o", NULL, NULL, err);
+  if (st == FMB_OK)
+    st = fmb_output_open(&o, path, NULL, "-o", err);
+  if (st != FMB_OK) {
     free(keys);
-    return fmb_errorf(err, FMB_ERR_IO, tmp, 0, NULL, "cannot write the summary");
+    return st;
   }
+  FILE *fp = o.fp;
   fprintf(fp, "case,status");
   for (int k = 1; k <= l->n_params; k++)
     fputc(',', fp), csv_field(fp, l->head[k]);
@@ -176,9 +201,7 @@ static fmb_status write_summary(const char *out, case_list *l, fmb_study_result 
   for (int i = 0; i < l->n; i++)
     write_row(fp, l->lines[i], l->n_params, &res[i], keys, nk);
   free(keys);
-  if (fclose(fp) != 0 || rename(tmp, path) != 0)
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot write the summary");
-  return FMB_OK;
+  return fmb_output_commit(&o, err);
 }
 
 /* The results of the cases of l, each from the first of dirs that holds it. */
@@ -231,17 +254,20 @@ fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, in
     st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   if (!st)
     st = gather(&l, dirs, n_dirs, all, res, err);
-  if (!st && (fmb_study_mkdir(out) != 0))
-    st = fmb_errorf(err, FMB_ERR_IO, out, 0, NULL, "cannot create the directory");
+  if (!st)
+    st = fmb_output_dir(out, "-o", 1, err);
   int same = 0;
   for (int d = 0; d < n_dirs; d++)
     same |= !strcmp(out, dirs[d]);
   if (!st && !same) { /* a merge: the case list beside its summary */
     char path[FMB_PATH_MAX];
     fmb_study_path(path, sizeof path, out, "cases.tsv", NULL);
-    FILE *fp = fopen(path, "w");
-    if (!fp || fputs(ref, fp) < 0 || fclose(fp) != 0)
-      st = fmb_errorf(err, FMB_ERR_IO, path, 0, NULL, "cannot write the case list");
+    fmb_output o;
+    if ((st = fmb_output_check(path, "-o", NULL, NULL, err)) == FMB_OK &&
+        (st = fmb_output_open(&o, path, NULL, "-o", err)) == FMB_OK) {
+      fputs(ref, o.fp);
+      st = fmb_output_commit(&o, err);
+    }
   }
   if (!st)
     st = write_summary(out, &l, res, err);

@@ -5,6 +5,7 @@
 #include "../../cli/cmd_modal.c"
 #include "../../cli/cmd_structure.c"
 #include "../../cli/cmd_beam.c"
+#include "../../cli/output_check.c" /* the outputs' checks they use */
 
 #include "testutil.h"
 
