@@ -14,6 +14,7 @@
 
 #include "capture/capture_internal.h"
 #include "engine/model_internal.h"
+#include "io/input_files.h"
 #include "run/columns.h"
 #include "run/run_core.h"
 #include "run/summary_json.h"
@@ -418,8 +419,15 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
                                       .vtk_marks = capture_vtk_marks,
                                       .extra_columns = extra,
                                       .n_extra = 5};
+  fmb_file_list inputs = {0}; /* what the scenario read: its model's URDFs and modal files */
+  if (fmb_spec_inputs(sc->spec, &inputs) != 0) {
+    free(inputs.e);
+    free(x);
+    return fmb_errorf(err, FMB_ERR_NOMEM, sc->file, 0, NULL, "out of memory");
+  }
   fmb_run_base base = {.file = sc->file,
                        .model_file = sc->model_file,
+                       .inputs = &inputs,
                        .model = sc->model,
                        .t_final = sc->t_final,
                        .dt = sc->dt,
@@ -429,6 +437,7 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
                        .state0 = sc->state0,
                        .momentum_conserved = 1}; /* contact forces are internal */
   fmb_status st = fmb_run_execute(&base, ro, &hooks, x, csv_path, &rep->run, err);
+  free(inputs.e);
   fmb_data_free(x->dpost);
   fmb_model_free(x->post);
   fmb_model_spec_free(x->pspec);
