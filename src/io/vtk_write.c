@@ -157,9 +157,11 @@ static fmb_status file_open(fmb_vtk_writer *w, const char *name, fmb_error *err)
     st = fmb_output_check(w->tmp, "--vtk", NULL, NULL, err);
   if (st != FMB_OK)
     return st;
-  w->fd = fmb_output_open_fd(w->tmp, 0);
-  if (w->fd == -2)
-    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "--vtk", "'%s' is not a regular file", w->tmp);
+  w->fd = fmb_output_open_fd(w->tmp, FMB_OUTPUT_EMPTY);
+  if (w->fd == -2 || w->fd == -3)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "--vtk", "'%s' is %s", w->tmp,
+                      w->fd == -2 ? "not a regular file"
+                                  : "being written by another process: choose another folder");
   if (w->fd < 0)
     return fmb_errorf_errno(err, errno, w->tmp, "--vtk", "cannot write");
   return FMB_OK;

@@ -20,12 +20,13 @@ fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY
   fmb_output o;
   fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
   if (st == FMB_OK && append) { /* more cases of a study: onto the regular file it wrote */
-    int fd = fmb_output_open_fd(path, 0);
+    int fd = fmb_output_open_fd(path, FMB_OUTPUT_KEEP);
     memset(&o, 0, sizeof o);
     if (fd >= 0 && lseek(fd, 0, SEEK_END) < 0)
       close(fd), fd = -1;
-    if (fd == -2)
-      st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "-o", "'%s' is not a regular file", path);
+    if (fd == -2 || fd == -3)
+      st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "-o", "'%s' is %s", path,
+                      fd == -2 ? "not a regular file" : "being written by another process");
     else if (fd < 0 || !(o.fp = fdopen(fd, "a"))) {
       st = fmb_errorf_errno(err, errno, path, NULL, "cannot write the case list");
       if (fd >= 0)

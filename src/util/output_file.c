@@ -7,6 +7,7 @@
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -212,7 +213,8 @@ fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_e
 }
 
 /* Open name for writing without following a link or blocking on a FIFO; excl: a new file. */
-int fmb_output_open_fd(const char *name, int excl) {
+int fmb_output_open_fd(const char *name, int mode) {
+  int excl = mode == FMB_OUTPUT_NEW;
   int fd = open(
       name, O_WRONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC | (excl ? O_EXCL : 0), 0666);
   if (fd < 0)
@@ -224,10 +226,15 @@ int fmb_output_open_fd(const char *name, int excl) {
     errno = S_ISREG(s.st_mode) ? e : EINVAL;
     return -2;
   }
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) { /* another process writes it: leave it whole */
+    close(fd);
+    errno = EWOULDBLOCK;
+    return -3;
+  }
   int fl = fcntl(fd, F_GETFL);
   if (fl != -1)
     fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
-  if (ftruncate(fd, 0) != 0) {
+  if (mode != FMB_OUTPUT_KEEP && ftruncate(fd, 0) != 0) {
     int e = errno;
     close(fd);
     errno = e;
@@ -248,17 +255,23 @@ fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, con
     if (st != FMB_OK)
       return st;
     fmb_copy_bounded(o->tmp, sizeof o->tmp, tmp);
-    fd = fmb_output_open_fd(o->tmp, 0);
+    fd = fmb_output_open_fd(o->tmp, FMB_OUTPUT_EMPTY);
   } else {
     for (int attempt = 0; attempt < 100; attempt++) {
       snprintf(o->tmp, sizeof o->tmp, "%s.%ld-%u.tmp", path, (long)getpid(), counter++);
-      if ((fd = fmb_output_open_fd(o->tmp, 1)) >= 0 || errno != EEXIST)
+      if ((fd = fmb_output_open_fd(o->tmp, FMB_OUTPUT_NEW)) >= 0 || errno != EEXIST)
         break;
     }
   }
   if (fd == -2)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
                       "'%s' is not a regular file: flexmb writes only regular files", o->tmp);
+  if (fd == -3)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
+                      "'%s' is being written by another process (a second flexmb with the same "
+                      "output, or started by mpirun as several processes): choose another output "
+                      "name",
+                      o->tmp);
   if (fd < 0)
     return fmb_errorf_errno(err, errno, o->tmp, option, "cannot open '%s' for writing", o->tmp);
   if (!(o->fp = fdopen(fd, "w"))) {

@@ -66,7 +66,8 @@ typedef struct fmb_output {
 
 /* Open a file beside path for writing: tmp names it (the run's "PATH.partial", which must be
  * a regular file or nothing), NULL: a new temporary name in path's folder. Opened with
- * O_CREAT|O_NOFOLLOW|O_NONBLOCK (a FIFO never blocks), checked to be a regular file. Does not
+ * O_CREAT|O_NOFOLLOW|O_NONBLOCK (a FIFO never blocks), checked to be a regular file, locked
+ * against a second process writing the same file (refused, FMB_ERR_INPUT). Does not
  * judge path itself: call fmb_output_check first. */
 fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, const char *option,
                            fmb_error *err);
@@ -79,9 +80,13 @@ fmb_status fmb_output_commit(fmb_output *o, fmb_error *err);
 /* Close and remove tmp (only while it is a regular file). */
 void fmb_output_discard(fmb_output *o);
 
-/* The file descriptor of fmb_output_open for a writer without stdio (excl 1: a new file):
- * >= 0, or -1 with errno (the open failed), or -2 when name is not a regular file. */
-int fmb_output_open_fd(const char *name, int excl);
+/* How fmb_output_open_fd opens: emptied, a new file (O_EXCL), or its content kept (to append). */
+enum { FMB_OUTPUT_EMPTY, FMB_OUTPUT_NEW, FMB_OUTPUT_KEEP };
+
+/* The file descriptor of fmb_output_open for a writer without stdio, locked (flock, released
+ * when it is closed): >= 0, or -1 with errno (the open failed), -2 when name is not a regular
+ * file, -3 when another process holds its lock. */
+int fmb_output_open_fd(const char *name, int mode);
 /* Rename tmp onto path after checking (lstat) that path is a regular file or nothing. */
 fmb_status fmb_output_rename(const char *tmp, const char *path, const char *option, fmb_error *err);
 
