@@ -61,18 +61,19 @@ fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_
 }
 
 /* Every file the run read: the scenario, its model, what they read, the restart CSV. */
-static int run_inputs(const fmb_run *r, fmb_file_list *in) {
+static int run_inputs(const fmb_run *r, fmb_file_list *in, int with_restart) {
   const fmb_run_base *b = r->base;
   return fmb_file_list_add(in, b->file, "the scenario itself") ||
          fmb_file_list_add(in, b->model_file, "its model itself") ||
          fmb_file_list_extend(in, b->inputs) ||
-         fmb_file_list_add(in, r->out.restart_csv, "the restart CSV");
+         (with_restart && fmb_file_list_add(in, r->out.restart_csv, "the restart CSV"));
 }
 
 /* Every output may be written: each a regular file or nothing, none an input of the run nor
  * another of its outputs (the CSV, its ".partial", the summary and its ".partial"). */
 static fmb_status check_outputs(const fmb_run *r, const char *partial, fmb_error *err) {
-  fmb_file_list in = {0};
+  fmb_file_list in = {0}, in_partial = {0}; /* the .partial may be the restart CSV: it is read
+                                             * whole before the run writes it again */
   char js[FMB_PATH_MAX + 32], jsp[FMB_PATH_MAX + 48];
   summary_path(&r->out, js, sizeof js);
   snprintf(jsp, sizeof jsp, "%s.partial", js);
@@ -81,13 +82,13 @@ static fmb_status check_outputs(const fmb_run *r, const char *partial, fmb_error
   const char *opt[4] = {"-o", "-o", sum_opt, sum_opt};
   const char *what[4] = {"the CSV", "the CSV's .partial", "the summary JSON",
                          "the summary's .partial"};
-  fmb_status st = run_inputs(r, &in)
+  fmb_status st = run_inputs(r, &in, 1) || run_inputs(r, &in_partial, 0)
                       ? fmb_errorf(err, FMB_ERR_NOMEM, r->base->file, 0, NULL, "out of memory")
                       : FMB_OK;
   for (int o = 0; st == FMB_OK && o < 4; o++) {
     if (!path[o])
       continue;
-    st = fmb_output_check(path[o], opt[o], &in, NULL, err);
+    st = fmb_output_check(path[o], opt[o], o == 1 ? &in_partial : &in, NULL, err);
     for (int p = 0; st == FMB_OK && p < o; p++)
       if (path[p] && (!strcmp(path[p], path[o]) || fmb_same_file(path[p], path[o])))
         st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, opt[o],
@@ -95,6 +96,7 @@ static fmb_status check_outputs(const fmb_run *r, const char *partial, fmb_error
                         path[o], what[p], path[p]);
   }
   free(in.e);
+  free(in_partial.e);
   return st;
 }
 
