@@ -58,9 +58,10 @@ void fmb_study_free(fmb_study *st);
 /* The id of case i ("c0007"; the width fits the number of cases). */
 void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n);
 
-/* The lock of a sweep's output directory (study_lock.c): DIR judged and made (a directory or
- * nothing: a symbolic link or one of the study's files is bad input, another file an I/O
- * error, Not a directory), then DIR/.lock locked (flock, exclusive) for as long as the handle
+/* The lock of a sweep's output directory (study_lock.c): DIR judged and made as every
+ * command's output folder (a directory or nothing, with its parents: a symbolic link, another
+ * file or one of the study's files is bad input; a folder that cannot be made an I/O error
+ * with errno's text), then DIR/.lock locked (flock, exclusive) for as long as the handle
  * lives. Another process holding it: refused at once (FMB_ERR_INPUT, naming the lock and its
  * holder's pid). The kernel releases the lock when the process ends, however it ends; the
  * processes a sweep forks do not hold it. st may be NULL (a merge: no inputs to protect).

@@ -15,20 +15,11 @@
 
 #include "study/study_internal.h"
 #include "util/errors.h"
+#include "util/output_file.h"
 
 struct fmb_study_lock {
   int fd;
 };
-
-/* What a file that is not a directory is, for messages. */
-static const char *kind_of(mode_t m) {
-  return S_ISREG(m)    ? "a regular file"
-         : S_ISCHR(m)  ? "a character device"
-         : S_ISBLK(m)  ? "a block device"
-         : S_ISFIFO(m) ? "a FIFO"
-         : S_ISSOCK(m) ? "a socket"
-                       : "not a directory";
-}
 
 /* 1 when path is the file at sb (same device and inode). */
 static int same_file(const char *path, const struct stat *sb) {
@@ -36,37 +27,17 @@ static int same_file(const char *path, const struct stat *sb) {
   return path && path[0] && stat(path, &o) == 0 && o.st_dev == sb->st_dev && o.st_ino == sb->st_ino;
 }
 
-/* DIR a directory, made when absent: refused when it is a symbolic link (bad input), one of
- * the study's files (bad input), or another file (an I/O error: Not a directory). */
+/* DIR a directory, made when absent (with its parents): refused when it is one of the
+ * study's files, or, as every command's output folder (util/output_file.h), a symbolic link or
+ * anything but a directory (bad input); a folder that cannot be made is an I/O error. */
 static fmb_status judge_dir(const fmb_study *st, const char *dir, fmb_error *err) {
   struct stat sb;
-  for (int tries = 0; tries < 2; tries++) {
-    if (lstat(dir, &sb) != 0) {
-      if (errno != ENOENT)
-        return fmb_errorf_errno(err, errno, dir, NULL, "cannot use the sweep's output directory");
-      if (mkdir(dir, 0777) == 0)
-        return FMB_OK;
-      if (errno != EEXIST) /* made meanwhile by another process: judged again */
-        return fmb_errorf_errno(err, errno, dir, NULL,
-                                "cannot create the sweep's output directory");
-      continue;
-    }
-    if (S_ISLNK(sb.st_mode))
-      return fmb_errorf(err, FMB_ERR_INPUT, dir, 0, NULL,
-                        "the sweep's output directory is a symbolic link: name the directory "
-                        "itself (-o is never followed through a link)");
-    if (S_ISDIR(sb.st_mode))
-      return FMB_OK;
-    if (st && (same_file(st->file, &sb) || same_file(st->scenario, &sb)))
-      return fmb_errorf(err, FMB_ERR_INPUT, dir, 0, NULL,
-                        "-o names %s, an input of the sweep: give a new directory",
-                        same_file(st->file, &sb) ? "the study file itself"
-                                                 : "the study's scenario");
-    return fmb_errorf_errno(err, ENOTDIR, dir, NULL,
-                            "cannot create the sweep's output directory: it exists and is %s",
-                            kind_of(sb.st_mode));
-  }
-  return fmb_errorf_errno(err, EEXIST, dir, NULL, "cannot create the sweep's output directory");
+  if (st && lstat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode) && !S_ISLNK(sb.st_mode) &&
+      (same_file(st->file, &sb) || same_file(st->scenario, &sb)))
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "-o",
+                      "'%s' is %s, an input of the sweep: give a new directory", dir,
+                      same_file(st->file, &sb) ? "the study file itself" : "the study's scenario");
+  return fmb_output_dir(dir, "-o", 1, err);
 }
 
 /* The holder's "pid PID on HOST", written in the lock file, into buf ("" when unknown). */
@@ -101,7 +72,8 @@ fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_er
   if (!S_ISREG(sb.st_mode)) {
     close(fd);
     fmb_errorf(err, FMB_ERR_INPUT, path, 0, NULL,
-               "the sweep's lock is %s, not a regular file: remove it", kind_of(sb.st_mode));
+               "the sweep's lock is %s, not a regular file: remove it",
+               fmb_file_kind(path) ? fmb_file_kind(path) : "gone");
     return NULL;
   }
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
