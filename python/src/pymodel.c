@@ -2,6 +2,8 @@
 #define _XOPEN_SOURCE 700 /* mkdtemp, realpath */
 #include "pyflexmb.h"
 
+#include <errno.h>
+
 #include <limits.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -69,10 +71,11 @@ static PyObject *model_from_urdf(PyObject *cls, PyObject *args, PyObject *kw) {
   char abs[PATH_MAX], dir[FMB_PATH_MAX], file[FMB_PATH_MAX + 16];
   fmb_error err;
   fmb_error_clear(&err);
-  if (!realpath(path, abs)) {
+  if (!realpath(path, abs)) { /* FileError with errno and its text (the CLI's exit 4) */
     err.status = FMB_ERR_IO;
+    err.errnum = errno;
     snprintf(err.file, sizeof err.file, "%s", path);
-    snprintf(err.msg, sizeof err.msg, "cannot read the URDF file");
+    snprintf(err.msg, sizeof err.msg, "cannot read the URDF file: %s", strerror(errno));
     return pyfmb_raise(&err);
   }
   const char *tmp = getenv("TMPDIR");

@@ -91,6 +91,9 @@ def test_errors_raise_with_locations(tmp_path):
     with pytest.raises(flexmb.FileError) as e:
         flexmb.Model.load(str(tmp_path))
     assert e.value.errno == errno.EISDIR
+    with pytest.raises(flexmb.FileError) as e:
+        flexmb.Model.from_urdf(str(tmp_path / "missing.urdf"))
+    assert e.value.errno == errno.ENOENT and "No such file or directory" in str(e.value)
     # a model file naming a modal file that is not there: the modal file's errno
     broken = tmp_path / "broken.yaml"
     broken.write_text(
