@@ -28,6 +28,7 @@ static void on_start(const fmb_run_report *rep, void *user) {
 }
 
 void fmb_cli_signals_install(fmb_run_options *ro) {
+  stop_signal = 0; /* a sweep's kept worker runs case after case: none inherits a stop */
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_stop;
