@@ -112,11 +112,14 @@ static fmb_status read_geom(urdf_ctx *c, xmlNodePtr v, const char *where, const 
     return st;
   if (!geo)
     return urdf_fail(c, v, where, "<%s> needs a <geometry>", (const char *)v->name);
-  fmb_geom *l = realloc(sp->geoms, sizeof *l * (size_t)(sp->n_geoms + 1));
-  if (!l)
-    return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(v), where, "out of memory");
-  sp->geoms = l;
-  fmb_geom *g = &l[sp->n_geoms];
+  if (sp->n_geoms >= c->geom_cap) { /* the room urdf_read.c reserved for the file's shapes */
+    fmb_geom *l = realloc(sp->geoms, sizeof *l * (size_t)(sp->n_geoms + 1));
+    if (!l)
+      return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(v), where, "out of memory");
+    sp->geoms = l;
+    c->geom_cap = sp->n_geoms + 1;
+  }
+  fmb_geom *g = &sp->geoms[sp->n_geoms];
   memset(g, 0, sizeof *g);
   snprintf(g->body, sizeof g->body, "%s", body);
   snprintf(g->file, sizeof g->file, "%s", c->file);
@@ -131,8 +134,7 @@ static fmb_status read_geom(urdf_ctx *c, xmlNodePtr v, const char *where, const 
       (mat && (st = read_material(c, mat, where, g->rgba, 0))))
     return st;
   if (empty) {
-    fmb_spec_warn(sp, c->file, g->line, where, "a <%s> shape of zero size is skipped",
-                  (const char *)v->name);
+    urdf_warn(c, g->line, where, "a <%s> shape of zero size is skipped", (const char *)v->name);
     return FMB_OK;
   }
   sp->n_geoms++;

@@ -4,11 +4,19 @@
 #ifndef FLEXMB_IO_URDF_INTERNAL_H
 #define FLEXMB_IO_URDF_INTERNAL_H
 
+#include <stddef.h>
+#include <stdint.h>
+
 #include <libxml/tree.h>
 
 #include "io/urdf_read.h"
 
 #define URDF_IGNORED_MAX 16
+#define URDF_WARN_MAX 20
+#define URDF_MAX_BYTES ((uint64_t)64 << 20) /* a URDF file: more is refused with its size */
+#ifndef URDF_MAX_BODIES
+#define URDF_MAX_BODIES 5000 /* bodies of a model with its URDF links (urdf_read.c) */
+#endif
 
 typedef struct urdf_ctx {
   const char *file; /* the URDF path, for messages */
@@ -17,6 +25,9 @@ typedef struct urdf_ctx {
   int src;                     /* spec->sources index + 1 of this file */
   const fmb_urdf_entry *entry; /* prefix, parent, origin */
   xmlNodePtr robot;
+  int geom_cap; /* spec->geoms has room for this many (urdf_geometry.c appends) */
+  /* warnings of this file: the first URDF_WARN_MAX said, the rest counted (urdf_warn) */
+  int n_warned, n_unsaid, unsaid_line;
   /* elements read past (no dynamics), for the one summarizing warning */
   int n_ignored;
   struct {
@@ -35,6 +46,12 @@ typedef struct urdf_where {
 
 /* A failure at node's line (FMB_ERR_INPUT); returns FMB_ERR_INPUT. */
 fmb_status urdf_fail(urdf_ctx *c, xmlNodePtr node, const char *where, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+/* A warning of this file to spec->warnings; past URDF_WARN_MAX, counted for one summary. */
+void urdf_warn(urdf_ctx *c, int line, const char *where, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -58,6 +75,25 @@ fmb_status urdf_origin(urdf_ctx *c, xmlNodePtr node, const char *where, double x
  * an error naming the known ones. */
 fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
                                const char *const *known, const char *const *ignored);
+
+/* urdf_names.c: names to indices (links, joints) in a hash table, O(1) on average. The table
+ * keeps the key pointers, which must outlive it. A zeroed table is an empty one. */
+typedef struct urdf_names {
+  size_t cap, n; /* slots (a power of two), names held */
+  uint64_t seed;
+  struct {
+    const char *key;
+    int value;
+  } * slot;
+} urdf_names;
+/* An empty table sized for n names (it grows past them); -1 if out of memory. */
+int urdf_names_init(urdf_names *t, int n);
+void urdf_names_free(urdf_names *t);
+/* The value of name, -1 if it is not in the table. */
+int urdf_names_find(const urdf_names *t, const char *name);
+/* Add name -> value (value >= 0): -1 when added, the value already held when the name is in
+ * the table (nothing changes), -2 if out of memory. */
+int urdf_names_add(urdf_names *t, const char *name, int value);
 
 /* urdf_inertial.c: a link's <inertial> into mass, centroid and centroidal inertia in the link
  * frame (all zero without one: a massless link), with the lines of mass and inertia. */

@@ -13,8 +13,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <libxml/SAX2.h>
 #include <libxml/parser.h>
+#include <libxml/parserInternals.h>
+#include <libxml/xmlerror.h>
 
 #include "io/urdf_internal.h"
 #include "util/errors.h"
@@ -37,6 +43,7 @@ typedef struct urdf_tree {
   int nl, nj;
   urdf_link *link;
   urdf_joint *joint;
+  urdf_names link_names, joint_names; /* prefixed name -> index */
 } urdf_tree;
 
 /* ---- the document ---------------------------------------------------------------------- */
@@ -46,90 +53,289 @@ static int is_xacro_ns(xmlNsPtr ns) {
                 (ns->prefix && !strcmp((const char *)ns->prefix, "xacro")));
 }
 
+/* XInclude's namespaces (the W3C recommendation's, and the 2001 draft's libxml2 also takes) */
+static int is_xinclude_ns(xmlNsPtr ns) {
+  return ns && ns->href &&
+         (!strcmp((const char *)ns->href, "http://www.w3.org/2001/XInclude") ||
+          !strcmp((const char *)ns->href, "http://www.w3.org/2003/XInclude"));
+}
+
+/* An element in the XInclude namespace (<xi:include href="arm.urdf"/>, <xi:fallback>), or one
+ * written with the prefix xi: and no namespace declared, is refused: flexmb reads one file per
+ * urdf: entry and performs no inclusion (the included links would be missing). */
+static fmb_status check_xinclude(urdf_ctx *c, xmlNodePtr n) {
+  const char *name = (const char *)n->name;
+  if (!is_xinclude_ns(n->ns) && (n->ns || strncmp(name, "xi:", 3)))
+    return FMB_OK;
+  const char *local = n->ns ? name : name + 3;
+  return urdf_fail(c, n, "",
+                   "element <%s%s%s>: XInclude is not supported (flexmb reads this file alone "
+                   "and includes no other: the included links and joints would be missing); "
+                   "write them into this file, or give the other file its own urdf: entry",
+                   n->ns && n->ns->prefix ? (const char *)n->ns->prefix : "xi", ":", local);
+}
+
 /* A xacro file (an element or attribute in the xacro namespace, or "${...}" / "$(...)" in a
  * value) is refused: xacro, ROS's macro processor, makes the URDF from it. The namespace's
- * declaration alone is not: xacro's output keeps it on <robot>. */
+ * declaration alone is not: xacro's output keeps it on <robot>. XInclude: check_xinclude. */
 static fmb_status check_xacro(urdf_ctx *c, xmlNodePtr n) {
   static const char *hint = "this is a xacro file, not URDF: run xacro first "
                             "(xacro robot.urdf.xacro > robot.urdf)";
   for (; n; n = n->next) {
     if (n->type != XML_ELEMENT_NODE)
       continue;
+    fmb_status st = check_xinclude(c, n);
+    if (st)
+      return st;
     if (is_xacro_ns(n->ns))
       return urdf_fail(c, n, "", "element <%s:%s>: %s",
                        n->ns->prefix ? (const char *)n->ns->prefix : "xacro", (const char *)n->name,
                        hint);
     for (xmlAttrPtr a = n->properties; a; a = a->next) {
-      xmlChar *v = xmlNodeGetContent((xmlNodePtr)a);
-      int expr = v && (strstr((const char *)v, "${") || strstr((const char *)v, "$("));
-      xmlFree(v);
+      xmlNodePtr t = a->children; /* the value: one text node (no entities: none expanded) */
+      int expr = 0;
+      for (; t; t = t->next)
+        expr |= t->content &&
+                (strstr((const char *)t->content, "${") || strstr((const char *)t->content, "$("));
       if (is_xacro_ns(a->ns) || expr)
         return urdf_fail(
             c, n, "", "attribute %s of <%s> %s: %s", (const char *)a->name, (const char *)n->name,
             expr ? "holds a xacro expression (${...} or $(...))" : "is in the xacro namespace",
             hint);
     }
-    fmb_status st = check_xacro(c, n->children);
-    if (st)
+    if ((st = check_xacro(c, n->children)))
       return st;
   }
   return FMB_OK;
 }
 
-/* The line of the first "<!ENTITY" of the file (1 if none is found). */
-static int entity_line(const char *file) {
+/* The line of the first "<!ENTITY" of the text (1 if none is found). */
+static int entity_line(const char *text, size_t len) {
   static const char key[] = "<!ENTITY";
-  FILE *fp = fopen(file, "rb");
-  int line = 1, k = 0, ch;
-  while (fp && key[k] && (ch = getc(fp)) != EOF) {
-    line += ch == '\n';
-    k = ch == key[k] ? k + 1 : ch == key[0];
+  int line = 1, k = 0;
+  for (size_t i = 0; i < len && key[k]; i++) {
+    line += text[i] == '\n';
+    k = text[i] == key[k] ? k + 1 : text[i] == key[0];
   }
-  if (fp)
-    fclose(fp);
   return key[k] ? 1 : line;
 }
 
 /* A document type that declares entities is refused: URDF has none, and flexmb expands none
  * (an external one would read another file, an internal one could grow without bound). An
  * external DTD named by <!DOCTYPE robot SYSTEM "..."> is never loaded. */
-static fmb_status check_entities(urdf_ctx *c, xmlDocPtr doc) {
+static fmb_status check_entities(urdf_ctx *c, xmlDocPtr doc, const char *text, size_t len) {
   xmlDtdPtr dtd = doc->intSubset;
   if (!dtd || (!dtd->entities && !dtd->pentities))
     return FMB_OK;
-  return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, entity_line(c->file), "",
+  return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, entity_line(text, len), "",
                     "the document type declares entities (<!ENTITY ...>): URDF has none, and "
                     "flexmb neither expands nor loads them; write their text in the file");
 }
 
-/* Parse the file: no network, no entity substitution, no DTD loaded, libxml2 silent (its
- * message is ours); a document declaring entities is refused (check_entities). */
-static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
-  FILE *fp = fopen(c->file, "rb");
-  if (!fp)
-    return fmb_errorf(c->err, FMB_ERR_IO, c->entry ? c->spec->file : c->file,
-                      c->entry ? c->entry->line : 0, "urdf", "cannot open URDF file '%s': %s",
-                      c->file, strerror(errno));
-  fclose(fp);
-  xmlInitParser();
-  xmlParserCtxtPtr px = xmlNewParserCtxt();
+/* What the operating system refuses (missing, no permission, a directory, a read error):
+ * FMB_ERR_IO with errno's text, at the urdf: entry of the model file. */
+static fmb_status io_fail(urdf_ctx *c, int e, const char *what) {
+  fmb_status st = fmb_errorf_errno(c->err, e, c->entry ? c->spec->file : c->file,
+                                   c->entry ? "urdf" : "", "%s URDF file '%s'", what, c->file);
+  if (c->err && c->entry)
+    c->err->line = c->entry->line;
+  return st;
+}
+
+/* The file's text (NUL-terminated): a regular file of at most URDF_MAX_BYTES, opened with
+ * O_NONBLOCK so that a FIFO without a writer cannot block the open, and refused with its kind
+ * before a byte is read when it is not a regular file (a FIFO, a device: nothing to wait on,
+ * nothing endless). */
+static fmb_status read_text(urdf_ctx *c, char **text, size_t *len) {
+  *text = NULL, *len = 0;
+  int fd = open(c->file, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0)
+    return io_fail(c, errno, "cannot open");
+  struct stat sb;
+  fmb_status st = FMB_OK;
+  if (fstat(fd, &sb))
+    st = io_fail(c, errno, "cannot read");
+  else if (S_ISDIR(sb.st_mode))
+    st = io_fail(c, EISDIR, "cannot read");
+  else if (!S_ISREG(sb.st_mode)) {
+    const char *kind = S_ISFIFO(sb.st_mode)   ? "a FIFO (named pipe)"
+                       : S_ISCHR(sb.st_mode)  ? "a character device"
+                       : S_ISBLK(sb.st_mode)  ? "a block device"
+                       : S_ISSOCK(sb.st_mode) ? "a socket"
+                                              : "not a regular file";
+    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->entry ? c->spec->file : c->file,
+                    c->entry ? c->entry->line : 0, c->entry ? "urdf" : "",
+                    "URDF file '%s' is %s, not a regular file: flexmb reads URDF from files",
+                    c->file, kind);
+  } else if ((uint64_t)sb.st_size > URDF_MAX_BYTES)
+    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->entry ? c->spec->file : c->file,
+                    c->entry ? c->entry->line : 0, c->entry ? "urdf" : "",
+                    "URDF file '%s' is %lld bytes: at most %d MB are read", c->file,
+                    (long long)sb.st_size, (int)(URDF_MAX_BYTES >> 20));
+  size_t cap = st ? 0 : (size_t)sb.st_size + 1, n = 0;
+  char *buf = st ? NULL : malloc(cap + 1);
+  if (!st && !buf)
+    st = fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
+  while (!st) { /* to the end, the file's growth since fstat included, up to the bound */
+    if (n == cap) {
+      if (cap > URDF_MAX_BYTES) {
+        st = fmb_errorf(c->err, FMB_ERR_INPUT, c->file, 0, "",
+                        "URDF file grew past %d MB while it was read", (int)(URDF_MAX_BYTES >> 20));
+        break;
+      }
+      char *b = realloc(buf, 2 * cap + 1);
+      if (!b) {
+        st = fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
+        break;
+      }
+      buf = b, cap *= 2;
+    }
+    ssize_t r = read(fd, buf + n, cap - n);
+    if (r < 0 && errno == EINTR)
+      continue;
+    if (r < 0)
+      st = io_fail(c, errno, "cannot read");
+    else if (r == 0)
+      break;
+    else
+      n += (size_t)r;
+  }
+  close(fd);
+  if (st) {
+    free(buf);
+    return st;
+  }
+  buf[n] = '\0';
+  *text = buf, *len = n;
+  return FMB_OK;
+}
+
+/* libxml2's own reports, all of them: swallowed here (the first error kept), never printed. */
+typedef struct xml_report {
+  char msg[512];
+  int line, errors;
+} xml_report;
+
+#if LIBXML_VERSION >= 21200
+static void on_xml_error(void *user, const xmlError *e) {
+#else
+static void on_xml_error(void *user, xmlErrorPtr e) {
+#endif
+  xml_report *r = user;
+  if (!e || e->level < XML_ERR_ERROR || r->errors++)
+    return;
+  snprintf(r->msg, sizeof r->msg, "%s", e->message ? e->message : "not well-formed XML");
+  r->msg[strcspn(r->msg, "\n")] = '\0';
+  r->line = e->line;
+}
+
+static void on_xml_generic(void *user, const char *fmt, ...) {
+  (void)user, (void)fmt; /* only reached without a structured handler: nothing to keep */
+}
+
+/* The links of <robot> (the root's children <link>) counted by a pass of libxml2's SAX parser
+ * over the text, which builds no document (a tenth of the time and none of the memory): a file
+ * with more links than the model may take is refused before its document is built. want: the
+ * link whose line is kept (the first beyond the bound). */
+typedef struct link_count {
+  xmlParserCtxtPtr px;
+  int depth, links, want, line;
+} link_count;
+
+static void count_start(void *user, const xmlChar *name, const xmlChar *prefix, const xmlChar *uri,
+                        int n_ns, const xmlChar **ns, int n_attr, int n_def,
+                        const xmlChar **attrs) {
+  (void)prefix, (void)n_ns, (void)ns, (void)n_attr, (void)n_def, (void)attrs;
+  link_count *k = user;
+  if (k->depth++ == 1 && !uri && !strcmp((const char *)name, "link") && ++k->links == k->want)
+    k->line = xmlSAX2GetLineNumber(k->px);
+}
+
+static void count_end(void *user, const xmlChar *name, const xmlChar *prefix, const xmlChar *uri) {
+  (void)name, (void)prefix, (void)uri;
+  ((link_count *)user)->depth--;
+}
+
+/* A model of more than URDF_MAX_BODIES bodies is refused at the first link beyond: the
+ * compiler's tables grow as the square of the body count (its ancestor table has n^2 entries,
+ * the G layout of a chain n (n + 1) / 2 blocks of 6 rows), so a URDF of 60,000 links would
+ * ask for tens of gigabytes. */
+static fmb_status check_link_count(urdf_ctx *c, const char *text, size_t len) {
+  int room = URDF_MAX_BODIES - c->spec->n_bodies;
+  link_count k = {.want = room + 1};
+  xmlParserCtxtPtr px = xmlCreateMemoryParserCtxt(text, (int)len);
   if (!px)
     return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
-  *doc = xmlCtxtReadFile(px, c->file, NULL,
-                         XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING |
-                             XML_PARSE_BIG_LINES);
-  fmb_status st = FMB_OK;
-  if (!*doc) {
-    xmlErrorPtr e = xmlCtxtGetLastError(px);
-    char msg[512] = "not well-formed XML";
-    if (e && e->message) {
-      snprintf(msg, sizeof msg, "%s", e->message);
-      msg[strcspn(msg, "\n")] = '\0';
-    }
-    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->file, e ? e->line : 0, "", "malformed XML: %s", msg);
-  } else
-    st = check_entities(c, *doc);
+  xmlSAXHandler sax = {
+      .initialized = XML_SAX2_MAGIC, .startElementNs = count_start, .endElementNs = count_end};
+  xmlSAXHandlerPtr own = px->sax;
+  px->sax = &sax;
+  px->userData = &k;
+  k.px = px;
+  xmlCtxtUseOptions(px, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING |
+                            XML_PARSE_BIG_LINES);
+  xmlParseDocument(px); /* a malformed document: counted up to its error, reported after */
+  px->sax = own;
   xmlFreeParserCtxt(px);
+  if (k.links <= room)
+    return FMB_OK;
+  double n = (double)(c->spec->n_bodies + k.links);
+  return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, k.line, "",
+                    "the robot has %d links%s: flexmb takes at most %d bodies in a model "
+                    "(its compiled tables grow as the square of the body count: the ancestor "
+                    "table alone would take %.3g GB for %.0f bodies)",
+                    k.links, c->spec->n_bodies ? " beside the model's other bodies" : "",
+                    URDF_MAX_BODIES, 4.0 * n * n / 1e9, n);
+}
+
+/* Parse the text: no network, no entity substitution, no DTD loaded, libxml2 silent (every
+ * report of it goes to our handlers for the time of the parse, the caller's are restored
+ * after; its message is ours); a document declaring entities is refused (check_entities). */
+static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
+  char *text;
+  size_t len;
+  *doc = NULL;
+  fmb_status st = read_text(c, &text, &len);
+  if (st)
+    return st;
+  xmlInitParser();
+  xmlParserCtxtPtr px = xmlNewParserCtxt();
+  if (!px) {
+    free(text);
+    return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
+  }
+  xml_report rep = {.msg = "not well-formed XML"};
+  xmlStructuredErrorFunc old_s = xmlStructuredError;
+  void *old_sctx = xmlStructuredErrorContext;
+  xmlGenericErrorFunc old_g = xmlGenericError;
+  void *old_gctx = xmlGenericErrorContext;
+  xmlSetStructuredErrorFunc(&rep, on_xml_error);
+  xmlSetGenericErrorFunc(&rep, on_xml_generic);
+  if ((st = check_link_count(c, text, len))) {
+    xmlSetStructuredErrorFunc(old_sctx, old_s);
+    xmlSetGenericErrorFunc(old_gctx, old_g);
+    xmlFreeParserCtxt(px);
+    free(text);
+    return st;
+  }
+  rep.errors = 0;
+  *doc = xmlCtxtReadMemory(px, text, (int)len, c->file, NULL,
+                           XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING |
+                               XML_PARSE_BIG_LINES | XML_PARSE_COMPACT | XML_PARSE_NOBLANKS);
+  xmlSetStructuredErrorFunc(old_sctx, old_s);
+  xmlSetGenericErrorFunc(old_gctx, old_g);
+  if (!*doc) { /* the parser's last error (where it stopped), else the first one reported */
+    const xmlError *e = xmlCtxtGetLastError(px);
+    if (e && e->message) {
+      snprintf(rep.msg, sizeof rep.msg, "%s", e->message);
+      rep.msg[strcspn(rep.msg, "\n")] = '\0';
+      rep.line = e->line;
+    }
+    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->file, rep.line, "", "malformed XML: %s", rep.msg);
+  } else
+    st = check_entities(c, *doc, text, len);
+  xmlFreeParserCtxt(px);
+  free(text);
   return st;
 }
 
@@ -181,13 +387,6 @@ static const char *link_next(int i, void *t) {
   return i < tr->nl ? tr->link[i].name : NULL;
 }
 
-static int find_link(const urdf_tree *t, const char *name) {
-  for (int i = 0; i < t->nl; i++)
-    if (!strcmp(t->link[i].name, name))
-      return i;
-  return -1;
-}
-
 /* <parent link> / <child link> of joint j: an existing link, by its prefixed name. */
 static fmb_status joint_end(urdf_ctx *c, urdf_tree *t, int j, const char *which, int *out) {
   urdf_joint *jt = &t->joint[j];
@@ -203,7 +402,7 @@ static fmb_status joint_end(urdf_ctx *c, urdf_tree *t, int j, const char *which,
   char name[FMB_NAME_MAX * 2];
   snprintf(name, sizeof name, "%s%s", c->entry->prefix, (const char *)v);
   xmlFree(v);
-  *out = find_link(t, name);
+  *out = urdf_names_find(&t->link_names, name);
   if (*out >= 0)
     return FMB_OK;
   const char *near = fmb_suggest(name, link_next, t);
@@ -211,42 +410,47 @@ static fmb_status joint_end(urdf_ctx *c, urdf_tree *t, int j, const char *which,
                    near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
 }
 
+/* The links and joints of <robot> in file order, their names each in a table (a second one of
+ * a name is an error naming the first's line). Counted first: the arrays are sized once and
+ * the tables' keys (the names in them) never move. */
 static fmb_status collect(urdf_ctx *c, urdf_tree *t) {
+  int nl = 0, nj = 0;
+  for (xmlNodePtr n = c->robot->children; n; n = n->next)
+    nl += urdf_is(n, "link"), nj += urdf_is(n, "joint");
+  if (!nl)
+    return urdf_fail(c, c->robot, "", "the robot has no <link>");
+  t->link = malloc(sizeof *t->link * (size_t)nl);
+  t->joint = malloc(sizeof *t->joint * (size_t)(nj ? nj : 1));
+  if (!t->link || !t->joint || urdf_names_init(&t->link_names, nl) ||
+      urdf_names_init(&t->joint_names, nj))
+    return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(c->robot), "", "out of memory");
   for (xmlNodePtr n = c->robot->children; n; n = n->next) {
     int is_link = urdf_is(n, "link");
     if (!is_link && !urdf_is(n, "joint"))
       continue;
-    void *arr = is_link ? (void *)t->link : (void *)t->joint;
-    int cnt = is_link ? t->nl : t->nj;
-    size_t sz = is_link ? sizeof(urdf_link) : sizeof(urdf_joint);
-    arr = realloc(arr, sz * (size_t)(cnt + 1));
-    if (!arr)
-      return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(n), "", "out of memory");
+    const char *kind = is_link ? "link" : "joint";
     char *name;
     if (is_link) {
-      t->link = arr;
-      t->link[cnt] = (urdf_link){.node = n, .parent_joint = -1};
-      name = t->link[t->nl++].name;
+      t->link[t->nl] = (urdf_link){.node = n, .parent_joint = -1};
+      name = t->link[t->nl].name;
     } else {
-      t->joint = arr;
-      t->joint[cnt] = (urdf_joint){.node = n, .parent = -1, .child = -1};
-      name = t->joint[t->nj++].name;
+      t->joint[t->nj] = (urdf_joint){.node = n, .parent = -1, .child = -1};
+      name = t->joint[t->nj].name;
     }
-    const char *kind = is_link ? "link" : "joint";
     fmb_status st = read_name(c, n, kind, name);
-    char where[FMB_NAME_MAX + 16];
-    snprintf(where, sizeof where, "%s '%s'", kind, name);
-    for (int k = 0; !st && k < cnt; k++) {
-      xmlNodePtr other = is_link ? t->link[k].node : t->joint[k].node;
-      if (!strcmp(is_link ? t->link[k].name : t->joint[k].name, name))
-        st = urdf_fail(c, n, where, "a second %s of this name (first at line %d)", kind,
-                       urdf_line(other));
-    }
     if (st)
       return st;
+    int index = is_link ? t->nl++ : t->nj++;
+    int first = urdf_names_add(is_link ? &t->link_names : &t->joint_names, name, index);
+    if (first == -2)
+      return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(n), "", "out of memory");
+    if (first >= 0) {
+      char where[FMB_NAME_MAX + 16];
+      snprintf(where, sizeof where, "%s '%s'", kind, name);
+      return urdf_fail(c, n, where, "a second %s of this name (first at line %d)", kind,
+                       urdf_line(is_link ? t->link[first].node : t->joint[first].node));
+    }
   }
-  if (!t->nl)
-    return urdf_fail(c, c->robot, "", "the robot has no <link>");
   return FMB_OK;
 }
 
@@ -283,11 +487,26 @@ static fmb_status build_tree(urdf_ctx *c, urdf_tree *t, int *root) {
       }
       *root = i;
     }
-  for (int i = 0; i < t->nl; i++) { /* one root and one parent each: unreached = a cycle */
-    int b = i, steps = 0;
-    while (t->link[b].parent_joint >= 0 && steps++ <= t->nl)
+  /* One root and one parent each: a link not reached from the root is on a cycle. Each walk
+   * up stops at a link already known to reach the root (reach[] 1), so the check is O(n)
+   * (walking every link to the root was O(n^2) on a chain); reach[] 2 marks the walk under
+   * way: meeting it again is the cycle. */
+  unsigned char *reach = calloc((size_t)(t->nl > 0 ? t->nl : 1), 1);
+  if (!reach)
+    return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
+  if (*root >= 0)
+    reach[*root] = 1;
+  for (int i = 0; i < t->nl; i++) {
+    int b = i;
+    while (!reach[b] && t->link[b].parent_joint >= 0) {
+      reach[b] = 2;
       b = t->joint[t->link[b].parent_joint].parent;
-    if (b != *root || *root < 0) {
+    }
+    int ok = reach[b] == 1;
+    for (int k = i; reach[k] == 2; k = t->joint[t->link[k].parent_joint].parent)
+      reach[k] = ok ? 1 : 3; /* 3: on or below the cycle, reported now */
+    if (!ok) {
+      free(reach);
       const urdf_joint *jt = &t->joint[t->link[i].parent_joint];
       char where[FMB_NAME_MAX + 16];
       snprintf(where, sizeof where, "joint '%s'", jt->name);
@@ -297,6 +516,7 @@ static fmb_status build_tree(urdf_ctx *c, urdf_tree *t, int *root) {
                        t->link[i].name);
     }
   }
+  free(reach);
   return FMB_OK;
 }
 
@@ -355,9 +575,8 @@ static fmb_status read_dynamics(urdf_ctx *c, xmlNodePtr jn, const char *where, f
   if (h->damping < 0)
     return urdf_fail(c, d, where, "damping must be >= 0, got %g", h->damping);
   if (friction != 0)
-    fmb_spec_warn(c->spec, c->file, urdf_line(d), where,
-                  "friction %g ignored (no joint friction in flexmb; the damping is kept)",
-                  friction);
+    urdf_warn(c, urdf_line(d), where,
+              "friction %g ignored (no joint friction in flexmb; the damping is kept)", friction);
   return FMB_OK;
 }
 
@@ -508,6 +727,15 @@ static fmb_status append_tree(urdf_ctx *c, const urdf_tree *t, int root) {
   if (!h)
     return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
   s->hinges = h;
+  int shapes = 0; /* room for the links' shapes, reserved once */
+  for (int i = 0; i < t->nl; i++)
+    for (xmlNodePtr k = t->link[i].node->children; k; k = k->next)
+      shapes += urdf_is(k, "visual") || urdf_is(k, "collision");
+  fmb_geom *g = shapes ? realloc(s->geoms, sizeof *g * (size_t)(s->n_geoms + shapes)) : s->geoms;
+  if (shapes && !g)
+    return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
+  s->geoms = g;
+  c->geom_cap = s->n_geoms + shapes;
   for (int i = 0; i < t->nl; i++) {
     fmb_status st = read_link(c, &t->link[i], &s->bodies[s->n_bodies]);
     if (st)
@@ -587,8 +815,14 @@ static fmb_status read_robot(urdf_ctx *c, xmlDocPtr doc) {
     st = append_tree(c, &t, root);
   free(t.link);
   free(t.joint);
+  urdf_names_free(&t.link_names);
+  urdf_names_free(&t.joint_names);
   if (!st)
     warn_ignored(c);
+  if (!st && c->n_unsaid)
+    fmb_spec_warn(c->spec, c->file, c->unsaid_line, "",
+                  "%d more warning%s of this file not shown (the first at this line)", c->n_unsaid,
+                  c->n_unsaid > 1 ? "s" : "");
   return st;
 }
 

@@ -27,16 +27,37 @@ fmb_status urdf_fail(urdf_ctx *c, xmlNodePtr node, const char *where, const char
 
 void fmb_spec_warn(fmb_model_spec *spec, const char *file, int line, const char *where,
                    const char *fmt, ...) {
-  fmb_error *l = realloc(spec->warnings, sizeof *l * (size_t)(spec->n_warnings + 1));
-  if (!l)
-    return;
-  spec->warnings = l;
+  /* grown to 4, 8, 16, ... at those counts (the list's capacity is the next power of two),
+   * so that n warnings cost O(n), not a copy of the list each */
+  int n = spec->n_warnings;
+  fmb_error *l = spec->warnings;
+  if (n == 0 || (n >= 4 && (n & (n - 1)) == 0)) {
+    l = realloc(l, sizeof *l * (size_t)(n ? 2 * n : 4));
+    if (!l)
+      return;
+    spec->warnings = l;
+  }
   fmb_error *w = &l[spec->n_warnings++];
   fmb_errorf(w, FMB_OK, file, line, where, "%s", "");
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(w->msg, sizeof w->msg, fmt, ap);
   va_end(ap);
+}
+
+void urdf_warn(urdf_ctx *c, int line, const char *where, const char *fmt, ...) {
+  if (c->n_warned >= URDF_WARN_MAX) {
+    if (!c->n_unsaid++)
+      c->unsaid_line = line;
+    return;
+  }
+  char msg[sizeof c->err->msg];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  c->n_warned++;
+  fmb_spec_warn(c->spec, c->file, line, where, "%s", msg);
 }
 
 int urdf_is(xmlNodePtr node, const char *name) {
