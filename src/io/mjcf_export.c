@@ -47,9 +47,33 @@ void fmb_mjcf_put3(FILE *fp, const double v[3]) {
   fprintf(fp, "%s %s %s", fmb_mjcf_num(a, v[0]), fmb_mjcf_num(b, v[1]), fmb_mjcf_num(c, v[2]));
 }
 
+/* The length of the UTF-8 sequence of a character XML 1.0 allows at s (0: none, an invalid
+ * or overlong sequence, a surrogate, U+FFFE, U+FFFF; or a control character other than tab,
+ * newline and carriage return, which no XML 1.0 document can hold even as a reference). */
+static int xml_char_len(const unsigned char *s) {
+  unsigned c = s[0];
+  if (c < 0x80)
+    return c >= 0x20 || c == '\t' || c == '\n' || c == '\r';
+  int n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+  for (int k = 1; k < n; k++)
+    if ((s[k] & 0xC0) != 0x80)
+      return 0;
+  if ((c == 0xE0 && s[1] < 0xA0) || (c == 0xED && s[1] > 0x9F) || (c == 0xF0 && s[1] < 0x90) ||
+      (c == 0xF4 && s[1] > 0x8F) || (c == 0xEF && s[1] == 0xBF && s[2] >= 0xBE))
+    return 0;
+  return n;
+}
+
 void fmb_mjcf_put_name(FILE *fp, const char *s) {
-  for (; *s; s++)
-    switch (*s) {
+  const unsigned char *u = (const unsigned char *)s;
+  while (*u) {
+    int n = xml_char_len(u);
+    if (!n) { /* not representable: U+FFFD, the replacement character, keeps the file XML */
+      fputs("\xEF\xBF\xBD", fp);
+      u++;
+      continue;
+    }
+    switch (*u) {
     case '&':
       fputs("&amp;", fp);
       break;
@@ -65,9 +89,16 @@ void fmb_mjcf_put_name(FILE *fp, const char *s) {
     case '\'':
       fputs("&apos;", fp);
       break;
+    case '\t': /* kept as references: an attribute's raw whitespace reads back as a space */
+    case '\n':
+    case '\r':
+      fprintf(fp, "&#%d;", *u);
+      break;
     default:
-      fputc(*s, fp);
+      fwrite(u, 1, (size_t)n, fp);
     }
+    u += n;
+  }
 }
 
 /* Unit quaternion [w x y z] of a rotation matrix (row-major), Shepperd's method, w >= 0. */

@@ -10,7 +10,9 @@
 /* x with the fewest digits (15 to 17) that read back to x exactly. */
 const char *fmb_mjcf_num(char buf[32], double x);
 void fmb_mjcf_put3(FILE *fp, const double v[3]);
-/* A name as XML attribute text (the five reserved characters escaped). */
+/* A name as XML attribute text, always well-formed: the five reserved characters escaped, tab,
+ * newline and carriage return as references, what XML 1.0 cannot hold (other control
+ * characters, bytes that are not UTF-8) as U+FFFD. */
 void fmb_mjcf_put_name(FILE *fp, const char *s);
 /* Unit quaternion [w x y z] of a rotation matrix (row-major), w >= 0. */
 void fmb_mjcf_mat_to_quat(const double R[9], double q[4]);

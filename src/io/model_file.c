@@ -785,10 +785,20 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
   if ((n = fmb_yaml_get(root, "name", &line))) {
     if ((st = fmb_yaml_string(y, n, line, "", "name", spec->name, sizeof spec->name)))
       return st;
-  } else { /* default: the file name without directory and extension */
+    for (const char *c = spec->name; *c; c++) /* a label in messages and exported files */
+      if ((unsigned char)*c < 0x20 || *c == 0x7f)
+        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "name",
+                             "the name holds a control character (byte 0x%02x at position %d): a "
+                             "model's name labels messages and exported files (MJCF); write it "
+                             "in printable characters",
+                             (unsigned char)*c, (int)(c - spec->name) + 1);
+  } else { /* default: the file name without directory and extension, control characters '_' */
     const char *base = strrchr(y->file, '/');
     base = base ? base + 1 : y->file;
     snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
+    for (char *c = spec->name; *c; c++)
+      if ((unsigned char)*c < 0x20 || *c == 0x7f)
+        *c = '_';
   }
   model_ctx ctx = {.cache = {0}, .spec = spec};
   fmb_yaml yc = *y;

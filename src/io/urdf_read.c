@@ -341,6 +341,20 @@ static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
 
 /* ---- names ----------------------------------------------------------------------------- */
 
+/* s for a message, on one line: a control character as \xHH, at most 60 characters of s. */
+static const char *shown(const char *s, char *buf, size_t n) {
+  size_t k = 0;
+  for (int i = 0; s[i] && i < 60 && k + 5 < n; i++) {
+    unsigned char ch = (unsigned char)s[i];
+    if (ch < 0x20 || ch == 0x7f)
+      k += (size_t)snprintf(buf + k, n - k, "\\x%02x", ch);
+    else
+      buf[k++] = (char)ch;
+  }
+  buf[k] = '\0';
+  return buf;
+}
+
 /* The prefixed name of a link or joint: letters, digits, '_', '-', '.' (the model file's). */
 static fmb_status read_name(urdf_ctx *c, xmlNodePtr n, const char *kind, char *out) {
   xmlChar *v = xmlGetNoNsProp(n, (const xmlChar *)"name");
@@ -352,11 +366,12 @@ static fmb_status read_name(urdf_ctx *c, xmlNodePtr n, const char *kind, char *o
   if (ok && len < FMB_NAME_MAX)
     snprintf(out, FMB_NAME_MAX, "%s%s", c->entry->prefix, (const char *)v);
   fmb_status st = FMB_OK;
+  char buf[256];
   if (!ok)
     st = urdf_fail(c, n, "",
-                   "%s name '%.60s' is not a valid name (letters, digits, '_', '-', "
-                   "'.')",
-                   kind, (const char *)v);
+                   "%s name '%s' is not a valid name (letters, digits, '_', '-', '.'; names are "
+                   "identifiers)",
+                   kind, shown((const char *)v, buf, sizeof buf));
   else if (len >= FMB_NAME_MAX)
     st = urdf_fail(c, n, "",
                    "%s name '%s%.60s' is too long (at most %d characters with the "
