@@ -4,11 +4,11 @@
 #ifndef FLEXMB_IO_URDF_INTERNAL_H
 #define FLEXMB_IO_URDF_INTERNAL_H
 
-#include <stddef.h>
 #include <stdint.h>
 
 #include <libxml/tree.h>
 
+#include "io/urdf_names.h"
 #include "io/urdf_read.h"
 
 #define URDF_IGNORED_MAX 16
@@ -75,25 +75,6 @@ fmb_status urdf_origin(urdf_ctx *c, xmlNodePtr node, const char *where, double x
  * an error naming the known ones. */
 fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
                                const char *const *known, const char *const *ignored);
-
-/* urdf_names.c: names to indices (links, joints) in a hash table, O(1) on average. The table
- * keeps the key pointers, which must outlive it. A zeroed table is an empty one. */
-typedef struct urdf_names {
-  size_t cap, n; /* slots (a power of two), names held */
-  uint64_t seed;
-  struct {
-    const char *key;
-    int value;
-  } * slot;
-} urdf_names;
-/* An empty table sized for n names (it grows past them); -1 if out of memory. */
-int urdf_names_init(urdf_names *t, int n);
-void urdf_names_free(urdf_names *t);
-/* The value of name, -1 if it is not in the table. */
-int urdf_names_find(const urdf_names *t, const char *name);
-/* Add name -> value (value >= 0): -1 when added, the value already held when the name is in
- * the table (nothing changes), -2 if out of memory. */
-int urdf_names_add(urdf_names *t, const char *name, int value);
 
 /* urdf_inertial.c: a link's <inertial> into mass, centroid and centroidal inertia in the link
  * frame (all zero without one: a massless link), with the lines of mass and inertia. */

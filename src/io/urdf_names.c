@@ -1,4 +1,4 @@
-/* The URDF reader's name table (urdf_internal.h): open addressing with linear probing, at most
+/* The URDF reader's name table (urdf_names.h): open addressing with linear probing, at most
  * half full, so that a lookup is O(1) on average and a file of n links and joints is read in
  * O(n) (a linear search made 20,000 links take half a minute). The hash (FNV-1a) is seeded
  * per table from its own address, so a file cannot be written to collide every name. */
@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/urdf_internal.h"
+#include "io/urdf_names.h"
 
 static uint64_t name_hash(const char *s, uint64_t seed) {
   uint64_t h = 1469598103934665603ull ^ seed;

@@ -2,15 +2,19 @@
  * tests/data/urdf/arm.urdf against values computed here by hand (rpy matrices multiplied out,
  * R I R^T, the composite of a welded pair by the parallel-axis theorem), and every construct
  * the reader refuses, each with its file, line and message. */
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include "engine/model_internal.h"
 #include "flexmb/files.h"
+#include "io/urdf_names.h"
 #include "testutil.h"
 
 #define URDF(name) FLEXMB_TEST_DATA "/urdf/" name
@@ -403,6 +407,27 @@ static const bad_case bad_cases[] = {
      "u.urdf", 6, "k", "free hinge must have parent B0"},
     {"duplicate across files", R0 "<link name=\"B1\"/>\n</robot>\n", "u.urdf", 2, "B1",
      "used twice (first at"},
+    {"second joint of a name",
+     R0 L("a") L("b") L("c") J("j", "revolute", "a", "b") J("j", "revolute", "b", "c") "</robot>\n",
+     "u.urdf", 6, "joint 'j'", "a second joint of this name (first at line 5)"},
+    {"child link missing", R0 L("a") L("b") J("j", "revolute", "a", "bb") "</robot>\n", "u.urdf", 4,
+     "joint 'j'", "child link 'bb' does not exist (did you mean 'b'?)"},
+    {"cycle below a chain",
+     R0 L("a") L("b") L("c") L("d") J("j", "revolute", "a", "b") J("k", "revolute", "d", "c")
+         J("l", "revolute", "c", "d") "</robot>\n",
+     "u.urdf", 7, "joint 'k'", "cycle through link 'c'"},
+    {"XInclude",
+     R0 L("a") "<xi:include xmlns:xi=\"http://www.w3.org/2001/XInclude\" "
+               "href=\"b.urdf\"/>\n</robot>\n",
+     "u.urdf", 3, "", "element <xi:include>: XInclude is not supported"},
+    {"XInclude fallback",
+     R0 L("a") "<x:fallback xmlns:x=\"http://www.w3.org/2003/XInclude\"/>\n"
+               "</robot>\n",
+     "u.urdf", 3, "", "element <x:fallback>: XInclude is not supported"},
+    {"XInclude prefix undeclared", R0 L("a") "<xi:include href=\"b.urdf\"/>\n</robot>\n", "u.urdf",
+     3, "", "element <xi:include>: XInclude is not supported"},
+    {"control character in a name", R0 "<link name=\"a&#9;b\"/>\n</robot>\n", "u.urdf", 2, "",
+     "link name 'a\\x09b' is not a valid name"},
 };
 
 static void test_bad(void) {
@@ -519,6 +544,167 @@ static void test_entities(void) {
   unlink(fifo);
 }
 
+/* The name table: every name found with its value, a second add of a name keeps the first
+ * value, a missing name is -1, a zeroed table grows from nothing (through several rehashes). */
+static void test_names(void) {
+  enum { N = 20000 };
+  static char names[N][16];
+  urdf_names t = {0}, sized;
+  CHECK(urdf_names_find(&t, "a") == -1);
+  CHECK(urdf_names_init(&sized, N) == 0);
+  size_t cap0 = sized.cap; /* room for N: never rehashed */
+  int ok = 1;
+  for (int i = 0; i < N; i++) {
+    snprintf(names[i], sizeof names[i], "link%d", i);
+    ok &= urdf_names_add(&t, names[i], i) == -1 && urdf_names_add(&sized, names[i], i) == -1;
+  }
+  CHECK(ok && t.n == N && sized.n == N && 2 * t.n <= t.cap && sized.cap == cap0);
+  for (int i = 0; i < N; i++)
+    ok &= urdf_names_find(&t, names[i]) == i && urdf_names_find(&sized, names[i]) == i;
+  CHECK(ok);
+  char again[16] = "link17"; /* another pointer, the same text */
+  CHECK(urdf_names_add(&t, again, 99) == 17 && urdf_names_find(&t, "link17") == 17);
+  CHECK(urdf_names_find(&t, "link20000") == -1 && urdf_names_find(&t, "") == -1 &&
+        urdf_names_find(&t, "link") == -1);
+  urdf_names_free(&t);
+  urdf_names_free(&sized);
+  CHECK(t.slot == NULL && urdf_names_find(&t, "link1") == -1);
+}
+
+/* m.yaml in dir mounting the given file on B0 */
+static void write_mount(const char *file) {
+  char text[256];
+  snprintf(text, sizeof text,
+           "format: flexmb-model\nversion: 1\nurdf:\n  - file: %s\n    parent: B0\n", file);
+  write_file("m.yaml", text);
+}
+
+/* A chain of n links (l0 .. l{n-1}, joints j1 ..), the last link named dup when dup is set. */
+static void write_chain(const char *name, int n, const char *dup) {
+  char p[128];
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  FILE *fp = fopen(p, "w");
+  fprintf(fp, "<robot name=\"chain\">\n");
+  for (int i = 0; i < n; i++)
+    fprintf(fp, "<link name=\"%s%d\"/>\n", dup && i == n - 1 ? dup : "l",
+            dup && i == n - 1 ? 0 : i);
+  for (int i = 1; i < n; i++)
+    fprintf(fp,
+            "<joint name=\"j%d\" type=\"revolute\"><parent link=\"l%d\"/><child link=\"l%d\"/>"
+            "</joint>\n",
+            i, i - 1, i);
+  fprintf(fp, "</robot>\n");
+  fclose(fp);
+}
+
+/* Large files: a 4000-link chain is read whole (every joint's ends found by name); a second
+ * link of a name at the end names the first's line; a file beyond the body bound is refused at
+ * the first link beyond it, before its tree is built. */
+static void test_large(void) {
+  char mp[128];
+  snprintf(mp, sizeof mp, "%s/m.yaml", dir);
+  write_mount("c.urdf");
+  write_chain("c.urdf", 4000, NULL);
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(mp, &e);
+  CHECK(s && s->n_bodies == 4000 && s->n_hinges == 4000);
+  if (s) {
+    const fmb_hinge_spec *h = hinge(s, "j3999");
+    CHECK(h && !strcmp(h->parent, "l3998") && !strcmp(h->child, "l3999"));
+  }
+  fmb_model_spec_free(s);
+  write_chain("c.urdf", 4000, "l"); /* the last link is a second "l0" */
+  s = fmb_model_spec_load(mp, &e);
+  CHECK(!s && e.line == 4001 && strstr(e.msg, "a second link of this name (first at line 2)"));
+  fmb_model_spec_free(s);
+  write_chain("c.urdf", 5001, NULL);
+  s = fmb_model_spec_load(mp, &e);
+  CHECK(!s && e.status == FMB_ERR_INPUT && e.line == 5002 &&
+        strstr(e.msg, "the robot has 5001 links: flexmb takes at most 5000 bodies"));
+  if (s || !strstr(e.msg, "5001 links"))
+    fprintf(stderr, "  got %s:%d: %s\n", e.file, e.line, e.msg);
+  fmb_model_spec_free(s);
+}
+
+/* Up to 20 warnings of a file are said, the rest counted in one more. */
+static void test_warning_cap(void) {
+  char p[128], mp[128];
+  snprintf(p, sizeof p, "%s/w.urdf", dir);
+  snprintf(mp, sizeof mp, "%s/m.yaml", dir);
+  FILE *fp = fopen(p, "w");
+  fprintf(fp, "<robot name=\"r\">\n");
+  for (int i = 0; i <= 30; i++)
+    fprintf(fp, "<link name=\"l%d\"/>\n", i);
+  for (int i = 1; i <= 30; i++)
+    fprintf(fp,
+            "<joint name=\"j%d\" type=\"revolute\"><parent link=\"l%d\"/><child link=\"l%d\"/>"
+            "<dynamics friction=\"0.5\"/></joint>\n",
+            i, i - 1, i);
+  fprintf(fp, "</robot>\n");
+  fclose(fp);
+  write_mount("w.urdf");
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(mp, &e);
+  CHECK(s && s->n_warnings == 21);
+  if (s && s->n_warnings == 21) {
+    CHECK(strstr(s->warnings[19].msg, "friction 0.5 ignored") && s->warnings[19].line == 52);
+    CHECK(strstr(s->warnings[20].msg, "10 more warnings of this file not shown") &&
+          s->warnings[20].line == 53);
+  }
+  fmb_model_spec_free(s);
+}
+
+/* Files that are not regular: a directory is an I/O error with errno's text (EISDIR) at the
+ * urdf: entry; a FIFO (no writer: an open without O_NONBLOCK would wait) and a device are
+ * refused before a byte is read; and libxml2 never prints (stderr stays empty). */
+static void test_files(void) {
+  char p[128], mp[128], errf[128];
+  snprintf(mp, sizeof mp, "%s/m.yaml", dir);
+  snprintf(errf, sizeof errf, "%s/stderr.txt", dir);
+  fflush(stderr);
+  int saved = dup(2), fd = open(errf, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  dup2(fd, 2);
+  close(fd);
+  snprintf(p, sizeof p, "%s/d.urdf", dir);
+  mkdir(p, 0700);
+  write_mount("d.urdf");
+  fmb_error e1, e2, e3, e4;
+  fmb_model_spec *s1 = fmb_model_spec_load(mp, &e1);
+  snprintf(p, sizeof p, "%s/f.urdf", dir);
+  mkfifo(p, 0600);
+  write_mount("f.urdf");
+  alarm(20);
+  fmb_model_spec *s2 = fmb_model_spec_load(mp, &e2);
+  alarm(0);
+  write_file("u.urdf", "<robot name=\"r\">\n<link name=\"a\">\n<xi:include/>\n</robot>\n");
+  write_mount("u.urdf");
+  fmb_model_spec *s3 = fmb_model_spec_load(mp, &e3);
+  write_file("u.urdf", "<robot name=\"r\">\n<link name=\"a\">\n</robot>\n");
+  fmb_model_spec *s4 = fmb_model_spec_load(mp, &e4);
+  fflush(stderr);
+  dup2(saved, 2);
+  close(saved);
+  struct stat sb;
+  CHECK(stat(errf, &sb) == 0 && sb.st_size == 0);
+  CHECK(!s1 && e1.status == FMB_ERR_IO && e1.errnum == EISDIR && e1.line == 4 &&
+        !strcmp(e1.where, "urdf") && strstr(e1.msg, "d.urdf': Is a directory"));
+  CHECK(!s2 && e2.status == FMB_ERR_INPUT && e2.line == 4 &&
+        strstr(e2.msg, "is a FIFO (named pipe), not a regular file"));
+  CHECK(!s3 && e3.status == FMB_ERR_INPUT && strstr(e3.msg, "malformed XML"));
+  CHECK(!s4 && e4.status == FMB_ERR_INPUT && e4.line == 4 && strstr(e4.msg, "malformed XML"));
+  fmb_model_spec_free(s1);
+  fmb_model_spec_free(s2);
+  fmb_model_spec_free(s3);
+  fmb_model_spec_free(s4);
+  snprintf(p, sizeof p, "%s/dev.urdf", dir);
+  if (mknod(p, S_IFCHR | 0600, makedev(1, 3)) == 0) { /* root only: the null device */
+    write_mount("dev.urdf");
+    fmb_model_spec *s5 = fmb_model_spec_load(mp, &e1);
+    CHECK(!s5 && e1.status == FMB_ERR_INPUT && strstr(e1.msg, "is a character device"));
+    fmb_model_spec_free(s5);
+  }
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/fmb_urdf_XXXXXX");
   if (!mkdtemp(dir))
@@ -531,6 +717,10 @@ int main(void) {
   RUN_CASE(test_bad());
   RUN_CASE(test_extensions());
   RUN_CASE(test_entities());
+  RUN_CASE(test_names());
+  RUN_CASE(test_large());
+  RUN_CASE(test_warning_cap());
+  RUN_CASE(test_files());
   char cmd[128];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0)
