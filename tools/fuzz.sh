@@ -10,6 +10,9 @@
 #   trace     fmb_trace_load              CSV traces (flexmb compare)
 #   table     fmb_scenario_load           the CSV table of a tabulated scenario input
 #   urdf      fmb_model_load              URDF files, mounted on B0 by a fixed model file
+#   structure fe_structure_read           structure files (reading only: nothing is meshed;
+#                                         built when flexmb_fe has Gmsh)
+#   study     fmb_study_load              study files (grid, zip, random, optimize expanded)
 # A hang longer than 10 s, a crash, a leak, a sanitizer report, more than 2 GB of memory or a
 # reader failing without a located error (tests/fuzz/fuzz_common.h) fails the fuzzer; the input
 # is kept in build-fuzz/fuzz/artifacts/NAME/, and tools/fuzz.sh exits 1. Each reproduces with
@@ -68,6 +71,14 @@ for r in tests/ref/*.csv; do # the reference traces, trimmed to their first rows
 done
 seed urdf tests/data/urdf/*.urdf tests/data/urdf/real/*.urdf tests/data/fuzz/urdf-*
 printf 't,tau\n0,0\n0.5,1e3\n1,-2.5\n' > "$out/seeds/table/tau_min.csv"
+seed structure models/structures/*.yaml tests/data/fuzz/structure-*
+sed -e 's/^geo: .*/msh: solar_array.msh/' -e '/^mesh_size:/d' models/structures/solar_array.yaml \
+  > "$out/seeds/structure/solar_array_msh.yaml"
+seed study models/studies/*.yaml tests/data/fuzz/study-*
+printf 'format: flexmb-study\nversion: 1\nscenario: ../scenarios/berthing_fast.yaml\nkeep: csv\nzip:\n  mission.plan.duration: [10, 20]\n  t_final: [30, 40]\n' \
+  > "$out/seeds/study/zip.yaml"
+printf 'format: flexmb-study\nversion: 1\nscenario: ../scenarios/berthing_fast.yaml\nrandom:\n  samples: 4\n  seed: 7\n  params:\n    mission.plan.duration: {normal: [20, 2]}\n' \
+  > "$out/seeds/study/random.yaml"
 
 # run NAME DICT MAX_LEN: one fuzzer, its log in $out/logs/NAME.log, its exit code in .rc
 run() {
@@ -81,7 +92,16 @@ run() {
   echo $rc > "$out/logs/$name.rc"
 }
 fuzzers="model:model:8192 scenario:scenario:8192 capture:capture:8192 modal:modal:16384
-  trace:csv:4096 table:csv:4096 urdf:urdf:32768"
+  trace:csv:4096 table:csv:4096 urdf:urdf:32768 structure:structure:8192 study:study:8192"
+built=""
+for f in $fuzzers; do # the structure fuzzer exists when flexmb_fe is built with Gmsh
+  if [ -x "$build/tests/fuzz/fuzz_${f%%:*}" ]; then
+    built="$built $f"
+  else
+    echo "fuzz: $build/tests/fuzz/fuzz_${f%%:*} is not built (no Gmsh): skipped" >&2
+  fi
+done
+fuzzers=$built
 if [ -n "${FUZZ_ONLY:-}" ]; then
   chosen=""
   for f in $fuzzers; do

@@ -92,14 +92,17 @@ const char *fuzz_models_dir(void) {
   if (!mkdtemp(work))
     die("cannot create a directory in", tmp);
   atexit(remove_work);
-  char wings[FMB_PATH_MAX], scenarios[FMB_PATH_MAX];
+  char wings[FMB_PATH_MAX], scenarios[FMB_PATH_MAX], studies[FMB_PATH_MAX];
   if (snprintf(models, sizeof models, "%s/models", work) < 0 ||
       snprintf(wings, sizeof wings, "%s/wings", models) < 0 ||
-      snprintf(scenarios, sizeof scenarios, "%s/scenarios", models) < 0)
+      snprintf(scenarios, sizeof scenarios, "%s/scenarios", models) < 0 ||
+      snprintf(studies, sizeof studies, "%s/studies", models) < 0)
     die("cannot name the directories in", work);
   make_dir(models);
   make_dir(wings);
   make_dir(scenarios);
+  make_dir(studies);
+  copy_dir(FLEXMB_SOURCE_DIR "/models/scenarios", ".yaml", scenarios);
   copy_dir(FLEXMB_SOURCE_DIR "/models", ".yaml", models);
   copy_dir(FLEXMB_SOURCE_DIR "/tests/fuzz/models/wings", ".fmbmodal.yaml", wings);
   /* the tables the scenarios of tests/data name (tau.csv) */

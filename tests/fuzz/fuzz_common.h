@@ -10,7 +10,10 @@
  *   flexmb-fuzz-XXXXXX/models/scenarios/  where a fuzzed scenario goes, so that `model:
  *                                         ../pre_impact_rigid.yaml` resolves as shipped, and
  *                                         `../../models/...` as from tests/data; with the
- *                                         tables of tests/data (tau.csv)
+ *                                         tables of tests/data (tau.csv) and the shipped
+ *                                         scenarios (models/scenarios, which studies name)
+ *   flexmb-fuzz-XXXXXX/models/studies/    where a fuzzed study goes (`scenario:
+ *                                         ../scenarios/...` resolves as shipped)
  * created at the first call and removed at exit.
  */
 #ifndef FLEXMB_FUZZ_COMMON_H
@@ -29,6 +32,8 @@
 #define FUZZ_TRACE "fuzz_trace.csv"
 #define FUZZ_TABLE "scenarios/fuzz_table.csv"
 #define FUZZ_URDF "fuzz.urdf"
+#define FUZZ_STRUCTURE "fuzz_structure.yaml"
+#define FUZZ_STUDY "studies/fuzz_study.yaml"
 /* The URDF harness's fixed model file (FUZZ_URDF_MODEL), which mounts FUZZ_URDF on B0. */
 #define FUZZ_URDF_MODEL "fuzz_urdf_model.yaml"
 extern const char fuzz_urdf_model[];
