@@ -276,6 +276,8 @@ static fmb_status check_link_count(urdf_ctx *c, const char *text, size_t len) {
                             XML_PARSE_BIG_LINES);
   xmlParseDocument(px); /* a malformed document: counted up to its error, reported after */
   px->sax = own;
+  xmlFreeDoc(px->myDoc); /* what libxml2 makes without the tree builder (a document type) */
+  px->myDoc = NULL;
   xmlFreeParserCtxt(px);
   if (k.links <= room)
     return FMB_OK;

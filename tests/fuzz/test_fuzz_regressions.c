@@ -117,6 +117,10 @@ static void test_float_to_int(void) {
 static void test_urdf_entities(void) {
   fails(URDF, "urdf-external-entity.urdf", FUZZ_URDF, 3, "the document type declares entities");
   fails(URDF, "urdf-billion-laughs.urdf", FUZZ_URDF, 15, "Detected an entity reference loop");
+  /* an unterminated entity declaration: the SAX pass counting the links (no tree builder) left
+   * the document type libxml2 made for it unfreed (the URDF fuzzer; LeakSanitizer) */
+  fails(URDF, "urdf-doctype-count-pass.urdf", FUZZ_URDF, 3,
+        "malformed XML: xmlParseEntityDecl: entity a0 not terminated");
 }
 
 int main(void) {
