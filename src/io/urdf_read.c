@@ -230,7 +230,7 @@ static void on_xml_error(void *user, xmlErrorPtr e) {
 }
 
 static void on_xml_generic(void *user, const char *fmt, ...) {
-  (void)user, (void)fmt; /* only reached without a structured handler: nothing to keep */
+  (void)user, (void)fmt; /* the plain messages some of libxml2's paths print: dropped */
 }
 
 /* The links of <robot> (the root's children <link>) counted by a pass of libxml2's SAX parser
