@@ -71,6 +71,42 @@ static fmb_status read_shape(urdf_ctx *c, xmlNodePtr geo, const char *where, fmb
   return st;
 }
 
+/* The robot-level materials by name (the first of a name, as URDF's tools take it), in a
+ * table made at the first lookup: a search of <robot>'s children per visual was quadratic in
+ * the links of a file whose visuals name their material. */
+static fmb_status material_table(urdf_ctx *c) {
+  if (c->materials_made)
+    return FMB_OK;
+  int n = 0;
+  for (xmlNodePtr k = c->robot->children; k; k = k->next)
+    n += urdf_is(k, "material");
+  c->material_node = malloc(sizeof *c->material_node * (size_t)(n ? n : 1));
+  c->material_name = calloc((size_t)(n ? n : 1), sizeof *c->material_name);
+  if (!c->material_node || !c->material_name || urdf_names_init(&c->materials, n))
+    return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
+  c->materials_made = 1;
+  for (xmlNodePtr k = c->robot->children; k; k = k->next) {
+    xmlChar *name = urdf_is(k, "material") ? xmlGetNoNsProp(k, (const xmlChar *)"name") : NULL;
+    if (!name)
+      continue;
+    c->material_node[c->n_materials] = k;
+    c->material_name[c->n_materials] = name;
+    if (urdf_names_add(&c->materials, (const char *)name, c->n_materials++) == -2)
+      return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
+  }
+  return FMB_OK;
+}
+
+void urdf_materials_free(urdf_ctx *c) {
+  for (int i = 0; i < c->n_materials; i++)
+    xmlFree(c->material_name[i]);
+  free(c->material_name);
+  free(c->material_node);
+  urdf_names_free(&c->materials);
+  c->material_name = NULL, c->material_node = NULL;
+  c->n_materials = c->materials_made = 0;
+}
+
 /* The colour of <material>: its <color rgba>, else the robot-level material named alike. */
 static fmb_status read_material(urdf_ctx *c, xmlNodePtr mat, const char *where, double rgba[4],
                                 int robot_level) {
@@ -82,17 +118,14 @@ static fmb_status read_material(urdf_ctx *c, xmlNodePtr mat, const char *where, 
     st = urdf_child(c, mat, "color", where, &col);
   if (st || col)
     return st ? st : urdf_numbers(c, col, "rgba", 4, rgba, NULL, where);
+  if (robot_level)
+    return FMB_OK;
   xmlChar *name = xmlGetNoNsProp(mat, (const xmlChar *)"name");
-  for (xmlNodePtr k = c->robot->children; name && !robot_level && k; k = k->next) {
-    xmlChar *kn = urdf_is(k, "material") ? xmlGetNoNsProp(k, (const xmlChar *)"name") : NULL;
-    int same = kn && !xmlStrcmp(kn, name);
-    xmlFree(kn);
-    if (same) {
-      st = read_material(c, k, where, rgba, 1);
-      break;
-    }
-  }
+  int k =
+      name && !(st = material_table(c)) ? urdf_names_find(&c->materials, (const char *)name) : -1;
   xmlFree(name);
+  if (k >= 0)
+    st = read_material(c, c->material_node[k], where, rgba, 1);
   return st;
 }
 

@@ -26,6 +26,11 @@ typedef struct urdf_ctx {
   const fmb_urdf_entry *entry; /* prefix, parent, origin */
   xmlNodePtr robot;
   int geom_cap; /* spec->geoms has room for this many (urdf_geometry.c appends) */
+  /* the robot-level <material>s by name (urdf_geometry.c, made at the first lookup) */
+  int materials_made, n_materials;
+  urdf_names materials;
+  xmlNodePtr *material_node;
+  xmlChar **material_name;
   /* warnings of this file: the first URDF_WARN_MAX said, the rest counted (urdf_warn) */
   int n_warned, n_unsaid, unsaid_line;
   /* elements read past (no dynamics), for the one summarizing warning */
@@ -81,5 +86,7 @@ fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
 fmb_status urdf_inertial(urdf_ctx *c, xmlNodePtr link, const char *where, fmb_body_spec *b);
 /* urdf_geometry.c: a link's <visual> and <collision> shapes appended to the spec. */
 fmb_status urdf_link_geoms(urdf_ctx *c, xmlNodePtr link, const char *where, const char *body);
+/* Release the material table (a context that made none too). */
+void urdf_materials_free(urdf_ctx *c);
 
 #endif

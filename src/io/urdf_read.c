@@ -849,6 +849,7 @@ fmb_status fmb_urdf_append(fmb_model_spec *spec, const fmb_urdf_entry *e, fmb_er
   fmb_status st = open_doc(&c, &doc);
   if (!st)
     st = read_robot(&c, doc);
+  urdf_materials_free(&c);
   xmlFreeDoc(doc);
   return st;
 }

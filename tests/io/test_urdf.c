@@ -626,6 +626,41 @@ static void test_large(void) {
   fmb_model_spec_free(s);
 }
 
+/* Visuals naming robot-level materials (defined after the links, one per link, and a second
+ * "m7" that the first of the name overrides) take their colours from the table of them. */
+static void test_materials_by_name(void) {
+  enum { N = 3000 };
+  char p[128], mp[128];
+  snprintf(p, sizeof p, "%s/mat.urdf", dir);
+  snprintf(mp, sizeof mp, "%s/m.yaml", dir);
+  FILE *fp = fopen(p, "w");
+  fprintf(fp, "<robot name=\"r\">\n");
+  for (int i = 0; i < N; i++)
+    fprintf(fp,
+            "<link name=\"l%d\"><visual><geometry><sphere radius=\"0.1\"/></geometry>"
+            "<material name=\"m%d\"/></visual></link>\n",
+            i, i);
+  for (int i = 1; i < N; i++)
+    fprintf(fp,
+            "<joint name=\"j%d\" type=\"fixed\"><parent link=\"l%d\"/><child link=\"l%d\"/>"
+            "</joint>\n",
+            i, i - 1, i);
+  for (int i = 0; i < N; i++)
+    fprintf(fp, "<material name=\"m%d\"><color rgba=\"%.17g 0 0 1\"/></material>\n", i,
+            (double)i / N);
+  fprintf(fp, "<material name=\"m7\"><color rgba=\"0 1 0 1\"/></material>\n</robot>\n");
+  fclose(fp);
+  write_mount("mat.urdf");
+  fmb_error e;
+  fmb_model_spec *s = fmb_model_spec_load(mp, &e);
+  CHECK(s && s->n_geoms == N);
+  int ok = s != NULL;
+  for (int i = 0; s && i < s->n_geoms && i < N; i++)
+    ok &= s->geoms[i].rgba[0] == (double)i / N && s->geoms[i].rgba[1] == 0;
+  CHECK(ok);
+  fmb_model_spec_free(s);
+}
+
 /* Up to 20 warnings of a file are said, the rest counted in one more. */
 static void test_warning_cap(void) {
   char p[128], mp[128];
@@ -719,6 +754,7 @@ int main(void) {
   RUN_CASE(test_entities());
   RUN_CASE(test_names());
   RUN_CASE(test_large());
+  RUN_CASE(test_materials_by_name());
   RUN_CASE(test_warning_cap());
   RUN_CASE(test_files());
   char cmd[128];
