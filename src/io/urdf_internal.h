@@ -10,12 +10,13 @@
 
 #include "io/urdf_names.h"
 #include "io/urdf_read.h"
+#include "util/bounds.h"
 
 #define URDF_IGNORED_MAX 16
 #define URDF_WARN_MAX 20
 #define URDF_MAX_BYTES ((uint64_t)64 << 20) /* a URDF file: more is refused with its size */
-#ifndef URDF_MAX_BODIES
-#define URDF_MAX_BODIES 5000 /* bodies of a model with its URDF links (urdf_read.c) */
+#ifndef URDF_MAX_BODIES /* bodies of a model with its URDF links (urdf_read.c) */
+#define URDF_MAX_BODIES FMB_BOUND_BODIES
 #endif
 
 typedef struct urdf_ctx {
