@@ -240,6 +240,7 @@ static void on_xml_generic(void *user, const char *fmt, ...) {
 typedef struct link_count {
   xmlParserCtxtPtr px;
   int depth, links, want, line;
+  int joints, joint_line; /* and the joints: the line of the first beyond the bound */
 } link_count;
 
 static void count_start(void *user, const xmlChar *name, const xmlChar *prefix, const xmlChar *uri,
@@ -247,8 +248,12 @@ static void count_start(void *user, const xmlChar *name, const xmlChar *prefix, 
                         const xmlChar **attrs) {
   (void)prefix, (void)n_ns, (void)ns, (void)n_attr, (void)n_def, (void)attrs;
   link_count *k = user;
-  if (k->depth++ == 1 && !uri && !strcmp((const char *)name, "link") && ++k->links == k->want)
+  if (k->depth++ != 1 || uri)
+    return;
+  if (!strcmp((const char *)name, "link") && ++k->links == k->want)
     k->line = xmlSAX2GetLineNumber(k->px);
+  if (!strcmp((const char *)name, "joint") && ++k->joints == URDF_MAX_BODIES + 1)
+    k->joint_line = xmlSAX2GetLineNumber(k->px);
 }
 
 static void count_end(void *user, const xmlChar *name, const xmlChar *prefix, const xmlChar *uri) {
@@ -279,8 +284,13 @@ static fmb_status check_link_count(urdf_ctx *c, const char *text, size_t len) {
   xmlFreeDoc(px->myDoc); /* what libxml2 makes without the tree builder (a document type) */
   px->myDoc = NULL;
   xmlFreeParserCtxt(px);
-  if (k.links <= room)
+  if (k.links <= room && k.joints <= URDF_MAX_BODIES)
     return FMB_OK;
+  if (k.links <= room) /* a tree has one joint fewer than links: these are not one */
+    return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, k.joint_line, "",
+                      "the robot has %d joints and %d link%s: a URDF tree has one joint fewer "
+                      "than its links, and flexmb takes at most %d bodies in a model",
+                      k.joints, k.links, k.links == 1 ? "" : "s", URDF_MAX_BODIES);
   double n = (double)(c->spec->n_bodies + k.links);
   return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, k.line, "",
                     "the robot has %d links%s: flexmb takes at most %d bodies in a model "

@@ -617,6 +617,19 @@ static void test_large(void) {
   s = fmb_model_spec_load(mp, &e);
   CHECK(!s && e.line == 4001 && strstr(e.msg, "a second link of this name (first at line 2)"));
   fmb_model_spec_free(s);
+  char p[128]; /* 5001 joints: refused at the first beyond, before the tree is built */
+  snprintf(p, sizeof p, "%s/c.urdf", dir);
+  FILE *fp = fopen(p, "w");
+  fprintf(fp, "<robot name=\"r\">\n<link name=\"a\"/>\n");
+  for (int i = 0; i < 5001; i++)
+    fprintf(fp,
+            "<joint name=\"j%d\" type=\"fixed\"><parent link=\"a\"/><child link=\"a\"/></joint>\n",
+            i);
+  fprintf(fp, "</robot>\n");
+  fclose(fp);
+  s = fmb_model_spec_load(mp, &e);
+  CHECK(!s && e.line == 5003 && strstr(e.msg, "the robot has 5001 joints and 1 link:"));
+  fmb_model_spec_free(s);
   write_chain("c.urdf", 5001, NULL);
   s = fmb_model_spec_load(mp, &e);
   CHECK(!s && e.status == FMB_ERR_INPUT && e.line == 5002 &&
