@@ -233,26 +233,44 @@ static void on_xml_generic(void *user, const char *fmt, ...) {
   (void)user, (void)fmt; /* the plain messages some of libxml2's paths print: dropped */
 }
 
-/* The links of <robot> (the root's children <link>) counted by a pass of libxml2's SAX parser
- * over the text, which builds no document (a tenth of the time and none of the memory): a file
- * with more links than the model may take is refused before its document is built. want: the
- * link whose line is kept (the first beyond the bound). */
+/* The links of <robot> (the root's children <link>), its joints and the links' shapes
+ * (<visual>, <collision>) counted by a pass of libxml2's SAX parser over the text, which
+ * builds no document (a tenth of the time and none of the memory): a file with more than the
+ * model may take is refused before its document is built, at the first element beyond. */
 typedef struct link_count {
   xmlParserCtxtPtr px;
-  int depth, links, want, line;
-  int joints, joint_line; /* and the joints: the line of the first beyond the bound */
+  int depth, in_link;
+  int links, joints, shapes;             /* counted */
+  int links_max, joints_max, shapes_max; /* the bounds left for this file */
+  int link_line, joint_line, shape_line; /* the first element beyond each bound */
+  char link[FMB_NAME_MAX];               /* the name of the link of shape_line */
 } link_count;
 
 static void count_start(void *user, const xmlChar *name, const xmlChar *prefix, const xmlChar *uri,
                         int n_ns, const xmlChar **ns, int n_attr, int n_def,
                         const xmlChar **attrs) {
-  (void)prefix, (void)n_ns, (void)ns, (void)n_attr, (void)n_def, (void)attrs;
+  (void)prefix, (void)n_ns, (void)ns, (void)n_def;
   link_count *k = user;
-  if (k->depth++ != 1 || uri)
+  int depth = k->depth++;
+  const char *n = (const char *)name;
+  if (depth == 1)
+    k->in_link = !uri && !strcmp(n, "link");
+  if (uri || depth < 1 || depth > 2)
     return;
-  if (!strcmp((const char *)name, "link") && ++k->links == k->want)
-    k->line = xmlSAX2GetLineNumber(k->px);
-  if (!strcmp((const char *)name, "joint") && ++k->joints == URDF_MAX_BODIES + 1)
+  if (depth == 2) {
+    if (k->in_link && (!strcmp(n, "visual") || !strcmp(n, "collision")) &&
+        ++k->shapes == k->shapes_max + 1)
+      k->shape_line = xmlSAX2GetLineNumber(k->px);
+    return;
+  }
+  if (k->in_link && k->shapes <= k->shapes_max) /* the link name, for a shape beyond */
+    for (int a = 0; a < n_attr; a++)            /* (localname, prefix, URI, value, end) */
+      if (!attrs[5 * a + 2] && !strcmp((const char *)attrs[5 * a], "name"))
+        snprintf(k->link, sizeof k->link, "%.*s", (int)(attrs[5 * a + 4] - attrs[5 * a + 3]),
+                 (const char *)attrs[5 * a + 3]);
+  if (k->in_link && ++k->links == k->links_max + 1)
+    k->link_line = xmlSAX2GetLineNumber(k->px);
+  if (!strcmp(n, "joint") && ++k->joints == k->joints_max + 1)
     k->joint_line = xmlSAX2GetLineNumber(k->px);
 }
 
@@ -264,10 +282,13 @@ static void count_end(void *user, const xmlChar *name, const xmlChar *prefix, co
 /* A model of more than URDF_MAX_BODIES bodies is refused at the first link beyond: the
  * compiler's tables grow as the square of the body count (its ancestor table has n^2 entries,
  * the G layout of a chain n (n + 1) / 2 blocks of 6 rows), so a URDF of 60,000 links would
- * ask for tens of gigabytes. */
-static fmb_status check_link_count(urdf_ctx *c, const char *text, size_t len) {
+ * ask for tens of gigabytes. So is a file of more joints (a tree has one fewer than links) and
+ * a model of more than FMB_BOUND_SHAPES shapes (the compiler finds each one's body by name). */
+static fmb_status check_counts(urdf_ctx *c, const char *text, size_t len) {
   int room = URDF_MAX_BODIES - c->spec->n_bodies;
-  link_count k = {.want = room + 1};
+  link_count k = {.links_max = room,
+                  .joints_max = URDF_MAX_BODIES,
+                  .shapes_max = FMB_BOUND_SHAPES - c->spec->n_geoms};
   xmlParserCtxtPtr px = xmlCreateMemoryParserCtxt(text, (int)len);
   if (!px)
     return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
@@ -284,15 +305,23 @@ static fmb_status check_link_count(urdf_ctx *c, const char *text, size_t len) {
   xmlFreeDoc(px->myDoc); /* what libxml2 makes without the tree builder (a document type) */
   px->myDoc = NULL;
   xmlFreeParserCtxt(px);
-  if (k.links <= room && k.joints <= URDF_MAX_BODIES)
+  if (k.links <= room && k.joints <= URDF_MAX_BODIES && k.shapes <= k.shapes_max)
     return FMB_OK;
+  if (k.links <= room && k.joints <= URDF_MAX_BODIES) {
+    char where[2 * FMB_NAME_MAX + 16];
+    snprintf(where, sizeof where, "link '%s%s'", c->entry->prefix, k.link);
+    return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, k.shape_line, where,
+                      "more than %d shapes (<visual> and <collision>) in the model: flexmb takes "
+                      "at most %d, a few per body (the compiler finds each one's body by name)",
+                      FMB_BOUND_SHAPES, FMB_BOUND_SHAPES);
+  }
   if (k.links <= room) /* a tree has one joint fewer than links: these are not one */
     return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, k.joint_line, "",
                       "the robot has %d joints and %d link%s: a URDF tree has one joint fewer "
                       "than its links, and flexmb takes at most %d bodies in a model",
                       k.joints, k.links, k.links == 1 ? "" : "s", URDF_MAX_BODIES);
   double n = (double)(c->spec->n_bodies + k.links);
-  return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, k.line, "",
+  return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, k.link_line, "",
                     "the robot has %d links%s: flexmb takes at most %d bodies in a model "
                     "(its compiled tables grow as the square of the body count: the ancestor "
                     "table alone would take %.3g GB for %.0f bodies)",
@@ -323,7 +352,7 @@ static fmb_status open_doc(urdf_ctx *c, xmlDocPtr *doc) {
   void *old_gctx = xmlGenericErrorContext;
   xmlSetStructuredErrorFunc(&rep, on_xml_error);
   xmlSetGenericErrorFunc(&rep, on_xml_generic);
-  if ((st = check_link_count(c, text, len))) {
+  if ((st = check_counts(c, text, len))) {
     xmlSetStructuredErrorFunc(old_sctx, old_s);
     xmlSetGenericErrorFunc(old_gctx, old_g);
     xmlFreeParserCtxt(px);
@@ -754,7 +783,7 @@ static fmb_status append_tree(urdf_ctx *c, const urdf_tree *t, int root) {
   if (!h)
     return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
   s->hinges = h;
-  int shapes = 0; /* room for the links' shapes, reserved once */
+  int shapes = 0; /* room for the links' shapes (bounded by check_counts), reserved once */
   for (int i = 0; i < t->nl; i++)
     for (xmlNodePtr k = t->link[i].node->children; k; k = k->next)
       shapes += urdf_is(k, "visual") || urdf_is(k, "collision");

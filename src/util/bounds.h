@@ -23,5 +23,7 @@
  * table is n x n, a chain's G layout n (n + 1) / 2 blocks of 6 rows); the URDF reader
  * refuses a file that would pass it before the file's document is built */
 #define FMB_BOUND_BODIES 5000
+/* shapes (geometry) of a model, a few per body: the compiler finds each one's body by name */
+#define FMB_BOUND_SHAPES 50000
 
 #endif

@@ -630,6 +630,16 @@ static void test_large(void) {
   s = fmb_model_spec_load(mp, &e);
   CHECK(!s && e.line == 5003 && strstr(e.msg, "the robot has 5001 joints and 1 link:"));
   fmb_model_spec_free(s);
+  fp = fopen(p, "w"); /* 50001 shapes: refused at the first beyond, naming its link */
+  fprintf(fp, "<robot name=\"r\">\n<link name=\"a\">\n");
+  for (int i = 0; i < 50001; i++)
+    fprintf(fp, "<visual><geometry><sphere radius=\"1\"/></geometry></visual>\n");
+  fprintf(fp, "</link>\n</robot>\n");
+  fclose(fp);
+  s = fmb_model_spec_load(mp, &e);
+  CHECK(!s && e.line == 50003 && !strcmp(e.where, "link 'a'") &&
+        strstr(e.msg, "more than 50000 shapes (<visual> and <collision>) in the model"));
+  fmb_model_spec_free(s);
   write_chain("c.urdf", 5001, NULL);
   s = fmb_model_spec_load(mp, &e);
   CHECK(!s && e.status == FMB_ERR_INPUT && e.line == 5002 &&
