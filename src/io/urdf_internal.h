@@ -4,11 +4,20 @@
 #ifndef FLEXMB_IO_URDF_INTERNAL_H
 #define FLEXMB_IO_URDF_INTERNAL_H
 
+#include <stdint.h>
+
 #include <libxml/tree.h>
 
+#include "io/urdf_names.h"
 #include "io/urdf_read.h"
+#include "util/bounds.h"
 
 #define URDF_IGNORED_MAX 16
+#define URDF_WARN_MAX 20
+#define URDF_MAX_BYTES ((uint64_t)64 << 20) /* a URDF file: more is refused with its size */
+#ifndef URDF_MAX_BODIES /* bodies of a model with its URDF links (urdf_read.c) */
+#define URDF_MAX_BODIES FMB_BOUND_BODIES
+#endif
 
 typedef struct urdf_ctx {
   const char *file; /* the URDF path, for messages */
@@ -17,6 +26,14 @@ typedef struct urdf_ctx {
   int src;                     /* spec->sources index + 1 of this file */
   const fmb_urdf_entry *entry; /* prefix, parent, origin */
   xmlNodePtr robot;
+  int geom_cap; /* spec->geoms has room for this many (urdf_geometry.c appends) */
+  /* the robot-level <material>s by name (urdf_geometry.c, made at the first lookup) */
+  int materials_made, n_materials;
+  urdf_names materials;
+  xmlNodePtr *material_node;
+  xmlChar **material_name;
+  /* warnings of this file: the first URDF_WARN_MAX said, the rest counted (urdf_warn) */
+  int n_warned, n_unsaid, unsaid_line;
   /* elements read past (no dynamics), for the one summarizing warning */
   int n_ignored;
   struct {
@@ -35,6 +52,12 @@ typedef struct urdf_where {
 
 /* A failure at node's line (FMB_ERR_INPUT); returns FMB_ERR_INPUT. */
 fmb_status urdf_fail(urdf_ctx *c, xmlNodePtr node, const char *where, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+/* A warning of this file to spec->warnings; past URDF_WARN_MAX, counted for one summary. */
+void urdf_warn(urdf_ctx *c, int line, const char *where, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -64,5 +87,7 @@ fmb_status urdf_check_children(urdf_ctx *c, xmlNodePtr node, const char *where,
 fmb_status urdf_inertial(urdf_ctx *c, xmlNodePtr link, const char *where, fmb_body_spec *b);
 /* urdf_geometry.c: a link's <visual> and <collision> shapes appended to the spec. */
 fmb_status urdf_link_geoms(urdf_ctx *c, xmlNodePtr link, const char *where, const char *body);
+/* Release the material table (a context that made none too). */
+void urdf_materials_free(urdf_ctx *c);
 
 #endif
