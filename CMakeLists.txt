@@ -74,6 +74,7 @@ set(FLEXMB_SOURCES
   # util
   src/util/clock.c
   src/util/error.c
+  src/util/input_file.c
   src/util/output_file.c
   src/util/suggest.c
   src/util/sym3_eigen.c

@@ -1,11 +1,11 @@
 /* CSV text helpers shared by the readers and the run's writers. */
 #include <ctype.h>
-#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "io/csv.h"
 #include "util/errors.h"
+#include "util/input_file.h"
 
 void fmb_csv_write_header(FILE *fp, const char (*names)[FMB_NAME_MAX], int n) {
   for (int k = 0; k < n; k++)
@@ -30,37 +30,12 @@ fmb_status fmb_csv_read_text(const char *path, size_t max_bytes, char **text, si
                              fmb_error *err) {
   *text = NULL;
   *len = 0;
-  FILE *fp = fopen(path, "rb");
-  if (!fp)
-    return fmb_errorf(err, FMB_ERR_INPUT, path, 0, NULL, "cannot open file: %s", strerror(errno));
   char *buf = NULL;
-  size_t cap = 0, n = 0;
-  fmb_status st = FMB_OK;
-  for (;;) {
-    if (n + 65536 + 1 > cap) {
-      size_t nc = cap ? 2 * cap : 65536 + 1;
-      char *b = realloc(buf, nc);
-      if (!b) {
-        st = fmb_errorf(err, FMB_ERR_NOMEM, path, 0, NULL, "out of memory reading the file");
-        break;
-      }
-      buf = b, cap = nc;
-    }
-    size_t got = fread(buf + n, 1, 65536, fp);
-    n += got;
-    if (n > max_bytes) {
-      st =
-          fmb_errorf(err, FMB_ERR_INPUT, path, 0, NULL, "file is larger than %zu bytes", max_bytes);
-      break;
-    }
-    if (got < 65536) {
-      if (ferror(fp))
-        st = fmb_errorf(err, FMB_ERR_INPUT, path, 0, NULL, "cannot read it: %s", strerror(errno));
-      break;
-    }
-  }
-  fclose(fp);
-  const char *nul = st ? NULL : memchr(buf, '\0', n);
+  size_t n = 0;
+  fmb_status st = fmb_input_read(path, max_bytes, NULL, &buf, &n, err);
+  if (st)
+    return st;
+  const char *nul = memchr(buf, '\0', n);
   if (nul) {
     size_t at = (size_t)(nul - buf), bol = 0;
     int line = 1;
@@ -73,9 +48,10 @@ fmb_status fmb_csv_read_text(const char *path, size_t max_bytes, char **text, si
   }
   if (st) {
     free(buf);
+    *text = NULL;
+    *len = 0;
     return st;
   }
-  buf[n] = '\0';
   *text = buf;
   *len = n;
   return FMB_OK;

@@ -921,38 +921,12 @@ static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
   return FMB_OK;
 }
 
-/* The whole file as text (NUL-terminated, *len bytes), or NULL. */
+/* The whole file as text (NUL-terminated, *len bytes), or NULL: then the YAML reader opens it
+ * again and says why (util/input_file.h: a regular file of at most FMB_YAML_MAX_BYTES). */
 static char *read_text(const char *path, size_t *len) {
-  FILE *fp = fopen(path, "rb");
-  if (!fp)
-    return NULL;
-  char *buf = NULL;
-  size_t cap = 0, n = 0;
-  for (;;) {
-    if (n + 65536 + 1 > cap) {
-      size_t nc = cap ? 2 * cap : 262144;
-      char *b = realloc(buf, nc);
-      if (!b) {
-        free(buf);
-        fclose(fp);
-        return NULL;
-      }
-      buf = b, cap = nc;
-    }
-    size_t got = fread(buf + n, 1, 65536, fp);
-    n += got;
-    if (got < 65536)
-      break;
-  }
-  int bad = ferror(fp);
-  fclose(fp);
-  if (bad) {
-    free(buf);
-    return NULL;
-  }
-  buf[n] = '\0';
-  *len = n;
-  return buf;
+  fmb_error e;
+  char *text = NULL;
+  return fmb_input_read(path, FMB_YAML_MAX_BYTES, NULL, &text, len, &e) ? NULL : text;
 }
 
 /* Open the document, the bulk tables read from the text first when fast is 1 and they have

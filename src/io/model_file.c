@@ -5,7 +5,6 @@
  * unique names, topology, the modal data) is judged once, by fmb_model_compile. */
 #include <ctype.h>
 #include <math.h>
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -358,11 +357,10 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return st;
   if (fmb_path_join_dir(y->file, rel, path, sizeof path))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modal file path is too long");
-  FILE *fp = fopen(path, "rb");
-  if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "cannot open modal file '%s': %s", path,
-                         strerror(errno));
-  fclose(fp);
+  char what[1100];
+  snprintf(what, sizeof what, "modal file '%s'", path);
+  if (fmb_input_check(path, FMB_YAML_MAX_BYTES, what, y->err))
+    return fmb_input_locate(y->err, y->file, vline, where);
   int own_copy = fmb_yaml_get(flex, "frequencies_hz", NULL) ||
                  fmb_yaml_get(flex, "damping_ratios", NULL) ||
                  fmb_yaml_get(flex, "rayleigh_damping", NULL) ||

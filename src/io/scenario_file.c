@@ -15,6 +15,7 @@
 #include "io/yaml_read.h"
 #include "util/bounds.h"
 #include "util/errors.h"
+#include "util/input_file.h"
 #include "util/suggest.h"
 
 static const char *const top_keys[] = {"format",
@@ -236,10 +237,11 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
   table_reader r = {
       .y = y, .path = path, .column = column, .where = where, .yline = yline, .col = -1};
   r.c = (fmb_yaml){path, y->err, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
-  FILE *fp = fopen(path, "rb");
+  char what[1100];
+  snprintf(what, sizeof what, "table file '%s'", path);
+  FILE *fp = fmb_input_fopen(path, FMB_INPUT_MAX_TABLE, what, y->err);
   if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, yline, where, "cannot open table file '%s': %s", path,
-                         strerror(errno));
+    return fmb_input_locate(y->err, y->file, yline, where);
   if (fmb_file_list_add(y->user, path, "an input table") != 0) { /* the scenario's inputs */
     fclose(fp);
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, yline, where, "out of memory");
@@ -800,11 +802,10 @@ fmb_status fmb_scenario_model_path(const fmb_yaml *y, struct fy_node *root, char
     return st;
   if (fmb_path_join_dir(y->file, rel, path, pathsz))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "model path is too long");
-  FILE *fp = fopen(path, "rb");
-  if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "cannot open model file '%s': %s", path,
-                         strerror(errno));
-  fclose(fp);
+  char what[1100];
+  snprintf(what, sizeof what, "model file '%s'", path);
+  if (fmb_input_check(path, FMB_YAML_MAX_BYTES, what, y->err))
+    return fmb_input_locate(y->err, y->file, *line, "");
   return FMB_OK;
 }
 

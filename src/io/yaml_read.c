@@ -2,6 +2,7 @@
 #include "io/yaml_read.h"
 
 #include "util/errors.h"
+#include "util/input_file.h"
 
 #include <errno.h>
 #include <math.h>
@@ -28,47 +29,10 @@ fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const c
  * The text guard: what libfyaml is given has been checked here first
  * ------------------------------------------------------------------------------------- */
 
-/* The whole file into *text (malloc'd, NUL-terminated, *len bytes, at most
- * FMB_YAML_MAX_BYTES). */
+/* The whole file into *text (malloc'd, NUL-terminated, *len bytes): a regular file of at
+ * most FMB_YAML_MAX_BYTES (util/input_file.h: a FIFO or a device is refused unread). */
 static fmb_status read_text(const fmb_yaml *y, const char *path, char **text, size_t *len) {
-  FILE *fp = fopen(path, "rb");
-  if (!fp)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot open file: %s", strerror(errno));
-  char *buf = NULL;
-  size_t cap = 0, n = 0;
-  fmb_status st = FMB_OK;
-  for (;;) {
-    if (n + 65536 + 1 > cap) {
-      size_t nc = cap ? 2 * cap : 65536 + 1;
-      char *b = realloc(buf, nc);
-      if (!b) {
-        st = fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory reading the file");
-        break;
-      }
-      buf = b, cap = nc;
-    }
-    size_t got = fread(buf + n, 1, 65536, fp);
-    n += got;
-    if (n > FMB_YAML_MAX_BYTES) {
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "file is larger than %d MiB",
-                         FMB_YAML_MAX_BYTES >> 20);
-      break;
-    }
-    if (got < 65536) {
-      if (ferror(fp))
-        st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "cannot read it: %s", strerror(errno));
-      break;
-    }
-  }
-  fclose(fp);
-  if (st) {
-    free(buf);
-    return st;
-  }
-  buf[n] = '\0';
-  *text = buf;
-  *len = n;
-  return FMB_OK;
+  return fmb_input_read(path, FMB_YAML_MAX_BYTES, NULL, text, len, y->err);
 }
 
 /* Length of the UTF-8 sequence at s (n bytes left) and its code point in *cp; 0 if the bytes

@@ -10,6 +10,7 @@
 #include <libfyaml.h>
 
 #include "flexmb/flexmb.h"
+#include "util/input_file.h"
 
 typedef struct fmb_yaml {
   const char *file; /* path for messages */
@@ -20,7 +21,7 @@ typedef struct fmb_yaml {
 } fmb_yaml;
 
 /* The largest YAML file a loader reads (the largest shipped one, a modal file, is 0.7 MB). */
-#define FMB_YAML_MAX_BYTES (256 << 20)
+#define FMB_YAML_MAX_BYTES FMB_INPUT_MAX_YAML
 
 /* Open and parse path; the root must be a mapping. Syntax errors carry libfyaml's line. The
  * text is checked before libfyaml sees it: at most FMB_YAML_MAX_BYTES, UTF-8, only the

@@ -11,6 +11,7 @@
 #include "flexmb/compare.h"
 #include "io/csv.h"
 #include "util/errors.h"
+#include "util/input_file.h"
 
 /* ---------------------------------------------------------------------------------------
  * CSV traces
@@ -40,36 +41,11 @@ static int count_fields(const char *s) {
 }
 
 /* The whole file at path into *buf (NUL-terminated, *len bytes): FMB_OK, or FMB_ERR_IO with
- * the file and errno's text (missing, a directory, no permission, a read error), or
+ * the file and errno's text (missing, a directory, no permission, a read error), FMB_ERR_INPUT
+ * for a file that is not a regular one or is larger than FMB_INPUT_MAX_TRACE, or
  * FMB_ERR_NOMEM. */
 static fmb_status read_all(const char *path, char **buf, size_t *len, fmb_error *err) {
-  *buf = NULL;
-  FILE *fp = fopen(path, "rb");
-  if (!fp)
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, "", "cannot open the CSV file: %s",
-                      strerror(errno));
-  size_t cap = 1 << 16, n = 0;
-  char *b = malloc(cap);
-  while (b) {
-    n += fread(b + n, 1, cap - n - 1, fp);
-    if (n + 1 < cap)
-      break;
-    char *nb = cap <= ((size_t)-1) / 2 ? realloc(b, cap *= 2) : NULL;
-    if (!nb)
-      free(b);
-    b = nb;
-  }
-  int e = errno, bad = b && ferror(fp);
-  fclose(fp);
-  if (!b)
-    return fmb_errorf(err, FMB_ERR_NOMEM, path, 0, "", "out of memory reading the CSV file");
-  if (bad) {
-    free(b);
-    return fmb_errorf(err, FMB_ERR_IO, path, 0, "", "cannot read the CSV file: %s", strerror(e));
-  }
-  b[n] = '\0';
-  *buf = b, *len = n;
-  return FMB_OK;
+  return fmb_input_read(path, FMB_INPUT_MAX_TRACE, "the CSV file", buf, len, err);
 }
 
 /* A NUL byte would end the text early (the rest of its line and of the file lost): refused

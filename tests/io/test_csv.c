@@ -49,14 +49,14 @@ static void test_read_text(void) {
   CHECK(fmb_csv_read_text(TMP, sizeof ok - 1, &text, &len, &e) == FMB_OK);
   free(text);
   CHECK(fmb_csv_read_text(TMP, sizeof ok - 2, &text, &len, &e) == FMB_ERR_INPUT && !text);
-  check_error(&e, FMB_ERR_INPUT, TMP, 0, "larger than 11 bytes");
+  check_error(&e, FMB_ERR_INPUT, TMP, 0, "is 12 bytes: more than the 11 bytes");
   /* an empty file is text; a missing one is not there */
   write_bytes("", 0);
   CHECK(fmb_csv_read_text(TMP, 1000, &text, &len, &e) == FMB_OK && len == 0 && text[0] == '\0');
   free(text);
   remove(TMP);
-  CHECK(fmb_csv_read_text(TMP, 1000, &text, &len, &e) == FMB_ERR_INPUT && !text);
-  check_error(&e, FMB_ERR_INPUT, TMP, 0, "cannot open file");
+  CHECK(fmb_csv_read_text(TMP, 1000, &text, &len, &e) == FMB_ERR_IO && !text);
+  check_error(&e, FMB_ERR_IO, TMP, 0, "cannot open file: No such file or directory");
 }
 
 int main(void) {

@@ -55,7 +55,7 @@ static void test_errors(void) {
   fmb_modal_load_options opt;
   fmb_modal_load_options_default(&opt);
   CHECK(fmb_modal_load(DATA("no_such_file.fmbmodal.yaml"), NULL, &e) == NULL);
-  check_error(&e, FMB_ERR_INPUT, "no_such_file.fmbmodal.yaml", 0, "cannot open");
+  check_error(&e, FMB_ERR_IO, "no_such_file.fmbmodal.yaml", 0, "cannot open");
 
   CHECK(fmb_modal_load(DATA("modal_nan.fmbmodal.yaml"), NULL, &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "modal_nan.fmbmodal.yaml", 16, "finite");

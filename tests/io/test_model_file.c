@@ -105,9 +105,9 @@ static void test_spec_ok(void) {
 static void test_loader_errors(void) {
   fmb_error e;
   CHECK(fmb_model_spec_load(DATA("no_such_model.yaml"), &e) == NULL);
-  check_error(&e, FMB_ERR_INPUT, "no_such_model.yaml", 0, "cannot open");
+  check_error(&e, FMB_ERR_IO, "no_such_model.yaml", 0, "cannot open");
   CHECK(fmb_model_load(DATA("no_such_model.yaml"), &e) == NULL);
-  CHECK(e.status == FMB_ERR_INPUT);
+  CHECK(e.status == FMB_ERR_IO);
 
   CHECK(fmb_model_spec_load(DATA("model_malformed.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_malformed.yaml", 5, "YAML syntax error");
@@ -140,7 +140,7 @@ static void test_loader_errors(void) {
   check_error(&e, FMB_ERR_INPUT, "model_freq_count.yaml", 18, "2 values but 1 mode is kept");
 
   CHECK(fmb_model_spec_load(DATA("model_modal_missing.yaml"), &e) == NULL);
-  check_error(&e, FMB_ERR_INPUT, "model_modal_missing.yaml", 15, "no_such_file.fmbmodal.yaml");
+  check_error(&e, FMB_ERR_IO, "model_modal_missing.yaml", 15, "no_such_file.fmbmodal.yaml");
 
   CHECK(fmb_model_load(DATA("model_dup_body.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "model_dup_body.yaml", 21, "used twice");

@@ -131,7 +131,7 @@ static void check_verification(const char *path, int n_wings, int ny_expected) {
 static void test_errors(void) {
   fmb_error e;
   CHECK(fmb_scenario_load(DATA("no_such_scenario.yaml"), &e) == NULL);
-  check_error(&e, FMB_ERR_INPUT, "no_such_scenario.yaml", 0, "cannot open");
+  check_error(&e, FMB_ERR_IO, "no_such_scenario.yaml", 0, "cannot open");
   CHECK(fmb_scenario_load(DATA("scen_bad_dt.yaml"), &e) == NULL);
   check_error(&e, FMB_ERR_INPUT, "scen_bad_dt.yaml", 6, "dt must be > 0, got 0");
   CHECK(fmb_scenario_load(DATA("scen_missing_tfinal.yaml"), &e) == NULL);
@@ -159,7 +159,7 @@ static void test_errors(void) {
   check_error(&e, FMB_ERR_INPUT, "tau_bad.csv", 4, "increase");
   /* a missing model is reported where the scenario names it */
   CHECK(fmb_scenario_load(DATA("scen_missing_model.yaml"), &e) == NULL);
-  check_error(&e, FMB_ERR_INPUT, "scen_missing_model.yaml", 4, "no_such_model.yaml");
+  check_error(&e, FMB_ERR_IO, "scen_missing_model.yaml", 4, "no_such_model.yaml");
 }
 
 #define BAD(name) FLEXMB_TEST_DATA "/bad/" name

@@ -115,7 +115,7 @@ static void test_size(void) {
   struct fy_node *root;
   fmb_error e;
   CHECK(fmb_yaml_open(&y, TMP, &e, &root) == FMB_ERR_INPUT);
-  check_error(&e, FMB_ERR_INPUT, TMP, 0, "larger than 256 MiB");
+  check_error(&e, FMB_ERR_INPUT, TMP, 0, "more than the 256 MiB");
   remove(TMP);
 }
 
@@ -125,8 +125,8 @@ static void test_messages(void) {
   struct fy_node *root;
   fmb_error e;
   remove(TMP);
-  CHECK(fmb_yaml_open(&y, TMP, &e, &root) == FMB_ERR_INPUT);
-  check_error(&e, FMB_ERR_INPUT, TMP, 0, "cannot open file");
+  CHECK(fmb_yaml_open(&y, TMP, &e, &root) == FMB_ERR_IO);
+  check_error(&e, FMB_ERR_IO, TMP, 0, "cannot open file: No such file or directory");
   REFUSED("a: 1\nb: c: d\n", 2, "YAML syntax error");
   REFUSED("- 1\n- 2\n", 1, "must be a mapping");
   REFUSED("", 0, "holds no YAML document");
