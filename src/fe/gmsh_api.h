@@ -14,11 +14,14 @@ typedef struct fe_gmsh_api {
   __typeof__(gmshFree) *Free;
   __typeof__(gmshInitialize) *Initialize;
   __typeof__(gmshFinalize) *Finalize;
+  __typeof__(gmshClear) *Clear;
   __typeof__(gmshLoggerGetLastError) *LoggerGetLastError;
   __typeof__(gmshOptionSetNumber) *OptionSetNumber;
   __typeof__(gmshOpen) *Open;
   __typeof__(gmshModelGetEntities) *ModelGetEntities;
   __typeof__(gmshModelMeshGenerate) *ModelMeshGenerate;
+  __typeof__(gmshModelMeshClear) *ModelMeshClear;
+  __typeof__(gmshModelGetBoundingBox) *ModelGetBoundingBox;
   __typeof__(gmshModelAddPhysicalGroup) *ModelAddPhysicalGroup;
   __typeof__(gmshModelSetPhysicalName) *ModelSetPhysicalName;
   __typeof__(gmshModelGetPhysicalGroups) *ModelGetPhysicalGroups;

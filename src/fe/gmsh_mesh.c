@@ -4,12 +4,16 @@
  * group named in the file but missing in the mesh is a located error listing the mesh's
  * groups; a mesh group the file does not name, or an element type the group's role has no
  * element for, is an error too. Only nodes of named groups are kept, renumbered densely.
- * Gmsh is loaded at the first mesh (gmsh_api.h), not linked. */
+ * Before a geometry is meshed its node count is estimated and more than FE_MAX_NODES refused.
+ * Gmsh is loaded at the first mesh (gmsh_api.h), not linked, and runs in a child process
+ * (gmsh_sandbox.c: fe_gmsh_load); fe_gmsh_mesh_here is the child's work. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "gmsh_api.h"
+#include "gmsh_sandbox.h"
 #include "structure.h"
 #include "util/suggest.h"
 
@@ -39,52 +43,142 @@ static fmb_status gmsh_fail(gmsh_ctx *c, const char *what) {
   return st;
 }
 
-/* Line of an `Exit;` statement of a .geo script (0 if none): Gmsh's parser ends the whole
- * process there, even through the API. Block comments are not followed (an Exit inside one is
- * refused too: the message says how to go on). */
-static int geo_exit_line(FILE *fp) {
-  char buf[4096];
-  int line = 0;
-  while (fgets(buf, sizeof buf, fp)) {
-    line++;
-    const char *p = buf;
-    while (*p == ' ' || *p == '\t')
-      p++;
-    if (strncmp(p, "Exit", 4) == 0) {
-      p += 4;
-      while (*p == ' ' || *p == '\t')
-        p++;
-      if (*p == ';')
-        return line;
-    }
-  }
-  return 0;
-}
-
-/* Open the file; mesh geometry with the element size, order and recombination asked */
-static fmb_status gmsh_open_mesh(gmsh_ctx *c) {
-  const fe_structure *s = c->s;
+/* Open the source (geo, msh, step), already checked (gmsh_script.c) */
+static fmb_status gmsh_open(gmsh_ctx *c) {
   int ierr = 0;
-  FILE *fp = fopen(s->mesh_file, "rb");
-  if (!fp)
-    return fmb_errorf(c->err, FMB_ERR_INPUT, s->file, s->mesh_line, "mesh",
-                      "cannot open the mesh source '%s'", s->mesh_file);
-  int exit_line = s->mesh_kind == 0 ? geo_exit_line(fp) : 0;
-  fclose(fp);
-  if (exit_line)
-    return fmb_errorf(c->err, FMB_ERR_INPUT, s->file, s->mesh_line, "geo",
-                      "'%s' line %d says Exit;, which would end this process inside Gmsh: "
-                      "mesh it with the gmsh program (gmsh FILE.geo -2 -o FILE.msh) and name "
-                      "the mesh with msh:, or remove the Exit",
-                      s->mesh_file, exit_line);
   c->g->OptionSetNumber("General.Terminal", 0, &ierr);
   c->g->OptionSetNumber("General.Verbosity", 1, &ierr);
-  c->g->Open(s->mesh_file, &ierr);
+  c->g->Open(c->s->mesh_file, &ierr);
+  return ierr ? gmsh_fail(c, "read") : FMB_OK;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * The node count before meshing. From the entities' bounding boxes at element size h:
+ * 1.15 A / h^2 on a surface (equilateral triangles of side h: two per node), L / h on a
+ * curve, 1.5 V / h^3 in a volume. Above FE_PROBE_FROM the geometry is meshed twice, coarsely
+ * (about 2000 and 8000 nodes), and each entity's count extrapolated: as (h_probe / h)^dim
+ * where it grew with the finer probe, unchanged where it did not (a transfinite curve or
+ * surface, sized by its node counts rather than by h).
+ * ------------------------------------------------------------------------------------- */
+
+#define FE_PROBE_FROM 1e5
+#define FE_PROBE_NODES 2000.0
+
+typedef struct ent_count {
+  int dim, tag;
+  double n1, n2; /* nodes inside the entity at the probes' sizes h1, h2 = h1 / 2 */
+} ent_count;
+
+static double bbox_nodes(gmsh_ctx *c, const int *dt, size_t n, double h) {
+  double nodes = 0;
+  for (size_t i = 0; i < n; i++) {
+    int d = dt[2 * i], ierr = 0;
+    double b[6] = {0, 0, 0, 0, 0, 0}, e[3];
+    if (d < 1)
+      continue;
+    c->g->ModelGetBoundingBox(d, dt[2 * i + 1], b, b + 1, b + 2, b + 3, b + 4, b + 5, &ierr);
+    for (int k = 0; k < 3; k++)
+      e[k] = ierr || !(b[k + 3] - b[k] < 1e300) ? 0.0 : b[k + 3] - b[k];
+    for (int k = 0; k < 2; k++) /* sorted, largest first */
+      for (int j = 0; j < 2 - k; j++)
+        if (e[j] < e[j + 1]) {
+          double t = e[j];
+          e[j] = e[j + 1], e[j + 1] = t;
+        }
+    if (d == 1)
+      nodes += sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) / h;
+    else if (d == 2)
+      nodes += 1.15 * e[0] * e[1] / (h * h);
+    else
+      nodes += 1.5 * e[0] * e[1] * e[2] / (h * h * h);
+  }
+  return nodes;
+}
+
+static double probed_nodes(const ent_count *e, size_t n, double h2, double h) {
+  double nodes = 0;
+  for (size_t i = 0; i < n; i++)
+    nodes += e[i].dim >= 1 && e[i].n2 > 1.2 * e[i].n1 ? e[i].n2 * pow(h2 / h, e[i].dim) : e[i].n2;
+  return nodes;
+}
+
+/* The geometry meshed at size hp; each entity's own nodes into n1 (which 0) or n2 */
+static fmb_status probe(gmsh_ctx *c, int dim, double hp, ent_count *e, size_t n, int which) {
+  int ierr = 0;
+  c->g->OptionSetNumber("Mesh.CharacteristicLengthMax", hp, &ierr);
+  c->g->ModelMeshGenerate(dim, &ierr);
   if (ierr)
-    return gmsh_fail(c, "read");
-  if (s->mesh_kind == 1)
+    return gmsh_fail(c, "mesh");
+  for (size_t i = 0; i < n; i++) {
+    size_t *tags = NULL, nt = 0, nx = 0, np = 0;
+    double *xyz = NULL, *par = NULL;
+    c->g->ModelMeshGetNodes(&tags, &nt, &xyz, &nx, &par, &np, e[i].dim, e[i].tag, 0, 0, &ierr);
+    c->g->Free(tags), c->g->Free(xyz), c->g->Free(par);
+    *(which ? &e[i].n2 : &e[i].n1) = (double)nt;
+  }
+  c->g->ModelMeshClear(NULL, 0, &ierr);
+  return FMB_OK;
+}
+
+/* The estimate at the structure's mesh_size into *nodes; more than FE_MAX_NODES refused */
+static fmb_status estimate_nodes(gmsh_ctx *c, int dim, double *nodes) {
+  const fe_structure *s = c->s;
+  int *dt = NULL, ierr = 0;
+  size_t n = 0;
+  c->g->ModelGetEntities(&dt, &n, -1, &ierr);
+  n /= 2;
+  double h = s->mesh_size, h1 = h, h2 = 0;
+  *nodes = bbox_nodes(c, dt, n, h);
+  ent_count *e = NULL;
+  fmb_status st = FMB_OK;
+  if (*nodes > FE_PROBE_FROM) {
+    for (int k = 0; k < 400 && bbox_nodes(c, dt, n, h1) > FE_PROBE_NODES; k++)
+      h1 *= 1.5;
+    h2 = h1 / 2;
+    e = calloc(n ? n : 1, sizeof *e);
+    if (!e)
+      st = fmb_errorf(c->err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory");
+    for (size_t i = 0; e && i < n; i++)
+      e[i].dim = dt[2 * i], e[i].tag = dt[2 * i + 1];
+    if (!st && !(st = probe(c, dim, h1, e, n, 0)) && !(st = probe(c, dim, h2, e, n, 1)))
+      *nodes = probed_nodes(e, n, h2, h);
+  }
+  if (!st && *nodes > FE_MAX_NODES) {
+    /* the smallest size within the limit, by bisection of log h (the count falls with h) */
+    double lo = log(h), hi = log(h2 > h ? h2 : h * 1e6);
+    for (int k = 0; k < 80; k++) {
+      double mid = 0.5 * (lo + hi);
+      double nm = e ? probed_nodes(e, n, h2, exp(mid)) : bbox_nodes(c, dt, n, exp(mid));
+      *(nm > FE_MAX_NODES ? &lo : &hi) = mid;
+    }
+    char how[160] = "from the bounding boxes of its entities";
+    if (e)
+      snprintf(how, sizeof how,
+               "from meshes at %.3g m and %.3g m, extrapolated as 1/h^2 over "
+               "surfaces and 1/h along curves",
+               h1, h2);
+    st = fmb_errorf(c->err, FMB_ERR_INPUT, s->file, s->size_line ? s->size_line : s->mesh_line,
+                    "mesh_size",
+                    "mesh_size %g m would mesh '%s' into about %.3g nodes (%s): more than the "
+                    "4e6 nodes a structure may have, as for the plate tool; use a mesh_size of "
+                    "at least %.3g m",
+                    h, s->mesh_file, *nodes, how, exp(hi));
+  }
+  c->g->Free(dt);
+  free(e);
+  return st;
+}
+
+/* Mesh the geometry (geo, step) with the element size, order and recombination asked, once the
+ * estimate is within the limit and reported */
+static fmb_status gmsh_mesh(gmsh_ctx *c, fe_gmsh_report_fn report, void *ctx) {
+  const fe_structure *s = c->s;
+  int ierr = 0;
+  if (s->mesh_kind == 1) {
+    if (report)
+      report(ctx, 0);
     return FMB_OK;
-  c->g->OptionSetNumber("Mesh.CharacteristicLengthMax", s->mesh_size, &ierr);
+  }
   c->g->OptionSetNumber("Mesh.ElementOrder", s->element_order, &ierr);
   if (s->recombine)
     c->g->OptionSetNumber("Mesh.RecombineAll", 1, &ierr);
@@ -92,7 +186,15 @@ static fmb_status gmsh_open_mesh(gmsh_ctx *c) {
   size_t n = 0;
   c->g->ModelGetEntities(&dt, &n, 3, &ierr);
   c->g->Free(dt);
-  c->g->ModelMeshGenerate(n ? 3 : 2, &ierr);
+  int dim = n ? 3 : 2;
+  double nodes = 0;
+  fmb_status st = estimate_nodes(c, dim, &nodes);
+  if (st)
+    return st;
+  if (report)
+    report(ctx, nodes);
+  c->g->OptionSetNumber("Mesh.CharacteristicLengthMax", s->mesh_size, &ierr);
+  c->g->ModelMeshGenerate(dim, &ierr);
   if (ierr)
     return gmsh_fail(c, "mesh");
   return FMB_OK;
@@ -221,9 +323,22 @@ static fmb_status read_nodes(gmsh_ctx *c, fe_mesh *m, size_t **tags, size_t *nt)
     return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, c->s->mesh_line, "mesh",
                       "the mesh '%s' has no nodes", c->s->mesh_file);
   }
+  if ((double)*nt > FE_MAX_NODES) {
+    c->g->Free(xyz);
+    return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, c->s->mesh_line, "mesh",
+                      "the mesh '%s' has %zu nodes: more than the 4e6 a structure may have, as "
+                      "for the plate tool",
+                      c->s->mesh_file, *nt);
+  }
   c->max_tag = 0;
   for (size_t i = 0; i < *nt; i++)
     c->max_tag = (*tags)[i] > c->max_tag ? (*tags)[i] : c->max_tag;
+  if (c->max_tag > 16 * *nt + 1000000) { /* the tag table below is sized by the largest tag */
+    c->g->Free(xyz);
+    return fmb_errorf(c->err, FMB_ERR_INPUT, c->s->file, c->s->mesh_line, "mesh",
+                      "the mesh '%s' numbers its %zu nodes up to %zu: number them densely",
+                      c->s->mesh_file, *nt, c->max_tag);
+  }
   c->node_of_tag = malloc(sizeof(int) * (c->max_tag + 1));
   m->x = malloc(sizeof(double) * 3 * *nt);
   if (!c->node_of_tag || !m->x) {
@@ -422,7 +537,8 @@ static fmb_status load_groups(gmsh_ctx *c, fe_mesh *m) {
   return st;
 }
 
-fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
+fmb_status fe_gmsh_mesh_here(const fe_structure *s, fe_mesh *m, fe_gmsh_report_fn report, void *ctx,
+                             fmb_error *err) {
   memset(m, 0, sizeof *m);
   gmsh_ctx c;
   memset(&c, 0, sizeof c);
@@ -433,7 +549,9 @@ fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
   c.g->Initialize(0, NULL, 0, &ierr);
   if (ierr)
     return fmb_errorf(err, FMB_ERR_INPUT, s->file, s->mesh_line, "mesh", "Gmsh did not start");
-  fmb_status st = gmsh_open_mesh(&c);
+  fmb_status st = gmsh_open(&c);
+  if (!st)
+    st = gmsh_mesh(&c, report, ctx);
   if (!st)
     st = entity_groups(&c);
   if (!st)
@@ -445,6 +563,12 @@ fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
   if (st)
     fe_mesh_free(m);
   return st;
+}
+
+fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err) {
+  memset(m, 0, sizeof *m);
+  fmb_status st = fe_gmsh_check_source(s, err);
+  return st ? st : fe_gmsh_sandboxed(s, m, err);
 }
 
 void fe_mesh_free(fe_mesh *m) {

@@ -54,6 +54,7 @@ typedef struct fe_structure {
   int mesh_kind;        /* 0 geo, 1 msh, 2 step */
   int mesh_line;
   double mesh_size;
+  int size_line; /* line of mesh_size, 0 if none */
   int element_order;
   int n_modes;
   double damping; /* modal damping ratio written for every mode */
@@ -83,6 +84,8 @@ typedef struct fe_mesh {
   int *gnode;
 } fe_mesh;
 
+/* The mesh of the structure's source: checked, then made by Gmsh in a child process under caps
+ * (gmsh_sandbox.h); a located error for anything the source or Gmsh does wrong. */
 fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err);
 void fe_mesh_free(fe_mesh *m);
 

@@ -507,6 +507,7 @@ static fmb_status read_settings(const fmb_yaml *y, struct fy_node *root, fe_stru
   if ((n = fmb_yaml_get(root, "mesh_size", &l))) {
     if ((st = num_pos(y, root, "", "mesh_size", 1, &s->mesh_size)))
       return st;
+    s->size_line = l;
   } else if (s->mesh_kind != 1)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, s->mesh_line, "mesh_size",
                          "a geo or step source needs mesh_size (m), Gmsh's element size");

@@ -456,12 +456,12 @@ static void leissa_triangle(void) {
 }
 
 /* A Gmsh input no one in this project wrote (tests/data/gmsh/SOURCES.md): pyvale's case24,
- * a 100 x 50 mm plate of transfinite triangles (5 mm). Its script ends with Exit, which a
- * geo: source refuses (Gmsh would end this process); run by the gmsh program as its authors
- * do, it writes case24.msh, read with msh:. Clamped along bc-left (x = 0) as a 1 mm aluminium
- * cantilever 100 mm long and 50 mm wide against the structured plate tool (32 x 64): the
- * file's own coarse mesh (20 x 10 squares cut into triangles) is within 1 % in the first
- * three modes. */
+ * a 100 x 50 mm plate of transfinite triangles (5 mm). Its script ends with Save and Exit,
+ * which a geo: source refuses at the script's line (a file written, the process ended); run by the
+ * gmsh program as its authors do, it writes case24.msh, read with msh:. Clamped along bc-left (x =
+ * 0) as a 1 mm aluminium cantilever 100 mm long and 50 mm wide against the structured plate tool
+ * (32 x 64): the file's own coarse mesh (20 x 10 squares cut into triangles) is within 1 % in the
+ * first three modes. */
 static void real_gmsh_input(void) {
   char cmd[1024];
   snprintf(cmd, sizeof cmd, "cp %s/gmsh/pyvale_case24.geo %s/case24.geo", FLEXMB_TEST_DATA, dir);
@@ -482,7 +482,8 @@ static void real_gmsh_input(void) {
   snprintf(cmd, sizeof cmd, "%s/case24_geo.yaml", dir);
   memset(&err, 0, sizeof err);
   CHECK(fmb_fe_structure_modal(cmd, 0, &md, NULL, &err) == FMB_ERR_INPUT && md == NULL);
-  CHECK(strstr(err.msg, "Exit") != NULL && err.line == 3);
+  CHECK(strstr(err.msg, "Save writes a file") != NULL && err.line == 78 &&
+        strstr(err.file, "case24.geo") != NULL);
   snprintf(cmd, sizeof cmd, "cd %s && gmsh case24.geo -parse_and_exit > gmsh24.log 2>&1", dir);
   if (system(cmd) != 0) {
     fprintf(stderr, "  the gmsh program is not there: case24 skipped\n");
