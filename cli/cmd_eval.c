@@ -11,6 +11,7 @@
 #include "flexmb/files.h"
 #include "run/columns.h"
 #include "util/errors.h"
+#include "util/input_file.h"
 #include "util/suggest.h"
 
 typedef struct {
@@ -313,9 +314,8 @@ static int eval_model(const char *model, const char *states) {
   free(warn);
   if (!m)
     return fmb_cli_report(&err);
-  FILE *fp = fopen(states, "r");
+  FILE *fp = fmb_input_fopen(states, FMB_INPUT_MAX_TRACE, "the states file", &err);
   if (!fp) {
-    fmb_errorf(&err, FMB_ERR_IO, states, 0, "", "cannot open the states file: %s", strerror(errno));
     fmb_model_free(m);
     return fmb_cli_report(&err);
   }

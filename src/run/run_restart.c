@@ -11,6 +11,7 @@
 #include "flexmb/compare.h"
 #include "run/run_internal.h"
 #include "util/errors.h"
+#include "util/input_file.h"
 
 /* The row of the trace at time t (restart_t_set 0: the last row); -1 if none. */
 static long restart_row(const fmb_trace *tr, const fmb_run_options *ro) {
@@ -44,9 +45,9 @@ static fmb_status state_from_row(const fmb_run *r, const fmb_trace *tr, long i, 
  * the run's own .partial is opened: the restart may read the .partial it is about to write. */
 static fmb_status read_rows_text(fmb_run_restart *rs, fmb_error *err) {
   const fmb_trace *tr = rs->tr;
-  FILE *in = fopen(tr->path, "rb");
+  FILE *in = fmb_input_fopen(tr->path, FMB_INPUT_MAX_TRACE, "the restart CSV", err);
   if (!in)
-    return fmb_errorf(err, FMB_ERR_IO, tr->path, 0, NULL, "cannot read it again");
+    return err->status;
   long line = 1, last = tr->line[rs->row];
   size_t cap = 1 << 16, n = 0;
   char *text = malloc(cap);
