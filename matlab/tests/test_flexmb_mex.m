@@ -24,7 +24,7 @@ function test_flexmb_mex(cli, src, work)
 
   % errors: identifier and the library's message (file, field, suggestion)
   expect_error(@() flexmb_mex('run', fullfile(src, 'models', 'nope.yaml')), ...
-               'flexmb:input', 'nope.yaml');
+               'flexmb:io', 'nope.yaml');
   expect_error(@() flexmb_mex('run', scen, {'dtt=1'}), 'flexmb:input', 'did you mean ''dt''');
   h = flexmb_mex('load', fullfile(src, 'models', 'post_impact_rigid.yaml'));
   s = flexmb_mex('info', h);
