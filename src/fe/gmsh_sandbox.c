@@ -5,7 +5,7 @@
  *   - with no program it may start and no file it may write: a seccomp filter answers EPERM to
  *     execve, execveat, sockets, and every open for writing, creat, unlink, rename, mkdir, ...
  *     (PR_SET_NO_NEW_PRIVS first; RLIMIT_FSIZE 0 as well);
- *   - with an address-space cap (RLIMIT_AS: 2 GiB for Gmsh and the open, 64 bytes per byte of
+ *   - with an address-space cap (RLIMIT_AS: 2 GiB for Gmsh and the open, 128 bytes per byte of
  *     the source, then 4 KiB per estimated node once the estimate is known, within three
  *     quarters of the machine's memory), a CPU time cap (RLIMIT_CPU) and a wall time limit
  *     the parent keeps: 20 s and 1 s per MiB of source to open it and estimate the mesh, then
@@ -42,7 +42,7 @@
 #include "util/clock.h"
 
 #define SB_AS_BASE 2147483648.0 /* bytes: Gmsh, its libraries and a small model */
-#define SB_AS_PER_SOURCE_BYTE 64.0
+#define SB_AS_PER_SOURCE_BYTE 128.0
 #define SB_AS_PER_NODE 4096.0
 #define SB_OPEN_SECONDS 20.0
 #define SB_OPEN_PER_MIB 1.0
