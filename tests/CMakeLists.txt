@@ -3,6 +3,7 @@
 # Shared helpers (testutil.h and friends) sit at the top of tests/, fixtures in tests/data/.
 set(FLEXMB_TESTS
   util/test_sym3_eigen
+  util/test_input_file
   util/test_output_file
   engine/test_topology
   engine/test_data
