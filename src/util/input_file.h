@@ -23,8 +23,9 @@
 #define FMB_INPUT_MAX_YAML                                                                         \
   ((uint64_t)256 << 20) /* YAML: model, scenario, modal, structure, study */
 #define FMB_INPUT_MAX_TABLE ((uint64_t)256 << 20) /* a scenario's input table (CSV) */
-#define FMB_INPUT_MAX_TRACE ((uint64_t)4 << 30) /* a run's CSV read back (compare, eval, restart)  \
-                                                 */
+#define FMB_INPUT_MAX_TRACE                                                                        \
+  ((uint64_t)4 << 30) /* a run's CSV read back (compare, eval, restart)                            \
+                       */
 #define FMB_INPUT_MAX_MESH                                                                         \
   ((uint64_t)512 << 20) /* Gmsh: .geo (and what it includes), .msh, .step */
 
