@@ -3,6 +3,7 @@
 # Shared helpers (testutil.h and friends) sit at the top of tests/, fixtures in tests/data/.
 set(FLEXMB_TESTS
   util/test_sym3_eigen
+  util/test_input_file
   util/test_output_file
   engine/test_topology
   engine/test_data
@@ -80,6 +81,9 @@ if(TARGET flexmb_fe)
   if(FLEXMB_HAVE_GMSH)
     flexmb_add_test(fe/test_fe_structure flexmb_fe)
     flexmb_add_test(fe/test_fe_structure_cases flexmb_fe LAPACK::LAPACK)
+    # the sandbox's internals (src/fe/gmsh_sandbox.h, structure.h, which includes cholmod.h)
+    flexmb_add_test(fe/test_gmsh_sandbox flexmb_fe)
+    target_include_directories(test_gmsh_sandbox PRIVATE ${CHOLMOD_INCLUDE_DIR})
   endif()
 endif()
 
