@@ -69,26 +69,6 @@ static int gather_columns(info_t *in) {
   return in->cols ? 0 : -1;
 }
 
-/* The model file or scenario at path. A model file's reader warnings (a URDF's friction
- * ignored, the elements it read past) are printed as flexmb run prints a scenario's, on
- * stderr, before the report; a scenario's are printed by fmb_cli_load_model_source. */
-static int load_source(const char *path, fmb_model **m, fmb_scenario **sc) {
-  fmb_cli_file_info info;
-  fmb_cli_file_peek(path, &info);
-  if (info.kind != FMB_CLI_FILE_MODEL)
-    return fmb_cli_load_model_source("info", path, m, sc);
-  fmb_error err, *warnings = NULL;
-  int n_warnings = 0;
-  *sc = NULL;
-  *m = fmb_model_load_warn(path, &err, &warnings, &n_warnings);
-  for (int i = 0; i < n_warnings; i++) {
-    char buf[2048];
-    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&warnings[i], buf, sizeof buf));
-  }
-  free(warnings);
-  return *m ? 0 : fmb_cli_report(&err);
-}
-
 /* ------------------------------------------------------------------------------------------
  * Text
  * ---------------------------------------------------------------------------------------- */
@@ -440,7 +420,7 @@ int fmb_cli_info(int argc, char **argv) {
   info_t in = {0};
   fmb_model *m;
   fmb_scenario *sc;
-  int rc = load_source(path, &m, &sc);
+  int rc = fmb_cli_load_model_source("info", path, &m, &sc);
   if (rc)
     return rc;
   in.m = m, in.sc = sc, in.path = path;

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "util/errors.h"
+#include "util/input_file.h"
 
 static const struct {
   const char *format;
@@ -52,9 +53,10 @@ static int is_scenario(fmb_cli_file_kind k) {
 
 void fmb_cli_file_peek(const char *path, fmb_cli_file_info *info) {
   memset(info, 0, sizeof *info);
-  FILE *fp = path ? fopen(path, "r") : NULL;
+  fmb_error scratch; /* a file that cannot be read as text: the loader says why */
+  FILE *fp = path ? fmb_input_fopen(path, FMB_INPUT_MAX_YAML, NULL, &scratch) : NULL;
   if (!fp)
-    return; /* the loader says why, with errno's text */
+    return;
   char *line = NULL;
   size_t cap = 0;
   int lineno = 0, have_format = 0;
@@ -117,6 +119,15 @@ int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_cli_file_in
   return fmb_cli_report(&err);
 }
 
+/* A reader's warnings (a URDF's friction ignored, the elements it read past), on stderr as
+ * flexmb run prints them. */
+static void print_warnings(const fmb_error *w, int n) {
+  for (int i = 0; i < n; i++) {
+    char buf[2048];
+    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&w[i], buf, sizeof buf));
+  }
+}
+
 int fmb_cli_load_model_source(const char *cmd, const char *path, fmb_model **m, fmb_scenario **sc) {
   fmb_cli_file_info info;
   fmb_error err;
@@ -128,16 +139,16 @@ int fmb_cli_load_model_source(const char *cmd, const char *path, fmb_model **m, 
                                  "(format: flexmb-scenario)");
     if (rc)
       return rc;
-    *m = fmb_model_load(path, &err);
+    fmb_error *warnings = NULL;
+    int n_warnings = 0;
+    *m = fmb_model_load_warn(path, &err, &warnings, &n_warnings);
+    print_warnings(warnings, n_warnings);
+    free(warnings);
     return *m ? 0 : fmb_cli_report(&err);
   }
   if (!(*sc = fmb_scenario_load(path, &err)))
     return fmb_cli_report(&err);
-  for (int i = 0; i < (*sc)->n_warnings; i++) {
-    char buf[2048];
-    fprintf(stderr, "flexmb: warning: %s\n",
-            fmb_error_format(&(*sc)->warnings[i], buf, sizeof buf));
-  }
+  print_warnings((*sc)->warnings, (*sc)->n_warnings);
   *m = (*sc)->model;
   return 0;
 }

@@ -73,15 +73,38 @@ static int yaml_printable(unsigned long cp) {
          (cp >= 0xa0 && cp != 0xfffe && cp != 0xffff);
 }
 
+/* 1 if the line beginning at s[i] starts, after its indentation and any "- " of block
+ * sequences, with the explicit-key indicator '?' (followed by a blank, a line break or the end
+ * of the text). */
+static int explicit_key_line(const unsigned char *s, size_t len, size_t i) {
+  for (;;) {
+    while (i < len && (s[i] == ' ' || s[i] == '\t'))
+      i++;
+    if (i + 1 < len && s[i] == '-' && (s[i + 1] == ' ' || s[i + 1] == '\t'))
+      i++;
+    else
+      break;
+  }
+  return i < len && s[i] == '?' &&
+         (i + 1 == len || s[i + 1] == ' ' || s[i + 1] == '\t' || s[i + 1] == '\n' ||
+          s[i + 1] == '\r');
+}
+
 /* The text must be UTF-8 holding only the characters YAML allows (so no NUL byte): libfyaml
  * 0.7.12 loops forever on some other texts (a '%' directive line with a byte that is not
- * UTF-8) and takes others silently (such a byte in a plain scalar). The failure names the line
- * and the byte offset (from 0) of the first offending byte. */
+ * UTF-8) and takes others silently (such a byte in a plain scalar); it crashes on some explicit
+ * keys ("? t:<tab>?" on a line of its own), which flexmb's formats never use. The failure names the
+ * line and the byte offset (from 0) of the first offending byte. */
 static fmb_status check_text(const fmb_yaml *y, const char *text, size_t len) {
   const unsigned char *s = (const unsigned char *)text;
   int line = 1;
   size_t bol = 0; /* offset of the line's first byte */
   for (size_t i = 0; i < len;) {
+    if (i == bol && explicit_key_line(s, len, i))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                           "a line that begins with the explicit-key indicator '?': flexmb's "
+                           "files write every key plainly ('key: value'; libfyaml 0.7.12 "
+                           "crashes on some explicit keys); quote a text that begins with '?'");
     unsigned long cp = 0;
     int k = utf8_decode(s + i, len - i, &cp);
     if (!k)

@@ -92,6 +92,17 @@ static void test_yaml_directive_not_utf8(void) {
   fails(MODAL, f, FUZZ_MODAL, 1, w);
 }
 
+/* An explicit key ('?' beginning a line): libfyaml 0.7.12 segfaults in
+ * fy_indent_vacuum_internal on "? t:<tab>?" and "? ::<tab>:", and leaks on "? " and twelve
+ * quotes (the structure, study and capture harnesses); refused by yaml_read.c, at any depth. */
+static void test_yaml_explicit_key(void) {
+  const char *w = "begins with the explicit-key indicator '?'";
+  fails(MODEL, "yaml-explicit-key-crash.yaml", FUZZ_MODEL, 1, w);
+  fails(SCENARIO, "yaml-explicit-key-crash2.yaml", FUZZ_SCENARIO, 1, w);
+  fails(CAPTURE, "yaml-explicit-key-leak.yaml", FUZZ_CAPTURE, 1, w);
+  fails(MODEL, "yaml-explicit-key-nested.yaml", FUZZ_MODEL, 4, w);
+}
+
 /* The same hang as the fuzzers found it, within seconds, before yaml_read.c checked the text:
  * '%' and 0xff 0xff 0xff 0x13 (model harness), and a shipped scenario whose first line became
  * '%# Target berthi...' with 0xc2 0xff... further on (scenario harness). */
@@ -126,6 +137,7 @@ static void test_urdf_entities(void) {
 int main(void) {
   RUN_CASE(test_yaml_directive_not_utf8());
   RUN_CASE(test_fuzzer_hangs());
+  RUN_CASE(test_yaml_explicit_key());
   RUN_CASE(test_float_to_int());
   RUN_CASE(test_urdf_entities());
   TEST_MAIN_END();

@@ -1,0 +1,4 @@
+format: flexmb-model
+version: 1
+bodies:
+  - ? t:	?
