@@ -68,6 +68,9 @@ long fmb_vtk_writer_frames(const fmb_vtk_writer *w);
 void fmb_vtk_writer_mesh_size(const fmb_vtk_writer *w, int *points, int *cells);
 /* Finish the collection file and free the writer (NULL is fine); the status of the last write. */
 fmb_status fmb_vtk_writer_close(fmb_vtk_writer *w, fmb_error *err);
+/* The same, for a run that completed (complete 1: DIR/scene.pvd) or failed (0: the frames so
+ * far in DIR/scene.partial.pvd, and an earlier run's scene.pvd removed). */
+fmb_status fmb_vtk_writer_finish(fmb_vtk_writer *w, int complete, fmb_error *err);
 
 #ifdef __cplusplus
 }

@@ -571,7 +571,7 @@ fmb_status fmb_vtk_writer_frame(fmb_vtk_writer *w, const fmb_data *d, const fmb_
   return FMB_OK;
 }
 
-fmb_status fmb_vtk_writer_close(fmb_vtk_writer *w, fmb_error *err) {
+fmb_status fmb_vtk_writer_finish(fmb_vtk_writer *w, int complete, fmb_error *err) {
   if (!w)
     return FMB_OK;
   if (w->nframes == 0)
@@ -582,13 +582,23 @@ fmb_status fmb_vtk_writer_close(fmb_vtk_writer *w, fmb_error *err) {
   if (close(w->pvd) != 0 && !failed)
     failed = errno;
   fmb_status st = FMB_OK;
-  if (failed)
+  if (failed) {
     st = fmb_errorf_errno(err, failed, w->pvd_tmp, "--vtk", "cannot write scene.pvd");
-  else
+  } else if (complete) {
     st = fmb_output_rename(w->pvd_tmp, w->pvd_path, "--vtk", err);
+  } else { /* the frames of a failed run: a collection that does not look complete */
+    char partial[sizeof w->pvd_path + 16];
+    snprintf(partial, sizeof partial, "%s/scene.partial.pvd", w->dir);
+    fmb_output_remove_stale(w->pvd_path); /* an earlier run's complete collection */
+    st = fmb_output_rename(w->pvd_tmp, partial, "--vtk", err);
+  }
   fmb_vtk_mesh_free(&w->mesh);
   free(w->raw), free(w->x), free(w->disp), free(w->mx), free(w->mf), free(w->mverts);
   free(w->mlines), free(w->ee);
   free(w);
   return st;
+}
+
+fmb_status fmb_vtk_writer_close(fmb_vtk_writer *w, fmb_error *err) {
+  return fmb_vtk_writer_finish(w, 1, err);
 }

@@ -347,9 +347,11 @@ fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
   if (r.vtk) {
     fmb_error verr;
     fmb_error_clear(&verr);
-    fmb_status vst = fmb_vtk_writer_close(r.vtk, &verr);
+    fmb_status vst = fmb_vtk_writer_finish(r.vtk, st == FMB_OK, &verr);
     if (st == FMB_OK && vst != FMB_OK)
       st = vst, *err = verr;
+    else if (st != FMB_OK && vst == FMB_OK)
+      fmb_error_append(err, "; its VTK frames are listed in '%s/scene.partial.pvd'", opt->vtk_dir);
   }
   st = fmb_run_output_finish(&r.out, &r, st, err);
   fmb_stepper_free(r.stp);

@@ -140,6 +140,26 @@ static fmb_status check_regular(const char *path, const char *option, fmb_error 
                     "'%s' is %s, not a regular file: flexmb writes only regular files", path, kind);
 }
 
+/* The folder path is written into exists, is a directory and may be written (so that a
+ * command fails before its work, not when it writes): FMB_ERR_IO with errno's text. */
+static fmb_status check_folder(const char *path, const char *option, fmb_error *err) {
+  char dir[FMB_PATH_MAX];
+  fmb_copy_bounded(dir, sizeof dir, path);
+  char *slash = strrchr(dir, '/');
+  if (!slash)
+    snprintf(dir, sizeof dir, ".");
+  else
+    slash[slash == dir ? 1 : 0] = '\0';
+  struct stat sb;
+  int e = stat(dir, &sb) != 0 ? errno : !S_ISDIR(sb.st_mode) ? ENOTDIR : 0;
+  if (!e && access(dir, W_OK | X_OK) != 0)
+    e = errno;
+  if (e)
+    return fmb_errorf_errno(err, e, NULL, option, "cannot write '%s' in the folder '%s'", path,
+                            dir);
+  return FMB_OK;
+}
+
 fmb_status fmb_output_check(const char *path, const char *option, const fmb_file_list *inputs,
                             const fmb_file_list *outputs, fmb_error *err) {
   if (!path || !path[0])
@@ -148,6 +168,8 @@ fmb_status fmb_output_check(const char *path, const char *option, const fmb_file
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
                       "the output file name is too long (at most %d characters)", FMB_PATH_MAX - 1);
   fmb_status st = check_regular(path, option, err);
+  if (st == FMB_OK)
+    st = check_folder(path, option, err);
   if (st != FMB_OK)
     return st;
   const fmb_file_entry *in = fmb_file_list_find(inputs, path);
