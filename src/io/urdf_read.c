@@ -13,9 +13,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <libxml/SAX2.h>
 #include <libxml/parser.h>
@@ -24,6 +21,7 @@
 
 #include "io/urdf_internal.h"
 #include "util/errors.h"
+#include "util/input_file.h"
 #include "util/suggest.h"
 #include "util/vec3.h"
 
@@ -132,82 +130,16 @@ static fmb_status check_entities(urdf_ctx *c, xmlDocPtr doc, const char *text, s
                     "flexmb neither expands nor loads them; write their text in the file");
 }
 
-/* What the operating system refuses (missing, no permission, a directory, a read error):
- * FMB_ERR_IO with errno's text, at the urdf: entry of the model file. */
-static fmb_status io_fail(urdf_ctx *c, int e, const char *what) {
-  fmb_status st = fmb_errorf_errno(c->err, e, c->entry ? c->spec->file : c->file,
-                                   c->entry ? "urdf" : "", "%s URDF file '%s'", what, c->file);
-  if (c->err && c->entry)
-    c->err->line = c->entry->line;
-  return st;
-}
-
-/* The file's text (NUL-terminated): a regular file of at most URDF_MAX_BYTES, opened with
- * O_NONBLOCK so that a FIFO without a writer cannot block the open, and refused with its kind
- * before a byte is read when it is not a regular file (a FIFO, a device: nothing to wait on,
- * nothing endless). */
+/* The file's text (NUL-terminated): a regular file of at most URDF_MAX_BYTES, refused with its
+ * kind before a byte is read when it is not one (util/input_file.h), located at the model's
+ * urdf: entry when a model names it. */
 static fmb_status read_text(urdf_ctx *c, char **text, size_t *len) {
-  *text = NULL, *len = 0;
-  int fd = open(c->file, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0)
-    return io_fail(c, errno, "cannot open");
-  struct stat sb;
-  fmb_status st = FMB_OK;
-  if (fstat(fd, &sb))
-    st = io_fail(c, errno, "cannot read");
-  else if (S_ISDIR(sb.st_mode))
-    st = io_fail(c, EISDIR, "cannot read");
-  else if (!S_ISREG(sb.st_mode)) {
-    const char *kind = S_ISFIFO(sb.st_mode)   ? "a FIFO (named pipe)"
-                       : S_ISCHR(sb.st_mode)  ? "a character device"
-                       : S_ISBLK(sb.st_mode)  ? "a block device"
-                       : S_ISSOCK(sb.st_mode) ? "a socket"
-                                              : "not a regular file";
-    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->entry ? c->spec->file : c->file,
-                    c->entry ? c->entry->line : 0, c->entry ? "urdf" : "",
-                    "URDF file '%s' is %s, not a regular file: flexmb reads URDF from files",
-                    c->file, kind);
-  } else if ((uint64_t)sb.st_size > URDF_MAX_BYTES)
-    st = fmb_errorf(c->err, FMB_ERR_INPUT, c->entry ? c->spec->file : c->file,
-                    c->entry ? c->entry->line : 0, c->entry ? "urdf" : "",
-                    "URDF file '%s' is %lld bytes: at most %d MB are read", c->file,
-                    (long long)sb.st_size, (int)(URDF_MAX_BYTES >> 20));
-  size_t cap = st ? 0 : (size_t)sb.st_size + 1, n = 0;
-  char *buf = st ? NULL : malloc(cap + 1);
-  if (!st && !buf)
-    st = fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
-  while (!st) { /* to the end, the file's growth since fstat included, up to the bound */
-    if (n == cap) {
-      if (cap > URDF_MAX_BYTES) {
-        st = fmb_errorf(c->err, FMB_ERR_INPUT, c->file, 0, "",
-                        "URDF file grew past %d MB while it was read", (int)(URDF_MAX_BYTES >> 20));
-        break;
-      }
-      char *b = realloc(buf, 2 * cap + 1);
-      if (!b) {
-        st = fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
-        break;
-      }
-      buf = b, cap *= 2;
-    }
-    ssize_t r = read(fd, buf + n, cap - n);
-    if (r < 0 && errno == EINTR)
-      continue;
-    if (r < 0)
-      st = io_fail(c, errno, "cannot read");
-    else if (r == 0)
-      break;
-    else
-      n += (size_t)r;
-  }
-  close(fd);
-  if (st) {
-    free(buf);
-    return st;
-  }
-  buf[n] = '\0';
-  *text = buf, *len = n;
-  return FMB_OK;
+  char what[FMB_PATH_MAX + 16];
+  snprintf(what, sizeof what, "URDF file '%s'", c->file);
+  fmb_status st = fmb_input_read(c->file, URDF_MAX_BYTES, what, text, len, c->err);
+  if (st && c->entry)
+    fmb_input_locate(c->err, c->spec->file, c->entry->line, "urdf");
+  return st;
 }
 
 /* libxml2's own reports, all of them: swallowed here (the first error kept), never printed. */
