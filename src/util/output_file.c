@@ -155,8 +155,7 @@ static fmb_status check_folder(const char *path, const char *option, fmb_error *
   if (!e && access(dir, W_OK | X_OK) != 0)
     e = errno;
   if (e)
-    return fmb_errorf_errno(err, e, NULL, option, "cannot write '%s' in the folder '%s'", path,
-                            dir);
+    return fmb_errorf_errno(err, e, path, option, "cannot write it in the folder '%s'", dir);
   return FMB_OK;
 }
 
