@@ -13,3 +13,12 @@ if(FLEXMB_BUILD_TESTS)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_invariants.sh $<TARGET_FILE:cvode_model>
       ${PROJECT_SOURCE_DIR}/models/post_impact_flex.yaml)
 endif()
+
+# The README's example (the whole program behind its lines), run from the source tree
+add_executable(quick_start quick_start.c)
+target_link_libraries(quick_start PRIVATE flexmb)
+if(FLEXMB_BUILD_TESTS)
+  add_test(NAME example_quick_start COMMAND quick_start WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(example_quick_start PROPERTIES
+    PASS_REGULAR_EXPRESSION "^t = 20 s, kinetic energy [0-9.]+ J, angular momentum")
+endif()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Checks that an installed flexmb is usable the way a user uses it (README.md, "Install and
-# use"). For each BUILD_DIR (default: build-shared; a directory without CMakeCache.txt is
+# Checks that an installed flexmb is usable the way a user uses it (docs/install.md,
+# "Install"). For each BUILD_DIR (default: build-shared; a directory without CMakeCache.txt is
 # configured with -DBUILD_SHARED_LIBS=ON -DFLEXMB_BUILD_TESTS=OFF first) it builds, installs
 # into a temporary prefix, and then:
 #   - checks that no installed pkg-config or CMake file names an absolute path;

@@ -1,24 +1,35 @@
 #!/usr/bin/env bash
-# Installs flexmb's build and test dependencies from Debian's packages (idempotent).
+# Installs flexmb's dependencies from Debian's packages (idempotent; sudo when not root).
+#   tools/setup-debian.sh          what the build and the main job (tools/run.sh) need
+#   tools/setup-debian.sh --test   that, and everything the test suite checks against
 set -euo pipefail
-# clang and its runtimes (libclang-rt-dev: libclang-rt-14-dev on Debian 12) build the sanitizer
-# suite (float-cast-overflow is clang's) and the fuzzers (libFuzzer) of tools/test.sh.
-# libxml2 reads URDF files; MuJoCo (libmujoco-dev) is the independent engine of the URDF tests.
+# The build: the library, the FE modal tool (SuiteSparse's CHOLMOD, Gmsh's API for structures)
+# and the CLI.
 pkgs=(build-essential cmake pkg-config libfyaml-dev liblapack-dev libblas-dev
-      libsuitesparse-dev libgmsh-dev gmsh libsundials-dev libccd-dev gnuplot-nox clang libclang-rt-dev
-      libxml2-dev libmujoco-dev valgrind # valgrind: an optional performance tool (docs/performance.md)
-      libopenmpi-dev openmpi-bin # MPI: `mpirun -np K flexmb sweep` (built when found)
-      procps # pgrep: the sweep test finds a worker process to crash
-      # 3-D output (docs/visualization.md): ParaView's pvpython, and VTK's readers and
-      # offscreen rendering for the tests and tools/render.py (python3-paraview carries VTK's
-      # Python modules, vtk and vtkmodules, and conflicts with python3-vtk9: installing both
-      # would remove one of them at every run), ffmpeg for movies, matplotlib for
-      # tools/plot.py, xvfb for rendering without a display
-      python3-numpy python3-yaml python3-matplotlib python3-paraview paraview ffmpeg
-      xvfb xauth
-      # the Python module (python/: headers, NumPy (above), pytest) and the Octave MEX (matlab/:
-      # mkoctfile --mex, and octave for its test), each built when found
-      python3-dev python3-pytest octave octave-dev)
+      libsuitesparse-dev libgmsh-dev libsundials-dev libccd-dev libxml2-dev)
+if [ "${1:-}" = "--test" ]; then
+  # clang and its runtimes (libclang-rt-dev: libclang-rt-14-dev on Debian 12) build the
+  # sanitizer suite (float-cast-overflow is clang's) and the fuzzers (libFuzzer) of
+  # tools/test.sh. MuJoCo (libmujoco-dev) is the independent engine of the URDF tests; gmsh
+  # the mesher's own command for the structure tests; gnuplot the figures' scripts.
+  pkgs+=(gmsh gnuplot-nox clang libclang-rt-dev libmujoco-dev
+         valgrind # an optional performance tool (docs/performance.md)
+         libopenmpi-dev openmpi-bin # MPI: `mpirun -np K flexmb sweep` (built when found)
+         procps # pgrep: the sweep test finds a worker process to crash
+         # 3-D output (docs/visualization.md): ParaView's pvpython, and VTK's readers and
+         # offscreen rendering for the tests and tools/render.py (python3-paraview carries VTK's
+         # Python modules, vtk and vtkmodules, and conflicts with python3-vtk9: installing both
+         # would remove one of them at every run), ffmpeg for movies, matplotlib for
+         # tools/plot.py, xvfb for rendering without a display
+         python3-numpy python3-yaml python3-matplotlib python3-paraview paraview ffmpeg
+         xvfb xauth
+         # the Python module (python/: headers, NumPy (above), pytest) and the Octave MEX
+         # (matlab/: mkoctfile --mex, and octave for its test), each built when found
+         python3-dev python3-pytest octave octave-dev)
+elif [ -n "${1:-}" ]; then
+  echo "usage: tools/setup-debian.sh [--test]" >&2
+  exit 2
+fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -7,7 +7,7 @@
 # find_package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/setup-debian.sh
+tools/setup-debian.sh --test
 jobs=2
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFLEXMB_WERROR=ON > /dev/null
 cmake --build build -j$jobs

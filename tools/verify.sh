@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/verify}
 build=${BUILD:-build}
-tools/setup-debian.sh
+tools/setup-debian.sh --test # gnuplot for the plots
 [ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$build" -j2 --target flexmb_cli > /dev/null
 fmb="$build/flexmb"
