@@ -19,6 +19,7 @@ set(FLEXMB_FE_SOURCES
   fe_beam_modal.c
   fe_plate_geometric.c
   fe_spring.c
+  fe_pencil.c
   fe_assemble.c
   fe_lanczos.c
   fe_modes.c)
@@ -30,8 +31,7 @@ if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
   list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_api.c gmsh_script.c gmsh_sandbox.c gmsh_mesh.c
-       structure_assemble.c
-       structure_order.c structure_modes.c)
+       structure_assemble.c structure_modes.c)
   # Gmsh is loaded at the first mesh (gmsh_api.h), by its SONAME: linked, it and the ~90
   # libraries it pulls in would be relocated at the start of every flexmb process.
   set(GMSH_SONAME "")

@@ -69,11 +69,7 @@ static fmb_status apply_bc(const fmb_fe_plate *p, unsigned char *fixed, fmb_erro
 void fe_model_free(fe_model *fm) {
   if (!fm)
     return;
-  if (fm->cc_started) {
-    cholmod_free_factor(&fm->L, &fm->cc);
-    cholmod_free_sparse(&fm->A, &fm->cc);
-    cholmod_finish(&fm->cc);
-  }
+  fe_pencil_free(&fm->pen);
   free(fm->dof);
   free(fm->node_pos);
   free(fm->node_mass);
@@ -120,22 +116,6 @@ static fmb_status number_dofs(fe_model *fm, fmb_error *err) {
   return FMB_OK;
 }
 
-/* CHOLMOD's settings for A = K - sigma M */
-static void start_cholmod(fe_model *fm) {
-  cholmod_start(&fm->cc);
-  fm->cc_started = 1;
-  fm->cc.print = 0;
-  fm->cc.error_handler = NULL;
-  /* AMD only: deterministic and fast enough for plate meshes */
-  fm->cc.nmethods = 1;
-  fm->cc.method[0].ordering = CHOLMOD_AMD;
-  fm->cc.postorder = 1;
-  /* always LL' (supernodal): it fails on a matrix that is not positive definite, which
-   * proves that no eigenvalue lies below the shift, so the Ritz values found nearest above
-   * it are the lowest modes (a simplicial LDL' would factor an indefinite matrix) */
-  fm->cc.supernodal = CHOLMOD_SUPERNODAL;
-}
-
 /* The upper triangle of A = K - sigma M as triplets: the membrane (u_x, u_z) and plate
  * (u_y, r_x, r_z) element matrices of every element, then -sigma M on the diagonal.
  * Returns the number of entries. */
@@ -172,48 +152,43 @@ static size_t element_triplets(const fe_model *fm, int *Ti, int *Tj, double *Tx)
             nt++;
           }
     }
-  if (fm->sigma != 0.0)
+  if (fm->pen.sigma != 0.0)
     for (int d = 0; d < fm->n_dof; d++)
       if (fm->mdiag[d] != 0.0) {
-        Ti[nt] = d, Tj[nt] = d, Tx[nt] = -fm->sigma * fm->mdiag[d];
+        Ti[nt] = d, Tj[nt] = d, Tx[nt] = -fm->pen.sigma * fm->mdiag[d];
         nt++;
       }
   return nt;
 }
 
-/* A = K - sigma M assembled (element_triplets) into CHOLMOD's sparse form */
-static fmb_status assemble_shifted(fe_model *fm, fmb_error *err) {
+/* A = K - sigma M assembled (element_triplets) into CHOLMOD's sparse form and factored:
+ * AMD ordering (deterministic, and fast enough for plate meshes); the failure of LL' proves
+ * an eigenvalue below the shift */
+static fmb_status assemble_factor(fe_model *fm, double sigma, fmb_error *err) {
   int nd = fm->n_dof;
   size_t nel = (size_t)fm->plate.nx * (size_t)fm->plate.nz;
   size_t nzmax = nel * (36 + 78) + (size_t)nd;
+  fe_pencil *pen = &fm->pen;
+  fe_pencil_start(pen, nd, sigma);
+  pen->mdiag = fm->mdiag;
   cholmod_triplet *T =
-      cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL, &fm->cc);
+      cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL, &pen->cc);
   if (!T)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory assembling %d DOFs", nd);
-  size_t nt = element_triplets(fm, T->i, T->j, T->x);
-  T->nnz = nt;
-  fm->A = cholmod_triplet_to_sparse(T, nt, &fm->cc);
-  cholmod_free_triplet(&T, &fm->cc);
-  if (!fm->A)
+  T->nnz = element_triplets(fm, T->i, T->j, T->x);
+  if (fe_pencil_set(pen, &T))
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory assembling %d DOFs", nd);
-  return FMB_OK;
-}
-
-/* A = L L^T (supernodal Cholesky); its failure proves an eigenvalue below the shift */
-static fmb_status factor_shifted(fe_model *fm, fmb_error *err) {
-  fm->L = cholmod_analyze(fm->A, &fm->cc);
-  if (!fm->L)
-    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "CHOLMOD analysis failed (%d DOFs)",
-                      fm->n_dof);
-  cholmod_factorize(fm->A, fm->L, &fm->cc);
-  if (fm->cc.status == CHOLMOD_NOT_POSDEF || fm->L->minor < fm->L->n)
+  int rc = fe_pencil_factor(pen, NULL);
+  if (rc > 0)
     return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "bc",
                       "K - sigma M (sigma = %g) is not positive definite: the boundary "
                       "conditions leave a rigid-body motion or the shift is too high",
-                      fm->sigma);
-  if (fm->cc.status < CHOLMOD_OK)
-    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "CHOLMOD factorization failed (status %d)",
-                      fm->cc.status);
+                      sigma);
+  if (rc < 0)
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "",
+                      "CHOLMOD factorization failed (%d DOFs, "
+                      "status %d)",
+                      nd, pen->cc.status);
   return FMB_OK;
 }
 
@@ -221,7 +196,6 @@ static fmb_status factor_shifted(fe_model *fm, fmb_error *err) {
 fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err) {
   memset(fm, 0, sizeof *fm);
   fm->plate = *p;
-  fm->sigma = sigma;
   int nn = (p->nx + 1) * (p->nz + 1);
   fm->n_nodes = nn;
   fm->dof = malloc(sizeof(int) * (size_t)nn * FE_NDOF);
@@ -237,51 +211,9 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
     mesh_nodes(fm);
     st = number_dofs(fm, err);
   }
-  if (st == FMB_OK) {
-    start_cholmod(fm);
-    st = assemble_shifted(fm, err);
-  }
   if (st == FMB_OK)
-    st = factor_shifted(fm, err);
+    st = assemble_factor(fm, sigma, err);
   if (st != FMB_OK)
     fe_model_free(fm);
   return st;
-}
-
-fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fmb_error *err) {
-  /* K x = A x + sigma M x */
-  cholmod_dense X, Y;
-  memset(&X, 0, sizeof X);
-  X.nrow = X.d = (size_t)fm->n_dof;
-  X.ncol = (size_t)ncol;
-  X.nzmax = X.nrow * X.ncol;
-  X.x = (void *)x;
-  X.xtype = CHOLMOD_REAL;
-  X.dtype = CHOLMOD_DOUBLE;
-  Y = X;
-  Y.x = y;
-  double one[2] = {1.0, 0.0}, zero[2] = {0.0, 0.0};
-  if (!cholmod_sdmult(fm->A, 0, one, zero, &X, &Y, &fm->cc))
-    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "sparse product failed");
-  if (fm->sigma != 0.0)
-    for (int c = 0; c < ncol; c++)
-      for (int d = 0; d < fm->n_dof; d++)
-        y[(size_t)c * fm->n_dof + d] += fm->sigma * fm->mdiag[d] * x[(size_t)c * fm->n_dof + d];
-  return FMB_OK;
-}
-
-void fe_model_abs_kmult(const fe_model *fm, const double *x, double *y) {
-  const cholmod_sparse *A = fm->A;
-  const int *Ap = A->p, *Ai = A->i;
-  const double *Ax = A->x;
-  int nd = fm->n_dof;
-  for (int d = 0; d < nd; d++)
-    y[d] = fabs(fm->sigma) * fm->mdiag[d] * fabs(x[d]);
-  for (int j = 0; j < nd; j++) /* upper triangle stored (stype 1) */
-    for (int q = Ap[j]; q < Ap[j + 1]; q++) {
-      int i = Ai[q];
-      y[i] += fabs(Ax[q] * x[j]);
-      if (i != j)
-        y[j] += fabs(Ax[q] * x[i]);
-    }
 }

@@ -1,4 +1,7 @@
-/* Element stiffness matrices of the rectangular plate element (docs/fe_modal.md §1).
+/* The rectangular plate element (docs/fe_modal.md §1): fe_quad4.c's QM6 membrane and MITC4
+ * plate on an a x b rectangle, with its exact gradients 2/a, 2/b (the general element's
+ * J^-1 gives the same matrices to rounding, not to the bit, and the shipped wing files keep
+ * these bits); the B^T D B sums and the condensation are fe_quad4.c's.
  *
  * Plate coordinates: mid-surface y = 0, in-plane axes x (width) and z (length), normal y.
  * With rotation vector theta = (theta_x, ., theta_z), a point at height y moves by
@@ -12,6 +15,7 @@
 #include <string.h>
 
 #include "fe_element.h"
+#include "fe_shell_local.h"
 
 static const double node_xi[4] = {-1.0, 1.0, 1.0, -1.0};
 static const double node_eta[4] = {-1.0, -1.0, 1.0, 1.0};
@@ -25,33 +29,6 @@ static void shape_derivatives(double a, double b, double xi, double eta, double 
   }
 }
 
-/* K += w B^T D B for B (nr x nc), D (nr x nr), all row-major. */
-static void add_btdb(int nr, int nc, const double *B, const double *D, double w, double *K) {
-  double DB[3 * 12];
-  for (int r = 0; r < nr; r++)
-    for (int j = 0; j < nc; j++) {
-      double s = 0.0;
-      for (int k = 0; k < nr; k++)
-        s += D[r * nr + k] * B[k * nc + j];
-      DB[r * nc + j] = s;
-    }
-  for (int i = 0; i < nc; i++)
-    for (int j = 0; j < nc; j++) {
-      double s = 0.0;
-      for (int r = 0; r < nr; r++)
-        s += B[r * nc + i] * DB[r * nc + j];
-      K[i * nc + j] += w * s;
-    }
-}
-
-/* Plane-stress constitutive matrix times factor f: f [[1, nu, 0], [nu, 1, 0], [0, 0, (1-nu)/2]]. */
-static void plane_stress(double f, double nu, double D[9]) {
-  memset(D, 0, 9 * sizeof(double));
-  D[0] = D[4] = f;
-  D[1] = D[3] = f * nu;
-  D[8] = f * (1.0 - nu) / 2.0;
-}
-
 /* 2x2 Gauss points; exact for every integrand below on a rectangle. */
 static const double gauss_pt = 0.57735026918962576451; /* 1/sqrt(3) */
 
@@ -60,7 +37,7 @@ static const double gauss_pt = 0.57735026918962576451; /* 1/sqrt(3) */
  * it represents pure in-plane bending exactly, so slender in-plane modes do not lock. */
 void fe_membrane_stiffness(double a, double b, double E, double nu, double c, double K[8][8]) {
   double D[9], Kf[12 * 12];
-  plane_stress(E * c / (1.0 - nu * nu), nu, D);
+  fe_plane_stress(E * c / (1.0 - nu * nu), nu, D);
   memset(Kf, 0, sizeof Kf);
   double wgt = a * b / 4.0; /* Gauss weights 1 x det J */
   for (int gi = 0; gi < 2; gi++)
@@ -81,42 +58,9 @@ void fe_membrane_stiffness(double a, double b, double E, double nu, double c, do
       B[2 * 12 + 9] = dP2dz;
       B[1 * 12 + 11] = dP2dz;
       B[2 * 12 + 10] = dP1dx;
-      add_btdb(3, 12, B, D, wgt, Kf);
+      fe_add_btdb(3, 12, B, D, wgt, Kf);
     }
-  /* static condensation K = Kuu - Kua Kaa^-1 Kau (Kaa is 4 x 4 SPD: Gauss-Jordan) */
-  double Kaa[4][4], KaaInvKau[4][8];
-  for (int i = 0; i < 4; i++) {
-    for (int j = 0; j < 4; j++)
-      Kaa[i][j] = Kf[(8 + i) * 12 + 8 + j];
-    for (int j = 0; j < 8; j++)
-      KaaInvKau[i][j] = Kf[(8 + i) * 12 + j];
-  }
-  for (int p = 0; p < 4; p++) {
-    double piv = Kaa[p][p];
-    for (int j = 0; j < 4; j++)
-      Kaa[p][j] /= piv;
-    for (int j = 0; j < 8; j++)
-      KaaInvKau[p][j] /= piv;
-    for (int i = 0; i < 4; i++) {
-      if (i == p)
-        continue;
-      double f = Kaa[i][p];
-      for (int j = 0; j < 4; j++)
-        Kaa[i][j] -= f * Kaa[p][j];
-      for (int j = 0; j < 8; j++)
-        KaaInvKau[i][j] -= f * KaaInvKau[p][j];
-    }
-  }
-  for (int i = 0; i < 8; i++)
-    for (int j = 0; j < 8; j++) {
-      double s = Kf[i * 12 + j];
-      for (int k = 0; k < 4; k++)
-        s -= Kf[i * 12 + 8 + k] * KaaInvKau[k][j];
-      K[i][j] = s;
-    }
-  for (int i = 0; i < 8; i++) /* remove rounding asymmetry */
-    for (int j = i + 1; j < 8; j++)
-      K[i][j] = K[j][i] = 0.5 * (K[i][j] + K[j][i]);
+  fe_quad4_condense(Kf, &K[0][0]);
 }
 
 /* MITC4 (Dvorkin & Bathe 1984): bilinear w, theta_x, theta_z; curvatures from the rotations;
@@ -126,7 +70,7 @@ void fe_membrane_stiffness(double a, double b, double E, double nu, double c, do
 void fe_plate_stiffness(double a, double b, double E, double nu, double c, double kappa,
                         double K[12][12]) {
   double Db[9], Ds[4];
-  plane_stress(E * c * c * c / (12.0 * (1.0 - nu * nu)), nu, Db);
+  fe_plane_stress(E * c * c * c / (12.0 * (1.0 - nu * nu)), nu, Db);
   double Gc = kappa * E / (2.0 * (1.0 + nu)) * c;
   Ds[0] = Ds[3] = Gc;
   Ds[1] = Ds[2] = 0.0;
@@ -154,12 +98,12 @@ void fe_plate_stiffness(double a, double b, double E, double nu, double c, doubl
         Bb[2 * 12 + 3 * i + 1] = dNdx[i];  /* kappa_xz = d theta_x/dx - d theta_z/dz */
         Bb[2 * 12 + 3 * i + 2] = -dNdz[i];
       }
-      add_btdb(3, 12, Bb, Db, wgt, Kf);
+      fe_add_btdb(3, 12, Bb, Db, wgt, Kf);
       for (int j = 0; j < 12; j++) {
         Bs[j] = 0.5 * (1.0 - eta) * gA[j] + 0.5 * (1.0 + eta) * gC[j];
         Bs[12 + j] = 0.5 * (1.0 - xi) * gD[j] + 0.5 * (1.0 + xi) * gB[j];
       }
-      add_btdb(2, 12, Bs, Ds, wgt, Kf);
+      fe_add_btdb(2, 12, Bs, Ds, wgt, Kf);
     }
   for (int i = 0; i < 12; i++)
     for (int j = 0; j < 12; j++)

@@ -6,10 +6,11 @@
 #include <cholmod.h>
 
 #include "fe_element.h"
+#include "fe_pencil.h"
 #include "flexmb/fe.h"
 #include "util/errors.h" /* fmb_errorf: errors are filled by the one helper of every layer */
 
-/* Assembled FE model of the plate: reduced DOF numbering and A = K - sigma M (upper). */
+/* Assembled FE model of the plate: reduced DOF numbering and its pencil (fe_pencil.h). */
 typedef struct fe_model {
   fmb_fe_plate plate;
   int n_nodes;
@@ -19,20 +20,12 @@ typedef struct fe_model {
   double *node_mass;    /* [n_nodes] */
   unsigned char *fixed; /* [n_nodes] constrained-DOF bit masks */
   double *mdiag;        /* [n_dof] lumped mass of each reduced DOF (0 for rotations) */
-  double sigma;
-  cholmod_common cc;
-  int cc_started;
-  cholmod_sparse *A; /* K - sigma M, stype 1 */
-  cholmod_factor *L;
+  fe_pencil pen;        /* A = K - sigma M and its factor */
 } fe_model;
 
 /* Mesh the plate, apply the BC, assemble A = K - sigma M and factorize it. */
 fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err);
 void fe_model_free(fe_model *fm);
-/* y = K x for a block of ncol vectors of n_dof (column-major). */
-fmb_status fe_model_kmult(fe_model *fm, int ncol, const double *x, double *y, fmb_error *err);
-/* y = |K| |x| (entrywise absolute values, one vector): the scale of rounding in K x. */
-void fe_model_abs_kmult(const fe_model *fm, const double *x, double *y);
 
 /* Lowest n_modes eigenpairs of K x = lambda M x by block Lanczos on (K - sigma M)^-1 M.
  * lambda[n_modes] ascending, X[n_modes][n_dof] with X^T M X = I. */
@@ -67,6 +60,8 @@ typedef struct fe_eig_op {
 fmb_status fe_lanczos_op(const fe_eig_op *op, int n_modes, int block, int max_basis, double tol,
                          unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
                          fmb_error *err);
+/* The solver's view of a pencil (blocked as the caller sets it afterwards: 0 here). */
+void fe_pencil_op(fe_pencil *p, fe_eig_op *op);
 /* fe_lanczos_op on the plate model's pencil */
 fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
                       unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,

@@ -603,20 +603,22 @@ done:
   return st;
 }
 
-static fmb_status plate_kmult(void *ctx, int ncol, const double *x, double *y, fmb_error *err) {
-  return fe_model_kmult(ctx, ncol, x, y, err);
+void fe_pencil_op(fe_pencil *p, fe_eig_op *op) {
+  memset(op, 0, sizeof *op);
+  op->n_dof = p->n_dof;
+  op->mdiag = p->mdiag;
+  op->n_mblk = p->n_mblk;
+  op->mblk_ptr = p->mblk_ptr, op->mblk_dof = p->mblk_dof, op->mblk_val = p->mblk_val;
+  op->cc = &p->cc;
+  op->L = p->L;
+  op->kmult = fe_pencil_kmult;
+  op->ctx = p;
 }
 
 fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, double tol,
                       unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
                       fmb_error *err) {
   fe_eig_op op;
-  memset(&op, 0, sizeof op);
-  op.n_dof = fm->n_dof;
-  op.mdiag = fm->mdiag;
-  op.cc = &fm->cc;
-  op.L = fm->L;
-  op.kmult = plate_kmult;
-  op.ctx = fm;
+  fe_pencil_op(&fm->pen, &op);
   return fe_lanczos_op(&op, n_modes, block, max_basis, tol, seed, lambda, X, info, err);
 }

@@ -282,7 +282,7 @@ static fmb_fe_modes *modes_alloc(const fe_model *fm, int m, double sigma) {
   memcpy(r->node_pos, fm->node_pos, sizeof(double) * 3 * (size_t)nn);
   memcpy(r->node_mass, fm->node_mass, sizeof(double) * (size_t)nn);
   memcpy(r->node_fixed, fm->fixed, (size_t)nn);
-  r->factor_nnz = fm->cc.lnz;
+  r->factor_nnz = fm->pen.cc.lnz;
   return r;
 }
 
@@ -300,9 +300,9 @@ static double mode_residual(const fe_model *fm, fmb_fe_modes *r, int i, const do
     kk += kx[d] * kx[d];
     mm += mx * mx;
   }
-  double den = fmax(sqrt(kk), fabs(fm->sigma) * sqrt(mm));
+  double den = fmax(sqrt(kk), fabs(fm->pen.sigma) * sqrt(mm));
   r->residual[i] = den > 0.0 ? sqrt(rr) / den : sqrt(rr);
-  fe_model_abs_kmult(fm, x, AKX);
+  fe_pencil_abs_kmult(&fm->pen, x, AKX);
   double aa = 0.0, q = 0.0;
   for (int d = 0; d < nd; d++) {
     aa += AKX[d] * AKX[d];
@@ -324,7 +324,7 @@ static void finish_mode(const fe_model *fm, const fmb_fe_plate *plate, fmb_fe_mo
       sh[n * FE_NDOF + k] = d >= 0 ? x[d] : 0.0;
     }
   fix_sign(nn, sh);
-  classify(plate, r->node_mass, sh, r->omega2[i], fm->sigma, DBL_EPSILON * q, &r->type[i],
+  classify(plate, r->node_mass, sh, r->omega2[i], fm->pen.sigma, DBL_EPSILON * q, &r->type[i],
            &r->inplane_share[i], &r->antisym_share[i]);
   /* a rigid-body mode has no stiffness: its frequency is 0, omega2 keeps the rounding */
   r->freq_hz[i] = r->type[i] == FMB_FE_MODE_RIGID ? 0.0 : sqrt(r->omega2[i]) / (2.0 * FE_PI);
@@ -348,7 +348,7 @@ static fmb_status solve_modes(fe_model *fm, const fmb_fe_plate *plate, const fmb
     r->basis_size = info.basis_size;
     r->n_solves = info.n_solves;
     separate_families(fm, m, X);
-    st = fe_model_kmult(fm, m, X, KX, err);
+    st = fe_pencil_kmult(&fm->pen, m, X, KX, err);
   }
   for (int i = 0; i < m && st == FMB_OK; i++) {
     const double *x = X + (size_t)i * nd, *kx = KX + (size_t)i * nd;

@@ -77,13 +77,13 @@ static fmb_status static_solutions(fe_model *fm, int ncol, double *B, fmb_error 
   Bd.x = B;
   Bd.xtype = CHOLMOD_REAL;
   Bd.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense *U = cholmod_solve(CHOLMOD_A, fm->L, &Bd, &fm->cc);
+  cholmod_dense *U = cholmod_solve(CHOLMOD_A, fm->pen.L, &Bd, &fm->pen.cc);
   if (!U)
     return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "",
                       "the static solve of the load cases "
                       "failed");
   memcpy(B, U->x, sizeof(double) * Bd.nzmax);
-  cholmod_free_dense(&U, &fm->cc);
+  cholmod_free_dense(&U, &fm->pen.cc);
   return FMB_OK;
 }
 

@@ -1,6 +1,7 @@
 /* Isoparametric four-node quadrilateral in its own plane (fe_shell_local.h): QM6 membrane and
  * MITC4 plate bending on any convex quadrilateral. On a rectangle both reduce to the plate
- * tool's elements (fe_element.c), so a flat rectangular mesh gives the same matrices.
+ * tool's elements (fe_element.c, their rectangle case), so a flat rectangular mesh gives the
+ * same matrices to rounding.
  * Natural coordinates (xi, eta) in [-1, 1]^2, corners 1 (-1,-1), 2 (1,-1), 3 (1,1), 4 (-1,1),
  * x = sum N_i x_i with N_i = (1 + xi xi_i)(1 + eta eta_i)/4; 2 x 2 Gauss points. */
 #include <math.h>
@@ -79,9 +80,7 @@ static int map_valid(const double x[4][2]) {
   return 1;
 }
 
-/* K[8][8] = Kuu - Kua Kaa^-1 Kau, the four incompatible-mode amplitudes condensed out of
- * the 12 x 12 matrix Kf (Kaa is SPD: Gauss-Jordan without pivoting). */
-static void condense_incompatible(const double *Kf, double *K) {
+void fe_quad4_condense(const double *Kf, double *K) {
   double Kaa[4][4], X[4][8];
   for (int i = 0; i < 4; i++) {
     for (int j = 0; j < 4; j++)
@@ -151,7 +150,7 @@ int fe_quad4_membrane(const double x[4][2], double E, double nu, double t, doubl
     }
     fe_add_btdb(3, 12, B, D, detJ, Kf);
   }
-  condense_incompatible(Kf, K);
+  fe_quad4_condense(Kf, K);
   return 0;
 }
 

@@ -18,6 +18,10 @@
  * not one-to-one (a non-convex or degenerate quadrilateral). */
 int fe_quad4_membrane(const double x[4][2], double E, double nu, double t, double *K);
 int fe_quad4_plate(const double x[4][2], double E, double nu, double t, double kappa, double *K);
+/* K[8][8] = Kuu - Kua Kaa^-1 Kau: the four incompatible-mode amplitudes (rows and columns
+ * 8-11) condensed out of the QM6 matrix Kf[12][12] (Kaa is SPD: Gauss-Jordan without
+ * pivoting), symmetric to the last bit. */
+void fe_quad4_condense(const double *Kf, double *K);
 /* Gradients dN[4][2] of the bilinear shape functions at (xi, eta); returns det J. */
 double fe_quad4_gradients(const double x[4][2], double xi, double eta, double dN[4][2]);
 

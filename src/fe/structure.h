@@ -91,7 +91,7 @@ void fe_mesh_free(fe_mesh *m);
 
 #endif /* FLEXMB_FE_STRUCTURE_H */
 
-#include <cholmod.h>
+#include "fe_pencil.h"
 
 /* The assembled structure: DOF map with constraints, masses, A = K - sigma M factored. A
  * node's six DOFs are its own (dof >= 0), clamped (-1), or, for a node tied rigidly to a
@@ -113,17 +113,10 @@ typedef struct fe_sasm {
   int n_mblk;      /* mass blocks: one per owner node with mass */
   int *mblk_ptr, *mblk_dof;
   double *mblk_val; /* [n_mblk][36] */
-  double sigma;
-  cholmod_common cc;
-  int cc_started;
-  cholmod_sparse *A;
-  cholmod_factor *L;
+  fe_pencil pen;    /* A = T^T (K - sigma M) T and its factor (fe_pencil.h) */
 } fe_sasm;
 
 fmb_status fe_sasm_build(fe_sasm *a, const fe_structure *s, const fe_mesh *m, fmb_error *err);
 void fe_sasm_free(fe_sasm *a);
 /* The six DOFs of node n from a reduced vector x */
 void fe_sasm_expand(const fe_sasm *a, const double *x, int n, double u[6]);
-/* A fill-reducing DOF ordering of a->A (perm[n_dof]); -1 without METIS */
-int fe_sasm_ordering(fe_sasm *a, int *perm);
-fmb_status fe_sasm_kmult(void *ctx, int ncol, const double *x, double *y, fmb_error *err);

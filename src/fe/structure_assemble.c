@@ -330,7 +330,8 @@ static fmb_status stiffness_triplets(fe_sasm *a, cholmod_triplet *T, int count_o
       for (int j = 0; j < nb; j++)
         if (d[i] <= d[j]) {
           if (Ti)
-            Ti[cnt] = d[i], Tj[cnt] = d[j], Tx[cnt] = -a->sigma * a->mblk_val[36 * b + nb * i + j];
+            Ti[cnt] = d[i], Tj[cnt] = d[j],
+            Tx[cnt] = -a->pen.sigma * a->mblk_val[36 * b + nb * i + j];
           cnt++;
         }
   }
@@ -350,56 +351,38 @@ static void node_groups(const fe_sasm *a, int n, char *buf, size_t sz) {
       }
 }
 
-/* Symbolic analysis with the node-graph nested dissection (structure_order.c), or CHOLMOD's
- * AMD when METIS is not there */
-static cholmod_factor *analyze(fe_sasm *a) {
-  int *perm = malloc(sizeof(int) * (size_t)a->n_dof);
-  cholmod_factor *L = NULL;
-  if (perm && fe_sasm_ordering(a, perm) == 0) {
-    a->cc.method[0].ordering = CHOLMOD_GIVEN;
-    L = cholmod_analyze_p(a->A, perm, NULL, 0, &a->cc);
-  } else {
-    a->cc.status = CHOLMOD_OK;
-    a->cc.method[0].ordering = CHOLMOD_AMD;
-    L = cholmod_analyze(a->A, &a->cc);
-  }
-  free(perm);
-  return L;
-}
-
+/* A assembled and factored, its ordering the node-graph nested dissection (AMD without
+ * METIS) */
 static fmb_status factor(fe_sasm *a, fmb_error *err) {
-  cholmod_start(&a->cc);
-  a->cc_started = 1;
-  a->cc.print = 0;
-  a->cc.error_handler = NULL;
-  a->cc.nmethods = 1;
-  a->cc.method[0].ordering = CHOLMOD_AMD;
-  a->cc.postorder = 1;
-  a->cc.supernodal = CHOLMOD_SUPERNODAL;
+  fe_pencil *pen = &a->pen;
+  fe_pencil_start(pen, a->n_dof, a->s->shift);
+  pen->n_mblk = a->n_mblk;
+  pen->mblk_ptr = a->mblk_ptr, pen->mblk_dof = a->mblk_dof, pen->mblk_val = a->mblk_val;
   size_t total = 0, nd = (size_t)a->n_dof;
   fmb_status st = stiffness_triplets(a, NULL, 1, &total, err);
   cholmod_triplet *T =
-      st ? NULL : cholmod_allocate_triplet(nd, nd, total + 1, 1, CHOLMOD_REAL, &a->cc);
+      st ? NULL : cholmod_allocate_triplet(nd, nd, total + 1, 1, CHOLMOD_REAL, &pen->cc);
   if (!st && !T)
     st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for %zu entries", total);
   if (!st && !(st = stiffness_triplets(a, T, 0, &total, err))) {
     T->nnz = total;
-    a->A = cholmod_triplet_to_sparse(T, total, &a->cc);
-    if (!a->A)
+    if (fe_pencil_set(pen, &T))
       st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory assembling");
   }
-  cholmod_free_triplet(&T, &a->cc);
+  cholmod_free_triplet(&T, &pen->cc);
   if (st)
     return st;
-  a->L = analyze(a);
-  if (!a->L)
+  int *perm = malloc(sizeof(int) * nd);
+  int given = perm && fe_pencil_ordering(pen, a->m->n_nodes, 6, a->dof, perm) == 0;
+  int rc = fe_pencil_factor(pen, given ? perm : NULL);
+  free(perm);
+  if (rc < 0 && !pen->L)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "CHOLMOD analysis failed");
-  cholmod_factorize(a->A, a->L, &a->cc);
-  if (a->cc.status == CHOLMOD_NOT_POSDEF || a->L->minor < a->L->n) {
+  if (rc > 0) {
     /* the first column that failed, Perm[minor] (minor counts the permuted columns): a DOF
      * neither stiff nor massed */
-    const int *perm = a->L->Perm;
-    int bad = a->L->minor < a->L->n ? perm[a->L->minor] : -1, node = -1, k = 0;
+    const int *fperm = pen->L->Perm;
+    int bad = pen->L->minor < pen->L->n ? fperm[pen->L->minor] : -1, node = -1, k = 0;
     for (int n = 0; n < a->m->n_nodes && node < 0; n++)
       for (int q = 0; q < 6; q++)
         if (a->dof[6 * n + q] == bad)
@@ -416,14 +399,14 @@ static fmb_status factor(fe_sasm *a, fmb_error *err) {
                       node >= 0 ? a->m->x[3 * node + 1] : 0.0,
                       node >= 0 ? a->m->x[3 * node + 2] : 0.0, groups[0] ? groups : "none");
   }
-  if (a->cc.status < CHOLMOD_OK)
+  if (rc < 0)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "CHOLMOD factorization failed");
   return FMB_OK;
 }
 
 fmb_status fe_sasm_build(fe_sasm *a, const fe_structure *s, const fe_mesh *m, fmb_error *err) {
   memset(a, 0, sizeof *a);
-  a->s = s, a->m = m, a->sigma = s->shift;
+  a->s = s, a->m = m;
   size_t nn = (size_t)m->n_nodes;
   a->master = malloc(sizeof(int) * nn);
   a->clamp = calloc(nn, 1);
@@ -447,42 +430,9 @@ fmb_status fe_sasm_build(fe_sasm *a, const fe_structure *s, const fe_mesh *m, fm
 }
 
 void fe_sasm_free(fe_sasm *a) {
-  if (a->cc_started) {
-    cholmod_free_factor(&a->L, &a->cc);
-    cholmod_free_sparse(&a->A, &a->cc);
-    cholmod_finish(&a->cc);
-  }
+  fe_pencil_free(&a->pen);
   free(a->master), free(a->clamp), free(a->dof), free(a->tmass), free(a->rin), free(a->pair),
       free(a->pair_group), free(a->pair_count), free(a->mblk_ptr), free(a->mblk_dof),
       free(a->mblk_val);
   memset(a, 0, sizeof *a);
-}
-
-/* y = K x = A x + sigma M x */
-fmb_status fe_sasm_kmult(void *ctx, int ncol, const double *x, double *y, fmb_error *err) {
-  fe_sasm *a = ctx;
-  size_t nd = (size_t)a->n_dof;
-  cholmod_dense X, Y;
-  memset(&X, 0, sizeof X);
-  X.nrow = X.d = nd;
-  X.ncol = (size_t)ncol;
-  X.nzmax = nd * X.ncol;
-  X.x = (void *)x;
-  X.xtype = CHOLMOD_REAL;
-  X.dtype = CHOLMOD_DOUBLE;
-  Y = X;
-  Y.x = y;
-  double one[2] = {1.0, 0.0}, zero[2] = {0.0, 0.0};
-  if (!cholmod_sdmult(a->A, 0, one, zero, &X, &Y, &a->cc))
-    return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "", "sparse product failed");
-  for (int c = 0; c < ncol; c++)
-    for (int b = 0; b < a->n_mblk; b++) {
-      int nb = a->mblk_ptr[b + 1] - a->mblk_ptr[b];
-      const int *d = a->mblk_dof + a->mblk_ptr[b];
-      for (int i = 0; i < nb; i++)
-        for (int j = 0; j < nb; j++)
-          y[(size_t)c * nd + (size_t)d[i]] +=
-              a->sigma * a->mblk_val[36 * b + nb * i + j] * x[(size_t)c * nd + (size_t)d[j]];
-    }
-  return FMB_OK;
 }

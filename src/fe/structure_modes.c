@@ -236,12 +236,7 @@ static void mode_groups(const fe_sasm *a, const double *x, char *buf, size_t sz)
 static fmb_status solve_modes(fe_sasm *a, int n_want, int n_rigid, double *lam, double *X,
                               int *n_zero, fmb_error *err) {
   fe_eig_op op;
-  memset(&op, 0, sizeof op);
-  op.n_dof = a->n_dof;
-  op.n_mblk = a->n_mblk;
-  op.mblk_ptr = a->mblk_ptr, op.mblk_dof = a->mblk_dof, op.mblk_val = a->mblk_val;
-  op.cc = &a->cc, op.L = a->L;
-  op.kmult = fe_sasm_kmult, op.ctx = a;
+  fe_pencil_op(&a->pen, &op);
   op.blocked = 1;
   int n = n_want + n_rigid;
   int basis = 12 * n > n + 80 ? 12 * n : n + 80;
@@ -249,7 +244,7 @@ static fmb_status solve_modes(fe_sasm *a, int n_want, int n_rigid, double *lam, 
   if (st)
     return st;
   int z = 0;
-  while (z < n && fabs(lam[z]) <= 1e-3 * fabs(a->sigma))
+  while (z < n && fabs(lam[z]) <= 1e-3 * fabs(a->pen.sigma))
     z++;
   *n_zero = z;
   if (z > n_rigid) {
