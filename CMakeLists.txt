@@ -73,6 +73,7 @@ configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/flexmb/version.h
 set(FLEXMB_SOURCES
   # util
   src/util/clock.c
+  src/util/json.c
   src/util/error.c
   src/util/input_file.c
   src/util/output_file.c

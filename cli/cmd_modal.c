@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
 #include "flexmb/fe.h"
@@ -73,36 +72,6 @@ static void modal_usage(FILE *fp) {
           "2 bad input, 3 numerical failure, 4 I/O error, 5 out of memory.\n");
 }
 
-/* Paper Table 3 (ANSYS) and the spec's converged root-clamped values, conventions §4. */
-typedef struct wing_ref {
-  const char *name;
-  double length, width;
-  double table3[5];
-  double spec[5];
-} wing_ref;
-
-static const wing_ref wing_refs[2] = {{"robot wing B2/B3",
-                                       8.88,
-                                       2.33,
-                                       {0.5661, 3.2373, 3.9854, 7.9756, 10.646},
-                                       {0.850, 5.315, 6.560, 14.92, 20.30}},
-                                      {"target wing B11/B12",
-                                       16.262,
-                                       2.29,
-                                       {0.1841, 1.1154, 2.4119, 3.0026, 5.4288},
-                                       {0.2517, 1.577, 3.524, 4.421, 8.684}}};
-
-static const wing_ref *match_wing(const fmb_fe_plate *p) {
-  for (int i = 0; i < 2; i++) {
-    const wing_ref *w = &wing_refs[i];
-    if (fabs(p->length - w->length) < 1e-9 && fabs(p->width - w->width) < 1e-9 &&
-        fabs(p->thickness - 0.025) < 1e-12 && fabs(p->density - 30.0) < 1e-9 &&
-        fabs(p->youngs - 8e9) < 1e-3 && fabs(p->poisson - 0.3) < 1e-12)
-      return w;
-  }
-  return NULL;
-}
-
 static int bad_arg(const char *opt, const char *val, const char *expected) {
   return fmb_cli_bad_value("modal", opt, expected, val);
 }
@@ -146,103 +115,13 @@ static int parse_list(const char *s, double *v, int max) {
   return n;
 }
 
-static int parse_bc(const char *s, fmb_fe_plate *p) {
-  if (!strcmp(s, "root-clamped"))
-    p->bc = FMB_FE_BC_ROOT_CLAMPED;
-  else if (!strcmp(s, "point"))
-    p->bc = FMB_FE_BC_POINT;
-  else if (!strcmp(s, "free"))
-    p->bc = FMB_FE_BC_FREE;
-  else if (!strncmp(s, "root-segment:", 13) && parse_double(s + 13, &p->segment_width) &&
-           p->segment_width > 0.0)
-    p->bc = FMB_FE_BC_ROOT_SEGMENT;
-  else
-    return 0;
-  return 1;
-}
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void json_list(FILE *fp, const char *key, const double *v, int n, int last) {
-  fprintf(fp, "  \"%s\": [", key);
-  for (int i = 0; i < n; i++)
-    fprintf(fp, "%s%.17g", i ? ", " : "", v[i]);
-  fprintf(fp, "]%s\n", last ? "" : ",");
-}
-
-static void json_string(FILE *fp, const char *s) {
-  fputc('"', fp);
-  for (; *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\')
-      fprintf(fp, "\\%c", c);
-    else if (c < 0x20)
-      fprintf(fp, "\\u%04x", c);
-    else
-      fputc(c, fp);
-  }
-  fputc('"', fp);
-}
-
-static int write_summary(const char *path, const char *generator, const fmb_fe_plate *p,
-                         const fmb_fe_modes *r, double seconds, const wing_ref *ref) {
-  fmb_output o;
-  fmb_error err;
-  if (fmb_output_open(&o, path, NULL, "--summary-json", &err) != FMB_OK)
-    return fmb_cli_report(&err);
-  FILE *fp = o.fp;
-  double total = 0.0;
-  for (int n = 0; n < r->n_nodes; n++)
-    total += r->node_mass[n];
-  fprintf(fp, "{\n  \"generator\": ");
-  json_string(fp, generator);
-  fprintf(fp,
-          ",\n  \"plate\": {\"length\": %.17g, \"width\": %.17g, \"thickness\": %.17g, "
-          "\"density\": %.17g, \"youngs\": %.17g, \"poisson\": %.17g, \"shear_factor\": "
-          "%.17g},\n",
-          p->length, p->width, p->thickness, p->density, p->youngs, p->poisson, p->shear_factor);
-  fprintf(fp, "  \"bc\": \"%s\",\n  \"segment_width\": %.17g,\n", fmb_fe_bc_name(p->bc),
-          p->bc == FMB_FE_BC_ROOT_SEGMENT ? p->segment_width : 0.0);
-  fprintf(fp, "  \"mesh\": [%d, %d],\n  \"n_nodes\": %d,\n  \"n_dof\": %d,\n", p->nx, p->nz,
-          r->n_nodes, r->n_dof);
-  fprintf(fp, "  \"total_mass\": %.17g,\n  \"normalization_error\": %.17g,\n", total,
-          fmb_fe_normalization_error(r));
-  fprintf(fp, "  \"shift\": %.17g,\n  \"basis_size\": %d,\n  \"n_solves\": %d,\n", r->shift,
-          r->basis_size, r->n_solves);
-  fprintf(fp, "  \"seconds\": %.6f,\n", seconds);
-  json_list(fp, "frequencies_hz", r->freq_hz, r->n_modes, 0);
-  json_list(fp, "omega2", r->omega2, r->n_modes, 0);
-  fprintf(fp, "  \"mode_types\": [");
-  for (int i = 0; i < r->n_modes; i++)
-    fprintf(fp, "%s\"%s\"", i ? ", " : "", fmb_fe_mode_type_name(r->type[i]));
-  fprintf(fp, "],\n");
-  json_list(fp, "inplane_share", r->inplane_share, r->n_modes, 0);
-  json_list(fp, "residuals", r->residual, r->n_modes, 0);
-  json_list(fp, "residual_floors", r->residual_floor, r->n_modes, ref == NULL);
-  if (ref) {
-    fprintf(fp, "  \"reference\": {\"name\": \"%s\",\n", ref->name);
-    fprintf(fp, "  ");
-    json_list(fp, "table3_hz", ref->table3, 5, 0);
-    fprintf(fp, "  ");
-    json_list(fp, "spec_root_clamped_hz", ref->spec, 5, 1);
-    fprintf(fp, "  }\n");
-  }
-  fprintf(fp, "}\n");
-  return fmb_output_commit(&o, &err) == FMB_OK ? 0 : fmb_cli_report(&err);
-}
-
-static void print_table(const fmb_fe_plate *p, const fmb_fe_modes *r, double seconds,
-                        const wing_ref *ref) {
+static void print_table(const fmb_fe_plate *p, const fmb_fe_modes *r, const fmb_fe_wing_ref *ref) {
   printf("plate L = %g m, w = %g m, c = %g m, rho = %g, E = %g, nu = %g; BC %s", p->length,
          p->width, p->thickness, p->density, p->youngs, p->poisson, fmb_fe_bc_name(p->bc));
   if (p->bc == FMB_FE_BC_ROOT_SEGMENT)
     printf(" (width %g m)", p->segment_width);
   printf("\nmesh %d x %d: %d nodes, %d DOFs; Lanczos basis %d, %d solves, %.2f s\n", p->nx, p->nz,
-         r->n_nodes, r->n_dof, r->basis_size, r->n_solves, seconds);
+         r->n_nodes, r->n_dof, r->basis_size, r->n_solves, r->seconds);
   printf("mass-normalization error %.2e\n", fmb_fe_normalization_error(r));
   if (ref)
     printf("%s: Table 3 = paper (ANSYS); spec = converged root-clamped FE (conventions §4)\n",
@@ -265,46 +144,24 @@ static void print_table(const fmb_fe_plate *p, const fmb_fe_modes *r, double sec
 
 /* --table3: both wings, every BC, beside Table 3 and the spec's converged values. */
 static int run_table3(int nx) {
+  fmb_fe_table3_result t;
+  fmb_error err;
+  memset(&err, 0, sizeof err);
+  if (fmb_fe_table3(nx, &t, &err) != FMB_OK)
+    return fmb_cli_report(&err);
   for (int w = 0; w < 2; w++) {
-    const wing_ref *ref = &wing_refs[w];
-    double f[4][5];
-    char type[4][5];
-    fmb_fe_plate p;
-    fmb_fe_plate_default(&p);
-    p.length = ref->length;
-    p.width = ref->width;
-    p.thickness = 0.025;
-    p.density = 30.0;
-    p.youngs = 8e9;
-    p.nx = nx;
-    fmb_fe_plate_auto_mesh(&p);
-    for (int b = 0; b < 4; b++) {
-      p.bc = (fmb_fe_bc)b;
-      p.segment_width = 0.5 * p.width;
-      fmb_fe_options o;
-      fmb_fe_options_default(&o);
-      o.n_modes = p.bc == FMB_FE_BC_FREE ? 11 : 5;
-      fmb_fe_modes *r;
-      fmb_error err;
-      memset(&err, 0, sizeof err);
-      if (fmb_fe_solve(&p, &o, &r, &err) != FMB_OK)
-        return fmb_cli_report(&err);
-      for (int i = 0, k = 0; i < r->n_modes && k < 5; i++)
-        if (r->type[i] != FMB_FE_MODE_RIGID) {
-          f[b][k] = r->freq_hz[i];
-          type[b][k++] = fmb_fe_mode_type_name(r->type[i])[0];
-        }
-      fmb_fe_modes_free(r);
-    }
+    const fmb_fe_wing_ref *ref = fmb_fe_wing((fmb_fe_wing_id)w);
+    const fmb_fe_plate *p = &t.plate[w];
+    double(*f)[5] = t.freq_hz[w];
     printf("%s (L = %g m, w = %g m), mesh %d x %d; elastic modes in Hz\n", ref->name, ref->length,
-           ref->width, p.nx, p.nz);
+           ref->width, p->nx, p->nz);
     printf("order  Table 3    spec clamp | root-clamped  root-segment:%.4g  point      "
            "   free\n",
-           0.5 * p.width);
+           p->segment_width);
     for (int k = 0; k < 5; k++) {
       printf("%5d  %-9.5g  %-10.4g |", k + 1, ref->table3[k], ref->spec[k]);
       for (int b = 0; b < 4; b++)
-        printf(" %9.4f %c  ", f[b][k], type[b][k]);
+        printf(" %9.4f %c  ", f[b][k], fmb_fe_mode_type_name(t.type[w][b][k])[0]);
       printf("\n");
     }
     printf("(b bending, t torsion, i in-plane; root-clamped / spec: %+.2f%% %+.2f%% %+.2f%% "
@@ -396,7 +253,7 @@ static int parse_modal_option(modal_args *ma, const char *name, const char *v) {
       return bad_arg(name, v, "NXxNZ with whole numbers from 1 to 1000000, e.g. 16x64");
     ma->have_mesh = 1;
   } else if (!strcmp(name, "--bc")) {
-    if (!parse_bc(v, &ma->p))
+    if (!fmb_fe_bc_parse(v, &ma->p))
       return bad_arg(name, v, "root-clamped, root-segment:WIDTH, point or free");
   } else if (!strcmp(name, "--hinge")) {
     if (parse_list(v, ma->hinge, 3) != 3)
@@ -500,19 +357,19 @@ static int damping_ratios(const modal_args *ma, double *zeta) {
 
 /* The reference printed beside the result: --compare auto (a Table 2 wing), robot, target or
  * none */
-static const wing_ref *reference_wing(const modal_args *ma) {
+static const fmb_fe_wing_ref *reference_wing(const modal_args *ma) {
   if (!strcmp(ma->compare, "auto"))
-    return match_wing(&ma->p);
+    return fmb_fe_wing_match(&ma->p);
   if (!strcmp(ma->compare, "robot"))
-    return &wing_refs[0];
+    return fmb_fe_wing(FMB_FE_WING_ROBOT);
   if (!strcmp(ma->compare, "target"))
-    return &wing_refs[1];
+    return fmb_fe_wing(FMB_FE_WING_TARGET);
   return NULL;
 }
 
 /* Solve, print the table, write the modal file (-o) and the summary (--summary-json) */
 static int solve_and_write(const modal_args *ma, const double *zeta, const char *generator) {
-  const wing_ref *ref = reference_wing(ma);
+  const fmb_fe_wing_ref *ref = reference_wing(ma);
   /* the two outputs: regular files or nothing, not one file */
   const char *paths[2] = {ma->out, ma->summary}, *opts[2] = {"-o", "--summary-json"};
   int rc = fmb_cli_check_distinct(paths, opts, 2);
@@ -524,13 +381,11 @@ static int solve_and_write(const modal_args *ma, const double *zeta, const char 
     return rc;
   fmb_error err;
   memset(&err, 0, sizeof err);
-  double t0 = now_seconds();
   fmb_fe_modes *r = NULL;
   if (fmb_fe_solve(&ma->p, &ma->o, &r, &err) != FMB_OK)
     return fmb_cli_report(&err);
-  double seconds = now_seconds() - t0;
   if (!ma->quiet)
-    print_table(&ma->p, r, seconds, ref);
+    print_table(&ma->p, r, ref);
   if (ma->out) {
     fmb_modal *md = NULL;
     if (fmb_fe_to_modal_attach(r, ma->hinge, zeta, ma->n_attach, ma->attach, ma->mirror, &md,
@@ -542,8 +397,8 @@ static int solve_and_write(const modal_args *ma, const double *zeta, const char 
       printf("wrote %s\n", ma->out);
     fmb_modal_free(md);
   }
-  if (rc == 0 && ma->summary)
-    rc = write_summary(ma->summary, generator, &ma->p, r, seconds, ref);
+  if (rc == 0 && ma->summary && fmb_fe_write_summary(ma->summary, generator, &ma->p, r, ref, &err))
+    rc = fmb_cli_report(&err);
   fmb_fe_modes_free(r);
   return rc;
 }

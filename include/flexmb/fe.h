@@ -107,6 +107,7 @@ typedef struct fmb_fe_modes {
   int basis_size;         /* Lanczos basis size at convergence */
   int n_solves;           /* right-hand sides solved with the factorization */
   double factor_nnz;      /* nonzeros in the Cholesky factor */
+  double seconds;         /* wall-clock time of fmb_fe_solve (s) */
 } fmb_fe_modes;
 
 /* Mesh, assemble, factorize and solve for the lowest opt->n_modes modes.
@@ -118,6 +119,37 @@ void fmb_fe_modes_free(fmb_fe_modes *r);
 
 const char *fmb_fe_mode_type_name(fmb_fe_mode_type t); /* "rigid", "bending", ... */
 const char *fmb_fe_bc_name(fmb_fe_bc bc);              /* "root-clamped", ... */
+
+/* A boundary condition by name: root-clamped, root-segment:WIDTH (WIDTH > 0, into
+ * p->segment_width), point or free, into p->bc. Returns 1, or 0 for any other text. */
+int fmb_fe_bc_parse(const char *text, fmb_fe_plate *p);
+
+/* The two Table 2 wings: the paper's Table 3 (ANSYS) and the spec's converged root-clamped
+ * frequencies (conventions §4), Hz. */
+typedef enum { FMB_FE_WING_ROBOT = 0, FMB_FE_WING_TARGET = 1 } fmb_fe_wing_id;
+typedef struct fmb_fe_wing_ref {
+  const char *name; /* "robot wing B2/B3", "target wing B11/B12" */
+  double length, width;
+  double table3[5];
+  double spec[5];
+} fmb_fe_wing_ref;
+const fmb_fe_wing_ref *fmb_fe_wing(fmb_fe_wing_id id); /* NULL for another id */
+/* The Table 2 wing p is (length, width, thickness 0.025, density 30, E 8e9, nu 0.3), or NULL. */
+const fmb_fe_wing_ref *fmb_fe_wing_match(const fmb_fe_plate *p);
+/* Both wings (plate[w], w a fmb_fe_wing_id, nx elements across, near-square elements) under
+ * the four boundary conditions in fmb_fe_bc order (root-segment of width W/2): the five
+ * lowest elastic modes of each. */
+typedef struct fmb_fe_table3_result {
+  fmb_fe_plate plate[2];
+  double freq_hz[2][4][5];
+  fmb_fe_mode_type type[2][4][5];
+} fmb_fe_table3_result;
+fmb_status fmb_fe_table3(int nx, fmb_fe_table3_result *t, fmb_error *err);
+/* The summary JSON of a solve of plate p (docs/fe_modal.md §4): the generator, the plate,
+ * the mesh, every mode's frequency, type, residual and floor, and ref's values when not
+ * NULL; written beside path and renamed (a regular file or nothing). */
+fmb_status fmb_fe_write_summary(const char *path, const char *generator, const fmb_fe_plate *p,
+                                const fmb_fe_modes *r, const fmb_fe_wing_ref *ref, fmb_error *err);
 
 /* Index of the node at point p (within tol, m), or -1. */
 int fmb_fe_find_node(const fmb_fe_modes *r, const double p[3], double tol);

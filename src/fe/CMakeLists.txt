@@ -22,7 +22,8 @@ set(FLEXMB_FE_SOURCES
   fe_pencil.c
   fe_assemble.c
   fe_lanczos.c
-  fe_modes.c)
+  fe_modes.c
+  fe_report.c)
 # Structures meshed with Gmsh (docs/fe_modal.md §11): optional, built when the Gmsh C API is
 # found (Debian: libgmsh-dev; tools/setup-debian.sh installs it); without it
 # fmb_fe_structure_modal reports that the build has no Gmsh.

@@ -7,6 +7,7 @@
 
 #include "fe_internal.h"
 #include "flexmb/files.h"
+#include "util/clock.h"
 
 #define FE_PI 3.14159265358979323846
 #define FE_ALL_FIXED ((unsigned char)((1u << FE_NDOF) - 1u))
@@ -377,6 +378,7 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fm
   double sigma = 0.0;
   if ((st = solver_settings(plate, &o, &block, &max_basis, &sigma, err)) != FMB_OK)
     return st;
+  double t0 = fmb_now_s();
   fe_model fm;
   st = fe_model_build(&fm, plate, sigma, err);
   if (st != FMB_OK)
@@ -391,6 +393,7 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fm
     fmb_fe_modes_free(r);
     return st;
   }
+  r->seconds = fmb_now_s() - t0;
   *out = r;
   return FMB_OK;
 }

@@ -1,57 +1,5 @@
-/* Writing the summary JSON of a run. */
-#include <math.h>
-
+/* The summary JSON of a run: the keys only the run's layer has (the rest is util/json.c). */
 #include "run/summary_json.h"
-
-void fmb_json_write_string(FILE *fp, const char *s) {
-  fputc('"', fp);
-  for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-    if (*p == '"' || *p == '\\')
-      fprintf(fp, "\\%c", *p);
-    else if (*p < 0x20)
-      fprintf(fp, "\\u%04x", *p);
-    else
-      fputc(*p, fp);
-  }
-  fputc('"', fp);
-}
-
-void fmb_json_write_number(FILE *fp, double v) {
-  if (isfinite(v))
-    fprintf(fp, "%.10g", v);
-  else
-    fprintf(fp, "null");
-}
-
-void fmb_json_str(FILE *fp, const char *key, const char *value) {
-  fprintf(fp, "  \"%s\": ", key);
-  fmb_json_write_string(fp, value);
-  fprintf(fp, ",\n");
-}
-
-void fmb_json_num(FILE *fp, const char *key, double value) {
-  fprintf(fp, "  \"%s\": ", key);
-  fmb_json_write_number(fp, value);
-  fprintf(fp, ",\n");
-}
-
-void fmb_json_int(FILE *fp, const char *key, long value) {
-  fprintf(fp, "  \"%s\": %ld,\n", key, value);
-}
-
-void fmb_json_bool(FILE *fp, const char *key, int value) {
-  fprintf(fp, "  \"%s\": %s,\n", key, value ? "true" : "false");
-}
-
-void fmb_json_vec(FILE *fp, const char *key, const double *v, int n) {
-  fprintf(fp, "  \"%s\": [", key);
-  for (int i = 0; i < n; i++) {
-    if (i)
-      fprintf(fp, ", ");
-    fmb_json_write_number(fp, v[i]);
-  }
-  fprintf(fp, "],\n");
-}
 
 void fmb_json_named(FILE *fp, const char *key, int n, const char (*names)[FMB_NAME_MAX],
                     const double *v) {

@@ -1,0 +1,162 @@
+/* What the plate tool reports beside its modes (docs/fe_modal.md §4): its boundary conditions
+ * by name, the paper's Table 3 and the spec's converged values for the two Table 2 wings, the
+ * Table 3 runs of both wings under every boundary condition and the summary JSON. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe_internal.h"
+#include "flexmb/files.h"
+#include "util/json.h"
+#include "util/output_file.h"
+
+/* Paper Table 3 (ANSYS) and the spec's converged root-clamped values, conventions §4. */
+static const fmb_fe_wing_ref wing_refs[2] = {{"robot wing B2/B3",
+                                              8.88,
+                                              2.33,
+                                              {0.5661, 3.2373, 3.9854, 7.9756, 10.646},
+                                              {0.850, 5.315, 6.560, 14.92, 20.30}},
+                                             {"target wing B11/B12",
+                                              16.262,
+                                              2.29,
+                                              {0.1841, 1.1154, 2.4119, 3.0026, 5.4288},
+                                              {0.2517, 1.577, 3.524, 4.421, 8.684}}};
+
+const fmb_fe_wing_ref *fmb_fe_wing(fmb_fe_wing_id id) {
+  return id == FMB_FE_WING_ROBOT ? &wing_refs[0] : id == FMB_FE_WING_TARGET ? &wing_refs[1] : NULL;
+}
+
+const fmb_fe_wing_ref *fmb_fe_wing_match(const fmb_fe_plate *p) {
+  for (int i = 0; i < 2; i++) {
+    const fmb_fe_wing_ref *w = &wing_refs[i];
+    if (fabs(p->length - w->length) < 1e-9 && fabs(p->width - w->width) < 1e-9 &&
+        fabs(p->thickness - 0.025) < 1e-12 && fabs(p->density - 30.0) < 1e-9 &&
+        fabs(p->youngs - 8e9) < 1e-3 && fabs(p->poisson - 0.3) < 1e-12)
+      return w;
+  }
+  return NULL;
+}
+
+/* A finite number, the whole of s */
+static int parse_number(const char *s, double *v) {
+  char *end;
+  double x = strtod(s, &end);
+  if (end == s || *end != '\0' || !isfinite(x))
+    return 0;
+  *v = x;
+  return 1;
+}
+
+int fmb_fe_bc_parse(const char *s, fmb_fe_plate *p) {
+  double w;
+  if (!strcmp(s, "root-clamped"))
+    p->bc = FMB_FE_BC_ROOT_CLAMPED;
+  else if (!strcmp(s, "point"))
+    p->bc = FMB_FE_BC_POINT;
+  else if (!strcmp(s, "free"))
+    p->bc = FMB_FE_BC_FREE;
+  else if (!strncmp(s, "root-segment:", 13) && parse_number(s + 13, &w) && w > 0.0) {
+    p->bc = FMB_FE_BC_ROOT_SEGMENT;
+    p->segment_width = w;
+  } else
+    return 0;
+  return 1;
+}
+
+fmb_status fmb_fe_table3(int nx, fmb_fe_table3_result *t, fmb_error *err) {
+  memset(t, 0, sizeof *t);
+  for (int w = 0; w < 2; w++) {
+    const fmb_fe_wing_ref *ref = &wing_refs[w];
+    fmb_fe_plate *p = &t->plate[w];
+    fmb_fe_plate_default(p);
+    p->length = ref->length;
+    p->width = ref->width;
+    p->thickness = 0.025;
+    p->density = 30.0;
+    p->youngs = 8e9;
+    p->nx = nx;
+    fmb_fe_plate_auto_mesh(p);
+    p->segment_width = 0.5 * p->width;
+    for (int b = 0; b < 4; b++) {
+      fmb_fe_plate pb = *p;
+      pb.bc = (fmb_fe_bc)b;
+      fmb_fe_options o;
+      fmb_fe_options_default(&o);
+      o.n_modes = pb.bc == FMB_FE_BC_FREE ? 11 : 5;
+      fmb_fe_modes *r;
+      fmb_status st = fmb_fe_solve(&pb, &o, &r, err);
+      if (st != FMB_OK)
+        return st;
+      for (int i = 0, k = 0; i < r->n_modes && k < 5; i++)
+        if (r->type[i] != FMB_FE_MODE_RIGID) {
+          t->freq_hz[w][b][k] = r->freq_hz[i];
+          t->type[w][b][k++] = r->type[i];
+        }
+      fmb_fe_modes_free(r);
+    }
+  }
+  return FMB_OK;
+}
+
+/* "  \"key\": [v0, ...]" to the last bit, a comma unless last */
+static void json_list(FILE *fp, const char *key, const double *v, int n, int last) {
+  fprintf(fp, "  \"%s\": [", key);
+  for (int i = 0; i < n; i++) {
+    fprintf(fp, "%s", i ? ", " : "");
+    fmb_json_write_exact(fp, v[i]);
+  }
+  fprintf(fp, "]%s\n", last ? "" : ",");
+}
+
+static void write_plate(FILE *fp, const char *generator, const fmb_fe_plate *p,
+                        const fmb_fe_modes *r) {
+  double total = 0.0;
+  for (int n = 0; n < r->n_nodes; n++)
+    total += r->node_mass[n];
+  fprintf(fp, "{\n  \"generator\": ");
+  fmb_json_write_string(fp, generator);
+  fprintf(fp,
+          ",\n  \"plate\": {\"length\": %.17g, \"width\": %.17g, \"thickness\": %.17g, "
+          "\"density\": %.17g, \"youngs\": %.17g, \"poisson\": %.17g, \"shear_factor\": "
+          "%.17g},\n",
+          p->length, p->width, p->thickness, p->density, p->youngs, p->poisson, p->shear_factor);
+  fprintf(fp, "  \"bc\": \"%s\",\n  \"segment_width\": %.17g,\n", fmb_fe_bc_name(p->bc),
+          p->bc == FMB_FE_BC_ROOT_SEGMENT ? p->segment_width : 0.0);
+  fprintf(fp, "  \"mesh\": [%d, %d],\n  \"n_nodes\": %d,\n  \"n_dof\": %d,\n", p->nx, p->nz,
+          r->n_nodes, r->n_dof);
+  fprintf(fp, "  \"total_mass\": %.17g,\n  \"normalization_error\": %.17g,\n", total,
+          fmb_fe_normalization_error(r));
+  fprintf(fp, "  \"shift\": %.17g,\n  \"basis_size\": %d,\n  \"n_solves\": %d,\n", r->shift,
+          r->basis_size, r->n_solves);
+  fprintf(fp, "  \"seconds\": %.6f,\n", r->seconds);
+}
+
+fmb_status fmb_fe_write_summary(const char *path, const char *generator, const fmb_fe_plate *p,
+                                const fmb_fe_modes *r, const fmb_fe_wing_ref *ref, fmb_error *err) {
+  fmb_output o;
+  fmb_status st = fmb_output_open(&o, path, NULL, "--summary-json", err);
+  if (st != FMB_OK)
+    return st;
+  FILE *fp = o.fp;
+  write_plate(fp, generator, p, r);
+  json_list(fp, "frequencies_hz", r->freq_hz, r->n_modes, 0);
+  json_list(fp, "omega2", r->omega2, r->n_modes, 0);
+  fprintf(fp, "  \"mode_types\": [");
+  for (int i = 0; i < r->n_modes; i++)
+    fprintf(fp, "%s\"%s\"", i ? ", " : "", fmb_fe_mode_type_name(r->type[i]));
+  fprintf(fp, "],\n");
+  json_list(fp, "inplane_share", r->inplane_share, r->n_modes, 0);
+  json_list(fp, "residuals", r->residual, r->n_modes, 0);
+  json_list(fp, "residual_floors", r->residual_floor, r->n_modes, ref == NULL);
+  if (ref) {
+    fprintf(fp, "  \"reference\": {\"name\": ");
+    fmb_json_write_string(fp, ref->name);
+    fprintf(fp, ",\n  ");
+    json_list(fp, "table3_hz", ref->table3, 5, 0);
+    fprintf(fp, "  ");
+    json_list(fp, "spec_root_clamped_hz", ref->spec, 5, 1);
+    fprintf(fp, "  }\n");
+  }
+  fprintf(fp, "}\n");
+  return fmb_output_commit(&o, err);
+}
