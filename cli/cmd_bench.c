@@ -8,22 +8,16 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "flexmb/run.h"
+#include "util/clock.h"
 #include "util/errors.h"
 
 #ifndef FLEXMB_C_FLAGS
 #define FLEXMB_C_FLAGS "unknown"
 #endif
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int cmp_d(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -90,20 +84,20 @@ static fmb_status time_path(const fmb_scenario *sc, const fmb_options *opt, int 
     goto out;
   fmb_data_set_input(d, fmb_scenario_inputs, (void *)sc);
   for (int b = 0; b < batches && st == FMB_OK; b++) {
-    double t0 = now_s();
+    double t0 = fmb_now_s();
     for (int r = 0; r < reps && st == FMB_OK; r++)
       st = fmb_forward(m, d, 0.0, sc->state0, ds, err);
-    samples[b] = (now_s() - t0) / reps * 1e6;
+    samples[b] = (fmb_now_s() - t0) / reps * 1e6;
   }
   out->forward_us = median_us(samples, batches);
   int sreps = reps / 4 > 0 ? reps / 4 : 1;
   for (int b = 0; b < batches && st == FMB_OK; b++) {
     memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)ns);
     fmb_data_set_time(d, 0);
-    double t0 = now_s();
+    double t0 = fmb_now_s();
     for (int r = 0; r < sreps && st == FMB_OK; r++)
       st = fmb_step(m, d, stp, sc->dt, err);
-    samples[b] = (now_s() - t0) / sreps * 1e6;
+    samples[b] = (fmb_now_s() - t0) / sreps * 1e6;
   }
   out->step_us = median_us(samples, batches);
   fmb_run_options ro;
@@ -227,10 +221,10 @@ static double time_forward(const fmb_model *m, const fmb_options *o, int reps, i
     for (int i = 0; i < ny; i++)
       st[i] = 0.3 * sin(1.0 + i), st[ny + i] = 0.2 * cos(2.0 + i);
     for (int b = 0; b < batches; b++) {
-      double t0 = now_s();
+      double t0 = fmb_now_s();
       for (int r = 0; r < reps; r++)
         fmb_forward(m, d, 0.0, st, ds, &err);
-      samples[b] = (now_s() - t0) / reps * 1e6;
+      samples[b] = (fmb_now_s() - t0) / reps * 1e6;
     }
     res = median_us(samples, batches);
   }
@@ -385,11 +379,11 @@ static int node_scaling(int json, int reps, int batches) {
     for (int i = 0; i < fmb_model_ny(m) && !rc; i++)
       st[i] = 0.1, st[fmb_model_ny(m) + i] = 0.05;
     for (int b = 0; b < batches && !rc; b++) {
-      double t0 = now_s();
+      double t0 = fmb_now_s();
       for (int r = 0; r < reps && !rc; r++)
         if (fmb_forward(m, d, 0.0, st, ds, &err) != FMB_OK)
           rc = fmb_cli_report(&err);
-      samples[b] = (now_s() - t0) / reps * 1e6;
+      samples[b] = (fmb_now_s() - t0) / reps * 1e6;
     }
     if (rc) {
       free(st), free(ds), free(samples);
