@@ -115,6 +115,7 @@ set(FLEXMB_SOURCES
   src/contact/contact.c
   # io
   src/io/csv.c
+  src/io/spec_build.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
   src/io/modal_file.c

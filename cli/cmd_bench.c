@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "flexmb/files.h"
 #include "flexmb/run.h"
 #include "util/clock.h"
 #include "util/errors.h"
@@ -125,84 +126,15 @@ out:
   return st;
 }
 
-/* Synthetic modal data of one flexible link along z (length 0.5 m, 10 nodes, s modes) with an
- * attachment at its far end for the next hinge. */
-#define FMB_BENCH_MAX_LINK_MODES 8 /* the synthetic link's 10 nodes carry at most 8 shapes */
-static fmb_modal *flex_link_modes(int s) {
-  fmb_modal *md = fmb_modal_alloc(10, s);
-  if (!md || fmb_modal_alloc_attachments(md, 1) != FMB_OK) {
-    fmb_modal_free(md);
-    return NULL;
-  }
-  for (int k = 0; k < 10; k++) {
-    md->node_mass[k] = 0.1;
-    md->node_pos[3 * k] = k % 2 ? 0.02 : -0.02;
-    md->node_pos[3 * k + 2] = 0.05 * (k + 1);
-    for (int i = 0; i < s; i++) {
-      double z = 0.1 * (k + 1), sh = pow(z, i + 2) / sqrt(0.1 * 10);
-      md->phi[(size_t)k * 3 * s + s + i] = sh;   /* y bending */
-      md->phi[(size_t)k * 3 * s + i] = 0.5 * sh; /* x bending */
-    }
-  }
-  md->attach_point[2] = 0.5;
-  for (int i = 0; i < s; i++) {
-    md->freq_hz[i] = 2.0 * (i + 1);
-    md->attach_phi_t[s + i] = md->phi[(size_t)9 * 3 * s + s + i];
-    md->attach_phi_t[i] = md->phi[(size_t)9 * 3 * s + i];
-    md->attach_phi_r[i] = -2.0 * md->attach_phi_t[s + i]; /* small rotations at the tip */
-    md->attach_phi_r[s + i] = 2.0 * md->attach_phi_t[i];
-  }
-  return md;
-}
-
-/* A generated serial chain: free base B1 and N links, axes alternating by D0 = P1; rigid
- * links (md NULL), or flexible links sharing the modal data md (hinges at the previous
- * link's attachment point). */
+/* The benchmarks' chain of N links (fmb_model_spec_chain), compiled */
 static fmb_model *chain_model_with(int N, fmb_modal *md, fmb_error *err) {
-  fmb_model_spec sp;
-  memset(&sp, 0, sizeof sp);
-  sp.n_bodies = sp.n_hinges = N + 1;
-  sp.bodies = calloc((size_t)N + 1, sizeof(fmb_body_spec));
-  sp.hinges = calloc((size_t)N + 1, sizeof(fmb_hinge_spec));
-  snprintf(sp.file, sizeof sp.file, "(generated chain of %d links)", N);
-  if (!sp.bodies || !sp.hinges) {
-    free(sp.bodies), free(sp.hinges);
+  fmb_model_spec *sp = fmb_model_spec_chain(N, md);
+  if (!sp) {
+    fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for a chain of %d links", N);
     return NULL;
   }
-  const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0}, E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  static const char *c6[6] = {"x1", "y1", "z1", "alpha1", "beta1", "gamma1"};
-  for (int i = 0; i <= N; i++) {
-    fmb_body_spec *b = &sp.bodies[i];
-    fmb_hinge_spec *h = &sp.hinges[i];
-    snprintf(b->name, sizeof b->name, "B%d", i + 1);
-    b->mass = i ? 1.0 : 50.0;
-    b->inertia[0] = b->inertia[4] = i ? 0.1 : 5.0;
-    b->inertia[8] = i ? 0.02 : 5.0;
-    snprintf(h->name, sizeof h->name, "H%d", i + 1);
-    snprintf(h->child, sizeof h->child, "B%d", i + 1);
-    if (i == 0) {
-      h->type = FMB_HINGE_FREE;
-      snprintf(h->parent, sizeof h->parent, "B0");
-      memcpy(h->D0, E, sizeof E);
-      for (int k = 0; k < 6; k++)
-        snprintf(h->coord[k], sizeof h->coord[k], "%s", c6[k]);
-    } else {
-      h->type = FMB_HINGE_REVOLUTE;
-      snprintf(h->parent, sizeof h->parent, "B%d", i);
-      memcpy(h->D0, P1, sizeof P1);
-      if (md) {
-        b->modal = md; /* floating frame at the hinge */
-        h->p[2] = i > 1 ? 0.5 : 0.5;
-      } else {
-        h->p[2] = i > 1 ? 0.25 : 0.5;
-        h->a[2] = 0.25;
-      }
-      snprintf(h->coord[0], sizeof h->coord[0], "q%d", i + 1);
-    }
-  }
-  fmb_model *m = fmb_model_compile(&sp, err);
-  free(sp.bodies);
-  free(sp.hinges);
+  fmb_model *m = fmb_model_compile(sp, err);
+  fmb_model_spec_free(sp);
   return m;
 }
 
@@ -280,7 +212,7 @@ static int chain_scaling(int json, int reps, int batches, int smodes) {
     printf("\nflexible chain (free base + N flexible links, %d modes each), forward evaluation "
            "in us\n%6s %6s %14s %12s\n",
            smodes, "N", "ny", "composite+tree", "articulated");
-  fmb_modal *md = flex_link_modes(smodes);
+  fmb_modal *md = fmb_modal_chain_link(smodes);
   if (!md)
     return fmb_cli_nomem("bench", "the synthetic link's modal data");
   for (int c = 0; c < 6; c++) {
@@ -473,9 +405,9 @@ static int take_bench_option(bench_args *ba, int k, const char *v) {
   } else if (!strcmp(name, "--reps")) {
     if (!fmb_cli_parse_int(v, 1, FMB_BENCH_MAX_REPS, &ba->reps))
       return fmb_cli_bad_value("bench", name, "a whole number from 1 to 100000000", v);
-  } else if (!fmb_cli_parse_int(v, 1, FMB_BENCH_MAX_LINK_MODES, &ba->smodes)) {
+  } else if (!fmb_cli_parse_int(v, 1, FMB_CHAIN_LINK_MAX_MODES, &ba->smodes)) {
     char what[64];
-    snprintf(what, sizeof what, "a whole number from 1 to %d", FMB_BENCH_MAX_LINK_MODES);
+    snprintf(what, sizeof what, "a whole number from 1 to %d", FMB_CHAIN_LINK_MAX_MODES);
     return fmb_cli_bad_value("bench", name, what, v);
   }
   return -1;

@@ -97,6 +97,24 @@ void fmb_modal_free(fmb_modal *modal);
  * loader parses and locates (syntax, fields, types, sizes, finite numbers, and the line of
  * every entry and judged field); fmb_model_compile judges the values. */
 fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err);
+/* A spec generated in code, owned as a loaded one (fmb_model_spec_free), label its file for
+ * messages: n bodies B1 .. Bn, body i on hinge H(i+1) of type type[i] from body
+ * B(parent[i]) (0: B0), D0 the identity, coordinates q(i+1) (revolute, prismatic) or
+ * c(i+1)_0 .. c(i+1)_5 (free hinges); masses, inertias, offsets and modal data left to the
+ * caller. NULL for n <= 0 or out of memory. */
+fmb_model_spec *fmb_model_spec_tree(int n, const int *parent, const fmb_hinge_type *type,
+                                    const char *label);
+/* The benchmarks' serial chain (flexmb bench --chain-scaling): a free base B1 (50 kg,
+ * coordinates x1 .. gamma1) and n_links links on revolute hinges with axes alternating by
+ * D0 = P1; rigid links (md NULL: 1 kg, the hinge 0.25 m past the previous link's centre of
+ * mass) or flexible links each holding a reference of md, hinged at the previous link's
+ * attachment point. NULL for n_links < 0 or > 100000, or out of memory. */
+fmb_model_spec *fmb_model_spec_chain(int n_links, fmb_modal *md);
+/* The synthetic modal data of one flexible chain link along z (length 0.5 m, 10 nodes of
+ * 0.1 kg, n_modes bending shapes, 2, 4, .. Hz) with an attachment at its far end for the next
+ * hinge; NULL for n_modes outside 1 .. FMB_CHAIN_LINK_MAX_MODES or out of memory. */
+#define FMB_CHAIN_LINK_MAX_MODES 8 /* the link's 10 nodes carry at most 8 shapes */
+fmb_modal *fmb_modal_chain_link(int n_modes);
 /* Free a spec: its arrays and one reference of each body's modal data. NULL is ignored. */
 void fmb_model_spec_free(fmb_model_spec *spec);
 /* Parse and compile; the caller owns the model (the spec is freed). */

@@ -100,41 +100,30 @@ static fmb_modal *synthetic_modal(int N, int s, int moves_hinge) {
 }
 
 static void test_lagrange_flexible(int moves_hinge) {
-  fmb_body_spec b[4];
-  fmb_hinge_spec h[4];
-  memset(b, 0, sizeof b);
-  memset(h, 0, sizeof h);
   fmb_modal *md2 = synthetic_modal(40, 3, moves_hinge), *md4 = synthetic_modal(25, 2, 0);
-  const char *bn[4] = {"B1", "B2", "B3", "B4"}, *par[4] = {"B0", "B1", "B1", "B0"};
+  static const int par[4] = {0, 1, 1, 0};
+  static const fmb_hinge_type ty[4] = {FMB_HINGE_FREE, FMB_HINGE_REVOLUTE, FMB_HINGE_REVOLUTE,
+                                       FMB_HINGE_FREE};
+  fmb_model_spec *sp = fmb_model_spec_tree(4, par, ty, "synthetic");
+  CHECK(sp != NULL);
+  if (!sp)
+    return;
+  fmb_body_spec *b = sp->bodies;
+  fmb_hinge_spec *h = sp->hinges;
   for (int i = 0; i < 4; i++) {
-    strcpy(b[i].name, bn[i]);
     b[i].mass = 50.0 / (i + 1);
     b[i].inertia[0] = 3, b[i].inertia[4] = 4, b[i].inertia[8] = 5;
     b[i].com[0] = 0.1 * i;
-    snprintf(h[i].name, sizeof h[i].name, "H%d", i + 1);
-    h[i].type = (i == 0 || i == 3) ? FMB_HINGE_FREE : FMB_HINGE_REVOLUTE;
-    strcpy(h[i].parent, par[i]);
-    strcpy(h[i].child, bn[i]);
-    h[i].D0[0] = h[i].D0[4] = h[i].D0[8] = 1;
-    if (h[i].type == FMB_HINGE_FREE) {
-      for (int k = 0; k < 6; k++)
-        snprintf(h[i].coord[k], sizeof h[i].coord[k], "c%d_%d", i + 1, k);
-    } else {
-      snprintf(h[i].coord[0], sizeof h[i].coord[0], "q%d", i + 1);
-    }
   }
-  b[1].modal = md2;
-  b[3].modal = md4;
+  b[1].modal = fmb_modal_ref(md2);
+  b[3].modal = fmb_modal_ref(md4);
   const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0};
   memcpy(h[2].D0, P1, sizeof P1);
   h[1].p[0] = 0.4, h[1].p[2] = 0.7, h[1].a[1] = 0.1;
   h[2].p[1] = -0.5, h[2].a[2] = 0.3;
-  fmb_model_spec sp;
-  memset(&sp, 0, sizeof sp);
-  strcpy(sp.file, "synthetic");
-  sp.n_bodies = 4, sp.n_hinges = 4, sp.bodies = b, sp.hinges = h;
   fmb_error err;
-  fmb_model *m = fmb_model_compile(&sp, &err);
+  fmb_model *m = fmb_model_compile(sp, &err);
+  fmb_model_spec_free(sp);
   CHECK(m != NULL);
   if (m) {
     CHECK(fmb_model_ny(m) == 6 + 4 + 1 + 8);

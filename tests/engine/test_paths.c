@@ -50,36 +50,24 @@ static void check_synthetic(void) {
   }
   for (int c = 0; c < 3 * ss[1]; c++)
     md[1]->phi_t[c] = 0.1 * tm_rand(), md[1]->phi_r[c] = 0.2 * tm_rand();
-  fmb_body_spec b[4];
-  fmb_hinge_spec h[4];
-  memset(b, 0, sizeof b);
-  memset(h, 0, sizeof h);
-  const char *bn[4] = {"B1", "B2", "B3", "B4"}, *par[4] = {"B0", "B1", "B1", "B0"};
-  for (int i = 0; i < 4; i++) {
-    strcpy(b[i].name, bn[i]);
-    strcpy(h[i].child, bn[i]);
-    strcpy(h[i].parent, par[i]);
-    snprintf(h[i].name, sizeof h[i].name, "H%d", i + 1);
-    h[i].D0[0] = h[i].D0[4] = h[i].D0[8] = 1;
-    h[i].type = (i == 1 || i == 2) ? FMB_HINGE_REVOLUTE : FMB_HINGE_FREE;
-    if (h[i].type == FMB_HINGE_REVOLUTE)
-      snprintf(h[i].coord[0], sizeof h[i].coord[0], "q%d", i + 1);
-    else
-      for (int k = 0; k < 6; k++)
-        snprintf(h[i].coord[k], sizeof h[i].coord[k], "c%d_%d", i + 1, k);
-  }
+  static const int par[4] = {0, 1, 1, 0};
+  static const fmb_hinge_type ty[4] = {FMB_HINGE_FREE, FMB_HINGE_REVOLUTE, FMB_HINGE_REVOLUTE,
+                                       FMB_HINGE_FREE};
+  fmb_model_spec *sp = fmb_model_spec_tree(4, par, ty, "synthetic");
+  CHECK(sp != NULL);
+  if (!sp)
+    return;
+  fmb_body_spec *b = sp->bodies;
+  fmb_hinge_spec *h = sp->hinges;
   b[0].mass = 20, b[0].inertia[0] = 3, b[0].inertia[4] = 4, b[0].inertia[8] = 5;
-  b[1].modal = md[1]; /* hinge-moving modes */
+  b[1].modal = fmb_modal_ref(md[1]); /* hinge-moving modes */
   b[2].mass = 4, b[2].inertia[0] = 1, b[2].inertia[4] = 1.5, b[2].inertia[8] = 2;
   b[2].com[1] = 0.3;
-  b[3].modal = md[0]; /* free flexible body */
+  b[3].modal = fmb_modal_ref(md[0]); /* free flexible body */
   h[1].p[2] = 0.5, h[2].p[0] = 0.4, h[2].a[2] = 0.2;
-  fmb_model_spec sp;
-  memset(&sp, 0, sizeof sp);
-  strcpy(sp.file, "synthetic");
-  sp.n_bodies = sp.n_hinges = 4, sp.bodies = b, sp.hinges = h;
   fmb_error err;
-  fmb_model *m = fmb_model_compile(&sp, &err);
+  fmb_model *m = fmb_model_compile(sp, &err);
+  fmb_model_spec_free(sp);
   CHECK(m != NULL);
   if (!m) {
     char buf[2048];
@@ -173,8 +161,31 @@ static void test_tree_solver(void) {
   CHECK(fmb_solve_tree(6, lambda, A, b, xt, w) == FMB_ERR_NUMERIC);
 }
 
+/* The benchmarks' generated chain (fmb_model_spec_chain, fmb_modal_chain_link), rigid and
+ * flexible, on every path */
+static void check_chain(int flexible) {
+  fmb_modal *md = flexible ? fmb_modal_chain_link(2) : NULL;
+  CHECK(!flexible || md);
+  fmb_model_spec *sp = fmb_model_spec_chain(7, md);
+  CHECK(sp && sp->n_bodies == 8 && !strcmp(sp->hinges[7].parent, "B7"));
+  fmb_error err;
+  fmb_model *m = sp ? fmb_model_compile(sp, &err) : NULL;
+  fmb_model_spec_free(sp);
+  fmb_modal_free(md);
+  CHECK(m != NULL);
+  if (!m) {
+    char buf[2048];
+    fprintf(stderr, "%s\n", fmb_error_format(&err, buf, sizeof buf));
+    return;
+  }
+  CHECK(fmb_model_ny(m) == 6 + 7 + (flexible ? 7 * 2 : 0));
+  check_compiled(m, flexible ? "generated flexible chain" : "generated rigid chain");
+}
+
 int main(void) {
   RUN_CASE(test_tree_solver());
+  RUN_CASE(check_chain(0));
+  RUN_CASE(check_chain(1));
   const char *models[] = {
       "models/pre_impact_rigid.yaml",         "models/post_impact_rigid.yaml",
       "models/pre_impact_flex.yaml",          "models/post_impact_flex.yaml",
