@@ -270,25 +270,12 @@ static int node_scaling(int json, int reps, int batches) {
            "nodes/wing", "forward_us");
   unsigned long long rng = 12345;
   for (int c = 0; c < 4; c++) {
-    int N = counts[c], s = 3;
-    fmb_modal *md = fmb_modal_alloc(N, s);
+    int N = counts[c];
+    fmb_modal *md = fmb_modal_synthetic_wing(N, 3, &rng);
     if (!md) {
       fmb_model_spec_free(spec);
       return fmb_cli_nomem("bench", "the synthetic modal data");
     }
-    for (int k = 0; k < N; k++) {
-      md->node_mass[k] = 30.0 / N;
-      for (int q = 0; q < 3; q++) {
-        rng = rng * 6364136223846793005ull + 1442695040888963407ull;
-        md->node_pos[3 * k + q] = (double)(rng >> 11) / 9007199254740992.0 * (q == 2 ? 8 : 1);
-      }
-      for (int q = 0; q < 3 * s; q++) {
-        rng = rng * 6364136223846793005ull + 1442695040888963407ull;
-        md->phi[(size_t)k * 3 * s + q] = ((double)(rng >> 11) / 9007199254740992.0 - 0.5) * 0.1;
-      }
-    }
-    for (int i = 0; i < s; i++)
-      md->freq_hz[i] = 0.5 * (i + 1);
     for (int b = 0; b < nb; b++)
       if (spec->bodies[b].modal) { /* the wing takes a reference to md, releasing its own */
         fmb_modal_free(spec->bodies[b].modal);

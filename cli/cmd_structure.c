@@ -9,7 +9,6 @@
 #include "flexmb/fe.h"
 #include "flexmb/files.h"
 #include "output_check.h"
-#include "io/yaml_read.h"
 
 static void print_summary(FILE *fp, const fmb_fe_structure_summary *s) {
   fprintf(fp,
@@ -39,41 +38,6 @@ static void print_summary(FILE *fp, const fmb_fe_structure_summary *s) {
     fprintf(fp, "tip point (%.6g, %.6g, %.6g)\n", s->tip[0], s->tip[1], s->tip[2]);
 }
 
-static void json_vec(FILE *fp, const char *key, const double *v, int n, const char *end) {
-  fprintf(fp, "  \"%s\": [", key);
-  for (int i = 0; i < n; i++)
-    fprintf(fp, "%s%.17g", i ? ", " : "", v[i]);
-  fprintf(fp, "]%s\n", end);
-}
-
-static int write_json(const char *path, const fmb_fe_structure_summary *s) {
-  fmb_output o;
-  fmb_error err;
-  if (fmb_output_open(&o, path, NULL, "--summary-json", &err) != FMB_OK)
-    return fmb_cli_report(&err);
-  FILE *fp = o.fp;
-  fprintf(fp, "{\n  \"mesh_size\": %.17g,\n  \"nodes\": %d,\n  \"shells\": %d,\n  \"beams\": %d,\n",
-          s->mesh_size, s->n_nodes, s->n_shells, s->n_beams);
-  fprintf(fp, "  \"spring_pairs\": %d,\n  \"tied_nodes\": %d,\n  \"dofs\": %d,\n", s->n_springs,
-          s->n_rigid, s->n_dof);
-  fprintf(fp, "  \"rigid_modes_removed\": %d,\n  \"seconds\": %.6g,\n", s->n_rigid_removed,
-          s->seconds);
-  json_vec(fp, "frequencies_hz", s->freq_hz, s->n_modes, ",");
-  json_vec(fp, "effective_mass", s->eff_mass, 6 * s->n_modes, ",");
-  static const char *const what[2] = {"lumped", "consistent"};
-  for (int k = 0; k < 2; k++) {
-    char key[64];
-    snprintf(key, sizeof key, "%s_mass", what[k]);
-    json_vec(fp, key, &s->mass[k], 1, ",");
-    snprintf(key, sizeof key, "%s_centroid", what[k]);
-    json_vec(fp, key, s->com[k], 3, ",");
-    snprintf(key, sizeof key, "%s_inertia", what[k]);
-    json_vec(fp, key, s->inertia[k], 9, k ? "" : ",");
-  }
-  fprintf(fp, "}\n");
-  return fmb_output_commit(&o, &err) == FMB_OK ? 0 : fmb_cli_report(&err);
-}
-
 /* The outputs may be written: regular files or nothing, neither the structure file nor its
  * mesh, nor each other. 0 or the exit code. */
 static int check_outputs(const char *path, const char *out, const char *json) {
@@ -81,21 +45,7 @@ static int check_outputs(const char *path, const char *out, const char *json) {
   if (fmb_cli_check_distinct(paths, opts, 2))
     return 2;
   fmb_file_list *in = fmb_file_list_new();
-  int rc = !in || fmb_file_list_add(in, path, "the structure file itself");
-  fmb_yaml y = {path, NULL, NULL, NULL, NULL};
-  fmb_error err;
-  struct fy_node *root;
-  if (!rc && fmb_yaml_open(&y, path, &err, &root) == FMB_OK) { /* else the solve says why */
-    static const char *const kinds[] = {"geo", "msh", "step"}; /* its mesh source */
-    for (int k = 0; k < 3 && !rc; k++) {
-      struct fy_node *n = fmb_yaml_get(root, kinds[k], NULL);
-      char rel[FMB_PATH_MAX], mesh[FMB_PATH_MAX];
-      if (n && fmb_yaml_string(&y, n, 0, "", kinds[k], rel, sizeof rel) == FMB_OK &&
-          fmb_path_join_dir(path, rel, mesh, sizeof mesh) == 0)
-        rc = fmb_file_list_add(in, mesh, "the structure's mesh source");
-    }
-    fmb_yaml_close(&y);
-  }
+  int rc = !in || fmb_fe_structure_inputs(path, in);
   if (rc)
     rc = fmb_cli_nomem("modal", "the list of input files");
   if (!rc && out)
@@ -147,8 +97,8 @@ int fmb_cli_modal_structure(int argc, char **argv) {
            out ? out : "");
   if (out && fmb_modal_write(out, md, generator, &err) != FMB_OK)
     rc = fmb_cli_report(&err);
-  if (!rc && json)
-    rc = write_json(json, &sum);
+  if (!rc && json && fmb_fe_structure_write_summary(json, &sum, &err) != FMB_OK)
+    rc = fmb_cli_report(&err);
   fmb_fe_structure_summary_free(&sum);
   fmb_modal_free(md);
   return rc;

@@ -221,6 +221,15 @@ typedef struct fmb_fe_structure_summary {
 fmb_status fmb_fe_structure_modal(const char *path, int n_modes, fmb_modal **out,
                                   fmb_fe_structure_summary *sum, fmb_error *err);
 void fmb_fe_structure_summary_free(fmb_fe_structure_summary *sum);
+/* A structure's summary JSON (docs/fe_modal.md §11): counts, time, frequencies, effective
+ * masses, lumped and consistent mass properties; written beside path and renamed. */
+fmb_status fmb_fe_structure_write_summary(const char *path, const fmb_fe_structure_summary *s,
+                                          fmb_error *err);
+/* The files solving the structure file path reads, into in (the list of the files a command
+ * read, fmb_file_list): the file itself and its mesh source, when the file names one (a file
+ * that cannot be read adds only itself: the solve reports why). 0, or -1 out of memory. */
+struct fmb_file_list;
+int fmb_fe_structure_inputs(const char *path, struct fmb_file_list *in);
 
 /* ------------------------------------------------------------------------------------------
  * A straight beam with its geometric stiffness (docs/stiffening.md)

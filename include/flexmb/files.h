@@ -115,6 +115,11 @@ fmb_model_spec *fmb_model_spec_chain(int n_links, fmb_modal *md);
  * hinge; NULL for n_modes outside 1 .. FMB_CHAIN_LINK_MAX_MODES or out of memory. */
 #define FMB_CHAIN_LINK_MAX_MODES 8 /* the link's 10 nodes carry at most 8 shapes */
 fmb_modal *fmb_modal_chain_link(int n_modes);
+/* Synthetic modal data of a wing-sized body (flexmb bench --node-scaling): n_nodes nodes of
+ * 30 kg in all, at pseudo-random points of a 1 x 1 x 8 m box, n_modes pseudo-random shapes,
+ * 0.5, 1, .. Hz; *rng the state of the generator (a 64-bit LCG), carried on. NULL for a count
+ * below 1 or out of memory. */
+fmb_modal *fmb_modal_synthetic_wing(int n_nodes, int n_modes, unsigned long long *rng);
 /* Free a spec: its arrays and one reference of each body's modal data. NULL is ignored. */
 void fmb_model_spec_free(fmb_model_spec *spec);
 /* Parse and compile; the caller owns the model (the spec is freed). */

@@ -1,11 +1,13 @@
-/* What the plate tool reports beside its modes (docs/fe_modal.md §4): its boundary conditions
- * by name, the paper's Table 3 and the spec's converged values for the two Table 2 wings, the
- * Table 3 runs of both wings under every boundary condition and the summary JSON. */
+/* What the FE tool reports beside its modes (docs/fe_modal.md §4-5): the plate's boundary
+ * conditions by name, the paper's Table 3 and the spec's converged values for the two Table 2
+ * wings, the Table 3 runs of both wings under every boundary condition, the plate's and a
+ * structure's summary JSON, and the files a structure reads. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fe_internal.h"
+#include "io/yaml_read.h"
 #include "flexmb/files.h"
 #include "util/json.h"
 #include "util/output_file.h"
@@ -159,4 +161,64 @@ fmb_status fmb_fe_write_summary(const char *path, const char *generator, const f
   }
   fprintf(fp, "}\n");
   return fmb_output_commit(&o, err);
+}
+
+/* "  \"key\": [v0, ...]" to the last bit, then end */
+static void json_vec(FILE *fp, const char *key, const double *v, int n, const char *end) {
+  fprintf(fp, "  \"%s\": [", key);
+  for (int i = 0; i < n; i++) {
+    fprintf(fp, "%s", i ? ", " : "");
+    fmb_json_write_exact(fp, v[i]);
+  }
+  fprintf(fp, "]%s\n", end);
+}
+
+fmb_status fmb_fe_structure_write_summary(const char *path, const fmb_fe_structure_summary *s,
+                                          fmb_error *err) {
+  fmb_output o;
+  fmb_status st = fmb_output_open(&o, path, NULL, "--summary-json", err);
+  if (st != FMB_OK)
+    return st;
+  FILE *fp = o.fp;
+  fprintf(fp, "{\n  \"mesh_size\": %.17g,\n  \"nodes\": %d,\n  \"shells\": %d,\n  \"beams\": %d,\n",
+          s->mesh_size, s->n_nodes, s->n_shells, s->n_beams);
+  fprintf(fp, "  \"spring_pairs\": %d,\n  \"tied_nodes\": %d,\n  \"dofs\": %d,\n", s->n_springs,
+          s->n_rigid, s->n_dof);
+  fprintf(fp, "  \"rigid_modes_removed\": %d,\n  \"seconds\": %.6g,\n", s->n_rigid_removed,
+          s->seconds);
+  json_vec(fp, "frequencies_hz", s->freq_hz, s->n_modes, ",");
+  json_vec(fp, "effective_mass", s->eff_mass, 6 * s->n_modes, ",");
+  static const char *const what[2] = {"lumped", "consistent"};
+  for (int k = 0; k < 2; k++) {
+    char key[64];
+    snprintf(key, sizeof key, "%s_mass", what[k]);
+    json_vec(fp, key, &s->mass[k], 1, ",");
+    snprintf(key, sizeof key, "%s_centroid", what[k]);
+    json_vec(fp, key, s->com[k], 3, ",");
+    snprintf(key, sizeof key, "%s_inertia", what[k]);
+    json_vec(fp, key, s->inertia[k], 9, k ? "" : ",");
+  }
+  fprintf(fp, "}\n");
+  return fmb_output_commit(&o, err);
+}
+
+int fmb_fe_structure_inputs(const char *path, struct fmb_file_list *in) {
+  if (fmb_file_list_add(in, path, "the structure file itself"))
+    return -1;
+  fmb_yaml y = {path, NULL, NULL, NULL, NULL};
+  fmb_error err;
+  struct fy_node *root;
+  int rc = 0;
+  if (fmb_yaml_open(&y, path, &err, &root) == FMB_OK) {        /* else the solve says why */
+    static const char *const kinds[] = {"geo", "msh", "step"}; /* its mesh source */
+    for (int k = 0; k < 3 && !rc; k++) {
+      struct fy_node *n = fmb_yaml_get(root, kinds[k], NULL);
+      char rel[FMB_PATH_MAX], mesh[FMB_PATH_MAX];
+      if (n && fmb_yaml_string(&y, n, 0, "", kinds[k], rel, sizeof rel) == FMB_OK &&
+          fmb_path_join_dir(path, rel, mesh, sizeof mesh) == 0)
+        rc = fmb_file_list_add(in, mesh, "the structure's mesh source") ? -1 : 0;
+    }
+    fmb_yaml_close(&y);
+  }
+  return rc;
 }

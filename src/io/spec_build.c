@@ -1,5 +1,6 @@
-/* Model descriptions generated in code (files.h): the trees of the engine's tests and the
- * serial chains of the benchmarks, owned as a loaded spec is (fmb_model_spec_free). */
+/* Model descriptions and modal data generated in code (files.h): the trees of the engine's
+ * tests, the serial chains of the benchmarks and their synthetic modal data; a spec is owned as
+ * a loaded one is (fmb_model_spec_free). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -107,5 +108,26 @@ fmb_modal *fmb_modal_chain_link(int s) {
     md->attach_phi_r[i] = -2.0 * md->attach_phi_t[s + i]; /* small rotations at the tip */
     md->attach_phi_r[s + i] = 2.0 * md->attach_phi_t[i];
   }
+  return md;
+}
+
+fmb_modal *fmb_modal_synthetic_wing(int n_nodes, int n_modes, unsigned long long *rng) {
+  int N = n_nodes, s = n_modes;
+  fmb_modal *md = N > 0 && s > 0 ? fmb_modal_alloc(N, s) : NULL;
+  if (!md)
+    return NULL;
+  for (int k = 0; k < N; k++) {
+    md->node_mass[k] = 30.0 / N;
+    for (int q = 0; q < 3; q++) {
+      *rng = *rng * 6364136223846793005ull + 1442695040888963407ull;
+      md->node_pos[3 * k + q] = (double)(*rng >> 11) / 9007199254740992.0 * (q == 2 ? 8 : 1);
+    }
+    for (int q = 0; q < 3 * s; q++) {
+      *rng = *rng * 6364136223846793005ull + 1442695040888963407ull;
+      md->phi[(size_t)k * 3 * s + q] = ((double)(*rng >> 11) / 9007199254740992.0 - 0.5) * 0.1;
+    }
+  }
+  for (int i = 0; i < s; i++)
+    md->freq_hz[i] = 0.5 * (i + 1);
   return md;
 }
