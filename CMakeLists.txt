@@ -75,6 +75,7 @@ set(FLEXMB_SOURCES
   src/util/clock.c
   src/util/error.c
   src/util/input_file.c
+  src/util/names.c
   src/util/output_file.c
   src/util/suggest.c
   src/util/sym3_eigen.c
@@ -127,7 +128,6 @@ set(FLEXMB_SOURCES
   src/io/signal.c
   src/io/urdf_geometry.c
   src/io/urdf_inertial.c
-  src/io/urdf_names.c
   src/io/urdf_read.c
   src/io/urdf_xml.c
   src/io/vtk_mesh.c

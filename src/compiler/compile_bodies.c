@@ -48,9 +48,9 @@ static void rigid_composite(const fmb_compile *c, fmb_body *b, int i) {
 
 fmb_status fmb_compile_bodies(fmb_compile *c) {
   fmb_model *m = c->m;
-  m->body = calloc((size_t)c->n, sizeof(fmb_body));
-  if (!m->body)
-    return fmb_compile_nomem(c);
+  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_BODIES);
+  if (st)
+    return st;
   m->total_mass = 0;
   for (int j = 0; j < c->n; j++) {
     int i = c->order[j];
@@ -58,8 +58,7 @@ fmb_status fmb_compile_bodies(fmb_compile *c) {
     const fmb_body_spec *bs = &c->spec->bodies[i];
     snprintf(b->name, sizeof b->name, "%s", bs->name);
     if (bs->modal) {
-      fmb_status st = fmb_compile_flexible(c, b, i);
-      if (st)
+      if ((st = fmb_compile_flexible(c, b, i)))
         return st;
     } else {
       rigid_composite(c, b, i);

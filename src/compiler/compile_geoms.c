@@ -26,7 +26,7 @@ static fmb_status place_geom(fmb_compile *c, const fmb_geom *g, fmb_geom *out, i
     *cb = -1;
     return FMB_OK;
   }
-  int i = fmb_compile_find_body(c->spec, g->body);
+  int i = fmb_compile_find_body(c, g->body);
   if (i < 0) {
     const char *hint = fmb_suggest(g->body, body_next, (void *)c->spec);
     return fmb_errorf(c->err, FMB_ERR_INPUT, g->file[0] ? g->file : c->spec->file, g->line, g->name,
@@ -65,31 +65,31 @@ static fmb_status equiv_box(fmb_compile *c, int i, fmb_geom *out, int *cb) {
   return place_geom(c, &g, out, cb);
 }
 
-/* 1 if spec body i carries a geom of the spec. */
-static int has_geom(const fmb_model_spec *s, int i) {
-  for (int k = 0; k < s->n_geoms; k++)
-    if (!strcmp(s->geoms[k].body, s->bodies[i].name))
-      return 1;
-  return 0;
+/* 1 if rigid spec body i, with mass, takes a display box: no shape of the spec is on it (has[i]) */
+static int takes_box(const fmb_model_spec *s, const unsigned char *has, int i) {
+  return !s->bodies[i].modal && s->bodies[i].mass > 0 && !has[i];
 }
 
 static fmb_status equiv_boxes(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   fmb_model *m = c->m;
-  m->nebox = 0;
-  m->ebox = malloc(sizeof *m->ebox * (size_t)(s->n_bodies > 0 ? s->n_bodies : 1));
-  m->ebox_body = malloc(sizeof *m->ebox_body * (size_t)(s->n_bodies > 0 ? s->n_bodies : 1));
-  if (!m->ebox || !m->ebox_body)
+  unsigned char *has = calloc((size_t)(s->n_bodies > 0 ? s->n_bodies : 1), 1);
+  if (!has)
     return fmb_compile_nomem(c);
-  for (int i = 0; i < s->n_bodies; i++) {
-    if (s->bodies[i].modal || !(s->bodies[i].mass > 0) || has_geom(s, i))
-      continue;
-    fmb_status st = equiv_box(c, i, &m->ebox[m->nebox], &m->ebox_body[m->nebox]);
-    if (st)
-      return st;
-    m->nebox++;
+  for (int k = 0; k < s->n_geoms; k++) {
+    int i = fmb_compile_find_body(c, s->geoms[k].body);
+    if (i >= 0)
+      has[i] = 1;
   }
-  return FMB_OK;
+  m->nebox = 0;
+  for (int i = 0; i < s->n_bodies; i++)
+    m->nebox += takes_box(s, has, i);
+  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_EBOXES);
+  for (int i = 0, k = 0; !st && i < s->n_bodies; i++)
+    if (takes_box(s, has, i) && !(st = equiv_box(c, i, &m->ebox[k], &m->ebox_body[k])))
+      k++;
+  free(has);
+  return st;
 }
 
 fmb_status fmb_compile_geoms(fmb_compile *c) {
@@ -99,15 +99,9 @@ fmb_status fmb_compile_geoms(fmb_compile *c) {
   fmb_status est = equiv_boxes(c);
   if (est || s->n_geoms <= 0)
     return est;
-  m->geom = malloc(sizeof *m->geom * (size_t)s->n_geoms);
-  m->geom_body = malloc(sizeof *m->geom_body * (size_t)s->n_geoms);
-  if (!m->geom || !m->geom_body)
-    return fmb_compile_nomem(c);
-  for (int k = 0; k < s->n_geoms; k++) {
-    fmb_status st = place_geom(c, &s->geoms[k], &m->geom[k], &m->geom_body[k]);
-    if (st)
-      return st;
-    m->ngeom = k + 1;
-  }
-  return FMB_OK;
+  m->ngeom = s->n_geoms;
+  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_GEOMS);
+  for (int k = 0; !st && k < s->n_geoms; k++)
+    st = place_geom(c, &s->geoms[k], &m->geom[k], &m->geom_body[k]);
+  return st;
 }

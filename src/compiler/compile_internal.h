@@ -23,6 +23,7 @@
 
 #include "engine/model_internal.h"
 #include "util/errors.h"
+#include "util/names.h"
 
 typedef struct fmb_compile {
   const fmb_model_spec *spec;
@@ -40,6 +41,7 @@ typedef struct fmb_compile {
   int *order;      /* [n] spec body of compiled body c */
   int *cidx;       /* [nb] compiled body of spec body i (its owner's) */
   fmb_model *m;    /* the model being built */
+  fmb_names bodies, hinges; /* spec body and hinge names to their indices (validate) */
 } fmb_compile;
 
 /* Fill the error record: status FMB_ERR_INPUT, the spec's file, line, where
@@ -55,6 +57,12 @@ const char *fmb_compile_src_file(const fmb_compile *c, int src);
 fmb_status fmb_compile_check_bound(fmb_compile *c, int src, int line, const char *where,
                                    const char *field, const double *v, int n, double bound,
                                    const char *unit);
+
+/* Every array of a stage of the model (model_buffers.h), or of one of its bodies, zeroed, with
+ * their counts as the model or the body holds them now; FMB_ERR_NOMEM when one fails (those
+ * made are freed with the model). */
+fmb_status fmb_compile_alloc(fmb_compile *c, fmb_model_stage stage);
+fmb_status fmb_compile_alloc_body(fmb_compile *c, fmb_body *b, fmb_body_stage stage);
 
 fmb_status fmb_compile_validate(fmb_compile *c);
 fmb_status fmb_compile_welds(fmb_compile *c);
@@ -77,7 +85,8 @@ fmb_status fmb_compile_check_flexible(fmb_compile *c, int body);
 fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body);
 
 /* Small helpers shared by the stages. */
-int fmb_compile_find_body(const fmb_model_spec *s, const char *name); /* -1 if none */
+/* the spec body of a name (once validate has read the names), -1 if none */
+int fmb_compile_find_body(const fmb_compile *c, const char *name);
 int fmb_compile_finite(const double *x, int n);
 int fmb_compile_hinge_nq(fmb_hinge_type type); /* 6 free, 1 revolute, 0 fixed */
 /* Modal coordinate name: "a" + digits of the body name ("B11" -> "a11_2"), else name. */

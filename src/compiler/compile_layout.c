@@ -1,6 +1,7 @@
 /* Compiler stage 5, layout: the compiled hinges (re-parented to the owners of welded bodies),
  * the generalized coordinates y = [y_1; ...; y_n], y_j = [q_j; a_j] (eq. 23), the ancestor
  * columns and G layout (eq. 79), the coordinate tree and the workspace sizes. */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -80,11 +81,8 @@ static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
 }
 
 /* Coordinate names in the order of y: each hinge's q names, then its child's modal names. */
-static fmb_status layout_coord_names(fmb_compile *c) {
+static void layout_coord_names(fmb_compile *c) {
   fmb_model *m = c->m;
-  m->coord_name = calloc((size_t)(m->ny > 0 ? m->ny : 1), sizeof *m->coord_name);
-  if (!m->coord_name)
-    return fmb_compile_nomem(c);
   for (int j = 0; j < c->n; j++) {
     const fmb_hinge_spec *hs = &c->spec->hinges[c->parent_h[c->order[j]]];
     const fmb_hinge *h = &m->hinge[j];
@@ -94,7 +92,6 @@ static fmb_status layout_coord_names(fmb_compile *c) {
       fmb_compile_modal_coord_name(m->coord_name[h->yoff + h->nq + k], FMB_NAME_MAX,
                                    m->body[j].name, k);
   }
-  return FMB_OK;
 }
 
 /* The suffix of a hinge's quaternion and omega names: "1" for H1, else the hinge's name. */
@@ -103,13 +100,9 @@ static const char *hinge_suffix(const char *name) {
 }
 
 /* The names of the state (its CSV columns) and the position index of every rate. */
-static fmb_status layout_state_names(fmb_compile *c) {
+static void layout_state_names(fmb_compile *c) {
   static const char *const wxyz = "wxyz";
   fmb_model *m = c->m;
-  m->state_name = calloc((size_t)m->nstate, sizeof *m->state_name);
-  m->qidx = calloc((size_t)(m->ny > 0 ? m->ny : 1), sizeof(int));
-  if (!m->state_name || !m->qidx)
-    return fmb_compile_nomem(c);
   char(*sn)[FMB_NAME_MAX] = m->state_name;
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *h = &m->hinge[j];
@@ -132,28 +125,32 @@ static fmb_status layout_state_names(fmb_compile *c) {
   }
   snprintf(sn[m->nq + m->ny], FMB_NAME_MAX, "work_input");
   snprintf(sn[m->nq + m->ny + 1], FMB_NAME_MAX, "work_damping");
-  return FMB_OK;
 }
 
 /* Ancestor lists (eq. 79: B_k < B_j) and the G layout: the columns of body j are those of
- * every hinge from B0 to j, its parent's list followed by its own y_j. */
+ * every hinge from B0 to j, its parent's list followed by its own y_j. Their sizes grow as
+ * n depth (a chain's n (n + 1) / 2 lists): counted in a size_t and refused, located, beyond
+ * the int offsets that index them. */
 static fmb_status layout_columns(fmb_compile *c) {
   fmb_model *m = c->m;
-  int n = m->n, total_cols = 0;
-  m->col_off = calloc((size_t)n, sizeof(int));
-  m->ncol = calloc((size_t)n, sizeof(int));
-  m->goff = calloc((size_t)n, sizeof(int));
-  m->is_anc = calloc((size_t)n * (size_t)n, sizeof(int));
-  if (!m->col_off || !m->ncol || !m->goff || !m->is_anc)
-    return fmb_compile_nomem(c);
+  int n = m->n;
+  size_t total_cols = 0, gsize = 0;
   for (int j = 0; j < n; j++) {
     int p = m->hinge[j].parent;
     m->ncol[j] = (p >= 0 ? m->ncol[p] : 0) + m->hinge[j].ny;
-    total_cols += m->ncol[j];
+    total_cols += (size_t)m->ncol[j];
+    gsize += (size_t)m->body[j].dim * (size_t)m->ncol[j];
   }
-  m->cols = calloc((size_t)(total_cols > 0 ? total_cols : 1), sizeof(int));
-  if (!m->cols)
-    return fmb_compile_nomem(c);
+  if (total_cols > INT_MAX || gsize > INT_MAX)
+    return fmb_compile_fail(c, 0, c->spec->name,
+                            "the model is too large: its %d bodies and %d coordinates need "
+                            "%zu ancestor columns and a G workspace of %zu numbers (at most "
+                            "%d each)",
+                            n, m->ny, total_cols, gsize, INT_MAX);
+  m->ncols_total = total_cols;
+  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_COLUMNS);
+  if (st)
+    return st;
   int off = 0, goff = 0;
   for (int j = 0; j < n; j++) {
     int p = m->hinge[j].parent, k = 0;
@@ -161,9 +158,6 @@ static fmb_status layout_columns(fmb_compile *c) {
     if (p >= 0) {
       memcpy(m->cols + off, m->cols + m->col_off[p], sizeof(int) * (size_t)m->ncol[p]);
       k = m->ncol[p];
-      /* the ancestors of j: its parent chain (not a pass over all n bodies) */
-      for (int q = p; q >= 0; q = m->hinge[q].parent)
-        m->is_anc[(size_t)q * (size_t)n + (size_t)j] = 1;
     }
     for (int q = 0; q < m->hinge[j].ny; q++)
       m->cols[off + k + q] = m->hinge[j].yoff + q;
@@ -181,10 +175,6 @@ static fmb_status layout_columns(fmb_compile *c) {
 static fmb_status layout_coord_tree(fmb_compile *c) {
   fmb_model *m = c->m;
   int ny = m->ny;
-  m->lambda = calloc((size_t)(ny > 0 ? ny : 1), sizeof(int));
-  m->anc_off = calloc((size_t)ny + 1, sizeof(int));
-  if (!m->lambda || !m->anc_off)
-    return fmb_compile_nomem(c);
   for (int j = 0; j < m->n; j++) {
     const fmb_hinge *hc = &m->hinge[j];
     int p = hc->parent;
@@ -199,9 +189,15 @@ static fmb_status layout_coord_tree(fmb_compile *c) {
     m->anc_off[k] = m->lambda[k] < 0 ? 0 : m->anc_off[m->lambda[k]] + 1;
     total += (size_t)m->anc_off[k];
   }
-  m->anc = calloc(total + 1, sizeof(int));
-  if (!m->anc)
-    return fmb_compile_nomem(c);
+  if (total > INT_MAX)
+    return fmb_compile_fail(c, 0, c->spec->name,
+                            "the model is too large: its %d coordinates have %zu ancestors in "
+                            "all (at most %d)",
+                            ny, total, INT_MAX);
+  m->nanc = total;
+  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_ANC);
+  if (st)
+    return st;
   int off = 0;
   for (int k = 0; k < ny; k++) {
     m->anc_off[k] = off;
@@ -213,12 +209,8 @@ static fmb_status layout_coord_tree(fmb_compile *c) {
 }
 
 /* Offsets and sizes of the per-body blocks of fmb_data (U_j, M_j, Gamma's modal columns, W0). */
-static fmb_status layout_sizes(fmb_compile *c) {
+static void layout_sizes(fmb_compile *c) {
   fmb_model *m = c->m;
-  m->uoff = calloc((size_t)m->n, sizeof(int));
-  m->moff = calloc((size_t)m->n, sizeof(int));
-  if (!m->uoff || !m->moff)
-    return fmb_compile_nomem(c);
   m->mcsize = m->wsize = 0;
   for (int j = 0; j < m->n; j++) {
     fmb_hinge *hc = &m->hinge[j];
@@ -241,7 +233,6 @@ static fmb_status layout_sizes(fmb_compile *c) {
     if (b->dim > m->dmax)
       m->dmax = b->dim;
   }
-  return FMB_OK;
 }
 
 /* D0 as a signed permutation when it is one (the common E, P1, P2): hinges.c then permutes
@@ -272,7 +263,7 @@ static void layout_end_effector(fmb_compile *c) {
   m->has_ee = 0;
   if (!spec->has_end_effector)
     return;
-  int eb = fmb_compile_find_body(spec, spec->ee_body);
+  int eb = fmb_compile_find_body(c, spec->ee_body);
   m->has_ee = 1;
   m->ee_body = c->cidx[eb];
   m3_mulv(m->ee_offset, c->oR + 9 * eb, spec->ee_offset);
@@ -281,10 +272,9 @@ static void layout_end_effector(fmb_compile *c) {
 
 fmb_status fmb_compile_layout(fmb_compile *c) {
   fmb_model *m = c->m;
-  fmb_status st;
-  m->hinge = calloc((size_t)c->n, sizeof(fmb_hinge));
-  if (!m->hinge)
-    return fmb_compile_nomem(c);
+  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_HINGES);
+  if (st)
+    return st;
   int ny = 0, nq = 0, nvel = 0;
   for (int j = 0; j < c->n; j++)
     layout_hinge(c, j, &ny, &nq, &nvel);
@@ -293,9 +283,13 @@ fmb_status fmb_compile_layout(fmb_compile *c) {
   m->nquat = nq - ny;
   m->nvel = nvel;
   m->nstate = nq + ny + 2;
-  if ((st = layout_coord_names(c)) || (st = layout_state_names(c)) || (st = layout_columns(c)) ||
-      (st = layout_coord_tree(c)) || (st = layout_sizes(c)))
+  if ((st = fmb_compile_alloc(c, FMB_MODEL_COORDS)))
     return st;
+  layout_coord_names(c);
+  layout_state_names(c);
+  if ((st = layout_columns(c)) || (st = layout_coord_tree(c)))
+    return st;
+  layout_sizes(c);
   layout_end_effector(c);
   for (int j = 0; j < c->n; j++)
     d0_permutation(&m->hinge[j]);

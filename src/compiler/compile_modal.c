@@ -249,30 +249,6 @@ fmb_status fmb_compile_check_flexible(fmb_compile *c, int body) {
  * The invariants (model_internal.h). Cost O(N s^2), once.
  * ------------------------------------------------------------------------------------- */
 
-static fmb_status alloc_flexible(fmb_compile *c, fmb_body *b, int s, int n_attach) {
-  size_t s1 = s > 0 ? (size_t)s : 1;
-  b->Psi = calloc(3 * s1, sizeof(double));
-  b->Q0 = calloc(9 * s1, sizeof(double));
-  b->C = calloc(9 * s1 * s1, sizeof(double));
-  b->Cx = calloc(3 * s1 * s1, sizeof(double));
-  b->Maa = calloc(s1 * s1, sizeof(double));
-  b->omega = calloc(s1, sizeof(double));
-  b->zeta = calloc(s1, sizeof(double));
-  b->phi_t = calloc(3 * s1, sizeof(double));
-  b->phi_r = calloc(3 * s1, sizeof(double));
-  b->tip_phi = calloc(3 * s1, sizeof(double));
-  int ok = b->Psi && b->Q0 && b->C && b->Cx && b->Maa && b->omega && b->zeta && b->phi_t &&
-           b->phi_r && b->tip_phi;
-  if (ok && n_attach > 0) {
-    size_t na = (size_t)n_attach, sz = 3 * na * (size_t)s;
-    b->attach_point = malloc(sizeof(double) * 3 * na);
-    b->attach_phi_t = calloc(sz ? sz : 1, sizeof(double));
-    b->attach_phi_r = calloc(sz ? sz : 1, sizeof(double));
-    ok = b->attach_point && b->attach_phi_t && b->attach_phi_r;
-  }
-  return ok ? FMB_OK : fmb_compile_nomem(c);
-}
-
 /* m, S0, D0, Psi, Q0, C and Maa: sums over the FE nodes (model_internal.h). */
 static void node_sums(fmb_body *b, const fmb_modal *md) {
   int s = md->n_modes;
@@ -325,7 +301,12 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
   b->nmodes = s;
   b->dim = 6 + s;
   b->n_attach = md->n_attach > 0 ? md->n_attach : 0;
-  fmb_status st = alloc_flexible(c, b, s, b->n_attach);
+  b->n_nodes = md->n_nodes;
+  fmb_status st = fmb_compile_alloc_body(c, b, FMB_BODY_MODES);
+  if (!st && b->n_attach > 0)
+    st = fmb_compile_alloc_body(c, b, FMB_BODY_ATTACH);
+  if (!st)
+    st = fmb_compile_alloc_body(c, b, FMB_BODY_NODES);
   if (st)
     return st;
   node_sums(b, md);
@@ -349,11 +330,6 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
     memcpy(b->attach_phi_r, md->attach_phi_r, sizeof(double) * sz);
   }
   size_t nn = (size_t)md->n_nodes;
-  b->node_pos = malloc(sizeof(double) * 3 * nn);
-  b->node_phi = malloc(sizeof(double) * 3 * nn * (s > 0 ? (size_t)s : 1));
-  if (!b->node_pos || !b->node_phi)
-    return fmb_compile_nomem(c);
-  b->n_nodes = md->n_nodes;
   memcpy(b->node_pos, md->node_pos, sizeof(double) * 3 * nn);
   memcpy(b->node_phi, md->phi, sizeof(double) * 3 * nn * (size_t)s);
   b->has_tip = 0;
@@ -363,13 +339,13 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
   }
   if (bs->geometric_stiffening) { /* the inertial load cases (judge_stiffening) */
     size_t n = (size_t)FMB_KG_INERTIAL * (size_t)s * (size_t)s;
-    if (!(b->kg = malloc(sizeof(double) * (n ? n : 1))))
-      return fmb_compile_nomem(c);
+    if ((st = fmb_compile_alloc_body(c, b, FMB_BODY_KG)))
+      return st;
     memcpy(b->kg, md->kg, sizeof(double) * n);
     size_t na = (size_t)3 * (size_t)b->n_attach * (size_t)s * (size_t)s;
     if (b->n_attach > 0 && md->n_kg >= FMB_KG_INERTIAL + 3 * b->n_attach) {
-      if (!(b->kg_attach = malloc(sizeof(double) * (na ? na : 1))))
-        return fmb_compile_nomem(c);
+      if ((st = fmb_compile_alloc_body(c, b, FMB_BODY_KG_ATTACH)))
+        return st;
       memcpy(b->kg_attach, md->kg + n, sizeof(double) * na);
     }
   }

@@ -43,21 +43,25 @@ static fmb_status check_names(fmb_compile *c) {
       return fmb_compile_fail_src(
           c, b->src, b->line, b->name,
           "B0 is reserved for the inertial frame; choose another body name");
-    for (int k = 0; k < i; k++)
-      if (strcmp(s->bodies[k].name, b->name) == 0)
-        return fmb_compile_fail_src(c, b->src, b->line, b->name,
-                                    "body name %s is used twice (first at %s%s%d)", b->name,
-                                    first_file(c, b->src, s->bodies[k].src),
-                                    b->src == s->bodies[k].src ? "line " : ":", s->bodies[k].line);
+    int k = fmb_names_add(&c->bodies, b->name, i);
+    if (k == -2)
+      return fmb_compile_nomem(c);
+    if (k >= 0)
+      return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                  "body name %s is used twice (first at %s%s%d)", b->name,
+                                  first_file(c, b->src, s->bodies[k].src),
+                                  b->src == s->bodies[k].src ? "line " : ":", s->bodies[k].line);
   }
   for (int j = 0; j < c->nh; j++) {
     const fmb_hinge_spec *h = &s->hinges[j];
-    for (int k = 0; k < j; k++)
-      if (strcmp(s->hinges[k].name, h->name) == 0)
-        return fmb_compile_fail_src(c, h->src, h->line, h->name,
-                                    "hinge name %s is used twice (first at %s%s%d)", h->name,
-                                    first_file(c, h->src, s->hinges[k].src),
-                                    h->src == s->hinges[k].src ? "line " : ":", s->hinges[k].line);
+    int k = fmb_names_add(&c->hinges, h->name, j);
+    if (k == -2)
+      return fmb_compile_nomem(c);
+    if (k >= 0)
+      return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                  "hinge name %s is used twice (first at %s%s%d)", h->name,
+                                  first_file(c, h->src, s->hinges[k].src),
+                                  h->src == s->hinges[k].src ? "line " : ":", s->hinges[k].line);
   }
   return FMB_OK;
 }
@@ -152,11 +156,11 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   const fmb_model_spec *s = c->spec;
   const fmb_hinge_spec *h = &s->hinges[j];
   char hint[FMB_NAME_MAX + 32];
-  c->hpar[j] = strcmp(h->parent, "B0") == 0 ? -1 : fmb_compile_find_body(s, h->parent);
+  c->hpar[j] = strcmp(h->parent, "B0") == 0 ? -1 : fmb_compile_find_body(c, h->parent);
   if (c->hpar[j] == -1 && strcmp(h->parent, "B0") != 0)
     return fmb_compile_fail_src(c, h->src, h->line, h->name, "parent body '%s' does not exist%s",
                                 h->parent, body_hint(s, h->parent, hint, sizeof hint));
-  c->hchi[j] = fmb_compile_find_body(s, h->child);
+  c->hchi[j] = fmb_compile_find_body(c, h->child);
   if (c->hchi[j] < 0)
     return fmb_compile_fail_src(
         c, h->src, h->line, h->name, "child body '%s' does not exist%s", h->child,
@@ -271,7 +275,6 @@ static int hinge_ny(const fmb_compile *c, int j) {
  * and unique, the generated modal ones included. */
 static fmb_status check_coords(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
-  char a[FMB_NAME_MAX], b[FMB_NAME_MAX];
   for (int j = 0; j < c->nh; j++) {
     const fmb_hinge_spec *h = &s->hinges[j];
     for (int k = 0; k < fmb_compile_hinge_nq(h->type); k++) {
@@ -289,25 +292,41 @@ static fmb_status check_coords(fmb_compile *c) {
                                     one_dof ? "d<name>, tau_<name>" : "d<name>, dd<name>");
     }
   }
+  /* each name once: a table of the names to their hinges, the generated modal names kept in
+   * gen (the table holds pointers) */
+  size_t ngen = 0;
   for (int j = 0; j < c->nh; j++)
-    for (int k = 0; k < hinge_ny(c, j); k++) {
-      const char *name = coord_name(c, j, k, a);
-      if (k >= fmb_compile_hinge_nq(s->hinges[j].type) && strlen(name) > FMB_NAME_MAX - 3) {
-        const fmb_body_spec *b = &s->bodies[c->hchi[j]];
-        return fmb_compile_fail_src(c, b->src, b->line, b->name,
+    ngen += (size_t)(hinge_ny(c, j) - fmb_compile_hinge_nq(s->hinges[j].type));
+  fmb_name_buf *gen = malloc(sizeof *gen * (ngen > 0 ? ngen : 1));
+  fmb_names seen = {0};
+  fmb_status st = gen && !fmb_names_init(&seen, c->nh + (int)ngen) ? FMB_OK : fmb_compile_nomem(c);
+  size_t g = 0;
+  for (int j = 0; !st && j < c->nh; j++)
+    for (int k = 0; !st && k < hinge_ny(c, j); k++) {
+      const char *name = coord_name(c, j, k, gen[g < ngen ? g : 0]);
+      if (k >= fmb_compile_hinge_nq(s->hinges[j].type)) {
+        g++;
+        if (strlen(name) > FMB_NAME_MAX - 3) {
+          const fmb_body_spec *b = &s->bodies[c->hchi[j]];
+          st = fmb_compile_fail_src(c, b->src, b->line, b->name,
                                     "body name '%s' is too long for the names of its modal "
                                     "coordinates (a<name>_<k>, at most %d characters with 'dd' "
                                     "before them in the output columns)",
                                     b->name, FMB_NAME_MAX - 3);
+          break;
+        }
       }
-      for (int i = 0; i <= j; i++)
-        for (int l = 0; l < (i < j ? hinge_ny(c, i) : k); l++)
-          if (strcmp(name, coord_name(c, i, l, b)) == 0)
-            return fmb_compile_fail_src(c, s->hinges[j].src, s->hinges[j].line, s->hinges[j].name,
-                                        "coordinate name %s is used twice (also by hinge %s)", name,
-                                        s->hinges[i].name);
+      int i = fmb_names_add(&seen, name, j);
+      if (i == -2)
+        st = fmb_compile_nomem(c);
+      else if (i >= 0)
+        st = fmb_compile_fail_src(c, s->hinges[j].src, s->hinges[j].line, s->hinges[j].name,
+                                  "coordinate name %s is used twice (also by hinge %s)", name,
+                                  s->hinges[i].name);
     }
-  return FMB_OK;
+  fmb_names_free(&seen);
+  free(gen);
+  return st;
 }
 
 fmb_status fmb_compile_validate(fmb_compile *c) {
@@ -315,6 +334,15 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
   fmb_status st;
   if (c->nb < 1)
     return fmb_compile_fail(c, 0, "bodies", "a model needs at least one body");
+  /* the bound of every model, at the first body beyond it (the URDF reader refuses a file of
+   * more links before it builds its document) */
+  if (c->nb > FMB_BOUND_BODIES) {
+    const fmb_body_spec *b = &s->bodies[FMB_BOUND_BODIES];
+    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+                                "the model has %d bodies: flexmb takes at most %d bodies in a "
+                                "model",
+                                c->nb, FMB_BOUND_BODIES);
+  }
   if ((st = check_names(c)))
     return st;
   for (int j = 0; j < c->nh; j++)
@@ -334,7 +362,7 @@ fmb_status fmb_compile_validate(fmb_compile *c) {
     return st;
   if (s->has_end_effector) {
     char hint[FMB_NAME_MAX + 32];
-    if (fmb_compile_find_body(s, s->ee_body) < 0)
+    if (fmb_compile_find_body(c, s->ee_body) < 0)
       return fmb_compile_fail(c, s->ee_line, "end_effector", "body '%s' does not exist%s",
                               s->ee_body, body_hint(s, s->ee_body, hint, sizeof hint));
     if ((st = fmb_compile_check_bound(c, 0, s->ee_line, "end_effector", "offset", s->ee_offset, 3,
@@ -353,7 +381,7 @@ fmb_status fmb_compile_validate_welded(fmb_compile *c) {
     return fmb_compile_fail(c, 0, "bodies",
                             "every body is welded to B0 (fixed hinges): a model needs at least "
                             "one moving body");
-  int eb = s->has_end_effector ? fmb_compile_find_body(s, s->ee_body) : -1;
+  int eb = s->has_end_effector ? fmb_compile_find_body(c, s->ee_body) : -1;
   if (eb >= 0 && c->owner[eb] < 0)
     return fmb_compile_fail(c, s->ee_line, "end_effector",
                             "body '%s' is welded to B0 (fixed hinges): the end effector must be "

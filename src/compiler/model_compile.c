@@ -6,6 +6,7 @@
  * and the workspace, so that the per-step cost does not grow with the FE node count. */
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,11 +57,8 @@ fmb_status fmb_compile_nomem(fmb_compile *c) {
   return fmb_errorf(c->err, FMB_ERR_NOMEM, c->spec->file, 0, "", "out of memory");
 }
 
-int fmb_compile_find_body(const fmb_model_spec *s, const char *name) {
-  for (int i = 0; i < s->n_bodies; i++)
-    if (strcmp(s->bodies[i].name, name) == 0)
-      return i;
-  return -1;
+int fmb_compile_find_body(const fmb_compile *c, const char *name) {
+  return fmb_names_find(&c->bodies, name);
 }
 
 int fmb_compile_finite(const double *x, int n) {
@@ -90,48 +88,47 @@ void fmb_compile_modal_coord_name(char *out, size_t sz, const char *body, int k)
   strcpy(out + 1 + nd, num);
 }
 
+/* count elements (at least one) of size bytes, zeroed; NULL when out of memory or when the
+ * size does not fit in a size_t */
+static void *zeroed(long long count, size_t size) {
+  size_t n = count > 1 ? (size_t)count : 1;
+  return n > SIZE_MAX / size ? NULL : calloc(n, size);
+}
+
+fmb_status fmb_compile_alloc(fmb_compile *c, fmb_model_stage stage) {
+  fmb_model *m = c->m;
+  int ok = 1;
+#define FMB_MODEL_ALLOC(s, type, name, count)                                                      \
+  if (s == stage)                                                                                  \
+    ok &= (m->name = zeroed((long long)(count), sizeof(type))) != NULL;
+  FMB_MODEL_BUFFERS(FMB_MODEL_ALLOC)
+#undef FMB_MODEL_ALLOC
+  return ok ? FMB_OK : fmb_compile_nomem(c);
+}
+
+fmb_status fmb_compile_alloc_body(fmb_compile *c, fmb_body *b, fmb_body_stage stage) {
+  int ok = 1;
+#define FMB_BODY_ALLOC(s, type, name, count)                                                       \
+  if (s == stage)                                                                                  \
+    ok &= (b->name = zeroed((long long)(count), sizeof(type))) != NULL;
+  FMB_BODY_BUFFERS(FMB_BODY_ALLOC)
+#undef FMB_BODY_ALLOC
+  return ok ? FMB_OK : fmb_compile_nomem(c);
+}
+
+/* Every array of model_buffers.h, of each body and of the model. */
 void fmb_model_free(fmb_model *m) {
   if (!m)
     return;
   for (int j = 0; m->body && j < m->n; j++) {
     fmb_body *b = &m->body[j];
-    free(b->Psi);
-    free(b->Q0);
-    free(b->C);
-    free(b->Cx);
-    free(b->Maa);
-    free(b->omega);
-    free(b->zeta);
-    free(b->phi_t);
-    free(b->phi_r);
-    free(b->tip_phi);
-    free(b->attach_point);
-    free(b->attach_phi_t);
-    free(b->attach_phi_r);
-    free(b->kg);
-    free(b->kg_attach);
-    free(b->node_pos);
-    free(b->node_phi);
+#define FMB_BODY_FREE(stage, type, name, count) free(b->name);
+    FMB_BODY_BUFFERS(FMB_BODY_FREE)
+#undef FMB_BODY_FREE
   }
-  free(m->body);
-  free(m->hinge);
-  free(m->coord_name);
-  free(m->state_name);
-  free(m->qidx);
-  free(m->col_off);
-  free(m->ncol);
-  free(m->cols);
-  free(m->goff);
-  free(m->uoff);
-  free(m->moff);
-  free(m->lambda);
-  free(m->anc_off);
-  free(m->anc);
-  free(m->is_anc);
-  free(m->geom);
-  free(m->geom_body);
-  free(m->ebox);
-  free(m->ebox_body);
+#define FMB_MODEL_FREE(stage, type, name, count) free(m->name);
+  FMB_MODEL_BUFFERS(FMB_MODEL_FREE)
+#undef FMB_MODEL_FREE
   free(m);
 }
 
@@ -146,6 +143,8 @@ static void context_free(fmb_compile *c) {
   free(c->ot);
   free(c->order);
   free(c->cidx);
+  fmb_names_free(&c->bodies);
+  fmb_names_free(&c->hinges);
   fmb_model_free(c->m);
 }
 
@@ -162,8 +161,9 @@ static fmb_status context_alloc(fmb_compile *c) {
   c->order = malloc(sizeof(int) * nb);
   c->cidx = malloc(sizeof(int) * nb);
   c->m = calloc(1, sizeof *c->m);
-  if (!c->parent_h || !c->hpar || !c->hchi || !c->attach || !c->tip_node || !c->owner || !c->oR ||
-      !c->ot || !c->order || !c->cidx || !c->m)
+  if (fmb_names_init(&c->bodies, c->nb) || fmb_names_init(&c->hinges, c->nh) || !c->parent_h ||
+      !c->hpar || !c->hchi || !c->attach || !c->tip_node || !c->owner || !c->oR || !c->ot ||
+      !c->order || !c->cidx || !c->m)
     return fmb_compile_nomem(c);
   for (size_t i = 0; i < nb; i++)
     c->parent_h[i] = c->tip_node[i] = -1;

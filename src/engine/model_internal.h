@@ -5,6 +5,7 @@
 #define FLEXMB_MODEL_INTERNAL_H
 
 #include "engine/data_buffers.h"
+#include "engine/model_buffers.h"
 #include "flexmb/flexmb.h"
 
 /* Mass description of one body about its frame origin, in its own frame. A rigid body is
@@ -35,30 +36,19 @@ typedef struct fmb_body {
   double mass;
   double S0[3];
   double D0[9];
-  double J0[9];         /* tr(D0) E - D0: inertia about the origin, body frame */
-  double *Psi;          /* [3][s] */
-  double *Q0;           /* [s][9] */
-  double *C;            /* [s][s][9] */
-  double *Cx;           /* [s][s][3] ax(C_ij - C_ji) = sum m Phi_j x Phi_i */
-  double *Maa;          /* [s][s] */
-  double *omega;        /* [s] rad/s */
-  double *zeta;         /* [s] */
-  double *phi_t;        /* [3][s] */
-  double *phi_r;        /* [3][s] */
-  int moves_hinge;      /* 1 if phi_t or phi_r is not zero (hinge-point deformation terms) */
-  int n_attach;         /* attachment points of child hinges (flexible parents) */
-  double *attach_point; /* [n_attach][3] */
-  double *attach_phi_t; /* [n_attach][3][s] */
-  double *attach_phi_r; /* [n_attach][3][s] */
+  double J0[9];    /* tr(D0) E - D0: inertia about the origin, body frame */
+  int moves_hinge; /* 1 if phi_t or phi_r is not zero (hinge-point deformation terms) */
+  int n_attach;    /* attachment points of child hinges (flexible parents) */
   int has_tip;
-  double *tip_phi; /* [3][s] mode shapes at the tip node */
-  /* geometric stiffening (body_geometric.c), NULL when off: the modal geometric stiffness of
-   * the inertial load cases, [FMB_KG_INERTIAL][s][s] in the order of FMB_KG_* */
-  double *kg;
-  double *kg_attach; /* [n_attach][3][s][s] unit forces x, y, z at each attachment point */
-  int n_nodes;       /* flexible: the FE nodes, kept for display (not used by the dynamics) */
-  double *node_pos;  /* [n_nodes][3] undeformed positions s_k0 */
-  double *node_phi;  /* [n_nodes][3][s] mode shapes Phi_k */
+  int n_nodes; /* flexible: the FE nodes, kept for display (not used by the dynamics) */
+  /* the arrays of a flexible body (model_buffers.h): Psi, Q0, C, Cx, Maa, omega, zeta, phi_t,
+   * phi_r, the tip's mode shapes tip_phi, the attachment points attach_point, attach_phi_t,
+   * attach_phi_r, the nodes node_pos, node_phi; and the geometric stiffening
+   * (body_geometric.c), NULL when off: kg, the modal geometric stiffness of the inertial load
+   * cases, [FMB_KG_INERTIAL][s][s] in the order of FMB_KG_*, and kg_attach */
+#define FMB_BODY_FIELD(stage, type, name, count) type *name;
+  FMB_BODY_BUFFERS(FMB_BODY_FIELD)
+#undef FMB_BODY_FIELD
 } fmb_body;
 
 typedef struct fmb_hinge {
@@ -99,47 +89,35 @@ static inline int fmb_hinge_one_dof(const fmb_hinge *h) {
 
 struct fmb_model {
   char name[FMB_NAME_MAX * 2];
-  int n;                            /* bodies = hinges */
-  int ny;                           /* rates ẏ (generalized velocities; MuJoCo's nv) */
-  int nq;                           /* positions y: ny + nquat (MuJoCo's nq) */
-  int nquat;                        /* quaternion free hinges */
-  int nvel;                         /* sum of body dims (size of V) */
-  int nstate;                       /* nq + ny + 2 */
-  char (*state_name)[FMB_NAME_MAX]; /* [nstate] the state's names = its CSV columns */
-  int *qidx; /* [ny] position index of rate iy, -1 for a quaternion hinge's omega */
-  fmb_body *body;
-  fmb_hinge *hinge;
-  char (*coord_name)[FMB_NAME_MAX]; /* [ny] */
+  int n;      /* bodies = hinges */
+  int ny;     /* rates ẏ (generalized velocities; MuJoCo's nv) */
+  int nq;     /* positions y: ny + nquat (MuJoCo's nq) */
+  int nquat;  /* quaternion free hinges */
+  int nvel;   /* sum of body dims (size of V) */
+  int nstate; /* nq + ny + 2 */
   /* ancestor columns of each body: coordinates of every hinge on the path B0 -> B_j, in
-   * root-to-leaf order; the parent's list is a prefix of the child's (eq. 79). */
-  int *col_off; /* [n] offset into cols */
-  int *ncol;    /* [n] */
-  int *cols;    /* all lists */
-  int *goff;    /* [n] offset of G_j (dim_j x ncol_j) in the G workspace */
-  int gsize;
-  int *uoff; /* [n] offset of U_j (dim_j x ny_j) */
+   * root-to-leaf order, cols[col_off[j] ..], ncol[j] of them; the parent's list is a prefix of
+   * the child's (eq. 79) */
+  size_t ncols_total; /* size of cols: the sum of ncol */
+  size_t nanc;        /* size of anc: the sum of the coordinates' depths */
+  int gsize;          /* size of the G workspace */
   int usize;
-  int *moff; /* [n] offset of M_j (dim_j x dim_j) */
   int msize;
-  int *lambda;  /* [ny] parent coordinate in the coordinate tree (-1: root), lambda[i] < i */
-  int *anc_off; /* [ny+1] ancestors of coordinate k: anc[anc_off[k] ..], nearest first */
-  int *anc;
-  int mcsize;  /* sum over hinges of 6 ps */
-  int wsize;   /* sum over hinges on flexible parents of 6 ny_parent */
-  int smax;    /* most modes of any body */
-  int dmax;    /* largest body dimension */
-  int *is_anc; /* [n][n] is_anc[k*n+j] = 1 if B_k < B_j */
+  int mcsize; /* sum over hinges of 6 ps */
+  int wsize;  /* sum over hinges on flexible parents of 6 ny_parent */
+  int smax;   /* most modes of any body */
+  int dmax;   /* largest body dimension */
   int has_ee;
   int ee_body;
   double ee_offset[3];
   double total_mass;
   double omega_max; /* highest modal frequency in the model (rad/s) */
   int ngeom;        /* body geometry, poses in the compiled bodies' frames */
-  fmb_geom *geom;   /* [ngeom] */
-  int *geom_body;   /* [ngeom] compiled body, -1 for B0 */
   int nebox;        /* display boxes of rigid spec bodies without geometry (compile_geoms.c) */
-  fmb_geom *ebox;   /* [nebox] */
-  int *ebox_body;   /* [nebox] compiled body, -1 for B0 */
+  /* every array (model_buffers.h) */
+#define FMB_MODEL_FIELD(stage, type, name, count) type *name;
+  FMB_MODEL_BUFFERS(FMB_MODEL_FIELD)
+#undef FMB_MODEL_FIELD
 };
 
 /* The data object: the scalars below, then every buffer of FMB_DATA_BUFFERS (data_buffers.h)

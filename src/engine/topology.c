@@ -16,20 +16,25 @@ void fmb_model_incidence(const fmb_model *m, double *S) {
 }
 
 /* eq. 6: T_ji = -1 if H_j lies on the path from B0 to B_i pointing away from B0 (every hinge
- * of a tree built from parent -> child pairs does), else 0. Rows hinges, columns bodies. */
+ * of a tree built from parent -> child pairs does), else 0. Rows hinges, columns bodies: the
+ * hinges of column i are i's own and its ancestors', its parent chain. */
 void fmb_model_channel(const fmb_model *m, double *T) {
   int n = m->n;
   memset(T, 0, sizeof(double) * (size_t)n * (size_t)n);
   for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++)
-      if (j == i || m->is_anc[j * n + i])
-        T[j * n + i] = -1.0;
+    for (int j = i; j >= 0; j = m->hinge[j].parent)
+      T[(size_t)j * (size_t)n + (size_t)i] = -1.0;
 }
 
+/* B_k < B_j (eq. 79): k on j's parent chain (bodies are stored parents-first, so the walk
+ * stops once it passes below k). */
 int fmb_model_is_ancestor(const fmb_model *m, int k, int j) {
   if (k < 0 || j < 0 || k >= m->n || j >= m->n)
     return 0;
-  return m->is_anc[k * m->n + j];
+  for (int q = m->hinge[j].parent; q >= k; q = m->hinge[q].parent)
+    if (q == k)
+      return 1;
+  return 0;
 }
 
 int fmb_model_nbody(const fmb_model *m) {

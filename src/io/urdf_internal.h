@@ -8,7 +8,7 @@
 
 #include <libxml/tree.h>
 
-#include "io/urdf_names.h"
+#include "util/names.h"
 #include "io/urdf_read.h"
 #include "util/bounds.h"
 
@@ -29,7 +29,7 @@ typedef struct urdf_ctx {
   int geom_cap; /* spec->geoms has room for this many (urdf_geometry.c appends) */
   /* the robot-level <material>s by name (urdf_geometry.c, made at the first lookup) */
   int materials_made, n_materials;
-  urdf_names materials;
+  fmb_names materials;
   xmlNodePtr *material_node;
   xmlChar **material_name;
   /* warnings of this file: the first URDF_WARN_MAX said, the rest counted (urdf_warn) */

@@ -43,7 +43,7 @@ typedef struct urdf_tree {
   int nl, nj;
   urdf_link *link;
   urdf_joint *joint;
-  urdf_names link_names, joint_names; /* prefixed name -> index */
+  fmb_names link_names, joint_names; /* prefixed name -> index */
 } urdf_tree;
 
 /* ---- the document ---------------------------------------------------------------------- */
@@ -280,10 +280,10 @@ static void count_end(void *user, const xmlChar *name, const xmlChar *prefix, co
 }
 
 /* A model of more than URDF_MAX_BODIES bodies is refused at the first link beyond: the
- * compiler's tables grow as the square of the body count (its ancestor table has n^2 entries,
- * the G layout of a chain n (n + 1) / 2 blocks of 6 rows), so a URDF of 60,000 links would
+ * compiler's tables grow as the square of the body count (the G layout of a chain has
+ * n (n + 1) / 2 blocks of 6 rows), so a URDF of 60,000 links would
  * ask for tens of gigabytes. So is a file of more joints (a tree has one fewer than links) and
- * a model of more than FMB_BOUND_SHAPES shapes (the compiler finds each one's body by name). */
+ * a model of more than FMB_BOUND_SHAPES shapes. */
 static fmb_status check_counts(urdf_ctx *c, const char *text, size_t len) {
   int room = URDF_MAX_BODIES - c->spec->n_bodies;
   link_count k = {.links_max = room,
@@ -458,7 +458,7 @@ static fmb_status joint_end(urdf_ctx *c, urdf_tree *t, int j, const char *which,
   char name[FMB_NAME_MAX * 2];
   snprintf(name, sizeof name, "%s%s", c->entry->prefix, (const char *)v);
   xmlFree(v);
-  *out = urdf_names_find(&t->link_names, name);
+  *out = fmb_names_find(&t->link_names, name);
   if (*out >= 0)
     return FMB_OK;
   const char *near = fmb_suggest(name, link_next, t);
@@ -477,8 +477,8 @@ static fmb_status collect(urdf_ctx *c, urdf_tree *t) {
     return urdf_fail(c, c->robot, "", "the robot has no <link>");
   t->link = malloc(sizeof *t->link * (size_t)nl);
   t->joint = malloc(sizeof *t->joint * (size_t)(nj ? nj : 1));
-  if (!t->link || !t->joint || urdf_names_init(&t->link_names, nl) ||
-      urdf_names_init(&t->joint_names, nj))
+  if (!t->link || !t->joint || fmb_names_init(&t->link_names, nl) ||
+      fmb_names_init(&t->joint_names, nj))
     return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(c->robot), "", "out of memory");
   for (xmlNodePtr n = c->robot->children; n; n = n->next) {
     int is_link = urdf_is(n, "link");
@@ -497,7 +497,7 @@ static fmb_status collect(urdf_ctx *c, urdf_tree *t) {
     if (st)
       return st;
     int index = is_link ? t->nl++ : t->nj++;
-    int first = urdf_names_add(is_link ? &t->link_names : &t->joint_names, name, index);
+    int first = fmb_names_add(is_link ? &t->link_names : &t->joint_names, name, index);
     if (first == -2)
       return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(n), "", "out of memory");
     if (first >= 0) {
@@ -871,8 +871,8 @@ static fmb_status read_robot(urdf_ctx *c, xmlDocPtr doc) {
     st = append_tree(c, &t, root);
   free(t.link);
   free(t.joint);
-  urdf_names_free(&t.link_names);
-  urdf_names_free(&t.joint_names);
+  fmb_names_free(&t.link_names);
+  fmb_names_free(&t.joint_names);
   if (!st)
     warn_ignored(c);
   if (!st && c->n_unsaid)

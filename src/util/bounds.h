@@ -19,11 +19,12 @@
 #define FMB_BOUND_FREQ_HZ 1e9     /* Hz: modal frequencies (K = (2 pi f)^2) */
 #define FMB_BOUND_ZETA 1e3        /* modal damping ratios (C = 2 zeta omega) */
 #define FMB_BOUND_ITERATIONS 1000 /* iterations of the Gauss solve's refinement */
-/* bodies of a model: the compiler's tables grow as the square of the count (the ancestor
- * table is n x n, a chain's G layout n (n + 1) / 2 blocks of 6 rows); the URDF reader
- * refuses a file that would pass it before the file's document is built */
+/* bodies of a model, refused by the compiler at the first body beyond: its tables and the
+ * data's grow as the square of the count (a chain's G layout n (n + 1) / 2 blocks of 6 rows,
+ * Z ny x ny); the URDF reader refuses a file that would pass it before the file's document
+ * is built */
 #define FMB_BOUND_BODIES 5000
-/* shapes (geometry) of a model, a few per body: the compiler finds each one's body by name */
+/* shapes (geometry) of a model, a few per body */
 #define FMB_BOUND_SHAPES 50000
 
 #endif

@@ -14,7 +14,7 @@
 
 #include "engine/model_internal.h"
 #include "flexmb/files.h"
-#include "io/urdf_names.h"
+#include "util/names.h"
 #include "testutil.h"
 
 #define URDF(name) FLEXMB_TEST_DATA "/urdf/" name
@@ -549,26 +549,26 @@ static void test_entities(void) {
 static void test_names(void) {
   enum { N = 20000 };
   static char names[N][16];
-  urdf_names t = {0}, sized;
-  CHECK(urdf_names_find(&t, "a") == -1);
-  CHECK(urdf_names_init(&sized, N) == 0);
+  fmb_names t = {0}, sized;
+  CHECK(fmb_names_find(&t, "a") == -1);
+  CHECK(fmb_names_init(&sized, N) == 0);
   size_t cap0 = sized.cap; /* room for N: never rehashed */
   int ok = 1;
   for (int i = 0; i < N; i++) {
     snprintf(names[i], sizeof names[i], "link%d", i);
-    ok &= urdf_names_add(&t, names[i], i) == -1 && urdf_names_add(&sized, names[i], i) == -1;
+    ok &= fmb_names_add(&t, names[i], i) == -1 && fmb_names_add(&sized, names[i], i) == -1;
   }
   CHECK(ok && t.n == N && sized.n == N && 2 * t.n <= t.cap && sized.cap == cap0);
   for (int i = 0; i < N; i++)
-    ok &= urdf_names_find(&t, names[i]) == i && urdf_names_find(&sized, names[i]) == i;
+    ok &= fmb_names_find(&t, names[i]) == i && fmb_names_find(&sized, names[i]) == i;
   CHECK(ok);
   char again[16] = "link17"; /* another pointer, the same text */
-  CHECK(urdf_names_add(&t, again, 99) == 17 && urdf_names_find(&t, "link17") == 17);
-  CHECK(urdf_names_find(&t, "link20000") == -1 && urdf_names_find(&t, "") == -1 &&
-        urdf_names_find(&t, "link") == -1);
-  urdf_names_free(&t);
-  urdf_names_free(&sized);
-  CHECK(t.slot == NULL && urdf_names_find(&t, "link1") == -1);
+  CHECK(fmb_names_add(&t, again, 99) == 17 && fmb_names_find(&t, "link17") == 17);
+  CHECK(fmb_names_find(&t, "link20000") == -1 && fmb_names_find(&t, "") == -1 &&
+        fmb_names_find(&t, "link") == -1);
+  fmb_names_free(&t);
+  fmb_names_free(&sized);
+  CHECK(t.slot == NULL && fmb_names_find(&t, "link1") == -1);
 }
 
 /* m.yaml in dir mounting the given file on B0 */

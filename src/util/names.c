@@ -1,12 +1,12 @@
-/* The URDF reader's name table (urdf_names.h): open addressing with linear probing, at most
- * half full, so that a lookup is O(1) on average and a file of n links and joints is read in
- * O(n) (a linear search made 20,000 links take half a minute). The hash (FNV-1a) is seeded
+/* The name table (names.h): open addressing with linear probing, at most half full, so that
+ * a lookup is O(1) on average and n names are looked up in O(n) (a linear search made a URDF
+ * file of 20,000 links take half a minute). The hash (FNV-1a) is seeded
  * per table from its own address, so a file cannot be written to collide every name. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/urdf_names.h"
+#include "util/names.h"
 
 static uint64_t name_hash(const char *s, uint64_t seed) {
   uint64_t h = 1469598103934665603ull ^ seed;
@@ -15,7 +15,7 @@ static uint64_t name_hash(const char *s, uint64_t seed) {
   return h ^ (h >> 29);
 }
 
-int urdf_names_init(urdf_names *t, int n) {
+int fmb_names_init(fmb_names *t, int n) {
   size_t cap = 16;
   while (cap < 2 * (size_t)(n > 0 ? n : 1))
     cap *= 2;
@@ -26,30 +26,30 @@ int urdf_names_init(urdf_names *t, int n) {
   return t->slot ? 0 : -1;
 }
 
-void urdf_names_free(urdf_names *t) {
+void fmb_names_free(fmb_names *t) {
   free(t->slot);
   t->slot = NULL;
   t->cap = t->n = 0;
 }
 
 /* The slot of name: its own, or the empty one where it would go. */
-static size_t find_slot(const urdf_names *t, const char *name) {
+static size_t find_slot(const fmb_names *t, const char *name) {
   size_t i = (size_t)name_hash(name, t->seed) & (t->cap - 1);
   while (t->slot[i].key && strcmp(t->slot[i].key, name))
     i = (i + 1) & (t->cap - 1);
   return i;
 }
 
-int urdf_names_find(const urdf_names *t, const char *name) {
+int fmb_names_find(const fmb_names *t, const char *name) {
   if (!t->cap)
     return -1;
   size_t i = find_slot(t, name);
   return t->slot[i].key ? t->slot[i].value : -1;
 }
 
-int urdf_names_add(urdf_names *t, const char *name, int value) {
+int fmb_names_add(fmb_names *t, const char *name, int value) {
   if (2 * (t->n + 1) > t->cap) { /* keep it at most half full: rehash into twice the slots */
-    urdf_names bigger = {.cap = t->cap ? 2 * t->cap : 16};
+    fmb_names bigger = {.cap = t->cap ? 2 * t->cap : 16};
     bigger.slot = calloc(bigger.cap, sizeof *bigger.slot);
     if (!bigger.slot)
       return -2;
