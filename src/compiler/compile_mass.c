@@ -10,6 +10,7 @@
 
 #include "compiler/compile_internal.h"
 #include "util/bounds.h"
+#include "util/sym3_eigen.h"
 #include "util/vec3.h"
 
 /* the line of a field, or of its entry when the field has none */
@@ -17,27 +18,11 @@ static int at(int field_line, int line) {
   return field_line > 0 ? field_line : line;
 }
 
-/* Eigenvalues of a symmetric 3x3 matrix (trigonometric method), ascending. */
-static void sym3_eigenvalues(const double *A, double ev[3]) {
-  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
-  double q = m3_trace(A) / 3.0;
-  if (p1 == 0.0) {
-    ev[0] = A[0], ev[1] = A[4], ev[2] = A[8];
-  } else {
-    double p2 =
-        (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
-    double p = sqrt(p2 / 6.0);
-    double B[9];
-    for (int i = 0; i < 9; i++)
-      B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
-    double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) +
-                  B[2] * (B[3] * B[7] - B[4] * B[6]);
-    double rr = detB / 2.0;
-    double phi = rr <= -1 ? M_PI / 3.0 : (rr >= 1 ? 0.0 : acos(rr) / 3.0);
-    ev[2] = q + 2.0 * p * cos(phi);
-    ev[0] = q + 2.0 * p * cos(phi + 2.0 * M_PI / 3.0);
-    ev[1] = 3.0 * q - ev[0] - ev[2];
-  }
+/* The principal moments of a symmetric inertia, ascending (fmb_sym3_eigen: the same principal
+ * axes as the display boxes and the MJCF export). */
+static void principal_moments(const double *I, double ev[3]) {
+  double V[9];
+  fmb_sym3_eigen(I, V, ev);
   for (int i = 0; i < 2; i++)
     for (int j = i + 1; j < 3; j++)
       if (ev[j] < ev[i]) {
@@ -83,7 +68,7 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
                                     "[%d][%d] = %.17g",
                                     r, k, I[3 * r + k], k, r, I[3 * k + r]);
   double ev[3];
-  sym3_eigenvalues(I, ev);
+  principal_moments(I, ev);
   if (b->mass > 0 ? !(ev[0] > 0) : !(ev[0] >= -1e-12 * scale))
     return fmb_compile_fail_src(c, b->src, b->line, b->name,
                                 "inertia tensor is not positive %s (smallest principal moment "
