@@ -56,6 +56,12 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
   fmb_status st = check_values(c, b);
   if (st)
     return st;
+  /* the tensor's judgement: a URDF link's at its <inertia> element, named as the URDF reader
+   * names the link; a model file's at the body's entry */
+  char link[FMB_NAME_MAX + 8];
+  snprintf(link, sizeof link, "link '%s'", b->name);
+  const char *where = b->src > 0 ? link : b->name;
+  int tl = b->src > 0 ? at(b->inertia_line, b->line) : b->line;
   const double *I = b->inertia;
   double scale = 0.0;
   for (int i = 0; i < 9; i++)
@@ -63,19 +69,19 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
   for (int r = 0; r < 3; r++)
     for (int k = r + 1; k < 3; k++)
       if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
-        return fmb_compile_fail_src(c, b->src, at(b->inertia_line, b->line), b->name,
+        return fmb_compile_fail_src(c, b->src, at(b->inertia_line, b->line), where,
                                     "inertia must be symmetric: element [%d][%d] = %.17g but "
                                     "[%d][%d] = %.17g",
                                     r, k, I[3 * r + k], k, r, I[3 * k + r]);
   double ev[3];
   principal_moments(I, ev);
   if (b->mass > 0 ? !(ev[0] > 0) : !(ev[0] >= -1e-12 * scale))
-    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+    return fmb_compile_fail_src(c, b->src, tl, where,
                                 "inertia tensor is not positive %s (smallest principal moment "
                                 "%g kg m^2)",
                                 b->mass > 0 ? "definite" : "semidefinite", ev[0]);
   if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
-    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+    return fmb_compile_fail_src(c, b->src, tl, where,
                                 "inertia tensor violates the triangle inequality (principal "
                                 "moments %g, %g, %g): no mass distribution has it",
                                 ev[0], ev[1], ev[2]);

@@ -10,9 +10,9 @@
 #include "io/urdf_internal.h"
 #include "util/vec3.h"
 
-/* The six entries, symmetric: positive definite (Sylvester's leading minors) with mass. */
-static fmb_status read_inertia(urdf_ctx *c, xmlNodePtr in, const char *where, double mass,
-                               double I[9]) {
+/* The six entries, symmetric. What they may be (positive definite with mass, a mass
+ * distribution's) the compiler judges, at this element's line (compile_mass.c). */
+static fmb_status read_inertia(urdf_ctx *c, xmlNodePtr in, const char *where, double I[9]) {
   static const char *const attr[6] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
   static const int idx[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
   for (int k = 0; k < 6; k++) {
@@ -22,14 +22,6 @@ static fmb_status read_inertia(urdf_ctx *c, xmlNodePtr in, const char *where, do
       return st;
     I[3 * idx[k][0] + idx[k][1]] = I[3 * idx[k][1] + idx[k][0]] = v;
   }
-  double m1 = I[0], m2 = I[0] * I[4] - I[1] * I[3];
-  double m3 = I[0] * (I[4] * I[8] - I[5] * I[7]) - I[1] * (I[3] * I[8] - I[5] * I[6]) +
-              I[2] * (I[3] * I[7] - I[4] * I[6]);
-  if (mass > 0 && !(m1 > 0 && m2 > 0 && m3 > 0))
-    return urdf_fail(c, in, where,
-                     "<inertia> is not positive definite (leading minors %g, %g, %g): a link "
-                     "with mass needs ixx > 0, ixx iyy - ixy^2 > 0 and det > 0",
-                     m1, m2, m3);
   return FMB_OK;
 }
 
@@ -60,8 +52,7 @@ fmb_status urdf_inertial(urdf_ctx *c, xmlNodePtr link, const char *where, fmb_bo
   if (b->mass < 0)
     return urdf_fail(c, mass, where, "mass must be >= 0, got %.17g", b->mass);
   double Ii[9], R[9], RI[9];
-  if ((st = read_inertia(c, inertia, where, b->mass, Ii)) ||
-      (st = urdf_origin(c, in, where, b->com, R)))
+  if ((st = read_inertia(c, inertia, where, Ii)) || (st = urdf_origin(c, in, where, b->com, R)))
     return st;
   m3_mul(RI, R, Ii);
   m3_mul_bt(b->inertia, RI, R); /* R I R^T, symmetric up to rounding: made exactly so */
