@@ -28,9 +28,7 @@ static void rigid_composite(const fmb_compile *c, fmb_body *b, int i) {
   b->nmodes = 0;
   b->dim = 6;
   b->mass = 0;
-  for (int k = 0; k < c->nb; k++) {
-    if (c->owner[k] != i)
-      continue;
+  for (int k = c->member[i]; k >= 0; k = c->next[k]) {
     const fmb_body_spec *mk = &c->spec->bodies[k];
     const double *R = c->oR + 9 * k;
     double ck[3], RI[9], Ic[9], S0k[3], D0k[9];

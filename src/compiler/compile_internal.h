@@ -37,6 +37,9 @@ typedef struct fmb_compile {
   int *owner;      /* [nb] spec body that body i is welded into (itself if not welded, -1 if
                     * welded to B0) */
   double *oR, *ot; /* [nb][9], [nb][3] body i's frame in its owner's: x_o = R x + t */
+  int *member;     /* [nb] the first spec body owned by body i (itself if not welded into
+                    * another), -1 if none: the bodies a composite sums, in file order */
+  int *next;       /* [nb] the next body of the same owner, -1 after the last */
   int n;           /* compiled bodies */
   int *order;      /* [n] spec body of compiled body c */
   int *cidx;       /* [nb] compiled body of spec body i (its owner's) */

@@ -91,8 +91,8 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
 /* The body welded into owner i (or i itself) with the most mass, -1 if none has any. */
 static int heaviest_member(const fmb_compile *c, int i) {
   int best = -1;
-  for (int k = 0; k < c->nb; k++)
-    if (c->owner[k] == i && c->spec->bodies[k].mass > 0 &&
+  for (int k = c->member[i]; k >= 0; k = c->next[k])
+    if (c->spec->bodies[k].mass > 0 &&
         (best < 0 || c->spec->bodies[k].mass > c->spec->bodies[best].mass))
       best = k;
   return best;
@@ -105,8 +105,8 @@ fmb_status fmb_compile_check_composites(fmb_compile *c) {
     if (c->owner[i] != i || b->modal || heaviest_member(c, i) >= 0)
       continue;
     int members = 0;
-    for (int k = 0; k < c->nb; k++)
-      members += c->owner[k] == i;
+    for (int k = c->member[i]; k >= 0; k = c->next[k])
+      members++;
     const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
     if (members == 1)
       return fmb_compile_fail_src(c, b->src, at(b->mass_line, b->line), b->name,

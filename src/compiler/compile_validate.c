@@ -199,25 +199,39 @@ static fmb_status check_hinge(fmb_compile *c, int j) {
   return FMB_OK;
 }
 
-/* Every body hangs on exactly one hinge and its parent chain reaches B0. */
+/* Every body hangs on exactly one hinge and its parent chain reaches B0: each chain is walked
+ * up only until it meets a body already known to reach B0, so the check is linear in the
+ * bodies (a walk to B0 from every body was quadratic on a chain). */
 static fmb_status check_tree(fmb_compile *c) {
   const fmb_model_spec *s = c->spec;
   for (int i = 0; i < c->nb; i++)
     if (c->parent_h[i] < 0)
       return fmb_compile_fail_src(c, s->bodies[i].src, s->bodies[i].line, s->bodies[i].name,
                                   "body is detached: no hinge has it as child");
-  for (int i = 0; i < c->nb; i++) {
-    int b = i, steps = 0;
-    while (b >= 0 && steps <= c->nb) {
+  /* 0 not yet known, 1 reaches B0, 2 on the walk from body i, 3 does not reach B0 */
+  unsigned char *state = calloc((size_t)(c->nb > 0 ? c->nb : 1), 1);
+  if (!state)
+    return fmb_compile_nomem(c);
+  int bad = -1;
+  for (int i = 0; i < c->nb && bad < 0; i++) {
+    int b = i;
+    while (b >= 0 && state[b] == 0) {
+      state[b] = 2;
       b = c->hpar[c->parent_h[b]];
-      steps++;
     }
-    if (b >= 0) {
-      const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
-      return fmb_compile_fail_src(
-          c, h->src, h->line, h->name,
-          "topology has a cycle through body '%s': it is not connected to B0", h->child);
-    }
+    /* B0 or a body known to reach it: the walk reaches B0; a body of this walk: a cycle */
+    int reaches = b < 0 || state[b] == 1;
+    for (int k = i; k >= 0 && state[k] == 2; k = c->hpar[c->parent_h[k]])
+      state[k] = reaches ? 1 : 3;
+    if (!reaches)
+      bad = i;
+  }
+  free(state);
+  if (bad >= 0) {
+    const fmb_hinge_spec *h = &s->hinges[c->parent_h[bad]];
+    return fmb_compile_fail_src(c, h->src, h->line, h->name,
+                                "topology has a cycle through body '%s': it is not connected to B0",
+                                h->child);
   }
   return FMB_OK;
 }

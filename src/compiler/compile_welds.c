@@ -32,5 +32,14 @@ fmb_status fmb_compile_welds(fmb_compile *c) {
     memcpy(c->oR + 9 * i, R, sizeof R);
     v3_copy(c->ot + 3 * i, t);
   }
+  /* each owner's members in file order: built from the last body back */
+  for (int i = 0; i < c->nb; i++)
+    c->member[i] = -1;
+  for (int k = c->nb - 1; k >= 0; k--) {
+    int o = c->owner[k];
+    c->next[k] = o >= 0 ? c->member[o] : -1;
+    if (o >= 0)
+      c->member[o] = k;
+  }
   return FMB_OK;
 }

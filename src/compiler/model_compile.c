@@ -141,6 +141,8 @@ static void context_free(fmb_compile *c) {
   free(c->owner);
   free(c->oR);
   free(c->ot);
+  free(c->member);
+  free(c->next);
   free(c->order);
   free(c->cidx);
   fmb_names_free(&c->bodies);
@@ -158,12 +160,14 @@ static fmb_status context_alloc(fmb_compile *c) {
   c->owner = malloc(sizeof(int) * nb);
   c->oR = malloc(sizeof(double) * 9 * nb);
   c->ot = malloc(sizeof(double) * 3 * nb);
+  c->member = malloc(sizeof(int) * nb);
+  c->next = malloc(sizeof(int) * nb);
   c->order = malloc(sizeof(int) * nb);
   c->cidx = malloc(sizeof(int) * nb);
   c->m = calloc(1, sizeof *c->m);
   if (fmb_names_init(&c->bodies, c->nb) || fmb_names_init(&c->hinges, c->nh) || !c->parent_h ||
       !c->hpar || !c->hchi || !c->attach || !c->tip_node || !c->owner || !c->oR || !c->ot ||
-      !c->order || !c->cidx || !c->m)
+      !c->member || !c->next || !c->order || !c->cidx || !c->m)
     return fmb_compile_nomem(c);
   for (size_t i = 0; i < nb; i++)
     c->parent_h[i] = c->tip_node[i] = -1;
