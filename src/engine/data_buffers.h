@@ -42,7 +42,7 @@ size_t fmb_data_dfac_size(const struct fmb_model *m);
   X(double, ghat, m->nvel)                     /* sum_l g_{j,l} (eq. 80, 102) */                   \
   X(double, G, m->gsize)                       /* G_j, dim_j x ncol_j at goff[j] (eq. 79) */       \
   X(double, fstar, m->nvel)                    /* f*_j (eq. 102) */                                \
-  X(double, H, (long long)m->dmax * m->ny)               /* scratch dim_max x ny: M_j G_j */                 \
+  X(double, H, (long long)m->dmax * m->ny)     /* scratch dim_max x ny: M_j G_j */                 \
   X(double, Kc, m->msize > 13 * m->n ? m->msize : 13 * m->n) /* composite K_j at moff[j] */        \
   X(double, Fc, m->nvel)                       /* composite forces */                              \
   X(double, U0, 6 * m->ny)                     /* motion columns at the inertial origin */         \
@@ -60,18 +60,18 @@ size_t fmb_data_dfac_size(const struct fmb_model *m);
   X(double, Vd, m->nvel)                       /* body accelerations */                            \
   X(double, abaw, 7 * fmb_data_ny_max(m))      /* scratch of one hinge */                          \
   /* the system and its solve (forward.c) */                                                       \
-  X(double, Z, (long long)m->ny * m->ny)                  /* eq. 95, 98, 100 */                               \
+  X(double, Z, (long long)m->ny * m->ny)       /* eq. 95, 98, 100 */                               \
   X(double, zbar, m->ny)                       /* z + f_ey (eq. 96, 99, 101, 104) */               \
   X(double, tau, m->ny)                        /* hinge forces of the inputs (eq. 85) */           \
   X(double, fey, m->ny)                        /* f_ey: tau plus joint damping -c q̇ */             \
   X(double, wrench, 6 * m->n)                  /* per body, inertial (eq. 87's f_i^o) */           \
   X(double, ydd, m->ny)                        /* generalized accelerations */                     \
-  X(double, solve_work, (long long)m->ny * m->ny + 4LL * m->ny) /* the linear solvers' workspace */             \
+  X(double, solve_work, m->ny * (m->ny + 4LL)) /* the linear solvers' workspace */             \
   X(int, solve_iwork, 2 * m->ny + 1)           /* fmb_solve_gauss's pivots */                      \
   /* prescribed coordinates (forward.c) */                                                         \
   X(unsigned char, presc, m->ny + 1)           /* 1 if prescribed */                               \
   X(double, lambda, m->ny)                     /* constraint forces */                             \
-  X(double, Zr, (long long)m->ny * m->ny)                 /* reduced matrix */                                \
+  X(double, Zr, (long long)m->ny * m->ny)      /* reduced matrix */                                \
   X(double, zr, m->ny)                         /* reduced right-hand side */                       \
   X(double, xr, m->ny)                         /* reduced solution */                              \
   X(int, ridx, m->ny + 1)                      /* free coordinates */

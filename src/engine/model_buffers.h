@@ -44,18 +44,18 @@ typedef enum {
 #define FMB_MODEL_BUFFERS(X)                                                                       \
   X(FMB_MODEL_BODIES, fmb_body, body, m->n)                                                        \
   X(FMB_MODEL_HINGES, fmb_hinge, hinge, m->n)                                                      \
-  X(FMB_MODEL_HINGES, int, col_off, m->n)           /* offset of body j's columns in cols */        \
-  X(FMB_MODEL_HINGES, int, ncol, m->n)              /* ancestor columns of body j */                \
-  X(FMB_MODEL_HINGES, int, goff, m->n)              /* offset of G_j (dim_j x ncol_j) in G */       \
-  X(FMB_MODEL_HINGES, int, uoff, m->n)              /* offset of U_j (dim_j x ny_j) */              \
-  X(FMB_MODEL_HINGES, int, moff, m->n)              /* offset of M_j (dim_j x dim_j) */             \
-  X(FMB_MODEL_COORDS, fmb_name_buf, coord_name, m->ny)   /* the coordinates' names */              \
+  X(FMB_MODEL_HINGES, int, col_off, m->n)           /* offset of body j's columns in cols */       \
+  X(FMB_MODEL_HINGES, int, ncol, m->n)              /* ancestor columns of body j */               \
+  X(FMB_MODEL_HINGES, int, goff, m->n)              /* offset of G_j (dim_j x ncol_j) in G */      \
+  X(FMB_MODEL_HINGES, int, uoff, m->n)              /* offset of U_j (dim_j x ny_j) */             \
+  X(FMB_MODEL_HINGES, int, moff, m->n)              /* offset of M_j (dim_j x dim_j) */            \
+  X(FMB_MODEL_COORDS, fmb_name_buf, coord_name, m->ny) /* the coordinates' names */                \
   X(FMB_MODEL_COORDS, fmb_name_buf, state_name, m->nstate) /* the state's = its CSV columns */     \
-  X(FMB_MODEL_COORDS, int, qidx, m->ny)    /* position of rate iy, -1 for a quaternion's omega */ \
-  X(FMB_MODEL_COORDS, int, lambda, m->ny)  /* parent coordinate (-1: root), lambda[i] < i */       \
-  X(FMB_MODEL_COORDS, int, anc_off, (long long)m->ny + 1) /* coordinate k's ancestors at */       \
-                                                         /* anc[anc_off[k] ..], nearest first */   \
-  X(FMB_MODEL_COLUMNS, int, cols, m->ncols_total) /* every body's list, root to leaf (eq. 79) */  \
+  X(FMB_MODEL_COORDS, int, qidx, m->ny)             /* rate iy's position (-1: an omega) */        \
+  X(FMB_MODEL_COORDS, int, lambda, m->ny)           /* parent coordinate (-1: root), < i */        \
+  X(FMB_MODEL_COORDS, int, anc_off, (long long)m->ny + 1) /* coordinate k's ancestors at */        \
+                                                    /* anc[anc_off[k] ..], nearest first */        \
+  X(FMB_MODEL_COLUMNS, int, cols, m->ncols_total)   /* each body's, root to leaf (eq. 79) */       \
   X(FMB_MODEL_ANC, int, anc, m->nanc)                                                              \
   X(FMB_MODEL_EBOXES, fmb_geom, ebox, m->nebox)     /* display boxes of rigid bodies without */    \
   X(FMB_MODEL_EBOXES, int, ebox_body, m->nebox)     /* geometry, on compiled body (-1: B0) */      \
@@ -63,24 +63,23 @@ typedef enum {
   X(FMB_MODEL_GEOMS, int, geom_body, m->ngeom)      /* frames, on compiled body (-1: B0) */
 
 #define FMB_BODY_BUFFERS(X)                                                                        \
-  X(FMB_BODY_MODES, double, Psi, 3 * FMB_BODY_S1(b))                  /* [3][s] */                 \
-  X(FMB_BODY_MODES, double, Q0, 9 * FMB_BODY_S1(b))                   /* [s][9] */                 \
-  X(FMB_BODY_MODES, double, C, 9 * FMB_BODY_S1(b) * FMB_BODY_S1(b))   /* [s][s][9] */              \
-  X(FMB_BODY_MODES, double, Cx, 3 * FMB_BODY_S1(b) * FMB_BODY_S1(b))  /* [s][s][3] ax(C_ij - C_ji) */ \
-  X(FMB_BODY_MODES, double, Maa, FMB_BODY_S1(b) * FMB_BODY_S1(b))     /* [s][s] */                 \
-  X(FMB_BODY_MODES, double, omega, FMB_BODY_S1(b))                    /* [s] rad/s */              \
-  X(FMB_BODY_MODES, double, zeta, FMB_BODY_S1(b))                     /* [s] */                    \
-  X(FMB_BODY_MODES, double, phi_t, 3 * FMB_BODY_S1(b))                /* [3][s] */                 \
-  X(FMB_BODY_MODES, double, phi_r, 3 * FMB_BODY_S1(b))                /* [3][s] */                 \
-  X(FMB_BODY_MODES, double, tip_phi, 3 * FMB_BODY_S1(b))              /* [3][s] at the tip node */ \
-  X(FMB_BODY_ATTACH, double, attach_point, 3LL * b->n_attach)         /* [n_attach][3] */          \
+  X(FMB_BODY_MODES, double, Psi, 3 * FMB_BODY_S1(b)) /* [3][s] */                                  \
+  X(FMB_BODY_MODES, double, Q0, 9 * FMB_BODY_S1(b)) /* [s][9] */                                   \
+  X(FMB_BODY_MODES, double, C, 9 * FMB_BODY_S1(b) * FMB_BODY_S1(b)) /* [s][s][9] */                \
+  X(FMB_BODY_MODES, double, Cx, 3 * FMB_BODY_S1(b) * FMB_BODY_S1(b)) /* [s][s][3] */               \
+  X(FMB_BODY_MODES, double, Maa, FMB_BODY_S1(b) * FMB_BODY_S1(b)) /* [s][s] */                     \
+  X(FMB_BODY_MODES, double, omega, FMB_BODY_S1(b))  /* [s] rad/s */                                \
+  X(FMB_BODY_MODES, double, zeta, FMB_BODY_S1(b))   /* [s] */                                      \
+  X(FMB_BODY_MODES, double, phi_t, 3 * FMB_BODY_S1(b)) /* [3][s] */                                \
+  X(FMB_BODY_MODES, double, phi_r, 3 * FMB_BODY_S1(b)) /* [3][s] */                                \
+  X(FMB_BODY_MODES, double, tip_phi, 3 * FMB_BODY_S1(b)) /* [3][s] at the tip node */              \
+  X(FMB_BODY_ATTACH, double, attach_point, 3LL * b->n_attach) /* [n_attach][3] */                  \
   X(FMB_BODY_ATTACH, double, attach_phi_t, 3LL * b->n_attach * b->nmodes) /* [n_attach][3][s] */   \
   X(FMB_BODY_ATTACH, double, attach_phi_r, 3LL * b->n_attach * b->nmodes) /* [n_attach][3][s] */   \
-  X(FMB_BODY_NODES, double, node_pos, 3LL * b->n_nodes)               /* [n_nodes][3] s_k0 */      \
+  X(FMB_BODY_NODES, double, node_pos, 3LL * b->n_nodes) /* [n_nodes][3] s_k0 */                    \
   X(FMB_BODY_NODES, double, node_phi, 3LL * b->n_nodes * FMB_BODY_S1(b)) /* [n_nodes][3][s] */     \
-  X(FMB_BODY_KG, double, kg, (long long)FMB_KG_INERTIAL * b->nmodes * b->nmodes) /* [KG][s][s] */ \
-  X(FMB_BODY_KG_ATTACH, double, kg_attach, 3LL * b->n_attach * b->nmodes * b->nmodes) /* unit */   \
-                                                          /* forces x, y, z: [n_attach][3][s][s] */
+  X(FMB_BODY_KG, double, kg, (long long)FMB_KG_INERTIAL * b->nmodes * b->nmodes) /* [KG][s][s] */  \
+  X(FMB_BODY_KG_ATTACH, double, kg_attach, 3LL * b->n_attach * b->nmodes * b->nmodes)
 /* clang-format on */
 
 #endif

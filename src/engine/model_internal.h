@@ -41,11 +41,13 @@ typedef struct fmb_body {
   int n_attach;    /* attachment points of child hinges (flexible parents) */
   int has_tip;
   int n_nodes; /* flexible: the FE nodes, kept for display (not used by the dynamics) */
-  /* the arrays of a flexible body (model_buffers.h): Psi, Q0, C, Cx, Maa, omega, zeta, phi_t,
-   * phi_r, the tip's mode shapes tip_phi, the attachment points attach_point, attach_phi_t,
-   * attach_phi_r, the nodes node_pos, node_phi; and the geometric stiffening
+  /* the arrays of a flexible body (model_buffers.h, with their sizes): Psi, Q0, C, Cx
+   * (ax(C_ij - C_ji) = sum m Phi_j x Phi_i), Maa, omega (rad/s), zeta, phi_t, phi_r, the tip's
+   * mode shapes tip_phi, the attachment points attach_point, attach_phi_t, attach_phi_r, the
+   * nodes node_pos (undeformed s_k0), node_phi (Phi_k); and the geometric stiffening
    * (body_geometric.c), NULL when off: kg, the modal geometric stiffness of the inertial load
-   * cases, [FMB_KG_INERTIAL][s][s] in the order of FMB_KG_*, and kg_attach */
+   * cases, [FMB_KG_INERTIAL][s][s] in the order of FMB_KG_*, and kg_attach, of the unit forces
+   * x, y, z at each attachment point, [n_attach][3][s][s] */
 #define FMB_BODY_FIELD(stage, type, name, count) type *name;
   FMB_BODY_BUFFERS(FMB_BODY_FIELD)
 #undef FMB_BODY_FIELD
