@@ -1,11 +1,13 @@
 /* Topology (src/engine/topology.c, src/compiler/model_compile.c): incidence and channel matrices of
  * the paper's systems (eq. 1-14, conventions §9), the ancestor relation, and rejected topologies.
  */
+#include <stdlib.h>
 #include <string.h>
 
 #include "flexmb/files.h"
 #include "testmodels.h"
 #include "testutil.h"
+#include "util/bounds.h"
 
 /* S_Rbt of eq. 1 (rows B0..B10, columns H1..H10) */
 static void expected_S_rbt(double *S, int ncols) {
@@ -194,9 +196,100 @@ static void test_rejections(void) {
   expect_reject(&s, "H2", "free hinge", 21);
 }
 
+/* A tree of n bodies listed children before parents (the compiler reorders it), B_i on B_p[i]
+ * (p[i] < i, -1 for B0), or a chain (p[i] = i - 1) */
+static void tree_spec(fmb_model_spec *s, fmb_body_spec *b, fmb_hinge_spec *h, const int *p, int n) {
+  memset(s, 0, sizeof *s);
+  memset(b, 0, (size_t)n * sizeof *b);
+  memset(h, 0, (size_t)n * sizeof *h);
+  strcpy(s->file, "tree.yaml");
+  for (int k = 0; k < n; k++) {
+    int i = n - 1 - k; /* entry k holds body i */
+    snprintf(b[k].name, sizeof b[k].name, "B%d", i + 1);
+    b[k].mass = 1;
+    b[k].inertia[0] = b[k].inertia[4] = b[k].inertia[8] = 1;
+    b[k].line = 10 + k;
+    snprintf(h[k].name, sizeof h[k].name, "H%d", i + 1);
+    h[k].type = p[i] < 0 ? FMB_HINGE_FREE : FMB_HINGE_REVOLUTE;
+    snprintf(h[k].parent, sizeof h[k].parent, "B%d", p[i] + 1);
+    strcpy(h[k].child, b[k].name);
+    h[k].D0[0] = h[k].D0[4] = h[k].D0[8] = 1;
+    h[k].line = 10 + n + k;
+    for (int c = 0; c < (p[i] < 0 ? 6 : 1); c++)
+      snprintf(h[k].coord[c], sizeof h[k].coord[c], "q%d_%d", i + 1, c);
+  }
+  s->n_bodies = s->n_hinges = n;
+  s->bodies = b;
+  s->hinges = h;
+}
+
+/* The ancestor relation and the channel matrix of a compiled tree against the spec's parents
+ * (by name, so independently of the compiled order), and the compiler's own bound on bodies. */
+static void test_large_tree(void) {
+  enum { N = 400 };
+  int p[N];
+  fmb_model_spec s;
+  fmb_body_spec *b = calloc(FMB_BOUND_BODIES + 1, sizeof *b);
+  fmb_hinge_spec *h = calloc(FMB_BOUND_BODIES + 1, sizeof *h);
+  int *cp = calloc(FMB_BOUND_BODIES + 1, sizeof *cp);
+  double *T = calloc((size_t)N * N, sizeof *T);
+  CHECK(b && h && cp && T);
+  if (!b || !h || !cp || !T)
+    goto done;
+  srand(7);
+  p[0] = -1;
+  for (int i = 1; i < N; i++)
+    p[i] = rand() % i;
+  tree_spec(&s, b, h, p, N);
+  fmb_error err;
+  fmb_model *m = fmb_model_compile(&s, &err);
+  CHECK(m != NULL);
+  if (!m)
+    goto done;
+  int cb[N]; /* compiled body of B_{i+1} */
+  for (int i = 0; i < N; i++) {
+    char name[16];
+    snprintf(name, sizeof name, "B%d", i + 1);
+    cb[i] = fmb_model_find_body(m, name);
+  }
+  fmb_model_channel(m, T);
+  int agree = 1;
+  for (int j = 0; j < N; j++)
+    for (int k = 0; k < N; k++) {
+      int anc = 0;
+      for (int q = p[j]; q >= 0 && !anc; q = p[q])
+        anc = q == k;
+      agree &= fmb_model_is_ancestor(m, cb[k], cb[j]) == anc;
+      agree &= T[(size_t)cb[k] * N + (size_t)cb[j]] == (anc || k == j ? -1.0 : 0.0);
+    }
+  CHECK(agree);
+  fmb_model_free(m);
+
+  /* a chain of one body more than the bound: refused at the entry of the first beyond */
+  for (int i = 0; i <= FMB_BOUND_BODIES; i++)
+    cp[i] = i - 1;
+  tree_spec(&s, b, h, cp, FMB_BOUND_BODIES + 1);
+  m = fmb_model_compile(&s, &err);
+  CHECK(m == NULL && err.status == FMB_ERR_INPUT && err.line == 10 + FMB_BOUND_BODIES &&
+        !strcmp(err.where, b[FMB_BOUND_BODIES].name) &&
+        strstr(err.msg, "the model has 5001 bodies: flexmb takes at most 5000 bodies"));
+  fmb_model_free(m);
+  /* and one at the bound is compiled */
+  tree_spec(&s, b, h, cp, FMB_BOUND_BODIES);
+  m = fmb_model_compile(&s, &err);
+  CHECK(m != NULL && fmb_model_nbody(m) == FMB_BOUND_BODIES);
+  fmb_model_free(m);
+done:
+  free(b);
+  free(h);
+  free(cp);
+  free(T);
+}
+
 int main(void) {
   RUN_CASE(test_pre_impact());
   RUN_CASE(test_post_impact());
   RUN_CASE(test_rejections());
+  RUN_CASE(test_large_tree());
   TEST_MAIN_END();
 }
