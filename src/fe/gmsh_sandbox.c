@@ -7,7 +7,9 @@
  *     (PR_SET_NO_NEW_PRIVS first; RLIMIT_FSIZE 0 as well);
  *   - with an address-space cap (RLIMIT_AS: 2 GiB for Gmsh and the open, 128 bytes per byte of
  *     the source, then 4 KiB per estimated node once the estimate is known, within three
- *     quarters of the machine's memory), a CPU time cap (RLIMIT_CPU) and a wall time limit
+ *     quarters of the machine's memory; under AddressSanitizer, which reserves terabytes of
+ *     address space, none), the same cap on its resident memory, which the parent watches
+ *     every 50 ms, a CPU time cap (RLIMIT_CPU) and a wall time limit
  *     the parent keeps: 20 s and 1 s per MiB of source to open it and estimate the mesh, then
  *     60 s and 0.5 ms per estimated node to mesh it and read it;
  *   - its stdio on /dev/null, killed with the parent (PR_SET_PDEATHSIG), and an exit() from
@@ -40,6 +42,21 @@
 #include "gmsh_sandbox.h"
 #include "structure.h"
 #include "util/clock.h"
+
+/* AddressSanitizer (and its kin) reserve terabytes of address space for their shadow: under
+ * them no address-space cap can be set, and the parent's watch of the child's resident memory
+ * is the one memory cap. */
+#if defined(__SANITIZE_ADDRESS__)
+#define SB_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) ||                         \
+    __has_feature(thread_sanitizer)
+#define SB_SANITIZED 1
+#endif
+#endif
+#ifndef SB_SANITIZED
+#define SB_SANITIZED 0
+#endif
 
 #define SB_AS_BASE 2147483648.0 /* bytes: Gmsh, its libraries and a small model */
 #define SB_AS_PER_SOURCE_BYTE 128.0
@@ -105,15 +122,36 @@ static int write_all(int fd, const void *buf, size_t n) {
   return 0;
 }
 
-/* 0 read, 1 the end of the pipe, 2 the deadline passed, -1 an error (errno) */
-static int read_all(int fd, void *buf, size_t n, double deadline) {
+/* 1 when the resident memory of process pid is above cap bytes (/proc/PID/statm) */
+static int rss_over(pid_t pid, double cap) {
+  char path[64];
+  snprintf(path, sizeof path, "/proc/%ld/statm", (long)pid);
+  FILE *fp = fopen(path, "r");
+  long size = 0, resident = 0;
+  int n = fp ? fscanf(fp, "%ld %ld", &size, &resident) : 0;
+  if (fp)
+    fclose(fp);
+  return n == 2 && (double)resident * (double)sysconf(_SC_PAGESIZE) > cap;
+}
+
+/* The child being read from: its pid and the cap of its resident memory (bytes; 0: none) */
+typedef struct sb_watch {
+  pid_t pid;
+  double cap;
+} sb_watch;
+
+/* 0 read, 1 the end of the pipe, 2 the deadline passed, 3 the child's resident memory went
+ * above w's cap (looked at every 50 ms), -1 an error (errno) */
+static int read_all(int fd, void *buf, size_t n, double deadline, const sb_watch *w) {
   char *p = buf;
   while (n) {
     double left = deadline - fmb_now_s();
     if (left <= 0)
       return 2;
+    if (w && w->cap > 0 && rss_over(w->pid, w->cap))
+      return 3;
     struct pollfd pf = {fd, POLLIN, 0};
-    int r = poll(&pf, 1, left > 3600 ? 3600000 : (int)(left * 1000) + 1);
+    int r = poll(&pf, 1, left > 0.05 ? 50 : (int)(left * 1000) + 1);
     if (r < 0 && errno == EINTR)
       continue;
     if (r < 0)
@@ -233,7 +271,8 @@ static void child_report(void *ctx, double nodes) {
   sb_child *ch = ctx;
   double a = as_for(ch->L, nodes);
   struct rlimit r = {(rlim_t)a, (rlim_t)a};
-  setrlimit(RLIMIT_AS, &r);
+  if (!SB_SANITIZED)
+    setrlimit(RLIMIT_AS, &r);
   char tag = 'E';
   if (write_all(ch->fd, &tag, 1) || write_all(ch->fd, &nodes, sizeof nodes))
     _exit(1);
@@ -276,7 +315,8 @@ static void child_main(const fe_structure *s, int fd, const sb_limits *L, pid_t 
   }
   struct rlimit as = {(rlim_t)L->as_open, (rlim_t)L->as_max},
                 cpu = {(rlim_t)L->t_max, (rlim_t)L->t_max + 5}, zero = {0, 0};
-  setrlimit(RLIMIT_AS, &as);
+  if (!SB_SANITIZED)
+    setrlimit(RLIMIT_AS, &as);
   setrlimit(RLIMIT_CPU, &cpu);
   setrlimit(RLIMIT_CORE, &zero);
   setrlimit(RLIMIT_FSIZE, &zero);
@@ -376,12 +416,12 @@ static fmb_status read_mesh(int fd, const fe_structure *s, const sb_head *h, dou
   if (!m->x || !m->el_type || !m->el_nodes || !m->el_group || !m->gnode_ptr || !m->gnode)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory for %d nodes", h->n_nodes);
   m->n_nodes = h->n_nodes, m->n_el = h->n_el;
-  int r = read_all(fd, m->x, sizeof(double) * 3 * nn, deadline);
-  r = r ? r : read_all(fd, m->el_type, sizeof(int) * ne, deadline);
-  r = r ? r : read_all(fd, m->el_nodes, sizeof(int) * 4 * ne, deadline);
-  r = r ? r : read_all(fd, m->el_group, sizeof(int) * ne, deadline);
-  r = r ? r : read_all(fd, m->gnode_ptr, sizeof(int) * (ng + 1), deadline);
-  r = r ? r : read_all(fd, m->gnode, sizeof(int) * (size_t)h->n_gnode, deadline);
+  int r = read_all(fd, m->x, sizeof(double) * 3 * nn, deadline, NULL);
+  r = r ? r : read_all(fd, m->el_type, sizeof(int) * ne, deadline, NULL);
+  r = r ? r : read_all(fd, m->el_nodes, sizeof(int) * 4 * ne, deadline, NULL);
+  r = r ? r : read_all(fd, m->el_group, sizeof(int) * ne, deadline, NULL);
+  r = r ? r : read_all(fd, m->gnode_ptr, sizeof(int) * (ng + 1), deadline, NULL);
+  r = r ? r : read_all(fd, m->gnode, sizeof(int) * (size_t)h->n_gnode, deadline, NULL);
   int bad = r != 0 || m->gnode_ptr[0] != 0 || m->gnode_ptr[ng] != h->n_gnode;
   for (size_t g = 0; !bad && g < ng; g++)
     bad = m->gnode_ptr[g + 1] < m->gnode_ptr[g];
@@ -425,21 +465,23 @@ fmb_status fe_gmsh_sandboxed(const fe_structure *s, fe_mesh *m, fmb_error *err) 
   double t0 = fmb_now_s(), deadline = t0 + L.t_open, nodes = 0;
   int phase = 0, killed = 0, r = 0, have = 0;
   fmb_status st = FMB_OK;
+  sb_watch w = {pid, L.as_open};
   for (;;) {
     char tag = 0;
-    r = read_all(p[0], &tag, 1, deadline);
+    r = read_all(p[0], &tag, 1, deadline, &w);
     if (r == 0 && tag == 'E' && phase == 0) {
-      r = read_all(p[0], &nodes, sizeof nodes, deadline);
+      r = read_all(p[0], &nodes, sizeof nodes, deadline, &w);
       if (r == 0 && !(nodes >= 0 && nodes <= FE_MAX_NODES))
         nodes = FE_MAX_NODES;
       phase = 1;
       deadline = fmb_now_s() + mesh_seconds(nodes);
+      w.cap = as_for(&L, nodes);
       if (r == 0)
         continue;
     }
     if (r == 0 && tag == 'R') {
       sb_head h;
-      r = read_all(p[0], &h, sizeof h, deadline);
+      r = read_all(p[0], &h, sizeof h, deadline, &w);
       if (r == 0 && h.status != FMB_OK) {
         *err = h.err;
         err->file[sizeof err->file - 1] = err->msg[sizeof err->msg - 1] = '\0';
@@ -455,7 +497,7 @@ fmb_status fe_gmsh_sandboxed(const fe_structure *s, fe_mesh *m, fmb_error *err) 
     }
     break;
   }
-  if (r == 2) { /* a limit passed: the child is killed */
+  if (r == 2 || r == 3) { /* a limit passed: the child is killed */
     kill(pid, SIGKILL);
     killed = 1;
   }
@@ -468,6 +510,11 @@ fmb_status fe_gmsh_sandboxed(const fe_structure *s, fe_mesh *m, fmb_error *err) 
                                : "Gmsh took more than %.0f s to mesh '%s' (its time limit for "
                                  "the estimated nodes), and was stopped",
                     phase == 0 ? L.t_open : mesh_seconds(nodes), s->mesh_file);
+  else if (r == 3)
+    st = fmb_errorf(err, FMB_ERR_INPUT, s->file, s->mesh_line, kind_of(s),
+                    "Gmsh was stopped before the mesh of '%s' was made: its memory cap (%.3g GiB "
+                    "for an estimated %.3g nodes) reached; a larger mesh_size needs fewer nodes",
+                    s->mesh_file, w.cap / 1073741824.0, nodes);
   else if (!have)
     st = ended(s, ws, &L, nodes, err);
   if (st)
