@@ -114,6 +114,7 @@ set(FLEXMB_SOURCES
   src/contact/contact.c
   # io
   src/io/csv.c
+  src/io/file_kind.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
   src/io/modal_file.c
@@ -185,10 +186,14 @@ function(flexmb_add_library name type export_name)
   target_link_libraries(${name}
     PRIVATE PkgConfig::FYAML PkgConfig::CCD PkgConfig::XML2 LAPACK::LAPACK ${FLEXMB_SUNDIALS_TARGETS}
     PUBLIC m)
-  set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb EXPORT_NAME ${export_name})
+  # Hidden visibility: only what the public headers mark FMB_API (include/flexmb/export.h) is
+  # exported, so libflexmb.so's dynamic symbols are the public API (the test `exports`).
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb EXPORT_NAME ${export_name}
+                                           C_VISIBILITY_PRESET hidden)
   if(type STREQUAL "SHARED")
     set_target_properties(${name} PROPERTIES VERSION ${PROJECT_VERSION}
                                              SOVERSION ${PROJECT_VERSION_MAJOR})
+    target_compile_definitions(${name} PRIVATE FLEXMB_BUILDING_SHARED)
   endif()
 endfunction()
 # `flexmb` is the library the CLI, the tests and the tools link: the shared one with
@@ -196,6 +201,9 @@ endfunction()
 if(BUILD_SHARED_LIBS)
   flexmb_add_library(flexmb SHARED flexmb_shared)
   flexmb_add_library(flexmb_static STATIC flexmb_static)
+  # position-independent: libflexmb_fe.so carries a hidden copy of the internal helpers it
+  # uses from it (src/fe/CMakeLists.txt)
+  set_target_properties(flexmb_static PROPERTIES POSITION_INDEPENDENT_CODE ON)
   set(FLEXMB_LIBRARY_TARGETS flexmb flexmb_static)
   add_library(flexmb::flexmb_shared ALIAS flexmb)
   add_library(flexmb::flexmb_static ALIAS flexmb_static)
@@ -279,8 +287,7 @@ if(MPI_C_FOUND)
   target_link_libraries(flexmb_cli PRIVATE MPI::MPI_C)
   target_compile_definitions(flexmb_cli PRIVATE FLEXMB_HAVE_MPI=1)
 endif()
-# the CLI is the project's own top layer: it may use the library's internal helpers (src/util)
-target_include_directories(flexmb_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# the CLI sees only the public headers (include/flexmb), as a user's program does
 string(TOUPPER "${CMAKE_BUILD_TYPE}" FLEXMB_BT)
 target_compile_definitions(flexmb_cli PRIVATE FLEXMB_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
   FLEXMB_MODELS_FROM_BIN="${FLEXMB_BIN_TO_MODELS}"

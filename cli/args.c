@@ -8,7 +8,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "util/suggest.h"
 
 int fmb_cli_bad_value(const char *cmd, const char *opt, const char *what, const char *val) {
   fprintf(stderr, "flexmb %s: %s needs %s, got '%s'\n", cmd, opt, what, val ? val : "");

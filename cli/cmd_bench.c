@@ -13,7 +13,6 @@
 
 #include "cli.h"
 #include "flexmb/run.h"
-#include "util/errors.h"
 
 #ifndef FLEXMB_C_FLAGS
 #define FLEXMB_C_FLAGS "unknown"

@@ -9,10 +9,7 @@
 
 #include "cli.h"
 #include "flexmb/files.h"
-#include "run/columns.h"
-#include "util/errors.h"
-#include "util/input_file.h"
-#include "util/suggest.h"
+#include "flexmb/fileio.h"
 
 typedef struct {
   const double *tau; /* [ny] */
@@ -100,13 +97,13 @@ static int split(eval_ctx *e, char *line) {
 /* The names a column may have, for "did you mean": the model's default output columns (t,
  * coordinates, rates, momentum, ..., tau_<revolute or prismatic coordinate>) and the drivers'. */
 static const char *suggest_column(const fmb_model *m, const char *name) {
-  int n = fmb_column_enumerate(m, NULL, NULL, NULL, 0);
+  int n = fmb_csv_columns(m, NULL, 0);
   char(*names)[FMB_NAME_MAX] = malloc(sizeof *names * (size_t)(n > 0 ? n : 1));
   const char **list = malloc(sizeof *list * (size_t)(n + N_DRIVER_COLUMNS + 1));
   static char pick[FMB_NAME_MAX];
   const char *near = NULL;
   if (names && list) {
-    fmb_column_enumerate(m, names, NULL, NULL, n);
+    fmb_csv_columns(m, names, n);
     for (int k = 0; k < n; k++)
       list[k] = names[k];
     for (int k = 0; k < N_DRIVER_COLUMNS; k++)
@@ -124,7 +121,7 @@ static const char *suggest_column(const fmb_model *m, const char *name) {
 /* The use of column name: t, a coordinate, d<coordinate> (its rate), tau_<coordinate> (a
  * torque), or a column a run writes (read past); 0, or -1 for a name none of these. */
 static int resolve_column(const fmb_model *m, const char *name, eval_col *c) {
-  int iy, kind, idx, k, nq = fmb_model_nq(m);
+  int iy, k, nq = fmb_model_nq(m);
   c->iy = -1;
   if (!strcmp(name, "t"))
     c->use = EV_T;
@@ -137,7 +134,7 @@ static int resolve_column(const fmb_model *m, const char *name, eval_col *c) {
     c->use = EV_YD, c->iy = iy;
   else if (!strncmp(name, "tau_", 4) && (iy = fmb_model_find_coord(m, name + 4)) >= 0)
     c->use = EV_TAU, c->iy = iy;
-  else if (fmb_column_resolve(m, name, &kind, &idx))
+  else if (fmb_csv_column_known(m, name))
     c->use = EV_SKIP;
   else {
     for (int k = 0; k < N_DRIVER_COLUMNS; k++)

@@ -9,8 +9,6 @@
 
 #include "cli.h"
 #include "flexmb/mission.h"
-#include "run/linear_rate.h"
-#include "run/summary_json.h"
 
 /* What info prints, gathered once for the table and the JSON. */
 typedef struct {

@@ -9,7 +9,6 @@
 #include "flexmb/fe.h"
 #include "flexmb/files.h"
 #include "output_check.h"
-#include "io/yaml_read.h"
 
 static void print_summary(FILE *fp, const fmb_fe_structure_summary *s) {
   fprintf(fp,
@@ -82,20 +81,8 @@ static int check_outputs(const char *path, const char *out, const char *json) {
     return 2;
   fmb_file_list *in = fmb_file_list_new();
   int rc = !in || fmb_file_list_add(in, path, "the structure file itself");
-  fmb_yaml y = {path, NULL, NULL, NULL, NULL};
-  fmb_error err;
-  struct fy_node *root;
-  if (!rc && fmb_yaml_open(&y, path, &err, &root) == FMB_OK) { /* else the solve says why */
-    static const char *const kinds[] = {"geo", "msh", "step"}; /* its mesh source */
-    for (int k = 0; k < 3 && !rc; k++) {
-      struct fy_node *n = fmb_yaml_get(root, kinds[k], NULL);
-      char rel[FMB_PATH_MAX], mesh[FMB_PATH_MAX];
-      if (n && fmb_yaml_string(&y, n, 0, "", kinds[k], rel, sizeof rel) == FMB_OK &&
-          fmb_path_join_dir(path, rel, mesh, sizeof mesh) == 0)
-        rc = fmb_file_list_add(in, mesh, "the structure's mesh source");
-    }
-    fmb_yaml_close(&y);
-  }
+  if (!rc) /* its mesh source; a file that cannot be read: the solve says why */
+    rc = fmb_structure_inputs(path, in);
   if (rc)
     rc = fmb_cli_nomem("modal", "the list of input files");
   if (!rc && out)

@@ -8,8 +8,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "util/errors.h"
-#include "util/input_file.h"
+#include "flexmb/fileio.h"
 
 static const struct {
   const char *format;

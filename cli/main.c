@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "util/suggest.h"
 
 /* the models' search order (cli/models_dir.c), each place with its path, and the one found */
 static void models_help(FILE *fp) {

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 
 #include "cli.h"
-#include "io/input_files.h"
 
 int fmb_cli_inputs_of(const char *path, const char *what, const fmb_scenario *sc,
                       fmb_file_list *l) {

@@ -1,9 +1,9 @@
-/* The CLI's check of an output path before a command writes it (util/output_file.h). */
+/* The CLI's check of an output path before a command writes it (flexmb/fileio.h). */
 #ifndef FLEXMB_CLI_OUTPUT_CHECK_H
 #define FLEXMB_CLI_OUTPUT_CHECK_H
 
 #include "flexmb/files.h"
-#include "util/output_file.h"
+#include "flexmb/fileio.h"
 
 /* Add to l the files path reads: sc's inputs when sc is the scenario loaded from path, else
  * the model file's (its URDFs and modal files); path itself as what. 0, or -1 when out of

@@ -54,7 +54,12 @@ set(FLEXMB_TESTS
 function(flexmb_add_test path)
   get_filename_component(name ${path} NAME)
   add_executable(${name} ${path}.c)
-  target_link_libraries(${name} PRIVATE flexmb ${ARGN} m)
+  set(libs flexmb ${ARGN})
+  if(BUILD_SHARED_LIBS) # the tests call internals, which the shared libraries do not export
+    list(TRANSFORM libs REPLACE "^flexmb$" flexmb_static)
+    list(TRANSFORM libs REPLACE "^flexmb_fe$" flexmb_fe_static)
+  endif()
+  target_link_libraries(${name} PRIVATE ${libs} m)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     FLEXMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXMB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -106,6 +111,18 @@ set_tests_properties(test_fuzz_regressions test_yaml_read PROPERTIES TIMEOUT 120
 
 # No file includes a header of a layer above its own (docs/architecture.md).
 add_test(NAME layers COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
+# With the shared libraries: their exported symbols are exactly the public headers' FMB_API
+# declarations (tools/check_exports.sh; tools/check-install.sh checks the installed ones too).
+if(BUILD_SHARED_LIBS)
+  file(GLOB FLEXMB_PUBLIC_HEADERS ${PROJECT_SOURCE_DIR}/include/flexmb/*.h)
+  list(FILTER FLEXMB_PUBLIC_HEADERS EXCLUDE REGEX "/fe\\.h$")
+  add_test(NAME exports COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_exports.sh
+                                $<TARGET_FILE:flexmb> ${FLEXMB_PUBLIC_HEADERS})
+  if(TARGET flexmb_fe)
+    add_test(NAME exports_fe COMMAND sh ${PROJECT_SOURCE_DIR}/tools/check_exports.sh
+                                     $<TARGET_FILE:flexmb_fe> ${PROJECT_SOURCE_DIR}/include/flexmb/fe.h)
+  endif()
+endif()
 
 # The CLI reports the version written in project() and, in the build tree, finds the models
 # of this source tree (cli/models_dir.c; an installed CLI is checked by tools/check-install.sh).

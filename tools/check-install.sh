@@ -4,6 +4,8 @@
 # configured with -DBUILD_SHARED_LIBS=ON -DFLEXMB_BUILD_TESTS=OFF first) it builds, installs
 # into a temporary prefix, and then:
 #   - checks that no installed pkg-config or CMake file names an absolute path;
+#   - with the shared libraries, checks that libflexmb.so and libflexmb_fe.so export exactly
+#     the functions the installed headers declare (tools/check_exports.sh);
 #   - builds a small user program (a model loaded with flexmb, a small plate solved with
 #     flexmb_fe, the version from <flexmb/version.h>) against the static libraries and, when
 #     the build has them, against the shared ones, each through pkg-config and through
@@ -157,6 +159,13 @@ for b in "$@"; do
 
   kinds=static
   case ${shared^^} in ON | TRUE | 1 | YES) kinds="static shared" ;; esac
+  if [ "$kinds" != static ]; then # the installed libraries export the installed headers' API
+    inc="$prefix/include/flexmb"
+    "$src/tools/check_exports.sh" "$prefix/$libdir/libflexmb.so" $(ls "$inc"/*.h | grep -v '/fe\.h$') ||
+      fail "libflexmb.so exports other symbols than its public headers declare (above)"
+    "$src/tools/check_exports.sh" "$prefix/$libdir/libflexmb_fe.so" "$inc/fe.h" ||
+      fail "libflexmb_fe.so exports other symbols than fe.h declares (above)"
+  fi
   for kind in $kinds; do
     # pkg-config: flexmb-static / flexmb_fe-static always link the static libraries;
     # flexmb / flexmb_fe the shared ones when they are installed

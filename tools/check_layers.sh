@@ -1,7 +1,10 @@
 #!/bin/sh
 # The layers of src/ (docs/architecture.md), lowest first. A file may include the headers of
 # its own folder and of folders of a lower rank, never of a higher or an equal other one;
-# a public header (include/flexmb/X.h) belongs to the layer that implements it.
+# a public header (include/flexmb/X.h) belongs to the layer that implements it. The drivers
+# above the library (cli/, bindings/, python/, matlab/) include only the public headers
+# (<flexmb/...> or "flexmb/..."), their own folder's headers and the binding glue of bindings/,
+# never a header of src/.
 #   tools/check_layers.sh [SOURCE_DIR]      exit 1 and one line per violation
 top=${1:-$(dirname "$0")/..}
 cd "$top" || exit 2
@@ -22,7 +25,7 @@ rank() {
 # layer of a public header
 public_layer() {
   case $1 in
-  error.h | version.h) echo util ;;
+  error.h | export.h | fileio.h | version.h) echo util ;;
   flexmb.h) echo engine ;;
   collision.h) echo contact ;;
   files.h | vtk.h) echo io ;;
@@ -70,5 +73,30 @@ for f in include/flexmb/*.h; do
     check "$f" "$layer" "$inc"
   done
 done
-[ $bad = 0 ] && echo "layers: every include points to the same or a lower layer"
+# The drivers: a "path" include names a file of the driver's own folder, of bindings/ (the glue
+# both bindings share), or a public header; nothing of src/.
+for f in $(find cli bindings python/src matlab -name '*.[ch]' 2>/dev/null | sort); do
+  dir=$(dirname "$f")
+  for inc in $(includes "$f"); do
+    case $inc in
+    flexmb/*)
+      [ -f "include/$inc" ] || [ "$inc" = flexmb/version.h ] || {
+        echo "$f: includes \"$inc\", which is no public header"
+        bad=1
+      }
+      ;;
+    */*)
+      echo "$f: includes \"$inc\", a header of the library's inside (src/); a driver uses include/flexmb/ only"
+      bad=1
+      ;;
+    *)
+      [ -f "$dir/$inc" ] || [ -f "bindings/$inc" ] || [ "$inc" = mex.h ] || {
+        echo "$f: includes \"$inc\", which is neither its folder's nor bindings/'"
+        bad=1
+      }
+      ;;
+    esac
+  done
+done
+[ $bad = 0 ] && echo "layers: every include points to the same or a lower layer; the drivers include only public headers"
 exit $bad

@@ -36,10 +36,10 @@ extern "C" {
  * so that the compiled post model reproduces every body's pose. NULL on error.
  * The caller owns the spec (its modal data shared with pre_spec by reference counts): free
  * it with fmb_model_spec_free, before or after pre_spec. */
-fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_model *pre,
-                                      const fmb_data *dpre, const char *target_body,
-                                      const char *gripper_body, const double grip_point[3],
-                                      fmb_error *err);
+FMB_API fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_model *pre,
+                                              const fmb_data *dpre, const char *target_body,
+                                              const char *gripper_body, const double grip_point[3],
+                                              fmb_error *err);
 
 typedef struct fmb_capture_report {
   double momentum_pre[3], momentum_post[3]; /* total linear momentum (kg m/s) */
@@ -60,16 +60,17 @@ typedef struct fmb_capture_report {
  * two work accumulators carried over, time copied. Every pre-impact body must be in post
  * under its own name except target_body, which merges into gripper_body. Allocates its
  * workspace (once per switch). */
-fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb_model *post,
-                                 fmb_data *dpost, const char *target_body, const char *gripper_body,
-                                 fmb_capture_report *rep, fmb_error *err);
+FMB_API fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre,
+                                         const fmb_model *post, fmb_data *dpost,
+                                         const char *target_body, const char *gripper_body,
+                                         fmb_capture_report *rep, fmb_error *err);
 
 /* Free-hinge coordinates q = [r; alpha, beta, gamma] and rates qd = [v; dPsi] of a frame with
  * origin r, rotation A, origin velocity v and angular velocity w (inertial), eq. 18 inverted.
  * euler_ref (may be NULL): alpha and gamma are shifted by multiples of 2 pi to be nearest. */
-void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9], const double v[3],
-                                    const double w[3], const double *euler_ref, double q[6],
-                                    double qd[6]);
+FMB_API void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9], const double v[3],
+                                            const double w[3], const double *euler_ref, double q[6],
+                                            double qd[6]);
 
 /* ------------------------------------------------------------------------------------------
  * Capture scenarios (docs/file_formats.md, "Capture scenarios") and the capture run
@@ -77,14 +78,15 @@ void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9], const 
 
 typedef struct fmb_capture_scenario fmb_capture_scenario;
 
-fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err);
-void fmb_capture_scenario_free(fmb_capture_scenario *sc);
+FMB_API fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err);
+FMB_API void fmb_capture_scenario_free(fmb_capture_scenario *sc);
 /* The pre-impact scene model of a loaded capture scenario. */
-const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc);
+FMB_API const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc);
 /* What the loader accepted but doubts (an angle of 60 rad in initial:), each located like an
  * error (status FMB_OK): *warnings gets the list, the count is returned. Never printed by the
  * library. */
-int fmb_capture_scenario_warnings(const fmb_capture_scenario *sc, const fmb_error **warnings);
+FMB_API int fmb_capture_scenario_warnings(const fmb_capture_scenario *sc,
+                                          const fmb_error **warnings);
 
 #define FMB_CAPTURE_MAX_REPORT_COORDS 128
 
@@ -116,8 +118,9 @@ typedef struct fmb_capture_run_report {
  * column set, a superset of the post-impact one, plus phase and contact columns); at the
  * capture time two rows, the last pre-impact one and the first post-impact one. The CSV is
  * written to csv_path + ".partial" and renamed when the run completes. */
-fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options *opt,
-                           const char *csv_path, fmb_capture_run_report *rep, fmb_error *err);
+FMB_API fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options *opt,
+                                   const char *csv_path, fmb_capture_run_report *rep,
+                                   fmb_error *err);
 
 #ifdef __cplusplus
 }

@@ -59,15 +59,15 @@ typedef struct fmb_placed_shape {
 
 /* Check a shape's sizes (all > 0, radius2 >= 0, finite, hull with >= 1 point, R a rotation);
  * FMB_ERR_INPUT with a message in err otherwise. */
-fmb_status fmb_shape_validate(const fmb_shape *s, fmb_error *err);
+FMB_API fmb_status fmb_shape_validate(const fmb_shape *s, fmb_error *err);
 /* Place s on a body with origin body_pos and rotation body_A (from fmb_data_body_pose). */
-void fmb_shape_place(const fmb_shape *s, const double body_pos[3], const double body_A[9],
-                     fmb_placed_shape *out);
+FMB_API void fmb_shape_place(const fmb_shape *s, const double body_pos[3], const double body_A[9],
+                             fmb_placed_shape *out);
 /* Support point of a placed shape in the inertial direction dir (need not be unit). */
-void fmb_shape_support(const fmb_placed_shape *p, const double dir[3], double out[3]);
+FMB_API void fmb_shape_support(const fmb_placed_shape *p, const double dir[3], double out[3]);
 /* Name of a shape kind ("sphere", "box", ...); fmb_shape_kind_parse returns -1 if unknown. */
-const char *fmb_shape_kind_name(fmb_shape_kind k);
-int fmb_shape_kind_parse(const char *name);
+FMB_API const char *fmb_shape_kind_name(fmb_shape_kind k);
+FMB_API int fmb_shape_kind_parse(const char *name);
 
 /* ------------------------------------------------------------------------------------------
  * Narrow phase
@@ -87,7 +87,7 @@ typedef struct fmb_ccd_options {
   int max_iterations;
 } fmb_ccd_options;
 
-void fmb_ccd_options_default(fmb_ccd_options *o);
+FMB_API void fmb_ccd_options_default(fmb_ccd_options *o);
 
 typedef struct fmb_proximity {
   int intersecting;  /* 1 if the shapes overlap */
@@ -102,8 +102,9 @@ typedef struct fmb_proximity {
 
 /* Distance or penetration of two placed shapes. FMB_ERR_NUMERIC if libccd fails
  * (allocation in EPA) or GJK does not converge within max_iterations. */
-fmb_status fmb_shape_proximity(const fmb_placed_shape *a, const fmb_placed_shape *b,
-                               const fmb_ccd_options *opt, fmb_proximity *out, fmb_error *err);
+FMB_API fmb_status fmb_shape_proximity(const fmb_placed_shape *a, const fmb_placed_shape *b,
+                                       const fmb_ccd_options *opt, fmb_proximity *out,
+                                       fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Contact force law
@@ -128,16 +129,18 @@ typedef struct fmb_contact_law {
 } fmb_contact_law;
 
 /* Hertz-like defaults: Hunt-Crossley, k = 1e5 N/m^1.5, n = 1.5, alpha = 0.2 s/m, mu = 0. */
-void fmb_contact_law_default(fmb_contact_law *law);
-fmb_status fmb_contact_law_validate(const fmb_contact_law *law, fmb_error *err);
+FMB_API void fmb_contact_law_default(fmb_contact_law *law);
+FMB_API fmb_status fmb_contact_law_validate(const fmb_contact_law *law, fmb_error *err);
 /* Normal force (>= 0) at penetration depth (> 0) and penetration rate (> 0 closing). */
-double fmb_contact_normal_force(const fmb_contact_law *law, double depth, double depth_rate);
+FMB_API double fmb_contact_normal_force(const fmb_contact_law *law, double depth,
+                                        double depth_rate);
 /* Contact force on b (the force on a is its negative), from the proximity p of a and b and
  * the velocity of b's material point at the contact relative to a's, v_rel (inertial).
  * Zero when the shapes do not overlap. fn_out, ft_out (may be NULL): normal and tangential
  * magnitudes. */
-void fmb_contact_force(const fmb_contact_law *law, const fmb_proximity *p, const double v_rel[3],
-                       double force_b[3], double *fn_out, double *ft_out);
+FMB_API void fmb_contact_force(const fmb_contact_law *law, const fmb_proximity *p,
+                               const double v_rel[3], double force_b[3], double *fn_out,
+                               double *ft_out);
 
 /* A contact pair between a shape on body a and a shape on body b (compiled body indices,
  * -1 = the inertial frame B0). Shapes on flexible bodies sit in the floating frame
@@ -159,13 +162,13 @@ typedef struct fmb_contact_result {
 /* Evaluate a pair at the kinematics held in d (valid inside the input callback, which runs
  * after the position and velocity kinematics, or after fmb_outputs_eval) and ADD its wrenches
  * to wrench[6 n] (force at each body origin, then the torque about it). */
-fmb_status fmb_contact_pair_eval(const fmb_model *m, const fmb_data *d, const fmb_contact_pair *c,
-                                 const fmb_ccd_options *opt, double *wrench,
-                                 fmb_contact_result *res, fmb_error *err);
+FMB_API fmb_status fmb_contact_pair_eval(const fmb_model *m, const fmb_data *d,
+                                         const fmb_contact_pair *c, const fmb_ccd_options *opt,
+                                         double *wrench, fmb_contact_result *res, fmb_error *err);
 /* Velocity of the material point at inertial position x of body b (rigid motion of its frame;
  * zero for b = -1), at the kinematics held in d; NaN if d was created for another model. */
-void fmb_data_point_velocity(const fmb_model *m, const fmb_data *d, int body, const double x[3],
-                             double v[3]);
+FMB_API void fmb_data_point_velocity(const fmb_model *m, const fmb_data *d, int body,
+                                     const double x[3], double v[3]);
 
 #ifdef __cplusplus
 }

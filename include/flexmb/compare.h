@@ -35,9 +35,9 @@ typedef struct fmb_trace {
 
 /* Read and validate a CSV trace (file:line named on error: missing file, ragged row, a field
  * that is not a number, duplicate or missing time column, time not increasing). */
-fmb_trace *fmb_trace_load(const char *path, fmb_error *err);
-void fmb_trace_free(fmb_trace *tr);
-int fmb_trace_find(const fmb_trace *tr, const char *name); /* column index or -1 */
+FMB_API fmb_trace *fmb_trace_load(const char *path, fmb_error *err);
+FMB_API void fmb_trace_free(fmb_trace *tr);
+FMB_API int fmb_trace_find(const fmb_trace *tr, const char *name); /* column index or -1 */
 
 typedef enum fmb_interp {
   FMB_INTERP_CUBIC = 0, /* local 4-point Lagrange cubic (error O(h^4)) */
@@ -60,7 +60,7 @@ typedef struct fmb_compare_options {
   int n_tols;
 } fmb_compare_options;
 
-void fmb_compare_options_default(fmb_compare_options *opt);
+FMB_API void fmb_compare_options_default(fmb_compare_options *opt);
 
 typedef struct fmb_compare_column {
   char name[FMB_NAME_MAX];
@@ -87,15 +87,16 @@ typedef struct fmb_compare_result {
 /* Compare A against the reference B. FMB_ERR_INPUT for no common column, an unknown column
  * or tolerance name, or time ranges that do not overlap. A tolerance that is exceeded is
  * not an error: see res->n_exceeded. */
-fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
-                              const fmb_compare_options *opt, fmb_compare_result *res,
-                              fmb_error *err);
+FMB_API fmb_status fmb_compare_traces(const fmb_trace *a, const fmb_trace *b,
+                                      const fmb_compare_options *opt, fmb_compare_result *res,
+                                      fmb_error *err);
 /* Load both files and compare them. */
-fmb_status fmb_compare_files(const char *path_a, const char *path_b, const fmb_compare_options *opt,
-                             fmb_compare_result *res, fmb_error *err);
-void fmb_compare_result_free(fmb_compare_result *res);
+FMB_API fmb_status fmb_compare_files(const char *path_a, const char *path_b,
+                                     const fmb_compare_options *opt, fmb_compare_result *res,
+                                     fmb_error *err);
+FMB_API void fmb_compare_result_free(fmb_compare_result *res);
 /* The column named name in res, or NULL. */
-const fmb_compare_column *fmb_compare_find(const fmb_compare_result *res, const char *name);
+FMB_API const fmb_compare_column *fmb_compare_find(const fmb_compare_result *res, const char *name);
 
 #ifdef __cplusplus
 }

@@ -7,6 +7,8 @@
 
 #include <stddef.h>
 
+#include "flexmb/export.h" /* FMB_API */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -39,11 +41,11 @@ typedef struct fmb_error {
 } fmb_error;
 
 /* Clear an error record (status FMB_OK, time NaN). */
-void fmb_error_clear(fmb_error *err);
+FMB_API void fmb_error_clear(fmb_error *err);
 /* One-line human-readable form: "file:line: where: msg" (parts omitted when empty). */
-const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz);
+FMB_API const char *fmb_error_format(const fmb_error *err, char *buf, size_t bufsz);
 /* Name of a status code. */
-const char *fmb_status_name(fmb_status s);
+FMB_API const char *fmb_status_name(fmb_status s);
 /* The rule for a file that cannot be read (docs/reliability.md, "Exit codes"), applied by the
  * CLI and both bindings before they report err: a bad input (FMB_ERR_INPUT) caused by a file
  * that cannot be opened and read (absent, a directory, not allowed, ...) is the I/O error it
@@ -53,7 +55,32 @@ const char *fmb_status_name(fmb_status s);
  * path that cannot be read now, as written and relative to the record's file's folder). A
  * record of bad input or I/O with errnum set is FMB_ERR_IO with errno's text. Returns err->status.
  */
-fmb_status fmb_error_classify(fmb_error *err);
+FMB_API fmb_status fmb_error_classify(fmb_error *err);
+
+/* ------------------------------------------------------------------------------------------
+ * Filling a record and wording a message (for a driver's own errors, as the library does)
+ * ---------------------------------------------------------------------------------------- */
+
+#if defined(__GNUC__) || defined(__clang__)
+#define FMB_PRINTF(fmt_index, first_arg) __attribute__((format(printf, fmt_index, first_arg)))
+#else
+#define FMB_PRINTF(fmt_index, first_arg)
+#endif
+
+/* Clear err (may be NULL) and fill it: status st, file (NULL: none), line (0: none), where
+ * (NULL: none) and the message from fmt; time NaN. Returns st. */
+FMB_API fmb_status fmb_errorf(fmb_error *err, fmb_status st, const char *file, int line,
+                              const char *where, const char *fmt, ...) FMB_PRINTF(6, 7);
+/* Append to err->msg (truncated to fit), keeping the rest of the record. */
+FMB_API void fmb_error_append(fmb_error *err, const char *fmt, ...) FMB_PRINTF(2, 3);
+
+/* "Did you mean": the candidate closest to a misspelt name if it is close enough to be a
+ * likely misspelling (edit distance at most 1 for names of up to 4 characters, 2 up to 8, 3
+ * beyond), else NULL. next(i, user) returns candidate i, NULL past the last one. */
+FMB_API const char *fmb_suggest(const char *name, const char *(*next)(int i, void *user),
+                                void *user);
+/* The same over a NULL-terminated array of names. */
+FMB_API const char *fmb_suggest_list(const char *name, const char *const *names);
 
 #ifdef __cplusplus
 }

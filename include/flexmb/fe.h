@@ -56,12 +56,12 @@ typedef struct fmb_fe_plate {
 
 /* Defaults: all dimensions and material 0 (must be set), nu 0.3, kappa 5/6, nx = nz = 0
  * (fmb_fe_plate_auto_mesh chooses), root clamped. */
-void fmb_fe_plate_default(fmb_fe_plate *p);
+FMB_API void fmb_fe_plate_default(fmb_fe_plate *p);
 /* If nx or nz is 0, choose a modest mesh: nx = 12 and nz so that elements are near square
  * (nz >= 12); nx is kept even so the tip point (0, 0, L) is a node. */
-void fmb_fe_plate_auto_mesh(fmb_fe_plate *p);
+FMB_API void fmb_fe_plate_auto_mesh(fmb_fe_plate *p);
 /* Validate dimensions, material, mesh and BC; FMB_ERR_INPUT names the offending field. */
-fmb_status fmb_fe_plate_check(const fmb_fe_plate *p, fmb_error *err);
+FMB_API fmb_status fmb_fe_plate_check(const fmb_fe_plate *p, fmb_error *err);
 
 /* Eigen-solver settings. */
 typedef struct fmb_fe_options {
@@ -73,7 +73,7 @@ typedef struct fmb_fe_options {
   unsigned long seed; /* start block seed (fixed, so results are reproducible bit for bit) */
 } fmb_fe_options;
 
-void fmb_fe_options_default(fmb_fe_options *opt);
+FMB_API void fmb_fe_options_default(fmb_fe_options *opt);
 
 typedef enum fmb_fe_mode_type {
   FMB_FE_MODE_RIGID = 0,   /* zero frequency (free plate) */
@@ -112,32 +112,32 @@ typedef struct fmb_fe_modes {
 /* Mesh, assemble, factorize and solve for the lowest opt->n_modes modes.
  * FMB_ERR_INPUT: bad plate or options; FMB_ERR_NUMERIC: K - sigma M not positive definite
  * (e.g. a constraint set that leaves a rigid motion) or no convergence; FMB_ERR_NOMEM. */
-fmb_status fmb_fe_solve(const fmb_fe_plate *p, const fmb_fe_options *opt, fmb_fe_modes **out,
-                        fmb_error *err);
-void fmb_fe_modes_free(fmb_fe_modes *r);
+FMB_API fmb_status fmb_fe_solve(const fmb_fe_plate *p, const fmb_fe_options *opt,
+                                fmb_fe_modes **out, fmb_error *err);
+FMB_API void fmb_fe_modes_free(fmb_fe_modes *r);
 
-const char *fmb_fe_mode_type_name(fmb_fe_mode_type t); /* "rigid", "bending", ... */
-const char *fmb_fe_bc_name(fmb_fe_bc bc);              /* "root-clamped", ... */
+FMB_API const char *fmb_fe_mode_type_name(fmb_fe_mode_type t); /* "rigid", "bending", ... */
+FMB_API const char *fmb_fe_bc_name(fmb_fe_bc bc);              /* "root-clamped", ... */
 
 /* Index of the node at point p (within tol, m), or -1. */
-int fmb_fe_find_node(const fmb_fe_modes *r, const double p[3], double tol);
+FMB_API int fmb_fe_find_node(const fmb_fe_modes *r, const double p[3], double tol);
 /* Worst deviation of sum_k m_k Phi_k^T Phi_k (translations) from the identity. */
-double fmb_fe_normalization_error(const fmb_fe_modes *r);
+FMB_API double fmb_fe_normalization_error(const fmb_fe_modes *r);
 
 /* Hinge-point modal matrices (eq. 56, 62) at point q on the mid-surface: phi_t, phi_r
  * [3][n_modes] row-major. Translation and theta_x, theta_z are interpolated in the element
  * holding q, the in-plane rotation is (du_x/dz - du_z/dx)/2; both are zero when q is a node
  * whose five DOFs are all constrained (the hinge fitting is clamped). */
-fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *phi_t,
-                              double *phi_r, fmb_error *err);
+FMB_API fmb_status fmb_fe_hinge_modes(const fmb_fe_modes *r, const double q[3], double *phi_t,
+                                      double *phi_r, fmb_error *err);
 
 /* Build the modal data of the engine (conventions §5): all nodes with their lumped masses,
  * translational shapes, frequencies, damping ratios zeta[n_modes] (NULL: 0) and the hinge
  * matrices at hinge[3]. mirror_z applies the z -> -z mirror of docs/modal_format.md
  * (wings B3, B12); the hinge point is given before mirroring. *out is freed with
  * fmb_modal_free. */
-fmb_status fmb_fe_to_modal(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
-                           int mirror_z, fmb_modal **out, fmb_error *err);
+FMB_API fmb_status fmb_fe_to_modal(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
+                                   int mirror_z, fmb_modal **out, fmb_error *err);
 
 /* Attachment matrices (docs/modal_format.md) at the mesh node at point p: phi_t, phi_r
  * [3][n_modes] row-major. phi_t is the node's translational shape (the written modes, so
@@ -145,21 +145,21 @@ fmb_status fmb_fe_to_modal(const fmb_fe_modes *r, const double hinge[3], const d
  * point at height y moves by theta x (y e_y), so theta_x = -dw/dz): the drilling rotation
  * about the plate normal y is not a DOF of the element and is written 0. FMB_ERR_INPUT
  * naming the nearest node when no node is within 1e-9·max(L, w) of p. */
-fmb_status fmb_fe_attachment_modes(const fmb_fe_modes *r, const double p[3], double *phi_t,
-                                   double *phi_r, fmb_error *err);
+FMB_API fmb_status fmb_fe_attachment_modes(const fmb_fe_modes *r, const double p[3], double *phi_t,
+                                           double *phi_r, fmb_error *err);
 /* fmb_fe_to_modal with n_attach attachments at the mesh nodes at attach[n_attach][3] (given
  * before mirroring, written as given, each at a different node); fmb_fe_to_modal is this
  * with n_attach = 0. */
-fmb_status fmb_fe_to_modal_attach(const fmb_fe_modes *r, const double hinge[3], const double *zeta,
-                                  int n_attach, const double *attach, int mirror_z, fmb_modal **out,
-                                  fmb_error *err);
+FMB_API fmb_status fmb_fe_to_modal_attach(const fmb_fe_modes *r, const double hinge[3],
+                                          const double *zeta, int n_attach, const double *attach,
+                                          int mirror_z, fmb_modal **out, fmb_error *err);
 
 /* The geometric-stiffness block (md->kg, docs/stiffening.md) of the plate's modal data md,
  * made from r by fmb_fe_to_modal_attach with the same mirror_z: for each unit load case the
  * static solution on the plate p (its BC; not free), the elements' membrane stresses and
  * Phi^T K_G Phi on r's modes. FMB_ERR_INPUT for a free plate. */
-fmb_status fmb_fe_plate_geometric(const fmb_fe_plate *p, const fmb_fe_modes *r, int mirror_z,
-                                  fmb_modal *md, fmb_error *err);
+FMB_API fmb_status fmb_fe_plate_geometric(const fmb_fe_plate *p, const fmb_fe_modes *r,
+                                          int mirror_z, fmb_modal *md, fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Structures meshed with Gmsh (structure files, format flexmb-structure, docs/fe_modal.md §10)
@@ -186,9 +186,9 @@ typedef struct fmb_fe_structure_summary {
  * (<= 0: the file's `modes`) and build the modal data (*out, freed with fmb_modal_free). sum
  * (may be NULL) is filled and freed with fmb_fe_structure_summary_free. FMB_ERR_INPUT with
  * file, line and field for bad input (also when built without Gmsh). */
-fmb_status fmb_fe_structure_modal(const char *path, int n_modes, fmb_modal **out,
-                                  fmb_fe_structure_summary *sum, fmb_error *err);
-void fmb_fe_structure_summary_free(fmb_fe_structure_summary *sum);
+FMB_API fmb_status fmb_fe_structure_modal(const char *path, int n_modes, fmb_modal **out,
+                                          fmb_fe_structure_summary *sum, fmb_error *err);
+FMB_API void fmb_fe_structure_summary_free(fmb_fe_structure_summary *sum);
 
 /* ------------------------------------------------------------------------------------------
  * A straight beam with its geometric stiffness (docs/stiffening.md)
@@ -211,20 +211,20 @@ typedef struct fmb_fe_beam {
   double attach_x[8]; /* attachment points (x, 0, 0), at nodes */
 } fmb_fe_beam;
 
-void fmb_fe_beam_default(fmb_fe_beam *b);
+FMB_API void fmb_fe_beam_default(fmb_fe_beam *b);
 /* The modes (the lowest n_modes of the bending planes and the axial direction, each pure in
  * one direction; ties in the order y, z, x) and the geometric-stiffness block of the unit load
  * cases (fmb_modal.kg) from the axial force of each case's static solution. *out is freed with
  * fmb_modal_free. */
-fmb_status fmb_fe_beam_modal(const fmb_fe_beam *b, fmb_modal **out, fmb_error *err);
+FMB_API fmb_status fmb_fe_beam_modal(const fmb_fe_beam *b, fmb_modal **out, fmb_error *err);
 
 /* The modal geometric stiffness Phi^T K_G Phi (s x s) of the 3-D beam elements (nodes[e][2]
  * indices into X[n][3], axial stiffness ea[e], section orientation v) under the nodal
  * displacements u[6 n] of a static solution: K_G from each element's axial force. Phi[6 n][s]
  * (row-major) holds the modes on every DOF, rotations included. */
-void fmb_fe_beam_modal_kg(int n_elem, const int (*nodes)[2], const double (*X)[3], const double *ea,
-                          const double v[3], const double *u, const double *Phi, int n_dof, int s,
-                          double *kg);
+FMB_API void fmb_fe_beam_modal_kg(int n_elem, const int (*nodes)[2], const double (*X)[3],
+                                  const double *ea, const double v[3], const double *u,
+                                  const double *Phi, int n_dof, int s, double *kg);
 
 #ifdef __cplusplus
 }

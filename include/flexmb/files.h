@@ -19,21 +19,21 @@ extern "C" {
 
 typedef struct fmb_signal fmb_signal;
 
-fmb_signal *fmb_signal_const(double value);
+FMB_API fmb_signal *fmb_signal_const(double value);
 /* offset + amplitude * sin(omega t + phase) */
-fmb_signal *fmb_signal_sine(double amplitude, double omega, double phase, double offset);
+FMB_API fmb_signal *fmb_signal_sine(double amplitude, double omega, double phase, double offset);
 /* Sum of terms; takes ownership of the terms. */
-fmb_signal *fmb_signal_sum(fmb_signal **terms, int n_terms);
+FMB_API fmb_signal *fmb_signal_sum(fmb_signal **terms, int n_terms);
 /* Piecewise-linear interpolation of (t[i], v[i]), t strictly increasing, held constant
  * outside [t[0], t[n-1]]. Copies the arrays. */
-fmb_signal *fmb_signal_table(const double *t, const double *v, int n);
+FMB_API fmb_signal *fmb_signal_table(const double *t, const double *v, int n);
 /* The spin-up profile of Kane, Ryan and Banerjee (1987): the rate rises as (rate / T) [t -
  * (T / 2 pi) sin(2 pi t / T)] to `rate` at t = T = ramp_time and stays there; derivative 0
  * gives the angle (its integral from 0), 1 the rate, 2 the angular acceleration. NULL for a
  * non-finite rate, ramp_time <= 0 or another derivative. */
-fmb_signal *fmb_signal_spinup(double rate, double ramp_time, int derivative);
-double fmb_signal_eval(const fmb_signal *s, double t);
-void fmb_signal_free(fmb_signal *s);
+FMB_API fmb_signal *fmb_signal_spinup(double rate, double ramp_time, int derivative);
+FMB_API double fmb_signal_eval(const fmb_signal *s, double t);
+FMB_API void fmb_signal_free(fmb_signal *s);
 
 /* ------------------------------------------------------------------------------------------
  * Modal data files (docs/modal_format.md)
@@ -46,7 +46,7 @@ typedef struct fmb_modal_load_options {
   int mirror_z;    /* 1: mirror the data through the plane z = 0 (B3, B12 of conventions §4) */
 } fmb_modal_load_options;
 
-void fmb_modal_load_options_default(fmb_modal_load_options *opt);
+FMB_API void fmb_modal_load_options_default(fmb_modal_load_options *opt);
 /* Read, transform and judge a modal data file; the caller owns the one reference returned.
  * A standalone load makes the structural checks while parsing (fields, counts, row lengths,
  * finite numbers, distinct attachment points), the format's mass-normalization rule, and the
@@ -54,40 +54,41 @@ void fmb_modal_load_options_default(fmb_modal_load_options *opt);
  * what a body needs of its data (hinge point at the origin, ...) is left to the compiler.
  * The model loader reads the files it names without the physical checks: fmb_model_compile
  * makes them, once, with the body named. NULL on error (file, line, field named). */
-fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err);
+FMB_API fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt,
+                                  fmb_error *err);
 /* Write a modal data file; comment is stored in the header (e.g. the generating command). */
-fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, const char *comment,
-                           fmb_error *err);
+FMB_API fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, const char *comment,
+                                   fmb_error *err);
 /* Worst deviation of sum_k m_k Phi_k^T Phi_k from the identity. */
-double fmb_modal_normalization_error(const fmb_modal *modal);
+FMB_API double fmb_modal_normalization_error(const fmb_modal *modal);
 /* Zeroed modal data (src empty); the caller owns the one reference returned. NULL if out of
  * memory or a count < 0. */
-fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
+FMB_API fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
 /* A deep copy of src (its source record too), mirrored through the plane z = 0 when mirror is
  * 1 (the load option mirror_z); the caller owns the one reference returned. NULL if out of
  * memory. */
-fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
+FMB_API fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
 /* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
  * FMB_ERR_NOMEM on failure. */
-fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
+FMB_API fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
 /* (Re)allocate the zeroed geometric-stiffness block (n_kg = FMB_MODAL_KG_INERTIAL + 3 n_attach
  * matrices of n_modes x n_modes); FMB_ERR_NOMEM on failure. */
-fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
+FMB_API fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
 /* (Re)allocate n_elem >= 0 elements of the optional elements table, every index -1;
  * FMB_ERR_INPUT for n_elem < 0, FMB_ERR_NOMEM on failure. */
-fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
+FMB_API fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
 /* Modal files read once for a process's forked workers (flexmb sweep's cases): after
  * fmb_modal_share_begin, every modal file a model load parses is kept, and a later model load
  * in this process or in a child forked from it takes the kept data when the file is
  * unchanged (device, inode, size, modification time) and loaded with the same options,
  * instead of parsing it again; the same numbers. fmb_modal_share_end releases them. A
  * process-wide switch, not thread-safe: for a process that loads models in one thread. */
-void fmb_modal_share_begin(void);
-void fmb_modal_share_end(void);
+FMB_API void fmb_modal_share_begin(void);
+FMB_API void fmb_modal_share_end(void);
 /* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
-fmb_modal *fmb_modal_ref(fmb_modal *modal);
+FMB_API fmb_modal *fmb_modal_ref(fmb_modal *modal);
 /* Release one reference; the data are freed with the last one. NULL is ignored. */
-void fmb_modal_free(fmb_modal *modal);
+FMB_API void fmb_modal_free(fmb_modal *modal);
 
 /* ------------------------------------------------------------------------------------------
  * Model files (YAML, docs/file_formats.md)
@@ -96,15 +97,24 @@ void fmb_modal_free(fmb_modal *modal);
 /* Parse a model file into a spec that the caller owns (with the modal data it loaded). The
  * loader parses and locates (syntax, fields, types, sizes, finite numbers, and the line of
  * every entry and judged field); fmb_model_compile judges the values. */
-fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err);
+FMB_API fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err);
 /* Free a spec: its arrays and one reference of each body's modal data. NULL is ignored. */
-void fmb_model_spec_free(fmb_model_spec *spec);
+FMB_API void fmb_model_spec_free(fmb_model_spec *spec);
 /* Parse and compile; the caller owns the model (the spec is freed). */
-fmb_model *fmb_model_load(const char *path, fmb_error *err);
+FMB_API fmb_model *fmb_model_load(const char *path, fmb_error *err);
 /* The same, handing over the reader's warnings (fmb_model_spec.warnings: *warnings is an
  * array the caller frees, NULL when there are none; *n_warnings its length), on failure too. */
-fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
-                               int *n_warnings);
+FMB_API fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
+                                       int *n_warnings);
+
+struct fmb_file_list; /* flexmb/fileio.h */
+/* Add to l (flexmb/fileio.h) the files spec was read from: its model file, its URDFs and its
+ * bodies' modal files. 0, or -1 when out of memory. */
+FMB_API int fmb_spec_inputs(const fmb_model_spec *spec, struct fmb_file_list *l);
+/* Add to l the mesh source a structure file names (its geo, msh or step key, relative to the
+ * file's folder): nothing when the file cannot be read or names none (loading it says why). 0,
+ * or -1 when out of memory. */
+FMB_API int fmb_structure_inputs(const char *path, struct fmb_file_list *l);
 
 /* ------------------------------------------------------------------------------------------
  * Scenario files (YAML, docs/file_formats.md)
@@ -142,12 +152,13 @@ typedef struct fmb_scenario {
   fmb_error *warnings; /* [n_warnings] */
 } fmb_scenario;
 
-fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err);
-void fmb_scenario_free(fmb_scenario *sc);
+FMB_API fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err);
+FMB_API void fmb_scenario_free(fmb_scenario *sc);
 /* fmb_input_fn that evaluates the scenario's signals; user = the scenario. */
-int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user);
+FMB_API int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench,
+                                void *user);
 /* fmb_prescribe_fn of the scenario's prescribed coordinates; user = the scenario. */
-int fmb_scenario_prescribed(double t, const double *state, double *ydd, void *user);
+FMB_API int fmb_scenario_prescribed(double t, const double *state, double *ydd, void *user);
 
 /* ------------------------------------------------------------------------------------------
  * MuJoCo MJCF export (the rigid part of a model; docs/file_formats.md, "MJCF export")
@@ -161,7 +172,7 @@ typedef struct fmb_mjcf_options {
   void (*warn)(const fmb_error *warning, void *user);
   void *warn_user;
 } fmb_mjcf_options;
-void fmb_mjcf_options_default(fmb_mjcf_options *o);
+FMB_API void fmb_mjcf_options_default(fmb_mjcf_options *o);
 /* The MJCF text of compiled model m (opt NULL: the defaults), malloc'd (free() it), NULL on
  * error. Bodies after welding, named as in flexmb, each with its mass, centroid and inertia
  * about the centroid; a free hinge is a <freejoint/>, a revolute one a hinge joint and a
@@ -173,10 +184,10 @@ void fmb_mjcf_options_default(fmb_mjcf_options *o);
  * meshes whose files exist (absolute paths; the others are skipped through opt->warn); a body
  * without any gets a box site of its equivalent-inertia box for a viewer. FMB_ERR_INPUT for
  * what MuJoCo cannot hold (a free hinge whose parent is not B0, a body named "world"). */
-char *fmb_mjcf_text(const fmb_model *m, const fmb_mjcf_options *opt, fmb_error *err);
+FMB_API char *fmb_mjcf_text(const fmb_model *m, const fmb_mjcf_options *opt, fmb_error *err);
 /* The same text written to path (FMB_ERR_IO with errno's text when it cannot be). */
-fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fmb_mjcf_options *opt,
-                          fmb_error *err);
+FMB_API fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fmb_mjcf_options *opt,
+                                  fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Overrides (--set PATH=VALUE, docs/file_formats.md "Overrides")
@@ -192,22 +203,22 @@ fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fmb_mjcf_o
  * leaves out is added (the reader refuses a name it does not take, with the names it does). */
 typedef struct fmb_overrides fmb_overrides;
 
-fmb_overrides *fmb_overrides_new(void);
-void fmb_overrides_free(fmb_overrides *o);
+FMB_API fmb_overrides *fmb_overrides_new(void);
+FMB_API void fmb_overrides_free(fmb_overrides *o);
 /* Add "PATH=VALUE" (FMB_ERR_INPUT for a malformed one or a path given twice). */
-fmb_status fmb_overrides_add(fmb_overrides *o, const char *spec, fmb_error *err);
-int fmb_overrides_count(const fmb_overrides *o);
-const char *fmb_overrides_path(const fmb_overrides *o, int i);
-const char *fmb_overrides_value(const fmb_overrides *o, int i);
+FMB_API fmb_status fmb_overrides_add(fmb_overrides *o, const char *spec, fmb_error *err);
+FMB_API int fmb_overrides_count(const fmb_overrides *o);
+FMB_API const char *fmb_overrides_path(const fmb_overrides *o, int i);
+FMB_API const char *fmb_overrides_value(const fmb_overrides *o, int i);
 /* The set the loaders of this thread apply from now on (NULL: none); the caller keeps it. */
-void fmb_overrides_activate(fmb_overrides *o);
-const fmb_overrides *fmb_overrides_active(void);
+FMB_API void fmb_overrides_activate(fmb_overrides *o);
+FMB_API const fmb_overrides *fmb_overrides_active(void);
 /* After the loads: an override that went into no document is an error. */
-fmb_status fmb_overrides_check_used(const fmb_overrides *o, fmb_error *err);
+FMB_API fmb_status fmb_overrides_check_used(const fmb_overrides *o, fmb_error *err);
 /* A loader's or the compiler's error about an overridden field (its file and line) is
  * re-located to the override: where becomes "--set PATH=VALUE", the file:line moves into the
  * message. */
-void fmb_overrides_locate(const fmb_overrides *o, fmb_error *err);
+FMB_API void fmb_overrides_locate(const fmb_overrides *o, fmb_error *err);
 
 #ifdef __cplusplus
 }

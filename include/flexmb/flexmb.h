@@ -208,7 +208,7 @@ typedef struct fmb_model_spec {
  * matrices finite, frequencies and damping ratios finite and >= 0. Messages name src.file and
  * the field's line. The compiler also asks what the data's use as a body needs: the hinge
  * point at the floating-frame origin, the tip node, an attachment point under each hinge. */
-fmb_status fmb_modal_check(const fmb_modal *modal, fmb_error *err);
+FMB_API fmb_status fmb_modal_check(const fmb_modal *modal, fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Compiled model (immutable)
@@ -220,91 +220,95 @@ typedef struct fmb_model fmb_model;
  * rotations, topology, modal data: the one place of these checks; messages name the spec's
  * file and the recorded lines), merges welded bodies, orders the tree, precomputes the modal
  * inertia invariants. NULL on error. */
-fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err);
-void fmb_model_free(fmb_model *m);
+FMB_API fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err);
+FMB_API void fmb_model_free(fmb_model *m);
 
-int fmb_model_nbody(const fmb_model *m);  /* n: bodies after welding, B0 excluded */
-int fmb_model_nhinge(const fmb_model *m); /* = n */
+FMB_API int fmb_model_nbody(const fmb_model *m);  /* n: bodies after welding, B0 excluded */
+FMB_API int fmb_model_nhinge(const fmb_model *m); /* = n */
 /* Sizes (MuJoCo's nv and nq). ny: the rates ẏ (generalized velocities), the size of Z, of
  * tau, of ÿ and of every per-coordinate array; coordinate iy in 0..ny-1 names a rate. nq: the
  * position coordinates, ny plus one per quaternion free hinge (7 positions for its 6 rates);
  * nq = ny when every free hinge uses Euler angles (the paper's models). */
-int fmb_model_ny(const fmb_model *m); /* rates ẏ = generalized velocities (eq. 23) */
-int fmb_model_nq(const fmb_model *m); /* position coordinates y */
-int fmb_model_nstate(
-    const fmb_model *m); /* integrated state: [y (nq); ẏ (ny); work_in; work_damp] */
+FMB_API int fmb_model_ny(const fmb_model *m); /* rates ẏ = generalized velocities (eq. 23) */
+FMB_API int fmb_model_nq(const fmb_model *m); /* position coordinates y */
+FMB_API int
+fmb_model_nstate(const fmb_model *m); /* integrated state: [y (nq); ẏ (ny); work_in; work_damp] */
 /* The name of state entry k in 0..nstate-1, which is also its CSV column: the coordinates
  * (x1 ... gamma1, or x1 y1 z1 quat1_w ... quat1_z for a quaternion hinge), the rates ("d" +
  * coordinate, or omega1_x/y/z for a quaternion hinge's angular velocity), work_input and
  * work_damping. NULL out of range. fmb_model_find_state: its index, -1 if none. */
-const char *fmb_model_state_name(const fmb_model *m, int k);
-int fmb_model_find_state(const fmb_model *m, const char *name);
-const char *fmb_model_name(const fmb_model *m);
-const char *fmb_model_body_name(const fmb_model *m, int body);   /* body in 0..n-1 */
-const char *fmb_model_hinge_name(const fmb_model *m, int hinge); /* hinge j has child body j */
-const char *fmb_model_coord_name(const fmb_model *m, int iy);    /* e.g. "theta1", "a2_1" */
-int fmb_model_find_coord(const fmb_model *m, const char *name);  /* -1 if none */
-int fmb_model_find_hinge(const fmb_model *m, const char *name);  /* by hinge name or coord */
-int fmb_model_find_body(const fmb_model *m, const char *name);
-int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
-int fmb_model_body_has_tip(const fmb_model *m, int body);
-fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int hinge);
-int fmb_model_hinge_parent(const fmb_model *m, int hinge); /* -1 = B0 */
+FMB_API const char *fmb_model_state_name(const fmb_model *m, int k);
+FMB_API int fmb_model_find_state(const fmb_model *m, const char *name);
+FMB_API const char *fmb_model_name(const fmb_model *m);
+FMB_API const char *fmb_model_body_name(const fmb_model *m, int body); /* body in 0..n-1 */
+FMB_API const char *fmb_model_hinge_name(const fmb_model *m,
+                                         int hinge);                  /* hinge j has child body j */
+FMB_API const char *fmb_model_coord_name(const fmb_model *m, int iy); /* e.g. "theta1", "a2_1" */
+FMB_API int fmb_model_find_coord(const fmb_model *m, const char *name); /* -1 if none */
+FMB_API int fmb_model_find_hinge(const fmb_model *m, const char *name); /* by hinge name or coord */
+FMB_API int fmb_model_find_body(const fmb_model *m, const char *name);
+FMB_API int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
+FMB_API int fmb_model_body_has_tip(const fmb_model *m, int body);
+FMB_API fmb_hinge_type fmb_model_hinge_type(const fmb_model *m, int hinge);
+FMB_API int fmb_model_hinge_parent(const fmb_model *m, int hinge); /* -1 = B0 */
 /* Joint properties of a revolute or prismatic hinge: its unit axis in the child frame, the
  * viscous damping c, the position limits (returns 1 and fills lower/upper, either may be
  * NULL, when the hinge has them; 0 otherwise) and the effort limit (0: none given). */
-void fmb_model_hinge_axis(const fmb_model *m, int hinge, double axis[3]);
-double fmb_model_hinge_damping(const fmb_model *m, int hinge);
-int fmb_model_hinge_limits(const fmb_model *m, int hinge, double *lower, double *upper);
-double fmb_model_hinge_effort(const fmb_model *m, int hinge);
-int fmb_model_hinge_yoff(const fmb_model *m, int hinge);  /* first rate of ẏ_j */
-int fmb_model_hinge_ny(const fmb_model *m, int hinge);    /* rates of ẏ_j (q_j and a_j) */
-int fmb_model_hinge_qoff(const fmb_model *m, int hinge);  /* first position of y_j in y */
-int fmb_model_hinge_nqpos(const fmb_model *m, int hinge); /* positions of y_j */
-fmb_attitude fmb_model_hinge_attitude(const fmb_model *m, int hinge); /* EULER unless free+quat */
+FMB_API void fmb_model_hinge_axis(const fmb_model *m, int hinge, double axis[3]);
+FMB_API double fmb_model_hinge_damping(const fmb_model *m, int hinge);
+FMB_API int fmb_model_hinge_limits(const fmb_model *m, int hinge, double *lower, double *upper);
+FMB_API double fmb_model_hinge_effort(const fmb_model *m, int hinge);
+FMB_API int fmb_model_hinge_yoff(const fmb_model *m, int hinge);  /* first rate of ẏ_j */
+FMB_API int fmb_model_hinge_ny(const fmb_model *m, int hinge);    /* rates of ẏ_j (q_j and a_j) */
+FMB_API int fmb_model_hinge_qoff(const fmb_model *m, int hinge);  /* first position of y_j in y */
+FMB_API int fmb_model_hinge_nqpos(const fmb_model *m, int hinge); /* positions of y_j */
+FMB_API fmb_attitude fmb_model_hinge_attitude(const fmb_model *m,
+                                              int hinge); /* EULER unless free+quat */
 /* The position index of coordinate iy (a rate index), -1 for the angular rates of a
  * quaternion hinge (which have no position coordinate of their own). */
-int fmb_model_coord_qidx(const fmb_model *m, int iy);
-double fmb_model_total_mass(const fmb_model *m);
+FMB_API int fmb_model_coord_qidx(const fmb_model *m, int iy);
+FMB_API double fmb_model_total_mass(const fmb_model *m);
 /* Body geometry (fmb_model_spec.geoms) after welding: geom k's pose (pos, R) is in the frame
  * of the compiled body fmb_model_geom_body(m, k) carries it on (-1: B0, the inertial frame, for
  * a body welded to it); its body field names that compiled body ("B0"). NULL / -1 out of range. */
-int fmb_model_ngeom(const fmb_model *m);
-const fmb_geom *fmb_model_geom(const fmb_model *m, int k);
-int fmb_model_geom_body(const fmb_model *m, int k);
+FMB_API int fmb_model_ngeom(const fmb_model *m);
+FMB_API const fmb_geom *fmb_model_geom(const fmb_model *m, int k);
+FMB_API int fmb_model_geom_body(const fmb_model *m, int k);
 /* Display boxes: for each rigid body of the spec that has no geometry, a box with the edges of
  * the uniform box of its mass and principal moments (edge_x^2 = 6 (Iyy + Izz - Ixx) / m, ...),
  * centred at its centroid along its principal axes, in the compiled body's frame like
  * fmb_model_geom (kind FMB_GEOM_BOX, collision 0, body and name the spec body's). */
-int fmb_model_nequiv_box(const fmb_model *m);
-const fmb_geom *fmb_model_equiv_box(const fmb_model *m, int k);
-int fmb_model_equiv_box_body(const fmb_model *m, int k);
+FMB_API int fmb_model_nequiv_box(const fmb_model *m);
+FMB_API const fmb_geom *fmb_model_equiv_box(const fmb_model *m, int k);
+FMB_API int fmb_model_equiv_box_body(const fmb_model *m, int k);
 /* The FE nodes of a flexible body, for display: their count (0 for a rigid body), undeformed
  * positions s_k0 ([n][3], floating frame) and mode shapes Phi_k ([n][3][s], row-major per
  * node); node k is at r_j + A_0j (s_k0 + Phi_k a) (conventions §5). NULL for a rigid body. */
-int fmb_model_body_nnodes(const fmb_model *m, int body);
-const double *fmb_model_body_node_pos(const fmb_model *m, int body);
-const double *fmb_model_body_node_phi(const fmb_model *m, int body);
+FMB_API int fmb_model_body_nnodes(const fmb_model *m, int body);
+FMB_API const double *fmb_model_body_node_pos(const fmb_model *m, int body);
+FMB_API const double *fmb_model_body_node_phi(const fmb_model *m, int body);
 /* Body mass after welding, and modal frequencies in use (rad/s) */
-double fmb_model_body_mass(const fmb_model *m, int body);
-double fmb_model_mode_omega(const fmb_model *m, int body, int mode);
-double fmb_model_mode_zeta(const fmb_model *m, int body, int mode); /* modal damping ratio */
+FMB_API double fmb_model_body_mass(const fmb_model *m, int body);
+FMB_API double fmb_model_mode_omega(const fmb_model *m, int body, int mode);
+FMB_API double fmb_model_mode_zeta(const fmb_model *m, int body,
+                                   int mode); /* modal damping ratio */
 /* Centroid c (body frame, m) and inertia Ic about it (body frame, row-major, kg m^2) of a body
  * after welding; a flexible body's undeformed ones (a = 0): with its node sums m, S0 and J0
  * about the frame origin, c = S0 / m and Ic = J0 - m (|c|^2 E - c c^T) (parallel axes). */
-void fmb_model_body_com(const fmb_model *m, int body, double com[3]);
-void fmb_model_body_inertia(const fmb_model *m, int body, double inertia[9]);
+FMB_API void fmb_model_body_com(const fmb_model *m, int body, double com[3]);
+FMB_API void fmb_model_body_inertia(const fmb_model *m, int body, double inertia[9]);
 /* The zero-configuration frame of hinge j after welding (conventions §3): D_j0 (row-major),
  * the hinge point p on the parent (parent frame) and the child origin a from it (child
  * frame). Any of the three may be NULL. */
-void fmb_model_hinge_frame(const fmb_model *m, int hinge, double D0[9], double p[3], double a[3]);
+FMB_API void fmb_model_hinge_frame(const fmb_model *m, int hinge, double D0[9], double p[3],
+                                   double a[3]);
 
 /* Topology (§3.2). S: (n+1) x n incidence matrix, row-major, rows B0..Bn, columns H1..Hn
  * (eq. 2). T: n x n channel matrix, rows hinges, columns bodies (eq. 6). */
-void fmb_model_incidence(const fmb_model *m, double *S);
-void fmb_model_channel(const fmb_model *m, double *T);
+FMB_API void fmb_model_incidence(const fmb_model *m, double *S);
+FMB_API void fmb_model_channel(const fmb_model *m, double *T);
 /* Ancestor relation of eq. 79-80: 1 if B_k < B_j (k on the path from B0 to j, k != j). */
-int fmb_model_is_ancestor(const fmb_model *m, int k, int j);
+FMB_API int fmb_model_is_ancestor(const fmb_model *m, int k, int j);
 
 /* ------------------------------------------------------------------------------------------
  * Options
@@ -348,7 +352,7 @@ typedef struct fmb_options {
 /* Defaults: articulated path (Gauss when a Z-forming assembly is chosen), eps 1e-12,
  * 20 iterations, |cos beta| >= 1e-3, omega·dt <= 2.5. The paper's reference path is
  * FMB_ASSEMBLY_JOURDAIN with FMB_SOLVER_GAUSS; every path agrees with it to 1e-10. */
-void fmb_options_default(fmb_options *opt);
+FMB_API void fmb_options_default(fmb_options *opt);
 
 /* ------------------------------------------------------------------------------------------
  * Data (state, inputs, workspace)
@@ -364,9 +368,9 @@ typedef struct fmb_data fmb_data;
  * compare) and refuses a data created for another model, even one compiled from the same
  * file, with FMB_ERR_INPUT and "fmb_data was created for model 'X', not 'Y'" in err, leaving
  * d untouched; those without a status return NaN instead. Neither m nor d may be NULL. */
-fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error *err);
-void fmb_data_free(fmb_data *d);
-void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
+FMB_API fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error *err);
+FMB_API void fmb_data_free(fmb_data *d);
+FMB_API void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
 
 /* State vector ȳ = [y; ẏ] (eq. 103), y the nq positions and ẏ the ny rates (fmb_model_nq),
  * followed by two work accumulators:
@@ -375,18 +379,18 @@ void fmb_data_set_options(fmb_data *d, const fmb_options *opt);
  *                joint (c q̇^2 of each hinge's viscous damping tau_d = -c q̇).
  * A quaternion hinge's quaternion is kept of unit norm by fmb_step / fmb_advance
  * (normalized after every step; fmb_data_quat_drift reports the largest | |q| - 1 | seen). */
-double *fmb_data_state(fmb_data *d);
-const double *fmb_data_state_const(const fmb_data *d);
-double fmb_data_time(const fmb_data *d);
-void fmb_data_set_time(fmb_data *d, double t);
+FMB_API double *fmb_data_state(fmb_data *d);
+FMB_API const double *fmb_data_state_const(const fmb_data *d);
+FMB_API double fmb_data_time(const fmb_data *d);
+FMB_API void fmb_data_set_time(fmb_data *d, double t);
 /* Largest | |q| - 1 | of a quaternion hinge's quaternion seen before the normalization that
  * ends every fmb_step / fmb_advance (0 without quaternion hinges); reset to 0 by
  * fmb_data_reset_quat_drift. */
-double fmb_data_quat_drift(const fmb_data *d);
-void fmb_data_reset_quat_drift(fmb_data *d);
+FMB_API double fmb_data_quat_drift(const fmb_data *d);
+FMB_API void fmb_data_reset_quat_drift(fmb_data *d);
 /* Normalize the quaternion of every quaternion hinge in state (nstate entries) and return
  * the largest | |q| - 1 | found before (a zero quaternion becomes [1, 0, 0, 0]). */
-double fmb_state_normalize_quats(const fmb_model *m, double *state);
+FMB_API double fmb_state_normalize_quats(const fmb_model *m, double *state);
 
 /* Inputs. An input callback, when set, is called at every right-hand-side evaluation and
  * fills the generalized hinge forces tau[ny] (only hinge coordinates are read: revolute
@@ -394,7 +398,7 @@ double fmb_state_normalize_quats(const fmb_model *m, double *state);
  * wrench[6*n] on each body (inertial frame: force at the body origin, then torque). Both arrive
  * zeroed. */
 typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench, void *user);
-void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
+FMB_API void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
 
 /* Prescribed coordinates (prescribed motion, joint locking, held wing hinges). A prescribed
  * coordinate's acceleration is imposed instead of computed: the reduced system
@@ -408,15 +412,15 @@ void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
  * zeroed, so a locked coordinate needs no callback). Modal coordinates may be prescribed
  * too. fmb_data_set_prescribed returns FMB_ERR_INPUT for an index out of range. */
 typedef int (*fmb_prescribe_fn)(double t, const double *state, double *ydd, void *user);
-fmb_status fmb_data_set_prescribed(fmb_data *d, int iy, int prescribed);
-int fmb_data_is_prescribed(const fmb_data *d, int iy);
-void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user);
+FMB_API fmb_status fmb_data_set_prescribed(fmb_data *d, int iy, int prescribed);
+FMB_API int fmb_data_is_prescribed(const fmb_data *d, int iy);
+FMB_API void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user);
 /* After fmb_forward: lambda [ny] (zero on coordinates that are not prescribed). */
-const double *fmb_data_constraint_forces(const fmb_data *d);
+FMB_API const double *fmb_data_constraint_forces(const fmb_data *d);
 /* After fmb_forward: the hinge torques applied by the input callback [ny], the inputs only:
  * a hinge's viscous damping -c q̇ (fmb_model_hinge_damping) acts beside them on the same
  * coordinate but is not included (its power is the damping's, not the inputs'). */
-const double *fmb_data_applied_forces(const fmb_data *d);
+FMB_API const double *fmb_data_applied_forces(const fmb_data *d);
 
 /* ------------------------------------------------------------------------------------------
  * Forward dynamics
@@ -428,21 +432,21 @@ const double *fmb_data_applied_forces(const fmb_data *d);
  * damping tau_d = -c q̇ (c = fmb_model_hinge_damping, >= 0). P_in is the power of the inputs
  * (tau, wrenches, constraint forces); P_damp the power dissipated by damping, modal and
  * joint (c q̇^2 >= 0), so that E_kin + E_el - W_in + W_damp stays constant. */
-fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
-                       double *dstate, fmb_error *err);
+FMB_API fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
+                               double *dstate, fmb_error *err);
 
 /* Z (eq. 95, 98, 100) and z̄ = z + f_ey (eq. 96, 99, 101, 104) at (t, state), whatever the
  * options' assembly: the articulated path does not form Z, so code that needs the mass
  * matrix (linearization, eigen-analysis) calls this. Evaluates the inputs at t. Read the
  * result with fmb_data_Z / fmb_data_zbar. */
-fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const double *state,
-                                fmb_error *err);
+FMB_API fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t,
+                                        const double *state, fmb_error *err);
 /* Z (ny x ny, row-major) and z̄ (ny): after fmb_mass_matrix_eval, or after fmb_forward on a
  * path that assembles Z (FMB_ASSEMBLY_COMPOSITE or _JOURDAIN; not after an articulated one). */
-const double *fmb_data_Z(const fmb_data *d);
-const double *fmb_data_zbar(const fmb_data *d);
+FMB_API const double *fmb_data_Z(const fmb_data *d);
+FMB_API const double *fmb_data_zbar(const fmb_data *d);
 /* Refinement iterations used by the last Gauss solve. */
-int fmb_data_solver_iterations(const fmb_data *d);
+FMB_API int fmb_data_solver_iterations(const fmb_data *d);
 
 /* ------------------------------------------------------------------------------------------
  * Linear solvers (§4.1.2), usable on their own
@@ -452,16 +456,17 @@ int fmb_data_solver_iterations(const fmb_data *d);
  * refinement: repeat x += solve(A, b - A x) until max|dx|/(1+|x|) < eps.
  * work must hold n*n + 4*n doubles and iwork 2*n ints. Returns FMB_ERR_NUMERIC on a
  * singular matrix or when max_iter refinements do not converge; *iters gets the count. */
-fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, double eps,
-                           int max_iter, double *work, int *iwork, int *iters);
+FMB_API fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, double eps,
+                                   int max_iter, double *work, int *iwork, int *iters);
 /* Solve A x = b for symmetric positive definite A with tree sparsity: A_ij = 0 unless i is
  * an ancestor of j or j of i in the coordinate tree lambda (lambda[i] < i, -1 for a root).
  * L^T D L factorization touching only ancestor pairs (no fill-in).
  * work: 2*n*n + 2*n doubles. */
-fmb_status fmb_solve_tree(int n, const int *lambda, const double *A, const double *b, double *x,
-                          double *work);
+FMB_API fmb_status fmb_solve_tree(int n, const int *lambda, const double *A, const double *b,
+                                  double *x, double *work);
 /* Solve A x = b for symmetric positive definite A via LAPACK Cholesky. work: n*n doubles. */
-fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x, double *work);
+FMB_API fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, double *x,
+                                      double *work);
 
 /* ------------------------------------------------------------------------------------------
  * Integrators on a generic right-hand side (SUNDIALS' callback shape)
@@ -495,37 +500,38 @@ typedef struct fmb_stepper_options {
 } fmb_stepper_options;
 
 /* Fill the defaults above. */
-void fmb_stepper_options_default(fmb_stepper_options *opt);
+FMB_API void fmb_stepper_options_default(fmb_stepper_options *opt);
 
 typedef struct fmb_stepper fmb_stepper;
 /* A stepper of method for a state of n >= 1 doubles; opt NULL: the defaults. NULL on error,
  * with FMB_ERR_INPUT (unknown method, n < 1, an option out of range, named in err->where)
  * or FMB_ERR_NOMEM in err (may be NULL). */
-fmb_stepper *fmb_stepper_create_with(fmb_method method, int n, const fmb_stepper_options *opt,
-                                     fmb_error *err);
+FMB_API fmb_stepper *fmb_stepper_create_with(fmb_method method, int n,
+                                             const fmb_stepper_options *opt, fmb_error *err);
 /* The same with the default options. */
-fmb_stepper *fmb_stepper_create(fmb_method method, int n);
-void fmb_stepper_free(fmb_stepper *s);
-fmb_method fmb_stepper_method(const fmb_stepper *s);
-const char *fmb_method_name(fmb_method method); /* "gill", "rk4", "cvode-bdf", ... */
+FMB_API fmb_stepper *fmb_stepper_create(fmb_method method, int n);
+FMB_API void fmb_stepper_free(fmb_stepper *s);
+FMB_API fmb_method fmb_stepper_method(const fmb_stepper *s);
+FMB_API const char *fmb_method_name(fmb_method method); /* "gill", "rk4", "cvode-bdf", ... */
 /* Method from its name; returns 0 (method untouched) for an unknown name. */
-int fmb_method_from_name(const char *name, fmb_method *method);
+FMB_API int fmb_method_from_name(const char *name, fmb_method *method);
 #define FMB_METHOD_NAMES "gill | rk4 | cvode-bdf | cvode-adams | arkode-erk | arkode-dirk"
 
 /* Advance y (in place) from t to t + h with one step; returns the rhs status (0 = ok).
  * An adaptive stepper advances to t + h as fmb_stepper_advance (-1 on its failure). */
-int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y);
+FMB_API int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h,
+                             double *y);
 /* Advance y (in place) from t to t_out. Gill and RK4 take one step of t_out - t (exactly
  * fmb_stepper_step), or equal steps no longer than max_step; the adaptive methods integrate
  * with their own steps and return their dense-output state at t_out. FMB_ERR_NUMERIC when
  * the right-hand side or the solver fails (err: the time and the cause), FMB_ERR_INPUT for
  * t_out past t_stop or more than max_steps fixed steps; on failure y is left unchanged. */
-fmb_status fmb_stepper_advance(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double t_out,
-                               double *y, fmb_error *err);
+FMB_API fmb_status fmb_stepper_advance(fmb_stepper *s, fmb_rhs_fn f, void *user, double t,
+                                       double t_out, double *y, fmb_error *err);
 /* Forget the step history: the next advance starts afresh from the (t, y) it is given. Call
  * it after changing the state or the right-hand side discontinuously (an impact, a restart,
  * a prescribed overwrite, an input switch). No effect on Gill and RK4. */
-void fmb_stepper_reset(fmb_stepper *s);
+FMB_API void fmb_stepper_reset(fmb_stepper *s);
 
 /* Statistics, cumulative since fmb_stepper_create (across restarts). */
 typedef struct fmb_stepper_stats {
@@ -538,18 +544,19 @@ typedef struct fmb_stepper_stats {
   long restarts;       /* restarts of an adaptive method after a reset or a discontinuity */
   double last_step;    /* last step size (s); 0 before the first step */
 } fmb_stepper_stats;
-void fmb_stepper_get_stats(const fmb_stepper *s, fmb_stepper_stats *stats);
+FMB_API void fmb_stepper_get_stats(const fmb_stepper *s, fmb_stepper_stats *stats);
 
 /* One step of h of the multibody state held in d (d->t += h). With an adaptive stepper,
  * fmb_advance to t + h. */
-fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err);
+FMB_API fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h,
+                            fmb_error *err);
 /* Advance the multibody state held in d from its time to t_out (then d's time is t_out) by
  * fmb_stepper_advance on fmb_forward, with fmb_step's guards: no free hinge's beta may pass
  * through +-pi/2 (between two fixed steps or two outputs of an adaptive method), the state
  * must stay finite, and on failure d keeps its time and state (the last good ones) and err
  * names the time and the cause. The stepper's n must be fmb_model_nstate(m). */
-fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
-                       fmb_error *err);
+FMB_API fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
+                               fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Derived outputs
@@ -571,41 +578,42 @@ typedef struct fmb_outputs {
 } fmb_outputs;
 
 /* Evaluate outputs at the state held in d (runs position and velocity kinematics). */
-fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, fmb_error *err);
+FMB_API fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out,
+                                    fmb_error *err);
 /* Pose of a body at the state in d (after fmb_outputs_eval or fmb_forward):
  * origin position and rotation A_0i (row-major). */
-void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
+FMB_API void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
 /* Tip deflection of flexible body: y-component, in the floating frame, of the elastic
  * displacement of its tip point (conventions §4). 0 for rigid bodies; NaN for a body out of
  * range or a d created for another model. */
-double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int body);
+FMB_API double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int body);
 
 /* ------------------------------------------------------------------------------------------
  * Small helpers
  * ---------------------------------------------------------------------------------------- */
 
 /* A_01 = Rx(alpha) Ry(beta) Rz(gamma) (eq. 29 with the corrected Ry). */
-void fmb_euler_xyz_to_matrix(const double euler[3], double A[9]);
+FMB_API void fmb_euler_xyz_to_matrix(const double euler[3], double A[9]);
 /* Inverse of the above; beta in [-pi/2, pi/2]. */
-void fmb_matrix_to_euler_xyz(const double A[9], double euler[3]);
+FMB_API void fmb_matrix_to_euler_xyz(const double A[9], double euler[3]);
 /* Unit quaternion q = [w, x, y, z] and its rotation matrix (Hamilton convention, A v = q v q*);
  * fmb_quat_to_matrix normalizes q first; fmb_matrix_to_quat returns w >= 0. */
-void fmb_quat_to_matrix(const double q[4], double A[9]);
-void fmb_matrix_to_quat(const double A[9], double q[4]);
+FMB_API void fmb_quat_to_matrix(const double q[4], double A[9]);
+FMB_API void fmb_matrix_to_quat(const double A[9], double q[4]);
 
 /* Write the state of a free hinge (positions and rates) from its child frame: origin r,
  * rotation A, origin velocity v and angular velocity w (inertial components), in the
  * hinge's own attitude form (Euler: eq. 18 inverted, alpha and gamma nearest euler_ref when
  * it is not NULL; quaternion: R(q) = A, omega = w). */
-void fmb_state_set_free_hinge(const fmb_model *m, double *state, int hinge, const double r[3],
-                              const double A[9], const double v[3], const double w[3],
-                              const double *euler_ref);
+FMB_API void fmb_state_set_free_hinge(const fmb_model *m, double *state, int hinge,
+                                      const double r[3], const double A[9], const double v[3],
+                                      const double w[3], const double *euler_ref);
 /* The model's state from coordinates and rates in the paper's form, y[ny] and yd[ny], where
  * every free hinge has x-y-z Euler angles and their rates: a quaternion hinge gets the
  * quaternion of the angles and omega = N(Psi) dPsi (eq. 18). The work accumulators are set to
  * 0. For a model without quaternion hinges, state = [y; yd; 0; 0]. */
-void fmb_state_from_euler_form(const fmb_model *m, const double *y, const double *yd,
-                               double *state);
+FMB_API void fmb_state_from_euler_form(const fmb_model *m, const double *y, const double *yd,
+                                       double *state);
 
 #ifdef __cplusplus
 }

@@ -48,9 +48,9 @@ typedef struct fmb_poly {
 } fmb_poly;
 
 /* Coefficients from x(0) = x0, x(tf) = xf and zero boundary rates (and accelerations). */
-void fmb_poly_init(fmb_poly *p, fmb_profile profile, double x0, double xf, double tf);
+FMB_API void fmb_poly_init(fmb_poly *p, fmb_profile profile, double x0, double xf, double tf);
 /* x, dx/dt, d2x/dt2 at t (any may be NULL); held at x0 before 0 and at xf after tf. */
-void fmb_poly_eval(const fmb_poly *p, double t, double *x, double *xd, double *xdd);
+FMB_API void fmb_poly_eval(const fmb_poly *p, double t, double *x, double *xd, double *xdd);
 
 /* The circle of eq. 129-133 in the base frame O1: p = [ocx, ocy - r sin phi, ocz + r cos phi]. */
 typedef struct fmb_circle {
@@ -60,17 +60,17 @@ typedef struct fmb_circle {
 } fmb_circle;
 
 /* Position, velocity, acceleration on the circle at t (any may be NULL); phi values too. */
-void fmb_circle_eval(const fmb_circle *c, double t, double p[3], double v[3], double a[3]);
+FMB_API void fmb_circle_eval(const fmb_circle *c, double t, double p[3], double v[3], double a[3]);
 
 /* A C2 trajectory through samples taken every h seconds from t = 0: a clamped cubic spline
  * per component (end slopes given, NULL = 0). Held at the last sample after the end. */
 typedef struct fmb_spline fmb_spline;
-fmb_spline *fmb_spline_create(int n_samples, int dim, double h, const double *values,
-                              const double *slope0, const double *slope1);
-void fmb_spline_free(fmb_spline *s);
+FMB_API fmb_spline *fmb_spline_create(int n_samples, int dim, double h, const double *values,
+                                      const double *slope0, const double *slope1);
+FMB_API void fmb_spline_free(fmb_spline *s);
 /* x, xd, xdd [dim] at t (any may be NULL). */
-void fmb_spline_eval(const fmb_spline *s, double t, double *x, double *xd, double *xdd);
-double fmb_spline_duration(const fmb_spline *s);
+FMB_API void fmb_spline_eval(const fmb_spline *s, double t, double *x, double *xd, double *xdd);
+FMB_API double fmb_spline_duration(const fmb_spline *s);
 
 /* ------------------------------------------------------------------------------------------
  * Inverse kinematics relative to the base frame O1 (inverse_kinematics.c)
@@ -86,7 +86,7 @@ typedef struct fmb_ik_options {
 } fmb_ik_options;
 
 /* Defaults: damping 1e-4, null-space gain 1, 1e-9 m, 1e-9 rad, 200 iterations, 1e-6. */
-void fmb_ik_options_default(fmb_ik_options *o);
+FMB_API void fmb_ik_options_default(fmb_ik_options *o);
 
 typedef struct fmb_ik_result {
   double pos_residual; /* |p_d - p| (m) at the returned joints */
@@ -101,18 +101,20 @@ typedef struct fmb_ik fmb_ik;
  * (R_off NULL = identity), computed by the library's kinematics with the base at the origin
  * of O1 (base pose zero), every coordinate but the joints at 0. joint_iy[n] are the
  * coordinates moved by the solver. */
-fmb_ik *fmb_ik_create(const fmb_model *m, int n, const int *joint_iy, int body,
-                      const double offset[3], const double R_off[9], fmb_error *err);
-void fmb_ik_free(fmb_ik *ik);
+FMB_API fmb_ik *fmb_ik_create(const fmb_model *m, int n, const int *joint_iy, int body,
+                              const double offset[3], const double R_off[9], fmb_error *err);
+FMB_API void fmb_ik_free(fmb_ik *ik);
 /* Task frame in O1 for joint values q[n]. */
-fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9], fmb_error *err);
+FMB_API fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9],
+                                  fmb_error *err);
 /* Geometric Jacobian J [6][n] (rows: linear velocity, angular velocity, in O1). */
-fmb_status fmb_ik_jacobian(fmb_ik *ik, const double *q, double *J, fmb_error *err);
+FMB_API fmb_status fmb_ik_jacobian(fmb_ik *ik, const double *q, double *J, fmb_error *err);
 /* Solve for q (in: start, out: solution) reaching (pos_d, R_d); q_ref feeds the null-space
  * term (NULL: no null-space term). FMB_ERR_NUMERIC when it does not converge (q and res
  * then hold the best iterate). */
-fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], const double *q_ref,
-                        double *q, const fmb_ik_options *o, fmb_ik_result *res, fmb_error *err);
+FMB_API fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9],
+                                const double *q_ref, double *q, const fmb_ik_options *o,
+                                fmb_ik_result *res, fmb_error *err);
 
 /* ------------------------------------------------------------------------------------------
  * Joint and base control (joint_control.c)
@@ -126,16 +128,16 @@ fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], 
  * (tau_max NULL, or its entry INFINITY: a mission file without torque_limit) is clamped to
  * its hinge's effort (fmb_model_hinge_effort, a URDF joint's effort), if it has one. */
 typedef struct fmb_joint_ctrl fmb_joint_ctrl;
-fmb_joint_ctrl *fmb_joint_ctrl_create(const fmb_model *m, const fmb_options *opt, int n,
-                                      const int *joint_iy, fmb_error *err);
-void fmb_joint_ctrl_free(fmb_joint_ctrl *c);
+FMB_API fmb_joint_ctrl *fmb_joint_ctrl_create(const fmb_model *m, const fmb_options *opt, int n,
+                                              const int *joint_iy, fmb_error *err);
+FMB_API void fmb_joint_ctrl_free(fmb_joint_ctrl *c);
 /* Coordinates held (prescribed, zero acceleration) in the plant, e.g. wing hinges: the
  * controller's model must hold them too. */
-fmb_status fmb_joint_ctrl_hold(fmb_joint_ctrl *c, int iy);
-fmb_status fmb_joint_ctrl_torque(fmb_joint_ctrl *c, double t, const double *state,
-                                 const double *q_d, const double *qd_d, const double *qdd_d,
-                                 const double *kp, const double *kd, const double *tau_max,
-                                 const double base_wrench[6], double *tau, fmb_error *err);
+FMB_API fmb_status fmb_joint_ctrl_hold(fmb_joint_ctrl *c, int iy);
+FMB_API fmb_status fmb_joint_ctrl_torque(fmb_joint_ctrl *c, double t, const double *state,
+                                         const double *q_d, const double *qd_d, const double *qdd_d,
+                                         const double *kp, const double *kd, const double *tau_max,
+                                         const double base_wrench[6], double *tau, fmb_error *err);
 
 /* Base attitude hold: PD on the base attitude error (inertial frame), torque limited per
  * axis. state holds the free hinge H1 at base_yoff: [r; alpha, beta, gamma] and rates. */
@@ -145,8 +147,8 @@ typedef struct fmb_attitude_hold {
   double torque_max; /* N m per axis */
   double euler_ref[3];
 } fmb_attitude_hold;
-void fmb_attitude_hold_torque(const fmb_attitude_hold *g, const double *state, int ny,
-                              int base_yoff, double torque[3]);
+FMB_API void fmb_attitude_hold_torque(const fmb_attitude_hold *g, const double *state, int ny,
+                                      int base_yoff, double torque[3]);
 
 /* ------------------------------------------------------------------------------------------
  * The closed loop (mission.c)
@@ -172,39 +174,39 @@ typedef struct fmb_loop_options {
 } fmb_loop_options;
 
 /* Defaults: dt 0.01 s, control_dt 0.01 s, Gill, fmb_options_default, base body 0. */
-void fmb_loop_options_default(fmb_loop_options *o);
+FMB_API void fmb_loop_options_default(fmb_loop_options *o);
 
 typedef struct fmb_loop fmb_loop;
-fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_error *err);
-void fmb_loop_free(fmb_loop *L);
+FMB_API fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_error *err);
+FMB_API void fmb_loop_free(fmb_loop *L);
 /* The plant's data: set its state (fmb_data_state) before the first step. */
-fmb_data *fmb_loop_data(fmb_loop *L);
-void fmb_loop_set_controller(fmb_loop *L, fmb_controller_fn fn, void *user);
-void fmb_loop_set_trajectory(fmb_loop *L, fmb_trajectory_fn fn, void *user);
+FMB_API fmb_data *fmb_loop_data(fmb_loop *L);
+FMB_API void fmb_loop_set_controller(fmb_loop *L, fmb_controller_fn fn, void *user);
+FMB_API void fmb_loop_set_trajectory(fmb_loop *L, fmb_trajectory_fn fn, void *user);
 /* Prescribe coordinate iy (on = 1) from the trajectory callback, or free it (on = 0). Its
  * acceleration is imposed and, after every step, its y and ẏ are overwritten with the
  * trajectory's so that integration error never accumulates in them. Without a trajectory
  * callback a prescribed coordinate is held at its current value (e.g. wing hinges at 0). */
-fmb_status fmb_loop_prescribe(fmb_loop *L, int iy, int on);
+FMB_API fmb_status fmb_loop_prescribe(fmb_loop *L, int iy, int on);
 /* Lock coordinate iy now at its current value (ẏ = 0, ÿ = 0 from now on). A coordinate that
  * still moves is stopped by the impulse that conserves the generalized momentum of the free
  * coordinates (so a free-floating base keeps its momentum). */
-fmb_status fmb_loop_lock(fmb_loop *L, int iy, fmb_error *err);
-int fmb_loop_is_locked(const fmb_loop *L, int iy);
+FMB_API fmb_status fmb_loop_lock(fmb_loop *L, int iy, fmb_error *err);
+FMB_API int fmb_loop_is_locked(const fmb_loop *L, int iy);
 /* Run the controller now if the current step is a control instant and it has not run for
  * it yet (fmb_loop_step does this itself; call it first to see the new output at t). */
-fmb_status fmb_loop_control(fmb_loop *L, fmb_error *err);
+FMB_API fmb_status fmb_loop_control(fmb_loop *L, fmb_error *err);
 /* One integration step; the controller runs first when a control instant is due. */
-fmb_status fmb_loop_step(fmb_loop *L, fmb_error *err);
-double fmb_loop_time(const fmb_loop *L);
+FMB_API fmb_status fmb_loop_step(fmb_loop *L, fmb_error *err);
+FMB_API double fmb_loop_time(const fmb_loop *L);
 /* Hinge torques at the current state [ny]: applied (controller output in force now) plus
  * the constraint torque of prescribed and locked coordinates (fmb_data_constraint_forces).
  * applied and constraint may be NULL. */
-fmb_status fmb_loop_hinge_torques(fmb_loop *L, double *total, double *applied, double *constraint,
-                                  fmb_error *err);
+FMB_API fmb_status fmb_loop_hinge_torques(fmb_loop *L, double *total, double *applied,
+                                          double *constraint, fmb_error *err);
 /* The controller output in force [ny] and [6]. */
-const double *fmb_loop_tau(const fmb_loop *L);
-const double *fmb_loop_base_wrench(const fmb_loop *L);
+FMB_API const double *fmb_loop_tau(const fmb_loop *L);
+FMB_API const double *fmb_loop_base_wrench(const fmb_loop *L);
 
 /* ------------------------------------------------------------------------------------------
  * Missions from scenario files (mission_file.c, mission.c)
@@ -248,9 +250,9 @@ typedef struct fmb_mission {
 
 /* Parse the `mission:` section of a scenario file (docs/missions.md). FMB_ERR_INPUT with
  * file, line and field for a bad section, or when the scenario has none. */
-fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *err);
+FMB_API fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *err);
 /* 1 when the scenario file has a mission: section. */
-int fmb_scenario_has_mission(const fmb_scenario *sc);
+FMB_API int fmb_scenario_has_mission(const fmb_scenario *sc);
 
 typedef struct fmb_mission_summary {
   double t_lock; /* end of the motion (s) */
@@ -276,10 +278,12 @@ typedef struct fmb_mission_summary {
  * total hinge torque (applied + constraint). Written as ".partial" until complete; the
  * summary as JSON beside it (OUT.summary.json: the run's keys and max_tip_deflection_m,
  * residual_tip_deflection_m, ...). */
-fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const fmb_run_options *ro,
-                           const char *csv_path, fmb_mission_summary *sum, fmb_error *err);
+FMB_API fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms,
+                                   const fmb_run_options *ro, const char *csv_path,
+                                   fmb_mission_summary *sum, fmb_error *err);
 /* Human-readable summary. */
-void fmb_mission_print_summary(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
+FMB_API void fmb_mission_print_summary(FILE *fp, const fmb_mission *ms,
+                                       const fmb_mission_summary *s);
 
 #ifdef __cplusplus
 }

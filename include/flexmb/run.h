@@ -43,7 +43,7 @@ typedef struct fmb_health_options {
   double rotation_stop;                /* |omega| dt limit (rad), default 2.5 */
   int limits_stop; /* 1: a joint leaving its limits or its effort stops the run (default 0) */
 } fmb_health_options;
-void fmb_health_options_default(fmb_health_options *h);
+FMB_API void fmb_health_options_default(fmb_health_options *h);
 
 /* A joint that left its position limits or exceeded its effort during a run. */
 #define FMB_JOINT_EVENTS_MAX 64 /* joints recorded per kind (more are counted in _dropped) */
@@ -159,13 +159,13 @@ typedef struct fmb_run_report {
   char summary_path[FMB_PATH_MAX + 32]; /* the summary JSON written ("" if none) */
 } fmb_run_report;
 
-void fmb_run_options_default(fmb_run_options *o);
+FMB_API void fmb_run_options_default(fmb_run_options *o);
 
 /* CSV column set of a model: writes the names (NULL-terminated array into names, at most
  * max) and returns the count. Columns: t, coordinates, rates ('d' + name), momentum_xyz,
  * angmom_xyz, energy_kinetic, energy_elastic, energy_total, work_input, work_damping,
  * ee_x..ee_gamma (with an end effector), tipN_y (flexible bodies with a tip), tau_<coord>. */
-int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max);
+FMB_API int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max);
 
 /* The stability bound of the fixed-step integrators on the imaginary axis: Gill and RK4 (any
  * explicit 4-stage method of order 4: the amplification factor of y' = lambda y is
@@ -190,8 +190,25 @@ typedef struct fmb_step_limits {
 
 /* Fill lim for model m at state (nstate entries; opt NULL: fmb_options_default). FMB_ERR_*
  * when Z cannot be formed at the state (a singular Euler angle). */
-fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, const double *state,
-                                fmb_step_limits *lim, fmb_error *err);
+FMB_API fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt,
+                                        const double *state, fmb_step_limits *lim, fmb_error *err);
+
+/* Largest |lambda| of the Jacobian of the first-order motion at (t, state), with d's inputs
+ * and prescribed motion (1/s): the fastest rate a fixed-step integrator must resolve. Uses d's
+ * workspace only (its state and time are left as they are). */
+FMB_API fmb_status fmb_linear_rate_max(const fmb_model *m, fmb_data *d, double t,
+                                       const double *state, double *rate, fmb_error *err);
+/* Models up to this many coordinates are linearized before a fixed-step run (the cost grows
+ * as ny^3: about 1 ms at 29 coordinates). */
+#define FMB_LINEAR_RATE_MAX_NY 150
+
+/* 1 if name is a CSV column of m (one of fmb_csv_columns, or the x-y-z Euler angle column of
+ * a quaternion hinge's attitude), else 0. */
+FMB_API int fmb_csv_column_known(const fmb_model *m, const char *name);
+
+/* s as a JSON string literal on fp (quotes, backslashes and control characters escaped), as
+ * the summary files write it. */
+FMB_API void fmb_json_write_string(FILE *fp, const char *s);
 
 /* Integrate the scenario and write the CSV to csv_path (NULL: no CSV). The file is written
  * as csv_path + ".partial" and renamed when the run completes; a run that fails keeps the
@@ -199,8 +216,8 @@ fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, cons
  * summary goes to OUT.summary.json beside it (OUT.csv -> OUT.summary.json; a failed run's to
  * OUT.summary.json.partial), or to opt->summary_path when given (with or without a CSV):
  * scenario, integrator, steps, rows, drifts, completed. */
-fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *opt,
-                            const char *csv_path, fmb_run_report *rep, fmb_error *err);
+FMB_API fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *opt,
+                                    const char *csv_path, fmb_run_report *rep, fmb_error *err);
 
 #ifdef __cplusplus
 }

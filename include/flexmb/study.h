@@ -53,10 +53,10 @@ typedef struct fmb_study {
   fmb_study_optimize optimize;
 } fmb_study;
 
-fmb_study *fmb_study_load(const char *path, fmb_error *err);
-void fmb_study_free(fmb_study *st);
+FMB_API fmb_study *fmb_study_load(const char *path, fmb_error *err);
+FMB_API void fmb_study_free(fmb_study *st);
 /* The id of case i ("c0007"; the width fits the number of cases). */
-void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n);
+FMB_API void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n);
 
 /* The lock of a sweep's output directory (study_lock.c): DIR judged and made as every
  * command's output folder (a directory or nothing, with its parents: a symbolic link, another
@@ -67,8 +67,8 @@ void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n);
  * processes a sweep forks do not hold it. st may be NULL (a merge: no inputs to protect).
  * NULL with err on failure. */
 typedef struct fmb_study_lock fmb_study_lock;
-fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_error *err);
-void fmb_study_lock_release(fmb_study_lock *lock);
+FMB_API fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_error *err);
+FMB_API void fmb_study_lock_release(fmb_study_lock *lock);
 
 /* How the cases run. */
 typedef struct fmb_study_exec {
@@ -104,19 +104,19 @@ typedef struct fmb_study_exec {
  * write_summary is 0: the caller writes it after the other ranks, fmb_study_summarize). A
  * failing case is recorded in its row; *n_failed counts them. FMB_ERR_INTERRUPTED when
  * stopped. */
-fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
-                         int *n_failed, fmb_error *err);
+FMB_API fmb_status fmb_study_run(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
+                                 int *n_failed, fmb_error *err);
 /* Only the first step of fmb_study_run: DIR and its case list (the refusals of a DIR that
  * holds another sweep, or, without resume, any sweep). */
-fmb_status fmb_study_prepare(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err);
+FMB_API fmb_status fmb_study_prepare(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err);
 /* DIR/summary.csv of a study run with write_summary 0, once every rank's cases are done: all
  * the cases' rows, or, with shards, those of this shard (--shard I/N combined with mpirun). */
-fmb_status fmb_study_finish(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err);
+FMB_API fmb_status fmb_study_finish(const fmb_study *st, const fmb_study_exec *ex, fmb_error *err);
 /* DIR/summary.csv from the results in dirs[0..n_dirs-1] (shards of one study: the same
  * cases.tsv); out is the directory written (one of dirs, or a new one holding the merge). A
  * case found in no directory is an error. */
-fmb_status fmb_study_summarize(const char *out, const char *const *dirs, int n_dirs,
-                               fmb_error *err);
+FMB_API fmb_status fmb_study_summarize(const char *out, const char *const *dirs, int n_dirs,
+                                       fmb_error *err);
 
 #ifdef __cplusplus
 }

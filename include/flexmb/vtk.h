@@ -28,7 +28,7 @@ typedef struct fmb_vtk_options {
   double force_scale;  /* contact force arrows, m per N (default 0.02) */
 } fmb_vtk_options;
 
-void fmb_vtk_options_default(fmb_vtk_options *o);
+FMB_API void fmb_vtk_options_default(fmb_vtk_options *o);
 
 /* Shapes that replace the model's geometry of the bodies that carry them (a capture
  * scenario's): shape k sits on compiled body body[k] (-1: B0) at its pose in that body's frame.
@@ -54,20 +54,20 @@ typedef struct fmb_vtk_writer fmb_vtk_writer;
 
 /* Open the folder dir (made if missing) for at most max_frames frames (the end-effector path
  * keeps that many points). NULL on error (I/O: errno's text). */
-fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, long max_frames,
-                                    fmb_error *err);
+FMB_API fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o,
+                                            long max_frames, fmb_error *err);
 /* The model of the next frames (again after a capture switches the model): builds the meshes.
  * shapes may be NULL (the model's geometry). */
-fmb_status fmb_vtk_writer_model(fmb_vtk_writer *w, const fmb_model *m, const fmb_vtk_shapes *shapes,
-                                fmb_error *err);
+FMB_API fmb_status fmb_vtk_writer_model(fmb_vtk_writer *w, const fmb_model *m,
+                                        const fmb_vtk_shapes *shapes, fmb_error *err);
 /* One frame at d->t, the kinematics of d current (after fmb_outputs_eval). marks may be NULL. */
-fmb_status fmb_vtk_writer_frame(fmb_vtk_writer *w, const fmb_data *d, const fmb_vtk_marks *marks,
-                                fmb_error *err);
+FMB_API fmb_status fmb_vtk_writer_frame(fmb_vtk_writer *w, const fmb_data *d,
+                                        const fmb_vtk_marks *marks, fmb_error *err);
 /* Frames written so far; points and polygons of the current bodies mesh. */
-long fmb_vtk_writer_frames(const fmb_vtk_writer *w);
-void fmb_vtk_writer_mesh_size(const fmb_vtk_writer *w, int *points, int *cells);
+FMB_API long fmb_vtk_writer_frames(const fmb_vtk_writer *w);
+FMB_API void fmb_vtk_writer_mesh_size(const fmb_vtk_writer *w, int *points, int *cells);
 /* Finish the collection file and free the writer (NULL is fine); the status of the last write. */
-fmb_status fmb_vtk_writer_close(fmb_vtk_writer *w, fmb_error *err);
+FMB_API fmb_status fmb_vtk_writer_close(fmb_vtk_writer *w, fmb_error *err);
 
 #ifdef __cplusplus
 }

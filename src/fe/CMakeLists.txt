@@ -62,10 +62,17 @@ function(flexmb_add_fe_library name type export_name flexmb_target)
     target_compile_definitions(${name} PRIVATE FLEXMB_GMSH_SONAME="${GMSH_SONAME}")
     target_link_libraries(${name} PRIVATE ${CMAKE_DL_LIBS})
   endif()
-  set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb_fe EXPORT_NAME ${export_name})
+  # hidden visibility: only fe.h's FMB_API declarations are exported (the test `exports`)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME flexmb_fe EXPORT_NAME ${export_name}
+                                           C_VISIBILITY_PRESET hidden)
   if(type STREQUAL "SHARED")
     set_target_properties(${name} PROPERTIES VERSION ${PROJECT_VERSION}
                                              SOVERSION ${PROJECT_VERSION_MAJOR})
+    target_compile_definitions(${name} PRIVATE FLEXMB_BUILDING_SHARED)
+    # The internal helpers it shares with libflexmb (the YAML reader, error records, input
+    # files), which libflexmb.so does not export: a copy from the static library, kept hidden.
+    target_link_libraries(${name} PRIVATE flexmb_static)
+    target_link_options(${name} PRIVATE "LINKER:--exclude-libs,ALL")
   endif()
 endfunction()
 if(BUILD_SHARED_LIBS)

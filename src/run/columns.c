@@ -112,6 +112,11 @@ int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx
   return 0;
 }
 
+int fmb_csv_column_known(const fmb_model *m, const char *name) {
+  int kind, idx;
+  return fmb_column_resolve(m, name, &kind, &idx);
+}
+
 double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
                         int idx) {
   const double *s = fmb_data_state_const(d);

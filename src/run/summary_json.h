@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "flexmb/flexmb.h"
+#include "flexmb/run.h" /* fmb_json_write_string (public) */
 
 /* A JSON string literal (quotes, backslashes and control characters escaped). */
 void fmb_json_write_string(FILE *fp, const char *s);

@@ -17,23 +17,10 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "flexmb/error.h"
-
-/* The size limits of each kind of input (bytes) */
-#define FMB_INPUT_MAX_YAML                                                                         \
-  ((uint64_t)256 << 20) /* YAML: model, scenario, modal, structure, study */
-#define FMB_INPUT_MAX_TABLE ((uint64_t)256 << 20) /* a scenario's input table (CSV) */
-#define FMB_INPUT_MAX_TRACE                                                                        \
-  ((uint64_t)4 << 30) /* a run's CSV read back (compare, eval, restart)                            \
-                       */
-#define FMB_INPUT_MAX_MESH                                                                         \
-  ((uint64_t)512 << 20) /* Gmsh: .geo (and what it includes), .msh, .step */
+#include "flexmb/fileio.h" /* the size limits, fmb_input_fopen */
 
 /* Open path for reading: a file descriptor (blocking reads), or -1 with err filled. */
 int fmb_input_open(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
-
-/* The same as a stdio stream ("rb"), or NULL with err filled. */
-FILE *fmb_input_fopen(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
 
 /* Check path as fmb_input_open does and close it again: for a file another library opens. */
 fmb_status fmb_input_check(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
