@@ -173,6 +173,7 @@ set(FLEXMB_SOURCES
   src/study/study_results.c
   src/study/study_run.c
   src/study/study_summary.c
+  src/study/run_file.c
 )
 # flexmb_add_library(NAME TYPE EXPORT_NAME): the library, static or shared, named
 # flexmb::EXPORT_NAME for the users of an installed flexmb.

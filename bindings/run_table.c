@@ -7,16 +7,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <flexmb/capture.h>
-#include <flexmb/mission.h>
+#include <flexmb/study.h>
 
 static fmb_status fail(fmb_error *err, fmb_status st, const char *file, const char *fmt,
                        const char *arg) {
-  fmb_error_clear(err);
-  err->status = st;
-  snprintf(err->file, sizeof err->file, "%s", file ? file : "");
-  snprintf(err->msg, sizeof err->msg, fmt, arg);
-  return st;
+  return fmb_errorf(err, st, file, 0, NULL, fmt, arg);
 }
 
 /* The whole file as a NUL-terminated string (NULL if it cannot be read). */
@@ -41,22 +36,6 @@ static char *slurp(const char *path) {
   fclose(fp);
   buf[n] = '\0';
   return buf;
-}
-
-/* The value of the file's top-level `format:` line ("" if none). */
-static void peek_format(const char *path, char *out, size_t n) {
-  out[0] = '\0';
-  FILE *fp = fopen(path, "r");
-  char line[512];
-  while (fp && fgets(line, sizeof line, fp))
-    if (!strncmp(line, "format:", 7)) {
-      const char *v = line + 7 + strspn(line + 7, " \t\"'");
-      size_t len = strcspn(v, " \t\r\n\"'#");
-      snprintf(out, n, "%.*s", (int)(len < n ? len : n - 1), v);
-      break;
-    }
-  if (fp)
-    fclose(fp);
 }
 
 void fmb_table_free(fmb_table *t) {
@@ -134,58 +113,6 @@ fmb_status fmb_table_read_csv(const char *path, fmb_table *t, fmb_error *err) {
   return st;
 }
 
-/* The scenario's own driver: a capture, a mission or a plain run, writing csv. */
-static fmb_status run_kind(const char *scenario, const char *csv, fmb_overrides *o, fmb_table *t,
-                           fmb_error *err) {
-  char format[64];
-  peek_format(scenario, format, sizeof format);
-  fmb_run_options ro;
-  fmb_run_options_default(&ro);
-  fmb_status st;
-  if (!strcmp(format, "flexmb-capture")) {
-    snprintf(t->kind, sizeof t->kind, "capture");
-    fmb_capture_scenario *cs = fmb_capture_scenario_load(scenario, err);
-    if (!cs || (st = fmb_overrides_check_used(o, err)) != FMB_OK) {
-      fmb_capture_scenario_free(cs);
-      return err->status;
-    }
-    fmb_capture_run_report *rep = malloc(sizeof *rep);
-    st = rep ? fmb_capture_run(cs, &ro, csv, rep, err)
-             : fail(err, FMB_ERR_NOMEM, scenario, "%s", "out of memory");
-    free(rep);
-    fmb_capture_scenario_free(cs);
-    return st;
-  }
-  fmb_scenario *sc = fmb_scenario_load(scenario, err);
-  if (!sc)
-    return err->status;
-  fmb_mission *ms = NULL;
-  if (fmb_scenario_has_mission(sc)) {
-    snprintf(t->kind, sizeof t->kind, "mission");
-    if (!(ms = malloc(sizeof *ms)))
-      st = fail(err, FMB_ERR_NOMEM, scenario, "%s", "out of memory");
-    else
-      st = fmb_mission_load(sc, ms, err);
-  } else {
-    snprintf(t->kind, sizeof t->kind, "run");
-    st = FMB_OK;
-  }
-  if (st == FMB_OK)
-    st = fmb_overrides_check_used(o, err);
-  if (st == FMB_OK && ms) {
-    fmb_mission_summary *sum = malloc(sizeof *sum);
-    st = sum ? fmb_mission_run(sc, ms, &ro, csv, sum, err)
-             : fail(err, FMB_ERR_NOMEM, scenario, "%s", "out of memory");
-    free(sum);
-  } else if (st == FMB_OK) {
-    fmb_run_report rep;
-    st = fmb_run_scenario(sc, &ro, csv, &rep, err);
-  }
-  free(ms);
-  fmb_scenario_free(sc);
-  return st;
-}
-
 /* OUT.csv -> OUT.summary.json (the name the drivers write). */
 static void summary_path(const char *csv, char *out, size_t n) {
   size_t len = strlen(csv);
@@ -222,13 +149,10 @@ fmb_status fmb_table_run(const char *scenario, const char *const *overrides, int
   fmb_status st = o ? FMB_OK : fail(err, FMB_ERR_NOMEM, scenario, "%s", "out of memory");
   for (int i = 0; st == FMB_OK && i < n_overrides; i++)
     st = fmb_overrides_add(o, overrides[i], err);
-  if (st == FMB_OK) {
-    fmb_overrides_activate(o);
-    st = run_kind(scenario, csv, o, t, err);
-    if (st != FMB_OK)
-      fmb_overrides_locate(o, err);
-    fmb_overrides_activate(NULL);
-  }
+  const char *ran = "";
+  if (st == FMB_OK) /* the scenario's own driver: a capture, a mission or a plain run */
+    st = fmb_run_file(scenario, NULL, o, csv, &ran, err);
+  snprintf(t->kind, sizeof t->kind, "%s", ran);
   fmb_overrides_free(o);
   char kind[16];
   memcpy(kind, t->kind, sizeof kind);

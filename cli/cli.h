@@ -110,37 +110,15 @@ int fmb_cli_parse_double(const char *s, double *v);
 int fmb_cli_nomem(const char *cmd, const char *what);
 
 /* ---------------------------------------------------------------------------------------
- * What a file is (cli/file_kind.c): its `format:` decides the command that takes it
+ * The command that takes a file (cli/file_kind.c): its `format:` (fmb_file_kind) decides
  * ------------------------------------------------------------------------------------- */
 
-typedef enum fmb_cli_file_kind {
-  FMB_CLI_FILE_UNKNOWN = 0, /* unreadable, or no top-level format: line found */
-  FMB_CLI_FILE_MODEL,       /* format: flexmb-model */
-  FMB_CLI_FILE_SCENARIO,    /* format: flexmb-scenario (plain runs and missions) */
-  FMB_CLI_FILE_CAPTURE,     /* format: flexmb-capture */
-  FMB_CLI_FILE_MODAL,       /* format: flexmb-modal */
-  FMB_CLI_FILE_STUDY,       /* format: flexmb-study (flexmb sweep) */
-  FMB_CLI_FILE_OTHER        /* another format: value */
-} fmb_cli_file_kind;
-
-typedef struct fmb_cli_file_info {
-  fmb_cli_file_kind kind;
-  char format[64];          /* the format: value as written */
-  int format_line;          /* its line */
-  char model[FMB_PATH_MAX]; /* a scenario's model: as written, "" if none found */
-  int model_line;
-} fmb_cli_file_info;
-
-/* The top-level format: (and model:) lines of a YAML file, read as text before any loader sees
- * it: a hint for the command, the loader still judges the whole file (an unknown kind is left
- * to it). */
-void fmb_cli_file_peek(const char *path, fmb_cli_file_info *info);
-/* 0 when the file at path (peeked into info) is of kind want or of no known kind, else the exit
- * code 2 after a located message saying what it is, what flexmb cmd takes (takes, or NULL:
- * a file of kind want) and what takes it (for a scenario given where a model is wanted, its
+/* 0 when the file at path (what fmb_file_kind found: info) is of kind want or of no known kind,
+ * else the exit code 2 after a located message saying what it is, what flexmb cmd takes (takes, or
+ * NULL: a file of kind want) and what takes it (for a scenario given where a model is wanted, its
  * model). */
-int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_cli_file_info *info,
-                        fmb_cli_file_kind want, const char *takes);
+int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_file_info *info,
+                        fmb_file_format want, const char *takes);
 
 /* The model of path, a model file or a scenario (format: flexmb-scenario; *sc its scenario,
  * which owns the model: free *sc, or *m when *sc is NULL), for flexmb info and export-mjcf:

@@ -501,9 +501,9 @@ static int parse_bench_args(int argc, char **argv, bench_args *ba) {
       ba->paths[ba->np++] = v;
   }
   for (int p = 0; p < ba->np; p++) {
-    fmb_cli_file_info info;
-    fmb_cli_file_peek(ba->paths[p], &info);
-    int rc = fmb_cli_file_expect("bench", ba->paths[p], &info, FMB_CLI_FILE_SCENARIO,
+    fmb_file_info info;
+    fmb_file_kind(ba->paths[p], &info);
+    int rc = fmb_cli_file_expect("bench", ba->paths[p], &info, FMB_FILE_SCENARIO,
                                  "a plain scenario (format: flexmb-scenario)");
     if (rc)
       return rc;

@@ -152,9 +152,9 @@ int fmb_cli_capture(int argc, char **argv) {
       capture_usage(stdout);
     return code;
   }
-  fmb_cli_file_info info;
-  fmb_cli_file_peek(a.scenario, &info);
-  if ((code = fmb_cli_file_expect("capture", a.scenario, &info, FMB_CLI_FILE_CAPTURE, NULL)))
+  fmb_file_info info;
+  fmb_file_kind(a.scenario, &info);
+  if ((code = fmb_cli_file_expect("capture", a.scenario, &info, FMB_FILE_CAPTURE, NULL)))
     return code;
   return fmb_cli_capture_scenario(&a);
 }

@@ -400,8 +400,8 @@ int fmb_cli_eval(int argc, char **argv) {
             nfiles ? "no states file given" : "no model and no states file given");
     return 2;
   }
-  fmb_cli_file_info info;
-  fmb_cli_file_peek(files[0], &info);
-  int rc = fmb_cli_file_expect("eval", files[0], &info, FMB_CLI_FILE_MODEL, NULL);
+  fmb_file_info info;
+  fmb_file_kind(files[0], &info);
+  int rc = fmb_cli_file_expect("eval", files[0], &info, FMB_FILE_MODEL, NULL);
   return rc ? rc : eval_model(files[0], files[1]);
 }

@@ -145,11 +145,11 @@ int fmb_cli_run(int argc, char **argv) {
       run_usage(stdout);
     return code;
   }
-  fmb_cli_file_info info; /* the file's format: decides: a capture runs as flexmb capture */
-  fmb_cli_file_peek(a.scenario, &info);
-  if (info.kind == FMB_CLI_FILE_CAPTURE)
+  fmb_file_info info; /* the file's format: decides: a capture runs as flexmb capture */
+  fmb_file_kind(a.scenario, &info);
+  if (info.kind == FMB_FILE_CAPTURE)
     return fmb_cli_capture_scenario(&a);
-  if ((code = fmb_cli_file_expect("run", a.scenario, &info, FMB_CLI_FILE_SCENARIO,
+  if ((code = fmb_cli_file_expect("run", a.scenario, &info, FMB_FILE_SCENARIO,
                                   "a scenario (format: flexmb-scenario or flexmb-capture)")))
     return code;
   const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;

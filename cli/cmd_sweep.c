@@ -207,13 +207,13 @@ static int report(fmb_status st, const fmb_error *err) {
  * without the cases' overrides shares nothing; its cases read their files themselves. */
 static void share_modal_files(const char *scenario) {
   fmb_modal_share_begin();
-  fmb_cli_file_info info;
-  fmb_cli_file_peek(scenario, &info);
+  fmb_file_info info;
+  fmb_file_kind(scenario, &info);
   fmb_error err;
   fmb_error_clear(&err);
-  if (info.kind == FMB_CLI_FILE_CAPTURE)
+  if (info.kind == FMB_FILE_CAPTURE)
     fmb_capture_scenario_free(fmb_capture_scenario_load(scenario, &err));
-  else if (info.kind == FMB_CLI_FILE_SCENARIO)
+  else if (info.kind == FMB_FILE_SCENARIO)
     fmb_scenario_free(fmb_scenario_load(scenario, &err));
 }
 
@@ -221,9 +221,9 @@ static void share_modal_files(const char *scenario) {
 static int run_study(const sweep_args *a, int rank, int size) {
   fmb_error err;
   fmb_error_clear(&err);
-  fmb_cli_file_info info;
-  fmb_cli_file_peek(a->study, &info);
-  int wrong = fmb_cli_file_expect("sweep", a->study, &info, FMB_CLI_FILE_STUDY, NULL);
+  fmb_file_info info;
+  fmb_file_kind(a->study, &info);
+  int wrong = fmb_cli_file_expect("sweep", a->study, &info, FMB_FILE_STUDY, NULL);
   if (wrong)
     return mpi_join(size, wrong);
   fmb_study *st = fmb_study_load(a->study, &err);

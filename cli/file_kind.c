@@ -1,88 +1,33 @@
-/* What a file is, from its top-level `format:` line, and the command that takes it: a file
+/* The command that takes a file, from what it is (fmb_file_kind: its `format:` line): a file
  * given to the wrong command is named with the right one before a loader reads it (a loader
  * checks its own keys before format:, so a capture scenario given to `flexmb run` would else
  * be reported as an unknown field of a plain one). */
-#define _POSIX_C_SOURCE 200809L /* getline */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
-#include "flexmb/fileio.h"
 
-static const struct {
-  const char *format;
-  fmb_cli_file_kind kind;
-  const char *what; /* the kind of file, for messages */
-  const char *hint; /* how such a file is used ("%s": its path) */
-} kinds[] = {
-    {"flexmb-model", FMB_CLI_FILE_MODEL, "a model file",
-     "a scenario names it with model:, flexmb eval %s STATES.csv takes it"},
-    {"flexmb-scenario", FMB_CLI_FILE_SCENARIO, "a scenario",
-     "run it with flexmb run %s -o OUT.csv"},
-    {"flexmb-capture", FMB_CLI_FILE_CAPTURE, "a capture scenario",
-     "run it with flexmb capture %s -o OUT.csv"},
-    {"flexmb-modal", FMB_CLI_FILE_MODAL, "a modal data file",
-     "a model's flexible body names it with modal:"},
-    {"flexmb-study", FMB_CLI_FILE_STUDY, "a study file",
-     "run its cases with flexmb sweep %s -o DIR"},
-};
-#define NKINDS (int)(sizeof kinds / sizeof kinds[0])
-
-/* The value of a top-level "key: value" line (key at column 0), trimmed, without a comment
- * or quotes, into buf; 1 if line is that key's, else 0. */
-static int top_value(const char *line, const char *key, char *buf, size_t n) {
-  size_t k = strlen(key);
-  if (strncmp(line, key, k) || line[k] != ':')
-    return 0;
-  const char *s = line + k + 1;
-  s += strspn(s, " \t");
-  size_t len = strcspn(s, "#\r\n");
-  while (len > 0 && (s[len - 1] == ' ' || s[len - 1] == '\t'))
-    len--;
-  if (len >= 2 && (s[0] == '"' || s[0] == '\'') && s[len - 1] == s[0])
-    s++, len -= 2;
-  snprintf(buf, n, "%.*s", (int)len, s);
-  return 1;
-}
-
-static int is_scenario(fmb_cli_file_kind k) {
-  return k == FMB_CLI_FILE_SCENARIO || k == FMB_CLI_FILE_CAPTURE;
-}
-
-void fmb_cli_file_peek(const char *path, fmb_cli_file_info *info) {
-  memset(info, 0, sizeof *info);
-  fmb_error scratch; /* a file that cannot be read as text: the loader says why */
-  FILE *fp = path ? fmb_input_fopen(path, FMB_INPUT_MAX_YAML, NULL, &scratch) : NULL;
-  if (!fp)
-    return;
-  char *line = NULL;
-  size_t cap = 0;
-  int lineno = 0, have_format = 0;
-  while (getline(&line, &cap, fp) > 0) {
-    lineno++;
-    if (!have_format && top_value(line, "format", info->format, sizeof info->format)) {
-      have_format = 1, info->format_line = lineno, info->kind = FMB_CLI_FILE_OTHER;
-      for (int k = 0; k < NKINDS; k++)
-        if (!strcmp(info->format, kinds[k].format))
-          info->kind = kinds[k].kind;
-    } else if (!info->model_line && top_value(line, "model", info->model, sizeof info->model)) {
-      info->model_line = lineno;
-    }
-    if (have_format && (!is_scenario(info->kind) || info->model_line))
-      break; /* all a hint needs: a modal file is not read to its end */
+/* How a file of each kind is used ("%s": its path) */
+static const char *hint(fmb_file_format kind) {
+  switch (kind) {
+  case FMB_FILE_MODEL:
+    return "a scenario names it with model:, flexmb eval %s STATES.csv takes it";
+  case FMB_FILE_SCENARIO:
+    return "run it with flexmb run %s -o OUT.csv";
+  case FMB_FILE_CAPTURE:
+    return "run it with flexmb capture %s -o OUT.csv";
+  case FMB_FILE_MODAL:
+    return "a model's flexible body names it with modal:";
+  case FMB_FILE_STUDY:
+    return "run its cases with flexmb sweep %s -o DIR";
+  default:
+    return "";
   }
-  free(line);
-  fclose(fp);
-  if (!have_format)
-    info->kind = FMB_CLI_FILE_UNKNOWN;
 }
 
-static int kind_index(fmb_cli_file_kind kind) {
-  for (int k = 0; k < NKINDS; k++)
-    if (kinds[k].kind == kind)
-      return k;
-  return 0;
+static int is_scenario(fmb_file_format k) {
+  return k == FMB_FILE_SCENARIO || k == FMB_FILE_CAPTURE;
 }
 
 /* A scenario's model path as a loader resolves it: relative to the scenario's folder. */
@@ -94,26 +39,25 @@ static void model_path(const char *scenario, const char *model, char *out, size_
     snprintf(out, n, "%.*s/%s", (int)(slash - scenario), scenario, model);
 }
 
-int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_cli_file_info *info,
-                        fmb_cli_file_kind want, const char *takes) {
-  if (info->kind == want || info->kind == FMB_CLI_FILE_UNKNOWN || info->kind == FMB_CLI_FILE_OTHER)
+int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_file_info *info,
+                        fmb_file_format want, const char *takes) {
+  if (info->kind == want || info->kind == FMB_FILE_UNKNOWN || info->kind == FMB_FILE_OTHER)
     return 0;
-  int got = kind_index(info->kind), w = kind_index(want);
   char wanted[160];
   if (!takes)
-    snprintf(wanted, sizeof wanted, "%s (format: %s)", kinds[w].what, kinds[w].format);
+    snprintf(wanted, sizeof wanted, "%s (format: %s)", fmb_file_format_what(want),
+             fmb_file_format_name(want));
   fmb_error err;
   fmb_errorf(&err, FMB_ERR_INPUT, path, info->format_line, "",
-             "this is %s (format: %s), and flexmb %s takes %s: ", kinds[got].what,
-             kinds[got].format, cmd, takes ? takes : wanted);
-  if (want == FMB_CLI_FILE_MODEL && is_scenario(info->kind) && info->model[0] &&
-      !strcmp(cmd, "eval")) {
+             "this is %s (format: %s), and flexmb %s takes %s: ", fmb_file_format_what(info->kind),
+             fmb_file_format_name(info->kind), cmd, takes ? takes : wanted);
+  if (want == FMB_FILE_MODEL && is_scenario(info->kind) && info->model[0] && !strcmp(cmd, "eval")) {
     char model[FMB_PATH_MAX + 8];
     model_path(path, info->model, model, sizeof model);
     fmb_error_append(&err, "this scenario's model (line %d) is %s: flexmb %s %s STATES.csv",
                      info->model_line, model, cmd, model);
   } else {
-    fmb_error_append(&err, kinds[got].hint, path);
+    fmb_error_append(&err, hint(info->kind), path);
   }
   return fmb_cli_report(&err);
 }
@@ -128,12 +72,11 @@ static void print_warnings(const fmb_error *w, int n) {
 }
 
 int fmb_cli_load_model_source(const char *cmd, const char *path, fmb_model **m, fmb_scenario **sc) {
-  fmb_cli_file_info info;
+  fmb_file_info info;
   fmb_error err;
   *m = NULL, *sc = NULL;
-  fmb_cli_file_peek(path, &info);
-  if (info.kind != FMB_CLI_FILE_SCENARIO) {
-    int rc = fmb_cli_file_expect(cmd, path, &info, FMB_CLI_FILE_MODEL,
+  if (fmb_file_kind(path, &info) != FMB_FILE_SCENARIO) {
+    int rc = fmb_cli_file_expect(cmd, path, &info, FMB_FILE_MODEL,
                                  "a model file (format: flexmb-model) or a scenario "
                                  "(format: flexmb-scenario)");
     if (rc)

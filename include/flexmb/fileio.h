@@ -31,12 +31,13 @@ extern "C" {
  * Input files
  * ---------------------------------------------------------------------------------------- */
 
-/* The size limits of each kind of input (bytes) */
-#define FMB_INPUT_MAX_YAML ((uint64_t)256 << 20)  /* model, scenario, modal, structure, study */
-#define FMB_INPUT_MAX_TABLE ((uint64_t)256 << 20) /* a scenario's input table (CSV) */
-#define FMB_INPUT_MAX_TRACE ((uint64_t)4 << 30)  /* a run's CSV read back (compare, eval, restart) \
-                                                  */
-#define FMB_INPUT_MAX_MESH ((uint64_t)512 << 20) /* Gmsh: .geo (and its includes), .msh, .step */
+/* The size limits of each kind of input (bytes): YAML (model, scenario, modal, structure,
+ * study), a scenario's input table (CSV), a run's CSV read back (compare, eval, restart), and
+ * Gmsh's inputs (.geo and what it includes, .msh, .step). */
+#define FMB_INPUT_MAX_YAML ((uint64_t)256 << 20)
+#define FMB_INPUT_MAX_TABLE ((uint64_t)256 << 20)
+#define FMB_INPUT_MAX_TRACE ((uint64_t)4 << 30)
+#define FMB_INPUT_MAX_MESH ((uint64_t)512 << 20)
 
 /* Open path ("rb") as an input of at most max_bytes, named in messages as what says ("the
  * states file"; NULL: "cannot open file: ..."), or NULL with err filled. */

@@ -107,6 +107,37 @@ FMB_API fmb_model *fmb_model_load(const char *path, fmb_error *err);
 FMB_API fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
                                        int *n_warnings);
 
+/* ------------------------------------------------------------------------------------------
+ * What a file is: its top-level `format:` line
+ * ---------------------------------------------------------------------------------------- */
+
+typedef enum fmb_file_format {
+  FMB_FILE_UNKNOWN = 0, /* unreadable, or no top-level format: line found */
+  FMB_FILE_MODEL,       /* format: flexmb-model */
+  FMB_FILE_SCENARIO,    /* format: flexmb-scenario (plain runs and missions) */
+  FMB_FILE_CAPTURE,     /* format: flexmb-capture */
+  FMB_FILE_MODAL,       /* format: flexmb-modal */
+  FMB_FILE_STUDY,       /* format: flexmb-study (a sweep or an optimization of a scenario) */
+  FMB_FILE_OTHER        /* another format: value */
+} fmb_file_format;
+
+typedef struct fmb_file_info {
+  fmb_file_format kind;
+  char format[64];          /* the format: value as written */
+  int format_line;          /* its line, 0 if none */
+  char model[FMB_PATH_MAX]; /* a scenario's model: as written, "" if none found */
+  int model_line;
+} fmb_file_info;
+
+/* What the file at path is, from its top-level format: line (and a scenario's model: line),
+ * read as text before any loader sees it (a bounded regular file: a FIFO or a device is
+ * FMB_FILE_UNKNOWN, left to its loader to refuse). Fills info and returns info->kind. */
+FMB_API fmb_file_format fmb_file_kind(const char *path, fmb_file_info *info);
+/* The format: value of a kind ("flexmb-model") and the file in words ("a model file"); "" for
+ * FMB_FILE_UNKNOWN and FMB_FILE_OTHER. */
+FMB_API const char *fmb_file_format_name(fmb_file_format kind);
+FMB_API const char *fmb_file_format_what(fmb_file_format kind);
+
 struct fmb_file_list; /* flexmb/fileio.h */
 /* Add to l (flexmb/fileio.h) the files spec was read from: its model file, its URDFs and its
  * bodies' modal files. 0, or -1 when out of memory. */

@@ -11,6 +11,7 @@
 #include <signal.h>
 
 #include "flexmb/flexmb.h"
+#include "flexmb/run.h" /* fmb_run_options, fmb_overrides (files.h) */
 
 #ifdef __cplusplus
 extern "C" {
@@ -117,6 +118,19 @@ FMB_API fmb_status fmb_study_finish(const fmb_study *st, const fmb_study_exec *e
  * case found in no directory is an error. */
 FMB_API fmb_status fmb_study_summarize(const char *out, const char *const *dirs, int n_dirs,
                                        fmb_error *err);
+
+/* ------------------------------------------------------------------------------------------
+ * Any scenario file, run by what it is
+ * ---------------------------------------------------------------------------------------- */
+
+/* Run the scenario file at path as its format says (fmb_file_kind): a capture scenario by
+ * fmb_capture_run, a scenario with a mission by fmb_mission_run, any other by
+ * fmb_run_scenario, writing csv and its summary JSON as each of them does. opt NULL: the
+ * defaults. o (NULL: none) is active while the file loads, and each of its overrides must have
+ * been used; a failure is then located at the override it names (fmb_overrides_locate). *ran
+ * (ran may be NULL): "run", "mission" or "capture" once the file is loaded, "" before. */
+FMB_API fmb_status fmb_run_file(const char *path, const fmb_run_options *opt, fmb_overrides *o,
+                                const char *csv, const char **ran, fmb_error *err);
 
 #ifdef __cplusplus
 }

@@ -73,7 +73,7 @@ fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_er
     close(fd);
     fmb_errorf(err, FMB_ERR_INPUT, path, 0, NULL,
                "the sweep's lock is %s, not a regular file: remove it",
-               fmb_file_kind(path) ? fmb_file_kind(path) : "gone");
+               fmb_path_kind(path) ? fmb_path_kind(path) : "gone");
     return NULL;
   }
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {

@@ -117,14 +117,14 @@ static const char *mode_kind(mode_t m) {
   return "a special file";
 }
 
-const char *fmb_file_kind(const char *path) {
+const char *fmb_path_kind(const char *path) {
   struct stat s;
   return lstat(path, &s) == 0 ? mode_kind(s.st_mode) : NULL;
 }
 
 /* Refuse a target that exists and is not a regular file. */
 static fmb_status check_regular(const char *path, const char *option, fmb_error *err) {
-  const char *kind = fmb_file_kind(path);
+  const char *kind = fmb_path_kind(path);
   if (!kind || !kind[0])
     return FMB_OK;
   if (!strcmp(kind, "a symbolic link")) {
@@ -189,7 +189,7 @@ fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_e
   size_t len = strlen(p);
   while (len > 1 && p[len - 1] == '/') /* "out/" is the folder out */
     p[--len] = '\0';
-  const char *kind = fmb_file_kind(p);
+  const char *kind = fmb_path_kind(p);
   if (kind && strcmp(kind, "a directory"))
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
                       "'%s' is %s, not a directory: the output folder must be a directory or "
@@ -206,7 +206,7 @@ fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_e
     }
   if (mkdir(p, 0777) != 0 && errno != EEXIST)
     return fmb_errorf_errno(err, errno, dir, option, "cannot create the folder '%s'", dir);
-  kind = fmb_file_kind(p);
+  kind = fmb_path_kind(p);
   if (!kind || strcmp(kind, "a directory")) /* made by someone else in between */
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option, "'%s' is not a directory", dir);
   return FMB_OK;

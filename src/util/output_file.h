@@ -43,6 +43,6 @@ int fmb_output_remove_stale(const char *path);
 
 /* What the file at path is, for messages ("a character device", "a FIFO", "a directory",
  * "a symbolic link", ...; lstat), "" when it is a regular file, NULL when it does not exist. */
-const char *fmb_file_kind(const char *path);
+const char *fmb_path_kind(const char *path);
 
 #endif

@@ -67,7 +67,7 @@ static void test_kinds(void) {
   CHECK(mkfifo(at("fifo"), 0666) == 0);
   CHECK(refused(at("fifo"), "--summary-json", "is a FIFO"));
   CHECK(fmb_output_remove_stale(at("fifo")) == 0 &&
-        !strcmp(fmb_file_kind(at("fifo")), "a FIFO (named pipe)"));
+        !strcmp(fmb_path_kind(at("fifo")), "a FIFO (named pipe)"));
   CHECK(symlink("old.csv", at("link")) == 0);
   CHECK(refused(at("link"), "-o", "is a symbolic link (to 'old.csv')"));
   CHECK(fmb_output_remove_stale(at("link")) == 0 && holds(at("old.csv"), "old\n"));
@@ -138,7 +138,7 @@ static void test_write(void) {
 static void test_dirs(void) {
   fmb_error err;
   CHECK(fmb_output_dir(at("vtk/a/b"), "--vtk", 1, &err) == FMB_OK &&
-        !strcmp(fmb_file_kind(at("vtk/a/b")), "a directory"));
+        !strcmp(fmb_path_kind(at("vtk/a/b")), "a directory"));
   CHECK(fmb_output_dir(at("old.csv"), "--vtk", 1, &err) == FMB_ERR_INPUT &&
         strstr(err.msg, "is a regular file, not a directory"));
   CHECK(symlink("vtk", at("vlink")) == 0);
