@@ -49,7 +49,8 @@ set(FLEXMB_TESTS
   capture/test_capture
   cli/test_cli
   cli/test_cli_limits
-  study/test_study_exec)
+  study/test_study_exec
+  study/test_run_file)
 
 function(flexmb_add_test path)
   get_filename_component(name ${path} NAME)
