@@ -231,8 +231,8 @@ FMB_API int fmb_model_nhinge(const fmb_model *m); /* = n */
  * nq = ny when every free hinge uses Euler angles (the paper's models). */
 FMB_API int fmb_model_ny(const fmb_model *m); /* rates ẏ = generalized velocities (eq. 23) */
 FMB_API int fmb_model_nq(const fmb_model *m); /* position coordinates y */
-FMB_API int
-fmb_model_nstate(const fmb_model *m); /* integrated state: [y (nq); ẏ (ny); work_in; work_damp] */
+/* the integrated state: [y (nq); ẏ (ny); work_in; work_damp] */
+FMB_API int fmb_model_nstate(const fmb_model *m);
 /* The name of state entry k in 0..nstate-1, which is also its CSV column: the coordinates
  * (x1 ... gamma1, or x1 y1 z1 quat1_w ... quat1_z for a quaternion hinge), the rates ("d" +
  * coordinate, or omega1_x/y/z for a quaternion hinge's angular velocity), work_input and
