@@ -10,7 +10,8 @@
  * FMB_ERR_IO (exit 4) when the operating system refuses (missing, no permission, a directory,
  * a read error; err->errnum set), FMB_ERR_INPUT (exit 2) for a file that is not a regular one
  * or is too large, FMB_ERR_NOMEM. Errors are located at path (err->file; line 0); a caller
- * that names the file from another one relocates the record. */
+ * that names the file from another one relocates the record. The size limits and
+ * fmb_input_fopen are public (flexmb/fileio.h). */
 #ifndef FLEXMB_UTIL_INPUT_FILE_H
 #define FLEXMB_UTIL_INPUT_FILE_H
 

@@ -1,10 +1,10 @@
-/* Output files (internal; the public part is flexmb/fileio.h): every file flexmb writes goes
- * through here. A target is written only when it is a regular file or nothing (never a device, a
- * FIFO, a socket, a directory, nor through a symbolic link), never when it is one of the command's
- * inputs or another of its outputs, and always beside itself first (a temporary name in the same
- * folder, or the run's
- * ".partial"), renamed into place when complete. A wrong target is bad input (FMB_ERR_INPUT);
- * an operating-system failure is FMB_ERR_IO with errno's text. */
+/* Output files (internal; the part a driver uses is public: flexmb/fileio.h): every file
+ * flexmb writes goes through here. A target is written only when it is a regular file or
+ * nothing (never a device, a FIFO, a socket, a directory, nor through a symbolic link), never
+ * when it is one of the command's inputs or another of its outputs, and always beside itself
+ * first (a temporary name in the same folder, or the run's ".partial"), renamed into place when
+ * complete. A wrong target is bad input (FMB_ERR_INPUT); an operating-system failure is
+ * FMB_ERR_IO with errno's text. */
 #ifndef FLEXMB_UTIL_OUTPUT_FILE_H
 #define FLEXMB_UTIL_OUTPUT_FILE_H
 
