@@ -53,3 +53,22 @@ def test_output_onto_the_scenario_is_refused(tmp_path):
     with pytest.raises(flexmb.InputError, match="is the scenario itself"):
         flexmb.run(str(scen), output=str(scen))
     assert scen.read_text() == text
+
+
+def test_scenario_that_is_a_fifo_is_refused_unread(tmp_path):
+    """The format peek of flexmb.run opens the scenario as the loaders do: a FIFO without a
+    writer is refused at once, never waited on (in a child process, so that a regression
+    fails by its timeout instead of hanging the suite)."""
+    import subprocess
+    import sys
+
+    fifo = tmp_path / "scenario.yaml"
+    os.mkfifo(fifo)
+    code = ("import flexmb, sys\n"
+            "try:\n"
+            "    flexmb.run(sys.argv[1])\n"
+            "except flexmb.InputError as e:\n"
+            "    print(e)\n")
+    r = subprocess.run([sys.executable, "-c", code, str(fifo)], capture_output=True, text=True,
+                       timeout=30)
+    assert r.returncode == 0 and "FIFO" in r.stdout, (r.stdout, r.stderr)
