@@ -1,8 +1,7 @@
-/* Monotonic wall-clock time (internal). */
+/* Monotonic wall-clock time: declared public in flexmb/error.h (fmb_now_s). */
 #ifndef FLEXMB_UTIL_CLOCK_H
 #define FLEXMB_UTIL_CLOCK_H
 
-/* Seconds since an arbitrary origin, monotonic (for the reports' wall_s). */
-double fmb_now_s(void);
+#include "flexmb/error.h"
 
 #endif

@@ -10,30 +10,18 @@
  * FMB_ERR_IO (exit 4) when the operating system refuses (missing, no permission, a directory,
  * a read error; err->errnum set), FMB_ERR_INPUT (exit 2) for a file that is not a regular one
  * or is too large, FMB_ERR_NOMEM. Errors are located at path (err->file; line 0); a caller
- * that names the file from another one relocates the record. */
+ * that names the file from another one relocates the record. The size limits and
+ * fmb_input_fopen are public (flexmb/fileio.h). */
 #ifndef FLEXMB_UTIL_INPUT_FILE_H
 #define FLEXMB_UTIL_INPUT_FILE_H
 
 #include <stdint.h>
 #include <stdio.h>
 
-#include "flexmb/error.h"
-
-/* The size limits of each kind of input (bytes) */
-#define FMB_INPUT_MAX_YAML                                                                         \
-  ((uint64_t)256 << 20) /* YAML: model, scenario, modal, structure, study */
-#define FMB_INPUT_MAX_TABLE ((uint64_t)256 << 20) /* a scenario's input table (CSV) */
-#define FMB_INPUT_MAX_TRACE                                                                        \
-  ((uint64_t)4 << 30) /* a run's CSV read back (compare, eval, restart)                            \
-                       */
-#define FMB_INPUT_MAX_MESH                                                                         \
-  ((uint64_t)512 << 20) /* Gmsh: .geo (and what it includes), .msh, .step */
+#include "flexmb/fileio.h" /* the size limits, fmb_input_fopen */
 
 /* Open path for reading: a file descriptor (blocking reads), or -1 with err filled. */
 int fmb_input_open(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
-
-/* The same as a stdio stream ("rb"), or NULL with err filled. */
-FILE *fmb_input_fopen(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
 
 /* Check path as fmb_input_open does and close it again: for a file another library opens. */
 fmb_status fmb_input_check(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
