@@ -133,6 +133,7 @@ set(FLEXMB_SOURCES
   src/io/vtk_mesh.c
   src/io/vtk_write.c
   src/io/yaml_read.c
+  src/io/yaml_fields.c
   # run
   src/run/columns.c
   src/run/compare.c

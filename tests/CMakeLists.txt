@@ -36,6 +36,7 @@ set(FLEXMB_TESTS
   io/test_urdf
   io/test_scenario_file
   io/test_yaml_read
+  io/test_yaml_fields
   io/test_csv
   run/test_compare
   run/test_run_core

@@ -12,35 +12,83 @@
 #include "io/csv.h"
 #include "io/input_files.h"
 #include "io/scenario_read.h"
+#include "io/yaml_fields.h"
 #include "io/yaml_read.h"
 #include "util/bounds.h"
 #include "util/errors.h"
 #include "util/input_file.h"
 #include "util/suggest.h"
 
-static const char *const top_keys[] = {"format",
-                                       "version",
-                                       "model",
-                                       "t_final",
-                                       "dt",
-                                       "integrator",
-                                       "rtol",
-                                       "atol",
-                                       "solver",
-                                       "assembly",
-                                       "refine_epsilon",
-                                       "refine_max_iterations",
-                                       "output_every",
-                                       "columns",
-                                       "initial",
-                                       "inputs",
-                                       "prescribed",
-                                       "mission", /* parsed by fmb_mission_load (mission_file.c) */
-                                       NULL};
-static const char *const sine_keys[] = {"amplitude", "period",    "frequency_hz", "omega",
-                                        "phase",     "phase_deg", "offset",       NULL};
-static const char *const table_keys[] = {"file", "column", NULL};
-static const char *const wrench_keys[] = {"force", "torque", NULL};
+/* The top level of a scenario, in the order docs/file_formats.md lists it. */
+static const fmb_field scenario_fields[] = {
+    FMB_SECTION("format", "flexmb-scenario"),
+    FMB_SECTION("version", "1"),
+    FMB_SECTION("model", "the model file, relative to this file"),
+    FMB_NUMBER(fmb_scenario, "t_final", t_final, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE,
+               FMB_BOUND_TIME, "s", "the end of the run"),
+    FMB_NUMBER(fmb_scenario, "dt", dt, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, 0, "s",
+               "the step, at most t_final"),
+    FMB_SECTION("integrator", "gill (default) | rk4 | the SUNDIALS integrators"),
+    FMB_NUMBER(fmb_scenario, "rtol", rtol, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0, "",
+               "relative tolerance of the adaptive integrators (default 1e-8)"),
+    FMB_NUMBER(fmb_scenario, "atol", atol, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0, "",
+               "absolute tolerance of the adaptive integrators (default 1e-10)"),
+    FMB_SECTION("solver", "gauss | cholesky | tree"),
+    FMB_SECTION("assembly", "articulated (default) | composite | jourdain"),
+    FMB_NUMBER(fmb_scenario, "refine_epsilon", options.refine_eps, FMB_FIELD_POSITIVE, 0, "",
+               "the threshold of the Gauss solve's iterative refinement"),
+    FMB_INT(fmb_scenario, "refine_max_iterations", options.refine_max_iter, 0, 1,
+            FMB_BOUND_ITERATIONS,
+            "a refinement that has not converged in a few iterations does not converge",
+            "the refinement's iteration cap"),
+    FMB_INT(fmb_scenario, "output_every", output_every, 0, 1, 0, NULL,
+            "a row every k steps (default 1)"),
+    FMB_SECTION("columns", "the output columns (default: all)"),
+    FMB_SECTION("initial", "coordinates and rates by name"),
+    FMB_SECTION("inputs", "signals on hinges and bodies"),
+    FMB_SECTION("prescribed", "coordinates whose motion is imposed"),
+    FMB_SECTION("mission", "a mission run (mission_file.c)"),
+    FMB_FIELDS_END};
+
+/* A sine signal: offset + amplitude sin(omega t + phase). */
+typedef struct sine_in {
+  double amplitude, period, frequency_hz, omega, phase, phase_deg, offset;
+} sine_in;
+static const fmb_field sine_fields[] = {
+    FMB_NUMBER(sine_in, "amplitude", amplitude, FMB_FIELD_REQUIRED, FMB_BOUND_LOAD, "(N or N m)",
+               "the amplitude"),
+    FMB_NUMBER(sine_in, "period", period, 0, 0, "s", "2 pi / omega"),
+    FMB_NUMBER(sine_in, "frequency_hz", frequency_hz, 0,
+               FMB_BOUND_OMEGA / (2 * 3.14159265358979323846), "Hz", "omega / (2 pi)"),
+    FMB_NUMBER(sine_in, "omega", omega, 0, FMB_BOUND_OMEGA, "rad/s", "the angular frequency"),
+    FMB_NUMBER(sine_in, "phase", phase, 0, FMB_BOUND_ANGLE, "rad", "the phase"),
+    FMB_NUMBER(sine_in, "phase_deg", phase_deg, 0, FMB_BOUND_ANGLE * 180 / 3.14159265358979323846,
+               "deg", "the phase in degrees"),
+    FMB_NUMBER(sine_in, "offset", offset, 0, FMB_BOUND_LOAD, "(N or N m)", "added to the sine"),
+    FMB_FIELDS_END};
+
+/* A tabulated signal: a CSV file's column against its first (t). */
+typedef struct table_in {
+  char file[FMB_PATH_MAX], column[FMB_NAME_MAX];
+} table_in;
+static const fmb_field table_fields[] = {
+    FMB_STRING(table_in, "file", file, FMB_FIELD_REQUIRED, "the CSV file, relative to this file"),
+    FMB_STRING(table_in, "column", column, 0, "the value column (default: the second)"),
+    FMB_FIELDS_END};
+
+/* The wrench on a body: force and torque, 3 signals each (inertial frame). */
+static const fmb_field wrench_fields[] = {FMB_SECTION("force", "3 signals (N)"),
+                                          FMB_SECTION("torque", "3 signals (N m)"), FMB_FIELDS_END};
+
+const fmb_field *fmb_scenario_fields(void) {
+  return scenario_fields;
+}
+
+const fmb_field *const *fmb_scenario_tables(void) {
+  static const fmb_field *const tables[] = {scenario_fields, sine_fields, table_fields,
+                                            wrench_fields, NULL};
+  return tables;
+}
 
 static const double fmb_pi = 3.14159265358979323846;
 
@@ -274,83 +322,46 @@ static fmb_status read_table(const fmb_yaml *y, const char *path, const char *co
  * Signals: number | {sine: {...}} | {sum: [...]} | {table: {...}}
  * ------------------------------------------------------------------------------------- */
 
-static fmb_status opt_number(const fmb_yaml *y, struct fy_node *map, const char *where,
-                             const char *key, double *v, int *present) {
-  int line;
-  struct fy_node *n = fmb_yaml_get(map, key, &line);
-  *present = n != NULL;
-  return n ? fmb_yaml_number(y, n, line, where, key, v) : FMB_OK;
-}
-
-/* The same with |v| <= bound (util/bounds.h). */
-static fmb_status opt_bounded(const fmb_yaml *y, struct fy_node *map, const char *where,
-                              const char *key, double bound, const char *unit, double *v,
-                              int *present) {
-  int line;
-  struct fy_node *n = fmb_yaml_get(map, key, &line);
-  *present = n != NULL;
-  return n ? fmb_yaml_number_bounded(y, n, line, where, key, bound, unit, v) : FMB_OK;
-}
-
-/* The angular frequency of a sine from period, frequency_hz or omega, within FMB_BOUND_OMEGA
- * (omega t must stay finite, and so must what it drives). */
+/* The angular frequency of a sine from exactly one of period, frequency_hz or omega, within
+ * FMB_BOUND_OMEGA (omega t must stay finite, and so must what it drives). */
 static fmb_status sine_omega(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                             double *omega) {
+                             sine_in *s, double *omega) {
   const double two_pi = 2.0 * fmb_pi;
-  double period = 0, fhz = 0;
-  int has_p, has_f, has_w, pl = line;
-  fmb_status st;
-  if ((st = opt_number(y, n, where, "period", &period, &has_p)) ||
-      (st = opt_bounded(y, n, where, "frequency_hz", FMB_BOUND_OMEGA / two_pi, "Hz", &fhz,
-                        &has_f)) ||
-      (st = opt_bounded(y, n, where, "omega", FMB_BOUND_OMEGA, "rad/s", omega, &has_w)))
-    return st;
-  if (has_p + has_f + has_w != 1)
+  int pl = line, has_p = fmb_yaml_get(n, "period", &pl) != NULL;
+  int has_f = fmb_yaml_get(n, "frequency_hz", NULL) != NULL;
+  if (has_p + has_f + (fmb_yaml_get(n, "omega", NULL) != NULL) != 1)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                          "sine needs exactly one of period (s), frequency_hz or omega (rad/s)");
+  *omega = has_f ? two_pi * s->frequency_hz : s->omega;
   if (has_p) {
-    fmb_yaml_get(n, "period", &pl);
-    if (!(period > 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, where, "period must be > 0, got %.17g", period);
-    if (!(period >= two_pi / FMB_BOUND_OMEGA) || period > FMB_BOUND_TIME)
+    if (!(s->period > 0))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, where, "period must be > 0, got %.17g", s->period);
+    if (!(s->period >= two_pi / FMB_BOUND_OMEGA) || s->period > FMB_BOUND_TIME)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, where,
                            "period = %.6g s is out of bounds: it must be in [%.6g, %g] s (2 pi / "
                            "period, the angular frequency, at most %g rad/s)",
-                           period, two_pi / FMB_BOUND_OMEGA, FMB_BOUND_TIME, FMB_BOUND_OMEGA);
-    *omega = two_pi / period;
-  } else if (has_f) {
-    *omega = two_pi * fhz;
+                           s->period, two_pi / FMB_BOUND_OMEGA, FMB_BOUND_TIME, FMB_BOUND_OMEGA);
+    *omega = two_pi / s->period;
   }
   return FMB_OK;
 }
 
 static fmb_status read_sine(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
                             fmb_signal **out) {
-  static const char *load = "(N or N m)";
-  fmb_status st;
-  double amp, omega = 0, phase = 0, phase_deg = 0, offset = 0;
-  int has_ph, has_phd, has_off, vline;
-  struct fy_node *a;
-  if ((st = fmb_yaml_map(y, n, line, where, "sine")))
+  sine_in s = {0};
+  double omega = 0;
+  fmb_status st = fmb_yaml_map(y, n, line, where, "sine");
+  if (st)
     return st;
   line = fmb_yaml_line(n, line);
-  if ((st = fmb_yaml_check_keys(y, n, line, where, sine_keys)))
+  if ((st = fmb_fields_read(y, n, line, where, sine_fields, &s)) ||
+      (st = sine_omega(y, n, line, where, &s, &omega)))
     return st;
-  if ((st = fmb_yaml_require(y, n, line, where, "amplitude", &a, &vline)))
-    return st;
-  if ((st = fmb_yaml_number_bounded(y, a, vline, where, "amplitude", FMB_BOUND_LOAD, load, &amp)))
-    return st;
-  if ((st = sine_omega(y, n, line, where, &omega)) ||
-      (st = opt_bounded(y, n, where, "phase", FMB_BOUND_ANGLE, "rad", &phase, &has_ph)) ||
-      (st = opt_bounded(y, n, where, "phase_deg", FMB_BOUND_ANGLE * 180.0 / fmb_pi, "deg",
-                        &phase_deg, &has_phd)) ||
-      (st = opt_bounded(y, n, where, "offset", FMB_BOUND_LOAD, load, &offset, &has_off)))
-    return st;
-  if (has_ph && has_phd)
+  if (fmb_yaml_get(n, "phase", NULL) && fmb_yaml_get(n, "phase_deg", NULL))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "give phase (rad) or phase_deg, not both");
-  if (has_phd)
-    phase = phase_deg * fmb_pi / 180.0;
-  *out = fmb_signal_sine(amp, omega, phase, offset);
+  if (fmb_yaml_get(n, "phase_deg", NULL))
+    s.phase = s.phase_deg * fmb_pi / 180.0;
+  *out = fmb_signal_sine(s.amplitude, omega, s.phase, s.offset);
   return *out ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
 }
 
@@ -388,25 +399,16 @@ static fmb_status read_sum(const fmb_yaml *y, struct fy_node *n, int line, const
 
 static fmb_status read_table_signal(const fmb_yaml *y, struct fy_node *n, int line,
                                     const char *where, fmb_signal **out) {
-  char rel[FMB_PATH_MAX], path[FMB_PATH_MAX], column[FMB_NAME_MAX];
-  struct fy_node *f, *c;
-  int fline, cline;
-  fmb_status st;
-  if ((st = fmb_yaml_map(y, n, line, where, "table")))
+  table_in t = {"", ""};
+  char path[FMB_PATH_MAX];
+  int fline;
+  fmb_status st = fmb_yaml_map(y, n, line, where, "table");
+  if (st || (st = fmb_fields_read(y, n, fmb_yaml_line(n, line), where, table_fields, &t)))
     return st;
-  line = fmb_yaml_line(n, line);
-  if ((st = fmb_yaml_check_keys(y, n, line, where, table_keys)))
-    return st;
-  if ((st = fmb_yaml_require(y, n, line, where, "file", &f, &fline)))
-    return st;
-  if ((st = fmb_yaml_string(y, f, fline, where, "file", rel, sizeof rel)))
-    return st;
-  if (fmb_path_join_dir(y->file, rel, path, sizeof path))
+  fmb_yaml_get(n, "file", &fline);
+  if (fmb_path_join_dir(y->file, t.file, path, sizeof path))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, fline, where, "table file path is too long");
-  c = fmb_yaml_get(n, "column", &cline);
-  if (c && (st = fmb_yaml_string(y, c, cline, where, "column", column, sizeof column)))
-    return st;
-  return read_table(y, path, c ? column : NULL, fline, where, out);
+  return read_table(y, path, fmb_yaml_get(n, "column", NULL) ? t.column : NULL, fline, where, out);
 }
 
 static fmb_status read_signal(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
@@ -699,19 +701,19 @@ static fmb_status read_wrench(const fmb_yaml *y, struct fy_node *v, int line, co
   if ((st = fmb_yaml_map(y, v, line, where, "a body input")))
     return st;
   line = fmb_yaml_line(v, line);
-  if ((st = fmb_yaml_check_keys(y, v, line, where, wrench_keys)))
+  if ((st = fmb_fields_check_keys(y, v, line, where, wrench_fields)))
     return st;
   for (int part = 0; part < 2; part++) {
     int vline, count;
-    struct fy_node *seq = fmb_yaml_get(v, wrench_keys[part], &vline);
+    struct fy_node *seq = fmb_yaml_get(v, wrench_fields[part].key, &vline);
     if (!seq)
       continue;
-    if ((st = fmb_yaml_seq(y, seq, vline, where, wrench_keys[part], &count)))
+    if ((st = fmb_yaml_seq(y, seq, vline, where, wrench_fields[part].key, &count)))
       return st;
     if (count != 3)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
                            "%s must have 3 signals (x, y, z, inertial frame), found %d",
-                           wrench_keys[part], count);
+                           wrench_fields[part].key, count);
     for (int i = 0; i < 3; i++) {
       fmb_signal **slot = &sc->wrench_input[6 * body + 3 * part + i];
       if ((st = read_signal(y, fmb_yaml_item(seq, i), vline, where, slot)))
@@ -828,133 +830,67 @@ static fmb_status read_model_ref(const fmb_yaml *y, struct fy_node *root, fmb_sc
   return FMB_OK;
 }
 
-/* t_final > 0, 0 < dt <= t_final, and output_every >= 1 (default 1) */
-static fmb_status read_time_grid(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
-  fmb_status st;
-  struct fy_node *n;
-  int line;
-  if ((st = fmb_yaml_require(y, root, 1, "", "t_final", &n, &line)) ||
-      (st = fmb_yaml_number(y, n, line, "", "t_final", &sc->t_final)))
+/* The string at key, found among names (NULL-terminated): *k its index, -1 if it is none of
+ * them, -2 if the key is absent. */
+static fmb_status read_name(const fmb_yaml *y, struct fy_node *root, const char *key,
+                            const char *const *names, int *line, int *k) {
+  char buf[32];
+  struct fy_node *n = fmb_yaml_get(root, key, line);
+  *k = -2;
+  if (!n)
+    return FMB_OK;
+  fmb_status st = fmb_yaml_string(y, n, *line, "", key, buf, sizeof buf);
+  if (st)
     return st;
-  if (!(sc->t_final > 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "t_final must be > 0, got %.17g", sc->t_final);
-  if ((st = fmb_yaml_bound(y, line, "", "t_final", sc->t_final, FMB_BOUND_TIME, "s")))
-    return st; /* omega t of the inputs stays finite */
-  if ((st = fmb_yaml_require(y, root, 1, "", "dt", &n, &line)) ||
-      (st = fmb_yaml_number(y, n, line, "", "dt", &sc->dt)))
-    return st;
-  if (!(sc->dt > 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "dt must be > 0, got %.17g", sc->dt);
-  if (sc->dt > sc->t_final)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "dt (%.17g) must not exceed t_final (%.17g)",
-                         sc->dt, sc->t_final);
-  sc->output_every = 1;
-  if ((n = fmb_yaml_get(root, "output_every", &line))) {
-    long k;
-    if ((st = fmb_yaml_int(y, n, line, "", "output_every", &k)))
-      return st;
-    if (k < 1)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "output_every must be >= 1, got %ld", k);
-    sc->output_every = (int)k;
-  }
+  for (*k = 0; names[*k]; (*k)++)
+    if (!strcmp(buf, names[*k]))
+      return FMB_OK;
+  *k = -1;
   return FMB_OK;
 }
 
-/* The integrator (default gill) and the tolerances of the adaptive ones */
-static fmb_status read_integrator(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
-  fmb_status st;
-  struct fy_node *n;
-  int line, present;
+/* The run settings of scenario_fields, then what joins them: dt <= t_final, the integrator
+ * and the computational path (solver: gauss | cholesky | tree; assembly: composite |
+ * jourdain | articulated; a solver alone selects composite: a path that solves Z). */
+static fmb_status read_settings(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
+  static const char *const solvers[] = {"gauss", "cholesky", "tree", NULL};
+  static const char *const assemblies[] = {"composite", "jourdain", "articulated", NULL};
+  sc->output_every = 1;
   sc->method = FMB_METHOD_GILL;
-  if ((n = fmb_yaml_get(root, "integrator", &line))) {
+  sc->rtol = 1e-8; /* tolerances of the adaptive (SUNDIALS) integrators; gill and rk4 ignore */
+  sc->atol = 1e-10;
+  fmb_options_default(&sc->options);
+  int line;
+  fmb_status st;
+  for (const fmb_field *f = scenario_fields; f->key; f++)
+    if (f->type != FMB_FIELD_SECTION && (st = fmb_field_read(y, root, 1, "", f, sc, NULL)))
+      return st;
+  if (fmb_yaml_get(root, "dt", &line) && sc->dt > sc->t_final)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "dt (%.17g) must not exceed t_final (%.17g)",
+                         sc->dt, sc->t_final);
+  struct fy_node *n = fmb_yaml_get(root, "integrator", &line);
+  if (n) {
     char buf[32];
     if (fmb_yaml_string(y, n, line, "", "integrator", buf, sizeof buf) ||
         !fmb_method_from_name(buf, &sc->method))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be %s", FMB_METHOD_NAMES);
   }
-  /* tolerances of the adaptive (SUNDIALS) integrators; ignored by gill and rk4 */
-  sc->rtol = 1e-8;
-  sc->atol = 1e-10;
-  static const char *const tol_keys[] = {"rtol", "atol"};
-  for (int k = 0; k < 2; k++) {
-    double v;
-    if ((st = opt_number(y, root, "", tol_keys[k], &v, &present)))
-      return st;
-    if (present) {
-      fmb_yaml_get(root, tol_keys[k], &line);
-      if (!(v > 0) || !isfinite(v))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must be finite and > 0, got %.17g",
-                             tol_keys[k], v);
-      *(k ? &sc->atol : &sc->rtol) = v;
-    }
-  }
-  return FMB_OK;
-}
-
-/* The computational path: solver: gauss | cholesky | tree; assembly: composite | jourdain |
- * articulated (a solver alone selects composite: a path that solves Z) */
-static fmb_status read_path(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
-  static const char *const solvers[] = {"gauss", "cholesky", "tree"};
-  static const char *const assemblies[] = {"composite", "jourdain", "articulated"};
-  fmb_status st;
-  char buf[32];
-  int line;
-  struct fy_node *n = fmb_yaml_get(root, "solver", &line);
-  if (n) {
-    if ((st = fmb_yaml_string(y, n, line, "", "solver", buf, sizeof buf)))
-      return st;
-    int k = 0;
-    while (k < 3 && strcmp(buf, solvers[k]))
-      k++;
-    if (k == 3)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
+  int k;
+  if ((st = read_name(y, root, "solver", solvers, &line, &k)))
+    return st;
+  if (k == -1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
+  if (k >= 0) { /* without an assembly: a path that solves Z (the articulated default forms none) */
     sc->options.solver = (fmb_solver_kind)k;
-  }
-  n = fmb_yaml_get(root, "assembly", &line);
-  if (n) {
-    if ((st = fmb_yaml_string(y, n, line, "", "assembly", buf, sizeof buf)))
-      return st;
-    int k = 0;
-    while (k < 3 && strcmp(buf, assemblies[k]))
-      k++;
-    if (k == 3)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                           "assembly must be composite, jourdain or articulated");
-    sc->options.assembly = (fmb_assembly_kind)k;
-  } else if (fmb_yaml_get(root, "solver", &line)) {
-    /* a solver without an assembly: a path that solves Z (the articulated default forms
-     * none) */
     sc->options.assembly = FMB_ASSEMBLY_COMPOSITE;
   }
-  return FMB_OK;
-}
-
-/* The iterative refinement of the Gauss solve: refine_epsilon > 0, refine_max_iterations >= 1 */
-static fmb_status read_refinement(const fmb_yaml *y, struct fy_node *root, fmb_scenario *sc) {
-  fmb_status st;
-  struct fy_node *n;
-  int line, present;
-  double eps;
-  if ((st = opt_number(y, root, "", "refine_epsilon", &eps, &present)))
+  if ((st = read_name(y, root, "assembly", assemblies, &line, &k)))
     return st;
-  if (present) {
-    fmb_yaml_get(root, "refine_epsilon", &line);
-    if (!(eps > 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "refine_epsilon must be > 0, got %.17g",
-                           eps);
-    sc->options.refine_eps = eps;
-  }
-  if ((n = fmb_yaml_get(root, "refine_max_iterations", &line))) {
-    long k;
-    if ((st = fmb_yaml_int(y, n, line, "", "refine_max_iterations", &k)))
-      return st;
-    if (k < 1 || k > FMB_BOUND_ITERATIONS)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                           "refine_max_iterations must be in [1, %d], got %ld (a refinement "
-                           "that has not converged in a few iterations does not converge)",
-                           FMB_BOUND_ITERATIONS, k);
-    sc->options.refine_max_iter = (int)k;
-  }
+  if (k == -1)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                         "assembly must be composite, jourdain or articulated");
+  if (k >= 0)
+    sc->options.assembly = (fmb_assembly_kind)k;
   return FMB_OK;
 }
 
@@ -999,7 +935,7 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
   struct fy_node *n;
   int line;
   snprintf(sc->file, sizeof sc->file, "%s", y->file);
-  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
+  if ((st = fmb_fields_check_keys(y, root, 1, "", scenario_fields)))
     return st;
   if ((st = fmb_yaml_header(y, root, "flexmb-scenario")))
     return st;
@@ -1012,11 +948,7 @@ static fmb_status read_scenario(const fmb_yaml *y, struct fy_node *root, void *o
     return st;
   const fmb_model *m = sc->model;
   int ny = fmb_model_ny(m), nb = fmb_model_nbody(m), nstate = fmb_model_nstate(m);
-  if ((st = read_time_grid(y, root, sc)) || (st = read_integrator(y, root, sc)))
-    return st;
-  fmb_options_default(&sc->options);
-  if ((st = read_path(y, root, sc)) || (st = read_refinement(y, root, sc)) ||
-      (st = read_columns(y, root, sc)))
+  if ((st = read_settings(y, root, sc)) || (st = read_columns(y, root, sc)))
     return st;
   sc->state0 = calloc((size_t)(nstate > 0 ? nstate : 1), sizeof *sc->state0);
   sc->hinge_input = calloc((size_t)(ny > 0 ? ny : 1), sizeof *sc->hinge_input);

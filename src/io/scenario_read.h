@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "io/yaml_read.h"
+#include "io/yaml_fields.h"
 #include "util/errors.h"
 
 /* The `prescribed:` section (scenario_prescribed.c) into sc->prescribed, sc->presc_accel;
@@ -60,5 +61,10 @@ fmb_coord_kind fmb_scenario_coord_kind(const fmb_model *m, int iy);
 fmb_status fmb_scenario_read_initial(const fmb_yaml *y, const fmb_model *m, struct fy_node *map,
                                      int line, double *state0, fmb_error **warnings,
                                      int *n_warnings);
+
+/* The field table of a scenario's top level (the keys --set may name there). */
+const fmb_field *fmb_scenario_fields(void);
+/* Every field table of a scenario's reader (the top level first), NULL-terminated. */
+const fmb_field *const *fmb_scenario_tables(void);
 
 #endif /* FLEXMB_SCENARIO_READ_H */

@@ -1,0 +1,146 @@
+/* The walker of field tables (yaml_fields.h). */
+#include "io/yaml_fields.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define FIELDS_MAX 64 /* the most keys a section has (a table with more is a programming error) */
+
+int fmb_fields_count(const fmb_field *fields) {
+  int n = 0;
+  while (fields[n].key)
+    n++;
+  return n;
+}
+
+const fmb_field *fmb_fields_find(const fmb_field *fields, const char *key) {
+  for (; fields->key; fields++)
+    if (!strcmp(fields->key, key))
+      return fields;
+  return NULL;
+}
+
+fmb_status fmb_fields_check_keys(const fmb_yaml *y, struct fy_node *map, int line,
+                                 const char *where, const fmb_field *fields) {
+  const char *keys[FIELDS_MAX + 1];
+  int n = 0;
+  for (; fields[n].key && n < FIELDS_MAX; n++)
+    keys[n] = fields[n].key;
+  keys[n] = NULL;
+  return fmb_yaml_check_keys(y, map, line, where, keys);
+}
+
+/* A number's bounds and sign, at the key's line. */
+static fmb_status check_number(const fmb_yaml *y, int line, const char *where, const fmb_field *f,
+                               const char *name, double v) {
+  const char *unit = f->unit ? f->unit : "";
+  if (f->flags & FMB_FIELD_RANGE) {
+    if (!(v >= f->lo && v <= f->hi))
+      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                           "%s = %.6g is out of its range [%g, %g]%s%s (%s)", name, v, f->lo, f->hi,
+                           unit[0] ? " " : "", unit,
+                           f->note ? f->note
+                                   : "beyond it the values it enters overflow or lose their "
+                                     "meaning");
+  } else if (f->hi > 0) {
+    fmb_status st = fmb_yaml_bound(y, line, where, name, v, f->hi, unit);
+    if (st)
+      return st;
+  }
+  if ((f->flags & FMB_FIELD_POSITIVE) && !(v > 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s> 0, got %.17g", name,
+                         f->flags & FMB_FIELD_FINITE ? "finite and " : "", v);
+  if ((f->flags & FMB_FIELD_NONNEG) && !(v >= 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= 0, got %.17g", name, v);
+  return FMB_OK;
+}
+
+static fmb_status read_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                           const fmb_field *f, int *out) {
+  long k;
+  fmb_status st = fmb_yaml_int(y, n, line, where, f->key, &k);
+  if (st)
+    return st;
+  long lo = (long)f->lo, hi = (long)f->hi;
+  if ((f->flags & FMB_FIELD_RANGE) && hi > 0 && (k < lo || k > hi))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be in [%ld, %ld], got %ld%s%s%s",
+                         f->key, lo, hi, k, f->note ? " (" : "", f->note ? f->note : "",
+                         f->note ? ")" : "");
+  if ((f->flags & FMB_FIELD_RANGE) && k < lo)
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= %ld, got %ld", f->key, lo,
+                         k);
+  *out = (int)k;
+  return FMB_OK;
+}
+
+static fmb_status read_enum(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+                            const fmb_field *f, int *out) {
+  char buf[40], list[200] = "";
+  fmb_status st = fmb_yaml_string(y, n, line, where, f->key, buf, sizeof buf);
+  if (st)
+    return st;
+  for (int k = 0; f->names[k]; k++)
+    if (!strcmp(buf, f->names[k])) {
+      *out = k;
+      return FMB_OK;
+    }
+  for (int k = 0; f->names[k]; k++)
+    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", f->names[k]);
+  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be one of %s, got '%s'", f->key,
+                       list, buf);
+}
+
+fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                          const fmb_field *f, void *dest, int *present) {
+  int kline;
+  struct fy_node *n = fmb_yaml_get(map, f->key, &kline);
+  if (present)
+    *present = n != NULL;
+  if (!n)
+    return f->flags & FMB_FIELD_REQUIRED
+               ? fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "missing required field '%s'", f->key)
+               : FMB_OK;
+  void *at = (char *)dest + f->offset;
+  fmb_status st = FMB_OK;
+  switch (f->type) {
+  case FMB_FIELD_NUMBER:
+    if (!(st = fmb_yaml_number(y, n, kline, where, f->key, at)))
+      st = check_number(y, kline, where, f, f->key, *(double *)at);
+    break;
+  case FMB_FIELD_VEC:
+    st = fmb_yaml_vec(y, n, kline, where, f->key, f->size, at);
+    for (int k = 0; !st && k < f->size; k++) {
+      char name[FMB_NAME_MAX + 16];
+      snprintf(name, sizeof name, "%s[%d]", f->key, k);
+      st = check_number(y, kline, where, f, name, ((double *)at)[k]);
+    }
+    break;
+  case FMB_FIELD_INT:
+    st = read_int(y, n, kline, where, f, at);
+    break;
+  case FMB_FIELD_BOOL:
+    st = fmb_yaml_bool(y, n, kline, where, f->key, at);
+    break;
+  case FMB_FIELD_STRING:
+    st = fmb_yaml_string(y, n, kline, where, f->key, at, (size_t)f->size);
+    break;
+  case FMB_FIELD_TEXT:
+    st = fmb_yaml_text(y, n, kline, where, f->key);
+    break;
+  case FMB_FIELD_ENUM:
+    st = read_enum(y, n, kline, where, f, at);
+    break;
+  case FMB_FIELD_SECTION:
+    break;
+  }
+  return st;
+}
+
+fmb_status fmb_fields_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                           const fmb_field *fields, void *dest) {
+  fmb_status st = fmb_fields_check_keys(y, map, line, where, fields);
+  for (const fmb_field *f = fields; !st && f->key; f++)
+    if (f->type != FMB_FIELD_SECTION)
+      st = fmb_field_read(y, map, line, where, f, dest, NULL);
+  return st;
+}

@@ -1,0 +1,106 @@
+/*
+ * Field tables: the keys of one section of a YAML file (a mapping), each with its type, the
+ * offset of its value in the reader's destination struct, whether it is required, its bounds,
+ * its unit and one line of documentation, read by one walker (fmb_fields_read).
+ *
+ * A table is the one place a key is written: the walker's unknown-key check ("did you mean")
+ * lists the table's keys, the fuzz dictionaries (tests/fuzz/ *.dict) and the key tables of
+ * docs/file_formats.md are checked against the tables by tests/io/test_yaml_fields.c, and
+ * fmb_fields_find answers whether a key belongs to a section (for --set paths).
+ *
+ * The walker only parses: a value of the right type within the bounds that keep it finite in
+ * what it enters. What a value means physically is judged by the model compiler.
+ */
+#ifndef FLEXMB_YAML_FIELDS_H
+#define FLEXMB_YAML_FIELDS_H
+
+#include <stddef.h>
+
+#include "io/yaml_read.h"
+
+typedef enum fmb_field_type {
+  FMB_FIELD_NUMBER,  /* double */
+  FMB_FIELD_VEC,     /* double[size] */
+  FMB_FIELD_INT,     /* int, a whole number */
+  FMB_FIELD_BOOL,    /* int, 0 or 1 */
+  FMB_FIELD_STRING,  /* char[size] */
+  FMB_FIELD_TEXT,    /* a string that is checked, not kept */
+  FMB_FIELD_ENUM,    /* int, the index of the value in names */
+  FMB_FIELD_SECTION, /* read by the reader's own code: the walker only knows the key */
+} fmb_field_type;
+
+/* Flags of a field. */
+enum {
+  FMB_FIELD_REQUIRED = 1, /* absent: "missing required field 'key'" */
+  FMB_FIELD_POSITIVE = 2, /* numbers: > 0 */
+  FMB_FIELD_NONNEG = 4,   /* numbers: >= 0 */
+  FMB_FIELD_RANGE = 8,    /* numbers: lo <= v <= hi (else hi, when > 0, bounds |v|) */
+  FMB_FIELD_FINITE = 16,  /* with POSITIVE: the message says "finite and > 0" */
+};
+
+typedef struct fmb_field {
+  const char *key;
+  fmb_field_type type;
+  size_t offset; /* of the value in the destination struct */
+  unsigned flags;
+  double lo, hi; /* numbers: |v| <= hi (hi > 0), or lo..hi with FMB_FIELD_RANGE; ints: lo..hi
+                    (hi 0: no upper bound) */
+  const char *unit;
+  int size;                 /* VEC: the number of values; STRING: the buffer's size */
+  const char *const *names; /* ENUM: the values, NULL-terminated */
+  const char *note;         /* appended to a range message: why the range */
+  const char *doc;          /* one line for the docs */
+} fmb_field;
+
+/* Table entries: the typed fields of struct T (m: the member, flags FMB_FIELD_*), a section
+ * the reader reads by hand, and the end of a table. */
+#define FMB_NUMBER(T, key, m, flags, hi, unit, doc)                                                \
+  { key, FMB_FIELD_NUMBER, offsetof(T, m), flags, 0, hi, unit, 0, NULL, NULL, doc }
+#define FMB_RANGE(T, key, m, flags, lo, hi, unit, doc)                                             \
+  {                                                                                                \
+    key, FMB_FIELD_NUMBER, offsetof(T, m), (flags) | FMB_FIELD_RANGE, lo, hi, unit, 0, NULL, NULL, \
+        doc                                                                                        \
+  }
+#define FMB_VEC(T, key, m, flags, n, hi, unit, doc)                                                \
+  { key, FMB_FIELD_VEC, offsetof(T, m), flags, 0, hi, unit, n, NULL, NULL, doc }
+#define FMB_INT(T, key, m, flags, lo, hi, note, doc)                                               \
+  {                                                                                                \
+    key, FMB_FIELD_INT, offsetof(T, m), (flags) | FMB_FIELD_RANGE, lo, hi, NULL, 0, NULL, note,    \
+        doc                                                                                        \
+  }
+#define FMB_BOOL(T, key, m, flags, doc)                                                            \
+  { key, FMB_FIELD_BOOL, offsetof(T, m), flags, 0, 0, NULL, 0, NULL, NULL, doc }
+#define FMB_STRING(T, key, m, flags, doc)                                                          \
+  {                                                                                                \
+    key, FMB_FIELD_STRING, offsetof(T, m), flags, 0, 0, NULL, (int)sizeof(((T *)0)->m), NULL,      \
+        NULL, doc                                                                                  \
+  }
+#define FMB_ENUM(T, key, m, flags, names, doc)                                                     \
+  { key, FMB_FIELD_ENUM, offsetof(T, m), flags, 0, 0, NULL, 0, names, NULL, doc }
+#define FMB_SECTION(key, doc)                                                                      \
+  { key, FMB_FIELD_SECTION, 0, 0, 0, 0, NULL, 0, NULL, NULL, doc }
+#define FMB_FIELDS_END                                                                             \
+  { NULL, FMB_FIELD_SECTION, 0, 0, 0, 0, NULL, 0, NULL, NULL, NULL }
+
+/* Every key of map (a mapping at line) must be in fields (ended by a field with key NULL):
+ * else "unknown field 'x' (did you mean 'y'? expected one of: ...)". */
+fmb_status fmb_fields_check_keys(const fmb_yaml *y, struct fy_node *map, int line,
+                                 const char *where, const fmb_field *fields);
+
+/* The keys check, then every field that is not a SECTION, in the table's order, into dest: a
+ * field that is absent is left as it is (the reader sets defaults first) or, required, is an
+ * error at the mapping's line. */
+fmb_status fmb_fields_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                           const fmb_field *fields, void *dest);
+
+/* One field of map into dest; *present (may be NULL) says whether it was there. */
+fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                          const fmb_field *f, void *dest, int *present);
+
+/* The field named key in fields, or NULL. */
+const fmb_field *fmb_fields_find(const fmb_field *fields, const char *key);
+
+/* The number of fields of a table. */
+int fmb_fields_count(const fmb_field *fields);
+
+#endif /* FLEXMB_YAML_FIELDS_H */
