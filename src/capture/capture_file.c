@@ -7,6 +7,7 @@
 #include "capture/capture_internal.h"
 #include "engine/model_internal.h"
 #include "io/scenario_read.h"
+#include "io/yaml_fields.h"
 #include "io/yaml_read.h"
 #include "util/bounds.h"
 #include "util/suggest.h"
@@ -37,61 +38,126 @@ void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
 
 static const double pi = 3.14159265358979323846;
 
-static const char *const top_keys[] = {"format",  "version",    "model",         "t_final",
-                                       "dt",      "integrator", "output_every",  "initial",
-                                       "gripper", "target",     "capture",       "geometry",
-                                       "contact", "clearance",  "joint_control", NULL};
+#define DEG_OF(x) ((x)*180 / 3.14159265358979323846) /* a bound in degrees */
+typedef fmb_capture_scenario cap;
 
-/* The bound of a value (util/bounds.h) and its unit, for messages. */
-typedef struct bound {
-  double max;
-  const char *unit;
-} bound;
-static const bound LENGTH = {FMB_BOUND_LENGTH, "m"}, RATE = {FMB_BOUND_RATE, "m/s"},
-                   RATE_DEG = {FMB_BOUND_RATE * 180 / 3.14159265358979323846, "deg/s"},
-                   ANGLE_DEG = {FMB_BOUND_ANGLE * 180 / 3.14159265358979323846, "deg"},
-                   GAIN = {FMB_BOUND_GAIN, ""}, TIME = {FMB_BOUND_TIME, "s"}, EXPONENT = {10, ""},
-                   FRICTION = {100, ""};
+/* The top level of a capture scenario. */
+static const fmb_field capture_fields[] = {
+    FMB_SECTION("format", "flexmb-capture"),
+    FMB_SECTION("version", "1"),
+    FMB_SECTION("model", "the scene model, relative to this file"),
+    FMB_NUMBER(cap, "t_final", t_final, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, FMB_BOUND_TIME,
+               "s", "the end of the run"),
+    FMB_NUMBER(cap, "dt", dt, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, FMB_BOUND_TIME, "s",
+               "the step, at most t_final"),
+    FMB_SECTION("integrator", "gill (default) | rk4"),
+    FMB_INT(cap, "output_every", output_every, 0, 1, 0, NULL, "a row every k steps (default 1)"),
+    FMB_SECTION("initial", "coordinates and rates by name, as in a scenario"),
+    FMB_SECTION("gripper", "the gripper frame in its body's frame"),
+    FMB_SECTION("target", "the target body, its grasp frame and its start"),
+    FMB_SECTION("capture", "the capture box and angle"),
+    FMB_SECTION("geometry", "the shapes"),
+    FMB_SECTION("contact", "the contact pairs and law"),
+    FMB_SECTION("clearance", "the distances monitored"),
+    FMB_SECTION("joint_control", "PD control of revolute coordinates"),
+    FMB_FIELDS_END};
 
-/* A number (count 0) or a vector of count numbers within b; absent: an error if required,
- * else out is left as it is. */
-static fmb_status get_values(const fmb_yaml *y, struct fy_node *map, const char *where,
-                             const char *key, int required, int count, bound b, double *out) {
-  int line;
-  struct fy_node *n = fmb_yaml_get(map, key, &line);
-  if (!n)
-    return required ? fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(map, 1), where,
-                                    "missing required field '%s'", key)
-                    : FMB_OK;
-  fmb_status st = count ? fmb_yaml_vec(y, n, line, where, key, count, out)
-                        : fmb_yaml_number(y, n, line, where, key, out);
-  for (int k = 0; !st && k < (count ? count : 1); k++) {
-    char f[FMB_NAME_MAX + 16];
-    snprintf(f, sizeof f, count ? "%s[%d]" : "%s", key, k);
-    st = fmb_yaml_bound(y, line, where, f, out[k], b.max, b.unit);
-  }
-  return st;
-}
+static const fmb_field gripper_fields[] = {
+    FMB_STRING(cap, "body", gripper_body, FMB_FIELD_REQUIRED, "the gripper's body"),
+    FMB_VEC(cap, "pos", grip_pos, FMB_FIELD_REQUIRED, 3, FMB_BOUND_LENGTH, "m",
+            "the frame's origin in the body frame"),
+    FMB_SECTION("rot", "E | P1 | P2 | 9 numbers | {euler_deg: [...]}"), FMB_FIELDS_END};
 
-static fmb_status get_num(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, int required, bound b, double *out) {
-  return get_values(y, map, where, key, required, 0, b, out);
-}
+/* The target's values that are not kept as read. */
+typedef struct target_in {
+  char body[FMB_NAME_MAX];
+  double offset[3], euler_deg[3], velocity[3], angular_velocity_deg[3];
+} target_in;
+static const fmb_field target_fields[] = {
+    FMB_STRING(target_in, "body", body, FMB_FIELD_REQUIRED, "the target body (on a free hinge)"),
+    FMB_SECTION("grasp", "{pos, rot}: the grasp frame in the target body frame"),
+    FMB_SECTION("start", "{offset, euler_deg}: the grasp frame in the gripper frame at t = 0"),
+    FMB_VEC(target_in, "velocity", velocity, 0, 3, FMB_BOUND_RATE, "m/s",
+            "the target's velocity (grasp-frame axes at t = 0)"),
+    FMB_VEC(target_in, "angular_velocity_deg", angular_velocity_deg, 0, 3, DEG_OF(FMB_BOUND_RATE),
+            "deg/s", "the target's angular velocity (target frame)"),
+    FMB_FIELDS_END};
+static const fmb_field grasp_fields[] = {
+    FMB_VEC(cap, "pos", grasp_pos, FMB_FIELD_REQUIRED, 3, FMB_BOUND_LENGTH, "m",
+            "the grasp frame's origin in the target body frame"),
+    FMB_SECTION("rot", "E | P1 | P2 | 9 numbers | {euler_deg: [...]}"), FMB_FIELDS_END};
+static const fmb_field start_fields[] = {
+    FMB_VEC(target_in, "offset", offset, FMB_FIELD_REQUIRED, 3, FMB_BOUND_LENGTH, "m",
+            "the grasp frame's origin in the gripper frame"),
+    FMB_VEC(target_in, "euler_deg", euler_deg, 0, 3, DEG_OF(FMB_BOUND_ANGLE), "deg",
+            "the grasp frame's rotation in the gripper frame (x-y-z)"),
+    FMB_FIELDS_END};
+static const fmb_field box_fields[] = {
+    FMB_VEC(cap, "box", box, FMB_FIELD_REQUIRED, 3, FMB_BOUND_LENGTH, "m",
+            "the capture box's half extents (> 0), grasp frame"),
+    FMB_NUMBER(cap, "max_angle_deg", max_angle, 0, DEG_OF(FMB_BOUND_ANGLE), "deg",
+               "the largest angle between the gripper and grasp frames (default 10)"),
+    FMB_FIELDS_END};
 
-static fmb_status get_vec(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, int required, bound b, double *out) {
-  return get_values(y, map, where, key, required, 3, b, out);
-}
+/* A frame's rotation given as Euler angles. */
+typedef struct euler_in {
+  double euler_deg[3];
+} euler_in;
+static const fmb_field euler_fields[] = {FMB_VEC(euler_in, "euler_deg", euler_deg,
+                                                 FMB_FIELD_REQUIRED, 3, DEG_OF(FMB_BOUND_ANGLE),
+                                                 "deg", "x-y-z Euler angles (eq. 29)"),
+                                         FMB_FIELDS_END};
 
-/* A value of map (absent: left as it is) that must be >= 0 (positive: > 0) and within b. */
-static fmb_status get_nonneg(const fmb_yaml *y, struct fy_node *map, const char *where,
-                             const char *key, int required, int positive, bound b, double *out) {
-  fmb_status st = get_num(y, map, where, key, required, b, out);
-  int line;
-  if (!st && fmb_yaml_get(map, key, &line) && (positive ? !(*out > 0) : !(*out >= 0)))
-    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s, got %.17g", key,
-                       positive ? "> 0" : ">= 0", *out);
-  return st;
+static const fmb_field contact_fields[] = {
+    FMB_SECTION("pairs", "[[shape_a, shape_b], ...]"),
+    FMB_SECTION("law", "hunt_crossley (default) | spring_damper"),
+    FMB_NUMBER(cap, "stiffness", law.stiffness, 0, FMB_BOUND_GAIN, "", "k"),
+    FMB_NUMBER(cap, "exponent", law.exponent, 0, 10, "", "n of k d^n"),
+    FMB_NUMBER(cap, "damping", law.damping, 0, FMB_BOUND_GAIN, "", "alpha (s/m) or c"),
+    FMB_NUMBER(cap, "friction", law.friction, 0, 100, "", "Coulomb mu"),
+    FMB_NUMBER(cap, "slip_velocity", law.slip_velocity, 0, FMB_BOUND_RATE, "m/s",
+               "the tanh regularization of friction"),
+    FMB_SECTION("method", "mpr (default) | gjk_epa"),
+    FMB_FIELDS_END};
+static const fmb_field clearance_fields[] = {
+    FMB_SECTION("a", "body or shape names"), FMB_SECTION("b", "body or shape names"),
+    FMB_NUMBER(cap, "warn_distance", warn_distance, FMB_FIELD_NONNEG, FMB_BOUND_LENGTH, "m",
+               "the clearance below which the command warns"),
+    FMB_FIELDS_END};
+static const fmb_field control_fields[] = {
+    FMB_SECTION("coords", "revolute coordinates"),
+    FMB_NUMBER(cap, "kp", kp, FMB_FIELD_REQUIRED | FMB_FIELD_NONNEG, FMB_BOUND_GAIN, "",
+               "tau = -kp (q - q(0)) - kd dq"),
+    FMB_NUMBER(cap, "kd", kd, FMB_FIELD_REQUIRED | FMB_FIELD_NONNEG, FMB_BOUND_GAIN, "",
+               "the rate gain"),
+    FMB_FIELDS_END};
+
+/* A shape of geometry: as read, before it becomes an fmb_shape. */
+typedef struct shape_in {
+  char name[FMB_NAME_MAX], body[FMB_NAME_MAX], shape[16];
+  double pos[3], half[3], radius, top_radius, length, from[3], to[3];
+} shape_in;
+static const fmb_field shape_fields[] = {
+    FMB_STRING(shape_in, "name", name, FMB_FIELD_REQUIRED, "the shape's name"),
+    FMB_STRING(shape_in, "body", body, FMB_FIELD_REQUIRED, "the body carrying it"),
+    FMB_STRING(shape_in, "shape", shape, FMB_FIELD_REQUIRED,
+               "sphere | box | capsule | cylinder | cone | hull"),
+    FMB_VEC(shape_in, "pos", pos, 0, 3, FMB_BOUND_LENGTH, "m", "the shape frame's origin"),
+    FMB_SECTION("rot", "E | P1 | P2 | 9 numbers | {euler_deg: [...]}"),
+    FMB_VEC(shape_in, "half", half, 0, 3, FMB_BOUND_LENGTH, "m", "a box's half extents"),
+    FMB_NUMBER(shape_in, "radius", radius, 0, FMB_BOUND_LENGTH, "m", "the radius (a cone's base)"),
+    FMB_NUMBER(shape_in, "top_radius", top_radius, 0, FMB_BOUND_LENGTH, "m", "a cone's top radius"),
+    FMB_NUMBER(shape_in, "length", length, 0, FMB_BOUND_LENGTH, "m", "the length along z"),
+    FMB_VEC(shape_in, "from", from, 0, 3, FMB_BOUND_LENGTH, "m", "the axis' start (a cone's base)"),
+    FMB_VEC(shape_in, "to", to, 0, 3, FMB_BOUND_LENGTH, "m", "the axis' end (a cone's top)"),
+    FMB_SECTION("points", "a hull's points"),
+    FMB_FIELDS_END};
+
+const fmb_field *const *fmb_capture_tables(void) {
+  static const fmb_field *const tables[] = {
+      capture_fields, gripper_fields, target_fields,    grasp_fields,   start_fields, box_fields,
+      euler_fields,   contact_fields, clearance_fields, control_fields, shape_fields, NULL};
+  return tables;
 }
 
 /* The closest of the model's bodies to name, as " (did you mean 'B10'?)", or "". */
@@ -105,14 +171,6 @@ static const char *body_hint(const fmb_model *m, const char *name, char *buf, si
   const char *c = fmb_suggest(name, body_next, (void *)m);
   snprintf(buf, n, c ? " (did you mean '%s'?)" : "%s", c ? c : "");
   return buf;
-}
-
-static fmb_status get_str(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, char *buf, size_t sz) {
-  int line;
-  struct fy_node *n;
-  fmb_status st = fmb_yaml_require(y, map, fmb_yaml_line(map, 1), where, key, &n, &line);
-  return st ? st : fmb_yaml_string(y, n, line, where, key, buf, sz);
 }
 
 /* The 9 numbers of a frame's rot must be a rotation: R R^T = E to 1e-9, det R = +1. */
@@ -161,20 +219,19 @@ static fmb_status get_rot(const fmb_yaml *y, struct fy_node *map, const char *wh
     fmb_status st = fmb_yaml_vec(y, n, line, where, key, 9, R);
     return st ? st : check_rotation(y, line, where, key, R);
   }
-  static const char *const euler_keys[] = {"euler_deg", NULL};
-  double e[3];
+  euler_in e;
   struct fy_node *en = fy_node_is_mapping(n) ? fmb_yaml_get(n, "euler_deg", &line) : NULL;
   if (!en)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                          "%s must be E, P1, P2, 9 numbers or {euler_deg: [...]}", key);
-  fmb_status st = fmb_yaml_check_keys(y, n, line, where, euler_keys);
+  fmb_status st = fmb_fields_check_keys(y, n, line, where, euler_fields);
   if (!st)
-    st = get_vec(y, n, where, "euler_deg", 1, ANGLE_DEG, e);
+    st = fmb_fields_read_values(y, n, fmb_yaml_line(n, 1), where, euler_fields, &e);
   if (st)
     return st;
   for (int k = 0; k < 3; k++)
-    e[k] *= pi / 180;
-  fmb_euler_xyz_to_matrix(e, R);
+    e.euler_deg[k] *= pi / 180;
+  fmb_euler_xyz_to_matrix(e.euler_deg, R);
   return FMB_OK;
 }
 
@@ -194,82 +251,87 @@ static void frame_z(const double u[3], double R[9]) {
   }
 }
 
-static const char *const shape_keys[] = {"name", "body",   "shape",      "pos",    "rot",
-                                         "half", "radius", "top_radius", "length", "from",
-                                         "to",   "points", NULL};
-
 /* Entry item of geometry: into shape i (the entries before it may have made several). */
 static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
                              fmb_capture_scenario *sc, int item, int i) {
-  char where[48], kind[16];
+  const fmb_field *F = shape_fields;
+  const unsigned REQ = FMB_FIELD_REQUIRED;
+  char where[48];
   snprintf(where, sizeof where, "geometry[%d]", item);
   fmb_shape *s = &sc->shapes[i];
   memset(s, 0, sizeof *s);
+  shape_in in;
+  memset(&in, 0, sizeof in);
+  int ml = fmb_yaml_line(n, 1); /* where a missing field is reported */
   fmb_status st;
   if ((st = fmb_yaml_map(y, n, line, where, "a shape")) ||
-      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), where, shape_keys)) ||
-      (st = get_str(y, n, where, "name", s->name, sizeof s->name)) ||
-      (st = get_str(y, n, where, "body", sc->shape_body[i], FMB_NAME_MAX)) ||
-      (st = get_str(y, n, where, "shape", kind, sizeof kind)))
+      (st = fmb_fields_check_keys(y, n, fmb_yaml_line(n, line), where, F)) ||
+      (st = fmb_fields_read_key(y, n, ml, where, F, "name", 0, &in)) ||
+      (st = fmb_fields_read_key(y, n, ml, where, F, "body", 0, &in)) ||
+      (st = fmb_fields_read_key(y, n, ml, where, F, "shape", 0, &in)))
     return st;
+  memcpy(s->name, in.name, sizeof s->name);
+  memcpy(sc->shape_body[i], in.body, FMB_NAME_MAX);
   line = fmb_yaml_line(n, line);
   char hint[FMB_NAME_MAX + 32];
-  if (fmb_capture_body_or_b0(sc->model, sc->shape_body[i]) < 0 && strcmp(sc->shape_body[i], "B0"))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "no body '%s' in the model%s",
-                         sc->shape_body[i],
-                         body_hint(sc->model, sc->shape_body[i], hint, sizeof hint));
+  if (fmb_capture_body_or_b0(sc->model, in.body) < 0 && strcmp(in.body, "B0"))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "no body '%s' in the model%s", in.body,
+                         body_hint(sc->model, in.body, hint, sizeof hint));
   for (int k = 0; k < i; k++)
     if (!strcmp(sc->shapes[k].name, s->name))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "shape name '%s' is used twice", s->name);
-  int kk = fmb_shape_kind_parse(kind);
+  int kk = fmb_shape_kind_parse(in.shape);
   if (kk < 0) {
     static const char *const kinds[] = {"sphere", "box",  "capsule", "cylinder",
                                         "cone",   "hull", NULL};
-    const char *c = fmb_suggest_list(kind, kinds);
+    const char *c = fmb_suggest_list(in.shape, kinds);
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
                          "unknown shape '%s' (%s%s%ssphere, box, capsule, cylinder, cone, hull)",
-                         kind, c ? "did you mean '" : "", c ? c : "", c ? "'? " : "");
+                         in.shape, c ? "did you mean '" : "", c ? c : "", c ? "'? " : "");
   }
   s->kind = (fmb_shape_kind)kk;
-  if ((st = get_vec(y, n, where, "pos", 0, LENGTH, s->pos)) ||
+  if ((st = fmb_fields_read_key(y, n, ml, where, F, "pos", 0, &in)) ||
       (st = get_rot(y, n, where, "rot", s->R)))
     return st;
+  memcpy(s->pos, in.pos, sizeof s->pos);
   int fl;
   struct fy_node *from = fmb_yaml_get(n, "from", &fl);
   switch (s->kind) {
   case FMB_SHAPE_SPHERE:
-    st = get_num(y, n, where, "radius", 1, LENGTH, &s->radius);
+    st = fmb_fields_read_key(y, n, ml, where, F, "radius", REQ, &in);
+    s->radius = in.radius;
     break;
   case FMB_SHAPE_BOX:
-    st = get_vec(y, n, where, "half", 1, LENGTH, s->half);
+    st = fmb_fields_read_key(y, n, ml, where, F, "half", REQ, &in);
+    memcpy(s->half, in.half, sizeof s->half);
     break;
   case FMB_SHAPE_CAPSULE:
   case FMB_SHAPE_CYLINDER:
   case FMB_SHAPE_CONE:
-    if ((st = get_num(y, n, where, "radius", 1, LENGTH, &s->radius)))
+    if ((st = fmb_fields_read_key(y, n, ml, where, F, "radius", REQ, &in)) ||
+        (s->kind == FMB_SHAPE_CONE &&
+         (st = fmb_fields_read_key(y, n, ml, where, F, "top_radius", 0, &in))))
       return st;
-    if (s->kind == FMB_SHAPE_CONE &&
-        (st = get_num(y, n, where, "top_radius", 0, LENGTH, &s->radius2)))
-      return st;
+    s->radius = in.radius;
+    s->radius2 = in.top_radius;
     if (from) { /* axis from 'from' (cone: base) to 'to' (cone: top), body frame */
-      double a[3], b[3], u[3];
-      if ((st = get_vec(y, n, where, "from", 1, LENGTH, a)) ||
-          (st = get_vec(y, n, where, "to", 1, LENGTH, b)))
+      double u[3];
+      if ((st = fmb_fields_read_key(y, n, ml, where, F, "from", REQ, &in)) ||
+          (st = fmb_fields_read_key(y, n, ml, where, F, "to", REQ, &in)))
         return st;
-      v3_sub(u, b, a);
+      v3_sub(u, in.to, in.from);
       double L = sqrt(v3_dot(u, u));
       if (!(L > 0))
         return fmb_yaml_fail(y, FMB_ERR_INPUT, fl, where, "'from' and 'to' coincide");
       v3_scale(u, u, 1.0 / L);
       frame_z(u, s->R);
       for (int k = 0; k < 3; k++)
-        s->pos[k] = 0.5 * (a[k] + b[k]);
+        s->pos[k] = 0.5 * (in.from[k] + in.to[k]);
       s->half_length = 0.5 * L;
     } else {
-      double L = 0;
-      if ((st = get_num(y, n, where, "length", 1, LENGTH, &L)))
+      if ((st = fmb_fields_read_key(y, n, ml, where, F, "length", REQ, &in)))
         return st;
-      s->half_length = 0.5 * L;
+      s->half_length = 0.5 * in.length;
     }
     break;
   case FMB_SHAPE_HULL: {
@@ -288,7 +350,7 @@ static fmb_status read_shape(const fmb_yaml *y, struct fy_node *n, int line,
       int ptl = fmb_yaml_line(pt, pl);
       st = fmb_yaml_vec(y, pt, ptl, where, "points[]", 3, s->points[k]);
       for (int c = 0; !st && c < 3; c++)
-        st = fmb_yaml_bound(y, ptl, where, "points[]", s->points[k][c], LENGTH.max, LENGTH.unit);
+        st = fmb_yaml_bound(y, ptl, where, "points[]", s->points[k][c], FMB_BOUND_LENGTH, "m");
     }
     break;
   }
@@ -354,63 +416,60 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *map, const char 
   return FMB_OK;
 }
 
+/* The section key of map (whose line is line; absent: an error if required, else *n = NULL), a
+ * mapping of the keys of fields, named where in messages (parent: the map's name); its values
+ * read into dest (NULL: the caller reads them). *n and *kline get the section and its line. */
+static fmb_status read_section(const fmb_yaml *y, struct fy_node *map, int line, const char *parent,
+                               const char *key, int required, const char *where,
+                               const fmb_field *fields, void *dest, struct fy_node **n,
+                               int *kline) {
+  fmb_status st;
+  if (!(*n = fmb_yaml_get(map, key, kline)))
+    return required ? fmb_yaml_require(y, map, line, parent, key, n, kline) : FMB_OK;
+  if ((st = fmb_yaml_map(y, *n, *kline, parent, key)) ||
+      (st = fmb_fields_check_keys(y, *n, fmb_yaml_line(*n, *kline), where, fields)))
+    return st;
+  return dest ? fmb_fields_read_values(y, *n, fmb_yaml_line(*n, 1), where, fields, dest) : FMB_OK;
+}
+
 static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capture_scenario *sc) {
   fmb_status st;
-  struct fy_node *n, *t;
-  int line;
+  struct fy_node *n, *t, *g, *s0;
+  int line, gl, bl;
   const fmb_model *m = sc->model;
-  static const char *const gripper_keys[] = {"body", "pos", "rot", NULL};
-  static const char *const target_keys[] = {
-      "body", "grasp", "start", "velocity", "angular_velocity_deg", NULL};
-  static const char *const grasp_keys[] = {"pos", "rot", NULL};
-  static const char *const start_keys[] = {"offset", "euler_deg", NULL};
-  static const char *const capture_keys[] = {"box", "max_angle_deg", NULL};
-  /* gripper */
-  if ((st = fmb_yaml_require(y, root, 1, "", "gripper", &n, &line)) ||
-      (st = fmb_yaml_map(y, n, line, "", "gripper")) ||
-      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), "gripper", gripper_keys)) ||
-      (st = get_str(y, n, "gripper", "body", sc->gripper_body, FMB_NAME_MAX)) ||
-      (st = get_vec(y, n, "gripper", "pos", 1, LENGTH, sc->grip_pos)) ||
+  char hint[FMB_NAME_MAX + 32];
+  if ((st = read_section(y, root, 1, "", "gripper", 1, "gripper", gripper_fields, sc, &n, &line)) ||
       (st = get_rot(y, n, "gripper", "rot", sc->grip_R)))
     return st;
-  char hint[FMB_NAME_MAX + 32];
-  int bl = line;
   fmb_yaml_get(n, "body", &bl);
   if (fmb_model_find_body(m, sc->gripper_body) < 0)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, bl, "gripper", "no body '%s'%s", sc->gripper_body,
                          body_hint(m, sc->gripper_body, hint, sizeof hint));
-  /* target */
-  if ((st = fmb_yaml_require(y, root, 1, "", "target", &t, &line)) ||
-      (st = fmb_yaml_map(y, t, line, "", "target")) ||
-      (st = fmb_yaml_check_keys(y, t, fmb_yaml_line(t, line), "target", target_keys)) ||
-      (st = get_str(y, t, "target", "body", sc->target_body, FMB_NAME_MAX)))
+  target_in in;
+  memset(&in, 0, sizeof in);
+  if ((st = read_section(y, root, 1, "", "target", 1, "target", target_fields, NULL, &t, &line)) ||
+      (st =
+           fmb_fields_read_key(y, t, fmb_yaml_line(t, 1), "target", target_fields, "body", 0, &in)))
     return st;
-  int tb = fmb_model_find_body(m, sc->target_body);
-  bl = line;
+  memcpy(sc->target_body, in.body, sizeof sc->target_body);
+  int tb = fmb_model_find_body(m, in.body);
   fmb_yaml_get(t, "body", &bl);
   if (tb < 0 || fmb_model_hinge_type(m, tb) != FMB_HINGE_FREE)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, bl, "target",
-                         "target body '%s' must be a body on a free hinge%s", sc->target_body,
-                         tb < 0 ? body_hint(m, sc->target_body, hint, sizeof hint) : "");
-  struct fy_node *g;
-  int gl;
-  if ((st = fmb_yaml_require(y, t, line, "target", "grasp", &g, &gl)) ||
-      (st = fmb_yaml_map(y, g, gl, "target", "grasp")) ||
-      (st = fmb_yaml_check_keys(y, g, fmb_yaml_line(g, gl), "target.grasp", grasp_keys)) ||
-      (st = get_vec(y, g, "target.grasp", "pos", 1, LENGTH, sc->grasp_pos)) ||
-      (st = get_rot(y, g, "target.grasp", "rot", sc->grasp_R)))
+                         "target body '%s' must be a body on a free hinge%s", in.body,
+                         tb < 0 ? body_hint(m, in.body, hint, sizeof hint) : "");
+  if ((st = read_section(y, t, line, "target", "grasp", 1, "target.grasp", grasp_fields, sc, &g,
+                         &gl)) ||
+      (st = get_rot(y, g, "target.grasp", "rot", sc->grasp_R)) ||
+      (st = read_section(y, t, line, "target", "start", 0, "target.start", start_fields, &in, &s0,
+                         &gl)))
     return st;
-  /* initial target pose from the grasp frame's offset in the gripper frame */
-  double off[3] = {0, 0, 0}, eul[3] = {0, 0, 0}, vel[3] = {0, 0, 0}, w[3] = {0, 0, 0};
-  struct fy_node *s0 = fmb_yaml_get(t, "start", &gl);
-  if (s0 && ((st = fmb_yaml_map(y, s0, gl, "target", "start")) ||
-             (st = fmb_yaml_check_keys(y, s0, fmb_yaml_line(s0, gl), "target.start", start_keys)) ||
-             (st = get_vec(y, s0, "target.start", "offset", 1, LENGTH, off)) ||
-             (st = get_vec(y, s0, "target.start", "euler_deg", 0, ANGLE_DEG, eul))))
+  int tl = fmb_yaml_line(t, 1);
+  if ((st = fmb_fields_read_key(y, t, tl, "target", target_fields, "velocity", 0, &in)) ||
+      (st = fmb_fields_read_key(y, t, tl, "target", target_fields, "angular_velocity_deg", 0, &in)))
     return st;
-  if ((st = get_vec(y, t, "target", "velocity", 0, RATE, vel)) ||
-      (st = get_vec(y, t, "target", "angular_velocity_deg", 0, RATE_DEG, w)))
-    return st;
+  /* the initial target pose from the grasp frame's offset in the gripper frame */
+  double *off = in.offset, *eul = in.euler_deg, *vel = in.velocity, *w = in.angular_velocity_deg;
   {
     fmb_data *d = fmb_data_create(m, &sc->options, y->err);
     if (!d)
@@ -442,20 +501,14 @@ static fmb_status read_capture(const fmb_yaml *y, struct fy_node *root, fmb_capt
     if (st)
       return st;
   }
-  /* capture box */
-  if ((st = fmb_yaml_require(y, root, 1, "", "capture", &n, &line)) ||
-      (st = fmb_yaml_map(y, n, line, "", "capture")) ||
-      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), "capture", capture_keys)) ||
-      (st = get_vec(y, n, "capture", "box", 1, LENGTH, sc->box)))
+  sc->max_angle = 10;
+  if ((st = read_section(y, root, 1, "", "capture", 1, "capture", box_fields, sc, &n, &line)))
     return st;
   int al = line;
   fmb_yaml_get(n, "box", &al);
   for (int k = 0; k < 3; k++)
     if (!(sc->box[k] > 0))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, al, "capture", "box half extents must be > 0");
-  sc->max_angle = 10;
-  if ((st = get_num(y, n, "capture", "max_angle_deg", 0, ANGLE_DEG, &sc->max_angle)))
-    return st;
   if (fmb_yaml_get(n, "max_angle_deg", &al) && !(sc->max_angle > 0 && sc->max_angle <= 180))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, al, "capture",
                          "max_angle_deg must be in (0, 180] (the largest angle between the "
@@ -542,11 +595,7 @@ static fmb_status read_law(const fmb_yaml *y, struct fy_node *c, int line,
     sc->ccd.method = FMB_CCD_GJK_EPA;
   else if (strcmp(meth, "mpr"))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "method must be mpr or gjk_epa");
-  if ((st = get_num(y, c, "contact", "stiffness", 0, GAIN, &sc->law.stiffness)) ||
-      (st = get_num(y, c, "contact", "exponent", 0, EXPONENT, &sc->law.exponent)) ||
-      (st = get_num(y, c, "contact", "damping", 0, GAIN, &sc->law.damping)) ||
-      (st = get_num(y, c, "contact", "friction", 0, FRICTION, &sc->law.friction)) ||
-      (st = get_num(y, c, "contact", "slip_velocity", 0, RATE, &sc->law.slip_velocity)))
+  if ((st = fmb_fields_read_values(y, c, fmb_yaml_line(c, 1), "contact", contact_fields, sc)))
     return st;
   fmb_error e2;
   if (fmb_contact_law_validate(&sc->law, &e2))
@@ -557,13 +606,12 @@ static fmb_status read_law(const fmb_yaml *y, struct fy_node *c, int line,
 /* clearance: (a mapping at line): the pairs of shapes of a and b monitored. */
 static fmb_status read_clearance(const fmb_yaml *y, struct fy_node *cl, int line,
                                  fmb_capture_scenario *sc) {
-  static const char *const clear_keys[] = {"a", "b", "warn_distance", NULL};
   char ma[CAP_MAX_SHAPES] = {0}, mb[CAP_MAX_SHAPES] = {0};
   fmb_status st;
   if ((st = fmb_yaml_map(y, cl, line, "", "clearance")) ||
-      (st = fmb_yaml_check_keys(y, cl, fmb_yaml_line(cl, line), "clearance", clear_keys)) ||
+      (st = fmb_fields_check_keys(y, cl, fmb_yaml_line(cl, line), "clearance", clearance_fields)) ||
       (st = read_group(y, cl, "a", sc, ma)) || (st = read_group(y, cl, "b", sc, mb)) ||
-      (st = get_nonneg(y, cl, "clearance", "warn_distance", 0, 0, LENGTH, &sc->warn_distance)))
+      (st = fmb_fields_read_values(y, cl, fmb_yaml_line(cl, 1), "clearance", clearance_fields, sc)))
     return st;
   for (int i = 0; i < sc->n_shapes; i++)
     for (int j = 0; j < sc->n_shapes; j++)
@@ -581,63 +629,44 @@ static fmb_status read_clearance(const fmb_yaml *y, struct fy_node *cl, int line
 }
 
 static fmb_status read_contact(const fmb_yaml *y, struct fy_node *root, fmb_capture_scenario *sc) {
-  static const char *const keys[] = {"pairs",         "law",     "stiffness",
-                                     "exponent",      "damping", "friction",
-                                     "slip_velocity", "method",  NULL};
   int line;
   fmb_status st;
   fmb_contact_law_default(&sc->law);
   fmb_ccd_options_default(&sc->ccd);
   struct fy_node *c = fmb_yaml_get(root, "contact", &line);
   if (c && ((st = fmb_yaml_map(y, c, line, "", "contact")) ||
-            (st = fmb_yaml_check_keys(y, c, fmb_yaml_line(c, line), "contact", keys)) ||
+            (st = fmb_fields_check_keys(y, c, fmb_yaml_line(c, line), "contact", contact_fields)) ||
             (st = read_pairs(y, c, sc)) || (st = read_law(y, c, line, sc))))
     return st;
   struct fy_node *cl = fmb_yaml_get(root, "clearance", &line);
   return cl ? read_clearance(y, cl, line, sc) : FMB_OK;
 }
 
-/* t_final > 0, 0 < dt <= t_final, output_every a whole number >= 1 (default 1), each
- * refused at its own line. */
+/* The run settings of capture_fields; dt <= t_final. */
 static fmb_status read_time_grid(const fmb_yaml *y, struct fy_node *root,
                                  fmb_capture_scenario *sc) {
-  int tl = 1, dl = 1, el;
-  fmb_status st;
-  if ((st = get_nonneg(y, root, "", "t_final", 1, 1, TIME, &sc->t_final)) ||
-      (st = get_nonneg(y, root, "", "dt", 1, 1, TIME, &sc->dt)))
-    return st;
-  fmb_yaml_get(root, "t_final", &tl);
-  fmb_yaml_get(root, "dt", &dl);
-  if (sc->dt > sc->t_final)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, dl, "", "dt (%.17g) must not exceed t_final (%.17g)",
-                         sc->dt, sc->t_final);
+  int dl;
   sc->output_every = 1;
-  struct fy_node *n = fmb_yaml_get(root, "output_every", &el);
-  long k;
-  if (n && (st = fmb_yaml_int(y, n, el, "", "output_every", &k)))
-    return st;
-  if (n && k < 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, el, "", "output_every must be >= 1, got %ld", k);
-  if (n)
-    sc->output_every = (int)k;
-  return FMB_OK;
+  fmb_status st = fmb_fields_read_values(y, root, fmb_yaml_line(root, 1), "", capture_fields, sc);
+  if (!st && fmb_yaml_get(root, "dt", &dl) && sc->dt > sc->t_final)
+    st = fmb_yaml_fail(y, FMB_ERR_INPUT, dl, "", "dt (%.17g) must not exceed t_final (%.17g)",
+                       sc->dt, sc->t_final);
+  return st;
 }
 
 /* joint control: tau = -kp (q - q0) - kd dq about the initial angles of revolute
  * coordinates, each named once; kp, kd >= 0. */
 static fmb_status read_joint_control(const fmb_yaml *y, struct fy_node *n, int line,
                                      fmb_capture_scenario *sc) {
-  static const char *const keys[] = {"coords", "kp", "kd", NULL};
   const fmb_model *m = sc->model;
   int cl, cnt;
   struct fy_node *cs;
   fmb_status st;
   if ((st = fmb_yaml_map(y, n, line, "", "joint_control")) ||
-      (st = fmb_yaml_check_keys(y, n, fmb_yaml_line(n, line), "joint_control", keys)) ||
+      (st = fmb_fields_check_keys(y, n, fmb_yaml_line(n, line), "joint_control", control_fields)) ||
       (st = fmb_yaml_require(y, n, line, "joint_control", "coords", &cs, &cl)) ||
       (st = fmb_yaml_seq(y, cs, cl, "joint_control", "coords", &cnt)) ||
-      (st = get_nonneg(y, n, "joint_control", "kp", 1, 0, GAIN, &sc->kp)) ||
-      (st = get_nonneg(y, n, "joint_control", "kd", 1, 0, GAIN, &sc->kd)))
+      (st = fmb_fields_read_values(y, n, fmb_yaml_line(n, 1), "joint_control", control_fields, sc)))
     return st;
   if (cnt > CAP_MAX_CTRL)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "joint_control", "at most %d coordinates, found %d",
@@ -673,7 +702,7 @@ static fmb_status read_file(const fmb_yaml *y, struct fy_node *root, void *obj) 
   struct fy_node *n;
   int line;
   snprintf(sc->file, sizeof sc->file, "%s", y->file);
-  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)) ||
+  if ((st = fmb_fields_check_keys(y, root, 1, "", capture_fields)) ||
       (st = fmb_yaml_header(y, root, "flexmb-capture")))
     return st;
   if ((st = fmb_scenario_model_path(y, root, sc->model_file, sizeof sc->model_file, &line)))

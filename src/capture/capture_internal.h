@@ -50,6 +50,10 @@ struct fy_node;
 fmb_status fmb_capture_model_shapes(const struct fmb_yaml *y, struct fy_node *n, int line,
                                     const char *where, fmb_capture_scenario *sc);
 
+struct fmb_field;
+/* Every field table of the capture scenario reader (the top level first), NULL-terminated. */
+const struct fmb_field *const *fmb_capture_tables(void);
+
 /* A body of m by name, -1 for "B0" (the inertial frame). */
 int fmb_capture_body_or_b0(const fmb_model *m, const char *name);
 

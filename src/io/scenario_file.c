@@ -862,9 +862,8 @@ static fmb_status read_settings(const fmb_yaml *y, struct fy_node *root, fmb_sce
   fmb_options_default(&sc->options);
   int line;
   fmb_status st;
-  for (const fmb_field *f = scenario_fields; f->key; f++)
-    if (f->type != FMB_FIELD_SECTION && (st = fmb_field_read(y, root, 1, "", f, sc, NULL)))
-      return st;
+  if ((st = fmb_fields_read_values(y, root, 1, "", scenario_fields, sc)))
+    return st;
   if (fmb_yaml_get(root, "dt", &line) && sc->dt > sc->t_final)
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "dt (%.17g) must not exceed t_final (%.17g)",
                          sc->dt, sc->t_final);

@@ -136,11 +136,29 @@ fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, cons
   return st;
 }
 
-fmb_status fmb_fields_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
-                           const fmb_field *fields, void *dest) {
-  fmb_status st = fmb_fields_check_keys(y, map, line, where, fields);
+fmb_status fmb_fields_read_values(const fmb_yaml *y, struct fy_node *map, int line,
+                                  const char *where, const fmb_field *fields, void *dest) {
+  fmb_status st = FMB_OK;
   for (const fmb_field *f = fields; !st && f->key; f++)
     if (f->type != FMB_FIELD_SECTION)
       st = fmb_field_read(y, map, line, where, f, dest, NULL);
   return st;
+}
+
+fmb_status fmb_fields_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                           const fmb_field *fields, void *dest) {
+  fmb_status st = fmb_fields_check_keys(y, map, line, where, fields);
+  return st ? st : fmb_fields_read_values(y, map, line, where, fields, dest);
+}
+
+fmb_status fmb_fields_read_key(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                               const fmb_field *fields, const char *key, unsigned flags,
+                               void *dest) {
+  const fmb_field *f = fmb_fields_find(fields, key);
+  if (!f) /* a reader's table and its code disagree: a programming error */
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "internal: no field '%s' in the table",
+                         key);
+  fmb_field g = *f;
+  g.flags |= flags;
+  return fmb_field_read(y, map, line, where, &g, dest, NULL);
 }

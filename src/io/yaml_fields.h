@@ -93,6 +93,16 @@ fmb_status fmb_fields_check_keys(const fmb_yaml *y, struct fy_node *map, int lin
 fmb_status fmb_fields_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
                            const fmb_field *fields, void *dest);
 
+/* The same without the keys check (the reader checked them, or reads a section in parts). */
+fmb_status fmb_fields_read_values(const fmb_yaml *y, struct fy_node *map, int line,
+                                  const char *where, const fmb_field *fields, void *dest);
+
+/* The field named key of fields (it must be there) into dest; flags are added to the
+ * field's (FMB_FIELD_REQUIRED: a key the section needs in this case). */
+fmb_status fmb_fields_read_key(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+                               const fmb_field *fields, const char *key, unsigned flags,
+                               void *dest);
+
 /* One field of map into dest; *present (may be NULL) says whether it was there. */
 fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
                           const fmb_field *f, void *dest, int *present);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "capture/capture_internal.h"
 #include "io/scenario_read.h"
 #include "io/yaml_fields.h"
 #include "testerror.h"
@@ -158,6 +159,7 @@ static void check_tables(const char *name, const fmb_field *const *tables, const
 
 static void test_tables_documented(void) {
   check_tables("scenario", fmb_scenario_tables(), "scenario.dict", "file_formats.md");
+  check_tables("capture", fmb_capture_tables(), "capture.dict", "file_formats.md");
 }
 
 int main(void) {
