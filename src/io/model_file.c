@@ -14,33 +14,103 @@
 #include "io/modal_read.h"
 #include "io/modal_share.h"
 #include "io/urdf_read.h"
+#include "io/yaml_fields.h"
 #include "io/yaml_read.h"
 #include "util/errors.h"
-#include "util/vec3.h"
 
-static const char *const top_keys[] = {"format", "version",      "name", "bodies",
-                                       "hinges", "end_effector", "urdf", NULL};
-static const char *const body_keys[] = {"name",     "mass",     "inertia", "com",
-                                        "flexible", "geometry", NULL};
-static const char *const geom_keys[] = {"shape", "size", "pos", "rpy", "collision", NULL};
-static const char *const urdf_keys[] = {"file", "parent", "origin", "prefix", NULL};
-static const char *const origin_keys[] = {"xyz", "rpy", NULL};
-static const char *const flex_keys[] = {"modal",
-                                        "mirror",
-                                        "modes",
-                                        "frequencies_hz",
-                                        "damping_ratios",
-                                        "normalize",
-                                        "tip_point",
-                                        "geometric_stiffening",
-                                        "rayleigh_damping",
-                                        "structural_damping",
-                                        NULL};
-static const char *const hinge_keys[] = {"name", "type",    "parent", "child", "D0",
-                                         "p",    "a",       "coords", "coord", "attitude",
-                                         "axis", "damping", "limits", NULL};
-static const char *const limit_keys[] = {"lower", "upper", "effort", NULL};
-static const char *const ee_keys[] = {"body", "offset", NULL};
+static const fmb_field model_fields[] = {
+    FMB_SECTION("format", "flexmb-model"),
+    FMB_SECTION("version", "1"),
+    FMB_STRING(fmb_model_spec, "name", name, 0, "the model's name (default: the file's)"),
+    FMB_SECTION("bodies", "the bodies, rigid or flexible"),
+    FMB_SECTION("hinges", "the hinges joining them"),
+    FMB_SECTION("end_effector", "{body, offset}: the end effector"),
+    FMB_SECTION("urdf", "URDF robot descriptions to add"),
+    FMB_FIELDS_END};
+
+static const fmb_field body_fields[] = {
+    FMB_SECTION("name", "the body's name"),
+    FMB_NUMBER(fmb_body_spec, "mass", mass, 0, 0, "kg", "a rigid body's mass"),
+    FMB_SECTION("inertia", "3 values (diagonal), 6 or 3 rows of 3 (kg m^2, about the centroid)"),
+    FMB_VEC(fmb_body_spec, "com", com, 0, 3, 0, "m", "the centroid in the body frame"),
+    FMB_SECTION("flexible", "the modal data of a flexible body"),
+    FMB_SECTION("geometry", "the shapes drawn and collided"),
+    FMB_FIELDS_END};
+
+/* A shape of a body's geometry as read. */
+typedef struct geom_in {
+  double pos[3], rpy[3];
+  int collision;
+} geom_in;
+static const fmb_field geom_fields[] = {
+    FMB_SECTION("shape", "box | cylinder | sphere"),
+    FMB_SECTION("size", "box: 3 edges; cylinder: radius and length; sphere: radius (m)"),
+    FMB_VEC(geom_in, "pos", pos, 0, 3, 0, "m", "the shape's origin in the body frame"),
+    FMB_VEC(geom_in, "rpy", rpy, 0, 3, 0, "rad", "the shape's roll, pitch, yaw (URDF's)"),
+    FMB_BOOL(geom_in, "collision", collision, 0, "a collision shape too (default false)"),
+    FMB_FIELDS_END};
+
+static const fmb_field urdf_fields[] = {
+    FMB_SECTION("file", "the URDF file, relative to this file"),
+    FMB_SECTION("parent", "the body its root link is welded to (B0: the inertial frame)"),
+    FMB_SECTION("origin", "{xyz, rpy}: the root link's frame in the parent's"),
+    FMB_SECTION("prefix", "put before every link and joint name"), FMB_FIELDS_END};
+
+/* The origin of a urdf entry as read. */
+typedef struct origin_in {
+  double xyz[3], rpy[3];
+} origin_in;
+static const fmb_field origin_fields[] = {
+    FMB_VEC(origin_in, "xyz", xyz, 0, 3, 0, "m", "the root link's origin"),
+    FMB_VEC(origin_in, "rpy", rpy, 0, 3, 0, "rad", "the root link's roll, pitch, yaw"),
+    FMB_FIELDS_END};
+
+static const fmb_field flex_fields[] = {
+    FMB_SECTION("modal", "the modal file, relative to this file"),
+    FMB_SECTION("mirror", "none (default) | z: the modes mirrored in z"),
+    FMB_SECTION("modes", "the number of modes kept (default all)"),
+    FMB_SECTION("frequencies_hz", "per kept mode, replacing the file's"),
+    FMB_SECTION("damping_ratios", "per kept mode, replacing the file's"),
+    FMB_SECTION("normalize", "mass-normalize the modes (default true)"),
+    FMB_VEC(fmb_body_spec, "tip_point", tip_point, 0, 3, 0, "m",
+            "the undeformed point whose deflection is reported"),
+    FMB_SECTION("geometric_stiffening", "the modal file's geometric stiffness (default false)"),
+    FMB_SECTION("rayleigh_damping", "[alpha, beta]: C = alpha M + beta K"),
+    FMB_SECTION("structural_damping", "eta: zeta = eta / 2 for every mode"),
+    FMB_FIELDS_END};
+
+static const fmb_field hinge_fields[] = {
+    FMB_SECTION("name", "the hinge's name"),
+    FMB_SECTION("type", "free | revolute | prismatic | fixed"),
+    FMB_SECTION("parent", "the parent body (B0: the inertial frame)"),
+    FMB_SECTION("child", "the child body"),
+    FMB_SECTION("D0", "E | P1 | P2 | 3 rows of 3: the child frame's rotation at q = 0"),
+    FMB_VEC(fmb_hinge_spec, "p", p, 0, 3, 0, "m", "the hinge point in the parent frame"),
+    FMB_VEC(fmb_hinge_spec, "a", a, 0, 3, 0, "m", "the hinge point in the child frame"),
+    FMB_SECTION("coords", "a free hinge's 6 coordinate names"),
+    FMB_SECTION("coord", "a revolute or prismatic hinge's coordinate name"),
+    FMB_SECTION("attitude", "a free hinge's: euler (default) | quaternion"),
+    FMB_SECTION("axis", "revolute, prismatic: the axis in the child frame (default z)"),
+    FMB_SECTION("damping", "revolute, prismatic: the joint damping"),
+    FMB_SECTION("limits", "revolute, prismatic: {lower, upper, effort}"),
+    FMB_FIELDS_END};
+
+static const fmb_field limit_fields[] = {
+    FMB_SECTION("lower", "the lower limit (rad or m)"),
+    FMB_SECTION("upper", "the upper limit (rad or m)"),
+    FMB_SECTION("effort", "the largest torque or force (N m or N)"), FMB_FIELDS_END};
+
+static const fmb_field ee_fields[] = {
+    FMB_SECTION("body", "the end effector's body"),
+    FMB_VEC(fmb_model_spec, "offset", ee_offset, 0, 3, 0, "m", "its point in the body frame"),
+    FMB_FIELDS_END};
+
+const fmb_field *const *fmb_model_tables(void) {
+  static const fmb_field *const tables[] = {model_fields,  body_fields, geom_fields,  urdf_fields,
+                                            origin_fields, flex_fields, hinge_fields, limit_fields,
+                                            ee_fields,     NULL};
+  return tables;
+}
 
 void fmb_model_spec_free(fmb_model_spec *spec) {
   if (!spec)
@@ -168,20 +238,6 @@ static fmb_status read_rotation(const fmb_yaml *y, struct fy_node *n, int line, 
       return st;
   }
   return FMB_OK;
-}
-
-/* Optional vector field: default 0 when absent. */
-static fmb_status opt_vec(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, double v[3], int *present) {
-  int line;
-  struct fy_node *n = fmb_yaml_get(map, key, &line);
-  if (present)
-    *present = n != NULL;
-  if (!n) {
-    v[0] = v[1] = v[2] = 0.0;
-    return FMB_OK;
-  }
-  return fmb_yaml_vec(y, n, line, where, key, 3, v);
 }
 
 /* A sequence of per-mode values replacing the modal file's (judged by fmb_model_compile at
@@ -327,7 +383,7 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
   fmb_modal_load_options_default(&opt);
   if ((st = fmb_yaml_map(y, flex, line, where, "flexible")))
     return st;
-  if ((st = fmb_yaml_check_keys(y, flex, line, where, flex_keys)))
+  if ((st = fmb_fields_check_keys(y, flex, line, where, flex_fields)))
     return st;
   if ((n = fmb_yaml_get(flex, "mirror", &vline))) {
     if ((st = fmb_yaml_string(y, n, vline, where, "mirror", mirror, sizeof mirror)) ||
@@ -346,9 +402,9 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
   if ((n = fmb_yaml_get(flex, "normalize", &vline)) &&
       (st = fmb_yaml_bool(y, n, vline, where, "normalize", &opt.normalize)))
     return st;
-  if ((st = opt_vec(y, flex, where, "tip_point", b->tip_point, &b->has_tip)))
+  if ((st = fmb_fields_read_key(y, flex, line, where, flex_fields, "tip_point", 0, b)))
     return st;
-  fmb_yaml_get(flex, "tip_point", &b->tip_line);
+  b->has_tip = fmb_yaml_get(flex, "tip_point", &b->tip_line) != NULL;
 
   if ((st = fmb_yaml_require(y, flex, line, where, "modal", &n, &vline)))
     return st;
@@ -403,7 +459,7 @@ static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, c
   if ((st = fmb_yaml_map(y, item, line, where, "a geometry entry")))
     return st;
   line = fmb_yaml_line(item, line);
-  if ((st = fmb_yaml_check_keys(y, item, line, where, geom_keys)) ||
+  if ((st = fmb_fields_check_keys(y, item, line, where, geom_fields)) ||
       (st = fmb_yaml_require(y, item, line, where, "shape", &n, &vline)) ||
       (st = fmb_yaml_string(y, n, vline, where, "shape", shape, sizeof shape)))
     return st;
@@ -418,7 +474,7 @@ static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, c
                 .line = line};
   snprintf(g.body, sizeof g.body, "%s", b->name);
   snprintf(g.file, sizeof g.file, "%s", y->file);
-  double rpy[3];
+  geom_in in = {{0, 0, 0}, {0, 0, 0}, 0};
   if ((st = fmb_yaml_require(y, item, line, where, "size", &n, &vline)) ||
       (st = fmb_yaml_vec(y, n, vline, where, "size", sizes[k], g.size)))
     return st;
@@ -426,13 +482,11 @@ static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, c
     if (!(g.size[i] > 0))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "size[%d] must be > 0, got %g", i,
                            g.size[i]);
-  if ((st = opt_vec(y, item, where, "pos", g.pos, NULL)) ||
-      (st = opt_vec(y, item, where, "rpy", rpy, NULL)))
+  if ((st = fmb_fields_read_values(y, item, line, where, geom_fields, &in)))
     return st;
-  fmb_urdf_rpy(rpy, g.R);
-  if ((n = fmb_yaml_get(item, "collision", &vline)) &&
-      (st = fmb_yaml_bool(y, n, vline, where, "collision", &g.collision)))
-    return st;
+  memcpy(g.pos, in.pos, sizeof g.pos);
+  fmb_urdf_rpy(in.rpy, g.R);
+  g.collision = in.collision;
   fmb_geom *l = realloc(spec->geoms, sizeof *l * (size_t)(spec->n_geoms + 1));
   if (!l)
     return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
@@ -468,7 +522,7 @@ static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, 
   if ((st = read_name(y, item, line, where, "name", b->name)))
     return st;
   snprintf(where, sizeof where, "bodies[%d] (%s)", index, b->name);
-  if ((st = fmb_yaml_check_keys(y, item, line, where, body_keys)) ||
+  if ((st = fmb_fields_check_keys(y, item, line, where, body_fields)) ||
       (st = read_geometry(y, item, where, b)))
     return st;
 
@@ -484,16 +538,15 @@ static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, 
     }
     return read_flexible(y, flex, vline, where, b);
   }
-  if ((st = fmb_yaml_require(y, item, line, where, "mass", &n, &b->mass_line)))
+  if ((st = fmb_fields_read_key(y, item, line, where, body_fields, "mass", FMB_FIELD_REQUIRED, b)))
     return st;
-  if ((st = fmb_yaml_number(y, n, b->mass_line, where, "mass", &b->mass)))
-    return st;
+  fmb_yaml_get(item, "mass", &b->mass_line);
   if ((st = fmb_yaml_require(y, item, line, where, "inertia", &n, &vline)))
     return st;
   b->inertia_line = vline;
   if ((st = read_inertia(y, n, vline, where, b->inertia)))
     return st;
-  return opt_vec(y, item, where, "com", b->com, NULL);
+  return fmb_fields_read_key(y, item, line, where, body_fields, "com", 0, b);
 }
 
 /* limits: {lower: L, upper: U, effort: F} of a revolute or prismatic hinge: each optional, lower
@@ -502,7 +555,7 @@ static fmb_status read_limits(const fmb_yaml *y, struct fy_node *n, int line, co
                               fmb_hinge_spec *h) {
   fmb_status st;
   if ((st = fmb_yaml_map(y, n, line, where, "limits")) ||
-      (st = fmb_yaml_check_keys(y, n, line, where, limit_keys)))
+      (st = fmb_fields_check_keys(y, n, line, where, limit_fields)))
     return st;
   int ll = line, ul = line, el = line;
   struct fy_node *lo = fmb_yaml_get(n, "lower", &ll), *up = fmb_yaml_get(n, "upper", &ul),
@@ -572,7 +625,7 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   if ((st = read_name(y, item, line, where, "name", h->name)))
     return st;
   snprintf(where, sizeof where, "hinges[%d] (%s)", index, h->name);
-  if ((st = fmb_yaml_check_keys(y, item, line, where, hinge_keys)))
+  if ((st = fmb_fields_check_keys(y, item, line, where, hinge_fields)))
     return st;
   if ((st = fmb_yaml_require(y, item, line, where, "type", &n, &vline)))
     return st;
@@ -593,9 +646,8 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   if ((n = fmb_yaml_get(item, "D0", &h->D0_line)) &&
       (st = read_rotation(y, n, h->D0_line, where, h->D0)))
     return st;
-  if ((st = opt_vec(y, item, where, "p", h->p, NULL)))
-    return st;
-  if ((st = opt_vec(y, item, where, "a", h->a, NULL)))
+  if ((st = fmb_fields_read_key(y, item, line, where, hinge_fields, "p", 0, h)) ||
+      (st = fmb_fields_read_key(y, item, line, where, hinge_fields, "a", 0, h)))
     return st;
   if ((st = read_joint(y, item, where, h)))
     return st;
@@ -715,14 +767,12 @@ static fmb_status read_urdf_origin(const fmb_yaml *y, struct fy_node *item, cons
                                    fmb_urdf_entry *e) {
   int line;
   struct fy_node *o = fmb_yaml_get(item, "origin", &line);
-  double rpy[3] = {0, 0, 0};
-  v3_set(e->p, 0, 0, 0);
+  origin_in in = {{0, 0, 0}, {0, 0, 0}};
   fmb_status st = FMB_OK;
-  if (o && !(st = fmb_yaml_map(y, o, line, where, "origin")) &&
-      !(st = fmb_yaml_check_keys(y, o, line, where, origin_keys)) &&
-      !(st = opt_vec(y, o, where, "xyz", e->p, NULL)))
-    st = opt_vec(y, o, where, "rpy", rpy, NULL);
-  fmb_urdf_rpy(rpy, e->R);
+  if (o && !(st = fmb_yaml_map(y, o, line, where, "origin")))
+    st = fmb_fields_read(y, o, line, where, origin_fields, &in);
+  memcpy(e->p, in.xyz, sizeof e->p);
+  fmb_urdf_rpy(in.rpy, e->R);
   return st;
 }
 
@@ -738,7 +788,7 @@ static fmb_status read_urdf(const fmb_yaml *y, struct fy_node *item, int index, 
   if ((st = fmb_yaml_map(y, item, line, where, "a urdf entry")))
     return st;
   e.line = line = fmb_yaml_line(item, line);
-  if ((st = fmb_yaml_check_keys(y, item, line, where, urdf_keys)) ||
+  if ((st = fmb_fields_check_keys(y, item, line, where, urdf_fields)) ||
       (st = fmb_yaml_require(y, item, line, where, "file", &n, &vline)) ||
       (st = fmb_yaml_string(y, n, vline, where, "file", rel, sizeof rel)) ||
       (st = read_name(y, item, line, where, "parent", e.parent)))
@@ -777,7 +827,7 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
   struct fy_node *n;
   int line;
   snprintf(spec->file, sizeof spec->file, "%s", y->file);
-  if ((st = fmb_yaml_check_keys(y, root, 1, "", top_keys)))
+  if ((st = fmb_fields_check_keys(y, root, 1, "", model_fields)))
     return st;
   if ((st = fmb_yaml_header(y, root, "flexmb-model")))
     return st;
@@ -817,11 +867,11 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
       return st;
     spec->ee_line = line;
     fmb_yaml_get(n, "body", &spec->ee_line);
-    if ((st = fmb_yaml_check_keys(y, n, line, "end_effector", ee_keys)))
+    if ((st = fmb_fields_check_keys(y, n, line, "end_effector", ee_fields)))
       return st;
     if ((st = read_name(y, n, line, "end_effector", "body", spec->ee_body)))
       return st;
-    if ((st = opt_vec(y, n, "end_effector", "offset", spec->ee_offset, NULL)))
+    if ((st = fmb_fields_read_key(y, n, line, "end_effector", ee_fields, "offset", 0, spec)))
       return st;
     spec->has_end_effector = 1;
   }

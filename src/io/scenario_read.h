@@ -64,7 +64,5 @@ fmb_status fmb_scenario_read_initial(const fmb_yaml *y, const fmb_model *m, stru
 
 /* The field table of a scenario's top level (the keys --set may name there). */
 const fmb_field *fmb_scenario_fields(void);
-/* Every field table of a scenario's reader (the top level first), NULL-terminated. */
-const fmb_field *const *fmb_scenario_tables(void);
 
 #endif /* FLEXMB_SCENARIO_READ_H */

@@ -30,10 +30,24 @@ fmb_status fmb_fields_check_keys(const fmb_yaml *y, struct fy_node *map, int lin
   return fmb_yaml_check_keys(y, map, line, where, keys);
 }
 
+/* A number's sign (> 0 or >= 0). */
+static fmb_status check_sign(const fmb_yaml *y, int line, const char *where, const fmb_field *f,
+                             const char *name, double v) {
+  if ((f->flags & FMB_FIELD_POSITIVE) && !(v > 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s> 0, got %.17g", name,
+                         f->flags & FMB_FIELD_FINITE ? "finite and " : "", v);
+  if ((f->flags & FMB_FIELD_NONNEG) && !(v >= 0))
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= 0, got %.17g", name, v);
+  return FMB_OK;
+}
+
 /* A number's bounds and sign, at the key's line. */
 static fmb_status check_number(const fmb_yaml *y, int line, const char *where, const fmb_field *f,
                                const char *name, double v) {
   const char *unit = f->unit ? f->unit : "";
+  fmb_status st;
+  if ((f->flags & FMB_FIELD_SIGN_FIRST) && (st = check_sign(y, line, where, f, name, v)))
+    return st;
   if (f->flags & FMB_FIELD_RANGE) {
     if (!(v >= f->lo && v <= f->hi))
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
@@ -42,17 +56,10 @@ static fmb_status check_number(const fmb_yaml *y, int line, const char *where, c
                            f->note ? f->note
                                    : "beyond it the values it enters overflow or lose their "
                                      "meaning");
-  } else if (f->hi > 0) {
-    fmb_status st = fmb_yaml_bound(y, line, where, name, v, f->hi, unit);
-    if (st)
-      return st;
+  } else if (f->hi > 0 && (st = fmb_yaml_bound(y, line, where, name, v, f->hi, unit))) {
+    return st;
   }
-  if ((f->flags & FMB_FIELD_POSITIVE) && !(v > 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s> 0, got %.17g", name,
-                         f->flags & FMB_FIELD_FINITE ? "finite and " : "", v);
-  if ((f->flags & FMB_FIELD_NONNEG) && !(v >= 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= 0, got %.17g", name, v);
-  return FMB_OK;
+  return check_sign(y, line, where, f, name, v);
 }
 
 static fmb_status read_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,

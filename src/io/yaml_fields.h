@@ -31,11 +31,12 @@ typedef enum fmb_field_type {
 
 /* Flags of a field. */
 enum {
-  FMB_FIELD_REQUIRED = 1, /* absent: "missing required field 'key'" */
-  FMB_FIELD_POSITIVE = 2, /* numbers: > 0 */
-  FMB_FIELD_NONNEG = 4,   /* numbers: >= 0 */
-  FMB_FIELD_RANGE = 8,    /* numbers: lo <= v <= hi (else hi, when > 0, bounds |v|) */
-  FMB_FIELD_FINITE = 16,  /* with POSITIVE: the message says "finite and > 0" */
+  FMB_FIELD_REQUIRED = 1,    /* absent: "missing required field 'key'" */
+  FMB_FIELD_POSITIVE = 2,    /* numbers: > 0 */
+  FMB_FIELD_NONNEG = 4,      /* numbers: >= 0 */
+  FMB_FIELD_RANGE = 8,       /* numbers: lo <= v <= hi (else hi, when > 0, bounds |v|) */
+  FMB_FIELD_FINITE = 16,     /* with POSITIVE: the message says "finite and > 0" */
+  FMB_FIELD_SIGN_FIRST = 32, /* the sign is judged before the bound (else after it) */
 };
 
 typedef struct fmb_field {
@@ -112,5 +113,11 @@ const fmb_field *fmb_fields_find(const fmb_field *fields, const char *key);
 
 /* The number of fields of a table. */
 int fmb_fields_count(const fmb_field *fields);
+
+/* The tables of the readers of this folder, each list NULL-terminated with the top level first
+ * (model_file.c, scenario_file.c); the mission and capture readers have theirs in their own
+ * folders' headers. */
+const fmb_field *const *fmb_model_tables(void);
+const fmb_field *const *fmb_scenario_tables(void);
 
 #endif /* FLEXMB_YAML_FIELDS_H */

@@ -8,66 +8,105 @@
 #include <string.h>
 
 #include "flexmb/mission.h"
+#include "io/yaml_fields.h"
+#include "mission/mission_internal.h"
 #include "io/yaml_read.h"
 #include "util/bounds.h"
 #include "util/suggest.h"
 
 static const double deg = 3.14159265358979323846 / 180.0;
 
-static const char *const mission_keys[] = {"joints", "plan", "control", "lock_after_motion",
-                                           "hold",   "base", NULL};
-static const char *const plan_keys[] = {
-    "type",      "profile", "duration",      "final",       "final_deg", "center", "radius",
-    "phi_start", "phi_end", "phi_start_deg", "phi_end_deg", "task_body", "ik",     NULL};
-static const char *const ik_keys[] = {
-    "damping",        "nullspace_gain", "tolerance_m", "tolerance_rad",
-    "max_iterations", "sample_dt",      NULL};
-static const char *const control_keys[] = {"mode", "rate_hz",      "period", "kp",
-                                           "kd",   "torque_limit", NULL};
-static const char *const base_keys[] = {"mode", "kp", "kd", "torque_limit", NULL};
+#define DEG_OF(x) ((x) / (3.14159265358979323846 / 180.0)) /* a bound in degrees */
+static const char *const plans[] = {"joint", "circle", NULL};
+static const char *const profiles[] = {"cubic", "quintic", NULL};
+static const char *const control_modes[] = {"prescribed", "computed_torque", NULL};
+static const char *const base_modes[] = {"free", "attitude_hold", NULL};
+
+static const fmb_field mission_fields[] = {
+    FMB_SECTION("joints", "the arm's coordinates (default theta1..theta7)"),
+    FMB_SECTION("plan", "the motion: a joint or a circle plan"),
+    FMB_SECTION("control", "prescribed or computed-torque control"),
+    FMB_BOOL(fmb_mission, "lock_after_motion", lock_after_motion, 0,
+             "lock the joints after the motion (default true)"),
+    FMB_SECTION("hold", "coordinates held (default: the other revolute and prismatic ones)"),
+    FMB_SECTION("base", "the base: free or attitude_hold"),
+    FMB_FIELDS_END};
+
+/* The plan as read, before it enters the mission. */
+typedef struct plan_in {
+  int type, profile;
+  double duration, center[3], radius, phi_start, phi_end, phi_start_deg, phi_end_deg;
+  char task_body[FMB_NAME_MAX];
+} plan_in;
+static const fmb_field plan_fields[] = {
+    FMB_ENUM(plan_in, "type", type, FMB_FIELD_REQUIRED, plans, "joint | circle"),
+    FMB_ENUM(plan_in, "profile", profile, 0, profiles, "cubic (default) | quintic"),
+    FMB_NUMBER(plan_in, "duration", duration, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, 0, "s",
+               "the motion's duration, in [1e-6, 1e12] s"),
+    FMB_SECTION("final", "joint plan: the final joint angles (rad)"),
+    FMB_SECTION("final_deg", "joint plan: the final joint angles (deg)"),
+    FMB_VEC(plan_in, "center", center, 0, 3, FMB_BOUND_LENGTH, "m", "circle plan: O_c (eq. 129)"),
+    FMB_RANGE(plan_in, "radius", radius, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0, FMB_BOUND_LENGTH,
+              "m", "circle plan: r_c (eq. 130, default 1)"),
+    FMB_RANGE(plan_in, "phi_start", phi_start, 0, -FMB_BOUND_ANGLE, FMB_BOUND_ANGLE, "rad",
+              "the circle's start angle (default 2 pi)"),
+    FMB_RANGE(plan_in, "phi_end", phi_end, 0, -FMB_BOUND_ANGLE, FMB_BOUND_ANGLE, "rad",
+              "the circle's end angle (default 0)"),
+    FMB_RANGE(plan_in, "phi_start_deg", phi_start_deg, 0, -DEG_OF(FMB_BOUND_ANGLE),
+              DEG_OF(FMB_BOUND_ANGLE), "deg", "phi_start in degrees"),
+    FMB_RANGE(plan_in, "phi_end_deg", phi_end_deg, 0, -DEG_OF(FMB_BOUND_ANGLE),
+              DEG_OF(FMB_BOUND_ANGLE), "deg", "phi_end in degrees"),
+    FMB_STRING(plan_in, "task_body", task_body, 0, "circle plan: the body whose frame follows"),
+    FMB_SECTION("ik", "circle plan: the inverse kinematics"),
+    FMB_FIELDS_END};
+
+/* The damping enters squared (damped least squares); the tolerances are > 0. */
+static const fmb_field ik_fields[] = {
+    FMB_RANGE(fmb_mission, "damping", ik.damping, 0, 0, 1e6, "",
+              "lambda of the damped least squares"),
+    FMB_RANGE(fmb_mission, "nullspace_gain", ik.nullspace_gain, 0, 0, 1, "",
+              "k of the null-space term"),
+    FMB_RANGE(fmb_mission, "tolerance_m", ik.tol_pos, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0,
+              FMB_BOUND_LENGTH, "m", "the position residual accepted"),
+    FMB_RANGE(fmb_mission, "tolerance_rad", ik.tol_rot, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0,
+              FMB_BOUND_ANGLE, "rad", "the orientation residual accepted"),
+    FMB_INT(fmb_mission, "max_iterations", ik.max_iter, 0, 1, 1000000, NULL,
+            "the iterations of one solve"),
+    FMB_RANGE(fmb_mission, "sample_dt", ik_sample_dt, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0,
+              FMB_BOUND_TIME, "s", "one solve every sample_dt along the path (default 0.05)"),
+    FMB_FIELDS_END};
+
+/* The control as read: the period is a whole number of steps, within [1e-9, 1e6] s. */
+typedef struct control_in {
+  int mode;
+  double rate_hz, period;
+} control_in;
+static const fmb_field control_fields[] = {
+    FMB_ENUM(control_in, "mode", mode, 0, control_modes, "prescribed (default) | computed_torque"),
+    FMB_RANGE(control_in, "rate_hz", rate_hz, 0, 1e-6, 1e9, "Hz", "the control rate"),
+    FMB_RANGE(control_in, "period", period, 0, 1e-9, 1e6, "s", "the control period"),
+    FMB_SECTION("kp", "a gain per joint, or one for all (1/s^2)"),
+    FMB_SECTION("kd", "a gain per joint, or one for all (1/s)"),
+    FMB_SECTION("torque_limit", "a limit per joint, or one for all (N m)"),
+    FMB_FIELDS_END};
+
+static const fmb_field base_fields[] = {
+    FMB_ENUM(fmb_mission, "mode", base, 0, base_modes, "free (default) | attitude_hold"),
+    FMB_RANGE(fmb_mission, "kp", base_gains.kp, 0, 0, FMB_BOUND_GAIN, "", "N m / rad"),
+    FMB_RANGE(fmb_mission, "kd", base_gains.kd, 0, 0, FMB_BOUND_GAIN, "", "N m s / rad"),
+    FMB_RANGE(fmb_mission, "torque_limit", base_gains.torque_max,
+              FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0, FMB_BOUND_LOAD, "N m",
+              "per axis (default none)"),
+    FMB_FIELDS_END};
+
+const fmb_field *const *fmb_mission_tables(void) {
+  static const fmb_field *const tables[] = {mission_fields, plan_fields, ik_fields,
+                                            control_fields, base_fields, NULL};
+  return tables;
+}
 
 int fmb_scenario_has_mission(const fmb_scenario *sc) {
   return sc && sc->mission_line > 0;
-}
-
-/* Optional number; *present says whether it was there. */
-static fmb_status opt_num(const fmb_yaml *y, struct fy_node *map, const char *where,
-                          const char *key, double *v, int *present) {
-  int line;
-  struct fy_node *n = fmb_yaml_get(map, key, &line);
-  if (present)
-    *present = n != NULL;
-  return n ? fmb_yaml_number(y, n, line, where, key, v) : FMB_OK;
-}
-
-static fmb_status positive(const fmb_yaml *y, struct fy_node *map, const char *where,
-                           const char *key, double v) {
-  int line;
-  if (!fmb_yaml_get(map, key, &line))
-    return FMB_OK;
-  if (!(v > 0) || !isfinite(v))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be finite and > 0, got %.17g", key,
-                         v);
-  return FMB_OK;
-}
-
-/* An optional value of map within [lo, hi] (unit for the message); absent: v unchanged. */
-static fmb_status opt_range(const fmb_yaml *y, struct fy_node *map, const char *where,
-                            const char *key, double lo, double hi, const char *unit, double *v,
-                            int *present) {
-  int line, here;
-  fmb_status st = opt_num(y, map, where, key, v, &here);
-  if (present)
-    *present = here;
-  if (st || !here)
-    return st;
-  fmb_yaml_get(map, key, &line);
-  if (!(*v >= lo && *v <= hi))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "%s = %.6g is out of its range [%g, %g]%s%s (beyond it the values it "
-                         "enters overflow or lose their meaning)",
-                         key, *v, lo, hi, unit[0] ? " " : "", unit);
-  return FMB_OK;
 }
 
 static const char *coord_next(int i, void *m) {
@@ -111,28 +150,6 @@ static fmb_status per_joint(const fmb_yaml *y, struct fy_node *map, const char *
       return st;
   }
   return FMB_OK;
-}
-
-static fmb_status choice(const fmb_yaml *y, struct fy_node *map, const char *where, const char *key,
-                         const char *const *names, int *out) {
-  int line;
-  char buf[40];
-  struct fy_node *n = fmb_yaml_get(map, key, &line);
-  if (!n)
-    return FMB_OK;
-  fmb_status st = fmb_yaml_string(y, n, line, where, key, buf, sizeof buf);
-  if (st)
-    return st;
-  for (int k = 0; names[k]; k++)
-    if (!strcmp(buf, names[k])) {
-      *out = k;
-      return FMB_OK;
-    }
-  char list[200] = "";
-  for (int k = 0; names[k]; k++)
-    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", names[k]);
-  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be one of %s, got '%s'", key, list,
-                       buf);
 }
 
 /* A list of coordinate names resolved against the model. */
@@ -321,96 +338,55 @@ static fmb_status read_joint_plan(const fmb_yaml *y, struct fy_node *p, int line
 
 /* The circle's angle range: phi_start / phi_end in rad or _deg (default 2 pi to 0). */
 static fmb_status read_circle_phi(const fmb_yaml *y, struct fy_node *p, int line, const char *w,
-                                  fmb_mission *ms) {
-  double phi[2] = {2 * 180.0 * deg, 0.0};
+                                  plan_in *in, fmb_mission *ms) {
   const char *names[2][2] = {{"phi_start", "phi_start_deg"}, {"phi_end", "phi_end_deg"}};
+  double phi[2] = {2 * 180.0 * deg, 0.0}, *rad[2] = {&in->phi_start, &in->phi_end};
+  double *dg[2] = {&in->phi_start_deg, &in->phi_end_deg};
+  int ml = fmb_yaml_line(p, 1);
   for (int i = 0; i < 2; i++) {
-    double v;
-    int pr, prd;
-    fmb_status st =
-        opt_range(y, p, w, names[i][0], -FMB_BOUND_ANGLE, FMB_BOUND_ANGLE, "rad", &v, &pr);
-    if (st)
-      return st;
-    if (pr)
-      phi[i] = v;
-    if ((st = opt_range(y, p, w, names[i][1], -FMB_BOUND_ANGLE / deg, FMB_BOUND_ANGLE / deg, "deg",
-                        &v, &prd)))
+    int pr = fmb_yaml_get(p, names[i][0], NULL) != NULL;
+    int prd = fmb_yaml_get(p, names[i][1], NULL) != NULL;
+    fmb_status st;
+    if ((st = fmb_fields_read_key(y, p, ml, w, plan_fields, names[i][0], 0, in)) ||
+        (st = fmb_fields_read_key(y, p, ml, w, plan_fields, names[i][1], 0, in)))
       return st;
     if (pr && prd)
       return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "give %s or %s, not both", names[i][0],
                            names[i][1]);
+    if (pr)
+      phi[i] = *rad[i];
     if (prd)
-      phi[i] = v * deg;
+      phi[i] = *dg[i] * deg;
   }
   fmb_poly_init(&ms->circle.phi, ms->profile, phi[0], phi[1], ms->t_move);
   return FMB_OK;
 }
 
-/* The circle plan's inverse kinematics settings (mission.plan.ik). */
-static fmb_status read_ik(const fmb_yaml *y, struct fy_node *ik, int tl, const char *w,
-                          fmb_mission *ms) {
-  const char *wi = "mission.plan.ik";
-  int present, kl;
-  fmb_status st;
-  if ((st = fmb_yaml_map(y, ik, tl, w, "ik")))
-    return st;
-  tl = fmb_yaml_line(ik, tl);
-  if ((st = fmb_yaml_check_keys(y, ik, tl, wi, ik_keys)))
-    return st;
-  struct fy_node *n;
-  /* the damping enters squared (damped least squares); tolerances > 0 */
-  if ((st = opt_range(y, ik, wi, "damping", 0, 1e6, "", &ms->ik.damping, &present)) ||
-      (st = opt_range(y, ik, wi, "nullspace_gain", 0, 1, "", &ms->ik.nullspace_gain, &present)) ||
-      (st = opt_range(y, ik, wi, "tolerance_m", 0, FMB_BOUND_LENGTH, "m", &ms->ik.tol_pos,
-                      &present)) ||
-      (st = positive(y, ik, wi, "tolerance_m", ms->ik.tol_pos)) ||
-      (st = opt_range(y, ik, wi, "tolerance_rad", 0, FMB_BOUND_ANGLE, "rad", &ms->ik.tol_rot,
-                      &present)) ||
-      (st = positive(y, ik, wi, "tolerance_rad", ms->ik.tol_rot)) ||
-      (st = opt_range(y, ik, wi, "sample_dt", 0, FMB_BOUND_TIME, "s", &ms->ik_sample_dt,
-                      &present)) ||
-      (st = positive(y, ik, wi, "sample_dt", ms->ik_sample_dt)))
-    return st;
-  if ((n = fmb_yaml_get(ik, "max_iterations", &kl))) {
-    long k;
-    if ((st = fmb_yaml_int(y, n, kl, wi, "max_iterations", &k)))
-      return st;
-    if (k < 1 || k > 1000000)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, wi,
-                           "max_iterations must be in [1, 1000000], got %ld", k);
-    ms->ik.max_iter = (int)k;
-  }
-  return FMB_OK;
-}
-
-/* A circle plan (eq. 129-138): center, radius, the angle range, the task body, the IK. */
+/* A circle plan (eq. 129-138): center, radius, the angle range, the task body, the IK
+ * (mission.plan.ik). */
 static fmb_status read_circle_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p,
-                                   int line, const char *w, fmb_mission *ms) {
-  struct fy_node *n;
+                                   int line, const char *w, plan_in *in, fmb_mission *ms) {
+  const char *wi = "mission.plan.ik";
+  struct fy_node *ik;
   int tl;
   fmb_status st;
   if (fmb_yaml_get(p, "final", &tl) || fmb_yaml_get(p, "final_deg", &tl))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "final/final_deg belong to a joint plan");
-  if ((st = fmb_yaml_require(y, p, line, w, "center", &n, &tl)) ||
-      (st = fmb_yaml_vec(y, n, tl, w, "center", 3, ms->circle.center)))
+  in->radius = ms->circle.radius;
+  if ((st = fmb_fields_read_key(y, p, line, w, plan_fields, "center", FMB_FIELD_REQUIRED, in)) ||
+      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "radius", 0, in)))
     return st;
-  for (int k = 0; k < 3; k++) {
-    char field[16];
-    snprintf(field, sizeof field, "center[%d]", k);
-    if ((st = fmb_yaml_bound(y, tl, w, field, ms->circle.center[k], FMB_BOUND_LENGTH, "m")))
-      return st;
-  }
-  if ((st = opt_range(y, p, w, "radius", 0, FMB_BOUND_LENGTH, "m", &ms->circle.radius, NULL)) ||
-      (st = positive(y, p, w, "radius", ms->circle.radius)) ||
-      (st = read_circle_phi(y, p, line, w, ms)))
+  memcpy(ms->circle.center, in->center, sizeof in->center);
+  ms->circle.radius = in->radius;
+  if ((st = read_circle_phi(y, p, line, w, in, ms)) ||
+      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "task_body", FMB_FIELD_REQUIRED, in)))
     return st;
-  char body[FMB_NAME_MAX];
-  if ((st = fmb_yaml_require(y, p, line, w, "task_body", &n, &tl)) ||
-      (st = fmb_yaml_string(y, n, tl, w, "task_body", body, sizeof body)) ||
-      (st = resolve_task_body(y, sc, body, tl, ms)))
+  fmb_yaml_get(p, "task_body", &tl);
+  if ((st = resolve_task_body(y, sc, in->task_body, tl, ms)))
     return st;
-  struct fy_node *ik = fmb_yaml_get(p, "ik", &tl);
-  if (ik && (st = read_ik(y, ik, tl, w, ms)))
+  if ((ik = fmb_yaml_get(p, "ik", &tl)) &&
+      ((st = fmb_yaml_map(y, ik, tl, w, "ik")) ||
+       (st = fmb_fields_read(y, ik, fmb_yaml_line(ik, tl), wi, ik_fields, ms))))
     return st;
   /* one inverse kinematics solve per sample along the motion */
   double samples = ms->t_move / ms->ik_sample_dt;
@@ -425,96 +401,60 @@ static fmb_status read_circle_plan(const fmb_yaml *y, const fmb_scenario *sc, st
 static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p, int line,
                             fmb_mission *ms) {
   const char *w = "mission.plan";
+  plan_in in;
+  memset(&in, 0, sizeof in);
   fmb_status st;
-  int k;
-  static const char *const types[] = {"joint", "circle", NULL};
-  static const char *const profiles[] = {"cubic", "quintic", NULL};
   if ((st = fmb_yaml_map(y, p, line, "mission", "plan")))
     return st;
   line = fmb_yaml_line(p, line);
-  if ((st = fmb_yaml_check_keys(y, p, line, w, plan_keys)))
+  if ((st = fmb_fields_check_keys(y, p, line, w, plan_fields)) ||
+      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "type", 0, &in)) ||
+      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "profile", 0, &in)) ||
+      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "duration", 0, &in)))
     return st;
-  struct fy_node *n;
-  int tl;
-  if ((st = fmb_yaml_require(y, p, line, w, "type", &n, &tl)))
-    return st;
-  k = 0;
-  if ((st = choice(y, p, w, "type", types, &k)))
-    return st;
-  ms->plan = k ? FMB_PLAN_CIRCLE : FMB_PLAN_JOINT;
-  k = 0;
-  if ((st = choice(y, p, w, "profile", profiles, &k)))
-    return st;
-  ms->profile = k ? FMB_PROFILE_QUINTIC : FMB_PROFILE_CUBIC;
-  if ((st = fmb_yaml_require(y, p, line, w, "duration", &n, &tl)) ||
-      (st = fmb_yaml_number(y, n, tl, w, "duration", &ms->t_move)))
-    return st;
-  if (!(ms->t_move > 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "duration must be > 0, got %.17g", ms->t_move);
+  ms->plan = in.type ? FMB_PLAN_CIRCLE : FMB_PLAN_JOINT;
+  ms->profile = in.profile ? FMB_PROFILE_QUINTIC : FMB_PROFILE_CUBIC;
+  ms->t_move = in.duration;
   /* the profile's rates and accelerations divide by the duration and its square */
+  int tl;
+  fmb_yaml_get(p, "duration", &tl);
   if (!(ms->t_move >= 1e-6 && ms->t_move <= FMB_BOUND_TIME))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w,
                          "duration = %.6g s is out of its range [1e-06, %g] s (the profile's "
                          "accelerations divide by its square)",
                          ms->t_move, FMB_BOUND_TIME);
   return ms->plan == FMB_PLAN_JOINT ? read_joint_plan(y, p, line, w, ms)
-                                    : read_circle_plan(y, sc, p, line, w, ms);
+                                    : read_circle_plan(y, sc, p, line, w, &in, ms);
 }
 
-/* A section mission.<field> with a mode: a mapping of the allowed keys whose "mode" is one of
- * modes (*k its index); *line becomes the section's line. */
-static fmb_status mode_section(const fmb_yaml *y, struct fy_node *n, int *line, const char *field,
-                               const char *const *keys, const char *const *modes, int *k) {
+/* A section mission.<field> (a mapping at line) of fields, its values read into dest. */
+static fmb_status read_section(const fmb_yaml *y, struct fy_node *n, int line, const char *field,
+                               const fmb_field *fields, void *dest) {
   char w[32];
   snprintf(w, sizeof w, "mission.%s", field);
-  fmb_status st = fmb_yaml_map(y, n, *line, "mission", field);
-  if (st)
-    return st;
-  *line = fmb_yaml_line(n, *line);
-  if ((st = fmb_yaml_check_keys(y, n, *line, w, keys)))
-    return st;
-  return choice(y, n, w, "mode", modes, k);
+  fmb_status st = fmb_yaml_map(y, n, line, "mission", field);
+  return st ? st : fmb_fields_read(y, n, fmb_yaml_line(n, line), w, fields, dest);
 }
 
 static fmb_status read_control(const fmb_yaml *y, struct fy_node *c, int line, fmb_mission *ms) {
   const char *w = "mission.control";
-  static const char *const modes[] = {"prescribed", "computed_torque", NULL};
+  control_in in = {0, 0, 0};
   fmb_status st;
-  int k = 0, has_rate, has_period;
-  double rate = 0, period = 0;
-  if ((st = mode_section(y, c, &line, "control", control_keys, modes, &k)))
+  if ((st = read_section(y, c, line, "control", control_fields, &in)))
     return st;
-  ms->control = k ? FMB_CONTROL_COMPUTED_TORQUE : FMB_CONTROL_PRESCRIBED;
-  /* the control period is a whole number of steps: within [1e-9, 1e6] s */
-  if ((st = opt_range(y, c, w, "rate_hz", 1e-6, 1e9, "Hz", &rate, &has_rate)) ||
-      (st = opt_range(y, c, w, "period", 1e-9, 1e6, "s", &period, &has_period)))
-    return st;
+  ms->control = in.mode ? FMB_CONTROL_COMPUTED_TORQUE : FMB_CONTROL_PRESCRIBED;
+  int has_rate = fmb_yaml_get(c, "rate_hz", NULL) != NULL;
+  int has_period = fmb_yaml_get(c, "period", NULL) != NULL;
   if (has_rate && has_period)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "give rate_hz or period, not both");
+    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(c, line), w,
+                         "give rate_hz or period, not both");
   if (has_rate)
-    ms->control_dt = 1.0 / rate;
+    ms->control_dt = 1.0 / in.rate_hz;
   if (has_period)
-    ms->control_dt = period;
+    ms->control_dt = in.period;
   if ((st = per_joint(y, c, w, "kp", ms->n_joints, ms->kp, 0, FMB_BOUND_GAIN)) ||
       (st = per_joint(y, c, w, "kd", ms->n_joints, ms->kd, 0, FMB_BOUND_GAIN)) ||
       (st = per_joint(y, c, w, "torque_limit", ms->n_joints, ms->tau_max, 1, FMB_BOUND_LOAD)))
-    return st;
-  return FMB_OK;
-}
-
-static fmb_status read_base(const fmb_yaml *y, struct fy_node *b, int line, fmb_mission *ms) {
-  const char *w = "mission.base";
-  static const char *const modes[] = {"free", "attitude_hold", NULL};
-  fmb_status st;
-  int k = 0;
-  if ((st = mode_section(y, b, &line, "base", base_keys, modes, &k)))
-    return st;
-  ms->base = k ? FMB_BASE_ATTITUDE_HOLD : FMB_BASE_FREE;
-  fmb_attitude_hold *g = &ms->base_gains;
-  if ((st = opt_range(y, b, w, "kp", 0, FMB_BOUND_GAIN, "", &g->kp, NULL)) ||
-      (st = opt_range(y, b, w, "kd", 0, FMB_BOUND_GAIN, "", &g->kd, NULL)) ||
-      (st = opt_range(y, b, w, "torque_limit", 0, FMB_BOUND_LOAD, "N m", &g->torque_max, NULL)) ||
-      (st = positive(y, b, w, "torque_limit", g->torque_max)))
     return st;
   return FMB_OK;
 }
@@ -530,7 +470,7 @@ static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct
   if ((st = fmb_yaml_map(y, mn, line, "", "mission")))
     return st;
   line = fmb_yaml_line(mn, line);
-  if ((st = fmb_yaml_check_keys(y, mn, line, "mission", mission_keys)))
+  if ((st = fmb_fields_check_keys(y, mn, line, "mission", mission_fields)))
     return st;
   int kl;
   if ((n = fmb_yaml_get(mn, "joints", &kl)) &&
@@ -567,10 +507,10 @@ static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct
     return st;
   if ((n = fmb_yaml_get(mn, "control", &kl)) && (st = read_control(y, n, kl, ms)))
     return st;
-  if ((n = fmb_yaml_get(mn, "lock_after_motion", &kl)) &&
-      (st = fmb_yaml_bool(y, n, kl, "mission", "lock_after_motion", &ms->lock_after_motion)))
+  if ((st =
+           fmb_fields_read_key(y, mn, line, "mission", mission_fields, "lock_after_motion", 0, ms)))
     return st;
-  if ((n = fmb_yaml_get(mn, "base", &kl)) && (st = read_base(y, n, kl, ms)))
+  if ((n = fmb_yaml_get(mn, "base", &kl)) && (st = read_section(y, n, kl, "base", base_fields, ms)))
     return st;
   if (ms->plan == FMB_PLAN_JOINT && ms->task_body < 0) {
     /* tracking is reported for the end-effector body's frame */

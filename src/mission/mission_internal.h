@@ -29,4 +29,8 @@ void fmb_rotation_error(const double Ra[9], const double Rb[9], double e[3]);
 /* The summary's keys after the run core's own. */
 void fmb_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
 
+struct fmb_field;
+/* Every field table of the mission: section's reader (mission_file.c), NULL-terminated. */
+const struct fmb_field *const *fmb_mission_tables(void);
+
 #endif
