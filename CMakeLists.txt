@@ -116,9 +116,11 @@ set(FLEXMB_SOURCES
   src/io/csv.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
+  src/io/modal.c
   src/io/modal_file.c
   src/io/modal_share.c
   src/io/modal_geometric.c
+  src/io/modal_write.c
   src/io/model_file.c
   src/io/number_format.c
   src/io/overrides.c

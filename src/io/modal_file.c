@@ -1,6 +1,7 @@
 /* Modal data files (docs/modal_format.md): reading (the structure is checked while parsing,
- * and where each field is, is recorded in fmb_modal.src), the load-time transforms
- * (truncation, explicit mass-normalization, mirror through z = 0), and writing. The physical
+ * and where each field is, is recorded in fmb_modal.src) and the load options (keep k modes,
+ * explicit mass-normalization, mirror through z = 0: the transforms are modal.c's). The
+ * writer is modal_write.c's. The physical
  * judgement of the data is fmb_modal_check's (src/compiler/compile_modal.c): fmb_modal_load
  * calls it; the model loader leaves it to fmb_model_compile. */
 #include <errno.h>
@@ -20,95 +21,6 @@ void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
   opt->norm_tol = 1e-8;
   opt->n_modes = -1;
   opt->mirror_z = 0;
-}
-
-/* calloc that never returns NULL for a zero count (n_modes may be 0). */
-static double *zalloc(size_t count) {
-  return calloc(count ? count : 1, sizeof(double));
-}
-
-fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes) {
-  if (n_nodes < 0 || n_modes < 0)
-    return NULL;
-  fmb_modal *m = calloc(1, sizeof *m);
-  if (!m)
-    return NULL;
-  size_t nn = (size_t)n_nodes, s = (size_t)n_modes;
-  m->n_nodes = n_nodes;
-  m->n_modes = n_modes;
-  m->refs = 1;
-  m->node_pos = zalloc(3 * nn);
-  m->node_mass = zalloc(nn);
-  m->phi = zalloc(3 * nn * s);
-  m->freq_hz = zalloc(s);
-  m->zeta = zalloc(s);
-  m->phi_t = zalloc(3 * s);
-  m->phi_r = zalloc(3 * s);
-  if (!m->node_pos || !m->node_mass || !m->phi || !m->freq_hz || !m->zeta || !m->phi_t ||
-      !m->phi_r) {
-    fmb_modal_free(m);
-    return NULL;
-  }
-  return m;
-}
-
-fmb_status fmb_modal_alloc_attachments(fmb_modal *m, int n) {
-  if (n < 0)
-    return FMB_ERR_INPUT;
-  free(m->attach_point);
-  free(m->attach_phi_t);
-  free(m->attach_phi_r);
-  m->n_attach = 0;
-  size_t s = m->n_modes > 0 ? (size_t)m->n_modes : 1, na = n > 0 ? (size_t)n : 1;
-  m->attach_point = calloc(3 * na, sizeof(double));
-  m->attach_phi_t = calloc(3 * s * na, sizeof(double));
-  m->attach_phi_r = calloc(3 * s * na, sizeof(double));
-  if (!m->attach_point || !m->attach_phi_t || !m->attach_phi_r)
-    return FMB_ERR_NOMEM;
-  m->n_attach = n;
-  return FMB_OK;
-}
-
-fmb_status fmb_modal_alloc_elements(fmb_modal *m, int n) {
-  if (n < 0)
-    return FMB_ERR_INPUT;
-  free(m->elem);
-  m->n_elem = 0;
-  m->elem = malloc(sizeof(int) * 4 * (size_t)(n > 0 ? n : 1));
-  if (!m->elem)
-    return FMB_ERR_NOMEM;
-  for (size_t i = 0; i < 4 * (size_t)n; i++)
-    m->elem[i] = -1;
-  m->n_elem = n;
-  return FMB_OK;
-}
-
-fmb_modal *fmb_modal_ref(fmb_modal *m) {
-  if (m)
-    m->refs++;
-  return m;
-}
-
-void fmb_modal_free(fmb_modal *m) {
-  if (!m)
-    return;
-  if (m->refs > 1) {
-    m->refs--;
-    return;
-  }
-  free(m->attach_point);
-  free(m->attach_phi_t);
-  free(m->attach_phi_r);
-  free(m->elem);
-  free(m->node_pos);
-  free(m->node_mass);
-  free(m->phi);
-  free(m->freq_hz);
-  free(m->zeta);
-  free(m->phi_t);
-  free(m->phi_r);
-  fmb_modal_free_geometric(m);
-  free(m);
 }
 
 /* G_ij = sum_k m_k (Phi_k^T Phi_k)_ij; worst |G - I| and where it occurs. */
@@ -784,100 +696,6 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
   return FMB_OK;
 }
 
-/* Keep the first k modes. */
-static fmb_modal *truncate_modes(const fmb_modal *m, int k) {
-  fmb_modal *t = fmb_modal_alloc(m->n_nodes, k);
-  if (!t)
-    return NULL;
-  int s = m->n_modes;
-  memcpy(t->node_pos, m->node_pos, 3 * (size_t)m->n_nodes * sizeof(double));
-  memcpy(t->node_mass, m->node_mass, (size_t)m->n_nodes * sizeof(double));
-  memcpy(t->hinge_point, m->hinge_point, sizeof t->hinge_point);
-  t->src = m->src;
-  for (int i = 0; i < k; i++) {
-    t->freq_hz[i] = m->freq_hz[i];
-    t->zeta[i] = m->zeta[i];
-    for (int r = 0; r < 3; r++) {
-      t->phi_t[r * k + i] = m->phi_t[r * s + i];
-      t->phi_r[r * k + i] = m->phi_r[r * s + i];
-    }
-    for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
-      t->phi[row * (size_t)k + (size_t)i] = m->phi[row * (size_t)s + (size_t)i];
-  }
-  t->has_tip = m->has_tip;
-  memcpy(t->tip_point, m->tip_point, sizeof t->tip_point);
-  if (m->n_elem > 0) {
-    if (fmb_modal_alloc_elements(t, m->n_elem)) {
-      fmb_modal_free(t);
-      return NULL;
-    }
-    memcpy(t->elem, m->elem, sizeof(int) * 4 * (size_t)m->n_elem);
-  }
-  if (m->n_attach > 0) {
-    if (fmb_modal_alloc_attachments(t, m->n_attach)) {
-      fmb_modal_free(t);
-      return NULL;
-    }
-    memcpy(t->attach_point, m->attach_point, 3 * (size_t)m->n_attach * sizeof(double));
-    for (size_t row = 0; row < 3 * (size_t)m->n_attach; row++)
-      for (int i = 0; i < k; i++) {
-        t->attach_phi_t[row * (size_t)k + (size_t)i] = m->attach_phi_t[row * (size_t)s + (size_t)i];
-        t->attach_phi_r[row * (size_t)k + (size_t)i] = m->attach_phi_r[row * (size_t)s + (size_t)i];
-      }
-  }
-  if (fmb_modal_truncate_geometric(t, m)) {
-    fmb_modal_free(t);
-    return NULL;
-  }
-  return t;
-}
-
-/* Scale mode i of the shapes, of the hinge-point and of the attachment matrices by c. */
-static void scale_mode(fmb_modal *m, int i, double c) {
-  int s = m->n_modes;
-  for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
-    m->phi[row * (size_t)s + (size_t)i] *= c;
-  for (int r = 0; r < 3; r++) {
-    m->phi_t[r * s + i] *= c;
-    m->phi_r[r * s + i] *= c;
-  }
-  for (size_t row = 0; row < 3 * (size_t)m->n_attach; row++) {
-    m->attach_phi_t[row * (size_t)s + (size_t)i] *= c;
-    m->attach_phi_r[row * (size_t)s + (size_t)i] *= c;
-  }
-  fmb_modal_scale_geometric(m, i, c);
-}
-
-/* Mirror through the plane z = 0: positions and translations flip their z component;
- * rotations are axial vectors, so phi_r flips its x and y components instead. */
-static void mirror_z(fmb_modal *m) {
-  int s = m->n_modes;
-  m->hinge_point[2] = -m->hinge_point[2];
-  m->tip_point[2] = -m->tip_point[2];
-  for (int k = 0; k < m->n_nodes; k++) {
-    m->node_pos[3 * k + 2] = -m->node_pos[3 * k + 2];
-    double *Pz = m->phi + ((size_t)k * 3 + 2) * (size_t)s;
-    for (int i = 0; i < s; i++)
-      Pz[i] = -Pz[i];
-  }
-  for (int i = 0; i < s; i++) {
-    m->phi_t[2 * s + i] = -m->phi_t[2 * s + i];
-    m->phi_r[0 * s + i] = -m->phi_r[0 * s + i];
-    m->phi_r[1 * s + i] = -m->phi_r[1 * s + i];
-  }
-  for (int j = 0; j < m->n_attach; j++) {
-    double *T = m->attach_phi_t + (size_t)j * 3 * (size_t)s;
-    double *R = m->attach_phi_r + (size_t)j * 3 * (size_t)s;
-    m->attach_point[3 * j + 2] = -m->attach_point[3 * j + 2];
-    for (int i = 0; i < s; i++) {
-      T[2 * s + i] = -T[2 * s + i];
-      R[0 * s + i] = -R[0 * s + i];
-      R[1 * s + i] = -R[1 * s + i];
-    }
-  }
-  fmb_modal_mirror_geometric(m);
-}
-
 /* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option.
  * The rule is defined by positive node masses: data with another mass are left as they are,
  * for fmb_modal_check to reject (fmb_modal_load runs it first; for the model loader,
@@ -901,7 +719,7 @@ static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
                              "mode %d has zero modal mass (all its shape values are 0) and "
                              "cannot be normalized",
                              i + 1);
-      scale_mode(m, i, 1.0 / sqrt(g));
+      fmb_modal_scale_mode(m, i, 1.0 / sqrt(g));
     }
   }
   double dev = normalization_error(m, &wi, &wj);
@@ -962,7 +780,7 @@ static fmb_status keep_modes(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "n_modes",
                          "%d modes requested but the file has only %d", n_modes, (*m)->n_modes);
   }
-  fmb_modal *t = truncate_modes(*m, n_modes);
+  fmb_modal *t = fmb_modal_truncate(*m, n_modes);
   fmb_modal_free(*m);
   *m = t;
   return t ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
@@ -1000,7 +818,7 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
   if (!st)
     st = check_normalization(&y, m, &opt, m->src.modes_line);
   if (!st && opt.mirror_z)
-    mirror_z(m);
+    fmb_modal_mirror_z(m);
   fmb_yaml_close(&y);
   if (st) {
     fmb_modal_free(m);
@@ -1011,168 +829,4 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
 
 fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err) {
   return fmb_modal_load_path(path, opt, 1, 1, err);
-}
-
-fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror) {
-  fmb_modal *m = src ? truncate_modes(src, src->n_modes) : NULL;
-  if (m && mirror)
-    mirror_z(m);
-  return m;
-}
-
-/* ---------------------------------------------------------------------------------------
- * Writing (every double reads back bit for bit)
- * ------------------------------------------------------------------------------------- */
-
-/* The shortest of %.15g, %.16g, %.17g that reads back to the same double (%.17g always does),
- * so files stay readable and write -> read is bit-exact. */
-static void write_number(FILE *fp, double v) {
-  char buf[40];
-  for (int prec = 15; prec <= 17; prec++) {
-    snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (prec == 17 || strtod(buf, NULL) == v)
-      break;
-  }
-  if (v == 0.0 && signbit(v))
-    snprintf(buf, sizeof buf, "-0"); /* keep the sign of zero */
-  fputs(buf, fp);
-}
-
-static void write_list(FILE *fp, const double *v, size_t n, size_t stride) {
-  fputc('[', fp);
-  for (size_t i = 0; i < n; i++) {
-    if (i)
-      fputs(", ", fp);
-    write_number(fp, v[i * stride]);
-  }
-  fputc(']', fp);
-}
-
-/* A YAML double-quoted string. */
-static void write_quoted(FILE *fp, const char *s) {
-  fputc('"', fp);
-  for (; *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\')
-      fprintf(fp, "\\%c", c);
-    else if (c == '\n')
-      fputs("\\n", fp);
-    else if (c == '\t')
-      fputs("\\t", fp);
-    else if (c < 0x20 || c == 0x7f)
-      fprintf(fp, "\\x%02x", c);
-    else
-      fputc(c, fp);
-  }
-  fputc('"', fp);
-}
-
-/* The phi_t and phi_r lines of a hinge or an attachment: 3 rows of s numbers each. */
-static void write_matrices(FILE *fp, const char *indent, const double *phi_t, const double *phi_r,
-                           size_t s) {
-  const char *names[2] = {"phi_t", "phi_r"};
-  const double *mats[2] = {phi_t, phi_r};
-  for (int a = 0; a < 2; a++) {
-    fprintf(fp, "\n%s%s: [", indent, names[a]);
-    for (int r = 0; r < 3; r++) {
-      if (r)
-        fputs(", ", fp);
-      write_list(fp, mats[a] + (size_t)r * s, s, 1);
-    }
-    fputc(']', fp);
-  }
-}
-
-static int all_finite(const double *v, size_t n) {
-  for (size_t i = 0; i < n; i++)
-    if (!isfinite(v[i]))
-      return 0;
-  return 1;
-}
-
-fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *comment,
-                           fmb_error *err) {
-  fmb_yaml y = {path, err, NULL, NULL, NULL};
-  if (!m || m->n_nodes < 1 || m->n_modes < 0)
-    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
-  size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
-  size_t na = m->n_attach > 0 ? (size_t)m->n_attach : 0;
-  if (!all_finite(m->node_pos, 3 * nn) || !all_finite(m->node_mass, nn) ||
-      !all_finite(m->phi, 3 * nn * s) || !all_finite(m->freq_hz, s) || !all_finite(m->zeta, s) ||
-      !all_finite(m->phi_t, 3 * s) || !all_finite(m->phi_r, 3 * s) ||
-      !all_finite(m->hinge_point, 3) ||
-      (na > 0 &&
-       (!all_finite(m->attach_point, 3 * na) || !all_finite(m->attach_phi_t, 3 * na * s) ||
-        !all_finite(m->attach_phi_r, 3 * na * s))) ||
-      !fmb_modal_geometric_finite(m))
-    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
-                         "modal data holds non-finite values; refusing to write them");
-  if (m->has_tip && !all_finite(m->tip_point, 3))
-    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "tip", "the tip point is not finite");
-  for (int e = 0; e < m->n_elem; e++) {
-    int k = 0;
-    while (k < 4 && m->elem[4 * e + k] >= 0 && m->elem[4 * e + k] < m->n_nodes)
-      k++;
-    if (k < 2 || (k < 4 && m->elem[4 * e + k] >= 0))
-      return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "elements",
-                           "element %d has %d node indices in [0, %d) before a bad one", e, k,
-                           m->n_nodes);
-  }
-  fmb_output out; /* beside path, renamed onto a regular file or nothing */
-  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
-  if (st == FMB_OK)
-    st = fmb_output_open(&out, path, NULL, "-o", err);
-  if (st != FMB_OK)
-    return st;
-  FILE *fp = out.fp;
-  fprintf(fp, "# flexmb modal data file (docs/modal_format.md)\n");
-  fprintf(fp, "format: flexmb-modal\nversion: 1\n");
-  fprintf(fp, "units: {length: m, mass: kg, frequency: Hz}\n");
-  if (comment && comment[0]) {
-    fprintf(fp, "generator: ");
-    write_quoted(fp, comment);
-    fputc('\n', fp);
-  }
-  fprintf(fp, "n_nodes: %d\nn_modes: %d\nfrequencies_hz: ", m->n_nodes, m->n_modes);
-  write_list(fp, m->freq_hz, s, 1);
-  fprintf(fp, "\ndamping_ratios: ");
-  write_list(fp, m->zeta, s, 1);
-  fprintf(fp, "\nhinge:\n  point: ");
-  write_list(fp, m->hinge_point, 3, 1);
-  write_matrices(fp, "  ", m->phi_t, m->phi_r, s);
-  if (na > 0)
-    fprintf(fp, "\nattachments:  # child hinge points: translation, small rotation per mode");
-  for (size_t j = 0; j < na; j++) {
-    fprintf(fp, "\n  - point: ");
-    write_list(fp, m->attach_point + 3 * j, 3, 1);
-    write_matrices(fp, "    ", m->attach_phi_t + 3 * s * j, m->attach_phi_r + 3 * s * j, s);
-  }
-  if (m->has_tip) {
-    fprintf(fp, "\ntip: ");
-    write_list(fp, m->tip_point, 3, 1);
-  }
-  fprintf(fp, "\nnodes:  # [x, y, z, mass]\n");
-  for (size_t k = 0; k < nn; k++) {
-    double row[4] = {m->node_pos[3 * k], m->node_pos[3 * k + 1], m->node_pos[3 * k + 2],
-                     m->node_mass[k]};
-    fputs("  - ", fp);
-    write_list(fp, row, 4, 1);
-    fputc('\n', fp);
-  }
-  fprintf(fp, "modes:  # [Phi_x modes 1..s, Phi_y modes 1..s, Phi_z modes 1..s]\n");
-  for (size_t k = 0; k < nn; k++) {
-    fputs("  - ", fp);
-    write_list(fp, m->phi + k * 3 * s, 3 * s, 1);
-    fputc('\n', fp);
-  }
-  if (m->n_elem > 0)
-    fprintf(fp, "elements:  # faces and lines by node index (rows of nodes, from 0)\n");
-  for (size_t e = 0; e < (size_t)(m->n_elem > 0 ? m->n_elem : 0); e++) {
-    fputs("  - [", fp);
-    for (int k = 0; k < 4 && m->elem[4 * e + k] >= 0; k++)
-      fprintf(fp, "%s%d", k ? ", " : "", m->elem[4 * e + k]);
-    fputs("]\n", fp);
-  }
-  fmb_modal_write_geometric(fp, m, write_number);
-  return fmb_output_commit(&out, err);
 }

@@ -1,7 +1,7 @@
 /* The optional geometric-stiffness block of a modal file (docs/modal_format.md, "Geometric
  * stiffness"): the modal geometric stiffness matrices (s x s) of the unit load cases, the
- * twelve inertial ones of the floating frame and three forces per attachment point, read,
- * written and carried through the load transforms (keep k modes, rescale, mirror). */
+ * twelve inertial ones of the floating frame and three forces per attachment point: the
+ * reader (its lifecycle and transforms are modal.c's, its writer modal_write.c's). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,25 +12,7 @@
 const char *const fmb_modal_kg_names[FMB_MODAL_KG_INERTIAL] = {
     "omega_xx", "omega_yy", "omega_zz", "omega_xy", "omega_yz", "omega_zx",
     "alpha_x",  "alpha_y",  "alpha_z",  "accel_x",  "accel_y",  "accel_z"};
-static const char *const force_names[3] = {"force_x", "force_y", "force_z"};
-
-fmb_status fmb_modal_alloc_geometric(fmb_modal *m) {
-  free(m->kg);
-  int n = FMB_MODAL_KG_INERTIAL + 3 * (m->n_attach > 0 ? m->n_attach : 0);
-  size_t s = m->n_modes > 0 ? (size_t)m->n_modes : 1;
-  m->n_kg = 0;
-  m->kg = calloc((size_t)n * s * s, sizeof(double));
-  if (!m->kg)
-    return FMB_ERR_NOMEM;
-  m->n_kg = n;
-  return FMB_OK;
-}
-
-void fmb_modal_free_geometric(fmb_modal *m) {
-  free(m->kg);
-  m->kg = NULL;
-  m->n_kg = 0;
-}
+const char *const fmb_modal_force_names[4] = {"force_x", "force_y", "force_z", NULL};
 
 /* One s x s matrix: s rows of s numbers; the largest asymmetry is refused (a geometric
  * stiffness is the Hessian of a potential). */
@@ -80,12 +62,12 @@ static fmb_status read_forces(const fmb_yaml *y, struct fy_node *seq, int line, 
     char where[64], field[96];
     snprintf(where, sizeof where, "geometric_stiffness.attachments[%d]", j);
     if ((st = fmb_yaml_map(y, item, iline, where, "an attachment's load cases")) ||
-        (st = fmb_yaml_check_keys(y, item, iline, where, force_names)))
+        (st = fmb_yaml_check_keys(y, item, iline, where, fmb_modal_force_names)))
       return st;
     for (int e = 0; e < 3; e++) {
       double *K = m->kg + (size_t)(FMB_MODAL_KG_INERTIAL + 3 * j + e) * s * s;
-      snprintf(field, sizeof field, "%s.%s", where, force_names[e]);
-      if ((st = fmb_yaml_require(y, item, iline, where, force_names[e], &n, &vline)) ||
+      snprintf(field, sizeof field, "%s.%s", where, fmb_modal_force_names[e]);
+      if ((st = fmb_yaml_require(y, item, iline, where, fmb_modal_force_names[e], &n, &vline)) ||
           (st = read_matrix(y, n, vline, field, s, K)))
         return st;
     }
@@ -125,85 +107,4 @@ fmb_status fmb_modal_read_geometric(const fmb_yaml *y, struct fy_node *root, fmb
                          "required",
                          m->n_attach);
   return FMB_OK;
-}
-
-/* t has k <= m->n_modes modes: the leading k x k block of every matrix. */
-fmb_status fmb_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m) {
-  if (!m->kg)
-    return FMB_OK;
-  if (fmb_modal_alloc_geometric(t))
-    return FMB_ERR_NOMEM;
-  int s = m->n_modes, k = t->n_modes;
-  for (int l = 0; l < t->n_kg && l < m->n_kg; l++)
-    for (int i = 0; i < k; i++)
-      for (int j = 0; j < k; j++)
-        t->kg[((size_t)l * k + i) * k + j] = m->kg[((size_t)l * s + i) * s + j];
-  return FMB_OK;
-}
-
-/* Mode i scaled by c: row and column i of every matrix. */
-void fmb_modal_scale_geometric(fmb_modal *m, int i, double c) {
-  int s = m->n_modes;
-  for (int l = 0; m->kg && l < m->n_kg; l++) {
-    double *K = m->kg + (size_t)l * s * s;
-    for (int j = 0; j < s; j++) {
-      K[i * s + j] *= c;
-      K[j * s + i] *= c;
-    }
-  }
-}
-
-/* Through z = 0 (x, y, z -> x, y, -z): a load case's matrix is the original one of the
- * mirrored load. A linear acceleration or force is a vector (its z case changes sign), an
- * angular acceleration an axial vector (its x and y cases change sign); the centrifugal load
- * of w_p w_q changes sign with w_p w_q (w axial: xz and yz). */
-void fmb_modal_mirror_geometric(fmb_modal *m) {
-  static const double sign[FMB_MODAL_KG_INERTIAL] = {1, 1, 1, 1, -1, -1, -1, -1, 1, 1, 1, -1};
-  int s = m->n_modes;
-  for (int l = 0; m->kg && l < m->n_kg; l++) {
-    double c =
-        l < FMB_MODAL_KG_INERTIAL ? sign[l] : ((l - FMB_MODAL_KG_INERTIAL) % 3 == 2 ? -1 : 1);
-    double *K = m->kg + (size_t)l * s * s;
-    for (int q = 0; c < 0 && q < s * s; q++)
-      K[q] = -K[q];
-  }
-}
-
-static void write_matrix(FILE *fp, const char *indent, const char *name, const double *K, int s,
-                         void (*num)(FILE *, double)) {
-  fprintf(fp, "%s%s: [", indent, name);
-  for (int i = 0; i < s; i++) {
-    fputs(i ? ", [" : "[", fp);
-    for (int j = 0; j < s; j++) {
-      if (j)
-        fputs(", ", fp);
-      num(fp, K[i * s + j]);
-    }
-    fputc(']', fp);
-  }
-  fputs("]\n", fp);
-}
-
-void fmb_modal_write_geometric(FILE *fp, const fmb_modal *m, void (*num)(FILE *, double)) {
-  int s = m->n_modes;
-  if (!m->kg)
-    return;
-  fprintf(fp, "geometric_stiffness:  # modal geometric stiffness of unit load cases (N m/m^2 "
-              "per unit load)\n");
-  for (int l = 0; l < FMB_MODAL_KG_INERTIAL; l++)
-    write_matrix(fp, "  ", fmb_modal_kg_names[l], m->kg + (size_t)l * s * s, s, num);
-  if (m->n_attach > 0)
-    fprintf(fp, "  attachments:  # unit forces at each attachment point, x, y, z\n");
-  for (int j = 0; j < m->n_attach; j++)
-    for (int e = 0; e < 3; e++)
-      write_matrix(fp, e ? "      " : "    - ", force_names[e],
-                   m->kg + (size_t)(FMB_MODAL_KG_INERTIAL + 3 * j + e) * s * s, s, num);
-}
-
-int fmb_modal_geometric_finite(const fmb_modal *m) {
-  size_t n = m->kg ? (size_t)m->n_kg * (size_t)m->n_modes * (size_t)m->n_modes : 0;
-  for (size_t i = 0; i < n; i++)
-    if (!isfinite(m->kg[i]))
-      return 0;
-  return 1;
 }

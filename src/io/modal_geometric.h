@@ -9,6 +9,8 @@
 
 /* the keys of the inertial load cases, in the order of fmb_modal.kg */
 extern const char *const fmb_modal_kg_names[FMB_MODAL_KG_INERTIAL];
+/* The unit forces of an attachment point (NULL-terminated: the keys of its entry). */
+extern const char *const fmb_modal_force_names[4];
 
 /* The optional `geometric_stiffness` mapping of root into m (after the attachments). */
 fmb_status fmb_modal_read_geometric(const fmb_yaml *y, struct fy_node *root, fmb_modal *m);
