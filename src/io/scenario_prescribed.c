@@ -10,24 +10,38 @@
 #include "io/scenario_read.h"
 #include "util/suggest.h"
 
+/* A spin-up: {spinup: {rate, ramp_time}}. */
+typedef struct spinup_in {
+  double rate, ramp_time;
+} spinup_in;
+static const fmb_field motion_fields[] = {
+    FMB_SECTION("spinup", "{rate, ramp_time}: the spin-up of Kane, Ryan and Banerjee"),
+    FMB_FIELDS_END};
+static const fmb_field spinup_fields[] = {
+    FMB_NUMBER(spinup_in, "rate", rate, FMB_FIELD_REQUIRED, 1e6, "rad/s", "the final rate"),
+    FMB_NUMBER(spinup_in, "ramp_time", ramp_time, FMB_FIELD_REQUIRED, 1e9, "s",
+               "the time to reach it (> 0)"),
+    FMB_FIELDS_END};
+
+const fmb_field *const *fmb_prescribed_tables(void) {
+  static const fmb_field *const tables[] = {motion_fields, spinup_fields, NULL};
+  return tables;
+}
+
 static fmb_status read_spinup(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                               fmb_scenario *sc, int iy) {
-  static const char *const keys[] = {"spinup", NULL}, *const sp_keys[] = {"rate", "ramp_time",
-                                                                          NULL};
-  struct fy_node *n, *r;
-  int sline, rline;
-  double rate, ramp;
+  struct fy_node *n;
+  int sline, rline = 0;
+  spinup_in in = {0, 0};
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, line, where, "a prescribed motion (hold or {spinup: ...})")) ||
-      (st = fmb_yaml_check_keys(y, v, line, where, keys)) ||
+      (st = fmb_fields_check_keys(y, v, line, where, motion_fields)) ||
       (st = fmb_yaml_require(y, v, line, where, "spinup", &n, &sline)) ||
       (st = fmb_yaml_map(y, n, sline, where, "spinup")) ||
-      (st = fmb_yaml_check_keys(y, n, sline, where, sp_keys)) ||
-      (st = fmb_yaml_require(y, n, sline, where, "rate", &r, &rline)) ||
-      (st = fmb_yaml_number_bounded(y, r, rline, where, "rate", 1e6, "rad/s", &rate)) ||
-      (st = fmb_yaml_require(y, n, sline, where, "ramp_time", &r, &rline)) ||
-      (st = fmb_yaml_number_bounded(y, r, rline, where, "ramp_time", 1e9, "s", &ramp)))
+      (st = fmb_fields_read(y, n, sline, where, spinup_fields, &in)))
     return st;
+  double rate = in.rate, ramp = in.ramp_time;
+  fmb_yaml_get(n, "ramp_time", &rline);
   if (!(ramp > 0))
     return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "ramp_time must be > 0, got %g", ramp);
   if (sc->state0[fmb_model_nq(sc->model) + iy] != 0.0)

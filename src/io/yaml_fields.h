@@ -115,9 +115,10 @@ const fmb_field *fmb_fields_find(const fmb_field *fields, const char *key);
 int fmb_fields_count(const fmb_field *fields);
 
 /* The tables of the readers of this folder, each list NULL-terminated with the top level first
- * (model_file.c, scenario_file.c); the mission and capture readers have theirs in their own
- * folders' headers. */
+ * (model_file.c, scenario_file.c, scenario_prescribed.c); the mission and capture readers have
+ * theirs in their own folders' headers. */
 const fmb_field *const *fmb_model_tables(void);
 const fmb_field *const *fmb_scenario_tables(void);
+const fmb_field *const *fmb_prescribed_tables(void); /* scenario_prescribed.c */
 
 #endif /* FLEXMB_YAML_FIELDS_H */

@@ -161,6 +161,7 @@ static void check_tables(const char *name, const fmb_field *const *tables, const
 static void test_tables_documented(void) {
   check_tables("model", fmb_model_tables(), "model.dict", "file_formats.md");
   check_tables("scenario", fmb_scenario_tables(), "scenario.dict", "file_formats.md");
+  check_tables("prescribed", fmb_prescribed_tables(), "scenario.dict", "file_formats.md");
   check_tables("capture", fmb_capture_tables(), "capture.dict", "file_formats.md");
   check_tables("mission", fmb_mission_tables(), "scenario.dict", "missions.md");
 }
