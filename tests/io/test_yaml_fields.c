@@ -16,7 +16,7 @@
 #define TMP "test_yaml_fields.tmp.yaml"
 
 typedef struct demo {
-  double mass, tol, gap, angle, pos[3];
+  double mass, tol, gap, angle, pos[3], t;
   int steps, iters, flag, mode;
   char name[8];
 } demo;
@@ -34,6 +34,7 @@ static const fmb_field demo_fields[] = {
     FMB_BOOL(demo, "flag", flag, 0, "a switch"),
     FMB_ENUM(demo, "mode", mode, 0, modes, "a choice"),
     FMB_SECTION("extra", "read by hand"),
+    FMB_NUMBER(demo, "t", t, FMB_FIELD_POSITIVE | FMB_FIELD_SIGN_FIRST, 10, "s", "a time"),
     FMB_FIELDS_END};
 
 /* Read text (a mapping) with demo_fields into *d; the status, err filled. */
@@ -82,6 +83,10 @@ static void test_walker(void) {
   refused("name: a\nmass: x\n", 2, "mass must be a number, got 'x'");
   refused("name: a\ntol: -1\n", 2, "tol must be finite and > 0, got -1");
   refused("name: a\ngap: -0.5\n", 2, "gap must be >= 0, got -0.5");
+  /* the bound before the sign, unless SIGN_FIRST */
+  refused("name: a\nmass: -1e13\n", 2, "mass = -1e+13 is beyond its bound");
+  refused("name: a\nt: -100\n", 2, "t must be > 0, got -100");
+  refused("name: a\nt: 100\n", 2, "t = 100 is beyond its bound: |t| <= 10 s");
   refused("name: a\nangle: 3\n", 2, "angle = 3 is out of its range [-1, 2] rad (beyond it");
   refused("name: a\npos: [1, 2]\n", 2, "pos must have 3 values, found 2");
   refused("name: a\npos: [1, 2e9, 3]\n", 2, "pos[1] = 2e+09 is beyond its bound");
@@ -92,11 +97,11 @@ static void test_walker(void) {
   refused("name: toolongname\n", 1, "name is too long (at most 7 characters)");
   refused("name: a\nmas: 1\n", 2,
           "unknown field 'mas' (did you mean 'mass'? expected one of: name, mass, tol, gap, angle, "
-          "pos, steps, iters, flag, mode, extra)");
+          "pos, steps, iters, flag, mode, extra, t)");
 
   CHECK(fmb_fields_find(demo_fields, "extra") == &demo_fields[10]);
   CHECK(fmb_fields_find(demo_fields, "nothing") == NULL);
-  CHECK(fmb_fields_count(demo_fields) == 11);
+  CHECK(fmb_fields_count(demo_fields) == 12);
   remove(TMP);
 }
 
