@@ -11,12 +11,27 @@
 #include <unistd.h>
 
 #include "flexmb/study.h"
+#include "io/yaml_fields.h"
 #include "io/yaml_read.h"
 #include "study/study_internal.h"
 #include "util/errors.h"
 
-static const char *const top_keys[] = {"format", "version", "scenario", "set",      "grid",
-                                       "zip",    "random",  "keep",     "optimize", NULL};
+static const fmb_field study_fields[] = {
+    FMB_SECTION("format", "flexmb-study"),
+    FMB_SECTION("version", "1"),
+    FMB_SECTION("scenario", "the base scenario, relative to this file"),
+    FMB_SECTION("set", "{PATH: VALUE}: the overrides of every case"),
+    FMB_SECTION("grid", "parameters: every combination of their values"),
+    FMB_SECTION("zip", "parameters: their values side by side"),
+    FMB_SECTION("random", "parameters: random samples"),
+    FMB_SECTION("keep", "summary (default) | csv | all: what each case leaves"),
+    FMB_SECTION("optimize", "a one-parameter optimization instead of cases"),
+    FMB_FIELDS_END};
+
+const fmb_field *const *fmb_study_tables(void) {
+  static const fmb_field *const tables[] = {study_fields, NULL};
+  return tables;
+}
 
 /* A key of a mapping pair as text into buf. */
 static void key_text(struct fy_node_pair *p, char *buf, size_t n) {
@@ -98,7 +113,7 @@ static fmb_status read_study(const fmb_yaml *y, struct fy_node *root, void *obj)
   snprintf(st->file, sizeof st->file, "%s", y->file);
   fmb_status s = fmb_yaml_header(y, root, "flexmb-study");
   if (!s)
-    s = fmb_yaml_check_keys(y, root, 1, "", top_keys);
+    s = fmb_fields_check_keys(y, root, 1, "", study_fields);
   int line = 0;
   struct fy_node *n = NULL;
   char rel[FMB_PATH_MAX];

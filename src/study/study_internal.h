@@ -88,4 +88,8 @@ int fmb_study_path(char *buf, size_t n, const char *dir, const char *a, const ch
 /* mkdir -p of one level; 0 on success or when it exists. */
 int fmb_study_mkdir(const char *path);
 
+struct fmb_field;
+/* The field tables of the study reader (study_file.c), NULL-terminated. */
+const struct fmb_field *const *fmb_study_tables(void);
+
 #endif

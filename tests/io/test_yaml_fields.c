@@ -9,6 +9,7 @@
 #include "capture/capture_internal.h"
 #include "io/scenario_read.h"
 #include "mission/mission_internal.h"
+#include "study/study_internal.h"
 #include "io/yaml_fields.h"
 #include "testerror.h"
 #include "testutil.h"
@@ -168,6 +169,7 @@ static void test_tables_documented(void) {
   check_tables("scenario", fmb_scenario_tables(), "scenario.dict", "file_formats.md");
   check_tables("prescribed", fmb_prescribed_tables(), "scenario.dict", "file_formats.md");
   check_tables("capture", fmb_capture_tables(), "capture.dict", "file_formats.md");
+  check_tables("study", fmb_study_tables(), "study.dict", "file_formats.md");
   check_tables("mission", fmb_mission_tables(), "scenario.dict", "missions.md");
 }
 
