@@ -66,6 +66,10 @@ endfunction()
 foreach(t ${FLEXMB_TESTS})
   flexmb_add_test(${t})
 endforeach()
+if(TARGET flexmb_fe) # the structure reader's tables are checked too
+  target_link_libraries(test_yaml_fields PRIVATE flexmb_fe)
+  target_compile_definitions(test_yaml_fields PRIVATE FLEXMB_TEST_FE=1)
+endif()
 # skipped (77) until the model reader takes the hinge keys limits: and damping:
 set_tests_properties(test_cli_limits PROPERTIES SKIP_RETURN_CODE 77)
 

@@ -8,11 +8,89 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io/yaml_fields.h"
 #include "io/yaml_read.h"
 #include "structure.h"
 #include "util/suggest.h"
 
 #define FE_PI 3.14159265358979323846
+
+/* The keys of each section (docs/fe_modal.md §11); the values are read below. */
+static const fmb_field structure_fields[] = {
+    FMB_SECTION("format", "flexmb-structure"),
+    FMB_SECTION("version", "1"),
+    FMB_SECTION("description", "a comment kept in the modal file"),
+    FMB_SECTION("geo", "the mesh source: a Gmsh .geo script, relative to this file"),
+    FMB_SECTION("msh", "the mesh source: a Gmsh .msh mesh"),
+    FMB_SECTION("step", "the mesh source: a STEP model"),
+    FMB_SECTION("mesh_size", "the element size (m; geo and step)"),
+    FMB_SECTION("element_order", "1"),
+    FMB_SECTION("recombine", "quadrilaterals where Gmsh can"),
+    FMB_SECTION("materials", "NAME: {youngs, poisson, density, shear_factor}"),
+    FMB_SECTION("groups", "Gmsh physical group name: what it is"),
+    FMB_SECTION("modes", "the number of modes"),
+    FMB_SECTION("damping", "the modal damping ratio"),
+    FMB_SECTION("shift_hz", "the Lanczos shift"),
+    FMB_SECTION("elements_table", "write the elements table"),
+    FMB_FIELDS_END};
+static const fmb_field material_fields[] = {
+    FMB_SECTION("youngs", "Young's modulus (Pa, > 0)"),
+    FMB_SECTION("poisson", "Poisson's ratio, in [0, 0.5) (default 0.3)"),
+    FMB_SECTION("density", "kg/m^3, > 0"),
+    FMB_SECTION("shear_factor", "the shells' transverse shear factor (default 5/6)"),
+    FMB_FIELDS_END};
+static const fmb_field group_fields[] = {
+    FMB_SECTION("shell", "{thickness, material}"),
+    FMB_SECTION("beam", "{material, section | tube | rectangle, orientation}"),
+    FMB_SECTION("mass", "{mass, inertia}: a point mass"),
+    FMB_SECTION("spring", "{to, translational, rotational, axis}"),
+    FMB_SECTION("rigid", "{to}: tied rigidly to a group"),
+    FMB_SECTION("clamp", "true: fixed"),
+    FMB_SECTION("pin", "true: translations fixed"),
+    FMB_SECTION("hinge", "true: the hinge point"),
+    FMB_SECTION("attach", "true: an attachment point"),
+    FMB_SECTION("tip", "true: the tip point"),
+    FMB_SECTION("entities", "{dim, tags}: a group made of Gmsh entities"),
+    FMB_SECTION("ignore", "true: not part of the structure"),
+    FMB_FIELDS_END};
+static const fmb_field rigid_fields[] = {FMB_SECTION("to", "the group tied to"), FMB_FIELDS_END};
+static const fmb_field shell_fields[] = {FMB_SECTION("thickness", "m, > 0"),
+                                         FMB_SECTION("material", "a material's name"),
+                                         FMB_FIELDS_END};
+static const fmb_field beam_fields[] = {
+    FMB_SECTION("material", "a material's name"),
+    FMB_SECTION("section", "{area, iy, iz, j}"),
+    FMB_SECTION("tube", "{outer_diameter, wall}"),
+    FMB_SECTION("rectangle", "{b, h}: b along y', h along z'"),
+    FMB_SECTION("orientation", "a vector giving the section's y' axis"),
+    FMB_FIELDS_END};
+static const fmb_field section_fields[] = {
+    FMB_SECTION("area", "m^2"), FMB_SECTION("iy", "m^4, about y'"),
+    FMB_SECTION("iz", "m^4, about z'"), FMB_SECTION("j", "the torsion constant, m^4"),
+    FMB_FIELDS_END};
+static const fmb_field tube_fields[] = {FMB_SECTION("outer_diameter", "m"),
+                                        FMB_SECTION("wall", "m, at most the radius"),
+                                        FMB_FIELDS_END};
+static const fmb_field rectangle_fields[] = {FMB_SECTION("b", "m, along y'"),
+                                             FMB_SECTION("h", "m, along z'"), FMB_FIELDS_END};
+static const fmb_field mass_fields[] = {FMB_SECTION("mass", "kg, > 0"),
+                                        FMB_SECTION("inertia", "3 or 6 numbers (kg m^2)"),
+                                        FMB_FIELDS_END};
+static const fmb_field spring_fields[] = {
+    FMB_SECTION("to", "the group at the other end"),
+    FMB_SECTION("translational", "stiffness (N/m): 1 or 3 numbers"),
+    FMB_SECTION("rotational", "stiffness (N m/rad): 1 or 3 numbers"),
+    FMB_SECTION("axis", "the spring's axis"), FMB_FIELDS_END};
+static const fmb_field entities_fields[] = {FMB_SECTION("dim", "the entities' dimension"),
+                                            FMB_SECTION("tags", "their Gmsh tags"), FMB_FIELDS_END};
+
+const fmb_field *const *fe_structure_tables(void) {
+  static const fmb_field *const tables[] = {
+      structure_fields, material_fields, group_fields, rigid_fields,     shell_fields,
+      beam_fields,      section_fields,  tube_fields,  rectangle_fields, mass_fields,
+      spring_fields,    entities_fields, NULL};
+  return tables;
+}
 
 typedef struct sreader {
   fmb_yaml y;
@@ -40,7 +118,6 @@ static fmb_status num_pos(const fmb_yaml *y, struct fy_node *map, const char *wh
 /* materials: NAME: {youngs, poisson, density, shear_factor} */
 static fmb_status read_materials(const fmb_yaml *y, struct fy_node *mats, int line,
                                  fe_structure *s) {
-  static const char *const keys[] = {"youngs", "poisson", "density", "shear_factor", NULL};
   fmb_status st = fmb_yaml_map(y, mats, line, "", "materials");
   if (st)
     return st;
@@ -60,7 +137,7 @@ static fmb_status read_materials(const fmb_yaml *y, struct fy_node *mats, int li
     snprintf(where, sizeof where, "materials.%s", m->name);
     m->line = kl;
     if ((st = fmb_yaml_map(y, v, kl, where, m->name)) ||
-        (st = fmb_yaml_check_keys(y, v, kl, where, keys)))
+        (st = fmb_fields_check_keys(y, v, kl, where, material_fields)))
       return st;
     m->m.poisson = 0.3;
     m->m.shear_factor = 5.0 / 6.0;
@@ -128,12 +205,11 @@ static fmb_status ref_name(const fmb_yaml *y, struct fy_node *map, const char *w
 /* shell: {thickness, material} */
 static fmb_status read_shell(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                              fe_structure *s, fe_sgroup *g) {
-  static const char *const keys[] = {"thickness", "material", NULL};
   char name[FE_SNAME];
   int ml = 0;
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, line, where, "shell")) ||
-      (st = fmb_yaml_check_keys(y, v, line, where, keys)) ||
+      (st = fmb_fields_check_keys(y, v, line, where, shell_fields)) ||
       (st = num_pos(y, v, where, "thickness", 1, &g->thickness)) ||
       (st = ref_name(y, v, where, "material", name, &ml)) ||
       (st = find_name(y, ml, where, "material", name, mat_name, s, &g->mat)))
@@ -153,16 +229,14 @@ static double rect_torsion(double b, double h) {
  * {b, h} (b along y', h along z') */
 static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char *where,
                                fe_beam_section *sec) {
-  static const char *const sk[] = {"area", "iy", "iz", "j", NULL};
-  static const char *const tk[] = {"outer_diameter", "wall", NULL};
-  static const char *const rk[] = {"b", "h", NULL};
   int l = 0;
   struct fy_node *n;
   fmb_status st;
   char w[FE_SWHERE];
   if ((n = fmb_yaml_get(v, "section", &l))) {
     snprintf(w, sizeof w, "%.400s.section", where);
-    if ((st = fmb_yaml_map(y, n, l, w, "section")) || (st = fmb_yaml_check_keys(y, n, l, w, sk)) ||
+    if ((st = fmb_yaml_map(y, n, l, w, "section")) ||
+        (st = fmb_fields_check_keys(y, n, l, w, section_fields)) ||
         (st = num_pos(y, n, w, "area", 1, &sec->area)) ||
         (st = num_pos(y, n, w, "iy", 1, &sec->iy)) || (st = num_pos(y, n, w, "iz", 1, &sec->iz)) ||
         (st = num_pos(y, n, w, "j", 1, &sec->j)))
@@ -170,7 +244,8 @@ static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char 
   } else if ((n = fmb_yaml_get(v, "tube", &l))) {
     double D = 0, t = 0;
     snprintf(w, sizeof w, "%.400s.tube", where);
-    if ((st = fmb_yaml_map(y, n, l, w, "tube")) || (st = fmb_yaml_check_keys(y, n, l, w, tk)) ||
+    if ((st = fmb_yaml_map(y, n, l, w, "tube")) ||
+        (st = fmb_fields_check_keys(y, n, l, w, tube_fields)) ||
         (st = num_pos(y, n, w, "outer_diameter", 1, &D)) || (st = num_pos(y, n, w, "wall", 1, &t)))
       return st;
     if (2.0 * t > D)
@@ -184,8 +259,8 @@ static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char 
     double b = 0, h = 0;
     snprintf(w, sizeof w, "%.400s.rectangle", where);
     if ((st = fmb_yaml_map(y, n, l, w, "rectangle")) ||
-        (st = fmb_yaml_check_keys(y, n, l, w, rk)) || (st = num_pos(y, n, w, "b", 1, &b)) ||
-        (st = num_pos(y, n, w, "h", 1, &h)))
+        (st = fmb_fields_check_keys(y, n, l, w, rectangle_fields)) ||
+        (st = num_pos(y, n, w, "b", 1, &b)) || (st = num_pos(y, n, w, "h", 1, &h)))
       return st;
     sec->area = b * h;
     sec->iy = b * h * h * h / 12.0; /* about y': int z'^2 dA */
@@ -200,14 +275,12 @@ static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char 
 
 static fmb_status read_beam(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                             fe_structure *s, fe_sgroup *g) {
-  static const char *const keys[] = {"material",  "section",     "tube",
-                                     "rectangle", "orientation", NULL};
   char name[FE_SNAME], w[FE_SWHERE];
   int ml = 0, ol = 0;
   fmb_status st;
   snprintf(w, sizeof w, "%.400s.beam", where);
   if ((st = fmb_yaml_map(y, v, line, where, "beam")) ||
-      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = fmb_fields_check_keys(y, v, line, w, beam_fields)) ||
       (st = ref_name(y, v, w, "material", name, &ml)) ||
       (st = find_name(y, ml, w, "material", name, mat_name, s, &g->mat)) ||
       (st = read_section(y, v, w, &g->sec)))
@@ -224,12 +297,11 @@ static fmb_status read_beam(const fmb_yaml *y, struct fy_node *v, int line, cons
 
 static fmb_status read_mass(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                             fe_sgroup *g) {
-  static const char *const keys[] = {"mass", "inertia", NULL};
   char w[FE_SWHERE];
   snprintf(w, sizeof w, "%.400s.mass", where);
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, line, where, "mass")) ||
-      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = fmb_fields_check_keys(y, v, line, w, mass_fields)) ||
       (st = num_pos(y, v, w, "mass", 1, &g->pmass)))
     return st;
   int il = 0, count = 0;
@@ -289,12 +361,11 @@ static fmb_status read_kvec(const fmb_yaml *y, struct fy_node *v, const char *w,
  * resolved once every group is read */
 static fmb_status read_spring(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                               fe_sgroup *g, char *to, int *to_line) {
-  static const char *const keys[] = {"to", "translational", "rotational", "axis", NULL};
   char w[FE_SWHERE];
   snprintf(w, sizeof w, "%.400s.spring", where);
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, line, where, "spring")) ||
-      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = fmb_fields_check_keys(y, v, line, w, spring_fields)) ||
       (st = ref_name(y, v, w, "to", to, to_line)) ||
       (st = read_kvec(y, v, w, "translational", g->kt)) ||
       (st = read_kvec(y, v, w, "rotational", g->kr)))
@@ -327,7 +398,6 @@ typedef struct gref {
 /* entities: {dim: 0..2, tags: [t, ...]} (tags left out: every entity of the dimension) */
 static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
                                 fe_sgroup *g) {
-  static const char *const keys[] = {"dim", "tags", NULL};
   char w[FE_SWHERE];
   snprintf(w, sizeof w, "%.400s.entities", where);
   struct fy_node *n;
@@ -335,7 +405,7 @@ static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, 
   long d;
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, line, where, "entities")) ||
-      (st = fmb_yaml_check_keys(y, v, line, w, keys)) ||
+      (st = fmb_fields_check_keys(y, v, line, w, entities_fields)) ||
       (st = fmb_yaml_require(y, v, line, w, "dim", &n, &l)) ||
       (st = fmb_yaml_int(y, n, l, w, "dim", &d)))
     return st;
@@ -367,15 +437,11 @@ static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, 
 /* One group: NAME: {shell, beam, mass, spring, rigid, clamp, hinge, attach, tip, entities} */
 static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_structure *s,
                              fe_sgroup *g, gref *r) {
-  static const char *const keys[] = {"shell",    "beam",   "mass",  "spring", "rigid",
-                                     "clamp",    "pin",    "hinge", "attach", "tip",
-                                     "entities", "ignore", NULL};
-  static const char *const rkeys[] = {"to", NULL};
   char where[FE_SNAME + 16];
   snprintf(where, sizeof where, "groups.%s", g->name);
   fmb_status st;
   if ((st = fmb_yaml_map(y, v, kl, where, g->name)) ||
-      (st = fmb_yaml_check_keys(y, v, kl, where, keys)))
+      (st = fmb_fields_check_keys(y, v, kl, where, group_fields)))
     return st;
   int l = 0;
   struct fy_node *n;
@@ -394,7 +460,7 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_st
     char w[FE_SWHERE];
     snprintf(w, sizeof w, "%.400s.rigid", where);
     if ((st = fmb_yaml_map(y, n, l, where, "rigid")) ||
-        (st = fmb_yaml_check_keys(y, n, l, w, rkeys)) ||
+        (st = fmb_fields_check_keys(y, n, l, w, rigid_fields)) ||
         (st = ref_name(y, n, w, "to", r->rigid_to, &r->rigid_line)))
       return st;
     g->rigid = 1;
@@ -572,15 +638,11 @@ static fmb_status check_roles(const fmb_yaml *y, const fe_structure *s) {
 }
 
 static fmb_status read_structure(const fmb_yaml *y, struct fy_node *root, fe_structure *s) {
-  static const char *const keys[] = {"format",    "version",   "description",    "geo",
-                                     "msh",       "step",      "mesh_size",      "element_order",
-                                     "recombine", "materials", "groups",         "modes",
-                                     "damping",   "shift_hz",  "elements_table", NULL};
   fmb_status st;
   int l = 0;
   struct fy_node *n;
   if ((st = fmb_yaml_header(y, root, "flexmb-structure")) ||
-      (st = fmb_yaml_check_keys(y, root, 1, "", keys)))
+      (st = fmb_fields_check_keys(y, root, 1, "", structure_fields)))
     return st;
   if ((n = fmb_yaml_get(root, "description", &l)) &&
       (st = fmb_yaml_text(y, n, l, "", "description")))

@@ -136,14 +136,19 @@ static int has_word(const char *text, const char *word) {
 }
 
 /* Every key of the tables (and every choice of their enum fields) as a "key" line of the
- * dictionary and a word of the document. */
+ * dictionary and a word of the document (or of its second, when there is one). */
 static void check_tables(const char *name, const fmb_field *const *tables, const char *dict,
-                         const char *doc) {
+                         const char *doc, const char *doc2) {
   char path[1024];
   snprintf(path, sizeof path, "%s/tests/fuzz/%s", FLEXMB_SOURCE_DIR, dict);
   char *d = slurp(path);
   snprintf(path, sizeof path, "%s/docs/%s", FLEXMB_SOURCE_DIR, doc);
-  char *t = slurp(path);
+  char *t = slurp(path), *t2 = NULL;
+  if (doc2) {
+    snprintf(path, sizeof path, "%s/docs/%s", FLEXMB_SOURCE_DIR, doc2);
+    t2 = slurp(path);
+    CHECK(t2 != NULL);
+  }
   CHECK(d != NULL && t != NULL);
   for (int i = 0; d && t && tables[i]; i++)
     for (const fmb_field *f = tables[i]; f->key; f++)
@@ -155,22 +160,31 @@ static void check_tables(const char *name, const fmb_field *const *tables, const
           fprintf(stderr, "  %s: '%s' is missing from tests/fuzz/%s\n", name, word, dict);
           CHECK(0);
         }
-        if (!has_word(t, word)) {
+        if (!has_word(t, word) && !(t2 && has_word(t2, word))) {
           fprintf(stderr, "  %s: '%s' is missing from docs/%s\n", name, word, doc);
           CHECK(0);
         }
       }
   free(d);
   free(t);
+  free(t2);
 }
 
+#ifdef FLEXMB_TEST_FE
+const fmb_field *const *fe_structure_tables(void); /* src/fe/structure_file.c */
+#endif
+
 static void test_tables_documented(void) {
-  check_tables("model", fmb_model_tables(), "model.dict", "file_formats.md");
-  check_tables("scenario", fmb_scenario_tables(), "scenario.dict", "file_formats.md");
-  check_tables("prescribed", fmb_prescribed_tables(), "scenario.dict", "file_formats.md");
-  check_tables("capture", fmb_capture_tables(), "capture.dict", "file_formats.md");
-  check_tables("study", fmb_study_tables(), "study.dict", "file_formats.md");
-  check_tables("mission", fmb_mission_tables(), "scenario.dict", "missions.md");
+  check_tables("model", fmb_model_tables(), "model.dict", "file_formats.md", NULL);
+  check_tables("scenario", fmb_scenario_tables(), "scenario.dict", "file_formats.md", NULL);
+  check_tables("prescribed", fmb_prescribed_tables(), "scenario.dict", "file_formats.md", NULL);
+  check_tables("capture", fmb_capture_tables(), "capture.dict", "file_formats.md", NULL);
+  check_tables("study", fmb_study_tables(), "study.dict", "file_formats.md", NULL);
+#ifdef FLEXMB_TEST_FE
+  check_tables("structure", fe_structure_tables(), "structure.dict", "file_formats.md",
+               "fe_modal.md");
+#endif
+  check_tables("mission", fmb_mission_tables(), "scenario.dict", "missions.md", NULL);
 }
 
 int main(void) {
