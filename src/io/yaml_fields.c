@@ -131,9 +131,6 @@ fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, cons
   case FMB_FIELD_STRING:
     st = fmb_yaml_string(y, n, kline, where, f->key, at, (size_t)f->size);
     break;
-  case FMB_FIELD_TEXT:
-    st = fmb_yaml_text(y, n, kline, where, f->key);
-    break;
   case FMB_FIELD_ENUM:
     st = read_enum(y, n, kline, where, f, at);
     break;

@@ -4,9 +4,11 @@
  * its unit and one line of documentation, read by one walker (fmb_fields_read).
  *
  * A table is the one place a key is written: the walker's unknown-key check ("did you mean")
- * lists the table's keys, the fuzz dictionaries (tests/fuzz/ *.dict) and the key tables of
- * docs/file_formats.md are checked against the tables by tests/io/test_yaml_fields.c, and
- * fmb_fields_find answers whether a key belongs to a section (for --set paths).
+ * lists the table's keys; tests/io/test_yaml_fields.c checks that the fuzz dictionaries
+ * (tests/fuzz/ *.dict) and the formats' documents (docs/file_formats.md, missions.md,
+ * fe_modal.md) name every key; fmb_fields_find answers whether a key belongs to a section
+ * (the --set overrides go into the document before the reader, whose keys check refuses a
+ * path the table does not know).
  *
  * The walker only parses: a value of the right type within the bounds that keep it finite in
  * what it enters. What a value means physically is judged by the model compiler.
@@ -24,8 +26,7 @@ typedef enum fmb_field_type {
   FMB_FIELD_INT,     /* int, a whole number */
   FMB_FIELD_BOOL,    /* int, 0 or 1 */
   FMB_FIELD_STRING,  /* char[size] */
-  FMB_FIELD_TEXT,    /* a string that is checked, not kept */
-  FMB_FIELD_ENUM,    /* int, the index of the value in names */
+  FMB_FIELD_ENUM,    /* int (or an enum of the same size), the index of the value in names */
   FMB_FIELD_SECTION, /* read by the reader's own code: the walker only knows the key */
 } fmb_field_type;
 

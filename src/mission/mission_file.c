@@ -90,6 +90,7 @@ static const fmb_field control_fields[] = {
     FMB_SECTION("torque_limit", "a limit per joint, or one for all (N m)"),
     FMB_FIELDS_END};
 
+_Static_assert(sizeof(fmb_base_mode) == sizeof(int), "an enum field is read as an int");
 static const fmb_field base_fields[] = {
     FMB_ENUM(fmb_mission, "mode", base, 0, base_modes, "free (default) | attitude_hold"),
     FMB_RANGE(fmb_mission, "kp", base_gains.kp, 0, 0, FMB_BOUND_GAIN, "", "N m / rad"),

@@ -187,7 +187,46 @@ static void test_tables_documented(void) {
   check_tables("mission", fmb_mission_tables(), "scenario.dict", "missions.md", NULL);
 }
 
-int main(void) {
+/* The tables as markdown, one table per section (test_yaml_fields --markdown): the key tables
+ * the documents hold, written from the readers' own. */
+static void print_markdown(const char *name, const fmb_field *const *tables) {
+  static const char *const types[] = {"number", "vector", "integer", "true/false",
+                                      "string", "choice", "section"};
+  for (int i = 0; tables[i]; i++) {
+    printf("\n%s, table %d\n\n| key | type | required | bounds | unit | meaning |\n"
+           "|---|---|---|---|---|---|\n",
+           name, i + 1);
+    for (const fmb_field *f = tables[i]; f->key; f++) {
+      char bounds[64] = "";
+      if (f->type == FMB_FIELD_INT || (f->flags & FMB_FIELD_RANGE))
+        snprintf(bounds, sizeof bounds, f->hi > 0 ? "%g to %g" : ">= %g", f->lo, f->hi);
+      else if (f->hi > 0)
+        snprintf(bounds, sizeof bounds, "abs <= %g", f->hi);
+      if (f->flags & (FMB_FIELD_POSITIVE | FMB_FIELD_NONNEG))
+        snprintf(bounds + strlen(bounds), sizeof bounds - strlen(bounds), "%s%s",
+                 bounds[0] ? ", " : "", f->flags & FMB_FIELD_POSITIVE ? "> 0" : ">= 0");
+      printf("| `%s` | %s | %s | %s | %s | ", f->key, types[f->type],
+             f->flags & FMB_FIELD_REQUIRED ? "yes" : "", bounds, f->unit ? f->unit : "");
+      for (const char *c = f->doc ? f->doc : ""; *c; c++) /* a '|' would end the cell */
+        fputs(*c == '|' ? "\\|" : (char[2]){*c, 0}, stdout);
+      printf(" |\n");
+    }
+  }
+}
+
+int main(int argc, char **argv) {
+  if (argc > 1 && !strcmp(argv[1], "--markdown")) {
+    print_markdown("model", fmb_model_tables());
+    print_markdown("scenario", fmb_scenario_tables());
+    print_markdown("prescribed", fmb_prescribed_tables());
+    print_markdown("mission", fmb_mission_tables());
+    print_markdown("capture", fmb_capture_tables());
+    print_markdown("study", fmb_study_tables());
+#ifdef FLEXMB_TEST_FE
+    print_markdown("structure", fe_structure_tables());
+#endif
+    return 0;
+  }
   RUN_CASE(test_walker());
   RUN_CASE(test_tables_documented());
   TEST_MAIN_END();
