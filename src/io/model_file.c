@@ -832,7 +832,7 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
   if ((st = fmb_yaml_header(y, root, "flexmb-model")))
     return st;
   if ((n = fmb_yaml_get(root, "name", &line))) {
-    if ((st = fmb_yaml_string(y, n, line, "", "name", spec->name, sizeof spec->name)))
+    if ((st = fmb_fields_read_key(y, root, 1, "", model_fields, "name", 0, spec)))
       return st;
     for (const char *c = spec->name; *c; c++) /* a label in messages and exported files */
       if ((unsigned char)*c < 0x20 || *c == 0x7f)
