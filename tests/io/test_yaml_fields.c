@@ -100,6 +100,24 @@ static void test_walker(void) {
           "unknown field 'mas' (did you mean 'mass'? expected one of: name, mass, tol, gap, angle, "
           "pos, steps, iters, flag, mode, extra, t)");
 
+  /* one field by key, required in this case though optional in the table */
+  FILE *fp = fopen(TMP, "w");
+  CHECK(fp != NULL);
+  if (fp) {
+    fputs("name: a\n", fp);
+    fclose(fp);
+  }
+  fmb_yaml y;
+  struct fy_node *root;
+  if (fmb_yaml_open(&y, TMP, &e, &root) == FMB_OK) {
+    CHECK(fmb_fields_read_key(&y, root, 1, "demo", demo_fields, "mass", 0, &d) == FMB_OK);
+    CHECK(fmb_fields_read_key(&y, root, 1, "demo", demo_fields, "mass", FMB_FIELD_REQUIRED, &d) ==
+          FMB_ERR_INPUT);
+    check_error(&e, FMB_ERR_INPUT, TMP, 1, "missing required field 'mass'");
+    fmb_yaml_close(&y);
+  } else {
+    CHECK(0);
+  }
   CHECK(fmb_fields_find(demo_fields, "extra") == &demo_fields[10]);
   CHECK(fmb_fields_find(demo_fields, "nothing") == NULL);
   CHECK(fmb_fields_count(demo_fields) == 12);
