@@ -73,6 +73,7 @@ configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/flexmb/version.h
 set(FLEXMB_SOURCES
   # util
   src/util/clock.c
+  src/util/json.c
   src/util/error.c
   src/util/input_file.c
   src/util/output_file.c
@@ -114,6 +115,7 @@ set(FLEXMB_SOURCES
   src/contact/contact.c
   # io
   src/io/csv.c
+  src/io/spec_build.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
   src/io/modal.c

@@ -19,9 +19,11 @@ set(FLEXMB_FE_SOURCES
   fe_beam_modal.c
   fe_plate_geometric.c
   fe_spring.c
+  fe_pencil.c
   fe_assemble.c
   fe_lanczos.c
-  fe_modes.c)
+  fe_modes.c
+  fe_report.c)
 # Structures meshed with Gmsh (docs/fe_modal.md §11): optional, built when the Gmsh C API is
 # found (Debian: libgmsh-dev; tools/setup-debian.sh installs it); without it
 # fmb_fe_structure_modal reports that the build has no Gmsh.
@@ -30,8 +32,7 @@ if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
   list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_api.c gmsh_script.c gmsh_sandbox.c gmsh_mesh.c
-       structure_assemble.c
-       structure_order.c structure_modes.c)
+       structure_assemble.c structure_modes.c)
   # Gmsh is loaded at the first mesh (gmsh_api.h), by its SONAME: linked, it and the ~90
   # libraries it pulls in would be relocated at the start of every flexmb process.
   set(GMSH_SONAME "")
