@@ -10,6 +10,7 @@
 
 #include "compiler/compile_internal.h"
 #include "util/bounds.h"
+#include "util/sym3_eigen.h"
 #include "util/vec3.h"
 
 /* the line of a field, or of its entry when the field has none */
@@ -17,27 +18,11 @@ static int at(int field_line, int line) {
   return field_line > 0 ? field_line : line;
 }
 
-/* Eigenvalues of a symmetric 3x3 matrix (trigonometric method), ascending. */
-static void sym3_eigenvalues(const double *A, double ev[3]) {
-  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
-  double q = m3_trace(A) / 3.0;
-  if (p1 == 0.0) {
-    ev[0] = A[0], ev[1] = A[4], ev[2] = A[8];
-  } else {
-    double p2 =
-        (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
-    double p = sqrt(p2 / 6.0);
-    double B[9];
-    for (int i = 0; i < 9; i++)
-      B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
-    double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) +
-                  B[2] * (B[3] * B[7] - B[4] * B[6]);
-    double rr = detB / 2.0;
-    double phi = rr <= -1 ? M_PI / 3.0 : (rr >= 1 ? 0.0 : acos(rr) / 3.0);
-    ev[2] = q + 2.0 * p * cos(phi);
-    ev[0] = q + 2.0 * p * cos(phi + 2.0 * M_PI / 3.0);
-    ev[1] = 3.0 * q - ev[0] - ev[2];
-  }
+/* The principal moments of a symmetric inertia, ascending (fmb_sym3_eigen: the same principal
+ * axes as the display boxes and the MJCF export). */
+static void principal_moments(const double *I, double ev[3]) {
+  double V[9];
+  fmb_sym3_eigen(I, V, ev);
   for (int i = 0; i < 2; i++)
     for (int j = i + 1; j < 3; j++)
       if (ev[j] < ev[i]) {
@@ -71,6 +56,12 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
   fmb_status st = check_values(c, b);
   if (st)
     return st;
+  /* the tensor's judgement: a URDF link's at its <inertia> element, named as the URDF reader
+   * names the link; a model file's at the body's entry */
+  char link[FMB_NAME_MAX + 8];
+  snprintf(link, sizeof link, "link '%s'", b->name);
+  const char *where = b->src > 0 ? link : b->name;
+  int tl = b->src > 0 ? at(b->inertia_line, b->line) : b->line;
   const double *I = b->inertia;
   double scale = 0.0;
   for (int i = 0; i < 9; i++)
@@ -78,19 +69,19 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
   for (int r = 0; r < 3; r++)
     for (int k = r + 1; k < 3; k++)
       if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
-        return fmb_compile_fail_src(c, b->src, at(b->inertia_line, b->line), b->name,
+        return fmb_compile_fail_src(c, b->src, at(b->inertia_line, b->line), where,
                                     "inertia must be symmetric: element [%d][%d] = %.17g but "
                                     "[%d][%d] = %.17g",
                                     r, k, I[3 * r + k], k, r, I[3 * k + r]);
   double ev[3];
-  sym3_eigenvalues(I, ev);
+  principal_moments(I, ev);
   if (b->mass > 0 ? !(ev[0] > 0) : !(ev[0] >= -1e-12 * scale))
-    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+    return fmb_compile_fail_src(c, b->src, tl, where,
                                 "inertia tensor is not positive %s (smallest principal moment "
                                 "%g kg m^2)",
                                 b->mass > 0 ? "definite" : "semidefinite", ev[0]);
   if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
-    return fmb_compile_fail_src(c, b->src, b->line, b->name,
+    return fmb_compile_fail_src(c, b->src, tl, where,
                                 "inertia tensor violates the triangle inequality (principal "
                                 "moments %g, %g, %g): no mass distribution has it",
                                 ev[0], ev[1], ev[2]);
@@ -100,8 +91,8 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
 /* The body welded into owner i (or i itself) with the most mass, -1 if none has any. */
 static int heaviest_member(const fmb_compile *c, int i) {
   int best = -1;
-  for (int k = 0; k < c->nb; k++)
-    if (c->owner[k] == i && c->spec->bodies[k].mass > 0 &&
+  for (int k = c->member[i]; k >= 0; k = c->next[k])
+    if (c->spec->bodies[k].mass > 0 &&
         (best < 0 || c->spec->bodies[k].mass > c->spec->bodies[best].mass))
       best = k;
   return best;
@@ -114,8 +105,8 @@ fmb_status fmb_compile_check_composites(fmb_compile *c) {
     if (c->owner[i] != i || b->modal || heaviest_member(c, i) >= 0)
       continue;
     int members = 0;
-    for (int k = 0; k < c->nb; k++)
-      members += c->owner[k] == i;
+    for (int k = c->member[i]; k >= 0; k = c->next[k])
+      members++;
     const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
     if (members == 1)
       return fmb_compile_fail_src(c, b->src, at(b->mass_line, b->line), b->name,
