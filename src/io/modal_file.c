@@ -13,8 +13,41 @@
 #include "flexmb/files.h"
 #include "io/modal_geometric.h"
 #include "io/modal_read.h"
+#include "io/yaml_fields.h"
 #include "io/yaml_read.h"
 #include "util/output_file.h"
+
+/* The keys of a modal file's sections (docs/modal_format.md); the values are read below. */
+static const fmb_field modal_fields[] = {
+    FMB_SECTION("format", "flexmb-modal"),
+    FMB_SECTION("version", "1"),
+    FMB_SECTION("units", "{length: m, mass: kg, frequency: Hz}"),
+    FMB_SECTION("description", "a comment"),
+    FMB_SECTION("generator", "the command that produced the file"),
+    FMB_SECTION("n_nodes", "the number of nodes, >= 1"),
+    FMB_SECTION("n_modes", "the number of modes, >= 0"),
+    FMB_SECTION("frequencies_hz", "n_modes natural frequencies (Hz)"),
+    FMB_SECTION("damping_ratios", "n_modes modal damping ratios"),
+    FMB_SECTION("hinge", "{point, phi_t, phi_r}: the hinge point and its modal matrices"),
+    FMB_SECTION("attachments", "[{point, phi_t, phi_r}]: where child hinges sit"),
+    FMB_SECTION("nodes", "n_nodes rows [x, y, z, mass]"),
+    FMB_SECTION("modes", "3 n_nodes rows of n_modes translations"),
+    FMB_SECTION("elements", "the FE elements' corner nodes, for drawing"),
+    FMB_SECTION("tip", "the node whose deflection is reported"),
+    FMB_SECTION("geometric_stiffness", "the unit load cases' modal geometric stiffness"),
+    FMB_FIELDS_END};
+static const fmb_field units_fields[] = {FMB_SECTION("length", "m"), FMB_SECTION("mass", "kg"),
+                                         FMB_SECTION("frequency", "Hz"), FMB_FIELDS_END};
+/* A point of the body with its modal matrices: the hinge point, an attachment point. */
+static const fmb_field point_fields[] = {
+    FMB_SECTION("point", "the point in the floating frame (m)"),
+    FMB_SECTION("phi_t", "3 rows x n_modes: its translation per mode"),
+    FMB_SECTION("phi_r", "3 rows x n_modes: its small rotation per mode"), FMB_FIELDS_END};
+
+const fmb_field *const *fmb_modal_tables(void) {
+  static const fmb_field *const tables[] = {modal_fields, units_fields, point_fields, NULL};
+  return tables;
+}
 
 void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
   opt->normalize = 0;
@@ -115,23 +148,22 @@ static fmb_status read_values(const fmb_yaml *y, struct fy_node *map, const char
 }
 
 static fmb_status read_units(const fmb_yaml *y, struct fy_node *root) {
-  static const char *const keys[] = {"length", "mass", "frequency", NULL};
-  static const char *const want[] = {"m", "kg", "Hz"};
+  static const char *const want[] = {"m", "kg", "Hz"}; /* of units_fields' keys, in order */
   struct fy_node *u, *v;
   int line, vline;
   fmb_status st = fmb_yaml_require(y, root, 1, "", "units", &u, &line);
   if (!st)
     st = fmb_yaml_map(y, u, line, "", "units");
   if (!st)
-    st = fmb_yaml_check_keys(y, u, line, "units", keys);
+    st = fmb_fields_check_keys(y, u, line, "units", units_fields);
   for (int i = 0; !st && i < 3; i++) {
     char buf[16];
-    st = fmb_yaml_require(y, u, line, "units", keys[i], &v, &vline);
+    st = fmb_yaml_require(y, u, line, "units", units_fields[i].key, &v, &vline);
     if (!st)
-      st = fmb_yaml_string(y, v, vline, "units", keys[i], buf, sizeof buf);
+      st = fmb_yaml_string(y, v, vline, "units", units_fields[i].key, buf, sizeof buf);
     if (!st && strcmp(buf, want[i]))
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'", keys[i],
-                         want[i], buf);
+      st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'",
+                         units_fields[i].key, want[i], buf);
   }
   return st;
 }
@@ -171,7 +203,6 @@ static int grow_attachments(fmb_modal *m, int cap) {
  * each with the translation and small-rotation mode matrices of the material point. Two
  * attachments may not share a point: a hinge would not know which one it sits at. */
 static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
-  static const char *const keys[] = {"point", "phi_t", "phi_r", NULL};
   struct fy_node *a, *n;
   int line, count = 0, s = m->n_modes;
   fmb_status st;
@@ -198,7 +229,7 @@ static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_
     size_t off = (size_t)j * 3 * (size_t)s;
     snprintf(where, sizeof where, "attachments[%d]", j);
     if ((st = fmb_yaml_map(y, item, iline, where, "an attachment")) ||
-        (st = fmb_yaml_check_keys(y, item, iline, where, keys)) ||
+        (st = fmb_fields_check_keys(y, item, iline, where, point_fields)) ||
         (st = fmb_yaml_require(y, item, iline, where, "point", &n, &vline)) ||
         (st = fmb_yaml_vec(y, n, vline, where, "point", 3, pt)))
       return st;
@@ -515,7 +546,6 @@ static int blanked_table_key(struct fy_node *root, const char *key, int line) {
 
 /* Frequencies, damping ratios, the hinge point and its matrices, the attachments. */
 static fmb_status read_modes_hinge(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
-  static const char *const hinge_keys[] = {"point", "phi_t", "phi_r", NULL};
   struct fy_node *n, *h;
   int line, hline, s = m->n_modes;
   fmb_status st = read_values(y, root, "frequencies_hz", s, m->freq_hz, &m->src.freq_line);
@@ -526,7 +556,7 @@ static fmb_status read_modes_hinge(const fmb_yaml *y, struct fy_node *root, fmb_
   if (!st)
     st = fmb_yaml_map(y, h, hline, "", "hinge");
   if (!st)
-    st = fmb_yaml_check_keys(y, h, hline, "hinge", hinge_keys);
+    st = fmb_fields_check_keys(y, h, hline, "hinge", point_fields);
   if (!st)
     st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &m->src.hinge_line);
   if (!st)
@@ -633,28 +663,11 @@ static fmb_status tables_from_document(const fmb_yaml *y, struct fy_node *root, 
  * reads the whole file as YAML, which gives the exact one. */
 static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
                              const bulk_table *nodes, const bulk_table *modes) {
-  static const char *const keys[] = {"format",
-                                     "version",
-                                     "units",
-                                     "description",
-                                     "generator",
-                                     "n_nodes",
-                                     "n_modes",
-                                     "frequencies_hz",
-                                     "damping_ratios",
-                                     "hinge",
-                                     "attachments",
-                                     "nodes",
-                                     "modes",
-                                     "elements",
-                                     "tip",
-                                     "geometric_stiffness",
-                                     NULL};
   fmb_status st;
   struct fy_node *n;
   int line, nn, s;
   *out = NULL;
-  if ((st = fmb_yaml_check_keys(y, root, 1, "", keys)))
+  if ((st = fmb_fields_check_keys(y, root, 1, "", modal_fields)))
     return st;
   if ((st = fmb_yaml_header(y, root, "flexmb-modal")))
     return st;

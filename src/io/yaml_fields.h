@@ -121,5 +121,6 @@ int fmb_fields_count(const fmb_field *fields);
 const fmb_field *const *fmb_model_tables(void);
 const fmb_field *const *fmb_scenario_tables(void);
 const fmb_field *const *fmb_prescribed_tables(void); /* scenario_prescribed.c */
+const fmb_field *const *fmb_modal_tables(void);      /* modal_file.c */
 
 #endif /* FLEXMB_YAML_FIELDS_H */

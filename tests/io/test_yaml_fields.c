@@ -194,6 +194,7 @@ const fmb_field *const *fe_structure_tables(void); /* src/fe/structure_file.c */
 
 static void test_tables_documented(void) {
   check_tables("model", fmb_model_tables(), "model.dict", "file_formats.md", NULL);
+  check_tables("modal", fmb_modal_tables(), "modal.dict", "modal_format.md", NULL);
   check_tables("scenario", fmb_scenario_tables(), "scenario.dict", "file_formats.md", NULL);
   check_tables("prescribed", fmb_prescribed_tables(), "scenario.dict", "file_formats.md", NULL);
   check_tables("capture", fmb_capture_tables(), "capture.dict", "file_formats.md", NULL);
@@ -235,6 +236,7 @@ static void print_markdown(const char *name, const fmb_field *const *tables) {
 int main(int argc, char **argv) {
   if (argc > 1 && !strcmp(argv[1], "--markdown")) {
     print_markdown("model", fmb_model_tables());
+    print_markdown("modal", fmb_modal_tables());
     print_markdown("scenario", fmb_scenario_tables());
     print_markdown("prescribed", fmb_prescribed_tables());
     print_markdown("mission", fmb_mission_tables());
