@@ -120,9 +120,11 @@ set(FLEXMB_SOURCES
   src/io/file_kind.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
+  src/io/modal.c
   src/io/modal_file.c
   src/io/modal_share.c
   src/io/modal_geometric.c
+  src/io/modal_write.c
   src/io/model_file.c
   src/io/number_format.c
   src/io/overrides.c
@@ -136,6 +138,7 @@ set(FLEXMB_SOURCES
   src/io/vtk_mesh.c
   src/io/vtk_write.c
   src/io/yaml_read.c
+  src/io/yaml_fields.c
   # run
   src/run/columns.c
   src/run/compare.c

@@ -36,6 +36,7 @@ set(FLEXMB_TESTS
   io/test_urdf
   io/test_scenario_file
   io/test_yaml_read
+  io/test_yaml_fields
   io/test_csv
   run/test_compare
   run/test_run_core
@@ -71,6 +72,10 @@ endfunction()
 foreach(t ${FLEXMB_TESTS})
   flexmb_add_test(${t})
 endforeach()
+if(TARGET flexmb_fe) # the structure reader's tables are checked too
+  target_link_libraries(test_yaml_fields PRIVATE flexmb_fe)
+  target_compile_definitions(test_yaml_fields PRIVATE FLEXMB_TEST_FE=1)
+endif()
 # skipped (77) until the model reader takes the hinge keys limits: and damping:
 set_tests_properties(test_cli_limits PROPERTIES SKIP_RETURN_CODE 77)
 
