@@ -99,6 +99,10 @@ typedef struct fmb_output {
  * path itself: call fmb_output_check first. */
 FMB_API fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp,
                                    const char *option, fmb_error *err);
+/* fmb_output_check(path, option, NULL, NULL) and, when path may be written,
+ * fmb_output_open(o, path, NULL, option): a file whose inputs were judged by the caller. */
+FMB_API fmb_status fmb_output_create(fmb_output *o, const char *path, const char *option,
+                                     fmb_error *err);
 /* Close, then rename tmp onto path, after checking again (lstat) that path is a regular file
  * or nothing: FMB_ERR_IO with errno's text when the writes failed (a full disk). On failure
  * tmp is removed unless it was named by the caller. */

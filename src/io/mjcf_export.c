@@ -288,9 +288,7 @@ fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fmb_mjcf_o
   if (!text)
     return err->status;
   fmb_output out; /* beside path, renamed onto a regular file or nothing */
-  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
-  if (st == FMB_OK)
-    st = fmb_output_open(&out, path, NULL, "-o", err);
+  fmb_status st = fmb_output_create(&out, path, "-o", err);
   if (st == FMB_OK) {
     fputs(text, out.fp);
     st = fmb_output_commit(&out, err);

@@ -140,9 +140,7 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
                            m->n_nodes);
   }
   fmb_output out; /* beside path, renamed onto a regular file or nothing */
-  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
-  if (st == FMB_OK)
-    st = fmb_output_open(&out, path, NULL, "-o", err);
+  fmb_status st = fmb_output_create(&out, path, "-o", err);
   if (st != FMB_OK)
     return st;
   FILE *fp = out.fp;

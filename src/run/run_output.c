@@ -290,9 +290,7 @@ static void write_overrides(FILE *fp, const fmb_overrides *o) {
 static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *err) {
   fmb_output o;
   const char *opt = r->out.summary_path ? "--summary-json" : "-o";
-  fmb_status st = fmb_output_check(path, opt, NULL, NULL, err);
-  if (st == FMB_OK)
-    st = fmb_output_open(&o, path, NULL, opt, err);
+  fmb_status st = fmb_output_create(&o, path, opt, err);
   if (st != FMB_OK)
     return st;
   FILE *fp = o.fp;

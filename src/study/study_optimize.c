@@ -151,9 +151,7 @@ static fmb_status report(const opt_ctx *c, int found, double value, double other
   char path[FMB_PATH_MAX], a[32], b[32];
   fmb_study_path(path, sizeof path, c->ex->dir, "optimize.json", NULL);
   fmb_output out;
-  fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
-  if (st == FMB_OK)
-    st = fmb_output_open(&out, path, NULL, "-o", err);
+  fmb_status st = fmb_output_create(&out, path, "-o", err);
   if (st != FMB_OK)
     return st;
   FILE *fp = out.fp;

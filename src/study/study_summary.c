@@ -185,9 +185,7 @@ static fmb_status write_summary(const char *out, case_list *l, fmb_study_result 
   fmb_study_path(path, sizeof path, out, "summary.csv", NULL);
   fmb_output o;
   fmb_status st = nk < 0 ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory")
-                         : fmb_output_check(path, "-o", NULL, NULL, err);
-  if (st == FMB_OK)
-    st = fmb_output_open(&o, path, NULL, "-o", err);
+                         : fmb_output_create(&o, path, "-o", err);
   if (st != FMB_OK) {
     free(keys);
     return st;
@@ -264,8 +262,7 @@ fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, in
     char path[FMB_PATH_MAX];
     fmb_study_path(path, sizeof path, out, "cases.tsv", NULL);
     fmb_output o;
-    if ((st = fmb_output_check(path, "-o", NULL, NULL, err)) == FMB_OK &&
-        (st = fmb_output_open(&o, path, NULL, "-o", err)) == FMB_OK) {
+    if ((st = fmb_output_create(&o, path, "-o", err)) == FMB_OK) {
       fputs(ref, o.fp);
       st = fmb_output_commit(&o, err);
     }

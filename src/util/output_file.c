@@ -264,6 +264,12 @@ int fmb_output_open_fd(const char *name, int mode) {
   return fd;
 }
 
+fmb_status fmb_output_create(fmb_output *o, const char *path, const char *option, fmb_error *err) {
+  memset(o, 0, sizeof *o);
+  fmb_status st = fmb_output_check(path, option, NULL, NULL, err);
+  return st == FMB_OK ? fmb_output_open(o, path, NULL, option, err) : st;
+}
+
 fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, const char *option,
                            fmb_error *err) {
   static unsigned counter;
