@@ -56,16 +56,7 @@ static void json_num(double v) {
 }
 
 static void json_str(const char *s) {
-  putchar('"');
-  for (; *s; s++) {
-    if (*s == '"' || *s == '\\')
-      printf("\\%c", *s);
-    else if ((unsigned char)*s < 0x20)
-      printf("\\u%04x", (unsigned char)*s);
-    else
-      putchar(*s);
-  }
-  putchar('"');
+  fmb_json_write_string(stdout, s);
 }
 
 static void print_json(const char *pa, const char *pb, const fmb_compare_result *r) {
