@@ -19,6 +19,18 @@ if [ -n "$x" ]; then
   trap xvfb_stop EXIT
 fi
 pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" >"$work/pv.log" 2>&1 || rc=$?
+# A private server that refused the connection ("bad X server connection", seen once in a
+# sanitizer run on a loaded machine) or is gone is the test's own infrastructure, not the
+# rendering: say so, start a fresh server and render once more; any other failure fails.
+if [ -n "$x" ] && [ $rc -ne 0 ] &&
+  { grep -q "bad X server connection" "$work/pv.log" || ! kill -0 "$xvfb_pid" 2>/dev/null; }; then
+  echo "note: pvpython could not use Xvfb on $DISPLAY (exit $rc); the server's log:"
+  cat "$work/xvfb.log"
+  xvfb_stop
+  xvfb_start "$work"
+  rc=0
+  pvpython "$src/tests/vis/pv_render.py" "$work/v3/scene.pvd" "$work/pv.png" >"$work/pv.log" 2>&1 || rc=$?
+fi
 if [ $rc -ne 0 ] || [ ! -s "$work/pv.png" ]; then # all it said, to tell why
   echo "FAIL: pvpython exit $rc, picture $(test -s "$work/pv.png" && echo written || echo missing)"
   cat "$work/pv.log"
