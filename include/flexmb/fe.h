@@ -122,7 +122,7 @@ FMB_API const char *fmb_fe_bc_name(fmb_fe_bc bc);              /* "root-clamped"
 
 /* A boundary condition by name: root-clamped, root-segment:WIDTH (WIDTH > 0, into
  * p->segment_width), point or free, into p->bc. Returns 1, or 0 for any other text. */
-int fmb_fe_bc_parse(const char *text, fmb_fe_plate *p);
+FMB_API int fmb_fe_bc_parse(const char *text, fmb_fe_plate *p);
 
 /* The two Table 2 wings: the paper's Table 3 (ANSYS) and the spec's converged root-clamped
  * frequencies (conventions §4), Hz. */
@@ -133,9 +133,9 @@ typedef struct fmb_fe_wing_ref {
   double table3[5];
   double spec[5];
 } fmb_fe_wing_ref;
-const fmb_fe_wing_ref *fmb_fe_wing(fmb_fe_wing_id id); /* NULL for another id */
+FMB_API const fmb_fe_wing_ref *fmb_fe_wing(fmb_fe_wing_id id); /* NULL for another id */
 /* The Table 2 wing p is (length, width, thickness 0.025, density 30, E 8e9, nu 0.3), or NULL. */
-const fmb_fe_wing_ref *fmb_fe_wing_match(const fmb_fe_plate *p);
+FMB_API const fmb_fe_wing_ref *fmb_fe_wing_match(const fmb_fe_plate *p);
 /* Both wings (plate[w], w a fmb_fe_wing_id, nx elements across, near-square elements) under
  * the four boundary conditions in fmb_fe_bc order (root-segment of width W/2): the five
  * lowest elastic modes of each. */
@@ -144,12 +144,13 @@ typedef struct fmb_fe_table3_result {
   double freq_hz[2][4][5];
   fmb_fe_mode_type type[2][4][5];
 } fmb_fe_table3_result;
-fmb_status fmb_fe_table3(int nx, fmb_fe_table3_result *t, fmb_error *err);
+FMB_API fmb_status fmb_fe_table3(int nx, fmb_fe_table3_result *t, fmb_error *err);
 /* The summary JSON of a solve of plate p (docs/fe_modal.md §4): the generator, the plate,
  * the mesh, every mode's frequency, type, residual and floor, and ref's values when not
  * NULL; written beside path and renamed (a regular file or nothing). */
-fmb_status fmb_fe_write_summary(const char *path, const char *generator, const fmb_fe_plate *p,
-                                const fmb_fe_modes *r, const fmb_fe_wing_ref *ref, fmb_error *err);
+FMB_API fmb_status fmb_fe_write_summary(const char *path, const char *generator,
+                                        const fmb_fe_plate *p, const fmb_fe_modes *r,
+                                        const fmb_fe_wing_ref *ref, fmb_error *err);
 
 /* Index of the node at point p (within tol, m), or -1. */
 FMB_API int fmb_fe_find_node(const fmb_fe_modes *r, const double p[3], double tol);

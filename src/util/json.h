@@ -5,8 +5,11 @@
 
 #include <stdio.h>
 
-/* A JSON string literal (quotes, backslashes and control characters escaped; NULL as ""). */
-void fmb_json_write_string(FILE *fp, const char *s);
+#include "flexmb/error.h" /* FMB_API */
+
+/* A JSON string literal (quotes, backslashes and control characters escaped; NULL as "";
+ * public in flexmb/run.h). */
+FMB_API void fmb_json_write_string(FILE *fp, const char *s);
 /* A number with 10 significant digits, null when not finite. */
 void fmb_json_write_number(FILE *fp, double v);
 /* A number to the last bit (17 significant digits), null when not finite. */
