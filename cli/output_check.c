@@ -31,20 +31,3 @@ int fmb_cli_check_distinct(const char *const *paths, const char *const *options,
   fmb_error err;
   return fmb_output_distinct(paths, options, n, &err) != FMB_OK ? fmb_cli_report(&err) : 0;
 }
-
-int fmb_cli_refuse_mpi(const char *cmd) {
-  static const char *const names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE",
-                                      "MPI_LOCALNRANKS"};
-  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-    const char *v = getenv(names[i]);
-    if (v && atoi(v) > 1) {
-      fprintf(stderr,
-              "flexmb %s: started by mpirun as %d processes (%s=%s): each would write the same "
-              "output files; run it as one process (without mpirun), or run many cases with "
-              "flexmb sweep, which shares them between the ranks\n",
-              cmd, atoi(v), names[i], v);
-      return 2;
-    }
-  }
-  return 0;
-}

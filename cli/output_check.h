@@ -19,9 +19,4 @@ int fmb_cli_check_output(const char *out, const char *option, const fmb_file_lis
  * message and the exit code. */
 int fmb_cli_check_distinct(const char *const *paths, const char *const *options, int n);
 
-/* 0 outside mpirun; under mpirun with more than one rank (its environment says so) the
- * message (every rank would write the same files) and exit 2: a plain run, a mission or a
- * capture is one process (flexmb sweep shares cases between ranks). */
-int fmb_cli_refuse_mpi(const char *cmd);
-
 #endif
