@@ -37,7 +37,7 @@ static inline void tk_check_recursions(const fmb_model *m, double qs, double vs,
     memcpy(V0, d->V, sizeof(double) * (size_t)nv);
     memcpy(A0, d->A, sizeof(double) * 9 * (size_t)n);
     for (int j = 0; j < n; j++) {
-      const fmb_body *b = &m->body[j];
+      const fmbi_body *b = &m->body[j];
       for (int r = 0; r < b->dim; r++) {
         double a = d->ghat[b->voff + r];
         for (int c = 0; c < m->ncol[j]; c++)
@@ -51,13 +51,13 @@ static inline void tk_check_recursions(const fmb_model *m, double qs, double vs,
         yy[i] = s[i] + sg * h * s[ny + i] + 0.5 * h * h * ydd[i];
         vv[i] = s[ny + i] + sg * h * ydd[i];
       }
-      fmb_stage_kinematics(m, d, yy, vv, 0, &err);
+      fmbi_stage_kinematics(m, d, yy, vv, 0, &err);
       memcpy(sg > 0 ? Vp : Vm, d->V, sizeof(double) * (size_t)nv);
       memcpy(sg > 0 ? rp : rm, d->r, sizeof(double) * 3 * (size_t)n);
       memcpy(sg > 0 ? Ap : Am, d->A, sizeof(double) * 9 * (size_t)n);
     }
     for (int j = 0; j < n; j++) {
-      const fmb_body *b = &m->body[j];
+      const fmbi_body *b = &m->body[j];
       for (int r = 0; r < 3; r++) { /* v = dr/dt */
         double fd = (rp[3 * j + r] - rm[3 * j + r]) / (2 * h);
         *wv = fmax(*wv, fabs(fd - V0[b->voff + r]) / (1 + fabs(fd)));

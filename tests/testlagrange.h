@@ -68,7 +68,7 @@ static inline double lagrange_residual(const fmb_model *m, const fmb_options *op
   for (int tr = 0; tr < trials; tr++) {
     tm_random_state(m, s, 1.0, 0.8);
     for (int j = 0; j < m->n; j++) /* forces on the revolute and prismatic coordinates only */
-      if (fmb_hinge_one_dof(&m->hinge[j]))
+      if (fmbi_hinge_one_dof(&m->hinge[j]))
         tau[m->hinge[j].yoff] = 5 * tm_rand();
     fmb_data_set_input(d, const_tau, &ti);
     fmb_error err;
@@ -94,7 +94,7 @@ static inline double lagrange_residual(const fmb_model *m, const fmb_options *op
       double dTdy = (Tp - Tm) / (2 * e);
       double Q = tau[i];
       for (int j = 0; j < m->n; j++) { /* elastic and damping forces of eq. 92 */
-        const fmb_body *b = &m->body[j];
+        const fmbi_body *b = &m->body[j];
         int a0 = m->hinge[j].yoff + m->hinge[j].nq;
         if (i >= a0 && i < a0 + b->nmodes) {
           int k = i - a0;

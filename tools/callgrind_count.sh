@@ -43,8 +43,8 @@ drv="$build/flexmb_perf_driver"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-funcs="fmb_forward fmb_step fmb_stage_kinematics fmb_scenario_inputs fmb_stage_body_terms
-fmb_stage_assemble_composite fmb_stage_assemble fmb_stage_articulated fmb_tree_ldl_solve
+funcs="fmb_forward fmb_step fmbi_stage_kinematics fmb_scenario_inputs fmbi_stage_body_terms
+fmbi_stage_assemble_composite fmbi_stage_assemble fmbi_stage_articulated fmbi_tree_ldl_solve
 fmb_solve_gauss"
 
 # inclusive Ir per function: "name count" lines
@@ -73,13 +73,13 @@ for sc in "${scen[@]}"; do
     count "$sc" "$path" forward "$n" "$tmp/f_n"
     count "$sc" "$path" step "$nstep" "$tmp/s_n"
     fwd=$(per "$tmp/f_n" "$tmp/f_0" fmb_forward "$n")
-    kin=$(per "$tmp/f_n" "$tmp/f_0" fmb_stage_kinematics "$n")
+    kin=$(per "$tmp/f_n" "$tmp/f_0" fmbi_stage_kinematics "$n")
     inp=$(per "$tmp/f_n" "$tmp/f_0" fmb_scenario_inputs "$n")
-    body=$(per "$tmp/f_n" "$tmp/f_0" fmb_stage_body_terms "$n")
-    asmc=$(per "$tmp/f_n" "$tmp/f_0" fmb_stage_assemble_composite "$n")
-    asmj=$(per "$tmp/f_n" "$tmp/f_0" fmb_stage_assemble "$n")
-    aba=$(per "$tmp/f_n" "$tmp/f_0" fmb_stage_articulated "$n")
-    tree=$(per "$tmp/f_n" "$tmp/f_0" fmb_tree_ldl_solve "$n")
+    body=$(per "$tmp/f_n" "$tmp/f_0" fmbi_stage_body_terms "$n")
+    asmc=$(per "$tmp/f_n" "$tmp/f_0" fmbi_stage_assemble_composite "$n")
+    asmj=$(per "$tmp/f_n" "$tmp/f_0" fmbi_stage_assemble "$n")
+    aba=$(per "$tmp/f_n" "$tmp/f_0" fmbi_stage_articulated "$n")
+    tree=$(per "$tmp/f_n" "$tmp/f_0" fmbi_tree_ldl_solve "$n")
     gauss=$(per "$tmp/f_n" "$tmp/f_0" fmb_solve_gauss "$n")
     step=$(per "$tmp/s_n" "$tmp/s_0" fmb_step "$nstep")
     asm=$(( asmc + asmj ))
@@ -108,7 +108,7 @@ else
     set -- $r
     printf '%-8s %-12s %9s %9s %7s %9s %9s %11s %9s %7s %10s\n' "$@"
   done
-  echo "assembly = fmb_stage_assemble_composite (composite) or fmb_stage_assemble (reference);"
-  echo "solve = fmb_tree_ldl_solve or fmb_solve_gauss; other = the rest of fmb_forward"
+  echo "assembly = fmbi_stage_assemble_composite (composite) or fmbi_stage_assemble (reference);"
+  echo "solve = fmbi_tree_ldl_solve or fmb_solve_gauss; other = the rest of fmb_forward"
   echo "(state checks, power of the inputs, copies); inputs = the scenario's signals."
 fi

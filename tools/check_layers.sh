@@ -98,5 +98,13 @@ for f in $(find cli bindings python/src matlab -name '*.[ch]' 2>/dev/null | sort
     esac
   done
 done
-[ $bad = 0 ] && echo "layers: every include points to the same or a lower layer; the drivers include only public headers"
+# Names: fmb_ is the public prefix. A name of src/ that begins with fmb_ is one the public headers
+# declare; the library's internal names begin with fmbi_ (or stay static inside their file).
+grep -rhoE '\bfmb_[A-Za-z0-9_]+' include/flexmb | sort -u > "${TMPDIR:-/tmp}/layers.$$.pub"
+for n in $(grep -rhoE '\bfmb_[A-Za-z0-9_]+' src | sort -u | comm -23 - "${TMPDIR:-/tmp}/layers.$$.pub"); do
+  echo "src: $n begins with the public prefix fmb_ but no public header names it (internal: fmbi_)"
+  bad=1
+done
+rm -f "${TMPDIR:-/tmp}/layers.$$.pub"
+[ $bad = 0 ] && echo "layers: every include points to the same or a lower layer; the drivers include only public headers; fmb_ names are public, fmbi_ internal"
 exit $bad

@@ -19,7 +19,7 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
                                       const fmb_data *dpre, const char *target_body,
                                       const char *gripper_body, const double grip_point[3],
                                       fmb_error *err) {
-  if (fmb_data_check_model(pre, dpre, "fmb_capture_weld_spec", err) != FMB_OK)
+  if (fmbi_data_check_model(pre, dpre, "fmb_capture_weld_spec", err) != FMB_OK)
     return NULL;
   int bt = fmb_model_find_body(pre, target_body), bg = fmb_model_find_body(pre, gripper_body);
   if (bt < 0 || bg < 0) {
@@ -109,18 +109,18 @@ void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9], const 
 /* Body mass matrices M_j at the positions y (kinematics already run on d). */
 static void mass_matrices(const fmb_model *m, fmb_data *d, const double *y) {
   for (int j = 0; j < m->n; j++) {
-    const fmb_body *b = &m->body[j];
-    fmb_body_moments_t mo;
+    const fmbi_body *b = &m->body[j];
+    fmbi_body_moments_t mo;
     mo.Q = d->Qwork;
-    fmb_body_moments(b, y + m->hinge[j].qoff + m->hinge[j].npos, &mo);
-    fmb_body_mass_matrix(b, d->A + 9 * j, &mo, d->M + m->moff[j]);
+    fmbi_body_moments(b, y + m->hinge[j].qoff + m->hinge[j].npos, &mo);
+    fmbi_body_mass_matrix(b, d->A + 9 * j, &mo, d->M + m->moff[j]);
   }
 }
 
 /* P = M V of body j (dim_j) */
 static void body_momentum(const fmb_model *m, const fmb_data *d, int j, const double *V,
                           double *P) {
-  const fmb_body *b = &m->body[j];
+  const fmbi_body *b = &m->body[j];
   const double *M = d->M + m->moff[j];
   for (int r = 0; r < b->dim; r++) {
     P[r] = 0;
@@ -220,7 +220,7 @@ static fmb_status velocity_jacobian(const fmb_model *post, fmb_data *dpost, map_
   for (int i = 0; i < ny; i++) {
     memset(w->yd, 0, sizeof(double) * (size_t)ny);
     w->yd[i] = 1.0;
-    fmb_status st = fmb_stage_kinematics(post, dpost, dpost->state, w->yd, dpost->t, err);
+    fmb_status st = fmbi_stage_kinematics(post, dpost, dpost->state, w->yd, dpost->t, err);
     if (st != FMB_OK)
       return st;
     for (int r = 0; r < post->nvel; r++)
@@ -250,7 +250,7 @@ static void gather_momenta(const fmb_model *pre, const fmb_data *dpre, const fmb
                            const fmb_data *dpost, const map_ws *w) {
   for (int k = 0; k < pre->n; k++) {
     int j = w->bmap[k];
-    const fmb_body *bk = &pre->body[k], *bj = &post->body[j];
+    const fmbi_body *bk = &pre->body[k], *bj = &post->body[j];
     const double *pk = w->Ppre + bk->voff;
     double *pj = w->P + bj->voff;
     if (bj->nmodes > 0) {
@@ -272,7 +272,7 @@ static void gather_momenta(const fmb_model *pre, const fmb_data *dpre, const fmb
 static void assemble_map(const fmb_model *post, const fmb_data *dpost, const map_ws *w) {
   int ny = post->ny;
   for (int j = 0; j < post->n; j++) {
-    const fmb_body *b = &post->body[j];
+    const fmbi_body *b = &post->body[j];
     const double *M = dpost->M + post->moff[j];
     for (int r = 0; r < b->dim; r++) {
       const double *Jr = w->J + (size_t)(b->voff + r) * ny;
@@ -402,9 +402,9 @@ fmb_status fmb_capture_map_state(const fmb_model *pre, fmb_data *dpre, const fmb
                       "target or gripper body '%s' not found", bt < 0 ? target_body : gripper_body);
   map_ws w = {0};
   fmb_outputs opre, opost;
-  fmb_status st = fmb_data_check_model(pre, dpre, "fmb_capture_map_state", err);
+  fmb_status st = fmbi_data_check_model(pre, dpre, "fmb_capture_map_state", err);
   if (st == FMB_OK)
-    st = fmb_data_check_model(post, dpost, "fmb_capture_map_state", err);
+    st = fmbi_data_check_model(post, dpost, "fmb_capture_map_state", err);
   if (st != FMB_OK)
     return st;
   st = map_ws_alloc(&w, pre, post, err);

@@ -43,22 +43,22 @@ struct fmb_capture_scenario {
   fmb_error *warnings; /* [n_warnings] */
 };
 
-struct fmb_yaml;
+struct fmbi_yaml;
 struct fy_node;
 /* A geometry entry {name, body, from_model: true} at line (where: "geometry[i]"): the body's
  * collision shapes in the compiled model appended to sc's shapes (capture_model_shapes.c). */
-fmb_status fmb_capture_model_shapes(const struct fmb_yaml *y, struct fy_node *n, int line,
-                                    const char *where, fmb_capture_scenario *sc);
+fmb_status fmbi_capture_model_shapes(const struct fmbi_yaml *y, struct fy_node *n, int line,
+                                     const char *where, fmb_capture_scenario *sc);
 
-struct fmb_field;
+struct fmbi_field;
 /* Every field table of the capture scenario reader (the top level first), NULL-terminated. */
-const struct fmb_field *const *fmb_capture_tables(void);
+const struct fmbi_field *const *fmbi_capture_tables(void);
 
 /* A body of m by name, -1 for "B0" (the inertial frame). */
-int fmb_capture_body_or_b0(const fmb_model *m, const char *name);
+int fmbi_capture_body_or_b0(const fmb_model *m, const char *name);
 
 /* Phase-dependent state of the run: the model in use and where each shape sits. */
-typedef struct fmb_capture_phase {
+typedef struct fmbi_capture_phase {
   const fmb_capture_scenario *sc;
   const fmb_model *m;
   fmb_data *d;
@@ -71,27 +71,27 @@ typedef struct fmb_capture_phase {
   fmb_contact_result last[CAP_MAX_PAIRS];
   int contact_fail;
   fmb_error contact_err;
-} fmb_capture_phase;
+} fmbi_capture_phase;
 
 /* fmb_input_fn of the capture: joint control about the initial angles, and before capture
  * the contact wrenches of the pairs (user = the phase). */
-int fmb_capture_inputs(double t, const double *state, double *tau, double *wrench, void *user);
+int fmbi_capture_inputs(double t, const double *state, double *tau, double *wrench, void *user);
 /* Shapes, pairs and controlled coordinates in the phase's model. In the post model a shape on
  * the target body sits on the composite: its frame is composed with the weld (Rw, pw). */
-void fmb_capture_phase_setup(fmb_capture_phase *c, const double Rw[9], const double pw[3],
-                             int post_target);
+void fmbi_capture_phase_setup(fmbi_capture_phase *c, const double Rw[9], const double pw[3],
+                              int post_target);
 /* Least clearance over the monitored pairs at the kinematics in c->d (*which: the pair). */
-double fmb_capture_clearance(const fmb_capture_phase *c, int *which);
+double fmbi_capture_clearance(const fmbi_capture_phase *c, int *which);
 /* Gripper frame in the grasp frame: offset and rotation angle; tR, tp: the target frame in
  * the composite after capture (NULL before). */
-void fmb_capture_grip_in_grasp(const fmb_capture_phase *c, int gbody, int tbody, const double *tR,
-                               const double *tp, double off[3], double *angle);
+void fmbi_capture_grip_in_grasp(const fmbi_capture_phase *c, int gbody, int tbody, const double *tR,
+                                const double *tp, double off[3], double *angle);
 /* Target free-hinge state after capture, from the composite's motion and the weld, in the
  * form of the target's hinge tb in the pre-impact model pre: positions q (6 Euler or 7 with
  * the quaternion; a quaternion of the sign nearest ref_q), rates qd [v; dPsi] or [v; omega],
  * and the x-y-z Euler angles eul (alpha, gamma nearest ref). */
-void fmb_capture_target_state(const fmb_capture_phase *c, int comp, const double Rw[9],
-                              const double pw[3], const fmb_model *pre, int tb, const double *ref,
-                              const double *ref_q, double q[7], double qd[6], double eul[3]);
+void fmbi_capture_target_state(const fmbi_capture_phase *c, int comp, const double Rw[9],
+                               const double pw[3], const fmb_model *pre, int tb, const double *ref,
+                               const double *ref_q, double q[7], double qd[6], double eul[3]);
 
 #endif

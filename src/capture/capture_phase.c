@@ -8,12 +8,12 @@
 #include "engine/model_internal.h"
 #include "util/vec3.h"
 
-int fmb_capture_body_or_b0(const fmb_model *m, const char *name) {
+int fmbi_capture_body_or_b0(const fmb_model *m, const char *name) {
   return strcmp(name, "B0") ? fmb_model_find_body(m, name) : -1;
 }
 
-int fmb_capture_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
-  fmb_capture_phase *c = user;
+int fmbi_capture_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
+  fmbi_capture_phase *c = user;
   const fmb_capture_scenario *sc = c->sc;
   int nq = c->m->nq;
   (void)t;
@@ -34,8 +34,8 @@ int fmb_capture_inputs(double t, const double *state, double *tau, double *wrenc
 /* Shapes, pairs and controlled coordinates in the current model. In the post model a shape on
 
  * the target body sits on the composite: its frame is composed with the weld (Rw, pw). */
-void fmb_capture_phase_setup(fmb_capture_phase *c, const double Rw[9], const double pw[3],
-                             int post_target) {
+void fmbi_capture_phase_setup(fmbi_capture_phase *c, const double Rw[9], const double pw[3],
+                              int post_target) {
   const fmb_capture_scenario *sc = c->sc;
   for (int s = 0; s < sc->n_shapes; s++) {
     c->placed_def[s] = sc->shapes[s];
@@ -48,7 +48,7 @@ void fmb_capture_phase_setup(fmb_capture_phase *c, const double Rw[9], const dou
       m3_mulv(t, Rw, sc->shapes[s].pos);
       v3_add(p->pos, pw, t);
     } else {
-      c->shape_body[s] = fmb_capture_body_or_b0(c->m, bn);
+      c->shape_body[s] = fmbi_capture_body_or_b0(c->m, bn);
     }
   }
   for (int i = 0; i < sc->n_ctrl; i++)
@@ -61,7 +61,7 @@ void fmb_capture_phase_setup(fmb_capture_phase *c, const double Rw[9], const dou
   }
 }
 
-static void pose_or_b0(const fmb_capture_phase *c, int body, double p[3], double A[9]) {
+static void pose_or_b0(const fmbi_capture_phase *c, int body, double p[3], double A[9]) {
   if (body < 0) {
     v3_set(p, 0, 0, 0);
     m3_identity(A);
@@ -71,7 +71,7 @@ static void pose_or_b0(const fmb_capture_phase *c, int body, double p[3], double
 }
 
 /* Least clearance over the monitored pairs at the kinematics in c->d. */
-double fmb_capture_clearance(const fmb_capture_phase *c, int *which) {
+double fmbi_capture_clearance(const fmbi_capture_phase *c, int *which) {
   const fmb_capture_scenario *sc = c->sc;
   double best = INFINITY;
   *which = -1;
@@ -94,8 +94,8 @@ double fmb_capture_clearance(const fmb_capture_phase *c, int *which) {
 }
 
 /* Gripper frame in the grasp frame: offset and rotation angle. */
-void fmb_capture_grip_in_grasp(const fmb_capture_phase *c, int gbody, int tbody, const double *tR,
-                               const double *tp, double off[3], double *angle) {
+void fmbi_capture_grip_in_grasp(const fmbi_capture_phase *c, int gbody, int tbody, const double *tR,
+                                const double *tp, double off[3], double *angle) {
   const fmb_capture_scenario *sc = c->sc;
   double rb[3], Ab[9], rt[3], At[9], AG[9], rG[3], AN[9], rN[3], tmp[3], Arel[9];
   fmb_data_body_pose(c->d, gbody, rb, Ab);
@@ -124,9 +124,9 @@ void fmb_capture_grip_in_grasp(const fmb_capture_phase *c, int gbody, int tbody,
 }
 
 /* Target free-hinge state after capture, from the composite's motion and the weld. */
-void fmb_capture_target_state(const fmb_capture_phase *c, int comp, const double Rw[9],
-                              const double pw[3], const fmb_model *pre, int tb, const double *ref,
-                              const double *ref_q, double q[7], double qd[6], double eul[3]) {
+void fmbi_capture_target_state(const fmbi_capture_phase *c, int comp, const double Rw[9],
+                               const double pw[3], const fmb_model *pre, int tb, const double *ref,
+                               const double *ref_q, double q[7], double qd[6], double eul[3]) {
   double rc[3], Ac[9], At[9], rt[3], tmp[3], v[3];
   fmb_data_body_pose(c->d, comp, rc, Ac);
   m3_mul(At, Ac, Rw);

@@ -36,7 +36,7 @@ enum {
 typedef struct capture_run {
   const fmb_capture_scenario *sc;
   fmb_capture_run_report *rep;
-  fmb_capture_phase c;
+  fmbi_capture_phase c;
   int tb, gb, comp; /* target and gripper bodies (pre), the composite (post) */
   fmb_model_spec *pspec;
   fmb_model *post;
@@ -62,8 +62,8 @@ typedef struct capture_run {
 static void tips_setup(capture_run *x, const fmb_model *m) {
   for (int b = 0; b < fmb_model_nbody(m) && x->n_tips < CAP_MAX_TIPS; b++)
     if (fmb_model_body_has_tip(m, b)) {
-      fmb_copy_bounded(x->tip_body[x->n_tips], FMB_NAME_MAX, fmb_model_body_name(m, b));
-      fmb_tip_column_name(m, b, x->tip_column[x->n_tips], FMB_NAME_MAX);
+      fmbi_copy_bounded(x->tip_body[x->n_tips], FMB_NAME_MAX, fmb_model_body_name(m, b));
+      fmbi_tip_column_name(m, b, x->tip_column[x->n_tips], FMB_NAME_MAX);
       x->tipb[x->n_tips] = b;
       x->tip_residual[x->n_tips++] = NAN; /* no post-capture motion until the capture */
     }
@@ -90,14 +90,14 @@ static void tips_sample(capture_run *x) {
   }
 }
 
-static fmb_status capture_setup(fmb_run *r, void *user, fmb_error *err) {
+static fmb_status capture_setup(fmbi_run *r, void *user, fmb_error *err) {
   (void)err;
   capture_run *x = user;
   x->c.sc = x->sc;
-  x->c.m = fmb_run_model(r);
-  x->c.d = fmb_run_data(r);
-  fmb_capture_phase_setup(&x->c, NULL, NULL, -1);
-  fmb_data_set_input(x->c.d, fmb_capture_inputs, &x->c);
+  x->c.m = fmbi_run_model(r);
+  x->c.d = fmbi_run_data(r);
+  fmbi_capture_phase_setup(&x->c, NULL, NULL, -1);
+  fmb_data_set_input(x->c.d, fmbi_capture_inputs, &x->c);
   x->rep->clearance_min = INFINITY;
   x->rep->t_first_warning = NAN;
   tips_setup(x, x->c.m);
@@ -105,9 +105,9 @@ static fmb_status capture_setup(fmb_run *r, void *user, fmb_error *err) {
 }
 
 /* The run's integrator; a step that failed in the contact law reports the contact's error. */
-static fmb_status capture_advance(fmb_run *r, double t_next, void *user, fmb_error *err) {
+static fmb_status capture_advance(fmbi_run *r, double t_next, void *user, fmb_error *err) {
   capture_run *x = user;
-  fmb_status st = fmb_run_integrate_to(r, t_next, err);
+  fmb_status st = fmbi_run_integrate_to(r, t_next, err);
   if (st != FMB_OK && x->c.contact_fail)
     *err = x->c.contact_err;
   return st;
@@ -140,7 +140,7 @@ static void clearance_state(capture_run *x) {
   const fmb_capture_scenario *sc = x->sc;
   fmb_capture_run_report *rep = x->rep;
   int which;
-  x->clear = sc->n_clear ? fmb_capture_clearance(&x->c, &which) : NAN;
+  x->clear = sc->n_clear ? fmbi_capture_clearance(&x->c, &which) : NAN;
   if (sc->n_clear && x->clear < rep->clearance_min) {
     rep->clearance_min = x->clear, rep->t_clearance_min = x->c.d->t;
     int a = sc->clear[which][0], b = sc->clear[which][1];
@@ -156,26 +156,26 @@ static void clearance_state(capture_run *x) {
 
 /* The target's free-hinge columns after capture, continuous with the last sample's. */
 static void target_state(capture_run *x) {
-  fmb_capture_target_state(&x->c, x->comp, x->Rw, x->pw, x->sc->model, x->tb, x->last_euler,
-                           x->last_quat, x->tq, x->tqd, x->teul);
+  fmbi_capture_target_state(&x->c, x->comp, x->Rw, x->pw, x->sc->model, x->tb, x->last_euler,
+                            x->last_quat, x->tq, x->tqd, x->teul);
   if (x->sc->model->hinge[x->tb].attitude == FMB_ATTITUDE_QUATERNION)
     memcpy(x->last_quat, x->tq + 3, sizeof x->last_quat);
 }
 
 /* Every sample: contact, clearance, the phase, the target's state, the capture check (the
  * sample of the capture is always a row). */
-static fmb_status capture_after(fmb_run *r, long k, int *row, void *user, fmb_error *err) {
+static fmb_status capture_after(fmbi_run *r, long k, int *row, void *user, fmb_error *err) {
   (void)err;
   capture_run *x = user;
   const fmb_capture_scenario *sc = x->sc;
-  contact_state(x, k, fmb_run_dt(r));
+  contact_state(x, k, fmbi_run_dt(r));
   clearance_state(x);
   tips_sample(x);
   x->phase = x->c.post ? 2 : (x->depth > 0 ? 1 : 0);
   if (x->c.post) {
     target_state(x);
   } else {
-    const fmb_hinge *th = &sc->model->hinge[x->tb];
+    const fmbi_hinge *th = &sc->model->hinge[x->tb];
     const double *q = x->c.d->state + th->qoff + 3;
     if (th->attitude == FMB_ATTITUDE_QUATERNION) {
       double A[9];
@@ -188,7 +188,7 @@ static fmb_status capture_after(fmb_run *r, long k, int *row, void *user, fmb_er
   }
   x->capture_now = 0;
   if (!x->c.post) {
-    fmb_capture_grip_in_grasp(&x->c, x->gb, x->tb, NULL, NULL, x->off, &x->ang);
+    fmbi_capture_grip_in_grasp(&x->c, x->gb, x->tb, NULL, NULL, x->off, &x->ang);
     x->capture_now = fabs(x->off[0]) <= sc->box[0] && fabs(x->off[1]) <= sc->box[1] &&
                      fabs(x->off[2]) <= sc->box[2] && x->ang <= sc->max_angle;
   }
@@ -197,12 +197,12 @@ static fmb_status capture_after(fmb_run *r, long k, int *row, void *user, fmb_er
 }
 
 /* The post-impact model: weld, compile, data; the target frame in the composite's. */
-static fmb_status build_post(capture_run *x, const fmb_run *r, fmb_error *err) {
+static fmb_status build_post(capture_run *x, const fmbi_run *r, fmb_error *err) {
   const fmb_capture_scenario *sc = x->sc;
   if (!(x->pspec = fmb_capture_weld_spec(sc->spec, sc->model, x->c.d, sc->target_body,
                                          sc->gripper_body, sc->grip_pos, err)) ||
       !(x->post = fmb_model_compile(x->pspec, err)) ||
-      !(x->dpost = fmb_data_create(x->post, fmb_run_path_options(r), err)))
+      !(x->dpost = fmb_data_create(x->post, fmbi_run_path_options(r), err)))
     return err->status;
   for (int h = 0; h < x->pspec->n_hinges; h++)
     if (!strcmp(x->pspec->hinges[h].child, sc->target_body)) {
@@ -216,7 +216,7 @@ static fmb_status build_post(capture_run *x, const fmb_run *r, fmb_error *err) {
 
 /* The capture event: the compounded system takes over with the state mapped by the
  * impulsive constraint (capture.c); the first post-impact row follows at the same time. */
-static fmb_status capture_event(fmb_run *r, long k, int *row, void *user, fmb_error *err) {
+static fmb_status capture_event(fmbi_run *r, long k, int *row, void *user, fmb_error *err) {
   (void)k;
   capture_run *x = user;
   const fmb_capture_scenario *sc = x->sc;
@@ -234,19 +234,19 @@ static fmb_status capture_event(fmb_run *r, long k, int *row, void *user, fmb_er
   if (st != FMB_OK)
     return st;
   x->loss = rep->capture.energy_lost;
-  fmb_run_energy_removed(r, x->loss);
+  fmbi_run_energy_removed(r, x->loss);
   rep->n_post =
       x->post->ny < FMB_CAPTURE_MAX_REPORT_COORDS ? x->post->ny : FMB_CAPTURE_MAX_REPORT_COORDS;
   for (int i = 0; i < rep->n_post; i++) {
-    fmb_copy_bounded(rep->post_names[i], FMB_NAME_MAX, x->post->coord_name[i]);
+    fmbi_copy_bounded(rep->post_names[i], FMB_NAME_MAX, x->post->coord_name[i]);
     rep->post_rates[i] = x->dpost->state[x->post->nq + i];
   }
   x->c.m = x->post, x->c.d = x->dpost, x->c.post = 1;
   x->comp = fmb_model_find_body(x->post, sc->gripper_body);
   tips_switch(x);
-  fmb_capture_phase_setup(&x->c, x->Rw, x->pw, x->comp);
-  fmb_data_set_input(x->dpost, fmb_capture_inputs, &x->c);
-  if ((st = fmb_run_switch_model(r, x->post, x->dpost, err)) != FMB_OK)
+  fmbi_capture_phase_setup(&x->c, x->Rw, x->pw, x->comp);
+  fmb_data_set_input(x->dpost, fmbi_capture_inputs, &x->c);
+  if ((st = fmbi_run_switch_model(r, x->post, x->dpost, err)) != FMB_OK)
     return st;
   x->phase = 2, x->depth = 0, x->force = 0;
   target_state(x);
@@ -255,11 +255,11 @@ static fmb_status capture_event(fmb_run *r, long k, int *row, void *user, fmb_er
 }
 
 /* After capture the target's free-hinge columns (the scene's names) are the composite's. */
-static int capture_column(const fmb_run *r, const char *nm, fmb_run_col *col, void *user) {
+static int capture_column(const fmbi_run *r, const char *nm, fmbi_run_col *col, void *user) {
   (void)r;
   const capture_run *x = user;
   const fmb_model *pre = x->sc->model;
-  const fmb_hinge *th = &pre->hinge[x->tb];
+  const fmbi_hinge *th = &pre->hinge[x->tb];
   for (int k = 0; k < th->npos; k++)
     if (!strcmp(nm, pre->state_name[th->qoff + k]))
       return col->kind = C_TY, col->idx = k, 1;
@@ -295,7 +295,7 @@ static double control_torque(const capture_run *x, int iy) {
   return v;
 }
 
-static int capture_value(const fmb_run *r, const fmb_run_col *col, double *v, void *user) {
+static int capture_value(const fmbi_run *r, const fmbi_run_col *col, double *v, void *user) {
   (void)r;
   const capture_run *x = user;
   switch (col->kind) {
@@ -323,7 +323,7 @@ static int capture_value(const fmb_run *r, const fmb_run_col *col, double *v, vo
 }
 
 /* The VTK output: the scenario's shapes on the current model's bodies. */
-static void capture_vtk_shapes(const fmb_run *r, fmb_vtk_shapes *s, void *user) {
+static void capture_vtk_shapes(const fmbi_run *r, fmb_vtk_shapes *s, void *user) {
   (void)r;
   const capture_run *x = user;
   s->n = x->sc->n_shapes;
@@ -333,7 +333,7 @@ static void capture_vtk_shapes(const fmb_run *r, fmb_vtk_shapes *s, void *user) 
 
 /* A VTK frame's grasp (nozzle) frame, on the target body or after capture on the composite
  * through the weld (Rw, pw), and the contacts of the pairs with their forces (on b). */
-static void capture_vtk_marks(const fmb_run *r, fmb_vtk_marks *mk, void *user) {
+static void capture_vtk_marks(const fmbi_run *r, fmb_vtk_marks *mk, void *user) {
   (void)r;
   const capture_run *x = user;
   const fmb_capture_scenario *sc = x->sc;
@@ -363,32 +363,32 @@ static void capture_vtk_marks(const fmb_run *r, fmb_vtk_marks *mk, void *user) {
   }
 }
 
-static void capture_summary(const fmb_run *r, FILE *fp, void *user) {
+static void capture_summary(const fmbi_run *r, FILE *fp, void *user) {
   (void)r;
   const capture_run *x = user;
   const fmb_capture_run_report *rep = x->rep;
   double peak[CAP_MAX_TIPS];
   for (int i = 0; i < x->n_tips; i++) /* fmax ignores the NaN residual of no capture */
     peak[i] = fmax(x->tip_max[i], x->tip_residual[i]);
-  fmb_json_bool(fp, "contact", rep->contact);
-  fmb_json_num(fp, "t_contact_s", rep->contact ? rep->t_contact : NAN);
-  fmb_json_num(fp, "max_contact_depth_m", rep->max_depth);
-  fmb_json_num(fp, "max_contact_force_N", rep->max_force);
-  fmb_json_num(fp, "contact_impulse_Ns", rep->contact_impulse);
-  fmb_json_bool(fp, "captured", rep->captured);
-  fmb_json_num(fp, "t_capture_s", rep->captured ? rep->t_capture : NAN);
-  fmb_json_vec(fp, "capture_offset_m", rep->capture_offset, 3);
-  fmb_json_num(fp, "capture_angle_rad", rep->capture_angle);
-  fmb_json_num(fp, "capture_energy_lost_J", rep->capture.energy_lost);
-  fmb_json_num(fp, "capture_momentum_error", rep->capture.momentum_error);
-  fmb_json_num(fp, "capture_angular_momentum_error", rep->capture.angmom_error);
-  fmb_json_num(fp, "clearance_min_m", rep->clearance_min);
-  fmb_json_num(fp, "t_clearance_min_s", rep->t_clearance_min);
-  fmb_json_str(fp, "clearance_min_pair", rep->clearance_pair);
-  fmb_json_int(fp, "clearance_warnings", rep->clearance_warnings);
-  fmb_json_named(fp, "max_tip_deflection_m", x->n_tips, x->tip_column, x->tip_max);
-  fmb_json_named(fp, "residual_tip_deflection_m", x->n_tips, x->tip_column, x->tip_residual);
-  fmb_json_named(fp, "peak_tip_deflection_m", x->n_tips, x->tip_column, peak);
+  fmbi_json_bool(fp, "contact", rep->contact);
+  fmbi_json_num(fp, "t_contact_s", rep->contact ? rep->t_contact : NAN);
+  fmbi_json_num(fp, "max_contact_depth_m", rep->max_depth);
+  fmbi_json_num(fp, "max_contact_force_N", rep->max_force);
+  fmbi_json_num(fp, "contact_impulse_Ns", rep->contact_impulse);
+  fmbi_json_bool(fp, "captured", rep->captured);
+  fmbi_json_num(fp, "t_capture_s", rep->captured ? rep->t_capture : NAN);
+  fmbi_json_vec(fp, "capture_offset_m", rep->capture_offset, 3);
+  fmbi_json_num(fp, "capture_angle_rad", rep->capture_angle);
+  fmbi_json_num(fp, "capture_energy_lost_J", rep->capture.energy_lost);
+  fmbi_json_num(fp, "capture_momentum_error", rep->capture.momentum_error);
+  fmbi_json_num(fp, "capture_angular_momentum_error", rep->capture.angmom_error);
+  fmbi_json_num(fp, "clearance_min_m", rep->clearance_min);
+  fmbi_json_num(fp, "t_clearance_min_s", rep->t_clearance_min);
+  fmbi_json_str(fp, "clearance_min_pair", rep->clearance_pair);
+  fmbi_json_int(fp, "clearance_warnings", rep->clearance_warnings);
+  fmbi_json_named(fp, "max_tip_deflection_m", x->n_tips, x->tip_column, x->tip_max);
+  fmbi_json_named(fp, "residual_tip_deflection_m", x->n_tips, x->tip_column, x->tip_residual);
+  fmbi_json_named(fp, "peak_tip_deflection_m", x->n_tips, x->tip_column, peak);
 }
 
 fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options *ro,
@@ -405,38 +405,38 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
   x->sc = sc, x->rep = rep;
   x->tb = fmb_model_find_body(sc->model, sc->target_body);
   x->gb = fmb_model_find_body(sc->model, sc->gripper_body);
-  static const fmb_run_hooks hooks = {.what = "capture",
-                                      .fixed_step_only = 1,
-                                      .outputs_every_sample = 1,
-                                      .setup = capture_setup,
-                                      .advance = capture_advance,
-                                      .after_sample = capture_after,
-                                      .event = capture_event,
-                                      .column = capture_column,
-                                      .value = capture_value,
-                                      .summary = capture_summary,
-                                      .vtk_shapes = capture_vtk_shapes,
-                                      .vtk_marks = capture_vtk_marks,
-                                      .extra_columns = extra,
-                                      .n_extra = 5};
+  static const fmbi_run_hooks hooks = {.what = "capture",
+                                       .fixed_step_only = 1,
+                                       .outputs_every_sample = 1,
+                                       .setup = capture_setup,
+                                       .advance = capture_advance,
+                                       .after_sample = capture_after,
+                                       .event = capture_event,
+                                       .column = capture_column,
+                                       .value = capture_value,
+                                       .summary = capture_summary,
+                                       .vtk_shapes = capture_vtk_shapes,
+                                       .vtk_marks = capture_vtk_marks,
+                                       .extra_columns = extra,
+                                       .n_extra = 5};
   fmb_file_list inputs = {0}; /* what the scenario read: its model's URDFs and modal files */
   if (fmb_spec_inputs(sc->spec, &inputs) != 0) {
     free(inputs.e);
     free(x);
     return fmb_errorf(err, FMB_ERR_NOMEM, sc->file, 0, NULL, "out of memory");
   }
-  fmb_run_base base = {.file = sc->file,
-                       .model_file = sc->model_file,
-                       .inputs = &inputs,
-                       .model = sc->model,
-                       .t_final = sc->t_final,
-                       .dt = sc->dt,
-                       .output_every = sc->output_every,
-                       .method = sc->method,
-                       .options = sc->options,
-                       .state0 = sc->state0,
-                       .momentum_conserved = 1}; /* contact forces are internal */
-  fmb_status st = fmb_run_execute(&base, ro, &hooks, x, csv_path, &rep->run, err);
+  fmbi_run_base base = {.file = sc->file,
+                        .model_file = sc->model_file,
+                        .inputs = &inputs,
+                        .model = sc->model,
+                        .t_final = sc->t_final,
+                        .dt = sc->dt,
+                        .output_every = sc->output_every,
+                        .method = sc->method,
+                        .options = sc->options,
+                        .state0 = sc->state0,
+                        .momentum_conserved = 1}; /* contact forces are internal */
+  fmb_status st = fmbi_run_execute(&base, ro, &hooks, x, csv_path, &rep->run, err);
   free(inputs.e);
   fmb_data_free(x->dpost);
   fmb_model_free(x->post);

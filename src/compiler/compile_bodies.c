@@ -24,7 +24,7 @@ static void rigid_moments(double m, const double *c, const double *Ic, double *S
 
 /* Compiled body b owned by spec body i: the sum of its members k, each with its centroid and
  * inertia in the owner frame. */
-static void rigid_composite(const fmb_compile *c, fmb_body *b, int i) {
+static void rigid_composite(const fmbi_compile *c, fmbi_body *b, int i) {
   b->nmodes = 0;
   b->dim = 6;
   b->mass = 0;
@@ -44,19 +44,19 @@ static void rigid_composite(const fmb_compile *c, fmb_body *b, int i) {
   }
 }
 
-fmb_status fmb_compile_bodies(fmb_compile *c) {
+fmb_status fmbi_compile_bodies(fmbi_compile *c) {
   fmb_model *m = c->m;
-  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_BODIES);
+  fmb_status st = fmbi_compile_alloc(c, FMB_MODEL_BODIES);
   if (st)
     return st;
   m->total_mass = 0;
   for (int j = 0; j < c->n; j++) {
     int i = c->order[j];
-    fmb_body *b = &m->body[j];
+    fmbi_body *b = &m->body[j];
     const fmb_body_spec *bs = &c->spec->bodies[i];
     snprintf(b->name, sizeof b->name, "%s", bs->name);
     if (bs->modal) {
-      if ((st = fmb_compile_flexible(c, b, i)))
+      if ((st = fmbi_compile_flexible(c, b, i)))
         return st;
     } else {
       rigid_composite(c, b, i);
@@ -64,7 +64,7 @@ fmb_status fmb_compile_bodies(fmb_compile *c) {
     m->total_mass += b->mass;
   }
   for (int j = 0; j < c->n; j++) {
-    fmb_body *b = &m->body[j];
+    fmbi_body *b = &m->body[j];
     double tr = m3_trace(b->D0);
     for (int q = 0; q < 9; q++)
       b->J0[q] = (q % 4 == 0 ? tr : 0.0) - b->D0[q];

@@ -20,13 +20,13 @@ static const char *body_next(int i, void *spec) {
 }
 
 /* Geom g of the spec on compiled body *cb (-1: B0), its pose in that body's frame. */
-static fmb_status place_geom(fmb_compile *c, const fmb_geom *g, fmb_geom *out, int *cb) {
+static fmb_status place_geom(fmbi_compile *c, const fmb_geom *g, fmb_geom *out, int *cb) {
   *out = *g;
   if (strcmp(g->body, "B0") == 0) {
     *cb = -1;
     return FMB_OK;
   }
-  int i = fmb_compile_find_body(c, g->body);
+  int i = fmbi_compile_find_body(c, g->body);
   if (i < 0) {
     const char *hint = fmb_suggest(g->body, body_next, (void *)c->spec);
     return fmb_errorf(c->err, FMB_ERR_INPUT, g->file[0] ? g->file : c->spec->file, g->line, g->name,
@@ -46,7 +46,7 @@ static fmb_status place_geom(fmb_compile *c, const fmb_geom *g, fmb_geom *out, i
  * moments I1..I3 (about its centroid), I1 = m (b^2 + c^2) / 12 and so on, hence
  * a^2 = 6 (I2 + I3 - I1) / m; placed at the centroid along the principal axes, then moved
  * into the owner's frame like a geom. */
-static fmb_status equiv_box(fmb_compile *c, int i, fmb_geom *out, int *cb) {
+static fmb_status equiv_box(fmbi_compile *c, int i, fmb_geom *out, int *cb) {
   const fmb_body_spec *b = &c->spec->bodies[i];
   fmb_geom g;
   memset(&g, 0, sizeof g);
@@ -54,13 +54,13 @@ static fmb_status equiv_box(fmb_compile *c, int i, fmb_geom *out, int *cb) {
   snprintf(g.body, sizeof g.body, "%s", b->name);
   g.kind = FMB_GEOM_BOX;
   double ev[3];
-  fmb_sym3_eigen(b->inertia, g.R, ev); /* principal axes: a diagonal inertia keeps R = E */
+  fmbi_sym3_eigen(b->inertia, g.R, ev); /* principal axes: a diagonal inertia keeps R = E */
   for (int k = 0; k < 3; k++) {
     double e2 = 6.0 * (ev[(k + 1) % 3] + ev[(k + 2) % 3] - ev[k]) / b->mass;
     g.size[k] = e2 > 0 ? sqrt(e2) : 0.0;
   }
   v3_copy(g.pos, b->com);
-  snprintf(g.file, sizeof g.file, "%s", fmb_compile_src_file(c, b->src));
+  snprintf(g.file, sizeof g.file, "%s", fmbi_compile_src_file(c, b->src));
   g.line = b->line;
   return place_geom(c, &g, out, cb);
 }
@@ -70,21 +70,21 @@ static int takes_box(const fmb_model_spec *s, const unsigned char *has, int i) {
   return !s->bodies[i].modal && s->bodies[i].mass > 0 && !has[i];
 }
 
-static fmb_status equiv_boxes(fmb_compile *c) {
+static fmb_status equiv_boxes(fmbi_compile *c) {
   const fmb_model_spec *s = c->spec;
   fmb_model *m = c->m;
   unsigned char *has = calloc((size_t)(s->n_bodies > 0 ? s->n_bodies : 1), 1);
   if (!has)
-    return fmb_compile_nomem(c);
+    return fmbi_compile_nomem(c);
   for (int k = 0; k < s->n_geoms; k++) {
-    int i = fmb_compile_find_body(c, s->geoms[k].body);
+    int i = fmbi_compile_find_body(c, s->geoms[k].body);
     if (i >= 0)
       has[i] = 1;
   }
   m->nebox = 0;
   for (int i = 0; i < s->n_bodies; i++)
     m->nebox += takes_box(s, has, i);
-  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_EBOXES);
+  fmb_status st = fmbi_compile_alloc(c, FMB_MODEL_EBOXES);
   for (int i = 0, k = 0; !st && i < s->n_bodies; i++)
     if (takes_box(s, has, i) && !(st = equiv_box(c, i, &m->ebox[k], &m->ebox_body[k])))
       k++;
@@ -92,7 +92,7 @@ static fmb_status equiv_boxes(fmb_compile *c) {
   return st;
 }
 
-fmb_status fmb_compile_geoms(fmb_compile *c) {
+fmb_status fmbi_compile_geoms(fmbi_compile *c) {
   const fmb_model_spec *s = c->spec;
   fmb_model *m = c->m;
   m->ngeom = 0;
@@ -100,7 +100,7 @@ fmb_status fmb_compile_geoms(fmb_compile *c) {
   if (est || s->n_geoms <= 0)
     return est;
   m->ngeom = s->n_geoms;
-  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_GEOMS);
+  fmb_status st = fmbi_compile_alloc(c, FMB_MODEL_GEOMS);
   for (int k = 0; !st && k < s->n_geoms; k++)
     st = place_geom(c, &s->geoms[k], &m->geom[k], &m->geom_body[k]);
   return st;

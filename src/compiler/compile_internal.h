@@ -25,7 +25,7 @@
 #include "util/errors.h"
 #include "util/names.h"
 
-typedef struct fmb_compile {
+typedef struct fmbi_compile {
   const fmb_model_spec *spec;
   fmb_error *err;
   int nb, nh;      /* spec bodies and hinges */
@@ -44,55 +44,55 @@ typedef struct fmb_compile {
   int *order;      /* [n] spec body of compiled body c */
   int *cidx;       /* [nb] compiled body of spec body i (its owner's) */
   fmb_model *m;    /* the model being built */
-  fmb_names bodies, hinges; /* spec body and hinge names to their indices (validate) */
-} fmb_compile;
+  fmbi_names bodies, hinges; /* spec body and hinge names to their indices (validate) */
+} fmbi_compile;
 
 /* Fill the error record: status FMB_ERR_INPUT, the spec's file, line, where
- * and the message; returns FMB_ERR_INPUT. fmb_compile_nomem: FMB_ERR_NOMEM. */
-fmb_status fmb_compile_fail(fmb_compile *c, int line, const char *where, const char *fmt, ...)
+ * and the message; returns FMB_ERR_INPUT. fmbi_compile_nomem: FMB_ERR_NOMEM. */
+fmb_status fmbi_compile_fail(fmbi_compile *c, int line, const char *where, const char *fmt, ...)
     FMB_PRINTF(4, 5);
-fmb_status fmb_compile_nomem(fmb_compile *c);
+fmb_status fmbi_compile_nomem(fmbi_compile *c);
 /* The same in the file a body or hinge was read from (its src: fmb_body_spec.src). */
-fmb_status fmb_compile_fail_src(fmb_compile *c, int src, int line, const char *where,
-                                const char *fmt, ...) FMB_PRINTF(5, 6);
-const char *fmb_compile_src_file(const fmb_compile *c, int src);
+fmb_status fmbi_compile_fail_src(fmbi_compile *c, int src, int line, const char *where,
+                                 const char *fmt, ...) FMB_PRINTF(5, 6);
+const char *fmbi_compile_src_file(const fmbi_compile *c, int src);
 /* The n values v of a field within +-bound (unit), at line of entry `where` in file src. */
-fmb_status fmb_compile_check_bound(fmb_compile *c, int src, int line, const char *where,
-                                   const char *field, const double *v, int n, double bound,
-                                   const char *unit);
+fmb_status fmbi_compile_check_bound(fmbi_compile *c, int src, int line, const char *where,
+                                    const char *field, const double *v, int n, double bound,
+                                    const char *unit);
 
 /* Every array of a stage of the model (model_buffers.h), or of one of its bodies, zeroed, with
  * their counts as the model or the body holds them now; FMB_ERR_NOMEM when one fails (those
  * made are freed with the model). */
-fmb_status fmb_compile_alloc(fmb_compile *c, fmb_model_stage stage);
-fmb_status fmb_compile_alloc_body(fmb_compile *c, fmb_body *b, fmb_body_stage stage);
+fmb_status fmbi_compile_alloc(fmbi_compile *c, fmbi_model_stage stage);
+fmb_status fmbi_compile_alloc_body(fmbi_compile *c, fmbi_body *b, fmbi_body_stage stage);
 
-fmb_status fmb_compile_validate(fmb_compile *c);
-fmb_status fmb_compile_welds(fmb_compile *c);
-fmb_status fmb_compile_order(fmb_compile *c);
-fmb_status fmb_compile_bodies(fmb_compile *c);
-fmb_status fmb_compile_layout(fmb_compile *c);
-fmb_status fmb_compile_geoms(fmb_compile *c);
+fmb_status fmbi_compile_validate(fmbi_compile *c);
+fmb_status fmbi_compile_welds(fmbi_compile *c);
+fmb_status fmbi_compile_order(fmbi_compile *c);
+fmb_status fmbi_compile_bodies(fmbi_compile *c);
+fmb_status fmbi_compile_layout(fmbi_compile *c);
+fmb_status fmbi_compile_geoms(fmbi_compile *c);
 
 /* compile_validate.c, after welds: the end effector is on a moving body; some body moves. */
-fmb_status fmb_compile_validate_welded(fmb_compile *c);
+fmb_status fmbi_compile_validate_welded(fmbi_compile *c);
 /* compile_mass.c: a rigid body's own mass and inertia (finite, within bounds, mass >= 0, the
  * inertia symmetric, positive definite with mass, semidefinite without, a mass
  * distribution's); after welds, every moving composite has mass. */
-fmb_status fmb_compile_check_rigid(fmb_compile *c, int body);
-fmb_status fmb_compile_check_composites(fmb_compile *c);
+fmb_status fmbi_compile_check_rigid(fmbi_compile *c, int body);
+fmb_status fmbi_compile_check_composites(fmbi_compile *c);
 
 /* compile_modal.c: the judgement of a flexible body's modal data (with its tip node and the
  * attachment points of the hinges it carries), and its invariants (model_internal.h). */
-fmb_status fmb_compile_check_flexible(fmb_compile *c, int body);
-fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body);
+fmb_status fmbi_compile_check_flexible(fmbi_compile *c, int body);
+fmb_status fmbi_compile_flexible(fmbi_compile *c, fmbi_body *b, int body);
 
 /* Small helpers shared by the stages. */
 /* the spec body of a name (once validate has read the names), -1 if none */
-int fmb_compile_find_body(const fmb_compile *c, const char *name);
-int fmb_compile_finite(const double *x, int n);
-int fmb_compile_hinge_nq(fmb_hinge_type type); /* 6 free, 1 revolute, 0 fixed */
+int fmbi_compile_find_body(const fmbi_compile *c, const char *name);
+int fmbi_compile_finite(const double *x, int n);
+int fmbi_compile_hinge_nq(fmb_hinge_type type); /* 6 free, 1 revolute, 0 fixed */
 /* Modal coordinate name: "a" + digits of the body name ("B11" -> "a11_2"), else name. */
-void fmb_compile_modal_coord_name(char *out, size_t sz, const char *body, int k);
+void fmbi_compile_modal_coord_name(char *out, size_t sz, const char *body, int k);
 
 #endif

@@ -28,7 +28,7 @@ static void hinge_frame_rotation(const double u[3], double P[9]) {
 
 /* The joint properties of a hinge: its unit axis (zero in the spec: the child's z axis, the
  * paper's hinges; compile_validate.c judges the spec's), damping, limits and effort. */
-static void layout_hinge_axis(fmb_hinge *h, const fmb_hinge_spec *hs) {
+static void layout_hinge_axis(fmbi_hinge *h, const fmb_hinge_spec *hs) {
   double n = sqrt(v3_dot(hs->axis, hs->axis));
   if (n > 0)
     v3_set(h->axis, hs->axis[0] / n, hs->axis[1] / n, hs->axis[2] / n);
@@ -45,11 +45,11 @@ static void layout_hinge_axis(fmb_hinge *h, const fmb_hinge_spec *hs) {
 
 /* Hinge c of the compiled model: its parent frame is the owner's, D0' = R D0, p' = t + R p;
  * its coordinates start at *ny (eq. 23) and its child's velocity V_c at *nvel. */
-static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
+static void layout_hinge(fmbi_compile *c, int j, int *ny, int *nq, int *nvel) {
   fmb_model *m = c->m;
   int i = c->order[j], hj = c->parent_h[i];
   const fmb_hinge_spec *hs = &c->spec->hinges[hj];
-  fmb_hinge *h = &m->hinge[j];
+  fmbi_hinge *h = &m->hinge[j];
   snprintf(h->name, sizeof h->name, "%s", hs->name);
   h->type = hs->type;
   int ps = c->hpar[hj];
@@ -68,7 +68,7 @@ static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
   /* a hinge on a flexible parent sits at one of its attachment points (compile_modal.c) */
   h->attach = c->attach[hj];
   h->ps = h->attach >= 0 ? m->body[h->parent].nmodes : 0;
-  h->nq = fmb_compile_hinge_nq(h->type);
+  h->nq = fmbi_compile_hinge_nq(h->type);
   h->yoff = *ny;
   h->ny = h->nq + m->body[j].nmodes;
   *ny += h->ny;
@@ -81,16 +81,16 @@ static void layout_hinge(fmb_compile *c, int j, int *ny, int *nq, int *nvel) {
 }
 
 /* Coordinate names in the order of y: each hinge's q names, then its child's modal names. */
-static void layout_coord_names(fmb_compile *c) {
+static void layout_coord_names(fmbi_compile *c) {
   fmb_model *m = c->m;
   for (int j = 0; j < c->n; j++) {
     const fmb_hinge_spec *hs = &c->spec->hinges[c->parent_h[c->order[j]]];
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     for (int k = 0; k < h->nq; k++)
       snprintf(m->coord_name[h->yoff + k], FMB_NAME_MAX, "%s", hs->coord[k]);
     for (int k = 0; k < m->body[j].nmodes; k++)
-      fmb_compile_modal_coord_name(m->coord_name[h->yoff + h->nq + k], FMB_NAME_MAX,
-                                   m->body[j].name, k);
+      fmbi_compile_modal_coord_name(m->coord_name[h->yoff + h->nq + k], FMB_NAME_MAX,
+                                    m->body[j].name, k);
   }
 }
 
@@ -100,12 +100,12 @@ static const char *hinge_suffix(const char *name) {
 }
 
 /* The names of the state (its CSV columns) and the position index of every rate. */
-static void layout_state_names(fmb_compile *c) {
+static void layout_state_names(fmbi_compile *c) {
   static const char *const wxyz = "wxyz";
   fmb_model *m = c->m;
   char(*sn)[FMB_NAME_MAX] = m->state_name;
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     int quat = h->attitude == FMB_ATTITUDE_QUATERNION;
     const char *sfx = hinge_suffix(h->name);
     for (int k = 0; k < h->ny; k++) {
@@ -131,7 +131,7 @@ static void layout_state_names(fmb_compile *c) {
  * every hinge from B0 to j, its parent's list followed by its own y_j. Their sizes grow as
  * n depth (a chain's n (n + 1) / 2 lists): counted in a size_t and refused, located, beyond
  * the int offsets that index them. */
-static fmb_status layout_columns(fmb_compile *c) {
+static fmb_status layout_columns(fmbi_compile *c) {
   fmb_model *m = c->m;
   int n = m->n;
   size_t total_cols = 0, gsize = 0;
@@ -142,13 +142,13 @@ static fmb_status layout_columns(fmb_compile *c) {
     gsize += (size_t)m->body[j].dim * (size_t)m->ncol[j];
   }
   if (total_cols > INT_MAX || gsize > INT_MAX)
-    return fmb_compile_fail(c, 0, c->spec->name,
-                            "the model is too large: its %d bodies and %d coordinates need "
-                            "%zu ancestor columns and a G workspace of %zu numbers (at most "
-                            "%d each)",
-                            n, m->ny, total_cols, gsize, INT_MAX);
+    return fmbi_compile_fail(c, 0, c->spec->name,
+                             "the model is too large: its %d bodies and %d coordinates need "
+                             "%zu ancestor columns and a G workspace of %zu numbers (at most "
+                             "%d each)",
+                             n, m->ny, total_cols, gsize, INT_MAX);
   m->ncols_total = total_cols;
-  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_COLUMNS);
+  fmb_status st = fmbi_compile_alloc(c, FMB_MODEL_COLUMNS);
   if (st)
     return st;
   int off = 0, goff = 0;
@@ -172,11 +172,11 @@ static fmb_status layout_columns(fmb_compile *c) {
 /* The coordinate tree: lambda[i] is the coordinate before i on the path from B0 (the previous
  * one of the same hinge, or the last of the parent hinge), and each coordinate's ancestors,
  * nearest first (the sparsity of Z that fmb_solve_tree uses). */
-static fmb_status layout_coord_tree(fmb_compile *c) {
+static fmb_status layout_coord_tree(fmbi_compile *c) {
   fmb_model *m = c->m;
   int ny = m->ny;
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *hc = &m->hinge[j];
+    const fmbi_hinge *hc = &m->hinge[j];
     int p = hc->parent;
     for (int q = 0; q < hc->ny; q++)
       m->lambda[hc->yoff + q] =
@@ -190,12 +190,12 @@ static fmb_status layout_coord_tree(fmb_compile *c) {
     total += (size_t)m->anc_off[k];
   }
   if (total > INT_MAX)
-    return fmb_compile_fail(c, 0, c->spec->name,
-                            "the model is too large: its %d coordinates have %zu ancestors in "
-                            "all (at most %d)",
-                            ny, total, INT_MAX);
+    return fmbi_compile_fail(c, 0, c->spec->name,
+                             "the model is too large: its %d coordinates have %zu ancestors in "
+                             "all (at most %d)",
+                             ny, total, INT_MAX);
   m->nanc = total;
-  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_ANC);
+  fmb_status st = fmbi_compile_alloc(c, FMB_MODEL_ANC);
   if (st)
     return st;
   int off = 0;
@@ -209,11 +209,11 @@ static fmb_status layout_coord_tree(fmb_compile *c) {
 }
 
 /* Offsets and sizes of the per-body blocks of fmb_data (U_j, M_j, Gamma's modal columns, W0). */
-static void layout_sizes(fmb_compile *c) {
+static void layout_sizes(fmbi_compile *c) {
   fmb_model *m = c->m;
   m->mcsize = m->wsize = 0;
   for (int j = 0; j < m->n; j++) {
-    fmb_hinge *hc = &m->hinge[j];
+    fmbi_hinge *hc = &m->hinge[j];
     hc->mcoff = m->mcsize;
     hc->woff = m->wsize;
     if (hc->ps > 0) {
@@ -223,7 +223,7 @@ static void layout_sizes(fmb_compile *c) {
   }
   m->usize = m->msize = m->smax = m->dmax = 0;
   for (int j = 0; j < m->n; j++) {
-    const fmb_body *b = &m->body[j];
+    const fmbi_body *b = &m->body[j];
     m->uoff[j] = m->usize;
     m->usize += b->dim * m->hinge[j].ny;
     m->moff[j] = m->msize;
@@ -237,7 +237,7 @@ static void layout_sizes(fmb_compile *c) {
 
 /* D0 as a signed permutation when it is one (the common E, P1, P2): hinges.c then permutes
  * instead of multiplying. */
-static void d0_permutation(fmb_hinge *h) {
+static void d0_permutation(fmbi_hinge *h) {
   h->d0_perm = 1;
   for (int col = 0; col < 3 && h->d0_perm; col++) {
     int nz = 0;
@@ -257,22 +257,22 @@ static void d0_permutation(fmb_hinge *h) {
 }
 
 /* The end-effector point in the frame of the compiled body that carries it. */
-static void layout_end_effector(fmb_compile *c) {
+static void layout_end_effector(fmbi_compile *c) {
   const fmb_model_spec *spec = c->spec;
   fmb_model *m = c->m;
   m->has_ee = 0;
   if (!spec->has_end_effector)
     return;
-  int eb = fmb_compile_find_body(c, spec->ee_body);
+  int eb = fmbi_compile_find_body(c, spec->ee_body);
   m->has_ee = 1;
   m->ee_body = c->cidx[eb];
   m3_mulv(m->ee_offset, c->oR + 9 * eb, spec->ee_offset);
   v3_add(m->ee_offset, m->ee_offset, c->ot + 3 * eb);
 }
 
-fmb_status fmb_compile_layout(fmb_compile *c) {
+fmb_status fmbi_compile_layout(fmbi_compile *c) {
   fmb_model *m = c->m;
-  fmb_status st = fmb_compile_alloc(c, FMB_MODEL_HINGES);
+  fmb_status st = fmbi_compile_alloc(c, FMB_MODEL_HINGES);
   if (st)
     return st;
   int ny = 0, nq = 0, nvel = 0;
@@ -283,7 +283,7 @@ fmb_status fmb_compile_layout(fmb_compile *c) {
   m->nquat = nq - ny;
   m->nvel = nvel;
   m->nstate = nq + ny + 2;
-  if ((st = fmb_compile_alloc(c, FMB_MODEL_COORDS)))
+  if ((st = fmbi_compile_alloc(c, FMB_MODEL_COORDS)))
     return st;
   layout_coord_names(c);
   layout_state_names(c);

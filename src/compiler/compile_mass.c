@@ -18,11 +18,11 @@ static int at(int field_line, int line) {
   return field_line > 0 ? field_line : line;
 }
 
-/* The principal moments of a symmetric inertia, ascending (fmb_sym3_eigen: the same principal
+/* The principal moments of a symmetric inertia, ascending (fmbi_sym3_eigen: the same principal
  * axes as the display boxes and the MJCF export). */
 static void principal_moments(const double *I, double ev[3]) {
   double V[9];
-  fmb_sym3_eigen(I, V, ev);
+  fmbi_sym3_eigen(I, V, ev);
   for (int i = 0; i < 2; i++)
     for (int j = i + 1; j < 3; j++)
       if (ev[j] < ev[i]) {
@@ -33,25 +33,26 @@ static void principal_moments(const double *I, double ev[3]) {
 }
 
 /* Finite values within their bounds, mass >= 0. */
-static fmb_status check_values(fmb_compile *c, const fmb_body_spec *b) {
+static fmb_status check_values(fmbi_compile *c, const fmb_body_spec *b) {
   int ml = at(b->mass_line, b->line);
   if (!isfinite(b->mass) || b->mass < 0)
-    return fmb_compile_fail_src(c, b->src, ml, b->name, "mass must be %s, got %.17g",
-                                isfinite(b->mass) ? "> 0" : "finite", b->mass);
-  if (!fmb_compile_finite(b->inertia, 9) || !fmb_compile_finite(b->com, 3))
-    return fmb_compile_fail_src(c, b->src, b->line, b->name, "inertia and centroid must be finite");
+    return fmbi_compile_fail_src(c, b->src, ml, b->name, "mass must be %s, got %.17g",
+                                 isfinite(b->mass) ? "> 0" : "finite", b->mass);
+  if (!fmbi_compile_finite(b->inertia, 9) || !fmbi_compile_finite(b->com, 3))
+    return fmbi_compile_fail_src(c, b->src, b->line, b->name,
+                                 "inertia and centroid must be finite");
   fmb_status st =
-      fmb_compile_check_bound(c, b->src, ml, b->name, "mass", &b->mass, 1, FMB_BOUND_MASS, "kg");
+      fmbi_compile_check_bound(c, b->src, ml, b->name, "mass", &b->mass, 1, FMB_BOUND_MASS, "kg");
   if (!st)
-    st = fmb_compile_check_bound(c, b->src, at(b->inertia_line, b->line), b->name, "inertia",
-                                 b->inertia, 9, FMB_BOUND_INERTIA, "kg m^2");
+    st = fmbi_compile_check_bound(c, b->src, at(b->inertia_line, b->line), b->name, "inertia",
+                                  b->inertia, 9, FMB_BOUND_INERTIA, "kg m^2");
   if (!st)
-    st = fmb_compile_check_bound(c, b->src, b->line, b->name, "com", b->com, 3, FMB_BOUND_LENGTH,
-                                 "m");
+    st = fmbi_compile_check_bound(c, b->src, b->line, b->name, "com", b->com, 3, FMB_BOUND_LENGTH,
+                                  "m");
   return st;
 }
 
-fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
+fmb_status fmbi_compile_check_rigid(fmbi_compile *c, int body) {
   const fmb_body_spec *b = &c->spec->bodies[body];
   fmb_status st = check_values(c, b);
   if (st)
@@ -69,27 +70,27 @@ fmb_status fmb_compile_check_rigid(fmb_compile *c, int body) {
   for (int r = 0; r < 3; r++)
     for (int k = r + 1; k < 3; k++)
       if (fabs(I[3 * r + k] - I[3 * k + r]) > 1e-12 * scale)
-        return fmb_compile_fail_src(c, b->src, at(b->inertia_line, b->line), where,
-                                    "inertia must be symmetric: element [%d][%d] = %.17g but "
-                                    "[%d][%d] = %.17g",
-                                    r, k, I[3 * r + k], k, r, I[3 * k + r]);
+        return fmbi_compile_fail_src(c, b->src, at(b->inertia_line, b->line), where,
+                                     "inertia must be symmetric: element [%d][%d] = %.17g but "
+                                     "[%d][%d] = %.17g",
+                                     r, k, I[3 * r + k], k, r, I[3 * k + r]);
   double ev[3];
   principal_moments(I, ev);
   if (b->mass > 0 ? !(ev[0] > 0) : !(ev[0] >= -1e-12 * scale))
-    return fmb_compile_fail_src(c, b->src, tl, where,
-                                "inertia tensor is not positive %s (smallest principal moment "
-                                "%g kg m^2)",
-                                b->mass > 0 ? "definite" : "semidefinite", ev[0]);
+    return fmbi_compile_fail_src(c, b->src, tl, where,
+                                 "inertia tensor is not positive %s (smallest principal moment "
+                                 "%g kg m^2)",
+                                 b->mass > 0 ? "definite" : "semidefinite", ev[0]);
   if (ev[0] + ev[1] < ev[2] * (1.0 - 1e-12))
-    return fmb_compile_fail_src(c, b->src, tl, where,
-                                "inertia tensor violates the triangle inequality (principal "
-                                "moments %g, %g, %g): no mass distribution has it",
-                                ev[0], ev[1], ev[2]);
+    return fmbi_compile_fail_src(c, b->src, tl, where,
+                                 "inertia tensor violates the triangle inequality (principal "
+                                 "moments %g, %g, %g): no mass distribution has it",
+                                 ev[0], ev[1], ev[2]);
   return FMB_OK;
 }
 
 /* The body welded into owner i (or i itself) with the most mass, -1 if none has any. */
-static int heaviest_member(const fmb_compile *c, int i) {
+static int heaviest_member(const fmbi_compile *c, int i) {
   int best = -1;
   for (int k = c->member[i]; k >= 0; k = c->next[k])
     if (c->spec->bodies[k].mass > 0 &&
@@ -98,7 +99,7 @@ static int heaviest_member(const fmb_compile *c, int i) {
   return best;
 }
 
-fmb_status fmb_compile_check_composites(fmb_compile *c) {
+fmb_status fmbi_compile_check_composites(fmbi_compile *c) {
   const fmb_model_spec *s = c->spec;
   for (int i = 0; i < c->nb; i++) {
     const fmb_body_spec *b = &s->bodies[i];
@@ -109,16 +110,16 @@ fmb_status fmb_compile_check_composites(fmb_compile *c) {
       members++;
     const fmb_hinge_spec *h = &s->hinges[c->parent_h[i]];
     if (members == 1)
-      return fmb_compile_fail_src(c, b->src, at(b->mass_line, b->line), b->name,
-                                  "mass must be > 0, got %.17g (body '%s' moves on hinge '%s'; "
-                                  "a massless body must be welded by a fixed hinge to one with "
-                                  "mass or to B0)",
-                                  b->mass, b->name, h->name);
-    return fmb_compile_fail_src(c, b->src, b->line, b->name,
-                                "body '%s' and the %d bodies welded to it have no mass, and it "
-                                "moves on hinge '%s' (a massless body must be welded by fixed "
-                                "hinges to one with mass or to B0)",
-                                b->name, members - 1, h->name);
+      return fmbi_compile_fail_src(c, b->src, at(b->mass_line, b->line), b->name,
+                                   "mass must be > 0, got %.17g (body '%s' moves on hinge '%s'; "
+                                   "a massless body must be welded by a fixed hinge to one with "
+                                   "mass or to B0)",
+                                   b->mass, b->name, h->name);
+    return fmbi_compile_fail_src(c, b->src, b->line, b->name,
+                                 "body '%s' and the %d bodies welded to it have no mass, and it "
+                                 "moves on hinge '%s' (a massless body must be welded by fixed "
+                                 "hinges to one with mass or to B0)",
+                                 b->name, members - 1, h->name);
   }
   return FMB_OK;
 }

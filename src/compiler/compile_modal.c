@@ -67,7 +67,7 @@ static fmb_status judge_nodes(const modal_judge *j) {
     int mass_ok = isfinite(mk) && mk > 0 && mk <= FMB_BOUND_MASS;
     int pos_ok = fabs(x[0]) <= FMB_BOUND_LENGTH && fabs(x[1]) <= FMB_BOUND_LENGTH &&
                  fabs(x[2]) <= FMB_BOUND_LENGTH;
-    if (mass_ok && pos_ok && fmb_compile_finite(md->phi + (size_t)k * 3 * s, 3 * s))
+    if (mass_ok && pos_ok && fmbi_compile_finite(md->phi + (size_t)k * 3 * s, 3 * s))
       continue;
     snprintf(field, sizeof field, "%s[%d]", mass_ok && pos_ok ? "modes" : "nodes", k);
     if (!mass_ok)
@@ -116,15 +116,15 @@ static fmb_status judge_modes(const modal_judge *j) {
 static fmb_status judge_points(const modal_judge *j) {
   const fmb_modal *md = j->md;
   int s = md->n_modes, line = md->src.hinge_line;
-  if ((md->phi_t && !fmb_compile_finite(md->phi_t, 3 * s)) ||
-      (md->phi_r && !fmb_compile_finite(md->phi_r, 3 * s)) ||
-      !fmb_compile_finite(md->hinge_point, 3))
+  if ((md->phi_t && !fmbi_compile_finite(md->phi_t, 3 * s)) ||
+      (md->phi_r && !fmbi_compile_finite(md->phi_r, 3 * s)) ||
+      !fmbi_compile_finite(md->hinge_point, 3))
     return modal_fail(j, line, "hinge", "hinge point and its modal matrices must be finite");
   size_t na = md->n_attach > 0 ? (size_t)md->n_attach : 0, sz = 3 * na * (size_t)s;
-  if (na > 0 && !fmb_compile_finite(md->attach_point, (int)(3 * na)))
+  if (na > 0 && !fmbi_compile_finite(md->attach_point, (int)(3 * na)))
     return modal_fail(j, md->src.attach_line, "attachments", "attachment points must be finite");
-  if (na > 0 && (!fmb_compile_finite(md->attach_phi_t, (int)sz) ||
-                 !fmb_compile_finite(md->attach_phi_r, (int)sz)))
+  if (na > 0 && (!fmbi_compile_finite(md->attach_phi_t, (int)sz) ||
+                 !fmbi_compile_finite(md->attach_phi_r, (int)sz)))
     return modal_fail(j, md->src.attach_line, "attachments",
                       "attachment mode matrices must be finite");
   return FMB_OK;
@@ -153,7 +153,7 @@ fmb_status fmb_modal_check(const fmb_modal *md, fmb_error *err) {
 }
 
 /* The FE node at a body's tip point (tip outputs, conventions §4). */
-static fmb_status find_tip(fmb_compile *c, int body) {
+static fmb_status find_tip(fmbi_compile *c, int body) {
   const fmb_body_spec *bs = &c->spec->bodies[body];
   const fmb_modal *md = bs->modal;
   double best = INFINITY;
@@ -167,15 +167,15 @@ static fmb_status find_tip(fmb_compile *c, int body) {
   }
   double scale = 1.0 + sqrt(v3_dot(bs->tip_point, bs->tip_point));
   if (kb < 0 || best > 1e-6 * scale)
-    return fmb_compile_fail(c, bs->tip_line > 0 ? bs->tip_line : bs->line, bs->name,
-                            "tip point [%g, %g, %g] is not an FE node (nearest node is %g m away)",
-                            bs->tip_point[0], bs->tip_point[1], bs->tip_point[2], best);
+    return fmbi_compile_fail(c, bs->tip_line > 0 ? bs->tip_line : bs->line, bs->name,
+                             "tip point [%g, %g, %g] is not an FE node (nearest node is %g m away)",
+                             bs->tip_point[0], bs->tip_point[1], bs->tip_point[2], best);
   c->tip_node[body] = kb;
   return FMB_OK;
 }
 
 /* A hinge on a flexible parent sits at one of its attachment points (hinges.c). */
-static fmb_status find_attachment(fmb_compile *c, int hinge) {
+static fmb_status find_attachment(fmbi_compile *c, int hinge) {
   const fmb_hinge_spec *hs = &c->spec->hinges[hinge];
   const fmb_body_spec *pb = &c->spec->bodies[c->hpar[hinge]];
   const fmb_modal *md = pb->modal;
@@ -189,17 +189,17 @@ static fmb_status find_attachment(fmb_compile *c, int hinge) {
       best = dd, q = k;
   }
   if (q < 0 || best > 1e-9 * (1.0 + sqrt(v3_dot(hs->p, hs->p))))
-    return fmb_compile_fail(c, hs->line, hs->name,
-                            "parent body '%s' is flexible: the hinge point p = [%g, %g, %g] must "
-                            "be one of its attachment points (modal data 'attachments'; %d "
-                            "given%s)",
-                            pb->name, hs->p[0], hs->p[1], hs->p[2], md->n_attach,
-                            md->n_attach ? ", none at p" : "");
+    return fmbi_compile_fail(c, hs->line, hs->name,
+                             "parent body '%s' is flexible: the hinge point p = [%g, %g, %g] must "
+                             "be one of its attachment points (modal data 'attachments'; %d "
+                             "given%s)",
+                             pb->name, hs->p[0], hs->p[1], hs->p[2], md->n_attach,
+                             md->n_attach ? ", none at p" : "");
   if (md->n_modes > FMB_MAX_ATTACH_MODES)
-    return fmb_compile_fail(c, hs->line, hs->name,
-                            "parent body '%s' has %d modes: a body that carries hinges may have "
-                            "at most %d",
-                            pb->name, md->n_modes, FMB_MAX_ATTACH_MODES);
+    return fmbi_compile_fail(c, hs->line, hs->name,
+                             "parent body '%s' has %d modes: a body that carries hinges may have "
+                             "at most %d",
+                             pb->name, md->n_modes, FMB_MAX_ATTACH_MODES);
   c->attach[hinge] = q;
   return FMB_OK;
 }
@@ -217,18 +217,18 @@ static fmb_status judge_frame(const modal_judge *j) {
 }
 
 /* geometric_stiffening asks for the modal data's geometric-stiffness block. */
-static fmb_status judge_stiffening(fmb_compile *c, const fmb_body_spec *bs) {
+static fmb_status judge_stiffening(fmbi_compile *c, const fmb_body_spec *bs) {
   const fmb_modal *md = bs->modal;
   if (!bs->geometric_stiffening || (md->kg && md->n_kg >= FMB_MODAL_KG_INERTIAL))
     return FMB_OK;
-  return fmb_compile_fail_src(c, bs->src, bs->stiffening_line, bs->name,
-                              "geometric_stiffening: true needs the modal data's "
-                              "geometric_stiffness block, which %s does not have "
-                              "(docs/modal_format.md; flexmb modal --beam writes it)",
-                              md->src.file[0] ? md->src.file : "the data");
+  return fmbi_compile_fail_src(c, bs->src, bs->stiffening_line, bs->name,
+                               "geometric_stiffening: true needs the modal data's "
+                               "geometric_stiffness block, which %s does not have "
+                               "(docs/modal_format.md; flexmb modal --beam writes it)",
+                               md->src.file[0] ? md->src.file : "the data");
 }
 
-fmb_status fmb_compile_check_flexible(fmb_compile *c, int body) {
+fmb_status fmbi_compile_check_flexible(fmbi_compile *c, int body) {
   const fmb_body_spec *bs = &c->spec->bodies[body];
   modal_judge j = {bs->modal, c->spec, bs, c->err};
   fmb_status st = judge_stiffening(c, bs);
@@ -250,7 +250,7 @@ fmb_status fmb_compile_check_flexible(fmb_compile *c, int body) {
  * ------------------------------------------------------------------------------------- */
 
 /* m, S0, D0, Psi, Q0, C and Maa: sums over the FE nodes (model_internal.h). */
-static void node_sums(fmb_body *b, const fmb_modal *md) {
+static void node_sums(fmbi_body *b, const fmb_modal *md) {
   int s = md->n_modes;
   b->mass = 0;
   memset(b->S0, 0, sizeof b->S0);
@@ -294,7 +294,7 @@ static void node_sums(fmb_body *b, const fmb_modal *md) {
     }
 }
 
-fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
+fmb_status fmbi_compile_flexible(fmbi_compile *c, fmbi_body *b, int body) {
   const fmb_body_spec *bs = &c->spec->bodies[body];
   const fmb_modal *md = bs->modal;
   int s = md->n_modes;
@@ -302,11 +302,11 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
   b->dim = 6 + s;
   b->n_attach = md->n_attach > 0 ? md->n_attach : 0;
   b->n_nodes = md->n_nodes;
-  fmb_status st = fmb_compile_alloc_body(c, b, FMB_BODY_MODES);
+  fmb_status st = fmbi_compile_alloc_body(c, b, FMB_BODY_MODES);
   if (!st && b->n_attach > 0)
-    st = fmb_compile_alloc_body(c, b, FMB_BODY_ATTACH);
+    st = fmbi_compile_alloc_body(c, b, FMB_BODY_ATTACH);
   if (!st)
-    st = fmb_compile_alloc_body(c, b, FMB_BODY_NODES);
+    st = fmbi_compile_alloc_body(c, b, FMB_BODY_NODES);
   if (st)
     return st;
   node_sums(b, md);
@@ -339,12 +339,12 @@ fmb_status fmb_compile_flexible(fmb_compile *c, fmb_body *b, int body) {
   }
   if (bs->geometric_stiffening) { /* the inertial load cases (judge_stiffening) */
     size_t n = (size_t)FMB_KG_INERTIAL * (size_t)s * (size_t)s;
-    if ((st = fmb_compile_alloc_body(c, b, FMB_BODY_KG)))
+    if ((st = fmbi_compile_alloc_body(c, b, FMB_BODY_KG)))
       return st;
     memcpy(b->kg, md->kg, sizeof(double) * n);
     size_t na = (size_t)3 * (size_t)b->n_attach * (size_t)s * (size_t)s;
     if (b->n_attach > 0 && md->n_kg >= FMB_KG_INERTIAL + 3 * b->n_attach) {
-      if ((st = fmb_compile_alloc_body(c, b, FMB_BODY_KG_ATTACH)))
+      if ((st = fmbi_compile_alloc_body(c, b, FMB_BODY_KG_ATTACH)))
         return st;
       memcpy(b->kg_attach, md->kg + n, sizeof(double) * na);
     }

@@ -5,10 +5,10 @@
 
 #include "compiler/compile_internal.h"
 
-fmb_status fmb_compile_order(fmb_compile *c) {
+fmb_status fmbi_compile_order(fmbi_compile *c) {
   char *placed = calloc((size_t)c->nb, 1);
   if (!placed)
-    return fmb_compile_nomem(c);
+    return fmbi_compile_nomem(c);
   int n = 0, progress = 1;
   while (progress) {
     progress = 0;

@@ -8,7 +8,7 @@
 #include "compiler/compile_internal.h"
 #include "util/vec3.h"
 
-fmb_status fmb_compile_welds(fmb_compile *c) {
+fmb_status fmbi_compile_welds(fmbi_compile *c) {
   const fmb_model_spec *spec = c->spec;
   for (int i = 0; i < c->nb; i++) {
     int b = i;

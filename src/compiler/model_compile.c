@@ -14,7 +14,7 @@
 #include "compiler/compile_internal.h"
 #include "util/errors.h"
 
-fmb_status fmb_compile_fail(fmb_compile *c, int line, const char *where, const char *fmt, ...) {
+fmb_status fmbi_compile_fail(fmbi_compile *c, int line, const char *where, const char *fmt, ...) {
   char msg[sizeof c->err->msg];
   va_list ap;
   va_start(ap, fmt);
@@ -23,58 +23,58 @@ fmb_status fmb_compile_fail(fmb_compile *c, int line, const char *where, const c
   return fmb_errorf(c->err, FMB_ERR_INPUT, c->spec->file, line, where, "%s", msg);
 }
 
-const char *fmb_compile_src_file(const fmb_compile *c, int src) {
+const char *fmbi_compile_src_file(const fmbi_compile *c, int src) {
   const fmb_model_spec *s = c->spec;
   return src >= 1 && src <= s->n_sources && s->sources ? s->sources[src - 1] : s->file;
 }
 
-fmb_status fmb_compile_fail_src(fmb_compile *c, int src, int line, const char *where,
-                                const char *fmt, ...) {
+fmb_status fmbi_compile_fail_src(fmbi_compile *c, int src, int line, const char *where,
+                                 const char *fmt, ...) {
   char msg[sizeof c->err->msg];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return fmb_errorf(c->err, FMB_ERR_INPUT, fmb_compile_src_file(c, src), line, where, "%s", msg);
+  return fmb_errorf(c->err, FMB_ERR_INPUT, fmbi_compile_src_file(c, src), line, where, "%s", msg);
 }
 
-fmb_status fmb_compile_check_bound(fmb_compile *c, int src, int line, const char *where,
-                                   const char *field, const double *v, int n, double bound,
-                                   const char *unit) {
+fmb_status fmbi_compile_check_bound(fmbi_compile *c, int src, int line, const char *where,
+                                    const char *field, const double *v, int n, double bound,
+                                    const char *unit) {
   for (int k = 0; k < n; k++)
     if (!(fabs(v[k]) <= bound)) {
       char f[32];
       snprintf(f, sizeof f, n > 1 ? "%s[%d]" : "%s", field, k);
-      return fmb_compile_fail_src(c, src, line, where,
-                                  "%s = %.6g is beyond its bound: |%s| <= %g %s (larger values "
-                                  "overflow in the products they enter)",
-                                  f, v[k], f, bound, unit);
+      return fmbi_compile_fail_src(c, src, line, where,
+                                   "%s = %.6g is beyond its bound: |%s| <= %g %s (larger values "
+                                   "overflow in the products they enter)",
+                                   f, v[k], f, bound, unit);
     }
   return FMB_OK;
 }
 
-fmb_status fmb_compile_nomem(fmb_compile *c) {
+fmb_status fmbi_compile_nomem(fmbi_compile *c) {
   return fmb_errorf(c->err, FMB_ERR_NOMEM, c->spec->file, 0, "", "out of memory");
 }
 
-int fmb_compile_find_body(const fmb_compile *c, const char *name) {
-  return fmb_names_find(&c->bodies, name);
+int fmbi_compile_find_body(const fmbi_compile *c, const char *name) {
+  return fmbi_names_find(&c->bodies, name);
 }
 
-int fmb_compile_finite(const double *x, int n) {
+int fmbi_compile_finite(const double *x, int n) {
   for (int i = 0; i < n; i++)
     if (!isfinite(x[i]))
       return 0;
   return 1;
 }
 
-int fmb_compile_hinge_nq(fmb_hinge_type type) {
+int fmbi_compile_hinge_nq(fmb_hinge_type type) {
   return type == FMB_HINGE_FREE                                      ? 6
          : type == FMB_HINGE_REVOLUTE || type == FMB_HINGE_PRISMATIC ? 1
                                                                      : 0;
 }
 
-void fmb_compile_modal_coord_name(char *out, size_t sz, const char *body, int k) {
+void fmbi_compile_modal_coord_name(char *out, size_t sz, const char *body, int k) {
   const char *digits = body;
   if (body[0] == 'B' && body[1] >= '0' && body[1] <= '9')
     digits = body + 1;
@@ -95,7 +95,7 @@ static void *zeroed(long long count, size_t size) {
   return n > SIZE_MAX / size ? NULL : calloc(n, size);
 }
 
-fmb_status fmb_compile_alloc(fmb_compile *c, fmb_model_stage stage) {
+fmb_status fmbi_compile_alloc(fmbi_compile *c, fmbi_model_stage stage) {
   fmb_model *m = c->m;
   int ok = 1;
 #define FMB_MODEL_ALLOC(s, type, name, count)                                                      \
@@ -103,17 +103,17 @@ fmb_status fmb_compile_alloc(fmb_compile *c, fmb_model_stage stage) {
     ok &= (m->name = zeroed((long long)(count), sizeof(type))) != NULL;
   FMB_MODEL_BUFFERS(FMB_MODEL_ALLOC)
 #undef FMB_MODEL_ALLOC
-  return ok ? FMB_OK : fmb_compile_nomem(c);
+  return ok ? FMB_OK : fmbi_compile_nomem(c);
 }
 
-fmb_status fmb_compile_alloc_body(fmb_compile *c, fmb_body *b, fmb_body_stage stage) {
+fmb_status fmbi_compile_alloc_body(fmbi_compile *c, fmbi_body *b, fmbi_body_stage stage) {
   int ok = 1;
 #define FMB_BODY_ALLOC(s, type, name, count)                                                       \
   if (s == stage)                                                                                  \
     ok &= (b->name = zeroed((long long)(count), sizeof(type))) != NULL;
   FMB_BODY_BUFFERS(FMB_BODY_ALLOC)
 #undef FMB_BODY_ALLOC
-  return ok ? FMB_OK : fmb_compile_nomem(c);
+  return ok ? FMB_OK : fmbi_compile_nomem(c);
 }
 
 /* Every array of model_buffers.h, of each body and of the model. */
@@ -121,7 +121,7 @@ void fmb_model_free(fmb_model *m) {
   if (!m)
     return;
   for (int j = 0; m->body && j < m->n; j++) {
-    fmb_body *b = &m->body[j];
+    fmbi_body *b = &m->body[j];
 #define FMB_BODY_FREE(stage, type, name, count) free(b->name);
     FMB_BODY_BUFFERS(FMB_BODY_FREE)
 #undef FMB_BODY_FREE
@@ -132,7 +132,7 @@ void fmb_model_free(fmb_model *m) {
   free(m);
 }
 
-static void context_free(fmb_compile *c) {
+static void context_free(fmbi_compile *c) {
   free(c->parent_h);
   free(c->hpar);
   free(c->hchi);
@@ -145,12 +145,12 @@ static void context_free(fmb_compile *c) {
   free(c->next);
   free(c->order);
   free(c->cidx);
-  fmb_names_free(&c->bodies);
-  fmb_names_free(&c->hinges);
+  fmbi_names_free(&c->bodies);
+  fmbi_names_free(&c->hinges);
   fmb_model_free(c->m);
 }
 
-static fmb_status context_alloc(fmb_compile *c) {
+static fmb_status context_alloc(fmbi_compile *c) {
   size_t nb = (size_t)(c->nb > 0 ? c->nb : 1), nh = (size_t)(c->nh > 0 ? c->nh : 1);
   c->parent_h = malloc(sizeof(int) * nb);
   c->hpar = malloc(sizeof(int) * nh);
@@ -165,10 +165,10 @@ static fmb_status context_alloc(fmb_compile *c) {
   c->order = malloc(sizeof(int) * nb);
   c->cidx = malloc(sizeof(int) * nb);
   c->m = calloc(1, sizeof *c->m);
-  if (fmb_names_init(&c->bodies, c->nb) || fmb_names_init(&c->hinges, c->nh) || !c->parent_h ||
+  if (fmbi_names_init(&c->bodies, c->nb) || fmbi_names_init(&c->hinges, c->nh) || !c->parent_h ||
       !c->hpar || !c->hchi || !c->attach || !c->tip_node || !c->owner || !c->oR || !c->ot ||
       !c->member || !c->next || !c->order || !c->cidx || !c->m)
-    return fmb_compile_nomem(c);
+    return fmbi_compile_nomem(c);
   for (size_t i = 0; i < nb; i++)
     c->parent_h[i] = c->tip_node[i] = -1;
   for (size_t j = 0; j < nh; j++)
@@ -178,30 +178,30 @@ static fmb_status context_alloc(fmb_compile *c) {
 
 fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
   fmb_error local;
-  fmb_compile c = {.spec = spec, .err = err ? err : &local};
+  fmbi_compile c = {.spec = spec, .err = err ? err : &local};
   fmb_error_clear(c.err);
   c.nb = spec->n_bodies;
   c.nh = spec->n_hinges;
   fmb_status st = context_alloc(&c);
   if (!st)
-    st = fmb_compile_validate(&c);
+    st = fmbi_compile_validate(&c);
   if (!st)
-    st = fmb_compile_welds(&c);
+    st = fmbi_compile_welds(&c);
   if (!st)
-    st = fmb_compile_check_composites(&c);
+    st = fmbi_compile_check_composites(&c);
   if (!st)
-    st = fmb_compile_validate_welded(&c);
+    st = fmbi_compile_validate_welded(&c);
   if (!st)
-    st = fmb_compile_order(&c);
+    st = fmbi_compile_order(&c);
   if (!st) {
     c.m->n = c.n;
     snprintf(c.m->name, sizeof c.m->name, "%s", spec->name);
-    st = fmb_compile_bodies(&c);
+    st = fmbi_compile_bodies(&c);
   }
   if (!st)
-    st = fmb_compile_layout(&c);
+    st = fmbi_compile_layout(&c);
   if (!st)
-    st = fmb_compile_geoms(&c);
+    st = fmbi_compile_geoms(&c);
   fmb_model *m = NULL;
   if (!st) {
     m = c.m;

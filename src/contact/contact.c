@@ -137,7 +137,7 @@ fmb_status fmb_contact_pair_eval(const fmb_model *m, const fmb_data *d, const fm
   if (!res)
     res = &local;
   memset(res, 0, sizeof *res);
-  fmb_status st = fmb_data_check_model(m, d, "fmb_contact_pair_eval", err);
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_contact_pair_eval", err);
   if (st != FMB_OK)
     return st;
   double pa[3], Aa[9], pb[3], Ab[9];

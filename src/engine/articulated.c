@@ -128,15 +128,15 @@ static double forward_revolute(const double *IaU, double uj, double Dinv, const 
 /* Columns of U_j whose rigid rows (0..5) may be non-zero: the hinge's own coordinates, and
  * the modal ones only when the child's modes move the hinge point (eq. 64-69); for a free
  * hinge and a root-clamped flexible child the modal columns are [0; E_s] (eq. 49-51, 70). */
-static inline int u_rigid_columns(const fmb_hinge *h, const fmb_body *b) {
-  return fmb_hinge_one_dof(h) && b->moves_hinge ? h->ny : h->nq;
+static inline int u_rigid_columns(const fmbi_hinge *h, const fmbi_body *b) {
+  return fmbi_hinge_one_dof(h) && b->moves_hinge ? h->ny : h->nq;
 }
 
 /* A flexible child on a revolute hinge whose modes leave the hinge point in place (root-clamped,
  * eq. 70 with phi_t = phi_r = 0): the modes are condensed before the revolute coordinate.
  * Both passes must choose the same kernel. */
-static inline int condensed_flexible(const fmb_hinge *h, const fmb_body *b) {
-  return fmb_hinge_one_dof(h) && b->nmodes > 0 && !b->moves_hinge;
+static inline int condensed_flexible(const fmbi_hinge *h, const fmbi_body *b) {
+  return fmbi_hinge_one_dof(h) && b->nmodes > 0 && !b->moves_hinge;
 }
 
 /* In-place Cholesky of a small SPD matrix (n x n); -1 if not positive definite. */
@@ -185,7 +185,7 @@ static void chol_solve_rows(int n, const double *restrict L, double *restrict X,
 
 /* A free-floating rigid root: U = diag(E, N) (eq. 18) is invertible. Both passes must choose
  * the same kernel. */
-static inline int free_rigid_root(const fmb_hinge *h, const fmb_body *b) {
+static inline int free_rigid_root(const fmbi_hinge *h, const fmbi_body *b) {
   return h->parent < 0 && h->type == FMB_HINGE_FREE && b->dim == 6;
 }
 
@@ -250,8 +250,8 @@ static int condense_modes(int s, int dim, const double *Ia, const double *pa, do
  * modes first; it keeps every loop on the six rigid rows. G lands in IaU(6:), pt in
  * uj(1:). -1 if a pivot is not positive. */
 static int inward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, handover *o) {
-  const fmb_body *b = &m->body[j];
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_body *b = &m->body[j];
+  const fmbi_hinge *h = &m->hinge[j];
   int dim = b->dim, nyj = h->ny;
   const double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
   const double *U = d->U + m->uoff[j], *beta = d->beta + b->voff;
@@ -271,8 +271,8 @@ static int inward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, han
 /* Inward step of the common case, a rigid body on a revolute hinge: U is one 6-vector
  * (backward_revolute_rigid). -1 if D is not positive. */
 static int inward_revolute_rigid(const fmb_model *m, fmb_data *d, int j, handover *o) {
-  const fmb_body *b = &m->body[j];
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_body *b = &m->body[j];
+  const fmbi_hinge *h = &m->hinge[j];
   const double *Ia = d->Ia + m->moff[j];
   double Dinv;
   if (backward_revolute_rigid(Ia, d->pa + b->voff, d->U + m->uoff[j], d->beta + b->voff,
@@ -288,8 +288,9 @@ static int inward_revolute_rigid(const fmb_model *m, fmb_data *d, int j, handove
  * coordinates (free, or a flexible child): U = [[U6], [0 | E_s]], rows 0..5 dense and modal
  * row 6+k picking coordinate nq+k (eq. 49-51, 70), so products with U touch six dense rows and
  * one entry per mode. tau: the hinge's first generalized force. -1 if D is not SPD. */
-static int general_factor(const fmb_hinge *h, const fmb_body *b, const double *Ia, const double *pa,
-                          const double *U, const double *tau, double *IaU, double *u, double *L) {
+static int general_factor(const fmbi_hinge *h, const fmbi_body *b, const double *Ia,
+                          const double *pa, const double *U, const double *tau, double *IaU,
+                          double *u, double *L) {
   int dim = b->dim, nyj = h->ny, nq = h->nq, n6 = u_rigid_columns(h, b);
   for (int r = 0; r < dim; r++) {
     const double *ia = Ia + r * dim;
@@ -304,7 +305,7 @@ static int general_factor(const fmb_hinge *h, const fmb_body *b, const double *I
       iau[c] = ia[6 + c - nq];
   }
   for (int a = 0; a < nyj; a++) {
-    double ua = fmb_hinge_one_dof(h) && a == 0 ? tau[0] : 0.0;
+    double ua = fmbi_hinge_one_dof(h) && a == 0 ? tau[0] : 0.0;
     if (a >= nq)
       ua -= pa[6 + a - nq];
     for (int r = 0; a < n6 && r < 6; r++)
@@ -364,8 +365,8 @@ static void general_handover(int nyj, int dim, const double *Ia, const double *p
 /* Inward step of any other hinge: D_j, u_j (general_factor), then, below a parent, Ir6 and pr
  * (general_handover). -1 if D is not SPD. */
 static int inward_general(const fmb_model *m, fmb_data *d, int j, handover *o) {
-  const fmb_body *b = &m->body[j];
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_body *b = &m->body[j];
+  const fmbi_hinge *h = &m->hinge[j];
   const double *Ia = d->Ia + m->moff[j], *pa = d->pa + b->voff;
   double *IaU = d->IaU + m->uoff[j], *L = d->Dfac + d->dfoff[j], *u = d->uj + h->yoff;
   if (general_factor(h, b, Ia, pa, d->U + m->uoff[j], d->fey + h->yoff, IaU, u, L) != 0)
@@ -381,8 +382,8 @@ static int inward_general(const fmb_model *m, fmb_data *d, int j, handover *o) {
  * Ia_p(0:6, 6+q) += X^T Ir mc_q, Ia_p(6+q, 6+q') += mc_q . Ir mc_q',
  * pa_p(6+q) += mc_q . pr */
 static void add_modal_columns(const fmb_model *m, fmb_data *d, int j, const handover *o) {
-  const fmb_hinge *h = &m->hinge[j];
-  const fmb_body *bp = &m->body[h->parent];
+  const fmbi_hinge *h = &m->hinge[j];
+  const fmbi_body *bp = &m->body[h->parent];
   int ps = h->ps, dp = bp->dim;
   const double *mc = d->mcol + h->mcoff, *rj = d->rij + 3 * j, *Ir6 = o->Ir6, *Irank = o->Irank;
   const double *pr = o->pr;
@@ -421,8 +422,8 @@ static void add_modal_columns(const fmb_model *m, fmb_data *d, int j, const hand
 /* Ia_p += Gamma^T Ir Gamma, pa_p += Gamma^T pr: body j's articulated inertia and bias shifted
  * to its parent's origin (eq. 47, 71). */
 static void shift_to_parent(const fmb_model *m, fmb_data *d, int j, const handover *o) {
-  const fmb_hinge *h = &m->hinge[j];
-  const fmb_body *bp = &m->body[h->parent];
+  const fmbi_hinge *h = &m->hinge[j];
+  const fmbi_body *bp = &m->body[h->parent];
   const double *rj = d->rij + 3 * j, *pr = o->pr;
   if (h->ps > 0)
     add_modal_columns(m, d, j, o);
@@ -437,18 +438,18 @@ static void shift_to_parent(const fmb_model *m, fmb_data *d, int j, const handov
 
 /* Hinge j's D_j = U_j^T Ia_j U_j is not positive definite: name the hinge, its body and why. */
 static fmb_status singular_inertia(const fmb_model *m, int j, double t, fmb_error *err) {
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_hinge *h = &m->hinge[j];
   const char *body = m->body[j].name, *coord = h->ny > 0 ? m->coord_name[h->yoff] : "";
   char more[FMB_NAME_MAX + 48] = "";
   if (m->body[j].nmodes > 0)
     snprintf(more, sizeof more, " and the %d modal coordinates of %s", m->body[j].nmodes, body);
-  return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, h->name,
-                       "the articulated inertia of hinge %s (body %s) is singular: U^T Ia U of "
-                       "%s%s is not positive definite, so a load on them meets no inertia. Body "
-                       "%s and what it carries have no inertia for that motion: for a revolute "
-                       "hinge, their mass lies on the hinge axis (a flexible body whose nodes "
-                       "are all on it, a point mass on the axis)",
-                       h->name, body, coord, more, body);
+  return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, h->name,
+                        "the articulated inertia of hinge %s (body %s) is singular: U^T Ia U of "
+                        "%s%s is not positive definite, so a load on them meets no inertia. Body "
+                        "%s and what it carries have no inertia for that motion: for a revolute "
+                        "hinge, their mass lies on the hinge axis (a flexible body whose nodes "
+                        "are all on it, a point mass on the axis)",
+                        h->name, body, coord, more, body);
 }
 
 /* The inward pass, leaves to root: pa_j = -f_j, then for every body D_j, u_j and what its
@@ -458,8 +459,8 @@ static fmb_status inward_pass(const fmb_model *m, fmb_data *d, int *failed) {
   for (int i = 0; i < m->nvel; i++)
     d->pa[i] = -d->f[i];
   for (int j = m->n - 1; j >= 0; j--) {
-    const fmb_body *b = &m->body[j];
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_body *b = &m->body[j];
+    const fmbi_hinge *h = &m->hinge[j];
     handover o;
     int rc;
     if (free_rigid_root(h, b)) {
@@ -484,7 +485,7 @@ static fmb_status inward_pass(const fmb_model *m, fmb_data *d, int *failed) {
 /* a = Gamma_j dV_i + beta_j: body j's acceleration before its own coordinates' (eq. 75 without
  * U_j ÿ_j; dV_0 = 0 above a root). */
 static void outward_bias(const fmb_model *m, fmb_data *d, int j, double *a) {
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_hinge *h = &m->hinge[j];
   int dim = m->body[j].dim, p = h->parent;
   const double *beta = d->beta + m->body[j].voff;
   if (p < 0) {
@@ -509,8 +510,8 @@ static void outward_bias(const fmb_model *m, fmb_data *d, int j, double *a) {
  * ÿ_r = dV_v, N dPsi'' = dV_w - beta_w with N of eq. 18,
  * N = [[1, 0, sb], [0, ca, -sa cb], [0, sa, ca cb]], det N = cb */
 static void outward_free_root(const fmb_model *m, fmb_data *d, int j, double *a) {
-  const fmb_body *b = &m->body[j];
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_body *b = &m->body[j];
+  const fmbi_hinge *h = &m->hinge[j];
   const double *beta = d->beta + b->voff;
   const double *Nm = d->U + m->uoff[j] + 3 * 6 + 3, *L = d->Dfac + d->dfoff[j];
   for (int r = 0; r < 6; r++)
@@ -533,7 +534,7 @@ static void outward_free_root(const fmb_model *m, fmb_data *d, int j, double *a)
 /* Outward step of a condensed flexible child: the revolute coordinate on Ia', then the modes:
  * dVa = -(G dV6 + pt) */
 static void outward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, double *a) {
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_hinge *h = &m->hinge[j];
   int s = m->body[j].dim - 6;
   const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
   const double *beta = d->beta + m->body[j].voff, *L = d->Dfac + d->dfoff[j];
@@ -550,8 +551,8 @@ static void outward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, d
 
 /* Outward step of any other hinge: ÿ_j = D_j^-1 (u_j - IaU_j^T a), then a += U_j ÿ_j */
 static void outward_general(const fmb_model *m, fmb_data *d, int j, double *a) {
-  const fmb_body *b = &m->body[j];
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_body *b = &m->body[j];
+  const fmbi_hinge *h = &m->hinge[j];
   int dim = b->dim, nyj = h->ny;
   const double *U = d->U + m->uoff[j], *IaU = d->IaU + m->uoff[j];
   const double *L = d->Dfac + d->dfoff[j];
@@ -578,8 +579,8 @@ static void outward_general(const fmb_model *m, fmb_data *d, int j, double *a) {
  * ÿ_j */
 static void outward_pass(const fmb_model *m, fmb_data *d) {
   for (int j = 0; j < m->n; j++) {
-    const fmb_body *b = &m->body[j];
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_body *b = &m->body[j];
+    const fmbi_hinge *h = &m->hinge[j];
     double *a = d->Vd + b->voff;
     outward_bias(m, d, j, a);
     if (free_rigid_root(h, b))
@@ -595,7 +596,7 @@ static void outward_pass(const fmb_model *m, fmb_data *d) {
 }
 
 /* ÿ in two passes: Ia_j, pa_j, D_j from the leaves inwards, then ÿ_j, dV_j from the root out */
-fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d, double t, fmb_error *err) {
+fmb_status fmbi_stage_articulated(const fmb_model *m, fmb_data *d, double t, fmb_error *err) {
   int failed = 0;
   fmb_status st = inward_pass(m, d, &failed);
   if (st != FMB_OK)

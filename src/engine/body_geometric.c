@@ -34,7 +34,7 @@
 #include "util/vec3.h"
 
 /* kg[l] (s x s) times x into out[l] (s), for l in [0, FMB_KG_INERTIAL) */
-static void load_case_products(const fmb_body *b, const double *x, double *out) {
+static void load_case_products(const fmbi_body *b, const double *x, double *out) {
   int s = b->nmodes;
   for (int l = 0; l < FMB_KG_INERTIAL; l++) {
     const double *K = b->kg + (size_t)l * s * s;
@@ -64,7 +64,7 @@ static void inertia_change(const double c[6], double f, double *dJ) {
   dJ[2] = dJ[6] = -0.5 * f * c[5];
 }
 
-void fmb_body_geometric_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo) {
+void fmbi_body_geometric_moments(const fmbi_body *b, const double *a, fmbi_body_moments_t *mo) {
   int s = b->nmodes;
   load_case_products(b, a, mo->kga);
   double c[6];
@@ -82,8 +82,8 @@ static void column(const double *A, const double *kga, int base, int s, int i, d
   m3_mulv(out, A, x);
 }
 
-void fmb_body_geometric_mass(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                             double *M) {
+void fmbi_body_geometric_mass(const fmbi_body *b, const double *A, const fmbi_body_moments_t *mo,
+                              double *M) {
   int s = b->nmodes, n = b->dim;
   double AdS[3], AJ[9], AJAt[9];
   m3_mulv(AdS, A, mo->dS);
@@ -111,7 +111,7 @@ void fmb_body_geometric_mass(const fmb_body *b, const double *A, const fmb_body_
 }
 
 /* w_a += K_G(wb) a = sum_l coef_l(wb) Kw_l a (the symmetric Kw_l: a^T Kw_l a's gradient / 2) */
-static void modal_rows(const fmb_body *b, const fmb_body_moments_t *mo, const double *wb,
+static void modal_rows(const fmbi_body *b, const fmbi_body_moments_t *mo, const double *wb,
                        double *w) {
   int s = b->nmodes;
   double coef[6] = {wb[0] * wb[0], wb[1] * wb[1], wb[2] * wb[2],
@@ -123,8 +123,9 @@ static void modal_rows(const fmb_body *b, const fmb_body_moments_t *mo, const do
   }
 }
 
-void fmb_body_geometric_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                                  const double *V, double *w, double *work) {
+void fmbi_body_geometric_quadratic(const fmbi_body *b, const double *A,
+                                   const fmbi_body_moments_t *mo, const double *V, double *w,
+                                   double *work) {
   int s = b->nmodes;
   const double *om = V + 3, *da = V + 6;
   double wb[3];

@@ -22,7 +22,7 @@
 #include "engine/body_inertia.h"
 #include "util/vec3.h"
 
-void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo) {
+void fmbi_body_moments(const fmbi_body *b, const double *a, fmbi_body_moments_t *mo) {
   int s = b->nmodes;
   v3_copy(mo->S1, b->S0);
   memcpy(mo->D, b->D0, 9 * sizeof(double));
@@ -51,11 +51,11 @@ void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo
   mo->a = a;
   mo->kga = mo->Q + n9;
   if (b->kg)
-    fmb_body_geometric_moments(b, a, mo);
+    fmbi_body_geometric_moments(b, a, mo);
 }
 
-void fmb_body_mass_matrix(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                          double *M) {
+void fmbi_body_mass_matrix(const fmbi_body *b, const double *A, const fmbi_body_moments_t *mo,
+                           double *M) {
   int s = b->nmodes, n = b->dim;
   memset(M, 0, sizeof(double) * (size_t)n * (size_t)n);
   double AS1[3], AJ[9], AJAt[9];
@@ -87,11 +87,11 @@ void fmb_body_mass_matrix(const fmb_body *b, const double *A, const fmb_body_mom
       M[(6 + i) * n + 6 + j] = b->Maa[i * s + j];
   }
   if (b->kg)
-    fmb_body_geometric_mass(b, A, mo, M);
+    fmbi_body_geometric_mass(b, A, mo, M);
 }
 
-void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                        const double *V, double *w) {
+void fmbi_body_quadratic(const fmbi_body *b, const double *A, const fmbi_body_moments_t *mo,
+                         const double *V, double *w) {
   int s = b->nmodes;
   const double *om = V + 3, *da = V + 6;
   double wb[3], Jw[3], wJw[3];
@@ -138,14 +138,14 @@ void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_momen
     wwb[r] = wJw[r] + 2.0 * (trP * wb[r] - Pw[r]);
   m3_mulv(w + 3, A, wwb);
   if (b->kg)
-    fmb_body_geometric_quadratic(b, A, mo, V, w, mo->kga + (size_t)FMB_KG_INERTIAL * s);
+    fmbi_body_geometric_quadratic(b, A, mo, V, w, mo->kga + (size_t)FMB_KG_INERTIAL * s);
 }
 
 /* Rigid body (s = 0): the same M and w with the constant inertia J0 about the origin,
  * M = [[m E, -(A S0)~], [(A S0)~, A J0 A^T]], w = [w x (w x A S0); w x (A J0 A^T w)].
  * Written out for the hot path: J = A J0 A^T from its six distinct entries. */
-void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, double *M,
-                          double *w) {
+void fmbi_body_terms_rigid(const fmbi_body *b, const double *A, const double *V, double *M,
+                           double *w) {
   const double *J0 = b->J0, *S0 = b->S0, *om = V + 3;
   double AJ[9];
   for (int i = 0; i < 3; i++) {
@@ -183,7 +183,7 @@ void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, d
   w[2] = w0 * t1 - w1 * t0;
 }
 
-double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V) {
+double fmbi_body_kinetic_energy(const fmbi_body *b, const double *M, const double *V) {
   int n = b->dim;
   double T = 0;
   for (int r = 0; r < n; r++) {

@@ -5,7 +5,7 @@
 #include "engine/model_internal.h"
 
 /* Moments of the deformed body about its origin, body frame (O(s^2) from the invariants). */
-typedef struct fmb_body_moments_t {
+typedef struct fmbi_body_moments_t {
   double S1[3]; /* sum m_k s_k */
   double D[9];  /* sum m_k s_k s_k^T */
   double J[9];  /* inertia about the origin: tr(D) E - D */
@@ -15,29 +15,30 @@ typedef struct fmb_body_moments_t {
   double *kga;     /* [FMB_KG_INERTIAL][s] K_l a, storage after Q */
   double dS[3];    /* 1/2 a^T Kt_e a: second-order first moment */
   double dJ[9];    /* -a^T Kw a: second-order inertia about the origin, body frame */
-} fmb_body_moments_t;
+} fmbi_body_moments_t;
 
 /* doubles of the caller-provided storage of the moments of a body with s modes */
 #define FMB_QWORK(s) ((9 + FMB_KG_INERTIAL) * (s))
 
-void fmb_body_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo);
+void fmbi_body_moments(const fmbi_body *b, const double *a, fmbi_body_moments_t *mo);
 /* M_i (dim x dim, row-major), inertial frame (eq. 86, 89). */
-void fmb_body_mass_matrix(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                          double *M);
+void fmbi_body_mass_matrix(const fmbi_body *b, const double *A, const fmbi_body_moments_t *mo,
+                           double *M);
 /* w_i (dim), inertial frame (eq. 88, 91). */
-void fmb_body_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                        const double *V, double *w);
+void fmbi_body_quadratic(const fmbi_body *b, const double *A, const fmbi_body_moments_t *mo,
+                         const double *V, double *w);
 /* Both for a rigid body (s = 0), without the modal machinery. */
-void fmb_body_terms_rigid(const fmb_body *b, const double *A, const double *V, double *M,
-                          double *w);
+void fmbi_body_terms_rigid(const fmbi_body *b, const double *A, const double *V, double *M,
+                           double *w);
 /* Geometric stiffening (body_geometric.c; called by the three above when b->kg): */
-void fmb_body_geometric_moments(const fmb_body *b, const double *a, fmb_body_moments_t *mo);
-void fmb_body_geometric_mass(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                             double *M);
+void fmbi_body_geometric_moments(const fmbi_body *b, const double *a, fmbi_body_moments_t *mo);
+void fmbi_body_geometric_mass(const fmbi_body *b, const double *A, const fmbi_body_moments_t *mo,
+                              double *M);
 /* work: FMB_KG_INERTIAL s doubles */
-void fmb_body_geometric_quadratic(const fmb_body *b, const double *A, const fmb_body_moments_t *mo,
-                                  const double *V, double *w, double *work);
+void fmbi_body_geometric_quadratic(const fmbi_body *b, const double *A,
+                                   const fmbi_body_moments_t *mo, const double *V, double *w,
+                                   double *work);
 /* 1/2 V^T M V */
-double fmb_body_kinetic_energy(const fmb_body *b, const double *M, const double *V);
+double fmbi_body_kinetic_energy(const fmbi_body *b, const double *M, const double *V);
 
 #endif

@@ -81,7 +81,7 @@ static void pair_with_ancestors(const fmb_model *m, fmb_data *d, int j, const in
     return;
   }
   for (int a = j; m->hinge[a].parent >= 0; a = m->hinge[a].parent) {
-    const fmb_hinge *hk = &m->hinge[m->hinge[a].parent];
+    const fmbi_hinge *hk = &m->hinge[m->hinge[a].parent];
     const double *w = m->hinge[a].ps ? d->W0 + m->hinge[a].woff : d->U0 + 6 * hk->yoff;
     for (int q = 0; q < hk->ny; q++) {
       const double *u = w + 6 * q;
@@ -94,7 +94,7 @@ static void pair_with_ancestors(const fmb_model *m, fmb_data *d, int j, const in
 
 /* g^_j = Gamma_ij g^_i + beta_ij (eq. 80); g^_0 = beta_0 at a root */
 static void ghat_of(const fmb_model *m, fmb_data *d, int j) {
-  const fmb_body *b = &m->body[j];
+  const fmbi_body *b = &m->body[j];
   int dim = b->dim, p = m->hinge[j].parent;
   double *g = d->ghat + b->voff;
   const double *beta = d->beta + b->voff;
@@ -109,7 +109,7 @@ static void ghat_of(const fmb_model *m, fmb_data *d, int j) {
     g[q] = gp[q] - rxw[q] + beta[q];
     g[3 + q] = gp[3 + q] + beta[3 + q];
   }
-  const fmb_hinge *hj = &m->hinge[j];
+  const fmbi_hinge *hj = &m->hinge[j];
   for (int q = 0; q < hj->ps; q++) /* Gamma's modal columns on a flexible parent */
     for (int r = 0; r < 6; r++)
       g[r] += d->mcol[hj->mcoff + r * hj->ps + q] * gp[6 + q];
@@ -120,7 +120,7 @@ static void ghat_of(const fmb_model *m, fmb_data *d, int j) {
 /* K_j = M_j and Fc_j = f*_j = f_j - M_j g^_j (eq. 102) before the children are added: the
  * 6x6 block as an inertia6, the rest of a flexible M_j copied to Kd */
 static void composite_of_body(const fmb_model *m, fmb_data *d, int j, inertia6 *Cj) {
-  const fmb_body *b = &m->body[j];
+  const fmbi_body *b = &m->body[j];
   int dim = b->dim;
   const double *M = d->M + m->moff[j], *g = d->ghat + b->voff;
   double *fc = d->Fc + b->voff;
@@ -146,7 +146,7 @@ static void composite_of_body(const fmb_model *m, fmb_data *d, int j, inertia6 *
  * force, Kd_p(0:6, 6+q) += X^T C mc_q, Kd_p(6+q, 6+q') += mc_q . C mc_q',
  * Fc_p(6+q) += mc_q . Fc_j(0:6) */
 static void add_modal_blocks(const fmb_model *m, fmb_data *d, int j, const inertia6 *Cj) {
-  const fmb_hinge *hj = &m->hinge[j];
+  const fmbi_hinge *hj = &m->hinge[j];
   int p = hj->parent, ps = hj->ps, dp = m->body[p].dim;
   const double *r = d->rij + 3 * j, *fc = d->Fc + m->body[j].voff, *mc = d->mcol + hj->mcoff;
   double *fp = d->Fc + m->body[p].voff;
@@ -217,10 +217,10 @@ static void motion_columns_at_origin(const fmb_model *m, fmb_data *d) {
  * columns: W0_c = U0_p + [0 | mc shifted to the origin] */
 static void parent_columns_through_hinges(const fmb_model *m, fmb_data *d) {
   for (int c = 0; c < m->n; c++) {
-    const fmb_hinge *hc = &m->hinge[c];
+    const fmbi_hinge *hc = &m->hinge[c];
     if (hc->ps == 0)
       continue;
-    const fmb_hinge *hp = &m->hinge[hc->parent];
+    const fmbi_hinge *hp = &m->hinge[hc->parent];
     double *w0 = d->W0 + hc->woff;
     const double *mc = d->mcol + hc->mcoff, *rc = d->r + 3 * c;
     memcpy(w0, d->U0 + 6 * hp->yoff, sizeof(double) * 6 * (size_t)hp->ny);
@@ -289,7 +289,7 @@ static void composite_times_u(const fmb_model *m, fmb_data *d, int j, const iner
 /* Z_jj = U_j^T K_j U_j, z_j = U_j^T Fc_j, and Z_jk = F . U_k for the ancestors, F the rows of
  * (K U)(0:6, :)^T, for a hinge with several coordinates */
 static void rows_of_general(const fmb_model *m, fmb_data *d, int j, const inertia6 *Cj) {
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_hinge *h = &m->hinge[j];
   int ny = m->ny, dim = m->body[j].dim, nyj = h->ny, y0 = h->yoff;
   const double *U = d->U + m->uoff[j], *fc = d->Fc + m->body[j].voff, *rj = d->r + 3 * j;
   const int *cols = m->cols + m->col_off[j];
@@ -320,7 +320,7 @@ static void rows_of_general(const fmb_model *m, fmb_data *d, int j, const inerti
 }
 
 /* Z and z̄ (eq. 95-102, 104): composites from the leaves inwards, then the rows of Z per hinge */
-void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
+void fmbi_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
   int ny = m->ny, n = m->n;
   inertia6 *C = (inertia6 *)d->Kc; /* n composites (Kc holds msize >= 13 n doubles) */
   /* g^_j (eq. 80), f*_j = f_j - M_j g^_j (eq. 102), Fc_j = f*_j, K_j = M_j */
@@ -344,6 +344,6 @@ void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d) {
   }
   /* z̄ = z + f_ey (eq. 104, 85) */
   for (int j = 0; j < n; j++)
-    if (fmb_hinge_one_dof(&m->hinge[j]))
+    if (fmbi_hinge_one_dof(&m->hinge[j]))
       d->zbar[m->hinge[j].yoff] += d->fey[m->hinge[j].yoff];
 }

@@ -23,7 +23,7 @@ void fmb_options_default(fmb_options *opt) {
  * FMB_DATA_ALIGN, in one block
  * ---------------------------------------------------------------------------------------- */
 
-size_t fmb_data_ny_max(const fmb_model *m) {
+size_t fmbi_data_ny_max(const fmb_model *m) {
   int nymax = 1;
   for (int j = 0; j < m->n; j++)
     if (m->hinge[j].ny > nymax)
@@ -31,7 +31,7 @@ size_t fmb_data_ny_max(const fmb_model *m) {
   return (size_t)nymax;
 }
 
-size_t fmb_data_dfac_size(const fmb_model *m) {
+size_t fmbi_data_dfac_size(const fmb_model *m) {
   size_t dsz = 0;
   for (int j = 0; j < m->n; j++)
     dsz += (size_t)m->hinge[j].ny * (size_t)m->hinge[j].ny;
@@ -99,7 +99,7 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
     dsz += (size_t)m->hinge[j].ny * (size_t)m->hinge[j].ny;
   }
   for (int j = 0; j < m->n; j++)
-    fmb_hinge_kin_bind(m, d, j, &d->hk[j]);
+    fmbi_hinge_kin_bind(m, d, j, &d->hk[j]);
   /* the zero configuration: a quaternion hinge starts at the identity, as Euler angles 0 */
   for (int j = 0; j < m->n; j++)
     if (m->hinge[j].attitude == FMB_ATTITUDE_QUATERNION)
@@ -112,8 +112,8 @@ void fmb_data_free(fmb_data *d) {
   free(d);
 }
 
-fmb_status fmb_data_model_mismatch(const fmb_model *m, const fmb_data *d, const char *fn,
-                                   fmb_error *err) {
+fmb_status fmbi_data_model_mismatch(const fmb_model *m, const fmb_data *d, const char *fn,
+                                    fmb_error *err) {
   const char *created = d->m ? d->m->name : "(none)", *given = m ? m->name : "(null)";
   fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, fn, "fmb_data was created for model '%s', not '%s'%s",
              created, given,

@@ -18,8 +18,8 @@ struct fmb_model;
 
 /* Two counts derived from the model (data.c): the most coordinates of any one hinge (at
  * least 1), and the sum over hinges of ny_j^2 (the Cholesky factors of D_j). */
-size_t fmb_data_ny_max(const struct fmb_model *m);
-size_t fmb_data_dfac_size(const struct fmb_model *m);
+size_t fmbi_data_ny_max(const struct fmb_model *m);
+size_t fmbi_data_dfac_size(const struct fmb_model *m);
 
 /* clang-format off */
 #define FMB_DATA_BUFFERS(X)                                                                        \
@@ -28,7 +28,7 @@ size_t fmb_data_dfac_size(const struct fmb_model *m);
   X(double, scratch_state, 2 * m->nstate)      /* for outputs and steppers that need it */         \
   /* kinematics, per body (hinges.c) */                                                            \
   X(double, A, 9 * m->n)                       /* A_0j */                                          \
-  X(struct fmb_hinge_kin, hk, m->n)            /* each hinge's inputs and outputs (hinges.h) */    \
+  X(struct fmbi_hinge_kin, hk, m->n)            /* each hinge's inputs and outputs (hinges.h) */    \
   X(double, r, 3 * m->n)                       /* origin of the body frame */                      \
   X(double, rij, 3 * m->n)                     /* r_ij of Gamma_ij */                              \
   X(double, V, m->nvel)                        /* V_j = [v; omega; da] (eq. 16, 20) */             \
@@ -53,12 +53,12 @@ size_t fmb_data_dfac_size(const struct fmb_model *m);
   X(double, Ia, m->msize)                      /* articulated inertias at moff[j] */               \
   X(double, pa, m->nvel)                       /* articulated bias forces */                       \
   X(double, IaU, m->usize)                     /* Ia_j U_j at uoff[j] */                           \
-  X(double, Dfac, fmb_data_dfac_size(m))       /* Cholesky factors of D_j at dfoff[j] */           \
+  X(double, Dfac, fmbi_data_dfac_size(m))       /* Cholesky factors of D_j at dfoff[j] */           \
   X(int, dfoff, m->n + 1)                      /* offsets into Dfac */                             \
   X(double, uj, m->ny)                         /* u_j = tau - U^T pa, per coordinate */            \
   X(double, Irw, m->dmax * m->dmax)            /* Ir handed to the parent */                       \
   X(double, Vd, m->nvel)                       /* body accelerations */                            \
-  X(double, abaw, 7 * fmb_data_ny_max(m))      /* scratch of one hinge */                          \
+  X(double, abaw, 7 * fmbi_data_ny_max(m))      /* scratch of one hinge */                          \
   /* the system and its solve (forward.c) */                                                       \
   X(double, Z, (long long)m->ny * m->ny)       /* eq. 95, 98, 100 */                               \
   X(double, zbar, m->ny)                       /* z + f_ey (eq. 96, 99, 101, 104) */               \

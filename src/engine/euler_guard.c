@@ -6,18 +6,18 @@
 #include "engine/model_internal.h"
 #include "util/errors.h"
 
-fmb_status fmb_euler_band_check(const fmb_model *m, const double *from, const double *to, double t,
-                                fmb_error *err) {
+fmb_status fmbi_euler_band_check(const fmb_model *m, const double *from, const double *to, double t,
+                                 fmb_error *err) {
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *hj = &m->hinge[j];
+    const fmbi_hinge *hj = &m->hinge[j];
     if (hj->type != FMB_HINGE_FREE || hj->attitude == FMB_ATTITUDE_QUATERNION)
       continue;
     double b0 = from[hj->qoff + 4], b1 = to[hj->qoff + 4];
     if (cos(b0) * cos(b1) <= 0.0)
-      return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, hj->name,
-                           "Euler-angle singularity: beta went from %.6f to %.6f rad, through "
-                           "+-pi/2, where the x-y-z angles cannot represent the attitude",
-                           b0, b1);
+      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, hj->name,
+                            "Euler-angle singularity: beta went from %.6f to %.6f rad, through "
+                            "+-pi/2, where the x-y-z angles cannot represent the attitude",
+                            b0, b1);
   }
   return FMB_OK;
 }

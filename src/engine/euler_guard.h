@@ -6,7 +6,7 @@
 
 /* Between the states from and to, no free hinge's beta may pass through +-pi/2.
  * FMB_ERR_NUMERIC with err (may be NULL) naming the hinge and the time t, else FMB_OK. */
-fmb_status fmb_euler_band_check(const fmb_model *m, const double *from, const double *to, double t,
-                                fmb_error *err);
+fmb_status fmbi_euler_band_check(const fmb_model *m, const double *from, const double *to, double t,
+                                 fmb_error *err);
 
 #endif

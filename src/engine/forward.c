@@ -37,14 +37,14 @@ static int any_nonzero(const double *x, int n) {
 }
 
 static fmb_status numeric_error(fmb_error *err, double t, const char *where, const char *msg) {
-  return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, where, "%s", msg);
+  return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, where, "%s", msg);
 }
 
-fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
-                                double t, fmb_error *err) {
+fmb_status fmbi_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
+                                 double t, fmb_error *err) {
   /* the hinge angles' cosines and sines first: they do not depend on the parents, and out
    * of the recursion they overlap with each other */
-  fmb_hinge_kin *hk = d->hk;
+  fmbi_hinge_kin *hk = d->hk;
   for (int j = 0; j < m->n; j++)
     if (m->hinge[j].type == FMB_HINGE_REVOLUTE) {
       double q = y[m->hinge[j].qoff];
@@ -52,12 +52,12 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
       hk[j].sq = sin(q);
     }
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     int p = h->parent;
-    const fmb_body *pb = p >= 0 ? &m->body[p] : NULL;
+    const fmbi_body *pb = p >= 0 ? &m->body[p] : NULL;
     const double *ap = p >= 0 ? y + m->hinge[p].qoff + m->hinge[p].npos : NULL;
-    if (fmb_hinge_kinematics(h, &m->body[j], pb, ap, y, yd, d->opt.euler_cos_min, &hk[j]) != 0) {
-      return fmb_errorf_at(
+    if (fmbi_hinge_kinematics(h, &m->body[j], pb, ap, y, yd, d->opt.euler_cos_min, &hk[j]) != 0) {
+      return fmbi_errorf_at(
           err, FMB_ERR_NUMERIC, t, h->name,
           "Euler-angle singularity: |cos beta| = %.3g below %.3g (beta = %.6f rad); the "
           "x-y-z angles of this free hinge cannot represent the attitude here",
@@ -67,13 +67,13 @@ fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y
   return FMB_OK;
 }
 
-void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst) {
+void fmbi_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst) {
   for (int j = 0; j < m->n; j++) {
-    const fmb_body *b = &m->body[j];
+    const fmbi_body *b = &m->body[j];
     const double *A = d->A + 9 * j, *wr = d->wrench + 6 * j;
     double *f = d->f + b->voff, *M = Mdst + m->moff[j];
     if (b->nmodes == 0) {
-      fmb_body_terms_rigid(b, A, d->V + b->voff, M, f);
+      fmbi_body_terms_rigid(b, A, d->V + b->voff, M, f);
       /* f = -w + f^o (eq. 87) */
       if (d->wrench_any)
         for (int r = 0; r < 6; r++)
@@ -84,11 +84,11 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, doub
       continue;
     }
     const double *a = y + m->hinge[j].qoff + m->hinge[j].npos;
-    fmb_body_moments_t mo;
+    fmbi_body_moments_t mo;
     mo.Q = d->Qwork;
-    fmb_body_moments(b, a, &mo);
-    fmb_body_mass_matrix(b, A, &mo, M);
-    fmb_body_quadratic(b, A, &mo, d->V + b->voff, f);
+    fmbi_body_moments(b, a, &mo);
+    fmbi_body_mass_matrix(b, A, &mo, M);
+    fmbi_body_quadratic(b, A, &mo, d->V + b->voff, f);
     /* f = -w + f^o - f^u (eq. 87, 90, 92) */
     for (int r = 0; r < 6; r++)
       f[r] = wr[r] - f[r];
@@ -107,7 +107,7 @@ void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, doub
 static void hinge_forces(const fmb_model *m, fmb_data *d, const double *yd) {
   memcpy(d->fey, d->tau, sizeof(double) * (size_t)m->ny);
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     if (h->nq == 1 && h->type != FMB_HINGE_FREE && h->damping != 0)
       d->fey[h->yoff] -= h->damping * yd[h->yoff];
   }
@@ -143,9 +143,9 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
 static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   double pin = 0, pd = 0;
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
-    const fmb_body *b = &m->body[j];
-    if (fmb_hinge_one_dof(h)) {
+    const fmbi_hinge *h = &m->hinge[j];
+    const fmbi_body *b = &m->body[j];
+    if (fmbi_hinge_one_dof(h)) {
       double qd = yd[h->yoff];
       pin += d->tau[h->yoff] * qd;
       if (h->damping != 0)
@@ -169,7 +169,7 @@ static fmb_status solve_system(const fmb_data *d, int n, const double *A, const 
     return fmb_solve_cholesky(n, A, b, x, d->solve_work);
   if (d->opt.solver == FMB_SOLVER_TREE) {
     if (n == d->m->ny)
-      return fmb_tree_ldl_solve(n, d->m->anc_off, d->m->anc, A, b, x, d->solve_work);
+      return fmbi_tree_ldl_solve(n, d->m->anc_off, d->m->anc, A, b, x, d->solve_work);
     /* reduced system of prescribed motion: the kept coordinates need not form the same
      * tree, so factor it densely */
     return fmb_solve_cholesky(n, A, b, x, d->solve_work);
@@ -189,13 +189,13 @@ static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, co
   int ny = m->ny, nu = 0;
   memset(d->ydd, 0, sizeof(double) * (size_t)ny);
   if (d->presc_fn && d->presc_fn(t, state, d->ydd, d->presc_user) != 0)
-    return fmb_errorf_at(err, FMB_ERR_INPUT, t, "prescribed",
-                         "the prescribed-motion callback reported a failure");
+    return fmbi_errorf_at(err, FMB_ERR_INPUT, t, "prescribed",
+                          "the prescribed-motion callback reported a failure");
   for (int i = 0; i < ny; i++) {
     if (d->presc[i]) {
       if (!isfinite(d->ydd[i]))
-        return fmb_errorf_at(err, FMB_ERR_INPUT, t, m->coord_name[i],
-                             "non-finite prescribed acceleration");
+        return fmbi_errorf_at(err, FMB_ERR_INPUT, t, m->coord_name[i],
+                              "non-finite prescribed acceleration");
     } else {
       d->ydd[i] = 0.0;
       d->ridx[nu++] = i;
@@ -228,13 +228,13 @@ static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, co
   return FMB_OK;
 }
 
-void fmb_position_rates(const fmb_model *m, const double *y, const double *yd, double *dy) {
+void fmbi_position_rates(const fmb_model *m, const double *y, const double *yd, double *dy) {
   if (m->nquat == 0) {
     memcpy(dy, yd, sizeof(double) * (size_t)m->ny);
     return;
   }
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     const double *v = yd + h->yoff;
     double *dq = dy + h->qoff;
     if (h->attitude != FMB_ATTITUDE_QUATERNION) {
@@ -254,7 +254,7 @@ void fmb_position_rates(const fmb_model *m, const double *y, const double *yd, d
 
 fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *state,
                        double *dstate, fmb_error *err) {
-  fmb_status st = fmb_data_check_model(m, d, "fmb_forward", err);
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_forward", err);
   if (st != FMB_OK)
     return st;
   int ny = m->ny, nq = m->nq;
@@ -262,31 +262,31 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   if (!all_finite(state, nq + ny))
     for (int i = 0; i < nq + ny; i++)
       if (!isfinite(state[i]))
-        return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, m->state_name[i], "non-finite state: %s = %g",
-                             m->state_name[i], state[i]);
-  if ((st = fmb_stage_kinematics(m, d, y, yd, t, err)) != FMB_OK)
+        return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, m->state_name[i],
+                              "non-finite state: %s = %g", m->state_name[i], state[i]);
+  if ((st = fmbi_stage_kinematics(m, d, y, yd, t, err)) != FMB_OK)
     return st;
   if ((st = eval_inputs(m, d, t, state, err)) != FMB_OK)
     return st;
   int articulated = d->opt.assembly == FMB_ASSEMBLY_ARTICULATED && d->npresc == 0;
   /* the articulated path starts its recursion from M_j in place (Ia_j) */
-  fmb_stage_body_terms(m, d, y, articulated ? d->Ia : d->M);
+  fmbi_stage_body_terms(m, d, y, articulated ? d->Ia : d->M);
   if (articulated) {
     /* O(n): ÿ without forming Z */
     memset(d->lambda, 0, sizeof(double) * (size_t)ny);
-    st = fmb_stage_articulated(m, d, t, err);
+    st = fmbi_stage_articulated(m, d, t, err);
   } else {
     if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
-      fmb_stage_assemble(m, d);
+      fmbi_stage_assemble(m, d);
     else
-      fmb_stage_assemble_composite(m, d);
+      fmbi_stage_assemble_composite(m, d);
     /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
     st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
   }
   if (st == FMB_ERR_INPUT || (st != FMB_OK && articulated)) /* located by the stage */
     return st;
   if (st != FMB_OK && d->opt.solver == FMB_SOLVER_GAUSS)
-    return fmb_solve_gauss_error(err, t, d->solve_work, d->solver_iters, d->opt.refine_eps);
+    return fmbi_solve_gauss_error(err, t, d->solve_work, d->solver_iters, d->opt.refine_eps);
   if (st != FMB_OK)
     return numeric_error(err, t, "Z",
                          d->opt.solver == FMB_SOLVER_CHOLESKY
@@ -297,7 +297,7 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
       if (!isfinite(d->ydd[i]))
         return numeric_error(err, t, m->coord_name[i], "non-finite generalized acceleration");
   eval_power(m, d, yd);
-  fmb_position_rates(m, y, yd, dstate);
+  fmbi_position_rates(m, y, yd, dstate);
   memcpy(dstate + nq, d->ydd, sizeof(double) * (size_t)ny);
   dstate[nq + ny] = d->power_in;
   dstate[nq + ny + 1] = d->power_damp;
@@ -306,20 +306,20 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
 
 fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const double *state,
                                 fmb_error *err) {
-  fmb_status st = fmb_data_check_model(m, d, "fmb_mass_matrix_eval", err);
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_mass_matrix_eval", err);
   if (st != FMB_OK)
     return st;
   if (!all_finite(state, m->nq + m->ny))
     return numeric_error(err, t, "state", "non-finite state");
-  st = fmb_stage_kinematics(m, d, state, state + m->nq, t, err);
+  st = fmbi_stage_kinematics(m, d, state, state + m->nq, t, err);
   if (st == FMB_OK)
     st = eval_inputs(m, d, t, state, err);
   if (st != FMB_OK)
     return st;
-  fmb_stage_body_terms(m, d, state, d->M);
+  fmbi_stage_body_terms(m, d, state, d->M);
   if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
-    fmb_stage_assemble(m, d);
+    fmbi_stage_assemble(m, d);
   else
-    fmb_stage_assemble_composite(m, d);
+    fmbi_stage_assemble_composite(m, d);
   return FMB_OK;
 }

@@ -93,7 +93,7 @@ void fmb_matrix_to_euler_xyz(const double A[9], double e[3]) {
 }
 
 /* AD = A_0i D_j0; a signed-permutation D_j0 (P1, P2, E of the paper) only moves columns */
-static inline void parent_times_D0(double *AD, const double *Ai, const fmb_hinge *h) {
+static inline void parent_times_D0(double *AD, const double *Ai, const fmbi_hinge *h) {
   if (!h->d0_perm) {
     m3_mul(AD, Ai, h->D0);
     return;
@@ -109,8 +109,8 @@ static inline void parent_times_D0(double *AD, const double *Ai, const fmb_hinge
 
 /* Free hinge H1 (eq. 21, 29, 31-35, 49-51, 53): q = [r; alpha, beta, gamma].
  * V = [ṙ; N(Psi) dPsi; da], U = diag(E, N, E_s), beta = [0; dN dPsi; 0]. */
-static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double *qd,
-                      double cos_min, fmb_hinge_kin *k) {
+static int free_hinge(const fmbi_hinge *h, int dim, const double *q, const double *qd,
+                      double cos_min, fmbi_hinge_kin *k) {
   const double *psi = q + 3, *dpsi = qd + 3;
   double ca = cos(psi[0]), sa = sin(psi[0]), cb = cos(psi[1]), sb = sin(psi[1]);
   if (fabs(cb) < cos_min)
@@ -146,7 +146,7 @@ static int free_hinge(const fmb_hinge *h, int dim, const double *q, const double
 /* Free hinge with a quaternion attitude (a project extension, conventions §3):
  * q = [r; w, x, y, z], rates [ṙ; omega; da] with omega inertial, so V = ẏ_j, U = E and
  * beta = 0: the attitude enters only through A_0j = R(q). */
-static void free_hinge_quat(int dim, const double *q, const double *qd, fmb_hinge_kin *k) {
+static void free_hinge_quat(int dim, const double *q, const double *qd, fmbi_hinge_kin *k) {
   fmb_quat_to_matrix(q + 3, k->A);
   v3_copy(k->r, q);
   v3_set(k->rij, 0, 0, 0);
@@ -162,7 +162,7 @@ static void free_hinge_quat(int dim, const double *q, const double *qd, fmb_hing
  * paper's hinges (axis e_z: A_H is the child frame A_0j itself), D = D_j0 P for a general axis
  * u = P e_z (then A_0j = A_H P^T). Rz(q) mixes columns 0 and 1: column 0 = c d0 + s d1,
  * column 1 = -s d0 + c d1, column 2 = d2, with d_k the columns of A_0i D. */
-static inline void hinge_frame(const fmb_hinge *h, const double *Ai, double c0, double s0,
+static inline void hinge_frame(const fmbi_hinge *h, const double *Ai, double c0, double s0,
                                double *AH) {
   double AD[9];
   if (h->axis_z)
@@ -202,8 +202,8 @@ static void clamped_modal_rows(int dim, int ny, const double *qd, double *U, dou
  * with c_j = A_0j a_j = -s_jQ (eq. 44 with the tilde restored, conventions §6). Differentiating,
  *   beta_v = w_i x (w_i x A_0i p) + w_j x (w_j x c_j) + dq (w_i x h_j) x c_j
  *   beta_w = dq w_i x h_j. */
-static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
-                           const double *Vi, const double *qd, fmb_hinge_kin *k) {
+static void revolute_hinge(const fmbi_hinge *h, int dim, const double *Ai, const double *ri,
+                           const double *Vi, const double *qd, fmbi_hinge_kin *k) {
   double *A = k->A, AH[9];
   if (h->axis_z) {
     hinge_frame(h, Ai, k->cq, k->sq, A);
@@ -262,8 +262,9 @@ static void revolute_hinge(const fmb_hinge *h, int dim, const double *Ai, const 
  *   dv_j = dv_i + dw_i x r_ij + h_j ddq_j + w_i x (w_i x r_ij + h_j dq_j) + (w_i x h_j) dq_j,
  * and Gamma dV_i = [dv_i + dw_i x r_ij; dw_i] leaves
  *   beta_v = w_i x (w_i x r_ij) + 2 dq_j w_i x h_j,  beta_w = 0. */
-static void prismatic_hinge(const fmb_hinge *h, int dim, const double *Ai, const double *ri,
-                            const double *Vi, const double *q, const double *qd, fmb_hinge_kin *k) {
+static void prismatic_hinge(const fmbi_hinge *h, int dim, const double *Ai, const double *ri,
+                            const double *Vi, const double *q, const double *qd,
+                            fmbi_hinge_kin *k) {
   double *A = k->A, *rij = k->rij, *V = k->V, *U = k->U, *beta = k->beta;
   parent_times_D0(A, Ai, h);
   const double *wi = Vi + 3;
@@ -344,9 +345,9 @@ static void exp_map(const double *e, const double *de, double *R, double *Jl, do
  * which reduce to the paper's linearized eq. 64-72 for small eps. Velocity products:
  *   beta_w = dq w_i x h - w_j x (A_0j J_l de) - A_0j (dJ_l de),   de = phi_r da
  *   beta_v = w_i x (w_i x A_0i p) + w_j x (w_j x c) - 2 w_j x (A_0j phi_t da) + beta_w x c. */
-static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const double *Ai,
+static void revolute_flexible(const fmbi_hinge *h, const fmbi_body *b, const double *Ai,
                               const double *ri, const double *Vi, const double *q, const double *qd,
-                              fmb_hinge_kin *k) {
+                              fmbi_hinge_kin *k) {
   int s = b->nmodes, dim = b->dim, ny = h->ny;
   const double *a = q + 1, *da = qd + 1;
   double eps[3] = {0, 0, 0}, deps[3] = {0, 0, 0}, ut[3] = {0, 0, 0}, dut[3] = {0, 0, 0};
@@ -455,7 +456,7 @@ static void revolute_flexible(const fmb_hinge *h, const fmb_body *b, const doubl
  * does the virtual work that gives the parent's modal rows K_G(f) a, on every path (they all
  * take the hinge's Gamma and beta). The small rotation at P keeps its linear modes.
  * sP gets the second-order part added; F [3][s]; b [3]. */
-static void attachment_second_order(const fmb_body *bp, int att, const double *a, const double *da,
+static void attachment_second_order(const fmbi_body *bp, int att, const double *a, const double *da,
                                     double *sP, double *F, double *b) {
   int s = bp->nmodes;
   const double *Ft = bp->attach_phi_t + (size_t)att * 3 * s;
@@ -475,7 +476,7 @@ static void attachment_second_order(const fmb_body *bp, int att, const double *a
   }
 }
 
-static void attachment_frame(const fmb_body *bp, int att, const double *Ai, const double *ri,
+static void attachment_frame(const fmbi_body *bp, int att, const double *Ai, const double *ri,
                              const double *Vi, const double *a, double *AP, double *rP, double *VP,
                              double *betaP, double *Mc, double *rho) {
   int s = bp->nmodes;
@@ -539,9 +540,9 @@ static void attachment_frame(const fmb_body *bp, int att, const double *Ai, cons
 
 /* A revolute or prismatic hinge from the parent's frame A_0i, r_i, V_i (a body's, or the
  * material frame at an attachment point of a flexible parent) */
-static inline void one_dof_hinge(const fmb_hinge *h, const fmb_body *child, const double *Ai,
+static inline void one_dof_hinge(const fmbi_hinge *h, const fmbi_body *child, const double *Ai,
                                  const double *ri, const double *Vi, const double *q,
-                                 const double *qd, fmb_hinge_kin *k) {
+                                 const double *qd, fmbi_hinge_kin *k) {
   if (h->type == FMB_HINGE_PRISMATIC)
     prismatic_hinge(h, child->dim, Ai, ri, Vi, q, qd, k);
   else if (child->moves_hinge)
@@ -550,10 +551,10 @@ static inline void one_dof_hinge(const fmb_hinge *h, const fmb_body *child, cons
     revolute_hinge(h, child->dim, Ai, ri, Vi, qd, k);
 }
 
-void fmb_hinge_kin_bind(const fmb_model *m, fmb_data *d, int j, fmb_hinge_kin *k) {
+void fmbi_hinge_kin_bind(const fmb_model *m, fmb_data *d, int j, fmbi_hinge_kin *k) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[6] = {0};
-  const fmb_body *b = &m->body[j];
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_body *b = &m->body[j];
+  const fmbi_hinge *h = &m->hinge[j];
   int p = h->parent;
   k->A = d->A + 9 * j;
   k->r = d->r + 3 * j;
@@ -569,9 +570,9 @@ void fmb_hinge_kin_bind(const fmb_model *m, fmb_data *d, int j, fmb_hinge_kin *k
   k->sq = 0.0;
 }
 
-int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_body *parent,
-                         const double *ap, const double *y, const double *yd, double cos_min,
-                         fmb_hinge_kin *k) {
+int fmbi_hinge_kinematics(const fmbi_hinge *h, const fmbi_body *child, const fmbi_body *parent,
+                          const double *ap, const double *y, const double *yd, double cos_min,
+                          fmbi_hinge_kin *k) {
   const double *Ai = k->Ai, *ri = k->ri, *Vi = k->Vi;
   if (h->type == FMB_HINGE_FREE && h->attitude == FMB_ATTITUDE_QUATERNION) {
     free_hinge_quat(child->dim, y + h->qoff, yd + h->yoff, k);
@@ -588,7 +589,7 @@ int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_bo
   int s = parent->nmodes;
   double AP[9], rP[3], VP[6], bP[6], rho[3], Mc[6 * FMB_MAX_ATTACH_MODES];
   attachment_frame(parent, h->attach, Ai, ri, Vi, ap, AP, rP, VP, bP, Mc, rho);
-  fmb_hinge hp = *h;
+  fmbi_hinge hp = *h;
   v3_set(hp.p, 0, 0, 0);
   hp.d0_perm = 0; /* AP is a general rotation times D0: take the general product */
   one_dof_hinge(&hp, child, AP, rP, VP, y + h->qoff, yd + h->yoff, k);

@@ -4,8 +4,8 @@
 
 #include "engine/model_internal.h"
 
-/* One hinge's inputs and outputs: pointers into fmb_data, bound once (fmb_hinge_kin_bind). */
-typedef struct fmb_hinge_kin {
+/* One hinge's inputs and outputs: pointers into fmb_data, bound once (fmbi_hinge_kin_bind). */
+typedef struct fmbi_hinge_kin {
   double *A;    /* [9]  A_0j */
   double *r;    /* [3]  origin of the child frame */
   double *rij;  /* [3]  r_ij of Gamma_ij (eq. 45, 68) */
@@ -15,18 +15,18 @@ typedef struct fmb_hinge_kin {
   double *mcol; /* [6 x ps] modal columns of Gamma_ij (hinge on a flexible parent), or NULL */
   const double *Ai, *ri, *Vi; /* the parent's A_0i, r_i, V_i (identity and zeros for B0) */
   double cq, sq; /* revolute hinge: cos q_j and sin q_j, set by the caller (unused otherwise) */
-} fmb_hinge_kin;
+} fmbi_hinge_kin;
 
 /* Point k into d's arrays for hinge j (once, at fmb_data_create). */
-void fmb_hinge_kin_bind(const fmb_model *m, fmb_data *d, int j, fmb_hinge_kin *k);
+void fmbi_hinge_kin_bind(const fmb_model *m, fmb_data *d, int j, fmbi_hinge_kin *k);
 
 /* Kinematics of hinge h with child body `child` from the parent's A, r, V in k (unused for
  * a free hinge). Returns 0, or -1 at the Euler-angle singularity |cos beta| < cos_min.
  * parent: the parent body (NULL for B0) and ap its modal coordinates, used when the hinge
  * sits on an attachment point of a flexible parent. */
-int fmb_hinge_kinematics(const fmb_hinge *h, const fmb_body *child, const fmb_body *parent,
-                         const double *ap, const double *y, const double *yd, double cos_min,
-                         fmb_hinge_kin *k);
+int fmbi_hinge_kinematics(const fmbi_hinge *h, const fmbi_body *child, const fmbi_body *parent,
+                          const double *ap, const double *y, const double *yd, double cos_min,
+                          fmbi_hinge_kin *k);
 
 /* y and yd in these functions are the positions (nq, at h->qoff) and the rates (ny, at
  * h->yoff) of the whole model. */

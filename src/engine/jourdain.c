@@ -37,13 +37,13 @@ static void apply_gamma(const double *rij, const double *mc, int ps, int dim_j, 
   }
 }
 
-void fmb_stage_assemble(const fmb_model *m, fmb_data *d) {
+void fmbi_stage_assemble(const fmb_model *m, fmb_data *d) {
   int ny = m->ny;
   memset(d->Z, 0, sizeof(double) * (size_t)ny * (size_t)ny);
   memset(d->zbar, 0, sizeof(double) * (size_t)ny);
   for (int j = 0; j < m->n; j++) {
-    const fmb_body *b = &m->body[j];
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_body *b = &m->body[j];
+    const fmbi_hinge *h = &m->hinge[j];
     int dim = b->dim, nc = m->ncol[j], p = h->parent;
     double *Gj = d->G + m->goff[j];
     double *gj = d->ghat + b->voff;
@@ -98,6 +98,6 @@ void fmb_stage_assemble(const fmb_model *m, fmb_data *d) {
       d->Z[c * ny + a] = d->Z[a * ny + c];
   /* z̄ = z + f_ey (eq. 104): hinge forces on the revolute and prismatic coordinates (eq. 85) */
   for (int j = 0; j < m->n; j++)
-    if (fmb_hinge_one_dof(&m->hinge[j]))
+    if (fmbi_hinge_one_dof(&m->hinge[j]))
       d->zbar[m->hinge[j].yoff] += d->fey[m->hinge[j].yoff];
 }

@@ -15,7 +15,7 @@
 #include "flexmb/flexmb.h"
 
 /* a name as the model stores it (coordinates, states) */
-typedef char fmb_name_buf[FMB_NAME_MAX];
+typedef char fmbi_name_buf[FMB_NAME_MAX];
 
 /* the stages that size the model's arrays, in the order the compiler reaches them */
 typedef enum {
@@ -26,7 +26,7 @@ typedef enum {
   FMB_MODEL_ANC,     /* the coordinate tree's ancestor lists, m->nanc (compile_layout.c) */
   FMB_MODEL_EBOXES,  /* m->nebox display boxes (compile_geoms.c) */
   FMB_MODEL_GEOMS    /* m->ngeom shapes (compile_geoms.c) */
-} fmb_model_stage;
+} fmbi_model_stage;
 
 /* the stages of a body's arrays (compile_modal.c) */
 typedef enum {
@@ -35,22 +35,22 @@ typedef enum {
   FMB_BODY_NODES,     /* its n_nodes FE nodes, kept for display */
   FMB_BODY_KG,        /* geometric stiffness of the inertial load cases (stiffening on) */
   FMB_BODY_KG_ATTACH, /* and of the unit forces at the attachment points */
-} fmb_body_stage;
+} fmbi_body_stage;
 
 /* s, at least 1, of a body's arrays sized by its modes */
 #define FMB_BODY_S1(b) ((long long)((b)->nmodes > 0 ? (b)->nmodes : 1))
 
 /* clang-format off */
 #define FMB_MODEL_BUFFERS(X)                                                                       \
-  X(FMB_MODEL_BODIES, fmb_body, body, m->n)                                                        \
-  X(FMB_MODEL_HINGES, fmb_hinge, hinge, m->n)                                                      \
+  X(FMB_MODEL_BODIES, fmbi_body, body, m->n)                                                        \
+  X(FMB_MODEL_HINGES, fmbi_hinge, hinge, m->n)                                                      \
   X(FMB_MODEL_HINGES, int, col_off, m->n)           /* offset of body j's columns in cols */       \
   X(FMB_MODEL_HINGES, int, ncol, m->n)              /* ancestor columns of body j */               \
   X(FMB_MODEL_HINGES, int, goff, m->n)              /* offset of G_j (dim_j x ncol_j) in G */      \
   X(FMB_MODEL_HINGES, int, uoff, m->n)              /* offset of U_j (dim_j x ny_j) */             \
   X(FMB_MODEL_HINGES, int, moff, m->n)              /* offset of M_j (dim_j x dim_j) */            \
-  X(FMB_MODEL_COORDS, fmb_name_buf, coord_name, m->ny) /* the coordinates' names */                \
-  X(FMB_MODEL_COORDS, fmb_name_buf, state_name, m->nstate) /* the state's = its CSV columns */     \
+  X(FMB_MODEL_COORDS, fmbi_name_buf, coord_name, m->ny) /* the coordinates' names */                \
+  X(FMB_MODEL_COORDS, fmbi_name_buf, state_name, m->nstate) /* the state's = its CSV columns */     \
   X(FMB_MODEL_COORDS, int, qidx, m->ny)             /* rate iy's position (-1: an omega) */        \
   X(FMB_MODEL_COORDS, int, lambda, m->ny)           /* parent coordinate (-1: root), < i */        \
   X(FMB_MODEL_COORDS, int, anc_off, (long long)m->ny + 1) /* coordinate k's ancestors at */        \

@@ -28,7 +28,7 @@
  * accelerations about x, y, z and the linear accelerations along x, y, z of the frame. */
 enum { FMB_KG_OMEGA = 0, FMB_KG_ALPHA = 6, FMB_KG_ACCEL = 9, FMB_KG_INERTIAL = 12 };
 
-typedef struct fmb_body {
+typedef struct fmbi_body {
   char name[FMB_NAME_MAX];
   int nmodes; /* s */
   int dim;    /* 6 + s: size of V_j (eq. 16, 20) */
@@ -51,9 +51,9 @@ typedef struct fmb_body {
 #define FMB_BODY_FIELD(stage, type, name, count) type *name;
   FMB_BODY_BUFFERS(FMB_BODY_FIELD)
 #undef FMB_BODY_FIELD
-} fmb_body;
+} fmbi_body;
 
-typedef struct fmb_hinge {
+typedef struct fmbi_hinge {
   char name[FMB_NAME_MAX];
   fmb_hinge_type type; /* FREE, REVOLUTE or PRISMATIC after compile (welds are merged) */
   int parent;          /* compiled body index, -1 = B0 */
@@ -81,11 +81,11 @@ typedef struct fmb_hinge {
   int has_limits; /* position limits lower <= q <= upper kept (reported when left) */
   double lower, upper;
   double effort; /* largest |generalized force| (0: none given) */
-} fmb_hinge;
+} fmbi_hinge;
 
 /* 1 for a hinge with one coordinate of its own (revolute or prismatic): it takes the hinge
  * force tau of eq. 85 (a torque about, or a force along, its axis) */
-static inline int fmb_hinge_one_dof(const fmb_hinge *h) {
+static inline int fmbi_hinge_one_dof(const fmbi_hinge *h) {
   return h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
 }
 
@@ -125,7 +125,7 @@ struct fmb_model {
 /* The data object: the scalars below, then every buffer of FMB_DATA_BUFFERS (data_buffers.h)
  * carved from the same block (fmb_data_create). */
 struct fmb_data {
-  const fmb_model *m; /* the model this data was created for (fmb_data_check_model) */
+  const fmb_model *m; /* the model this data was created for (fmbi_data_check_model) */
   size_t nbytes;      /* size of the block holding this struct and every buffer */
   fmb_options opt;
   double t;
@@ -146,11 +146,11 @@ struct fmb_data {
 
 /* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
  * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */
-fmb_status fmb_data_model_mismatch(const fmb_model *m, const fmb_data *d, const char *fn,
-                                   fmb_error *err);
-static inline fmb_status fmb_data_check_model(const fmb_model *m, const fmb_data *d, const char *fn,
-                                              fmb_error *err) {
-  return d->m == m ? FMB_OK : fmb_data_model_mismatch(m, d, fn, err);
+fmb_status fmbi_data_model_mismatch(const fmb_model *m, const fmb_data *d, const char *fn,
+                                    fmb_error *err);
+static inline fmb_status fmbi_data_check_model(const fmb_model *m, const fmb_data *d,
+                                               const char *fn, fmb_error *err) {
+  return d->m == m ? FMB_OK : fmbi_data_model_mismatch(m, d, fn, err);
 }
 
 #endif

@@ -13,26 +13,26 @@
 
 fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, fmb_error *err) {
   memset(out, 0, sizeof *out);
-  fmb_status st = fmb_data_check_model(m, d, "fmb_outputs_eval", err);
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_outputs_eval", err);
   if (st != FMB_OK)
     return st;
   int ny = m->ny, nq = m->nq;
   const double *y = d->state, *yd = d->state + nq;
-  if ((st = fmb_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
+  if ((st = fmbi_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
     return st;
   for (int j = 0; j < m->n; j++) {
-    const fmb_body *b = &m->body[j];
+    const fmbi_body *b = &m->body[j];
     const double *a = y + m->hinge[j].qoff + m->hinge[j].npos;
     double *M = d->M + m->moff[j];
     const double *V = d->V + b->voff;
     if (b->nmodes == 0) {
       double w[6]; /* the quadratic terms are not needed here */
-      fmb_body_terms_rigid(b, d->A + 9 * j, V, M, w);
+      fmbi_body_terms_rigid(b, d->A + 9 * j, V, M, w);
     } else {
-      fmb_body_moments_t mo;
+      fmbi_body_moments_t mo;
       mo.Q = d->Qwork;
-      fmb_body_moments(b, a, &mo);
-      fmb_body_mass_matrix(b, d->A + 9 * j, &mo, M);
+      fmbi_body_moments(b, a, &mo);
+      fmbi_body_mass_matrix(b, d->A + 9 * j, &mo, M);
     }
     double pv[6] = {0};
     for (int r = 0; r < 6; r++)
@@ -48,7 +48,7 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
     }
     out->momentum_scale += sqrt(v3_dot(pv, pv));
     out->angmom_scale += sqrt(v3_dot(rxp, rxp)) + sqrt(v3_dot(pv + 3, pv + 3));
-    out->energy_kinetic += fmb_body_kinetic_energy(b, M, V);
+    out->energy_kinetic += fmbi_body_kinetic_energy(b, M, V);
     for (int i = 0; i < b->nmodes; i++)
       out->energy_elastic += 0.5 * b->omega[i] * b->omega[i] * a[i] * a[i];
   }
@@ -71,7 +71,7 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
 double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int b) {
   if (d->m != m || b < 0 || b >= m->n)
     return NAN;
-  const fmb_body *bd = &m->body[b];
+  const fmbi_body *bd = &m->body[b];
   if (!bd->has_tip)
     return 0.0;
   const double *a = d->state + m->hinge[b].qoff + m->hinge[b].npos;

@@ -85,30 +85,30 @@ static void lu_solve(int n, const double *LU, const int *rp, const int *cp, cons
 
 /* A failure leaves in work[0] (the factors are of no use then) the last relative correction
  * max|dx|/(1+|x|) the refinement reached, or -1 when the matrix is singular: what
- * fmb_solve_gauss_error reports. */
+ * fmbi_solve_gauss_error reports. */
 static fmb_status gauss_fail(double *work, double reached) {
   work[0] = reached;
   return FMB_ERR_NUMERIC;
 }
 
-fmb_status fmb_solve_gauss_error(fmb_error *err, double t, const double *work, int iters,
-                                 double eps) {
+fmb_status fmbi_solve_gauss_error(fmb_error *err, double t, const double *work, int iters,
+                                  double eps) {
   double r = work[0];
   if (r < 0)
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
-                         "Z is singular: complete-pivot Gauss (§4.1.2) found no pivot above "
-                         "round-off in its remaining columns");
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
+                          "Z is singular: complete-pivot Gauss (§4.1.2) found no pivot above "
+                          "round-off in its remaining columns");
   if (!isfinite(r))
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
-                         "refinement diverged: the correction became non-finite after %d "
-                         "iterations (complete-pivot Gauss, §4.1.2)",
-                         iters);
-  return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
-                       "refinement did not converge: residual %.3g after %d iterations, eps %.3g "
-                       "(complete-pivot Gauss, §4.1.2; the residual is the last correction "
-                       "max|dx|/(1+|x|), which round-off keeps near 1e-16 times the condition "
-                       "of Z: raise refine_epsilon)",
-                       r, iters, eps);
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
+                          "refinement diverged: the correction became non-finite after %d "
+                          "iterations (complete-pivot Gauss, §4.1.2)",
+                          iters);
+  return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "Z",
+                        "refinement did not converge: residual %.3g after %d iterations, eps %.3g "
+                        "(complete-pivot Gauss, §4.1.2; the residual is the last correction "
+                        "max|dx|/(1+|x|), which round-off keeps near 1e-16 times the condition "
+                        "of Z: raise refine_epsilon)",
+                        r, iters, eps);
 }
 
 fmb_status fmb_solve_gauss(int n, const double *A, const double *b, double *x, double eps,

@@ -13,8 +13,8 @@
 #include "flexmb/flexmb.h"
 #include "engine/solver_tree.h"
 
-fmb_status fmb_tree_ldl_solve(int n, const int *anc_off, const int *anc, const double *A,
-                              const double *b, double *x, double *H) {
+fmb_status fmbi_tree_ldl_solve(int n, const int *anc_off, const int *anc, const double *A,
+                               const double *b, double *x, double *H) {
   memcpy(H, A, sizeof(double) * (size_t)n * (size_t)n);
   double amax = 0;
   for (int k = 0; k < n; k++)
@@ -73,5 +73,5 @@ fmb_status fmb_solve_tree(int n, const int *lambda, const double *A, const doubl
       anc[off++] = i;
   }
   anc_off[n] = off;
-  return fmb_tree_ldl_solve(n, anc_off, anc, A, b, x, H);
+  return fmbi_tree_ldl_solve(n, anc_off, anc, A, b, x, H);
 }

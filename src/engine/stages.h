@@ -6,26 +6,26 @@
 #include "engine/model_internal.h"
 
 /* A_0j, r_j, r_ij, V_j, U_ij, beta_ij for every body (hinges.c per hinge). */
-fmb_status fmb_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
-                                double t, fmb_error *err);
+fmb_status fmbi_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
+                                 double t, fmb_error *err);
 /* M_j (written to Mdst at moff[j]: d->M, or d->Ia for the articulated path) and
  * f_j = -w_j + f_j^o - f_j^u for every body (eq. 86-92). */
-void fmb_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst);
+void fmbi_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst);
 /* G, g (eq. 79-80) and Z, z̄ = z + f_ey (eq. 95-102, 104). */
-void fmb_stage_assemble(const fmb_model *m, fmb_data *d);
+void fmbi_stage_assemble(const fmb_model *m, fmb_data *d);
 /* ÿ by the articulated-body recursion, without Z (articulated.c); d->Ia must hold M_j
- * (fmb_stage_body_terms with Mdst = d->Ia), and is overwritten. A singular articulated
+ * (fmbi_stage_body_terms with Mdst = d->Ia), and is overwritten. A singular articulated
  * inertia is FMB_ERR_NUMERIC at time t with err naming the hinge and its body. */
-fmb_status fmb_stage_articulated(const fmb_model *m, fmb_data *d, double t, fmb_error *err);
+fmb_status fmbi_stage_articulated(const fmb_model *m, fmb_data *d, double t, fmb_error *err);
 /* err for a failed fmb_solve_gauss (solver_gauss.c) on the workspace work, after iters
  * refinements towards eps: the residual it reached, or that the matrix is singular. */
-fmb_status fmb_solve_gauss_error(fmb_error *err, double t, const double *work, int iters,
-                                 double eps);
+fmb_status fmbi_solve_gauss_error(fmb_error *err, double t, const double *work, int iters,
+                                  double eps);
 /* The same Z and z̄ by the composite-body recursion (composite.c). */
-void fmb_stage_assemble_composite(const fmb_model *m, fmb_data *d);
+void fmbi_stage_assemble_composite(const fmb_model *m, fmb_data *d);
 
 /* The derivative of the positions y (nq) from the rates yd (ny): ẏ itself, except for a
  * quaternion hinge's quaternion, q̇ = 1/2 (0, omega) ⊗ q (forward.c). */
-void fmb_position_rates(const fmb_model *m, const double *y, const double *yd, double *dy);
+void fmbi_position_rates(const fmb_model *m, const double *y, const double *yd, double *dy);
 
 #endif

@@ -22,7 +22,7 @@ static void euler_rates(const double e[3], const double w[3], double de[3]) {
 void fmb_state_set_free_hinge(const fmb_model *m, double *state, int j, const double r[3],
                               const double A[9], const double v[3], const double w[3],
                               const double *ref) {
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_hinge *h = &m->hinge[j];
   double *q = state + h->qoff, *qd = state + m->nq + h->yoff;
   v3_copy(q, r);
   v3_copy(qd, v);
@@ -51,7 +51,7 @@ void fmb_state_from_euler_form(const fmb_model *m, const double *y, const double
   }
   state[nq + ny] = state[nq + ny + 1] = 0.0;
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     if (h->attitude != FMB_ATTITUDE_QUATERNION)
       continue;
     const double *e = y + h->yoff + 3, *de = yd + h->yoff + 3;
@@ -70,7 +70,7 @@ void fmb_state_from_euler_form(const fmb_model *m, const double *y, const double
 double fmb_state_normalize_quats(const fmb_model *m, double *state) {
   double drift = 0.0;
   for (int j = 0; m->nquat > 0 && j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     if (h->attitude != FMB_ATTITUDE_QUATERNION)
       continue;
     double *q = state + h->qoff + 3;

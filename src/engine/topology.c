@@ -184,13 +184,13 @@ double fmb_model_mode_zeta(const fmb_model *m, int b, int k) {
   return m->body[b].zeta[k];
 }
 void fmb_model_body_com(const fmb_model *m, int b, double com[3]) {
-  const fmb_body *bd = &m->body[b];
+  const fmbi_body *bd = &m->body[b];
   for (int r = 0; r < 3; r++)
     com[r] = bd->mass > 0 ? bd->S0[r] / bd->mass : 0.0;
 }
 /* parallel axes: J0 = Ic + m (|c|^2 E - c c^T), with J0 about the origin (model_internal.h) */
 void fmb_model_body_inertia(const fmb_model *m, int b, double I[9]) {
-  const fmb_body *bd = &m->body[b];
+  const fmbi_body *bd = &m->body[b];
   double c[3];
   fmb_model_body_com(m, b, c);
   double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
@@ -199,7 +199,7 @@ void fmb_model_body_inertia(const fmb_model *m, int b, double I[9]) {
       I[3 * r + k] = bd->J0[3 * r + k] - bd->mass * ((r == k ? cc : 0.0) - c[r] * c[k]);
 }
 void fmb_model_hinge_frame(const fmb_model *m, int j, double D0[9], double p[3], double a[3]) {
-  const fmb_hinge *h = &m->hinge[j];
+  const fmbi_hinge *h = &m->hinge[j];
   for (int k = 0; k < 9 && D0; k++)
     D0[k] = h->D0[k];
   for (int k = 0; k < 3; k++) {

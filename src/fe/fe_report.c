@@ -105,7 +105,7 @@ static void json_list(FILE *fp, const char *key, const double *v, int n, int las
   fprintf(fp, "  \"%s\": [", key);
   for (int i = 0; i < n; i++) {
     fprintf(fp, "%s", i ? ", " : "");
-    fmb_json_write_exact(fp, v[i]);
+    fmbi_json_write_exact(fp, v[i]);
   }
   fprintf(fp, "]%s\n", last ? "" : ",");
 }
@@ -168,7 +168,7 @@ static void json_vec(FILE *fp, const char *key, const double *v, int n, const ch
   fprintf(fp, "  \"%s\": [", key);
   for (int i = 0; i < n; i++) {
     fprintf(fp, "%s", i ? ", " : "");
-    fmb_json_write_exact(fp, v[i]);
+    fmbi_json_write_exact(fp, v[i]);
   }
   fprintf(fp, "]%s\n", end);
 }
@@ -205,20 +205,20 @@ fmb_status fmb_fe_structure_write_summary(const char *path, const fmb_fe_structu
 int fmb_fe_structure_inputs(const char *path, struct fmb_file_list *in) {
   if (fmb_file_list_add(in, path, "the structure file itself"))
     return -1;
-  fmb_yaml y = {path, NULL, NULL, NULL, NULL};
+  fmbi_yaml y = {path, NULL, NULL, NULL, NULL};
   fmb_error err;
   struct fy_node *root;
   int rc = 0;
-  if (fmb_yaml_open(&y, path, &err, &root) == FMB_OK) {        /* else the solve says why */
+  if (fmbi_yaml_open(&y, path, &err, &root) == FMB_OK) {       /* else the solve says why */
     static const char *const kinds[] = {"geo", "msh", "step"}; /* its mesh source */
     for (int k = 0; k < 3 && !rc; k++) {
-      struct fy_node *n = fmb_yaml_get(root, kinds[k], NULL);
+      struct fy_node *n = fmbi_yaml_get(root, kinds[k], NULL);
       char rel[FMB_PATH_MAX], mesh[FMB_PATH_MAX];
-      if (n && fmb_yaml_string(&y, n, 0, "", kinds[k], rel, sizeof rel) == FMB_OK &&
-          fmb_path_join_dir(path, rel, mesh, sizeof mesh) == 0)
+      if (n && fmbi_yaml_string(&y, n, 0, "", kinds[k], rel, sizeof rel) == FMB_OK &&
+          fmbi_path_join_dir(path, rel, mesh, sizeof mesh) == 0)
         rc = fmb_file_list_add(in, mesh, "the structure's mesh source") ? -1 : 0;
     }
-    fmb_yaml_close(&y);
+    fmbi_yaml_close(&y);
   }
   return rc;
 }

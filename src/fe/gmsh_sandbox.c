@@ -448,14 +448,15 @@ fmb_status fe_gmsh_sandboxed(const fe_structure *s, fe_mesh *m, fmb_error *err) 
   limits_of(s, &L);
   int p[2];
   if (pipe(p) != 0)
-    return fmb_errorf_errno(err, errno, s->file, kind_of(s),
-                            "cannot make a pipe to the process that runs Gmsh");
+    return fmbi_errorf_errno(err, errno, s->file, kind_of(s),
+                             "cannot make a pipe to the process that runs Gmsh");
   fflush(NULL); /* nothing buffered is written twice */
   pid_t parent = getpid(), pid = fork();
   if (pid < 0) {
     int e = errno;
     close(p[0]), close(p[1]);
-    return fmb_errorf_errno(err, e, s->file, kind_of(s), "cannot start the process that runs Gmsh");
+    return fmbi_errorf_errno(err, e, s->file, kind_of(s),
+                             "cannot start the process that runs Gmsh");
   }
   if (pid == 0) {
     close(p[0]);

@@ -98,9 +98,9 @@ static fmb_status check_included(scan *sc, const char *file, int line, const cha
     snprintf(full, sizeof full, "%s/%s", dir, name);
   char what[PATH_MAX * 2 + 64];
   snprintf(what, sizeof what, "the file '%s' of %s", full, cmd);
-  if (fmb_input_check(full, FMB_INPUT_MAX_MESH, what, sc->err)) {
+  if (fmbi_input_check(full, FMB_INPUT_MAX_MESH, what, sc->err)) {
     char src[600];
-    fmb_input_locate(sc->err, file, line, cmd);
+    fmbi_input_locate(sc->err, file, line, cmd);
     fmb_error_append(sc->err, "%s", source_of(sc, src, sizeof src));
     return sc->err->status;
   }
@@ -227,7 +227,7 @@ static fmb_status scan_file(scan *sc, const char *path, int depth) {
   size_t len = 0;
   char what[PATH_MAX + 32];
   snprintf(what, sizeof what, "the script '%s'", path);
-  fmb_status st = fmb_input_read(path, FMB_INPUT_MAX_MESH, what, &text, &len, sc->err);
+  fmb_status st = fmbi_input_read(path, FMB_INPUT_MAX_MESH, what, &text, &len, sc->err);
   if (!st)
     st = scan_text(sc, path, text, len, depth);
   free(text);
@@ -251,7 +251,7 @@ static fmb_status check_data_source(const fe_structure *s, const char *kind, fmb
                       s->mesh_file, msh ? "FILE.msh" : "FILE.step or FILE.stp");
   FILE *fp = fmb_input_fopen(s->mesh_file, FMB_INPUT_MAX_MESH, NULL, err);
   if (!fp)
-    return fmb_input_locate(err, s->file, s->mesh_line, kind);
+    return fmbi_input_locate(err, s->file, s->mesh_line, kind);
   char head[64] = "";
   size_t got = fread(head, 1, sizeof head - 1, fp);
   fclose(fp);
@@ -272,15 +272,15 @@ fmb_status fe_gmsh_check_source(const fe_structure *s, fmb_error *err) {
   const char *kind = kinds[s->mesh_kind];
   char what[1100];
   snprintf(what, sizeof what, "the mesh source '%s'", s->mesh_file);
-  if (fmb_input_check(s->mesh_file, FMB_INPUT_MAX_MESH, what, err))
-    return fmb_input_locate(err, s->file, s->mesh_line, kind);
+  if (fmbi_input_check(s->mesh_file, FMB_INPUT_MAX_MESH, what, err))
+    return fmbi_input_locate(err, s->file, s->mesh_line, kind);
   if (s->mesh_kind != 0)
     return check_data_source(s, kind, err);
   scan sc = {.s = s, .err = err};
   char dir[PATH_MAX];
   dir_of(s->mesh_file, dir, sizeof dir);
   if (!realpath(dir, sc.root))
-    return fmb_errorf_errno(err, errno, s->file, kind, "cannot resolve the folder of '%s'",
-                            s->mesh_file);
+    return fmbi_errorf_errno(err, errno, s->file, kind, "cannot resolve the folder of '%s'",
+                             s->mesh_file);
   return scan_file(&sc, s->mesh_file, 0);
 }

@@ -2,7 +2,7 @@
  * (format flexmb-structure) names a Gmsh mesh and what each physical group is; the mesh is
  * read through the Gmsh API, assembled over six DOFs per node with the element library
  * (fe_elem3d.h), constrained (clamps, rigid ties by elimination) and solved with the block
- * Lanczos of fe_lanczos.c. Internal: the public entry is fmb_fe_structure_solve (fe.h). */
+ * Lanczos of fe_lanczos.c. Internal: the public entry is fmbi_fe_structure_solve (fe.h). */
 #ifndef FLEXMB_FE_STRUCTURE_H
 #define FLEXMB_FE_STRUCTURE_H
 

@@ -16,7 +16,7 @@
 #define FE_PI 3.14159265358979323846
 
 /* The keys of each section (docs/fe_modal.md §11); the values are read below. */
-static const fmb_field structure_fields[] = {
+static const fmbi_field structure_fields[] = {
     FMB_SECTION("format", "flexmb-structure"),
     FMB_SECTION("version", "1"),
     FMB_SECTION("description", "a comment kept in the modal file"),
@@ -33,13 +33,13 @@ static const fmb_field structure_fields[] = {
     FMB_SECTION("shift_hz", "the Lanczos shift"),
     FMB_SECTION("elements_table", "write the elements table"),
     FMB_FIELDS_END};
-static const fmb_field material_fields[] = {
+static const fmbi_field material_fields[] = {
     FMB_SECTION("youngs", "Young's modulus (Pa, > 0)"),
     FMB_SECTION("poisson", "Poisson's ratio, in [0, 0.5) (default 0.3)"),
     FMB_SECTION("density", "kg/m^3, > 0"),
     FMB_SECTION("shear_factor", "the shells' transverse shear factor (default 5/6)"),
     FMB_FIELDS_END};
-static const fmb_field group_fields[] = {
+static const fmbi_field group_fields[] = {
     FMB_SECTION("shell", "{thickness, material}"),
     FMB_SECTION("beam", "{material, section | tube | rectangle, orientation}"),
     FMB_SECTION("mass", "{mass, inertia}: a point mass"),
@@ -53,39 +53,40 @@ static const fmb_field group_fields[] = {
     FMB_SECTION("entities", "{dim, tags}: a group made of Gmsh entities"),
     FMB_SECTION("ignore", "true: not part of the structure"),
     FMB_FIELDS_END};
-static const fmb_field rigid_fields[] = {FMB_SECTION("to", "the group tied to"), FMB_FIELDS_END};
-static const fmb_field shell_fields[] = {FMB_SECTION("thickness", "m, > 0"),
-                                         FMB_SECTION("material", "a material's name"),
-                                         FMB_FIELDS_END};
-static const fmb_field beam_fields[] = {
+static const fmbi_field rigid_fields[] = {FMB_SECTION("to", "the group tied to"), FMB_FIELDS_END};
+static const fmbi_field shell_fields[] = {FMB_SECTION("thickness", "m, > 0"),
+                                          FMB_SECTION("material", "a material's name"),
+                                          FMB_FIELDS_END};
+static const fmbi_field beam_fields[] = {
     FMB_SECTION("material", "a material's name"),
     FMB_SECTION("section", "{area, iy, iz, j}"),
     FMB_SECTION("tube", "{outer_diameter, wall}"),
     FMB_SECTION("rectangle", "{b, h}: b along y', h along z'"),
     FMB_SECTION("orientation", "a vector giving the section's y' axis"),
     FMB_FIELDS_END};
-static const fmb_field section_fields[] = {
+static const fmbi_field section_fields[] = {
     FMB_SECTION("area", "m^2"), FMB_SECTION("iy", "m^4, about y'"),
     FMB_SECTION("iz", "m^4, about z'"), FMB_SECTION("j", "the torsion constant, m^4"),
     FMB_FIELDS_END};
-static const fmb_field tube_fields[] = {FMB_SECTION("outer_diameter", "m"),
-                                        FMB_SECTION("wall", "m, at most the radius"),
-                                        FMB_FIELDS_END};
-static const fmb_field rectangle_fields[] = {FMB_SECTION("b", "m, along y'"),
-                                             FMB_SECTION("h", "m, along z'"), FMB_FIELDS_END};
-static const fmb_field mass_fields[] = {FMB_SECTION("mass", "kg, > 0"),
-                                        FMB_SECTION("inertia", "3 or 6 numbers (kg m^2)"),
-                                        FMB_FIELDS_END};
-static const fmb_field spring_fields[] = {
+static const fmbi_field tube_fields[] = {FMB_SECTION("outer_diameter", "m"),
+                                         FMB_SECTION("wall", "m, at most the radius"),
+                                         FMB_FIELDS_END};
+static const fmbi_field rectangle_fields[] = {FMB_SECTION("b", "m, along y'"),
+                                              FMB_SECTION("h", "m, along z'"), FMB_FIELDS_END};
+static const fmbi_field mass_fields[] = {FMB_SECTION("mass", "kg, > 0"),
+                                         FMB_SECTION("inertia", "3 or 6 numbers (kg m^2)"),
+                                         FMB_FIELDS_END};
+static const fmbi_field spring_fields[] = {
     FMB_SECTION("to", "the group at the other end"),
     FMB_SECTION("translational", "stiffness (N/m): 1 or 3 numbers"),
     FMB_SECTION("rotational", "stiffness (N m/rad): 1 or 3 numbers"),
     FMB_SECTION("axis", "the spring's axis"), FMB_FIELDS_END};
-static const fmb_field entities_fields[] = {FMB_SECTION("dim", "the entities' dimension"),
-                                            FMB_SECTION("tags", "their Gmsh tags"), FMB_FIELDS_END};
+static const fmbi_field entities_fields[] = {FMB_SECTION("dim", "the entities' dimension"),
+                                             FMB_SECTION("tags", "their Gmsh tags"),
+                                             FMB_FIELDS_END};
 
-const fmb_field *const *fe_structure_tables(void) {
-  static const fmb_field *const tables[] = {
+const fmbi_field *const *fe_structure_tables(void) {
+  static const fmbi_field *const tables[] = {
       structure_fields, material_fields, group_fields, rigid_fields,     shell_fields,
       beam_fields,      section_fields,  tube_fields,  rectangle_fields, mass_fields,
       spring_fields,    entities_fields, NULL};
@@ -93,51 +94,51 @@ const fmb_field *const *fe_structure_tables(void) {
 }
 
 typedef struct sreader {
-  fmb_yaml y;
+  fmbi_yaml y;
   fe_structure *s;
 } sreader;
 
-static fmb_status num_pos(const fmb_yaml *y, struct fy_node *map, const char *where,
+static fmb_status num_pos(const fmbi_yaml *y, struct fy_node *map, const char *where,
                           const char *key, int required, double *out) {
   int line = 0;
-  struct fy_node *v = fmb_yaml_get(map, key, &line);
+  struct fy_node *v = fmbi_yaml_get(map, key, &line);
   if (!v) {
     if (!required)
       return FMB_OK;
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(map, 0), where,
-                         "missing required field '%s'", key);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(map, 0), where,
+                          "missing required field '%s'", key);
   }
-  fmb_status st = fmb_yaml_number_bounded(y, v, line, where, key, 1e15, "", out);
+  fmb_status st = fmbi_yaml_number_bounded(y, v, line, where, key, 1e15, "", out);
   if (st)
     return st;
   if (!(*out > 0.0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be > 0, got %g", key, *out);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be > 0, got %g", key, *out);
   return FMB_OK;
 }
 
 /* materials: NAME: {youngs, poisson, density, shear_factor} */
-static fmb_status read_materials(const fmb_yaml *y, struct fy_node *mats, int line,
+static fmb_status read_materials(const fmbi_yaml *y, struct fy_node *mats, int line,
                                  fe_structure *s) {
-  fmb_status st = fmb_yaml_map(y, mats, line, "", "materials");
+  fmb_status st = fmbi_yaml_map(y, mats, line, "", "materials");
   if (st)
     return st;
   int n = fy_node_mapping_item_count(mats);
   s->mat = calloc((size_t)(n > 0 ? n : 1), sizeof *s->mat);
   if (!s->mat)
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "materials", "out of memory");
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "materials", "out of memory");
   void *it = NULL;
   struct fy_node_pair *pr;
   while ((pr = fy_node_mapping_iterate(mats, &it))) {
     fe_smat *m = &s->mat[s->n_mat];
     struct fy_node *k = fy_node_pair_key(pr), *v = fy_node_pair_value(pr);
-    int kl = fmb_yaml_line(k, line);
-    if ((st = fmb_yaml_string(y, k, kl, "materials", "name", m->name, sizeof m->name)))
+    int kl = fmbi_yaml_line(k, line);
+    if ((st = fmbi_yaml_string(y, k, kl, "materials", "name", m->name, sizeof m->name)))
       return st;
     char where[FE_SNAME + 16];
     snprintf(where, sizeof where, "materials.%s", m->name);
     m->line = kl;
-    if ((st = fmb_yaml_map(y, v, kl, where, m->name)) ||
-        (st = fmb_fields_check_keys(y, v, kl, where, material_fields)))
+    if ((st = fmbi_yaml_map(y, v, kl, where, m->name)) ||
+        (st = fmbi_fields_check_keys(y, v, kl, where, material_fields)))
       return st;
     m->m.poisson = 0.3;
     m->m.shear_factor = 5.0 / 6.0;
@@ -146,12 +147,12 @@ static fmb_status read_materials(const fmb_yaml *y, struct fy_node *mats, int li
         (st = num_pos(y, v, where, "shear_factor", 0, &m->m.shear_factor)))
       return st;
     int pl = 0;
-    struct fy_node *pn = fmb_yaml_get(v, "poisson", &pl);
-    if (pn && (st = fmb_yaml_number(y, pn, pl, where, "poisson", &m->m.poisson)))
+    struct fy_node *pn = fmbi_yaml_get(v, "poisson", &pl);
+    if (pn && (st = fmbi_yaml_number(y, pn, pl, where, "poisson", &m->m.poisson)))
       return st;
     if (!(m->m.poisson >= 0.0 && m->m.poisson < 0.5))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, pl ? pl : kl, where,
-                           "poisson must be in [0, 0.5), got %g", m->m.poisson);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, pl ? pl : kl, where,
+                            "poisson must be in [0, 0.5), got %g", m->m.poisson);
     s->n_mat++;
   }
   return FMB_OK;
@@ -177,7 +178,7 @@ static void name_list(const char *(*next)(int, void *), void *user, char *buf, s
 }
 
 /* Index of the name in a list, or a located error with did you mean / the valid names */
-static fmb_status find_name(const fmb_yaml *y, int line, const char *where, const char *what,
+static fmb_status find_name(const fmbi_yaml *y, int line, const char *where, const char *what,
                             const char *name, const char *(*next)(int, void *), void *user,
                             int *out) {
   for (int i = 0; next(i, user); i++)
@@ -187,29 +188,29 @@ static fmb_status find_name(const fmb_yaml *y, int line, const char *where, cons
   char list[1024];
   name_list(next, user, list, sizeof list);
   if (g)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "unknown %s '%s' (did you mean '%s'?)",
-                         what, name, g);
-  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "unknown %s '%s' (defined: %s)", what, name,
-                       list[0] ? list : "none");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "unknown %s '%s' (did you mean '%s'?)",
+                          what, name, g);
+  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "unknown %s '%s' (defined: %s)", what, name,
+                        list[0] ? list : "none");
 }
 
-static fmb_status ref_name(const fmb_yaml *y, struct fy_node *map, const char *where,
+static fmb_status ref_name(const fmbi_yaml *y, struct fy_node *map, const char *where,
                            const char *key, char *buf, int *line) {
   struct fy_node *v;
-  fmb_status st = fmb_yaml_require(y, map, fmb_yaml_line(map, 0), where, key, &v, line);
+  fmb_status st = fmbi_yaml_require(y, map, fmbi_yaml_line(map, 0), where, key, &v, line);
   if (st)
     return st;
-  return fmb_yaml_string(y, v, *line, where, key, buf, FE_SNAME);
+  return fmbi_yaml_string(y, v, *line, where, key, buf, FE_SNAME);
 }
 
 /* shell: {thickness, material} */
-static fmb_status read_shell(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+static fmb_status read_shell(const fmbi_yaml *y, struct fy_node *v, int line, const char *where,
                              fe_structure *s, fe_sgroup *g) {
   char name[FE_SNAME];
   int ml = 0;
   fmb_status st;
-  if ((st = fmb_yaml_map(y, v, line, where, "shell")) ||
-      (st = fmb_fields_check_keys(y, v, line, where, shell_fields)) ||
+  if ((st = fmbi_yaml_map(y, v, line, where, "shell")) ||
+      (st = fmbi_fields_check_keys(y, v, line, where, shell_fields)) ||
       (st = num_pos(y, v, where, "thickness", 1, &g->thickness)) ||
       (st = ref_name(y, v, where, "material", name, &ml)) ||
       (st = find_name(y, ml, where, "material", name, mat_name, s, &g->mat)))
@@ -227,39 +228,39 @@ static double rect_torsion(double b, double h) {
 
 /* The beam's section: section {area, iy, iz, j}, tube {outer_diameter, wall} or rectangle
  * {b, h} (b along y', h along z') */
-static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char *where,
+static fmb_status read_section(const fmbi_yaml *y, struct fy_node *v, const char *where,
                                fe_beam_section *sec) {
   int l = 0;
   struct fy_node *n;
   fmb_status st;
   char w[FE_SWHERE];
-  if ((n = fmb_yaml_get(v, "section", &l))) {
+  if ((n = fmbi_yaml_get(v, "section", &l))) {
     snprintf(w, sizeof w, "%.400s.section", where);
-    if ((st = fmb_yaml_map(y, n, l, w, "section")) ||
-        (st = fmb_fields_check_keys(y, n, l, w, section_fields)) ||
+    if ((st = fmbi_yaml_map(y, n, l, w, "section")) ||
+        (st = fmbi_fields_check_keys(y, n, l, w, section_fields)) ||
         (st = num_pos(y, n, w, "area", 1, &sec->area)) ||
         (st = num_pos(y, n, w, "iy", 1, &sec->iy)) || (st = num_pos(y, n, w, "iz", 1, &sec->iz)) ||
         (st = num_pos(y, n, w, "j", 1, &sec->j)))
       return st;
-  } else if ((n = fmb_yaml_get(v, "tube", &l))) {
+  } else if ((n = fmbi_yaml_get(v, "tube", &l))) {
     double D = 0, t = 0;
     snprintf(w, sizeof w, "%.400s.tube", where);
-    if ((st = fmb_yaml_map(y, n, l, w, "tube")) ||
-        (st = fmb_fields_check_keys(y, n, l, w, tube_fields)) ||
+    if ((st = fmbi_yaml_map(y, n, l, w, "tube")) ||
+        (st = fmbi_fields_check_keys(y, n, l, w, tube_fields)) ||
         (st = num_pos(y, n, w, "outer_diameter", 1, &D)) || (st = num_pos(y, n, w, "wall", 1, &t)))
       return st;
     if (2.0 * t > D)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "wall %g m is more than the radius %g m", t,
-                           0.5 * D);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, w, "wall %g m is more than the radius %g m", t,
+                            0.5 * D);
     double d = D - 2.0 * t; /* A = pi (D^2 - d^2) / 4, I = pi (D^4 - d^4) / 64, J = 2 I */
     sec->area = FE_PI * (D * D - d * d) / 4.0;
     sec->iy = sec->iz = FE_PI * (D * D * D * D - d * d * d * d) / 64.0;
     sec->j = 2.0 * sec->iy;
-  } else if ((n = fmb_yaml_get(v, "rectangle", &l))) {
+  } else if ((n = fmbi_yaml_get(v, "rectangle", &l))) {
     double b = 0, h = 0;
     snprintf(w, sizeof w, "%.400s.rectangle", where);
-    if ((st = fmb_yaml_map(y, n, l, w, "rectangle")) ||
-        (st = fmb_fields_check_keys(y, n, l, w, rectangle_fields)) ||
+    if ((st = fmbi_yaml_map(y, n, l, w, "rectangle")) ||
+        (st = fmbi_fields_check_keys(y, n, l, w, rectangle_fields)) ||
         (st = num_pos(y, n, w, "b", 1, &b)) || (st = num_pos(y, n, w, "h", 1, &h)))
       return st;
     sec->area = b * h;
@@ -267,59 +268,59 @@ static fmb_status read_section(const fmb_yaml *y, struct fy_node *v, const char 
     sec->iz = h * b * b * b / 12.0;
     sec->j = rect_torsion(b, h);
   } else
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(v, 0), where,
-                         "a beam needs one of section {area, iy, iz, j}, tube {outer_diameter, "
-                         "wall} or rectangle {b, h}");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(v, 0), where,
+                          "a beam needs one of section {area, iy, iz, j}, tube {outer_diameter, "
+                          "wall} or rectangle {b, h}");
   return FMB_OK;
 }
 
-static fmb_status read_beam(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+static fmb_status read_beam(const fmbi_yaml *y, struct fy_node *v, int line, const char *where,
                             fe_structure *s, fe_sgroup *g) {
   char name[FE_SNAME], w[FE_SWHERE];
   int ml = 0, ol = 0;
   fmb_status st;
   snprintf(w, sizeof w, "%.400s.beam", where);
-  if ((st = fmb_yaml_map(y, v, line, where, "beam")) ||
-      (st = fmb_fields_check_keys(y, v, line, w, beam_fields)) ||
+  if ((st = fmbi_yaml_map(y, v, line, where, "beam")) ||
+      (st = fmbi_fields_check_keys(y, v, line, w, beam_fields)) ||
       (st = ref_name(y, v, w, "material", name, &ml)) ||
       (st = find_name(y, ml, w, "material", name, mat_name, s, &g->mat)) ||
       (st = read_section(y, v, w, &g->sec)))
     return st;
   struct fy_node *o;
-  if ((st = fmb_yaml_require(y, v, line, w, "orientation", &o, &ol)) ||
-      (st = fmb_yaml_vec(y, o, ol, w, "orientation", 3, g->sec.v)))
+  if ((st = fmbi_yaml_require(y, v, line, w, "orientation", &o, &ol)) ||
+      (st = fmbi_yaml_vec(y, o, ol, w, "orientation", 3, g->sec.v)))
     return st;
   if (!(g->sec.v[0] * g->sec.v[0] + g->sec.v[1] * g->sec.v[1] + g->sec.v[2] * g->sec.v[2] > 0.0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, ol, w, "orientation must not be zero");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, ol, w, "orientation must not be zero");
   g->beam = 1;
   return FMB_OK;
 }
 
-static fmb_status read_mass(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+static fmb_status read_mass(const fmbi_yaml *y, struct fy_node *v, int line, const char *where,
                             fe_sgroup *g) {
   char w[FE_SWHERE];
   snprintf(w, sizeof w, "%.400s.mass", where);
   fmb_status st;
-  if ((st = fmb_yaml_map(y, v, line, where, "mass")) ||
-      (st = fmb_fields_check_keys(y, v, line, w, mass_fields)) ||
+  if ((st = fmbi_yaml_map(y, v, line, where, "mass")) ||
+      (st = fmbi_fields_check_keys(y, v, line, w, mass_fields)) ||
       (st = num_pos(y, v, w, "mass", 1, &g->pmass)))
     return st;
   int il = 0, count = 0;
-  struct fy_node *in = fmb_yaml_get(v, "inertia", &il);
+  struct fy_node *in = fmbi_yaml_get(v, "inertia", &il);
   if (in) {
-    if ((st = fmb_yaml_seq(y, in, il, w, "inertia", &count)))
+    if ((st = fmbi_yaml_seq(y, in, il, w, "inertia", &count)))
       return st;
     if (count != 3 && count != 6)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, il, w,
-                           "inertia takes 3 numbers [Ixx, Iyy, Izz] or 6 [Ixx, Iyy, Izz, Ixy, "
-                           "Iyz, Ixz], got %d",
-                           count);
-    if ((st = fmb_yaml_vec(y, in, il, w, "inertia", count, g->pinertia)))
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, il, w,
+                            "inertia takes 3 numbers [Ixx, Iyy, Izz] or 6 [Ixx, Iyy, Izz, Ixy, "
+                            "Iyz, Ixz], got %d",
+                            count);
+    if ((st = fmbi_yaml_vec(y, in, il, w, "inertia", count, g->pinertia)))
       return st;
     for (int k = 0; k < 3; k++)
       if (g->pinertia[k] < 0.0)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, il, w, "inertia[%d] must be >= 0, got %g", k,
-                             g->pinertia[k]);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, il, w, "inertia[%d] must be >= 0, got %g", k,
+                              g->pinertia[k]);
   }
   g->mass = 1;
   return FMB_OK;
@@ -343,40 +344,40 @@ static void axes_from(const double a[3], double R[9]) {
     R[3 * k + 0] = e1[k], R[3 * k + 1] = e2[k], R[3 * k + 2] = e3[k];
 }
 
-static fmb_status read_kvec(const fmb_yaml *y, struct fy_node *v, const char *w, const char *key,
+static fmb_status read_kvec(const fmbi_yaml *y, struct fy_node *v, const char *w, const char *key,
                             double *k) {
   int l = 0;
-  struct fy_node *n = fmb_yaml_get(v, key, &l);
+  struct fy_node *n = fmbi_yaml_get(v, key, &l);
   if (!n)
     return FMB_OK;
-  fmb_status st = fmb_yaml_vec(y, n, l, w, key, 3, k);
+  fmb_status st = fmbi_yaml_vec(y, n, l, w, key, 3, k);
   for (int i = 0; !st && i < 3; i++)
     if (!(k[i] >= 0.0) || k[i] > 1e15)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "%s[%d] must be in [0, 1e15], got %g", key, i,
-                           k[i]);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, w, "%s[%d] must be in [0, 1e15], got %g", key, i,
+                            k[i]);
   return st;
 }
 
 /* spring: {to, translational [3], rotational [3], axis [3]}; the group named by `to` is
  * resolved once every group is read */
-static fmb_status read_spring(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+static fmb_status read_spring(const fmbi_yaml *y, struct fy_node *v, int line, const char *where,
                               fe_sgroup *g, char *to, int *to_line) {
   char w[FE_SWHERE];
   snprintf(w, sizeof w, "%.400s.spring", where);
   fmb_status st;
-  if ((st = fmb_yaml_map(y, v, line, where, "spring")) ||
-      (st = fmb_fields_check_keys(y, v, line, w, spring_fields)) ||
+  if ((st = fmbi_yaml_map(y, v, line, where, "spring")) ||
+      (st = fmbi_fields_check_keys(y, v, line, w, spring_fields)) ||
       (st = ref_name(y, v, w, "to", to, to_line)) ||
       (st = read_kvec(y, v, w, "translational", g->kt)) ||
       (st = read_kvec(y, v, w, "rotational", g->kr)))
     return st;
   double a[3] = {1, 0, 0};
   int al = 0;
-  struct fy_node *an = fmb_yaml_get(v, "axis", &al);
-  if (an && (st = fmb_yaml_vec(y, an, al, w, "axis", 3, a)))
+  struct fy_node *an = fmbi_yaml_get(v, "axis", &al);
+  if (an && (st = fmbi_yaml_vec(y, an, al, w, "axis", 3, a)))
     return st;
   if (!(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] > 0.0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, al, w, "axis must not be zero");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, al, w, "axis must not be zero");
   if (an)
     axes_from(a, g->R);
   else
@@ -385,9 +386,9 @@ static fmb_status read_spring(const fmb_yaml *y, struct fy_node *v, int line, co
   return FMB_OK;
 }
 
-static fmb_status read_flag(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+static fmb_status read_flag(const fmbi_yaml *y, struct fy_node *v, int line, const char *where,
                             const char *key, int *flag) {
-  return fmb_yaml_bool(y, v, line, where, key, flag);
+  return fmbi_yaml_bool(y, v, line, where, key, flag);
 }
 
 typedef struct gref {
@@ -396,7 +397,7 @@ typedef struct gref {
 } gref;
 
 /* entities: {dim: 0..2, tags: [t, ...]} (tags left out: every entity of the dimension) */
-static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, const char *where,
+static fmb_status read_entities(const fmbi_yaml *y, struct fy_node *v, int line, const char *where,
                                 fe_sgroup *g) {
   char w[FE_SWHERE];
   snprintf(w, sizeof w, "%.400s.entities", where);
@@ -404,30 +405,30 @@ static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, 
   int l = 0, count = 0;
   long d;
   fmb_status st;
-  if ((st = fmb_yaml_map(y, v, line, where, "entities")) ||
-      (st = fmb_fields_check_keys(y, v, line, w, entities_fields)) ||
-      (st = fmb_yaml_require(y, v, line, w, "dim", &n, &l)) ||
-      (st = fmb_yaml_int(y, n, l, w, "dim", &d)))
+  if ((st = fmbi_yaml_map(y, v, line, where, "entities")) ||
+      (st = fmbi_fields_check_keys(y, v, line, w, entities_fields)) ||
+      (st = fmbi_yaml_require(y, v, line, w, "dim", &n, &l)) ||
+      (st = fmbi_yaml_int(y, n, l, w, "dim", &d)))
     return st;
   if (d < 0 || d > 2)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w,
-                         "dim is 0 (points), 1 (curves) or 2 (surfaces), got %ld", d);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, w,
+                          "dim is 0 (points), 1 (curves) or 2 (surfaces), got %ld", d);
   g->ent_dim = (int)d, g->n_ent = -1, g->ent_line = line;
-  if (!(n = fmb_yaml_get(v, "tags", &l)))
+  if (!(n = fmbi_yaml_get(v, "tags", &l)))
     return FMB_OK;
-  if ((st = fmb_yaml_seq(y, n, l, w, "tags", &count)))
+  if ((st = fmbi_yaml_seq(y, n, l, w, "tags", &count)))
     return st;
   if (count < 1 || count > FE_MAXENT)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "tags takes 1 to %d entity tags, got %d",
-                         FE_MAXENT, count);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, w, "tags takes 1 to %d entity tags, got %d",
+                          FE_MAXENT, count);
   for (int i = 0; i < count; i++) {
     long t;
     char f[24];
     snprintf(f, sizeof f, "tags[%d]", i);
-    if ((st = fmb_yaml_int(y, fmb_yaml_item(n, i), l, w, f, &t)))
+    if ((st = fmbi_yaml_int(y, fmbi_yaml_item(n, i), l, w, f, &t)))
       return st;
     if (t < 1 || t > 2147483647L)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, w, "%s must be a Gmsh tag >= 1, got %ld", f, t);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, w, "%s must be a Gmsh tag >= 1, got %ld", f, t);
     g->ent_tag[i] = (int)t;
   }
   g->n_ent = count;
@@ -435,32 +436,32 @@ static fmb_status read_entities(const fmb_yaml *y, struct fy_node *v, int line, 
 }
 
 /* One group: NAME: {shell, beam, mass, spring, rigid, clamp, hinge, attach, tip, entities} */
-static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_structure *s,
+static fmb_status read_group(const fmbi_yaml *y, struct fy_node *v, int kl, fe_structure *s,
                              fe_sgroup *g, gref *r) {
   char where[FE_SNAME + 16];
   snprintf(where, sizeof where, "groups.%s", g->name);
   fmb_status st;
-  if ((st = fmb_yaml_map(y, v, kl, where, g->name)) ||
-      (st = fmb_fields_check_keys(y, v, kl, where, group_fields)))
+  if ((st = fmbi_yaml_map(y, v, kl, where, g->name)) ||
+      (st = fmbi_fields_check_keys(y, v, kl, where, group_fields)))
     return st;
   int l = 0;
   struct fy_node *n;
-  if ((n = fmb_yaml_get(v, "entities", &l)) && (st = read_entities(y, n, l, where, g)))
+  if ((n = fmbi_yaml_get(v, "entities", &l)) && (st = read_entities(y, n, l, where, g)))
     return st;
-  if ((n = fmb_yaml_get(v, "shell", &l)) && (st = read_shell(y, n, l, where, s, g)))
+  if ((n = fmbi_yaml_get(v, "shell", &l)) && (st = read_shell(y, n, l, where, s, g)))
     return st;
-  if ((n = fmb_yaml_get(v, "beam", &l)) && (st = read_beam(y, n, l, where, s, g)))
+  if ((n = fmbi_yaml_get(v, "beam", &l)) && (st = read_beam(y, n, l, where, s, g)))
     return st;
-  if ((n = fmb_yaml_get(v, "mass", &l)) && (st = read_mass(y, n, l, where, g)))
+  if ((n = fmbi_yaml_get(v, "mass", &l)) && (st = read_mass(y, n, l, where, g)))
     return st;
-  if ((n = fmb_yaml_get(v, "spring", &l)) &&
+  if ((n = fmbi_yaml_get(v, "spring", &l)) &&
       (st = read_spring(y, n, l, where, g, r->spring_to, &r->spring_line)))
     return st;
-  if ((n = fmb_yaml_get(v, "rigid", &l))) {
+  if ((n = fmbi_yaml_get(v, "rigid", &l))) {
     char w[FE_SWHERE];
     snprintf(w, sizeof w, "%.400s.rigid", where);
-    if ((st = fmb_yaml_map(y, n, l, where, "rigid")) ||
-        (st = fmb_fields_check_keys(y, n, l, w, rigid_fields)) ||
+    if ((st = fmbi_yaml_map(y, n, l, where, "rigid")) ||
+        (st = fmbi_fields_check_keys(y, n, l, w, rigid_fields)) ||
         (st = ref_name(y, n, w, "to", r->rigid_to, &r->rigid_line)))
       return st;
     g->rigid = 1;
@@ -468,16 +469,16 @@ static fmb_status read_group(const fmb_yaml *y, struct fy_node *v, int kl, fe_st
   const char *flags[] = {"clamp", "pin", "hinge", "attach", "tip", "ignore"};
   int *dst[] = {&g->clamp, &g->pin, &g->hinge, &g->attach, &g->tip, &g->ignore};
   for (int i = 0; i < 6; i++)
-    if ((n = fmb_yaml_get(v, flags[i], &l)) && (st = read_flag(y, n, l, where, flags[i], dst[i])))
+    if ((n = fmbi_yaml_get(v, flags[i], &l)) && (st = read_flag(y, n, l, where, flags[i], dst[i])))
       return st;
   if (g->shell && g->beam)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, where,
-                         "a group is a shell surface or a beam curve, not both");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, kl, where,
+                          "a group is a shell surface or a beam curve, not both");
   return FMB_OK;
 }
 
 /* spring to / rigid to: existing groups, not the group itself */
-static fmb_status resolve_refs(const fmb_yaml *y, fe_structure *s, const gref *r) {
+static fmb_status resolve_refs(const fmbi_yaml *y, fe_structure *s, const gref *r) {
   fmb_status st;
   for (int i = 0; i < s->n_groups; i++) {
     fe_sgroup *g = &s->groups[i];
@@ -488,8 +489,8 @@ static fmb_status resolve_refs(const fmb_yaml *y, fe_structure *s, const gref *r
                           &g->spring_to)))
         return st;
       if (g->spring_to == i)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, r[i].spring_line, w,
-                             "a spring joins two different groups");
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, r[i].spring_line, w,
+                              "a spring joins two different groups");
     }
     if (g->rigid) {
       snprintf(w, sizeof w, "groups.%s.rigid", g->name);
@@ -497,37 +498,37 @@ static fmb_status resolve_refs(const fmb_yaml *y, fe_structure *s, const gref *r
                           &g->rigid_to)))
         return st;
       if (g->rigid_to == i)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, r[i].rigid_line, w,
-                             "a group cannot be tied to itself");
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, r[i].rigid_line, w,
+                              "a group cannot be tied to itself");
     }
   }
   return FMB_OK;
 }
 
-static fmb_status read_groups(const fmb_yaml *y, struct fy_node *gr, int line, fe_structure *s) {
-  fmb_status st = fmb_yaml_map(y, gr, line, "", "groups");
+static fmb_status read_groups(const fmbi_yaml *y, struct fy_node *gr, int line, fe_structure *s) {
+  fmb_status st = fmbi_yaml_map(y, gr, line, "", "groups");
   if (st)
     return st;
   int n = fy_node_mapping_item_count(gr);
   if (n < 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "groups", "no group given");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "groups", "no group given");
   s->groups = calloc((size_t)n, sizeof *s->groups);
   gref *r = calloc((size_t)n, sizeof *r);
   if (!s->groups || !r) {
     free(r);
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "groups", "out of memory");
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "groups", "out of memory");
   }
   void *it = NULL;
   struct fy_node_pair *pr;
   while (!st && (pr = fy_node_mapping_iterate(gr, &it))) {
     fe_sgroup *g = &s->groups[s->n_groups];
     struct fy_node *k = fy_node_pair_key(pr);
-    g->line = fmb_yaml_line(k, line);
+    g->line = fmbi_yaml_line(k, line);
     g->dim = -1;
-    st = fmb_yaml_string(y, k, g->line, "groups", "name", g->name, sizeof g->name);
+    st = fmbi_yaml_string(y, k, g->line, "groups", "name", g->name, sizeof g->name);
     for (int j = 0; !st && j < s->n_groups; j++)
       if (strcmp(s->groups[j].name, g->name) == 0)
-        st = fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups", "group '%s' given twice", g->name);
+        st = fmbi_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups", "group '%s' given twice", g->name);
     if (!st)
       st = read_group(y, fy_node_pair_value(pr), g->line, s, g, &r[s->n_groups]);
     s->n_groups++;
@@ -539,120 +540,120 @@ static fmb_status read_groups(const fmb_yaml *y, struct fy_node *gr, int line, f
 }
 
 /* geo: / msh: / step: exactly one, resolved against the structure file's folder */
-static fmb_status read_source(const fmb_yaml *y, struct fy_node *root, fe_structure *s) {
+static fmb_status read_source(const fmbi_yaml *y, struct fy_node *root, fe_structure *s) {
   static const char *const kinds[] = {"geo", "msh", "step"};
   int found = 0;
   for (int k = 0; k < 3; k++) {
     int l = 0;
-    struct fy_node *n = fmb_yaml_get(root, kinds[k], &l);
+    struct fy_node *n = fmbi_yaml_get(root, kinds[k], &l);
     if (!n)
       continue;
     if (found++)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, kinds[k],
-                           "give one mesh source: geo, msh or step, not two");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, kinds[k],
+                            "give one mesh source: geo, msh or step, not two");
     char rel[1024];
-    fmb_status st = fmb_yaml_string(y, n, l, "", kinds[k], rel, sizeof rel);
+    fmb_status st = fmbi_yaml_string(y, n, l, "", kinds[k], rel, sizeof rel);
     if (st)
       return st;
-    if (fmb_path_join_dir(s->file, rel, s->mesh_file, sizeof s->mesh_file) != 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, l, kinds[k], "path too long");
+    if (fmbi_path_join_dir(s->file, rel, s->mesh_file, sizeof s->mesh_file) != 0)
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, kinds[k], "path too long");
     s->mesh_kind = k;
     s->mesh_line = l;
   }
   if (!found)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(root, 1), "",
-                         "missing the mesh source: geo: FILE.geo, msh: FILE.msh or step: "
-                         "FILE.step");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(root, 1), "",
+                          "missing the mesh source: geo: FILE.geo, msh: FILE.msh or step: "
+                          "FILE.step");
   return FMB_OK;
 }
 
-static fmb_status read_settings(const fmb_yaml *y, struct fy_node *root, fe_structure *s) {
+static fmb_status read_settings(const fmbi_yaml *y, struct fy_node *root, fe_structure *s) {
   fmb_status st;
   int l = 0;
   struct fy_node *n;
-  if ((n = fmb_yaml_get(root, "mesh_size", &l))) {
+  if ((n = fmbi_yaml_get(root, "mesh_size", &l))) {
     if ((st = num_pos(y, root, "", "mesh_size", 1, &s->mesh_size)))
       return st;
     s->size_line = l;
   } else if (s->mesh_kind != 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, s->mesh_line, "mesh_size",
-                         "a geo or step source needs mesh_size (m), Gmsh's element size");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, s->mesh_line, "mesh_size",
+                          "a geo or step source needs mesh_size (m), Gmsh's element size");
   long v = 1;
-  if ((n = fmb_yaml_get(root, "element_order", &l)) &&
-      (st = fmb_yaml_int(y, n, l, "", "element_order", &v)))
+  if ((n = fmbi_yaml_get(root, "element_order", &l)) &&
+      (st = fmbi_yaml_int(y, n, l, "", "element_order", &v)))
     return st;
   if (v != 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, "element_order",
-                         "the element library has linear elements only: element_order 1, got %ld",
-                         v);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, "element_order",
+                          "the element library has linear elements only: element_order 1, got %ld",
+                          v);
   s->element_order = 1;
   v = 5;
-  if ((n = fmb_yaml_get(root, "modes", &l)) && (st = fmb_yaml_int(y, n, l, "", "modes", &v)))
+  if ((n = fmbi_yaml_get(root, "modes", &l)) && (st = fmbi_yaml_int(y, n, l, "", "modes", &v)))
     return st;
   if (v < 1 || v > 1000)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, "modes", "modes must be in [1, 1000], got %ld", v);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, "modes", "modes must be in [1, 1000], got %ld", v);
   s->n_modes = (int)v;
-  if ((n = fmb_yaml_get(root, "damping", &l)) &&
-      (st = fmb_yaml_number(y, n, l, "", "damping", &s->damping)))
+  if ((n = fmbi_yaml_get(root, "damping", &l)) &&
+      (st = fmbi_yaml_number(y, n, l, "", "damping", &s->damping)))
     return st;
   if (!(s->damping >= 0.0 && s->damping < 1.0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, l, "damping", "damping must be in [0, 1), got %g",
-                         s->damping);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, "damping", "damping must be in [0, 1), got %g",
+                          s->damping);
   double shz = 0.1; /* sigma = -(2 pi shift_hz)^2 */
-  if ((n = fmb_yaml_get(root, "shift_hz", &l)) && (st = num_pos(y, root, "", "shift_hz", 1, &shz)))
+  if ((n = fmbi_yaml_get(root, "shift_hz", &l)) && (st = num_pos(y, root, "", "shift_hz", 1, &shz)))
     return st;
   s->shift = -(2.0 * FE_PI * shz) * (2.0 * FE_PI * shz);
   s->recombine = 0;
-  if ((n = fmb_yaml_get(root, "recombine", &l)) &&
-      (st = fmb_yaml_bool(y, n, l, "", "recombine", &s->recombine)))
+  if ((n = fmbi_yaml_get(root, "recombine", &l)) &&
+      (st = fmbi_yaml_bool(y, n, l, "", "recombine", &s->recombine)))
     return st;
   s->elements_table = 1;
-  if ((n = fmb_yaml_get(root, "elements_table", &l)) &&
-      (st = fmb_yaml_bool(y, n, l, "", "elements_table", &s->elements_table)))
+  if ((n = fmbi_yaml_get(root, "elements_table", &l)) &&
+      (st = fmbi_yaml_bool(y, n, l, "", "elements_table", &s->elements_table)))
     return st;
   return FMB_OK;
 }
 
 /* At most one hinge and one tip group; a free structure (no clamp, no hinge) is fine */
-static fmb_status check_roles(const fmb_yaml *y, const fe_structure *s) {
+static fmb_status check_roles(const fmbi_yaml *y, const fe_structure *s) {
   int hinge = -1, tip = -1;
   for (int i = 0; i < s->n_groups; i++) {
     const fe_sgroup *g = &s->groups[i];
     if (g->hinge && hinge >= 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
-                           "two hinge groups ('%s' and '%s'): the structure has one hinge point",
-                           s->groups[hinge].name, g->name);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
+                            "two hinge groups ('%s' and '%s'): the structure has one hinge point",
+                            s->groups[hinge].name, g->name);
     if (g->tip && tip >= 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups", "two tip groups ('%s' and '%s')",
-                           s->groups[tip].name, g->name);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups", "two tip groups ('%s' and '%s')",
+                            s->groups[tip].name, g->name);
     hinge = g->hinge ? i : hinge;
     tip = g->tip ? i : tip;
     if (!(g->shell || g->beam || g->mass || g->spring || g->rigid || g->clamp || g->pin ||
           g->hinge || g->attach || g->tip || g->ignore))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
-                           "group '%s' has no role: give it shell, beam, mass, spring, rigid, "
-                           "clamp, pin, hinge, attach, tip (or ignore: true)",
-                           g->name);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
+                            "group '%s' has no role: give it shell, beam, mass, spring, rigid, "
+                            "clamp, pin, hinge, attach, tip (or ignore: true)",
+                            g->name);
   }
   return FMB_OK;
 }
 
-static fmb_status read_structure(const fmb_yaml *y, struct fy_node *root, fe_structure *s) {
+static fmb_status read_structure(const fmbi_yaml *y, struct fy_node *root, fe_structure *s) {
   fmb_status st;
   int l = 0;
   struct fy_node *n;
-  if ((st = fmb_yaml_header(y, root, "flexmb-structure")) ||
-      (st = fmb_fields_check_keys(y, root, 1, "", structure_fields)))
+  if ((st = fmbi_yaml_header(y, root, "flexmb-structure")) ||
+      (st = fmbi_fields_check_keys(y, root, 1, "", structure_fields)))
     return st;
-  if ((n = fmb_yaml_get(root, "description", &l)) &&
-      (st = fmb_yaml_text(y, n, l, "", "description")))
+  if ((n = fmbi_yaml_get(root, "description", &l)) &&
+      (st = fmbi_yaml_text(y, n, l, "", "description")))
     return st;
   if ((st = read_source(y, root, s)) || (st = read_settings(y, root, s)))
     return st;
-  if ((st = fmb_yaml_require(y, root, 1, "", "materials", &n, &l)) ||
+  if ((st = fmbi_yaml_require(y, root, 1, "", "materials", &n, &l)) ||
       (st = read_materials(y, n, l, s)))
     return st;
-  if ((st = fmb_yaml_require(y, root, 1, "", "groups", &n, &l)) || (st = read_groups(y, n, l, s)))
+  if ((st = fmbi_yaml_require(y, root, 1, "", "groups", &n, &l)) || (st = read_groups(y, n, l, s)))
     return st;
   return check_roles(y, s);
 }
@@ -664,13 +665,13 @@ fmb_status fe_structure_read(const char *path, fe_structure *s, fmb_error *err) 
                       "no structure file given, or its path is "
                       "too long");
   snprintf(s->file, sizeof s->file, "%s", path);
-  fmb_yaml y;
+  fmbi_yaml y;
   struct fy_node *root;
-  fmb_status st = fmb_yaml_open(&y, path, err, &root);
+  fmb_status st = fmbi_yaml_open(&y, path, err, &root);
   if (st)
     return st;
   st = read_structure(&y, root, s);
-  fmb_yaml_close(&y);
+  fmbi_yaml_close(&y);
   if (st)
     fe_structure_free(s);
   return st;

@@ -37,7 +37,7 @@ static void normalize_quats(const fmb_model *m, fmb_data *d, double *y, double m
 /* fmb_forward in SUNDIALS' shape. A numerical failure (singular Z, the Euler-angle guard,
  * non-finite values) is recoverable: an adaptive method retries with a smaller step. */
 static int mb_rhs(double t, const double *y, double *ydot, void *user) {
-  fmb_mb_rhs *c = user;
+  fmbi_mb_rhs *c = user;
   fmb_status st = fmb_forward(c->m, c->d, t, y, ydot, c->err);
   if (st == FMB_OK)
     return 0;
@@ -46,20 +46,20 @@ static int mb_rhs(double t, const double *y, double *ydot, void *user) {
 }
 
 fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
-  fmb_status cst = fmb_data_check_model(m, d, "fmb_step", err);
+  fmb_status cst = fmbi_data_check_model(m, d, "fmb_step", err);
   if (cst != FMB_OK)
     return cst;
-  if (s->ops != &fmb_fixed_ops)
+  if (s->ops != &fmbi_fixed_ops)
     return fmb_advance(m, d, s, d->t + h, err);
-  fmb_mb_rhs c = {m, d, err, 0, {0}};
+  fmbi_mb_rhs c = {m, d, err, 0, {0}};
   /* step a copy so that a failed step leaves the last good state in d */
   double *y = d->scratch_state;
   for (int i = 0; i < m->nstate; i++)
     y[i] = d->state[i];
-  if (fmb_fixed_step(s->content, mb_rhs, &c, d->t, h, y) != 0)
+  if (fmbi_fixed_step(s->content, mb_rhs, &c, d->t, h, y) != 0)
     return err ? err->status : FMB_ERR_NUMERIC;
   /* a step may jump over the Euler-angle singularity band */
-  fmb_status st = fmb_euler_band_check(m, d->state, y, d->t + h, err);
+  fmb_status st = fmbi_euler_band_check(m, d->state, y, d->t + h, err);
   if (st != FMB_OK)
     return st;
   normalize_quats(m, d, y, 0.0);
@@ -74,10 +74,10 @@ static fmb_status advance_fixed(const fmb_model *m, fmb_data *d, fmb_stepper *s,
                                 double *y, fmb_error *err) {
   long k;
   double h;
-  fmb_status st = fmb_fixed_substeps(&s->opt, t_out - d->t, &k, &h, err);
+  fmb_status st = fmbi_fixed_substeps(&s->opt, t_out - d->t, &k, &h, err);
   if (st != FMB_OK)
     return st;
-  fmb_mb_rhs c = {m, d, err, 0, {0}};
+  fmbi_mb_rhs c = {m, d, err, 0, {0}};
   const double *from = d->state;
   for (long i = 0; i < k; i++) {
     double ti = d->t + (double)i * h;
@@ -85,9 +85,9 @@ static fmb_status advance_fixed(const fmb_model *m, fmb_data *d, fmb_stepper *s,
       memcpy(s->yprev, y, sizeof(double) * (size_t)m->nstate);
       from = s->yprev;
     }
-    if (fmb_fixed_step(s->content, mb_rhs, &c, ti, h, y) != 0)
+    if (fmbi_fixed_step(s->content, mb_rhs, &c, ti, h, y) != 0)
       return err ? err->status : FMB_ERR_NUMERIC;
-    st = fmb_euler_band_check(m, from, y, i + 1 == k ? t_out : ti + h, err);
+    st = fmbi_euler_band_check(m, from, y, i + 1 == k ? t_out : ti + h, err);
     if (st != FMB_OK)
       return st;
     normalize_quats(m, d, y, 0.0);
@@ -99,7 +99,7 @@ static fmb_status advance_fixed(const fmb_model *m, fmb_data *d, fmb_stepper *s,
  * stepper's own record (the solver may recover from them) and reported when it gives up. */
 static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
                                    double *y, fmb_error *err) {
-  fmb_mb_rhs *c = &s->mb;
+  fmbi_mb_rhs *c = &s->mb;
   if (c->m != m || c->d != d)
     fmb_stepper_reset(s); /* another system: no history to go on from */
   c->m = m, c->d = d, c->err = &c->own, c->failed = 0;
@@ -109,7 +109,7 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
   if (st == FMB_OK) {
     /* as in fmb_step: passing through beta = +-pi/2 between two output times is the
      * Euler-angle singularity of eq. 18, even if no right-hand side was evaluated there */
-    st = fmb_euler_band_check(m, d->state, y, t_out, err);
+    st = fmbi_euler_band_check(m, d->state, y, t_out, err);
     if (st == FMB_OK)
       normalize_quats(m, d, y, QUAT_REINIT_DRIFT);
     return st;
@@ -118,7 +118,7 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
     /* the cause is the dynamics (singular Z, Euler-angle guard, ...): keep its words */
     *err = c->own;
     fmb_error_append(err, " (%s gave up at t = %.9g s after repeated right-hand-side failures)",
-                     fmb_sundials_solver_name(s->method), serr.time);
+                     fmbi_sundials_solver_name(s->method), serr.time);
     if (!isfinite(err->time))
       err->time = serr.time;
   } else if (err) {
@@ -129,28 +129,28 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
 
 fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
                        fmb_error *err) {
-  fmb_status cst = fmb_data_check_model(m, d, "fmb_advance", err);
+  fmb_status cst = fmbi_data_check_model(m, d, "fmb_advance", err);
   if (cst != FMB_OK)
     return cst;
   if (s->n != m->nstate)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "integrator",
                       "the stepper integrates %d values, the model's state has %d", s->n,
                       m->nstate);
-  fmb_status st = fmb_stepper_check_times(s, d->t, t_out, err);
+  fmb_status st = fmbi_stepper_check_times(s, d->t, t_out, err);
   if (st != FMB_OK)
     return st;
   /* work on a copy so that a failure leaves the last good state in d */
   double *y = d->scratch_state;
   memcpy(y, d->state, sizeof(double) * (size_t)m->nstate);
-  st = s->ops == &fmb_fixed_ops ? advance_fixed(m, d, s, t_out, y, err)
-                                : advance_adaptive(m, d, s, t_out, y, err);
+  st = s->ops == &fmbi_fixed_ops ? advance_fixed(m, d, s, t_out, y, err)
+                                 : advance_adaptive(m, d, s, t_out, y, err);
   if (st != FMB_OK)
     return st;
   for (int i = 0; i < m->nstate; i++)
     if (!isfinite(y[i])) {
       const char *name = m->state_name[i];
-      return fmb_errorf_at(err, FMB_ERR_NUMERIC, t_out, name,
-                           "non-finite state at t = %.9g s: %s = %g", t_out, name, y[i]);
+      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t_out, name,
+                            "non-finite state at t = %.9g s: %s = %g", t_out, name, y[i]);
     }
   memcpy(d->state, y, sizeof(double) * (size_t)m->nstate);
   d->t = t_out;

@@ -24,7 +24,7 @@ static void fixed_free(void *content) {
   free(s);
 }
 
-void *fmb_fixed_create(fmb_method method, int n, const fmb_stepper_options *opt) {
+void *fmbi_fixed_create(fmb_method method, int n, const fmb_stepper_options *opt) {
   fixed *s = calloc(1, sizeof *s);
   if (!s)
     return NULL;
@@ -98,7 +98,7 @@ static int rk4_step(fixed *s, fmb_rhs_fn f, void *user, double t, double h, doub
   return 0;
 }
 
-int fmb_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, double *y) {
+int fmbi_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, double *y) {
   fixed *s = content;
   int rc =
       s->method == FMB_METHOD_GILL ? gill_step(s, f, user, t, h, y) : rk4_step(s, f, user, t, h, y);
@@ -109,8 +109,8 @@ int fmb_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, 
   return rc;
 }
 
-fmb_status fmb_fixed_substeps(const fmb_stepper_options *opt, double dt, long *k, double *h,
-                              fmb_error *err) {
+fmb_status fmbi_fixed_substeps(const fmb_stepper_options *opt, double dt, long *k, double *h,
+                               fmb_error *err) {
   *k = 1, *h = dt;
   if (!(opt->max_step > 0) || fabs(dt) <= opt->max_step)
     return FMB_OK;
@@ -130,7 +130,7 @@ static fmb_status fixed_advance(void *content, fmb_rhs_fn f, void *user, double 
   fixed *s = content;
   long k;
   double h;
-  fmb_status st = fmb_fixed_substeps(&s->opt, t_out - t, &k, &h, err);
+  fmb_status st = fmbi_fixed_substeps(&s->opt, t_out - t, &k, &h, err);
   if (st != FMB_OK)
     return st;
   double *w = k == 1 ? y : s->ywork;
@@ -138,11 +138,11 @@ static fmb_status fixed_advance(void *content, fmb_rhs_fn f, void *user, double 
     w[i] = y[i];
   for (long i = 0; i < k; i++) {
     double ti = t + (double)i * h;
-    int rc = fmb_fixed_step(s, f, user, ti, h, w);
+    int rc = fmbi_fixed_step(s, f, user, ti, h, w);
     if (rc != 0)
-      return fmb_errorf_at(err, FMB_ERR_NUMERIC, ti, "integrator",
-                           "%s: the right-hand side returned %d in the step from t = %.9g s",
-                           fmb_method_name(s->method), rc, ti);
+      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, ti, "integrator",
+                            "%s: the right-hand side returned %d in the step from t = %.9g s",
+                            fmb_method_name(s->method), rc, ti);
   }
   for (int i = 0; w != y && i < s->n; i++)
     y[i] = w[i];
@@ -160,4 +160,4 @@ static void fixed_get_stats(const void *content, fmb_stepper_stats *st) {
   st->last_step = s->last_h;
 }
 
-const fmb_stepper_ops fmb_fixed_ops = {fixed_advance, fixed_reset, fixed_get_stats, fixed_free};
+const fmbi_stepper_ops fmbi_fixed_ops = {fixed_advance, fixed_reset, fixed_get_stats, fixed_free};

@@ -64,8 +64,9 @@ fmb_stepper *fmb_stepper_create_with(fmb_method method, int n, const fmb_stepper
   s->n = n;
   s->opt = *opt;
   s->yprev = yprev;
-  s->ops = fixed ? &fmb_fixed_ops : &fmb_sundials_ops;
-  s->content = fixed ? fmb_fixed_create(method, n, opt) : fmb_sundials_create(method, n, opt, err);
+  s->ops = fixed ? &fmbi_fixed_ops : &fmbi_sundials_ops;
+  s->content =
+      fixed ? fmbi_fixed_create(method, n, opt) : fmbi_sundials_create(method, n, opt, err);
   if (!s->content) {
     if (fixed)
       fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "integrator", "out of memory");
@@ -120,12 +121,12 @@ int fmb_method_from_name(const char *name, fmb_method *method) {
 }
 
 int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t, double h, double *y) {
-  if (s->ops == &fmb_fixed_ops)
-    return fmb_fixed_step(s->content, f, user, t, h, y);
+  if (s->ops == &fmbi_fixed_ops)
+    return fmbi_fixed_step(s->content, f, user, t, h, y);
   return fmb_stepper_advance(s, f, user, t, t + h, y, NULL) == FMB_OK ? 0 : -1;
 }
 
-fmb_status fmb_stepper_check_times(const fmb_stepper *s, double t, double t_out, fmb_error *err) {
+fmb_status fmbi_stepper_check_times(const fmb_stepper *s, double t, double t_out, fmb_error *err) {
   if (!isfinite(t) || !isfinite(t_out))
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "t_out",
                       "the times must be finite, got t = %g, t_out = %g", t, t_out);
@@ -143,7 +144,7 @@ fmb_status fmb_stepper_advance(fmb_stepper *s, fmb_rhs_fn f, void *user, double 
   fmb_error local;
   if (!err)
     err = &local;
-  fmb_status st = fmb_stepper_check_times(s, t, t_out, err);
+  fmb_status st = fmbi_stepper_check_times(s, t, t_out, err);
   if (st != FMB_OK)
     return st;
   return s->ops->advance(s->content, f, user, t, t_out, y, err);

@@ -7,52 +7,53 @@
 
 #include "flexmb/flexmb.h"
 
-typedef struct fmb_stepper_ops {
+typedef struct fmbi_stepper_ops {
   /* y (in place) from t to t_out, unchanged on failure; fills err (never NULL) on failure */
   fmb_status (*advance)(void *content, fmb_rhs_fn f, void *user, double t, double t_out, double *y,
                         fmb_error *err);
   void (*reset)(void *content);
   void (*get_stats)(const void *content, fmb_stepper_stats *stats);
   void (*free)(void *content);
-} fmb_stepper_ops;
+} fmbi_stepper_ops;
 
 /* The multibody right-hand side's context (advance.c): kept in the stepper so that its
  * address, the user pointer an adaptive method sees, is the same at every call. */
-typedef struct fmb_mb_rhs {
+typedef struct fmbi_mb_rhs {
   const fmb_model *m;
   fmb_data *d;
   fmb_error *err; /* where fmb_forward reports */
   int failed;     /* fmb_forward failed during the current advance */
   fmb_error own;  /* err for the adaptive methods (a failure they may recover from) */
-} fmb_mb_rhs;
+} fmbi_mb_rhs;
 
 struct fmb_stepper {
   fmb_method method;
   int n;
   fmb_stepper_options opt;
-  const fmb_stepper_ops *ops;
+  const fmbi_stepper_ops *ops;
   void *content;
   double *yprev; /* [n] the state before a fixed substep (advance.c's Euler-band check) */
-  fmb_mb_rhs mb;
+  fmbi_mb_rhs mb;
 };
 
 /* FMB_ERR_INPUT unless t and t_out are finite and t_out is not past the stop time. */
-fmb_status fmb_stepper_check_times(const fmb_stepper *s, double t, double t_out, fmb_error *err);
+fmb_status fmbi_stepper_check_times(const fmb_stepper *s, double t, double t_out, fmb_error *err);
 
 /* The fixed-step family (integrators.c): content for a state of n, NULL if out of memory. */
-extern const fmb_stepper_ops fmb_fixed_ops;
-void *fmb_fixed_create(fmb_method method, int n, const fmb_stepper_options *opt);
+extern const fmbi_stepper_ops fmbi_fixed_ops;
+void *fmbi_fixed_create(fmb_method method, int n, const fmb_stepper_options *opt);
 /* One step of h, the rhs status (0 = ok); y unchanged on failure. */
-int fmb_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, double *y);
+int fmbi_fixed_step(void *content, fmb_rhs_fn f, void *user, double t, double h, double *y);
 /* The k >= 1 equal steps h of an advance over dt under the options (k = 1, h = dt without
  * max_step); FMB_ERR_INPUT when k would exceed max_steps. */
-fmb_status fmb_fixed_substeps(const fmb_stepper_options *opt, double dt, long *k, double *h,
-                              fmb_error *err);
+fmb_status fmbi_fixed_substeps(const fmb_stepper_options *opt, double dt, long *k, double *h,
+                               fmb_error *err);
 
 /* The SUNDIALS family (sundials.c): NULL on error (err filled). */
-extern const fmb_stepper_ops fmb_sundials_ops;
-void *fmb_sundials_create(fmb_method method, int n, const fmb_stepper_options *opt, fmb_error *err);
+extern const fmbi_stepper_ops fmbi_sundials_ops;
+void *fmbi_sundials_create(fmb_method method, int n, const fmb_stepper_options *opt,
+                           fmb_error *err);
 /* "CVODE", "ARKODE/ERKStep", "ARKODE/ARKStep": the solver's name in messages. */
-const char *fmb_sundials_solver_name(fmb_method method);
+const char *fmbi_sundials_solver_name(fmb_method method);
 
 #endif

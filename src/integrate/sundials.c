@@ -54,7 +54,7 @@ typedef struct sun {
   fmb_stepper_stats before; /* counters of the runs before the last restart */
 } sun;
 
-const char *fmb_sundials_solver_name(fmb_method method) {
+const char *fmbi_sundials_solver_name(fmb_method method) {
   return method == FMB_METHOD_ARKODE_ERK    ? "ARKODE/ERKStep"
          : method == FMB_METHOD_ARKODE_DIRK ? "ARKODE/ARKStep"
                                             : "CVODE";
@@ -115,14 +115,14 @@ static void sun_free(void *content) {
     int flag_ = (call);                                                                            \
     if (flag_ < 0) {                                                                               \
       fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "integrator",                                        \
-                 "%s set-up failed: %s returned %d%s%s", fmb_sundials_solver_name(s->method),      \
+                 "%s set-up failed: %s returned %d%s%s", fmbi_sundials_solver_name(s->method),     \
                  #call, flag_, s->sun_msg[0] ? ": " : "", s->sun_msg);                             \
       goto fail;                                                                                   \
     }                                                                                              \
   } while (0)
 
-void *fmb_sundials_create(fmb_method method, int n, const fmb_stepper_options *opt,
-                          fmb_error *err) {
+void *fmbi_sundials_create(fmb_method method, int n, const fmb_stepper_options *opt,
+                           fmb_error *err) {
   sun *s = calloc(1, sizeof *s);
   if (!s) {
     fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "integrator", "out of memory");
@@ -142,7 +142,7 @@ void *fmb_sundials_create(fmb_method method, int n, const fmb_stepper_options *o
   }
   if (!s->y || (s->kind != KIND_ERK && !s->LS)) {
     fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "integrator", "out of memory for %s",
-               fmb_sundials_solver_name(method));
+               fmbi_sundials_solver_name(method));
     goto fail;
   }
   return s;
@@ -268,15 +268,15 @@ static fmb_status failure(const sun *s, int flag, fmb_error *err) {
     ERKStepGetCurrentTime(s->mem, &tcur);
   else
     ARKStepGetCurrentTime(s->mem, &tcur);
-  const char *name = fmb_sundials_solver_name(s->method);
+  const char *name = fmbi_sundials_solver_name(s->method);
   if (s->rhs_rc != 0)
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, tcur, "integrator",
-                         "%s gave up at t = %.9g s after repeated right-hand-side failures (the "
-                         "last returned %d at t = %.9g s)",
-                         name, tcur, s->rhs_rc, s->rhs_t);
-  return fmb_errorf_at(err, FMB_ERR_NUMERIC, tcur, "integrator",
-                       "%s failed at t = %.9g s (flag %d): %s", name, tcur, flag,
-                       s->sun_msg[0] ? s->sun_msg : "no message");
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, tcur, "integrator",
+                          "%s gave up at t = %.9g s after repeated right-hand-side failures (the "
+                          "last returned %d at t = %.9g s)",
+                          name, tcur, s->rhs_rc, s->rhs_t);
+  return fmbi_errorf_at(err, FMB_ERR_NUMERIC, tcur, "integrator",
+                        "%s failed at t = %.9g s (flag %d): %s", name, tcur, flag,
+                        s->sun_msg[0] ? s->sun_msg : "no message");
 }
 
 static fmb_status sun_advance(void *content, fmb_rhs_fn f, void *user, double t, double t_out,
@@ -376,4 +376,4 @@ static void sun_get_stats(const void *content, fmb_stepper_stats *st) {
     st->last_step = b->last_step; /* no step since the last restart */
 }
 
-const fmb_stepper_ops fmb_sundials_ops = {sun_advance, sun_reset, sun_get_stats, sun_free};
+const fmbi_stepper_ops fmbi_sundials_ops = {sun_advance, sun_reset, sun_get_stats, sun_free};

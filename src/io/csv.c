@@ -7,13 +7,13 @@
 #include "util/errors.h"
 #include "util/input_file.h"
 
-void fmb_csv_write_header(FILE *fp, const char (*names)[FMB_NAME_MAX], int n) {
+void fmbi_csv_write_header(FILE *fp, const char (*names)[FMB_NAME_MAX], int n) {
   for (int k = 0; k < n; k++)
     fprintf(fp, k ? ",%s" : "%s", names[k]);
   fputc('\n', fp);
 }
 
-char *fmb_csv_trim(char *s) {
+char *fmbi_csv_trim(char *s) {
   while (isspace((unsigned char)*s))
     s++;
   size_t n = strlen(s);
@@ -26,13 +26,13 @@ char *fmb_csv_trim(char *s) {
   return s;
 }
 
-fmb_status fmb_csv_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
-                             fmb_error *err) {
+fmb_status fmbi_csv_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                              fmb_error *err) {
   *text = NULL;
   *len = 0;
   char *buf = NULL;
   size_t n = 0;
-  fmb_status st = fmb_input_read(path, max_bytes, NULL, &buf, &n, err);
+  fmb_status st = fmbi_input_read(path, max_bytes, NULL, &buf, &n, err);
   if (st)
     return st;
   const char *nul = memchr(buf, '\0', n);

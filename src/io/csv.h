@@ -7,16 +7,16 @@
 #include "flexmb/flexmb.h"
 
 /* The header row: the n names separated by commas, then a newline. */
-void fmb_csv_write_header(FILE *fp, const char (*names)[FMB_NAME_MAX], int n);
+void fmbi_csv_write_header(FILE *fp, const char (*names)[FMB_NAME_MAX], int n);
 
 /* Trim a CSV field in place (white space, surrounding double quotes); returns its start. */
-char *fmb_csv_trim(char *s);
+char *fmbi_csv_trim(char *s);
 
 /* The whole file into *text (malloc'd, NUL-terminated, *len bytes), for a reader that splits
  * it into C strings: FMB_ERR_INPUT naming the file when it cannot be read, is larger than
  * max_bytes, or holds a NUL byte (then with its line and byte offset: such a reader would stop
  * there and drop the rest of the line or of the file without a word). */
-fmb_status fmb_csv_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
-                             fmb_error *err);
+fmb_status fmbi_csv_read_text(const char *path, size_t max_bytes, char **text, size_t *len,
+                              fmb_error *err);
 
 #endif

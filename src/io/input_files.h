@@ -10,7 +10,7 @@
 int fmb_spec_inputs(const fmb_model_spec *spec, fmb_file_list *l);
 
 /* fmb_model_load_warn, adding the files the model read to inputs (NULL: not recorded). */
-fmb_model *fmb_model_load_inputs(const char *path, fmb_error *err, fmb_error **warnings,
-                                 int *n_warnings, fmb_file_list *inputs);
+fmb_model *fmbi_model_load_inputs(const char *path, fmb_error *err, fmb_error **warnings,
+                                  int *n_warnings, fmb_file_list *inputs);
 
 #endif

@@ -10,7 +10,7 @@
  * qpos is [r; quat(A_01)] and whose angular velocity is in the body frame (MuJoCo's). Fixed
  * hinges are merged by the compiler: the composite is one body. The body's mass, centroid and
  * inertia about the centroid (body frame) are <inertial pos quat mass diaginertia>: I = V D V^T
- * (fmb_sym3_eigen, exact to rounding), quat = quat(V), diaginertia = D, which MuJoCo keeps as
+ * (fmbi_sym3_eigen, exact to rounding), quat = quat(V), diaginertia = D, which MuJoCo keeps as
  * they are (body_iquat, body_inertia); fullinertia would have MuJoCo diagonalize I itself, to
  * about 1e-8 relative only. A diagonal I gives quat 1 0 0 0 and its diagonal. A flexible body
  * is its undeformed rigid equivalent (a = 0: fmb_model_body_com, fmb_model_body_inertia).
@@ -34,7 +34,7 @@ void fmb_mjcf_options_default(fmb_mjcf_options *o) {
   o->timestep = 1e-3;
 }
 
-const char *fmb_mjcf_num(char buf[32], double x) {
+const char *fmbi_mjcf_num(char buf[32], double x) {
   for (int p = 15; p <= 17; p++) {
     snprintf(buf, 32, "%.*g", p, x);
     if (strtod(buf, NULL) == x)
@@ -43,9 +43,9 @@ const char *fmb_mjcf_num(char buf[32], double x) {
   return buf;
 }
 
-void fmb_mjcf_put3(FILE *fp, const double v[3]) {
+void fmbi_mjcf_put3(FILE *fp, const double v[3]) {
   char a[32], b[32], c[32];
-  fprintf(fp, "%s %s %s", fmb_mjcf_num(a, v[0]), fmb_mjcf_num(b, v[1]), fmb_mjcf_num(c, v[2]));
+  fprintf(fp, "%s %s %s", fmbi_mjcf_num(a, v[0]), fmbi_mjcf_num(b, v[1]), fmbi_mjcf_num(c, v[2]));
 }
 
 /* The length of the UTF-8 sequence of a character XML 1.0 allows at s (0: none, an invalid
@@ -65,7 +65,7 @@ static int xml_char_len(const unsigned char *s) {
   return n;
 }
 
-void fmb_mjcf_put_name(FILE *fp, const char *s) {
+void fmbi_mjcf_put_name(FILE *fp, const char *s) {
   const unsigned char *u = (const unsigned char *)s;
   while (*u) {
     int n = xml_char_len(u);
@@ -103,7 +103,7 @@ void fmb_mjcf_put_name(FILE *fp, const char *s) {
 }
 
 /* Unit quaternion [w x y z] of a rotation matrix (row-major), Shepperd's method, w >= 0. */
-void fmb_mjcf_mat_to_quat(const double R[9], double q[4]) {
+void fmbi_mjcf_mat_to_quat(const double R[9], double q[4]) {
   double tr = R[0] + R[4] + R[8];
   if (tr > 0) {
     double s = 2.0 * sqrt(1.0 + tr);
@@ -131,15 +131,15 @@ static void body_open(FILE *fp, const fmb_model *m, int j, int ind) {
   if (fmb_model_hinge_type(m, j) != FMB_HINGE_FREE) {
     for (int r = 0; r < 3; r++)
       pos[r] = p[r] + D0[3 * r] * a[0] + D0[3 * r + 1] * a[1] + D0[3 * r + 2] * a[2];
-    fmb_mjcf_mat_to_quat(D0, q);
+    fmbi_mjcf_mat_to_quat(D0, q);
   }
   char w[32];
   fprintf(fp, "%*s<body name=\"", ind, "");
-  fmb_mjcf_put_name(fp, fmb_model_body_name(m, j));
+  fmbi_mjcf_put_name(fp, fmb_model_body_name(m, j));
   fprintf(fp, "\" pos=\"");
-  fmb_mjcf_put3(fp, pos);
-  fprintf(fp, "\" quat=\"%s ", fmb_mjcf_num(w, q[0]));
-  fmb_mjcf_put3(fp, q + 1);
+  fmbi_mjcf_put3(fp, pos);
+  fprintf(fp, "\" quat=\"%s ", fmbi_mjcf_num(w, q[0]));
+  fmbi_mjcf_put3(fp, q + 1);
   fprintf(fp, "\">\n");
 }
 
@@ -147,7 +147,7 @@ static void body_open(FILE *fp, const fmb_model *m, int j, int ind) {
 static void joint(FILE *fp, const fmb_model *m, int j, int ind) {
   fmb_hinge_type t = fmb_model_hinge_type(m, j);
   fprintf(fp, "%*s<%s name=\"", ind, "", t == FMB_HINGE_FREE ? "freejoint" : "joint");
-  fmb_mjcf_put_name(fp, fmb_model_hinge_name(m, j));
+  fmbi_mjcf_put_name(fp, fmb_model_hinge_name(m, j));
   if (t == FMB_HINGE_FREE) {
     fprintf(fp, "\"/>\n");
     return;
@@ -159,15 +159,15 @@ static void joint(FILE *fp, const fmb_model *m, int j, int ind) {
   for (int k = 0; k < 3; k++)
     a[k] = 0.0 - a[k];
   fprintf(fp, "\" type=\"%s\" pos=\"", t == FMB_HINGE_PRISMATIC ? "slide" : "hinge");
-  fmb_mjcf_put3(fp, a);
+  fmbi_mjcf_put3(fp, a);
   fprintf(fp, "\" axis=\"");
-  fmb_mjcf_put3(fp, axis);
+  fmbi_mjcf_put3(fp, axis);
   if (fmb_model_hinge_limits(m, j, &lo, &hi))
-    fprintf(fp, "\" limited=\"true\" range=\"%s %s", fmb_mjcf_num(l, lo), fmb_mjcf_num(u, hi));
+    fprintf(fp, "\" limited=\"true\" range=\"%s %s", fmbi_mjcf_num(l, lo), fmbi_mjcf_num(u, hi));
   else
     fprintf(fp, "\" limited=\"false");
   fprintf(fp, "\" damping=\"%s\" armature=\"0\" stiffness=\"0\" frictionloss=\"0\"/>\n",
-          fmb_mjcf_num(c, fmb_model_hinge_damping(m, j)));
+          fmbi_mjcf_num(c, fmb_model_hinge_damping(m, j)));
 }
 
 /* <inertial>, then the body's geometry (mjcf_geoms.c) or, for a body without any, a box site
@@ -179,27 +179,27 @@ static void inertial(FILE *fp, const fmb_model *m, int b, int ind) {
   char w[32], ms[32];
   fmb_model_body_com(m, b, c);
   fmb_model_body_inertia(m, b, I);
-  fmb_sym3_eigen(I, V, D); /* the principal axes: columns of V, in the body frame */
-  fmb_mjcf_mat_to_quat(V, q);
+  fmbi_sym3_eigen(I, V, D); /* the principal axes: columns of V, in the body frame */
+  fmbi_mjcf_mat_to_quat(V, q);
   fprintf(fp, "%*s<inertial pos=\"", ind, "");
-  fmb_mjcf_put3(fp, c);
-  fprintf(fp, "\" quat=\"%s ", fmb_mjcf_num(w, q[0]));
-  fmb_mjcf_put3(fp, q + 1);
-  fprintf(fp, "\" mass=\"%s\" diaginertia=\"", fmb_mjcf_num(ms, mass));
-  fmb_mjcf_put3(fp, D);
+  fmbi_mjcf_put3(fp, c);
+  fprintf(fp, "\" quat=\"%s ", fmbi_mjcf_num(w, q[0]));
+  fmbi_mjcf_put3(fp, q + 1);
+  fprintf(fp, "\" mass=\"%s\" diaginertia=\"", fmbi_mjcf_num(ms, mass));
+  fmbi_mjcf_put3(fp, D);
   fprintf(fp, "\"/>\n");
-  if (fmb_mjcf_put_geoms(fp, m, b, ind) > 0)
+  if (fmbi_mjcf_put_geoms(fp, m, b, ind) > 0)
     return;
   for (int k = 0; k < 3; k++) {
     double e2 = 6.0 * (I[0] + I[4] + I[8] - 2.0 * I[4 * k]) / mass;
     h[k] = fmax(0.5 * sqrt(fmax(e2, 0.0)), 0.01);
   }
   fprintf(fp, "%*s<site name=\"", ind, "");
-  fmb_mjcf_put_name(fp, fmb_model_body_name(m, b));
+  fmbi_mjcf_put_name(fp, fmb_model_body_name(m, b));
   fprintf(fp, "_box\" type=\"box\" pos=\"");
-  fmb_mjcf_put3(fp, c);
+  fmbi_mjcf_put3(fp, c);
   fprintf(fp, "\" size=\"");
-  fmb_mjcf_put3(fp, h);
+  fmbi_mjcf_put3(fp, h);
   fprintf(fp, "\" rgba=\"%s\"/>\n",
           fmb_model_body_nmodes(m, b) ? "0.3 0.5 0.9 0.6" : "0.7 0.7 0.7 1");
 }
@@ -233,7 +233,7 @@ static fmb_status check_model(const fmb_model *m, fmb_error *err) {
 static void write_mjcf(FILE *fp, const fmb_model *m, const fmb_mjcf_options *o) {
   char ts[32];
   fprintf(fp, "<mujoco model=\"");
-  fmb_mjcf_put_name(fp, fmb_model_name(m));
+  fmbi_mjcf_put_name(fp, fmb_model_name(m));
   fprintf(fp,
           "\">\n"
           "  <!-- written by flexmb %s: the rigid part of the model; flexible bodies as their\n"
@@ -243,10 +243,10 @@ static void write_mjcf(FILE *fp, const fmb_model *m, const fmb_mjcf_options *o) 
           "  <option timestep=\"%s\" gravity=\"0 0 0\" integrator=\"RK4\">\n"
           "    <flag contact=\"disable\"/>\n"
           "  </option>\n",
-          FMB_VERSION_STRING, fmb_mjcf_num(ts, o->timestep));
-  fmb_mjcf_put_assets(fp, m, o);
+          FMB_VERSION_STRING, fmbi_mjcf_num(ts, o->timestep));
+  fmbi_mjcf_put_assets(fp, m, o);
   fprintf(fp, "  <worldbody>\n");
-  fmb_mjcf_put_geoms(fp, m, -1, 4); /* the shapes on B0 */
+  fmbi_mjcf_put_geoms(fp, m, -1, 4); /* the shapes on B0 */
   for (int j = 0; j < fmb_model_nbody(m); j++)
     if (fmb_model_hinge_parent(m, j) < 0)
       emit_body(fp, m, j, 0);

@@ -49,7 +49,7 @@ static int mesh_file(const fmb_geom *g, char out[FMB_PATH_MAX], char *why, size_
   return 1;
 }
 
-void fmb_mjcf_put_assets(FILE *fp, const fmb_model *m, const fmb_mjcf_options *o) {
+void fmbi_mjcf_put_assets(FILE *fp, const fmb_model *m, const fmb_mjcf_options *o) {
   int any = 0;
   for (int k = 0; k < fmb_model_ngeom(m); k++) {
     const fmb_geom *g = fmb_model_geom(m, k);
@@ -69,9 +69,9 @@ void fmb_mjcf_put_assets(FILE *fp, const fmb_model *m, const fmb_mjcf_options *o
     if (!any++)
       fprintf(fp, "  <asset>\n");
     fprintf(fp, "    <mesh name=\"mesh%d\" file=\"", k);
-    fmb_mjcf_put_name(fp, path);
+    fmbi_mjcf_put_name(fp, path);
     fprintf(fp, "\" scale=\"");
-    fmb_mjcf_put3(fp, g->size);
+    fmbi_mjcf_put3(fp, g->size);
     fprintf(fp, "\"/>\n");
   }
   if (any)
@@ -84,39 +84,39 @@ static int put_geom(FILE *fp, const fmb_geom *g, int k, int ind) {
   if (g->kind == FMB_GEOM_MESH && !mesh_file(g, path, why, sizeof why))
     return 0;
   double q[4];
-  fmb_mjcf_mat_to_quat(g->R, q);
+  fmbi_mjcf_mat_to_quat(g->R, q);
   fprintf(fp, "%*s<geom name=\"", ind, "");
-  fmb_mjcf_put_name(fp, g->body);
+  fmbi_mjcf_put_name(fp, g->body);
   fprintf(fp, "_g%d\" type=\"%s\" ", k,
           g->kind == FMB_GEOM_BOX        ? "box"
           : g->kind == FMB_GEOM_CYLINDER ? "cylinder"
           : g->kind == FMB_GEOM_SPHERE   ? "sphere"
                                          : "mesh");
   if (g->kind == FMB_GEOM_BOX)
-    fprintf(fp, "size=\"%s %s %s\"", fmb_mjcf_num(a, 0.5 * g->size[0]),
-            fmb_mjcf_num(b, 0.5 * g->size[1]), fmb_mjcf_num(c, 0.5 * g->size[2]));
+    fprintf(fp, "size=\"%s %s %s\"", fmbi_mjcf_num(a, 0.5 * g->size[0]),
+            fmbi_mjcf_num(b, 0.5 * g->size[1]), fmbi_mjcf_num(c, 0.5 * g->size[2]));
   else if (g->kind == FMB_GEOM_CYLINDER)
-    fprintf(fp, "size=\"%s %s\"", fmb_mjcf_num(a, g->size[0]), fmb_mjcf_num(b, 0.5 * g->size[1]));
+    fprintf(fp, "size=\"%s %s\"", fmbi_mjcf_num(a, g->size[0]), fmbi_mjcf_num(b, 0.5 * g->size[1]));
   else if (g->kind == FMB_GEOM_SPHERE)
-    fprintf(fp, "size=\"%s\"", fmb_mjcf_num(a, g->size[0]));
+    fprintf(fp, "size=\"%s\"", fmbi_mjcf_num(a, g->size[0]));
   else
     fprintf(fp, "mesh=\"mesh%d\"", k);
   fprintf(fp, " pos=\"");
-  fmb_mjcf_put3(fp, g->pos);
-  fprintf(fp, "\" quat=\"%s ", fmb_mjcf_num(a, q[0]));
-  fmb_mjcf_put3(fp, q + 1);
+  fmbi_mjcf_put3(fp, g->pos);
+  fprintf(fp, "\" quat=\"%s ", fmbi_mjcf_num(a, q[0]));
+  fmbi_mjcf_put3(fp, q + 1);
   fprintf(fp, "\" group=\"%d\" density=\"0\" contype=\"0\" conaffinity=\"0\"",
           g->collision ? 3 : 2);
   if (g->rgba[0] != 0 || g->rgba[1] != 0 || g->rgba[2] != 0 || g->rgba[3] != 0) {
     fprintf(fp, " rgba=\"");
-    fmb_mjcf_put3(fp, g->rgba);
-    fprintf(fp, " %s\"", fmb_mjcf_num(a, g->rgba[3]));
+    fmbi_mjcf_put3(fp, g->rgba);
+    fprintf(fp, " %s\"", fmbi_mjcf_num(a, g->rgba[3]));
   }
   fprintf(fp, "/>\n");
   return 1;
 }
 
-int fmb_mjcf_put_geoms(FILE *fp, const fmb_model *m, int b, int ind) {
+int fmbi_mjcf_put_geoms(FILE *fp, const fmb_model *m, int b, int ind) {
   int n = 0;
   for (int k = 0; k < fmb_model_ngeom(m); k++)
     if (fmb_model_geom_body(m, k) == b)

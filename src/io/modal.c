@@ -96,7 +96,7 @@ void fmb_modal_free(fmb_modal *m) {
   free(m->zeta);
   free(m->phi_t);
   free(m->phi_r);
-  fmb_modal_free_geometric(m);
+  fmbi_modal_free_geometric(m);
   free(m);
 }
 
@@ -112,21 +112,21 @@ fmb_status fmb_modal_alloc_geometric(fmb_modal *m) {
   return FMB_OK;
 }
 
-void fmb_modal_free_geometric(fmb_modal *m) {
+void fmbi_modal_free_geometric(fmb_modal *m) {
   free(m->kg);
   m->kg = NULL;
   m->n_kg = 0;
 }
 
 fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror) {
-  fmb_modal *m = src ? fmb_modal_truncate(src, src->n_modes) : NULL;
+  fmb_modal *m = src ? fmbi_modal_truncate(src, src->n_modes) : NULL;
   if (m && mirror)
-    fmb_modal_mirror_z(m);
+    fmbi_modal_mirror_z(m);
   return m;
 }
 
 /* Keep the first k modes. */
-fmb_modal *fmb_modal_truncate(const fmb_modal *m, int k) {
+fmb_modal *fmbi_modal_truncate(const fmb_modal *m, int k) {
   fmb_modal *t = fmb_modal_alloc(m->n_nodes, k);
   if (!t)
     return NULL;
@@ -166,7 +166,7 @@ fmb_modal *fmb_modal_truncate(const fmb_modal *m, int k) {
         t->attach_phi_r[row * (size_t)k + (size_t)i] = m->attach_phi_r[row * (size_t)s + (size_t)i];
       }
   }
-  if (fmb_modal_truncate_geometric(t, m)) {
+  if (fmbi_modal_truncate_geometric(t, m)) {
     fmb_modal_free(t);
     return NULL;
   }
@@ -174,7 +174,7 @@ fmb_modal *fmb_modal_truncate(const fmb_modal *m, int k) {
 }
 
 /* Scale mode i of the shapes, of the hinge-point and of the attachment matrices by c. */
-void fmb_modal_scale_mode(fmb_modal *m, int i, double c) {
+void fmbi_modal_scale_mode(fmb_modal *m, int i, double c) {
   int s = m->n_modes;
   for (size_t row = 0; row < 3 * (size_t)m->n_nodes; row++)
     m->phi[row * (size_t)s + (size_t)i] *= c;
@@ -186,12 +186,12 @@ void fmb_modal_scale_mode(fmb_modal *m, int i, double c) {
     m->attach_phi_t[row * (size_t)s + (size_t)i] *= c;
     m->attach_phi_r[row * (size_t)s + (size_t)i] *= c;
   }
-  fmb_modal_scale_geometric(m, i, c);
+  fmbi_modal_scale_geometric(m, i, c);
 }
 
 /* Mirror through the plane z = 0: positions and translations flip their z component;
  * rotations are axial vectors, so phi_r flips its x and y components instead. */
-void fmb_modal_mirror_z(fmb_modal *m) {
+void fmbi_modal_mirror_z(fmb_modal *m) {
   int s = m->n_modes;
   m->hinge_point[2] = -m->hinge_point[2];
   m->tip_point[2] = -m->tip_point[2];
@@ -216,11 +216,11 @@ void fmb_modal_mirror_z(fmb_modal *m) {
       R[1 * s + i] = -R[1 * s + i];
     }
   }
-  fmb_modal_mirror_geometric(m);
+  fmbi_modal_mirror_geometric(m);
 }
 
 /* t has k <= m->n_modes modes: the leading k x k block of every matrix. */
-fmb_status fmb_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m) {
+fmb_status fmbi_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m) {
   if (!m->kg)
     return FMB_OK;
   if (fmb_modal_alloc_geometric(t))
@@ -234,7 +234,7 @@ fmb_status fmb_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m) {
 }
 
 /* Mode i scaled by c: row and column i of every matrix. */
-void fmb_modal_scale_geometric(fmb_modal *m, int i, double c) {
+void fmbi_modal_scale_geometric(fmb_modal *m, int i, double c) {
   int s = m->n_modes;
   for (int l = 0; m->kg && l < m->n_kg; l++) {
     double *K = m->kg + (size_t)l * s * s;
@@ -249,7 +249,7 @@ void fmb_modal_scale_geometric(fmb_modal *m, int i, double c) {
  * mirrored load. A linear acceleration or force is a vector (its z case changes sign), an
  * angular acceleration an axial vector (its x and y cases change sign); the centrifugal load
  * of w_p w_q changes sign with w_p w_q (w axial: xz and yz). */
-void fmb_modal_mirror_geometric(fmb_modal *m) {
+void fmbi_modal_mirror_geometric(fmb_modal *m) {
   static const double sign[FMB_MODAL_KG_INERTIAL] = {1, 1, 1, 1, -1, -1, -1, -1, 1, 1, 1, -1};
   int s = m->n_modes;
   for (int l = 0; m->kg && l < m->n_kg; l++) {
@@ -261,7 +261,7 @@ void fmb_modal_mirror_geometric(fmb_modal *m) {
   }
 }
 
-int fmb_modal_geometric_finite(const fmb_modal *m) {
+int fmbi_modal_geometric_finite(const fmb_modal *m) {
   size_t n = m->kg ? (size_t)m->n_kg * (size_t)m->n_modes * (size_t)m->n_modes : 0;
   for (size_t i = 0; i < n; i++)
     if (!isfinite(m->kg[i]))

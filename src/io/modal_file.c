@@ -18,7 +18,7 @@
 #include "util/output_file.h"
 
 /* The keys of a modal file's sections (docs/modal_format.md); the values are read below. */
-static const fmb_field modal_fields[] = {
+static const fmbi_field modal_fields[] = {
     FMB_SECTION("format", "flexmb-modal"),
     FMB_SECTION("version", "1"),
     FMB_SECTION("units", "{length: m, mass: kg, frequency: Hz}"),
@@ -36,16 +36,16 @@ static const fmb_field modal_fields[] = {
     FMB_SECTION("tip", "the node whose deflection is reported"),
     FMB_SECTION("geometric_stiffness", "the unit load cases' modal geometric stiffness"),
     FMB_FIELDS_END};
-static const fmb_field units_fields[] = {FMB_SECTION("length", "m"), FMB_SECTION("mass", "kg"),
-                                         FMB_SECTION("frequency", "Hz"), FMB_FIELDS_END};
+static const fmbi_field units_fields[] = {FMB_SECTION("length", "m"), FMB_SECTION("mass", "kg"),
+                                          FMB_SECTION("frequency", "Hz"), FMB_FIELDS_END};
 /* A point of the body with its modal matrices: the hinge point, an attachment point. */
-static const fmb_field point_fields[] = {
+static const fmbi_field point_fields[] = {
     FMB_SECTION("point", "the point in the floating frame (m)"),
     FMB_SECTION("phi_t", "3 rows x n_modes: its translation per mode"),
     FMB_SECTION("phi_r", "3 rows x n_modes: its small rotation per mode"), FMB_FIELDS_END};
 
-const fmb_field *const *fmb_modal_tables(void) {
-  static const fmb_field *const tables[] = {modal_fields, units_fields, point_fields, NULL};
+const fmbi_field *const *fmbi_modal_tables(void) {
+  static const fmbi_field *const tables[] = {modal_fields, units_fields, point_fields, NULL};
   return tables;
 }
 
@@ -92,15 +92,15 @@ double fmb_modal_normalization_error(const fmb_modal *modal) {
  * ------------------------------------------------------------------------------------- */
 
 /* nrows rows of ncols numbers each into out (row-major); out NULL: the shape only. */
-static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, const char *field,
+static fmb_status read_rows(const fmbi_yaml *y, struct fy_node *n, int line, const char *field,
                             int nrows, int ncols, const char *what, double *out) {
   int count = 0;
-  fmb_status st = fmb_yaml_seq(y, n, line, "", field, &count);
+  fmb_status st = fmbi_yaml_seq(y, n, line, "", field, &count);
   if (st)
     return st;
   if (count != nrows)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, field, "expected %d rows (%s), found %d", nrows,
-                         what, count);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, field, "expected %d rows (%s), found %d", nrows,
+                          what, count);
   void *it = NULL;
   struct fy_node *row;
   int r = 0;
@@ -110,24 +110,24 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
     char where[64];
     int len = 0;
     if (!fy_node_is_sequence(row) || (len = fy_node_sequence_item_count(row)) != ncols) {
-      int rline = fmb_yaml_line(row, line);
+      int rline = fmbi_yaml_line(row, line);
       snprintf(where, sizeof where, "%s[%d]", field, r);
       if (!fy_node_is_sequence(row))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected a sequence of %d values",
-                             ncols);
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected %d values, found %d", ncols,
-                           len);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected a sequence of %d values",
+                              ncols);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, rline, where, "expected %d values, found %d", ncols,
+                            len);
     }
     void *it2 = NULL;
     struct fy_node *v;
     int c = 0;
     while (out && (v = fy_node_sequence_iterate(row, &it2))) {
       double *dst = &out[(size_t)r * (size_t)ncols + (size_t)c];
-      if (!fmb_yaml_number_quick(v, dst)) {
+      if (!fmbi_yaml_number_quick(v, dst)) {
         char f[32];
         snprintf(where, sizeof where, "%s[%d]", field, r);
         snprintf(f, sizeof f, "value %d", c);
-        if ((st = fmb_yaml_number(y, v, fmb_yaml_line(row, line), where, f, dst)))
+        if ((st = fmbi_yaml_number(y, v, fmbi_yaml_line(row, line), where, f, dst)))
           return st;
       }
       c++;
@@ -138,48 +138,48 @@ static fmb_status read_rows(const fmb_yaml *y, struct fy_node *n, int line, cons
 }
 
 /* A sequence of count numbers (judged by fmb_modal_check), and its line. */
-static fmb_status read_values(const fmb_yaml *y, struct fy_node *map, const char *key, int count,
+static fmb_status read_values(const fmbi_yaml *y, struct fy_node *map, const char *key, int count,
                               double *out, int *line) {
   struct fy_node *n;
-  fmb_status st = fmb_yaml_require(y, map, 1, "", key, &n, line);
+  fmb_status st = fmbi_yaml_require(y, map, 1, "", key, &n, line);
   if (!st)
-    st = fmb_yaml_vec(y, n, *line, "", key, count, out);
+    st = fmbi_yaml_vec(y, n, *line, "", key, count, out);
   return st;
 }
 
-static fmb_status read_units(const fmb_yaml *y, struct fy_node *root) {
+static fmb_status read_units(const fmbi_yaml *y, struct fy_node *root) {
   static const char *const want[] = {"m", "kg", "Hz"}; /* of units_fields' keys, in order */
   struct fy_node *u, *v;
   int line, vline;
-  fmb_status st = fmb_yaml_require(y, root, 1, "", "units", &u, &line);
+  fmb_status st = fmbi_yaml_require(y, root, 1, "", "units", &u, &line);
   if (!st)
-    st = fmb_yaml_map(y, u, line, "", "units");
+    st = fmbi_yaml_map(y, u, line, "", "units");
   if (!st)
-    st = fmb_fields_check_keys(y, u, line, "units", units_fields);
+    st = fmbi_fields_check_keys(y, u, line, "units", units_fields);
   for (int i = 0; !st && i < 3; i++) {
     char buf[16];
-    st = fmb_yaml_require(y, u, line, "units", units_fields[i].key, &v, &vline);
+    st = fmbi_yaml_require(y, u, line, "units", units_fields[i].key, &v, &vline);
     if (!st)
-      st = fmb_yaml_string(y, v, vline, "units", units_fields[i].key, buf, sizeof buf);
+      st = fmbi_yaml_string(y, v, vline, "units", units_fields[i].key, buf, sizeof buf);
     if (!st && strcmp(buf, want[i]))
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'",
-                         units_fields[i].key, want[i], buf);
+      st = fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, "units", "%s must be '%s', got '%s'",
+                          units_fields[i].key, want[i], buf);
   }
   return st;
 }
 
-static fmb_status read_count(const fmb_yaml *y, struct fy_node *root, const char *key, long min,
+static fmb_status read_count(const fmbi_yaml *y, struct fy_node *root, const char *key, long min,
                              long max, int *out, int *line) {
   struct fy_node *n;
   long v;
-  fmb_status st = fmb_yaml_require(y, root, 1, "", key, &n, line);
+  fmb_status st = fmbi_yaml_require(y, root, 1, "", key, &n, line);
   if (!st)
-    st = fmb_yaml_int(y, n, *line, "", key, &v);
+    st = fmbi_yaml_int(y, n, *line, "", key, &v);
   if (st)
     return st;
   if (v < min || v > max)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld", key, min,
-                         max, v);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld", key,
+                          min, max, v);
   *out = (int)v;
   return FMB_OK;
 }
@@ -202,50 +202,50 @@ static int grow_attachments(fmb_modal *m, int cap) {
 /* Optional attachments (docs/modal_format.md): points where child hinges sit on this body,
  * each with the translation and small-rotation mode matrices of the material point. Two
  * attachments may not share a point: a hinge would not know which one it sits at. */
-static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+static fmb_status read_attachments(const fmbi_yaml *y, struct fy_node *root, fmb_modal *m) {
   struct fy_node *a, *n;
   int line, count = 0, s = m->n_modes;
   fmb_status st;
-  if (!(a = fmb_yaml_get(root, "attachments", &line)))
+  if (!(a = fmbi_yaml_get(root, "attachments", &line)))
     return FMB_OK;
   m->src.attach_line = line;
-  if ((st = fmb_yaml_seq(y, a, line, "", "attachments", &count)))
+  if ((st = fmbi_yaml_seq(y, a, line, "", "attachments", &count)))
     return st;
   if (count > 100000)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "attachments",
-                         "at most 100000 attachments, found %d", count);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "attachments",
+                          "at most 100000 attachments, found %d", count);
   if (fmb_modal_alloc_attachments(m, 0))
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments", "out of memory");
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments", "out of memory");
   for (int j = 0, cap = 0; j < count; j++) {
-    struct fy_node *item = fmb_yaml_item(a, j);
+    struct fy_node *item = fmbi_yaml_item(a, j);
     /* room as they are read: the memory follows the data, not the count */
     if (j == cap && grow_attachments(m, cap = 2 * cap + 4))
-      return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments",
-                           "out of memory for %d attachments", cap);
+      return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "attachments",
+                            "out of memory for %d attachments", cap);
     m->n_attach = j + 1;
     char where[40], field[48];
-    int iline = fmb_yaml_line(item, line), vline;
+    int iline = fmbi_yaml_line(item, line), vline;
     double *pt = m->attach_point + 3 * (size_t)j;
     size_t off = (size_t)j * 3 * (size_t)s;
     snprintf(where, sizeof where, "attachments[%d]", j);
-    if ((st = fmb_yaml_map(y, item, iline, where, "an attachment")) ||
-        (st = fmb_fields_check_keys(y, item, iline, where, point_fields)) ||
-        (st = fmb_yaml_require(y, item, iline, where, "point", &n, &vline)) ||
-        (st = fmb_yaml_vec(y, n, vline, where, "point", 3, pt)))
+    if ((st = fmbi_yaml_map(y, item, iline, where, "an attachment")) ||
+        (st = fmbi_fields_check_keys(y, item, iline, where, point_fields)) ||
+        (st = fmbi_yaml_require(y, item, iline, where, "point", &n, &vline)) ||
+        (st = fmbi_yaml_vec(y, n, vline, where, "point", 3, pt)))
       return st;
     for (int i = 0; i < j; i++) {
       const double *q = m->attach_point + 3 * (size_t)i;
       if (pt[0] == q[0] && pt[1] == q[1] && pt[2] == q[2])
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                             "point (%.17g, %.17g, %.17g) is already attachment %d", pt[0], pt[1],
-                             pt[2], i);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                              "point (%.17g, %.17g, %.17g) is already attachment %d", pt[0], pt[1],
+                              pt[2], i);
     }
     snprintf(field, sizeof field, "attachments[%d].phi_t", j);
-    if ((st = fmb_yaml_require(y, item, iline, where, "phi_t", &n, &vline)) ||
+    if ((st = fmbi_yaml_require(y, item, iline, where, "phi_t", &n, &vline)) ||
         (st = read_rows(y, n, vline, field, 3, s, "x, y, z", m->attach_phi_t + off)))
       return st;
     snprintf(field, sizeof field, "attachments[%d].phi_r", j);
-    if ((st = fmb_yaml_require(y, item, iline, where, "phi_r", &n, &vline)) ||
+    if ((st = fmbi_yaml_require(y, item, iline, where, "phi_r", &n, &vline)) ||
         (st = read_rows(y, n, vline, field, 3, s, "x, y, z", m->attach_phi_r + off)))
       return st;
   }
@@ -253,69 +253,70 @@ static fmb_status read_attachments(const fmb_yaml *y, struct fy_node *root, fmb_
 }
 
 /* One row of the elements table: 2, 3 or 4 distinct node indices in [0, n_nodes) */
-static fmb_status read_element(const fmb_yaml *y, struct fy_node *row, int line, int j,
+static fmb_status read_element(const fmbi_yaml *y, struct fy_node *row, int line, int j,
                                const fmb_modal *m, int *out) {
   char where[40];
   int count = 0;
   snprintf(where, sizeof where, "elements[%d]", j);
-  fmb_status st = fmb_yaml_seq(y, row, line, "", where, &count);
+  fmb_status st = fmbi_yaml_seq(y, row, line, "", where, &count);
   if (st)
     return st;
   if (count < 2 || count > 4)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "expected 2 (a line), 3 (a triangle) or 4 (a quadrilateral) node "
-                         "indices, found %d",
-                         count);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                          "expected 2 (a line), 3 (a triangle) or 4 (a quadrilateral) node "
+                          "indices, found %d",
+                          count);
   for (int k = 0; k < count; k++) {
     long v;
     char field[16];
     snprintf(field, sizeof field, "[%d]", k);
-    if ((st = fmb_yaml_int(y, fmb_yaml_item(row, k), line, where, field, &v)))
+    if ((st = fmbi_yaml_int(y, fmbi_yaml_item(row, k), line, where, field, &v)))
       return st;
     if (v < 0 || v >= m->n_nodes)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                           "node index %ld out of range: the nodes are 0 .. %d", v, m->n_nodes - 1);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                            "node index %ld out of range: the nodes are 0 .. %d", v,
+                            m->n_nodes - 1);
     for (int i = 0; i < k; i++)
       if (out[i] == v)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "node %ld is given twice", v);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "node %ld is given twice", v);
     out[k] = (int)v;
   }
   return FMB_OK;
 }
 
 /* Optional elements (docs/modal_format.md): faces and lines by node index, for drawing */
-static fmb_status read_elements(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+static fmb_status read_elements(const fmbi_yaml *y, struct fy_node *root, fmb_modal *m) {
   struct fy_node *a;
   int line, count = 0;
   fmb_status st;
-  if (!(a = fmb_yaml_get(root, "elements", &line)))
+  if (!(a = fmbi_yaml_get(root, "elements", &line)))
     return FMB_OK;
   m->src.elem_line = line;
-  if ((st = fmb_yaml_seq(y, a, line, "", "elements", &count)))
+  if ((st = fmbi_yaml_seq(y, a, line, "", "elements", &count)))
     return st;
   if (count > 100000000)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "elements", "at most 100000000 elements, found %d",
-                         count);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "elements",
+                          "at most 100000000 elements, found %d", count);
   if (fmb_modal_alloc_elements(m, count))
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "elements", "out of memory for %d elements",
-                         count);
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "elements", "out of memory for %d elements",
+                          count);
   for (int j = 0; j < count; j++) {
-    struct fy_node *row = fmb_yaml_item(a, j);
-    if ((st = read_element(y, row, fmb_yaml_line(row, line), j, m, m->elem + 4 * (size_t)j)))
+    struct fy_node *row = fmbi_yaml_item(a, j);
+    if ((st = read_element(y, row, fmbi_yaml_line(row, line), j, m, m->elem + 4 * (size_t)j)))
       return st;
   }
   return FMB_OK;
 }
 
 /* Optional tip: [x, y, z], one of the nodes (the point whose deflection is reported) */
-static fmb_status read_tip(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+static fmb_status read_tip(const fmbi_yaml *y, struct fy_node *root, fmb_modal *m) {
   struct fy_node *n;
   int line;
-  if (!(n = fmb_yaml_get(root, "tip", &line)))
+  if (!(n = fmbi_yaml_get(root, "tip", &line)))
     return FMB_OK;
   m->src.tip_line = line;
   double *p = m->tip_point, best = INFINITY;
-  fmb_status st = fmb_yaml_vec(y, n, line, "", "tip", 3, p);
+  fmb_status st = fmbi_yaml_vec(y, n, line, "", "tip", 3, p);
   int near = 0;
   for (int k = 0; !st && k < m->n_nodes; k++) {
     const double *q = m->node_pos + 3 * (size_t)k;
@@ -324,11 +325,11 @@ static fmb_status read_tip(const fmb_yaml *y, struct fy_node *root, fmb_modal *m
       best = d, near = k;
   }
   if (!st && best > 0.0)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                         "tip (%.17g, %.17g, %.17g) is not a node; "
-                         "the nearest is node %d at (%.17g, %.17g, %.17g), %.3g m away",
-                         p[0], p[1], p[2], near, m->node_pos[3 * near], m->node_pos[3 * near + 1],
-                         m->node_pos[3 * near + 2], best);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                          "tip (%.17g, %.17g, %.17g) is not a node; "
+                          "the nearest is node %d at (%.17g, %.17g, %.17g), %.3g m away",
+                          p[0], p[1], p[2], near, m->node_pos[3 * near], m->node_pos[3 * near + 1],
+                          m->node_pos[3 * near + 2], best);
   m->has_tip = !st;
   return st;
 }
@@ -346,7 +347,7 @@ static fmb_status read_tip(const fmb_yaml *y, struct fy_node *root, fmb_modal *m
  * then blanks those lines (line breaks kept, so every line number stays) and parses the rest
  * as YAML. The fast reading is taken only when it is provably the document's: the rows are
  * printable ASCII of that one layout (YAML reads each as a sequence of the same plain
- * scalars, which fmb_number_plain converts on both paths), the table ends at a line that
+ * scalars, which fmbi_number_plain converts on both paths), the table ends at a line that
  * starts a key or a comment at the left margin (or at the end), and the document parsed from
  * the blanked text is a block mapping whose key `nodes` (`modes`) is the one found, at the
  * left margin of that line, with nothing left as its value (so every blanked row was part of
@@ -417,7 +418,7 @@ static int bulk_row(const char *p, const char *eol, int *indent, double *out, si
     while (p < eol && *p != ',' && *p != ']' && *p != ' ')
       p++;
     double v;
-    if (!fmb_number_plain(t, (size_t)(p - t), &v))
+    if (!fmbi_number_plain(t, (size_t)(p - t), &v))
       return -1;
     if ((size_t)n == room)
       return -2;
@@ -545,28 +546,28 @@ static int blanked_table_key(struct fy_node *root, const char *key, int line) {
 }
 
 /* Frequencies, damping ratios, the hinge point and its matrices, the attachments. */
-static fmb_status read_modes_hinge(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+static fmb_status read_modes_hinge(const fmbi_yaml *y, struct fy_node *root, fmb_modal *m) {
   struct fy_node *n, *h;
   int line, hline, s = m->n_modes;
   fmb_status st = read_values(y, root, "frequencies_hz", s, m->freq_hz, &m->src.freq_line);
   if (!st)
     st = read_values(y, root, "damping_ratios", s, m->zeta, &m->src.zeta_line);
   if (!st)
-    st = fmb_yaml_require(y, root, 1, "", "hinge", &h, &hline);
+    st = fmbi_yaml_require(y, root, 1, "", "hinge", &h, &hline);
   if (!st)
-    st = fmb_yaml_map(y, h, hline, "", "hinge");
+    st = fmbi_yaml_map(y, h, hline, "", "hinge");
   if (!st)
-    st = fmb_fields_check_keys(y, h, hline, "hinge", point_fields);
+    st = fmbi_fields_check_keys(y, h, hline, "hinge", point_fields);
   if (!st)
-    st = fmb_yaml_require(y, h, hline, "hinge", "point", &n, &m->src.hinge_line);
+    st = fmbi_yaml_require(y, h, hline, "hinge", "point", &n, &m->src.hinge_line);
   if (!st)
-    st = fmb_yaml_vec(y, n, m->src.hinge_line, "hinge", "point", 3, m->hinge_point);
+    st = fmbi_yaml_vec(y, n, m->src.hinge_line, "hinge", "point", 3, m->hinge_point);
   if (!st)
-    st = fmb_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
+    st = fmbi_yaml_require(y, h, hline, "hinge", "phi_t", &n, &line);
   if (!st)
     st = read_rows(y, n, line, "hinge.phi_t", 3, s, "x, y, z", m->phi_t);
   if (!st)
-    st = fmb_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
+    st = fmbi_yaml_require(y, h, hline, "hinge", "phi_r", &n, &line);
   if (!st)
     st = read_rows(y, n, line, "hinge.phi_r", 3, s, "x, y, z", m->phi_r);
   if (!st)
@@ -605,7 +606,7 @@ static int row_lines(struct fy_node *seq, int fallback) {
   struct fy_node *row;
   int first = 0, k = 0;
   while ((row = fy_node_sequence_iterate(seq, &it))) {
-    int l = fmb_yaml_line(row, 0);
+    int l = fmbi_yaml_line(row, 0);
     if (k == 0)
       first = l;
     else if (l != first + k)
@@ -617,13 +618,13 @@ static int row_lines(struct fy_node *seq, int fallback) {
 
 /* The shapes of the nodes and modes tables in the document: n_nodes rows of 4 and of 3
  * n_modes values (before anything of their size is allocated). */
-static fmb_status table_shapes(const fmb_yaml *y, struct fy_node *root, int nn, int s) {
+static fmb_status table_shapes(const fmbi_yaml *y, struct fy_node *root, int nn, int s) {
   static const char *const keys[2] = {"nodes", "modes"};
   struct fy_node *n;
   int line;
   fmb_status st = FMB_OK;
   for (int k = 0; !st && k < 2; k++) {
-    st = fmb_yaml_require(y, root, 1, "", keys[k], &n, &line);
+    st = fmbi_yaml_require(y, root, 1, "", keys[k], &n, &line);
     if (!st)
       st = read_rows(y, n, line, keys[k], nn, k ? 3 * s : 4, "n_nodes", NULL);
   }
@@ -631,15 +632,15 @@ static fmb_status table_shapes(const fmb_yaml *y, struct fy_node *root, int nn, 
 }
 
 /* The nodes and modes tables from the document. */
-static fmb_status tables_from_document(const fmb_yaml *y, struct fy_node *root, fmb_modal *m) {
+static fmb_status tables_from_document(const fmbi_yaml *y, struct fy_node *root, fmb_modal *m) {
   struct fy_node *n;
   int nn = m->n_nodes, s = m->n_modes;
   fmb_modal_source *src = &m->src;
-  fmb_status st = fmb_yaml_require(y, root, 1, "", "nodes", &n, &src->nodes_line);
+  fmb_status st = fmbi_yaml_require(y, root, 1, "", "nodes", &n, &src->nodes_line);
   if (!st) {
     double *rows = malloc((size_t)nn * 4 * sizeof *rows);
     if (!rows)
-      st = fmb_yaml_fail(y, FMB_ERR_NOMEM, src->nodes_line, "nodes", "out of memory");
+      st = fmbi_yaml_fail(y, FMB_ERR_NOMEM, src->nodes_line, "nodes", "out of memory");
     if (!st)
       st = read_rows(y, n, src->nodes_line, "nodes", nn, 4, "n_nodes", rows);
     for (int k = 0; !st && k < nn; k++) {
@@ -652,7 +653,7 @@ static fmb_status tables_from_document(const fmb_yaml *y, struct fy_node *root, 
   if (!st)
     src->node_row = row_lines(n, src->nodes_line);
   if (!st)
-    st = fmb_yaml_require(y, root, 1, "", "modes", &n, &src->modes_line);
+    st = fmbi_yaml_require(y, root, 1, "", "modes", &n, &src->modes_line);
   if (!st)
     st = read_rows(y, n, src->modes_line, "modes", nn, 3 * s, "n_nodes", m->phi);
   return st;
@@ -661,21 +662,22 @@ static fmb_status tables_from_document(const fmb_yaml *y, struct fy_node *root, 
 /* nodes, modes: the tables read from the text, or NULL to read them from the document.
  * With tables that do not fit the header this fails without a message: the caller then
  * reads the whole file as YAML, which gives the exact one. */
-static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal **out,
+static fmb_status read_modal(const fmbi_yaml *y, struct fy_node *root, fmb_modal **out,
                              const bulk_table *nodes, const bulk_table *modes) {
   fmb_status st;
   struct fy_node *n;
   int line, nn, s;
   *out = NULL;
-  if ((st = fmb_fields_check_keys(y, root, 1, "", modal_fields)))
+  if ((st = fmbi_fields_check_keys(y, root, 1, "", modal_fields)))
     return st;
-  if ((st = fmb_yaml_header(y, root, "flexmb-modal")))
+  if ((st = fmbi_yaml_header(y, root, "flexmb-modal")))
     return st;
   if ((st = read_units(y, root)))
     return st;
   static const char *const texts[] = {"description", "generator"};
   for (int k = 0; k < 2; k++)
-    if ((n = fmb_yaml_get(root, texts[k], &line)) && (st = fmb_yaml_text(y, n, line, "", texts[k])))
+    if ((n = fmbi_yaml_get(root, texts[k], &line)) &&
+        (st = fmbi_yaml_text(y, n, line, "", texts[k])))
       return st;
   if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line)))
     return st;
@@ -688,7 +690,7 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
     return st;
   fmb_modal *m = fmb_modal_alloc(nn, s);
   if (!m)
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory for %d nodes", nn);
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory for %d nodes", nn);
   snprintf(m->src.file, sizeof m->src.file, "%s", y->file);
   st = read_modes_hinge(y, root, m);
   if (!st && nodes)
@@ -700,7 +702,7 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
   if (!st)
     st = read_elements(y, root, m);
   if (!st)
-    st = fmb_modal_read_geometric(y, root, m);
+    st = fmbi_modal_read_geometric(y, root, m);
   if (st) {
     fmb_modal_free(m);
     return st;
@@ -713,7 +715,7 @@ static fmb_status read_modal(const fmb_yaml *y, struct fy_node *root, fmb_modal 
  * The rule is defined by positive node masses: data with another mass are left as they are,
  * for fmb_modal_check to reject (fmb_modal_load runs it first; for the model loader,
  * fmb_model_compile does). */
-static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
+static fmb_status check_normalization(const fmbi_yaml *y, fmb_modal *m,
                                       const fmb_modal_load_options *opt, int line) {
   int wi, wj;
   for (int k = 0; k < m->n_nodes; k++)
@@ -728,26 +730,26 @@ static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
         g += m->node_mass[k] * (P[i] * P[i] + P[s + i] * P[s + i] + P[2 * s + i] * P[2 * s + i]);
       }
       if (!(g > 0) || !isfinite(g))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                             "mode %d has zero modal mass (all its shape values are 0) and "
-                             "cannot be normalized",
-                             i + 1);
-      fmb_modal_scale_mode(m, i, 1.0 / sqrt(g));
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                              "mode %d has zero modal mass (all its shape values are 0) and "
+                              "cannot be normalized",
+                              i + 1);
+      fmbi_modal_scale_mode(m, i, 1.0 / sqrt(g));
     }
   }
   double dev = normalization_error(m, &wi, &wj);
   if (!(dev <= opt->norm_tol)) {
     if (opt->normalize)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                           "modes are not orthogonal with respect to the node masses: after "
-                           "rescaling, max |sum m Phi^T Phi - I| = %.3g between mode %d and "
-                           "mode %d (tolerance %.3g); normalize only rescales modes",
-                           dev, wi + 1, wj + 1, opt->norm_tol);
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                         "modes are not mass-normalized against the node masses: max |sum m "
-                         "Phi^T Phi - I| = %.3g at mode pair (%d, %d) (tolerance %.3g); fix "
-                         "the file or request normalization (model file: normalize: true)",
-                         dev, wi + 1, wj + 1, opt->norm_tol);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                            "modes are not orthogonal with respect to the node masses: after "
+                            "rescaling, max |sum m Phi^T Phi - I| = %.3g between mode %d and "
+                            "mode %d (tolerance %.3g); normalize only rescales modes",
+                            dev, wi + 1, wj + 1, opt->norm_tol);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
+                          "modes are not mass-normalized against the node masses: max |sum m "
+                          "Phi^T Phi - I| = %.3g at mode pair (%d, %d) (tolerance %.3g); fix "
+                          "the file or request normalization (model file: normalize: true)",
+                          dev, wi + 1, wj + 1, opt->norm_tol);
   }
   return FMB_OK;
 }
@@ -757,12 +759,12 @@ static fmb_status check_normalization(const fmb_yaml *y, fmb_modal *m,
 static char *read_text(const char *path, size_t *len) {
   fmb_error e;
   char *text = NULL;
-  return fmb_input_read(path, FMB_YAML_MAX_BYTES, NULL, &text, len, &e) ? NULL : text;
+  return fmbi_input_read(path, FMB_YAML_MAX_BYTES, NULL, &text, len, &e) ? NULL : text;
 }
 
 /* Open the document, the bulk tables read from the text first when fast is 1 and they have
  * the plain layout (nodes->found, modes->found). */
-static fmb_status open_modal(fmb_yaml *y, const char *path, int fast, bulk_table *nodes,
+static fmb_status open_modal(fmbi_yaml *y, const char *path, int fast, bulk_table *nodes,
                              bulk_table *modes, fmb_error *err, struct fy_node **root) {
   size_t len = 0;
   char *text = fast ? read_text(path, &len) : NULL;
@@ -779,30 +781,30 @@ static fmb_status open_modal(fmb_yaml *y, const char *path, int fast, bulk_table
     text = NULL;
   }
   if (text)
-    return fmb_yaml_open_text(y, path, text, len, err, root);
-  return fmb_yaml_open(y, path, err, root);
+    return fmbi_yaml_open_text(y, path, text, len, err, root);
+  return fmbi_yaml_open(y, path, err, root);
 }
 
 /* Keep the first opt->n_modes modes (all when -1). */
-static fmb_status keep_modes(const fmb_yaml *y, struct fy_node *root, fmb_modal **m, int n_modes) {
+static fmb_status keep_modes(const fmbi_yaml *y, struct fy_node *root, fmb_modal **m, int n_modes) {
   if (n_modes < 0 || n_modes == (*m)->n_modes)
     return FMB_OK;
   if (n_modes > (*m)->n_modes) {
     int line = 0;
-    fmb_yaml_get(root, "n_modes", &line);
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "n_modes",
-                         "%d modes requested but the file has only %d", n_modes, (*m)->n_modes);
+    fmbi_yaml_get(root, "n_modes", &line);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "n_modes",
+                          "%d modes requested but the file has only %d", n_modes, (*m)->n_modes);
   }
-  fmb_modal *t = fmb_modal_truncate(*m, n_modes);
+  fmb_modal *t = fmbi_modal_truncate(*m, n_modes);
   fmb_modal_free(*m);
   *m = t;
-  return t ? FMB_OK : fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
+  return t ? FMB_OK : fmbi_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
 }
 
-fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *opt_in, int fast,
-                               int judge, fmb_error *err) {
+fmb_modal *fmbi_modal_load_path(const char *path, const fmb_modal_load_options *opt_in, int fast,
+                                int judge, fmb_error *err) {
   fmb_modal_load_options opt;
-  fmb_yaml y;
+  fmbi_yaml y;
   struct fy_node *root;
   fmb_modal *m = NULL;
   bulk_table nodes = {0}, modes = {0};
@@ -813,7 +815,7 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
   if (open_modal(&y, path, fast, &nodes, &modes, err, &root)) {
     free(nodes.v), free(modes.v);
     /* a syntax error in the blanked text is also one in the file: say it of the file */
-    return nodes.found ? fmb_modal_load_path(path, opt_in, 0, judge, err) : NULL;
+    return nodes.found ? fmbi_modal_load_path(path, opt_in, 0, judge, err) : NULL;
   }
   fmb_status st =
       read_modal(&y, root, &m, nodes.found ? &nodes : NULL, nodes.found ? &modes : NULL);
@@ -821,8 +823,8 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
   if (st && nodes.found) {
     /* the tables did not fit, or a message would name a line of the blanked text: read the
      * whole file as YAML, which finds the same data or gives the exact message */
-    fmb_yaml_close(&y);
-    return fmb_modal_load_path(path, opt_in, 0, judge, err);
+    fmbi_yaml_close(&y);
+    return fmbi_modal_load_path(path, opt_in, 0, judge, err);
   }
   if (!st)
     st = keep_modes(&y, root, &m, opt.n_modes);
@@ -831,8 +833,8 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
   if (!st)
     st = check_normalization(&y, m, &opt, m->src.modes_line);
   if (!st && opt.mirror_z)
-    fmb_modal_mirror_z(m);
-  fmb_yaml_close(&y);
+    fmbi_modal_mirror_z(m);
+  fmbi_yaml_close(&y);
   if (st) {
     fmb_modal_free(m);
     return NULL;
@@ -841,5 +843,5 @@ fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *o
 }
 
 fmb_modal *fmb_modal_load(const char *path, const fmb_modal_load_options *opt, fmb_error *err) {
-  return fmb_modal_load_path(path, opt, 1, 1, err);
+  return fmbi_modal_load_path(path, opt, 1, 1, err);
 }

@@ -8,19 +8,19 @@
 #include "io/yaml_read.h"
 
 /* the keys of the inertial load cases, in the order of fmb_modal.kg */
-extern const char *const fmb_modal_kg_names[FMB_MODAL_KG_INERTIAL];
+extern const char *const fmbi_modal_kg_names[FMB_MODAL_KG_INERTIAL];
 /* The unit forces of an attachment point (NULL-terminated: the keys of its entry). */
-extern const char *const fmb_modal_force_names[4];
+extern const char *const fmbi_modal_force_names[4];
 
 /* The optional `geometric_stiffness` mapping of root into m (after the attachments). */
-fmb_status fmb_modal_read_geometric(const fmb_yaml *y, struct fy_node *root, fmb_modal *m);
+fmb_status fmbi_modal_read_geometric(const fmbi_yaml *y, struct fy_node *root, fmb_modal *m);
 /* The block of m, if it has one, with the writer's number format num. */
-void fmb_modal_write_geometric(FILE *fp, const fmb_modal *m, void (*num)(FILE *, double));
+void fmbi_modal_write_geometric(FILE *fp, const fmb_modal *m, void (*num)(FILE *, double));
 /* The transforms of the loader (modal_file.c): t keeps the first t->n_modes modes of m. */
-fmb_status fmb_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m);
-void fmb_modal_scale_geometric(fmb_modal *m, int i, double c);
-void fmb_modal_mirror_geometric(fmb_modal *m);
-void fmb_modal_free_geometric(fmb_modal *m);
-int fmb_modal_geometric_finite(const fmb_modal *m);
+fmb_status fmbi_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m);
+void fmbi_modal_scale_geometric(fmb_modal *m, int i, double c);
+void fmbi_modal_mirror_geometric(fmb_modal *m);
+void fmbi_modal_free_geometric(fmb_modal *m);
+int fmbi_modal_geometric_finite(const fmb_modal *m);
 
 #endif

@@ -9,14 +9,14 @@
  * data and the same messages (tests/test_modal_file.c compares them). judge 1 makes the
  * physical checks of fmb_modal_check (what fmb_modal_load does); the model loader passes 0 and
  * leaves them to fmb_model_compile, which makes them with the body named. */
-fmb_modal *fmb_modal_load_path(const char *path, const fmb_modal_load_options *opt, int fast,
-                               int judge, fmb_error *err);
+fmb_modal *fmbi_modal_load_path(const char *path, const fmb_modal_load_options *opt, int fast,
+                                int judge, fmb_error *err);
 
 /* The transforms of a load (modal.c): a copy with the first k modes (k <= m->n_modes); mode i of
  * every block scaled by c; the mirror through the plane z = 0 (positions and translations flip
  * z, rotations, axial vectors, flip x and y). */
-fmb_modal *fmb_modal_truncate(const fmb_modal *m, int k);
-void fmb_modal_scale_mode(fmb_modal *m, int i, double c);
-void fmb_modal_mirror_z(fmb_modal *m);
+fmb_modal *fmbi_modal_truncate(const fmb_modal *m, int k);
+void fmbi_modal_scale_mode(fmb_modal *m, int i, double c);
+void fmbi_modal_mirror_z(fmb_modal *m);
 
 #endif

@@ -44,7 +44,7 @@ static int same_key(const shared_modal *e, const struct stat *s, const fmb_modal
          e->opt.norm_tol == o->norm_tol;
 }
 
-fmb_modal *fmb_modal_shared(const char *path, const fmb_modal_load_options *opt) {
+fmb_modal *fmbi_modal_shared(const char *path, const fmb_modal_load_options *opt) {
   struct stat s;
   if (share.n == 0 || stat(path, &s) != 0)
     return NULL;
@@ -54,7 +54,7 @@ fmb_modal *fmb_modal_shared(const char *path, const fmb_modal_load_options *opt)
   return NULL;
 }
 
-void fmb_modal_share_keep(const char *path, const fmb_modal_load_options *opt, fmb_modal *m) {
+void fmbi_modal_share_keep(const char *path, const fmb_modal_load_options *opt, fmb_modal *m) {
   struct stat s;
   if (!share.on || share.n == SHARE_MAX || !m || stat(path, &s) != 0)
     return;

@@ -8,8 +8,8 @@
 
 /* The parsed data of the file at path with the options opt (mirror_z ignored), one more
  * reference; NULL when none is held or the file changed since. */
-fmb_modal *fmb_modal_shared(const char *path, const fmb_modal_load_options *opt);
+fmb_modal *fmbi_modal_shared(const char *path, const fmb_modal_load_options *opt);
 /* Hold the unmirrored data m parsed from path with opt (while sharing is on). */
-void fmb_modal_share_keep(const char *path, const fmb_modal_load_options *opt, fmb_modal *m);
+void fmbi_modal_share_keep(const char *path, const fmb_modal_load_options *opt, fmb_modal *m);
 
 #endif

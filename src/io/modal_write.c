@@ -25,19 +25,19 @@ static void write_matrix(FILE *fp, const char *indent, const char *name, const d
   fputs("]\n", fp);
 }
 
-void fmb_modal_write_geometric(FILE *fp, const fmb_modal *m, void (*num)(FILE *, double)) {
+void fmbi_modal_write_geometric(FILE *fp, const fmb_modal *m, void (*num)(FILE *, double)) {
   int s = m->n_modes;
   if (!m->kg)
     return;
   fprintf(fp, "geometric_stiffness:  # modal geometric stiffness of unit load cases (N m/m^2 "
               "per unit load)\n");
   for (int l = 0; l < FMB_MODAL_KG_INERTIAL; l++)
-    write_matrix(fp, "  ", fmb_modal_kg_names[l], m->kg + (size_t)l * s * s, s, num);
+    write_matrix(fp, "  ", fmbi_modal_kg_names[l], m->kg + (size_t)l * s * s, s, num);
   if (m->n_attach > 0)
     fprintf(fp, "  attachments:  # unit forces at each attachment point, x, y, z\n");
   for (int j = 0; j < m->n_attach; j++)
     for (int e = 0; e < 3; e++)
-      write_matrix(fp, e ? "      " : "    - ", fmb_modal_force_names[e],
+      write_matrix(fp, e ? "      " : "    - ", fmbi_modal_force_names[e],
                    m->kg + (size_t)(FMB_MODAL_KG_INERTIAL + 3 * j + e) * s * s, s, num);
 }
 
@@ -113,9 +113,9 @@ static int all_finite(const double *v, size_t n) {
 
 fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *comment,
                            fmb_error *err) {
-  fmb_yaml y = {path, err, NULL, NULL, NULL};
+  fmbi_yaml y = {path, err, NULL, NULL, NULL};
   if (!m || m->n_nodes < 1 || m->n_modes < 0)
-    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
+    return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
   size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;
   size_t na = m->n_attach > 0 ? (size_t)m->n_attach : 0;
   if (!all_finite(m->node_pos, 3 * nn) || !all_finite(m->node_mass, nn) ||
@@ -125,19 +125,19 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
       (na > 0 &&
        (!all_finite(m->attach_point, 3 * na) || !all_finite(m->attach_phi_t, 3 * na * s) ||
         !all_finite(m->attach_phi_r, 3 * na * s))) ||
-      !fmb_modal_geometric_finite(m))
-    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
-                         "modal data holds non-finite values; refusing to write them");
+      !fmbi_modal_geometric_finite(m))
+    return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "",
+                          "modal data holds non-finite values; refusing to write them");
   if (m->has_tip && !all_finite(m->tip_point, 3))
-    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "tip", "the tip point is not finite");
+    return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "tip", "the tip point is not finite");
   for (int e = 0; e < m->n_elem; e++) {
     int k = 0;
     while (k < 4 && m->elem[4 * e + k] >= 0 && m->elem[4 * e + k] < m->n_nodes)
       k++;
     if (k < 2 || (k < 4 && m->elem[4 * e + k] >= 0))
-      return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "elements",
-                           "element %d has %d node indices in [0, %d) before a bad one", e, k,
-                           m->n_nodes);
+      return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "elements",
+                            "element %d has %d node indices in [0, %d) before a bad one", e, k,
+                            m->n_nodes);
   }
   fmb_output out; /* beside path, renamed onto a regular file or nothing */
   fmb_status st = fmb_output_create(&out, path, "-o", err);
@@ -192,6 +192,6 @@ fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *com
       fprintf(fp, "%s%d", k ? ", " : "", m->elem[4 * e + k]);
     fputs("]\n", fp);
   }
-  fmb_modal_write_geometric(fp, m, write_number);
+  fmbi_modal_write_geometric(fp, m, write_number);
   return fmb_output_commit(&out, err);
 }

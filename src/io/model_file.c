@@ -18,7 +18,7 @@
 #include "io/yaml_read.h"
 #include "util/errors.h"
 
-static const fmb_field model_fields[] = {
+static const fmbi_field model_fields[] = {
     FMB_SECTION("format", "flexmb-model"),
     FMB_SECTION("version", "1"),
     FMB_STRING(fmb_model_spec, "name", name, 0, "the model's name (default: the file's)"),
@@ -28,7 +28,7 @@ static const fmb_field model_fields[] = {
     FMB_SECTION("urdf", "URDF robot descriptions to add"),
     FMB_FIELDS_END};
 
-static const fmb_field body_fields[] = {
+static const fmbi_field body_fields[] = {
     FMB_SECTION("name", "the body's name"),
     FMB_NUMBER(fmb_body_spec, "mass", mass, 0, 0, "kg", "a rigid body's mass"),
     FMB_SECTION("inertia", "3 values (diagonal), 6 or 3 rows of 3 (kg m^2, about the centroid)"),
@@ -42,7 +42,7 @@ typedef struct geom_in {
   double pos[3], rpy[3];
   int collision;
 } geom_in;
-static const fmb_field geom_fields[] = {
+static const fmbi_field geom_fields[] = {
     FMB_SECTION("shape", "box | cylinder | sphere"),
     FMB_SECTION("size", "box: 3 edges; cylinder: radius and length; sphere: radius (m)"),
     FMB_VEC(geom_in, "pos", pos, 0, 3, 0, "m", "the shape's origin in the body frame"),
@@ -50,7 +50,7 @@ static const fmb_field geom_fields[] = {
     FMB_BOOL(geom_in, "collision", collision, 0, "a collision shape too (default false)"),
     FMB_FIELDS_END};
 
-static const fmb_field urdf_fields[] = {
+static const fmbi_field urdf_fields[] = {
     FMB_SECTION("file", "the URDF file, relative to this file"),
     FMB_SECTION("parent", "the body its root link is welded to (B0: the inertial frame)"),
     FMB_SECTION("origin", "{xyz, rpy}: the root link's frame in the parent's"),
@@ -60,12 +60,12 @@ static const fmb_field urdf_fields[] = {
 typedef struct origin_in {
   double xyz[3], rpy[3];
 } origin_in;
-static const fmb_field origin_fields[] = {
+static const fmbi_field origin_fields[] = {
     FMB_VEC(origin_in, "xyz", xyz, 0, 3, 0, "m", "the root link's origin"),
     FMB_VEC(origin_in, "rpy", rpy, 0, 3, 0, "rad", "the root link's roll, pitch, yaw"),
     FMB_FIELDS_END};
 
-static const fmb_field flex_fields[] = {
+static const fmbi_field flex_fields[] = {
     FMB_SECTION("modal", "the modal file, relative to this file"),
     FMB_SECTION("mirror", "none (default) | z: the modes mirrored in z"),
     FMB_SECTION("modes", "the number of modes kept (default all)"),
@@ -79,7 +79,7 @@ static const fmb_field flex_fields[] = {
     FMB_SECTION("structural_damping", "eta: zeta = eta / 2 for every mode"),
     FMB_FIELDS_END};
 
-static const fmb_field hinge_fields[] = {
+static const fmbi_field hinge_fields[] = {
     FMB_SECTION("name", "the hinge's name"),
     FMB_SECTION("type", "free | revolute | prismatic | fixed"),
     FMB_SECTION("parent", "the parent body (B0: the inertial frame)"),
@@ -95,20 +95,20 @@ static const fmb_field hinge_fields[] = {
     FMB_SECTION("limits", "revolute, prismatic: {lower, upper, effort}"),
     FMB_FIELDS_END};
 
-static const fmb_field limit_fields[] = {
+static const fmbi_field limit_fields[] = {
     FMB_SECTION("lower", "the lower limit (rad or m)"),
     FMB_SECTION("upper", "the upper limit (rad or m)"),
     FMB_SECTION("effort", "the largest torque or force (N m or N)"), FMB_FIELDS_END};
 
-static const fmb_field ee_fields[] = {
+static const fmbi_field ee_fields[] = {
     FMB_SECTION("body", "the end effector's body"),
     FMB_VEC(fmb_model_spec, "offset", ee_offset, 0, 3, 0, "m", "its point in the body frame"),
     FMB_FIELDS_END};
 
-const fmb_field *const *fmb_model_tables(void) {
-  static const fmb_field *const tables[] = {model_fields,  body_fields, geom_fields,  urdf_fields,
-                                            origin_fields, flex_fields, hinge_fields, limit_fields,
-                                            ee_fields,     NULL};
+const fmbi_field *const *fmbi_model_tables(void) {
+  static const fmbi_field *const tables[] = {model_fields,  body_fields, geom_fields,  urdf_fields,
+                                             origin_fields, flex_fields, hinge_fields, limit_fields,
+                                             ee_fields,     NULL};
   return tables;
 }
 
@@ -157,44 +157,44 @@ static void name_digits(const char *name, char *out, size_t outsz) {
     snprintf(out, outsz, "%s", name);
 }
 
-static fmb_status read_name(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
+static fmb_status read_name(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
                             const char *key, char *out) {
   struct fy_node *n;
   int vline;
-  fmb_status st = fmb_yaml_require(y, map, line, where, key, &n, &vline);
+  fmb_status st = fmbi_yaml_require(y, map, line, where, key, &n, &vline);
   if (!st)
-    st = fmb_yaml_string(y, n, vline, where, key, out, FMB_NAME_MAX);
+    st = fmbi_yaml_string(y, n, vline, where, key, out, FMB_NAME_MAX);
   if (!st && !valid_name(out))
-    st = fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                       "%s '%s' is not a valid name (letters, digits, '_', '-', '.')", key, out);
+    st = fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                        "%s '%s' is not a valid name (letters, digits, '_', '-', '.')", key, out);
   return st;
 }
 
 /* inertia: 3 values (diagonal), 6 values [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or 3 rows of 3. */
-static fmb_status read_inertia(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+static fmb_status read_inertia(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
                                double I[9]) {
   static const char *shape =
       "inertia must be 3 values (diagonal), 6 values [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or 3 "
       "rows of 3";
   int count = 0;
-  fmb_status st = fmb_yaml_seq(y, n, line, where, "inertia", &count);
+  fmb_status st = fmbi_yaml_seq(y, n, line, where, "inertia", &count);
   if (st)
     return st;
-  struct fy_node *first = fmb_yaml_item(n, 0);
+  struct fy_node *first = fmbi_yaml_item(n, 0);
   memset(I, 0, 9 * sizeof *I);
   if (count == 3 && first && fy_node_is_sequence(first)) {
     for (int r = 0; r < 3; r++) {
       char f[32];
       snprintf(f, sizeof f, "inertia[%d]", r);
-      struct fy_node *row = fmb_yaml_item(n, r);
-      if ((st = fmb_yaml_vec(y, row, line, where, f, 3, I + 3 * r)))
+      struct fy_node *row = fmbi_yaml_item(n, r);
+      if ((st = fmbi_yaml_vec(y, row, line, where, f, 3, I + 3 * r)))
         return st;
     }
     return FMB_OK; /* symmetric and positive definite: fmb_model_compile */
   }
   if (count == 3 || count == 6) {
     double v[6];
-    if ((st = fmb_yaml_vec(y, n, line, where, "inertia", count, v)))
+    if ((st = fmbi_yaml_vec(y, n, line, where, "inertia", count, v)))
       return st;
     I[0] = v[0];
     I[4] = v[1];
@@ -206,11 +206,11 @@ static fmb_status read_inertia(const fmb_yaml *y, struct fy_node *n, int line, c
     }
     return FMB_OK;
   }
-  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s, found %d entries", shape, count);
+  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s, found %d entries", shape, count);
 }
 
 /* D0: E | P1 | P2 | 3 rows of 3 (a proper rotation: fmb_model_compile). */
-static fmb_status read_rotation(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+static fmb_status read_rotation(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
                                 double D[9]) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   static const double P1[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0};
@@ -218,23 +218,23 @@ static fmb_status read_rotation(const fmb_yaml *y, struct fy_node *n, int line, 
   fmb_status st;
   if (n && fy_node_is_scalar(n)) {
     char name[8];
-    if ((st = fmb_yaml_string(y, n, line, where, "D0", name, sizeof name)) ||
+    if ((st = fmbi_yaml_string(y, n, line, where, "D0", name, sizeof name)) ||
         (strcmp(name, "E") && strcmp(name, "P1") && strcmp(name, "P2")))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                           "D0 must be E, P1, P2 or 3 rows of 3 numbers");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                            "D0 must be E, P1, P2 or 3 rows of 3 numbers");
     memcpy(D, !strcmp(name, "E") ? E : !strcmp(name, "P1") ? P1 : P2, 9 * sizeof *D);
     return FMB_OK;
   }
   int count = 0;
-  if ((st = fmb_yaml_seq(y, n, line, where, "D0", &count)))
+  if ((st = fmbi_yaml_seq(y, n, line, where, "D0", &count)))
     return st;
   if (count != 3)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "D0 must be E, P1, P2 or 3 rows of 3 numbers, found %d rows", count);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                          "D0 must be E, P1, P2 or 3 rows of 3 numbers, found %d rows", count);
   for (int r = 0; r < 3; r++) {
     char f[16];
     snprintf(f, sizeof f, "D0[%d]", r);
-    if ((st = fmb_yaml_vec(y, fmb_yaml_item(n, r), line, where, f, 3, D + 3 * r)))
+    if ((st = fmbi_yaml_vec(y, fmbi_yaml_item(n, r), line, where, f, 3, D + 3 * r)))
       return st;
   }
   return FMB_OK;
@@ -242,23 +242,23 @@ static fmb_status read_rotation(const fmb_yaml *y, struct fy_node *n, int line, 
 
 /* A sequence of per-mode values replacing the modal file's (judged by fmb_model_compile at
  * *line, the field's line; 0 when absent). */
-static fmb_status read_override(const fmb_yaml *y, struct fy_node *flex, const char *where,
+static fmb_status read_override(const fmbi_yaml *y, struct fy_node *flex, const char *where,
                                 const char *key, int s, double *out, int *line_out) {
   int line, count;
-  struct fy_node *n = fmb_yaml_get(flex, key, &line);
+  struct fy_node *n = fmbi_yaml_get(flex, key, &line);
   if (!n)
     return FMB_OK;
   *line_out = line;
-  fmb_status st = fmb_yaml_seq(y, n, line, where, key, &count);
+  fmb_status st = fmbi_yaml_seq(y, n, line, where, key, &count);
   if (st)
     return st;
   if (count != s)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s has %d values but %d mode%s kept", key,
-                         count, s, s == 1 ? " is" : "s are");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s has %d values but %d mode%s kept", key,
+                          count, s, s == 1 ? " is" : "s are");
   double *v = malloc((size_t)(s ? s : 1) * sizeof *v);
   if (!v)
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
-  st = fmb_yaml_vec(y, n, line, where, key, s, v);
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+  st = fmbi_yaml_vec(y, n, line, where, key, s, v);
   if (!st)
     memcpy(out, v, sizeof *v * (size_t)s);
   free(v);
@@ -303,11 +303,11 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
            c->e[i].opt.normalize == key.normalize && c->e[i].opt.norm_tol == key.norm_tol))
     i++;
   if (!c || i == MODAL_CACHE_MAX)
-    return fmb_modal_load_path(path, opt, 1, 0, err);
+    return fmbi_modal_load_path(path, opt, 1, 0, err);
   if (i == c->n) { /* not read yet: parse it once, unmirrored (or take what a sweep read) */
-    fmb_modal *raw = fmb_modal_shared(path, &key);
-    if (!raw && (raw = fmb_modal_load_path(path, &key, 1, 0, err)) != NULL)
-      fmb_modal_share_keep(path, &key, raw);
+    fmb_modal *raw = fmbi_modal_shared(path, &key);
+    if (!raw && (raw = fmbi_modal_load_path(path, &key, 1, 0, err)) != NULL)
+      fmbi_modal_share_keep(path, &key, raw);
     if (!raw)
       return NULL;
     snprintf(c->e[i].path, sizeof c->e[i].path, "%s", path);
@@ -329,51 +329,52 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
  * / 2; constant structural (hysteretic) damping eta, the complex stiffness (1 + i eta) K taken
  * as the viscous damping of equal dissipation per cycle at each mode's frequency, zeta_i =
  * eta / 2. Each replaces damping_ratios (given with it, refused). */
-static fmb_status read_damping_model(const fmb_yaml *y, struct fy_node *flex, const char *where,
+static fmb_status read_damping_model(const fmbi_yaml *y, struct fy_node *flex, const char *where,
                                      fmb_body_spec *b) {
   fmb_modal *m = b->modal;
   struct fy_node *ray, *str;
   int rline = 0, sline = 0;
-  ray = fmb_yaml_get(flex, "rayleigh_damping", &rline);
-  str = fmb_yaml_get(flex, "structural_damping", &sline);
+  ray = fmbi_yaml_get(flex, "rayleigh_damping", &rline);
+  str = fmbi_yaml_get(flex, "structural_damping", &sline);
   if (!ray && !str)
     return FMB_OK;
   int line = ray ? rline : sline;
   if ((ray && str) || b->zeta_line)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                         "give one of damping_ratios, rayleigh_damping and structural_damping");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                          "give one of damping_ratios, rayleigh_damping and structural_damping");
   b->zeta_line = line;
   fmb_status st;
   if (str) {
     double eta;
-    if ((st = fmb_yaml_number_bounded(y, str, sline, where, "structural_damping", 2e3, "", &eta)))
+    if ((st = fmbi_yaml_number_bounded(y, str, sline, where, "structural_damping", 2e3, "", &eta)))
       return st;
     if (!(eta >= 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, sline, where,
-                           "structural_damping must be >= 0, got %g", eta);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, sline, where,
+                            "structural_damping must be >= 0, got %g", eta);
     for (int i = 0; i < m->n_modes; i++)
       m->zeta[i] = 0.5 * eta;
     return FMB_OK;
   }
   double ab[2];
-  if ((st = fmb_yaml_vec(y, ray, rline, where, "rayleigh_damping", 2, ab)))
+  if ((st = fmbi_yaml_vec(y, ray, rline, where, "rayleigh_damping", 2, ab)))
     return st;
   if (!(ab[0] >= 0 && ab[1] >= 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where,
-                         "rayleigh_damping [alpha, beta] must be >= 0, got [%g, %g]", ab[0], ab[1]);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, rline, where,
+                          "rayleigh_damping [alpha, beta] must be >= 0, got [%g, %g]", ab[0],
+                          ab[1]);
   for (int i = 0; i < m->n_modes; i++) {
     double om = 2.0 * M_PI * m->freq_hz[i];
     if (ab[0] > 0 && !(om > 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, rline, where,
-                           "rayleigh_damping: alpha > 0 needs every kept mode's frequency > 0 "
-                           "(mode %d has %g Hz)",
-                           i + 1, m->freq_hz[i]);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, rline, where,
+                            "rayleigh_damping: alpha > 0 needs every kept mode's frequency > 0 "
+                            "(mode %d has %g Hz)",
+                            i + 1, m->freq_hz[i]);
     m->zeta[i] = (ab[0] > 0 ? ab[0] / (2.0 * om) : 0.0) + 0.5 * ab[1] * om;
   }
   return FMB_OK;
 }
 
-static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int line,
+static fmb_status read_flexible(const fmbi_yaml *y, struct fy_node *flex, int line,
                                 const char *where, fmb_body_spec *b) {
   fmb_status st;
   struct fy_node *n;
@@ -381,46 +382,46 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
   char rel[FMB_PATH_MAX], path[FMB_PATH_MAX], mirror[8] = "none";
   fmb_modal_load_options opt;
   fmb_modal_load_options_default(&opt);
-  if ((st = fmb_yaml_map(y, flex, line, where, "flexible")))
+  if ((st = fmbi_yaml_map(y, flex, line, where, "flexible")))
     return st;
-  if ((st = fmb_fields_check_keys(y, flex, line, where, flex_fields)))
+  if ((st = fmbi_fields_check_keys(y, flex, line, where, flex_fields)))
     return st;
-  if ((n = fmb_yaml_get(flex, "mirror", &vline))) {
-    if ((st = fmb_yaml_string(y, n, vline, where, "mirror", mirror, sizeof mirror)) ||
+  if ((n = fmbi_yaml_get(flex, "mirror", &vline))) {
+    if ((st = fmbi_yaml_string(y, n, vline, where, "mirror", mirror, sizeof mirror)) ||
         (strcmp(mirror, "none") && strcmp(mirror, "z")))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "mirror must be none or z");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "mirror must be none or z");
     opt.mirror_z = !strcmp(mirror, "z");
   }
-  if ((n = fmb_yaml_get(flex, "modes", &vline))) {
+  if ((n = fmbi_yaml_get(flex, "modes", &vline))) {
     long k;
-    if ((st = fmb_yaml_int(y, n, vline, where, "modes", &k)))
+    if ((st = fmbi_yaml_int(y, n, vline, where, "modes", &k)))
       return st;
     if (k < 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modes must be >= 0, got %ld", k);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modes must be >= 0, got %ld", k);
     opt.n_modes = (int)k;
   }
-  if ((n = fmb_yaml_get(flex, "normalize", &vline)) &&
-      (st = fmb_yaml_bool(y, n, vline, where, "normalize", &opt.normalize)))
+  if ((n = fmbi_yaml_get(flex, "normalize", &vline)) &&
+      (st = fmbi_yaml_bool(y, n, vline, where, "normalize", &opt.normalize)))
     return st;
-  if ((st = fmb_fields_read_key(y, flex, line, where, flex_fields, "tip_point", 0, b)))
+  if ((st = fmbi_fields_read_key(y, flex, line, where, flex_fields, "tip_point", 0, b)))
     return st;
-  b->has_tip = fmb_yaml_get(flex, "tip_point", &b->tip_line) != NULL;
+  b->has_tip = fmbi_yaml_get(flex, "tip_point", &b->tip_line) != NULL;
 
-  if ((st = fmb_yaml_require(y, flex, line, where, "modal", &n, &vline)))
+  if ((st = fmbi_yaml_require(y, flex, line, where, "modal", &n, &vline)))
     return st;
   b->modal_line = vline;
-  if ((st = fmb_yaml_string(y, n, vline, where, "modal", rel, sizeof rel)))
+  if ((st = fmbi_yaml_string(y, n, vline, where, "modal", rel, sizeof rel)))
     return st;
-  if (fmb_path_join_dir(y->file, rel, path, sizeof path))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modal file path is too long");
+  if (fmbi_path_join_dir(y->file, rel, path, sizeof path))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modal file path is too long");
   char what[1100];
   snprintf(what, sizeof what, "modal file '%s'", path);
-  if (fmb_input_check(path, FMB_YAML_MAX_BYTES, what, y->err))
-    return fmb_input_locate(y->err, y->file, vline, where);
-  int own_copy = fmb_yaml_get(flex, "frequencies_hz", NULL) ||
-                 fmb_yaml_get(flex, "damping_ratios", NULL) ||
-                 fmb_yaml_get(flex, "rayleigh_damping", NULL) ||
-                 fmb_yaml_get(flex, "structural_damping", NULL);
+  if (fmbi_input_check(path, FMB_YAML_MAX_BYTES, what, y->err))
+    return fmbi_input_locate(y->err, y->file, vline, where);
+  int own_copy = fmbi_yaml_get(flex, "frequencies_hz", NULL) ||
+                 fmbi_yaml_get(flex, "damping_ratios", NULL) ||
+                 fmbi_yaml_get(flex, "rayleigh_damping", NULL) ||
+                 fmbi_yaml_get(flex, "structural_damping", NULL);
   model_ctx *ctx = y->user;
   fmb_modal *m = modal_cached(ctx ? &ctx->cache : NULL, path, &opt, own_copy, y->err);
   if (!m) {
@@ -438,9 +439,9 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
     return st;
   if ((st = read_damping_model(y, flex, where, b)))
     return st;
-  if ((n = fmb_yaml_get(flex, "geometric_stiffening", &vline))) {
+  if ((n = fmbi_yaml_get(flex, "geometric_stiffening", &vline))) {
     b->stiffening_line = vline;
-    st = fmb_yaml_bool(y, n, vline, where, "geometric_stiffening", &b->geometric_stiffening);
+    st = fmbi_yaml_bool(y, n, vline, where, "geometric_stiffening", &b->geometric_stiffening);
   }
   return st;
 }
@@ -448,7 +449,7 @@ static fmb_status read_flexible(const fmb_yaml *y, struct fy_node *flex, int lin
 /* One shape of a body's geometry: list: {shape: box | cylinder | sphere, size, pos, rpy,
  * collision}, appended to the spec (size: box the 3 edge lengths, cylinder radius and
  * length along its z, sphere the radius; pos, rpy (URDF's roll-pitch-yaw) in the body frame). */
-static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, const char *where,
+static fmb_status read_geom(const fmbi_yaml *y, struct fy_node *item, int line, const char *where,
                             const fmb_body_spec *b, fmb_model_spec *spec) {
   static const char *const shapes[] = {"box", "cylinder", "sphere", NULL};
   static const int sizes[] = {3, 2, 1};
@@ -456,18 +457,18 @@ static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, c
   struct fy_node *n;
   int vline, k = 0;
   char shape[16];
-  if ((st = fmb_yaml_map(y, item, line, where, "a geometry entry")))
+  if ((st = fmbi_yaml_map(y, item, line, where, "a geometry entry")))
     return st;
-  line = fmb_yaml_line(item, line);
-  if ((st = fmb_fields_check_keys(y, item, line, where, geom_fields)) ||
-      (st = fmb_yaml_require(y, item, line, where, "shape", &n, &vline)) ||
-      (st = fmb_yaml_string(y, n, vline, where, "shape", shape, sizeof shape)))
+  line = fmbi_yaml_line(item, line);
+  if ((st = fmbi_fields_check_keys(y, item, line, where, geom_fields)) ||
+      (st = fmbi_yaml_require(y, item, line, where, "shape", &n, &vline)) ||
+      (st = fmbi_yaml_string(y, n, vline, where, "shape", shape, sizeof shape)))
     return st;
   while (shapes[k] && strcmp(shapes[k], shape))
     k++;
   if (!shapes[k])
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                         "shape must be box, cylinder or sphere, got '%s'", shape);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                          "shape must be box, cylinder or sphere, got '%s'", shape);
   fmb_geom g = {.kind = k == 0   ? FMB_GEOM_BOX
                         : k == 1 ? FMB_GEOM_CYLINDER
                                  : FMB_GEOM_SPHERE,
@@ -475,113 +476,113 @@ static fmb_status read_geom(const fmb_yaml *y, struct fy_node *item, int line, c
   snprintf(g.body, sizeof g.body, "%s", b->name);
   snprintf(g.file, sizeof g.file, "%s", y->file);
   geom_in in = {{0, 0, 0}, {0, 0, 0}, 0};
-  if ((st = fmb_yaml_require(y, item, line, where, "size", &n, &vline)) ||
-      (st = fmb_yaml_vec(y, n, vline, where, "size", sizes[k], g.size)))
+  if ((st = fmbi_yaml_require(y, item, line, where, "size", &n, &vline)) ||
+      (st = fmbi_yaml_vec(y, n, vline, where, "size", sizes[k], g.size)))
     return st;
   for (int i = 0; i < sizes[k]; i++)
     if (!(g.size[i] > 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "size[%d] must be > 0, got %g", i,
-                           g.size[i]);
-  if ((st = fmb_fields_read_values(y, item, line, where, geom_fields, &in)))
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "size[%d] must be > 0, got %g", i,
+                            g.size[i]);
+  if ((st = fmbi_fields_read_values(y, item, line, where, geom_fields, &in)))
     return st;
   memcpy(g.pos, in.pos, sizeof g.pos);
-  fmb_urdf_rpy(in.rpy, g.R);
+  fmbi_urdf_rpy(in.rpy, g.R);
   g.collision = in.collision;
   fmb_geom *l = realloc(spec->geoms, sizeof *l * (size_t)(spec->n_geoms + 1));
   if (!l)
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
   spec->geoms = l;
   l[spec->n_geoms++] = g;
   return FMB_OK;
 }
 
-static fmb_status read_geometry(const fmb_yaml *y, struct fy_node *item, const char *where,
+static fmb_status read_geometry(const fmbi_yaml *y, struct fy_node *item, const char *where,
                                 const fmb_body_spec *b) {
   int line, count;
-  struct fy_node *seq = fmb_yaml_get(item, "geometry", &line), *g;
+  struct fy_node *seq = fmbi_yaml_get(item, "geometry", &line), *g;
   model_ctx *ctx = y->user;
   if (!seq || !ctx)
     return FMB_OK;
-  fmb_status st = fmb_yaml_seq(y, seq, line, where, "geometry", &count);
+  fmb_status st = fmbi_yaml_seq(y, seq, line, where, "geometry", &count);
   void *it = NULL;
   while (!st && (g = fy_node_sequence_iterate(seq, &it)))
     st = read_geom(y, g, line, where, b, ctx->spec);
   return st;
 }
 
-static fmb_status read_body(const fmb_yaml *y, struct fy_node *item, int index, int line,
+static fmb_status read_body(const fmbi_yaml *y, struct fy_node *item, int index, int line,
                             fmb_body_spec *b) {
   char where[FMB_NAME_MAX * 2];
   fmb_status st;
   struct fy_node *n, *flex;
   int vline;
   snprintf(where, sizeof where, "bodies[%d]", index);
-  if ((st = fmb_yaml_map(y, item, line, where, "a body")))
+  if ((st = fmbi_yaml_map(y, item, line, where, "a body")))
     return st;
-  b->line = line = fmb_yaml_line(item, line);
+  b->line = line = fmbi_yaml_line(item, line);
   if ((st = read_name(y, item, line, where, "name", b->name)))
     return st;
   snprintf(where, sizeof where, "bodies[%d] (%s)", index, b->name);
-  if ((st = fmb_fields_check_keys(y, item, line, where, body_fields)) ||
+  if ((st = fmbi_fields_check_keys(y, item, line, where, body_fields)) ||
       (st = read_geometry(y, item, where, b)))
     return st;
 
-  if ((flex = fmb_yaml_get(item, "flexible", &vline))) {
+  if ((flex = fmbi_yaml_get(item, "flexible", &vline))) {
     static const char *const rigid_only[] = {"mass", "inertia", "com"};
     for (int i = 0; i < 3; i++) {
       int l;
-      if (fmb_yaml_get(item, rigid_only[i], &l))
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, l, where,
-                             "%s must not be given for a flexible body (its mass and inertia "
-                             "come from the modal file's nodes)",
-                             rigid_only[i]);
+      if (fmbi_yaml_get(item, rigid_only[i], &l))
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, where,
+                              "%s must not be given for a flexible body (its mass and inertia "
+                              "come from the modal file's nodes)",
+                              rigid_only[i]);
     }
     return read_flexible(y, flex, vline, where, b);
   }
-  if ((st = fmb_fields_read_key(y, item, line, where, body_fields, "mass", FMB_FIELD_REQUIRED, b)))
+  if ((st = fmbi_fields_read_key(y, item, line, where, body_fields, "mass", FMB_FIELD_REQUIRED, b)))
     return st;
-  fmb_yaml_get(item, "mass", &b->mass_line);
-  if ((st = fmb_yaml_require(y, item, line, where, "inertia", &n, &vline)))
+  fmbi_yaml_get(item, "mass", &b->mass_line);
+  if ((st = fmbi_yaml_require(y, item, line, where, "inertia", &n, &vline)))
     return st;
   b->inertia_line = vline;
   if ((st = read_inertia(y, n, vline, where, b->inertia)))
     return st;
-  return fmb_fields_read_key(y, item, line, where, body_fields, "com", 0, b);
+  return fmbi_fields_read_key(y, item, line, where, body_fields, "com", 0, b);
 }
 
 /* limits: {lower: L, upper: U, effort: F} of a revolute or prismatic hinge: each optional, lower
  * and upper together, lower <= upper (rad or m), effort >= 0 (N m or N). */
-static fmb_status read_limits(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
+static fmb_status read_limits(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
                               fmb_hinge_spec *h) {
   fmb_status st;
-  if ((st = fmb_yaml_map(y, n, line, where, "limits")) ||
-      (st = fmb_fields_check_keys(y, n, line, where, limit_fields)))
+  if ((st = fmbi_yaml_map(y, n, line, where, "limits")) ||
+      (st = fmbi_fields_check_keys(y, n, line, where, limit_fields)))
     return st;
   int ll = line, ul = line, el = line;
-  struct fy_node *lo = fmb_yaml_get(n, "lower", &ll), *up = fmb_yaml_get(n, "upper", &ul),
-                 *ef = fmb_yaml_get(n, "effort", &el);
-  if ((lo && (st = fmb_yaml_number(y, lo, ll, where, "limits.lower", &h->lower))) ||
-      (up && (st = fmb_yaml_number(y, up, ul, where, "limits.upper", &h->upper))) ||
-      (ef && (st = fmb_yaml_number(y, ef, el, where, "limits.effort", &h->effort))))
+  struct fy_node *lo = fmbi_yaml_get(n, "lower", &ll), *up = fmbi_yaml_get(n, "upper", &ul),
+                 *ef = fmbi_yaml_get(n, "effort", &el);
+  if ((lo && (st = fmbi_yaml_number(y, lo, ll, where, "limits.lower", &h->lower))) ||
+      (up && (st = fmbi_yaml_number(y, up, ul, where, "limits.upper", &h->upper))) ||
+      (ef && (st = fmbi_yaml_number(y, ef, el, where, "limits.effort", &h->effort))))
     return st;
   if (!lo != !up)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, lo ? ll : ul, where,
-                         "limits.%s is given without limits.%s: give both or neither",
-                         lo ? "lower" : "upper", lo ? "upper" : "lower");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, lo ? ll : ul, where,
+                          "limits.%s is given without limits.%s: give both or neither",
+                          lo ? "lower" : "upper", lo ? "upper" : "lower");
   if (lo && !(h->lower <= h->upper))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, ll, where,
-                         "limits.lower (%.17g) must not exceed limits.upper (%.17g)", h->lower,
-                         h->upper);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, ll, where,
+                          "limits.lower (%.17g) must not exceed limits.upper (%.17g)", h->lower,
+                          h->upper);
   if (ef && !(h->effort >= 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, el, where, "limits.effort must be >= 0, got %.17g",
-                         h->effort);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, el, where, "limits.effort must be >= 0, got %.17g",
+                          h->effort);
   h->has_limits = lo != NULL;
   return FMB_OK;
 }
 
 /* The joint properties of a revolute or prismatic hinge: axis (child frame, not zero; the
  * compiler normalizes it), damping (>= 0) and limits. */
-static fmb_status read_joint(const fmb_yaml *y, struct fy_node *item, const char *where,
+static fmb_status read_joint(const fmbi_yaml *y, struct fy_node *item, const char *where,
                              fmb_hinge_spec *h) {
   static const char *const keys[3] = {"axis", "damping", "limits"};
   int *lines[3] = {&h->axis_line, &h->damping_line, &h->limits_line};
@@ -589,29 +590,29 @@ static fmb_status read_joint(const fmb_yaml *y, struct fy_node *item, const char
   int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
   fmb_status st;
   for (int k = 0; k < 3; k++)
-    if ((n[k] = fmb_yaml_get(item, keys[k], lines[k])) && !one_dof)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, *lines[k], where,
-                           "%s is for revolute and prismatic hinges, not a %s one", keys[k],
-                           h->type == FMB_HINGE_FREE ? "free" : "fixed");
+    if ((n[k] = fmbi_yaml_get(item, keys[k], lines[k])) && !one_dof)
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, *lines[k], where,
+                            "%s is for revolute and prismatic hinges, not a %s one", keys[k],
+                            h->type == FMB_HINGE_FREE ? "free" : "fixed");
   if (n[0]) {
-    if ((st = fmb_yaml_vec(y, n[0], h->axis_line, where, "axis", 3, h->axis)))
+    if ((st = fmbi_yaml_vec(y, n[0], h->axis_line, where, "axis", 3, h->axis)))
       return st;
     if (h->axis[0] == 0 && h->axis[1] == 0 && h->axis[2] == 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, h->axis_line, where,
-                           "axis must not be zero: a direction in the child frame, such as "
-                           "[0, 0, 1]");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, h->axis_line, where,
+                            "axis must not be zero: a direction in the child frame, such as "
+                            "[0, 0, 1]");
   }
   if (n[1]) {
-    if ((st = fmb_yaml_number(y, n[1], h->damping_line, where, "damping", &h->damping)))
+    if ((st = fmbi_yaml_number(y, n[1], h->damping_line, where, "damping", &h->damping)))
       return st;
     if (!(h->damping >= 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, h->damping_line, where,
-                           "damping must be >= 0, got %.17g", h->damping);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, h->damping_line, where,
+                            "damping must be >= 0, got %.17g", h->damping);
   }
   return n[2] ? read_limits(y, n[2], h->limits_line, where, h) : FMB_OK;
 }
 
-static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index, int line,
+static fmb_status read_hinge(const fmbi_yaml *y, struct fy_node *item, int index, int line,
                              fmb_hinge_spec *h) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   char where[FMB_NAME_MAX * 2], type[16], digits[FMB_NAME_MAX];
@@ -619,21 +620,21 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   struct fy_node *n;
   int vline;
   snprintf(where, sizeof where, "hinges[%d]", index);
-  if ((st = fmb_yaml_map(y, item, line, where, "a hinge")))
+  if ((st = fmbi_yaml_map(y, item, line, where, "a hinge")))
     return st;
-  h->line = line = fmb_yaml_line(item, line);
+  h->line = line = fmbi_yaml_line(item, line);
   if ((st = read_name(y, item, line, where, "name", h->name)))
     return st;
   snprintf(where, sizeof where, "hinges[%d] (%s)", index, h->name);
-  if ((st = fmb_fields_check_keys(y, item, line, where, hinge_fields)))
+  if ((st = fmbi_fields_check_keys(y, item, line, where, hinge_fields)))
     return st;
-  if ((st = fmb_yaml_require(y, item, line, where, "type", &n, &vline)))
+  if ((st = fmbi_yaml_require(y, item, line, where, "type", &n, &vline)))
     return st;
-  if ((st = fmb_yaml_string(y, n, vline, where, "type", type, sizeof type)) ||
+  if ((st = fmbi_yaml_string(y, n, vline, where, "type", type, sizeof type)) ||
       (strcmp(type, "free") && strcmp(type, "revolute") && strcmp(type, "prismatic") &&
        strcmp(type, "fixed")))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                         "type must be free, revolute, prismatic or fixed");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                          "type must be free, revolute, prismatic or fixed");
   h->type = !strcmp(type, "free")        ? FMB_HINGE_FREE
             : !strcmp(type, "revolute")  ? FMB_HINGE_REVOLUTE
             : !strcmp(type, "prismatic") ? FMB_HINGE_PRISMATIC
@@ -643,54 +644,54 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   if ((st = read_name(y, item, line, where, "child", h->child)))
     return st;
   memcpy(h->D0, E, sizeof E);
-  if ((n = fmb_yaml_get(item, "D0", &h->D0_line)) &&
+  if ((n = fmbi_yaml_get(item, "D0", &h->D0_line)) &&
       (st = read_rotation(y, n, h->D0_line, where, h->D0)))
     return st;
-  if ((st = fmb_fields_read_key(y, item, line, where, hinge_fields, "p", 0, h)) ||
-      (st = fmb_fields_read_key(y, item, line, where, hinge_fields, "a", 0, h)))
+  if ((st = fmbi_fields_read_key(y, item, line, where, hinge_fields, "p", 0, h)) ||
+      (st = fmbi_fields_read_key(y, item, line, where, hinge_fields, "a", 0, h)))
     return st;
   if ((st = read_joint(y, item, where, h)))
     return st;
   int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
 
-  struct fy_node *coords = fmb_yaml_get(item, "coords", &vline);
+  struct fy_node *coords = fmbi_yaml_get(item, "coords", &vline);
   int cline;
-  struct fy_node *coord = fmb_yaml_get(item, "coord", &cline);
+  struct fy_node *coord = fmbi_yaml_get(item, "coord", &cline);
   if (h->type != FMB_HINGE_FREE && coords)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "coords (6 names) is for free hinges%s",
-                         one_dof ? "; a revolute or prismatic hinge takes coord" : "");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "coords (6 names) is for free hinges%s",
+                          one_dof ? "; a revolute or prismatic hinge takes coord" : "");
   if (!one_dof && coord)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, cline, where,
-                         "coord (1 name) is for revolute and prismatic hinges%s",
-                         h->type == FMB_HINGE_FREE ? "; a free hinge takes coords" : "");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, cline, where,
+                          "coord (1 name) is for revolute and prismatic hinges%s",
+                          h->type == FMB_HINGE_FREE ? "; a free hinge takes coords" : "");
   int aline;
-  struct fy_node *att = fmb_yaml_get(item, "attitude", &aline);
+  struct fy_node *att = fmbi_yaml_get(item, "attitude", &aline);
   if (att) {
     char a[16];
-    if ((st = fmb_yaml_string(y, att, aline, where, "attitude", a, sizeof a)) ||
+    if ((st = fmbi_yaml_string(y, att, aline, where, "attitude", a, sizeof a)) ||
         (strcmp(a, "euler") && strcmp(a, "quaternion")))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, aline, where, "attitude must be euler or quaternion");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, aline, where, "attitude must be euler or quaternion");
     if (h->type != FMB_HINGE_FREE)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, aline, where,
-                           "attitude (euler or quaternion) is for free hinges");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, aline, where,
+                            "attitude (euler or quaternion) is for free hinges");
     h->attitude = strcmp(a, "quaternion") ? FMB_ATTITUDE_EULER : FMB_ATTITUDE_QUATERNION;
   }
   if (h->type == FMB_HINGE_FREE) {
     static const char *const base[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
     if (coords) {
       int count = 0;
-      if ((st = fmb_yaml_seq(y, coords, vline, where, "coords", &count)))
+      if ((st = fmbi_yaml_seq(y, coords, vline, where, "coords", &count)))
         return st;
       if (count != 6)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                             "coords must have 6 names (x, y, z, alpha, beta, gamma), "
-                             "found %d",
-                             count);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                              "coords must have 6 names (x, y, z, alpha, beta, gamma), "
+                              "found %d",
+                              count);
       for (int i = 0; i < 6; i++) {
         char f[16];
         snprintf(f, sizeof f, "coords[%d]", i);
-        if ((st = fmb_yaml_string(y, fmb_yaml_item(coords, i), vline, where, f, h->coord[i],
-                                  FMB_NAME_MAX)))
+        if ((st = fmbi_yaml_string(y, fmbi_yaml_item(coords, i), vline, where, f, h->coord[i],
+                                   FMB_NAME_MAX)))
           return st;
       }
     } else {
@@ -700,7 +701,7 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
     }
   } else if (one_dof) {
     if (coord) {
-      if ((st = fmb_yaml_string(y, coord, cline, where, "coord", h->coord[0], FMB_NAME_MAX)))
+      if ((st = fmbi_yaml_string(y, coord, cline, where, "coord", h->coord[0], FMB_NAME_MAX)))
         return st;
     } else { /* q<digits> for a revolute hinge, s<digits> (a slide) for a prismatic one */
       name_digits(h->name, digits, sizeof digits);
@@ -711,39 +712,39 @@ static fmb_status read_hinge(const fmb_yaml *y, struct fy_node *item, int index,
   int nc = h->type == FMB_HINGE_FREE ? 6 : one_dof ? 1 : 0;
   for (int i = 0; i < nc; i++)
     if (!valid_coord(h->coord[i]))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT,
-                           coords  ? vline
-                           : coord ? cline
-                                   : line,
-                           where,
-                           "coordinate name '%s' is not an identifier (letters, digits, '_'; "
-                           "not ending in _deg)",
-                           h->coord[i]);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT,
+                            coords  ? vline
+                            : coord ? cline
+                                    : line,
+                            where,
+                            "coordinate name '%s' is not an identifier (letters, digits, '_'; "
+                            "not ending in _deg)",
+                            h->coord[i]);
   return FMB_OK;
 }
 
 /* A sequence of mappings read by fn into an array of n items of size sz. */
-static fmb_status read_list(const fmb_yaml *y, struct fy_node *root, const char *key, int optional,
+static fmb_status read_list(const fmbi_yaml *y, struct fy_node *root, const char *key, int optional,
                             size_t sz, void **arr, int *n,
-                            fmb_status (*fn)(const fmb_yaml *, struct fy_node *, int, int,
+                            fmb_status (*fn)(const fmbi_yaml *, struct fy_node *, int, int,
                                              void *)) {
   struct fy_node *seq, *item;
   int line, count;
-  if (optional && fmb_yaml_is_null(fmb_yaml_get(root, key, &line)))
+  if (optional && fmbi_yaml_is_null(fmbi_yaml_get(root, key, &line)))
     return FMB_OK; /* absent, or "bodies:" with nothing */
-  fmb_status st = fmb_yaml_require(y, root, 1, "", key, &seq, &line);
+  fmb_status st = fmbi_yaml_require(y, root, 1, "", key, &seq, &line);
   if (!st)
-    st = fmb_yaml_seq(y, seq, line, "", key, &count);
+    st = fmbi_yaml_seq(y, seq, line, "", key, &count);
   if (st)
     return st;
   if (count < 1 && optional)
     return FMB_OK;
   if (count < 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must list at least one entry%s", key,
-                         strcmp(key, "bodies") ? "" : " (or the model a urdf: list)");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "%s must list at least one entry%s", key,
+                          strcmp(key, "bodies") ? "" : " (or the model a urdf: list)");
   *arr = calloc((size_t)count, sz);
   if (!*arr)
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "", "out of memory");
   void *it = NULL;
   int i = 0;
   while ((item = fy_node_sequence_iterate(seq, &it))) {
@@ -755,92 +756,92 @@ static fmb_status read_list(const fmb_yaml *y, struct fy_node *root, const char 
   return FMB_OK;
 }
 
-static fmb_status body_fn(const fmb_yaml *y, struct fy_node *item, int i, int line, void *b) {
+static fmb_status body_fn(const fmbi_yaml *y, struct fy_node *item, int i, int line, void *b) {
   return read_body(y, item, i, line, b);
 }
-static fmb_status hinge_fn(const fmb_yaml *y, struct fy_node *item, int i, int line, void *h) {
+static fmb_status hinge_fn(const fmbi_yaml *y, struct fy_node *item, int i, int line, void *h) {
   return read_hinge(y, item, i, line, h);
 }
 
 /* origin: {xyz, rpy} of a urdf entry: the root link's frame in the parent's. */
-static fmb_status read_urdf_origin(const fmb_yaml *y, struct fy_node *item, const char *where,
-                                   fmb_urdf_entry *e) {
+static fmb_status read_urdf_origin(const fmbi_yaml *y, struct fy_node *item, const char *where,
+                                   fmbi_urdf_entry *e) {
   int line;
-  struct fy_node *o = fmb_yaml_get(item, "origin", &line);
+  struct fy_node *o = fmbi_yaml_get(item, "origin", &line);
   origin_in in = {{0, 0, 0}, {0, 0, 0}};
   fmb_status st = FMB_OK;
-  if (o && !(st = fmb_yaml_map(y, o, line, where, "origin")))
-    st = fmb_fields_read(y, o, line, where, origin_fields, &in);
+  if (o && !(st = fmbi_yaml_map(y, o, line, where, "origin")))
+    st = fmbi_fields_read(y, o, line, where, origin_fields, &in);
   memcpy(e->p, in.xyz, sizeof e->p);
-  fmb_urdf_rpy(in.rpy, e->R);
+  fmbi_urdf_rpy(in.rpy, e->R);
   return st;
 }
 
 /* One entry of urdf: {file, parent, origin, prefix}, read into the spec (urdf_read.c). */
-static fmb_status read_urdf(const fmb_yaml *y, struct fy_node *item, int index, int line,
+static fmb_status read_urdf(const fmbi_yaml *y, struct fy_node *item, int index, int line,
                             fmb_model_spec *spec) {
   char where[48], rel[FMB_PATH_MAX];
-  fmb_urdf_entry e = {.line = 0};
+  fmbi_urdf_entry e = {.line = 0};
   fmb_status st;
   struct fy_node *n;
   int vline;
   snprintf(where, sizeof where, "urdf[%d]", index);
-  if ((st = fmb_yaml_map(y, item, line, where, "a urdf entry")))
+  if ((st = fmbi_yaml_map(y, item, line, where, "a urdf entry")))
     return st;
-  e.line = line = fmb_yaml_line(item, line);
-  if ((st = fmb_fields_check_keys(y, item, line, where, urdf_fields)) ||
-      (st = fmb_yaml_require(y, item, line, where, "file", &n, &vline)) ||
-      (st = fmb_yaml_string(y, n, vline, where, "file", rel, sizeof rel)) ||
+  e.line = line = fmbi_yaml_line(item, line);
+  if ((st = fmbi_fields_check_keys(y, item, line, where, urdf_fields)) ||
+      (st = fmbi_yaml_require(y, item, line, where, "file", &n, &vline)) ||
+      (st = fmbi_yaml_string(y, n, vline, where, "file", rel, sizeof rel)) ||
       (st = read_name(y, item, line, where, "parent", e.parent)))
     return st;
-  if (fmb_path_join_dir(y->file, rel, e.path, sizeof e.path))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where, "URDF file path is too long");
-  if ((n = fmb_yaml_get(item, "prefix", &vline))) {
-    if ((st = fmb_yaml_string(y, n, vline, where, "prefix", e.prefix, sizeof e.prefix)))
+  if (fmbi_path_join_dir(y->file, rel, e.path, sizeof e.path))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "URDF file path is too long");
+  if ((n = fmbi_yaml_get(item, "prefix", &vline))) {
+    if ((st = fmbi_yaml_string(y, n, vline, where, "prefix", e.prefix, sizeof e.prefix)))
       return st;
     if (e.prefix[0] && !valid_name(e.prefix))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                           "prefix '%s' is not a valid name start (letters, digits, '_', '-', "
-                           "'.')",
-                           e.prefix);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                            "prefix '%s' is not a valid name start (letters, digits, '_', '-', "
+                            "'.')",
+                            e.prefix);
   }
   if ((st = read_urdf_origin(y, item, where, &e)))
     return st;
-  return fmb_urdf_append(spec, &e, y->err);
+  return fmbi_urdf_append(spec, &e, y->err);
 }
 
-static fmb_status read_urdf_list(const fmb_yaml *y, struct fy_node *root, fmb_model_spec *spec) {
+static fmb_status read_urdf_list(const fmbi_yaml *y, struct fy_node *root, fmb_model_spec *spec) {
   int line, count;
-  struct fy_node *seq = fmb_yaml_get(root, "urdf", &line), *item;
+  struct fy_node *seq = fmbi_yaml_get(root, "urdf", &line), *item;
   if (!seq)
     return FMB_OK;
-  fmb_status st = fmb_yaml_seq(y, seq, line, "", "urdf", &count);
+  fmb_status st = fmbi_yaml_seq(y, seq, line, "", "urdf", &count);
   void *it = NULL;
   for (int i = 0; !st && (item = fy_node_sequence_iterate(seq, &it)); i++)
     st = read_urdf(y, item, i, line, spec);
   return st;
 }
 
-static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj) {
+static fmb_status read_model(const fmbi_yaml *y, struct fy_node *root, void *obj) {
   fmb_model_spec *spec = obj;
   fmb_status st;
   struct fy_node *n;
   int line;
   snprintf(spec->file, sizeof spec->file, "%s", y->file);
-  if ((st = fmb_fields_check_keys(y, root, 1, "", model_fields)))
+  if ((st = fmbi_fields_check_keys(y, root, 1, "", model_fields)))
     return st;
-  if ((st = fmb_yaml_header(y, root, "flexmb-model")))
+  if ((st = fmbi_yaml_header(y, root, "flexmb-model")))
     return st;
-  if ((n = fmb_yaml_get(root, "name", &line))) {
-    if ((st = fmb_fields_read_key(y, root, 1, "", model_fields, "name", 0, spec)))
+  if ((n = fmbi_yaml_get(root, "name", &line))) {
+    if ((st = fmbi_fields_read_key(y, root, 1, "", model_fields, "name", 0, spec)))
       return st;
     for (const char *c = spec->name; *c; c++) /* a label in messages and exported files */
       if ((unsigned char)*c < 0x20 || *c == 0x7f)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "name",
-                             "the name holds a control character (byte 0x%02x at position %d): a "
-                             "model's name labels messages and exported files (MJCF); write it "
-                             "in printable characters",
-                             (unsigned char)*c, (int)(c - spec->name) + 1);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "name",
+                              "the name holds a control character (byte 0x%02x at position %d): a "
+                              "model's name labels messages and exported files (MJCF); write it "
+                              "in printable characters",
+                              (unsigned char)*c, (int)(c - spec->name) + 1);
   } else { /* default: the file name without directory and extension, control characters '_' */
     const char *base = strrchr(y->file, '/');
     base = base ? base + 1 : y->file;
@@ -850,9 +851,9 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
         *c = '_';
   }
   model_ctx ctx = {.cache = {0}, .spec = spec};
-  fmb_yaml yc = *y;
+  fmbi_yaml yc = *y;
   yc.user = &ctx;
-  int has_urdf = fmb_yaml_get(root, "urdf", NULL) != NULL; /* then bodies may be left out */
+  int has_urdf = fmbi_yaml_get(root, "urdf", NULL) != NULL; /* then bodies may be left out */
   st = read_list(&yc, root, "bodies", has_urdf, sizeof(fmb_body_spec), (void **)&spec->bodies,
                  &spec->n_bodies, body_fn);
   modal_cache_free(&ctx.cache);
@@ -862,16 +863,16 @@ static fmb_status read_model(const fmb_yaml *y, struct fy_node *root, void *obj)
                       (void **)&spec->hinges, &spec->n_hinges, hinge_fn)) ||
       (st = read_urdf_list(y, root, spec)))
     return st;
-  if ((n = fmb_yaml_get(root, "end_effector", &line))) {
-    if ((st = fmb_yaml_map(y, n, line, "", "end_effector")))
+  if ((n = fmbi_yaml_get(root, "end_effector", &line))) {
+    if ((st = fmbi_yaml_map(y, n, line, "", "end_effector")))
       return st;
     spec->ee_line = line;
-    fmb_yaml_get(n, "body", &spec->ee_line);
-    if ((st = fmb_fields_check_keys(y, n, line, "end_effector", ee_fields)))
+    fmbi_yaml_get(n, "body", &spec->ee_line);
+    if ((st = fmbi_fields_check_keys(y, n, line, "end_effector", ee_fields)))
       return st;
     if ((st = read_name(y, n, line, "end_effector", "body", spec->ee_body)))
       return st;
-    if ((st = fmb_fields_read_key(y, n, line, "end_effector", ee_fields, "offset", 0, spec)))
+    if ((st = fmbi_fields_read_key(y, n, line, "end_effector", ee_fields, "offset", 0, spec)))
       return st;
     spec->has_end_effector = 1;
   }
@@ -887,21 +888,21 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL, NULL, NULL};
+  fmbi_yaml y = {path, err, NULL, NULL, NULL};
   if (!path) {
-    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no model file given");
+    fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no model file given");
     return NULL;
   }
   if (strlen(path) >= FMB_PATH_MAX) {
-    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "path is too long (at most %d characters)",
-                  FMB_PATH_MAX - 1);
+    fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "path is too long (at most %d characters)",
+                   FMB_PATH_MAX - 1);
     return NULL;
   }
-  return fmb_yaml_load(path, err, "model file", sizeof(fmb_model_spec), read_model, spec_destroy);
+  return fmbi_yaml_load(path, err, "model file", sizeof(fmb_model_spec), read_model, spec_destroy);
 }
 
 fmb_model *fmb_model_load(const char *path, fmb_error *err) {
-  return fmb_model_load_inputs(path, err, NULL, NULL, NULL);
+  return fmbi_model_load_inputs(path, err, NULL, NULL, NULL);
 }
 
 int fmb_spec_inputs(const fmb_model_spec *spec, fmb_file_list *l) {
@@ -916,11 +917,11 @@ int fmb_spec_inputs(const fmb_model_spec *spec, fmb_file_list *l) {
 
 fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
                                int *n_warnings) {
-  return fmb_model_load_inputs(path, err, warnings, n_warnings, NULL);
+  return fmbi_model_load_inputs(path, err, warnings, n_warnings, NULL);
 }
 
-fmb_model *fmb_model_load_inputs(const char *path, fmb_error *err, fmb_error **warnings,
-                                 int *n_warnings, fmb_file_list *inputs) {
+fmb_model *fmbi_model_load_inputs(const char *path, fmb_error *err, fmb_error **warnings,
+                                  int *n_warnings, fmb_file_list *inputs) {
   fmb_error local;
   if (!err)
     err = &local;

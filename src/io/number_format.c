@@ -142,7 +142,7 @@ static int digits17_long_double(double x, int e, unsigned long long *mant, int *
   return -1;
 }
 
-int fmb_format_double(char *buf, double x) {
+int fmbi_format_double(char *buf, double x) {
   char *p = buf;
   if (isnan(x)) {
     strcpy(buf, "nan");
@@ -226,23 +226,23 @@ int fmb_format_double(char *buf, double x) {
   return (int)(p - buf);
 }
 
-void fmb_csv_row_begin(fmb_csv_row *r, FILE *fp) {
+void fmbi_csv_row_begin(fmbi_csv_row *r, FILE *fp) {
   r->fp = fp;
   r->n = 0;
   r->fields = 0;
 }
 
-void fmb_csv_row_put(fmb_csv_row *r, double v) {
+void fmbi_csv_row_put(fmbi_csv_row *r, double v) {
   if (r->n > sizeof r->buf - 40) { /* room for a separator and 25 characters */
     fwrite(r->buf, 1, r->n, r->fp);
     r->n = 0;
   }
   if (r->fields++)
     r->buf[r->n++] = ',';
-  r->n += (size_t)fmb_format_double(r->buf + r->n, v);
+  r->n += (size_t)fmbi_format_double(r->buf + r->n, v);
 }
 
-void fmb_csv_row_end(fmb_csv_row *r) {
+void fmbi_csv_row_end(fmbi_csv_row *r) {
   r->buf[r->n++] = '\n';
   fwrite(r->buf, 1, r->n, r->fp);
   r->n = 0;

@@ -14,18 +14,18 @@
 #define OVR_PATH_MAX 256
 #define OVR_VALUE_MAX 512
 
-typedef struct fmb_override {
+typedef struct fmbi_override {
   char path[OVR_PATH_MAX];
   char value[OVR_VALUE_MAX];
   int applied;             /* how many documents took it */
   char file[FMB_PATH_MAX]; /* the document it went into last */
   int line;                /* the line the readers see for it */
   int inserted;            /* 1: the field was not in the file */
-} fmb_override;
+} fmbi_override;
 
 struct fmb_overrides {
   int n, cap;
-  fmb_override *v;
+  fmbi_override *v;
 };
 
 /* The set this thread's loaders apply (fmb_overrides_activate). */
@@ -95,7 +95,7 @@ fmb_status fmb_overrides_add(fmb_overrides *o, const char *spec, fmb_error *err)
                       "as mission.plan.duration or model.bodies.B1.mass, '=', a YAML value), "
                       "got '%s'",
                       spec ? spec : "");
-  fmb_override ov;
+  fmbi_override ov;
   memset(&ov, 0, sizeof ov);
   memcpy(ov.path, spec, pl);
   snprintf(ov.value, sizeof ov.value, "%s", eq + 1);
@@ -109,7 +109,7 @@ fmb_status fmb_overrides_add(fmb_overrides *o, const char *spec, fmb_error *err)
       return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "--set", "'%s' is set twice", ov.path);
   if (o->n == o->cap) {
     int nc = o->cap ? 2 * o->cap : 8;
-    fmb_override *v = realloc(o->v, (size_t)nc * sizeof *v);
+    fmbi_override *v = realloc(o->v, (size_t)nc * sizeof *v);
     if (!v)
       return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "--set", "out of memory");
     o->v = v, o->cap = nc;
@@ -123,8 +123,8 @@ fmb_status fmb_overrides_add(fmb_overrides *o, const char *spec, fmb_error *err)
  * ------------------------------------------------------------------------------------- */
 
 typedef struct apply_ctx {
-  const fmb_yaml *y;
-  fmb_override *ov;
+  const fmbi_yaml *y;
+  fmbi_override *ov;
   const char *path; /* ov->path without the document's prefix ("model.") */
 } apply_ctx;
 
@@ -284,7 +284,7 @@ static fmb_status step_field(apply_ctx *c, struct fy_node *map, const segment *s
                              slot *sl, struct fy_node **node, int *line) {
   struct fy_node_pair *p = find_pair(map, sg->name, strlen(sg->name));
   if (p) {
-    *line = fmb_yaml_line(fy_node_pair_key(p), *line);
+    *line = fmbi_yaml_line(fy_node_pair_key(p), *line);
     sl->pair = p, sl->seq = sl->item = NULL;
     *node = fy_node_pair_value(p);
     return FMB_OK;
@@ -322,7 +322,7 @@ static fmb_status step_named(apply_ctx *c, struct fy_node *seq, const segment *s
     return fail(c, "no entry named '%s' in this list (its names: %s)%s", sg->name, names, hint);
   }
   sl->pair = NULL, sl->seq = seq, sl->item = item;
-  *line = fmb_yaml_line(item, *line);
+  *line = fmbi_yaml_line(item, *line);
   *node = item;
   return FMB_OK;
 }
@@ -333,14 +333,14 @@ static fmb_status step_index(apply_ctx *c, struct fy_node *seq, const segment *s
   int n = seq && fy_node_is_sequence(seq) ? fy_node_sequence_item_count(seq) : -1;
   char what[64];
   if (n < 0)
-    return fail(c, "'%s' is %s, not a list: it has no items", sg->name, fmb_yaml_kind(seq));
+    return fail(c, "'%s' is %s, not a list: it has no items", sg->name, fmbi_yaml_kind(seq));
   if (i < 0 || i >= n) {
     snprintf(what, sizeof what, "%d item%s (index 0 to %d)", n, n == 1 ? "" : "s", n - 1);
     return fail(c, "'%s' has %s: [%ld] is out of range", sg->name, what, i);
   }
-  struct fy_node *item = fmb_yaml_item(seq, (int)i);
+  struct fy_node *item = fmbi_yaml_item(seq, (int)i);
   sl->pair = NULL, sl->seq = seq, sl->item = item;
-  *line = fmb_yaml_line(item, *line);
+  *line = fmbi_yaml_line(item, *line);
   *node = item;
   return FMB_OK;
 }
@@ -364,7 +364,7 @@ static fmb_status put(apply_ctx *c, const slot *sl, int line) {
 
 static fmb_status apply_one(apply_ctx *c, struct fy_node *root) {
   struct fy_node *node = root;
-  int line = fmb_yaml_line(root, 1);
+  int line = fmbi_yaml_line(root, 1);
   slot sl = {NULL, NULL, NULL};
   size_t pos = 0, len = strlen(c->path);
   char prev[FMB_NAME_MAX] = "";
@@ -378,7 +378,7 @@ static fmb_status apply_one(apply_ctx *c, struct fy_node *root) {
     else if (node && fy_node_is_sequence(node))
       st = step_named(c, node, &sg, &sl, &node, &line);
     else
-      st = fail(c, "'%s' is %s: it has no field '%s'", prev, fmb_yaml_kind(node), sg.name);
+      st = fail(c, "'%s' is %s: it has no field '%s'", prev, fmbi_yaml_kind(node), sg.name);
     for (int k = 0; !st && k < sg.n_idx; k++)
       st = step_index(c, node, &sg, sg.idx[k], &sl, &node, &line);
     if (st)
@@ -405,7 +405,7 @@ static void doc_format(struct fy_node *root, char *buf, size_t bufsz) {
   snprintf(buf, bufsz, "%.*s", (int)(s && len < bufsz ? len : 0), s ? s : "");
 }
 
-fmb_status fmb_overrides_apply(const fmb_yaml *y, struct fy_node *root) {
+fmb_status fmbi_overrides_apply(const fmbi_yaml *y, struct fy_node *root) {
   if (!active || active->n == 0 || !root)
     return FMB_OK;
   char fmt[32];
@@ -414,7 +414,7 @@ fmb_status fmb_overrides_apply(const fmb_yaml *y, struct fy_node *root) {
   if (!model && strcmp(fmt, "flexmb-scenario") && strcmp(fmt, "flexmb-capture"))
     return FMB_OK; /* modal data and other files take no overrides */
   for (int i = 0; i < active->n; i++) {
-    fmb_override *ov = &active->v[i];
+    fmbi_override *ov = &active->v[i];
     int is_model = !strncmp(ov->path, "model.", 6);
     if (is_model != model)
       continue;
@@ -439,10 +439,10 @@ fmb_status fmb_overrides_check_used(const fmb_overrides *o, fmb_error *err) {
 
 /* The override whose field an error at (file, line) is about: one on that line whose last
  * name the message quotes, else the first on that line. */
-static const fmb_override *at_line(const fmb_overrides *o, const fmb_error *err) {
-  const fmb_override *first = NULL;
+static const fmbi_override *at_line(const fmb_overrides *o, const fmb_error *err) {
+  const fmbi_override *first = NULL;
   for (int i = 0; i < o->n; i++) {
-    const fmb_override *ov = &o->v[i];
+    const fmbi_override *ov = &o->v[i];
     if (!ov->applied || ov->line != err->line || strcmp(ov->file, err->file))
       continue;
     const char *dot = strrchr(ov->path, '.');
@@ -460,7 +460,7 @@ static const fmb_override *at_line(const fmb_overrides *o, const fmb_error *err)
 void fmb_overrides_locate(const fmb_overrides *o, fmb_error *err) {
   if (!o || !err || err->status == FMB_OK || !err->file[0] || err->line <= 0)
     return;
-  const fmb_override *ov = at_line(o, err);
+  const fmbi_override *ov = at_line(o, err);
   if (!ov)
     return;
   char where[sizeof err->where], msg[sizeof err->msg];

@@ -82,7 +82,7 @@ static fmb_status material_table(urdf_ctx *c) {
     n += urdf_is(k, "material");
   c->material_node = malloc(sizeof *c->material_node * (size_t)(n ? n : 1));
   c->material_name = calloc((size_t)(n ? n : 1), sizeof *c->material_name);
-  if (!c->material_node || !c->material_name || fmb_names_init(&c->materials, n))
+  if (!c->material_node || !c->material_name || fmbi_names_init(&c->materials, n))
     return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
   c->materials_made = 1;
   for (xmlNodePtr k = c->robot->children; k; k = k->next) {
@@ -91,7 +91,7 @@ static fmb_status material_table(urdf_ctx *c) {
       continue;
     c->material_node[c->n_materials] = k;
     c->material_name[c->n_materials] = name;
-    if (fmb_names_add(&c->materials, (const char *)name, c->n_materials++) == -2)
+    if (fmbi_names_add(&c->materials, (const char *)name, c->n_materials++) == -2)
       return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, 0, "", "out of memory");
   }
   return FMB_OK;
@@ -102,7 +102,7 @@ void urdf_materials_free(urdf_ctx *c) {
     xmlFree(c->material_name[i]);
   free(c->material_name);
   free(c->material_node);
-  fmb_names_free(&c->materials);
+  fmbi_names_free(&c->materials);
   c->material_name = NULL, c->material_node = NULL;
   c->n_materials = c->materials_made = 0;
 }
@@ -122,7 +122,7 @@ static fmb_status read_material(urdf_ctx *c, xmlNodePtr mat, const char *where, 
     return FMB_OK;
   xmlChar *name = xmlGetNoNsProp(mat, (const xmlChar *)"name");
   int k =
-      name && !(st = material_table(c)) ? fmb_names_find(&c->materials, (const char *)name) : -1;
+      name && !(st = material_table(c)) ? fmbi_names_find(&c->materials, (const char *)name) : -1;
   xmlFree(name);
   if (k >= 0)
     st = read_material(c, c->material_node[k], where, rgba, 1);

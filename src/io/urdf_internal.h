@@ -23,13 +23,13 @@ typedef struct urdf_ctx {
   const char *file; /* the URDF path, for messages */
   fmb_error *err;
   fmb_model_spec *spec;
-  int src;                     /* spec->sources index + 1 of this file */
-  const fmb_urdf_entry *entry; /* prefix, parent, origin */
+  int src;                      /* spec->sources index + 1 of this file */
+  const fmbi_urdf_entry *entry; /* prefix, parent, origin */
   xmlNodePtr robot;
   int geom_cap; /* spec->geoms has room for this many (urdf_geometry.c appends) */
   /* the robot-level <material>s by name (urdf_geometry.c, made at the first lookup) */
   int materials_made, n_materials;
-  fmb_names materials;
+  fmbi_names materials;
   xmlNodePtr *material_node;
   xmlChar **material_name;
   /* warnings of this file: the first URDF_WARN_MAX said, the rest counted (urdf_warn) */

@@ -41,7 +41,7 @@ typedef struct urdf_tree {
   int nl, nj;
   urdf_link *link;
   urdf_joint *joint;
-  fmb_names link_names, joint_names; /* prefixed name -> index */
+  fmbi_names link_names, joint_names; /* prefixed name -> index */
 } urdf_tree;
 
 /* ---- the document ---------------------------------------------------------------------- */
@@ -136,9 +136,9 @@ static fmb_status check_entities(urdf_ctx *c, xmlDocPtr doc, const char *text, s
 static fmb_status read_text(urdf_ctx *c, char **text, size_t *len) {
   char what[FMB_PATH_MAX + 16];
   snprintf(what, sizeof what, "URDF file '%s'", c->file);
-  fmb_status st = fmb_input_read(c->file, URDF_MAX_BYTES, what, text, len, c->err);
+  fmb_status st = fmbi_input_read(c->file, URDF_MAX_BYTES, what, text, len, c->err);
   if (st && c->entry)
-    fmb_input_locate(c->err, c->spec->file, c->entry->line, "urdf");
+    fmbi_input_locate(c->err, c->spec->file, c->entry->line, "urdf");
   return st;
 }
 
@@ -390,7 +390,7 @@ static fmb_status joint_end(urdf_ctx *c, urdf_tree *t, int j, const char *which,
   char name[FMB_NAME_MAX * 2];
   snprintf(name, sizeof name, "%s%s", c->entry->prefix, (const char *)v);
   xmlFree(v);
-  *out = fmb_names_find(&t->link_names, name);
+  *out = fmbi_names_find(&t->link_names, name);
   if (*out >= 0)
     return FMB_OK;
   const char *near = fmb_suggest(name, link_next, t);
@@ -409,8 +409,8 @@ static fmb_status collect(urdf_ctx *c, urdf_tree *t) {
     return urdf_fail(c, c->robot, "", "the robot has no <link>");
   t->link = malloc(sizeof *t->link * (size_t)nl);
   t->joint = malloc(sizeof *t->joint * (size_t)(nj ? nj : 1));
-  if (!t->link || !t->joint || fmb_names_init(&t->link_names, nl) ||
-      fmb_names_init(&t->joint_names, nj))
+  if (!t->link || !t->joint || fmbi_names_init(&t->link_names, nl) ||
+      fmbi_names_init(&t->joint_names, nj))
     return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(c->robot), "", "out of memory");
   for (xmlNodePtr n = c->robot->children; n; n = n->next) {
     int is_link = urdf_is(n, "link");
@@ -429,7 +429,7 @@ static fmb_status collect(urdf_ctx *c, urdf_tree *t) {
     if (st)
       return st;
     int index = is_link ? t->nl++ : t->nj++;
-    int first = fmb_names_add(is_link ? &t->link_names : &t->joint_names, name, index);
+    int first = fmbi_names_add(is_link ? &t->link_names : &t->joint_names, name, index);
     if (first == -2)
       return fmb_errorf(c->err, FMB_ERR_NOMEM, c->file, urdf_line(n), "", "out of memory");
     if (first >= 0) {
@@ -693,7 +693,7 @@ static fmb_status add_source(urdf_ctx *c) {
 
 /* The root link's weld to the entry's parent, at the entry's line of the model file. */
 static void root_weld(urdf_ctx *c, const urdf_link *root, fmb_hinge_spec *h) {
-  const fmb_urdf_entry *e = c->entry;
+  const fmbi_urdf_entry *e = c->entry;
   memset(h, 0, sizeof *h);
   snprintf(h->name, sizeof h->name, "%s", root->name);
   h->type = FMB_HINGE_FIXED;
@@ -781,7 +781,7 @@ static void warn_ignored(urdf_ctx *c) {
   char where[FMB_NAME_MAX + 16];
   snprintf(where, sizeof where, "robot '%.*s'", FMB_NAME_MAX, name ? (const char *)name : "");
   xmlFree(name);
-  fmb_spec_warn(c->spec, c->file, first, where, "%s", msg);
+  fmbi_spec_warn(c->spec, c->file, first, where, "%s", msg);
 }
 
 static fmb_status read_robot(urdf_ctx *c, xmlDocPtr doc) {
@@ -803,18 +803,18 @@ static fmb_status read_robot(urdf_ctx *c, xmlDocPtr doc) {
     st = append_tree(c, &t, root);
   free(t.link);
   free(t.joint);
-  fmb_names_free(&t.link_names);
-  fmb_names_free(&t.joint_names);
+  fmbi_names_free(&t.link_names);
+  fmbi_names_free(&t.joint_names);
   if (!st)
     warn_ignored(c);
   if (!st && c->n_unsaid)
-    fmb_spec_warn(c->spec, c->file, c->unsaid_line, "",
-                  "%d more warning%s of this file not shown (the first at this line)", c->n_unsaid,
-                  c->n_unsaid > 1 ? "s" : "");
+    fmbi_spec_warn(c->spec, c->file, c->unsaid_line, "",
+                   "%d more warning%s of this file not shown (the first at this line)", c->n_unsaid,
+                   c->n_unsaid > 1 ? "s" : "");
   return st;
 }
 
-fmb_status fmb_urdf_append(fmb_model_spec *spec, const fmb_urdf_entry *e, fmb_error *err) {
+fmb_status fmbi_urdf_append(fmb_model_spec *spec, const fmbi_urdf_entry *e, fmb_error *err) {
   urdf_ctx c = {.file = e->path, .err = err, .spec = spec, .entry = e};
   xmlDocPtr doc = NULL;
   fmb_status st = open_doc(&c, &doc);

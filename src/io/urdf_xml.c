@@ -25,8 +25,8 @@ fmb_status urdf_fail(urdf_ctx *c, xmlNodePtr node, const char *where, const char
   return fmb_errorf(c->err, FMB_ERR_INPUT, c->file, urdf_line(node), where, "%s", msg);
 }
 
-void fmb_spec_warn(fmb_model_spec *spec, const char *file, int line, const char *where,
-                   const char *fmt, ...) {
+void fmbi_spec_warn(fmb_model_spec *spec, const char *file, int line, const char *where,
+                    const char *fmt, ...) {
   /* grown to 4, 8, 16, ... at those counts (the list's capacity is the next power of two),
    * so that n warnings cost O(n), not a copy of the list each */
   int n = spec->n_warnings;
@@ -57,7 +57,7 @@ void urdf_warn(urdf_ctx *c, int line, const char *where, const char *fmt, ...) {
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
   c->n_warned++;
-  fmb_spec_warn(c->spec, c->file, line, where, "%s", msg);
+  fmbi_spec_warn(c->spec, c->file, line, where, "%s", msg);
 }
 
 int urdf_is(xmlNodePtr node, const char *name) {
@@ -112,7 +112,7 @@ fmb_status urdf_child(urdf_ctx *c, xmlNodePtr node, const char *name, const char
   return FMB_OK;
 }
 
-void fmb_urdf_rpy(const double rpy[3], double R[9]) {
+void fmbi_urdf_rpy(const double rpy[3], double R[9]) {
   double cr = cos(rpy[0]), sr = sin(rpy[0]), cp = cos(rpy[1]), sp = sin(rpy[1]);
   double cy = cos(rpy[2]), sy = sin(rpy[2]);
   /* Rz(yaw) Ry(pitch) Rx(roll), multiplied out */
@@ -141,7 +141,7 @@ fmb_status urdf_origin(urdf_ctx *c, xmlNodePtr node, const char *where, double x
     st = urdf_numbers(c, o, "xyz", 3, xyz, &(int){0}, where);
   if (!st && o)
     st = urdf_numbers(c, o, "rpy", 3, rpy, &(int){0}, where);
-  fmb_urdf_rpy(rpy, R);
+  fmbi_urdf_rpy(rpy, R);
   return st;
 }
 

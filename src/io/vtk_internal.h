@@ -9,7 +9,7 @@
  * is on compiled body body[k] (-1: B0) at local[k] in its frame; a flexible body's point is
  * its FE node node[k] (else -1), moved by the modes. Cells: vertices (single points) first,
  * then polygons, as VTK PolyData orders its cells. */
-typedef struct fmb_vtk_mesh {
+typedef struct fmbi_vtk_mesh {
   int np, cap_p;
   int *body, *node;
   double *local; /* [np][3] */
@@ -21,11 +21,11 @@ typedef struct fmb_vtk_mesh {
   int *offs;      /* [npolys] end of each polygon in conn (VTK's offsets) */
   int *poly_body; /* [npolys] */
   int nflex_grid; /* flexible bodies drawn as a surface (the others as their nodes) */
-} fmb_vtk_mesh;
+} fmbi_vtk_mesh;
 
 /* Build the mesh of m (shapes: see fmb_vtk_shapes); FMB_ERR_NOMEM on failure. */
-fmb_status fmb_vtk_mesh_build(fmb_vtk_mesh *mesh, const fmb_model *m, const fmb_vtk_shapes *shapes,
-                              fmb_error *err);
-void fmb_vtk_mesh_free(fmb_vtk_mesh *mesh);
+fmb_status fmbi_vtk_mesh_build(fmbi_vtk_mesh *mesh, const fmb_model *m,
+                               const fmb_vtk_shapes *shapes, fmb_error *err);
+void fmbi_vtk_mesh_free(fmbi_vtk_mesh *mesh);
 
 #endif

@@ -7,7 +7,7 @@
  * read and not drawn.
  *
  * A flexible body's surface: the modal file's element table when it has one (a later
- * extension of the format: fmb_vtk_flex_cells is the place to read it); without one, when the
+ * extension of the format: fmbi_vtk_flex_cells is the place to read it); without one, when the
  * nodes form a structured grid in a coordinate plane (the plate wings: nx x nz nodes in the
  * plane y = 0), its quadrilaterals; otherwise the nodes alone, as vertices. */
 #include <math.h>
@@ -47,7 +47,7 @@ static int room(void **p[], const size_t *sz, int k, int used, int *cap) {
   return 1;
 }
 
-static int add_point(fmb_vtk_mesh *m, int body, int node, const double x[3]) {
+static int add_point(fmbi_vtk_mesh *m, int body, int node, const double x[3]) {
   void **p[3] = {(void **)&m->local, (void **)&m->body, (void **)&m->node};
   const size_t sz[3] = {3 * sizeof(double), sizeof(int), sizeof(int)};
   if (!room(p, sz, 3, m->np, &m->cap_p))
@@ -57,7 +57,7 @@ static int add_point(fmb_vtk_mesh *m, int body, int node, const double x[3]) {
   return m->np++;
 }
 
-static int add_poly(fmb_vtk_mesh *m, int body, const int *pts, int n) {
+static int add_poly(fmbi_vtk_mesh *m, int body, const int *pts, int n) {
   void **p[2] = {(void **)&m->offs, (void **)&m->poly_body};
   const size_t sz[2] = {sizeof(int), sizeof(int)};
   void **pc[1] = {(void **)&m->conn};
@@ -74,7 +74,7 @@ static int add_poly(fmb_vtk_mesh *m, int body, const int *pts, int n) {
   return 1;
 }
 
-static int add_vert(fmb_vtk_mesh *m, int body, int pt) {
+static int add_vert(fmbi_vtk_mesh *m, int body, int pt) {
   void **p[2] = {(void **)&m->vert, (void **)&m->vert_body};
   const size_t sz[2] = {sizeof(int), sizeof(int)};
   if (!room(p, sz, 2, m->nverts, &m->cap_v))
@@ -84,7 +84,7 @@ static int add_vert(fmb_vtk_mesh *m, int body, int pt) {
 }
 
 /* A point of the primitive, given in its own frame, into the body frame. */
-static int prim_point(fmb_vtk_mesh *m, int body, const prim *p, double x, double y, double z) {
+static int prim_point(fmbi_vtk_mesh *m, int body, const prim *p, double x, double y, double z) {
   double s[3] = {x, y, z}, b[3];
   m3_mulv(b, p->R, s);
   v3_add(b, b, p->pos);
@@ -93,7 +93,7 @@ static int prim_point(fmb_vtk_mesh *m, int body, const prim *p, double x, double
 
 /* ---- tessellation ---- */
 
-static int tess_box(fmb_vtk_mesh *m, int body, const prim *p) {
+static int tess_box(fmbi_vtk_mesh *m, int body, const prim *p) {
   static const int face[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                                  {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   int base = m->np;
@@ -113,7 +113,7 @@ static int tess_box(fmb_vtk_mesh *m, int body, const prim *p) {
 
 /* A closed surface of revolution about z: rings k = 0..nr-1 at height z[k] with radius rho[k]
  * (a radius 0 ring is one point, a pole), joined by quads, open ends closed by a polygon. */
-static int tess_revolution(fmb_vtk_mesh *m, int body, const prim *p, const double *z,
+static int tess_revolution(fmbi_vtk_mesh *m, int body, const prim *p, const double *z,
                            const double *rho, int nr) {
   int start[LAT + 2];
   for (int k = 0; k < nr; k++) {
@@ -156,7 +156,7 @@ static int tess_revolution(fmb_vtk_mesh *m, int body, const prim *p, const doubl
 
 /* Sphere (h = 0) or capsule: two hemispheres of radius r1 at z = -h and +h, joined by the
  * equator ring twice (the capsule's cylinder). */
-static int tess_round(fmb_vtk_mesh *m, int body, const prim *p) {
+static int tess_round(fmbi_vtk_mesh *m, int body, const prim *p) {
   double z[LAT + 2], rho[LAT + 2];
   int nr = 0;
   for (int k = 0; k <= LAT; k++) {
@@ -170,7 +170,7 @@ static int tess_round(fmb_vtk_mesh *m, int body, const prim *p) {
   return tess_revolution(m, body, p, z, rho, nr);
 }
 
-static int tess_prim(fmb_vtk_mesh *m, int body, const prim *p) {
+static int tess_prim(fmbi_vtk_mesh *m, int body, const prim *p) {
   switch (p->kind) {
   case FMB_SHAPE_BOX:
     return tess_box(m, body, p);
@@ -290,7 +290,7 @@ static int detect_grid(const double *x, int n, int a, int b, double tol, double 
 
 /* The cells of flexible body j whose nodes are points first..first+n-1: the element table of
  * its modal data (not in the format yet), else the grid's quadrilaterals, else vertices. */
-static int fmb_vtk_flex_cells(fmb_vtk_mesh *m, int j, const double *x, int n, int first) {
+static int fmbi_vtk_flex_cells(fmbi_vtk_mesh *m, int j, const double *x, int n, int first) {
   double lo[3], hi[3];
   v3_copy(lo, x), v3_copy(hi, x);
   for (int k = 1; k < n; k++)
@@ -326,13 +326,13 @@ static int fmb_vtk_flex_cells(fmb_vtk_mesh *m, int j, const double *x, int n, in
   return ok;
 }
 
-static int flex_body(fmb_vtk_mesh *m, const fmb_model *mod, int j) {
+static int flex_body(fmbi_vtk_mesh *m, const fmb_model *mod, int j) {
   int n = fmb_model_body_nnodes(mod, j), first = m->np;
   const double *x = fmb_model_body_node_pos(mod, j);
   for (int k = 0; k < n; k++)
     if (add_point(m, j, k, x + 3 * k) < 0)
       return 0;
-  return n > 0 ? fmb_vtk_flex_cells(m, j, x, n, first) : 1;
+  return n > 0 ? fmbi_vtk_flex_cells(m, j, x, n, first) : 1;
 }
 
 /* ---- the model ---- */
@@ -345,7 +345,7 @@ static int body_has_shape(const fmb_vtk_shapes *s, int j) {
 }
 
 /* The model's geoms of body j (visual ones when there are, else collision ones). */
-static int geom_body(fmb_vtk_mesh *m, const fmb_model *mod, int j) {
+static int geom_body(fmbi_vtk_mesh *m, const fmb_model *mod, int j) {
   int nvis = 0, ok = 1;
   for (int k = 0; k < fmb_model_ngeom(mod); k++)
     nvis += fmb_model_geom_body(mod, k) == j && !fmb_model_geom(mod, k)->collision;
@@ -363,7 +363,7 @@ static int geom_body(fmb_vtk_mesh *m, const fmb_model *mod, int j) {
   return ok;
 }
 
-static int build(fmb_vtk_mesh *m, const fmb_model *mod, const fmb_vtk_shapes *s) {
+static int build(fmbi_vtk_mesh *m, const fmb_model *mod, const fmb_vtk_shapes *s) {
   int nb = fmb_model_nbody(mod);
   for (int j = -1; j < nb; j++) {
     if (j >= 0 && fmb_model_body_nmodes(mod, j) + fmb_model_body_nnodes(mod, j) > 0) {
@@ -386,17 +386,17 @@ static int build(fmb_vtk_mesh *m, const fmb_model *mod, const fmb_vtk_shapes *s)
   return 1;
 }
 
-fmb_status fmb_vtk_mesh_build(fmb_vtk_mesh *m, const fmb_model *mod, const fmb_vtk_shapes *s,
-                              fmb_error *err) {
-  fmb_vtk_mesh_free(m);
+fmb_status fmbi_vtk_mesh_build(fmbi_vtk_mesh *m, const fmb_model *mod, const fmb_vtk_shapes *s,
+                               fmb_error *err) {
+  fmbi_vtk_mesh_free(m);
   if (!build(m, mod, s)) {
-    fmb_vtk_mesh_free(m);
+    fmbi_vtk_mesh_free(m);
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory for the VTK meshes");
   }
   return FMB_OK;
 }
 
-void fmb_vtk_mesh_free(fmb_vtk_mesh *m) {
+void fmbi_vtk_mesh_free(fmbi_vtk_mesh *m) {
   free(m->body), free(m->node), free(m->local), free(m->vert), free(m->vert_body);
   free(m->conn), free(m->offs), free(m->poly_body);
   memset(m, 0, sizeof *m);

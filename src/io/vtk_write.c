@@ -31,7 +31,7 @@ struct fmb_vtk_writer {
   char pvd_path[FMB_PATH_MAX + 64], pvd_tmp[FMB_PATH_MAX + 72];
   fmb_vtk_options o;
   const fmb_model *m;
-  fmb_vtk_mesh mesh;
+  fmbi_vtk_mesh mesh;
   int fd, pvd;      /* the file being written, the collection */
   char out[OUTBUF]; /* output buffer */
   size_t nout;
@@ -157,13 +157,13 @@ static fmb_status file_open(fmb_vtk_writer *w, const char *name, fmb_error *err)
     st = fmb_output_check(w->tmp, "--vtk", NULL, NULL, err);
   if (st != FMB_OK)
     return st;
-  w->fd = fmb_output_open_fd(w->tmp, FMB_OUTPUT_EMPTY);
+  w->fd = fmbi_output_open_fd(w->tmp, FMB_OUTPUT_EMPTY);
   if (w->fd == -2 || w->fd == -3)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "--vtk", "'%s' is %s", w->tmp,
                       w->fd == -2 ? "not a regular file"
                                   : "being written by another process: choose another folder");
   if (w->fd < 0)
-    return fmb_errorf_errno(err, errno, w->tmp, "--vtk", "cannot write");
+    return fmbi_errorf_errno(err, errno, w->tmp, "--vtk", "cannot write");
   return FMB_OK;
 }
 
@@ -174,8 +174,8 @@ static fmb_status file_close(fmb_vtk_writer *w, fmb_error *err) {
     w->failed = errno;
   w->fd = -1;
   if (w->failed)
-    return fmb_errorf_errno(err, w->failed, w->tmp, "--vtk", "cannot write");
-  return fmb_output_rename(w->tmp, w->path, "--vtk", err);
+    return fmbi_errorf_errno(err, w->failed, w->tmp, "--vtk", "cannot write");
+  return fmbi_output_rename(w->tmp, w->path, "--vtk", err);
 }
 
 /* ---- the writer ---- */
@@ -193,7 +193,7 @@ fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, l
     fmb_errorf(err, FMB_ERR_INPUT, dir, 0, NULL, "VTK output is written little-endian only");
     return NULL;
   }
-  if (fmb_output_dir(dir, "--vtk", 1, err) != FMB_OK)
+  if (fmbi_output_dir(dir, "--vtk", 1, err) != FMB_OK)
     return NULL;
   fmb_vtk_writer *w = calloc(1, sizeof *w);
   if (w) {
@@ -205,7 +205,7 @@ fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, l
     fmb_errorf(err, FMB_ERR_NOMEM, dir, 0, NULL, "out of memory for the VTK writer");
     return NULL;
   }
-  fmb_copy_bounded(w->dir, sizeof w->dir, dir);
+  fmbi_copy_bounded(w->dir, sizeof w->dir, dir);
   if (o)
     w->o = *o;
   else
@@ -222,7 +222,7 @@ fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, l
 }
 
 /* Bytes of the largest array of a frame: positions of the bodies or of the markers. */
-static size_t raw_need(const fmb_vtk_mesh *me, int nbody, long nee) {
+static size_t raw_need(const fmbi_vtk_mesh *me, int nbody, long nee) {
   size_t pts = (size_t)me->np, cells = (size_t)(me->nconn + me->npolys + me->nverts);
   size_t mk = (size_t)nee + 4 + 8 * FMB_VTK_MAX_CONTACTS + 4 * (size_t)(nbody + 1);
   size_t big = pts > mk ? pts : mk;
@@ -236,7 +236,7 @@ static size_t raw_need(const fmb_vtk_mesh *me, int nbody, long nee) {
 
 fmb_status fmb_vtk_writer_model(fmb_vtk_writer *w, const fmb_model *m, const fmb_vtk_shapes *shapes,
                                 fmb_error *err) {
-  fmb_status st = fmb_vtk_mesh_build(&w->mesh, m, shapes, err);
+  fmb_status st = fmbi_vtk_mesh_build(&w->mesh, m, shapes, err);
   if (st != FMB_OK)
     return st;
   w->m = m;
@@ -277,7 +277,7 @@ void fmb_vtk_writer_mesh_size(const fmb_vtk_writer *w, int *points, int *cells) 
  * deformation scale), x = r_j + A_0j x_local for a point of a rigid shape. */
 static void frame_points(fmb_vtk_writer *w, const fmb_data *d) {
   const fmb_model *m = w->m;
-  const fmb_vtk_mesh *me = &w->mesh;
+  const fmbi_vtk_mesh *me = &w->mesh;
   for (int k = 0; k < me->np; k++) {
     int j = me->body[k];
     double r[3] = {0, 0, 0}, A[9], loc[3], u[3] = {0, 0, 0};
@@ -286,7 +286,7 @@ static void frame_points(fmb_vtk_writer *w, const fmb_data *d) {
       fmb_data_body_pose(d, j, r, A);
     v3_copy(loc, me->local + 3 * k);
     if (me->node[k] >= 0) {
-      const fmb_body *b = &m->body[j];
+      const fmbi_body *b = &m->body[j];
       int s = b->nmodes;
       const double *a = d->state + m->hinge[j].qoff + m->hinge[j].npos;
       const double *P = b->node_phi + (size_t)me->node[k] * 3 * (size_t)s;
@@ -332,7 +332,7 @@ static void field_data(fmb_vtk_writer *w, const fmb_data *d) {
 }
 
 static void bodies_cells(fmb_vtk_writer *w) {
-  const fmb_vtk_mesh *me = &w->mesh;
+  const fmbi_vtk_mesh *me = &w->mesh;
   puts_(w, "<Verts>\n");
   put_ints(w, "connectivity", me->vert, (size_t)me->nverts);
   put_counting(w, "offsets", (size_t)me->nverts, 1);
@@ -350,7 +350,7 @@ static void bodies_cells(fmb_vtk_writer *w) {
 }
 
 static void bodies_point_data(fmb_vtk_writer *w) {
-  const fmb_vtk_mesh *me = &w->mesh;
+  const fmbi_vtk_mesh *me = &w->mesh;
   puts_(w, "<PointData Scalars=\"deformation\" Vectors=\"displacement\">\n");
   unsigned char *v = w->raw + 4; /* after the header: not 8-aligned */
   for (int k = 0; k < me->np; k++) {
@@ -378,7 +378,7 @@ static void header(fmb_vtk_writer *w, const fmb_data *d, int np, int nverts, int
 
 static fmb_status write_bodies(fmb_vtk_writer *w, const fmb_data *d, const char *name,
                                fmb_error *err) {
-  const fmb_vtk_mesh *me = &w->mesh;
+  const fmbi_vtk_mesh *me = &w->mesh;
   fmb_status st = file_open(w, name, err);
   if (st != FMB_OK)
     return st;
@@ -583,16 +583,16 @@ fmb_status fmb_vtk_writer_finish(fmb_vtk_writer *w, int complete, fmb_error *err
     failed = errno;
   fmb_status st = FMB_OK;
   if (failed) {
-    st = fmb_errorf_errno(err, failed, w->pvd_tmp, "--vtk", "cannot write scene.pvd");
+    st = fmbi_errorf_errno(err, failed, w->pvd_tmp, "--vtk", "cannot write scene.pvd");
   } else if (complete) {
-    st = fmb_output_rename(w->pvd_tmp, w->pvd_path, "--vtk", err);
+    st = fmbi_output_rename(w->pvd_tmp, w->pvd_path, "--vtk", err);
   } else { /* the frames of a failed run: a collection that does not look complete */
     char partial[sizeof w->pvd_path + 16];
     snprintf(partial, sizeof partial, "%s/scene.partial.pvd", w->dir);
-    fmb_output_remove_stale(w->pvd_path); /* an earlier run's complete collection */
-    st = fmb_output_rename(w->pvd_tmp, partial, "--vtk", err);
+    fmbi_output_remove_stale(w->pvd_path); /* an earlier run's complete collection */
+    st = fmbi_output_rename(w->pvd_tmp, partial, "--vtk", err);
   }
-  fmb_vtk_mesh_free(&w->mesh);
+  fmbi_vtk_mesh_free(&w->mesh);
   free(w->raw), free(w->x), free(w->disp), free(w->mx), free(w->mf), free(w->mverts);
   free(w->mlines), free(w->ee);
   free(w);

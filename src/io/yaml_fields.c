@@ -6,43 +6,43 @@
 
 #define FIELDS_MAX 64 /* the most keys a section has (a table with more is a programming error) */
 
-int fmb_fields_count(const fmb_field *fields) {
+int fmbi_fields_count(const fmbi_field *fields) {
   int n = 0;
   while (fields[n].key)
     n++;
   return n;
 }
 
-const fmb_field *fmb_fields_find(const fmb_field *fields, const char *key) {
+const fmbi_field *fmbi_fields_find(const fmbi_field *fields, const char *key) {
   for (; fields->key; fields++)
     if (!strcmp(fields->key, key))
       return fields;
   return NULL;
 }
 
-fmb_status fmb_fields_check_keys(const fmb_yaml *y, struct fy_node *map, int line,
-                                 const char *where, const fmb_field *fields) {
+fmb_status fmbi_fields_check_keys(const fmbi_yaml *y, struct fy_node *map, int line,
+                                  const char *where, const fmbi_field *fields) {
   const char *keys[FIELDS_MAX + 1];
   int n = 0;
   for (; fields[n].key && n < FIELDS_MAX; n++)
     keys[n] = fields[n].key;
   keys[n] = NULL;
-  return fmb_yaml_check_keys(y, map, line, where, keys);
+  return fmbi_yaml_check_keys(y, map, line, where, keys);
 }
 
 /* A number's sign (> 0 or >= 0). */
-static fmb_status check_sign(const fmb_yaml *y, int line, const char *where, const fmb_field *f,
+static fmb_status check_sign(const fmbi_yaml *y, int line, const char *where, const fmbi_field *f,
                              const char *name, double v) {
   if ((f->flags & FMB_FIELD_POSITIVE) && !(v > 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s> 0, got %.17g", name,
-                         f->flags & FMB_FIELD_FINITE ? "finite and " : "", v);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s> 0, got %.17g", name,
+                          f->flags & FMB_FIELD_FINITE ? "finite and " : "", v);
   if ((f->flags & FMB_FIELD_NONNEG) && !(v >= 0))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= 0, got %.17g", name, v);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= 0, got %.17g", name, v);
   return FMB_OK;
 }
 
 /* A number's bounds and sign, at the key's line. */
-static fmb_status check_number(const fmb_yaml *y, int line, const char *where, const fmb_field *f,
+static fmb_status check_number(const fmbi_yaml *y, int line, const char *where, const fmbi_field *f,
                                const char *name, double v) {
   const char *unit = f->unit ? f->unit : "";
   fmb_status st;
@@ -50,40 +50,40 @@ static fmb_status check_number(const fmb_yaml *y, int line, const char *where, c
     return st;
   if (f->flags & FMB_FIELD_RANGE) {
     if (!(v >= f->lo && v <= f->hi))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                           "%s = %.6g is out of its range [%g, %g]%s%s (%s)", name, v, f->lo, f->hi,
-                           unit[0] ? " " : "", unit,
-                           f->note ? f->note
-                                   : "beyond it the values it enters overflow or lose their "
-                                     "meaning");
-  } else if (f->hi > 0 && (st = fmb_yaml_bound(y, line, where, name, v, f->hi, unit))) {
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                            "%s = %.6g is out of its range [%g, %g]%s%s (%s)", name, v, f->lo,
+                            f->hi, unit[0] ? " " : "", unit,
+                            f->note ? f->note
+                                    : "beyond it the values it enters overflow or lose their "
+                                      "meaning");
+  } else if (f->hi > 0 && (st = fmbi_yaml_bound(y, line, where, name, v, f->hi, unit))) {
     return st;
   }
   return check_sign(y, line, where, f, name, v);
 }
 
-static fmb_status read_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                           const fmb_field *f, int *out) {
+static fmb_status read_int(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                           const fmbi_field *f, int *out) {
   long k;
-  fmb_status st = fmb_yaml_int(y, n, line, where, f->key, &k);
+  fmb_status st = fmbi_yaml_int(y, n, line, where, f->key, &k);
   if (st)
     return st;
   long lo = (long)f->lo, hi = (long)f->hi;
   if ((f->flags & FMB_FIELD_RANGE) && hi > 0 && (k < lo || k > hi))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be in [%ld, %ld], got %ld%s%s%s",
-                         f->key, lo, hi, k, f->note ? " (" : "", f->note ? f->note : "",
-                         f->note ? ")" : "");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be in [%ld, %ld], got %ld%s%s%s",
+                          f->key, lo, hi, k, f->note ? " (" : "", f->note ? f->note : "",
+                          f->note ? ")" : "");
   if ((f->flags & FMB_FIELD_RANGE) && k < lo)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= %ld, got %ld", f->key, lo,
-                         k);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be >= %ld, got %ld", f->key, lo,
+                          k);
   *out = (int)k;
   return FMB_OK;
 }
 
-static fmb_status read_enum(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                            const fmb_field *f, int *out) {
+static fmb_status read_enum(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                            const fmbi_field *f, int *out) {
   char buf[40], list[200] = "";
-  fmb_status st = fmb_yaml_string(y, n, line, where, f->key, buf, sizeof buf);
+  fmb_status st = fmbi_yaml_string(y, n, line, where, f->key, buf, sizeof buf);
   if (st)
     return st;
   for (int k = 0; f->names[k]; k++)
@@ -93,29 +93,29 @@ static fmb_status read_enum(const fmb_yaml *y, struct fy_node *n, int line, cons
     }
   for (int k = 0; f->names[k]; k++)
     snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", f->names[k]);
-  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be one of %s, got '%s'", f->key,
-                       list, buf);
+  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be one of %s, got '%s'", f->key,
+                        list, buf);
 }
 
-fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
-                          const fmb_field *f, void *dest, int *present) {
+fmb_status fmbi_field_read(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
+                           const fmbi_field *f, void *dest, int *present) {
   int kline;
-  struct fy_node *n = fmb_yaml_get(map, f->key, &kline);
+  struct fy_node *n = fmbi_yaml_get(map, f->key, &kline);
   if (present)
     *present = n != NULL;
   if (!n)
-    return f->flags & FMB_FIELD_REQUIRED
-               ? fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "missing required field '%s'", f->key)
-               : FMB_OK;
+    return f->flags & FMB_FIELD_REQUIRED ? fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                                                          "missing required field '%s'", f->key)
+                                         : FMB_OK;
   void *at = (char *)dest + f->offset;
   fmb_status st = FMB_OK;
   switch (f->type) {
   case FMB_FIELD_NUMBER:
-    if (!(st = fmb_yaml_number(y, n, kline, where, f->key, at)))
+    if (!(st = fmbi_yaml_number(y, n, kline, where, f->key, at)))
       st = check_number(y, kline, where, f, f->key, *(double *)at);
     break;
   case FMB_FIELD_VEC:
-    st = fmb_yaml_vec(y, n, kline, where, f->key, f->size, at);
+    st = fmbi_yaml_vec(y, n, kline, where, f->key, f->size, at);
     for (int k = 0; !st && k < f->size; k++) {
       char name[FMB_NAME_MAX + 16];
       snprintf(name, sizeof name, "%s[%d]", f->key, k);
@@ -126,10 +126,10 @@ fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, cons
     st = read_int(y, n, kline, where, f, at);
     break;
   case FMB_FIELD_BOOL:
-    st = fmb_yaml_bool(y, n, kline, where, f->key, at);
+    st = fmbi_yaml_bool(y, n, kline, where, f->key, at);
     break;
   case FMB_FIELD_STRING:
-    st = fmb_yaml_string(y, n, kline, where, f->key, at, (size_t)f->size);
+    st = fmbi_yaml_string(y, n, kline, where, f->key, at, (size_t)f->size);
     break;
   case FMB_FIELD_ENUM:
     st = read_enum(y, n, kline, where, f, at);
@@ -140,29 +140,29 @@ fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, cons
   return st;
 }
 
-fmb_status fmb_fields_read_values(const fmb_yaml *y, struct fy_node *map, int line,
-                                  const char *where, const fmb_field *fields, void *dest) {
+fmb_status fmbi_fields_read_values(const fmbi_yaml *y, struct fy_node *map, int line,
+                                   const char *where, const fmbi_field *fields, void *dest) {
   fmb_status st = FMB_OK;
-  for (const fmb_field *f = fields; !st && f->key; f++)
+  for (const fmbi_field *f = fields; !st && f->key; f++)
     if (f->type != FMB_FIELD_SECTION)
-      st = fmb_field_read(y, map, line, where, f, dest, NULL);
+      st = fmbi_field_read(y, map, line, where, f, dest, NULL);
   return st;
 }
 
-fmb_status fmb_fields_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
-                           const fmb_field *fields, void *dest) {
-  fmb_status st = fmb_fields_check_keys(y, map, line, where, fields);
-  return st ? st : fmb_fields_read_values(y, map, line, where, fields, dest);
+fmb_status fmbi_fields_read(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
+                            const fmbi_field *fields, void *dest) {
+  fmb_status st = fmbi_fields_check_keys(y, map, line, where, fields);
+  return st ? st : fmbi_fields_read_values(y, map, line, where, fields, dest);
 }
 
-fmb_status fmb_fields_read_key(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
-                               const fmb_field *fields, const char *key, unsigned flags,
-                               void *dest) {
-  const fmb_field *f = fmb_fields_find(fields, key);
+fmb_status fmbi_fields_read_key(const fmbi_yaml *y, struct fy_node *map, int line,
+                                const char *where, const fmbi_field *fields, const char *key,
+                                unsigned flags, void *dest) {
+  const fmbi_field *f = fmbi_fields_find(fields, key);
   if (!f) /* a reader's table and its code disagree: a programming error */
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "internal: no field '%s' in the table",
-                         key);
-  fmb_field g = *f;
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "internal: no field '%s' in the table",
+                          key);
+  fmbi_field g = *f;
   g.flags |= flags;
-  return fmb_field_read(y, map, line, where, &g, dest, NULL);
+  return fmbi_field_read(y, map, line, where, &g, dest, NULL);
 }

@@ -1,12 +1,12 @@
 /*
  * Field tables: the keys of one section of a YAML file (a mapping), each with its type, the
  * offset of its value in the reader's destination struct, whether it is required, its bounds,
- * its unit and one line of documentation, read by one walker (fmb_fields_read).
+ * its unit and one line of documentation, read by one walker (fmbi_fields_read).
  *
  * A table is the one place a key is written: the walker's unknown-key check ("did you mean")
  * lists the table's keys; tests/io/test_yaml_fields.c checks that the fuzz dictionaries
  * (tests/fuzz/ *.dict) and the formats' documents (docs/file_formats.md, missions.md,
- * fe_modal.md) name every key; fmb_fields_find answers whether a key belongs to a section
+ * fe_modal.md) name every key; fmbi_fields_find answers whether a key belongs to a section
  * (the --set overrides go into the document before the reader, whose keys check refuses a
  * path the table does not know).
  *
@@ -20,7 +20,7 @@
 
 #include "io/yaml_read.h"
 
-typedef enum fmb_field_type {
+typedef enum fmbi_field_type {
   FMB_FIELD_NUMBER,  /* double */
   FMB_FIELD_VEC,     /* double[size] */
   FMB_FIELD_INT,     /* int, a whole number */
@@ -28,7 +28,7 @@ typedef enum fmb_field_type {
   FMB_FIELD_STRING,  /* char[size] */
   FMB_FIELD_ENUM,    /* int (or an enum of the same size), the index of the value in names */
   FMB_FIELD_SECTION, /* read by the reader's own code: the walker only knows the key */
-} fmb_field_type;
+} fmbi_field_type;
 
 /* Flags of a field. */
 enum {
@@ -40,9 +40,9 @@ enum {
   FMB_FIELD_SIGN_FIRST = 32, /* the sign is judged before the bound (else after it) */
 };
 
-typedef struct fmb_field {
+typedef struct fmbi_field {
   const char *key;
-  fmb_field_type type;
+  fmbi_field_type type;
   size_t offset; /* of the value in the destination struct */
   unsigned flags;
   double lo, hi; /* numbers: |v| <= hi (hi > 0), or lo..hi with FMB_FIELD_RANGE; ints: lo..hi
@@ -52,7 +52,7 @@ typedef struct fmb_field {
   const char *const *names; /* ENUM: the values, NULL-terminated */
   const char *note;         /* appended to a range message: why the range */
   const char *doc;          /* one line for the docs */
-} fmb_field;
+} fmbi_field;
 
 /* Table entries: the typed fields of struct T (m: the member, flags FMB_FIELD_*), a section
  * the reader reads by hand, and the end of a table. */
@@ -86,41 +86,41 @@ typedef struct fmb_field {
 
 /* Every key of map (a mapping at line) must be in fields (ended by a field with key NULL):
  * else "unknown field 'x' (did you mean 'y'? expected one of: ...)". */
-fmb_status fmb_fields_check_keys(const fmb_yaml *y, struct fy_node *map, int line,
-                                 const char *where, const fmb_field *fields);
+fmb_status fmbi_fields_check_keys(const fmbi_yaml *y, struct fy_node *map, int line,
+                                  const char *where, const fmbi_field *fields);
 
 /* The keys check, then every field that is not a SECTION, in the table's order, into dest: a
  * field that is absent is left as it is (the reader sets defaults first) or, required, is an
  * error at the mapping's line. */
-fmb_status fmb_fields_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
-                           const fmb_field *fields, void *dest);
+fmb_status fmbi_fields_read(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
+                            const fmbi_field *fields, void *dest);
 
 /* The same without the keys check (the reader checked them, or reads a section in parts). */
-fmb_status fmb_fields_read_values(const fmb_yaml *y, struct fy_node *map, int line,
-                                  const char *where, const fmb_field *fields, void *dest);
+fmb_status fmbi_fields_read_values(const fmbi_yaml *y, struct fy_node *map, int line,
+                                   const char *where, const fmbi_field *fields, void *dest);
 
 /* The field named key of fields (it must be there) into dest; flags are added to the
  * field's (FMB_FIELD_REQUIRED: a key the section needs in this case). */
-fmb_status fmb_fields_read_key(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
-                               const fmb_field *fields, const char *key, unsigned flags,
-                               void *dest);
+fmb_status fmbi_fields_read_key(const fmbi_yaml *y, struct fy_node *map, int line,
+                                const char *where, const fmbi_field *fields, const char *key,
+                                unsigned flags, void *dest);
 
 /* One field of map into dest; *present (may be NULL) says whether it was there. */
-fmb_status fmb_field_read(const fmb_yaml *y, struct fy_node *map, int line, const char *where,
-                          const fmb_field *f, void *dest, int *present);
+fmb_status fmbi_field_read(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
+                           const fmbi_field *f, void *dest, int *present);
 
 /* The field named key in fields, or NULL. */
-const fmb_field *fmb_fields_find(const fmb_field *fields, const char *key);
+const fmbi_field *fmbi_fields_find(const fmbi_field *fields, const char *key);
 
 /* The number of fields of a table. */
-int fmb_fields_count(const fmb_field *fields);
+int fmbi_fields_count(const fmbi_field *fields);
 
 /* The tables of the readers of this folder, each list NULL-terminated with the top level first
  * (model_file.c, scenario_file.c, scenario_prescribed.c); the mission and capture readers have
  * theirs in their own folders' headers. */
-const fmb_field *const *fmb_model_tables(void);
-const fmb_field *const *fmb_scenario_tables(void);
-const fmb_field *const *fmb_prescribed_tables(void); /* scenario_prescribed.c */
-const fmb_field *const *fmb_modal_tables(void);      /* modal_file.c */
+const fmbi_field *const *fmbi_model_tables(void);
+const fmbi_field *const *fmbi_scenario_tables(void);
+const fmbi_field *const *fmbi_prescribed_tables(void); /* scenario_prescribed.c */
+const fmbi_field *const *fmbi_modal_tables(void);      /* modal_file.c */
 
 #endif /* FLEXMB_YAML_FIELDS_H */

@@ -15,8 +15,8 @@
 
 #include "util/suggest.h"
 
-fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const char *where,
-                         const char *fmt, ...) {
+fmb_status fmbi_yaml_fail(const fmbi_yaml *y, fmb_status status, int line, const char *where,
+                          const char *fmt, ...) {
   char msg[sizeof y->err->msg];
   va_list ap;
   va_start(ap, fmt);
@@ -31,8 +31,8 @@ fmb_status fmb_yaml_fail(const fmb_yaml *y, fmb_status status, int line, const c
 
 /* The whole file into *text (malloc'd, NUL-terminated, *len bytes): a regular file of at
  * most FMB_YAML_MAX_BYTES (util/input_file.h: a FIFO or a device is refused unread). */
-static fmb_status read_text(const fmb_yaml *y, const char *path, char **text, size_t *len) {
-  return fmb_input_read(path, FMB_YAML_MAX_BYTES, NULL, text, len, y->err);
+static fmb_status read_text(const fmbi_yaml *y, const char *path, char **text, size_t *len) {
+  return fmbi_input_read(path, FMB_YAML_MAX_BYTES, NULL, text, len, y->err);
 }
 
 /* Length of the UTF-8 sequence at s (n bytes left) and its code point in *cp; 0 if the bytes
@@ -95,32 +95,32 @@ static int explicit_key_line(const unsigned char *s, size_t len, size_t i) {
  * UTF-8) and takes others silently (such a byte in a plain scalar); it crashes on some explicit
  * keys ("? t:<tab>?" on a line of its own), which flexmb's formats never use. The failure names the
  * line and the byte offset (from 0) of the first offending byte. */
-static fmb_status check_text(const fmb_yaml *y, const char *text, size_t len) {
+static fmb_status check_text(const fmbi_yaml *y, const char *text, size_t len) {
   const unsigned char *s = (const unsigned char *)text;
   int line = 1;
   size_t bol = 0; /* offset of the line's first byte */
   for (size_t i = 0; i < len;) {
     if (i == bol && explicit_key_line(s, len, i))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                           "a line that begins with the explicit-key indicator '?': flexmb's "
-                           "files write every key plainly ('key: value'; libfyaml 0.7.12 "
-                           "crashes on some explicit keys); quote a text that begins with '?'");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                            "a line that begins with the explicit-key indicator '?': flexmb's "
+                            "files write every key plainly ('key: value'; libfyaml 0.7.12 "
+                            "crashes on some explicit keys); quote a text that begins with '?'");
     unsigned long cp = 0;
     int k = utf8_decode(s + i, len - i, &cp);
     if (!k)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                           "the file is not valid UTF-8: byte 0x%02x at byte offset %zu (column "
-                           "%zu) does not begin a well-formed UTF-8 character",
-                           s[i], i, i - bol + 1);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                            "the file is not valid UTF-8: byte 0x%02x at byte offset %zu (column "
+                            "%zu) does not begin a well-formed UTF-8 character",
+                            s[i], i, i - bol + 1);
     if (!yaml_printable(cp)) {
       if (cp == 0)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                             "NUL byte at byte offset %zu (column %zu): a YAML file is text", i,
-                             i - bol + 1);
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                           "character U+%04lX at byte offset %zu (column %zu) is not allowed "
-                           "in YAML (a control character or a non-character)",
-                           cp, i, i - bol + 1);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                              "NUL byte at byte offset %zu (column %zu): a YAML file is text", i,
+                              i - bol + 1);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                            "character U+%04lX at byte offset %zu (column %zu) is not allowed "
+                            "in YAML (a control character or a non-character)",
+                            cp, i, i - bol + 1);
     }
     i += (size_t)k;
     if (cp == '\n' || (cp == '\r' && (i >= len || s[i] != '\n'))) {
@@ -132,7 +132,7 @@ static fmb_status check_text(const fmb_yaml *y, const char *text, size_t len) {
 }
 
 /* text: NULL to read path, or the file's text (malloc'd, len bytes; the document takes it) */
-static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
+static fmb_status yaml_open(fmbi_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
                             struct fy_node **root) {
   y->file = path;
   y->err = err;
@@ -156,23 +156,23 @@ static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t le
   struct fy_diag *diag = fy_diag_create(&dcfg);
   if (!diag) {
     free(text);
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory creating parser");
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory creating parser");
   }
   fy_diag_set_collect_errors(diag, true);
   struct fy_parse_cfg pcfg;
   memset(&pcfg, 0, sizeof pcfg);
   pcfg.flags = FYPCF_QUIET; /* duplicate keys stay errors */
   pcfg.diag = diag;
-  y->text = text; /* the document reads it in place; freed by fmb_yaml_close */
+  y->text = text; /* the document reads it in place; freed by fmbi_yaml_close */
   y->doc = fy_document_build_from_string(&pcfg, text, len);
   if (!y->doc) {
     void *it = NULL;
     struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
     if (e)
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, e->line, "", "YAML syntax error: %s",
-                         e->msg ? e->msg : "unknown");
+      st = fmbi_yaml_fail(y, FMB_ERR_INPUT, e->line, "", "YAML syntax error: %s",
+                          e->msg ? e->msg : "unknown");
     else
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "file is empty or holds no YAML document");
+      st = fmbi_yaml_fail(y, FMB_ERR_INPUT, 0, "", "file is empty or holds no YAML document");
     fy_diag_destroy(diag);
     free(y->text);
     y->text = NULL;
@@ -181,9 +181,9 @@ static fmb_status yaml_open(fmb_yaml *y, const char *path, char *text, size_t le
   fy_diag_destroy(diag);
   struct fy_node *r = fy_document_root(y->doc);
   if (!r || !fy_node_is_mapping(r)) {
-    st = fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(r, 1), "",
-                       "the document must be a mapping of fields (got %s)", fmb_yaml_kind(r));
-    fmb_yaml_close(y);
+    st = fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(r, 1), "",
+                        "the document must be a mapping of fields (got %s)", fmbi_yaml_kind(r));
+    fmbi_yaml_close(y);
     return st;
   }
   *root = r;
@@ -224,7 +224,7 @@ static void tail_feed(tail_scan *t, const char *p, size_t n) {
 /* The line where a second document starts (0 if none): the first document ends at end (its
  * end mark); after it only blanks and comments may follow. text is the file's text (len
  * bytes) or NULL to read the file's tail. */
-static int second_document_line(const fmb_yaml *y, const char *text, size_t len) {
+static int second_document_line(const fmbi_yaml *y, const char *text, size_t len) {
   struct fy_document_state *ds = fy_document_get_document_state(y->doc);
   const struct fy_mark *end = ds ? fy_document_state_end_mark(ds) : NULL;
   if (!end)
@@ -269,7 +269,7 @@ static const char *tag_text(const char *tag, size_t len, char *buf, size_t bufsz
 /* Node n (under key, whose line is key_line, for messages) and everything in it: no tag,
  * anchor or alias. A collection's tag or anchor is written before its first item: its line
  * is the tag's, else the key's. */
-static fmb_status check_plain_node(const fmb_yaml *y, struct fy_node *n, const char *key,
+static fmb_status check_plain_node(const fmbi_yaml *y, struct fy_node *n, const char *key,
                                    int key_line, int depth) {
   if (!n)
     return FMB_OK;
@@ -279,25 +279,25 @@ static fmb_status check_plain_node(const fmb_yaml *y, struct fy_node *n, const c
   struct fy_token *tt = tag ? fy_node_get_tag_token(n) : NULL;
   const struct fy_mark *tm = tt ? fy_token_start_mark(tt) : NULL;
   int line = tm                     ? tm->line + 1
-             : fy_node_is_scalar(n) ? fmb_yaml_line(n, key_line)
+             : fy_node_is_scalar(n) ? fmbi_yaml_line(n, key_line)
              : key_line > 0         ? key_line
-                                    : fmb_yaml_line(n, 0);
+                                    : fmbi_yaml_line(n, 0);
   char buf[64];
   if (tag)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key,
-                         "the YAML tag '%s' is not accepted: flexmb files take no tags (a number "
-                         "is written plain, a string plain or quoted)",
-                         tag_text(tag, len, buf, sizeof buf));
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, key,
+                          "the YAML tag '%s' is not accepted: flexmb files take no tags (a number "
+                          "is written plain, a string plain or quoted)",
+                          tag_text(tag, len, buf, sizeof buf));
   if (anchor || fy_node_is_alias(n)) {
     const char *name = anchor ? fy_anchor_get_text(anchor, &len) : fy_node_get_scalar(n, &len);
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key,
-                         "the YAML %s '%c%.*s' is not accepted: flexmb files take no anchors or "
-                         "aliases (write the values out)",
-                         anchor ? "anchor" : "alias", anchor ? '&' : '*',
-                         (int)(name && len < 40 ? len : 0), name ? name : "");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, key,
+                          "the YAML %s '%c%.*s' is not accepted: flexmb files take no anchors or "
+                          "aliases (write the values out)",
+                          anchor ? "anchor" : "alias", anchor ? '&' : '*',
+                          (int)(name && len < 40 ? len : 0), name ? name : "");
   }
   if (depth > 256)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, key, "the document is nested too deeply");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, key, "the document is nested too deeply");
   fmb_status st = FMB_OK;
   void *it = NULL;
   if (fy_node_is_mapping(n)) {
@@ -309,7 +309,7 @@ static fmb_status check_plain_node(const fmb_yaml *y, struct fy_node *n, const c
       const char *ks =
           k && fy_node_is_scalar(k) && !fy_node_is_alias(k) ? fy_node_get_scalar(k, &kl) : NULL;
       snprintf(name, sizeof name, "%.*s", (int)(ks && kl < sizeof name ? kl : 0), ks ? ks : "");
-      int kl_line = fmb_yaml_line(k, line);
+      int kl_line = fmbi_yaml_line(k, line);
       st = check_plain_node(y, k, key, kl_line, depth + 1);
       if (!st)
         st = check_plain_node(y, fy_node_pair_value(p), name[0] ? name : key, kl_line, depth + 1);
@@ -323,34 +323,34 @@ static fmb_status check_plain_node(const fmb_yaml *y, struct fy_node *n, const c
 }
 
 /* The rules above on an open document (closed on failure). */
-static fmb_status check_document(fmb_yaml *y, const char *text, size_t len, struct fy_node *root) {
+static fmb_status check_document(fmbi_yaml *y, const char *text, size_t len, struct fy_node *root) {
   int second = second_document_line(y, text, len);
   fmb_status st = FMB_OK;
   if (second > 0)
-    st = fmb_yaml_fail(y, FMB_ERR_INPUT, second, "",
-                       "a second YAML document starts here: a flexmb file holds one document "
-                       "(remove the '---' line and what follows it, or split the file)");
+    st = fmbi_yaml_fail(y, FMB_ERR_INPUT, second, "",
+                        "a second YAML document starts here: a flexmb file holds one document "
+                        "(remove the '---' line and what follows it, or split the file)");
   if (!st)
     st = check_plain_node(y, root, "", 0, 0);
   if (!st)
-    st = fmb_overrides_apply(y, root); /* --set: before any reader sees the document */
+    st = fmbi_overrides_apply(y, root); /* --set: before any reader sees the document */
   if (st)
-    fmb_yaml_close(y);
+    fmbi_yaml_close(y);
   return st;
 }
 
-fmb_status fmb_yaml_open(fmb_yaml *y, const char *path, fmb_error *err, struct fy_node **root) {
+fmb_status fmbi_yaml_open(fmbi_yaml *y, const char *path, fmb_error *err, struct fy_node **root) {
   fmb_status st = yaml_open(y, path, NULL, 0, err, root);
   return st ? st : check_document(y, NULL, 0, *root);
 }
 
-fmb_status fmb_yaml_open_text(fmb_yaml *y, const char *path, char *text, size_t len, fmb_error *err,
-                              struct fy_node **root) {
+fmb_status fmbi_yaml_open_text(fmbi_yaml *y, const char *path, char *text, size_t len,
+                               fmb_error *err, struct fy_node **root) {
   fmb_status st = yaml_open(y, path, text, len, err, root);
   return st ? st : check_document(y, y->text, len, *root);
 }
 
-void fmb_yaml_close(fmb_yaml *y) {
+void fmbi_yaml_close(fmbi_yaml *y) {
   if (y->doc)
     fy_document_destroy(y->doc);
   y->doc = NULL;
@@ -358,25 +358,25 @@ void fmb_yaml_close(fmb_yaml *y) {
   y->text = NULL;
 }
 
-void *fmb_yaml_load(const char *path, fmb_error *err, const char *what, size_t size,
-                    fmb_yaml_read_fn read, void (*destroy)(void *)) {
+void *fmbi_yaml_load(const char *path, fmb_error *err, const char *what, size_t size,
+                     fmbi_yaml_read_fn read, void (*destroy)(void *)) {
   fmb_error local;
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {path, err, NULL, NULL, NULL};
+  fmbi_yaml y = {path, err, NULL, NULL, NULL};
   if (!path || strlen(path) >= FMB_PATH_MAX) {
-    fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no %s given, or its path is too long", what);
+    fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no %s given, or its path is too long", what);
     return NULL;
   }
   struct fy_node *root;
-  if (fmb_yaml_open(&y, path, err, &root))
+  if (fmbi_yaml_open(&y, path, err, &root))
     return NULL;
   void *obj = calloc(1, size);
-  fmb_status st = obj ? FMB_OK : fmb_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
+  fmb_status st = obj ? FMB_OK : fmbi_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");
   if (!st)
     st = read(&y, root, obj);
-  fmb_yaml_close(&y);
+  fmbi_yaml_close(&y);
   if (st) {
     destroy(obj);
     return NULL;
@@ -384,7 +384,7 @@ void *fmb_yaml_load(const char *path, fmb_error *err, const char *what, size_t s
   return obj;
 }
 
-int fmb_yaml_line(struct fy_node *n, int fallback) {
+int fmbi_yaml_line(struct fy_node *n, int fallback) {
   if (!n)
     return fallback;
   switch (fy_node_get_type(n)) {
@@ -396,18 +396,18 @@ int fmb_yaml_line(struct fy_node *n, int fallback) {
   case FYNT_MAPPING: {
     void *it = NULL;
     struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
-    return p ? fmb_yaml_line(fy_node_pair_key(p), fallback) : fallback;
+    return p ? fmbi_yaml_line(fy_node_pair_key(p), fallback) : fallback;
   }
   case FYNT_SEQUENCE: {
     void *it = NULL;
     struct fy_node *item = fy_node_sequence_iterate(n, &it);
-    return item ? fmb_yaml_line(item, fallback) : fallback;
+    return item ? fmbi_yaml_line(item, fallback) : fallback;
   }
   }
   return fallback;
 }
 
-int fmb_yaml_is_null(struct fy_node *n) {
+int fmbi_yaml_is_null(struct fy_node *n) {
   if (!n)
     return 1;
   if (!fy_node_is_scalar(n) || fy_node_get_style(n) != FYNS_PLAIN)
@@ -420,8 +420,8 @@ int fmb_yaml_is_null(struct fy_node *n) {
          (len == 4 && (!memcmp(s, "null", 4) || !memcmp(s, "Null", 4) || !memcmp(s, "NULL", 4)));
 }
 
-const char *fmb_yaml_kind(struct fy_node *n) {
-  if (fmb_yaml_is_null(n))
+const char *fmbi_yaml_kind(struct fy_node *n) {
+  if (fmbi_yaml_is_null(n))
     return "nothing (null)";
   switch (fy_node_get_type(n)) {
   case FYNT_MAPPING:
@@ -449,13 +449,13 @@ static const char *scalar_text(struct fy_node *n, char *buf, size_t bufsz) {
 
 /* What a node is, for "got ..." in messages: the scalar's text or the kind. */
 static const char *got(struct fy_node *n, char *buf, size_t bufsz) {
-  if (n && fy_node_is_scalar(n) && !fmb_yaml_is_null(n)) {
+  if (n && fy_node_is_scalar(n) && !fmbi_yaml_is_null(n)) {
     char tmp[64];
     snprintf(buf, bufsz, "%s'%s'", fy_node_get_style(n) == FYNS_PLAIN ? "" : "the quoted string ",
              scalar_text(n, tmp, sizeof tmp));
     return buf;
   }
-  snprintf(buf, bufsz, "%s", fmb_yaml_kind(n));
+  snprintf(buf, bufsz, "%s", fmbi_yaml_kind(n));
   return buf;
 }
 
@@ -465,15 +465,15 @@ static int key_is(struct fy_node *k, const char *key) {
   return s && len == strlen(key) && !memcmp(s, key, len);
 }
 
-fmb_status fmb_yaml_check_keys(const fmb_yaml *y, struct fy_node *map, int map_line,
-                               const char *where, const char *const *allowed) {
+fmb_status fmbi_yaml_check_keys(const fmbi_yaml *y, struct fy_node *map, int map_line,
+                                const char *where, const char *const *allowed) {
   void *it = NULL;
   struct fy_node_pair *p;
   while ((p = fy_node_mapping_iterate(map, &it))) {
     struct fy_node *k = fy_node_pair_key(p);
-    int line = fmb_yaml_line(k, map_line);
+    int line = fmbi_yaml_line(k, map_line);
     if (!k || !fy_node_is_scalar(k))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "field names must be scalars");
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "field names must be scalars");
     int ok = 0;
     for (int i = 0; allowed[i]; i++)
       if (key_is(k, allowed[i]))
@@ -488,14 +488,14 @@ fmb_status fmb_yaml_check_keys(const fmb_yaml *y, struct fy_node *map, int map_l
       const char *close = fmb_suggest_list(name, allowed);
       if (close)
         snprintf(hint, sizeof hint, "did you mean '%s'? ", close);
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                           "unknown field '%s' (%sexpected one of: %s)", name, hint, list);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                            "unknown field '%s' (%sexpected one of: %s)", name, hint, list);
     }
   }
   return FMB_OK;
 }
 
-struct fy_node *fmb_yaml_get(struct fy_node *map, const char *key, int *line) {
+struct fy_node *fmbi_yaml_get(struct fy_node *map, const char *key, int *line) {
   void *it = NULL;
   struct fy_node_pair *p;
   while ((p = fy_node_mapping_iterate(map, &it))) {
@@ -503,29 +503,29 @@ struct fy_node *fmb_yaml_get(struct fy_node *map, const char *key, int *line) {
     if (key_is(k, key)) {
       struct fy_node *v = fy_node_pair_value(p);
       if (line)
-        *line = fmb_yaml_line(k, 0); /* the key's line: where the field starts */
-      return v ? v : k;              /* a null value still counts as present */
+        *line = fmbi_yaml_line(k, 0); /* the key's line: where the field starts */
+      return v ? v : k;               /* a null value still counts as present */
     }
   }
   return NULL;
 }
 
-fmb_status fmb_yaml_require(const fmb_yaml *y, struct fy_node *map, int map_line, const char *where,
-                            const char *key, struct fy_node **val, int *line) {
-  *val = fmb_yaml_get(map, key, line);
+fmb_status fmbi_yaml_require(const fmbi_yaml *y, struct fy_node *map, int map_line,
+                             const char *where, const char *key, struct fy_node **val, int *line) {
+  *val = fmbi_yaml_get(map, key, line);
   if (!*val) {
     *line = map_line;
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, map_line, where, "missing required field '%s'", key);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, map_line, where, "missing required field '%s'", key);
   }
   return FMB_OK;
 }
 
-int fmb_yaml_number_quick(struct fy_node *n, double *out) {
+int fmbi_yaml_number_quick(struct fy_node *n, double *out) {
   if (!n || !fy_node_is_scalar(n) || fy_node_get_style(n) != FYNS_PLAIN)
     return 0;
   size_t len = 0;
   const char *t = fy_node_get_scalar(n, &len);
-  return fmb_number_plain(t, len, out);
+  return fmbi_number_plain(t, len, out);
 }
 
 /* t[0..len) NUL-terminated in stack (sz bytes) or, when longer, in memory of its own (free it
@@ -539,7 +539,7 @@ static char *text_copy(const char *t, size_t len, char *stack, size_t sz) {
   return buf;
 }
 
-int fmb_number_plain(const char *t, size_t len, double *out) {
+int fmbi_number_plain(const char *t, size_t len, double *out) {
   if (!t || len == 0)
     return 0;
   /* only plain decimal numbers; anything else (null, .nan, inf, hex) takes the full path */
@@ -562,18 +562,18 @@ int fmb_number_plain(const char *t, size_t len, double *out) {
   return ok;
 }
 
-fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                           const char *field, double *out) {
+fmb_status fmbi_yaml_number(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                            const char *field, double *out) {
   char stack[80], g[96];
-  line = fmb_yaml_line(n, line);
-  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_get_style(n) != FYNS_PLAIN)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got %s", field,
-                         got(n, g, sizeof g));
+  line = fmbi_yaml_line(n, line);
+  if (!n || !fy_node_is_scalar(n) || fmbi_yaml_is_null(n) || fy_node_get_style(n) != FYNS_PLAIN)
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got %s", field,
+                          got(n, g, sizeof g));
   size_t len = 0;
   const char *t = fy_node_get_scalar(n, &len);
   char *buf = text_copy(t ? t : "", t ? len : 0, stack, sizeof stack);
   if (!buf)
-    return fmb_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, where, "out of memory");
   const char *s = buf + (buf[0] == '+' || buf[0] == '-');
   if (s[0] == '.')
     s++; /* YAML's .nan, .inf */
@@ -581,13 +581,13 @@ fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const
   double v = strtod(buf, &end);
   fmb_status st = FMB_OK;
   if (!strcasecmp(s, "nan") || !strcasecmp(s, "inf") || !strcasecmp(s, "infinity"))
-    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'", field,
-                       buf);
+    st = fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'",
+                        field, buf);
   else if (end == buf || *end != '\0' || memchr(buf, '\0', len))
-    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got '%s'", field, buf);
+    st = fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a number, got '%s'", field, buf);
   else if (!isfinite(v))
-    st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'", field,
-                       buf);
+    st = fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a finite number, got '%s'",
+                        field, buf);
   else
     *out = v;
   if (buf != stack)
@@ -595,45 +595,45 @@ fmb_status fmb_yaml_number(const fmb_yaml *y, struct fy_node *n, int line, const
   return st;
 }
 
-fmb_status fmb_yaml_bound(const fmb_yaml *y, int line, const char *where, const char *field,
-                          double v, double bound, const char *unit) {
+fmb_status fmbi_yaml_bound(const fmbi_yaml *y, int line, const char *where, const char *field,
+                           double v, double bound, const char *unit) {
   if (fabs(v) <= bound)
     return FMB_OK;
-  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where,
-                       "%s = %.6g is beyond its bound: |%s| <= %g%s%s (larger values overflow "
-                       "in the products they enter)",
-                       field, v, field, bound, unit && unit[0] ? " " : "", unit ? unit : "");
+  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
+                        "%s = %.6g is beyond its bound: |%s| <= %g%s%s (larger values overflow "
+                        "in the products they enter)",
+                        field, v, field, bound, unit && unit[0] ? " " : "", unit ? unit : "");
 }
 
-fmb_status fmb_yaml_number_bounded(const fmb_yaml *y, struct fy_node *n, int line,
-                                   const char *where, const char *field, double bound,
-                                   const char *unit, double *out) {
-  fmb_status st = fmb_yaml_number(y, n, line, where, field, out);
-  return st ? st : fmb_yaml_bound(y, fmb_yaml_line(n, line), where, field, *out, bound, unit);
+fmb_status fmbi_yaml_number_bounded(const fmbi_yaml *y, struct fy_node *n, int line,
+                                    const char *where, const char *field, double bound,
+                                    const char *unit, double *out) {
+  fmb_status st = fmbi_yaml_number(y, n, line, where, field, out);
+  return st ? st : fmbi_yaml_bound(y, fmbi_yaml_line(n, line), where, field, *out, bound, unit);
 }
 
-fmb_status fmb_yaml_int(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                        const char *field, long *out) {
+fmb_status fmbi_yaml_int(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                         const char *field, long *out) {
   char buf[80], g[96];
-  line = fmb_yaml_line(n, line);
-  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_get_style(n) != FYNS_PLAIN)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got %s", field,
-                         got(n, g, sizeof g));
+  line = fmbi_yaml_line(n, line);
+  if (!n || !fy_node_is_scalar(n) || fmbi_yaml_is_null(n) || fy_node_get_style(n) != FYNS_PLAIN)
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got %s", field,
+                          got(n, g, sizeof g));
   scalar_text(n, buf, sizeof buf);
   char *end = NULL;
   errno = 0;
   long v = strtol(buf, &end, 10);
   if (end == buf || *end != '\0' || errno == ERANGE || v > 1000000000L || v < -1000000000L)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got '%s'", field,
-                         buf);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be an integer, got '%s'", field,
+                          buf);
   *out = v;
   return FMB_OK;
 }
 
-fmb_status fmb_yaml_bool(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                         const char *field, int *out) {
+fmb_status fmbi_yaml_bool(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                          const char *field, int *out) {
   char buf[16], g[96];
-  line = fmb_yaml_line(n, line);
+  line = fmbi_yaml_line(n, line);
   if (n && fy_node_is_scalar(n) && fy_node_get_style(n) == FYNS_PLAIN) {
     scalar_text(n, buf, sizeof buf);
     if (!strcmp(buf, "true") || !strcmp(buf, "True") || !strcmp(buf, "TRUE")) {
@@ -645,104 +645,104 @@ fmb_status fmb_yaml_bool(const fmb_yaml *y, struct fy_node *n, int line, const c
       return FMB_OK;
     }
   }
-  return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be true or false, got %s", field,
-                       got(n, g, sizeof g));
+  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be true or false, got %s", field,
+                        got(n, g, sizeof g));
 }
 
-fmb_status fmb_yaml_string(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                           const char *field, char *buf, size_t bufsz) {
+fmb_status fmbi_yaml_string(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                            const char *field, char *buf, size_t bufsz) {
   char g[96];
-  line = fmb_yaml_line(n, line);
-  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_is_alias(n))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a string, got %s", field,
-                         got(n, g, sizeof g));
+  line = fmbi_yaml_line(n, line);
+  if (!n || !fy_node_is_scalar(n) || fmbi_yaml_is_null(n) || fy_node_is_alias(n))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be a string, got %s", field,
+                          got(n, g, sizeof g));
   size_t len = 0;
   const char *s = fy_node_get_scalar(n, &len);
   if (!s || len >= bufsz || memchr(s, '\0', len))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s is too long (at most %zu characters)",
-                         field, bufsz - 1);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s is too long (at most %zu characters)",
+                          field, bufsz - 1);
   memcpy(buf, s, len);
   buf[len] = '\0';
   return FMB_OK;
 }
 
-fmb_status fmb_yaml_text(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                         const char *field) {
+fmb_status fmbi_yaml_text(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                          const char *field) {
   char g[96];
-  if (!n || !fy_node_is_scalar(n) || fmb_yaml_is_null(n) || fy_node_is_alias(n))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(n, line), where,
-                         "%s must be a string, got %s", field, got(n, g, sizeof g));
+  if (!n || !fy_node_is_scalar(n) || fmbi_yaml_is_null(n) || fy_node_is_alias(n))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(n, line), where,
+                          "%s must be a string, got %s", field, got(n, g, sizeof g));
   return FMB_OK;
 }
 
-fmb_status fmb_yaml_seq(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                        const char *field, int *count) {
+fmb_status fmbi_yaml_seq(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                         const char *field, int *count) {
   char g[96];
   if (!n || !fy_node_is_sequence(n))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(n, line), where,
-                         "%s must be a sequence, got %s", field, got(n, g, sizeof g));
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(n, line), where,
+                          "%s must be a sequence, got %s", field, got(n, g, sizeof g));
   *count = fy_node_sequence_item_count(n);
   return FMB_OK;
 }
 
-fmb_status fmb_yaml_map(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                        const char *field) {
+fmb_status fmbi_yaml_map(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                         const char *field) {
   char g[96];
   if (!n || !fy_node_is_mapping(n))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(n, line), where,
-                         "%s must be a mapping, got %s", field, got(n, g, sizeof g));
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(n, line), where,
+                          "%s must be a mapping, got %s", field, got(n, g, sizeof g));
   return FMB_OK;
 }
 
-fmb_status fmb_yaml_vec(const fmb_yaml *y, struct fy_node *n, int line, const char *where,
-                        const char *field, int count, double *out) {
+fmb_status fmbi_yaml_vec(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
+                         const char *field, int count, double *out) {
   int len = 0;
-  fmb_status st = fmb_yaml_seq(y, n, line, where, field, &len);
+  fmb_status st = fmbi_yaml_seq(y, n, line, where, field, &len);
   if (st)
     return st;
   if (len != count)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must have %d values, found %d", field,
-                         count, len);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must have %d values, found %d", field,
+                          count, len);
   void *it = NULL;
   struct fy_node *item;
   int i = 0;
   while ((item = fy_node_sequence_iterate(n, &it))) {
     char f[FMB_NAME_MAX + 16];
     snprintf(f, sizeof f, "%s[%d]", field, i);
-    if ((st = fmb_yaml_number(y, item, line, where, f, &out[i])))
+    if ((st = fmbi_yaml_number(y, item, line, where, f, &out[i])))
       return st;
     i++;
   }
   return FMB_OK;
 }
 
-struct fy_node *fmb_yaml_item(struct fy_node *seq, int i) {
+struct fy_node *fmbi_yaml_item(struct fy_node *seq, int i) {
   return fy_node_sequence_get_by_index(seq, i);
 }
 
-fmb_status fmb_yaml_header(const fmb_yaml *y, struct fy_node *root, const char *format) {
+fmb_status fmbi_yaml_header(const fmbi_yaml *y, struct fy_node *root, const char *format) {
   struct fy_node *n;
   int line = 1;
   char fmt[64];
   long version;
   fmb_status st;
-  if ((st = fmb_yaml_require(y, root, 1, "", "format", &n, &line)))
+  if ((st = fmbi_yaml_require(y, root, 1, "", "format", &n, &line)))
     return st;
-  if ((st = fmb_yaml_string(y, n, line, "", "format", fmt, sizeof fmt)) || strcmp(fmt, format))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "", "format must be '%s' (this is not a %s file)",
-                         format, format);
-  if ((st = fmb_yaml_require(y, root, 1, "", "version", &n, &line)))
+  if ((st = fmbi_yaml_string(y, n, line, "", "format", fmt, sizeof fmt)) || strcmp(fmt, format))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "format must be '%s' (this is not a %s file)",
+                          format, format);
+  if ((st = fmbi_yaml_require(y, root, 1, "", "version", &n, &line)))
     return st;
-  if ((st = fmb_yaml_int(y, n, line, "", "version", &version)))
+  if ((st = fmbi_yaml_int(y, n, line, "", "version", &version)))
     return st;
   if (version != 1)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                         "unsupported %s version %ld (this reader knows version 1)", format,
-                         version);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                          "unsupported %s version %ld (this reader knows version 1)", format,
+                          version);
   return FMB_OK;
 }
 
-int fmb_path_join_dir(const char *path, const char *rel, char *out, size_t outsz) {
+int fmbi_path_join_dir(const char *path, const char *rel, char *out, size_t outsz) {
   const char *slash = strrchr(path, '/');
   int n;
   if (rel[0] == '/' || !slash)

@@ -112,7 +112,7 @@ fmb_status fmb_ik_forward(fmb_ik *ik, const double *q, double pos[3], double R[9
 }
 
 /* Rotation vector (axis * angle) of Ra Rb^T, exact for angles below pi. */
-void fmb_rotation_error(const double Ra[9], const double Rb[9], double e[3]) {
+void fmbi_rotation_error(const double Ra[9], const double Rb[9], double e[3]) {
   double E[9];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
@@ -144,7 +144,7 @@ fmb_status fmb_ik_jacobian(fmb_ik *ik, const double *q, double *J, fmb_error *er
       return st;
     ik->qw[c] = q[c];
     double w[3];
-    fmb_rotation_error(Rp, Rm, w); /* R(q+h) R(q-h)^T = exp(2 h [omega_c]) */
+    fmbi_rotation_error(Rp, Rm, w); /* R(q+h) R(q-h)^T = exp(2 h [omega_c]) */
     for (int i = 0; i < 3; i++) {
       J[i * n + c] = (pp[i] - pm[i]) / (2 * h);
       J[(3 + i) * n + c] = w[i] / (2 * h);
@@ -174,7 +174,7 @@ fmb_status fmb_ik_solve(fmb_ik *ik, const double pos_d[3], const double R_d[9], 
       return st;
     for (int i = 0; i < 3; i++)
       e[i] = pos_d[i] - p[i];
-    fmb_rotation_error(R_d, R, e + 3);
+    fmbi_rotation_error(R_d, R, e + 3);
     r.pos_residual = norm3(e);
     r.rot_residual = norm3(e + 3);
     r.iterations = it;

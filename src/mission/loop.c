@@ -89,14 +89,14 @@ fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_err
   if (!(o->dt > 0) || !isfinite(o->dt) || !(o->control_dt > 0) || !isfinite(o->control_dt) ||
       o->base_body < 0 || o->base_body >= fmb_model_nbody(m) ||
       (o->method != FMB_METHOD_GILL && o->method != FMB_METHOD_RK4)) {
-    fmb_errorf_at(err, FMB_ERR_INPUT, NAN, "loop",
-                  "dt and control_dt must be > 0, base_body a body of the model, the method gill "
-                  "or rk4 (the loop steps with a fixed step)");
+    fmbi_errorf_at(err, FMB_ERR_INPUT, NAN, "loop",
+                   "dt and control_dt must be > 0, base_body a body of the model, the method gill "
+                   "or rk4 (the loop steps with a fixed step)");
     return NULL;
   }
   fmb_loop *L = calloc(1, sizeof *L);
   if (!L) {
-    fmb_errorf_at(err, FMB_ERR_NOMEM, NAN, "loop", "out of memory");
+    fmbi_errorf_at(err, FMB_ERR_NOMEM, NAN, "loop", "out of memory");
     return NULL;
   }
   int ny = fmb_model_ny(m), ns = fmb_model_nstate(m);
@@ -128,7 +128,7 @@ fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_err
   if (!L->d || !L->stp || !L->presc || !L->locked || !L->hold || !L->tau || !L->ty || !L->tyd ||
       !L->tydd || !L->ds || !L->Zr || !L->zr || !L->xr || !L->work || !L->iwork || !L->ridx) {
     if (L->d)
-      fmb_errorf_at(err, FMB_ERR_NOMEM, NAN, "loop", "out of memory");
+      fmbi_errorf_at(err, FMB_ERR_NOMEM, NAN, "loop", "out of memory");
     fmb_loop_free(L);
     return NULL;
   }
@@ -187,7 +187,7 @@ fmb_status fmb_loop_prescribe(fmb_loop *L, int iy, int on) {
  * is unchanged. Coordinates already prescribed keep their rates. */
 fmb_status fmb_loop_lock(fmb_loop *L, int iy, fmb_error *err) {
   if (iy < 0 || iy >= L->ny)
-    return fmb_errorf_at(err, FMB_ERR_INPUT, NAN, "lock", "coordinate index out of range");
+    return fmbi_errorf_at(err, FMB_ERR_INPUT, NAN, "lock", "coordinate index out of range");
   if (L->locked[iy])
     return FMB_OK;
   double *s = fmb_data_state(L->d);
@@ -210,8 +210,8 @@ fmb_status fmb_loop_lock(fmb_loop *L, int iy, fmb_error *err) {
     int iters;
     if (nu > 0 &&
         fmb_solve_gauss(nu, L->Zr, L->zr, L->xr, 1e-13, 20, L->work, L->iwork, &iters) != FMB_OK)
-      return fmb_errorf_at(err, FMB_ERR_NUMERIC, fmb_data_time(L->d), "lock",
-                           "singular Z_uu in the locking impulse");
+      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, fmb_data_time(L->d), "lock",
+                            "singular Z_uu in the locking impulse");
     for (int a = 0; a < nu; a++)
       s[ny + L->ridx[a]] += L->xr[a];
     s[ny + iy] = 0.0;
@@ -231,7 +231,7 @@ fmb_status fmb_loop_control(fmb_loop *L, fmb_error *err) {
   if (L->ctrl(t, fmb_data_state(L->d), L->tau, L->wrench, L->ctrl_user) != 0) {
     if (err && err->status != FMB_OK)
       return err->status;
-    return fmb_errorf_at(err, FMB_ERR_INPUT, t, "controller", "the controller reported a failure");
+    return fmbi_errorf_at(err, FMB_ERR_INPUT, t, "controller", "the controller reported a failure");
   }
   return FMB_OK;
 }
@@ -245,8 +245,8 @@ fmb_status fmb_loop_step(fmb_loop *L, fmb_error *err) {
   L->traj_failed = 0;
   fmb_status st = fmb_step(L->m, L->d, L->stp, L->dt, err);
   if (st != FMB_OK)
-    return L->traj_failed ? fmb_errorf_at(err, FMB_ERR_INPUT, t, "trajectory",
-                                          "the trajectory callback reported a failure")
+    return L->traj_failed ? fmbi_errorf_at(err, FMB_ERR_INPUT, t, "trajectory",
+                                           "the trajectory callback reported a failure")
                           : st;
   L->k++;
   double tn = (double)L->k * L->dt;
@@ -257,8 +257,8 @@ fmb_status fmb_loop_step(fmb_loop *L, fmb_error *err) {
     any |= L->presc[i] | L->locked[i];
   if (any) {
     if (fill_traj(L, tn) != 0)
-      return fmb_errorf_at(err, FMB_ERR_INPUT, tn, "trajectory",
-                           "the trajectory callback reported a failure");
+      return fmbi_errorf_at(err, FMB_ERR_INPUT, tn, "trajectory",
+                            "the trajectory callback reported a failure");
     for (int i = 0; i < L->ny; i++) {
       if (L->locked[i]) {
         s[i] = L->hold[i];

@@ -22,7 +22,7 @@ static const char *const profiles[] = {"cubic", "quintic", NULL};
 static const char *const control_modes[] = {"prescribed", "computed_torque", NULL};
 static const char *const base_modes[] = {"free", "attitude_hold", NULL};
 
-static const fmb_field mission_fields[] = {
+static const fmbi_field mission_fields[] = {
     FMB_SECTION("joints", "the arm's coordinates (default theta1..theta7)"),
     FMB_SECTION("plan", "the motion: a joint or a circle plan"),
     FMB_SECTION("control", "prescribed or computed-torque control"),
@@ -38,7 +38,7 @@ typedef struct plan_in {
   double duration, center[3], radius, phi_start, phi_end, phi_start_deg, phi_end_deg;
   char task_body[FMB_NAME_MAX];
 } plan_in;
-static const fmb_field plan_fields[] = {
+static const fmbi_field plan_fields[] = {
     FMB_ENUM(plan_in, "type", type, FMB_FIELD_REQUIRED, plans, "joint | circle"),
     FMB_ENUM(plan_in, "profile", profile, 0, profiles, "cubic (default) | quintic"),
     FMB_NUMBER(plan_in, "duration", duration, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, 0, "s",
@@ -61,7 +61,7 @@ static const fmb_field plan_fields[] = {
     FMB_FIELDS_END};
 
 /* The damping enters squared (damped least squares); the tolerances are > 0. */
-static const fmb_field ik_fields[] = {
+static const fmbi_field ik_fields[] = {
     FMB_RANGE(fmb_mission, "damping", ik.damping, 0, 0, 1e6, "",
               "lambda of the damped least squares"),
     FMB_RANGE(fmb_mission, "nullspace_gain", ik.nullspace_gain, 0, 0, 1, "",
@@ -81,7 +81,7 @@ typedef struct control_in {
   int mode;
   double rate_hz, period;
 } control_in;
-static const fmb_field control_fields[] = {
+static const fmbi_field control_fields[] = {
     FMB_ENUM(control_in, "mode", mode, 0, control_modes, "prescribed (default) | computed_torque"),
     FMB_RANGE(control_in, "rate_hz", rate_hz, 0, 1e-6, 1e9, "Hz", "the control rate"),
     FMB_RANGE(control_in, "period", period, 0, 1e-9, 1e6, "s", "the control period"),
@@ -91,7 +91,7 @@ static const fmb_field control_fields[] = {
     FMB_FIELDS_END};
 
 _Static_assert(sizeof(fmb_base_mode) == sizeof(int), "an enum field is read as an int");
-static const fmb_field base_fields[] = {
+static const fmbi_field base_fields[] = {
     FMB_ENUM(fmb_mission, "mode", base, 0, base_modes, "free (default) | attitude_hold"),
     FMB_RANGE(fmb_mission, "kp", base_gains.kp, 0, 0, FMB_BOUND_GAIN, "", "N m / rad"),
     FMB_RANGE(fmb_mission, "kd", base_gains.kd, 0, 0, FMB_BOUND_GAIN, "", "N m s / rad"),
@@ -100,9 +100,9 @@ static const fmb_field base_fields[] = {
               "per axis (default none)"),
     FMB_FIELDS_END};
 
-const fmb_field *const *fmb_mission_tables(void) {
-  static const fmb_field *const tables[] = {mission_fields, plan_fields, ik_fields,
-                                            control_fields, base_fields, NULL};
+const fmbi_field *const *fmbi_mission_tables(void) {
+  static const fmbi_field *const tables[] = {mission_fields, plan_fields, ik_fields,
+                                             control_fields, base_fields, NULL};
   return tables;
 }
 
@@ -125,59 +125,59 @@ static const char *hint(const char *name, const char *(*next)(int, void *), cons
 }
 
 /* A number (same for every joint) or a list of n numbers, each at most bound. */
-static fmb_status per_joint(const fmb_yaml *y, struct fy_node *map, const char *where,
+static fmb_status per_joint(const fmbi_yaml *y, struct fy_node *map, const char *where,
                             const char *key, int n, double *out, int need_positive, double bound) {
   int line;
-  struct fy_node *v = fmb_yaml_get(map, key, &line);
+  struct fy_node *v = fmbi_yaml_get(map, key, &line);
   fmb_status st;
   if (!v)
     return FMB_OK;
   if (fy_node_is_scalar(v)) {
     double x;
-    if ((st = fmb_yaml_number(y, v, line, where, key, &x)))
+    if ((st = fmbi_yaml_number(y, v, line, where, key, &x)))
       return st;
     for (int k = 0; k < n; k++)
       out[k] = x;
-  } else if ((st = fmb_yaml_vec(y, v, line, where, key, n, out))) {
+  } else if ((st = fmbi_yaml_vec(y, v, line, where, key, n, out))) {
     return st;
   }
   for (int k = 0; k < n; k++) {
     if (need_positive ? !(out[k] > 0) : !(out[k] >= 0))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s[%d] must be %s, got %.17g", key, k,
-                           need_positive ? "> 0" : ">= 0", out[k]);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s[%d] must be %s, got %.17g", key, k,
+                            need_positive ? "> 0" : ">= 0", out[k]);
     char f[FMB_NAME_MAX + 16];
     snprintf(f, sizeof f, "%s[%d]", key, k);
-    if ((st = fmb_yaml_bound(y, line, where, f, out[k], bound, "")))
+    if ((st = fmbi_yaml_bound(y, line, where, f, out[k], bound, "")))
       return st;
   }
   return FMB_OK;
 }
 
 /* A list of coordinate names resolved against the model. */
-static fmb_status coord_list(const fmb_yaml *y, const fmb_model *m, struct fy_node *seq, int line,
+static fmb_status coord_list(const fmbi_yaml *y, const fmb_model *m, struct fy_node *seq, int line,
                              const char *where, const char *key, int *n, int *iy) {
   int count;
-  fmb_status st = fmb_yaml_seq(y, seq, line, where, key, &count);
+  fmb_status st = fmbi_yaml_seq(y, seq, line, where, key, &count);
   if (st)
     return st;
   if (count > FMB_MISSION_MAX_JOINTS)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: at most %d coordinates, found %d", key,
-                         FMB_MISSION_MAX_JOINTS, count);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s: at most %d coordinates, found %d",
+                          key, FMB_MISSION_MAX_JOINTS, count);
   for (int k = 0; k < count; k++) {
-    struct fy_node *it = fmb_yaml_item(seq, k);
-    int iline = fmb_yaml_line(it, line);
+    struct fy_node *it = fmbi_yaml_item(seq, k);
+    int iline = fmbi_yaml_line(it, line);
     char name[FMB_NAME_MAX], f[40];
     snprintf(f, sizeof f, "%s[%d]", key, k);
-    if ((st = fmb_yaml_string(y, it, iline, where, f, name, sizeof name)))
+    if ((st = fmbi_yaml_string(y, it, iline, where, f, name, sizeof name)))
       return st;
     int c = fmb_model_find_coord(m, name);
     char h[FMB_NAME_MAX + 32];
     if (c < 0)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: model %s has no coordinate '%s'%s",
-                           f, fmb_model_name(m), name, hint(name, coord_next, m, h, sizeof h));
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: model %s has no coordinate '%s'%s",
+                            f, fmb_model_name(m), name, hint(name, coord_next, m, h, sizeof h));
     for (int j = 0; j < k; j++)
       if (iy[j] == c)
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: '%s' is listed twice", f, name);
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, iline, where, "%s: '%s' is listed twice", f, name);
     iy[k] = c;
   }
   *n = count;
@@ -186,7 +186,7 @@ static fmb_status coord_list(const fmb_yaml *y, const fmb_model *m, struct fy_no
 
 /* Frame of body `name` in the frame of the compiled body it is welded to: follow fixed
  * hinges in the model file, x_parent = D0 x_child + (p + D0 a) (as the model compiler does). */
-static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, const char *name,
+static fmb_status resolve_task_body(const fmbi_yaml *y, const fmb_scenario *sc, const char *name,
                                     int line, fmb_mission *ms) {
   const fmb_model *m = sc->model;
   double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, t[3] = {0, 0, 0};
@@ -200,8 +200,8 @@ static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, c
   fmb_error e2;
   fmb_model_spec *spec = fmb_model_spec_load(sc->model_file, &e2);
   if (!spec)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan", "cannot re-read model '%s'",
-                         sc->model_file);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan", "cannot re-read model '%s'",
+                          sc->model_file);
   char cur[FMB_NAME_MAX];
   snprintf(cur, sizeof cur, "%s", name);
   fmb_status st = FMB_OK;
@@ -214,9 +214,9 @@ static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, c
         h = &spec->hinges[j];
     if (!h || h->type != FMB_HINGE_FIXED) {
       char hb[FMB_NAME_MAX + 32];
-      st = fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
-                         "task_body '%s' is neither a body of model %s nor welded to one%s", name,
-                         fmb_model_name(m), hint(name, body_next, m, hb, sizeof hb));
+      st = fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
+                          "task_body '%s' is neither a body of model %s nor welded to one%s", name,
+                          fmb_model_name(m), hint(name, body_next, m, hb, sizeof hb));
       break;
     }
     double R2[9], t2[3];
@@ -237,8 +237,8 @@ static fmb_status resolve_task_body(const fmb_yaml *y, const fmb_scenario *sc, c
   if (st)
     return st;
   if (b < 0)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
-                         "task_body '%s': weld chain does not end at a body", name);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
+                          "task_body '%s': weld chain does not end at a body", name);
   ms->task_body = b;
   memcpy(ms->task_offset, t, sizeof t);
   memcpy(ms->task_rot, R, sizeof R);
@@ -302,32 +302,32 @@ static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
 }
 
 /* A joint plan: the final joint angles, final (rad) or final_deg. */
-static fmb_status read_joint_plan(const fmb_yaml *y, struct fy_node *p, int line, const char *w,
+static fmb_status read_joint_plan(const fmbi_yaml *y, struct fy_node *p, int line, const char *w,
                                   fmb_mission *ms) {
   static const char *const circle_only[] = {
       "center",      "radius",    "phi_start", "phi_end", "phi_start_deg",
       "phi_end_deg", "task_body", "ik",        NULL};
   int tl, k;
   for (int i = 0; circle_only[i]; i++)
-    if (fmb_yaml_get(p, circle_only[i], &tl))
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w,
-                           "'%s' belongs to a circle plan, not a joint plan", circle_only[i]);
-  struct fy_node *f = fmb_yaml_get(p, "final", &tl);
-  struct fy_node *fd = fmb_yaml_get(p, "final_deg", &k);
+    if (fmbi_yaml_get(p, circle_only[i], &tl))
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, tl, w,
+                            "'%s' belongs to a circle plan, not a joint plan", circle_only[i]);
+  struct fy_node *f = fmbi_yaml_get(p, "final", &tl);
+  struct fy_node *fd = fmbi_yaml_get(p, "final_deg", &k);
   if (!f == !fd)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w,
-                         "a joint plan needs exactly one of final (rad) or final_deg, with %d "
-                         "values (one per joint)",
-                         ms->n_joints);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, w,
+                          "a joint plan needs exactly one of final (rad) or final_deg, with %d "
+                          "values (one per joint)",
+                          ms->n_joints);
   if (fd)
     tl = k;
   fmb_status st =
-      fmb_yaml_vec(y, f ? f : fd, tl, w, f ? "final" : "final_deg", ms->n_joints, ms->q_final);
+      fmbi_yaml_vec(y, f ? f : fd, tl, w, f ? "final" : "final_deg", ms->n_joints, ms->q_final);
   for (int i = 0; !st && i < ms->n_joints; i++) {
     char field[32];
     snprintf(field, sizeof field, "%s[%d]", f ? "final" : "final_deg", i);
-    st = fmb_yaml_bound(y, tl, w, field, ms->q_final[i],
-                        f ? FMB_BOUND_ANGLE : FMB_BOUND_ANGLE / deg, f ? "rad" : "deg");
+    st = fmbi_yaml_bound(y, tl, w, field, ms->q_final[i],
+                         f ? FMB_BOUND_ANGLE : FMB_BOUND_ANGLE / deg, f ? "rad" : "deg");
   }
   if (st)
     return st;
@@ -338,22 +338,22 @@ static fmb_status read_joint_plan(const fmb_yaml *y, struct fy_node *p, int line
 }
 
 /* The circle's angle range: phi_start / phi_end in rad or _deg (default 2 pi to 0). */
-static fmb_status read_circle_phi(const fmb_yaml *y, struct fy_node *p, int line, const char *w,
+static fmb_status read_circle_phi(const fmbi_yaml *y, struct fy_node *p, int line, const char *w,
                                   plan_in *in, fmb_mission *ms) {
   const char *names[2][2] = {{"phi_start", "phi_start_deg"}, {"phi_end", "phi_end_deg"}};
   double phi[2] = {2 * 180.0 * deg, 0.0}, *rad[2] = {&in->phi_start, &in->phi_end};
   double *dg[2] = {&in->phi_start_deg, &in->phi_end_deg};
-  int ml = fmb_yaml_line(p, 1);
+  int ml = fmbi_yaml_line(p, 1);
   for (int i = 0; i < 2; i++) {
-    int pr = fmb_yaml_get(p, names[i][0], NULL) != NULL;
-    int prd = fmb_yaml_get(p, names[i][1], NULL) != NULL;
+    int pr = fmbi_yaml_get(p, names[i][0], NULL) != NULL;
+    int prd = fmbi_yaml_get(p, names[i][1], NULL) != NULL;
     fmb_status st;
-    if ((st = fmb_fields_read_key(y, p, ml, w, plan_fields, names[i][0], 0, in)) ||
-        (st = fmb_fields_read_key(y, p, ml, w, plan_fields, names[i][1], 0, in)))
+    if ((st = fmbi_fields_read_key(y, p, ml, w, plan_fields, names[i][0], 0, in)) ||
+        (st = fmbi_fields_read_key(y, p, ml, w, plan_fields, names[i][1], 0, in)))
       return st;
     if (pr && prd)
-      return fmb_yaml_fail(y, FMB_ERR_INPUT, line, w, "give %s or %s, not both", names[i][0],
-                           names[i][1]);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, w, "give %s or %s, not both", names[i][0],
+                            names[i][1]);
     if (pr)
       phi[i] = *rad[i];
     if (prd)
@@ -365,90 +365,90 @@ static fmb_status read_circle_phi(const fmb_yaml *y, struct fy_node *p, int line
 
 /* A circle plan (eq. 129-138): center, radius, the angle range, the task body, the IK
  * (mission.plan.ik). */
-static fmb_status read_circle_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p,
+static fmb_status read_circle_plan(const fmbi_yaml *y, const fmb_scenario *sc, struct fy_node *p,
                                    int line, const char *w, plan_in *in, fmb_mission *ms) {
   const char *wi = "mission.plan.ik";
   struct fy_node *ik;
   int tl;
   fmb_status st;
-  if (fmb_yaml_get(p, "final", &tl) || fmb_yaml_get(p, "final_deg", &tl))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w, "final/final_deg belong to a joint plan");
+  if (fmbi_yaml_get(p, "final", &tl) || fmbi_yaml_get(p, "final_deg", &tl))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, tl, w, "final/final_deg belong to a joint plan");
   in->radius = ms->circle.radius;
-  if ((st = fmb_fields_read_key(y, p, line, w, plan_fields, "center", FMB_FIELD_REQUIRED, in)) ||
-      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "radius", 0, in)))
+  if ((st = fmbi_fields_read_key(y, p, line, w, plan_fields, "center", FMB_FIELD_REQUIRED, in)) ||
+      (st = fmbi_fields_read_key(y, p, line, w, plan_fields, "radius", 0, in)))
     return st;
   memcpy(ms->circle.center, in->center, sizeof in->center);
   ms->circle.radius = in->radius;
   if ((st = read_circle_phi(y, p, line, w, in, ms)) ||
-      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "task_body", FMB_FIELD_REQUIRED, in)))
+      (st = fmbi_fields_read_key(y, p, line, w, plan_fields, "task_body", FMB_FIELD_REQUIRED, in)))
     return st;
-  fmb_yaml_get(p, "task_body", &tl);
+  fmbi_yaml_get(p, "task_body", &tl);
   if ((st = resolve_task_body(y, sc, in->task_body, tl, ms)))
     return st;
-  if ((ik = fmb_yaml_get(p, "ik", &tl)) &&
-      ((st = fmb_yaml_map(y, ik, tl, w, "ik")) ||
-       (st = fmb_fields_read(y, ik, fmb_yaml_line(ik, tl), wi, ik_fields, ms))))
+  if ((ik = fmbi_yaml_get(p, "ik", &tl)) &&
+      ((st = fmbi_yaml_map(y, ik, tl, w, "ik")) ||
+       (st = fmbi_fields_read(y, ik, fmbi_yaml_line(ik, tl), wi, ik_fields, ms))))
     return st;
   /* one inverse kinematics solve per sample along the motion */
   double samples = ms->t_move / ms->ik_sample_dt;
   if (!(samples <= 1e6))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, ik ? tl : line, w,
-                         "the motion of %.6g s sampled every %.6g s (ik.sample_dt) takes %.3g "
-                         "inverse kinematics solves: at most 1e6 (a larger sample_dt)",
-                         ms->t_move, ms->ik_sample_dt, samples);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, ik ? tl : line, w,
+                          "the motion of %.6g s sampled every %.6g s (ik.sample_dt) takes %.3g "
+                          "inverse kinematics solves: at most 1e6 (a larger sample_dt)",
+                          ms->t_move, ms->ik_sample_dt, samples);
   return FMB_OK;
 }
 
-static fmb_status read_plan(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *p, int line,
+static fmb_status read_plan(const fmbi_yaml *y, const fmb_scenario *sc, struct fy_node *p, int line,
                             fmb_mission *ms) {
   const char *w = "mission.plan";
   plan_in in;
   memset(&in, 0, sizeof in);
   fmb_status st;
-  if ((st = fmb_yaml_map(y, p, line, "mission", "plan")))
+  if ((st = fmbi_yaml_map(y, p, line, "mission", "plan")))
     return st;
-  line = fmb_yaml_line(p, line);
-  if ((st = fmb_fields_check_keys(y, p, line, w, plan_fields)) ||
-      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "type", 0, &in)) ||
-      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "profile", 0, &in)) ||
-      (st = fmb_fields_read_key(y, p, line, w, plan_fields, "duration", 0, &in)))
+  line = fmbi_yaml_line(p, line);
+  if ((st = fmbi_fields_check_keys(y, p, line, w, plan_fields)) ||
+      (st = fmbi_fields_read_key(y, p, line, w, plan_fields, "type", 0, &in)) ||
+      (st = fmbi_fields_read_key(y, p, line, w, plan_fields, "profile", 0, &in)) ||
+      (st = fmbi_fields_read_key(y, p, line, w, plan_fields, "duration", 0, &in)))
     return st;
   ms->plan = in.type ? FMB_PLAN_CIRCLE : FMB_PLAN_JOINT;
   ms->profile = in.profile ? FMB_PROFILE_QUINTIC : FMB_PROFILE_CUBIC;
   ms->t_move = in.duration;
   /* the profile's rates and accelerations divide by the duration and its square */
   int tl;
-  fmb_yaml_get(p, "duration", &tl);
+  fmbi_yaml_get(p, "duration", &tl);
   if (!(ms->t_move >= 1e-6 && ms->t_move <= FMB_BOUND_TIME))
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, tl, w,
-                         "duration = %.6g s is out of its range [1e-06, %g] s (the profile's "
-                         "accelerations divide by its square)",
-                         ms->t_move, FMB_BOUND_TIME);
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, tl, w,
+                          "duration = %.6g s is out of its range [1e-06, %g] s (the profile's "
+                          "accelerations divide by its square)",
+                          ms->t_move, FMB_BOUND_TIME);
   return ms->plan == FMB_PLAN_JOINT ? read_joint_plan(y, p, line, w, ms)
                                     : read_circle_plan(y, sc, p, line, w, &in, ms);
 }
 
 /* A section mission.<field> (a mapping at line) of fields, its values read into dest. */
-static fmb_status read_section(const fmb_yaml *y, struct fy_node *n, int line, const char *field,
-                               const fmb_field *fields, void *dest) {
+static fmb_status read_section(const fmbi_yaml *y, struct fy_node *n, int line, const char *field,
+                               const fmbi_field *fields, void *dest) {
   char w[32];
   snprintf(w, sizeof w, "mission.%s", field);
-  fmb_status st = fmb_yaml_map(y, n, line, "mission", field);
-  return st ? st : fmb_fields_read(y, n, fmb_yaml_line(n, line), w, fields, dest);
+  fmb_status st = fmbi_yaml_map(y, n, line, "mission", field);
+  return st ? st : fmbi_fields_read(y, n, fmbi_yaml_line(n, line), w, fields, dest);
 }
 
-static fmb_status read_control(const fmb_yaml *y, struct fy_node *c, int line, fmb_mission *ms) {
+static fmb_status read_control(const fmbi_yaml *y, struct fy_node *c, int line, fmb_mission *ms) {
   const char *w = "mission.control";
   control_in in = {0, 0, 0};
   fmb_status st;
   if ((st = read_section(y, c, line, "control", control_fields, &in)))
     return st;
   ms->control = in.mode ? FMB_CONTROL_COMPUTED_TORQUE : FMB_CONTROL_PRESCRIBED;
-  int has_rate = fmb_yaml_get(c, "rate_hz", NULL) != NULL;
-  int has_period = fmb_yaml_get(c, "period", NULL) != NULL;
+  int has_rate = fmbi_yaml_get(c, "rate_hz", NULL) != NULL;
+  int has_period = fmbi_yaml_get(c, "period", NULL) != NULL;
   if (has_rate && has_period)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, fmb_yaml_line(c, line), w,
-                         "give rate_hz or period, not both");
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(c, line), w,
+                          "give rate_hz or period, not both");
   if (has_rate)
     ms->control_dt = 1.0 / in.rate_hz;
   if (has_period)
@@ -460,58 +460,60 @@ static fmb_status read_control(const fmb_yaml *y, struct fy_node *c, int line, f
   return FMB_OK;
 }
 
-static fmb_status read_mission(const fmb_yaml *y, const fmb_scenario *sc, struct fy_node *root,
+static fmb_status read_mission(const fmbi_yaml *y, const fmb_scenario *sc, struct fy_node *root,
                                fmb_mission *ms) {
   const fmb_model *m = sc->model;
   int line;
-  struct fy_node *mn = fmb_yaml_get(root, "mission", &line), *n;
+  struct fy_node *mn = fmbi_yaml_get(root, "mission", &line), *n;
   fmb_status st;
   if (!mn)
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");
-  if ((st = fmb_yaml_map(y, mn, line, "", "mission")))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");
+  if ((st = fmbi_yaml_map(y, mn, line, "", "mission")))
     return st;
-  line = fmb_yaml_line(mn, line);
-  if ((st = fmb_fields_check_keys(y, mn, line, "mission", mission_fields)))
+  line = fmbi_yaml_line(mn, line);
+  if ((st = fmbi_fields_check_keys(y, mn, line, "mission", mission_fields)))
     return st;
   int kl;
-  if ((n = fmb_yaml_get(mn, "joints", &kl)) &&
+  if ((n = fmbi_yaml_get(mn, "joints", &kl)) &&
       (st = coord_list(y, m, n, kl, "mission", "joints", &ms->n_joints, ms->joint_iy)))
     return st;
   if (ms->n_joints < 1)
-    return fmb_yaml_fail(
+    return fmbi_yaml_fail(
         y, FMB_ERR_INPUT, line, "mission",
         "no joints: model %s has no theta1..theta7, list them in joints:", fmb_model_name(m));
   for (int k = 0; k < ms->n_joints; k++)
     if (fmb_model_hinge_type(m,
                              fmb_model_find_hinge(m, fmb_model_coord_name(m, ms->joint_iy[k]))) !=
         FMB_HINGE_REVOLUTE)
-      return fmb_yaml_fail(
+      return fmbi_yaml_fail(
           y, FMB_ERR_INPUT, kl, "mission",
           "joints[%d] (%s) is not a revolute hinge (a mission's arm joints are revolute)", k,
           fmb_model_coord_name(m, ms->joint_iy[k]));
-  if ((n = fmb_yaml_get(mn, "hold", &kl))) {
+  if ((n = fmbi_yaml_get(mn, "hold", &kl))) {
     if ((st = coord_list(y, m, n, kl, "mission", "hold", &ms->n_hold, ms->hold_iy)))
       return st;
   } else if (default_hold(m, ms) > FMB_MISSION_MAX_JOINTS) { /* for a custom joint list */
-    return fmb_yaml_fail(y, FMB_ERR_INPUT, line, "mission",
-                         "model %s has more than %d revolute or prismatic coordinates besides the "
-                         "joints, all held by default: list the ones to hold in hold: (at most %d)",
-                         fmb_model_name(m), FMB_MISSION_MAX_JOINTS, FMB_MISSION_MAX_JOINTS);
+    return fmbi_yaml_fail(
+        y, FMB_ERR_INPUT, line, "mission",
+        "model %s has more than %d revolute or prismatic coordinates besides the "
+        "joints, all held by default: list the ones to hold in hold: (at most %d)",
+        fmb_model_name(m), FMB_MISSION_MAX_JOINTS, FMB_MISSION_MAX_JOINTS);
   }
   for (int k = 0; k < ms->n_hold; k++)
     for (int j = 0; j < ms->n_joints; j++)
       if (ms->hold_iy[k] == ms->joint_iy[j])
-        return fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "mission", "hold: %s is a joint of the plan",
-                             fmb_model_coord_name(m, ms->hold_iy[k]));
-  if ((st = fmb_yaml_require(y, mn, line, "mission", "plan", &n, &kl)) ||
+        return fmbi_yaml_fail(y, FMB_ERR_INPUT, kl, "mission", "hold: %s is a joint of the plan",
+                              fmb_model_coord_name(m, ms->hold_iy[k]));
+  if ((st = fmbi_yaml_require(y, mn, line, "mission", "plan", &n, &kl)) ||
       (st = read_plan(y, sc, n, kl, ms)))
     return st;
-  if ((n = fmb_yaml_get(mn, "control", &kl)) && (st = read_control(y, n, kl, ms)))
+  if ((n = fmbi_yaml_get(mn, "control", &kl)) && (st = read_control(y, n, kl, ms)))
     return st;
-  if ((st =
-           fmb_fields_read_key(y, mn, line, "mission", mission_fields, "lock_after_motion", 0, ms)))
+  if ((st = fmbi_fields_read_key(y, mn, line, "mission", mission_fields, "lock_after_motion", 0,
+                                 ms)))
     return st;
-  if ((n = fmb_yaml_get(mn, "base", &kl)) && (st = read_section(y, n, kl, "base", base_fields, ms)))
+  if ((n = fmbi_yaml_get(mn, "base", &kl)) &&
+      (st = read_section(y, n, kl, "base", base_fields, ms)))
     return st;
   if (ms->plan == FMB_PLAN_JOINT && ms->task_body < 0) {
     /* tracking is reported for the end-effector body's frame */
@@ -528,15 +530,15 @@ fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmb_yaml y = {sc->file, err, NULL, NULL, NULL};
+  fmbi_yaml y = {sc->file, err, NULL, NULL, NULL};
   mission_defaults(sc, ms);
   if (!fmb_scenario_has_mission(sc))
-    return fmb_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");
+    return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");
   struct fy_node *root;
-  fmb_status st = fmb_yaml_open(&y, sc->file, err, &root);
+  fmb_status st = fmbi_yaml_open(&y, sc->file, err, &root);
   if (st)
     return st;
   st = read_mission(&y, sc, root, ms);
-  fmb_yaml_close(&y);
+  fmbi_yaml_close(&y);
   return st;
 }

@@ -8,29 +8,30 @@
 #include "flexmb/mission.h"
 
 /* The joint plan: one polynomial per joint, or a spline through the IK solutions. */
-typedef struct fmb_mission_plan {
+typedef struct fmbi_mission_plan {
   int nj;
   fmb_poly poly[FMB_MISSION_MAX_JOINTS];
   fmb_spline *spline; /* circle: the IK solution along the path */
   double q[FMB_MISSION_MAX_JOINTS], qd[FMB_MISSION_MAX_JOINTS], qdd[FMB_MISSION_MAX_JOINTS];
-} fmb_mission_plan;
+} fmbi_mission_plan;
 
 /* Build the plan from the joints in state0; a circle plan moves the joints of state0 onto
  * the circle's start and records its IK residuals in sum. */
-fmb_status fmb_mission_plan_init(fmb_mission_plan *p, const fmb_mission *ms, fmb_ik *ik, double dt,
-                                 double *state0, fmb_mission_summary *sum, fmb_error *err);
+fmb_status fmbi_mission_plan_init(fmbi_mission_plan *p, const fmb_mission *ms, fmb_ik *ik,
+                                  double dt, double *state0, fmb_mission_summary *sum,
+                                  fmb_error *err);
 /* The plan at t into p->q, p->qd, p->qdd. */
-void fmb_mission_plan_eval(fmb_mission_plan *p, double t);
-void fmb_mission_plan_free(fmb_mission_plan *p);
+void fmbi_mission_plan_eval(fmbi_mission_plan *p, double t);
+void fmbi_mission_plan_free(fmbi_mission_plan *p);
 
 /* Rotation vector (axis * angle) of Ra Rb^T, exact for angles below pi. */
-void fmb_rotation_error(const double Ra[9], const double Rb[9], double e[3]);
+void fmbi_rotation_error(const double Ra[9], const double Rb[9], double e[3]);
 
 /* The summary's keys after the run core's own. */
-void fmb_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
+void fmbi_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
 
-struct fmb_field;
+struct fmbi_field;
 /* Every field table of the mission: section's reader (mission_file.c), NULL-terminated. */
-const struct fmb_field *const *fmb_mission_tables(void);
+const struct fmbi_field *const *fmbi_mission_tables(void);
 
 #endif

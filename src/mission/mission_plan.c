@@ -8,7 +8,7 @@
 #include "mission/mission_internal.h"
 #include "util/errors.h"
 
-void fmb_mission_plan_eval(fmb_mission_plan *p, double t) {
+void fmbi_mission_plan_eval(fmbi_mission_plan *p, double t) {
   if (p->spline) {
     fmb_spline_eval(p->spline, t, p->q, p->qd, p->qdd);
     return;
@@ -37,7 +37,7 @@ static long circle_samples(const fmb_mission *ms, double dt) {
 /* eq. 129-138 in O1; the target's orientation stays the initial one R0 (conventions §8). IK
  * at the samples, warm-started, the null-space term pulling toward the configuration that
  * puts the task frame on the circle's start. The joints start at the solution for t = 0. */
-static fmb_status plan_circle(fmb_mission_plan *p, const fmb_mission *ms, fmb_ik *ik,
+static fmb_status plan_circle(fmbi_mission_plan *p, const fmb_mission *ms, fmb_ik *ik,
                               const double *q0, const double R0[9], double dt, double *state0,
                               fmb_mission_summary *sum, fmb_error *err) {
   int nj = p->nj;
@@ -58,7 +58,7 @@ static fmb_status plan_circle(fmb_mission_plan *p, const fmb_mission *ms, fmb_ik
       fmb_poly_eval(&ms->circle.phi, h * (double)s, &phi, NULL, NULL);
       fmb_error_append(err, " (circle at t = %.4g s, phi = %.4g deg)", h * (double)s,
                        phi * 180.0 / 3.14159265358979323846);
-      fmb_copy_bounded(err->file, sizeof err->file, ms->file);
+      fmbi_copy_bounded(err->file, sizeof err->file, ms->file);
       err->line = ms->line;
       break;
     }
@@ -77,8 +77,9 @@ static fmb_status plan_circle(fmb_mission_plan *p, const fmb_mission *ms, fmb_ik
   return st;
 }
 
-fmb_status fmb_mission_plan_init(fmb_mission_plan *p, const fmb_mission *ms, fmb_ik *ik, double dt,
-                                 double *state0, fmb_mission_summary *sum, fmb_error *err) {
+fmb_status fmbi_mission_plan_init(fmbi_mission_plan *p, const fmb_mission *ms, fmb_ik *ik,
+                                  double dt, double *state0, fmb_mission_summary *sum,
+                                  fmb_error *err) {
   memset(p, 0, sizeof *p);
   p->nj = ms->n_joints;
   double q0[FMB_MISSION_MAX_JOINTS], p0[3], R0[9];
@@ -94,7 +95,7 @@ fmb_status fmb_mission_plan_init(fmb_mission_plan *p, const fmb_mission *ms, fmb
   return FMB_OK;
 }
 
-void fmb_mission_plan_free(fmb_mission_plan *p) {
+void fmbi_mission_plan_free(fmbi_mission_plan *p) {
   fmb_spline_free(p->spline);
   p->spline = NULL;
 }

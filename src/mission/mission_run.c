@@ -21,7 +21,7 @@ typedef struct mission_run {
   fmb_mission_summary *sum;
   const fmb_model *m;
   int ny, nj, base_body, base_yoff;
-  fmb_mission_plan plan;
+  fmbi_mission_plan plan;
   fmb_ik *ik;
   fmb_loop *L;
   fmb_joint_ctrl *jc;
@@ -36,7 +36,7 @@ typedef struct mission_run {
 
 static int mission_traj(double t, double *y, double *yd, double *ydd, void *user) {
   mission_run *c = user;
-  fmb_mission_plan_eval(&c->plan, t);
+  fmbi_mission_plan_eval(&c->plan, t);
   for (int k = 0; k < c->nj; k++) {
     int i = c->ms->joint_iy[k];
     y[i] = c->plan.q[k];
@@ -62,7 +62,7 @@ static int mission_controller(double t, const double *state, double *tau, double
     tau[ms->joint_iy[k]] = 0.0;
   if (c->joints_locked)
     return 0;
-  fmb_mission_plan_eval(&c->plan, t);
+  fmbi_mission_plan_eval(&c->plan, t);
   if (fmb_joint_ctrl_torque(c->jc, t, state, c->plan.q, c->plan.qd, c->plan.qdd, ms->kp, ms->kd,
                             ms->tau_max, wrench, c->tj, c->err) != FMB_OK)
     return -1;
@@ -92,7 +92,7 @@ static void task_frame(const fmb_mission *ms, const fmb_data *d, double p[3], do
 /* angle of the rotation Ra Rb^T */
 static double rot_angle(const double Ra[9], const double Rb[9]) {
   double e[3];
-  fmb_rotation_error(Ra, Rb, e);
+  fmbi_rotation_error(Ra, Rb, e);
   return sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
 }
 
@@ -120,14 +120,14 @@ static double dist3(const double a[3], const double b[3]) {
 }
 
 /* The loop on the run's settings: holds, the trajectory, and the control mode. */
-static fmb_status loop_setup(mission_run *c, fmb_run *r, fmb_error *err) {
+static fmb_status loop_setup(mission_run *c, fmbi_run *r, fmb_error *err) {
   const fmb_mission *ms = c->ms;
   fmb_loop_options lo;
   fmb_loop_options_default(&lo);
-  lo.dt = fmb_run_dt(r);
+  lo.dt = fmbi_run_dt(r);
   lo.control_dt = ms->control_dt > 0 ? ms->control_dt : lo.dt;
-  lo.method = fmb_run_method(r);
-  lo.options = *fmb_run_path_options(r);
+  lo.method = fmbi_run_method(r);
+  lo.options = *fmbi_run_path_options(r);
   c->base_body = lo.base_body;
   c->base_yoff = -1;
   for (int j = 0; j < fmb_model_nhinge(c->m); j++)
@@ -153,7 +153,7 @@ static fmb_status loop_setup(mission_run *c, fmb_run *r, fmb_error *err) {
   }
   if (ms->control == FMB_CONTROL_COMPUTED_TORQUE || ms->base == FMB_BASE_ATTITUDE_HOLD)
     fmb_loop_set_controller(c->L, mission_controller, c);
-  fmb_run_use_data(r, d);
+  fmbi_run_use_data(r, d);
   return st;
 }
 
@@ -165,12 +165,13 @@ static fmb_status summary_setup(mission_run *c, fmb_error *err) {
   for (int b = 0; b < fmb_model_nbody(m) && sum->n_tips < FMB_MISSION_MAX_TIPS; b++)
     if (fmb_model_body_has_tip(m, b)) {
       c->tipb[sum->n_tips] = b;
-      fmb_tip_column_name(m, b, sum->tip_column[sum->n_tips], FMB_NAME_MAX);
+      fmbi_tip_column_name(m, b, sum->tip_column[sum->n_tips], FMB_NAME_MAX);
       sum->n_tips++;
     }
   sum->n_joints = c->nj;
   for (int k = 0; k < c->nj; k++)
-    fmb_copy_bounded(sum->joint_name[k], FMB_NAME_MAX, fmb_model_coord_name(m, c->ms->joint_iy[k]));
+    fmbi_copy_bounded(sum->joint_name[k], FMB_NAME_MAX,
+                      fmb_model_coord_name(m, c->ms->joint_iy[k]));
   fmb_outputs o0;
   fmb_status st = fmb_outputs_eval(m, d, &o0, err);
   if (st != FMB_OK)
@@ -184,7 +185,7 @@ static fmb_status summary_setup(mission_run *c, fmb_error *err) {
   return FMB_OK;
 }
 
-static fmb_status mission_setup(fmb_run *r, void *user, fmb_error *err) {
+static fmb_status mission_setup(fmbi_run *r, void *user, fmb_error *err) {
   mission_run *c = user;
   const fmb_mission *ms = c->ms;
   int ns = fmb_model_nstate(c->m);
@@ -195,8 +196,9 @@ static fmb_status mission_setup(fmb_run *r, void *user, fmb_error *err) {
   c->lam = calloc((size_t)c->ny, sizeof(double));
   if (!c->ik || !c->state0 || !c->tq || !c->lam)
     return c->ik ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory") : err->status;
-  memcpy(c->state0, fmb_data_state(fmb_run_data(r)), sizeof(double) * (size_t)ns);
-  fmb_status st = fmb_mission_plan_init(&c->plan, ms, c->ik, fmb_run_dt(r), c->state0, c->sum, err);
+  memcpy(c->state0, fmb_data_state(fmbi_run_data(r)), sizeof(double) * (size_t)ns);
+  fmb_status st =
+      fmbi_mission_plan_init(&c->plan, ms, c->ik, fmbi_run_dt(r), c->state0, c->sum, err);
   if (st == FMB_OK)
     st = loop_setup(c, r, err);
   if (st == FMB_OK)
@@ -204,18 +206,18 @@ static fmb_status mission_setup(fmb_run *r, void *user, fmb_error *err) {
   return st;
 }
 
-static fmb_status mission_advance(fmb_run *r, double t_next, void *user, fmb_error *err) {
+static fmb_status mission_advance(fmbi_run *r, double t_next, void *user, fmb_error *err) {
   (void)r, (void)t_next; /* the loop steps at its own fixed rate, t_k = k dt */
   mission_run *c = user;
   return fmb_loop_step(c->L, err);
 }
 
 /* At every sample: the lock at the end of the motion, the controller, the hinge torques. */
-static fmb_status mission_before(fmb_run *r, long k, void *user, fmb_error *err) {
+static fmb_status mission_before(fmbi_run *r, long k, void *user, fmb_error *err) {
   (void)k;
   mission_run *c = user;
   const fmb_mission *ms = c->ms;
-  double t = fmb_loop_time(c->L), dt = fmb_run_dt(r);
+  double t = fmb_loop_time(c->L), dt = fmbi_run_dt(r);
   fmb_status st = FMB_OK;
   if (ms->lock_after_motion && !c->joints_locked && t >= ms->t_move - 1e-9 * dt) {
     for (int j = 0; j < c->nj && st == FMB_OK; j++)
@@ -250,7 +252,7 @@ static fmb_status track(mission_run *c, const fmb_data *d, double t, fmb_error *
     fmb_poly_eval(&ms->circle.phi, t, &c->phi, NULL, NULL);
     memcpy(Rp, c->R0rel, sizeof Rp);
   } else {
-    fmb_mission_plan_eval(&c->plan, t);
+    fmbi_mission_plan_eval(&c->plan, t);
     fmb_status st = fmb_ik_forward(c->ik, c->plan.q, pplan, Rp, err);
     if (st != FMB_OK)
       return st;
@@ -261,16 +263,16 @@ static fmb_status track(mission_run *c, const fmb_data *d, double t, fmb_error *
 }
 
 /* The mission's bookkeeping at every sample. */
-static fmb_status mission_after(fmb_run *r, long k, int *row, void *user, fmb_error *err) {
+static fmb_status mission_after(fmbi_run *r, long k, int *row, void *user, fmb_error *err) {
   (void)k, (void)row;
   mission_run *c = user;
   fmb_mission_summary *sum = c->sum;
-  const fmb_data *d = fmb_run_data_const(r);
+  const fmb_data *d = fmbi_run_data_const(r);
   const fmb_outputs *o;
-  fmb_status st = fmb_run_outputs(r, &o, err);
+  fmb_status st = fmbi_run_outputs(r, &o, err);
   if (st != FMB_OK)
     return st;
-  double t = fmb_data_time(d), dt = fmb_run_dt(r), t_lock = c->ms->t_move;
+  double t = fmb_data_time(d), dt = fmbi_run_dt(r), t_lock = c->ms->t_move;
   int moving = t < t_lock - 1e-9 * dt;
   for (int i = 0; i < sum->n_tips; i++) {
     double v = fabs(fmb_data_tip_deflection(c->m, d, c->tipb[i]));
@@ -295,7 +297,7 @@ static fmb_status mission_after(fmb_run *r, long k, int *row, void *user, fmb_er
   return track(c, d, t, err);
 }
 
-static int mission_column(const fmb_run *r, const char *name, fmb_run_col *col, void *user) {
+static int mission_column(const fmbi_run *r, const char *name, fmbi_run_col *col, void *user) {
   (void)r, (void)user;
   static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
   if (!strcmp(name, "phi"))
@@ -307,7 +309,7 @@ static int mission_column(const fmb_run *r, const char *name, fmb_run_col *col, 
 }
 
 /* tau_<coord> is the total hinge torque (applied + constraint); the task frame; phi. */
-static int mission_value(const fmb_run *r, const fmb_run_col *col, double *v, void *user) {
+static int mission_value(const fmbi_run *r, const fmbi_run_col *col, double *v, void *user) {
   (void)r;
   const mission_run *c = user;
   switch (col->kind) {
@@ -322,10 +324,10 @@ static int mission_value(const fmb_run *r, const fmb_run_col *col, double *v, vo
   }
 }
 
-static void mission_summary(const fmb_run *r, FILE *fp, void *user) {
+static void mission_summary(const fmbi_run *r, FILE *fp, void *user) {
   (void)r;
   const mission_run *c = user;
-  fmb_mission_summary_json(fp, c->ms, c->sum);
+  fmbi_mission_summary_json(fp, c->ms, c->sum);
 }
 
 static fmb_status check_mission(const fmb_model *m, const fmb_mission *ms, fmb_error *err) {
@@ -358,26 +360,26 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   mission_run c = {.ms = ms, .sum = sum, .m = sc->model, .err = err};
   c.ny = fmb_model_ny(c.m);
   c.nj = ms->n_joints;
-  fmb_run_hooks hooks = {.what = "mission",
-                         .fixed_step_only = 1,
-                         .outputs_every_sample = 1,
-                         .setup = mission_setup,
-                         .advance = mission_advance,
-                         .before_sample = mission_before,
-                         .after_sample = mission_after,
-                         .column = mission_column,
-                         .value = mission_value,
-                         .summary = mission_summary,
-                         .extra_columns = extra,
-                         .n_extra = ms->plan == FMB_PLAN_CIRCLE ? 7 : 6};
-  fmb_run_base base;
-  fmb_run_base_from_scenario(sc, &base);
+  fmbi_run_hooks hooks = {.what = "mission",
+                          .fixed_step_only = 1,
+                          .outputs_every_sample = 1,
+                          .setup = mission_setup,
+                          .advance = mission_advance,
+                          .before_sample = mission_before,
+                          .after_sample = mission_after,
+                          .column = mission_column,
+                          .value = mission_value,
+                          .summary = mission_summary,
+                          .extra_columns = extra,
+                          .n_extra = ms->plan == FMB_PLAN_CIRCLE ? 7 : 6};
+  fmbi_run_base base;
+  fmbi_run_base_from_scenario(sc, &base);
   base.momentum_conserved &= ms->base == FMB_BASE_FREE; /* attitude hold: an external torque */
-  st = fmb_run_execute(&base, ro, &hooks, &c, csv_path, &sum->run, err);
+  st = fmbi_run_execute(&base, ro, &hooks, &c, csv_path, &sum->run, err);
   fmb_loop_free(c.L);
   fmb_ik_free(c.ik);
   fmb_joint_ctrl_free(c.jc);
-  fmb_mission_plan_free(&c.plan);
+  fmbi_mission_plan_free(&c.plan);
   free(c.state0), free(c.tq), free(c.lam);
   return st;
 }

@@ -13,7 +13,7 @@ static const char *profile_name(const fmb_mission *ms) {
   return ms->profile == FMB_PROFILE_QUINTIC ? "quintic" : "cubic";
 }
 
-void fmb_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s) {
+void fmbi_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s) {
   double dpos[3], deul[3], peak[FMB_MISSION_MAX_TIPS];
   for (int i = 0; i < 3; i++) {
     dpos[i] = s->base_pos1[i] - s->base_pos0[i];
@@ -21,30 +21,30 @@ void fmb_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission
   }
   for (int i = 0; i < s->n_tips; i++)
     peak[i] = fmax(s->tip_max_motion[i], s->tip_max_residual[i]);
-  fmb_json_str(fp, "plan", plan_name(ms));
-  fmb_json_str(fp, "profile", profile_name(ms));
-  fmb_json_str(fp, "control",
-               ms->control == FMB_CONTROL_PRESCRIBED ? "prescribed" : "computed_torque");
-  fmb_json_str(fp, "base_mode", ms->base == FMB_BASE_FREE ? "free" : "attitude_hold");
-  fmb_json_num(fp, "t_move_s", s->t_lock);
-  fmb_json_named(fp, "max_tip_deflection_m", s->n_tips, s->tip_column, s->tip_max_motion);
-  fmb_json_named(fp, "residual_tip_deflection_m", s->n_tips, s->tip_column, s->tip_max_residual);
-  fmb_json_named(fp, "peak_tip_deflection_m", s->n_tips, s->tip_column, peak);
-  fmb_json_vec(fp, "base_position_start_m", s->base_pos0, 3);
-  fmb_json_vec(fp, "base_position_end_m", s->base_pos1, 3);
-  fmb_json_vec(fp, "base_position_change_m", dpos, 3);
-  fmb_json_vec(fp, "base_euler_start_rad", s->base_euler0, 3);
-  fmb_json_vec(fp, "base_euler_end_rad", s->base_euler1, 3);
-  fmb_json_vec(fp, "base_euler_change_rad", deul, 3);
-  fmb_json_num(fp, "base_max_position_excursion_m", s->base_pos_excursion);
-  fmb_json_num(fp, "base_max_rotation_excursion_rad", s->base_rot_excursion);
-  fmb_json_named(fp, "peak_joint_torque_Nm", s->n_joints, s->joint_name, s->peak_torque_motion);
-  fmb_json_named(fp, "peak_lock_torque_Nm", s->n_joints, s->joint_name, s->peak_torque_locked);
-  fmb_json_int(fp, "ik_samples", s->ik_samples);
-  fmb_json_num(fp, "ik_max_position_residual_m", s->ik_max_pos_residual);
-  fmb_json_num(fp, "ik_max_orientation_residual_rad", s->ik_max_rot_residual);
-  fmb_json_num(fp, "tracking_max_position_error_m", s->track_max_pos_error);
-  fmb_json_num(fp, "tracking_max_orientation_error_rad", s->track_max_rot_error);
+  fmbi_json_str(fp, "plan", plan_name(ms));
+  fmbi_json_str(fp, "profile", profile_name(ms));
+  fmbi_json_str(fp, "control",
+                ms->control == FMB_CONTROL_PRESCRIBED ? "prescribed" : "computed_torque");
+  fmbi_json_str(fp, "base_mode", ms->base == FMB_BASE_FREE ? "free" : "attitude_hold");
+  fmbi_json_num(fp, "t_move_s", s->t_lock);
+  fmbi_json_named(fp, "max_tip_deflection_m", s->n_tips, s->tip_column, s->tip_max_motion);
+  fmbi_json_named(fp, "residual_tip_deflection_m", s->n_tips, s->tip_column, s->tip_max_residual);
+  fmbi_json_named(fp, "peak_tip_deflection_m", s->n_tips, s->tip_column, peak);
+  fmbi_json_vec(fp, "base_position_start_m", s->base_pos0, 3);
+  fmbi_json_vec(fp, "base_position_end_m", s->base_pos1, 3);
+  fmbi_json_vec(fp, "base_position_change_m", dpos, 3);
+  fmbi_json_vec(fp, "base_euler_start_rad", s->base_euler0, 3);
+  fmbi_json_vec(fp, "base_euler_end_rad", s->base_euler1, 3);
+  fmbi_json_vec(fp, "base_euler_change_rad", deul, 3);
+  fmbi_json_num(fp, "base_max_position_excursion_m", s->base_pos_excursion);
+  fmbi_json_num(fp, "base_max_rotation_excursion_rad", s->base_rot_excursion);
+  fmbi_json_named(fp, "peak_joint_torque_Nm", s->n_joints, s->joint_name, s->peak_torque_motion);
+  fmbi_json_named(fp, "peak_lock_torque_Nm", s->n_joints, s->joint_name, s->peak_torque_locked);
+  fmbi_json_int(fp, "ik_samples", s->ik_samples);
+  fmbi_json_num(fp, "ik_max_position_residual_m", s->ik_max_pos_residual);
+  fmbi_json_num(fp, "ik_max_orientation_residual_rad", s->ik_max_rot_residual);
+  fmbi_json_num(fp, "tracking_max_position_error_m", s->track_max_pos_error);
+  fmbi_json_num(fp, "tracking_max_orientation_error_rad", s->track_max_rot_error);
 }
 
 void fmb_mission_print_summary(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s) {

@@ -21,8 +21,8 @@ static const struct {
                       {"work_damping", FMB_COL_WD}};
 
 /* The default column set, in order (names and kinds may be NULL: count only). */
-int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *kinds, int *idxs,
-                         int max) {
+int fmbi_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *kinds, int *idxs,
+                          int max) {
   int c = 0;
 #define ADD(kind_, idx_, ...)                                                                      \
   do {                                                                                             \
@@ -37,7 +37,7 @@ int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *k
   ADD(FMB_COL_T, 0, "t");
   /* the positions; a quaternion hinge's x-y-z angles (computed) come before its quaternion */
   for (int j = 0; j < m->n; j++) {
-    const fmb_hinge *h = &m->hinge[j];
+    const fmbi_hinge *h = &m->hinge[j];
     for (int k = 0; k < h->npos + m->body[j].nmodes; k++) {
       if (h->attitude == FMB_ATTITUDE_QUATERNION && k == 3)
         for (int e = 0; e < 3; e++)
@@ -58,11 +58,11 @@ int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *k
   for (int b = 0; b < m->n; b++)
     if (m->body[b].has_tip) {
       char tip[FMB_NAME_MAX];
-      fmb_tip_column_name(m, b, tip, sizeof tip);
+      fmbi_tip_column_name(m, b, tip, sizeof tip);
       ADD(FMB_COL_TIP, b, "%s", tip);
     }
   for (int j = 0; j < m->n; j++)
-    if (fmb_hinge_one_dof(&m->hinge[j])) /* a torque (N m) or, prismatic, a force (N) */
+    if (fmbi_hinge_one_dof(&m->hinge[j])) /* a torque (N m) or, prismatic, a force (N) */
       ADD(FMB_COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
           m->coord_name[m->hinge[j].yoff]);
 #undef ADD
@@ -70,19 +70,19 @@ int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *k
 }
 
 int fmb_csv_columns(const fmb_model *m, char (*names)[FMB_NAME_MAX], int max) {
-  return fmb_column_enumerate(m, names, NULL, NULL, max);
+  return fmbi_column_enumerate(m, names, NULL, NULL, max);
 }
 
 /* The coordinate of a revolute or prismatic hinge named coord, -1 if none. */
 static int one_dof_coord(const fmb_model *m, const char *coord) {
   int iy = fmb_model_find_coord(m, coord);
   for (int j = 0; j < m->n && iy >= 0; j++)
-    if (fmb_hinge_one_dof(&m->hinge[j]) && m->hinge[j].yoff == iy)
+    if (fmbi_hinge_one_dof(&m->hinge[j]) && m->hinge[j].yoff == iy)
       return iy;
   return -1;
 }
 
-int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx) {
+int fmbi_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx) {
   *idx = 0;
   for (size_t k = 0; k < sizeof scalar_columns / sizeof scalar_columns[0]; k++)
     if (!strcmp(name, scalar_columns[k].name))
@@ -99,13 +99,13 @@ int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx
         return *kind = FMB_COL_EULER, *idx = 3 * j + iy - m->hinge[j].yoff - 3, 1;
   if (!strncmp(name, "tau_", 4) && (iy = one_dof_coord(m, name + 4)) >= 0)
     return *kind = FMB_COL_TAU, *idx = iy, 1;
-  if (fmb_column_parse_vector(name, kind, idx))
+  if (fmbi_column_parse_vector(name, kind, idx))
     return *kind != FMB_COL_EEP || m->has_ee;
   if (!strncmp(name, "tip", 3))
     for (int b = 0; b < m->n; b++)
       if (m->body[b].has_tip) {
         char tip[FMB_NAME_MAX];
-        fmb_tip_column_name(m, b, tip, sizeof tip);
+        fmbi_tip_column_name(m, b, tip, sizeof tip);
         if (!strcmp(name, tip))
           return *kind = FMB_COL_TIP, *idx = b, 1;
       }
@@ -114,11 +114,11 @@ int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx
 
 int fmb_csv_column_known(const fmb_model *m, const char *name) {
   int kind, idx;
-  return fmb_column_resolve(m, name, &kind, &idx);
+  return fmbi_column_resolve(m, name, &kind, &idx);
 }
 
-double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
-                        int idx) {
+double fmbi_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
+                         int idx) {
   const double *s = fmb_data_state_const(d);
   switch (kind) {
   case FMB_COL_T:
@@ -156,7 +156,7 @@ double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs
   }
 }
 
-int fmb_column_parse_vector(const char *name, int *kind, int *idx) {
+int fmbi_column_parse_vector(const char *name, int *kind, int *idx) {
   static const struct {
     const char *prefix;
     int kind, n;
@@ -172,7 +172,7 @@ int fmb_column_parse_vector(const char *name, int *kind, int *idx) {
   return 0;
 }
 
-void fmb_tip_column_name(const fmb_model *m, int b, char *buf, size_t n) {
+void fmbi_tip_column_name(const fmb_model *m, int b, char *buf, size_t n) {
   const char *nm = fmb_model_body_name(m, b);
   const char *dg = (nm[0] == 'B' && nm[1] >= '0' && nm[1] <= '9') ? nm + 1 : nm;
   snprintf(buf, n, "tip%.*s_y", FMB_NAME_MAX - 8, dg);

@@ -29,22 +29,22 @@ enum {
 
 /* The default column set of m, in order: names (may be NULL), kinds and indices (both may
  * be NULL) of at most max columns; returns the count (which may exceed max). */
-int fmb_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *kinds, int *idxs,
-                         int max);
+int fmbi_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *kinds, int *idxs,
+                          int max);
 
 /* A column name resolved on m: any name of the default set (1 with *kind, *idx), else 0. */
-int fmb_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx);
+int fmbi_column_resolve(const fmb_model *m, const char *name, int *kind, int *idx);
 
 /* Value of a column of kind FMB_COL_T to FMB_COL_TIP at the time and state of d, o being its
  * outputs (fmb_outputs_eval); 0 for any other kind. */
-double fmb_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
-                        int idx);
+double fmbi_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
+                         int idx);
 
 /* The vector columns among them: momentum_x/y/z, angmom_x/y/z and ee_x/y/z/alpha/beta/gamma.
  * 1 with *kind and *idx set if name is one of them, else 0. */
-int fmb_column_parse_vector(const char *name, int *kind, int *idx);
+int fmbi_column_parse_vector(const char *name, int *kind, int *idx);
 
 /* Name of the tip-deflection column of body b: "tipN_y" for a body BN, "tip<name>_y" else. */
-void fmb_tip_column_name(const fmb_model *m, int b, char *buf, size_t n);
+void fmbi_tip_column_name(const fmb_model *m, int b, char *buf, size_t n);
 
 #endif /* FLEXMB_RUN_COLUMNS_H */

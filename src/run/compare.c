@@ -45,7 +45,7 @@ static int count_fields(const char *s) {
  * for a file that is not a regular one or is larger than FMB_INPUT_MAX_TRACE, or
  * FMB_ERR_NOMEM. */
 static fmb_status read_all(const char *path, char **buf, size_t *len, fmb_error *err) {
-  return fmb_input_read(path, FMB_INPUT_MAX_TRACE, "the CSV file", buf, len, err);
+  return fmbi_input_read(path, FMB_INPUT_MAX_TRACE, "the CSV file", buf, len, err);
 }
 
 /* A NUL byte would end the text early (the rest of its line and of the file lost): refused
@@ -96,7 +96,7 @@ static fmb_status read_header(fmb_trace *tr, char *s, long line, fmb_error *err)
     char *e = strchr(s, ',');
     if (e)
       *e = '\0';
-    char *nm = fmb_csv_trim(s);
+    char *nm = fmbi_csv_trim(s);
     if (!*nm || strlen(nm) >= FMB_NAME_MAX)
       return fmb_errorf(err, FMB_ERR_INPUT, path, line, "header",
                         "column %d of the header has an empty or too long name", c + 1);
@@ -148,7 +148,7 @@ static fmb_status read_row(fmb_trace *tr, char *s, long line, long *cap, fmb_err
     char *e = strchr(s, ',');
     if (e)
       *e = '\0';
-    char *f = fmb_csv_trim(s), *end;
+    char *f = fmbi_csv_trim(s), *end;
     errno = 0;
     row[c] = strtod(f, &end);
     if (!*f || *end)

@@ -31,21 +31,21 @@ static int record(fmb_joint_event *ev, int *n, int *dropped, const char *name, d
   if (*n == FMB_JOINT_EVENTS_MAX) /* full: counted, and one warning for them all */
     return (*dropped)++ == 0;
   fmb_joint_event *e = &ev[(*n)++];
-  fmb_copy_bounded(e->joint, sizeof e->joint, name);
+  fmbi_copy_bounded(e->joint, sizeof e->joint, name);
   e->first_time = t, e->value = v, e->lower = lo, e->upper = hi;
   return 1;
 }
 
 /* A joint newly beyond: a warning, or the end of the run with limits_stop. */
-static fmb_status report_new(fmb_run *r, const char *name, const char *what, double v, double lo,
+static fmb_status report_new(fmbi_run *r, const char *name, const char *what, double v, double lo,
                              double hi, fmb_error *err) {
   fmb_health_report *h = &r->rep->health;
   double t = r->d->t;
   if (r->health.limits_stop)
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, name,
-                         "joint %s %s [%g, %g]: %g (the model does not enforce it; "
-                         "stopped by limits_stop)",
-                         name, what, lo, hi, v);
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, name,
+                          "joint %s %s [%g, %g]: %g (the model does not enforce it; "
+                          "stopped by limits_stop)",
+                          name, what, lo, hi, v);
   if (h->warnings++ == 0)
     snprintf(h->first_warning, sizeof h->first_warning, "joint %s %s [%g, %g] at t = %.6g s (%g)",
              name, what, lo, hi, t, v);
@@ -60,16 +60,16 @@ static int any_effort(const fmb_model *m) {
   return 0;
 }
 
-fmb_status fmb_run_joint_limits_check(fmb_run *r, fmb_error *err) {
+fmb_status fmbi_run_joint_limits_check(fmbi_run *r, fmb_error *err) {
   const fmb_model *m = r->m;
   fmb_data *d = r->d;
   fmb_health_report *h = &r->rep->health;
   int effort = any_effort(m);
   if (effort) /* the inputs at the sample's state (the last evaluation was a stage's) */
-    fmb_run_input_torques(m, d);
+    fmbi_run_input_torques(m, d);
   fmb_status st = FMB_OK;
   for (int j = 0; j < m->n && st == FMB_OK; j++) {
-    const fmb_hinge *hj = &m->hinge[j];
+    const fmbi_hinge *hj = &m->hinge[j];
     if (hj->nq != 1 || hj->type == FMB_HINGE_FREE)
       continue;
     double q = d->state[hj->qoff], lo = hj->lower, hi = hj->upper;

@@ -13,15 +13,15 @@ static double norm3(const double *v) {
   return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
-static double balance(const fmb_run_books *b, const fmb_outputs *o) {
+static double balance(const fmbi_run_books *b, const fmb_outputs *o) {
   return o->energy_kinetic + o->energy_elastic - o->work_input + o->work_damping + b->lost;
 }
 
-void fmb_run_books_init(fmb_run_books *b) {
+void fmbi_run_books_init(fmbi_run_books *b) {
   memset(b, 0, sizeof *b);
 }
 
-void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o, double t) {
+void fmbi_run_books_add(fmbi_run_books *b, const fmb_outputs *o, double t) {
   if (b->n++ == 0) {
     memcpy(b->p0, o->momentum, sizeof b->p0);
     memcpy(b->L0, o->angmom, sizeof b->L0);
@@ -45,12 +45,12 @@ void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o, double t) {
                                   fabs(o->work_damping));
 }
 
-void fmb_run_books_current(const fmb_run_books *b, double *de, double *dp, double *dl) {
+void fmbi_run_books_current(const fmbi_run_books *b, double *de, double *dp, double *dl) {
   *dp = b->dp / fmax(fmax(b->pref, b->pscale), 1e-300);
   *dl = b->dl / fmax(fmax(b->lref, b->lscale), 1e-300);
   *de = b->de / fmax(b->escale, 1e-300);
 }
 
-void fmb_run_books_report(const fmb_run_books *b, fmb_run_report *rep) {
-  fmb_run_books_current(b, &rep->energy_drift, &rep->momentum_drift, &rep->angmom_drift);
+void fmbi_run_books_report(const fmbi_run_books *b, fmb_run_report *rep) {
+  fmbi_run_books_current(b, &rep->energy_drift, &rep->momentum_drift, &rep->angmom_drift);
 }

@@ -1,5 +1,5 @@
 /* The run core: one pipeline for every driver (see run_core.h). Everything is allocated in
- * fmb_run_execute's setup; the sample loop allocates nothing (a client's event may). */
+ * fmbi_run_execute's setup; the sample loop allocates nothing (a client's event may). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,33 +17,33 @@
 #include "util/clock.h"
 #include "util/errors.h"
 
-const fmb_model *fmb_run_model(const fmb_run *r) {
+const fmb_model *fmbi_run_model(const fmbi_run *r) {
   return r->m;
 }
-fmb_data *fmb_run_data(fmb_run *r) {
+fmb_data *fmbi_run_data(fmbi_run *r) {
   return r->d;
 }
-const fmb_data *fmb_run_data_const(const fmb_run *r) {
+const fmb_data *fmbi_run_data_const(const fmbi_run *r) {
   return r->d;
 }
-double fmb_run_dt(const fmb_run *r) {
+double fmbi_run_dt(const fmbi_run *r) {
   return r->dt;
 }
-double fmb_run_t_final(const fmb_run *r) {
+double fmbi_run_t_final(const fmbi_run *r) {
   return r->tf;
 }
-fmb_method fmb_run_method(const fmb_run *r) {
+fmb_method fmbi_run_method(const fmbi_run *r) {
   return r->method;
 }
-const fmb_options *fmb_run_path_options(const fmb_run *r) {
+const fmb_options *fmbi_run_path_options(const fmbi_run *r) {
   return &r->opt;
 }
-void fmb_run_use_data(fmb_run *r, fmb_data *d) {
+void fmbi_run_use_data(fmbi_run *r, fmb_data *d) {
   r->d = d;
   r->o_valid = 0;
 }
 
-fmb_status fmb_run_outputs(fmb_run *r, const fmb_outputs **o, fmb_error *err) {
+fmb_status fmbi_run_outputs(fmbi_run *r, const fmb_outputs **o, fmb_error *err) {
   if (!r->o_valid) {
     fmb_status st = fmb_outputs_eval(r->m, r->d, &r->o, err);
     if (st != FMB_OK)
@@ -55,15 +55,15 @@ fmb_status fmb_run_outputs(fmb_run *r, const fmb_outputs **o, fmb_error *err) {
 }
 
 /* The scenario's settings with the overrides of ro (each applies when its flag is set). */
-static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_error *err) {
-  const fmb_run_base *b = r->base;
+static fmb_status resolve_settings(fmbi_run *r, const fmb_run_options *ro, fmb_error *err) {
+  const fmbi_run_base *b = r->base;
   r->dt = ro && ro->dt_set ? ro->dt : b->dt;
   r->tf = ro && ro->t_final_set ? ro->t_final : b->t_final;
   r->every = ro && ro->output_every_set ? ro->output_every : b->output_every;
   r->method = ro && ro->method_set ? ro->method : b->method;
   r->rtol = ro && ro->rtol_set ? ro->rtol : b->rtol;
   r->atol = ro && ro->atol_set ? ro->atol : b->atol;
-  r->opt = fmb_run_path(&b->options, ro);
+  r->opt = fmbi_run_path(&b->options, ro);
   if (ro && ro->health_set)
     r->health = ro->health;
   else
@@ -91,7 +91,7 @@ static fmb_status resolve_settings(fmb_run *r, const fmb_run_options *ro, fmb_er
 
 /* The integrator of the run's own advance (any method, through the public stepper API),
  * set up on the plant's current time and state: it never steps past t_final. */
-static fmb_status integrator_setup(fmb_run *r, fmb_error *err) {
+static fmb_status integrator_setup(fmbi_run *r, fmb_error *err) {
   fmb_stepper_free(r->stp);
   fmb_stepper_options so;
   fmb_stepper_options_default(&so);
@@ -102,30 +102,30 @@ static fmb_status integrator_setup(fmb_run *r, fmb_error *err) {
   so.t_stop = r->tf;
   r->stp = fmb_stepper_create_with(r->method, r->m->nstate, &so, err);
   if (!r->stp && !err->file[0])
-    fmb_copy_bounded(err->file, sizeof err->file, r->base->file);
+    fmbi_copy_bounded(err->file, sizeof err->file, r->base->file);
   return r->stp ? FMB_OK : err->status;
 }
 
-fmb_status fmb_run_integrate_to(fmb_run *r, double t_next, fmb_error *err) {
+fmb_status fmbi_run_integrate_to(fmbi_run *r, double t_next, fmb_error *err) {
   return fmb_advance(r->m, r->d, r->stp, t_next, err);
 }
 
-void fmb_run_energy_removed(fmb_run *r, double energy) {
+void fmbi_run_energy_removed(fmbi_run *r, double energy) {
   r->books.lost += energy;
 }
 
 /* Advance to sample k: t_k = k dt, the last one t_final exactly. */
-static fmb_status advance(fmb_run *r, long k, fmb_error *err) {
+static fmb_status advance(fmbi_run *r, long k, fmb_error *err) {
   double t_next = (k == r->nsteps) ? r->tf : (double)k * r->dt;
   fmb_status st = r->hooks->advance ? r->hooks->advance(r, t_next, r->user, err)
-                                    : fmb_run_integrate_to(r, t_next, err);
+                                    : fmbi_run_integrate_to(r, t_next, err);
   if (st == FMB_OK)
     r->rep->steps++;
   return st;
 }
 
 /* The VTK writer's model: the current one, with the client's shapes. */
-static fmb_status vtk_model(fmb_run *r, fmb_error *err) {
+static fmb_status vtk_model(fmbi_run *r, fmb_error *err) {
   if (!r->vtk)
     return FMB_OK;
   fmb_vtk_shapes sh = {0};
@@ -136,12 +136,12 @@ static fmb_status vtk_model(fmb_run *r, fmb_error *err) {
 
 /* A CSV row (when there is a CSV) and, at every vtk_every-th row, a VTK frame; the outputs
  * evaluated make the kinematics current. */
-static fmb_status output_row(fmb_run *r, fmb_error *err) {
-  fmb_status st = fmb_run_output_row(&r->out, r, err);
+static fmb_status output_row(fmbi_run *r, fmb_error *err) {
+  fmb_status st = fmbi_run_output_row(&r->out, r, err);
   if (st != FMB_OK || !r->vtk || r->rows_seen++ % r->vtk_every != 0)
     return st;
   const fmb_outputs *o;
-  if ((st = fmb_run_outputs(r, &o, err)) != FMB_OK)
+  if ((st = fmbi_run_outputs(r, &o, err)) != FMB_OK)
     return st;
   fmb_vtk_marks mk;
   mk.has_grasp = 0, mk.n_contacts = 0;
@@ -150,23 +150,23 @@ static fmb_status output_row(fmb_run *r, fmb_error *err) {
   return fmb_vtk_writer_frame(r->vtk, r->d, &mk, err);
 }
 
-fmb_status fmb_run_switch_model(fmb_run *r, const fmb_model *m, fmb_data *d, fmb_error *err) {
+fmb_status fmbi_run_switch_model(fmbi_run *r, const fmb_model *m, fmb_data *d, fmb_error *err) {
   r->m = m;
   r->d = d;
   r->o_valid = 0;
-  fmb_status st = fmb_run_output_resolve(&r->out, r, err);
+  fmb_status st = fmbi_run_output_resolve(&r->out, r, err);
   if (st == FMB_OK)
     st = vtk_model(r, err);
   if (st == FMB_OK && !FMB_METHOD_IS_SUNDIALS(r->method))
-    st = fmb_stability_guard(m, &r->opt, d->state, r->dt, r->base->file, err);
+    st = fmbi_stability_guard(m, &r->opt, d->state, r->dt, r->base->file, err);
   if (st == FMB_OK)
     st = integrator_setup(r, err);
   return st;
 }
 
 /* One sample: the client's hooks around the outputs, the bookkeeping and the row(s). */
-static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
-  const fmb_run_hooks *h = r->hooks;
+static fmb_status sample(fmbi_run *r, long k, fmb_error *err) {
+  const fmbi_run_hooks *h = r->hooks;
   fmb_status st = FMB_OK;
   r->o_valid = 0;
   if (h->before_sample && (st = h->before_sample(r, k, r->user, err)) != FMB_OK)
@@ -174,10 +174,10 @@ static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
   int row = (k % r->every == 0) || (k == r->nsteps);
   const fmb_outputs *o;
   if (row || h->outputs_every_sample) {
-    if ((st = fmb_run_outputs(r, &o, err)) != FMB_OK)
+    if ((st = fmbi_run_outputs(r, &o, err)) != FMB_OK)
       return st;
-    fmb_run_books_add(&r->books, o, r->d->t);
-    if ((st = fmb_run_health_check(r, o, err)) != FMB_OK)
+    fmbi_run_books_add(&r->books, o, r->d->t);
+    if ((st = fmbi_run_health_check(r, o, err)) != FMB_OK)
       return st;
   }
   if (h->after_sample && (st = h->after_sample(r, k, &row, r->user, err)) != FMB_OK)
@@ -194,14 +194,14 @@ static fmb_status sample(fmb_run *r, long k, fmb_error *err) {
 }
 
 /* The samples k0 .. nsteps (k0 > 0: continued from a restart, whose sample k0 is written). */
-static fmb_status run_loop(fmb_run *r, const fmb_run_options *ro, long k0, fmb_error *err) {
+static fmb_status run_loop(fmbi_run *r, const fmb_run_options *ro, long k0, fmb_error *err) {
   fmb_status st = FMB_OK;
   volatile sig_atomic_t *stop = ro ? ro->stop : NULL;
   for (long k = k0; k <= r->nsteps && st == FMB_OK; k++) {
     if (stop && *stop) {
       int sig = (int)*stop;
-      fmb_errorf_at(err, FMB_ERR_INTERRUPTED, r->d->t, NULL,
-                    "interrupted (signal %d); --restart from the .partial continues the run", sig);
+      fmbi_errorf_at(err, FMB_ERR_INTERRUPTED, r->d->t, NULL,
+                     "interrupted (signal %d); --restart from the .partial continues the run", sig);
       if (err)
         err->signum = sig;
       return FMB_ERR_INTERRUPTED;
@@ -217,7 +217,7 @@ static fmb_status run_loop(fmb_run *r, const fmb_run_options *ro, long k0, fmb_e
 /* The step against the fastest rate of the motion linearized at the start, with the
  * client's inputs (controllers) in place: fixed-step methods, models up to
  * FMB_LINEAR_RATE_MAX_NY coordinates. */
-static fmb_status linear_guard(fmb_run *r, fmb_error *err) {
+static fmb_status linear_guard(fmbi_run *r, fmb_error *err) {
   if (FMB_METHOD_IS_SUNDIALS(r->method) || r->m->ny > FMB_LINEAR_RATE_MAX_NY)
     return FMB_OK;
   double rate;
@@ -238,7 +238,7 @@ static fmb_status linear_guard(fmb_run *r, fmb_error *err) {
 
 /* The plan of the run: steps, rows, and about how large the CSV will be (each value is at
  * most 24 characters with its comma; 22 on average in the shipped runs). */
-static void plan(fmb_run *r, long k0) {
+static void plan(fmbi_run *r, long k0) {
   fmb_run_report *rep = r->rep;
   rep->steps_planned = r->nsteps;
   rep->rows_planned = r->out.csv_path ? (r->nsteps - k0) / r->every + 2 : 0;
@@ -247,7 +247,7 @@ static void plan(fmb_run *r, long k0) {
 
 /* The VTK writer of a run with --vtk: room for the rows the run plans (and a few a client
  * asks for), a frame at every vtk_every-th. */
-static fmb_status vtk_open(fmb_run *r, const fmb_run_options *ro, fmb_error *err) {
+static fmb_status vtk_open(fmbi_run *r, const fmb_run_options *ro, fmb_error *err) {
   r->vtk_every = ro->vtk_every > 0 ? ro->vtk_every : 1;
   long rows = (r->nsteps - 0) / r->every + 2;
   r->vtk = fmb_vtk_writer_open(ro->vtk_dir, &ro->vtk, rows / r->vtk_every + 16, err);
@@ -256,13 +256,13 @@ static fmb_status vtk_open(fmb_run *r, const fmb_run_options *ro, fmb_error *err
 
 /* The run's data, the guard, the client's setup, the integrator, the columns and the CSV
  * (with the rows of a run it continues). */
-static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_path, long *k0,
+static fmb_status setup(fmbi_run *r, const fmb_run_options *ro, const char *csv_path, long *k0,
                         fmb_error *err) {
-  const fmb_run_base *b = r->base;
+  const fmbi_run_base *b = r->base;
   fmb_status st = FMB_OK;
   *k0 = 0;
   if (!FMB_METHOD_IS_SUNDIALS(r->method) &&
-      (st = fmb_stability_guard(r->m, &r->opt, b->state0, r->dt, b->file, err)) != FMB_OK)
+      (st = fmbi_stability_guard(r->m, &r->opt, b->state0, r->dt, b->file, err)) != FMB_OK)
     return st;
   if (!(r->d_own = fmb_data_create(r->m, &r->opt, err)))
     return err->status;
@@ -273,30 +273,30 @@ static fmb_status setup(fmb_run *r, const fmb_run_options *ro, const char *csv_p
     return st;
   if ((st = linear_guard(r, err)) != FMB_OK)
     return st;
-  if ((st = fmb_run_output_init(&r->out, r, csv_path, ro, err)) != FMB_OK)
+  if ((st = fmbi_run_output_init(&r->out, r, csv_path, ro, err)) != FMB_OK)
     return st;
-  fmb_run_restart rs = {0};
-  if (ro && ro->restart_csv && (st = fmb_run_restart_load(r, ro, &rs, err)) == FMB_OK)
+  fmbi_run_restart rs = {0};
+  if (ro && ro->restart_csv && (st = fmbi_run_restart_load(r, ro, &rs, err)) == FMB_OK)
     *k0 = rs.k0;
   plan(r, *k0);
   if (st == FMB_OK && ro && ro->vtk_dir) /* judged before any file is opened */
-    st = fmb_output_dir(ro->vtk_dir, "--vtk", 0, err);
+    st = fmbi_output_dir(ro->vtk_dir, "--vtk", 0, err);
   if (st == FMB_OK)
-    st = fmb_run_output_open(&r->out, r, err);
+    st = fmbi_run_output_open(&r->out, r, err);
   if (st == FMB_OK && rs.tr)
-    st = fmb_run_restart_apply(r, &rs, err);
-  fmb_run_restart_free(&rs);
+    st = fmbi_run_restart_apply(r, &rs, err);
+  fmbi_run_restart_free(&rs);
   if (st == FMB_OK)
     st = integrator_setup(r, err);
   if (st == FMB_OK)
-    st = fmb_run_output_resolve(&r->out, r, err);
+    st = fmbi_run_output_resolve(&r->out, r, err);
   if (st == FMB_OK && ro && ro->vtk_dir)
     st = vtk_open(r, ro, err);
   return st;
 }
 
 /* The report's integrator statistics and drift figures. */
-static void finish_report(fmb_run *r) {
+static void finish_report(fmbi_run *r) {
   fmb_run_report *rep = r->rep;
   rep->t_end = r->d ? r->d->t : 0.0;
   if (r->stp) {
@@ -315,22 +315,22 @@ static void finish_report(fmb_run *r) {
     rep->rhs_evals = 4 * rep->steps;
     rep->last_step = r->dt;
   }
-  fmb_run_books_report(&r->books, rep);
-  fmb_run_health_finish(r);
+  fmbi_run_books_report(&r->books, rep);
+  fmbi_run_health_finish(r);
 }
 
-fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
-                           const fmb_run_hooks *hooks, void *user, const char *csv_path,
-                           fmb_run_report *rep, fmb_error *err) {
+fmb_status fmbi_run_execute(const fmbi_run_base *base, const fmb_run_options *opt,
+                            const fmbi_run_hooks *hooks, void *user, const char *csv_path,
+                            fmb_run_report *rep, fmb_error *err) {
   fmb_run_report dummy;
   if (!rep)
     rep = &dummy;
   memset(rep, 0, sizeof *rep);
   fmb_error_clear(err);
-  fmb_run r;
+  fmbi_run r;
   memset(&r, 0, sizeof r);
   r.base = base, r.hooks = hooks, r.user = user, r.rep = rep, r.m = base->model;
-  fmb_run_books_init(&r.books);
+  fmbi_run_books_init(&r.books);
   fmb_status st = resolve_settings(&r, opt, err);
   rep->method = r.method;
   rep->dt = r.dt;
@@ -353,7 +353,7 @@ fmb_status fmb_run_execute(const fmb_run_base *base, const fmb_run_options *opt,
     else if (st != FMB_OK && vst == FMB_OK)
       fmb_error_append(err, "; its VTK frames are listed in '%s/scene.partial.pvd'", opt->vtk_dir);
   }
-  st = fmb_run_output_finish(&r.out, &r, st, err);
+  st = fmbi_run_output_finish(&r.out, &r, st, err);
   fmb_stepper_free(r.stp);
   fmb_data_free(r.d_own);
   return st;

@@ -65,21 +65,21 @@ static double max_body_rate(const fmb_model *m, const fmb_data *d) {
   return w;
 }
 
-static fmb_status check_finite(const fmb_run *r, const fmb_outputs *o, fmb_error *err) {
+static fmb_status check_finite(const fmbi_run *r, const fmb_outputs *o, fmb_error *err) {
   double t = r->d->t, v = 0;
   if (!all_finite(r->d->state, r->m->nstate))
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "state",
-                         "the state is not finite: the motion left the range of doubles");
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "state",
+                          "the state is not finite: the motion left the range of doubles");
   const char *q = nonfinite_output(o, &v);
   if (q)
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, q,
-                         "%s is %g: the motion left the range of doubles (positions or rates "
-                         "too large for their products: check the initial state and the inputs)",
-                         q, v);
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, q,
+                          "%s is %g: the motion left the range of doubles (positions or rates "
+                          "too large for their products: check the initial state and the inputs)",
+                          q, v);
   return FMB_OK;
 }
 
-static fmb_status check_rotation(fmb_run *r, fmb_error *err) {
+static fmb_status check_rotation(fmbi_run *r, fmb_error *err) {
   fmb_health_report *h = &r->rep->health;
   if (FMB_METHOD_IS_SUNDIALS(r->method))
     return FMB_OK; /* adaptive: the solver controls its own steps */
@@ -87,33 +87,33 @@ static fmb_status check_rotation(fmb_run *r, fmb_error *err) {
   if (rot > h->max_rotation_per_step)
     h->max_rotation_per_step = rot, h->t_max_rotation = t;
   if (rot > r->health.rotation_stop)
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "dt",
-                         "a body turns %.3g rad in one step of %g s (limit %.3g, where the "
-                         "explicit integrator goes unstable): use a smaller dt",
-                         rot, r->dt, r->health.rotation_stop);
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "dt",
+                          "a body turns %.3g rad in one step of %g s (limit %.3g, where the "
+                          "explicit integrator goes unstable): use a smaller dt",
+                          rot, r->dt, r->health.rotation_stop);
   return FMB_OK;
 }
 
-static fmb_status check_balances(fmb_run *r, fmb_error *err) {
+static fmb_status check_balances(fmbi_run *r, fmb_error *err) {
   fmb_health_report *h = &r->rep->health;
   const fmb_health_options *ho = &r->health;
   double de, dp, dl, t = r->d->t;
-  fmb_run_books_current(&r->books, &de, &dp, &dl);
+  fmbi_run_books_current(&r->books, &de, &dp, &dl);
   if (de > ho->energy_stop)
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, "energy",
-                         "the work-energy balance E_kin + E_el - W_in + W_damp drifted by %.3g "
-                         "of the motion's energy scale (limit %.3g): the integration is not "
-                         "accurate at dt = %g s; use a smaller dt or an adaptive integrator",
-                         de, ho->energy_stop, r->dt);
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "energy",
+                          "the work-energy balance E_kin + E_el - W_in + W_damp drifted by %.3g "
+                          "of the motion's energy scale (limit %.3g): the integration is not "
+                          "accurate at dt = %g s; use a smaller dt or an adaptive integrator",
+                          de, ho->energy_stop, r->dt);
   h->momentum_checked = r->base->momentum_conserved;
   if (!h->momentum_checked)
     return FMB_OK;
   double dm = fmax(dp, dl);
   if (dm > ho->momentum_stop)
-    return fmb_errorf_at(err, FMB_ERR_NUMERIC, t, dp >= dl ? "momentum" : "angular momentum",
-                         "the %s of this free-floating system drifted by %.3g of its scale "
-                         "(limit %.3g): the integration is not accurate at dt = %g s",
-                         dp >= dl ? "momentum" : "angular momentum", dm, ho->momentum_stop, r->dt);
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, dp >= dl ? "momentum" : "angular momentum",
+                          "the %s of this free-floating system drifted by %.3g of its scale "
+                          "(limit %.3g): the integration is not accurate at dt = %g s",
+                          dp >= dl ? "momentum" : "angular momentum", dm, ho->momentum_stop, r->dt);
   return FMB_OK;
 }
 
@@ -121,14 +121,14 @@ static fmb_status check_balances(fmb_run *r, fmb_error *err) {
  * starts from rest has almost no energy or momentum in its first steps, and a drift relative
  * to that is the integrator's error on a vanishing scale, not a fault. The stops above are
  * judged at every sample, so a run that goes wrong is stopped when it does. */
-void fmb_run_health_finish(fmb_run *r) {
+void fmbi_run_health_finish(fmbi_run *r) {
   fmb_health_report *h = &r->rep->health;
   const fmb_health_options *ho = &r->health;
-  const fmb_run_books *b = &r->books;
+  const fmbi_run_books *b = &r->books;
   double de, dp, dl;
   if (b->n == 0)
     return;
-  fmb_run_books_current(b, &de, &dp, &dl);
+  fmbi_run_books_current(b, &de, &dp, &dl);
   if (de > ho->energy_warn)
     warn(h, &h->energy_warning,
          "work-energy balance drift %.3g of the run's energy scale (largest at t = %.6g s)", de,
@@ -141,7 +141,7 @@ void fmb_run_health_finish(fmb_run *r) {
 
 /* A quaternion hinge: the quaternion's drift before normalization, and its x-y-z Euler
  * columns near their singularity (the motion goes on: the quaternion has none). */
-static void check_quaternions(fmb_run *r) {
+static void check_quaternions(fmbi_run *r) {
   const fmb_model *m = r->m;
   fmb_health_report *h = &r->rep->health;
   if (m->nquat == 0)
@@ -162,7 +162,7 @@ static void check_quaternions(fmb_run *r) {
   }
 }
 
-fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err) {
+fmb_status fmbi_run_health_check(fmbi_run *r, const fmb_outputs *o, fmb_error *err) {
   check_quaternions(r);
   fmb_status st = check_finite(r, o, err);
   if (st == FMB_OK)
@@ -170,6 +170,6 @@ fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err
   if (st == FMB_OK)
     st = check_balances(r, err);
   if (st == FMB_OK)
-    st = fmb_run_joint_limits_check(r, err);
+    st = fmbi_run_joint_limits_check(r, err);
   return st;
 }

@@ -7,7 +7,7 @@
 #include "run/run_core.h"
 
 /* Momentum and work-energy bookkeeping over the samples whose outputs were evaluated. */
-typedef struct fmb_run_books {
+typedef struct fmbi_run_books {
   int n;                   /* samples seen */
   double p0[3], L0[3], e0; /* at the first sample; e = E_kin + E_el - W_in + W_damp + lost */
   double dp, dl, de;       /* largest deviations from them */
@@ -16,44 +16,44 @@ typedef struct fmb_run_books {
   double pscale, lscale;   /* largest sum over bodies of |p_j| (|r_j x p_j| + |h_j|) */
   double escale;           /* largest E_kin + E_el + |W_in| + |W_damp| */
   double lost;             /* energy taken out by events (impulsive captures) */
-} fmb_run_books;
+} fmbi_run_books;
 
-void fmb_run_books_init(fmb_run_books *b);
-void fmb_run_books_add(fmb_run_books *b, const fmb_outputs *o, double t); /* sample at t */
-void fmb_run_books_report(const fmb_run_books *b, fmb_run_report *rep);
+void fmbi_run_books_init(fmbi_run_books *b);
+void fmbi_run_books_add(fmbi_run_books *b, const fmb_outputs *o, double t); /* sample at t */
+void fmbi_run_books_report(const fmbi_run_books *b, fmb_run_report *rep);
 /* The relative drifts so far: work-energy balance, momentum, angular momentum. */
-void fmb_run_books_current(const fmb_run_books *b, double *de, double *dp, double *dl);
+void fmbi_run_books_current(const fmbi_run_books *b, double *de, double *dp, double *dl);
 
 /* A restart from an earlier run's CSV (run_restart.c): loaded before the output is opened,
  * applied after its header. */
-typedef struct fmb_run_restart {
+typedef struct fmbi_run_restart {
   struct fmb_trace *tr;
   long row; /* the row continued from */
   long k0;  /* its step */
   double t;
   char *text; /* the CSV's rows up to it, as text */
   size_t text_len;
-} fmb_run_restart;
-fmb_status fmb_run_restart_load(fmb_run *r, const fmb_run_options *ro, fmb_run_restart *rs,
-                                fmb_error *err);
-fmb_status fmb_run_restart_apply(fmb_run *r, fmb_run_restart *rs, fmb_error *err);
-void fmb_run_restart_free(fmb_run_restart *rs);
+} fmbi_run_restart;
+fmb_status fmbi_run_restart_load(fmbi_run *r, const fmb_run_options *ro, fmbi_run_restart *rs,
+                                 fmb_error *err);
+fmb_status fmbi_run_restart_apply(fmbi_run *r, fmbi_run_restart *rs, fmb_error *err);
+void fmbi_run_restart_free(fmbi_run_restart *rs);
 
 /* The health monitor at a sample whose outputs o were evaluated (run_health.c). */
-fmb_status fmb_run_health_check(fmb_run *r, const fmb_outputs *o, fmb_error *err);
+fmb_status fmbi_run_health_check(fmbi_run *r, const fmb_outputs *o, fmb_error *err);
 /* At the end of the run, the drift warnings, judged against the scales of the whole run. */
-void fmb_run_health_finish(fmb_run *r);
+void fmbi_run_health_finish(fmbi_run *r);
 /* The joints' position limits and efforts at the current sample (joint_limits.c). */
-fmb_status fmb_run_joint_limits_check(fmb_run *r, fmb_error *err);
+fmb_status fmbi_run_joint_limits_check(fmbi_run *r, fmb_error *err);
 /* The hinge torques of the inputs at the plant's time and state, into d->tau (run_output.c). */
-void fmb_run_input_torques(const fmb_model *m, fmb_data *d);
+void fmbi_run_input_torques(const fmb_model *m, fmb_data *d);
 
 /* The output of a run: its columns, the CSV written as ".partial" and renamed at the end,
  * and the summary JSON. */
-typedef struct fmb_run_output {
+typedef struct fmbi_run_output {
   int ncols;
   char (*names)[FMB_NAME_MAX]; /* [ncols] header */
-  fmb_run_col *cols;           /* [ncols] resolved on the current model */
+  fmbi_run_col *cols;          /* [ncols] resolved on the current model */
   int any_tau;                 /* some column is a hinge torque of the inputs */
   const char *csv_path;        /* NULL: no CSV */
   const char *summary_path;    /* the summary JSON asked for (NULL: beside the CSV, if any) */
@@ -61,22 +61,22 @@ typedef struct fmb_run_output {
   fmb_output csv;              /* the ".partial" being written */
   FILE *fp;                    /* csv.fp (NULL: no CSV) */
   int opened;                  /* the outputs were opened (a run refused before has no summary) */
-} fmb_run_output;
+} fmbi_run_output;
 
-fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
-                               const fmb_run_options *ro, fmb_error *err);
+fmb_status fmbi_run_output_init(fmbi_run_output *out, fmbi_run *r, const char *csv_path,
+                                const fmb_run_options *ro, fmb_error *err);
 /* Open the ".partial" and write the header (after checking it overwrites no input and fits
  * on the disk). */
-fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err);
-fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_error *err);
-fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err);
+fmb_status fmbi_run_output_open(fmbi_run_output *out, fmbi_run *r, fmb_error *err);
+fmb_status fmbi_run_output_resolve(fmbi_run_output *out, const fmbi_run *r, fmb_error *err);
+fmb_status fmbi_run_output_row(fmbi_run_output *out, fmbi_run *r, fmb_error *err);
 /* Close, rename or keep the ".partial", write the summary; frees out. Returns the run's
  * final status (st, or an I/O error of the end). */
-fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st, fmb_error *err);
+fmb_status fmbi_run_output_finish(fmbi_run_output *out, fmbi_run *r, fmb_status st, fmb_error *err);
 
-struct fmb_run {
-  const fmb_run_base *base;
-  const fmb_run_hooks *hooks;
+struct fmbi_run {
+  const fmbi_run_base *base;
+  const fmbi_run_hooks *hooks;
   void *user;
   /* settings in force */
   double dt, tf, rtol, atol;
@@ -93,8 +93,8 @@ struct fmb_run {
   /* outputs at the current sample */
   fmb_outputs o;
   int o_valid;
-  fmb_run_books books;
-  fmb_run_output out;
+  fmbi_run_books books;
+  fmbi_run_output out;
   fmb_run_report *rep;
   /* the VTK output (NULL: none): a frame at every vtk_every-th row */
   fmb_vtk_writer *vtk;

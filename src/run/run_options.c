@@ -2,7 +2,7 @@
 #include "flexmb/run.h"
 #include "run/run_options.h"
 
-fmb_options fmb_run_path(const fmb_options *scenario, const fmb_run_options *ro) {
+fmb_options fmbi_run_path(const fmb_options *scenario, const fmb_run_options *ro) {
   fmb_options o = *scenario;
   if (ro && ro->solver_set) {
     o.solver = ro->solver;

@@ -8,6 +8,6 @@
  * without an assembly asks for a path that solves Z, so the articulated default (which forms
  * no Z) gives way to the composite assembly. */
 struct fmb_run_options;
-fmb_options fmb_run_path(const fmb_options *scenario, const struct fmb_run_options *ro);
+fmb_options fmbi_run_path(const fmb_options *scenario, const struct fmb_run_options *ro);
 
 #endif

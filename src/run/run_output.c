@@ -18,10 +18,10 @@
 #include "util/suggest.h"
 
 /* The header: the scenario's columns, else the model's default set and the client's extra. */
-static fmb_status choose_names(fmb_run_output *out, const fmb_run *r, fmb_error *err) {
-  const fmb_run_base *b = r->base;
+static fmb_status choose_names(fmbi_run_output *out, const fmbi_run *r, fmb_error *err) {
+  const fmbi_run_base *b = r->base;
   int n = b->n_columns > 0 ? b->n_columns
-                           : fmb_column_enumerate(r->m, NULL, NULL, NULL, 0) + r->hooks->n_extra;
+                           : fmbi_column_enumerate(r->m, NULL, NULL, NULL, 0) + r->hooks->n_extra;
   out->names = calloc((size_t)(n > 0 ? n : 1), sizeof *out->names);
   out->cols = calloc((size_t)(n > 0 ? n : 1), sizeof *out->cols);
   if (!out->names || !out->cols)
@@ -31,15 +31,15 @@ static fmb_status choose_names(fmb_run_output *out, const fmb_run *r, fmb_error 
     memcpy(out->names, b->columns, sizeof *out->names * (size_t)n);
     return FMB_OK;
   }
-  int k = fmb_column_enumerate(r->m, out->names, NULL, NULL, n);
+  int k = fmbi_column_enumerate(r->m, out->names, NULL, NULL, n);
   for (int e = 0; e < r->hooks->n_extra; e++)
-    fmb_copy_bounded(out->names[k + e], FMB_NAME_MAX, r->hooks->extra_columns[e]);
+    fmbi_copy_bounded(out->names[k + e], FMB_NAME_MAX, r->hooks->extra_columns[e]);
   return FMB_OK;
 }
 
 /* The summary's file: the one asked for, else OUT.csv -> OUT.summary.json (OUT.summary.json
  * beside any other name); "" without either. */
-static void summary_path(const fmb_run_output *out, char *buf, size_t n) {
+static void summary_path(const fmbi_run_output *out, char *buf, size_t n) {
   if (out->summary_path || !out->csv_path) {
     snprintf(buf, n, "%s", out->summary_path ? out->summary_path : "");
     return;
@@ -51,8 +51,8 @@ static void summary_path(const fmb_run_output *out, char *buf, size_t n) {
   snprintf(buf, n, "%.*s.summary.json", (int)len, csv);
 }
 
-fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_path,
-                               const fmb_run_options *ro, fmb_error *err) {
+fmb_status fmbi_run_output_init(fmbi_run_output *out, fmbi_run *r, const char *csv_path,
+                                const fmb_run_options *ro, fmb_error *err) {
   memset(out, 0, sizeof *out);
   out->csv_path = csv_path;
   out->summary_path = ro && ro->summary_path && ro->summary_path[0] ? ro->summary_path : NULL;
@@ -61,8 +61,8 @@ fmb_status fmb_run_output_init(fmb_run_output *out, fmb_run *r, const char *csv_
 }
 
 /* Every file the run read: the scenario, its model, what they read, the restart CSV. */
-static int run_inputs(const fmb_run *r, fmb_file_list *in, int with_restart) {
-  const fmb_run_base *b = r->base;
+static int run_inputs(const fmbi_run *r, fmb_file_list *in, int with_restart) {
+  const fmbi_run_base *b = r->base;
   return fmb_file_list_add(in, b->file, "the scenario itself") ||
          fmb_file_list_add(in, b->model_file, "its model itself") ||
          fmb_file_list_extend(in, b->inputs) ||
@@ -71,7 +71,7 @@ static int run_inputs(const fmb_run *r, fmb_file_list *in, int with_restart) {
 
 /* Every output may be written: each a regular file or nothing, none an input of the run nor
  * another of its outputs (the CSV, its ".partial", the summary and its ".partial"). */
-static fmb_status check_outputs(const fmb_run *r, const char *partial, fmb_error *err) {
+static fmb_status check_outputs(const fmbi_run *r, const char *partial, fmb_error *err) {
   fmb_file_list in = {0}, in_partial = {0}; /* the .partial may be the restart CSV: it is read
                                              * whole before the run writes it again */
   char js[FMB_PATH_MAX + 32], jsp[FMB_PATH_MAX + 48];
@@ -90,7 +90,7 @@ static fmb_status check_outputs(const fmb_run *r, const char *partial, fmb_error
       continue;
     st = fmb_output_check(path[o], opt[o], o == 1 ? &in_partial : &in, NULL, err);
     for (int p = 0; st == FMB_OK && p < o; p++)
-      if (path[p] && (!strcmp(path[p], path[o]) || fmb_same_file(path[p], path[o])))
+      if (path[p] && (!strcmp(path[p], path[o]) || fmbi_same_file(path[p], path[o])))
         st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, opt[o],
                         "'%s' is also %s this run writes ('%s'): choose another output name",
                         path[o], what[p], path[p]);
@@ -101,9 +101,9 @@ static fmb_status check_outputs(const fmb_run *r, const char *partial, fmb_error
 }
 
 /* The CSV's size from the plan; refused when the disk holds less. */
-static fmb_status check_space(const fmb_run *r, const char *partial, fmb_error *err) {
+static fmb_status check_space(const fmbi_run *r, const char *partial, fmb_error *err) {
   char dir[FMB_PATH_MAX];
-  fmb_copy_bounded(dir, sizeof dir, partial);
+  fmbi_copy_bounded(dir, sizeof dir, partial);
   char *slash = strrchr(dir, '/');
   if (slash)
     slash[slash == dir ? 1 : 0] = '\0';
@@ -123,7 +123,7 @@ static fmb_status check_space(const fmb_run *r, const char *partial, fmb_error *
   return FMB_OK;
 }
 
-fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err) {
+fmb_status fmbi_run_output_open(fmbi_run_output *out, fmbi_run *r, fmb_error *err) {
   const char *csv_path = out->csv_path;
   if (!csv_path) {
     fmb_status st = out->summary_path ? check_outputs(r, NULL, err) : FMB_OK;
@@ -139,39 +139,39 @@ fmb_status fmb_run_output_open(fmb_run_output *out, fmb_run *r, fmb_error *err) 
   if (st != FMB_OK)
     return st;
   out->fp = out->csv.fp;
-  fmb_csv_write_header(out->fp, (const char(*)[FMB_NAME_MAX])out->names, out->ncols);
+  fmbi_csv_write_header(out->fp, (const char(*)[FMB_NAME_MAX])out->names, out->ncols);
   out->opened = 1;
   return FMB_OK;
 }
 
 /* The column of the model's default set and the client's extra closest to name, into buf
  * ("" if none is close). */
-static void closest_column(const fmb_run *r, const char *name, char *buf, size_t n) {
-  int nd = fmb_column_enumerate(r->m, NULL, NULL, NULL, 0), ne = r->hooks->n_extra;
+static void closest_column(const fmbi_run *r, const char *name, char *buf, size_t n) {
+  int nd = fmbi_column_enumerate(r->m, NULL, NULL, NULL, 0), ne = r->hooks->n_extra;
   char(*names)[FMB_NAME_MAX] = calloc((size_t)(nd + 1), sizeof *names);
   const char **list = calloc((size_t)(nd + ne + 1), sizeof *list);
   buf[0] = '\0';
   if (names && list) {
-    fmb_column_enumerate(r->m, names, NULL, NULL, nd);
+    fmbi_column_enumerate(r->m, names, NULL, NULL, nd);
     for (int k = 0; k < nd; k++)
       list[k] = names[k];
     for (int e = 0; e < ne; e++)
       list[nd + e] = r->hooks->extra_columns[e];
     const char *c = fmb_suggest_list(name, list);
     if (c)
-      fmb_copy_bounded(buf, n, c);
+      fmbi_copy_bounded(buf, n, c);
   }
   free(names);
   free(list);
 }
 
-fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_error *err) {
+fmb_status fmbi_run_output_resolve(fmbi_run_output *out, const fmbi_run *r, fmb_error *err) {
   out->any_tau = 0;
-  const fmb_run_base *b = r->base;
+  const fmbi_run_base *b = r->base;
   for (int c = 0; c < out->ncols; c++) {
-    fmb_run_col *col = &out->cols[c];
+    fmbi_run_col *col = &out->cols[c];
     const char *nm = out->names[c];
-    if (!fmb_column_resolve(r->m, nm, &col->kind, &col->idx) &&
+    if (!fmbi_column_resolve(r->m, nm, &col->kind, &col->idx) &&
         !(r->hooks->column && r->hooks->column(r, nm, col, r->user))) {
       char close[FMB_NAME_MAX];
       closest_column(r, nm, close, sizeof close);
@@ -185,39 +185,39 @@ fmb_status fmb_run_output_resolve(fmb_run_output *out, const fmb_run *r, fmb_err
   return FMB_OK;
 }
 
-void fmb_run_input_torques(const fmb_model *m, fmb_data *d) {
+void fmbi_run_input_torques(const fmb_model *m, fmb_data *d) {
   memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
   memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
   if (d->input)
     d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
 }
 
-fmb_status fmb_run_output_row(fmb_run_output *out, fmb_run *r, fmb_error *err) {
+fmb_status fmbi_run_output_row(fmbi_run_output *out, fmbi_run *r, fmb_error *err) {
   if (!out->fp) { /* the row the CSV would have: counted, so that the summary says the same */
     r->rep->rows++;
     return FMB_OK;
   }
   const fmb_outputs *o;
-  fmb_status st = fmb_run_outputs(r, &o, err);
+  fmb_status st = fmbi_run_outputs(r, &o, err);
   if (st != FMB_OK)
     return st;
   int tau_done = 0;
-  fmb_csv_row row;
-  fmb_csv_row_begin(&row, out->fp);
+  fmbi_csv_row row;
+  fmbi_csv_row_begin(&row, out->fp);
   for (int c = 0; c < out->ncols; c++) {
-    const fmb_run_col *col = &out->cols[c];
+    const fmbi_run_col *col = &out->cols[c];
     double v;
     if (r->hooks->value && r->hooks->value(r, col, &v, r->user)) {
     } else if (col->kind == FMB_COL_TAU) {
       if (!tau_done)
-        fmb_run_input_torques(r->m, r->d), tau_done = 1;
+        fmbi_run_input_torques(r->m, r->d), tau_done = 1;
       v = r->d->tau[col->idx];
     } else {
-      v = fmb_column_value(r->m, r->d, o, col->kind, col->idx);
+      v = fmbi_column_value(r->m, r->d, o, col->kind, col->idx);
     }
-    fmb_csv_row_put(&row, v);
+    fmbi_csv_row_put(&row, v);
   }
-  fmb_csv_row_end(&row);
+  fmbi_csv_row_end(&row);
   if (ferror(out->fp))
     return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL, "error writing the CSV: %s",
                       strerror(errno));
@@ -232,17 +232,17 @@ static void write_health(FILE *fp, const fmb_health_report *h) {
           "\"momentum_warning\": %s, \"max_rotation_per_step_rad\": ",
           h->momentum_checked ? "true" : "false", h->energy_warning ? "true" : "false",
           h->momentum_warning ? "true" : "false");
-  fmb_json_write_number(fp, h->max_rotation_per_step);
+  fmbi_json_write_number(fp, h->max_rotation_per_step);
   fprintf(fp, ", \"linear_rate_per_s\": ");
-  fmb_json_write_number(fp, h->linear_rate);
+  fmbi_json_write_number(fp, h->linear_rate);
   fprintf(fp, ", \"warnings\": %d, \"first_warning\": ", h->warnings);
   fmb_json_write_string(fp, h->first_warning);
   if (h->quaternion) {
     fprintf(fp, ", \"quaternion_drift_max\": ");
-    fmb_json_write_number(fp, h->quat_drift_max);
+    fmbi_json_write_number(fp, h->quat_drift_max);
     fprintf(fp, ", \"euler_singular_warning\": %s, \"t_euler_singular_s\": ",
             h->euler_singular_warning ? "true" : "false");
-    fmb_json_write_number(fp, h->euler_singular_warning ? h->t_euler_singular : NAN);
+    fmbi_json_write_number(fp, h->euler_singular_warning ? h->t_euler_singular : NAN);
   }
   if (h->joint_events_dropped)
     fprintf(fp, ", \"joint_events_dropped\": %d", h->joint_events_dropped);
@@ -257,14 +257,14 @@ static void write_joint_events(FILE *fp, const char *key, const fmb_joint_event 
     fprintf(fp, "%s{\"joint\": ", k ? ", " : "");
     fmb_json_write_string(fp, ev[k].joint);
     fprintf(fp, ", \"first_time\": ");
-    fmb_json_write_number(fp, ev[k].first_time);
+    fmbi_json_write_number(fp, ev[k].first_time);
     fprintf(fp, ", \"value\": ");
-    fmb_json_write_number(fp, ev[k].value);
+    fmbi_json_write_number(fp, ev[k].value);
     fprintf(fp, effort ? ", \"effort\": " : ", \"lower\": ");
-    fmb_json_write_number(fp, effort ? ev[k].upper : ev[k].lower);
+    fmbi_json_write_number(fp, effort ? ev[k].upper : ev[k].lower);
     if (!effort) {
       fprintf(fp, ", \"upper\": ");
-      fmb_json_write_number(fp, ev[k].upper);
+      fmbi_json_write_number(fp, ev[k].upper);
     }
     fprintf(fp, "}");
   }
@@ -287,7 +287,7 @@ static void write_overrides(FILE *fp, const fmb_overrides *o) {
 }
 
 /* The summary JSON: the run's keys, then the client's. */
-static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *err) {
+static fmb_status write_summary(const fmbi_run *r, const char *path, fmb_error *err) {
   fmb_output o;
   const char *opt = r->out.summary_path ? "--summary-json" : "-o";
   fmb_status st = fmb_output_create(&o, path, opt, err);
@@ -296,21 +296,21 @@ static fmb_status write_summary(const fmb_run *r, const char *path, fmb_error *e
   FILE *fp = o.fp;
   const fmb_run_report *rep = r->rep;
   fprintf(fp, "{\n");
-  fmb_json_str(fp, "scenario", r->base->file);
-  fmb_json_str(fp, "model", r->base->model_file);
-  fmb_json_str(fp, "kind", r->hooks->what);
-  fmb_json_str(fp, "integrator", fmb_method_name(rep->method));
-  fmb_json_num(fp, "dt_s", rep->dt);
-  fmb_json_num(fp, "t_final_s", r->tf);
-  fmb_json_bool(fp, "completed", rep->completed);
-  fmb_json_num(fp, "t_end_s", rep->t_end);
-  fmb_json_int(fp, "steps", rep->steps);
-  fmb_json_int(fp, "rhs_evals", rep->rhs_evals);
-  fmb_json_int(fp, "rows", rep->rows);
-  fmb_json_num(fp, "wall_s", rep->wall_s);
-  fmb_json_num(fp, "momentum_drift", rep->momentum_drift);
-  fmb_json_num(fp, "angular_momentum_drift", rep->angmom_drift);
-  fmb_json_num(fp, "energy_balance_drift", rep->energy_drift);
+  fmbi_json_str(fp, "scenario", r->base->file);
+  fmbi_json_str(fp, "model", r->base->model_file);
+  fmbi_json_str(fp, "kind", r->hooks->what);
+  fmbi_json_str(fp, "integrator", fmb_method_name(rep->method));
+  fmbi_json_num(fp, "dt_s", rep->dt);
+  fmbi_json_num(fp, "t_final_s", r->tf);
+  fmbi_json_bool(fp, "completed", rep->completed);
+  fmbi_json_num(fp, "t_end_s", rep->t_end);
+  fmbi_json_int(fp, "steps", rep->steps);
+  fmbi_json_int(fp, "rhs_evals", rep->rhs_evals);
+  fmbi_json_int(fp, "rows", rep->rows);
+  fmbi_json_num(fp, "wall_s", rep->wall_s);
+  fmbi_json_num(fp, "momentum_drift", rep->momentum_drift);
+  fmbi_json_num(fp, "angular_momentum_drift", rep->angmom_drift);
+  fmbi_json_num(fp, "energy_balance_drift", rep->energy_drift);
   write_health(fp, &rep->health);
   write_joint_events(fp, "joint_limits", rep->health.joint_limits, rep->health.n_joint_limits, 0);
   write_joint_events(fp, "effort_exceeded", rep->health.effort_exceeded,
@@ -338,18 +338,19 @@ static long complete_rows(const char *path) {
 
 /* A completed run: the ".partial" renamed into place and the summary written; a failed one
  * keeps the ".partial" and says so (with its summary as ".summary.json.partial"). */
-fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st, fmb_error *err) {
+fmb_status fmbi_run_output_finish(fmbi_run_output *out, fmbi_run *r, fmb_status st,
+                                  fmb_error *err) {
   fmb_run_report *rep = r->rep;
   int had_csv = out->fp != NULL;
   fmb_error cerr;
-  if (fmb_output_close(&out->csv, &cerr) != FMB_OK && st == FMB_OK)
-    st = fmb_errorf_errno(err, cerr.errnum, rep->out_path, "-o", "error writing the CSV");
+  if (fmbi_output_close(&out->csv, &cerr) != FMB_OK && st == FMB_OK)
+    st = fmbi_errorf_errno(err, cerr.errnum, rep->out_path, "-o", "error writing the CSV");
   if (had_csv && st == FMB_ERR_IO) /* rows in buffers the disk refused are not in the file */
     rep->rows = complete_rows(rep->out_path);
   out->fp = NULL;
   if (st == FMB_OK && out->csv_path) {
     if ((st = fmb_output_commit(&out->csv, err)) == FMB_OK)
-      fmb_copy_bounded(rep->out_path, sizeof rep->out_path, out->csv_path);
+      fmbi_copy_bounded(rep->out_path, sizeof rep->out_path, out->csv_path);
   }
   rep->completed = st == FMB_OK;
   if (had_csv || (out->summary_path && out->opened)) {
@@ -359,8 +360,8 @@ fmb_status fmb_run_output_finish(fmb_run_output *out, fmb_run *r, fmb_status st,
     if (st != FMB_OK) {
       /* an earlier run's complete result would stand beside this failed one's .partial */
       if (had_csv)
-        fmb_output_remove_stale(out->csv_path);
-      fmb_output_remove_stale(js);
+        fmbi_output_remove_stale(out->csv_path);
+      fmbi_output_remove_stale(js);
       if (had_csv)
         fmb_error_append(
             err, "; %s stopped at t = %.6g s of %g s, the %ld rows computed are kept in '%s'",

@@ -25,7 +25,7 @@ static long restart_row(const fmb_trace *tr, const fmb_run_options *ro) {
 
 /* The state of row i: every position coordinate, every rate, and the two work accumulators
  * (a quaternion hinge's Euler columns are outputs only: its quaternion is read). */
-static fmb_status state_from_row(const fmb_run *r, const fmb_trace *tr, long i, double *state,
+static fmb_status state_from_row(const fmbi_run *r, const fmb_trace *tr, long i, double *state,
                                  fmb_error *err) {
   const fmb_model *m = r->m;
   for (int k = 0; k < m->nstate; k++) {
@@ -43,7 +43,7 @@ static fmb_status state_from_row(const fmb_run *r, const fmb_trace *tr, long i, 
 
 /* The text of the trace's rows up to row i (its header left out), read into memory before
  * the run's own .partial is opened: the restart may read the .partial it is about to write. */
-static fmb_status read_rows_text(fmb_run_restart *rs, fmb_error *err) {
+static fmb_status read_rows_text(fmbi_run_restart *rs, fmb_error *err) {
   const fmb_trace *tr = rs->tr;
   FILE *in = fmb_input_fopen(tr->path, FMB_INPUT_MAX_TRACE, "the restart CSV", err);
   if (!in)
@@ -76,8 +76,8 @@ static fmb_status read_rows_text(fmb_run_restart *rs, fmb_error *err) {
 }
 
 /* The earlier run's columns must be this run's. */
-static fmb_status same_columns(const fmb_run *r, const fmb_trace *tr, fmb_error *err) {
-  const fmb_run_output *out = &r->out;
+static fmb_status same_columns(const fmbi_run *r, const fmb_trace *tr, fmb_error *err) {
+  const fmbi_run_output *out = &r->out;
   if (tr->ncols != out->ncols)
     return fmb_errorf(err, FMB_ERR_INPUT, tr->path, 1, "columns",
                       "the CSV has %d columns, this run writes %d: a restart continues the same "
@@ -91,8 +91,8 @@ static fmb_status same_columns(const fmb_run *r, const fmb_trace *tr, fmb_error 
   return FMB_OK;
 }
 
-fmb_status fmb_run_restart_load(fmb_run *r, const fmb_run_options *ro, fmb_run_restart *rs,
-                                fmb_error *err) {
+fmb_status fmbi_run_restart_load(fmbi_run *r, const fmb_run_options *ro, fmbi_run_restart *rs,
+                                 fmb_error *err) {
   memset(rs, 0, sizeof *rs);
   if (!r->hooks->restartable || FMB_METHOD_IS_SUNDIALS(r->method))
     return fmb_errorf(err, FMB_ERR_INPUT, r->base->file, 0, "restart",
@@ -123,7 +123,7 @@ fmb_status fmb_run_restart_load(fmb_run *r, const fmb_run_options *ro, fmb_run_r
   return st;
 }
 
-fmb_status fmb_run_restart_apply(fmb_run *r, fmb_run_restart *rs, fmb_error *err) {
+fmb_status fmbi_run_restart_apply(fmbi_run *r, fmbi_run_restart *rs, fmb_error *err) {
   r->d->t = rs->t;
   if (r->out.fp && fwrite(rs->text, 1, rs->text_len, r->out.fp) != rs->text_len)
     return fmb_errorf(err, FMB_ERR_IO, r->rep->out_path, 0, NULL,
@@ -133,7 +133,7 @@ fmb_status fmb_run_restart_apply(fmb_run *r, fmb_run_restart *rs, fmb_error *err
   return FMB_OK;
 }
 
-void fmb_run_restart_free(fmb_run_restart *rs) {
+void fmbi_run_restart_free(fmbi_run_restart *rs) {
   fmb_trace_free(rs->tr);
   free(rs->text);
   memset(rs, 0, sizeof *rs);

@@ -13,9 +13,9 @@ void fmb_run_options_default(fmb_run_options *o) {
   fmb_vtk_options_default(&o->vtk);
 }
 
-static fmb_status plain_setup(fmb_run *r, void *user, fmb_error *err) {
+static fmb_status plain_setup(fmbi_run *r, void *user, fmb_error *err) {
   const fmb_scenario *sc = user;
-  fmb_data *d = fmb_run_data(r);
+  fmb_data *d = fmbi_run_data(r);
   fmb_data_set_input(d, fmb_scenario_inputs, user);
   if (sc->n_prescribed == 0)
     return FMB_OK;
@@ -30,7 +30,7 @@ static fmb_status plain_setup(fmb_run *r, void *user, fmb_error *err) {
 
 /* A free-floating system without external wrenches keeps its momentum: every hinge on the
  * inertial frame is free and no body has a wrench input. */
-int fmb_scenario_conserves_momentum(const fmb_scenario *sc) {
+int fmbi_scenario_conserves_momentum(const fmb_scenario *sc) {
   const fmb_model *m = sc->model;
   for (int j = 0; j < fmb_model_nhinge(m); j++)
     if (fmb_model_hinge_parent(m, j) < 0 && fmb_model_hinge_type(m, j) != FMB_HINGE_FREE)
@@ -42,7 +42,7 @@ int fmb_scenario_conserves_momentum(const fmb_scenario *sc) {
 }
 
 /* The run core's view of a scenario file. */
-void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
+void fmbi_run_base_from_scenario(const fmb_scenario *sc, fmbi_run_base *b) {
   memset(b, 0, sizeof *b);
   b->file = sc->file;
   b->model_file = sc->model_file;
@@ -56,7 +56,7 @@ void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
   b->atol = sc->atol;
   b->options = sc->options;
   b->state0 = sc->state0;
-  b->momentum_conserved = fmb_scenario_conserves_momentum(sc);
+  b->momentum_conserved = fmbi_scenario_conserves_momentum(sc);
   b->n_columns = sc->n_columns;
   b->columns = (const char(*)[FMB_NAME_MAX])sc->columns;
   b->column_lines = sc->column_lines;
@@ -64,8 +64,8 @@ void fmb_run_base_from_scenario(const fmb_scenario *sc, fmb_run_base *b) {
 
 fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, const char *csv_path,
                             fmb_run_report *rep, fmb_error *err) {
-  static const fmb_run_hooks hooks = {.what = "run", .restartable = 1, .setup = plain_setup};
-  fmb_run_base base;
-  fmb_run_base_from_scenario(sc, &base);
-  return fmb_run_execute(&base, ro, &hooks, (void *)sc, csv_path, rep, err);
+  static const fmbi_run_hooks hooks = {.what = "run", .restartable = 1, .setup = plain_setup};
+  fmbi_run_base base;
+  fmbi_run_base_from_scenario(sc, &base);
+  return fmbi_run_execute(&base, ro, &hooks, (void *)sc, csv_path, rep, err);
 }

@@ -36,8 +36,8 @@ static double largest_generalized_eigenvalue(int ny, double *K, double *Z, doubl
   return top;
 }
 
-fmb_status fmb_coupled_omega_max(const fmb_model *m, const fmb_options *opt, const double *state,
-                                 double *omega_max, fmb_error *err) {
+fmb_status fmbi_coupled_omega_max(const fmb_model *m, const fmb_options *opt, const double *state,
+                                  double *omega_max, fmb_error *err) {
   int ny = m->ny, nmodes = 0;
   *omega_max = 0;
   for (int b = 0; b < m->n; b++)
@@ -80,7 +80,7 @@ fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, cons
   lim->omega_mode_max = m->omega_max;
   lim->max_omega_dt = opt->max_omega_dt;
   lim->dt_max_stable = lim->dt_max_guard = INFINITY;
-  fmb_status st = fmb_coupled_omega_max(m, opt, state, &lim->omega_max, err);
+  fmb_status st = fmbi_coupled_omega_max(m, opt, state, &lim->omega_max, err);
   if (st != FMB_OK)
     return st;
   /* lambda = +-i omega: stable while omega dt stays inside the imaginary-axis interval */
@@ -93,8 +93,8 @@ fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, cons
   return FMB_OK;
 }
 
-fmb_status fmb_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
-                               double dt, const char *file, fmb_error *err) {
+fmb_status fmbi_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
+                                double dt, const char *file, fmb_error *err) {
   double lim = opt->max_omega_dt;
   for (int b = 0; b < m->n; b++)
     for (int k = 0; k < m->body[b].nmodes; k++) {

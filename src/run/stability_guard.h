@@ -8,12 +8,12 @@
  * must stay below opt->max_omega_dt for every cantilever mode of the model and for the
  * highest vibration of the coupled system linearized at state (eq. 113 with the modal
  * stiffness). FMB_ERR_INPUT naming file, the body or "dt", and the largest stable step. */
-fmb_status fmb_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
-                               double dt, const char *file, fmb_error *err);
+fmb_status fmbi_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
+                                double dt, const char *file, fmb_error *err);
 
 /* Highest angular frequency of the coupled system linearized at state: K x = omega^2 Z x with
  * Z the mass matrix and K = diag(omega_k^2) on the modal coordinates. 0 without modes. */
-fmb_status fmb_coupled_omega_max(const fmb_model *m, const fmb_options *opt, const double *state,
-                                 double *omega_max, fmb_error *err);
+fmb_status fmbi_coupled_omega_max(const fmb_model *m, const fmb_options *opt, const double *state,
+                                  double *omega_max, fmb_error *err);
 
 #endif

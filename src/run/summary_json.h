@@ -9,7 +9,7 @@
 #include "util/json.h"
 
 /* "key": {"name0": v0, ...} */
-void fmb_json_named(FILE *fp, const char *key, int n, const char (*names)[FMB_NAME_MAX],
-                    const double *v);
+void fmbi_json_named(FILE *fp, const char *key, int n, const char (*names)[FMB_NAME_MAX],
+                     const double *v);
 
 #endif

@@ -41,7 +41,7 @@ static const char *status_of(int ws, char *buf, size_t n) {
 static void last_error(const char *dir, const char *cdir, char *msg, size_t n) {
   char path[FMB_PATH_MAX], line[1200];
   msg[0] = '\0';
-  fmb_study_path(path, sizeof path, cdir, "log.txt", NULL);
+  fmbi_study_path(path, sizeof path, cdir, "log.txt", NULL);
   FILE *fp = fopen(path, "r");
   while (fp && fgets(line, sizeof line, fp)) {
     line[strcspn(line, "\r\n")] = '\0';
@@ -66,10 +66,10 @@ static void last_error(const char *dir, const char *cdir, char *msg, size_t n) {
 static int record(const fmb_study_exec *ex, fmb_study_keep keep, const char *cdir,
                   const char *status) {
   char js[FMB_PATH_MAX], res[FMB_PATH_MAX], tmp[FMB_PATH_MAX + 8], msg[1024] = "";
-  fmb_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
-  fmb_study_path(res, sizeof res, cdir, "result.tsv", NULL);
+  fmbi_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
+  fmbi_study_path(res, sizeof res, cdir, "result.tsv", NULL);
   snprintf(tmp, sizeof tmp, "%s.tmp", res);
-  fmb_study_result r;
+  fmbi_study_result r;
   memset(&r, 0, sizeof r);
   int ok = !strcmp(status, "ok");
   if (ok) {
@@ -85,7 +85,7 @@ static int record(const fmb_study_exec *ex, fmb_study_keep keep, const char *cdi
         fclose(m);
       fclose(fp);
     }
-    if (!text || fmb_study_flatten_json(text, &r) != 0)
+    if (!text || fmbi_study_flatten_json(text, &r) != 0)
       status = "error", snprintf(msg, sizeof msg, "the run's summary JSON cannot be read");
     free(text);
   } else {
@@ -97,14 +97,14 @@ static int record(const fmb_study_exec *ex, fmb_study_keep keep, const char *cdi
   fprintf(fp, "status\t%s\nmessage\t%s\n", status, msg);
   for (int m = 0; m < r.n; m++)
     fprintf(fp, "%s\t%s\n", r.key[m], r.val[m]);
-  fmb_study_result_free(&r);
+  fmbi_study_result_free(&r);
   if (fclose(fp) != 0 || rename(tmp, res) != 0)
     return -1;
   static const char *const extra[] = {"out.csv", "out.summary.json", "out.csv.partial",
                                       "out.summary.json.partial", "log.txt"};
   for (int i = keep == FMB_KEEP_ALL ? 5 : keep == FMB_KEEP_CSV ? 4 : 0; i < 5; i++) {
     char p[FMB_PATH_MAX];
-    fmb_study_path(p, sizeof p, cdir, extra[i], NULL);
+    fmbi_study_path(p, sizeof p, cdir, extra[i], NULL);
     remove(p);
   }
   return !strcmp(status, "ok") ? 0 : 1;
@@ -125,7 +125,7 @@ static int claim(const fmb_study_exec *ex, const char *cdir) {
   if (!ex->share_cases)
     return 1;
   char path[FMB_PATH_MAX];
-  fmb_study_path(path, sizeof path, cdir, "claim", NULL);
+  fmbi_study_path(path, sizeof path, cdir, "claim", NULL);
   int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
   if (fd < 0)
     return 0;
@@ -152,15 +152,15 @@ static void progress(const pool *p, int running) {
 /* The case's directory, made; 0 on success. */
 static int case_dir(const fmb_study_exec *ex, const char *id, char *cdir, size_t n) {
   char cases[FMB_PATH_MAX];
-  fmb_study_path(cases, sizeof cases, ex->dir, "cases", NULL);
-  return fmb_study_path(cdir, n, cases, id, NULL) && fmb_study_mkdir(cases) == 0 &&
-                 fmb_study_mkdir(cdir) == 0
+  fmbi_study_path(cases, sizeof cases, ex->dir, "cases", NULL);
+  return fmbi_study_path(cdir, n, cases, id, NULL) && fmbi_study_mkdir(cases) == 0 &&
+                 fmbi_study_mkdir(cdir) == 0
              ? 0
              : -1;
 }
 
 /* The end of job i (wait status ws) recorded. */
-static void finished(pool *p, const fmb_study_job *jobs, int i, int ws, int *interrupted) {
+static void finished(pool *p, const fmbi_study_job *jobs, int i, int ws, int *interrupted) {
   char cdir[FMB_PATH_MAX], buf[64];
   case_dir(p->ex, jobs[i].id, cdir, sizeof cdir);
   const char *status = status_of(ws, buf, sizeof buf);
@@ -179,22 +179,22 @@ static void finished(pool *p, const fmb_study_job *jobs, int i, int ws, int *int
 /* The next job to start from *next on: 1 with *i; 0 when none is left (a resumed one counted
  * done, one another process claimed counted elsewhere); -1 on a directory that cannot be
  * made. */
-static int next_job(pool *p, const fmb_study_job *jobs, int n, int *next, int *i, fmb_error *err) {
+static int next_job(pool *p, const fmbi_study_job *jobs, int n, int *next, int *i, fmb_error *err) {
   while (*next < n) {
     int k = (*next)++;
-    fmb_study_result r;
-    if (fmb_study_result_read(p->ex->dir, jobs[k].id, &r)) { /* done before: resumed */
+    fmbi_study_result r;
+    if (fmbi_study_result_read(p->ex->dir, jobs[k].id, &r)) { /* done before: resumed */
       if (p->ex->share_cases && !p->ex->lock)
         p->elsewhere++; /* counted by the process holding DIR's lock (rank 0), once */
       else
         p->done++, p->failed += strcmp(r.status, "ok") != 0;
-      fmb_study_result_free(&r);
+      fmbi_study_result_free(&r);
       continue;
     }
     char cdir[FMB_PATH_MAX];
     errno = 0; /* a path too long sets none */
     if (case_dir(p->ex, jobs[k].id, cdir, sizeof cdir) != 0) {
-      fmb_errorf_errno(err, errno ? errno : EIO, cdir, NULL, "cannot create the case's directory");
+      fmbi_errorf_errno(err, errno ? errno : EIO, cdir, NULL, "cannot create the case's directory");
       return -1;
     }
     if (!claim(p->ex, cdir)) {
@@ -207,10 +207,10 @@ static int next_job(pool *p, const fmb_study_job *jobs, int n, int *next, int *i
   return 0;
 }
 
-fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
-                               const fmb_study_job *jobs, int n, int *n_failed, fmb_error *err) {
+fmb_status fmbi_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
+                                const fmbi_study_job *jobs, int n, int *n_failed, fmb_error *err) {
   pool p = {st, ex, n, 0, 0, 0, 0, fmb_now_s(), 0};
-  fmb_study_launcher *l = fmb_study_launcher_new(st, ex, jobs, n);
+  fmbi_study_launcher *l = fmbi_study_launcher_new(st, ex, jobs, n);
   if (!l)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   int next = 0, running = 0, interrupted = 0, i, ws, got;
@@ -220,14 +220,14 @@ fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
            (got = next_job(&p, jobs, n, &next, &i, err)) != 0) {
       if (got < 0)
         s = err->status;
-      else if (fmb_study_launch(l, i) != 0)
-        s = fmb_errorf_errno(err, errno, NULL, NULL, "cannot start a worker");
+      else if (fmbi_study_launch(l, i) != 0)
+        s = fmbi_errorf_errno(err, errno, NULL, NULL, "cannot start a worker");
       else
         running++;
     }
     if (running == 0)
       break;
-    if ((got = fmb_study_launcher_wait(l, &i, &ws)) > 0) {
+    if ((got = fmbi_study_launcher_wait(l, &i, &ws)) > 0) {
       running--;
       finished(&p, jobs, i, ws, &interrupted);
     } else if (got < 0) {
@@ -235,11 +235,11 @@ fmb_status fmb_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
     }
     progress(&p, running);
     if (ex->stop && *ex->stop && !interrupted) /* a SIGTERM to the sweep: its cases stop too */
-      fmb_study_launcher_stop(l);
+      fmbi_study_launcher_stop(l);
   }
   if (ex->progress && isatty(2))
     fprintf(stderr, "\n");
-  fmb_study_launcher_free(l);
+  fmbi_study_launcher_free(l);
   *n_failed = p.failed;
   if (!s && (interrupted || (ex->stop && *ex->stop) || p.done + p.elsewhere < n)) {
     s = fmb_errorf(err, FMB_ERR_INTERRUPTED, NULL, 0, NULL,

@@ -37,7 +37,7 @@ static fmb_status judge_dir(const fmb_study *st, const char *dir, fmb_error *err
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "-o",
                       "'%s' is %s, an input of the sweep: give a new directory", dir,
                       same_file(st->file, &sb) ? "the study file itself" : "the study's scenario");
-  return fmb_output_dir(dir, "-o", 1, err);
+  return fmbi_output_dir(dir, "-o", 1, err);
 }
 
 /* The holder's "pid PID on HOST", written in the lock file, into buf ("" when unknown). */
@@ -57,14 +57,14 @@ fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_er
   char path[FMB_PATH_MAX];
   if (judge_dir(st, dir, err) != FMB_OK)
     return NULL;
-  if (!fmb_study_path(path, sizeof path, dir, ".lock", NULL)) {
+  if (!fmbi_study_path(path, sizeof path, dir, ".lock", NULL)) {
     fmb_errorf(err, FMB_ERR_INPUT, dir, 0, NULL, "the path is too long");
     return NULL;
   }
   int fd = open(path, O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0666);
   struct stat sb;
   if (fd < 0 || fstat(fd, &sb) != 0) {
-    fmb_errorf_errno(err, errno, path, NULL, "cannot open the sweep's lock");
+    fmbi_errorf_errno(err, errno, path, NULL, "cannot open the sweep's lock");
     if (fd >= 0)
       close(fd);
     return NULL;
@@ -73,7 +73,7 @@ fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_er
     close(fd);
     fmb_errorf(err, FMB_ERR_INPUT, path, 0, NULL,
                "the sweep's lock is %s, not a regular file: remove it",
-               fmb_path_kind(path) ? fmb_path_kind(path) : "gone");
+               fmbi_path_kind(path) ? fmbi_path_kind(path) : "gone");
     return NULL;
   }
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -87,14 +87,14 @@ fmb_study_lock *fmb_study_lock_take(const fmb_study *st, const char *dir, fmb_er
                  "--resume continues it), or choose another directory",
                  who);
     else
-      fmb_errorf_errno(err, e, path, NULL, "cannot lock the sweep's directory");
+      fmbi_errorf_errno(err, e, path, NULL, "cannot lock the sweep's directory");
     return NULL;
   }
   char host[64] = "", text[128];
   gethostname(host, sizeof host - 1);
   int len = snprintf(text, sizeof text, "%ld %s\n", (long)getpid(), host[0] ? host : "-");
   if (ftruncate(fd, 0) != 0 || pwrite(fd, text, (size_t)len, 0) != len) {
-    fmb_errorf_errno(err, errno, path, NULL, "cannot write the sweep's lock");
+    fmbi_errorf_errno(err, errno, path, NULL, "cannot write the sweep's lock");
     close(fd);
     return NULL;
   }
@@ -115,7 +115,7 @@ void fmb_study_lock_release(fmb_study_lock *l) {
   free(l);
 }
 
-void fmb_study_lock_close_inherited(const fmb_study_lock *l) {
+void fmbi_study_lock_close_inherited(const fmb_study_lock *l) {
   if (l)
     close(l->fd);
 }

@@ -14,8 +14,8 @@
 #include "util/errors.h"
 #include "util/output_file.h"
 
-fmb_status fmb_study_read_optimize(const fmb_yaml *y, struct fy_node *root, struct fy_node *map,
-                                   int line, fmb_study *st) {
+fmb_status fmbi_study_read_optimize(const fmbi_yaml *y, struct fy_node *root, struct fy_node *map,
+                                    int line, fmb_study *st) {
   static const char *const keys[] = {"parameter", "find",        "range",
                                      "tolerance", "constraints", NULL};
   static const char *const ckeys[] = {"metric", "min", "max", NULL};
@@ -23,47 +23,47 @@ fmb_status fmb_study_read_optimize(const fmb_yaml *y, struct fy_node *root, stru
   int kl = line, cl = line, n = 0;
   struct fy_node *v, *cs = NULL;
   char find[16] = "smallest";
-  fmb_status s = fmb_yaml_map(y, map, line, "optimize", "optimize");
-  if (!s && (fmb_yaml_get(root, "grid", &kl) || fmb_yaml_get(root, "zip", &kl) ||
-             fmb_yaml_get(root, "random", &kl)))
-    s = fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize",
-                      "a study either sweeps (grid:, zip:, random:) or optimizes, not both");
+  fmb_status s = fmbi_yaml_map(y, map, line, "optimize", "optimize");
+  if (!s && (fmbi_yaml_get(root, "grid", &kl) || fmbi_yaml_get(root, "zip", &kl) ||
+             fmbi_yaml_get(root, "random", &kl)))
+    s = fmbi_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize",
+                       "a study either sweeps (grid:, zip:, random:) or optimizes, not both");
   if (!s)
-    s = fmb_yaml_check_keys(y, map, line, "optimize", keys);
-  if (!s && !(s = fmb_yaml_require(y, map, line, "optimize", "parameter", &v, &kl)))
-    s = fmb_yaml_string(y, v, kl, "optimize", "parameter", o->parameter, FMB_STUDY_PATH);
-  if (!s && (v = fmb_yaml_get(map, "find", &kl)) &&
-      !(s = fmb_yaml_string(y, v, kl, "optimize", "find", find, sizeof find)) &&
+    s = fmbi_yaml_check_keys(y, map, line, "optimize", keys);
+  if (!s && !(s = fmbi_yaml_require(y, map, line, "optimize", "parameter", &v, &kl)))
+    s = fmbi_yaml_string(y, v, kl, "optimize", "parameter", o->parameter, FMB_STUDY_PATH);
+  if (!s && (v = fmbi_yaml_get(map, "find", &kl)) &&
+      !(s = fmbi_yaml_string(y, v, kl, "optimize", "find", find, sizeof find)) &&
       strcmp(find, "smallest") && strcmp(find, "largest"))
-    s = fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize", "find must be smallest or largest");
+    s = fmbi_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize", "find must be smallest or largest");
   double r[2];
-  if (!s && !(s = fmb_yaml_require(y, map, line, "optimize", "range", &v, &kl)) &&
-      !(s = fmb_yaml_vec(y, v, kl, "optimize", "range", 2, r)) && !(r[1] > r[0]))
-    s = fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize", "range: [lo, hi] needs lo < hi");
-  if (!s && !(s = fmb_yaml_require(y, map, line, "optimize", "tolerance", &v, &kl)) &&
-      !(s = fmb_yaml_number(y, v, kl, "optimize", "tolerance", &o->tolerance)) &&
+  if (!s && !(s = fmbi_yaml_require(y, map, line, "optimize", "range", &v, &kl)) &&
+      !(s = fmbi_yaml_vec(y, v, kl, "optimize", "range", 2, r)) && !(r[1] > r[0]))
+    s = fmbi_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize", "range: [lo, hi] needs lo < hi");
+  if (!s && !(s = fmbi_yaml_require(y, map, line, "optimize", "tolerance", &v, &kl)) &&
+      !(s = fmbi_yaml_number(y, v, kl, "optimize", "tolerance", &o->tolerance)) &&
       !(o->tolerance > 0))
-    s = fmb_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize", "tolerance must be > 0");
-  if (!s && !(s = fmb_yaml_require(y, map, line, "optimize", "constraints", &cs, &cl)))
-    s = fmb_yaml_seq(y, cs, cl, "optimize", "constraints", &n);
+    s = fmbi_yaml_fail(y, FMB_ERR_INPUT, kl, "optimize", "tolerance must be > 0");
+  if (!s && !(s = fmbi_yaml_require(y, map, line, "optimize", "constraints", &cs, &cl)))
+    s = fmbi_yaml_seq(y, cs, cl, "optimize", "constraints", &n);
   if (!s && n < 1)
-    s = fmb_yaml_fail(y, FMB_ERR_INPUT, cl, "optimize", "constraints: give at least one");
+    s = fmbi_yaml_fail(y, FMB_ERR_INPUT, cl, "optimize", "constraints: give at least one");
   if (!s && !(o->constraints = calloc((size_t)n, sizeof *o->constraints)))
-    s = fmb_yaml_fail(y, FMB_ERR_NOMEM, cl, "optimize", "out of memory");
+    s = fmbi_yaml_fail(y, FMB_ERR_NOMEM, cl, "optimize", "out of memory");
   for (int i = 0; !s && i < n; i++) {
-    struct fy_node *c = fmb_yaml_item(cs, i);
+    struct fy_node *c = fmbi_yaml_item(cs, i);
     fmb_study_constraint *k = &o->constraints[i];
-    int il = fmb_yaml_line(c, cl);
-    if (!(s = fmb_yaml_map(y, c, il, "constraints", "constraints[i]")))
-      s = fmb_yaml_check_keys(y, c, il, "constraints", ckeys);
-    if (!s && !(s = fmb_yaml_require(y, c, il, "constraints", "metric", &v, &kl)))
-      s = fmb_yaml_string(y, v, kl, "constraints", "metric", k->metric, FMB_STUDY_PATH);
-    if (!s && (v = fmb_yaml_get(c, "min", &kl)))
-      k->has_min = 1, s = fmb_yaml_number(y, v, kl, "constraints", "min", &k->min);
-    if (!s && (v = fmb_yaml_get(c, "max", &kl)))
-      k->has_max = 1, s = fmb_yaml_number(y, v, kl, "constraints", "max", &k->max);
+    int il = fmbi_yaml_line(c, cl);
+    if (!(s = fmbi_yaml_map(y, c, il, "constraints", "constraints[i]")))
+      s = fmbi_yaml_check_keys(y, c, il, "constraints", ckeys);
+    if (!s && !(s = fmbi_yaml_require(y, c, il, "constraints", "metric", &v, &kl)))
+      s = fmbi_yaml_string(y, v, kl, "constraints", "metric", k->metric, FMB_STUDY_PATH);
+    if (!s && (v = fmbi_yaml_get(c, "min", &kl)))
+      k->has_min = 1, s = fmbi_yaml_number(y, v, kl, "constraints", "min", &k->min);
+    if (!s && (v = fmbi_yaml_get(c, "max", &kl)))
+      k->has_max = 1, s = fmbi_yaml_number(y, v, kl, "constraints", "max", &k->max);
     if (!s && !k->has_min && !k->has_max)
-      s = fmb_yaml_fail(y, FMB_ERR_INPUT, il, "constraints", "give min:, max: or both");
+      s = fmbi_yaml_fail(y, FMB_ERR_INPUT, il, "constraints", "give min:, max: or both");
   }
   o->enabled = !s, o->largest = !strcmp(find, "largest"), o->lo = r[0], o->hi = r[1];
   o->n_constraints = n;
@@ -71,7 +71,7 @@ fmb_status fmb_study_read_optimize(const fmb_yaml *y, struct fy_node *root, stru
 }
 
 /* 1 when the case's result meets every constraint; -1 when a metric is not in it. */
-static int feasible(const fmb_study_optimize *o, const fmb_study_result *r, char *bad, size_t n) {
+static int feasible(const fmb_study_optimize *o, const fmbi_study_result *r, char *bad, size_t n) {
   if (strcmp(r->status, "ok"))
     return 0; /* a failed case meets nothing */
   for (int i = 0; i < o->n_constraints; i++) {
@@ -106,7 +106,7 @@ static fmb_status evaluate(opt_ctx *c, const double *x, int n, int *ok, fmb_erro
   int per = st->n_fixed + 1;
   char vals[8 * (FMB_STUDY_MAX_FIXED + 1)][FMB_STUDY_TEXT];
   char(*ids)[FMB_STUDY_ID] = c->ids + c->count;
-  fmb_study_job jobs[8];
+  fmbi_study_job jobs[8];
   if (c->count + n > MAX_EVALS)
     return fmb_errorf(err, FMB_ERR_INPUT, st->file, 0, "optimize",
                       "more than %d cases: the tolerance is too small for the range", MAX_EVALS);
@@ -114,27 +114,27 @@ static fmb_status evaluate(opt_ctx *c, const double *x, int n, int *ok, fmb_erro
     snprintf(ids[k], sizeof ids[k], "o%04d", c->count + k);
     for (int f = 0; f < st->n_fixed; f++)
       memcpy(vals[k * per + f], st->fixed_value[f], FMB_STUDY_TEXT);
-    fmb_study_number(x[k], vals[k * per + st->n_fixed], FMB_STUDY_TEXT);
+    fmbi_study_number(x[k], vals[k * per + st->n_fixed], FMB_STUDY_TEXT);
     memcpy(c->vals[c->count + k], vals[k * per + st->n_fixed], FMB_STUDY_TEXT);
-    jobs[k] = (fmb_study_job){"", per, (const char(*)[FMB_STUDY_PATH])c->paths,
-                              (const char(*)[FMB_STUDY_TEXT])vals[k * per]};
+    jobs[k] = (fmbi_study_job){"", per, (const char(*)[FMB_STUDY_PATH])c->paths,
+                               (const char(*)[FMB_STUDY_TEXT])vals[k * per]};
     memcpy(jobs[k].id, ids[k], FMB_STUDY_ID);
   }
-  fmb_study_result r;
+  fmbi_study_result r;
   const char(*pp)[FMB_STUDY_PATH] = (const char(*)[FMB_STUDY_PATH])c->paths + st->n_fixed;
-  fmb_status s = fmb_study_write_cases(c->ex->dir, pp, 1, (const char(*)[FMB_STUDY_ID])c->ids,
-                                       (const char(*)[FMB_STUDY_TEXT])c->vals, c->count + n, 0,
-                                       err); /* every case so far */
+  fmb_status s = fmbi_study_write_cases(c->ex->dir, pp, 1, (const char(*)[FMB_STUDY_ID])c->ids,
+                                        (const char(*)[FMB_STUDY_TEXT])c->vals, c->count + n, 0,
+                                        err); /* every case so far */
   int failed = 0;
   if (!s)
-    s = fmb_study_exec_jobs(st, c->ex, jobs, n, &failed, err);
+    s = fmbi_study_exec_jobs(st, c->ex, jobs, n, &failed, err);
   c->failed += failed;
   c->count += n;
   for (int k = 0; !s && k < n; k++) {
     char bad[FMB_STUDY_PATH];
-    fmb_study_result_read(c->ex->dir, ids[k], &r);
+    fmbi_study_result_read(c->ex->dir, ids[k], &r);
     ok[k] = feasible(&st->optimize, &r, bad, sizeof bad);
-    fmb_study_result_free(&r);
+    fmbi_study_result_free(&r);
     if (ok[k] < 0)
       s = fmb_errorf(err, FMB_ERR_INPUT, st->file, 0, "optimize",
                      "the constraint's metric '%s' is not in the run's summary (see a case's "
@@ -149,14 +149,14 @@ static fmb_status report(const opt_ctx *c, int found, double value, double other
                          fmb_error *err) {
   const fmb_study_optimize *o = &c->st->optimize;
   char path[FMB_PATH_MAX], a[32], b[32];
-  fmb_study_path(path, sizeof path, c->ex->dir, "optimize.json", NULL);
+  fmbi_study_path(path, sizeof path, c->ex->dir, "optimize.json", NULL);
   fmb_output out;
   fmb_status st = fmb_output_create(&out, path, "-o", err);
   if (st != FMB_OK)
     return st;
   FILE *fp = out.fp;
-  fmb_study_number(value, a, sizeof a);
-  fmb_study_number(other, b, sizeof b);
+  fmbi_study_number(value, a, sizeof a);
+  fmbi_study_number(other, b, sizeof b);
   fprintf(fp, "{\n  \"parameter\": \"%s\",\n  \"find\": \"%s\",\n  \"found\": %s,\n", o->parameter,
           o->largest ? "largest" : "smallest", found ? "true" : "false");
   if (found)
@@ -185,8 +185,8 @@ static int first_ok(const int *ok, int n) {
   return k;
 }
 
-fmb_status fmb_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex, int *n_failed,
-                                  fmb_error *err) {
+fmb_status fmbi_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex, int *n_failed,
+                                   fmb_error *err) {
   const fmb_study_optimize *o = &st->optimize;
   opt_ctx *c = calloc(1, sizeof *c);
   char(*paths)[FMB_STUDY_PATH] = calloc((size_t)st->n_fixed + 1, sizeof *paths);
@@ -218,7 +218,7 @@ fmb_status fmb_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex,
     s = report(c, found, b, f > 0 ? a : b, c->count, err);
   if (!s) {
     const char *dirs[1] = {ex->dir};
-    s = fmb_study_summarize_some(ex->dir, dirs, 1, 1, err);
+    s = fmbi_study_summarize_some(ex->dir, dirs, 1, 1, err);
   }
   *n_failed = c->failed;
   free(paths), free(c);

@@ -10,16 +10,16 @@
 #include "study/study_internal.h"
 #include "util/errors.h"
 
-int fmb_study_path(char *buf, size_t n, const char *dir, const char *a, const char *b) {
+int fmbi_study_path(char *buf, size_t n, const char *dir, const char *a, const char *b) {
   int k = b ? snprintf(buf, n, "%s/%s/%s", dir, a, b) : snprintf(buf, n, "%s/%s", dir, a);
   return k > 0 && (size_t)k < n;
 }
 
-int fmb_study_mkdir(const char *path) {
+int fmbi_study_mkdir(const char *path) {
   return mkdir(path, 0777) == 0 || errno == EEXIST ? 0 : -1;
 }
 
-static int add_metric(fmb_study_result *r, const char *key, const char *val, size_t vl) {
+static int add_metric(fmbi_study_result *r, const char *key, const char *val, size_t vl) {
   if (r->n == 0 || (r->n >= 16 && (r->n & (r->n - 1)) == 0)) { /* 16, then doubled */
     size_t cap = r->n ? 2 * (size_t)r->n : 16;
     void *k = realloc(r->key, cap * sizeof *r->key),
@@ -36,7 +36,7 @@ static int add_metric(fmb_study_result *r, const char *key, const char *val, siz
   return 0;
 }
 
-void fmb_study_result_free(fmb_study_result *r) {
+void fmbi_study_result_free(fmbi_study_result *r) {
   free(r->key);
   free(r->val);
   r->key = NULL, r->val = NULL, r->n = 0;
@@ -49,7 +49,7 @@ void fmb_study_result_free(fmb_study_result *r) {
 
 typedef struct json {
   const char *p;
-  fmb_study_result *r;
+  fmbi_study_result *r;
 } json;
 
 static void ws(json *j) {
@@ -131,7 +131,7 @@ static int value(json *j, const char *path, int depth) {
   return path ? add_metric(j->r, path, s, (size_t)(j->p - s)) : 0;
 }
 
-int fmb_study_flatten_json(const char *text, fmb_study_result *r) {
+int fmbi_study_flatten_json(const char *text, fmbi_study_result *r) {
   json j = {text, r};
   ws(&j);
   return *j.p == '{' ? object(&j, "", 0) : -1;
@@ -141,10 +141,10 @@ int fmb_study_flatten_json(const char *text, fmb_study_result *r) {
  * Result files: "status\tS", "message\tM", then "KEY\tVALUE" per metric
  * ------------------------------------------------------------------------------------- */
 
-int fmb_study_result_read(const char *dir, const char *id, fmb_study_result *r) {
+int fmbi_study_result_read(const char *dir, const char *id, fmbi_study_result *r) {
   char path[FMB_PATH_MAX], line[1200];
   memset(r, 0, sizeof *r);
-  if (!fmb_study_path(path, sizeof path, dir, "cases", id) || strlen(path) + 12 >= sizeof path)
+  if (!fmbi_study_path(path, sizeof path, dir, "cases", id) || strlen(path) + 12 >= sizeof path)
     return 0;
   strcat(path, "/result.tsv");
   FILE *fp = fopen(path, "r");

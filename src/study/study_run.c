@@ -30,28 +30,29 @@ static int same_text(const char *a, const char *b) {
 static fmb_status prepare(const fmb_study *st, const fmb_study_exec *ex, char (*ids)[FMB_STUDY_ID],
                           fmb_error *err) {
   char list[FMB_PATH_MAX];
-  fmb_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
+  fmbi_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
   int there = access(list, F_OK) == 0;
   if (there && !ex->resume)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, ex->dir,
                       "the directory holds a sweep already: --resume continues it, or choose "
                       "another directory");
   errno = 0;
-  if (fmb_study_mkdir(ex->dir) != 0)
-    return fmb_errorf_errno(err, errno ? errno : EIO, ex->dir, NULL, "cannot create the directory");
+  if (fmbi_study_mkdir(ex->dir) != 0)
+    return fmbi_errorf_errno(err, errno ? errno : EIO, ex->dir, NULL,
+                             "cannot create the directory");
   if (st->optimize.enabled)
     return FMB_OK; /* its list grows with its rounds */
-  return fmb_study_write_cases(ex->dir, (const char(*)[FMB_STUDY_PATH])st->params, st->n_params,
-                               (const char(*)[FMB_STUDY_ID])ids,
-                               (const char(*)[FMB_STUDY_TEXT])st->values, st->n_cases, 0, err);
+  return fmbi_study_write_cases(ex->dir, (const char(*)[FMB_STUDY_PATH])st->params, st->n_params,
+                                (const char(*)[FMB_STUDY_ID])ids,
+                                (const char(*)[FMB_STUDY_TEXT])st->values, st->n_cases, 0, err);
 }
 
 /* The jobs of the cases of this shard: the fixed overrides, then the case's parameters. */
-static fmb_study_job *make_jobs(const fmb_study *st, const fmb_study_exec *ex,
-                                char (*ids)[FMB_STUDY_ID], char (**paths)[FMB_STUDY_PATH],
-                                char (**vals)[FMB_STUDY_TEXT], int *n_jobs) {
+static fmbi_study_job *make_jobs(const fmb_study *st, const fmb_study_exec *ex,
+                                 char (*ids)[FMB_STUDY_ID], char (**paths)[FMB_STUDY_PATH],
+                                 char (**vals)[FMB_STUDY_TEXT], int *n_jobs) {
   int per = st->n_fixed + st->n_params, n = 0;
-  fmb_study_job *jobs = calloc((size_t)st->n_cases + 1, sizeof *jobs);
+  fmbi_study_job *jobs = calloc((size_t)st->n_cases + 1, sizeof *jobs);
   *paths = calloc((size_t)per + 1, sizeof **paths);
   *vals = calloc((size_t)st->n_cases * (size_t)per + 1, sizeof **vals);
   if (!jobs || !*paths || !*vals)
@@ -81,7 +82,7 @@ static fmb_study_job *make_jobs(const fmb_study *st, const fmb_study_exec *ex,
 /* On resume, the case list there (set aside as cases.tsv.old) must be the one just written. */
 static fmb_status check_resume(const fmb_study_exec *ex, fmb_error *err) {
   char list[FMB_PATH_MAX], old[FMB_PATH_MAX + 8];
-  fmb_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
+  fmbi_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
   snprintf(old, sizeof old, "%s.old", list);
   int same = same_text(old, list);
   rename(old, list);
@@ -102,13 +103,13 @@ static char (*case_ids(const fmb_study *st))[FMB_STUDY_ID] {
  * processes that share the cases take them again. */
 static void clear_claims(const fmb_study_exec *ex, char (*ids)[FMB_STUDY_ID], int n) {
   char cases[FMB_PATH_MAX], cdir[FMB_PATH_MAX], path[FMB_PATH_MAX];
-  fmb_study_path(cases, sizeof cases, ex->dir, "cases", NULL);
+  fmbi_study_path(cases, sizeof cases, ex->dir, "cases", NULL);
   for (int i = 0; i < n; i++) {
-    fmb_study_path(cdir, sizeof cdir, cases, ids[i], NULL);
-    fmb_study_path(path, sizeof path, cdir, "result.tsv", NULL);
+    fmbi_study_path(cdir, sizeof cdir, cases, ids[i], NULL);
+    fmbi_study_path(path, sizeof path, cdir, "result.tsv", NULL);
     if (access(path, F_OK) == 0)
       continue;
-    fmb_study_path(path, sizeof path, cdir, "claim", NULL);
+    fmbi_study_path(path, sizeof path, cdir, "claim", NULL);
     remove(path);
   }
 }
@@ -119,7 +120,7 @@ static fmb_status prepare_dir(const fmb_study *st, const fmb_study_exec *ex,
   fmb_status s = FMB_OK;
   {
     char list[FMB_PATH_MAX], old[FMB_PATH_MAX + 8];
-    fmb_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
+    fmbi_study_path(list, sizeof list, ex->dir, "cases.tsv", NULL);
     snprintf(old, sizeof old, "%s.old", list);
     int resumed = ex->resume && !st->optimize.enabled && access(list, F_OK) == 0;
     if (resumed)
@@ -169,16 +170,16 @@ static fmb_status run_locked(const fmb_study *st, const fmb_study_exec *ex, int 
   fmb_status s = ex->prepare ? prepare_dir(st, ex, ids, err) : FMB_OK;
   if (!s && st->optimize.enabled) {
     free(ids);
-    return fmb_study_optimize_run(st, ex, n_failed, err);
+    return fmbi_study_optimize_run(st, ex, n_failed, err);
   }
   char(*paths)[FMB_STUDY_PATH] = NULL;
   char(*vals)[FMB_STUDY_TEXT] = NULL;
   int n = 0;
-  fmb_study_job *jobs = s ? NULL : make_jobs(st, ex, ids, &paths, &vals, &n);
+  fmbi_study_job *jobs = s ? NULL : make_jobs(st, ex, ids, &paths, &vals, &n);
   if (!s && !jobs)
     s = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   if (!s)
-    s = fmb_study_exec_jobs(st, ex, jobs, n, n_failed, err);
+    s = fmbi_study_exec_jobs(st, ex, jobs, n, n_failed, err);
   if (!s && write_summary)
     s = fmb_study_finish(st, ex, err);
   free(jobs), free(paths), free(vals), free(ids);
@@ -201,5 +202,5 @@ fmb_status fmb_study_finish(const fmb_study *st, const fmb_study_exec *ex, fmb_e
   (void)st;
   const char *dirs[1] = {ex->dir};
   /* a shard's summary holds the rows of its own cases */
-  return fmb_study_summarize_some(ex->dir, dirs, 1, ex->n_shards == 1, err);
+  return fmbi_study_summarize_some(ex->dir, dirs, 1, ex->n_shards == 1, err);
 }

@@ -11,16 +11,16 @@
 #include "util/errors.h"
 #include "util/output_file.h"
 
-fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY_PATH],
-                                 int n_params, const char (*ids)[FMB_STUDY_ID],
-                                 const char (*values)[FMB_STUDY_TEXT], int n, int append,
-                                 fmb_error *err) {
+fmb_status fmbi_study_write_cases(const char *dir, const char (*params)[FMB_STUDY_PATH],
+                                  int n_params, const char (*ids)[FMB_STUDY_ID],
+                                  const char (*values)[FMB_STUDY_TEXT], int n, int append,
+                                  fmb_error *err) {
   char path[FMB_PATH_MAX];
-  fmb_study_path(path, sizeof path, dir, "cases.tsv", NULL);
+  fmbi_study_path(path, sizeof path, dir, "cases.tsv", NULL);
   fmb_output o;
   fmb_status st = fmb_output_check(path, "-o", NULL, NULL, err);
   if (st == FMB_OK && append) { /* more cases of a study: onto the regular file it wrote */
-    int fd = fmb_output_open_fd(path, FMB_OUTPUT_KEEP);
+    int fd = fmbi_output_open_fd(path, FMB_OUTPUT_KEEP);
     memset(&o, 0, sizeof o);
     if (fd >= 0 && lseek(fd, 0, SEEK_END) < 0)
       close(fd), fd = -1;
@@ -28,12 +28,12 @@ fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY
       st = fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "-o", "'%s' is %s", path,
                       fd == -2 ? "not a regular file" : "being written by another process");
     else if (fd < 0 || !(o.fp = fdopen(fd, "a"))) {
-      st = fmb_errorf_errno(err, errno, path, NULL, "cannot write the case list");
+      st = fmbi_errorf_errno(err, errno, path, NULL, "cannot write the case list");
       if (fd >= 0)
         close(fd);
     }
-    fmb_copy_bounded(o.path, sizeof o.path, path);
-    fmb_copy_bounded(o.tmp, sizeof o.tmp, path);
+    fmbi_copy_bounded(o.path, sizeof o.path, path);
+    fmbi_copy_bounded(o.tmp, sizeof o.tmp, path);
   } else if (st == FMB_OK) {
     st = fmb_output_open(&o, path, NULL, "-o", err);
   }
@@ -52,7 +52,7 @@ fmb_status fmb_study_write_cases(const char *dir, const char (*params)[FMB_STUDY
       fprintf(fp, "\t%s", values[(size_t)i * n_params + k]);
     fprintf(fp, "\n");
   }
-  return append ? fmb_output_close(&o, err) : fmb_output_commit(&o, err);
+  return append ? fmbi_output_close(&o, err) : fmb_output_commit(&o, err);
 }
 
 /* The whole text of a file (malloc'd), NULL if it cannot be read. */
@@ -87,7 +87,7 @@ static void csv_field(FILE *fp, const char *s) {
 }
 
 /* The metric columns: every key of the results, in the order the cases first give them. */
-static int columns(const fmb_study_result *res, int n, char (**keys)[FMB_STUDY_PATH]) {
+static int columns(const fmbi_study_result *res, int n, char (**keys)[FMB_STUDY_PATH]) {
   char(*all)[FMB_STUDY_PATH] = NULL;
   int na = 0;
   for (int i = 0; i < n; i++)
@@ -109,7 +109,7 @@ static int columns(const fmb_study_result *res, int n, char (**keys)[FMB_STUDY_P
   return na;
 }
 
-static const char *metric(const fmb_study_result *r, const char *key) {
+static const char *metric(const fmbi_study_result *r, const char *key) {
   for (int m = 0; m < r->n; m++)
     if (!strcmp(r->key[m], key))
       return r->val[m];
@@ -143,7 +143,7 @@ static int split(char *s, char sep, char **out, int max) {
 static fmb_status list_read(const char *dir, case_list *l, char **copy, fmb_error *err) {
   char path[FMB_PATH_MAX];
   memset(l, 0, sizeof *l);
-  fmb_study_path(path, sizeof path, dir, "cases.tsv", NULL);
+  fmbi_study_path(path, sizeof path, dir, "cases.tsv", NULL);
   if (!(l->text = slurp(path)) || !(*copy = strdup(l->text)))
     return fmb_errorf(err, FMB_ERR_INPUT, path, 0, NULL, "no case list: not a sweep's directory");
   int lines = 0;
@@ -161,7 +161,7 @@ static fmb_status list_read(const char *dir, case_list *l, char **copy, fmb_erro
 }
 
 /* One row: case, status, parameters, metrics, message. */
-static void write_row(FILE *fp, char *line, int n_params, const fmb_study_result *r,
+static void write_row(FILE *fp, char *line, int n_params, const fmbi_study_result *r,
                       char (*keys)[FMB_STUDY_PATH], int nk) {
   char *f[FMB_STUDY_PATH];
   int nf = split(line, '\t', f, n_params + 1);
@@ -177,12 +177,12 @@ static void write_row(FILE *fp, char *line, int n_params, const fmb_study_result
   fputc('\n', fp);
 }
 
-static fmb_status write_summary(const char *out, case_list *l, fmb_study_result *res,
+static fmb_status write_summary(const char *out, case_list *l, fmbi_study_result *res,
                                 fmb_error *err) {
   char(*keys)[FMB_STUDY_PATH] = NULL;
   int nk = columns(res, l->n, &keys);
   char path[FMB_PATH_MAX];
-  fmb_study_path(path, sizeof path, out, "summary.csv", NULL);
+  fmbi_study_path(path, sizeof path, out, "summary.csv", NULL);
   fmb_output o;
   fmb_status st = nk < 0 ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory")
                          : fmb_output_create(&o, path, "-o", err);
@@ -205,7 +205,7 @@ static fmb_status write_summary(const char *out, case_list *l, fmb_study_result 
 
 /* The results of the cases of l, each from the first of dirs that holds it. */
 static fmb_status gather(case_list *l, const char *const *dirs, int n_dirs, int all,
-                         fmb_study_result *res, fmb_error *err) {
+                         fmbi_study_result *res, fmb_error *err) {
   int missing = 0;
   char first[FMB_STUDY_ID] = "";
   for (int i = 0; i < l->n; i++) {
@@ -213,7 +213,7 @@ static fmb_status gather(case_list *l, const char *const *dirs, int n_dirs, int 
     snprintf(id, sizeof id, "%.*s", (int)strcspn(l->lines[i], "\t"), l->lines[i]);
     int found = 0;
     for (int d = 0; d < n_dirs && !found; d++)
-      found = fmb_study_result_read(dirs[d], id, &res[i]);
+      found = fmbi_study_result_read(dirs[d], id, &res[i]);
     if (!found && !missing++)
       snprintf(first, sizeof first, "%s", id);
     if (!found && !all) /* a shard: its own cases only */
@@ -230,11 +230,11 @@ static fmb_status gather(case_list *l, const char *const *dirs, int n_dirs, int 
 
 fmb_status fmb_study_summarize(const char *out, const char *const *dirs, int n_dirs,
                                fmb_error *err) {
-  return fmb_study_summarize_some(out, dirs, n_dirs, 1, err);
+  return fmbi_study_summarize_some(out, dirs, n_dirs, 1, err);
 }
 
-fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, int n_dirs, int all,
-                                    fmb_error *err) {
+fmb_status fmbi_study_summarize_some(const char *out, const char *const *dirs, int n_dirs, int all,
+                                     fmb_error *err) {
   case_list l;
   char *ref = NULL;
   fmb_status st = list_read(dirs[0], &l, &ref, err);
@@ -248,19 +248,19 @@ fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, in
     free(text);
     list_free(&o);
   }
-  fmb_study_result *res = st ? NULL : calloc((size_t)l.n + 1, sizeof *res);
+  fmbi_study_result *res = st ? NULL : calloc((size_t)l.n + 1, sizeof *res);
   if (!st && !res)
     st = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   if (!st)
     st = gather(&l, dirs, n_dirs, all, res, err);
   if (!st)
-    st = fmb_output_dir(out, "-o", 1, err);
+    st = fmbi_output_dir(out, "-o", 1, err);
   int same = 0;
   for (int d = 0; d < n_dirs; d++)
     same |= !strcmp(out, dirs[d]);
   if (!st && !same) { /* a merge: the case list beside its summary */
     char path[FMB_PATH_MAX];
-    fmb_study_path(path, sizeof path, out, "cases.tsv", NULL);
+    fmbi_study_path(path, sizeof path, out, "cases.tsv", NULL);
     fmb_output o;
     if ((st = fmb_output_create(&o, path, "-o", err)) == FMB_OK) {
       fputs(ref, o.fp);
@@ -270,7 +270,7 @@ fmb_status fmb_study_summarize_some(const char *out, const char *const *dirs, in
   if (!st)
     st = write_summary(out, &l, res, err);
   for (int i = 0; res && i < l.n; i++)
-    fmb_study_result_free(&res[i]);
+    fmbi_study_result_free(&res[i]);
   free(res);
   free(ref);
   list_free(&l);

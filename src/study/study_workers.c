@@ -35,10 +35,10 @@ typedef struct slot {
   int job;   /* the job it runs, -1: idle */
 } slot;
 
-struct fmb_study_launcher {
+struct fmbi_study_launcher {
   const fmb_study *st;
   const fmb_study_exec *ex;
-  const fmb_study_job *jobs;
+  const fmbi_study_job *jobs;
   int n_jobs;
   int n;
   slot *s;           /* [n] */
@@ -50,12 +50,12 @@ struct fmb_study_launcher {
  * cases with --no-output --summary-json OUT.summary.json: the same summary (every row's
  * bookkeeping is done without the CSV) without writing and deleting a CSV per case. Returns
  * argc. */
-static int case_argv(const fmb_study_launcher *l, int i, const char *cdir, char **argv) {
+static int case_argv(const fmbi_study_launcher *l, int i, const char *cdir, char **argv) {
   static char sets[MAX_ARGS][FMB_STUDY_PATH + FMB_STUDY_TEXT + 2];
   static char out[FMB_PATH_MAX], js[FMB_PATH_MAX];
-  const fmb_study_job *j = &l->jobs[i];
-  fmb_study_path(out, sizeof out, cdir, "out.csv", NULL);
-  fmb_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
+  const fmbi_study_job *j = &l->jobs[i];
+  fmbi_study_path(out, sizeof out, cdir, "out.csv", NULL);
+  fmbi_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
   int a = 0;
   argv[a++] = (char *)l->ex->exe, argv[a++] = "run", argv[a++] = (char *)l->st->scenario;
   argv[a++] = "-q";
@@ -74,7 +74,7 @@ static int case_argv(const fmb_study_launcher *l, int i, const char *cdir, char 
 /* stdout and stderr to the case's log (flushed first: nothing of the last case goes there). */
 static void to_log(const char *cdir) {
   char log[FMB_PATH_MAX];
-  fmb_study_path(log, sizeof log, cdir, "log.txt", NULL);
+  fmbi_study_path(log, sizeof log, cdir, "log.txt", NULL);
   fflush(NULL);
   int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
   if (fd >= 0) {
@@ -86,25 +86,25 @@ static void to_log(const char *cdir) {
 /* A new process of the sweep: dies with it, does not hold DIR's lock (the sweep alone holds
  * it: a sweep killed releases it at once), and takes the default signal handlers (the case
  * installs its own), not the sweep's nor MPI's. */
-static void child_start(const fmb_study_launcher *l, pid_t sweep) {
+static void child_start(const fmbi_study_launcher *l, pid_t sweep) {
   prctl(PR_SET_PDEATHSIG, SIGKILL); /* a killed sweep leaves no case running */
   if (getppid() != sweep)           /* killed before that: no case may run beside a resume */
     _exit(130);
-  fmb_study_lock_close_inherited(l->ex->lock);
+  fmbi_study_lock_close_inherited(l->ex->lock);
   static const int sigs[] = {SIGINT, SIGTERM, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGPIPE};
   for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
     signal(sigs[i], SIG_DFL);
 }
 
 /* The case directory of job i. */
-static void job_dir(const fmb_study_launcher *l, int i, char *cdir, size_t n) {
+static void job_dir(const fmbi_study_launcher *l, int i, char *cdir, size_t n) {
   char cases[FMB_PATH_MAX];
-  fmb_study_path(cases, sizeof cases, l->ex->dir, "cases", NULL);
-  fmb_study_path(cdir, n, cases, l->jobs[i].id, NULL);
+  fmbi_study_path(cases, sizeof cases, l->ex->dir, "cases", NULL);
+  fmbi_study_path(cdir, n, cases, l->jobs[i].id, NULL);
 }
 
 /* A kept worker: job indices in, exit codes out, until the sweep closes its socket. */
-static void worker_main(const fmb_study_launcher *l, int fd) {
+static void worker_main(const fmbi_study_launcher *l, int fd) {
   static char *argv[2 * MAX_ARGS + 12];
   int i;
   while (recv(fd, &i, sizeof i, MSG_WAITALL) == (ssize_t)sizeof i && i >= 0 && i < l->n_jobs) {
@@ -121,7 +121,7 @@ static void worker_main(const fmb_study_launcher *l, int fd) {
 }
 
 /* Start a kept worker in slot k; 0 on success. */
-static int worker_spawn(fmb_study_launcher *l, int k) {
+static int worker_spawn(fmbi_study_launcher *l, int k) {
   int sv[2];
   if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
     return -1;
@@ -156,9 +156,9 @@ static int worker_reap(slot *s) {
   return ws;
 }
 
-fmb_study_launcher *fmb_study_launcher_new(const fmb_study *st, const fmb_study_exec *ex,
-                                           const fmb_study_job *jobs, int n_jobs) {
-  fmb_study_launcher *l = calloc(1, sizeof *l);
+fmbi_study_launcher *fmbi_study_launcher_new(const fmb_study *st, const fmb_study_exec *ex,
+                                             const fmbi_study_job *jobs, int n_jobs) {
+  fmbi_study_launcher *l = calloc(1, sizeof *l);
   int n = ex->workers > 0 ? ex->workers : 1;
   if (!l || !(l->s = calloc((size_t)n, sizeof *l->s)) ||
       !(l->pf = calloc((size_t)n, sizeof *l->pf))) {
@@ -173,7 +173,7 @@ fmb_study_launcher *fmb_study_launcher_new(const fmb_study *st, const fmb_study_
 }
 
 /* One fork and exec per case. */
-static int launch_exec(fmb_study_launcher *l, int k, int i) {
+static int launch_exec(fmbi_study_launcher *l, int k, int i) {
   static char *argv[2 * MAX_ARGS + 12];
   char cdir[FMB_PATH_MAX];
   job_dir(l, i, cdir, sizeof cdir);
@@ -198,7 +198,7 @@ static int launch_exec(fmb_study_launcher *l, int k, int i) {
   return 0;
 }
 
-int fmb_study_launch(fmb_study_launcher *l, int i) {
+int fmbi_study_launch(fmbi_study_launcher *l, int i) {
   int k = 0;
   while (k < l->n && l->s[k].job >= 0)
     k++;
@@ -220,7 +220,7 @@ int fmb_study_launch(fmb_study_launcher *l, int i) {
 
 /* Kept workers: poll their sockets; an exit code read is the case's, a socket closed is a
  * worker dead (its wait status is the case's). */
-static int wait_workers(fmb_study_launcher *l, int *job, int *ws) {
+static int wait_workers(fmbi_study_launcher *l, int *job, int *ws) {
   struct pollfd *pf = l->pf;
   int busy = 0;
   for (int k = 0; k < l->n; k++)
@@ -249,7 +249,7 @@ static int wait_workers(fmb_study_launcher *l, int *job, int *ws) {
 }
 
 /* One fork per case: wait for any of them. */
-static int wait_cases(fmb_study_launcher *l, int *job, int *ws) {
+static int wait_cases(fmbi_study_launcher *l, int *job, int *ws) {
   int busy = 0;
   for (int k = 0; k < l->n; k++)
     busy += l->s[k].job >= 0;
@@ -265,20 +265,20 @@ static int wait_cases(fmb_study_launcher *l, int *job, int *ws) {
   return 0; /* a signal, or a process not ours */
 }
 
-int fmb_study_launcher_wait(fmb_study_launcher *l, int *job, int *ws) {
+int fmbi_study_launcher_wait(fmbi_study_launcher *l, int *job, int *ws) {
   return l->ex->run ? wait_workers(l, job, ws) : wait_cases(l, job, ws);
 }
 
-void fmb_study_launcher_stop(fmb_study_launcher *l) {
+void fmbi_study_launcher_stop(fmbi_study_launcher *l) {
   for (int k = 0; k < l->n; k++)
     if (l->s[k].job >= 0 && l->s[k].pid > 0)
       kill(l->s[k].pid, SIGTERM);
 }
 
-void fmb_study_launcher_free(fmb_study_launcher *l) {
+void fmbi_study_launcher_free(fmbi_study_launcher *l) {
   if (!l)
     return;
-  fmb_study_launcher_stop(l); /* a case still running (an error of the sweep's) ends */
+  fmbi_study_launcher_stop(l); /* a case still running (an error of the sweep's) ends */
   for (int k = 0; k < l->n; k++)
     if (l->ex->run && l->s[k].pid > 0)
       worker_reap(&l->s[k]); /* its socket closed: the worker ends */

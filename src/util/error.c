@@ -67,7 +67,7 @@ const char *fmb_status_name(fmb_status s) {
   return "unknown status";
 }
 
-void fmb_copy_bounded(char *dst, size_t n, const char *src) {
+void fmbi_copy_bounded(char *dst, size_t n, const char *src) {
   size_t k = strlen(src ? src : "");
   if (k >= n)
     k = n - 1;
@@ -79,9 +79,9 @@ static void error_fill(fmb_error *err, fmb_status st, const char *file, int line
                        const char *fmt, va_list ap) {
   fmb_error_clear(err);
   err->status = st;
-  fmb_copy_bounded(err->file, sizeof err->file, file);
+  fmbi_copy_bounded(err->file, sizeof err->file, file);
   err->line = line;
-  fmb_copy_bounded(err->where, sizeof err->where, where);
+  fmbi_copy_bounded(err->where, sizeof err->where, where);
   vsnprintf(err->msg, sizeof err->msg, fmt, ap);
 }
 
@@ -96,8 +96,8 @@ fmb_status fmb_errorf(fmb_error *err, fmb_status st, const char *file, int line,
   return st;
 }
 
-fmb_status fmb_errorf_errno(fmb_error *err, int e, const char *file, const char *where,
-                            const char *fmt, ...) {
+fmb_status fmbi_errorf_errno(fmb_error *err, int e, const char *file, const char *where,
+                             const char *fmt, ...) {
   if (!err)
     return FMB_ERR_IO;
   va_list ap;
@@ -109,8 +109,8 @@ fmb_status fmb_errorf_errno(fmb_error *err, int e, const char *file, const char 
   return FMB_ERR_IO;
 }
 
-fmb_status fmb_errorf_at(fmb_error *err, fmb_status st, double t, const char *where,
-                         const char *fmt, ...) {
+fmb_status fmbi_errorf_at(fmb_error *err, fmb_status st, double t, const char *where,
+                          const char *fmt, ...) {
   if (!err)
     return st;
   va_list ap;

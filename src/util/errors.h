@@ -8,15 +8,15 @@
 #include "flexmb/error.h"
 
 /* Copy src (NULL: "") into dst of n bytes, truncated to fit. */
-void fmb_copy_bounded(char *dst, size_t n, const char *src);
+void fmbi_copy_bounded(char *dst, size_t n, const char *src);
 
 /* An I/O failure (FMB_ERR_IO) with the operating system's errno e: the message from fmt,
  * then ": " and strerror(e); err->errnum = e. Returns FMB_ERR_IO. */
-fmb_status fmb_errorf_errno(fmb_error *err, int e, const char *file, const char *where,
-                            const char *fmt, ...) FMB_PRINTF(5, 6);
+fmb_status fmbi_errorf_errno(fmb_error *err, int e, const char *file, const char *where,
+                             const char *fmt, ...) FMB_PRINTF(5, 6);
 
 /* The same for a numerical failure at simulation time t. */
-fmb_status fmb_errorf_at(fmb_error *err, fmb_status st, double t, const char *where,
-                         const char *fmt, ...) FMB_PRINTF(5, 6);
+fmb_status fmbi_errorf_at(fmb_error *err, fmb_status st, double t, const char *where,
+                          const char *fmt, ...) FMB_PRINTF(5, 6);
 
 #endif

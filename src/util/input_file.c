@@ -57,7 +57,7 @@ static fmb_status refuse_size(const char *path, uint64_t n, uint64_t max_bytes, 
 static fmb_status check_stat(const char *path, const struct stat *sb, uint64_t max_bytes,
                              const char *what, fmb_error *err) {
   if (S_ISDIR(sb->st_mode))
-    return fmb_errorf_errno(err, EISDIR, path, NULL, "cannot read %s", what ? what : "it");
+    return fmbi_errorf_errno(err, EISDIR, path, NULL, "cannot read %s", what ? what : "it");
   if (!S_ISREG(sb->st_mode)) {
     char name[1100];
     if (what)
@@ -74,21 +74,21 @@ static fmb_status check_stat(const char *path, const struct stat *sb, uint64_t m
   return FMB_OK;
 }
 
-int fmb_input_open(const char *path, uint64_t max_bytes, const char *what, fmb_error *err) {
+int fmbi_input_open(const char *path, uint64_t max_bytes, const char *what, fmb_error *err) {
   struct stat sb;
   /* stat first: a device or a FIFO is refused without being opened at all */
   if (stat(path, &sb) != 0)
-    return fmb_errorf_errno(err, errno, path, NULL, "cannot open %s", what ? what : "file"), -1;
+    return fmbi_errorf_errno(err, errno, path, NULL, "cannot open %s", what ? what : "file"), -1;
   if (check_stat(path, &sb, max_bytes, what, err))
     return -1;
   /* O_NONBLOCK: if the name became a FIFO since, the open does not wait for a writer */
   int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
   if (fd < 0)
-    return fmb_errorf_errno(err, errno, path, NULL, "cannot open %s", what ? what : "file"), -1;
+    return fmbi_errorf_errno(err, errno, path, NULL, "cannot open %s", what ? what : "file"), -1;
   if (fstat(fd, &sb) != 0) {
     int e = errno;
     close(fd);
-    return fmb_errorf_errno(err, e, path, NULL, "cannot read %s", what ? what : "it"), -1;
+    return fmbi_errorf_errno(err, e, path, NULL, "cannot read %s", what ? what : "it"), -1;
   }
   if (check_stat(path, &sb, max_bytes, what, err)) {
     close(fd);
@@ -101,31 +101,32 @@ int fmb_input_open(const char *path, uint64_t max_bytes, const char *what, fmb_e
 }
 
 FILE *fmb_input_fopen(const char *path, uint64_t max_bytes, const char *what, fmb_error *err) {
-  int fd = fmb_input_open(path, max_bytes, what, err);
+  int fd = fmbi_input_open(path, max_bytes, what, err);
   if (fd < 0)
     return NULL;
   FILE *fp = fdopen(fd, "rb");
   if (!fp) {
     int e = errno;
     close(fd);
-    fmb_errorf_errno(err, e, path, NULL, "cannot read %s", what ? what : "it");
+    fmbi_errorf_errno(err, e, path, NULL, "cannot read %s", what ? what : "it");
   }
   return fp;
 }
 
-fmb_status fmb_input_check(const char *path, uint64_t max_bytes, const char *what, fmb_error *err) {
-  int fd = fmb_input_open(path, max_bytes, what, err);
+fmb_status fmbi_input_check(const char *path, uint64_t max_bytes, const char *what,
+                            fmb_error *err) {
+  int fd = fmbi_input_open(path, max_bytes, what, err);
   if (fd < 0)
     return err ? err->status : FMB_ERR_INPUT;
   close(fd);
   return FMB_OK;
 }
 
-fmb_status fmb_input_read(const char *path, uint64_t max_bytes, const char *what, char **text,
-                          size_t *len, fmb_error *err) {
+fmb_status fmbi_input_read(const char *path, uint64_t max_bytes, const char *what, char **text,
+                           size_t *len, fmb_error *err) {
   *text = NULL;
   *len = 0;
-  int fd = fmb_input_open(path, max_bytes, what, err);
+  int fd = fmbi_input_open(path, max_bytes, what, err);
   if (fd < 0)
     return err ? err->status : FMB_ERR_INPUT;
   char *buf = NULL;
@@ -145,7 +146,7 @@ fmb_status fmb_input_read(const char *path, uint64_t max_bytes, const char *what
     if (got < 0 && errno == EINTR)
       continue;
     if (got < 0) {
-      st = fmb_errorf_errno(err, errno, path, NULL, "cannot read %s", what ? what : "it");
+      st = fmbi_errorf_errno(err, errno, path, NULL, "cannot read %s", what ? what : "it");
       break;
     }
     if (got == 0)
@@ -167,11 +168,11 @@ fmb_status fmb_input_read(const char *path, uint64_t max_bytes, const char *what
   return FMB_OK;
 }
 
-fmb_status fmb_input_locate(fmb_error *err, const char *file, int line, const char *where) {
+fmb_status fmbi_input_locate(fmb_error *err, const char *file, int line, const char *where) {
   if (!err)
     return FMB_ERR_INPUT;
-  fmb_copy_bounded(err->file, sizeof err->file, file);
+  fmbi_copy_bounded(err->file, sizeof err->file, file);
   err->line = line;
-  fmb_copy_bounded(err->where, sizeof err->where, where);
+  fmbi_copy_bounded(err->where, sizeof err->where, where);
   return err->status;
 }

@@ -21,18 +21,18 @@
 #include "flexmb/fileio.h" /* the size limits, fmb_input_fopen */
 
 /* Open path for reading: a file descriptor (blocking reads), or -1 with err filled. */
-int fmb_input_open(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
+int fmbi_input_open(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
 
-/* Check path as fmb_input_open does and close it again: for a file another library opens. */
-fmb_status fmb_input_check(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
+/* Check path as fmbi_input_open does and close it again: for a file another library opens. */
+fmb_status fmbi_input_check(const char *path, uint64_t max_bytes, const char *what, fmb_error *err);
 
 /* The whole file into *text (malloc'd, NUL-terminated, *len bytes): at most max_bytes even if
  * the file grows while it is read. *text NULL and *len 0 on failure. */
-fmb_status fmb_input_read(const char *path, uint64_t max_bytes, const char *what, char **text,
-                          size_t *len, fmb_error *err);
+fmb_status fmbi_input_read(const char *path, uint64_t max_bytes, const char *what, char **text,
+                           size_t *len, fmb_error *err);
 
 /* Locate err (filled by one of the above) where the file is named: file, line, where
  * (NULL: none), keeping its status, message and errno. Returns err->status. */
-fmb_status fmb_input_locate(fmb_error *err, const char *file, int line, const char *where);
+fmb_status fmbi_input_locate(fmb_error *err, const char *file, int line, const char *where);
 
 #endif

@@ -16,56 +16,56 @@ void fmb_json_write_string(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
-void fmb_json_write_number(FILE *fp, double v) {
+void fmbi_json_write_number(FILE *fp, double v) {
   if (isfinite(v))
     fprintf(fp, "%.10g", v);
   else
     fprintf(fp, "null");
 }
 
-void fmb_json_write_exact(FILE *fp, double v) {
+void fmbi_json_write_exact(FILE *fp, double v) {
   if (isfinite(v))
     fprintf(fp, "%.17g", v);
   else
     fprintf(fp, "null");
 }
 
-void fmb_json_str(FILE *fp, const char *key, const char *value) {
+void fmbi_json_str(FILE *fp, const char *key, const char *value) {
   fprintf(fp, "  \"%s\": ", key);
   fmb_json_write_string(fp, value);
   fprintf(fp, ",\n");
 }
 
-void fmb_json_num(FILE *fp, const char *key, double value) {
+void fmbi_json_num(FILE *fp, const char *key, double value) {
   fprintf(fp, "  \"%s\": ", key);
-  fmb_json_write_number(fp, value);
+  fmbi_json_write_number(fp, value);
   fprintf(fp, ",\n");
 }
 
-void fmb_json_int(FILE *fp, const char *key, long value) {
+void fmbi_json_int(FILE *fp, const char *key, long value) {
   fprintf(fp, "  \"%s\": %ld,\n", key, value);
 }
 
-void fmb_json_bool(FILE *fp, const char *key, int value) {
+void fmbi_json_bool(FILE *fp, const char *key, int value) {
   fprintf(fp, "  \"%s\": %s,\n", key, value ? "true" : "false");
 }
 
-void fmb_json_vec(FILE *fp, const char *key, const double *v, int n) {
+void fmbi_json_vec(FILE *fp, const char *key, const double *v, int n) {
   fprintf(fp, "  \"%s\": [", key);
   for (int i = 0; i < n; i++) {
     if (i)
       fprintf(fp, ", ");
-    fmb_json_write_number(fp, v[i]);
+    fmbi_json_write_number(fp, v[i]);
   }
   fprintf(fp, "],\n");
 }
 
-void fmb_json_vec_exact(FILE *fp, const char *key, const double *v, int n) {
+void fmbi_json_vec_exact(FILE *fp, const char *key, const double *v, int n) {
   fprintf(fp, "  \"%s\": [", key);
   for (int i = 0; i < n; i++) {
     if (i)
       fprintf(fp, ", ");
-    fmb_json_write_exact(fp, v[i]);
+    fmbi_json_write_exact(fp, v[i]);
   }
   fprintf(fp, "],\n");
 }

@@ -15,7 +15,7 @@ static uint64_t name_hash(const char *s, uint64_t seed) {
   return h ^ (h >> 29);
 }
 
-int fmb_names_init(fmb_names *t, int n) {
+int fmbi_names_init(fmbi_names *t, int n) {
   size_t cap = 16;
   while (cap < 2 * (size_t)(n > 0 ? n : 1))
     cap *= 2;
@@ -26,30 +26,30 @@ int fmb_names_init(fmb_names *t, int n) {
   return t->slot ? 0 : -1;
 }
 
-void fmb_names_free(fmb_names *t) {
+void fmbi_names_free(fmbi_names *t) {
   free(t->slot);
   t->slot = NULL;
   t->cap = t->n = 0;
 }
 
 /* The slot of name: its own, or the empty one where it would go. */
-static size_t find_slot(const fmb_names *t, const char *name) {
+static size_t find_slot(const fmbi_names *t, const char *name) {
   size_t i = (size_t)name_hash(name, t->seed) & (t->cap - 1);
   while (t->slot[i].key && strcmp(t->slot[i].key, name))
     i = (i + 1) & (t->cap - 1);
   return i;
 }
 
-int fmb_names_find(const fmb_names *t, const char *name) {
+int fmbi_names_find(const fmbi_names *t, const char *name) {
   if (!t->cap)
     return -1;
   size_t i = find_slot(t, name);
   return t->slot[i].key ? t->slot[i].value : -1;
 }
 
-int fmb_names_add(fmb_names *t, const char *name, int value) {
+int fmbi_names_add(fmbi_names *t, const char *name, int value) {
   if (2 * (t->n + 1) > t->cap) { /* keep it at most half full: rehash into twice the slots */
-    fmb_names bigger = {.cap = t->cap ? 2 * t->cap : 16};
+    fmbi_names bigger = {.cap = t->cap ? 2 * t->cap : 16};
     bigger.slot = calloc(bigger.cap, sizeof *bigger.slot);
     if (!bigger.slot)
       return -2;

@@ -9,21 +9,21 @@
 
 /* Names to indices in a hash table, O(1) on average. The table
  * keeps the key pointers, which must outlive it. A zeroed table is an empty one. */
-typedef struct fmb_names {
+typedef struct fmbi_names {
   size_t cap, n; /* slots (a power of two), names held */
   uint64_t seed;
   struct {
     const char *key;
     int value;
   } * slot;
-} fmb_names;
+} fmbi_names;
 /* An empty table sized for n names (it grows past them); -1 if out of memory. */
-int fmb_names_init(fmb_names *t, int n);
-void fmb_names_free(fmb_names *t);
+int fmbi_names_init(fmbi_names *t, int n);
+void fmbi_names_free(fmbi_names *t);
 /* The value of name, -1 if it is not in the table. */
-int fmb_names_find(const fmb_names *t, const char *name);
+int fmbi_names_find(const fmbi_names *t, const char *name);
 /* Add name -> value (value >= 0): -1 when added, the value already held when the name is in
  * the table (nothing changes), -2 if out of memory. */
-int fmb_names_add(fmb_names *t, const char *name, int value);
+int fmbi_names_add(fmbi_names *t, const char *name, int value);
 
 #endif

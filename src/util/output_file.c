@@ -41,7 +41,7 @@ int fmb_file_list_add(fmb_file_list *l, const char *path, const char *what) {
       return -1;
     l->e = e, l->cap = cap;
   }
-  fmb_copy_bounded(l->e[l->n].path, sizeof l->e[l->n].path, path);
+  fmbi_copy_bounded(l->e[l->n].path, sizeof l->e[l->n].path, path);
   l->e[l->n++].what = what ? what : "a file";
   return 0;
 }
@@ -63,7 +63,7 @@ static void resolved_name(const char *path, char *buf, size_t n) {
     if (len == 0)
       len = 1; /* "/x" */
     if (len >= sizeof dir) {
-      fmb_copy_bounded(buf, n, path);
+      fmbi_copy_bounded(buf, n, path);
       return;
     }
     memcpy(dir, path, len);
@@ -72,12 +72,12 @@ static void resolved_name(const char *path, char *buf, size_t n) {
     snprintf(dir, sizeof dir, ".");
   }
   if (!realpath(dir, real))
-    fmb_copy_bounded(buf, n, path);
+    fmbi_copy_bounded(buf, n, path);
   else
     snprintf(buf, n, "%s/%s", strcmp(real, "/") ? real : "", base);
 }
 
-int fmb_same_file(const char *a, const char *b) {
+int fmbi_same_file(const char *a, const char *b) {
   if (!a || !b || !a[0] || !b[0])
     return 0;
   struct stat sa, sb;
@@ -92,9 +92,9 @@ int fmb_same_file(const char *a, const char *b) {
   return !strcmp(ra, rb);
 }
 
-const fmb_file_entry *fmb_file_list_find(const fmb_file_list *l, const char *path) {
+const fmb_file_entry *fmbi_file_list_find(const fmb_file_list *l, const char *path) {
   for (int k = 0; l && k < l->n; k++)
-    if (fmb_same_file(l->e[k].path, path))
+    if (fmbi_same_file(l->e[k].path, path))
       return &l->e[k];
   return NULL;
 }
@@ -117,14 +117,14 @@ static const char *mode_kind(mode_t m) {
   return "a special file";
 }
 
-const char *fmb_path_kind(const char *path) {
+const char *fmbi_path_kind(const char *path) {
   struct stat s;
   return lstat(path, &s) == 0 ? mode_kind(s.st_mode) : NULL;
 }
 
 /* Refuse a target that exists and is not a regular file. */
 static fmb_status check_regular(const char *path, const char *option, fmb_error *err) {
-  const char *kind = fmb_path_kind(path);
+  const char *kind = fmbi_path_kind(path);
   if (!kind || !kind[0])
     return FMB_OK;
   if (!strcmp(kind, "a symbolic link")) {
@@ -144,7 +144,7 @@ static fmb_status check_regular(const char *path, const char *option, fmb_error 
  * command fails before its work, not when it writes): FMB_ERR_IO with errno's text. */
 static fmb_status check_folder(const char *path, const char *option, fmb_error *err) {
   char dir[FMB_PATH_MAX];
-  fmb_copy_bounded(dir, sizeof dir, path);
+  fmbi_copy_bounded(dir, sizeof dir, path);
   char *slash = strrchr(dir, '/');
   if (!slash)
     snprintf(dir, sizeof dir, ".");
@@ -155,7 +155,7 @@ static fmb_status check_folder(const char *path, const char *option, fmb_error *
   if (!e && access(dir, W_OK | X_OK) != 0)
     e = errno;
   if (e)
-    return fmb_errorf_errno(err, e, path, option, "cannot write it in the folder '%s'", dir);
+    return fmbi_errorf_errno(err, e, path, option, "cannot write it in the folder '%s'", dir);
   return FMB_OK;
 }
 
@@ -171,14 +171,14 @@ fmb_status fmb_output_check(const char *path, const char *option, const fmb_file
     st = check_folder(path, option, err);
   if (st != FMB_OK)
     return st;
-  const fmb_file_entry *in = fmb_file_list_find(inputs, path);
+  const fmb_file_entry *in = fmbi_file_list_find(inputs, path);
   if (in)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
                       "'%s' is %s ('%s'), which this command reads: flexmb never writes over an "
                       "input; choose another output name",
                       path, in->what, in->path);
   for (int k = 0; outputs && k < outputs->n; k++)
-    if (strcmp(outputs->e[k].path, path) && fmb_same_file(outputs->e[k].path, path))
+    if (strcmp(outputs->e[k].path, path) && fmbi_same_file(outputs->e[k].path, path))
       return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
                         "'%s' is also %s this command writes ('%s'): choose another output name",
                         path, outputs->e[k].what, outputs->e[k].path);
@@ -190,7 +190,7 @@ fmb_status fmb_output_distinct(const char *const *paths, const char *const *opti
   for (int b = 1; b < n; b++)
     for (int a = 0; a < b; a++)
       if (paths[a] && paths[b] &&
-          (!strcmp(paths[a], paths[b]) || fmb_same_file(paths[a], paths[b])))
+          (!strcmp(paths[a], paths[b]) || fmbi_same_file(paths[a], paths[b])))
         return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, options[b],
                           "'%s' (%s) and '%s' (%s) are the same file: each output of a command "
                           "needs its own name",
@@ -198,7 +198,7 @@ fmb_status fmb_output_distinct(const char *const *paths, const char *const *opti
   return FMB_OK;
 }
 
-fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_error *err) {
+fmb_status fmbi_output_dir(const char *dir, const char *option, int create, fmb_error *err) {
   if (!dir || !dir[0])
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option, "empty output folder name");
   char p[FMB_PATH_MAX];
@@ -206,11 +206,11 @@ fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_e
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
                       "the output folder name is too long (at most %d characters)",
                       FMB_PATH_MAX - 1);
-  fmb_copy_bounded(p, sizeof p, dir);
+  fmbi_copy_bounded(p, sizeof p, dir);
   size_t len = strlen(p);
   while (len > 1 && p[len - 1] == '/') /* "out/" is the folder out */
     p[--len] = '\0';
-  const char *kind = fmb_path_kind(p);
+  const char *kind = fmbi_path_kind(p);
   if (kind && strcmp(kind, "a directory"))
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option,
                       "'%s' is %s, not a directory: the output folder must be a directory or "
@@ -222,19 +222,19 @@ fmb_status fmb_output_dir(const char *dir, const char *option, int create, fmb_e
     if (*s == '/') {
       *s = '\0';
       if (mkdir(p, 0777) != 0 && errno != EEXIST)
-        return fmb_errorf_errno(err, errno, dir, option, "cannot create the folder '%s'", p);
+        return fmbi_errorf_errno(err, errno, dir, option, "cannot create the folder '%s'", p);
       *s = '/';
     }
   if (mkdir(p, 0777) != 0 && errno != EEXIST)
-    return fmb_errorf_errno(err, errno, dir, option, "cannot create the folder '%s'", dir);
-  kind = fmb_path_kind(p);
+    return fmbi_errorf_errno(err, errno, dir, option, "cannot create the folder '%s'", dir);
+  kind = fmbi_path_kind(p);
   if (!kind || strcmp(kind, "a directory")) /* made by someone else in between */
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, option, "'%s' is not a directory", dir);
   return FMB_OK;
 }
 
 /* Open name for writing without following a link or blocking on a FIFO; excl: a new file. */
-int fmb_output_open_fd(const char *name, int mode) {
+int fmbi_output_open_fd(const char *name, int mode) {
   int excl = mode == FMB_OUTPUT_NEW;
   int fd = open(
       name, O_WRONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC | (excl ? O_EXCL : 0), 0666);
@@ -275,18 +275,18 @@ fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, con
   static unsigned counter;
   memset(o, 0, sizeof *o);
   o->option = option;
-  fmb_copy_bounded(o->path, sizeof o->path, path);
+  fmbi_copy_bounded(o->path, sizeof o->path, path);
   int fd = -1;
   if (tmp) {
     fmb_status st = check_regular(tmp, option, err);
     if (st != FMB_OK)
       return st;
-    fmb_copy_bounded(o->tmp, sizeof o->tmp, tmp);
-    fd = fmb_output_open_fd(o->tmp, FMB_OUTPUT_EMPTY);
+    fmbi_copy_bounded(o->tmp, sizeof o->tmp, tmp);
+    fd = fmbi_output_open_fd(o->tmp, FMB_OUTPUT_EMPTY);
   } else {
     for (int attempt = 0; attempt < 100; attempt++) {
       snprintf(o->tmp, sizeof o->tmp, "%s.%ld-%u.tmp", path, (long)getpid(), counter++);
-      if ((fd = fmb_output_open_fd(o->tmp, FMB_OUTPUT_NEW)) >= 0 || errno != EEXIST)
+      if ((fd = fmbi_output_open_fd(o->tmp, FMB_OUTPUT_NEW)) >= 0 || errno != EEXIST)
         break;
     }
   }
@@ -300,18 +300,18 @@ fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, con
                       "name",
                       o->tmp);
   if (fd < 0)
-    return fmb_errorf_errno(err, errno, o->tmp, option, "cannot open '%s' for writing", o->tmp);
+    return fmbi_errorf_errno(err, errno, o->tmp, option, "cannot open '%s' for writing", o->tmp);
   if (!(o->fp = fdopen(fd, "w"))) {
     int e = errno;
     close(fd);
     unlink(o->tmp);
-    return fmb_errorf_errno(err, e, o->tmp, option, "cannot open '%s' for writing", o->tmp);
+    return fmbi_errorf_errno(err, e, o->tmp, option, "cannot open '%s' for writing", o->tmp);
   }
   o->tmp_ours = !tmp;
   return FMB_OK;
 }
 
-fmb_status fmb_output_close(fmb_output *o, fmb_error *err) {
+fmb_status fmbi_output_close(fmb_output *o, fmb_error *err) {
   if (!o->fp)
     return FMB_OK;
   errno = 0;
@@ -322,33 +322,33 @@ fmb_status fmb_output_close(fmb_output *o, fmb_error *err) {
     bad = 1, e = errno;
   o->fp = NULL;
   if (bad)
-    return fmb_errorf_errno(err, e ? e : EIO, o->tmp, o->option, "error writing '%s'", o->tmp);
+    return fmbi_errorf_errno(err, e ? e : EIO, o->tmp, o->option, "error writing '%s'", o->tmp);
   return FMB_OK;
 }
 
-int fmb_output_remove_stale(const char *path) {
+int fmbi_output_remove_stale(const char *path) {
   struct stat s;
   return path && lstat(path, &s) == 0 && S_ISREG(s.st_mode) && unlink(path) == 0;
 }
 
 void fmb_output_discard(fmb_output *o) {
-  fmb_output_close(o, NULL);
-  fmb_output_remove_stale(o->tmp);
+  fmbi_output_close(o, NULL);
+  fmbi_output_remove_stale(o->tmp);
 }
 
-fmb_status fmb_output_rename(const char *tmp, const char *path, const char *option,
-                             fmb_error *err) {
+fmb_status fmbi_output_rename(const char *tmp, const char *path, const char *option,
+                              fmb_error *err) {
   fmb_status st = check_regular(path, option, err); /* it may have changed since it was judged */
   if (st == FMB_OK && rename(tmp, path) != 0)
-    st = fmb_errorf_errno(err, errno, path, option, "cannot rename '%s' to '%s'", tmp, path);
+    st = fmbi_errorf_errno(err, errno, path, option, "cannot rename '%s' to '%s'", tmp, path);
   return st;
 }
 
 fmb_status fmb_output_commit(fmb_output *o, fmb_error *err) {
-  fmb_status st = fmb_output_close(o, err);
+  fmb_status st = fmbi_output_close(o, err);
   if (st == FMB_OK)
-    st = fmb_output_rename(o->tmp, o->path, o->option, err);
+    st = fmbi_output_rename(o->tmp, o->path, o->option, err);
   if (st != FMB_OK && o->tmp_ours)
-    fmb_output_remove_stale(o->tmp);
+    fmbi_output_remove_stale(o->tmp);
   return st;
 }

@@ -6,7 +6,7 @@
 
 #define FMB_SUGGEST_MAXLEN 128
 
-int fmb_edit_distance(const char *a, const char *b, int cap) {
+int fmbi_edit_distance(const char *a, const char *b, int cap) {
   size_t na = strlen(a), nb = strlen(b);
   if (na > FMB_SUGGEST_MAXLEN || nb > FMB_SUGGEST_MAXLEN)
     return cap + 1;
@@ -37,7 +37,7 @@ const char *fmb_suggest(const char *name, const char *(*next)(int i, void *user)
   int cap = len <= 4 ? 1 : (len <= 8 ? 2 : 3), best = cap + 1;
   const char *pick = NULL, *c;
   for (int i = 0; (c = next(i, user)) != NULL; i++) {
-    int d = fmb_edit_distance(name, c, cap);
+    int d = fmbi_edit_distance(name, c, cap);
     if (d < best && d > 0)
       best = d, pick = c;
   }

@@ -9,6 +9,6 @@
 
 /* Edit distance (insertions, deletions, substitutions, transpositions of neighbours) between
  * a and b, capped at cap + 1. */
-int fmb_edit_distance(const char *a, const char *b, int cap);
+int fmbi_edit_distance(const char *a, const char *b, int cap);
 
 #endif

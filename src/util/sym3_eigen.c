@@ -41,7 +41,7 @@ static int rotate(double a[9], double V[9], int p, int q) {
   return 1;
 }
 
-void fmb_sym3_eigen(const double A[9], double V[9], double ev[3]) {
+void fmbi_sym3_eigen(const double A[9], double V[9], double ev[3]) {
   double a[9];
   memcpy(a, A, sizeof a);
   a[3] = a[1], a[6] = a[2], a[7] = a[5]; /* symmetric from the upper triangle */

@@ -6,6 +6,6 @@
  * det V = +1 (its columns the eigenvectors), by cyclic Jacobi rotations to the last bit. The
  * eigenvalues are in the order the rotations leave them, not sorted: each stays with the axis it
  * grew from, and a diagonal A gives V = E and ev = its diagonal, exactly. */
-void fmb_sym3_eigen(const double A[9], double V[9], double ev[3]);
+void fmbi_sym3_eigen(const double A[9], double V[9], double ev[3]);
 
 #endif

@@ -105,7 +105,7 @@ static void test_brute_force_energy(int moves_hinge) {
     for (int sg = -1; sg <= 1; sg += 2) {
       for (int i = 0; i < ny; i++)
         yy[i] = y[i] + sg * hh * yd[i];
-      fmb_stage_kinematics(m, d, yy, yd, 0, &err);
+      fmbi_stage_kinematics(m, d, yy, yd, 0, &err);
       nodes(m, d, md, yy + m->hinge[1].yoff + 1, sg > 0 ? pp : pm);
     }
     free(yy);
@@ -119,7 +119,7 @@ static void test_brute_force_energy(int moves_hinge) {
     worst = fmax(worst, 0); /* base energy handled by difference below */
     double Tbase;
     {
-      const fmb_body *b0 = &m->body[0];
+      const fmbi_body *b0 = &m->body[0];
       double *M = d->M + m->moff[0];
       fmb_outputs_eval(m, d, &o, &err);
       Tbase = 0;

@@ -124,7 +124,7 @@ static void check_layout(const char *rel) {
     CHECK(d->hk[j].A == d->A + 9 * j && d->hk[j].V == d->V + m->body[j].voff);
   int last = m->n - 1;
   CHECK((size_t)d->dfoff[last] + (size_t)(m->hinge[last].ny * m->hinge[last].ny) ==
-        fmb_data_dfac_size(m));
+        fmbi_data_dfac_size(m));
   fmb_data_free(d);
   fmb_model_free(m);
 }

@@ -249,7 +249,7 @@ static void test_momentum(const fmb_model *m) {
 static void test_prismatic_geometry(const fmb_model *m) {
   fmb_data *d = fmb_data_create(m, NULL, NULL);
   double *s = fmb_data_state(d), *ds = calloc((size_t)m->nstate, 8), worst = 0;
-  const fmb_hinge *h = &m->hinge[2];
+  const fmbi_hinge *h = &m->hinge[2];
   CHECK(h->type == FMB_HINGE_PRISMATIC && !strcmp(h->name, "H3") && h->parent == 1);
   double n = sqrt(0.09 + 1 + 0.16), u[3] = {0.3 / n, -1 / n, 0.4 / n};
   for (int tr = 0; tr < 4; tr++) {

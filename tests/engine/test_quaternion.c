@@ -308,14 +308,14 @@ static void test_columns(void) {
   fmb_model *m = load_as("models/capture_scene.yaml", FMB_ATTITUDE_QUATERNION);
   if (!m)
     return;
-  int n = fmb_column_enumerate(m, NULL, NULL, NULL, 0);
+  int n = fmbi_column_enumerate(m, NULL, NULL, NULL, 0);
   char(*names)[FMB_NAME_MAX] = calloc((size_t)n, sizeof *names);
   int *kinds = calloc((size_t)n, sizeof(int)), *idxs = calloc((size_t)n, sizeof(int));
-  fmb_column_enumerate(m, names, kinds, idxs, n);
+  fmbi_column_enumerate(m, names, kinds, idxs, n);
   int neul = 0, nstate = 0;
   for (int c = 0; c < n; c++) {
     int k, i;
-    CHECK(fmb_column_resolve(m, names[c], &k, &i) && k == kinds[c] && i == idxs[c]);
+    CHECK(fmbi_column_resolve(m, names[c], &k, &i) && k == kinds[c] && i == idxs[c]);
     neul += k == FMB_COL_EULER;
     nstate += fmb_model_find_state(m, names[c]) >= 0;
   }
@@ -331,7 +331,7 @@ static void test_columns(void) {
   for (int c = 0; c < n; c++)
     if (kinds[c] == FMB_COL_EULER) { /* the angles the state was made from */
       int iy = fmb_model_find_coord(m, names[c]);
-      CHECK_NEAR(fmb_column_value(m, d, &o, kinds[c], idxs[c]), ye[iy], 1e-12);
+      CHECK_NEAR(fmbi_column_value(m, d, &o, kinds[c], idxs[c]), ye[iy], 1e-12);
     }
   free(ye), free(names), free(kinds), free(idxs);
   fmb_data_free(d);

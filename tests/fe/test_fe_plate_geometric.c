@@ -76,7 +76,7 @@ static void test_southwell(void) {
   CHECK(fabs(Ky[0] / 1.1932 - 1) < 0.01);
   CHECK(fabs(w / ws - 1) < 0.01);
   double ky0 = Ky[0];
-  fmb_modal_mirror_geometric(md);
+  fmbi_modal_mirror_geometric(md);
   for (size_t i = 0; i < (size_t)md->n_kg * NM * NM; i++)
     CHECK(fabs(mm->kg[i] - md->kg[i]) <= 1e-9 * fabs(ky0));
   fmb_fe_plate p;

@@ -1,6 +1,6 @@
 /* libFuzzer harness: a modal data file (fmb_modal_load), differential: the loader reads the
  * bulk tables (nodes, modes) straight from the text, and the same file read wholly through
- * the YAML document (fmb_modal_load_path with fast = 0) must give the same outcome, the same
+ * the YAML document (fmbi_modal_load_path with fast = 0) must give the same outcome, the same
  * data bit for bit, or the same error. Then with normalization, a mode count and mirroring. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,7 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   fmb_error ea, eb;
   fuzz_write(FUZZ_MODAL, data, size, path);
   fmb_modal *a = fmb_modal_load(path, NULL, &ea);
-  fmb_modal *b = fmb_modal_load_path(path, NULL, 0, 1, &eb);
+  fmb_modal *b = fmbi_modal_load_path(path, NULL, 0, 1, &eb);
   if (!a)
     fuzz_check_failure("fmb_modal_load", &ea, path, data, size);
   if (!b)

@@ -408,8 +408,8 @@ static void fast_equals_document(const char *path) {
     o.normalize = variant % 4 == 3;
     int judge = variant < 4; /* with and without the physical checks */
     fmb_error ef, ed;
-    fmb_modal *f = fmb_modal_load_path(path, &o, 1, judge, &ef);
-    fmb_modal *d = fmb_modal_load_path(path, &o, 0, judge, &ed);
+    fmb_modal *f = fmbi_modal_load_path(path, &o, 1, judge, &ef);
+    fmb_modal *d = fmbi_modal_load_path(path, &o, 0, judge, &ed);
     CHECK((f == NULL) == (d == NULL));
     if ((f == NULL) != (d == NULL))
       fprintf(stderr, "  %s: fast %s, document %s\n", path, f ? "read it" : ef.msg,
@@ -615,7 +615,7 @@ static void test_fast_tables(void) {
     /* the plain layout and its CR LF and CR forms are read (the others may be refused) */
     if (k == 0 || strstr(tails[k], "\r")) {
       fmb_error e;
-      fmb_modal *m = fmb_modal_load_path("fast_tables.fmbmodal.yaml", NULL, 1, 1, &e);
+      fmb_modal *m = fmbi_modal_load_path("fast_tables.fmbmodal.yaml", NULL, 1, 1, &e);
       CHECK(m && m->node_pos[2] == 1.0 && m->node_pos[5] == -2.0 && m->node_mass[1] == 2.0);
       CHECK(m && m->src.nodes_line == 12 && m->src.node_row == 13 && m->src.modes_line == 15);
       fmb_modal_free(m);
@@ -677,7 +677,7 @@ static void test_line_ends(void) {
 static void test_judgement(void) {
   fmb_error e;
   for (int fast = 0; fast < 2; fast++) {
-    fmb_modal *m = fmb_modal_load_path(DATA("modal_bad_freq.fmbmodal.yaml"), NULL, fast, 0, &e);
+    fmb_modal *m = fmbi_modal_load_path(DATA("modal_bad_freq.fmbmodal.yaml"), NULL, fast, 0, &e);
     CHECK(m != NULL);
     if (m) {
       CHECK(m->freq_hz[1] == -5.31 && m->src.freq_line == 8 && m->src.zeta_line == 9);
@@ -689,7 +689,7 @@ static void test_judgement(void) {
       CHECK(fmb_modal_check(m, &e) == FMB_OK);
     }
     fmb_modal_free(m);
-    m = fmb_modal_load_path(DATA("modal_zero_mass.fmbmodal.yaml"), NULL, fast, 0, &e);
+    m = fmbi_modal_load_path(DATA("modal_zero_mass.fmbmodal.yaml"), NULL, fast, 0, &e);
     CHECK(m != NULL && m->node_mass[0] == 0.0);
     fmb_modal_free(m);
   }

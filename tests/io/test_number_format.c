@@ -30,7 +30,7 @@ int main(void) {
     } else {
       x = ((double)(b >> 11) / 9007199254740992.0 - 0.5) * pow(10.0, (double)(i % 41) - 20);
     }
-    fmb_format_double(buf, x);
+    fmbi_format_double(buf, x);
     double y = strtod(buf, NULL);
     n++;
     if (memcmp(&x, &y, sizeof x) != 0) {
@@ -71,7 +71,7 @@ int main(void) {
                          0.5,
                          7450580596923828125.0};
   for (size_t k = 0; k < sizeof edge / sizeof *edge; k++) {
-    fmb_format_double(buf, edge[k]);
+    fmbi_format_double(buf, edge[k]);
     snprintf(ref, sizeof ref, "%.17g", edge[k]);
     CHECK(strcmp(buf, ref) == 0);
     if (strcmp(buf, ref))
@@ -85,7 +85,7 @@ int main(void) {
     double n0 = 1e15 + (double)(next() % 1000000000000000ull), x = n0 + (i % 2 ? 0.25 : 0.75);
     if (i % 3 == 0)
       x = ldexp((double)(next() >> 11), 10 + (int)(i % 20));
-    fmb_format_double(buf, i % 5 ? x : -x);
+    fmbi_format_double(buf, i % 5 ? x : -x);
     snprintf(ref, sizeof ref, "%.17g", i % 5 ? x : -x);
     tie_differ += strcmp(ref, buf) != 0;
     if (strcmp(ref, buf) && tie_differ < 5)
@@ -93,9 +93,9 @@ int main(void) {
   }
   fprintf(stderr, "200000 tie and large-integer values: %ld differ from %%.17g\n", tie_differ);
   CHECK(tie_differ == 0);
-  fmb_format_double(buf, NAN);
+  fmbi_format_double(buf, NAN);
   CHECK(strcmp(buf, "nan") == 0);
-  fmb_format_double(buf, -INFINITY);
+  fmbi_format_double(buf, -INFINITY);
   CHECK(strcmp(buf, "-inf") == 0);
   TEST_MAIN_END();
 }

@@ -286,16 +286,16 @@ static void test_run_path(void) {
   CHECK(base.assembly == FMB_ASSEMBLY_ARTICULATED);
   fmb_run_options ro;
   fmb_run_options_default(&ro);
-  fmb_options o = fmb_run_path(&base, &ro);
+  fmb_options o = fmbi_run_path(&base, &ro);
   CHECK(o.assembly == FMB_ASSEMBLY_ARTICULATED);
   ro.solver_set = 1, ro.solver = FMB_SOLVER_GAUSS;
-  o = fmb_run_path(&base, &ro);
+  o = fmbi_run_path(&base, &ro);
   CHECK(o.assembly == FMB_ASSEMBLY_COMPOSITE && o.solver == FMB_SOLVER_GAUSS);
   ro.assembly_set = 1, ro.assembly = FMB_ASSEMBLY_JOURDAIN;
-  o = fmb_run_path(&base, &ro);
+  o = fmbi_run_path(&base, &ro);
   CHECK(o.assembly == FMB_ASSEMBLY_JOURDAIN && o.solver == FMB_SOLVER_GAUSS);
   ro.solver_set = 0, ro.assembly = FMB_ASSEMBLY_ARTICULATED;
-  o = fmb_run_path(&base, &ro);
+  o = fmbi_run_path(&base, &ro);
   CHECK(o.assembly == FMB_ASSEMBLY_ARTICULATED);
 }
 

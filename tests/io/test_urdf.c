@@ -549,26 +549,26 @@ static void test_entities(void) {
 static void test_names(void) {
   enum { N = 20000 };
   static char names[N][16];
-  fmb_names t = {0}, sized;
-  CHECK(fmb_names_find(&t, "a") == -1);
-  CHECK(fmb_names_init(&sized, N) == 0);
+  fmbi_names t = {0}, sized;
+  CHECK(fmbi_names_find(&t, "a") == -1);
+  CHECK(fmbi_names_init(&sized, N) == 0);
   size_t cap0 = sized.cap; /* room for N: never rehashed */
   int ok = 1;
   for (int i = 0; i < N; i++) {
     snprintf(names[i], sizeof names[i], "link%d", i);
-    ok &= fmb_names_add(&t, names[i], i) == -1 && fmb_names_add(&sized, names[i], i) == -1;
+    ok &= fmbi_names_add(&t, names[i], i) == -1 && fmbi_names_add(&sized, names[i], i) == -1;
   }
   CHECK(ok && t.n == N && sized.n == N && 2 * t.n <= t.cap && sized.cap == cap0);
   for (int i = 0; i < N; i++)
-    ok &= fmb_names_find(&t, names[i]) == i && fmb_names_find(&sized, names[i]) == i;
+    ok &= fmbi_names_find(&t, names[i]) == i && fmbi_names_find(&sized, names[i]) == i;
   CHECK(ok);
   char again[16] = "link17"; /* another pointer, the same text */
-  CHECK(fmb_names_add(&t, again, 99) == 17 && fmb_names_find(&t, "link17") == 17);
-  CHECK(fmb_names_find(&t, "link20000") == -1 && fmb_names_find(&t, "") == -1 &&
-        fmb_names_find(&t, "link") == -1);
-  fmb_names_free(&t);
-  fmb_names_free(&sized);
-  CHECK(t.slot == NULL && fmb_names_find(&t, "link1") == -1);
+  CHECK(fmbi_names_add(&t, again, 99) == 17 && fmbi_names_find(&t, "link17") == 17);
+  CHECK(fmbi_names_find(&t, "link20000") == -1 && fmbi_names_find(&t, "") == -1 &&
+        fmbi_names_find(&t, "link") == -1);
+  fmbi_names_free(&t);
+  fmbi_names_free(&sized);
+  CHECK(t.slot == NULL && fmbi_names_find(&t, "link1") == -1);
 }
 
 /* m.yaml in dir mounting the given file on B0 */

@@ -23,7 +23,7 @@ typedef struct demo {
 } demo;
 
 static const char *const modes[] = {"slow", "fast", NULL};
-static const fmb_field demo_fields[] = {
+static const fmbi_field demo_fields[] = {
     FMB_STRING(demo, "name", name, FMB_FIELD_REQUIRED, "a name"),
     FMB_NUMBER(demo, "mass", mass, FMB_FIELD_POSITIVE, 1e12, "kg", "a mass"),
     FMB_NUMBER(demo, "tol", tol, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0, "", "a tolerance"),
@@ -46,14 +46,14 @@ static fmb_status read_demo(const char *text, demo *d, fmb_error *err) {
     return FMB_ERR_IO;
   fputs(text, fp);
   fclose(fp);
-  fmb_yaml y;
+  fmbi_yaml y;
   struct fy_node *root;
   fmb_error_clear(err);
-  fmb_status st = fmb_yaml_open(&y, TMP, err, &root);
+  fmb_status st = fmbi_yaml_open(&y, TMP, err, &root);
   if (st)
     return st;
-  st = fmb_fields_read(&y, root, 1, "demo", demo_fields, d);
-  fmb_yaml_close(&y);
+  st = fmbi_fields_read(&y, root, 1, "demo", demo_fields, d);
+  fmbi_yaml_close(&y);
   return st;
 }
 
@@ -107,20 +107,20 @@ static void test_walker(void) {
     fputs("name: a\n", fp);
     fclose(fp);
   }
-  fmb_yaml y;
+  fmbi_yaml y;
   struct fy_node *root;
-  if (fmb_yaml_open(&y, TMP, &e, &root) == FMB_OK) {
-    CHECK(fmb_fields_read_key(&y, root, 1, "demo", demo_fields, "mass", 0, &d) == FMB_OK);
-    CHECK(fmb_fields_read_key(&y, root, 1, "demo", demo_fields, "mass", FMB_FIELD_REQUIRED, &d) ==
+  if (fmbi_yaml_open(&y, TMP, &e, &root) == FMB_OK) {
+    CHECK(fmbi_fields_read_key(&y, root, 1, "demo", demo_fields, "mass", 0, &d) == FMB_OK);
+    CHECK(fmbi_fields_read_key(&y, root, 1, "demo", demo_fields, "mass", FMB_FIELD_REQUIRED, &d) ==
           FMB_ERR_INPUT);
     check_error(&e, FMB_ERR_INPUT, TMP, 1, "missing required field 'mass'");
-    fmb_yaml_close(&y);
+    fmbi_yaml_close(&y);
   } else {
     CHECK(0);
   }
-  CHECK(fmb_fields_find(demo_fields, "extra") == &demo_fields[10]);
-  CHECK(fmb_fields_find(demo_fields, "nothing") == NULL);
-  CHECK(fmb_fields_count(demo_fields) == 12);
+  CHECK(fmbi_fields_find(demo_fields, "extra") == &demo_fields[10]);
+  CHECK(fmbi_fields_find(demo_fields, "nothing") == NULL);
+  CHECK(fmbi_fields_count(demo_fields) == 12);
   remove(TMP);
 }
 
@@ -155,7 +155,7 @@ static int has_word(const char *text, const char *word) {
 
 /* Every key of the tables (and every choice of their enum fields) as a "key" line of the
  * dictionary and a word of the document (or of its second, when there is one). */
-static void check_tables(const char *name, const fmb_field *const *tables, const char *dict,
+static void check_tables(const char *name, const fmbi_field *const *tables, const char *dict,
                          const char *doc, const char *doc2) {
   char path[1024];
   snprintf(path, sizeof path, "%s/tests/fuzz/%s", FLEXMB_SOURCE_DIR, dict);
@@ -169,7 +169,7 @@ static void check_tables(const char *name, const fmb_field *const *tables, const
   }
   CHECK(d != NULL && t != NULL);
   for (int i = 0; d && t && tables[i]; i++)
-    for (const fmb_field *f = tables[i]; f->key; f++)
+    for (const fmbi_field *f = tables[i]; f->key; f++)
       for (int k = -1; k < 0 || (f->type == FMB_FIELD_ENUM && f->names[k]); k++) {
         const char *word = k < 0 ? f->key : f->names[k];
         char quoted[128];
@@ -189,33 +189,33 @@ static void check_tables(const char *name, const fmb_field *const *tables, const
 }
 
 #ifdef FLEXMB_TEST_FE
-const fmb_field *const *fe_structure_tables(void); /* src/fe/structure_file.c */
+const fmbi_field *const *fe_structure_tables(void); /* src/fe/structure_file.c */
 #endif
 
 static void test_tables_documented(void) {
-  check_tables("model", fmb_model_tables(), "model.dict", "file_formats.md", NULL);
-  check_tables("modal", fmb_modal_tables(), "modal.dict", "modal_format.md", NULL);
-  check_tables("scenario", fmb_scenario_tables(), "scenario.dict", "file_formats.md", NULL);
-  check_tables("prescribed", fmb_prescribed_tables(), "scenario.dict", "file_formats.md", NULL);
-  check_tables("capture", fmb_capture_tables(), "capture.dict", "file_formats.md", NULL);
-  check_tables("study", fmb_study_tables(), "study.dict", "file_formats.md", NULL);
+  check_tables("model", fmbi_model_tables(), "model.dict", "file_formats.md", NULL);
+  check_tables("modal", fmbi_modal_tables(), "modal.dict", "modal_format.md", NULL);
+  check_tables("scenario", fmbi_scenario_tables(), "scenario.dict", "file_formats.md", NULL);
+  check_tables("prescribed", fmbi_prescribed_tables(), "scenario.dict", "file_formats.md", NULL);
+  check_tables("capture", fmbi_capture_tables(), "capture.dict", "file_formats.md", NULL);
+  check_tables("study", fmbi_study_tables(), "study.dict", "file_formats.md", NULL);
 #ifdef FLEXMB_TEST_FE
   check_tables("structure", fe_structure_tables(), "structure.dict", "file_formats.md",
                "fe_modal.md");
 #endif
-  check_tables("mission", fmb_mission_tables(), "scenario.dict", "missions.md", NULL);
+  check_tables("mission", fmbi_mission_tables(), "scenario.dict", "missions.md", NULL);
 }
 
 /* The tables as markdown, one table per section (test_yaml_fields --markdown): the key tables
  * the documents hold, written from the readers' own. */
-static void print_markdown(const char *name, const fmb_field *const *tables) {
+static void print_markdown(const char *name, const fmbi_field *const *tables) {
   static const char *const types[] = {"number", "vector", "integer", "true/false",
                                       "string", "choice", "section"};
   for (int i = 0; tables[i]; i++) {
     printf("\n%s, table %d\n\n| key | type | required | bounds | unit | meaning |\n"
            "|---|---|---|---|---|---|\n",
            name, i + 1);
-    for (const fmb_field *f = tables[i]; f->key; f++) {
+    for (const fmbi_field *f = tables[i]; f->key; f++) {
       char bounds[64] = "";
       if (f->type == FMB_FIELD_INT || (f->flags & FMB_FIELD_RANGE))
         snprintf(bounds, sizeof bounds, f->hi > 0 ? "%g to %g" : ">= %g", f->lo, f->hi);
@@ -235,13 +235,13 @@ static void print_markdown(const char *name, const fmb_field *const *tables) {
 
 int main(int argc, char **argv) {
   if (argc > 1 && !strcmp(argv[1], "--markdown")) {
-    print_markdown("model", fmb_model_tables());
-    print_markdown("modal", fmb_modal_tables());
-    print_markdown("scenario", fmb_scenario_tables());
-    print_markdown("prescribed", fmb_prescribed_tables());
-    print_markdown("mission", fmb_mission_tables());
-    print_markdown("capture", fmb_capture_tables());
-    print_markdown("study", fmb_study_tables());
+    print_markdown("model", fmbi_model_tables());
+    print_markdown("modal", fmbi_modal_tables());
+    print_markdown("scenario", fmbi_scenario_tables());
+    print_markdown("prescribed", fmbi_prescribed_tables());
+    print_markdown("mission", fmbi_mission_tables());
+    print_markdown("capture", fmbi_capture_tables());
+    print_markdown("study", fmbi_study_tables());
 #ifdef FLEXMB_TEST_FE
     print_markdown("structure", fe_structure_tables());
 #endif

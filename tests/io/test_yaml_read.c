@@ -20,10 +20,10 @@ static void write_bytes(const char *text, size_t len) {
   fclose(fp);
 }
 
-/* Open the bytes through the path (fmb_yaml_open) and, when text is 1, from memory
- * (fmb_yaml_open_text); returns the status of the path's, err filled. */
+/* Open the bytes through the path (fmbi_yaml_open) and, when text is 1, from memory
+ * (fmbi_yaml_open_text); returns the status of the path's, err filled. */
 static fmb_status open_bytes(const char *text, size_t len, int in_memory, fmb_error *err) {
-  fmb_yaml y;
+  fmbi_yaml y;
   struct fy_node *root;
   fmb_status st;
   fmb_error_clear(err);
@@ -32,13 +32,13 @@ static fmb_status open_bytes(const char *text, size_t len, int in_memory, fmb_er
     CHECK(copy != NULL);
     memcpy(copy, text, len);
     copy[len] = '\0';
-    st = fmb_yaml_open_text(&y, TMP, copy, len, err, &root);
+    st = fmbi_yaml_open_text(&y, TMP, copy, len, err, &root);
   } else {
     write_bytes(text, len);
-    st = fmb_yaml_open(&y, TMP, err, &root);
+    st = fmbi_yaml_open(&y, TMP, err, &root);
   }
   if (!st)
-    fmb_yaml_close(&y);
+    fmbi_yaml_close(&y);
   return st;
 }
 
@@ -111,21 +111,21 @@ static void test_size(void) {
   CHECK(fseek(fp, FMB_YAML_MAX_BYTES, SEEK_SET) == 0);
   CHECK(fputc('\n', fp) == '\n');
   fclose(fp);
-  fmb_yaml y;
+  fmbi_yaml y;
   struct fy_node *root;
   fmb_error e;
-  CHECK(fmb_yaml_open(&y, TMP, &e, &root) == FMB_ERR_INPUT);
+  CHECK(fmbi_yaml_open(&y, TMP, &e, &root) == FMB_ERR_INPUT);
   check_error(&e, FMB_ERR_INPUT, TMP, 0, "more than the 256 MiB");
   remove(TMP);
 }
 
 static void test_messages(void) {
   /* what was there before the check is unchanged: a missing file, a syntax error's line */
-  fmb_yaml y;
+  fmbi_yaml y;
   struct fy_node *root;
   fmb_error e;
   remove(TMP);
-  CHECK(fmb_yaml_open(&y, TMP, &e, &root) == FMB_ERR_IO);
+  CHECK(fmbi_yaml_open(&y, TMP, &e, &root) == FMB_ERR_IO);
   check_error(&e, FMB_ERR_IO, TMP, 0, "cannot open file: No such file or directory");
   REFUSED("a: 1\nb: c: d\n", 2, "YAML syntax error");
   REFUSED("- 1\n- 2\n", 1, "must be a mapping");

@@ -21,7 +21,7 @@ static void coupled_vibration(const char *scenario) {
   fmb_data *d = fmb_data_create(sc->model, &sc->options, &err);
   double rate = 0, omega = 0;
   CHECK(fmb_linear_rate_max(sc->model, d, 0.0, sc->state0, &rate, &err) == FMB_OK);
-  CHECK(fmb_coupled_omega_max(sc->model, &sc->options, sc->state0, &omega, &err) == FMB_OK);
+  CHECK(fmbi_coupled_omega_max(sc->model, &sc->options, sc->state0, &omega, &err) == FMB_OK);
   printf("%s: linearized |lambda|max = %.6f 1/s, coupled omega max = %.6f rad/s\n", scenario, rate,
          omega);
   /* the two differ by the finite differences, the light modal damping and the rates */

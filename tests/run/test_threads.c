@@ -79,7 +79,7 @@ static int format_far_values(int seed) {
     double mant = 1.0 + (double)((i * 7919 + seed) % 100003) / 100003.0;
     double x = ldexp(mant, (i % 2 ? 150 : -150) + (i * 13) % 700 * (i % 2 ? 1 : -1));
     char buf[64], ref[64];
-    fmb_format_double(buf, x);
+    fmbi_format_double(buf, x);
     snprintf(ref, sizeof ref, "%.17g", x);
     differs += strcmp(buf, ref) != 0;
   }

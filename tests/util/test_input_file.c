@@ -32,14 +32,14 @@ static void regular(void) {
   char *text = NULL;
   size_t len = 0;
   fmb_error e;
-  CHECK(fmb_input_read(p, 8, NULL, &text, &len, &e) == FMB_OK && len == 8 &&
+  CHECK(fmbi_input_read(p, 8, NULL, &text, &len, &e) == FMB_OK && len == 8 &&
         !strcmp(text, "t,x\n0,1\n"));
   free(text);
-  CHECK(fmb_input_read(p, 7, "the table", &text, &len, &e) == FMB_ERR_INPUT && !text && !len);
+  CHECK(fmbi_input_read(p, 7, "the table", &text, &len, &e) == FMB_ERR_INPUT && !text && !len);
   CHECK(!strcmp(e.file, p) && e.line == 0 &&
         !strcmp(e.msg, "the table is 8 bytes: more than the 7 bytes flexmb reads from a file of "
                        "its kind"));
-  CHECK(fmb_input_check(p, 8, NULL, &e) == FMB_OK);
+  CHECK(fmbi_input_check(p, 8, NULL, &e) == FMB_OK);
   fp = fmb_input_fopen(p, 8, NULL, &e);
   CHECK(fp != NULL && fgetc(fp) == 't');
   if (fp)
@@ -55,7 +55,7 @@ static void sparse(void) {
   char *text = NULL;
   size_t len = 0;
   fmb_error e;
-  CHECK(fmb_input_read(p, FMB_INPUT_MAX_YAML, NULL, &text, &len, &e) == FMB_ERR_INPUT && !text);
+  CHECK(fmbi_input_read(p, FMB_INPUT_MAX_YAML, NULL, &text, &len, &e) == FMB_ERR_INPUT && !text);
   char want[512];
   snprintf(want, sizeof want,
            "'%s' is 1073741824 bytes (1 GiB): more than the 256 MiB flexmb reads from a file of "
@@ -70,13 +70,13 @@ static void not_regular(void) {
   path_of(p, sizeof p, "fifo");
   CHECK(mkfifo(p, 0600) == 0);
   fmb_error e;
-  CHECK(fmb_input_open(p, 100, NULL, &e) == -1 && e.status == FMB_ERR_INPUT);
+  CHECK(fmbi_input_open(p, 100, NULL, &e) == -1 && e.status == FMB_ERR_INPUT);
   CHECK(strstr(e.msg, "is a FIFO (named pipe), not a regular file") != NULL);
   CHECK(fmb_input_fopen(p, 100, "the table 'fifo'", &e) == NULL &&
         !strncmp(e.msg, "the table 'fifo' is a FIFO", 26));
   path_of(p, sizeof p, "zero");
   if (mknod(p, S_IFCHR | 0600, makedev(1, 5)) == 0) {
-    CHECK(fmb_input_check(p, 100, NULL, &e) == FMB_ERR_INPUT);
+    CHECK(fmbi_input_check(p, 100, NULL, &e) == FMB_ERR_INPUT);
     CHECK(strstr(e.msg, "is a character device, not a regular file") != NULL);
   } else {
     fprintf(stderr, "  no character device made here (%s): that case left out\n", strerror(errno));
@@ -87,7 +87,7 @@ static void io_errors(void) {
   fmb_error e;
   char *text = NULL;
   size_t len = 0;
-  CHECK(fmb_input_read(dir, 100, NULL, &text, &len, &e) == FMB_ERR_IO && e.errnum == EISDIR);
+  CHECK(fmbi_input_read(dir, 100, NULL, &text, &len, &e) == FMB_ERR_IO && e.errnum == EISDIR);
   CHECK(!strcmp(e.msg, "cannot read it: Is a directory") && !strcmp(e.file, dir));
   char p[256];
   path_of(p, sizeof p, "missing.csv");
@@ -95,7 +95,7 @@ static void io_errors(void) {
   CHECK(!strcmp(e.msg, "cannot open the CSV file: No such file or directory") &&
         e.errnum == ENOENT);
   /* located where another file names it */
-  CHECK(fmb_input_locate(&e, "s.yaml", 7, "model") == FMB_ERR_IO);
+  CHECK(fmbi_input_locate(&e, "s.yaml", 7, "model") == FMB_ERR_IO);
   CHECK(!strcmp(e.file, "s.yaml") && e.line == 7 && !strcmp(e.where, "model") &&
         e.errnum == ENOENT && strstr(e.msg, "No such file") != NULL);
 }

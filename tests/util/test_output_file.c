@@ -58,7 +58,7 @@ static void test_kinds(void) {
     fmb_error err;
     /* named as the temporary file too: opened neither for writing nor removed */
     CHECK(fmb_output_open(&o, at("x.csv"), at("null"), "-o", &err) == FMB_ERR_INPUT);
-    CHECK(fmb_output_remove_stale(at("null")) == 0);
+    CHECK(fmbi_output_remove_stale(at("null")) == 0);
     struct stat s;
     CHECK(lstat(at("null"), &s) == 0 && S_ISCHR(s.st_mode));
   } else {
@@ -66,11 +66,11 @@ static void test_kinds(void) {
   }
   CHECK(mkfifo(at("fifo"), 0666) == 0);
   CHECK(refused(at("fifo"), "--summary-json", "is a FIFO"));
-  CHECK(fmb_output_remove_stale(at("fifo")) == 0 &&
-        !strcmp(fmb_path_kind(at("fifo")), "a FIFO (named pipe)"));
+  CHECK(fmbi_output_remove_stale(at("fifo")) == 0 &&
+        !strcmp(fmbi_path_kind(at("fifo")), "a FIFO (named pipe)"));
   CHECK(symlink("old.csv", at("link")) == 0);
   CHECK(refused(at("link"), "-o", "is a symbolic link (to 'old.csv')"));
-  CHECK(fmb_output_remove_stale(at("link")) == 0 && holds(at("old.csv"), "old\n"));
+  CHECK(fmbi_output_remove_stale(at("link")) == 0 && holds(at("old.csv"), "old\n"));
   CHECK(mkdir(at("d"), 0777) == 0);
   CHECK(refused(at("d"), "-o", "is a directory"));
 }
@@ -128,8 +128,8 @@ static void test_write(void) {
   waitpid(pid, &ws, 0);
   CHECK(WIFEXITED(ws) && WEXITSTATUS(ws) == 0);
   CHECK(holds(at("p.csv.partial"), "rows\n")); /* the refused writer did not empty it */
-  CHECK(fmb_output_close(&o, &err) == FMB_OK && holds(at("p.csv.partial"), "rows\n"));
-  CHECK(fmb_output_remove_stale(at("p.csv.partial")) == 1);
+  CHECK(fmbi_output_close(&o, &err) == FMB_OK && holds(at("p.csv.partial"), "rows\n"));
+  CHECK(fmbi_output_remove_stale(at("p.csv.partial")) == 1);
   /* a folder that does not exist: errno's text, FMB_ERR_IO */
   CHECK(fmb_output_open(&o, at("no/x.csv"), NULL, "-o", &err) == FMB_ERR_IO &&
         err.errnum == ENOENT && strstr(err.msg, strerror(ENOENT)));
@@ -137,14 +137,14 @@ static void test_write(void) {
 
 static void test_dirs(void) {
   fmb_error err;
-  CHECK(fmb_output_dir(at("vtk/a/b"), "--vtk", 1, &err) == FMB_OK &&
-        !strcmp(fmb_path_kind(at("vtk/a/b")), "a directory"));
-  CHECK(fmb_output_dir(at("old.csv"), "--vtk", 1, &err) == FMB_ERR_INPUT &&
+  CHECK(fmbi_output_dir(at("vtk/a/b"), "--vtk", 1, &err) == FMB_OK &&
+        !strcmp(fmbi_path_kind(at("vtk/a/b")), "a directory"));
+  CHECK(fmbi_output_dir(at("old.csv"), "--vtk", 1, &err) == FMB_ERR_INPUT &&
         strstr(err.msg, "is a regular file, not a directory"));
   CHECK(symlink("vtk", at("vlink")) == 0);
-  CHECK(fmb_output_dir(at("vlink"), "--vtk", 1, &err) == FMB_ERR_INPUT &&
+  CHECK(fmbi_output_dir(at("vlink"), "--vtk", 1, &err) == FMB_ERR_INPUT &&
         strstr(err.msg, "is a symbolic link"));
-  CHECK(fmb_output_dir(at("fifo"), "-o", 0, &err) == FMB_ERR_INPUT);
+  CHECK(fmbi_output_dir(at("fifo"), "-o", 0, &err) == FMB_ERR_INPUT);
 }
 
 int main(void) {

@@ -44,7 +44,7 @@ static void random_rotation(double R[9]) {
 /* The largest |V D V^T - A| relative to max |A|, and of |V^T V - E|; det V. */
 static void check_decomposition(const double A[9], double *rec, double *orth, double *det) {
   double V[9], ev[3], D[9] = {0}, T[9], B[9], size = 0;
-  fmb_sym3_eigen(A, V, ev);
+  fmbi_sym3_eigen(A, V, ev);
   for (int k = 0; k < 3; k++)
     D[4 * k] = ev[k];
   double Vt[9];
@@ -96,7 +96,7 @@ static void check_family(const char *what, int kind) {
 static void test_diagonal(void) {
   const double A[9] = {0.05, 0, 0, 0, 3e-7, 0, 0, 0, 12.5};
   double V[9], ev[3];
-  fmb_sym3_eigen(A, V, ev);
+  fmbi_sym3_eigen(A, V, ev);
   for (int k = 0; k < 9; k++)
     CHECK(V[k] == (k % 4 == 0));
   for (int k = 0; k < 3; k++)
@@ -107,7 +107,7 @@ static void test_diagonal(void) {
 static void test_known(void) {
   const double A[9] = {2, 1, 0, 1, 2, 0, 0, 0, 5};
   double V[9], ev[3], s[3];
-  fmb_sym3_eigen(A, V, ev);
+  fmbi_sym3_eigen(A, V, ev);
   memcpy(s, ev, sizeof s);
   if (s[0] > s[1]) {
     double t = s[0];
