@@ -123,6 +123,7 @@ set(FLEXMB_SOURCES
   src/io/modal.c
   src/io/modal_file.c
   src/io/modal_share.c
+  src/io/load_options.c
   src/io/modal_geometric.c
   src/io/modal_write.c
   src/io/model_file.c

@@ -6,14 +6,21 @@
 #include "flexmb/flexmb.h"
 #include "flexmb/files.h"
 #include "flexmb/run.h"
+#include "flexmb/study.h"
 
 int fmb_cli_run(int argc, char **argv);
+/* flexmb run in a sweep's kept worker: its loads given the sweep's modal share. */
+int fmb_cli_run_shared(int argc, char **argv, fmb_modal_share *share);
 int fmb_cli_bench(int argc, char **argv);
 int fmb_cli_eval(int argc, char **argv);
 int fmb_cli_capture(int argc, char **argv);
-/* `flexmb run` of a scenario with a mission: section: CSV, OUT.summary.json, summary. */
-int fmb_cli_run_mission(fmb_scenario *sc, const fmb_run_options *ro, const char *scen,
-                        const char *out, int quiet);
+/* The summary on stderr of a mission run that completed (lr: flexmb run of a scenario with a
+ * mission: section; out the CSV or NULL). */
+void fmb_cli_mission_report(const fmb_loaded_run *lr, const char *scen, const char *out);
+/* The report of a capture that completed: on stdout unless quiet, its clearance warning on
+ * stderr in every case. */
+void fmb_cli_capture_report(const fmb_loaded_run *lr, const char *scen, const char *out,
+                            int quiet);
 /* The header of a run's CSV (names[0..n-1], path at line: 0 when unknown) checked against
  * model m as flexmb eval reads it (cmd_eval.c): every column t, a coordinate, its rate
  * d<coord>, a torque tau_<coord> or a column flexmb run or capture writes for m, none twice, so
@@ -45,17 +52,21 @@ typedef struct fmb_cli_run_args {
   const char *scenario, *out;
   int no_output, quiet, help;
   fmb_run_options ro;
+  fmb_load_options load; /* the command's --set overrides (and a sweep worker's modal share) */
 } fmb_cli_run_args;
 /* 0 when parsed (a->help: print the usage), else the exit code (a message was printed). */
 int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_args *a);
-/* --set PATH=VALUE: one more override of the process's set, active from then on for every
- * load (flexmb/files.h); 0, or the exit code after a message. */
+/* --set PATH=VALUE: one more override of the command's set (flexmb/files.h), which its loads
+ * apply (fmb_cli_load_options); 0, or the exit code after a message. */
 int fmb_cli_set(const char *cmd, const char *spec);
+/* The command's load options: its --set overrides (NULL: none), no modal share. */
+const fmb_load_options *fmb_cli_load_options(void);
 /* 0 when every override went into a file loaded so far, else the exit code after a message. */
 int fmb_cli_overrides_used(void);
-/* A capture scenario (format: flexmb-capture) run with a's options, its report printed: what
- * flexmb capture does, and flexmb run given a capture scenario. Returns the exit code. */
-int fmb_cli_capture_scenario(const fmb_cli_run_args *a);
+/* The scenario file of a loaded (fmb_run_file_load, read as as), its warnings printed, run
+ * with a's options (fmb_run_file_exec) and reported: flexmb run of any scenario, flexmb
+ * capture. Returns the exit code. */
+int fmb_cli_run_file(const fmb_cli_run_args *a, fmb_file_format as);
 
 /* The shipped models' directory (cli/models_dir.c: $FLEXMB_MODELS, then bin/../share/flexmb/
  * models beside the executable, then the source tree, then ./models), or NULL if none holds

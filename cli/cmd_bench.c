@@ -254,7 +254,7 @@ static int node_scaling(int json, int reps, int batches) {
   }
   snprintf(path, sizeof path, "%s/post_impact_flex.yaml", models);
   fmb_error err;
-  fmb_model_spec *spec = fmb_model_spec_load(path, &err);
+  fmb_model_spec *spec = fmb_model_spec_load_opts(path, fmb_cli_load_options(), &err);
   if (!spec)
     return fmb_cli_report(&err);
   static const int counts[4] = {50, 500, 5000, 50000};
@@ -476,7 +476,7 @@ static void print_bench_header(const bench_args *ba, const char *cpu) {
  * or JSON entry. Returns 0 or the exit code. */
 static int bench_scenario(const bench_args *ba, int p, const char *csv) {
   fmb_error err;
-  fmb_scenario *sc = fmb_scenario_load(ba->paths[p], &err);
+  fmb_scenario *sc = fmb_scenario_load_opts(ba->paths[p], fmb_cli_load_options(), &err);
   if (!sc)
     return fmb_cli_report(&err);
   int used = fmb_cli_overrides_used();

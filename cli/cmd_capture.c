@@ -51,9 +51,9 @@ static void capture_usage(FILE *fp) {
               "interrupted by SIGINT/SIGTERM\n");
 }
 
-/* The report of a capture that completed, on stdout and (clearance warnings) stderr */
-static void print_capture_report(const char *scen, const char *out,
-                                 const fmb_capture_run_report *rep, int quiet) {
+void fmb_cli_capture_report(const fmb_loaded_run *lr, const char *scen, const char *out,
+                            int quiet) {
+  const fmb_capture_run_report *rep = lr->capture_report;
   if (rep->clearance_warnings)
     fprintf(stderr,
             "flexmb capture: warning: clearance below warn_distance at %ld output steps "
@@ -102,48 +102,6 @@ static void print_capture_report(const char *scen, const char *out,
   }
 }
 
-/* A capture scenario run (flexmb capture, and flexmb run given one) */
-int fmb_cli_capture_scenario(const fmb_cli_run_args *a) {
-  const char *scen = a->scenario, *out = a->no_output ? NULL : a->out;
-  fmb_run_options ro = a->ro;
-  fmb_cli_signals_install(&ro);
-  fmb_error err;
-  fmb_capture_scenario *sc = fmb_capture_scenario_load(scen, &err);
-  if (!sc) {
-    fmb_cli_signals_restore();
-    return fmb_cli_report(&err);
-  }
-  int code = fmb_cli_overrides_used();
-  if (code) {
-    fmb_cli_signals_restore();
-    fmb_capture_scenario_free(sc);
-    return code;
-  }
-  const fmb_error *warn;
-  for (int i = 0, nw = fmb_capture_scenario_warnings(sc, &warn); i < nw; i++) {
-    char buf[2048]; /* the loader's doubts, printed even with -q */
-    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&warn[i], buf, sizeof buf));
-  }
-  fmb_capture_run_report *rep = calloc(1, sizeof *rep);
-  if (!rep) {
-    fmb_cli_signals_restore();
-    fmb_capture_scenario_free(sc);
-    return fmb_cli_nomem("capture", "the capture report");
-  }
-  fmb_status st = fmb_capture_run(sc, &ro, out, rep, &err);
-  fmb_cli_signals_restore();
-  fmb_cli_print_joint_events(&rep->run.health);
-  if (st != FMB_OK) { /* what was computed is in the .partial file; no report of a result */
-    free(rep);
-    fmb_capture_scenario_free(sc);
-    return fmb_cli_report(&err);
-  }
-  print_capture_report(scen, out, rep, a->quiet);
-  free(rep);
-  fmb_capture_scenario_free(sc);
-  return 0;
-}
-
 int fmb_cli_capture(int argc, char **argv) {
   fmb_cli_run_args a;
   int code = fmb_cli_parse_run_args("capture", argc, argv, &a);
@@ -156,5 +114,5 @@ int fmb_cli_capture(int argc, char **argv) {
   fmb_file_kind(a.scenario, &info);
   if ((code = fmb_cli_file_expect("capture", a.scenario, &info, FMB_FILE_CAPTURE, NULL)))
     return code;
-  return fmb_cli_capture_scenario(&a);
+  return fmb_cli_run_file(&a, FMB_FILE_CAPTURE);
 }

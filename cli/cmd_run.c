@@ -137,7 +137,35 @@ static void print_report(const char *scen, const fmb_run_report *rep, int csv) {
           rep->nonlin_iters, rep->nonlin_fails, rep->jac_evals, rep->last_step);
 }
 
-int fmb_cli_run(int argc, char **argv) {
+int fmb_cli_run_file(const fmb_cli_run_args *a, fmb_file_format as) {
+  const char *scen = a->scenario, *out = a->no_output ? NULL : a->out;
+  fmb_run_options ro = a->ro;
+  fmb_cli_signals_install(&ro);
+  fmb_error err;
+  fmb_loaded_run *lr = fmb_run_file_load(scen, as, &a->load, &err);
+  if (!lr) {
+    fmb_cli_signals_restore();
+    return fmb_cli_report(&err);
+  }
+  for (int i = 0; i < lr->n_warnings; i++) { /* the loader's doubts, printed even with -q */
+    char buf[2048];
+    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&lr->warnings[i], buf, sizeof buf));
+  }
+  fmb_status st = fmb_run_file_exec(lr, &ro, out, &err);
+  fmb_cli_signals_restore();
+  fmb_cli_print_joint_events(&lr->report->health); /* printed even with -q, like a failure */
+  int code = st != FMB_OK ? fmb_cli_report(&err) : 0;
+  if (st == FMB_OK && lr->capture_report) /* what a failed run computed is in its .partial */
+    fmb_cli_capture_report(lr, scen, out, a->quiet);
+  else if (st == FMB_OK && !a->quiet && lr->mission_summary)
+    fmb_cli_mission_report(lr, scen, out);
+  else if (st == FMB_OK && !a->quiet)
+    print_report(scen, lr->report, out != NULL);
+  fmb_loaded_run_free(lr);
+  return code;
+}
+
+int fmb_cli_run_shared(int argc, char **argv, fmb_modal_share *share) {
   fmb_cli_run_args a;
   int code = fmb_cli_parse_run_args("run", argc, argv, &a);
   if (code || a.help) {
@@ -145,49 +173,17 @@ int fmb_cli_run(int argc, char **argv) {
       run_usage(stdout);
     return code;
   }
+  a.load.modal_share = share;
   fmb_file_info info; /* the file's format: decides: a capture runs as flexmb capture */
   fmb_file_kind(a.scenario, &info);
   if (info.kind == FMB_FILE_CAPTURE)
-    return fmb_cli_capture_scenario(&a);
+    return fmb_cli_run_file(&a, FMB_FILE_CAPTURE);
   if ((code = fmb_cli_file_expect("run", a.scenario, &info, FMB_FILE_SCENARIO,
                                   "a scenario (format: flexmb-scenario or flexmb-capture)")))
     return code;
-  const char *scen = a.scenario, *out = a.no_output ? NULL : a.out;
-  int quiet = a.quiet;
-  fmb_run_options ro = a.ro;
-  fmb_cli_signals_install(&ro);
-  fmb_error err;
-  fmb_scenario *sc = fmb_scenario_load(scen, &err);
-  if (!sc) {
-    fmb_cli_signals_restore();
-    return fmb_cli_report(&err);
-  }
-  if ((code = fmb_cli_overrides_used())) {
-    fmb_cli_signals_restore();
-    fmb_scenario_free(sc);
-    return code;
-  }
-  for (int i = 0; i < sc->n_warnings; i++) { /* the loader's doubts, printed even with -q */
-    char buf[2048];
-    fprintf(stderr, "flexmb: warning: %s\n", fmb_error_format(&sc->warnings[i], buf, sizeof buf));
-  }
-  if (sc->mission_line > 0) { /* a mission scenario: the closed loop of cli/cmd_mission.c */
-    code = fmb_cli_run_mission(sc, &ro, scen, out, quiet);
-    fmb_cli_signals_restore();
-    fmb_scenario_free(sc);
-    return code;
-  }
-  fmb_run_report rep;
-  fmb_status st = fmb_run_scenario(sc, &ro, out, &rep, &err);
-  fmb_cli_signals_restore();
-  fmb_cli_print_joint_events(&rep.health); /* printed even with -q, like a failure */
-  if (st != FMB_OK) {
-    code = fmb_cli_report(&err);
-    fmb_scenario_free(sc);
-    return code;
-  }
-  if (!quiet)
-    print_report(scen, &rep, out != NULL);
-  fmb_scenario_free(sc);
-  return 0;
+  return fmb_cli_run_file(&a, FMB_FILE_SCENARIO);
+}
+
+int fmb_cli_run(int argc, char **argv) {
+  return fmb_cli_run_shared(argc, argv, NULL);
 }

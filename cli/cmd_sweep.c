@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "flexmb/capture.h"
 #include "flexmb/files.h"
 #include "flexmb/study.h"
 
@@ -202,21 +201,6 @@ static int report(fmb_status st, const fmb_error *err) {
   return st ? fmb_cli_report(err) : 0;
 }
 
-/* The modal files of the study's scenario, read once here for every case this process forks
- * (fmb_modal_share_begin): the base scenario loaded and let go. A scenario that does not load
- * without the cases' overrides shares nothing; its cases read their files themselves. */
-static void share_modal_files(const char *scenario) {
-  fmb_modal_share_begin();
-  fmb_file_info info;
-  fmb_file_kind(scenario, &info);
-  fmb_error err;
-  fmb_error_clear(&err);
-  if (info.kind == FMB_FILE_CAPTURE)
-    fmb_capture_scenario_free(fmb_capture_scenario_load(scenario, &err));
-  else if (info.kind == FMB_FILE_SCENARIO)
-    fmb_scenario_free(fmb_scenario_load(scenario, &err));
-}
-
 /* The cases of this rank (all of them outside mpirun, or of --shard). */
 static int run_study(const sweep_args *a, int rank, int size) {
   fmb_error err;
@@ -245,7 +229,7 @@ static int run_study(const sweep_args *a, int rank, int size) {
                        !a->quiet && rank == 0,
                        rank == 0,
                        &stop_flag,
-                       fmb_cli_run,
+                       fmb_cli_run_shared, /* the sweep's modal share to each case */
                        size > 1,
                        NULL};
   if (st->optimize.enabled && a->n_shards > 1) { /* its rounds depend on one another */
@@ -257,7 +241,6 @@ static int run_study(const sweep_args *a, int rank, int size) {
     fmb_study_free(st);
     return mpi_join(size, 2);
   }
-  share_modal_files(st->scenario);
   int failed = 0, code = 0;
   fmb_status s = FMB_OK;
   if (size > 1) { /* rank 0 locks DIR, makes it and its case list, then the ranks take the
@@ -293,7 +276,6 @@ static int run_study(const sweep_args *a, int rank, int size) {
             st->optimize.enabled ? 0 : st->n_cases, st->n_cases == 1 ? "" : "s", failed, a->out,
             st->optimize.enabled ? ", answer -> optimize.json" : "");
   fmb_study_free(st);
-  fmb_modal_share_end();
   return code;
 }
 

@@ -66,7 +66,7 @@ int fmb_cli_report(const fmb_error *err) {
   /* a file that cannot be read is an I/O error, whichever file it is (on the command line, or
    * the model, modal or table file another names): the library's rule, the bindings' too */
   fmb_error_classify(&e);
-  fmb_overrides_locate(fmb_overrides_active(), &e); /* an overridden field: name the --set */
+  fmb_overrides_locate(fmb_cli_load_options()->overrides, &e); /* name the --set of a field */
   fprintf(stderr, "flexmb: %s\n", fmb_error_format(&e, buf, sizeof buf));
   if (e.status == FMB_ERR_INTERRUPTED) { /* the shell's convention: 128 + the signal */
     if (e.signum > 0 && e.signum < 64)

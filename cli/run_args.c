@@ -56,7 +56,7 @@ static const opt_def defs[] = {
 };
 #define NDEFS (int)(sizeof defs / sizeof defs[0])
 
-/* The process's overrides (--set), active for every load of the command. */
+/* The command's overrides (--set), given to every load of the command. */
 static fmb_overrides *overrides;
 
 int fmb_cli_set(const char *cmd, const char *spec) {
@@ -66,8 +66,14 @@ int fmb_cli_set(const char *cmd, const char *spec) {
     return fmb_cli_nomem(cmd, "--set");
   if (fmb_overrides_add(overrides, spec, &err))
     return fmb_cli_report(&err);
-  fmb_overrides_activate(overrides);
   return 0;
+}
+
+const fmb_load_options *fmb_cli_load_options(void) {
+  static fmb_load_options lo;
+  fmb_load_options_default(&lo);
+  lo.overrides = overrides;
+  return &lo;
 }
 
 int fmb_cli_overrides_used(void) {
@@ -222,7 +228,6 @@ static void take_flag(const opt_def *d, fmb_cli_run_args *a) {
 /* The overrides of an earlier command in this process (a sweep worker runs one case after
  * another) go: each command has only its own. */
 static void overrides_reset(void) {
-  fmb_overrides_activate(NULL);
   fmb_overrides_free(overrides);
   overrides = NULL;
 }
@@ -250,6 +255,7 @@ int fmb_cli_parse_run_args(const char *cmd, int argc, char **argv, fmb_cli_run_a
     if (code)
       return code;
   }
+  a->load = *fmb_cli_load_options();
   if (a->help)
     return 0;
   if (!a->scenario) {

@@ -79,6 +79,12 @@ FMB_API void fmb_frame_to_free_hinge_coords(const double r[3], const double A[9]
 typedef struct fmb_capture_scenario fmb_capture_scenario;
 
 FMB_API fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err);
+/* The same with load options (flexmb/files.h; opt NULL: the defaults, as
+ * fmb_capture_scenario_load): the overrides applied to the capture scenario and (model.
+ * paths) to its model file, the model's modal files taken from or kept in the share. */
+FMB_API fmb_capture_scenario *fmb_capture_scenario_load_opts(const char *path,
+                                                             const fmb_load_options *opt,
+                                                             fmb_error *err);
 FMB_API void fmb_capture_scenario_free(fmb_capture_scenario *sc);
 /* The pre-impact scene model of a loaded capture scenario. */
 FMB_API const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc);

@@ -77,18 +77,46 @@ FMB_API fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
 /* (Re)allocate n_elem >= 0 elements of the optional elements table, every index -1;
  * FMB_ERR_INPUT for n_elem < 0, FMB_ERR_NOMEM on failure. */
 FMB_API fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
-/* Modal files read once for a process's forked workers (flexmb sweep's cases): after
- * fmb_modal_share_begin, every modal file a model load parses is kept, and a later model load
- * in this process or in a child forked from it takes the kept data when the file is
- * unchanged (device, inode, size, modification time) and loaded with the same options,
- * instead of parsing it again; the same numbers. fmb_modal_share_end releases them. A
- * process-wide switch, not thread-safe: for a process that loads models in one thread. */
-FMB_API void fmb_modal_share_begin(void);
-FMB_API void fmb_modal_share_end(void);
 /* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
 FMB_API fmb_modal *fmb_modal_ref(fmb_modal *modal);
 /* Release one reference; the data are freed with the last one. NULL is ignored. */
 FMB_API void fmb_modal_free(fmb_modal *modal);
+
+/* ------------------------------------------------------------------------------------------
+ * Load options: what a load applies beyond the files themselves
+ * ---------------------------------------------------------------------------------------- */
+
+/* A set of --set overrides (the section "Overrides" below). */
+typedef struct fmb_overrides fmb_overrides;
+
+/* Modal files parsed once for many loads (a sweep's cases): a model load given a share takes
+ * the data of a modal file the share holds, when the file is unchanged (device, inode, size,
+ * modification time) and read with the same options, instead of parsing it again (the same
+ * numbers: they are a parse's result), and keeps in it every modal file it parses. The share
+ * is the caller's object: it lives in the process that made it and in the children forked
+ * from it (a sweep's workers), and is used by one load at a time. */
+typedef struct fmb_modal_share fmb_modal_share;
+
+/* A new, empty share; NULL when out of memory. */
+FMB_API fmb_modal_share *fmb_modal_share_new(void);
+/* Release the caller's share: the modal data it holds go with its last user (a scenario
+ * loaded with it keeps it for its mission's reading). NULL is ignored. */
+FMB_API void fmb_modal_share_free(fmb_modal_share *share);
+/* The number of modal files the share holds (0 for NULL). */
+FMB_API int fmb_modal_share_count(const fmb_modal_share *share);
+
+/* What a scenario, capture scenario or model load applies: nothing by default. */
+typedef struct fmb_load_options {
+  /* Overrides of the files' fields (NULL: none): applied to the parsed document of every
+   * scenario, capture scenario and model file the load opens, before its reader runs; each
+   * override's use is recorded in the set (fmb_overrides_check_used, fmb_overrides_locate). */
+  fmb_overrides *overrides;
+  /* Modal files parsed once for many loads (NULL: every modal file parsed). */
+  fmb_modal_share *modal_share;
+} fmb_load_options;
+
+/* No overrides, no share. */
+FMB_API void fmb_load_options_default(fmb_load_options *opt);
 
 /* ------------------------------------------------------------------------------------------
  * Model files (YAML, docs/file_formats.md)
@@ -98,6 +126,10 @@ FMB_API void fmb_modal_free(fmb_modal *modal);
  * loader parses and locates (syntax, fields, types, sizes, finite numbers, and the line of
  * every entry and judged field); fmb_model_compile judges the values. */
 FMB_API fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err);
+/* The same with load options (opt NULL: the defaults; fmb_model_spec_load is this with NULL):
+ * its overrides of model. paths applied, its modal files taken from or kept in the share. */
+FMB_API fmb_model_spec *fmb_model_spec_load_opts(const char *path, const fmb_load_options *opt,
+                                                 fmb_error *err);
 /* A spec generated in code, owned as a loaded one (fmb_model_spec_free), label its file for
  * messages: n bodies B1 .. Bn, body i on hinge H(i+1) of type type[i] from body
  * B(parent[i]) (0: B0), D0 the identity, coordinates q(i+1) (revolute, prismatic) or
@@ -125,6 +157,9 @@ FMB_API fmb_modal *fmb_modal_synthetic_wing(int n_nodes, int n_modes, unsigned l
 FMB_API void fmb_model_spec_free(fmb_model_spec *spec);
 /* Parse and compile; the caller owns the model (the spec is freed). */
 FMB_API fmb_model *fmb_model_load(const char *path, fmb_error *err);
+/* The same with load options (opt NULL: the defaults). */
+FMB_API fmb_model *fmb_model_load_opts(const char *path, const fmb_load_options *opt,
+                                       fmb_error *err);
 /* The same, handing over the reader's warnings (fmb_model_spec.warnings: *warnings is an
  * array the caller frees, NULL when there are none; *n_warnings its length), on failure too. */
 FMB_API fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
@@ -200,9 +235,18 @@ typedef struct fmb_scenario {
    * them: the CLI writes them to stderr as "flexmb: warning: ...". */
   int n_warnings;
   fmb_error *warnings; /* [n_warnings] */
+  /* What it was read with (internal): a copy of the load's overrides that the scenario owns
+   * (NULL: none) and its modal share, one use held; its mission is read with them
+   * (fmb_mission_load), and a run's summary lists the overrides. */
+  fmb_load_options load;
 } fmb_scenario;
 
 FMB_API fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err);
+/* The same with load options (opt NULL: the defaults; fmb_scenario_load is this with NULL):
+ * the overrides applied to the scenario and (model. paths) to its model file, the model's
+ * modal files taken from or kept in the share. */
+FMB_API fmb_scenario *fmb_scenario_load_opts(const char *path, const fmb_load_options *opt,
+                                             fmb_error *err);
 FMB_API void fmb_scenario_free(fmb_scenario *sc);
 /* fmb_input_fn that evaluates the scenario's signals; user = the scenario. */
 FMB_API int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench,
@@ -243,16 +287,16 @@ FMB_API fmb_status fmb_mjcf_write(const fmb_model *m, const char *path, const fm
  * Overrides (--set PATH=VALUE, docs/file_formats.md "Overrides")
  * ---------------------------------------------------------------------------------------- */
 
-/* A set of overrides of scenario and model fields. PATH names a field of the scenario
- * (`dt`, `mission.plan.duration`, `inputs.H4.sine.amplitude`) or, after `model.`, of its model
- * file (`model.bodies.B1.mass`); an entry of a list of named entries by its name, a list item
- * as name[i] (`model.bodies.B2.flexible.frequencies_hz[0]`). VALUE is YAML (a number, a word,
- * a flow list). While a set is active, every scenario, capture scenario and model file the
- * loaders of this thread open gets the overrides on its parsed document before its reader
- * runs: the reader judges an overridden value as one written in the file. A field the file
- * leaves out is added (the reader refuses a name it does not take, with the names it does). */
-typedef struct fmb_overrides fmb_overrides;
-
+/* A set of overrides of scenario and model fields (fmb_overrides, declared above). PATH names
+ * a field of the scenario (`dt`, `mission.plan.duration`, `inputs.H4.sine.amplitude`) or,
+ * after `model.`, of its model file (`model.bodies.B1.mass`); an entry of a list of named
+ * entries by its name, a list item as name[i] (`model.bodies.B2.flexible.frequencies_hz[0]`).
+ * VALUE is YAML (a number, a word, a flow list). A load given the set in its options
+ * (fmb_load_options) applies it to every scenario, capture scenario and model file it opens,
+ * on the parsed document before its reader runs: the reader judges an overridden value as one
+ * written in the file. A field the file leaves out is added (the reader refuses a name it does
+ * not take, with the names it does). A set records where its overrides went: it serves one
+ * load at a time. */
 FMB_API fmb_overrides *fmb_overrides_new(void);
 FMB_API void fmb_overrides_free(fmb_overrides *o);
 /* Add "PATH=VALUE" (FMB_ERR_INPUT for a malformed one or a path given twice). */
@@ -260,9 +304,6 @@ FMB_API fmb_status fmb_overrides_add(fmb_overrides *o, const char *spec, fmb_err
 FMB_API int fmb_overrides_count(const fmb_overrides *o);
 FMB_API const char *fmb_overrides_path(const fmb_overrides *o, int i);
 FMB_API const char *fmb_overrides_value(const fmb_overrides *o, int i);
-/* The set the loaders of this thread apply from now on (NULL: none); the caller keeps it. */
-FMB_API void fmb_overrides_activate(fmb_overrides *o);
-FMB_API const fmb_overrides *fmb_overrides_active(void);
 /* After the loads: an override that went into no document is an error. */
 FMB_API fmb_status fmb_overrides_check_used(const fmb_overrides *o, fmb_error *err);
 /* A loader's or the compiler's error about an overridden field (its file and line) is

@@ -10,8 +10,10 @@
 
 #include <signal.h>
 
+#include "flexmb/capture.h"
 #include "flexmb/flexmb.h"
-#include "flexmb/run.h" /* fmb_run_options, fmb_overrides (files.h) */
+#include "flexmb/mission.h"
+#include "flexmb/run.h" /* fmb_run_options, fmb_overrides and fmb_load_options (files.h) */
 
 #ifdef __cplusplus
 extern "C" {
@@ -84,10 +86,12 @@ typedef struct fmb_study_exec {
   /* The command a worker runs in itself, without exec: argv is {"run", SCENARIO, "-q", ...,
    * NULL}, the return value the case's exit code; it must leave nothing of a case to the
    * next (the worker is kept and runs case after case; a case that crashes takes its worker,
-   * and a new one runs the next case). NULL: a fork and exec of "EXE run ..." per case. The
-   * flexmb executable passes its own `flexmb run`: no program start per case, and with
-   * fmb_modal_share_begin before the sweep no parse of the modal files the sweep read. */
-  int (*run)(int argc, char **argv);
+   * and a new one runs the next case). share is the sweep's modal share (fmb_load_options),
+   * holding the modal files of the study's scenario read once before the workers were
+   * forked: a case's loads given it parse none of them again. NULL: a fork and exec of
+   * "EXE run ..." per case. The flexmb executable passes its own `flexmb run`: no program
+   * start per case, no parse of the modal files the sweep read. */
+  int (*run)(int argc, char **argv, fmb_modal_share *share);
   /* 1: other processes run the cases of the same DIR at the same time (the ranks of mpirun):
    * each process takes the next case nobody has claimed (DIR/cases/ID/claim, created
    * exclusively), so that every case runs once and a faster process runs more of them. The
@@ -123,12 +127,41 @@ FMB_API fmb_status fmb_study_summarize(const char *out, const char *const *dirs,
  * Any scenario file, run by what it is
  * ---------------------------------------------------------------------------------------- */
 
-/* Run the scenario file at path as its format says (fmb_file_kind): a capture scenario by
+/* A scenario file loaded to be run as its format says (fmb_file_kind): a capture scenario by
  * fmb_capture_run, a scenario with a mission by fmb_mission_run, any other by
- * fmb_run_scenario, writing csv and its summary JSON as each of them does. opt NULL: the
- * defaults. o (NULL: none) is active while the file loads, and each of its overrides must have
- * been used; a failure is then located at the override it names (fmb_overrides_locate). *ran
- * (ran may be NULL): "run", "mission" or "capture" once the file is loaded, "" before. */
+ * fmb_run_scenario. fmb_run_file_load reads it (what its loader finds doubtful in warnings),
+ * fmb_run_file_exec runs it (a mission's plan, its mission: section, read first) and leaves
+ * the figures in report and, for a mission or a capture, the fuller record beside it. */
+typedef struct fmb_loaded_run {
+  fmb_file_format kind;           /* FMB_FILE_SCENARIO or FMB_FILE_CAPTURE */
+  const char *what;               /* "run", "mission" or "capture" */
+  fmb_scenario *scenario;         /* a plain run's or a mission's scenario (owned), else NULL */
+  fmb_capture_scenario *capture;  /* a capture's (owned), else NULL */
+  int n_warnings;                 /* the loader's doubts, each located like an error */
+  const fmb_error *warnings;      /* [n_warnings] (status FMB_OK), owned by the scenario */
+  fmb_mission *mission;           /* a mission's plan (owned), read by fmb_run_file_exec */
+  fmb_run_report *report;         /* the run's figures after fmb_run_file_exec (zeroed before) */
+  fmb_mission_summary *mission_summary;   /* a mission's (report points into it), else NULL */
+  fmb_capture_run_report *capture_report; /* a capture's (report points into it), else NULL */
+} fmb_loaded_run;
+
+/* Load the scenario file at path with the load options opt (NULL: the defaults), and check
+ * that each of opt's overrides went into a file (fmb_overrides_check_used). as:
+ * FMB_FILE_UNKNOWN reads it as its format: line says (a capture scenario, else a scenario);
+ * FMB_FILE_SCENARIO or FMB_FILE_CAPTURE by that loader whatever the file says (a command
+ * that takes one kind). NULL on failure, err filled (not re-located at an override:
+ * fmb_overrides_locate does that). */
+FMB_API fmb_loaded_run *fmb_run_file_load(const char *path, fmb_file_format as,
+                                          const fmb_load_options *opt, fmb_error *err);
+/* Run what lr holds with the run options opt (NULL: the defaults), writing csv (NULL: none)
+ * and its summary JSON as fmb_run_scenario does; lr's report is filled in every case (a
+ * failed run's figures too), err on failure (not re-located at an override). */
+FMB_API fmb_status fmb_run_file_exec(fmb_loaded_run *lr, const fmb_run_options *opt,
+                                     const char *csv, fmb_error *err);
+FMB_API void fmb_loaded_run_free(fmb_loaded_run *lr);
+/* fmb_run_file_load and fmb_run_file_exec together, with the overrides o (NULL: none); a
+ * failure is then located at the override it names (fmb_overrides_locate). *ran (ran may be
+ * NULL): "run", "mission" or "capture" once the file is loaded, "" before. */
 FMB_API fmb_status fmb_run_file(const char *path, const fmb_run_options *opt, fmb_overrides *o,
                                 const char *csv, const char **ran, fmb_error *err);
 

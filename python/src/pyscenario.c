@@ -25,12 +25,13 @@ static int scenario_init(pyfmb_scenario *o, PyObject *args, PyObject *kw) {
     return -1;
   }
   if (st == FMB_OK) {
-    fmb_overrides_activate(o2);
-    o->sc = fmb_scenario_load(path, &err);
+    fmb_load_options lo;
+    fmb_load_options_default(&lo);
+    lo.overrides = o2;
+    o->sc = fmb_scenario_load_opts(path, &lo, &err);
     st = o->sc ? fmb_overrides_check_used(o2, &err) : err.status;
     if (st != FMB_OK)
       fmb_overrides_locate(o2, &err);
-    fmb_overrides_activate(NULL);
   }
   fmb_overrides_free(o2);
   if (st != FMB_OK) {

@@ -5,11 +5,13 @@
 #include <string.h>
 
 #include "capture/capture_internal.h"
+#include "io/load_options.h"
 #include "engine/model_internal.h"
 #include "io/scenario_read.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
 #include "util/bounds.h"
+#include "util/errors.h"
 #include "util/suggest.h"
 #include "util/vec3.h"
 
@@ -29,6 +31,7 @@ void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
   fmb_model_spec_free(sc->spec);
   free(sc->state0);
   free(sc->warnings);
+  fmbi_load_options_release(&sc->load);
   free(sc);
 }
 
@@ -715,7 +718,7 @@ static fmb_status read_file(const fmbi_yaml *y, struct fy_node *root, void *obj)
     return st;
   if ((st = fmbi_scenario_model_path(y, root, sc->model_file, sizeof sc->model_file, &line)))
     return st;
-  if (!(sc->spec = fmb_model_spec_load(sc->model_file, y->err)) ||
+  if (!(sc->spec = fmb_model_spec_load_opts(sc->model_file, y->load, y->err)) ||
       !(sc->model = fmb_model_compile(sc->spec, y->err)))
     return y->err->status;
   const fmb_model *m = sc->model;
@@ -774,6 +777,19 @@ static void capture_scenario_destroy(void *sc) {
 }
 
 fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err) {
-  return fmbi_yaml_load(path, err, "capture scenario", sizeof(fmb_capture_scenario), read_file,
-                        capture_scenario_destroy);
+  return fmb_capture_scenario_load_opts(path, NULL, err);
+}
+
+fmb_capture_scenario *fmb_capture_scenario_load_opts(const char *path,
+                                                     const fmb_load_options *opt,
+                                                     fmb_error *err) {
+  fmb_capture_scenario *sc =
+      fmbi_yaml_load_opts(path, opt, err, "capture scenario", sizeof(fmb_capture_scenario),
+                          read_file, capture_scenario_destroy);
+  if (sc && fmbi_load_options_keep(&sc->load, opt) != 0) { /* for the summary */
+    fmb_capture_scenario_free(sc);
+    fmb_errorf(err, FMB_ERR_NOMEM, path, 0, "", "out of memory");
+    return NULL;
+  }
+  return sc;
 }

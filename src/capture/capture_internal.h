@@ -41,6 +41,7 @@ struct fmb_capture_scenario {
   double warn_distance;
   int n_warnings;      /* the loader's doubts (fmb_capture_scenario_warnings) */
   fmb_error *warnings; /* [n_warnings] */
+  fmb_load_options load; /* what it was read with: its overrides copied, for the summary */
 };
 
 struct fmbi_yaml;

@@ -435,7 +435,8 @@ fmb_status fmb_capture_run(const fmb_capture_scenario *sc, const fmb_run_options
                         .method = sc->method,
                         .options = sc->options,
                         .state0 = sc->state0,
-                        .momentum_conserved = 1}; /* contact forces are internal */
+                        .momentum_conserved = 1, /* contact forces are internal */
+                        .overrides = sc->load.overrides};
   fmb_status st = fmbi_run_execute(&base, ro, &hooks, x, csv_path, &rep->run, err);
   free(inputs.e);
   fmb_data_free(x->dpost);

@@ -205,7 +205,7 @@ fmb_status fmb_fe_structure_write_summary(const char *path, const fmb_fe_structu
 int fmb_fe_structure_inputs(const char *path, struct fmb_file_list *in) {
   if (fmb_file_list_add(in, path, "the structure file itself"))
     return -1;
-  fmbi_yaml y = {path, NULL, NULL, NULL, NULL};
+  fmbi_yaml y = {path, NULL, NULL, NULL, NULL, NULL};
   fmb_error err;
   struct fy_node *root;
   int rc = 0;

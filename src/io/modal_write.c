@@ -113,7 +113,7 @@ static int all_finite(const double *v, size_t n) {
 
 fmb_status fmb_modal_write(const char *path, const fmb_modal *m, const char *comment,
                            fmb_error *err) {
-  fmbi_yaml y = {path, err, NULL, NULL, NULL};
+  fmbi_yaml y = {path, err, NULL, NULL, NULL, NULL};
   if (!m || m->n_nodes < 1 || m->n_modes < 0)
     return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no modal data to write (n_nodes < 1)");
   size_t nn = (size_t)m->n_nodes, s = (size_t)m->n_modes;

@@ -285,6 +285,7 @@ typedef struct modal_cache {
 typedef struct model_ctx {
   modal_cache cache;
   fmb_model_spec *spec;
+  fmb_modal_share *share; /* the load's (NULL: none) */
 } model_ctx;
 
 static void modal_cache_free(modal_cache *c) {
@@ -293,8 +294,8 @@ static void modal_cache_free(modal_cache *c) {
   c->n = 0;
 }
 
-static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal_load_options *opt,
-                               int own_copy, fmb_error *err) {
+static fmb_modal *modal_cached(modal_cache *c, fmb_modal_share *share, const char *path,
+                               const fmb_modal_load_options *opt, int own_copy, fmb_error *err) {
   fmb_modal_load_options key = *opt;
   key.mirror_z = 0;
   int i = 0;
@@ -305,9 +306,9 @@ static fmb_modal *modal_cached(modal_cache *c, const char *path, const fmb_modal
   if (!c || i == MODAL_CACHE_MAX)
     return fmbi_modal_load_path(path, opt, 1, 0, err);
   if (i == c->n) { /* not read yet: parse it once, unmirrored (or take what a sweep read) */
-    fmb_modal *raw = fmbi_modal_shared(path, &key);
+    fmb_modal *raw = fmbi_modal_shared(share, path, &key);
     if (!raw && (raw = fmbi_modal_load_path(path, &key, 1, 0, err)) != NULL)
-      fmbi_modal_share_keep(path, &key, raw);
+      fmbi_modal_share_keep(share, path, &key, raw);
     if (!raw)
       return NULL;
     snprintf(c->e[i].path, sizeof c->e[i].path, "%s", path);
@@ -423,7 +424,8 @@ static fmb_status read_flexible(const fmbi_yaml *y, struct fy_node *flex, int li
                  fmbi_yaml_get(flex, "rayleigh_damping", NULL) ||
                  fmbi_yaml_get(flex, "structural_damping", NULL);
   model_ctx *ctx = y->user;
-  fmb_modal *m = modal_cached(ctx ? &ctx->cache : NULL, path, &opt, own_copy, y->err);
+  fmb_modal *m = modal_cached(ctx ? &ctx->cache : NULL, ctx ? ctx->share : NULL, path, &opt,
+                              own_copy, y->err);
   if (!m) {
     /* The error is located in the modal file; say which body asked for it. */
     fmb_error *e = y->err;
@@ -850,7 +852,7 @@ static fmb_status read_model(const fmbi_yaml *y, struct fy_node *root, void *obj
       if ((unsigned char)*c < 0x20 || *c == 0x7f)
         *c = '_';
   }
-  model_ctx ctx = {.cache = {0}, .spec = spec};
+  model_ctx ctx = {.cache = {0}, .spec = spec, .share = y->load ? y->load->modal_share : NULL};
   fmbi_yaml yc = *y;
   yc.user = &ctx;
   int has_urdf = fmbi_yaml_get(root, "urdf", NULL) != NULL; /* then bodies may be left out */
@@ -884,11 +886,16 @@ static void spec_destroy(void *spec) {
 }
 
 fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
+  return fmb_model_spec_load_opts(path, NULL, err);
+}
+
+fmb_model_spec *fmb_model_spec_load_opts(const char *path, const fmb_load_options *opt,
+                                         fmb_error *err) {
   fmb_error local;
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmbi_yaml y = {path, err, NULL, NULL, NULL};
+  fmbi_yaml y = {path, err, NULL, NULL, NULL, NULL};
   if (!path) {
     fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no model file given");
     return NULL;
@@ -898,11 +905,16 @@ fmb_model_spec *fmb_model_spec_load(const char *path, fmb_error *err) {
                    FMB_PATH_MAX - 1);
     return NULL;
   }
-  return fmbi_yaml_load(path, err, "model file", sizeof(fmb_model_spec), read_model, spec_destroy);
+  return fmbi_yaml_load_opts(path, opt, err, "model file", sizeof(fmb_model_spec), read_model,
+                             spec_destroy);
 }
 
 fmb_model *fmb_model_load(const char *path, fmb_error *err) {
-  return fmbi_model_load_inputs(path, err, NULL, NULL, NULL);
+  return fmbi_model_load_inputs(path, NULL, err, NULL, NULL, NULL);
+}
+
+fmb_model *fmb_model_load_opts(const char *path, const fmb_load_options *opt, fmb_error *err) {
+  return fmbi_model_load_inputs(path, opt, err, NULL, NULL, NULL);
 }
 
 int fmb_spec_inputs(const fmb_model_spec *spec, fmb_file_list *l) {
@@ -917,17 +929,17 @@ int fmb_spec_inputs(const fmb_model_spec *spec, fmb_file_list *l) {
 
 fmb_model *fmb_model_load_warn(const char *path, fmb_error *err, fmb_error **warnings,
                                int *n_warnings) {
-  return fmbi_model_load_inputs(path, err, warnings, n_warnings, NULL);
+  return fmbi_model_load_inputs(path, NULL, err, warnings, n_warnings, NULL);
 }
 
-fmb_model *fmbi_model_load_inputs(const char *path, fmb_error *err, fmb_error **warnings,
-                                  int *n_warnings, fmb_file_list *inputs) {
+fmb_model *fmbi_model_load_inputs(const char *path, const fmb_load_options *opt, fmb_error *err,
+                                  fmb_error **warnings, int *n_warnings, fmb_file_list *inputs) {
   fmb_error local;
   if (!err)
     err = &local;
   if (warnings)
     *warnings = NULL, *n_warnings = 0;
-  fmb_model_spec *spec = fmb_model_spec_load(path, err);
+  fmb_model_spec *spec = fmb_model_spec_load_opts(path, opt, err);
   if (!spec)
     return NULL;
   if (warnings) {

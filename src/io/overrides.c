@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "io/load_options.h"
 #include "io/yaml_read.h"
 #include "util/errors.h"
 #include "util/suggest.h"
@@ -28,9 +29,6 @@ struct fmb_overrides {
   fmbi_override *v;
 };
 
-/* The set this thread's loaders apply (fmb_overrides_activate). */
-static _Thread_local fmb_overrides *active;
-
 fmb_overrides *fmb_overrides_new(void) {
   return calloc(1, sizeof(fmb_overrides));
 }
@@ -38,8 +36,6 @@ fmb_overrides *fmb_overrides_new(void) {
 void fmb_overrides_free(fmb_overrides *o) {
   if (!o)
     return;
-  if (active == o)
-    active = NULL;
   free(o->v);
   free(o);
 }
@@ -54,11 +50,15 @@ const char *fmb_overrides_value(const fmb_overrides *o, int i) {
   return o->v[i].value;
 }
 
-void fmb_overrides_activate(fmb_overrides *o) {
-  active = o;
-}
-const fmb_overrides *fmb_overrides_active(void) {
-  return active;
+fmb_overrides *fmbi_overrides_copy(const fmb_overrides *o) {
+  fmb_overrides *c = fmb_overrides_new();
+  if (!c || !o || o->n == 0)
+    return c;
+  if (!(c->v = malloc((size_t)o->n * sizeof *c->v)))
+    return free(c), NULL;
+  memcpy(c->v, o->v, (size_t)o->n * sizeof *c->v);
+  c->n = c->cap = o->n;
+  return c;
 }
 
 /* A path: segments NAME or NAME[i][j]..., separated by dots; no empty segment. */
@@ -200,10 +200,11 @@ static struct fy_node_pair *find_pair(struct fy_node *map, const char *name, siz
   return NULL;
 }
 
-/* The item of seq whose name: is name, or NULL; names: the names there are (for messages). */
+/* The item of seq whose name: is name, or NULL; names: the names there are (for messages),
+ * close: the closest of them when none is name ("" if none is close). */
 static struct fy_node *find_named(struct fy_node *seq, const char *name, char *names, size_t nsz,
-                                  const char **close) {
-  static _Thread_local char list[64][FMB_NAME_MAX];
+                                  char close[FMB_NAME_MAX]) {
+  char list[64][FMB_NAME_MAX];
   const char *ptrs[65];
   int n = 0;
   size_t used = 0;
@@ -228,7 +229,8 @@ static struct fy_node *find_named(struct fy_node *seq, const char *name, char *n
     }
   }
   ptrs[n] = NULL;
-  *close = hit ? NULL : fmb_suggest_list(name, ptrs);
+  const char *near = hit ? NULL : fmb_suggest_list(name, ptrs);
+  snprintf(close, FMB_NAME_MAX, "%s", near ? near : "");
   return hit;
 }
 
@@ -312,12 +314,11 @@ static fmb_status step_field(apply_ctx *c, struct fy_node *map, const segment *s
 /* Into a list of named entries (bodies, hinges, ...) by the entry's name. */
 static fmb_status step_named(apply_ctx *c, struct fy_node *seq, const segment *sg, slot *sl,
                              struct fy_node **node, int *line) {
-  char names[600];
-  const char *close;
-  struct fy_node *item = find_named(seq, sg->name, names, sizeof names, &close);
+  char names[600], close[FMB_NAME_MAX];
+  struct fy_node *item = find_named(seq, sg->name, names, sizeof names, close);
   if (!item) {
     char hint[FMB_NAME_MAX + 32] = "";
-    if (close)
+    if (close[0])
       snprintf(hint, sizeof hint, "; did you mean '%s'?", close);
     return fail(c, "no entry named '%s' in this list (its names: %s)%s", sg->name, names, hint);
   }
@@ -406,6 +407,7 @@ static void doc_format(struct fy_node *root, char *buf, size_t bufsz) {
 }
 
 fmb_status fmbi_overrides_apply(const fmbi_yaml *y, struct fy_node *root) {
+  fmb_overrides *active = y->load ? y->load->overrides : NULL;
   if (!active || active->n == 0 || !root)
     return FMB_OK;
   char fmt[32];

@@ -11,6 +11,7 @@
 #include "flexmb/files.h"
 #include "io/csv.h"
 #include "io/input_files.h"
+#include "io/load_options.h"
 #include "io/scenario_read.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
@@ -113,6 +114,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->column_lines);
   free(sc->warnings);
   fmb_file_list_free(sc->inputs);
+  fmbi_load_options_release(&sc->load);
   free(sc);
 }
 
@@ -286,7 +288,7 @@ static fmb_status read_table(const fmbi_yaml *y, const char *path, const char *c
                              const char *where, fmb_signal **out) {
   table_reader r = {
       .y = y, .path = path, .column = column, .where = where, .yline = yline, .col = -1};
-  r.c = (fmbi_yaml){path, y->err, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
+  r.c = (fmbi_yaml){path, y->err, NULL, NULL, NULL, NULL}; /* errors inside the CSV name the CSV */
   char what[1100];
   snprintf(what, sizeof what, "table file '%s'", path);
   FILE *fp = fmb_input_fopen(path, FMB_INPUT_MAX_TABLE, what, y->err);
@@ -821,7 +823,7 @@ static fmb_status read_model_ref(const fmbi_yaml *y, struct fy_node *root, fmb_s
     return st;
   fmb_error *w = NULL;
   int nw = 0;
-  sc->model = fmbi_model_load_inputs(sc->model_file, y->err, &w, &nw, sc->inputs);
+  sc->model = fmbi_model_load_inputs(sc->model_file, y->load, y->err, &w, &nw, sc->inputs);
   for (int i = 0; i < nw; i++) /* the model reader's warnings are the scenario's too */
     fmbi_scenario_warn(&sc->warnings, &sc->n_warnings, w[i].file, w[i].line, w[i].where, "%s",
                        w[i].msg);
@@ -985,6 +987,17 @@ static void scenario_destroy(void *sc) {
 }
 
 fmb_scenario *fmb_scenario_load(const char *path, fmb_error *err) {
-  return fmbi_yaml_load(path, err, "scenario file", sizeof(fmb_scenario), read_scenario,
-                        scenario_destroy);
+  return fmb_scenario_load_opts(path, NULL, err);
+}
+
+fmb_scenario *fmb_scenario_load_opts(const char *path, const fmb_load_options *opt,
+                                     fmb_error *err) {
+  fmb_scenario *sc = fmbi_yaml_load_opts(path, opt, err, "scenario file", sizeof(fmb_scenario),
+                                         read_scenario, scenario_destroy);
+  if (sc && fmbi_load_options_keep(&sc->load, opt) != 0) { /* for its mission and summary */
+    fmb_scenario_free(sc);
+    fmb_errorf(err, FMB_ERR_NOMEM, path, 0, "", "out of memory");
+    return NULL;
+  }
+  return sc;
 }

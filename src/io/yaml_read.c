@@ -139,6 +139,7 @@ static fmb_status yaml_open(fmbi_yaml *y, const char *path, char *text, size_t l
   y->doc = NULL;
   y->user = NULL;
   y->text = NULL;
+  y->load = NULL;
   *root = NULL;
   fmb_status st = text ? FMB_OK : read_text(y, path, &text, &len);
   if (st)
@@ -340,7 +341,13 @@ static fmb_status check_document(fmbi_yaml *y, const char *text, size_t len, str
 }
 
 fmb_status fmbi_yaml_open(fmbi_yaml *y, const char *path, fmb_error *err, struct fy_node **root) {
+  return fmbi_yaml_open_opts(y, path, NULL, err, root);
+}
+
+fmb_status fmbi_yaml_open_opts(fmbi_yaml *y, const char *path, const fmb_load_options *load,
+                               fmb_error *err, struct fy_node **root) {
   fmb_status st = yaml_open(y, path, NULL, 0, err, root);
+  y->load = load;
   return st ? st : check_document(y, NULL, 0, *root);
 }
 
@@ -360,17 +367,23 @@ void fmbi_yaml_close(fmbi_yaml *y) {
 
 void *fmbi_yaml_load(const char *path, fmb_error *err, const char *what, size_t size,
                      fmbi_yaml_read_fn read, void (*destroy)(void *)) {
+  return fmbi_yaml_load_opts(path, NULL, err, what, size, read, destroy);
+}
+
+void *fmbi_yaml_load_opts(const char *path, const fmb_load_options *opt, fmb_error *err,
+                          const char *what, size_t size, fmbi_yaml_read_fn read,
+                          void (*destroy)(void *)) {
   fmb_error local;
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmbi_yaml y = {path, err, NULL, NULL, NULL};
+  fmbi_yaml y = {path, err, NULL, NULL, NULL, opt};
   if (!path || strlen(path) >= FMB_PATH_MAX) {
     fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "no %s given, or its path is too long", what);
     return NULL;
   }
   struct fy_node *root;
-  if (fmbi_yaml_open(&y, path, err, &root))
+  if (fmbi_yaml_open_opts(&y, path, opt, err, &root))
     return NULL;
   void *obj = calloc(1, size);
   fmb_status st = obj ? FMB_OK : fmbi_yaml_fail(&y, FMB_ERR_NOMEM, 0, "", "out of memory");

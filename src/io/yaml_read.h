@@ -9,6 +9,7 @@
 
 #include <libfyaml.h>
 
+#include "flexmb/files.h"
 #include "flexmb/flexmb.h"
 #include "util/input_file.h"
 
@@ -18,6 +19,7 @@ typedef struct fmbi_yaml {
   struct fy_document *doc;
   void *user; /* the reader's own context (e.g. the model loader's modal-file cache) */
   char *text; /* the text the document was built from (fmbi_yaml_open_text), or NULL */
+  const fmb_load_options *load; /* the load's overrides and modal share (NULL: none) */
 } fmbi_yaml;
 
 /* The largest YAML file a loader reads (the largest shipped one, a modal file, is 0.7 MB). */
@@ -29,6 +31,9 @@ typedef struct fmbi_yaml {
  * the byte offset. The file must hold one document, and no tags, anchors or aliases (each
  * refused at its line). */
 fmb_status fmbi_yaml_open(fmbi_yaml *y, const char *path, fmb_error *err, struct fy_node **root);
+/* The same with the load options load (NULL: none) in y->load, its overrides applied. */
+fmb_status fmbi_yaml_open_opts(fmbi_yaml *y, const char *path, const fmb_load_options *load,
+                               fmb_error *err, struct fy_node **root);
 /* The same from the file's text already read (text malloc'd, len bytes; y owns it from then
  * on: freed by fmbi_yaml_close, or here on failure); path names the file in messages. The
  * same checks of the text apply. */
@@ -44,6 +49,10 @@ typedef fmb_status (*fmbi_yaml_read_fn)(const fmbi_yaml *y, struct fy_node *root
  * given to destroy and NULL is returned. */
 void *fmbi_yaml_load(const char *path, fmb_error *err, const char *what, size_t size,
                      fmbi_yaml_read_fn read, void (*destroy)(void *));
+/* The same with the load options opt (NULL: none) in the reader's y->load. */
+void *fmbi_yaml_load_opts(const char *path, const fmb_load_options *opt, fmb_error *err,
+                          const char *what, size_t size, fmbi_yaml_read_fn read,
+                          void (*destroy)(void *));
 
 /* Record an error (status, line, where, printf-style message); returns status. */
 fmb_status fmbi_yaml_fail(const fmbi_yaml *y, fmb_status status, int line, const char *where,
@@ -110,7 +119,7 @@ fmb_status fmbi_yaml_map(const fmbi_yaml *y, struct fy_node *n, int line, const 
 /* Item i of a sequence (NULL if out of range). */
 struct fy_node *fmbi_yaml_item(struct fy_node *seq, int i);
 
-/* The active overrides (flexmb/files.h) on an open document whose format takes them (scenario,
+/* The load's overrides (y->load, flexmb/files.h) on an open document whose format takes them (scenario,
  * capture scenario, model); a path that does not fit the document is an error. */
 fmb_status fmbi_overrides_apply(const fmbi_yaml *y, struct fy_node *root);
 

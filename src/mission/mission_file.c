@@ -198,7 +198,7 @@ static fmb_status resolve_task_body(const fmbi_yaml *y, const fmb_scenario *sc, 
     return FMB_OK;
   }
   fmb_error e2;
-  fmb_model_spec *spec = fmb_model_spec_load(sc->model_file, &e2);
+  fmb_model_spec *spec = fmb_model_spec_load_opts(sc->model_file, &sc->load, &e2);
   if (!spec)
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan", "cannot re-read model '%s'",
                           sc->model_file);
@@ -530,12 +530,12 @@ fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmbi_yaml y = {sc->file, err, NULL, NULL, NULL};
+  fmbi_yaml y = {sc->file, err, NULL, NULL, NULL, NULL};
   mission_defaults(sc, ms);
   if (!fmb_scenario_has_mission(sc))
     return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");
   struct fy_node *root;
-  fmb_status st = fmbi_yaml_open(&y, sc->file, err, &root);
+  fmb_status st = fmbi_yaml_open_opts(&y, sc->file, &sc->load, err, &root);
   if (st)
     return st;
   st = read_mission(&y, sc, root, ms);

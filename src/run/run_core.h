@@ -41,6 +41,7 @@ typedef struct fmbi_run_base {
   int n_columns;          /* 0: the default set (the model's columns, then the client's extra) */
   const char (*columns)[FMB_NAME_MAX];
   const int *column_lines; /* [n_columns] the line of each in the file (NULL: none) */
+  const fmb_overrides *overrides; /* the --set overrides the files were read with (NULL: none) */
 } fmbi_run_base;
 
 /* One output column: a kind of run/columns.h (or a client's, from FMB_COL_STANDARD_END on)

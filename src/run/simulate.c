@@ -60,6 +60,7 @@ void fmbi_run_base_from_scenario(const fmb_scenario *sc, fmbi_run_base *b) {
   b->n_columns = sc->n_columns;
   b->columns = (const char(*)[FMB_NAME_MAX])sc->columns;
   b->column_lines = sc->column_lines;
+  b->overrides = sc->load.overrides;
 }
 
 fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *ro, const char *csv_path,

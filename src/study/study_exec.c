@@ -208,9 +208,10 @@ static int next_job(pool *p, const fmbi_study_job *jobs, int n, int *next, int *
 }
 
 fmb_status fmbi_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
-                                const fmbi_study_job *jobs, int n, int *n_failed, fmb_error *err) {
+                                fmb_modal_share *share, const fmbi_study_job *jobs, int n,
+                                int *n_failed, fmb_error *err) {
   pool p = {st, ex, n, 0, 0, 0, 0, fmb_now_s(), 0};
-  fmbi_study_launcher *l = fmbi_study_launcher_new(st, ex, jobs, n);
+  fmbi_study_launcher *l = fmbi_study_launcher_new(st, ex, share, jobs, n);
   if (!l)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   int next = 0, running = 0, interrupted = 0, i, ws, got;

@@ -29,16 +29,19 @@ typedef struct fmbi_study_job {
 } fmbi_study_job;
 
 /* Run jobs[0..n-1] with ex's workers (study_exec.c); a job whose result DIR holds is skipped.
- * Each finished job leaves DIR/cases/ID/result.tsv. *n_failed counts the failed ones. */
+ * Each finished job leaves DIR/cases/ID/result.tsv. *n_failed counts the failed ones. share:
+ * the sweep's modal share, given to each case a kept worker runs (NULL: none). */
 fmb_status fmbi_study_exec_jobs(const fmb_study *st, const fmb_study_exec *ex,
-                                const fmbi_study_job *jobs, int n, int *n_failed, fmb_error *err);
+                                fmb_modal_share *share, const fmbi_study_job *jobs, int n,
+                                int *n_failed, fmb_error *err);
 
 /* The processes that run the cases (study_workers.c): kept worker processes that run case
  * after case in themselves with ex->run, else one fork and exec of ex->exe per case. At most
  * ex->workers at once. */
 typedef struct fmbi_study_launcher fmbi_study_launcher;
 fmbi_study_launcher *fmbi_study_launcher_new(const fmb_study *st, const fmb_study_exec *ex,
-                                             const fmbi_study_job *jobs, int n_jobs);
+                                             fmb_modal_share *share, const fmbi_study_job *jobs,
+                                             int n_jobs);
 /* Start jobs[i] (its directory made); 0 on success, -1 (errno) when it cannot start. */
 int fmbi_study_launch(fmbi_study_launcher *l, int i);
 /* Wait until a case ends: 1 with *job and its wait status *ws; 0 when a signal came first
@@ -75,8 +78,8 @@ fmb_status fmbi_study_summarize_some(const char *out, const char *const *dirs, i
                                      fmb_error *err);
 /* The optimization of st (study_optimize.c): rounds of cases through fmbi_study_exec_jobs,
  * the answer in DIR/optimize.json. */
-fmb_status fmbi_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex, int *n_failed,
-                                   fmb_error *err);
+fmb_status fmbi_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex,
+                                   fmb_modal_share *share, int *n_failed, fmb_error *err);
 
 /* In a process forked from the lock's holder (a kept worker): its copy of the lock's
  * descriptor closed, so that only the holder keeps DIR locked (a worker that outlives the

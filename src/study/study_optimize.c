@@ -95,6 +95,7 @@ static int feasible(const fmb_study_optimize *o, const fmbi_study_result *r, cha
 typedef struct opt_ctx {
   const fmb_study *st;
   const fmb_study_exec *ex;
+  fmb_modal_share *share; /* the sweep's modal share (NULL: none) */
   int count, failed;
   char (*paths)[FMB_STUDY_PATH]; /* the fixed overrides' paths, then the parameter */
   char ids[MAX_EVALS][FMB_STUDY_ID], vals[MAX_EVALS][FMB_STUDY_TEXT]; /* the cases so far */
@@ -127,7 +128,7 @@ static fmb_status evaluate(opt_ctx *c, const double *x, int n, int *ok, fmb_erro
                                         err); /* every case so far */
   int failed = 0;
   if (!s)
-    s = fmbi_study_exec_jobs(st, c->ex, jobs, n, &failed, err);
+    s = fmbi_study_exec_jobs(st, c->ex, c->share, jobs, n, &failed, err);
   c->failed += failed;
   c->count += n;
   for (int k = 0; !s && k < n; k++) {
@@ -185,14 +186,14 @@ static int first_ok(const int *ok, int n) {
   return k;
 }
 
-fmb_status fmbi_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex, int *n_failed,
-                                   fmb_error *err) {
+fmb_status fmbi_study_optimize_run(const fmb_study *st, const fmb_study_exec *ex,
+                                   fmb_modal_share *share, int *n_failed, fmb_error *err) {
   const fmb_study_optimize *o = &st->optimize;
   opt_ctx *c = calloc(1, sizeof *c);
   char(*paths)[FMB_STUDY_PATH] = calloc((size_t)st->n_fixed + 1, sizeof *paths);
   if (!c || !paths)
     return free(c), free(paths), fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  c->st = st, c->ex = ex, c->paths = paths;
+  c->st = st, c->ex = ex, c->share = share, c->paths = paths;
   for (int k = 0; k < st->n_fixed; k++)
     memcpy(paths[k], st->fixed_path[k], FMB_STUDY_PATH);
   memcpy(paths[st->n_fixed], o->parameter, FMB_STUDY_PATH);

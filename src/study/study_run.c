@@ -161,6 +161,26 @@ fmb_status fmb_study_prepare(const fmb_study *st, const fmb_study_exec *ex, fmb_
   return s;
 }
 
+/* The sweep's modal share for the cases its kept workers run: the modal files of the study's
+ * scenario, read here once, before the workers are forked (the base scenario loaded with the
+ * share and let go). A scenario that does not load without the cases' overrides leaves the
+ * share empty: each worker keeps what its first case reads. NULL when out of memory (the
+ * cases then read their files themselves). */
+static fmb_modal_share *sweep_share(const fmb_study *st) {
+  fmb_load_options lo;
+  fmb_load_options_default(&lo);
+  if (!(lo.modal_share = fmb_modal_share_new()))
+    return NULL;
+  fmb_error err;
+  fmb_file_info info;
+  fmb_file_kind(st->scenario, &info);
+  if (info.kind == FMB_FILE_CAPTURE)
+    fmb_capture_scenario_free(fmb_capture_scenario_load_opts(st->scenario, &lo, &err));
+  else if (info.kind == FMB_FILE_SCENARIO)
+    fmb_scenario_free(fmb_scenario_load_opts(st->scenario, &lo, &err));
+  return lo.modal_share;
+}
+
 /* fmb_study_run with DIR locked. */
 static fmb_status run_locked(const fmb_study *st, const fmb_study_exec *ex, int write_summary,
                              int *n_failed, fmb_error *err) {
@@ -168,9 +188,12 @@ static fmb_status run_locked(const fmb_study *st, const fmb_study_exec *ex, int 
   if (!ids)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   fmb_status s = ex->prepare ? prepare_dir(st, ex, ids, err) : FMB_OK;
+  fmb_modal_share *share = !s && ex->run ? sweep_share(st) : NULL; /* the sweep's, freed here */
   if (!s && st->optimize.enabled) {
     free(ids);
-    return fmbi_study_optimize_run(st, ex, n_failed, err);
+    s = fmbi_study_optimize_run(st, ex, share, n_failed, err);
+    fmb_modal_share_free(share);
+    return s;
   }
   char(*paths)[FMB_STUDY_PATH] = NULL;
   char(*vals)[FMB_STUDY_TEXT] = NULL;
@@ -179,7 +202,8 @@ static fmb_status run_locked(const fmb_study *st, const fmb_study_exec *ex, int 
   if (!s && !jobs)
     s = fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   if (!s)
-    s = fmbi_study_exec_jobs(st, ex, jobs, n, n_failed, err);
+    s = fmbi_study_exec_jobs(st, ex, share, jobs, n, n_failed, err);
+  fmb_modal_share_free(share);
   if (!s && write_summary)
     s = fmb_study_finish(st, ex, err);
   free(jobs), free(paths), free(vals), free(ids);

@@ -38,6 +38,7 @@ typedef struct slot {
 struct fmbi_study_launcher {
   const fmb_study *st;
   const fmb_study_exec *ex;
+  fmb_modal_share *share; /* the sweep's, for the cases of kept workers (NULL: none) */
   const fmbi_study_job *jobs;
   int n_jobs;
   int n;
@@ -112,7 +113,7 @@ static void worker_main(const fmbi_study_launcher *l, int fd) {
     job_dir(l, i, cdir, sizeof cdir);
     to_log(cdir);
     int argc = case_argv(l, i, cdir, argv);
-    int code = l->ex->run(argc - 1, argv + 1);
+    int code = l->ex->run(argc - 1, argv + 1, l->share);
     fflush(NULL);
     if (send(fd, &code, sizeof code, MSG_NOSIGNAL) != (ssize_t)sizeof code)
       break;
@@ -157,7 +158,8 @@ static int worker_reap(slot *s) {
 }
 
 fmbi_study_launcher *fmbi_study_launcher_new(const fmb_study *st, const fmb_study_exec *ex,
-                                             const fmbi_study_job *jobs, int n_jobs) {
+                                             fmb_modal_share *share, const fmbi_study_job *jobs,
+                                             int n_jobs) {
   fmbi_study_launcher *l = calloc(1, sizeof *l);
   int n = ex->workers > 0 ? ex->workers : 1;
   if (!l || !(l->s = calloc((size_t)n, sizeof *l->s)) ||
@@ -166,7 +168,7 @@ fmbi_study_launcher *fmbi_study_launcher_new(const fmb_study *st, const fmb_stud
       free(l->s);
     return free(l), NULL;
   }
-  l->st = st, l->ex = ex, l->jobs = jobs, l->n_jobs = n_jobs, l->n = n;
+  l->st = st, l->ex = ex, l->share = share, l->jobs = jobs, l->n_jobs = n_jobs, l->n = n;
   for (int k = 0; k < n; k++)
     l->s[k].fd = -1, l->s[k].job = -1;
   return l;

@@ -88,7 +88,6 @@ static fmb_status run(const char *path, const char *const *sets, int n, const ch
     CHECK(fmb_overrides_add(o, sets[i], err) == FMB_OK);
   fmb_status st = fmb_run_file(path, NULL, o, csv, ran, err);
   fmb_overrides_free(o);
-  CHECK(fmb_overrides_active() == NULL); /* nothing left active after the call */
   return st;
 }
 
