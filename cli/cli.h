@@ -19,8 +19,7 @@ int fmb_cli_capture(int argc, char **argv);
 void fmb_cli_mission_report(const fmb_loaded_run *lr, const char *scen, const char *out);
 /* The report of a capture that completed: on stdout unless quiet, its clearance warning on
  * stderr in every case. */
-void fmb_cli_capture_report(const fmb_loaded_run *lr, const char *scen, const char *out,
-                            int quiet);
+void fmb_cli_capture_report(const fmb_loaded_run *lr, const char *scen, const char *out, int quiet);
 /* The header of a run's CSV (names[0..n-1], path at line: 0 when unknown) checked against
  * model m as flexmb eval reads it (cmd_eval.c): every column t, a coordinate, its rate
  * d<coord>, a torque tau_<coord> or a column flexmb run or capture writes for m, none twice, so

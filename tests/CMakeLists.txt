@@ -35,6 +35,7 @@ set(FLEXMB_TESTS
   io/test_model_file
   io/test_urdf
   io/test_scenario_file
+  io/test_load_options
   io/test_yaml_read
   io/test_yaml_fields
   io/test_csv

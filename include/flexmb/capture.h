@@ -82,9 +82,8 @@ FMB_API fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_er
 /* The same with load options (flexmb/files.h; opt NULL: the defaults, as
  * fmb_capture_scenario_load): the overrides applied to the capture scenario and (model.
  * paths) to its model file, the model's modal files taken from or kept in the share. */
-FMB_API fmb_capture_scenario *fmb_capture_scenario_load_opts(const char *path,
-                                                             const fmb_load_options *opt,
-                                                             fmb_error *err);
+FMB_API fmb_capture_scenario *
+fmb_capture_scenario_load_opts(const char *path, const fmb_load_options *opt, fmb_error *err);
 FMB_API void fmb_capture_scenario_free(fmb_capture_scenario *sc);
 /* The pre-impact scene model of a loaded capture scenario. */
 FMB_API const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc);

@@ -133,14 +133,14 @@ FMB_API fmb_status fmb_study_summarize(const char *out, const char *const *dirs,
  * fmb_run_file_exec runs it (a mission's plan, its mission: section, read first) and leaves
  * the figures in report and, for a mission or a capture, the fuller record beside it. */
 typedef struct fmb_loaded_run {
-  fmb_file_format kind;           /* FMB_FILE_SCENARIO or FMB_FILE_CAPTURE */
-  const char *what;               /* "run", "mission" or "capture" */
-  fmb_scenario *scenario;         /* a plain run's or a mission's scenario (owned), else NULL */
-  fmb_capture_scenario *capture;  /* a capture's (owned), else NULL */
-  int n_warnings;                 /* the loader's doubts, each located like an error */
-  const fmb_error *warnings;      /* [n_warnings] (status FMB_OK), owned by the scenario */
-  fmb_mission *mission;           /* a mission's plan (owned), read by fmb_run_file_exec */
-  fmb_run_report *report;         /* the run's figures after fmb_run_file_exec (zeroed before) */
+  fmb_file_format kind;          /* FMB_FILE_SCENARIO or FMB_FILE_CAPTURE */
+  const char *what;              /* "run", "mission" or "capture" */
+  fmb_scenario *scenario;        /* a plain run's or a mission's scenario (owned), else NULL */
+  fmb_capture_scenario *capture; /* a capture's (owned), else NULL */
+  int n_warnings;                /* the loader's doubts, each located like an error */
+  const fmb_error *warnings;     /* [n_warnings] (status FMB_OK), owned by the scenario */
+  fmb_mission *mission;          /* a mission's plan (owned), read by fmb_run_file_exec */
+  fmb_run_report *report;        /* the run's figures after fmb_run_file_exec (zeroed before) */
   fmb_mission_summary *mission_summary;   /* a mission's (report points into it), else NULL */
   fmb_capture_run_report *capture_report; /* a capture's (report points into it), else NULL */
 } fmb_loaded_run;

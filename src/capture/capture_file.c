@@ -780,8 +780,7 @@ fmb_capture_scenario *fmb_capture_scenario_load(const char *path, fmb_error *err
   return fmb_capture_scenario_load_opts(path, NULL, err);
 }
 
-fmb_capture_scenario *fmb_capture_scenario_load_opts(const char *path,
-                                                     const fmb_load_options *opt,
+fmb_capture_scenario *fmb_capture_scenario_load_opts(const char *path, const fmb_load_options *opt,
                                                      fmb_error *err) {
   fmb_capture_scenario *sc =
       fmbi_yaml_load_opts(path, opt, err, "capture scenario", sizeof(fmb_capture_scenario),

@@ -39,8 +39,8 @@ struct fmb_capture_scenario {
   int n_clear;
   int clear[CAP_MAX_CLEAR][2];
   double warn_distance;
-  int n_warnings;      /* the loader's doubts (fmb_capture_scenario_warnings) */
-  fmb_error *warnings; /* [n_warnings] */
+  int n_warnings;        /* the loader's doubts (fmb_capture_scenario_warnings) */
+  fmb_error *warnings;   /* [n_warnings] */
   fmb_load_options load; /* what it was read with: its overrides copied, for the summary */
 };
 

@@ -424,8 +424,8 @@ static fmb_status read_flexible(const fmbi_yaml *y, struct fy_node *flex, int li
                  fmbi_yaml_get(flex, "rayleigh_damping", NULL) ||
                  fmbi_yaml_get(flex, "structural_damping", NULL);
   model_ctx *ctx = y->user;
-  fmb_modal *m = modal_cached(ctx ? &ctx->cache : NULL, ctx ? ctx->share : NULL, path, &opt,
-                              own_copy, y->err);
+  fmb_modal *m =
+      modal_cached(ctx ? &ctx->cache : NULL, ctx ? ctx->share : NULL, path, &opt, own_copy, y->err);
   if (!m) {
     /* The error is located in the modal file; say which body asked for it. */
     fmb_error *e = y->err;

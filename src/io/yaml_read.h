@@ -119,8 +119,8 @@ fmb_status fmbi_yaml_map(const fmbi_yaml *y, struct fy_node *n, int line, const 
 /* Item i of a sequence (NULL if out of range). */
 struct fy_node *fmbi_yaml_item(struct fy_node *seq, int i);
 
-/* The load's overrides (y->load, flexmb/files.h) on an open document whose format takes them (scenario,
- * capture scenario, model); a path that does not fit the document is an error. */
+/* The load's overrides (y->load, flexmb/files.h) on an open document whose format takes them
+ * (scenario, capture scenario, model); a path that does not fit the document is an error. */
 fmb_status fmbi_overrides_apply(const fmbi_yaml *y, struct fy_node *root);
 
 /* Check "format: <format>" and "version: 1" at the top of a document. */

@@ -40,7 +40,7 @@ typedef struct fmbi_run_base {
   int momentum_conserved; /* free-floating, no external wrench: the monitor checks p and L */
   int n_columns;          /* 0: the default set (the model's columns, then the client's extra) */
   const char (*columns)[FMB_NAME_MAX];
-  const int *column_lines; /* [n_columns] the line of each in the file (NULL: none) */
+  const int *column_lines;        /* [n_columns] the line of each in the file (NULL: none) */
   const fmb_overrides *overrides; /* the --set overrides the files were read with (NULL: none) */
 } fmbi_run_base;
 

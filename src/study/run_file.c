@@ -59,8 +59,8 @@ static fmb_status load_scenario(fmb_loaded_run *lr, const char *path, const fmb_
   return FMB_OK;
 }
 
-fmb_loaded_run *fmb_run_file_load(const char *path, fmb_file_format as,
-                                  const fmb_load_options *opt, fmb_error *err) {
+fmb_loaded_run *fmb_run_file_load(const char *path, fmb_file_format as, const fmb_load_options *opt,
+                                  fmb_error *err) {
   fmb_error_clear(err);
   fmb_loaded_run *lr = calloc(1, sizeof *lr);
   if (!lr) {
@@ -70,8 +70,8 @@ fmb_loaded_run *fmb_run_file_load(const char *path, fmb_file_format as,
   fmb_file_info info;
   if (as != FMB_FILE_SCENARIO && as != FMB_FILE_CAPTURE)
     as = fmb_file_kind(path, &info) == FMB_FILE_CAPTURE ? FMB_FILE_CAPTURE : FMB_FILE_SCENARIO;
-  fmb_status st = as == FMB_FILE_CAPTURE ? load_capture(lr, path, opt, err)
-                                         : load_scenario(lr, path, opt, err);
+  fmb_status st =
+      as == FMB_FILE_CAPTURE ? load_capture(lr, path, opt, err) : load_scenario(lr, path, opt, err);
   if (st == FMB_OK)
     st = fmb_overrides_check_used(opt ? opt->overrides : NULL, err);
   if (st != FMB_OK) {

@@ -29,6 +29,13 @@
 
 #define MAX_ARGS 512
 
+/* A case's command line: its arguments and the text of its options. */
+typedef struct case_cmd {
+  char *argv[2 * MAX_ARGS + 12];
+  char sets[MAX_ARGS][FMB_STUDY_PATH + FMB_STUDY_TEXT + 2];
+  char out[FMB_PATH_MAX], js[FMB_PATH_MAX];
+} case_cmd;
+
 typedef struct slot {
   pid_t pid; /* the worker (kept workers) or the case's process; 0: none */
   int fd;    /* the worker's socket (kept workers), else -1 */
@@ -44,19 +51,20 @@ struct fmbi_study_launcher {
   int n;
   slot *s;           /* [n] */
   struct pollfd *pf; /* [n] */
+  case_cmd *cmd;     /* the command of the case a child process runs */
 };
 
-/* The case's command: "EXE run SCENARIO -q -o OUT.csv --set ..." into argv (static
- * storage: one case per process at a time). A study that keeps only the summaries runs its
+/* The case's command: "EXE run SCENARIO -q -o OUT.csv --set ..." into l->cmd (one case per
+ * process at a time: the child's copy of it). A study that keeps only the summaries runs its
  * cases with --no-output --summary-json OUT.summary.json: the same summary (every row's
  * bookkeeping is done without the CSV) without writing and deleting a CSV per case. Returns
  * argc. */
-static int case_argv(const fmbi_study_launcher *l, int i, const char *cdir, char **argv) {
-  static char sets[MAX_ARGS][FMB_STUDY_PATH + FMB_STUDY_TEXT + 2];
-  static char out[FMB_PATH_MAX], js[FMB_PATH_MAX];
+static int case_argv(const fmbi_study_launcher *l, int i, const char *cdir) {
+  char **argv = l->cmd->argv, (*sets)[FMB_STUDY_PATH + FMB_STUDY_TEXT + 2] = l->cmd->sets;
+  char *out = l->cmd->out, *js = l->cmd->js;
   const fmbi_study_job *j = &l->jobs[i];
-  fmbi_study_path(out, sizeof out, cdir, "out.csv", NULL);
-  fmbi_study_path(js, sizeof js, cdir, "out.summary.json", NULL);
+  fmbi_study_path(out, FMB_PATH_MAX, cdir, "out.csv", NULL);
+  fmbi_study_path(js, FMB_PATH_MAX, cdir, "out.summary.json", NULL);
   int a = 0;
   argv[a++] = (char *)l->ex->exe, argv[a++] = "run", argv[a++] = (char *)l->st->scenario;
   argv[a++] = "-q";
@@ -106,13 +114,13 @@ static void job_dir(const fmbi_study_launcher *l, int i, char *cdir, size_t n) {
 
 /* A kept worker: job indices in, exit codes out, until the sweep closes its socket. */
 static void worker_main(const fmbi_study_launcher *l, int fd) {
-  static char *argv[2 * MAX_ARGS + 12];
+  char **argv = l->cmd->argv;
   int i;
   while (recv(fd, &i, sizeof i, MSG_WAITALL) == (ssize_t)sizeof i && i >= 0 && i < l->n_jobs) {
     char cdir[FMB_PATH_MAX];
     job_dir(l, i, cdir, sizeof cdir);
     to_log(cdir);
-    int argc = case_argv(l, i, cdir, argv);
+    int argc = case_argv(l, i, cdir);
     int code = l->ex->run(argc - 1, argv + 1, l->share);
     fflush(NULL);
     if (send(fd, &code, sizeof code, MSG_NOSIGNAL) != (ssize_t)sizeof code)
@@ -163,9 +171,9 @@ fmbi_study_launcher *fmbi_study_launcher_new(const fmb_study *st, const fmb_stud
   fmbi_study_launcher *l = calloc(1, sizeof *l);
   int n = ex->workers > 0 ? ex->workers : 1;
   if (!l || !(l->s = calloc((size_t)n, sizeof *l->s)) ||
-      !(l->pf = calloc((size_t)n, sizeof *l->pf))) {
+      !(l->pf = calloc((size_t)n, sizeof *l->pf)) || !(l->cmd = calloc(1, sizeof *l->cmd))) {
     if (l)
-      free(l->s);
+      free(l->s), free(l->pf);
     return free(l), NULL;
   }
   l->st = st, l->ex = ex, l->share = share, l->jobs = jobs, l->n_jobs = n_jobs, l->n = n;
@@ -176,7 +184,6 @@ fmbi_study_launcher *fmbi_study_launcher_new(const fmb_study *st, const fmb_stud
 
 /* One fork and exec per case. */
 static int launch_exec(fmbi_study_launcher *l, int k, int i) {
-  static char *argv[2 * MAX_ARGS + 12];
   char cdir[FMB_PATH_MAX];
   job_dir(l, i, cdir, sizeof cdir);
   fflush(NULL);
@@ -184,13 +191,13 @@ static int launch_exec(fmbi_study_launcher *l, int k, int i) {
   if (pid == 0) {
     child_start(l, self);
     to_log(cdir);
-    case_argv(l, i, cdir, argv);
+    case_argv(l, i, cdir);
     /* the case is one process, not one of mpirun's ranks (flexmb run refuses to be) */
     static const char *const mpi_sizes[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE",
                                             "MPI_LOCALNRANKS"};
     for (size_t k = 0; k < sizeof mpi_sizes / sizeof mpi_sizes[0]; k++)
       unsetenv(mpi_sizes[k]);
-    execv(l->ex->exe, argv);
+    execv(l->ex->exe, l->cmd->argv);
     fprintf(stderr, "flexmb: cannot run '%s': %s\n", l->ex->exe, strerror(errno));
     _exit(4);
   }
@@ -286,5 +293,6 @@ void fmbi_study_launcher_free(fmbi_study_launcher *l) {
       worker_reap(&l->s[k]); /* its socket closed: the worker ends */
   free(l->s);
   free(l->pf);
+  free(l->cmd);
   free(l);
 }

@@ -2,7 +2,9 @@
  * (fmb_run_file, src/study/run_file.c): each shipped format recognized, a file of another or
  * of no format, a missing file and a FIFO (never blocking) left to the loaders; a plain run and
  * a capture dispatched by their format with the overrides applied, an override naming no
- * field refused before anything runs, nothing left active after the call. */
+ * field refused before anything runs; the two steps (fmb_run_file_load, fmb_run_file_exec):
+ * what a load holds before the run, a mission's plan read by the run, a command's kind
+ * forced, the run's figures and the overrides in its summary. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -114,6 +116,80 @@ static void test_runs(void) {
   CHECK(ran && !strcmp(ran, ""));
 }
 
+/* 1 when the file at path holds text. */
+static int file_has(const char *path, const char *text) {
+  FILE *fp = fopen(path, "r");
+  char buf[65536];
+  size_t n = fp ? fread(buf, 1, sizeof buf - 1, fp) : 0;
+  if (fp)
+    fclose(fp);
+  buf[n] = '\0';
+  return strstr(buf, text) != NULL;
+}
+
+static fmb_loaded_run *load(const char *path, fmb_file_format as, const char *set,
+                            fmb_overrides **o, fmb_error *err) {
+  fmb_load_options lo;
+  fmb_load_options_default(&lo);
+  *o = fmb_overrides_new();
+  if (set)
+    CHECK(fmb_overrides_add(*o, set, err) == FMB_OK);
+  lo.overrides = *o;
+  return fmb_run_file_load(path, as, &lo, err);
+}
+
+static void test_steps(void) {
+  fmb_error err;
+  fmb_overrides *o;
+  fmb_loaded_run *lr =
+      load(shipped("scenarios/V1.yaml"), FMB_FILE_UNKNOWN, "t_final=0.1", &o, &err);
+  CHECK(lr && lr->kind == FMB_FILE_SCENARIO && !strcmp(lr->what, "run"));
+  if (lr) {
+    CHECK(lr->scenario && !lr->capture && !lr->mission && !lr->mission_summary);
+    CHECK(lr->report && lr->report->rows == 0);        /* nothing run yet */
+    CHECK(lr->n_warnings == lr->scenario->n_warnings); /* the scenario's doubts */
+    CHECK(fmb_run_file_exec(lr, NULL, at("s.csv"), &err) == FMB_OK);
+    CHECK(lr->report->rows == 11 && lr->report->completed);
+    CHECK(csv_rows(at("s.csv")) == 11);
+    CHECK(file_has(at("s.summary.json"), "\"overrides\": {\"t_final\": \"0.1\"}"));
+  }
+  fmb_loaded_run_free(lr);
+  fmb_overrides_free(o);
+
+  /* a mission: its plan read by the run, with the load's overrides */
+  lr = load(shipped("scenarios/berthing_fast.yaml"), FMB_FILE_UNKNOWN, "t_final=0.2", &o, &err);
+  fmb_overrides_free(o); /* the scenario keeps what it was read with */
+  CHECK(lr && !strcmp(lr->what, "mission") && lr->mission_summary && !lr->mission);
+  if (lr) {
+    CHECK(fmb_run_file_exec(lr, NULL, NULL, &err) == FMB_OK);
+    CHECK(lr->mission && lr->report == &lr->mission_summary->run);
+    CHECK_NEAR(lr->report->t_end, 0.2, 1e-12);
+  }
+  fmb_loaded_run_free(lr);
+
+  /* a capture: by its format, or refused by the scenario loader when a command forces it */
+  lr = load(shipped("scenarios/capture.yaml"), FMB_FILE_UNKNOWN, "t_final=0.02", &o, &err);
+  CHECK(lr && lr->kind == FMB_FILE_CAPTURE && !strcmp(lr->what, "capture") && lr->capture);
+  if (lr) {
+    CHECK(lr->report == &lr->capture_report->run);
+    CHECK(fmb_run_file_exec(lr, NULL, NULL, &err) == FMB_OK);
+    CHECK(lr->report->steps > 0);
+  }
+  fmb_loaded_run_free(lr);
+  fmb_overrides_free(o);
+  lr = load(shipped("scenarios/capture.yaml"), FMB_FILE_SCENARIO, NULL, &o, &err);
+  CHECK(lr == NULL && err.status == FMB_ERR_INPUT); /* the scenario loader judges it */
+  fmb_overrides_free(o);
+  lr = load(shipped("scenarios/V1.yaml"), FMB_FILE_CAPTURE, NULL, &o, &err);
+  CHECK(lr == NULL && err.status == FMB_ERR_INPUT);
+  fmb_overrides_free(o);
+
+  /* an override that went into no file: no loaded run */
+  lr = load(shipped("scenarios/V1.yaml"), FMB_FILE_UNKNOWN, "model.no_such.x=1", &o, &err);
+  CHECK(lr == NULL && err.status == FMB_ERR_INPUT);
+  fmb_overrides_free(o);
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "%s/flexmb-run-file-XXXXXX",
            getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
@@ -121,6 +197,7 @@ int main(void) {
     return 1;
   RUN_CASE(test_kinds());
   RUN_CASE(test_runs());
+  RUN_CASE(test_steps());
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   if (system(cmd) != 0)
