@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
@@ -272,7 +273,6 @@ fmb_status fmb_output_create(fmb_output *o, const char *path, const char *option
 
 fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, const char *option,
                            fmb_error *err) {
-  static unsigned counter;
   memset(o, 0, sizeof *o);
   o->option = option;
   fmbi_copy_bounded(o->path, sizeof o->path, path);
@@ -284,8 +284,11 @@ fmb_status fmb_output_open(fmb_output *o, const char *path, const char *tmp, con
     fmbi_copy_bounded(o->tmp, sizeof o->tmp, tmp);
     fd = fmbi_output_open_fd(o->tmp, FMB_OUTPUT_EMPTY);
   } else {
+    /* a name of this process and this output object (no counter shared by threads) */
+    unsigned id = (unsigned)((uintptr_t)o >> 4);
     for (int attempt = 0; attempt < 100; attempt++) {
-      snprintf(o->tmp, sizeof o->tmp, "%s.%ld-%u.tmp", path, (long)getpid(), counter++);
+      snprintf(o->tmp, sizeof o->tmp, "%s.%ld-%u.tmp", path, (long)getpid(),
+               id + (unsigned)attempt);
       if ((fd = fmbi_output_open_fd(o->tmp, FMB_OUTPUT_NEW)) >= 0 || errno != EEXIST)
         break;
     }
