@@ -35,7 +35,6 @@ set(FLEXMB_TESTS
   io/test_model_file
   io/test_urdf
   io/test_scenario_file
-  io/test_load_options
   io/test_yaml_read
   io/test_yaml_fields
   io/test_csv
@@ -83,6 +82,7 @@ set_tests_properties(test_cli_limits PROPERTIES SKIP_RETURN_CODE 77)
 # Two whole runs in two threads at once (the library keeps no mutable global state).
 find_package(Threads REQUIRED)
 flexmb_add_test(run/test_threads Threads::Threads)
+flexmb_add_test(io/test_load_options Threads::Threads)
 
 if(TARGET flexmb_fe)
   foreach(t fe/test_fe_element fe/test_fe_bc fe/test_fe_modal fe/test_fe_leissa

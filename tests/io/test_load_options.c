@@ -4,8 +4,9 @@
  * them (its mission read with its overrides after the caller's set is gone, the copy's
  * entries); a modal share reused across loads (the same parsed data, nothing parsed twice),
  * its absence (each load its own parse, the same numbers), and a file changed since it was
- * kept (parsed again). */
+ * kept (parsed again); two threads loading at once, each with its own set. */
 #include <fcntl.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -211,11 +212,49 @@ static void test_share_changed_file(void) {
   CHECK(system(cmd) == 0);
 }
 
+/* Loads of V1 with the set "t_final=T" in a thread of its own: 1 when each got T. */
+typedef struct loader {
+  double t_final;
+  int ok;
+} loader;
+
+static void *load_many(void *arg) {
+  loader *w = arg;
+  char spec[64], path[1024]; /* (shipped()'s buffers are not the threads') */
+  snprintf(spec, sizeof spec, "t_final=%g", w->t_final);
+  snprintf(path, sizeof path, "%s/models/scenarios/V1.yaml", FLEXMB_SOURCE_DIR);
+  fmb_overrides *o = fmb_overrides_new(); /* (no CHECK here: its counts are the main thread's) */
+  fmb_error e0;
+  w->ok = o && fmb_overrides_add(o, spec, &e0) == FMB_OK;
+  fmb_load_options lo;
+  fmb_load_options_default(&lo);
+  lo.overrides = o;
+  for (int k = 0; k < 20; k++) {
+    fmb_error err;
+    fmb_scenario *sc = fmb_scenario_load_opts(path, &lo, &err);
+    w->ok &= sc && sc->t_final == w->t_final;
+    fmb_scenario_free(sc);
+  }
+  fmb_overrides_free(o);
+  return NULL;
+}
+
+static void test_threads(void) {
+  loader w[2] = {{0.25, 0}, {0.75, 0}};
+  pthread_t th[2];
+  for (int k = 0; k < 2; k++)
+    CHECK(pthread_create(&th[k], NULL, load_many, &w[k]) == 0);
+  for (int k = 0; k < 2; k++)
+    CHECK(pthread_join(th[k], NULL) == 0);
+  CHECK(w[0].ok && w[1].ok);
+}
+
 int main(void) {
   RUN_CASE(test_defaults());
   RUN_CASE(test_interleaved());
   RUN_CASE(test_mission_keeps_overrides());
   RUN_CASE(test_share());
   RUN_CASE(test_share_changed_file());
+  RUN_CASE(test_threads());
   TEST_MAIN_END();
 }
