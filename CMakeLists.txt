@@ -90,6 +90,8 @@ set(FLEXMB_SOURCES
   src/engine/forward.c
   src/engine/hinges.c
   src/engine/jourdain.c
+  src/engine/modal.c
+  src/engine/modal_check.c
   src/engine/outputs.c
   src/engine/solver_cholesky.c
   src/engine/solver_gauss.c
@@ -120,7 +122,6 @@ set(FLEXMB_SOURCES
   src/io/file_kind.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
-  src/io/modal.c
   src/io/modal_file.c
   src/io/modal_share.c
   src/io/modal_geometric.c

@@ -61,22 +61,6 @@ FMB_API fmb_status fmb_modal_write(const char *path, const fmb_modal *modal, con
                                    fmb_error *err);
 /* Worst deviation of sum_k m_k Phi_k^T Phi_k from the identity. */
 FMB_API double fmb_modal_normalization_error(const fmb_modal *modal);
-/* Zeroed modal data (src empty); the caller owns the one reference returned. NULL if out of
- * memory or a count < 0. */
-FMB_API fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
-/* A deep copy of src (its source record too), mirrored through the plane z = 0 when mirror is
- * 1 (the load option mirror_z); the caller owns the one reference returned. NULL if out of
- * memory. */
-FMB_API fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
-/* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
- * FMB_ERR_NOMEM on failure. */
-FMB_API fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
-/* (Re)allocate the zeroed geometric-stiffness block (n_kg = FMB_MODAL_KG_INERTIAL + 3 n_attach
- * matrices of n_modes x n_modes); FMB_ERR_NOMEM on failure. */
-FMB_API fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
-/* (Re)allocate n_elem >= 0 elements of the optional elements table, every index -1;
- * FMB_ERR_INPUT for n_elem < 0, FMB_ERR_NOMEM on failure. */
-FMB_API fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
 /* Modal files read once for a process's forked workers (flexmb sweep's cases): after
  * fmb_modal_share_begin, every modal file a model load parses is kept, and a later model load
  * in this process or in a child forked from it takes the kept data when the file is
@@ -85,10 +69,8 @@ FMB_API fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
  * process-wide switch, not thread-safe: for a process that loads models in one thread. */
 FMB_API void fmb_modal_share_begin(void);
 FMB_API void fmb_modal_share_end(void);
-/* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
-FMB_API fmb_modal *fmb_modal_ref(fmb_modal *modal);
-/* Release one reference; the data are freed with the last one. NULL is ignored. */
-FMB_API void fmb_modal_free(fmb_modal *modal);
+/* The type's lifecycle (fmb_modal_alloc, fmb_modal_copy, fmb_modal_ref, fmb_modal_free, ...)
+ * is declared with it in flexmb.h. */
 
 /* ------------------------------------------------------------------------------------------
  * Model files (YAML, docs/file_formats.md)

@@ -68,7 +68,7 @@ typedef struct fmb_modal_source {
 /* Finite-element modal data of one flexible body, in its floating frame (conventions §5).
  * Node k sits at  r_j + A_0j (s_k0 + Phi_k a)  with lumped translational mass m_k.
  * Reference counted: fmb_modal_alloc, fmb_modal_copy and fmb_modal_load return one reference,
- * fmb_modal_ref adds one and fmb_modal_free releases one (files.h); data held by several
+ * fmb_modal_ref adds one and fmb_modal_free releases one (below); data held by several
  * owners (bodies of specs) are shared, so change them only through a reference of your own. */
 #define FMB_MODAL_KG_INERTIAL 12
 typedef struct fmb_modal {
@@ -105,6 +105,27 @@ typedef struct fmb_modal {
   fmb_modal_source src; /* where the data were read, for messages */
   int refs;             /* owners (1 when made); fmb_modal_free frees the data at 0 */
 } fmb_modal;
+
+/* Zeroed modal data (src empty); the caller owns the one reference returned. NULL if out of
+ * memory or a count < 0. */
+FMB_API fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
+/* A deep copy of src (its source record too), mirrored through the plane z = 0 when mirror is
+ * 1 (the load option mirror_z); the caller owns the one reference returned. NULL if out of
+ * memory. */
+FMB_API fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
+/* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
+ * FMB_ERR_NOMEM on failure. */
+FMB_API fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
+/* (Re)allocate the zeroed geometric-stiffness block (n_kg = FMB_MODAL_KG_INERTIAL + 3 n_attach
+ * matrices of n_modes x n_modes); FMB_ERR_NOMEM on failure. */
+FMB_API fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
+/* (Re)allocate n_elem >= 0 elements of the optional elements table, every index -1;
+ * FMB_ERR_INPUT for n_elem < 0, FMB_ERR_NOMEM on failure. */
+FMB_API fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
+/* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
+FMB_API fmb_modal *fmb_modal_ref(fmb_modal *modal);
+/* Release one reference; the data are freed with the last one. NULL is ignored. */
+FMB_API void fmb_modal_free(fmb_modal *modal);
 
 /* Field lines (line of the key in the model file, 0 if none: messages then give the entry's
  * line) locate the compiler's judgement of a value read from a file. */

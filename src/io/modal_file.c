@@ -2,7 +2,7 @@
  * and where each field is, is recorded in fmb_modal.src) and the load options (keep k modes,
  * explicit mass-normalization, mirror through z = 0: the transforms are modal.c's). The
  * writer is modal_write.c's. The physical
- * judgement of the data is fmb_modal_check's (src/compiler/compile_modal.c): fmb_modal_load
+ * judgement of the data is fmb_modal_check's (src/engine/modal_check.c): fmb_modal_load
  * calls it; the model loader leaves it to fmb_model_compile. */
 #include <errno.h>
 #include <math.h>

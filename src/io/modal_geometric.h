@@ -4,6 +4,7 @@
 
 #include <stdio.h>
 
+#include "engine/modal_internal.h"
 #include "flexmb/files.h"
 #include "io/yaml_read.h"
 
@@ -16,11 +17,6 @@ extern const char *const fmbi_modal_force_names[4];
 fmb_status fmbi_modal_read_geometric(const fmbi_yaml *y, struct fy_node *root, fmb_modal *m);
 /* The block of m, if it has one, with the writer's number format num. */
 void fmbi_modal_write_geometric(FILE *fp, const fmb_modal *m, void (*num)(FILE *, double));
-/* The transforms of the loader (modal_file.c): t keeps the first t->n_modes modes of m. */
-fmb_status fmbi_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m);
-void fmbi_modal_scale_geometric(fmb_modal *m, int i, double c);
-void fmbi_modal_mirror_geometric(fmb_modal *m);
-void fmbi_modal_free_geometric(fmb_modal *m);
-int fmbi_modal_geometric_finite(const fmb_modal *m);
+/* Its transforms and checks are the type's (engine/modal_internal.h). */
 
 #endif

@@ -2,6 +2,7 @@
 #ifndef FLEXMB_MODAL_READ_H
 #define FLEXMB_MODAL_READ_H
 
+#include "engine/modal_internal.h"
 #include "flexmb/files.h"
 
 /* fmb_modal_load with the bulk tables (nodes, modes) read straight from the text when fast
@@ -12,11 +13,6 @@
 fmb_modal *fmbi_modal_load_path(const char *path, const fmb_modal_load_options *opt, int fast,
                                 int judge, fmb_error *err);
 
-/* The transforms of a load (modal.c): a copy with the first k modes (k <= m->n_modes); mode i of
- * every block scaled by c; the mirror through the plane z = 0 (positions and translations flip
- * z, rotations, axial vectors, flip x and y). */
-fmb_modal *fmbi_modal_truncate(const fmb_modal *m, int k);
-void fmbi_modal_scale_mode(fmb_modal *m, int i, double c);
-void fmbi_modal_mirror_z(fmb_modal *m);
+/* The transforms of a load are the type's (engine/modal_internal.h). */
 
 #endif

@@ -1,15 +1,18 @@
-/* The modal data type (fmb_modal, flexmb/files.h): its lifecycle (allocation, the attachment,
+/* The modal data type (fmb_modal, flexmb/flexmb.h): its lifecycle (allocation, the attachment,
  * element and geometric-stiffness arrays, references, copies) and the transforms a load applies
  * (the first k modes, a mode rescaled, the mirror through z = 0), on every block of the type.
- * Reading is modal_file.c's (and modal_geometric.c's), writing modal_write.c's; the physical
- * checks are fmb_modal_check's (src/compiler/compile_modal.c). */
+ * Its physical checks are modal_check.c's (beside it, so the compiler and the reader judge
+ * through one home); reading is src/io/modal_file.c's (and modal_geometric.c's), writing
+ * src/io/modal_write.c's. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "flexmb/files.h"
-#include "io/modal_geometric.h"
-#include "io/modal_read.h"
+#include "engine/modal_internal.h"
+
+static fmb_status truncate_geometric(fmb_modal *t, const fmb_modal *m);
+static void scale_geometric(fmb_modal *m, int i, double c);
+static void free_geometric(fmb_modal *m);
 
 /* calloc that never returns NULL for a zero count (n_modes may be 0). */
 static double *zalloc(size_t count) {
@@ -96,7 +99,7 @@ void fmb_modal_free(fmb_modal *m) {
   free(m->zeta);
   free(m->phi_t);
   free(m->phi_r);
-  fmbi_modal_free_geometric(m);
+  free_geometric(m);
   free(m);
 }
 
@@ -112,7 +115,7 @@ fmb_status fmb_modal_alloc_geometric(fmb_modal *m) {
   return FMB_OK;
 }
 
-void fmbi_modal_free_geometric(fmb_modal *m) {
+static void free_geometric(fmb_modal *m) {
   free(m->kg);
   m->kg = NULL;
   m->n_kg = 0;
@@ -166,7 +169,7 @@ fmb_modal *fmbi_modal_truncate(const fmb_modal *m, int k) {
         t->attach_phi_r[row * (size_t)k + (size_t)i] = m->attach_phi_r[row * (size_t)s + (size_t)i];
       }
   }
-  if (fmbi_modal_truncate_geometric(t, m)) {
+  if (truncate_geometric(t, m)) {
     fmb_modal_free(t);
     return NULL;
   }
@@ -186,7 +189,7 @@ void fmbi_modal_scale_mode(fmb_modal *m, int i, double c) {
     m->attach_phi_t[row * (size_t)s + (size_t)i] *= c;
     m->attach_phi_r[row * (size_t)s + (size_t)i] *= c;
   }
-  fmbi_modal_scale_geometric(m, i, c);
+  scale_geometric(m, i, c);
 }
 
 /* Mirror through the plane z = 0: positions and translations flip their z component;
@@ -220,7 +223,7 @@ void fmbi_modal_mirror_z(fmb_modal *m) {
 }
 
 /* t has k <= m->n_modes modes: the leading k x k block of every matrix. */
-fmb_status fmbi_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m) {
+static fmb_status truncate_geometric(fmb_modal *t, const fmb_modal *m) {
   if (!m->kg)
     return FMB_OK;
   if (fmb_modal_alloc_geometric(t))
@@ -234,7 +237,7 @@ fmb_status fmbi_modal_truncate_geometric(fmb_modal *t, const fmb_modal *m) {
 }
 
 /* Mode i scaled by c: row and column i of every matrix. */
-void fmbi_modal_scale_geometric(fmb_modal *m, int i, double c) {
+static void scale_geometric(fmb_modal *m, int i, double c) {
   int s = m->n_modes;
   for (int l = 0; m->kg && l < m->n_kg; l++) {
     double *K = m->kg + (size_t)l * s * s;
