@@ -85,9 +85,12 @@ flexmb_add_test(run/test_threads Threads::Threads)
 
 if(TARGET flexmb_fe)
   foreach(t fe/test_fe_element fe/test_fe_bc fe/test_fe_modal fe/test_fe_leissa
-      fe/test_fe_convergence fe/test_fe_cli fe/test_fe_geometric fe/test_fe_plate_geometric)
+      fe/test_fe_convergence fe/test_fe_cli fe/test_fe_geometric fe/test_fe_plate_geometric
+      fe/test_fe_wings)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
+  # the internals of src/fe (fe_internal.h, which includes cholmod.h)
+  target_include_directories(test_fe_wings PRIVATE ${CHOLMOD_INCLUDE_DIR})
   flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)
   if(FLEXMB_HAVE_GMSH)
     flexmb_add_test(fe/test_fe_structure flexmb_fe)

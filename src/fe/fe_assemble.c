@@ -117,9 +117,24 @@ static fmb_status number_dofs(fe_model *fm, fmb_error *err) {
 }
 
 /* The upper triangle of A = K - sigma M as triplets: the membrane (u_x, u_z) and plate
- * (u_y, r_x, r_z) element matrices of every element, then -sigma M on the diagonal.
- * Returns the number of entries. */
-static size_t element_triplets(const fe_model *fm, int *Ti, int *Tj, double *Tx) {
+ * (u_y, r_x, r_z) element matrices of every element, then -sigma M on the diagonal; k_rel != 0
+ * changes every entry of the element matrices by that factor, with pseudo-random signs from
+ * k_seed (perturb). Returns the number of entries. */
+/* Every entry of the symmetric n x n matrix K times 1 + rel s, s = +-1 from a xorshift stream
+ * of *x (the same for K_ij and K_ji) */
+static void perturb(int n, double *K, double rel, unsigned long long *x) {
+  for (int i = 0; i < n; i++)
+    for (int j = i; j < n; j++) {
+      *x ^= *x >> 12, *x ^= *x << 25, *x ^= *x >> 27; /* xorshift64 */
+      double f = (*x * 2685821657736338717ULL) >> 63 ? 1.0 + rel : 1.0 - rel;
+      K[i * n + j] *= f;
+      if (i != j)
+        K[j * n + i] *= f;
+    }
+}
+
+static size_t element_triplets(const fe_model *fm, double k_rel, unsigned long long k_seed, int *Ti,
+                               int *Tj, double *Tx) {
   const fmb_fe_plate *p = &fm->plate;
   int nx = p->nx, nz = p->nz, nnx = nx + 1;
   double a = p->width / nx, b = p->length / nz;
@@ -127,6 +142,11 @@ static size_t element_triplets(const fe_model *fm, int *Ti, int *Tj, double *Tx)
   double Km[8][8], Kb[12][12];
   fe_membrane_stiffness(a, b, p->youngs, p->poisson, p->thickness, Km);
   fe_plate_stiffness(a, b, p->youngs, p->poisson, p->thickness, p->shear_factor, Kb);
+  if (k_rel != 0.0) { /* the same change in every element: it adds up over the mesh */
+    unsigned long long x = k_seed ? k_seed : 1;
+    perturb(8, &Km[0][0], k_rel, &x);
+    perturb(12, &Kb[0][0], k_rel, &x);
+  }
   size_t nt = 0;
   for (int ez = 0; ez < nz; ez++)
     for (int ex = 0; ex < nx; ex++) {
@@ -164,7 +184,8 @@ static size_t element_triplets(const fe_model *fm, int *Ti, int *Tj, double *Tx)
 /* A = K - sigma M assembled (element_triplets) into CHOLMOD's sparse form and factored:
  * AMD ordering (deterministic, and fast enough for plate meshes); the failure of LL' proves
  * an eigenvalue below the shift */
-static fmb_status assemble_factor(fe_model *fm, double sigma, fmb_error *err) {
+static fmb_status assemble_factor(fe_model *fm, double sigma, double k_rel,
+                                  unsigned long long k_seed, fmb_error *err) {
   int nd = fm->n_dof;
   size_t nel = (size_t)fm->plate.nx * (size_t)fm->plate.nz;
   size_t nzmax = nel * (36 + 78) + (size_t)nd;
@@ -175,7 +196,7 @@ static fmb_status assemble_factor(fe_model *fm, double sigma, fmb_error *err) {
       cholmod_allocate_triplet((size_t)nd, (size_t)nd, nzmax, 1, CHOLMOD_REAL, &pen->cc);
   if (!T)
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory assembling %d DOFs", nd);
-  T->nnz = element_triplets(fm, T->i, T->j, T->x);
+  T->nnz = element_triplets(fm, k_rel, k_seed, T->i, T->j, T->x);
   if (fe_pencil_set(pen, &T))
     return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "", "out of memory assembling %d DOFs", nd);
   int rc = fe_pencil_factor(pen, NULL);
@@ -193,7 +214,8 @@ static fmb_status assemble_factor(fe_model *fm, double sigma, fmb_error *err) {
 }
 
 /* Mesh, boundary conditions, DOFs and masses, then A = K - sigma M assembled and factored */
-fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err) {
+fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, double k_rel,
+                          unsigned long long k_seed, fmb_error *err) {
   memset(fm, 0, sizeof *fm);
   fm->plate = *p;
   int nn = (p->nx + 1) * (p->nz + 1);
@@ -212,7 +234,7 @@ fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb
     st = number_dofs(fm, err);
   }
   if (st == FMB_OK)
-    st = assemble_factor(fm, sigma, err);
+    st = assemble_factor(fm, sigma, k_rel, k_seed, err);
   if (st != FMB_OK)
     fe_model_free(fm);
   return st;

@@ -23,8 +23,16 @@ typedef struct fe_model {
   fe_pencil pen;        /* A = K - sigma M and its factor */
 } fe_model;
 
-/* Mesh the plate, apply the BC, assemble A = K - sigma M and factorize it. */
-fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, fmb_error *err);
+/* Mesh the plate, apply the BC, assemble A = K - sigma M and factorize it. k_rel != 0 (tests
+ * only) assembles K from element matrices whose every entry is changed by 1 +- k_rel, the
+ * signs pseudo-random from k_seed and the same in every element: k_rel = DBL_EPSILON is one
+ * bit of the element, the scale at which another formula for the same element differs. */
+fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, double k_rel,
+                          unsigned long long k_seed, fmb_error *err);
+/* fmb_fe_solve on K perturbed at the scale k_rel (fe_model_build; 0: fmb_fe_solve itself): the
+ * rounding floor of the modes measured (tests/fe/test_fe_wings.c). */
+fmb_status fmbi_fe_solve_perturbed(const fmb_fe_plate *p, const fmb_fe_options *opt, double k_rel,
+                                   unsigned long long k_seed, fmb_fe_modes **out, fmb_error *err);
 void fe_model_free(fe_model *fm);
 
 /* Lowest n_modes eigenpairs of K x = lambda M x by block Lanczos on (K - sigma M)^-1 M.

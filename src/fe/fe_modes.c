@@ -365,6 +365,12 @@ static fmb_status solve_modes(fe_model *fm, const fmb_fe_plate *plate, const fmb
 /* Check the plate and the settings, build and factor the model, solve for the modes */
 fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fmb_fe_modes **out,
                         fmb_error *err) {
+  return fmbi_fe_solve_perturbed(plate, opt, 0.0, 0, out, err);
+}
+
+fmb_status fmbi_fe_solve_perturbed(const fmb_fe_plate *plate, const fmb_fe_options *opt,
+                                   double k_rel, unsigned long long k_seed, fmb_fe_modes **out,
+                                   fmb_error *err) {
   *out = NULL;
   fmb_fe_options o;
   if (opt)
@@ -380,7 +386,7 @@ fmb_status fmb_fe_solve(const fmb_fe_plate *plate, const fmb_fe_options *opt, fm
     return st;
   double t0 = fmb_now_s();
   fe_model fm;
-  st = fe_model_build(&fm, plate, sigma, err);
+  st = fe_model_build(&fm, plate, sigma, k_rel, k_seed, err);
   if (st != FMB_OK)
     return st;
   fmb_fe_modes *r = modes_alloc(&fm, o.n_modes, sigma);

@@ -157,7 +157,7 @@ fmb_status fmb_fe_plate_geometric(const fmb_fe_plate *p, const fmb_fe_modes *r, 
   if (md->n_modes != r->n_modes || md->n_nodes != r->n_nodes)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "", "the modal data are not the plate's");
   fe_model fm;
-  fmb_status st = fe_model_build(&fm, p, 0.0, err);
+  fmb_status st = fe_model_build(&fm, p, 0.0, 0.0, 0, err);
   if (st != FMB_OK)
     return st;
   if (fmb_modal_alloc_geometric(md) != FMB_OK) {
