@@ -10,7 +10,6 @@ if(NOT CHOLMOD_FOUND)
 endif()
 
 set(FLEXMB_FE_SOURCES
-  fe_element.c
   fe_quad4.c
   fe_tri3.c
   fe_shell.c
@@ -20,7 +19,8 @@ set(FLEXMB_FE_SOURCES
   fe_plate_geometric.c
   fe_spring.c
   fe_pencil.c
-  fe_assemble.c
+  fe_plate.c
+  structure_assemble.c
   fe_lanczos.c
   fe_modes.c
   fe_report.c)
@@ -32,7 +32,7 @@ if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
   list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_api.c gmsh_script.c gmsh_sandbox.c gmsh_mesh.c
-       structure_assemble.c structure_modes.c)
+       structure_modes.c)
   # Gmsh is loaded at the first mesh (gmsh_api.h), by its SONAME: linked, it and the ~90
   # libraries it pulls in would be relocated at the start of every flexmb process.
   set(GMSH_SONAME "")

@@ -1,26 +1,45 @@
-/* Internals of the FE modal tool (docs/fe_modal.md): element matrices, assembly, the
+/* Internals of the FE modal tool (docs/fe_modal.md): the plate as a structure, the
  * shift-invert block Lanczos solver. Not part of the public API. */
 #ifndef FLEXMB_FE_INTERNAL_H
 #define FLEXMB_FE_INTERNAL_H
 
 #include <cholmod.h>
 
-#include "fe_element.h"
 #include "fe_pencil.h"
+#include "structure.h"
 #include "flexmb/fe.h"
 #include "util/errors.h" /* fmb_errorf: errors are filled by the one helper of every layer */
 
-/* Assembled FE model of the plate: reduced DOF numbering and its pencil (fe_pencil.h). */
+/* The plate's five DOFs per node: u_x, u_y (= w, out of plane), u_z, theta_x, theta_z (the
+ * layout of fmb_fe_modes.shape), and each one's place among a structure node's six
+ * (fe_elem3d.h): the drilling rotation theta_y is a DOF of the shell but not of the plate's
+ * results. */
+enum { FE_UX = 0, FE_UY = 1, FE_UZ = 2, FE_RX = 3, FE_RZ = 4, FE_NDOF = 5 };
+static const int fe_plate_dof6[FE_NDOF] = {FE6_UX, FE6_UY, FE6_UZ, FE6_RX, FE6_RZ};
+
+/* The plate's shells' drilling factor (fe_elem3d.h): the plate has no drilling stiffness of its
+ * own, and the shell's default factor stiffens its in-plane modes by about 1e-9 relative
+ * (docs/fe_modal.md §1); this one leaves them within the rounding floor. */
+#define FE_PLATE_DRILL_FACTOR 1e-8
+
+/* The plate as a structure built in code (fe_plate.c): the rectangle's mesh and boundary
+ * conditions, assembled, constrained and factored by the structures' pipeline
+ * (structure_assemble.c). */
 typedef struct fe_model {
   fmb_fe_plate plate;
   int n_nodes;
-  int n_dof;            /* unconstrained DOFs */
-  int *dof;             /* [n_nodes][5] reduced index, -1 if constrained */
-  double *node_pos;     /* [n_nodes][3] */
-  double *node_mass;    /* [n_nodes] */
-  unsigned char *fixed; /* [n_nodes] constrained-DOF bit masks */
-  double *mdiag;        /* [n_dof] lumped mass of each reduced DOF (0 for rotations) */
-  fe_pencil pen;        /* A = K - sigma M and its factor */
+  int n_dof;               /* unconstrained DOFs */
+  const int *dof;          /* [n_nodes][6] reduced index, -1 if constrained (a.dof) */
+  const double *node_pos;  /* [n_nodes][3] (mesh.x) */
+  const double *node_mass; /* [n_nodes] lumped masses (a.tmass) */
+  unsigned char *fixed;    /* [n_nodes] bit k: plate DOF k (FE_UX ..) constrained */
+  double *mdiag;           /* [n_dof] lumped mass of each reduced DOF (0 for rotations) */
+  double *mass;            /* [n_nodes] the mesher's masses, rho t a b / 4 per element corner */
+  fe_smat mat;
+  fe_sgroup groups[3];
+  fe_structure s;
+  fe_mesh mesh;
+  fe_sasm a; /* the assembly and its pencil A = K - sigma M with its factor */
 } fe_model;
 
 /* Mesh the plate, apply the BC, assemble A = K - sigma M and factorize it. k_rel != 0 (tests
@@ -29,11 +48,11 @@ typedef struct fe_model {
  * bit of the element, the scale at which another formula for the same element differs. */
 fmb_status fe_model_build(fe_model *fm, const fmb_fe_plate *p, double sigma, double k_rel,
                           unsigned long long k_seed, fmb_error *err);
+void fe_model_free(fe_model *fm);
 /* fmb_fe_solve on K perturbed at the scale k_rel (fe_model_build; 0: fmb_fe_solve itself): the
  * rounding floor of the modes measured (tests/fe/test_fe_wings.c). */
 fmb_status fmbi_fe_solve_perturbed(const fmb_fe_plate *p, const fmb_fe_options *opt, double k_rel,
                                    unsigned long long k_seed, fmb_fe_modes **out, fmb_error *err);
-void fe_model_free(fe_model *fm);
 
 /* Lowest n_modes eigenpairs of K x = lambda M x by block Lanczos on (K - sigma M)^-1 M.
  * lambda[n_modes] ascending, X[n_modes][n_dof] with X^T M X = I. */

@@ -619,6 +619,7 @@ fmb_status fe_lanczos(fe_model *fm, int n_modes, int block, int max_basis, doubl
                       unsigned long seed, double *lambda, double *X, fe_lanczos_info *info,
                       fmb_error *err) {
   fe_eig_op op;
-  fe_pencil_op(&fm->pen, &op);
+  fe_pencil_op(&fm->a.pen, &op);
+  op.blocked = 0; /* lifted by a solve: the rotations, massless, to their residual floor */
   return fe_lanczos_op(&op, n_modes, block, max_basis, tol, seed, lambda, X, info, err);
 }

@@ -191,18 +191,18 @@ static void separate_families(const fe_model *fm, int m, double *X) {
   for (int i = 0; i < m; i++) {
     double *x = X + (size_t)i * nd, sip = 0.0, sop = 0.0;
     for (int n = 0; n < fm->n_nodes; n++) {
-      const int *dn = fm->dof + n * FE_NDOF;
+      const int *dn = fm->dof + 6 * n;
       double mn = fm->node_mass[n];
-      for (int k = FE_UX; k <= FE_UZ; k += 2)
+      for (int k = FE6_UX; k <= FE6_UZ; k += 2)
         if (dn[k] >= 0)
           sip += mn * x[dn[k]] * x[dn[k]];
-      if (dn[FE_UY] >= 0)
-        sop += mn * x[dn[FE_UY]] * x[dn[FE_UY]];
+      if (dn[FE6_UY] >= 0)
+        sop += mn * x[dn[FE6_UY]] * x[dn[FE6_UY]];
     }
     int drop_ip = sip < 1e-20 * (sip + sop), drop_op = sop < 1e-20 * (sip + sop);
     for (int n = 0; n < fm->n_nodes; n++)
-      for (int k = 0; k < FE_NDOF; k++) {
-        int d = fm->dof[n * FE_NDOF + k], ip = k == FE_UX || k == FE_UZ;
+      for (int k = 0; k < 6; k++) { /* in plane: u_x, u_z and the drilling theta_y */
+        int d = fm->dof[6 * n + k], ip = k == FE6_UX || k == FE6_UZ || k == FE6_RY;
         if (d >= 0 && ((ip && drop_ip) || (!ip && drop_op)))
           x[d] = 0.0;
       }
@@ -283,7 +283,7 @@ static fmb_fe_modes *modes_alloc(const fe_model *fm, int m, double sigma) {
   memcpy(r->node_pos, fm->node_pos, sizeof(double) * 3 * (size_t)nn);
   memcpy(r->node_mass, fm->node_mass, sizeof(double) * (size_t)nn);
   memcpy(r->node_fixed, fm->fixed, (size_t)nn);
-  r->factor_nnz = fm->pen.cc.lnz;
+  r->factor_nnz = fm->a.pen.cc.lnz;
   return r;
 }
 
@@ -301,9 +301,9 @@ static double mode_residual(const fe_model *fm, fmb_fe_modes *r, int i, const do
     kk += kx[d] * kx[d];
     mm += mx * mx;
   }
-  double den = fmax(sqrt(kk), fabs(fm->pen.sigma) * sqrt(mm));
+  double den = fmax(sqrt(kk), fabs(fm->a.pen.sigma) * sqrt(mm));
   r->residual[i] = den > 0.0 ? sqrt(rr) / den : sqrt(rr);
-  fe_pencil_abs_kmult(&fm->pen, x, AKX);
+  fe_pencil_abs_kmult(&fm->a.pen, x, AKX);
   double aa = 0.0, q = 0.0;
   for (int d = 0; d < nd; d++) {
     aa += AKX[d] * AKX[d];
@@ -321,11 +321,11 @@ static void finish_mode(const fe_model *fm, const fmb_fe_plate *plate, fmb_fe_mo
   double *sh = r->shape + (size_t)i * nn * FE_NDOF;
   for (int n = 0; n < nn; n++)
     for (int k = 0; k < FE_NDOF; k++) {
-      int d = fm->dof[n * FE_NDOF + k];
+      int d = fm->dof[6 * n + fe_plate_dof6[k]];
       sh[n * FE_NDOF + k] = d >= 0 ? x[d] : 0.0;
     }
   fix_sign(nn, sh);
-  classify(plate, r->node_mass, sh, r->omega2[i], fm->pen.sigma, DBL_EPSILON * q, &r->type[i],
+  classify(plate, r->node_mass, sh, r->omega2[i], fm->a.pen.sigma, DBL_EPSILON * q, &r->type[i],
            &r->inplane_share[i], &r->antisym_share[i]);
   /* a rigid-body mode has no stiffness: its frequency is 0, omega2 keeps the rounding */
   r->freq_hz[i] = r->type[i] == FMB_FE_MODE_RIGID ? 0.0 : sqrt(r->omega2[i]) / (2.0 * FE_PI);
@@ -349,7 +349,7 @@ static fmb_status solve_modes(fe_model *fm, const fmb_fe_plate *plate, const fmb
     r->basis_size = info.basis_size;
     r->n_solves = info.n_solves;
     separate_families(fm, m, X);
-    st = fe_pencil_kmult(&fm->pen, m, X, KX, err);
+    st = fe_pencil_kmult(&fm->a.pen, m, X, KX, err);
   }
   for (int i = 0; i < m && st == FMB_OK; i++) {
     const double *x = X + (size_t)i * nd, *kx = KX + (size_t)i * nd;

@@ -14,7 +14,7 @@
  *   gamma_xz = sum_c (s_z,c u_x,c / (2 b) + s_x,c u_z,c / (2 a)),
  * and plane stress gives N_xx = E t / (1 - nu^2) (eps_xx + nu eps_zz), N_zz likewise,
  * N_xz = E t / (2 (1 + nu)) gamma_xz. The shell frame of a plate element (corners in the
- * order of fe_assemble.c) is e1 = x, e3 = -y, e2 = e3 x e1 = z: n = [N_xx, N_zz, N_xz].
+ * order of fe_plate.c) is e1 = x, e3 = -y, e2 = e3 x e1 = z: n = [N_xx, N_zz, N_xz].
  *
  * DOFs: fe_shell_geometric_stiffness returns K_G on six DOFs per corner with the translations
  * first (global x, y, z); the plate's nodes carry u_x, u_y, u_z, theta_x, theta_z (FE_UX ..
@@ -57,7 +57,7 @@ static fmb_status load_forces(const fe_model *fm, const fmb_fe_modes *r, const f
       fe_load_case_force(l, md->node_pos + 3 * n, md->node_mass[n], f);
       f[2] *= sz;
       for (int c = 0; c < 3; c++) {
-        int d = fm->dof[n * FE_NDOF + FE_UX + c];
+        int d = fm->dof[6 * n + FE6_UX + c];
         if (d >= 0)
           B[(size_t)l * nd + d] = f[c];
       }
@@ -77,17 +77,17 @@ static fmb_status static_solutions(fe_model *fm, int ncol, double *B, fmb_error 
   Bd.x = B;
   Bd.xtype = CHOLMOD_REAL;
   Bd.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense *U = cholmod_solve(CHOLMOD_A, fm->pen.L, &Bd, &fm->pen.cc);
+  cholmod_dense *U = cholmod_solve(CHOLMOD_A, fm->a.pen.L, &Bd, &fm->a.pen.cc);
   if (!U)
     return fmb_errorf(err, FMB_ERR_NUMERIC, NULL, 0, "",
                       "the static solve of the load cases "
                       "failed");
   memcpy(B, U->x, sizeof(double) * Bd.nzmax);
-  cholmod_free_dense(&U, &fm->pen.cc);
+  cholmod_free_dense(&U, &fm->a.pen.cc);
   return FMB_OK;
 }
 
-/* element (ex, ez)'s corners (the order of fe_assemble.c) and its membrane resultants under
+/* element (ex, ez)'s corners (the order of fe_plate.c) and its membrane resultants under
  * the solution u (reduced numbering) */
 static void element_stress(const fe_model *fm, int ex, int ez, const double *u, int en[4],
                            double n[3]) {
@@ -98,7 +98,7 @@ static void element_stress(const fe_model *fm, int ex, int ez, const double *u, 
   en[0] = ez * nnx + ex, en[1] = en[0] + 1, en[2] = en[1] + nnx, en[3] = en[0] + nnx;
   double exx = 0.0, ezz = 0.0, gxz = 0.0;
   for (int c = 0; c < 4; c++) {
-    int dx = fm->dof[en[c] * FE_NDOF + FE_UX], dz = fm->dof[en[c] * FE_NDOF + FE_UZ];
+    int dx = fm->dof[6 * en[c] + FE6_UX], dz = fm->dof[6 * en[c] + FE6_UZ];
     double ux = dx >= 0 ? u[dx] : 0.0, uz = dz >= 0 ? u[dz] : 0.0;
     exx += sx[c] * ux / (2.0 * a);
     ezz += sz[c] * uz / (2.0 * b);

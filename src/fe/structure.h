@@ -39,6 +39,7 @@ typedef struct fe_sgroup {
   int rigid;                 /* nodes tied rigidly to the single node of group rigid_to */
   int rigid_to;
   int clamp, pin, hinge, attach, tip; /* pin: the three translations fixed, rotations free */
+  unsigned fix;                       /* bit k: DOF k of the group's nodes fixed (in code) */
   int ignore;                         /* a mesh group named with no role (left out) */
   int dim; /* the mesh's dimension of the group (gmsh_mesh.c), -1 before */
   /* entities: {dim, tags}: the group is made of these Gmsh entities (a mesh or STEP file
@@ -65,6 +66,15 @@ typedef struct fe_structure {
   int n_groups;
   fe_sgroup *groups;
   int elements_table; /* write the elements: table (1) */
+  /* set in code (the plate tool): the shells' drilling factor (0: FE_SHELL_DRILL_FACTOR), and
+   * the nodes' lumped translational masses (NULL: from the elements, rho t area / corners) */
+  double drill_factor;
+  const double *node_mass;
+  /* tests only: every element matrix's entries changed by 1 +- k_rel, the signs pseudo-random
+   * from k_seed and the same in every element (0: none; the rounding floor of the modes is
+   * measured by one bit, k_rel = DBL_EPSILON) */
+  double k_rel;
+  unsigned long long k_seed;
 } fe_structure;
 
 /* Read a structure file; errors located (file:line, field). */
@@ -88,8 +98,6 @@ typedef struct fe_mesh {
  * (gmsh_sandbox.h); a located error for anything the source or Gmsh does wrong. */
 fmb_status fe_gmsh_load(const fe_structure *s, fe_mesh *m, fmb_error *err);
 void fe_mesh_free(fe_mesh *m);
-
-#endif /* FLEXMB_FE_STRUCTURE_H */
 
 #include "fe_pencil.h"
 
@@ -120,3 +128,5 @@ fmb_status fe_sasm_build(fe_sasm *a, const fe_structure *s, const fe_mesh *m, fm
 void fe_sasm_free(fe_sasm *a);
 /* The six DOFs of node n from a reduced vector x */
 void fe_sasm_expand(const fe_sasm *a, const double *x, int n, double u[6]);
+
+#endif /* FLEXMB_FE_STRUCTURE_H */

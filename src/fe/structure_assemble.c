@@ -17,9 +17,10 @@ static fmb_status constraints(fe_sasm *a, fmb_error *err) {
   const fe_structure *s = a->s;
   for (int g = 0; g < s->n_groups; g++)
     for (int i = 0; i < GC(a, g); i++)
-      a->clamp[GN(a, g)[i]] |= (s->groups[g].clamp || s->groups[g].hinge) ? 0x3f
-                               : s->groups[g].pin                         ? 0x07
-                                                                          : 0;
+      a->clamp[GN(a, g)[i]] |= (unsigned char)(((s->groups[g].clamp || s->groups[g].hinge) ? 0x3f
+                                                : s->groups[g].pin                         ? 0x07
+                                                                                           : 0) |
+                                               (s->groups[g].fix & 0x3f));
   for (int g = 0; g < s->n_groups; g++) {
     const fe_sgroup *gr = &s->groups[g];
     if (!gr->rigid)
@@ -109,12 +110,12 @@ static double dist(const double *p, const double *q) {
   return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
 }
 
-/* Lumped masses: shells rho t area / corners, beams rho A L / 2, point masses (and their
- * rotary inertia) on every node of their group */
+/* Lumped masses: shells rho t area / corners, beams rho A L / 2 (or the structure's own
+ * node_mass), point masses (and their rotary inertia) on every node of their group */
 static void lumped_masses(fe_sasm *a) {
   const fe_structure *s = a->s;
   const fe_mesh *m = a->m;
-  for (int e = 0; e < m->n_el; e++) {
+  for (int e = 0; !s->node_mass && e < m->n_el; e++) {
     const fe_sgroup *g = &s->groups[m->el_group[e]];
     double X[4][3], rho = s->mat[g->mat].m.density;
     int nn = m->el_type[e];
@@ -124,6 +125,8 @@ static void lumped_masses(fe_sasm *a) {
     for (int k = 0; k < nn; k++)
       a->tmass[m->el_nodes[4 * e + k]] += me / nn;
   }
+  if (s->node_mass)
+    memcpy(a->tmass, s->node_mass, sizeof(double) * (size_t)m->n_nodes);
   for (int g = 0; g < s->n_groups; g++) {
     const fe_sgroup *gr = &s->groups[g];
     if (!gr->mass)
@@ -252,10 +255,11 @@ static fmb_status element_k(const fe_sasm *a, int e, double *K, int *en, fmb_err
   elem_coords(m, e, X);
   for (int k = 0; k < nn; k++)
     en[k] = m->el_nodes[4 * e + k];
+  double drill = a->s->drill_factor > 0.0 ? a->s->drill_factor : FE_SHELL_DRILL_FACTOR;
   if (nn == 4)
-    rc = fe_shell4_stiffness((const double(*)[3])X, g->thickness, mat, K);
+    rc = fe_shell4_stiffness_drill((const double(*)[3])X, g->thickness, mat, drill, K);
   else if (nn == 3)
-    rc = fe_shell3_stiffness((const double(*)[3])X, g->thickness, mat, K);
+    rc = fe_shell3_stiffness_drill((const double(*)[3])X, g->thickness, mat, drill, K);
   else
     rc = fe_beam_stiffness((const double(*)[3])X, &g->sec, mat, K);
   if (rc != 0)
@@ -298,6 +302,20 @@ static void spring_k(const fe_sasm *a, int p, double *K) {
   fe_spring_stiffness(kt, kr, g->R, K);
 }
 
+/* Every entry of the symmetric n x n matrix K times 1 + rel s, s = +-1 from a xorshift stream
+ * started at seed (the same for K_ij and K_ji, and for every element: fe_structure.k_rel) */
+static void perturb(int n, double *K, double rel, unsigned long long seed) {
+  unsigned long long x = seed ? seed : 1;
+  for (int i = 0; i < n; i++)
+    for (int j = i; j < n; j++) {
+      x ^= x >> 12, x ^= x << 25, x ^= x >> 27; /* xorshift64 */
+      double f = (x * 2685821657736338717ULL) >> 63 ? 1.0 + rel : 1.0 - rel;
+      K[i * n + j] *= f;
+      if (i != j)
+        K[j * n + i] *= f;
+    }
+}
+
 /* All element and spring matrices, then -sigma M (its blocks), as triplets */
 static fmb_status stiffness_triplets(fe_sasm *a, cholmod_triplet *T, int count_only, size_t *total,
                                      fmb_error *err) {
@@ -314,6 +332,8 @@ static fmb_status stiffness_triplets(fe_sasm *a, cholmod_triplet *T, int count_o
       st = element_k(a, e, K, en, err);
     if (st)
       return st;
+    if (!count_only && a->s->k_rel != 0.0)
+      perturb(6 * a->m->el_type[e], K, a->s->k_rel, a->s->k_seed);
     cnt += scatter(a, a->m->el_type[e], en, count_only ? NULL : K, Ti ? Ti + cnt : NULL,
                    Tj ? Tj + cnt : NULL, Tx ? Tx + cnt : NULL);
   }

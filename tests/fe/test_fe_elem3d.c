@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fe/fe_element.h"
 #include "fe_dense.h"
 #include "fe_test.h"
 
@@ -188,26 +187,25 @@ static void test_shell_refusals(void) {
 }
 
 /* A flat a x b rectangle in the plate tool's x-z plane: fe_shell4 with its drilling rotations
- * theta_y condensed out (a single element's drilling energy then vanishes) is the plate
- * tool's membrane (u_x, u_z) plus plate (u_y, theta_x, theta_z) matrix, uncoupled. */
-static void test_rectangle_reproduces_plate_tool(void) {
+ * theta_y condensed out (a single element's drilling energy then vanishes) is the membrane
+ * (u_x, u_z) plus plate (u_y, theta_x, theta_z) matrix without drilling stiffness, uncoupled. */
+static void test_rectangle_drilling_condenses(void) {
   double a = 0.7, b = 0.4, t = 0.01;
   fe_material m = {7e10, 0.3, 2700.0, 5.0 / 6.0};
   double X[4][3] = {{-a / 2, 0, -b / 2}, {a / 2, 0, -b / 2}, {a / 2, 0, b / 2}, {-a / 2, 0, b / 2}};
-  double K[24 * 24], Km[8][8], Kp[12][12], Kref[24 * 24] = {0};
+  double K[24 * 24], Kref[24 * 24];
   CHECK(fe_shell4_stiffness((const double(*)[3])X, t, &m, K) == 0);
-  fe_membrane_stiffness(a, b, m.youngs, m.poisson, t, Km);
-  fe_plate_stiffness(a, b, m.youngs, m.poisson, t, m.shear_factor, Kp);
-  const int mdof[2] = {FE6_UX, FE6_UZ}, pdof[3] = {FE6_UY, FE6_RX, FE6_RZ};
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) {
-      for (int p = 0; p < 2; p++)
-        for (int q = 0; q < 2; q++)
-          Kref[(6 * i + mdof[p]) * 24 + 6 * j + mdof[q]] = Km[2 * i + p][2 * j + q];
-      for (int p = 0; p < 3; p++)
-        for (int q = 0; q < 3; q++)
-          Kref[(6 * i + pdof[p]) * 24 + 6 * j + pdof[q]] = Kp[3 * i + p][3 * j + q];
+  CHECK(fe_shell4_stiffness_drill((const double(*)[3])X, t, &m, 0.0, Kref) == 0);
+  /* uncoupled: no membrane-plate entry */
+  int coupled = 0;
+  for (int i = 0; i < 24; i++)
+    for (int j = 0; j < 24; j++) {
+      int mi = i % 6 == FE6_UX || i % 6 == FE6_UZ, mj = j % 6 == FE6_UX || j % 6 == FE6_UZ;
+      int pi = i % 6 == FE6_UY || i % 6 == FE6_RX || i % 6 == FE6_RZ;
+      int pj = j % 6 == FE6_UY || j % 6 == FE6_RX || j % 6 == FE6_RZ;
+      coupled |= ((mi && pj) || (pi && mj)) && Kref[i * 24 + j] != 0.0;
     }
+  CHECK(!coupled);
   /* condense the four theta_y: K_mm - K_md K_dd^-1 K_dm through the dense helper */
   fe_dense d;
   CHECK(fe_dense_init(&d, 4) == 0);
@@ -226,7 +224,7 @@ static void test_rectangle_reproduces_plate_tool(void) {
       worst = fmax(worst, fabs(Kc[p * nm + q] - Kref[im[p] * 24 + im[q]]));
       kmax = fmax(kmax, fabs(Kref[im[p] * 24 + im[q]]));
     }
-  printf("rectangle: fe_shell4 (theta_y condensed) vs fe_element.c: %.1e of max |K|\n",
+  printf("rectangle: fe_shell4 (theta_y condensed) vs without drilling: %.1e of max |K|\n",
          worst / kmax);
   CHECK(worst <= 1e-12 * kmax);
   fe_dense_free(&d);
@@ -669,7 +667,7 @@ int main(void) {
   RUN_CASE(test_element_null_spaces());
   RUN_CASE(test_rotation_invariance());
   RUN_CASE(test_shell_refusals());
-  RUN_CASE(test_rectangle_reproduces_plate_tool());
+  RUN_CASE(test_rectangle_drilling_condenses());
   RUN_CASE(test_patch(0));
   RUN_CASE(test_patch(1));
   RUN_CASE(test_beam_cantilever());

@@ -1,9 +1,41 @@
-/* Element matrices of src/fe/fe_element.c: rigid-body null spaces and exact energies of the
- * constant-strain, pure-bending and twist patches (docs/fe_modal.md §1). */
+/* The plate tool's element, fe_shell4 (src/fe/fe_shell.c over fe_quad4.c) on an a x b
+ * rectangle in the plate's x-z plane: rigid-body null spaces and exact energies of the
+ * constant-strain, pure-bending and twist patches (docs/fe_modal.md §1). In that plane the
+ * shell's membrane (u_x, u_z) and plate (u_y, theta_x, theta_z) parts are uncoupled; without
+ * drilling stiffness they are the QM6 and MITC4 matrices, taken from it below. */
 #include <math.h>
 
-#include "fe/fe_element.h"
+#include "fe/fe_elem3d.h"
 #include "testutil.h"
+
+/* fe_shell4 without drilling stiffness on the rectangle, corners (-,-), (+,-), (+,+), (-,+) in
+ * (x, z): the rows and columns of the DOFs dofs[nd] of each corner */
+static void rectangle_block(double a, double b, double E, double nu, double c, double kappa,
+                            int nd, const int *dofs, double *K) {
+  double X[4][3] = {{-a / 2, 0, -b / 2}, {a / 2, 0, -b / 2}, {a / 2, 0, b / 2}, {-a / 2, 0, b / 2}};
+  fe_material m = {E, nu, 1.0, kappa};
+  double K24[24 * 24];
+  if (fe_shell4_stiffness_drill((const double(*)[3])X, c, &m, 0.0, K24) != 0)
+    for (int i = 0; i < 24 * 24; i++)
+      K24[i] = NAN;
+  for (int i = 0; i < 4 * nd; i++)
+    for (int j = 0; j < 4 * nd; j++)
+      K[i * 4 * nd + j] = K24[(6 * (i / nd) + dofs[i % nd]) * 24 + 6 * (j / nd) + dofs[j % nd]];
+}
+
+/* Membrane, DOFs [u_x1, u_z1, ..., u_x4, u_z4] */
+static void fe_membrane_stiffness(double a, double b, double E, double nu, double c,
+                                  double K[8][8]) {
+  static const int d[2] = {FE6_UX, FE6_UZ};
+  rectangle_block(a, b, E, nu, c, 5.0 / 6.0, 2, d, &K[0][0]);
+}
+
+/* Plate, DOFs [w1, theta_x1, theta_z1, ..., w4, theta_x4, theta_z4] */
+static void fe_plate_stiffness(double a, double b, double E, double nu, double c, double kappa,
+                               double K[12][12]) {
+  static const int d[3] = {FE6_UY, FE6_RX, FE6_RZ};
+  rectangle_block(a, b, E, nu, c, kappa, 3, d, &K[0][0]);
+}
 
 static const double a = 0.7, b = 0.4, E = 7e10, nu = 0.3, c = 0.01, kappa = 5.0 / 6.0;
 static const double ex[4] = {-0.35, 0.35, 0.35, -0.35}, ez[4] = {-0.2, -0.2, 0.2, 0.2};

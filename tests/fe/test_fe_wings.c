@@ -27,23 +27,26 @@
 #define N_SEEDS 4
 #define FLOOR_MULT 4.0 /* a regeneration may move a mode by this many times its floor */
 
+/* a shipped file and the plate of its command (root clamped, Poisson 0.3) */
 typedef struct wing_case {
-  const char *file; /* under models/wings */
-  int target;       /* 0 robot, 1 target */
-  int nz, n_modes;
+  const char *file; /* under models/ */
+  double length, width, thickness, density, youngs, damping;
+  int nx, nz, n_modes;
 } wing_case;
 
-static const wing_case wings[] = {{"robot_wing", 0, 64, 5},
-                                  {"target_wing", 1, 112, 5},
-                                  {"robot_wing_10modes", 0, 64, 10},
-                                  {"target_wing_10modes", 1, 112, 10}};
+static const wing_case wings[] = {
+    {"wings/robot_wing", 8.88, 2.33, 0.025, 30, 8e9, 0, 16, 64, 5},
+    {"wings/target_wing", 16.262, 2.29, 0.025, 30, 8e9, 0, 16, 112, 5},
+    {"wings/robot_wing_10modes", 8.88, 2.33, 0.025, 30, 8e9, 0, 16, 64, 10},
+    {"wings/target_wing_10modes", 16.262, 2.29, 0.025, 30, 8e9, 0, 16, 112, 10},
+    /* the own-spacecraft example's panel (docs/own_spacecraft.md) */
+    {"examples/wings/panel", 6, 2, 0.02, 120, 30e9, 0.005, 8, 24, 4}};
 
 static void wing_plate(const wing_case *w, fmb_fe_plate *p) {
   fmb_fe_plate_default(p);
-  p->length = w->target ? 16.262 : 8.88;
-  p->width = w->target ? 2.29 : 2.33;
-  p->thickness = 0.025, p->density = 30, p->youngs = 8e9, p->poisson = 0.3;
-  p->nx = 16, p->nz = w->nz, p->bc = FMB_FE_BC_ROOT_CLAMPED;
+  p->length = w->length, p->width = w->width, p->thickness = w->thickness;
+  p->density = w->density, p->youngs = w->youngs, p->poisson = 0.3;
+  p->nx = w->nx, p->nz = w->nz, p->bc = FMB_FE_BC_ROOT_CLAMPED;
 }
 
 static fmb_fe_modes *solve(const wing_case *w, const fmb_fe_options *o, double k_rel,
@@ -103,7 +106,7 @@ static int measure_floor(const wing_case *w, double *ff, double *fs) {
   CHECK(rt != NULL);
   for (int i = 0; rt && i < w->n_modes; i++) {
     double dt = fabs(rt->freq_hz[i] / r0->freq_hz[i] - 1.0), st = shape_diff(rt, r0, i);
-    printf("%-19s mode %2d: %.15g Hz; one-bit K: frequency %.1e, shape %.1e; tightened solver: "
+    printf("%-26s mode %2d: %.15g Hz; one-bit K: frequency %.1e, shape %.1e; tightened solver: "
            "%.1e, %.1e; residual floor %.1e\n",
            w->file, i + 1, r0->freq_hz[i], ff[i], fs[i], dt, st, r0->residual_floor[i]);
     /* the tightened solver moves the modes within the floor: it cannot gain more */
@@ -133,14 +136,15 @@ static void regenerate(const wing_case *w) {
   fmb_fe_plate p;
   wing_plate(w, &p);
   char cmd[1024], shipped[600], out[300];
-  snprintf(out, sizeof out, "fe_wings_%s.yaml", w->file);
+  snprintf(out, sizeof out, "fe_wings_%s.yaml", strrchr(w->file, '/') + 1);
   snprintf(cmd, sizeof cmd,
-           "'%s' modal --length %g --width %g --thickness 0.025 --density 30 --youngs 8e9 "
-           "--poisson 0.3 --mesh 16x%d --bc root-clamped --modes %d --damping 0 --hinge 0,0,0 "
-           "--quiet -o %s",
-           FLEXMB_CLI, p.length, p.width, w->nz, w->n_modes, out);
+           "'%s' modal --length %.17g --width %.17g --thickness %.17g --density %.17g --youngs "
+           "%.17g --poisson 0.3 --mesh %dx%d --bc root-clamped --modes %d --damping %.17g "
+           "--hinge 0,0,0 --quiet -o %s",
+           FLEXMB_CLI, p.length, p.width, p.thickness, p.density, p.youngs, w->nx, w->nz,
+           w->n_modes, w->damping, out);
   CHECK(system(cmd) == 0);
-  snprintf(shipped, sizeof shipped, "%s/models/wings/%s.fmbmodal.yaml", FLEXMB_SOURCE_DIR, w->file);
+  snprintf(shipped, sizeof shipped, "%s/models/%s.fmbmodal.yaml", FLEXMB_SOURCE_DIR, w->file);
   fmb_modal *a = load(out), *b = load(shipped);
   CHECK(a && b);
   if (a && b && a->n_nodes == b->n_nodes && a->n_modes == b->n_modes) {
@@ -151,7 +155,7 @@ static void regenerate(const wing_case *w) {
         dpos = fmax(dpos, fabs(a->node_pos[3 * k + c] - b->node_pos[3 * k + c]));
       dmass = fmax(dmass, fabs(a->node_mass[k] / b->node_mass[k] - 1.0));
     }
-    CHECK(dpos <= 4 * DBL_EPSILON * 16.262 && dmass <= 4 * DBL_EPSILON);
+    CHECK(dpos <= 4 * DBL_EPSILON * w->length && dmass <= 4 * DBL_EPSILON);
     for (int i = 0; i < s; i++) {
       double big = 0.0, d = 0.0, dot = 0.0;
       for (size_t q = 0; q < 3 * (size_t)nn; q++)
@@ -161,7 +165,7 @@ static void regenerate(const wing_case *w) {
         d = fmax(d, fabs((dot < 0 ? -1 : 1) * a->phi[q * s + i] - b->phi[q * s + i]));
       }
       double df = fabs(a->freq_hz[i] / b->freq_hz[i] - 1.0);
-      printf("%-19s mode %2d regenerated: frequency %.1e (bound %.1e), shape %.1e (bound %.1e)\n",
+      printf("%-26s mode %2d regenerated: frequency %.1e (bound %.1e), shape %.1e (bound %.1e)\n",
              w->file, i + 1, df, FLOOR_MULT * ff[i], d / big, FLOOR_MULT * fs[i]);
       CHECK(dot > 0); /* the same sign convention */
       CHECK(df <= FLOOR_MULT * ff[i]);
