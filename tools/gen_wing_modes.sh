@@ -1,6 +1,6 @@
 #!/bin/sh
 # Regenerate the shipped solar-wing modal data files (spec conventions §4) with the
-# project's own FE tool, bit for bit:
+# project's own FE tool:
 #   models/wings/robot_wing.fmbmodal.yaml   wings B2/B3 (B3 via the model file's mirror: z)
 #   models/wings/target_wing.fmbmodal.yaml  wings B11/B12 (B12 via mirror: z)
 # and the same plates with 10 modes (*_10modes.fmbmodal.yaml: the post-impact system with
@@ -9,6 +9,12 @@
 #   models/examples/wings/panel.fmbmodal.yaml  (run from models/examples, 0.5 % damping)
 # Plates of Table 2 clamped along the whole root edge, floating frame at the hinge (root
 # edge centre), 5 (10) modes, zero damping. Each file records its command in `generator`.
+# The shipped files were made by the plate tool's own rectangle element, before the plate became
+# a structure on the shared shell elements; this script, run with today's tool, gives them again
+# to the rounding floor of their modes, not bit for bit (docs/fe_modal.md §2: up to 1.5e-7 in
+# the target wing's first frequency, 9e-10 in a shape), which tests/fe/test_fe_wings.c
+# measures and checks. Commit a regeneration only with a change of the model itself: the
+# shipped scenarios' results follow the files' bits.
 # Usage: tools/gen_wing_modes.sh [path/to/flexmb]   (default: build/flexmb)
 # or:    cmake --build build --target wing_modes
 set -eu

@@ -4,12 +4,13 @@
  * Kept apart from the dynamics engine: it produces the modal data files (docs/modal_format.md)
  * that the engine reads. The plate lies in its floating frame with mid-surface y = 0,
  * x in [-w/2, w/2], z in [0, L]; the root edge is z = 0. It is meshed with nx x nz equal
- * rectangles; each node carries five DOFs [u_x, u_y, u_z, theta_x, theta_z] (no drilling
- * rotation). Bending: MITC4 Mindlin-Reissner element (Bathe-Dvorkin assumed transverse shear,
- * no shear locking). Membrane: QM6 (bilinear + incompatible modes, exact in-plane bending on
- * rectangles). Mass: lumped translational masses only (rho·c·area/4 per element corner, no
- * rotary inertia), the same masses the engine uses (spec conventions §5), so the
- * eigenvectors come out mass-normalized against exactly those masses.
+ * rectangles, built as a structure of flat shells (the structures' elements, assembly and
+ * solver, below); the results carry five DOFs per node [u_x, u_y, u_z, theta_x, theta_z] (the
+ * shell's drilling rotation about y is left out). Bending: MITC4 Mindlin-Reissner element
+ * (Bathe-Dvorkin assumed transverse shear, no shear locking). Membrane: QM6 (bilinear +
+ * incompatible modes, exact in-plane bending on rectangles). Mass: lumped translational masses only
+ * (rho·c·area/4 per element corner, no rotary inertia), the same masses the engine uses (spec
+ * conventions §5), so the eigenvectors come out mass-normalized against exactly those masses.
  * Eigen-solver: block Lanczos with full reorthogonalization on the shift-inverted pencil
  * (K - sigma M)^-1 M, factorized once with CHOLMOD, then a Rayleigh-Ritz refinement with K.
  *
@@ -30,7 +31,7 @@
 extern "C" {
 #endif
 
-/* Boundary conditions. "Clamped" fixes all five DOFs of a node. */
+/* Boundary conditions. "Clamped" fixes every DOF of a node. */
 typedef enum fmb_fe_bc {
   FMB_FE_BC_ROOT_CLAMPED = 0, /* every node of the root edge z = 0 clamped */
   FMB_FE_BC_ROOT_SEGMENT = 1, /* root nodes with |x| <= segment_width/2 clamped (a yoke) */

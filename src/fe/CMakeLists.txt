@@ -95,8 +95,8 @@ install(TARGETS ${FLEXMB_FE_TARGETS} EXPORT flexmbTargets
 install(FILES ${PROJECT_SOURCE_DIR}/include/flexmb/fe.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexmb)
 
-# Regenerate the shipped wing modal files bit for bit (tools/gen_wing_modes.sh records the
-# exact commands): cmake --build <build> --target wing_modes
+# Regenerate the shipped wing modal files to their rounding floor (tools/gen_wing_modes.sh records
+# the exact commands): cmake --build <build> --target wing_modes
 add_custom_target(wing_modes
   COMMAND sh ${PROJECT_SOURCE_DIR}/tools/gen_wing_modes.sh $<TARGET_FILE:flexmb_cli>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -1,5 +1,4 @@
-/* The shifted pencil both FE paths solve, the plate tool (fe_assemble.c) and structures
- * (structure_assemble.c): A = K - sigma M in CHOLMOD's sparse form, its fill-reducing
+/* The shifted pencil of a structure (structure_assemble.c; the plate tool's too, fe_plate.c): A = K - sigma M in CHOLMOD's sparse form, its fill-reducing
  * ordering, its supernodal Cholesky factor and the products y = K x (docs/fe_modal.md §2-3).
  * Internal. */
 #ifndef FLEXMB_FE_PENCIL_H

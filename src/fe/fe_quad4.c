@@ -1,7 +1,6 @@
 /* Isoparametric four-node quadrilateral in its own plane (fe_shell_local.h): QM6 membrane and
- * MITC4 plate bending on any convex quadrilateral. On a rectangle both reduce to the plate
- * tool's elements (fe_element.c, their rectangle case), so a flat rectangular mesh gives the
- * same matrices to rounding.
+ * MITC4 plate bending on any convex quadrilateral, the plate tool's elements too (through the
+ * flat shell of fe_shell.c).
  * Natural coordinates (xi, eta) in [-1, 1]^2, corners 1 (-1,-1), 2 (1,-1), 3 (1,1), 4 (-1,1),
  * x = sum N_i x_i with N_i = (1 + xi xi_i)(1 + eta eta_i)/4; 2 x 2 Gauss points. */
 #include <math.h>
@@ -184,7 +183,7 @@ static void bending_rows(const double dN[4][2], double Bb[3 * 12]) {
  * midpoints A (0, -1), C (0, 1) of edges 1-2, 4-3 and interpolated linearly in eta, gamma_eta
  * at D (-1, 0), B (1, 0) of edges 1-4, 2-3 linearly in xi, then
  * (gamma_13, gamma_23) = J^-1 (gamma_xi, gamma_eta). No shear locking, passes the patch test.
- * On a rectangle J^-1 is constant and this is fe_plate_stiffness. */
+ * On a rectangle J^-1 is constant. */
 int fe_quad4_plate(const double x[4][2], double E, double nu, double t, double kappa, double *K) {
   if (!map_valid(x))
     return -1;

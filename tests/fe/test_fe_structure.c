@@ -80,12 +80,13 @@ static void plate_against_tool(int recombine) {
   fmb_fe_modes_free(r);
 }
 
-/* The shared shell path on the plate tool's own mesh: the robot wing as a transfinite
- * 16 x 64 quad mesh through a structure file (fe_shell4: six DOFs per node, drilling
- * stiffness, METIS ordering, blocked Lanczos) against the plate tool (fe_element.c, five DOFs,
- * AMD). The lowest modes of either follow the last bit of K, so each mode is compared at
+/* A structure file on the plate tool's own mesh: the robot wing as a transfinite 16 x 64 quad
+ * mesh meshed by Gmsh (its node coordinates, the shells' drilling factor, blocked Lanczos)
+ * against the plate tool (the same shells on the mesher's nodes, its own drilling factor,
+ * Lanczos vectors lifted by solves). The lowest modes of either follow the last bit of K, so
+ * each mode is compared at
  * the plate tool's own rounding floor eps || |K| |phi| || / ||K phi|| (1.8e-7 for mode 1,
- * 2.5e-11 for mode 10); measured: a quarter of it on every mode. */
+ * 2.5e-11 for mode 10); measured: a fifth of it on every mode. */
 static const char *wing_geo =
     "w = 2.33; L = 8.88;\n"
     "Point(1) = {-w/2, 0, 0}; Point(2) = {w/2, 0, 0}; Point(3) = {w/2, 0, L};\n"
