@@ -11,16 +11,17 @@
 #define GN(a, g) ((a)->m->gnode + (a)->m->gnode_ptr[g])
 #define GC(a, g) ((a)->m->gnode_ptr[(g) + 1] - (a)->m->gnode_ptr[g])
 
-/* Clamps (clamp and hinge groups), then rigid ties: each tie group's nodes get the one node of
- * its `to` group as master */
+/* Clamps (clamp and hinge groups; pins; the DOFs a group built in code fixes), then rigid ties:
+ * each tie group's nodes get the one node of its `to` group as master */
 static fmb_status constraints(fe_sasm *a, fmb_error *err) {
   const fe_structure *s = a->s;
-  for (int g = 0; g < s->n_groups; g++)
+  for (int g = 0; g < s->n_groups; g++) {
+    const fe_sgroup *gr = &s->groups[g];
+    unsigned fixed = (gr->clamp || gr->hinge) ? 0x3fu : gr->pin ? 0x07u : 0u;
+    fixed |= gr->fix & 0x3fu;
     for (int i = 0; i < GC(a, g); i++)
-      a->clamp[GN(a, g)[i]] |= (unsigned char)(((s->groups[g].clamp || s->groups[g].hinge) ? 0x3f
-                                                : s->groups[g].pin                         ? 0x07
-                                                                                           : 0) |
-                                               (s->groups[g].fix & 0x3f));
+      a->clamp[GN(a, g)[i]] |= (unsigned char)fixed;
+  }
   for (int g = 0; g < s->n_groups; g++) {
     const fe_sgroup *gr = &s->groups[g];
     if (!gr->rigid)
