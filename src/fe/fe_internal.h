@@ -78,9 +78,10 @@ typedef struct fe_eig_op {
   void *ctx;
   /* 1: the dense work by blocks (block CGS2 in one sweep of the basis per pass, dot
    * products with four partial sums, the Ritz vectors lifted from the kept full-space images
-   * A^-1 P^T S V instead of new solves: n_dof x basis doubles more memory). The same
-   * arithmetic up to rounding; 0 keeps the vector loops the shipped plate modal files were
-   * made with, bit for bit. */
+   * A^-1 P^T S V instead of new solves: n_dof x basis doubles more memory), structures' choice.
+   * The same arithmetic up to rounding; 0, the plate tool's, lifts the Ritz vectors by new
+   * solves, which leaves its massless rotations at their residual floor (the images leave
+   * them up to ten times above it). */
   int blocked;
 } fe_eig_op;
 
