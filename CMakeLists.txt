@@ -146,6 +146,7 @@ set(FLEXMB_SOURCES
   src/run/run_books.c
   src/run/run_core.c
   src/run/run_health.c
+  src/run/data_health.c
   src/run/joint_limits.c
   src/run/run_options.c
   src/run/run_output.c

@@ -400,6 +400,21 @@ FMB_API double fmb_state_normalize_quats(const fmb_model *m, double *state);
 typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench, void *user);
 FMB_API void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
 
+/* The control buffers (MuJoCo's d->ctrl): what a loop of your own sets between steps, held
+ * through every step and every integrator stage until you change it (a zero-order hold), and
+ * added to the input callback's forces at every right-hand-side evaluation, so the dynamics
+ * apply tau = callback + ctrl. Both start zeroed and are yours to write at any time between
+ * calls (the library only reads them).
+ * fmb_data_ctrl: [ny] generalized forces by rate coordinate iy (fmb_model_find_coord), on
+ * revolute (N m) and prismatic (N) coordinates; a non-zero entry on any other coordinate (a
+ * free hinge's rates, a modal coordinate) is refused by the next evaluation (FMB_ERR_INPUT
+ * naming it). fmb_data_ctrl_wrench: [6 n] external wrenches on the bodies, as the callback's
+ * wrench: body b's force at its origin then its torque, inertial components (B0's axes); the
+ * base's, the body of the free hinge on B0, is body 0 (entries 0-5). Their power is part of
+ * the input work (the state's work_input), like the callback's. */
+FMB_API double *fmb_data_ctrl(fmb_data *d);
+FMB_API double *fmb_data_ctrl_wrench(fmb_data *d);
+
 /* Prescribed coordinates (prescribed motion, joint locking, held wing hinges). A prescribed
  * coordinate's acceleration is imposed instead of computed: the reduced system
  *   Z_uu ÿ_u = z̄_u - Z_up ÿ_p
@@ -417,7 +432,7 @@ FMB_API int fmb_data_is_prescribed(const fmb_data *d, int iy);
 FMB_API void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user);
 /* After fmb_forward: lambda [ny] (zero on coordinates that are not prescribed). */
 FMB_API const double *fmb_data_constraint_forces(const fmb_data *d);
-/* After fmb_forward: the hinge torques applied by the input callback [ny], the inputs only:
+/* After fmb_forward: the hinge torques applied by the inputs [ny], callback plus ctrl, only:
  * a hinge's viscous damping -c q̇ (fmb_model_hinge_damping) acts beside them on the same
  * coordinate but is not included (its power is the damping's, not the inputs'). */
 FMB_API const double *fmb_data_applied_forces(const fmb_data *d);
@@ -546,15 +561,23 @@ typedef struct fmb_stepper_stats {
 } fmb_stepper_stats;
 FMB_API void fmb_stepper_get_stats(const fmb_stepper *s, fmb_stepper_stats *stats);
 
-/* One step of h of the multibody state held in d (d->t += h). With an adaptive stepper,
- * fmb_advance to t + h. */
+/* One step of h of the multibody state held in d, with fmb_advance's guards; with an adaptive
+ * stepper, fmb_advance to the step's end. Steps of one h count from the time where they began
+ * (t0: the first step's, or the one set by fmb_data_set_time): step k ends at t0 + k h
+ * exactly, as a run's samples k dt do (`flexmb run`'s rule: its CSV and a loop of fmb_step
+ * from the same state with the same inputs agree bit for bit), not at a sum of rounded steps.
+ * After it every pose, output and tip accessor reads the new state (its kinematics are
+ * evaluated at the end of the step). With fmb_data_set_health (flexmb/run.h) the run's step
+ * guard and health monitor judge the step too. */
 FMB_API fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h,
                             fmb_error *err);
 /* Advance the multibody state held in d from its time to t_out (then d's time is t_out) by
  * fmb_stepper_advance on fmb_forward, with fmb_step's guards: no free hinge's beta may pass
  * through +-pi/2 (between two fixed steps or two outputs of an adaptive method), the state
  * must stay finite, and on failure d keeps its time and state (the last good ones) and err
- * names the time and the cause. The stepper's n must be fmb_model_nstate(m). */
+ * names the time and the cause; a breach of the health monitor (fmb_data_set_health) is
+ * found at the state reached, which d then holds. The stepper's n must be
+ * fmb_model_nstate(m). The kinematics are those of the state reached, as after fmb_step. */
 FMB_API fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
                                fmb_error *err);
 

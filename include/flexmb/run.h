@@ -75,6 +75,9 @@ typedef struct fmb_health_report {
   fmb_joint_event joint_limits[FMB_JOINT_EVENTS_MAX];
   fmb_joint_event effort_exceeded[FMB_JOINT_EVENTS_MAX];
   int joint_events_dropped; /* samples of joints found with a kind's array full (not recorded) */
+  /* the drifts judged (as fmb_run_report's) and the samples they were judged at */
+  double energy_drift, momentum_drift, angmom_drift;
+  long samples;
 } fmb_health_report;
 
 struct fmb_run_report;
@@ -218,6 +221,44 @@ FMB_API void fmb_json_write_string(FILE *fp, const char *s);
  * scenario, integrator, steps, rows, drifts, completed. */
 FMB_API fmb_status fmb_run_scenario(const fmb_scenario *sc, const fmb_run_options *opt,
                                     const char *csv_path, fmb_run_report *rep, fmb_error *err);
+
+/* ------------------------------------------------------------------------------------------
+ * A loop of your own (docs/c_api.md): what `flexmb run` writes and checks, on a data you step
+ * ---------------------------------------------------------------------------------------- */
+
+/* The value of the CSV column name (any of fmb_csv_columns(m), or a quaternion hinge's Euler
+ * angle column) at d's time and state, as `flexmb run` computes it: the state, the outputs
+ * (momentum, energies, work, end effector; fmb_outputs_eval, which makes d's kinematics
+ * current), tips, and tau_<coord>, what d applies there: the input callback's force at d's
+ * time and state plus fmb_data_ctrl. An unknown name is FMB_ERR_INPUT naming it, with the
+ * closest column's name ("did you mean"); a failing output evaluation its status. */
+FMB_API fmb_status fmb_column_value(const fmb_model *m, fmb_data *d, const char *name,
+                                    double *value, fmb_error *err);
+
+/* The run's guards in every fmb_step and fmb_advance of d, with thresholds opt (NULL:
+ * fmb_health_options_default, the CLI's). Before a fixed step (Gill, RK4) of h, the step guard
+ * of `flexmb run`: at the first step (and again when h grows or a revolute or prismatic
+ * coordinate has moved by more than 0.1 rad or m since), omega h of every cantilever mode and
+ * of the coupled system's highest vibration at the state against max_omega_dt, and at the first
+ * step the fastest rate of the motion linearized there, inputs included; a step too large is
+ * FMB_ERR_INPUT naming "dt", h and the largest stable step, before anything moves. After every
+ * step, the health monitor at the state reached: the state and the outputs finite, the
+ * rotation of a body in one step, the work-energy balance E_kin + E_el - W_in + W_damp against
+ * the state before the first step (W_in, the work of the inputs: callback, ctrl, constraint
+ * forces), and, for a free-floating system (every hinge on B0 free) to which no wrench has
+ * been applied, momentum and angular momentum; a breach is FMB_ERR_NUMERIC naming the
+ * quantity, the time and its value, d holding the state it was found at. Calling it again
+ * starts the monitor afresh (the balances from the next step's state). It costs one output
+ * evaluation per step (about 9 % of a Gill step on the shipped flexible models: measured by
+ * tools/bench_health.c), so it is off unless set. The workspace it needs is allocated here; if
+ * that fails, the next step returns FMB_ERR_NOMEM. */
+FMB_API void fmb_data_set_health(fmb_data *d, const fmb_health_options *opt);
+/* Switch the guards off (their state freed). */
+FMB_API void fmb_data_clear_health(fmb_data *d);
+/* What the guards of d saw so far: the report of a run's monitor (drifts, the largest rotation
+ * per step, the linear rate of the first step, warnings judged against the scales seen so
+ * far). FMB_ERR_INPUT (and *out zeroed) when fmb_data_set_health was not called. */
+FMB_API fmb_status fmb_data_health(const fmb_data *d, fmb_health_report *out);
 
 #ifdef __cplusplus
 }

@@ -107,8 +107,10 @@ fmb_data *fmb_data_create(const fmb_model *m, const fmb_options *opt, fmb_error 
   return d;
 }
 
-/* The struct and every buffer are one block. */
+/* The struct and every buffer are one block; the step hooks' state is the installer's. */
 void fmb_data_free(fmb_data *d) {
+  if (d && d->step_hooks && d->step_hooks->free)
+    d->step_hooks->free(d->step_hooks_state);
   free(d);
 }
 
@@ -137,6 +139,7 @@ double fmb_data_time(const fmb_data *d) {
 }
 void fmb_data_set_time(fmb_data *d, double t) {
   d->t = t;
+  d->step_k = 0; /* fmb_step counts its steps from here */
 }
 double fmb_data_quat_drift(const fmb_data *d) {
   return d->quat_drift;
@@ -144,6 +147,39 @@ double fmb_data_quat_drift(const fmb_data *d) {
 void fmb_data_reset_quat_drift(fmb_data *d) {
   d->quat_drift = 0.0;
 }
+double *fmb_data_ctrl(fmb_data *d) {
+  return d->ctrl;
+}
+double *fmb_data_ctrl_wrench(fmb_data *d) {
+  return d->ctrl_wrench;
+}
+
+/* The held control enters where the input callback's forces do, added after them; a zero
+ * entry adds nothing (not even the sign of a -0 of the callback's), so that a data whose ctrl
+ * is zero computes exactly what it did without one. */
+fmb_status fmbi_data_add_ctrl(const fmb_model *m, fmb_data *d, double t, fmb_error *err) {
+  for (int j = 0; j < m->n; j++) {
+    const fmbi_hinge *h = &m->hinge[j];
+    int first = 0;
+    if (fmbi_hinge_one_dof(h)) {
+      if (d->ctrl[h->yoff] != 0)
+        d->tau[h->yoff] += d->ctrl[h->yoff];
+      first = 1;
+    }
+    for (int k = first; k < h->ny; k++)
+      if (d->ctrl[h->yoff + k] != 0)
+        return fmbi_errorf_at(err, FMB_ERR_INPUT, t, m->coord_name[h->yoff + k],
+                              "fmb_data_ctrl()[%d] = %g on %s, a coordinate no hinge force acts "
+                              "on (only revolute and prismatic coordinates take one): a force or "
+                              "torque on a body goes in fmb_data_ctrl_wrench",
+                              h->yoff + k, d->ctrl[h->yoff + k], m->coord_name[h->yoff + k]);
+  }
+  for (int i = 0; i < 6 * m->n; i++)
+    if (d->ctrl_wrench[i] != 0)
+      d->wrench[i] += d->ctrl_wrench[i];
+  return FMB_OK;
+}
+
 void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user) {
   d->input = fn;
   d->input_user = user;

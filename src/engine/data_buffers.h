@@ -63,6 +63,8 @@ size_t fmbi_data_dfac_size(const struct fmb_model *m);
   X(double, Z, (long long)m->ny * m->ny)       /* eq. 95, 98, 100 */                               \
   X(double, zbar, m->ny)                       /* z + f_ey (eq. 96, 99, 101, 104) */               \
   X(double, tau, m->ny)                        /* hinge forces of the inputs (eq. 85) */           \
+  X(double, ctrl, m->ny)                       /* held hinge forces (fmb_data_ctrl), added to tau */ \
+  X(double, ctrl_wrench, 6 * m->n)             /* held wrenches (fmb_data_ctrl_wrench) */           \
   X(double, fey, m->ny)                        /* f_ey: tau plus joint damping -c q̇ */             \
   X(double, wrench, 6 * m->n)                  /* per body, inertial (eq. 87's f_i^o) */           \
   X(double, ydd, m->ny)                        /* generalized accelerations */                     \

@@ -123,6 +123,9 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
     if (rc != 0)
       return numeric_error(err, t, "inputs", "the input callback reported a failure");
   }
+  fmb_status st = fmbi_data_add_ctrl(m, d, t, err); /* the held control, beside the callback's */
+  if (st != FMB_OK)
+    return st;
   if (!all_finite(d->tau, m->ny))
     for (int i = 0; i < m->ny; i++)
       if (!isfinite(d->tau[i]))

@@ -139,10 +139,36 @@ struct fmb_data {
   double quat_drift; /* largest | |q| - 1 | before normalization (advance.c) */
   fmb_prescribe_fn presc_fn;
   void *presc_user;
+  /* fmb_step's times (advance.c): step_k steps of step_h from step_t0 end at
+   * step_t0 + step_k step_h, as a run's samples k dt; step_k = 0 after fmb_data_set_time */
+  double step_t0, step_h;
+  long step_k;
+  /* the run's guards in the step (fmb_data_set_health, a run-layer call): NULL when off */
+  const struct fmbi_step_hooks *step_hooks;
+  void *step_hooks_state;
 #define FMB_DATA_FIELD(type, name, count) type *name;
   FMB_DATA_BUFFERS(FMB_DATA_FIELD)
 #undef FMB_DATA_FIELD
 };
+
+/* Hooks around every fmb_step / fmb_advance, installed by a higher layer into a data (the run
+ * layer's fmb_data_set_health: its step guard and health monitor). The integrators (rank 2)
+ * cannot call the run layer (rank 4), whose guard needs LAPACK's generalized eigensolver and
+ * whose monitor keeps the run's bookkeeping; a table of operations in the data (SUNDIALS'
+ * content + operations) keeps one implementation of each, used by runs and by a user's loop
+ * alike. before: ahead of a step (d holds the state it starts from) of h, the fixed method's
+ * step (0: an adaptive method's); after: at the state reached (d->state, d->t; the kinematics
+ * current). free: releases state. */
+typedef struct fmbi_step_hooks {
+  fmb_status (*before)(const fmb_model *m, fmb_data *d, void *state, double h, fmb_error *err);
+  fmb_status (*after)(const fmb_model *m, fmb_data *d, void *state, fmb_error *err);
+  void (*free)(void *state);
+} fmbi_step_hooks;
+
+/* Add the held control (fmb_data_ctrl, fmb_data_ctrl_wrench) to the inputs d->tau and
+ * d->wrench; FMB_ERR_INPUT for a non-zero ctrl entry on a coordinate no hinge force acts on
+ * (a free hinge's, a modal one), located at time t (data.c). */
+fmb_status fmbi_data_add_ctrl(const fmb_model *m, fmb_data *d, double t, fmb_error *err);
 
 /* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
  * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */

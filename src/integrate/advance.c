@@ -13,6 +13,7 @@
 
 #include "engine/euler_guard.h"
 #include "engine/model_internal.h"
+#include "engine/stages.h"
 #include "integrate/stepper.h"
 #include "util/errors.h"
 
@@ -43,30 +44,6 @@ static int mb_rhs(double t, const double *y, double *ydot, void *user) {
     return 0;
   c->failed = 1;
   return st == FMB_ERR_NUMERIC ? 1 : -1;
-}
-
-fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
-  fmb_status cst = fmbi_data_check_model(m, d, "fmb_step", err);
-  if (cst != FMB_OK)
-    return cst;
-  if (s->ops != &fmbi_fixed_ops)
-    return fmb_advance(m, d, s, d->t + h, err);
-  fmbi_mb_rhs c = {m, d, err, 0, {0}};
-  /* step a copy so that a failed step leaves the last good state in d */
-  double *y = d->scratch_state;
-  for (int i = 0; i < m->nstate; i++)
-    y[i] = d->state[i];
-  if (fmbi_fixed_step(s->content, mb_rhs, &c, d->t, h, y) != 0)
-    return err ? err->status : FMB_ERR_NUMERIC;
-  /* a step may jump over the Euler-angle singularity band */
-  fmb_status st = fmbi_euler_band_check(m, d->state, y, d->t + h, err);
-  if (st != FMB_OK)
-    return st;
-  normalize_quats(m, d, y, 0.0);
-  for (int i = 0; i < m->nstate; i++)
-    d->state[i] = y[i];
-  d->t += h;
-  return FMB_OK;
 }
 
 /* Gill or RK4: one step of t_out - t (k = 1, as fmb_step), or k equal ones, each checked. */
@@ -127,11 +104,29 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
   return st;
 }
 
-fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
-                       fmb_error *err) {
-  fmb_status cst = fmbi_data_check_model(m, d, "fmb_advance", err);
-  if (cst != FMB_OK)
-    return cst;
+/* The state reached, y at t_out: finite, its kinematics evaluated (so that every pose, output
+ * and tip accessor reads it, not the last Runge-Kutta stage), then d's state and time. On a
+ * failure d keeps the last good ones. */
+static fmb_status commit(const fmb_model *m, fmb_data *d, const double *y, double t_out,
+                         fmb_error *err) {
+  for (int i = 0; i < m->nstate; i++)
+    if (!isfinite(y[i])) {
+      const char *name = m->state_name[i];
+      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t_out, name,
+                            "non-finite state at t = %.9g s: %s = %g", t_out, name, y[i]);
+    }
+  fmb_status st = fmbi_stage_kinematics(m, d, y, y + m->nq, t_out, err);
+  if (st != FMB_OK)
+    return st;
+  memcpy(d->state, y, sizeof(double) * (size_t)m->nstate);
+  d->t = t_out;
+  return FMB_OK;
+}
+
+/* From d's time and state to t_out: with a fixed-step method, one step of h (fmb_step) or
+ * equal substeps (h = 0: fmb_advance); the step hooks (fmb_data_set_health) around it. */
+static fmb_status advance_to(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
+                             double h, fmb_error *err) {
   if (s->n != m->nstate)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "integrator",
                       "the stepper integrates %d values, the model's state has %d", s->n,
@@ -139,20 +134,65 @@ fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t
   fmb_status st = fmbi_stepper_check_times(s, d->t, t_out, err);
   if (st != FMB_OK)
     return st;
+  const fmbi_step_hooks *hk = d->step_hooks;
+  if (hk) {
+    long k = 1;
+    double hs = h;
+    if (s->ops != &fmbi_fixed_ops)
+      hs = 0;
+    else if (h == 0 && fmbi_fixed_substeps(&s->opt, t_out - d->t, &k, &hs, NULL) != FMB_OK)
+      hs = t_out - d->t;
+    if ((st = hk->before(m, d, d->step_hooks_state, hs, err)) != FMB_OK)
+      return st;
+  }
   /* work on a copy so that a failure leaves the last good state in d */
   double *y = d->scratch_state;
   memcpy(y, d->state, sizeof(double) * (size_t)m->nstate);
-  st = s->ops == &fmbi_fixed_ops ? advance_fixed(m, d, s, t_out, y, err)
-                                 : advance_adaptive(m, d, s, t_out, y, err);
+  if (s->ops != &fmbi_fixed_ops) {
+    st = advance_adaptive(m, d, s, t_out, y, err);
+  } else if (h != 0) {
+    fmbi_mb_rhs c = {m, d, err, 0, {0}};
+    if (fmbi_fixed_step(s->content, mb_rhs, &c, d->t, h, y) != 0)
+      return err ? err->status : FMB_ERR_NUMERIC;
+    /* a step may jump over the Euler-angle singularity band */
+    if ((st = fmbi_euler_band_check(m, d->state, y, t_out, err)) == FMB_OK)
+      normalize_quats(m, d, y, 0.0);
+  } else {
+    st = advance_fixed(m, d, s, t_out, y, err);
+  }
+  if (st == FMB_OK)
+    st = commit(m, d, y, t_out, err);
+  if (st == FMB_OK && hk)
+    st = hk->after(m, d, d->step_hooks_state, err);
+  return st;
+}
+
+/* Steps of one h counted from where they began end at t0 + k h, as a run's samples k dt do
+ * (the run core's rule), never at a sum of k rounded steps: step k > 1 takes
+ * h_k = (t0 + k h) - (t0 + (k - 1) h), which a run takes too, so that a loop of fmb_step
+ * gives a run's CSV bit for bit. The first step, and one after fmb_data_set_time,
+ * fmb_advance or another h, is h itself and starts the count. */
+fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_step", err);
   if (st != FMB_OK)
     return st;
-  for (int i = 0; i < m->nstate; i++)
-    if (!isfinite(y[i])) {
-      const char *name = m->state_name[i];
-      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t_out, name,
-                            "non-finite state at t = %.9g s: %s = %g", t_out, name, y[i]);
-    }
-  memcpy(d->state, y, sizeof(double) * (size_t)m->nstate);
-  d->t = t_out;
-  return FMB_OK;
+  int go_on = d->step_k > 0 && h == d->step_h && d->t == d->step_t0 + (double)d->step_k * h;
+  long k = go_on ? d->step_k + 1 : 1;
+  double t0 = go_on ? d->step_t0 : d->t;
+  double t_out = k == 1 ? d->t + h : t0 + (double)k * h;
+  st = advance_to(m, d, s, t_out, k == 1 ? h : t_out - d->t, err);
+  if (st == FMB_OK || d->t == t_out) /* a breach of the monitor is found at the new state */
+    d->step_t0 = t0, d->step_h = h, d->step_k = k;
+  return st;
+}
+
+fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
+                       fmb_error *err) {
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_advance", err);
+  if (st != FMB_OK)
+    return st;
+  st = advance_to(m, d, s, t_out, 0.0, err);
+  if (d->t == t_out)
+    d->step_k = 0;
+  return st;
 }

@@ -1,11 +1,14 @@
 /* The output columns every run writes (see columns.h): their names in the default order,
  * the name of a column resolved on a model, and its value at a state. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "engine/model_internal.h"
 #include "flexmb/run.h"
 #include "run/columns.h"
+#include "run/run_internal.h"
+#include "util/errors.h"
 
 static const char *const xyz[3] = {"x", "y", "z"};
 static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
@@ -176,4 +179,50 @@ void fmbi_tip_column_name(const fmb_model *m, int b, char *buf, size_t n) {
   const char *nm = fmb_model_body_name(m, b);
   const char *dg = (nm[0] == 'B' && nm[1] >= '0' && nm[1] <= '9') ? nm + 1 : nm;
   snprintf(buf, n, "tip%.*s_y", FMB_NAME_MAX - 8, dg);
+}
+
+/* FMB_ERR_INPUT for a name that is no column of m, with the closest column's name. */
+static fmb_status unknown_column(const fmb_model *m, const char *name, fmb_error *err) {
+  int n = fmbi_column_enumerate(m, NULL, NULL, NULL, 0);
+  char(*names)[FMB_NAME_MAX] = malloc(sizeof *names * (size_t)n);
+  const char **list = malloc(sizeof *list * (size_t)(n + 1));
+  const char *near = NULL;
+  if (names && list) {
+    fmbi_column_enumerate(m, names, NULL, NULL, n);
+    for (int i = 0; i < n; i++)
+      list[i] = names[i];
+    list[n] = NULL;
+    near = fmb_suggest_list(name, list);
+  }
+  fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_column_value",
+             "'%s' is not a column of model '%s'%s%s%s (fmb_csv_columns lists its %d columns)",
+             name, m->name, near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "", n);
+  free(names);
+  free(list);
+  return FMB_ERR_INPUT;
+}
+
+fmb_status fmb_column_value(const fmb_model *m, fmb_data *d, const char *name, double *value,
+                            fmb_error *err) {
+  if (!m || !d || !name || !value)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_column_value",
+                      "model, data, name and value must not be NULL");
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_column_value", err);
+  if (st != FMB_OK)
+    return st;
+  int kind, idx;
+  if (!fmbi_column_resolve(m, name, &kind, &idx))
+    return unknown_column(m, name, err);
+  if (kind == FMB_COL_TAU) { /* what the data applies at its time and state: callback + ctrl */
+    fmbi_run_input_torques(m, d);
+    *value = d->tau[idx];
+    return FMB_OK;
+  }
+  fmb_outputs o;
+  memset(&o, 0, sizeof o);
+  if (kind != FMB_COL_T && kind != FMB_COL_Y && kind != FMB_COL_YD && kind != FMB_COL_EULER &&
+      kind != FMB_COL_TIP && (st = fmb_outputs_eval(m, d, &o, err)) != FMB_OK)
+    return st;
+  *value = fmbi_column_value(m, d, &o, kind, idx);
+  return FMB_OK;
 }

@@ -53,4 +53,8 @@ void fmbi_run_books_current(const fmbi_run_books *b, double *de, double *dp, dou
 
 void fmbi_run_books_report(const fmbi_run_books *b, fmb_run_report *rep) {
   fmbi_run_books_current(b, &rep->energy_drift, &rep->momentum_drift, &rep->angmom_drift);
+  rep->health.energy_drift = rep->energy_drift;
+  rep->health.momentum_drift = rep->momentum_drift;
+  rep->health.angmom_drift = rep->angmom_drift;
+  rep->health.samples = b->n;
 }

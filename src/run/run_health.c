@@ -65,9 +65,9 @@ static double max_body_rate(const fmb_model *m, const fmb_data *d) {
   return w;
 }
 
-static fmb_status check_finite(const fmbi_run *r, const fmb_outputs *o, fmb_error *err) {
-  double t = r->d->t, v = 0;
-  if (!all_finite(r->d->state, r->m->nstate))
+static fmb_status check_finite(const fmbi_health_ctx *c, const fmb_outputs *o, fmb_error *err) {
+  double t = c->d->t, v = 0;
+  if (!all_finite(c->d->state, c->m->nstate))
     return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "state",
                           "the state is not finite: the motion left the range of doubles");
   const char *q = nonfinite_output(o, &v);
@@ -79,33 +79,33 @@ static fmb_status check_finite(const fmbi_run *r, const fmb_outputs *o, fmb_erro
   return FMB_OK;
 }
 
-static fmb_status check_rotation(fmbi_run *r, fmb_error *err) {
-  fmb_health_report *h = &r->rep->health;
-  if (FMB_METHOD_IS_SUNDIALS(r->method))
+static fmb_status check_rotation(const fmbi_health_ctx *c, fmb_error *err) {
+  fmb_health_report *h = c->rep;
+  if (!c->fixed_step)
     return FMB_OK; /* adaptive: the solver controls its own steps */
-  double rot = max_body_rate(r->m, r->d) * r->dt, t = r->d->t;
+  double rot = max_body_rate(c->m, c->d) * c->dt, t = c->d->t;
   if (rot > h->max_rotation_per_step)
     h->max_rotation_per_step = rot, h->t_max_rotation = t;
-  if (rot > r->health.rotation_stop)
+  if (rot > c->ho->rotation_stop)
     return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "dt",
                           "a body turns %.3g rad in one step of %g s (limit %.3g, where the "
                           "explicit integrator goes unstable): use a smaller dt",
-                          rot, r->dt, r->health.rotation_stop);
+                          rot, c->dt, c->ho->rotation_stop);
   return FMB_OK;
 }
 
-static fmb_status check_balances(fmbi_run *r, fmb_error *err) {
-  fmb_health_report *h = &r->rep->health;
-  const fmb_health_options *ho = &r->health;
-  double de, dp, dl, t = r->d->t;
-  fmbi_run_books_current(&r->books, &de, &dp, &dl);
+static fmb_status check_balances(const fmbi_health_ctx *c, fmb_error *err) {
+  fmb_health_report *h = c->rep;
+  const fmb_health_options *ho = c->ho;
+  double de, dp, dl, t = c->d->t;
+  fmbi_run_books_current(c->books, &de, &dp, &dl);
   if (de > ho->energy_stop)
     return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "energy",
                           "the work-energy balance E_kin + E_el - W_in + W_damp drifted by %.3g "
                           "of the motion's energy scale (limit %.3g): the integration is not "
                           "accurate at dt = %g s; use a smaller dt or an adaptive integrator",
-                          de, ho->energy_stop, r->dt);
-  h->momentum_checked = r->base->momentum_conserved;
+                          de, ho->energy_stop, c->dt);
+  h->momentum_checked = c->momentum_conserved;
   if (!h->momentum_checked)
     return FMB_OK;
   double dm = fmax(dp, dl);
@@ -113,7 +113,7 @@ static fmb_status check_balances(fmbi_run *r, fmb_error *err) {
     return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, dp >= dl ? "momentum" : "angular momentum",
                           "the %s of this free-floating system drifted by %.3g of its scale "
                           "(limit %.3g): the integration is not accurate at dt = %g s",
-                          dp >= dl ? "momentum" : "angular momentum", dm, ho->momentum_stop, r->dt);
+                          dp >= dl ? "momentum" : "angular momentum", dm, ho->momentum_stop, c->dt);
   return FMB_OK;
 }
 
@@ -121,10 +121,10 @@ static fmb_status check_balances(fmbi_run *r, fmb_error *err) {
  * starts from rest has almost no energy or momentum in its first steps, and a drift relative
  * to that is the integrator's error on a vanishing scale, not a fault. The stops above are
  * judged at every sample, so a run that goes wrong is stopped when it does. */
-void fmbi_run_health_finish(fmbi_run *r) {
-  fmb_health_report *h = &r->rep->health;
-  const fmb_health_options *ho = &r->health;
-  const fmbi_run_books *b = &r->books;
+void fmbi_health_warnings(const fmbi_health_ctx *c) {
+  fmb_health_report *h = c->rep;
+  const fmb_health_options *ho = c->ho;
+  const fmbi_run_books *b = c->books;
   double de, dp, dl;
   if (b->n == 0)
     return;
@@ -141,34 +141,52 @@ void fmbi_run_health_finish(fmbi_run *r) {
 
 /* A quaternion hinge: the quaternion's drift before normalization, and its x-y-z Euler
  * columns near their singularity (the motion goes on: the quaternion has none). */
-static void check_quaternions(fmbi_run *r) {
-  const fmb_model *m = r->m;
-  fmb_health_report *h = &r->rep->health;
+static void check_quaternions(const fmbi_health_ctx *c) {
+  const fmb_model *m = c->m;
+  fmb_health_report *h = c->rep;
   if (m->nquat == 0)
     return;
   h->quaternion = 1;
-  h->quat_drift_max = fmax(h->quat_drift_max, fmb_data_quat_drift(r->d));
+  h->quat_drift_max = fmax(h->quat_drift_max, fmb_data_quat_drift(c->d));
   for (int j = 0; j < m->n; j++) {
     if (m->hinge[j].attitude != FMB_ATTITUDE_QUATERNION)
       continue;
-    double sb = r->d->A[9 * j + 2], cb = sqrt(fmax(0.0, 1.0 - sb * sb));
-    if (cb < r->d->opt.euler_cos_min && !h->euler_singular_warning) {
-      h->t_euler_singular = r->d->t;
+    double sb = c->d->A[9 * j + 2], cb = sqrt(fmax(0.0, 1.0 - sb * sb));
+    if (cb < c->d->opt.euler_cos_min && !h->euler_singular_warning) {
+      h->t_euler_singular = c->d->t;
       warn(h, &h->euler_singular_warning,
            "quaternion hinge: its Euler columns are near their singularity, |cos beta| = %.3g at "
            "t = %.6g s (alpha and gamma are ill-defined there; the quat columns are exact)",
-           cb, r->d->t);
+           cb, c->d->t);
     }
   }
 }
 
+fmb_status fmbi_health_judge(const fmbi_health_ctx *c, const fmb_outputs *o, fmb_error *err) {
+  check_quaternions(c);
+  fmb_status st = check_finite(c, o, err);
+  if (st == FMB_OK)
+    st = check_rotation(c, err);
+  if (st == FMB_OK)
+    st = check_balances(c, err);
+  return st;
+}
+
+/* The run's view: its plant, settings and bookkeeping. */
+static fmbi_health_ctx run_ctx(fmbi_run *r) {
+  fmbi_health_ctx c = {r->m, r->d, &r->health, &r->books, &r->rep->health, r->dt,
+                       !FMB_METHOD_IS_SUNDIALS(r->method), r->base->momentum_conserved};
+  return c;
+}
+
+void fmbi_run_health_finish(fmbi_run *r) {
+  fmbi_health_ctx c = run_ctx(r);
+  fmbi_health_warnings(&c);
+}
+
 fmb_status fmbi_run_health_check(fmbi_run *r, const fmb_outputs *o, fmb_error *err) {
-  check_quaternions(r);
-  fmb_status st = check_finite(r, o, err);
-  if (st == FMB_OK)
-    st = check_rotation(r, err);
-  if (st == FMB_OK)
-    st = check_balances(r, err);
+  fmbi_health_ctx c = run_ctx(r);
+  fmb_status st = fmbi_health_judge(&c, o, err);
   if (st == FMB_OK)
     st = fmbi_run_joint_limits_check(r, err);
   return st;

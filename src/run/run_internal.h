@@ -39,6 +39,24 @@ fmb_status fmbi_run_restart_load(fmbi_run *r, const fmb_run_options *ro, fmbi_ru
 fmb_status fmbi_run_restart_apply(fmbi_run *r, fmbi_run_restart *rs, fmb_error *err);
 void fmbi_run_restart_free(fmbi_run_restart *rs);
 
+/* The health monitor's judgement of a plant at a sample (run_health.c), for a run and for a
+ * data of a user's loop (fmb_data_set_health, data_health.c) alike. */
+typedef struct fmbi_health_ctx {
+  const fmb_model *m;
+  const fmb_data *d;              /* the plant at the sample, its kinematics current */
+  const fmb_health_options *ho;   /* the thresholds */
+  const fmbi_run_books *books;    /* the bookkeeping, the sample's outputs added */
+  fmb_health_report *rep;         /* what the monitor saw */
+  double dt;                      /* the step (fixed-step methods) */
+  int fixed_step;                 /* 1: Gill or RK4 (the rotation per step is judged) */
+  int momentum_conserved;         /* 1: a free-floating system without external wrenches */
+} fmbi_health_ctx;
+/* The stops: finite state and outputs o, the rotation per step, the work-energy balance and
+ * the momentum (FMB_ERR_NUMERIC naming the quantity, the time and the value). */
+fmb_status fmbi_health_judge(const fmbi_health_ctx *c, const fmb_outputs *o, fmb_error *err);
+/* The drift warnings, judged against the scales seen so far. */
+void fmbi_health_warnings(const fmbi_health_ctx *c);
+
 /* The health monitor at a sample whose outputs o were evaluated (run_health.c). */
 fmb_status fmbi_run_health_check(fmbi_run *r, const fmb_outputs *o, fmb_error *err);
 /* At the end of the run, the drift warnings, judged against the scales of the whole run. */

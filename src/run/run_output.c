@@ -190,6 +190,7 @@ void fmbi_run_input_torques(const fmb_model *m, fmb_data *d) {
   memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
   if (d->input)
     d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
+  fmbi_data_add_ctrl(m, d, d->t, NULL); /* what the dynamics apply: callback + ctrl */
 }
 
 fmb_status fmbi_run_output_row(fmbi_run_output *out, fmbi_run *r, fmb_error *err) {

@@ -20,53 +20,118 @@ void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, 
             const int *lda, double *b, const int *ldb, double *w, double *work, const int *lwork,
             int *info);
 
+/* The guard's workspace: a data of its own (Z at a state without the caller's inputs or
+ * workspace) and LAPACK's, made once, so that a guard judged at every step allocates nothing. */
+struct fmbi_guard_work {
+  fmb_data *d;
+  double *K, *Z, *lam, *work;
+  int lwork;
+};
+
+fmbi_guard_work *fmbi_guard_work_create(const fmb_model *m, const fmb_options *opt,
+                                        fmb_error *err) {
+  int ny = m->ny, itype = 1, info = 0, lwork = -1;
+  size_t nn = (size_t)ny * (size_t)ny;
+  fmbi_guard_work *w = calloc(1, sizeof *w);
+  if (w)
+    w->K = calloc(2 * nn + (size_t)ny, sizeof(double));
+  if (w && w->K) {
+    w->Z = w->K + nn, w->lam = w->Z + nn;
+    double wq = 1;
+    dsygv_(&itype, "N", "U", &ny, w->K, &ny, w->Z, &ny, w->lam, &wq, &lwork, &info);
+    w->lwork = info == 0 && wq >= 1 ? (int)wq : 3 * ny;
+    w->work = malloc(sizeof(double) * (size_t)w->lwork);
+  }
+  if (!w || !w->K || !w->work) {
+    fmbi_guard_work_free(w);
+    fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+    return NULL;
+  }
+  if (!(w->d = fmb_data_create(m, opt, err))) {
+    fmbi_guard_work_free(w);
+    return NULL;
+  }
+  return w;
+}
+
+void fmbi_guard_work_free(fmbi_guard_work *w) {
+  if (!w)
+    return;
+  fmb_data_free(w->d);
+  free(w->K);
+  free(w->work);
+  free(w);
+}
+
 /* Largest eigenvalue of K x = lambda Z x (both ny x ny, overwritten); 0 if LAPACK fails. */
-static double largest_generalized_eigenvalue(int ny, double *K, double *Z, double *lam) {
-  int itype = 1, info = 0, lwork = -1;
-  double wq;
-  dsygv_(&itype, "N", "U", &ny, K, &ny, Z, &ny, lam, &wq, &lwork, &info);
-  lwork = (int)wq;
-  double *work = info == 0 ? malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1)) : NULL;
-  double top = 0;
-  if (work)
-    dsygv_(&itype, "N", "U", &ny, K, &ny, Z, &ny, lam, work, &lwork, &info);
-  if (work && info == 0)
-    top = lam[ny - 1];
-  free(work);
-  return top;
+static double largest_generalized_eigenvalue(int ny, fmbi_guard_work *w) {
+  int itype = 1, info = 0;
+  dsygv_(&itype, "N", "U", &ny, w->K, &ny, w->Z, &ny, w->lam, w->work, &w->lwork, &info);
+  return info == 0 ? w->lam[ny - 1] : 0;
+}
+
+static int model_modes(const fmb_model *m) {
+  int nmodes = 0;
+  for (int b = 0; b < m->n; b++)
+    nmodes += m->body[b].nmodes;
+  return nmodes;
+}
+
+/* fmbi_coupled_omega_max on a workspace (of the model, with the options in use) */
+static fmb_status coupled_omega_with(const fmb_model *m, const double *state, fmbi_guard_work *w,
+                                     double *omega_max, fmb_error *err) {
+  int ny = m->ny;
+  size_t nn = (size_t)ny * (size_t)ny;
+  *omega_max = 0;
+  if (model_modes(m) == 0)
+    return FMB_OK;
+  fmb_status st = fmb_mass_matrix_eval(m, w->d, 0.0, state, err);
+  if (st != FMB_OK)
+    return st;
+  memcpy(w->Z, fmb_data_Z(w->d), sizeof(double) * nn);
+  memset(w->K, 0, sizeof(double) * nn);
+  for (int b = 0; b < m->n; b++) {
+    int a0 = m->hinge[b].yoff + fmb_model_hinge_ny(m, b) - m->body[b].nmodes;
+    for (int k = 0; k < m->body[b].nmodes; k++)
+      w->K[(size_t)(a0 + k) * (size_t)ny + (size_t)(a0 + k)] =
+          m->body[b].omega[k] * m->body[b].omega[k];
+  }
+  *omega_max = sqrt(fmax(largest_generalized_eigenvalue(ny, w), 0.0));
+  return FMB_OK;
 }
 
 fmb_status fmbi_coupled_omega_max(const fmb_model *m, const fmb_options *opt, const double *state,
                                   double *omega_max, fmb_error *err) {
-  int ny = m->ny, nmodes = 0;
   *omega_max = 0;
-  for (int b = 0; b < m->n; b++)
-    nmodes += m->body[b].nmodes;
-  if (nmodes == 0)
+  if (model_modes(m) == 0)
     return FMB_OK;
-  size_t nn = (size_t)ny * (size_t)ny;
-  double *K = calloc(2 * nn + (size_t)ny, sizeof(double));
-  fmb_data *d = fmb_data_create(m, opt, err);
-  if (!K || !d) {
-    free(K);
-    fmb_data_free(d);
-    return d ? fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory") : err->status;
-  }
-  double *Z = K + nn, *lam = Z + nn;
-  fmb_status st = fmb_mass_matrix_eval(m, d, 0.0, state, err);
-  if (st == FMB_OK) {
-    memcpy(Z, fmb_data_Z(d), sizeof(double) * nn);
-    for (int b = 0; b < m->n; b++) {
-      int a0 = m->hinge[b].yoff + fmb_model_hinge_ny(m, b) - m->body[b].nmodes;
-      for (int k = 0; k < m->body[b].nmodes; k++)
-        K[(size_t)(a0 + k) * (size_t)ny + (size_t)(a0 + k)] =
-            m->body[b].omega[k] * m->body[b].omega[k];
-    }
-    *omega_max = sqrt(fmax(largest_generalized_eigenvalue(ny, K, Z, lam), 0.0));
-  }
-  free(K);
-  fmb_data_free(d);
+  fmbi_guard_work *w = fmbi_guard_work_create(m, opt, err);
+  if (!w)
+    return err ? err->status : FMB_ERR_NOMEM;
+  fmb_status st = coupled_omega_with(m, state, w, omega_max, err);
+  fmbi_guard_work_free(w);
   return st;
+}
+
+/* fmb_step_limits_eval, its coupled frequency from w (NULL: a workspace of its own) */
+static fmb_status step_limits(const fmb_model *m, const fmb_options *opt, const double *state,
+                              fmbi_guard_work *w, fmb_step_limits *lim, fmb_error *err) {
+  memset(lim, 0, sizeof *lim);
+  lim->omega_mode_max = m->omega_max;
+  lim->max_omega_dt = opt->max_omega_dt;
+  lim->dt_max_stable = lim->dt_max_guard = INFINITY;
+  fmb_status st = w ? coupled_omega_with(m, state, w, &lim->omega_max, err)
+                    : fmbi_coupled_omega_max(m, opt, state, &lim->omega_max, err);
+  if (st != FMB_OK)
+    return st;
+  /* lambda = +-i omega: stable while omega dt stays inside the imaginary-axis interval */
+  lim->f_max_hz = lim->omega_max / (2 * M_PI);
+  double wm = fmax(lim->omega_max, lim->omega_mode_max);
+  if (lim->omega_max > 0)
+    lim->dt_max_stable = FMB_RK4_IMAG_LIMIT / lim->omega_max;
+  if (wm > 0)
+    lim->dt_max_guard = opt->max_omega_dt / wm;
+  return FMB_OK;
 }
 
 fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, const double *state,
@@ -76,25 +141,12 @@ fmb_status fmb_step_limits_eval(const fmb_model *m, const fmb_options *opt, cons
     fmb_options_default(&def);
     opt = &def;
   }
-  memset(lim, 0, sizeof *lim);
-  lim->omega_mode_max = m->omega_max;
-  lim->max_omega_dt = opt->max_omega_dt;
-  lim->dt_max_stable = lim->dt_max_guard = INFINITY;
-  fmb_status st = fmbi_coupled_omega_max(m, opt, state, &lim->omega_max, err);
-  if (st != FMB_OK)
-    return st;
-  /* lambda = +-i omega: stable while omega dt stays inside the imaginary-axis interval */
-  lim->f_max_hz = lim->omega_max / (2 * M_PI);
-  double w = fmax(lim->omega_max, lim->omega_mode_max);
-  if (lim->omega_max > 0)
-    lim->dt_max_stable = FMB_RK4_IMAG_LIMIT / lim->omega_max;
-  if (w > 0)
-    lim->dt_max_guard = opt->max_omega_dt / w;
-  return FMB_OK;
+  return step_limits(m, opt, state, NULL, lim, err);
 }
 
-fmb_status fmbi_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
-                                double dt, const char *file, fmb_error *err) {
+fmb_status fmbi_stability_guard_with(const fmb_model *m, const fmb_options *opt,
+                                     const double *state, double dt, const char *file,
+                                     fmbi_guard_work *w, fmb_error *err) {
   double lim = opt->max_omega_dt;
   for (int b = 0; b < m->n; b++)
     for (int k = 0; k < m->body[b].nmodes; k++) {
@@ -110,7 +162,7 @@ fmb_status fmbi_stability_guard(const fmb_model *m, const fmb_options *opt, cons
   if (!(m->omega_max > 0))
     return FMB_OK;
   fmb_step_limits sl;
-  fmb_status st = fmb_step_limits_eval(m, opt, state, &sl, err);
+  fmb_status st = step_limits(m, opt, state, w, &sl, err);
   if (st != FMB_OK)
     return st;
   double wc = sl.omega_max;
@@ -122,4 +174,9 @@ fmb_status fmbi_stability_guard(const fmb_model *m, const fmb_options *opt, cons
                       "unstable; use dt <= %.3g s or fewer modes",
                       dt, sl.f_max_hz, m->omega_max / (2 * M_PI), wc * dt, lim, lim / wc);
   return FMB_OK;
+}
+
+fmb_status fmbi_stability_guard(const fmb_model *m, const fmb_options *opt, const double *state,
+                                double dt, const char *file, fmb_error *err) {
+  return fmbi_stability_guard_with(m, opt, state, dt, file, NULL, err);
 }

@@ -16,4 +16,15 @@ fmb_status fmbi_stability_guard(const fmb_model *m, const fmb_options *opt, cons
 fmb_status fmbi_coupled_omega_max(const fmb_model *m, const fmb_options *opt, const double *state,
                                   double *omega_max, fmb_error *err);
 
+/* The guard's workspace for a model and the options in use (a data of its own and LAPACK's),
+ * so that a guard judged again and again allocates nothing: NULL with err on failure. */
+typedef struct fmbi_guard_work fmbi_guard_work;
+fmbi_guard_work *fmbi_guard_work_create(const fmb_model *m, const fmb_options *opt,
+                                        fmb_error *err);
+void fmbi_guard_work_free(fmbi_guard_work *w);
+/* fmbi_stability_guard on a workspace (NULL: one of its own). */
+fmb_status fmbi_stability_guard_with(const fmb_model *m, const fmb_options *opt,
+                                     const double *state, double dt, const char *file,
+                                     fmbi_guard_work *w, fmb_error *err);
+
 #endif
