@@ -43,6 +43,8 @@ set(FLEXMB_TESTS
   run/test_regression
   run/test_linear_rate
   run/test_joint_limits
+  run/test_data_health
+  run/test_loop_vs_run
   mission/test_planner
   mission/test_inverse_kinematics
   mission/test_joint_control
