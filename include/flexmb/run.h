@@ -249,8 +249,8 @@ FMB_API fmb_status fmb_column_value(const fmb_model *m, fmb_data *d, const char 
  * been applied, momentum and angular momentum; a breach is FMB_ERR_NUMERIC naming the
  * quantity, the time and its value, d holding the state it was found at. Calling it again
  * starts the monitor afresh (the balances from the next step's state). It costs one output
- * evaluation per step (about 9 % of a Gill step on the shipped flexible models: measured by
- * tools/bench_health.c), so it is off unless set. The workspace it needs is allocated here; if
+ * evaluation per step, 12 % of a Gill step on V2's rigid model and 23 % on V3's flexible one
+ * (tools/bench_step.c), so it is off unless set. The workspace it needs is allocated here; if
  * that fails, the next step returns FMB_ERR_NOMEM. */
 FMB_API void fmb_data_set_health(fmb_data *d, const fmb_health_options *opt);
 /* Switch the guards off (their state freed). */

@@ -127,6 +127,7 @@ fmb_status fmbi_data_model_mismatch(const fmb_model *m, const fmb_data *d, const
 
 void fmb_data_set_options(fmb_data *d, const fmb_options *opt) {
   d->opt = *opt;
+  d->kin_valid = 0; /* the Euler-angle guard's bound may have changed */
 }
 double *fmb_data_state(fmb_data *d) {
   return d->state;
@@ -157,7 +158,20 @@ double *fmb_data_ctrl_wrench(fmb_data *d) {
 /* The held control enters where the input callback's forces do, added after them; a zero
  * entry adds nothing (not even the sign of a -0 of the callback's), so that a data whose ctrl
  * is zero computes exactly what it did without one. */
+/* 1 if some x[i] is not zero (either sign): an integer OR, which the compiler vectorizes */
+static int any_nonzero(const double *x, int n) {
+  uint64_t any = 0;
+  for (int i = 0; i < n; i++) {
+    uint64_t b;
+    memcpy(&b, x + i, sizeof b);
+    any |= b << 1;
+  }
+  return any != 0;
+}
+
 fmb_status fmbi_data_add_ctrl(const fmb_model *m, fmb_data *d, double t, fmb_error *err) {
+  if (!any_nonzero(d->ctrl, m->ny) && !any_nonzero(d->ctrl_wrench, 6 * m->n))
+    return FMB_OK; /* most evaluations: no held control */
   for (int j = 0; j < m->n; j++) {
     const fmbi_hinge *h = &m->hinge[j];
     int first = 0;

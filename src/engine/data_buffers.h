@@ -27,6 +27,7 @@ size_t fmbi_data_dfac_size(const struct fmb_model *m);
   X(double, state, m->nstate)                  /* ȳ = [y; ẏ; work_in; work_damp] (eq. 103) */      \
   X(double, scratch_state, 2 * m->nstate)      /* for outputs and steppers that need it */         \
   /* kinematics, per body (hinges.c) */                                                            \
+  X(double, kin_y, m->nq + m->ny)              /* the y, ẏ they were evaluated at (kin_valid) */    \
   X(double, A, 9 * m->n)                       /* A_0j */                                          \
   X(struct fmbi_hinge_kin, hk, m->n)            /* each hinge's inputs and outputs (hinges.h) */    \
   X(double, r, 3 * m->n)                       /* origin of the body frame */                      \

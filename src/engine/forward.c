@@ -42,6 +42,14 @@ static fmb_status numeric_error(fmb_error *err, double t, const char *where, con
 
 fmb_status fmbi_stage_kinematics(const fmb_model *m, fmb_data *d, const double *y, const double *yd,
                                  double t, fmb_error *err) {
+  /* The kinematics depend on (y, ẏ) alone: at the positions and rates they were last
+   * evaluated at they are there already (the state a step ends at, evaluated for its poses,
+   * is where the next step's first stage starts). */
+  size_t nq = (size_t)m->nq, ny = (size_t)m->ny;
+  if (d->kin_valid && memcmp(d->kin_y, y, sizeof(double) * nq) == 0 &&
+      memcmp(d->kin_y + nq, yd, sizeof(double) * ny) == 0)
+    return FMB_OK;
+  d->kin_valid = 0;
   /* the hinge angles' cosines and sines first: they do not depend on the parents, and out
    * of the recursion they overlap with each other */
   fmbi_hinge_kin *hk = d->hk;
@@ -64,6 +72,9 @@ fmb_status fmbi_stage_kinematics(const fmb_model *m, fmb_data *d, const double *
           fabs(cos(y[h->qoff + 4])), d->opt.euler_cos_min, y[h->qoff + 4]);
     }
   }
+  memcpy(d->kin_y, y, sizeof(double) * nq);
+  memcpy(d->kin_y + nq, yd, sizeof(double) * ny);
+  d->kin_valid = 1;
   return FMB_OK;
 }
 

@@ -139,6 +139,7 @@ struct fmb_data {
   double quat_drift; /* largest | |q| - 1 | before normalization (advance.c) */
   fmb_prescribe_fn presc_fn;
   void *presc_user;
+  int kin_valid; /* the kinematics buffers hold those of kin_y (forward.c); 0: none */
   /* fmb_step's times (advance.c): step_k steps of step_h from step_t0 end at
    * step_t0 + step_k step_h, as a run's samples k dt; step_k = 0 after fmb_data_set_time */
   double step_t0, step_h;

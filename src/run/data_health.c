@@ -28,15 +28,15 @@
 #define GUARD_STEP_GROWTH 1e-6
 
 typedef struct data_health {
-  int nomem;                /* the workspace could not be allocated */
-  fmb_health_options opt;   /* the thresholds */
-  fmbi_guard_work *guard;   /* the step guard's workspace (NULL for a rigid model) */
-  double guard_h;           /* the step the guard passed (0: not yet judged) */
-  double *guard_q;          /* [nq] the positions it was judged at */
-  double h;                 /* the fixed step being taken (0: an adaptive method) */
-  int free_floating;        /* every hinge on B0 is free */
-  int wrench_seen;          /* a wrench was applied in some step: momentum is not kept */
-  fmbi_run_books books;     /* from the state before the first step */
+  int nomem;              /* the workspace could not be allocated */
+  fmb_health_options opt; /* the thresholds */
+  fmbi_guard_work *guard; /* the step guard's workspace (NULL for a rigid model) */
+  double guard_h;         /* the step the guard passed (0: not yet judged) */
+  double *guard_q;        /* [nq] the positions it was judged at */
+  double h;               /* the fixed step being taken (0: an adaptive method) */
+  int free_floating;      /* every hinge on B0 is free */
+  int wrench_seen;        /* a wrench was applied in some step: momentum is not kept */
+  fmbi_run_books books;   /* from the state before the first step */
   fmb_health_report rep;
 } data_health;
 
@@ -90,8 +90,9 @@ static fmb_status guard(const fmb_model *m, fmb_data *d, data_health *hs, fmb_er
   if (st != FMB_OK) {
     if (err) {
       err->time = d->t;
-      fmb_error_append(err, " (the step guard of fmb_data_set_health, before the step of h = "
-                            "%g s from t = %.9g s)",
+      fmb_error_append(err,
+                       " (the step guard of fmb_data_set_health, before the step of h = "
+                       "%g s from t = %.9g s)",
                        hs->h, d->t);
     }
     return st;
@@ -103,8 +104,8 @@ static fmb_status guard(const fmb_model *m, fmb_data *d, data_health *hs, fmb_er
 
 /* the monitor's view of d now */
 static fmbi_health_ctx ctx(const fmb_model *m, const fmb_data *d, data_health *hs) {
-  fmbi_health_ctx c = {m,     d,     &hs->opt, &hs->books, &hs->rep, hs->h, hs->h > 0,
-                       hs->free_floating && !hs->wrench_seen};
+  fmbi_health_ctx c = {m,        d,     &hs->opt,  &hs->books,
+                       &hs->rep, hs->h, hs->h > 0, hs->free_floating && !hs->wrench_seen};
   return c;
 }
 
@@ -182,12 +183,11 @@ fmb_status fmb_data_health(const fmb_data *d, fmb_health_report *out) {
   if (!hs)
     return FMB_ERR_INPUT;
   *out = hs->rep;
-  fmbi_health_ctx c = {d->m, d, &hs->opt, &hs->books, out, hs->h, hs->h > 0,
-                       hs->free_floating && !hs->wrench_seen};
+  fmbi_health_ctx c = {d->m, d,     &hs->opt,  &hs->books,
+                       out,  hs->h, hs->h > 0, hs->free_floating && !hs->wrench_seen};
   out->momentum_checked = c.momentum_conserved;
   fmbi_health_warnings(&c);
-  fmbi_run_books_current(&hs->books, &out->energy_drift, &out->momentum_drift,
-                         &out->angmom_drift);
+  fmbi_run_books_current(&hs->books, &out->energy_drift, &out->momentum_drift, &out->angmom_drift);
   out->samples = hs->books.n;
   return FMB_OK;
 }

@@ -174,8 +174,14 @@ fmb_status fmbi_health_judge(const fmbi_health_ctx *c, const fmb_outputs *o, fmb
 
 /* The run's view: its plant, settings and bookkeeping. */
 static fmbi_health_ctx run_ctx(fmbi_run *r) {
-  fmbi_health_ctx c = {r->m, r->d, &r->health, &r->books, &r->rep->health, r->dt,
-                       !FMB_METHOD_IS_SUNDIALS(r->method), r->base->momentum_conserved};
+  fmbi_health_ctx c = {r->m,
+                       r->d,
+                       &r->health,
+                       &r->books,
+                       &r->rep->health,
+                       r->dt,
+                       !FMB_METHOD_IS_SUNDIALS(r->method),
+                       r->base->momentum_conserved};
   return c;
 }
 

@@ -43,13 +43,13 @@ void fmbi_run_restart_free(fmbi_run_restart *rs);
  * data of a user's loop (fmb_data_set_health, data_health.c) alike. */
 typedef struct fmbi_health_ctx {
   const fmb_model *m;
-  const fmb_data *d;              /* the plant at the sample, its kinematics current */
-  const fmb_health_options *ho;   /* the thresholds */
-  const fmbi_run_books *books;    /* the bookkeeping, the sample's outputs added */
-  fmb_health_report *rep;         /* what the monitor saw */
-  double dt;                      /* the step (fixed-step methods) */
-  int fixed_step;                 /* 1: Gill or RK4 (the rotation per step is judged) */
-  int momentum_conserved;         /* 1: a free-floating system without external wrenches */
+  const fmb_data *d;            /* the plant at the sample, its kinematics current */
+  const fmb_health_options *ho; /* the thresholds */
+  const fmbi_run_books *books;  /* the bookkeeping, the sample's outputs added */
+  fmb_health_report *rep;       /* what the monitor saw */
+  double dt;                    /* the step (fixed-step methods) */
+  int fixed_step;               /* 1: Gill or RK4 (the rotation per step is judged) */
+  int momentum_conserved;       /* 1: a free-floating system without external wrenches */
 } fmbi_health_ctx;
 /* The stops: finite state and outputs o, the rotation per step, the work-energy balance and
  * the momentum (FMB_ERR_NUMERIC naming the quantity, the time and the value). */

@@ -19,8 +19,7 @@ fmb_status fmbi_coupled_omega_max(const fmb_model *m, const fmb_options *opt, co
 /* The guard's workspace for a model and the options in use (a data of its own and LAPACK's),
  * so that a guard judged again and again allocates nothing: NULL with err on failure. */
 typedef struct fmbi_guard_work fmbi_guard_work;
-fmbi_guard_work *fmbi_guard_work_create(const fmb_model *m, const fmb_options *opt,
-                                        fmb_error *err);
+fmbi_guard_work *fmbi_guard_work_create(const fmb_model *m, const fmb_options *opt, fmb_error *err);
 void fmbi_guard_work_free(fmbi_guard_work *w);
 /* fmbi_stability_guard on a workspace (NULL: one of its own). */
 fmb_status fmbi_stability_guard_with(const fmb_model *m, const fmb_options *opt,
