@@ -12,6 +12,10 @@
 #     find_package(flexmb); readelf -d must show NEEDED libflexmb.so.0 and libflexmb_fe.so.0
 #     for the shared links and neither for the static ones; every program runs on an
 #     installed model and reports the version pkg-config and the CMake package report;
+#   - builds the user's loops of examples/ (quick_start.c, pd_loop.c: public headers only)
+#     the same two ways, with -Werror, and runs them on the installed models: the README's
+#     example, a 1 kHz and a 50 Hz PD loop with the run's guards, and the guard stopping a step
+#     too large for the model before it moves;
 #   - runs the installed CLI on an installed scenario and on the installed own-spacecraft
 #     example (models/examples) and its solar-array variant (whose modal file is in
 #     models/structures), and checks that it finds the installed models beside itself;
@@ -80,6 +84,36 @@ target_link_libraries(user PRIVATE flexmb::flexmb flexmb::flexmb_fe)
 file(WRITE ${CMAKE_BINARY_DIR}/found.txt
   "${flexmb_VERSION} ${flexmb_HAVE_SHARED} ${flexmb_MODELS_DIR}\n")
 CM
+
+mkdir -p "$work/ex"
+cat > "$work/ex/CMakeLists.txt" <<CM
+cmake_minimum_required(VERSION 3.18)
+project(loops C)
+find_package(flexmb 0.1 REQUIRED)
+foreach(p quick_start pd_loop)
+  add_executable(\${p} $src/examples/\${p}.c)
+  target_compile_options(\${p} PRIVATE -Wall -Wextra -Werror)
+  target_link_libraries(\${p} PRIVATE flexmb::flexmb m)
+endforeach()
+CM
+
+# run_loops DIR KIND PREFIX LIBDIR: the examples' loops built in DIR run on installed models
+run_loops() {
+  local out models="$3/share/flexmb/models"
+  out=$(LD_LIBRARY_PATH="$3/$4" "$1/quick_start" "$models/post_impact_rigid.yaml") ||
+    fail "$1/quick_start failed: $out"
+  case $out in "t = 20 s, kinetic energy "*) ;; *) fail "$1/quick_start: $out" ;; esac
+  for rate in 1000 50; do
+    out=$(LD_LIBRARY_PATH="$3/$4" "$1/pd_loop" "$models/post_impact_flex.yaml" --rate $rate \
+      --dt 0.001 --seconds 1) || fail "$1/pd_loop at $rate Hz failed: $out"
+    case $out in *"(checked), 1001 samples, 0 warnings"*) ;; *) fail "$1/pd_loop: $out" ;; esac
+  done
+  out=$(LD_LIBRARY_PATH="$3/$4" "$1/pd_loop" "$models/post_impact_flex.yaml" --rate 20 \
+    --dt 0.05) && fail "$1/pd_loop took a step of 0.05 s on the 13.5 Hz coupled system"
+  case $out in "stopped after 0 steps: dt: dt = 0.05 s is too large"*) ;;
+  *) fail "$1/pd_loop at dt = 0.05 s: $out" ;; esac
+  echo "  $2: examples quick_start and pd_loop (1 kHz, 50 Hz held, the guard at dt = 0.05 s)"
+}
 
 # check_links PROGRAM KIND: readelf -d agrees with KIND (static | shared)
 check_links() {
@@ -174,6 +208,13 @@ for b in "$@"; do
       $(pkg-config --cflags --libs $pcs)
     check_links "$work/user_pc_$kind" $kind
     run_user "$work/user_pc_$kind" "$kind (pkg-config)" "$prefix" "$libdir"
+    if [ $kind = static ]; then pc=flexmb-static; else pc=flexmb; fi
+    mkdir -p "$work/loops_pc_$kind"
+    for p in quick_start pd_loop; do
+      cc -std=c11 -Wall -Wextra -Werror "$src/examples/$p.c" -o "$work/loops_pc_$kind/$p" \
+        $(pkg-config --cflags --libs $pc) -lm
+    done
+    run_loops "$work/loops_pc_$kind" "$kind (pkg-config)" "$prefix" "$libdir"
     if [ "$kinds" = static ]; then # no shared library: flexmb and flexmb_fe are the static ones
       cc -std=c11 "$work/user.c" -o "$work/user_pc_default" $(pkg-config --cflags --libs flexmb_fe flexmb)
       check_links "$work/user_pc_default" static
@@ -191,6 +232,10 @@ for b in "$@"; do
     [ -f "$cm_models/scenarios/V1.yaml" ] || fail "flexmb_MODELS_DIR $cm_models has no models"
     check_links "$work/cm_$kind/user" $kind
     run_user "$work/cm_$kind/user" "$kind (find_package)" "$prefix" "$libdir"
+    cmake -S "$work/ex" -B "$work/ex_$kind" -DCMAKE_PREFIX_PATH="$prefix" \
+      -Dflexmb_USE_STATIC_LIBS=$use_static > "$work/cm.log" || { cat "$work/cm.log"; exit 1; }
+    cmake --build "$work/ex_$kind" > "$work/cm.log" || { cat "$work/cm.log"; exit 1; }
+    run_loops "$work/ex_$kind" "$kind (find_package)" "$prefix" "$libdir"
     [ $kind = shared ] && shared_checked=1
   done
 

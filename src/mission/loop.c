@@ -24,8 +24,11 @@ struct fmb_loop {
   fmb_trajectory_fn traj;
   void *traj_user;
   char *presc, *locked;
-  double *hold;           /* [ny] value of held / locked coordinates */
-  double *tau, wrench[6]; /* controller output in force */
+  double *hold; /* [ny] value of held / locked coordinates */
+  /* the controller's output, held between its samples: the data's control buffers
+   * (fmb_data_ctrl, and the base's entries of fmb_data_ctrl_wrench), which every evaluation
+   * adds to the inputs */
+  double *tau, *wrench;
   double *ty, *tyd, *tydd;
   double *ds;
   /* impulsive lock */
@@ -70,16 +73,6 @@ static int loop_prescribe_cb(double t, const double *state, double *ydd, void *u
   return 0;
 }
 
-static int loop_input_cb(double t, const double *state, double *tau, double *wrench, void *user) {
-  (void)t, (void)state;
-  fmb_loop *L = user;
-  for (int i = 0; i < L->ny; i++)
-    tau[i] += L->tau[i];
-  for (int k = 0; k < 6; k++)
-    wrench[6 * L->base_body + k] += L->wrench[k];
-  return 0;
-}
-
 fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_error *err) {
   fmb_loop_options def;
   if (!o) {
@@ -114,7 +107,6 @@ fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_err
   L->presc = calloc(sy, 1);
   L->locked = calloc(sy, 1);
   L->hold = calloc(sy, sizeof(double));
-  L->tau = calloc(sy, sizeof(double));
   L->ty = calloc(sy, sizeof(double));
   L->tyd = calloc(sy, sizeof(double));
   L->tydd = calloc(sy, sizeof(double));
@@ -125,15 +117,16 @@ fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_err
   L->work = calloc(sy * sy + 4 * sy, sizeof(double));
   L->iwork = calloc(2 * sy, sizeof(int));
   L->ridx = calloc(sy, sizeof(int));
-  if (!L->d || !L->stp || !L->presc || !L->locked || !L->hold || !L->tau || !L->ty || !L->tyd ||
-      !L->tydd || !L->ds || !L->Zr || !L->zr || !L->xr || !L->work || !L->iwork || !L->ridx) {
+  if (L->d)
+    L->tau = fmb_data_ctrl(L->d), L->wrench = fmb_data_ctrl_wrench(L->d) + 6 * L->base_body;
+  if (!L->d || !L->stp || !L->presc || !L->locked || !L->hold || !L->ty || !L->tyd || !L->tydd ||
+      !L->ds || !L->Zr || !L->zr || !L->xr || !L->work || !L->iwork || !L->ridx) {
     if (L->d)
       fmbi_errorf_at(err, FMB_ERR_NOMEM, NAN, "loop", "out of memory");
     fmb_loop_free(L);
     return NULL;
   }
   L->ctrl_done = -1;
-  fmb_data_set_input(L->d, loop_input_cb, L);
   fmb_data_set_prescribe_fn(L->d, loop_prescribe_cb, L);
   return L;
 }
@@ -143,7 +136,7 @@ void fmb_loop_free(fmb_loop *L) {
     return;
   fmb_data_free(L->d);
   fmb_stepper_free(L->stp);
-  free(L->presc), free(L->locked), free(L->hold), free(L->tau);
+  free(L->presc), free(L->locked), free(L->hold);
   free(L->ty), free(L->tyd), free(L->tydd), free(L->ds);
   free(L->Zr), free(L->zr), free(L->xr), free(L->work), free(L->iwork), free(L->ridx);
   free(L);
