@@ -7,7 +7,7 @@
  * --rate 1000 --dt 0.001 is a 1 kHz loop (the controller at every step); --rate 50 the same
  * controller sampled every 20 ms, its torques held in between. The gains (default 1000 N m/rad,
  * 1000 N m s/rad on every joint) are stable at both rates; --kd 1500 is not at 50 Hz: the
- * torques flip sign at every sample and grow, and the health monitor stops the loop. The end:
+ * torques grow without bound, and the health monitor stops the loop. The end:
  * the joints' error, the largest torque, columns read by name and what the monitor saw. A step
  * the integrator cannot take (--dt 0.05 on this 13.5 Hz coupled system) is stopped before it
  * moves. */

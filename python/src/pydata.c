@@ -134,6 +134,18 @@ static PyObject *data_state(pyfmb_data *o, void *c) {
   return pyfmb_array_view(fmb_data_state(o->d), fmb_model_nstate(o->model->m), (PyObject *)o);
 }
 
+/* The control buffers (fmb_data_ctrl, fmb_data_ctrl_wrench): views, written in place
+ * (data.ctrl[i] = tau), held over every step until written again. */
+static PyObject *data_ctrl(pyfmb_data *o, void *c) {
+  (void)c;
+  return pyfmb_array_view(fmb_data_ctrl(o->d), fmb_model_ny(o->model->m), (PyObject *)o);
+}
+static PyObject *data_ctrl_wrench(pyfmb_data *o, void *c) {
+  (void)c;
+  return pyfmb_array_view(fmb_data_ctrl_wrench(o->d), 6 * fmb_model_nbody(o->model->m),
+                          (PyObject *)o);
+}
+
 /* Assigning data.q = x (or qd, state) copies x into the C state. */
 static int set_view(pyfmb_data *o, PyObject *v, int off, int n, const char *what) {
   if (!v) {
@@ -297,6 +309,14 @@ static PyGetSetDef data_getset[] = {
     {"qd", (getter)data_qd, (setter)data_set_qd, "rates ẏ (ny), a view on the C state", NULL},
     {"state", (getter)data_state, (setter)data_set_state,
      "[y; ẏ; work_input; work_damping] (nstate), a view on the C state", NULL},
+    {"ctrl", (getter)data_ctrl, NULL,
+     "held generalized forces by rate index (ny), added to the inputs at every evaluation: a "
+     "view, written in place",
+     NULL},
+    {"ctrl_wrench", (getter)data_ctrl_wrench, NULL,
+     "held wrenches per body (6 n: force at the origin, torque; inertial), added to the inputs: "
+     "a view, written in place",
+     NULL},
     {"t", (getter)data_t, (setter)data_set_t, "time (s)", NULL},
     {"model", (getter)data_model, NULL, "the Model", NULL},
     {NULL, NULL, NULL, NULL, NULL}};

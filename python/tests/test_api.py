@@ -47,6 +47,30 @@ def test_views_alias_the_c_state():
     assert q.base is not None and float(q.sum()) == float(q.sum())  # the view keeps the data
 
 
+def test_ctrl_is_held_and_added_to_the_inputs():
+    """data.ctrl (the C control buffer, a view) acts as the input callback's same torque does,
+    bit for bit, held over every step; both together add."""
+    model = flexmb.Model.load(str(MODEL))
+    i = model.find_coord("theta1")
+    by_ctrl, by_input, both = flexmb.Data(model), flexmb.Data(model), flexmb.Data(model)
+    assert by_ctrl.ctrl.shape == (model.ny,) and not by_ctrl.ctrl.any()
+    assert by_ctrl.ctrl_wrench.shape == (6 * model.nbody,)
+
+    def const(t, q, qd):
+        tau = np.zeros(model.ny)
+        tau[i] = 2.0
+        return tau
+
+    by_ctrl.ctrl[i] = 2.0
+    by_input.set_input(const)
+    both.set_input(const)
+    both.ctrl[i] = 2.0
+    for d in (by_ctrl, by_input, both):
+        d.step(flexmb.Stepper("gill"), 0.01, n=50)
+    assert same_bits(by_ctrl.state, by_input.state)
+    assert not same_bits(both.state, by_input.state)
+
+
 def test_quaternion_views_nq_differs_from_ny():
     sc = flexmb.Scenario(str(V2), overrides=["model.hinges.H1.attitude=quaternion"])
     model = sc.model

@@ -166,7 +166,7 @@ static int huge_torque(double t, const double *state, double *tau, double *wrenc
 
 /* fmb_forward checks the coordinates and rates it is given, not the work accumulators: a
  * step of 1e-290 s under 1e300 N m leaves rates near 1e10 rad/s but an infinite input work,
- * which fmb_step would keep and fmb_advance refuses. */
+ * which fmb_advance and fmb_step refuse, keeping the last good state. */
 static void test_finite_output(void) {
   fmb_scenario *sc = tm_scenario("models/scenarios/V1.yaml");
   CHECK(sc != NULL);
@@ -184,8 +184,9 @@ static void test_finite_output(void) {
   CHECK(fmb_advance(m, d, s, 1e-290, &err) == FMB_ERR_NUMERIC);
   CHECK(!strcmp(err.where, "work_input") && strstr(err.msg, "non-finite state") != NULL);
   CHECK(unchanged(&snap, d));
-  CHECK(fmb_step(m, d, s, 1e-290, &err) == FMB_OK); /* what the guard is for */
-  CHECK(isinf(fmb_data_state(d)[ns - 2]));
+  CHECK(fmb_step(m, d, s, 1e-290, &err) == FMB_ERR_NUMERIC);
+  CHECK(!strcmp(err.where, "work_input") && strstr(err.msg, "non-finite state") != NULL);
+  CHECK(unchanged(&snap, d));
   fmb_stepper_free(s);
   fmb_data_free(d);
   fmb_scenario_free(sc);
