@@ -79,7 +79,7 @@ int main(int argc, char **argv) {
   }
   double *s = fmb_data_state(d), *ctrl = fmb_data_ctrl(d), ref[NJ];
   for (int k = 0; k < NJ; k++) {
-    s[iq[k]] = q0_deg[k] * M_PI / 180;
+    s[iq[k]] = q0_deg[k] * (3.14159265358979323846 / 180);
     ref[k] = s[iq[k]] + 0.1;
   }
   fmb_data_set_health(d, NULL); /* the CLI's step guard and health monitor in every step */

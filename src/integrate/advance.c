@@ -6,7 +6,10 @@
  * fmb_forward's |cos beta| guard would have stopped it. A quaternion hinge's quaternion is
  * normalized after every fixed step, and at an output time of an adaptive method when it has
  * drifted by more than QUAT_REINIT_DRIFT (normalizing restarts the method's history); the
- * largest drift | |q| - 1 | before normalization is kept in d->quat_drift. */
+ * largest drift | |q| - 1 | before normalization is kept in d->quat_drift. The state reached
+ * has its kinematics evaluated (the poses a caller reads are its own), and the step hooks a
+ * higher layer installed in d (fmb_data_set_health: the run's step guard and monitor) judge
+ * the step before and after. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
