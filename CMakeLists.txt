@@ -148,6 +148,7 @@ set(FLEXMB_SOURCES
   src/run/run_books.c
   src/run/run_core.c
   src/run/run_health.c
+  src/run/data_health.c
   src/run/joint_limits.c
   src/run/run_options.c
   src/run/run_output.c
@@ -404,6 +405,9 @@ endif()
 # flexmb-vs-MuJoCo comparison on the same rigid model.
 add_executable(flexmb_perf_driver tools/perf_driver.c)
 target_link_libraries(flexmb_perf_driver PRIVATE flexmb)
+# What the run's guards cost a user's loop (fmb_data_set_health; not a test)
+add_executable(flexmb_bench_step tools/bench_step.c)
+target_link_libraries(flexmb_bench_step PRIVATE flexmb)
 # The structure path's benchmark (20,000 nodes, 20 modes; not a test)
 if(TARGET flexmb_fe AND FLEXMB_HAVE_GMSH)
   add_executable(flexmb_bench_structure tools/bench_structure.c)
