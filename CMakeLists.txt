@@ -132,6 +132,7 @@ set(FLEXMB_SOURCES
   src/io/overrides.c
   src/io/scenario_file.c
   src/io/scenario_prescribed.c
+  src/io/sensors_file.c
   src/io/signal.c
   src/io/urdf_geometry.c
   src/io/urdf_inertial.c
@@ -149,6 +150,7 @@ set(FLEXMB_SOURCES
   src/run/run_core.c
   src/run/run_health.c
   src/run/data_health.c
+  src/run/gnc.c
   src/run/joint_limits.c
   src/run/run_options.c
   src/run/run_output.c

@@ -45,6 +45,7 @@ set(FLEXMB_TESTS
   run/test_joint_limits
   run/test_data_health
   run/test_loop_vs_run
+  run/test_gnc
   mission/test_planner
   mission/test_inverse_kinematics
   mission/test_joint_control

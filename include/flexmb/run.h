@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "flexmb/files.h"
+#include "flexmb/sensors.h"
 #include "flexmb/vtk.h"
 
 #ifdef __cplusplus
@@ -127,6 +128,10 @@ typedef struct fmb_run_options {
    * summary_path + ".partial"): a run that only needs its figures (a sweep's case) skips the
    * CSV and still reports every row's bookkeeping, the same numbers as with the CSV. */
   const char *summary_path;
+  /* A sampled controller of a plain run (flexmb/sensors.h), called at the scenario's
+   * controller: rate on its sensors' readings, its commands delayed and held; NULL: none. */
+  fmb_sampled_controller_fn controller;
+  void *controller_user;
 } fmb_run_options;
 
 typedef struct fmb_run_report {

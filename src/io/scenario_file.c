@@ -11,6 +11,7 @@
 #include "flexmb/files.h"
 #include "io/csv.h"
 #include "io/input_files.h"
+#include "io/sensors_read.h"
 #include "io/load_options.h"
 #include "io/scenario_read.h"
 #include "io/yaml_fields.h"
@@ -50,6 +51,8 @@ static const fmbi_field scenario_fields[] = {
     FMB_SECTION("inputs", "signals on hinges and bodies"),
     FMB_SECTION("prescribed", "coordinates whose motion is imposed"),
     FMB_SECTION("mission", "a mission run (mission_file.c)"),
+    FMB_SECTION("sensors", "sensors sampled at their own rates (sensors_file.c)"),
+    FMB_SECTION("controller", "a sampled controller on the sensors (sensors_file.c)"),
     FMB_FIELDS_END};
 
 /* A sine signal: offset + amplitude sin(omega t + phase). */
@@ -112,6 +115,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->state0);
   free(sc->columns);
   free(sc->column_lines);
+  free(sc->gnc);
   free(sc->warnings);
   fmb_file_list_free(sc->inputs);
   fmbi_load_options_release(&sc->load);
@@ -979,7 +983,7 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
                           "a mission scenario prescribes through its mission: section");
   if (n && (st = fmbi_scenario_read_prescribed(y, n, line, sc)))
     return st;
-  return FMB_OK;
+  return fmbi_sensors_read(y, root, m, &sc->gnc);
 }
 
 static void scenario_destroy(void *sc) {

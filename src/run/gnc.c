@@ -1,0 +1,479 @@
+/* Sensors and sampled controllers in a run (see gnc.h): the generator, the sensor models, the
+ * queues of readings and commands, the built-in attitude PD, the columns and the summary. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/model_internal.h"
+#include "engine/stages.h"
+#include "run/gnc.h"
+#include "util/errors.h"
+#include "util/json.h"
+
+static const double gnc_pi = 3.14159265358979323846;
+
+/* ---- the generator ---- */
+
+static uint64_t splitmix64(uint64_t *x) {
+  uint64_t z = (*x += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+void fmbi_rng_seed(fmbi_rng *r, uint64_t seed, uint64_t stream) {
+  uint64_t x = seed ^ (0x9E3779B97F4A7C15ull * (stream + 1));
+  for (int i = 0; i < 4; i++)
+    r->s[i] = splitmix64(&x);
+}
+
+static uint64_t rotl(uint64_t x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
+
+uint64_t fmbi_rng_next(fmbi_rng *r) {
+  uint64_t *s = r->s, out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = rotl(s[3], 45);
+  return out;
+}
+
+double fmbi_rng_uniform(fmbi_rng *r) {
+  return ((double)(fmbi_rng_next(r) >> 11) + 0.5) * 0x1.0p-53;
+}
+
+double fmbi_rng_gauss(fmbi_rng *r) {
+  double u1 = fmbi_rng_uniform(r), u2 = fmbi_rng_uniform(r);
+  return sqrt(-2.0 * log(u1)) * cos(2.0 * gnc_pi * u2);
+}
+
+/* ---- the sensor models ---- */
+
+void fmbi_sensor_model_init(fmbi_sensor_model *s, const fmb_sensor_spec *spec, double period,
+                            uint64_t seed, int index) {
+  memset(s, 0, sizeof *s);
+  s->spec = spec;
+  s->T = period;
+  fmbi_rng_seed(&s->rng, seed, (uint64_t)index);
+  s->phi = spec->bias_time > 0 ? exp(-period / spec->bias_time) : 0.0;
+}
+
+static double quantize(double v, double q) {
+  return q > 0 ? q * nearbyint(v / q) : v;
+}
+
+/* Gyro: y = C w + b0 + b + n, b the first-order Gauss-Markov bias
+ *   b_{k+1} = phi b_k + sqrt(1 - phi^2) sigma_b w_k,  phi = exp(-T / tau),
+ * started from its stationary law N(0, sigma_b^2); n white of std arw / sqrt(T) (the mean of
+ * the rate over the period: its integral over t walks as arw sqrt(t)); then quantized. */
+void fmbi_gyro_measure(fmbi_sensor_model *s, const double w_body[3], double out[3]) {
+  const fmb_sensor_spec *p = s->spec;
+  double sb = p->bias_instability, sn = p->arw / sqrt(s->T);
+  for (int i = 0; i < 3; i++) {
+    if (sb > 0)
+      s->b[i] = s->started
+                    ? s->phi * s->b[i] + sqrt(1.0 - s->phi * s->phi) * sb * fmbi_rng_gauss(&s->rng)
+                    : sb * fmbi_rng_gauss(&s->rng);
+    double v = p->axes[3 * i] * w_body[0] + p->axes[3 * i + 1] * w_body[1] +
+               p->axes[3 * i + 2] * w_body[2];
+    v += p->bias[i] + s->b[i];
+    if (sn > 0)
+      v += sn * fmbi_rng_gauss(&s->rng);
+    out[i] = quantize(v, p->quantization);
+  }
+  s->started = 1;
+}
+
+static void quat_mul(const double a[4], const double b[4], double c[4]) {
+  c[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
+  c[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
+  c[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
+  c[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
+}
+
+void fmbi_star_tracker_measure(fmbi_sensor_model *s, const double q[4], double out[4]) {
+  double e[3];
+  for (int i = 0; i < 3; i++)
+    e[i] = s->spec->noise[i] > 0 ? s->spec->noise[i] * fmbi_rng_gauss(&s->rng) : 0.0;
+  double th = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  double dq[4] = {1, 0, 0, 0};
+  if (th > 0) {
+    double k = sin(0.5 * th) / th;
+    dq[0] = cos(0.5 * th), dq[1] = k * e[0], dq[2] = k * e[1], dq[3] = k * e[2];
+  }
+  quat_mul(q, dq, out);
+  if (out[0] < 0)
+    for (int i = 0; i < 4; i++)
+      out[i] = -out[i];
+}
+
+void fmbi_encoder_measure(fmbi_sensor_model *s, double q, double qd, double out[2]) {
+  out[0] = quantize(q, s->spec->resolution);
+  out[1] = quantize(qd, s->spec->rate_resolution);
+}
+
+/* ---- the bench ---- */
+
+typedef struct pending {
+  long due;
+  int valid;
+  double t, v[4];
+} pending;
+
+typedef struct gnc_sensor {
+  fmbi_sensor_model model;
+  long every, delay;
+  int cap, head, count; /* the queue of readings taken, not yet published */
+  pending *q;
+  long n_err;
+  double err2, err_max;
+} gnc_sensor;
+
+#define GNC_COL_NAME 48
+
+struct fmbi_gnc {
+  const fmb_model *m;
+  const fmb_gnc_spec *spec;
+  double dt;
+  int ny, nw, n;
+  gnc_sensor *s;
+  fmb_sensor_readings rd;
+  fmb_sampled_controller_fn fn;
+  void *user;
+  int controls;
+  long ctrl_every, ctrl_delay;
+  /* the queue of commands: each slot ctrl [ny], wrench [nw], the base torque [3] */
+  int cap, head, count;
+  long *due;
+  double *cmd;
+  double torque[3]; /* the base torque command written last (body axes) */
+  int ncols;
+  char (*col)[GNC_COL_NAME];
+  int *col_s, *col_k; /* sensor (-1: the base torque command) and component */
+};
+
+/* A period or delay of x seconds as a whole number of steps dt (relative 1e-9), else -1. */
+static long steps_of(double x, double dt) {
+  double n = nearbyint(x / dt);
+  return fabs(n * dt - x) <= 1e-9 * fmax(x, dt) ? (long)n : -1;
+}
+
+static fmb_status whole_steps(const char *file, int line, const char *where, const char *what,
+                              double x, double dt, long *n, int positive, fmb_error *err) {
+  *n = steps_of(x, dt);
+  if (*n < 0 || (positive && *n < 1))
+    return fmb_errorf(err, FMB_ERR_INPUT, file, line, where,
+                      "%s = %g s is not a whole number of steps dt = %g s (a sample is at a "
+                      "step, t = k dt): use a multiple of dt",
+                      what, x, dt);
+  return FMB_OK;
+}
+
+static void add_col(fmbi_gnc *g, int s, int k, const char *prefix, const char *suffix) {
+  snprintf(g->col[g->ncols], GNC_COL_NAME, "%s%s", prefix, suffix);
+  g->col_s[g->ncols] = s;
+  g->col_k[g->ncols] = k;
+  g->ncols++;
+}
+
+static fmb_status make_columns(fmbi_gnc *g) {
+  int max = 5 * g->n + 3;
+  g->col = calloc((size_t)max, sizeof *g->col);
+  g->col_s = calloc((size_t)max, sizeof(int));
+  g->col_k = calloc((size_t)max, sizeof(int));
+  if (!g->col || !g->col_s || !g->col_k)
+    return FMB_ERR_NOMEM;
+  static const char *const xyz[] = {"_x", "_y", "_z"}, *const wxyz[] = {"_q0", "_q1", "_q2", "_q3"};
+  for (int i = 0; i < g->n; i++) {
+    const fmb_sensor_spec *p = &g->spec->sensor[i];
+    if (p->kind == FMB_SENSOR_GYRO)
+      for (int k = 0; k < 3; k++)
+        add_col(g, i, k, p->name, xyz[k]);
+    else if (p->kind == FMB_SENSOR_STAR_TRACKER) {
+      for (int k = 0; k < 4; k++)
+        add_col(g, i, k, p->name, wxyz[k]);
+      add_col(g, i, 4, p->name, "_valid");
+    } else {
+      add_col(g, i, 0, p->name, "");
+      add_col(g, i, 1, p->name, "_rate");
+    }
+  }
+  if (g->spec->attitude.on)
+    for (int k = 0; k < 3; k++)
+      add_col(g, -1, k, "base_torque_cmd", xyz[k]);
+  return FMB_OK;
+}
+
+fmbi_gnc *fmbi_gnc_create(const fmb_model *m, const fmb_gnc_spec *spec, double dt,
+                          fmb_sampled_controller_fn fn, void *user, const char *file,
+                          fmb_error *err) {
+  fmbi_gnc *g = calloc(1, sizeof *g);
+  if (!g) {
+    fmb_errorf(err, FMB_ERR_NOMEM, file, 0, NULL, "out of memory");
+    return NULL;
+  }
+  g->m = m, g->spec = spec, g->dt = dt, g->fn = fn, g->user = user;
+  g->ny = m->ny, g->nw = 6 * m->n, g->n = spec->n_sensors;
+  g->controls = fn != NULL || spec->attitude.on;
+  g->rd.n = g->n;
+  g->rd.spec = spec->sensor;
+  fmb_status st = FMB_OK;
+  g->s = calloc((size_t)(g->n > 0 ? g->n : 1), sizeof *g->s);
+  if (!g->s)
+    st = FMB_ERR_NOMEM;
+  for (int i = 0; i < g->n && st == FMB_OK; i++) {
+    const fmb_sensor_spec *p = &spec->sensor[i];
+    gnc_sensor *s = &g->s[i];
+    char where[FMB_NAME_MAX + 16];
+    snprintf(where, sizeof where, "sensors.%s", p->name);
+    if ((st = whole_steps(file, p->line, where, "1/rate_hz", 1.0 / p->rate_hz, dt, &s->every, 1,
+                          err)) ||
+        (st = whole_steps(file, p->line, where, "delay", p->delay, dt, &s->delay, 0, err)))
+      break;
+    fmbi_sensor_model_init(&s->model, p, (double)s->every * dt, spec->seed, i);
+    s->cap = (int)(s->delay / s->every) + 2;
+    if (!(s->q = calloc((size_t)s->cap, sizeof *s->q)))
+      st = FMB_ERR_NOMEM;
+  }
+  if (st == FMB_OK && g->controls) {
+    double rate = spec->ctrl_rate_hz > 0 ? spec->ctrl_rate_hz : 1.0 / dt;
+    if (!(st = whole_steps(file, spec->controller_line, "controller", "1/rate_hz", 1.0 / rate, dt,
+                           &g->ctrl_every, 1, err)))
+      st = whole_steps(file, spec->controller_line, "controller", "delay", spec->ctrl_delay, dt,
+                       &g->ctrl_delay, 0, err);
+    g->cap = (int)(g->ctrl_delay / g->ctrl_every) + 2;
+    size_t slot = (size_t)(g->ny + g->nw + 3);
+    if (st == FMB_OK && (!(g->due = calloc((size_t)g->cap, sizeof(long))) ||
+                         !(g->cmd = calloc((size_t)g->cap * slot, sizeof(double)))))
+      st = FMB_ERR_NOMEM;
+  }
+  if (st == FMB_OK && make_columns(g) != FMB_OK)
+    st = FMB_ERR_NOMEM;
+  if (st != FMB_OK) {
+    if (st == FMB_ERR_NOMEM)
+      fmb_errorf(err, FMB_ERR_NOMEM, file, 0, NULL, "out of memory");
+    fmbi_gnc_free(g);
+    return NULL;
+  }
+  return g;
+}
+
+void fmbi_gnc_free(fmbi_gnc *g) {
+  if (!g)
+    return;
+  for (int i = 0; g->s && i < g->n; i++)
+    free(g->s[i].q);
+  free(g->s);
+  free(g->due), free(g->cmd);
+  free(g->col), free(g->col_s), free(g->col_k);
+  free(g);
+}
+
+const fmb_sensor_readings *fmbi_gnc_readings(const fmbi_gnc *g) {
+  return &g->rd;
+}
+int fmbi_gnc_controls(const fmbi_gnc *g) {
+  return g->controls;
+}
+const double *fmbi_gnc_base_torque_command(const fmbi_gnc *g) {
+  return g->torque;
+}
+
+static int in_outage(const fmb_sensor_spec *p, double t) {
+  for (int i = 0; i < p->n_outages; i++)
+    if (t >= p->outage[i][0] && t < p->outage[i][1])
+      return 1;
+  return 0;
+}
+
+/* The angle of the rotation between two unit quaternions. */
+static double quat_angle(const double a[4], const double b[4]) {
+  double c = fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+  return 2.0 * acos(c < 1.0 ? c : 1.0);
+}
+
+/* Sensor i's reading of the state in d at t_k (the kinematics current) into p; its error
+ * against the truth is booked. */
+static void measure(fmbi_gnc *g, int i, const fmb_data *d, pending *p) {
+  gnc_sensor *s = &g->s[i];
+  const fmb_sensor_spec *sp = s->model.spec;
+  const fmb_model *m = g->m;
+  double e = 0;
+  if (sp->kind == FMB_SENSOR_ENCODER) {
+    double q = d->state[fmb_model_coord_qidx(m, sp->iy)], qd = d->state[m->nq + sp->iy];
+    fmbi_encoder_measure(&s->model, q, qd, p->v);
+    e = fabs(p->v[0] - q);
+  } else {
+    const double *A = d->A + 9 * sp->body, *w = d->V + m->body[sp->body].voff + 3;
+    if (sp->kind == FMB_SENSOR_GYRO) {
+      double wb[3], wt[3];
+      for (int r = 0; r < 3; r++)
+        wb[r] = A[r] * w[0] + A[3 + r] * w[1] + A[6 + r] * w[2]; /* A^T w */
+      fmbi_gyro_measure(&s->model, wb, p->v);
+      for (int r = 0; r < 3; r++) {
+        wt[r] = sp->axes[3 * r] * wb[0] + sp->axes[3 * r + 1] * wb[1] + sp->axes[3 * r + 2] * wb[2];
+        e += (p->v[r] - wt[r]) * (p->v[r] - wt[r]);
+      }
+      e = sqrt(e);
+    } else {
+      double q[4];
+      fmb_matrix_to_quat(A, q);
+      fmbi_star_tracker_measure(&s->model, q, p->v);
+      e = quat_angle(q, p->v);
+    }
+  }
+  s->n_err++;
+  s->err2 += e * e;
+  s->err_max = fmax(s->err_max, e);
+}
+
+/* Steps 1 and 2: the samples at k and the readings due at k. */
+static fmb_status sensors_step(fmbi_gnc *g, long k, fmb_data *d, fmb_error *err) {
+  int kin = 0;
+  for (int i = 0; i < g->n; i++) {
+    gnc_sensor *s = &g->s[i];
+    if (k % s->every == 0) {
+      if (!kin) {
+        const fmb_model *m = g->m;
+        fmb_status st = fmbi_stage_kinematics(m, d, d->state, d->state + m->nq, d->t, err);
+        if (st != FMB_OK)
+          return st;
+        kin = 1;
+      }
+      pending *p = &s->q[(s->head + s->count) % s->cap];
+      s->count++;
+      p->due = k + s->delay;
+      p->t = d->t;
+      p->valid =
+          !(s->model.spec->kind == FMB_SENSOR_STAR_TRACKER && in_outage(s->model.spec, d->t));
+      if (p->valid)
+        measure(g, i, d, p);
+    }
+    while (s->count > 0 && s->q[s->head].due <= k) {
+      const pending *p = &s->q[s->head];
+      g->rd.valid[i] = p->valid;
+      if (p->valid) {
+        memcpy(g->rd.value[i], p->v, sizeof p->v);
+        g->rd.t_sample[i] = p->t;
+      }
+      s->head = (s->head + 1) % s->cap;
+      s->count--;
+    }
+  }
+  return FMB_OK;
+}
+
+/* The built-in PD (flexmb/sensors.h): tau = -kp e - kd omega in body axes. */
+static void attitude_pd(const fmbi_gnc *g, double tau[3]) {
+  const fmb_attitude_pd *a = &g->spec->attitude;
+  const double *q = g->rd.value[a->st], *y = g->rd.value[a->gy];
+  const double *C = g->spec->sensor[a->gy].axes, *r = a->q_ref;
+  double rc[4] = {r[0], -r[1], -r[2], -r[3]}, dq[4], w[3];
+  quat_mul(rc, q, dq);
+  double sgn = dq[0] < 0 ? -1.0 : 1.0;
+  for (int i = 0; i < 3; i++)
+    w[i] = C[i] * y[0] + C[3 + i] * y[1] + C[6 + i] * y[2]; /* C^T y: body axes */
+  for (int i = 0; i < 3; i++) {
+    double v = -a->kp * 2.0 * sgn * dq[1 + i] - a->kd * w[i];
+    double lim = a->torque_max > 0 ? a->torque_max : INFINITY;
+    tau[i] = v > lim ? lim : (v < -lim ? -lim : v);
+  }
+}
+
+/* Step 3: the controller's command at k, due at k + its delay. */
+static fmb_status controller_step(fmbi_gnc *g, long k, double t, fmb_error *err) {
+  size_t slot = (size_t)(g->ny + g->nw + 3);
+  double *c = g->cmd + slot * (size_t)((g->head + g->count) % g->cap);
+  memset(c, 0, sizeof(double) * slot);
+  g->rd.t = t;
+  const fmb_attitude_pd *a = &g->spec->attitude;
+  if (a->on) /* before its first readings the PD sees zeros: no torque */
+    attitude_pd(g, c + g->ny + g->nw);
+  if (g->fn) {
+    fmb_error_clear(err);
+    if (g->fn(&g->rd, c, c + g->ny, g->user, err) != 0) {
+      if (err && err->status != FMB_OK)
+        return err->status;
+      return fmbi_errorf_at(err, FMB_ERR_INPUT, t, "controller",
+                            "the controller reported a failure");
+    }
+  }
+  g->due[(g->head + g->count) % g->cap] = k + g->ctrl_delay;
+  g->count++;
+  return FMB_OK;
+}
+
+/* Step 4: the commands due at k into the held buffers; the base torque command turned into
+ * inertial components at the body's attitude now (the kinematics current). */
+static fmb_status write_step(fmbi_gnc *g, long k, fmb_data *d, fmb_error *err) {
+  size_t slot = (size_t)(g->ny + g->nw + 3);
+  while (g->count > 0 && g->due[g->head] <= k) {
+    const double *c = g->cmd + slot * (size_t)g->head;
+    memcpy(fmb_data_ctrl(d), c, sizeof(double) * (size_t)g->ny);
+    double *w = fmb_data_ctrl_wrench(d);
+    memcpy(w, c + g->ny, sizeof(double) * (size_t)g->nw);
+    const fmb_attitude_pd *a = &g->spec->attitude;
+    if (a->on) {
+      const fmb_model *m = g->m;
+      fmb_status st = fmbi_stage_kinematics(m, d, d->state, d->state + m->nq, d->t, err);
+      if (st != FMB_OK)
+        return st;
+      int b = g->spec->sensor[a->st].body;
+      const double *A = d->A + 9 * b, *tb = c + g->ny + g->nw;
+      for (int r = 0; r < 3; r++)
+        w[6 * b + 3 + r] += A[3 * r] * tb[0] + A[3 * r + 1] * tb[1] + A[3 * r + 2] * tb[2];
+      memcpy(g->torque, tb, sizeof g->torque);
+    }
+    g->head = (g->head + 1) % g->cap;
+    g->count--;
+  }
+  return FMB_OK;
+}
+
+fmb_status fmbi_gnc_sample(fmbi_gnc *g, long k, fmb_data *d, fmb_error *err) {
+  fmb_status st = sensors_step(g, k, d, err);
+  if (st != FMB_OK || !g->controls)
+    return st;
+  if (k % g->ctrl_every == 0 && (st = controller_step(g, k, d->t, err)) != FMB_OK)
+    return st;
+  return write_step(g, k, d, err);
+}
+
+int fmbi_gnc_ncols(const fmbi_gnc *g) {
+  return g->ncols;
+}
+const char *fmbi_gnc_col_name(const fmbi_gnc *g, int i) {
+  return g->col[i];
+}
+int fmbi_gnc_col_find(const fmbi_gnc *g, const char *name) {
+  for (int i = 0; i < g->ncols; i++)
+    if (!strcmp(g->col[i], name))
+      return i;
+  return -1;
+}
+double fmbi_gnc_col_value(const fmbi_gnc *g, int i) {
+  int s = g->col_s[i], k = g->col_k[i];
+  if (s < 0)
+    return g->torque[k];
+  return k == 4 ? (double)g->rd.valid[s] : g->rd.value[s][k];
+}
+
+void fmbi_gnc_summary(const fmbi_gnc *g, FILE *fp) {
+  static const char *const unit[] = {"rad/s", "rad", "rad or m"};
+  fprintf(fp, "  \"sensors\": {");
+  for (int i = 0; i < g->n; i++) {
+    const gnc_sensor *s = &g->s[i];
+    fprintf(fp, "%s\n    ", i ? "," : "");
+    fmb_json_write_string(fp, s->model.spec->name);
+    fprintf(fp, ": {\"samples\": %ld, \"error_rms\": ", s->n_err);
+    fmbi_json_write_number(fp, s->n_err ? sqrt(s->err2 / (double)s->n_err) : 0.0);
+    fprintf(fp, ", \"error_max\": ");
+    fmbi_json_write_number(fp, s->err_max);
+    fprintf(fp, ", \"unit\": \"%s\"}", unit[s->model.spec->kind]);
+  }
+  fprintf(fp, "\n  },\n");
+}
