@@ -7,13 +7,15 @@
 
 #include "mission/mission_internal.h"
 #include "run/columns.h"
+#include "run/gnc.h"
 #include "run/run_core.h"
 #include "util/errors.h"
 
 /* The mission's own columns, after those of every run. */
 enum {
   MC_TGT = FMB_COL_STANDARD_END, /* target_x/y/z/alpha/beta/gamma (idx 0-5) */
-  MC_PHI
+  MC_PHI,
+  MC_GNC /* the sensors' columns (run/gnc.h), idx their index */
 };
 
 typedef struct mission_run {
@@ -32,6 +34,14 @@ typedef struct mission_run {
   double pbase0[3], A10[9], R0rel[9];
   double pt[3], eul[3], phi; /* task frame (inertial) and circle angle at the sample */
   fmb_error *err;
+  /* sensors (sensors:), and with controller.joints: encoders the joint controller's state
+   * with each joint's position and rate its encoder's published reading */
+  const fmb_gnc_spec *gspec;
+  fmbi_gnc *g;
+  int enc[FMB_MISSION_MAX_JOINTS]; /* each joint's encoder (-1: none) */
+  double *meas;                    /* [nstate] */
+  fmbi_run_hooks *hooks;
+  const char **names; /* the default extra columns, the sensors' after the mission's */
 } mission_run;
 
 static int mission_traj(double t, double *y, double *yd, double *ydd, void *user) {
@@ -63,6 +73,15 @@ static int mission_controller(double t, const double *state, double *tau, double
   if (c->joints_locked)
     return 0;
   fmbi_mission_plan_eval(&c->plan, t);
+  if (c->meas) { /* the encoders' readings in place of the joints' true state */
+    const fmb_sensor_readings *rd = fmbi_gnc_readings(c->g);
+    memcpy(c->meas, state, sizeof(double) * (size_t)fmb_model_nstate(c->m));
+    for (int k = 0; k < c->nj; k++) {
+      c->meas[ms->joint_iy[k]] = rd->value[c->enc[k]][0];
+      c->meas[c->ny + ms->joint_iy[k]] = rd->value[c->enc[k]][1];
+    }
+    state = c->meas;
+  }
   if (fmb_joint_ctrl_torque(c->jc, t, state, c->plan.q, c->plan.qd, c->plan.qdd, ms->kp, ms->kd,
                             ms->tau_max, wrench, c->tj, c->err) != FMB_OK)
     return -1;
@@ -185,6 +204,51 @@ static fmb_status summary_setup(mission_run *c, fmb_error *err) {
   return FMB_OK;
 }
 
+/* The sensors of a mission: sampled at every step before its controller; the encoders of the
+ * joints when they feed it; their columns after the mission's. */
+static fmb_status sensors_setup(mission_run *c, fmbi_run *r, fmb_error *err) {
+  const fmb_gnc_spec *g = c->gspec;
+  const fmb_mission *ms = c->ms;
+  if (g->attitude.on)
+    return fmb_errorf(err, FMB_ERR_INPUT, ms->file, g->controller_line, "controller.attitude",
+                      "a mission holds its base through mission.base (attitude_hold): the "
+                      "sensors' attitude PD runs in plain runs");
+  if (g->ctrl_rate_hz > 0 || g->ctrl_delay > 0)
+    return fmb_errorf(err, FMB_ERR_INPUT, ms->file, g->controller_line, "controller",
+                      "a mission's joint controller runs at mission.control.control_dt without "
+                      "a delay: remove controller.rate_hz and controller.delay");
+  if (!(c->g = fmbi_gnc_create(c->m, g, fmbi_run_dt(r), NULL, NULL, ms->file, err)))
+    return err->status;
+  if (g->joints_from_encoders) {
+    if (ms->control != FMB_CONTROL_COMPUTED_TORQUE)
+      return fmb_errorf(err, FMB_ERR_INPUT, ms->file, g->controller_line, "controller.joints",
+                        "joints: encoders feeds the joint controller of mission.control "
+                        "computed_torque; this mission's joints are prescribed");
+    for (int k = 0; k < c->nj; k++) {
+      c->enc[k] = -1;
+      for (int i = 0; i < g->n_sensors; i++)
+        if (g->sensor[i].kind == FMB_SENSOR_ENCODER && g->sensor[i].iy == ms->joint_iy[k])
+          c->enc[k] = i;
+      if (c->enc[k] < 0)
+        return fmb_errorf(err, FMB_ERR_INPUT, ms->file, g->controller_line, "controller.joints",
+                          "joints: encoders, but joint %s has no encoder in sensors:",
+                          fmb_model_coord_name(c->m, ms->joint_iy[k]));
+    }
+    if (!(c->meas = malloc(sizeof(double) * (size_t)fmb_model_nstate(c->m))))
+      return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  }
+  int ne = c->hooks->n_extra, n = fmbi_gnc_ncols(c->g);
+  if (!(c->names = malloc(sizeof *c->names * (size_t)(ne + n))))
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  for (int i = 0; i < ne; i++)
+    c->names[i] = c->hooks->extra_columns[i];
+  for (int i = 0; i < n; i++)
+    c->names[ne + i] = fmbi_gnc_col_name(c->g, i);
+  c->hooks->extra_columns = c->names; /* the default columns are resolved after the setup */
+  c->hooks->n_extra = ne + n;
+  return FMB_OK;
+}
+
 static fmb_status mission_setup(fmbi_run *r, void *user, fmb_error *err) {
   mission_run *c = user;
   const fmb_mission *ms = c->ms;
@@ -203,6 +267,8 @@ static fmb_status mission_setup(fmbi_run *r, void *user, fmb_error *err) {
     st = loop_setup(c, r, err);
   if (st == FMB_OK)
     st = summary_setup(c, err);
+  if (st == FMB_OK && c->gspec)
+    st = sensors_setup(c, r, err);
   return st;
 }
 
@@ -214,7 +280,6 @@ static fmb_status mission_advance(fmbi_run *r, double t_next, void *user, fmb_er
 
 /* At every sample: the lock at the end of the motion, the controller, the hinge torques. */
 static fmb_status mission_before(fmbi_run *r, long k, void *user, fmb_error *err) {
-  (void)k;
   mission_run *c = user;
   const fmb_mission *ms = c->ms;
   double t = fmb_loop_time(c->L), dt = fmbi_run_dt(r);
@@ -232,7 +297,9 @@ static fmb_status mission_before(fmbi_run *r, long k, void *user, fmb_error *err
         tau[ms->joint_iy[j]] = 0.0;
     }
   }
-  /* the torque row: what acts from t on; the controller runs first */
+  /* the torque row: what acts from t on; the sensors, then the controller */
+  if (c->g && (st = fmbi_gnc_sample(c->g, k, fmb_loop_data(c->L), err)) != FMB_OK)
+    return st;
   if ((st = fmb_loop_control(c->L, err)) != FMB_OK)
     return st;
   return fmb_loop_hinge_torques(c->L, c->tq, NULL, c->lam, err);
@@ -298,7 +365,11 @@ static fmb_status mission_after(fmbi_run *r, long k, int *row, void *user, fmb_e
 }
 
 static int mission_column(const fmbi_run *r, const char *name, fmbi_run_col *col, void *user) {
-  (void)r, (void)user;
+  (void)r;
+  const mission_run *c = user;
+  int i = c->g ? fmbi_gnc_col_find(c->g, name) : -1;
+  if (i >= 0)
+    return col->kind = MC_GNC, col->idx = i, 1;
   static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
   if (!strcmp(name, "phi"))
     return col->kind = MC_PHI, col->idx = 0, 1;
@@ -319,6 +390,8 @@ static int mission_value(const fmbi_run *r, const fmbi_run_col *col, double *v, 
     return *v = col->idx < 3 ? c->pt[col->idx] : c->eul[col->idx - 3], 1;
   case MC_PHI:
     return *v = c->phi, 1;
+  case MC_GNC:
+    return *v = fmbi_gnc_col_value(c->g, col->idx), 1;
   default:
     return 0;
   }
@@ -328,6 +401,8 @@ static void mission_summary(const fmbi_run *r, FILE *fp, void *user) {
   (void)r;
   const mission_run *c = user;
   fmbi_mission_summary_json(fp, c->ms, c->sum);
+  if (c->g)
+    fmbi_gnc_summary(c->g, fp);
 }
 
 static fmb_status check_mission(const fmb_model *m, const fmb_mission *ms, fmb_error *err) {
@@ -357,7 +432,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   if (st != FMB_OK)
     return st;
   sum->t_lock = ms->t_move;
-  mission_run c = {.ms = ms, .sum = sum, .m = sc->model, .err = err};
+  mission_run c = {.ms = ms, .sum = sum, .m = sc->model, .err = err, .gspec = sc->gnc};
   c.ny = fmb_model_ny(c.m);
   c.nj = ms->n_joints;
   fmbi_run_hooks hooks = {.what = "mission",
@@ -372,6 +447,7 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
                           .summary = mission_summary,
                           .extra_columns = extra,
                           .n_extra = ms->plan == FMB_PLAN_CIRCLE ? 7 : 6};
+  c.hooks = &hooks;
   fmbi_run_base base;
   fmbi_run_base_from_scenario(sc, &base);
   base.momentum_conserved &= ms->base == FMB_BASE_FREE; /* attitude hold: an external torque */
@@ -379,6 +455,8 @@ fmb_status fmb_mission_run(const fmb_scenario *sc, const fmb_mission *ms, const 
   fmb_loop_free(c.L);
   fmb_ik_free(c.ik);
   fmb_joint_ctrl_free(c.jc);
+  fmbi_gnc_free(c.g);
+  free(c.meas), free(c.names);
   fmbi_mission_plan_free(&c.plan);
   free(c.state0), free(c.tq), free(c.lam);
   return st;

@@ -12,6 +12,7 @@
 
 #include "flexmb/compare.h"
 #include "flexmb/files.h"
+#include "flexmb/mission.h"
 #include "flexmb/run.h"
 #include "run/gnc.h"
 #include "testutil.h"
@@ -360,6 +361,77 @@ static void test_attitude_pd(void) {
   fmb_trace_free(tr);
 }
 
+/* A mission's computed-torque joint controller fed by encoders of resolution 0 gives the run
+ * fed by the true state bit for bit; with a resolution of 1e-3 rad it differs. */
+static fmb_status mission_case(const char *yaml, const char *csv, fmb_trace **tr) {
+  char path[256], out[256];
+  snprintf(path, sizeof path, "%s/%s", dir, yaml);
+  snprintf(out, sizeof out, "%s/%s", dir, csv);
+  fmb_error err;
+  *tr = NULL;
+  fmb_scenario *sc = fmb_scenario_load(path, &err);
+  static fmb_mission ms;
+  fmb_status st = sc ? fmb_mission_load(sc, &ms, &err) : err.status;
+  if (st == FMB_OK) {
+    ms.control = FMB_CONTROL_COMPUTED_TORQUE;
+    ms.control_dt = 0.01;
+    for (int k = 0; k < ms.n_joints; k++)
+      ms.kp[k] = 400, ms.kd[k] = 40, ms.tau_max[k] = 500;
+    st = fmb_mission_run(sc, &ms, NULL, out, NULL, &err);
+  }
+  if (st != FMB_OK)
+    printf("  (%s)\n", err.msg);
+  else
+    *tr = fmb_trace_load(out, &err);
+  fmb_scenario_free(sc);
+  return st;
+}
+
+static void write_mission(const char *name, double res, int encoders) {
+  char text[4096];
+  int n = snprintf(text, sizeof text,
+                   "format: flexmb-scenario\nversion: 1\nmodel: %s/models/post_impact_flex.yaml\n"
+                   "t_final: 1\ndt: 0.01\nintegrator: gill\n"
+                   "initial: {theta1_deg: 60, theta2_deg: 90, theta4_deg: -60, theta6_deg: -30, "
+                   "theta7_deg: 110}\n"
+                   "mission:\n  joints: [theta1, theta2, theta3, theta4, theta5, theta6, theta7]\n"
+                   "  plan: {type: joint, profile: cubic, duration: 30, final_deg: [90, 90, -80, "
+                   "-100, 90, 0, 90]}\n"
+                   "  hold: [q2, q3, q11, q12]\nsensors:\n",
+                   FLEXMB_SOURCE_DIR);
+  for (int j = 1; j <= 7; j++)
+    n += snprintf(text + n, sizeof text - (size_t)n,
+                  "  enc%d: {type: encoder, coord: theta%d, rate_hz: 100, resolution: %g}\n", j, j,
+                  res);
+  if (encoders)
+    snprintf(text + n, sizeof text - (size_t)n, "controller: {joints: encoders}\n");
+  write_file(name, text);
+}
+
+static void test_mission_encoders(void) {
+  write_mission("m_true.yaml", 0, 0);
+  write_mission("m_enc.yaml", 0, 1);
+  write_mission("m_res.yaml", 1e-3, 1);
+  fmb_trace *a, *b, *c;
+  CHECK(mission_case("m_true.yaml", "m_true.csv", &a) == FMB_OK);
+  CHECK(mission_case("m_enc.yaml", "m_enc.csv", &b) == FMB_OK);
+  CHECK(mission_case("m_res.yaml", "m_res.csv", &c) == FMB_OK);
+  CHECK(a && fmb_trace_find(a, "enc3") >= 0 && fmb_trace_find(a, "enc3_rate") >= 0);
+  CHECK(same_values(a, b));
+  CHECK(a && c && !same_values(a, c));
+  if (a && c) {
+    int j = fmb_trace_find(a, "tau_theta2");
+    double d = 0;
+    for (long k = 0; j >= 0 && k < a->nrows; k++)
+      d = fmax(d, fabs(a->v[k * a->ncols + j] - c->v[k * c->ncols + j]));
+    printf("encoders of 1e-3 rad: tau_theta2 differs by up to %.4g N m\n", d);
+    CHECK(d > 0);
+  }
+  fmb_trace_free(a);
+  fmb_trace_free(b);
+  fmb_trace_free(c);
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/flexmb_gnc_XXXXXX");
   CHECK(mkdtemp(dir) != NULL);
@@ -371,6 +443,7 @@ int main(void) {
   RUN_CASE(test_hold_and_delay());
   RUN_CASE(test_reproducible());
   RUN_CASE(test_attitude_pd());
+  RUN_CASE(test_mission_encoders());
   char cmd[128];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   if (system(cmd) != 0)
