@@ -140,6 +140,10 @@ static fmb_status run_with_gnc(const fmb_scenario *sc, const fmb_run_options *ro
                       "joints: encoders feeds a mission's joint controller: this scenario has "
                       "no mission: section");
   /* not restartable: the generators and the queues are not in the CSV */
+  if (ro && ro->restart_csv)
+    return fmb_errorf(err, FMB_ERR_INPUT, sc->file, spec->controller_line, "restart",
+                      "--restart cannot continue a run with sensors or a sampled controller: "
+                      "their generators and queues are not in the CSV (run it from t = 0)");
   fmbi_run_hooks hooks = {.what = "run",
                           .setup = gnc_setup,
                           .before_sample = gnc_before,

@@ -8,6 +8,7 @@
 
 #include "capture/capture_internal.h"
 #include "io/scenario_read.h"
+#include "io/sensors_read.h"
 #include "mission/mission_internal.h"
 #include "study/study_internal.h"
 #include "io/yaml_fields.h"
@@ -204,6 +205,7 @@ static void test_tables_documented(void) {
                "fe_modal.md");
 #endif
   check_tables("mission", fmbi_mission_tables(), "scenario.dict", "missions.md", NULL);
+  check_tables("sensors", fmbi_sensors_tables(), "scenario.dict", "file_formats.md", "gnc.md");
 }
 
 /* The tables as markdown, one table per section (test_yaml_fields --markdown): the key tables
@@ -240,6 +242,7 @@ int main(int argc, char **argv) {
     print_markdown("scenario", fmbi_scenario_tables());
     print_markdown("prescribed", fmbi_prescribed_tables());
     print_markdown("mission", fmbi_mission_tables());
+    print_markdown("sensors", fmbi_sensors_tables());
     print_markdown("capture", fmbi_capture_tables());
     print_markdown("study", fmbi_study_tables());
 #ifdef FLEXMB_TEST_FE
