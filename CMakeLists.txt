@@ -89,6 +89,7 @@ set(FLEXMB_SOURCES
   src/engine/euler_guard.c
   src/engine/forward.c
   src/engine/hinges.c
+  src/engine/jacobian.c
   src/engine/jourdain.c
   src/engine/outputs.c
   src/engine/solver_cholesky.c

@@ -39,6 +39,7 @@ extern "C" {
  * ---------------------------------------------------------------------------------------- */
 
 typedef enum fmb_hinge_type {
+  FMB_HINGE_NONE = -1,    /* no hinge: fmb_model_hinge_type of an index out of range */
   FMB_HINGE_FREE = 0,     /* 6 DOF, q = [r; alpha, beta, gamma] x-y-z Euler (eq. 15-18, 21) */
   FMB_HINGE_REVOLUTE = 1, /* 1 DOF rotation about the hinge axis (eq. 22-25, 30, 38) */
   FMB_HINGE_FIXED = 2,    /* weld: child merged into parent as one composite rigid body */
@@ -50,7 +51,11 @@ typedef enum fmb_hinge_type {
  * beta = +-pi/2. QUATERNION: q = [r; w, x, y, z] (a unit quaternion, A_0j = R(q)), rates
  * [ṙ; omega] with omega the body's angular velocity in inertial components (V_j's omega);
  * no singularity. The hinge then has 7 position coordinates and 6 rates. */
-typedef enum fmb_attitude { FMB_ATTITUDE_EULER = 0, FMB_ATTITUDE_QUATERNION = 1 } fmb_attitude;
+typedef enum fmb_attitude {
+  FMB_ATTITUDE_NONE = -1, /* fmb_model_hinge_attitude of an index out of range */
+  FMB_ATTITUDE_EULER = 0,
+  FMB_ATTITUDE_QUATERNION = 1
+} fmb_attitude;
 
 /* Where modal data were read (fmb_modal_load fills it; "" and 0 for data built in memory),
  * so that a message of the compiler about them names that file and line. */
@@ -223,6 +228,29 @@ typedef struct fmb_model fmb_model;
 FMB_API fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err);
 FMB_API void fmb_model_free(fmb_model *m);
 
+/* Out-of-range indices. Every accessor below that takes a body, hinge, coordinate, state,
+ * geom, box or mode index accepts any int, the -1 of a failed fmb_model_find_* included, and
+ * answers an index out of range by its kind, never by reading past an array:
+ *   a name or an array pointer          NULL;
+ *   a count or an offset                -1 (fmb_model_body_nmodes, _body_nnodes,
+ *                                       _hinge_yoff, _hinge_ny, _hinge_qoff, _hinge_nqpos);
+ *   an index for which -1 is an answer  FMB_BAD_INDEX (fmb_model_hinge_parent: -1 is B0;
+ *                                       _geom_body, _equiv_box_body: -1 is B0;
+ *                                       _coord_qidx: -1 is a quaternion hinge's rate);
+ *   a yes/no                            0 (_body_has_tip, _hinge_limits, _is_ancestor,
+ *                                       fmb_data_is_prescribed);
+ *   an enum                             FMB_HINGE_NONE, FMB_ATTITUDE_NONE;
+ *   a number, or an array it fills      NaN, in every entry (_hinge_axis, _hinge_damping,
+ *                                       _hinge_effort, the limits' lower and upper,
+ *                                       _body_mass, _mode_omega, _mode_zeta, _body_com,
+ *                                       _body_inertia, _hinge_frame, fmb_data_body_pose,
+ *                                       fmb_data_tip_deflection);
+ *   a function with a status            FMB_ERR_INPUT, the index named in err;
+ *   one that writes into a state        nothing written (fmb_state_set_free_hinge).
+ * The model's sizes (fmb_model_nbody, ...) bound them: bodies and hinges 0..n-1, rates
+ * 0..ny-1, positions 0..nq-1, states 0..nstate-1, modes 0..nmodes-1. */
+#define FMB_BAD_INDEX (-2)
+
 FMB_API int fmb_model_nbody(const fmb_model *m);  /* n: bodies after welding, B0 excluded */
 FMB_API int fmb_model_nhinge(const fmb_model *m); /* = n */
 /* Sizes (MuJoCo's nv and nq). ny: the rates ẏ (generalized velocities), the size of Z, of
@@ -244,7 +272,16 @@ FMB_API const char *fmb_model_body_name(const fmb_model *m, int body); /* body i
 FMB_API const char *fmb_model_hinge_name(const fmb_model *m,
                                          int hinge);                  /* hinge j has child body j */
 FMB_API const char *fmb_model_coord_name(const fmb_model *m, int iy); /* e.g. "theta1", "a2_1" */
-FMB_API int fmb_model_find_coord(const fmb_model *m, const char *name); /* -1 if none */
+/* RATE index: fmb_model_find_coord returns the index iy of a coordinate's rate, the index
+ * into ẏ (state + nq), tau, ÿ, Z and every per-coordinate array, -1 if none. It is NOT the
+ * index of the coordinate's position in y (the state's first nq entries) once a quaternion
+ * hinge precedes it (its 7 positions have 6 rates): for a position use
+ * fmb_model_find_coord_qidx (or fmb_model_coord_qidx of the rate index), and check both
+ * against -1. */
+FMB_API int fmb_model_find_coord(const fmb_model *m, const char *name); /* rate iy, -1 if none */
+/* POSITION index of the named coordinate in y (state[qidx] is its value), -1 if there is no
+ * such coordinate or it has no position of its own (a quaternion hinge's omega rates). */
+FMB_API int fmb_model_find_coord_qidx(const fmb_model *m, const char *name);
 FMB_API int fmb_model_find_hinge(const fmb_model *m, const char *name); /* by hinge name or coord */
 FMB_API int fmb_model_find_body(const fmb_model *m, const char *name);
 FMB_API int fmb_model_body_nmodes(const fmb_model *m, int body); /* 0 for rigid */
@@ -265,7 +302,8 @@ FMB_API int fmb_model_hinge_nqpos(const fmb_model *m, int hinge); /* positions o
 FMB_API fmb_attitude fmb_model_hinge_attitude(const fmb_model *m,
                                               int hinge); /* EULER unless free+quat */
 /* The position index of coordinate iy (a rate index), -1 for the angular rates of a
- * quaternion hinge (which have no position coordinate of their own). */
+ * quaternion hinge (which have no position coordinate of their own), FMB_BAD_INDEX for iy
+ * out of range. */
 FMB_API int fmb_model_coord_qidx(const fmb_model *m, int iy);
 FMB_API double fmb_model_total_mass(const fmb_model *m);
 /* Body geometry (fmb_model_spec.geoms) after welding: geom k's pose (pos, R) is in the frame
@@ -302,6 +340,15 @@ FMB_API void fmb_model_body_inertia(const fmb_model *m, int body, double inertia
  * frame). Any of the three may be NULL. */
 FMB_API void fmb_model_hinge_frame(const fmb_model *m, int hinge, double D0[9], double p[3],
                                    double a[3]);
+
+/* The end-effector (the model file's end_effector: {body, offset}): the point
+ * E = r_b + A_0b offset fixed in the frame of compiled body b (the outputs' ee_* columns).
+ * fmb_model_ee_body: b, -1 if the model defines none. fmb_model_ee_offset: fills offset
+ * (body frame, m; zeros without one) and returns 1, or 0 without an end-effector. Its pose
+ * and velocity at a state: fmb_data_ee_eval; its Jacobian: fmb_jacobian_point on b and the
+ * offset. */
+FMB_API int fmb_model_ee_body(const fmb_model *m);
+FMB_API int fmb_model_ee_offset(const fmb_model *m, double offset[3]);
 
 /* Topology (§3.2). S: (n+1) x n incidence matrix, row-major, rows B0..Bn, columns H1..Hn
  * (eq. 2). T: n x n channel matrix, rows hinges, columns bodies (eq. 6). */
@@ -398,7 +445,19 @@ FMB_API double fmb_state_normalize_quats(const fmb_model *m, double *state);
  * wrench[6*n] on each body (inertial frame: force at the body origin, then torque). Both arrive
  * zeroed. */
 typedef int (*fmb_input_fn)(double t, const double *state, double *tau, double *wrench, void *user);
+/* A non-zero return is a failure: fmb_forward returns FMB_ERR_NUMERIC with "the input callback
+ * reported a failure (it returned N)", and fmb_step / fmb_advance stop at once (an adaptive
+ * method does not retry). */
 FMB_API void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user);
+/* The same callback with an error record, so that a failure says why. Return FMB_OK, or a
+ * failure status with err filled by fmb_errorf (err is never NULL): fmb_forward, fmb_step,
+ * fmb_advance and fmb_mass_matrix_eval then return that status with that record unchanged,
+ * the time of the evaluation added when err->time is NaN and "inputs" as where when it names
+ * none (a status returned with err left empty gets "the input callback failed (status S)
+ * without saying why"). No integrator retries it. Setting either form replaces the other. */
+typedef fmb_status (*fmb_input_ex_fn)(double t, const double *state, double *tau, double *wrench,
+                                      void *user, fmb_error *err);
+FMB_API void fmb_data_set_input_ex(fmb_data *d, fmb_input_ex_fn fn, void *user);
 
 /* Prescribed coordinates (prescribed motion, joint locking, held wing hinges). A prescribed
  * coordinate's acceleration is imposed instead of computed: the reduced system
@@ -415,6 +474,12 @@ typedef int (*fmb_prescribe_fn)(double t, const double *state, double *ydd, void
 FMB_API fmb_status fmb_data_set_prescribed(fmb_data *d, int iy, int prescribed);
 FMB_API int fmb_data_is_prescribed(const fmb_data *d, int iy);
 FMB_API void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user);
+/* The prescribed-motion callback with an error record, as fmb_data_set_input_ex ("prescribed"
+ * as where); an fmb_prescribe_fn's non-zero return is FMB_ERR_INPUT, "the prescribed-motion
+ * callback reported a failure (it returned N)". Setting either form replaces the other. */
+typedef fmb_status (*fmb_prescribe_ex_fn)(double t, const double *state, double *ydd, void *user,
+                                          fmb_error *err);
+FMB_API void fmb_data_set_prescribe_ex(fmb_data *d, fmb_prescribe_ex_fn fn, void *user);
 /* After fmb_forward: lambda [ny] (zero on coordinates that are not prescribed). */
 FMB_API const double *fmb_data_constraint_forces(const fmb_data *d);
 /* After fmb_forward: the hinge torques applied by the input callback [ny], the inputs only:
@@ -488,6 +553,11 @@ FMB_API fmb_status fmb_solve_cholesky(int n, const double *A, const double *b, d
 /* Return 0 on success, < 0 unrecoverable, > 0 recoverable (CVODE and ARKODE DIRK retry
  * with a smaller step; ARKODE ERK and the fixed-step methods stop on any non-zero value). */
 typedef int (*fmb_rhs_fn)(double t, const double *y, double *ydot, void *user);
+/* The same with an error record (fmb_stepper_advance_ex; err is never NULL). A failure that
+ * fills err (fmb_errorf) is unrecoverable: every method stops at once and the caller gets err's
+ * status and message unchanged, with the time of the evaluation when err->time is NaN. A
+ * non-zero return with err left empty means what it means for fmb_rhs_fn. */
+typedef int (*fmb_rhs_ex_fn)(double t, const double *y, double *ydot, void *user, fmb_error *err);
 
 typedef struct fmb_stepper_options {
   double rtol;     /* relative tolerance, finite and > 0 (adaptive methods; default 1e-8) */
@@ -508,7 +578,8 @@ typedef struct fmb_stepper fmb_stepper;
  * or FMB_ERR_NOMEM in err (may be NULL). */
 FMB_API fmb_stepper *fmb_stepper_create_with(fmb_method method, int n,
                                              const fmb_stepper_options *opt, fmb_error *err);
-/* The same with the default options. */
+/* The same with the default options, NULL on error without saying why: prefer
+ * fmb_stepper_create_with(method, n, NULL, err), which says. */
 FMB_API fmb_stepper *fmb_stepper_create(fmb_method method, int n);
 FMB_API void fmb_stepper_free(fmb_stepper *s);
 FMB_API fmb_method fmb_stepper_method(const fmb_stepper *s);
@@ -528,6 +599,11 @@ FMB_API int fmb_stepper_step(fmb_stepper *s, fmb_rhs_fn f, void *user, double t,
  * t_out past t_stop or more than max_steps fixed steps; on failure y is left unchanged. */
 FMB_API fmb_status fmb_stepper_advance(fmb_stepper *s, fmb_rhs_fn f, void *user, double t,
                                        double t_out, double *y, fmb_error *err);
+/* fmb_stepper_advance on a right-hand side with an error record (fmb_rhs_ex_fn): a failure of
+ * f that fills its record returns that record's status, and err holds the record. A new f or
+ * user restarts an adaptive method's history (fmb_stepper_reset). */
+FMB_API fmb_status fmb_stepper_advance_ex(fmb_stepper *s, fmb_rhs_ex_fn f, void *user, double t,
+                                          double t_out, double *y, fmb_error *err);
 /* Forget the step history: the next advance starts afresh from the (t, y) it is given. Call
  * it after changing the state or the right-hand side discontinuously (an impact, a restart,
  * a prescribed overwrite, an input switch). No effect on Gill and RK4. */
@@ -581,8 +657,56 @@ typedef struct fmb_outputs {
 FMB_API fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out,
                                     fmb_error *err);
 /* Pose of a body at the state in d (after fmb_outputs_eval or fmb_forward):
- * origin position and rotation A_0i (row-major). */
+ * origin position and rotation A_0i (row-major); NaN in every entry for a body out of range. */
 FMB_API void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
+/* The point fixed in the frame of body (0..n-1) at point (body-frame components, m; for a
+ * flexible body the floating frame, so the point does not move with the body's own modes but
+ * with the frame, which the modes of its hinge point and of flexible parents move) at the
+ * data's state and time: its position pos (inertial, m), the body's rotation R = A_0b
+ * (row-major, columns the body axes in inertial components), the point's velocity vel and the
+ * body's angular velocity omega (inertial components, m/s and rad/s). Any output may be NULL.
+ * Runs the kinematics at the state (as fmb_outputs_eval does, so fmb_data_body_pose reads the
+ * same state after it). FMB_ERR_INPUT for a body out of range or a data of another model,
+ * FMB_ERR_NUMERIC at the Euler-angle singularity. */
+FMB_API fmb_status fmb_data_point_eval(const fmb_model *m, fmb_data *d, int body,
+                                       const double point[3], double pos[3], double R[9],
+                                       double vel[3], double omega[3], fmb_error *err);
+/* The same for the end-effector (fmb_model_ee_body, fmb_model_ee_offset): pos is the outputs'
+ * ee_x, ee_y, ee_z, R the rotation whose x-y-z Euler angles are ee_alpha, ee_beta, ee_gamma.
+ * FMB_ERR_INPUT when the model defines no end-effector. */
+FMB_API fmb_status fmb_data_ee_eval(const fmb_model *m, fmb_data *d, double pos[3], double R[9],
+                                    double vel[3], double omega[3], fmb_error *err);
+
+/* ------------------------------------------------------------------------------------------
+ * Jacobians (MuJoCo's mj_jac), from the partial velocities of the recursive kinematics
+ *
+ * At the data's state and time (the kinematics are run there, as by fmb_data_point_eval):
+ * jacp and jacr, each 3 x ny, row-major (entry [r][iy] at r * ny + iy), map the rates ẏ
+ * (state + nq, fmb_model_ny; for a quaternion hinge its omega, inertial) to the point's
+ * velocity and the body's angular velocity, both in inertial (B0) components:
+ *   vel = jacp ẏ,  omega = jacr ẏ,
+ * so that a hinge force tau = jacp^T F + jacr^T T realizes a force F at the point and a torque
+ * T. Either output may be NULL. Columns of the coordinates not on the body's path from B0 are
+ * zero. FMB_ERR_INPUT for a body out of range or a data of another model, FMB_ERR_NUMERIC at
+ * the Euler-angle singularity.
+ * ---------------------------------------------------------------------------------------- */
+
+/* A point fixed in the body's frame at point (body-frame components, m): for a flexible body
+ * its floating frame, as fmb_data_point_eval (the columns of the body's own modal rates are
+ * then those of the frame, zero unless the modes move its hinge point). */
+FMB_API fmb_status fmb_jacobian_point(const fmb_model *m, fmb_data *d, int body,
+                                      const double point[3], double *jacp, double *jacr,
+                                      fmb_error *err);
+/* The body's frame origin (point = 0). */
+FMB_API fmb_status fmb_jacobian_body(const fmb_model *m, fmb_data *d, int body, double *jacp,
+                                     double *jacr, fmb_error *err);
+/* The body's centroid, which for a flexible body moves with its modes: c(a) = (S0 + Psi a) / m
+ * in its frame (S0 = sum m_k s_k0, Psi = sum m_k Phi_k; with geometric stiffening also the
+ * second-order term 1/2 a^T Kt_e a of docs/stiffening.md), so that jacp gains A_0b Psi / m
+ * (plus that term's rate) on its own modal rates: m jacp ẏ is the body's linear momentum, and
+ * the sum over the bodies the outputs' momentum. jacr is the body's, as above. */
+FMB_API fmb_status fmb_jacobian_com(const fmb_model *m, fmb_data *d, int body, double *jacp,
+                                    double *jacr, fmb_error *err);
 /* Tip deflection of flexible body: y-component, in the floating frame, of the elastic
  * displacement of its tip point (conventions §4). 0 for rigid bodies; NaN for a body out of
  * range or a d created for another model. */
@@ -601,7 +725,8 @@ FMB_API void fmb_matrix_to_euler_xyz(const double A[9], double euler[3]);
 FMB_API void fmb_quat_to_matrix(const double q[4], double A[9]);
 FMB_API void fmb_matrix_to_quat(const double A[9], double q[4]);
 
-/* Write the state of a free hinge (positions and rates) from its child frame: origin r,
+/* Write the state of a free hinge (positions and rates) from its child frame (nothing for a
+ * hinge out of range or not free): origin r,
  * rotation A, origin velocity v and angular velocity w (inertial components), in the
  * hinge's own attitude form (Euler: eq. 18 inverted, alpha and gamma nearest euler_ref when
  * it is not NULL; quaternion: R(q) = A, omega = w). */

@@ -14,10 +14,8 @@
 #include "engine/stages.h"
 #include "util/vec3.h"
 
-/* out (dim_j rows) = Gamma_ij x for x with dim_i rows and ncols columns (row stride ldx).
- * On a flexible parent Gamma_ij also has modal columns mc (6 x ps) acting on x's rows 6.. */
-static void apply_gamma(const double *rij, const double *mc, int ps, int dim_j, const double *x,
-                        int ldx, int ncols, double *out, int ldo) {
+void fmbi_apply_gamma(const double *rij, const double *mc, int ps, int dim_j, const double *x,
+                      int ldx, int ncols, double *out, int ldo) {
   for (int c = 0; c < ncols; c++) {
     double v[3] = {x[c], x[ldx + c], x[2 * ldx + c]};
     double w[3] = {x[3 * ldx + c], x[4 * ldx + c], x[5 * ldx + c]};
@@ -52,8 +50,8 @@ void fmbi_stage_assemble(const fmb_model *m, fmb_data *d) {
     if (p >= 0) {
       npc = m->ncol[p];
       const double *mc = d->mcol + h->mcoff;
-      apply_gamma(d->rij + 3 * j, mc, h->ps, dim, d->G + m->goff[p], npc, npc, Gj, nc);
-      apply_gamma(d->rij + 3 * j, mc, h->ps, dim, d->ghat + m->body[p].voff, 1, 1, gj, 1);
+      fmbi_apply_gamma(d->rij + 3 * j, mc, h->ps, dim, d->G + m->goff[p], npc, npc, Gj, nc);
+      fmbi_apply_gamma(d->rij + 3 * j, mc, h->ps, dim, d->ghat + m->body[p].voff, 1, 1, gj, 1);
     } else {
       memset(gj, 0, sizeof(double) * (size_t)dim);
     }

@@ -9,6 +9,7 @@
 
 #include "engine/body_inertia.h"
 #include "engine/stages.h"
+#include "util/errors.h"
 #include "util/vec3.h"
 
 fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, fmb_error *err) {
@@ -79,4 +80,42 @@ double fmb_data_tip_deflection(const fmb_model *m, const fmb_data *d, int b) {
   for (int i = 0; i < bd->nmodes; i++)
     u += bd->tip_phi[bd->nmodes + i] * a[i]; /* row y of the 3 x s tip mode matrix */
   return u;
+}
+
+fmb_status fmb_data_point_eval(const fmb_model *m, fmb_data *d, int body, const double point[3],
+                               double pos[3], double R[9], double vel[3], double omega[3],
+                               fmb_error *err) {
+  fmb_status st = fmbi_data_check_model(m, d, "fmb_data_point_eval", err);
+  if (st != FMB_OK)
+    return st;
+  if (body < 0 || body >= m->n)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_data_point_eval",
+                      "body index %d out of range: the model has bodies 0..%d", body, m->n - 1);
+  const double *y = d->state, *yd = d->state + m->nq;
+  if ((st = fmbi_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
+    return st;
+  const double *A = d->A + 9 * body, *V = d->V + m->body[body].voff;
+  double p[3], wxp[3];
+  m3_mulv(p, A, point);
+  if (pos)
+    v3_add(pos, d->r + 3 * body, p);
+  if (R)
+    memcpy(R, A, 9 * sizeof(double));
+  /* v_P = v + omega x p (V_j = [v; omega; ȧ], inertial components) */
+  v3_cross(wxp, V + 3, p);
+  if (vel)
+    v3_add(vel, V, wxp);
+  if (omega)
+    v3_copy(omega, V + 3);
+  return FMB_OK;
+}
+
+fmb_status fmb_data_ee_eval(const fmb_model *m, fmb_data *d, double pos[3], double R[9],
+                            double vel[3], double omega[3], fmb_error *err) {
+  if (!m->has_ee)
+    return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "end_effector",
+                      "model '%s' defines no end-effector (end_effector: {body, offset} in its "
+                      "model file)",
+                      m->name);
+  return fmb_data_point_eval(m, d, m->ee_body, m->ee_offset, pos, R, vel, omega, err);
 }

@@ -11,6 +11,11 @@ fmb_status fmbi_stage_kinematics(const fmb_model *m, fmb_data *d, const double *
 /* M_j (written to Mdst at moff[j]: d->M, or d->Ia for the articulated path) and
  * f_j = -w_j + f_j^o - f_j^u for every body (eq. 86-92). */
 void fmbi_stage_body_terms(const fmb_model *m, fmb_data *d, const double *y, double *Mdst);
+/* out (dim_j rows, row stride ldo) = Gamma_ij x for x with dim_i rows and ncols columns (row
+ * stride ldx), Gamma_ij in closed form from r_ij (eq. 47); on a flexible parent Gamma_ij also
+ * has modal columns mc (6 x ps) acting on x's rows 6.. (eq. 71). jourdain.c. */
+void fmbi_apply_gamma(const double *rij, const double *mc, int ps, int dim_j, const double *x,
+                      int ldx, int ncols, double *out, int ldo);
 /* G, g (eq. 79-80) and Z, z̄ = z + f_ey (eq. 95-102, 104). */
 void fmbi_stage_assemble(const fmb_model *m, fmb_data *d);
 /* ÿ by the articulated-body recursion, without Z (articulated.c); d->Ia must hold M_j

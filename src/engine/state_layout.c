@@ -22,6 +22,8 @@ static void euler_rates(const double e[3], const double w[3], double de[3]) {
 void fmb_state_set_free_hinge(const fmb_model *m, double *state, int j, const double r[3],
                               const double A[9], const double v[3], const double w[3],
                               const double *ref) {
+  if (j < 0 || j >= m->n || m->hinge[j].type != FMB_HINGE_FREE)
+    return; /* not a free hinge: nothing to write (flexmb.h) */
   const fmbi_hinge *h = &m->hinge[j];
   double *q = state + h->qoff, *qd = state + m->nq + h->yoff;
   v3_copy(q, r);

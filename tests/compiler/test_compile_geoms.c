@@ -134,7 +134,7 @@ static void test_rotated_inertia(void) {
   m3_identity(E);
   if (fmb_model_nequiv_box(m) == 1)
     check_box(fmb_model_equiv_box(m, 0), E, COM);
-  CHECK(fmb_model_equiv_box(m, 1) == NULL && fmb_model_equiv_box_body(m, 1) == -1);
+  CHECK(fmb_model_equiv_box(m, 1) == NULL && fmb_model_equiv_box_body(m, 1) == FMB_BAD_INDEX);
   fmb_model_free(m);
 }
 

@@ -9,6 +9,7 @@
 
 #include "engine/model_internal.h"
 #include "engine/stages.h"
+#include "testjacobian.h"
 #include "testkinematics.h"
 #include "testlagrange.h"
 #include "testmodels.h"
@@ -177,6 +178,31 @@ static void test_conservation(const fmb_model *m) {
   CHECK(drift[0] / drift[1] > 12);
 }
 
+/* the Jacobians (jacobian.c) through flexible parents and a hinge point moved by its child's
+ * modes: against differences of the positions and rotations, J ẏ against the velocities */
+static void test_jacobians(const fmb_model *m) {
+  fmb_data *d = fmb_data_create(m, NULL, NULL), *d2 = fmb_data_create(m, NULL, NULL);
+  double *s = calloc((size_t)m->nstate, sizeof(double));
+  tj_result w = {0, 0, 0};
+  for (int tr = 0; tr < 3; tr++) {
+    tj_random_state(m, s, 0.6, 0.7);
+    for (int b = 0; b < m->n; b++) {
+      double pt[3] = {tm_rand(), tm_rand(), tm_rand()};
+      tj_result r = tj_check_point(m, d, d2, s, b, pt, 1e-6);
+      tj_worst(&w, &r);
+    }
+  }
+  fprintf(stderr,
+          "flexible parents, Jacobians: worst rel. error position %.2e, rotation %.2e, "
+          "J ydot %.2e\n",
+          w.pos, w.rot, w.vel);
+  CHECK(w.pos < 1e-8);
+  CHECK(w.rot < 1e-8);
+  CHECK(w.vel < 1e-12);
+  free(s);
+  fmb_data_free(d), fmb_data_free(d2);
+}
+
 int main(void) {
   md2 = link_modes(30, 3, 2.0, 2);
   md4 = link_modes(25, 2, 1.5, 1);
@@ -193,6 +219,7 @@ int main(void) {
     RUN_CASE(test_kinematics(m));
     RUN_CASE(test_paths_and_lagrange(m));
     RUN_CASE(test_conservation(m));
+    RUN_CASE(test_jacobians(m));
     fmb_model_free(m);
   }
   /* a hinge on a flexible parent away from every attachment point is refused */

@@ -1,6 +1,7 @@
 /* Topology (src/engine/topology.c, src/compiler/model_compile.c): incidence and channel matrices of
  * the paper's systems (eq. 1-14, conventions §9), the ancestor relation, and rejected topologies.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -286,10 +287,114 @@ done:
   free(T);
 }
 
+/* Out-of-range indices (flexmb.h): every accessor answers by its kind, for -1, n and the -1 of
+ * a failed find; the data's pose and tip accessors too */
+static void test_index_checks(void) {
+  fmb_model *m = tm_load("models/post_impact_flex.yaml");
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  int n = fmb_model_nbody(m), ny = fmb_model_ny(m);
+  int bad[4] = {-1, n, fmb_model_find_body(m, "nope"), fmb_model_find_hinge(m, "nope")};
+  CHECK(bad[2] == -1 && bad[3] == -1);
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  for (int k = 0; k < 4; k++) {
+    int j = bad[k];
+    double v3[3] = {0, 0, 0}, v9[9] = {0}, lo = 0, up = 0, p[3] = {0}, a[3] = {0};
+    CHECK(fmb_model_body_name(m, j) == NULL && fmb_model_hinge_name(m, j) == NULL);
+    CHECK(fmb_model_body_nmodes(m, j) == -1 && fmb_model_body_nnodes(m, j) == -1);
+    CHECK(fmb_model_body_node_pos(m, j) == NULL && fmb_model_body_node_phi(m, j) == NULL);
+    CHECK(fmb_model_hinge_yoff(m, j) == -1 && fmb_model_hinge_ny(m, j) == -1);
+    CHECK(fmb_model_hinge_qoff(m, j) == -1 && fmb_model_hinge_nqpos(m, j) == -1);
+    CHECK(fmb_model_hinge_parent(m, j) == FMB_BAD_INDEX);
+    CHECK(fmb_model_body_has_tip(m, j) == 0 && fmb_model_is_ancestor(m, j, 1) == 0 &&
+          fmb_model_is_ancestor(m, 0, j) == 0);
+    CHECK(fmb_model_hinge_type(m, j) == FMB_HINGE_NONE);
+    CHECK(fmb_model_hinge_attitude(m, j) == FMB_ATTITUDE_NONE);
+    CHECK(isnan(fmb_model_hinge_damping(m, j)) && isnan(fmb_model_hinge_effort(m, j)));
+    CHECK(isnan(fmb_model_body_mass(m, j)) && isnan(fmb_model_mode_omega(m, j, 0)) &&
+          isnan(fmb_model_mode_zeta(m, j, 0)));
+    CHECK(fmb_model_hinge_limits(m, j, &lo, &up) == 0 && isnan(lo) && isnan(up));
+    fmb_model_hinge_axis(m, j, v3);
+    CHECK(isnan(v3[0]) && isnan(v3[1]) && isnan(v3[2]));
+    fmb_model_body_com(m, j, v3);
+    CHECK(isnan(v3[0]) && isnan(v3[2]));
+    fmb_model_body_inertia(m, j, v9);
+    CHECK(isnan(v9[0]) && isnan(v9[8]));
+    fmb_model_hinge_frame(m, j, v9, p, a);
+    CHECK(isnan(v9[0]) && isnan(v9[8]) && isnan(p[2]) && isnan(a[2]));
+    fmb_model_hinge_frame(m, j, NULL, NULL, a); /* NULL outputs stay allowed */
+    double pos[3] = {0}, A[9] = {0};
+    fmb_data_body_pose(d, j, pos, A);
+    CHECK(isnan(pos[0]) && isnan(pos[2]) && isnan(A[0]) && isnan(A[8]));
+    CHECK(isnan(fmb_data_tip_deflection(m, d, j)));
+    /* coordinates, states, geometry */
+    CHECK(fmb_model_coord_name(m, j == n ? ny : j) == NULL);
+    CHECK(fmb_model_coord_qidx(m, j == n ? ny : j) == FMB_BAD_INDEX);
+    CHECK(fmb_model_state_name(m, j == n ? fmb_model_nstate(m) : j) == NULL);
+    CHECK(fmb_data_is_prescribed(d, j == n ? ny : j) == 0);
+    CHECK(fmb_model_geom(m, j == n ? fmb_model_ngeom(m) : j) == NULL);
+    CHECK(fmb_model_geom_body(m, j == n ? fmb_model_ngeom(m) : j) == FMB_BAD_INDEX);
+    CHECK(fmb_model_equiv_box_body(m, j == n ? fmb_model_nequiv_box(m) : j) == FMB_BAD_INDEX);
+    /* a free hinge's state: nothing written for a hinge out of range */
+    double *st = fmb_data_state(d), r0[3] = {1, 2, 3}, I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double before = st[0];
+    fmb_state_set_free_hinge(m, st, j, r0, I, r0, r0, NULL);
+    CHECK(st[0] == before);
+  }
+  /* a mode out of range of a flexible body, a hinge that is not free */
+  int wing = fmb_model_find_body(m, "B2");
+  CHECK(fmb_model_body_nmodes(m, wing) > 0);
+  CHECK(isnan(fmb_model_mode_omega(m, wing, fmb_model_body_nmodes(m, wing))));
+  CHECK(isnan(fmb_model_mode_zeta(m, wing, -1)));
+  CHECK(fmb_model_mode_omega(m, wing, 0) > 0);
+  double *st = fmb_data_state(d), r0[3] = {1, 2, 3}, I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  int q2 = fmb_model_hinge_qoff(m, 1);
+  double before = st[q2];
+  fmb_state_set_free_hinge(m, st, 1, r0, I, r0, r0, NULL); /* hinge 1 is revolute */
+  CHECK(fmb_model_hinge_type(m, 1) == FMB_HINGE_REVOLUTE && st[q2] == before);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
+/* fmb_model_find_coord is the rate index; fmb_model_find_coord_qidx the position's, which
+ * differs after a quaternion hinge (7 positions, 6 rates) */
+static void test_find_coord_qidx(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/post_impact_flex.yaml", FLEXMB_SOURCE_DIR);
+  fmb_error err;
+  for (int att = 0; att < 2; att++) {
+    fmb_model_spec *sp = fmb_model_spec_load(path, &err);
+    CHECK(sp != NULL);
+    if (!sp)
+      return;
+    for (int h = 0; h < sp->n_hinges; h++)
+      if (sp->hinges[h].type == FMB_HINGE_FREE)
+        sp->hinges[h].attitude = att ? FMB_ATTITUDE_QUATERNION : FMB_ATTITUDE_EULER;
+    fmb_model *m = fmb_model_compile(sp, &err);
+    fmb_model_spec_free(sp);
+    CHECK(m != NULL);
+    if (!m)
+      return;
+    int iy = fmb_model_find_coord(m, "theta1"), iq = fmb_model_find_coord_qidx(m, "theta1");
+    CHECK(iy >= 0 && iq == fmb_model_coord_qidx(m, iy));
+    CHECK(iq == iy + att); /* one more position before it with a quaternion base */
+    CHECK(!strcmp(fmb_model_state_name(m, iq), "theta1"));
+    CHECK(fmb_model_find_coord_qidx(m, "nope") == -1);
+    for (int i = 0; i < fmb_model_ny(m); i++) {
+      const char *nm = fmb_model_coord_name(m, i);
+      CHECK(fmb_model_find_coord_qidx(m, nm) == fmb_model_coord_qidx(m, i));
+    }
+    fmb_model_free(m);
+  }
+}
+
 int main(void) {
   RUN_CASE(test_pre_impact());
   RUN_CASE(test_post_impact());
   RUN_CASE(test_rejections());
   RUN_CASE(test_large_tree());
+  RUN_CASE(test_index_checks());
+  RUN_CASE(test_find_coord_qidx());
   TEST_MAIN_END();
 }

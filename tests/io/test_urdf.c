@@ -237,7 +237,7 @@ static void test_compiled(void) {
   check_mat(m->hinge[he].D0, R, 1e-15);
   /* geometry: base_link's box on B0 (inertial frame), the flange's box on link1 */
   CHECK(fmb_model_ngeom(m) == 6 && fmb_model_geom(m, 6) == NULL &&
-        fmb_model_geom_body(m, -1) == -1);
+        fmb_model_geom_body(m, -1) == FMB_BAD_INDEX);
   const fmb_geom *g = fmb_model_geom(m, 0);
   double x0[3] = {0.1, 0, 0}, w[3];
   mulv(Rb, x0, w);
