@@ -19,6 +19,7 @@ set(FLEXMB_TESTS
   engine/test_quaternion
   engine/test_damping
   engine/test_body_geometric
+  engine/test_jacobian
   compiler/test_compile_geoms
   physics/test_conservation
   physics/test_convergence
@@ -27,6 +28,7 @@ set(FLEXMB_TESTS
   integrate/test_sundials
   integrate/test_stepper
   integrate/test_advance
+  integrate/test_callbacks
   contact/test_collision
   contact/test_contact
   io/test_number_format

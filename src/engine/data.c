@@ -1,6 +1,7 @@
 /* fmb_data: the time-varying state, the inputs and every workspace buffer, allocated once
  * (MuJoCo's mjData) as one block laid out by the buffer list (data_buffers.h). Nothing is
  * allocated after fmb_data_create. */
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -146,6 +147,7 @@ void fmb_data_reset_quat_drift(fmb_data *d) {
 }
 void fmb_data_set_input(fmb_data *d, fmb_input_fn fn, void *user) {
   d->input = fn;
+  d->input_ex = NULL;
   d->input_user = user;
 }
 const double *fmb_data_Z(const fmb_data *d) {
@@ -158,6 +160,11 @@ int fmb_data_solver_iterations(const fmb_data *d) {
   return d->solver_iters;
 }
 void fmb_data_body_pose(const fmb_data *d, int b, double pos[3], double A[9]) {
+  if (b < 0 || b >= d->m->n) { /* out of range: NaN in every entry (flexmb.h) */
+    for (int k = 0; k < 9; k++)
+      pos[k % 3] = A[k] = NAN;
+    return;
+  }
   memcpy(pos, d->r + 3 * b, 3 * sizeof(double));
   memcpy(A, d->A + 9 * b, 9 * sizeof(double));
 }
@@ -175,6 +182,7 @@ int fmb_data_is_prescribed(const fmb_data *d, int iy) {
 }
 void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user) {
   d->presc_fn = fn;
+  d->presc_ex = NULL;
   d->presc_user = user;
 }
 const double *fmb_data_constraint_forces(const fmb_data *d) {

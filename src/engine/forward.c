@@ -3,6 +3,7 @@
  * work-energy balance, integrated as two extra states). */
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "engine/body_inertia.h"
@@ -113,15 +114,51 @@ static void hinge_forces(const fmb_model *m, fmb_data *d, const double *yd) {
   }
 }
 
+/* The record a callback of the _ex form fills on failure (d's own, so that it is never NULL):
+ * cleared cheaply, its status, time and message only (fmb_errorf clears the rest). */
+static fmb_error *cb_record(fmb_data *d) {
+  d->cb_err.status = FMB_OK;
+  d->cb_err.time = NAN;
+  d->cb_err.msg[0] = '\0';
+  return &d->cb_err;
+}
+
+/* A callback of the _ex form returned st != FMB_OK: its record reaches the caller unchanged
+ * (the time of the evaluation when it gave none, where when it named none); a record it left
+ * empty gets a message of ours with its status. */
+static fmb_status callback_error(fmb_data *d, fmb_error *err, fmb_status st, double t,
+                                 const char *where, const char *what) {
+  d->cb_failed = 1;
+  fmb_error *cb = &d->cb_err;
+  if (cb->status == FMB_OK)
+    fmbi_errorf_at(cb, st, t, where, "%s failed (status %s) without saying why", what,
+                   fmb_status_name(st));
+  cb->status = st; /* the status it returned, whatever it wrote */
+  if (!isfinite(cb->time))
+    cb->time = t;
+  if (!cb->where[0])
+    snprintf(cb->where, sizeof cb->where, "%s", where);
+  if (err)
+    *err = *cb;
+  return st;
+}
+
 /* Inputs and their power at the current kinematics. */
 static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const double *state,
                               fmb_error *err) {
   memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
   memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
-  if (d->input) {
+  if (d->input_ex) {
+    fmb_status cst = d->input_ex(t, state, d->tau, d->wrench, d->input_user, cb_record(d));
+    if (cst != FMB_OK)
+      return callback_error(d, err, cst, t, "inputs", "the input callback");
+  } else if (d->input) {
     int rc = d->input(t, state, d->tau, d->wrench, d->input_user);
-    if (rc != 0)
-      return numeric_error(err, t, "inputs", "the input callback reported a failure");
+    if (rc != 0) {
+      d->cb_failed = 1;
+      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "inputs",
+                            "the input callback reported a failure (it returned %d)", rc);
+    }
   }
   if (!all_finite(d->tau, m->ny))
     for (int i = 0; i < m->ny; i++)
@@ -188,9 +225,19 @@ static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, co
                                    fmb_error *err) {
   int ny = m->ny, nu = 0;
   memset(d->ydd, 0, sizeof(double) * (size_t)ny);
-  if (d->presc_fn && d->presc_fn(t, state, d->ydd, d->presc_user) != 0)
-    return fmbi_errorf_at(err, FMB_ERR_INPUT, t, "prescribed",
-                          "the prescribed-motion callback reported a failure");
+  if (d->presc_ex) {
+    fmb_status cst = d->presc_ex(t, state, d->ydd, d->presc_user, cb_record(d));
+    if (cst != FMB_OK)
+      return callback_error(d, err, cst, t, "prescribed", "the prescribed-motion callback");
+  } else if (d->presc_fn) {
+    int rc = d->presc_fn(t, state, d->ydd, d->presc_user);
+    if (rc != 0) {
+      d->cb_failed = 1;
+      return fmbi_errorf_at(err, FMB_ERR_INPUT, t, "prescribed",
+                            "the prescribed-motion callback reported a failure (it returned %d)",
+                            rc);
+    }
+  }
   for (int i = 0; i < ny; i++) {
     if (d->presc[i]) {
       if (!isfinite(d->ydd[i]))
@@ -259,6 +306,7 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
     return st;
   int ny = m->ny, nq = m->nq;
   const double *y = state, *yd = state + nq;
+  d->cb_failed = 0;
   if (!all_finite(state, nq + ny))
     for (int i = 0; i < nq + ny; i++)
       if (!isfinite(state[i]))
@@ -283,7 +331,7 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
     /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
     st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
   }
-  if (st == FMB_ERR_INPUT || (st != FMB_OK && articulated)) /* located by the stage */
+  if (st == FMB_ERR_INPUT || (st != FMB_OK && (articulated || d->cb_failed))) /* located */
     return st;
   if (st != FMB_OK && d->opt.solver == FMB_SOLVER_GAUSS)
     return fmbi_solve_gauss_error(err, t, d->solve_work, d->solver_iters, d->opt.refine_eps);
@@ -322,4 +370,20 @@ fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const
   else
     fmbi_stage_assemble_composite(m, d);
   return FMB_OK;
+}
+
+void fmb_data_set_input_ex(fmb_data *d, fmb_input_ex_fn fn, void *user) {
+  d->input = NULL;
+  d->input_ex = fn;
+  d->input_user = user;
+}
+
+void fmb_data_set_prescribe_ex(fmb_data *d, fmb_prescribe_ex_fn fn, void *user) {
+  d->presc_fn = NULL;
+  d->presc_ex = fn;
+  d->presc_user = user;
+}
+
+int fmbi_data_callback_failed(const fmb_data *d) {
+  return d->cb_failed;
 }

@@ -139,10 +139,20 @@ struct fmb_data {
   double quat_drift; /* largest | |q| - 1 | before normalization (advance.c) */
   fmb_prescribe_fn presc_fn;
   void *presc_user;
+  /* the callbacks with an error record (fmb_data_set_input_ex, fmb_data_set_prescribe_ex):
+   * when set, used instead of input / presc_fn, with input_user / presc_user */
+  fmb_input_ex_fn input_ex;
+  fmb_prescribe_ex_fn presc_ex;
+  int cb_failed;    /* the last fmb_forward stopped on a failing callback (forward.c) */
+  fmb_error cb_err; /* the record a callback of the _ex form fills */
 #define FMB_DATA_FIELD(type, name, count) type *name;
   FMB_DATA_BUFFERS(FMB_DATA_FIELD)
 #undef FMB_DATA_FIELD
 };
+
+/* 1 if the last fmb_forward on d stopped because an input or prescribed-motion callback
+ * failed: no smaller step can cure it, so the adaptive methods stop at once (advance.c). */
+int fmbi_data_callback_failed(const fmb_data *d);
 
 /* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
  * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */

@@ -35,14 +35,15 @@ static void normalize_quats(const fmb_model *m, fmb_data *d, double *y, double m
 }
 
 /* fmb_forward in SUNDIALS' shape. A numerical failure (singular Z, the Euler-angle guard,
- * non-finite values) is recoverable: an adaptive method retries with a smaller step. */
+ * non-finite values) is recoverable: an adaptive method retries with a smaller step. A
+ * failing input or prescribed-motion callback is not: the method stops at once. */
 static int mb_rhs(double t, const double *y, double *ydot, void *user) {
   fmbi_mb_rhs *c = user;
   fmb_status st = fmb_forward(c->m, c->d, t, y, ydot, c->err);
   if (st == FMB_OK)
     return 0;
   c->failed = 1;
-  return st == FMB_ERR_NUMERIC ? 1 : -1;
+  return st == FMB_ERR_NUMERIC && !fmbi_data_callback_failed(c->d) ? 1 : -1;
 }
 
 fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
@@ -117,10 +118,12 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
   if (err && st == FMB_ERR_NUMERIC && c->failed && c->own.status != FMB_OK) {
     /* the cause is the dynamics (singular Z, Euler-angle guard, ...): keep its words */
     *err = c->own;
-    fmb_error_append(err, " (%s gave up at t = %.9g s after repeated right-hand-side failures)",
-                     fmbi_sundials_solver_name(s->method), serr.time);
+    if (!fmbi_data_callback_failed(d)) /* a callback's record reaches the caller unchanged */
+      fmb_error_append(err, " (%s gave up at t = %.9g s after repeated right-hand-side failures)",
+                       fmbi_sundials_solver_name(s->method), serr.time);
     if (!isfinite(err->time))
       err->time = serr.time;
+    st = err->status;
   } else if (err) {
     *err = serr;
   }

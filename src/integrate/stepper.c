@@ -150,6 +150,42 @@ fmb_status fmb_stepper_advance(fmb_stepper *s, fmb_rhs_fn f, void *user, double 
   return s->ops->advance(s->content, f, user, t, t_out, y, err);
 }
 
+/* f with its record, in the generic shape: a failure with the record filled is unrecoverable
+ * (-1, the method stops at once); one without keeps f's return value and its meaning. */
+static int ex_rhs(double t, const double *y, double *ydot, void *user) {
+  fmbi_rhs_ex *x = user;
+  x->cb.status = FMB_OK;
+  x->cb.time = NAN;
+  x->cb.msg[0] = '\0';
+  int rc = x->f(t, y, ydot, x->user, &x->cb);
+  if (rc == 0)
+    return 0;
+  if (x->cb.status == FMB_OK)
+    return rc;
+  x->failed = 1;
+  if (!isfinite(x->cb.time))
+    x->cb.time = t;
+  return -1;
+}
+
+fmb_status fmb_stepper_advance_ex(fmb_stepper *s, fmb_rhs_ex_fn f, void *user, double t,
+                                  double t_out, double *y, fmb_error *err) {
+  /* the methods see one right-hand side (ex_rhs on s->ex) whatever f and user are: a new f or
+   * user is a new problem, with no history to go on from */
+  if (s->ex.f != f || s->ex.user != user)
+    fmb_stepper_reset(s);
+  s->ex.f = f;
+  s->ex.user = user;
+  s->ex.failed = 0;
+  fmb_status st = fmb_stepper_advance(s, ex_rhs, &s->ex, t, t_out, y, err);
+  if (st != FMB_OK && s->ex.failed) {
+    if (err)
+      *err = s->ex.cb; /* f's status and words, unchanged */
+    return s->ex.cb.status;
+  }
+  return st;
+}
+
 void fmb_stepper_reset(fmb_stepper *s) {
   s->ops->reset(s->content);
 }

@@ -26,6 +26,15 @@ typedef struct fmbi_mb_rhs {
   fmb_error own;  /* err for the adaptive methods (a failure they may recover from) */
 } fmbi_mb_rhs;
 
+/* A right-hand side with an error record (fmb_stepper_advance_ex) in the generic shape the
+ * methods call: kept in the stepper so that its address is the same at every call. */
+typedef struct fmbi_rhs_ex {
+  fmb_rhs_ex_fn f;
+  void *user;
+  int failed;   /* f filled its record and failed during the current advance */
+  fmb_error cb; /* the record f fills */
+} fmbi_rhs_ex;
+
 struct fmb_stepper {
   fmb_method method;
   int n;
@@ -34,6 +43,7 @@ struct fmb_stepper {
   void *content;
   double *yprev; /* [n] the state before a fixed substep (advance.c's Euler-band check) */
   fmbi_mb_rhs mb;
+  fmbi_rhs_ex ex;
 };
 
 /* FMB_ERR_INPUT unless t and t_out are finite and t_out is not past the stop time. */

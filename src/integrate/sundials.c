@@ -269,6 +269,11 @@ static fmb_status failure(const sun *s, int flag, fmb_error *err) {
   else
     ARKStepGetCurrentTime(s->mem, &tcur);
   const char *name = fmbi_sundials_solver_name(s->method);
+  if (s->rhs_rc < 0)
+    return fmbi_errorf_at(err, FMB_ERR_NUMERIC, tcur, "integrator",
+                          "%s stopped at t = %.9g s: the right-hand side failed unrecoverably "
+                          "(it returned %d at t = %.9g s)",
+                          name, tcur, s->rhs_rc, s->rhs_t);
   if (s->rhs_rc != 0)
     return fmbi_errorf_at(err, FMB_ERR_NUMERIC, tcur, "integrator",
                           "%s gave up at t = %.9g s after repeated right-hand-side failures (the "
