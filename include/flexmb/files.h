@@ -27,6 +27,9 @@ FMB_API fmb_signal *fmb_signal_sum(fmb_signal **terms, int n_terms);
 /* Piecewise-linear interpolation of (t[i], v[i]), t strictly increasing, held constant
  * outside [t[0], t[n-1]]. Copies the arrays. */
 FMB_API fmb_signal *fmb_signal_table(const double *t, const double *v, int n);
+/* The same, saying why it returns NULL: FMB_ERR_INPUT for n < 1, a NULL column, a non-finite
+ * value or a time not after the previous one (the row named), FMB_ERR_NOMEM out of memory. */
+FMB_API fmb_signal *fmb_signal_table_err(const double *t, const double *v, int n, fmb_error *err);
 /* The spin-up profile of Kane, Ryan and Banerjee (1987): the rate rises as (rate / T) [t -
  * (T / 2 pi) sin(2 pi t / T)] to `rate` at t = T = ramp_time and stays there; derivative 0
  * gives the angle (its integral from 0), 1 the rate, 2 the angular acceleration. NULL for a

@@ -67,6 +67,11 @@ FMB_API void fmb_circle_eval(const fmb_circle *c, double t, double p[3], double 
 typedef struct fmb_spline fmb_spline;
 FMB_API fmb_spline *fmb_spline_create(int n_samples, int dim, double h, const double *values,
                                       const double *slope0, const double *slope1);
+/* The same, saying why it returns NULL: FMB_ERR_INPUT for n_samples < 2, dim < 1, h not finite
+ * and > 0 or values NULL, FMB_ERR_NOMEM out of memory (err may be NULL). */
+FMB_API fmb_spline *fmb_spline_create_err(int n_samples, int dim, double h, const double *values,
+                                          const double *slope0, const double *slope1,
+                                          fmb_error *err);
 FMB_API void fmb_spline_free(fmb_spline *s);
 /* x, xd, xdd [dim] at t (any may be NULL). */
 FMB_API void fmb_spline_eval(const fmb_spline *s, double t, double *x, double *xd, double *xdd);

@@ -65,18 +65,33 @@ fmb_signal *fmb_signal_sum(fmb_signal **terms, int n_terms) {
 }
 
 fmb_signal *fmb_signal_table(const double *t, const double *v, int n) {
-  if (n < 1 || !t || !v)
+  return fmb_signal_table_err(t, v, n, NULL);
+}
+
+fmb_signal *fmb_signal_table_err(const double *t, const double *v, int n, fmb_error *err) {
+  if (n < 1 || !t || !v) {
+    fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_signal_table",
+               "a table needs n >= 1 rows and both columns, got n = %d%s%s", n, t ? "" : ", t NULL",
+               v ? "" : ", v NULL");
     return NULL;
+  }
   for (int i = 0; i < n; i++)
-    if (!isfinite(t[i]) || !isfinite(v[i]) || (i > 0 && !(t[i] > t[i - 1])))
+    if (!isfinite(t[i]) || !isfinite(v[i]) || (i > 0 && !(t[i] > t[i - 1]))) {
+      fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_signal_table",
+                 !isfinite(t[i]) || !isfinite(v[i])
+                     ? "row %d: a non-finite value (t = %g, v = %g)"
+                     : "row %d: t = %g is not after the previous row's (t must increase strictly)",
+                 i, t[i], v[i]);
       return NULL;
+    }
   fmb_signal *s = sig_new(SIG_TABLE);
-  if (!s)
-    return NULL;
-  s->t = malloc((size_t)n * sizeof *s->t);
-  s->v = malloc((size_t)n * sizeof *s->v);
-  if (!s->t || !s->v) {
+  if (s) {
+    s->t = malloc((size_t)n * sizeof *s->t);
+    s->v = malloc((size_t)n * sizeof *s->v);
+  }
+  if (!s || !s->t || !s->v) {
     fmb_signal_free(s);
+    fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "fmb_signal_table", "out of memory for %d rows", n);
     return NULL;
   }
   memcpy(s->t, t, (size_t)n * sizeof *t);

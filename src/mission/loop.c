@@ -109,7 +109,7 @@ fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_err
   if (L->control_every < 1)
     L->control_every = 1;
   L->d = fmb_data_create(m, &o->options, err);
-  L->stp = fmb_stepper_create(o->method, ns);
+  L->stp = L->d ? fmb_stepper_create_with(o->method, ns, NULL, err) : NULL; /* says why */
   size_t sy = (size_t)(ny > 0 ? ny : 1);
   L->presc = calloc(sy, 1);
   L->locked = calloc(sy, 1);
@@ -127,7 +127,7 @@ fmb_loop *fmb_loop_create(const fmb_model *m, const fmb_loop_options *o, fmb_err
   L->ridx = calloc(sy, sizeof(int));
   if (!L->d || !L->stp || !L->presc || !L->locked || !L->hold || !L->tau || !L->ty || !L->tyd ||
       !L->tydd || !L->ds || !L->Zr || !L->zr || !L->xr || !L->work || !L->iwork || !L->ridx) {
-    if (L->d)
+    if (L->d && L->stp) /* else err says why already */
       fmbi_errorf_at(err, FMB_ERR_NOMEM, NAN, "loop", "out of memory");
     fmb_loop_free(L);
     return NULL;

@@ -90,8 +90,18 @@ struct fmb_spline {
 
 fmb_spline *fmb_spline_create(int n, int dim, double h, const double *values, const double *s0,
                               const double *s1) {
-  if (n < 2 || dim < 1 || !(h > 0))
+  return fmb_spline_create_err(n, dim, h, values, s0, s1, NULL);
+}
+
+fmb_spline *fmb_spline_create_err(int n, int dim, double h, const double *values, const double *s0,
+                                  const double *s1, fmb_error *err) {
+  if (n < 2 || dim < 1 || !(h > 0) || !isfinite(h) || !values) {
+    fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_spline_create",
+               "a spline needs n_samples >= 2, dim >= 1, a finite step h > 0 and the samples, "
+               "got n_samples = %d, dim = %d, h = %g%s",
+               n, dim, h, values ? "" : ", values NULL");
     return NULL;
+  }
   fmb_spline *s = calloc(1, sizeof *s);
   double *cp = malloc(sizeof(double) * (size_t)n), *rhs = malloc(sizeof(double) * (size_t)n);
   if (s) {
@@ -101,6 +111,8 @@ fmb_spline *fmb_spline_create(int n, int dim, double h, const double *values, co
   if (!s || !s->y || !s->M || !cp || !rhs) {
     free(cp), free(rhs);
     fmb_spline_free(s);
+    fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "fmb_spline_create",
+               "out of memory for a spline of %d samples of %d values", n, dim);
     return NULL;
   }
   s->n = n, s->dim = dim, s->h = h;

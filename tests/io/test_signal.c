@@ -1,5 +1,6 @@
 /* Tests of src/io/signal.c: constants, sinusoids, sums, tables. */
 #include <math.h>
+#include <string.h>
 #include <stdlib.h>
 
 #include "flexmb/files.h"
@@ -63,6 +64,17 @@ static void test_table(void) {
   double tnan[2] = {0.0, NAN};
   CHECK(fmb_signal_table(tnan, vbad, 2) == NULL);
   CHECK(fmb_signal_table(t, v, 0) == NULL);
+  /* the same refusals, saying why */
+  fmb_error err;
+  CHECK(fmb_signal_table_err(tbad, vbad, 3, &err) == NULL && err.status == FMB_ERR_INPUT);
+  CHECK(strstr(err.msg, "row 2: t = 1 is not after") != NULL);
+  CHECK(fmb_signal_table_err(tnan, vbad, 2, &err) == NULL &&
+        strstr(err.msg, "row 1: a non-finite"));
+  CHECK(fmb_signal_table_err(t, v, 0, &err) == NULL && strstr(err.msg, "n = 0") != NULL);
+  double tok[2] = {0.0, 2.0};
+  fmb_signal *ok = fmb_signal_table_err(tok, vbad, 2, &err);
+  CHECK(ok != NULL && fmb_signal_eval(ok, 1.0) == 0.5);
+  fmb_signal_free(ok);
 }
 
 /* The spin-up profile: rate, angle and acceleration at known points, each the derivative of

@@ -2,6 +2,7 @@
  * and quintic (eq. 136-138, a5 with the corrected sign) polynomials, the circle of
  * eq. 129-133 and its derivatives, and the C2 splines through sampled trajectories. */
 #include <math.h>
+#include <string.h>
 
 #include "flexmb/mission.h"
 #include "testutil.h"
@@ -118,6 +119,18 @@ int main(void) {
   CHECK_NEAR(y[1], sin(7.5), 1e-15);
   fmb_spline_eval(sp, 20, y, yd, ydd);
   CHECK(y[1] == vals[2 * (N - 1) + 1] && yd[1] == 0 && ydd[1] == 0);
+  fmb_spline_free(sp);
+  /* a refused spline says why */
+  fmb_error err;
+  CHECK(fmb_spline_create_err(1, 2, h, vals, NULL, NULL, &err) == NULL);
+  CHECK(err.status == FMB_ERR_INPUT && strstr(err.msg, "n_samples = 1") != NULL);
+  CHECK(fmb_spline_create_err(N, 2, -1.0, vals, NULL, NULL, &err) == NULL);
+  CHECK(err.status == FMB_ERR_INPUT && strstr(err.msg, "h = -1") != NULL);
+  CHECK(fmb_spline_create_err(N, 2, h, NULL, NULL, NULL, &err) == NULL);
+  CHECK(err.status == FMB_ERR_INPUT && strstr(err.msg, "values NULL") != NULL);
+  CHECK(fmb_spline_create(N, 0, h, vals, NULL, NULL) == NULL);
+  sp = fmb_spline_create_err(N, 2, h, vals, s0, s1, &err);
+  CHECK(sp != NULL);
   fmb_spline_free(sp);
   CHECK(fmb_spline_create(1, 1, 1.0, vals, NULL, NULL) == NULL);
   TEST_MAIN_END();
