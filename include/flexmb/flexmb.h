@@ -689,6 +689,10 @@ FMB_API fmb_status fmb_data_ee_eval(const fmb_model *m, fmb_data *d, double pos[
  * T. Either output may be NULL. Columns of the coordinates not on the body's path from B0 are
  * zero. FMB_ERR_INPUT for a body out of range or a data of another model, FMB_ERR_NUMERIC at
  * the Euler-angle singularity.
+ * From an input or prescribed-motion callback of d itself (a Jacobian-transpose controller
+ * passing d through its user pointer), these and fmb_data_point_eval / fmb_data_ee_eval use
+ * the kinematics of the state the callback is given, which fmb_forward has just evaluated,
+ * and leave them as they are: the evaluation goes on unchanged.
  * ---------------------------------------------------------------------------------------- */
 
 /* A point fixed in the body's frame at point (body-frame components, m): for a flexible body

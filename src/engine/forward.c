@@ -149,11 +149,15 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
   memset(d->tau, 0, sizeof(double) * (size_t)m->ny);
   memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
   if (d->input_ex) {
+    d->cb_state = state;
     fmb_status cst = d->input_ex(t, state, d->tau, d->wrench, d->input_user, cb_record(d));
+    d->cb_state = NULL;
     if (cst != FMB_OK)
       return callback_error(d, err, cst, t, "inputs", "the input callback");
   } else if (d->input) {
+    d->cb_state = state;
     int rc = d->input(t, state, d->tau, d->wrench, d->input_user);
+    d->cb_state = NULL;
     if (rc != 0) {
       d->cb_failed = 1;
       return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, "inputs",
@@ -226,11 +230,15 @@ static fmb_status solve_prescribed(const fmb_model *m, fmb_data *d, double t, co
   int ny = m->ny, nu = 0;
   memset(d->ydd, 0, sizeof(double) * (size_t)ny);
   if (d->presc_ex) {
+    d->cb_state = state;
     fmb_status cst = d->presc_ex(t, state, d->ydd, d->presc_user, cb_record(d));
+    d->cb_state = NULL;
     if (cst != FMB_OK)
       return callback_error(d, err, cst, t, "prescribed", "the prescribed-motion callback");
   } else if (d->presc_fn) {
+    d->cb_state = state;
     int rc = d->presc_fn(t, state, d->ydd, d->presc_user);
+    d->cb_state = NULL;
     if (rc != 0) {
       d->cb_failed = 1;
       return fmbi_errorf_at(err, FMB_ERR_INPUT, t, "prescribed",

@@ -22,6 +22,8 @@ static fmb_status jac_begin(const fmb_model *m, fmb_data *d, int body, const cha
   if (body < 0 || body >= m->n)
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, fn,
                       "body index %d out of range: the model has bodies 0..%d", body, m->n - 1);
+  if (d->cb_state) /* from a callback of d: the kinematics of the state it is given */
+    return FMB_OK;
   const double *y = d->state, *yd = d->state + m->nq;
   return fmbi_stage_kinematics(m, d, y, yd, d->t, err);
 }
@@ -115,7 +117,8 @@ fmb_status fmb_jacobian_com(const fmb_model *m, fmb_data *d, int body, double *j
   partial_velocities(m, d, body);
   const fmbi_body *b = &m->body[body];
   const fmbi_hinge *h = &m->hinge[body];
-  const double *A = d->A + 9 * body, *a = d->state + h->qoff + h->npos;
+  const double *A = d->A + 9 * body,
+               *a = (d->cb_state ? d->cb_state : d->state) + h->qoff + h->npos;
   /* c(a) = (S0 + Psi a + dS(a)) / m in the frame, then p = A c; dS, the first moment of the
    * second-order displacement of geometric stiffening (body_geometric.c): dS_e = 1/2 a^T Kt_e a,
    * whose rate is Gt(a) ȧ with Gt(a)_ei = (Kt_e a)_i. Its modal columns: A (Psi + Gt(a)) / m. */

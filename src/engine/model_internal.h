@@ -143,7 +143,10 @@ struct fmb_data {
    * when set, used instead of input / presc_fn, with input_user / presc_user */
   fmb_input_ex_fn input_ex;
   fmb_prescribe_ex_fn presc_ex;
-  int cb_failed;    /* the last fmb_forward stopped on a failing callback (forward.c) */
+  int cb_failed; /* the last fmb_forward stopped on a failing callback (forward.c) */
+  /* while fmb_forward runs an input or prescribed-motion callback, the state it evaluates (whose
+   * kinematics d holds: jacobian.c and outputs.c use them as they are), else NULL */
+  const double *cb_state;
   fmb_error cb_err; /* the record a callback of the _ex form fills */
 #define FMB_DATA_FIELD(type, name, count) type *name;
   FMB_DATA_BUFFERS(FMB_DATA_FIELD)

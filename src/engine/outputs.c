@@ -92,8 +92,8 @@ fmb_status fmb_data_point_eval(const fmb_model *m, fmb_data *d, int body, const 
     return fmb_errorf(err, FMB_ERR_INPUT, NULL, 0, "fmb_data_point_eval",
                       "body index %d out of range: the model has bodies 0..%d", body, m->n - 1);
   const double *y = d->state, *yd = d->state + m->nq;
-  if ((st = fmbi_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
-    return st;
+  if (!d->cb_state && (st = fmbi_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
+    return st; /* (from a callback of d: the kinematics of the state it is given) */
   const double *A = d->A + 9 * body, *V = d->V + m->body[body].voff;
   double p[3], wxp[3];
   m3_mulv(p, A, point);

@@ -221,6 +221,80 @@ static void test_end_effector(void) {
   fmb_model_free(m);
 }
 
+/* 6. from an input callback of the data being stepped: the Jacobian of the callback's state,
+ * and the evaluation it runs in undisturbed (the same steps as with the Jacobian taken on a
+ * second data at that state) */
+typedef struct {
+  const fmb_model *m;
+  fmb_data *self, *other; /* other NULL: the Jacobian on self */
+  int body, ny, nq;
+  double *jp, *jr;
+  double worst; /* largest difference self vs a fresh evaluation at the callback's state */
+} jt_ctx;
+
+static int jt_input(double t, const double *state, double *tau, double *wrench, void *user) {
+  (void)t, (void)wrench;
+  jt_ctx *c = user;
+  const double off[3] = {0.1, 0.2, 0.3}, F[3] = {3.0, -2.0, 1.0}, T[3] = {0.5, 0.25, -1.0};
+  fmb_data *d = c->other ? c->other : c->self;
+  if (c->other)
+    memcpy(fmb_data_state(c->other), state, sizeof(double) * (size_t)fmb_model_nstate(c->m));
+  if (fmb_jacobian_point(c->m, d, c->body, off, c->jp, c->jr, NULL) != FMB_OK)
+    return 1;
+  double v[3];
+  if (fmb_data_point_eval(c->m, d, c->body, off, NULL, NULL, v, NULL, NULL) != FMB_OK)
+    return 1;
+  for (int r = 0; r < 3; r++) { /* v = J ẏ of the callback's state */
+    double jv = 0;
+    for (int i = 0; i < c->ny; i++)
+      jv += c->jp[r * c->ny + i] * state[c->nq + i];
+    c->worst = fmax(c->worst, fabs(jv - v[r]));
+  }
+  for (int i = 0; i < c->ny; i++) /* tau = J^T F + J_w^T T */
+    for (int r = 0; r < 3; r++)
+      tau[i] += c->jp[r * c->ny + i] * F[r] + c->jr[r * c->ny + i] * T[r];
+  return 0;
+}
+
+static void test_from_callback(void) {
+  fmb_model *m = load_as("models/post_impact_flex.yaml", FMB_ATTITUDE_QUATERNION);
+  if (!m)
+    return;
+  int ns = m->nstate, ny = m->ny;
+  fmb_data *a = fmb_data_create(m, NULL, NULL), *b = fmb_data_create(m, NULL, NULL);
+  fmb_data *o = fmb_data_create(m, NULL, NULL);
+  jt_ctx ca = {m,
+               a,
+               NULL,
+               fmb_model_ee_body(m),
+               ny,
+               m->nq,
+               calloc(3 * (size_t)ny, 8),
+               calloc(3 * (size_t)ny, 8),
+               0};
+  jt_ctx cb = ca;
+  cb.self = b, cb.other = o;
+  cb.jp = calloc(3 * (size_t)ny, 8), cb.jr = calloc(3 * (size_t)ny, 8);
+  tj_random_state(m, a->state, 0.3, 0.3);
+  memcpy(b->state, a->state, sizeof(double) * (size_t)ns);
+  fmb_data_set_input(a, jt_input, &ca);
+  fmb_data_set_input(b, jt_input, &cb);
+  fmb_stepper *s = fmb_stepper_create_with(FMB_METHOD_GILL, ns, NULL, NULL);
+  fmb_error err;
+  for (int k = 0; k < 20; k++) {
+    CHECK(fmb_step(m, a, s, 1e-3, &err) == FMB_OK);
+    CHECK(fmb_step(m, b, s, 1e-3, &err) == FMB_OK);
+  }
+  CHECK(!memcmp(a->state, b->state, sizeof(double) * (size_t)ns));
+  fprintf(stderr, "from a callback: J ydot - v %.2e, state after 20 steps %s\n", ca.worst,
+          memcmp(a->state, b->state, sizeof(double) * (size_t)ns) ? "differs" : "identical");
+  CHECK(ca.worst < 1e-12 && cb.worst < 1e-12);
+  fmb_stepper_free(s);
+  free(ca.jp), free(ca.jr), free(cb.jp), free(cb.jr);
+  fmb_data_free(a), fmb_data_free(b), fmb_data_free(o);
+  fmb_model_free(m);
+}
+
 /* 5. refusals */
 static void test_refusals(void) {
   fmb_model *m = tm_load("models/post_impact_rigid.yaml"), *m2 = tm_load("models/krb_beam.yaml");
@@ -266,5 +340,6 @@ int main(void) {
   RUN_CASE(test_com_flexible());
   RUN_CASE(test_end_effector());
   RUN_CASE(test_refusals());
+  RUN_CASE(test_from_callback());
   TEST_MAIN_END();
 }
