@@ -47,6 +47,9 @@ static int mb_rhs(double t, const double *y, double *ydot, void *user) {
 }
 
 fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h, fmb_error *err) {
+  fmb_error local; /* a failure's status comes from its record, even when the caller has none */
+  if (!err)
+    err = &local;
   fmb_status cst = fmbi_data_check_model(m, d, "fmb_step", err);
   if (cst != FMB_OK)
     return cst;
@@ -132,6 +135,9 @@ static fmb_status advance_adaptive(const fmb_model *m, fmb_data *d, fmb_stepper 
 
 fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
                        fmb_error *err) {
+  fmb_error local;
+  if (!err)
+    err = &local;
   fmb_status cst = fmbi_data_check_model(m, d, "fmb_advance", err);
   if (cst != FMB_OK)
     return cst;

@@ -104,6 +104,18 @@ static void test_input_ex(void) {
     CHECK(!strncmp(err.msg, "gain table exhausted", 20) && c.calls_failed == 1);
     CHECK(fmb_data_time(d) == 0);
     memcpy(fmb_data_state(d), s0, sizeof(double) * (size_t)ns);
+    /* without a record of the caller's, the same status */
+    fmb_stepper_reset(s);
+    CHECK(fmb_advance(m, d, s, 0.03, NULL) == FMB_ERR_INPUT);
+    fmb_data_set_time(d, 0);
+    memcpy(fmb_data_state(d), s0, sizeof(double) * (size_t)ns);
+    fmb_stepper_reset(s);
+    st = FMB_OK;
+    for (int i = 0; i < 5 && st == FMB_OK; i++)
+      st = fmb_step(m, d, s, 0.01, NULL);
+    CHECK(st == FMB_ERR_INPUT);
+    fmb_data_set_time(d, 0);
+    memcpy(fmb_data_state(d), s0, sizeof(double) * (size_t)ns);
     free(s0);
     fmb_stepper_free(s);
   }
