@@ -653,7 +653,9 @@ typedef struct fmb_outputs {
   double base_euler[3];
 } fmb_outputs;
 
-/* Evaluate outputs at the state held in d (runs position and velocity kinematics). */
+/* Evaluate outputs at the state held in d (runs position and velocity kinematics). From an
+ * input or prescribed-motion callback of d itself: the outputs of the state the callback is
+ * given, from the kinematics fmb_forward has evaluated there (which it leaves as they are). */
 FMB_API fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out,
                                     fmb_error *err);
 /* Pose of a body at the state in d (after fmb_outputs_eval or fmb_forward):

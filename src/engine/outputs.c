@@ -18,8 +18,9 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
   if (st != FMB_OK)
     return st;
   int ny = m->ny, nq = m->nq;
-  const double *y = d->state, *yd = d->state + nq;
-  if ((st = fmbi_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
+  /* from a callback of d: the state it is given, whose kinematics d holds */
+  const double *y = d->cb_state ? d->cb_state : d->state, *yd = y + nq;
+  if (!d->cb_state && (st = fmbi_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
     return st;
   for (int j = 0; j < m->n; j++) {
     const fmbi_body *b = &m->body[j];
@@ -53,8 +54,8 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
     for (int i = 0; i < b->nmodes; i++)
       out->energy_elastic += 0.5 * b->omega[i] * b->omega[i] * a[i] * a[i];
   }
-  out->work_input = d->state[nq + ny];
-  out->work_damping = d->state[nq + ny + 1];
+  out->work_input = y[nq + ny];
+  out->work_damping = y[nq + ny + 1];
   if (m->n > 0) {
     v3_copy(out->base_pos, d->r);
     fmb_matrix_to_euler_xyz(d->A, out->base_euler);

@@ -221,12 +221,13 @@ static void test_end_effector(void) {
   fmb_model_free(m);
 }
 
-/* 6. from an input callback of the data being stepped: the Jacobian of the callback's state,
- * and the evaluation it runs in undisturbed (the same steps as with the Jacobian taken on a
- * second data at that state) */
+/* 6. from an input callback of the data being stepped: the Jacobian, the point's velocity and
+ * the outputs of the callback's state, and the evaluation it runs in undisturbed (the same
+ * steps as with them taken on a second data at that state) */
 typedef struct {
   const fmb_model *m;
   fmb_data *self, *other; /* other NULL: the Jacobian on self */
+  fmb_data *fresh;        /* a data of its own, for the outputs at the callback's state */
   int body, ny, nq;
   double *jp, *jr;
   double worst; /* largest difference self vs a fresh evaluation at the callback's state */
@@ -236,9 +237,10 @@ static int jt_input(double t, const double *state, double *tau, double *wrench, 
   (void)t, (void)wrench;
   jt_ctx *c = user;
   const double off[3] = {0.1, 0.2, 0.3}, F[3] = {3.0, -2.0, 1.0}, T[3] = {0.5, 0.25, -1.0};
+  size_t ns = (size_t)fmb_model_nstate(c->m);
   fmb_data *d = c->other ? c->other : c->self;
   if (c->other)
-    memcpy(fmb_data_state(c->other), state, sizeof(double) * (size_t)fmb_model_nstate(c->m));
+    memcpy(fmb_data_state(c->other), state, sizeof(double) * ns);
   if (fmb_jacobian_point(c->m, d, c->body, off, c->jp, c->jr, NULL) != FMB_OK)
     return 1;
   double v[3];
@@ -250,6 +252,15 @@ static int jt_input(double t, const double *state, double *tau, double *wrench, 
       jv += c->jp[r * c->ny + i] * state[c->nq + i];
     c->worst = fmax(c->worst, fabs(jv - v[r]));
   }
+  fmb_outputs o1, o2; /* the outputs of the callback's state */
+  memcpy(fmb_data_state(c->fresh), state, sizeof(double) * ns);
+  if (fmb_outputs_eval(c->m, d, &o1, NULL) != FMB_OK ||
+      fmb_outputs_eval(c->m, c->fresh, &o2, NULL) != FMB_OK)
+    return 1;
+  c->worst = fmax(c->worst, fabs(o1.energy_kinetic - o2.energy_kinetic));
+  for (int r = 0; r < 3; r++)
+    c->worst =
+        fmax(c->worst, fmax(fabs(o1.angmom[r] - o2.angmom[r]), fabs(o1.ee_pos[r] - o2.ee_pos[r])));
   for (int i = 0; i < c->ny; i++) /* tau = J^T F + J_w^T T */
     for (int r = 0; r < 3; r++)
       tau[i] += c->jp[r * c->ny + i] * F[r] + c->jr[r * c->ny + i] * T[r];
@@ -262,18 +273,13 @@ static void test_from_callback(void) {
     return;
   int ns = m->nstate, ny = m->ny;
   fmb_data *a = fmb_data_create(m, NULL, NULL), *b = fmb_data_create(m, NULL, NULL);
-  fmb_data *o = fmb_data_create(m, NULL, NULL);
-  jt_ctx ca = {m,
-               a,
-               NULL,
-               fmb_model_ee_body(m),
-               ny,
-               m->nq,
-               calloc(3 * (size_t)ny, 8),
-               calloc(3 * (size_t)ny, 8),
-               0};
+  fmb_data *o = fmb_data_create(m, NULL, NULL), *f = fmb_data_create(m, NULL, NULL);
+  jt_ctx ca;
+  memset(&ca, 0, sizeof ca);
+  ca.m = m, ca.self = a, ca.fresh = f, ca.body = fmb_model_ee_body(m), ca.ny = ny, ca.nq = m->nq;
   jt_ctx cb = ca;
   cb.self = b, cb.other = o;
+  ca.jp = calloc(3 * (size_t)ny, 8), ca.jr = calloc(3 * (size_t)ny, 8);
   cb.jp = calloc(3 * (size_t)ny, 8), cb.jr = calloc(3 * (size_t)ny, 8);
   tj_random_state(m, a->state, 0.3, 0.3);
   memcpy(b->state, a->state, sizeof(double) * (size_t)ns);
@@ -286,12 +292,12 @@ static void test_from_callback(void) {
     CHECK(fmb_step(m, b, s, 1e-3, &err) == FMB_OK);
   }
   CHECK(!memcmp(a->state, b->state, sizeof(double) * (size_t)ns));
-  fprintf(stderr, "from a callback: J ydot - v %.2e, state after 20 steps %s\n", ca.worst,
+  fprintf(stderr, "from a callback: worst difference %.2e, state after 20 steps %s\n", ca.worst,
           memcmp(a->state, b->state, sizeof(double) * (size_t)ns) ? "differs" : "identical");
   CHECK(ca.worst < 1e-12 && cb.worst < 1e-12);
   fmb_stepper_free(s);
   free(ca.jp), free(ca.jr), free(cb.jp), free(cb.jr);
-  fmb_data_free(a), fmb_data_free(b), fmb_data_free(o);
+  fmb_data_free(a), fmb_data_free(b), fmb_data_free(o), fmb_data_free(f);
   fmb_model_free(m);
 }
 
