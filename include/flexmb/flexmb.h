@@ -661,7 +661,8 @@ FMB_API fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs
 /* Pose of a body at the state in d (after fmb_outputs_eval or fmb_forward):
  * origin position and rotation A_0i (row-major); NaN in every entry for a body out of range. */
 FMB_API void fmb_data_body_pose(const fmb_data *d, int body, double pos[3], double A[9]);
-/* The point fixed in the frame of body (0..n-1) at point (body-frame components, m; for a
+/* The point fixed in the frame of body (0..n-1) at point (body-frame components, m; NULL: the
+ * frame's origin; for a
  * flexible body the floating frame, so the point does not move with the body's own modes but
  * with the frame, which the modes of its hinge point and of flexible parents move) at the
  * data's state and time: its position pos (inertial, m), the body's rotation R = A_0b
@@ -697,7 +698,8 @@ FMB_API fmb_status fmb_data_ee_eval(const fmb_model *m, fmb_data *d, double pos[
  * and leave them as they are: the evaluation goes on unchanged.
  * ---------------------------------------------------------------------------------------- */
 
-/* A point fixed in the body's frame at point (body-frame components, m): for a flexible body
+/* A point fixed in the body's frame at point (body-frame components, m; NULL: the origin): for
+ * a flexible body
  * its floating frame, as fmb_data_point_eval (the columns of the body's own modal rates are
  * then those of the frame, zero unless the modes move its hinge point). */
 FMB_API fmb_status fmb_jacobian_point(const fmb_model *m, fmb_data *d, int body,

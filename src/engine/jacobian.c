@@ -80,8 +80,9 @@ fmb_status fmb_jacobian_point(const fmb_model *m, fmb_data *d, int body, const d
   if (st != FMB_OK)
     return st;
   partial_velocities(m, d, body);
+  const double zero[3] = {0, 0, 0};
   double p[3];
-  m3_mulv(p, d->A + 9 * body, point);
+  m3_mulv(p, d->A + 9 * body, point ? point : zero);
   scatter(m, d, body, p, jacp, jacr);
   return FMB_OK;
 }

@@ -96,8 +96,9 @@ fmb_status fmb_data_point_eval(const fmb_model *m, fmb_data *d, int body, const 
   if (!d->cb_state && (st = fmbi_stage_kinematics(m, d, y, yd, d->t, err)) != FMB_OK)
     return st; /* (from a callback of d: the kinematics of the state it is given) */
   const double *A = d->A + 9 * body, *V = d->V + m->body[body].voff;
+  const double zero[3] = {0, 0, 0};
   double p[3], wxp[3];
-  m3_mulv(p, A, point);
+  m3_mulv(p, A, point ? point : zero);
   if (pos)
     v3_add(pos, d->r + 3 * body, p);
   if (R)

@@ -91,6 +91,8 @@ static void test_body_and_com(const char *rel, fmb_attitude att) {
     CHECK(fmb_jacobian_point(m, d, b, zero, jp0, jr0, &err) == FMB_OK);
     same &= !memcmp(jp, jp0, sizeof(double) * 3 * (size_t)ny) &&
             !memcmp(jr, jr0, sizeof(double) * 3 * (size_t)ny);
+    CHECK(fmb_jacobian_point(m, d, b, NULL, jp0, NULL, &err) == FMB_OK); /* NULL: the origin */
+    same &= !memcmp(jp, jp0, sizeof(double) * 3 * (size_t)ny);
     CHECK(fmb_jacobian_com(m, d, b, jp, NULL, &err) == FMB_OK);
     double mb = fmb_model_body_mass(m, b);
     for (int r = 0; r < 3; r++) {
