@@ -245,7 +245,8 @@ FMB_API void fmb_model_free(fmb_model *m);
  *                                       _body_mass, _mode_omega, _mode_zeta, _body_com,
  *                                       _body_inertia, _hinge_frame, fmb_data_body_pose,
  *                                       fmb_data_tip_deflection);
- *   a function with a status            FMB_ERR_INPUT, the index named in err;
+ *   a function with a status            FMB_ERR_INPUT (the index named in err, when it
+ *                                       takes one: fmb_data_set_prescribed does not);
  *   one that writes into a state        nothing written (fmb_state_set_free_hinge).
  * The model's sizes (fmb_model_nbody, ...) bound them: bodies and hinges 0..n-1, rates
  * 0..ny-1, positions 0..nq-1, states 0..nstate-1, modes 0..nmodes-1. */
