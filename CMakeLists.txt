@@ -91,6 +91,8 @@ set(FLEXMB_SOURCES
   src/engine/hinges.c
   src/engine/jacobian.c
   src/engine/jourdain.c
+  src/engine/modal.c
+  src/engine/modal_check.c
   src/engine/outputs.c
   src/engine/solver_cholesky.c
   src/engine/solver_gauss.c
@@ -121,9 +123,9 @@ set(FLEXMB_SOURCES
   src/io/file_kind.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c
-  src/io/modal.c
   src/io/modal_file.c
   src/io/modal_share.c
+  src/io/load_options.c
   src/io/modal_geometric.c
   src/io/modal_write.c
   src/io/model_file.c
@@ -147,6 +149,7 @@ set(FLEXMB_SOURCES
   src/run/run_books.c
   src/run/run_core.c
   src/run/run_health.c
+  src/run/data_health.c
   src/run/joint_limits.c
   src/run/run_options.c
   src/run/run_output.c
@@ -403,6 +406,9 @@ endif()
 # flexmb-vs-MuJoCo comparison on the same rigid model.
 add_executable(flexmb_perf_driver tools/perf_driver.c)
 target_link_libraries(flexmb_perf_driver PRIVATE flexmb)
+# What the run's guards cost a user's loop (fmb_data_set_health; not a test)
+add_executable(flexmb_bench_step tools/bench_step.c)
+target_link_libraries(flexmb_bench_step PRIVATE flexmb)
 # The structure path's benchmark (20,000 nodes, 20 modes; not a test)
 if(TARGET flexmb_fe AND FLEXMB_HAVE_GMSH)
   add_executable(flexmb_bench_structure tools/bench_structure.c)

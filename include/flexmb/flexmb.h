@@ -73,7 +73,7 @@ typedef struct fmb_modal_source {
 /* Finite-element modal data of one flexible body, in its floating frame (conventions §5).
  * Node k sits at  r_j + A_0j (s_k0 + Phi_k a)  with lumped translational mass m_k.
  * Reference counted: fmb_modal_alloc, fmb_modal_copy and fmb_modal_load return one reference,
- * fmb_modal_ref adds one and fmb_modal_free releases one (files.h); data held by several
+ * fmb_modal_ref adds one and fmb_modal_free releases one (below); data held by several
  * owners (bodies of specs) are shared, so change them only through a reference of your own. */
 #define FMB_MODAL_KG_INERTIAL 12
 typedef struct fmb_modal {
@@ -110,6 +110,27 @@ typedef struct fmb_modal {
   fmb_modal_source src; /* where the data were read, for messages */
   int refs;             /* owners (1 when made); fmb_modal_free frees the data at 0 */
 } fmb_modal;
+
+/* Zeroed modal data (src empty); the caller owns the one reference returned. NULL if out of
+ * memory or a count < 0. */
+FMB_API fmb_modal *fmb_modal_alloc(int n_nodes, int n_modes);
+/* A deep copy of src (its source record too), mirrored through the plane z = 0 when mirror is
+ * 1 (the load option mirror_z); the caller owns the one reference returned. NULL if out of
+ * memory. */
+FMB_API fmb_modal *fmb_modal_copy(const fmb_modal *src, int mirror);
+/* (Re)allocate n_attach >= 0 zeroed attachments; FMB_ERR_INPUT for n_attach < 0,
+ * FMB_ERR_NOMEM on failure. */
+FMB_API fmb_status fmb_modal_alloc_attachments(fmb_modal *modal, int n_attach);
+/* (Re)allocate the zeroed geometric-stiffness block (n_kg = FMB_MODAL_KG_INERTIAL + 3 n_attach
+ * matrices of n_modes x n_modes); FMB_ERR_NOMEM on failure. */
+FMB_API fmb_status fmb_modal_alloc_geometric(fmb_modal *modal);
+/* (Re)allocate n_elem >= 0 elements of the optional elements table, every index -1;
+ * FMB_ERR_INPUT for n_elem < 0, FMB_ERR_NOMEM on failure. */
+FMB_API fmb_status fmb_modal_alloc_elements(fmb_modal *modal, int n_elem);
+/* One more reference to modal (returned; NULL stays NULL), released by fmb_modal_free. */
+FMB_API fmb_modal *fmb_modal_ref(fmb_modal *modal);
+/* Release one reference; the data are freed with the last one. NULL is ignored. */
+FMB_API void fmb_modal_free(fmb_modal *modal);
 
 /* Field lines (line of the key in the model file, 0 if none: messages then give the entry's
  * line) locate the compiler's judgement of a value read from a file. */
@@ -460,6 +481,21 @@ typedef fmb_status (*fmb_input_ex_fn)(double t, const double *state, double *tau
                                       void *user, fmb_error *err);
 FMB_API void fmb_data_set_input_ex(fmb_data *d, fmb_input_ex_fn fn, void *user);
 
+/* The control buffers (MuJoCo's d->ctrl): what a loop of your own sets between steps, held
+ * through every step and every integrator stage until you change it (a zero-order hold), and
+ * added to the input callback's forces at every right-hand-side evaluation, so the dynamics
+ * apply tau = callback + ctrl. Both start zeroed and are yours to write at any time between
+ * calls (the library only reads them).
+ * fmb_data_ctrl: [ny] generalized forces by rate coordinate iy (fmb_model_find_coord), on
+ * revolute (N m) and prismatic (N) coordinates; a non-zero entry on any other coordinate (a
+ * free hinge's rates, a modal coordinate) is refused by the next evaluation (FMB_ERR_INPUT
+ * naming it). fmb_data_ctrl_wrench: [6 n] external wrenches on the bodies, as the callback's
+ * wrench: body b's force at its origin then its torque, inertial components (B0's axes); the
+ * base's, the body of the free hinge on B0, is body 0 (entries 0-5). Their power is part of
+ * the input work (the state's work_input), like the callback's. */
+FMB_API double *fmb_data_ctrl(fmb_data *d);
+FMB_API double *fmb_data_ctrl_wrench(fmb_data *d);
+
 /* Prescribed coordinates (prescribed motion, joint locking, held wing hinges). A prescribed
  * coordinate's acceleration is imposed instead of computed: the reduced system
  *   Z_uu ÿ_u = z̄_u - Z_up ÿ_p
@@ -483,7 +519,7 @@ typedef fmb_status (*fmb_prescribe_ex_fn)(double t, const double *state, double 
 FMB_API void fmb_data_set_prescribe_ex(fmb_data *d, fmb_prescribe_ex_fn fn, void *user);
 /* After fmb_forward: lambda [ny] (zero on coordinates that are not prescribed). */
 FMB_API const double *fmb_data_constraint_forces(const fmb_data *d);
-/* After fmb_forward: the hinge torques applied by the input callback [ny], the inputs only:
+/* After fmb_forward: the hinge torques applied by the inputs [ny], callback plus ctrl, only:
  * a hinge's viscous damping -c q̇ (fmb_model_hinge_damping) acts beside them on the same
  * coordinate but is not included (its power is the damping's, not the inputs'). */
 FMB_API const double *fmb_data_applied_forces(const fmb_data *d);
@@ -623,15 +659,23 @@ typedef struct fmb_stepper_stats {
 } fmb_stepper_stats;
 FMB_API void fmb_stepper_get_stats(const fmb_stepper *s, fmb_stepper_stats *stats);
 
-/* One step of h of the multibody state held in d (d->t += h). With an adaptive stepper,
- * fmb_advance to t + h. */
+/* One step of h of the multibody state held in d, with fmb_advance's guards; with an adaptive
+ * stepper, fmb_advance to the step's end. Steps of one h count from the time where they began
+ * (t0: the first step's, or the one set by fmb_data_set_time): step k ends at t0 + k h
+ * exactly, as a run's samples k dt do (`flexmb run`'s rule: its CSV and a loop of fmb_step
+ * from the same state with the same inputs agree bit for bit), not at a sum of rounded steps.
+ * After it every pose, output and tip accessor reads the new state (its kinematics are
+ * evaluated at the end of the step). With fmb_data_set_health (flexmb/run.h) the run's step
+ * guard and health monitor judge the step too. */
 FMB_API fmb_status fmb_step(const fmb_model *m, fmb_data *d, fmb_stepper *s, double h,
                             fmb_error *err);
 /* Advance the multibody state held in d from its time to t_out (then d's time is t_out) by
  * fmb_stepper_advance on fmb_forward, with fmb_step's guards: no free hinge's beta may pass
  * through +-pi/2 (between two fixed steps or two outputs of an adaptive method), the state
  * must stay finite, and on failure d keeps its time and state (the last good ones) and err
- * names the time and the cause. The stepper's n must be fmb_model_nstate(m). */
+ * names the time and the cause; a breach of the health monitor (fmb_data_set_health) is
+ * found at the state reached, which d then holds. The stepper's n must be
+ * fmb_model_nstate(m). The kinematics are those of the state reached, as after fmb_step. */
 FMB_API fmb_status fmb_advance(const fmb_model *m, fmb_data *d, fmb_stepper *s, double t_out,
                                fmb_error *err);
 
