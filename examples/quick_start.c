@@ -20,9 +20,9 @@ int main(int argc, char **argv) {
   s[fmb_model_nq(m) + th2] = 0.1;        /* and 0.1 rad/s (its rate) */
   fmb_data_ctrl(d)[th2] = 0.5;           /* 0.5 N m on theta2, held over every step */
   fmb_data_set_health(d, NULL);          /* the CLI's step guard and health monitor */
-  fmb_stepper *gill = fmb_stepper_create(FMB_METHOD_GILL, fmb_model_nstate(m));
+  fmb_stepper *gill = fmb_stepper_create_with(FMB_METHOD_GILL, fmb_model_nstate(m), NULL, &err);
   fmb_outputs o;
-  fmb_status st = gill ? FMB_OK : FMB_ERR_NOMEM; /* the only way it fails */
+  fmb_status st = gill ? FMB_OK : err.status; /* NULL: err says why */
   for (int k = 0; k < 2000 && st == FMB_OK; k++)
     st = fmb_step(m, d, gill, 0.01, &err); /* 20 s; err: what, where, when */
   if (st == FMB_OK)
