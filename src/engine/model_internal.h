@@ -139,7 +139,16 @@ struct fmb_data {
   double quat_drift; /* largest | |q| - 1 | before normalization (advance.c) */
   fmb_prescribe_fn presc_fn;
   void *presc_user;
-  int kin_valid; /* the kinematics buffers hold those of kin_y (forward.c); 0: none */
+  /* the callbacks with an error record (fmb_data_set_input_ex, fmb_data_set_prescribe_ex):
+   * when set, used instead of input / presc_fn, with input_user / presc_user */
+  fmb_input_ex_fn input_ex;
+  fmb_prescribe_ex_fn presc_ex;
+  int cb_failed; /* the last fmb_forward stopped on a failing callback (forward.c) */
+  /* while fmb_forward runs an input or prescribed-motion callback, the state it evaluates (whose
+   * kinematics d holds: jacobian.c and outputs.c use them as they are), else NULL */
+  const double *cb_state;
+  fmb_error cb_err; /* the record a callback of the _ex form fills */
+  int kin_valid;    /* the kinematics buffers hold those of kin_y (forward.c); 0: none */
   /* fmb_step's times (advance.c): step_k steps of step_h from step_t0 end at
    * step_t0 + step_k step_h, as a run's samples k dt; step_k = 0 after fmb_data_set_time */
   double step_t0, step_h;
@@ -151,6 +160,10 @@ struct fmb_data {
   FMB_DATA_BUFFERS(FMB_DATA_FIELD)
 #undef FMB_DATA_FIELD
 };
+
+/* 1 if the last fmb_forward on d stopped because an input or prescribed-motion callback
+ * failed: no smaller step can cure it, so the adaptive methods stop at once (advance.c). */
+int fmbi_data_callback_failed(const fmb_data *d);
 
 /* Hooks around every fmb_step / fmb_advance, installed by a higher layer into a data (the run
  * layer's fmb_data_set_health: its step guard and health monitor). The integrators (rank 2)
