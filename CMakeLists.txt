@@ -92,6 +92,7 @@ set(FLEXMB_SOURCES
   src/engine/jourdain.c
   src/engine/modal.c
   src/engine/modal_check.c
+  src/engine/orbit.c
   src/engine/outputs.c
   src/engine/solver_cholesky.c
   src/engine/solver_gauss.c
@@ -119,6 +120,7 @@ set(FLEXMB_SOURCES
   # io
   src/io/csv.c
   src/io/spec_build.c
+  src/io/environment_file.c
   src/io/file_kind.c
   src/io/mjcf_export.c
   src/io/mjcf_geoms.c

@@ -368,6 +368,11 @@ typedef struct fmb_options {
   int refine_max_iter;  /* iteration cap; not converging is FMB_ERR_NUMERIC */
   double euler_cos_min; /* guard: |cos beta| below this stops the run */
   double max_omega_dt;  /* guard: refuse dt when omega_max·dt exceeds this (RK4 ~2.8) */
+  /* The orbit environment (docs/gnc.md): n (rad/s) of a circular reference orbit; B0 is then
+   * the non-rotating frame falling with it (origin on the orbit, z the orbit normal, radial
+   * R(t) = (cos nt, sin nt, 0)) and every mass feels the tidal field n^2 (3 R R^T - E) r, its
+   * power in work_input. 0 (the default): no orbit, B0 inertial. */
+  double orbit_mean_motion;
 } fmb_options;
 
 /* Defaults: articulated path (Gauss when a Z-forming assembly is chosen), eps 1e-12,
@@ -380,6 +385,28 @@ FMB_API void fmb_options_default(fmb_options *opt);
  * ---------------------------------------------------------------------------------------- */
 
 typedef struct fmb_data fmb_data;
+
+/* The local-vertical local-horizontal frame of the orbit of mean motion n at time t, its axes
+ * as the columns of C (row-major) in B0's components: x radial R(t), z the orbit normal,
+ * y = z x x (along-track). A vector of B0 has the LVLH components C^T v. */
+FMB_API void fmb_orbit_lvlh(double n, double t, double C[9]);
+
+/* The orbit and the rigid system's gravity-gradient pitch libration (docs/gnc.md). */
+typedef struct fmb_orbit_info {
+  double period;      /* 2 pi / n (s) */
+  double centroid[3]; /* of the whole system, B0 */
+  double inertia[9];  /* the whole system's about its centroid, B0's axes, kg m^2 */
+  /* in-plane principal moments: A the least (the axis that points radially in the stable
+   * equilibrium), B the greatest, C the moment about the orbit normal z */
+  double A, B, C;
+  double out_of_plane; /* |(Jxz, Jyz)| / (Jxx + Jyy + Jzz): 0 when z is a principal axis */
+  int decoupled;       /* out_of_plane <= 1e-9: the pitch is a motion of its own */
+  double pitch_omega;  /* n sqrt(3 (B - A) / C) (rad/s) of the small in-plane pitch */
+} fmb_orbit_info;
+/* The figures of fmb_orbit_info for the system frozen at d's state (its configuration and
+ * deformation), for mean motion n > 0 (FMB_ERR_INPUT otherwise). */
+FMB_API fmb_status fmb_orbit_libration(const fmb_model *m, fmb_data *d, double n,
+                                       fmb_orbit_info *out, fmb_error *err);
 
 /* Create the data of model m (opt NULL: fmb_options_default), every buffer zeroed and carved
  * from one block; m must outlive it. NULL with FMB_ERR_NOMEM (or FMB_ERR_INPUT for a NULL

@@ -16,6 +16,7 @@ void fmb_options_default(fmb_options *opt) {
   opt->refine_max_iter = 20;
   opt->euler_cos_min = 1e-3;
   opt->max_omega_dt = 2.5;
+  opt->orbit_mean_motion = 0.0; /* no orbit: B0 inertial */
 }
 
 /* ------------------------------------------------------------------------------------------

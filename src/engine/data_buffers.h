@@ -68,6 +68,7 @@ size_t fmbi_data_dfac_size(const struct fmb_model *m);
   X(double, ctrl_wrench, 6 * m->n)             /* held wrenches (fmb_data_ctrl_wrench) */           \
   X(double, fey, m->ny)                        /* f_ey: tau plus joint damping -c q̇ */             \
   X(double, wrench, 6 * m->n)                  /* per body, inertial (eq. 87's f_i^o) */           \
+  X(double, orbit_f, m->dmax)                  /* one body's tidal generalized force (orbit.c) */ \
   X(double, ydd, m->ny)                        /* generalized accelerations */                     \
   X(double, solve_work, m->ny * (m->ny + 4LL)) /* the linear solvers' workspace */             \
   X(int, solve_iwork, 2 * m->ny + 1)           /* fmb_solve_gauss's pivots */                      \

@@ -7,6 +7,7 @@
 
 #include "engine/body_inertia.h"
 #include "engine/hinges.h"
+#include "engine/orbit.h"
 #include "engine/solver_tree.h"
 #include "engine/stages.h"
 #include "util/errors.h"
@@ -173,6 +174,8 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   }
   for (int i = 0; d->npresc > 0 && i < m->ny; i++)
     pin += d->lambda[i] * yd[i];
+  if (d->opt.orbit_mean_motion > 0) /* the tidal forces' (orbit.c) */
+    pin += d->power_orbit;
   d->power_in = pin;
   d->power_damp = pd;
 }
@@ -285,6 +288,8 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   int articulated = d->opt.assembly == FMB_ASSEMBLY_ARTICULATED && d->npresc == 0;
   /* the articulated path starts its recursion from M_j in place (Ia_j) */
   fmbi_stage_body_terms(m, d, y, articulated ? d->Ia : d->M);
+  if (d->opt.orbit_mean_motion > 0) /* the orbit's tidal field, f^o of every body (orbit.c) */
+    fmbi_orbit_forces(m, d, t);
   if (articulated) {
     /* O(n): ÿ without forming Z */
     memset(d->lambda, 0, sizeof(double) * (size_t)ny);
@@ -331,6 +336,8 @@ fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const
   if (st != FMB_OK)
     return st;
   fmbi_stage_body_terms(m, d, state, d->M);
+  if (d->opt.orbit_mean_motion > 0)
+    fmbi_orbit_forces(m, d, t);
   if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
     fmbi_stage_assemble(m, d);
   else

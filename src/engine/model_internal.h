@@ -135,6 +135,7 @@ struct fmb_data {
   int solver_iters;
   double power_in;   /* last evaluation: power of hinge forces and wrenches */
   double power_damp; /* last evaluation: power dissipated by modal damping */
+  double power_orbit; /* last evaluation: power of the orbit's tidal forces (orbit.c) */
   int npresc;        /* prescribed coordinates (forward.c) */
   double quat_drift; /* largest | |q| - 1 | before normalization (advance.c) */
   fmb_prescribe_fn presc_fn;

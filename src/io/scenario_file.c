@@ -10,6 +10,7 @@
 
 #include "flexmb/files.h"
 #include "io/csv.h"
+#include "io/environment_file.h"
 #include "io/input_files.h"
 #include "io/load_options.h"
 #include "io/scenario_read.h"
@@ -50,6 +51,7 @@ static const fmbi_field scenario_fields[] = {
     FMB_SECTION("inputs", "signals on hinges and bodies"),
     FMB_SECTION("prescribed", "coordinates whose motion is imposed"),
     FMB_SECTION("mission", "a mission run (mission_file.c)"),
+    FMB_SECTION("environment", "the orbit (environment_file.c)"),
     FMB_FIELDS_END};
 
 /* A sine signal: offset + amplitude sin(omega t + phase). */
@@ -953,6 +955,9 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
   const fmb_model *m = sc->model;
   int ny = fmb_model_ny(m), nb = fmb_model_nbody(m), nstate = fmb_model_nstate(m);
   if ((st = read_settings(y, root, sc)) || (st = read_columns(y, root, sc)))
+    return st;
+  if ((n = fmbi_yaml_get(root, "environment", &line)) &&
+      (st = fmbi_environment_read(y, n, line, &sc->options)))
     return st;
   sc->state0 = calloc((size_t)(nstate > 0 ? nstate : 1), sizeof *sc->state0);
   sc->hinge_input = calloc((size_t)(ny > 0 ? ny : 1), sizeof *sc->hinge_input);

@@ -104,6 +104,14 @@ int fmbi_column_resolve(const fmb_model *m, const char *name, int *kind, int *id
     return *kind = FMB_COL_TAU, *idx = iy, 1;
   if (fmbi_column_parse_vector(name, kind, idx))
     return *kind != FMB_COL_EEP || m->has_ee;
+  if (!strncmp(name, "lvlh_", 5)) /* on request only: not in the default set */
+    for (int w = 0; w < 2; w++) {
+      const char *who = w == 0 ? "base_" : "target_";
+      size_t len = strlen(who);
+      for (int k = 0; k < 6 && !strncmp(name + 5, who, len); k++)
+        if (!strcmp(name + 5 + len, pose[k]))
+          return *kind = FMB_COL_LVLH, *idx = 6 * w + k, fmbi_column_lvlh_body(m, w) >= 0;
+    }
   if (!strncmp(name, "tip", 3))
     for (int b = 0; b < m->n; b++)
       if (m->body[b].has_tip) {
@@ -118,6 +126,30 @@ int fmbi_column_resolve(const fmb_model *m, const char *name, int *kind, int *id
 int fmb_csv_column_known(const fmb_model *m, const char *name) {
   int kind, idx;
   return fmbi_column_resolve(m, name, &kind, &idx);
+}
+
+int fmbi_column_lvlh_body(const fmb_model *m, int which) {
+  for (int j = 0, k = 0; j < m->n; j++)
+    if (m->hinge[j].parent < 0 && m->hinge[j].type == FMB_HINGE_FREE && k++ == which)
+      return j;
+  return -1;
+}
+
+/* The pose of the base or the target in the LVLH frame of the orbit (docs/gnc.md): its frame
+ * origin C^T r and the x-y-z Euler angles of C^T A, C = fmb_orbit_lvlh (B0 itself without an
+ * orbit, n = 0). The kinematics of d are current (fmb_outputs_eval). */
+static double lvlh_value(const fmb_model *m, const fmb_data *d, int idx) {
+  int b = fmbi_column_lvlh_body(m, idx / 6), k = idx % 6;
+  double C[9], r[3], A[9], L[9], e[3];
+  fmb_orbit_lvlh(d->opt.orbit_mean_motion, d->t, C);
+  fmb_data_body_pose(d, b, r, A);
+  if (k < 3)
+    return C[k] * r[0] + C[3 + k] * r[1] + C[6 + k] * r[2];
+  for (int p = 0; p < 3; p++)
+    for (int q = 0; q < 3; q++)
+      L[3 * p + q] = C[p] * A[q] + C[3 + p] * A[3 + q] + C[6 + p] * A[6 + q];
+  fmb_matrix_to_euler_xyz(L, e);
+  return e[k - 3];
 }
 
 double fmbi_column_value(const fmb_model *m, const fmb_data *d, const fmb_outputs *o, int kind,
@@ -154,6 +186,8 @@ double fmbi_column_value(const fmb_model *m, const fmb_data *d, const fmb_output
     return idx < 3 ? o->ee_pos[idx] : o->ee_euler[idx - 3];
   case FMB_COL_TIP:
     return fmb_data_tip_deflection(m, d, idx);
+  case FMB_COL_LVLH:
+    return lvlh_value(m, d, idx);
   default:
     return 0;
   }

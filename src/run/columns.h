@@ -24,6 +24,8 @@ enum {
   FMB_COL_TIP,   /* tip deflection of body idx */
   FMB_COL_TAU,   /* hinge torque of coordinate idx: the driver's own (inputs, control law) */
   FMB_COL_EULER, /* x-y-z Euler angle of a quaternion hinge (idx = 3 hinge + k), computed */
+  FMB_COL_LVLH,  /* lvlh_base_* / lvlh_target_*: pose in the orbit's LVLH frame (idx = 6 w + k,
+                    w 0 the base, 1 the target; k x y z alpha beta gamma) */
   FMB_COL_STANDARD_END
 };
 
@@ -43,6 +45,10 @@ double fmbi_column_value(const fmb_model *m, const fmb_data *d, const fmb_output
 /* The vector columns among them: momentum_x/y/z, angmom_x/y/z and ee_x/y/z/alpha/beta/gamma.
  * 1 with *kind and *idx set if name is one of them, else 0. */
 int fmbi_column_parse_vector(const char *name, int *kind, int *idx);
+
+/* The body of an lvlh_ column: which 0 the base (body 0), 1 the target (the child of the second
+ * free hinge on B0); -1 if m has none. */
+int fmbi_column_lvlh_body(const fmb_model *m, int which);
 
 /* Name of the tip-deflection column of body b: "tipN_y" for a body BN, "tip<name>_y" else. */
 void fmbi_tip_column_name(const fmb_model *m, int b, char *buf, size_t n);

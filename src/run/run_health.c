@@ -181,7 +181,7 @@ static fmbi_health_ctx run_ctx(fmbi_run *r) {
                        &r->rep->health,
                        r->dt,
                        !FMB_METHOD_IS_SUNDIALS(r->method),
-                       r->base->momentum_conserved};
+                       r->base->momentum_conserved && !(r->opt.orbit_mean_motion > 0)};
   return c;
 }
 

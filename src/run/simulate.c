@@ -32,6 +32,8 @@ static fmb_status plain_setup(fmbi_run *r, void *user, fmb_error *err) {
  * inertial frame is free and no body has a wrench input. */
 int fmbi_scenario_conserves_momentum(const fmb_scenario *sc) {
   const fmb_model *m = sc->model;
+  if (sc->options.orbit_mean_motion > 0) /* the tidal field is an external force field */
+    return 0;
   for (int j = 0; j < fmb_model_nhinge(m); j++)
     if (fmb_model_hinge_parent(m, j) < 0 && fmb_model_hinge_type(m, j) != FMB_HINGE_FREE)
       return 0;
