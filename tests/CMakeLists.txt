@@ -23,6 +23,7 @@ set(FLEXMB_TESTS
   physics/test_conservation
   physics/test_convergence
   physics/test_spinup
+  physics/test_orbit
   integrate/test_integrators
   integrate/test_sundials
   integrate/test_stepper
