@@ -22,6 +22,10 @@ typedef struct {
   double linear_rate, dt_max_linear;
   char (*cols)[FMB_NAME_MAX];
   int ncols;
+  /* the scenario's orbit (environment: orbit:), n = 0 without one, and the libration of the
+   * system frozen at the state */
+  double orbit_n;
+  fmb_orbit_info orbit;
 } info_t;
 
 static const char *FREQ_DEF =
@@ -175,6 +179,27 @@ static void text_limits(const info_t *in) {
   text_linear(in);
 }
 
+/* The orbit: its period and the gravity-gradient pitch libration of the rigid system. */
+static void text_orbit(const info_t *in) {
+  const fmb_orbit_info *o = &in->orbit;
+  if (!(in->orbit_n > 0))
+    return;
+  printf("\norbit (environment: orbit: mean_motion = %.6g rad/s):\n", in->orbit_n);
+  printf("  period  2 pi / n = %.6g s (%.6g min)\n", o->period, o->period / 60);
+  printf("  the system frozen at the state: centroid %.6g %.6g %.6g m (B0); in-plane principal "
+         "moments\n  A = %.6g, B = %.6g kg m^2 (A the axis that points radially at rest), C = "
+         "%.6g kg m^2\n  about the orbit normal\n",
+         o->centroid[0], o->centroid[1], o->centroid[2], o->A, o->B, o->C);
+  if (o->decoupled)
+    printf("  pitch libration  n sqrt(3 (B - A) / C) = %.6g rad/s (period %.6g s)\n",
+           o->pitch_omega, o->pitch_omega > 0 ? 2 * M_PI / o->pitch_omega : (double)INFINITY);
+  else
+    printf("  pitch libration  n sqrt(3 (B - A) / C) = %.6g rad/s, not a motion of its own: the "
+           "orbit\n  normal is no principal axis of the system (|(Jxz, Jyz)| = %.3g of tr J), "
+           "so the pitch\n  couples with roll and yaw\n",
+           o->pitch_omega, o->out_of_plane);
+}
+
 static void print_text(const info_t *in) {
   const fmb_model *m = in->m;
   printf("model %s (%s%s%s)\n", fmb_model_name(m), in->sc ? in->sc->model_file : in->path,
@@ -186,6 +211,7 @@ static void print_text(const info_t *in) {
     printf("%s%s", c % 10 == 0 ? "\n  " : " ", in->cols[c]);
   printf("\n");
   text_limits(in);
+  text_orbit(in);
 }
 
 /* ------------------------------------------------------------------------------------------
@@ -306,6 +332,12 @@ static void print_json(const info_t *in) {
   printf(",\n  \"max_omega_dt\": "), jnum(l->max_omega_dt);
   printf(",\n  \"linear_rate_per_s\": "), jnum(in->linear_rate);
   printf(",\n  \"dt_max_linear\": "), jnum(in->dt_max_linear);
+  if (in->orbit_n > 0) {
+    printf(",\n  \"orbit_mean_motion_rad_s\": "), jnum(in->orbit_n);
+    printf(",\n  \"orbit_period_s\": "), jnum(in->orbit.period);
+    printf(",\n  \"pitch_libration_rad_s\": "), jnum(in->orbit.pitch_omega);
+    printf(",\n  \"pitch_decoupled\": %s", in->orbit.decoupled ? "true" : "false");
+  }
   printf(",\n  \"frequency_definition\": "), fmb_json_write_string(stdout, FREQ_DEF);
   printf(",\n  \"step_definition\": "), fmb_json_write_string(stdout, STEP_DEF);
   printf("\n}\n");
@@ -364,6 +396,18 @@ static fmb_status linear_limit(info_t *in, const double *state, fmb_error *err) 
   return st;
 }
 
+/* The orbit's figures at the state (a scenario with environment: orbit:). */
+static fmb_status orbit_libration(info_t *in, const double *state, fmb_error *err) {
+  fmb_data *d = fmb_data_create(in->m, &in->sc->options, err);
+  if (!d)
+    return err->status;
+  memcpy(fmb_data_state(d), state, sizeof(double) * (size_t)fmb_model_nstate(in->m));
+  in->orbit_n = in->sc->options.orbit_mean_motion;
+  fmb_status st = fmb_orbit_libration(in->m, d, in->orbit_n, &in->orbit, err);
+  fmb_data_free(d);
+  return st;
+}
+
 /* The limits at the state, the columns, then the table or the JSON. The exit code. */
 static int info_model(info_t *in, int json) {
   fmb_error err;
@@ -378,6 +422,8 @@ static int info_model(info_t *in, int json) {
       fmb_step_limits_eval(in->m, in->sc ? &in->sc->options : NULL, state, &in->lim, &err);
   if (st == FMB_OK)
     st = linear_limit(in, state, &err);
+  if (st == FMB_OK && in->sc && in->sc->options.orbit_mean_motion > 0)
+    st = orbit_libration(in, state, &err);
   free(zero);
   if (st != FMB_OK)
     return fmb_cli_report(&err);
