@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "capture/capture_internal.h"
+#include "io/environment_file.h"
 #include "io/scenario_read.h"
 #include "mission/mission_internal.h"
 #include "study/study_internal.h"
@@ -197,6 +198,7 @@ static void test_tables_documented(void) {
   check_tables("modal", fmbi_modal_tables(), "modal.dict", "modal_format.md", NULL);
   check_tables("scenario", fmbi_scenario_tables(), "scenario.dict", "file_formats.md", NULL);
   check_tables("prescribed", fmbi_prescribed_tables(), "scenario.dict", "file_formats.md", NULL);
+  check_tables("environment", fmbi_environment_tables(), "scenario.dict", "file_formats.md", NULL);
   check_tables("capture", fmbi_capture_tables(), "capture.dict", "file_formats.md", NULL);
   check_tables("study", fmbi_study_tables(), "study.dict", "file_formats.md", NULL);
 #ifdef FLEXMB_TEST_FE
@@ -239,6 +241,7 @@ int main(int argc, char **argv) {
     print_markdown("modal", fmbi_modal_tables());
     print_markdown("scenario", fmbi_scenario_tables());
     print_markdown("prescribed", fmbi_prescribed_tables());
+    print_markdown("environment", fmbi_environment_tables());
     print_markdown("mission", fmbi_mission_tables());
     print_markdown("capture", fmbi_capture_tables());
     print_markdown("study", fmbi_study_tables());

@@ -560,6 +560,40 @@ static void test_paths_agree(void) {
   fmb_model_free(m);
 }
 
+/* A scenario's environment: orbit: lands in its options; its run books the tidal work and does
+ * not judge momentum; the lvlh_ columns follow the frame (at t = 0 LVLH is B0). */
+static void test_scenario_run(void) {
+  FILE *fp = fopen("orbit_run.yaml", "w");
+  CHECK(fp != NULL);
+  if (!fp)
+    return;
+  fprintf(fp, "format: flexmb-scenario\nversion: 1\nmodel: orbit_body.yaml\nt_final: 600\n"
+              "dt: 0.5\nintegrator: rk4\nenvironment:\n  orbit:\n    mean_motion: 0.0011\n"
+              "initial: {x1: 30, y1: 10, omega1_z: 0.002}\n"
+              "columns: [t, x1, lvlh_base_x, lvlh_base_y, lvlh_base_gamma, work_input]\n");
+  fclose(fp);
+  fmb_error err;
+  fmb_scenario *sc = fmb_scenario_load("orbit_run.yaml", &err);
+  if (!sc) {
+    char buf[2048];
+    fprintf(stderr, "%s\n", fmb_error_format(&err, buf, sizeof buf));
+  }
+  CHECK(sc != NULL);
+  if (!sc)
+    return;
+  CHECK(sc->options.orbit_mean_motion == N_ORBIT);
+  fmb_run_report rep;
+  CHECK(fmb_run_scenario(sc, NULL, "orbit_run.csv", &rep, &err) == FMB_OK);
+  CHECK(rep.completed);
+  CHECK(!rep.health.momentum_checked);
+  CHECK(rep.health.warnings == 0);
+  CHECK(rep.energy_drift < 1e-12);
+  CHECK(rep.momentum_drift > 1e-3); /* the field changes the momentum: it is no conserved one */
+  printf("scenario run in orbit: energy drift %.3g, momentum drift %.3g (not judged)\n",
+         rep.energy_drift, rep.momentum_drift);
+  fmb_scenario_free(sc);
+}
+
 int main(void) {
   RUN_CASE(test_rigid_vs_independent(FMB_ASSEMBLY_ARTICULATED));
   RUN_CASE(test_rigid_vs_independent(FMB_ASSEMBLY_JOURDAIN));
@@ -569,5 +603,6 @@ int main(void) {
   RUN_CASE(test_paths_agree());
   RUN_CASE(test_tidal_work_is_large());
   RUN_CASE(test_flexible_energy_balance());
+  RUN_CASE(test_scenario_run());
   TEST_MAIN_END();
 }
