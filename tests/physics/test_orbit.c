@@ -594,6 +594,35 @@ static void test_scenario_run(void) {
   fmb_scenario_free(sc);
 }
 
+/* The target's lvlh_ columns: the child of the second free hinge on B0, its position turned
+ * by -n t about the orbit normal, and a yaw about it less n t. */
+static void test_lvlh_target(void) {
+  fmb_model *m = tm_load("models/capture_scene.yaml");
+  if (!m)
+    return;
+  fmb_data *d = orbit_data(m, N_ORBIT, FMB_ASSEMBLY_ARTICULATED);
+  double *s = fmb_data_state(d), t = 700, nt = N_ORBIT * t, v[4];
+  int ix = fmb_model_find_coord(m, "xt"), iy = fmb_model_find_coord(m, "yt");
+  int ig = fmb_model_find_coord(m, "gammat");
+  CHECK(ix >= 0 && iy >= 0 && ig >= 0);
+  s[fmb_model_coord_qidx(m, ix)] = 12, s[fmb_model_coord_qidx(m, iy)] = -4;
+  s[fmb_model_coord_qidx(m, ig)] = 0.7;
+  fmb_data_set_time(d, t);
+  fmb_error err;
+  const char *names[4] = {"lvlh_target_x", "lvlh_target_y", "lvlh_target_gamma", "lvlh_base_x"};
+  for (int k = 0; k < 4; k++)
+    CHECK(fmb_column_value(m, d, names[k], &v[k], &err) == FMB_OK);
+  double r[3], A[9];
+  fmb_data_body_pose(d, fmb_model_find_body(m, "B10p"), r, A);
+  CHECK_NEAR(v[0], cos(nt) * r[0] + sin(nt) * r[1], 1e-12);
+  CHECK_NEAR(v[1], -sin(nt) * r[0] + cos(nt) * r[1], 1e-12);
+  CHECK_NEAR(v[2], 0.7 - nt, 1e-12);
+  fmb_data_body_pose(d, 0, r, A);
+  CHECK_NEAR(v[3], cos(nt) * r[0] + sin(nt) * r[1], 1e-12);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
 int main(void) {
   RUN_CASE(test_rigid_vs_independent(FMB_ASSEMBLY_ARTICULATED));
   RUN_CASE(test_rigid_vs_independent(FMB_ASSEMBLY_JOURDAIN));
@@ -604,5 +633,6 @@ int main(void) {
   RUN_CASE(test_tidal_work_is_large());
   RUN_CASE(test_flexible_energy_balance());
   RUN_CASE(test_scenario_run());
+  RUN_CASE(test_lvlh_target());
   TEST_MAIN_END();
 }
