@@ -88,6 +88,7 @@ set(FLEXMB_SOURCES
   src/engine/data.c
   src/engine/euler_guard.c
   src/engine/forward.c
+  src/engine/actuators.c
   src/engine/hinges.c
   src/engine/jourdain.c
   src/engine/modal.c
@@ -101,6 +102,7 @@ set(FLEXMB_SOURCES
   # compiler
   src/compiler/compile_bodies.c
   src/compiler/compile_geoms.c
+  src/compiler/compile_actuators.c
   src/compiler/compile_layout.c
   src/compiler/compile_mass.c
   src/compiler/compile_modal.c
@@ -127,6 +129,7 @@ set(FLEXMB_SOURCES
   src/io/load_options.c
   src/io/modal_geometric.c
   src/io/modal_write.c
+  src/io/actuators_file.c
   src/io/model_file.c
   src/io/number_format.c
   src/io/overrides.c

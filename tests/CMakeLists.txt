@@ -18,6 +18,7 @@ set(FLEXMB_TESTS
   engine/test_prismatic
   engine/test_quaternion
   engine/test_damping
+  engine/test_actuators
   engine/test_body_geometric
   compiler/test_compile_geoms
   physics/test_conservation

@@ -135,6 +135,14 @@ FMB_API fmb_modal *fmb_modal_chain_link(int n_modes);
  * 0.5, 1, .. Hz; *rng the state of the generator (a 64-bit LCG), carried on. NULL for a count
  * below 1 or out of memory. */
 FMB_API fmb_modal *fmb_modal_synthetic_wing(int n_nodes, int n_modes, unsigned long long *rng);
+/* Add a reaction wheel to spec (docs/gnc.md "Actuators"): a rigid rotor body named w->name of
+ * mass w->mass with its centroid at w->pos on body w->body, axial inertia w->inertia and
+ * transverse w->inertia_transverse (0: a thin disc's, inertia / 2), on a revolute hinge named
+ * w->name about w->axis (normalized) with the coordinate w->name, and the actuator w (its
+ * hinge set to that one). FMB_ERR_INPUT for a zero or non-finite axis; the compiler judges
+ * the rest. */
+FMB_API fmb_status fmb_model_spec_add_wheel(fmb_model_spec *spec, const fmb_actuator_spec *w,
+                                            fmb_error *err);
 /* Free a spec: its arrays and one reference of each body's modal data. NULL is ignored. */
 FMB_API void fmb_model_spec_free(fmb_model_spec *spec);
 /* Parse and compile; the caller owns the model (the spec is freed). */

@@ -199,6 +199,33 @@ typedef struct fmb_geom {
   int line;
 } fmb_geom;
 
+/* An actuator of the model (docs/gnc.md "Actuators"): a reaction wheel, a joint motor or a
+ * thruster. It takes a HELD command (fmb_data_act) and gives forces at every right-hand-side
+ * evaluation from the command and the state, like MuJoCo's actuators: a wheel's friction
+ * follows its speed, its limits clip what the command asks. A wheel is a rotor body on a
+ * revolute hinge of its body: fmb_model_spec_add_wheel (files.h) adds the body and the hinge,
+ * both named after the wheel, and this entry; the compiler finds the hinge by name. */
+typedef enum fmb_actuator_type {
+  FMB_ACTUATOR_WHEEL = 0, /* motor torque on a rotor's hinge, its reaction on the body */
+} fmb_actuator_type;
+typedef struct fmb_actuator_spec {
+  char name[FMB_NAME_MAX];
+  fmb_actuator_type type;
+  char body[FMB_NAME_MAX];  /* wheel: the body it sits on */
+  char hinge[FMB_NAME_MAX]; /* wheel: its rotor's revolute hinge (the wheel's name) */
+  double pos[3];            /* wheel: its centre in the body frame (m) */
+  double axis[3];           /* wheel: its spin axis in the body frame (unit) */
+  double inertia;           /* wheel: the rotor's axial inertia (kg m^2) */
+  double inertia_transverse; /* wheel: about a diameter (kg m^2); 0: a thin disc's, inertia/2 */
+  double mass;               /* wheel: the rotor's mass (kg, > 0: it moves on its hinge) */
+  double torque_max;         /* wheel: largest |motor torque| (N m); 0: none */
+  double speed_max;          /* wheel: largest |speed| relative to its body (rad/s); 0: none */
+  double viscous;            /* wheel: viscous friction c (N m s/rad): -c w */
+  double coulomb;            /* wheel: Coulomb friction (N m): -T_c tanh(w / band) */
+  double coulomb_band;       /* wheel: the speed band of the Coulomb smoothing (rad/s) */
+  int line;                  /* line of its entry in the model file (0 if none) */
+} fmb_actuator_spec;
+
 /* A model description. A spec made by fmb_model_spec_load or fmb_capture_weld_spec owns its
  * arrays and one reference of each body's modal data: free it with fmb_model_spec_free
  * (files.h), the one destructor of specs. A spec built in C owns what its builder says. */
@@ -222,6 +249,8 @@ typedef struct fmb_model_spec {
    * never prints them; the CLI writes them as "flexmb: warning: ...". */
   int n_warnings;
   fmb_error *warnings;
+  int n_actuators; /* the actuators (owned by the spec, freed with it) */
+  fmb_actuator_spec *actuators;
 } fmb_model_spec;
 
 /* Judge modal data, the physical checks of the compiler on a flexible body's data (which
@@ -658,6 +687,51 @@ FMB_API void fmb_state_set_free_hinge(const fmb_model *m, double *state, int hin
  * 0. For a model without quaternion hinges, state = [y; yd; 0; 0]. */
 FMB_API void fmb_state_from_euler_form(const fmb_model *m, const double *y, const double *yd,
                                        double *state);
+
+/* ------------------------------------------------------------------------------------------
+ * Actuators (fmb_actuator_spec; docs/gnc.md "Actuators")
+ * ---------------------------------------------------------------------------------------- */
+
+/* The actuators of a compiled model, by index k in 0..nact-1 (the spec's order), and by name
+ * (-1 if none). */
+FMB_API int fmb_model_nact(const fmb_model *m);
+FMB_API int fmb_model_find_actuator(const fmb_model *m, const char *name);
+FMB_API const char *fmb_model_actuator_name(const fmb_model *m, int k); /* NULL out of range */
+FMB_API fmb_actuator_type fmb_model_actuator_type(const fmb_model *m, int k);
+/* A wheel's hinge (its speed is the rate of coordinate fmb_model_hinge_yoff of it), its body,
+ * its axis in the body frame and its rotor's axial inertia. */
+FMB_API int fmb_model_actuator_hinge(const fmb_model *m, int k);
+FMB_API int fmb_model_actuator_body(const fmb_model *m, int k);
+FMB_API void fmb_model_actuator_axis(const fmb_model *m, int k, double axis[3]);
+FMB_API double fmb_model_actuator_inertia(const fmb_model *m, int k);
+
+/* [nact] the held commands, one per actuator (a wheel: its motor torque, N m, positive about
+ * its axis, driving the rotor; its reaction turns the body the other way). Zeroed at
+ * fmb_data_create; read at every right-hand-side evaluation until written again, like
+ * fmb_data_ctrl, and added to it. A non-finite command is refused by the next evaluation. */
+FMB_API double *fmb_data_act(fmb_data *d);
+/* After an evaluation (fmb_forward, a step): what actuator k applied (a wheel: its motor
+ * torque after the limits), the friction it lost (N m) and its saturation, a sum of
+ * FMB_ACT_SAT_* (0: none). */
+enum { FMB_ACT_SAT_TORQUE = 1, FMB_ACT_SAT_SPEED = 2 };
+FMB_API double fmb_data_act_applied(const fmb_data *d, int k);
+FMB_API double fmb_data_act_friction(const fmb_data *d, int k);
+FMB_API int fmb_data_act_saturation(const fmb_data *d, int k);
+/* Wheel k's speed relative to its body (rad/s, its hinge rate) and its axial angular momentum
+ * h = J (w + a . omega_body) (N m s), at the state of d (after an evaluation or a step). */
+FMB_API double fmb_data_wheel_speed(const fmb_model *m, const fmb_data *d, int k);
+FMB_API double fmb_data_wheel_momentum(const fmb_model *m, const fmb_data *d, int k);
+
+/* A wheel array: the wheels on body b with axes a_i (the columns of A, 3 x nw, body frame).
+ * Writes their commands u = -A+ T + (I - A+ A) z, A+ = A^T (A A^T)^-1 the pseudo-inverse
+ * distribution, so that the motor torques' reaction on the body, -A u, is the body torque T
+ * (body frame, N m) and z reaches the wheels through the null space of A only: z_i =
+ * -gain (w_i - target_i) with the wheels' speeds w_i (gain in N m s/rad; target NULL: no
+ * null-space command), which drives the speeds toward the target without a body torque.
+ * FMB_ERR_INPUT if b has fewer than 3 wheels or their axes do not span 3 dimensions. */
+FMB_API fmb_status fmb_wheels_command(const fmb_model *m, fmb_data *d, int b,
+                                      const double torque[3], double gain, const double *target,
+                                      fmb_error *err);
 
 #ifdef __cplusplus
 }

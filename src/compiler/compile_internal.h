@@ -73,6 +73,7 @@ fmb_status fmbi_compile_order(fmbi_compile *c);
 fmb_status fmbi_compile_bodies(fmbi_compile *c);
 fmb_status fmbi_compile_layout(fmbi_compile *c);
 fmb_status fmbi_compile_geoms(fmbi_compile *c);
+fmb_status fmbi_compile_actuators(fmbi_compile *c); /* compile_actuators.c, after the layout */
 
 /* compile_validate.c, after welds: the end effector is on a moving body; some body moves. */
 fmb_status fmbi_compile_validate_welded(fmbi_compile *c);

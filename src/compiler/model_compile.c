@@ -202,6 +202,8 @@ fmb_model *fmb_model_compile(const fmb_model_spec *spec, fmb_error *err) {
     st = fmbi_compile_layout(&c);
   if (!st)
     st = fmbi_compile_geoms(&c);
+  if (!st)
+    st = fmbi_compile_actuators(&c);
   fmb_model *m = NULL;
   if (!st) {
     m = c.m;

@@ -77,7 +77,10 @@ size_t fmbi_data_dfac_size(const struct fmb_model *m);
   X(double, Zr, (long long)m->ny * m->ny)      /* reduced matrix */                                \
   X(double, zr, m->ny)                         /* reduced right-hand side */                       \
   X(double, xr, m->ny)                         /* reduced solution */                              \
-  X(int, ridx, m->ny + 1)                      /* free coordinates */
+  X(int, ridx, m->ny + 1)                      /* free coordinates */                              \
+  /* actuators (actuators.c) */                                                                    \
+  X(double, act_cmd, m->nact)                  /* held commands (fmb_data_act) */                  \
+  X(double, act_out, 3 * m->nact)              /* applied, friction, saturation of each */
 /* clang-format on */
 
 #endif

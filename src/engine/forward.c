@@ -135,6 +135,8 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
       return numeric_error(err, t, "inputs", "the input callback reported a failure");
   }
   fmb_status st = fmbi_data_add_ctrl(m, d, t, err); /* the held control, beside the callback's */
+  if (st == FMB_OK && m->nact > 0) /* the actuators' forces from their held commands */
+    st = fmbi_actuators_apply(m, d, t, state + m->nq, err);
   if (st != FMB_OK)
     return st;
   if (!all_finite(d->tau, m->ny))
@@ -148,6 +150,8 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
   /* most runs apply no external wrench: the body terms and the power then skip them */
   d->wrench_any = any_nonzero(d->wrench, 6 * m->n);
   hinge_forces(m, d, state + m->nq);
+  if (m->nact > 0) /* their friction beside the joint damping */
+    fmbi_actuators_friction(m, d, state + m->nq);
   return FMB_OK;
 }
 
@@ -174,7 +178,7 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   for (int i = 0; d->npresc > 0 && i < m->ny; i++)
     pin += d->lambda[i] * yd[i];
   d->power_in = pin;
-  d->power_damp = pd;
+  d->power_damp = m->nact > 0 ? pd + d->act_pdamp : pd;
 }
 
 static fmb_status solve_system(const fmb_data *d, int n, const double *A, const double *b,

@@ -25,7 +25,8 @@ typedef enum {
   FMB_MODEL_COLUMNS, /* the ancestor columns, m->ncols_total (compile_layout.c) */
   FMB_MODEL_ANC,     /* the coordinate tree's ancestor lists, m->nanc (compile_layout.c) */
   FMB_MODEL_EBOXES,  /* m->nebox display boxes (compile_geoms.c) */
-  FMB_MODEL_GEOMS    /* m->ngeom shapes (compile_geoms.c) */
+  FMB_MODEL_GEOMS,   /* m->ngeom shapes (compile_geoms.c) */
+  FMB_MODEL_ACTS     /* m->nact actuators (compile_actuators.c) */
 } fmbi_model_stage;
 
 /* the stages of a body's arrays (compile_modal.c) */
@@ -60,7 +61,8 @@ typedef enum {
   X(FMB_MODEL_EBOXES, fmb_geom, ebox, m->nebox)     /* display boxes of rigid bodies without */    \
   X(FMB_MODEL_EBOXES, int, ebox_body, m->nebox)     /* geometry, on compiled body (-1: B0) */      \
   X(FMB_MODEL_GEOMS, fmb_geom, geom, m->ngeom)      /* body geometry, in the compiled bodies' */   \
-  X(FMB_MODEL_GEOMS, int, geom_body, m->ngeom)      /* frames, on compiled body (-1: B0) */
+  X(FMB_MODEL_GEOMS, int, geom_body, m->ngeom)      /* frames, on compiled body (-1: B0) */  \
+  X(FMB_MODEL_ACTS, fmbi_actuator, act, m->nact)    /* the actuators (actuators.c) */
 
 #define FMB_BODY_BUFFERS(X)                                                                        \
   X(FMB_BODY_MODES, double, Psi, 3 * FMB_BODY_S1(b)) /* [3][s] */                                  \

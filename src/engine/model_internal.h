@@ -89,6 +89,18 @@ static inline int fmbi_hinge_one_dof(const fmbi_hinge *h) {
   return h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
 }
 
+/* A compiled actuator (actuators.c). A wheel: the motor torque on its hinge's coordinate yoff
+ * (the rotor is the hinge's child, its body the parent), clipped to torque_max and refused
+ * beyond speed_max; its friction viscous w + coulomb tanh(w / band) on the same coordinate. */
+typedef struct fmbi_actuator {
+  char name[FMB_NAME_MAX];
+  fmb_actuator_type type;
+  int hinge, body, yoff; /* compiled hinge, its parent body, the hinge's rate index */
+  double axis[3];        /* in the body frame */
+  double inertia;        /* axial (kg m^2) */
+  double torque_max, speed_max, viscous, coulomb, band;
+} fmbi_actuator;
+
 struct fmb_model {
   char name[FMB_NAME_MAX * 2];
   int n;      /* bodies = hinges */
@@ -116,6 +128,7 @@ struct fmb_model {
   double omega_max; /* highest modal frequency in the model (rad/s) */
   int ngeom;        /* body geometry, poses in the compiled bodies' frames */
   int nebox;        /* display boxes of rigid spec bodies without geometry (compile_geoms.c) */
+  int nact;         /* actuators (compile_actuators.c) */
   /* every array (model_buffers.h) */
 #define FMB_MODEL_FIELD(stage, type, name, count) type *name;
   FMB_MODEL_BUFFERS(FMB_MODEL_FIELD)
@@ -147,6 +160,7 @@ struct fmb_data {
   /* the run's guards in the step (fmb_data_set_health, a run-layer call): NULL when off */
   const struct fmbi_step_hooks *step_hooks;
   void *step_hooks_state;
+  double act_pdamp; /* last evaluation: power lost to the actuators' friction (actuators.c) */
 #define FMB_DATA_FIELD(type, name, count) type *name;
   FMB_DATA_BUFFERS(FMB_DATA_FIELD)
 #undef FMB_DATA_FIELD
@@ -170,6 +184,16 @@ typedef struct fmbi_step_hooks {
  * d->wrench; FMB_ERR_INPUT for a non-zero ctrl entry on a coordinate no hinge force acts on
  * (a free hinge's, a modal one), located at time t (data.c). */
 fmb_status fmbi_data_add_ctrl(const fmb_model *m, fmb_data *d, double t, fmb_error *err);
+
+/* The actuators' forces at the current kinematics (actuators.c), called by the evaluation of
+ * the inputs when m->nact > 0: fmbi_actuators_apply adds what the held commands (d->act_cmd)
+ * give within the limits to d->tau (a wheel's motor torque on its hinge) and keeps each
+ * actuator's applied force, friction and saturation; fmbi_actuators_friction subtracts the
+ * friction from the hinge forces d->fey (after they were formed) and sets d->act_pdamp, the
+ * power it dissipates. FMB_ERR_NUMERIC for a non-finite command. */
+fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const double *yd,
+                                fmb_error *err);
+void fmbi_actuators_friction(const fmb_model *m, fmb_data *d, const double *yd);
 
 /* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
  * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */

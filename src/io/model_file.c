@@ -12,6 +12,7 @@
 #include "flexmb/files.h"
 #include "io/input_files.h"
 #include "io/modal_read.h"
+#include "io/actuators_file.h"
 #include "io/modal_share.h"
 #include "io/urdf_read.h"
 #include "io/yaml_fields.h"
@@ -26,6 +27,7 @@ static const fmbi_field model_fields[] = {
     FMB_SECTION("hinges", "the hinges joining them"),
     FMB_SECTION("end_effector", "{body, offset}: the end effector"),
     FMB_SECTION("urdf", "URDF robot descriptions to add"),
+    FMB_SECTION("actuators", "reaction wheels (docs/gnc.md)"),
     FMB_FIELDS_END};
 
 static const fmbi_field body_fields[] = {
@@ -122,6 +124,7 @@ void fmb_model_spec_free(fmb_model_spec *spec) {
   free(spec->geoms);
   free(spec->sources);
   free(spec->warnings);
+  free(spec->actuators);
   free(spec);
 }
 
@@ -863,7 +866,7 @@ static fmb_status read_model(const fmbi_yaml *y, struct fy_node *root, void *obj
     return st;
   if ((st = read_list(y, root, "hinges", has_urdf || spec->n_bodies == 0, sizeof(fmb_hinge_spec),
                       (void **)&spec->hinges, &spec->n_hinges, hinge_fn)) ||
-      (st = read_urdf_list(y, root, spec)))
+      (st = read_urdf_list(y, root, spec)) || (st = fmbi_actuators_read(y, root, spec)))
     return st;
   if ((n = fmbi_yaml_get(root, "end_effector", &line))) {
     if ((st = fmbi_yaml_map(y, n, line, "", "end_effector")))

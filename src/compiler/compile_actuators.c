@@ -1,0 +1,85 @@
+/* The actuators of the spec compiled (fmb_actuator_spec -> fmbi_actuator), after the layout:
+ * each judged once here (a wheel: its hinge a revolute hinge of the model, its limits and
+ * friction finite and >= 0), located at its entry's line. A wheel's axis is taken in its
+ * compiled body's frame from the hinge (D_j0 times the axis in the rotor's frame), so a body
+ * welded into another carries its wheels along. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "compiler/compile_internal.h"
+#include "util/vec3.h"
+
+static fmb_status check_nonneg(fmbi_compile *c, const fmb_actuator_spec *s, const char *field,
+                               double v) {
+  if (isfinite(v) && v >= 0)
+    return FMB_OK;
+  return fmbi_compile_fail(c, s->line, s->name,
+                           "%s of actuator '%s' must be finite and >= 0, got %g", field, s->name,
+                           v);
+}
+
+static fmb_status compile_wheel(fmbi_compile *c, const fmb_actuator_spec *s, fmbi_actuator *a) {
+  const fmb_model *m = c->m;
+  int j = fmb_model_find_hinge(m, s->hinge);
+  if (j < 0 || strcmp(m->hinge[j].name, s->hinge) != 0)
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "wheel '%s' names hinge '%s', which the model does not have (a "
+                             "wheel's rotor turns on a revolute hinge of its own)",
+                             s->name, s->hinge);
+  const fmbi_hinge *h = &m->hinge[j];
+  if (h->type != FMB_HINGE_REVOLUTE || h->parent < 0 || m->body[j].nmodes > 0)
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "wheel '%s': hinge '%s' must be a revolute hinge of a rigid rotor on "
+                             "a moving body",
+                             s->name, s->hinge);
+  fmb_status st;
+  if ((st = check_nonneg(c, s, "torque_max", s->torque_max)) ||
+      (st = check_nonneg(c, s, "speed_max", s->speed_max)) ||
+      (st = check_nonneg(c, s, "viscous", s->viscous)) ||
+      (st = check_nonneg(c, s, "coulomb", s->coulomb)))
+    return st;
+  if (!(isfinite(s->inertia) && s->inertia > 0))
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "inertia of wheel '%s' must be finite and > 0, got %g", s->name,
+                             s->inertia);
+  if (s->coulomb > 0 && !(isfinite(s->coulomb_band) && s->coulomb_band > 0))
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "coulomb_band of wheel '%s' must be finite and > 0 with Coulomb "
+                             "friction, got %g",
+                             s->name, s->coulomb_band);
+  a->hinge = j;
+  a->body = h->parent;
+  a->yoff = h->yoff;
+  m3_mulv(a->axis, h->D0, h->axis); /* the rotor's axis in its body's frame */
+  a->inertia = s->inertia;
+  a->torque_max = s->torque_max;
+  a->speed_max = s->speed_max;
+  a->viscous = s->viscous;
+  a->coulomb = s->coulomb;
+  a->band = s->coulomb > 0 ? s->coulomb_band : 1;
+  return FMB_OK;
+}
+
+fmb_status fmbi_compile_actuators(fmbi_compile *c) {
+  const fmb_model_spec *s = c->spec;
+  fmb_model *m = c->m;
+  m->nact = s->n_actuators > 0 && s->actuators ? s->n_actuators : 0;
+  fmb_status st = fmbi_compile_alloc(c, FMB_MODEL_ACTS);
+  for (int k = 0; st == FMB_OK && k < m->nact; k++) {
+    const fmb_actuator_spec *as = &s->actuators[k];
+    fmbi_actuator *a = &m->act[k];
+    if (!as->name[0] || fmb_model_find_actuator(m, as->name) >= 0)
+      return fmbi_compile_fail(c, as->line, as->name,
+                               as->name[0] ? "actuator name '%s' is used twice"
+                                           : "an actuator needs a name%s",
+                               as->name);
+    snprintf(a->name, sizeof a->name, "%s", as->name);
+    a->type = as->type;
+    if (as->type != FMB_ACTUATOR_WHEEL)
+      return fmbi_compile_fail(c, as->line, as->name, "actuator '%s': unknown type %d", as->name,
+                               (int)as->type);
+    st = compile_wheel(c, as, a);
+  }
+  return st;
+}

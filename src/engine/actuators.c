@@ -1,0 +1,181 @@
+/* Actuators (docs/gnc.md "Actuators"), MuJoCo's mj_fwdActuation: each maps its HELD command
+ * (fmb_data_act) and the state to forces at every right-hand-side evaluation, entering where
+ * the held control does (forward.c's inputs), so every computational path has them.
+ *
+ * A reaction wheel is a rotor body on a revolute hinge of its body (fmb_model_spec_add_wheel):
+ * its speed w is the hinge rate, and its motor torque u a generalized force on that rate. By
+ * Jourdain's principle the hinge force u acts on the rotor about the axis and, reacting, on
+ * the body by -u about it (an internal torque pair: the system's angular momentum is kept,
+ * and its power u w is input work). The command is clipped to |u| <= torque_max, and refused
+ * (u = 0) when it would drive |w| beyond speed_max: at the limit the wheel only slows. The
+ * friction T_f = c w + T_c tanh(w / band) acts on the same coordinate beside u, as the
+ * joint damping -c q̇ does: it is no input but dissipation, booked in work_damping (its
+ * power T_f w >= 0). The smoothing keeps the right-hand side smooth for the fixed-step
+ * Runge-Kutta methods (tanh is within 1e-16 of sign w for |w| > 19 band). */
+#include <math.h>
+#include <string.h>
+
+#include "engine/model_internal.h"
+#include "util/errors.h"
+#include "util/vec3.h"
+
+/* act_out per actuator: applied, friction, saturation */
+enum { OUT_APPLIED, OUT_FRICTION, OUT_SAT, OUT_N };
+
+fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const double *yd,
+                                fmb_error *err) {
+  for (int k = 0; k < m->nact; k++) {
+    const fmbi_actuator *a = &m->act[k];
+    double u = d->act_cmd[k], *out = d->act_out + OUT_N * k;
+    if (!isfinite(u))
+      return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, a->name,
+                            "non-finite command fmb_data_act()[%d] = %g for actuator '%s'", k, u,
+                            a->name);
+    int sat = 0;
+    double w = yd[a->yoff];
+    if (a->torque_max > 0 && fabs(u) > a->torque_max) {
+      u = copysign(a->torque_max, u);
+      sat |= FMB_ACT_SAT_TORQUE;
+    }
+    if (a->speed_max > 0 && fabs(w) >= a->speed_max && u * w > 0) {
+      u = 0; /* refused: it would drive the wheel beyond its speed limit */
+      sat |= FMB_ACT_SAT_SPEED;
+    }
+    if (u != 0)
+      d->tau[a->yoff] += u;
+    out[OUT_APPLIED] = u;
+    out[OUT_FRICTION] = a->viscous * w + (a->coulomb != 0 ? a->coulomb * tanh(w / a->band) : 0);
+    out[OUT_SAT] = sat;
+  }
+  return FMB_OK;
+}
+
+void fmbi_actuators_friction(const fmb_model *m, fmb_data *d, const double *yd) {
+  double p = 0;
+  for (int k = 0; k < m->nact; k++) {
+    double f = d->act_out[OUT_N * k + OUT_FRICTION];
+    d->fey[m->act[k].yoff] -= f;
+    p += f * yd[m->act[k].yoff];
+  }
+  d->act_pdamp = p;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Accessors
+ * ---------------------------------------------------------------------------------------- */
+
+int fmb_model_nact(const fmb_model *m) {
+  return m->nact;
+}
+int fmb_model_find_actuator(const fmb_model *m, const char *name) {
+  for (int k = 0; name && k < m->nact; k++)
+    if (strcmp(m->act[k].name, name) == 0)
+      return k;
+  return -1;
+}
+static int in_range(const fmb_model *m, int k) {
+  return k >= 0 && k < m->nact;
+}
+const char *fmb_model_actuator_name(const fmb_model *m, int k) {
+  return in_range(m, k) ? m->act[k].name : NULL;
+}
+fmb_actuator_type fmb_model_actuator_type(const fmb_model *m, int k) {
+  return in_range(m, k) ? m->act[k].type : FMB_ACTUATOR_WHEEL;
+}
+int fmb_model_actuator_hinge(const fmb_model *m, int k) {
+  return in_range(m, k) ? m->act[k].hinge : -1;
+}
+int fmb_model_actuator_body(const fmb_model *m, int k) {
+  return in_range(m, k) ? m->act[k].body : -1;
+}
+void fmb_model_actuator_axis(const fmb_model *m, int k, double axis[3]) {
+  if (in_range(m, k))
+    v3_copy(axis, m->act[k].axis);
+  else
+    axis[0] = axis[1] = axis[2] = 0;
+}
+double fmb_model_actuator_inertia(const fmb_model *m, int k) {
+  return in_range(m, k) ? m->act[k].inertia : 0;
+}
+
+double *fmb_data_act(fmb_data *d) {
+  return d->act_cmd;
+}
+double fmb_data_act_applied(const fmb_data *d, int k) {
+  return in_range(d->m, k) ? d->act_out[OUT_N * k + OUT_APPLIED] : 0;
+}
+double fmb_data_act_friction(const fmb_data *d, int k) {
+  return in_range(d->m, k) ? d->act_out[OUT_N * k + OUT_FRICTION] : 0;
+}
+int fmb_data_act_saturation(const fmb_data *d, int k) {
+  return in_range(d->m, k) ? (int)d->act_out[OUT_N * k + OUT_SAT] : 0;
+}
+
+double fmb_data_wheel_speed(const fmb_model *m, const fmb_data *d, int k) {
+  return in_range(m, k) ? d->state[m->nq + m->act[k].yoff] : 0;
+}
+
+/* h = J (w + a . omega_body): the rotor's axial angular momentum, from its own angular
+ * velocity (inertial components, V's second triple) along its axis A_0j a */
+double fmb_data_wheel_momentum(const fmb_model *m, const fmb_data *d, int k) {
+  if (!in_range(m, k))
+    return 0;
+  const fmbi_actuator *a = &m->act[k];
+  int j = a->hinge;
+  const double *A = d->A + 9 * j, *omega = d->V + m->body[j].voff + 3;
+  double ax[3];
+  m3_mulv(ax, A, a->axis); /* the rotor's axis: in its frame as in its body's at q = 0 */
+  return a->inertia * v3_dot(ax, omega);
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Wheel arrays
+ * ---------------------------------------------------------------------------------------- */
+
+fmb_status fmb_wheels_command(const fmb_model *m, fmb_data *d, int b, const double torque[3],
+                              double gain, const double *target, fmb_error *err) {
+  int nw = 0;
+  double S[9] = {0}; /* A A^T */
+  for (int k = 0; k < m->nact; k++) {
+    const fmbi_actuator *a = &m->act[k];
+    if (a->type != FMB_ACTUATOR_WHEEL || a->body != b)
+      continue;
+    nw++;
+    for (int r = 0; r < 3; r++)
+      for (int c = 0; c < 3; c++)
+        S[3 * r + c] += a->axis[r] * a->axis[c];
+  }
+  /* (A A^T)^-1 by cofactors: A A^T is symmetric, 3 x 3 */
+  double Si[9] = {S[4] * S[8] - S[5] * S[7], S[2] * S[7] - S[1] * S[8], S[1] * S[5] - S[2] * S[4],
+                  S[5] * S[6] - S[3] * S[8], S[0] * S[8] - S[2] * S[6], S[2] * S[3] - S[0] * S[5],
+                  S[3] * S[7] - S[4] * S[6], S[1] * S[6] - S[0] * S[7], S[0] * S[4] - S[1] * S[3]};
+  double det = S[0] * Si[0] + S[1] * Si[3] + S[2] * Si[6];
+  if (nw < 3 || !(fabs(det) > 1e-12 * nw * nw * nw))
+    return fmbi_errorf_at(err, FMB_ERR_INPUT, d->t, b >= 0 && b < m->n ? m->body[b].name : "?",
+                          "fmb_wheels_command: body %d has %d wheel(s) whose axes %s: a wheel "
+                          "array needs at least 3 wheels with axes spanning 3 dimensions",
+                          b, nw, nw < 3 ? "cannot span 3 dimensions" : "lie in a plane");
+  for (int i = 0; i < 9; i++)
+    Si[i] /= det;
+  double lam[3], z_along[3] = {0}; /* lam = (A A^T)^-1 T; A z for the null-space projection */
+  m3_mulv(lam, Si, torque);
+  for (int k = 0; target && k < m->nact; k++) {
+    const fmbi_actuator *a = &m->act[k];
+    if (a->type != FMB_ACTUATOR_WHEEL || a->body != b)
+      continue;
+    double z = -gain * (d->state[m->nq + a->yoff] - target[k]);
+    for (int r = 0; r < 3; r++)
+      z_along[r] += a->axis[r] * z;
+  }
+  double mu[3]; /* (A A^T)^-1 A z */
+  m3_mulv(mu, Si, z_along);
+  for (int k = 0; k < m->nact; k++) {
+    const fmbi_actuator *a = &m->act[k];
+    if (a->type != FMB_ACTUATOR_WHEEL || a->body != b)
+      continue;
+    /* u = -A^T lam + z - A^T mu */
+    double z = target ? -gain * (d->state[m->nq + a->yoff] - target[k]) : 0;
+    d->act_cmd[k] = -v3_dot(a->axis, lam) + z - v3_dot(a->axis, mu);
+  }
+  return FMB_OK;
+}

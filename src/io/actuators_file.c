@@ -1,0 +1,131 @@
+/* The actuators of a model (docs/file_formats.md "actuators", docs/gnc.md "Actuators"): the
+ * model file's actuators: section on the field-table walker, and fmb_model_spec_add_wheel, which
+ * puts a reaction wheel into a spec as what it is mechanically, a rotor body on a revolute hinge
+ * of its body, so that every computational path has it. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "io/actuators_file.h"
+#include "io/yaml_fields.h"
+#include "util/errors.h"
+
+/* grow an array of *n elements of size bytes by one zeroed element; NULL when out of memory */
+static void *grow(void **arr, int *n, size_t size) {
+  void *p = realloc(*arr, size * (size_t)(*n + 1));
+  if (!p)
+    return NULL;
+  *arr = p;
+  memset((char *)p + size * (size_t)*n, 0, size);
+  return (char *)p + size * (size_t)(*n)++;
+}
+
+fmb_status fmb_model_spec_add_wheel(fmb_model_spec *spec, const fmb_actuator_spec *w,
+                                    fmb_error *err) {
+  double n = sqrt(w->axis[0] * w->axis[0] + w->axis[1] * w->axis[1] + w->axis[2] * w->axis[2]);
+  if (!(n > 0) || !isfinite(n))
+    return fmb_errorf(err, FMB_ERR_INPUT, spec->file, w->line, w->name,
+                      "the axis of wheel '%s' must be a finite vector of non-zero length", w->name);
+  fmb_actuator_spec a = *w;
+  a.type = FMB_ACTUATOR_WHEEL;
+  for (int r = 0; r < 3; r++)
+    a.axis[r] = w->axis[r] / n;
+  if (a.inertia_transverse == 0)
+    a.inertia_transverse = 0.5 * a.inertia; /* a thin disc: m r^2 / 4 about a diameter */
+  snprintf(a.hinge, sizeof a.hinge, "%s", w->name);
+  fmb_body_spec *b = grow((void **)&spec->bodies, &spec->n_bodies, sizeof *b);
+  fmb_hinge_spec *h = b ? grow((void **)&spec->hinges, &spec->n_hinges, sizeof *h) : NULL;
+  fmb_actuator_spec *as =
+      h ? grow((void **)&spec->actuators, &spec->n_actuators, sizeof *as) : NULL;
+  if (!as)
+    return fmb_errorf(err, FMB_ERR_NOMEM, spec->file, w->line, w->name, "out of memory");
+  *as = a;
+  /* the rotor: its centroid at the hinge, inertia J a a^T + J_t (E - a a^T) in its frame (the
+   * body's at q = 0), rotationally symmetric about a so that its spin leaves it unchanged */
+  snprintf(b->name, sizeof b->name, "%s", w->name);
+  b->mass = w->mass;
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++)
+      b->inertia[3 * r + c] = (a.inertia - a.inertia_transverse) * a.axis[r] * a.axis[c] +
+                              (r == c) * a.inertia_transverse;
+  b->line = b->mass_line = b->inertia_line = w->line;
+  snprintf(h->name, sizeof h->name, "%s", w->name);
+  h->type = FMB_HINGE_REVOLUTE;
+  snprintf(h->parent, sizeof h->parent, "%s", w->body);
+  snprintf(h->child, sizeof h->child, "%s", w->name);
+  h->D0[0] = h->D0[4] = h->D0[8] = 1.0;
+  memcpy(h->p, w->pos, sizeof h->p);
+  memcpy(h->axis, a.axis, sizeof h->axis);
+  snprintf(h->coord[0], sizeof h->coord[0], "%s", w->name);
+  h->line = h->axis_line = w->line;
+  return FMB_OK;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * The model file's actuators: section
+ * ---------------------------------------------------------------------------------------- */
+
+static const fmbi_field actuators_fields[] = {
+    FMB_SECTION("wheels", "reaction wheels: rotor bodies on revolute hinges of their bodies"),
+    FMB_FIELDS_END};
+
+static const fmbi_field wheel_fields[] = {
+    FMB_STRING(fmb_actuator_spec, "name", name, FMB_FIELD_REQUIRED,
+               "the wheel's name: its rotor body, hinge and coordinate (rate: its speed)"),
+    FMB_STRING(fmb_actuator_spec, "body", body, FMB_FIELD_REQUIRED, "the body it sits on"),
+    FMB_VEC(fmb_actuator_spec, "pos", pos, 0, 3, 0, "m", "its centre in the body frame"),
+    FMB_VEC(fmb_actuator_spec, "axis", axis, FMB_FIELD_REQUIRED, 3, 0, "-",
+            "its spin axis in the body frame (normalized)"),
+    FMB_NUMBER(fmb_actuator_spec, "inertia", inertia, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, 0,
+               "kg m^2", "the rotor's axial inertia"),
+    FMB_NUMBER(fmb_actuator_spec, "inertia_transverse", inertia_transverse, FMB_FIELD_NONNEG, 0,
+               "kg m^2", "about a diameter (default: a thin disc's, inertia / 2)"),
+    FMB_NUMBER(fmb_actuator_spec, "mass", mass, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, 0, "kg",
+               "the rotor's mass"),
+    FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, 0, "N m",
+               "largest motor torque, the command clipped to it (default 0: none)"),
+    FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, 0, "rad/s",
+               "largest speed: a torque driving beyond it is refused (default 0: none)"),
+    FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, 0, "N m s/rad",
+               "viscous friction c: -c w"),
+    FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, 0, "N m",
+               "Coulomb friction T_c: -T_c tanh(w / coulomb_band)"),
+    FMB_NUMBER(fmb_actuator_spec, "coulomb_band", coulomb_band, FMB_FIELD_POSITIVE, 0, "rad/s",
+               "the speed band of the Coulomb smoothing (default 0.1)"),
+    FMB_FIELDS_END};
+
+const fmbi_field *const *fmbi_actuators_tables(void) {
+  static const fmbi_field *const tables[] = {actuators_fields, wheel_fields, NULL};
+  return tables;
+}
+
+fmb_status fmbi_actuators_read(const fmbi_yaml *y, struct fy_node *root, fmb_model_spec *spec) {
+  int line = 0, wline = 0, count = 0;
+  struct fy_node *sec = fmbi_yaml_get(root, "actuators", &line), *seq;
+  if (!sec)
+    return FMB_OK;
+  fmb_status st;
+  if ((st = fmbi_yaml_map(y, sec, line, "", "actuators")) ||
+      (st = fmbi_fields_check_keys(y, sec, line, "actuators", actuators_fields)))
+    return st;
+  if (!(seq = fmbi_yaml_get(sec, "wheels", &wline)))
+    return FMB_OK;
+  if ((st = fmbi_yaml_seq(y, seq, wline, "actuators", "wheels", &count)))
+    return st;
+  for (int i = 0; i < count; i++) {
+    struct fy_node *item = fmbi_yaml_item(seq, i);
+    int iline = fmbi_yaml_line(item, wline);
+    char where[64];
+    snprintf(where, sizeof where, "actuators.wheels[%d]", i);
+    fmb_actuator_spec w = {.coulomb_band = 0.1};
+    if ((st = fmbi_yaml_map(y, item, iline, where, "a wheel")) ||
+        (st = fmbi_fields_read(y, item, iline, where, wheel_fields, &w)))
+      return st;
+    w.line = iline;
+    if ((st = fmb_model_spec_add_wheel(spec, &w, y->err)))
+      return st;
+  }
+  return FMB_OK;
+}

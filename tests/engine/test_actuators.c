@@ -1,0 +1,337 @@
+/* Reaction wheels (src/engine/actuators.c, fmb_model_spec_add_wheel): a free-floating base with
+ * rotor bodies on revolute hinges, their motor torques from held commands.
+ *   - momentum exchange: one wheel on z through the base's centroid, a constant torque u from
+ *     rest: h = u t, the base's rate -u t / J_z, its angular momentum J_z omega + h = 0 to
+ *     1e-12 of h; the wheel's speed u t (1/J + 1/J_z); the work-energy balance kept;
+ *     a skewed wheel off the centroid on a spinning base keeps the total angular momentum;
+ *   - torque saturation: a command beyond torque_max acts as torque_max (the rate's closed
+ *     form) and is reported; speed saturation: the wheel's speed stops at speed_max at the
+ *     closed form's time t_s = w_max / (u (1/J + 1/J_z)), to one step;
+ *   - spin-down under viscous and Coulomb friction against
+ *     w(t) = (w0 + T_c/c) exp(-c t / J_eff) - T_c/c, J_eff = 1 / (1/J + 1/J_z), and the energy
+ *     lost booked as damping work;
+ *   - a pyramid of 4 wheels: the body torque realised, -sum dh_i/dt a_i, equals the command to
+ *     1e-12, on every computational path; the null space moves the wheels' speeds toward a
+ *     target (w_i(t) = target (1 - exp(-k t / J))) while the base stays at rest. */
+#include <math.h>
+#include <string.h>
+
+#include "flexmb/files.h"
+#include "testutil.h"
+
+#define JZ 150.0
+#define JW 0.2 /* axial inertia of the wheels: a large servicer's (docs/gnc.md) */
+
+/* A 500 kg base with inertia diag(100, 120, JZ) on a free hinge, its centroid at its origin. */
+static fmb_model_spec *base_spec(void) {
+  int parent[1] = {0};
+  fmb_hinge_type type[1] = {FMB_HINGE_FREE};
+  fmb_model_spec *sp = fmb_model_spec_tree(1, parent, type, "(wheel test)");
+  sp->bodies[0].mass = 500;
+  sp->bodies[0].inertia[0] = 100, sp->bodies[0].inertia[4] = 120, sp->bodies[0].inertia[8] = JZ;
+  snprintf(sp->bodies[0].name, sizeof sp->bodies[0].name, "base");
+  snprintf(sp->hinges[0].child, sizeof sp->hinges[0].child, "base");
+  return sp;
+}
+
+static fmb_actuator_spec wheel(const char *name, const double pos[3], const double axis[3]) {
+  fmb_actuator_spec w = {.inertia = JW, .mass = 5, .coulomb_band = 0.1};
+  snprintf(w.name, sizeof w.name, "%s", name);
+  snprintf(w.body, sizeof w.body, "base");
+  memcpy(w.pos, pos, sizeof w.pos);
+  memcpy(w.axis, axis, sizeof w.axis);
+  return w;
+}
+
+static fmb_model *compile(fmb_model_spec *sp) {
+  fmb_error err;
+  fmb_model *m = fmb_model_compile(sp, &err);
+  if (!m) {
+    char buf[2048];
+    fprintf(stderr, "compile: %s\n", fmb_error_format(&err, buf, sizeof buf));
+  }
+  fmb_model_spec_free(sp);
+  CHECK(m != NULL);
+  return m;
+}
+
+/* One wheel on z at the centroid with the given limits and friction. */
+static fmb_model *one_wheel(double torque_max, double speed_max, double viscous, double coulomb) {
+  fmb_model_spec *sp = base_spec();
+  double o[3] = {0, 0, 0}, z[3] = {0, 0, 2}; /* the axis is normalized */
+  fmb_actuator_spec w = wheel("rw1", o, z);
+  w.torque_max = torque_max, w.speed_max = speed_max, w.viscous = viscous, w.coulomb = coulomb;
+  CHECK(fmb_model_spec_add_wheel(sp, &w, NULL) == FMB_OK);
+  return compile(sp);
+}
+
+static double balance(const fmb_model *m, fmb_data *d) {
+  fmb_outputs o;
+  fmb_outputs_eval(m, d, &o, NULL);
+  return o.energy_kinetic + o.energy_elastic - o.work_input + o.work_damping;
+}
+
+static void run(const fmb_model *m, fmb_data *d, double h, long n) {
+  fmb_stepper *s = fmb_stepper_create(FMB_METHOD_GILL, fmb_model_nstate(m));
+  fmb_error err;
+  for (long k = 0; k < n; k++)
+    if (fmb_step(m, d, s, h, &err) != FMB_OK) {
+      CHECK(0);
+      break;
+    }
+  fmb_stepper_free(s);
+}
+
+static void test_momentum_exchange(void) {
+  fmb_model *m = one_wheel(0, 0, 0, 0);
+  if (!m)
+    return;
+  CHECK(fmb_model_nact(m) == 1 && fmb_model_find_actuator(m, "rw1") == 0);
+  CHECK(fmb_model_find_actuator(m, "rw2") == -1);
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  int nq = fmb_model_nq(m), iw = fmb_model_find_coord(m, "rw1");
+  int iwz = 5; /* the base's rate about z (c1_5, Euler at 0) */
+  double u = 0.1, h = 0.01, e0 = balance(m, d);
+  fmb_data_act(d)[0] = u;
+  run(m, d, h, 10000); /* 100 s */
+  double t = fmb_data_time(d), *s = fmb_data_state(d);
+  fmb_outputs o;
+  fmb_outputs_eval(m, d, &o, NULL);
+  double hw = fmb_data_wheel_momentum(m, d, 0), wz = s[nq + iwz];
+  CHECK_NEAR(hw, u * t, 1e-12 * u * t);
+  CHECK_NEAR(wz, -u * t / JZ, 1e-12 * u * t / JZ);
+  CHECK_NEAR(JZ * wz + hw, 0, 1e-12 * u * t); /* the base's and the wheel's */
+  CHECK_NEAR(o.angmom[2], 0, 1e-12 * u * t);  /* the model's total */
+  CHECK_NEAR(fmb_data_wheel_speed(m, d, 0), s[nq + iw], 0);
+  CHECK_NEAR(s[nq + iw], u * t * (1 / JW + 1 / JZ), 1e-12 * u * t / JW);
+  CHECK_NEAR(fmb_data_act_applied(d, 0), u, 0);
+  CHECK(fmb_data_act_saturation(d, 0) == 0);
+  CHECK_NEAR(o.work_input, 0.5 * hw * hw * (1 / JW + 1 / JZ), 1e-10 * o.work_input);
+  CHECK_NEAR(balance(m, d), e0, 1e-12 * o.work_input);
+  fmb_data_free(d);
+  fmb_model_free(m);
+
+  /* a skewed wheel off the centroid, the base spinning: L kept (Gill's error, dt^4) */
+  fmb_model_spec *sp = base_spec();
+  double p[3] = {0.3, -0.2, 0.1}, a[3] = {1, 1, 1};
+  fmb_actuator_spec w = wheel("rw1", p, a);
+  CHECK(fmb_model_spec_add_wheel(sp, &w, NULL) == FMB_OK);
+  if (!(m = compile(sp)))
+    return;
+  d = fmb_data_create(m, NULL, NULL);
+  s = fmb_data_state(d);
+  nq = fmb_model_nq(m);
+  s[nq + 3] = 0.01, s[nq + 4] = -0.02, s[nq + 5] = 0.015;
+  s[nq + fmb_model_find_coord(m, "rw1")] = 50;
+  fmb_outputs o0;
+  fmb_outputs_eval(m, d, &o0, NULL);
+  e0 = balance(m, d);
+  fmb_data_act(d)[0] = 0.2;
+  run(m, d, 0.005, 20000);
+  fmb_outputs_eval(m, d, &o, NULL);
+  for (int k = 0; k < 3; k++)
+    CHECK_NEAR(o.angmom[k], o0.angmom[k], 1e-11 * o.angmom_scale);
+  CHECK_NEAR(balance(m, d), e0, 1e-10 * fabs(o.work_input));
+  CHECK(fabs(o.work_input) > 100);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
+static void test_saturation(void) {
+  /* torque: a command of 0.5 N m on a 0.2 N m wheel */
+  fmb_model *m = one_wheel(0.2, 0, 0, 0);
+  if (!m)
+    return;
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  int nq = fmb_model_nq(m), iwz = 5; /* the base's rate about z (c1_5, Euler at 0) */
+  fmb_data_act(d)[0] = 0.5;
+  run(m, d, 0.01, 1000);
+  double t = fmb_data_time(d);
+  CHECK_NEAR(fmb_data_state(d)[nq + iwz], -0.2 * t / JZ, 1e-12 * 0.2 * t / JZ);
+  CHECK_NEAR(fmb_data_act_applied(d, 0), 0.2, 0);
+  CHECK(fmb_data_act_saturation(d, 0) == FMB_ACT_SAT_TORQUE);
+  fmb_data_act(d)[0] = -0.7;
+  run(m, d, 0.01, 1);
+  CHECK_NEAR(fmb_data_act_applied(d, 0), -0.2, 0);
+  fmb_data_free(d);
+  fmb_model_free(m);
+
+  /* speed: 0.1 N m until 60 rad/s, reached at t_s */
+  double u = 0.1, wmax = 60, h = 0.01, ts = wmax / (u * (1 / JW + 1 / JZ));
+  if (!(m = one_wheel(0, wmax, 0, 0)))
+    return;
+  d = fmb_data_create(m, NULL, NULL);
+  int iw = fmb_model_find_coord(m, "rw1");
+  fmb_data_act(d)[0] = u;
+  fmb_stepper *s = fmb_stepper_create(FMB_METHOD_GILL, fmb_model_nstate(m));
+  double t_first = -1, wpeak = 0;
+  for (long k = 0; k < 20000; k++) {
+    CHECK(fmb_step(m, d, s, h, NULL) == FMB_OK);
+    double w = fmb_data_wheel_speed(m, d, 0);
+    wpeak = fmax(wpeak, w);
+    if (t_first < 0 && (fmb_data_act_saturation(d, 0) & FMB_ACT_SAT_SPEED))
+      t_first = fmb_data_time(d);
+  }
+  CHECK(t_first > 0);
+  CHECK(t_first >= ts && t_first <= ts + 2 * h);    /* the step after the one that crosses it */
+  CHECK(wpeak <= wmax + u * h * (1 / JW + 1 / JZ)); /* at most one step's gain beyond it */
+  CHECK(wpeak >= wmax);
+  CHECK_NEAR(fmb_data_state(d)[fmb_model_nq(m) + iw], wmax, u * h * (1 / JW + 1 / JZ));
+  fmb_stepper_free(s);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
+static void test_spin_down(void) {
+  double c = 1e-3, tc = 2e-3, w0 = 100, jeff = 1 / (1 / JW + 1 / JZ);
+  fmb_model *m = one_wheel(0, 0, c, tc);
+  if (!m)
+    return;
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  int nq = fmb_model_nq(m), iw = fmb_model_find_coord(m, "rw1");
+  fmb_data_state(d)[nq + iw] = w0;
+  double e0 = balance(m, d);
+  run(m, d, 0.01, 6000);
+  double t = fmb_data_time(d), w = fmb_data_wheel_speed(m, d, 0);
+  double ref = (w0 + tc / c) * exp(-c * t / jeff) - tc / c;
+  CHECK_NEAR(w, ref, 1e-10 * w0);
+  CHECK(w < 0.8 * w0);
+  CHECK_NEAR(fmb_data_act_friction(d, 0), c * w + tc, 1e-12);
+  fmb_outputs o;
+  fmb_outputs_eval(m, d, &o, NULL);
+  CHECK(o.work_input == 0);
+  CHECK(o.work_damping > 0.4 * e0);
+  CHECK_NEAR(balance(m, d), e0, 1e-12 * e0);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
+/* The pyramid: 4 wheels at 54.74 deg from z (cos = 1/sqrt 3), 90 deg apart about it. */
+static fmb_model *pyramid(void) {
+  fmb_model_spec *sp = base_spec();
+  double s = sqrt(2.0 / 3.0), c = sqrt(1.0 / 3.0);
+  double ax[4][3] = {{s, 0, c}, {0, s, c}, {-s, 0, c}, {0, -s, c}};
+  for (int i = 0; i < 4; i++) {
+    char name[8];
+    snprintf(name, sizeof name, "rw%d", i + 1);
+    double p[3] = {0.5 * ax[i][0], 0.5 * ax[i][1], 0.2};
+    fmb_actuator_spec w = wheel(name, p, ax[i]);
+    CHECK(fmb_model_spec_add_wheel(sp, &w, NULL) == FMB_OK);
+  }
+  return compile(sp);
+}
+
+/* -sum_i dh_i/dt a_i at rest (the base's attitude the identity): dh_i/dt = J (a_i . domega +
+ * d2w_i), from the accelerations of an evaluation */
+static void realised(const fmb_model *m, fmb_data *d, double T[3]) {
+  int nq = fmb_model_nq(m), ny = fmb_model_ny(m);
+  double ds[64];
+  CHECK(fmb_forward(m, d, 0, fmb_data_state(d), ds, NULL) == FMB_OK);
+  const double *ydd = ds + nq;
+  T[0] = T[1] = T[2] = 0;
+  (void)ny;
+  for (int k = 0; k < fmb_model_nact(m); k++) {
+    double a[3];
+    fmb_model_actuator_axis(m, k, a);
+    int iy = fmb_model_hinge_yoff(m, fmb_model_actuator_hinge(m, k));
+    double hd = JW * (a[0] * ydd[3] + a[1] * ydd[4] + a[2] * ydd[5] + ydd[iy]);
+    for (int r = 0; r < 3; r++)
+      T[r] -= hd * a[r];
+  }
+}
+
+static void test_array(void) {
+  fmb_model *m = pyramid();
+  if (!m)
+    return;
+  double T[3] = {0.05, -0.03, 0.08}, R[3];
+  fmb_assembly_kind asm_[3] = {FMB_ASSEMBLY_ARTICULATED, FMB_ASSEMBLY_JOURDAIN,
+                               FMB_ASSEMBLY_COMPOSITE};
+  for (int p = 0; p < 3; p++) {
+    fmb_options opt;
+    fmb_options_default(&opt);
+    opt.assembly = asm_[p];
+    fmb_data *d = fmb_data_create(m, &opt, NULL);
+    CHECK(fmb_wheels_command(m, d, 0, T, 0, NULL, NULL) == FMB_OK);
+    realised(m, d, R);
+    for (int r = 0; r < 3; r++)
+      CHECK_NEAR(R[r], T[r], 1e-12 * 0.1);
+    /* the minimum-norm distribution: u = -A+ T has no null-space part, sum u_i n_i = 0 */
+    double *u = fmb_data_act(d);
+    CHECK_NEAR(u[0] - u[1] + u[2] - u[3], 0, 1e-15);
+    fmb_data_free(d);
+  }
+
+  /* the null space: speeds toward +-10 rad/s, no body torque */
+  double zero[3] = {0, 0, 0}, target[4] = {10, -10, 10, -10}, k = 0.02;
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  CHECK(fmb_wheels_command(m, d, 0, zero, k, target, NULL) == FMB_OK);
+  realised(m, d, R);
+  double un = fabs(fmb_data_act(d)[0]);
+  CHECK(un > 0.1);
+  for (int r = 0; r < 3; r++)
+    CHECK_NEAR(R[r], 0, 1e-12 * un);
+  fmb_stepper *s = fmb_stepper_create(FMB_METHOD_GILL, fmb_model_nstate(m));
+  int nq = fmb_model_nq(m);
+  for (long n = 0; n < 2000; n++) { /* the controller at every step of 0.01 s, 20 s */
+    CHECK(fmb_wheels_command(m, d, 0, zero, k, target, NULL) == FMB_OK);
+    CHECK(fmb_step(m, d, s, 0.01, NULL) == FMB_OK);
+  }
+  double t = fmb_data_time(d);
+  /* a discrete law held for h: w_n = target (1 - (1 - k h / J)^n), near the continuous one */
+  double decay = pow(1 - k * 0.01 / JW, 2000);
+  for (int i = 0; i < 4; i++) {
+    CHECK_NEAR(fmb_data_wheel_speed(m, d, i), target[i] * (1 - decay), 1e-12 * 10);
+    CHECK_NEAR(fmb_data_wheel_speed(m, d, i), target[i] * (1 - exp(-k * t / JW)), 2e-3);
+  }
+  CHECK(fabs(fmb_data_wheel_speed(m, d, 0)) > 8);
+  for (int r = 3; r < 6; r++)
+    CHECK_NEAR(fmb_data_state(d)[nq + r], 0, 1e-14);
+  fmb_stepper_free(s);
+
+  /* fewer than 3 wheels, or a plane of axes, is refused */
+  fmb_error err;
+  CHECK(fmb_wheels_command(m, d, 1, zero, 0, NULL, &err) == FMB_ERR_INPUT);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
+static void test_refusals(void) {
+  fmb_model_spec *sp = base_spec();
+  double o[3] = {0, 0, 0}, z[3] = {0, 0, 1}, zero[3] = {0, 0, 0};
+  fmb_actuator_spec w = wheel("rw1", o, zero);
+  fmb_error err;
+  CHECK(fmb_model_spec_add_wheel(sp, &w, &err) == FMB_ERR_INPUT);
+  CHECK(strstr(err.msg, "axis") != NULL);
+  w = wheel("rw1", o, z);
+  w.torque_max = -1;
+  CHECK(fmb_model_spec_add_wheel(sp, &w, &err) == FMB_OK);
+  CHECK(fmb_model_compile(sp, &err) == NULL);
+  CHECK(strstr(err.msg, "torque_max") != NULL);
+  sp->actuators[0].torque_max = 0;
+  snprintf(sp->actuators[0].hinge, FMB_NAME_MAX, "nohinge");
+  CHECK(fmb_model_compile(sp, &err) == NULL);
+  CHECK(strstr(err.msg, "nohinge") != NULL);
+  snprintf(sp->actuators[0].hinge, FMB_NAME_MAX, "rw1");
+  fmb_model *m = fmb_model_compile(sp, &err);
+  CHECK(m != NULL);
+  fmb_model_spec_free(sp);
+  if (!m)
+    return;
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  fmb_data_act(d)[0] = NAN;
+  double ds[64];
+  CHECK(fmb_forward(m, d, 0, fmb_data_state(d), ds, &err) == FMB_ERR_NUMERIC);
+  CHECK(strstr(err.msg, "rw1") != NULL);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
+int main(void) {
+  RUN_CASE(test_momentum_exchange());
+  RUN_CASE(test_saturation());
+  RUN_CASE(test_spin_down());
+  RUN_CASE(test_array());
+  RUN_CASE(test_refusals());
+  TEST_MAIN_END();
+}
