@@ -220,6 +220,8 @@ typedef struct fmb_scenario {
   char (*columns)[FMB_NAME_MAX];
   int *column_lines; /* [n_columns] the line of each name of columns:, for messages */
   int mission_line;  /* line of the optional `mission:` section, 0 if none (flexmb/mission.h) */
+  double *act_command; /* [nact] the actuators' commands of `actuators:`, held from the start
+                        * (fmb_data_act); NULL: none given */
   /* What the loader accepted but doubts (an angle of 60 rad: meant theta1_deg?), each located
    * like an error (file, line, where, message; status FMB_OK). The library never prints
    * them: the CLI writes them to stderr as "flexmb: warning: ...". */

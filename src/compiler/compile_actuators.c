@@ -48,6 +48,25 @@ static fmb_status compile_wheel(fmbi_compile *c, const fmb_actuator_spec *s, fmb
                              "coulomb_band of wheel '%s' must be finite and > 0 with Coulomb "
                              "friction, got %g",
                              s->name, s->coulomb_band);
+  /* an axisymmetric rotor with its centroid on the axis: its spin then changes neither its
+   * inertia nor its centroid, so the dynamics do not depend on its angle (the health monitor
+   * leaves its spin out of the rotation per step, run_health.c) */
+  const fmbi_body *rb = &m->body[j];
+  const double *ax = h->axis; /* in the rotor's frame */
+  double Ja[3], ct[3];
+  m3_mulv(Ja, rb->J0, ax);
+  double ia = v3_dot(ax, Ja), It = 0.5 * (m3_trace(rb->J0) - ia);
+  double dev = 0, scale = fabs(ia) + fabs(It);
+  for (int r = 0; r < 3; r++)
+    for (int q = 0; q < 3; q++)
+      dev = fmax(dev, fabs(rb->J0[3 * r + q] - (It * (r == q) + (ia - It) * ax[r] * ax[q])));
+  v3_cross(ct, ax, rb->S0);
+  if (dev > 1e-9 * scale || v3_dot(ct, ct) > 1e-18 * rb->mass * rb->mass)
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "wheel '%s': its rotor (body '%s') must be symmetric about its axis "
+                             "with its centroid on it (inertia J a a^T + J_t (E - a a^T) about "
+                             "the hinge point, as fmb_model_spec_add_wheel makes it)",
+                             s->name, rb->name);
   a->hinge = j;
   a->body = h->parent;
   a->yoff = h->yoff;

@@ -98,6 +98,13 @@ double fmb_model_actuator_inertia(const fmb_model *m, int k) {
   return in_range(m, k) ? m->act[k].inertia : 0;
 }
 
+int fmbi_model_is_rotor(const fmb_model *m, int j) {
+  for (int k = 0; k < m->nact; k++)
+    if (m->act[k].type == FMB_ACTUATOR_WHEEL && m->act[k].hinge == j)
+      return 1;
+  return 0;
+}
+
 double *fmb_data_act(fmb_data *d) {
   return d->act_cmd;
 }

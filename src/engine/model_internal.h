@@ -194,6 +194,9 @@ fmb_status fmbi_data_add_ctrl(const fmb_model *m, fmb_data *d, double t, fmb_err
 fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const double *yd,
                                 fmb_error *err);
 void fmbi_actuators_friction(const fmb_model *m, fmb_data *d, const double *yd);
+/* 1 if body j is a wheel's rotor (axisymmetric, its centroid on its axis: the compiler checks
+ * it), whose spin the dynamics do not depend on. */
+int fmbi_model_is_rotor(const fmb_model *m, int j);
 
 /* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
  * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */

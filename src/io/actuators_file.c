@@ -10,6 +10,7 @@
 #include "flexmb/files.h"
 #include "io/actuators_file.h"
 #include "io/yaml_fields.h"
+#include "io/yaml_read.h"
 #include "util/errors.h"
 
 /* grow an array of *n elements of size bytes by one zeroed element; NULL when out of memory */
@@ -125,6 +126,52 @@ fmb_status fmbi_actuators_read(const fmbi_yaml *y, struct fy_node *root, fmb_mod
       return st;
     w.line = iline;
     if ((st = fmb_model_spec_add_wheel(spec, &w, y->err)))
+      return st;
+  }
+  return FMB_OK;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * The scenario's actuators: section
+ * ---------------------------------------------------------------------------------------- */
+
+static const char *actuator_next(int i, void *user) {
+  const fmb_model *m = user;
+  return fmb_model_actuator_name(m, i);
+}
+
+fmb_status fmbi_scenario_read_actuators(const fmbi_yaml *y, struct fy_node *root,
+                                        fmb_scenario *sc) {
+  int line = 0;
+  struct fy_node *map = fmbi_yaml_get(root, "actuators", &line);
+  if (!map)
+    return FMB_OK;
+  const fmb_model *m = sc->model;
+  fmb_status st = fmbi_yaml_map(y, map, line, "", "actuators");
+  if (st)
+    return st;
+  int na = fmb_model_nact(m);
+  if (!(sc->act_command = calloc((size_t)(na > 0 ? na : 1), sizeof *sc->act_command)))
+    return fmbi_yaml_fail(y, FMB_ERR_NOMEM, line, "actuators", "out of memory");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while ((p = fy_node_mapping_iterate(map, &it))) {
+    struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
+    int kline = fmbi_yaml_line(k, line);
+    char key[FMB_NAME_MAX], where[FMB_NAME_MAX + 16];
+    if ((st = fmbi_yaml_string(y, k, kline, "actuators", "key", key, sizeof key)))
+      return st;
+    snprintf(where, sizeof where, "actuators.%s", key);
+    int a = fmb_model_find_actuator(m, key);
+    if (a < 0) {
+      const char *close = fmb_suggest(key, actuator_next, (void *)m);
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, kline, "actuators",
+                            "'%s' is not an actuator of model %s%s%s%s", key, fmb_model_name(m),
+                            close ? " (did you mean '" : " (it has none of that name",
+                            close ? close : "", close ? "'?)" : ")");
+    }
+    if ((st = fmbi_yaml_number(y, v, fmbi_yaml_line(v, kline), where, "command",
+                               &sc->act_command[a])))
       return st;
   }
   return FMB_OK;

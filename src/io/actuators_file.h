@@ -12,4 +12,11 @@ const fmbi_field *const *fmbi_actuators_tables(void);
  * revolute hinge of its body and an actuator (fmb_model_spec_add_wheel). */
 fmb_status fmbi_actuators_read(const fmbi_yaml *y, struct fy_node *root, fmb_model_spec *spec);
 
+/* The scenario's actuators: section, if any (after the model): a mapping of actuator names to
+ * commands, numbers held from the start, into sc->act_command (a wheel's motor torque, N m);
+ * an unknown name with the closest actuator's. */
+struct fmb_scenario;
+fmb_status fmbi_scenario_read_actuators(const fmbi_yaml *y, struct fy_node *root,
+                                        struct fmb_scenario *sc);
+
 #endif

@@ -12,6 +12,7 @@
 #include "io/csv.h"
 #include "io/input_files.h"
 #include "io/load_options.h"
+#include "io/actuators_file.h"
 #include "io/scenario_read.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
@@ -49,6 +50,7 @@ static const fmbi_field scenario_fields[] = {
     FMB_SECTION("initial", "coordinates and rates by name"),
     FMB_SECTION("inputs", "signals on hinges and bodies"),
     FMB_SECTION("prescribed", "coordinates whose motion is imposed"),
+    FMB_SECTION("actuators", "the actuators' held commands by name (actuators_file.c)"),
     FMB_SECTION("mission", "a mission run (mission_file.c)"),
     FMB_FIELDS_END};
 
@@ -112,6 +114,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->state0);
   free(sc->columns);
   free(sc->column_lines);
+  free(sc->act_command);
   free(sc->warnings);
   fmb_file_list_free(sc->inputs);
   fmbi_load_options_release(&sc->load);
@@ -979,7 +982,7 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
                           "a mission scenario prescribes through its mission: section");
   if (n && (st = fmbi_scenario_read_prescribed(y, n, line, sc)))
     return st;
-  return FMB_OK;
+  return fmbi_scenario_read_actuators(y, root, sc); /* actuators_file.c */
 }
 
 static void scenario_destroy(void *sc) {

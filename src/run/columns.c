@@ -12,6 +12,8 @@
 
 static const char *const xyz[3] = {"x", "y", "z"};
 static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
+/* a wheel's columns: <name>_speed (rad/s, relative to its body), _h (N m s), _torque (N m) */
+static const char *const wheel_cols[3] = {"speed", "h", "torque"};
 
 static const struct {
   const char *name;
@@ -68,6 +70,9 @@ int fmbi_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *
     if (fmbi_hinge_one_dof(&m->hinge[j])) /* a torque (N m) or, prismatic, a force (N) */
       ADD(FMB_COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
           m->coord_name[m->hinge[j].yoff]);
+  for (int k = 0; k < m->nact; k++)
+    for (int q = 0; q < 3; q++)
+      ADD(FMB_COL_ACT, 3 * k + q, "%.*s_%s", FMB_NAME_MAX - 8, m->act[k].name, wheel_cols[q]);
 #undef ADD
   return c;
 }
@@ -104,6 +109,13 @@ int fmbi_column_resolve(const fmb_model *m, const char *name, int *kind, int *id
     return *kind = FMB_COL_TAU, *idx = iy, 1;
   if (fmbi_column_parse_vector(name, kind, idx))
     return *kind != FMB_COL_EEP || m->has_ee;
+  for (int a = 0; a < m->nact; a++) {
+    size_t len = strlen(m->act[a].name);
+    if (!strncmp(name, m->act[a].name, len) && name[len] == '_')
+      for (int q = 0; q < 3; q++)
+        if (!strcmp(name + len + 1, wheel_cols[q]))
+          return *kind = FMB_COL_ACT, *idx = 3 * a + q, 1;
+  }
   if (!strncmp(name, "tip", 3))
     for (int b = 0; b < m->n; b++)
       if (m->body[b].has_tip) {
@@ -154,6 +166,10 @@ double fmbi_column_value(const fmb_model *m, const fmb_data *d, const fmb_output
     return idx < 3 ? o->ee_pos[idx] : o->ee_euler[idx - 3];
   case FMB_COL_TIP:
     return fmb_data_tip_deflection(m, d, idx);
+  case FMB_COL_ACT: /* the torque as the last evaluation of the inputs applied it */
+    return idx % 3 == 0   ? fmb_data_wheel_speed(m, d, idx / 3)
+           : idx % 3 == 1 ? fmb_data_wheel_momentum(m, d, idx / 3)
+                          : fmb_data_act_applied(d, idx / 3);
   default:
     return 0;
   }
@@ -218,10 +234,12 @@ fmb_status fmb_column_value(const fmb_model *m, fmb_data *d, const char *name, d
     *value = d->tau[idx];
     return FMB_OK;
   }
+  if (kind == FMB_COL_ACT) /* the actuators' torques at d's state */
+    fmbi_run_input_torques(m, d);
   fmb_outputs o;
   memset(&o, 0, sizeof o);
   if (kind != FMB_COL_T && kind != FMB_COL_Y && kind != FMB_COL_YD && kind != FMB_COL_EULER &&
-      kind != FMB_COL_TIP && (st = fmb_outputs_eval(m, d, &o, err)) != FMB_OK)
+      kind != FMB_COL_TIP && kind != FMB_COL_ACT && (st = fmb_outputs_eval(m, d, &o, err)) != FMB_OK)
     return st;
   *value = fmbi_column_value(m, d, &o, kind, idx);
   return FMB_OK;

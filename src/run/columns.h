@@ -24,6 +24,7 @@ enum {
   FMB_COL_TIP,   /* tip deflection of body idx */
   FMB_COL_TAU,   /* hinge torque of coordinate idx: the driver's own (inputs, control law) */
   FMB_COL_EULER, /* x-y-z Euler angle of a quaternion hinge (idx = 3 hinge + k), computed */
+  FMB_COL_ACT,   /* actuator k's: idx = 3 k + 0 a wheel's speed, 1 its momentum, 2 its torque */
   FMB_COL_STANDARD_END
 };
 

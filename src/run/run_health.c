@@ -59,6 +59,8 @@ static void warn(fmb_health_report *h, int *flag, const char *fmt, double v, dou
 static double max_body_rate(const fmb_model *m, const fmb_data *d) {
   double w = 0;
   for (int j = 0; j < m->n; j++) {
+    if (m->nact > 0 && fmbi_model_is_rotor(m, j))
+      continue; /* a wheel: its spin is its body's rate plus what the dynamics do not see */
     const double *om = d->V + m->body[j].voff + 3;
     w = fmax(w, sqrt(om[0] * om[0] + om[1] * om[1] + om[2] * om[2]));
   }

@@ -191,6 +191,8 @@ void fmbi_run_input_torques(const fmb_model *m, fmb_data *d) {
   if (d->input)
     d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
   fmbi_data_add_ctrl(m, d, d->t, NULL); /* what the dynamics apply: callback + ctrl */
+  if (m->nact > 0)                      /* and the actuators' (their torques kept in d) */
+    fmbi_actuators_apply(m, d, d->t, d->state + m->nq, NULL);
 }
 
 fmb_status fmbi_run_output_row(fmbi_run_output *out, fmbi_run *r, fmb_error *err) {
@@ -209,10 +211,11 @@ fmb_status fmbi_run_output_row(fmbi_run_output *out, fmbi_run *r, fmb_error *err
     const fmbi_run_col *col = &out->cols[c];
     double v;
     if (r->hooks->value && r->hooks->value(r, col, &v, r->user)) {
-    } else if (col->kind == FMB_COL_TAU) {
+    } else if (col->kind == FMB_COL_TAU || col->kind == FMB_COL_ACT) {
       if (!tau_done)
         fmbi_run_input_torques(r->m, r->d), tau_done = 1;
-      v = r->d->tau[col->idx];
+      v = col->kind == FMB_COL_TAU ? r->d->tau[col->idx]
+                                   : fmbi_column_value(r->m, r->d, o, col->kind, col->idx);
     } else {
       v = fmbi_column_value(r->m, r->d, o, col->kind, col->idx);
     }

@@ -17,6 +17,8 @@ static fmb_status plain_setup(fmbi_run *r, void *user, fmb_error *err) {
   const fmb_scenario *sc = user;
   fmb_data *d = fmbi_run_data(r);
   fmb_data_set_input(d, fmb_scenario_inputs, user);
+  for (int k = 0; sc->act_command && k < fmb_model_nact(sc->model); k++)
+    fmb_data_act(d)[k] = sc->act_command[k]; /* the actuators' held commands */
   if (sc->n_prescribed == 0)
     return FMB_OK;
   /* prescribed motion (scenario_prescribed.c): the reduced solve of the engine */

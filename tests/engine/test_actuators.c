@@ -313,6 +313,10 @@ static void test_refusals(void) {
   CHECK(fmb_model_compile(sp, &err) == NULL);
   CHECK(strstr(err.msg, "nohinge") != NULL);
   snprintf(sp->actuators[0].hinge, FMB_NAME_MAX, "rw1");
+  sp->bodies[1].inertia[0] += 0.01; /* no longer symmetric about its axis */
+  CHECK(fmb_model_compile(sp, &err) == NULL);
+  CHECK(strstr(err.msg, "symmetric") != NULL);
+  sp->bodies[1].inertia[0] -= 0.01;
   fmb_model *m = fmb_model_compile(sp, &err);
   CHECK(m != NULL);
   fmb_model_spec_free(sp);
