@@ -151,6 +151,7 @@ set(FLEXMB_SOURCES
   src/run/run_books.c
   src/run/run_core.c
   src/run/run_health.c
+  src/run/run_actuators.c
   src/run/data_health.c
   src/run/joint_limits.c
   src/run/run_options.c

@@ -172,6 +172,8 @@ static fmb_status sample(fmbi_run *r, long k, fmb_error *err) {
   if (h->before_sample && (st = h->before_sample(r, k, r->user, err)) != FMB_OK)
     return st;
   int row = (k % r->every == 0) || (k == r->nsteps);
+  if (r->act)
+    fmbi_run_act_sample(r, k);
   const fmb_outputs *o;
   if (row || h->outputs_every_sample) {
     if ((st = fmbi_run_outputs(r, &o, err)) != FMB_OK)
@@ -337,6 +339,8 @@ fmb_status fmbi_run_execute(const fmbi_run_base *base, const fmb_run_options *op
   double t0 = fmb_now_s();
   long k0 = 0;
   if (st == FMB_OK)
+    st = fmbi_run_act_init(&r, err);
+  if (st == FMB_OK)
     st = setup(&r, opt, csv_path, &k0, err);
   if (st == FMB_OK && opt && opt->on_start)
     opt->on_start(rep, opt->on_start_user);
@@ -356,5 +360,6 @@ fmb_status fmbi_run_execute(const fmbi_run_base *base, const fmb_run_options *op
   st = fmbi_run_output_finish(&r.out, &r, st, err);
   fmb_stepper_free(r.stp);
   fmb_data_free(r.d_own);
+  fmbi_run_act_free(&r);
   return st;
 }

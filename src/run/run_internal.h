@@ -118,6 +118,15 @@ struct fmbi_run {
   fmb_vtk_writer *vtk;
   int vtk_every;
   long rows_seen;
+  struct fmbi_run_act *act; /* the actuators' bookkeeping (run_actuators.c), NULL: none */
 };
+
+/* The actuators' bookkeeping (run_actuators.c): made for the run's model (none without
+ * actuators), kept at every sample k, written as the summary's "actuators", freed. */
+typedef struct fmbi_run_act fmbi_run_act;
+fmb_status fmbi_run_act_init(fmbi_run *r, fmb_error *err);
+void fmbi_run_act_sample(fmbi_run *r, long k);
+void fmbi_run_act_write(const fmbi_run *r, FILE *fp);
+void fmbi_run_act_free(fmbi_run *r);
 
 #endif

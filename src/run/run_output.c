@@ -319,6 +319,7 @@ static fmb_status write_summary(const fmbi_run *r, const char *path, fmb_error *
   write_joint_events(fp, "joint_limits", rep->health.joint_limits, rep->health.n_joint_limits, 0);
   write_joint_events(fp, "effort_exceeded", rep->health.effort_exceeded,
                      rep->health.n_effort_exceeded, 1);
+  fmbi_run_act_write(r, fp);
   write_overrides(fp, r->base->overrides);
   if (r->hooks->summary)
     r->hooks->summary(r, fp, r->user);

@@ -1,0 +1,85 @@
+/* The actuators' bookkeeping of a run (docs/gnc.md "Actuators"): at every sample, each wheel's
+ * speed, momentum and saturation at the state reached, summed into the summary's
+ * "actuators" list: the peak speed and momentum, the time spent saturated (torque, speed:
+ * the steps whose end found the wheel saturated, dt each) and the first time it was. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "engine/model_internal.h"
+#include "run/run_internal.h"
+#include "util/json.h"
+
+struct fmbi_run_act {
+  int n;
+  struct {
+    double peak_speed, t_peak_speed, peak_h, t_peak_h, t_sat_torque, t_sat_speed, first_sat;
+  } w[];
+};
+
+fmb_status fmbi_run_act_init(fmbi_run *r, fmb_error *err) {
+  int n = r->m->nact;
+  if (n == 0)
+    return FMB_OK;
+  r->act = calloc(1, sizeof *r->act + (size_t)n * sizeof r->act->w[0]);
+  if (!r->act)
+    return fmb_errorf(err, FMB_ERR_NOMEM, NULL, 0, "actuators", "out of memory");
+  r->act->n = n;
+  for (int k = 0; k < n; k++)
+    r->act->w[k].first_sat = -1;
+  return FMB_OK;
+}
+
+void fmbi_run_act_sample(fmbi_run *r, long k) {
+  const fmb_model *m = r->m;
+  fmbi_run_act *a = r->act;
+  if (!a || m->nact != a->n)
+    return;
+  fmbi_run_input_torques(m, r->d); /* the actuators' saturation at this state */
+  double t = r->d->t, dt = k > 0 ? r->dt : 0;
+  for (int i = 0; i < a->n; i++) {
+    double w = fabs(fmb_data_wheel_speed(m, r->d, i)),
+           h = fabs(fmb_data_wheel_momentum(m, r->d, i));
+    int sat = fmb_data_act_saturation(r->d, i);
+    if (w > a->w[i].peak_speed)
+      a->w[i].peak_speed = w, a->w[i].t_peak_speed = t;
+    if (h > a->w[i].peak_h)
+      a->w[i].peak_h = h, a->w[i].t_peak_h = t;
+    if (sat & FMB_ACT_SAT_TORQUE)
+      a->w[i].t_sat_torque += dt;
+    if (sat & FMB_ACT_SAT_SPEED)
+      a->w[i].t_sat_speed += dt;
+    if (sat && a->w[i].first_sat < 0)
+      a->w[i].first_sat = t;
+  }
+}
+
+void fmbi_run_act_write(const fmbi_run *r, FILE *fp) {
+  const fmbi_run_act *a = r->act;
+  if (!a)
+    return;
+  fprintf(fp, "  \"actuators\": [");
+  for (int i = 0; i < a->n; i++) {
+    fprintf(fp, "%s{\"name\": ", i ? ", " : "");
+    fmb_json_write_string(fp, fmb_model_actuator_name(r->base->model, i));
+    const char *keys[] = {"peak_speed_rad_s",  "t_peak_speed_s",     "peak_momentum_Nms",
+                          "t_peak_momentum_s", "torque_saturated_s", "speed_saturated_s"};
+    double v[] = {a->w[i].peak_speed, a->w[i].t_peak_speed, a->w[i].peak_h,
+                  a->w[i].t_peak_h,   a->w[i].t_sat_torque, a->w[i].t_sat_speed};
+    for (int q = 0; q < 6; q++) {
+      fprintf(fp, ", \"%s\": ", keys[q]);
+      fmbi_json_write_number(fp, v[q]);
+    }
+    fprintf(fp, ", \"first_saturation_s\": ");
+    if (a->w[i].first_sat < 0)
+      fprintf(fp, "null");
+    else
+      fmbi_json_write_number(fp, a->w[i].first_sat);
+    fprintf(fp, "}");
+  }
+  fprintf(fp, "],\n");
+}
+
+void fmbi_run_act_free(fmbi_run *r) {
+  free(r->act);
+  r->act = NULL;
+}
