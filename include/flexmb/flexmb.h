@@ -207,19 +207,25 @@ typedef struct fmb_geom {
  * both named after the wheel, and this entry; the compiler finds the hinge by name. */
 typedef enum fmb_actuator_type {
   FMB_ACTUATOR_WHEEL = 0, /* motor torque on a rotor's hinge, its reaction on the body */
+  FMB_ACTUATOR_MOTOR = 1, /* a joint's geared motor: its torque, its rotor's inertia reflected */
 } fmb_actuator_type;
 typedef struct fmb_actuator_spec {
   char name[FMB_NAME_MAX];
   fmb_actuator_type type;
-  char body[FMB_NAME_MAX];  /* wheel: the body it sits on */
-  char hinge[FMB_NAME_MAX]; /* wheel: its rotor's revolute hinge (the wheel's name) */
-  double pos[3];            /* wheel: its centre in the body frame (m) */
-  double axis[3];           /* wheel: its spin axis in the body frame (unit) */
-  double inertia;           /* wheel: the rotor's axial inertia (kg m^2) */
+  char body[FMB_NAME_MAX];   /* wheel: the body it sits on */
+  char hinge[FMB_NAME_MAX];  /* wheel: its rotor's revolute hinge (the wheel's name); motor:
+                              * the revolute joint it drives */
+  double pos[3];             /* wheel: its centre in the body frame (m) */
+  double axis[3];            /* wheel: its spin axis in the body frame (unit) */
+  double inertia;            /* wheel: the rotor's axial inertia (kg m^2) */
   double inertia_transverse; /* wheel: about a diameter (kg m^2); 0: a thin disc's, inertia/2 */
   double mass;               /* wheel: the rotor's mass (kg, > 0: it moves on its hinge) */
-  double torque_max;         /* wheel: largest |motor torque| (N m); 0: none */
-  double speed_max;          /* wheel: largest |speed| relative to its body (rad/s); 0: none */
+  double gear;               /* motor: the gear ratio N (rotor speed / joint speed), >= 1 */
+  double rotor_inertia;      /* motor: its rotor's axial inertia J_r (kg m^2): N^2 J_r is
+                              * added to the joint's axial inertia (MuJoCo's armature) */
+  double torque_max;         /* largest |torque| (N m; a motor's at the joint); 0: none */
+  double speed_max;          /* largest |speed| (rad/s; a wheel's relative to its body, a
+                              * motor's the joint's); 0: none */
   double viscous;            /* wheel: viscous friction c (N m s/rad): -c w */
   double coulomb;            /* wheel: Coulomb friction (N m): -T_c tanh(w / band) */
   double coulomb_band;       /* wheel: the speed band of the Coulomb smoothing (rad/s) */
@@ -706,7 +712,8 @@ FMB_API void fmb_model_actuator_axis(const fmb_model *m, int k, double axis[3]);
 FMB_API double fmb_model_actuator_inertia(const fmb_model *m, int k);
 
 /* [nact] the held commands, one per actuator (a wheel: its motor torque, N m, positive about
- * its axis, driving the rotor; its reaction turns the body the other way). Zeroed at
+ * its axis, driving the rotor; its reaction turns the body the other way; a motor: the torque
+ * on its joint, N m, the gear's output). Zeroed at
  * fmb_data_create; read at every right-hand-side evaluation until written again, like
  * fmb_data_ctrl, and added to it. A non-finite command is refused by the next evaluation. */
 FMB_API double *fmb_data_act(fmb_data *d);
@@ -714,11 +721,15 @@ FMB_API double *fmb_data_act(fmb_data *d);
  * torque after the limits), the friction it lost (N m) and its saturation, a sum of
  * FMB_ACT_SAT_* (0: none). */
 enum { FMB_ACT_SAT_TORQUE = 1, FMB_ACT_SAT_SPEED = 2 };
+/* The speed limit's band: a torque driving |speed| up falls linearly from full at
+ * (1 - FMB_ACT_SPEED_BAND) speed_max to 0 at speed_max (speed-saturated there). */
+#define FMB_ACT_SPEED_BAND 0.01
 FMB_API double fmb_data_act_applied(const fmb_data *d, int k);
 FMB_API double fmb_data_act_friction(const fmb_data *d, int k);
 FMB_API int fmb_data_act_saturation(const fmb_data *d, int k);
-/* Wheel k's speed relative to its body (rad/s, its hinge rate) and its axial angular momentum
- * h = J (w + a . omega_body) (N m s), at the state of d (after an evaluation or a step). */
+/* Actuator k's speed (rad/s, its hinge rate: a wheel's relative to its body, a motor's
+ * joint's) and a wheel's axial angular momentum h = J (w + a . omega_body) (N m s; 0 for
+ * other actuators), at the state of d (after an evaluation or a step). */
 FMB_API double fmb_data_wheel_speed(const fmb_model *m, const fmb_data *d, int k);
 FMB_API double fmb_data_wheel_momentum(const fmb_model *m, const fmb_data *d, int k);
 

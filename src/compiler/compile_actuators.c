@@ -80,6 +80,52 @@ static fmb_status compile_wheel(fmbi_compile *c, const fmb_actuator_spec *s, fmb
   return FMB_OK;
 }
 
+/* A joint motor: its joint a revolute hinge of the model with no other motor, gear >= 1,
+ * rotor inertia >= 0; N^2 J_r goes into the hinge's armature. */
+static fmb_status compile_motor(fmbi_compile *c, const fmb_actuator_spec *s, fmbi_actuator *a) {
+  fmb_model *m = c->m;
+  int j = fmb_model_find_hinge(m, s->hinge);
+  if (j < 0 || m->hinge[j].type != FMB_HINGE_REVOLUTE)
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "motor '%s' names joint '%s', which is %s (a motor drives a revolute "
+                             "joint)",
+                             s->name, s->hinge, j < 0 ? "no hinge of the model" : "not revolute");
+  fmbi_hinge *h = &m->hinge[j];
+  fmb_status st;
+  if ((st = check_nonneg(c, s, "torque_max", s->torque_max)) ||
+      (st = check_nonneg(c, s, "speed_max", s->speed_max)) ||
+      (st = check_nonneg(c, s, "viscous", s->viscous)) ||
+      (st = check_nonneg(c, s, "coulomb", s->coulomb)) ||
+      (st = check_nonneg(c, s, "rotor_inertia", s->rotor_inertia)))
+    return st;
+  if (!(isfinite(s->gear) && s->gear >= 1))
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "gear of motor '%s' must be finite and >= 1, got %g", s->name,
+                             s->gear);
+  if (s->coulomb > 0 && !(isfinite(s->coulomb_band) && s->coulomb_band > 0))
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "coulomb_band of motor '%s' must be finite and > 0 with Coulomb "
+                             "friction, got %g",
+                             s->name, s->coulomb_band);
+  a->hinge = j;
+  a->body = h->parent;
+  a->yoff = h->yoff;
+  m3_mulv(a->axis, h->D0, h->axis);
+  a->inertia = s->rotor_inertia;
+  a->torque_max = s->torque_max;
+  a->speed_max = s->speed_max;
+  a->viscous = s->viscous;
+  a->coulomb = s->coulomb;
+  a->band = s->coulomb > 0 ? s->coulomb_band : 1;
+  for (int k = 0; &m->act[k] != a; k++) /* one actuator per joint */
+    if (m->act[k].hinge == j)
+      return fmbi_compile_fail(c, s->line, s->name,
+                               "motor '%s': joint '%s' has another actuator ('%s')", s->name,
+                               s->hinge, m->act[k].name);
+  h->armature = s->gear * s->gear * s->rotor_inertia;
+  return FMB_OK;
+}
+
 fmb_status fmbi_compile_actuators(fmbi_compile *c) {
   const fmb_model_spec *s = c->spec;
   fmb_model *m = c->m;
@@ -95,10 +141,13 @@ fmb_status fmbi_compile_actuators(fmbi_compile *c) {
                                as->name);
     snprintf(a->name, sizeof a->name, "%s", as->name);
     a->type = as->type;
-    if (as->type != FMB_ACTUATOR_WHEEL)
+    if (as->type == FMB_ACTUATOR_WHEEL)
+      st = compile_wheel(c, as, a);
+    else if (as->type == FMB_ACTUATOR_MOTOR)
+      st = compile_motor(c, as, a);
+    else
       return fmbi_compile_fail(c, as->line, as->name, "actuator '%s': unknown type %d", as->name,
                                (int)as->type);
-    st = compile_wheel(c, as, a);
   }
   return st;
 }

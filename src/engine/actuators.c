@@ -7,7 +7,9 @@
  * Jourdain's principle the hinge force u acts on the rotor about the axis and, reacting, on
  * the body by -u about it (an internal torque pair: the system's angular momentum is kept,
  * and its power u w is input work). The command is clipped to |u| <= torque_max, and refused
- * (u = 0) when it would drive |w| beyond speed_max: at the limit the wheel only slows. The
+ * when it would drive |w| beyond speed_max: the torque driving outward falls linearly from
+ * full at (1 - FMB_ACT_SPEED_BAND) speed_max to 0 at speed_max, so the speed never passes the
+ * limit by the motor's torque and the right-hand side stays continuous. The
  * friction T_f = c w + T_c tanh(w / band) acts on the same coordinate beside u, as the
  * joint damping -c q̇ does: it is no input but dissipation, booked in work_damping (its
  * power T_f w >= 0). The smoothing keeps the right-hand side smooth for the fixed-step
@@ -37,8 +39,11 @@ fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const
       u = copysign(a->torque_max, u);
       sat |= FMB_ACT_SAT_TORQUE;
     }
-    if (a->speed_max > 0 && fabs(w) >= a->speed_max && u * w > 0) {
-      u = 0; /* refused: it would drive the wheel beyond its speed limit */
+    double band = FMB_ACT_SPEED_BAND * a->speed_max;
+    if (a->speed_max > 0 && fabs(w) > a->speed_max - band && u * w > 0) {
+      /* refused near the limit: the torque driving outward falls linearly to 0 over the last
+       * band below speed_max (continuous in the state, for the Runge-Kutta stages) */
+      u *= fmax(0.0, (a->speed_max - fabs(w)) / band);
       sat |= FMB_ACT_SAT_SPEED;
     }
     if (u != 0)
@@ -58,6 +63,17 @@ void fmbi_actuators_friction(const fmb_model *m, fmb_data *d, const double *yd) 
     p += f * yd[m->act[k].yoff];
   }
   d->act_pdamp = p;
+}
+
+/* A motor's rotor turning at N q̇ about the joint axis has the kinetic energy 1/2 J_r (N q̇)^2
+ * when its own carrier's rotation is neglected beside N q̇ (N >> 1): by Lagrange the joint's
+ * row of the mass matrix gains N^2 J_r on its diagonal (MuJoCo's armature), nothing else. */
+void fmbi_actuators_armature(const fmb_model *m, fmb_data *d) {
+  for (int k = 0; k < m->nact; k++)
+    if (m->act[k].type == FMB_ACTUATOR_MOTOR) {
+      int iy = m->act[k].yoff;
+      d->Z[(size_t)iy * (size_t)m->ny + (size_t)iy] += m->hinge[m->act[k].hinge].armature;
+    }
 }
 
 /* ------------------------------------------------------------------------------------------
@@ -125,7 +141,7 @@ double fmb_data_wheel_speed(const fmb_model *m, const fmb_data *d, int k) {
 /* h = J (w + a . omega_body): the rotor's axial angular momentum, from its own angular
  * velocity (inertial components, V's second triple) along its axis A_0j a */
 double fmb_data_wheel_momentum(const fmb_model *m, const fmb_data *d, int k) {
-  if (!in_range(m, k))
+  if (!in_range(m, k) || m->act[k].type != FMB_ACTUATOR_WHEEL)
     return 0;
   const fmbi_actuator *a = &m->act[k];
   int j = a->hinge;

@@ -85,12 +85,13 @@ static void add_shifted6(double *restrict Kp, int ldp, const double *restrict C,
  *   IaU = Ia u,  D = u . IaU,  u_j = tau - u . pa,
  *   Ir = Ia - IaU IaU^T / D (handed to add_shifted6 as Ia and the rank-one term),
  *   pr = pa + Ir beta + IaU u_j / D  with  Ir beta = Ia beta - IaU (IaU . beta) / D.
- * *Dinv = 1 / D. Returns -1 if D is not positive. */
+ * *Dinv = 1 / D. D starts at the hinge's armature (a motor's reflected rotor inertia N^2 J_r,
+ * on the diagonal of Z for the coordinate: 0 without one). Returns -1 if D is not positive. */
 static int backward_revolute_rigid(const double *restrict Ia, const double *restrict pa,
                                    const double *restrict u, const double *restrict beta,
-                                   double tau, double *restrict IaU, double *Dinv, double *uj,
-                                   double *restrict pr) {
-  double Ib[6], D = 0, us = tau, ib = 0;
+                                   double tau, double armature, double *restrict IaU, double *Dinv,
+                                   double *uj, double *restrict pr) {
+  double Ib[6], D = armature, us = tau, ib = 0;
   for (int r = 0; r < 6; r++) {
     const double *row = Ia + 6 * r;
     double x = row[0] * u[0] + row[1] * u[1] + row[2] * u[2] + row[3] * u[3] + row[4] * u[4] +
@@ -261,7 +262,8 @@ static int inward_condensed_flexible(const fmb_model *m, fmb_data *d, int j, han
     return -1;
   for (int r = 0; r < 6; r++)
     u6[r] = U[r * nyj];
-  if (backward_revolute_rigid(Ip, pp6, u6, beta, d->fey[h->yoff], IaU, &Dinv, u, o->pr) != 0)
+  if (backward_revolute_rigid(Ip, pp6, u6, beta, d->fey[h->yoff], h->armature, IaU, &Dinv, u,
+                              o->pr) != 0)
     return -1;
   L[0] = Dinv; /* 1 / D for the single revolute coordinate */
   o->Ir6 = Ip, o->Irank = IaU, o->Irank_inv = Dinv;
@@ -276,8 +278,8 @@ static int inward_revolute_rigid(const fmb_model *m, fmb_data *d, int j, handove
   const double *Ia = d->Ia + m->moff[j];
   double Dinv;
   if (backward_revolute_rigid(Ia, d->pa + b->voff, d->U + m->uoff[j], d->beta + b->voff,
-                              d->fey[h->yoff], d->IaU + m->uoff[j], &Dinv, d->uj + h->yoff,
-                              o->pr) != 0)
+                              d->fey[h->yoff], h->armature, d->IaU + m->uoff[j], &Dinv,
+                              d->uj + h->yoff, o->pr) != 0)
     return -1;
   d->Dfac[d->dfoff[j]] = Dinv; /* 1 / D for a single coordinate */
   o->Ir6 = Ia, o->Irank = d->IaU + m->uoff[j], o->Irank_inv = Dinv;

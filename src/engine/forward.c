@@ -298,6 +298,8 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
       fmbi_stage_assemble(m, d);
     else
       fmbi_stage_assemble_composite(m, d);
+    if (m->nact > 0) /* the motors' reflected rotor inertia */
+      fmbi_actuators_armature(m, d);
     /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
     st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
   }
@@ -339,5 +341,7 @@ fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const
     fmbi_stage_assemble(m, d);
   else
     fmbi_stage_assemble_composite(m, d);
+  if (m->nact > 0)
+    fmbi_actuators_armature(m, d);
   return FMB_OK;
 }

@@ -80,7 +80,8 @@ typedef struct fmbi_hinge {
   double damping; /* viscous joint damping c: generalized force -c q̇ */
   int has_limits; /* position limits lower <= q <= upper kept (reported when left) */
   double lower, upper;
-  double effort; /* largest |generalized force| (0: none given) */
+  double effort;   /* largest |generalized force| (0: none given) */
+  double armature; /* a motor's reflected rotor inertia N^2 J_r on the coordinate (0: none) */
 } fmbi_hinge;
 
 /* 1 for a hinge with one coordinate of its own (revolute or prismatic): it takes the hinge
@@ -91,7 +92,8 @@ static inline int fmbi_hinge_one_dof(const fmbi_hinge *h) {
 
 /* A compiled actuator (actuators.c). A wheel: the motor torque on its hinge's coordinate yoff
  * (the rotor is the hinge's child, its body the parent), clipped to torque_max and refused
- * beyond speed_max; its friction viscous w + coulomb tanh(w / band) on the same coordinate. */
+ * beyond speed_max; its friction viscous w + coulomb tanh(w / band) on the same coordinate.
+ * A motor: the same on its joint's coordinate, its rotor's inertia in the hinge's armature. */
 typedef struct fmbi_actuator {
   char name[FMB_NAME_MAX];
   fmb_actuator_type type;
@@ -194,6 +196,9 @@ fmb_status fmbi_data_add_ctrl(const fmb_model *m, fmb_data *d, double t, fmb_err
 fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const double *yd,
                                 fmb_error *err);
 void fmbi_actuators_friction(const fmb_model *m, fmb_data *d, const double *yd);
+/* The motors' reflected rotor inertias (the hinges' armature) added to the diagonal of the
+ * assembled Z (the articulated path adds them to its D_j). */
+void fmbi_actuators_armature(const fmb_model *m, fmb_data *d);
 /* 1 if body j is a wheel's rotor (axisymmetric, its centroid on its axis: the compiler checks
  * it), whose spin the dynamics do not depend on. */
 int fmbi_model_is_rotor(const fmb_model *m, int j);

@@ -52,6 +52,11 @@ fmb_status fmb_outputs_eval(const fmb_model *m, fmb_data *d, fmb_outputs *out, f
     for (int i = 0; i < b->nmodes; i++)
       out->energy_elastic += 0.5 * b->omega[i] * b->omega[i] * a[i] * a[i];
   }
+  for (int k = 0; k < m->nact; k++) /* a motor's rotor: 1/2 N^2 J_r q̇^2 */
+    if (m->act[k].type == FMB_ACTUATOR_MOTOR) {
+      double qd = yd[m->act[k].yoff];
+      out->energy_kinetic += 0.5 * m->hinge[m->act[k].hinge].armature * qd * qd;
+    }
   out->work_input = d->state[nq + ny];
   out->work_damping = d->state[nq + ny + 1];
   if (m->n > 0) {

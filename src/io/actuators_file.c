@@ -70,6 +70,26 @@ fmb_status fmb_model_spec_add_wheel(fmb_model_spec *spec, const fmb_actuator_spe
 
 static const fmbi_field actuators_fields[] = {
     FMB_SECTION("wheels", "reaction wheels: rotor bodies on revolute hinges of their bodies"),
+    FMB_SECTION("motors", "joint motors: geared, their rotors' inertia reflected"), FMB_FIELDS_END};
+
+static const fmbi_field motor_fields[] = {
+    FMB_STRING(fmb_actuator_spec, "name", name, FMB_FIELD_REQUIRED, "the motor's name"),
+    FMB_STRING(fmb_actuator_spec, "joint", hinge, FMB_FIELD_REQUIRED,
+               "the revolute hinge it drives (its name or coordinate)"),
+    FMB_NUMBER(fmb_actuator_spec, "gear", gear, FMB_FIELD_POSITIVE, 0, "-",
+               "the gear ratio N, rotor speed / joint speed (default 1)"),
+    FMB_NUMBER(fmb_actuator_spec, "rotor_inertia", rotor_inertia, FMB_FIELD_NONNEG, 0, "kg m^2",
+               "its rotor's axial inertia J_r: N^2 J_r joins the joint's"),
+    FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, 0, "N m",
+               "largest joint torque, the command clipped to it (default 0: none)"),
+    FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, 0, "rad/s",
+               "largest joint speed: a torque driving beyond it is refused (default 0: none)"),
+    FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, 0, "N m s/rad",
+               "viscous friction c at the joint: -c q'"),
+    FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, 0, "N m",
+               "Coulomb friction T_c at the joint: -T_c tanh(q' / coulomb_band)"),
+    FMB_NUMBER(fmb_actuator_spec, "coulomb_band", coulomb_band, FMB_FIELD_POSITIVE, 0, "rad/s",
+               "the speed band of the Coulomb smoothing (default 0.1)"),
     FMB_FIELDS_END};
 
 static const fmbi_field wheel_fields[] = {
@@ -98,8 +118,33 @@ static const fmbi_field wheel_fields[] = {
     FMB_FIELDS_END};
 
 const fmbi_field *const *fmbi_actuators_tables(void) {
-  static const fmbi_field *const tables[] = {actuators_fields, wheel_fields, NULL};
+  static const fmbi_field *const tables[] = {actuators_fields, wheel_fields, motor_fields, NULL};
   return tables;
+}
+
+/* actuators.motors: each an actuator on a joint of the model (the compiler finds it) */
+static fmb_status read_motors(const fmbi_yaml *y, struct fy_node *sec, fmb_model_spec *spec) {
+  int line = 0, count = 0;
+  struct fy_node *seq = fmbi_yaml_get(sec, "motors", &line);
+  if (!seq)
+    return FMB_OK;
+  fmb_status st = fmbi_yaml_seq(y, seq, line, "actuators", "motors", &count);
+  for (int i = 0; st == FMB_OK && i < count; i++) {
+    struct fy_node *item = fmbi_yaml_item(seq, i);
+    int iline = fmbi_yaml_line(item, line);
+    char where[64];
+    snprintf(where, sizeof where, "actuators.motors[%d]", i);
+    fmb_actuator_spec a = {.type = FMB_ACTUATOR_MOTOR, .gear = 1, .coulomb_band = 0.1};
+    if ((st = fmbi_yaml_map(y, item, iline, where, "a motor")) ||
+        (st = fmbi_fields_read(y, item, iline, where, motor_fields, &a)))
+      return st;
+    a.line = iline;
+    fmb_actuator_spec *as = grow((void **)&spec->actuators, &spec->n_actuators, sizeof *as);
+    if (!as)
+      return fmbi_yaml_fail(y, FMB_ERR_NOMEM, iline, where, "out of memory");
+    *as = a;
+  }
+  return st;
 }
 
 fmb_status fmbi_actuators_read(const fmbi_yaml *y, struct fy_node *root, fmb_model_spec *spec) {
@@ -110,6 +155,8 @@ fmb_status fmbi_actuators_read(const fmbi_yaml *y, struct fy_node *root, fmb_mod
   fmb_status st;
   if ((st = fmbi_yaml_map(y, sec, line, "", "actuators")) ||
       (st = fmbi_fields_check_keys(y, sec, line, "actuators", actuators_fields)))
+    return st;
+  if ((st = read_motors(y, sec, spec)))
     return st;
   if (!(seq = fmbi_yaml_get(sec, "wheels", &wline)))
     return FMB_OK;

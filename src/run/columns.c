@@ -12,7 +12,8 @@
 
 static const char *const xyz[3] = {"x", "y", "z"};
 static const char *const pose[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
-/* a wheel's columns: <name>_speed (rad/s, relative to its body), _h (N m s), _torque (N m) */
+/* an actuator's columns: <name>_speed (rad/s; a wheel's relative to its body), _h (a wheel's
+ * momentum, N m s), _torque (N m, applied) */
 static const char *const wheel_cols[3] = {"speed", "h", "torque"};
 
 static const struct {
@@ -72,7 +73,8 @@ int fmbi_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *
           m->coord_name[m->hinge[j].yoff]);
   for (int k = 0; k < m->nact; k++)
     for (int q = 0; q < 3; q++)
-      ADD(FMB_COL_ACT, 3 * k + q, "%.*s_%s", FMB_NAME_MAX - 8, m->act[k].name, wheel_cols[q]);
+      if (q != 1 || m->act[k].type == FMB_ACTUATOR_WHEEL) /* a motor has no _h */
+        ADD(FMB_COL_ACT, 3 * k + q, "%.*s_%s", FMB_NAME_MAX - 8, m->act[k].name, wheel_cols[q]);
 #undef ADD
   return c;
 }
@@ -113,7 +115,8 @@ int fmbi_column_resolve(const fmb_model *m, const char *name, int *kind, int *id
     size_t len = strlen(m->act[a].name);
     if (!strncmp(name, m->act[a].name, len) && name[len] == '_')
       for (int q = 0; q < 3; q++)
-        if (!strcmp(name + len + 1, wheel_cols[q]))
+        if (!strcmp(name + len + 1, wheel_cols[q]) &&
+            (q != 1 || m->act[a].type == FMB_ACTUATOR_WHEEL))
           return *kind = FMB_COL_ACT, *idx = 3 * a + q, 1;
   }
   if (!strncmp(name, "tip", 3))
@@ -239,7 +242,8 @@ fmb_status fmb_column_value(const fmb_model *m, fmb_data *d, const char *name, d
   fmb_outputs o;
   memset(&o, 0, sizeof o);
   if (kind != FMB_COL_T && kind != FMB_COL_Y && kind != FMB_COL_YD && kind != FMB_COL_EULER &&
-      kind != FMB_COL_TIP && kind != FMB_COL_ACT && (st = fmb_outputs_eval(m, d, &o, err)) != FMB_OK)
+      kind != FMB_COL_TIP && kind != FMB_COL_ACT &&
+      (st = fmb_outputs_eval(m, d, &o, err)) != FMB_OK)
     return st;
   *value = fmbi_column_value(m, d, &o, kind, idx);
   return FMB_OK;

@@ -65,7 +65,10 @@ void fmbi_run_act_write(const fmbi_run *r, FILE *fp) {
                           "t_peak_momentum_s", "torque_saturated_s", "speed_saturated_s"};
     double v[] = {a->w[i].peak_speed, a->w[i].t_peak_speed, a->w[i].peak_h,
                   a->w[i].t_peak_h,   a->w[i].t_sat_torque, a->w[i].t_sat_speed};
+    int wheel = fmb_model_actuator_type(r->base->model, i) == FMB_ACTUATOR_WHEEL;
     for (int q = 0; q < 6; q++) {
+      if (!wheel && (q == 2 || q == 3))
+        continue; /* a motor has no momentum of its own */
       fprintf(fp, ", \"%s\": ", keys[q]);
       fmbi_json_write_number(fp, v[q]);
     }

@@ -14,6 +14,7 @@
  *     1e-12, on every computational path; the null space moves the wheels' speeds toward a
  *     target (w_i(t) = target (1 - exp(-k t / J))) while the base stays at rest. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "flexmb/files.h"
@@ -156,27 +157,30 @@ static void test_saturation(void) {
   fmb_data_free(d);
   fmb_model_free(m);
 
-  /* speed: 0.1 N m until 60 rad/s, reached at t_s */
-  double u = 0.1, wmax = 60, h = 0.01, ts = wmax / (u * (1 / JW + 1 / JZ));
+  /* speed: 0.1 N m toward 60 rad/s; full torque until w1 = (1 - band) w_max, reached at
+   * t1 = w1 / (u k), k = 1/J + 1/J_z; then dw/dt = u k (w_max - w) / delta (delta = band w_max),
+   * w = w_max - delta exp(-u k (t - t1) / delta): never beyond w_max */
+  double u = 0.1, wmax = 60, h = 0.01, kk = 1 / JW + 1 / JZ, delta = FMB_ACT_SPEED_BAND * wmax;
+  double t1 = (wmax - delta) / (u * kk);
   if (!(m = one_wheel(0, wmax, 0, 0)))
     return;
   d = fmb_data_create(m, NULL, NULL);
-  int iw = fmb_model_find_coord(m, "rw1");
   fmb_data_act(d)[0] = u;
   fmb_stepper *s = fmb_stepper_create(FMB_METHOD_GILL, fmb_model_nstate(m));
-  double t_first = -1, wpeak = 0;
-  for (long k = 0; k < 20000; k++) {
+  double t_first = -1, wpeak = 0, w_at = 0, t_at = ceil((t1 + 3) / h) * h;
+  for (long k = 1; k <= 20000; k++) {
     CHECK(fmb_step(m, d, s, h, NULL) == FMB_OK);
     double w = fmb_data_wheel_speed(m, d, 0);
     wpeak = fmax(wpeak, w);
     if (t_first < 0 && (fmb_data_act_saturation(d, 0) & FMB_ACT_SAT_SPEED))
       t_first = fmb_data_time(d);
+    if (fabs(fmb_data_time(d) - t_at) < 0.5 * h)
+      w_at = w;
   }
-  CHECK(t_first > 0);
-  CHECK(t_first >= ts && t_first <= ts + 2 * h);    /* the step after the one that crosses it */
-  CHECK(wpeak <= wmax + u * h * (1 / JW + 1 / JZ)); /* at most one step's gain beyond it */
-  CHECK(wpeak >= wmax);
-  CHECK_NEAR(fmb_data_state(d)[fmb_model_nq(m) + iw], wmax, u * h * (1 / JW + 1 / JZ));
+  CHECK(t_first >= t1 && t_first <= t1 + 2 * h); /* the step after the one that crosses w1 */
+  CHECK(wpeak < wmax);
+  CHECK_NEAR(w_at, wmax - delta * exp(-u * kk * (t_at - t1) / delta), 1e-6);
+  CHECK_NEAR(wpeak, wmax, 1e-12 * wmax);
   fmb_stepper_free(s);
   fmb_data_free(d);
   fmb_model_free(m);
@@ -331,11 +335,124 @@ static void test_refusals(void) {
   fmb_model_free(m);
 }
 
+/* A two-link arm on B0 (H1 about z at the origin, H2 about z at the end of link 1), a motor on
+ * joint `motor` (1 or 2) with gear N and rotor inertia jr; or, motor 0, the rotor a body
+ * welded to link 1 at H1 with the axial inertia jn (the rotor turning with the joint, N = 1). */
+static fmb_model *arm(int motor, double gear, double jr, double jn) {
+  int parent[3] = {0, 1, 1};
+  fmb_hinge_type type[3] = {FMB_HINGE_REVOLUTE, FMB_HINGE_REVOLUTE, FMB_HINGE_FIXED};
+  fmb_model_spec *sp = fmb_model_spec_tree(motor ? 2 : 3, parent, type, "(motor test)");
+  for (int i = 0; i < 2; i++) {
+    fmb_body_spec *b = &sp->bodies[i];
+    b->mass = 10 - 4 * i, b->com[0] = 0.5;
+    b->inertia[0] = 0.1, b->inertia[4] = 0.9 - 0.3 * i, b->inertia[8] = 0.9 - 0.2 * i;
+  }
+  sp->hinges[1].p[0] = 1.0;
+  if (!motor) { /* the rotor: a disc about z at link 1's origin, massless (welded) */
+    sp->bodies[2].inertia[0] = sp->bodies[2].inertia[4] = 0.5 * jn, sp->bodies[2].inertia[8] = jn;
+  } else {
+    sp->n_actuators = 1;
+    sp->actuators = calloc(1, sizeof *sp->actuators);
+    fmb_actuator_spec *a = sp->actuators;
+    snprintf(a->name, sizeof a->name, "m%d", motor);
+    snprintf(a->hinge, sizeof a->hinge, "H%d", motor);
+    a->type = FMB_ACTUATOR_MOTOR, a->gear = gear, a->rotor_inertia = jr, a->torque_max = 40;
+  }
+  return compile(sp);
+}
+
+static void accel(const fmb_model *m, fmb_assembly_kind as, const double *q, double *ydd) {
+  fmb_options o;
+  fmb_options_default(&o);
+  o.assembly = as;
+  fmb_data *d = fmb_data_create(m, &o, NULL);
+  double *s = fmb_data_state(d), ds[16];
+  int ny = fmb_model_ny(m);
+  for (int i = 0; i < 2 * ny; i++)
+    s[i] = q[i];
+  fmb_data_ctrl(d)[0] = 3, fmb_data_ctrl(d)[1] = -2;
+  if (fmb_model_nact(m) > 0)
+    fmb_data_act(d)[0] = 50; /* beyond torque_max: 40 */
+  CHECK(fmb_forward(m, d, 0, s, ds, NULL) == FMB_OK);
+  for (int i = 0; i < ny; i++)
+    ydd[i] = ds[ny + i];
+  fmb_data_free(d);
+}
+
+static void test_motor(void) {
+  double q[4] = {0.3, -0.7, 0.4, 1.1}, jn = 0.05, a[2], b[2], c[2];
+  /* on joint 1 (B0 its carrier): N = 1 and N = 10 with J_r = jn / N^2, against the rotor as a
+   * body welded to link 1; the rotor's torque 40 N m added to joint 1's 3 N m */
+  fmb_model *mb = arm(0, 1, 0, jn);
+  if (!mb)
+    return;
+  fmb_model *mb_ctrl = mb;
+  double qb[4] = {q[0], q[1], q[2], q[3]};
+  fmb_data *d = fmb_data_create(mb_ctrl, NULL, NULL);
+  double *s = fmb_data_state(d), ds[16];
+  for (int i = 0; i < 4; i++)
+    s[i] = qb[i];
+  fmb_data_ctrl(d)[0] = 3 + 40, fmb_data_ctrl(d)[1] = -2;
+  CHECK(fmb_forward(mb, d, 0, s, ds, NULL) == FMB_OK);
+  b[0] = ds[2], b[1] = ds[3];
+  fmb_data_free(d);
+  double gears[2] = {1, 10};
+  for (int g = 0; g < 2; g++) {
+    fmb_model *ma = arm(1, gears[g], jn / (gears[g] * gears[g]), 0);
+    if (!ma)
+      continue;
+    fmb_assembly_kind as[3] = {FMB_ASSEMBLY_ARTICULATED, FMB_ASSEMBLY_JOURDAIN,
+                               FMB_ASSEMBLY_COMPOSITE};
+    for (int p = 0; p < 3; p++) {
+      accel(ma, as[p], q, a);
+      for (int i = 0; i < 2; i++)
+        CHECK_NEAR(a[i], b[i], 1e-12 * fabs(b[i]));
+    }
+    fmb_model_free(ma);
+  }
+  fmb_model_free(mb);
+  /* without the armature the accelerations differ (the test sees the rotor) */
+  fmb_model *m0 = arm(1, 1, 0, 0);
+  if (m0) {
+    accel(m0, FMB_ASSEMBLY_ARTICULATED, q, c);
+    CHECK(fabs(c[0] - b[0]) > 1e-3 * fabs(b[0]));
+    fmb_model_free(m0);
+  }
+  /* on joint 2 (link 1 its moving carrier): every path agrees; the work-energy balance with
+   * the rotor's 1/2 N^2 J_r q̇^2 in the kinetic energy */
+  fmb_model *m2 = arm(2, 50, 2e-5, 0);
+  if (!m2)
+    return;
+  double r[2];
+  accel(m2, FMB_ASSEMBLY_JOURDAIN, q, r);
+  accel(m2, FMB_ASSEMBLY_ARTICULATED, q, a);
+  accel(m2, FMB_ASSEMBLY_COMPOSITE, q, c);
+  for (int i = 0; i < 2; i++) {
+    CHECK_NEAR(a[i], r[i], 1e-12 * fabs(r[i]));
+    CHECK_NEAR(c[i], r[i], 1e-12 * fabs(r[i]));
+  }
+  d = fmb_data_create(m2, NULL, NULL);
+  s = fmb_data_state(d);
+  for (int i = 0; i < 4; i++)
+    s[i] = q[i];
+  double e0 = balance(m2, d);
+  fmb_data_act(d)[0] = 1.5;
+  run(m2, d, 0.001, 2000);
+  fmb_outputs o;
+  fmb_outputs_eval(m2, d, &o, NULL);
+  CHECK(fabs(o.work_input) > 1);
+  CHECK_NEAR(balance(m2, d), e0, 1e-9 * fabs(o.work_input));
+  CHECK_NEAR(fmb_data_act_applied(d, 0), 1.5, 0);
+  fmb_data_free(d);
+  fmb_model_free(m2);
+}
+
 int main(void) {
   RUN_CASE(test_momentum_exchange());
   RUN_CASE(test_saturation());
   RUN_CASE(test_spin_down());
   RUN_CASE(test_array());
   RUN_CASE(test_refusals());
+  RUN_CASE(test_motor());
   TEST_MAIN_END();
 }
