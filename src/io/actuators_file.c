@@ -83,7 +83,8 @@ static const fmbi_field motor_fields[] = {
     FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, 0, "N m",
                "largest joint torque, the command clipped to it (default 0: none)"),
     FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, 0, "rad/s",
-               "largest joint speed: a torque driving beyond it is refused (default 0: none)"),
+               "largest joint speed: the torque driving beyond it tapers to 0 over its last 1 % "
+               "(default 0: none)"),
     FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, 0, "N m s/rad",
                "viscous friction c at the joint: -c q'"),
     FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, 0, "N m",
@@ -108,7 +109,8 @@ static const fmbi_field wheel_fields[] = {
     FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, 0, "N m",
                "largest motor torque, the command clipped to it (default 0: none)"),
     FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, 0, "rad/s",
-               "largest speed: a torque driving beyond it is refused (default 0: none)"),
+               "largest speed: the torque driving beyond it tapers to 0 over its last 1 % (default "
+               "0: none)"),
     FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, 0, "N m s/rad",
                "viscous friction c: -c w"),
     FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, 0, "N m",

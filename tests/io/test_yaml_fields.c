@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "capture/capture_internal.h"
+#include "io/actuators_file.h"
 #include "io/scenario_read.h"
 #include "mission/mission_internal.h"
 #include "study/study_internal.h"
@@ -194,6 +195,7 @@ const fmbi_field *const *fe_structure_tables(void); /* src/fe/structure_file.c *
 
 static void test_tables_documented(void) {
   check_tables("model", fmbi_model_tables(), "model.dict", "file_formats.md", NULL);
+  check_tables("actuators", fmbi_actuators_tables(), "model.dict", "file_formats.md", "gnc.md");
   check_tables("modal", fmbi_modal_tables(), "modal.dict", "modal_format.md", NULL);
   check_tables("scenario", fmbi_scenario_tables(), "scenario.dict", "file_formats.md", NULL);
   check_tables("prescribed", fmbi_prescribed_tables(), "scenario.dict", "file_formats.md", NULL);
@@ -236,6 +238,7 @@ static void print_markdown(const char *name, const fmbi_field *const *tables) {
 int main(int argc, char **argv) {
   if (argc > 1 && !strcmp(argv[1], "--markdown")) {
     print_markdown("model", fmbi_model_tables());
+    print_markdown("actuators", fmbi_actuators_tables());
     print_markdown("modal", fmbi_modal_tables());
     print_markdown("scenario", fmbi_scenario_tables());
     print_markdown("prescribed", fmbi_prescribed_tables());
