@@ -11,6 +11,7 @@
 #include "io/actuators_file.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
+#include "util/bounds.h"
 #include "util/errors.h"
 
 /* grow an array of *n elements of size bytes by one zeroed element; NULL when out of memory */
@@ -76,47 +77,50 @@ static const fmbi_field motor_fields[] = {
     FMB_STRING(fmb_actuator_spec, "name", name, FMB_FIELD_REQUIRED, "the motor's name"),
     FMB_STRING(fmb_actuator_spec, "joint", hinge, FMB_FIELD_REQUIRED,
                "the revolute hinge it drives (its name or coordinate)"),
-    FMB_NUMBER(fmb_actuator_spec, "gear", gear, FMB_FIELD_POSITIVE, 0, "-",
+    FMB_NUMBER(fmb_actuator_spec, "gear", gear, FMB_FIELD_POSITIVE, 1e6, "-",
                "the gear ratio N, rotor speed / joint speed (default 1)"),
-    FMB_NUMBER(fmb_actuator_spec, "rotor_inertia", rotor_inertia, FMB_FIELD_NONNEG, 0, "kg m^2",
+    FMB_NUMBER(fmb_actuator_spec, "rotor_inertia", rotor_inertia, FMB_FIELD_NONNEG,
+               FMB_BOUND_INERTIA, "kg m^2",
                "its rotor's axial inertia J_r: N^2 J_r joins the joint's"),
-    FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, 0, "N m",
+    FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, FMB_BOUND_LOAD, "N m",
                "largest joint torque, the command clipped to it (default 0: none)"),
-    FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, 0, "rad/s",
+    FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, FMB_BOUND_RATE, "rad/s",
                "largest joint speed: the torque driving beyond it tapers to 0 over its last 1 % "
                "(default 0: none)"),
-    FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, 0, "N m s/rad",
+    FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, FMB_BOUND_GAIN, "N m s/rad",
                "viscous friction c at the joint: -c q'"),
-    FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, 0, "N m",
+    FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, FMB_BOUND_LOAD, "N m",
                "Coulomb friction T_c at the joint: -T_c tanh(q' / coulomb_band)"),
-    FMB_NUMBER(fmb_actuator_spec, "coulomb_band", coulomb_band, FMB_FIELD_POSITIVE, 0, "rad/s",
-               "the speed band of the Coulomb smoothing (default 0.1)"),
+    FMB_NUMBER(fmb_actuator_spec, "coulomb_band", coulomb_band, FMB_FIELD_POSITIVE, FMB_BOUND_RATE,
+               "rad/s", "the speed band of the Coulomb smoothing (default 0.1)"),
     FMB_FIELDS_END};
 
 static const fmbi_field wheel_fields[] = {
     FMB_STRING(fmb_actuator_spec, "name", name, FMB_FIELD_REQUIRED,
                "the wheel's name: its rotor body, hinge and coordinate (rate: its speed)"),
     FMB_STRING(fmb_actuator_spec, "body", body, FMB_FIELD_REQUIRED, "the body it sits on"),
-    FMB_VEC(fmb_actuator_spec, "pos", pos, 0, 3, 0, "m", "its centre in the body frame"),
-    FMB_VEC(fmb_actuator_spec, "axis", axis, FMB_FIELD_REQUIRED, 3, 0, "-",
+    FMB_VEC(fmb_actuator_spec, "pos", pos, 0, 3, FMB_BOUND_LENGTH, "m",
+            "its centre in the body frame"),
+    FMB_VEC(fmb_actuator_spec, "axis", axis, FMB_FIELD_REQUIRED, 3, FMB_BOUND_LENGTH, "-",
             "its spin axis in the body frame (normalized)"),
-    FMB_NUMBER(fmb_actuator_spec, "inertia", inertia, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, 0,
-               "kg m^2", "the rotor's axial inertia"),
-    FMB_NUMBER(fmb_actuator_spec, "inertia_transverse", inertia_transverse, FMB_FIELD_NONNEG, 0,
-               "kg m^2", "about a diameter (default: a thin disc's, inertia / 2)"),
-    FMB_NUMBER(fmb_actuator_spec, "mass", mass, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, 0, "kg",
-               "the rotor's mass"),
-    FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, 0, "N m",
+    FMB_NUMBER(fmb_actuator_spec, "inertia", inertia, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE,
+               FMB_BOUND_INERTIA, "kg m^2", "the rotor's axial inertia"),
+    FMB_NUMBER(fmb_actuator_spec, "inertia_transverse", inertia_transverse, FMB_FIELD_NONNEG,
+               FMB_BOUND_INERTIA, "kg m^2",
+               "about a diameter (default: a thin disc's, inertia / 2)"),
+    FMB_NUMBER(fmb_actuator_spec, "mass", mass, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE,
+               FMB_BOUND_MASS, "kg", "the rotor's mass"),
+    FMB_NUMBER(fmb_actuator_spec, "torque_max", torque_max, FMB_FIELD_NONNEG, FMB_BOUND_LOAD, "N m",
                "largest motor torque, the command clipped to it (default 0: none)"),
-    FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, 0, "rad/s",
+    FMB_NUMBER(fmb_actuator_spec, "speed_max", speed_max, FMB_FIELD_NONNEG, FMB_BOUND_RATE, "rad/s",
                "largest speed: the torque driving beyond it tapers to 0 over its last 1 % (default "
                "0: none)"),
-    FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, 0, "N m s/rad",
+    FMB_NUMBER(fmb_actuator_spec, "viscous", viscous, FMB_FIELD_NONNEG, FMB_BOUND_GAIN, "N m s/rad",
                "viscous friction c: -c w"),
-    FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, 0, "N m",
+    FMB_NUMBER(fmb_actuator_spec, "coulomb", coulomb, FMB_FIELD_NONNEG, FMB_BOUND_LOAD, "N m",
                "Coulomb friction T_c: -T_c tanh(w / coulomb_band)"),
-    FMB_NUMBER(fmb_actuator_spec, "coulomb_band", coulomb_band, FMB_FIELD_POSITIVE, 0, "rad/s",
-               "the speed band of the Coulomb smoothing (default 0.1)"),
+    FMB_NUMBER(fmb_actuator_spec, "coulomb_band", coulomb_band, FMB_FIELD_POSITIVE, FMB_BOUND_RATE,
+               "rad/s", "the speed band of the Coulomb smoothing (default 0.1)"),
     FMB_FIELDS_END};
 
 const fmbi_field *const *fmbi_actuators_tables(void) {
@@ -219,8 +223,8 @@ fmb_status fmbi_scenario_read_actuators(const fmbi_yaml *y, struct fy_node *root
                             close ? " (did you mean '" : " (it has none of that name",
                             close ? close : "", close ? "'?)" : ")");
     }
-    if ((st = fmbi_yaml_number(y, v, fmbi_yaml_line(v, kline), where, "command",
-                               &sc->act_command[a])))
+    if ((st = fmbi_yaml_number_bounded(y, v, fmbi_yaml_line(v, kline), where, "command",
+                                       FMB_BOUND_LOAD, "N m", &sc->act_command[a])))
       return st;
   }
   return FMB_OK;
