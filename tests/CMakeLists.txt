@@ -19,6 +19,7 @@ set(FLEXMB_TESTS
   engine/test_quaternion
   engine/test_damping
   engine/test_actuators
+  io/test_actuators_file
   engine/test_body_geometric
   compiler/test_compile_geoms
   physics/test_conservation

@@ -488,7 +488,8 @@ FMB_API int fmb_data_is_prescribed(const fmb_data *d, int iy);
 FMB_API void fmb_data_set_prescribe_fn(fmb_data *d, fmb_prescribe_fn fn, void *user);
 /* After fmb_forward: lambda [ny] (zero on coordinates that are not prescribed). */
 FMB_API const double *fmb_data_constraint_forces(const fmb_data *d);
-/* After fmb_forward: the hinge torques applied by the inputs [ny], callback plus ctrl, only:
+/* After fmb_forward: the hinge torques applied by the inputs [ny], callback plus ctrl plus the
+ * actuators' (fmb_data_act, after their limits), only:
  * a hinge's viscous damping -c q̇ (fmb_model_hinge_damping) acts beside them on the same
  * coordinate but is not included (its power is the damping's, not the inputs'). */
 FMB_API const double *fmb_data_applied_forces(const fmb_data *d);

@@ -242,8 +242,7 @@ fmb_status fmb_column_value(const fmb_model *m, fmb_data *d, const char *name, d
   fmb_outputs o;
   memset(&o, 0, sizeof o);
   if (kind != FMB_COL_T && kind != FMB_COL_Y && kind != FMB_COL_YD && kind != FMB_COL_EULER &&
-      kind != FMB_COL_TIP && kind != FMB_COL_ACT &&
-      (st = fmb_outputs_eval(m, d, &o, err)) != FMB_OK)
+      kind != FMB_COL_TIP && (st = fmb_outputs_eval(m, d, &o, err)) != FMB_OK)
     return st;
   *value = fmbi_column_value(m, d, &o, kind, idx);
   return FMB_OK;
