@@ -206,17 +206,25 @@ typedef struct fmb_geom {
  * revolute hinge of its body: fmb_model_spec_add_wheel (files.h) adds the body and the hinge,
  * both named after the wheel, and this entry; the compiler finds the hinge by name. */
 typedef enum fmb_actuator_type {
-  FMB_ACTUATOR_WHEEL = 0, /* motor torque on a rotor's hinge, its reaction on the body */
-  FMB_ACTUATOR_MOTOR = 1, /* a joint's geared motor: its torque, its rotor's inertia reflected */
+  FMB_ACTUATOR_WHEEL = 0,    /* motor torque on a rotor's hinge, its reaction on the body */
+  FMB_ACTUATOR_MOTOR = 1,    /* a joint's geared motor: its torque, its rotor's inertia reflected */
+  FMB_ACTUATOR_THRUSTER = 2, /* a force along a direction fixed in a body, at a point of it */
 } fmb_actuator_type;
 typedef struct fmb_actuator_spec {
   char name[FMB_NAME_MAX];
   fmb_actuator_type type;
-  char body[FMB_NAME_MAX];   /* wheel: the body it sits on */
+  char body[FMB_NAME_MAX];   /* wheel, thruster: the body it sits on */
   char hinge[FMB_NAME_MAX];  /* wheel: its rotor's revolute hinge (the wheel's name); motor:
                               * the revolute joint it drives */
-  double pos[3];             /* wheel: its centre in the body frame (m) */
-  double axis[3];            /* wheel: its spin axis in the body frame (unit) */
+  double pos[3];             /* wheel: its centre; thruster: where its force acts (body frame, m) */
+  double axis[3];            /* wheel: its spin axis; thruster: its force's direction (body frame,
+                              * normalized by the compiler) */
+  double force;              /* thruster: its thrust when on (N) */
+  double min_impulse;        /* thruster: the minimum impulse bit (N s): a pulse below it is
+                              * not fired */
+  double pwm_period;         /* thruster: the pulse-width modulation's period T (s): on for
+                              * duty T at the start of each period; 0: proportional thrust */
+  double isp;                /* thruster: specific impulse (s), for the propellant used */
   double inertia;            /* wheel: the rotor's axial inertia (kg m^2) */
   double inertia_transverse; /* wheel: about a diameter (kg m^2); 0: a thin disc's, inertia/2 */
   double mass;               /* wheel: the rotor's mass (kg, > 0: it moves on its hinge) */
@@ -715,13 +723,16 @@ FMB_API double fmb_model_actuator_inertia(const fmb_model *m, int k);
 /* [nact] the held commands, one per actuator (a wheel: its motor torque, N m, positive about
  * its axis, driving the rotor; its reaction turns the body the other way; a motor: the torque
  * on its joint, N m, the gear's output). Zeroed at
- * fmb_data_create; read at every right-hand-side evaluation until written again, like
+ * fmb_data_create; a thruster: its duty in [0, 1], clipped (FMB_ACT_SAT_TORQUE), a pulse
+ * below its minimum impulse bit not fired (FMB_ACT_SAT_MIB); its state on or off is the pulse
+ * pattern's at the start of the step being taken (d's time), so that it switches at the
+ * integrator's steps. Read at every right-hand-side evaluation until written again, like
  * fmb_data_ctrl, and added to it. A non-finite command is refused by the next evaluation. */
 FMB_API double *fmb_data_act(fmb_data *d);
 /* After an evaluation (fmb_forward, a step): what actuator k applied (a wheel: its motor
  * torque after the limits), the friction it lost (N m) and its saturation, a sum of
  * FMB_ACT_SAT_* (0: none). */
-enum { FMB_ACT_SAT_TORQUE = 1, FMB_ACT_SAT_SPEED = 2 };
+enum { FMB_ACT_SAT_TORQUE = 1, FMB_ACT_SAT_SPEED = 2, FMB_ACT_SAT_MIB = 4 };
 /* The speed limit's band: a torque driving |speed| up falls linearly from full at
  * (1 - FMB_ACT_SPEED_BAND) speed_max to 0 at speed_max (speed-saturated there). */
 #define FMB_ACT_SPEED_BAND 0.01

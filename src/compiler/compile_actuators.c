@@ -126,6 +126,40 @@ static fmb_status compile_motor(fmbi_compile *c, const fmb_actuator_spec *s, fmb
   return FMB_OK;
 }
 
+/* A thruster: its body a moving body of the model, its direction non-zero (normalized), its
+ * force > 0, period, minimum impulse bit and Isp finite and >= 0. */
+static fmb_status compile_thruster(fmbi_compile *c, const fmb_actuator_spec *s, fmbi_actuator *a) {
+  int b = fmb_model_find_body(c->m, s->body);
+  if (b < 0)
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "thruster '%s' names body '%s', which is no moving body of the model",
+                             s->name, s->body);
+  double n = sqrt(v3_dot(s->axis, s->axis));
+  if (!(n > 0) || !isfinite(n))
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "the direction of thruster '%s' must be a finite non-zero vector",
+                             s->name);
+  if (!(isfinite(s->force) && s->force > 0))
+    return fmbi_compile_fail(c, s->line, s->name,
+                             "force of thruster '%s' must be finite and > 0, got %g", s->name,
+                             s->force);
+  fmb_status st;
+  if ((st = check_nonneg(c, s, "pwm_period", s->pwm_period)) ||
+      (st = check_nonneg(c, s, "min_impulse", s->min_impulse)) ||
+      (st = check_nonneg(c, s, "isp", s->isp)))
+    return st;
+  a->hinge = -1;
+  a->body = b;
+  a->yoff = -1;
+  v3_scale(a->axis, s->axis, 1.0 / n);
+  v3_copy(a->pos, s->pos);
+  a->force = s->force;
+  a->min_on = s->min_impulse / s->force;
+  a->period = s->pwm_period;
+  a->isp = s->isp;
+  return FMB_OK;
+}
+
 fmb_status fmbi_compile_actuators(fmbi_compile *c) {
   const fmb_model_spec *s = c->spec;
   fmb_model *m = c->m;
@@ -145,6 +179,8 @@ fmb_status fmbi_compile_actuators(fmbi_compile *c) {
       st = compile_wheel(c, as, a);
     else if (as->type == FMB_ACTUATOR_MOTOR)
       st = compile_motor(c, as, a);
+    else if (as->type == FMB_ACTUATOR_THRUSTER)
+      st = compile_thruster(c, as, a);
     else
       return fmbi_compile_fail(c, as->line, as->name, "actuator '%s': unknown type %d", as->name,
                                (int)as->type);

@@ -24,6 +24,50 @@
 /* act_out per actuator: applied, friction, saturation */
 enum { OUT_APPLIED, OUT_FRICTION, OUT_SAT, OUT_N };
 
+/* A thruster's thrust at the step starting at d->t: the duty u in [0, 1]; with a period T, on
+ * for tau = u T at the start of each period (0 when F tau is below the minimum impulse bit),
+ * else the proportional thrust u F; its force along its direction at its point, a wrench on its
+ * body (force at the body's origin, inertial components, and its moment). */
+double fmbi_thruster_on_time(const fmbi_actuator *a, double u, int *sat) {
+  double duty = fmin(fmax(u, 0.0), 1.0);
+  if (duty != u)
+    *sat |= FMB_ACT_SAT_TORQUE;
+  double tau = duty * a->period;
+  if (tau > 0 && tau < a->min_on) {
+    *sat |= FMB_ACT_SAT_MIB;
+    tau = 0;
+  }
+  return tau;
+}
+
+static void thruster(fmb_data *d, const fmbi_actuator *a, double u, double *out) {
+  int sat = 0;
+  double f = 0;
+  if (a->period > 0) {
+    double tau = fmbi_thruster_on_time(a, u, &sat);
+    double phase = d->t - floor(d->t / a->period) * a->period;
+    f = tau > 0 && phase < tau ? a->force : 0;
+  } else {
+    f = fmin(fmax(u, 0.0), 1.0) * a->force;
+    if (f != u * a->force)
+      sat |= FMB_ACT_SAT_TORQUE;
+  }
+  out[OUT_APPLIED] = f;
+  out[OUT_FRICTION] = 0;
+  out[OUT_SAT] = sat;
+  if (f == 0)
+    return;
+  const double *A = d->A + 9 * a->body;
+  double fb[3], fi[3], ri[3], mi[3];
+  v3_scale(fb, a->axis, f);
+  m3_mulv(fi, A, fb);
+  m3_mulv(ri, A, a->pos);
+  v3_cross(mi, ri, fi);
+  double *w = d->wrench + 6 * a->body;
+  for (int r = 0; r < 3; r++)
+    w[r] += fi[r], w[3 + r] += mi[r];
+}
+
 fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const double *yd,
                                 fmb_error *err) {
   for (int k = 0; k < m->nact; k++) {
@@ -33,6 +77,10 @@ fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const
       return fmbi_errorf_at(err, FMB_ERR_NUMERIC, t, a->name,
                             "non-finite command fmb_data_act()[%d] = %g for actuator '%s'", k, u,
                             a->name);
+    if (a->type == FMB_ACTUATOR_THRUSTER) {
+      thruster(d, a, u, out);
+      continue;
+    }
     int sat = 0;
     double w = yd[a->yoff];
     if (a->torque_max > 0 && fabs(u) > a->torque_max) {
@@ -58,6 +106,8 @@ fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const
 void fmbi_actuators_friction(const fmb_model *m, fmb_data *d, const double *yd) {
   double p = 0;
   for (int k = 0; k < m->nact; k++) {
+    if (m->act[k].type == FMB_ACTUATOR_THRUSTER)
+      continue;
     double f = d->act_out[OUT_N * k + OUT_FRICTION];
     d->fey[m->act[k].yoff] -= f;
     p += f * yd[m->act[k].yoff];
@@ -135,7 +185,7 @@ int fmb_data_act_saturation(const fmb_data *d, int k) {
 }
 
 double fmb_data_wheel_speed(const fmb_model *m, const fmb_data *d, int k) {
-  return in_range(m, k) ? d->state[m->nq + m->act[k].yoff] : 0;
+  return in_range(m, k) && m->act[k].yoff >= 0 ? d->state[m->nq + m->act[k].yoff] : 0;
 }
 
 /* h = J (w + a . omega_body): the rotor's axial angular momentum, from its own angular

@@ -101,6 +101,7 @@ typedef struct fmbi_actuator {
   double axis[3];        /* in the body frame */
   double inertia;        /* axial (kg m^2) */
   double torque_max, speed_max, viscous, coulomb, band;
+  double pos[3], force, min_on, period, isp; /* a thruster's: point, thrust, min on-time */
 } fmbi_actuator;
 
 struct fmb_model {
@@ -202,6 +203,9 @@ void fmbi_actuators_armature(const fmb_model *m, fmb_data *d);
 /* 1 if body j is a wheel's rotor (axisymmetric, its centroid on its axis: the compiler checks
  * it), whose spin the dynamics do not depend on. */
 int fmbi_model_is_rotor(const fmb_model *m, int j);
+/* A thruster's on-time per period for the command u (its duty): clipped to [0, 1], 0 below the
+ * minimum impulse bit; *sat gets FMB_ACT_SAT_TORQUE / _MIB when either applies. */
+double fmbi_thruster_on_time(const fmbi_actuator *a, double u, int *sat);
 
 /* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
  * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */

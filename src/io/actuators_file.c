@@ -71,7 +71,26 @@ fmb_status fmb_model_spec_add_wheel(fmb_model_spec *spec, const fmb_actuator_spe
 
 static const fmbi_field actuators_fields[] = {
     FMB_SECTION("wheels", "reaction wheels: rotor bodies on revolute hinges of their bodies"),
-    FMB_SECTION("motors", "joint motors: geared, their rotors' inertia reflected"), FMB_FIELDS_END};
+    FMB_SECTION("motors", "joint motors: geared, their rotors' inertia reflected"),
+    FMB_SECTION("thrusters", "thrusters: body-fixed forces, on-off by pulse-width modulation"),
+    FMB_FIELDS_END};
+
+static const fmbi_field thruster_fields[] = {
+    FMB_STRING(fmb_actuator_spec, "name", name, FMB_FIELD_REQUIRED, "the thruster's name"),
+    FMB_STRING(fmb_actuator_spec, "body", body, FMB_FIELD_REQUIRED, "the body it sits on"),
+    FMB_VEC(fmb_actuator_spec, "pos", pos, 0, 3, FMB_BOUND_LENGTH, "m",
+            "where its force acts, in the body frame"),
+    FMB_VEC(fmb_actuator_spec, "direction", axis, FMB_FIELD_REQUIRED, 3, FMB_BOUND_LENGTH, "-",
+            "its force's direction in the body frame (normalized)"),
+    FMB_NUMBER(fmb_actuator_spec, "force", force, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE,
+               FMB_BOUND_LOAD, "N", "its thrust when on"),
+    FMB_NUMBER(fmb_actuator_spec, "min_impulse", min_impulse, FMB_FIELD_NONNEG, FMB_BOUND_LOAD,
+               "N s", "the minimum impulse bit: a shorter pulse is not fired (default 0)"),
+    FMB_NUMBER(fmb_actuator_spec, "pwm_period", pwm_period, FMB_FIELD_NONNEG, FMB_BOUND_TIME, "s",
+               "the PWM period: on for duty x period at its start (default 0: proportional)"),
+    FMB_NUMBER(fmb_actuator_spec, "isp", isp, FMB_FIELD_NONNEG, FMB_BOUND_TIME, "s",
+               "specific impulse, for the propellant used (default 0: not counted)"),
+    FMB_FIELDS_END};
 
 static const fmbi_field motor_fields[] = {
     FMB_STRING(fmb_actuator_spec, "name", name, FMB_FIELD_REQUIRED, "the motor's name"),
@@ -124,25 +143,29 @@ static const fmbi_field wheel_fields[] = {
     FMB_FIELDS_END};
 
 const fmbi_field *const *fmbi_actuators_tables(void) {
-  static const fmbi_field *const tables[] = {actuators_fields, wheel_fields, motor_fields, NULL};
+  static const fmbi_field *const tables[] = {actuators_fields, wheel_fields, motor_fields,
+                                             thruster_fields, NULL};
   return tables;
 }
 
-/* actuators.motors: each an actuator on a joint of the model (the compiler finds it) */
-static fmb_status read_motors(const fmbi_yaml *y, struct fy_node *sec, fmb_model_spec *spec) {
+/* actuators.motors and .thrusters: each an actuator on a joint or a body of the model (the
+ * compiler finds it) */
+static fmb_status read_list(const fmbi_yaml *y, struct fy_node *sec, fmb_model_spec *spec,
+                            const char *key, fmb_actuator_type type) {
   int line = 0, count = 0;
-  struct fy_node *seq = fmbi_yaml_get(sec, "motors", &line);
+  struct fy_node *seq = fmbi_yaml_get(sec, key, &line);
   if (!seq)
     return FMB_OK;
-  fmb_status st = fmbi_yaml_seq(y, seq, line, "actuators", "motors", &count);
+  fmb_status st = fmbi_yaml_seq(y, seq, line, "actuators", key, &count);
   for (int i = 0; st == FMB_OK && i < count; i++) {
     struct fy_node *item = fmbi_yaml_item(seq, i);
     int iline = fmbi_yaml_line(item, line);
     char where[64];
-    snprintf(where, sizeof where, "actuators.motors[%d]", i);
-    fmb_actuator_spec a = {.type = FMB_ACTUATOR_MOTOR, .gear = 1, .coulomb_band = 0.1};
-    if ((st = fmbi_yaml_map(y, item, iline, where, "a motor")) ||
-        (st = fmbi_fields_read(y, item, iline, where, motor_fields, &a)))
+    snprintf(where, sizeof where, "actuators.%s[%d]", key, i);
+    fmb_actuator_spec a = {.type = type, .gear = 1, .coulomb_band = 0.1};
+    int motor = type == FMB_ACTUATOR_MOTOR;
+    if ((st = fmbi_yaml_map(y, item, iline, where, motor ? "a motor" : "a thruster")) ||
+        (st = fmbi_fields_read(y, item, iline, where, motor ? motor_fields : thruster_fields, &a)))
       return st;
     a.line = iline;
     fmb_actuator_spec *as = grow((void **)&spec->actuators, &spec->n_actuators, sizeof *as);
@@ -162,7 +185,8 @@ fmb_status fmbi_actuators_read(const fmbi_yaml *y, struct fy_node *root, fmb_mod
   if ((st = fmbi_yaml_map(y, sec, line, "", "actuators")) ||
       (st = fmbi_fields_check_keys(y, sec, line, "actuators", actuators_fields)))
     return st;
-  if ((st = read_motors(y, sec, spec)))
+  if ((st = read_list(y, sec, spec, "motors", FMB_ACTUATOR_MOTOR)) ||
+      (st = read_list(y, sec, spec, "thrusters", FMB_ACTUATOR_THRUSTER)))
     return st;
   if (!(seq = fmbi_yaml_get(sec, "wheels", &wline)))
     return FMB_OK;

@@ -72,9 +72,12 @@ int fmbi_column_enumerate(const fmb_model *m, char (*names)[FMB_NAME_MAX], int *
       ADD(FMB_COL_TAU, m->hinge[j].yoff, "tau_%.*s", FMB_NAME_MAX - 6,
           m->coord_name[m->hinge[j].yoff]);
   for (int k = 0; k < m->nact; k++)
-    for (int q = 0; q < 3; q++)
+    for (int q = 0; q < 3 && m->act[k].type != FMB_ACTUATOR_THRUSTER; q++)
       if (q != 1 || m->act[k].type == FMB_ACTUATOR_WHEEL) /* a motor has no _h */
         ADD(FMB_COL_ACT, 3 * k + q, "%.*s_%s", FMB_NAME_MAX - 8, m->act[k].name, wheel_cols[q]);
+  for (int k = 0; k < m->nact; k++) /* a thruster's thrust (N) */
+    if (m->act[k].type == FMB_ACTUATOR_THRUSTER)
+      ADD(FMB_COL_ACT, 3 * k + 2, "%.*s_force", FMB_NAME_MAX - 8, m->act[k].name);
 #undef ADD
   return c;
 }
@@ -115,8 +118,10 @@ int fmbi_column_resolve(const fmb_model *m, const char *name, int *kind, int *id
     size_t len = strlen(m->act[a].name);
     if (!strncmp(name, m->act[a].name, len) && name[len] == '_')
       for (int q = 0; q < 3; q++)
-        if (!strcmp(name + len + 1, wheel_cols[q]) &&
-            (q != 1 || m->act[a].type == FMB_ACTUATOR_WHEEL))
+        if (m->act[a].type == FMB_ACTUATOR_THRUSTER
+                ? q == 2 && !strcmp(name + len + 1, "force")
+                : !strcmp(name + len + 1, wheel_cols[q]) &&
+                      (q != 1 || m->act[a].type == FMB_ACTUATOR_WHEEL))
           return *kind = FMB_COL_ACT, *idx = 3 * a + q, 1;
   }
   if (!strncmp(name, "tip", 3))

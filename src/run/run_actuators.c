@@ -13,6 +13,8 @@ struct fmbi_run_act {
   int n;
   struct {
     double peak_speed, t_peak_speed, peak_h, t_peak_h, t_sat_torque, t_sat_speed, first_sat;
+    double impulse, last_f; /* a thruster's: the impulse of the steps taken, its last thrust */
+    long pulses;
   } w[];
 };
 
@@ -37,6 +39,19 @@ void fmbi_run_act_sample(fmbi_run *r, long k) {
   fmbi_run_input_torques(m, r->d); /* the actuators' saturation at this state */
   double t = r->d->t, dt = k > 0 ? r->dt : 0;
   for (int i = 0; i < a->n; i++) {
+    if (m->act[i].type == FMB_ACTUATOR_THRUSTER) {
+      /* the thrust the step from here takes (its pattern at the step's start, the command
+       * now): its impulse F dt, a pulse where it switches on */
+      double f = fmb_data_act_applied(r->d, i);
+      if (k < r->nsteps)
+        a->w[i].impulse += f * r->dt;
+      a->w[i].pulses += f > 0 && a->w[i].last_f == 0 && k < r->nsteps;
+      a->w[i].last_f = f;
+      int sat = fmb_data_act_saturation(r->d, i);
+      if (sat && a->w[i].first_sat < 0)
+        a->w[i].first_sat = t;
+      continue;
+    }
     double w = fabs(fmb_data_wheel_speed(m, r->d, i)),
            h = fabs(fmb_data_wheel_momentum(m, r->d, i));
     int sat = fmb_data_act_saturation(r->d, i);
@@ -65,7 +80,25 @@ void fmbi_run_act_write(const fmbi_run *r, FILE *fp) {
                           "t_peak_momentum_s", "torque_saturated_s", "speed_saturated_s"};
     double v[] = {a->w[i].peak_speed, a->w[i].t_peak_speed, a->w[i].peak_h,
                   a->w[i].t_peak_h,   a->w[i].t_sat_torque, a->w[i].t_sat_speed};
-    int wheel = fmb_model_actuator_type(r->base->model, i) == FMB_ACTUATOR_WHEEL;
+    const fmb_model *m = r->base->model;
+    if (fmb_model_actuator_type(m, i) == FMB_ACTUATOR_THRUSTER) {
+      double isp = m->act[i].isp, g0 = 9.80665;
+      fprintf(fp, ", \"impulse_Ns\": ");
+      fmbi_json_write_number(fp, a->w[i].impulse);
+      fprintf(fp, ", \"propellant_kg\": ");
+      if (isp > 0)
+        fmbi_json_write_number(fp, a->w[i].impulse / (isp * g0));
+      else
+        fprintf(fp, "null");
+      fprintf(fp, ", \"pulses\": %ld, \"first_saturation_s\": ", a->w[i].pulses);
+      if (a->w[i].first_sat < 0)
+        fprintf(fp, "null");
+      else
+        fmbi_json_write_number(fp, a->w[i].first_sat);
+      fprintf(fp, "}");
+      continue;
+    }
+    int wheel = fmb_model_actuator_type(m, i) == FMB_ACTUATOR_WHEEL;
     for (int q = 0; q < 6; q++) {
       if (!wheel && (q == 2 || q == 3))
         continue; /* a motor has no momentum of its own */

@@ -40,6 +40,9 @@ int fmbi_scenario_conserves_momentum(const fmb_scenario *sc) {
   for (int k = 0; k < 6 * fmb_model_nbody(m); k++)
     if (sc->wrench_input && sc->wrench_input[k])
       return 0;
+  for (int k = 0; k < fmb_model_nact(m); k++) /* a thruster pushes the system */
+    if (fmb_model_actuator_type(m, k) == FMB_ACTUATOR_THRUSTER)
+      return 0;
   return 1;
 }
 

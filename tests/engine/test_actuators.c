@@ -447,6 +447,71 @@ static void test_motor(void) {
   fmb_model_free(m2);
 }
 
+/* Thrusters on the base (500 kg, J_z = 150): t1 along x through the centroid, t2 along x at
+ * (0, 1, 0); 10 N, a PWM period of 1 s, a minimum impulse bit of 0.5 N s (0.05 s on). */
+static fmb_model *thrusters(void) {
+  fmb_model_spec *sp = base_spec();
+  sp->n_actuators = 2;
+  sp->actuators = calloc(2, sizeof *sp->actuators);
+  for (int i = 0; i < 2; i++) {
+    fmb_actuator_spec *a = &sp->actuators[i];
+    snprintf(a->name, sizeof a->name, "t%d", i + 1);
+    snprintf(a->body, sizeof a->body, "base");
+    a->type = FMB_ACTUATOR_THRUSTER, a->axis[0] = 2, a->pos[1] = i;
+    a->force = 10, a->pwm_period = 1, a->min_impulse = 0.5, a->isp = 220;
+  }
+  return compile(sp);
+}
+
+static void test_thruster(void) {
+  fmb_model *m = thrusters();
+  if (!m)
+    return;
+  CHECK(fmb_model_actuator_type(m, 0) == FMB_ACTUATOR_THRUSTER);
+  fmb_data *d = fmb_data_create(m, NULL, NULL);
+  int nq = fmb_model_nq(m);
+  /* duty 0.3 over one period: the impulse duty F T = 3 N s, all of it in the base's momentum */
+  fmb_data_act(d)[0] = 0.3;
+  run(m, d, 0.01, 100);
+  fmb_outputs o;
+  fmb_outputs_eval(m, d, &o, NULL);
+  CHECK_NEAR(o.momentum[0], 0.3 * 10 * 1, 1e-12 * 3);
+  CHECK_NEAR(fmb_data_state(d)[nq + 0], 3.0 / 500, 1e-12 * 3.0 / 500);
+  CHECK_NEAR(fmb_data_act_applied(d, 0), 0, 0); /* off at t = 0.99 s */
+  /* a pulse below the minimum impulse bit (0.04 s x 10 N < 0.5 N s) is not fired */
+  fmb_data_act(d)[0] = 0.04;
+  run(m, d, 0.01, 100);
+  fmb_outputs_eval(m, d, &o, NULL);
+  CHECK_NEAR(o.momentum[0], 3, 1e-12 * 3);
+  CHECK(fmb_data_act_saturation(d, 0) == FMB_ACT_SAT_MIB);
+  /* at 0.06 s it is: 0.6 N s more */
+  fmb_data_act(d)[0] = 0.06;
+  run(m, d, 0.01, 100);
+  fmb_outputs_eval(m, d, &o, NULL);
+  CHECK_NEAR(o.momentum[0], 3.6, 1e-12 * 3.6);
+  /* duty 1.5 is clipped to 1 */
+  fmb_data_act(d)[0] = 1.5;
+  run(m, d, 0.01, 100);
+  fmb_outputs_eval(m, d, &o, NULL);
+  CHECK_NEAR(o.momentum[0], 13.6, 1e-12 * 13.6);
+  CHECK(fmb_data_act_saturation(d, 0) == FMB_ACT_SAT_TORQUE);
+  CHECK_NEAR(fmb_data_act_applied(d, 0), 10, 0);
+  fmb_data_free(d);
+
+  /* off the centroid, body-fixed: the torque -1 m x 10 N about z turns with the base, so its
+   * rate after a pulse of 0.3 s is -3 / J_z exactly; the work-energy balance holds */
+  d = fmb_data_create(m, NULL, NULL);
+  double e0 = balance(m, d);
+  fmb_data_act(d)[1] = 0.3;
+  run(m, d, 0.01, 100);
+  CHECK_NEAR(fmb_data_state(d)[nq + 5], -3.0 / JZ, 1e-12 * 3.0 / JZ);
+  fmb_outputs_eval(m, d, &o, NULL);
+  CHECK(o.work_input > 0);
+  CHECK_NEAR(balance(m, d), e0, 1e-12 * o.work_input);
+  fmb_data_free(d);
+  fmb_model_free(m);
+}
+
 int main(void) {
   RUN_CASE(test_momentum_exchange());
   RUN_CASE(test_saturation());
@@ -454,5 +519,6 @@ int main(void) {
   RUN_CASE(test_array());
   RUN_CASE(test_refusals());
   RUN_CASE(test_motor());
+  RUN_CASE(test_thruster());
   TEST_MAIN_END();
 }
