@@ -45,8 +45,12 @@ static void thruster(fmb_data *d, const fmbi_actuator *a, double u, double *out)
   double f = 0;
   if (a->period > 0) {
     double tau = fmbi_thruster_on_time(a, u, &sat);
-    double phase = d->t - floor(d->t / a->period) * a->period;
-    f = tau > 0 && phase < tau ? a->force : 0;
+    /* the phase of the step's start in its period; a start within 1e-9 T of a switching time
+     * (k T + tau, k T: the rounding of t0 + k h) is taken as at it */
+    double T = a->period, eps = 1e-9 * T, phase = d->t - floor(d->t / T) * T;
+    if (phase > T - eps)
+      phase = 0;
+    f = tau > 0 && phase < tau - eps ? a->force : 0;
   } else {
     f = fmin(fmax(u, 0.0), 1.0) * a->force;
     if (f != u * a->force)

@@ -155,8 +155,49 @@ static void test_run(void) {
   }
 }
 
+/* A thruster's summary: 10 N at duty 0.3 of a 1 s period for 5 s: 5 pulses, 15 N s, and
+ * 15 / (220 g0) kg of propellant; its column <name>_force. */
+static void test_thruster_run(void) {
+  FILE *f = fopen("thruster_model.yaml", "w");
+  CHECK(f != NULL);
+  if (!f)
+    return;
+  fprintf(f, "format: flexmb-model\nversion: 1\nbodies:\n  - {name: B1, mass: 500, inertia: [100, "
+             "120, 150]}\nhinges:\n  - {name: H1, type: free, parent: B0, child: B1}\n"
+             "actuators:\n  thrusters:\n    - {name: t1, body: B1, pos: [0, 1, 0], direction: [1, "
+             "0, 0], force: 10, pwm_period: 1, min_impulse: 0.5, isp: 220}\n");
+  fclose(f);
+  f = fopen("thruster_run.yaml", "w");
+  fprintf(f, "format: flexmb-scenario\nversion: 1\nmodel: thruster_model.yaml\nt_final: 5\n"
+             "dt: 0.01\noutput_every: 10\nactuators:\n  t1: 0.3\n");
+  fclose(f);
+  fmb_error err;
+  fmb_scenario *sc = fmb_scenario_load("thruster_run.yaml", &err);
+  CHECK(sc != NULL);
+  if (!sc)
+    return;
+  fmb_run_report rep;
+  CHECK(fmb_run_scenario(sc, NULL, "thruster_run.csv", &rep, &err) == FMB_OK);
+  fmb_scenario_free(sc);
+  char *js = slurp("thruster_run.summary.json"), *csv = slurp("thruster_run.csv");
+  CHECK(js && csv);
+  if (js && csv) {
+    char *t1 = strstr(js, "{\"name\": \"t1\"");
+    CHECK(t1 != NULL);
+    double impulse = t1 ? strtod(strstr(t1, "\"impulse_Ns\": ") + 14, NULL) : 0;
+    double prop = t1 ? strtod(strstr(t1, "\"propellant_kg\": ") + 17, NULL) : 0;
+    CHECK_NEAR(impulse, 15, 1e-9);
+    CHECK_NEAR(prop, 15 / (220 * 9.80665), 1e-9);
+    CHECK(t1 && strstr(t1, "\"pulses\": 5,") != NULL);
+    CHECK(strstr(csv, ",t1_force\n") != NULL);
+  }
+  free(js);
+  free(csv);
+}
+
 int main(void) {
   RUN_CASE(test_model());
   RUN_CASE(test_run());
+  RUN_CASE(test_thruster_run());
   TEST_MAIN_END();
 }
