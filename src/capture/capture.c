@@ -55,7 +55,8 @@ fmb_model_spec *fmb_capture_weld_spec(const fmb_model_spec *pre_spec, const fmb_
   s->hinges = hinges;
   s->geoms = geoms;
   s->sources = sources;
-  s->n_warnings = 0, s->warnings = NULL; /* the scene's, reported when it was read */
+  s->n_warnings = 0, s->warnings = NULL;   /* the scene's, reported when it was read */
+  s->n_actuators = 0, s->actuators = NULL; /* the scene's own: the post-impact model has none */
   if (s->n_sources > 0)
     memcpy(s->sources, pre_spec->sources, sizeof *s->sources * (size_t)s->n_sources);
   if (s->n_geoms > 0)
