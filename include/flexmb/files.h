@@ -218,8 +218,8 @@ typedef struct fmb_scenario {
   int n_prescribed;
   int n_columns; /* 0: default column set */
   char (*columns)[FMB_NAME_MAX];
-  int *column_lines; /* [n_columns] the line of each name of columns:, for messages */
-  int mission_line;  /* line of the optional `mission:` section, 0 if none (flexmb/mission.h) */
+  int *column_lines;   /* [n_columns] the line of each name of columns:, for messages */
+  int mission_line;    /* line of the optional `mission:` section, 0 if none (flexmb/mission.h) */
   double *act_command; /* [nact] the actuators' commands of `actuators:`, held from the start
                         * (fmb_data_act); NULL: none given */
   /* What the loader accepted but doubts (an angle of 60 rad: meant theta1_deg?), each located
