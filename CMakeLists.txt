@@ -88,6 +88,7 @@ set(FLEXMB_SOURCES
   src/engine/data.c
   src/engine/euler_guard.c
   src/engine/forward.c
+  src/engine/actuators.c
   src/engine/hinges.c
   src/engine/jacobian.c
   src/engine/jourdain.c
@@ -103,6 +104,7 @@ set(FLEXMB_SOURCES
   # compiler
   src/compiler/compile_bodies.c
   src/compiler/compile_geoms.c
+  src/compiler/compile_actuators.c
   src/compiler/compile_layout.c
   src/compiler/compile_mass.c
   src/compiler/compile_modal.c
@@ -130,6 +132,7 @@ set(FLEXMB_SOURCES
   src/io/load_options.c
   src/io/modal_geometric.c
   src/io/modal_write.c
+  src/io/actuators_file.c
   src/io/model_file.c
   src/io/number_format.c
   src/io/overrides.c
@@ -152,6 +155,7 @@ set(FLEXMB_SOURCES
   src/run/run_books.c
   src/run/run_core.c
   src/run/run_health.c
+  src/run/run_actuators.c
   src/run/data_health.c
   src/run/gnc.c
   src/run/joint_limits.c

@@ -18,6 +18,8 @@ set(FLEXMB_TESTS
   engine/test_prismatic
   engine/test_quaternion
   engine/test_damping
+  engine/test_actuators
+  io/test_actuators_file
   engine/test_body_geometric
   engine/test_jacobian
   compiler/test_compile_geoms

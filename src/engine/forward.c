@@ -177,6 +177,8 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
     }
   }
   fmb_status st = fmbi_data_add_ctrl(m, d, t, err); /* the held control, beside the callback's */
+  if (st == FMB_OK && m->nact > 0) /* the actuators' forces from their held commands */
+    st = fmbi_actuators_apply(m, d, t, state + m->nq, err);
   if (st != FMB_OK)
     return st;
   if (!all_finite(d->tau, m->ny))
@@ -190,6 +192,8 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
   /* most runs apply no external wrench: the body terms and the power then skip them */
   d->wrench_any = any_nonzero(d->wrench, 6 * m->n);
   hinge_forces(m, d, state + m->nq);
+  if (m->nact > 0) /* their friction beside the joint damping */
+    fmbi_actuators_friction(m, d, state + m->nq);
   return FMB_OK;
 }
 
@@ -218,7 +222,7 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   if (d->opt.orbit_mean_motion > 0) /* the tidal forces' (orbit.c) */
     pin += d->power_orbit;
   d->power_in = pin;
-  d->power_damp = pd;
+  d->power_damp = m->nact > 0 ? pd + d->act_pdamp : pd;
 }
 
 static fmb_status solve_system(const fmb_data *d, int n, const double *A, const double *b,
@@ -355,6 +359,8 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
       fmbi_stage_assemble(m, d);
     else
       fmbi_stage_assemble_composite(m, d);
+    if (m->nact > 0) /* the motors' reflected rotor inertia */
+      fmbi_actuators_armature(m, d);
     /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
     st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
   }
@@ -398,6 +404,8 @@ fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const
     fmbi_stage_assemble(m, d);
   else
     fmbi_stage_assemble_composite(m, d);
+  if (m->nact > 0)
+    fmbi_actuators_armature(m, d);
   return FMB_OK;
 }
 

@@ -80,7 +80,8 @@ typedef struct fmbi_hinge {
   double damping; /* viscous joint damping c: generalized force -c q̇ */
   int has_limits; /* position limits lower <= q <= upper kept (reported when left) */
   double lower, upper;
-  double effort; /* largest |generalized force| (0: none given) */
+  double effort;   /* largest |generalized force| (0: none given) */
+  double armature; /* a motor's reflected rotor inertia N^2 J_r on the coordinate (0: none) */
 } fmbi_hinge;
 
 /* 1 for a hinge with one coordinate of its own (revolute or prismatic): it takes the hinge
@@ -88,6 +89,20 @@ typedef struct fmbi_hinge {
 static inline int fmbi_hinge_one_dof(const fmbi_hinge *h) {
   return h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
 }
+
+/* A compiled actuator (actuators.c). A wheel: the motor torque on its hinge's coordinate yoff
+ * (the rotor is the hinge's child, its body the parent), clipped to torque_max and refused
+ * beyond speed_max; its friction viscous w + coulomb tanh(w / band) on the same coordinate.
+ * A motor: the same on its joint's coordinate, its rotor's inertia in the hinge's armature. */
+typedef struct fmbi_actuator {
+  char name[FMB_NAME_MAX];
+  fmb_actuator_type type;
+  int hinge, body, yoff; /* compiled hinge, its parent body, the hinge's rate index */
+  double axis[3];        /* in the body frame */
+  double inertia;        /* axial (kg m^2) */
+  double torque_max, speed_max, viscous, coulomb, band;
+  double pos[3], force, min_on, period, isp; /* a thruster's: point, thrust, min on-time */
+} fmbi_actuator;
 
 struct fmb_model {
   char name[FMB_NAME_MAX * 2];
@@ -116,6 +131,7 @@ struct fmb_model {
   double omega_max; /* highest modal frequency in the model (rad/s) */
   int ngeom;        /* body geometry, poses in the compiled bodies' frames */
   int nebox;        /* display boxes of rigid spec bodies without geometry (compile_geoms.c) */
+  int nact;         /* actuators (compile_actuators.c) */
   /* every array (model_buffers.h) */
 #define FMB_MODEL_FIELD(stage, type, name, count) type *name;
   FMB_MODEL_BUFFERS(FMB_MODEL_FIELD)
@@ -157,6 +173,7 @@ struct fmb_data {
   /* the run's guards in the step (fmb_data_set_health, a run-layer call): NULL when off */
   const struct fmbi_step_hooks *step_hooks;
   void *step_hooks_state;
+  double act_pdamp; /* last evaluation: power lost to the actuators' friction (actuators.c) */
 #define FMB_DATA_FIELD(type, name, count) type *name;
   FMB_DATA_BUFFERS(FMB_DATA_FIELD)
 #undef FMB_DATA_FIELD
@@ -184,6 +201,25 @@ typedef struct fmbi_step_hooks {
  * d->wrench; FMB_ERR_INPUT for a non-zero ctrl entry on a coordinate no hinge force acts on
  * (a free hinge's, a modal one), located at time t (data.c). */
 fmb_status fmbi_data_add_ctrl(const fmb_model *m, fmb_data *d, double t, fmb_error *err);
+
+/* The actuators' forces at the current kinematics (actuators.c), called by the evaluation of
+ * the inputs when m->nact > 0: fmbi_actuators_apply adds what the held commands (d->act_cmd)
+ * give within the limits to d->tau (a wheel's motor torque on its hinge) and keeps each
+ * actuator's applied force, friction and saturation; fmbi_actuators_friction subtracts the
+ * friction from the hinge forces d->fey (after they were formed) and sets d->act_pdamp, the
+ * power it dissipates. FMB_ERR_NUMERIC for a non-finite command. */
+fmb_status fmbi_actuators_apply(const fmb_model *m, fmb_data *d, double t, const double *yd,
+                                fmb_error *err);
+void fmbi_actuators_friction(const fmb_model *m, fmb_data *d, const double *yd);
+/* The motors' reflected rotor inertias (the hinges' armature) added to the diagonal of the
+ * assembled Z (the articulated path adds them to its D_j). */
+void fmbi_actuators_armature(const fmb_model *m, fmb_data *d);
+/* 1 if body j is a wheel's rotor (axisymmetric, its centroid on its axis: the compiler checks
+ * it), whose spin the dynamics do not depend on. */
+int fmbi_model_is_rotor(const fmb_model *m, int j);
+/* A thruster's on-time per period for the command u (its duty): clipped to [0, 1], 0 below the
+ * minimum impulse bit; *sat gets FMB_ACT_SAT_TORQUE / _MIB when either applies. */
+double fmbi_thruster_on_time(const fmbi_actuator *a, double u, int *sat);
 
 /* FMB_OK if d was created for m (one pointer compare, for the hot paths); otherwise
  * FMB_ERR_INPUT with "fmb_data was created for model 'X', not 'Y'" in err, where = fn. */

@@ -14,6 +14,7 @@
 #include "io/input_files.h"
 #include "io/sensors_read.h"
 #include "io/load_options.h"
+#include "io/actuators_file.h"
 #include "io/scenario_read.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
@@ -51,6 +52,7 @@ static const fmbi_field scenario_fields[] = {
     FMB_SECTION("initial", "coordinates and rates by name"),
     FMB_SECTION("inputs", "signals on hinges and bodies"),
     FMB_SECTION("prescribed", "coordinates whose motion is imposed"),
+    FMB_SECTION("actuators", "the actuators' held commands by name (actuators_file.c)"),
     FMB_SECTION("mission", "a mission run (mission_file.c)"),
     FMB_SECTION("sensors", "sensors sampled at their own rates (sensors_file.c)"),
     FMB_SECTION("controller", "a sampled controller on the sensors (sensors_file.c)"),
@@ -118,6 +120,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->columns);
   free(sc->column_lines);
   free(sc->gnc);
+  free(sc->act_command);
   free(sc->warnings);
   fmb_file_list_free(sc->inputs);
   fmbi_load_options_release(&sc->load);
@@ -987,6 +990,8 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "prescribed",
                           "a mission scenario prescribes through its mission: section");
   if (n && (st = fmbi_scenario_read_prescribed(y, n, line, sc)))
+    return st;
+  if ((st = fmbi_scenario_read_actuators(y, root, sc))) /* actuators_file.c */
     return st;
   return fmbi_sensors_read(y, root, m, &sc->gnc);
 }

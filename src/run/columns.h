@@ -26,6 +26,7 @@ enum {
   FMB_COL_EULER, /* x-y-z Euler angle of a quaternion hinge (idx = 3 hinge + k), computed */
   FMB_COL_LVLH,  /* lvlh_base_* / lvlh_target_*: pose in the orbit's LVLH frame (idx = 6 w + k,
                     w 0 the base, 1 the target; k x y z alpha beta gamma) */
+  FMB_COL_ACT,   /* actuator k's: idx = 3 k + 0 a wheel's speed, 1 its momentum, 2 its torque */
   FMB_COL_STANDARD_END
 };
 

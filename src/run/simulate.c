@@ -20,6 +20,8 @@ static fmb_status plain_setup(fmbi_run *r, void *user, fmb_error *err) {
   const fmb_scenario *sc = user;
   fmb_data *d = fmbi_run_data(r);
   fmb_data_set_input(d, fmb_scenario_inputs, user);
+  for (int k = 0; sc->act_command && k < fmb_model_nact(sc->model); k++)
+    fmb_data_act(d)[k] = sc->act_command[k]; /* the actuators' held commands */
   if (sc->n_prescribed == 0)
     return FMB_OK;
   /* prescribed motion (scenario_prescribed.c): the reduced solve of the engine */
@@ -42,6 +44,9 @@ int fmbi_scenario_conserves_momentum(const fmb_scenario *sc) {
       return 0;
   for (int k = 0; k < 6 * fmb_model_nbody(m); k++)
     if (sc->wrench_input && sc->wrench_input[k])
+      return 0;
+  for (int k = 0; k < fmb_model_nact(m); k++) /* a thruster pushes the system */
+    if (fmb_model_actuator_type(m, k) == FMB_ACTUATOR_THRUSTER)
       return 0;
   return 1;
 }
