@@ -28,7 +28,9 @@ void fmbi_run_books_add(fmbi_run_books *b, const fmb_outputs *o, double t) {
     b->e0 = balance(b, o);
     b->pref = norm3(o->momentum);
     b->lref = norm3(o->angmom);
+    b->t_first = t;
   }
+  b->t_last = t;
   for (int r = 0; r < 3; r++) {
     double ep = fabs(o->momentum[r] - b->p0[r]), el = fabs(o->angmom[r] - b->L0[r]);
     if (ep > b->dp)

@@ -117,6 +117,69 @@ static fmb_status check_balances(const fmbi_health_ctx *c, fmb_error *err) {
   return FMB_OK;
 }
 
+/* What a correct run's drift may be. The conserved quantities (p, L, the work-energy balance)
+ * drift only by the integrator's error and round-off. A p-th order one-step method (Gill and
+ * RK4: p = 4) makes a local error of about c (omega dt)^(p+1) of the motion's scale per step,
+ * omega the motion's fastest rate; added up coherently over the T / dt steps of a run of
+ * length T, the drift is at most about
+ *     estimate = c (omega dt)^p omega T
+ * (for y' = i omega y, RK4's local error is (omega dt)^5 / 120: c = 1/120). omega here is the
+ * largest body rate |omega_j| seen (the monitor's rotation per step, max |omega_j| dt, over dt).
+ * Where the drift converges as dt^4 (truncation), the shipped runs' drifts are at most 0.79 of
+ * (omega dt)^4 omega T (berthing_fast; V2 0.056, V3 0.050, V1 7e-9): DRIFT_C = 5 leaves a
+ * margin of 6. Faster time scales than the bodies' rotation (vibration, contact, the inputs')
+ * are not in it: there the estimate is low and the floor is the limit, as without it.
+ * The limit a drift must exceed to warn is the option's floor (*_warn, 1e-6), raised to the
+ * estimate where the motion's own truncation explains more, but never above DRIFT_CAP times the
+ * floor: a drift that large is an inaccurate run whatever explains it (a step too large for the
+ * motion). An adaptive method controls its own error: its limit is the floor.
+ * docs/reliability.md, "The drift limit", has the measurements. */
+#define FIXED_STEP_ORDER 4
+#define DRIFT_C 5.0
+#define DRIFT_CAP 100.0
+
+static double truncation_estimate(const fmbi_health_ctx *c) {
+  const fmbi_run_books *b = c->books;
+  if (!c->fixed_step || !(c->dt > 0))
+    return 0;
+  double wdt = c->rep->max_rotation_per_step, wt = wdt / c->dt * (b->t_last - b->t_first);
+  return DRIFT_C * pow(wdt, FIXED_STEP_ORDER) * wt;
+}
+
+double fmbi_health_drift_limit(const fmbi_health_ctx *c, double floor) {
+  return fmax(floor, fmin(DRIFT_CAP * floor, truncation_estimate(c)));
+}
+
+/* A drift warning: the quantity, its drift, where it was largest, and the limit it broke. */
+static void warn_drift(const fmbi_health_ctx *c, int *flag, const char *what, double v, double t,
+                       double floor) {
+  fmb_health_report *h = c->rep;
+  double lim = fmbi_health_drift_limit(c, floor);
+  if (*flag || !(v > lim))
+    return;
+  *flag = 1;
+  if (h->warnings++ > 0)
+    return;
+  int n = snprintf(h->first_warning, sizeof h->first_warning,
+                   "%s drift %.3g of the run's %s scale (largest at t = %.6g s)", what, v,
+                   what[0] == 'w' ? "energy" : "momentum", t);
+  size_t k = n > 0 && (size_t)n < sizeof h->first_warning ? (size_t)n : 0;
+  if (!c->fixed_step)
+    snprintf(h->first_warning + k, sizeof h->first_warning - k,
+             ", above %.3g: an adaptive method's error is its tolerances' (use a smaller rtol), "
+             "or a force is outside the books",
+             lim);
+  else if (lim >= DRIFT_CAP * floor)
+    snprintf(h->first_warning + k, sizeof h->first_warning - k,
+             ", above %.3g: the integration is not accurate at dt = %g s; use a smaller dt", lim,
+             c->dt);
+  else
+    snprintf(h->first_warning + k, sizeof h->first_warning - k,
+             ", above the %.3g a 4th-order step of %g s explains at this motion's rates: a force "
+             "outside the books, or a step too large",
+             lim, c->dt);
+}
+
 /* The drift warnings are judged at the end, against the scales of the whole run: a run that
  * starts from rest has almost no energy or momentum in its first steps, and a drift relative
  * to that is the integrator's error on a vanishing scale, not a fault. The stops above are
@@ -129,14 +192,10 @@ void fmbi_health_warnings(const fmbi_health_ctx *c) {
   if (b->n == 0)
     return;
   fmbi_run_books_current(b, &de, &dp, &dl);
-  if (de > ho->energy_warn)
-    warn(h, &h->energy_warning,
-         "work-energy balance drift %.3g of the run's energy scale (largest at t = %.6g s)", de,
-         b->t_de);
-  if (h->momentum_checked && fmax(dp, dl) > ho->momentum_warn)
-    warn(h, &h->momentum_warning,
-         "momentum drift %.3g of the run's momentum scale (largest at t = %.6g s)", fmax(dp, dl),
-         dp >= dl ? b->t_dp : b->t_dl);
+  warn_drift(c, &h->energy_warning, "work-energy balance", de, b->t_de, ho->energy_warn);
+  if (h->momentum_checked)
+    warn_drift(c, &h->momentum_warning, "momentum", fmax(dp, dl), dp >= dl ? b->t_dp : b->t_dl,
+               ho->momentum_warn);
 }
 
 /* A quaternion hinge: the quaternion's drift before normalization, and its x-y-z Euler

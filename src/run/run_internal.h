@@ -12,6 +12,7 @@ typedef struct fmbi_run_books {
   double p0[3], L0[3], e0; /* at the first sample; e = E_kin + E_el - W_in + W_damp + lost */
   double dp, dl, de;       /* largest deviations from them */
   double t_dp, t_dl, t_de; /* the times they were seen */
+  double t_first, t_last;  /* the first and the latest sample's times */
   double pref, lref;       /* |p0|, |L0| */
   double pscale, lscale;   /* largest sum over bodies of |p_j| (|r_j x p_j| + |h_j|) */
   double escale;           /* largest E_kin + E_el + |W_in| + |W_damp| */
@@ -56,6 +57,9 @@ typedef struct fmbi_health_ctx {
 fmb_status fmbi_health_judge(const fmbi_health_ctx *c, const fmb_outputs *o, fmb_error *err);
 /* The drift warnings, judged against the scales seen so far. */
 void fmbi_health_warnings(const fmbi_health_ctx *c);
+/* The drift a warning needs: floor (a *_warn option) raised to what the truncation error of
+ * the fixed step explains at the motion's rates, at most 100 floor (run_health.c). */
+double fmbi_health_drift_limit(const fmbi_health_ctx *c, double floor);
 
 /* The health monitor at a sample whose outputs o were evaluated (run_health.c). */
 fmb_status fmbi_run_health_check(fmbi_run *r, const fmb_outputs *o, fmb_error *err);
