@@ -47,6 +47,7 @@ set(FLEXMB_TESTS
   run/test_linear_rate
   run/test_joint_limits
   run/test_data_health
+  run/test_run_health
   run/test_loop_vs_run
   run/test_gnc
   mission/test_planner
