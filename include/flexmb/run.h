@@ -37,7 +37,9 @@ extern "C" {
  * and extreme value (fmb_health_report.joint_limits, effort_exceeded); with limits_stop it
  * stops the run like a breach.
  * A drift above *_stop stops the run (FMB_ERR_NUMERIC, the time, the quantity and its value;
- * the .partial is kept); above *_warn it is a warning in the report. */
+ * the .partial is kept); above *_warn it is a warning in the report, where a fixed-step
+ * method's *_warn is raised to the drift its truncation error explains at the bodies' rates,
+ * c (omega dt)^4 omega T, at most 100 *_warn (docs/reliability.md, "The drift limit"). */
 typedef struct fmb_health_options {
   double energy_warn, energy_stop;     /* defaults 1e-6, 1e-2 */
   double momentum_warn, momentum_stop; /* defaults 1e-6, 1e-2 */
