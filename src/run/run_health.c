@@ -151,8 +151,8 @@ double fmbi_health_drift_limit(const fmbi_health_ctx *c, double floor) {
 }
 
 /* A drift warning: the quantity, its drift, where it was largest, and the limit it broke. */
-static void warn_drift(const fmbi_health_ctx *c, int *flag, const char *what, double v, double t,
-                       double floor) {
+static void warn_drift(const fmbi_health_ctx *c, int *flag, const char *what, const char *scale,
+                       double v, double t, double floor) {
   fmb_health_report *h = c->rep;
   double lim = fmbi_health_drift_limit(c, floor);
   if (*flag || !(v > lim))
@@ -160,9 +160,9 @@ static void warn_drift(const fmbi_health_ctx *c, int *flag, const char *what, do
   *flag = 1;
   if (h->warnings++ > 0)
     return;
-  int n = snprintf(h->first_warning, sizeof h->first_warning,
-                   "%s drift %.3g of the run's %s scale (largest at t = %.6g s)", what, v,
-                   what[0] == 'w' ? "energy" : "momentum", t);
+  int n =
+      snprintf(h->first_warning, sizeof h->first_warning,
+               "%s drift %.3g of the run's %s scale (largest at t = %.6g s)", what, v, scale, t);
   size_t k = n > 0 && (size_t)n < sizeof h->first_warning ? (size_t)n : 0;
   if (!c->fixed_step)
     snprintf(h->first_warning + k, sizeof h->first_warning - k,
@@ -175,8 +175,8 @@ static void warn_drift(const fmbi_health_ctx *c, int *flag, const char *what, do
              c->dt);
   else
     snprintf(h->first_warning + k, sizeof h->first_warning - k,
-             ", above the %.3g a 4th-order step of %g s explains at this motion's rates: a force "
-             "outside the books, or a step too large",
+             ", above %.3g, more than a 4th-order step of %g s explains at the bodies' rates: a "
+             "force outside the books, or a step too large for a faster motion",
              lim, c->dt);
 }
 
@@ -192,10 +192,10 @@ void fmbi_health_warnings(const fmbi_health_ctx *c) {
   if (b->n == 0)
     return;
   fmbi_run_books_current(b, &de, &dp, &dl);
-  warn_drift(c, &h->energy_warning, "work-energy balance", de, b->t_de, ho->energy_warn);
+  warn_drift(c, &h->energy_warning, "work-energy balance", "energy", de, b->t_de, ho->energy_warn);
   if (h->momentum_checked)
-    warn_drift(c, &h->momentum_warning, "momentum", fmax(dp, dl), dp >= dl ? b->t_dp : b->t_dl,
-               ho->momentum_warn);
+    warn_drift(c, &h->momentum_warning, "momentum", "momentum", fmax(dp, dl),
+               dp >= dl ? b->t_dp : b->t_dl, ho->momentum_warn);
 }
 
 /* A quaternion hinge: the quaternion's drift before normalization, and its x-y-z Euler

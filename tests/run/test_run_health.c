@@ -1,6 +1,7 @@
 /* The health monitor's drift limit (src/run/run_health.c): a correct run at the paper's step
  * drifts by the integrator's truncation error alone and does not warn; the same run with a
- * step 4 times larger, a momentum leak or a broken input work does. */
+ * step 4 times larger, a momentum leak or a broken input work does; below its cap the limit
+ * follows the step as the truncation error does, as dt^4. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -118,6 +119,15 @@ static void test_leaks(void) {
   CHECK(fast.warnings == 0 && slow.warnings == 0);
   CHECK(lim_fast > 10 * 1e-6 && lim_fast <= 1e-4);
   CHECK(lim_slow == 1e-6);
+  /* below the cap the limit follows the step as the truncation does, dt^4 */
+  double lim_h, lim_q;
+  fmb_health_report h = judged(sc, 1.0, 0.005, 0, 0, &lim_h);
+  fmb_health_report q = judged(sc, 1.0, 0.0025, 0, 0, &lim_q);
+  printf("limits below the cap: %.3g (dt 0.005), %.3g (dt 0.0025); drifts %.3g, %.3g\n", lim_h,
+         lim_q, h.angmom_drift, q.angmom_drift);
+  CHECK(lim_h > 1e-6 && lim_h < 1e-4 && lim_q > 1e-6 && lim_q < lim_h);
+  CHECK(lim_h / lim_q > 12 && lim_h / lim_q < 20);
+  CHECK(h.angmom_drift < lim_h / 6 && q.angmom_drift < lim_q / 6 && h.warnings == 0);
   fmb_health_report ll = judged(sc, 0.01, 0.01, 1e-5, 0, &lim);
   printf("momentum leak: %s\n", ll.first_warning);
   CHECK(ll.momentum_warning && !ll.energy_warning);
