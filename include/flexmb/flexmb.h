@@ -347,6 +347,11 @@ FMB_API int fmb_model_equiv_box_body(const fmb_model *m, int k);
 FMB_API int fmb_model_body_nnodes(const fmb_model *m, int body);
 FMB_API const double *fmb_model_body_node_pos(const fmb_model *m, int body);
 FMB_API const double *fmb_model_body_node_phi(const fmb_model *m, int body);
+/* The elements table of a flexible body's modal data, for display (docs/modal_format.md
+ * `elements`): its count (0 without one, -1 out of range) and the rows ([n][4] node indices,
+ * -1 past a line's 2 or a triangle's 3), as the modal data gave them; NULL without one. */
+FMB_API int fmb_model_body_nelem(const fmb_model *m, int body);
+FMB_API const int *fmb_model_body_elements(const fmb_model *m, int body);
 /* Body mass after welding, and modal frequencies in use (rad/s) */
 FMB_API double fmb_model_body_mass(const fmb_model *m, int body);
 FMB_API double fmb_model_mode_omega(const fmb_model *m, int body, int mode);

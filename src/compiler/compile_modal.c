@@ -151,6 +151,7 @@ fmb_status fmbi_compile_flexible(fmbi_compile *c, fmbi_body *b, int body) {
   b->dim = 6 + s;
   b->n_attach = md->n_attach > 0 ? md->n_attach : 0;
   b->n_nodes = md->n_nodes;
+  b->n_elem = md->elem && md->n_elem > 0 ? md->n_elem : 0;
   fmb_status st = fmbi_compile_alloc_body(c, b, FMB_BODY_MODES);
   if (!st && b->n_attach > 0)
     st = fmbi_compile_alloc_body(c, b, FMB_BODY_ATTACH);
@@ -181,6 +182,8 @@ fmb_status fmbi_compile_flexible(fmbi_compile *c, fmbi_body *b, int body) {
   size_t nn = (size_t)md->n_nodes;
   memcpy(b->node_pos, md->node_pos, sizeof(double) * 3 * nn);
   memcpy(b->node_phi, md->phi, sizeof(double) * 3 * nn * (size_t)s);
+  if (b->n_elem > 0)
+    memcpy(b->elem, md->elem, sizeof(int) * 4 * (size_t)b->n_elem);
   b->has_tip = 0;
   if (bs->has_tip) {
     memcpy(b->tip_phi, md->phi + (size_t)c->tip_node[body] * 3 * s, 3 * (size_t)s * sizeof(double));

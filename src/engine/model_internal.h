@@ -41,6 +41,7 @@ typedef struct fmbi_body {
   int n_attach;    /* attachment points of child hinges (flexible parents) */
   int has_tip;
   int n_nodes; /* flexible: the FE nodes, kept for display (not used by the dynamics) */
+  int n_elem;  /* and the modal file's elements table (elem), for display too */
   /* the arrays of a flexible body (model_buffers.h, with their sizes): Psi, Q0, C, Cx
    * (ax(C_ij - C_ji) = sum m Phi_j x Phi_i), Maa, omega (rad/s), zeta, phi_t, phi_r, the tip's
    * mode shapes tip_phi, the attachment points attach_point, attach_phi_t, attach_phi_r, the

@@ -188,6 +188,12 @@ const double *fmb_model_body_node_pos(const fmb_model *m, int body) {
 const double *fmb_model_body_node_phi(const fmb_model *m, int body) {
   return fmb_model_body_nnodes(m, body) > 0 ? m->body[body].node_phi : NULL;
 }
+int fmb_model_body_nelem(const fmb_model *m, int body) {
+  return BODY_OK(m, body) ? m->body[body].n_elem : -1;
+}
+const int *fmb_model_body_elements(const fmb_model *m, int body) {
+  return fmb_model_body_nelem(m, body) > 0 ? m->body[body].elem : NULL;
+}
 double fmb_model_body_mass(const fmb_model *m, int b) {
   return BODY_OK(m, b) ? m->body[b].mass : NAN;
 }

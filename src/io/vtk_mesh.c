@@ -6,10 +6,11 @@
  * else the display box of its inertia (fmb_model_equiv_box). Meshes (URDF mesh files) are not
  * read and not drawn.
  *
- * A flexible body's surface: the modal file's element table when it has one (a later
- * extension of the format: fmbi_vtk_flex_cells is the place to read it); without one, when the
- * nodes form a structured grid in a coordinate plane (the plate wings: nx x nz nodes in the
- * plane y = 0), its quadrilaterals; otherwise the nodes alone, as vertices. */
+ * A flexible body's cells: the modal file's elements table when it has one (a structure
+ * meshed by Gmsh: shells as triangles and quadrilaterals, beams as lines, and the nodes in no
+ * element, lumped masses, as vertices); without one, when the nodes form a structured grid in
+ * a coordinate plane (the plate wings: nx x nz nodes in the plane y = 0), its quadrilaterals;
+ * otherwise the nodes alone, as vertices. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,12 +58,12 @@ static int add_point(fmbi_vtk_mesh *m, int body, int node, const double x[3]) {
   return m->np++;
 }
 
-static int add_poly(fmbi_vtk_mesh *m, int body, const int *pts, int n) {
-  void **p[2] = {(void **)&m->offs, (void **)&m->poly_body};
-  const size_t sz[2] = {sizeof(int), sizeof(int)};
+static int add_cell(fmbi_vtk_mesh *m, int body, int kind, const int *pts, int n) {
+  void **p[3] = {(void **)&m->offs, (void **)&m->poly_body, (void **)&m->poly_kind};
+  const size_t sz[3] = {sizeof(int), sizeof(int), sizeof(int)};
   void **pc[1] = {(void **)&m->conn};
   const size_t szc[1] = {sizeof(int)};
-  if (!room(p, sz, 2, m->npolys, &m->cap_c))
+  if (!room(p, sz, 3, m->npolys, &m->cap_c))
     return 0;
   for (int k = 0; k < n; k++) {
     if (!room(pc, szc, 1, m->nconn, &m->cap_n))
@@ -70,16 +71,31 @@ static int add_poly(fmbi_vtk_mesh *m, int body, const int *pts, int n) {
     m->conn[m->nconn++] = pts[k];
   }
   m->offs[m->npolys] = m->nconn;
+  m->poly_kind[m->npolys] = kind;
   m->poly_body[m->npolys++] = body;
   return 1;
 }
 
-static int add_vert(fmbi_vtk_mesh *m, int body, int pt) {
-  void **p[2] = {(void **)&m->vert, (void **)&m->vert_body};
-  const size_t sz[2] = {sizeof(int), sizeof(int)};
-  if (!room(p, sz, 2, m->nverts, &m->cap_v))
+static int add_poly(fmbi_vtk_mesh *m, int body, const int *pts, int n) {
+  return add_cell(m, body, FMBI_VTK_SHAPE, pts, n);
+}
+
+static int add_vert(fmbi_vtk_mesh *m, int body, int kind, int pt) {
+  void **p[3] = {(void **)&m->vert, (void **)&m->vert_body, (void **)&m->vert_kind};
+  const size_t sz[3] = {sizeof(int), sizeof(int), sizeof(int)};
+  if (!room(p, sz, 3, m->nverts, &m->cap_v))
     return 0;
-  m->vert[m->nverts] = pt, m->vert_body[m->nverts++] = body;
+  m->vert[m->nverts] = pt, m->vert_kind[m->nverts] = kind, m->vert_body[m->nverts++] = body;
+  return 1;
+}
+
+static int add_line(fmbi_vtk_mesh *m, int body, int kind, int a, int b) {
+  void **p[3] = {(void **)&m->line, (void **)&m->line_body, (void **)&m->line_kind};
+  const size_t sz[3] = {2 * sizeof(int), sizeof(int), sizeof(int)};
+  if (!room(p, sz, 3, m->nlines, &m->cap_l))
+    return 0;
+  m->line[2 * m->nlines] = a, m->line[2 * m->nlines + 1] = b;
+  m->line_kind[m->nlines] = kind, m->line_body[m->nlines++] = body;
   return 1;
 }
 
@@ -186,7 +202,7 @@ static int tess_prim(fmbi_vtk_mesh *m, int body, const prim *p) {
     for (int k = 0; k < p->shape->n_points; k++) {
       const double *x = p->shape->points[k];
       int i = prim_point(m, body, p, x[0], x[1], x[2]);
-      if (i < 0 || !add_vert(m, body, i))
+      if (i < 0 || !add_vert(m, body, FMBI_VTK_SHAPE, i))
         return 0;
     }
     return 1;
@@ -288,8 +304,8 @@ static int detect_grid(const double *x, int n, int a, int b, double tol, double 
   return 1;
 }
 
-/* The cells of flexible body j whose nodes are points first..first+n-1: the element table of
- * its modal data (not in the format yet), else the grid's quadrilaterals, else vertices. */
+/* The cells of flexible body j without an elements table, whose nodes are points
+ * first..first+n-1: the grid's quadrilaterals, else vertices. */
 static int fmbi_vtk_flex_cells(fmbi_vtk_mesh *m, int j, const double *x, int n, int first) {
   double lo[3], hi[3];
   v3_copy(lo, x), v3_copy(hi, x);
@@ -312,17 +328,59 @@ static int fmbi_vtk_flex_cells(fmbi_vtk_mesh *m, int j, const double *x, int n, 
     return 0;
   if (found == 0) {
     for (int k = 0; k < n && ok; k++)
-      ok = add_vert(m, j, first + k);
+      ok = add_vert(m, j, FMBI_VTK_NODE, first + k);
     return ok;
   }
   for (int i = 0; i + 1 < nu && ok; i++)
     for (int jj = 0; jj + 1 < nv && ok; jj++) {
       int q[4] = {first + grid[i * nv + jj], first + grid[(i + 1) * nv + jj],
                   first + grid[(i + 1) * nv + jj + 1], first + grid[i * nv + jj + 1]};
-      ok = add_poly(m, j, q, 4);
+      ok = add_cell(m, j, FMBI_VTK_GRID, q, 4);
     }
   free(grid);
   m->nflex_grid++;
+  return ok;
+}
+
+/* The node count of element row e (2, 3 or 4 distinct nodes in [0, n), -1 past them), else 0:
+ * an element the modal reader would refuse (data made in memory) is not drawn. */
+static int elem_nodes(const int *e, int n) {
+  int k = 0;
+  while (k < 4 && e[k] >= 0 && e[k] < n)
+    k++;
+  for (int i = k; i < 4; i++)
+    if (e[i] != -1)
+      return 0;
+  for (int a = 0; a < k; a++)
+    for (int b = a + 1; b < k; b++)
+      if (e[a] == e[b])
+        return 0;
+  return k >= 2 ? k : 0;
+}
+
+/* Flexible body j drawn from its elements table: lines, triangles and quadrilaterals on its
+ * points first..first+n-1, then every node in no drawn element as a vertex (a lumped mass, a
+ * hinge fitting). 0 when out of memory. */
+static int table_cells(fmbi_vtk_mesh *m, int j, const int *el, int ne, int n, int first) {
+  char *used = calloc((size_t)n, 1);
+  if (!used)
+    return 0;
+  int ok = 1;
+  for (int e = 0; e < ne && ok; e++) {
+    const int *r = el + 4 * e;
+    int k = elem_nodes(r, n), q[4];
+    for (int i = 0; i < k; i++)
+      q[i] = first + r[i], used[r[i]] = 1;
+    if (k == 2)
+      ok = add_line(m, j, FMBI_VTK_LINE, q[0], q[1]);
+    else if (k > 2)
+      ok = add_cell(m, j, k == 3 ? FMBI_VTK_TRI : FMBI_VTK_QUAD, q, k);
+  }
+  for (int k = 0; k < n && ok; k++)
+    if (!used[k])
+      ok = add_vert(m, j, FMBI_VTK_NODE, first + k);
+  free(used);
+  m->nflex_table++;
   return ok;
 }
 
@@ -332,6 +390,9 @@ static int flex_body(fmbi_vtk_mesh *m, const fmb_model *mod, int j) {
   for (int k = 0; k < n; k++)
     if (add_point(m, j, k, x + 3 * k) < 0)
       return 0;
+  if (n > 0 && fmb_model_body_nelem(mod, j) > 0)
+    return table_cells(m, j, fmb_model_body_elements(mod, j), fmb_model_body_nelem(mod, j), n,
+                       first);
   return n > 0 ? fmbi_vtk_flex_cells(m, j, x, n, first) : 1;
 }
 
@@ -398,6 +459,7 @@ fmb_status fmbi_vtk_mesh_build(fmbi_vtk_mesh *m, const fmb_model *mod, const fmb
 
 void fmbi_vtk_mesh_free(fmbi_vtk_mesh *m) {
   free(m->body), free(m->node), free(m->local), free(m->vert), free(m->vert_body);
-  free(m->conn), free(m->offs), free(m->poly_body);
+  free(m->vert_kind), free(m->line), free(m->line_body), free(m->line_kind);
+  free(m->conn), free(m->offs), free(m->poly_body), free(m->poly_kind);
   memset(m, 0, sizeof *m);
 }

@@ -223,7 +223,8 @@ fmb_vtk_writer *fmb_vtk_writer_open(const char *dir, const fmb_vtk_options *o, l
 
 /* Bytes of the largest array of a frame: positions of the bodies or of the markers. */
 static size_t raw_need(const fmbi_vtk_mesh *me, int nbody, long nee) {
-  size_t pts = (size_t)me->np, cells = (size_t)(me->nconn + me->npolys + me->nverts);
+  size_t pts = (size_t)me->np, cells = (size_t)me->nconn + (size_t)me->npolys + (size_t)me->nverts +
+                                       3 * (size_t)me->nlines;
   size_t mk = (size_t)nee + 4 + 8 * FMB_VTK_MAX_CONTACTS + 4 * (size_t)(nbody + 1);
   size_t big = pts > mk ? pts : mk;
   size_t n = 3 * big * sizeof(double);
@@ -267,7 +268,7 @@ long fmb_vtk_writer_frames(const fmb_vtk_writer *w) {
 
 void fmb_vtk_writer_mesh_size(const fmb_vtk_writer *w, int *points, int *cells) {
   *points = w->mesh.np;
-  *cells = w->mesh.npolys + w->mesh.nverts;
+  *cells = w->mesh.npolys + w->mesh.nlines + w->mesh.nverts;
 }
 
 /* ---- one frame ---- */
@@ -331,21 +332,45 @@ static void field_data(fmb_vtk_writer *w, const fmb_data *d) {
   puts_(w, "</FieldData>\n");
 }
 
+/* A cell data array of every cell, in VTK's order: vertices, lines, polygons. */
+static void put_cell_ints(fmb_vtk_writer *w, const char *name, const int *verts, const int *lines,
+                          const int *polys) {
+  const fmbi_vtk_mesh *me = &w->mesh;
+  int32_t *o = (int32_t *)(void *)(w->raw + 4);
+  size_t n = 0;
+  for (int k = 0; k < me->nverts; k++)
+    o[n++] = verts[k];
+  for (int k = 0; k < me->nlines; k++)
+    o[n++] = lines[k];
+  for (int k = 0; k < me->npolys; k++)
+    o[n++] = polys[k];
+  put_array(w, "Int32", name, 1, sizeof(int32_t) * n);
+}
+
+/* The cells; a model without an elements table has no lines and no kind array (its files are
+ * as before the table was drawn). */
 static void bodies_cells(fmb_vtk_writer *w) {
   const fmbi_vtk_mesh *me = &w->mesh;
   puts_(w, "<Verts>\n");
   put_ints(w, "connectivity", me->vert, (size_t)me->nverts);
   put_counting(w, "offsets", (size_t)me->nverts, 1);
-  puts_(w, "</Verts>\n<Polys>\n");
+  puts_(w, "</Verts>\n");
+  if (me->nlines > 0) {
+    puts_(w, "<Lines>\n");
+    put_ints(w, "connectivity", me->line, 2 * (size_t)me->nlines);
+    int32_t *o = (int32_t *)(void *)(w->raw + 4);
+    for (int k = 0; k < me->nlines; k++)
+      o[k] = 2 * (k + 1);
+    put_array(w, "Int32", "offsets", 1, sizeof(int32_t) * (size_t)me->nlines);
+    puts_(w, "</Lines>\n");
+  }
+  puts_(w, "<Polys>\n");
   put_ints(w, "connectivity", me->conn, (size_t)me->nconn);
   put_ints(w, "offsets", me->offs, (size_t)me->npolys);
   puts_(w, "</Polys>\n<CellData Scalars=\"body\">\n");
-  int32_t *o = (int32_t *)(void *)(w->raw + 4);
-  for (int k = 0; k < me->nverts; k++)
-    o[k] = me->vert_body[k];
-  for (int k = 0; k < me->npolys; k++)
-    o[me->nverts + k] = me->poly_body[k];
-  put_array(w, "Int32", "body", 1, sizeof(int32_t) * (size_t)(me->nverts + me->npolys));
+  put_cell_ints(w, "body", me->vert_body, me->line_body, me->poly_body);
+  if (me->nflex_table > 0)
+    put_cell_ints(w, "kind", me->vert_kind, me->line_kind, me->poly_kind);
   puts_(w, "</CellData>\n");
 }
 
@@ -383,7 +408,7 @@ static fmb_status write_bodies(fmb_vtk_writer *w, const fmb_data *d, const char 
   if (st != FMB_OK)
     return st;
   frame_points(w, d);
-  header(w, d, me->np, me->nverts, 0, me->npolys);
+  header(w, d, me->np, me->nverts, me->nlines, me->npolys);
   bodies_point_data(w);
   bodies_cells(w);
   puts_(w, "<Points>\n");
