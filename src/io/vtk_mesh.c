@@ -17,6 +17,7 @@
 
 #include "io/vtk_internal.h"
 #include "util/errors.h"
+#include "util/sym3_eigen.h"
 #include "util/vec3.h"
 
 #define SEG 32 /* segments around a round shape */
@@ -405,14 +406,37 @@ static int body_has_shape(const fmb_vtk_shapes *s, int j) {
   return 0;
 }
 
-/* The model's geoms of body j (visual ones when there are, else collision ones). */
+/* The box of compiled body j's mass and inertia (after welding), as fmb_model_equiv_box makes
+ * one for a spec body: edges a1^2 = 6 (I2 + I3 - I1) / m along the principal axes, centred at
+ * the centroid. For a body whose geometry is meshes alone (a URDF arm's links): not read, so
+ * this box instead of nothing. */
+static int inertia_box(fmbi_vtk_mesh *m, const fmb_model *mod, int j) {
+  double mass = fmb_model_body_mass(mod, j), I[9], ev[3];
+  if (!(mass > 0))
+    return 1;
+  prim p;
+  memset(&p, 0, sizeof p);
+  p.kind = FMB_SHAPE_BOX;
+  fmb_model_body_com(mod, j, p.pos);
+  fmb_model_body_inertia(mod, j, I);
+  fmbi_sym3_eigen(I, p.R, ev);
+  for (int k = 0; k < 3; k++) {
+    double e2 = 6.0 * (ev[(k + 1) % 3] + ev[(k + 2) % 3] - ev[k]) / mass;
+    p.half[k] = e2 > 0 ? 0.5 * sqrt(e2) : 0.0;
+  }
+  return tess_prim(m, j, &p);
+}
+
+/* The model's geoms of body j (visual ones when there are, else collision ones); a body with
+ * geometry of which none is drawn (meshes), its inertia box. */
 static int geom_body(fmbi_vtk_mesh *m, const fmb_model *mod, int j) {
-  int nvis = 0, ok = 1;
+  int nvis = 0, ok = 1, cells = m->nverts + m->nlines + m->npolys, has = 0;
   for (int k = 0; k < fmb_model_ngeom(mod); k++)
     nvis += fmb_model_geom_body(mod, k) == j && !fmb_model_geom(mod, k)->collision;
   for (int k = 0; k < fmb_model_ngeom(mod) && ok; k++) {
     const fmb_geom *g = fmb_model_geom(mod, k);
     prim p;
+    has |= fmb_model_geom_body(mod, k) == j;
     if (fmb_model_geom_body(mod, k) == j && g->collision == (nvis == 0) && prim_from_geom(&p, g))
       ok = tess_prim(m, j, &p);
   }
@@ -421,6 +445,8 @@ static int geom_body(fmbi_vtk_mesh *m, const fmb_model *mod, int j) {
     if (fmb_model_equiv_box_body(mod, k) == j && prim_from_geom(&p, fmb_model_equiv_box(mod, k)))
       ok = tess_prim(m, j, &p);
   }
+  if (ok && has && j >= 0 && m->nverts + m->nlines + m->npolys == cells)
+    ok = inertia_box(m, mod, j);
   return ok;
 }
 
