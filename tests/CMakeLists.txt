@@ -196,7 +196,7 @@ if(NOT FLEXMB_VIS_PYTHON)
   find_program(FLEXMB_VIS_PYTHON NAMES python3)
 endif()
 if(FLEXMB_VIS_PYTHON)
-  foreach(t vtk_output render)
+  foreach(t vtk_output vtk_elements render)
     add_test(NAME vis_${t} COMMAND ${FLEXMB_VIS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vis/test_${t}.py
       $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vis_${t})
     set_tests_properties(vis_${t} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
