@@ -7,8 +7,9 @@ to PNG frames, and with ffmpeg to an MP4 or a GIF, offscreen with VTK (Debian's 
   tools/render.py DIR/scene.pvd -o frames/  --all                      (frames/frame_NNNNNN.png)
 
 Camera: --view iso|front|side|top|back (default iso) or --azimuth/--elevation (deg) about
-the scene's centre; --zoom Z; the camera is fixed over an animation, fitted to the first
-frame's bodies (--fit all), its rigid bodies (--fit rigid) or the bodies named (--fit B1,B10p).
+the scene's centre; --zoom Z; the camera is fixed over an animation, fitted to the bodies over
+every frame of the collection (--fit all), to its rigid bodies (--fit rigid) or to the bodies
+named (--fit B1,B10p).
 --no-chain leaves out the hinge chain (for models whose links have shapes). Rigid bodies are coloured by body, flexible bodies by their deformation
 magnitude (m; the files' deform_scale is shown in the caption); the end-effector path, the
 grasp frame and contact forces are drawn from the markers; --frames adds every body frame.
@@ -141,6 +142,8 @@ def surface_actor(pd, colour=None, lut=None, rng=None):
         p.SetAmbient(0.38)  # a panel seen edge-on to the lights stays in its colour
         p.SetDiffuse(0.7)
         p.BackfaceCullingOff()
+        p.SetPointSize(7)  # an FE node alone (a point mass)
+        p.RenderPointsAsSpheresOn()
     else:
         m.ScalarVisibilityOff()
         p.SetColor(*colour)
@@ -163,6 +166,24 @@ def line_actor(pd, colour, width, tube=None):
     a.SetMapper(m)
     a.GetProperty().SetColor(*colour)
     a.GetProperty().SetLineWidth(width)
+    return a
+
+
+def tube_actor(pd, radius, lut, rng):
+    """Lines as tubes, coloured by their deformation like the surfaces."""
+    t = vtk.vtkTubeFilter()
+    t.SetInputData(pd)
+    t.SetRadius(radius)
+    t.SetNumberOfSides(12)
+    m = vtk.vtkPolyDataMapper()
+    m.SetInputConnection(t.GetOutputPort())
+    m.SetScalarModeToUsePointFieldData()
+    m.SelectColorArray("deformation")
+    m.SetLookupTable(lut)
+    m.SetScalarRange(*rng)
+    m.ScalarVisibilityOn()
+    a = vtk.vtkActor()
+    a.SetMapper(m)
     return a
 
 
@@ -196,6 +217,12 @@ def scene_actors(files, args, lut, rng):
         name = names[j] if 0 <= j < nb else "B0"
         if j in flex:
             out.append(surface_actor(part, lut=lut, rng=rng))
+            if part.GetCellData().GetArray("kind") is not None:  # an elements table's beams
+                beams = threshold(part, "kind", 2.5, 3.5)
+                if beams.GetNumberOfCells():
+                    b = part.GetBounds()
+                    diag = sum((b[2 * k + 1] - b[2 * k]) ** 2 for k in range(3)) ** 0.5
+                    out.append(tube_actor(beams, 0.006 * diag, lut, rng))
         else:
             out.append(surface_actor(part, colour=body_colour(name, j, names)))
     if 1 in files:
@@ -255,6 +282,16 @@ def fit_bounds(bodies, fit):
     return (lo[0], hi[0], lo[1], hi[1], lo[2], hi[2])
 
 
+def motion_bounds(frames, fit):
+    """The bounds of fit_bounds over every frame of the collection: a camera that keeps the
+    whole motion (an arm unfolding, a base drifting) in the picture."""
+    b = None
+    for _, files in frames:
+        f = fit_bounds(read_vtp(files[0]), fit)
+        b = f if b is None else tuple(min(b[k], f[k]) if k % 2 == 0 else max(b[k], f[k]) for k in range(6))
+    return b
+
+
 def set_camera(ren, bounds, args):
     cx = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2]
     cam = ren.GetActiveCamera()
@@ -312,7 +349,7 @@ class Renderer:
         self.win.SetOffScreenRendering(1)
         self.win.SetSize(*self.size)
         self.win.SetMultiSamples(8)
-        self.bounds = None
+        self.bounds = motion_bounds(frames, args.fit)
 
     def render(self, t, files, png):
         ren = vtk.vtkRenderer()
@@ -328,8 +365,6 @@ class Renderer:
         actors, bodies = scene_actors(files, self.args, self.lut, self.rng)
         for a in actors:
             ren.AddActor(a)
-        if self.bounds is None:
-            self.bounds = fit_bounds(bodies, self.args.fit)
         set_camera(ren, self.bounds, self.args)
         scale = bodies.GetFieldData().GetArray("deform_scale")
         s = scale.GetValue(0) if scale else 1.0

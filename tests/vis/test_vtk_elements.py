@@ -76,7 +76,7 @@ hinges:
 urdf:
   - file: %s
     parent: BUS
-    origin: {xyz: [0, 0, 0.8], rpy: [0, 0, 0]}
+    origin: {xyz: [0, 0, 1.0], rpy: [0, 0, 0]}
 end_effector: {body: iiwa_link_7, offset: [0, 0, 0.045]}
 """
 
