@@ -88,6 +88,9 @@ def check_v3():
         pd = read(f)
         check(pd.GetNumberOfPoints() == npts and pd.GetNumberOfCells() == ncell,
               "V3 %s: %d points, %d cells (want %d, %d)" % (f, pd.GetNumberOfPoints(), pd.GetNumberOfCells(), npts, ncell))
+        # no elements table in the paper's wings: no lines and no kind array, the files as before
+        check(pd.GetNumberOfLines() == 0 and pd.GetCellData().GetArray("kind") is None,
+              "V3 %s: no lines, no kind array (no body has an elements table)" % f)
         fd = pd.GetFieldData()
         check(v2n(fd.GetArray("deform_scale"))[0] == S, "deform_scale in the field data")
         names = fd.GetAbstractArray("body_names")
