@@ -57,7 +57,8 @@ set(FLEXMB_TESTS
   cli/test_cli
   cli/test_cli_limits
   study/test_study_exec
-  study/test_run_file)
+  study/test_run_file
+  vis/test_vtk_mesh)
 
 function(flexmb_add_test path)
   get_filename_component(name ${path} NAME)
