@@ -124,12 +124,14 @@ set(FLEXMB_SOURCES
   src/io/modal_file.c
   src/io/modal_share.c
   src/io/modal_geometric.c
+  src/io/modal_load_checks.c
   src/io/modal_write.c
   src/io/model_file.c
   src/io/number_format.c
   src/io/overrides.c
   src/io/scenario_file.c
   src/io/scenario_prescribed.c
+  src/io/scenario_state.c
   src/io/signal.c
   src/io/urdf_geometry.c
   src/io/urdf_inertial.c

@@ -56,37 +56,6 @@ void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
   opt->mirror_z = 0;
 }
 
-/* G_ij = sum_k m_k (Phi_k^T Phi_k)_ij; worst |G - I| and where it occurs. */
-static double normalization_error(const fmb_modal *m, int *wi, int *wj) {
-  int s = m->n_modes;
-  double worst = 0.0;
-  if (wi)
-    *wi = 0;
-  if (wj)
-    *wj = 0;
-  for (int i = 0; i < s; i++)
-    for (int j = i; j < s; j++) {
-      double g = 0.0;
-      for (int k = 0; k < m->n_nodes; k++) {
-        const double *P = m->phi + (size_t)k * 3 * (size_t)s;
-        g += m->node_mass[k] * (P[i] * P[j] + P[s + i] * P[s + j] + P[2 * s + i] * P[2 * s + j]);
-      }
-      double dev = fabs(g - (i == j ? 1.0 : 0.0));
-      if (!(dev <= worst)) { /* also catches NaN */
-        worst = dev;
-        if (wi)
-          *wi = i;
-        if (wj)
-          *wj = j;
-      }
-    }
-  return worst;
-}
-
-double fmb_modal_normalization_error(const fmb_modal *modal) {
-  return modal ? normalization_error(modal, NULL, NULL) : NAN;
-}
-
 /* ---------------------------------------------------------------------------------------
  * Reading
  * ------------------------------------------------------------------------------------- */
@@ -711,49 +680,6 @@ static fmb_status read_modal(const fmbi_yaml *y, struct fy_node *root, fmb_modal
   return FMB_OK;
 }
 
-/* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option.
- * The rule is defined by positive node masses: data with another mass are left as they are,
- * for fmb_modal_check to reject (fmb_modal_load runs it first; for the model loader,
- * fmb_model_compile does). */
-static fmb_status check_normalization(const fmbi_yaml *y, fmb_modal *m,
-                                      const fmb_modal_load_options *opt, int line) {
-  int wi, wj;
-  for (int k = 0; k < m->n_nodes; k++)
-    if (!(m->node_mass[k] > 0))
-      return FMB_OK;
-  if (opt->normalize) {
-    for (int i = 0; i < m->n_modes; i++) {
-      double g = 0.0;
-      for (int k = 0; k < m->n_nodes; k++) {
-        const double *P = m->phi + (size_t)k * 3 * (size_t)m->n_modes;
-        int s = m->n_modes;
-        g += m->node_mass[k] * (P[i] * P[i] + P[s + i] * P[s + i] + P[2 * s + i] * P[2 * s + i]);
-      }
-      if (!(g > 0) || !isfinite(g))
-        return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                              "mode %d has zero modal mass (all its shape values are 0) and "
-                              "cannot be normalized",
-                              i + 1);
-      fmbi_modal_scale_mode(m, i, 1.0 / sqrt(g));
-    }
-  }
-  double dev = normalization_error(m, &wi, &wj);
-  if (!(dev <= opt->norm_tol)) {
-    if (opt->normalize)
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                            "modes are not orthogonal with respect to the node masses: after "
-                            "rescaling, max |sum m Phi^T Phi - I| = %.3g between mode %d and "
-                            "mode %d (tolerance %.3g); normalize only rescales modes",
-                            dev, wi + 1, wj + 1, opt->norm_tol);
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                          "modes are not mass-normalized against the node masses: max |sum m "
-                          "Phi^T Phi - I| = %.3g at mode pair (%d, %d) (tolerance %.3g); fix "
-                          "the file or request normalization (model file: normalize: true)",
-                          dev, wi + 1, wj + 1, opt->norm_tol);
-  }
-  return FMB_OK;
-}
-
 /* The whole file as text (NUL-terminated, *len bytes), or NULL: then the YAML reader opens it
  * again and says why (util/input_file.h: a regular file of at most FMB_YAML_MAX_BYTES). */
 static char *read_text(const char *path, size_t *len) {
@@ -831,7 +757,7 @@ fmb_modal *fmbi_modal_load_path(const char *path, const fmb_modal_load_options *
   if (!st && judge)
     st = fmb_modal_check(m, err);
   if (!st)
-    st = check_normalization(&y, m, &opt, m->src.modes_line);
+    st = fmbi_modal_check_normalization(m, &opt, path, m->src.modes_line, err);
   if (!st && opt.mirror_z)
     fmbi_modal_mirror_z(m);
   fmbi_yaml_close(&y);

@@ -2,20 +2,19 @@
  * stiffness"): the modal geometric stiffness matrices (s x s) of the unit load cases, the
  * twelve inertial ones of the floating frame and three forces per attachment point: the
  * reader (its lifecycle and transforms are modal.c's, its writer modal_write.c's). */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "io/modal_geometric.h"
+#include "io/modal_read.h"
 
 const char *const fmbi_modal_kg_names[FMB_MODAL_KG_INERTIAL] = {
     "omega_xx", "omega_yy", "omega_zz", "omega_xy", "omega_yz", "omega_zx",
     "alpha_x",  "alpha_y",  "alpha_z",  "accel_x",  "accel_y",  "accel_z"};
 const char *const fmbi_modal_force_names[4] = {"force_x", "force_y", "force_z", NULL};
 
-/* One s x s matrix: s rows of s numbers; the largest asymmetry is refused (a geometric
- * stiffness is the Hessian of a potential). */
+/* One s x s matrix: s rows of s numbers, symmetric (fmbi_modal_check_symmetric). */
 static fmb_status read_matrix(const fmbi_yaml *y, struct fy_node *n, int line, const char *field,
                               int s, double *out) {
   int count = 0;
@@ -32,20 +31,7 @@ static fmb_status read_matrix(const fmbi_yaml *y, struct fy_node *n, int line, c
     if ((st = fmbi_yaml_vec(y, row, fmbi_yaml_line(row, line), where, "row", s, out + r * s)))
       return st;
   }
-  double big = 0.0, worst = 0.0;
-  int wi = 0, wj = 0;
-  for (int i = 0; i < s * s; i++)
-    big = fmax(big, fabs(out[i]));
-  for (int i = 0; i < s; i++)
-    for (int j = i + 1; j < s; j++)
-      if (fabs(out[i * s + j] - out[j * s + i]) > worst)
-        worst = fabs(out[i * s + j] - out[j * s + i]), wi = i, wj = j;
-  if (worst > 1e-9 * big)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, field,
-                          "the matrix is not symmetric: |K[%d][%d] - K[%d][%d]| = %.3g (largest "
-                          "entry %.3g)",
-                          wi, wj, wj, wi, worst, big);
-  return FMB_OK;
+  return fmbi_modal_check_symmetric(out, s, y->file, line, field, y->err);
 }
 
 static fmb_status read_forces(const fmbi_yaml *y, struct fy_node *seq, int line, fmb_modal *m) {

@@ -19,4 +19,17 @@ fmb_modal *fmbi_modal_truncate(const fmb_modal *m, int k);
 void fmbi_modal_scale_mode(fmb_modal *m, int i, double c);
 void fmbi_modal_mirror_z(fmb_modal *m);
 
+/* The mass-normalization rule of docs/modal_format.md on modes just read (modal_load_checks.c):
+ * with opt->normalize each mode is first rescaled to unit modal mass; then the largest
+ * |sum_k m_k Phi_k^T Phi_k - I| must be within opt->norm_tol. The rule is defined by positive
+ * node masses: data with another mass are left as they are, for fmb_modal_check to reject.
+ * A failure is located at file:line, field "modes". */
+fmb_status fmbi_modal_check_normalization(fmb_modal *m, const fmb_modal_load_options *opt,
+                                          const char *file, int line, fmb_error *err);
+
+/* A geometric-stiffness matrix K (s x s, row-major) read at file:line as field must be
+ * symmetric to 1e-9 of its largest entry (it is the Hessian of a potential). */
+fmb_status fmbi_modal_check_symmetric(const double *K, int s, const char *file, int line,
+                                      const char *field, fmb_error *err);
+
 #endif

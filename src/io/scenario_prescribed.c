@@ -128,12 +128,3 @@ void fmbi_scenario_free_prescribed(fmb_scenario *sc) {
   free(sc->presc_accel);
   free(sc->prescribed);
 }
-
-int fmb_scenario_prescribed(double t, const double *state, double *ydd, void *user) {
-  const fmb_scenario *sc = user;
-  (void)state;
-  for (int i = 0; i < fmb_model_ny(sc->model); i++)
-    if (sc->prescribed[i])
-      ydd[i] = fmb_signal_eval(sc->presc_accel[i], t);
-  return 0;
-}

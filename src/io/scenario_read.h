@@ -1,7 +1,7 @@
 /*
- * Internal: the parts of a scenario file that the capture scenarios (capture_run.c) share
- * with the scenarios (scenario_file.c, which defines them): the model: field and the keys of
- * initial:.
+ * Internal: the parts of a scenario file that the capture scenarios (capture_file.c) share
+ * with the scenarios: the model: field and the keys of initial: (read by scenario_file.c), the
+ * initial state made from them and the reader's warnings (scenario_state.c).
  */
 #ifndef FLEXMB_SCENARIO_READ_H
 #define FLEXMB_SCENARIO_READ_H
