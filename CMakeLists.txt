@@ -162,6 +162,7 @@ set(FLEXMB_SOURCES
   src/mission/mission_file.c
   src/mission/mission_plan.c
   src/mission/mission_run.c
+  src/mission/mission_setup.c
   src/mission/mission_summary.c
   src/mission/planner.c
   # capture
@@ -170,6 +171,7 @@ set(FLEXMB_SOURCES
   src/capture/capture_model_shapes.c
   src/capture/capture_phase.c
   src/capture/capture_run.c
+  src/capture/capture_setup.c
   # study
   src/study/study_cases.c
   src/study/study_exec.c

@@ -176,14 +176,8 @@ static const char *body_hint(const fmb_model *m, const char *name, char *buf, si
 /* The 9 numbers of a frame's rot must be a rotation: R R^T = E to 1e-9, det R = +1. */
 static fmb_status check_rotation(const fmbi_yaml *y, int line, const char *where, const char *key,
                                  const double R[9]) {
-  double worst = 0.0;
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double g = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] + R[3 * i + 2] * R[3 * j + 2];
-      worst = fmax(worst, fabs(g - (i == j ? 1.0 : 0.0)));
-    }
-  double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
-               R[2] * (R[3] * R[7] - R[4] * R[6]);
+  double worst, det;
+  fmbi_rotation_defect(R, &worst, &det);
   if (!(worst <= 1e-9) || !(fabs(det - 1.0) < 1e-9))
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
                           "%s must be a rotation matrix (orthonormal, det = +1), row-major; max "
@@ -233,22 +227,6 @@ static fmb_status get_rot(const fmbi_yaml *y, struct fy_node *map, const char *w
     e.euler_deg[k] *= pi / 180;
   fmb_euler_xyz_to_matrix(e.euler_deg, R);
   return FMB_OK;
-}
-
-/* frame with z along u */
-static void frame_z(const double u[3], double R[9]) {
-  double z[3], x[3], yv[3], t[3] = {1, 0, 0};
-  v3_copy(z, u);
-  if (fabs(z[0]) > 0.8)
-    v3_set(t, 0, 1, 0);
-  v3_cross(x, t, z);
-  v3_scale(x, x, 1.0 / sqrt(v3_dot(x, x)));
-  v3_cross(yv, z, x);
-  for (int i = 0; i < 3; i++) {
-    R[3 * i] = x[i];
-    R[3 * i + 1] = yv[i];
-    R[3 * i + 2] = z[i];
-  }
 }
 
 /* Entry item of geometry: into shape i (the entries before it may have made several). */
@@ -325,7 +303,7 @@ static fmb_status read_shape(const fmbi_yaml *y, struct fy_node *n, int line,
       if (!(L > 0))
         return fmbi_yaml_fail(y, FMB_ERR_INPUT, fl, where, "'from' and 'to' coincide");
       v3_scale(u, u, 1.0 / L);
-      frame_z(u, s->R);
+      fmbi_frame_z(u, s->R);
       for (int k = 0; k < 3; k++)
         s->pos[k] = 0.5 * (in.from[k] + in.to[k]);
       s->half_length = 0.5 * L;
@@ -471,38 +449,9 @@ static fmb_status read_capture(const fmbi_yaml *y, struct fy_node *root, fmb_cap
            fmbi_fields_read_key(y, t, tl, "target", target_fields, "angular_velocity_deg", 0, &in)))
     return st;
   /* the initial target pose from the grasp frame's offset in the gripper frame */
-  double *off = in.offset, *eul = in.euler_deg, *vel = in.velocity, *w = in.angular_velocity_deg;
-  {
-    fmb_data *d = fmb_data_create(m, &sc->options, y->err);
-    if (!d)
-      return y->err->status;
-    memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)m->nstate);
-    fmb_outputs o;
-    st = fmb_outputs_eval(m, d, &o, y->err);
-    if (!st) {
-      double rb[3], Ab[9], rG[3], AG[9], rN[3], AN[9], AT[9], rT[3], Re[9], tmp[3];
-      fmb_data_body_pose(d, fmb_model_find_body(m, sc->gripper_body), rb, Ab);
-      m3_mul(AG, Ab, sc->grip_R);
-      m3_mulv(tmp, Ab, sc->grip_pos);
-      v3_add(rG, rb, tmp);
-      m3_mulv(tmp, AG, off);
-      v3_add(rN, rG, tmp);
-      for (int k = 0; k < 3; k++)
-        eul[k] *= pi / 180, w[k] *= pi / 180;
-      fmb_euler_xyz_to_matrix(eul, Re);
-      m3_mul(AN, AG, Re);
-      m3_mul_bt(AT, AN, sc->grasp_R);
-      m3_mulv(tmp, AT, sc->grasp_pos);
-      v3_sub(rT, rN, tmp);
-      double vT[3], wT[3];
-      m3_mulv(vT, AN, vel); /* velocity in the grasp frame's axes at t = 0 */
-      m3_mulv(wT, AT, w);   /* angular velocity in the target frame */
-      fmb_state_set_free_hinge(m, sc->state0, tb, rT, AT, vT, wT, NULL);
-    }
-    fmb_data_free(d);
-    if (st)
-      return st;
-  }
+  if ((st = fmbi_capture_target_start(sc, tb, in.offset, in.euler_deg, in.velocity,
+                                      in.angular_velocity_deg, y->err)))
+    return st;
   sc->max_angle = 10;
   if ((st = read_section(y, root, 1, "", "capture", 1, "capture", box_fields, sc, &n, &line)))
     return st;

@@ -54,6 +54,17 @@ struct fmbi_field;
 /* Every field table of the capture scenario reader (the top level first), NULL-terminated. */
 const struct fmbi_field *const *fmbi_capture_tables(void);
 
+/* What the reader derives (capture_setup.c): the largest |R R^T - E| of 9 numbers R and their
+ * determinant; a frame whose z axis is the unit vector u; the target's initial state (its
+ * free hinge tb in sc->state0) from the grasp frame's start in the gripper frame, offset off
+ * and x-y-z Euler angles euler_deg, and its velocity vel (grasp-frame axes at t = 0) and
+ * angular velocity w_deg (deg/s, target frame), with the gripper's pose at sc->state0. */
+void fmbi_rotation_defect(const double R[9], double *worst, double *det);
+void fmbi_frame_z(const double u[3], double R[9]);
+fmb_status fmbi_capture_target_start(fmb_capture_scenario *sc, int tb, const double off[3],
+                                     const double euler_deg[3], const double vel[3],
+                                     const double w_deg[3], fmb_error *err);
+
 /* A body of m by name, -1 for "B0" (the inertial frame). */
 int fmbi_capture_body_or_b0(const fmb_model *m, const char *name);
 

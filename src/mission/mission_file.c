@@ -2,7 +2,6 @@
  * held coordinates and base mode. The scenario loader only accepts the key and records its
  * line; this file re-reads the scenario's YAML and resolves every name against the model.
  * Every error names the scenario file, the line and the field. */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -184,121 +183,26 @@ static fmb_status coord_list(const fmbi_yaml *y, const fmb_model *m, struct fy_n
   return FMB_OK;
 }
 
-/* Frame of body `name` in the frame of the compiled body it is welded to: follow fixed
- * hinges in the model file, x_parent = D0 x_child + (p + D0 a) (as the model compiler does). */
+/* The task body's frame (fmbi_mission_task_frame), or why not at the task_body line. */
 static fmb_status resolve_task_body(const fmbi_yaml *y, const fmb_scenario *sc, const char *name,
                                     int line, fmb_mission *ms) {
   const fmb_model *m = sc->model;
-  double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, t[3] = {0, 0, 0};
-  int b = fmb_model_find_body(m, name);
-  if (b >= 0) {
-    ms->task_body = b;
-    memcpy(ms->task_offset, t, sizeof t);
-    memcpy(ms->task_rot, R, sizeof R);
+  char hb[FMB_NAME_MAX + 32];
+  switch (fmbi_mission_task_frame(sc, name, ms)) {
+  case FMBI_TASK_FRAME_OK:
     return FMB_OK;
-  }
-  fmb_error e2;
-  fmb_model_spec *spec = fmb_model_spec_load(sc->model_file, &e2);
-  if (!spec)
+  case FMBI_TASK_FRAME_NO_SPEC:
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan", "cannot re-read model '%s'",
                           sc->model_file);
-  char cur[FMB_NAME_MAX];
-  snprintf(cur, sizeof cur, "%s", name);
-  fmb_status st = FMB_OK;
-  for (int guard = 0; guard < spec->n_hinges + 1; guard++) {
-    if ((b = fmb_model_find_body(m, cur)) >= 0)
-      break;
-    const fmb_hinge_spec *h = NULL;
-    for (int j = 0; j < spec->n_hinges; j++)
-      if (!strcmp(spec->hinges[j].child, cur))
-        h = &spec->hinges[j];
-    if (!h || h->type != FMB_HINGE_FIXED) {
-      char hb[FMB_NAME_MAX + 32];
-      st = fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
+  case FMBI_TASK_FRAME_NOT_WELDED:
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
                           "task_body '%s' is neither a body of model %s nor welded to one%s", name,
                           fmb_model_name(m), hint(name, body_next, m, hb, sizeof hb));
-      break;
-    }
-    double R2[9], t2[3];
-    for (int i = 0; i < 3; i++) {
-      t2[i] = h->p[i];
-      for (int k = 0; k < 3; k++) {
-        t2[i] += h->D0[3 * i + k] * (t[k] + h->a[k]);
-        R2[3 * i + k] = 0;
-        for (int l = 0; l < 3; l++)
-          R2[3 * i + k] += h->D0[3 * i + l] * R[3 * l + k];
-      }
-    }
-    memcpy(R, R2, sizeof R);
-    memcpy(t, t2, sizeof t);
-    snprintf(cur, sizeof cur, "%s", h->parent);
+  case FMBI_TASK_FRAME_NO_END:
+    break;
   }
-  fmb_model_spec_free(spec);
-  if (st)
-    return st;
-  if (b < 0)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
-                          "task_body '%s': weld chain does not end at a body", name);
-  ms->task_body = b;
-  memcpy(ms->task_offset, t, sizeof t);
-  memcpy(ms->task_rot, R, sizeof R);
-  return FMB_OK;
-}
-
-/* The default hold list: every revolute or prismatic coordinate that is not one of the joints.
- * Returns their count, which may exceed what the list holds (FMB_MISSION_MAX_JOINTS). */
-static int default_hold(const fmb_model *m, fmb_mission *ms) {
-  int nh = 0;
-  for (int j = 0; j < fmb_model_nhinge(m); j++) {
-    fmb_hinge_type type = fmb_model_hinge_type(m, j);
-    if (type != FMB_HINGE_REVOLUTE && type != FMB_HINGE_PRISMATIC)
-      continue;
-    int c = fmb_model_hinge_yoff(m, j), is_joint = 0;
-    for (int k = 0; k < ms->n_joints; k++)
-      is_joint |= ms->joint_iy[k] == c;
-    if (!is_joint && nh < FMB_MISSION_MAX_JOINTS)
-      ms->hold_iy[nh] = c;
-    nh += !is_joint;
-  }
-  ms->n_hold = nh < FMB_MISSION_MAX_JOINTS ? nh : FMB_MISSION_MAX_JOINTS;
-  return nh;
-}
-
-static void mission_defaults(const fmb_scenario *sc, fmb_mission *ms) {
-  const fmb_model *m = sc->model;
-  memset(ms, 0, sizeof *ms);
-  snprintf(ms->file, sizeof ms->file, "%s", sc->file);
-  ms->line = sc->mission_line;
-  for (int k = 0; k < 7; k++) {
-    char nm[16];
-    snprintf(nm, sizeof nm, "theta%d", k + 1);
-    int c = fmb_model_find_coord(m, nm);
-    if (c >= 0)
-      ms->joint_iy[ms->n_joints++] = c;
-  }
-  ms->plan = FMB_PLAN_JOINT;
-  ms->profile = FMB_PROFILE_CUBIC;
-  ms->circle.radius = 1.0;
-  ms->task_body = -1;
-  for (int i = 0; i < 9; i++)
-    ms->task_rot[i] = (i % 4 == 0);
-  fmb_ik_options_default(&ms->ik);
-  ms->ik_sample_dt = 0.05;
-  ms->control = FMB_CONTROL_PRESCRIBED;
-  ms->control_dt = 0; /* 0: the integration step */
-  for (int k = 0; k < FMB_MISSION_MAX_JOINTS; k++) {
-    ms->kp[k] = 100.0;
-    ms->kd[k] = 20.0;
-    ms->tau_max[k] = INFINITY;
-  }
-  ms->lock_after_motion = 1;
-  /* default hold: every revolute or prismatic coordinate that is not a joint (the solar-wing
-   * hinges) */
-  default_hold(m, ms);
-  ms->base = FMB_BASE_FREE;
-  ms->base_gains.kp = 1000.0;
-  ms->base_gains.kd = 2000.0;
-  ms->base_gains.torque_max = INFINITY;
+  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "mission.plan",
+                        "task_body '%s': weld chain does not end at a body", name);
 }
 
 /* A joint plan: the final joint angles, final (rad) or final_deg. */
@@ -492,7 +396,8 @@ static fmb_status read_mission(const fmbi_yaml *y, const fmb_scenario *sc, struc
   if ((n = fmbi_yaml_get(mn, "hold", &kl))) {
     if ((st = coord_list(y, m, n, kl, "mission", "hold", &ms->n_hold, ms->hold_iy)))
       return st;
-  } else if (default_hold(m, ms) > FMB_MISSION_MAX_JOINTS) { /* for a custom joint list */
+  } else if (fmbi_mission_default_hold(m, ms) >
+             FMB_MISSION_MAX_JOINTS) { /* for a custom joint list */
     return fmbi_yaml_fail(
         y, FMB_ERR_INPUT, line, "mission",
         "model %s has more than %d revolute or prismatic coordinates besides the "
@@ -515,13 +420,7 @@ static fmb_status read_mission(const fmbi_yaml *y, const fmb_scenario *sc, struc
   if ((n = fmbi_yaml_get(mn, "base", &kl)) &&
       (st = read_section(y, n, kl, "base", base_fields, ms)))
     return st;
-  if (ms->plan == FMB_PLAN_JOINT && ms->task_body < 0) {
-    /* tracking is reported for the end-effector body's frame */
-    ms->task_body =
-        ms->joint_iy[ms->n_joints - 1] >= 0
-            ? fmb_model_find_hinge(m, fmb_model_coord_name(m, ms->joint_iy[ms->n_joints - 1]))
-            : 0;
-  }
+  fmbi_mission_default_task_body(m, ms);
   return FMB_OK;
 }
 
@@ -531,7 +430,7 @@ fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *
     err = &local;
   fmb_error_clear(err);
   fmbi_yaml y = {sc->file, err, NULL, NULL, NULL};
-  mission_defaults(sc, ms);
+  fmbi_mission_defaults(sc, ms);
   if (!fmb_scenario_has_mission(sc))
     return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");
   struct fy_node *root;

@@ -30,6 +30,27 @@ void fmbi_rotation_error(const double Ra[9], const double Rb[9], double e[3]);
 /* The summary's keys after the run core's own. */
 void fmbi_mission_summary_json(FILE *fp, const fmb_mission *ms, const fmb_mission_summary *s);
 
+/* The mission's settings where the file says nothing (mission_setup.c): the joints theta1 ..
+ * theta7 the model has, the defaults of docs/missions.md, and the default hold list. */
+void fmbi_mission_defaults(const fmb_scenario *sc, fmb_mission *ms);
+/* The default hold list: every revolute or prismatic coordinate that is not one of the joints.
+ * Returns their count, which may exceed what the list holds (FMB_MISSION_MAX_JOINTS). */
+int fmbi_mission_default_hold(const fmb_model *m, fmb_mission *ms);
+/* A joint plan's task body when none is set: the body of the last joint's hinge. */
+void fmbi_mission_default_task_body(const fmb_model *m, fmb_mission *ms);
+
+/* The frame of body name in the frame of the compiled body it is welded to, following the
+ * fixed hinges of the model file (as the model compiler does), into ms->task_body,
+ * task_offset, task_rot; or why not: the model file could not be read again, name is neither
+ * a body nor welded to one, or its weld chain ends at no body. */
+typedef enum {
+  FMBI_TASK_FRAME_OK,
+  FMBI_TASK_FRAME_NO_SPEC,
+  FMBI_TASK_FRAME_NOT_WELDED,
+  FMBI_TASK_FRAME_NO_END
+} fmbi_task_frame;
+fmbi_task_frame fmbi_mission_task_frame(const fmb_scenario *sc, const char *name, fmb_mission *ms);
+
 struct fmbi_field;
 /* Every field table of the mission: section's reader (mission_file.c), NULL-terminated. */
 const struct fmbi_field *const *fmbi_mission_tables(void);
