@@ -69,6 +69,12 @@ typedef struct fe_structure {
 
 /* Read a structure file; errors located (file:line, field). */
 fmb_status fe_structure_read(const char *path, fe_structure *s, fmb_error *err);
+/* What the reader derives (structure_sections.c): the section of a tube (outer diameter D,
+ * wall t) and of a b x h rectangle (b along y', h along z'); R's columns a normalized, then
+ * two normals to it. */
+void fe_section_tube(double D, double t, fe_beam_section *sec);
+void fe_section_rectangle(double b, double h, fe_beam_section *sec);
+void fe_axes_from(const double a[3], double R[9]);
 void fe_structure_free(fe_structure *s);
 
 /* The mesh: nodes, and elements of every group that carries them. */

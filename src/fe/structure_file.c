@@ -219,13 +219,6 @@ static fmb_status read_shell(const fmbi_yaml *y, struct fy_node *v, int line, co
   return FMB_OK;
 }
 
-/* Torsion constant of a b x h rectangle, a >= c the sides (Roark, Table 10.7 case 4):
- * J = a c^3 (1/3 - 0.21 (c/a) (1 - c^4 / (12 a^4))) */
-static double rect_torsion(double b, double h) {
-  double a = b > h ? b : h, c = b > h ? h : b, r = c / a;
-  return a * c * c * c * (1.0 / 3.0 - 0.21 * r * (1.0 - r * r * r * r / 12.0));
-}
-
 /* The beam's section: section {area, iy, iz, j}, tube {outer_diameter, wall} or rectangle
  * {b, h} (b along y', h along z') */
 static fmb_status read_section(const fmbi_yaml *y, struct fy_node *v, const char *where,
@@ -252,10 +245,7 @@ static fmb_status read_section(const fmbi_yaml *y, struct fy_node *v, const char
     if (2.0 * t > D)
       return fmbi_yaml_fail(y, FMB_ERR_INPUT, l, w, "wall %g m is more than the radius %g m", t,
                             0.5 * D);
-    double d = D - 2.0 * t; /* A = pi (D^2 - d^2) / 4, I = pi (D^4 - d^4) / 64, J = 2 I */
-    sec->area = FE_PI * (D * D - d * d) / 4.0;
-    sec->iy = sec->iz = FE_PI * (D * D * D * D - d * d * d * d) / 64.0;
-    sec->j = 2.0 * sec->iy;
+    fe_section_tube(D, t, sec);
   } else if ((n = fmbi_yaml_get(v, "rectangle", &l))) {
     double b = 0, h = 0;
     snprintf(w, sizeof w, "%.400s.rectangle", where);
@@ -263,10 +253,7 @@ static fmb_status read_section(const fmbi_yaml *y, struct fy_node *v, const char
         (st = fmbi_fields_check_keys(y, n, l, w, rectangle_fields)) ||
         (st = num_pos(y, n, w, "b", 1, &b)) || (st = num_pos(y, n, w, "h", 1, &h)))
       return st;
-    sec->area = b * h;
-    sec->iy = b * h * h * h / 12.0; /* about y': int z'^2 dA */
-    sec->iz = h * b * b * b / 12.0;
-    sec->j = rect_torsion(b, h);
+    fe_section_rectangle(b, h, sec);
   } else
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, fmbi_yaml_line(v, 0), where,
                           "a beam needs one of section {area, iy, iz, j}, tube {outer_diameter, "
@@ -326,24 +313,6 @@ static fmb_status read_mass(const fmbi_yaml *y, struct fy_node *v, int line, con
   return FMB_OK;
 }
 
-/* R's columns: a (normalized), then two normals to it */
-static void axes_from(const double a[3], double R[9]) {
-  double n = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), e1[3], e2[3], e3[3];
-  for (int k = 0; k < 3; k++)
-    e1[k] = a[k] / n;
-  double t[3] = {0, 0, 0};
-  t[fabs(e1[0]) < 0.9 ? 0 : 1] = 1.0;
-  e3[0] = e1[1] * t[2] - e1[2] * t[1], e3[1] = e1[2] * t[0] - e1[0] * t[2],
-  e3[2] = e1[0] * t[1] - e1[1] * t[0];
-  n = sqrt(e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
-  for (int k = 0; k < 3; k++)
-    e3[k] /= n;
-  e2[0] = e3[1] * e1[2] - e3[2] * e1[1], e2[1] = e3[2] * e1[0] - e3[0] * e1[2],
-  e2[2] = e3[0] * e1[1] - e3[1] * e1[0];
-  for (int k = 0; k < 3; k++)
-    R[3 * k + 0] = e1[k], R[3 * k + 1] = e2[k], R[3 * k + 2] = e3[k];
-}
-
 static fmb_status read_kvec(const fmbi_yaml *y, struct fy_node *v, const char *w, const char *key,
                             double *k) {
   int l = 0;
@@ -379,7 +348,7 @@ static fmb_status read_spring(const fmbi_yaml *y, struct fy_node *v, int line, c
   if (!(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] > 0.0))
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, al, w, "axis must not be zero");
   if (an)
-    axes_from(a, g->R);
+    fe_axes_from(a, g->R);
   else
     g->R[0] = g->R[4] = g->R[8] = 1.0;
   g->spring = 1;
