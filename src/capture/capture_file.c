@@ -42,6 +42,7 @@ static const double pi = 3.14159265358979323846;
 typedef fmb_capture_scenario cap;
 
 /* The top level of a capture scenario. */
+static const char *const integrators[] = {"gill", "rk4", NULL};
 static const fmbi_field capture_fields[] = {
     FMB_SECTION("format", "flexmb-capture"),
     FMB_SECTION("version", "1"),
@@ -50,7 +51,7 @@ static const fmbi_field capture_fields[] = {
                "s", "the end of the run"),
     FMB_NUMBER(cap, "dt", dt, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, FMB_BOUND_TIME, "s",
                "the step, at most t_final"),
-    FMB_SECTION("integrator", "gill (default) | rk4"),
+    FMB_CHOICE("integrator", FMB_FIELD_OR, integrators, 16, "gill (default) | rk4"),
     FMB_INT(cap, "output_every", output_every, 0, 1, 0, NULL, "a row every k steps (default 1)"),
     FMB_SECTION("initial", "coordinates and rates by name, as in a scenario"),
     FMB_SECTION("gripper", "the gripper frame in its body's frame"),
@@ -108,16 +109,19 @@ static const fmbi_field euler_fields[] = {FMB_VEC(euler_in, "euler_deg", euler_d
                                                   "deg", "x-y-z Euler angles (eq. 29)"),
                                           FMB_FIELDS_END};
 
+static const char *const laws[] = {"hunt_crossley", "spring_damper", NULL};
+static const char *const methods[] = {"mpr", "gjk_epa", NULL};
 static const fmbi_field contact_fields[] = {
     FMB_SECTION("pairs", "[[shape_a, shape_b], ...]"),
-    FMB_SECTION("law", "hunt_crossley (default) | spring_damper"),
+    FMB_CHOICE("law", FMB_FIELD_OR | FMB_FIELD_GOT, laws, 32,
+               "hunt_crossley (default) | spring_damper"),
     FMB_NUMBER(cap, "stiffness", law.stiffness, 0, FMB_BOUND_GAIN, "", "k"),
     FMB_NUMBER(cap, "exponent", law.exponent, 0, 10, "", "n of k d^n"),
     FMB_NUMBER(cap, "damping", law.damping, 0, FMB_BOUND_GAIN, "", "alpha (s/m) or c"),
     FMB_NUMBER(cap, "friction", law.friction, 0, 100, "", "Coulomb mu"),
     FMB_NUMBER(cap, "slip_velocity", law.slip_velocity, 0, FMB_BOUND_RATE, "m/s",
                "the tanh regularization of friction"),
-    FMB_SECTION("method", "mpr (default) | gjk_epa"),
+    FMB_CHOICE("method", FMB_FIELD_OR, methods, 16, "mpr (default) | gjk_epa"),
     FMB_FIELDS_END};
 static const fmbi_field clearance_fields[] = {
     FMB_SECTION("a", "body or shape names"), FMB_SECTION("b", "body or shape names"),
@@ -528,24 +532,18 @@ static fmb_status read_pairs(const fmbi_yaml *y, struct fy_node *c, fmb_capture_
 /* The contact law and the collision method of contact: (a mapping at line). */
 static fmb_status read_law(const fmbi_yaml *y, struct fy_node *c, int line,
                            fmb_capture_scenario *sc) {
-  char law[32] = "hunt_crossley", meth[16] = "mpr";
-  int pl;
-  fmb_status st;
-  struct fy_node *ln = fmbi_yaml_get(c, "law", &pl);
-  if (ln && (st = fmbi_yaml_string(y, ln, pl, "contact", "law", law, sizeof law)))
+  int k;
+  fmb_status st = fmbi_fields_choice(y, c, line, "contact", contact_fields, "law", &k, NULL);
+  if (st)
     return st;
-  if (!strcmp(law, "spring_damper"))
-    sc->law.kind = FMB_CONTACT_SPRING_DAMPER, sc->law.exponent = 1;
-  else if (strcmp(law, "hunt_crossley"))
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, pl, "contact",
-                          "law must be hunt_crossley or spring_damper, got '%s'", law);
-  ln = fmbi_yaml_get(c, "method", &pl);
-  if (ln && (st = fmbi_yaml_string(y, ln, pl, "contact", "method", meth, sizeof meth)))
+  if (k == 1) {
+    sc->law.kind = FMB_CONTACT_SPRING_DAMPER;
+    sc->law.exponent = 1;
+  }
+  if ((st = fmbi_fields_choice(y, c, line, "contact", contact_fields, "method", &k, NULL)))
     return st;
-  if (!strcmp(meth, "gjk_epa"))
+  if (k == 1)
     sc->ccd.method = FMB_CCD_GJK_EPA;
-  else if (strcmp(meth, "mpr"))
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "method must be mpr or gjk_epa");
   if ((st = fmbi_fields_read_values(y, c, fmbi_yaml_line(c, 1), "contact", contact_fields, sc)))
     return st;
   fmb_error e2;
@@ -671,15 +669,11 @@ static fmb_status read_file(const fmbi_yaml *y, struct fy_node *root, void *obj)
   if ((st = read_time_grid(y, root, sc)))
     return st;
   sc->method = FMB_METHOD_GILL;
-  if ((n = fmbi_yaml_get(root, "integrator", &line))) {
-    char b[16];
-    if ((st = fmbi_yaml_string(y, n, line, "", "integrator", b, sizeof b)))
-      return st;
-    if (!strcmp(b, "rk4"))
-      sc->method = FMB_METHOD_RK4;
-    else if (strcmp(b, "gill"))
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be gill or rk4");
-  }
+  int k;
+  if ((st = fmbi_fields_choice(y, root, 1, "", capture_fields, "integrator", &k, NULL)))
+    return st;
+  if (k == 1)
+    sc->method = FMB_METHOD_RK4;
   fmb_options_default(&sc->options);
   sc->state0 = calloc((size_t)m->nstate, sizeof(double));
   if (!sc->state0)

@@ -42,8 +42,10 @@ typedef struct geom_in {
   double pos[3], rpy[3];
   int collision;
 } geom_in;
+static const char *const geom_shapes[] = {"box", "cylinder", "sphere", NULL};
 static const fmbi_field geom_fields[] = {
-    FMB_SECTION("shape", "box | cylinder | sphere"),
+    FMB_CHOICE("shape", FMB_FIELD_REQUIRED | FMB_FIELD_OR | FMB_FIELD_GOT, geom_shapes, 16,
+               "box | cylinder | sphere"),
     FMB_SECTION("size", "box: 3 edges; cylinder: radius and length; sphere: radius (m)"),
     FMB_VEC(geom_in, "pos", pos, 0, 3, 0, "m", "the shape's origin in the body frame"),
     FMB_VEC(geom_in, "rpy", rpy, 0, 3, 0, "rad", "the shape's roll, pitch, yaw (URDF's)"),
@@ -65,23 +67,33 @@ static const fmbi_field origin_fields[] = {
     FMB_VEC(origin_in, "rpy", rpy, 0, 3, 0, "rad", "the root link's roll, pitch, yaw"),
     FMB_FIELDS_END};
 
+/* The load options of a flexible body's modal file as read. */
+typedef struct flex_in {
+  int modes, normalize;
+  double tip_point[3];
+} flex_in;
+static const char *const mirrors[] = {"none", "z", NULL};
 static const fmbi_field flex_fields[] = {
     FMB_SECTION("modal", "the modal file, relative to this file"),
-    FMB_SECTION("mirror", "none (default) | z: the modes mirrored in z"),
-    FMB_SECTION("modes", "the number of modes kept (default all)"),
+    FMB_CHOICE("mirror", FMB_FIELD_OR | FMB_FIELD_ANY, mirrors, 8,
+               "none (default) | z: the modes mirrored in z"),
+    FMB_INT(flex_in, "modes", modes, 0, 0, 0, NULL, "the number of modes kept (default all)"),
     FMB_SECTION("frequencies_hz", "per kept mode, replacing the file's"),
     FMB_SECTION("damping_ratios", "per kept mode, replacing the file's"),
-    FMB_SECTION("normalize", "mass-normalize the modes (default true)"),
-    FMB_VEC(fmb_body_spec, "tip_point", tip_point, 0, 3, 0, "m",
+    FMB_BOOL(flex_in, "normalize", normalize, 0, "mass-normalize the modes (default true)"),
+    FMB_VEC(flex_in, "tip_point", tip_point, 0, 3, 0, "m",
             "the undeformed point whose deflection is reported"),
     FMB_SECTION("geometric_stiffening", "the modal file's geometric stiffness (default false)"),
     FMB_SECTION("rayleigh_damping", "[alpha, beta]: C = alpha M + beta K"),
     FMB_SECTION("structural_damping", "eta: zeta = eta / 2 for every mode"),
     FMB_FIELDS_END};
 
+static const char *const hinge_types[] = {"free", "revolute", "prismatic", "fixed", NULL};
+static const char *const attitudes[] = {"euler", "quaternion", NULL};
 static const fmbi_field hinge_fields[] = {
     FMB_SECTION("name", "the hinge's name"),
-    FMB_SECTION("type", "free | revolute | prismatic | fixed"),
+    FMB_CHOICE("type", FMB_FIELD_REQUIRED | FMB_FIELD_OR | FMB_FIELD_ANY, hinge_types, 16,
+               "free | revolute | prismatic | fixed"),
     FMB_SECTION("parent", "the parent body (B0: the inertial frame)"),
     FMB_SECTION("child", "the child body"),
     FMB_SECTION("D0", "E | P1 | P2 | 3 rows of 3: the child frame's rotation at q = 0"),
@@ -89,7 +101,8 @@ static const fmbi_field hinge_fields[] = {
     FMB_VEC(fmb_hinge_spec, "a", a, 0, 3, 0, "m", "the hinge point in the child frame"),
     FMB_SECTION("coords", "a free hinge's 6 coordinate names"),
     FMB_SECTION("coord", "a revolute or prismatic hinge's coordinate name"),
-    FMB_SECTION("attitude", "a free hinge's: euler (default) | quaternion"),
+    FMB_CHOICE("attitude", FMB_FIELD_OR | FMB_FIELD_ANY, attitudes, 16,
+               "a free hinge's: euler (default) | quaternion"),
     FMB_SECTION("axis", "revolute, prismatic: the axis in the child frame (default z)"),
     FMB_SECTION("damping", "revolute, prismatic: the joint damping"),
     FMB_SECTION("limits", "revolute, prismatic: {lower, upper, effort}"),
@@ -379,32 +392,23 @@ static fmb_status read_flexible(const fmbi_yaml *y, struct fy_node *flex, int li
   fmb_status st;
   struct fy_node *n;
   int vline;
-  char rel[FMB_PATH_MAX], path[FMB_PATH_MAX], mirror[8] = "none";
+  char rel[FMB_PATH_MAX], path[FMB_PATH_MAX];
+  int k;
   fmb_modal_load_options opt;
   fmb_modal_load_options_default(&opt);
   if ((st = fmbi_yaml_map(y, flex, line, where, "flexible")))
     return st;
   if ((st = fmbi_fields_check_keys(y, flex, line, where, flex_fields)))
     return st;
-  if ((n = fmbi_yaml_get(flex, "mirror", &vline))) {
-    if ((st = fmbi_yaml_string(y, n, vline, where, "mirror", mirror, sizeof mirror)) ||
-        (strcmp(mirror, "none") && strcmp(mirror, "z")))
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "mirror must be none or z");
-    opt.mirror_z = !strcmp(mirror, "z");
-  }
-  if ((n = fmbi_yaml_get(flex, "modes", &vline))) {
-    long k;
-    if ((st = fmbi_yaml_int(y, n, vline, where, "modes", &k)))
-      return st;
-    if (k < 0)
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where, "modes must be >= 0, got %ld", k);
-    opt.n_modes = (int)k;
-  }
-  if ((n = fmbi_yaml_get(flex, "normalize", &vline)) &&
-      (st = fmbi_yaml_bool(y, n, vline, where, "normalize", &opt.normalize)))
+  if ((st = fmbi_fields_choice(y, flex, line, where, flex_fields, "mirror", &k, NULL)))
     return st;
-  if ((st = fmbi_fields_read_key(y, flex, line, where, flex_fields, "tip_point", 0, b)))
+  opt.mirror_z = k == 1;
+  flex_in in = {opt.n_modes, opt.normalize, {0, 0, 0}};
+  if ((st = fmbi_fields_read_values(y, flex, line, where, flex_fields, &in)))
     return st;
+  opt.n_modes = in.modes;
+  opt.normalize = in.normalize;
+  memcpy(b->tip_point, in.tip_point, sizeof b->tip_point);
   b->has_tip = fmbi_yaml_get(flex, "tip_point", &b->tip_line) != NULL;
 
   if ((st = fmbi_yaml_require(y, flex, line, where, "modal", &n, &vline)))
@@ -451,31 +455,21 @@ static fmb_status read_flexible(const fmbi_yaml *y, struct fy_node *flex, int li
  * length along its z, sphere the radius; pos, rpy (URDF's roll-pitch-yaw) in the body frame). */
 static fmb_status read_geom(const fmbi_yaml *y, struct fy_node *item, int line, const char *where,
                             const fmb_body_spec *b, fmb_model_spec *spec) {
-  static const char *const shapes[] = {"box", "cylinder", "sphere", NULL};
   static const int sizes[] = {3, 2, 1};
+  static const fmb_geom_kind kinds[] = {FMB_GEOM_BOX, FMB_GEOM_CYLINDER, FMB_GEOM_SPHERE};
   fmb_status st;
   struct fy_node *n;
-  int vline, k = 0;
-  char shape[16];
+  int vline, k;
+  geom_in in = {{0, 0, 0}, {0, 0, 0}, 0};
   if ((st = fmbi_yaml_map(y, item, line, where, "a geometry entry")))
     return st;
   line = fmbi_yaml_line(item, line);
   if ((st = fmbi_fields_check_keys(y, item, line, where, geom_fields)) ||
-      (st = fmbi_yaml_require(y, item, line, where, "shape", &n, &vline)) ||
-      (st = fmbi_yaml_string(y, n, vline, where, "shape", shape, sizeof shape)))
+      (st = fmbi_fields_choice(y, item, line, where, geom_fields, "shape", &k, NULL)))
     return st;
-  while (shapes[k] && strcmp(shapes[k], shape))
-    k++;
-  if (!shapes[k])
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                          "shape must be box, cylinder or sphere, got '%s'", shape);
-  fmb_geom g = {.kind = k == 0   ? FMB_GEOM_BOX
-                        : k == 1 ? FMB_GEOM_CYLINDER
-                                 : FMB_GEOM_SPHERE,
-                .line = line};
+  fmb_geom g = {.kind = kinds[k], .line = line};
   snprintf(g.body, sizeof g.body, "%s", b->name);
   snprintf(g.file, sizeof g.file, "%s", y->file);
-  geom_in in = {{0, 0, 0}, {0, 0, 0}, 0};
   if ((st = fmbi_yaml_require(y, item, line, where, "size", &n, &vline)) ||
       (st = fmbi_yaml_vec(y, n, vline, where, "size", sizes[k], g.size)))
     return st;
@@ -615,7 +609,7 @@ static fmb_status read_joint(const fmbi_yaml *y, struct fy_node *item, const cha
 static fmb_status read_hinge(const fmbi_yaml *y, struct fy_node *item, int index, int line,
                              fmb_hinge_spec *h) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  char where[FMB_NAME_MAX * 2], type[16], digits[FMB_NAME_MAX];
+  char where[FMB_NAME_MAX * 2], digits[FMB_NAME_MAX];
   fmb_status st;
   struct fy_node *n;
   int vline;
@@ -628,17 +622,12 @@ static fmb_status read_hinge(const fmbi_yaml *y, struct fy_node *item, int index
   snprintf(where, sizeof where, "hinges[%d] (%s)", index, h->name);
   if ((st = fmbi_fields_check_keys(y, item, line, where, hinge_fields)))
     return st;
-  if ((st = fmbi_yaml_require(y, item, line, where, "type", &n, &vline)))
+  static const fmb_hinge_type types[] = {FMB_HINGE_FREE, FMB_HINGE_REVOLUTE, FMB_HINGE_PRISMATIC,
+                                         FMB_HINGE_FIXED};
+  int k;
+  if ((st = fmbi_fields_choice(y, item, line, where, hinge_fields, "type", &k, NULL)))
     return st;
-  if ((st = fmbi_yaml_string(y, n, vline, where, "type", type, sizeof type)) ||
-      (strcmp(type, "free") && strcmp(type, "revolute") && strcmp(type, "prismatic") &&
-       strcmp(type, "fixed")))
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                          "type must be free, revolute, prismatic or fixed");
-  h->type = !strcmp(type, "free")        ? FMB_HINGE_FREE
-            : !strcmp(type, "revolute")  ? FMB_HINGE_REVOLUTE
-            : !strcmp(type, "prismatic") ? FMB_HINGE_PRISMATIC
-                                         : FMB_HINGE_FIXED;
+  h->type = types[k];
   if ((st = read_name(y, item, line, where, "parent", h->parent)))
     return st;
   if ((st = read_name(y, item, line, where, "child", h->child)))
@@ -665,17 +654,13 @@ static fmb_status read_hinge(const fmbi_yaml *y, struct fy_node *item, int index
                           "coord (1 name) is for revolute and prismatic hinges%s",
                           h->type == FMB_HINGE_FREE ? "; a free hinge takes coords" : "");
   int aline;
-  struct fy_node *att = fmbi_yaml_get(item, "attitude", &aline);
-  if (att) {
-    char a[16];
-    if ((st = fmbi_yaml_string(y, att, aline, where, "attitude", a, sizeof a)) ||
-        (strcmp(a, "euler") && strcmp(a, "quaternion")))
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, aline, where, "attitude must be euler or quaternion");
-    if (h->type != FMB_HINGE_FREE)
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, aline, where,
-                            "attitude (euler or quaternion) is for free hinges");
-    h->attitude = strcmp(a, "quaternion") ? FMB_ATTITUDE_EULER : FMB_ATTITUDE_QUATERNION;
-  }
+  if ((st = fmbi_fields_choice(y, item, line, where, hinge_fields, "attitude", &k, &aline)))
+    return st;
+  if (k >= 0 && h->type != FMB_HINGE_FREE)
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, aline, where,
+                          "attitude (euler or quaternion) is for free hinges");
+  if (k >= 0)
+    h->attitude = k ? FMB_ATTITUDE_QUATERNION : FMB_ATTITUDE_EULER;
   if (h->type == FMB_HINGE_FREE) {
     static const char *const base[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
     if (coords) {

@@ -19,6 +19,8 @@
 #include "util/suggest.h"
 
 /* The top level of a scenario, in the order docs/file_formats.md lists it. */
+static const char *const solvers[] = {"gauss", "cholesky", "tree", NULL};
+static const char *const assemblies[] = {"composite", "jourdain", "articulated", NULL};
 static const fmbi_field scenario_fields[] = {
     FMB_SECTION("format", "flexmb-scenario"),
     FMB_SECTION("version", "1"),
@@ -33,8 +35,9 @@ static const fmbi_field scenario_fields[] = {
                "relative tolerance of the adaptive integrators (default 1e-8)"),
     FMB_NUMBER(fmb_scenario, "atol", atol, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0, "",
                "absolute tolerance of the adaptive integrators (default 1e-10)"),
-    FMB_SECTION("solver", "gauss | cholesky | tree"),
-    FMB_SECTION("assembly", "articulated (default) | composite | jourdain"),
+    FMB_CHOICE("solver", FMB_FIELD_OR, solvers, 32, "gauss | cholesky | tree"),
+    FMB_CHOICE("assembly", FMB_FIELD_OR, assemblies, 32,
+               "articulated (default) | composite | jourdain"),
     FMB_NUMBER(fmb_scenario, "refine_epsilon", options.refine_eps, FMB_FIELD_POSITIVE, 0, "",
                "the threshold of the Gauss solve's iterative refinement"),
     FMB_INT(fmb_scenario, "refine_max_iterations", options.refine_max_iter, 0, 1,
@@ -726,31 +729,10 @@ static fmb_status read_model_ref(const fmbi_yaml *y, struct fy_node *root, fmb_s
   return FMB_OK;
 }
 
-/* The string at key, found among names (NULL-terminated): *k its index, -1 if it is none of
- * them, -2 if the key is absent. */
-static fmb_status read_name(const fmbi_yaml *y, struct fy_node *root, const char *key,
-                            const char *const *names, int *line, int *k) {
-  char buf[32];
-  struct fy_node *n = fmbi_yaml_get(root, key, line);
-  *k = -2;
-  if (!n)
-    return FMB_OK;
-  fmb_status st = fmbi_yaml_string(y, n, *line, "", key, buf, sizeof buf);
-  if (st)
-    return st;
-  for (*k = 0; names[*k]; (*k)++)
-    if (!strcmp(buf, names[*k]))
-      return FMB_OK;
-  *k = -1;
-  return FMB_OK;
-}
-
 /* The run settings of scenario_fields, then what joins them: dt <= t_final, the integrator
  * and the computational path (solver: gauss | cholesky | tree; assembly: composite |
  * jourdain | articulated; a solver alone selects composite: a path that solves Z). */
 static fmb_status read_settings(const fmbi_yaml *y, struct fy_node *root, fmb_scenario *sc) {
-  static const char *const solvers[] = {"gauss", "cholesky", "tree", NULL};
-  static const char *const assemblies[] = {"composite", "jourdain", "articulated", NULL};
   sc->output_every = 1;
   sc->method = FMB_METHOD_GILL;
   sc->rtol = 1e-8; /* tolerances of the adaptive (SUNDIALS) integrators; gill and rk4 ignore */
@@ -771,19 +753,14 @@ static fmb_status read_settings(const fmbi_yaml *y, struct fy_node *root, fmb_sc
       return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be %s", FMB_METHOD_NAMES);
   }
   int k;
-  if ((st = read_name(y, root, "solver", solvers, &line, &k)))
+  if ((st = fmbi_fields_choice(y, root, 1, "", scenario_fields, "solver", &k, NULL)))
     return st;
-  if (k == -1)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
   if (k >= 0) { /* without an assembly: a path that solves Z (the articulated default forms none) */
     sc->options.solver = (fmb_solver_kind)k;
     sc->options.assembly = FMB_ASSEMBLY_COMPOSITE;
   }
-  if ((st = read_name(y, root, "assembly", assemblies, &line, &k)))
+  if ((st = fmbi_fields_choice(y, root, 1, "", scenario_fields, "assembly", &k, NULL)))
     return st;
-  if (k == -1)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                          "assembly must be composite, jourdain or articulated");
   if (k >= 0)
     sc->options.assembly = (fmb_assembly_kind)k;
   return FMB_OK;

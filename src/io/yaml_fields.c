@@ -80,21 +80,29 @@ static fmb_status read_int(const fmbi_yaml *y, struct fy_node *n, int line, cons
   return FMB_OK;
 }
 
+/* The enumeration f (ENUM or CHOICE) of node n, the value of a key at line: *out the index of
+ * its name. */
 static fmb_status read_enum(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
                             const fmbi_field *f, int *out) {
-  char buf[40], list[200] = "";
-  fmb_status st = fmbi_yaml_string(y, n, line, where, f->key, buf, sizeof buf);
-  if (st)
+  char buf[40] = "", list[200] = "";
+  size_t size = f->size > 0 && (size_t)f->size < sizeof buf ? (size_t)f->size : sizeof buf;
+  int use_or = (f->flags & FMB_FIELD_OR) != 0, got = !use_or || (f->flags & FMB_FIELD_GOT);
+  fmb_status st = fmbi_yaml_string(y, n, line, where, f->key, buf, size);
+  if (st && !(f->flags & FMB_FIELD_ANY))
     return st;
-  for (int k = 0; f->names[k]; k++)
+  for (int k = 0; !st && f->names[k]; k++)
     if (!strcmp(buf, f->names[k])) {
       *out = k;
       return FMB_OK;
     }
-  for (int k = 0; f->names[k]; k++)
-    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", f->names[k]);
-  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be one of %s, got '%s'", f->key,
-                        list, buf);
+  for (int k = 0; f->names[k]; k++) {
+    const char *sep = !k ? "" : use_or && !f->names[k + 1] ? " or " : ", ";
+    snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", sep, f->names[k]);
+  }
+  if (!got)
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s", f->key, list);
+  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "%s must be %s%s, got '%s'", f->key,
+                        use_or ? "" : "one of ", list, buf);
 }
 
 fmb_status fmbi_field_read(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
@@ -135,6 +143,7 @@ fmb_status fmbi_field_read(const fmbi_yaml *y, struct fy_node *map, int line, co
     st = read_enum(y, n, kline, where, f, at);
     break;
   case FMB_FIELD_SECTION:
+  case FMB_FIELD_CHOICE:
     break;
   }
   return st;
@@ -144,7 +153,7 @@ fmb_status fmbi_fields_read_values(const fmbi_yaml *y, struct fy_node *map, int 
                                    const char *where, const fmbi_field *fields, void *dest) {
   fmb_status st = FMB_OK;
   for (const fmbi_field *f = fields; !st && f->key; f++)
-    if (f->type != FMB_FIELD_SECTION)
+    if (f->type != FMB_FIELD_SECTION && f->type != FMB_FIELD_CHOICE)
       st = fmbi_field_read(y, map, line, where, f, dest, NULL);
   return st;
 }
@@ -165,4 +174,22 @@ fmb_status fmbi_fields_read_key(const fmbi_yaml *y, struct fy_node *map, int lin
   fmbi_field g = *f;
   g.flags |= flags;
   return fmbi_field_read(y, map, line, where, &g, dest, NULL);
+}
+
+fmb_status fmbi_fields_choice(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
+                              const fmbi_field *fields, const char *key, int *k, int *kline) {
+  const fmbi_field *f = fmbi_fields_find(fields, key);
+  int l = line;
+  if (!f || f->type != FMB_FIELD_CHOICE) /* a reader's table and its code disagree */
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "internal: no choice '%s' in the table",
+                          key);
+  struct fy_node *n = fmbi_yaml_get(map, key, &l);
+  *k = -1;
+  if (kline)
+    *kline = l;
+  if (!n)
+    return f->flags & FMB_FIELD_REQUIRED
+               ? fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where, "missing required field '%s'", key)
+               : FMB_OK;
+  return read_enum(y, n, l, where, f, k);
 }

@@ -28,6 +28,8 @@ typedef enum fmbi_field_type {
   FMB_FIELD_STRING,  /* char[size] */
   FMB_FIELD_ENUM,    /* int (or an enum of the same size), the index of the value in names */
   FMB_FIELD_SECTION, /* read by the reader's own code: the walker only knows the key */
+  FMB_FIELD_CHOICE,  /* an enumeration the reader reads (fmbi_fields_choice) and maps to its
+                        own values: the walker knows the key and the names */
 } fmbi_field_type;
 
 /* Flags of a field. */
@@ -38,6 +40,12 @@ enum {
   FMB_FIELD_RANGE = 8,       /* numbers: lo <= v <= hi (else hi, when > 0, bounds |v|) */
   FMB_FIELD_FINITE = 16,     /* with POSITIVE: the message says "finite and > 0" */
   FMB_FIELD_SIGN_FIRST = 32, /* the sign is judged before the bound (else after it) */
+  /* Enumerations: a value that is none of the names is "key must be one of a, b, got 'x'";
+   * with OR "key must be a, b or c", with OR and GOT "key must be a, b or c, got 'x'"; with
+   * ANY a value that is not a string of the size either gets the same message. */
+  FMB_FIELD_OR = 64,
+  FMB_FIELD_GOT = 128,
+  FMB_FIELD_ANY = 256,
 };
 
 typedef struct fmbi_field {
@@ -48,7 +56,8 @@ typedef struct fmbi_field {
   double lo, hi; /* numbers: |v| <= hi (hi > 0), or lo..hi with FMB_FIELD_RANGE; ints: lo..hi
                     (hi 0: no upper bound) */
   const char *unit;
-  int size;                 /* VEC: the number of values; STRING: the buffer's size */
+  int size; /* VEC: the number of values; STRING: the buffer's size; ENUM, CHOICE: the size of
+               the value read (its length + 1; 0: 40) */
   const char *const *names; /* ENUM: the values, NULL-terminated */
   const char *note;         /* appended to a range message: why the range */
   const char *doc;          /* one line for the docs */
@@ -79,6 +88,8 @@ typedef struct fmbi_field {
   }
 #define FMB_ENUM(T, key, m, flags, names, doc)                                                     \
   { key, FMB_FIELD_ENUM, offsetof(T, m), flags, 0, 0, NULL, 0, names, NULL, doc }
+#define FMB_CHOICE(key, flags, names, size, doc)                                                   \
+  { key, FMB_FIELD_CHOICE, 0, flags, 0, 0, NULL, size, names, NULL, doc }
 #define FMB_SECTION(key, doc)                                                                      \
   { key, FMB_FIELD_SECTION, 0, 0, 0, 0, NULL, 0, NULL, NULL, doc }
 #define FMB_FIELDS_END                                                                             \
@@ -108,6 +119,12 @@ fmb_status fmbi_fields_read_key(const fmbi_yaml *y, struct fy_node *map, int lin
 /* One field of map into dest; *present (may be NULL) says whether it was there. */
 fmb_status fmbi_field_read(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
                            const fmbi_field *f, void *dest, int *present);
+
+/* The choice named key of fields (it must be there, an FMB_FIELD_CHOICE) in map: *k the index
+ * of its value among the field's names, -1 when it is absent (an error at line when it is
+ * required); *kline (may be NULL) gets the key's line. */
+fmb_status fmbi_fields_choice(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
+                              const fmbi_field *fields, const char *key, int *k, int *kline);
 
 /* The field named key in fields, or NULL. */
 const fmbi_field *fmbi_fields_find(const fmbi_field *fields, const char *key);

@@ -16,6 +16,7 @@
 #include "study/study_internal.h"
 #include "util/errors.h"
 
+static const char *const keeps[] = {"summary", "csv", "all", NULL};
 static const fmbi_field study_fields[] = {
     FMB_SECTION("format", "flexmb-study"),
     FMB_SECTION("version", "1"),
@@ -24,7 +25,8 @@ static const fmbi_field study_fields[] = {
     FMB_SECTION("grid", "parameters: every combination of their values"),
     FMB_SECTION("zip", "parameters: their values side by side"),
     FMB_SECTION("random", "parameters: random samples"),
-    FMB_SECTION("keep", "summary (default) | csv | all: what each case leaves"),
+    FMB_CHOICE("keep", FMB_FIELD_OR | FMB_FIELD_GOT, keeps, 16,
+               "summary (default) | csv | all: what each case leaves"),
     FMB_SECTION("optimize", "a one-parameter optimization instead of cases"),
     FMB_FIELDS_END};
 
@@ -76,19 +78,6 @@ static fmb_status read_fixed(const fmbi_yaml *y, struct fy_node *map, int line, 
   return FMB_OK;
 }
 
-static fmb_status read_keep(const fmbi_yaml *y, struct fy_node *n, int line, fmb_study *st) {
-  char buf[16];
-  fmb_status s = fmbi_yaml_string(y, n, line, "keep", "keep", buf, sizeof buf);
-  if (s)
-    return s;
-  static const char *const names[] = {"summary", "csv", "all"};
-  for (int i = 0; i < 3; i++)
-    if (!strcmp(buf, names[i]))
-      return st->keep = (fmb_study_keep)i, FMB_OK;
-  return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "keep",
-                        "keep must be summary, csv or all, got '%s'", buf);
-}
-
 /* The study's scenario can be opened and read as a file (an I/O error with errno's text, at
  * the scenario: line, when it cannot: absent, a directory, not allowed). */
 static fmb_status scenario_readable(const fmbi_yaml *y, int line, const char *path) {
@@ -127,8 +116,11 @@ static fmb_status read_study(const fmbi_yaml *y, struct fy_node *root, void *obj
     s = scenario_readable(y, line, st->scenario);
   if (!s && (n = fmbi_yaml_get(root, "set", &line)))
     s = read_fixed(y, n, line, st);
-  if (!s && (n = fmbi_yaml_get(root, "keep", &line)))
-    s = read_keep(y, n, line, st);
+  int keep = -1;
+  if (!s)
+    s = fmbi_fields_choice(y, root, 1, "keep", study_fields, "keep", &keep, NULL);
+  if (keep >= 0)
+    st->keep = (fmb_study_keep)keep;
   if (!s && (n = fmbi_yaml_get(root, "optimize", &line)))
     s = fmbi_study_read_optimize(y, root, n, line, st);
   else if (!s)
