@@ -13,29 +13,6 @@
 #include "util/suggest.h"
 #include "util/vec3.h"
 
-const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc) {
-  return sc->model;
-}
-
-int fmb_capture_scenario_warnings(const fmb_capture_scenario *sc, const fmb_error **warnings) {
-  *warnings = sc->warnings;
-  return sc->n_warnings;
-}
-
-void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
-  if (!sc)
-    return;
-  fmb_model_free(sc->model);
-  fmb_model_spec_free(sc->spec);
-  free(sc->state0);
-  free(sc->warnings);
-  free(sc);
-}
-
-/* ---------------------------------------------------------------------------------------
- * Loader
- * ------------------------------------------------------------------------------------- */
-
 static const double pi = 3.14159265358979323846;
 
 #define DEG_OF(x) ((x)*180 / 3.14159265358979323846) /* a bound in degrees */
@@ -564,18 +541,11 @@ static fmb_status read_clearance(const fmbi_yaml *y, struct fy_node *cl, int lin
       (st = fmbi_fields_read_values(y, cl, fmbi_yaml_line(cl, 1), "clearance", clearance_fields,
                                     sc)))
     return st;
-  for (int i = 0; i < sc->n_shapes; i++)
-    for (int j = 0; j < sc->n_shapes; j++)
-      if (ma[i] && mb[j] && i != j) {
-        if (sc->n_clear == CAP_MAX_CLEAR) /* refused, never cut short */
-          return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
-                                "the groups a and b make more than %d pairs of shapes to "
-                                "monitor: name fewer shapes",
-                                CAP_MAX_CLEAR);
-        sc->clear[sc->n_clear][0] = i;
-        sc->clear[sc->n_clear][1] = j;
-        sc->n_clear++;
-      }
+  if (fmbi_capture_clear_pairs(sc, ma, mb)) /* refused, never cut short */
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
+                          "the groups a and b make more than %d pairs of shapes to monitor: "
+                          "name fewer shapes",
+                          CAP_MAX_CLEAR);
   return FMB_OK;
 }
 

@@ -61,6 +61,9 @@ const struct fmbi_field *const *fmbi_capture_tables(void);
  * angular velocity w_deg (deg/s, target frame), with the gripper's pose at sc->state0. */
 void fmbi_rotation_defect(const double R[9], double *worst, double *det);
 void fmbi_frame_z(const double u[3], double R[9]);
+/* The pairs (i in group a, j in group b, i != j) of shapes monitored, from the shape sets ma
+ * and mb (marks per shape) into sc->clear; -1 when they are more than CAP_MAX_CLEAR. */
+int fmbi_capture_clear_pairs(fmb_capture_scenario *sc, const char *ma, const char *mb);
 fmb_status fmbi_capture_target_start(fmb_capture_scenario *sc, int tb, const double off[3],
                                      const double euler_deg[3], const double vel[3],
                                      const double w_deg[3], fmb_error *err);

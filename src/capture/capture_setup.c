@@ -1,7 +1,9 @@
-/* The geometry a capture scenario's reader (capture_file.c) derives from what it parsed: the
- * target's initial state from its grasp frame's start in the gripper frame, the frame of a
- * shape given by its axis, and how far 9 numbers are from a rotation. */
+/* A capture scenario beyond its reading (capture_file.c parses): the geometry the reader
+ * derives from what it parsed (the target's initial state from its grasp frame's start in the
+ * gripper frame, the frame of a shape given by its axis, how far 9 numbers are from a
+ * rotation), its accessors and its release. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "capture/capture_internal.h"
@@ -31,6 +33,19 @@ void fmbi_frame_z(const double u[3], double R[9]) {
     R[3 * i + 1] = yv[i];
     R[3 * i + 2] = z[i];
   }
+}
+
+int fmbi_capture_clear_pairs(fmb_capture_scenario *sc, const char *ma, const char *mb) {
+  for (int i = 0; i < sc->n_shapes; i++)
+    for (int j = 0; j < sc->n_shapes; j++)
+      if (ma[i] && mb[j] && i != j) {
+        if (sc->n_clear == CAP_MAX_CLEAR)
+          return -1;
+        sc->clear[sc->n_clear][0] = i;
+        sc->clear[sc->n_clear][1] = j;
+        sc->n_clear++;
+      }
+  return 0;
 }
 
 fmb_status fmbi_capture_target_start(fmb_capture_scenario *sc, int tb, const double off[3],
@@ -68,4 +83,23 @@ fmb_status fmbi_capture_target_start(fmb_capture_scenario *sc, int tb, const dou
   }
   fmb_data_free(d);
   return st;
+}
+
+const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc) {
+  return sc->model;
+}
+
+int fmb_capture_scenario_warnings(const fmb_capture_scenario *sc, const fmb_error **warnings) {
+  *warnings = sc->warnings;
+  return sc->n_warnings;
+}
+
+void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
+  if (!sc)
+    return;
+  fmb_model_free(sc->model);
+  fmb_model_spec_free(sc->spec);
+  free(sc->state0);
+  free(sc->warnings);
+  free(sc);
 }

@@ -31,7 +31,7 @@ find_package(Gmsh MODULE QUIET) # cmake/FindGmsh.cmake: Gmsh::Gmsh
 if(Gmsh_FOUND)
   set(FLEXMB_HAVE_GMSH ON)
   set(FLEXMB_HAVE_GMSH ON PARENT_SCOPE)
-  list(APPEND FLEXMB_FE_SOURCES structure_file.c structure_sections.c gmsh_api.c gmsh_script.c gmsh_sandbox.c gmsh_mesh.c
+  list(APPEND FLEXMB_FE_SOURCES structure_file.c gmsh_api.c gmsh_script.c gmsh_sandbox.c gmsh_mesh.c
        structure_assemble.c structure_modes.c)
   # Gmsh is loaded at the first mesh (gmsh_api.h), by its SONAME: linked, it and the ~90
   # libraries it pulls in would be relocated at the start of every flexmb process.
@@ -46,6 +46,7 @@ if(Gmsh_FOUND)
     get_filename_component(GMSH_SONAME "${GMSH_LIBRARY}" NAME)
   endif()
   message(STATUS "Gmsh found (${GMSH_LIBRARY}, loaded as ${GMSH_SONAME}): structure files enabled")
+  list(APPEND FLEXMB_FE_SOURCES structure_prepare.c)
 else()
   set(FLEXMB_HAVE_GMSH OFF)
   set(FLEXMB_HAVE_GMSH OFF PARENT_SCOPE)

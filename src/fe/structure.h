@@ -69,12 +69,14 @@ typedef struct fe_structure {
 
 /* Read a structure file; errors located (file:line, field). */
 fmb_status fe_structure_read(const char *path, fe_structure *s, fmb_error *err);
-/* What the reader derives (structure_sections.c): the section of a tube (outer diameter D,
+/* What the reader derives (structure_prepare.c): the section of a tube (outer diameter D,
  * wall t) and of a b x h rectangle (b along y', h along z'); R's columns a normalized, then
- * two normals to it. */
+ * two normals to it. The roles of the groups together: at most one hinge and one tip group,
+ * every group a role (a free structure, no clamp and no hinge, is fine). */
 void fe_section_tube(double D, double t, fe_beam_section *sec);
 void fe_section_rectangle(double b, double h, fe_beam_section *sec);
 void fe_axes_from(const double a[3], double R[9]);
+fmb_status fe_structure_check_roles(const fe_structure *s, fmb_error *err);
 void fe_structure_free(fe_structure *s);
 
 /* The mesh: nodes, and elements of every group that carries them. */

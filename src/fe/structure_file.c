@@ -583,30 +583,6 @@ static fmb_status read_settings(const fmbi_yaml *y, struct fy_node *root, fe_str
   return FMB_OK;
 }
 
-/* At most one hinge and one tip group; a free structure (no clamp, no hinge) is fine */
-static fmb_status check_roles(const fmbi_yaml *y, const fe_structure *s) {
-  int hinge = -1, tip = -1;
-  for (int i = 0; i < s->n_groups; i++) {
-    const fe_sgroup *g = &s->groups[i];
-    if (g->hinge && hinge >= 0)
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
-                            "two hinge groups ('%s' and '%s'): the structure has one hinge point",
-                            s->groups[hinge].name, g->name);
-    if (g->tip && tip >= 0)
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups", "two tip groups ('%s' and '%s')",
-                            s->groups[tip].name, g->name);
-    hinge = g->hinge ? i : hinge;
-    tip = g->tip ? i : tip;
-    if (!(g->shell || g->beam || g->mass || g->spring || g->rigid || g->clamp || g->pin ||
-          g->hinge || g->attach || g->tip || g->ignore))
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, g->line, "groups",
-                            "group '%s' has no role: give it shell, beam, mass, spring, rigid, "
-                            "clamp, pin, hinge, attach, tip (or ignore: true)",
-                            g->name);
-  }
-  return FMB_OK;
-}
-
 static fmb_status read_structure(const fmbi_yaml *y, struct fy_node *root, fe_structure *s) {
   fmb_status st;
   int l = 0;
@@ -624,7 +600,7 @@ static fmb_status read_structure(const fmbi_yaml *y, struct fy_node *root, fe_st
     return st;
   if ((st = fmbi_yaml_require(y, root, 1, "", "groups", &n, &l)) || (st = read_groups(y, n, l, s)))
     return st;
-  return check_roles(y, s);
+  return fe_structure_check_roles(s, y->err);
 }
 
 fmb_status fe_structure_read(const char *path, fe_structure *s, fmb_error *err) {
@@ -644,11 +620,4 @@ fmb_status fe_structure_read(const char *path, fe_structure *s, fmb_error *err) 
   if (st)
     fe_structure_free(s);
   return st;
-}
-
-void fe_structure_free(fe_structure *s) {
-  free(s->mat);
-  free(s->groups);
-  s->mat = NULL, s->groups = NULL;
-  s->n_mat = s->n_groups = 0;
 }

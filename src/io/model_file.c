@@ -125,19 +125,6 @@ const fmbi_field *const *fmbi_model_tables(void) {
   return tables;
 }
 
-void fmb_model_spec_free(fmb_model_spec *spec) {
-  if (!spec)
-    return;
-  for (int i = 0; spec->bodies && i < spec->n_bodies; i++)
-    fmb_modal_free(spec->bodies[i].modal); /* the spec's reference */
-  free(spec->bodies);
-  free(spec->hinges);
-  free(spec->geoms);
-  free(spec->sources);
-  free(spec->warnings);
-  free(spec);
-}
-
 /* Body and hinge names: letters, digits, '_', '-', '.'. */
 static int valid_name(const char *s) {
   if (!s[0])

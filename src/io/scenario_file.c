@@ -96,28 +96,6 @@ const fmbi_field *const *fmbi_scenario_tables(void) {
 
 static const double fmbi_pi = 3.14159265358979323846;
 
-void fmb_scenario_free(fmb_scenario *sc) {
-  if (!sc)
-    return;
-  if (sc->model) {
-    int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
-    for (int i = 0; sc->hinge_input && i < ny; i++)
-      fmb_signal_free(sc->hinge_input[i]);
-    for (int i = 0; sc->wrench_input && i < 6 * n; i++)
-      fmb_signal_free(sc->wrench_input[i]);
-    fmbi_scenario_free_prescribed(sc);
-    fmb_model_free(sc->model);
-  }
-  free(sc->hinge_input);
-  free(sc->wrench_input);
-  free(sc->state0);
-  free(sc->columns);
-  free(sc->column_lines);
-  free(sc->warnings);
-  fmb_file_list_free(sc->inputs);
-  free(sc);
-}
-
 /* ---------------------------------------------------------------------------------------
  * Tabulated signals: CSV with a header row, first column t
  * ------------------------------------------------------------------------------------- */

@@ -121,10 +121,3 @@ fmb_status fmbi_scenario_read_prescribed(const fmbi_yaml *y, struct fy_node *map
   }
   return st;
 }
-
-void fmbi_scenario_free_prescribed(fmb_scenario *sc) {
-  for (int i = 0; sc->presc_accel && sc->model && i < fmb_model_ny(sc->model); i++)
-    fmb_signal_free(sc->presc_accel[i]);
-  free(sc->presc_accel);
-  free(sc->prescribed);
-}

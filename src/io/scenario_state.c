@@ -1,7 +1,7 @@
-/* What a scenario gives a run beyond its settings: the initial state made from the values
- * "initial:" names (Euler angles and their rates, or a quaternion hinge's own entries), the
- * input and prescribed-motion functions the engine calls, and the reader's warnings. The
- * reader (scenario_file.c) parses; this file computes. */
+/* A scenario beyond its reading (scenario_file.c and scenario_prescribed.c parse): the
+ * initial state made from the values "initial:" names (Euler angles and their rates, or a
+ * quaternion hinge's own entries), the input and prescribed-motion functions the engine
+ * calls, the reader's warnings, and the scenario's release. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -124,4 +124,33 @@ int fmb_scenario_prescribed(double t, const double *state, double *ydd, void *us
     if (sc->prescribed[i])
       ydd[i] = fmb_signal_eval(sc->presc_accel[i], t);
   return 0;
+}
+
+void fmb_scenario_free(fmb_scenario *sc) {
+  if (!sc)
+    return;
+  if (sc->model) {
+    int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
+    for (int i = 0; sc->hinge_input && i < ny; i++)
+      fmb_signal_free(sc->hinge_input[i]);
+    for (int i = 0; sc->wrench_input && i < 6 * n; i++)
+      fmb_signal_free(sc->wrench_input[i]);
+    fmbi_scenario_free_prescribed(sc);
+    fmb_model_free(sc->model);
+  }
+  free(sc->hinge_input);
+  free(sc->wrench_input);
+  free(sc->state0);
+  free(sc->columns);
+  free(sc->column_lines);
+  free(sc->warnings);
+  fmb_file_list_free(sc->inputs);
+  free(sc);
+}
+
+void fmbi_scenario_free_prescribed(fmb_scenario *sc) {
+  for (int i = 0; sc->presc_accel && sc->model && i < fmb_model_ny(sc->model); i++)
+    fmb_signal_free(sc->presc_accel[i]);
+  free(sc->presc_accel);
+  free(sc->prescribed);
 }

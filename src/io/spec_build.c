@@ -131,3 +131,16 @@ fmb_modal *fmb_modal_synthetic_wing(int n_nodes, int n_modes, unsigned long long
     md->freq_hz[i] = 0.5 * (i + 1);
   return md;
 }
+
+void fmb_model_spec_free(fmb_model_spec *spec) {
+  if (!spec)
+    return;
+  for (int i = 0; spec->bodies && i < spec->n_bodies; i++)
+    fmb_modal_free(spec->bodies[i].modal); /* the spec's reference */
+  free(spec->bodies);
+  free(spec->hinges);
+  free(spec->geoms);
+  free(spec->sources);
+  free(spec->warnings);
+  free(spec);
+}

@@ -321,3 +321,21 @@ fmb_status fmbi_study_expand(const fmbi_yaml *y, struct fy_node *root, fmb_study
     free(c.ax[k].v);
   return s;
 }
+
+void fmb_study_free(fmb_study *st) {
+  if (!st)
+    return;
+  free(st->fixed_path);
+  free(st->fixed_value);
+  free(st->params);
+  free(st->values);
+  free(st->optimize.constraints);
+  free(st);
+}
+
+void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n) {
+  int w = 4;
+  for (int m = 10000; m <= st->n_cases - 1; m *= 10)
+    w++;
+  snprintf(id, n, "c%0*d", w, i);
+}

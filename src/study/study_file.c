@@ -128,28 +128,10 @@ static fmb_status read_study(const fmbi_yaml *y, struct fy_node *root, void *obj
   return s;
 }
 
-void fmb_study_free(fmb_study *st) {
-  if (!st)
-    return;
-  free(st->fixed_path);
-  free(st->fixed_value);
-  free(st->params);
-  free(st->values);
-  free(st->optimize.constraints);
-  free(st);
-}
-
 static void destroy(void *obj) {
   fmb_study_free(obj);
 }
 
 fmb_study *fmb_study_load(const char *path, fmb_error *err) {
   return fmbi_yaml_load(path, err, "study file", sizeof(fmb_study), read_study, destroy);
-}
-
-void fmb_study_case_id(const fmb_study *st, int i, char *id, size_t n) {
-  int w = 4;
-  for (int m = 10000; m <= st->n_cases - 1; m *= 10)
-    w++;
-  snprintf(id, n, "c%0*d", w, i);
 }

@@ -1,7 +1,8 @@
-/* What a structure file's reader (structure_file.c) derives from the values it parsed: a
- * beam's section properties from a tube's or a rectangle's dimensions, and a spring's axes
- * from its axis. */
+/* What follows the reading of a structure file (structure_file.c parses) before its mesh:
+ * the section properties a tube's or a rectangle's dimensions give, a spring's axes from its
+ * axis, the roles of the groups judged together, and the structure's release. */
 #include <math.h>
+#include <stdlib.h>
 
 #include "structure.h"
 
@@ -49,4 +50,36 @@ void fe_axes_from(const double a[3], double R[9]) {
     R[3 * k + 1] = e2[k];
     R[3 * k + 2] = e3[k];
   }
+}
+
+/* At most one hinge and one tip group; a free structure (no clamp, no hinge) is fine */
+fmb_status fe_structure_check_roles(const fe_structure *s, fmb_error *err) {
+  int hinge = -1, tip = -1;
+  for (int i = 0; i < s->n_groups; i++) {
+    const fe_sgroup *g = &s->groups[i];
+    if (g->hinge && hinge >= 0)
+      return fmb_errorf(err, FMB_ERR_INPUT, s->file, g->line, "groups",
+                        "two hinge groups ('%s' and '%s'): the structure has one hinge point",
+                        s->groups[hinge].name, g->name);
+    if (g->tip && tip >= 0)
+      return fmb_errorf(err, FMB_ERR_INPUT, s->file, g->line, "groups",
+                        "two tip groups ('%s' and '%s')", s->groups[tip].name, g->name);
+    hinge = g->hinge ? i : hinge;
+    tip = g->tip ? i : tip;
+    if (!(g->shell || g->beam || g->mass || g->spring || g->rigid || g->clamp || g->pin ||
+          g->hinge || g->attach || g->tip || g->ignore))
+      return fmb_errorf(err, FMB_ERR_INPUT, s->file, g->line, "groups",
+                        "group '%s' has no role: give it shell, beam, mass, spring, rigid, "
+                        "clamp, pin, hinge, attach, tip (or ignore: true)",
+                        g->name);
+  }
+  return FMB_OK;
+}
+
+void fe_structure_free(fe_structure *s) {
+  free(s->mat);
+  free(s->groups);
+  s->mat = NULL;
+  s->groups = NULL;
+  s->n_mat = s->n_groups = 0;
 }
