@@ -648,11 +648,8 @@ static fmb_status read_file(const fmbi_yaml *y, struct fy_node *root, void *obj)
   sc->state0 = calloc((size_t)m->nstate, sizeof(double));
   if (!sc->state0)
     return fmbi_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if ((n = fmbi_yaml_get(root, "initial", &line)) &&
-      (st = fmbi_scenario_read_initial(y, m, n, line, sc->state0, &sc->warnings, &sc->n_warnings)))
+  if ((st = fmbi_scenario_read_initial(y, m, root, sc->state0, &sc->warnings, &sc->n_warnings)))
     return st;
-  if (!n) /* the zero configuration: a quaternion hinge at the identity */
-    fmb_state_normalize_quats(m, sc->state0);
   if ((n = fmbi_yaml_get(root, "joint_control", &line)) &&
       (st = read_joint_control(y, n, line, sc)))
     return st;

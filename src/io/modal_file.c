@@ -17,15 +17,21 @@
 #include "io/yaml_read.h"
 #include "util/output_file.h"
 
-/* The keys of a modal file's sections (docs/modal_format.md); the values are read below. */
+/* The keys of a modal file's sections (docs/modal_format.md); the counts are read by the
+ * walker, the other values below. */
+typedef struct counts_in {
+  int n_nodes, n_modes;
+} counts_in;
 static const fmbi_field modal_fields[] = {
     FMB_SECTION("format", "flexmb-modal"),
     FMB_SECTION("version", "1"),
     FMB_SECTION("units", "{length: m, mass: kg, frequency: Hz}"),
     FMB_SECTION("description", "a comment"),
     FMB_SECTION("generator", "the command that produced the file"),
-    FMB_SECTION("n_nodes", "the number of nodes, >= 1"),
-    FMB_SECTION("n_modes", "the number of modes, >= 0"),
+    FMB_INT(counts_in, "n_nodes", n_nodes, FMB_FIELD_REQUIRED, 1, 10000000, NULL,
+            "the number of nodes, >= 1"),
+    FMB_INT(counts_in, "n_modes", n_modes, FMB_FIELD_REQUIRED, 0, 10000, NULL,
+            "the number of modes, >= 0"),
     FMB_SECTION("frequencies_hz", "n_modes natural frequencies (Hz)"),
     FMB_SECTION("damping_ratios", "n_modes modal damping ratios"),
     FMB_SECTION("hinge", "{point, phi_t, phi_r}: the hinge point and its modal matrices"),
@@ -135,22 +141,6 @@ static fmb_status read_units(const fmbi_yaml *y, struct fy_node *root) {
                           units_fields[i].key, want[i], buf);
   }
   return st;
-}
-
-static fmb_status read_count(const fmbi_yaml *y, struct fy_node *root, const char *key, long min,
-                             long max, int *out, int *line) {
-  struct fy_node *n;
-  long v;
-  fmb_status st = fmbi_yaml_require(y, root, 1, "", key, &n, line);
-  if (!st)
-    st = fmbi_yaml_int(y, n, *line, "", key, &v);
-  if (st)
-    return st;
-  if (v < min || v > max)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld", key,
-                          min, max, v);
-  *out = (int)v;
-  return FMB_OK;
 }
 
 /* Room for cap attachments (the first n_attach kept). */
@@ -648,10 +638,12 @@ static fmb_status read_modal(const fmbi_yaml *y, struct fy_node *root, fmb_modal
     if ((n = fmbi_yaml_get(root, texts[k], &line)) &&
         (st = fmbi_yaml_text(y, n, line, "", texts[k])))
       return st;
-  if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line)))
+  counts_in counts = {0, 0};
+  if ((st = fmbi_fields_read_values(y, root, 1, "", modal_fields, &counts)))
     return st;
-  if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line)))
-    return st;
+  nn = counts.n_nodes;
+  s = counts.n_modes;
+  fmbi_yaml_get(root, "n_modes", &line);
   /* the declared counts are allocated only once the tables hold them */
   if (nodes && !tables_fit(root, nodes, modes, nn, s))
     return FMB_ERR_INPUT; /* without a message: the caller reads the whole file as YAML */

@@ -103,8 +103,10 @@ static const fmbi_field hinge_fields[] = {
     FMB_SECTION("coord", "a revolute or prismatic hinge's coordinate name"),
     FMB_CHOICE("attitude", FMB_FIELD_OR | FMB_FIELD_ANY, attitudes, 16,
                "a free hinge's: euler (default) | quaternion"),
-    FMB_SECTION("axis", "revolute, prismatic: the axis in the child frame (default z)"),
-    FMB_SECTION("damping", "revolute, prismatic: the joint damping"),
+    FMB_VEC(fmb_hinge_spec, "axis", axis, 0, 3, 0, "",
+            "revolute, prismatic: the axis in the child frame (default z)"),
+    FMB_NUMBER(fmb_hinge_spec, "damping", damping, FMB_FIELD_NONNEG, 0, "",
+               "revolute, prismatic: the joint damping"),
     FMB_SECTION("limits", "revolute, prismatic: {lower, upper, effort}"),
     FMB_FIELDS_END};
 
@@ -575,21 +577,14 @@ static fmb_status read_joint(const fmbi_yaml *y, struct fy_node *item, const cha
       return fmbi_yaml_fail(y, FMB_ERR_INPUT, *lines[k], where,
                             "%s is for revolute and prismatic hinges, not a %s one", keys[k],
                             h->type == FMB_HINGE_FREE ? "free" : "fixed");
-  if (n[0]) {
-    if ((st = fmbi_yaml_vec(y, n[0], h->axis_line, where, "axis", 3, h->axis)))
-      return st;
-    if (h->axis[0] == 0 && h->axis[1] == 0 && h->axis[2] == 0)
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, h->axis_line, where,
-                            "axis must not be zero: a direction in the child frame, such as "
-                            "[0, 0, 1]");
-  }
-  if (n[1]) {
-    if ((st = fmbi_yaml_number(y, n[1], h->damping_line, where, "damping", &h->damping)))
-      return st;
-    if (!(h->damping >= 0))
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, h->damping_line, where,
-                            "damping must be >= 0, got %.17g", h->damping);
-  }
+  if ((st = fmbi_fields_read_key(y, item, h->line, where, hinge_fields, "axis", 0, h)))
+    return st;
+  if (n[0] && h->axis[0] == 0 && h->axis[1] == 0 && h->axis[2] == 0)
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, h->axis_line, where,
+                          "axis must not be zero: a direction in the child frame, such as "
+                          "[0, 0, 1]");
+  if ((st = fmbi_fields_read_key(y, item, h->line, where, hinge_fields, "damping", 0, h)))
+    return st;
   return n[2] ? read_limits(y, n[2], h->limits_line, where, h) : FMB_OK;
 }
 

@@ -546,10 +546,14 @@ static fmb_status initial_entry(const fmbi_yaml *y, const fmb_model *m, struct f
   return FMB_OK;
 }
 
-fmb_status fmbi_scenario_read_initial(const fmbi_yaml *y, const fmb_model *m, struct fy_node *map,
-                                      int line, double *state0, fmb_error **warnings,
-                                      int *n_warnings) {
-  int nb = fmbi_scenario_initial_size(m);
+fmb_status fmbi_scenario_read_initial(const fmbi_yaml *y, const fmb_model *m, struct fy_node *root,
+                                      double *state0, fmb_error **warnings, int *n_warnings) {
+  int nb = fmbi_scenario_initial_size(m), line;
+  struct fy_node *map = fmbi_yaml_get(root, "initial", &line);
+  if (!map) { /* the zero configuration: a quaternion hinge at the identity */
+    fmb_state_normalize_quats(m, state0);
+    return FMB_OK;
+  }
   fmb_status st = fmbi_yaml_map(y, map, line, "", "initial");
   if (st)
     return st;
@@ -805,11 +809,8 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
   sc->wrench_input = calloc((size_t)(nb > 0 ? 6 * nb : 1), sizeof *sc->wrench_input);
   if (!sc->state0 || !sc->hinge_input || !sc->wrench_input)
     return fmbi_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if ((n = fmbi_yaml_get(root, "initial", &line)) &&
-      (st = fmbi_scenario_read_initial(y, m, n, line, sc->state0, &sc->warnings, &sc->n_warnings)))
+  if ((st = fmbi_scenario_read_initial(y, m, root, sc->state0, &sc->warnings, &sc->n_warnings)))
     return st;
-  if (!n) /* the zero configuration: a quaternion hinge at the identity */
-    fmb_state_normalize_quats(m, sc->state0);
   if ((n = fmbi_yaml_get(root, "mission", &line)))
     sc->mission_line = line;
   if ((n = fmbi_yaml_get(root, "inputs", &line)) && sc->mission_line > 0)

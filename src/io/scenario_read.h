@@ -53,14 +53,13 @@ void fmbi_scenario_warn(fmb_error **list, int *n, const char *file, int line, co
 typedef enum { FMB_COORD_LENGTH, FMB_COORD_ANGLE, FMB_COORD_MODAL } fmbi_coord_kind;
 fmbi_coord_kind fmbi_scenario_coord_kind(const fmb_model *m, int iy);
 
-/* The entries of "initial:" (a mapping at line) into state0 ([y; ẏ] of m): each key a
- * coordinate or a rate (fmbi_scenario_initial_coord), given once, its value bounded
- * (util/bounds.h) in the key's unit, '_deg' only on angles; an unknown key is named with the
- * closest coordinate. An angle above 2 pi in radians is stored and warned about (a warning
- * into *warnings, *n_warnings). */
-fmb_status fmbi_scenario_read_initial(const fmbi_yaml *y, const fmb_model *m, struct fy_node *map,
-                                      int line, double *state0, fmb_error **warnings,
-                                      int *n_warnings);
+/* The entries of root's "initial:" into state0 ([y; ẏ] of m): each key a coordinate or a rate
+ * (fmbi_scenario_initial_coord), given once, its value bounded (util/bounds.h) in the key's
+ * unit, '_deg' only on angles; an unknown key is named with the closest coordinate. An angle
+ * above 2 pi in radians is stored and warned about (a warning into *warnings, *n_warnings).
+ * Without initial: the zero configuration (a quaternion hinge at the identity). */
+fmb_status fmbi_scenario_read_initial(const fmbi_yaml *y, const fmb_model *m, struct fy_node *root,
+                                      double *state0, fmb_error **warnings, int *n_warnings);
 
 /* The field table of a scenario's top level (the keys --set may name there). */
 const fmbi_field *fmbi_scenario_fields(void);
