@@ -1,7 +1,7 @@
 /* Modal data files (docs/modal_format.md): reading (the structure is checked while parsing,
  * and where each field is, is recorded in fmb_modal.src) and the load options (keep k modes,
- * explicit mass-normalization, mirror through z = 0: the transforms are modal.c's). The
- * writer is modal_write.c's. The physical
+ * explicit mass-normalization, mirror through z = 0: the transforms are modal.c's, the
+ * normalization rule modal_load_checks.c's). The writer is modal_write.c's. The physical
  * judgement of the data is fmb_modal_check's (src/compiler/compile_modal.c): fmb_modal_load
  * calls it; the model loader leaves it to fmb_model_compile. */
 #include <errno.h>
