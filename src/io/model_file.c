@@ -13,6 +13,7 @@
 #include "io/input_files.h"
 #include "io/modal_read.h"
 #include "io/modal_share.h"
+#include "io/spec_build.h"
 #include "io/urdf_read.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
@@ -146,17 +147,6 @@ static int valid_coord(const char *s) {
     if (!isalnum((unsigned char)s[i]) && s[i] != '_')
       return 0;
   return !(n >= 4 && !strcmp(s + n - 4, "_deg"));
-}
-
-/* The digits of a name ("B10p" -> "10"), or the whole name if it has none. */
-static void name_digits(const char *name, char *out, size_t outsz) {
-  size_t k = 0;
-  for (const char *s = name; *s && k + 1 < outsz; s++)
-    if (isdigit((unsigned char)*s))
-      out[k++] = *s;
-  out[k] = '\0';
-  if (!k)
-    snprintf(out, outsz, "%s", name);
 }
 
 static fmb_status read_name(const fmbi_yaml *y, struct fy_node *map, int line, const char *where,
@@ -591,7 +581,7 @@ static fmb_status read_joint(const fmbi_yaml *y, struct fy_node *item, const cha
 static fmb_status read_hinge(const fmbi_yaml *y, struct fy_node *item, int index, int line,
                              fmb_hinge_spec *h) {
   static const double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  char where[FMB_NAME_MAX * 2], digits[FMB_NAME_MAX];
+  char where[FMB_NAME_MAX * 2];
   fmb_status st;
   struct fy_node *n;
   int vline;
@@ -643,38 +633,25 @@ static fmb_status read_hinge(const fmbi_yaml *y, struct fy_node *item, int index
                           "attitude (euler or quaternion) is for free hinges");
   if (k >= 0)
     h->attitude = k ? FMB_ATTITUDE_QUATERNION : FMB_ATTITUDE_EULER;
-  if (h->type == FMB_HINGE_FREE) {
-    static const char *const base[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
-    if (coords) {
-      int count = 0;
-      if ((st = fmbi_yaml_seq(y, coords, vline, where, "coords", &count)))
+  fmbi_spec_default_coords(h); /* then the names the file gives */
+  if (coords) {
+    int count = 0;
+    if ((st = fmbi_yaml_seq(y, coords, vline, where, "coords", &count)))
+      return st;
+    if (count != 6)
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
+                            "coords must have 6 names (x, y, z, alpha, beta, gamma), found %d",
+                            count);
+    for (int i = 0; i < 6; i++) {
+      char f[16];
+      snprintf(f, sizeof f, "coords[%d]", i);
+      if ((st = fmbi_yaml_string(y, fmbi_yaml_item(coords, i), vline, where, f, h->coord[i],
+                                 FMB_NAME_MAX)))
         return st;
-      if (count != 6)
-        return fmbi_yaml_fail(y, FMB_ERR_INPUT, vline, where,
-                              "coords must have 6 names (x, y, z, alpha, beta, gamma), "
-                              "found %d",
-                              count);
-      for (int i = 0; i < 6; i++) {
-        char f[16];
-        snprintf(f, sizeof f, "coords[%d]", i);
-        if ((st = fmbi_yaml_string(y, fmbi_yaml_item(coords, i), vline, where, f, h->coord[i],
-                                   FMB_NAME_MAX)))
-          return st;
-      }
-    } else {
-      name_digits(h->child, digits, sizeof digits);
-      for (int i = 0; i < 6; i++)
-        snprintf(h->coord[i], FMB_NAME_MAX, "%s%.40s", base[i], digits);
     }
-  } else if (one_dof) {
-    if (coord) {
-      if ((st = fmbi_yaml_string(y, coord, cline, where, "coord", h->coord[0], FMB_NAME_MAX)))
-        return st;
-    } else { /* q<digits> for a revolute hinge, s<digits> (a slide) for a prismatic one */
-      name_digits(h->name, digits, sizeof digits);
-      snprintf(h->coord[0], FMB_NAME_MAX, "%c%.46s", h->type == FMB_HINGE_PRISMATIC ? 's' : 'q',
-               digits);
-    }
+  } else if (coord &&
+             (st = fmbi_yaml_string(y, coord, cline, where, "coord", h->coord[0], FMB_NAME_MAX))) {
+    return st;
   }
   int nc = h->type == FMB_HINGE_FREE ? 6 : one_dof ? 1 : 0;
   for (int i = 0; i < nc; i++)

@@ -1,12 +1,14 @@
 /* Model descriptions and modal data generated in code (files.h): the trees of the engine's
  * tests, the serial chains of the benchmarks and their synthetic modal data; a spec is owned as
  * a loaded one is (fmb_model_spec_free). */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "flexmb/files.h"
+#include "io/spec_build.h"
 
 fmb_model_spec *fmb_model_spec_tree(int n, const int *parent, const fmb_hinge_type *type,
                                     const char *label) {
@@ -143,4 +145,29 @@ void fmb_model_spec_free(fmb_model_spec *spec) {
   free(spec->sources);
   free(spec->warnings);
   free(spec);
+}
+
+/* The digits of a name ("B10p" -> "10"), or the whole name if it has none. */
+static void name_digits(const char *name, char *out, size_t outsz) {
+  size_t k = 0;
+  for (const char *s = name; *s && k + 1 < outsz; s++)
+    if (isdigit((unsigned char)*s))
+      out[k++] = *s;
+  out[k] = '\0';
+  if (!k)
+    snprintf(out, outsz, "%s", name);
+}
+
+void fmbi_spec_default_coords(fmb_hinge_spec *h) {
+  static const char *const base[6] = {"x", "y", "z", "alpha", "beta", "gamma"};
+  char digits[FMB_NAME_MAX];
+  if (h->type == FMB_HINGE_FREE) {
+    name_digits(h->child, digits, sizeof digits);
+    for (int i = 0; i < 6; i++)
+      snprintf(h->coord[i], FMB_NAME_MAX, "%s%.40s", base[i], digits);
+  } else if (h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC) {
+    name_digits(h->name, digits, sizeof digits);
+    snprintf(h->coord[0], FMB_NAME_MAX, "%c%.46s", h->type == FMB_HINGE_PRISMATIC ? 's' : 'q',
+             digits);
+  }
 }
