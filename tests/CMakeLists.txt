@@ -19,6 +19,7 @@ set(FLEXMB_TESTS
   engine/test_quaternion
   engine/test_damping
   engine/test_body_geometric
+  engine/test_jacobian
   compiler/test_compile_geoms
   physics/test_conservation
   physics/test_convergence
@@ -27,6 +28,7 @@ set(FLEXMB_TESTS
   integrate/test_sundials
   integrate/test_stepper
   integrate/test_advance
+  integrate/test_callbacks
   contact/test_collision
   contact/test_contact
   io/test_number_format
@@ -43,6 +45,8 @@ set(FLEXMB_TESTS
   run/test_regression
   run/test_linear_rate
   run/test_joint_limits
+  run/test_data_health
+  run/test_loop_vs_run
   mission/test_planner
   mission/test_inverse_kinematics
   mission/test_joint_control
@@ -82,12 +86,16 @@ set_tests_properties(test_cli_limits PROPERTIES SKIP_RETURN_CODE 77)
 # Two whole runs in two threads at once (the library keeps no mutable global state).
 find_package(Threads REQUIRED)
 flexmb_add_test(run/test_threads Threads::Threads)
+flexmb_add_test(io/test_load_options Threads::Threads)
 
 if(TARGET flexmb_fe)
   foreach(t fe/test_fe_element fe/test_fe_bc fe/test_fe_modal fe/test_fe_leissa
-      fe/test_fe_convergence fe/test_fe_cli fe/test_fe_geometric fe/test_fe_plate_geometric)
+      fe/test_fe_convergence fe/test_fe_cli fe/test_fe_geometric fe/test_fe_plate_geometric
+      fe/test_fe_wings)
     flexmb_add_test(${t} flexmb_fe)
   endforeach()
+  # the internals of src/fe (fe_internal.h, which includes cholmod.h)
+  target_include_directories(test_fe_wings PRIVATE ${CHOLMOD_INCLUDE_DIR})
   flexmb_add_test(fe/test_fe_elem3d flexmb_fe LAPACK::LAPACK)
   if(FLEXMB_HAVE_GMSH)
     flexmb_add_test(fe/test_fe_structure flexmb_fe)

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "capture/capture_internal.h"
+#include "io/load_options.h"
 #include "util/vec3.h"
 
 void fmbi_rotation_defect(const double R[9], double *worst, double *det) {
@@ -101,5 +102,6 @@ void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
   fmb_model_spec_free(sc->spec);
   free(sc->state0);
   free(sc->warnings);
+  fmbi_load_options_release(&sc->load);
   free(sc);
 }

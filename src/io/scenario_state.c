@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "flexmb/files.h"
+#include "io/load_options.h"
 #include "io/scenario_read.h"
 #include "util/errors.h"
 
@@ -145,6 +146,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->column_lines);
   free(sc->warnings);
   fmb_file_list_free(sc->inputs);
+  fmbi_load_options_release(&sc->load);
   free(sc);
 }
 

@@ -429,12 +429,12 @@ fmb_status fmb_mission_load(const fmb_scenario *sc, fmb_mission *ms, fmb_error *
   if (!err)
     err = &local;
   fmb_error_clear(err);
-  fmbi_yaml y = {sc->file, err, NULL, NULL, NULL};
+  fmbi_yaml y = {sc->file, err, NULL, NULL, NULL, NULL};
   fmbi_mission_defaults(sc, ms);
   if (!fmb_scenario_has_mission(sc))
     return fmbi_yaml_fail(&y, FMB_ERR_INPUT, 0, "", "the scenario has no mission: section");
   struct fy_node *root;
-  fmb_status st = fmbi_yaml_open(&y, sc->file, err, &root);
+  fmb_status st = fmbi_yaml_open_opts(&y, sc->file, &sc->load, err, &root);
   if (st)
     return st;
   st = read_mission(&y, sc, root, ms);

@@ -86,7 +86,7 @@ fmbi_task_frame fmbi_mission_task_frame(const fmb_scenario *sc, const char *name
   fmbi_task_frame res = FMBI_TASK_FRAME_OK;
   if (b < 0) {
     fmb_error e2;
-    fmb_model_spec *spec = fmb_model_spec_load(sc->model_file, &e2);
+    fmb_model_spec *spec = fmb_model_spec_load_opts(sc->model_file, &sc->load, &e2);
     if (!spec)
       return FMBI_TASK_FRAME_NO_SPEC;
     char cur[FMB_NAME_MAX];

@@ -190,6 +190,7 @@ void fmbi_run_input_torques(const fmb_model *m, fmb_data *d) {
   memset(d->wrench, 0, sizeof(double) * 6 * (size_t)m->n);
   if (d->input)
     d->input(d->t, d->state, d->tau, d->wrench, d->input_user);
+  fmbi_data_add_ctrl(m, d, d->t, NULL); /* what the dynamics apply: callback + ctrl */
 }
 
 fmb_status fmbi_run_output_row(fmbi_run_output *out, fmbi_run *r, fmb_error *err) {
@@ -315,7 +316,7 @@ static fmb_status write_summary(const fmbi_run *r, const char *path, fmb_error *
   write_joint_events(fp, "joint_limits", rep->health.joint_limits, rep->health.n_joint_limits, 0);
   write_joint_events(fp, "effort_exceeded", rep->health.effort_exceeded,
                      rep->health.n_effort_exceeded, 1);
-  write_overrides(fp, fmb_overrides_active());
+  write_overrides(fp, r->base->overrides);
   if (r->hooks->summary)
     r->hooks->summary(r, fp, r->user);
   fprintf(fp, "  \"csv\": ");
