@@ -18,12 +18,15 @@ set(FLEXMB_TESTS
   engine/test_prismatic
   engine/test_quaternion
   engine/test_damping
+  engine/test_actuators
+  io/test_actuators_file
   engine/test_body_geometric
   engine/test_jacobian
   compiler/test_compile_geoms
   physics/test_conservation
   physics/test_convergence
   physics/test_spinup
+  physics/test_orbit
   integrate/test_integrators
   integrate/test_sundials
   integrate/test_stepper

@@ -8,6 +8,7 @@
 
 #include "engine/body_inertia.h"
 #include "engine/hinges.h"
+#include "engine/orbit.h"
 #include "engine/solver_tree.h"
 #include "engine/stages.h"
 #include "util/errors.h"
@@ -176,6 +177,8 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
     }
   }
   fmb_status st = fmbi_data_add_ctrl(m, d, t, err); /* the held control, beside the callback's */
+  if (st == FMB_OK && m->nact > 0) /* the actuators' forces from their held commands */
+    st = fmbi_actuators_apply(m, d, t, state + m->nq, err);
   if (st != FMB_OK)
     return st;
   if (!all_finite(d->tau, m->ny))
@@ -189,6 +192,8 @@ static fmb_status eval_inputs(const fmb_model *m, fmb_data *d, double t, const d
   /* most runs apply no external wrench: the body terms and the power then skip them */
   d->wrench_any = any_nonzero(d->wrench, 6 * m->n);
   hinge_forces(m, d, state + m->nq);
+  if (m->nact > 0) /* their friction beside the joint damping */
+    fmbi_actuators_friction(m, d, state + m->nq);
   return FMB_OK;
 }
 
@@ -214,8 +219,10 @@ static void eval_power(const fmb_model *m, fmb_data *d, const double *yd) {
   }
   for (int i = 0; d->npresc > 0 && i < m->ny; i++)
     pin += d->lambda[i] * yd[i];
+  if (d->opt.orbit_mean_motion > 0) /* the tidal forces' (orbit.c) */
+    pin += d->power_orbit;
   d->power_in = pin;
-  d->power_damp = pd;
+  d->power_damp = m->nact > 0 ? pd + d->act_pdamp : pd;
 }
 
 static fmb_status solve_system(const fmb_data *d, int n, const double *A, const double *b,
@@ -341,6 +348,8 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
   int articulated = d->opt.assembly == FMB_ASSEMBLY_ARTICULATED && d->npresc == 0;
   /* the articulated path starts its recursion from M_j in place (Ia_j) */
   fmbi_stage_body_terms(m, d, y, articulated ? d->Ia : d->M);
+  if (d->opt.orbit_mean_motion > 0) /* the orbit's tidal field, f^o of every body (orbit.c) */
+    fmbi_orbit_forces(m, d, t);
   if (articulated) {
     /* O(n): ÿ without forming Z */
     memset(d->lambda, 0, sizeof(double) * (size_t)ny);
@@ -350,6 +359,8 @@ fmb_status fmb_forward(const fmb_model *m, fmb_data *d, double t, const double *
       fmbi_stage_assemble(m, d);
     else
       fmbi_stage_assemble_composite(m, d);
+    if (m->nact > 0) /* the motors' reflected rotor inertia */
+      fmbi_actuators_armature(m, d);
     /* eq. 113: Z ÿ = z̄, or its reduced form when coordinates are prescribed */
     st = d->npresc > 0 ? solve_prescribed(m, d, t, state, err) : solve_full(d, ny);
   }
@@ -387,10 +398,14 @@ fmb_status fmb_mass_matrix_eval(const fmb_model *m, fmb_data *d, double t, const
   if (st != FMB_OK)
     return st;
   fmbi_stage_body_terms(m, d, state, d->M);
+  if (d->opt.orbit_mean_motion > 0)
+    fmbi_orbit_forces(m, d, t);
   if (d->opt.assembly == FMB_ASSEMBLY_JOURDAIN)
     fmbi_stage_assemble(m, d);
   else
     fmbi_stage_assemble_composite(m, d);
+  if (m->nact > 0)
+    fmbi_actuators_armature(m, d);
   return FMB_OK;
 }
 

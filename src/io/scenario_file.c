@@ -9,9 +9,11 @@
 
 #include "flexmb/files.h"
 #include "io/csv.h"
+#include "io/environment_file.h"
 #include "io/input_files.h"
 #include "io/sensors_read.h"
 #include "io/load_options.h"
+#include "io/actuators_file.h"
 #include "io/scenario_read.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
@@ -52,9 +54,11 @@ static const fmbi_field scenario_fields[] = {
     FMB_SECTION("initial", "coordinates and rates by name"),
     FMB_SECTION("inputs", "signals on hinges and bodies"),
     FMB_SECTION("prescribed", "coordinates whose motion is imposed"),
+    FMB_SECTION("actuators", "the actuators' held commands by name (actuators_file.c)"),
     FMB_SECTION("mission", "a mission run (mission_file.c)"),
     FMB_SECTION("sensors", "sensors sampled at their own rates (sensors_file.c)"),
     FMB_SECTION("controller", "a sampled controller on the sensors (sensors_file.c)"),
+    FMB_SECTION("environment", "the orbit (environment_file.c)"),
     FMB_FIELDS_END};
 
 /* A sine signal: offset + amplitude sin(omega t + phase). */
@@ -808,6 +812,9 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
   int ny = fmb_model_ny(m), nb = fmb_model_nbody(m), nstate = fmb_model_nstate(m);
   if ((st = read_settings(y, root, sc)) || (st = read_columns(y, root, sc)))
     return st;
+  if ((n = fmbi_yaml_get(root, "environment", &line)) &&
+      (st = fmbi_environment_read(y, n, line, &sc->options)))
+    return st;
   sc->state0 = calloc((size_t)(nstate > 0 ? nstate : 1), sizeof *sc->state0);
   sc->hinge_input = calloc((size_t)(ny > 0 ? ny : 1), sizeof *sc->hinge_input);
   sc->wrench_input = calloc((size_t)(nb > 0 ? 6 * nb : 1), sizeof *sc->wrench_input);
@@ -829,6 +836,8 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "prescribed",
                           "a mission scenario prescribes through its mission: section");
   if (n && (st = fmbi_scenario_read_prescribed(y, n, line, sc)))
+    return st;
+  if ((st = fmbi_scenario_read_actuators(y, root, sc))) /* actuators_file.c */
     return st;
   return fmbi_sensors_read(y, root, m, &sc->gnc);
 }

@@ -145,6 +145,7 @@ void fmb_scenario_free(fmb_scenario *sc) {
   free(sc->columns);
   free(sc->column_lines);
   free(sc->gnc);
+  free(sc->act_command);
   free(sc->warnings);
   fmb_file_list_free(sc->inputs);
   fmbi_load_options_release(&sc->load);

@@ -144,6 +144,7 @@ void fmb_model_spec_free(fmb_model_spec *spec) {
   free(spec->geoms);
   free(spec->sources);
   free(spec->warnings);
+  free(spec->actuators);
   free(spec);
 }
 

@@ -20,6 +20,8 @@ static fmb_status plain_setup(fmbi_run *r, void *user, fmb_error *err) {
   const fmb_scenario *sc = user;
   fmb_data *d = fmbi_run_data(r);
   fmb_data_set_input(d, fmb_scenario_inputs, user);
+  for (int k = 0; sc->act_command && k < fmb_model_nact(sc->model); k++)
+    fmb_data_act(d)[k] = sc->act_command[k]; /* the actuators' held commands */
   if (sc->n_prescribed == 0)
     return FMB_OK;
   /* prescribed motion (scenario_prescribed.c): the reduced solve of the engine */
@@ -35,11 +37,16 @@ static fmb_status plain_setup(fmbi_run *r, void *user, fmb_error *err) {
  * inertial frame is free and no body has a wrench input. */
 int fmbi_scenario_conserves_momentum(const fmb_scenario *sc) {
   const fmb_model *m = sc->model;
+  if (sc->options.orbit_mean_motion > 0) /* the tidal field is an external force field */
+    return 0;
   for (int j = 0; j < fmb_model_nhinge(m); j++)
     if (fmb_model_hinge_parent(m, j) < 0 && fmb_model_hinge_type(m, j) != FMB_HINGE_FREE)
       return 0;
   for (int k = 0; k < 6 * fmb_model_nbody(m); k++)
     if (sc->wrench_input && sc->wrench_input[k])
+      return 0;
+  for (int k = 0; k < fmb_model_nact(m); k++) /* a thruster pushes the system */
+    if (fmb_model_actuator_type(m, k) == FMB_ACTUATOR_THRUSTER)
       return 0;
   return 1;
 }

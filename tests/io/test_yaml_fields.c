@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include "capture/capture_internal.h"
+#include "io/environment_file.h"
+#include "io/actuators_file.h"
 #include "io/scenario_read.h"
 #include "io/sensors_read.h"
 #include "mission/mission_internal.h"
@@ -195,9 +197,11 @@ const fmbi_field *const *fe_structure_tables(void); /* src/fe/structure_file.c *
 
 static void test_tables_documented(void) {
   check_tables("model", fmbi_model_tables(), "model.dict", "file_formats.md", NULL);
+  check_tables("actuators", fmbi_actuators_tables(), "model.dict", "file_formats.md", "gnc.md");
   check_tables("modal", fmbi_modal_tables(), "modal.dict", "modal_format.md", NULL);
   check_tables("scenario", fmbi_scenario_tables(), "scenario.dict", "file_formats.md", NULL);
   check_tables("prescribed", fmbi_prescribed_tables(), "scenario.dict", "file_formats.md", NULL);
+  check_tables("environment", fmbi_environment_tables(), "scenario.dict", "file_formats.md", NULL);
   check_tables("capture", fmbi_capture_tables(), "capture.dict", "file_formats.md", NULL);
   check_tables("study", fmbi_study_tables(), "study.dict", "file_formats.md", NULL);
 #ifdef FLEXMB_TEST_FE
@@ -238,9 +242,11 @@ static void print_markdown(const char *name, const fmbi_field *const *tables) {
 int main(int argc, char **argv) {
   if (argc > 1 && !strcmp(argv[1], "--markdown")) {
     print_markdown("model", fmbi_model_tables());
+    print_markdown("actuators", fmbi_actuators_tables());
     print_markdown("modal", fmbi_modal_tables());
     print_markdown("scenario", fmbi_scenario_tables());
     print_markdown("prescribed", fmbi_prescribed_tables());
+    print_markdown("environment", fmbi_environment_tables());
     print_markdown("mission", fmbi_mission_tables());
     print_markdown("sensors", fmbi_sensors_tables());
     print_markdown("capture", fmbi_capture_tables());
