@@ -1,7 +1,7 @@
 /* Modal data files (docs/modal_format.md): reading (the structure is checked while parsing,
  * and where each field is, is recorded in fmb_modal.src) and the load options (keep k modes,
- * explicit mass-normalization, mirror through z = 0: the transforms are modal.c's). The
- * writer is modal_write.c's. The physical
+ * explicit mass-normalization, mirror through z = 0: the transforms are modal.c's, the
+ * normalization rule modal_load_checks.c's). The writer is modal_write.c's. The physical
  * judgement of the data is fmb_modal_check's (src/engine/modal_check.c): fmb_modal_load
  * calls it; the model loader leaves it to fmb_model_compile. */
 #include <errno.h>
@@ -17,15 +17,21 @@
 #include "io/yaml_read.h"
 #include "util/output_file.h"
 
-/* The keys of a modal file's sections (docs/modal_format.md); the values are read below. */
+/* The keys of a modal file's sections (docs/modal_format.md); the counts are read by the
+ * walker, the other values below. */
+typedef struct counts_in {
+  int n_nodes, n_modes;
+} counts_in;
 static const fmbi_field modal_fields[] = {
     FMB_SECTION("format", "flexmb-modal"),
     FMB_SECTION("version", "1"),
     FMB_SECTION("units", "{length: m, mass: kg, frequency: Hz}"),
     FMB_SECTION("description", "a comment"),
     FMB_SECTION("generator", "the command that produced the file"),
-    FMB_SECTION("n_nodes", "the number of nodes, >= 1"),
-    FMB_SECTION("n_modes", "the number of modes, >= 0"),
+    FMB_INT(counts_in, "n_nodes", n_nodes, FMB_FIELD_REQUIRED, 1, 10000000, NULL,
+            "the number of nodes, >= 1"),
+    FMB_INT(counts_in, "n_modes", n_modes, FMB_FIELD_REQUIRED, 0, 10000, NULL,
+            "the number of modes, >= 0"),
     FMB_SECTION("frequencies_hz", "n_modes natural frequencies (Hz)"),
     FMB_SECTION("damping_ratios", "n_modes modal damping ratios"),
     FMB_SECTION("hinge", "{point, phi_t, phi_r}: the hinge point and its modal matrices"),
@@ -54,37 +60,6 @@ void fmb_modal_load_options_default(fmb_modal_load_options *opt) {
   opt->norm_tol = 1e-8;
   opt->n_modes = -1;
   opt->mirror_z = 0;
-}
-
-/* G_ij = sum_k m_k (Phi_k^T Phi_k)_ij; worst |G - I| and where it occurs. */
-static double normalization_error(const fmb_modal *m, int *wi, int *wj) {
-  int s = m->n_modes;
-  double worst = 0.0;
-  if (wi)
-    *wi = 0;
-  if (wj)
-    *wj = 0;
-  for (int i = 0; i < s; i++)
-    for (int j = i; j < s; j++) {
-      double g = 0.0;
-      for (int k = 0; k < m->n_nodes; k++) {
-        const double *P = m->phi + (size_t)k * 3 * (size_t)s;
-        g += m->node_mass[k] * (P[i] * P[j] + P[s + i] * P[s + j] + P[2 * s + i] * P[2 * s + j]);
-      }
-      double dev = fabs(g - (i == j ? 1.0 : 0.0));
-      if (!(dev <= worst)) { /* also catches NaN */
-        worst = dev;
-        if (wi)
-          *wi = i;
-        if (wj)
-          *wj = j;
-      }
-    }
-  return worst;
-}
-
-double fmb_modal_normalization_error(const fmb_modal *modal) {
-  return modal ? normalization_error(modal, NULL, NULL) : NAN;
 }
 
 /* ---------------------------------------------------------------------------------------
@@ -166,22 +141,6 @@ static fmb_status read_units(const fmbi_yaml *y, struct fy_node *root) {
                           units_fields[i].key, want[i], buf);
   }
   return st;
-}
-
-static fmb_status read_count(const fmbi_yaml *y, struct fy_node *root, const char *key, long min,
-                             long max, int *out, int *line) {
-  struct fy_node *n;
-  long v;
-  fmb_status st = fmbi_yaml_require(y, root, 1, "", key, &n, line);
-  if (!st)
-    st = fmbi_yaml_int(y, n, *line, "", key, &v);
-  if (st)
-    return st;
-  if (v < min || v > max)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, *line, "", "%s must be in [%ld, %ld], got %ld", key,
-                          min, max, v);
-  *out = (int)v;
-  return FMB_OK;
 }
 
 /* Room for cap attachments (the first n_attach kept). */
@@ -679,10 +638,12 @@ static fmb_status read_modal(const fmbi_yaml *y, struct fy_node *root, fmb_modal
     if ((n = fmbi_yaml_get(root, texts[k], &line)) &&
         (st = fmbi_yaml_text(y, n, line, "", texts[k])))
       return st;
-  if ((st = read_count(y, root, "n_nodes", 1, 10000000L, &nn, &line)))
+  counts_in counts = {0, 0};
+  if ((st = fmbi_fields_read_values(y, root, 1, "", modal_fields, &counts)))
     return st;
-  if ((st = read_count(y, root, "n_modes", 0, 10000L, &s, &line)))
-    return st;
+  nn = counts.n_nodes;
+  s = counts.n_modes;
+  fmbi_yaml_get(root, "n_modes", &line);
   /* the declared counts are allocated only once the tables hold them */
   if (nodes && !tables_fit(root, nodes, modes, nn, s))
     return FMB_ERR_INPUT; /* without a message: the caller reads the whole file as YAML */
@@ -708,49 +669,6 @@ static fmb_status read_modal(const fmbi_yaml *y, struct fy_node *root, fmb_modal
     return st;
   }
   *out = m;
-  return FMB_OK;
-}
-
-/* The mass-normalization rule of docs/modal_format.md, with the explicit rescaling option.
- * The rule is defined by positive node masses: data with another mass are left as they are,
- * for fmb_modal_check to reject (fmb_modal_load runs it first; for the model loader,
- * fmb_model_compile does). */
-static fmb_status check_normalization(const fmbi_yaml *y, fmb_modal *m,
-                                      const fmb_modal_load_options *opt, int line) {
-  int wi, wj;
-  for (int k = 0; k < m->n_nodes; k++)
-    if (!(m->node_mass[k] > 0))
-      return FMB_OK;
-  if (opt->normalize) {
-    for (int i = 0; i < m->n_modes; i++) {
-      double g = 0.0;
-      for (int k = 0; k < m->n_nodes; k++) {
-        const double *P = m->phi + (size_t)k * 3 * (size_t)m->n_modes;
-        int s = m->n_modes;
-        g += m->node_mass[k] * (P[i] * P[i] + P[s + i] * P[s + i] + P[2 * s + i] * P[2 * s + i]);
-      }
-      if (!(g > 0) || !isfinite(g))
-        return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                              "mode %d has zero modal mass (all its shape values are 0) and "
-                              "cannot be normalized",
-                              i + 1);
-      fmbi_modal_scale_mode(m, i, 1.0 / sqrt(g));
-    }
-  }
-  double dev = normalization_error(m, &wi, &wj);
-  if (!(dev <= opt->norm_tol)) {
-    if (opt->normalize)
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                            "modes are not orthogonal with respect to the node masses: after "
-                            "rescaling, max |sum m Phi^T Phi - I| = %.3g between mode %d and "
-                            "mode %d (tolerance %.3g); normalize only rescales modes",
-                            dev, wi + 1, wj + 1, opt->norm_tol);
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "modes",
-                          "modes are not mass-normalized against the node masses: max |sum m "
-                          "Phi^T Phi - I| = %.3g at mode pair (%d, %d) (tolerance %.3g); fix "
-                          "the file or request normalization (model file: normalize: true)",
-                          dev, wi + 1, wj + 1, opt->norm_tol);
-  }
   return FMB_OK;
 }
 
@@ -831,7 +749,7 @@ fmb_modal *fmbi_modal_load_path(const char *path, const fmb_modal_load_options *
   if (!st && judge)
     st = fmb_modal_check(m, err);
   if (!st)
-    st = check_normalization(&y, m, &opt, m->src.modes_line);
+    st = fmbi_modal_check_normalization(m, &opt, path, m->src.modes_line, err);
   if (!st && opt.mirror_z)
     fmbi_modal_mirror_z(m);
   fmbi_yaml_close(&y);
