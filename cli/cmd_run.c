@@ -55,10 +55,11 @@ static void run_usage(FILE *fp) {
       "  --warn-drift X        warn above X (default 1e-6), or, on a fixed step, above what\n"
       "                        its truncation error explains at the bodies' rates, at most\n"
       "                        100 X (docs/reliability.md, the drift limit)\n"
-      "  --stop-at-limits      stop (exit 3) when a joint leaves its position limits or\n"
-      "                        its effort; by default each such joint is a warning, one\n"
-      "                        line on stderr and an entry of the summary's joint_limits\n"
-      "                        or effort_exceeded\n"
+      "  --stop-at-limits      stop (exit 3) when a joint leaves its position limits, its\n"
+      "                        velocity limit or its effort; by default each such joint\n"
+      "                        is a warning, one line on stderr and an entry of the\n"
+      "                        summary's joint_limits (kind position or velocity) or\n"
+      "                        effort_exceeded\n"
       "  --set PATH=VALUE      override a field of the scenario (dt, t_final,\n"
       "                        initial.theta1_deg, mission.plan.duration,\n"
       "                        inputs.H4.sine.amplitude) or of its model\n"
@@ -94,10 +95,17 @@ static void run_usage(FILE *fp) {
       "text), 5 out of memory, 130/143 interrupted by SIGINT/SIGTERM\n");
 }
 
-/* One line per joint that left its position limits or exceeded its effort. */
+/* One line per joint that left its position limits or exceeded its velocity limit or effort. */
 void fmb_cli_print_joint_events(const fmb_health_report *h) {
   for (int k = 0; k < h->n_joint_limits; k++) {
     const fmb_joint_event *e = &h->joint_limits[k];
+    if (e->kind == FMB_JOINT_VELOCITY) {
+      fprintf(stderr,
+              "flexmb: warning: joint %s exceeded its velocity limit %.6g at t = %.6g s; extreme "
+              "rate %.6g\n",
+              e->joint, e->upper, e->first_time, e->value);
+      continue;
+    }
     fprintf(stderr,
             "flexmb: warning: joint %s left its position limits [%.6g, %.6g] at t = %.6g s; "
             "extreme %.6g (limit %.6g)\n",

@@ -156,6 +156,10 @@ set_tests_properties(cli_models_dir PROPERTIES ENVIRONMENT "FLEXMB_MODELS="
 # A run's summary without its CSV (--no-output --summary-json) equals the summary with it.
 add_test(NAME run_summary_only COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run/test_summary_only.sh
   $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
+# A joint's velocity limit (URDF <limit velocity>, limits.velocity) reported like its
+# position limits.
+add_test(NAME cli_urdf_velocity COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_urdf_velocity.sh
+  $<TARGET_FILE:flexmb_cli> ${PROJECT_SOURCE_DIR})
 
 # Studies: --set on every kind of path and its errors; flexmb sweep against single runs
 # (-j 1, -j 2, shards merged, mpirun -np 2 when built with MPI), resume, failing cases.

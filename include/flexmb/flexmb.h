@@ -174,9 +174,10 @@ typedef struct fmb_hinge_spec {
   double damping; /* viscous joint damping c >= 0: generalized force -c q̇ (N m s or N s/m) */
   int has_limits; /* 1: the position limits lower <= q <= upper (rad or m) are kept */
   double lower, upper;
-  double effort; /* largest |generalized force| of the joint (N m or N); 0: none given */
-  int line;      /* line of the hinge's entry in the model file (0 if none) */
-  int D0_line;   /* field line of D0 */
+  double effort;   /* largest |generalized force| of the joint (N m or N); 0: none given */
+  double velocity; /* largest |rate| of the joint (rad/s or m/s); 0: none given */
+  int line;        /* line of the hinge's entry in the model file (0 if none) */
+  int D0_line;     /* field line of D0 */
   int axis_line, damping_line, limits_line; /* field lines of axis, damping, limits */
   int src;                                  /* the file it was read from, as fmb_body_spec.src */
 } fmb_hinge_spec;
@@ -305,10 +306,10 @@ FMB_API void fmb_model_free(fmb_model *m);
  *                                       fmb_data_is_prescribed);
  *   an enum                             FMB_HINGE_NONE, FMB_ATTITUDE_NONE;
  *   a number, or an array it fills      NaN, in every entry (_hinge_axis, _hinge_damping,
- *                                       _hinge_effort, the limits' lower and upper,
- *                                       _body_mass, _mode_omega, _mode_zeta, _body_com,
- *                                       _body_inertia, _hinge_frame, fmb_data_body_pose,
- *                                       fmb_data_tip_deflection);
+ *                                       _hinge_effort, _hinge_velocity, the limits'
+ *                                       lower and upper, _body_mass, _mode_omega,
+ *                                       _mode_zeta, _body_com, _body_inertia, _hinge_frame,
+ *                                       fmb_data_body_pose, fmb_data_tip_deflection);
  *   a function with a status            FMB_ERR_INPUT (the index named in err, when it
  *                                       takes one: fmb_data_set_prescribed does not);
  *   one that writes into a state        nothing written (fmb_state_set_free_hinge).
@@ -360,6 +361,8 @@ FMB_API void fmb_model_hinge_axis(const fmb_model *m, int hinge, double axis[3])
 FMB_API double fmb_model_hinge_damping(const fmb_model *m, int hinge);
 FMB_API int fmb_model_hinge_limits(const fmb_model *m, int hinge, double *lower, double *upper);
 FMB_API double fmb_model_hinge_effort(const fmb_model *m, int hinge);
+/* The velocity limit of a revolute or prismatic hinge: its largest |rate| (0: none given). */
+FMB_API double fmb_model_hinge_velocity(const fmb_model *m, int hinge);
 FMB_API int fmb_model_hinge_yoff(const fmb_model *m, int hinge);  /* first rate of ẏ_j */
 FMB_API int fmb_model_hinge_ny(const fmb_model *m, int hinge);    /* rates of ẏ_j (q_j and a_j) */
 FMB_API int fmb_model_hinge_qoff(const fmb_model *m, int hinge);  /* first position of y_j in y */

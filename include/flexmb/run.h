@@ -33,8 +33,9 @@ extern "C" {
  * The joints, at the same samples: a revolute or prismatic hinge with position limits whose
  * coordinate is outside [lower, upper], or with an effort whose generalized force (the
  * inputs' at the sample's state plus, on a prescribed or locked coordinate, its constraint
- * force) exceeds it in magnitude, is a warning, recorded once per joint with its first time
- * and extreme value (fmb_health_report.joint_limits, effort_exceeded); with limits_stop it
+ * force) exceeds it in magnitude, or with a velocity limit whose rate exceeds it in magnitude,
+ * is a warning, recorded once per joint and kind with its first time and extreme value
+ * (fmb_health_report.joint_limits: position and velocity; effort_exceeded); with limits_stop it
  * stops the run like a breach.
  * A drift above *_stop stops the run (FMB_ERR_NUMERIC, the time, the quantity and its value;
  * the .partial is kept); above *_warn it is a warning in the report, where a fixed-step
@@ -44,17 +45,25 @@ typedef struct fmb_health_options {
   double energy_warn, energy_stop;     /* defaults 1e-6, 1e-2 */
   double momentum_warn, momentum_stop; /* defaults 1e-6, 1e-2 */
   double rotation_stop;                /* |omega| dt limit (rad), default 2.5 */
-  int limits_stop; /* 1: a joint leaving its limits or its effort stops the run (default 0) */
+  int limits_stop; /* 1: a joint leaving its limits, its velocity or its effort stops the run
+                    * (default 0) */
 } fmb_health_options;
 FMB_API void fmb_health_options_default(fmb_health_options *h);
 
-/* A joint that left its position limits or exceeded its effort during a run. */
-#define FMB_JOINT_EVENTS_MAX 64 /* joints recorded per kind (more are counted in _dropped) */
+/* A joint that left its position limits or exceeded its velocity limit or its effort during a
+ * run. */
+#define FMB_JOINT_EVENTS_MAX 64 /* joints recorded per array (more are counted in _dropped) */
+typedef enum fmb_joint_event_kind {
+  FMB_JOINT_POSITION = 0, /* the coordinate outside [lower, upper] (rad or m) */
+  FMB_JOINT_VELOCITY = 1, /* the rate beyond the velocity limit (rad/s or m/s) */
+  FMB_JOINT_EFFORT = 2    /* the generalized force beyond the effort (N m or N) */
+} fmb_joint_event_kind;
 typedef struct fmb_joint_event {
   char joint[FMB_NAME_MAX]; /* the hinge's name */
   double first_time;        /* the first sample at which it was beyond (s) */
   double value;        /* the most extreme value beyond: the coordinate (rad or m), or the force */
-  double lower, upper; /* the position limits; for the effort: -effort, effort */
+  double lower, upper; /* the position limits; for the velocity and the effort: -limit, limit */
+  fmb_joint_event_kind kind; /* what was passed (joint_limits: POSITION or VELOCITY) */
 } fmb_joint_event;
 
 /* What the monitor saw. */
@@ -73,7 +82,8 @@ typedef struct fmb_health_report {
   double quat_drift_max;      /* largest | |q| - 1 | before a normalization */
   int euler_singular_warning; /* its Euler columns passed |cos beta| < euler_cos_min */
   double t_euler_singular;    /* first time they did */
-  /* joints beyond their position limits and beyond their effort, in order of first time */
+  /* joints beyond their position or velocity limits (one entry per joint and kind) and beyond
+   * their effort, in order of first time */
   int n_joint_limits, n_effort_exceeded;
   fmb_joint_event joint_limits[FMB_JOINT_EVENTS_MAX];
   fmb_joint_event effort_exceeded[FMB_JOINT_EVENTS_MAX];

@@ -27,7 +27,8 @@ static void hinge_frame_rotation(const double u[3], double P[9]) {
 }
 
 /* The joint properties of a hinge: its unit axis (zero in the spec: the child's z axis, the
- * paper's hinges; compile_validate.c judges the spec's), damping, limits and effort. */
+ * paper's hinges; compile_validate.c judges the spec's), damping, limits, effort and velocity
+ * limit. */
 static void layout_hinge_axis(fmbi_hinge *h, const fmb_hinge_spec *hs) {
   double n = sqrt(v3_dot(hs->axis, hs->axis));
   if (n > 0)
@@ -41,6 +42,7 @@ static void layout_hinge_axis(fmbi_hinge *h, const fmb_hinge_spec *hs) {
   h->lower = hs->lower;
   h->upper = hs->upper;
   h->effort = hs->effort;
+  h->velocity = hs->velocity;
 }
 
 /* Hinge c of the compiled model: its parent frame is the owner's, D0' = R D0, p' = t + R p;

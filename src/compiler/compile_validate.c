@@ -103,7 +103,7 @@ static fmb_status check_fixed(fmbi_compile *c, int j) {
 
 /* The joint properties (conventions §3): a revolute or prismatic hinge's axis is finite and not
  * zero (all zero: the child's z axis), its damping finite and >= 0, its limits ordered, its
- * effort >= 0; a free or fixed hinge has none of them. */
+ * effort and velocity limit >= 0; a free or fixed hinge has none of them. */
 static fmb_status check_joint(fmbi_compile *c, const fmb_hinge_spec *h) {
   int one_dof = h->type == FMB_HINGE_REVOLUTE || h->type == FMB_HINGE_PRISMATIC;
   int al = at(h->axis_line, h->line), any = 0;
@@ -111,9 +111,11 @@ static fmb_status check_joint(fmbi_compile *c, const fmb_hinge_spec *h) {
     any |= h->axis[k] != 0.0;
   if (!fmbi_compile_finite(h->axis, 3))
     return fmbi_compile_fail_src(c, h->src, al, h->name, "axis must be finite");
-  if (!one_dof && (any || h->damping != 0.0 || h->has_limits || h->effort != 0.0))
+  if (!one_dof &&
+      (any || h->damping != 0.0 || h->has_limits || h->effort != 0.0 || h->velocity != 0.0))
     return fmbi_compile_fail_src(c, h->src, any ? al : h->line, h->name,
-                                 "axis, damping, limits and effort are for revolute and prismatic "
+                                 "axis, damping, limits, effort and velocity are for revolute and "
+                                 "prismatic "
                                  "hinges, not a %s one",
                                  h->type == FMB_HINGE_FREE ? "free" : "fixed");
   if (h->axis_line > 0 && !any)
@@ -130,6 +132,9 @@ static fmb_status check_joint(fmbi_compile *c, const fmb_hinge_spec *h) {
   if (!isfinite(h->effort) || !(h->effort >= 0.0))
     return fmbi_compile_fail_src(c, h->src, ll, h->name,
                                  "effort must be finite and >= 0, got %.17g", h->effort);
+  if (!isfinite(h->velocity) || !(h->velocity >= 0.0))
+    return fmbi_compile_fail_src(c, h->src, ll, h->name,
+                                 "velocity must be finite and >= 0, got %.17g", h->velocity);
   return FMB_OK;
 }
 

@@ -82,6 +82,7 @@ typedef struct fmbi_hinge {
   int has_limits; /* position limits lower <= q <= upper kept (reported when left) */
   double lower, upper;
   double effort;   /* largest |generalized force| (0: none given) */
+  double velocity; /* largest |rate| (0: none given; reported when passed) */
   double armature; /* a motor's reflected rotor inertia N^2 J_r on the coordinate (0: none) */
 } fmbi_hinge;
 
@@ -150,11 +151,11 @@ struct fmb_data {
   void *input_user;
   int wrench_any; /* 1 if the last inputs applied a non-zero wrench */
   int solver_iters;
-  double power_in;   /* last evaluation: power of hinge forces and wrenches */
-  double power_damp; /* last evaluation: power dissipated by modal damping */
+  double power_in;    /* last evaluation: power of hinge forces and wrenches */
+  double power_damp;  /* last evaluation: power dissipated by modal damping */
   double power_orbit; /* last evaluation: power of the orbit's tidal forces (orbit.c) */
-  int npresc;        /* prescribed coordinates (forward.c) */
-  double quat_drift; /* largest | |q| - 1 | before normalization (advance.c) */
+  int npresc;         /* prescribed coordinates (forward.c) */
+  double quat_drift;  /* largest | |q| - 1 | before normalization (advance.c) */
   fmb_prescribe_fn presc_fn;
   void *presc_user;
   /* the callbacks with an error record (fmb_data_set_input_ex, fmb_data_set_prescribe_ex):

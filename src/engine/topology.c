@@ -149,6 +149,10 @@ int fmb_model_hinge_limits(const fmb_model *m, int j, double *lower, double *upp
 double fmb_model_hinge_effort(const fmb_model *m, int j) {
   return HINGE_OK(m, j) ? m->hinge[j].effort : NAN;
 }
+
+double fmb_model_hinge_velocity(const fmb_model *m, int j) {
+  return HINGE_OK(m, j) ? m->hinge[j].velocity : NAN;
+}
 int fmb_model_hinge_parent(const fmb_model *m, int j) {
   return HINGE_OK(m, j) ? m->hinge[j].parent : FMB_BAD_INDEX;
 }

@@ -94,13 +94,14 @@ static const fmbi_field hinge_fields[] = {
     FMB_SECTION("attitude", "a free hinge's: euler (default) | quaternion"),
     FMB_SECTION("axis", "revolute, prismatic: the axis in the child frame (default z)"),
     FMB_SECTION("damping", "revolute, prismatic: the joint damping"),
-    FMB_SECTION("limits", "revolute, prismatic: {lower, upper, effort}"),
+    FMB_SECTION("limits", "revolute, prismatic: {lower, upper, effort, velocity}"),
     FMB_FIELDS_END};
 
 static const fmbi_field limit_fields[] = {
     FMB_SECTION("lower", "the lower limit (rad or m)"),
     FMB_SECTION("upper", "the upper limit (rad or m)"),
-    FMB_SECTION("effort", "the largest torque or force (N m or N)"), FMB_FIELDS_END};
+    FMB_SECTION("effort", "the largest torque or force (N m or N)"),
+    FMB_SECTION("velocity", "the largest rate (rad/s or m/s)"), FMB_FIELDS_END};
 
 static const fmbi_field ee_fields[] = {
     FMB_SECTION("body", "the end effector's body"),
@@ -555,20 +556,22 @@ static fmb_status read_body(const fmbi_yaml *y, struct fy_node *item, int index,
   return fmbi_fields_read_key(y, item, line, where, body_fields, "com", 0, b);
 }
 
-/* limits: {lower: L, upper: U, effort: F} of a revolute or prismatic hinge: each optional, lower
- * and upper together, lower <= upper (rad or m), effort >= 0 (N m or N). */
+/* limits: {lower: L, upper: U, effort: F, velocity: V} of a revolute or prismatic hinge: each
+ * optional, lower and upper together, lower <= upper (rad or m), effort >= 0 (N m or N),
+ * velocity >= 0 (rad/s or m/s). */
 static fmb_status read_limits(const fmbi_yaml *y, struct fy_node *n, int line, const char *where,
                               fmb_hinge_spec *h) {
   fmb_status st;
   if ((st = fmbi_yaml_map(y, n, line, where, "limits")) ||
       (st = fmbi_fields_check_keys(y, n, line, where, limit_fields)))
     return st;
-  int ll = line, ul = line, el = line;
+  int ll = line, ul = line, el = line, vl = line;
   struct fy_node *lo = fmbi_yaml_get(n, "lower", &ll), *up = fmbi_yaml_get(n, "upper", &ul),
-                 *ef = fmbi_yaml_get(n, "effort", &el);
+                 *ef = fmbi_yaml_get(n, "effort", &el), *ve = fmbi_yaml_get(n, "velocity", &vl);
   if ((lo && (st = fmbi_yaml_number(y, lo, ll, where, "limits.lower", &h->lower))) ||
       (up && (st = fmbi_yaml_number(y, up, ul, where, "limits.upper", &h->upper))) ||
-      (ef && (st = fmbi_yaml_number(y, ef, el, where, "limits.effort", &h->effort))))
+      (ef && (st = fmbi_yaml_number(y, ef, el, where, "limits.effort", &h->effort))) ||
+      (ve && (st = fmbi_yaml_number(y, ve, vl, where, "limits.velocity", &h->velocity))))
     return st;
   if (!lo != !up)
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, lo ? ll : ul, where,
@@ -581,6 +584,9 @@ static fmb_status read_limits(const fmbi_yaml *y, struct fy_node *n, int line, c
   if (ef && !(h->effort >= 0))
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, el, where, "limits.effort must be >= 0, got %.17g",
                           h->effort);
+  if (ve && !(h->velocity >= 0))
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, vl, where, "limits.velocity must be >= 0, got %.17g",
+                          h->velocity);
   h->has_limits = lo != NULL;
   return FMB_OK;
 }

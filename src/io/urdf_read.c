@@ -570,13 +570,12 @@ static fmb_status read_dynamics(urdf_ctx *c, xmlNodePtr jn, const char *where, f
 
 /* <limit lower upper effort velocity>: revolute and prismatic joints keep the position limits
  * (when lower or upper is given; the other then defaults to 0, URDF's rule) and the effort, a
- * continuous one the effort alone; the velocity is read and not kept. */
+ * continuous one the effort alone; both keep the velocity limit (0: none, as for the effort). */
 static fmb_status read_limit(urdf_ctx *c, xmlNodePtr jn, const char *where, int continuous,
                              fmb_hinge_spec *h) {
   static const char *const none[] = {NULL};
   xmlNodePtr l;
   int has_lo = 0, has_up = 0;
-  double v = 0;
   fmb_status st = urdf_child(c, jn, "limit", where, &l);
   if (st || !l)
     return st;
@@ -585,10 +584,12 @@ static fmb_status read_limit(urdf_ctx *c, xmlNodePtr jn, const char *where, int 
       (st = urdf_numbers(c, l, "lower", 1, &h->lower, &has_lo, where)) ||
       (st = urdf_numbers(c, l, "upper", 1, &h->upper, &has_up, where)) ||
       (st = urdf_numbers(c, l, "effort", 1, &h->effort, &(int){0}, where)) ||
-      (st = urdf_numbers(c, l, "velocity", 1, &v, &(int){0}, where)))
+      (st = urdf_numbers(c, l, "velocity", 1, &h->velocity, &(int){0}, where)))
     return st;
   if (h->effort < 0)
     return urdf_fail(c, l, where, "effort must be >= 0, got %g", h->effort);
+  if (h->velocity < 0)
+    return urdf_fail(c, l, where, "velocity must be >= 0, got %g", h->velocity);
   h->has_limits = !continuous && (has_lo || has_up);
   if (!h->has_limits)
     h->lower = h->upper = 0;

@@ -1,7 +1,8 @@
 /* The joints' limits at a sample of a run (part of the health monitor, flexmb/run.h): a
- * revolute or prismatic hinge whose coordinate left its position limits [lower, upper], or
- * whose generalized force exceeded its effort (a URDF joint's actuator limit). The model
- * does not enforce either (no joint stop, no saturation of the inputs), so the motion is the
+ * revolute or prismatic hinge whose coordinate left its position limits [lower, upper], whose
+ * rate exceeded its velocity limit, or whose generalized force exceeded its effort (a URDF
+ * joint's actuator limits). The model does not enforce them (no joint stop, no rate limiter,
+ * no saturation of the inputs), so the motion is the
  * model's, but not one the hardware can make: the run says so. Each joint is recorded once
  * per kind with the first time and the most extreme value, in the report's fixed arrays
  * (looked up by the hinge's name, which stays valid across a capture's model switch); a new
@@ -19,11 +20,12 @@ static double beyond(double v, double lo, double hi) {
   return v > hi ? v - hi : (v < lo ? lo - v : 0.0);
 }
 
-/* Record joint name beyond [lo, hi] with value v at time t; 1 if the joint is new. */
-static int record(fmb_joint_event *ev, int *n, int *dropped, const char *name, double t, double v,
-                  double lo, double hi) {
+/* Record joint name beyond [lo, hi] in kind with value v at time t; 1 if the joint is new for
+ * that kind. */
+static int record(fmb_joint_event *ev, int *n, int *dropped, const char *name,
+                  fmb_joint_event_kind kind, double t, double v, double lo, double hi) {
   for (int k = 0; k < *n; k++)
-    if (!strcmp(ev[k].joint, name)) {
+    if (ev[k].kind == kind && !strcmp(ev[k].joint, name)) {
       if (beyond(v, lo, hi) > beyond(ev[k].value, ev[k].lower, ev[k].upper))
         ev[k].value = v;
       return 0;
@@ -32,7 +34,7 @@ static int record(fmb_joint_event *ev, int *n, int *dropped, const char *name, d
     return (*dropped)++ == 0;
   fmb_joint_event *e = &ev[(*n)++];
   fmbi_copy_bounded(e->joint, sizeof e->joint, name);
-  e->first_time = t, e->value = v, e->lower = lo, e->upper = hi;
+  e->first_time = t, e->value = v, e->lower = lo, e->upper = hi, e->kind = kind;
   return 1;
 }
 
@@ -74,15 +76,20 @@ fmb_status fmbi_run_joint_limits_check(fmbi_run *r, fmb_error *err) {
       continue;
     double q = d->state[hj->qoff], lo = hj->lower, hi = hj->upper;
     if (hj->has_limits && beyond(q, lo, hi) > 0 &&
-        record(h->joint_limits, &h->n_joint_limits, &h->joint_events_dropped, hj->name, d->t, q, lo,
-               hi))
+        record(h->joint_limits, &h->n_joint_limits, &h->joint_events_dropped, hj->name,
+               FMB_JOINT_POSITION, d->t, q, lo, hi))
       st = report_new(r, hj->name, "left its position limits", q, lo, hi, err);
+    double qd = d->state[m->nq + hj->yoff], vl = hj->velocity;
+    if (st == FMB_OK && vl > 0 && fabs(qd) > vl &&
+        record(h->joint_limits, &h->n_joint_limits, &h->joint_events_dropped, hj->name,
+               FMB_JOINT_VELOCITY, d->t, qd, -vl, vl))
+      st = report_new(r, hj->name, "exceeded its velocity limit", qd, -vl, vl, err);
     if (st != FMB_OK || !effort || !(hj->effort > 0))
       continue;
     /* the actuator's force: the input and, on a prescribed coordinate, the constraint's */
     double f = d->tau[hj->yoff] + d->lambda[hj->yoff], e = hj->effort;
     if (fabs(f) > e && record(h->effort_exceeded, &h->n_effort_exceeded, &h->joint_events_dropped,
-                              hj->name, d->t, f, -e, e))
+                              hj->name, FMB_JOINT_EFFORT, d->t, f, -e, e))
       st = report_new(r, hj->name, "exceeded its effort", f, -e, e, err);
   }
   return st;

@@ -253,7 +253,8 @@ static void write_health(FILE *fp, const fmb_health_report *h) {
   fprintf(fp, "},\n");
 }
 
-/* "key": [{"joint": ..., "first_time": ..., "value": ..., <lower/upper or effort>}, ...] */
+/* "key": [{"joint": ..., "first_time": ..., "value": ..., <lower/upper and kind, or effort>}, ...]
+ * (kind: "position", or "velocity" with lower, upper = -limit, limit) */
 static void write_joint_events(FILE *fp, const char *key, const fmb_joint_event *ev, int n,
                                int effort) {
   fprintf(fp, "  \"%s\": [", key);
@@ -269,6 +270,7 @@ static void write_joint_events(FILE *fp, const char *key, const fmb_joint_event 
     if (!effort) {
       fprintf(fp, ", \"upper\": ");
       fmbi_json_write_number(fp, ev[k].upper);
+      fprintf(fp, ", \"kind\": \"%s\"", ev[k].kind == FMB_JOINT_VELOCITY ? "velocity" : "position");
     }
     fprintf(fp, "}");
   }
