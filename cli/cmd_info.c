@@ -278,6 +278,10 @@ static void json_hinge(const fmb_model *m, int j) {
   printf(", \"effort\": ");
   jnum(t == FMB_HINGE_FREE || !(fmb_model_hinge_effort(m, j) > 0) ? NAN
                                                                   : fmb_model_hinge_effort(m, j));
+  printf(", \"velocity\": ");
+  jnum(t == FMB_HINGE_FREE || !(fmb_model_hinge_velocity(m, j) > 0)
+           ? NAN
+           : fmb_model_hinge_velocity(m, j));
   printf(", \"coordinates\": [");
   int y0 = fmb_model_hinge_yoff(m, j);
   for (int i = y0; i < y0 + fmb_model_hinge_ny(m, j); i++) {

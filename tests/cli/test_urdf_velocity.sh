@@ -4,7 +4,8 @@
 # and a model file's limits.velocity (V1's H5). The summary's joint_limits entry has kind
 # "velocity", the first time of the first CSV row whose rate exceeds the limit, the CSV's
 # extreme rate and the limit as [-v, v]; stderr says so; --stop-at-limits stops there (exit 3,
-# the .partial ends before that row); a limit not reached, or 0 (none), reports nothing.
+# the .partial ends before that row); a limit not reached, or 0 (none), reports nothing;
+# `flexmb info --json` gives the limit.
 #   tests/cli/test_urdf_velocity.sh FLEXMB SOURCE_DIR
 set -u
 F=$1
@@ -67,6 +68,8 @@ printf 'format: flexmb-scenario\nversion: 1\nmodel: m.yaml\nt_final: 2\ndt: 0.01
 scen=s.yaml
 model 0.5
 check urdf s.yaml delbow 0.5 elbow
+"$F" info m.yaml --json | grep -q '"name": "elbow", .*"effort": 10, "velocity": 0.5,' ||
+  no "info --json: $("$F" info m.yaml --json | grep '"elbow"')"
 model 5
 quiet urdf_not_reached s.yaml
 model 0

@@ -30,12 +30,20 @@ check_run() { # name, scenario, run options...
   [ $rc = 0 ] || { no "$name: exit $rc"; cat "$T/$name.err"; return; }
   J=$T/$name.summary.json
   grep -q '"completed": true' "$J" || no "$name: not completed"
-  grep -q '"warnings": 0,' "$J" || no "$name: health warnings: $(grep -o '"first_warning": [^}]*' "$J")"
-  grep -q '"joint_limits": \[\]' "$J" || no "$name: a joint left its limits"
+  nw=0 && [ -n "${VEL:-}" ] && nw=1 # the velocity limit's warning
+  grep -q "\"warnings\": $nw," "$J" || no "$name: health warnings: $(grep -o '"first_warning": [^}]*' "$J")"
+  # VEL: the one joint expected beyond its velocity limit (the rigid scenario's open-loop torques)
+  if [ -n "${VEL:-}" ]; then
+    grep -q "\"joint_limits\": \[{\"joint\": \"$VEL\", [^]{]*\"kind\": \"velocity\"}\]" "$J" ||
+      no "$name: not $VEL alone beyond its velocity limit: $(grep joint_limits "$J")"
+  else
+    grep -q '"joint_limits": \[\]' "$J" || no "$name: a joint left its limits"
+  fi
   grep -q '"effort_exceeded": \[\]' "$J" || no "$name: a joint exceeded its effort"
   grep -q '"momentum_checked": true' "$J" || no "$name: momentum not checked (not free-floating?)"
   # stderr with -q: only the URDF's read-past note
-  if grep -v "elements without dynamics ignored" "$T/$name.err" | grep -q .; then
+  if grep -v "elements without dynamics ignored" "$T/$name.err" |
+    grep -v "joint ${VEL:-} exceeded its velocity limit" | grep -q .; then
     no "$name: unexpected messages:"; cat "$T/$name.err"
   fi
   for c in momentum_x momentum_y momentum_z angmom_x angmom_y angmom_z; do
@@ -59,7 +67,13 @@ for c in tipARRAY_L_y tipARRAY_R_y; do
   set -- $(col_stats "$T/array.csv" $c)
   awk -v a="$2" 'BEGIN { exit !(a > 1e-5) }' || no "array: $c does not vibrate (max $2 m)"
 done
-check_run rigid "$E/own_spacecraft_rigid.yaml" --t-final 1
+# its constant torques drive the KUKA's joint 4 past its rated 1.309 rad/s (URDF velocity), the
+# first CSV row beyond is the summary's first_time
+VEL=iiwa_joint_4 check_run rigid "$E/own_spacecraft_rigid.yaml" --t-final 1
+t1=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "diiwa_joint_4") k = i; next }
+  { x = $k < 0 ? -$k : $k; if (x > 1.3089969389957472) { printf "%.10g", $1; exit } }' "$T/rigid.csv")
+grep -q "\"joint_limits\": \[{\"joint\": \"iiwa_joint_4\", \"first_time\": $t1," "$T/rigid.summary.json" ||
+  no "rigid: first time beyond the velocity limit not the CSV's $t1: $(grep joint_limits "$T/rigid.summary.json")"
 set -- $(col_stats "$T/rigid.csv" angmom_z)
 awk -v a="$2" 'BEGIN { exit !(a > 0.1) }' || no "rigid: the tumbling bus has no angular momentum ($2)"
 exit $fail
