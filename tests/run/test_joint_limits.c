@@ -5,7 +5,8 @@
  * an independent step-by-step integration finds them, in the report and in the summary JSON;
  * an effort of 1.5 N m on H5 is exceeded from t = 0 (value 2), one of 20 N m on H4 (at most
  * 10 N m) is not; with wide limits the run reports nothing; with limits_stop the run stops
- * at the first sample beyond. */
+ * at the first sample beyond. A velocity limit in the spec is reported beside the position
+ * limit, and refused when it is not a finite number >= 0 or on a free hinge. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -142,8 +143,73 @@ static void test_within(void) {
   fmb_scenario_free(sc);
 }
 
+/* V1's spec with H5's (or hinge name's) velocity limit v, compiled; NULL if refused. */
+static fmb_model *v1_velocity(const char *name, double v, fmb_error *err) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/pre_impact_rigid.yaml", FLEXMB_SOURCE_DIR);
+  fmb_model_spec *sp = fmb_model_spec_load(path, err);
+  CHECK(sp != NULL);
+  if (!sp)
+    return NULL;
+  for (int j = 0; j < sp->n_hinges; j++)
+    if (!strcmp(sp->hinges[j].name, name)) {
+      sp->hinges[j].velocity = v;
+      if (!strcmp(name, "H5")) /* and a position limit: one entry of each kind */
+        sp->hinges[j].has_limits = 1, sp->hinges[j].lower = -3, sp->hinges[j].upper = UPPER;
+    }
+  fmb_model *m = fmb_model_compile(sp, err);
+  fmb_model_spec_free(sp);
+  return m;
+}
+
+/* A velocity limit in the spec: kept (fmb_model_hinge_velocity), reported as a joint_limits
+ * entry of kind velocity beside H5's position entry; NaN, negative or on a free hinge refused. */
+static void test_velocity(void) {
+  fmb_error err;
+  fmb_model *m = v1_velocity("H5", 0.15, &err);
+  CHECK(m != NULL);
+  if (!m)
+    return;
+  int j5 = fmb_model_find_hinge(m, "H5");
+  CHECK(fmb_model_hinge_velocity(m, j5) == 0.15 && fmb_model_hinge_velocity(m, 0) == 0.0);
+  CHECK(isnan(fmb_model_hinge_velocity(m, -1)));
+  fmb_scenario *sc = tm_scenario("models/scenarios/V1.yaml");
+  CHECK(sc != NULL);
+  if (!sc) {
+    fmb_model_free(m);
+    return;
+  }
+  fmb_model_free(sc->model);
+  sc->model = m;
+  fmb_run_report rep;
+  CHECK(run(sc, 3.0, 0, "velocity.csv", &rep, &err) == FMB_OK);
+  const fmb_health_report *h = &rep.health;
+  int np = 0, nv = 0;
+  for (int k = 0; k < h->n_joint_limits; k++) {
+    const fmb_joint_event *e = &h->joint_limits[k];
+    CHECK(!strcmp(e->joint, "H5"));
+    np += e->kind == FMB_JOINT_POSITION;
+    if (e->kind == FMB_JOINT_VELOCITY) {
+      nv++;
+      CHECK(e->lower == -0.15 && e->upper == 0.15 && fabs(e->value) > 0.15);
+    }
+  }
+  CHECK(np == 1 && nv == 1 && h->n_joint_limits == 2);
+  const char *js = read_text("velocity.summary.json");
+  CHECK(strstr(js, "\"kind\": \"velocity\"}") && strstr(js, "\"kind\": \"position\"}"));
+  fmb_scenario_free(sc);
+  const char *bad[3] = {"H5", "H5", "H1"};
+  double v[3] = {NAN, -1, 1};
+  for (int k = 0; k < 3; k++) {
+    m = v1_velocity(bad[k], v[k], &err);
+    CHECK(m == NULL && strstr(err.msg, "velocity") != NULL);
+    fmb_model_free(m);
+  }
+}
+
 int main(void) {
   RUN_CASE(test_beyond());
   RUN_CASE(test_within());
+  RUN_CASE(test_velocity());
   TEST_MAIN_END();
 }
