@@ -131,6 +131,7 @@ set(FLEXMB_SOURCES
   src/io/modal_share.c
   src/io/load_options.c
   src/io/modal_geometric.c
+  src/io/modal_load_checks.c
   src/io/modal_write.c
   src/io/actuators_file.c
   src/io/model_file.c
@@ -138,6 +139,7 @@ set(FLEXMB_SOURCES
   src/io/overrides.c
   src/io/scenario_file.c
   src/io/scenario_prescribed.c
+  src/io/scenario_state.c
   src/io/sensors_file.c
   src/io/signal.c
   src/io/urdf_geometry.c
@@ -172,6 +174,7 @@ set(FLEXMB_SOURCES
   src/mission/mission_file.c
   src/mission/mission_plan.c
   src/mission/mission_run.c
+  src/mission/mission_setup.c
   src/mission/mission_summary.c
   src/mission/planner.c
   # capture
@@ -180,6 +183,7 @@ set(FLEXMB_SOURCES
   src/capture/capture_model_shapes.c
   src/capture/capture_phase.c
   src/capture/capture_run.c
+  src/capture/capture_setup.c
   # study
   src/study/study_cases.c
   src/study/study_exec.c

@@ -15,36 +15,13 @@
 #include "util/suggest.h"
 #include "util/vec3.h"
 
-const fmb_model *fmb_capture_scenario_model(const fmb_capture_scenario *sc) {
-  return sc->model;
-}
-
-int fmb_capture_scenario_warnings(const fmb_capture_scenario *sc, const fmb_error **warnings) {
-  *warnings = sc->warnings;
-  return sc->n_warnings;
-}
-
-void fmb_capture_scenario_free(fmb_capture_scenario *sc) {
-  if (!sc)
-    return;
-  fmb_model_free(sc->model);
-  fmb_model_spec_free(sc->spec);
-  free(sc->state0);
-  free(sc->warnings);
-  fmbi_load_options_release(&sc->load);
-  free(sc);
-}
-
-/* ---------------------------------------------------------------------------------------
- * Loader
- * ------------------------------------------------------------------------------------- */
-
 static const double pi = 3.14159265358979323846;
 
 #define DEG_OF(x) ((x)*180 / 3.14159265358979323846) /* a bound in degrees */
 typedef fmb_capture_scenario cap;
 
 /* The top level of a capture scenario. */
+static const char *const integrators[] = {"gill", "rk4", NULL};
 static const fmbi_field capture_fields[] = {
     FMB_SECTION("format", "flexmb-capture"),
     FMB_SECTION("version", "1"),
@@ -53,7 +30,7 @@ static const fmbi_field capture_fields[] = {
                "s", "the end of the run"),
     FMB_NUMBER(cap, "dt", dt, FMB_FIELD_REQUIRED | FMB_FIELD_POSITIVE, FMB_BOUND_TIME, "s",
                "the step, at most t_final"),
-    FMB_SECTION("integrator", "gill (default) | rk4"),
+    FMB_CHOICE("integrator", FMB_FIELD_OR, integrators, 16, "gill (default) | rk4"),
     FMB_INT(cap, "output_every", output_every, 0, 1, 0, NULL, "a row every k steps (default 1)"),
     FMB_SECTION("initial", "coordinates and rates by name, as in a scenario"),
     FMB_SECTION("gripper", "the gripper frame in its body's frame"),
@@ -111,16 +88,19 @@ static const fmbi_field euler_fields[] = {FMB_VEC(euler_in, "euler_deg", euler_d
                                                   "deg", "x-y-z Euler angles (eq. 29)"),
                                           FMB_FIELDS_END};
 
+static const char *const laws[] = {"hunt_crossley", "spring_damper", NULL};
+static const char *const methods[] = {"mpr", "gjk_epa", NULL};
 static const fmbi_field contact_fields[] = {
     FMB_SECTION("pairs", "[[shape_a, shape_b], ...]"),
-    FMB_SECTION("law", "hunt_crossley (default) | spring_damper"),
+    FMB_CHOICE("law", FMB_FIELD_OR | FMB_FIELD_GOT, laws, 32,
+               "hunt_crossley (default) | spring_damper"),
     FMB_NUMBER(cap, "stiffness", law.stiffness, 0, FMB_BOUND_GAIN, "", "k"),
     FMB_NUMBER(cap, "exponent", law.exponent, 0, 10, "", "n of k d^n"),
     FMB_NUMBER(cap, "damping", law.damping, 0, FMB_BOUND_GAIN, "", "alpha (s/m) or c"),
     FMB_NUMBER(cap, "friction", law.friction, 0, 100, "", "Coulomb mu"),
     FMB_NUMBER(cap, "slip_velocity", law.slip_velocity, 0, FMB_BOUND_RATE, "m/s",
                "the tanh regularization of friction"),
-    FMB_SECTION("method", "mpr (default) | gjk_epa"),
+    FMB_CHOICE("method", FMB_FIELD_OR, methods, 16, "mpr (default) | gjk_epa"),
     FMB_FIELDS_END};
 static const fmbi_field clearance_fields[] = {
     FMB_SECTION("a", "body or shape names"), FMB_SECTION("b", "body or shape names"),
@@ -179,14 +159,8 @@ static const char *body_hint(const fmb_model *m, const char *name, char *buf, si
 /* The 9 numbers of a frame's rot must be a rotation: R R^T = E to 1e-9, det R = +1. */
 static fmb_status check_rotation(const fmbi_yaml *y, int line, const char *where, const char *key,
                                  const double R[9]) {
-  double worst = 0.0;
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double g = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] + R[3 * i + 2] * R[3 * j + 2];
-      worst = fmax(worst, fabs(g - (i == j ? 1.0 : 0.0)));
-    }
-  double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
-               R[2] * (R[3] * R[7] - R[4] * R[6]);
+  double worst, det;
+  fmbi_rotation_defect(R, &worst, &det);
   if (!(worst <= 1e-9) || !(fabs(det - 1.0) < 1e-9))
     return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, where,
                           "%s must be a rotation matrix (orthonormal, det = +1), row-major; max "
@@ -236,22 +210,6 @@ static fmb_status get_rot(const fmbi_yaml *y, struct fy_node *map, const char *w
     e.euler_deg[k] *= pi / 180;
   fmb_euler_xyz_to_matrix(e.euler_deg, R);
   return FMB_OK;
-}
-
-/* frame with z along u */
-static void frame_z(const double u[3], double R[9]) {
-  double z[3], x[3], yv[3], t[3] = {1, 0, 0};
-  v3_copy(z, u);
-  if (fabs(z[0]) > 0.8)
-    v3_set(t, 0, 1, 0);
-  v3_cross(x, t, z);
-  v3_scale(x, x, 1.0 / sqrt(v3_dot(x, x)));
-  v3_cross(yv, z, x);
-  for (int i = 0; i < 3; i++) {
-    R[3 * i] = x[i];
-    R[3 * i + 1] = yv[i];
-    R[3 * i + 2] = z[i];
-  }
 }
 
 /* Entry item of geometry: into shape i (the entries before it may have made several). */
@@ -328,7 +286,7 @@ static fmb_status read_shape(const fmbi_yaml *y, struct fy_node *n, int line,
       if (!(L > 0))
         return fmbi_yaml_fail(y, FMB_ERR_INPUT, fl, where, "'from' and 'to' coincide");
       v3_scale(u, u, 1.0 / L);
-      frame_z(u, s->R);
+      fmbi_frame_z(u, s->R);
       for (int k = 0; k < 3; k++)
         s->pos[k] = 0.5 * (in.from[k] + in.to[k]);
       s->half_length = 0.5 * L;
@@ -474,38 +432,9 @@ static fmb_status read_capture(const fmbi_yaml *y, struct fy_node *root, fmb_cap
            fmbi_fields_read_key(y, t, tl, "target", target_fields, "angular_velocity_deg", 0, &in)))
     return st;
   /* the initial target pose from the grasp frame's offset in the gripper frame */
-  double *off = in.offset, *eul = in.euler_deg, *vel = in.velocity, *w = in.angular_velocity_deg;
-  {
-    fmb_data *d = fmb_data_create(m, &sc->options, y->err);
-    if (!d)
-      return y->err->status;
-    memcpy(fmb_data_state(d), sc->state0, sizeof(double) * (size_t)m->nstate);
-    fmb_outputs o;
-    st = fmb_outputs_eval(m, d, &o, y->err);
-    if (!st) {
-      double rb[3], Ab[9], rG[3], AG[9], rN[3], AN[9], AT[9], rT[3], Re[9], tmp[3];
-      fmb_data_body_pose(d, fmb_model_find_body(m, sc->gripper_body), rb, Ab);
-      m3_mul(AG, Ab, sc->grip_R);
-      m3_mulv(tmp, Ab, sc->grip_pos);
-      v3_add(rG, rb, tmp);
-      m3_mulv(tmp, AG, off);
-      v3_add(rN, rG, tmp);
-      for (int k = 0; k < 3; k++)
-        eul[k] *= pi / 180, w[k] *= pi / 180;
-      fmb_euler_xyz_to_matrix(eul, Re);
-      m3_mul(AN, AG, Re);
-      m3_mul_bt(AT, AN, sc->grasp_R);
-      m3_mulv(tmp, AT, sc->grasp_pos);
-      v3_sub(rT, rN, tmp);
-      double vT[3], wT[3];
-      m3_mulv(vT, AN, vel); /* velocity in the grasp frame's axes at t = 0 */
-      m3_mulv(wT, AT, w);   /* angular velocity in the target frame */
-      fmb_state_set_free_hinge(m, sc->state0, tb, rT, AT, vT, wT, NULL);
-    }
-    fmb_data_free(d);
-    if (st)
-      return st;
-  }
+  if ((st = fmbi_capture_target_start(sc, tb, in.offset, in.euler_deg, in.velocity,
+                                      in.angular_velocity_deg, y->err)))
+    return st;
   sc->max_angle = 10;
   if ((st = read_section(y, root, 1, "", "capture", 1, "capture", box_fields, sc, &n, &line)))
     return st;
@@ -582,24 +511,18 @@ static fmb_status read_pairs(const fmbi_yaml *y, struct fy_node *c, fmb_capture_
 /* The contact law and the collision method of contact: (a mapping at line). */
 static fmb_status read_law(const fmbi_yaml *y, struct fy_node *c, int line,
                            fmb_capture_scenario *sc) {
-  char law[32] = "hunt_crossley", meth[16] = "mpr";
-  int pl;
-  fmb_status st;
-  struct fy_node *ln = fmbi_yaml_get(c, "law", &pl);
-  if (ln && (st = fmbi_yaml_string(y, ln, pl, "contact", "law", law, sizeof law)))
+  int k;
+  fmb_status st = fmbi_fields_choice(y, c, line, "contact", contact_fields, "law", &k, NULL);
+  if (st)
     return st;
-  if (!strcmp(law, "spring_damper"))
-    sc->law.kind = FMB_CONTACT_SPRING_DAMPER, sc->law.exponent = 1;
-  else if (strcmp(law, "hunt_crossley"))
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, pl, "contact",
-                          "law must be hunt_crossley or spring_damper, got '%s'", law);
-  ln = fmbi_yaml_get(c, "method", &pl);
-  if (ln && (st = fmbi_yaml_string(y, ln, pl, "contact", "method", meth, sizeof meth)))
+  if (k == 1) {
+    sc->law.kind = FMB_CONTACT_SPRING_DAMPER;
+    sc->law.exponent = 1;
+  }
+  if ((st = fmbi_fields_choice(y, c, line, "contact", contact_fields, "method", &k, NULL)))
     return st;
-  if (!strcmp(meth, "gjk_epa"))
+  if (k == 1)
     sc->ccd.method = FMB_CCD_GJK_EPA;
-  else if (strcmp(meth, "mpr"))
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, pl, "contact", "method must be mpr or gjk_epa");
   if ((st = fmbi_fields_read_values(y, c, fmbi_yaml_line(c, 1), "contact", contact_fields, sc)))
     return st;
   fmb_error e2;
@@ -620,18 +543,11 @@ static fmb_status read_clearance(const fmbi_yaml *y, struct fy_node *cl, int lin
       (st = fmbi_fields_read_values(y, cl, fmbi_yaml_line(cl, 1), "clearance", clearance_fields,
                                     sc)))
     return st;
-  for (int i = 0; i < sc->n_shapes; i++)
-    for (int j = 0; j < sc->n_shapes; j++)
-      if (ma[i] && mb[j] && i != j) {
-        if (sc->n_clear == CAP_MAX_CLEAR) /* refused, never cut short */
-          return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
-                                "the groups a and b make more than %d pairs of shapes to "
-                                "monitor: name fewer shapes",
-                                CAP_MAX_CLEAR);
-        sc->clear[sc->n_clear][0] = i;
-        sc->clear[sc->n_clear][1] = j;
-        sc->n_clear++;
-      }
+  if (fmbi_capture_clear_pairs(sc, ma, mb)) /* refused, never cut short */
+    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "clearance",
+                          "the groups a and b make more than %d pairs of shapes to monitor: "
+                          "name fewer shapes",
+                          CAP_MAX_CLEAR);
   return FMB_OK;
 }
 
@@ -725,24 +641,17 @@ static fmb_status read_file(const fmbi_yaml *y, struct fy_node *root, void *obj)
   if ((st = read_time_grid(y, root, sc)))
     return st;
   sc->method = FMB_METHOD_GILL;
-  if ((n = fmbi_yaml_get(root, "integrator", &line))) {
-    char b[16];
-    if ((st = fmbi_yaml_string(y, n, line, "", "integrator", b, sizeof b)))
-      return st;
-    if (!strcmp(b, "rk4"))
-      sc->method = FMB_METHOD_RK4;
-    else if (strcmp(b, "gill"))
-      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be gill or rk4");
-  }
+  int k;
+  if ((st = fmbi_fields_choice(y, root, 1, "", capture_fields, "integrator", &k, NULL)))
+    return st;
+  if (k == 1)
+    sc->method = FMB_METHOD_RK4;
   fmb_options_default(&sc->options);
   sc->state0 = calloc((size_t)m->nstate, sizeof(double));
   if (!sc->state0)
     return fmbi_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if ((n = fmbi_yaml_get(root, "initial", &line)) &&
-      (st = fmbi_scenario_read_initial(y, m, n, line, sc->state0, &sc->warnings, &sc->n_warnings)))
+  if ((st = fmbi_scenario_read_initial(y, m, root, sc->state0, &sc->warnings, &sc->n_warnings)))
     return st;
-  if (!n) /* the zero configuration: a quaternion hinge at the identity */
-    fmb_state_normalize_quats(m, sc->state0);
   if ((n = fmbi_yaml_get(root, "joint_control", &line)) &&
       (st = read_joint_control(y, n, line, sc)))
     return st;

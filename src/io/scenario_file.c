@@ -3,7 +3,6 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +23,8 @@
 #include "util/suggest.h"
 
 /* The top level of a scenario, in the order docs/file_formats.md lists it. */
+static const char *const solvers[] = {"gauss", "cholesky", "tree", NULL};
+static const char *const assemblies[] = {"composite", "jourdain", "articulated", NULL};
 static const fmbi_field scenario_fields[] = {
     FMB_SECTION("format", "flexmb-scenario"),
     FMB_SECTION("version", "1"),
@@ -38,8 +39,9 @@ static const fmbi_field scenario_fields[] = {
                "relative tolerance of the adaptive integrators (default 1e-8)"),
     FMB_NUMBER(fmb_scenario, "atol", atol, FMB_FIELD_POSITIVE | FMB_FIELD_FINITE, 0, "",
                "absolute tolerance of the adaptive integrators (default 1e-10)"),
-    FMB_SECTION("solver", "gauss | cholesky | tree"),
-    FMB_SECTION("assembly", "articulated (default) | composite | jourdain"),
+    FMB_CHOICE("solver", FMB_FIELD_OR, solvers, 32, "gauss | cholesky | tree"),
+    FMB_CHOICE("assembly", FMB_FIELD_OR, assemblies, 32,
+               "articulated (default) | composite | jourdain"),
     FMB_NUMBER(fmb_scenario, "refine_epsilon", options.refine_eps, FMB_FIELD_POSITIVE, 0, "",
                "the threshold of the Gauss solve's iterative refinement"),
     FMB_INT(fmb_scenario, "refine_max_iterations", options.refine_max_iter, 0, 1,
@@ -101,44 +103,6 @@ const fmbi_field *const *fmbi_scenario_tables(void) {
 }
 
 static const double fmbi_pi = 3.14159265358979323846;
-
-void fmb_scenario_free(fmb_scenario *sc) {
-  if (!sc)
-    return;
-  if (sc->model) {
-    int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
-    for (int i = 0; sc->hinge_input && i < ny; i++)
-      fmb_signal_free(sc->hinge_input[i]);
-    for (int i = 0; sc->wrench_input && i < 6 * n; i++)
-      fmb_signal_free(sc->wrench_input[i]);
-    fmbi_scenario_free_prescribed(sc);
-    fmb_model_free(sc->model);
-  }
-  free(sc->hinge_input);
-  free(sc->wrench_input);
-  free(sc->state0);
-  free(sc->columns);
-  free(sc->column_lines);
-  free(sc->gnc);
-  free(sc->act_command);
-  free(sc->warnings);
-  fmb_file_list_free(sc->inputs);
-  fmbi_load_options_release(&sc->load);
-  free(sc);
-}
-
-int fmb_scenario_inputs(double t, const double *state, double *tau, double *wrench, void *user) {
-  const fmb_scenario *sc = user;
-  (void)state;
-  int ny = fmb_model_ny(sc->model), n = fmb_model_nbody(sc->model);
-  for (int i = 0; i < ny; i++)
-    if (sc->hinge_input[i])
-      tau[i] += fmb_signal_eval(sc->hinge_input[i], t);
-  for (int i = 0; i < 6 * n; i++)
-    if (sc->wrench_input[i])
-      wrench[i] += fmb_signal_eval(sc->wrench_input[i], t);
-  return 0;
-}
 
 /* ---------------------------------------------------------------------------------------
  * Tabulated signals: CSV with a header row, first column t
@@ -487,99 +451,6 @@ int fmbi_scenario_initial_coord(const fmb_model *m, const char *key, char *name,
   return iy;
 }
 
-int fmbi_scenario_initial_size(const fmb_model *m) {
-  return 2 * fmb_model_ny(m) + fmb_model_nstate(m);
-}
-
-int fmbi_scenario_initial_direct(const fmb_model *m, const char *name) {
-  int k = fmb_model_find_state(m, name), nq = fmb_model_nq(m);
-  if (k < 0 || k >= nq + fmb_model_ny(m) || fmb_model_nq(m) == fmb_model_ny(m))
-    return -1;
-  /* only the quaternion and omega entries: the others are coordinates or their rates */
-  for (int j = 0; j < fmb_model_nhinge(m); j++) {
-    if (fmb_model_hinge_attitude(m, j) != FMB_ATTITUDE_QUATERNION)
-      continue;
-    int q0 = fmb_model_hinge_qoff(m, j) + 3, w0 = nq + fmb_model_hinge_yoff(m, j) + 3;
-    if ((k >= q0 && k < q0 + 4) || (k >= w0 && k < w0 + 3))
-      return k;
-  }
-  return -1;
-}
-
-int fmbi_scenario_initial_finish(const fmb_model *m, const double *buf, const char *set,
-                                 double *state0, char *msg, size_t msgsz) {
-  int ny = fmb_model_ny(m), nq = fmb_model_nq(m), ns = fmb_model_nstate(m);
-  const double *direct = buf + 2 * ny;
-  const char *dset = set + 2 * ny;
-  for (int j = 0; j < fmb_model_nhinge(m); j++) {
-    if (fmb_model_hinge_attitude(m, j) != FMB_ATTITUDE_QUATERNION)
-      continue;
-    int q0 = fmb_model_hinge_qoff(m, j) + 3, iy = fmb_model_hinge_yoff(m, j) + 3, nset = 0;
-    for (int k = 0; k < 4; k++)
-      nset += dset[q0 + k];
-    int angles = set[iy] || set[iy + 1] || set[iy + 2];
-    int rates = set[ny + iy] || set[ny + iy + 1] || set[ny + iy + 2];
-    int omega = dset[nq + iy] || dset[nq + iy + 1] || dset[nq + iy + 2];
-    const char *h = fmb_model_hinge_name(m, j);
-    if (nset && nset < 4)
-      return snprintf(msg, msgsz, "the quaternion of hinge %s needs its four components (%s)", h,
-                      fmb_model_state_name(m, q0)),
-             FMB_ERR_INPUT;
-    if (nset && angles)
-      return snprintf(msg, msgsz,
-                      "hinge %s is given both Euler angles and a quaternion: give one of them", h),
-             FMB_ERR_INPUT;
-    if (omega && rates)
-      return snprintf(msg, msgsz,
-                      "hinge %s is given both Euler-angle rates and omega: give one of them", h),
-             FMB_ERR_INPUT;
-    double n2 = 0;
-    for (int k = 0; nset && k < 4; k++)
-      n2 += direct[q0 + k] * direct[q0 + k];
-    if (nset && !(n2 > 1e-300 && isfinite(n2)))
-      return snprintf(msg, msgsz, "the quaternion of hinge %s has no finite, non-zero norm", h),
-             FMB_ERR_INPUT;
-  }
-  fmb_state_from_euler_form(m, buf, buf + ny, state0);
-  for (int k = 0; k < ns; k++)
-    if (dset[k])
-      state0[k] = direct[k];
-  fmb_state_normalize_quats(m, state0);
-  return FMB_OK;
-}
-
-fmbi_coord_kind fmbi_scenario_coord_kind(const fmb_model *m, int iy) {
-  for (int j = 0; j < fmb_model_nhinge(m); j++) {
-    int k = iy - fmb_model_hinge_yoff(m, j);
-    if (k < 0 || k >= fmb_model_hinge_ny(m, j))
-      continue;
-    fmb_hinge_type type = fmb_model_hinge_type(m, j);
-    if (type == FMB_HINGE_FREE && k < 6)
-      return k < 3 ? FMB_COORD_LENGTH : FMB_COORD_ANGLE;
-    if (type == FMB_HINGE_REVOLUTE && k == 0)
-      return FMB_COORD_ANGLE;
-    if (type == FMB_HINGE_PRISMATIC && k == 0) /* a slide in m (no _deg form) */
-      return FMB_COORD_LENGTH;
-    return FMB_COORD_MODAL;
-  }
-  return FMB_COORD_MODAL;
-}
-
-void fmbi_scenario_warn(fmb_error **list, int *n, const char *file, int line, const char *where,
-                        const char *fmt, ...) {
-  fmb_error *l = realloc(*list, sizeof **list * (size_t)(*n + 1));
-  if (!l)
-    return;
-  *list = l;
-  fmb_error *w = &l[*n];
-  fmb_errorf(w, FMB_OK, file, line, where, "%s", "");
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(w->msg, sizeof w->msg, fmt, ap);
-  va_end(ap);
-  (*n)++;
-}
-
 static const char *coord_next(int i, void *m) {
   return i < fmb_model_ny(m) ? fmb_model_coord_name(m, i) : NULL;
 }
@@ -683,10 +554,14 @@ static fmb_status initial_entry(const fmbi_yaml *y, const fmb_model *m, struct f
   return FMB_OK;
 }
 
-fmb_status fmbi_scenario_read_initial(const fmbi_yaml *y, const fmb_model *m, struct fy_node *map,
-                                      int line, double *state0, fmb_error **warnings,
-                                      int *n_warnings) {
-  int nb = fmbi_scenario_initial_size(m);
+fmb_status fmbi_scenario_read_initial(const fmbi_yaml *y, const fmb_model *m, struct fy_node *root,
+                                      double *state0, fmb_error **warnings, int *n_warnings) {
+  int nb = fmbi_scenario_initial_size(m), line;
+  struct fy_node *map = fmbi_yaml_get(root, "initial", &line);
+  if (!map) { /* the zero configuration: a quaternion hinge at the identity */
+    fmb_state_normalize_quats(m, state0);
+    return FMB_OK;
+  }
   fmb_status st = fmbi_yaml_map(y, map, line, "", "initial");
   if (st)
     return st;
@@ -844,31 +719,10 @@ static fmb_status read_model_ref(const fmbi_yaml *y, struct fy_node *root, fmb_s
   return FMB_OK;
 }
 
-/* The string at key, found among names (NULL-terminated): *k its index, -1 if it is none of
- * them, -2 if the key is absent. */
-static fmb_status read_name(const fmbi_yaml *y, struct fy_node *root, const char *key,
-                            const char *const *names, int *line, int *k) {
-  char buf[32];
-  struct fy_node *n = fmbi_yaml_get(root, key, line);
-  *k = -2;
-  if (!n)
-    return FMB_OK;
-  fmb_status st = fmbi_yaml_string(y, n, *line, "", key, buf, sizeof buf);
-  if (st)
-    return st;
-  for (*k = 0; names[*k]; (*k)++)
-    if (!strcmp(buf, names[*k]))
-      return FMB_OK;
-  *k = -1;
-  return FMB_OK;
-}
-
 /* The run settings of scenario_fields, then what joins them: dt <= t_final, the integrator
  * and the computational path (solver: gauss | cholesky | tree; assembly: composite |
  * jourdain | articulated; a solver alone selects composite: a path that solves Z). */
 static fmb_status read_settings(const fmbi_yaml *y, struct fy_node *root, fmb_scenario *sc) {
-  static const char *const solvers[] = {"gauss", "cholesky", "tree", NULL};
-  static const char *const assemblies[] = {"composite", "jourdain", "articulated", NULL};
   sc->output_every = 1;
   sc->method = FMB_METHOD_GILL;
   sc->rtol = 1e-8; /* tolerances of the adaptive (SUNDIALS) integrators; gill and rk4 ignore */
@@ -889,19 +743,14 @@ static fmb_status read_settings(const fmbi_yaml *y, struct fy_node *root, fmb_sc
       return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "integrator must be %s", FMB_METHOD_NAMES);
   }
   int k;
-  if ((st = read_name(y, root, "solver", solvers, &line, &k)))
+  if ((st = fmbi_fields_choice(y, root, 1, "", scenario_fields, "solver", &k, NULL)))
     return st;
-  if (k == -1)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "", "solver must be gauss, cholesky or tree");
   if (k >= 0) { /* without an assembly: a path that solves Z (the articulated default forms none) */
     sc->options.solver = (fmb_solver_kind)k;
     sc->options.assembly = FMB_ASSEMBLY_COMPOSITE;
   }
-  if ((st = read_name(y, root, "assembly", assemblies, &line, &k)))
+  if ((st = fmbi_fields_choice(y, root, 1, "", scenario_fields, "assembly", &k, NULL)))
     return st;
-  if (k == -1)
-    return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
-                          "assembly must be composite, jourdain or articulated");
   if (k >= 0)
     sc->options.assembly = (fmb_assembly_kind)k;
   return FMB_OK;
@@ -971,11 +820,8 @@ static fmb_status read_scenario(const fmbi_yaml *y, struct fy_node *root, void *
   sc->wrench_input = calloc((size_t)(nb > 0 ? 6 * nb : 1), sizeof *sc->wrench_input);
   if (!sc->state0 || !sc->hinge_input || !sc->wrench_input)
     return fmbi_yaml_fail(y, FMB_ERR_NOMEM, 0, "", "out of memory");
-  if ((n = fmbi_yaml_get(root, "initial", &line)) &&
-      (st = fmbi_scenario_read_initial(y, m, n, line, sc->state0, &sc->warnings, &sc->n_warnings)))
+  if ((st = fmbi_scenario_read_initial(y, m, root, sc->state0, &sc->warnings, &sc->n_warnings)))
     return st;
-  if (!n) /* the zero configuration: a quaternion hinge at the identity */
-    fmb_state_normalize_quats(m, sc->state0);
   if ((n = fmbi_yaml_get(root, "mission", &line)))
     sc->mission_line = line;
   if ((n = fmbi_yaml_get(root, "inputs", &line)) && sc->mission_line > 0)
