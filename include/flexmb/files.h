@@ -174,23 +174,29 @@ typedef enum fmb_file_format {
   FMB_FILE_CAPTURE,     /* format: flexmb-capture */
   FMB_FILE_MODAL,       /* format: flexmb-modal */
   FMB_FILE_STUDY,       /* format: flexmb-study (a sweep or an optimization of a scenario) */
-  FMB_FILE_OTHER        /* another format: value */
+  FMB_FILE_OTHER,       /* another format: value */
+  FMB_FILE_URDF, /* an XML document whose root element is <robot>: a URDF robot description */
+  FMB_FILE_XML   /* an XML document of another root element (info.format names it) */
 } fmb_file_format;
 
 typedef struct fmb_file_info {
   fmb_file_format kind;
-  char format[64];          /* the format: value as written */
+  char format[64];          /* the format: value as written; an XML document's root element */
   int format_line;          /* its line, 0 if none */
   char model[FMB_PATH_MAX]; /* a scenario's model: as written, "" if none found */
   int model_line;
 } fmb_file_info;
 
 /* What the file at path is, from its top-level format: line (and a scenario's model: line),
- * read as text before any loader sees it (a bounded regular file: a FIFO or a device is
+ * or, for a file whose first character other than white space is '<', from its XML root
+ * element (<robot>: FMB_FILE_URDF, another: FMB_FILE_XML; looked for in the first megabyte,
+ * past the XML declaration, comments and a document type), read as text before any loader
+ * sees it (a bounded regular file: a FIFO or a device is
  * FMB_FILE_UNKNOWN, left to its loader to refuse). Fills info and returns info->kind. */
 FMB_API fmb_file_format fmb_file_kind(const char *path, fmb_file_info *info);
 /* The format: value of a kind ("flexmb-model") and the file in words ("a model file"); "" for
- * FMB_FILE_UNKNOWN and FMB_FILE_OTHER. */
+ * FMB_FILE_UNKNOWN and FMB_FILE_OTHER (and no format: value for FMB_FILE_URDF, FMB_FILE_XML:
+ * "a URDF robot description", "an XML document"). */
 FMB_API const char *fmb_file_format_name(fmb_file_format kind);
 FMB_API const char *fmb_file_format_what(fmb_file_format kind);
 

@@ -14,6 +14,7 @@
 #include "io/modal_read.h"
 #include "io/actuators_file.h"
 #include "io/modal_share.h"
+#include "io/urdf_model.h"
 #include "io/urdf_read.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_read.h"
@@ -908,6 +909,9 @@ fmb_model_spec *fmb_model_spec_load_opts(const char *path, const fmb_load_option
                    FMB_PATH_MAX - 1);
     return NULL;
   }
+  fmb_file_info info; /* a URDF robot description is a model too (io/urdf_model.c) */
+  if (fmb_file_kind(path, &info) == FMB_FILE_URDF || info.kind == FMB_FILE_XML)
+    return fmbi_urdf_model_spec_load(path, &info, err);
   return fmbi_yaml_load_opts(path, opt, err, "model file", sizeof(fmb_model_spec), read_model,
                              spec_destroy);
 }
