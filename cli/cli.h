@@ -130,7 +130,9 @@ int fmb_cli_nomem(const char *cmd, const char *what);
 int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_file_info *info,
                         fmb_file_format want, const char *takes);
 
-/* The model of path, a model file or a scenario (format: flexmb-scenario; *sc its scenario,
+/* The model of path, a model file, a URDF robot description (its root link fixed to B0 at the
+ * world origin, as a model file's urdf: [{file: path, parent: B0}]) or a scenario (format:
+ * flexmb-scenario; *sc its scenario,
  * which owns the model: free *sc, or *m when *sc is NULL), for flexmb info and export-mjcf:
  * 0, or the exit code after a message (another kind of file named with what takes it). */
 int fmb_cli_load_model_source(const char *cmd, const char *path, fmb_model **m, fmb_scenario **sc);

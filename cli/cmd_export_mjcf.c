@@ -10,7 +10,8 @@
 static void export_usage(FILE *fp) {
   fprintf(fp,
           "usage: flexmb export-mjcf MODEL.yaml -o MODEL.xml [--dt S]\n\n"
-          "Writes the rigid part of a model (format: flexmb-model; a scenario gives its model)\n"
+          "Writes the rigid part of a model (format: flexmb-model; a scenario gives its model;\n"
+          "a URDF file is its arm with the root link fixed at the world origin)\n"
           "as MuJoCo MJCF, loadable by MuJoCo 2.2 and later: the bodies after welding, named\n"
           "as in flexmb, with their mass, centroid and inertia about the centroid; the free\n"
           "hinge as a <freejoint/> (its qpos [r; quaternion], its angular velocity in the\n"

@@ -26,6 +26,7 @@ typedef struct {
    * system frozen at the state */
   double orbit_n;
   fmb_orbit_info orbit;
+  int urdf; /* the model is a URDF file read as itself (its root fixed at the origin) */
 } info_t;
 
 static const char *FREQ_DEF =
@@ -202,8 +203,10 @@ static void text_orbit(const info_t *in) {
 
 static void print_text(const info_t *in) {
   const fmb_model *m = in->m;
-  printf("model %s (%s%s%s)\n", fmb_model_name(m), in->sc ? in->sc->model_file : in->path,
-         in->sc ? ", the model of scenario " : "", in->sc ? in->path : "");
+  printf("model %s (%s%s%s%s)\n", fmb_model_name(m), in->sc ? in->sc->model_file : in->path,
+         in->sc ? ", the model of scenario " : "", in->sc ? in->path : "",
+         in->urdf ? ", a URDF robot description: its root link fixed to B0 at the world origin"
+                  : "");
   text_bodies(m);
   text_hinges(m);
   printf("\nCSV columns a run writes (%d):", in->ncols);
@@ -357,6 +360,9 @@ static void info_usage(FILE *fp) {
           "the highest vibration frequency of the coupled system with the largest stable\n"
           "step of the fixed-step integrators. Given a scenario (format: flexmb-scenario),\n"
           "its model at its initial state (and its columns:), else the model's zero state.\n"
+          "Given a URDF file (an XML document whose root element is <robot>), the arm as its\n"
+          "own system: its root link fixed to B0 at the world origin, as a model file's\n"
+          "urdf: [{file: ARM.urdf, parent: B0}] (the header says so).\n"
           "\n"
           "The frequency: omega_max, the largest omega of K x = omega^2 Z x, K = diag(omega_k^2)\n"
           "on the modal coordinates and Z the full mass matrix at the state (eq. 95-102);\n"
@@ -467,7 +473,9 @@ int fmb_cli_info(int argc, char **argv) {
   int rc = fmb_cli_load_model_source("info", path, &m, &sc);
   if (rc)
     return rc;
+  fmb_file_info kind;
   in.m = m, in.sc = sc, in.path = path;
+  in.urdf = !sc && fmb_file_kind(path, &kind) == FMB_FILE_URDF;
   rc = info_model(&in, json);
   if (sc)
     fmb_scenario_free(sc);

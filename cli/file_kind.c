@@ -21,6 +21,9 @@ static const char *hint(fmb_file_format kind) {
     return "a model's flexible body names it with modal:";
   case FMB_FILE_STUDY:
     return "run its cases with flexmb sweep %s -o DIR";
+  case FMB_FILE_URDF:
+    return "flexmb info %s reads it as a model (its root link fixed at the world origin), and a "
+           "model file takes it with urdf: [{file: ..., parent: B0}]";
   default:
     return "";
   }
@@ -43,14 +46,24 @@ int fmb_cli_file_expect(const char *cmd, const char *path, const fmb_file_info *
                         fmb_file_format want, const char *takes) {
   if (info->kind == want || info->kind == FMB_FILE_UNKNOWN || info->kind == FMB_FILE_OTHER)
     return 0;
-  char wanted[160];
+  int xml = info->kind == FMB_FILE_URDF || info->kind == FMB_FILE_XML;
+  if (xml && want == FMB_FILE_MODEL)
+    return 0; /* the model loader reads a URDF, and names another XML document's root */
+  char wanted[160], found[160];
+  if (xml)
+    snprintf(found, sizeof found, "an XML document whose root element is <%s>", info->format);
+  else
+    snprintf(found, sizeof found, "%s (format: %s)", fmb_file_format_what(info->kind),
+             fmb_file_format_name(info->kind));
+  if (info->kind == FMB_FILE_URDF)
+    snprintf(found, sizeof found, "a URDF robot description (root element <robot>)");
   if (!takes)
     snprintf(wanted, sizeof wanted, "%s (format: %s)", fmb_file_format_what(want),
              fmb_file_format_name(want));
   fmb_error err;
   fmb_errorf(&err, FMB_ERR_INPUT, path, info->format_line, "",
-             "this is %s (format: %s), and flexmb %s takes %s: ", fmb_file_format_what(info->kind),
-             fmb_file_format_name(info->kind), cmd, takes ? takes : wanted);
+             "this is %s, and flexmb %s takes %s%s", found, cmd, takes ? takes : wanted,
+             info->kind == FMB_FILE_XML ? "" : ": ");
   if (want == FMB_FILE_MODEL && is_scenario(info->kind) && info->model[0] && !strcmp(cmd, "eval")) {
     char model[FMB_PATH_MAX + 8];
     model_path(path, info->model, model, sizeof model);
@@ -77,8 +90,8 @@ int fmb_cli_load_model_source(const char *cmd, const char *path, fmb_model **m, 
   *m = NULL, *sc = NULL;
   if (fmb_file_kind(path, &info) != FMB_FILE_SCENARIO) {
     int rc = fmb_cli_file_expect(cmd, path, &info, FMB_FILE_MODEL,
-                                 "a model file (format: flexmb-model) or a scenario "
-                                 "(format: flexmb-scenario)");
+                                 "a model file (format: flexmb-model), a URDF robot description "
+                                 "or a scenario (format: flexmb-scenario)");
     if (rc)
       return rc;
     fmb_error *warnings = NULL;
