@@ -1,6 +1,6 @@
-/* The shifted pencil of a structure (structure_assemble.c; the plate tool's too, fe_plate.c): A = K - sigma M in CHOLMOD's sparse form, its fill-reducing
- * ordering, its supernodal Cholesky factor and the products y = K x (docs/fe_modal.md §2-3).
- * Internal. */
+/* The shifted pencil of a structure (structure_assemble.c; the plate tool's too, fe_plate.c): A = K
+ * - sigma M in CHOLMOD's sparse form, its fill-reducing ordering, its supernodal Cholesky factor
+ * and the products y = K x (docs/fe_modal.md §2-3). Internal. */
 #ifndef FLEXMB_FE_PENCIL_H
 #define FLEXMB_FE_PENCIL_H
 

@@ -10,8 +10,8 @@
 
 /* fe_shell4 without drilling stiffness on the rectangle, corners (-,-), (+,-), (+,+), (-,+) in
  * (x, z): the rows and columns of the DOFs dofs[nd] of each corner */
-static void rectangle_block(double a, double b, double E, double nu, double c, double kappa,
-                            int nd, const int *dofs, double *K) {
+static void rectangle_block(double a, double b, double E, double nu, double c, double kappa, int nd,
+                            const int *dofs, double *K) {
   double X[4][3] = {{-a / 2, 0, -b / 2}, {a / 2, 0, -b / 2}, {a / 2, 0, b / 2}, {-a / 2, 0, b / 2}};
   fe_material m = {E, nu, 1.0, kappa};
   double K24[24 * 24];
