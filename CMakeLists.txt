@@ -80,6 +80,7 @@ set(FLEXMB_SOURCES
   src/util/output_file.c
   src/util/suggest.c
   src/util/sym3_eigen.c
+  src/util/random.c
   # engine
   src/engine/articulated.c
   src/engine/body_inertia.c

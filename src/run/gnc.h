@@ -28,16 +28,7 @@
 #include <stdio.h>
 
 #include "flexmb/sensors.h"
-
-/* xoshiro256** (Blackman and Vigna, 2018). */
-typedef struct fmbi_rng {
-  uint64_t s[4];
-} fmbi_rng;
-/* The state from splitmix64 started at seed ^ (0x9E3779B97F4A7C15 (stream + 1)). */
-void fmbi_rng_seed(fmbi_rng *r, uint64_t seed, uint64_t stream);
-uint64_t fmbi_rng_next(fmbi_rng *r);
-double fmbi_rng_uniform(fmbi_rng *r); /* in (0, 1): ((x >> 11) + 0.5) 2^-53 */
-double fmbi_rng_gauss(fmbi_rng *r);   /* N(0, 1): sqrt(-2 ln u1) cos(2 pi u2) */
+#include "util/random.h"
 
 /* One sensor's model and state: its generator and, for a gyro, its Gauss-Markov bias. */
 typedef struct fmbi_sensor_model {

@@ -9,6 +9,7 @@
 
 #include "study/study_internal.h"
 #include "util/errors.h"
+#include "util/random.h"
 
 #define MAX_AXES 32
 #define MAX_CASES 10000000
@@ -176,19 +177,12 @@ static fmb_status read_zip(expand_ctx *c, struct fy_node *map, int line) {
 }
 
 /* ---------------------------------------------------------------------------------------
- * The random design: splitmix64 (Steele, Lea, Flood 2014) from the seed; uniform doubles
+ * The random design: splitmix64 (util/random.h) from the seed; uniform doubles
  * from the top 53 bits; normals by Box-Muller; log-uniform as exp of a uniform log.
  * ------------------------------------------------------------------------------------- */
 
-static uint64_t splitmix64(uint64_t *x) {
-  uint64_t z = (*x += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-
 static double uniform01(uint64_t *x) { /* in [0, 1) */
-  return (double)(splitmix64(x) >> 11) * 0x1.0p-53;
+  return (double)(fmbi_splitmix64(x) >> 11) * 0x1.0p-53;
 }
 
 typedef enum { DIST_UNIFORM, DIST_NORMAL, DIST_LOG_UNIFORM } dist_kind;
