@@ -797,13 +797,8 @@ static fmb_status read_model(const fmbi_yaml *y, struct fy_node *root, void *obj
                               "model's name labels messages and exported files (MJCF); write it "
                               "in printable characters",
                               (unsigned char)*c, (int)(c - spec->name) + 1);
-  } else { /* default: the file name without directory and extension, control characters '_' */
-    const char *base = strrchr(y->file, '/');
-    base = base ? base + 1 : y->file;
-    snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
-    for (char *c = spec->name; *c; c++)
-      if ((unsigned char)*c < 0x20 || *c == 0x7f)
-        *c = '_';
+  } else {
+    fmbi_spec_default_name(spec, y->file);
   }
   model_ctx ctx = {.cache = {0}, .spec = spec, .share = y->load ? y->load->modal_share : NULL};
   fmbi_yaml yc = *y;

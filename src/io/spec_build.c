@@ -172,3 +172,12 @@ void fmbi_spec_default_coords(fmb_hinge_spec *h) {
              digits);
   }
 }
+
+void fmbi_spec_default_name(fmb_model_spec *spec, const char *path) {
+  const char *base = strrchr(path, '/');
+  base = base ? base + 1 : path;
+  snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
+  for (char *c = spec->name; *c; c++)
+    if ((unsigned char)*c < 0x20 || *c == 0x7f)
+      *c = '_';
+}

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "io/urdf_model.h"
+#include "io/spec_build.h"
 #include "io/urdf_read.h"
 
 fmb_model_spec *fmbi_urdf_model_spec_load(const char *path, const fmb_file_info *info,
@@ -23,13 +24,7 @@ fmb_model_spec *fmbi_urdf_model_spec_load(const char *path, const fmb_file_info 
     return NULL;
   }
   snprintf(spec->file, sizeof spec->file, "%s", path);
-  /* named as a model file without name: is, after its file without folder and extension */
-  const char *base = strrchr(path, '/');
-  base = base ? base + 1 : path;
-  snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
-  for (char *c = spec->name; *c; c++)
-    if ((unsigned char)*c < 0x20 || *c == 0x7f)
-      *c = '_';
+  fmbi_spec_default_name(spec, path); /* named as a model file without name: is */
   /* the root link welded to B0 at the identity: a fixed base at the world origin */
   fmbi_urdf_entry e = {.parent = "B0", .R = {1, 0, 0, 0, 1, 0, 0, 0, 1}, .line = info->format_line};
   snprintf(e.path, sizeof e.path, "%s", path);
