@@ -90,6 +90,35 @@ static int explicit_key_line(const unsigned char *s, size_t len, size_t i) {
           s[i + 1] == '\r');
 }
 
+/* 1 if the line beginning at s[i] holds the explicit-key indicator further on: a '?' followed
+ * by a blank or the line's end, outside quotes and comments, after a blank that follows ':',
+ * '-', '[', '{' or ',' (a key's value, a sequence entry, a flow collection), as in
+ * "key: ? a:<tab>?", which libfyaml 0.7.12 crashes on as on the line-start form. */
+static int explicit_key_inside(const unsigned char *s, size_t len, size_t i) {
+  char quote = 0;
+  unsigned char prev = 0; /* the last character that is not a blank */
+  for (; i < len && s[i] != '\n' && s[i] != '\r'; i++) {
+    unsigned char c = s[i];
+    if (quote) {
+      if (c == (unsigned char)quote)
+        quote = 0;
+      else if (c == '\\' && quote == '"' && i + 1 < len)
+        i++;
+      continue;
+    }
+    if ((c == '"' || c == '\'') && (prev == 0 || strchr(":-[{,", prev)))
+      quote = (char)c;
+    else if (c == '#' && i > 0 && (s[i - 1] == ' ' || s[i - 1] == '\t'))
+      return 0;
+    else if (c == '?' && prev && strchr(":-[{,", prev) && (s[i - 1] == ' ' || s[i - 1] == '\t') &&
+             (i + 1 == len || strchr(" \t\r\n", s[i + 1])))
+      return 1;
+    if (c != ' ' && c != '\t')
+      prev = c;
+  }
+  return 0;
+}
+
 /* The text must be UTF-8 holding only the characters YAML allows (so no NUL byte): libfyaml
  * 0.7.12 loops forever on some other texts (a '%' directive line with a byte that is not
  * UTF-8) and takes others silently (such a byte in a plain scalar); it crashes on some explicit
@@ -105,6 +134,12 @@ static fmb_status check_text(const fmbi_yaml *y, const char *text, size_t len) {
                             "a line that begins with the explicit-key indicator '?': flexmb's "
                             "files write every key plainly ('key: value'; libfyaml 0.7.12 "
                             "crashes on some explicit keys); quote a text that begins with '?'");
+    if (i == bol && explicit_key_inside(s, len, i))
+      return fmbi_yaml_fail(y, FMB_ERR_INPUT, line, "",
+                            "a line that holds the explicit-key indicator '?' (a '?' and a blank "
+                            "after ':', '-' or a flow bracket): flexmb's files write every key "
+                            "plainly ('key: value'; libfyaml 0.7.12 crashes on some explicit "
+                            "keys); quote a text that begins with '?'");
     unsigned long cp = 0;
     int k = utf8_decode(s + i, len - i, &cp);
     if (!k)

@@ -101,6 +101,10 @@ static void test_yaml_explicit_key(void) {
   fails(SCENARIO, "yaml-explicit-key-crash2.yaml", FUZZ_SCENARIO, 1, w);
   fails(CAPTURE, "yaml-explicit-key-leak.yaml", FUZZ_CAPTURE, 1, w);
   fails(MODEL, "yaml-explicit-key-nested.yaml", FUZZ_MODEL, 4, w);
+  /* the same crash with the '?' after a key's ':' or a sequence's '-' on the line */
+  const char *v = "holds the explicit-key indicator '?'";
+  fails(CAPTURE, "yaml-explicit-key-value-crash.yaml", FUZZ_CAPTURE, 2, v);
+  fails(MODAL, "yaml-explicit-key-seq-crash.yaml", FUZZ_MODAL, 1, v);
 }
 
 /* The same hang as the fuzzers found it, within seconds, before yaml_read.c checked the text:

@@ -1,0 +1,2 @@
+ : - ? t:	?ersion: 1
+bod
